@@ -1,0 +1,55 @@
+cmake_minimum_required(VERSION 3.25)
+project(wmsim VERSION 0.1.0 LANGUAGES CXX)
+
+# Release unless told otherwise: the hot loops must be optimised (-O2 or more).
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_CXX_FLAGS_RELEASE "-O2")
+
+option(WMSIM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(WMSIM_WERROR "Treat warnings as errors" OFF)
+option(WMSIM_BUILD_BENCH "Build the benchmarks" ON)
+
+# One interface target carries the project-wide compile options.
+add_library(wmsim_options INTERFACE)
+target_compile_options(wmsim_options INTERFACE -Wall -Wextra -Wpedantic
+  # Identical floating point on every build: no fused multiply-add contraction.
+  -ffp-contract=off)
+target_include_directories(wmsim_options INTERFACE ${PROJECT_SOURCE_DIR})
+if(WMSIM_WERROR)
+  target_compile_options(wmsim_options INTERFACE -Werror)
+endif()
+if(WMSIM_SANITIZE)
+  target_compile_options(wmsim_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
+    -fno-sanitize-recover=undefined)
+  target_link_options(wmsim_options INTERFACE -fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(box2d REQUIRED)
+find_package(Threads REQUIRED)
+
+# Layers, in dependency order: each may use only those listed before it.
+set(WMSIM_LAYERS core scenarios physics sensors comms estimators eval render sim)
+foreach(layer IN LISTS WMSIM_LAYERS)
+  if(EXISTS ${PROJECT_SOURCE_DIR}/${layer}/CMakeLists.txt)
+    add_subdirectory(${layer})
+  endif()
+endforeach()
+
+if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
+  include(CTest)
+  if(BUILD_TESTING)
+    add_subdirectory(tests)
+  endif()
+  if(WMSIM_BUILD_BENCH AND EXISTS ${PROJECT_SOURCE_DIR}/bench/CMakeLists.txt)
+    add_subdirectory(bench)
+  endif()
+endif()

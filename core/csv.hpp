@@ -1,0 +1,71 @@
+#pragma once
+// CSV tables: the run's recordings. Written with a header row, one fact per row, numbers in fixed
+// notation with 6 decimals; written under a temporary name and renamed when complete, so a file
+// that exists under its real name is whole.
+
+#include <cstdio>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace wmsim {
+
+class CsvWriter {
+ public:
+  // Opens `path`.partial for writing; throws std::runtime_error when it cannot.
+  CsvWriter(std::string path, std::vector<std::string> columns);
+  ~CsvWriter();  // an uncommitted file is removed
+  CsvWriter(const CsvWriter&) = delete;
+  CsvWriter& operator=(const CsvWriter&) = delete;
+
+  CsvWriter& cell(double x);
+  CsvWriter& cell(long long x);
+  CsvWriter& cell(int x) { return cell(static_cast<long long>(x)); }
+  CsvWriter& cell(std::string_view s);
+  CsvWriter& empty();  // an empty cell
+  void end_row();      // checks the row has one cell per column
+
+  // Flushes, closes and renames the file to its real name.
+  void commit();
+  const std::string& path() const { return path_; }
+
+ private:
+  void sep();
+  void flush();
+  std::string path_;
+  std::size_t ncols_;
+  std::size_t col_ = 0;
+  std::FILE* f_ = nullptr;
+  std::string buf_;
+  bool committed_ = false;
+};
+
+// Formats x as the recordings do (fixed, 6 decimals, no negative zero).
+std::string format_number(double x);
+// Appends it to out.
+void append_number(std::string& out, double x);
+
+// A whole CSV file in memory. Reading checks the header and that every row has as many cells;
+// problems are InputErrors naming the file, line and column.
+class CsvTable {
+ public:
+  static CsvTable read(const std::string& path, const std::vector<std::string>& required_columns);
+
+  std::size_t rows() const { return rows_.size(); }
+  // Column index of a header name; throws InputError if absent.
+  std::size_t column(std::string_view name) const;
+  std::string_view text(std::size_t row, std::size_t col) const { return rows_[row][col]; }
+  // The cell as a number; an empty cell gives NaN only when allow_empty, else an InputError.
+  double number(std::size_t row, std::size_t col, bool allow_empty = false) const;
+  const std::string& path() const { return path_; }
+  const std::vector<std::string>& header() const { return header_; }
+
+ private:
+  std::string path_;
+  std::string data_;
+  std::vector<std::string> header_;
+  std::vector<std::vector<std::string_view>> rows_;
+  std::vector<std::size_t> line_of_row_;
+};
+
+}  // namespace wmsim

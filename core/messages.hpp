@@ -1,0 +1,41 @@
+#pragma once
+// What flows between components as plain data: one robot's sensor readings of one period, and the
+// message a world model broadcasts to its teammates. Estimators see only these, never the truth.
+
+#include <cstdint>
+#include <vector>
+
+#include "core/geometry.hpp"
+#include "core/time.hpp"
+
+namespace wmsim {
+
+using RobotId = int;  ///< index into the scenario's team, 0-based
+
+// One robot's readings of one period, all taken at time t.
+struct SensorFrame {
+  TimeNs t = 0;
+  RobotId robot = 0;
+  // Odometry: the pose displacement since the previous period, in the robot frame at the
+  // previous period (dx, dy, dtheta).
+  Pose2 odometry;
+  double compass = 0.0;  ///< absolute heading, rad
+  // Vision, in the robot frame, unlabeled and in random order.
+  std::vector<Vec2> landmarks;
+  std::vector<Vec2> teammates;
+  bool ball_seen = false;
+  Vec2 ball;  ///< relative ball position, valid when ball_seen
+};
+
+// A world model's broadcast: its own motion and, when it saw the ball, its sighting, all as they
+// were at the sensor timestamp `stamp`.
+struct TeammateMessage {
+  RobotId sender = 0;
+  TimeNs stamp = 0;
+  Pose2 pose;         ///< sender's estimate of its own pose in the field
+  Twist2 twist;       ///< sender's estimate of its own twist (body frame)
+  bool ball_seen = false;
+  Vec2 ball;          ///< sender's relative ball sighting (its own robot frame), when ball_seen
+};
+
+}  // namespace wmsim

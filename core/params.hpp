@@ -1,0 +1,242 @@
+#pragma once
+// Parameter ("def") structs of the simulated world, its sensors and its network, with the
+// defaults of SPEC.md. Plain data: every component takes the struct it needs by const reference.
+// Units are in each key's doc string. scenarios/ loads, validates and writes them.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/estimator_params.hpp"
+#include "core/geometry.hpp"
+#include "core/reflect.hpp"
+
+namespace wmsim {
+
+struct FieldParams {
+  double length = 9.0;       ///< m, along x (SPEC §1)
+  double width = 6.0;        ///< m, along y
+  double wall_margin = 1.0;  ///< m between the field lines and the walls on every side
+
+  double wall_half_x() const { return 0.5 * length + wall_margin; }
+  double wall_half_y() const { return 0.5 * width + wall_margin; }
+
+  template <class V> void visit(V& v) {
+    v("length", length, "field length along x, m", Range{0.5, 1000.0});
+    v("width", width, "field width along y, m", Range{0.5, 1000.0});
+    v("wall_margin", wall_margin, "distance from the field lines out to the walls, m", Range{0.0, 100.0});
+  }
+};
+
+struct RobotSpec {
+  std::string name;  ///< unique; used in every output file
+  Pose2 start;       ///< initial pose in the field, m and rad
+
+  template <class V> void visit(V& v) {
+    v("name", name, "robot name (letters, digits, '_' or '-')");
+    v("start", start, "initial pose [x, y, theta] in the field, m, m, rad", Range{-1000.0, 1000.0});
+  }
+};
+
+// The random target-pose planner of SPEC §1: drive straight to a random target while rotating.
+struct PlannerParams {
+  double target_margin = 0.5;      ///< m: targets keep this far inside the walls (beyond the radius)
+  double position_tolerance = 0.05;  ///< m: target reached when this close ...
+  double heading_tolerance = 0.05;   ///< rad: ... and this well aligned
+  double max_leg_time = 15.0;        ///< s: a target not reached by then is replaced
+  double escape_distance = 1.5;      ///< m: how far the target drawn after a collision leads away
+
+  template <class V> void visit(V& v) {
+    v("target_margin", target_margin, "targets keep this far from the walls, beyond the radius, m", Range{0.0, 100.0});
+    v("position_tolerance", position_tolerance, "distance at which a target counts as reached, m", Range::positive(10.0));
+    v("heading_tolerance", heading_tolerance, "heading error at which a target counts as reached, rad", Range::positive(kPi));
+    v("max_leg_time", max_leg_time, "a target not reached in this time is replaced, s", Range::positive(1e6));
+    v("escape_distance", escape_distance, "length of the leg drawn after a collision, m", Range::positive(100.0));
+  }
+};
+
+struct RobotsParams {
+  double radius = 0.25;                  ///< m (KRI robots are about 50 cm across)
+  double mass = 20.0;                    ///< kg
+  double max_speed = 2.0;                ///< m/s
+  double max_acceleration = 1.5;         ///< m/s^2
+  double max_angular_speed = 3.0;        ///< rad/s (thesis silent)
+  double max_angular_acceleration = 6.0; ///< rad/s^2 (thesis silent)
+  PlannerParams planner;
+  std::vector<RobotSpec> team = {
+      {"alpha", {{-2.0, 0.0}, 0.0}},
+      {"beta", {{1.0, 1.5}, -kPi / 2}},
+      {"gamma", {{1.0, -1.5}, kPi / 2}},
+  };
+
+  template <class V> void visit(V& v) {
+    v("radius", radius, "robot radius, m", Range{0.01, 5.0});
+    v("mass", mass, "robot mass, kg", Range{0.01, 1e4});
+    v("max_speed", max_speed, "speed limit of the planner, m/s", Range::positive(100.0));
+    v("max_acceleration", max_acceleration, "acceleration limit of the planner, m/s^2", Range::positive(1000.0));
+    v("max_angular_speed", max_angular_speed, "yaw-rate limit, rad/s", Range::positive(1000.0));
+    v("max_angular_acceleration", max_angular_acceleration, "yaw-acceleration limit, rad/s^2", Range::positive(1e4));
+    v("planner", planner, "the random target-pose planner");
+    v("team", team, "the robots, in order; 1 to 64 of them");
+  }
+};
+
+struct BallParams {
+  std::string model = "random_walk";  ///< random_walk (the thesis's ball)
+  double radius = 0.11;               ///< m (size-5 football)
+  double mass = 0.45;                 ///< kg
+  double acceleration_variance = 0.16;///< (m/s)^2 per s: per-period velocity increment variance / dt
+  double max_speed = 2.0;             ///< m/s, applied after each increment
+  double restitution = 0.8;           ///< of ball contacts (walls and robots)
+  Vec2 start{0.0, 0.0};               ///< m
+  Vec2 start_velocity{0.0, 0.0};      ///< m/s
+
+  template <class V> void visit(V& v) {
+    v("model", model, "ball motion model", Choices{"random_walk"});
+    v("radius", radius, "ball radius, m", Range{0.01, 5.0});
+    v("mass", mass, "ball mass, kg", Range{0.001, 1e3});
+    v("acceleration_variance", acceleration_variance, "variance of each velocity increment per second of period, (m/s)^2/s", Range::non_negative(1e3));
+    v("max_speed", max_speed, "ball speed cap, m/s", Range::positive(100.0));
+    v("restitution", restitution, "restitution of the ball's contacts", Range{0.0, 1.0});
+    v("start", start, "initial position [x, y], m", Range{-1000.0, 1000.0});
+    v("start_velocity", start_velocity, "initial velocity [vx, vy], m/s", Range{-100.0, 100.0});
+  }
+};
+
+struct OdometryParams {
+  double variance_per_metre = 0.02;  ///< m^2 per m of true displacement (SPEC §2)
+
+  template <class V> void visit(V& v) {
+    v("variance_per_metre", variance_per_metre, "noise variance per metre of true displacement, m^2/m", Range::non_negative(10.0));
+  }
+};
+
+struct CompassParams {
+  double sigma = 0.05;  ///< rad (thesis silent)
+
+  template <class V> void visit(V& v) {
+    v("sigma", sigma, "standard deviation of the heading reading, rad", Range::non_negative(kPi));
+  }
+};
+
+struct VisionParams {
+  double range = 4.0;                 ///< m
+  double miss_probability = 0.05;     ///< chance that a visible object is not detected
+  double variance_along = 0.0036;     ///< m^2 per m of distance, along the line of sight
+  double variance_across = 0.0009;    ///< m^2 per m of distance, across it
+  bool occlusion = true;              ///< bodies hide what is behind them
+  std::vector<Vec2> landmarks = {
+      // The four field corners, the ends of the halfway line, where the centre circle (r = 1 m)
+      // meets the halfway line, and the corners of the two penalty areas (1 m deep, 4 m wide),
+      // on the 9 m x 6 m field.
+      {-4.5, -3.0}, {-4.5, 3.0}, {4.5, -3.0}, {4.5, 3.0},
+      {0.0, -3.0}, {0.0, 3.0}, {0.0, -1.0}, {0.0, 1.0},
+      {-4.5, -2.0}, {-4.5, 2.0}, {-3.5, -2.0}, {-3.5, 2.0},
+      {4.5, -2.0}, {4.5, 2.0}, {3.5, -2.0}, {3.5, 2.0},
+  };
+
+  template <class V> void visit(V& v) {
+    v("range", range, "vision range, m", Range::positive(100.0));
+    v("miss_probability", miss_probability, "probability that a visible object is missed", Range::probability());
+    v("variance_along", variance_along, "noise variance along the line of sight per metre of distance, m^2/m", Range::non_negative(10.0));
+    v("variance_across", variance_across, "noise variance across the line of sight per metre of distance, m^2/m", Range::non_negative(10.0));
+    v("occlusion", occlusion, "robots and the ball hide what is behind them");
+    v("landmarks", landmarks, "static landmark points [x, y] in the field, m", Range{-1000.0, 1000.0});
+  }
+};
+
+struct SensorsParams {
+  OdometryParams odometry;
+  CompassParams compass;
+  VisionParams vision;
+
+  template <class V> void visit(V& v) {
+    v("odometry", odometry, "odometry: displacement since the previous period");
+    v("compass", compass, "compass: absolute heading");
+    v("vision", vision, "vision of landmarks, ball and teammates");
+  }
+};
+
+// One hidden state of the network: shifted-gamma latency and a loss probability (SPEC §3).
+struct LinkStateParams {
+  double latency_min = 0.020;   ///< s, the shift of the gamma
+  double latency_mean = 0.035;  ///< s
+  double latency_sd = 0.010;    ///< s
+  double loss = 0.05;           ///< probability that a message is lost
+
+  double gamma_shape() const { const double m = (latency_mean - latency_min) / latency_sd; return m * m; }
+  double gamma_scale() const { return latency_sd * latency_sd / (latency_mean - latency_min); }
+
+  template <class V> void visit(V& v) {
+    v("latency_min", latency_min, "minimum latency (gamma shift), s", Range::non_negative(1e3));
+    v("latency_mean", latency_mean, "mean latency, s; must exceed latency_min", Range::positive(1e3));
+    v("latency_sd", latency_sd, "standard deviation of latency, s", Range::positive(1e3));
+    v("loss", loss, "loss probability", Range::probability());
+  }
+};
+
+struct NetworkParams {
+  std::string condition = "good";  ///< good | medium | bad: stationary good fraction 0.8 / 0.5 / 0.2
+  double good_fraction = 0.8;      ///< used when condition is custom
+  double mean_bad_dwell = 1.0;     ///< s: mean time in the bad state (thesis silent)
+  std::string links = "shared";    ///< shared: one state for all links; per_link: one per ordered pair
+  LinkStateParams good;
+  LinkStateParams bad{0.150, 0.300, 0.100, 0.65};
+
+  // The stationary fraction of time in the good state that `condition` stands for.
+  double stationary_good_fraction() const {
+    if (condition == "good") return 0.8;
+    if (condition == "medium") return 0.5;
+    if (condition == "bad") return 0.2;
+    return good_fraction;
+  }
+
+  template <class V> void visit(V& v) {
+    v("condition", condition, "network condition: good 80 %, medium 50 %, bad 20 % of time in the good state, or custom (good_fraction)",
+      Choices{"good", "medium", "bad", "custom"});
+    v("good_fraction", good_fraction, "stationary fraction of time in the good state when condition is custom", Range::probability());
+    v("mean_bad_dwell", mean_bad_dwell, "mean time spent in the bad state, s", Range::positive(1e6));
+    v("links", links, "one hidden state shared by all links, or one per link", Choices{"shared", "per_link"});
+    v("good", good, "the good state");
+    v("bad", bad, "the bad state");
+  }
+};
+
+struct EvaluationParams {
+  double inertia_ratio = 0.4;  ///< I/M in units of r^2 for pose and twist distances (SPEC §6)
+
+  template <class V> void visit(V& v) {
+    v("inertia_ratio", inertia_ratio, "I/M of the robot in units of radius^2, for pose and twist errors", Range{0.0, 10.0});
+  }
+};
+
+// A whole scenario: everything one run depends on besides the record level and the output folder.
+struct Scenario {
+  std::uint64_t seed = 1;       ///< master seed: every random stream derives from it
+  double duration = 180.0;      ///< s of simulated time (the thesis's 3-minute runs)
+  double period = 0.03;         ///< s: sensors, world models and reports (SPEC §1)
+  double physics_step = 0.005;  ///< s: Box2D step; the period must be a whole multiple of it
+  FieldParams field;
+  RobotsParams robots;
+  BallParams ball;
+  SensorsParams sensors;
+  NetworkParams network;
+  EstimatorParams estimators;
+  EvaluationParams evaluation;
+
+  template <class V> void visit(V& v) {
+    v("seed", seed, "master seed of every random stream", Range{0.0, 18446744073709551615.0});
+    v("duration", duration, "simulated time of the run, s", Range{0.0, 1e6, true, false});
+    v("period", period, "period of sensors, world models and reports, s", Range{1e-4, 10.0});
+    v("physics_step", physics_step, "physics time step, s; divides the period", Range{1e-5, 0.1});
+    v("field", field, "the field and its walls");
+    v("robots", robots, "the team and its motion");
+    v("ball", ball, "the ball");
+    v("sensors", sensors, "each robot's sensors");
+    v("network", network, "the network between teammates");
+    v("estimators", estimators, "each robot's world model");
+    v("evaluation", evaluation, "how estimates are scored");
+  }
+};
+
+}  // namespace wmsim

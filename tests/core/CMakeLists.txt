@@ -1,0 +1,3 @@
+wmsim_test(core_geometry_test geometry_test.cpp LIBS wmsim_core)
+wmsim_test(core_rng_test rng_test.cpp LIBS wmsim_core)
+wmsim_test(core_csv_test csv_test.cpp LIBS wmsim_core)
