@@ -195,7 +195,7 @@ struct NetworkParams {
     v("condition", condition, "network condition: good 80 %, medium 50 %, bad 20 % of time in the good state, or custom (good_fraction)",
       Choices{"good", "medium", "bad", "custom"});
     v("good_fraction", good_fraction, "stationary fraction of time in the good state when condition is custom", Range::probability());
-    v("mean_bad_dwell", mean_bad_dwell, "mean time spent in the bad state, s", Range::positive(1e6));
+    v("mean_bad_dwell", mean_bad_dwell, "mean time spent in the bad state, s", Range{1e-3, 1e6});
     v("links", links, "one hidden state shared by all links, or one per link", Choices{"shared", "per_link"});
     v("good", good, "the good state");
     v("bad", bad, "the bad state");

@@ -8,7 +8,9 @@ function(wmsim_test name)
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     WMSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" WMSIM_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  # Cases are listed as layer/Suite.Case, so `ctest -R physics/` selects a folder's tests.
+  get_filename_component(layer ${CMAKE_CURRENT_SOURCE_DIR} NAME)
+  gtest_discover_tests(${name} TEST_PREFIX "${layer}/" DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
 foreach(layer IN LISTS WMSIM_LAYERS)

@@ -1,0 +1,8 @@
+# Benchmarks print figures; they are not tests. Run them from build/bench/.
+find_package(benchmark REQUIRED)
+
+add_executable(physics_bench physics_bench.cpp)
+target_link_libraries(physics_bench PRIVATE wmsim_physics)
+
+add_executable(comms_bench comms_bench.cpp)
+target_link_libraries(comms_bench PRIVATE wmsim_comms benchmark::benchmark benchmark::benchmark_main)

@@ -1,0 +1,121 @@
+#include "comms/network.hpp"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+#include "core/errors.hpp"
+
+namespace wmsim {
+
+namespace {
+
+std::string num(double x) {
+  std::ostringstream os;
+  os.precision(10);
+  os << x;
+  return os.str();
+}
+
+[[noreturn]] void fail(std::string_view path, std::string_view key, const std::string& what) {
+  throw InputError(std::string(path) + "." + std::string(key) + ": " + what);
+}
+
+void check_range(std::string_view path, std::string_view key, double x, double lo, bool lo_open, double hi,
+                 const char* unit) {
+  const bool ok = std::isfinite(x) && (lo_open ? x > lo : x >= lo) && x <= hi;
+  if (!ok) {
+    fail(path, key, "must lie in " + std::string(lo_open ? "(" : "[") + num(lo) + ", " + num(hi) + "]" + unit +
+                        ", got " + num(x));
+  }
+}
+
+void validate_state(const LinkStateParams& p, const std::string& path) {
+  check_range(path, "latency_min", p.latency_min, 0.0, false, 1e3, " s");
+  check_range(path, "latency_mean", p.latency_mean, 0.0, true, 1e3, " s");
+  check_range(path, "latency_sd", p.latency_sd, 0.0, true, 1e3, " s");
+  check_range(path, "loss", p.loss, 0.0, false, 1.0, "");
+  // The gamma part needs a positive mean: shape and scale divide by mean - min (SPEC §3).
+  if (!(p.latency_mean > p.latency_min)) {
+    fail(path, "latency_mean", "must exceed " + path + ".latency_min (" + num(p.latency_min) + " s), got " +
+                                   num(p.latency_mean) + " s");
+  }
+}
+
+std::string link_name(const char* what, int sender, int receiver) {
+  return std::string("network/") + what + "/" + std::to_string(sender) + "->" + std::to_string(receiver);
+}
+
+}  // namespace
+
+void validate(const NetworkParams& p, std::string_view path) {
+  if (p.condition != "good" && p.condition != "medium" && p.condition != "bad" && p.condition != "custom") {
+    fail(path, "condition", "must be one of good, medium, bad or custom, got '" + p.condition + "'");
+  }
+  check_range(path, "good_fraction", p.good_fraction, 0.0, false, 1.0, "");
+  // A lower bound keeps the number of switches per simulated second (about 1 / mean_bad_dwell at
+  // most) bounded, so that no scenario can make a run crawl.
+  check_range(path, "mean_bad_dwell", p.mean_bad_dwell, 1e-3, false, 1e6, " s");
+  if (p.links != "shared" && p.links != "per_link") {
+    fail(path, "links", "must be one of shared or per_link, got '" + p.links + "'");
+  }
+  validate_state(p.good, std::string(path) + ".good");
+  validate_state(p.bad, std::string(path) + ".bad");
+}
+
+Network::Network(const NetworkParams& params, int n_robots, std::uint64_t seed)
+    : n_robots_(n_robots), shared_(params.links == "shared") {
+  validate(params);
+  if (n_robots < 1) throw std::invalid_argument("Network: n_robots must be at least 1");
+  models_[static_cast<int>(LinkState::good)] = {ShiftedGamma::of(params.good), params.good.loss};
+  models_[static_cast<int>(LinkState::bad)] = {ShiftedGamma::of(params.bad), params.bad.loss};
+
+  const double f = params.stationary_good_fraction();
+  const std::size_t n_links = static_cast<std::size_t>(n_robots) * static_cast<std::size_t>(n_robots - 1);
+  chains_.reserve(shared_ ? 1 : n_links);
+  loss_rngs_.reserve(n_links);
+  latency_rngs_.reserve(n_links);
+  if (shared_) chains_.emplace_back(f, params.mean_bad_dwell, Rng(seed, "network/state"));
+  for (int s = 0; s < n_robots; ++s) {
+    for (int r = 0; r < n_robots; ++r) {
+      if (r == s) continue;
+      if (!shared_) chains_.emplace_back(f, params.mean_bad_dwell, Rng(seed, link_name("state", s, r)));
+      loss_rngs_.emplace_back(seed, link_name("loss", s, r));
+      latency_rngs_.emplace_back(seed, link_name("latency", s, r));
+    }
+  }
+}
+
+std::size_t Network::link_index(RobotId sender, RobotId receiver) const {
+  if (sender < 0 || sender >= n_robots_ || receiver < 0 || receiver >= n_robots_ || sender == receiver) {
+    throw std::out_of_range("Network: no link " + std::to_string(sender) + "->" + std::to_string(receiver) +
+                            " among " + std::to_string(n_robots_) + " robots");
+  }
+  const int r = receiver < sender ? receiver : receiver - 1;
+  return static_cast<std::size_t>(sender) * static_cast<std::size_t>(n_robots_ - 1) + static_cast<std::size_t>(r);
+}
+
+LinkState Network::state(RobotId sender, RobotId receiver, TimeNs t_ns) {
+  return chain(link_index(sender, receiver)).state_at(t_ns);
+}
+
+void Network::send(RobotId sender, TimeNs t_ns, std::vector<Delivery>& out) {
+  out.clear();
+  if (sender < 0 || sender >= n_robots_) {
+    throw std::out_of_range("Network: no sender " + std::to_string(sender) + " among " + std::to_string(n_robots_) +
+                            " robots");
+  }
+  for (RobotId receiver = 0; receiver < n_robots_; ++receiver) {
+    if (receiver == sender) continue;
+    const std::size_t link = link_index(sender, receiver);
+    const LinkState s = chain(link).state_at(t_ns);
+    const StateModel& m = models_[static_cast<int>(s)];
+    // Both draws are made for every message, lost or not, so that each stream's use is fixed.
+    const bool delivered = !(loss_rngs_[link].uniform() < m.loss);
+    const TimeNs latency_ns = seconds_to_ns(m.latency.sample(latency_rngs_[link]));
+    out.push_back({receiver, s, delivered, delivered ? t_ns + latency_ns : kNeverNs});
+  }
+}
+
+}  // namespace wmsim

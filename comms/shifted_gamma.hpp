@@ -1,0 +1,34 @@
+#pragma once
+// The latency law of SPEC §3: a gamma distribution shifted by a minimum latency.
+
+#include "core/params.hpp"
+#include "core/rng.hpp"
+
+namespace wmsim {
+
+// Regularized lower incomplete gamma function P(a, x) = gamma(a, x) / Gamma(a), for a > 0 and
+// x >= 0: the CDF of Gamma(a, 1) at x. Series for x < a + 1, continued fraction otherwise
+// (Numerical Recipes, 3rd ed., section 6.2). Absolute error about 1e-15 for a <= 10, growing
+// with a (a few 1e-13 at a = 1000) through the rounding of the prefactor x^a e^-x / Gamma(a).
+double regularized_gamma_p(double a, double x);
+
+// min + Gamma(shape, scale), everything in seconds.
+struct ShiftedGamma {
+  double shift_s = 0.0;
+  double shape = 1.0;
+  double scale_s = 1.0;
+
+  // k = ((mean - min) / sd)^2, theta = sd^2 / (mean - min) (SPEC §3).
+  static ShiftedGamma of(const LinkStateParams& p) {
+    return {p.latency_min, p.gamma_shape(), p.gamma_scale()};
+  }
+
+  double sample(Rng& rng) const { return shift_s + rng.gamma(shape, scale_s); }
+  double mean() const { return shift_s + shape * scale_s; }
+  double variance() const { return shape * scale_s * scale_s; }
+  double cdf(double x_s) const {
+    return x_s <= shift_s ? 0.0 : regularized_gamma_p(shape, (x_s - shift_s) / scale_s);
+  }
+};
+
+}  // namespace wmsim

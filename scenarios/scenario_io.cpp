@@ -1,0 +1,549 @@
+#include "scenarios/scenario_io.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <charconv>
+#include <cstdio>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <type_traits>
+#include <vector>
+
+#include "core/errors.hpp"
+#include "core/time.hpp"
+
+namespace wmsim {
+
+extern const char* const kThesisScenarioYaml;  // generated from scenarios/thesis.yaml
+
+namespace {
+
+constexpr std::size_t kMaxScenarioBytes = 1 << 20;
+
+struct NullVisitor {
+  template <class... A>
+  void operator()(A&&...) const {}
+};
+template <class T>
+concept Section = requires(T& t, NullVisitor& v) { t.visit(v); };
+template <class T>
+struct IsVector : std::false_type {};
+template <class T>
+struct IsVector<std::vector<T>> : std::true_type {};
+template <class T>
+struct IsSectionList : std::false_type {};
+template <Section T>
+struct IsSectionList<std::vector<T>> : std::true_type {};
+
+using Marks = std::map<std::string, YAML::Mark>;
+
+// Where an error points: "file:line:col: key.path: message".
+struct Where {
+  std::string source;
+  int line = -1;    // 0-based, as yaml-cpp counts; -1 when unknown
+  int column = -1;
+};
+
+[[noreturn]] void fail(const Where& w, const std::string& path, const std::string& msg) {
+  std::string s = w.source;
+  if (w.line >= 0) s += ":" + std::to_string(w.line + 1) + ":" + std::to_string(w.column + 1);
+  s += ": ";
+  if (!path.empty()) s += path + ": ";
+  throw InputError(s + msg);
+}
+
+Where where(const std::string& source, const YAML::Node& n) {
+  const YAML::Mark m = n.Mark();
+  return {source, m.line, m.column};
+}
+
+std::string kind_of(const YAML::Node& n) {
+  switch (n.Type()) {
+    case YAML::NodeType::Null: return "nothing";
+    case YAML::NodeType::Scalar: return "'" + n.Scalar() + "'";
+    case YAML::NodeType::Sequence: return "a list";
+    case YAML::NodeType::Map: return "a mapping";
+    default: return "an undefined value";
+  }
+}
+
+std::string join_path(const std::string& base, const std::string& key) {
+  return base.empty() ? key : base + "." + key;
+}
+
+void check_range(double x, const Range& r, const Where& w, const std::string& path, const std::string& text) {
+  if (!r.contains(x)) fail(w, path, text + " is out of range; allowed: " + r.describe());
+}
+
+// Loads values of the visit() lists from YAML nodes.
+class Loader {
+ public:
+  // `positions`: whether YAML marks point into a file the user wrote (not into a --set value).
+  explicit Loader(std::string source, Marks* marks = nullptr, bool positions = true)
+      : source_(std::move(source)), marks_(marks), positions_(positions) {}
+
+  Where at(const YAML::Node& n) const { return positions_ ? where(source_, n) : Where{source_}; }
+
+  // Strict number parsing: the whole scalar, finite.
+  double parse_number(const YAML::Node& n, const std::string& path) {
+    if (!n.IsScalar()) fail(at(n), path, "expected a number, got " + kind_of(n));
+    const std::string& s = n.Scalar();
+    static const char* const kNonFinite[] = {".nan", ".NaN", ".NAN", ".inf", ".Inf", ".INF", "-.inf",
+                                             "-.Inf", "-.INF", "+.inf", "nan", "inf", "-inf"};
+    for (const char* bad : kNonFinite)
+      if (s == bad) fail(at(n), path, s + " is not allowed: the value must be a finite number");
+    double x = 0;
+    const char* b = s.data();
+    const char* e = s.data() + s.size();
+    if (b != e && *b == '+') ++b;
+    auto r = std::from_chars(b, e, x);
+    if (s.empty() || r.ec == std::errc::invalid_argument || r.ptr != e)
+      fail(at(n), path, "expected a number, got " + kind_of(n));
+    if (r.ec == std::errc::result_out_of_range || !std::isfinite(x))
+      fail(at(n), path, s + " is not a finite number");
+    return x;
+  }
+
+
+  template <class T>
+  void load_struct(T& obj, const YAML::Node& node, const std::string& path) {
+    if (!node.IsMap()) {
+      fail(at(node), path, "expected a mapping of keys, got " + kind_of(node));
+    }
+    // Collect the keys, refusing duplicates (yaml-cpp keeps both).
+    std::vector<std::pair<YAML::Node, YAML::Node>> entries;
+    for (auto it = node.begin(); it != node.end(); ++it) {
+      const YAML::Node k = it->first;
+      if (!k.IsScalar()) fail(at(k), path, "keys must be plain words, got " + kind_of(k));
+      for (const auto& [prev, _] : entries) {
+        if (prev.Scalar() == k.Scalar()) {
+          fail(at(k), join_path(path, k.Scalar()),
+               "duplicated key (first given on line " + std::to_string(prev.Mark().line + 1) + ")");
+        }
+      }
+      entries.emplace_back(k, it->second);
+    }
+    std::vector<bool> used(entries.size(), false);
+    std::vector<std::string> allowed;
+    auto visitor = [&](const char* key, auto& member, const char* /*doc*/, auto&&... extra) {
+      allowed.emplace_back(key);
+      for (std::size_t i = 0; i < entries.size(); ++i) {
+        if (entries[i].first.Scalar() == key) {
+          used[i] = true;
+          if (marks_) (*marks_)[join_path(path, key)] = entries[i].first.Mark();
+          load_value(member, entries[i].second, join_path(path, key), extra...);
+        }
+      }
+    };
+    obj.visit(visitor);
+    for (std::size_t i = 0; i < entries.size(); ++i) {
+      if (!used[i]) {
+        std::string list;
+        for (std::size_t j = 0; j < allowed.size(); ++j) list += (j ? ", " : "") + allowed[j];
+        fail(at(entries[i].first), join_path(path, entries[i].first.Scalar()),
+             "unknown key; allowed here: " + list);
+      }
+    }
+  }
+
+  void load_value(double& x, const YAML::Node& n, const std::string& path, const Range& r) {
+    const double v = parse_number(n, path);
+    check_range(v, r, at(n), path, n.Scalar());
+    x = v;
+  }
+  void load_value(int& x, const YAML::Node& n, const std::string& path, const Range& r) {
+    x = static_cast<int>(parse_integer(n, path, r));
+  }
+  void load_value(std::uint64_t& x, const YAML::Node& n, const std::string& path, const Range& r) {
+    x = parse_integer(n, path, r);
+  }
+  void load_value(bool& x, const YAML::Node& n, const std::string& path) {
+    if (n.IsScalar() && n.Scalar() == "true") { x = true; return; }
+    if (n.IsScalar() && n.Scalar() == "false") { x = false; return; }
+    fail(at(n), path, "expected true or false, got " + kind_of(n));
+  }
+  void load_value(std::string& x, const YAML::Node& n, const std::string& path, const Choices& c) {
+    if (!n.IsScalar() || !c.contains(n.Scalar()))
+      fail(at(n), path, kind_of(n) + " is not allowed; allowed: " + c.describe());
+    x = n.Scalar();
+  }
+  void load_value(std::string& x, const YAML::Node& n, const std::string& path) {
+    if (!n.IsScalar()) fail(at(n), path, "expected a word, got " + kind_of(n));
+    x = n.Scalar();
+  }
+  void load_value(Vec2& x, const YAML::Node& n, const std::string& path, const Range& r) {
+    double v[2];
+    load_tuple(v, 2, n, path, r, "[x, y]");
+    x = {v[0], v[1]};
+  }
+  void load_value(Pose2& x, const YAML::Node& n, const std::string& path, const Range& r) {
+    double v[3];
+    load_tuple(v, 3, n, path, r, "[x, y, theta]");
+    x = {{v[0], v[1]}, v[2]};
+  }
+  void load_value(std::vector<Vec2>& x, const YAML::Node& n, const std::string& path, const Range& r) {
+    if (!n.IsSequence()) fail(at(n), path, "expected a list of [x, y] points, got " + kind_of(n));
+    std::vector<Vec2> out(n.size());
+    for (std::size_t i = 0; i < n.size(); ++i) load_value(out[i], n[i], path + "[" + std::to_string(i) + "]", r);
+    x = std::move(out);
+  }
+  template <class T>
+  void load_value(std::vector<T>& x, const YAML::Node& n, const std::string& path) {
+    if (!n.IsSequence()) fail(at(n), path, "expected a list, got " + kind_of(n));
+    std::vector<T> out(n.size());
+    for (std::size_t i = 0; i < n.size(); ++i) {
+      const std::string p = path + "[" + std::to_string(i) + "]";
+      if (marks_) (*marks_)[p] = n[i].Mark();
+      load_struct(out[i], n[i], p);
+    }
+    x = std::move(out);
+  }
+  template <class T>
+  void load_value(T& x, const YAML::Node& n, const std::string& path) {
+    load_struct(x, n, path);
+  }
+
+ private:
+  std::uint64_t parse_integer(const YAML::Node& n, const std::string& path, const Range& r) {
+    if (!n.IsScalar()) fail(at(n), path, "expected a whole number, got " + kind_of(n));
+    const std::string& s = n.Scalar();
+    std::uint64_t v = 0;
+    auto res = std::from_chars(s.data(), s.data() + s.size(), v);
+    if (s.empty() || res.ec != std::errc() || res.ptr != s.data() + s.size()) {
+      fail(at(n), path, kind_of(n) + " is not allowed; allowed: a whole number " + r.describe());
+    }
+    check_range(static_cast<double>(v), r, at(n), path, s);
+    return v;
+  }
+  void load_tuple(double* v, std::size_t count, const YAML::Node& n, const std::string& path, const Range& r,
+                  const char* shape) {
+    if (!n.IsSequence() || n.size() != count)
+      fail(at(n), path, std::string("expected ") + shape + ", got " + kind_of(n) +
+                                        (n.IsSequence() ? " of " + std::to_string(n.size()) : ""));
+    for (std::size_t i = 0; i < count; ++i) {
+      v[i] = parse_number(n[i], path + "[" + std::to_string(i) + "]");
+      // The range bounds positions; angles (the third entry) only need to be finite.
+      if (i < 2) check_range(v[i], r, at(n[i]), path + "[" + std::to_string(i) + "]", n[i].Scalar());
+    }
+  }
+
+  std::string source_;
+  Marks* marks_;
+  bool positions_;
+};
+
+YAML::Node parse_yaml(const std::string& text, const std::string& source) {
+  if (text.size() > kMaxScenarioBytes) {
+    throw InputError(source + ": file too large (" + std::to_string(text.size()) + " bytes; a scenario is at most " +
+                     std::to_string(kMaxScenarioBytes) + " bytes)");
+  }
+  if (text.find('\0') != std::string::npos) throw InputError(source + ": not a YAML text file (binary data)");
+  try {
+    return YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    Where w{source, e.mark.line, e.mark.column};
+    if (e.mark.is_null()) w.line = -1;
+    fail(w, "", "YAML syntax error: " + e.msg);
+  }
+}
+
+// --- writing --------------------------------------------------------------------------------------
+
+// The shortest text that reads back as exactly x, in plain decimals where that stays short.
+std::string shortest(double x) {
+  char buf[400];
+  auto r = std::to_chars(buf, buf + sizeof buf, x, std::chars_format::fixed);
+  if (r.ec != std::errc() || r.ptr - buf > 18) r = std::to_chars(buf, buf + sizeof buf, x);
+  std::string s(buf, r.ptr);
+  if (s == "-0") s = "0";
+  return s;
+}
+
+// A computed value for a message: 6 significant digits.
+std::string pretty(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", x);
+  return buf;
+}
+
+class Writer {
+ public:
+  std::string out;
+
+  template <class T>
+  void write_struct(T& obj, int indent) {
+    auto v = [&](const char* key, auto& member, const char* doc, auto&&...) { write_key(key, member, doc, indent); };
+    obj.visit(v);
+  }
+
+ private:
+  void line(int indent, const std::string& key, const std::string& value, const char* doc) {
+    std::string l(static_cast<std::size_t>(indent), ' ');
+    l += key + ":";
+    if (!value.empty()) l += " " + value;
+    if (doc && *doc) {
+      if (l.size() < 40) l.resize(40, ' ');
+      l += "  # ";
+      l += doc;
+    }
+    out += l + "\n";
+  }
+  static std::string value_text(double x) { return shortest(x); }
+  static std::string value_text(int x) { return std::to_string(x); }
+  static std::string value_text(std::uint64_t x) { return std::to_string(x); }
+  static std::string value_text(bool x) { return x ? "true" : "false"; }
+  static std::string value_text(const std::string& x) { return x; }
+  static std::string value_text(const Vec2& v) { return "[" + shortest(v.x) + ", " + shortest(v.y) + "]"; }
+  static std::string value_text(const Pose2& p) {
+    return "[" + shortest(p.p.x) + ", " + shortest(p.p.y) + ", " + shortest(p.theta) + "]";
+  }
+
+  template <class T>
+  void write_key(const char* key, T& member, const char* doc, int indent) {
+    const std::string pad(static_cast<std::size_t>(indent + 2), ' ');
+    if constexpr (Section<T>) {
+      line(indent, key, "", doc);
+      write_struct(member, indent + 2);
+    } else if constexpr (IsVector<T>::value) {
+      line(indent, key, member.empty() ? "[]" : "", doc);
+      for (auto& item : member) {
+        if constexpr (Section<typename T::value_type>) {
+          // A list entry as a flow mapping: - {name: alpha, start: [x, y, theta]}
+          std::string flow;
+          auto v = [&](const char* k, auto& m, const char*, auto&&...) {
+            flow += (flow.empty() ? "" : ", ") + std::string(k) + ": " + value_text(m);
+          };
+          item.visit(v);
+          out += pad + "- {" + flow + "}\n";
+        } else {
+          out += pad + "- " + value_text(item) + "\n";
+        }
+      }
+    } else {
+      line(indent, key, value_text(member), doc);
+    }
+  }
+};
+
+// --- overrides ------------------------------------------------------------------------------------
+
+std::vector<std::string> split_path(std::string_view key) {
+  // robots.team[1].name and robots.team.1.name are the same path.
+  std::vector<std::string> parts;
+  std::string cur;
+  for (char c : key) {
+    if (c == '.' || c == '[' || c == ']') {
+      if (!cur.empty()) parts.push_back(cur);
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  if (!cur.empty()) parts.push_back(cur);
+  return parts;
+}
+
+class Setter {
+ public:
+  Setter(std::vector<std::string> parts, YAML::Node value, std::string source)
+      : parts_(std::move(parts)), value_(std::move(value)), loader_(source, nullptr, false), source_(std::move(source)) {}
+
+  template <class T>
+  void descend(T& obj, std::size_t depth, const std::string& path) {
+    bool found = false;
+    std::vector<std::string> allowed;
+    auto v = [&](const char* key, auto& member, const char*, auto&&... extra) {
+      allowed.emplace_back(key);
+      if (found || parts_[depth] != key) return;
+      found = true;
+      const std::string p = join_path(path, key);
+      if (depth + 1 == parts_.size()) {
+        loader_.load_value(member, value_, p, extra...);
+      } else {
+        step(member, depth + 1, p);
+      }
+    };
+    obj.visit(v);
+    if (!found) {
+      std::string list;
+      for (std::size_t j = 0; j < allowed.size(); ++j) list += (j ? ", " : "") + allowed[j];
+      fail({source_}, join_path(path, parts_[depth]), "unknown key; allowed here: " + list);
+    }
+  }
+
+ private:
+  template <class T>
+  void step(T& member, std::size_t depth, const std::string& path) {
+    if constexpr (Section<T>) {
+      descend(member, depth, path);
+    } else if constexpr (IsSectionList<T>::value) {
+      const std::string& idx = parts_[depth];
+      std::size_t i = 0;
+      auto r = std::from_chars(idx.data(), idx.data() + idx.size(), i);
+      if (r.ec != std::errc() || r.ptr != idx.data() + idx.size() || i >= member.size()) {
+        fail({source_}, path, "'" + idx + "' is not an entry; allowed: 0 to " + std::to_string(member.size()) + " (exclusive)");
+      }
+      const std::string p = path + "[" + idx + "]";
+      if (depth + 1 == parts_.size()) {
+        loader_.load_struct(member[i], value_, p);
+      } else {
+        descend(member[i], depth + 1, p);
+      }
+    } else {
+      fail({source_}, path + "." + parts_[depth], "unknown key: " + path + " has no keys below it");
+    }
+  }
+
+  std::vector<std::string> parts_;
+  YAML::Node value_;
+  Loader loader_;
+  std::string source_;
+};
+
+bool valid_name(const std::string& s) {
+  if (s.empty() || s.size() > 32) return false;
+  for (char c : s)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-')) return false;
+  return s != "ball" && s != "self";
+}
+
+void validate_impl(const Scenario& s, const std::string& source, const Marks* marks);
+
+}  // namespace
+
+Scenario load_scenario_text(const std::string& text, const std::string& source) {
+  const YAML::Node root = parse_yaml(text, source);
+  if (root.IsNull()) throw InputError(source + ": empty scenario (expected a mapping of keys such as duration, robots, ball)");
+  Scenario s;
+  Marks marks;
+  try {
+    Loader(source, &marks).load_struct(s, root, "");
+  } catch (const YAML::Exception& e) {
+    fail({source, e.mark.line, e.mark.column}, "", "YAML error: " + e.msg);
+  }
+  validate_impl(s, source, &marks);
+  return s;
+}
+
+Scenario load_scenario_file(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw InputError(path + ": no such scenario file");
+  if (std::filesystem::is_directory(path, ec)) throw InputError(path + ": is a folder, not a scenario file");
+  const auto size = std::filesystem::file_size(path, ec);
+  if (!ec && size > kMaxScenarioBytes) {
+    throw InputError(path + ": file too large (" + std::to_string(size) + " bytes; a scenario is at most " +
+                     std::to_string(kMaxScenarioBytes) + " bytes)");
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot read the scenario file");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return load_scenario_text(ss.str(), path);
+}
+
+const std::string& default_scenario_text() {
+  static const std::string text = kThesisScenarioYaml;
+  return text;
+}
+
+Scenario load_default_scenario() { return load_scenario_text(default_scenario_text(), "scenarios/thesis.yaml"); }
+
+void apply_override(Scenario& s, std::string_view assignment) {
+  const std::string source = "--set " + std::string(assignment);
+  const auto eq = assignment.find('=');
+  if (eq == std::string_view::npos || eq == 0) {
+    throw InputError(source + ": expected key.path=value, e.g. --set robots.max_speed=1.5");
+  }
+  const auto parts = split_path(assignment.substr(0, eq));
+  if (parts.empty()) throw InputError(source + ": empty key path");
+  const std::string value_text(assignment.substr(eq + 1));
+  YAML::Node value;
+  try {
+    value = YAML::Load(value_text);
+  } catch (const YAML::Exception& e) {
+    throw InputError(source + ": the value is not valid YAML: " + e.msg);
+  }
+  Setter(parts, value, source).descend(s, 0, "");
+}
+
+namespace {
+void validate_impl(const Scenario& s, const std::string& source, const Marks* marks) {
+  auto bad = [&](const std::string& path, const std::string& msg) {
+    Where w{source};
+    // Point at the key itself, or at the nearest enclosing key that was written in the file.
+    for (std::string p = path; marks && !p.empty();) {
+      if (auto it = marks->find(p); it != marks->end()) {
+        w.line = it->second.line;
+        w.column = it->second.column;
+        break;
+      }
+      const auto cut = p.find_last_of(".[");
+      if (cut == std::string::npos) break;
+      p.resize(cut);
+    }
+    fail(w, path, msg);
+  };
+  // The period must hold a whole number of physics steps, so sensing happens on step boundaries.
+  const TimeNs period_ns = seconds_to_ns(s.period), step_ns = seconds_to_ns(s.physics_step);
+  if (step_ns <= 0 || period_ns % step_ns != 0)
+    bad("physics_step", shortest(s.physics_step) + " does not divide the period " + shortest(s.period) + " s");
+  if (s.duration / s.period > 1e8) bad("duration", shortest(s.duration) + " s is more than 1e8 periods");
+
+  const auto& team = s.robots.team;
+  if (team.empty() || team.size() > 64)
+    bad("robots.team", std::to_string(team.size()) + " robots; allowed: 1 to 64");
+  const double hx = s.field.wall_half_x(), hy = s.field.wall_half_y();
+  const double r = s.robots.radius;
+  for (std::size_t i = 0; i < team.size(); ++i) {
+    const std::string p = "robots.team[" + std::to_string(i) + "]";
+    if (!valid_name(team[i].name))
+      bad(p + ".name", "'" + team[i].name + "' is not allowed; allowed: 1 to 32 letters, digits, '_' or '-', not 'ball' or 'self'");
+    for (std::size_t j = 0; j < i; ++j)
+      if (team[j].name == team[i].name) bad(p + ".name", "'" + team[i].name + "' is the name of robots.team[" + std::to_string(j) + "] too");
+    const Vec2 q = team[i].start.p;
+    if (std::abs(q.x) + r > hx || std::abs(q.y) + r > hy)
+      bad(p + ".start", "[" + shortest(q.x) + ", " + shortest(q.y) + "] puts the robot (radius " + shortest(r) +
+                            ") through the walls at x = +-" + shortest(hx) + ", y = +-" + shortest(hy));
+    for (std::size_t j = 0; j < i; ++j)
+      if (norm(team[j].start.p - q) < 2 * r)
+        bad(p + ".start", "overlaps robots.team[" + std::to_string(j) + "] (centres " + pretty(norm(team[j].start.p - q)) +
+                              " m apart, less than two radii " + shortest(2 * r) + " m)");
+  }
+  const Vec2 b = s.ball.start;
+  if (std::abs(b.x) + s.ball.radius > hx || std::abs(b.y) + s.ball.radius > hy)
+    bad("ball.start", "[" + shortest(b.x) + ", " + shortest(b.y) + "] is outside the walls");
+  for (std::size_t j = 0; j < team.size(); ++j)
+    if (norm(team[j].start.p - b) < r + s.ball.radius)
+      bad("ball.start", "overlaps robots.team[" + std::to_string(j) + "]");
+  if (2 * (s.robots.radius + s.robots.planner.target_margin) >= std::min(2 * hx, 2 * hy))
+    bad("robots.planner.target_margin", "leaves no room for targets inside the walls");
+  for (std::size_t i = 0; i < s.sensors.vision.landmarks.size(); ++i) {
+    const Vec2 l = s.sensors.vision.landmarks[i];
+    if (std::abs(l.x) > hx || std::abs(l.y) > hy)
+      bad("sensors.vision.landmarks[" + std::to_string(i) + "]",
+          "[" + shortest(l.x) + ", " + shortest(l.y) + "] is outside the walls (x = +-" + shortest(hx) + ", y = +-" + shortest(hy) + ")");
+  }
+  for (const char* state : {"good", "bad"}) {
+    const LinkStateParams& ls = std::string(state) == "good" ? s.network.good : s.network.bad;
+    if (!(ls.latency_mean > ls.latency_min))
+      bad(std::string("network.") + state + ".latency_mean",
+          shortest(ls.latency_mean) + " must exceed latency_min " + shortest(ls.latency_min));
+  }
+}
+
+}  // namespace
+
+void validate_scenario(const Scenario& s, const std::string& source) { validate_impl(s, source, nullptr); }
+
+std::string scenario_to_yaml(const Scenario& s) {
+  Writer w;
+  w.out = "# wmsim scenario (fully resolved: every key, with the defaults filled in)\n";
+  Scenario copy = s;
+  w.write_struct(copy, 0);
+  return w.out;
+}
+
+}  // namespace wmsim

@@ -1,0 +1,34 @@
+#pragma once
+// Loading, overriding, validating and writing scenarios. The YAML loader walks the visit() lists
+// of core/params.hpp, so every parameter can be set from a file and an unknown key is an error.
+// Every problem is a wmsim::InputError whose one-line message names the file, the line and column,
+// the key path, the bad value and what is allowed.
+
+#include <string>
+#include <string_view>
+
+#include "core/params.hpp"
+
+namespace wmsim {
+
+// The scenario in a YAML file. Keys left out keep their defaults (the thesis world).
+Scenario load_scenario_file(const std::string& path);
+// The scenario in YAML text; `source` names it in error messages.
+Scenario load_scenario_text(const std::string& text, const std::string& source);
+// The shipped default, scenarios/thesis.yaml, built into the program.
+Scenario load_default_scenario();
+const std::string& default_scenario_text();
+
+// Applies one `key.path=value` override (value in YAML; list entries by index: robots.team.1.name).
+void apply_override(Scenario& s, std::string_view assignment);
+
+// Checks what single keys cannot: relations between values (the period a multiple of the physics
+// step, latency mean above its minimum, unique robot names, bodies inside the walls and apart).
+// `source` prefixes the message.
+void validate_scenario(const Scenario& s, const std::string& source);
+
+// The fully resolved scenario as YAML, every key written, with its documentation as comments.
+// Loading it gives back the same scenario.
+std::string scenario_to_yaml(const Scenario& s);
+
+}  // namespace wmsim

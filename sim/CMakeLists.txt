@@ -1,0 +1,6 @@
+# The application layer: the only place that wires every component together.
+add_library(wmsim_sim run.cpp cli.cpp)
+target_link_libraries(wmsim_sim PUBLIC wmsim_core wmsim_scenarios wmsim_physics)
+
+add_executable(wmsim main.cpp)
+target_link_libraries(wmsim PRIVATE wmsim_sim)

@@ -1,0 +1,32 @@
+#pragma once
+// One run: wires the physics, sensors, network, world models and evaluator together in a
+// discrete-event loop over simulated time, and records what the record level asks for.
+
+#include <string>
+
+#include "core/params.hpp"
+
+namespace wmsim {
+
+enum class RecordLevel { summary, errors, full, particles };
+
+// Parses summary|errors|full|particles; throws InputError otherwise.
+RecordLevel parse_record_level(const std::string& s);
+const char* to_string(RecordLevel level);
+
+struct RunConfig {
+  std::string out_dir;                      ///< created if missing
+  RecordLevel record = RecordLevel::full;
+};
+
+struct RunResult {
+  long long periods = 0;      ///< period ticks simulated
+  long long physics_steps = 0;
+};
+
+// Runs the scenario to its duration. A pure function of (scenario, record level): the files in
+// out_dir are byte-identical for the same inputs. Each file is written under a temporary name and
+// renamed when complete.
+RunResult run_scenario(const Scenario& scenario, const RunConfig& config);
+
+}  // namespace wmsim

@@ -1,0 +1,4 @@
+wmsim_test(comms_shifted_gamma_test shifted_gamma_test.cpp LIBS wmsim_comms)
+wmsim_test(comms_link_chain_test link_chain_test.cpp LIBS wmsim_comms)
+wmsim_test(comms_network_test network_test.cpp LIBS wmsim_comms)
+wmsim_test(comms_delivery_queue_test delivery_queue_test.cpp LIBS wmsim_comms)

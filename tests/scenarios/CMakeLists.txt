@@ -1,0 +1,1 @@
+wmsim_test(scenarios_scenario_io_test scenario_io_test.cpp LIBS wmsim_scenarios)

@@ -1,0 +1,188 @@
+#include "scenarios/scenario_io.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "core/errors.hpp"
+
+namespace wmsim {
+namespace {
+
+// The message of the InputError that loading `yaml` raises (fails the test if none).
+std::string load_error(const std::string& yaml) {
+  try {
+    load_scenario_text(yaml, "test.yaml");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "no error for:\n" << yaml;
+  return "";
+}
+
+std::string override_error(const std::string& assignment) {
+  Scenario s;
+  try {
+    apply_override(s, assignment);
+    validate_scenario(s, "test.yaml");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "no error for " << assignment;
+  return "";
+}
+
+#define EXPECT_CONTAINS(haystack, needle) \
+  EXPECT_NE(std::string(haystack).find(needle), std::string::npos) << "message: " << (haystack)
+
+TEST(ScenarioIo, ShippedThesisScenarioIsTheDefaults) {
+  const Scenario from_file = load_scenario_file(WMSIM_SOURCE_DIR "/scenarios/thesis.yaml");
+  EXPECT_EQ(scenario_to_yaml(from_file), scenario_to_yaml(Scenario{}));
+  EXPECT_EQ(scenario_to_yaml(load_default_scenario()), scenario_to_yaml(Scenario{}));
+}
+
+TEST(ScenarioIo, ThesisValues) {
+  const Scenario s = load_default_scenario();
+  EXPECT_EQ(s.robots.team.size(), 3u);
+  EXPECT_EQ(s.robots.team[0].name, "alpha");
+  EXPECT_DOUBLE_EQ(s.field.length, 9.0);
+  EXPECT_DOUBLE_EQ(s.field.wall_half_x(), 5.5);
+  EXPECT_DOUBLE_EQ(s.period, 0.03);
+  EXPECT_EQ(s.sensors.vision.landmarks.size(), 16u);
+  EXPECT_DOUBLE_EQ(s.network.bad.loss, 0.65);
+  EXPECT_NEAR(s.network.good.gamma_shape(), 2.25, 1e-12);
+  EXPECT_NEAR(s.network.bad.gamma_scale(), 0.0666667, 1e-6);
+}
+
+TEST(ScenarioIo, WrittenScenarioLoadsBackIdentically) {
+  Scenario s;
+  s.seed = 18446744073709551615ULL;
+  s.duration = 12.345678901234567;
+  s.robots.team.push_back({"delta", {{-3.0, 2.0}, 0.1}});
+  s.network.condition = "custom";
+  s.network.good_fraction = 0.3;
+  s.sensors.vision.occlusion = false;
+  const std::string yaml = scenario_to_yaml(s);
+  const Scenario back = load_scenario_text(yaml, "written.yaml");
+  EXPECT_EQ(scenario_to_yaml(back), yaml);
+  EXPECT_EQ(back.seed, s.seed);
+  EXPECT_EQ(back.duration, s.duration);
+  EXPECT_EQ(back.robots.team.size(), 4u);
+}
+
+TEST(ScenarioIo, PartialFileKeepsDefaults) {
+  const Scenario s = load_scenario_text("duration: 30\nrobots:\n  max_speed: 1.5\n", "p.yaml");
+  EXPECT_DOUBLE_EQ(s.duration, 30.0);
+  EXPECT_DOUBLE_EQ(s.robots.max_speed, 1.5);
+  EXPECT_DOUBLE_EQ(s.robots.max_acceleration, 1.5);
+  EXPECT_EQ(s.robots.team.size(), 3u);
+}
+
+TEST(ScenarioIo, UnknownKeyNamesPathLineColumnAndAllowedKeys) {
+  const std::string m = load_error("duration: 30\nrobots:\n  max_sped: 1.5\n");
+  EXPECT_CONTAINS(m, "test.yaml:3:3");
+  EXPECT_CONTAINS(m, "robots.max_sped");
+  EXPECT_CONTAINS(m, "unknown key");
+  EXPECT_CONTAINS(m, "max_speed");
+}
+
+TEST(ScenarioIo, DuplicatedKey) {
+  const std::string m = load_error("seed: 1\nduration: 3\nseed: 2\n");
+  EXPECT_CONTAINS(m, "test.yaml:3:1");
+  EXPECT_CONTAINS(m, "seed: duplicated key");
+  EXPECT_CONTAINS(m, "line 1");
+}
+
+TEST(ScenarioIo, WrongTypes) {
+  EXPECT_CONTAINS(load_error("duration: abc\n"), "duration: expected a number, got 'abc'");
+  EXPECT_CONTAINS(load_error("duration: [1, 2]\n"), "expected a number, got a list");
+  EXPECT_CONTAINS(load_error("robots: 3\n"), "robots: expected a mapping");
+  EXPECT_CONTAINS(load_error("sensors:\n  vision:\n    occlusion: maybe\n"), "expected true or false");
+  EXPECT_CONTAINS(load_error("ball:\n  start: [1]\n"), "expected [x, y], got a list of 1");
+  EXPECT_CONTAINS(load_error("seed: -1\n"), "seed");
+  EXPECT_CONTAINS(load_error("seed: 1.5\n"), "whole number");
+  EXPECT_CONTAINS(load_error("network:\n  condition: awful\n"), "one of good, medium, bad or custom");
+  EXPECT_CONTAINS(load_error("- 1\n- 2\n"), "expected a mapping");
+}
+
+TEST(ScenarioIo, OutOfRangeAndNonFinite) {
+  const std::string neg = load_error("duration: -5\n");
+  EXPECT_CONTAINS(neg, "test.yaml:1:11");
+  EXPECT_CONTAINS(neg, "duration: -5 is out of range; allowed: (0, 1000000]");
+  EXPECT_CONTAINS(load_error("duration: 0\n"), "out of range");
+  EXPECT_CONTAINS(load_error("period: 0\n"), "period: 0 is out of range");
+  EXPECT_CONTAINS(load_error("duration: .nan\n"), "finite");
+  EXPECT_CONTAINS(load_error("duration: .inf\n"), "finite");
+  EXPECT_CONTAINS(load_error("duration: 1e300\n"), "out of range");
+  EXPECT_CONTAINS(load_error("duration: 1e999\n"), "not a finite number");
+  EXPECT_CONTAINS(load_error("network:\n  bad:\n    loss: 1.5\n"), "network.bad.loss: 1.5 is out of range; allowed: [0, 1]");
+  EXPECT_CONTAINS(load_error("network:\n  good:\n    latency_sd: -0.01\n"), "network.good.latency_sd");
+}
+
+TEST(ScenarioIo, EmptyNonYamlAndBinary) {
+  EXPECT_CONTAINS(load_error(""), "empty scenario");
+  EXPECT_CONTAINS(load_error("# only a comment\n"), "empty scenario");
+  EXPECT_CONTAINS(load_error("duration: [1, 2\n"), "YAML syntax error");
+  EXPECT_CONTAINS(load_error("just some words"), "expected a mapping");
+  EXPECT_CONTAINS(load_error(std::string("seed: 1\n\0\x01\x02", 11)), "binary");
+  EXPECT_CONTAINS(load_error("robots:\n\tradius: 0.3\n"), "test.yaml:2");
+}
+
+TEST(ScenarioIo, MissingAndTooLargeFiles) {
+  try {
+    load_scenario_file("/nonexistent/none.yaml");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_CONTAINS(e.what(), "/nonexistent/none.yaml: no such scenario file");
+  }
+  EXPECT_CONTAINS(load_error(std::string(2 << 20, '#')), "too large");
+}
+
+TEST(ScenarioIo, CrossFieldChecks) {
+  EXPECT_CONTAINS(load_error("physics_step: 0.007\n"), "physics_step: 0.007 does not divide the period 0.03");
+  EXPECT_CONTAINS(load_error("robots:\n  team:\n    - {name: a, start: [0, 0, 0]}\n    - {name: a, start: [2, 0, 0]}\n"),
+                  "robots.team[1].name: 'a' is the name of robots.team[0] too");
+  const std::string overlap = load_error("robots:\n  team:\n    - {name: a, start: [1, 1, 0]}\n    - {name: b, start: [1.2, 1, 0]}\n");
+  EXPECT_CONTAINS(overlap, "test.yaml:4:17");
+  EXPECT_CONTAINS(overlap, "centres 0.2 m apart");
+  EXPECT_CONTAINS(overlap, "robots.team[1].start: overlaps robots.team[0]");
+  EXPECT_CONTAINS(load_error("robots:\n  team:\n    - {name: a, start: [5.4, 0, 0]}\n"), "through the walls");
+  EXPECT_CONTAINS(load_error("robots:\n  team: []\n"), "0 robots; allowed: 1 to 64");
+  EXPECT_CONTAINS(load_error("robots:\n  team:\n    - {name: 'a b', start: [0, 0, 0]}\n"), "'a b' is not allowed");
+  EXPECT_CONTAINS(load_error("robots:\n  team:\n    - {start: [0, 0, 0]}\n"), "robots.team[0].name");
+  EXPECT_CONTAINS(load_error("sensors:\n  vision:\n    landmarks: [[0, 0], [7, 0]]\n"),
+                  "sensors.vision.landmarks[1]: [7, 0] is outside the walls");
+  EXPECT_CONTAINS(load_error("network:\n  good:\n    latency_mean: 0.01\n"), "network.good.latency_mean: 0.01 must exceed latency_min 0.02");
+  EXPECT_CONTAINS(load_error("ball:\n  start: [-2, 0]\n"), "ball.start: overlaps robots.team[0]");
+}
+
+TEST(ScenarioIo, Overrides) {
+  Scenario s;
+  apply_override(s, "robots.max_speed=1.5");
+  apply_override(s, "robots.team.1.name=bravo");
+  apply_override(s, "robots.team[2].start=[2, -2, 0.5]");
+  apply_override(s, "network.good={loss: 0.1}");
+  apply_override(s, "estimators.variant=P");
+  EXPECT_DOUBLE_EQ(s.robots.max_speed, 1.5);
+  EXPECT_EQ(s.robots.team[1].name, "bravo");
+  EXPECT_DOUBLE_EQ(s.robots.team[2].start.theta, 0.5);
+  EXPECT_DOUBLE_EQ(s.network.good.loss, 0.1);
+  EXPECT_DOUBLE_EQ(s.network.good.latency_mean, 0.035);  // the rest of the section is kept
+  EXPECT_EQ(s.estimators.variant, "P");
+  apply_override(s, "robots.team=[{name: solo, start: [0, 1, 0]}]");
+  EXPECT_EQ(s.robots.team.size(), 1u);
+}
+
+TEST(ScenarioIo, BadOverrides) {
+  EXPECT_CONTAINS(override_error("robots.max_sped=1"), "--set robots.max_sped=1: robots.max_sped: unknown key");
+  EXPECT_CONTAINS(override_error("robots.max_speed=fast"), "expected a number, got 'fast'");
+  EXPECT_CONTAINS(override_error("robots.max_speed"), "expected key.path=value");
+  EXPECT_CONTAINS(override_error("robots.team.7.name=x"), "'7' is not an entry");
+  EXPECT_CONTAINS(override_error("seed.x=1"), "no keys below it");
+  EXPECT_CONTAINS(override_error("duration=[1"), "not valid YAML");
+  EXPECT_CONTAINS(override_error("physics_step=0.007"), "does not divide");
+}
+
+}  // namespace
+}  // namespace wmsim

@@ -1,0 +1,3 @@
+wmsim_test(sim_cli_test cli_test.cpp LIBS wmsim_core)
+add_dependencies(sim_cli_test wmsim)
+target_compile_definitions(sim_cli_test PRIVATE WMSIM_EXE="$<TARGET_FILE:wmsim>")
