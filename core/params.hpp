@@ -104,10 +104,12 @@ struct BallParams {
 };
 
 struct OdometryParams {
-  double variance_per_metre = 0.02;  ///< m^2 per m of true displacement (SPEC §2)
+  double variance_per_metre = 0.02;   ///< m^2 per m of true displacement, on each axis (SPEC §2)
+  double variance_per_radian = 0.02;  ///< rad^2 per rad of true rotation (thesis silent: the same factor)
 
   template <class V> void visit(V& v) {
-    v("variance_per_metre", variance_per_metre, "noise variance per metre of true displacement, m^2/m", Range::non_negative(10.0));
+    v("variance_per_metre", variance_per_metre, "noise variance of dx and dy per metre of true displacement, m^2/m", Range::non_negative(10.0));
+    v("variance_per_radian", variance_per_radian, "noise variance of dtheta per radian of true rotation, rad^2/rad", Range::non_negative(10.0));
   }
 };
 

@@ -40,7 +40,8 @@ ball:                                     # the ball
   start_velocity: [0, 0]                  # initial velocity [vx, vy], m/s
 sensors:                                  # each robot's sensors
   odometry:                               # odometry: displacement since the previous period
-    variance_per_metre: 0.02              # noise variance per metre of true displacement, m^2/m
+    variance_per_metre: 0.02              # noise variance of dx and dy per metre of true displacement, m^2/m
+    variance_per_radian: 0.02             # noise variance of dtheta per radian of true rotation, rad^2/rad
   compass:                                # compass: absolute heading
     sigma: 0.05                           # standard deviation of the heading reading, rad
   vision:                                 # vision of landmarks, ball and teammates

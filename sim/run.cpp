@@ -6,11 +6,15 @@
 #include <stdexcept>
 #include <vector>
 
+#include "comms/delivery_queue.hpp"
+#include "comms/network.hpp"
 #include "core/csv.hpp"
 #include "core/errors.hpp"
+#include "core/messages.hpp"
 #include "core/time.hpp"
 #include "physics/world.hpp"
 #include "scenarios/scenario_io.hpp"
+#include "sensors/sensors.hpp"
 
 namespace wmsim {
 
@@ -34,45 +38,114 @@ const char* to_string(RecordLevel level) {
 
 namespace {
 
+namespace fs = std::filesystem;
+
 // Writes a whole text file under a temporary name, then renames it.
-void write_file_atomically(const std::filesystem::path& path, const std::string& text) {
-  const std::filesystem::path tmp = path.string() + ".partial";
+void write_file_atomically(const fs::path& path, const std::string& text) {
+  const fs::path tmp = path.string() + ".partial";
   {
     std::ofstream out(tmp, std::ios::binary);
     out << text;
     if (!out.flush()) throw std::runtime_error("cannot write " + tmp.string());
   }
-  std::filesystem::rename(tmp, path);
+  fs::rename(tmp, path);
 }
 
-void write_truth_row(CsvWriter& w, double t, const std::string& name, const BodyState& b) {
-  w.cell(t).cell(name).cell(b.pose.p.x).cell(b.pose.p.y).cell(b.pose.theta);
-  w.cell(b.velocity_in_field.x).cell(b.velocity_in_field.y).cell(b.omega);
-  w.end_row();
-}
+// The CSV recordings of a run, by record level.
+class Recorder {
+ public:
+  Recorder(const fs::path& dir, RecordLevel level, const Scenario& s) : scenario_(s) {
+    if (level >= RecordLevel::errors) {
+      truth_ = std::make_unique<CsvWriter>((dir / "truth.csv").string(),
+                                           std::vector<std::string>{"t", "object", "x", "y", "theta", "vx", "vy", "omega"});
+    }
+    if (level >= RecordLevel::full) {
+      sensors_ = std::make_unique<CsvWriter>(
+          (dir / "sensors.csv").string(),
+          std::vector<std::string>{"t", "robot", "kind", "x", "y", "theta", "true_x", "true_y", "true_theta"});
+      messages_ = std::make_unique<CsvWriter>(
+          (dir / "messages.csv").string(),
+          std::vector<std::string>{"sent_t", "sender", "receiver", "network_state", "delivered", "latency"});
+    }
+  }
+
+  void truth(double t, const std::string& object, const BodyState& b) {
+    if (!truth_) return;
+    CsvWriter& w = *truth_;
+    w.cell(t).cell(object).cell(b.pose.p.x).cell(b.pose.p.y).cell(b.pose.theta);
+    w.cell(b.velocity_in_field.x).cell(b.velocity_in_field.y).cell(b.omega);
+    w.end_row();
+  }
+
+  void sensors(double t, const SensorFrame& f, const SensorTruth& tr) {
+    if (!sensors_) return;
+    CsvWriter& w = *sensors_;
+    const std::string& robot = name(f.robot);
+    w.cell(t).cell(robot).cell("odometry").cell(f.odometry.p.x).cell(f.odometry.p.y).cell(f.odometry.theta);
+    w.cell(tr.odometry.p.x).cell(tr.odometry.p.y).cell(tr.odometry.theta);
+    w.end_row();
+    w.cell(t).cell(robot).cell("compass").empty().empty().cell(f.compass).empty().empty().cell(tr.compass);
+    w.end_row();
+    auto point = [&](const char* kind, Vec2 m, Vec2 truth) {
+      w.cell(t).cell(robot).cell(kind).cell(m.x).cell(m.y).empty().cell(truth.x).cell(truth.y).empty();
+      w.end_row();
+    };
+    for (std::size_t i = 0; i < f.landmarks.size(); ++i) point("landmark", f.landmarks[i], tr.landmarks[i]);
+    for (std::size_t i = 0; i < f.teammates.size(); ++i) point("teammate", f.teammates[i], tr.teammates[i]);
+    if (f.ball_seen) point("ball", f.ball, tr.ball);
+  }
+
+  void message(TimeNs sent, RobotId sender, const Delivery& d) {
+    if (!messages_) return;
+    CsvWriter& w = *messages_;
+    w.cell(to_seconds(sent)).cell(name(sender)).cell(name(d.receiver)).cell(to_string(d.state)).cell(d.delivered ? 1 : 0);
+    if (d.delivered) {
+      w.cell(to_seconds(d.arrival_ns - sent));
+    } else {
+      w.empty();
+    }
+    w.end_row();
+  }
+
+  void commit() {
+    for (auto* w : {truth_.get(), sensors_.get(), messages_.get()})
+      if (w) w->commit();
+  }
+
+ private:
+  const std::string& name(RobotId i) const { return scenario_.robots.team[static_cast<std::size_t>(i)].name; }
+
+  const Scenario& scenario_;
+  std::unique_ptr<CsvWriter> truth_, sensors_, messages_;
+};
 
 }  // namespace
 
 RunResult run_scenario(const Scenario& scenario, const RunConfig& config) {
-  namespace fs = std::filesystem;
+  // Build every component first: a scenario they refuse is bad input, and nothing is written yet.
+  World world(scenario);
+  const int n = world.robot_count();
+  Network network(scenario.network, n, scenario.seed);
+  std::vector<RobotSensors> sensors;
+  sensors.reserve(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) sensors.emplace_back(scenario, i);
+
   const fs::path dir(config.out_dir);
   fs::create_directories(dir);
   write_file_atomically(dir / "scenario.yaml", scenario_to_yaml(scenario));
+  Recorder rec(dir, config.record, scenario);
 
-  const bool record_errors = config.record >= RecordLevel::errors;
-  std::unique_ptr<CsvWriter> truth;
-  if (record_errors) {
-    truth = std::make_unique<CsvWriter>((dir / "truth.csv").string(),
-                                        std::vector<std::string>{"t", "object", "x", "y", "theta", "vx", "vy", "omega"});
-  }
-
-  World world(scenario);
   const TimeNs period_ns = seconds_to_ns(scenario.period);
   const TimeNs step_ns = seconds_to_ns(scenario.physics_step);
   const long long steps_per_period = period_ns / step_ns;
   const long long periods = static_cast<long long>(seconds_to_ns(scenario.duration) / period_ns);
   const double period_s = to_seconds(period_ns);
-  const int n = world.robot_count();
+
+  std::vector<BodyState> robots(static_cast<std::size_t>(n));
+  SensorFrame frame;
+  SensorTruth truth;
+  std::vector<Delivery> deliveries;
+  deliveries.reserve(static_cast<std::size_t>(n));
 
   RunResult result;
   for (long long k = 0;; ++k) {
@@ -80,16 +153,25 @@ RunResult run_scenario(const Scenario& scenario, const RunConfig& config) {
     const TimeNs t_ns = k * period_ns;
     const double t = to_seconds(t_ns);
     if (k > 0) world.apply_ball_random_walk(period_s);
-    if (truth) {
-      for (int i = 0; i < n; ++i) write_truth_row(*truth, t, scenario.robots.team[static_cast<std::size_t>(i)].name, world.robot(i));
-      write_truth_row(*truth, t, "ball", world.ball());
+    for (int i = 0; i < n; ++i) robots[static_cast<std::size_t>(i)] = world.robot(i);
+    const BodyState ball = world.ball();
+    for (int i = 0; i < n; ++i) rec.truth(t, scenario.robots.team[static_cast<std::size_t>(i)].name, robots[static_cast<std::size_t>(i)]);
+    rec.truth(t, "ball", ball);
+
+    // Each robot senses, and broadcasts what it knows, stamped with the sensor time.
+    for (int i = 0; i < n; ++i) {
+      sensors[static_cast<std::size_t>(i)].read(t_ns, robots, ball, frame, truth);
+      rec.sensors(t, frame, truth);
+      network.send(i, t_ns, deliveries);
+      for (const Delivery& d : deliveries) rec.message(t_ns, i, d);
     }
+
     result.periods = k;
     if (k == periods) break;
     for (long long s = 0; s < steps_per_period; ++s) world.step();
     result.physics_steps += steps_per_period;
   }
-  if (truth) truth->commit();
+  rec.commit();
   return result;
 }
 

@@ -3,8 +3,11 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 
 #include "cli_support.hpp"
+#include "core/csv.hpp"
+#include "core/geometry.hpp"
 
 namespace wmsim {
 namespace {
@@ -55,6 +58,8 @@ struct BadCase {
   const char* expect;     // part of the message
 };
 
+void PrintTo(const BadCase& c, std::ostream* os) { *os << c.name; }
+
 class CliBadInput : public ::testing::TestWithParam<BadCase> {};
 
 TEST_P(CliBadInput, ExitsTwoWithMessageAndWritesNothing) {
@@ -102,6 +107,58 @@ TEST(Cli, NoArgumentsPrintsUsageAndExitsTwo) {
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("usage: wmsim"), std::string::npos);
   EXPECT_EQ(wmsim("help").status, 0);
+}
+
+}  // namespace
+}  // namespace wmsim
+
+namespace wmsim {
+namespace {
+
+TEST(Cli, FullRecordWritesSensorsAndMessagesWithDocumentedColumns) {
+  const auto d = test::fresh_dir("full");
+  ASSERT_EQ(test::wmsim("run --duration 20 --network bad --record full --out " + d.string()).status, 0);
+  const CsvTable sensors = CsvTable::read((d / "sensors.csv").string(), {});
+  EXPECT_EQ(sensors.header(), (std::vector<std::string>{"t", "robot", "kind", "x", "y", "theta", "true_x", "true_y", "true_theta"}));
+  const CsvTable messages = CsvTable::read((d / "messages.csv").string(), {});
+  EXPECT_EQ(messages.header(), (std::vector<std::string>{"sent_t", "sender", "receiver", "network_state", "delivered", "latency"}));
+
+  // Every kind appears, and vision errors are small relative to the range: the files alone
+  // let anyone check the sensor model.
+  std::map<std::string, int> kinds;
+  const auto kind = sensors.column("kind");
+  for (std::size_t r = 0; r < sensors.rows(); ++r) {
+    const std::string k(sensors.text(r, kind));
+    ++kinds[k];
+    if (k == "compass") {
+      EXPECT_TRUE(sensors.text(r, sensors.column("x")).empty());
+      EXPECT_LT(std::abs(sensors.number(r, sensors.column("theta")) - sensors.number(r, sensors.column("true_theta"))), 2 * kPi);
+    } else if (k != "odometry") {
+      EXPECT_TRUE(sensors.text(r, sensors.column("theta")).empty());
+      const double tx = sensors.number(r, sensors.column("true_x")), ty = sensors.number(r, sensors.column("true_y"));
+      EXPECT_LE(std::hypot(tx, ty), 4.0 + 1e-6);
+    }
+  }
+  for (const char* k : {"odometry", "compass", "landmark", "ball", "teammate"}) EXPECT_GT(kinds[k], 0) << k;
+  EXPECT_EQ(kinds["odometry"], 3 * 667);  // one per robot and period
+
+  // Messages: one row per message and receiver; latency empty exactly when lost, at least the
+  // state's minimum otherwise.
+  EXPECT_EQ(messages.rows(), 667u * 3 * 2);
+  int lost = 0;
+  for (std::size_t r = 0; r < messages.rows(); ++r) {
+    const bool delivered = messages.text(r, messages.column("delivered")) == "1";
+    const std::string state(messages.text(r, messages.column("network_state")));
+    ASSERT_TRUE(state == "good" || state == "bad") << state;
+    if (!delivered) {
+      ++lost;
+      EXPECT_TRUE(messages.text(r, messages.column("latency")).empty());
+    } else {
+      EXPECT_GE(messages.number(r, messages.column("latency")), state == "good" ? 0.02 : 0.15);
+    }
+    EXPECT_NE(messages.text(r, messages.column("sender")), messages.text(r, messages.column("receiver")));
+  }
+  EXPECT_GT(lost, 0);
 }
 
 }  // namespace

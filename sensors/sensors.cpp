@@ -1,0 +1,123 @@
+#include "sensors/sensors.hpp"
+
+#include <cmath>
+#include <string>
+
+namespace wmsim {
+
+bool segment_blocked(Vec2 a, Vec2 b, Vec2 centre, double radius) {
+  const Vec2 ab = b - a;
+  const double len_sq = norm_sq(ab);
+  if (len_sq <= 0.0) return false;
+  const double s = dot(centre - a, ab) / len_sq;
+  if (s <= 0.0 || s >= 1.0) return false;
+  return norm_sq(a + s * ab - centre) < radius * radius;
+}
+
+RobotSensors::RobotSensors(const Scenario& scenario, RobotId self)
+    : scenario_(scenario),
+      self_(self),
+      odometry_rng_(scenario.seed, "odometry/" + scenario.robots.team[static_cast<std::size_t>(self)].name),
+      compass_rng_(scenario.seed, "compass/" + scenario.robots.team[static_cast<std::size_t>(self)].name),
+      vision_rng_(scenario.seed, "vision/" + scenario.robots.team[static_cast<std::size_t>(self)].name) {
+  const std::size_t cap = scenario.sensors.vision.landmarks.size() + scenario.robots.team.size();
+  order_.reserve(cap);
+  scratch_measured_.reserve(cap);
+  scratch_true_.reserve(cap);
+}
+
+bool RobotSensors::visible(Vec2 target, int skip_robot, bool skip_ball, const std::vector<BodyState>& robots,
+                           const BodyState& ball) const {
+  const Vec2 eye = robots[static_cast<std::size_t>(self_)].pose.p;
+  const double range = scenario_.sensors.vision.range;
+  if (norm_sq(target - eye) > range * range) return false;
+  if (!scenario_.sensors.vision.occlusion) return true;
+  for (std::size_t j = 0; j < robots.size(); ++j) {
+    if (static_cast<int>(j) == self_ || static_cast<int>(j) == skip_robot) continue;
+    if (segment_blocked(eye, target, robots[j].pose.p, scenario_.robots.radius)) return false;
+  }
+  return skip_ball || !segment_blocked(eye, target, ball.pose.p, scenario_.ball.radius);
+}
+
+Vec2 RobotSensors::noisy(Vec2 rel) {
+  // SPEC §2: variance 0.0036 d along the line of sight, 0.0009 d across it.
+  const VisionParams& vp = scenario_.sensors.vision;
+  const double d = norm(rel);
+  if (d <= 0.0) return rel;
+  const Vec2 along = rel / d, across{-along.y, along.x};
+  const double n_along = vision_rng_.normal(0.0, std::sqrt(vp.variance_along * d));
+  const double n_across = vision_rng_.normal(0.0, std::sqrt(vp.variance_across * d));
+  return rel + n_along * along + n_across * across;
+}
+
+void RobotSensors::read(TimeNs t, const std::vector<BodyState>& robots, const BodyState& ball, SensorFrame& frame,
+                        SensorTruth& truth) {
+  const Pose2 pose = robots[static_cast<std::size_t>(self_)].pose;
+  frame.t = t;
+  frame.robot = self_;
+
+  // Odometry: the displacement since the previous period in the previous robot frame, with
+  // variance 0.02 x the true distance on each axis (and per radian on the heading).
+  const Pose2 delta = has_previous_ ? between(previous_pose_, pose) : Pose2{};
+  previous_pose_ = pose;
+  has_previous_ = true;
+  const OdometryParams& op = scenario_.sensors.odometry;
+  const double sd_xy = std::sqrt(op.variance_per_metre * norm(delta.p));
+  const double sd_theta = std::sqrt(op.variance_per_radian * std::abs(delta.theta));
+  truth.odometry = delta;
+  frame.odometry = {{delta.p.x + odometry_rng_.normal(0.0, sd_xy), delta.p.y + odometry_rng_.normal(0.0, sd_xy)},
+                    delta.theta + odometry_rng_.normal(0.0, sd_theta)};
+
+  truth.compass = pose.theta;
+  frame.compass = wrap_angle(pose.theta + compass_rng_.normal(0.0, scenario_.sensors.compass.sigma));
+
+  const double miss = scenario_.sensors.vision.miss_probability;
+  // Unlabeled detections come out in a random order: shuffle measured and true alike.
+  auto emit_shuffled = [&](std::vector<Vec2>& measured_out, std::vector<Vec2>& true_out) {
+    const std::size_t n = scratch_measured_.size();
+    order_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) order_[i] = i;
+    for (std::size_t i = n; i > 1; --i) std::swap(order_[i - 1], order_[vision_rng_.below(i)]);
+    measured_out.clear();
+    true_out.clear();
+    for (std::size_t i : order_) {
+      measured_out.push_back(scratch_measured_[i]);
+      true_out.push_back(scratch_true_[i]);
+    }
+  };
+
+  // Landmarks.
+  scratch_measured_.clear();
+  scratch_true_.clear();
+  for (const Vec2& l : scenario_.sensors.vision.landmarks) {
+    if (!visible(l, -1, false, robots, ball)) continue;
+    if (vision_rng_.bernoulli(miss)) continue;
+    const Vec2 rel = relative_position(pose, l);
+    scratch_true_.push_back(rel);
+    scratch_measured_.push_back(noisy(rel));
+  }
+  emit_shuffled(frame.landmarks, truth.landmarks);
+
+  // Teammates.
+  scratch_measured_.clear();
+  scratch_true_.clear();
+  for (std::size_t j = 0; j < robots.size(); ++j) {
+    if (static_cast<int>(j) == self_) continue;
+    if (!visible(robots[j].pose.p, static_cast<int>(j), false, robots, ball)) continue;
+    if (vision_rng_.bernoulli(miss)) continue;
+    const Vec2 rel = relative_position(pose, robots[j].pose.p);
+    scratch_true_.push_back(rel);
+    scratch_measured_.push_back(noisy(rel));
+  }
+  emit_shuffled(frame.teammates, truth.teammates);
+
+  // Ball.
+  frame.ball_seen = false;
+  if (visible(ball.pose.p, -1, true, robots, ball) && !vision_rng_.bernoulli(miss)) {
+    truth.ball = relative_position(pose, ball.pose.p);
+    frame.ball = noisy(truth.ball);
+    frame.ball_seen = true;
+  }
+}
+
+}  // namespace wmsim

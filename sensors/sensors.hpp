@@ -1,0 +1,60 @@
+#pragma once
+// One robot's sensors (SPEC §2), read every period from the ground truth: odometry, compass and
+// vision of the landmarks, the ball and the teammates.
+//
+// Vision is omnidirectional with a range limit. Occlusion rule: an object is visible when the
+// straight segment from the observer's centre to the object's centre passes clear of every other
+// body (the other robots and the ball, as circles). A partly hidden robot or ball whose centre
+// can be seen is therefore seen; one whose centre is hidden is not. Landmarks are points and never
+// hide anything. A visible object is missed with the configured probability; the rest are
+// reported with anisotropic noise (variance along and across the line of sight proportional to
+// the distance), landmarks and teammates unlabeled and in random order.
+
+#include <vector>
+
+#include "core/messages.hpp"
+#include "core/params.hpp"
+#include "core/rng.hpp"
+#include "physics/world.hpp"
+
+namespace wmsim {
+
+// What the readings of one frame would have been without noise, entry for entry (the same order
+// as the frame's vectors). For analysis and recording only: estimators never see it.
+struct SensorTruth {
+  Pose2 odometry;
+  double compass = 0.0;
+  std::vector<Vec2> landmarks;
+  std::vector<Vec2> teammates;
+  Vec2 ball;
+};
+
+// Relative position of `target` seen from `observer`, in the observer's frame.
+inline Vec2 relative_position(const Pose2& observer, Vec2 target_in_field) { return to_frame(observer, target_in_field); }
+
+// True when the segment from a to b passes within `radius` of `centre`, strictly between them.
+bool segment_blocked(Vec2 a, Vec2 b, Vec2 centre, double radius);
+
+class RobotSensors {
+ public:
+  RobotSensors(const Scenario& scenario, RobotId self);
+
+  // Reads all sensors at time t from the true state of every robot and the ball. Reuses the
+  // frame's and the truth's storage.
+  void read(TimeNs t, const std::vector<BodyState>& robots, const BodyState& ball, SensorFrame& frame,
+            SensorTruth& truth);
+
+ private:
+  bool visible(Vec2 target, int skip_robot, bool skip_ball, const std::vector<BodyState>& robots, const BodyState& ball) const;
+  Vec2 noisy(Vec2 rel);
+
+  const Scenario& scenario_;
+  RobotId self_;
+  Rng odometry_rng_, compass_rng_, vision_rng_;
+  Pose2 previous_pose_;
+  bool has_previous_ = false;
+  std::vector<std::size_t> order_;  // scratch for shuffling
+  std::vector<Vec2> scratch_measured_, scratch_true_;
+};
+
+}  // namespace wmsim

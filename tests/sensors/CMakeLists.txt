@@ -1,0 +1,1 @@
+wmsim_test(sensors_sensors_test sensors_test.cpp LIBS wmsim_sensors)
