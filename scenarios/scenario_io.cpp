@@ -1,5 +1,6 @@
 #include "scenarios/scenario_io.hpp"
 
+#include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/yaml.h>
 
 #include <charconv>
@@ -241,8 +242,22 @@ YAML::Node parse_yaml(const std::string& text, const std::string& source) {
                      std::to_string(kMaxScenarioBytes) + " bytes)");
   }
   if (text.find('\0') != std::string::npos) throw InputError(source + ": not a YAML text file (binary data)");
+  // YAML indents with spaces only; say so plainly instead of the parser's "illegal map value".
+  for (std::size_t pos = 0, line = 0; pos < text.size(); ++line) {
+    std::size_t eol = text.find('\n', pos);
+    if (eol == std::string::npos) eol = text.size();
+    for (std::size_t i = pos; i < eol && (text[i] == ' ' || text[i] == '\t'); ++i) {
+      if (text[i] == '\t') {
+        fail({source, static_cast<int>(line), static_cast<int>(i - pos)}, "",
+             "tab character in the indentation (YAML indents with spaces only)");
+      }
+    }
+    pos = eol + 1;
+  }
   try {
     return YAML::Load(text);
+  } catch (const YAML::DeepRecursion& e) {
+    fail({source, e.mark.line, e.mark.column}, "", "nesting too deep (more than " + std::to_string(e.depth()) + " levels)");
   } catch (const YAML::Exception& e) {
     Where w{source, e.mark.line, e.mark.column};
     if (e.mark.is_null()) w.line = -1;

@@ -1,1 +1,2 @@
 wmsim_test(scenarios_scenario_io_test scenario_io_test.cpp LIBS wmsim_scenarios)
+wmsim_test(scenarios_malformed_test malformed_test.cpp LIBS wmsim_scenarios)

@@ -1,0 +1,3 @@
+# expect: ball.radius: 0 is out of range
+ball:
+  radius: 0

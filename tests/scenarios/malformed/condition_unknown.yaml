@@ -1,0 +1,3 @@
+# expect: network.condition: 'great' is not allowed
+network:
+  condition: great

@@ -1,0 +1,2 @@
+# expect: duration: 1e300 is out of range
+duration: 1e300

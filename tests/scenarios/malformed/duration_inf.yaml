@@ -1,0 +1,2 @@
+# expect: duration: .inf is not allowed
+duration: .inf

@@ -1,0 +1,2 @@
+# expect: keys must be plain words
+[a, b]: 1

@@ -1,0 +1,2 @@
+# expect: duration: expected a number, got nothing
+duration:

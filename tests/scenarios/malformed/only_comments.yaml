@@ -1,0 +1,2 @@
+# expect: empty scenario
+# nothing here

@@ -1,0 +1,2 @@
+# expect: period: 0 is out of range
+period: 0

@@ -1,0 +1,2 @@
+# expect: YAML syntax error
+duration: [1, 2

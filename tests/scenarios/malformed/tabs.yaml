@@ -1,0 +1,3 @@
+# expect: tabs.yaml:3:1: tab character in the indentation
+robots:
+	radius: 0.3

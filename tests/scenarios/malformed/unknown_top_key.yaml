@@ -1,0 +1,2 @@
+# expect: unknown_top_key.yaml:2:1: durration: unknown key
+durration: 30

@@ -1,0 +1,3 @@
+# expect: estimators.variant: 'U' is not allowed; allowed: one of O, P
+estimators:
+  variant: U

@@ -1,0 +1,2 @@
+# expect: robots: expected a mapping of keys, got a list
+robots: [1, 2]

@@ -1,0 +1,3 @@
+# expect: robots.team: 0 robots; allowed: 1 to 64
+robots:
+  team: []
