@@ -15,6 +15,7 @@ set(CMAKE_CXX_FLAGS_RELEASE "-O2")
 option(WMSIM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(WMSIM_WERROR "Treat warnings as errors" OFF)
 option(WMSIM_BUILD_BENCH "Build the benchmarks" ON)
+option(WMSIM_FUZZ "Build the libFuzzer harnesses (needs clang)" OFF)
 
 # One interface target carries the project-wide compile options.
 add_library(wmsim_options INTERFACE)
@@ -24,6 +25,11 @@ target_compile_options(wmsim_options INTERFACE -Wall -Wextra -Wpedantic
 target_include_directories(wmsim_options INTERFACE ${PROJECT_SOURCE_DIR})
 if(WMSIM_WERROR)
   target_compile_options(wmsim_options INTERFACE -Werror)
+endif()
+if(WMSIM_FUZZ)
+  # Coverage instrumentation for everything; the harnesses link libFuzzer's main.
+  target_compile_options(wmsim_options INTERFACE -fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
+  target_link_options(wmsim_options INTERFACE -fsanitize=address,undefined)
 endif()
 if(WMSIM_SANITIZE)
   target_compile_options(wmsim_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
@@ -43,6 +49,10 @@ foreach(layer IN LISTS WMSIM_LAYERS)
     add_subdirectory(${layer})
   endif()
 endforeach()
+
+if(WMSIM_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
   include(CTest)

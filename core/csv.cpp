@@ -91,13 +91,18 @@ void CsvWriter::commit() {
 }
 
 CsvTable CsvTable::read(const std::string& path, const std::vector<std::string>& required_columns) {
-  CsvTable t;
-  t.path_ = path;
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open the file (missing or unreadable)");
   std::ostringstream ss;
   ss << in.rdbuf();
-  t.data_ = ss.str();
+  return parse(ss.str(), path, required_columns);
+}
+
+CsvTable CsvTable::parse(std::string text, const std::string& source, const std::vector<std::string>& required_columns) {
+  CsvTable t;
+  const std::string& path = source;
+  t.path_ = source;
+  t.data_ = std::move(text);
   if (t.data_.find('\0') != std::string::npos) throw InputError(path + ": not a CSV file (binary data)");
 
   std::string_view all(t.data_);

@@ -50,6 +50,8 @@ void append_number(std::string& out, double x);
 class CsvTable {
  public:
   static CsvTable read(const std::string& path, const std::vector<std::string>& required_columns);
+  // The same from text in memory; `source` names it in messages.
+  static CsvTable parse(std::string text, const std::string& source, const std::vector<std::string>& required_columns);
 
   std::size_t rows() const { return rows_.size(); }
   // Column index of a header name; throws InputError if absent.

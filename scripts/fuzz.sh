@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer harnesses with clang and runs each for a bounded time (default 60 s).
+# Seeds: the shipped scenarios and the malformed corpus. A crash leaves its input in
+# build-fuzz/crashes/ and fails the script; fix it and add the input to the corpus.
+# Usage: scripts/fuzz.sh [seconds_per_harness]
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+seconds="${1:-60}"
+bash "$root/scripts/install-deps.sh"
+build="$root/build-fuzz"
+CC=clang-14 CXX=clang++-14 cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DWMSIM_FUZZ=ON \
+  -DBUILD_TESTING=OFF -DWMSIM_BUILD_BENCH=OFF >/dev/null
+cmake --build "$build" -j"$(nproc)" --target fuzz_scenario fuzz_csv
+mkdir -p "$build/crashes" "$build/corpus/scenario" "$build/corpus/csv"
+cp "$root"/scenarios/*.yaml "$root"/tests/scenarios/malformed/*.yaml "$build/corpus/scenario/"
+printf 't,object,x\n0.000000,ball,1.000000\n' > "$build/corpus/csv/seed.csv"
+for h in scenario csv; do
+  echo "fuzz_$h: ${seconds} s"
+  "$build/fuzz/fuzz_$h" "$build/corpus/$h" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+    -artifact_prefix="$build/crashes/$h-" -print_final_stats=1 2>"$build/fuzz_$h.log" \
+    || { tail -40 "$build/fuzz_$h.log"; echo "fuzz_$h found a problem; input in $build/crashes/"; exit 1; }
+  grep -E "stat::number_of_executed_units|stat::peak_rss_mb" "$build/fuzz_$h.log" | sed "s/^/  /"
+done
