@@ -19,7 +19,7 @@ int main(int argc, char** argv) {
     const auto t0 = std::chrono::steady_clock::now();
     for (long long k = 0; k < periods; ++k) {
       for (long long i = 0; i < steps_per_period; ++i) w.step();
-      w.apply_ball_random_walk(s.period);
+      w.tick_period(s.period);
     }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     best = wall < best ? wall : best;

@@ -45,6 +45,11 @@ struct PlannerParams {
   double heading_tolerance = 0.05;   ///< rad: ... and this well aligned
   double max_leg_time = 15.0;        ///< s: a target not reached by then is replaced
   double escape_distance = 1.5;      ///< m: how far the target drawn after a collision leads away
+  // Playing robots (behaviour "play", a realism feature): now and then a robot goes for the ball,
+  // lines up behind it and kicks it towards a random point of the field.
+  double chase_probability = 0.5;    ///< chance that a new leg goes for the ball
+  double kick_speed_min = 2.0;       ///< m/s
+  double kick_speed_max = 6.0;       ///< m/s
 
   template <class V> void visit(V& v) {
     v("target_margin", target_margin, "targets keep this far from the walls, beyond the radius, m", Range{0.0, 100.0});
@@ -52,10 +57,19 @@ struct PlannerParams {
     v("heading_tolerance", heading_tolerance, "heading error at which a target counts as reached, rad", Range::positive(kPi));
     v("max_leg_time", max_leg_time, "a target not reached in this time is replaced, s", Range::positive(1e6));
     v("escape_distance", escape_distance, "length of the leg drawn after a collision, m", Range::positive(100.0));
+    v("chase_probability", chase_probability, "behaviour play: chance that a new leg goes for the ball", Range::probability());
+    v("kick_speed_min", kick_speed_min, "behaviour play: slowest kick, m/s", Range::positive(50.0));
+    v("kick_speed_max", kick_speed_max, "behaviour play: fastest kick, m/s", Range::positive(50.0));
   }
 };
 
 struct RobotsParams {
+  // kinematic (the thesis): robots follow the planner exactly and stop dead on a collision;
+  // dynamic (realism): bodies with mass driven by forces within their acceleration limits, so they
+  // push each other and the ball physically.
+  std::string dynamics = "kinematic";
+  // roam (the thesis): random target poses; play (realism): also chase, dribble and kick the ball.
+  std::string behaviour = "roam";
   double radius = 0.25;                  ///< m (KRI robots are about 50 cm across)
   double mass = 20.0;                    ///< kg
   double max_speed = 2.0;                ///< m/s
@@ -70,6 +84,8 @@ struct RobotsParams {
   };
 
   template <class V> void visit(V& v) {
+    v("dynamics", dynamics, "kinematic: follow the planner exactly (thesis); dynamic: bodies with mass driven by forces", Choices{"kinematic", "dynamic"});
+    v("behaviour", behaviour, "roam: random target poses (thesis); play: also chase and kick the ball", Choices{"roam", "play"});
     v("radius", radius, "robot radius, m", Range{0.01, 5.0});
     v("mass", mass, "robot mass, kg", Range{0.01, 1e4});
     v("max_speed", max_speed, "speed limit of the planner, m/s", Range::positive(100.0));
@@ -82,7 +98,15 @@ struct RobotsParams {
 };
 
 struct BallParams {
-  std::string model = "random_walk";  ///< random_walk (the thesis's ball)
+  // random_walk (the thesis): velocity increments every period, speed capped;
+  // physical (realism): rolls freely, slowed by rolling resistance, bounces, is kicked.
+  std::string model = "random_walk";
+  // Rolling resistance of the physical ball. A ball released from the 1 m test ramp of FIFA's and
+  // EN 12234's ball-roll tests leaves it at about 3.4 m/s (sqrt(2 g h / (1 + 2/3)) for a hollow
+  // sphere) and must roll 5 to 12 m on artificial turf (EN 12234), 4 to 10 m for FIFA Quality:
+  // v^2 / (2 d) gives 0.5 to 1.5 m/s^2 at the ramp's ideal speed, less after its losses; 0.5 m/s^2
+  // is a fast pitch or the carpet of indoor robot soccer, within the 0.3-0.6 m/s^2 usually quoted.
+  double rolling_deceleration = 0.5;  ///< m/s^2
   double radius = 0.11;               ///< m (size-5 football)
   double mass = 0.45;                 ///< kg
   double acceleration_variance = 0.16;///< (m/s)^2 per s: per-period velocity increment variance / dt
@@ -92,7 +116,8 @@ struct BallParams {
   Vec2 start_velocity{0.0, 0.0};      ///< m/s
 
   template <class V> void visit(V& v) {
-    v("model", model, "ball motion model", Choices{"random_walk"});
+    v("model", model, "random_walk (thesis) or physical (rolling resistance, kicks)", Choices{"random_walk", "physical"});
+    v("rolling_deceleration", rolling_deceleration, "physical ball: deceleration by rolling resistance, m/s^2", Range::non_negative(100.0));
     v("radius", radius, "ball radius, m", Range{0.01, 5.0});
     v("mass", mass, "ball mass, kg", Range{0.001, 1e3});
     v("acceleration_variance", acceleration_variance, "variance of each velocity increment per second of period, (m/s)^2/s", Range::non_negative(1e3));
@@ -104,10 +129,14 @@ struct BallParams {
 };
 
 struct OdometryParams {
+  // truth (the thesis): the true displacement plus noise; wheels (realism): the displacement the
+  // wheels were commanded to make, so a push or a blocked robot makes odometry lie (slip).
+  std::string source = "truth";
   double variance_per_metre = 0.02;   ///< m^2 per m of true displacement, on each axis (SPEC §2)
   double variance_per_radian = 0.02;  ///< rad^2 per rad of true rotation (thesis silent: the same factor)
 
   template <class V> void visit(V& v) {
+    v("source", source, "truth: the true displacement (thesis); wheels: the commanded wheel motion, which slips", Choices{"truth", "wheels"});
     v("variance_per_metre", variance_per_metre, "noise variance of dx and dy per metre of true displacement, m^2/m", Range::non_negative(10.0));
     v("variance_per_radian", variance_per_radian, "noise variance of dtheta per radian of true rotation, rad^2/rad", Range::non_negative(10.0));
   }

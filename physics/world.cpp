@@ -15,55 +15,63 @@ constexpr int kPositionIterations = 3;
 // Box2D's default restitution threshold (1 m/s) would make slow bounces inelastic: the ball of
 // the thesis rolls at up to 2 m/s, mostly slower.
 constexpr float kRestitutionThreshold = 0.01f;
+// Fixture tags (b2FixtureUserData::pointer): walls, the ball, robot i as kRobotTag + i.
+constexpr std::uintptr_t kWallTag = 1, kBallTag = 2, kRobotTag = 16;
 
 b2Vec2 b2(Vec2 v) { return {static_cast<float>(v.x), static_cast<float>(v.y)}; }
 Vec2 vec(const b2Vec2& v) { return {v.x, v.y}; }
-
-// Counts contacts that involve the ball.
-class BallContactCounter : public b2ContactListener {
- public:
-  explicit BallContactCounter(b2Body* ball) : ball_(ball) {}
-  void BeginContact(b2Contact* c) override {
-    if (c->GetFixtureA()->GetBody() == ball_ || c->GetFixtureB()->GetBody() == ball_) ++count;
-  }
-  int count = 0;
-
- private:
-  b2Body* ball_;
-};
+b2Body* body_of(void* p) { return static_cast<b2Body*>(p); }
 
 }  // namespace
 
-struct World::Impl {
+// Contacts are only recorded inside Box2D's callback (bodies must not change there) and handled
+// after the step, in the order they began.
+struct World::Impl : public b2ContactListener {
+  struct Begun {
+    std::uintptr_t a, b;
+    Vec2 normal;  // from a to b
+  };
   b2World world{b2Vec2(0.0f, 0.0f)};
-  b2Body* walls = nullptr;
   b2Body* ball = nullptr;
-  std::unique_ptr<BallContactCounter> counter;
+  std::vector<Begun> begun;
+
+  void BeginContact(b2Contact* c) override {
+    b2WorldManifold m;
+    c->GetWorldManifold(&m);
+    begun.push_back({c->GetFixtureA()->GetUserData().pointer, c->GetFixtureB()->GetUserData().pointer, vec(m.normal)});
+  }
 };
 
 World::World(const Scenario& scenario)
     : scenario_(scenario),
       impl_(std::make_unique<Impl>()),
       ball_rng_(scenario.seed, "ball"),
+      dynamic_(scenario.robots.dynamics == "dynamic"),
+      play_(scenario.robots.behaviour == "play"),
+      physical_ball_(scenario.ball.model == "physical"),
       step_ns_(seconds_to_ns(scenario.physics_step)),
       step_s_(to_seconds(step_ns_)) {
   const double hx = scenario.field.wall_half_x(), hy = scenario.field.wall_half_y();
+  impl_->world.SetContactListener(impl_.get());
+  impl_->begun.reserve(16);
 
   // Walls: four two-sided edges (Box2D 2.4 chain shapes are one-sided).
   b2BodyDef wall_def;
-  impl_->walls = impl_->world.CreateBody(&wall_def);
+  b2Body* walls = impl_->world.CreateBody(&wall_def);
   const b2Vec2 corners[4] = {b2({-hx, -hy}), b2({hx, -hy}), b2({hx, hy}), b2({-hx, hy})};
   for (int i = 0; i < 4; ++i) {
     b2EdgeShape edge;
     edge.SetTwoSided(corners[i], corners[(i + 1) % 4]);
-    b2FixtureDef wall_fix;
-    wall_fix.shape = &edge;
-    wall_fix.friction = 0.0f;
-    wall_fix.restitution = 0.0f;  // contacts take the larger restitution: the ball's
-    impl_->walls->CreateFixture(&wall_fix);
+    b2FixtureDef fix;
+    fix.shape = &edge;
+    fix.friction = 0.0f;
+    fix.restitution = 0.0f;  // contacts take the larger restitution: the ball's
+    fix.userData.pointer = kWallTag;
+    walls->CreateFixture(&fix);
   }
 
-  // Ball: a dynamic circle, no rolling friction (the random walk drives it), bullet against tunnelling.
+  // Ball: a dynamic circle that does not spin (rolling is modelled as resistance), a bullet
+  // against tunnelling at kick speeds.
   const BallParams& bp = scenario.ball;
   b2BodyDef ball_def;
   ball_def.type = b2_dynamicBody;
@@ -80,16 +88,15 @@ World::World(const Scenario& scenario)
   ball_fix.friction = 0.0f;
   ball_fix.restitution = static_cast<float>(bp.restitution);
   ball_fix.restitutionThreshold = kRestitutionThreshold;
+  ball_fix.userData.pointer = kBallTag;
   impl_->ball->CreateFixture(&ball_fix);
-  impl_->counter = std::make_unique<BallContactCounter>(impl_->ball);
-  impl_->world.SetContactListener(impl_->counter.get());
 
-  // Robots: kinematic circles following their planners.
   const RobotsParams& rp = scenario.robots;
   robots_.reserve(rp.team.size());
-  for (const RobotSpec& spec : rp.team) {
+  for (std::size_t i = 0; i < rp.team.size(); ++i) {
+    const RobotSpec& spec = rp.team[i];
     b2BodyDef def;
-    def.type = b2_kinematicBody;
+    def.type = dynamic_ ? b2_dynamicBody : b2_kinematicBody;
     def.position = b2(spec.start.p);
     def.angle = static_cast<float>(spec.start.theta);
     b2Body* body = impl_->world.CreateBody(&def);
@@ -101,11 +108,16 @@ World::World(const Scenario& scenario)
     fix.friction = 0.0f;
     fix.restitution = 0.0f;
     fix.restitutionThreshold = kRestitutionThreshold;
+    fix.userData.pointer = kRobotTag + i;
     body->CreateFixture(&fix);
-    Robot r{spec.start, {0, 0}, 0.0, 0.0, 0, false, Rng(scenario.seed, "planner/" + spec.name), body};
+    Robot r{};
+    r.target = spec.start;
+    r.wheel_pose = r.wheel_taken = spec.start;
+    r.rng = Rng(scenario.seed, "planner/" + spec.name);
+    r.body = body;
     robots_.push_back(std::move(r));
   }
-  for (Robot& r : robots_) new_random_target(r);
+  for (Robot& r : robots_) new_leg(r);
 }
 
 World::~World() = default;
@@ -115,8 +127,13 @@ Vec2 World::free_half_extent() const {
   return {scenario_.field.wall_half_x() - keep, scenario_.field.wall_half_y() - keep};
 }
 
+Vec2 World::clamp_to_free(Vec2 p) const {
+  const Vec2 h = free_half_extent();
+  return {std::clamp(p.x, -h.x, h.x), std::clamp(p.y, -h.y, h.y)};
+}
+
 BodyState World::robot(int i) const {
-  const auto* body = static_cast<const b2Body*>(robots_[static_cast<std::size_t>(i)].body);
+  const b2Body* body = body_of(robots_[static_cast<std::size_t>(i)].body);
   return {{vec(body->GetPosition()), wrap_angle(body->GetAngle())}, vec(body->GetLinearVelocity()),
           body->GetAngularVelocity()};
 }
@@ -125,41 +142,69 @@ BodyState World::ball() const {
   return {{vec(impl_->ball->GetPosition()), 0.0}, vec(impl_->ball->GetLinearVelocity()), 0.0};
 }
 
-int World::ball_contacts() const { return impl_->counter->count; }
+Pose2 World::take_wheel_odometry(int i) {
+  Robot& r = robots_[static_cast<std::size_t>(i)];
+  const Pose2 d = between(r.wheel_taken, r.wheel_pose);
+  r.wheel_taken = r.wheel_pose;
+  return d;
+}
 
 void World::set_ball(Vec2 position, Vec2 velocity) {
   impl_->ball->SetTransform(b2(position), 0.0f);
   impl_->ball->SetLinearVelocity(b2(velocity));
 }
 
+void World::set_robot_velocity(int i, Vec2 velocity_in_field) {
+  body_of(robots_[static_cast<std::size_t>(i)].body)->SetLinearVelocity(b2(velocity_in_field));
+}
+
 void World::set_target(int i, const Pose2& target, bool hold) {
   Robot& r = robots_[static_cast<std::size_t>(i)];
   r.target = target;
+  r.mode = Mode::roam;
   r.leg_time = 0.0;
   r.hold = hold;
 }
 
-void World::new_random_target(Robot& r) {
+void World::new_leg(Robot& r) {
+  r.leg_time = 0.0;
+  if (play_ && r.rng.bernoulli(scenario_.robots.planner.chase_probability)) {
+    // Go for the ball and kick it towards a random point of the field.
+    r.mode = Mode::chase;
+    const double fx = 0.5 * scenario_.field.length, fy = 0.5 * scenario_.field.width;
+    r.kick_target = {r.rng.uniform(-fx, fx), r.rng.uniform(-fy, fy)};
+    chase(r);
+    return;
+  }
+  r.mode = Mode::roam;
   const Vec2 h = free_half_extent();
   const double mx = std::max(0.0, h.x - scenario_.robots.planner.target_margin);
   const double my = std::max(0.0, h.y - scenario_.robots.planner.target_margin);
   r.target = {{r.rng.uniform(-mx, mx), r.rng.uniform(-my, my)}, r.rng.uniform(-kPi, kPi)};
-  r.leg_time = 0.0;
 }
 
-void World::escape(Robot& r, Vec2 away) {
-  // Stop, then head off within +-60 degrees of the direction away from the obstacle.
-  r.velocity = {0, 0};
-  r.omega = 0.0;
+void World::chase(Robot& r) {
+  // Line up just behind the ball, facing the kick target.
+  const Vec2 ball = vec(impl_->ball->GetPosition());
+  Vec2 dir = r.kick_target - ball;
+  const double n = norm(dir);
+  dir = n > 1e-9 ? dir / n : Vec2{1, 0};
+  const double behind = scenario_.robots.radius + scenario_.ball.radius + 0.02;
+  r.target = {clamp_to_free(ball - behind * dir), std::atan2(dir.y, dir.x)};
+}
+
+void World::escape(Robot& r, Vec2 away, bool stop_dead) {
+  // Head off within +-60 degrees of the direction away from the obstacle.
+  if (stop_dead) {
+    r.velocity = {0, 0};
+    r.omega = 0.0;
+  }
   r.hold = false;
+  r.mode = Mode::roam;
   ++r.collision_stops;
-  const auto* body = static_cast<const b2Body*>(r.body);
-  const Vec2 p = vec(body->GetPosition());
+  const Vec2 p = vec(body_of(r.body)->GetPosition());
   const double dir = std::atan2(away.y, away.x) + r.rng.uniform(-kPi / 3, kPi / 3);
-  const Vec2 h = free_half_extent();
-  Vec2 t = p + scenario_.robots.planner.escape_distance * Vec2{std::cos(dir), std::sin(dir)};
-  t.x = std::clamp(t.x, -h.x, h.x);
-  t.y = std::clamp(t.y, -h.y, h.y);
+  const Vec2 t = clamp_to_free(p + scenario_.robots.planner.escape_distance * Vec2{std::cos(dir), std::sin(dir)});
   r.target = {t, r.rng.uniform(-kPi, kPi)};
   r.leg_time = 0.0;
 }
@@ -167,20 +212,42 @@ void World::escape(Robot& r, Vec2 away) {
 void World::plan(Robot& r, double dt) {
   const RobotsParams& rp = scenario_.robots;
   const PlannerParams& pp = rp.planner;
-  const auto* body = static_cast<const b2Body*>(r.body);
+  const b2Body* body = body_of(r.body);
   const Vec2 p = vec(body->GetPosition());
   const double theta = body->GetAngle();
+  // Plans from the commanded motion (what the wheels do): while a robot is pushed or blocked its
+  // wheels do not follow its body. Once free, the controller takes up the body's motion again.
+  if (dynamic_ && !r.touching) {
+    r.velocity = vec(body->GetLinearVelocity());
+    r.omega = body->GetAngularVelocity();
+  }
+  const Vec2 v_now = r.velocity;
+  const double w_now = r.omega;
 
-  const Vec2 to_target = r.target.p - p;
-  const double dist = norm(to_target);
-  const double heading_err = wrap_angle(r.target.theta - theta);
+  if (r.mode == Mode::chase) chase(r);
+  Vec2 to_target = r.target.p - p;
+  double dist = norm(to_target);
+  double heading_err = wrap_angle(r.target.theta - theta);
   r.leg_time += dt;
   if (r.hold) r.leg_time = 0.0;
-  const bool reached = dist < pp.position_tolerance && std::abs(heading_err) < pp.heading_tolerance;
-  if (!r.hold && (reached || r.leg_time > pp.max_leg_time)) {
-    new_random_target(r);
-    return plan(r, 0.0);
+  if (r.mode == Mode::chase) {
+    // Kick when lined up behind the ball and touching it.
+    const Vec2 ball = vec(impl_->ball->GetPosition());
+    if (dist < 0.08 && std::abs(heading_err) < 0.15 && norm(ball - p) < rp.radius + scenario_.ball.radius + 0.1) {
+      const double speed = r.rng.uniform(pp.kick_speed_min, std::max(pp.kick_speed_min, pp.kick_speed_max));
+      impl_->ball->SetLinearVelocity(b2(speed * Vec2{std::cos(r.target.theta), std::sin(r.target.theta)}));
+      ++kicks_;
+      new_leg(r);
+    } else if (r.leg_time > pp.max_leg_time) {
+      new_leg(r);
+    }
+  } else {
+    const bool reached = dist < pp.position_tolerance && std::abs(heading_err) < pp.heading_tolerance;
+    if (!r.hold && (reached || r.leg_time > pp.max_leg_time)) new_leg(r);
   }
+  to_target = r.target.p - p;
+  dist = norm(to_target);
+  heading_err = wrap_angle(r.target.theta - theta);
 
   // Linear: head for the target at the speed from which it can still stop in time, changing
   // velocity by at most max_acceleration * dt (a convex step, so the speed limit holds too).
@@ -189,60 +256,116 @@ void World::plan(Robot& r, double dt) {
     const double s = std::min(rp.max_speed, std::sqrt(2.0 * rp.max_acceleration * dist));
     v_des = (s / dist) * to_target;
   }
-  Vec2 dv = v_des - r.velocity;
+  Vec2 dv = v_des - v_now;
   const double dv_max = rp.max_acceleration * dt;
   if (norm(dv) > dv_max) dv = (dv_max / norm(dv)) * dv;
-  r.velocity += dv;
+  r.velocity = v_now + dv;
 
   // Angular: the same profile on the heading error.
   const double w_des = std::copysign(
       std::min(rp.max_angular_speed, std::sqrt(2.0 * rp.max_angular_acceleration * std::abs(heading_err))), heading_err);
   const double dw_max = rp.max_angular_acceleration * dt;
-  r.omega += std::clamp(w_des - r.omega, -dw_max, dw_max);
+  r.omega = w_now + std::clamp(w_des - w_now, -dw_max, dw_max);
+}
+
+void World::on_contact(int a, int b, Vec2 away_for_a) {
+  // Robot a touched a wall (b < 0) or robot b. Kinematic robots never touch: the geometric check
+  // stops them first; dynamic robots are re-planned away from what they touched.
+  if (dynamic_) escape(robots_[static_cast<std::size_t>(a)], away_for_a, false);
+  if (dynamic_ && b >= 0) escape(robots_[static_cast<std::size_t>(b)], -away_for_a, false);
 }
 
 void World::step() {
   const double dt = step_s_;
   const double rad = scenario_.robots.radius;
   const Vec2 h = free_half_extent();
-  for (Robot& r : robots_) plan(r, dt);
+  for (Robot& r : robots_) {
+    plan(r, dt);
+    // Wheel odometry dead-reckons the commanded motion the way the body integrates its own. It is
+    // taken before a kinematic robot's collision stop: its wheels were driven, the body was blocked.
+    const Vec2 v_body = rotate(r.velocity, -body_of(r.body)->GetAngle());
+    r.wheel_pose.p += dt * rotate(v_body, r.wheel_pose.theta);
+    r.wheel_pose.theta += dt * r.omega;
+  }
 
-  // Collisions: a robot whose next position would cross the walls' keep-out band or touch another
-  // robot stops and re-plans away from the obstacle.
-  for (std::size_t i = 0; i < robots_.size(); ++i) {
-    Robot& r = robots_[i];
-    const Vec2 p = vec(static_cast<b2Body*>(r.body)->GetPosition());
-    const Vec2 next = p + dt * r.velocity;
-    Vec2 away{0, 0};
-    // Only motion outwards counts, so a robot that starts in the band can still leave it.
-    if (next.x > h.x && r.velocity.x > 0) away.x -= 1;
-    if (next.x < -h.x && r.velocity.x < 0) away.x += 1;
-    if (next.y > h.y && r.velocity.y > 0) away.y -= 1;
-    if (next.y < -h.y && r.velocity.y < 0) away.y += 1;
-    for (std::size_t j = 0; j < robots_.size(); ++j) {
-      if (j == i) continue;
-      const Robot& o = robots_[j];
-      const Vec2 q = vec(static_cast<b2Body*>(o.body)->GetPosition());
-      const Vec2 q_next = q + dt * o.velocity;
-      // Approaching and touching at the next step.
-      if (norm(next - q_next) < 2.0 * rad && dot(next - q_next, p - q) < norm_sq(p - q) + 1e-12) {
-        const Vec2 d = p - q;
-        away += norm(d) > 1e-9 ? d / norm(d) : Vec2{1, 0};
+  if (!dynamic_) {
+    // Kinematic robots: one whose next position would cross the walls' keep-out band or touch
+    // another robot stops dead and re-plans away from the obstacle.
+    for (std::size_t i = 0; i < robots_.size(); ++i) {
+      Robot& r = robots_[i];
+      const Vec2 p = vec(body_of(r.body)->GetPosition());
+      const Vec2 next = p + dt * r.velocity;
+      Vec2 away{0, 0};
+      // Only motion outwards counts, so a robot that starts in the band can still leave it.
+      if (next.x > h.x && r.velocity.x > 0) away.x -= 1;
+      if (next.x < -h.x && r.velocity.x < 0) away.x += 1;
+      if (next.y > h.y && r.velocity.y > 0) away.y -= 1;
+      if (next.y < -h.y && r.velocity.y < 0) away.y += 1;
+      for (std::size_t j = 0; j < robots_.size(); ++j) {
+        if (j == i) continue;
+        const Robot& o = robots_[j];
+        const Vec2 q = vec(body_of(o.body)->GetPosition());
+        const Vec2 q_next = q + dt * o.velocity;
+        // Approaching and touching at the next step.
+        if (norm(next - q_next) < 2.0 * rad && dot(next - q_next, p - q) < norm_sq(p - q) + 1e-12) {
+          const Vec2 d = p - q;
+          away += norm(d) > 1e-9 ? d / norm(d) : Vec2{1, 0};
+        }
       }
+      if (away.x != 0.0 || away.y != 0.0) escape(r, away, true);
     }
-    if (away.x != 0.0 || away.y != 0.0) escape(r, away);
   }
 
   for (Robot& r : robots_) {
-    auto* body = static_cast<b2Body*>(r.body);
-    body->SetLinearVelocity(b2(r.velocity));
-    body->SetAngularVelocity(static_cast<float>(r.omega));
+    b2Body* body = body_of(r.body);
+    if (dynamic_) {
+      // The drive: traction pulls the body's velocity towards the wheels' by at most the
+      // acceleration limits per step. Driving freely the gap is one planner step, closed exactly;
+      // after a push or a block it takes a while, and meanwhile the wheel odometry slips.
+      const RobotsParams& rp = scenario_.robots;
+      Vec2 dv = r.velocity - vec(body->GetLinearVelocity());
+      const double dv_max = rp.max_acceleration * dt;
+      if (norm(dv) > dv_max) dv = (dv_max / norm(dv)) * dv;
+      const double dw_max = rp.max_angular_acceleration * dt;
+      const double dw = std::clamp(r.omega - body->GetAngularVelocity(), -dw_max, dw_max);
+      body->ApplyLinearImpulseToCenter(b2(body->GetMass() * dv), true);
+      body->ApplyAngularImpulse(static_cast<float>(body->GetInertia() * dw), true);
+    } else {
+      body->SetLinearVelocity(b2(r.velocity));
+      body->SetAngularVelocity(static_cast<float>(r.omega));
+    }
   }
+
+  if (physical_ball_) {
+    // Rolling resistance: a constant deceleration against the motion, down to rest.
+    Vec2 v = vec(impl_->ball->GetLinearVelocity());
+    const double speed = norm(v), dv = scenario_.ball.rolling_deceleration * dt;
+    v = speed > dv ? ((speed - dv) / speed) * v : Vec2{0, 0};
+    impl_->ball->SetLinearVelocity(b2(v));
+  }
+
+  impl_->begun.clear();
   impl_->world.Step(static_cast<float>(dt), kVelocityIterations, kPositionIterations);
   t_ns_ += step_ns_;
+
+  for (Robot& r : robots_) {
+    r.touching = false;
+    for (b2ContactEdge* e = body_of(r.body)->GetContactList(); e && !r.touching; e = e->next) r.touching = e->contact->IsTouching();
+    r.touching_steps += r.touching;
+  }
+  for (const Impl::Begun& c : impl_->begun) {
+    auto robot_index = [](std::uintptr_t tag) { return tag >= kRobotTag ? static_cast<int>(tag - kRobotTag) : -1; };
+    const int ra = robot_index(c.a), rb = robot_index(c.b);
+    if (c.a == kBallTag || c.b == kBallTag) ++ball_contacts_;
+    if (ra >= 0) ++robots_[static_cast<std::size_t>(ra)].contacts;
+    if (rb >= 0) ++robots_[static_cast<std::size_t>(rb)].contacts;
+    if (ra >= 0 && (rb >= 0 || c.b == kWallTag)) on_contact(ra, rb, -c.normal);
+    else if (rb >= 0 && c.a == kWallTag) on_contact(rb, -1, c.normal);
+  }
 }
 
-void World::apply_ball_random_walk(double period_s) {
+void World::tick_period(double period_s) {
+  if (physical_ball_) return;
   // SPEC §1: each period, vx and vy each get an increment ~ Normal(0, q dt); speed capped.
   const BallParams& bp = scenario_.ball;
   const double sigma = std::sqrt(bp.acceleration_variance * period_s);

@@ -1,12 +1,20 @@
 #pragma once
 // The Box2D world of SPEC §1: a walled field, robots driven by the random target-pose planner, and
-// the random-walk ball. It produces the ground truth every other component is scored against.
+// the ball. It produces the ground truth every other component is scored against.
 //
-// Robots are Box2D kinematic bodies following the planner exactly, within their speed and
-// acceleration limits; the ball is a dynamic body that bounces off walls and robots. Robot-robot
-// and robot-wall collisions are detected geometrically before each step: a robot that would
-// collide stops where it is and picks a new target leading out of the collision. Robots keep a
-// ball's width away from the walls, so the ball can never be pinned into a wall.
+// The thesis world (the defaults): robots are kinematic bodies following the planner exactly,
+// within their speed and acceleration limits; robot-robot and robot-wall collisions are detected
+// geometrically before each step, and a robot that would collide stops dead and picks a new target
+// leading out of the collision. Robots keep a ball's width away from the walls, so the ball can
+// never be pinned into a wall. The ball is a dynamic body on a random walk, bouncing off walls and
+// robots.
+//
+// Realism switches (each independent): robots.dynamics = dynamic makes robots bodies with mass,
+// driven by impulses within their acceleration limits, so they push each other and the ball and are
+// re-planned on contact; robots.behaviour = play makes them chase, dribble and kick the ball;
+// ball.model = physical makes the ball roll freely under rolling resistance. The wheel odometry
+// (take_wheel_odometry) is the motion the drive commanded, which differs from the true motion
+// exactly when a robot is pushed or blocked.
 
 #include <memory>
 #include <vector>
@@ -33,48 +41,74 @@ class World {
 
   // Advances by one physics step (scenario.physics_step).
   void step();
-  // The ball's random-walk increment (SPEC §1), applied once per period by the run loop.
-  void apply_ball_random_walk(double period_s);
+  // The per-period part of the ball model, called by the run loop at every period tick after the
+  // first: the random walk's velocity increment (SPEC §1). The physical ball has none.
+  void tick_period(double period_s);
 
   TimeNs time() const { return t_ns_; }
   int robot_count() const { return static_cast<int>(robots_.size()); }
   BodyState robot(int i) const;
   BodyState ball() const;
 
+  // The displacement robot i's wheels were driven through since the previous call, in the robot
+  // frame of then, as wheel odometry measures it (dead reckoning of the commanded motion).
+  Pose2 take_wheel_odometry(int i);
+
   // The planner's current target of robot i, and a way to set it (tests, scripted scenarios).
   // A held robot stays at its target once there instead of drawing a new one (until it collides).
   Pose2 target(int i) const { return robots_[static_cast<std::size_t>(i)].target; }
   void set_target(int i, const Pose2& target, bool hold = false);
-  // How many times robot i has stopped for a collision so far.
+  // How many times robot i has been re-planned for a collision so far.
   int collision_stops(int i) const { return robots_[static_cast<std::size_t>(i)].collision_stops; }
-  // Total ball contacts (with walls or robots) so far, counted at the start of each contact.
-  int ball_contacts() const;
-  // Teleports the ball (tests).
+  // Contacts begun by robot i with anything (walls, robots, the ball), and by the ball.
+  int robot_contacts(int i) const { return robots_[static_cast<std::size_t>(i)].contacts; }
+  // Physics steps so far at whose end robot i was touching something.
+  long long robot_touching_steps(int i) const { return robots_[static_cast<std::size_t>(i)].touching_steps; }
+  int ball_contacts() const { return ball_contacts_; }
+  // Kicks made so far (behaviour play).
+  int kicks() const { return kicks_; }
+  // Teleports the ball / sets a robot's velocity (tests).
   void set_ball(Vec2 position, Vec2 velocity);
+  void set_robot_velocity(int i, Vec2 velocity_in_field);
 
  private:
+  enum class Mode { roam, chase };
   struct Robot {
     Pose2 target;
-    Vec2 velocity;        // commanded, field frame
-    double omega = 0.0;   // commanded
+    Mode mode = Mode::roam;
+    Vec2 kick_target;
+    Vec2 velocity;        // commanded this step, field frame
+    double omega = 0.0;   // commanded this step
     double leg_time = 0.0;
     int collision_stops = 0;
+    int contacts = 0;
+    long long touching_steps = 0;
+    bool touching = false;  // at the end of the last step
     bool hold = false;
-    Rng rng;
+    Pose2 wheel_pose;     // dead reckoning of the commanded motion
+    Pose2 wheel_taken;    // wheel_pose at the previous take_wheel_odometry
+    Rng rng{0};
     void* body = nullptr;  // b2Body*
   };
   struct Impl;
+  friend struct Impl;
 
   void plan(Robot& r, double dt);
-  void new_random_target(Robot& r);
-  void escape(Robot& r, Vec2 away);
+  void new_leg(Robot& r);
+  void chase(Robot& r);
+  void escape(Robot& r, Vec2 away, bool stop_dead);
+  void on_contact(int robot_a, int robot_b_or_minus, Vec2 away_for_a);
   // Where a robot centre may be: the walls less the robot radius and a ball's width.
   Vec2 free_half_extent() const;
+  Vec2 clamp_to_free(Vec2 p) const;
 
   const Scenario& scenario_;
   std::unique_ptr<Impl> impl_;
   std::vector<Robot> robots_;
   Rng ball_rng_;
+  bool dynamic_, play_, physical_ball_;
+  int ball_contacts_ = 0;
+  int kicks_ = 0;
   TimeNs t_ns_ = 0;
   TimeNs step_ns_;
   double step_s_;

@@ -13,6 +13,8 @@ field:                                    # the field and its walls
   width: 6                                # field width along y, m
   wall_margin: 1                          # distance from the field lines out to the walls, m
 robots:                                   # the team and its motion
+  dynamics: kinematic                     # kinematic: follow the planner exactly (thesis); dynamic: bodies with mass driven by forces
+  behaviour: roam                         # roam: random target poses (thesis); play: also chase and kick the ball
   radius: 0.25                            # robot radius, m
   mass: 20                                # robot mass, kg
   max_speed: 2                            # speed limit of the planner, m/s
@@ -25,12 +27,16 @@ robots:                                   # the team and its motion
     heading_tolerance: 0.05               # heading error at which a target counts as reached, rad
     max_leg_time: 15                      # a target not reached in this time is replaced, s
     escape_distance: 1.5                  # length of the leg drawn after a collision, m
+    chase_probability: 0.5                # behaviour play: chance that a new leg goes for the ball
+    kick_speed_min: 2                     # behaviour play: slowest kick, m/s
+    kick_speed_max: 6                     # behaviour play: fastest kick, m/s
   team:                                   # the robots, in order; 1 to 64 of them
     - {name: alpha, start: [-2, 0, 0]}
     - {name: beta, start: [1, 1.5, -1.5707963267948966]}
     - {name: gamma, start: [1, -1.5, 1.5707963267948966]}
 ball:                                     # the ball
-  model: random_walk                      # ball motion model
+  model: random_walk                      # random_walk (thesis) or physical (rolling resistance, kicks)
+  rolling_deceleration: 0.5               # physical ball: deceleration by rolling resistance, m/s^2
   radius: 0.11                            # ball radius, m
   mass: 0.45                              # ball mass, kg
   acceleration_variance: 0.16             # variance of each velocity increment per second of period, (m/s)^2/s
@@ -40,6 +46,7 @@ ball:                                     # the ball
   start_velocity: [0, 0]                  # initial velocity [vx, vy], m/s
 sensors:                                  # each robot's sensors
   odometry:                               # odometry: displacement since the previous period
+    source: truth                         # truth: the true displacement (thesis); wheels: the commanded wheel motion, which slips
     variance_per_metre: 0.02              # noise variance of dx and dy per metre of true displacement, m^2/m
     variance_per_radian: 0.02             # noise variance of dtheta per radian of true rotation, rad^2/rad
   compass:                                # compass: absolute heading

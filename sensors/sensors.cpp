@@ -50,21 +50,22 @@ Vec2 RobotSensors::noisy(Vec2 rel) {
   return rel + n_along * along + n_across * across;
 }
 
-void RobotSensors::read(TimeNs t, const std::vector<BodyState>& robots, const BodyState& ball, SensorFrame& frame,
-                        SensorTruth& truth) {
+void RobotSensors::read(TimeNs t, const std::vector<BodyState>& robots, const BodyState& ball,
+                        const Pose2& wheel_displacement, SensorFrame& frame, SensorTruth& truth) {
   const Pose2 pose = robots[static_cast<std::size_t>(self_)].pose;
   frame.t = t;
   frame.robot = self_;
 
   // Odometry: the displacement since the previous period in the previous robot frame, with
   // variance 0.02 x the true distance on each axis (and per radian on the heading).
-  const Pose2 delta = has_previous_ ? between(previous_pose_, pose) : Pose2{};
+  const Pose2 true_delta = has_previous_ ? between(previous_pose_, pose) : Pose2{};
   previous_pose_ = pose;
   has_previous_ = true;
   const OdometryParams& op = scenario_.sensors.odometry;
+  const Pose2 delta = op.source == "wheels" ? wheel_displacement : true_delta;
   const double sd_xy = std::sqrt(op.variance_per_metre * norm(delta.p));
   const double sd_theta = std::sqrt(op.variance_per_radian * std::abs(delta.theta));
-  truth.odometry = delta;
+  truth.odometry = true_delta;
   frame.odometry = {{delta.p.x + odometry_rng_.normal(0.0, sd_xy), delta.p.y + odometry_rng_.normal(0.0, sd_xy)},
                     delta.theta + odometry_rng_.normal(0.0, sd_theta)};
 

@@ -39,10 +39,16 @@ class RobotSensors {
  public:
   RobotSensors(const Scenario& scenario, RobotId self);
 
-  // Reads all sensors at time t from the true state of every robot and the ball. Reuses the
-  // frame's and the truth's storage.
+  // Reads all sensors at time t from the true state of every robot and the ball. Odometry measures
+  // the true displacement since the previous read (sensors.odometry.source = truth) or, with
+  // source = wheels, `wheel_displacement`: the motion the wheels were driven through, which slips.
+  // Reuses the frame's and the truth's storage.
+  void read(TimeNs t, const std::vector<BodyState>& robots, const BodyState& ball, const Pose2& wheel_displacement,
+            SensorFrame& frame, SensorTruth& truth);
   void read(TimeNs t, const std::vector<BodyState>& robots, const BodyState& ball, SensorFrame& frame,
-            SensorTruth& truth);
+            SensorTruth& truth) {
+    read(t, robots, ball, Pose2{}, frame, truth);
+  }
 
  private:
   bool visible(Vec2 target, int skip_robot, bool skip_ball, const std::vector<BodyState>& robots, const BodyState& ball) const;

@@ -152,7 +152,7 @@ RunResult run_scenario(const Scenario& scenario, const RunConfig& config) {
     // Period tick at t = k * period: the world has been stepped up to t.
     const TimeNs t_ns = k * period_ns;
     const double t = to_seconds(t_ns);
-    if (k > 0) world.apply_ball_random_walk(period_s);
+    if (k > 0) world.tick_period(period_s);
     for (int i = 0; i < n; ++i) robots[static_cast<std::size_t>(i)] = world.robot(i);
     const BodyState ball = world.ball();
     for (int i = 0; i < n; ++i) rec.truth(t, scenario.robots.team[static_cast<std::size_t>(i)].name, robots[static_cast<std::size_t>(i)]);
@@ -160,7 +160,7 @@ RunResult run_scenario(const Scenario& scenario, const RunConfig& config) {
 
     // Each robot senses, and broadcasts what it knows, stamped with the sensor time.
     for (int i = 0; i < n; ++i) {
-      sensors[static_cast<std::size_t>(i)].read(t_ns, robots, ball, frame, truth);
+      sensors[static_cast<std::size_t>(i)].read(t_ns, robots, ball, world.take_wheel_odometry(i), frame, truth);
       rec.sensors(t, frame, truth);
       network.send(i, t_ns, deliveries);
       for (const Delivery& d : deliveries) rec.message(t_ns, i, d);

@@ -11,7 +11,7 @@ namespace {
 void advance_period(World& w, const Scenario& s) {
   const long long steps = seconds_to_ns(s.period) / seconds_to_ns(s.physics_step);
   for (long long i = 0; i < steps; ++i) w.step();
-  w.apply_ball_random_walk(s.period);
+  w.tick_period(s.period);
 }
 
 TEST(World, TenMinutesStayInsideWallsAndWithinLimits) {

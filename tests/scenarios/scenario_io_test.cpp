@@ -186,3 +186,24 @@ TEST(ScenarioIo, BadOverrides) {
 
 }  // namespace
 }  // namespace wmsim
+
+namespace wmsim {
+namespace {
+
+TEST(ScenarioIo, EveryShippedScenarioLoads) {
+  int n = 0;
+  for (const auto& e : std::filesystem::directory_iterator(WMSIM_SOURCE_DIR "/scenarios")) {
+    if (e.path().extension() != ".yaml") continue;
+    ++n;
+    EXPECT_NO_THROW(load_scenario_file(e.path().string())) << e.path();
+  }
+  EXPECT_GE(n, 5);
+  const Scenario all = load_scenario_file(WMSIM_SOURCE_DIR "/scenarios/realism-all.yaml");
+  EXPECT_EQ(all.ball.model, "physical");
+  EXPECT_EQ(all.robots.dynamics, "dynamic");
+  EXPECT_EQ(all.robots.behaviour, "play");
+  EXPECT_EQ(all.sensors.odometry.source, "wheels");
+}
+
+}  // namespace
+}  // namespace wmsim

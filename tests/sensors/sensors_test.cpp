@@ -219,3 +219,33 @@ TEST(Sensors, StreamsArePerRobotAndDeterministic) {
 
 }  // namespace
 }  // namespace wmsim
+
+namespace wmsim {
+namespace {
+
+TEST(Sensors, WheelOdometryMeasuresTheWheelsNotTheTruth) {
+  Scenario s;
+  s.sensors.odometry.source = "wheels";
+  s.sensors.odometry.variance_per_metre = 0.0;
+  s.sensors.odometry.variance_per_radian = 0.0;
+  std::vector<BodyState> robots(3);
+  robots[1].pose.p = {2, 2};
+  robots[2].pose.p = {-2, 2};
+  BodyState ball;
+  ball.pose.p = {1, -1};
+  RobotSensors sensors(s, 0);
+  SensorFrame f;
+  SensorTruth t;
+  sensors.read(0, robots, ball, Pose2{}, f, t);
+  robots[0].pose.p = {0.05, 0.0};  // pushed 5 cm while the wheels stood still
+  sensors.read(1, robots, ball, Pose2{}, f, t);
+  EXPECT_EQ(f.odometry, (Pose2{}));
+  EXPECT_NEAR(t.odometry.p.x, 0.05, 1e-12);  // the true_* columns keep the truth
+  s.sensors.odometry.source = "truth";
+  robots[0].pose.p = {0.10, 0.0};
+  sensors.read(2, robots, ball, Pose2{{0.3, 0.0}, 0.0}, f, t);
+  EXPECT_NEAR(f.odometry.p.x, 0.05, 1e-12);
+}
+
+}  // namespace
+}  // namespace wmsim
