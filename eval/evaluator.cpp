@@ -1,0 +1,92 @@
+#include "eval/evaluator.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <stdexcept>
+
+#include "eval/metrics.hpp"
+
+namespace wmsim {
+
+Evaluator::Evaluator(EvaluatorOptions options)
+    : options_(std::move(options)),
+      inertia_per_mass_m2_(inertia_per_mass(options_.params, options_.robot_radius)) {
+  if (options_.robot_names.empty()) throw std::invalid_argument("Evaluator needs the robots' names");
+  if (!(inertia_per_mass_m2_ >= 0.0) || !std::isfinite(inertia_per_mass_m2_)) {
+    throw std::invalid_argument("Evaluator: inertia_ratio and robot_radius must be finite and non-negative");
+  }
+  const std::size_t n = options_.robot_names.size();
+  const std::size_t ticks = options_.expected_ticks;
+  // Per tick: n self, n (n - 1) teammate and n ball samples of each quantity.
+  for (auto q : {Quantity::kPose, Quantity::kTwist}) {
+    samples_.of(TargetKind::kSelf, q).reserve(ticks * n);
+    samples_.of(TargetKind::kTeammate, q).reserve(ticks * n * (n - 1));
+  }
+  for (auto q : {Quantity::kPosition, Quantity::kVelocity}) samples_.of(TargetKind::kBall, q).reserve(ticks * n);
+  if (!options_.errors_csv_path.empty()) {
+    errors_csv_ = std::make_unique<CsvWriter>(options_.errors_csv_path,
+                                              std::vector<std::string>{"t", "observer", "target", "quantity", "error"});
+  }
+}
+
+const std::string& Evaluator::name_of(RobotId id) const {
+  if (id < 0 || static_cast<std::size_t>(id) >= options_.robot_names.size()) {
+    throw std::out_of_range("Evaluator: robot id " + std::to_string(id) + " is not in the team");
+  }
+  return options_.robot_names[static_cast<std::size_t>(id)];
+}
+
+void Evaluator::record(TimeNs t, RobotId observer, std::string_view target, TargetKind kind, Quantity q,
+                       double error) {
+  samples_.of(kind, q).push_back(static_cast<float>(error));
+  if (errors_csv_) {
+    errors_csv_->cell(to_seconds(t)).cell(name_of(observer)).cell(target).cell(quantity_name(q)).cell(error);
+    errors_csv_->end_row();
+  }
+}
+
+void Evaluator::check(TimeNs t, RobotId observer, std::string_view target, Quantity q, double error) const {
+  if (finished_) throw std::logic_error("Evaluator: score after finish()");
+  if (!std::isfinite(error)) {
+    throw std::logic_error("non-finite " + std::string(quantity_name(q)) + " error at t = " +
+                           format_number(to_seconds(t)) + " s: observer " + name_of(observer) + ", target " +
+                           std::string(target) + " (a NaN or infinite estimate)");
+  }
+}
+
+void Evaluator::score_robot(TimeNs t, RobotId observer, RobotId target, const Pose2& est, Vec2 v_est_in_field,
+                            double omega_est, const Pose2& truth, Vec2 v_true_in_field, double omega_true) {
+  name_of(observer);  // validates the id
+  const bool self = observer == target;
+  const std::string_view target_name = self ? std::string_view("self") : std::string_view(name_of(target));
+  const TargetKind kind = self ? TargetKind::kSelf : TargetKind::kTeammate;
+  const double pose = pose_distance(est, truth, inertia_per_mass_m2_);
+  const double twist = twist_distance(v_est_in_field, omega_est, v_true_in_field, omega_true, inertia_per_mass_m2_);
+  // Both are checked before either is kept.
+  check(t, observer, target_name, Quantity::kPose, pose);
+  check(t, observer, target_name, Quantity::kTwist, twist);
+  record(t, observer, target_name, kind, Quantity::kPose, pose);
+  record(t, observer, target_name, kind, Quantity::kTwist, twist);
+}
+
+void Evaluator::score_ball(TimeNs t, RobotId observer, Vec2 p_est, Vec2 v_est, Vec2 p_true, Vec2 v_true) {
+  name_of(observer);  // validates the id
+  const double position = position_distance(p_est, p_true), velocity = velocity_distance(v_est, v_true);
+  check(t, observer, "ball", Quantity::kPosition, position);
+  check(t, observer, "ball", Quantity::kVelocity, velocity);
+  record(t, observer, "ball", TargetKind::kBall, Quantity::kPosition, position);
+  record(t, observer, "ball", TargetKind::kBall, Quantity::kVelocity, velocity);
+}
+
+void Evaluator::finish(const std::string& run_dir, std::string_view variant, std::string_view network) {
+  if (finished_) throw std::logic_error("Evaluator: finish() called twice");
+  finished_ = true;
+  std::filesystem::create_directories(run_dir);
+  const std::filesystem::path dir(run_dir);
+  if (errors_csv_) errors_csv_->commit();
+  write_error_samples((dir / "errors.bin").string(), samples_);
+  // Last: the marker of a finished run.
+  write_summary_csv((dir / "summary.csv").string(), summary_rows(variant, network, samples_));
+}
+
+}  // namespace wmsim

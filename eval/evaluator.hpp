@@ -1,0 +1,66 @@
+#pragma once
+// The evaluator of one run (SPEC §6): scores every world model's reported estimates against
+// ground truth every reporting period and writes the run's error files.
+//
+// Files, in the order finish() writes them (each complete before the next, each renamed into
+// place when whole): errors.csv (only when asked for; rows are written during the run), errors.bin
+// (every sample, see eval/samples.hpp), summary.csv LAST: its presence marks the run finished.
+//
+// Non-finite errors: an estimate (or truth) with NaN or infinite components cannot be scored and
+// would poison the statistics, so score_* throws std::logic_error naming the time, observer,
+// target and quantity. That is an internal error: the run fails (exit status 1) and, since
+// summary.csv is never written, a sweep sees the run as unfinished.
+
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/csv.hpp"
+#include "core/geometry.hpp"
+#include "core/messages.hpp"
+#include "core/params.hpp"
+#include "core/time.hpp"
+#include "eval/samples.hpp"
+
+namespace wmsim {
+
+struct EvaluatorOptions {
+  std::vector<std::string> robot_names;  ///< the team, indexed by RobotId; names appear in errors.csv
+  double robot_radius = 0.25;            ///< m: I/M = inertia_ratio * radius^2 (SPEC §6)
+  EvaluationParams params;
+  std::string errors_csv_path;           ///< where to write errors.csv; empty: not written
+  std::size_t expected_ticks = 0;        ///< reporting ticks of the run, to reserve sample storage
+};
+
+class Evaluator {
+ public:
+  explicit Evaluator(EvaluatorOptions options);
+
+  // Own pose and twist when target == observer ("self"), else a teammate's. Linear velocities
+  // are in the field frame.
+  void score_robot(TimeNs t, RobotId observer, RobotId target, const Pose2& est, Vec2 v_est_in_field,
+                   double omega_est, const Pose2& truth, Vec2 v_true_in_field, double omega_true);
+  // The observer's ball estimate: position and velocity in the field frame.
+  void score_ball(TimeNs t, RobotId observer, Vec2 p_est, Vec2 v_est, Vec2 p_true, Vec2 v_true);
+
+  // Writes errors.csv (if asked for), errors.bin, then summary.csv into run_dir (created if
+  // needed). Call once, after the last score.
+  void finish(const std::string& run_dir, std::string_view variant, std::string_view network);
+
+  const ErrorSamples& samples() const { return samples_; }
+  double inertia_per_mass_m2() const { return inertia_per_mass_m2_; }
+
+ private:
+  void check(TimeNs t, RobotId observer, std::string_view target, Quantity q, double error) const;
+  void record(TimeNs t, RobotId observer, std::string_view target, TargetKind kind, Quantity q, double error);
+  const std::string& name_of(RobotId id) const;
+
+  EvaluatorOptions options_;
+  double inertia_per_mass_m2_;
+  ErrorSamples samples_;
+  std::unique_ptr<CsvWriter> errors_csv_;
+  bool finished_ = false;
+};
+
+}  // namespace wmsim

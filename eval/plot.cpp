@@ -1,0 +1,335 @@
+#include "eval/plot.hpp"
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include "core/errors.hpp"
+#include "eval/sweep.hpp"
+
+extern char** environ;
+
+namespace wmsim {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr const char* kSeriesColour[2] = {"#4C72B0", "#DD8452"};
+constexpr double kBoxOffset = 0.18, kBoxWidth = 0.3;
+
+// A private temporary folder, removed with everything in it.
+class TempDir {
+ public:
+  TempDir() {
+    std::string tmpl = (fs::temp_directory_path() / "wmsim-plot-XXXXXX").string();
+    if (!::mkdtemp(tmpl.data())) throw std::runtime_error(std::string("cannot create a temporary folder: ") + std::strerror(errno));
+    path_ = tmpl;
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  const fs::path& path() const { return path_; }
+
+ private:
+  fs::path path_;
+};
+
+// gnuplot string literals.
+std::string single_quoted(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) {
+    out += c;
+    if (c == '\'') out += '\'';
+  }
+  return out + "'";
+}
+std::string double_quoted(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '\n') {
+      out += "\\n";
+      continue;
+    }
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
+}
+
+std::string num(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.9g", x);
+  return buf;
+}
+
+std::string outlier_label(const BoxStats& b) {
+  const std::size_t out = b.outliers_above + b.outliers_below;
+  if (out == 0 || b.summary.n == 0) return "";
+  const double pct = 100.0 * static_cast<double>(out) / static_cast<double>(b.summary.n);
+  char buf[32];
+  if (pct < 0.1) {
+    std::snprintf(buf, sizeof buf, "<0.1%%");
+  } else {
+    std::snprintf(buf, sizeof buf, "%.1f%%", pct);
+  }
+  return buf;
+}
+
+std::string panel_title(const Statistic& s) {
+  return std::string(target_kind_name(s.kind)) + " " + std::string(quantity_name(s.quantity));
+}
+
+std::string panel_ylabel(const Statistic& s) {
+  switch (s.quantity) {
+    case Quantity::kPose: return "pose error (m-equiv.)";
+    case Quantity::kTwist: return "twist error (m/s-equiv.)";
+    case Quantity::kPosition: return "position error (m)";
+    case Quantity::kVelocity: return "velocity error (m/s)";
+  }
+  return "error";
+}
+
+std::string read_tail(const fs::path& p, std::size_t max) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  std::string s = ss.str();
+  if (s.size() > max) s = "..." + s.substr(s.size() - max);
+  while (!s.empty() && (s.back() == '\n' || s.back() == '\r')) s.pop_back();
+  return s;
+}
+
+// Runs `program script` with output to log; returns the wait status.
+int spawn_and_wait(const std::string& program, const fs::path& script, const fs::path& log) {
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&actions, 1, 2);
+  std::string script_s = script.string();
+  std::string prog = program;
+  char* argv[] = {prog.data(), script_s.data(), nullptr};
+  pid_t pid = -1;
+  const int rc = ::posix_spawnp(&pid, program.c_str(), &actions, nullptr, argv, environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (rc != 0) throw std::runtime_error("cannot run " + program + ": " + std::strerror(rc));
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) throw std::runtime_error("waiting for " + program + ": " + std::strerror(errno));
+  }
+  return status;
+}
+
+}  // namespace
+
+std::string compare_figure_name(const std::string& a, const std::string& b, const std::string& network) {
+  return "compare-" + a + "-" + b + "-" + (network.empty() ? std::string("all") : network) + ".png";
+}
+
+void write_compare_figure(const CompareFigure& fig, const std::string& png_path, const PlotOptions& options) {
+  const std::size_t ngroups = fig.groups.size();
+  if (ngroups == 0) throw std::invalid_argument("write_compare_figure: no groups");
+  for (const auto& panel : fig.boxes) {
+    if (panel.size() != ngroups) throw std::invalid_argument("write_compare_figure: boxes do not match the groups");
+  }
+  TempDir tmp;
+  const fs::path script_path = tmp.path() / "figure.gp";
+  const fs::path log_path = tmp.path() / "gnuplot.log";
+  const std::string partial = png_path + ".partial";
+
+  // Data: one file per (panel, series), one row per group with data. Columns: x q1 whisker_lo
+  // whisker_hi q3 median mean label_y label.
+  std::array<std::array<bool, 2>, kNumStatistics> has_rows{};
+  std::array<double, kNumStatistics> ymax{};
+  const auto data_file = [&](std::size_t p, std::size_t s) {
+    return tmp.path() / ("boxes-" + std::to_string(p) + "-" + std::to_string(s) + ".dat");
+  };
+  for (std::size_t p = 0; p < kNumStatistics; ++p) {
+    for (std::size_t s = 0; s < 2; ++s) {
+      std::ostringstream data;
+      data << "# " << panel_title(kStatistics[p]) << " " << fig.series[s] << "\n";
+      for (std::size_t g = 0; g < ngroups; ++g) {
+        const BoxStats& b = fig.boxes[p][g][s];
+        if (b.summary.n == 0) continue;
+        has_rows[p][s] = true;
+        ymax[p] = std::max(ymax[p], b.whisker_hi);
+        const double x = static_cast<double>(g + 1) + (s == 0 ? -kBoxOffset : kBoxOffset);
+        data << num(x) << ' ' << num(b.summary.q1) << ' ' << num(b.whisker_lo) << ' ' << num(b.whisker_hi) << ' '
+             << num(b.summary.q3) << ' ' << num(b.summary.median) << ' ' << num(b.summary.mean) << ' '
+             << num(b.whisker_hi) << " \"" << outlier_label(b) << "\"\n";
+      }
+      std::ofstream out(data_file(p, s));
+      out << data.str();
+      if (!out) throw std::runtime_error("cannot write " + data_file(p, s).string());
+    }
+  }
+
+  std::ostringstream gp;
+  gp << "set terminal pngcairo size " << options.width_px << "," << options.height_px
+     << " font \"DejaVu Sans,11\" noenhanced\n";
+  gp << "set output " << single_quoted(partial) << "\n";
+  gp << "set encoding utf8\n";
+  gp << "set style fill solid 0.65 border rgb \"#333333\"\n";
+  gp << "set boxwidth " << num(kBoxWidth) << " absolute\n";
+  gp << "set grid ytics lc rgb \"#dddddd\" lw 1\n";
+  gp << "set border 3 lc rgb \"#555555\"\n";
+  gp << "set tics nomirror\n";
+  gp << "set xrange [0.45:" << num(static_cast<double>(ngroups) + 0.55) << "]\n";
+  gp << "set xtics scale 0 (";
+  for (std::size_t g = 0; g < ngroups; ++g) gp << (g ? ", " : "") << double_quoted(fig.groups[g]) << " " << g + 1;
+  gp << ")\n";
+  // The reading guide goes at the bottom, in small print, drawn with the first panel.
+  gp << "set label 100 "
+     << double_quoted("boxes: quartiles (type 7); bar: median; cross: mean; whiskers: the most extreme samples within "
+                      "1.5 IQR of the box; samples beyond are not drawn, their share is printed above the whisker")
+     << " at screen 0.5,0.018 center font \",9\" tc rgb \"#444444\"\n";
+  gp << "set multiplot layout 2,3 columnsfirst title " << double_quoted(fig.title)
+     << " font \",14\" margins 0.07,0.98,0.09,0.85 spacing 0.075,0.12\n";
+  // columnsfirst: panel order self pose, self twist, teammate pose, ... fills column by column,
+  // which matches kStatistics (pose-like on top, twist-like below).
+  for (std::size_t p = 0; p < kNumStatistics; ++p) {
+    // Boxes of very different sizes (the thesis's O against P) would squash the smaller ones on a
+    // linear axis: then the axis is logarithmic, from just below the lowest box.
+    double med_lo = std::numeric_limits<double>::infinity(), med_hi = 0.0, bottom = med_lo;
+    for (const auto& group : fig.boxes[p]) {
+      for (const BoxStats& b : group) {
+        if (b.summary.n == 0) continue;
+        med_lo = std::min(med_lo, b.summary.median);
+        med_hi = std::max(med_hi, b.summary.median);
+        bottom = std::min(bottom, std::max(b.whisker_lo, 0.1 * b.summary.q1));
+      }
+    }
+    const bool log_y = options.log_ratio > 0.0 && med_lo > 0.0 && bottom > 0.0 && med_hi > options.log_ratio * med_lo;
+    gp << "set title " << double_quoted(panel_title(kStatistics[p])) << " font \",12\"\n";
+    gp << "set ylabel " << double_quoted(panel_ylabel(kStatistics[p]) + (log_y ? ", log scale" : "")) << "\n";
+    if (log_y) {
+      gp << "set logscale y\nset yrange [" << num(0.8 * bottom) << ":" << num(1.4 * ymax[p]) << "]\n";
+    } else {
+      gp << "unset logscale y\nset yrange [0:" << num(ymax[p] > 0.0 ? ymax[p] * 1.15 : 1.0) << "]\n";
+    }
+    if (p == 0) {
+      gp << "set key at screen 0.5,0.925 center center horizontal maxrows 1 samplen 2.5 width 2\n";
+    } else {
+      gp << "unset key\n";
+      gp << "unset label\n";
+    }
+    std::vector<std::string> clauses;
+    bool any = false;
+    for (std::size_t s = 0; s < 2; ++s) {
+      if (!has_rows[p][s]) continue;
+      any = true;
+      const std::string src = single_quoted(data_file(p, s).string());
+      clauses.push_back(src + " using 1:2:3:4:5 with candlesticks whiskerbars 0.5 lw 1.5 lc rgb \"" +
+                        kSeriesColour[s] + "\" title " + double_quoted(fig.series[s]));
+      clauses.push_back(src + " using 1:6:6:6:6 with candlesticks lw 2.5 lc rgb \"#111111\" notitle");
+    }
+    for (std::size_t s = 0; s < 2; ++s) {
+      if (!has_rows[p][s]) continue;
+      const std::string src = single_quoted(data_file(p, s).string());
+      clauses.push_back(src + " using 1:7 with points pt 2 ps 1.3 lw 1.5 lc rgb \"#111111\" " +
+                        (s == 0 ? "title \"mean\"" : "notitle"));
+      clauses.push_back(src + " using 1:8:9 with labels offset 0,0.7 font \",9\" tc rgb \"#666666\" notitle");
+    }
+    for (std::size_t g = 0; g < ngroups; ++g) {
+      for (std::size_t s = 0; s < 2; ++s) {
+        if (fig.boxes[p][g][s].summary.n != 0) continue;
+        const double x = static_cast<double>(g + 1) + (s == 0 ? -kBoxOffset : kBoxOffset);
+        gp << "set label \"no data\" at " << num(x) << ", graph 0.05 center font \",9\" tc rgb \"#999999\"\n";
+      }
+    }
+    if (!any) {
+      gp << "plot 1/0 notitle\n";
+    } else {
+      gp << "plot ";
+      for (std::size_t c = 0; c < clauses.size(); ++c) gp << (c ? ", \\\n     " : "") << clauses[c];
+      gp << "\n";
+    }
+  }
+  gp << "unset multiplot\nset output\n";
+  {
+    std::ofstream out(script_path);
+    out << gp.str();
+    if (!out) throw std::runtime_error("cannot write " + script_path.string());
+  }
+
+  const fs::path parent = fs::path(png_path).parent_path();
+  if (!parent.empty()) fs::create_directories(parent);
+  std::remove(partial.c_str());
+  const int status = spawn_and_wait(options.gnuplot, script_path, log_path);
+  const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+  std::error_code ec;
+  if (!ok || !fs::is_regular_file(partial) || fs::file_size(partial, ec) == 0) {
+    std::remove(partial.c_str());
+    std::string why = WIFEXITED(status) ? "exit status " + std::to_string(WEXITSTATUS(status))
+                                        : "killed by signal " + std::to_string(WTERMSIG(status));
+    if (WIFEXITED(status) && WEXITSTATUS(status) == 127) why += " (program not found?)";
+    if (ok) why = "no image written";
+    throw std::runtime_error(options.gnuplot + " failed drawing " + png_path + " (" + why + "): " +
+                             read_tail(log_path, 2000));
+  }
+  if (std::rename(partial.c_str(), png_path.c_str()) != 0) {
+    throw std::runtime_error("cannot rename " + partial + ": " + std::strerror(errno));
+  }
+}
+
+std::string compare_variants(const std::string& dir, const std::string& a, const std::string& b,
+                             const CompareOptions& options) {
+  const SweepIndex index = scan_sweep(dir);
+  const bool all = options.network.empty() || options.network == "all";
+  std::vector<std::string> groups;
+  for (const auto& v : {a, b}) {
+    if (std::none_of(index.runs.begin(), index.runs.end(), [&](const SweepJob& r) { return r.variant == v; })) {
+      throw InputError(dir + ": no finished runs of variant '" + v + "' under " + (fs::path(dir) / "runs").string());
+    }
+  }
+  if (all) {
+    for (const auto& n : index.networks()) {
+      if (index.has(a, n) && index.has(b, n)) groups.push_back(n);
+    }
+    if (groups.empty()) throw InputError(dir + ": variants " + a + " and " + b + " share no network with finished runs");
+  } else {
+    for (const auto& v : {a, b}) {
+      if (!index.has(v, options.network)) {
+        throw InputError(dir + ": no finished runs of variant '" + v + "' on network '" + options.network + "'");
+      }
+    }
+    groups.push_back(options.network);
+  }
+
+  CompareFigure fig;
+  fig.series = {a, b};
+  fig.groups = groups;
+  std::string nets;
+  for (std::size_t g = 0; g < groups.size(); ++g) nets += (g ? ", " : "") + groups[g];
+  fig.title = a + " vs " + b + " (" + (groups.size() == 1 ? nets + " network" : "networks " + nets) + ")";
+  for (auto& panel : fig.boxes) panel.resize(groups.size());
+  for (std::size_t g = 0; g < groups.size(); ++g) {
+    for (std::size_t s = 0; s < 2; ++s) {
+      const ErrorSamples pooled = pooled_samples(index, fig.series[s], groups[g]);
+      for (std::size_t p = 0; p < kNumStatistics; ++p) {
+        fig.boxes[p][g][s] = box_stats(std::span<const float>(pooled.series[p]));
+      }
+    }
+  }
+  const std::string png = (fs::path(dir) / "figures" / compare_figure_name(a, b, all ? "all" : options.network)).string();
+  write_compare_figure(fig, png, options.plot);
+  return png;
+}
+
+}  // namespace wmsim

@@ -1,0 +1,60 @@
+#pragma once
+// Box-plot figures (`wmsim compare DIR A B [--network NET]`): variant A against variant B, like
+// the thesis figures IV.2.1 to IV.3.13, from the pooled samples of a sweep.
+//
+// One PNG per comparison, DIR/figures/compare-A-B-NET.png, a 2 x 3 grid of panels: the columns
+// are self, teammate and ball; the top row pose / position errors, the bottom row twist / velocity
+// errors. In each panel the boxes of A and B stand side by side, one pair per network (NET is the
+// network, or "all" for every network both variants ran). Boxes span the quartiles (type-7), the
+// bar is the median, the cross the mean, whiskers reach the most extreme samples within 1.5 IQR
+// of the box; samples beyond are not drawn, their share is printed above the whisker, and the y
+// axis is clipped to the whiskers so the boxes stay readable (a mean beyond them is not drawn).
+// A panel whose medians differ more than PlotOptions::log_ratio times gets a log axis.
+//
+// Drawn by gnuplot (pngcairo terminal): the data and the script go to a temporary folder, the
+// program is spawned and its exit status checked; the PNG is written under a temporary name and
+// renamed when whole.
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "eval/samples.hpp"
+#include "eval/statistics.hpp"
+
+namespace wmsim {
+
+struct PlotOptions {
+  std::string gnuplot = "gnuplot";  ///< the gnuplot program (looked up in PATH)
+  int width_px = 1500;              ///< PNG size, pixels
+  int height_px = 950;
+  double log_ratio = 8.0;           ///< log y axis in a panel whose largest median exceeds its smallest this
+                                    ///< many times; 0: always linear
+};
+
+struct CompareOptions {
+  std::string network;  ///< good | medium | bad | ...; empty or "all": every network both ran
+  PlotOptions plot;
+};
+
+// One figure: for each statistic (kStatistics order) and each group (network), the boxes of the
+// two series (variants). A box with summary.n == 0 is drawn as "no data".
+struct CompareFigure {
+  std::string title;
+  std::array<std::string, 2> series;
+  std::vector<std::string> groups;
+  std::array<std::vector<std::array<BoxStats, 2>>, kNumStatistics> boxes;  ///< [statistic][group][series]
+};
+
+// Draws fig into png_path; throws std::runtime_error when gnuplot cannot be run or fails.
+void write_compare_figure(const CompareFigure& fig, const std::string& png_path, const PlotOptions& options = {});
+
+// The file name compare writes: "compare-A-B-NET.png" (NET: the network, or "all").
+std::string compare_figure_name(const std::string& a, const std::string& b, const std::string& network);
+
+// `wmsim compare`: reads the sweep in dir, draws A against B, returns the PNG's path. Variants or
+// networks without finished runs, and bad sweep files, are InputErrors.
+std::string compare_variants(const std::string& dir, const std::string& a, const std::string& b,
+                             const CompareOptions& options = {});
+
+}  // namespace wmsim

@@ -1,0 +1,85 @@
+#pragma once
+// `wmsim report DIR`: DIR/report.md with the sweep's summary tables, the figures of the nine
+// comparisons of SPEC §7 and, for each of the thesis's nine findings, the claim, the measured
+// medians and means, and a verdict.
+//
+// Verdict rule. Runs are the independent units (samples within a run are autocorrelated), so a
+// check compares the per-run medians of variant B with those of variant A, paired by seed (one
+// seed gives the same truth and sensor noise to every variant). For the paired differences
+// d_k = median_k(B) - median_k(A) the distribution-free sign-test interval of their median is
+// taken (eval/statistics.hpp, coverage at least `confidence`, exact binomial):
+//   B lower than A:  agrees if the interval lies below 0, differs if above 0;
+//   B higher than A: the mirror image;
+//   B close to A:    agrees if the interval lies within +-similar_tolerance x (median of A's
+//                    per-run medians), differs if it lies wholly outside that band;
+//   gain shrinks:    d_k is the gain of B over A on the judged network minus that on the
+//                    reference network; agrees if the interval lies below 0, differs if above;
+// otherwise (including too few seeds: 5 at least for 90 %) inconclusive. A finding agrees when
+// all its checks agree, differs when any differs, and is inconclusive otherwise; checks whose
+// variants or networks were not run are listed as not run.
+
+#include <string>
+#include <vector>
+
+#include "eval/plot.hpp"
+#include "eval/samples.hpp"
+#include "eval/statistics.hpp"
+#include "eval/sweep.hpp"
+
+namespace wmsim {
+
+enum class Verdict { kAgrees, kDiffers, kInconclusive, kNotRun };
+std::string_view verdict_name(Verdict v);  // agrees | differs | inconclusive | not run
+
+// What a check expects of variant b against variant a.
+enum class Expectation { kLower, kHigher, kSimilar, kGainShrinks };
+
+struct FindingCheck {
+  std::string a, b;             ///< variants: b is judged against a
+  std::string network;          ///< the network judged on
+  Statistic statistic;
+  Expectation expect;
+  std::string reference_network;  ///< kGainShrinks: the network where the gain should be larger
+};
+
+struct Finding {
+  int number = 0;
+  std::string a, b;             ///< the comparison of SPEC §7 (and its figure)
+  std::string figure_network;   ///< "good", or "all" for the findings about every network
+  std::string claim;            ///< in English, from SPEC §7
+  std::vector<FindingCheck> checks;
+};
+
+// The nine findings of SPEC §7, with the checks the report judges them by.
+const std::vector<Finding>& thesis_findings();
+
+struct ReportOptions {
+  PlotOptions plot;
+  bool figures = true;             ///< draw the nine comparisons' figures (needs gnuplot)
+  double confidence = 0.90;        ///< least coverage of the paired sign-test interval
+  double similar_tolerance = 0.10; ///< "close to": the band, as a fraction of A's median
+};
+
+struct CheckResult {
+  FindingCheck check;
+  Summary pooled_a, pooled_b;      ///< pooled over seeds, on check.network
+  std::vector<double> paired;      ///< per-seed differences (see the verdict rule)
+  Interval interval;
+  double tolerance = 0;            ///< kSimilar: the band's half-width
+  Verdict verdict = Verdict::kNotRun;
+};
+
+struct FindingResult {
+  Finding finding;
+  std::vector<CheckResult> checks;
+  Verdict verdict = Verdict::kNotRun;
+};
+
+// Judges every finding on the finished runs of a sweep.
+std::vector<FindingResult> evaluate_findings(const SweepIndex& index, const ReportOptions& options = {});
+
+// Writes DIR/report.md (atomically) and, when options.figures, DIR/figures/compare-*.png;
+// returns the report's path. A missing sweep folder or bad run files are InputErrors.
+std::string write_report(const std::string& dir, const ReportOptions& options = {});
+
+}  // namespace wmsim

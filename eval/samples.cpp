@@ -1,0 +1,272 @@
+#include "eval/samples.hpp"
+
+#include <bit>
+#include <cerrno>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <stdexcept>
+
+#include "core/csv.hpp"
+#include "core/errors.hpp"
+
+namespace wmsim {
+
+namespace {
+
+constexpr char kMagic[8] = {'W', 'M', 'S', 'E', 'R', 'R', 'S', '\0'};
+constexpr std::uint32_t kVersion = 1;
+constexpr std::size_t kHeaderBytes = 16, kSeriesBytes = 16, kTrailerBytes = 8;
+
+const std::vector<std::string> kSummaryColumns = {"variant", "network", "target_kind", "quantity", "n", "min",
+                                                  "q1",      "median",  "q3",          "max",      "mean"};
+
+std::uint64_t fnv1a64_bytes(const unsigned char* p, std::size_t n) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  for (std::size_t i = 0; i < n; ++i) {
+    h ^= p[i];
+    h *= 0x100000001b3ULL;
+  }
+  return h;
+}
+
+void put_u32(std::vector<unsigned char>& out, std::uint32_t x) {
+  for (int i = 0; i < 4; ++i) out.push_back(static_cast<unsigned char>(x >> (8 * i)));
+}
+void put_u64(std::vector<unsigned char>& out, std::uint64_t x) {
+  for (int i = 0; i < 8; ++i) out.push_back(static_cast<unsigned char>(x >> (8 * i)));
+}
+std::uint32_t get_u32(const unsigned char* p) {
+  std::uint32_t x = 0;
+  for (int i = 0; i < 4; ++i) x |= static_cast<std::uint32_t>(p[i]) << (8 * i);
+  return x;
+}
+std::uint64_t get_u64(const unsigned char* p) {
+  std::uint64_t x = 0;
+  for (int i = 0; i < 8; ++i) x |= static_cast<std::uint64_t>(p[i]) << (8 * i);
+  return x;
+}
+
+bool parse_kind(std::string_view s, TargetKind& k) {
+  for (auto c : {TargetKind::kSelf, TargetKind::kTeammate, TargetKind::kBall}) {
+    if (target_kind_name(c) == s) { k = c; return true; }
+  }
+  return false;
+}
+bool parse_quantity(std::string_view s, Quantity& q) {
+  for (auto c : {Quantity::kPose, Quantity::kTwist, Quantity::kPosition, Quantity::kVelocity}) {
+    if (quantity_name(c) == s) { q = c; return true; }
+  }
+  return false;
+}
+
+}  // namespace
+
+std::string_view target_kind_name(TargetKind k) {
+  switch (k) {
+    case TargetKind::kSelf: return "self";
+    case TargetKind::kTeammate: return "teammate";
+    case TargetKind::kBall: return "ball";
+  }
+  return "?";
+}
+
+std::string_view quantity_name(Quantity q) {
+  switch (q) {
+    case Quantity::kPose: return "pose";
+    case Quantity::kTwist: return "twist";
+    case Quantity::kPosition: return "position";
+    case Quantity::kVelocity: return "velocity";
+  }
+  return "?";
+}
+
+std::string_view quantity_unit(Quantity q) {
+  switch (q) {
+    case Quantity::kPose: return "m-equiv.";
+    case Quantity::kTwist: return "m/s-equiv.";
+    case Quantity::kPosition: return "m";
+    case Quantity::kVelocity: return "m/s";
+  }
+  return "?";
+}
+
+std::size_t statistic_index(TargetKind k, Quantity q) {
+  for (std::size_t i = 0; i < kNumStatistics; ++i) {
+    if (kStatistics[i].kind == k && kStatistics[i].quantity == q) return i;
+  }
+  throw std::invalid_argument("no statistic " + std::string(target_kind_name(k)) + " " +
+                              std::string(quantity_name(q)));
+}
+
+void ErrorSamples::append(const ErrorSamples& other) {
+  for (std::size_t i = 0; i < kNumStatistics; ++i) {
+    series[i].insert(series[i].end(), other.series[i].begin(), other.series[i].end());
+  }
+}
+
+void write_error_samples(const std::string& path, const ErrorSamples& samples) {
+  std::size_t total = 0;
+  for (const auto& s : samples.series) total += s.size();
+  std::vector<unsigned char> out;
+  out.reserve(kHeaderBytes + kNumStatistics * kSeriesBytes + 4 * total + kTrailerBytes);
+  out.insert(out.end(), std::begin(kMagic), std::end(kMagic));
+  put_u32(out, kVersion);
+  put_u32(out, static_cast<std::uint32_t>(kNumStatistics));
+  for (std::size_t i = 0; i < kNumStatistics; ++i) {
+    out.push_back(static_cast<unsigned char>(kStatistics[i].kind));
+    out.push_back(static_cast<unsigned char>(kStatistics[i].quantity));
+    out.insert(out.end(), 6, 0);
+    put_u64(out, samples.series[i].size());
+  }
+  for (const auto& s : samples.series) {
+    for (float x : s) {
+      if (!std::isfinite(x) || x < 0.0f) throw std::logic_error(path + ": an error sample is negative or not finite");
+      put_u32(out, std::bit_cast<std::uint32_t>(x));
+    }
+  }
+  put_u64(out, fnv1a64_bytes(out.data(), out.size()));
+
+  const std::string tmp = path + ".partial";
+  std::FILE* f = std::fopen(tmp.c_str(), "wb");
+  if (!f) throw std::runtime_error("cannot write " + tmp + ": " + std::strerror(errno));
+  const bool ok = std::fwrite(out.data(), 1, out.size(), f) == out.size();
+  if (std::fclose(f) != 0 || !ok) {
+    std::remove(tmp.c_str());
+    throw std::runtime_error("cannot write " + tmp);
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    throw std::runtime_error("cannot rename " + tmp + ": " + std::strerror(errno));
+  }
+}
+
+ErrorSamples read_error_samples(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot open the file (missing or unreadable)");
+  const std::vector<unsigned char> data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto bad = [&](const std::string& why) { return InputError(path + ": not a valid errors.bin: " + why); };
+
+  if (data.size() < kHeaderBytes) throw bad("truncated header (" + std::to_string(data.size()) + " bytes)");
+  if (std::memcmp(data.data(), kMagic, sizeof kMagic) != 0) throw bad("wrong magic bytes");
+  const std::uint32_t version = get_u32(data.data() + 8);
+  if (version != kVersion) throw bad("format version " + std::to_string(version) + ", expected 1");
+  const std::uint32_t nseries = get_u32(data.data() + 12);
+  if (nseries != kNumStatistics) throw bad(std::to_string(nseries) + " series, expected 6");
+  if (data.size() < kHeaderBytes + nseries * kSeriesBytes) throw bad("truncated series table");
+
+  ErrorSamples out;
+  std::array<std::uint64_t, kNumStatistics> counts{};
+  std::array<std::size_t, kNumStatistics> slot{};
+  std::array<bool, kNumStatistics> seen{};
+  std::uint64_t total = 0;
+  for (std::size_t i = 0; i < nseries; ++i) {
+    const unsigned char* e = data.data() + kHeaderBytes + i * kSeriesBytes;
+    if (e[0] > 2 || e[1] > 3) throw bad("unknown statistic code in series " + std::to_string(i));
+    std::size_t idx;
+    try {
+      idx = statistic_index(static_cast<TargetKind>(e[0]), static_cast<Quantity>(e[1]));
+    } catch (const std::invalid_argument&) {
+      throw bad("unknown statistic in series " + std::to_string(i));
+    }
+    if (seen[idx]) throw bad("statistic listed twice");
+    seen[idx] = true;
+    slot[i] = idx;
+    counts[i] = get_u64(e + 8);
+    if (counts[i] > data.size()) throw bad("sample count larger than the file");
+    total += counts[i];
+  }
+  const std::uint64_t expected = kHeaderBytes + nseries * kSeriesBytes + 4 * total + kTrailerBytes;
+  if (data.size() != expected) {
+    throw bad(data.size() < expected ? "truncated (" + std::to_string(data.size()) + " of " +
+                                           std::to_string(expected) + " bytes)"
+                                     : "trailing bytes after the samples");
+  }
+  const std::size_t body = data.size() - kTrailerBytes;
+  if (fnv1a64_bytes(data.data(), body) != get_u64(data.data() + body)) throw bad("checksum mismatch (corrupt)");
+
+  const unsigned char* p = data.data() + kHeaderBytes + nseries * kSeriesBytes;
+  for (std::size_t i = 0; i < nseries; ++i) {
+    auto& s = out.series[slot[i]];
+    s.resize(counts[i]);
+    for (auto& x : s) {
+      x = std::bit_cast<float>(get_u32(p));
+      p += 4;
+      if (!std::isfinite(x) || x < 0.0f) throw bad("a sample is negative or not finite");
+    }
+  }
+  return out;
+}
+
+std::vector<SummaryRow> summary_rows(std::string_view variant, std::string_view network,
+                                     const ErrorSamples& samples) {
+  std::vector<SummaryRow> rows;
+  for (std::size_t i = 0; i < kNumStatistics; ++i) {
+    rows.push_back({std::string(variant), std::string(network), kStatistics[i].kind, kStatistics[i].quantity,
+                    summarize(std::span<const float>(samples.series[i]))});
+  }
+  return rows;
+}
+
+void write_summary_csv(const std::string& path, const std::vector<SummaryRow>& rows) {
+  CsvWriter w(path, kSummaryColumns);
+  for (const auto& r : rows) {
+    w.cell(r.variant).cell(r.network).cell(target_kind_name(r.kind)).cell(quantity_name(r.quantity));
+    w.cell(static_cast<long long>(r.summary.n));
+    for (double x : {r.summary.min, r.summary.q1, r.summary.median, r.summary.q3, r.summary.max, r.summary.mean}) {
+      if (r.summary.n == 0) {
+        w.empty();
+      } else {
+        w.cell(x);
+      }
+    }
+    w.end_row();
+  }
+  w.commit();
+}
+
+std::vector<SummaryRow> read_summary_csv(const std::string& path) {
+  const CsvTable t = CsvTable::read(path, kSummaryColumns);
+  std::vector<std::size_t> col;
+  for (const auto& c : kSummaryColumns) col.push_back(t.column(c));
+  std::vector<SummaryRow> rows;
+  for (std::size_t r = 0; r < t.rows(); ++r) {
+    // Data rows start on line 2.
+    const std::string where = path + ":" + std::to_string(r + 2) + ": ";
+    SummaryRow row;
+    row.variant = std::string(t.text(r, col[0]));
+    row.network = std::string(t.text(r, col[1]));
+    if (row.variant.empty() || row.network.empty()) throw InputError(where + "empty variant or network");
+    if (!parse_kind(t.text(r, col[2]), row.kind)) {
+      throw InputError(where + "target_kind '" + std::string(t.text(r, col[2])) + "' is not self, teammate or ball");
+    }
+    if (!parse_quantity(t.text(r, col[3]), row.quantity)) {
+      throw InputError(where + "quantity '" + std::string(t.text(r, col[3])) +
+                       "' is not pose, twist, position or velocity");
+    }
+    const double n = t.number(r, col[4]);
+    if (!(n >= 0) || n != std::floor(n) || n > 1e15) {
+      throw InputError(where + "n '" + std::string(t.text(r, col[4])) + "' is not a count");
+    }
+    row.summary.n = static_cast<std::size_t>(n);
+    double* fields[] = {&row.summary.min, &row.summary.q1, &row.summary.median,
+                        &row.summary.q3,  &row.summary.max, &row.summary.mean};
+    for (int i = 0; i < 6; ++i) {
+      *fields[i] = t.number(r, col[5 + i], row.summary.n == 0);
+      if (row.summary.n > 0 && !std::isfinite(*fields[i])) {
+        throw InputError(where + "column '" + kSummaryColumns[5 + i] + "' is not finite");
+      }
+    }
+    const Summary& s = row.summary;
+    if (s.n > 0 && !(s.min <= s.q1 && s.q1 <= s.median && s.median <= s.q3 && s.q3 <= s.max &&
+                     s.min - 1e-6 <= s.mean && s.mean <= s.max + 1e-6)) {
+      throw InputError(where + "statistics out of order (need min <= q1 <= median <= q3 <= max, min <= mean <= max)");
+    }
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
+}  // namespace wmsim

@@ -1,0 +1,90 @@
+#pragma once
+// The six error statistics of SPEC §6 and the two files a run keeps them in:
+//
+// summary.csv: `variant,network,target_kind,quantity,n,min,q1,median,q3,max,mean`, one row per
+//   statistic in the fixed order of kStatistics; numbers as core/csv.hpp writes them; a statistic
+//   without samples has n = 0 and empty cells.
+//
+// errors.bin: every sample, so that runs pool exactly across seeds. Little-endian:
+//   offset 0   8 bytes  magic "WMSERRS\0"
+//          8   u32      format version, 1
+//         12   u32      number of series S (6)
+//         16   S x 16 bytes, one per series in file order:
+//                u8 target_kind (0 self, 1 teammate, 2 ball), u8 quantity (0 pose, 1 twist,
+//                2 position, 3 velocity), 6 zero bytes, u64 sample count
+//              then the samples of each series in header order, IEEE-754 float32, in the order
+//              they were scored (time, then observer, then target)
+//   last       u64      FNV-1a 64 of every byte before it
+//   Samples are finite and non-negative (the writer refuses others, the reader rejects them).
+//   The file is written as errors.bin.partial and renamed when whole.
+
+#include <array>
+#include <cstddef>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "eval/statistics.hpp"
+
+namespace wmsim {
+
+enum class TargetKind : unsigned char { kSelf = 0, kTeammate = 1, kBall = 2 };
+enum class Quantity : unsigned char { kPose = 0, kTwist = 1, kPosition = 2, kVelocity = 3 };
+
+struct Statistic {
+  TargetKind kind;
+  Quantity quantity;
+};
+
+// The rows of every summary, in order (SPEC §6).
+inline constexpr std::size_t kNumStatistics = 6;
+inline constexpr std::array<Statistic, kNumStatistics> kStatistics = {{
+    {TargetKind::kSelf, Quantity::kPose},
+    {TargetKind::kSelf, Quantity::kTwist},
+    {TargetKind::kTeammate, Quantity::kPose},
+    {TargetKind::kTeammate, Quantity::kTwist},
+    {TargetKind::kBall, Quantity::kPosition},
+    {TargetKind::kBall, Quantity::kVelocity},
+}};
+
+std::string_view target_kind_name(TargetKind k);  // self | teammate | ball
+std::string_view quantity_name(Quantity q);       // pose | twist | position | velocity
+// Index of a statistic in kStatistics.
+std::size_t statistic_index(TargetKind k, Quantity q);
+// Axis unit of a statistic's errors: "m", "m/s", "m-equiv." (pose), "m/s-equiv." (twist).
+std::string_view quantity_unit(Quantity q);
+
+// The samples of the six statistics, indexed as kStatistics.
+struct ErrorSamples {
+  std::array<std::vector<float>, kNumStatistics> series;
+
+  std::vector<float>& of(TargetKind k, Quantity q) { return series[statistic_index(k, q)]; }
+  const std::vector<float>& of(TargetKind k, Quantity q) const { return series[statistic_index(k, q)]; }
+  // Appends other's samples after this one's, series by series.
+  void append(const ErrorSamples& other);
+};
+
+// Writes errors.bin atomically; throws std::runtime_error when it cannot.
+void write_error_samples(const std::string& path, const ErrorSamples& samples);
+// Reads and checks errors.bin; a missing, truncated or corrupt file is an InputError naming it.
+ErrorSamples read_error_samples(const std::string& path);
+
+// One row of a summary.csv.
+struct SummaryRow {
+  std::string variant;
+  std::string network;
+  TargetKind kind = TargetKind::kSelf;
+  Quantity quantity = Quantity::kPose;
+  Summary summary;
+};
+
+// The six rows of one (variant, network) in kStatistics order.
+std::vector<SummaryRow> summary_rows(std::string_view variant, std::string_view network,
+                                     const ErrorSamples& samples);
+// Writes rows as summary.csv atomically (written under .partial, renamed when whole).
+void write_summary_csv(const std::string& path, const std::vector<SummaryRow>& rows);
+// Reads and checks a summary.csv (columns, names, numbers, min <= q1 <= median <= q3 <= max);
+// problems are InputErrors naming the file and line.
+std::vector<SummaryRow> read_summary_csv(const std::string& path);
+
+}  // namespace wmsim

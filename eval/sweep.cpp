@@ -1,0 +1,611 @@
+#include "eval/sweep.hpp"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/file.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <charconv>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <map>
+#include <set>
+#include <thread>
+#include <tuple>
+
+#include "core/errors.hpp"
+
+namespace wmsim {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr std::string_view kVariantOrder[] = {"O", "P", "Q", "R", "RB", "S", "SB", "SC", "SD", "T"};
+constexpr std::string_view kNetworkOrder[] = {"good", "medium", "bad"};
+
+bool valid_part(std::string_view s) {
+  if (s.empty()) return false;
+  for (char c : s) {
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_';
+    if (!ok) return false;
+  }
+  return true;
+}
+
+bool job_less(const SweepJob& a, const SweepJob& b) {
+  return canonical_less(a.variant, a.network, a.seed, b.variant, b.network, b.seed);
+}
+
+// ----- signals -----------------------------------------------------------------------------
+
+volatile sig_atomic_t g_stop_signal = 0;
+volatile sig_atomic_t g_signal_count = 0;
+
+extern "C" void on_stop_signal(int sig) {
+  g_stop_signal = sig;
+  g_signal_count = g_signal_count + 1;
+}
+
+class SignalGuard {
+ public:
+  SignalGuard() {
+    g_stop_signal = 0;
+    g_signal_count = 0;
+    struct sigaction sa {};
+    sa.sa_handler = on_stop_signal;
+    sigemptyset(&sa.sa_mask);
+    sa.sa_flags = 0;  // no SA_RESTART: a signal cuts the parent's sleep short
+    sigaction(SIGINT, &sa, &old_int_);
+    sigaction(SIGTERM, &sa, &old_term_);
+  }
+  ~SignalGuard() {
+    sigaction(SIGINT, &old_int_, nullptr);
+    sigaction(SIGTERM, &old_term_, nullptr);
+  }
+  SignalGuard(const SignalGuard&) = delete;
+  SignalGuard& operator=(const SignalGuard&) = delete;
+
+ private:
+  struct sigaction old_int_ {};
+  struct sigaction old_term_ {};
+};
+
+// ----- the worker process ------------------------------------------------------------------
+
+constexpr std::size_t kMaxMessage = 4000;  // below the pipe buffer, so a worker never blocks on it
+
+[[noreturn]] void run_child(const SweepJob& job, const SweepCallback& run_job, int msg_fd) {
+  // The worker stops on the default action of SIGINT and SIGTERM.
+  struct sigaction sa {};
+  sa.sa_handler = SIG_DFL;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+  int status = 1;
+  std::string message;
+  try {
+    const int rc = run_job(job);
+    status = rc < 0 || rc > 255 ? 1 : rc;
+    if (status != 0) message = "the run returned exit status " + std::to_string(rc);
+  } catch (const InputError& e) {
+    status = 2;
+    message = e.what();
+  } catch (const std::exception& e) {
+    status = 1;
+    message = e.what();
+  } catch (...) {
+    status = 1;
+    message = "unknown exception";
+  }
+  if (!message.empty()) {
+    if (message.size() > kMaxMessage) message.resize(kMaxMessage);
+    std::size_t off = 0;
+    while (off < message.size()) {
+      const ssize_t w = ::write(msg_fd, message.data() + off, message.size() - off);
+      if (w <= 0) break;
+      off += static_cast<std::size_t>(w);
+    }
+  }
+  std::fflush(nullptr);
+  ::_exit(status);
+}
+
+struct Running {
+  std::size_t job = 0;
+  pid_t pid = -1;
+  int msg_fd = -1;
+};
+
+std::string read_all(int fd) {
+  std::string s;
+  char buf[1024];
+  for (;;) {
+    const ssize_t r = ::read(fd, buf, sizeof buf);
+    if (r > 0) {
+      s.append(buf, static_cast<std::size_t>(r));
+    } else if (r < 0 && errno == EINTR) {
+      continue;
+    } else {
+      break;
+    }
+  }
+  return s;
+}
+
+std::string describe_status(int status) {
+  if (WIFEXITED(status)) return "exit status " + std::to_string(WEXITSTATUS(status));
+  if (WIFSIGNALED(status)) {
+    const int sig = WTERMSIG(status);
+    const char* name = ::strsignal(sig);
+    return "killed by signal " + std::to_string(sig) + (name ? std::string(" (") + name + ")" : std::string());
+  }
+  return "status " + std::to_string(status);
+}
+
+// ----- progress ----------------------------------------------------------------------------
+
+std::string format_duration(double s) {
+  if (!std::isfinite(s) || s < 0) return "--";
+  const long long t = std::llround(s);
+  char buf[64];
+  if (t < 60) {
+    std::snprintf(buf, sizeof buf, "%lld s", t);
+  } else if (t < 3600) {
+    std::snprintf(buf, sizeof buf, "%lld min %02lld s", t / 60, t % 60);
+  } else {
+    std::snprintf(buf, sizeof buf, "%lld h %02lld min", t / 3600, (t % 3600) / 60);
+  }
+  return buf;
+}
+
+// Progress is reported against the wall clock, which never enters a run's outputs.
+class Progress {
+ public:
+  Progress(ProgressStyle style, std::FILE* out, std::size_t total, std::size_t skipped)
+      : style_(style), out_(out), total_(total), skipped_(skipped), start_(std::chrono::steady_clock::now()) {
+    if (style_ == ProgressStyle::kAuto) style_ = ::isatty(::fileno(out_)) ? ProgressStyle::kBar : ProgressStyle::kLines;
+    if (style_ != ProgressStyle::kNone && skipped_ > 0) {
+      std::fprintf(out_, "%zu of %zu runs already finished, skipped\n", skipped_, total_);
+      std::fflush(out_);
+    }
+  }
+
+  void finished(const std::string& name) {
+    ++done_;
+    if (style_ == ProgressStyle::kLines) {
+      std::fprintf(out_, "[%zu/%zu] %s done (ETA %s)\n", skipped_ + done_, total_, name.c_str(), eta().c_str());
+      std::fflush(out_);
+    } else if (style_ == ProgressStyle::kBar) {
+      draw(true);
+    }
+  }
+
+  void message(const std::string& line) {
+    if (style_ == ProgressStyle::kNone) return;
+    if (style_ == ProgressStyle::kBar) std::fputs("\r\033[K", out_);
+    std::fprintf(out_, "%s\n", line.c_str());
+    std::fflush(out_);
+    if (style_ == ProgressStyle::kBar) draw(true);
+  }
+
+  void tick(std::size_t running) {
+    running_ = running;
+    if (style_ == ProgressStyle::kBar) draw(false);
+  }
+
+  void end() {
+    if (style_ == ProgressStyle::kBar && drawn_) {
+      draw(true);
+      std::fputc('\n', out_);
+      std::fflush(out_);
+    }
+  }
+
+ private:
+  std::string eta() const {
+    const std::size_t remaining = total_ - skipped_ - done_;
+    if (remaining == 0) return "0 s";
+    if (done_ == 0) return "--";
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    return format_duration(elapsed / static_cast<double>(done_) * static_cast<double>(remaining));
+  }
+
+  void draw(bool force) {
+    const auto now = std::chrono::steady_clock::now();
+    if (!force && drawn_ && now - last_draw_ < std::chrono::milliseconds(200)) return;
+    last_draw_ = now;
+    drawn_ = true;
+    constexpr int kWidth = 30;
+    const std::size_t finished = skipped_ + done_;
+    const double frac = total_ ? static_cast<double>(finished) / static_cast<double>(total_) : 1.0;
+    const int filled = static_cast<int>(frac * kWidth);
+    std::string bar(static_cast<std::size_t>(filled), '#');
+    bar.append(static_cast<std::size_t>(kWidth - filled), '-');
+    std::fprintf(out_, "\r\033[K[%s] %zu/%zu %3d %%  %zu running  ETA %s", bar.c_str(), finished, total_,
+                 static_cast<int>(frac * 100.0), running_, eta().c_str());
+    std::fflush(out_);
+  }
+
+  ProgressStyle style_;
+  std::FILE* out_;
+  std::size_t total_, skipped_, done_ = 0, running_ = 0;
+  std::chrono::steady_clock::time_point start_, last_draw_{};
+  bool drawn_ = false;
+};
+
+void sleep_ms(int ms) {
+  struct timespec ts {0, static_cast<long>(ms) * 1000000L};
+  ::nanosleep(&ts, nullptr);  // a signal ends it early, which is what we want
+}
+
+bool is_finished(const std::string& run_dir) { return fs::is_regular_file(fs::path(run_dir) / "summary.csv"); }
+
+}  // namespace
+
+// ----- names and jobs ----------------------------------------------------------------------
+
+std::string run_name(std::string_view variant, std::string_view network, std::uint64_t seed) {
+  return std::string(variant) + "-" + std::string(network) + "-" + std::to_string(seed);
+}
+
+std::string SweepJob::name() const { return run_name(variant, network, seed); }
+
+int variant_rank(std::string_view variant) {
+  for (std::size_t i = 0; i < std::size(kVariantOrder); ++i) {
+    if (kVariantOrder[i] == variant) return static_cast<int>(i);
+  }
+  return static_cast<int>(std::size(kVariantOrder));
+}
+
+int network_rank(std::string_view network) {
+  for (std::size_t i = 0; i < std::size(kNetworkOrder); ++i) {
+    if (kNetworkOrder[i] == network) return static_cast<int>(i);
+  }
+  return static_cast<int>(std::size(kNetworkOrder));
+}
+
+bool canonical_less(std::string_view variant_a, std::string_view network_a, std::uint64_t seed_a,
+                    std::string_view variant_b, std::string_view network_b, std::uint64_t seed_b) {
+  return std::make_tuple(variant_rank(variant_a), variant_a, network_rank(network_a), network_a, seed_a) <
+         std::make_tuple(variant_rank(variant_b), variant_b, network_rank(network_b), network_b, seed_b);
+}
+
+std::vector<SweepJob> make_sweep_jobs(const std::string& dir, const std::vector<std::string>& variants,
+                                      const std::vector<std::string>& networks,
+                                      const std::vector<std::uint64_t>& seeds) {
+  if (variants.empty()) throw InputError("sweep: no variants given");
+  if (networks.empty()) throw InputError("sweep: no networks given");
+  if (seeds.empty()) throw InputError("sweep: no seeds given");
+  for (const auto& v : variants) {
+    if (!valid_part(v)) throw InputError("sweep: variant '" + v + "' must be letters, digits or '_'");
+  }
+  for (const auto& n : networks) {
+    if (!valid_part(n)) throw InputError("sweep: network '" + n + "' must be letters, digits or '_'");
+  }
+  std::vector<SweepJob> jobs;
+  std::set<std::string> names;
+  for (const auto& v : variants) {
+    for (const auto& n : networks) {
+      for (auto s : seeds) {
+        SweepJob j{v, n, s, (fs::path(dir) / "runs" / run_name(v, n, s)).string()};
+        if (!names.insert(j.name()).second) throw InputError("sweep: run " + j.name() + " listed twice");
+        jobs.push_back(std::move(j));
+      }
+    }
+  }
+  std::sort(jobs.begin(), jobs.end(), job_less);
+  return jobs;
+}
+
+// ----- running -----------------------------------------------------------------------------
+
+SweepResult run_sweep(const std::vector<SweepJob>& jobs, const SweepOptions& options, const SweepCallback& run_job) {
+  if (options.dir.empty()) throw std::invalid_argument("run_sweep: no sweep folder");
+  const fs::path runs_dir = fs::path(options.dir) / "runs";
+  std::set<std::string> names;
+  for (const auto& j : jobs) {
+    // A run folder is cleared before its run, so it must be where the layout puts it.
+    if (fs::path(j.run_dir).lexically_normal() != (runs_dir / j.name()).lexically_normal()) {
+      throw std::invalid_argument("run_sweep: run folder " + j.run_dir + " is not " + (runs_dir / j.name()).string());
+    }
+    if (!names.insert(j.name()).second) throw InputError("sweep: run " + j.name() + " listed twice");
+  }
+  fs::create_directories(runs_dir);
+  // One sweep at a time per folder: two would clear each other's runs.
+  const std::string lock_path = (fs::path(options.dir) / ".sweep.lock").string();
+  const int lock_fd = ::open(lock_path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (lock_fd < 0) throw std::runtime_error("cannot open " + lock_path + ": " + std::strerror(errno));
+  struct LockGuard {
+    int fd;
+    ~LockGuard() { ::close(fd); }
+  } lock_guard{lock_fd};
+  if (::flock(lock_fd, LOCK_EX | LOCK_NB) != 0) {
+    throw InputError(options.dir + ": another sweep is running in this folder (" + lock_path + " is locked)");
+  }
+
+  // A summary of an earlier grid must not outlive this sweep if it stops early.
+  fs::remove(fs::path(options.dir) / "summary.csv");
+
+  unsigned workers = options.jobs ? options.jobs : std::thread::hardware_concurrency();
+  if (workers == 0) workers = 1;
+
+  SweepResult result;
+  result.total = jobs.size();
+  std::vector<std::size_t> pending;
+  for (std::size_t i = 0; i < jobs.size(); ++i) {
+    if (is_finished(jobs[i].run_dir)) {
+      ++result.skipped;
+    } else {
+      pending.push_back(i);
+    }
+  }
+
+  std::FILE* out = options.progress_stream ? options.progress_stream : stderr;
+  Progress progress(options.progress, out, result.total, result.skipped);
+  std::vector<Running> running;
+  std::vector<std::pair<std::string, std::string>> failures;  // (run name, message)
+  bool bad_input = false;
+  std::size_t next = 0;
+  int stop_signal = 0;
+  bool stopping = false;  // workers are being stopped on purpose: their ends are no failures
+
+  {
+    SignalGuard guard;
+
+    const auto reap = [&](Running& r, int status) {
+      const std::string message = read_all(r.msg_fd);
+      ::close(r.msg_fd);
+      const SweepJob& job = jobs[r.job];
+      if (stopping) {
+        // Stopped on purpose: the run stays unfinished unless it completed first.
+        if (WIFEXITED(status) && WEXITSTATUS(status) == 0 && is_finished(job.run_dir)) ++result.ran;
+        return;
+      }
+      std::string why;
+      if (!(WIFEXITED(status) && WEXITSTATUS(status) == 0)) {
+        why = describe_status(status) + (message.empty() ? "" : ": " + message);
+        if (WIFEXITED(status) && WEXITSTATUS(status) == 2) bad_input = true;
+      } else if (!is_finished(job.run_dir)) {
+        why = "the run ended without writing " + (fs::path(job.run_dir) / "summary.csv").string();
+      }
+      if (why.empty()) {
+        ++result.ran;
+        progress.finished(job.name());
+      } else {
+        failures.emplace_back(job.name(), why);
+        progress.message("run " + job.name() + " FAILED: " + why);
+      }
+    };
+
+    const auto run_loop = [&] {
+      for (;;) {
+        if (g_stop_signal != 0 && stop_signal == 0) stop_signal = g_stop_signal;
+        if (stop_signal != 0) break;
+        const bool may_start = failures.empty() || options.keep_going;
+        while (running.size() < workers && next < pending.size() && may_start && g_stop_signal == 0) {
+          const std::size_t ji = pending[next++];
+          const SweepJob& job = jobs[ji];
+          std::error_code ec;
+          fs::remove_all(job.run_dir, ec);
+          if (ec) throw std::runtime_error("cannot clear " + job.run_dir + ": " + ec.message());
+          fs::create_directories(job.run_dir);
+          int fds[2];
+          if (::pipe2(fds, O_CLOEXEC) != 0) throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
+          std::fflush(nullptr);  // the worker must not inherit unwritten output
+          const pid_t pid = ::fork();
+          if (pid < 0) {
+            ::close(fds[0]);
+            ::close(fds[1]);
+            throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
+          }
+          if (pid == 0) {
+            ::close(fds[0]);
+            run_child(job, run_job, fds[1]);
+          }
+          ::close(fds[1]);
+          ::fcntl(fds[0], F_SETFL, O_NONBLOCK);
+          running.push_back({ji, pid, fds[0]});
+        }
+        if (running.empty()) break;
+
+        bool any = false;
+        for (std::size_t i = 0; i < running.size();) {
+          int status = 0;
+          const pid_t w = ::waitpid(running[i].pid, &status, WNOHANG);
+          if (w == running[i].pid) {
+            reap(running[i], status);
+            running.erase(running.begin() + static_cast<std::ptrdiff_t>(i));
+            any = true;
+          } else {
+            ++i;
+          }
+        }
+        progress.tick(running.size());
+        if (!any) sleep_ms(20);
+      }
+    };
+
+    // SIGTERM to every worker, SIGKILL to those still there after the grace time (or at once
+    // on a second signal), and wait for all of them.
+    const auto stop_workers = [&] {
+      stopping = true;
+      for (const auto& r : running) ::kill(r.pid, SIGTERM);
+      const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(options.term_grace_s);
+      const int count_at_stop = g_signal_count;
+      bool killed = false;
+      while (!running.empty()) {
+        const bool escalate = std::chrono::steady_clock::now() > deadline || g_signal_count != count_at_stop;
+        if (escalate && !killed) {
+          for (const auto& r : running) ::kill(r.pid, SIGKILL);
+          killed = true;
+        }
+        for (std::size_t i = 0; i < running.size();) {
+          int status = 0;
+          if (::waitpid(running[i].pid, &status, WNOHANG) == running[i].pid) {
+            reap(running[i], status);
+            running.erase(running.begin() + static_cast<std::ptrdiff_t>(i));
+          } else {
+            ++i;
+          }
+        }
+        if (!running.empty()) sleep_ms(20);
+      }
+    };
+
+    try {
+      run_loop();
+    } catch (...) {
+      stop_workers();  // no orphans when the sweep itself fails (fork, pipe, disk)
+      throw;
+    }
+
+    if (stop_signal != 0) {
+      progress.message(std::string("interrupted by ") + (stop_signal == SIGINT ? "SIGINT" : "SIGTERM") +
+                       ": stopping " + std::to_string(running.size()) + " running run(s)");
+      stop_workers();
+    }
+  }
+  progress.end();
+
+  if (stop_signal != 0) {
+    throw SweepInterrupted(stop_signal, std::string("sweep interrupted by ") +
+                                            (stop_signal == SIGINT ? "SIGINT" : "SIGTERM") + "; " +
+                                            std::to_string(result.skipped + result.ran) + " of " +
+                                            std::to_string(result.total) +
+                                            " runs finished, rerun the sweep to resume");
+  }
+  if (!failures.empty()) {
+    std::string what = std::to_string(failures.size()) + " run(s) of the sweep failed:";
+    for (const auto& [name, why] : failures) what += "\n  run " + name + ": " + why;
+    if (bad_input) throw InputError(what);
+    throw std::runtime_error(what);
+  }
+  result.summary_path = (fs::path(options.dir) / "summary.csv").string();
+  write_sweep_summary(result.summary_path, jobs);
+  return result;
+}
+
+// ----- pooling -----------------------------------------------------------------------------
+
+namespace {
+
+// Reads one finished run's samples, checked against its summary.csv.
+ErrorSamples read_run(const SweepJob& job) {
+  const fs::path dir(job.run_dir);
+  const std::string summary_path = (dir / "summary.csv").string();
+  const std::vector<SummaryRow> rows = read_summary_csv(summary_path);
+  ErrorSamples s = read_error_samples((dir / "errors.bin").string());
+  if (rows.size() != kNumStatistics) {
+    throw InputError(summary_path + ": " + std::to_string(rows.size()) + " rows, expected " +
+                     std::to_string(kNumStatistics));
+  }
+  for (const auto& r : rows) {
+    if (r.variant != job.variant || r.network != job.network) {
+      throw InputError(summary_path + ": holds variant " + r.variant + " on network " + r.network +
+                       ", but the folder is " + job.name());
+    }
+    if (r.summary.n != s.of(r.kind, r.quantity).size()) {
+      throw InputError(summary_path + ": " + std::string(target_kind_name(r.kind)) + " " +
+                       std::string(quantity_name(r.quantity)) + " has n = " + std::to_string(r.summary.n) +
+                       " but errors.bin holds " + std::to_string(s.of(r.kind, r.quantity).size()) + " samples");
+    }
+  }
+  return s;
+}
+
+}  // namespace
+
+void write_sweep_summary(const std::string& path, const std::vector<SweepJob>& jobs) {
+  std::vector<SweepJob> sorted = jobs;
+  std::sort(sorted.begin(), sorted.end(), job_less);
+  std::vector<SummaryRow> rows;
+  for (std::size_t i = 0; i < sorted.size();) {
+    std::size_t j = i;
+    ErrorSamples pooled;
+    while (j < sorted.size() && sorted[j].variant == sorted[i].variant && sorted[j].network == sorted[i].network) {
+      pooled.append(read_run(sorted[j]));
+      ++j;
+    }
+    for (auto& r : summary_rows(sorted[i].variant, sorted[i].network, pooled)) rows.push_back(std::move(r));
+    i = j;
+  }
+  write_summary_csv(path, rows);
+}
+
+std::vector<std::string> SweepIndex::variants() const {
+  std::vector<std::string> out;
+  for (const auto& r : runs) {
+    if (std::find(out.begin(), out.end(), r.variant) == out.end()) out.push_back(r.variant);
+  }
+  return out;  // runs are sorted, so these are in canonical order
+}
+
+std::vector<std::string> SweepIndex::networks() const {
+  std::vector<std::string> out;
+  for (const auto& r : runs) {
+    if (std::find(out.begin(), out.end(), r.network) == out.end()) out.push_back(r.network);
+  }
+  std::sort(out.begin(), out.end(), [](const std::string& a, const std::string& b) {
+    return std::make_tuple(network_rank(a), a) < std::make_tuple(network_rank(b), b);
+  });
+  return out;
+}
+
+std::vector<std::uint64_t> SweepIndex::seeds(std::string_view variant, std::string_view network) const {
+  std::vector<std::uint64_t> out;
+  for (const auto& r : runs) {
+    if (r.variant == variant && r.network == network) out.push_back(r.seed);
+  }
+  return out;
+}
+
+bool SweepIndex::has(std::string_view variant, std::string_view network) const {
+  return std::any_of(runs.begin(), runs.end(),
+                     [&](const SweepJob& r) { return r.variant == variant && r.network == network; });
+}
+
+SweepIndex scan_sweep(const std::string& dir) {
+  if (!fs::is_directory(dir)) throw InputError(dir + ": no such sweep folder");
+  const fs::path runs_dir = fs::path(dir) / "runs";
+  if (!fs::is_directory(runs_dir)) throw InputError(runs_dir.string() + ": missing; not a sweep folder");
+  SweepIndex index;
+  index.dir = dir;
+  for (const auto& entry : fs::directory_iterator(runs_dir)) {
+    if (!entry.is_directory()) continue;
+    const std::string name = entry.path().filename().string();
+    const auto d1 = name.find('-');
+    const auto d2 = d1 == std::string::npos ? d1 : name.find('-', d1 + 1);
+    if (d2 == std::string::npos || name.find('-', d2 + 1) != std::string::npos) continue;
+    SweepJob job{name.substr(0, d1), name.substr(d1 + 1, d2 - d1 - 1), 0, entry.path().string()};
+    const std::string_view seed_text = std::string_view(name).substr(d2 + 1);
+    const auto r = std::from_chars(seed_text.data(), seed_text.data() + seed_text.size(), job.seed);
+    if (r.ec != std::errc() || r.ptr != seed_text.data() + seed_text.size() || !valid_part(job.variant) ||
+        !valid_part(job.network) || seed_text.empty()) {
+      continue;
+    }
+    if (is_finished(job.run_dir)) {
+      index.runs.push_back(std::move(job));
+    } else {
+      index.unfinished.push_back(name);
+    }
+  }
+  std::sort(index.runs.begin(), index.runs.end(), job_less);
+  std::sort(index.unfinished.begin(), index.unfinished.end());
+  return index;
+}
+
+ErrorSamples pooled_samples(const SweepIndex& index, std::string_view variant, std::string_view network) {
+  ErrorSamples pooled;
+  for (const auto& r : index.runs) {
+    if (r.variant == variant && r.network == network) pooled.append(read_run(r));
+  }
+  return pooled;
+}
+
+}  // namespace wmsim

@@ -1,0 +1,125 @@
+#include "eval/evaluator.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <limits>
+
+#include "eval/metrics.hpp"
+#include "fake_run.hpp"
+
+namespace wmsim {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::fresh_dir;
+using testing::slurp;
+
+EvaluatorOptions two_robots(const std::string& errors_csv = "") {
+  EvaluatorOptions o;
+  o.robot_names = {"alpha", "beta"};
+  o.errors_csv_path = errors_csv;
+  return o;
+}
+
+TEST(Evaluator, ScoresEachQuantityIntoItsStatistic) {
+  Evaluator ev(two_robots());
+  const Pose2 truth{{1, 1}, 0.0};
+  // Self: 0.5 m off, no rotation; twist off by 0.3 m/s.
+  ev.score_robot(30 * kNsPerMs, 0, 0, {{1.5, 1}, 0.0}, {0.3, 0}, 0.0, truth, {0, 0}, 0.0);
+  // Teammate: a half turn.
+  ev.score_robot(30 * kNsPerMs, 0, 1, {{1, 1}, kPi}, {0, 0}, 0.0, truth, {0, 0}, 0.0);
+  ev.score_ball(30 * kNsPerMs, 1, {3, 4}, {0, 1}, {0, 0}, {0, 0});
+  const auto& s = ev.samples();
+  ASSERT_EQ(s.of(TargetKind::kSelf, Quantity::kPose).size(), 1u);
+  EXPECT_FLOAT_EQ(s.of(TargetKind::kSelf, Quantity::kPose)[0], 0.5f);
+  EXPECT_FLOAT_EQ(s.of(TargetKind::kSelf, Quantity::kTwist)[0], 0.3f);
+  EXPECT_FLOAT_EQ(s.of(TargetKind::kTeammate, Quantity::kPose)[0], static_cast<float>(2 * std::sqrt(0.025)));
+  EXPECT_FLOAT_EQ(s.of(TargetKind::kTeammate, Quantity::kTwist)[0], 0.0f);
+  EXPECT_FLOAT_EQ(s.of(TargetKind::kBall, Quantity::kPosition)[0], 5.0f);
+  EXPECT_FLOAT_EQ(s.of(TargetKind::kBall, Quantity::kVelocity)[0], 1.0f);
+  EXPECT_DOUBLE_EQ(ev.inertia_per_mass_m2(), 0.025);
+}
+
+TEST(Evaluator, FinishWritesErrorsCsvErrorsBinAndSummary) {
+  const auto d = fresh_dir("evaluator_finish");
+  Evaluator ev(two_robots((d / "errors.csv").string()));
+  ev.score_robot(30 * kNsPerMs, 0, 0, {{1.5, 1}, 0.0}, {0, 0}, 0.0, {{1, 1}, 0.0}, {0, 0}, 0.0);
+  ev.score_robot(30 * kNsPerMs, 1, 0, {{1, 1.25}, 0.0}, {0, 0}, 0.0, {{1, 1}, 0.0}, {0, 0}, 0.0);
+  ev.score_ball(60 * kNsPerMs, 0, {1, 0}, {0, 0}, {0, 0}, {0, 0});
+  EXPECT_FALSE(fs::exists(d / "errors.csv"));  // only the .partial until finish
+  ev.finish(d.string(), "R", "good");
+  EXPECT_EQ(slurp(d / "errors.csv"),
+            "t,observer,target,quantity,error\n"
+            "0.030000,alpha,self,pose,0.500000\n"
+            "0.030000,alpha,self,twist,0.000000\n"
+            "0.030000,beta,alpha,pose,0.250000\n"
+            "0.030000,beta,alpha,twist,0.000000\n"
+            "0.060000,alpha,ball,position,1.000000\n"
+            "0.060000,alpha,ball,velocity,0.000000\n");
+  const ErrorSamples back = read_error_samples((d / "errors.bin").string());
+  for (std::size_t i = 0; i < kNumStatistics; ++i) EXPECT_EQ(back.series[i], ev.samples().series[i]);
+  EXPECT_EQ(slurp(d / "summary.csv"),
+            "variant,network,target_kind,quantity,n,min,q1,median,q3,max,mean\n"
+            "R,good,self,pose,1,0.500000,0.500000,0.500000,0.500000,0.500000,0.500000\n"
+            "R,good,self,twist,1,0.000000,0.000000,0.000000,0.000000,0.000000,0.000000\n"
+            "R,good,teammate,pose,1,0.250000,0.250000,0.250000,0.250000,0.250000,0.250000\n"
+            "R,good,teammate,twist,1,0.000000,0.000000,0.000000,0.000000,0.000000,0.000000\n"
+            "R,good,ball,position,1,1.000000,1.000000,1.000000,1.000000,1.000000,1.000000\n"
+            "R,good,ball,velocity,1,0.000000,0.000000,0.000000,0.000000,0.000000,0.000000\n");
+  EXPECT_THROW(ev.finish(d.string(), "R", "good"), std::logic_error);
+  EXPECT_THROW(ev.score_ball(90 * kNsPerMs, 0, {}, {}, {}, {}), std::logic_error);
+}
+
+TEST(Evaluator, SummaryIsWrittenOnlyAfterErrorsBin) {
+  const auto d = fresh_dir("evaluator_order");
+  // errors.bin.partial cannot be opened for writing: finish must fail before summary.csv.
+  fs::create_directories(d / "errors.bin.partial");
+  Evaluator ev(two_robots());
+  ev.score_ball(30 * kNsPerMs, 0, {1, 0}, {0, 0}, {0, 0}, {0, 0});
+  EXPECT_THROW(ev.finish(d.string(), "R", "good"), std::runtime_error);
+  EXPECT_FALSE(fs::exists(d / "summary.csv"));
+  EXPECT_FALSE(fs::exists(d / "summary.csv.partial"));
+}
+
+TEST(Evaluator, NonFiniteEstimatesAreInternalErrors) {
+  Evaluator ev(two_robots());
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  try {
+    ev.score_ball(90 * kNsPerMs, 1, {nan, 0}, {0, 0}, {0, 0}, {0, 0});
+    FAIL();
+  } catch (const std::logic_error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("0.090000"), std::string::npos) << m;
+    EXPECT_NE(m.find("observer beta"), std::string::npos) << m;
+    EXPECT_NE(m.find("target ball"), std::string::npos) << m;
+    EXPECT_NE(m.find("position"), std::string::npos) << m;
+  }
+  EXPECT_THROW(ev.score_robot(0, 0, 1, {{0, 0}, std::numeric_limits<double>::infinity()}, {}, 0, {}, {}, 0),
+               std::logic_error);
+  EXPECT_THROW(ev.score_robot(0, 0, 0, {}, {}, nan, {}, {}, 0), std::logic_error);
+  // Nothing of the failed scores was kept.
+  EXPECT_TRUE(ev.samples().of(TargetKind::kBall, Quantity::kPosition).empty());
+  EXPECT_TRUE(ev.samples().of(TargetKind::kTeammate, Quantity::kPose).empty());
+}
+
+TEST(Evaluator, RejectsUnknownRobots) {
+  Evaluator ev(two_robots());
+  EXPECT_THROW(ev.score_robot(0, 2, 0, {}, {}, 0, {}, {}, 0), std::out_of_range);
+  EXPECT_THROW(ev.score_robot(0, 0, -1, {}, {}, 0, {}, {}, 0), std::out_of_range);
+  EXPECT_THROW(ev.score_ball(0, 5, {}, {}, {}, {}), std::out_of_range);
+  EXPECT_THROW(Evaluator(EvaluatorOptions{}), std::invalid_argument);
+}
+
+TEST(Evaluator, ReservesForTheRun) {
+  EvaluatorOptions o;
+  o.robot_names = {"alpha", "beta", "gamma"};
+  o.expected_ticks = 6000;
+  Evaluator ev(o);
+  EXPECT_GE(ev.samples().of(TargetKind::kTeammate, Quantity::kPose).capacity(), 36000u);
+  EXPECT_GE(ev.samples().of(TargetKind::kBall, Quantity::kVelocity).capacity(), 18000u);
+}
+
+}  // namespace
+}  // namespace wmsim

@@ -1,0 +1,164 @@
+#include "eval/samples.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+
+#include "core/errors.hpp"
+#include "core/rng.hpp"
+#include "fake_run.hpp"
+
+namespace wmsim {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::fresh_dir;
+using testing::slurp;
+
+ErrorSamples some_samples() {
+  ErrorSamples s;
+  Rng rng(4, "samples");
+  for (std::size_t i = 0; i < kNumStatistics; ++i) {
+    for (std::size_t j = 0; j < 10 * i + 3; ++j) s.series[i].push_back(static_cast<float>(rng.uniform(0, 5)));
+  }
+  s.of(TargetKind::kTeammate, Quantity::kTwist).clear();  // an empty series too
+  return s;
+}
+
+void write_bytes(const fs::path& p, const std::string& bytes) {
+  std::ofstream out(p, std::ios::binary);
+  out << bytes;
+}
+
+void expect_input_error_naming(const std::string& path, const std::function<void()>& f) {
+  try {
+    f();
+    ADD_FAILURE() << "no InputError for " << path;
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+  }
+}
+
+TEST(Samples, NamesAndOrder) {
+  EXPECT_EQ(target_kind_name(kStatistics[0].kind), "self");
+  EXPECT_EQ(quantity_name(kStatistics[0].quantity), "pose");
+  EXPECT_EQ(target_kind_name(kStatistics[3].kind), "teammate");
+  EXPECT_EQ(quantity_name(kStatistics[3].quantity), "twist");
+  EXPECT_EQ(quantity_name(kStatistics[5].quantity), "velocity");
+  EXPECT_EQ(statistic_index(TargetKind::kBall, Quantity::kPosition), 4u);
+  EXPECT_THROW(statistic_index(TargetKind::kBall, Quantity::kPose), std::invalid_argument);
+}
+
+TEST(Samples, ErrorsBinRoundTripsExactly) {
+  const auto d = fresh_dir("bin_roundtrip");
+  const ErrorSamples s = some_samples();
+  const std::string p = (d / "errors.bin").string();
+  write_error_samples(p, s);
+  EXPECT_FALSE(fs::exists(p + ".partial"));
+  const ErrorSamples r = read_error_samples(p);
+  for (std::size_t i = 0; i < kNumStatistics; ++i) EXPECT_EQ(r.series[i], s.series[i]) << i;
+  // Header + 6 series entries + 4 bytes a sample + checksum.
+  std::size_t total = 0;
+  for (const auto& x : s.series) total += x.size();
+  EXPECT_EQ(fs::file_size(p), 16 + 6 * 16 + 4 * total + 8);
+  const std::string bytes = slurp(p);
+  EXPECT_EQ(bytes.substr(0, 8), std::string("WMSERRS\0", 8));
+  EXPECT_EQ(static_cast<unsigned char>(bytes[8]), 1);  // version, little-endian
+  EXPECT_EQ(static_cast<unsigned char>(bytes[12]), 6);
+  EXPECT_EQ(static_cast<unsigned char>(bytes[16 + 4 * 16]), 2);      // fifth series: ball
+  EXPECT_EQ(static_cast<unsigned char>(bytes[16 + 4 * 16 + 1]), 2);  // position
+  EXPECT_EQ(static_cast<unsigned char>(bytes[16 + 4 * 16 + 8]), s.series[4].size());
+}
+
+TEST(Samples, TruncatedOrCorruptErrorsBinIsAnInputErrorNamingTheFile) {
+  const auto d = fresh_dir("bin_corrupt");
+  const std::string good = (d / "good.bin").string();
+  write_error_samples(good, some_samples());
+  const std::string bytes = slurp(good);
+  const std::string p = (d / "errors.bin").string();
+  for (std::size_t len : {std::size_t{0}, std::size_t{7}, std::size_t{15}, std::size_t{60}, bytes.size() - 9,
+                          bytes.size() - 1}) {
+    write_bytes(p, bytes.substr(0, len));
+    expect_input_error_naming(p, [&] { read_error_samples(p); });
+  }
+  std::string flipped = bytes;
+  flipped[200] ^= 0x10;
+  write_bytes(p, flipped);
+  expect_input_error_naming(p, [&] { read_error_samples(p); });
+  write_bytes(p, bytes + "x");
+  expect_input_error_naming(p, [&] { read_error_samples(p); });
+  expect_input_error_naming((d / "missing.bin").string(), [&] { read_error_samples((d / "missing.bin").string()); });
+}
+
+TEST(Samples, NonFiniteSamplesAreRefusedAndRejected) {
+  const auto d = fresh_dir("bin_nan");
+  ErrorSamples s;
+  s.series[0] = {1.0f, std::numeric_limits<float>::quiet_NaN()};
+  EXPECT_THROW(write_error_samples((d / "x.bin").string(), s), std::logic_error);
+  // A file that holds a NaN with a valid checksum: the reader still rejects it.
+  s.series[0] = {1.0f, 2.0f};
+  const std::string p = (d / "errors.bin").string();
+  write_error_samples(p, s);
+  std::string bytes = slurp(p);
+  const std::size_t at = 16 + 6 * 16 + 4;  // the second sample
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  std::memcpy(&bytes[at], &nan, 4);
+  const std::uint64_t h = fnv1a64(std::string_view(bytes.data(), bytes.size() - 8));
+  for (int i = 0; i < 8; ++i) bytes[bytes.size() - 8 + i] = static_cast<char>(h >> (8 * i));
+  write_bytes(p, bytes);
+  try {
+    read_error_samples(p);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("not finite"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Samples, SummaryCsvRoundTrips) {
+  const auto d = fresh_dir("summary_roundtrip");
+  const std::string p = (d / "summary.csv").string();
+  const auto rows = summary_rows("R", "good", some_samples());
+  write_summary_csv(p, rows);
+  const std::string text = slurp(p);
+  EXPECT_EQ(text.substr(0, text.find('\n')), "variant,network,target_kind,quantity,n,min,q1,median,q3,max,mean");
+  EXPECT_NE(text.find("\nR,good,teammate,twist,0,,,,,,\n"), std::string::npos) << text;
+  const auto back = read_summary_csv(p);
+  ASSERT_EQ(back.size(), 6u);
+  for (std::size_t i = 0; i < 6; ++i) {
+    EXPECT_EQ(back[i].kind, kStatistics[i].kind);
+    EXPECT_EQ(back[i].quantity, kStatistics[i].quantity);
+    EXPECT_EQ(back[i].summary.n, rows[i].summary.n);
+    if (rows[i].summary.n) {
+      EXPECT_NEAR(back[i].summary.median, rows[i].summary.median, 5e-7);
+    }
+  }
+}
+
+TEST(Samples, BadSummaryCsvIsAnInputErrorNamingTheFile) {
+  const auto d = fresh_dir("summary_bad");
+  const std::string p = (d / "summary.csv").string();
+  const std::string header = "variant,network,target_kind,quantity,n,min,q1,median,q3,max,mean\n";
+  for (const std::string& body : std::vector<std::string>{
+           std::string(""),                                                       // empty
+           header + "R,good,self,pose,3,0.1,0.2,0.3,0.4,0.5,0.3",                 // truncated last line
+           header + "R,good,self,pose,3,0.1,0.2,0.3,0.4,0.5\n",                   // a cell short
+           header + "R,good,robot,pose,3,0.1,0.2,0.3,0.4,0.5,0.3\n",              // bad kind
+           header + "R,good,self,angle,3,0.1,0.2,0.3,0.4,0.5,0.3\n",              // bad quantity
+           header + "R,good,self,pose,2.5,0.1,0.2,0.3,0.4,0.5,0.3\n",             // n not a count
+           header + "R,good,self,pose,3,0.1,0.2,0.3,0.4,x,0.3\n",                 // not a number
+           header + "R,good,self,pose,3,0.1,0.2,0.3,0.4,nan,0.3\n",               // not finite
+           header + "R,good,self,pose,3,0.1,0.4,0.3,0.2,0.5,0.3\n",               // out of order
+           header + "R,good,self,pose,3,,,,,,\n",                                 // empty with n > 0
+           std::string("variant,network\nR,good\n"),                              // columns missing
+       }) {
+    write_bytes(p, body);
+    expect_input_error_naming(p, [&] { read_summary_csv(p); });
+  }
+}
+
+}  // namespace
+}  // namespace wmsim
