@@ -6,3 +6,6 @@ target_link_libraries(physics_bench PRIVATE wmsim_physics)
 
 add_executable(comms_bench comms_bench.cpp)
 target_link_libraries(comms_bench PRIVATE wmsim_comms benchmark::benchmark benchmark::benchmark_main)
+
+add_executable(render_bench render_bench.cpp)
+target_link_libraries(render_bench PRIVATE wmsim_render)

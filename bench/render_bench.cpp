@@ -1,0 +1,100 @@
+// Replay rendering speed at 1280x720: frames per second drawing only (OSMesa + read-back), and
+// drawing plus H.264 encoding through ffmpeg, over a hand-built 10 s recording of three robots
+// with estimates, sensors, messages and particle clouds.
+//
+// Usage: render_bench [FRAMES] [PRESET] [rgb|bgr]   (defaults: 300 frames, ultrafast, bgr as
+// `wmsim render` uses them)
+
+#include <sys/resource.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "render/osmesa_backend.hpp"
+#include "render/recording.hpp"
+#include "render/scene.hpp"
+#include "render/video.hpp"
+#include "tests/render/test_support.hpp"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// CPU seconds used so far by this process (all its threads) and its finished children (ffmpeg):
+// steadier than wall time on a shared machine.
+double cpu_seconds() {
+  double s = 0.0;
+  for (const int who : {RUSAGE_SELF, RUSAGE_CHILDREN}) {
+    rusage u{};
+    getrusage(who, &u);
+    s += static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+  }
+  return s;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace wmsim;
+  const int frames = argc > 1 ? std::atoi(argv[1]) : 300;
+  render::VideoSettings video;
+  if (argc > 2) video.preset = argv[2];
+  video.input = argc > 3 && std::string(argv[3]) == "rgb" ? render::PixelOrder::kRgb : render::PixelOrder::kBgr;
+  const int width = 1280, height = 720;
+  const double fps = 30.0;
+
+  Scenario scenario;
+  const auto dir = render::testing::fresh_dir("bench_run");
+  render::testing::RunContent content;
+  content.duration = frames / fps + 0.1;
+  content.particles = true;
+  render::testing::write_run(dir, scenario, content);
+
+  auto t0 = Clock::now();
+  const render::Recording rec = render::read_recording(dir.string(), scenario);
+  std::printf("recording: %zu particles, %zu messages, read in %.3f s\n", rec.particles.size(), rec.messages.size(),
+              seconds_since(t0));
+
+  render::OsmesaBackend backend(width, height);
+  render::ScenePainter painter(scenario, rec, backend, {});
+  painter.draw_static();
+  std::vector<std::uint8_t> rgb(std::size_t{width} * height * 3);
+  std::printf("backend: %s, %dx%d\n", backend.renderer().c_str(), width, height);
+
+  // Render only (warm-up frame first: the atlas upload and the JIT of the rasterizer's shaders).
+  painter.draw_frame(0.0);
+  backend.read_rgb(rgb);
+  t0 = Clock::now();
+  double cpu0 = cpu_seconds();
+  for (int k = 0; k < frames; ++k) {
+    painter.draw_frame(k / fps);
+    backend.read_rgb(rgb);
+  }
+  const double render_s = seconds_since(t0), render_cpu = cpu_seconds() - cpu0;
+  std::printf("render only:     %4d frames in %6.3f s = %7.1f fps, %6.2f ms CPU a frame (%zu triangles in the last frame)\n",
+              frames, render_s, frames / render_s, 1e3 * render_cpu / frames, backend.last_triangles());
+
+  // Render + encode.
+  const std::string out = (dir / "bench.mp4").string();
+  t0 = Clock::now();
+  cpu0 = cpu_seconds();
+  {
+    render::VideoEncoder encoder(out, width, height, fps, video);
+    for (int k = 0; k < frames; ++k) {
+      painter.draw_frame(k / fps);
+      backend.read_pixels(rgb, video.input);
+      encoder.write_frame(rgb);
+    }
+    encoder.finish();
+  }
+  const double encode_s = seconds_since(t0), encode_cpu = cpu_seconds() - cpu0;
+  std::printf("render + encode: %4d frames in %6.3f s = %7.1f fps, %6.2f ms CPU a frame (preset %s, crf %d, %s, %.0f kB)\n",
+              frames, encode_s, frames / encode_s, 1e3 * encode_cpu / frames, video.preset.c_str(), video.crf,
+              video.input == render::PixelOrder::kBgr ? "bgr24" : "rgb24",
+              static_cast<double>(std::filesystem::file_size(out)) / 1024.0);
+  return 0;
+}

@@ -1,0 +1,22 @@
+# The replay renderer: OSMesa (software OpenGL), FreeType text, libpng frames, ffmpeg videos.
+find_package(Freetype REQUIRED)
+find_package(PNG REQUIRED)
+find_path(OSMESA_INCLUDE_DIR GL/osmesa.h)
+find_library(OSMESA_LIBRARY NAMES OSMesa osmesa)
+if(NOT OSMESA_INCLUDE_DIR OR NOT OSMESA_LIBRARY)
+  message(FATAL_ERROR "OSMesa not found: install libosmesa6-dev (the off-screen renderer needs it)")
+endif()
+
+add_library(wmsim_render
+  atlas.cpp
+  mesh.cpp
+  null_backend.cpp
+  osmesa_backend.cpp
+  png.cpp
+  recording.cpp
+  render_run.cpp
+  scene.cpp
+  video.cpp)
+target_link_libraries(wmsim_render PUBLIC wmsim_core PRIVATE Freetype::Freetype PNG::PNG ${OSMESA_LIBRARY})
+# GL headers are seen by osmesa_backend.cpp only; the include path is private.
+target_include_directories(wmsim_render PRIVATE ${OSMESA_INCLUDE_DIR})

@@ -1,0 +1,60 @@
+#pragma once
+// A backend that draws nothing: it counts what it is asked to draw and reads back frames filled
+// with the static picture's background colour. It needs no GL and no font, so the picture code can always be built
+// and exercised.
+
+#include <cstddef>
+
+#include "render/backend.hpp"
+
+namespace wmsim::render {
+
+class NullBackend final : public RenderBackend {
+ public:
+  // Shapes requested since the last begin_frame(), static layer included.
+  struct Counts {
+    std::size_t circles = 0;   ///< filled and outlined
+    std::size_t lines = 0;
+    std::size_t polygons = 0;  ///< filled polygons and polylines
+    std::size_t dots = 0;
+    std::size_t texts = 0;
+    std::size_t total() const { return circles + lines + polygons + dots + texts; }
+  };
+
+  NullBackend(int width, int height);
+
+  int width() const override { return width_; }
+  int height() const override { return height_; }
+  void begin_static(Rgba background) override;
+  void end_static() override;
+  void begin_frame() override;
+  void set_clip(int x0, int y0, int x1, int y1) override;
+  void reset_clip() override { clipped_ = false; }
+  void fill_circle(Px centre, float radius_px, Rgba colour) override;
+  void stroke_circle(Px centre, float radius_px, float width_px, Rgba colour) override;
+  void stroke_arc(Px centre, float radius_px, float a0, float a1, float width_px, Rgba colour) override;
+  void line(Px a, Px b, float width_px, Rgba colour) override;
+  void fill_polygon(std::span<const Px> points, Rgba colour) override;
+  void stroke_polyline(std::span<const Px> points, bool closed, float width_px, Rgba colour) override;
+  void fill_dots(std::span<const Px> centres, float radius_px, Rgba colour) override;
+  void text(Px baseline, std::string_view utf8, float size_px, Rgba colour, TextAlign align) override;
+  float text_width(std::string_view utf8, float size_px) override;
+  void read_pixels(std::span<std::uint8_t> pixels, PixelOrder order) override;
+
+  const Counts& counts() const { return frame_; }
+  bool clipped() const { return clipped_; }
+  std::size_t frames() const { return frames_; }
+
+ private:
+  Counts& current() { return in_static_ ? static_ : frame_; }
+  int width_;
+  int height_;
+  bool in_static_ = false;
+  bool clipped_ = false;
+  Counts static_;
+  Counts frame_;
+  Rgba background_;
+  std::size_t frames_ = 0;
+};
+
+}  // namespace wmsim::render

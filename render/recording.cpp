@@ -1,0 +1,274 @@
+#include "render/recording.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <string_view>
+#include <unordered_map>
+
+#include "core/csv.hpp"
+#include "core/errors.hpp"
+
+namespace wmsim::render {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Data rows start on line 2 (CsvTable rejects blank lines, so the mapping is exact).
+std::string where(const CsvTable& t, std::size_t row) { return t.path() + ":" + std::to_string(row + 2) + ": "; }
+
+// A finite number; an empty cell gives NaN where allowed.
+double finite(const CsvTable& t, std::size_t row, std::size_t col, bool allow_empty = false) {
+  const double x = t.number(row, col, allow_empty);
+  if (std::isinf(x) || (std::isnan(x) && !t.text(row, col).empty()))
+    throw InputError(where(t, row) + "column '" + t.header()[col] + "': '" + std::string(t.text(row, col)) +
+                     "' is not a finite number");
+  return x;
+}
+
+double time_cell(const CsvTable& t, std::size_t row, std::size_t col) {
+  const double x = finite(t, row, col);
+  if (x < 0.0)
+    throw InputError(where(t, row) + "column '" + t.header()[col] + "': time " + std::string(t.text(row, col)) +
+                     " is negative");
+  return x;
+}
+
+class Names {
+ public:
+  explicit Names(const std::vector<std::string>& robots) : robots_(robots) {
+    for (int i = 0; i < static_cast<int>(robots.size()); ++i) index_.emplace(robots[i], i);
+  }
+  // A robot's index; InputError naming the allowed names otherwise.
+  int robot(const CsvTable& t, std::size_t row, std::size_t col) const {
+    const auto it = index_.find(t.text(row, col));
+    if (it == index_.end()) throw unknown(t, row, col, false);
+    return it->second;
+  }
+  // A robot's index, or the ball's (robots.size()); `self` stands for the observer where given.
+  int object(const CsvTable& t, std::size_t row, std::size_t col, int observer = -1) const {
+    const std::string_view s = t.text(row, col);
+    if (s == "ball") return static_cast<int>(robots_.size());
+    if (s == "self" && observer >= 0) return observer;
+    const auto it = index_.find(s);
+    if (it == index_.end()) throw unknown(t, row, col, true);
+    return it->second;
+  }
+
+ private:
+  InputError unknown(const CsvTable& t, std::size_t row, std::size_t col, bool ball) const {
+    std::string allowed;
+    for (const auto& r : robots_) allowed += (allowed.empty() ? "" : ", ") + r;
+    if (ball) allowed += ", ball";
+    return InputError(where(t, row) + "column '" + t.header()[col] + "': '" + std::string(t.text(row, col)) +
+                      "' is not one of the scenario's " + (ball ? "objects" : "robots") + " (" + allowed + ")");
+  }
+  const std::vector<std::string>& robots_;
+  std::unordered_map<std::string_view, int> index_;
+};
+
+void read_truth(Recording& rec, const Names& names, const std::string& path) {
+  const CsvTable t = CsvTable::read(path, {"t", "object", "x", "y", "theta", "vx", "vy", "omega"});
+  if (t.rows() == 0) throw InputError(path + ": no rows (the recording is empty)");
+  const std::size_t ct = t.column("t"), co = t.column("object"), cx = t.column("x"), cy = t.column("y"),
+                    cth = t.column("theta"), cvx = t.column("vx"), cvy = t.column("vy"), cw = t.column("omega");
+  rec.truth.assign(rec.objects(), {});
+  for (std::size_t r = 0; r < t.rows(); ++r) {
+    const double time = time_cell(t, r, ct);
+    const int obj = names.object(t, r, co);
+    const Pose2 pose{{finite(t, r, cx), finite(t, r, cy)}, finite(t, r, cth)};
+    finite(t, r, cvx);
+    finite(t, r, cvy);
+    finite(t, r, cw);
+    rec.truth[obj].add(time, pose);
+  }
+  rec.t_begin = INFINITY;
+  rec.t_end = -INFINITY;
+  for (int k = 0; k < rec.objects(); ++k) {
+    PoseTrack& track = rec.truth[k];
+    if (track.empty())
+      throw InputError(path + ": no rows for " + (k == rec.ball() ? std::string("the ball") : "robot '" + rec.robots[k] + "'"));
+    track.sort();
+    rec.t_begin = std::min(rec.t_begin, track.t_first());
+    rec.t_end = std::max(rec.t_end, track.t_last());
+  }
+}
+
+void read_estimates(Recording& rec, const Names& names, const std::string& path) {
+  const CsvTable t = CsvTable::read(path, {"t", "observer", "object", "x", "y", "theta"});
+  const std::size_t ct = t.column("t"), cobs = t.column("observer"), co = t.column("object"), cx = t.column("x"),
+                    cy = t.column("y"), cth = t.column("theta");
+  rec.estimates.assign(static_cast<std::size_t>(rec.objects()) * rec.robots.size(), {});
+  for (std::size_t r = 0; r < t.rows(); ++r) {
+    const double time = time_cell(t, r, ct);
+    const int observer = names.robot(t, r, cobs);
+    const int obj = names.object(t, r, co, observer);
+    const double theta = finite(t, r, cth, true);
+    rec.estimates[observer * rec.objects() + obj].add(time, {{finite(t, r, cx), finite(t, r, cy)}, std::isnan(theta) ? 0.0 : theta});
+  }
+  for (auto& track : rec.estimates) track.sort();
+  rec.has_estimates = true;
+}
+
+void read_sensors(Recording& rec, const Names& names, const std::string& path) {
+  const CsvTable t = CsvTable::read(path, {"t", "robot", "kind", "x", "y", "theta"});
+  const std::size_t ct = t.column("t"), crob = t.column("robot"), ck = t.column("kind"), cx = t.column("x"),
+                    cy = t.column("y"), cth = t.column("theta");
+  rec.vision.assign(rec.robots.size(), {});
+  for (std::size_t r = 0; r < t.rows(); ++r) {
+    const double time = time_cell(t, r, ct);
+    const int robot = names.robot(t, r, crob);
+    const std::string_view kind = t.text(r, ck);
+    DetectionKind k;
+    if (kind == "landmark") k = DetectionKind::kLandmark;
+    else if (kind == "ball") k = DetectionKind::kBall;
+    else if (kind == "teammate") k = DetectionKind::kTeammate;
+    else if (kind == "odometry" || kind == "compass") {
+      finite(t, r, cx, true);
+      finite(t, r, cy, true);
+      finite(t, r, cth, true);
+      continue;
+    } else {
+      throw InputError(where(t, r) + "column 'kind': '" + std::string(kind) +
+                       "' is not one of odometry, compass, landmark, ball, teammate");
+    }
+    rec.vision[robot].push_back({time, k, {finite(t, r, cx), finite(t, r, cy)}});
+  }
+  for (auto& v : rec.vision)
+    if (!std::is_sorted(v.begin(), v.end(), [](const Detection& a, const Detection& b) { return a.t < b.t; }))
+      std::stable_sort(v.begin(), v.end(), [](const Detection& a, const Detection& b) { return a.t < b.t; });
+  rec.has_sensors = true;
+}
+
+void read_messages(Recording& rec, const Names& names, const std::string& path) {
+  const CsvTable t = CsvTable::read(path, {"sent_t", "sender", "receiver", "network_state", "delivered", "latency"});
+  const std::size_t ct = t.column("sent_t"), cs = t.column("sender"), cr = t.column("receiver"),
+                    cn = t.column("network_state"), cd = t.column("delivered"), cl = t.column("latency");
+  rec.messages.reserve(t.rows());
+  for (std::size_t r = 0; r < t.rows(); ++r) {
+    MessageRow m;
+    m.sent_t = time_cell(t, r, ct);
+    m.sender = names.robot(t, r, cs);
+    m.receiver = names.robot(t, r, cr);
+    const std::string_view state = t.text(r, cn);
+    if (state != "good" && state != "bad")
+      throw InputError(where(t, r) + "column 'network_state': '" + std::string(state) + "' is not good or bad");
+    m.sent_in_bad_state = state == "bad";
+    const double d = finite(t, r, cd);
+    if (d != 0.0 && d != 1.0)
+      throw InputError(where(t, r) + "column 'delivered': '" + std::string(t.text(r, cd)) + "' is not 0 or 1");
+    m.delivered = d == 1.0;
+    m.latency_s = finite(t, r, cl, !m.delivered);
+    if (m.delivered && m.latency_s < 0.0)
+      throw InputError(where(t, r) + "column 'latency': " + std::string(t.text(r, cl)) + " is negative");
+    if (m.delivered) rec.max_latency_s = std::max(rec.max_latency_s, m.latency_s);
+    rec.messages.push_back(m);
+  }
+  std::stable_sort(rec.messages.begin(), rec.messages.end(),
+                   [](const MessageRow& a, const MessageRow& b) { return a.sent_t < b.sent_t; });
+  rec.has_messages = true;
+}
+
+void read_particles(Recording& rec, const Names& names, const std::string& path) {
+  const CsvTable t = CsvTable::read(path, {"t", "observer", "filter", "x", "y", "weight"});
+  const std::size_t ct = t.column("t"), cobs = t.column("observer"), cf = t.column("filter"), cx = t.column("x"),
+                    cy = t.column("y"), cw = t.column("weight");
+  rec.clouds.assign(static_cast<std::size_t>(rec.objects()) * rec.robots.size(), {});
+  rec.particles.reserve(t.rows());
+  // Consecutive rows of one (t, observer, filter) form one cloud.
+  int key = -1;
+  double cloud_t = NAN;
+  for (std::size_t r = 0; r < t.rows(); ++r) {
+    const double time = time_cell(t, r, ct);
+    const int observer = names.robot(t, r, cobs);
+    const int k = observer * rec.objects() + names.object(t, r, cf, observer);
+    const double w = finite(t, r, cw);
+    if (w < 0.0) throw InputError(where(t, r) + "column 'weight': " + std::string(t.text(r, cw)) + " is negative");
+    if (k != key || time != cloud_t) {
+      rec.clouds[k].push_back({time, rec.particles.size(), rec.particles.size()});
+      key = k;
+      cloud_t = time;
+    }
+    rec.particles.push_back({static_cast<float>(finite(t, r, cx)), static_cast<float>(finite(t, r, cy)), static_cast<float>(w)});
+    rec.clouds[k].back().end = rec.particles.size();
+  }
+  for (auto& c : rec.clouds)
+    std::stable_sort(c.begin(), c.end(), [](const ParticleCloud& a, const ParticleCloud& b) { return a.t < b.t; });
+  rec.has_particles = true;
+}
+
+}  // namespace
+
+void PoseTrack::sort() {
+  auto by_t = [](const Sample& a, const Sample& b) { return a.t < b.t; };
+  if (!std::is_sorted(samples_.begin(), samples_.end(), by_t)) std::stable_sort(samples_.begin(), samples_.end(), by_t);
+}
+
+bool PoseTrack::at(double t, double hold_s, Pose2* pose) const {
+  if (samples_.empty()) return false;
+  if (t <= samples_.front().t) {
+    if (t < samples_.front().t - hold_s) return false;
+    *pose = samples_.front().pose;
+    return true;
+  }
+  if (t >= samples_.back().t) {
+    if (t > samples_.back().t + hold_s) return false;
+    *pose = samples_.back().pose;
+    return true;
+  }
+  const auto it = std::upper_bound(samples_.begin(), samples_.end(), t, [](double x, const Sample& s) { return x < s.t; });
+  const Sample& b = *it;
+  const Sample& a = *(it - 1);
+  const double dt = b.t - a.t;
+  const double f = dt > 0.0 ? (t - a.t) / dt : 1.0;
+  pose->p = a.pose.p + f * (b.pose.p - a.pose.p);
+  pose->theta = wrap_angle(a.pose.theta + f * wrap_angle(b.pose.theta - a.pose.theta));
+  return true;
+}
+
+Recording read_recording(const std::string& run_dir, const Scenario& scenario) {
+  Recording rec;
+  rec.run_dir = run_dir;
+  for (const auto& r : scenario.robots.team) rec.robots.push_back(r.name);
+  if (rec.robots.empty()) throw InputError("the scenario has no robots");
+  std::error_code ec;
+  if (!fs::is_directory(run_dir, ec)) throw InputError(run_dir + ": not a folder (the run to render)");
+  const Names names(rec.robots);
+  const fs::path dir(run_dir);
+  const std::string truth = (dir / "truth.csv").string();
+  if (!fs::exists(truth, ec))
+    throw InputError(truth + ": missing; record the run with --record errors or more to render it");
+  read_truth(rec, names, truth);
+  auto optional = [&](const char* file, void (*read)(Recording&, const Names&, const std::string&)) {
+    const std::string p = (dir / file).string();
+    if (fs::exists(p, ec)) read(rec, names, p);
+  };
+  optional("estimates.csv", read_estimates);
+  optional("sensors.csv", read_sensors);
+  optional("messages.csv", read_messages);
+  optional("particles.csv", read_particles);
+  return rec;
+}
+
+bool latest_detections(const Recording& rec, int robot, double t, double max_age_s, std::size_t* begin, std::size_t* end) {
+  if (!rec.has_sensors) return false;
+  const auto& v = rec.vision[robot];
+  const auto later = std::upper_bound(v.begin(), v.end(), t, [](double x, const Detection& d) { return x < d.t; });
+  if (later == v.begin()) return false;
+  const double ts = (later - 1)->t;
+  if (ts < t - max_age_s) return false;
+  const auto first = std::lower_bound(v.begin(), later, ts, [](const Detection& d, double x) { return d.t < x; });
+  *begin = static_cast<std::size_t>(first - v.begin());
+  *end = static_cast<std::size_t>(later - v.begin());
+  return true;
+}
+
+const ParticleCloud* latest_cloud(const Recording& rec, int observer, int object, double t, double max_age_s) {
+  if (!rec.has_particles) return nullptr;
+  const auto& c = rec.clouds_of(observer, object);
+  const auto later = std::upper_bound(c.begin(), c.end(), t, [](double x, const ParticleCloud& p) { return x < p.t; });
+  if (later == c.begin() || (later - 1)->t < t - max_age_s) return nullptr;
+  return &*(later - 1);
+}
+
+}  // namespace wmsim::render

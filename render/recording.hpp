@@ -1,0 +1,109 @@
+#pragma once
+// A recorded run as the replay reads it (DESIGN.md "Files of a run"): truth.csv is required;
+// estimates.csv, sensors.csv, messages.csv and particles.csv are drawn when present. Every table is
+// checked on loading; problems are InputErrors naming the file, the line and the bad cell.
+//
+// Objects are numbered like the scenario: robots 0 .. n-1 in team order, then the ball (n).
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "core/geometry.hpp"
+#include "core/params.hpp"
+
+namespace wmsim::render {
+
+// Poses of one object over time, sorted by time.
+class PoseTrack {
+ public:
+  struct Sample {
+    double t;
+    Pose2 pose;
+  };
+  void add(double t, Pose2 pose) { samples_.push_back({t, pose}); }
+  void sort();  // stable, by time
+  bool empty() const { return samples_.empty(); }
+  double t_first() const { return samples_.front().t; }
+  double t_last() const { return samples_.back().t; }
+  std::size_t size() const { return samples_.size(); }
+
+  // The pose at t, linear between the samples around it (the heading along the shorter way).
+  // Outside the samples: false, unless t lies within `hold_s` of them, where the nearest one holds.
+  bool at(double t, double hold_s, Pose2* pose) const;
+
+ private:
+  std::vector<Sample> samples_;
+};
+
+enum class DetectionKind { kLandmark, kBall, kTeammate };
+
+struct Detection {
+  double t;
+  DetectionKind kind;
+  Vec2 measured_in_robot;  ///< m, in the observing robot's frame
+};
+
+struct MessageRow {
+  double sent_t;
+  int sender;
+  int receiver;
+  bool sent_in_bad_state;
+  bool delivered;
+  double latency_s;  ///< NaN when lost
+};
+
+// One particle filter's cloud at one time: particles [begin, end) of Recording::particles.
+struct ParticleCloud {
+  double t;
+  std::size_t begin;
+  std::size_t end;
+};
+
+struct Particle {
+  float x, y;    ///< m, in the field
+  float weight;  ///< as recorded
+};
+
+struct Recording {
+  std::string run_dir;
+  std::vector<std::string> robots;  ///< team order
+  int ball() const { return static_cast<int>(robots.size()); }
+  int objects() const { return static_cast<int>(robots.size()) + 1; }
+
+  double t_begin = 0.0;  ///< first and last truth time, s
+  double t_end = 0.0;
+
+  std::vector<PoseTrack> truth;  ///< per object
+
+  bool has_estimates = false;
+  std::vector<PoseTrack> estimates;  ///< [observer * objects() + object]
+  const PoseTrack& estimate(int observer, int object) const { return estimates[observer * objects() + object]; }
+
+  bool has_sensors = false;
+  std::vector<std::vector<Detection>> vision;  ///< per robot, sorted by time
+
+  bool has_messages = false;
+  std::vector<MessageRow> messages;  ///< sorted by sent time
+  double max_latency_s = 0.0;
+
+  bool has_particles = false;
+  std::vector<Particle> particles;
+  std::vector<std::vector<ParticleCloud>> clouds;  ///< [observer * objects() + object], sorted by time
+  const std::vector<ParticleCloud>& clouds_of(int observer, int object) const {
+    return clouds[observer * objects() + object];
+  }
+};
+
+// Reads the recordings in run_dir for the scenario's team.
+Recording read_recording(const std::string& run_dir, const Scenario& scenario);
+
+// The detections of the robot's latest sensor frame at or before t, no older than max_age_s:
+// [*begin, *end) of recording.vision[robot]; false when there is none.
+bool latest_detections(const Recording& recording, int robot, double t, double max_age_s, std::size_t* begin,
+                       std::size_t* end);
+
+// The latest cloud of a filter at or before t, no older than max_age_s; nullptr when none.
+const ParticleCloud* latest_cloud(const Recording& recording, int observer, int object, double t, double max_age_s);
+
+}  // namespace wmsim::render

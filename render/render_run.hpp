@@ -1,0 +1,40 @@
+#pragma once
+// `wmsim render`: a recorded run replayed as an H.264 MP4 or as PNG frames.
+
+#include <cstddef>
+#include <limits>
+#include <string>
+
+#include "core/params.hpp"
+
+namespace wmsim {
+
+struct RenderOptions {
+  int width = 1280;   ///< px
+  int height = 720;   ///< px
+  double fps = 30;    ///< frames per second of the video
+  double speed = 1;   ///< simulated seconds per second of video
+  double t_from = 0;  ///< s of simulated time of the first frame
+  double t_to = std::numeric_limits<double>::infinity();  ///< s; clipped to the end of the recording
+  std::string focus;  ///< robot whose world model is shown in full; empty: all alike
+};
+
+// Checks the options (sizes, rates, times); InputError naming the bad one.
+void validate(const RenderOptions& options, bool video);
+
+// Number of frames from t_from to min(t_to, t_end), and the simulated time of frame k:
+// t_from + k * speed / fps.
+std::size_t frame_count(const RenderOptions& options, double t_end);
+inline double frame_time(const RenderOptions& options, std::size_t k) {
+  return options.t_from + static_cast<double>(k) * options.speed / options.fps;
+}
+
+// Reads run_dir's recordings, renders them with the OSMesa backend and writes either an MP4 (H.264,
+// yuv420p, +faststart) at out_mp4 or PNG frames frame_000000.png ... into frames_dir (exactly one
+// of the two non-empty). Output is written under a temporary name (FILE.partial, DIR.partial) and
+// renamed when complete; a frames folder that exists must be empty. Missing, corrupt or truncated
+// recordings and bad options are InputErrors naming the file and the problem.
+void render_run(const Scenario& scenario, const std::string& run_dir, const RenderOptions& options,
+                const std::string& out_mp4, const std::string& frames_dir);
+
+}  // namespace wmsim

@@ -1,0 +1,82 @@
+#pragma once
+// The replay picture: the field and its walls, true robots and ball, each world model's estimates
+// as ghosts in the observer's colour (with particles or the error to truth as a hint of
+// uncertainty), vision range and detections, messages in flight, and a side panel with the time,
+// the network state, estimate errors and a legend. Built on any RenderBackend.
+
+#include <algorithm>
+#include <string>
+#include <vector>
+
+#include "core/params.hpp"
+#include "render/backend.hpp"
+#include "render/recording.hpp"
+
+namespace wmsim::render {
+
+inline constexpr Rgba kBackground{22, 26, 31, 255};      ///< outside the walls and the panel
+inline constexpr Rgba kFieldLight{58, 140, 64, 255};     ///< the field's stripes, alternately
+inline constexpr Rgba kFieldDark{52, 128, 58, 255};
+inline constexpr Rgba kSurround{38, 96, 44, 255};        ///< between the field lines and the walls
+inline constexpr Rgba kBallColour{255, 140, 0, 255};
+inline constexpr Rgba kLostColour{235, 64, 52, 255};
+
+// One colour per robot, in team order.
+Rgba robot_colour(int index);
+
+struct SceneOptions {
+  int focus = -1;         ///< robot whose world model is shown in full; -1: all robots alike
+  double speed = 1.0;     ///< replay speed, shown in the panel
+  std::string title;      ///< shown under the panel's heading (e.g. the run folder)
+};
+
+class ScenePainter {
+ public:
+  ScenePainter(const Scenario& scenario, const Recording& recording, RenderBackend& backend, SceneOptions options);
+
+  // Lays down the static layer (field, walls, landmarks, panel frame, legend); once per video.
+  void draw_static();
+  // Draws the frame at simulated time t (s) on top of the static layer.
+  void draw_frame(double t);
+
+  // Field coordinates (m) to pixels.
+  Px to_px(Vec2 in_field) const {
+    return {static_cast<float>(origin_x_ + in_field.x * scale_), static_cast<float>(origin_y_ - in_field.y * scale_)};
+  }
+  double px_per_m() const { return scale_; }
+
+ private:
+  float u(float base_px) const { return base_px * ui_; }  // sizes scale with the frame height
+  float ts(float base_px) const { return base_px * text_ui_; }  // text too, but stays legible
+  int error_rows() const { return rec_.has_estimates ? std::min(static_cast<int>(rec_.robots.size()), 8) : 0; }
+  void dashed_line(Px a, Px b, float dash_px, float gap_px, float width_px, Rgba colour);
+  void dashed_circle(Px c, float radius_px, int dashes, float phase, float width_px, Rgba colour);
+  void label(Px baseline, const char* s, float size_px, Rgba colour, TextAlign align);
+  void draw_field();
+  void draw_walls();
+  void draw_legend(float x, float y_top, float y_bottom);
+  void draw_vision(double t, int robot, double alpha);
+  void draw_messages(double t);
+  void draw_truth(double t);
+  void draw_particles(double t, int observer, double alpha);
+  void draw_estimates(double t, int observer, double alpha);
+  void draw_panel(double t);
+  bool true_pose(double t, int object, Pose2* pose) const;
+
+  const Scenario& scenario_;
+  const Recording& rec_;
+  RenderBackend& out_;
+  SceneOptions options_;
+  double scale_ = 1.0;          ///< px per m
+  double origin_x_ = 0.0, origin_y_ = 0.0;  ///< px of the field's centre
+  float ui_ = 1.0f;             ///< frame height / 720
+  float text_ui_ = 1.0f;        ///< the same, but at least 0.8: smaller text is illegible
+  float panel_x_ = 0.0f;        ///< left edge of the side panel
+  float panel_y_ = 0.0f;        ///< where the panel's dynamic part starts
+  // Scratch, sized once: no allocation per frame.
+  std::vector<Px> dots_;
+  std::vector<int> in_flight_;     ///< per ordered (sender, receiver) pair
+  std::vector<double> lost_age_;   ///< per pair: age of its latest lost message, s
+};
+
+}  // namespace wmsim::render
