@@ -1,18 +1,281 @@
 #pragma once
 // Parameters of each robot's world model (SPEC §4, §5).
+//
+// `variant` picks a preset of components (SPEC §5); the component keys override single choices of
+// the preset ("preset" keeps the variant's). The sensor model is the estimators' own assumption
+// about the sensors, separate from SensorsParams (STYLE lesson 8), so a study can mis-specify it.
+// Where SPEC gives no value, the default was chosen by measurement on synthetic worlds (a 9 m x 6 m
+// field, 3 robots driving to random targets at up to 2 m/s, the random-walk ball, SPEC noise); the
+// figures measured are in the comment beside each such default.
 
 #include <string>
 
+#include "core/geometry.hpp"
 #include "core/reflect.hpp"
 
 namespace wmsim {
 
+// What the estimators assume about the sensors; defaults are the simulator's values (SPEC §2).
+struct SensorModelParams {
+  double vision_variance_along = 0.0036;   ///< m^2 per m of distance, along the line of sight
+  double vision_variance_across = 0.0009;  ///< m^2 per m of distance, across it
+  // Keeps an object at (almost) zero distance from getting a zero variance; 1 mm^2 is far below
+  // the variance at any distance that occurs (0.0009 m^2 at 1 m).
+  double vision_variance_floor = 1e-6;     ///< m^2, added along and across
+  double vision_range = 4.0;               ///< m
+  double field_of_view = 2.0 * kPi;        ///< rad, centred on the robot's heading (2 pi: all round)
+  double odometry_variance_per_metre = 0.02;   ///< m^2 per m of displacement, on dx and dy
+  double odometry_variance_per_radian = 0.02;  ///< rad^2 per rad of rotation, on dtheta (SPEC silent: the same factor)
+  // Added to every odometry component. A component with no motion reads exactly (SPEC §2: the
+  // variance is proportional to the true motion), which at face value makes the odometry
+  // likelihood so sharp that the pose + twist filter is starved of particles. Measured (pose +
+  // twist filter, 120 seeds x 60 s; pose PF, 60 seeds): floor 1e-6: median pose error 0.034 m,
+  // lost (largest error 5.1 m; pose PF 2.7 m); 1e-4: 0.027 m, largest 0.41 m (pose PF 1.4 m);
+  // 1e-3: 0.026 m, largest 0.44 m (pose PF 0.18 m).
+  double odometry_variance_floor = 1e-3;       ///< m^2 (rad^2)
+  double compass_sigma = 0.05;                 ///< rad
+
+  template <class V> void visit(V& v) {
+    v("vision_variance_along", vision_variance_along, "assumed vision noise variance along the line of sight per metre of distance, m^2/m", Range::non_negative(10.0));
+    v("vision_variance_across", vision_variance_across, "assumed vision noise variance across the line of sight per metre of distance, m^2/m", Range::non_negative(10.0));
+    v("vision_variance_floor", vision_variance_floor, "variance added along and across, m^2", Range::positive(10.0));
+    v("vision_range", vision_range, "assumed vision range, m", Range::positive(100.0));
+    v("field_of_view", field_of_view, "assumed field of view centred on the heading, rad", Range{0.0, 2.0 * kPi, true, false});
+    v("odometry_variance_per_metre", odometry_variance_per_metre, "assumed odometry variance of dx and dy per metre of displacement, m^2/m", Range::non_negative(10.0));
+    v("odometry_variance_per_radian", odometry_variance_per_radian, "assumed odometry variance of dtheta per radian of rotation, rad^2/rad", Range::non_negative(10.0));
+    v("odometry_variance_floor", odometry_variance_floor, "odometry variance added to every component, m^2 (rad^2)", Range::positive(10.0));
+    v("compass_sigma", compass_sigma, "assumed compass standard deviation, rad", Range::positive(kPi));
+  }
+};
+
+// AMCL recovery (SPEC §4.1): w_slow and w_fast follow the average weight at two rates; with
+// probability max(0, 1 - w_fast / w_slow) a particle is replaced by one drawn around the mean.
+// The cap on that probability is not in the thesis. Without it (1.0) the pose + twist filter was
+// lost for good in 1 of 12 synthetic minutes (largest error 5.2 m over 20 seeds x 60 s): once the
+// cloud is a little off, most particles are replaced every period, the cloud spreads, the average
+// weight falls further and the filter never settles again. Largest error over 60 seeds x 60 s
+// with cap 0.5: 2.3 m; 0.3: 0.32 m; 0.1: 0.32 m. A kidnapping by 1.5 m (8 seeds) was recovered
+// in 0.5-3.6 s with no cap, 0.5-6.0 s with 0.3 and not at all twice in 20 s with 0.1.
+struct RecoveryParams {
+  double slow_rate = 0.001;  ///< per update (Thrun et al., Probabilistic Robotics, table 8.3 style)
+  double fast_rate = 0.1;    ///< per update
+  double sigma_xy = 1.0;     ///< m: spread of a recovery particle around the mean position
+  double sigma_theta = 0.3;  ///< rad
+  double sigma_v = 0.5;      ///< m/s (filters with a velocity)
+  double sigma_omega = 1.0;  ///< rad/s (filters with a yaw rate)
+  double max_probability = 0.3;  ///< cap on the replacement probability per update
+
+  template <class V> void visit(V& v) {
+    v("slow_rate", slow_rate, "rate at which w_slow follows the average weight, per update (0: no recovery)", Range::probability());
+    v("fast_rate", fast_rate, "rate at which w_fast follows the average weight, per update", Range::probability());
+    v("sigma_xy", sigma_xy, "standard deviation of a recovery particle's position around the mean, m", Range::non_negative(100.0));
+    v("sigma_theta", sigma_theta, "standard deviation of its heading around the mean, rad", Range::non_negative(10.0));
+    v("sigma_v", sigma_v, "standard deviation of its velocity around the mean, m/s", Range::non_negative(100.0));
+    v("sigma_omega", sigma_omega, "standard deviation of its yaw rate around the mean, rad/s", Range::non_negative(100.0));
+    v("max_probability", max_probability, "largest probability of replacing a particle in one update", Range::probability());
+  }
+};
+
+// Pose particle filter (AMCL) of SPEC §4.1.
+// Defaults measured on synthetic runs (robot 0, 20 seeds x 60 s; median pose error of SPEC §6 /
+// largest error): particles 50: 0.033 m / 1.1 m, 100: 0.031 / 0.16, 150: 0.030 / 0.15,
+// 300: 0.029 / 0.15 at twice the cost of 150 (at alpha 2). alpha 1: 0.035, 2: 0.030, 4: 0.027,
+// 8: 0.028 (60 seeds: alpha 3: 0.028 / 0.23, 4: 0.027 / 0.20). Algorithm III.1 averages the
+// landmark likelihoods instead of multiplying them, so a frame with many landmarks is only as
+// sharp as one; alpha makes up for part of that. beta 2: 0.032 (worse); motion noise scale 2:
+// 0.030 (no better).
+struct PosePfParams {
+  int particles = 150;
+  double alpha = 4.0;               ///< weight of the landmark log-likelihood
+  double beta = 1.0;                ///< weight of the compass log-likelihood
+  double motion_noise_scale = 1.0;  ///< multiplies the assumed odometry variance when sampling motion
+  double initial_sigma_xy = 0.05;   ///< m: spread around the known initial pose
+  double initial_sigma_theta = 0.05;  ///< rad
+  RecoveryParams recovery;
+
+  template <class V> void visit(V& v) {
+    v("particles", particles, "number of particles", Range{1.0, 100000.0});
+    v("alpha", alpha, "weight of the landmark log-likelihood", Range::non_negative(1000.0));
+    v("beta", beta, "weight of the compass log-likelihood", Range::non_negative(1000.0));
+    v("motion_noise_scale", motion_noise_scale, "factor on the assumed odometry variance in the motion model", Range::non_negative(1000.0));
+    v("initial_sigma_xy", initial_sigma_xy, "spread of the initial particles around the initial pose, m", Range::non_negative(100.0));
+    v("initial_sigma_theta", initial_sigma_theta, "spread of the initial particles' heading, rad", Range::non_negative(10.0));
+    v("recovery", recovery, "AMCL recovery by random particles around the mean");
+  }
+};
+
+// Pose + twist particle filter of SPEC §4.1: the twist does a random walk (white-noise
+// acceleration in the body frame) and odometry is a measurement of the integrated twist.
+// Defaults measured as for PosePfParams (median pose error / median twist error / largest pose
+// error): particles 50: 0.033 m / 0.33 m/s / 0.38 m, 100: 0.026 / 0.27 / 0.16,
+// 150: 0.024 / 0.25 / 0.13, 300: 0.022 / 0.22 / 0.12 at three times the cost of 100; 100 keeps
+// the 180 s match of variant T near a second. At 150 particles: alpha 1 gamma 1: 0.030 / 0.27,
+// alpha 1 gamma 0.5: 0.028 / 0.26, alpha 2 gamma 0.5: 0.024 / 0.25, alpha 2 gamma 1: 0.024 / 0.25,
+// alpha 2 gamma 0.25: 0.024 / 0.25, alpha 4 gamma 0.5: 0.023 / 0.27. Acceleration sigma 1:
+// 0.025 / 0.22 but lost once (1.1 m), 2: 0.024 / 0.25, 3: 0.025 / 0.29: the planner turns the
+// body-frame velocity at up to |v| |omega| = 6 m/s^2, which the random walk must follow. Yaw
+// sigma 1.5: lost once (1.1 m), 3: as above, 6: 0.025 / 0.26.
+struct PoseTwistPfParams {
+  int particles = 100;
+  double alpha = 2.0;  ///< weight of the landmark log-likelihood
+  double beta = 1.0;   ///< weight of the compass log-likelihood
+  double gamma = 0.5;  ///< weight of the odometry log-likelihood
+  double linear_acceleration_sigma = 2.0;   ///< m/s^2: velocity variance grows by sigma^2 dt
+  double angular_acceleration_sigma = 3.0;  ///< rad/s^2
+  double initial_sigma_xy = 0.05;     ///< m
+  double initial_sigma_theta = 0.05;  ///< rad
+  double initial_sigma_v = 0.1;       ///< m/s
+  double initial_sigma_omega = 0.1;   ///< rad/s
+  RecoveryParams recovery;
+
+  template <class V> void visit(V& v) {
+    v("particles", particles, "number of particles", Range{1.0, 100000.0});
+    v("alpha", alpha, "weight of the landmark log-likelihood", Range::non_negative(1000.0));
+    v("beta", beta, "weight of the compass log-likelihood", Range::non_negative(1000.0));
+    v("gamma", gamma, "weight of the odometry log-likelihood", Range::non_negative(1000.0));
+    v("linear_acceleration_sigma", linear_acceleration_sigma, "random-walk intensity of the body velocity, m/s^2 (variance sigma^2 dt)", Range::non_negative(1000.0));
+    v("angular_acceleration_sigma", angular_acceleration_sigma, "random-walk intensity of the yaw rate, rad/s^2", Range::non_negative(1000.0));
+    v("initial_sigma_xy", initial_sigma_xy, "spread of the initial particles around the initial pose, m", Range::non_negative(100.0));
+    v("initial_sigma_theta", initial_sigma_theta, "spread of the initial particles' heading, rad", Range::non_negative(10.0));
+    v("initial_sigma_v", initial_sigma_v, "spread of the initial particles' velocity around zero, m/s", Range::non_negative(100.0));
+    v("initial_sigma_omega", initial_sigma_omega, "spread of the initial particles' yaw rate around zero, rad/s", Range::non_negative(100.0));
+    v("recovery", recovery, "AMCL recovery by random particles around the mean");
+  }
+};
+
+// Ball Kalman filter of SPEC §4.2: state (x, vx, y, vy), white-noise acceleration q.
+// Measured on synthetic 3-robot matches (variant SC, good network, 5 seeds x 60 s; median ball
+// position error over all reports): q 0.16 (the simulated ball's own value) with sigma 0.05:
+// 0.064 m, 0.1: 0.062, 0.2: 0.074; sigma 0.1 with q 0.05: 0.070, 0.5: 0.063, 1.5: 0.067 (and a
+// worse velocity, 0.36 m/s against 0.31). sigma 0.1 is about the vision noise at 2 to 3 m plus
+// the observer's localization error.
+struct BallKfParams {
+  double process_noise = 0.16;       ///< q, (m/s)^2 per s
+  double measurement_sigma = 0.1;    ///< m: R = sigma^2 I
+  double initial_velocity_sigma = 1.0;  ///< m/s: velocity spread when the first sighting starts the filter
+
+  template <class V> void visit(V& v) {
+    v("process_noise", process_noise, "white-noise acceleration intensity q, (m/s)^2/s", Range::non_negative(1000.0));
+    v("measurement_sigma", measurement_sigma, "standard deviation of a ball position measurement, m", Range::positive(100.0));
+    v("initial_velocity_sigma", initial_velocity_sigma, "velocity standard deviation at the first sighting, m/s", Range::positive(100.0));
+  }
+};
+
+// Ball particle filter of SPEC §4.2 and its optional (ball not seen) data of SPEC §4.3.
+// Measured as for BallKfParams (variant S; SB for unseen_inside_weight): particles 50: 0.073 m,
+// 100: 0.066, 150: 0.062, 300: 0.059 at twice the cost; observer variance 0: 0.068 (velocity
+// 0.34 m/s), 0.003: 0.062 (0.31 m/s); q 0.5: 0.062 but velocity 0.33 m/s. unseen_inside_weight
+// (SB, mean error, which the long unseen stretches dominate): 0.05: 0.28 m, 0.3: 0.25, 1 (no
+// information): 0.40. The synthetic world has no occlusion, so this is the favourable case.
+struct BallPfParams {
+  int particles = 150;
+  double process_noise = 0.16;          ///< (m/s)^2 per s: velocity variance grows by q dt
+  double initial_velocity_sigma = 0.5;  ///< m/s, around zero at the first sighting
+  // The observer's own pose is uncertain; this isotropic variance is added to the vision noise.
+  double observer_variance = 0.003;     ///< m^2
+  // Relative weight of a particle inside the observer's view when the ball was not seen (those
+  // outside keep 1): the chance of missing a visible ball, occlusion included.
+  double unseen_inside_weight = 0.3;
+  // A sighting whose best particle log-likelihood is below this restarts the filter around it.
+  double restart_log_likelihood = -50.0;
+  RecoveryParams recovery{0.001, 0.1, 0.3, 0.0, 0.5, 0.0};
+
+  template <class V> void visit(V& v) {
+    v("particles", particles, "number of particles", Range{1.0, 100000.0});
+    v("process_noise", process_noise, "random-walk intensity of the velocity q, (m/s)^2/s", Range::non_negative(1000.0));
+    v("initial_velocity_sigma", initial_velocity_sigma, "velocity spread at the first sighting, m/s", Range::non_negative(100.0));
+    v("observer_variance", observer_variance, "isotropic variance added to the vision noise for the observer's pose error, m^2", Range::non_negative(100.0));
+    v("unseen_inside_weight", unseen_inside_weight, "weight of particles in view of an observer that did not see the ball (outside: 1)", Range::probability());
+    v("restart_log_likelihood", restart_log_likelihood, "a sighting less likely than this for every particle restarts the filter", Range{-1e9, 0.0});
+    v("recovery", recovery, "recovery by random particles around the mean");
+  }
+};
+
+// Vision-corrected teammate filter of SPEC §4.4: pose + twist particles, two measurement kinds.
+// Measured on synthetic matches (variant T, 5 seeds x 60 s; median teammate pose error, good
+// network / bad network (20 % good); raw teammates give 0.041 / 0.097 m): acceleration sigma 0.5:
+// 0.048 / 0.079, 1: 0.041 / 0.065, 2: 0.040 / 0.067, 3: 0.040 / 0.071 (teammate twist error
+// 0.28, 0.28, 0.31, 0.34 m/s in the good network); broadcast sigma_xy 0.1: 0.056 / 0.074, 0.05:
+// 0.045 / 0.068, 0.03 (about the teammates' localization error): 0.041 / 0.065; observer
+// variance 0: 0.040 / 0.068; particles 50: 0.043 / 0.070, 100: 0.041 / 0.065, 200: 0.040 / 0.062
+// at twice the cost.
+struct TeammatePfParams {
+  int particles = 100;
+  double linear_acceleration_sigma = 1.0;   ///< m/s^2
+  double angular_acceleration_sigma = 3.0;  ///< rad/s^2
+  // How far the teammate's own broadcast estimate is trusted (its localization error).
+  double broadcast_sigma_xy = 0.03;     ///< m
+  double broadcast_sigma_theta = 0.05;  ///< rad
+  double broadcast_sigma_v = 0.3;       ///< m/s
+  double broadcast_sigma_omega = 0.5;   ///< rad/s
+  double observer_variance = 0.004;     ///< m^2 added to the vision noise of a sighting
+  double assignment_gate = 1.0;         ///< m: a sighting farther than this from its identity is unused
+  double restart_log_likelihood = -50.0;  ///< a broadcast less likely than this restarts the filter
+  RecoveryParams recovery{0.001, 0.1, 0.3, 0.1, 0.3, 0.5};
+
+  template <class V> void visit(V& v) {
+    v("particles", particles, "number of particles per teammate", Range{1.0, 100000.0});
+    v("linear_acceleration_sigma", linear_acceleration_sigma, "random-walk intensity of the body velocity, m/s^2", Range::non_negative(1000.0));
+    v("angular_acceleration_sigma", angular_acceleration_sigma, "random-walk intensity of the yaw rate, rad/s^2", Range::non_negative(1000.0));
+    v("broadcast_sigma_xy", broadcast_sigma_xy, "assumed error of a broadcast position, m", Range::positive(100.0));
+    v("broadcast_sigma_theta", broadcast_sigma_theta, "assumed error of a broadcast heading, rad", Range::positive(10.0));
+    v("broadcast_sigma_v", broadcast_sigma_v, "assumed error of a broadcast velocity, m/s", Range::positive(100.0));
+    v("broadcast_sigma_omega", broadcast_sigma_omega, "assumed error of a broadcast yaw rate, rad/s", Range::positive(100.0));
+    v("observer_variance", observer_variance, "isotropic variance added to the vision noise of a sighting, m^2", Range::non_negative(100.0));
+    v("assignment_gate", assignment_gate, "largest distance between a sighting and the identity it is assigned to, m", Range::positive(100.0));
+    v("restart_log_likelihood", restart_log_likelihood, "a broadcast less likely than this for every particle restarts the filter", Range{-1e9, 0.0});
+    v("recovery", recovery, "recovery by random particles around the mean");
+  }
+};
+
+// The out-of-sequence history of SPEC §4.3 (STYLE lesson 7): bounded by count and by age.
+// Measured (5 seeds x 60 s): the ball of variant S hardly depends on M (median 0.061 to 0.062 m
+// for M 4 to 32, good and bad networks alike: old sightings matter little, as the thesis says);
+// the teammates of variant T in the bad network do: M 4: 0.082 m, 8: 0.067, 16: 0.065,
+// 32: 0.065, since an own sighting enters every period and a broadcast 300 ms late must still
+// find its place. Cost grows with M through the replays.
+struct HistoryParams {
+  int max_count = 16;    ///< M: stored measurements (and states after them)
+  double max_age = 1.0;  ///< s: entries older than this behind the newest are dropped
+
+  template <class V> void visit(V& v) {
+    v("max_count", max_count, "number of measurements kept for late data (M)", Range{1.0, 100000.0});
+    v("max_age", max_age, "age behind the newest measurement after which entries are dropped, s", Range::positive(1e6));
+  }
+};
+
 struct EstimatorParams {
   std::string variant = "T";  ///< the thesis variant whose components the world model uses (SPEC §5)
+  // Overrides of single components of the variant; "preset" keeps the variant's choice.
+  std::string localization = "preset";       ///< naive | pose_pf | pose_twist_pf
+  std::string ball = "preset";               ///< raw | kf | pf | oosm_pf | oosm_pf_optional | oosm_kf | oosm_kf_combined
+  std::string teammates = "preset";          ///< raw | vision_pf
+  std::string time_compensation = "preset";  ///< on | off
+  SensorModelParams sensor_model;
+  PosePfParams pose_pf;
+  PoseTwistPfParams pose_twist_pf;
+  BallKfParams ball_kf;
+  BallPfParams ball_pf;
+  TeammatePfParams teammate_pf;
+  HistoryParams history;
 
   template <class V> void visit(V& v) {
     v("variant", variant, "world-model variant (SPEC §5)",
       Choices{"O", "P", "Q", "R", "RB", "S", "SB", "SC", "SD", "T"});
+    v("localization", localization, "own localization, overriding the variant's",
+      Choices{"preset", "naive", "pose_pf", "pose_twist_pf"});
+    v("ball", ball, "ball estimator, overriding the variant's",
+      Choices{"preset", "raw", "kf", "pf", "oosm_pf", "oosm_pf_optional", "oosm_kf", "oosm_kf_combined"});
+    v("teammates", teammates, "teammate estimator, overriding the variant's", Choices{"preset", "raw", "vision_pf"});
+    v("time_compensation", time_compensation, "prediction of every estimate to the report time, overriding the variant's",
+      Choices{"preset", "on", "off"});
+    v("sensor_model", sensor_model, "the estimators' assumed sensor noise");
+    v("pose_pf", pose_pf, "pose particle filter (AMCL)");
+    v("pose_twist_pf", pose_twist_pf, "pose + twist particle filter");
+    v("ball_kf", ball_kf, "ball Kalman filter");
+    v("ball_pf", ball_pf, "ball particle filter");
+    v("teammate_pf", teammate_pf, "vision-corrected teammate particle filter");
+    v("history", history, "out-of-sequence history of the OOSM filters");
   }
 };
 

@@ -1,6 +1,6 @@
 # The application layer: the only place that wires every component together.
 add_library(wmsim_sim run.cpp cli.cpp)
-target_link_libraries(wmsim_sim PUBLIC wmsim_core wmsim_scenarios wmsim_physics wmsim_sensors wmsim_comms)
+target_link_libraries(wmsim_sim PUBLIC wmsim_core wmsim_scenarios wmsim_physics wmsim_sensors wmsim_comms wmsim_estimators wmsim_eval wmsim_render)
 
 add_executable(wmsim main.cpp)
 target_link_libraries(wmsim PRIVATE wmsim_sim)

@@ -1,6 +1,7 @@
 #include "sim/cli.hpp"
 
 #include <charconv>
+#include <csignal>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -9,7 +10,13 @@
 #include <optional>
 #include <stdexcept>
 
+#include <unistd.h>
+
 #include "core/errors.hpp"
+#include "eval/plot.hpp"
+#include "eval/report.hpp"
+#include "eval/sweep.hpp"
+#include "render/render_run.hpp"
 #include "scenarios/scenario_io.hpp"
 #include "sim/run.hpp"
 
@@ -24,6 +31,18 @@ commands:
       [--set key.path=value]... [--record summary|errors|full|particles] [--out DIR]
       one run (SCENARIO defaults to the shipped scenarios/thesis.yaml); writes its files into DIR
       (default runs/VARIANT-NETWORK-SEED)
+  sweep [SCENARIO] [--variants O,P,...] [--networks good,medium,bad] [--seeds K] [--duration S]
+      [--set key.path=value]... [--jobs N] [--record LEVEL] --out DIR
+      the grid variants x networks x seeds 1..K (default: all ten variants, the three networks,
+      5 seeds, the scenario's 180 s) in N worker processes (default: all cores); resumable;
+      DIR/runs/VARIANT-NETWORK-SEED/ per run (record level summary by default), DIR/summary.csv
+  compare DIR A B [--network NET]
+      box plots of variant A against B from the sweep in DIR: DIR/figures/compare-A-B-NET.png
+  report DIR
+      DIR/report.md: the sweep's tables, the nine comparisons' figures, the thesis's findings checked
+  render RUN_DIR (--out FILE.mp4 | --frames DIR) [--size WxH] [--fps N] [--speed X] [--from S]
+      [--to S] [--focus ROBOT]
+      replay a recorded run (record level errors or more) as an H.264 MP4 or as PNG frames
   validate [SCENARIO] [--set key.path=value]...
       check a scenario; print it fully resolved, or say what is wrong
   help
@@ -113,12 +132,150 @@ Scenario resolve_scenario(const Args& a) {
   return s;
 }
 
+void print_summary(const std::vector<SummaryRow>& rows) {
+  std::printf("%-9s %-9s %8s %9s %9s %9s %9s  %s\n", "target", "quantity", "n", "q1", "median", "q3", "mean", "unit");
+  for (const SummaryRow& r : rows) {
+    const Summary& m = r.summary;
+    std::printf("%-9s %-9s %8zu %9.4f %9.4f %9.4f %9.4f  %s\n", std::string(target_kind_name(r.kind)).c_str(),
+                std::string(quantity_name(r.quantity)).c_str(), m.n, m.q1, m.median, m.q3, m.mean,
+                std::string(quantity_unit(r.quantity)).c_str());
+  }
+}
+
+std::vector<std::string> split_list(const std::string& option, const std::string& text) {
+  std::vector<std::string> out;
+  std::size_t a = 0;
+  for (;;) {
+    const std::size_t c = text.find(',', a);
+    out.push_back(text.substr(a, c == std::string::npos ? std::string::npos : c - a));
+    if (out.back().empty()) throw InputError(option + " " + text + ": empty entry in the list");
+    if (c == std::string::npos) break;
+    a = c + 1;
+  }
+  return out;
+}
+
+// A whole number in [lo, hi] given to `option`.
+long long parse_count(const std::string& option, const std::string& text, long long lo, long long hi) {
+  long long v = 0;
+  auto r = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (text.empty() || r.ec != std::errc() || r.ptr != text.data() + text.size() || v < lo || v > hi) {
+    throw InputError(option + " " + text + ": expected a whole number from " + std::to_string(lo) + " to " + std::to_string(hi));
+  }
+  return v;
+}
+
+double parse_real(const std::string& option, const std::string& text) {
+  double v = 0;
+  auto r = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (text.empty() || r.ec != std::errc() || r.ptr != text.data() + text.size() || !std::isfinite(v)) {
+    throw InputError(option + " " + text + ": expected a number");
+  }
+  return v;
+}
+
+int cmd_sweep(const std::vector<std::string>& words) {
+  const Args a = parse_args(words, 1, {"--set", "--variants", "--networks", "--seeds", "--duration", "--jobs", "--record", "--out"}, {});
+  const auto out = single(a, "--out");
+  if (!out || out->empty()) throw InputError("sweep needs --out DIR");
+  const Scenario base = resolve_scenario(a);
+  const std::vector<std::string> variants =
+      split_list("--variants", single(a, "--variants").value_or("O,P,Q,R,RB,S,SB,SC,SD,T"));
+  const std::vector<std::string> networks = split_list("--networks", single(a, "--networks").value_or("good,medium,bad"));
+  const long long k = parse_count("--seeds", single(a, "--seeds").value_or("5"), 1, 100000);
+  std::vector<std::uint64_t> seeds;
+  for (long long i = 1; i <= k; ++i) seeds.push_back(static_cast<std::uint64_t>(i));
+  RunConfig config;
+  config.record = parse_record_level(single(a, "--record").value_or("summary"));
+  SweepOptions options;
+  options.dir = *out;
+  if (auto j = single(a, "--jobs")) options.jobs = static_cast<unsigned>(parse_count("--jobs", *j, 1, 1024));
+
+  // Every run's scenario is checked before the first starts, so a bad grid fails at once.
+  for (const auto& v : variants) {
+    for (const auto& n : networks) {
+      Scenario s = base;
+      apply_override(s, "estimators.variant=" + v);
+      apply_override(s, "network.condition=" + n);
+    }
+  }
+  const std::vector<SweepJob> jobs = make_sweep_jobs(*out, variants, networks, seeds);
+  const SweepResult r = run_sweep(jobs, options, [&](const SweepJob& job) {
+    Scenario s = base;
+    apply_override(s, "estimators.variant=" + job.variant);
+    apply_override(s, "network.condition=" + job.network);
+    s.seed = job.seed;
+    RunConfig c = config;
+    c.out_dir = job.run_dir;
+    run_scenario(s, c);
+    return 0;
+  });
+  std::printf("wmsim sweep: %zu runs (%zu done before, %zu run now); summary in %s\n", r.total, r.skipped, r.ran,
+              r.summary_path.c_str());
+  return 0;
+}
+
+int cmd_compare(const std::vector<std::string>& words) {
+  const Args a = parse_args(words, 1, {"--network"}, {});
+  if (a.positional.size() != 3) throw InputError("usage: wmsim compare DIR A B [--network NET]");
+  CompareOptions options;
+  options.network = single(a, "--network").value_or("");
+  const std::string png = compare_variants(a.positional[0], a.positional[1], a.positional[2], options);
+  std::printf("wmsim compare: %s\n", png.c_str());
+  return 0;
+}
+
+int cmd_report(const std::vector<std::string>& words) {
+  const Args a = parse_args(words, 1, {}, {});
+  if (a.positional.size() != 1) throw InputError("usage: wmsim report DIR");
+  const std::string path = write_report(a.positional[0]);
+  std::printf("wmsim report: %s\n", path.c_str());
+  return 0;
+}
+
+int cmd_render(const std::vector<std::string>& words) {
+  const Args a = parse_args(words, 1, {"--out", "--frames", "--size", "--fps", "--speed", "--from", "--to", "--focus"}, {});
+  if (a.positional.size() != 1) throw InputError("usage: wmsim render RUN_DIR (--out FILE.mp4 | --frames DIR) [options]");
+  const std::string run_dir = a.positional[0];
+  const auto out = single(a, "--out"), frames = single(a, "--frames");
+  if (out.has_value() == frames.has_value()) throw InputError("render needs exactly one of --out FILE.mp4 and --frames DIR");
+  if ((out && out->empty()) || (frames && frames->empty())) throw InputError("render: empty output name");
+  RenderOptions o;
+  if (auto v = single(a, "--size")) {
+    const auto x = v->find('x');
+    if (x == std::string::npos) throw InputError("--size " + *v + ": expected WIDTHxHEIGHT, e.g. 1280x720");
+    o.width = static_cast<int>(parse_count("--size", v->substr(0, x), 16, 8192));
+    o.height = static_cast<int>(parse_count("--size", v->substr(x + 1), 16, 8192));
+  }
+  if (auto v = single(a, "--fps")) o.fps = parse_real("--fps", *v);
+  if (auto v = single(a, "--speed")) o.speed = parse_real("--speed", *v);
+  if (auto v = single(a, "--from")) o.t_from = parse_real("--from", *v);
+  if (auto v = single(a, "--to")) o.t_to = parse_real("--to", *v);
+  if (auto v = single(a, "--focus")) o.focus = *v;
+  validate(o, out.has_value());
+  const std::string scenario_path = (std::filesystem::path(run_dir) / "scenario.yaml").string();
+  if (!std::filesystem::is_directory(run_dir)) throw InputError(run_dir + ": no such run folder");
+  const Scenario s = load_scenario_file(scenario_path);
+  if (!o.focus.empty()) {
+    bool known = false;
+    for (const auto& r : s.robots.team) known |= r.name == o.focus;
+    if (!known) throw InputError("--focus " + o.focus + ": no robot of that name in " + scenario_path);
+  }
+  render_run(s, run_dir, o, out.value_or(""), frames.value_or(""));
+  std::printf("wmsim render: %s\n", out ? out->c_str() : frames->c_str());
+  return 0;
+}
+
 int cmd_validate(const std::vector<std::string>& words) {
   const Args a = parse_args(words, 1, {"--set", "--variant", "--network", "--seed", "--duration"}, {});
   const Scenario s = resolve_scenario(a);
   std::cout << scenario_to_yaml(s);
   return 0;
 }
+
+volatile std::sig_atomic_t g_stop_signal = 0;
+void on_run_signal(int sig) { g_stop_signal = sig; }
+bool stop_requested() { return g_stop_signal != 0; }
 
 int cmd_run(const std::vector<std::string>& words) {
   const Args a = parse_args(words, 1, {"--set", "--variant", "--network", "--seed", "--duration", "--record", "--out"}, {});
@@ -135,10 +292,15 @@ int cmd_run(const std::vector<std::string>& words) {
   if (std::filesystem::exists(config.out_dir, ec) && !std::filesystem::is_directory(config.out_dir, ec)) {
     throw InputError("--out " + config.out_dir + ": exists and is not a folder");
   }
+  // Ctrl-C or a SIGTERM stops the run cleanly between two periods.
+  config.should_stop = stop_requested;
+  std::signal(SIGINT, on_run_signal);
+  std::signal(SIGTERM, on_run_signal);
   const RunResult r = run_scenario(s, config);
   std::cout << "wmsim run: variant " << s.estimators.variant << ", network " << s.network.condition << ", seed " << s.seed
             << ", " << s.duration << " s simulated (" << r.periods << " periods, " << r.physics_steps
             << " physics steps)\n";
+  print_summary(r.summary);
   std::cout << "outputs (record level " << to_string(config.record) << ") in " << config.out_dir << "/\n";
   return 0;
 }
@@ -158,7 +320,17 @@ int run_cli(const std::vector<std::string>& args) {
     }
     if (cmd == "run") return cmd_run(args);
     if (cmd == "validate") return cmd_validate(args);
-    throw InputError("unknown command '" + cmd + "'; allowed: run, validate, help");
+    if (cmd == "sweep") return cmd_sweep(args);
+    if (cmd == "compare") return cmd_compare(args);
+    if (cmd == "report") return cmd_report(args);
+    if (cmd == "render") return cmd_render(args);
+    throw InputError("unknown command '" + cmd + "'; allowed: run, sweep, compare, report, render, validate, help");
+  } catch (const SweepInterrupted& e) {
+    std::cerr << "wmsim: " << e.what() << "\n";
+    return 128 + e.signal_number();
+  } catch (const RunInterrupted& e) {
+    std::cerr << "wmsim: " << e.what() << "\n";
+    return 128 + static_cast<int>(g_stop_signal);
   } catch (const InputError& e) {
     std::cerr << "wmsim: " << e.what() << "\n";
     return 2;

@@ -12,6 +12,9 @@
 #include "core/errors.hpp"
 #include "core/messages.hpp"
 #include "core/time.hpp"
+#include "estimators/world_model.hpp"
+#include "eval/evaluator.hpp"
+#include "eval/samples.hpp"
 #include "physics/world.hpp"
 #include "scenarios/scenario_io.hpp"
 #include "sensors/sensors.hpp"
@@ -36,9 +39,9 @@ const char* to_string(RecordLevel level) {
   return "?";
 }
 
-namespace {
-
 namespace fs = std::filesystem;
+
+namespace {
 
 // Writes a whole text file under a temporary name, then renames it.
 void write_file_atomically(const fs::path& path, const std::string& text) {
@@ -67,6 +70,19 @@ class Recorder {
           (dir / "messages.csv").string(),
           std::vector<std::string>{"sent_t", "sender", "receiver", "network_state", "delivered", "latency"});
     }
+    if (level >= RecordLevel::errors) {
+      estimates_ = std::make_unique<CsvWriter>(
+          (dir / "estimates.csv").string(),
+          std::vector<std::string>{"t", "observer", "object", "x", "y", "theta", "vx", "vy", "omega"});
+    }
+  }
+
+  void estimate(double t, RobotId observer, const std::string& object, const ObjectEstimate& e) {
+    if (!estimates_ || !e.valid) return;
+    CsvWriter& w = *estimates_;
+    w.cell(t).cell(name(observer)).cell(object).cell(e.pose.p.x).cell(e.pose.p.y).cell(e.pose.theta);
+    w.cell(e.velocity_in_field.x).cell(e.velocity_in_field.y).cell(e.omega);
+    w.end_row();
   }
 
   void truth(double t, const std::string& object, const BodyState& b) {
@@ -108,7 +124,7 @@ class Recorder {
   }
 
   void commit() {
-    for (auto* w : {truth_.get(), sensors_.get(), messages_.get()})
+    for (auto* w : {truth_.get(), sensors_.get(), messages_.get(), estimates_.get()})
       if (w) w->commit();
   }
 
@@ -116,8 +132,27 @@ class Recorder {
   const std::string& name(RobotId i) const { return scenario_.robots.team[static_cast<std::size_t>(i)].name; }
 
   const Scenario& scenario_;
-  std::unique_ptr<CsvWriter> truth_, sensors_, messages_;
+  std::unique_ptr<CsvWriter> truth_, sensors_, messages_, estimates_;
 };
+
+}  // namespace
+
+namespace {
+
+// What a robot knows before the match: the map, its start pose, the geometry.
+WorldModelSetup world_model_setup(const Scenario& s, RobotId i) {
+  WorldModelSetup setup;
+  setup.self = i;
+  setup.n_robots = static_cast<int>(s.robots.team.size());
+  setup.landmarks = s.sensors.vision.landmarks;
+  setup.initial_pose = s.robots.team[static_cast<std::size_t>(i)].start;
+  setup.robot_radius = s.robots.radius;
+  setup.ball_radius = s.ball.radius;
+  setup.period_s = s.period;
+  setup.field_half_extent_walls = {s.field.wall_half_x(), s.field.wall_half_y()};
+  setup.seed = s.seed;
+  return setup;
+}
 
 }  // namespace
 
@@ -127,13 +162,13 @@ RunResult run_scenario(const Scenario& scenario, const RunConfig& config) {
   const int n = world.robot_count();
   Network network(scenario.network, n, scenario.seed);
   std::vector<RobotSensors> sensors;
+  std::vector<WorldModel> models;
   sensors.reserve(static_cast<std::size_t>(n));
-  for (int i = 0; i < n; ++i) sensors.emplace_back(scenario, i);
-
-  const fs::path dir(config.out_dir);
-  fs::create_directories(dir);
-  write_file_atomically(dir / "scenario.yaml", scenario_to_yaml(scenario));
-  Recorder rec(dir, config.record, scenario);
+  models.reserve(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    sensors.emplace_back(scenario, i);
+    models.emplace_back(scenario.estimators, world_model_setup(scenario, i));
+  }
 
   const TimeNs period_ns = seconds_to_ns(scenario.period);
   const TimeNs step_ns = seconds_to_ns(scenario.physics_step);
@@ -141,11 +176,28 @@ RunResult run_scenario(const Scenario& scenario, const RunConfig& config) {
   const long long periods = static_cast<long long>(seconds_to_ns(scenario.duration) / period_ns);
   const double period_s = to_seconds(period_ns);
 
+  const fs::path dir(config.out_dir);
+  fs::create_directories(dir);
+  write_file_atomically(dir / "scenario.yaml", scenario_to_yaml(scenario));
+  Recorder rec(dir, config.record, scenario);
+  EvaluatorOptions eval_options;
+  for (const RobotSpec& r : scenario.robots.team) eval_options.robot_names.push_back(r.name);
+  eval_options.robot_radius = scenario.robots.radius;
+  eval_options.params = scenario.evaluation;
+  if (config.record >= RecordLevel::errors) eval_options.errors_csv_path = (dir / "errors.csv").string();
+  eval_options.expected_ticks = static_cast<std::size_t>(periods);
+  Evaluator evaluator(eval_options);
+
   std::vector<BodyState> robots(static_cast<std::size_t>(n));
   SensorFrame frame;
   SensorTruth truth;
+  TeammateMessage broadcast;
   std::vector<Delivery> deliveries;
   deliveries.reserve(static_cast<std::size_t>(n));
+  DeliveryQueue<TeammateMessage> in_flight;
+  DeliveryQueue<TeammateMessage>::Item arrived;
+  Report report;
+  const std::string ball_name = "ball";
 
   RunResult result;
   for (long long k = 0;; ++k) {
@@ -156,22 +208,54 @@ RunResult run_scenario(const Scenario& scenario, const RunConfig& config) {
     for (int i = 0; i < n; ++i) robots[static_cast<std::size_t>(i)] = world.robot(i);
     const BodyState ball = world.ball();
     for (int i = 0; i < n; ++i) rec.truth(t, scenario.robots.team[static_cast<std::size_t>(i)].name, robots[static_cast<std::size_t>(i)]);
-    rec.truth(t, "ball", ball);
+    rec.truth(t, ball_name, ball);
 
-    // Each robot senses, and broadcasts what it knows, stamped with the sensor time.
+    // Messages that arrived since the previous tick, in arrival order.
+    while (in_flight.pop_due(t_ns, arrived)) models[static_cast<std::size_t>(arrived.receiver)].on_message(arrived.payload);
+
+    // Each robot senses, updates its world model and broadcasts, stamped with the sensor time.
     for (int i = 0; i < n; ++i) {
-      sensors[static_cast<std::size_t>(i)].read(t_ns, robots, ball, world.take_wheel_odometry(i), frame, truth);
+      const auto ui = static_cast<std::size_t>(i);
+      sensors[ui].read(t_ns, robots, ball, world.take_wheel_odometry(i), frame, truth);
       rec.sensors(t, frame, truth);
+      models[ui].on_sensor_frame(frame, broadcast);
       network.send(i, t_ns, deliveries);
       for (const Delivery& d : deliveries) rec.message(t_ns, i, d);
+      in_flight.push(deliveries, broadcast);
+    }
+
+    // Reports, scored against the truth of now. An object without any data yet is not scored.
+    for (int i = 0; i < n; ++i) {
+      const auto ui = static_cast<std::size_t>(i);
+      models[ui].report(t_ns, report);
+      for (int j = 0; j < n; ++j) {
+        const auto uj = static_cast<std::size_t>(j);
+        const ObjectEstimate& e = j == i ? report.self : report.teammates[uj];
+        rec.estimate(t, i, scenario.robots.team[uj].name, e);
+        if (k > 0 && e.valid) {
+          evaluator.score_robot(t_ns, i, j, e.pose, e.velocity_in_field, e.omega, robots[uj].pose,
+                                robots[uj].velocity_in_field, robots[uj].omega);
+        }
+      }
+      rec.estimate(t, i, ball_name, report.ball);
+      if (k > 0 && report.ball.valid) {
+        evaluator.score_ball(t_ns, i, report.ball.pose.p, report.ball.velocity_in_field, ball.pose.p, ball.velocity_in_field);
+      }
     }
 
     result.periods = k;
     if (k == periods) break;
+    if (config.should_stop && config.should_stop()) {
+      // The recorders' destructors remove their .partial files; no summary.csv is written.
+      throw RunInterrupted("interrupted at t = " + format_number(t) + " s; the run is unfinished (no summary.csv)");
+    }
     for (long long s = 0; s < steps_per_period; ++s) world.step();
     result.physics_steps += steps_per_period;
   }
   rec.commit();
+  // summary.csv comes last: its presence marks the run as finished.
+  evaluator.finish(dir.string(), scenario.estimators.variant, scenario.network.condition);
+  result.summary = summary_rows(scenario.estimators.variant, scenario.network.condition, evaluator.samples());
   return result;
 }
 

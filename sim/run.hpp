@@ -2,9 +2,11 @@
 // One run: wires the physics, sensors, network, world models and evaluator together in a
 // discrete-event loop over simulated time, and records what the record level asks for.
 
+#include <stdexcept>
 #include <string>
 
 #include "core/params.hpp"
+#include "eval/samples.hpp"
 
 namespace wmsim {
 
@@ -17,11 +19,20 @@ const char* to_string(RecordLevel level);
 struct RunConfig {
   std::string out_dir;                      ///< created if missing
   RecordLevel record = RecordLevel::full;
+  // Polled once per period: when it returns true the run stops, removes its unfinished files and
+  // throws RunInterrupted. Empty: never.
+  bool (*should_stop)() = nullptr;
+};
+
+class RunInterrupted : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
 };
 
 struct RunResult {
   long long periods = 0;      ///< period ticks simulated
   long long physics_steps = 0;
+  std::vector<SummaryRow> summary;  ///< what summary.csv holds
 };
 
 // Runs the scenario to its duration. A pure function of (scenario, record level): the files in

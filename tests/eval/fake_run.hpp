@@ -4,6 +4,7 @@
 // draw that depends on the seed only, so every variant sees the same noise and a larger scale
 // gives a larger error sample by sample (what the report's verdicts are tested on).
 
+#include <unistd.h>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -57,7 +58,7 @@ inline std::string slurp(const std::filesystem::path& p) {
 }
 
 inline std::filesystem::path fresh_dir(const std::string& name) {
-  const auto d = std::filesystem::temp_directory_path() / ("wmsim_eval_" + name);
+  const auto d = std::filesystem::temp_directory_path() / ("wmsim_eval_" + std::to_string(::getpid())) / name;
   std::filesystem::remove_all(d);
   std::filesystem::create_directories(d);
   return d;

@@ -2,6 +2,7 @@
 // Hand-built recordings for the renderer's tests (the CSV files of DESIGN.md "Files of a run"),
 // written with the project's CsvWriter, and an ffprobe reader.
 
+#include <unistd.h>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -18,7 +19,7 @@ namespace wmsim::render::testing {
 namespace fs = std::filesystem;
 
 inline fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("wmsim_render_" + name);
+  const fs::path d = fs::temp_directory_path() / ("wmsim_render_" + std::to_string(::getpid())) / name;
   fs::remove_all(d);
   fs::create_directories(d);
   return d;

@@ -1,6 +1,7 @@
 // The corpus of malformed scenarios: each must be refused with a clear one-line InputError, quickly,
 // never a crash or a hang. Files under malformed/ carry their expected message fragment in a first
 // line "# expect: ..."; the rest are generated here (too large or too strange to commit).
+#include <unistd.h>
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -61,7 +62,7 @@ TEST(Malformed, CorpusFilesAreRefusedWithTheirMessage) {
 class Generated : public ::testing::Test {
  protected:
   fs::path write(const std::string& name, const std::string& text) {
-    const fs::path dir = fs::temp_directory_path() / "wmsim_malformed";
+    const fs::path dir = fs::temp_directory_path() / ("wmsim_malformed_" + std::to_string(::getpid()));
     fs::create_directories(dir);
     const fs::path p = dir / name;
     std::ofstream(p, std::ios::binary) << text;

@@ -2,6 +2,7 @@
 // Runs the wmsim program as a user would, capturing exit status, stdout and stderr.
 
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -23,8 +24,9 @@ inline std::string slurp(const std::filesystem::path& p) {
   return ss.str();
 }
 
+// A new empty folder of this test process (two test runs at once never share one).
 inline std::filesystem::path fresh_dir(const std::string& name) {
-  auto d = std::filesystem::temp_directory_path() / ("wmsim_cli_" + name);
+  auto d = std::filesystem::temp_directory_path() / ("wmsim_cli_" + std::to_string(::getpid())) / name;
   std::filesystem::remove_all(d);
   std::filesystem::create_directories(d);
   return d;

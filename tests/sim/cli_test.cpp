@@ -3,7 +3,13 @@
 
 #include <filesystem>
 #include <fstream>
+#include <cmath>
 #include <map>
+#include <set>
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include "cli_support.hpp"
 #include "core/csv.hpp"
@@ -159,6 +165,164 @@ TEST(Cli, FullRecordWritesSensorsAndMessagesWithDocumentedColumns) {
     EXPECT_NE(messages.text(r, messages.column("sender")), messages.text(r, messages.column("receiver")));
   }
   EXPECT_GT(lost, 0);
+}
+
+}  // namespace
+}  // namespace wmsim
+
+namespace wmsim {
+namespace {
+
+// Every file of a run folder, by name.
+std::map<std::string, std::string> folder_files(const fs::path& dir) {
+  std::map<std::string, std::string> files;
+  for (const auto& e : fs::directory_iterator(dir)) files[e.path().filename().string()] = test::slurp(e.path());
+  return files;
+}
+
+TEST(Cli, RunIsAPureFunctionOfScenarioAndSeed) {
+  const auto d = test::fresh_dir("pure");
+  for (const char* name : {"a", "b"}) {
+    ASSERT_EQ(test::wmsim("run --variant T --network bad --duration 6 --seed 3 --record full --out " + (d / name).string()).status, 0);
+  }
+  const auto a = folder_files(d / "a"), b = folder_files(d / "b");
+  for (const char* f : {"scenario.yaml", "truth.csv", "sensors.csv", "messages.csv", "estimates.csv", "errors.csv",
+                        "errors.bin", "summary.csv"}) {
+    ASSERT_TRUE(a.count(f)) << f;
+    EXPECT_EQ(a.at(f), b.at(f)) << f << " differs between two identical runs";
+  }
+  EXPECT_EQ(a.size(), b.size());
+}
+
+TEST(Cli, EveryVariantRunsOnEveryNetworkWithFiniteEstimates) {
+  const auto d = test::fresh_dir("variants");
+  for (const char* v : {"O", "P", "Q", "R", "RB", "S", "SB", "SC", "SD", "T"}) {
+    for (const char* net : {"good", "medium", "bad"}) {
+      const fs::path out = d / (std::string(v) + "-" + net);
+      const auto r = test::wmsim(std::string("run --variant ") + v + " --network " + net + " --duration 30 --record errors --out " + out.string());
+      ASSERT_EQ(r.status, 0) << v << " " << net << ": " << r.err;
+      const CsvTable est = CsvTable::read((out / "estimates.csv").string(), {"observer", "object", "x", "y", "theta", "vx", "vy", "omega"});
+      std::map<std::string, int> pairs;
+      for (std::size_t i = 0; i < est.rows(); ++i) {
+        for (const char* c : {"x", "y", "theta", "vx", "vy", "omega"}) ASSERT_TRUE(std::isfinite(est.number(i, est.column(c)))) << v << " " << net;
+        ++pairs[std::string(est.text(i, est.column("observer"))) + ">" + std::string(est.text(i, est.column("object")))];
+      }
+      // Every robot estimates itself, both teammates and the ball.
+      EXPECT_EQ(pairs.size(), 12u) << v << " " << net;
+    }
+  }
+}
+
+// Median self-pose error of a run from its summary.csv.
+double median_of(const fs::path& run, const std::string& kind, const std::string& quantity) {
+  const CsvTable t = CsvTable::read((run / "summary.csv").string(), {"target_kind", "quantity", "median"});
+  for (std::size_t i = 0; i < t.rows(); ++i)
+    if (t.text(i, t.column("target_kind")) == kind && t.text(i, t.column("quantity")) == quantity) return t.number(i, t.column("median"));
+  ADD_FAILURE() << "no " << kind << " " << quantity << " in " << run;
+  return 0;
+}
+
+TEST(Cli, FilteringLocalizesFarBetterThanOdometry) {
+  const auto d = test::fresh_dir("filtering");
+  for (const char* v : {"O", "P", "T"}) {
+    ASSERT_EQ(test::wmsim(std::string("run --variant ") + v + " --duration 60 --record summary --out " + (d / v).string()).status, 0);
+  }
+  const double o = median_of(d / "O", "self", "pose");
+  EXPECT_GT(o, 0.5);
+  for (const char* v : {"P", "T"}) EXPECT_LT(median_of(d / v, "self", "pose"), 0.1 * o) << v;
+}
+
+TEST(Cli, SweepIsByteIdenticalWithOneAndTwoJobsAndAfterAnInterruption) {
+  const auto d = test::fresh_dir("sweep");
+  const std::string grid = "sweep --variants P,T --networks good,bad --seeds 2 --duration 4 ";
+  ASSERT_EQ(test::wmsim(grid + "--jobs 1 --out " + (d / "one").string()).status, 0);
+  ASSERT_EQ(test::wmsim(grid + "--jobs 2 --out " + (d / "two").string()).status, 0);
+  const std::string one = test::slurp(d / "one" / "summary.csv");
+  EXPECT_EQ(one, test::slurp(d / "two" / "summary.csv"));
+  EXPECT_EQ(std::count(one.begin(), one.end(), '\n'), 1 + 2 * 2 * 6);
+  // A run inside the sweep equals the same run made alone.
+  ASSERT_EQ(test::wmsim("run --variant T --network bad --seed 2 --duration 4 --record summary --out " + (d / "alone").string()).status, 0);
+  EXPECT_EQ(test::slurp(d / "alone" / "summary.csv"), test::slurp(d / "one" / "runs" / "T-bad-2" / "summary.csv"));
+  // Interrupted: one run left half-written (no summary.csv), another never started.
+  fs::remove(d / "two" / "runs" / "P-bad-1" / "summary.csv");
+  fs::remove_all(d / "two" / "runs" / "T-good-2");
+  fs::remove(d / "two" / "summary.csv");
+  const auto resumed = test::wmsim(grid + "--jobs 2 --out " + (d / "two").string());
+  ASSERT_EQ(resumed.status, 0) << resumed.err;
+  EXPECT_NE(resumed.out.find("8 runs (6 done before, 2 run now)"), std::string::npos) << resumed.out;
+  EXPECT_EQ(one, test::slurp(d / "two" / "summary.csv"));
+}
+
+TEST(Cli, SweepCompareAndReportRejectBadInput) {
+  const auto d = test::fresh_dir("sweep_bad");
+  EXPECT_EQ(test::wmsim("sweep --variants P,Z --seeds 1 --duration 1 --out " + (d / "s").string()).status, 2);
+  EXPECT_FALSE(fs::exists(d / "s" / "runs"));
+  EXPECT_EQ(test::wmsim("sweep --seeds 0 --out " + (d / "s").string()).status, 2);
+  EXPECT_EQ(test::wmsim("sweep --variants P").status, 2);
+  EXPECT_EQ(test::wmsim("compare " + (d / "none").string() + " P T").status, 2);
+  EXPECT_EQ(test::wmsim("report " + (d / "none").string()).status, 2);
+  EXPECT_EQ(test::wmsim("compare " + d.string()).status, 2);
+}
+
+}  // namespace
+}  // namespace wmsim
+
+namespace wmsim {
+namespace {
+
+// Starts wmsim in the background; returns its pid.
+pid_t spawn_wmsim(const std::string& args) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const std::string cmd = std::string("exec ") + WMSIM_EXE + " " + args + " >/dev/null 2>&1";
+    execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  return pid;
+}
+
+// What is left in the folder: the complete files (no .partial) and the partial ones.
+std::pair<std::set<std::string>, std::set<std::string>> leftovers(const fs::path& dir) {
+  std::set<std::string> whole, partial;
+  if (!fs::exists(dir)) return {whole, partial};
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string n = e.path().filename().string();
+    (e.path().extension() == ".partial" ? partial : whole).insert(n);
+  }
+  return {whole, partial};
+}
+
+void wait_for_file(const fs::path& p) {
+  for (int i = 0; i < 400 && !fs::exists(p); ++i) usleep(10000);
+}
+
+TEST(Cli, KilledRunLeavesNoFileThatLooksComplete) {
+  const auto d = test::fresh_dir("sigkill");
+  const pid_t pid = spawn_wmsim("run --duration 3600 --record full --out " + d.string());
+  wait_for_file(d / "truth.csv.partial");
+  usleep(200000);
+  kill(pid, SIGKILL);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  const auto [whole, partial] = leftovers(d);
+  // Only the resolved scenario is whole; every recording is still .partial and there is no summary.
+  EXPECT_EQ(whole, (std::set<std::string>{"scenario.yaml"}));
+  EXPECT_TRUE(partial.count("truth.csv.partial"));
+}
+
+TEST(Cli, InterruptedRunStopsCleanly) {
+  const auto d = test::fresh_dir("sigint");
+  const pid_t pid = spawn_wmsim("run --duration 3600 --record full --out " + d.string());
+  wait_for_file(d / "truth.csv.partial");
+  usleep(200000);
+  kill(pid, SIGINT);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 130);
+  const auto [whole, partial] = leftovers(d);
+  EXPECT_TRUE(partial.empty()) << *partial.begin();
+  EXPECT_FALSE(whole.count("summary.csv"));
 }
 
 }  // namespace

@@ -1,0 +1,161 @@
+// Benchmarks of the estimators: one update of each filter, a late insert into the lag buffer, the
+// assignment solver, and whole synthetic matches per variant (the goal: a 180 s match of variant T,
+// 3 robots x 6000 periods, in about a second). Inputs come from the synthetic world of the tests.
+
+#include <benchmark/benchmark.h>
+
+#include <string>
+#include <vector>
+
+#include "core/params.hpp"
+#include "estimators/assignment.hpp"
+#include "estimators/ball_kf.hpp"
+#include "estimators/ball_pf.hpp"
+#include "estimators/lag_buffer.hpp"
+#include "estimators/pose_pf.hpp"
+#include "estimators/pose_twist_pf.hpp"
+#include "estimators/teammate_pf.hpp"
+#include "estimators/world_model.hpp"
+#include "tests/estimators/synthetic_team.hpp"
+
+namespace wmsim {
+namespace {
+
+// 600 periods of robot 0's frames from the synthetic world, replayed in a loop.
+std::vector<SensorFrame> frames_of_robot0() {
+  synthetic::World w({}, 1);
+  std::vector<SensorFrame> frames;
+  for (int k = 0; k < 600; ++k) {
+    w.step();
+    frames.push_back(w.sense(0));
+  }
+  return frames;
+}
+
+template <class Pf, class Params>
+void localization_update(benchmark::State& state) {
+  const auto frames = frames_of_robot0();
+  const SensorModel sm(SensorModelParams{});
+  LandmarkModel lm(sm, VisionParams{}.landmarks, {5.5, 4.0});
+  Params p;
+  p.particles = static_cast<int>(state.range(0));
+  Pf pf(p, sm, lm, {5.25, 3.75});
+  Rng rng(1, "bench");
+  typename Pf::State s;
+  std::size_t k = 0;
+  TimeNs t0 = 0;
+  pf.initialize(s, {{-2.0, 0.0}, 0.0}, 0, rng);
+  for (auto _ : state) {
+    SensorFrame f = frames[k];
+    f.t += t0;  // stamps keep increasing across laps
+    pf.update(s, f, rng);
+    if (++k == frames.size()) {
+      k = 0;
+      t0 = s.estimate.t;
+    }
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+
+void BM_PosePfUpdate(benchmark::State& state) { localization_update<PosePf, PosePfParams>(state); }
+void BM_PoseTwistPfUpdate(benchmark::State& state) { localization_update<PoseTwistPf, PoseTwistPfParams>(state); }
+BENCHMARK(BM_PosePfUpdate)->Arg(100)->Arg(150)->Arg(300);
+BENCHMARK(BM_PoseTwistPfUpdate)->Arg(100)->Arg(150)->Arg(300);
+
+void BM_BallPfSighting(benchmark::State& state) {
+  BallPfParams p;
+  p.particles = static_cast<int>(state.range(0));
+  const SensorModel sm(SensorModelParams{});
+  BallPf pf(p, sm, {5.39, 3.89});
+  Rng rng(2, "bench");
+  BallPf::State s;
+  const Pose2 observer{{-1.0, 0.0}, 0.2};
+  TimeNs t = 0;
+  for (auto _ : state) {
+    t += 30 * kNsPerMs;
+    pf.apply(s, {observer, true, {2.0 + 0.01 * rng.normal(), 0.5}}, t, rng);
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_BallPfSighting)->Arg(100)->Arg(150)->Arg(300);
+
+void BM_TeammatePfBroadcast(benchmark::State& state) {
+  TeammatePfParams p;
+  p.particles = static_cast<int>(state.range(0));
+  const SensorModel sm(SensorModelParams{});
+  TeammatePf pf(p, sm, {5.25, 3.75});
+  Rng rng(3, "bench");
+  TeammatePf::State s;
+  TeammatePf::Measurement m;
+  m.pose = {{1.0, 1.0}, 0.3};
+  m.twist = {{1.0, 0.0}, 0.5};
+  TimeNs t = 0;
+  for (auto _ : state) {
+    t += 30 * kNsPerMs;
+    m.pose = integrate_twist(m.pose, m.twist, 0.03);
+    pf.apply(s, m, t, rng);
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_TeammatePfBroadcast)->Arg(64)->Arg(100)->Arg(200);
+
+// A measurement `range(0)` periods late into a full Kalman history of 16: it replays that many.
+void BM_LagBufferLateKf(benchmark::State& state) {
+  const BallKfParams kp;
+  const BallKf kf(kp);
+  auto apply = [&](BallKf::State& s, const BallKf::Measurement& m, TimeNs t) { kf.apply(s, m, t); };
+  HistoryParams hp;
+  hp.max_count = 16;
+  hp.max_age = 1e3;
+  LagBuffer<BallKf::State, BallKf::Measurement> buf(hp, {});
+  const TimeNs period = 30 * kNsPerMs, late = state.range(0) * period;
+  TimeNs t = 0;
+  for (int k = 0; k < 16; ++k) buf.insert(t += period, {{0.01 * k, 0.0}}, apply);
+  for (auto _ : state) {
+    buf.insert(t += period, {{0.0, 0.0}}, apply);
+    buf.insert(t - late + 1, {{0.0, 0.1}}, apply);
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_LagBufferLateKf)->Arg(1)->Arg(4)->Arg(12);
+
+void BM_Assignment(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  Rng rng(4, "bench");
+  std::vector<double> cost(static_cast<std::size_t>(n) * n);
+  for (auto& c : cost) c = rng.uniform();
+  std::vector<int> a(static_cast<std::size_t>(n));
+  AssignmentSolver solver;
+  for (auto _ : state) benchmark::DoNotOptimize(solver.solve(cost.data(), n, n, a.data()));
+}
+BENCHMARK(BM_Assignment)->Arg(2)->Arg(5)->Arg(20);
+
+// A whole synthetic match: 3 robots, good network, `range(0)` seconds; the synthetic world and
+// network are included (variant O costs little else, so it is their baseline).
+void match(benchmark::State& state, const char* variant) {
+  EstimatorParams p;
+  p.variant = variant;
+  const double seconds = static_cast<double>(state.range(0));
+  for (auto _ : state) {
+    synthetic::Team team(p, {}, 1);
+    team.run(seconds);
+    benchmark::DoNotOptimize(team.reports().data());
+  }
+  state.counters["robot_steps"] = benchmark::Counter(3.0 * seconds / 0.03, benchmark::Counter::kIsIterationInvariantRate,
+                                                     benchmark::Counter::OneK::kIs1000);
+}
+void BM_MatchO(benchmark::State& s) { match(s, "O"); }
+void BM_MatchP(benchmark::State& s) { match(s, "P"); }
+void BM_MatchS(benchmark::State& s) { match(s, "S"); }
+void BM_MatchSB(benchmark::State& s) { match(s, "SB"); }
+void BM_MatchSC(benchmark::State& s) { match(s, "SC"); }
+void BM_MatchT(benchmark::State& s) { match(s, "T"); }
+BENCHMARK(BM_MatchO)->Arg(180)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_MatchP)->Arg(180)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_MatchS)->Arg(180)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_MatchSB)->Arg(180)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_MatchSC)->Arg(180)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_MatchT)->Arg(180)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+}  // namespace
+}  // namespace wmsim

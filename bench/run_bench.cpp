@@ -1,0 +1,71 @@
+// End-to-end speed: the real-time factor of one 180 s run of each variant on one core (record level
+// summary), and its peak memory, each run in a forked child so the figures do not mix.
+// Usage: run_bench [simulated_seconds] [variant,variant,...]
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "scenarios/scenario_io.hpp"
+#include "sim/run.hpp"
+
+int main(int argc, char** argv) {
+  using namespace wmsim;
+  const double seconds = argc > 1 ? std::atof(argv[1]) : 180.0;
+  std::vector<std::string> variants = {"O", "P", "Q", "R", "RB", "S", "SB", "SC", "SD", "T"};
+  if (argc > 2) {
+    variants.clear();
+    std::string list = argv[2];
+    for (std::size_t a = 0, c; a <= list.size(); a = c + 1) {
+      c = list.find(',', a);
+      if (c == std::string::npos) c = list.size();
+      variants.push_back(list.substr(a, c - a));
+    }
+  }
+  const auto dir = std::filesystem::temp_directory_path() / "wmsim_run_bench";
+  double total = 0;
+  std::printf("%-3s %9s %9s %10s %9s\n", "var", "sim s", "wall s", "real-time", "peak MB");
+  for (const auto& v : variants) {
+    int pipe_fd[2];
+    if (pipe(pipe_fd) != 0) return 1;
+    const pid_t pid = fork();
+    if (pid == 0) {
+      close(pipe_fd[0]);
+      Scenario s = load_default_scenario();
+      apply_override(s, "estimators.variant=" + v);
+      s.duration = seconds;
+      RunConfig c;
+      c.out_dir = (dir / v).string();
+      c.record = RecordLevel::summary;
+      const auto t0 = std::chrono::steady_clock::now();
+      run_scenario(s, c);
+      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      if (write(pipe_fd[1], &wall, sizeof wall) != sizeof wall) _exit(1);
+      _exit(0);
+    }
+    close(pipe_fd[1]);
+    double wall = 0;
+    const bool ok = read(pipe_fd[0], &wall, sizeof wall) == sizeof wall;
+    close(pipe_fd[0]);
+    int status = 0;
+    rusage ru{};
+    wait4(pid, &status, 0, &ru);
+    if (!ok || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+      std::fprintf(stderr, "run_bench: variant %s failed\n", v.c_str());
+      return 1;
+    }
+    total += wall;
+    std::printf("%-3s %9.0f %9.3f %9.0fx %9.1f\n", v.c_str(), seconds, wall, seconds / wall, ru.ru_maxrss / 1024.0);
+  }
+  std::printf("all %zu variants: %.2f s of wall time for one seed on one network; the thesis grid (x 3 networks x 5 seeds)\n"
+              "would take about %.0f s on one core, %.0f s on two\n",
+              variants.size(), total, total * 15, total * 15 / 2);
+  std::filesystem::remove_all(dir);
+  return 0;
+}

@@ -1,0 +1,15 @@
+# World-model estimators: depend on core only (STYLE lesson 1), so they could run on a robot.
+add_library(wmsim_estimators
+  normal_sampler.cpp
+  particles.cpp
+  landmark_model.cpp
+  odometry_localizer.cpp
+  pose_pf.cpp
+  pose_twist_pf.cpp
+  ball_kf.cpp
+  ball_pf.cpp
+  teammate_pf.cpp
+  assignment.cpp
+  world_model.cpp
+)
+target_link_libraries(wmsim_estimators PUBLIC wmsim_core Eigen3::Eigen)

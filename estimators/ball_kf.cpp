@@ -1,0 +1,55 @@
+#include "estimators/ball_kf.hpp"
+
+#include <Eigen/LU>
+
+namespace wmsim {
+
+void BallKf::initialize(State& s, Vec2 z, TimeNs t) const {
+  s.x << z.x, 0.0, z.y, 0.0;
+  const double r = p_.measurement_sigma * p_.measurement_sigma;
+  const double v = p_.initial_velocity_sigma * p_.initial_velocity_sigma;
+  s.P = Vector4(r, v, r, v).asDiagonal();
+  s.t = t;
+  s.initialized = true;
+}
+
+void BallKf::predict(State& s, TimeNs t) const {
+  const double dt = to_seconds(t - s.t);
+  s.t = t;
+  if (dt <= 0.0) return;
+  Matrix4 A = Matrix4::Identity();
+  A(0, 1) = dt;
+  A(2, 3) = dt;
+  const double q = p_.process_noise;
+  const double qpp = q * dt * dt * dt / 3.0, qpv = q * dt * dt / 2.0, qvv = q * dt;
+  Matrix4 Q = Matrix4::Zero();
+  Q(0, 0) = qpp; Q(0, 1) = qpv; Q(1, 0) = qpv; Q(1, 1) = qvv;
+  Q(2, 2) = qpp; Q(2, 3) = qpv; Q(3, 2) = qpv; Q(3, 3) = qvv;
+  s.x = A * s.x;
+  s.P = A * s.P * A.transpose() + Q;
+}
+
+void BallKf::update(State& s, Vec2 z) const {
+  Eigen::Matrix<double, 2, 4> H = Eigen::Matrix<double, 2, 4>::Zero();
+  H(0, 0) = 1.0;
+  H(1, 2) = 1.0;
+  const double r = p_.measurement_sigma * p_.measurement_sigma;
+  const Eigen::Matrix2d S = H * s.P * H.transpose() + r * Eigen::Matrix2d::Identity();
+  const Eigen::Matrix<double, 4, 2> K = s.P * H.transpose() * S.inverse();
+  const Eigen::Vector2d innovation(z.x - s.x(0), z.y - s.x(2));
+  s.x += K * innovation;
+  // Joseph form: stays symmetric and positive semi-definite under rounding.
+  const Matrix4 IKH = Matrix4::Identity() - K * H;
+  s.P = IKH * s.P * IKH.transpose() + r * K * K.transpose();
+}
+
+void BallKf::apply(State& s, const Measurement& m, TimeNs t) const {
+  if (!s.initialized) {
+    initialize(s, m.position_in_field, t);
+    return;
+  }
+  predict(s, t);
+  update(s, m.position_in_field);
+}
+
+}  // namespace wmsim

@@ -1,0 +1,50 @@
+#pragma once
+// Ball Kalman filter (SPEC §4.2): state (x, vx, y, vy) in the field, constant-velocity transition
+// with white-noise acceleration q (velocity variance q dt, position variance q dt^3 / 3,
+// covariance q dt^2 / 2), measurement of the absolute position with R = sigma^2 I.
+
+#include <Eigen/Core>
+
+#include "core/estimator_params.hpp"
+#include "core/geometry.hpp"
+#include "core/time.hpp"
+
+namespace wmsim {
+
+class BallKf {
+ public:
+  using Vector4 = Eigen::Matrix<double, 4, 1>;
+  using Matrix4 = Eigen::Matrix<double, 4, 4>;
+
+  struct State {
+    Vector4 x = Vector4::Zero();      ///< (x, vx, y, vy), m and m/s
+    Matrix4 P = Matrix4::Identity();  ///< covariance
+    TimeNs t = 0;                     ///< time of the estimate
+    bool initialized = false;
+  };
+  // An absolute ball position in the field.
+  struct Measurement {
+    Vec2 position_in_field;
+  };
+
+  explicit BallKf(const BallKfParams& p) : p_(p) {}
+
+  // Starts the filter at a first sighting: position variance sigma^2, velocity zero with variance
+  // initial_velocity_sigma^2.
+  void initialize(State& s, Vec2 position_in_field, TimeNs t) const;
+  // Advances to t (t >= s.t).
+  void predict(State& s, TimeNs t) const;
+  void update(State& s, Vec2 position_in_field) const;
+  // initialize, or predict to t and update: the step the lag buffer replays.
+  void apply(State& s, const Measurement& m, TimeNs t) const;
+
+  static Vec2 position(const State& s) { return {s.x(0), s.x(2)}; }
+  static Vec2 velocity(const State& s) { return {s.x(1), s.x(3)}; }
+
+  const BallKfParams& params() const { return p_; }
+
+ private:
+  BallKfParams p_;
+};
+
+}  // namespace wmsim

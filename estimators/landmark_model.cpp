@@ -1,0 +1,143 @@
+#include "estimators/landmark_model.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "estimators/particles.hpp"
+
+namespace wmsim {
+
+namespace {
+
+// Smallest and largest distance from point l to the axis-aligned box [x0, x1] x [y0, y1].
+double min_dist(double x0, double x1, double y0, double y1, Vec2 l) {
+  const double dx = std::max({x0 - l.x, 0.0, l.x - x1});
+  const double dy = std::max({y0 - l.y, 0.0, l.y - y1});
+  return std::hypot(dx, dy);
+}
+double max_dist(double x0, double x1, double y0, double y1, Vec2 l) {
+  const double dx = std::max(std::abs(l.x - x0), std::abs(l.x - x1));
+  const double dy = std::max(std::abs(l.y - y0), std::abs(l.y - y1));
+  return std::hypot(dx, dy);
+}
+
+}  // namespace
+
+LandmarkModel::LandmarkModel(const SensorModel& sensor_model, std::vector<Vec2> landmarks_in_field,
+                             Vec2 half_extent_walls, double cell_size)
+    : sensor_model_(sensor_model), landmarks_(std::move(landmarks_in_field)) {
+  for (const Vec2& l : landmarks_) {
+    lx_.push_back(l.x);
+    ly_.push_back(l.y);
+  }
+  obs_.reserve(64);
+  scratch_.reserve(64);
+  const SensorModelParams& p = sensor_model.params();
+  // Bound on the ratio of the two variances over all distances: monotone in r, so the limits at
+  // r = 0 (ratio 1, the floor alone) and r -> infinity bound it.
+  const double ka = p.vision_variance_along, kc = p.vision_variance_across;
+  if (landmarks_.size() < 2 || ka <= 0.0 || kc <= 0.0) return;  // no grid: every landmark is tried
+  const double ratio = std::max({1.0, ka / kc, kc / ka});
+  const double margin = p.vision_range + 1.0;
+  h_ = cell_size;
+  inv_h_ = 1.0 / h_;
+  x0_ = -half_extent_walls.x - margin;
+  y0_ = -half_extent_walls.y - margin;
+  nx_ = static_cast<int>(std::ceil(2.0 * (half_extent_walls.x + margin) * inv_h_));
+  ny_ = static_cast<int>(std::ceil(2.0 * (half_extent_walls.y + margin) * inv_h_));
+  cell_start_.reserve(static_cast<std::size_t>(nx_) * ny_ + 1);
+  cell_start_.push_back(0);
+  for (int i = 0; i < nx_; ++i) {
+    for (int k = 0; k < ny_; ++k) {
+      const double cx0 = x0_ + i * h_, cx1 = cx0 + h_, cy0 = y0_ + k * h_, cy1 = cy0 + h_;
+      double d_max = std::numeric_limits<double>::infinity();
+      for (const Vec2& l : landmarks_) d_max = std::min(d_max, max_dist(cx0, cx1, cy0, cy1, l));
+      const double limit_sq = ratio * d_max * d_max * (1.0 + 1e-9);
+      for (std::uint32_t j = 0; j < landmarks_.size(); ++j) {
+        const double d = min_dist(cx0, cx1, cy0, cy1, landmarks_[j]);
+        if (d * d <= limit_sq) candidates_.push_back(j);
+      }
+      cell_start_.push_back(static_cast<std::uint32_t>(candidates_.size()));
+    }
+  }
+}
+
+void LandmarkModel::set_observations(const std::vector<Vec2>& observed_in_robot) {
+  obs_.clear();
+  for (const Vec2& o : observed_in_robot) {
+    const double r = norm(o);
+    Observation ob{o.x, o.y, 1.0, 0.0, 1.0 / sensor_model_.variance_along(r),
+                   1.0 / sensor_model_.variance_across(r)};
+    if (r > 0.0) {
+      ob.ux = o.x / r;
+      ob.uy = o.y / r;
+    }
+    obs_.push_back(ob);
+  }
+  scratch_.resize(obs_.size());
+}
+
+inline double LandmarkModel::half_q(const Observation& o, double fx, double fy, double ufx, double ufy,
+                                    std::uint32_t j) const {
+  const double dx = lx_[j] - fx, dy = ly_[j] - fy;
+  const double a = dx * ufx + dy * ufy;
+  const double b = ufx * dy - ufy * dx;
+  return 0.5 * (a * a * o.inv_va + b * b * o.inv_vc);
+}
+
+double LandmarkModel::log_likelihood(double x, double y, double c, double s) const {
+  if (obs_.empty() || landmarks_.empty()) return 0.0;
+  if (!has_grid()) return log_likelihood_exhaustive(x, y, c, s);
+  const std::uint32_t n_lm = static_cast<std::uint32_t>(landmarks_.size());
+  const double width = nx_ * h_, height = ny_ * h_;
+  for (std::size_t k = 0; k < obs_.size(); ++k) {
+    const Observation& o = obs_[k];
+    // The observation and its line of sight in the field, for this particle.
+    const double fx = x + c * o.ox - s * o.oy, fy = y + s * o.ox + c * o.oy;
+    const double ufx = c * o.ux - s * o.uy, ufy = s * o.ux + c * o.uy;
+    const double gx = fx - x0_, gy = fy - y0_;
+    double best = std::numeric_limits<double>::infinity();
+    if (gx >= 0.0 && gx < width && gy >= 0.0 && gy < height) {
+      const std::size_t cell = static_cast<std::size_t>(gx * inv_h_) * static_cast<std::size_t>(ny_) +
+                               static_cast<std::size_t>(gy * inv_h_);
+      for (std::uint32_t q = cell_start_[cell]; q < cell_start_[cell + 1]; ++q) {
+        best = std::min(best, half_q(o, fx, fy, ufx, ufy, candidates_[q]));
+      }
+    } else {
+      for (std::uint32_t j = 0; j < n_lm; ++j) best = std::min(best, half_q(o, fx, fy, ufx, ufy, j));
+    }
+    scratch_[k] = -best;
+  }
+  return log_average();
+}
+
+double LandmarkModel::log_likelihood_exhaustive(double x, double y, double c, double s) const {
+  if (obs_.empty() || landmarks_.empty()) return 0.0;
+  const std::uint32_t n_lm = static_cast<std::uint32_t>(landmarks_.size());
+  for (std::size_t k = 0; k < obs_.size(); ++k) {
+    const Observation& o = obs_[k];
+    const double fx = x + c * o.ox - s * o.oy, fy = y + s * o.ox + c * o.oy;
+    const double ufx = c * o.ux - s * o.uy, ufy = s * o.ux + c * o.uy;
+    double best = std::numeric_limits<double>::infinity();
+    for (std::uint32_t j = 0; j < n_lm; ++j) best = std::min(best, half_q(o, fx, fy, ufx, ufy, j));
+    scratch_[k] = -best;
+  }
+  return log_average();
+}
+
+double LandmarkModel::log_average() const {
+  // The likelihoods exp(scratch) lie in (0, 1], so their sum cannot overflow; only if all of them
+  // underflow is the average redone in the log domain.
+  double sum = 0.0;
+  for (double l : scratch_) sum += std::exp(l);
+  if (!(sum > 1e-300)) return log_mean_exp(scratch_.data(), scratch_.size());
+  return std::log(sum / static_cast<double>(scratch_.size()));
+}
+
+double LandmarkModel::mean_candidates() const {
+  if (!has_grid()) return static_cast<double>(landmarks_.size());
+  return static_cast<double>(candidates_.size()) / static_cast<double>(cell_start_.size() - 1);
+}
+
+}  // namespace wmsim

@@ -1,0 +1,71 @@
+#pragma once
+// The landmark measurement model of thesis algorithm III.1 (SPEC §4.1): landmarks are unlabeled,
+// so each observation takes its best likelihood over all map landmarks; the likelihoods are
+// averaged over the observations and the log taken.
+//
+// Two things keep it cheap enough to run for every particle of every period:
+// - an observation's variances are taken at its observed distance and its axes along its observed
+//   direction, the same for every particle and landmark (at 4 m the observed distance is within
+//   about 3 % of the true one), so one pair costs a few multiplications;
+// - a grid over the field lists, per cell, the only landmarks that can be the best match for an
+//   observation falling in that cell. The list is exact: with the variance ratio
+//   k = max(var_along / var_across, var_across / var_along), a landmark whose distance to the
+//   cell exceeds sqrt(k) times the smallest possible distance to the nearest landmark can never
+//   have the best likelihood.
+
+#include <cstdint>
+#include <vector>
+
+#include "core/geometry.hpp"
+#include "estimators/sensor_model.hpp"
+
+namespace wmsim {
+
+class LandmarkModel {
+ public:
+  // `landmarks_in_field`: the map. The grid covers the walled area (half extents
+  // `half_extent_walls`) plus the vision range on every side; outside it every landmark is tried.
+  LandmarkModel(const SensorModel& sensor_model, std::vector<Vec2> landmarks_in_field, Vec2 half_extent_walls,
+                double cell_size = 0.25);
+
+  // Observations of the current frame (robot frame). Allocation-free once sized.
+  void set_observations(const std::vector<Vec2>& observed_in_robot);
+  std::size_t observation_count() const { return obs_.size(); }
+
+  // ln_vision of algorithm III.1 for a robot at (x, y) with heading cos c, sin s; 0 when nothing
+  // was observed.
+  double log_likelihood(double x, double y, double c, double s) const;
+
+  // The same without the grid (every landmark tried): the reference for tests.
+  double log_likelihood_exhaustive(double x, double y, double c, double s) const;
+
+  const std::vector<Vec2>& landmarks() const { return landmarks_; }
+  bool has_grid() const { return !cell_start_.empty(); }
+  // Average number of candidate landmarks per grid cell (a measure of the saving).
+  double mean_candidates() const;
+
+ private:
+  struct Observation {
+    double ox, oy;          ///< in the robot frame
+    double ux, uy;          ///< unit line of sight, robot frame
+    double inv_va, inv_vc;  ///< 1 / variance along and across
+  };
+  // 0.5 * Mahalanobis distance of landmark j from an observation seen at (fx, fy) along (ufx, ufy).
+  // log of the mean of exp(scratch_): algorithm III.1's average over the observations.
+  double log_average() const;
+  double half_q(const Observation& o, double fx, double fy, double ufx, double ufy, std::uint32_t j) const;
+
+  SensorModel sensor_model_;
+  std::vector<Vec2> landmarks_;
+  std::vector<double> lx_, ly_;
+  // Grid: cell (i, k) at x0 + i h, y0 + k h; candidates of cell c are
+  // candidates_[cell_start_[c] .. cell_start_[c + 1]).
+  double x0_ = 0, y0_ = 0, h_ = 1, inv_h_ = 1;
+  int nx_ = 0, ny_ = 0;
+  std::vector<std::uint32_t> cell_start_;
+  std::vector<std::uint32_t> candidates_;
+  std::vector<Observation> obs_;
+  mutable std::vector<double> scratch_;  ///< per-observation log-likelihoods of one particle
+};
+
+}  // namespace wmsim

@@ -1,0 +1,34 @@
+#pragma once
+// Naive localization (SPEC §4.1, variant O): accumulate odometry, no correction. Also the
+// conversion of a pose displacement back to the twist that produces it, used wherever a twist is
+// derived from successive poses.
+
+#include "core/geometry.hpp"
+#include "core/messages.hpp"
+#include "core/time.hpp"
+
+namespace wmsim {
+
+// The constant twist that moves a body by `delta` (in its frame at the start) in d > 0 seconds:
+// the exact inverse of twist_displacement (SPEC §4, thesis eq. II.1).
+Twist2 twist_from_displacement(const Pose2& delta, double d);
+
+// An own pose and twist estimate at time t.
+struct SelfEstimate {
+  Pose2 pose;
+  Twist2 twist;
+  TimeNs t = 0;
+};
+
+class OdometryLocalizer {
+ public:
+  struct State {
+    SelfEstimate estimate;
+  };
+
+  static void initialize(State& s, const Pose2& pose, TimeNs t) { s.estimate = {pose, {}, t}; }
+  // Composes the odometry displacement onto the pose; the twist is the raw odometry over dt.
+  static void update(State& s, const SensorFrame& frame, double dt);
+};
+
+}  // namespace wmsim

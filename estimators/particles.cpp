@@ -1,0 +1,130 @@
+#include "estimators/particles.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace wmsim {
+
+double log_mean_exp(const double* v, std::size_t n) {
+  if (n == 0) return -std::numeric_limits<double>::infinity();
+  double m = -std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < n; ++i) m = std::max(m, v[i]);
+  if (!std::isfinite(m)) return m;
+  double s = 0.0;
+  for (std::size_t i = 0; i < n; ++i) s += std::exp(v[i] - m);
+  return m + std::log(s / static_cast<double>(n));
+}
+
+double normalize_log_weights(const double* log_w, std::size_t n, double* w) {
+  double m = -std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (log_w[i] > m && std::isfinite(log_w[i])) m = log_w[i];
+  }
+  if (!std::isfinite(m)) {
+    for (std::size_t i = 0; i < n; ++i) w[i] = 1.0 / static_cast<double>(n);
+    return -std::numeric_limits<double>::infinity();
+  }
+  double s = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double e = std::isfinite(log_w[i]) ? std::exp(log_w[i] - m) : 0.0;
+    w[i] = e;
+    s += e;
+  }
+  const double inv = 1.0 / s;
+  for (std::size_t i = 0; i < n; ++i) w[i] *= inv;
+  return m + std::log(s / static_cast<double>(n));
+}
+
+void systematic_resample(const double* w, std::size_t n, double u, std::uint32_t* out) {
+  if (n == 0) return;
+  const double step = 1.0 / static_cast<double>(n);
+  double cum = w[0];
+  std::size_t i = 0;
+  for (std::size_t m = 0; m < n; ++m) {
+    const double target = (u + static_cast<double>(m)) * step;
+    // Rounding can leave the running sum just short of 1: never step past the last particle.
+    while (target >= cum && i + 1 < n) cum += w[++i];
+    out[m] = static_cast<std::uint32_t>(i);
+  }
+}
+
+void gather(std::vector<double>& v, const std::vector<std::uint32_t>& idx, std::vector<double>& tmp) {
+  const std::size_t n = idx.size();
+  for (std::size_t i = 0; i < n; ++i) tmp[i] = v[idx[i]];
+  v.swap(tmp);
+}
+
+double weighted_mean(const double* v, const double* w, std::size_t n) {
+  if (n == 0) return 0.0;
+  double s = 0.0;
+  if (w == nullptr) {
+    for (std::size_t i = 0; i < n; ++i) s += v[i];
+    return s / static_cast<double>(n);
+  }
+  double ws = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    s += w[i] * v[i];
+    ws += w[i];
+  }
+  return s / ws;
+}
+
+double circular_mean(const double* theta, const double* w, std::size_t n) {
+  double c = 0.0, s = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double wi = w ? w[i] : 1.0;
+    c += wi * std::cos(theta[i]);
+    s += wi * std::sin(theta[i]);
+  }
+  return std::atan2(s, c);
+}
+
+double circular_mean(const double* cos_theta, const double* sin_theta, const double* w, std::size_t n) {
+  double c = 0.0, s = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double wi = w ? w[i] : 1.0;
+    c += wi * cos_theta[i];
+    s += wi * sin_theta[i];
+  }
+  return std::atan2(s, c);
+}
+
+double effective_sample_size(const double* w, std::size_t n) {
+  double s = 0.0;
+  for (std::size_t i = 0; i < n; ++i) s += w[i] * w[i];
+  return s > 0.0 ? 1.0 / s : 0.0;
+}
+
+namespace {
+// log((1 - a) e^x + a e^y), 0 < a <= 1.
+double log_blend(double x, double y, double a) {
+  if (a >= 1.0) return y;
+  const double lx = std::log1p(-a) + x, ly = std::log(a) + y;
+  const double m = std::max(lx, ly);
+  return m + std::log(std::exp(lx - m) + std::exp(ly - m));
+}
+}  // namespace
+
+double update_recovery(RecoveryState& s, const RecoveryParams& p, double log_w_avg) {
+  if (p.slow_rate <= 0.0 || p.fast_rate <= 0.0) return 0.0;  // recovery off
+  if (!(log_w_avg > -1e300)) {
+    // Every weight was zero: the average is zero, so both decay.
+    if (!s.started) return 0.0;
+    s.log_w_slow += p.slow_rate < 1.0 ? std::log1p(-p.slow_rate) : -1e300;
+    s.log_w_fast += p.fast_rate < 1.0 ? std::log1p(-p.fast_rate) : -1e300;
+  } else if (!s.started) {
+    // Thrun et al. start both at zero: after the first update they are rate * w_avg.
+    s.log_w_slow = std::log(p.slow_rate) + log_w_avg;
+    s.log_w_fast = std::log(p.fast_rate) + log_w_avg;
+    s.started = true;
+  } else {
+    s.log_w_slow = log_blend(s.log_w_slow, log_w_avg, p.slow_rate);
+    s.log_w_fast = log_blend(s.log_w_fast, log_w_avg, p.fast_rate);
+  }
+  s.log_w_slow = std::max(s.log_w_slow, -1e300);
+  s.log_w_fast = std::max(s.log_w_fast, -1e300);
+  return std::min(p.max_probability, std::max(0.0, 1.0 - std::exp(std::min(0.0, s.log_w_fast - s.log_w_slow))));
+}
+
+}  // namespace wmsim

@@ -1,0 +1,96 @@
+#include "estimators/pose_pf.hpp"
+
+#include <cmath>
+#include <limits>
+
+namespace wmsim {
+
+PosePf::PosePf(const PosePfParams& p, const SensorModel& sensor_model, LandmarkModel& landmarks, Vec2 bounds)
+    : p_(p), sensor_model_(sensor_model), landmarks_(&landmarks), bounds_(bounds) {
+  scratch_.resize(static_cast<std::size_t>(p.particles));
+}
+
+void PosePf::initialize(State& s, const Pose2& pose, TimeNs t, Rng& rng) const {
+  const std::size_t n = static_cast<std::size_t>(p_.particles);
+  for (auto* v : {&s.x, &s.y, &s.theta, &s.cos_theta, &s.sin_theta}) v->resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    s.x[i] = gaussian(rng, pose.p.x, p_.initial_sigma_xy);
+    s.y[i] = gaussian(rng, pose.p.y, p_.initial_sigma_xy);
+    s.theta[i] = wrap_angle(gaussian(rng, pose.theta, p_.initial_sigma_theta));
+    s.cos_theta[i] = std::cos(s.theta[i]);
+    s.sin_theta[i] = std::sin(s.theta[i]);
+  }
+  s.recovery = {};
+  s.estimate = {pose, {}, t};
+  s.injection_probability = 0.0;
+  s.initialized = true;
+}
+
+void PosePf::update(State& s, const SensorFrame& frame, Rng& rng) {
+  const std::size_t n = s.x.size();
+  const double dt = to_seconds(frame.t - s.estimate.t);
+
+  // Motion: a displacement sampled around the odometry reading, composed onto each particle;
+  // then the measurement, in the same pass.
+  const OdometryVariance var = sensor_model_.odometry_variance(frame.odometry);
+  const double sxy = std::sqrt(var.xy * p_.motion_noise_scale);
+  const double sth = std::sqrt(var.theta * p_.motion_noise_scale);
+  const Pose2& odo = frame.odometry;
+  landmarks_->set_observations(frame.landmarks);
+  double* log_w = scratch_.log_w.data();
+  for (std::size_t i = 0; i < n; ++i) {
+    const double dx = odo.p.x + sxy * standard_normal(rng);
+    const double dy = odo.p.y + sxy * standard_normal(rng);
+    const double dth = odo.theta + sth * standard_normal(rng);
+    const double c0 = s.cos_theta[i], s0 = s.sin_theta[i];
+    s.x[i] += c0 * dx - s0 * dy;
+    s.y[i] += s0 * dx + c0 * dy;
+    s.theta[i] = wrap_angle(s.theta[i] + dth);
+    const double c = std::cos(s.theta[i]), sn = std::sin(s.theta[i]);
+    s.cos_theta[i] = c;
+    s.sin_theta[i] = sn;
+
+    // Measurement (algorithm III.1).
+    if (std::abs(s.x[i]) > bounds_.x || std::abs(s.y[i]) > bounds_.y) {
+      log_w[i] = -std::numeric_limits<double>::infinity();
+      scratch_.aux[i] = -std::numeric_limits<double>::infinity();
+      continue;
+    }
+    const double ln_vision = landmarks_->log_likelihood(s.x[i], s.y[i], c, sn);
+    scratch_.aux[i] = p_.alpha * ln_vision;
+    const double ln_compass = sensor_model_.compass_log_likelihood(s.theta[i], frame.compass);
+    log_w[i] = p_.alpha * ln_vision + p_.beta * ln_compass;
+  }
+  double* w = scratch_.w.data();
+  normalize_log_weights(log_w, n, w);
+
+  // Estimate, and its twist from the previous estimate.
+  const Pose2 mean{{weighted_mean(s.x.data(), w, n), weighted_mean(s.y.data(), w, n)},
+                   circular_mean(s.cos_theta.data(), s.sin_theta.data(), w, n)};
+  if (dt > 0.0) s.estimate.twist = twist_from_displacement(between(s.estimate.pose, mean), dt);
+  s.estimate.pose = mean;
+  s.estimate.t = frame.t;
+
+  // Low-variance resampling, then AMCL recovery around the mean pose. Recovery follows the
+  // average landmark factor alone, as in the pose + twist filter: it is what reveals a wrong
+  // position. No landmark seen: nothing to follow.
+  s.injection_probability = 0.0;
+  if (landmarks_->observation_count() > 0) {
+    s.injection_probability = update_recovery(s.recovery, p_.recovery, log_mean_exp(scratch_.aux.data(), n));
+  }
+  systematic_resample(w, n, rng.uniform(), scratch_.idx.data());
+  for (auto* v : {&s.x, &s.y, &s.theta, &s.cos_theta, &s.sin_theta}) gather(*v, scratch_.idx, scratch_.tmp);
+  if (s.injection_probability > 0.0) {
+    const RecoveryParams& r = p_.recovery;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!rng.bernoulli(s.injection_probability)) continue;
+      s.x[i] = gaussian(rng, mean.p.x, r.sigma_xy);
+      s.y[i] = gaussian(rng, mean.p.y, r.sigma_xy);
+      s.theta[i] = wrap_angle(gaussian(rng, mean.theta, r.sigma_theta));
+      s.cos_theta[i] = std::cos(s.theta[i]);
+      s.sin_theta[i] = std::sin(s.theta[i]);
+    }
+  }
+}
+
+}  // namespace wmsim

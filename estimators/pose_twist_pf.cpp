@@ -1,0 +1,97 @@
+#include "estimators/pose_twist_pf.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace wmsim {
+
+PoseTwistPf::PoseTwistPf(const PoseTwistPfParams& p, const SensorModel& sensor_model, LandmarkModel& landmarks,
+                         Vec2 bounds)
+    : p_(p), sensor_model_(sensor_model), landmarks_(&landmarks), bounds_(bounds) {
+  scratch_.resize(static_cast<std::size_t>(p.particles));
+}
+
+void PoseTwistPf::initialize(State& s, const Pose2& pose, TimeNs t, Rng& rng) const {
+  const std::size_t n = static_cast<std::size_t>(p_.particles);
+  for (auto* v : {&s.x, &s.y, &s.theta, &s.cos_theta, &s.sin_theta, &s.vx, &s.vy, &s.omega}) v->resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    s.x[i] = gaussian(rng, pose.p.x, p_.initial_sigma_xy);
+    s.y[i] = gaussian(rng, pose.p.y, p_.initial_sigma_xy);
+    s.theta[i] = wrap_angle(gaussian(rng, pose.theta, p_.initial_sigma_theta));
+    s.cos_theta[i] = std::cos(s.theta[i]);
+    s.sin_theta[i] = std::sin(s.theta[i]);
+    s.vx[i] = gaussian(rng, 0.0, p_.initial_sigma_v);
+    s.vy[i] = gaussian(rng, 0.0, p_.initial_sigma_v);
+    s.omega[i] = gaussian(rng, 0.0, p_.initial_sigma_omega);
+  }
+  s.recovery = {};
+  s.estimate = {pose, {}, t};
+  s.injection_probability = 0.0;
+  s.initialized = true;
+}
+
+void PoseTwistPf::update(State& s, const SensorFrame& frame, Rng& rng) {
+  const std::size_t n = s.x.size();
+  const double dt = std::max(0.0, to_seconds(frame.t - s.estimate.t));
+  const double sv = p_.linear_acceleration_sigma * std::sqrt(dt);
+  const double sw = p_.angular_acceleration_sigma * std::sqrt(dt);
+  const OdometryVariance odo_var = sensor_model_.odometry_variance(frame.odometry);
+  landmarks_->set_observations(frame.landmarks);
+  double* log_w = scratch_.log_w.data();
+
+  for (std::size_t i = 0; i < n; ++i) {
+    // Motion: perturb the twist, then hold it for dt.
+    const Pose2 delta = propagate_pose_twist(s.x[i], s.y[i], s.theta[i], s.cos_theta[i], s.sin_theta[i], s.vx[i],
+                                             s.vy[i], s.omega[i], dt, sv, sw, rng);
+
+    // Measurement: landmarks and compass at the new pose, odometry against the displacement.
+    if (std::abs(s.x[i]) > bounds_.x || std::abs(s.y[i]) > bounds_.y) {
+      log_w[i] = -std::numeric_limits<double>::infinity();
+      scratch_.aux[i] = -std::numeric_limits<double>::infinity();
+      continue;
+    }
+    const double c = s.cos_theta[i], sn = s.sin_theta[i];
+    const double ln_vision = landmarks_->log_likelihood(s.x[i], s.y[i], c, sn);
+    scratch_.aux[i] = p_.alpha * ln_vision;
+    const double ln_compass = sensor_model_.compass_log_likelihood(s.theta[i], frame.compass);
+    const double ln_odometry = sensor_model_.odometry_log_likelihood(delta, frame.odometry, odo_var);
+    log_w[i] = p_.alpha * ln_vision + p_.beta * ln_compass + p_.gamma * ln_odometry;
+  }
+  double* w = scratch_.w.data();
+  normalize_log_weights(log_w, n, w);
+
+  const Pose2 mean_pose{{weighted_mean(s.x.data(), w, n), weighted_mean(s.y.data(), w, n)},
+                        circular_mean(s.cos_theta.data(), s.sin_theta.data(), w, n)};
+  const Twist2 mean_twist{{weighted_mean(s.vx.data(), w, n), weighted_mean(s.vy.data(), w, n)},
+                          weighted_mean(s.omega.data(), w, n)};
+  s.estimate = {mean_pose, mean_twist, frame.t};
+
+  // Recovery follows the average landmark factor alone: it is what reveals a wrong position, and
+  // its scale does not change with speed the way the odometry factor's does. No landmark seen:
+  // nothing to follow.
+  s.injection_probability = 0.0;
+  if (landmarks_->observation_count() > 0) {
+    s.injection_probability = update_recovery(s.recovery, p_.recovery, log_mean_exp(scratch_.aux.data(), n));
+  }
+  systematic_resample(w, n, rng.uniform(), scratch_.idx.data());
+  for (auto* v : {&s.x, &s.y, &s.theta, &s.cos_theta, &s.sin_theta, &s.vx, &s.vy, &s.omega}) {
+    gather(*v, scratch_.idx, scratch_.tmp);
+  }
+  if (s.injection_probability > 0.0) {
+    const RecoveryParams& r = p_.recovery;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!rng.bernoulli(s.injection_probability)) continue;
+      s.x[i] = gaussian(rng, mean_pose.p.x, r.sigma_xy);
+      s.y[i] = gaussian(rng, mean_pose.p.y, r.sigma_xy);
+      s.theta[i] = wrap_angle(gaussian(rng, mean_pose.theta, r.sigma_theta));
+      s.cos_theta[i] = std::cos(s.theta[i]);
+      s.sin_theta[i] = std::sin(s.theta[i]);
+      s.vx[i] = gaussian(rng, mean_twist.v.x, r.sigma_v);
+      s.vy[i] = gaussian(rng, mean_twist.v.y, r.sigma_v);
+      s.omega[i] = gaussian(rng, mean_twist.omega, r.sigma_omega);
+    }
+  }
+}
+
+}  // namespace wmsim

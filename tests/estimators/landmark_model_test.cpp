@@ -1,0 +1,98 @@
+#include "estimators/landmark_model.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "core/params.hpp"
+#include "core/rng.hpp"
+
+namespace wmsim {
+namespace {
+
+// Algorithm III.1 written out directly, with the exact variances at the predicted distance.
+double reference(const SensorModel& m, const std::vector<Vec2>& map, const Pose2& pose, const std::vector<Vec2>& obs) {
+  if (obs.empty()) return 0.0;
+  double vis = 0.0;
+  for (const Vec2& o : obs) {
+    double best = 0.0;
+    for (const Vec2& l : map) best = std::max(best, std::exp(m.vision_log_likelihood(o, to_frame(pose, l))));
+    vis += best;
+  }
+  return std::log(vis / static_cast<double>(obs.size()));
+}
+
+TEST(LandmarkModel, MatchesAlgorithmIII1) {
+  // The model takes variances at the observed distance; the reference at the same distance
+  // (its first argument is the observation), so both must agree to rounding.
+  const SensorModel sm(SensorModelParams{});
+  const std::vector<Vec2> map = VisionParams{}.landmarks;
+  LandmarkModel lm(sm, map, {5.5, 4.0});
+  ASSERT_TRUE(lm.has_grid());
+  Rng rng(5, "landmarks");
+  for (int trial = 0; trial < 300; ++trial) {
+    const Pose2 truth{{rng.uniform(-5.0, 5.0), rng.uniform(-3.7, 3.7)}, rng.uniform(-kPi, kPi)};
+    std::vector<Vec2> obs;
+    for (const Vec2& l : map) {
+      const Vec2 rel = to_frame(truth, l);
+      if (norm(rel) < 4.0) obs.push_back(rel + Vec2{0.05 * rng.normal(), 0.05 * rng.normal()});
+    }
+    lm.set_observations(obs);
+    // Evaluate at the truth and at poses around it, near and far.
+    for (double spread : {0.0, 0.1, 1.0, 4.0}) {
+      const Pose2 p{{truth.p.x + spread * rng.normal(), truth.p.y + spread * rng.normal()},
+                    truth.theta + 0.2 * spread * rng.normal()};
+      const double c = std::cos(p.theta), s = std::sin(p.theta);
+      const double got = lm.log_likelihood(p.p.x, p.p.y, c, s);
+      const double exhaustive = lm.log_likelihood_exhaustive(p.p.x, p.p.y, c, s);
+      // The grid never changes the result: the landmarks it skips cannot be the best match.
+      ASSERT_EQ(got, exhaustive) << "trial " << trial;
+      const double ref = reference(sm, map, p, obs);
+      if (std::isfinite(ref) && ref > -700.0) {
+        ASSERT_NEAR(got, ref, 1e-9 * std::max(1.0, std::abs(ref))) << "trial " << trial;
+      }
+    }
+  }
+  // The grid leaves few candidates per cell (16 without it).
+  EXPECT_LT(lm.mean_candidates(), 8.0);
+}
+
+TEST(LandmarkModel, NothingObservedGivesZero) {
+  const SensorModel sm(SensorModelParams{});
+  LandmarkModel lm(sm, VisionParams{}.landmarks, {5.5, 4.0});
+  lm.set_observations({});
+  EXPECT_EQ(lm.log_likelihood(1.0, 2.0, 1.0, 0.0), 0.0);
+}
+
+TEST(LandmarkModel, TruePoseScoresBetterThanAShiftedOne) {
+  const SensorModel sm(SensorModelParams{});
+  const std::vector<Vec2> map = VisionParams{}.landmarks;
+  LandmarkModel lm(sm, map, {5.5, 4.0});
+  const Pose2 truth{{-2.0, 0.5}, 0.3};
+  std::vector<Vec2> obs;
+  for (const Vec2& l : map) {
+    if (norm(l - truth.p) < 4.0) obs.push_back(to_frame(truth, l));
+  }
+  ASSERT_GE(obs.size(), 3u);
+  lm.set_observations(obs);
+  const double at_truth = lm.log_likelihood(truth.p.x, truth.p.y, std::cos(truth.theta), std::sin(truth.theta));
+  EXPECT_NEAR(at_truth, 0.0, 1e-12);  // noiseless observations match exactly
+  const double shifted = lm.log_likelihood(truth.p.x + 0.2, truth.p.y, std::cos(truth.theta), std::sin(truth.theta));
+  EXPECT_LT(shifted, at_truth - 1.0);
+}
+
+TEST(LandmarkModel, WithoutAnisotropyBoundItTriesEveryLandmark) {
+  SensorModelParams p;
+  p.vision_variance_across = 0.0;  // the ratio of variances is unbounded: no grid
+  const SensorModel sm(p);
+  LandmarkModel lm(sm, VisionParams{}.landmarks, {5.5, 4.0});
+  EXPECT_FALSE(lm.has_grid());
+  lm.set_observations({{1.0, 0.0}});
+  EXPECT_EQ(lm.log_likelihood(-3.5, 2.0, 1.0, 0.0), lm.log_likelihood_exhaustive(-3.5, 2.0, 1.0, 0.0));
+}
+
+}  // namespace
+}  // namespace wmsim
