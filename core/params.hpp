@@ -233,6 +233,24 @@ struct NetworkParams {
   }
 };
 
+// A scripted fault, for reliability studies: at time t, teleport a robot or the ball (a kidnapped
+// robot, a ball moved by hand), or hide an object from every robot's vision for a while.
+struct EventSpec {
+  double t = 0.0;              ///< s of simulated time
+  std::string kind = "teleport";
+  std::string object;          ///< a robot's name or ball
+  Pose2 to;                    ///< teleport: the new pose (the ball's theta is ignored), m and rad
+  double duration = 0.0;       ///< hide: for how long, s
+
+  template <class V> void visit(V& v) {
+    v("t", t, "when, s of simulated time", Range::non_negative(1e6));
+    v("kind", kind, "teleport: move the object to `to`, at rest; hide: nobody sees it for `duration`", Choices{"teleport", "hide"});
+    v("object", object, "a robot's name or ball");
+    v("to", to, "teleport: the new pose [x, y, theta], m, m, rad", Range{-1000.0, 1000.0});
+    v("duration", duration, "hide: how long, s", Range::non_negative(1e6));
+  }
+};
+
 struct EvaluationParams {
   double inertia_ratio = 0.4;  ///< I/M in units of r^2 for pose and twist distances (SPEC §6)
 
@@ -254,6 +272,7 @@ struct Scenario {
   NetworkParams network;
   EstimatorParams estimators;
   EvaluationParams evaluation;
+  std::vector<EventSpec> events;  ///< scripted faults, none in the thesis world
 
   template <class V> void visit(V& v) {
     v("seed", seed, "master seed of every random stream", Range{0.0, 18446744073709551615.0});
@@ -267,6 +286,7 @@ struct Scenario {
     v("network", network, "the network between teammates");
     v("estimators", estimators, "each robot's world model");
     v("evaluation", evaluation, "how estimates are scored");
+    v("events", events, "scripted faults: teleports and hidden objects");
   }
 };
 

@@ -290,44 +290,58 @@ void write_compare_figure(const CompareFigure& fig, const std::string& png_path,
 
 std::string compare_variants(const std::string& dir, const std::string& a, const std::string& b,
                              const CompareOptions& options) {
-  const SweepIndex index = scan_sweep(dir);
+  const SweepIndex index_a = scan_sweep(dir);
+  const SweepIndex index_b = options.against.empty() ? index_a : scan_sweep(options.against);
+  const std::array<const SweepIndex*, 2> index = {&index_a, &index_b};
+  const std::array<std::string, 2> variant = {a, b};
   const bool all = options.network.empty() || options.network == "all";
-  std::vector<std::string> groups;
-  for (const auto& v : {a, b}) {
-    if (std::none_of(index.runs.begin(), index.runs.end(), [&](const SweepJob& r) { return r.variant == v; })) {
-      throw InputError(dir + ": no finished runs of variant '" + v + "' under " + (fs::path(dir) / "runs").string());
+  for (std::size_t s = 0; s < 2; ++s) {
+    const SweepIndex& ix = *index[s];
+    if (std::none_of(ix.runs.begin(), ix.runs.end(), [&](const SweepJob& r) { return r.variant == variant[s]; })) {
+      throw InputError(ix.dir + ": no finished runs of variant '" + variant[s] + "' under " + (fs::path(ix.dir) / "runs").string());
     }
   }
+  std::vector<std::string> groups;
   if (all) {
-    for (const auto& n : index.networks()) {
-      if (index.has(a, n) && index.has(b, n)) groups.push_back(n);
+    for (const auto& n : index_a.networks()) {
+      if (index_a.has(a, n) && index_b.has(b, n)) groups.push_back(n);
     }
     if (groups.empty()) throw InputError(dir + ": variants " + a + " and " + b + " share no network with finished runs");
   } else {
-    for (const auto& v : {a, b}) {
-      if (!index.has(v, options.network)) {
-        throw InputError(dir + ": no finished runs of variant '" + v + "' on network '" + options.network + "'");
+    for (std::size_t s = 0; s < 2; ++s) {
+      if (!index[s]->has(variant[s], options.network)) {
+        throw InputError(index[s]->dir + ": no finished runs of variant '" + variant[s] + "' on network '" + options.network + "'");
       }
     }
     groups.push_back(options.network);
   }
 
+  auto folder_name = [](const std::string& d) {
+    fs::path p = fs::path(d).lexically_normal();
+    if (p.filename().empty()) p = p.parent_path();
+    return p.filename().string();
+  };
   CompareFigure fig;
   fig.series = {a, b};
+  if (!options.against.empty()) {
+    fig.series = {a + " (" + folder_name(dir) + ")", b + " (" + folder_name(options.against) + ")"};
+  }
   fig.groups = groups;
   std::string nets;
   for (std::size_t g = 0; g < groups.size(); ++g) nets += (g ? ", " : "") + groups[g];
-  fig.title = a + " vs " + b + " (" + (groups.size() == 1 ? nets + " network" : "networks " + nets) + ")";
+  fig.title = fig.series[0] + " vs " + fig.series[1] + " (" + (groups.size() == 1 ? nets + " network" : "networks " + nets) + ")";
   for (auto& panel : fig.boxes) panel.resize(groups.size());
   for (std::size_t g = 0; g < groups.size(); ++g) {
     for (std::size_t s = 0; s < 2; ++s) {
-      const ErrorSamples pooled = pooled_samples(index, fig.series[s], groups[g]);
+      const ErrorSamples pooled = pooled_samples(*index[s], variant[s], groups[g]);
       for (std::size_t p = 0; p < kNumStatistics; ++p) {
         fig.boxes[p][g][s] = box_stats(std::span<const float>(pooled.series[p]));
       }
     }
   }
-  const std::string png = (fs::path(dir) / "figures" / compare_figure_name(a, b, all ? "all" : options.network)).string();
+  std::string name = compare_figure_name(a, b, all ? "all" : options.network);
+  if (!options.against.empty()) name.insert(name.size() - 4, "-vs-" + folder_name(options.against));
+  const std::string png = (fs::path(dir) / "figures" / name).string();
   write_compare_figure(fig, png, options.plot);
   return png;
 }

@@ -34,6 +34,9 @@ struct PlotOptions {
 
 struct CompareOptions {
   std::string network;  ///< good | medium | bad | ...; empty or "all": every network both ran
+  // Another sweep folder to take variant B from (a study of one variant in two worlds, say);
+  // empty: B comes from the same sweep as A. The series are then labelled "A (folder)".
+  std::string against;
   PlotOptions plot;
 };
 
@@ -52,7 +55,9 @@ void write_compare_figure(const CompareFigure& fig, const std::string& png_path,
 // The file name compare writes: "compare-A-B-NET.png" (NET: the network, or "all").
 std::string compare_figure_name(const std::string& a, const std::string& b, const std::string& network);
 
-// `wmsim compare`: reads the sweep in dir, draws A against B, returns the PNG's path. Variants or
+// `wmsim compare`: reads the sweep in dir (and B's from options.against when given), draws A
+// against B, returns the PNG's path: DIR/figures/compare-A-B-NET.png, with "-vs-FOLDER" added
+// before ".png" when B comes from another sweep. Variants or
 // networks without finished runs, and bad sweep files, are InputErrors.
 std::string compare_variants(const std::string& dir, const std::string& a, const std::string& b,
                              const CompareOptions& options = {});

@@ -158,6 +158,18 @@ void World::set_robot_velocity(int i, Vec2 velocity_in_field) {
   body_of(robots_[static_cast<std::size_t>(i)].body)->SetLinearVelocity(b2(velocity_in_field));
 }
 
+void World::teleport_robot(int i, const Pose2& pose) {
+  Robot& r = robots_[static_cast<std::size_t>(i)];
+  b2Body* body = body_of(r.body);
+  body->SetTransform(b2(pose.p), static_cast<float>(pose.theta));
+  body->SetLinearVelocity(b2Vec2(0.0f, 0.0f));
+  body->SetAngularVelocity(0.0f);
+  r.velocity = {0, 0};
+  r.omega = 0.0;
+  r.hold = false;
+  new_leg(r);
+}
+
 void World::set_target(int i, const Pose2& target, bool hold) {
   Robot& r = robots_[static_cast<std::size_t>(i)];
   r.target = target;

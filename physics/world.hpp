@@ -70,6 +70,9 @@ class World {
   // Teleports the ball / sets a robot's velocity (tests).
   void set_ball(Vec2 position, Vec2 velocity);
   void set_robot_velocity(int i, Vec2 velocity_in_field);
+  // Moves robot i to `pose`, at rest, as if carried there (a kidnapped robot); its wheels do not
+  // turn, and it picks a new target.
+  void teleport_robot(int i, const Pose2& pose);
 
  private:
   enum class Mode { roam, chase };

@@ -535,6 +535,18 @@ void validate_impl(const Scenario& s, const std::string& source, const Marks* ma
       bad("ball.start", "overlaps robots.team[" + std::to_string(j) + "]");
   if (2 * (s.robots.radius + s.robots.planner.target_margin) >= std::min(2 * hx, 2 * hy))
     bad("robots.planner.target_margin", "leaves no room for targets inside the walls");
+  for (std::size_t i = 0; i < s.events.size(); ++i) {
+    const EventSpec& e = s.events[i];
+    const std::string p = "events[" + std::to_string(i) + "]";
+    bool known = e.object == "ball";
+    for (const RobotSpec& r : team) known |= r.name == e.object;
+    if (!known) bad(p + ".object", "'" + e.object + "' is not a robot of the team or ball");
+    if (e.kind == "teleport") {
+      const double rad = e.object == "ball" ? s.ball.radius : r;
+      if (std::abs(e.to.p.x) + rad > hx || std::abs(e.to.p.y) + rad > hy)
+        bad(p + ".to", "[" + shortest(e.to.p.x) + ", " + shortest(e.to.p.y) + "] is outside the walls");
+    }
+  }
   for (std::size_t i = 0; i < s.sensors.vision.landmarks.size(); ++i) {
     const Vec2 l = s.sensors.vision.landmarks[i];
     if (std::abs(l.x) > hx || std::abs(l.y) > hy)

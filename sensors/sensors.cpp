@@ -51,7 +51,8 @@ Vec2 RobotSensors::noisy(Vec2 rel) {
 }
 
 void RobotSensors::read(TimeNs t, const std::vector<BodyState>& robots, const BodyState& ball,
-                        const Pose2& wheel_displacement, SensorFrame& frame, SensorTruth& truth) {
+                        const Pose2& wheel_displacement, const Hidden& hidden, SensorFrame& frame,
+                        SensorTruth& truth) {
   const Pose2 pose = robots[static_cast<std::size_t>(self_)].pose;
   frame.t = t;
   frame.robot = self_;
@@ -103,7 +104,7 @@ void RobotSensors::read(TimeNs t, const std::vector<BodyState>& robots, const Bo
   scratch_measured_.clear();
   scratch_true_.clear();
   for (std::size_t j = 0; j < robots.size(); ++j) {
-    if (static_cast<int>(j) == self_) continue;
+    if (static_cast<int>(j) == self_ || hidden.robot(j)) continue;
     if (!visible(robots[j].pose.p, static_cast<int>(j), false, robots, ball)) continue;
     if (vision_rng_.bernoulli(miss)) continue;
     const Vec2 rel = relative_position(pose, robots[j].pose.p);
@@ -114,7 +115,7 @@ void RobotSensors::read(TimeNs t, const std::vector<BodyState>& robots, const Bo
 
   // Ball.
   frame.ball_seen = false;
-  if (visible(ball.pose.p, -1, true, robots, ball) && !vision_rng_.bernoulli(miss)) {
+  if (!hidden.ball && visible(ball.pose.p, -1, true, robots, ball) && !vision_rng_.bernoulli(miss)) {
     truth.ball = relative_position(pose, ball.pose.p);
     frame.ball = noisy(truth.ball);
     frame.ball_seen = true;

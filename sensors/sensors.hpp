@@ -35,6 +35,13 @@ inline Vec2 relative_position(const Pose2& observer, Vec2 target_in_field) { ret
 // True when the segment from a to b passes within `radius` of `centre`, strictly between them.
 bool segment_blocked(Vec2 a, Vec2 b, Vec2 centre, double radius);
 
+// Objects nobody can see at the moment (scripted "hide" events), indexed like the team.
+struct Hidden {
+  std::vector<bool> robots;
+  bool ball = false;
+  bool robot(std::size_t i) const { return i < robots.size() && robots[i]; }
+};
+
 class RobotSensors {
  public:
   RobotSensors(const Scenario& scenario, RobotId self);
@@ -44,11 +51,19 @@ class RobotSensors {
   // source = wheels, `wheel_displacement`: the motion the wheels were driven through, which slips.
   // Reuses the frame's and the truth's storage.
   void read(TimeNs t, const std::vector<BodyState>& robots, const BodyState& ball, const Pose2& wheel_displacement,
-            SensorFrame& frame, SensorTruth& truth);
+            const Hidden& hidden, SensorFrame& frame, SensorTruth& truth);
+  void read(TimeNs t, const std::vector<BodyState>& robots, const BodyState& ball, const Pose2& wheel_displacement,
+            SensorFrame& frame, SensorTruth& truth) {
+    read(t, robots, ball, wheel_displacement, Hidden{}, frame, truth);
+  }
   void read(TimeNs t, const std::vector<BodyState>& robots, const BodyState& ball, SensorFrame& frame,
             SensorTruth& truth) {
-    read(t, robots, ball, Pose2{}, frame, truth);
+    read(t, robots, ball, Pose2{}, Hidden{}, frame, truth);
   }
+
+  // The robot was carried to `pose` (a kidnapping): odometry, which measures driven motion, does
+  // not see the move.
+  void carried_to(const Pose2& pose) { previous_pose_ = pose; }
 
  private:
   bool visible(Vec2 target, int skip_robot, bool skip_ball, const std::vector<BodyState>& robots, const BodyState& ball) const;

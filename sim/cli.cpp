@@ -36,8 +36,9 @@ commands:
       the grid variants x networks x seeds 1..K (default: all ten variants, the three networks,
       5 seeds, the scenario's 180 s) in N worker processes (default: all cores); resumable;
       DIR/runs/VARIANT-NETWORK-SEED/ per run (record level summary by default), DIR/summary.csv
-  compare DIR A B [--network NET]
-      box plots of variant A against B from the sweep in DIR: DIR/figures/compare-A-B-NET.png
+  compare DIR A B [--network NET] [--against DIR2]
+      box plots of variant A against B from the sweep in DIR: DIR/figures/compare-A-B-NET.png;
+      with --against, B comes from the sweep in DIR2 (one variant in two worlds, say)
   report DIR
       DIR/report.md: the sweep's tables, the nine comparisons' figures, the thesis's findings checked
   render RUN_DIR (--out FILE.mp4 | --frames DIR) [--size WxH] [--fps N] [--speed X] [--from S]
@@ -216,10 +217,11 @@ int cmd_sweep(const std::vector<std::string>& words) {
 }
 
 int cmd_compare(const std::vector<std::string>& words) {
-  const Args a = parse_args(words, 1, {"--network"}, {});
-  if (a.positional.size() != 3) throw InputError("usage: wmsim compare DIR A B [--network NET]");
+  const Args a = parse_args(words, 1, {"--network", "--against"}, {});
+  if (a.positional.size() != 3) throw InputError("usage: wmsim compare DIR A B [--network NET] [--against DIR2]");
   CompareOptions options;
   options.network = single(a, "--network").value_or("");
+  options.against = single(a, "--against").value_or("");
   const std::string png = compare_variants(a.positional[0], a.positional[1], a.positional[2], options);
   std::printf("wmsim compare: %s\n", png.c_str());
   return 0;

@@ -198,6 +198,13 @@ RunResult run_scenario(const Scenario& scenario, const RunConfig& config) {
   DeliveryQueue<TeammateMessage>::Item arrived;
   Report report;
   const std::string ball_name = "ball";
+  Hidden hidden;
+  hidden.robots.assign(static_cast<std::size_t>(n), false);
+  auto object_index = [&](const std::string& name) {
+    for (int i = 0; i < n; ++i)
+      if (scenario.robots.team[static_cast<std::size_t>(i)].name == name) return i;
+    return -1;  // the ball
+  };
 
   RunResult result;
   for (long long k = 0;; ++k) {
@@ -205,6 +212,25 @@ RunResult run_scenario(const Scenario& scenario, const RunConfig& config) {
     const TimeNs t_ns = k * period_ns;
     const double t = to_seconds(t_ns);
     if (k > 0) world.tick_period(period_s);
+    // Scripted faults: teleports due since the previous tick happen now; hidden objects are
+    // those whose hide window covers now.
+    std::fill(hidden.robots.begin(), hidden.robots.end(), false);
+    hidden.ball = false;
+    for (const EventSpec& e : scenario.events) {
+      const TimeNs at = seconds_to_ns(e.t);
+      const int who = object_index(e.object);
+      if (e.kind == "teleport" && at > t_ns - period_ns && at <= t_ns && (k > 0 || at == 0)) {
+        if (who >= 0) {
+          world.teleport_robot(who, e.to);
+          sensors[static_cast<std::size_t>(who)].carried_to(world.robot(who).pose);
+        } else {
+          world.set_ball(e.to.p, {0.0, 0.0});
+        }
+      } else if (e.kind == "hide" && at <= t_ns && t_ns < at + seconds_to_ns(e.duration)) {
+        if (who >= 0) hidden.robots[static_cast<std::size_t>(who)] = true;
+        else hidden.ball = true;
+      }
+    }
     for (int i = 0; i < n; ++i) robots[static_cast<std::size_t>(i)] = world.robot(i);
     const BodyState ball = world.ball();
     for (int i = 0; i < n; ++i) rec.truth(t, scenario.robots.team[static_cast<std::size_t>(i)].name, robots[static_cast<std::size_t>(i)]);
@@ -216,7 +242,7 @@ RunResult run_scenario(const Scenario& scenario, const RunConfig& config) {
     // Each robot senses, updates its world model and broadcasts, stamped with the sensor time.
     for (int i = 0; i < n; ++i) {
       const auto ui = static_cast<std::size_t>(i);
-      sensors[ui].read(t_ns, robots, ball, world.take_wheel_odometry(i), frame, truth);
+      sensors[ui].read(t_ns, robots, ball, world.take_wheel_odometry(i), hidden, frame, truth);
       rec.sensors(t, frame, truth);
       models[ui].on_sensor_frame(frame, broadcast);
       network.send(i, t_ns, deliveries);
