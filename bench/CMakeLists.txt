@@ -15,3 +15,6 @@ target_link_libraries(run_bench PRIVATE wmsim_sim)
 
 add_executable(estimators_bench estimators_bench.cpp)
 target_link_libraries(estimators_bench PRIVATE wmsim_estimators benchmark::benchmark benchmark::benchmark_main)
+
+add_executable(soak_bench soak_bench.cpp)
+target_link_libraries(soak_bench PRIVATE wmsim_sim)

@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# The thesis experiment (all ten variants, three networks, 5 seeds, 180 s) and its report, copied
+# into docs/results.md with its figures under docs/results/, so a reader sees the results without
+# running anything.
+# Usage: scripts/results.sh [OUT_DIR]   (default out/thesis; an interrupted sweep resumes there)
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+out="${1:-$root/out/thesis}"
+bash "$root/scripts/build.sh"
+wmsim="${WMSIM_BUILD_DIR:-$root/build}/sim/wmsim"
+start=$(date +%s)
+"$wmsim" sweep --out "$out"
+took=$(( $(date +%s) - start ))
+"$wmsim" report "$out"
+mkdir -p "$root/docs/results"
+cp "$out"/figures/*.png "$root/docs/results/"
+{
+  echo "# Results: the thesis experiment reproduced"
+  echo
+  echo "The full default sweep (10 variants x 3 networks x 5 seeds x 180 s of the thesis scenario, $(nproc) worker"
+  echo "processes, ${took} s of wall time on the machine that made this page) and its report. Regenerate it with"
+  echo
+  echo "    bash scripts/results.sh"
+  echo
+  echo "Every number below is measured; the verdict rule is stated in the report's Method section."
+  echo
+  sed -e '1d' -e 's|](figures/|](results/|g' -e "s|Sweep folder \`[^\`]*\`|Sweep folder \`out/thesis\`|" "$out/report.md"
+} > "$root/docs/results.md"
+echo "wrote $root/docs/results.md and $root/docs/results/"
