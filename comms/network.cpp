@@ -11,37 +11,7 @@ namespace wmsim {
 
 namespace {
 
-std::string num(double x) {
-  std::ostringstream os;
-  os.precision(10);
-  os << x;
-  return os.str();
-}
-
-[[noreturn]] void fail(std::string_view path, std::string_view key, const std::string& what) {
-  throw InputError(std::string(path) + "." + std::string(key) + ": " + what);
-}
-
-void check_range(std::string_view path, std::string_view key, double x, double lo, bool lo_open, double hi,
-                 const char* unit) {
-  const bool ok = std::isfinite(x) && (lo_open ? x > lo : x >= lo) && x <= hi;
-  if (!ok) {
-    fail(path, key, "must lie in " + std::string(lo_open ? "(" : "[") + num(lo) + ", " + num(hi) + "]" + unit +
-                        ", got " + num(x));
-  }
-}
-
-void validate_state(const LinkStateParams& p, const std::string& path) {
-  check_range(path, "latency_min", p.latency_min, 0.0, false, 1e3, " s");
-  check_range(path, "latency_mean", p.latency_mean, 0.0, true, 1e3, " s");
-  check_range(path, "latency_sd", p.latency_sd, 0.0, true, 1e3, " s");
-  check_range(path, "loss", p.loss, 0.0, false, 1.0, "");
-  // The gamma part needs a positive mean: shape and scale divide by mean - min (SPEC §3).
-  if (!(p.latency_mean > p.latency_min)) {
-    fail(path, "latency_mean", "must exceed " + path + ".latency_min (" + num(p.latency_min) + " s), got " +
-                                   num(p.latency_mean) + " s");
-  }
-}
+std::string num(double x) { return detail::field_text(x); }
 
 std::string link_name(const char* what, int sender, int receiver) {
   return std::string("network/") + what + "/" + std::to_string(sender) + "->" + std::to_string(receiver);
@@ -50,18 +20,16 @@ std::string link_name(const char* what, int sender, int receiver) {
 }  // namespace
 
 void validate(const NetworkParams& p, std::string_view path) {
-  if (p.condition != "good" && p.condition != "medium" && p.condition != "bad" && p.condition != "custom") {
-    fail(path, "condition", "must be one of good, medium, bad or custom, got '" + p.condition + "'");
+  // Ranges and choices come from the parameters' own description (core/params.hpp).
+  NetworkParams copy = p;
+  validate_fields(copy, std::string(path));
+  for (const auto& [state, name] : {std::pair{&p.good, ".good"}, std::pair{&p.bad, ".bad"}}) {
+    // The gamma part needs a positive mean: shape and scale divide by mean - min (SPEC §3).
+    if (!(state->latency_mean > state->latency_min)) {
+      throw InputError(std::string(path) + name + ".latency_mean: must exceed " + std::string(path) + name +
+                       ".latency_min (" + num(state->latency_min) + " s), got " + num(state->latency_mean) + " s");
+    }
   }
-  check_range(path, "good_fraction", p.good_fraction, 0.0, false, 1.0, "");
-  // A lower bound keeps the number of switches per simulated second (about 1 / mean_bad_dwell at
-  // most) bounded, so that no scenario can make a run crawl.
-  check_range(path, "mean_bad_dwell", p.mean_bad_dwell, 1e-3, false, 1e6, " s");
-  if (p.links != "shared" && p.links != "per_link") {
-    fail(path, "links", "must be one of shared or per_link, got '" + p.links + "'");
-  }
-  validate_state(p.good, std::string(path) + ".good");
-  validate_state(p.bad, std::string(path) + ".bad");
 }
 
 Network::Network(const NetworkParams& params, int n_robots, std::uint64_t seed)

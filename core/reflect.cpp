@@ -1,5 +1,7 @@
 #include "core/reflect.hpp"
 
+#include "core/errors.hpp"
+
 #include <cmath>
 #include <sstream>
 
@@ -23,6 +25,11 @@ std::string Range::describe() const {
   if (has_hi) return std::string(hi_open ? "< " : "<= ") + num(hi);
   return "any finite number";
 }
+
+namespace detail {
+std::string field_text(double x) { return num(x); }
+void field_error(const std::string& path, const std::string& what) { throw InputError(path + ": " + what); }
+}  // namespace detail
 
 std::string Choices::describe() const {
   std::string s = "one of ";

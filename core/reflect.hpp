@@ -18,6 +18,7 @@
 
 #include <initializer_list>
 #include <limits>
+#include <type_traits>
 #include <string>
 #include <vector>
 
@@ -52,5 +53,40 @@ struct Choices {
   }
   std::string describe() const;
 };
+
+// Checks every number of a params struct against its Range and every word against its Choices,
+// walking its visit() list (nested sections too); throws InputError "path.key: value is out of
+// range; allowed: ...". For components built from params that did not come through the loader.
+template <class T>
+void validate_fields(T& params, const std::string& path);
+
+namespace detail {
+std::string field_text(double x);
+[[noreturn]] void field_error(const std::string& path, const std::string& what);
+
+struct FieldChecker {
+  std::string path;
+  template <class M>
+  void operator()(const char* key, M& member, const char*, const Range& r) {
+    if constexpr (std::is_arithmetic_v<M>) {
+      if (!r.contains(static_cast<double>(member)))
+        field_error(path + "." + key, field_text(static_cast<double>(member)) + " is out of range; allowed: " + r.describe());
+    }
+  }
+  void operator()(const char* key, std::string& member, const char*, const Choices& c) {
+    if (!c.contains(member)) field_error(path + "." + key, "'" + member + "' is not allowed; allowed: " + c.describe());
+  }
+  template <class M>
+  void operator()(const char* key, M& member, const char*) {
+    if constexpr (requires(M& m, FieldChecker& v) { m.visit(v); }) validate_fields(member, path + "." + key);
+  }
+};
+}  // namespace detail
+
+template <class T>
+void validate_fields(T& params, const std::string& path) {
+  detail::FieldChecker checker{path};
+  params.visit(checker);
+}
 
 }  // namespace wmsim

@@ -34,10 +34,10 @@ struct PlotOptions {
 
 struct CompareOptions {
   std::string network;  ///< good | medium | bad | ...; empty or "all": every network both ran
+  PlotOptions plot;
   // Another sweep folder to take variant B from (a study of one variant in two worlds, say);
   // empty: B comes from the same sweep as A. The series are then labelled "A (folder)".
   std::string against;
-  PlotOptions plot;
 };
 
 // One figure: for each statistic (kStatistics order) and each group (network), the boxes of the
