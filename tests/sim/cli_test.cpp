@@ -327,3 +327,50 @@ TEST(Cli, InterruptedRunStopsCleanly) {
 
 }  // namespace
 }  // namespace wmsim
+
+namespace wmsim {
+namespace {
+
+TEST(Cli, RenderMakesAVideoAndFramesOfARun) {
+  const auto d = test::fresh_dir("render");
+  ASSERT_EQ(test::wmsim("run --duration 2 --record full --out " + (d / "run").string()).status, 0);
+  const auto v = test::wmsim("render " + (d / "run").string() + " --out " + (d / "run.mp4").string() + " --size 320x180");
+  ASSERT_EQ(v.status, 0) << v.err;
+  EXPECT_GT(fs::file_size(d / "run.mp4"), 1000u);
+  const auto f = test::wmsim("render " + (d / "run").string() + " --frames " + (d / "frames").string() +
+                             " --size 320x180 --fps 10 --from 0.5 --to 1.0 --focus beta");
+  ASSERT_EQ(f.status, 0) << f.err;
+  EXPECT_TRUE(fs::exists(d / "frames" / "frame_000000.png"));
+}
+
+TEST(Cli, RenderRejectsBadRecordingsAndArguments) {
+  const auto d = test::fresh_dir("render_bad");
+  ASSERT_EQ(test::wmsim("run --duration 1 --record errors --out " + (d / "run").string()).status, 0);
+  const std::string run = (d / "run").string();
+  struct Case { std::string args, expect; };
+  // A truncated copy of the run.
+  fs::create_directories(d / "cut");
+  fs::copy_file(d / "run" / "scenario.yaml", d / "cut" / "scenario.yaml");
+  {
+    const std::string truth = test::slurp(d / "run" / "truth.csv");
+    std::ofstream(d / "cut" / "truth.csv") << truth.substr(0, truth.size() / 2);
+  }
+  const std::vector<Case> cases = {
+      {"render " + (d / "none").string() + " --out " + (d / "x.mp4").string(), "no such run folder"},
+      {"render " + (d / "cut").string() + " --out " + (d / "x.mp4").string(), "truth.csv"},
+      {"render " + run, "exactly one of --out"},
+      {"render " + run + " --out a.mp4 --frames f", "exactly one of --out"},
+      {"render " + run + " --out " + (d / "x.mp4").string() + " --size big", "--size big"},
+      {"render " + run + " --out " + (d / "x.mp4").string() + " --fps -1", "fps"},
+      {"render " + run + " --out " + (d / "x.mp4").string() + " --focus delta", "--focus delta"},
+  };
+  for (const Case& c : cases) {
+    const auto r = test::wmsim(c.args);
+    EXPECT_EQ(r.status, 2) << c.args << "\n" << r.err;
+    EXPECT_NE(r.err.find(c.expect), std::string::npos) << c.args << "\n" << r.err;
+    EXPECT_FALSE(fs::exists(d / "x.mp4")) << c.args;
+  }
+}
+
+}  // namespace
+}  // namespace wmsim
