@@ -13,3 +13,6 @@ add_library(wmsim_estimators
   world_model.cpp
 )
 target_link_libraries(wmsim_estimators PUBLIC wmsim_core Eigen3::Eigen)
+# The particle loops gain about 7 % fewer instructions at -O3 (vectorized copies and means;
+# docs/performance.md); no fast-math, so results stay IEEE-exact.
+target_compile_options(wmsim_estimators PRIVATE $<$<CONFIG:Release>:-O3>)

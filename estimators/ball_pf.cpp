@@ -22,6 +22,13 @@ inline void reflect(double& p, double& v, double b) {
   }
 }
 
+// The estimate: the weighted means of the particles.
+void set_estimate(BallPf::State& s, const double* w) {
+  const auto m = weighted_means<4>({s.x.data(), s.y.data(), s.vx.data(), s.vy.data()}, w, s.x.size());
+  s.position = {m[0], m[1]};
+  s.velocity = {m[2], m[3]};
+}
+
 }  // namespace
 
 BallPf::BallPf(const BallPfParams& p, const SensorModel& sensor_model, Vec2 bounds)
@@ -106,8 +113,7 @@ void BallPf::apply(State& s, const Measurement& m, TimeNs t, Rng& rng) {
     } else {
       const double* w = scratch_.w.data();
       normalize_log_weights(log_w, n, scratch_.w.data());
-      s.position = {weighted_mean(s.x.data(), w, n), weighted_mean(s.y.data(), w, n)};
-      s.velocity = {weighted_mean(s.vx.data(), w, n), weighted_mean(s.vy.data(), w, n)};
+      set_estimate(s, w);
       resample(s, rng);
     }
     return;
@@ -119,16 +125,7 @@ void BallPf::apply(State& s, const Measurement& m, TimeNs t, Rng& rng) {
   for (std::size_t i = 0; i < n; ++i) {
     // The particle relative to the observer: the exact vision noise at its distance.
     const double dx = s.x[i] - ox, dy = s.y[i] - oy;
-    const double rx = c * dx + sn * dy, ry = -sn * dx + c * dy;
-    const double r = std::sqrt(rx * rx + ry * ry);
-    const double ex = z.x - rx, ey = z.y - ry;
-    double along = ex, across = ey;
-    if (r > 0.0) {
-      along = (ex * rx + ey * ry) / r;
-      across = (rx * ey - ry * ex) / r;
-    }
-    const double va = sensor_model_.variance_along(r) + extra, vc = sensor_model_.variance_across(r) + extra;
-    log_w[i] = -0.5 * (along * along / va + across * across / vc);
+    log_w[i] = sensor_model_.vision_log_likelihood({c * dx + sn * dy, -sn * dx + c * dy}, z, extra);
     best = std::max(best, log_w[i]);
   }
   // No particle near the sighting: the ball was lost (a bounce, a long gap); start again there.
@@ -141,8 +138,7 @@ void BallPf::apply(State& s, const Measurement& m, TimeNs t, Rng& rng) {
   const double log_w_avg = normalize_log_weights(log_w, n, scratch_.w.data());
   const double prob = update_recovery(s.recovery, p_.recovery, log_w_avg);
   const double* w = scratch_.w.data();
-  s.position = {weighted_mean(s.x.data(), w, n), weighted_mean(s.y.data(), w, n)};
-  s.velocity = {weighted_mean(s.vx.data(), w, n), weighted_mean(s.vy.data(), w, n)};
+  set_estimate(s, w);
   resample(s, rng);
   if (prob > 0.0) {
     const RecoveryParams& rp = p_.recovery;

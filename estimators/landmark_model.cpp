@@ -130,7 +130,7 @@ double LandmarkModel::log_average() const {
   // The likelihoods exp(scratch) lie in (0, 1], so their sum cannot overflow; only if all of them
   // underflow is the average redone in the log domain.
   double sum = 0.0;
-  for (double l : scratch_) sum += std::exp(l);
+  for (double l : scratch_) sum += exp_nonpositive(l);
   if (!(sum > 1e-300)) return log_mean_exp(scratch_.data(), scratch_.size());
   return std::log(sum / static_cast<double>(scratch_.size()));
 }

@@ -12,7 +12,7 @@ double log_mean_exp(const double* v, std::size_t n) {
   for (std::size_t i = 0; i < n; ++i) m = std::max(m, v[i]);
   if (!std::isfinite(m)) return m;
   double s = 0.0;
-  for (std::size_t i = 0; i < n; ++i) s += std::exp(v[i] - m);
+  for (std::size_t i = 0; i < n; ++i) s += exp_nonpositive(v[i] - m);
   return m + std::log(s / static_cast<double>(n));
 }
 
@@ -25,12 +25,12 @@ double normalize_log_weights(const double* log_w, std::size_t n, double* w) {
     for (std::size_t i = 0; i < n; ++i) w[i] = 1.0 / static_cast<double>(n);
     return -std::numeric_limits<double>::infinity();
   }
-  double s = 0.0;
+  // exp_nonpositive gives 0 for -infinity and NaN; +infinity is the one other non-finite value.
   for (std::size_t i = 0; i < n; ++i) {
-    const double e = std::isfinite(log_w[i]) ? std::exp(log_w[i] - m) : 0.0;
-    w[i] = e;
-    s += e;
+    w[i] = log_w[i] < std::numeric_limits<double>::infinity() ? exp_nonpositive(log_w[i] - m) : 0.0;
   }
+  double s = 0.0;
+  for (std::size_t i = 0; i < n; ++i) s += w[i];
   const double inv = 1.0 / s;
   for (std::size_t i = 0; i < n; ++i) w[i] *= inv;
   return m + std::log(s / static_cast<double>(n));
@@ -38,14 +38,26 @@ double normalize_log_weights(const double* log_w, std::size_t n, double* w) {
 
 void systematic_resample(const double* w, std::size_t n, double u, std::uint32_t* out) {
   if (n == 0) return;
-  const double step = 1.0 / static_cast<double>(n);
-  double cum = w[0];
-  std::size_t i = 0;
+  // Branch-free form of the usual two-pointer walk (whose data-dependent branch mispredicts about
+  // once per particle): target m = (u + m) / n goes to the first particle whose cumulative weight
+  // W_i exceeds it, i.e. out[m] = #{i : W_i <= target m}. Particle i has k_i = ceil(n W_i - u)
+  // targets below W_i, so counting the k_i at out[k_i] and summing the counts gives out[].
+  const double nd = static_cast<double>(n);
+  for (std::size_t m = 0; m < n; ++m) out[m] = 0;
+  double cum = 0.0;
+  for (std::size_t i = 0; i + 1 < n; ++i) {
+    cum += w[i];
+    const double x = std::min(cum * nd - u, nd);
+    const double fl = static_cast<double>(static_cast<std::int64_t>(x));
+    std::int64_t k = static_cast<std::int64_t>(fl) + (fl < x ? 1 : 0);  // ceil(x), x > -1
+    k = k < 0 ? 0 : k;
+    // Rounding can leave the sum just short of 1: the last particle takes whatever is left.
+    if (k < static_cast<std::int64_t>(n)) ++out[k];
+  }
+  std::uint32_t run = 0;
   for (std::size_t m = 0; m < n; ++m) {
-    const double target = (u + static_cast<double>(m)) * step;
-    // Rounding can leave the running sum just short of 1: never step past the last particle.
-    while (target >= cum && i + 1 < n) cum += w[++i];
-    out[m] = static_cast<std::uint32_t>(i);
+    run += out[m];
+    out[m] = run;
   }
 }
 

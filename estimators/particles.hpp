@@ -3,6 +3,8 @@
 // resampling, weighted and circular means, and the AMCL w_slow / w_fast recovery (SPEC §4.1).
 // Particles are stored as structures of arrays (one std::vector<double> per component).
 
+#include <array>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -13,6 +15,35 @@
 #include "estimators/normal_sampler.hpp"
 
 namespace wmsim {
+
+// exp(x) for x <= 0, as weights need it: 0 at -700 and below (e^-700 is 1e-304) and for NaN; otherwise
+// 2^k e^r with |r| <= ln 2 / 2 and a degree-11 Taylor polynomial, relative error below 1e-14 (measured
+// 9e-15 over [-700, 0]), at a fraction of the library's cost and inlined.
+inline double exp_nonpositive(double x) {
+  constexpr double kLog2e = 1.4426950408889634, kLn2Hi = 0.693147180369123816490, kLn2Lo = 1.90821492927058770002e-10;
+  if (!(x > -700.0)) return 0.0;
+  const double xc = x;
+  // Round to nearest by the 1.5 * 2^52 shift, which leaves k in the low bits of t; k lies in
+  // [-1010, 0], so 2^k is a normal double, built from k's bits directly.
+  constexpr double kShift = 6755399441055744.0;
+  const double t = xc * kLog2e + kShift;
+  const double kd = t - kShift;
+  const double r = (xc - kd * kLn2Hi) - kd * kLn2Lo;
+  double p = 1.0 / 39916800;
+  p = p * r + 1.0 / 3628800;
+  p = p * r + 1.0 / 362880;
+  p = p * r + 1.0 / 40320;
+  p = p * r + 1.0 / 5040;
+  p = p * r + 1.0 / 720;
+  p = p * r + 1.0 / 120;
+  p = p * r + 1.0 / 24;
+  p = p * r + 1.0 / 6;
+  p = p * r + 0.5;
+  p = p * r + 1.0;
+  p = p * r + 1.0;
+  const double scale = std::bit_cast<double>((std::bit_cast<std::uint64_t>(t) + 1023) << 52);
+  return p * scale;
+}
 
 // log(mean(exp(v[0..n)))), stable for any magnitudes; -infinity when n == 0.
 double log_mean_exp(const double* v, std::size_t n);
@@ -33,6 +64,18 @@ void gather(std::vector<double>& v, const std::vector<std::uint32_t>& idx, std::
 
 // Weighted means; w == nullptr means equal weights.
 double weighted_mean(const double* v, const double* w, std::size_t n);
+// The weighted means of K arrays in one pass over the weights (w != nullptr).
+template <std::size_t K>
+std::array<double, K> weighted_means(const std::array<const double*, K>& v, const double* w, std::size_t n) {
+  std::array<double, K> s{};
+  double ws = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t k = 0; k < K; ++k) s[k] += w[i] * v[k][i];
+    ws += w[i];
+  }
+  for (double& x : s) x = n ? x / ws : 0.0;
+  return s;
+}
 // Direction of the mean unit vector of the angles (thesis §III.4.1).
 double circular_mean(const double* theta, const double* w, std::size_t n);
 // The same from the angles' cosines and sines.
@@ -53,23 +96,57 @@ struct RecoveryState {
 // probability max(0, 1 - w_fast / w_slow) of replacing a particle by a random one.
 double update_recovery(RecoveryState& s, const RecoveryParams& p, double log_w_avg);
 
+// sin(phi) / phi and (1 - cos phi) / phi (1 and 0 at phi = 0), by their Taylor series where
+// |phi| <= 0.5 (a particle's turn in one step almost always is; the truncation error there is
+// below 1e-19, far below rounding), by the library otherwise. The series need no division and
+// are free of the cancellation in 1 - cos phi.
+inline void sinc_versinc(double phi, double& sinc, double& versinc) {
+  if (std::abs(phi) > 0.5) {
+    const double h = std::sin(0.5 * phi);
+    sinc = std::sin(phi) / phi;
+    versinc = 2.0 * h * h / phi;
+    return;
+  }
+  const double p2 = phi * phi;
+  // sum (-1)^k phi^(2k) / (2k+1)! and sum (-1)^k phi^(2k+1) / (2k+2)!, k < 8.
+  sinc = 1.0 + p2 * (-1.0 / 6 + p2 * (1.0 / 120 + p2 * (-1.0 / 5040 + p2 * (1.0 / 362880 +
+         p2 * (-1.0 / 39916800 + p2 * (1.0 / 6227020800 + p2 * (-1.0 / 1307674368000)))))));
+  versinc = phi * (0.5 + p2 * (-1.0 / 24 + p2 * (1.0 / 720 + p2 * (-1.0 / 40320 + p2 * (1.0 / 3628800 +
+            p2 * (-1.0 / 479001600 + p2 * (1.0 / 87178291200 + p2 * (-1.0 / 20922789888000))))))));
+}
+
+// Turns a heading's kept cosine c and sine s by phi (the sine and cosine of the sum, from
+// sinc_versinc), renormalized so that rounding cannot let (c, s) drift off the unit circle over
+// many steps (a first-order correction: the norm is 1 to within 1e-15 before it).
+inline void turn_heading(double& c, double& s, double phi, double sinc, double versinc) {
+  const double sin_phi = phi * sinc, cos_phi = 1.0 - phi * versinc;
+  const double c_new = c * cos_phi - s * sin_phi, s_new = s * cos_phi + c * sin_phi;
+  const double k = 1.5 - 0.5 * (c_new * c_new + s_new * s_new);
+  c = c_new * k;
+  s = s_new * k;
+}
+
 // One pose + twist particle through dt seconds: the body-frame twist takes a white-noise
 // acceleration step (standard deviations sv and sw, already scaled by sqrt(dt)), then the pose
 // moves by holding the new twist for dt (SPEC §4, the exact twist integration of
-// integrate_twist, with the heading's cosine c and sine s kept beside it so that each particle
-// costs one sine and cosine of its heading per step). Returns the displacement, in the body frame
-// at the start.
+// integrate_twist). The heading's cosine c and sine s are kept beside it and turned by the same
+// angle, so a step costs two short polynomials of the small turn and no trigonometry of the
+// heading. Returns the displacement, in the body frame at the start.
 inline Pose2 propagate_pose_twist(double& x, double& y, double& theta, double& c, double& s, double& vx, double& vy,
                                   double& omega, double dt, double sv, double sw, Rng& rng) {
   vx += sv * standard_normal(rng);
   vy += sv * standard_normal(rng);
   omega += sw * standard_normal(rng);
-  const Pose2 delta = twist_displacement({{vx, vy}, omega}, dt);
+  const double phi = omega * dt;
+  double sinc, versinc;
+  sinc_versinc(phi, sinc, versinc);
+  // (sin phi) / omega and (1 - cos phi) / omega, as twist_displacement.
+  const double a = dt * sinc, b = dt * versinc;
+  const Pose2 delta{{vx * a - vy * b, vx * b + vy * a}, phi};
   x += c * delta.p.x - s * delta.p.y;
   y += s * delta.p.x + c * delta.p.y;
-  theta = wrap_angle(theta + delta.theta);
-  c = std::cos(theta);
-  s = std::sin(theta);
+  theta = wrap_angle(theta + phi);
+  turn_heading(c, s, phi, sinc, versinc);
   return delta;
 }
 

@@ -46,9 +46,11 @@ void PosePf::update(State& s, const SensorFrame& frame, Rng& rng) {
     s.x[i] += c0 * dx - s0 * dy;
     s.y[i] += s0 * dx + c0 * dy;
     s.theta[i] = wrap_angle(s.theta[i] + dth);
-    const double c = std::cos(s.theta[i]), sn = std::sin(s.theta[i]);
-    s.cos_theta[i] = c;
-    s.sin_theta[i] = sn;
+    // The kept cosine and sine turned by dth: no trigonometry of the heading (particles.hpp).
+    double sinc, versinc;
+    sinc_versinc(dth, sinc, versinc);
+    turn_heading(s.cos_theta[i], s.sin_theta[i], dth, sinc, versinc);
+    const double c = s.cos_theta[i], sn = s.sin_theta[i];
 
     // Measurement (algorithm III.1).
     if (std::abs(s.x[i]) > bounds_.x || std::abs(s.y[i]) > bounds_.y) {

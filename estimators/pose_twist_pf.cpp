@@ -61,10 +61,11 @@ void PoseTwistPf::update(State& s, const SensorFrame& frame, Rng& rng) {
   double* w = scratch_.w.data();
   normalize_log_weights(log_w, n, w);
 
-  const Pose2 mean_pose{{weighted_mean(s.x.data(), w, n), weighted_mean(s.y.data(), w, n)},
-                        circular_mean(s.cos_theta.data(), s.sin_theta.data(), w, n)};
-  const Twist2 mean_twist{{weighted_mean(s.vx.data(), w, n), weighted_mean(s.vy.data(), w, n)},
-                          weighted_mean(s.omega.data(), w, n)};
+  // One pass for all the means; the heading's is the direction of the mean unit vector.
+  const auto m = weighted_means<7>(
+      {s.x.data(), s.y.data(), s.cos_theta.data(), s.sin_theta.data(), s.vx.data(), s.vy.data(), s.omega.data()}, w, n);
+  const Pose2 mean_pose{{m[0], m[1]}, std::atan2(m[3], m[2])};
+  const Twist2 mean_twist{{m[4], m[5]}, m[6]};
   s.estimate = {mean_pose, mean_twist, frame.t};
 
   // Recovery follows the average landmark factor alone: it is what reveals a wrong position, and

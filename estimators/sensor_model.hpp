@@ -28,18 +28,19 @@ class SensorModel {
 
   // An object truly at `predicted_in_robot` seen at `observed_in_robot`: the anisotropic vision
   // noise at the true (here: predicted) distance, plus an isotropic `extra_variance`.
+  // The particle filters' inner loop: with p the prediction, d the error and r = |p|, along = d.p / r
+  // and across = p x d / r, so the sum of the two terms takes one square root and one division.
   double vision_log_likelihood(Vec2 predicted_in_robot, Vec2 observed_in_robot, double extra_variance = 0.0) const {
-    const double r = norm(predicted_in_robot);
-    const Vec2 d = observed_in_robot - predicted_in_robot;
+    const Vec2 p = predicted_in_robot;
+    const Vec2 d = observed_in_robot - p;
+    const double r2 = norm_sq(p);
+    const double r = std::sqrt(r2);
     const double va = variance_along(r) + extra_variance;
     const double vc = variance_across(r) + extra_variance;
-    double along = d.x, across = d.y;  // at r = 0 any axes do: the variances are equal there
-    if (r > 0.0) {
-      const Vec2 u = predicted_in_robot / r;
-      along = dot(d, u);
-      across = cross(u, d);
-    }
-    return -0.5 * (along * along / va + across * across / vc);
+    // At r = 0 any axes do: the variances are equal there.
+    if (!(r2 > 0.0)) return -0.5 * norm_sq(d) / va;
+    const double a = dot(d, p), c = cross(p, d);
+    return -0.5 * (a * a * vc + c * c * va) / (r2 * va * vc);
   }
 
   double compass_log_likelihood(double theta, double compass) const {

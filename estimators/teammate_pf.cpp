@@ -86,9 +86,11 @@ void TeammatePf::apply(State& s, const Measurement& m, TimeNs t, Rng& rng) {
   }
   double* w = scratch_.w.data();
   const double log_w_avg = normalize_log_weights(log_w, n, w);
-  s.pose = {{weighted_mean(s.x.data(), w, n), weighted_mean(s.y.data(), w, n)},
-            circular_mean(s.cos_theta.data(), s.sin_theta.data(), w, n)};
-  s.twist = {{weighted_mean(s.vx.data(), w, n), weighted_mean(s.vy.data(), w, n)}, weighted_mean(s.omega.data(), w, n)};
+  // One pass for all the means; the heading's is the direction of the mean unit vector.
+  const auto mean = weighted_means<7>(
+      {s.x.data(), s.y.data(), s.cos_theta.data(), s.sin_theta.data(), s.vx.data(), s.vy.data(), s.omega.data()}, w, n);
+  s.pose = {{mean[0], mean[1]}, std::atan2(mean[3], mean[2])};
+  s.twist = {{mean[4], mean[5]}, mean[6]};
   // Recovery follows the broadcasts only: they are the measurements of the whole state.
   const double prob = m.kind == Kind::broadcast ? update_recovery(s.recovery, p_.recovery, log_w_avg) : 0.0;
   systematic_resample(w, n, rng.uniform(), scratch_.idx.data());

@@ -573,6 +573,38 @@ void WorldModel::report(TimeNs now, Report& out) const {
   }
 }
 
+namespace {
+
+void append_cloud(int filter, const std::vector<double>& x, const std::vector<double>& y,
+                  std::vector<ParticleSample>& out) {
+  const std::size_t n = std::min(x.size(), y.size());
+  const double w = n ? 1.0 / static_cast<double>(n) : 0.0;
+  for (std::size_t i = 0; i < n; ++i) out.push_back({filter, x[i], y[i], w});
+}
+
+}  // namespace
+
+void WorldModel::particles(std::vector<ParticleSample>& out) const {
+  const Impl& m = *impl_;
+  out.clear();
+  if (m.has_frame) {
+    if (m.comp.localization == LocalizationKind::pose_pf) {
+      append_cloud(ParticleSample::kSelf, m.pose_state.x, m.pose_state.y, out);
+    } else if (m.comp.localization == LocalizationKind::pose_twist_pf) {
+      append_cloud(ParticleSample::kSelf, m.twist_state.x, m.twist_state.y, out);
+    }
+  }
+  const BallPf::State* ball = nullptr;
+  if (m.comp.ball == BallKind::pf) ball = &m.pf_state;
+  if (m.ball_pf_buffer) ball = &m.ball_pf_buffer->latest();
+  if (ball && ball->initialized) append_cloud(ParticleSample::kBall, ball->x, ball->y, out);
+  for (std::size_t j = 0; j < m.mate_buffers.size(); ++j) {
+    if (static_cast<int>(j) == m.setup.self) continue;
+    const TeammatePf::State& s = m.mate_buffers[j].latest();
+    if (s.initialized) append_cloud(static_cast<int>(j), s.x, s.y, out);
+  }
+}
+
 WorldModelCounters WorldModel::counters() const {
   const Impl& m = *impl_;
   WorldModelCounters c = m.counters;

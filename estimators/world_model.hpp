@@ -88,6 +88,15 @@ struct WorldModelCounters {
   std::uint64_t sightings_unassigned = 0;    ///< beyond the gate, surplus, or nobody to give them to
 };
 
+// One particle of one of the world model's particle clouds, for recording (particles.csv).
+struct ParticleSample {
+  static constexpr int kSelf = -1;  ///< `filter` of the own localization's particles
+  static constexpr int kBall = -2;  ///< `filter` of the ball's
+  int filter = kSelf;  ///< kSelf, kBall, or the RobotId of the teammate the cloud tracks
+  double x = 0.0, y = 0.0;  ///< field frame, m
+  double weight = 0.0;      ///< normalized within its cloud (the clouds sum to one each)
+};
+
 class WorldModel {
  public:
   // Validates params (InputError) and the setup (InputError for n_robots < 1, self out of range,
@@ -106,6 +115,14 @@ class WorldModel {
   // Every object's estimate at `now` (time-compensated where the variant does it). `out` keeps
   // its capacity between calls.
   void report(TimeNs now, Report& out) const;
+
+  // Replaces `out` (keeping its capacity) by the current particles of every particle filter of
+  // the variant: the own localization (pose PF or pose + twist PF), the ball (PF or OOSM-PF: the
+  // cloud after the newest measurement) and each teammate's vision-corrected PF, in that order,
+  // each only once it has started. Filters resample at every update, so the stored particles
+  // are equally weighted: weight 1 / n. Components that are not particle filters (odometry,
+  // raw, Kalman) contribute nothing, so the naive variant O gives an empty list.
+  void particles(std::vector<ParticleSample>& out) const;
 
   WorldModelCounters counters() const;
   const Components& components() const;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <vector>
 
@@ -46,6 +47,60 @@ std::vector<double> random_weights(Rng& rng, std::size_t n, double zero_fraction
   const double s = std::accumulate(w.begin(), w.end(), 0.0);
   for (auto& x : w) x /= s;
   return w;
+}
+
+TEST(Particles, ExpNonpositiveMatchesTheLibrary) {
+  // The polynomial's truncation error is below 1e-14 relative anywhere in [-700, 0].
+  double worst = 0.0;
+  for (double x = -699.999; x <= 0.0; x += 0.00731) {
+    worst = std::max(worst, std::abs(exp_nonpositive(x) - std::exp(x)) / std::exp(x));
+  }
+  EXPECT_LT(worst, 1e-14);
+  EXPECT_EQ(exp_nonpositive(0.0), 1.0);
+  EXPECT_EQ(exp_nonpositive(-700.0), 0.0);
+  EXPECT_EQ(exp_nonpositive(-std::numeric_limits<double>::infinity()), 0.0);
+  EXPECT_EQ(exp_nonpositive(std::numeric_limits<double>::quiet_NaN()), 0.0);
+}
+
+TEST(Particles, SincVersincMatchTheLibrary) {
+  for (double phi = -2.0005; phi <= 2.0; phi += 0.001) {
+    double s = 0.0, v = 0.0;
+    sinc_versinc(phi, s, v);
+    EXPECT_NEAR(s * phi, std::sin(phi), 1e-15) << phi;
+    EXPECT_NEAR(v * phi, 1.0 - std::cos(phi), 1e-15) << phi;
+  }
+  double s = 0.0, v = 1.0;
+  sinc_versinc(0.0, s, v);
+  EXPECT_EQ(s, 1.0);
+  EXPECT_EQ(v, 0.0);
+}
+
+TEST(Particles, PropagationMatchesTheExactTwistIntegration) {
+  // With no noise, 1000 steps of the kept cosine and sine stay on the unit circle and agree with
+  // integrate_twist and with the heading.
+  Rng rng(1, "propagate");
+  double x = 0.3, y = -0.2, theta = 3.0, c = std::cos(theta), s = std::sin(theta), vx = 1.2, vy = -0.4, omega = 2.5;
+  Pose2 pose{{x, y}, theta};
+  for (int k = 0; k < 1000; ++k) {
+    const Pose2 delta = propagate_pose_twist(x, y, theta, c, s, vx, vy, omega, 0.03, 0.0, 0.0, rng);
+    const Pose2 expect_delta = twist_displacement({{vx, vy}, omega}, 0.03);
+    EXPECT_NEAR(delta.p.x, expect_delta.p.x, 1e-15);
+    EXPECT_NEAR(delta.p.y, expect_delta.p.y, 1e-15);
+    pose = integrate_twist(pose, {{vx, vy}, omega}, 0.03);
+  }
+  EXPECT_NEAR(x, pose.p.x, 1e-9);
+  EXPECT_NEAR(y, pose.p.y, 1e-9);
+  EXPECT_NEAR(wrap_angle(theta - pose.theta), 0.0, 1e-9);
+  EXPECT_NEAR(c, std::cos(theta), 1e-12);
+  EXPECT_NEAR(s, std::sin(theta), 1e-12);
+  EXPECT_NEAR(c * c + s * s, 1.0, 1e-14);
+}
+
+TEST(Particles, WeightedMeansInOnePassEqualSeparateMeans) {
+  const std::vector<double> a{1.0, 2.0, 4.0}, b{-3.0, 0.5, 7.0}, w{0.2, 0.3, 0.5};
+  const auto m = weighted_means<2>({a.data(), b.data()}, w.data(), 3);
+  EXPECT_DOUBLE_EQ(m[0], weighted_mean(a.data(), w.data(), 3));
+  EXPECT_DOUBLE_EQ(m[1], weighted_mean(b.data(), w.data(), 3));
 }
 
 TEST(Particles, SystematicResamplingCountsAreFloorOrCeil) {

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
+#include <utility>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -373,6 +375,56 @@ TEST(WorldModel, SameSeedSameReports) {
     EXPECT_EQ(ra.self.pose, rb.self.pose);
     EXPECT_EQ(ra.ball.pose, rb.ball.pose);
     for (int j = 0; j < 3; ++j) EXPECT_EQ(ra.teammates[j].pose, rb.teammates[j].pose);
+  }
+}
+
+TEST(WorldModel, ParticleViewListsEachCloudAroundItsEstimate) {
+  EstimatorParams p;
+  p.variant = "T";
+  synthetic::Team t(p, {}, 17);
+  for (int k = 0; k < 200; ++k) t.step();
+  std::vector<ParticleSample> cloud;
+  t.model(0).particles(cloud);
+  const Report& r = t.reports()[0];
+  // Own localization, the ball and the two teammates, each with its configured particle count,
+  // weights summing to one per cloud, centred near the reported (time-compensated) estimate.
+  struct Sum {
+    int n = 0;
+    double w = 0, x = 0, y = 0;
+  };
+  std::map<int, Sum> by_filter;
+  for (const ParticleSample& q : cloud) {
+    Sum& s = by_filter[q.filter];
+    ++s.n;
+    s.w += q.weight;
+    s.x += q.weight * q.x;
+    s.y += q.weight * q.y;
+  }
+  ASSERT_EQ(by_filter.size(), 4u);
+  EXPECT_EQ(by_filter[ParticleSample::kSelf].n, p.pose_twist_pf.particles);
+  EXPECT_EQ(by_filter[ParticleSample::kBall].n, p.ball_pf.particles);
+  EXPECT_EQ(by_filter[1].n, p.teammate_pf.particles);
+  EXPECT_EQ(by_filter[2].n, p.teammate_pf.particles);
+  EXPECT_EQ(by_filter.count(0), 0u);
+  for (const auto& [f, s] : by_filter) EXPECT_NEAR(s.w, 1.0, 1e-9) << f;
+  // Within 0.5 m: the cloud is the posterior before the time compensation of one period or so.
+  EXPECT_LT(std::hypot(by_filter[ParticleSample::kSelf].x - r.self.pose.p.x, by_filter[ParticleSample::kSelf].y - r.self.pose.p.y), 0.5);
+  EXPECT_LT(std::hypot(by_filter[ParticleSample::kBall].x - r.ball.pose.p.x, by_filter[ParticleSample::kBall].y - r.ball.pose.p.y), 0.5);
+  EXPECT_LT(std::hypot(by_filter[1].x - r.teammates[1].pose.p.x, by_filter[1].y - r.teammates[1].pose.p.y), 0.5);
+
+  // No particle filter at all in variant O; only the pose PF's cloud in P (Kalman ball, raw mates).
+  for (const auto& [variant, expected] : {std::pair{"O", 0}, std::pair{"P", 1}}) {
+    EstimatorParams q;
+    q.variant = variant;
+    synthetic::Team u(q, {}, 17);
+    for (int k = 0; k < 20; ++k) u.step();
+    u.model(0).particles(cloud);
+    std::map<int, int> filters;
+    for (const ParticleSample& s : cloud) ++filters[s.filter];
+    EXPECT_EQ(static_cast<int>(filters.size()), expected) << variant;
+    if (expected) {
+      EXPECT_EQ(filters[ParticleSample::kSelf], q.pose_pf.particles);
+    }
   }
 }
 
