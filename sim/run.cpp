@@ -70,10 +70,35 @@ class Recorder {
           (dir / "messages.csv").string(),
           std::vector<std::string>{"sent_t", "sender", "receiver", "network_state", "delivered", "latency"});
     }
+    if (level >= RecordLevel::particles) {
+      particles_ = std::make_unique<CsvWriter>((dir / "particles.csv").string(),
+                                               std::vector<std::string>{"t", "observer", "filter", "x", "y", "weight"});
+    }
     if (level >= RecordLevel::errors) {
       estimates_ = std::make_unique<CsvWriter>(
           (dir / "estimates.csv").string(),
           std::vector<std::string>{"t", "observer", "object", "x", "y", "theta", "vx", "vy", "omega"});
+    }
+  }
+
+  // Up to kParticlesPerFilter particles of each cloud: a systematic subsample (every k-th) of
+  // the resampled, equally weighted particles, each with weight 1/count of what is written.
+  static constexpr std::size_t kParticlesPerFilter = 40;
+  void particles(double t, RobotId observer, const std::vector<ParticleSample>& cloud) {
+    if (!particles_) return;
+    CsvWriter& w = *particles_;
+    for (std::size_t a = 0; a < cloud.size();) {
+      std::size_t b = a;
+      while (b < cloud.size() && cloud[b].filter == cloud[a].filter) ++b;
+      const std::size_t n = b - a, step = (n + kParticlesPerFilter - 1) / kParticlesPerFilter;
+      const std::size_t kept = (n + step - 1) / step;
+      const int f = cloud[a].filter;
+      const std::string& filter = f == ParticleSample::kSelf ? self_ : f == ParticleSample::kBall ? ball_ : name(f);
+      for (std::size_t i = a; i < b; i += step) {
+        w.cell(t).cell(name(observer)).cell(filter).cell(cloud[i].x).cell(cloud[i].y).cell(1.0 / static_cast<double>(kept));
+        w.end_row();
+      }
+      a = b;
     }
   }
 
@@ -124,7 +149,7 @@ class Recorder {
   }
 
   void commit() {
-    for (auto* w : {truth_.get(), sensors_.get(), messages_.get(), estimates_.get()})
+    for (auto* w : {truth_.get(), sensors_.get(), messages_.get(), estimates_.get(), particles_.get()})
       if (w) w->commit();
   }
 
@@ -132,7 +157,8 @@ class Recorder {
   const std::string& name(RobotId i) const { return scenario_.robots.team[static_cast<std::size_t>(i)].name; }
 
   const Scenario& scenario_;
-  std::unique_ptr<CsvWriter> truth_, sensors_, messages_, estimates_;
+  std::unique_ptr<CsvWriter> truth_, sensors_, messages_, estimates_, particles_;
+  const std::string self_ = "self", ball_ = "ball";
 };
 
 }  // namespace
@@ -197,6 +223,8 @@ RunResult run_scenario(const Scenario& scenario, const RunConfig& config) {
   DeliveryQueue<TeammateMessage> in_flight;
   DeliveryQueue<TeammateMessage>::Item arrived;
   Report report;
+  std::vector<ParticleSample> cloud;
+  const bool record_particles = config.record >= RecordLevel::particles;
   const std::string ball_name = "ball";
   Hidden hidden;
   hidden.robots.assign(static_cast<std::size_t>(n), false);
@@ -264,6 +292,10 @@ RunResult run_scenario(const Scenario& scenario, const RunConfig& config) {
         }
       }
       rec.estimate(t, i, ball_name, report.ball);
+      if (record_particles) {
+        models[ui].particles(cloud);
+        rec.particles(t, i, cloud);
+      }
       if (k > 0 && report.ball.valid) {
         evaluator.score_ball(t_ns, i, report.ball.pose.p, report.ball.velocity_in_field, ball.pose.p, ball.velocity_in_field);
       }
