@@ -4,6 +4,9 @@
 # SPEC.md's documented defaults (angular limits, robot and ball radii, compass sigma, miss
 # probability, landmark set, switching rate). This is the default scenario of every command;
 # `wmsim validate scenarios/thesis.yaml` prints it fully resolved.
+# The estimators section holds the defaults chosen where the thesis gives no value; the reasons
+# and the measurements behind them are next to each default in core/estimator_params.hpp and in
+# docs/performance.md (particle counts).
 seed: 1                                   # master seed of every random stream
 duration: 180                             # simulated time of the run, s
 period: 0.03                              # period of sensors, world models and reports, s
@@ -91,5 +94,95 @@ network:                                  # the network between teammates
     loss: 0.65                            # loss probability
 estimators:                               # each robot's world model
   variant: T                              # world-model variant (SPEC §5)
+  localization: preset                    # own localization, overriding the variant's
+  ball: preset                            # ball estimator, overriding the variant's
+  teammates: preset                       # teammate estimator, overriding the variant's
+  time_compensation: preset               # prediction of every estimate to the report time, overriding the variant's
+  sensor_model:                           # the estimators' assumed sensor noise
+    vision_variance_along: 0.0036         # assumed vision noise variance along the line of sight per metre of distance, m^2/m
+    vision_variance_across: 0.0009        # assumed vision noise variance across the line of sight per metre of distance, m^2/m
+    vision_variance_floor: 0.000001       # variance added along and across, m^2
+    vision_range: 4                       # assumed vision range, m
+    field_of_view: 6.283185307179586      # assumed field of view centred on the heading, rad
+    odometry_variance_per_metre: 0.02     # assumed odometry variance of dx and dy per metre of displacement, m^2/m
+    odometry_variance_per_radian: 0.02    # assumed odometry variance of dtheta per radian of rotation, rad^2/rad
+    odometry_variance_floor: 0.001        # odometry variance added to every component, m^2 (rad^2)
+    compass_sigma: 0.05                   # assumed compass standard deviation, rad
+  pose_pf:                                # pose particle filter (AMCL)
+    particles: 150                        # number of particles
+    alpha: 4                              # weight of the landmark log-likelihood
+    beta: 1                               # weight of the compass log-likelihood
+    motion_noise_scale: 1                 # factor on the assumed odometry variance in the motion model
+    initial_sigma_xy: 0.05                # spread of the initial particles around the initial pose, m
+    initial_sigma_theta: 0.05             # spread of the initial particles' heading, rad
+    recovery:                             # AMCL recovery by random particles around the mean
+      slow_rate: 0.001                    # rate at which w_slow follows the average weight, per update (0: no recovery)
+      fast_rate: 0.1                      # rate at which w_fast follows the average weight, per update
+      sigma_xy: 1                         # standard deviation of a recovery particle's position around the mean, m
+      sigma_theta: 0.3                    # standard deviation of its heading around the mean, rad
+      sigma_v: 0.5                        # standard deviation of its velocity around the mean, m/s
+      sigma_omega: 1                      # standard deviation of its yaw rate around the mean, rad/s
+      max_probability: 0.3                # largest probability of replacing a particle in one update
+  pose_twist_pf:                          # pose + twist particle filter
+    particles: 100                        # number of particles
+    alpha: 2                              # weight of the landmark log-likelihood
+    beta: 1                               # weight of the compass log-likelihood
+    gamma: 0.5                            # weight of the odometry log-likelihood
+    linear_acceleration_sigma: 2          # random-walk intensity of the body velocity, m/s^2 (variance sigma^2 dt)
+    angular_acceleration_sigma: 3         # random-walk intensity of the yaw rate, rad/s^2
+    initial_sigma_xy: 0.05                # spread of the initial particles around the initial pose, m
+    initial_sigma_theta: 0.05             # spread of the initial particles' heading, rad
+    initial_sigma_v: 0.1                  # spread of the initial particles' velocity around zero, m/s
+    initial_sigma_omega: 0.1              # spread of the initial particles' yaw rate around zero, rad/s
+    recovery:                             # AMCL recovery by random particles around the mean
+      slow_rate: 0.001                    # rate at which w_slow follows the average weight, per update (0: no recovery)
+      fast_rate: 0.1                      # rate at which w_fast follows the average weight, per update
+      sigma_xy: 1                         # standard deviation of a recovery particle's position around the mean, m
+      sigma_theta: 0.3                    # standard deviation of its heading around the mean, rad
+      sigma_v: 0.5                        # standard deviation of its velocity around the mean, m/s
+      sigma_omega: 1                      # standard deviation of its yaw rate around the mean, rad/s
+      max_probability: 0.3                # largest probability of replacing a particle in one update
+  ball_kf:                                # ball Kalman filter
+    process_noise: 0.16                   # white-noise acceleration intensity q, (m/s)^2/s
+    measurement_sigma: 0.1                # standard deviation of a ball position measurement, m
+    initial_velocity_sigma: 1             # velocity standard deviation at the first sighting, m/s
+  ball_pf:                                # ball particle filter
+    particles: 150                        # number of particles
+    process_noise: 0.16                   # random-walk intensity of the velocity q, (m/s)^2/s
+    initial_velocity_sigma: 0.5           # velocity spread at the first sighting, m/s
+    observer_variance: 0.003              # isotropic variance added to the vision noise for the observer's pose error, m^2
+    unseen_inside_weight: 0.3             # weight of particles in view of an observer that did not see the ball (outside: 1)
+    restart_log_likelihood: -50           # a sighting less likely than this for every particle restarts the filter
+    recovery:                             # recovery by random particles around the mean
+      slow_rate: 0.001                    # rate at which w_slow follows the average weight, per update (0: no recovery)
+      fast_rate: 0.1                      # rate at which w_fast follows the average weight, per update
+      sigma_xy: 0.3                       # standard deviation of a recovery particle's position around the mean, m
+      sigma_theta: 0                      # standard deviation of its heading around the mean, rad
+      sigma_v: 0.5                        # standard deviation of its velocity around the mean, m/s
+      sigma_omega: 0                      # standard deviation of its yaw rate around the mean, rad/s
+      max_probability: 0.3                # largest probability of replacing a particle in one update
+  teammate_pf:                            # vision-corrected teammate particle filter
+    particles: 100                        # number of particles per teammate
+    linear_acceleration_sigma: 1          # random-walk intensity of the body velocity, m/s^2
+    angular_acceleration_sigma: 3         # random-walk intensity of the yaw rate, rad/s^2
+    broadcast_sigma_xy: 0.03              # assumed error of a broadcast position, m
+    broadcast_sigma_theta: 0.05           # assumed error of a broadcast heading, rad
+    broadcast_sigma_v: 0.3                # assumed error of a broadcast velocity, m/s
+    broadcast_sigma_omega: 0.5            # assumed error of a broadcast yaw rate, rad/s
+    observer_variance: 0.004              # isotropic variance added to the vision noise of a sighting, m^2
+    assignment_gate: 1                    # largest distance between a sighting and the identity it is assigned to, m
+    restart_log_likelihood: -50           # a broadcast less likely than this for every particle restarts the filter
+    recovery:                             # recovery by random particles around the mean
+      slow_rate: 0.001                    # rate at which w_slow follows the average weight, per update (0: no recovery)
+      fast_rate: 0.1                      # rate at which w_fast follows the average weight, per update
+      sigma_xy: 0.3                       # standard deviation of a recovery particle's position around the mean, m
+      sigma_theta: 0.1                    # standard deviation of its heading around the mean, rad
+      sigma_v: 0.3                        # standard deviation of its velocity around the mean, m/s
+      sigma_omega: 0.5                    # standard deviation of its yaw rate around the mean, rad/s
+      max_probability: 0.3                # largest probability of replacing a particle in one update
+  history:                                # out-of-sequence history of the OOSM filters
+    max_count: 16                         # number of measurements kept for late data (M)
+    max_age: 1                            # age behind the newest measurement after which entries are dropped, s
 evaluation:                               # how estimates are scored
   inertia_ratio: 0.4                      # I/M of the robot in units of radius^2, for pose and twist errors
+events: []                                # scripted faults: teleports and hidden objects
