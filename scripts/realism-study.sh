@@ -57,7 +57,8 @@ realism switch replaces one of them (SPEC.md §1; the shipped scenarios):
 | \`realism-all\` | all of the above (with dynamic robots, wheel odometry slips for as long as a push lasts) |
 
 Variants P, R, S and T (SPEC §5), networks good / medium / bad, ${seeds} seeds of ${duration} s per
-cell; every number is a median over all robots, seeds and 30 ms samples (pooled summary.csv).
+cell; every number is a median (or a mean, where the table says so) over all robots, seeds and
+30 ms samples (the sweeps' pooled summary.csv).
 The estimators are unchanged between worlds: they still assume the thesis's models (a random-walk
 ball with process noise tuned for it, odometry noise proportional to the true displacement).
 
@@ -66,11 +67,13 @@ Regenerate everything (figures included) with:
     bash scripts/realism-study.sh ${seeds} ${duration}
 
 MD
-  for q in "self pose" "self twist" "teammate pose" "ball position" "ball velocity"; do
+  # stat: 8 = median, 11 = mean (summary.csv columns); the mean shows the tails the median hides.
+  for spec in "median:8:self pose" "median:8:self twist" "median:8:teammate pose" "median:8:ball position" \
+              "median:8:ball velocity" "mean:11:self pose" "mean:11:ball position" "mean:11:ball velocity"; do
+    IFS=: read -r stat col q <<< "$spec"
     set -- $q
-    unit=m; [ "$2" = twist ] && unit="m/s"; [ "$2" = velocity ] && unit="m/s"; [ "$2" = pose ] && unit="m-equiv."
-    [ "$1 $2" = "self twist" ] && unit="m/s-equiv."
-    echo "## Median $1 $2 error ($unit)"
+    unit=m; [ "$2" = velocity ] && unit="m/s"; [ "$2" = pose ] && unit="m-equiv."; [ "$2" = twist ] && unit="m/s-equiv."
+    echo "## ${stat^} $1 $2 error ($unit)"
     echo
     printf '| world |'; for v in "${variants[@]}"; do for n in good medium bad; do printf ' %s %s |' "$v" "$n"; done; done; echo
     printf '|---|'; for v in "${variants[@]}"; do for n in good medium bad; do printf -- '--:|'; done; done; echo
@@ -78,8 +81,8 @@ MD
       printf '| %s |' "$w"
       for v in "${variants[@]}"; do
         for n in good medium bad; do
-          awk -F, -v v="$v" -v n="$n" -v k="$1" -v q="$2" \
-            '$1==v && $2==n && $3==k && $4==q { printf " %.3f |", $8 }' "$out/$w/summary.csv"
+          awk -F, -v v="$v" -v n="$n" -v k="$1" -v q="$2" -v c="$col" \
+            '$1==v && $2==n && $3==k && $4==q { printf " %.3f |", $c }' "$out/$w/summary.csv"
         done
       done
       echo

@@ -24,6 +24,8 @@ cp "$out"/figures/*.png "$root/docs/results/"
   echo
   echo "Every number below is measured; the verdict rule is stated in the report's Method section."
   echo
+  # The discussion is written by hand from the numbers below; check it after every regeneration.
+  cat "$root/docs/results-discussion.md"
   sed -e '1d' -e 's|](figures/|](results/|g' -e "s|Sweep folder \`[^\`]*\`|Sweep folder \`out/thesis\`|" "$out/report.md"
 } > "$root/docs/results.md"
 echo "wrote $root/docs/results.md and $root/docs/results/"
