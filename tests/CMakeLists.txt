@@ -10,7 +10,7 @@ function(wmsim_test name)
     WMSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" WMSIM_BINARY_DIR="${PROJECT_BINARY_DIR}")
   # Cases are listed as layer/Suite.Case, so `ctest -R physics/` selects a folder's tests.
   get_filename_component(layer ${CMAKE_CURRENT_SOURCE_DIR} NAME)
-  gtest_discover_tests(${name} TEST_PREFIX "${layer}/" DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  gtest_discover_tests(${name} TEST_PREFIX "${layer}/" NO_PRETTY_VALUES DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
 foreach(layer IN LISTS WMSIM_LAYERS)
