@@ -163,4 +163,22 @@ struct ParticleScratch {
   }
 };
 
+// Particle i of a structure-of-arrays cloud drawn around a pose (x, y, then heading, with its
+// cosine and sine kept) and, for clouds that carry one, around a twist (vx, vy, then omega).
+// The draw order is part of every run's output: keep it.
+template <class Cloud>
+void draw_pose(Cloud& s, std::size_t i, Rng& rng, const Pose2& mean, double sigma_xy, double sigma_theta) {
+  s.x[i] = gaussian(rng, mean.p.x, sigma_xy);
+  s.y[i] = gaussian(rng, mean.p.y, sigma_xy);
+  s.theta[i] = wrap_angle(gaussian(rng, mean.theta, sigma_theta));
+  s.cos_theta[i] = std::cos(s.theta[i]);
+  s.sin_theta[i] = std::sin(s.theta[i]);
+}
+template <class Cloud>
+void draw_twist(Cloud& s, std::size_t i, Rng& rng, const Twist2& mean, double sigma_v, double sigma_omega) {
+  s.vx[i] = gaussian(rng, mean.v.x, sigma_v);
+  s.vy[i] = gaussian(rng, mean.v.y, sigma_v);
+  s.omega[i] = gaussian(rng, mean.omega, sigma_omega);
+}
+
 }  // namespace wmsim

@@ -14,11 +14,7 @@ void PosePf::initialize(State& s, const Pose2& pose, TimeNs t, Rng& rng) const {
   const std::size_t n = static_cast<std::size_t>(p_.particles);
   for (auto* v : {&s.x, &s.y, &s.theta, &s.cos_theta, &s.sin_theta}) v->resize(n);
   for (std::size_t i = 0; i < n; ++i) {
-    s.x[i] = gaussian(rng, pose.p.x, p_.initial_sigma_xy);
-    s.y[i] = gaussian(rng, pose.p.y, p_.initial_sigma_xy);
-    s.theta[i] = wrap_angle(gaussian(rng, pose.theta, p_.initial_sigma_theta));
-    s.cos_theta[i] = std::cos(s.theta[i]);
-    s.sin_theta[i] = std::sin(s.theta[i]);
+    draw_pose(s, i, rng, pose, p_.initial_sigma_xy, p_.initial_sigma_theta);
   }
   s.recovery = {};
   s.estimate = {pose, {}, t};
@@ -86,11 +82,7 @@ void PosePf::update(State& s, const SensorFrame& frame, Rng& rng) {
     const RecoveryParams& r = p_.recovery;
     for (std::size_t i = 0; i < n; ++i) {
       if (!rng.bernoulli(s.injection_probability)) continue;
-      s.x[i] = gaussian(rng, mean.p.x, r.sigma_xy);
-      s.y[i] = gaussian(rng, mean.p.y, r.sigma_xy);
-      s.theta[i] = wrap_angle(gaussian(rng, mean.theta, r.sigma_theta));
-      s.cos_theta[i] = std::cos(s.theta[i]);
-      s.sin_theta[i] = std::sin(s.theta[i]);
+      draw_pose(s, i, rng, mean, r.sigma_xy, r.sigma_theta);
     }
   }
 }

@@ -16,14 +16,8 @@ void PoseTwistPf::initialize(State& s, const Pose2& pose, TimeNs t, Rng& rng) co
   const std::size_t n = static_cast<std::size_t>(p_.particles);
   for (auto* v : {&s.x, &s.y, &s.theta, &s.cos_theta, &s.sin_theta, &s.vx, &s.vy, &s.omega}) v->resize(n);
   for (std::size_t i = 0; i < n; ++i) {
-    s.x[i] = gaussian(rng, pose.p.x, p_.initial_sigma_xy);
-    s.y[i] = gaussian(rng, pose.p.y, p_.initial_sigma_xy);
-    s.theta[i] = wrap_angle(gaussian(rng, pose.theta, p_.initial_sigma_theta));
-    s.cos_theta[i] = std::cos(s.theta[i]);
-    s.sin_theta[i] = std::sin(s.theta[i]);
-    s.vx[i] = gaussian(rng, 0.0, p_.initial_sigma_v);
-    s.vy[i] = gaussian(rng, 0.0, p_.initial_sigma_v);
-    s.omega[i] = gaussian(rng, 0.0, p_.initial_sigma_omega);
+    draw_pose(s, i, rng, pose, p_.initial_sigma_xy, p_.initial_sigma_theta);
+    draw_twist(s, i, rng, Twist2{}, p_.initial_sigma_v, p_.initial_sigma_omega);
   }
   s.recovery = {};
   s.estimate = {pose, {}, t};
@@ -83,14 +77,8 @@ void PoseTwistPf::update(State& s, const SensorFrame& frame, Rng& rng) {
     const RecoveryParams& r = p_.recovery;
     for (std::size_t i = 0; i < n; ++i) {
       if (!rng.bernoulli(s.injection_probability)) continue;
-      s.x[i] = gaussian(rng, mean_pose.p.x, r.sigma_xy);
-      s.y[i] = gaussian(rng, mean_pose.p.y, r.sigma_xy);
-      s.theta[i] = wrap_angle(gaussian(rng, mean_pose.theta, r.sigma_theta));
-      s.cos_theta[i] = std::cos(s.theta[i]);
-      s.sin_theta[i] = std::sin(s.theta[i]);
-      s.vx[i] = gaussian(rng, mean_twist.v.x, r.sigma_v);
-      s.vy[i] = gaussian(rng, mean_twist.v.y, r.sigma_v);
-      s.omega[i] = gaussian(rng, mean_twist.omega, r.sigma_omega);
+      draw_pose(s, i, rng, mean_pose, r.sigma_xy, r.sigma_theta);
+      draw_twist(s, i, rng, mean_twist, r.sigma_v, r.sigma_omega);
     }
   }
 }

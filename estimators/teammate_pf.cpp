@@ -15,14 +15,8 @@ void TeammatePf::initialize(State& s, const Pose2& pose, const Twist2& twist, Ti
   const std::size_t n = static_cast<std::size_t>(p_.particles);
   for (auto* v : {&s.x, &s.y, &s.theta, &s.cos_theta, &s.sin_theta, &s.vx, &s.vy, &s.omega}) v->resize(n);
   for (std::size_t i = 0; i < n; ++i) {
-    s.x[i] = gaussian(rng, pose.p.x, p_.broadcast_sigma_xy);
-    s.y[i] = gaussian(rng, pose.p.y, p_.broadcast_sigma_xy);
-    s.theta[i] = wrap_angle(gaussian(rng, pose.theta, p_.broadcast_sigma_theta));
-    s.cos_theta[i] = std::cos(s.theta[i]);
-    s.sin_theta[i] = std::sin(s.theta[i]);
-    s.vx[i] = gaussian(rng, twist.v.x, p_.broadcast_sigma_v);
-    s.vy[i] = gaussian(rng, twist.v.y, p_.broadcast_sigma_v);
-    s.omega[i] = gaussian(rng, twist.omega, p_.broadcast_sigma_omega);
+    draw_pose(s, i, rng, pose, p_.broadcast_sigma_xy, p_.broadcast_sigma_theta);
+    draw_twist(s, i, rng, twist, p_.broadcast_sigma_v, p_.broadcast_sigma_omega);
   }
   s.recovery = {};
   s.pose = pose;
@@ -101,14 +95,8 @@ void TeammatePf::apply(State& s, const Measurement& m, TimeNs t, Rng& rng) {
     const RecoveryParams& r = p_.recovery;
     for (std::size_t i = 0; i < n; ++i) {
       if (!rng.bernoulli(prob)) continue;
-      s.x[i] = gaussian(rng, s.pose.p.x, r.sigma_xy);
-      s.y[i] = gaussian(rng, s.pose.p.y, r.sigma_xy);
-      s.theta[i] = wrap_angle(gaussian(rng, s.pose.theta, r.sigma_theta));
-      s.cos_theta[i] = std::cos(s.theta[i]);
-      s.sin_theta[i] = std::sin(s.theta[i]);
-      s.vx[i] = gaussian(rng, s.twist.v.x, r.sigma_v);
-      s.vy[i] = gaussian(rng, s.twist.v.y, r.sigma_v);
-      s.omega[i] = gaussian(rng, s.twist.omega, r.sigma_omega);
+      draw_pose(s, i, rng, s.pose, r.sigma_xy, r.sigma_theta);
+      draw_twist(s, i, rng, s.twist, r.sigma_v, r.sigma_omega);
     }
   }
 }
