@@ -112,35 +112,6 @@ std::string_view to_string(TeammateKind k) {
 
 namespace {
 
-// Checks every number against its Range, as the scenario loader does, for params built in code.
-class RangeCheck {
- public:
-  explicit RangeCheck(std::string path) : path_(std::move(path)) {}
-
-  void operator()(const char* key, double& x, const char*, const Range& r) { check(key, x, r); }
-  void operator()(const char* key, int& x, const char*, const Range& r) { check(key, x, r); }
-  void operator()(const char* key, std::string& s, const char*, const Choices& c) {
-    if (!c.contains(s)) {
-      throw InputError(path_ + "." + key + ": '" + s + "' is not allowed; allowed: " + c.describe());
-    }
-  }
-  template <class S>
-  void operator()(const char* key, S& section, const char*) {
-    RangeCheck inner(path_ + "." + key);
-    section.visit(inner);
-  }
-
- private:
-  void check(const char* key, double x, const Range& r) const {
-    if (!r.contains(x)) {
-      std::ostringstream os;
-      os << path_ << "." << key << ": " << x << " is out of range; allowed: " << r.describe();
-      throw InputError(os.str());
-    }
-  }
-  std::string path_;
-};
-
 void check_recovery(const RecoveryParams& r, const std::string& key) {
   if (r.slow_rate > 0.0 && r.fast_rate <= r.slow_rate) {
     std::ostringstream os;
@@ -153,9 +124,9 @@ void check_recovery(const RecoveryParams& r, const std::string& key) {
 }  // namespace
 
 void validate(const EstimatorParams& params, std::string_view path) {
+  // Ranges and choices as the scenario loader checks them, for params built in code.
   EstimatorParams copy = params;
-  RangeCheck check{std::string(path)};
-  copy.visit(check);
+  validate_fields(copy, std::string(path));
   const std::string p(path);
   check_recovery(params.pose_pf.recovery, p + ".pose_pf.recovery");
   check_recovery(params.pose_twist_pf.recovery, p + ".pose_twist_pf.recovery");
