@@ -109,7 +109,6 @@ std::optional<std::string> single(const Args& a, const std::string& name) {
 Scenario resolve_scenario(const Args& a) {
   if (a.positional.size() > 1) throw InputError("expected at most one scenario file, got '" + a.positional[1] + "' too");
   Scenario s = a.positional.empty() ? load_default_scenario() : load_scenario_file(a.positional[0]);
-  std::vector<std::string> sets;
   for (auto [b, e] = a.options.equal_range("--set"); b != e; ++b) apply_override(s, b->second);
   auto set_from = [&](const char* option, const char* key) {
     if (auto v = single(a, option)) {
@@ -192,19 +191,19 @@ int cmd_sweep(const std::vector<std::string>& words) {
   options.dir = *out;
   if (auto j = single(a, "--jobs")) options.jobs = static_cast<unsigned>(parse_count("--jobs", *j, 1, 1024));
 
-  // Every run's scenario is checked before the first starts, so a bad grid fails at once.
-  for (const auto& v : variants) {
-    for (const auto& n : networks) {
-      Scenario s = base;
-      apply_override(s, "estimators.variant=" + v);
-      apply_override(s, "network.condition=" + n);
-    }
-  }
+  // One run's scenario: the base with the run's variant and network.
+  auto scenario_for = [&](const std::string& variant, const std::string& network) {
+    Scenario s = base;
+    apply_override(s, "estimators.variant=" + variant);
+    apply_override(s, "network.condition=" + network);
+    return s;
+  };
+  // Every variant and network name is checked before the first run starts, so a bad grid fails at once.
+  for (const auto& v : variants)
+    for (const auto& n : networks) scenario_for(v, n);
   const std::vector<SweepJob> jobs = make_sweep_jobs(*out, variants, networks, seeds);
   const SweepResult r = run_sweep(jobs, options, [&](const SweepJob& job) {
-    Scenario s = base;
-    apply_override(s, "estimators.variant=" + job.variant);
-    apply_override(s, "network.condition=" + job.network);
+    Scenario s = scenario_for(job.variant, job.network);
     s.seed = job.seed;
     RunConfig c = config;
     c.out_dir = job.run_dir;

@@ -247,7 +247,7 @@ RunResult run_scenario(const Scenario& scenario, const RunConfig& config) {
     for (const EventSpec& e : scenario.events) {
       const TimeNs at = seconds_to_ns(e.t);
       const int who = object_index(e.object);
-      if (e.kind == "teleport" && at > t_ns - period_ns && at <= t_ns && (k > 0 || at == 0)) {
+      if (e.kind == "teleport" && at > t_ns - period_ns && at <= t_ns) {
         if (who >= 0) {
           world.teleport_robot(who, e.to);
           sensors[static_cast<std::size_t>(who)].carried_to(world.robot(who).pose);
