@@ -17,6 +17,13 @@ add_library(wmsim_render
   render_run.cpp
   scene.cpp
   video.cpp)
-target_link_libraries(wmsim_render PUBLIC wmsim_core PRIVATE Freetype::Freetype PNG::PNG ${OSMESA_LIBRARY})
+# OSMesa is opened at run time, by the first OsmesaBackend (see osmesa_backend.cpp), under its
+# soname (libOSMesa.so.8 from libOSMesa.so.8.0.0) or else the path found here.
+file(REAL_PATH "${OSMESA_LIBRARY}" osmesa_real)
+get_filename_component(osmesa_file "${osmesa_real}" NAME)
+string(REGEX REPLACE "^(.*\\.so\\.[0-9]+).*$" "\\1" osmesa_soname "${osmesa_file}")
+target_link_libraries(wmsim_render PUBLIC wmsim_core PRIVATE Freetype::Freetype PNG::PNG ${CMAKE_DL_LIBS})
+set_source_files_properties(osmesa_backend.cpp PROPERTIES COMPILE_DEFINITIONS
+  "WMSIM_OSMESA_SONAME=\"${osmesa_soname}\";WMSIM_OSMESA_LIBRARY=\"${OSMESA_LIBRARY}\"")
 # GL headers are seen by osmesa_backend.cpp only; the include path is private.
 target_include_directories(wmsim_render PRIVATE ${OSMESA_INCLUDE_DIR})

@@ -5,13 +5,62 @@
 #include <GL/gl.h>
 #include <GL/glext.h>
 
+#include <dlfcn.h>
+
 #include <algorithm>
 #include <cstddef>
+#include <mutex>
 #include <stdexcept>
 
 namespace wmsim::render {
 
 namespace {
+
+// OSMesa is loaded when the first backend is made, not when the program starts: the library
+// pulls in LLVM, whose loading and relocation cost a run or a sweep that never renders about
+// 60 ms and 45 MB. The headers give each function's type; the library gives its address.
+#define WMSIM_OSMESA_FUNCTIONS(X) \
+  X(OSMesaCreateContextAttribs) X(OSMesaDestroyContext) X(OSMesaGetCurrentContext) X(OSMesaMakeCurrent) \
+  X(glAttachShader) X(glBindAttribLocation) X(glBindBuffer) X(glBindFramebuffer) X(glBindTexture) \
+  X(glBlendFuncSeparate) X(glBufferData) X(glBufferSubData) X(glCheckFramebufferStatus) X(glClear) \
+  X(glClearColor) X(glCompileShader) X(glCreateProgram) X(glCreateShader) X(glDeleteShader) X(glDisable) \
+  X(glDrawArrays) X(glEnable) X(glEnableVertexAttribArray) X(glFramebufferTexture2D) X(glGenBuffers) \
+  X(glGenFramebuffers) X(glGenTextures) X(glGetError) X(glGetProgramiv) X(glGetShaderInfoLog) X(glGetUniformLocation) \
+  X(glGetShaderiv) X(glGetString) X(glLinkProgram) X(glPixelStorei) X(glReadPixels) X(glScissor) \
+  X(glShaderSource) X(glTexImage2D) X(glTexParameteri) X(glTexSubImage2D) X(glUniform1i) X(glUniform2f) \
+  X(glUseProgram) X(glVertexAttribPointer) X(glViewport)
+
+struct OsmesaApi {
+#define WMSIM_OSMESA_POINTER(name) decltype(&::name) name = nullptr;
+  WMSIM_OSMESA_FUNCTIONS(WMSIM_OSMESA_POINTER)
+#undef WMSIM_OSMESA_POINTER
+};
+OsmesaApi api;
+
+// Fills `api` once; throws std::runtime_error (each time it is asked) when the library or one of
+// its functions cannot be found.
+void load_api() {
+  static std::once_flag once;
+  static std::string error;
+  std::call_once(once, [] {
+    void* lib = nullptr;
+    for (const char* name : {WMSIM_OSMESA_SONAME, WMSIM_OSMESA_LIBRARY}) {
+      if ((lib = dlopen(name, RTLD_NOW | RTLD_LOCAL)) != nullptr) break;
+    }
+    if (!lib) {
+      const char* why = dlerror();
+      error = std::string("OSMesa: cannot load " WMSIM_OSMESA_SONAME ": ") + (why ? why : "unknown reason") +
+              " (install libosmesa6)";
+      return;
+    }
+#define WMSIM_OSMESA_LOOKUP(name)                                                  \
+    api.name = reinterpret_cast<decltype(api.name)>(dlsym(lib, #name));            \
+    if (!api.name && error.empty()) error = "OSMesa: the library lacks " #name;
+    WMSIM_OSMESA_FUNCTIONS(WMSIM_OSMESA_LOOKUP)
+#undef WMSIM_OSMESA_LOOKUP
+  });
+  if (!error.empty()) throw std::runtime_error(error);
+}
 
 const char* const kVertexShader = R"(#version 120
 attribute vec2 position;
@@ -51,14 +100,14 @@ void main() {
 enum Attribute : GLuint { kPosition = 0, kShape = 1, kColour = 2, kKind = 3 };
 
 GLuint compile(GLenum type, const char* source) {
-  const GLuint s = glCreateShader(type);
-  glShaderSource(s, 1, &source, nullptr);
-  glCompileShader(s);
+  const GLuint s = api.glCreateShader(type);
+  api.glShaderSource(s, 1, &source, nullptr);
+  api.glCompileShader(s);
   GLint ok = 0;
-  glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
+  api.glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
   if (!ok) {
     char log[2048] = {};
-    glGetShaderInfoLog(s, sizeof log, nullptr, log);
+    api.glGetShaderInfoLog(s, sizeof log, nullptr, log);
     throw std::runtime_error(std::string("OSMesa: shader does not compile: ") + log);
   }
   return s;
@@ -76,7 +125,7 @@ struct OsmesaBackend::Gl {
   GLuint program = 0;
   std::size_t vertex_capacity = 0;  // bytes allocated for `vertices`
   ~Gl() {
-    if (context) OSMesaDestroyContext(context);
+    if (context) api.OSMesaDestroyContext(context);
   }
 };
 
@@ -84,71 +133,72 @@ OsmesaBackend::OsmesaBackend(int width, int height, const std::string& font_path
     : width_(width), height_(height), gl_(std::make_unique<Gl>()), atlas_(font_path), mesh_(atlas_) {
   if (width <= 0 || height <= 0 || width > 16384 || height > 16384)
     throw std::invalid_argument("OsmesaBackend: frame size must be 1 to 16384 px each way");
+  load_api();
   const int attributes[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 0, OSMESA_STENCIL_BITS, 0,
                             OSMESA_ACCUM_BITS, 0, OSMESA_PROFILE, OSMESA_COMPAT_PROFILE, 0};
-  gl_->context = OSMesaCreateContextAttribs(attributes, nullptr);
+  gl_->context = api.OSMesaCreateContextAttribs(attributes, nullptr);
   if (!gl_->context) throw std::runtime_error("OSMesa: cannot create an off-screen GL context");
   make_current();
 
   // The render target: an RGBA texture, so that a frame can start from the static picture by
   // texture upload (a copy) rather than by drawing.
-  glGenTextures(1, &gl_->target);
-  glBindTexture(GL_TEXTURE_2D, gl_->target);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, width, height, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
-  glGenFramebuffers(1, &gl_->framebuffer);
-  glBindFramebuffer(GL_FRAMEBUFFER, gl_->framebuffer);
-  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, gl_->target, 0);
-  if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+  api.glGenTextures(1, &gl_->target);
+  api.glBindTexture(GL_TEXTURE_2D, gl_->target);
+  api.glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  api.glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  api.glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, width, height, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
+  api.glGenFramebuffers(1, &gl_->framebuffer);
+  api.glBindFramebuffer(GL_FRAMEBUFFER, gl_->framebuffer);
+  api.glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, gl_->target, 0);
+  if (api.glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
     throw std::runtime_error("OSMesa: the off-screen framebuffer is incomplete");
 
-  glViewport(0, 0, width, height);
-  glDisable(GL_DEPTH_TEST);
-  glDisable(GL_CULL_FACE);
-  glEnable(GL_BLEND);
+  api.glViewport(0, 0, width, height);
+  api.glDisable(GL_DEPTH_TEST);
+  api.glDisable(GL_CULL_FACE);
+  api.glEnable(GL_BLEND);
   // Straight alpha "over" for colour; the target stays opaque.
-  glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ZERO, GL_ONE);
+  api.glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ZERO, GL_ONE);
 
-  glGenTextures(1, &gl_->atlas);
-  glBindTexture(GL_TEXTURE_2D, gl_->atlas);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  api.glGenTextures(1, &gl_->atlas);
+  api.glBindTexture(GL_TEXTURE_2D, gl_->atlas);
+  api.glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  api.glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  api.glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  api.glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  api.glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  api.glPixelStorei(GL_PACK_ALIGNMENT, 1);
 
   const GLuint vs = compile(GL_VERTEX_SHADER, kVertexShader), fs = compile(GL_FRAGMENT_SHADER, kFragmentShader);
-  gl_->program = glCreateProgram();
-  glAttachShader(gl_->program, vs);
-  glAttachShader(gl_->program, fs);
-  glBindAttribLocation(gl_->program, kPosition, "position");
-  glBindAttribLocation(gl_->program, kShape, "shape");
-  glBindAttribLocation(gl_->program, kColour, "colour");
-  glBindAttribLocation(gl_->program, kKind, "kind");
-  glLinkProgram(gl_->program);
-  glDeleteShader(vs);
-  glDeleteShader(fs);
+  gl_->program = api.glCreateProgram();
+  api.glAttachShader(gl_->program, vs);
+  api.glAttachShader(gl_->program, fs);
+  api.glBindAttribLocation(gl_->program, kPosition, "position");
+  api.glBindAttribLocation(gl_->program, kShape, "shape");
+  api.glBindAttribLocation(gl_->program, kColour, "colour");
+  api.glBindAttribLocation(gl_->program, kKind, "kind");
+  api.glLinkProgram(gl_->program);
+  api.glDeleteShader(vs);
+  api.glDeleteShader(fs);
   GLint linked = 0;
-  glGetProgramiv(gl_->program, GL_LINK_STATUS, &linked);
+  api.glGetProgramiv(gl_->program, GL_LINK_STATUS, &linked);
   if (!linked) throw std::runtime_error("OSMesa: the shader program does not link");
-  glUseProgram(gl_->program);
-  glUniform1i(glGetUniformLocation(gl_->program, "atlas"), 0);
+  api.glUseProgram(gl_->program);
+  api.glUniform1i(api.glGetUniformLocation(gl_->program, "atlas"), 0);
   // Pixel coordinates with y down mapped onto GL's rows bottom first: row 0 in memory is then
   // the top of the picture, as images and video frames store it.
-  glUniform2f(glGetUniformLocation(gl_->program, "to_ndc"), 2.0f / static_cast<float>(width), 2.0f / static_cast<float>(height));
+  api.glUniform2f(api.glGetUniformLocation(gl_->program, "to_ndc"), 2.0f / static_cast<float>(width), 2.0f / static_cast<float>(height));
 
-  glGenBuffers(1, &gl_->vertices);
-  glBindBuffer(GL_ARRAY_BUFFER, gl_->vertices);
+  api.glGenBuffers(1, &gl_->vertices);
+  api.glBindBuffer(GL_ARRAY_BUFFER, gl_->vertices);
   constexpr GLsizei stride = sizeof(Vertex);
   auto at = [](std::size_t offset) { return reinterpret_cast<const void*>(offset); };
-  glVertexAttribPointer(kPosition, 2, GL_FLOAT, GL_FALSE, stride, at(offsetof(Vertex, x)));
-  glVertexAttribPointer(kShape, 4, GL_FLOAT, GL_FALSE, stride, at(offsetof(Vertex, s)));
-  glVertexAttribPointer(kColour, 4, GL_UNSIGNED_BYTE, GL_TRUE, stride, at(offsetof(Vertex, colour)));
-  glVertexAttribPointer(kKind, 1, GL_UNSIGNED_BYTE, GL_FALSE, stride, at(offsetof(Vertex, kind)));
-  for (const GLuint a : {kPosition, kShape, kColour, kKind}) glEnableVertexAttribArray(a);
-  if (glGetError() != GL_NO_ERROR) throw std::runtime_error("OSMesa: GL state setup failed");
+  api.glVertexAttribPointer(kPosition, 2, GL_FLOAT, GL_FALSE, stride, at(offsetof(Vertex, x)));
+  api.glVertexAttribPointer(kShape, 4, GL_FLOAT, GL_FALSE, stride, at(offsetof(Vertex, s)));
+  api.glVertexAttribPointer(kColour, 4, GL_UNSIGNED_BYTE, GL_TRUE, stride, at(offsetof(Vertex, colour)));
+  api.glVertexAttribPointer(kKind, 1, GL_UNSIGNED_BYTE, GL_FALSE, stride, at(offsetof(Vertex, kind)));
+  for (const GLuint a : {kPosition, kShape, kColour, kKind}) api.glEnableVertexAttribArray(a);
+  if (api.glGetError() != GL_NO_ERROR) throw std::runtime_error("OSMesa: GL state setup failed");
 
   static_rgba_.assign(static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * 4, 0);
   for (std::size_t i = 3; i < static_rgba_.size(); i += 4) static_rgba_[i] = 255;
@@ -159,12 +209,12 @@ OsmesaBackend::OsmesaBackend(int width, int height, const std::string& font_path
 OsmesaBackend::~OsmesaBackend() = default;
 
 void OsmesaBackend::make_current() {
-  if (!OSMesaMakeCurrent(gl_->context, gl_->window, GL_UNSIGNED_BYTE, 4, 4))
+  if (!api.OSMesaMakeCurrent(gl_->context, gl_->window, GL_UNSIGNED_BYTE, 4, 4))
     throw std::runtime_error("OSMesa: cannot make the context current");
 }
 
 std::string OsmesaBackend::renderer() const {
-  const auto* s = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+  const auto* s = reinterpret_cast<const char*>(api.glGetString(GL_RENDERER));
   return s ? s : "";
 }
 
@@ -216,11 +266,11 @@ float OsmesaBackend::text_width(std::string_view s, float size) { return mesh_.t
 
 void OsmesaBackend::draw(const Mesh& mesh, const std::vector<Batch>& batches) {
   if (atlas_.take_changed()) {
-    glBindTexture(GL_TEXTURE_2D, gl_->atlas);
-    glTexImage2D(GL_TEXTURE_2D, 0, GL_ALPHA8, Atlas::kWidth, Atlas::kHeight, 0, GL_ALPHA, GL_UNSIGNED_BYTE,
+    api.glBindTexture(GL_TEXTURE_2D, gl_->atlas);
+    api.glTexImage2D(GL_TEXTURE_2D, 0, GL_ALPHA8, Atlas::kWidth, Atlas::kHeight, 0, GL_ALPHA, GL_UNSIGNED_BYTE,
                  atlas_.pixels());
   }
-  glBindTexture(GL_TEXTURE_2D, gl_->atlas);
+  api.glBindTexture(GL_TEXTURE_2D, gl_->atlas);
   const auto v = mesh.vertices();
   last_triangles_ = v.size() / 3;
   if (v.empty()) return;
@@ -229,33 +279,33 @@ void OsmesaBackend::draw(const Mesh& mesh, const std::vector<Batch>& batches) {
   const std::size_t bytes = v.size() * sizeof(Vertex);
   if (bytes > gl_->vertex_capacity) {
     gl_->vertex_capacity = std::max(bytes, 2 * gl_->vertex_capacity);
-    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(gl_->vertex_capacity), nullptr, GL_STREAM_DRAW);
+    api.glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(gl_->vertex_capacity), nullptr, GL_STREAM_DRAW);
   }
-  glBufferSubData(GL_ARRAY_BUFFER, 0, static_cast<GLsizeiptr>(bytes), v.data());
+  api.glBufferSubData(GL_ARRAY_BUFFER, 0, static_cast<GLsizeiptr>(bytes), v.data());
   for (std::size_t i = 0; i < batches.size(); ++i) {
     const Batch& b = batches[i];
     const std::size_t end = i + 1 < batches.size() ? batches[i + 1].first : v.size();
     if (end <= b.first) continue;
     if (b.clipped) {
-      glEnable(GL_SCISSOR_TEST);
+      api.glEnable(GL_SCISSOR_TEST);
       // Rows count from the top in memory, which is GL's bottom: y maps directly.
-      glScissor(b.x0, b.y0, b.x1 - b.x0, b.y1 - b.y0);
+      api.glScissor(b.x0, b.y0, b.x1 - b.x0, b.y1 - b.y0);
     } else {
-      glDisable(GL_SCISSOR_TEST);
+      api.glDisable(GL_SCISSOR_TEST);
     }
-    glDrawArrays(GL_TRIANGLES, static_cast<GLint>(b.first), static_cast<GLsizei>(end - b.first));
+    api.glDrawArrays(GL_TRIANGLES, static_cast<GLint>(b.first), static_cast<GLsizei>(end - b.first));
   }
-  glDisable(GL_SCISSOR_TEST);
+  api.glDisable(GL_SCISSOR_TEST);
 }
 
 void OsmesaBackend::end_static() {
   if (!in_static_) throw std::logic_error("end_static() without begin_static()");
-  if (OSMesaGetCurrentContext() != gl_->context) make_current();
-  glClearColor(background_.r / 255.0f, background_.g / 255.0f, background_.b / 255.0f, 1.0f);
-  glClear(GL_COLOR_BUFFER_BIT);
+  if (api.OSMesaGetCurrentContext() != gl_->context) make_current();
+  api.glClearColor(background_.r / 255.0f, background_.g / 255.0f, background_.b / 255.0f, 1.0f);
+  api.glClear(GL_COLOR_BUFFER_BIT);
   draw(mesh_, batches_);
-  glReadPixels(0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, static_rgba_.data());
-  if (const GLenum e = glGetError(); e != GL_NO_ERROR)
+  api.glReadPixels(0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, static_rgba_.data());
+  if (const GLenum e = api.glGetError(); e != GL_NO_ERROR)
     throw std::runtime_error("OpenGL error " + std::to_string(e) + " while drawing the static picture");
   in_static_ = false;
   mesh_.clear();
@@ -268,12 +318,12 @@ void OsmesaBackend::read_pixels(std::span<std::uint8_t> out, PixelOrder order) {
     throw std::invalid_argument("read_pixels: buffer holds " + std::to_string(out.size()) + " bytes, the frame needs " +
                                 std::to_string(pixels * 3));
   if (in_static_) throw std::logic_error("read_pixels() inside begin_static() ... end_static()");
-  if (OSMesaGetCurrentContext() != gl_->context) make_current();
-  glBindTexture(GL_TEXTURE_2D, gl_->target);
-  glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, static_rgba_.data());
+  if (api.OSMesaGetCurrentContext() != gl_->context) make_current();
+  api.glBindTexture(GL_TEXTURE_2D, gl_->target);
+  api.glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, static_rgba_.data());
   draw(mesh_, batches_);
-  glReadPixels(0, 0, width_, height_, order == PixelOrder::kBgr ? GL_BGR : GL_RGB, GL_UNSIGNED_BYTE, out.data());
-  if (const GLenum e = glGetError(); e != GL_NO_ERROR)
+  api.glReadPixels(0, 0, width_, height_, order == PixelOrder::kBgr ? GL_BGR : GL_RGB, GL_UNSIGNED_BYTE, out.data());
+  if (const GLenum e = api.glGetError(); e != GL_NO_ERROR)
     throw std::runtime_error("OpenGL error " + std::to_string(e) + " while drawing a frame");
 }
 
