@@ -14,5 +14,7 @@ add_library(wmsim_estimators
 )
 target_link_libraries(wmsim_estimators PUBLIC wmsim_core Eigen3::Eigen)
 # The particle loops gain about 7 % fewer instructions at -O3 (vectorized copies and means;
-# docs/performance.md); no fast-math, so results stay IEEE-exact.
-target_compile_options(wmsim_estimators PRIVATE $<$<CONFIG:Release>:-O3>)
+# docs/performance.md); no fast-math, so results stay IEEE-exact. -fno-trapping-math only lets
+# the compiler evaluate both sides of a select (the weights' exp loops then vectorize): nothing
+# here reads the floating-point exception flags, and every value is computed as before.
+target_compile_options(wmsim_estimators PRIVATE $<$<CONFIG:Release>:-O3> -fno-trapping-math)

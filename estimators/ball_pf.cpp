@@ -155,7 +155,7 @@ void BallPf::apply(State& s, const Measurement& m, TimeNs t, Rng& rng) {
 void BallPf::resample(State& s, Rng& rng) {
   const std::size_t n = s.x.size();
   systematic_resample(scratch_.w.data(), n, rng.uniform(), scratch_.idx.data());
-  for (auto* v : {&s.x, &s.y, &s.vx, &s.vy}) gather(*v, scratch_.idx, scratch_.tmp);
+  scratch_.gather<4>({&s.x, &s.y, &s.vx, &s.vy});
 }
 
 }  // namespace wmsim

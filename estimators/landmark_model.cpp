@@ -10,16 +10,18 @@ namespace wmsim {
 
 namespace {
 
-// Smallest and largest distance from point l to the axis-aligned box [x0, x1] x [y0, y1].
-double min_dist(double x0, double x1, double y0, double y1, Vec2 l) {
+// Squares of the smallest and largest distance from point l to the axis-aligned box
+// [x0, x1] x [y0, y1] (squares: the grid compares them, and a square root per pair made building
+// the grid cost as much as seconds of filtering).
+double min_dist_sq(double x0, double x1, double y0, double y1, Vec2 l) {
   const double dx = std::max({x0 - l.x, 0.0, l.x - x1});
   const double dy = std::max({y0 - l.y, 0.0, l.y - y1});
-  return std::hypot(dx, dy);
+  return dx * dx + dy * dy;
 }
-double max_dist(double x0, double x1, double y0, double y1, Vec2 l) {
+double max_dist_sq(double x0, double x1, double y0, double y1, Vec2 l) {
   const double dx = std::max(std::abs(l.x - x0), std::abs(l.x - x1));
   const double dy = std::max(std::abs(l.y - y0), std::abs(l.y - y1));
-  return std::hypot(dx, dy);
+  return dx * dx + dy * dy;
 }
 
 }  // namespace
@@ -51,12 +53,11 @@ LandmarkModel::LandmarkModel(const SensorModel& sensor_model, std::vector<Vec2> 
   for (int i = 0; i < nx_; ++i) {
     for (int k = 0; k < ny_; ++k) {
       const double cx0 = x0_ + i * h_, cx1 = cx0 + h_, cy0 = y0_ + k * h_, cy1 = cy0 + h_;
-      double d_max = std::numeric_limits<double>::infinity();
-      for (const Vec2& l : landmarks_) d_max = std::min(d_max, max_dist(cx0, cx1, cy0, cy1, l));
-      const double limit_sq = ratio * d_max * d_max * (1.0 + 1e-9);
+      double d_max_sq = std::numeric_limits<double>::infinity();
+      for (const Vec2& l : landmarks_) d_max_sq = std::min(d_max_sq, max_dist_sq(cx0, cx1, cy0, cy1, l));
+      const double limit_sq = ratio * d_max_sq * (1.0 + 1e-9);
       for (std::uint32_t j = 0; j < landmarks_.size(); ++j) {
-        const double d = min_dist(cx0, cx1, cy0, cy1, landmarks_[j]);
-        if (d * d <= limit_sq) candidates_.push_back(j);
+        if (min_dist_sq(cx0, cx1, cy0, cy1, landmarks_[j]) <= limit_sq) candidates_.push_back(j);
       }
       cell_start_.push_back(static_cast<std::uint32_t>(candidates_.size()));
     }
@@ -129,8 +130,7 @@ double LandmarkModel::log_likelihood_exhaustive(double x, double y, double c, do
 double LandmarkModel::log_average() const {
   // The likelihoods exp(scratch) lie in (0, 1], so their sum cannot overflow; only if all of them
   // underflow is the average redone in the log domain.
-  double sum = 0.0;
-  for (double l : scratch_) sum += exp_nonpositive(l);
+  const double sum = sum_exp_nonpositive(scratch_.data(), scratch_.size(), 0.0);
   if (!(sum > 1e-300)) return log_mean_exp(scratch_.data(), scratch_.size());
   return std::log(sum / static_cast<double>(scratch_.size()));
 }

@@ -11,28 +11,36 @@ double log_mean_exp(const double* v, std::size_t n) {
   double m = -std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < n; ++i) m = std::max(m, v[i]);
   if (!std::isfinite(m)) return m;
-  double s = 0.0;
-  for (std::size_t i = 0; i < n; ++i) s += exp_nonpositive(v[i] - m);
-  return m + std::log(s / static_cast<double>(n));
+  return m + std::log(sum_exp_nonpositive(v, n, m) / static_cast<double>(n));
 }
 
 double normalize_log_weights(const double* log_w, std::size_t n, double* w) {
-  double m = -std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < n; ++i) {
-    if (log_w[i] > m && std::isfinite(log_w[i])) m = log_w[i];
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  // The largest finite log-weight, in four independent lanes (a maximum does not depend on the
+  // order in which it is taken).
+  double lane[4] = {-kInf, -kInf, -kInf, -kInf};
+  std::size_t i = 0;
+  for (; i + 4 <= n; i += 4) {
+    for (std::size_t k = 0; k < 4; ++k) {
+      const double v = log_w[i + k];
+      lane[k] = v > lane[k] && v < kInf ? v : lane[k];
+    }
   }
+  for (; i < n; ++i) lane[0] = log_w[i] > lane[0] && log_w[i] < kInf ? log_w[i] : lane[0];
+  const double m = std::max(std::max(lane[0], lane[1]), std::max(lane[2], lane[3]));
   if (!std::isfinite(m)) {
-    for (std::size_t i = 0; i < n; ++i) w[i] = 1.0 / static_cast<double>(n);
-    return -std::numeric_limits<double>::infinity();
+    for (std::size_t j = 0; j < n; ++j) w[j] = 1.0 / static_cast<double>(n);
+    return -kInf;
   }
   // exp_nonpositive gives 0 for -infinity and NaN; +infinity is the one other non-finite value.
-  for (std::size_t i = 0; i < n; ++i) {
-    w[i] = log_w[i] < std::numeric_limits<double>::infinity() ? exp_nonpositive(log_w[i] - m) : 0.0;
+  for (std::size_t j = 0; j < n; ++j) {
+    const double e = exp_nonpositive(log_w[j] - m);
+    w[j] = log_w[j] < kInf ? e : 0.0;
   }
   double s = 0.0;
-  for (std::size_t i = 0; i < n; ++i) s += w[i];
+  for (std::size_t j = 0; j < n; ++j) s += w[j];
   const double inv = 1.0 / s;
-  for (std::size_t i = 0; i < n; ++i) w[i] *= inv;
+  for (std::size_t j = 0; j < n; ++j) w[j] *= inv;
   return m + std::log(s / static_cast<double>(n));
 }
 
@@ -59,12 +67,6 @@ void systematic_resample(const double* w, std::size_t n, double u, std::uint32_t
     run += out[m];
     out[m] = run;
   }
-}
-
-void gather(std::vector<double>& v, const std::vector<std::uint32_t>& idx, std::vector<double>& tmp) {
-  const std::size_t n = idx.size();
-  for (std::size_t i = 0; i < n; ++i) tmp[i] = v[idx[i]];
-  v.swap(tmp);
 }
 
 double weighted_mean(const double* v, const double* w, std::size_t n) {

@@ -18,11 +18,12 @@ namespace wmsim {
 
 // exp(x) for x <= 0, as weights need it: 0 at -700 and below (e^-700 is 1e-304) and for NaN; otherwise
 // 2^k e^r with |r| <= ln 2 / 2 and a degree-11 Taylor polynomial, relative error below 1e-14 (measured
-// 9e-15 over [-700, 0]), at a fraction of the library's cost and inlined.
+// 9e-15 over [-700, 0]), at a fraction of the library's cost and inlined. Written without a
+// branch (the out-of-range case is a select), so that loops over a cloud's weights vectorize.
 inline double exp_nonpositive(double x) {
   constexpr double kLog2e = 1.4426950408889634, kLn2Hi = 0.693147180369123816490, kLn2Lo = 1.90821492927058770002e-10;
-  if (!(x > -700.0)) return 0.0;
-  const double xc = x;
+  const bool in_range = x > -700.0;  // false for NaN
+  const double xc = in_range ? x : 0.0;
   // Round to nearest by the 1.5 * 2^52 shift, which leaves k in the low bits of t; k lies in
   // [-1010, 0], so 2^k is a normal double, built from k's bits directly.
   constexpr double kShift = 6755399441055744.0;
@@ -42,7 +43,21 @@ inline double exp_nonpositive(double x) {
   p = p * r + 1.0;
   p = p * r + 1.0;
   const double scale = std::bit_cast<double>((std::bit_cast<std::uint64_t>(t) + 1023) << 52);
-  return p * scale;
+  const double y = p * scale;  // computed in every case: a pure select below lets loops vectorize
+  return in_range ? y : 0.0;
+}
+
+// The sum of exp_nonpositive(v[i] - m) over i < n, added in index order: the exponentials are
+// taken eight at a time (a loop that vectorizes), the additions stay in sequence.
+inline double sum_exp_nonpositive(const double* v, std::size_t n, double m) {
+  double s = 0.0, e[8];
+  std::size_t i = 0;
+  for (; i + 8 <= n; i += 8) {
+    for (std::size_t k = 0; k < 8; ++k) e[k] = exp_nonpositive(v[i + k] - m);
+    for (std::size_t k = 0; k < 8; ++k) s += e[k];
+  }
+  for (; i < n; ++i) s += exp_nonpositive(v[i] - m);
+  return s;
 }
 
 // log(mean(exp(v[0..n)))), stable for any magnitudes; -infinity when n == 0.
@@ -58,9 +73,6 @@ double normalize_log_weights(const double* log_w, std::size_t n, double* w);
 // floor(n w_i) or ceil(n w_i) times (particle i owns [W_{i-1}, W_i) of the cumulative weights, so
 // one of weight zero never), and the indices come out in increasing order.
 void systematic_resample(const double* w, std::size_t n, double u, std::uint32_t* out);
-
-// v[i] <- v[idx[i]] for every i, through tmp (which ends up holding the old v).
-void gather(std::vector<double>& v, const std::vector<std::uint32_t>& idx, std::vector<double>& tmp);
 
 // Weighted means; w == nullptr means equal weights.
 double weighted_mean(const double* v, const double* w, std::size_t n);
@@ -152,14 +164,36 @@ inline Pose2 propagate_pose_twist(double& x, double& y, double& theta, double& c
 
 // Working arrays of one filter, sized once, reused every update (no allocation per step).
 struct ParticleScratch {
-  std::vector<double> log_w, w, tmp, aux;
+  static constexpr std::size_t kMaxArrays = 8;  ///< the most arrays a cloud has (pose + twist + heading's cos, sin)
+  std::vector<double> log_w, w, aux;
   std::vector<std::uint32_t> idx;
+  std::array<std::vector<double>, kMaxArrays> spare;  ///< what gather() swaps the cloud's arrays with
   void resize(std::size_t n) {
     log_w.resize(n);
     w.resize(n);
-    tmp.resize(n);
     aux.resize(n);
     idx.resize(n);
+    for (auto& v : spare) v.resize(n);
+  }
+
+  // Resampling's copy: every array v of the cloud becomes v[idx[i]] at i, in one pass over the
+  // indices. The new arrays are written into `spare` and swapped in, so nothing is allocated and
+  // the old arrays become the spares. Arrays must have idx.size() elements.
+  template <std::size_t K>
+  void gather(const std::array<std::vector<double>*, K>& cloud) {
+    static_assert(K <= kMaxArrays);
+    const std::size_t n = idx.size();
+    std::array<const double*, K> from;
+    std::array<double*, K> to;
+    for (std::size_t k = 0; k < K; ++k) {
+      from[k] = cloud[k]->data();
+      to[k] = spare[k].data();
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::uint32_t j = idx[i];
+      for (std::size_t k = 0; k < K; ++k) to[k][i] = from[k][j];
+    }
+    for (std::size_t k = 0; k < K; ++k) cloud[k]->swap(spare[k]);
   }
 };
 

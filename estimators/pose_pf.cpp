@@ -77,7 +77,7 @@ void PosePf::update(State& s, const SensorFrame& frame, Rng& rng) {
     s.injection_probability = update_recovery(s.recovery, p_.recovery, log_mean_exp(scratch_.aux.data(), n));
   }
   systematic_resample(w, n, rng.uniform(), scratch_.idx.data());
-  for (auto* v : {&s.x, &s.y, &s.theta, &s.cos_theta, &s.sin_theta}) gather(*v, scratch_.idx, scratch_.tmp);
+  scratch_.gather<5>({&s.x, &s.y, &s.theta, &s.cos_theta, &s.sin_theta});
   if (s.injection_probability > 0.0) {
     const RecoveryParams& r = p_.recovery;
     for (std::size_t i = 0; i < n; ++i) {

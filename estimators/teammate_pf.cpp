@@ -88,9 +88,7 @@ void TeammatePf::apply(State& s, const Measurement& m, TimeNs t, Rng& rng) {
   // Recovery follows the broadcasts only: they are the measurements of the whole state.
   const double prob = m.kind == Kind::broadcast ? update_recovery(s.recovery, p_.recovery, log_w_avg) : 0.0;
   systematic_resample(w, n, rng.uniform(), scratch_.idx.data());
-  for (auto* v : {&s.x, &s.y, &s.theta, &s.cos_theta, &s.sin_theta, &s.vx, &s.vy, &s.omega}) {
-    gather(*v, scratch_.idx, scratch_.tmp);
-  }
+  scratch_.gather<8>({&s.x, &s.y, &s.theta, &s.cos_theta, &s.sin_theta, &s.vx, &s.vy, &s.omega});
   if (prob > 0.0) {
     const RecoveryParams& r = p_.recovery;
     for (std::size_t i = 0; i < n; ++i) {

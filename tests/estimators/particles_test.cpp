@@ -164,11 +164,18 @@ TEST(Particles, SystematicResamplingPreservesTheWeightedMean) {
   EXPECT_NEAR(mean, target, 5.0 * sd / std::sqrt(draws) + 1e-12);
 }
 
-TEST(Particles, GatherPermutesThroughScratch) {
-  std::vector<double> v{10, 11, 12, 13}, tmp(4);
-  const std::vector<std::uint32_t> idx{3, 3, 0, 2};
-  gather(v, idx, tmp);
-  EXPECT_EQ(v, (std::vector<double>{13, 13, 10, 12}));
+TEST(Particles, GatherPermutesEveryArrayThroughTheSpares) {
+  ParticleScratch scratch;
+  scratch.resize(4);
+  scratch.idx = {3, 3, 0, 2};
+  std::vector<double> a{10, 11, 12, 13}, b{0, 1, 2, 3};
+  const double* old_a = a.data();
+  scratch.gather<2>({&a, &b});
+  EXPECT_EQ(a, (std::vector<double>{13, 13, 10, 12}));
+  EXPECT_EQ(b, (std::vector<double>{3, 3, 0, 2}));
+  // The old array became a spare: the next gather reuses it instead of allocating.
+  EXPECT_EQ(scratch.spare[0].data(), old_a);
+  EXPECT_EQ(scratch.spare[0], (std::vector<double>{10, 11, 12, 13}));
 }
 
 TEST(Particles, CircularMeanAcrossTheCut) {
