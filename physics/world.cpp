@@ -6,6 +6,15 @@
 #include <cmath>
 #include <string>
 
+// Box2D's b2World::Step times its phases with b2Timer, two gettimeofday calls each, only to
+// fill b2Profile, which wmsim never reads; on a virtual machine's clock that cost more than
+// the step's own work (3 % of a whole run against Box2D's 2.5 %). These definitions take the
+// place of the library's (it calls them through its PLT; physics/CMakeLists.txt exports them
+// from every executable), so the profile reads zero and the simulation is unchanged.
+b2Timer::b2Timer() = default;
+void b2Timer::Reset() {}
+float b2Timer::GetMilliseconds() const { return 0.0f; }
+
 namespace wmsim {
 
 namespace {
