@@ -2,8 +2,9 @@
 // drawing plus H.264 encoding through ffmpeg, over a hand-built 10 s recording of three robots
 // with estimates, sensors, messages and particle clouds.
 //
-// Usage: render_bench [FRAMES] [PRESET] [rgb|bgr]   (defaults: 300 frames, ultrafast, bgr as
-// `wmsim render` uses them)
+// Usage: render_bench [FRAMES] [PRESET] [rgba|bgr|rgb]   (defaults: 300 frames, ultrafast, rgba as
+// `wmsim render` uses them: converted to yuv420p on the encoder's thread; bgr and rgb hand ffmpeg
+// packed RGB to convert itself)
 
 #include <sys/resource.h>
 
@@ -43,7 +44,10 @@ int main(int argc, char** argv) {
   const int frames = argc > 1 ? std::atoi(argv[1]) : 300;
   render::VideoSettings video;
   if (argc > 2) video.preset = argv[2];
-  video.input = argc > 3 && std::string(argv[3]) == "rgb" ? render::PixelOrder::kRgb : render::PixelOrder::kBgr;
+  const std::string layout = argc > 3 ? argv[3] : "rgba";
+  video.input = layout == "rgb" ? render::PixelFormat::kRgb
+                : layout == "bgr" ? render::PixelFormat::kBgr
+                                  : render::PixelFormat::kRgba;
   const int width = 1280, height = 720;
   const double fps = 30.0;
 
@@ -86,15 +90,15 @@ int main(int argc, char** argv) {
     render::VideoEncoder encoder(out, width, height, fps, video);
     for (int k = 0; k < frames; ++k) {
       painter.draw_frame(k / fps);
-      backend.read_pixels(rgb, video.input);
-      encoder.write_frame(rgb);
+      backend.read_pixels(encoder.next_frame(), video.input);
+      encoder.submit_frame();
     }
     encoder.finish();
   }
   const double encode_s = seconds_since(t0), encode_cpu = cpu_seconds() - cpu0;
   std::printf("render + encode: %4d frames in %6.3f s = %7.1f fps, %6.2f ms CPU a frame (preset %s, crf %d, %s, %.0f kB)\n",
               frames, encode_s, frames / encode_s, 1e3 * encode_cpu / frames, video.preset.c_str(), video.crf,
-              video.input == render::PixelOrder::kBgr ? "bgr24" : "rgb24",
+              video.input == render::PixelFormat::kRgba ? "rgba, yuv420p to ffmpeg" : video.input == render::PixelFormat::kBgr ? "bgr24" : "rgb24",
               static_cast<double>(std::filesystem::file_size(out)) / 1024.0);
   return 0;
 }

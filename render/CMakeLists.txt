@@ -16,7 +16,8 @@ add_library(wmsim_render
   recording.cpp
   render_run.cpp
   scene.cpp
-  video.cpp)
+  video.cpp
+  yuv.cpp)
 # OSMesa is opened at run time, by the first OsmesaBackend (see osmesa_backend.cpp), under its
 # soname (libOSMesa.so.8 from libOSMesa.so.8.0.0) or else the path found here.
 file(REAL_PATH "${OSMESA_LIBRARY}" osmesa_real)
@@ -27,3 +28,5 @@ set_source_files_properties(osmesa_backend.cpp PROPERTIES COMPILE_DEFINITIONS
   "WMSIM_OSMESA_SONAME=\"${osmesa_soname}\";WMSIM_OSMESA_LIBRARY=\"${OSMESA_LIBRARY}\"")
 # GL headers are seen by osmesa_backend.cpp only; the include path is private.
 target_include_directories(wmsim_render PRIVATE ${OSMESA_INCLUDE_DIR})
+# The video's colour conversion vectorizes at -O3 (integer arithmetic: the bytes do not change).
+set_source_files_properties(yuv.cpp PROPERTIES COMPILE_OPTIONS "$<$<CONFIG:Release>:-O3>")

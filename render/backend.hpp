@@ -1,12 +1,13 @@
 #pragma once
 // The drawing surface the replay paints on: pixel coordinates (origin at the top-left corner, x to
 // the right, y down), straight (non-premultiplied) RGBA colours blended "over" what is below, and
-// a read-back of the finished frame as packed RGB rows, top row first.
+// a read-back of the finished frame as packed RGB or RGBA rows, top row first.
 //
 // What is drawn between begin_static() and end_static() is the static picture (field, walls,
 // panel, legend): the backend keeps it, and every frame starts as a copy of it, so the picture
 // code draws it once per video and each frame pays only for what moves.
 
+#include <cstddef>
 #include <cstdint>
 #include <span>
 #include <string_view>
@@ -32,9 +33,16 @@ struct Px {
 
 enum class TextAlign { kLeft, kCenter, kRight };
 
-// Byte order of read-back pixels: RGB for images, BGR for the video encoder (ffmpeg converts
-// bgr24 to yuv420p about twice as fast as rgb24).
-enum class PixelOrder { kRgb, kBgr };
+// Layout of read-back pixels, top row first: kRgb and kBgr pack 3 bytes a pixel (images; ffmpeg
+// converts bgr24 to yuv420p about twice as fast as rgb24); kRgba is 4 bytes a pixel with alpha
+// 255, the GL target's own layout, which it reads back without converting (video frames, which
+// the encoder turns into yuv420p itself: render/yuv.hpp).
+enum class PixelFormat { kRgb, kBgr, kRgba };
+
+// Bytes of one frame in that layout.
+constexpr std::size_t frame_bytes(PixelFormat f, int width, int height) {
+  return static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * (f == PixelFormat::kRgba ? 4 : 3);
+}
 
 class RenderBackend {
  public:
@@ -71,9 +79,10 @@ class RenderBackend {
   // Advance width of the text in pixels.
   virtual float text_width(std::string_view utf8, float size_px) = 0;
 
-  // Finishes the frame and copies it into `pixels` (width * height * 3 bytes, top row first).
-  virtual void read_pixels(std::span<std::uint8_t> pixels, PixelOrder order) = 0;
-  void read_rgb(std::span<std::uint8_t> rgb) { read_pixels(rgb, PixelOrder::kRgb); }
+  // Finishes the frame and copies it into `pixels`, frame_bytes(format, width, height) bytes;
+  // throws std::invalid_argument for another size.
+  virtual void read_pixels(std::span<std::uint8_t> pixels, PixelFormat format) = 0;
+  void read_rgb(std::span<std::uint8_t> rgb) { read_pixels(rgb, PixelFormat::kRgb); }
 };
 
 }  // namespace wmsim::render

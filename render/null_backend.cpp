@@ -43,15 +43,17 @@ float NullBackend::text_width(std::string_view utf8, float size_px) {
   return 0.55f * size_px * static_cast<float>(utf8.size());
 }
 
-void NullBackend::read_pixels(std::span<std::uint8_t> pixels, PixelOrder order) {
-  const std::size_t n = static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_) * 3;
+void NullBackend::read_pixels(std::span<std::uint8_t> pixels, PixelFormat format) {
+  const std::size_t n = frame_bytes(format, width_, height_);
   if (pixels.size() != n) throw std::invalid_argument("read_pixels: buffer holds " + std::to_string(pixels.size()) +
                                                       " bytes, the frame needs " + std::to_string(n));
-  const bool bgr = order == PixelOrder::kBgr;
-  for (std::size_t i = 0; i < n; i += 3) {
+  const bool bgr = format == PixelFormat::kBgr;
+  const std::size_t step = format == PixelFormat::kRgba ? 4 : 3;
+  for (std::size_t i = 0; i < n; i += step) {
     pixels[i] = bgr ? background_.b : background_.r;
     pixels[i + 1] = background_.g;
     pixels[i + 2] = bgr ? background_.r : background_.b;
+    if (step == 4) pixels[i + 3] = 255;
   }
   ++frames_;
 }

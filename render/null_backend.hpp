@@ -39,7 +39,7 @@ class NullBackend final : public RenderBackend {
   void fill_dots(std::span<const Px> centres, float radius_px, Rgba colour) override;
   void text(Px baseline, std::string_view utf8, float size_px, Rgba colour, TextAlign align) override;
   float text_width(std::string_view utf8, float size_px) override;
-  void read_pixels(std::span<std::uint8_t> pixels, PixelOrder order) override;
+  void read_pixels(std::span<std::uint8_t> pixels, PixelFormat format) override;
 
   const Counts& counts() const { return frame_; }
   bool clipped() const { return clipped_; }

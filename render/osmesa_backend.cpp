@@ -312,17 +312,19 @@ void OsmesaBackend::end_static() {
   batches_.assign(1, {});
 }
 
-void OsmesaBackend::read_pixels(std::span<std::uint8_t> out, PixelOrder order) {
-  const std::size_t pixels = static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_);
-  if (out.size() != pixels * 3)
+void OsmesaBackend::read_pixels(std::span<std::uint8_t> out, PixelFormat format) {
+  const std::size_t bytes = frame_bytes(format, width_, height_);
+  if (out.size() != bytes)
     throw std::invalid_argument("read_pixels: buffer holds " + std::to_string(out.size()) + " bytes, the frame needs " +
-                                std::to_string(pixels * 3));
+                                std::to_string(bytes));
   if (in_static_) throw std::logic_error("read_pixels() inside begin_static() ... end_static()");
   if (api.OSMesaGetCurrentContext() != gl_->context) make_current();
   api.glBindTexture(GL_TEXTURE_2D, gl_->target);
   api.glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, static_rgba_.data());
   draw(mesh_, batches_);
-  api.glReadPixels(0, 0, width_, height_, order == PixelOrder::kBgr ? GL_BGR : GL_RGB, GL_UNSIGNED_BYTE, out.data());
+  // RGBA is the target's own layout: Mesa copies rows instead of converting pixels.
+  const GLenum layout = format == PixelFormat::kRgba ? GL_RGBA : format == PixelFormat::kBgr ? GL_BGR : GL_RGB;
+  api.glReadPixels(0, 0, width_, height_, layout, GL_UNSIGNED_BYTE, out.data());
   if (const GLenum e = api.glGetError(); e != GL_NO_ERROR)
     throw std::runtime_error("OpenGL error " + std::to_string(e) + " while drawing a frame");
 }

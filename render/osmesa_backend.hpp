@@ -41,7 +41,7 @@ class OsmesaBackend final : public RenderBackend {
   void fill_dots(std::span<const Px> centres, float radius_px, Rgba colour) override;
   void text(Px baseline, std::string_view utf8, float size_px, Rgba colour, TextAlign align) override;
   float text_width(std::string_view utf8, float size_px) override;
-  void read_pixels(std::span<std::uint8_t> pixels, PixelOrder order) override;
+  void read_pixels(std::span<std::uint8_t> pixels, PixelFormat format) override;
 
   // The GL renderer string, e.g. "llvmpipe (LLVM 15.0.6, 256 bits)".
   std::string renderer() const;

@@ -115,16 +115,14 @@ void render_run(const Scenario& scenario, const std::string& run_dir, const Rend
   render::OsmesaBackend backend(options.width, options.height);
   render::ScenePainter painter(scenario, rec, backend, scene);
   painter.draw_static();
-  std::vector<std::uint8_t> rgb(static_cast<std::size_t>(options.width) * static_cast<std::size_t>(options.height) * 3);
-
   if (video) {
     render::VideoSettings settings;
-    settings.input = render::PixelOrder::kBgr;
+    settings.input = render::PixelFormat::kRgba;
     render::VideoEncoder encoder(out_mp4, options.width, options.height, options.fps, settings);
     for (std::size_t k = 0; k < frames; ++k) {
       painter.draw_frame(frame_time(options, k));
-      backend.read_pixels(rgb, settings.input);
-      encoder.write_frame(rgb);
+      backend.read_pixels(encoder.next_frame(), settings.input);
+      encoder.submit_frame();
     }
     encoder.finish();
     return;
@@ -137,6 +135,7 @@ void render_run(const Scenario& scenario, const std::string& run_dir, const Rend
   fs::remove_all(staging.path, ec);
   fs::create_directory(staging.path, ec);
   if (ec) throw InputError(staging.path.string() + ": cannot create the folder (" + ec.message() + ")");
+  std::vector<std::uint8_t> rgb(render::frame_bytes(render::PixelFormat::kRgb, options.width, options.height));
   char name[32];
   for (std::size_t k = 0; k < frames; ++k) {
     painter.draw_frame(frame_time(options, k));

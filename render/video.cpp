@@ -7,12 +7,15 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
 #include <vector>
+
+#include "render/yuv.hpp"
 
 extern char** environ;
 
@@ -28,12 +31,12 @@ std::string number_text(double x) {
 }  // namespace
 
 VideoEncoder::VideoEncoder(std::string path, int width, int height, double fps, const VideoSettings& settings)
-    : path_(std::move(path)), partial_(path_ + ".partial") {
+    : path_(std::move(path)), partial_(path_ + ".partial"), width_(width), height_(height), input_(settings.input) {
   if (width <= 0 || height <= 0 || width % 2 != 0 || height % 2 != 0)
     throw std::invalid_argument("video size " + std::to_string(width) + "x" + std::to_string(height) +
                                 ": width and height must be positive and even (yuv420p)");
   if (!(fps > 0.0 && fps <= 1000.0)) throw std::invalid_argument("video frame rate must be in (0, 1000]");
-  frame_bytes_ = static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * 3;
+  frame_bytes_ = frame_bytes(settings.input, width, height);
 
   // A socket rather than a pipe: send(MSG_NOSIGNAL) reports a dead ffmpeg as EPIPE without
   // raising SIGPIPE in the whole process.
@@ -52,11 +55,18 @@ VideoEncoder::VideoEncoder(std::string path, int width, int height, double fps, 
 
   const std::string size = std::to_string(width) + "x" + std::to_string(height);
   const std::string rate = number_text(fps), crf = std::to_string(settings.crf);
+  const bool convert_here = settings.input == PixelFormat::kRgba;
+  const char* input = convert_here ? "yuv420p" : settings.input == PixelFormat::kBgr ? "bgr24" : "rgb24";
   std::vector<std::string> args = {settings.ffmpeg, "-hide_banner", "-nostats", "-loglevel", "error", "-y",
-                                   "-f", "rawvideo", "-pix_fmt",
-                                   settings.input == PixelOrder::kBgr ? "bgr24" : "rgb24", "-s", size, "-r", rate, "-i", "-",
-                                   "-an", "-c:v", "libx264", "-preset", settings.preset, "-crf", crf,
-                                   "-pix_fmt", "yuv420p", "-movflags", "+faststart", "-f", "mp4", partial_};
+                                   "-f", "rawvideo", "-pix_fmt", input, "-s", size, "-r", rate, "-i", "-", "-an"};
+  if (!convert_here) {
+    for (const char* a : {"-vf", "scale=out_color_matrix=bt709:out_range=tv"}) args.emplace_back(a);
+  }
+  for (const char* a : {"-c:v", "libx264", "-preset", settings.preset.c_str(), "-crf", crf.c_str(), "-pix_fmt",
+                        "yuv420p", "-colorspace", "bt709", "-color_primaries", "bt709", "-color_trc", "iec61966-2-1",
+                        "-color_range", "tv", "-movflags", "+faststart", "-f", "mp4"})
+    args.emplace_back(a);
+  args.push_back(partial_);
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -76,9 +86,15 @@ VideoEncoder::VideoEncoder(std::string path, int width, int height, double fps, 
     throw std::runtime_error("cannot start '" + settings.ffmpeg + "': " + std::strerror(rc) + " (install ffmpeg)");
   }
   fd_ = sv[0];
+  for (auto& slot : slots_) slot.resize(frame_bytes_);
+  if (convert_here) yuv_.resize(static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * 3 / 2);
+  thread_ = std::thread([this] { writer(); });
 }
 
 VideoEncoder::~VideoEncoder() {
+  // Unblocks a send() in progress, so the writer can end.
+  if (fd_ >= 0) shutdown(fd_, SHUT_RDWR);
+  stop_writer();
   if (fd_ >= 0) close(fd_);
   if (pid_ > 0) {
     kill(pid_, SIGTERM);
@@ -86,6 +102,64 @@ VideoEncoder::~VideoEncoder() {
   }
   if (!finished_) std::remove(partial_.c_str());
   if (log_) std::fclose(log_);
+}
+
+bool VideoEncoder::send_all(const std::uint8_t* p, std::size_t n) {
+  while (n > 0) {
+    const ssize_t k = send(fd_, p, n, MSG_NOSIGNAL);
+    if (k < 0) {
+      if (errno == EINTR) continue;
+      return false;
+    }
+    p += k;
+    n -= static_cast<std::size_t>(k);
+  }
+  return true;
+}
+
+void VideoEncoder::writer() {
+  std::unique_lock lock(mutex_);
+  for (;;) {
+    changed_.wait(lock, [this] { return queued_ > 0 || closing_; });
+    if (queued_ == 0) return;  // closing, and everything sent
+    const std::vector<std::uint8_t>& frame = slots_[head_];
+    lock.unlock();
+    bool ok;
+    if (input_ == PixelFormat::kRgba) {
+      rgba_to_i420(frame, width_, height_, yuv_);
+      ok = send_all(yuv_.data(), yuv_.size());
+    } else {
+      ok = send_all(frame.data(), frame.size());
+    }
+    lock.lock();
+    head_ = (head_ + 1) % kSlots;
+    --queued_;
+    if (!ok) broken_ = true;
+    changed_.notify_all();
+    if (!ok) return;
+  }
+}
+
+void VideoEncoder::stop_writer() {
+  if (!thread_.joinable()) return;
+  {
+    std::lock_guard lock(mutex_);
+    closing_ = true;
+  }
+  changed_.notify_all();
+  thread_.join();
+}
+
+void VideoEncoder::check_writer() {
+  bool broken;
+  {
+    std::lock_guard lock(mutex_);
+    broken = broken_;
+  }
+  if (broken) {
+    stop_writer();
+    fail("ffmpeg stopped reading frames");
+  }
 }
 
 int VideoEncoder::wait_child() {
@@ -122,28 +196,43 @@ void VideoEncoder::fail(const std::string& what) {
   throw std::runtime_error(msg);
 }
 
-void VideoEncoder::write_frame(std::span<const std::uint8_t> rgb) {
+std::span<std::uint8_t> VideoEncoder::next_frame() {
   if (finished_ || fd_ < 0) throw std::logic_error("VideoEncoder: frame written after finish()");
-  if (rgb.size() != frame_bytes_)
-    throw std::invalid_argument("VideoEncoder: a frame of " + std::to_string(rgb.size()) + " bytes, expected " +
-                                std::to_string(frame_bytes_));
-  const std::uint8_t* p = rgb.data();
-  std::size_t left = rgb.size();
-  while (left > 0) {
-    const ssize_t n = send(fd_, p, left, MSG_NOSIGNAL);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      fail("ffmpeg stopped reading frames");
-    }
-    p += n;
-    left -= static_cast<std::size_t>(n);
+  std::unique_lock lock(mutex_);
+  changed_.wait(lock, [this] { return queued_ < kSlots || broken_; });
+  const bool broken = broken_;
+  const std::size_t slot = (head_ + queued_) % kSlots;
+  lock.unlock();
+  if (broken) check_writer();
+  return slots_[slot];
+}
+
+void VideoEncoder::submit_frame() {
+  if (finished_ || fd_ < 0) throw std::logic_error("VideoEncoder: frame written after finish()");
+  {
+    std::lock_guard lock(mutex_);
+    if (queued_ == kSlots) throw std::logic_error("VideoEncoder: submit_frame() without next_frame()");
+    ++queued_;
   }
+  changed_.notify_all();
   ++frames_;
+  check_writer();
+}
+
+void VideoEncoder::write_frame(std::span<const std::uint8_t> frame) {
+  if (frame.size() != frame_bytes_)
+    throw std::invalid_argument("VideoEncoder: a frame of " + std::to_string(frame.size()) + " bytes, expected " +
+                                std::to_string(frame_bytes_));
+  const std::span<std::uint8_t> slot = next_frame();
+  std::copy(frame.begin(), frame.end(), slot.begin());
+  submit_frame();
 }
 
 void VideoEncoder::finish() {
   if (finished_) return;
   if (fd_ < 0) throw std::logic_error("VideoEncoder: finish() after a failure");
+  stop_writer();
+  check_writer();
   // Closing our end is ffmpeg's end of input; it then writes the index and moves it to the front.
   close(fd_);
   fd_ = -1;

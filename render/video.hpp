@@ -1,13 +1,26 @@
 #pragma once
 // H.264 MP4 output through the ffmpeg program: raw frames go down a local socket to
-// `ffmpeg -f rawvideo -pix_fmt rgb24|bgr24 ... -c:v libx264 -pix_fmt yuv420p -movflags +faststart`,
-// which writes FILE.partial; finish() checks ffmpeg's exit status and renames the file into place.
+// `ffmpeg -f rawvideo -pix_fmt yuv420p|rgb24|bgr24 ... -c:v libx264 -pix_fmt yuv420p -movflags
+// +faststart`, which writes FILE.partial; finish() checks ffmpeg's exit status and renames the file
+// into place. The stream is tagged with what it holds, so players show the colours drawn: the
+// BT.709 matrix in limited range, and sRGB primaries (BT.709's) and transfer curve, as the frames
+// are sRGB pictures.
+//
+// A writer thread of the encoder's own converts RGBA frames to yuv420p (render/yuv.hpp) and sends
+// them, from a ring of two frame buffers, so the caller draws frame k + 1 while frame k is converted
+// and sent and ffmpeg codes frame k - 1.
 
+#include <sys/types.h>
+
+#include <array>
+#include <condition_variable>
 #include <cstdint>
 #include <cstdio>
+#include <mutex>
 #include <span>
 #include <string>
-#include <sys/types.h>
+#include <thread>
+#include <vector>
 
 #include "render/backend.hpp"
 
@@ -18,43 +31,68 @@ struct VideoSettings {
   // x264's fastest preset: the replay is flat colour and thin lines, which it codes well anyway.
   std::string preset = "ultrafast";
   int crf = 20;  ///< constant quality, 0 (lossless) to 51; 20 keeps the text sharp
-  // Byte order of the frames handed over. bgr24 takes swscale's direct path to yuv420p, about 2 ms
-  // less CPU a 1280x720 frame than rgb24.
-  PixelOrder input = PixelOrder::kRgb;
+  // Layout of the frames handed over. kRgba frames are converted here, on the writer thread, and
+  // reach ffmpeg as yuv420p, which it only copies: half the bytes of RGB and no work on
+  // ffmpeg's side. kRgb and kBgr go as they are and ffmpeg converts them (bgr24 the faster).
+  PixelFormat input = PixelFormat::kRgb;
 };
 
 class VideoEncoder {
  public:
-  // Starts ffmpeg; throws std::runtime_error when it cannot, std::invalid_argument for a bad size
-  // (width and height must be even for yuv420p) or frame rate.
+  // Starts ffmpeg and the writer thread; throws std::runtime_error when it cannot,
+  // std::invalid_argument for a bad size (width and height must be even for yuv420p) or frame rate.
   VideoEncoder(std::string path, int width, int height, double fps, const VideoSettings& settings = {});
   // An unfinished video is abandoned: ffmpeg is stopped and the partial file removed.
   ~VideoEncoder();
   VideoEncoder(const VideoEncoder&) = delete;
   VideoEncoder& operator=(const VideoEncoder&) = delete;
 
-  // One frame, width * height * 3 bytes in the settings' byte order, top row first.
-  void write_frame(std::span<const std::uint8_t> rgb);
-  // Ends the stream, waits for ffmpeg and renames the file into place; throws std::runtime_error
-  // with ffmpeg's own message when it failed.
+  // The buffer the next frame goes into, frame_bytes(settings.input, width, height) bytes, top row
+  // first; the caller fills it, then calls submit_frame(). Waits while the writer thread holds
+  // both buffers.
+  std::span<std::uint8_t> next_frame();
+  // Hands the frame filled through next_frame() to the writer thread and returns.
+  void submit_frame();
+  // Copies a frame into next_frame() and submits it.
+  void write_frame(std::span<const std::uint8_t> frame);
+  // Sends what is still queued, ends the stream, waits for ffmpeg and renames the file into
+  // place; throws std::runtime_error with ffmpeg's own message when it failed.
   void finish();
 
   std::size_t frames() const { return frames_; }
   const std::string& path() const { return path_; }
 
  private:
+  static constexpr std::size_t kSlots = 2;
+  void writer();
+  bool send_all(const std::uint8_t* p, std::size_t n);
+  void stop_writer();
+  void check_writer();
   [[noreturn]] void fail(const std::string& what);
   int wait_child();
   std::string log_tail() const;
 
   std::string path_;
   std::string partial_;
+  int width_, height_;
+  PixelFormat input_;
   std::size_t frame_bytes_;
   int fd_ = -1;          ///< our end of the socket that is ffmpeg's standard input
   std::FILE* log_ = nullptr;  ///< ffmpeg's standard error
   pid_t pid_ = -1;
   std::size_t frames_ = 0;
   bool finished_ = false;
+
+  // The ring between the caller and the writer: slots [head_, head_ + queued_) hold frames to
+  // send, oldest first; the caller fills slot (head_ + queued_) % kSlots. Guarded by mutex_.
+  std::array<std::vector<std::uint8_t>, kSlots> slots_;
+  std::vector<std::uint8_t> yuv_;  ///< the writer's converted frame
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::size_t head_ = 0, queued_ = 0;
+  bool closing_ = false;  ///< no more frames: the writer sends what is queued and ends
+  bool broken_ = false;   ///< the writer could not send (ffmpeg stopped reading)
+  std::thread thread_;
 };
 
 }  // namespace wmsim::render

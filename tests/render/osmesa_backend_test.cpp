@@ -139,8 +139,22 @@ TEST(OsmesaBackend, ReadsBackInEitherByteOrder) {
   b.end_static();
   b.begin_frame();
   Frame f;
-  b.read_pixels(f.rgb, PixelOrder::kBgr);
+  b.read_pixels(f.rgb, PixelFormat::kBgr);
   expect_near(f.at(7, 7), {30, 20, 10, 255}, 0, "bgr");
+  std::vector<std::uint8_t> rgba(kW * kH * 4);
+  b.begin_frame();
+  b.fill_circle({40, 40}, 10, {200, 100, 50, 255});
+  b.read_pixels(rgba, PixelFormat::kRgba);
+  const std::uint8_t* in = &rgba[(40 * kW + 40) * 4];
+  const std::uint8_t* out = &rgba[(7 * kW + 7) * 4];
+  EXPECT_EQ(in[0], 200);
+  EXPECT_EQ(in[1], 100);
+  EXPECT_EQ(in[2], 50);
+  EXPECT_EQ(in[3], 255);
+  EXPECT_EQ(out[0], 10);
+  EXPECT_EQ(out[2], 30);
+  EXPECT_EQ(out[3], 255);
+  EXPECT_THROW(b.read_pixels(f.rgb, PixelFormat::kRgba), std::invalid_argument);
 }
 
 TEST(OsmesaBackend, ChecksTheBufferSize) {

@@ -155,10 +155,10 @@ inline std::string read_text(const fs::path& p) {
 }
 
 // ffprobe's view of a video's first stream: codec_name, pix_fmt, width, height, nb_read_frames,
-// and the container's duration; empty when ffprobe fails.
+// color_space, color_range, and the container's duration; empty when ffprobe fails.
 inline std::map<std::string, std::string> probe(const fs::path& video) {
   const std::string cmd = "ffprobe -v error -select_streams v:0 -count_frames -show_entries "
-                          "stream=codec_name,pix_fmt,width,height,nb_read_frames:format=duration "
+                          "stream=codec_name,pix_fmt,width,height,nb_read_frames,color_space,color_range:format=duration "
                           "-of default=noprint_wrappers=1 '" + video.string() + "' 2>&1";
   std::map<std::string, std::string> out;
   FILE* p = popen(cmd.c_str(), "r");
