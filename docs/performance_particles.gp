@@ -7,7 +7,7 @@ set xtics (25,50,100,200,400)
 set grid
 set xlabel "particles"
 set ylabel "median error (m)"
-set y2label "CPU s per 60 s run"
+set y2label "wall s per 180 s run of T"
 set y2tics
 set ytics nomirror
 set key top right

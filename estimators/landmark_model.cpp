@@ -87,30 +87,73 @@ inline double LandmarkModel::half_q(const Observation& o, double fx, double fy, 
   return 0.5 * (a * a * o.inv_va + b * b * o.inv_vc);
 }
 
+inline double LandmarkModel::best_half_q(const Observation& o, double fx, double fy, double ufx, double ufy) const {
+  const double gx = fx - x0_, gy = fy - y0_;
+  double best = std::numeric_limits<double>::infinity();
+  if (gx >= 0.0 && gx < nx_ * h_ && gy >= 0.0 && gy < ny_ * h_) {
+    const std::size_t cell = static_cast<std::size_t>(gx * inv_h_) * static_cast<std::size_t>(ny_) +
+                             static_cast<std::size_t>(gy * inv_h_);
+    for (std::uint32_t q = cell_start_[cell]; q < cell_start_[cell + 1]; ++q) {
+      best = std::min(best, half_q(o, fx, fy, ufx, ufy, candidates_[q]));
+    }
+  } else {
+    const std::uint32_t n_lm = static_cast<std::uint32_t>(landmarks_.size());
+    for (std::uint32_t j = 0; j < n_lm; ++j) best = std::min(best, half_q(o, fx, fy, ufx, ufy, j));
+  }
+  return best;
+}
+
 double LandmarkModel::log_likelihood(double x, double y, double c, double s) const {
   if (obs_.empty() || landmarks_.empty()) return 0.0;
   if (!has_grid()) return log_likelihood_exhaustive(x, y, c, s);
-  const std::uint32_t n_lm = static_cast<std::uint32_t>(landmarks_.size());
-  const double width = nx_ * h_, height = ny_ * h_;
   for (std::size_t k = 0; k < obs_.size(); ++k) {
     const Observation& o = obs_[k];
     // The observation and its line of sight in the field, for this particle.
     const double fx = x + c * o.ox - s * o.oy, fy = y + s * o.ox + c * o.oy;
     const double ufx = c * o.ux - s * o.uy, ufy = s * o.ux + c * o.uy;
-    const double gx = fx - x0_, gy = fy - y0_;
-    double best = std::numeric_limits<double>::infinity();
-    if (gx >= 0.0 && gx < width && gy >= 0.0 && gy < height) {
-      const std::size_t cell = static_cast<std::size_t>(gx * inv_h_) * static_cast<std::size_t>(ny_) +
-                               static_cast<std::size_t>(gy * inv_h_);
-      for (std::uint32_t q = cell_start_[cell]; q < cell_start_[cell + 1]; ++q) {
-        best = std::min(best, half_q(o, fx, fy, ufx, ufy, candidates_[q]));
-      }
-    } else {
-      for (std::uint32_t j = 0; j < n_lm; ++j) best = std::min(best, half_q(o, fx, fy, ufx, ufy, j));
-    }
-    scratch_[k] = -best;
+    scratch_[k] = -best_half_q(o, fx, fy, ufx, ufy);
   }
   return log_average();
+}
+
+void LandmarkModel::log_likelihoods(const double* x, const double* y, const double* c, const double* s,
+                                    std::size_t n, double* out) const {
+  if (obs_.empty() || landmarks_.empty()) {
+    for (std::size_t i = 0; i < n; ++i) out[i] = 0.0;
+    return;
+  }
+  if (!has_grid()) {
+    for (std::size_t i = 0; i < n; ++i) out[i] = log_likelihood_exhaustive(x[i], y[i], c[i], s[i]);
+    return;
+  }
+  const std::size_t m = obs_.size();
+  batch_.resize(m * n);
+  sums_.assign(n, 0.0);
+  for (std::size_t k = 0; k < m; ++k) {
+    const Observation& o = obs_[k];
+    double* v = batch_.data() + k * n;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double fx = x[i] + c[i] * o.ox - s[i] * o.oy, fy = y[i] + s[i] * o.ox + c[i] * o.oy;
+      const double ufx = c[i] * o.ux - s[i] * o.uy, ufy = s[i] * o.ux + c[i] * o.uy;
+      v[i] = -best_half_q(o, fx, fy, ufx, ufy);
+    }
+    // Each particle's likelihoods are added in observation order, as log_average() adds them.
+    double* sum = sums_.data();
+    for (std::size_t i = 0; i < n; ++i) {
+      const double e = exp_nonpositive(v[i]);
+      sum[i] += e;
+    }
+  }
+  const double count = static_cast<double>(m);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (sums_[i] > 1e-300) {
+      out[i] = std::log(sums_[i] / count);
+    } else {
+      // Every likelihood underflowed: the average in the log domain, as log_average() does.
+      for (std::size_t k = 0; k < m; ++k) scratch_[k] = batch_[k * n + i];
+      out[i] = log_mean_exp(scratch_.data(), m);
+    }
+  }
 }
 
 double LandmarkModel::log_likelihood_exhaustive(double x, double y, double c, double s) const {

@@ -36,6 +36,11 @@ class LandmarkModel {
   // was observed.
   double log_likelihood(double x, double y, double c, double s) const;
 
+  // The same for n particles at once, into out[0..n): the same values bit for bit, computed one
+  // observation at a time across the particles (the transforms and the exponentials vectorize).
+  void log_likelihoods(const double* x, const double* y, const double* c, const double* s, std::size_t n,
+                       double* out) const;
+
   // The same without the grid (every landmark tried): the reference for tests.
   double log_likelihood_exhaustive(double x, double y, double c, double s) const;
 
@@ -54,6 +59,8 @@ class LandmarkModel {
   // log of the mean of exp(scratch_): algorithm III.1's average over the observations.
   double log_average() const;
   double half_q(const Observation& o, double fx, double fy, double ufx, double ufy, std::uint32_t j) const;
+  // Smallest half_q over the landmarks that can be the best match for an observation at (fx, fy).
+  double best_half_q(const Observation& o, double fx, double fy, double ufx, double ufy) const;
 
   SensorModel sensor_model_;
   std::vector<Vec2> landmarks_;
@@ -66,6 +73,8 @@ class LandmarkModel {
   std::vector<std::uint32_t> candidates_;
   std::vector<Observation> obs_;
   mutable std::vector<double> scratch_;  ///< per-observation log-likelihoods of one particle
+  mutable std::vector<double> batch_;    ///< log_likelihoods(): observation k of particle i at k * n + i
+  mutable std::vector<double> sums_;     ///< log_likelihoods(): each particle's sum of likelihoods
 };
 
 }  // namespace wmsim

@@ -26,8 +26,7 @@ void PosePf::update(State& s, const SensorFrame& frame, Rng& rng) {
   const std::size_t n = s.x.size();
   const double dt = to_seconds(frame.t - s.estimate.t);
 
-  // Motion: a displacement sampled around the odometry reading, composed onto each particle;
-  // then the measurement, in the same pass.
+  // Motion: a displacement sampled around the odometry reading, composed onto each particle.
   const OdometryVariance var = sensor_model_.odometry_variance(frame.odometry);
   const double sxy = std::sqrt(var.xy * p_.motion_noise_scale);
   const double sth = std::sqrt(var.theta * p_.motion_noise_scale);
@@ -46,18 +45,19 @@ void PosePf::update(State& s, const SensorFrame& frame, Rng& rng) {
     double sinc, versinc;
     sinc_versinc(dth, sinc, versinc);
     turn_heading(s.cos_theta[i], s.sin_theta[i], dth, sinc, versinc);
-    const double c = s.cos_theta[i], sn = s.sin_theta[i];
-
-    // Measurement (algorithm III.1).
+  }
+  // Measurement (algorithm III.1), the landmarks for the whole cloud at once.
+  double* ln_vision = scratch_.aux.data();
+  landmarks_->log_likelihoods(s.x.data(), s.y.data(), s.cos_theta.data(), s.sin_theta.data(), n, ln_vision);
+  for (std::size_t i = 0; i < n; ++i) {
     if (std::abs(s.x[i]) > bounds_.x || std::abs(s.y[i]) > bounds_.y) {
       log_w[i] = -std::numeric_limits<double>::infinity();
       scratch_.aux[i] = -std::numeric_limits<double>::infinity();
       continue;
     }
-    const double ln_vision = landmarks_->log_likelihood(s.x[i], s.y[i], c, sn);
-    scratch_.aux[i] = p_.alpha * ln_vision;
     const double ln_compass = sensor_model_.compass_log_likelihood(s.theta[i], frame.compass);
-    log_w[i] = p_.alpha * ln_vision + p_.beta * ln_compass;
+    log_w[i] = p_.alpha * ln_vision[i] + p_.beta * ln_compass;
+    scratch_.aux[i] = p_.alpha * ln_vision[i];
   }
   double* w = scratch_.w.data();
   normalize_log_weights(log_w, n, w);

@@ -34,23 +34,30 @@ void PoseTwistPf::update(State& s, const SensorFrame& frame, Rng& rng) {
   landmarks_->set_observations(frame.landmarks);
   double* log_w = scratch_.log_w.data();
 
+  // Motion: perturb the twist, then hold it for dt; the displacements are kept for the odometry.
+  double* dx = scratch_.spare[0].data();
+  double* dy = scratch_.spare[1].data();
+  double* dth = scratch_.spare[2].data();
   for (std::size_t i = 0; i < n; ++i) {
-    // Motion: perturb the twist, then hold it for dt.
     const Pose2 delta = propagate_pose_twist(s.x[i], s.y[i], s.theta[i], s.cos_theta[i], s.sin_theta[i], s.vx[i],
                                              s.vy[i], s.omega[i], dt, sv, sw, rng);
-
-    // Measurement: landmarks and compass at the new pose, odometry against the displacement.
+    dx[i] = delta.p.x;
+    dy[i] = delta.p.y;
+    dth[i] = delta.theta;
+  }
+  // Measurement: landmarks and compass at the new pose, odometry against the displacement.
+  double* ln_vision = scratch_.aux.data();
+  landmarks_->log_likelihoods(s.x.data(), s.y.data(), s.cos_theta.data(), s.sin_theta.data(), n, ln_vision);
+  for (std::size_t i = 0; i < n; ++i) {
     if (std::abs(s.x[i]) > bounds_.x || std::abs(s.y[i]) > bounds_.y) {
       log_w[i] = -std::numeric_limits<double>::infinity();
       scratch_.aux[i] = -std::numeric_limits<double>::infinity();
       continue;
     }
-    const double c = s.cos_theta[i], sn = s.sin_theta[i];
-    const double ln_vision = landmarks_->log_likelihood(s.x[i], s.y[i], c, sn);
-    scratch_.aux[i] = p_.alpha * ln_vision;
     const double ln_compass = sensor_model_.compass_log_likelihood(s.theta[i], frame.compass);
-    const double ln_odometry = sensor_model_.odometry_log_likelihood(delta, frame.odometry, odo_var);
-    log_w[i] = p_.alpha * ln_vision + p_.beta * ln_compass + p_.gamma * ln_odometry;
+    const double ln_odometry = sensor_model_.odometry_log_likelihood({{dx[i], dy[i]}, dth[i]}, frame.odometry, odo_var);
+    log_w[i] = p_.alpha * ln_vision[i] + p_.beta * ln_compass + p_.gamma * ln_odometry;
+    scratch_.aux[i] = p_.alpha * ln_vision[i];
   }
   double* w = scratch_.w.data();
   normalize_log_weights(log_w, n, w);

@@ -25,6 +25,44 @@ double reference(const SensorModel& m, const std::vector<Vec2>& map, const Pose2
   return std::log(vis / static_cast<double>(obs.size()));
 }
 
+// The whole-cloud evaluation gives each particle exactly what the one-particle call gives: near
+// the truth, far off (every likelihood underflows: the log-domain average), and outside the grid.
+TEST(LandmarkModel, CloudAtOnceEqualsOneAtATime) {
+  const SensorModel sm(SensorModelParams{});
+  const std::vector<Vec2> map = VisionParams{}.landmarks;
+  LandmarkModel lm(sm, map, {5.5, 4.0});
+  Rng rng(9, "cloud");
+  const Pose2 truth{{1.0, -0.5}, 0.4};
+  std::vector<Vec2> obs;
+  for (const Vec2& l : map) {
+    const Vec2 rel = to_frame(truth, l);
+    if (norm(rel) < 4.0) obs.push_back(rel + Vec2{0.03 * rng.normal(), 0.03 * rng.normal()});
+  }
+  ASSERT_GE(obs.size(), 3u);
+  lm.set_observations(obs);
+  std::vector<double> x, y, c, s;
+  for (int i = 0; i < 203; ++i) {
+    const double spread = i % 3 == 0 ? 0.05 : (i % 3 == 1 ? 2.0 : 40.0);  // 40 m: off the grid
+    const double th = truth.theta + 0.1 * spread * rng.normal();
+    x.push_back(truth.p.x + spread * rng.normal());
+    y.push_back(truth.p.y + spread * rng.normal());
+    c.push_back(std::cos(th));
+    s.push_back(std::sin(th));
+  }
+  std::vector<double> out(x.size());
+  lm.log_likelihoods(x.data(), y.data(), c.data(), s.data(), x.size(), out.data());
+  int underflowed = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    ASSERT_EQ(out[i], lm.log_likelihood(x[i], y[i], c[i], s[i])) << "particle " << i;
+    underflowed += out[i] < -700.0;
+  }
+  EXPECT_GT(underflowed, 0);
+  lm.set_observations({});
+  lm.log_likelihoods(x.data(), y.data(), c.data(), s.data(), x.size(), out.data());
+  EXPECT_EQ(*std::max_element(out.begin(), out.end()), 0.0);
+  EXPECT_EQ(*std::min_element(out.begin(), out.end()), 0.0);
+}
+
 TEST(LandmarkModel, MatchesAlgorithmIII1) {
   // The model takes variances at the observed distance; the reference at the same distance
   // (its first argument is the observation), so both must agree to rounding.

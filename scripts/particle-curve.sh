@@ -1,0 +1,49 @@
+#!/usr/bin/env bash
+# Accuracy against cost of the particle counts (docs/performance.md): variant T on the thesis
+# scenario, network medium, one filter's count varied at a time (the others at their defaults).
+# Accuracy: the median error pooled over seeds 1..SEEDS of 180 s runs, and the range of the
+# per-seed medians. Cost: the wall time of one 180 s run of seed 1 on one core, best of three.
+# Writes docs/performance_particles.csv and, with gnuplot, docs/performance_particles.png.
+# Usage: scripts/particle-curve.sh [SEEDS] [OUT_DIR]   (defaults: 5, out/particle-curve)
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+seeds="${1:-5}"
+out="${2:-$root/out/particle-curve}"
+bash "$root/scripts/build.sh"
+wmsim="${WMSIM_BUILD_DIR:-$root/build}/sim/wmsim"
+csv="$root/docs/performance_particles.csv"
+counts="25 50 100 200 400"
+
+# median of quantity Q of target kind K in a summary.csv
+median() { awk -F, -v k="$2" -v q="$3" '$3 == k && $4 == q { print $8 }' "$1"; }
+
+echo "filter,particles,seeds,self_pose_m,self_pose_range_m,ball_position_m,ball_position_range_m,teammate_pose_m,teammate_pose_range_m,wall_s_per_180s_run" > "$csv.partial"
+for filter in pose_twist_pf ball_pf teammate_pf; do
+  for n in $counts; do
+    dir="$out/$filter-$n"
+    "$wmsim" sweep --variants T --networks medium --seeds "$seeds" --set "estimators.$filter.particles=$n" \
+      --out "$dir" >/dev/null
+    row="$filter,$n,$seeds"
+    for target in "self pose" "ball position" "teammate pose"; do
+      set -- $target
+      pooled=$(median "$dir/summary.csv" "$1" "$2")
+      range=$(for s in $(seq 1 "$seeds"); do median "$dir/runs/T-medium-$s/summary.csv" "$1" "$2"; done |
+        sort -g | awk 'NR == 1 { lo = $1 } { hi = $1 } END { printf "%.4f", hi - lo }')
+      row="$row,$pooled,$range"
+    done
+    best=""
+    for rep in 1 2 3; do
+      start=$(date +%s.%N)
+      "$wmsim" run --variant T --network medium --seed 1 --set "estimators.$filter.particles=$n" \
+        --record summary --out "$out/timing" >/dev/null
+      took=$(awk -v a="$start" -v b="$(date +%s.%N)" 'BEGIN { print b - a }')
+      best=$(echo "$took" "${best:-$took}" | awk '{ print ($1 < $2) ? $1 : $2 }')
+    done
+    row="$row,$(printf '%.3f' "$best")"
+    echo "$row" >> "$csv.partial"
+    echo "$row"
+  done
+done
+mv "$csv.partial" "$csv"
+(cd "$root" && gnuplot docs/performance_particles.gp)
+echo "wrote $csv and docs/performance_particles.png"
