@@ -13,6 +13,8 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <map>
 #include <set>
 #include <thread>
@@ -167,13 +169,16 @@ std::string format_duration(double s) {
 // Progress is reported against the wall clock, which never enters a run's outputs.
 class Progress {
  public:
-  Progress(ProgressStyle style, std::FILE* out, std::size_t total, std::size_t skipped)
+  Progress(ProgressStyle style, std::FILE* out, std::size_t total, std::size_t skipped, std::size_t stale)
       : style_(style), out_(out), total_(total), skipped_(skipped), start_(std::chrono::steady_clock::now()) {
     if (style_ == ProgressStyle::kAuto) style_ = ::isatty(::fileno(out_)) ? ProgressStyle::kBar : ProgressStyle::kLines;
     if (style_ != ProgressStyle::kNone && skipped_ > 0) {
       std::fprintf(out_, "%zu of %zu runs already finished, skipped\n", skipped_, total_);
-      std::fflush(out_);
     }
+    if (style_ != ProgressStyle::kNone && stale > 0) {
+      std::fprintf(out_, "%zu finished run(s) were made from another scenario and are run again\n", stale);
+    }
+    std::fflush(out_);
   }
 
   void finished(const std::string& name) {
@@ -246,6 +251,15 @@ void sleep_ms(int ms) {
 
 bool is_finished(const std::string& run_dir) { return fs::is_regular_file(fs::path(run_dir) / "summary.csv"); }
 
+// Whether the finished run in job.run_dir was made from job.scenario.
+bool same_scenario(const SweepJob& job) {
+  if (job.scenario.empty()) return true;
+  std::ifstream in(fs::path(job.run_dir) / "scenario.yaml", std::ios::binary);
+  if (!in) return false;
+  const std::string stored((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return stored == job.scenario;
+}
+
 }  // namespace
 
 // ----- names and jobs ----------------------------------------------------------------------
@@ -293,7 +307,7 @@ std::vector<SweepJob> make_sweep_jobs(const std::string& dir, const std::vector<
   for (const auto& v : variants) {
     for (const auto& n : networks) {
       for (auto s : seeds) {
-        SweepJob j{v, n, s, (fs::path(dir) / "runs" / run_name(v, n, s)).string()};
+        SweepJob j{v, n, s, (fs::path(dir) / "runs" / run_name(v, n, s)).string(), {}};
         if (!names.insert(j.name()).second) throw InputError("sweep: run " + j.name() + " listed twice");
         jobs.push_back(std::move(j));
       }
@@ -339,15 +353,18 @@ SweepResult run_sweep(const std::vector<SweepJob>& jobs, const SweepOptions& opt
   result.total = jobs.size();
   std::vector<std::size_t> pending;
   for (std::size_t i = 0; i < jobs.size(); ++i) {
-    if (is_finished(jobs[i].run_dir)) {
-      ++result.skipped;
-    } else {
+    if (!is_finished(jobs[i].run_dir)) {
       pending.push_back(i);
+    } else if (!same_scenario(jobs[i])) {
+      ++result.stale;
+      pending.push_back(i);
+    } else {
+      ++result.skipped;
     }
   }
 
   std::FILE* out = options.progress_stream ? options.progress_stream : stderr;
-  Progress progress(options.progress, out, result.total, result.skipped);
+  Progress progress(options.progress, out, result.total, result.skipped, result.stale);
   std::vector<Running> running;
   std::vector<std::pair<std::string, std::string>> failures;  // (run name, message)
   bool bad_input = false;
@@ -582,7 +599,7 @@ SweepIndex scan_sweep(const std::string& dir) {
     const auto d1 = name.find('-');
     const auto d2 = d1 == std::string::npos ? d1 : name.find('-', d1 + 1);
     if (d2 == std::string::npos || name.find('-', d2 + 1) != std::string::npos) continue;
-    SweepJob job{name.substr(0, d1), name.substr(d1 + 1, d2 - d1 - 1), 0, entry.path().string()};
+    SweepJob job{name.substr(0, d1), name.substr(d1 + 1, d2 - d1 - 1), 0, entry.path().string(), {}};
     const std::string_view seed_text = std::string_view(name).substr(d2 + 1);
     const auto r = std::from_chars(seed_text.data(), seed_text.data() + seed_text.size(), job.seed);
     if (r.ec != std::errc() || r.ptr != seed_text.data() + seed_text.size() || !valid_part(job.variant) ||

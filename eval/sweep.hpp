@@ -26,6 +26,10 @@ struct SweepJob {
   std::string network;
   std::uint64_t seed = 0;
   std::string run_dir;  ///< DIR/runs/VARIANT-NETWORK-SEED
+  // The scenario.yaml the run writes, if known: a finished run whose scenario.yaml differs (the
+  // scenario, an override or a default changed since) is stale and run again. Empty: any
+  // finished run counts.
+  std::string scenario;
 
   std::string name() const;  ///< VARIANT-NETWORK-SEED, e.g. "R-good-3"
 };
@@ -65,7 +69,8 @@ struct SweepOptions {
 
 struct SweepResult {
   std::size_t total = 0;    ///< jobs in the grid
-  std::size_t skipped = 0;  ///< already finished before this sweep
+  std::size_t skipped = 0;  ///< already finished before this sweep, with the same scenario
+  std::size_t stale = 0;    ///< finished before with another scenario, so run again
   std::size_t ran = 0;      ///< run (successfully) by this sweep
   std::string summary_path; ///< DIR/summary.csv
 };

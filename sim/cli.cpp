@@ -201,7 +201,13 @@ int cmd_sweep(const std::vector<std::string>& words) {
   // Every variant and network name is checked before the first run starts, so a bad grid fails at once.
   for (const auto& v : variants)
     for (const auto& n : networks) scenario_for(v, n);
-  const std::vector<SweepJob> jobs = make_sweep_jobs(*out, variants, networks, seeds);
+  std::vector<SweepJob> jobs = make_sweep_jobs(*out, variants, networks, seeds);
+  // What each run will write as its scenario.yaml: a finished run made from anything else is stale.
+  for (SweepJob& job : jobs) {
+    Scenario s = scenario_for(job.variant, job.network);
+    s.seed = job.seed;
+    job.scenario = scenario_to_yaml(s);
+  }
   const SweepResult r = run_sweep(jobs, options, [&](const SweepJob& job) {
     Scenario s = scenario_for(job.variant, job.network);
     s.seed = job.seed;
@@ -210,8 +216,9 @@ int cmd_sweep(const std::vector<std::string>& words) {
     run_scenario(s, c);
     return 0;
   });
-  std::printf("wmsim sweep: %zu runs (%zu done before, %zu run now); summary in %s\n", r.total, r.skipped, r.ran,
-              r.summary_path.c_str());
+  std::printf("wmsim sweep: %zu runs (%zu done before, %zu run now", r.total, r.skipped, r.ran);
+  if (r.stale) std::printf(", %zu of them stale", r.stale);
+  std::printf("); summary in %s\n", r.summary_path.c_str());
   return 0;
 }
 

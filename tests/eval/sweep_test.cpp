@@ -140,6 +140,35 @@ TEST(Sweep, FinishedRunsAreSkippedAndUnfinishedOnesClearedAndRerun) {
   EXPECT_EQ(slurp(dir / "summary.csv"), reference_summary());
 }
 
+// A finished run made from another scenario than the job's (an override, a default or the file
+// changed since) is stale: it is run again, and the others are still skipped.
+TEST(Sweep, FinishedRunsFromAnotherScenarioAreRunAgain) {
+  const auto dir = fresh_dir("sweep_stale");
+  auto jobs = make_sweep_jobs(dir.string(), {"R"}, {"good"}, {1, 2, 3});
+  const auto writing_job = [](const SweepJob& job) {
+    std::ofstream(fs::path(job.run_dir) / "scenario.yaml", std::ios::binary) << job.scenario;
+    return fake_job(job);
+  };
+  for (auto& j : jobs) j.scenario = "particles: 100\n";
+  SweepResult r = run_sweep(jobs, quiet(dir, 2), writing_job);
+  EXPECT_EQ(r.ran, 3u);
+  EXPECT_EQ(r.stale, 0u);
+  r = run_sweep(jobs, quiet(dir, 2), writing_job);
+  EXPECT_EQ(r.skipped, 3u);
+  EXPECT_EQ(r.ran, 0u);
+  jobs[1].scenario = "particles: 200\n";
+  r = run_sweep(jobs, quiet(dir, 2), writing_job);
+  EXPECT_EQ(r.skipped, 2u);
+  EXPECT_EQ(r.stale, 1u);
+  EXPECT_EQ(r.ran, 1u);
+  EXPECT_EQ(slurp(fs::path(jobs[1].run_dir) / "scenario.yaml"), "particles: 200\n");
+  // A finished run without its scenario.yaml cannot be checked: it is stale too.
+  fs::remove(fs::path(jobs[2].run_dir) / "scenario.yaml");
+  r = run_sweep(jobs, quiet(dir, 2), writing_job);
+  EXPECT_EQ(r.stale, 1u);
+  EXPECT_EQ(r.skipped, 2u);
+}
+
 TEST(Sweep, AFailingRunFailsTheSweepWithItsMessageAndResumes) {
   const auto dir = fresh_dir("sweep_fail");
   const auto jobs = make_sweep_jobs(dir.string(), kVariants, kNetworks, kSeeds);
@@ -382,7 +411,7 @@ TEST(Sweep, BadSweepFilesAreInputErrorsNamingTheFile) {
   expect_names(csv);
   fake_run(jobs[0], 20);
   // A run folder holding another variant's run.
-  fake_run(SweepJob{"S", "good", 2, jobs[1].run_dir}, 20);
+  fake_run(SweepJob{"S", "good", 2, jobs[1].run_dir, {}}, 20);
   expect_names(jobs[1].run_dir + "/summary.csv");
   EXPECT_FALSE(fs::exists(dir / "summary.csv"));
 }

@@ -251,6 +251,11 @@ TEST(Cli, SweepIsByteIdenticalWithOneAndTwoJobsAndAfterAnInterruption) {
   ASSERT_EQ(resumed.status, 0) << resumed.err;
   EXPECT_NE(resumed.out.find("8 runs (6 done before, 2 run now)"), std::string::npos) << resumed.out;
   EXPECT_EQ(one, test::slurp(d / "two" / "summary.csv"));
+  // The same folder with another scenario (an override here): every finished run is stale.
+  const auto changed = test::wmsim(grid + "--set estimators.teammate_pf.particles=20 --jobs 2 --out " + (d / "two").string());
+  ASSERT_EQ(changed.status, 0) << changed.err;
+  EXPECT_NE(changed.out.find("8 runs (0 done before, 8 run now, 8 of them stale)"), std::string::npos) << changed.out;
+  EXPECT_NE(test::slurp(d / "two" / "runs" / "T-bad-1" / "scenario.yaml").find("particles: 20 "), std::string::npos);
 }
 
 TEST(Cli, SweepCompareAndReportRejectBadInput) {
