@@ -18,3 +18,9 @@ target_link_libraries(estimators_bench PRIVATE wmsim_estimators benchmark::bench
 
 add_executable(soak_bench soak_bench.cpp)
 target_link_libraries(soak_bench PRIVATE wmsim_sim)
+
+add_executable(world_bench world_bench.cpp)
+target_link_libraries(world_bench PRIVATE wmsim_scenarios wmsim_physics wmsim_sensors benchmark::benchmark benchmark::benchmark_main)
+
+add_executable(frame_bench frame_bench.cpp)
+target_link_libraries(frame_bench PRIVATE wmsim_render benchmark::benchmark benchmark::benchmark_main)

@@ -1,6 +1,7 @@
-// Benchmarks of the estimators: one update of each filter, a late insert into the lag buffer, the
-// assignment solver, and whole synthetic matches per variant (the goal: a 180 s match of variant T,
-// 3 robots x 6000 periods, in about a second). Inputs come from the synthetic world of the tests.
+// Benchmarks of the estimators: one update of each filter (items are particles, so items per
+// second is the particle-update rate and its inverse the time per particle), late inserts into
+// the lag buffer with their replays, the assignment solver, and whole synthetic matches per
+// variant. Inputs come from the synthetic world of the tests.
 
 #include <benchmark/benchmark.h>
 
@@ -54,13 +55,13 @@ void localization_update(benchmark::State& state) {
       t0 = s.estimate.t;
     }
   }
-  state.SetItemsProcessed(state.iterations());
+  state.SetItemsProcessed(state.iterations() * state.range(0));
 }
 
 void BM_PosePfUpdate(benchmark::State& state) { localization_update<PosePf, PosePfParams>(state); }
 void BM_PoseTwistPfUpdate(benchmark::State& state) { localization_update<PoseTwistPf, PoseTwistPfParams>(state); }
 BENCHMARK(BM_PosePfUpdate)->Arg(100)->Arg(150)->Arg(300);
-BENCHMARK(BM_PoseTwistPfUpdate)->Arg(100)->Arg(150)->Arg(300);
+BENCHMARK(BM_PoseTwistPfUpdate)->Arg(100)->Arg(200)->Arg(400);
 
 void BM_BallPfSighting(benchmark::State& state) {
   BallPfParams p;
@@ -75,9 +76,9 @@ void BM_BallPfSighting(benchmark::State& state) {
     t += 30 * kNsPerMs;
     pf.apply(s, {observer, true, {2.0 + 0.01 * rng.normal(), 0.5}}, t, rng);
   }
-  state.SetItemsProcessed(state.iterations());
+  state.SetItemsProcessed(state.iterations() * state.range(0));
 }
-BENCHMARK(BM_BallPfSighting)->Arg(100)->Arg(150)->Arg(300);
+BENCHMARK(BM_BallPfSighting)->Arg(50)->Arg(100)->Arg(200);
 
 void BM_TeammatePfBroadcast(benchmark::State& state) {
   TeammatePfParams p;
@@ -95,9 +96,48 @@ void BM_TeammatePfBroadcast(benchmark::State& state) {
     m.pose = integrate_twist(m.pose, m.twist, 0.03);
     pf.apply(s, m, t, rng);
   }
-  state.SetItemsProcessed(state.iterations());
+  state.SetItemsProcessed(state.iterations() * state.range(0));
 }
-BENCHMARK(BM_TeammatePfBroadcast)->Arg(64)->Arg(100)->Arg(200);
+BENCHMARK(BM_TeammatePfBroadcast)->Arg(50)->Arg(100)->Arg(200);
+
+// A teammate broadcast `range(0)` periods late into a full history of 16 (a sighting each
+// period): the buffer replays that many filter updates. Items are the updates applied, the late
+// one included.
+void BM_LagBufferLateTeammatePf(benchmark::State& state) {
+  TeammatePfParams p;
+  const SensorModel sm(SensorModelParams{});
+  TeammatePf pf(p, sm, {5.25, 3.75});
+  Rng rng(4, "bench");
+  auto apply = [&](TeammatePf::State& s, const TeammatePf::Measurement& m, TimeNs t) { pf.apply(s, m, t, rng); };
+  HistoryParams hp;
+  hp.max_count = 16;
+  hp.max_age = 1e3;
+  LagBuffer<TeammatePf::State, TeammatePf::Measurement> buf(hp, {});
+  const TimeNs period = 30 * kNsPerMs, late = state.range(0) * period;
+  Pose2 pose{{1.0, 1.0}, 0.3};
+  const Twist2 twist{{1.0, 0.0}, 0.5};
+  TeammatePf::Measurement broadcast;
+  broadcast.pose = pose;
+  broadcast.twist = twist;
+  TimeNs t = 0;
+  for (int k = 0; k < 16; ++k) buf.insert(t += period, broadcast, apply);
+  TeammatePf::Measurement sighting;
+  sighting.kind = TeammatePf::Measurement::Kind::sighting;
+  sighting.pose = {{-1.0, 0.0}, 0.0};
+  for (auto _ : state) {
+    t += period;
+    pose = integrate_twist(pose, twist, 0.03);
+    sighting.in_observer = to_frame(sighting.pose, pose.p);
+    buf.insert(t, sighting, apply);
+    broadcast.pose = integrate_twist(pose, twist, -to_seconds(late));
+    buf.insert(t - late + 1, broadcast, apply);
+  }
+  state.SetItemsProcessed(state.iterations() * (state.range(0) + 2));
+  state.counters["particles"] = p.particles;
+}
+BENCHMARK(BM_LagBufferLateTeammatePf)->Arg(1)->Arg(4)->Arg(12);
+
+
 
 // A measurement `range(0)` periods late into a full Kalman history of 16: it replays that many.
 void BM_LagBufferLateKf(benchmark::State& state) {
