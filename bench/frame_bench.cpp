@@ -30,39 +30,41 @@ const Recording& recording(const Scenario& scenario) {
   return rec;
 }
 
-void BM_FrameRender(benchmark::State& state) {
+// The backend with the static picture drawn and frame `t` read back once (the atlas upload and
+// the rasterizer's first compilations happen here, not in the timed loop).
+struct Replay {
   const Scenario scenario;
-  OsmesaBackend backend(kWidth, kHeight);
-  ScenePainter painter(scenario, recording(scenario), backend, {});
-  painter.draw_static();
-  std::vector<std::uint8_t> rgba(frame_bytes(PixelFormat::kRgba, kWidth, kHeight));
-  painter.draw_frame(0.0);  // the atlas upload and the rasterizer's first compilations
-  backend.read_pixels(rgba, PixelFormat::kRgba);
-  int k = 0;
-  for (auto _ : state) {
-    painter.draw_frame((k++ % 300) / 30.0);
+  OsmesaBackend backend{kWidth, kHeight};
+  ScenePainter painter{scenario, recording(scenario), backend, {}};
+  std::vector<std::uint8_t> rgba = std::vector<std::uint8_t>(frame_bytes(PixelFormat::kRgba, kWidth, kHeight));
+  explicit Replay(double t) {
+    painter.draw_static();
+    painter.draw_frame(t);
     backend.read_pixels(rgba, PixelFormat::kRgba);
   }
+};
+
+void BM_FrameRender(benchmark::State& state) {
+  Replay r(0.0);
+  int k = 0;
+  for (auto _ : state) {
+    r.painter.draw_frame((k++ % 300) / 30.0);
+    r.backend.read_pixels(r.rgba, PixelFormat::kRgba);
+  }
   state.SetItemsProcessed(state.iterations());
-  state.counters["triangles"] = static_cast<double>(backend.last_triangles());
+  state.counters["triangles"] = static_cast<double>(r.backend.last_triangles());
 }
 BENCHMARK(BM_FrameRender)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_RgbaToI420(benchmark::State& state) {
-  const Scenario scenario;
-  OsmesaBackend backend(kWidth, kHeight);
-  ScenePainter painter(scenario, recording(scenario), backend, {});
-  painter.draw_static();
-  std::vector<std::uint8_t> rgba(frame_bytes(PixelFormat::kRgba, kWidth, kHeight));
-  painter.draw_frame(5.0);
-  backend.read_pixels(rgba, PixelFormat::kRgba);
+  Replay r(5.0);
   std::vector<std::uint8_t> i420(static_cast<std::size_t>(kWidth) * kHeight * 3 / 2);
   for (auto _ : state) {
-    rgba_to_i420(rgba, kWidth, kHeight, i420);
+    rgba_to_i420(r.rgba, kWidth, kHeight, i420);
     benchmark::DoNotOptimize(i420.data());
   }
   state.SetItemsProcessed(state.iterations());
-  state.SetBytesProcessed(state.iterations() * static_cast<std::int64_t>(rgba.size()));
+  state.SetBytesProcessed(state.iterations() * static_cast<std::int64_t>(r.rgba.size()));
 }
 BENCHMARK(BM_RgbaToI420)->Unit(benchmark::kMillisecond);
 

@@ -1,6 +1,8 @@
 // End-to-end speed: the real-time factor of one 180 s run of each variant on one core (record level
-// summary), and its peak memory, each run in a forked child so the figures do not mix.
+// summary), and its peak memory, each run in a forked child so the figures do not mix; or the wall
+// time of the whole thesis grid (`wmsim sweep` with its defaults: 150 runs x 180 s).
 // Usage: run_bench [simulated_seconds] [variant,variant,...]
+//        run_bench grid [jobs]   (default 2 jobs)
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -13,10 +15,36 @@
 #include <vector>
 
 #include "scenarios/scenario_io.hpp"
+#include "sim/cli.hpp"
 #include "sim/run.hpp"
+
+namespace {
+
+// The thesis grid through the command line's own sweep, into a fresh temporary folder.
+int grid(const std::string& jobs) {
+  const auto dir = std::filesystem::temp_directory_path() / "wmsim_run_bench_grid";
+  std::filesystem::remove_all(dir);
+  const auto t0 = std::chrono::steady_clock::now();
+  const int status = wmsim::run_cli({"sweep", "--jobs", jobs, "--out", dir.string()});
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  rusage children{};
+  getrusage(RUSAGE_CHILDREN, &children);
+  std::filesystem::remove_all(dir);
+  if (status != 0) return status;
+  std::printf("thesis grid (150 runs x 180 s, %s jobs): %.1f s of wall time, %.1f s of CPU in the workers, "
+              "largest worker %.1f MB\n",
+              jobs.c_str(), wall,
+              static_cast<double>(children.ru_utime.tv_sec + children.ru_stime.tv_sec) +
+                  1e-6 * static_cast<double>(children.ru_utime.tv_usec + children.ru_stime.tv_usec),
+              children.ru_maxrss / 1024.0);
+  return 0;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace wmsim;
+  if (argc > 1 && std::string(argv[1]) == "grid") return grid(argc > 2 ? argv[2] : "2");
   const double seconds = argc > 1 ? std::atof(argv[1]) : 180.0;
   std::vector<std::string> variants = {"O", "P", "Q", "R", "RB", "S", "SB", "SC", "SD", "T"};
   if (argc > 2) {
