@@ -108,15 +108,17 @@ struct PosePfParams {
 // acceleration in the body frame) and odometry is a measurement of the integrated twist.
 // Defaults measured as for PosePfParams (median pose error / median twist error / largest pose
 // error): particles 50: 0.033 m / 0.33 m/s / 0.38 m, 100: 0.026 / 0.27 / 0.16,
-// 150: 0.024 / 0.25 / 0.13, 300: 0.022 / 0.22 / 0.12 at three times the cost of 100; 100 keeps
-// the 180 s match of variant T near a second. At 150 particles: alpha 1 gamma 1: 0.030 / 0.27,
+// 150: 0.024 / 0.25 / 0.13, 300: 0.022 / 0.22 / 0.12. At 150 particles: alpha 1 gamma 1: 0.030 / 0.27,
 // alpha 1 gamma 0.5: 0.028 / 0.26, alpha 2 gamma 0.5: 0.024 / 0.25, alpha 2 gamma 1: 0.024 / 0.25,
 // alpha 2 gamma 0.25: 0.024 / 0.25, alpha 4 gamma 0.5: 0.023 / 0.27. Acceleration sigma 1:
 // 0.025 / 0.22 but lost once (1.1 m), 2: 0.024 / 0.25, 3: 0.025 / 0.29: the planner turns the
 // body-frame velocity at up to |v| |omega| = 6 m/s^2, which the random walk must follow. Yaw
 // sigma 1.5: lost once (1.1 m), 3: as above, 6: 0.025 / 0.26.
+// The particle count comes from the accuracy-versus-cost curve of docs/performance.md (variant T,
+// thesis scenario, 5 seeds x 180 s; scripts/particle-curve.sh): each filter takes the count past
+// which one more doubling improves its own median error by less than 10 %.
 struct PoseTwistPfParams {
-  int particles = 100;
+  int particles = 200;
   double alpha = 2.0;  ///< weight of the landmark log-likelihood
   double beta = 1.0;   ///< weight of the compass log-likelihood
   double gamma = 0.5;  ///< weight of the odometry log-likelihood
@@ -167,8 +169,11 @@ struct BallKfParams {
 // 0.34 m/s), 0.003: 0.062 (0.31 m/s); q 0.5: 0.062 but velocity 0.33 m/s. unseen_inside_weight
 // (SB, mean error, which the long unseen stretches dominate): 0.05: 0.28 m, 0.3: 0.25, 1 (no
 // information): 0.40. The synthetic world has no occlusion, so this is the favourable case.
+// The particle count comes from the accuracy-versus-cost curve of docs/performance.md (variant T,
+// thesis scenario, 5 seeds x 180 s; scripts/particle-curve.sh): each filter takes the count past
+// which one more doubling improves its own median error by less than 10 %.
 struct BallPfParams {
-  int particles = 150;
+  int particles = 100;
   double process_noise = 0.16;          ///< (m/s)^2 per s: velocity variance grows by q dt
   double initial_velocity_sigma = 0.5;  ///< m/s, around zero at the first sighting
   // The observer's own pose is uncertain; this isotropic variance is added to the vision noise.
@@ -199,8 +204,11 @@ struct BallPfParams {
 // 0.045 / 0.068, 0.03 (about the teammates' localization error): 0.041 / 0.065; observer
 // variance 0: 0.040 / 0.068; particles 50: 0.043 / 0.070, 100: 0.041 / 0.065, 200: 0.040 / 0.062
 // at twice the cost.
+// The particle count comes from the accuracy-versus-cost curve of docs/performance.md (variant T,
+// thesis scenario, 5 seeds x 180 s; scripts/particle-curve.sh): each filter takes the count past
+// which one more doubling improves its own median error by less than 10 %.
 struct TeammatePfParams {
-  int particles = 100;
+  int particles = 50;
   double linear_acceleration_sigma = 1.0;   ///< m/s^2
   double angular_acceleration_sigma = 3.0;  ///< rad/s^2
   // How far the teammate's own broadcast estimate is trusted (its localization error).

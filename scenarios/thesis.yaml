@@ -124,7 +124,7 @@ estimators:                               # each robot's world model
       sigma_omega: 1                      # standard deviation of its yaw rate around the mean, rad/s
       max_probability: 0.3                # largest probability of replacing a particle in one update
   pose_twist_pf:                          # pose + twist particle filter
-    particles: 100                        # number of particles
+    particles: 200                        # number of particles
     alpha: 2                              # weight of the landmark log-likelihood
     beta: 1                               # weight of the compass log-likelihood
     gamma: 0.5                            # weight of the odometry log-likelihood
@@ -147,7 +147,7 @@ estimators:                               # each robot's world model
     measurement_sigma: 0.1                # standard deviation of a ball position measurement, m
     initial_velocity_sigma: 1             # velocity standard deviation at the first sighting, m/s
   ball_pf:                                # ball particle filter
-    particles: 150                        # number of particles
+    particles: 100                        # number of particles
     process_noise: 0.16                   # random-walk intensity of the velocity q, (m/s)^2/s
     initial_velocity_sigma: 0.5           # velocity spread at the first sighting, m/s
     observer_variance: 0.003              # isotropic variance added to the vision noise for the observer's pose error, m^2
@@ -162,7 +162,7 @@ estimators:                               # each robot's world model
       sigma_omega: 0                      # standard deviation of its yaw rate around the mean, rad/s
       max_probability: 0.3                # largest probability of replacing a particle in one update
   teammate_pf:                            # vision-corrected teammate particle filter
-    particles: 100                        # number of particles per teammate
+    particles: 50                         # number of particles per teammate
     linear_acceleration_sigma: 1          # random-walk intensity of the body velocity, m/s^2
     angular_acceleration_sigma: 3         # random-walk intensity of the yaw rate, rad/s^2
     broadcast_sigma_xy: 0.03              # assumed error of a broadcast position, m

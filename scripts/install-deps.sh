@@ -9,7 +9,7 @@ packages=(
   libbox2d-dev libeigen3-dev libyaml-cpp-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libosmesa6-dev libfreetype-dev fonts-dejavu-core libpng-dev
-  ffmpeg gnuplot-nox
+  ffmpeg gnuplot-nox time
   clang-14 libclang-rt-14-dev
 )
 

@@ -38,7 +38,7 @@ if [ -f "$doc" ] && grep -qF "$marker" "$doc"; then
   kept="$(sed "/$(printf '%s' "$marker" | sed 's/[^^]/[&]/g; s/\^/\\^/g')/,\$d" "$doc")"
 fi
 {
-  if [ -n "$kept" ]; then printf '%s\n' "$kept"; else echo "# How much do the estimators depend on the thesis's idealized world?"; echo; fi
+  if [ -n "$kept" ]; then printf '%s\n\n' "$kept"; else echo "# How much do the estimators depend on the thesis's idealized world?"; echo; fi
   echo "$marker"
   cat <<MD
 

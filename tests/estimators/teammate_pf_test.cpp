@@ -39,12 +39,14 @@ TEST(TeammatePf, FollowsNoisyBroadcasts) {
 
 TEST(TeammatePf, SightingsAloneKeepTrackWhenBroadcastsStop) {
   // After 3 s of broadcasts, 3 s of sightings only (from robot 0, its pose known; robot 1 always
-  // in view here). Measured: the filter's largest error 0.21 m, while holding the last
-  // broadcast's twist (what a raw estimate does) drifts 5.7 m off.
+  // in view here). Measured with 100 particles: the filter's largest error 0.21 m (with the
+  // default 50: 0.45 m), while holding the last broadcast's twist (what a raw estimate does)
+  // drifts 5.7 m off.
   synthetic::WorldParams wp;
   wp.vision_range = 100.0;
   synthetic::World w(wp, 5);
-  const TeammatePfParams tp;
+  TeammatePfParams tp;
+  tp.particles = 100;
   const SensorModel sm(SensorModelParams{});
   TeammatePf pf(tp, sm, kBounds);
   Rng rng(5, "teammate_pf");
