@@ -8,18 +8,14 @@
 #include <fstream>
 
 #include "core/errors.hpp"
+#include "tests/temp_dir.hpp"
 
 namespace wmsim {
 namespace {
 
 namespace fs = std::filesystem;
 
-fs::path temp_dir(const std::string& name) {
-  fs::path d = fs::temp_directory_path() / ("wmsim_csv_" + std::to_string(::getpid())) / name;
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+fs::path temp_dir(const std::string& name) { return test_support::fresh_test_dir("csv/" + name); }
 
 TEST(Csv, NumbersAreFixedSixDecimalsWithoutNegativeZero) {
   EXPECT_EQ(format_number(1.5), "1.500000");

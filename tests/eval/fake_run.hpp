@@ -14,6 +14,7 @@
 #include "core/rng.hpp"
 #include "eval/evaluator.hpp"
 #include "eval/sweep.hpp"
+#include "tests/temp_dir.hpp"
 
 namespace wmsim::testing {
 
@@ -57,11 +58,6 @@ inline std::string slurp(const std::filesystem::path& p) {
   return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
 
-inline std::filesystem::path fresh_dir(const std::string& name) {
-  const auto d = std::filesystem::temp_directory_path() / ("wmsim_eval_" + std::to_string(::getpid())) / name;
-  std::filesystem::remove_all(d);
-  std::filesystem::create_directories(d);
-  return d;
-}
+inline std::filesystem::path fresh_dir(const std::string& name) { return test_support::fresh_test_dir("eval/" + name); }
 
 }  // namespace wmsim::testing

@@ -13,17 +13,13 @@
 #include "core/csv.hpp"
 #include "core/geometry.hpp"
 #include "core/params.hpp"
+#include "tests/temp_dir.hpp"
 
 namespace wmsim::render::testing {
 
 namespace fs = std::filesystem;
 
-inline fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("wmsim_render_" + std::to_string(::getpid())) / name;
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+inline fs::path fresh_dir(const std::string& name) { return test_support::fresh_test_dir("render/" + name); }
 
 // Robot i drives a circle of radius 1 m about (-2 + 2i, 0.5 (-1)^i); the ball a slow ellipse.
 inline Pose2 robot_truth(int i, double t) {

@@ -11,6 +11,7 @@
 
 #include "core/errors.hpp"
 #include "scenarios/scenario_io.hpp"
+#include "tests/temp_dir.hpp"
 
 namespace wmsim {
 namespace {
@@ -62,7 +63,7 @@ TEST(Malformed, CorpusFilesAreRefusedWithTheirMessage) {
 class Generated : public ::testing::Test {
  protected:
   fs::path write(const std::string& name, const std::string& text) {
-    const fs::path dir = fs::temp_directory_path() / ("wmsim_malformed_" + std::to_string(::getpid()));
+    const fs::path dir = test_support::process_temp_root() / "malformed";
     fs::create_directories(dir);
     const fs::path p = dir / name;
     std::ofstream(p, std::ios::binary) << text;

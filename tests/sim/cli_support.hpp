@@ -10,6 +10,8 @@
 #include <sstream>
 #include <string>
 
+#include "tests/temp_dir.hpp"
+
 namespace wmsim::test {
 
 struct CliResult {
@@ -25,17 +27,12 @@ inline std::string slurp(const std::filesystem::path& p) {
 }
 
 // A new empty folder of this test process (two test runs at once never share one).
-inline std::filesystem::path fresh_dir(const std::string& name) {
-  auto d = std::filesystem::temp_directory_path() / ("wmsim_cli_" + std::to_string(::getpid())) / name;
-  std::filesystem::remove_all(d);
-  std::filesystem::create_directories(d);
-  return d;
-}
+inline std::filesystem::path fresh_dir(const std::string& name) { return test_support::fresh_test_dir("cli/" + name); }
 
 // `args` is pasted into a shell command line after the program path.
 inline CliResult wmsim(const std::string& args) {
   static int counter = 0;
-  const auto dir = std::filesystem::temp_directory_path() / "wmsim_cli_capture";
+  const auto dir = test_support::process_temp_root() / "cli_capture";
   std::filesystem::create_directories(dir);
   const std::string tag = std::to_string(::getpid()) + "_" + std::to_string(counter++);
   const auto out = dir / ("out_" + tag), err = dir / ("err_" + tag);

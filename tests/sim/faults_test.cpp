@@ -15,6 +15,7 @@
 #include "core/errors.hpp"
 #include "scenarios/scenario_io.hpp"
 #include "sim/run.hpp"
+#include "tests/temp_dir.hpp"
 
 namespace wmsim {
 namespace {
@@ -28,8 +29,7 @@ struct Faulty {
   // Runs the thesis scenario with the overrides; every estimate must be finite (the evaluator
   // refuses NaN and infinity, which would fail the run).
   Faulty(const std::string& name, const std::vector<std::string>& sets) {
-    dir = fs::temp_directory_path() / ("wmsim_faults_" + std::to_string(::getpid())) / name;
-    fs::remove_all(dir);
+    dir = test_support::fresh_test_dir("faults/" + name);
     Scenario s = load_default_scenario();
     for (const auto& a : sets) apply_override(s, a);
     validate_scenario(s, name);
