@@ -13,7 +13,9 @@
 //   cell exceeds sqrt(k) times the smallest possible distance to the nearest landmark can never
 //   have the best likelihood.
 
+#include <cmath>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "core/geometry.hpp"
@@ -76,5 +78,23 @@ class LandmarkModel {
   mutable std::vector<double> batch_;    ///< log_likelihoods(): observation k of particle i at k * n + i
   mutable std::vector<double> sums_;     ///< log_likelihoods(): each particle's sum of likelihoods
 };
+
+// The measurement step both localization filters share (thesis algorithm III.1), over a cloud with
+// arrays x, y, cos_theta and sin_theta: landmark_factor[i] = alpha * ln_vision of particle i, and
+// log_w[i] = more(i, landmark_factor[i]), where `more` adds the filter's other factors to that
+// partial sum. A particle off the field (|x| > bounds.x or |y| > bounds.y) gets -infinity in both.
+template <class Cloud, class More>
+void weigh_cloud(const LandmarkModel& landmarks, const Cloud& s, std::size_t n, Vec2 bounds, double alpha,
+                 double* log_w, double* landmark_factor, More&& more) {
+  landmarks.log_likelihoods(s.x.data(), s.y.data(), s.cos_theta.data(), s.sin_theta.data(), n, landmark_factor);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (std::abs(s.x[i]) > bounds.x || std::abs(s.y[i]) > bounds.y) {
+      log_w[i] = landmark_factor[i] = -std::numeric_limits<double>::infinity();
+      continue;
+    }
+    landmark_factor[i] *= alpha;
+    log_w[i] = more(i, landmark_factor[i]);
+  }
+}
 
 }  // namespace wmsim

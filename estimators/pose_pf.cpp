@@ -46,19 +46,10 @@ void PosePf::update(State& s, const SensorFrame& frame, Rng& rng) {
     sinc_versinc(dth, sinc, versinc);
     turn_heading(s.cos_theta[i], s.sin_theta[i], dth, sinc, versinc);
   }
-  // Measurement (algorithm III.1), the landmarks for the whole cloud at once.
-  double* ln_vision = scratch_.aux.data();
-  landmarks_->log_likelihoods(s.x.data(), s.y.data(), s.cos_theta.data(), s.sin_theta.data(), n, ln_vision);
-  for (std::size_t i = 0; i < n; ++i) {
-    if (std::abs(s.x[i]) > bounds_.x || std::abs(s.y[i]) > bounds_.y) {
-      log_w[i] = -std::numeric_limits<double>::infinity();
-      scratch_.aux[i] = -std::numeric_limits<double>::infinity();
-      continue;
-    }
-    const double ln_compass = sensor_model_.compass_log_likelihood(s.theta[i], frame.compass);
-    log_w[i] = p_.alpha * ln_vision[i] + p_.beta * ln_compass;
-    scratch_.aux[i] = p_.alpha * ln_vision[i];
-  }
+  // Measurement (algorithm III.1): landmarks and compass at the new pose.
+  weigh_cloud(*landmarks_, s, n, bounds_, p_.alpha, log_w, scratch_.aux.data(), [&](std::size_t i, double ln) {
+    return ln + p_.beta * sensor_model_.compass_log_likelihood(s.theta[i], frame.compass);
+  });
   double* w = scratch_.w.data();
   normalize_log_weights(log_w, n, w);
 

@@ -46,19 +46,11 @@ void PoseTwistPf::update(State& s, const SensorFrame& frame, Rng& rng) {
     dth[i] = delta.theta;
   }
   // Measurement: landmarks and compass at the new pose, odometry against the displacement.
-  double* ln_vision = scratch_.aux.data();
-  landmarks_->log_likelihoods(s.x.data(), s.y.data(), s.cos_theta.data(), s.sin_theta.data(), n, ln_vision);
-  for (std::size_t i = 0; i < n; ++i) {
-    if (std::abs(s.x[i]) > bounds_.x || std::abs(s.y[i]) > bounds_.y) {
-      log_w[i] = -std::numeric_limits<double>::infinity();
-      scratch_.aux[i] = -std::numeric_limits<double>::infinity();
-      continue;
-    }
+  weigh_cloud(*landmarks_, s, n, bounds_, p_.alpha, log_w, scratch_.aux.data(), [&](std::size_t i, double ln) {
     const double ln_compass = sensor_model_.compass_log_likelihood(s.theta[i], frame.compass);
     const double ln_odometry = sensor_model_.odometry_log_likelihood({{dx[i], dy[i]}, dth[i]}, frame.odometry, odo_var);
-    log_w[i] = p_.alpha * ln_vision[i] + p_.beta * ln_compass + p_.gamma * ln_odometry;
-    scratch_.aux[i] = p_.alpha * ln_vision[i];
-  }
+    return ln + p_.beta * ln_compass + p_.gamma * ln_odometry;
+  });
   double* w = scratch_.w.data();
   normalize_log_weights(log_w, n, w);
 
