@@ -33,7 +33,6 @@ struct Range {
   static Range positive(double hi = std::numeric_limits<double>::infinity()) { return {0.0, hi, true, false}; }
   static Range non_negative(double hi = std::numeric_limits<double>::infinity()) { return {0.0, hi, false, false}; }
   static Range probability() { return {0.0, 1.0, false, false}; }
-  static Range any() { return {}; }
 
   bool contains(double x) const {
     if (!(x == x)) return false;  // NaN

@@ -78,7 +78,8 @@ void Evaluator::score_ball(TimeNs t, RobotId observer, Vec2 p_est, Vec2 v_est, V
   record(t, observer, "ball", TargetKind::kBall, Quantity::kVelocity, velocity);
 }
 
-void Evaluator::finish(const std::string& run_dir, std::string_view variant, std::string_view network) {
+std::vector<SummaryRow> Evaluator::finish(const std::string& run_dir, std::string_view variant,
+                                          std::string_view network) {
   if (finished_) throw std::logic_error("Evaluator: finish() called twice");
   finished_ = true;
   std::filesystem::create_directories(run_dir);
@@ -86,7 +87,9 @@ void Evaluator::finish(const std::string& run_dir, std::string_view variant, std
   if (errors_csv_) errors_csv_->commit();
   write_error_samples((dir / "errors.bin").string(), samples_);
   // Last: the marker of a finished run.
-  write_summary_csv((dir / "summary.csv").string(), summary_rows(variant, network, samples_));
+  std::vector<SummaryRow> rows = summary_rows(variant, network, samples_);
+  write_summary_csv((dir / "summary.csv").string(), rows);
+  return rows;
 }
 
 }  // namespace wmsim

@@ -45,8 +45,8 @@ class Evaluator {
   void score_ball(TimeNs t, RobotId observer, Vec2 p_est, Vec2 v_est, Vec2 p_true, Vec2 v_true);
 
   // Writes errors.csv (if asked for), errors.bin, then summary.csv into run_dir (created if
-  // needed). Call once, after the last score.
-  void finish(const std::string& run_dir, std::string_view variant, std::string_view network);
+  // needed), and returns summary.csv's rows. Call once, after the last score.
+  std::vector<SummaryRow> finish(const std::string& run_dir, std::string_view variant, std::string_view network);
 
   const ErrorSamples& samples() const { return samples_; }
   double inertia_per_mass_m2() const { return inertia_per_mass_m2_; }

@@ -13,6 +13,7 @@
 #include <tuple>
 
 #include "core/errors.hpp"
+#include "core/files.hpp"
 
 namespace wmsim {
 
@@ -71,11 +72,6 @@ std::map<std::uint64_t, double> medians_by_seed(const SweepStats& st, const std:
   return out;
 }
 
-double median_of(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return quantile_sorted(v, 0.5);
-}
-
 CheckResult judge(const FindingCheck& c, const SweepStats& st, const ReportOptions& opt) {
   CheckResult r;
   r.check = c;
@@ -120,7 +116,7 @@ CheckResult judge(const FindingCheck& c, const SweepStats& st, const ReportOptio
       if (hi < 0) r.verdict = Verdict::kDiffers;
       break;
     case Expectation::kSimilar:
-      r.tolerance = opt.similar_tolerance * median_of(a_meds);
+      r.tolerance = opt.similar_tolerance * median(a_meds);
       if (lo >= -r.tolerance && hi <= r.tolerance) r.verdict = Verdict::kAgrees;
       if (lo > r.tolerance || hi < -r.tolerance) r.verdict = Verdict::kDiffers;
       break;
@@ -235,7 +231,7 @@ void write_finding(std::ostream& md, const FindingResult& fr, const std::string&
     if (r.paired.empty()) {
       md << "– | – | ";
     } else {
-      md << fmt(r.interval.valid ? r.interval.estimate : median_of(r.paired), "%+.4f") << " | ";
+      md << fmt(r.interval.valid ? r.interval.estimate : median(r.paired), "%+.4f") << " | ";
       if (r.interval.valid) {
         md << "[" << fmt(r.interval.lo, "%+.4f") << ", " << fmt(r.interval.hi, "%+.4f") << "] ("
            << fmt(100.0 * r.interval.confidence, "%.1f") << " %)";
@@ -400,19 +396,7 @@ std::string write_report(const std::string& dir, const ReportOptions& options) {
   write_summary_tables(md, index, st);
 
   const std::string path = (fs::path(dir) / "report.md").string();
-  const std::string tmp = path + ".partial";
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    out << md.str();
-    out.close();
-    if (!out) {
-      std::remove(tmp.c_str());
-      throw std::runtime_error("cannot write " + tmp);
-    }
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    throw std::runtime_error("cannot rename " + tmp + ": " + std::strerror(errno));
-  }
+  write_file_atomically(path, md.str());
   return path;
 }
 

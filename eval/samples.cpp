@@ -12,6 +12,8 @@
 
 #include "core/csv.hpp"
 #include "core/errors.hpp"
+#include "core/files.hpp"
+#include "core/rng.hpp"
 
 namespace wmsim {
 
@@ -24,13 +26,9 @@ constexpr std::size_t kHeaderBytes = 16, kSeriesBytes = 16, kTrailerBytes = 8;
 const std::vector<std::string> kSummaryColumns = {"variant", "network", "target_kind", "quantity", "n", "min",
                                                   "q1",      "median",  "q3",          "max",      "mean"};
 
-std::uint64_t fnv1a64_bytes(const unsigned char* p, std::size_t n) {
-  std::uint64_t h = 0xcbf29ce484222325ULL;
-  for (std::size_t i = 0; i < n; ++i) {
-    h ^= p[i];
-    h *= 0x100000001b3ULL;
-  }
-  return h;
+// The checksum of n bytes (core's FNV-1a).
+std::uint64_t checksum(const unsigned char* p, std::size_t n) {
+  return fnv1a64(std::string_view(reinterpret_cast<const char*>(p), n));
 }
 
 void put_u32(std::vector<unsigned char>& out, std::uint32_t x) {
@@ -128,19 +126,9 @@ void write_error_samples(const std::string& path, const ErrorSamples& samples) {
       put_u32(out, std::bit_cast<std::uint32_t>(x));
     }
   }
-  put_u64(out, fnv1a64_bytes(out.data(), out.size()));
+  put_u64(out, checksum(out.data(), out.size()));
 
-  const std::string tmp = path + ".partial";
-  std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (!f) throw std::runtime_error("cannot write " + tmp + ": " + std::strerror(errno));
-  const bool ok = std::fwrite(out.data(), 1, out.size(), f) == out.size();
-  if (std::fclose(f) != 0 || !ok) {
-    std::remove(tmp.c_str());
-    throw std::runtime_error("cannot write " + tmp);
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    throw std::runtime_error("cannot rename " + tmp + ": " + std::strerror(errno));
-  }
+  write_file_atomically(path, std::string_view(reinterpret_cast<const char*>(out.data()), out.size()));
 }
 
 ErrorSamples read_error_samples(const std::string& path) {
@@ -185,7 +173,7 @@ ErrorSamples read_error_samples(const std::string& path) {
                                      : "trailing bytes after the samples");
   }
   const std::size_t body = data.size() - kTrailerBytes;
-  if (fnv1a64_bytes(data.data(), body) != get_u64(data.data() + body)) throw bad("checksum mismatch (corrupt)");
+  if (checksum(data.data(), body) != get_u64(data.data() + body)) throw bad("checksum mismatch (corrupt)");
 
   const unsigned char* p = data.data() + kHeaderBytes + nseries * kSeriesBytes;
   for (std::size_t i = 0; i < nseries; ++i) {

@@ -72,6 +72,11 @@ void check_bootstrap(const BootstrapParams& p) {
 
 }  // namespace
 
+double median(std::span<const double> v) {
+  std::vector<double> copy(v.begin(), v.end());
+  return median_of(copy);
+}
+
 double quantile_sorted(std::span<const double> sorted, double p) {
   if (sorted.empty()) throw std::invalid_argument("quantile of no data");
   const double h = static_cast<double>(sorted.size() - 1) * p;

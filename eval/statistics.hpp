@@ -48,6 +48,10 @@ struct BootstrapParams {
   double confidence = 0.95; ///< two-sided, percentile interval
 };
 
+// The median of v (the mean of the two middle values for an even count); throws
+// std::invalid_argument for no data.
+double median(std::span<const double> v);
+
 // Percentile bootstrap of median(b) - median(a), resampling a and b independently (unpaired).
 // Every draw comes from rng.
 Interval bootstrap_median_difference(std::span<const double> a, std::span<const double> b, Rng& rng,

@@ -294,7 +294,7 @@ int cmd_run(const std::vector<std::string>& words) {
     if (o->empty()) throw InputError("--out: empty folder name");
     config.out_dir = *o;
   } else {
-    config.out_dir = "runs/" + s.estimators.variant + "-" + s.network.condition + "-" + std::to_string(s.seed);
+    config.out_dir = "runs/" + run_name(s.estimators.variant, s.network.condition, s.seed);
   }
   std::error_code ec;
   if (std::filesystem::exists(config.out_dir, ec) && !std::filesystem::is_directory(config.out_dir, ec)) {

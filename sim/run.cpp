@@ -10,6 +10,7 @@
 #include "comms/network.hpp"
 #include "core/csv.hpp"
 #include "core/errors.hpp"
+#include "core/files.hpp"
 #include "core/messages.hpp"
 #include "core/time.hpp"
 #include "estimators/world_model.hpp"
@@ -42,17 +43,6 @@ const char* to_string(RecordLevel level) {
 namespace fs = std::filesystem;
 
 namespace {
-
-// Writes a whole text file under a temporary name, then renames it.
-void write_file_atomically(const fs::path& path, const std::string& text) {
-  const fs::path tmp = path.string() + ".partial";
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    out << text;
-    if (!out.flush()) throw std::runtime_error("cannot write " + tmp.string());
-  }
-  fs::rename(tmp, path);
-}
 
 // The CSV recordings of a run, by record level.
 class Recorder {
@@ -204,7 +194,7 @@ RunResult run_scenario(const Scenario& scenario, const RunConfig& config) {
 
   const fs::path dir(config.out_dir);
   fs::create_directories(dir);
-  write_file_atomically(dir / "scenario.yaml", scenario_to_yaml(scenario));
+  write_file_atomically((dir / "scenario.yaml").string(), scenario_to_yaml(scenario));
   Recorder rec(dir, config.record, scenario);
   EvaluatorOptions eval_options;
   for (const RobotSpec& r : scenario.robots.team) eval_options.robot_names.push_back(r.name);
@@ -312,8 +302,7 @@ RunResult run_scenario(const Scenario& scenario, const RunConfig& config) {
   }
   rec.commit();
   // summary.csv comes last: its presence marks the run as finished.
-  evaluator.finish(dir.string(), scenario.estimators.variant, scenario.network.condition);
-  result.summary = summary_rows(scenario.estimators.variant, scenario.network.condition, evaluator.samples());
+  result.summary = evaluator.finish(dir.string(), scenario.estimators.variant, scenario.network.condition);
   return result;
 }
 
