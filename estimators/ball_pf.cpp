@@ -111,9 +111,8 @@ void BallPf::apply(State& s, const Measurement& m, TimeNs t, Rng& rng) {
       s.position = {weighted_mean(s.x.data(), nullptr, n), weighted_mean(s.y.data(), nullptr, n)};
       s.velocity = {weighted_mean(s.vx.data(), nullptr, n), weighted_mean(s.vy.data(), nullptr, n)};
     } else {
-      const double* w = scratch_.w.data();
       normalize_log_weights(log_w, n, scratch_.w.data());
-      set_estimate(s, w);
+      set_estimate(s, scratch_.w.data());
       resample(s, rng);
     }
     return;

@@ -43,7 +43,6 @@ class BallPf {
   // otherwise predicts to t and weighs; the step the lag buffer replays.
   void apply(State& s, const Measurement& m, TimeNs t, Rng& rng);
 
-  const BallPfParams& params() const { return p_; }
 
  private:
   void resample(State& s, Rng& rng);

@@ -88,7 +88,6 @@ class LagBuffer {
   // The state after the newest measurement (the initial state while there is none).
   const State& latest() const { return size_ ? slot(size_ - 1).state : base_; }
   std::size_t size() const { return size_; }
-  std::size_t capacity() const { return max_count_; }
   // Entry i counted from the oldest.
   const Entry& entry(std::size_t i) const { return slot(i); }
   // The oldest stamp a measurement may carry and still be used.

@@ -46,7 +46,6 @@ class LandmarkModel {
   // The same without the grid (every landmark tried): the reference for tests.
   double log_likelihood_exhaustive(double x, double y, double c, double s) const;
 
-  const std::vector<Vec2>& landmarks() const { return landmarks_; }
   bool has_grid() const { return !cell_start_.empty(); }
   // Average number of candidate landmarks per grid cell (a measure of the saving).
   double mean_candidates() const;

@@ -215,4 +215,19 @@ void draw_twist(Cloud& s, std::size_t i, Rng& rng, const Twist2& mean, double si
   s.omega[i] = gaussian(rng, mean.omega, sigma_omega);
 }
 
+// AMCL recovery after resampling: each of the cloud's n particles is, with probability `prob`,
+// replaced by one drawn around `pose` (and around `twist`, for clouds that carry one) with the
+// recovery spreads. Particle by particle, the coin and then the draws: the order is part of
+// every run's output.
+template <class Cloud>
+void inject_recovery(Cloud& s, std::size_t n, Rng& rng, double prob, const RecoveryParams& r, Pose2 pose,
+                     Twist2 twist = {}) {
+  if (!(prob > 0.0)) return;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!rng.bernoulli(prob)) continue;
+    draw_pose(s, i, rng, pose, r.sigma_xy, r.sigma_theta);
+    if constexpr (requires { s.omega; }) draw_twist(s, i, rng, twist, r.sigma_v, r.sigma_omega);
+  }
+}
+
 }  // namespace wmsim

@@ -18,7 +18,6 @@ void PosePf::initialize(State& s, const Pose2& pose, TimeNs t, Rng& rng) const {
   }
   s.recovery = {};
   s.estimate = {pose, {}, t};
-  s.injection_probability = 0.0;
   s.initialized = true;
 }
 
@@ -63,19 +62,12 @@ void PosePf::update(State& s, const SensorFrame& frame, Rng& rng) {
   // Low-variance resampling, then AMCL recovery around the mean pose. Recovery follows the
   // average landmark factor alone, as in the pose + twist filter: it is what reveals a wrong
   // position. No landmark seen: nothing to follow.
-  s.injection_probability = 0.0;
-  if (landmarks_->observation_count() > 0) {
-    s.injection_probability = update_recovery(s.recovery, p_.recovery, log_mean_exp(scratch_.aux.data(), n));
-  }
+  const double prob = landmarks_->observation_count() > 0
+                          ? update_recovery(s.recovery, p_.recovery, log_mean_exp(scratch_.aux.data(), n))
+                          : 0.0;
   systematic_resample(w, n, rng.uniform(), scratch_.idx.data());
   scratch_.gather<5>({&s.x, &s.y, &s.theta, &s.cos_theta, &s.sin_theta});
-  if (s.injection_probability > 0.0) {
-    const RecoveryParams& r = p_.recovery;
-    for (std::size_t i = 0; i < n; ++i) {
-      if (!rng.bernoulli(s.injection_probability)) continue;
-      draw_pose(s, i, rng, mean, r.sigma_xy, r.sigma_theta);
-    }
-  }
+  inject_recovery(s, n, rng, prob, p_.recovery, mean);
 }
 
 }  // namespace wmsim

@@ -24,7 +24,6 @@ class PosePf {
     std::vector<double> cos_theta, sin_theta;  ///< of each particle's heading, kept beside it
     RecoveryState recovery;
     SelfEstimate estimate;
-    double injection_probability = 0.0;  ///< of the last update
     bool initialized = false;
   };
 
@@ -38,7 +37,6 @@ class PosePf {
   // and resampling.
   void update(State& s, const SensorFrame& frame, Rng& rng);
 
-  const PosePfParams& params() const { return p_; }
 
  private:
   PosePfParams p_;

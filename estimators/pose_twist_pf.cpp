@@ -21,7 +21,6 @@ void PoseTwistPf::initialize(State& s, const Pose2& pose, TimeNs t, Rng& rng) co
   }
   s.recovery = {};
   s.estimate = {pose, {}, t};
-  s.injection_probability = 0.0;
   s.initialized = true;
 }
 
@@ -64,20 +63,12 @@ void PoseTwistPf::update(State& s, const SensorFrame& frame, Rng& rng) {
   // Recovery follows the average landmark factor alone: it is what reveals a wrong position, and
   // its scale does not change with speed the way the odometry factor's does. No landmark seen:
   // nothing to follow.
-  s.injection_probability = 0.0;
-  if (landmarks_->observation_count() > 0) {
-    s.injection_probability = update_recovery(s.recovery, p_.recovery, log_mean_exp(scratch_.aux.data(), n));
-  }
+  const double prob = landmarks_->observation_count() > 0
+                          ? update_recovery(s.recovery, p_.recovery, log_mean_exp(scratch_.aux.data(), n))
+                          : 0.0;
   systematic_resample(w, n, rng.uniform(), scratch_.idx.data());
   scratch_.gather<8>({&s.x, &s.y, &s.theta, &s.cos_theta, &s.sin_theta, &s.vx, &s.vy, &s.omega});
-  if (s.injection_probability > 0.0) {
-    const RecoveryParams& r = p_.recovery;
-    for (std::size_t i = 0; i < n; ++i) {
-      if (!rng.bernoulli(s.injection_probability)) continue;
-      draw_pose(s, i, rng, mean_pose, r.sigma_xy, r.sigma_theta);
-      draw_twist(s, i, rng, mean_twist, r.sigma_v, r.sigma_omega);
-    }
-  }
+  inject_recovery(s, n, rng, prob, p_.recovery, mean_pose, mean_twist);
 }
 
 }  // namespace wmsim

@@ -26,7 +26,6 @@ class PoseTwistPf {
     std::vector<double> vx, vy, omega; ///< twist, body frame
     RecoveryState recovery;
     SelfEstimate estimate;
-    double injection_probability = 0.0;
     bool initialized = false;
   };
 
@@ -36,7 +35,6 @@ class PoseTwistPf {
   void initialize(State& s, const Pose2& pose, TimeNs t, Rng& rng) const;
   void update(State& s, const SensorFrame& frame, Rng& rng);
 
-  const PoseTwistPfParams& params() const { return p_; }
 
  private:
   PoseTwistPfParams p_;

@@ -89,14 +89,7 @@ void TeammatePf::apply(State& s, const Measurement& m, TimeNs t, Rng& rng) {
   const double prob = m.kind == Kind::broadcast ? update_recovery(s.recovery, p_.recovery, log_w_avg) : 0.0;
   systematic_resample(w, n, rng.uniform(), scratch_.idx.data());
   scratch_.gather<8>({&s.x, &s.y, &s.theta, &s.cos_theta, &s.sin_theta, &s.vx, &s.vy, &s.omega});
-  if (prob > 0.0) {
-    const RecoveryParams& r = p_.recovery;
-    for (std::size_t i = 0; i < n; ++i) {
-      if (!rng.bernoulli(prob)) continue;
-      draw_pose(s, i, rng, s.pose, r.sigma_xy, r.sigma_theta);
-      draw_twist(s, i, rng, s.twist, r.sigma_v, r.sigma_omega);
-    }
-  }
+  inject_recovery(s, n, rng, prob, p_.recovery, s.pose, s.twist);
 }
 
 }  // namespace wmsim

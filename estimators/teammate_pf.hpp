@@ -45,7 +45,6 @@ class TeammatePf {
   void predict(State& s, TimeNs t, Rng& rng) const;
   void apply(State& s, const Measurement& m, TimeNs t, Rng& rng);
 
-  const TeammatePfParams& params() const { return p_; }
 
  private:
   TeammatePfParams p_;

@@ -220,7 +220,8 @@ struct WorldModel::Impl {
     }
     if (comp.teammates == TeammateKind::vision_pf) {
       TeammatePf::State blank;
-      for (auto* v : {&blank.x, &blank.y, &blank.theta, &blank.vx, &blank.vy, &blank.omega}) {
+      for (auto* v : {&blank.x, &blank.y, &blank.theta, &blank.cos_theta, &blank.sin_theta, &blank.vx, &blank.vy,
+                      &blank.omega}) {
         v->resize(static_cast<std::size_t>(p.teammate_pf.particles));
       }
       mate_buffers.reserve(static_cast<std::size_t>(s.n_robots));
@@ -596,7 +597,6 @@ WorldModelCounters WorldModel::counters() const {
   return c;
 }
 
-const Components& WorldModel::components() const { return impl_->comp; }
 RobotId WorldModel::self() const { return impl_->setup.self; }
 
 }  // namespace wmsim

@@ -125,7 +125,6 @@ class WorldModel {
   void particles(std::vector<ParticleSample>& out) const;
 
   WorldModelCounters counters() const;
-  const Components& components() const;
   RobotId self() const;
 
  private:
