@@ -66,17 +66,18 @@ int main(int argc, char** argv) {
   render::OsmesaBackend backend(width, height);
   render::ScenePainter painter(scenario, rec, backend, {});
   painter.draw_static();
-  std::vector<std::uint8_t> rgb(std::size_t{width} * height * 3);
+  // Read back as the video takes it (RGBA), so both figures measure the same drawing path.
+  std::vector<std::uint8_t> rgba(render::frame_bytes(render::PixelFormat::kRgba, width, height));
   std::printf("backend: %s, %dx%d\n", backend.renderer().c_str(), width, height);
 
   // Render only (warm-up frame first: the atlas upload and the JIT of the rasterizer's shaders).
   painter.draw_frame(0.0);
-  backend.read_rgb(rgb);
+  backend.read_pixels(rgba, render::PixelFormat::kRgba);
   t0 = Clock::now();
   double cpu0 = cpu_seconds();
   for (int k = 0; k < frames; ++k) {
     painter.draw_frame(k / fps);
-    backend.read_rgb(rgb);
+    backend.read_pixels(rgba, render::PixelFormat::kRgba);
   }
   const double render_s = seconds_since(t0), render_cpu = cpu_seconds() - cpu0;
   std::printf("render only:     %4d frames in %6.3f s = %7.1f fps, %6.2f ms CPU a frame (%zu triangles in the last frame)\n",

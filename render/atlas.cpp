@@ -102,7 +102,6 @@ int Atlas::face_for_size(float size_px) {
   f.pixel_size = px;
   FT_Face face = ft_->face;
   FT_Set_Pixel_Sizes(face, 0, static_cast<FT_UInt>(px));
-  f.ascender = static_cast<float>(face->size->metrics.ascender) / 64.0f;
   f.glyphs.resize(kCodePointCount);
   bool fits = true;
   for (int k = 0; k < kCodePointCount && fits; ++k) {

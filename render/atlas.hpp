@@ -42,7 +42,6 @@ class Atlas {
   int face_pixel_size(int face) const { return faces_[face].pixel_size; }
   // The glyph of a code point, or of '?' when the set does not hold it.
   const Glyph& glyph(int face, char32_t code_point) const;
-  float ascender(int face) const { return faces_[face].ascender; }
 
   // An opaque texel block: its centre is sampled by untextured shapes.
   AtlasRect opaque_block() const { return opaque_; }
@@ -59,7 +58,6 @@ class Atlas {
  private:
   struct Face {
     int pixel_size = 0;
-    float ascender = 0.0f;
     std::vector<Glyph> glyphs;  ///< one per entry of the code point list
   };
   bool allocate(int w, int h, AtlasRect* out);

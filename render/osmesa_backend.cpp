@@ -200,7 +200,7 @@ OsmesaBackend::OsmesaBackend(int width, int height, const std::string& font_path
   for (const GLuint a : {kPosition, kShape, kColour, kKind}) api.glEnableVertexAttribArray(a);
   if (api.glGetError() != GL_NO_ERROR) throw std::runtime_error("OSMesa: GL state setup failed");
 
-  static_rgba_.assign(static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * 4, 0);
+  static_rgba_.assign(frame_bytes(PixelFormat::kRgba, width, height), 0);
   for (std::size_t i = 3; i < static_rgba_.size(); i += 4) static_rgba_[i] = 255;
   batches_.reserve(16);
   batches_.push_back({});

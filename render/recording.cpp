@@ -228,7 +228,6 @@ bool PoseTrack::at(double t, double hold_s, Pose2* pose) const {
 
 Recording read_recording(const std::string& run_dir, const Scenario& scenario) {
   Recording rec;
-  rec.run_dir = run_dir;
   for (const auto& r : scenario.robots.team) rec.robots.push_back(r.name);
   if (rec.robots.empty()) throw InputError("the scenario has no robots");
   std::error_code ec;

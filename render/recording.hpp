@@ -66,7 +66,6 @@ struct Particle {
 };
 
 struct Recording {
-  std::string run_dir;
   std::vector<std::string> robots;  ///< team order
   int ball() const { return static_cast<int>(robots.size()); }
   int objects() const { return static_cast<int>(robots.size()) + 1; }

@@ -37,6 +37,9 @@ VideoEncoder::VideoEncoder(std::string path, int width, int height, double fps, 
                                 ": width and height must be positive and even (yuv420p)");
   if (!(fps > 0.0 && fps <= 1000.0)) throw std::invalid_argument("video frame rate must be in (0, 1000]");
   frame_bytes_ = frame_bytes(settings.input, width, height);
+  // The buffers first: if they cannot be had, there is no ffmpeg yet to stop.
+  for (auto& slot : slots_) slot.resize(frame_bytes_);
+  if (settings.input == PixelFormat::kRgba) yuv_.resize(static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * 3 / 2);
 
   // A socket rather than a pipe: send(MSG_NOSIGNAL) reports a dead ffmpeg as EPIPE without
   // raising SIGPIPE in the whole process.
@@ -86,9 +89,17 @@ VideoEncoder::VideoEncoder(std::string path, int width, int height, double fps, 
     throw std::runtime_error("cannot start '" + settings.ffmpeg + "': " + std::strerror(rc) + " (install ffmpeg)");
   }
   fd_ = sv[0];
-  for (auto& slot : slots_) slot.resize(frame_bytes_);
-  if (convert_here) yuv_.resize(static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * 3 / 2);
-  thread_ = std::thread([this] { writer(); });
+  try {
+    thread_ = std::thread([this] { writer(); });
+  } catch (...) {
+    // No thread: the destructor will not run, so undo what it would.
+    close(fd_);
+    kill(pid_, SIGTERM);
+    wait_child();
+    std::remove(partial_.c_str());
+    std::fclose(log_);
+    throw;
+  }
 }
 
 VideoEncoder::~VideoEncoder() {
@@ -186,7 +197,10 @@ std::string VideoEncoder::log_tail() const {
 
 void VideoEncoder::fail(const std::string& what) {
   if (fd_ >= 0) { close(fd_); fd_ = -1; }
-  const int status = pid_ > 0 ? wait_child() : 0;
+  fail_with(what, pid_ > 0 ? wait_child() : 0);
+}
+
+void VideoEncoder::fail_with(const std::string& what, int status) {
   std::remove(partial_.c_str());
   std::string msg = path_ + ": " + what;
   if (WIFEXITED(status)) msg += " (exit status " + std::to_string(WEXITSTATUS(status)) + ")";
@@ -237,16 +251,7 @@ void VideoEncoder::finish() {
   close(fd_);
   fd_ = -1;
   const int status = wait_child();
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    pid_ = -1;
-    std::string msg = path_ + ": ffmpeg failed";
-    if (WIFEXITED(status)) msg += " (exit status " + std::to_string(WEXITSTATUS(status)) + ")";
-    else if (WIFSIGNALED(status)) msg += " (killed by signal " + std::to_string(WTERMSIG(status)) + ")";
-    const std::string tail = log_tail();
-    if (!tail.empty()) msg += ": " + tail;
-    std::remove(partial_.c_str());
-    throw std::runtime_error(msg);
-  }
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) fail_with("ffmpeg failed", status);
   if (std::rename(partial_.c_str(), path_.c_str()) != 0) {
     const int e = errno;
     std::remove(partial_.c_str());

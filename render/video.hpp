@@ -60,7 +60,6 @@ class VideoEncoder {
   void finish();
 
   std::size_t frames() const { return frames_; }
-  const std::string& path() const { return path_; }
 
  private:
   static constexpr std::size_t kSlots = 2;
@@ -68,7 +67,11 @@ class VideoEncoder {
   bool send_all(const std::uint8_t* p, std::size_t n);
   void stop_writer();
   void check_writer();
+  // Stops ffmpeg (end of input), then fail_with() how it ended.
   [[noreturn]] void fail(const std::string& what);
+  // Removes the partial file and throws std::runtime_error: what, ffmpeg's exit status and the
+  // end of its log.
+  [[noreturn]] void fail_with(const std::string& what, int status);
   int wait_child();
   std::string log_tail() const;
 
