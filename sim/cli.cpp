@@ -38,18 +38,20 @@ commands:
       DIR/runs/VARIANT-NETWORK-SEED/ per run (record level summary by default), DIR/summary.csv
   compare DIR A B [--network NET] [--against DIR2]
       box plots of variant A against B from the sweep in DIR: DIR/figures/compare-A-B-NET.png;
-      with --against, B comes from the sweep in DIR2 (one variant in two worlds, say)
+      with --against, B comes from the sweep in DIR2 (one variant in two worlds, say) and the
+      figure is compare-A-B-NET-vs-NAME.png, NAME being DIR2's folder name
   report DIR
       DIR/report.md: the sweep's tables, the nine comparisons' figures, the thesis's findings checked
   render RUN_DIR (--out FILE.mp4 | --frames DIR) [--size WxH] [--fps N] [--speed X] [--from S]
       [--to S] [--focus ROBOT]
       replay a recorded run (record level errors or more) as an H.264 MP4 or as PNG frames
-  validate [SCENARIO] [--set key.path=value]...
-      check a scenario; print it fully resolved, or say what is wrong
+  validate [SCENARIO] [--variant V] [--network NET] [--seed N] [--duration S] [--set key.path=value]...
+      check a scenario with run's options applied; print it fully resolved, or say what is wrong
   help
       this text
 
-exit status: 0 success, 2 bad input, 1 anything else
+exit status: 0 success, 2 bad input, 1 anything else; a run or sweep stopped by SIGINT or
+SIGTERM: 128 + the signal (130 for Ctrl-C)
 )";
 
 // Parsed command-line words: positionals and --options (each option may repeat).
