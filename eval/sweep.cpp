@@ -400,6 +400,22 @@ SweepResult run_sweep(const std::vector<SweepJob>& jobs, const SweepOptions& opt
       }
     };
 
+    // Reaps the workers that have ended, without waiting; true if there were any.
+    const auto reap_finished = [&] {
+      bool any = false;
+      for (std::size_t i = 0; i < running.size();) {
+        int status = 0;
+        if (::waitpid(running[i].pid, &status, WNOHANG) == running[i].pid) {
+          reap(running[i], status);
+          running.erase(running.begin() + static_cast<std::ptrdiff_t>(i));
+          any = true;
+        } else {
+          ++i;
+        }
+      }
+      return any;
+    };
+
     const auto run_loop = [&] {
       for (;;) {
         if (g_stop_signal != 0 && stop_signal == 0) stop_signal = g_stop_signal;
@@ -431,18 +447,7 @@ SweepResult run_sweep(const std::vector<SweepJob>& jobs, const SweepOptions& opt
         }
         if (running.empty()) break;
 
-        bool any = false;
-        for (std::size_t i = 0; i < running.size();) {
-          int status = 0;
-          const pid_t w = ::waitpid(running[i].pid, &status, WNOHANG);
-          if (w == running[i].pid) {
-            reap(running[i], status);
-            running.erase(running.begin() + static_cast<std::ptrdiff_t>(i));
-            any = true;
-          } else {
-            ++i;
-          }
-        }
+        const bool any = reap_finished();
         progress.tick(running.size());
         if (!any) sleep_ms(20);
       }
@@ -462,15 +467,7 @@ SweepResult run_sweep(const std::vector<SweepJob>& jobs, const SweepOptions& opt
           for (const auto& r : running) ::kill(r.pid, SIGKILL);
           killed = true;
         }
-        for (std::size_t i = 0; i < running.size();) {
-          int status = 0;
-          if (::waitpid(running[i].pid, &status, WNOHANG) == running[i].pid) {
-            reap(running[i], status);
-            running.erase(running.begin() + static_cast<std::ptrdiff_t>(i));
-          } else {
-            ++i;
-          }
-        }
+        reap_finished();
         if (!running.empty()) sleep_ms(20);
       }
     };
