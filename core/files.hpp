@@ -1,7 +1,15 @@
 #pragma once
-// Whole-file output that never leaves a half-written file under the final name: the bytes go to
-// PATH.partial, which is renamed to PATH once complete.
+// Files and folders that never look finished when they are not.
+//
+// - write_file_atomically: whole-file output through PATH.partial, renamed to PATH once complete.
+// - read_file_bounded: input of at most a given size, from a regular file or standard input only.
+// - FolderLock: an exclusive flock(2) on a file or folder, released by the kernel when its
+//   holder dies, so a killed holder never blocks the next one.
+// - StagedFolder: a folder built under DIR.partial/ and renamed to DIR when complete, so a folder
+//   under its real name is whole.
 
+#include <cstddef>
+#include <functional>
 #include <string>
 #include <string_view>
 
@@ -10,5 +18,63 @@ namespace wmsim {
 // Writes `bytes` to `path` through `path`.partial. Throws std::runtime_error naming the file when
 // it cannot be written or renamed; the .partial file is removed then.
 void write_file_atomically(const std::string& path, std::string_view bytes);
+
+// The whole content of `path` ("-": standard input), which must be a regular file (or standard
+// input of any type) of at most max_bytes. Reads through a bounded buffer, so a device or a pipe
+// that never ends costs at most max_bytes. `what` names the file's role in messages ("scenario
+// file"). InputError naming the path: missing, a folder, a FIFO, a device or a socket, too large,
+// unreadable.
+std::string read_file_bounded(const std::string& path, std::size_t max_bytes, std::string_view what);
+
+// An exclusive lock on `path` (a file, created if missing, or an existing folder).
+class FolderLock {
+ public:
+  FolderLock() = default;
+  // Tries to lock for up to wait_s seconds (a holder that is dying lets go within that time);
+  // returns a lock that is held() or not.
+  static FolderLock try_acquire(const std::string& path, bool is_folder, double wait_s);
+  FolderLock(FolderLock&& o) noexcept : fd_(o.fd_) { o.fd_ = -1; }
+  FolderLock& operator=(FolderLock&& o) noexcept;
+  FolderLock(const FolderLock&) = delete;
+  FolderLock& operator=(const FolderLock&) = delete;
+  ~FolderLock();
+
+  bool held() const { return fd_ >= 0; }
+  int fd() const { return fd_; }
+  void release();
+
+ private:
+  explicit FolderLock(int fd) : fd_(fd) {}
+  int fd_ = -1;
+};
+
+// A folder DIR written as a whole. The constructor claims DIR:
+//  - DIR.partial/ is created (or reused from a killed writer) and locked; if another live process
+//    holds it, an InputError "DIR: another <what> is running in this folder (DIR.partial is locked)";
+//  - if DIR exists it must be a folder whose every entry `replaceable(name)` accepts (the files of
+//    an earlier result): anything else is an InputError naming the entry, and nothing is touched;
+//  - DIR.partial/ is emptied and DIR is removed, so an interrupted or failed writer leaves no
+//    earlier result behind that could be taken for the new one.
+// The writer puts its files into path(); commit() renames DIR.partial to DIR. Destroyed
+// uncommitted, the staging folder is removed. A writer killed outright leaves only DIR.partial/,
+// which is never taken for a result and is cleared by the next writer.
+class StagedFolder {
+ public:
+  StagedFolder(const std::string& dir, std::string_view what, const std::function<bool(const std::string&)>& replaceable);
+  ~StagedFolder();
+  StagedFolder(const StagedFolder&) = delete;
+  StagedFolder& operator=(const StagedFolder&) = delete;
+
+  const std::string& path() const { return staging_; }  ///< DIR.partial
+  const std::string& final_path() const { return dir_; }
+  // Renames the staging folder to DIR; std::runtime_error if that fails.
+  void commit();
+
+ private:
+  void claim(const std::function<bool(const std::string&)>& replaceable, std::string_view what);
+  std::string dir_, staging_;
+  FolderLock lock_;
+  bool committed_ = false;
+};
 
 }  // namespace wmsim

@@ -178,6 +178,33 @@ std::string stream_name(RobotId self, const std::string& what) {
 
 }  // namespace
 
+std::vector<MemoryCost> world_model_memory(const EstimatorParams& p, int n_robots) {
+  const Components c = resolve_components(p);
+  // A cloud of k arrays of doubles: the arrays, as many spares for resampling, three weight arrays
+  // and a 32-bit index per particle (estimators/particles.hpp).
+  const auto cloud = [](double particles, double k) { return particles * (8.0 * (2.0 * k + 3.0) + 4.0); };
+  const double slots = static_cast<double>(p.history.max_count) + 1.0;  // the ring and its spare
+  const double n = n_robots;
+  std::vector<MemoryCost> out;
+  if (c.localization == LocalizationKind::pose_pf) {
+    out.push_back({"estimators.pose_pf.particles", cloud(p.pose_pf.particles, 5)});
+  } else if (c.localization == LocalizationKind::pose_twist_pf) {
+    out.push_back({"estimators.pose_twist_pf.particles", cloud(p.pose_twist_pf.particles, 8)});
+  }
+  if (c.ball == BallKind::pf) {
+    out.push_back({"estimators.ball_pf.particles", cloud(p.ball_pf.particles, 4)});
+  } else if (c.ball == BallKind::oosm_pf || c.ball == BallKind::oosm_pf_optional) {
+    out.push_back({"estimators.ball_pf.particles x estimators.history.max_count",
+                   cloud(p.ball_pf.particles, 4) + slots * p.ball_pf.particles * 4.0 * 8.0});
+  }
+  if (c.teammates == TeammateKind::vision_pf) {
+    // One filter and one history per robot of the team.
+    out.push_back({"estimators.teammate_pf.particles x estimators.history.max_count x robots.team",
+                   n * (cloud(p.teammate_pf.particles, 8) + slots * p.teammate_pf.particles * 8.0 * 8.0)});
+  }
+  return out;
+}
+
 struct WorldModel::Impl {
   using BallPfBuffer = LagBuffer<BallPf::State, BallPf::Measurement>;
   using BallKfBuffer = LagBuffer<BallKf::State, KfSightings>;

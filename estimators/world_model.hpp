@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -66,6 +67,16 @@ Components resolve_components(const EstimatorParams& params);
 std::string_view to_string(LocalizationKind k);
 std::string_view to_string(BallKind k);
 std::string_view to_string(TeammateKind k);
+
+// What one robot's world model allocates, by the keys that set it, for the run's memory estimate:
+// every particle array with its resampling scratch, and every out-of-sequence history slot
+// (which holds a whole cloud). An upper bound of the steady state, in bytes; the keys read as
+// "estimators.teammate_pf.particles" etc.
+struct MemoryCost {
+  std::string keys;  ///< the scenario keys whose values drive the cost
+  double bytes = 0;
+};
+std::vector<MemoryCost> world_model_memory(const EstimatorParams& params, int n_robots);
 
 // Throws InputError naming the key (path + ".pose_pf.particles", ...), the bad value and what is
 // allowed, for anything the world model cannot run with.

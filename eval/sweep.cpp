@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/file.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -21,6 +22,7 @@
 #include <tuple>
 
 #include "core/errors.hpp"
+#include "core/files.hpp"
 
 namespace wmsim {
 
@@ -82,7 +84,11 @@ class SignalGuard {
 
 constexpr std::size_t kMaxMessage = 4000;  // below the pipe buffer, so a worker never blocks on it
 
-[[noreturn]] void run_child(const SweepJob& job, const SweepCallback& run_job, int msg_fd) {
+[[noreturn]] void run_child(const SweepJob& job, const SweepCallback& run_job, int msg_fd, pid_t parent) {
+  // The worker dies with the sweep, even when the sweep is killed outright (SIGKILL), so no
+  // worker outlives it and keeps its lock or its run folder.
+  ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+  if (::getppid() != parent) ::_exit(1);  // the sweep died before the line above
   // The worker stops on the default action of SIGINT and SIGTERM.
   struct sigaction sa {};
   sa.sa_handler = SIG_DFL;
@@ -332,14 +338,11 @@ SweepResult run_sweep(const std::vector<SweepJob>& jobs, const SweepOptions& opt
   }
   fs::create_directories(runs_dir);
   // One sweep at a time per folder: two would clear each other's runs.
+  // The workers share the lock (they inherit it across fork) and die with the sweep, so the lock
+  // is free as soon as a killed sweep's workers are gone: a resume waits for that, briefly.
   const std::string lock_path = (fs::path(options.dir) / ".sweep.lock").string();
-  const int lock_fd = ::open(lock_path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (lock_fd < 0) throw std::runtime_error("cannot open " + lock_path + ": " + std::strerror(errno));
-  struct LockGuard {
-    int fd;
-    ~LockGuard() { ::close(fd); }
-  } lock_guard{lock_fd};
-  if (::flock(lock_fd, LOCK_EX | LOCK_NB) != 0) {
+  const FolderLock lock = FolderLock::try_acquire(lock_path, false, options.lock_wait_s);
+  if (!lock.held()) {
     throw InputError(options.dir + ": another sweep is running in this folder (" + lock_path + " is locked)");
   }
 
@@ -431,6 +434,7 @@ SweepResult run_sweep(const std::vector<SweepJob>& jobs, const SweepOptions& opt
           int fds[2];
           if (::pipe2(fds, O_CLOEXEC) != 0) throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
           std::fflush(nullptr);  // the worker must not inherit unwritten output
+          const pid_t self = ::getpid();
           const pid_t pid = ::fork();
           if (pid < 0) {
             ::close(fds[0]);
@@ -439,7 +443,7 @@ SweepResult run_sweep(const std::vector<SweepJob>& jobs, const SweepOptions& opt
           }
           if (pid == 0) {
             ::close(fds[0]);
-            run_child(job, run_job, fds[1]);
+            run_child(job, run_job, fds[1], self);
           }
           ::close(fds[1]);
           ::fcntl(fds[0], F_SETFL, O_NONBLOCK);

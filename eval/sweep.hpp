@@ -65,6 +65,7 @@ struct SweepOptions {
   std::FILE* progress_stream = nullptr;  ///< nullptr: stderr
   bool keep_going = false;         ///< after a failed run, still start the remaining ones
   double term_grace_s = 5.0;       ///< on interruption, SIGKILL what SIGTERM has not ended by then
+  double lock_wait_s = 3.0;        ///< how long to wait for the folder's lock (a killed sweep's dying workers)
 };
 
 struct SweepResult {
@@ -102,7 +103,8 @@ using SweepCallback = std::function<int(const SweepJob&)>;
 // write_sweep_summary, only when every run has finished.
 //
 // Only one sweep at a time may use a folder (DIR/.sweep.lock; a second is an InputError). The
-// process must not be multi-threaded when it calls this (fork).
+// workers die with the sweep (PR_SET_PDEATHSIG), also when it is killed outright, so running the
+// sweep again resumes at once. The process must not be multi-threaded when it calls this (fork).
 SweepResult run_sweep(const std::vector<SweepJob>& jobs, const SweepOptions& options, const SweepCallback& run_job);
 
 // Pools the jobs' errors.bin per (variant, network), in seed order, and writes summary.csv at

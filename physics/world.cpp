@@ -179,6 +179,32 @@ void World::teleport_robot(int i, const Pose2& pose) {
   new_leg(r);
 }
 
+Vec2 World::free_position(Vec2 want, int who) const {
+  const double r_robot = scenario_.robots.radius, r_ball = scenario_.ball.radius;
+  const double rad = who >= 0 ? r_robot : r_ball;
+  const double hx = scenario_.field.wall_half_x() - rad, hy = scenario_.field.wall_half_y() - rad;
+  constexpr double kClearance = 0.01;  // m between the bodies
+  const auto free = [&](Vec2 q) {
+    if (std::abs(q.x) > hx || std::abs(q.y) > hy) return false;
+    for (int j = 0; j < robot_count(); ++j) {
+      if (j != who && norm(robot(j).pose.p - q) < rad + r_robot + kClearance) return false;
+    }
+    return who < 0 || norm(ball().pose.p - q) >= rad + r_ball + kClearance;
+  };
+  if (free(want)) return want;
+  const double step = 0.5 * rad;
+  const double reach = 2.0 * std::hypot(hx, hy) + 2.0 * step;
+  for (int k = 1; k * step <= reach; ++k) {
+    const int n = 8 * k;
+    for (int a = 0; a < n; ++a) {
+      const double phi = 2.0 * kPi * a / n;
+      const Vec2 q{want.x + k * step * std::cos(phi), want.y + k * step * std::sin(phi)};
+      if (free(q)) return q;
+    }
+  }
+  return want;  // the field is full: nothing better exists
+}
+
 void World::set_target(int i, const Pose2& target, bool hold) {
   Robot& r = robots_[static_cast<std::size_t>(i)];
   r.target = target;

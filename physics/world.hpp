@@ -73,6 +73,10 @@ class World {
   // Moves robot i to `pose`, at rest, as if carried there (a kidnapped robot); its wheels do not
   // turn, and it picks a new target.
   void teleport_robot(int i, const Pose2& pose);
+  // The place nearest to `want` where robot `who` (-1: the ball) fits: inside the walls and clear
+  // of every other robot and the ball. `want` itself when it is free; otherwise the first free
+  // point on rings around it (deterministic), so a scripted teleport never merges two bodies.
+  Vec2 free_position(Vec2 want, int who) const;
 
  private:
   enum class Mode { roam, chase };

@@ -8,6 +8,7 @@
 
 #include "core/csv.hpp"
 #include "core/errors.hpp"
+#include "core/run_layout.hpp"
 
 namespace wmsim::render {
 namespace {
@@ -67,14 +68,26 @@ class Names {
   std::unordered_map<std::string_view, int> index_;
 };
 
-void read_truth(Recording& rec, const Names& names, const std::string& path) {
-  const CsvTable t = CsvTable::read(path, {"t", "object", "x", "y", "theta", "vx", "vy", "omega"});
+// Truth rows come at the run's periods, from 0 to its duration: anything else is not this run's.
+void check_period_time(const CsvTable& t, std::size_t row, std::size_t col, double time, const Scenario& s) {
+  const double k = std::round(time / s.period);
+  const double last = std::floor(s.duration / s.period + 1e-9);
+  if (!(std::abs(time - k * s.period) <= 2e-6) || k > last) {
+    throw InputError(where(t, row) + "column '" + t.header()[col] + "': time " + std::string(t.text(row, col)) +
+                     " is not one of the run's periods (multiples of " + format_number(s.period) + " s from 0 to " +
+                     format_number(last * s.period) + " s)");
+  }
+}
+
+void read_truth(Recording& rec, const Names& names, const std::string& path, const Scenario& scenario) {
+  const CsvTable t = CsvTable::read(path, run_layout::truth_columns());
   if (t.rows() == 0) throw InputError(path + ": no rows (the recording is empty)");
   const std::size_t ct = t.column("t"), co = t.column("object"), cx = t.column("x"), cy = t.column("y"),
                     cth = t.column("theta"), cvx = t.column("vx"), cvy = t.column("vy"), cw = t.column("omega");
   rec.truth.assign(rec.objects(), {});
   for (std::size_t r = 0; r < t.rows(); ++r) {
     const double time = time_cell(t, r, ct);
+    check_period_time(t, r, ct, time, scenario);
     const int obj = names.object(t, r, co);
     const Pose2 pose{{finite(t, r, cx), finite(t, r, cy)}, finite(t, r, cth)};
     finite(t, r, cvx);
@@ -234,18 +247,18 @@ Recording read_recording(const std::string& run_dir, const Scenario& scenario) {
   if (!fs::is_directory(run_dir, ec)) throw InputError(run_dir + ": not a folder (the run to render)");
   const Names names(rec.robots);
   const fs::path dir(run_dir);
-  const std::string truth = (dir / "truth.csv").string();
+  const std::string truth = (dir / run_layout::kTruth).string();
   if (!fs::exists(truth, ec))
     throw InputError(truth + ": missing; record the run with --record errors or more to render it");
-  read_truth(rec, names, truth);
-  auto optional = [&](const char* file, void (*read)(Recording&, const Names&, const std::string&)) {
+  read_truth(rec, names, truth, scenario);
+  auto optional = [&](std::string_view file, void (*read)(Recording&, const Names&, const std::string&)) {
     const std::string p = (dir / file).string();
     if (fs::exists(p, ec)) read(rec, names, p);
   };
-  optional("estimates.csv", read_estimates);
-  optional("sensors.csv", read_sensors);
-  optional("messages.csv", read_messages);
-  optional("particles.csv", read_particles);
+  optional(run_layout::kEstimates, read_estimates);
+  optional(run_layout::kSensors, read_sensors);
+  optional(run_layout::kMessages, read_messages);
+  optional(run_layout::kParticles, read_particles);
   return rec;
 }
 

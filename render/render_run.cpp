@@ -67,11 +67,14 @@ std::size_t frame_count(const RenderOptions& o, double t_end) {
   const double last = std::min(o.t_to, t_end);
   if (!(last >= o.t_from)) return 0;
   // A frame that falls on the end within rounding still counts.
-  return static_cast<std::size_t>(std::floor((last - o.t_from) * o.fps / o.speed + 1e-9)) + 1;
+  const double n = std::floor((last - o.t_from) * o.fps / o.speed + 1e-9);
+  if (!(n < 1e15)) return static_cast<std::size_t>(1e15);  // saturates: far past any limit
+  return static_cast<std::size_t>(n) + 1;
 }
 
 void render_run(const Scenario& scenario, const std::string& run_dir, const RenderOptions& options,
-                const std::string& out_mp4, const std::string& frames_dir) {
+                const std::string& out_mp4, const std::string& frames_dir,
+                const std::function<void(std::size_t frames, double video_seconds)>& on_start) {
   if (out_mp4.empty() == frames_dir.empty())
     throw InputError("render: give exactly one of --out FILE.mp4 and --frames DIR");
   const bool video = !out_mp4.empty();
@@ -111,6 +114,12 @@ void render_run(const Scenario& scenario, const std::string& run_dir, const Rend
   if (frames == 0)
     throw InputError("--from " + number_text(options.t_from) + ": after the end of the recording (" +
                      number_text(rec.t_end) + " s)");
+  if (frames > options.max_frames)
+    throw InputError("render: " + std::to_string(frames) + " frames (" + number_text(options.t_from) + " to " +
+                     number_text(std::min(options.t_to, rec.t_end)) + " s at --speed " + number_text(options.speed) +
+                     " and --fps " + number_text(options.fps) + ") is more than the limit of " +
+                     std::to_string(options.max_frames) + "; raise --speed, narrow --from/--to, or raise --max-frames");
+  if (on_start) on_start(frames, static_cast<double>(frames) / options.fps);
 
   render::OsmesaBackend backend(options.width, options.height);
   render::ScenePainter painter(scenario, rec, backend, scene);

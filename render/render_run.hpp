@@ -2,6 +2,7 @@
 // `wmsim render`: a recorded run replayed as an H.264 MP4 or as PNG frames.
 
 #include <cstddef>
+#include <functional>
 #include <limits>
 #include <string>
 
@@ -17,6 +18,9 @@ struct RenderOptions {
   double t_from = 0;  ///< s of simulated time of the first frame
   double t_to = std::numeric_limits<double>::infinity();  ///< s; clipped to the end of the recording
   std::string focus;  ///< robot whose world model is shown in full; empty: all alike
+  // A render writing more frames than this is refused before the first (InputError naming
+  // --max-frames): 100000 frames are 55 min of video at 30 fps.
+  std::size_t max_frames = 100000;
 };
 
 // Checks the options (sizes, rates, times); InputError naming the bad one.
@@ -33,8 +37,11 @@ inline double frame_time(const RenderOptions& options, std::size_t k) {
 // yuv420p, +faststart) at out_mp4 or PNG frames frame_000000.png ... into frames_dir (exactly one
 // of the two non-empty). Output is written under a temporary name (FILE.partial, DIR.partial) and
 // renamed when complete; a frames folder that exists must be empty. Missing, corrupt or truncated
-// recordings and bad options are InputErrors naming the file and the problem.
+// recordings and bad options are InputErrors naming the file and the problem; so is a recording
+// whose truth times are not the scenario's periods within its duration. `on_start`, if given,
+// is told the frame count and the video's length before the first frame is drawn.
 void render_run(const Scenario& scenario, const std::string& run_dir, const RenderOptions& options,
-                const std::string& out_mp4, const std::string& frames_dir);
+                const std::string& out_mp4, const std::string& frames_dir,
+                const std::function<void(std::size_t frames, double video_seconds)>& on_start = {});
 
 }  // namespace wmsim

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "core/errors.hpp"
+#include "core/files.hpp"
 #include "core/time.hpp"
 
 namespace wmsim {
@@ -255,7 +256,15 @@ YAML::Node parse_yaml(const std::string& text, const std::string& source) {
     pos = eol + 1;
   }
   try {
-    return YAML::Load(text);
+    // A scenario is one YAML document: a second one would be silently ignored by a plain load.
+    std::vector<YAML::Node> docs = YAML::LoadAll(text);
+    if (docs.size() > 1) {
+      const YAML::Mark m = docs[1].Mark();
+      Where w{source, m.line, m.column};
+      if (m.is_null()) w.line = -1;
+      fail(w, "", "a second YAML document (after '---'); a scenario file holds exactly one");
+    }
+    return docs.empty() ? YAML::Node() : docs[0];
   } catch (const YAML::DeepRecursion& e) {
     fail({source, e.mark.line, e.mark.column}, "", "nesting too deep (more than " + std::to_string(e.depth()) + " levels)");
   } catch (const YAML::Exception& e) {
@@ -444,19 +453,9 @@ Scenario load_scenario_text(const std::string& text, const std::string& source) 
 }
 
 Scenario load_scenario_file(const std::string& path) {
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw InputError(path + ": no such scenario file");
-  if (std::filesystem::is_directory(path, ec)) throw InputError(path + ": is a folder, not a scenario file");
-  const auto size = std::filesystem::file_size(path, ec);
-  if (!ec && size > kMaxScenarioBytes) {
-    throw InputError(path + ": file too large (" + std::to_string(size) + " bytes; a scenario is at most " +
-                     std::to_string(kMaxScenarioBytes) + " bytes)");
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot read the scenario file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return load_scenario_text(ss.str(), path);
+  // Bounded whatever the file is: a device or a pipe never costs more than the cap.
+  const std::string text = read_file_bounded(path, kMaxScenarioBytes, "scenario file");
+  return load_scenario_text(text, path == "-" ? std::string("standard input") : path);
 }
 
 const std::string& default_scenario_text() {
@@ -506,6 +505,9 @@ void validate_impl(const Scenario& s, const std::string& source, const Marks* ma
   if (step_ns <= 0 || period_ns % step_ns != 0)
     bad("physics_step", shortest(s.physics_step) + " does not divide the period " + shortest(s.period) + " s");
   if (s.duration / s.period > 1e8) bad("duration", shortest(s.duration) + " s is more than 1e8 periods");
+  if (step_ns > 0 && period_ns > 0 && seconds_to_ns(s.duration) < period_ns)
+    bad("duration", shortest(s.duration) + " s is shorter than one period (" + shortest(s.period) +
+                        " s); a run needs at least one period");
 
   const auto& team = s.robots.team;
   if (team.empty() || team.size() > 64)
@@ -541,6 +543,9 @@ void validate_impl(const Scenario& s, const std::string& source, const Marks* ma
     bool known = e.object == "ball";
     for (const RobotSpec& r : team) known |= r.name == e.object;
     if (!known) bad(p + ".object", "'" + e.object + "' is not a robot of the team or ball");
+    if (e.t > s.duration)
+      bad(p + ".t", shortest(e.t) + " s is after the end of the run (duration " + shortest(s.duration) +
+                        " s); allowed: 0 to the duration");
     if (e.kind == "teleport") {
       const double rad = e.object == "ball" ? s.ball.radius : r;
       if (std::abs(e.to.p.x) + rad > hx || std::abs(e.to.p.y) + rad > hy)

@@ -9,15 +9,19 @@
 #include <map>
 #include <optional>
 #include <stdexcept>
+#include <thread>
+#include <tuple>
 
 #include <unistd.h>
 
 #include "core/errors.hpp"
+#include "core/run_layout.hpp"
 #include "eval/plot.hpp"
 #include "eval/report.hpp"
 #include "eval/sweep.hpp"
 #include "render/render_run.hpp"
 #include "scenarios/scenario_io.hpp"
+#include "sim/memory.hpp"
 #include "sim/run.hpp"
 
 namespace wmsim {
@@ -29,10 +33,13 @@ constexpr const char* kUsage = R"(usage: wmsim COMMAND [ARGS]
 commands:
   run [SCENARIO] [--variant V] [--network good|medium|bad] [--seed N] [--duration S]
       [--set key.path=value]... [--record summary|errors|full|particles] [--out DIR]
-      one run (SCENARIO defaults to the shipped scenarios/thesis.yaml); writes its files into DIR
-      (default runs/VARIANT-NETWORK-SEED)
+      [--max-memory SIZE]
+      one run (SCENARIO defaults to the shipped scenarios/thesis.yaml, - reads standard input);
+      writes its files into DIR (default runs/VARIANT-NETWORK-SEED), built in DIR.partial and
+      renamed when complete; an earlier run in DIR is replaced; a run estimated to need more than
+      SIZE (default half the physical memory) is refused
   sweep [SCENARIO] [--variants O,P,...] [--networks good,medium,bad] [--seeds K] [--duration S]
-      [--set key.path=value]... [--jobs N] [--record LEVEL] --out DIR
+      [--set key.path=value]... [--jobs N] [--record LEVEL] [--max-memory SIZE] --out DIR
       the grid variants x networks x seeds 1..K (default: all ten variants, the three networks,
       5 seeds, the scenario's 180 s) in N worker processes (default: all cores); resumable;
       DIR/runs/VARIANT-NETWORK-SEED/ per run (record level summary by default), DIR/summary.csv
@@ -43,8 +50,9 @@ commands:
   report DIR
       DIR/report.md: the sweep's tables, the nine comparisons' figures, the thesis's findings checked
   render RUN_DIR (--out FILE.mp4 | --frames DIR) [--size WxH] [--fps N] [--speed X] [--from S]
-      [--to S] [--focus ROBOT]
-      replay a recorded run (record level errors or more) as an H.264 MP4 or as PNG frames
+      [--to S] [--focus ROBOT] [--max-frames N]
+      replay a finished run (record level errors or more) as an H.264 MP4 or as PNG frames; at
+      most N frames (default 100000), said before the first is drawn
   validate [SCENARIO] [--variant V] [--network NET] [--seed N] [--duration S] [--set key.path=value]...
       check a scenario with run's options applied; print it fully resolved, or say what is wrong
   help
@@ -176,10 +184,21 @@ double parse_real(const std::string& option, const std::string& text) {
   return v;
 }
 
+// --max-memory SIZE, or the default limit.
+double parse_max_memory(const Args& a) {
+  if (auto v = single(a, "--max-memory")) return parse_memory_size("--max-memory", *v);
+  return default_memory_limit();
+}
+
 int cmd_sweep(const std::vector<std::string>& words) {
-  const Args a = parse_args(words, 1, {"--set", "--variants", "--networks", "--seeds", "--duration", "--jobs", "--record", "--out"}, {});
+  const Args a = parse_args(words, 1, {"--set", "--variants", "--networks", "--seeds", "--duration", "--jobs", "--record", "--out", "--max-memory"}, {});
   const auto out = single(a, "--out");
   if (!out || out->empty()) throw InputError("sweep needs --out DIR");
+  {
+    std::error_code ec;
+    if (std::filesystem::exists(*out, ec) && !std::filesystem::is_directory(*out, ec))
+      throw InputError("--out " + *out + ": exists and is not a folder");
+  }
   const Scenario base = resolve_scenario(a);
   const std::vector<std::string> variants =
       split_list("--variants", single(a, "--variants").value_or("O,P,Q,R,RB,S,SB,SC,SD,T"));
@@ -192,6 +211,7 @@ int cmd_sweep(const std::vector<std::string>& words) {
   SweepOptions options;
   options.dir = *out;
   if (auto j = single(a, "--jobs")) options.jobs = static_cast<unsigned>(parse_count("--jobs", *j, 1, 1024));
+  config.max_memory_bytes = parse_max_memory(a);
 
   // One run's scenario: the base with the run's variant and network.
   auto scenario_for = [&](const std::string& variant, const std::string& network) {
@@ -200,9 +220,27 @@ int cmd_sweep(const std::vector<std::string>& words) {
     apply_override(s, "network.condition=" + network);
     return s;
   };
-  // Every variant and network name is checked before the first run starts, so a bad grid fails at once.
-  for (const auto& v : variants)
-    for (const auto& n : networks) scenario_for(v, n);
+  // Every variant and network name is checked before the first run starts, so a bad grid fails
+  // at once, naming the option the user typed; so is the memory the runs need together.
+  const unsigned concurrent = options.jobs ? options.jobs : std::max(1u, std::thread::hardware_concurrency());
+  for (const auto& v : variants) {
+    for (const auto& n : networks) {
+      Scenario s;
+      try {
+        s = scenario_for(v, n);
+      } catch (const InputError& e) {
+        std::string msg = e.what();
+        for (const auto& [key, option, value] : {std::tuple<std::string, std::string, std::string>{"estimators.variant", "--variants", v},
+                                                 {"network.condition", "--networks", n}}) {
+          const std::string prefix = "--set " + key + "=" + value + ": ";
+          if (msg.rfind(prefix, 0) == 0) throw InputError(option + " " + value + ": " + msg.substr(prefix.size()));
+        }
+        throw;
+      }
+      check_run_memory(s, config.max_memory_bytes > 0 ? config.max_memory_bytes : default_memory_limit(),
+                       static_cast<unsigned>(std::min<std::size_t>(concurrent, variants.size() * networks.size() * seeds.size())));
+    }
+  }
   std::vector<SweepJob> jobs = make_sweep_jobs(*out, variants, networks, seeds);
   // What each run will write as its scenario.yaml: a finished run made from anything else is stale.
   for (SweepJob& job : jobs) {
@@ -244,41 +282,52 @@ int cmd_report(const std::vector<std::string>& words) {
 }
 
 int cmd_render(const std::vector<std::string>& words) {
-  const Args a = parse_args(words, 1, {"--out", "--frames", "--size", "--fps", "--speed", "--from", "--to", "--focus"}, {});
+  const Args a = parse_args(words, 1, {"--out", "--frames", "--size", "--fps", "--speed", "--from", "--to", "--focus", "--max-frames"}, {});
   if (a.positional.size() != 1) throw InputError("usage: wmsim render RUN_DIR (--out FILE.mp4 | --frames DIR) [options]");
   const std::string run_dir = a.positional[0];
   const auto out = single(a, "--out"), frames = single(a, "--frames");
   if (out.has_value() == frames.has_value()) throw InputError("render needs exactly one of --out FILE.mp4 and --frames DIR");
   if ((out && out->empty()) || (frames && frames->empty())) throw InputError("render: empty output name");
+  if (out && std::filesystem::path(*out).extension() != ".mp4")
+    throw InputError("--out " + *out + ": the video is an MP4; name it FILE.mp4 (or use --frames DIR for PNG frames)");
   RenderOptions o;
   if (auto v = single(a, "--size")) {
     const auto x = v->find('x');
     if (x == std::string::npos) throw InputError("--size " + *v + ": expected WIDTHxHEIGHT, e.g. 1280x720");
-    o.width = static_cast<int>(parse_count("--size", v->substr(0, x), 16, 8192));
-    o.height = static_cast<int>(parse_count("--size", v->substr(x + 1), 16, 8192));
+    o.width = static_cast<int>(parse_count("--size " + *v + ": width", v->substr(0, x), 16, 7680));
+    o.height = static_cast<int>(parse_count("--size " + *v + ": height", v->substr(x + 1), 16, 4320));
   }
   if (auto v = single(a, "--fps")) o.fps = parse_real("--fps", *v);
   if (auto v = single(a, "--speed")) o.speed = parse_real("--speed", *v);
   if (auto v = single(a, "--from")) o.t_from = parse_real("--from", *v);
   if (auto v = single(a, "--to")) o.t_to = parse_real("--to", *v);
   if (auto v = single(a, "--focus")) o.focus = *v;
+  if (auto v = single(a, "--max-frames")) o.max_frames = static_cast<std::size_t>(parse_count("--max-frames", *v, 1, 100000000));
   validate(o, out.has_value());
-  const std::string scenario_path = (std::filesystem::path(run_dir) / "scenario.yaml").string();
+  const std::string scenario_path = (std::filesystem::path(run_dir) / run_layout::kScenario).string();
   if (!std::filesystem::is_directory(run_dir)) throw InputError(run_dir + ": no such run folder");
+  // Only a finished run is replayed: its summary.csv is written last.
+  if (!std::filesystem::is_regular_file(std::filesystem::path(run_dir) / run_layout::kSummary))
+    throw InputError(run_dir + ": not a finished run (no " + std::string(run_layout::kSummary) +
+                     "); only a run that ran to its end can be rendered");
   const Scenario s = load_scenario_file(scenario_path);
   if (!o.focus.empty()) {
     bool known = false;
     for (const auto& r : s.robots.team) known |= r.name == o.focus;
     if (!known) throw InputError("--focus " + o.focus + ": no robot of that name in " + scenario_path);
   }
-  render_run(s, run_dir, o, out.value_or(""), frames.value_or(""));
+  render_run(s, run_dir, o, out.value_or(""), frames.value_or(""), [](std::size_t n, double seconds) {
+    std::printf("wmsim render: %zu frames (%.1f s of video)\n", n, seconds);
+    std::fflush(stdout);
+  });
   std::printf("wmsim render: %s\n", out ? out->c_str() : frames->c_str());
   return 0;
 }
 
 int cmd_validate(const std::vector<std::string>& words) {
-  const Args a = parse_args(words, 1, {"--set", "--variant", "--network", "--seed", "--duration"}, {});
+  const Args a = parse_args(words, 1, {"--set", "--variant", "--network", "--seed", "--duration", "--max-memory"}, {});
   const Scenario s = resolve_scenario(a);
+  check_run_memory(s, parse_max_memory(a));
   std::cout << scenario_to_yaml(s);
   return 0;
 }
@@ -288,9 +337,10 @@ void on_run_signal(int sig) { g_stop_signal = sig; }
 bool stop_requested() { return g_stop_signal != 0; }
 
 int cmd_run(const std::vector<std::string>& words) {
-  const Args a = parse_args(words, 1, {"--set", "--variant", "--network", "--seed", "--duration", "--record", "--out"}, {});
+  const Args a = parse_args(words, 1, {"--set", "--variant", "--network", "--seed", "--duration", "--record", "--out", "--max-memory"}, {});
   const Scenario s = resolve_scenario(a);
   RunConfig config;
+  config.max_memory_bytes = parse_max_memory(a);
   if (auto r = single(a, "--record")) config.record = parse_record_level(*r);
   if (auto o = single(a, "--out")) {
     if (o->empty()) throw InputError("--out: empty folder name");

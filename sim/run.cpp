@@ -11,6 +11,7 @@
 #include "core/csv.hpp"
 #include "core/errors.hpp"
 #include "core/files.hpp"
+#include "core/run_layout.hpp"
 #include "core/messages.hpp"
 #include "core/time.hpp"
 #include "estimators/world_model.hpp"
@@ -19,6 +20,8 @@
 #include "physics/world.hpp"
 #include "scenarios/scenario_io.hpp"
 #include "sensors/sensors.hpp"
+#include "sim/memory.hpp"
+#include "sim/recorder.hpp"
 
 namespace wmsim {
 
@@ -44,117 +47,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// The CSV recordings of a run, by record level.
-class Recorder {
- public:
-  Recorder(const fs::path& dir, RecordLevel level, const Scenario& s) : scenario_(s) {
-    if (level >= RecordLevel::errors) {
-      truth_ = std::make_unique<CsvWriter>((dir / "truth.csv").string(),
-                                           std::vector<std::string>{"t", "object", "x", "y", "theta", "vx", "vy", "omega"});
-    }
-    if (level >= RecordLevel::full) {
-      sensors_ = std::make_unique<CsvWriter>(
-          (dir / "sensors.csv").string(),
-          std::vector<std::string>{"t", "robot", "kind", "x", "y", "theta", "true_x", "true_y", "true_theta"});
-      messages_ = std::make_unique<CsvWriter>(
-          (dir / "messages.csv").string(),
-          std::vector<std::string>{"sent_t", "sender", "receiver", "network_state", "delivered", "latency"});
-    }
-    if (level >= RecordLevel::particles) {
-      particles_ = std::make_unique<CsvWriter>((dir / "particles.csv").string(),
-                                               std::vector<std::string>{"t", "observer", "filter", "x", "y", "weight"});
-    }
-    if (level >= RecordLevel::errors) {
-      estimates_ = std::make_unique<CsvWriter>(
-          (dir / "estimates.csv").string(),
-          std::vector<std::string>{"t", "observer", "object", "x", "y", "theta", "vx", "vy", "omega"});
-    }
-  }
-
-  // Up to kParticlesPerFilter particles of each cloud: a systematic subsample (every k-th) of
-  // the resampled, equally weighted particles, each with weight 1/count of what is written.
-  static constexpr std::size_t kParticlesPerFilter = 40;
-  void particles(double t, RobotId observer, const std::vector<ParticleSample>& cloud) {
-    if (!particles_) return;
-    CsvWriter& w = *particles_;
-    for (std::size_t a = 0; a < cloud.size();) {
-      std::size_t b = a;
-      while (b < cloud.size() && cloud[b].filter == cloud[a].filter) ++b;
-      const std::size_t n = b - a, step = (n + kParticlesPerFilter - 1) / kParticlesPerFilter;
-      const std::size_t kept = (n + step - 1) / step;
-      const int f = cloud[a].filter;
-      const std::string& filter = f == ParticleSample::kSelf ? self_ : f == ParticleSample::kBall ? ball_ : name(f);
-      for (std::size_t i = a; i < b; i += step) {
-        w.cell(t).cell(name(observer)).cell(filter).cell(cloud[i].x).cell(cloud[i].y).cell(1.0 / static_cast<double>(kept));
-        w.end_row();
-      }
-      a = b;
-    }
-  }
-
-  void estimate(double t, RobotId observer, const std::string& object, const ObjectEstimate& e) {
-    if (!estimates_ || !e.valid) return;
-    CsvWriter& w = *estimates_;
-    w.cell(t).cell(name(observer)).cell(object).cell(e.pose.p.x).cell(e.pose.p.y).cell(e.pose.theta);
-    w.cell(e.velocity_in_field.x).cell(e.velocity_in_field.y).cell(e.omega);
-    w.end_row();
-  }
-
-  void truth(double t, const std::string& object, const BodyState& b) {
-    if (!truth_) return;
-    CsvWriter& w = *truth_;
-    w.cell(t).cell(object).cell(b.pose.p.x).cell(b.pose.p.y).cell(b.pose.theta);
-    w.cell(b.velocity_in_field.x).cell(b.velocity_in_field.y).cell(b.omega);
-    w.end_row();
-  }
-
-  void sensors(double t, const SensorFrame& f, const SensorTruth& tr) {
-    if (!sensors_) return;
-    CsvWriter& w = *sensors_;
-    const std::string& robot = name(f.robot);
-    w.cell(t).cell(robot).cell("odometry").cell(f.odometry.p.x).cell(f.odometry.p.y).cell(f.odometry.theta);
-    w.cell(tr.odometry.p.x).cell(tr.odometry.p.y).cell(tr.odometry.theta);
-    w.end_row();
-    w.cell(t).cell(robot).cell("compass").empty().empty().cell(f.compass).empty().empty().cell(tr.compass);
-    w.end_row();
-    auto point = [&](const char* kind, Vec2 m, Vec2 truth) {
-      w.cell(t).cell(robot).cell(kind).cell(m.x).cell(m.y).empty().cell(truth.x).cell(truth.y).empty();
-      w.end_row();
-    };
-    for (std::size_t i = 0; i < f.landmarks.size(); ++i) point("landmark", f.landmarks[i], tr.landmarks[i]);
-    for (std::size_t i = 0; i < f.teammates.size(); ++i) point("teammate", f.teammates[i], tr.teammates[i]);
-    if (f.ball_seen) point("ball", f.ball, tr.ball);
-  }
-
-  void message(TimeNs sent, RobotId sender, const Delivery& d) {
-    if (!messages_) return;
-    CsvWriter& w = *messages_;
-    w.cell(to_seconds(sent)).cell(name(sender)).cell(name(d.receiver)).cell(to_string(d.state)).cell(d.delivered ? 1 : 0);
-    if (d.delivered) {
-      w.cell(to_seconds(d.arrival_ns - sent));
-    } else {
-      w.empty();
-    }
-    w.end_row();
-  }
-
-  void commit() {
-    for (auto* w : {truth_.get(), sensors_.get(), messages_.get(), estimates_.get(), particles_.get()})
-      if (w) w->commit();
-  }
-
- private:
-  const std::string& name(RobotId i) const { return scenario_.robots.team[static_cast<std::size_t>(i)].name; }
-
-  const Scenario& scenario_;
-  std::unique_ptr<CsvWriter> truth_, sensors_, messages_, estimates_, particles_;
-  const std::string self_ = "self", ball_ = "ball";
-};
-
-}  // namespace
-
-namespace {
-
 // What a robot knows before the match: the map, its start pose, the geometry.
 WorldModelSetup world_model_setup(const Scenario& s, RobotId i) {
   WorldModelSetup setup;
@@ -173,6 +65,8 @@ WorldModelSetup world_model_setup(const Scenario& s, RobotId i) {
 }  // namespace
 
 RunResult run_scenario(const Scenario& scenario, const RunConfig& config) {
+  // A scenario the machine cannot hold is refused before anything is allocated.
+  check_run_memory(scenario, config.max_memory_bytes > 0 ? config.max_memory_bytes : default_memory_limit());
   // Build every component first: a scenario they refuse is bad input, and nothing is written yet.
   World world(scenario);
   const int n = world.robot_count();
@@ -192,15 +86,16 @@ RunResult run_scenario(const Scenario& scenario, const RunConfig& config) {
   const long long periods = static_cast<long long>(seconds_to_ns(scenario.duration) / period_ns);
   const double period_s = to_seconds(period_ns);
 
-  const fs::path dir(config.out_dir);
-  fs::create_directories(dir);
-  write_file_atomically((dir / "scenario.yaml").string(), scenario_to_yaml(scenario));
-  Recorder rec(dir, config.record, scenario);
+  // The run is built in out_dir.partial and appears under out_dir only when complete.
+  StagedFolder folder(config.out_dir, "run", [](const std::string& name) { return run_layout::is_run_file(name); });
+  const fs::path dir(folder.path());
+  write_file_atomically((dir / run_layout::kScenario).string(), scenario_to_yaml(scenario));
+  Recorder rec(dir.string(), config.record, scenario);
   EvaluatorOptions eval_options;
   for (const RobotSpec& r : scenario.robots.team) eval_options.robot_names.push_back(r.name);
   eval_options.robot_radius = scenario.robots.radius;
   eval_options.params = scenario.evaluation;
-  if (config.record >= RecordLevel::errors) eval_options.errors_csv_path = (dir / "errors.csv").string();
+  if (config.record >= RecordLevel::errors) eval_options.errors_csv_path = (dir / run_layout::kErrors).string();
   eval_options.expected_ticks = static_cast<std::size_t>(periods);
   Evaluator evaluator(eval_options);
 
@@ -238,11 +133,12 @@ RunResult run_scenario(const Scenario& scenario, const RunConfig& config) {
       const TimeNs at = seconds_to_ns(e.t);
       const int who = object_index(e.object);
       if (e.kind == "teleport" && at > t_ns - period_ns && at <= t_ns) {
+        // A body is never put into another: it lands at the free place nearest to `to`.
         if (who >= 0) {
-          world.teleport_robot(who, e.to);
+          world.teleport_robot(who, {world.free_position(e.to.p, who), e.to.theta});
           sensors[static_cast<std::size_t>(who)].carried_to(world.robot(who).pose);
         } else {
-          world.set_ball(e.to.p, {0.0, 0.0});
+          world.set_ball(world.free_position(e.to.p, -1), {0.0, 0.0});
         }
       } else if (e.kind == "hide" && at <= t_ns && t_ns < at + seconds_to_ns(e.duration)) {
         if (who >= 0) hidden.robots[static_cast<std::size_t>(who)] = true;
@@ -294,8 +190,9 @@ RunResult run_scenario(const Scenario& scenario, const RunConfig& config) {
     result.periods = k;
     if (k == periods) break;
     if (config.should_stop && config.should_stop()) {
-      // The recorders' destructors remove their .partial files; no summary.csv is written.
-      throw RunInterrupted("interrupted at t = " + format_number(t) + " s; the run is unfinished (no summary.csv)");
+      // The recorders' and the folder's destructors remove the unfinished run.
+      throw RunInterrupted("interrupted at t = " + format_number(t) + " s; the unfinished run was removed, " +
+                           folder.final_path() + " was not written");
     }
     for (long long s = 0; s < steps_per_period; ++s) world.step();
     result.physics_steps += steps_per_period;
@@ -303,6 +200,7 @@ RunResult run_scenario(const Scenario& scenario, const RunConfig& config) {
   rec.commit();
   // summary.csv comes last: its presence marks the run as finished.
   result.summary = evaluator.finish(dir.string(), scenario.estimators.variant, scenario.network.condition);
+  folder.commit();
   return result;
 }
 

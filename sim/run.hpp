@@ -17,11 +17,17 @@ RecordLevel parse_record_level(const std::string& s);
 const char* to_string(RecordLevel level);
 
 struct RunConfig {
-  std::string out_dir;                      ///< created if missing
+  // The run folder. The run is built in out_dir.partial/ (locked while the run lives) and renamed
+  // to out_dir when complete; an existing out_dir must hold an earlier run's files only, and is
+  // removed when the run starts (core/files.hpp StagedFolder). Created with its parents.
+  std::string out_dir;
   RecordLevel record = RecordLevel::full;
   // Polled once per period: when it returns true the run stops, removes its unfinished files and
   // throws RunInterrupted. Empty: never.
   bool (*should_stop)() = nullptr;
+  // Refuse (InputError) a scenario whose estimated memory (sim/memory.hpp) exceeds this many
+  // bytes; 0: default_memory_limit().
+  double max_memory_bytes = 0;
 };
 
 class RunInterrupted : public std::runtime_error {
@@ -36,8 +42,8 @@ struct RunResult {
 };
 
 // Runs the scenario to its duration. A pure function of (scenario, record level): the files in
-// out_dir are byte-identical for the same inputs. Each file is written under a temporary name and
-// renamed when complete.
+// out_dir are byte-identical for the same inputs. out_dir appears under its real name only when
+// the run is complete; an interrupted or failed run leaves neither it nor the earlier run there.
 RunResult run_scenario(const Scenario& scenario, const RunConfig& config);
 
 }  // namespace wmsim

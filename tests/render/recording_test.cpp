@@ -16,10 +16,10 @@ using testing::write_text;
 
 const char* const kTruthHeader = "t,object,x,y,theta,vx,vy,omega\n";
 
-// A truth.csv for the default team with every object at the origin at t = 0 and 1.
+// A truth.csv for the default team with every object at the origin at t = 0 and 0.99 s (periods 0 and 33).
 std::string minimal_truth() {
   std::string s = kTruthHeader;
-  for (const char* t : {"0.000000", "1.000000"})
+  for (const char* t : {"0.000000", "0.990000"})
     for (const char* o : {"alpha", "beta", "gamma", "ball"}) s += std::string(t) + "," + o + ",0,0,0,0,0,0\n";
   return s;
 }
@@ -139,12 +139,14 @@ TEST_P(BadRecording, IsAnInputErrorNamingFileAndProblem) {
 INSTANTIATE_TEST_SUITE_P(
     Cases, BadRecording,
     ::testing::Values(
-        BadCase{"truncated", "truth.csv", minimal_truth() + "2.0,alpha,0,0", "truncated"},
-        BadCase{"ragged", "truth.csv", minimal_truth() + "2.0,alpha,0,0,0\n", "row has 5 cells"},
-        BadCase{"not_a_number", "truth.csv", minimal_truth() + "2.0,alpha,zero,0,0,0,0,0\n", "'zero' is not a number"},
-        BadCase{"infinite", "truth.csv", minimal_truth() + "2.0,alpha,inf,0,0,0,0,0\n", "not a finite number"},
+        BadCase{"truncated", "truth.csv", minimal_truth() + "1.5,alpha,0,0", "truncated"},
+        BadCase{"ragged", "truth.csv", minimal_truth() + "1.5,alpha,0,0,0\n", "row has 5 cells"},
+        BadCase{"not_a_number", "truth.csv", minimal_truth() + "1.5,alpha,zero,0,0,0,0,0\n", "'zero' is not a number"},
+        BadCase{"infinite", "truth.csv", minimal_truth() + "1.5,alpha,inf,0,0,0,0,0\n", "not a finite number"},
         BadCase{"negative_time", "truth.csv", minimal_truth() + "-1.0,alpha,0,0,0,0,0,0\n", "negative"},
-        BadCase{"unknown_robot", "truth.csv", minimal_truth() + "2.0,delta,0,0,0,0,0,0\n", "'delta' is not one of"},
+        BadCase{"time_far_away", "truth.csv", minimal_truth() + "1e308,alpha,0,0,0,0,0,0\n", "is not one of the run's periods"},
+        BadCase{"time_between_periods", "truth.csv", minimal_truth() + "0.5,alpha,0,0,0,0,0,0\n", "is not one of the run's periods"},
+        BadCase{"unknown_robot", "truth.csv", minimal_truth() + "1.5,delta,0,0,0,0,0,0\n", "'delta' is not one of"},
         BadCase{"missing_column", "truth.csv", "t,object,x,y,theta\n0,alpha,0,0,0\n", "missing column 'vx'"},
         BadCase{"empty", "truth.csv", "", "empty file"},
         BadCase{"no_rows", "truth.csv", kTruthHeader, "no rows"},

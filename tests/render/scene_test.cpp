@@ -22,7 +22,7 @@ constexpr int kW = 640, kH = 360;
 std::filesystem::path still_run(const std::string& name) {
   const auto d = fresh_dir(name);
   std::string s = "t,object,x,y,theta,vx,vy,omega\n";
-  for (const char* t : {"0.000000", "1.000000"}) {
+  for (const char* t : {"0.000000", "0.990000"}) {
     s += std::string(t) + ",alpha,-2.0,0.0,0.0,0,0,0\n";
     s += std::string(t) + ",beta,1.0,1.5,-1.570796,0,0,0\n";
     s += std::string(t) + ",gamma,1.0,-1.5,1.570796,0,0,0\n";

@@ -47,4 +47,15 @@ inline CliResult wmsim(const std::string& args) {
   return r;
 }
 
+// Starts wmsim with `args` in the background (no input, output discarded); returns its pid.
+inline pid_t spawn_wmsim(const std::string& args) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const std::string cmd = std::string("exec ") + WMSIM_EXE + " " + args + " >/dev/null 2>&1 </dev/null";
+    execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  return pid;
+}
+
 }  // namespace wmsim::test

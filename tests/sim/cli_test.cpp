@@ -105,7 +105,15 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"bad_set", nullptr, "run --set robots.radius=-1 --out %O", "robots.radius: -1 is out of range"},
         BadCase{"two_scenarios", nullptr, "run a.yaml b.yaml --out %O", "at most one scenario"},
         BadCase{"repeated_option", nullptr, "run --seed 1 --seed 2 --out %O", "--seed given more than once"},
-        BadCase{"unknown_command", nullptr, "jump --out %O", "unknown command 'jump'"}),
+        BadCase{"unknown_command", nullptr, "jump --out %O", "unknown command 'jump'"},
+        BadCase{"event_after_end", "duration: 10\nevents:\n  - {t: 20, kind: hide, object: ball, duration: 1}\n",
+                "run %F --out %O", "events[0].t: 20 s is after the end of the run"},
+        BadCase{"second_document", "duration: 10\n---\nduration: 20\n", "run %F --out %O",
+                "scenario.yaml:3:1: a second YAML document"},
+        BadCase{"shorter_than_a_period", nullptr, "run --duration 1e-9 --out %O", "shorter than one period"},
+        BadCase{"bad_variant_in_list", nullptr, "sweep --variants P,ZZ --seeds 1 --out %O", "--variants ZZ: estimators.variant: 'ZZ' is not allowed"},
+        BadCase{"bad_network_in_list", nullptr, "sweep --networks good,awful --seeds 1 --out %O", "--networks awful:"},
+        BadCase{"bad_memory_size", nullptr, "run --max-memory lots --out %O", "--max-memory lots: expected a size"}),
     [](const ::testing::TestParamInfo<BadCase>& i) { return std::string(i.param.name); });
 
 TEST(Cli, NoArgumentsPrintsUsageAndExitsTwo) {
@@ -275,16 +283,7 @@ TEST(Cli, SweepCompareAndReportRejectBadInput) {
 namespace wmsim {
 namespace {
 
-// Starts wmsim in the background; returns its pid.
-pid_t spawn_wmsim(const std::string& args) {
-  const pid_t pid = fork();
-  if (pid == 0) {
-    const std::string cmd = std::string("exec ") + WMSIM_EXE + " " + args + " >/dev/null 2>&1";
-    execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
-    _exit(127);
-  }
-  return pid;
-}
+using test::spawn_wmsim;
 
 // What is left in the folder: the complete files (no .partial) and the partial ones.
 std::pair<std::set<std::string>, std::set<std::string>> leftovers(const fs::path& dir) {
@@ -303,31 +302,39 @@ void wait_for_file(const fs::path& p) {
 
 TEST(Cli, KilledRunLeavesNoFileThatLooksComplete) {
   const auto d = test::fresh_dir("sigkill");
+  const fs::path staging = d.string() + ".partial";
   const pid_t pid = spawn_wmsim("run --duration 3600 --record full --out " + d.string());
-  wait_for_file(d / "truth.csv.partial");
+  wait_for_file(staging / "truth.csv.partial");
   usleep(200000);
   kill(pid, SIGKILL);
   int status = 0;
   waitpid(pid, &status, 0);
-  const auto [whole, partial] = leftovers(d);
-  // Only the resolved scenario is whole; every recording is still .partial and there is no summary.
+  // The run folder is not there under its real name; its staging folder holds only the resolved
+  // scenario whole, every recording still .partial, and no summary.
+  EXPECT_FALSE(fs::exists(d));
+  const auto [whole, partial] = leftovers(staging);
   EXPECT_EQ(whole, (std::set<std::string>{"scenario.yaml"}));
   EXPECT_TRUE(partial.count("truth.csv.partial"));
+  // The next run into the folder takes the staging folder over and completes.
+  const auto r = test::wmsim("run --duration 1 --record summary --out " + d.string());
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(fs::exists(d / "summary.csv"));
+  EXPECT_FALSE(fs::exists(staging));
 }
 
 TEST(Cli, InterruptedRunStopsCleanly) {
   const auto d = test::fresh_dir("sigint");
+  const fs::path staging = d.string() + ".partial";
   const pid_t pid = spawn_wmsim("run --duration 3600 --record full --out " + d.string());
-  wait_for_file(d / "truth.csv.partial");
+  wait_for_file(staging / "truth.csv.partial");
   usleep(200000);
   kill(pid, SIGINT);
   int status = 0;
   waitpid(pid, &status, 0);
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 130);
-  const auto [whole, partial] = leftovers(d);
-  EXPECT_TRUE(partial.empty()) << *partial.begin();
-  EXPECT_FALSE(whole.count("summary.csv"));
+  EXPECT_FALSE(fs::exists(d));
+  EXPECT_FALSE(fs::exists(staging));
 }
 
 }  // namespace
@@ -356,6 +363,7 @@ TEST(Cli, RenderRejectsBadRecordingsAndArguments) {
   // A truncated copy of the run.
   fs::create_directories(d / "cut");
   fs::copy_file(d / "run" / "scenario.yaml", d / "cut" / "scenario.yaml");
+  fs::copy_file(d / "run" / "summary.csv", d / "cut" / "summary.csv");
   {
     const std::string truth = test::slurp(d / "run" / "truth.csv");
     std::ofstream(d / "cut" / "truth.csv") << truth.substr(0, truth.size() / 2);

@@ -1,0 +1,60 @@
+#pragma once
+// The files of a run folder (README "Outputs of a run"): their names and CSV columns, in one
+// place for the run loop that writes them, the renderer that reads them and the run folder that
+// replaces them.
+
+#include <array>
+#include <string_view>
+#include <vector>
+#include <string>
+
+namespace wmsim::run_layout {
+
+inline constexpr std::string_view kScenario = "scenario.yaml";
+inline constexpr std::string_view kSummary = "summary.csv";  ///< written last: marks a finished run
+inline constexpr std::string_view kErrorsBin = "errors.bin";
+inline constexpr std::string_view kTruth = "truth.csv";
+inline constexpr std::string_view kEstimates = "estimates.csv";
+inline constexpr std::string_view kErrors = "errors.csv";
+inline constexpr std::string_view kSensors = "sensors.csv";
+inline constexpr std::string_view kMessages = "messages.csv";
+inline constexpr std::string_view kParticles = "particles.csv";
+
+// Every file a run may write, in the order of the README's table.
+inline constexpr std::array<std::string_view, 9> kFiles = {kScenario, kSummary,  kErrorsBin, kTruth,    kEstimates,
+                                                           kErrors,   kSensors, kMessages,  kParticles};
+
+inline const std::vector<std::string>& truth_columns() {
+  static const std::vector<std::string> c{"t", "object", "x", "y", "theta", "vx", "vy", "omega"};
+  return c;
+}
+inline const std::vector<std::string>& estimates_columns() {
+  static const std::vector<std::string> c{"t", "observer", "object", "x", "y", "theta", "vx", "vy", "omega"};
+  return c;
+}
+inline const std::vector<std::string>& sensors_columns() {
+  static const std::vector<std::string> c{"t", "robot", "kind", "x", "y", "theta", "true_x", "true_y", "true_theta"};
+  return c;
+}
+inline const std::vector<std::string>& messages_columns() {
+  static const std::vector<std::string> c{"sent_t", "sender", "receiver", "network_state", "delivered", "latency"};
+  return c;
+}
+inline const std::vector<std::string>& particles_columns() {
+  static const std::vector<std::string> c{"t", "observer", "filter", "x", "y", "weight"};
+  return c;
+}
+
+// Whether a folder entry is a file a run writes (or one of its files under its temporary name):
+// what replacing an earlier run may remove.
+inline bool is_run_file(std::string_view name) {
+  constexpr std::string_view partial = ".partial";
+  if (name.size() > partial.size() && name.substr(name.size() - partial.size()) == partial) {
+    name.remove_suffix(partial.size());
+  }
+  for (std::string_view f : kFiles)
+    if (f == name) return true;
+  return false;
+}
+
+}  // namespace wmsim::run_layout
