@@ -34,6 +34,8 @@ endif()
 if(WMSIM_SANITIZE)
   target_compile_options(wmsim_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
     -fno-sanitize-recover=undefined)
+  # The sanitizer build checks the internal invariants too (core/assert.hpp).
+  target_compile_definitions(wmsim_options INTERFACE WMSIM_ASSERTS)
   target_link_options(wmsim_options INTERFACE -fsanitize=address,undefined)
 endif()
 
@@ -41,6 +43,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(box2d REQUIRED)
 find_package(Threads REQUIRED)
+find_package(Boost 1.74 REQUIRED CONFIG)  # Boost.Math, header-only: the incomplete gamma and binomial distributions
 
 # Layers, in dependency order: each may use only those listed before it.
 set(WMSIM_LAYERS core scenarios physics sensors comms estimators eval render sim)

@@ -36,11 +36,11 @@ struct Replay {
   const Scenario scenario;
   OsmesaBackend backend{kWidth, kHeight};
   ScenePainter painter{scenario, recording(scenario), backend, {}};
-  std::vector<std::uint8_t> rgba = std::vector<std::uint8_t>(frame_bytes(PixelFormat::kRgba, kWidth, kHeight));
+  std::vector<std::uint8_t> rgba = std::vector<std::uint8_t>(frame_bytes(PixelFormat::rgba, kWidth, kHeight));
   explicit Replay(double t) {
     painter.draw_static();
     painter.draw_frame(t);
-    backend.read_pixels(rgba, PixelFormat::kRgba);
+    backend.read_pixels(rgba, PixelFormat::rgba);
   }
 };
 
@@ -49,7 +49,7 @@ void BM_FrameRender(benchmark::State& state) {
   int k = 0;
   for (auto _ : state) {
     r.painter.draw_frame((k++ % 300) / 30.0);
-    r.backend.read_pixels(r.rgba, PixelFormat::kRgba);
+    r.backend.read_pixels(r.rgba, PixelFormat::rgba);
   }
   state.SetItemsProcessed(state.iterations());
   state.counters["triangles"] = static_cast<double>(r.backend.last_triangles());

@@ -45,9 +45,9 @@ int main(int argc, char** argv) {
   render::VideoSettings video;
   if (argc > 2) video.preset = argv[2];
   const std::string layout = argc > 3 ? argv[3] : "rgba";
-  video.input = layout == "rgb" ? render::PixelFormat::kRgb
-                : layout == "bgr" ? render::PixelFormat::kBgr
-                                  : render::PixelFormat::kRgba;
+  video.input = layout == "rgb" ? render::PixelFormat::rgb
+                : layout == "bgr" ? render::PixelFormat::bgr
+                                  : render::PixelFormat::rgba;
   const int width = 1280, height = 720;
   const double fps = 30.0;
 
@@ -67,17 +67,17 @@ int main(int argc, char** argv) {
   render::ScenePainter painter(scenario, rec, backend, {});
   painter.draw_static();
   // Read back as the video takes it (RGBA), so both figures measure the same drawing path.
-  std::vector<std::uint8_t> rgba(render::frame_bytes(render::PixelFormat::kRgba, width, height));
+  std::vector<std::uint8_t> rgba(render::frame_bytes(render::PixelFormat::rgba, width, height));
   std::printf("backend: %s, %dx%d\n", backend.renderer().c_str(), width, height);
 
   // Render only (warm-up frame first: the atlas upload and the JIT of the rasterizer's shaders).
   painter.draw_frame(0.0);
-  backend.read_pixels(rgba, render::PixelFormat::kRgba);
+  backend.read_pixels(rgba, render::PixelFormat::rgba);
   t0 = Clock::now();
   double cpu0 = cpu_seconds();
   for (int k = 0; k < frames; ++k) {
     painter.draw_frame(k / fps);
-    backend.read_pixels(rgba, render::PixelFormat::kRgba);
+    backend.read_pixels(rgba, render::PixelFormat::rgba);
   }
   const double render_s = seconds_since(t0), render_cpu = cpu_seconds() - cpu0;
   std::printf("render only:     %4d frames in %6.3f s = %7.1f fps, %6.2f ms CPU a frame (%zu triangles in the last frame)\n",
@@ -99,7 +99,7 @@ int main(int argc, char** argv) {
   const double encode_s = seconds_since(t0), encode_cpu = cpu_seconds() - cpu0;
   std::printf("render + encode: %4d frames in %6.3f s = %7.1f fps, %6.2f ms CPU a frame (preset %s, crf %d, %s, %.0f kB)\n",
               frames, encode_s, frames / encode_s, 1e3 * encode_cpu / frames, video.preset.c_str(), video.crf,
-              video.input == render::PixelFormat::kRgba ? "rgba, yuv420p to ffmpeg" : video.input == render::PixelFormat::kBgr ? "bgr24" : "rgb24",
+              video.input == render::PixelFormat::rgba ? "rgba, yuv420p to ffmpeg" : video.input == render::PixelFormat::bgr ? "bgr24" : "rgb24",
               static_cast<double>(std::filesystem::file_size(out)) / 1024.0);
   return 0;
 }

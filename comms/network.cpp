@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/assert.hpp"
 #include "core/errors.hpp"
 
 namespace wmsim {
@@ -56,10 +57,8 @@ Network::Network(const NetworkParams& params, int n_robots, std::uint64_t seed)
 }
 
 std::size_t Network::link_index(RobotId sender, RobotId receiver) const {
-  if (sender < 0 || sender >= n_robots_ || receiver < 0 || receiver >= n_robots_ || sender == receiver) {
-    throw std::out_of_range("Network: no link " + std::to_string(sender) + "->" + std::to_string(receiver) +
-                            " among " + std::to_string(n_robots_) + " robots");
-  }
+  WMSIM_ASSERT(sender >= 0 && sender < n_robots_ && receiver >= 0 && receiver < n_robots_ && sender != receiver,
+               "Network: no such link");
   const int r = receiver < sender ? receiver : receiver - 1;
   return static_cast<std::size_t>(sender) * static_cast<std::size_t>(n_robots_ - 1) + static_cast<std::size_t>(r);
 }
@@ -70,10 +69,7 @@ LinkState Network::state(RobotId sender, RobotId receiver, TimeNs t_ns) {
 
 void Network::send(RobotId sender, TimeNs t_ns, std::vector<Delivery>& out) {
   out.clear();
-  if (sender < 0 || sender >= n_robots_) {
-    throw std::out_of_range("Network: no sender " + std::to_string(sender) + " among " + std::to_string(n_robots_) +
-                            " robots");
-  }
+  WMSIM_ASSERT(sender >= 0 && sender < n_robots_, "Network: no such sender");
   for (RobotId receiver = 0; receiver < n_robots_; ++receiver) {
     if (receiver == sender) continue;
     const std::size_t link = link_index(sender, receiver);

@@ -7,9 +7,8 @@
 namespace wmsim {
 
 // Regularized lower incomplete gamma function P(a, x) = gamma(a, x) / Gamma(a), for a > 0 and
-// x >= 0: the CDF of Gamma(a, 1) at x. Series for x < a + 1, continued fraction otherwise
-// (Numerical Recipes, 3rd ed., section 6.2). Absolute error about 1e-15 for a <= 10, growing
-// with a (a few 1e-13 at a = 1000) through the rounding of the prefactor x^a e^-x / Gamma(a).
+// x >= 0: the CDF of Gamma(a, 1) at x, by Boost.Math (boost::math::gamma_p). NaN outside the
+// domain, 1 at x = infinity.
 double regularized_gamma_p(double a, double x);
 
 // min + Gamma(shape, scale), everything in seconds.

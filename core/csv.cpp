@@ -8,6 +8,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "core/assert.hpp"
+
 #include "core/errors.hpp"
 
 namespace wmsim {
@@ -49,7 +51,7 @@ CsvWriter::~CsvWriter() {
 }
 
 void CsvWriter::sep() {
-  if (col_ >= ncols_) throw std::logic_error("CSV row of " + path_ + " has too many cells");
+  WMSIM_ASSERT(col_ < ncols_, "a CSV row has more cells than the file has columns");
   if (col_++) buf_ += ',';
 }
 
@@ -65,7 +67,7 @@ CsvWriter& CsvWriter::cell(std::string_view s) { sep(); buf_ += s; return *this;
 CsvWriter& CsvWriter::empty() { sep(); return *this; }
 
 void CsvWriter::end_row() {
-  if (col_ != ncols_) throw std::logic_error("CSV row of " + path_ + " has too few cells");
+  WMSIM_ASSERT(col_ == ncols_, "a CSV row has fewer cells than the file has columns");
   col_ = 0;
   buf_ += '\n';
   if (buf_.size() > (1u << 20) - 4096) flush();

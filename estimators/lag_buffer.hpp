@@ -16,6 +16,8 @@
 #include <utility>
 #include <vector>
 
+#include "core/assert.hpp"
+
 #include "core/estimator_params.hpp"
 #include "core/time.hpp"
 
@@ -104,8 +106,14 @@ class LagBuffer {
  private:
   static constexpr TimeNs kEarliest = -(TimeNs{1} << 62);
 
-  Entry& slot(std::size_t k) { return slots_[(head_ + k) % slots_.size()]; }
-  const Entry& slot(std::size_t k) const { return slots_[(head_ + k) % slots_.size()]; }
+  Entry& slot(std::size_t k) {
+    WMSIM_ASSERT(k < slots_.size(), "LagBuffer: slot beyond the ring");
+    return slots_[(head_ + k) % slots_.size()];
+  }
+  const Entry& slot(std::size_t k) const {
+    WMSIM_ASSERT(k < slots_.size(), "LagBuffer: slot beyond the ring");
+    return slots_[(head_ + k) % slots_.size()];
+  }
 
   template <class Apply>
   void recompute_from(std::size_t pos, Apply& apply) {

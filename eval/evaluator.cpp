@@ -18,11 +18,11 @@ Evaluator::Evaluator(EvaluatorOptions options)
   const std::size_t n = options_.robot_names.size();
   const std::size_t ticks = options_.expected_ticks;
   // Per tick: n self, n (n - 1) teammate and n ball samples of each quantity.
-  for (auto q : {Quantity::kPose, Quantity::kTwist}) {
-    samples_.of(TargetKind::kSelf, q).reserve(ticks * n);
-    samples_.of(TargetKind::kTeammate, q).reserve(ticks * n * (n - 1));
+  for (auto q : {Quantity::pose, Quantity::twist}) {
+    samples_.of(TargetKind::self, q).reserve(ticks * n);
+    samples_.of(TargetKind::teammate, q).reserve(ticks * n * (n - 1));
   }
-  for (auto q : {Quantity::kPosition, Quantity::kVelocity}) samples_.of(TargetKind::kBall, q).reserve(ticks * n);
+  for (auto q : {Quantity::position, Quantity::velocity}) samples_.of(TargetKind::ball, q).reserve(ticks * n);
   if (!options_.errors_csv_path.empty()) {
     errors_csv_ = std::make_unique<CsvWriter>(options_.errors_csv_path,
                                               std::vector<std::string>{"t", "observer", "target", "quantity", "error"});
@@ -59,23 +59,23 @@ void Evaluator::score_robot(TimeNs t, RobotId observer, RobotId target, const Po
   name_of(observer);  // validates the id
   const bool self = observer == target;
   const std::string_view target_name = self ? std::string_view("self") : std::string_view(name_of(target));
-  const TargetKind kind = self ? TargetKind::kSelf : TargetKind::kTeammate;
+  const TargetKind kind = self ? TargetKind::self : TargetKind::teammate;
   const double pose = pose_distance(est, truth, inertia_per_mass_m2_);
   const double twist = twist_distance(v_est_in_field, omega_est, v_true_in_field, omega_true, inertia_per_mass_m2_);
   // Both are checked before either is kept.
-  check(t, observer, target_name, Quantity::kPose, pose);
-  check(t, observer, target_name, Quantity::kTwist, twist);
-  record(t, observer, target_name, kind, Quantity::kPose, pose);
-  record(t, observer, target_name, kind, Quantity::kTwist, twist);
+  check(t, observer, target_name, Quantity::pose, pose);
+  check(t, observer, target_name, Quantity::twist, twist);
+  record(t, observer, target_name, kind, Quantity::pose, pose);
+  record(t, observer, target_name, kind, Quantity::twist, twist);
 }
 
 void Evaluator::score_ball(TimeNs t, RobotId observer, Vec2 p_est, Vec2 v_est, Vec2 p_true, Vec2 v_true) {
   name_of(observer);  // validates the id
   const double position = position_distance(p_est, p_true), velocity = velocity_distance(v_est, v_true);
-  check(t, observer, "ball", Quantity::kPosition, position);
-  check(t, observer, "ball", Quantity::kVelocity, velocity);
-  record(t, observer, "ball", TargetKind::kBall, Quantity::kPosition, position);
-  record(t, observer, "ball", TargetKind::kBall, Quantity::kVelocity, velocity);
+  check(t, observer, "ball", Quantity::position, position);
+  check(t, observer, "ball", Quantity::velocity, velocity);
+  record(t, observer, "ball", TargetKind::ball, Quantity::position, position);
+  record(t, observer, "ball", TargetKind::ball, Quantity::velocity, velocity);
 }
 
 std::vector<SummaryRow> Evaluator::finish(const std::string& run_dir, std::string_view variant,

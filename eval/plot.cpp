@@ -97,10 +97,10 @@ std::string panel_title(const Statistic& s) {
 
 std::string panel_ylabel(const Statistic& s) {
   switch (s.quantity) {
-    case Quantity::kPose: return "pose error (m-equiv.)";
-    case Quantity::kTwist: return "twist error (m/s-equiv.)";
-    case Quantity::kPosition: return "position error (m)";
-    case Quantity::kVelocity: return "velocity error (m/s)";
+    case Quantity::pose: return "pose error (m-equiv.)";
+    case Quantity::twist: return "twist error (m/s-equiv.)";
+    case Quantity::position: return "position error (m)";
+    case Quantity::velocity: return "velocity error (m/s)";
   }
   return "error";
 }

@@ -21,12 +21,12 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr Statistic kSelfPose{TargetKind::kSelf, Quantity::kPose};
-constexpr Statistic kSelfTwist{TargetKind::kSelf, Quantity::kTwist};
-constexpr Statistic kMatePose{TargetKind::kTeammate, Quantity::kPose};
-constexpr Statistic kMateTwist{TargetKind::kTeammate, Quantity::kTwist};
-constexpr Statistic kBallPos{TargetKind::kBall, Quantity::kPosition};
-constexpr Statistic kBallVel{TargetKind::kBall, Quantity::kVelocity};
+constexpr Statistic kSelfPose{TargetKind::self, Quantity::pose};
+constexpr Statistic kSelfTwist{TargetKind::self, Quantity::twist};
+constexpr Statistic kMatePose{TargetKind::teammate, Quantity::pose};
+constexpr Statistic kMateTwist{TargetKind::teammate, Quantity::twist};
+constexpr Statistic kBallPos{TargetKind::ball, Quantity::position};
+constexpr Statistic kBallVel{TargetKind::ball, Quantity::velocity};
 
 using Key = std::pair<std::string, std::string>;  // (variant, network)
 using SeedKey = std::tuple<std::string, std::string, std::uint64_t>;
@@ -84,7 +84,7 @@ CheckResult judge(const FindingCheck& c, const SweepStats& st, const ReportOptio
 
   const auto ma = medians_by_seed(st, c.a, c.network, stat), mb = medians_by_seed(st, c.b, c.network, stat);
   std::vector<double> a_meds;
-  if (c.expect == Expectation::kGainShrinks) {
+  if (c.expect == Expectation::gain_shrinks) {
     if (!st.pooled.count({c.a, c.reference_network}) || !st.pooled.count({c.b, c.reference_network})) return r;
     const auto ra = medians_by_seed(st, c.a, c.reference_network, stat);
     const auto rb = medians_by_seed(st, c.b, c.reference_network, stat);
@@ -100,25 +100,25 @@ CheckResult judge(const FindingCheck& c, const SweepStats& st, const ReportOptio
       a_meds.push_back(a);
     }
   }
-  r.verdict = Verdict::kInconclusive;
+  r.verdict = Verdict::inconclusive;
   if (r.paired.empty()) return r;
   r.interval = sign_test_median_interval(r.paired, opt.confidence);
   if (!r.interval.valid) return r;
   const double lo = r.interval.lo, hi = r.interval.hi;
   switch (c.expect) {
-    case Expectation::kLower:
-    case Expectation::kGainShrinks:
-      if (hi < 0) r.verdict = Verdict::kAgrees;
-      if (lo > 0) r.verdict = Verdict::kDiffers;
+    case Expectation::lower:
+    case Expectation::gain_shrinks:
+      if (hi < 0) r.verdict = Verdict::agrees;
+      if (lo > 0) r.verdict = Verdict::differs;
       break;
-    case Expectation::kHigher:
-      if (lo > 0) r.verdict = Verdict::kAgrees;
-      if (hi < 0) r.verdict = Verdict::kDiffers;
+    case Expectation::higher:
+      if (lo > 0) r.verdict = Verdict::agrees;
+      if (hi < 0) r.verdict = Verdict::differs;
       break;
-    case Expectation::kSimilar:
+    case Expectation::similar:
       r.tolerance = opt.similar_tolerance * median(a_meds);
-      if (lo >= -r.tolerance && hi <= r.tolerance) r.verdict = Verdict::kAgrees;
-      if (lo > r.tolerance || hi < -r.tolerance) r.verdict = Verdict::kDiffers;
+      if (lo >= -r.tolerance && hi <= r.tolerance) r.verdict = Verdict::agrees;
+      if (lo > r.tolerance || hi < -r.tolerance) r.verdict = Verdict::differs;
       break;
   }
   return r;
@@ -134,17 +134,17 @@ int min_seeds(double confidence) {
 Verdict combine(const std::vector<CheckResult>& checks) {
   bool any_run = false, all_agree = true, any_differs = false;
   for (const auto& c : checks) {
-    if (c.verdict == Verdict::kNotRun) {
+    if (c.verdict == Verdict::not_run) {
       all_agree = false;
       continue;
     }
     any_run = true;
-    if (c.verdict != Verdict::kAgrees) all_agree = false;
-    if (c.verdict == Verdict::kDiffers) any_differs = true;
+    if (c.verdict != Verdict::agrees) all_agree = false;
+    if (c.verdict == Verdict::differs) any_differs = true;
   }
-  if (!any_run) return Verdict::kNotRun;
-  if (any_differs) return Verdict::kDiffers;
-  return all_agree ? Verdict::kAgrees : Verdict::kInconclusive;
+  if (!any_run) return Verdict::not_run;
+  if (any_differs) return Verdict::differs;
+  return all_agree ? Verdict::agrees : Verdict::inconclusive;
 }
 
 std::vector<FindingResult> evaluate(const SweepStats& st, const ReportOptions& opt) {
@@ -175,10 +175,10 @@ std::string stat_name(const Statistic& s) {
 std::string describe_check(const FindingCheck& c) {
   const std::string s = stat_name(c.statistic);
   switch (c.expect) {
-    case Expectation::kLower: return s + ": " + c.b + " lower than " + c.a;
-    case Expectation::kHigher: return s + ": " + c.b + " higher than " + c.a;
-    case Expectation::kSimilar: return s + ": " + c.b + " close to " + c.a;
-    case Expectation::kGainShrinks:
+    case Expectation::lower: return s + ": " + c.b + " lower than " + c.a;
+    case Expectation::higher: return s + ": " + c.b + " higher than " + c.a;
+    case Expectation::similar: return s + ": " + c.b + " close to " + c.a;
+    case Expectation::gain_shrinks:
       return s + ": gain of " + c.b + " over " + c.a + " smaller than on " + c.reference_network;
   }
   return s;
@@ -220,9 +220,9 @@ void write_finding(std::ostream& md, const FindingResult& fr, const std::string&
   for (const auto& r : fr.checks) {
     const auto& c = r.check;
     md << "| " << describe_check(c) << " | " << c.network << " | ";
-    if (r.verdict == Verdict::kNotRun) {
+    if (r.verdict == Verdict::not_run) {
       md << "– | – | – | – | – | – | – | – | not run (" << c.a << " or " << c.b << " on " << c.network
-         << (c.expect == Expectation::kGainShrinks ? " or " + c.reference_network : std::string()) << ") |\n";
+         << (c.expect == Expectation::gain_shrinks ? " or " + c.reference_network : std::string()) << ") |\n";
       continue;
     }
     const double ratio = r.pooled_a.median > 0 ? r.pooled_b.median / r.pooled_a.median : std::nan("");
@@ -235,7 +235,7 @@ void write_finding(std::ostream& md, const FindingResult& fr, const std::string&
       if (r.interval.valid) {
         md << "[" << fmt(r.interval.lo, "%+.4f") << ", " << fmt(r.interval.hi, "%+.4f") << "] ("
            << fmt(100.0 * r.interval.confidence, "%.1f") << " %)";
-        if (c.expect == Expectation::kSimilar) md << ", band ±" << fmt(r.tolerance);
+        if (c.expect == Expectation::similar) md << ", band ±" << fmt(r.tolerance);
         md << " | ";
       } else {
         md << "too few seeds | ";
@@ -246,17 +246,17 @@ void write_finding(std::ostream& md, const FindingResult& fr, const std::string&
   md << "\nA = the first variant of each check, B = the second; Δ = B − A per seed";
   bool gain = false, similar = false;
   for (const auto& r : fr.checks) {
-    gain = gain || r.check.expect == Expectation::kGainShrinks;
-    similar = similar || r.check.expect == Expectation::kSimilar;
+    gain = gain || r.check.expect == Expectation::gain_shrinks;
+    similar = similar || r.check.expect == Expectation::similar;
   }
   if (gain) md << " (gain checks: Δ = gain of B over A on the network minus the gain on the reference network)";
   if (similar) md << "; \"close to\" means within ±" << fmt(100.0 * similar_tolerance, "%.0f") << " % of A's median";
   md << ".\n\n**Verdict: " << verdict_name(fr.verdict) << "**";
   switch (fr.verdict) {
-    case Verdict::kAgrees: md << " (every check agrees)"; break;
-    case Verdict::kDiffers: md << " (at least one check points the other way)"; break;
-    case Verdict::kInconclusive: md << " (not every check is decided)"; break;
-    case Verdict::kNotRun: md << " (the sweep lacks these variants or networks)"; break;
+    case Verdict::agrees: md << " (every check agrees)"; break;
+    case Verdict::differs: md << " (at least one check points the other way)"; break;
+    case Verdict::inconclusive: md << " (not every check is decided)"; break;
+    case Verdict::not_run: md << " (the sweep lacks these variants or networks)"; break;
   }
   md << "\n\n";
 }
@@ -265,10 +265,10 @@ void write_finding(std::ostream& md, const FindingResult& fr, const std::string&
 
 std::string_view verdict_name(Verdict v) {
   switch (v) {
-    case Verdict::kAgrees: return "agrees";
-    case Verdict::kDiffers: return "differs";
-    case Verdict::kInconclusive: return "inconclusive";
-    case Verdict::kNotRun: return "not run";
+    case Verdict::agrees: return "agrees";
+    case Verdict::differs: return "differs";
+    case Verdict::inconclusive: return "inconclusive";
+    case Verdict::not_run: return "not run";
   }
   return "?";
 }
@@ -280,44 +280,44 @@ const std::vector<Finding>& thesis_findings() {
        "O vs P (good network): filtering improves localization enormously; O's error spreads over the whole "
        "10.82 m field diagonal. P's twist is barely better than raw odometry. Better positions give better ball "
        "velocity.",
-       {{"O", "P", "good", kSelfPose, E::kLower, ""},
-        {"O", "P", "good", kSelfTwist, E::kSimilar, ""},
-        {"O", "P", "good", kBallVel, E::kLower, ""}}},
+       {{"O", "P", "good", kSelfPose, E::lower, ""},
+        {"O", "P", "good", kSelfTwist, E::similar, ""},
+        {"O", "P", "good", kBallVel, E::lower, ""}}},
       {2, "P", "Q", "good",
        "P vs Q: the pose + twist filter is better, especially for twist (median twist error about 3x smaller); "
        "better localization slightly improves the ball too.",
-       {{"P", "Q", "good", kSelfPose, E::kLower, ""},
-        {"P", "Q", "good", kSelfTwist, E::kLower, ""},
-        {"P", "Q", "good", kBallPos, E::kLower, ""}}},
+       {{"P", "Q", "good", kSelfPose, E::lower, ""},
+        {"P", "Q", "good", kSelfTwist, E::lower, ""},
+        {"P", "Q", "good", kBallPos, E::lower, ""}}},
       {3, "Q", "R", "good", "Q vs R: ball PF slightly better than ball KF.",
-       {{"Q", "R", "good", kBallPos, E::kLower, ""}, {"Q", "R", "good", kBallVel, E::kLower, ""}}},
+       {{"Q", "R", "good", kBallPos, E::lower, ""}, {"Q", "R", "good", kBallVel, E::lower, ""}}},
       {4, "R", "RB", "good", "R vs RB: without time compensation the position errors are noticeably worse.",
-       {{"R", "RB", "good", kMatePose, E::kHigher, ""}, {"R", "RB", "good", kBallPos, E::kHigher, ""}}},
+       {{"R", "RB", "good", kMatePose, E::higher, ""}, {"R", "RB", "good", kBallPos, E::higher, ""}}},
       {5, "R", "S", "all",
        "R vs S: OOSM-PF improves ball position in the good network; the gain shrinks in medium and bad.",
-       {{"R", "S", "good", kBallPos, E::kLower, ""},
-        {"R", "S", "medium", kBallPos, E::kGainShrinks, "good"},
-        {"R", "S", "bad", kBallPos, E::kGainShrinks, "good"}}},
+       {{"R", "S", "good", kBallPos, E::lower, ""},
+        {"R", "S", "medium", kBallPos, E::gain_shrinks, "good"},
+        {"R", "S", "bad", kBallPos, E::gain_shrinks, "good"}}},
       {6, "S", "SB", "good",
        "S vs SB: optional data changes position error little and makes velocity worse (the thesis blames ignoring "
        "occlusion: unseen-ball evidence pushes particles outward and speeds them up).",
-       {{"S", "SB", "good", kBallPos, E::kSimilar, ""}, {"S", "SB", "good", kBallVel, E::kHigher, ""}}},
+       {{"S", "SB", "good", kBallPos, E::similar, ""}, {"S", "SB", "good", kBallVel, E::higher, ""}}},
       {7, "S", "SC", "good", "S vs SC: OOSM-KF worse in position and velocity (uniform noise model again).",
-       {{"S", "SC", "good", kBallPos, E::kHigher, ""}, {"S", "SC", "good", kBallVel, E::kHigher, ""}}},
+       {{"S", "SC", "good", kBallPos, E::higher, ""}, {"S", "SC", "good", kBallVel, E::higher, ""}}},
       {8, "S", "SD", "good", "S vs SD: worse, close to SC.",
-       {{"S", "SD", "good", kBallPos, E::kHigher, ""},
-        {"S", "SD", "good", kBallVel, E::kHigher, ""},
-        {"SC", "SD", "good", kBallPos, E::kSimilar, ""},
-        {"SC", "SD", "good", kBallVel, E::kSimilar, ""}}},
+       {{"S", "SD", "good", kBallPos, E::higher, ""},
+        {"S", "SD", "good", kBallVel, E::higher, ""},
+        {"SC", "SD", "good", kBallPos, E::similar, ""},
+        {"SC", "SD", "good", kBallVel, E::similar, ""}}},
       {9, "S", "T", "all",
        "S vs T: vision correction makes teammate estimates slightly worse in the good network and better in medium "
        "and bad networks.",
-       {{"S", "T", "good", kMatePose, E::kHigher, ""},
-        {"S", "T", "good", kMateTwist, E::kHigher, ""},
-        {"S", "T", "medium", kMatePose, E::kLower, ""},
-        {"S", "T", "medium", kMateTwist, E::kLower, ""},
-        {"S", "T", "bad", kMatePose, E::kLower, ""},
-        {"S", "T", "bad", kMateTwist, E::kLower, ""}}},
+       {{"S", "T", "good", kMatePose, E::higher, ""},
+        {"S", "T", "good", kMateTwist, E::higher, ""},
+        {"S", "T", "medium", kMatePose, E::lower, ""},
+        {"S", "T", "medium", kMateTwist, E::lower, ""},
+        {"S", "T", "bad", kMatePose, E::lower, ""},
+        {"S", "T", "bad", kMateTwist, E::lower, ""}}},
   };
   return findings;
 }

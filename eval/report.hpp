@@ -28,11 +28,11 @@
 
 namespace wmsim {
 
-enum class Verdict { kAgrees, kDiffers, kInconclusive, kNotRun };
+enum class Verdict { agrees, differs, inconclusive, not_run };
 std::string_view verdict_name(Verdict v);  // agrees | differs | inconclusive | not run
 
 // What a check expects of variant b against variant a.
-enum class Expectation { kLower, kHigher, kSimilar, kGainShrinks };
+enum class Expectation { lower, higher, similar, gain_shrinks };
 
 struct FindingCheck {
   std::string a, b;             ///< variants: b is judged against a
@@ -66,13 +66,13 @@ struct CheckResult {
   std::vector<double> paired;      ///< per-seed differences (see the verdict rule)
   Interval interval;
   double tolerance = 0;            ///< kSimilar: the band's half-width
-  Verdict verdict = Verdict::kNotRun;
+  Verdict verdict = Verdict::not_run;
 };
 
 struct FindingResult {
   Finding finding;
   std::vector<CheckResult> checks;
-  Verdict verdict = Verdict::kNotRun;
+  Verdict verdict = Verdict::not_run;
 };
 
 // Judges every finding on the finished runs of a sweep.

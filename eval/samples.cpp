@@ -49,13 +49,13 @@ std::uint64_t get_u64(const unsigned char* p) {
 }
 
 bool parse_kind(std::string_view s, TargetKind& k) {
-  for (auto c : {TargetKind::kSelf, TargetKind::kTeammate, TargetKind::kBall}) {
+  for (auto c : {TargetKind::self, TargetKind::teammate, TargetKind::ball}) {
     if (target_kind_name(c) == s) { k = c; return true; }
   }
   return false;
 }
 bool parse_quantity(std::string_view s, Quantity& q) {
-  for (auto c : {Quantity::kPose, Quantity::kTwist, Quantity::kPosition, Quantity::kVelocity}) {
+  for (auto c : {Quantity::pose, Quantity::twist, Quantity::position, Quantity::velocity}) {
     if (quantity_name(c) == s) { q = c; return true; }
   }
   return false;
@@ -65,29 +65,29 @@ bool parse_quantity(std::string_view s, Quantity& q) {
 
 std::string_view target_kind_name(TargetKind k) {
   switch (k) {
-    case TargetKind::kSelf: return "self";
-    case TargetKind::kTeammate: return "teammate";
-    case TargetKind::kBall: return "ball";
+    case TargetKind::self: return "self";
+    case TargetKind::teammate: return "teammate";
+    case TargetKind::ball: return "ball";
   }
   return "?";
 }
 
 std::string_view quantity_name(Quantity q) {
   switch (q) {
-    case Quantity::kPose: return "pose";
-    case Quantity::kTwist: return "twist";
-    case Quantity::kPosition: return "position";
-    case Quantity::kVelocity: return "velocity";
+    case Quantity::pose: return "pose";
+    case Quantity::twist: return "twist";
+    case Quantity::position: return "position";
+    case Quantity::velocity: return "velocity";
   }
   return "?";
 }
 
 std::string_view quantity_unit(Quantity q) {
   switch (q) {
-    case Quantity::kPose: return "m-equiv.";
-    case Quantity::kTwist: return "m/s-equiv.";
-    case Quantity::kPosition: return "m";
-    case Quantity::kVelocity: return "m/s";
+    case Quantity::pose: return "m-equiv.";
+    case Quantity::twist: return "m/s-equiv.";
+    case Quantity::position: return "m";
+    case Quantity::velocity: return "m/s";
   }
   return "?";
 }

@@ -28,8 +28,8 @@
 
 namespace wmsim {
 
-enum class TargetKind : unsigned char { kSelf = 0, kTeammate = 1, kBall = 2 };
-enum class Quantity : unsigned char { kPose = 0, kTwist = 1, kPosition = 2, kVelocity = 3 };
+enum class TargetKind : unsigned char { self = 0, teammate = 1, ball = 2 };
+enum class Quantity : unsigned char { pose = 0, twist = 1, position = 2, velocity = 3 };
 
 struct Statistic {
   TargetKind kind;
@@ -39,12 +39,12 @@ struct Statistic {
 // The rows of every summary, in order (SPEC §6).
 inline constexpr std::size_t kNumStatistics = 6;
 inline constexpr std::array<Statistic, kNumStatistics> kStatistics = {{
-    {TargetKind::kSelf, Quantity::kPose},
-    {TargetKind::kSelf, Quantity::kTwist},
-    {TargetKind::kTeammate, Quantity::kPose},
-    {TargetKind::kTeammate, Quantity::kTwist},
-    {TargetKind::kBall, Quantity::kPosition},
-    {TargetKind::kBall, Quantity::kVelocity},
+    {TargetKind::self, Quantity::pose},
+    {TargetKind::self, Quantity::twist},
+    {TargetKind::teammate, Quantity::pose},
+    {TargetKind::teammate, Quantity::twist},
+    {TargetKind::ball, Quantity::position},
+    {TargetKind::ball, Quantity::velocity},
 }};
 
 std::string_view target_kind_name(TargetKind k);  // self | teammate | ball
@@ -73,8 +73,8 @@ ErrorSamples read_error_samples(const std::string& path);
 struct SummaryRow {
   std::string variant;
   std::string network;
-  TargetKind kind = TargetKind::kSelf;
-  Quantity quantity = Quantity::kPose;
+  TargetKind kind = TargetKind::self;
+  Quantity quantity = Quantity::pose;
   Summary summary;
 };
 

@@ -1,5 +1,7 @@
 #include "eval/statistics.hpp"
 
+#include <boost/math/distributions/binomial.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -150,14 +152,12 @@ Interval sign_test_median_interval(std::span<const double> d, double confidence)
   std::vector<double> s(d.begin(), d.end());
   std::sort(s.begin(), s.end());
   r.estimate = quantile_sorted(s, 0.5);
-  // cdf[j] = P(Bin(n, 1/2) <= j), built from the binomial pmf in logs to stay exact enough for
-  // any n.
+  // The interval [s_(k), s_(n+1-k)] covers the median with probability 1 - 2 P(Bin(n, 1/2) <= k - 1).
+  const boost::math::binomial_distribution<double> bin(static_cast<double>(n), 0.5);
   std::size_t best_k = 0;
-  double best_cov = 0.0, cdf = 0.0;
+  double best_cov = 0.0;
   for (std::size_t k = 1; 2 * k <= n + 1; ++k) {
-    const double j = static_cast<double>(k - 1), nd = static_cast<double>(n);
-    cdf += std::exp(std::lgamma(nd + 1) - std::lgamma(j + 1) - std::lgamma(nd - j + 1) - nd * std::log(2.0));
-    const double cov = 1.0 - 2.0 * cdf;
+    const double cov = 1.0 - 2.0 * boost::math::cdf(bin, static_cast<double>(k - 1));
     if (cov < confidence) break;
     best_k = k;
     best_cov = cov;

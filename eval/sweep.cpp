@@ -177,11 +177,11 @@ class Progress {
  public:
   Progress(ProgressStyle style, std::FILE* out, std::size_t total, std::size_t skipped, std::size_t stale)
       : style_(style), out_(out), total_(total), skipped_(skipped), start_(std::chrono::steady_clock::now()) {
-    if (style_ == ProgressStyle::kAuto) style_ = ::isatty(::fileno(out_)) ? ProgressStyle::kBar : ProgressStyle::kLines;
-    if (style_ != ProgressStyle::kNone && skipped_ > 0) {
+    if (style_ == ProgressStyle::automatic) style_ = ::isatty(::fileno(out_)) ? ProgressStyle::bar : ProgressStyle::lines;
+    if (style_ != ProgressStyle::none && skipped_ > 0) {
       std::fprintf(out_, "%zu of %zu runs already finished, skipped\n", skipped_, total_);
     }
-    if (style_ != ProgressStyle::kNone && stale > 0) {
+    if (style_ != ProgressStyle::none && stale > 0) {
       std::fprintf(out_, "%zu finished run(s) were made from another scenario and are run again\n", stale);
     }
     std::fflush(out_);
@@ -189,29 +189,29 @@ class Progress {
 
   void finished(const std::string& name) {
     ++done_;
-    if (style_ == ProgressStyle::kLines) {
+    if (style_ == ProgressStyle::lines) {
       std::fprintf(out_, "[%zu/%zu] %s done (ETA %s)\n", skipped_ + done_, total_, name.c_str(), eta().c_str());
       std::fflush(out_);
-    } else if (style_ == ProgressStyle::kBar) {
+    } else if (style_ == ProgressStyle::bar) {
       draw(true);
     }
   }
 
   void message(const std::string& line) {
-    if (style_ == ProgressStyle::kNone) return;
-    if (style_ == ProgressStyle::kBar) std::fputs("\r\033[K", out_);
+    if (style_ == ProgressStyle::none) return;
+    if (style_ == ProgressStyle::bar) std::fputs("\r\033[K", out_);
     std::fprintf(out_, "%s\n", line.c_str());
     std::fflush(out_);
-    if (style_ == ProgressStyle::kBar) draw(true);
+    if (style_ == ProgressStyle::bar) draw(true);
   }
 
   void tick(std::size_t running) {
     running_ = running;
-    if (style_ == ProgressStyle::kBar) draw(false);
+    if (style_ == ProgressStyle::bar) draw(false);
   }
 
   void end() {
-    if (style_ == ProgressStyle::kBar && drawn_) {
+    if (style_ == ProgressStyle::bar && drawn_) {
       draw(true);
       std::fputc('\n', out_);
       std::fflush(out_);

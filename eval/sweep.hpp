@@ -52,16 +52,16 @@ std::vector<SweepJob> make_sweep_jobs(const std::string& dir, const std::vector<
                                       const std::vector<std::uint64_t>& seeds);
 
 enum class ProgressStyle {
-  kAuto,   ///< a live bar when the stream is a terminal, plain lines otherwise
-  kBar,    ///< "[#####-----] 12/150  8 %  2 running  ETA 40 s", redrawn in place
-  kLines,  ///< "[12/150] R-good-3 done (ETA 40 s)", one line per finished run
-  kNone,
+  automatic,   ///< a live bar when the stream is a terminal, plain lines otherwise
+  bar,    ///< "[#####-----] 12/150  8 %  2 running  ETA 40 s", redrawn in place
+  lines,  ///< "[12/150] R-good-3 done (ETA 40 s)", one line per finished run
+  none,
 };
 
 struct SweepOptions {
   std::string dir;                 ///< the sweep folder DIR (created if needed)
   unsigned jobs = 0;               ///< worker processes; 0: std::thread::hardware_concurrency()
-  ProgressStyle progress = ProgressStyle::kAuto;
+  ProgressStyle progress = ProgressStyle::automatic;
   std::FILE* progress_stream = nullptr;  ///< nullptr: stderr
   bool keep_going = false;         ///< after a failed run, still start the remaining ones
   double term_grace_s = 5.0;       ///< on interruption, SIGKILL what SIGTERM has not ended by then

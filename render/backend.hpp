@@ -31,17 +31,17 @@ struct Px {
   float y = 0.0f;
 };
 
-enum class TextAlign { kLeft, kCenter, kRight };
+enum class TextAlign { left, center, right };
 
 // Layout of read-back pixels, top row first: kRgb and kBgr pack 3 bytes a pixel (images; ffmpeg
 // converts bgr24 to yuv420p about twice as fast as rgb24); kRgba is 4 bytes a pixel with alpha
 // 255, the GL target's own layout, which it reads back without converting (video frames, which
 // the encoder turns into yuv420p itself: render/yuv.hpp).
-enum class PixelFormat { kRgb, kBgr, kRgba };
+enum class PixelFormat { rgb, bgr, rgba };
 
 // Bytes of one frame in that layout.
 constexpr std::size_t frame_bytes(PixelFormat f, int width, int height) {
-  return static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * (f == PixelFormat::kRgba ? 4 : 3);
+  return static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * (f == PixelFormat::rgba ? 4 : 3);
 }
 
 class RenderBackend {
@@ -82,7 +82,7 @@ class RenderBackend {
   // Finishes the frame and copies it into `pixels`, frame_bytes(format, width, height) bytes;
   // throws std::invalid_argument for another size.
   virtual void read_pixels(std::span<std::uint8_t> pixels, PixelFormat format) = 0;
-  void read_rgb(std::span<std::uint8_t> rgb) { read_pixels(rgb, PixelFormat::kRgb); }
+  void read_rgb(std::span<std::uint8_t> rgb) { read_pixels(rgb, PixelFormat::rgb); }
 };
 
 }  // namespace wmsim::render

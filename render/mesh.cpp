@@ -27,10 +27,10 @@ inline float span(float x, float len) { return std::max(0.0f, std::min(x + 0.5f,
 
 float coverage(ShapeKind kind, const float s[4]) {
   switch (kind) {
-    case ShapeKind::kDisc: return std::min(1.0f, band(std::hypot(s[0], s[1]), s[2]));
-    case ShapeKind::kRing: return std::min(1.0f, band(std::fabs(std::hypot(s[0], s[1]) - s[2]), s[3]));
-    case ShapeKind::kLine: return std::min(1.0f, band(std::fabs(s[1]), s[3])) * std::min(1.0f, span(s[0], s[2]));
-    case ShapeKind::kAtlas: break;
+    case ShapeKind::disc: return std::min(1.0f, band(std::hypot(s[0], s[1]), s[2]));
+    case ShapeKind::ring: return std::min(1.0f, band(std::fabs(std::hypot(s[0], s[1]) - s[2]), s[3]));
+    case ShapeKind::line: return std::min(1.0f, band(std::fabs(s[1]), s[3])) * std::min(1.0f, span(s[0], s[2]));
+    case ShapeKind::atlas: break;
   }
   return 1.0f;  // atlas coverage needs the texture: the opaque block's
 }
@@ -44,7 +44,7 @@ Mesh::Mesh(Atlas& atlas) : atlas_(atlas) {
 }
 
 void Mesh::atlas_tri(Px a, Rgba ca, Px b, Rgba cb, Px c, Rgba cc) {
-  const auto k = static_cast<std::uint8_t>(ShapeKind::kAtlas);
+  const auto k = static_cast<std::uint8_t>(ShapeKind::atlas);
   vertices_.push_back({a.x, a.y, {opaque_u_, opaque_v_, 0, 0}, ca, k, {}});
   vertices_.push_back({b.x, b.y, {opaque_u_, opaque_v_, 0, 0}, cb, k, {}});
   vertices_.push_back({c.x, c.y, {opaque_u_, opaque_v_, 0, 0}, cc, k, {}});
@@ -66,7 +66,7 @@ void Mesh::fill_circle(Px c, float radius_px, Rgba colour) {
   const float h = radius_px + kMargin;
   const Px p[4] = {{c.x - h, c.y - h}, {c.x + h, c.y - h}, {c.x + h, c.y + h}, {c.x - h, c.y + h}};
   const float s[4][4] = {{-h, -h, radius_px, 0}, {h, -h, radius_px, 0}, {h, h, radius_px, 0}, {-h, h, radius_px, 0}};
-  shape_quad(p, s, ShapeKind::kDisc, colour);
+  shape_quad(p, s, ShapeKind::disc, colour);
 }
 
 void Mesh::ring_band(Px c, float r, float hw, float a0, float a1, Rgba colour) {
@@ -90,7 +90,7 @@ void Mesh::ring_band(Px c, float r, float hw, float a0, float a1, Rgba colour) {
       s[k][2] = r;
       s[k][3] = hw;
     }
-    shape_quad(p, s, ShapeKind::kRing, colour);
+    shape_quad(p, s, ShapeKind::ring, colour);
     c0 = c1;
     s0 = s1;
   }
@@ -104,7 +104,7 @@ void Mesh::stroke_circle(Px c, float radius_px, float width_px, Rgba colour) {
     // Small rings: one quad; the hole costs fewer pixels than extra triangles would.
     const Px p[4] = {{c.x - h, c.y - h}, {c.x + h, c.y - h}, {c.x + h, c.y + h}, {c.x - h, c.y + h}};
     const float s[4][4] = {{-h, -h, radius_px, hw}, {h, -h, radius_px, hw}, {h, h, radius_px, hw}, {-h, h, radius_px, hw}};
-    shape_quad(p, s, ShapeKind::kRing, colour);
+    shape_quad(p, s, ShapeKind::ring, colour);
     return;
   }
   ring_band(c, radius_px, hw, 0.0f, kTwoPi, colour);
@@ -134,7 +134,7 @@ void Mesh::line(Px a, Px b, float width_px, Rgba colour) {
     s[k][2] = len;
     s[k][3] = hw;
   }
-  shape_quad(p, s, ShapeKind::kLine, colour);
+  shape_quad(p, s, ShapeKind::line, colour);
 }
 
 void Mesh::stroke_polyline(std::span<const Px> points, bool closed, float width_px, Rgba colour) {
@@ -219,7 +219,7 @@ void Mesh::fill_polygon(std::span<const Px> points, Rgba colour) {
 void Mesh::sprite(float x0, float y0, float x1, float y1, const AtlasRect& r, Rgba colour) {
   const float u0 = static_cast<float>(r.x) / Atlas::kWidth, v0 = static_cast<float>(r.y) / Atlas::kHeight;
   const float u1 = static_cast<float>(r.x + r.w) / Atlas::kWidth, v1 = static_cast<float>(r.y + r.h) / Atlas::kHeight;
-  const auto k = static_cast<std::uint8_t>(ShapeKind::kAtlas);
+  const auto k = static_cast<std::uint8_t>(ShapeKind::atlas);
   vertices_.push_back({x0, y0, {u0, v0, 0, 0}, colour, k, {}});
   vertices_.push_back({x1, y0, {u1, v0, 0, 0}, colour, k, {}});
   vertices_.push_back({x1, y1, {u1, v1, 0, 0}, colour, k, {}});
@@ -248,9 +248,9 @@ void Mesh::text(Px baseline, std::string_view utf8, float size_px, Rgba colour, 
   if (colour.a == 0 || utf8.empty()) return;
   const int face = atlas_.face_for_size(size_px);
   float pen = baseline.x;
-  if (align != TextAlign::kLeft) {
+  if (align != TextAlign::left) {
     const float w = text_width(utf8, size_px);
-    pen -= align == TextAlign::kCenter ? 0.5f * w : w;
+    pen -= align == TextAlign::center ? 0.5f * w : w;
   }
   // Glyph bitmaps land on whole pixels, one texel per pixel, so they stay as crisp as FreeType
   // drew them.

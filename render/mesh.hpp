@@ -18,10 +18,10 @@ namespace wmsim::render {
 
 // How the fragment shader turns Vertex::s into coverage.
 enum class ShapeKind : std::uint8_t {
-  kAtlas = 0,  ///< s = (u, v, -, -): coverage from the atlas texel
-  kDisc = 1,   ///< s = (dx, dy, radius, -): offset from the centre, px
-  kLine = 2,   ///< s = (along, across, length, half_width), px
-  kRing = 3,   ///< s = (dx, dy, radius, half_width), px
+  atlas = 0,  ///< s = (u, v, -, -): coverage from the atlas texel
+  disc = 1,   ///< s = (dx, dy, radius, -): offset from the centre, px
+  line = 2,   ///< s = (along, across, length, half_width), px
+  ring = 3,   ///< s = (dx, dy, radius, half_width), px
 };
 
 struct Vertex {

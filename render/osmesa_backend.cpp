@@ -200,7 +200,7 @@ OsmesaBackend::OsmesaBackend(int width, int height, const std::string& font_path
   for (const GLuint a : {kPosition, kShape, kColour, kKind}) api.glEnableVertexAttribArray(a);
   if (api.glGetError() != GL_NO_ERROR) throw std::runtime_error("OSMesa: GL state setup failed");
 
-  static_rgba_.assign(frame_bytes(PixelFormat::kRgba, width, height), 0);
+  static_rgba_.assign(frame_bytes(PixelFormat::rgba, width, height), 0);
   for (std::size_t i = 3; i < static_rgba_.size(); i += 4) static_rgba_[i] = 255;
   batches_.reserve(16);
   batches_.push_back({});
@@ -323,7 +323,7 @@ void OsmesaBackend::read_pixels(std::span<std::uint8_t> out, PixelFormat format)
   api.glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, static_rgba_.data());
   draw(mesh_, batches_);
   // RGBA is the target's own layout: Mesa copies rows instead of converting pixels.
-  const GLenum layout = format == PixelFormat::kRgba ? GL_RGBA : format == PixelFormat::kBgr ? GL_BGR : GL_RGB;
+  const GLenum layout = format == PixelFormat::rgba ? GL_RGBA : format == PixelFormat::bgr ? GL_BGR : GL_RGB;
   api.glReadPixels(0, 0, width_, height_, layout, GL_UNSIGNED_BYTE, out.data());
   if (const GLenum e = api.glGetError(); e != GL_NO_ERROR)
     throw std::runtime_error("OpenGL error " + std::to_string(e) + " while drawing a frame");

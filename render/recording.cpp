@@ -133,9 +133,9 @@ void read_sensors(Recording& rec, const Names& names, const std::string& path) {
     const int robot = names.robot(t, r, crob);
     const std::string_view kind = t.text(r, ck);
     DetectionKind k;
-    if (kind == "landmark") k = DetectionKind::kLandmark;
-    else if (kind == "ball") k = DetectionKind::kBall;
-    else if (kind == "teammate") k = DetectionKind::kTeammate;
+    if (kind == "landmark") k = DetectionKind::landmark;
+    else if (kind == "ball") k = DetectionKind::ball;
+    else if (kind == "teammate") k = DetectionKind::teammate;
     else if (kind == "odometry" || kind == "compass") {
       finite(t, r, cx, true);
       finite(t, r, cy, true);

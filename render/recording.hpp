@@ -36,7 +36,7 @@ class PoseTrack {
   std::vector<Sample> samples_;
 };
 
-enum class DetectionKind { kLandmark, kBall, kTeammate };
+enum class DetectionKind { landmark, ball, teammate };
 
 struct Detection {
   double t;

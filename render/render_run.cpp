@@ -126,7 +126,7 @@ void render_run(const Scenario& scenario, const std::string& run_dir, const Rend
   painter.draw_static();
   if (video) {
     render::VideoSettings settings;
-    settings.input = render::PixelFormat::kRgba;
+    settings.input = render::PixelFormat::rgba;
     render::VideoEncoder encoder(out_mp4, options.width, options.height, options.fps, settings);
     for (std::size_t k = 0; k < frames; ++k) {
       painter.draw_frame(frame_time(options, k));
@@ -144,7 +144,7 @@ void render_run(const Scenario& scenario, const std::string& run_dir, const Rend
   fs::remove_all(staging.path, ec);
   fs::create_directory(staging.path, ec);
   if (ec) throw InputError(staging.path.string() + ": cannot create the folder (" + ec.message() + ")");
-  std::vector<std::uint8_t> rgb(render::frame_bytes(render::PixelFormat::kRgb, options.width, options.height));
+  std::vector<std::uint8_t> rgb(render::frame_bytes(render::PixelFormat::rgb, options.width, options.height));
   char name[32];
   for (std::size_t k = 0; k < frames; ++k) {
     painter.draw_frame(frame_time(options, k));

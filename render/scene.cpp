@@ -173,7 +173,7 @@ void ScenePainter::draw_legend(float x, float y_top, float y_bottom) {
   if (items.empty()) return;
   const Rgba c0 = robot_colour(0);
   float y = y_bottom - row * static_cast<float>(items.size());
-  label({x, y - ts(10.0f)}, "LEGEND", ts(12.0f), kMuted, TextAlign::kLeft);
+  label({x, y - ts(10.0f)}, "LEGEND", ts(12.0f), kMuted, TextAlign::left);
   for (const Item& it : items) {
     const Px c{x + ts(10.0f), y + row * 0.5f};
     switch (it.kind) {
@@ -222,7 +222,7 @@ void ScenePainter::draw_legend(float x, float y_top, float y_bottom) {
         dashed_line({c.x - icon, c.y}, {c.x + icon, c.y}, ts(4.0f), ts(3.0f), 1.5f, kLostColour.faded(0.85));
         break;
     }
-    label({tx, y + row * 0.5f + fs * 0.36f}, it.text, fs, kText, TextAlign::kLeft);
+    label({tx, y + row * 0.5f + fs * 0.36f}, it.text, fs, kText, TextAlign::left);
     y += row;
   }
 }
@@ -238,15 +238,15 @@ void ScenePainter::draw_static() {
 
   const float x = panel_x_ + ts(20.0f);
   float y = ts(40.0f);
-  label({x, y}, "wmsim replay", ts(21.0f), kText, TextAlign::kLeft);
+  label({x, y}, "wmsim replay", ts(21.0f), kText, TextAlign::left);
   y += ts(21.0f);
   char buf[160];
   std::snprintf(buf, sizeof buf, "%s", options_.title.c_str());
-  label({x, y}, buf, ts(13.0f), kMuted, TextAlign::kLeft);
+  label({x, y}, buf, ts(13.0f), kMuted, TextAlign::left);
   y += ts(19.0f);
   if (options_.focus >= 0) std::snprintf(buf, sizeof buf, "focus: %s", rec_.robots[options_.focus].c_str());
   else std::snprintf(buf, sizeof buf, "focus: all robots");
-  label({x, y}, buf, ts(13.0f), kMuted, TextAlign::kLeft);
+  label({x, y}, buf, ts(13.0f), kMuted, TextAlign::left);
   panel_y_ = y + ts(14.0f);
   // The live part below: time, network and one row of errors per robot (see draw_panel).
   const float live_bottom = panel_y_ + ts(172.0f) + ts(20.0f) * static_cast<float>(error_rows());
@@ -271,9 +271,9 @@ void ScenePainter::draw_vision(double t, int robot, double alpha) {
     const Detection& d = v[i];
     const Px to = to_px(to_parent(at_sensing, d.measured_in_robot));
     Rgba col = kVision;
-    if (d.kind == DetectionKind::kBall) col = kBallColour;
-    if (d.kind == DetectionKind::kTeammate) col = robot_colour(robot);
-    const double a = d.kind == DetectionKind::kLandmark ? 0.45 : 0.8;
+    if (d.kind == DetectionKind::ball) col = kBallColour;
+    if (d.kind == DetectionKind::teammate) col = robot_colour(robot);
+    const double a = d.kind == DetectionKind::landmark ? 0.45 : 0.8;
     out_.line(from, to, 1.1f, col.faded(a * alpha));
     out_.stroke_circle(to, u(4.0f), 1.3f, col.faded(std::min(1.0, 1.2 * a) * alpha));
   }
@@ -343,8 +343,8 @@ void ScenePainter::draw_truth(double t) {
                  c.y - static_cast<float>(std::sin(pose.theta)) * r * 0.92f};
     out_.line(c, tip, std::max(2.0f, 0.14f * r), is_light(col) ? kInk : Rgba{255, 255, 255, 255});
     const Px name{c.x, c.y - r - u(6.0f)};
-    label({name.x + 1.0f, name.y + 1.0f}, rec_.robots[i].c_str(), fs, kInk.faded(0.8), TextAlign::kCenter);
-    label(name, rec_.robots[i].c_str(), fs, kText, TextAlign::kCenter);
+    label({name.x + 1.0f, name.y + 1.0f}, rec_.robots[i].c_str(), fs, kInk.faded(0.8), TextAlign::center);
+    label(name, rec_.robots[i].c_str(), fs, kText, TextAlign::center);
   }
   // The ball last: it is small, and never hidden under a robot.
   if (true_pose(t, rec_.ball(), &pose)) {
@@ -406,26 +406,26 @@ void ScenePainter::draw_panel(double t) {
   float y = panel_y_ + ts(36.0f);
   char buf[128];
   std::snprintf(buf, sizeof buf, "t = %.2f s", t);
-  label({x, y}, buf, ts(30.0f), kText, TextAlign::kLeft);
+  label({x, y}, buf, ts(30.0f), kText, TextAlign::left);
   y += ts(20.0f);
   std::snprintf(buf, sizeof buf, "run %.2f \xE2\x80\x93 %.2f s  \xC2\xB7  speed %gx", rec_.t_begin, rec_.t_end, options_.speed);
-  label({x, y}, buf, ts(13.0f), kMuted, TextAlign::kLeft);
+  label({x, y}, buf, ts(13.0f), kMuted, TextAlign::left);
 
   y += ts(34.0f);
-  label({x, y}, "NETWORK", ts(12.0f), kMuted, TextAlign::kLeft);
+  label({x, y}, "NETWORK", ts(12.0f), kMuted, TextAlign::left);
   y += ts(22.0f);
   const auto& m = rec_.messages;
   const auto later = std::upper_bound(m.begin(), m.end(), t, [](double x0, const MessageRow& r) { return x0 < r.sent_t; });
   if (!rec_.has_messages) {
-    label({x, y}, "no messages recorded", ts(15.0f), kMuted, TextAlign::kLeft);
+    label({x, y}, "no messages recorded", ts(15.0f), kMuted, TextAlign::left);
   } else if (later == m.begin()) {
-    label({x, y}, "no message sent yet", ts(15.0f), kMuted, TextAlign::kLeft);
+    label({x, y}, "no message sent yet", ts(15.0f), kMuted, TextAlign::left);
   } else {
     const MessageRow& last = *(later - 1);
     const Rgba sc = last.sent_in_bad_state ? kLostColour : kGood;
     out_.fill_circle({x + ts(6.0f), y - ts(5.0f)}, ts(6.0f), sc);
     std::snprintf(buf, sizeof buf, "%s state", last.sent_in_bad_state ? "bad" : "good");
-    label({x + ts(20.0f), y}, buf, ts(16.0f), sc, TextAlign::kLeft);
+    label({x + ts(20.0f), y}, buf, ts(16.0f), sc, TextAlign::left);
     int flying = 0, lost = 0;
     for (auto it = std::lower_bound(m.begin(), later, t - std::max(rec_.max_latency_s, kLostWindowS),
                                     [](const MessageRow& r, double x0) { return r.sent_t < x0; });
@@ -435,28 +435,28 @@ void ScenePainter::draw_panel(double t) {
     }
     y += ts(20.0f);
     std::snprintf(buf, sizeof buf, "%d in flight  \xC2\xB7  %d lost in the last second", flying, lost);
-    label({x, y}, buf, ts(13.0f), kText, TextAlign::kLeft);
+    label({x, y}, buf, ts(13.0f), kText, TextAlign::left);
   }
 
   if (!rec_.has_estimates) return;
   y += ts(34.0f);
-  label({x, y}, "ESTIMATE ERROR (m)", ts(12.0f), kMuted, TextAlign::kLeft);
+  label({x, y}, "ESTIMATE ERROR (m)", ts(12.0f), kMuted, TextAlign::left);
   const float c_self = right - ts(70.0f), c_ball = right;
-  label({c_self, y}, "self", ts(12.0f), kMuted, TextAlign::kRight);
-  label({c_ball, y}, "ball", ts(12.0f), kMuted, TextAlign::kRight);
+  label({c_self, y}, "self", ts(12.0f), kMuted, TextAlign::right);
+  label({c_ball, y}, "ball", ts(12.0f), kMuted, TextAlign::right);
   const float row = ts(20.0f);
   const double hold = 2.0 * scenario_.period;
   for (int i = 0; i < error_rows(); ++i) {
     y += row;
     out_.fill_circle({x + ts(6.0f), y - ts(4.5f)}, ts(5.5f), robot_colour(i));
-    label({x + ts(20.0f), y}, rec_.robots[i].c_str(), ts(14.0f), kText, TextAlign::kLeft);
+    label({x + ts(20.0f), y}, rec_.robots[i].c_str(), ts(14.0f), kText, TextAlign::left);
     for (const int k : {i, rec_.ball()}) {
       Pose2 est, truth;
       if (rec_.estimate(i, k).at(t, hold, &est) && true_pose(t, k, &truth))
         std::snprintf(buf, sizeof buf, "%.3f", norm(est.p - truth.p));
       else
         std::snprintf(buf, sizeof buf, "\xE2\x80\x93");
-      label({k == i ? c_self : c_ball, y}, buf, ts(14.0f), kText, TextAlign::kRight);
+      label({k == i ? c_self : c_ball, y}, buf, ts(14.0f), kText, TextAlign::right);
     }
   }
 }

@@ -39,7 +39,7 @@ VideoEncoder::VideoEncoder(std::string path, int width, int height, double fps, 
   frame_bytes_ = frame_bytes(settings.input, width, height);
   // The buffers first: if they cannot be had, there is no ffmpeg yet to stop.
   for (auto& slot : slots_) slot.resize(frame_bytes_);
-  if (settings.input == PixelFormat::kRgba) yuv_.resize(static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * 3 / 2);
+  if (settings.input == PixelFormat::rgba) yuv_.resize(static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * 3 / 2);
 
   // A socket rather than a pipe: send(MSG_NOSIGNAL) reports a dead ffmpeg as EPIPE without
   // raising SIGPIPE in the whole process.
@@ -58,8 +58,8 @@ VideoEncoder::VideoEncoder(std::string path, int width, int height, double fps, 
 
   const std::string size = std::to_string(width) + "x" + std::to_string(height);
   const std::string rate = number_text(fps), crf = std::to_string(settings.crf);
-  const bool convert_here = settings.input == PixelFormat::kRgba;
-  const char* input = convert_here ? "yuv420p" : settings.input == PixelFormat::kBgr ? "bgr24" : "rgb24";
+  const bool convert_here = settings.input == PixelFormat::rgba;
+  const char* input = convert_here ? "yuv420p" : settings.input == PixelFormat::bgr ? "bgr24" : "rgb24";
   std::vector<std::string> args = {settings.ffmpeg, "-hide_banner", "-nostats", "-loglevel", "error", "-y",
                                    "-f", "rawvideo", "-pix_fmt", input, "-s", size, "-r", rate, "-i", "-", "-an"};
   if (!convert_here) {
@@ -136,7 +136,7 @@ void VideoEncoder::writer() {
     const std::vector<std::uint8_t>& frame = slots_[head_];
     lock.unlock();
     bool ok;
-    if (input_ == PixelFormat::kRgba) {
+    if (input_ == PixelFormat::rgba) {
       rgba_to_i420(frame, width_, height_, yuv_);
       ok = send_all(yuv_.data(), yuv_.size());
     } else {

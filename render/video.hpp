@@ -34,7 +34,7 @@ struct VideoSettings {
   // Layout of the frames handed over. kRgba frames are converted here, on the writer thread, and
   // reach ffmpeg as yuv420p, which it only copies: half the bytes of RGB and no work on
   // ffmpeg's side. kRgb and kBgr go as they are and ffmpeg converts them (bgr24 the faster).
-  PixelFormat input = PixelFormat::kRgb;
+  PixelFormat input = PixelFormat::rgb;
 };
 
 class VideoEncoder {

@@ -5,5 +5,6 @@ set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 bash "$root/scripts/install-deps.sh"
 build="${WMSIM_BUILD_DIR:-$root/build}"
-cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release "$@" >/dev/null
+# Warnings are errors in every build of the scripts (and so in CI): Debian 12 pins the compiler.
+cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release -DWMSIM_WERROR=ON "$@" >/dev/null
 cmake --build "$build" -j"$(nproc)"

@@ -10,6 +10,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libosmesa6-dev libfreetype-dev fonts-dejavu-core libpng-dev
   ffmpeg gnuplot-nox time
+  libboost-math-dev
   clang-14 libclang-rt-14-dev
 )
 

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "core/assert.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <functional>
@@ -253,9 +255,18 @@ TEST(Network, OneRobotHasNobodyToTalkTo) {
   std::vector<Delivery> out(3);
   net.send(0, 0, out);
   EXPECT_TRUE(out.empty());
-  EXPECT_THROW(net.send(1, 0, out), std::out_of_range);
-  EXPECT_THROW(net.state(0, 0, 0), std::out_of_range);
   EXPECT_THROW(Network(NetworkParams{}, 0, 1), std::invalid_argument);
+}
+
+TEST(NetworkDeathTest, ANonexistentLinkIsAnInternalError) {
+#if WMSIM_ASSERTS_ON
+  Network net(NetworkParams{}, 1, 1);
+  std::vector<Delivery> out;
+  EXPECT_DEATH(net.send(1, 0, out), "no such sender");
+  EXPECT_DEATH(net.state(0, 0, 0), "no such link");
+#else
+  GTEST_SKIP() << "internal invariants are checked in Debug and sanitizer builds only";
+#endif
 }
 
 TEST(Network, RejectsTimeGoingBackwards) {

@@ -3,6 +3,8 @@
 #include <unistd.h>
 #include <gtest/gtest.h>
 
+#include "core/assert.hpp"
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -50,11 +52,25 @@ TEST(Csv, UncommittedWriterLeavesNothing) {
   EXPECT_FALSE(fs::exists(p + ".partial"));
 }
 
-TEST(Csv, WrongCellCountIsALogicError) {
+TEST(CsvDeathTest, WrongCellCountIsAnInternalError) {
+#if WMSIM_ASSERTS_ON
   const auto d = temp_dir("cells");
-  CsvWriter w((d / "t.csv").string(), {"a", "b"});
-  w.cell(1);
-  EXPECT_THROW(w.end_row(), std::logic_error);
+  EXPECT_DEATH(
+      {
+        CsvWriter w((d / "t.csv").string(), {"a", "b"});
+        w.cell(1);
+        w.end_row();
+      },
+      "fewer cells");
+  EXPECT_DEATH(
+      {
+        CsvWriter w((d / "u.csv").string(), {"a"});
+        w.cell(1).cell(2);
+      },
+      "more cells");
+#else
+  GTEST_SKIP() << "internal invariants are checked in Debug and sanitizer builds only";
+#endif
 }
 
 TEST(Csv, ReaderRoundTripsAndReportsBadCells) {

@@ -32,13 +32,13 @@ TEST(Evaluator, ScoresEachQuantityIntoItsStatistic) {
   ev.score_robot(30 * kNsPerMs, 0, 1, {{1, 1}, kPi}, {0, 0}, 0.0, truth, {0, 0}, 0.0);
   ev.score_ball(30 * kNsPerMs, 1, {3, 4}, {0, 1}, {0, 0}, {0, 0});
   const auto& s = ev.samples();
-  ASSERT_EQ(s.of(TargetKind::kSelf, Quantity::kPose).size(), 1u);
-  EXPECT_FLOAT_EQ(s.of(TargetKind::kSelf, Quantity::kPose)[0], 0.5f);
-  EXPECT_FLOAT_EQ(s.of(TargetKind::kSelf, Quantity::kTwist)[0], 0.3f);
-  EXPECT_FLOAT_EQ(s.of(TargetKind::kTeammate, Quantity::kPose)[0], static_cast<float>(2 * std::sqrt(0.025)));
-  EXPECT_FLOAT_EQ(s.of(TargetKind::kTeammate, Quantity::kTwist)[0], 0.0f);
-  EXPECT_FLOAT_EQ(s.of(TargetKind::kBall, Quantity::kPosition)[0], 5.0f);
-  EXPECT_FLOAT_EQ(s.of(TargetKind::kBall, Quantity::kVelocity)[0], 1.0f);
+  ASSERT_EQ(s.of(TargetKind::self, Quantity::pose).size(), 1u);
+  EXPECT_FLOAT_EQ(s.of(TargetKind::self, Quantity::pose)[0], 0.5f);
+  EXPECT_FLOAT_EQ(s.of(TargetKind::self, Quantity::twist)[0], 0.3f);
+  EXPECT_FLOAT_EQ(s.of(TargetKind::teammate, Quantity::pose)[0], static_cast<float>(2 * std::sqrt(0.025)));
+  EXPECT_FLOAT_EQ(s.of(TargetKind::teammate, Quantity::twist)[0], 0.0f);
+  EXPECT_FLOAT_EQ(s.of(TargetKind::ball, Quantity::position)[0], 5.0f);
+  EXPECT_FLOAT_EQ(s.of(TargetKind::ball, Quantity::velocity)[0], 1.0f);
   EXPECT_DOUBLE_EQ(ev.inertia_per_mass_m2(), 0.025);
 }
 
@@ -100,8 +100,8 @@ TEST(Evaluator, NonFiniteEstimatesAreInternalErrors) {
                std::logic_error);
   EXPECT_THROW(ev.score_robot(0, 0, 0, {}, {}, nan, {}, {}, 0), std::logic_error);
   // Nothing of the failed scores was kept.
-  EXPECT_TRUE(ev.samples().of(TargetKind::kBall, Quantity::kPosition).empty());
-  EXPECT_TRUE(ev.samples().of(TargetKind::kTeammate, Quantity::kPose).empty());
+  EXPECT_TRUE(ev.samples().of(TargetKind::ball, Quantity::position).empty());
+  EXPECT_TRUE(ev.samples().of(TargetKind::teammate, Quantity::pose).empty());
 }
 
 TEST(Evaluator, RejectsUnknownRobots) {
@@ -117,8 +117,8 @@ TEST(Evaluator, ReservesForTheRun) {
   o.robot_names = {"alpha", "beta", "gamma"};
   o.expected_ticks = 6000;
   Evaluator ev(o);
-  EXPECT_GE(ev.samples().of(TargetKind::kTeammate, Quantity::kPose).capacity(), 36000u);
-  EXPECT_GE(ev.samples().of(TargetKind::kBall, Quantity::kVelocity).capacity(), 18000u);
+  EXPECT_GE(ev.samples().of(TargetKind::teammate, Quantity::pose).capacity(), 36000u);
+  EXPECT_GE(ev.samples().of(TargetKind::ball, Quantity::velocity).capacity(), 18000u);
 }
 
 }  // namespace

@@ -34,18 +34,18 @@ inline void fake_run(const SweepJob& job, int ticks = 100, const ScaleFn& scale 
     const TimeNs t = (i + 1) * 30 * kNsPerMs;
     for (RobotId obs = 0; obs < 3; ++obs) {
       for (RobotId tgt = 0; tgt < 3; ++tgt) {
-        const TargetKind kind = obs == tgt ? TargetKind::kSelf : TargetKind::kTeammate;
+        const TargetKind kind = obs == tgt ? TargetKind::self : TargetKind::teammate;
         const Pose2 truth{{truth_rng.uniform(-4, 4), truth_rng.uniform(-3, 3)}, truth_rng.uniform(-3, 3)};
         const Vec2 v{truth_rng.uniform(-2, 2), truth_rng.uniform(-2, 2)};
         const double w = truth_rng.uniform(-3, 3);
-        const double sp = k(kind, Quantity::kPose), st = k(kind, Quantity::kTwist);
+        const double sp = k(kind, Quantity::pose), st = k(kind, Quantity::twist);
         const Pose2 est{truth.p + sp * Vec2{noise.normal(), noise.normal()}, truth.theta + 0.5 * sp * noise.normal()};
         const Vec2 v_est = v + st * Vec2{noise.normal(), noise.normal()};
         ev.score_robot(t, obs, tgt, est, v_est, w + st * noise.normal(), truth, v, w);
       }
       const Vec2 p{truth_rng.uniform(-4, 4), truth_rng.uniform(-3, 3)};
       const Vec2 v{truth_rng.uniform(-2, 2), truth_rng.uniform(-2, 2)};
-      const double sp = k(TargetKind::kBall, Quantity::kPosition), sv = k(TargetKind::kBall, Quantity::kVelocity);
+      const double sp = k(TargetKind::ball, Quantity::position), sv = k(TargetKind::ball, Quantity::velocity);
       ev.score_ball(t, obs, p + sp * Vec2{noise.normal(), noise.normal()}, v + sv * Vec2{noise.normal(), noise.normal()},
                     p, v);
     }

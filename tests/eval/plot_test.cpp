@@ -20,7 +20,7 @@ using testing::inspect_png;
 // B's errors are 60 % of A's except the ball velocity; medium and bad are worse.
 double scale(const std::string& variant, const std::string& network, Statistic s) {
   double k = network == "good" ? 0.1 : network == "medium" ? 0.2 : 0.3;
-  if (variant == "S" && s.quantity != Quantity::kVelocity) k *= 0.6;
+  if (variant == "S" && s.quantity != Quantity::velocity) k *= 0.6;
   return k;
 }
 

@@ -23,10 +23,10 @@ using testing::slurp;
 //  finding 5 (R vs S): S's ball position gains 2, 1 and 0.5 on good, medium, bad -> agrees;
 //  finding 9 (S vs T): T only on good with 3 seeds -> inconclusive there, not run elsewhere.
 double scale(const std::string& variant, const std::string& network, Statistic s) {
-  const bool self = s.kind == TargetKind::kSelf, ball = s.kind == TargetKind::kBall;
-  if (variant == "O" && self && s.quantity == Quantity::kPose) return 1.0;
-  if (variant == "P" && ball && s.quantity == Quantity::kVelocity) return 0.2;
-  if (ball && s.quantity == Quantity::kPosition) {
+  const bool self = s.kind == TargetKind::self, ball = s.kind == TargetKind::ball;
+  if (variant == "O" && self && s.quantity == Quantity::pose) return 1.0;
+  if (variant == "P" && ball && s.quantity == Quantity::velocity) return 0.2;
+  if (ball && s.quantity == Quantity::position) {
     if (variant == "R") return 0.3;
     if (variant == "S") return network == "good" ? 0.1 : network == "medium" ? 0.2 : 0.25;
   }
@@ -70,25 +70,25 @@ TEST(Report, VerdictsFollowTheRule) {
   const auto results = evaluate_findings(scan_sweep(dir.string()));
   const auto& f1 = finding(results, 1);
   ASSERT_EQ(f1.checks.size(), 3u);
-  EXPECT_EQ(f1.checks[0].verdict, Verdict::kAgrees);
+  EXPECT_EQ(f1.checks[0].verdict, Verdict::agrees);
   EXPECT_EQ(f1.checks[0].paired.size(), 5u);
   EXPECT_LT(f1.checks[0].interval.hi, 0.0);
   EXPECT_LT(f1.checks[0].pooled_b.median, 0.2 * f1.checks[0].pooled_a.median);
-  EXPECT_EQ(f1.checks[1].verdict, Verdict::kAgrees);  // identical errors: within the band
+  EXPECT_EQ(f1.checks[1].verdict, Verdict::agrees);  // identical errors: within the band
   EXPECT_EQ(f1.checks[1].interval.lo, 0.0);
-  EXPECT_EQ(f1.checks[2].verdict, Verdict::kDiffers);
-  EXPECT_EQ(f1.verdict, Verdict::kDiffers);
+  EXPECT_EQ(f1.checks[2].verdict, Verdict::differs);
+  EXPECT_EQ(f1.verdict, Verdict::differs);
 
   const auto& f5 = finding(results, 5);
-  for (const auto& c : f5.checks) EXPECT_EQ(c.verdict, Verdict::kAgrees) << c.check.network;
-  EXPECT_EQ(f5.verdict, Verdict::kAgrees);
+  for (const auto& c : f5.checks) EXPECT_EQ(c.verdict, Verdict::agrees) << c.check.network;
+  EXPECT_EQ(f5.verdict, Verdict::agrees);
 
-  EXPECT_EQ(finding(results, 2).verdict, Verdict::kNotRun);  // no Q
+  EXPECT_EQ(finding(results, 2).verdict, Verdict::not_run);  // no Q
   const auto& f9 = finding(results, 9);
-  EXPECT_EQ(f9.checks[0].verdict, Verdict::kInconclusive);  // 3 seeds: too few
+  EXPECT_EQ(f9.checks[0].verdict, Verdict::inconclusive);  // 3 seeds: too few
   EXPECT_FALSE(f9.checks[0].interval.valid);
-  EXPECT_EQ(f9.checks[2].verdict, Verdict::kNotRun);
-  EXPECT_EQ(f9.verdict, Verdict::kInconclusive);
+  EXPECT_EQ(f9.checks[2].verdict, Verdict::not_run);
+  EXPECT_EQ(f9.verdict, Verdict::inconclusive);
 }
 
 TEST(Report, WritesMarkdownWithTablesAndFigures) {

@@ -25,7 +25,7 @@ ErrorSamples some_samples() {
   for (std::size_t i = 0; i < kNumStatistics; ++i) {
     for (std::size_t j = 0; j < 10 * i + 3; ++j) s.series[i].push_back(static_cast<float>(rng.uniform(0, 5)));
   }
-  s.of(TargetKind::kTeammate, Quantity::kTwist).clear();  // an empty series too
+  s.of(TargetKind::teammate, Quantity::twist).clear();  // an empty series too
   return s;
 }
 
@@ -49,8 +49,8 @@ TEST(Samples, NamesAndOrder) {
   EXPECT_EQ(target_kind_name(kStatistics[3].kind), "teammate");
   EXPECT_EQ(quantity_name(kStatistics[3].quantity), "twist");
   EXPECT_EQ(quantity_name(kStatistics[5].quantity), "velocity");
-  EXPECT_EQ(statistic_index(TargetKind::kBall, Quantity::kPosition), 4u);
-  EXPECT_THROW(statistic_index(TargetKind::kBall, Quantity::kPose), std::invalid_argument);
+  EXPECT_EQ(statistic_index(TargetKind::ball, Quantity::position), 4u);
+  EXPECT_THROW(statistic_index(TargetKind::ball, Quantity::pose), std::invalid_argument);
 }
 
 TEST(Samples, ErrorsBinRoundTripsExactly) {

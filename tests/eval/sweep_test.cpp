@@ -33,7 +33,7 @@ SweepOptions quiet(const fs::path& dir, unsigned jobs) {
   SweepOptions o;
   o.dir = dir.string();
   o.jobs = jobs;
-  o.progress = ProgressStyle::kNone;
+  o.progress = ProgressStyle::none;
   return o;
 }
 
@@ -262,7 +262,7 @@ TEST(Sweep, ProgressLinesCountRunsAndGiveAnEta) {
   std::FILE* f = std::tmpfile();
   ASSERT_NE(f, nullptr);
   SweepOptions o = quiet(dir, 1);
-  o.progress = ProgressStyle::kLines;
+  o.progress = ProgressStyle::lines;
   o.progress_stream = f;
   run_sweep(jobs, o, fake_job);
   std::rewind(f);
@@ -281,7 +281,7 @@ TEST(Sweep, ProgressBarRedrawsInPlace) {
   std::FILE* f = std::tmpfile();
   ASSERT_NE(f, nullptr);
   SweepOptions o = quiet(dir, 2);
-  o.progress = ProgressStyle::kBar;
+  o.progress = ProgressStyle::bar;
   o.progress_stream = f;
   run_sweep(jobs, o, fake_job);
   std::rewind(f);

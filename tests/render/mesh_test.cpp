@@ -39,18 +39,18 @@ double covered_area(const Mesh& mesh, int w, int h) {
 
 TEST(Mesh, CoverageIsBoxFilteredDistance) {
   const float inside[4] = {0.0f, 0.0f, 5.0f, 0.0f}, edge[4] = {5.0f, 0.0f, 5.0f, 0.0f}, out[4] = {5.6f, 0.0f, 5.0f, 0.0f};
-  EXPECT_FLOAT_EQ(coverage(ShapeKind::kDisc, inside), 1.0f);
-  EXPECT_FLOAT_EQ(coverage(ShapeKind::kDisc, edge), 0.5f);
-  EXPECT_FLOAT_EQ(coverage(ShapeKind::kDisc, out), 0.0f);
+  EXPECT_FLOAT_EQ(coverage(ShapeKind::disc, inside), 1.0f);
+  EXPECT_FLOAT_EQ(coverage(ShapeKind::disc, edge), 0.5f);
+  EXPECT_FLOAT_EQ(coverage(ShapeKind::disc, out), 0.0f);
   // A 0.5 px line centred on a pixel covers half of it; a 2 px one all of it.
   const float thin[4] = {3.0f, 0.0f, 10.0f, 0.25f}, wide[4] = {3.0f, 0.0f, 10.0f, 1.0f};
-  EXPECT_FLOAT_EQ(coverage(ShapeKind::kLine, thin), 0.5f);
-  EXPECT_FLOAT_EQ(coverage(ShapeKind::kLine, wide), 1.0f);
+  EXPECT_FLOAT_EQ(coverage(ShapeKind::line, thin), 0.5f);
+  EXPECT_FLOAT_EQ(coverage(ShapeKind::line, wide), 1.0f);
   const float end[4] = {10.0f, 0.0f, 10.0f, 1.0f};
-  EXPECT_FLOAT_EQ(coverage(ShapeKind::kLine, end), 0.5f);
+  EXPECT_FLOAT_EQ(coverage(ShapeKind::line, end), 0.5f);
   const float on_ring[4] = {0.0f, 8.0f, 8.0f, 1.0f}, in_hole[4] = {0.0f, 4.0f, 8.0f, 1.0f};
-  EXPECT_FLOAT_EQ(coverage(ShapeKind::kRing, on_ring), 1.0f);
-  EXPECT_FLOAT_EQ(coverage(ShapeKind::kRing, in_hole), 0.0f);
+  EXPECT_FLOAT_EQ(coverage(ShapeKind::ring, on_ring), 1.0f);
+  EXPECT_FLOAT_EQ(coverage(ShapeKind::ring, in_hole), 0.0f);
 }
 
 TEST(Mesh, DiscIsOneQuadCoveringItsArea) {
@@ -119,19 +119,19 @@ TEST(Mesh, NothingForDegenerateOrInvisibleShapes) {
   m.stroke_arc({1, 1}, 5.0f, 1.0f, 1.0f, 2.0f, {255, 0, 0, 255});
   const Px two[2] = {{0, 0}, {1, 1}};
   m.fill_polygon(two, {255, 0, 0, 255});
-  m.text({0, 0}, "", 12.0f, {255, 255, 255, 255}, TextAlign::kLeft);
+  m.text({0, 0}, "", 12.0f, {255, 255, 255, 255}, TextAlign::left);
   EXPECT_TRUE(m.vertices().empty());
 }
 
 TEST(Mesh, TextIsOneQuadPerInkedGlyphAndAligns) {
   Atlas atlas;
   Mesh m(atlas);
-  m.text({100.0f, 50.0f}, "a b", 16.0f, {255, 255, 255, 255}, TextAlign::kLeft);
+  m.text({100.0f, 50.0f}, "a b", 16.0f, {255, 255, 255, 255}, TextAlign::left);
   EXPECT_EQ(m.vertices().size(), 12u);  // the space has no bitmap
   const float w = m.text_width("a b", 16.0f);
   EXPECT_GT(w, 16.0f);
   Mesh right(atlas);
-  right.text({100.0f, 50.0f}, "a b", 16.0f, {255, 255, 255, 255}, TextAlign::kRight);
+  right.text({100.0f, 50.0f}, "a b", 16.0f, {255, 255, 255, 255}, TextAlign::right);
   float max_x = 0.0f;
   for (const Vertex& v : right.vertices()) max_x = std::max(max_x, v.x);
   EXPECT_NEAR(max_x, 100.0f, 3.0f);

@@ -26,7 +26,7 @@ TEST(NullBackend, CountsShapesWithTheStaticPictureInEveryFrame) {
   b.fill_polygon(pts, {});
   b.stroke_polyline(pts, true, 1, {});
   b.fill_dots(pts, 1, {});
-  b.text({0, 10}, "hello", 12, {}, TextAlign::kLeft);
+  b.text({0, 10}, "hello", 12, {}, TextAlign::left);
   EXPECT_EQ(b.counts().circles, 3u);
   EXPECT_EQ(b.counts().polygons, 2u);
   EXPECT_EQ(b.counts().dots, 3u);

@@ -121,7 +121,7 @@ TEST(OsmesaBackend, DrawsText) {
   b.begin_static({0, 0, 0, 255});
   b.end_static();
   b.begin_frame();
-  b.text({10.0f, 40.0f}, "Wmsim", 20.0f, {255, 255, 255, 255}, TextAlign::kLeft);
+  b.text({10.0f, 40.0f}, "Wmsim", 20.0f, {255, 255, 255, 255}, TextAlign::left);
   b.read_rgb(f.rgb);
   int ink = 0, outside = 0;
   for (int y = 0; y < kH; ++y)
@@ -139,12 +139,12 @@ TEST(OsmesaBackend, ReadsBackInEitherByteOrder) {
   b.end_static();
   b.begin_frame();
   Frame f;
-  b.read_pixels(f.rgb, PixelFormat::kBgr);
+  b.read_pixels(f.rgb, PixelFormat::bgr);
   expect_near(f.at(7, 7), {30, 20, 10, 255}, 0, "bgr");
   std::vector<std::uint8_t> rgba(kW * kH * 4);
   b.begin_frame();
   b.fill_circle({40, 40}, 10, {200, 100, 50, 255});
-  b.read_pixels(rgba, PixelFormat::kRgba);
+  b.read_pixels(rgba, PixelFormat::rgba);
   const std::uint8_t* in = &rgba[(40 * kW + 40) * 4];
   const std::uint8_t* out = &rgba[(7 * kW + 7) * 4];
   EXPECT_EQ(in[0], 200);
@@ -154,7 +154,7 @@ TEST(OsmesaBackend, ReadsBackInEitherByteOrder) {
   EXPECT_EQ(out[0], 10);
   EXPECT_EQ(out[2], 30);
   EXPECT_EQ(out[3], 255);
-  EXPECT_THROW(b.read_pixels(f.rgb, PixelFormat::kRgba), std::invalid_argument);
+  EXPECT_THROW(b.read_pixels(f.rgb, PixelFormat::rgba), std::invalid_argument);
 }
 
 TEST(OsmesaBackend, ChecksTheBufferSize) {

@@ -67,7 +67,7 @@ TEST(Video, TakesBgrFrames) {
   const auto d = fresh_dir("video_bgr");
   const std::string path = (d / "v.mp4").string();
   VideoSettings s;
-  s.input = PixelFormat::kBgr;
+  s.input = PixelFormat::bgr;
   {
     VideoEncoder enc(path, 32, 32, 30.0, s);
     const auto frame = solid(32, 32, 200, 160, 90);  // blue, green, red
@@ -87,7 +87,7 @@ TEST(Video, TakesRgbaFramesInPlace) {
   const auto d = fresh_dir("video_rgba");
   const std::string path = (d / "v.mp4").string();
   VideoSettings s;
-  s.input = PixelFormat::kRgba;
+  s.input = PixelFormat::rgba;
   const int w = 64, h = 48, n = 20;
   {
     VideoEncoder enc(path, w, h, 10.0, s);
@@ -204,7 +204,7 @@ TEST(Video, FfmpegDyingMidStreamIsReported) {
   std::filesystem::permissions(fake, std::filesystem::perms::owner_all);
   VideoSettings s;
   s.ffmpeg = fake;
-  s.input = PixelFormat::kRgba;
+  s.input = PixelFormat::rgba;
   try {
     VideoEncoder enc(path, 64, 64, 30.0, s);
     for (int k = 0; k < 100; ++k) {

@@ -39,7 +39,9 @@ TEST(Cli, RunWritesScenarioAndTruthDeterministically) {
   EXPECT_NE(sa.find("seed: 1 "), std::string::npos);
   EXPECT_NE(sa.find("duration: 5 "), std::string::npos);
   EXPECT_NE(slurp(c / "scenario.yaml").find("seed: 2 "), std::string::npos);
-  for (const auto& e : fs::directory_iterator(a)) EXPECT_EQ(e.path().extension(), e.path().extension() == ".partial" ? "" : e.path().extension());
+  // A finished run holds no file under its temporary name, and no staging folder is left beside it.
+  for (const auto& e : fs::directory_iterator(a)) EXPECT_NE(e.path().extension(), ".partial") << e.path();
+  EXPECT_FALSE(fs::exists(a.string() + ".partial"));
 }
 
 TEST(Cli, ResolvedScenarioReproducesTheRun) {

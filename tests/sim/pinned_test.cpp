@@ -1,0 +1,77 @@
+// Pinned results (as Box2D pins its samples' final states): a short run of every thesis variant,
+// every file recorded, hashed with FNV-1a and compared with the value pinned below. Two runs of
+// one build agreeing with each other is checked elsewhere (determinism); this notices a change
+// that alters any result anywhere, on purpose or not.
+//
+// If a change is meant to alter results, run this test, check that the new numbers are what the
+// change intends (docs/results.md regenerated, the reason in the commit message), and replace the
+// pinned values with the ones the failure message prints.
+#include <gtest/gtest.h>
+
+#include <cinttypes>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+
+#include "core/rng.hpp"
+#include "core/run_layout.hpp"
+#include "scenarios/scenario_io.hpp"
+#include "sim/run.hpp"
+#include "tests/temp_dir.hpp"
+
+namespace wmsim {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Variant -> FNV-1a of its run's files (name, NUL, bytes, in the order of run_layout::kFiles):
+// the thesis scenario, network medium, seed 7, 6 s, record level particles.
+const std::map<std::string, std::uint64_t> kPinned = {
+    {"O", 0xa334954ec393cb87ULL},  {"P", 0x3e3c6728e469882aULL},  {"Q", 0x18f0c2d4706e364eULL},
+    {"R", 0x1a2ae8fe9be639ccULL},  {"RB", 0xdd258315bedc738bULL}, {"S", 0xaf259688b1a65f9fULL},
+    {"SB", 0x919afbdde193f903ULL}, {"SC", 0x9840f774dbce2bedULL}, {"SD", 0xdfda6a5dff6412ffULL},
+    {"T", 0xeaaa3407d56799c3ULL},
+};
+
+std::uint64_t hash_run(const fs::path& dir) {
+  std::string all;
+  for (std::string_view name : run_layout::kFiles) {
+    std::ifstream in(dir / name, std::ios::binary);
+    if (!in) continue;
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    all += std::string(name) + '\0' + ss.str();
+  }
+  return fnv1a64(all);
+}
+
+TEST(Pinned, EveryVariantsOutputsAreThePinnedOnes) {
+  std::string report;
+  for (const auto& [variant, pinned] : kPinned) {
+    Scenario s = load_default_scenario();
+    apply_override(s, "estimators.variant=" + variant);
+    apply_override(s, "network.condition=medium");
+    s.seed = 7;
+    s.duration = 6;
+    RunConfig c;
+    c.out_dir = (test_support::fresh_test_dir("pinned") / variant).string();
+    c.record = RecordLevel::particles;
+    run_scenario(s, c);
+    const std::uint64_t h = hash_run(c.out_dir);
+    char line[96];
+    std::snprintf(line, sizeof line, "    {\"%s\", 0x%016" PRIx64 "ULL},\n", variant.c_str(), h);
+    report += line;
+    EXPECT_EQ(h, pinned) << "variant " << variant << "'s outputs changed";
+  }
+  if (::testing::Test::HasFailure()) {
+    ADD_FAILURE() << "The results differ from the pinned ones. If that is the change's purpose, replace kPinned in "
+                     "tests/sim/pinned_test.cpp with:\n"
+                  << report;
+  }
+}
+
+}  // namespace
+}  // namespace wmsim
