@@ -18,7 +18,7 @@
 #include "core/run_layout.hpp"
 #include "eval/plot.hpp"
 #include "eval/report.hpp"
-#include "eval/sweep.hpp"
+#include "sim/sweep_runner.hpp"
 #include "render/render_run.hpp"
 #include "scenarios/scenario_io.hpp"
 #include "sim/memory.hpp"

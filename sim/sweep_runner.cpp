@@ -1,0 +1,427 @@
+#include "sim/sweep_runner.hpp"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <set>
+#include <thread>
+
+#include "core/errors.hpp"
+#include "core/files.hpp"
+
+namespace wmsim {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// ----- signals -----------------------------------------------------------------------------
+
+volatile sig_atomic_t g_stop_signal = 0;
+volatile sig_atomic_t g_signal_count = 0;
+
+extern "C" void on_stop_signal(int sig) {
+  g_stop_signal = sig;
+  g_signal_count = g_signal_count + 1;
+}
+
+class SignalGuard {
+ public:
+  SignalGuard() {
+    g_stop_signal = 0;
+    g_signal_count = 0;
+    struct sigaction sa {};
+    sa.sa_handler = on_stop_signal;
+    sigemptyset(&sa.sa_mask);
+    sa.sa_flags = 0;  // no SA_RESTART: a signal cuts the parent's sleep short
+    sigaction(SIGINT, &sa, &old_int_);
+    sigaction(SIGTERM, &sa, &old_term_);
+  }
+  ~SignalGuard() {
+    sigaction(SIGINT, &old_int_, nullptr);
+    sigaction(SIGTERM, &old_term_, nullptr);
+  }
+  SignalGuard(const SignalGuard&) = delete;
+  SignalGuard& operator=(const SignalGuard&) = delete;
+
+ private:
+  struct sigaction old_int_ {};
+  struct sigaction old_term_ {};
+};
+
+// ----- the worker process ------------------------------------------------------------------
+
+constexpr std::size_t kMaxMessage = 4000;  // below the pipe buffer, so a worker never blocks on it
+
+[[noreturn]] void run_child(const SweepJob& job, const SweepCallback& run_job, int msg_fd, pid_t parent) {
+  // The worker dies with the sweep, even when the sweep is killed outright (SIGKILL), so no
+  // worker outlives it and keeps its lock or its run folder.
+  ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+  if (::getppid() != parent) ::_exit(1);  // the sweep died before the line above
+  // The worker stops on the default action of SIGINT and SIGTERM.
+  struct sigaction sa {};
+  sa.sa_handler = SIG_DFL;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+  int status = 1;
+  std::string message;
+  try {
+    const int rc = run_job(job);
+    status = rc < 0 || rc > 255 ? 1 : rc;
+    if (status != 0) message = "the run returned exit status " + std::to_string(rc);
+  } catch (const InputError& e) {
+    status = 2;
+    message = e.what();
+  } catch (const std::exception& e) {
+    status = 1;
+    message = e.what();
+  } catch (...) {
+    status = 1;
+    message = "unknown exception";
+  }
+  if (!message.empty()) {
+    if (message.size() > kMaxMessage) message.resize(kMaxMessage);
+    std::size_t off = 0;
+    while (off < message.size()) {
+      const ssize_t w = ::write(msg_fd, message.data() + off, message.size() - off);
+      if (w <= 0) break;
+      off += static_cast<std::size_t>(w);
+    }
+  }
+  std::fflush(nullptr);
+  ::_exit(status);
+}
+
+struct Running {
+  std::size_t job = 0;
+  pid_t pid = -1;
+  int msg_fd = -1;
+};
+
+std::string read_all(int fd) {
+  std::string s;
+  char buf[1024];
+  for (;;) {
+    const ssize_t r = ::read(fd, buf, sizeof buf);
+    if (r > 0) {
+      s.append(buf, static_cast<std::size_t>(r));
+    } else if (r < 0 && errno == EINTR) {
+      continue;
+    } else {
+      break;
+    }
+  }
+  return s;
+}
+
+std::string describe_status(int status) {
+  if (WIFEXITED(status)) return "exit status " + std::to_string(WEXITSTATUS(status));
+  if (WIFSIGNALED(status)) {
+    const int sig = WTERMSIG(status);
+    const char* name = ::strsignal(sig);
+    return "killed by signal " + std::to_string(sig) + (name ? std::string(" (") + name + ")" : std::string());
+  }
+  return "status " + std::to_string(status);
+}
+
+// ----- progress ----------------------------------------------------------------------------
+
+std::string format_duration(double s) {
+  if (!std::isfinite(s) || s < 0) return "--";
+  const long long t = std::llround(s);
+  char buf[64];
+  if (t < 60) {
+    std::snprintf(buf, sizeof buf, "%lld s", t);
+  } else if (t < 3600) {
+    std::snprintf(buf, sizeof buf, "%lld min %02lld s", t / 60, t % 60);
+  } else {
+    std::snprintf(buf, sizeof buf, "%lld h %02lld min", t / 3600, (t % 3600) / 60);
+  }
+  return buf;
+}
+
+// Progress is reported against the wall clock, which never enters a run's outputs.
+class Progress {
+ public:
+  Progress(ProgressStyle style, std::FILE* out, std::size_t total, std::size_t skipped, std::size_t stale)
+      : style_(style), out_(out), total_(total), skipped_(skipped), start_(std::chrono::steady_clock::now()) {
+    if (style_ == ProgressStyle::automatic) style_ = ::isatty(::fileno(out_)) ? ProgressStyle::bar : ProgressStyle::lines;
+    if (style_ != ProgressStyle::none && skipped_ > 0) {
+      std::fprintf(out_, "%zu of %zu runs already finished, skipped\n", skipped_, total_);
+    }
+    if (style_ != ProgressStyle::none && stale > 0) {
+      std::fprintf(out_, "%zu finished run(s) were made from another scenario and are run again\n", stale);
+    }
+    std::fflush(out_);
+  }
+
+  void finished(const std::string& name) {
+    ++done_;
+    if (style_ == ProgressStyle::lines) {
+      std::fprintf(out_, "[%zu/%zu] %s done (ETA %s)\n", skipped_ + done_, total_, name.c_str(), eta().c_str());
+      std::fflush(out_);
+    } else if (style_ == ProgressStyle::bar) {
+      draw(true);
+    }
+  }
+
+  void message(const std::string& line) {
+    if (style_ == ProgressStyle::none) return;
+    if (style_ == ProgressStyle::bar) std::fputs("\r\033[K", out_);
+    std::fprintf(out_, "%s\n", line.c_str());
+    std::fflush(out_);
+    if (style_ == ProgressStyle::bar) draw(true);
+  }
+
+  void tick(std::size_t running) {
+    running_ = running;
+    if (style_ == ProgressStyle::bar) draw(false);
+  }
+
+  void end() {
+    if (style_ == ProgressStyle::bar && drawn_) {
+      draw(true);
+      std::fputc('\n', out_);
+      std::fflush(out_);
+    }
+  }
+
+ private:
+  std::string eta() const {
+    const std::size_t remaining = total_ - skipped_ - done_;
+    if (remaining == 0) return "0 s";
+    if (done_ == 0) return "--";
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    return format_duration(elapsed / static_cast<double>(done_) * static_cast<double>(remaining));
+  }
+
+  void draw(bool force) {
+    const auto now = std::chrono::steady_clock::now();
+    if (!force && drawn_ && now - last_draw_ < std::chrono::milliseconds(200)) return;
+    last_draw_ = now;
+    drawn_ = true;
+    constexpr int kWidth = 30;
+    const std::size_t finished = skipped_ + done_;
+    const double frac = total_ ? static_cast<double>(finished) / static_cast<double>(total_) : 1.0;
+    const int filled = static_cast<int>(frac * kWidth);
+    std::string bar(static_cast<std::size_t>(filled), '#');
+    bar.append(static_cast<std::size_t>(kWidth - filled), '-');
+    std::fprintf(out_, "\r\033[K[%s] %zu/%zu %3d %%  %zu running  ETA %s", bar.c_str(), finished, total_,
+                 static_cast<int>(frac * 100.0), running_, eta().c_str());
+    std::fflush(out_);
+  }
+
+  ProgressStyle style_;
+  std::FILE* out_;
+  std::size_t total_, skipped_, done_ = 0, running_ = 0;
+  std::chrono::steady_clock::time_point start_, last_draw_{};
+  bool drawn_ = false;
+};
+
+void sleep_ms(int ms) {
+  struct timespec ts {0, static_cast<long>(ms) * 1000000L};
+  ::nanosleep(&ts, nullptr);  // a signal ends it early, which is what we want
+}
+
+bool is_finished(const std::string& run_dir) { return is_finished_run(run_dir); }
+bool same_scenario(const SweepJob& job) { return made_from_scenario(job); }
+
+}  // namespace
+
+// ----- running -----------------------------------------------------------------------------
+
+SweepResult run_sweep(const std::vector<SweepJob>& jobs, const SweepOptions& options, const SweepCallback& run_job) {
+  if (options.dir.empty()) throw std::invalid_argument("run_sweep: no sweep folder");
+  const fs::path runs_dir = fs::path(options.dir) / "runs";
+  std::set<std::string> names;
+  for (const auto& j : jobs) {
+    // A run folder is cleared before its run, so it must be where the layout puts it.
+    if (fs::path(j.run_dir).lexically_normal() != (runs_dir / j.name()).lexically_normal()) {
+      throw std::invalid_argument("run_sweep: run folder " + j.run_dir + " is not " + (runs_dir / j.name()).string());
+    }
+    if (!names.insert(j.name()).second) throw InputError("sweep: run " + j.name() + " listed twice");
+  }
+  fs::create_directories(runs_dir);
+  // One sweep at a time per folder: two would clear each other's runs.
+  // The workers share the lock (they inherit it across fork) and die with the sweep, so the lock
+  // is free as soon as a killed sweep's workers are gone: a resume waits for that, briefly.
+  const std::string lock_path = (fs::path(options.dir) / ".sweep.lock").string();
+  const FolderLock lock = FolderLock::try_acquire(lock_path, false, options.lock_wait_s);
+  if (!lock.held()) {
+    throw InputError(options.dir + ": another sweep is running in this folder (" + lock_path + " is locked)");
+  }
+
+  // A summary of an earlier grid must not outlive this sweep if it stops early.
+  fs::remove(fs::path(options.dir) / "summary.csv");
+
+  unsigned workers = options.jobs ? options.jobs : std::thread::hardware_concurrency();
+  if (workers == 0) workers = 1;
+
+  SweepResult result;
+  result.total = jobs.size();
+  std::vector<std::size_t> pending;
+  for (std::size_t i = 0; i < jobs.size(); ++i) {
+    if (!is_finished(jobs[i].run_dir)) {
+      pending.push_back(i);
+    } else if (!same_scenario(jobs[i])) {
+      ++result.stale;
+      pending.push_back(i);
+    } else {
+      ++result.skipped;
+    }
+  }
+
+  std::FILE* out = options.progress_stream ? options.progress_stream : stderr;
+  Progress progress(options.progress, out, result.total, result.skipped, result.stale);
+  std::vector<Running> running;
+  std::vector<std::pair<std::string, std::string>> failures;  // (run name, message)
+  bool bad_input = false;
+  std::size_t next = 0;
+  int stop_signal = 0;
+  bool stopping = false;  // workers are being stopped on purpose: their ends are no failures
+
+  {
+    SignalGuard guard;
+
+    const auto reap = [&](Running& r, int status) {
+      const std::string message = read_all(r.msg_fd);
+      ::close(r.msg_fd);
+      const SweepJob& job = jobs[r.job];
+      if (stopping) {
+        // Stopped on purpose: the run stays unfinished unless it completed first.
+        if (WIFEXITED(status) && WEXITSTATUS(status) == 0 && is_finished(job.run_dir)) ++result.ran;
+        return;
+      }
+      std::string why;
+      if (!(WIFEXITED(status) && WEXITSTATUS(status) == 0)) {
+        why = describe_status(status) + (message.empty() ? "" : ": " + message);
+        if (WIFEXITED(status) && WEXITSTATUS(status) == 2) bad_input = true;
+      } else if (!is_finished(job.run_dir)) {
+        why = "the run ended without writing " + (fs::path(job.run_dir) / "summary.csv").string();
+      }
+      if (why.empty()) {
+        ++result.ran;
+        progress.finished(job.name());
+      } else {
+        failures.emplace_back(job.name(), why);
+        progress.message("run " + job.name() + " FAILED: " + why);
+      }
+    };
+
+    // Reaps the workers that have ended, without waiting; true if there were any.
+    const auto reap_finished = [&] {
+      bool any = false;
+      for (std::size_t i = 0; i < running.size();) {
+        int status = 0;
+        if (::waitpid(running[i].pid, &status, WNOHANG) == running[i].pid) {
+          reap(running[i], status);
+          running.erase(running.begin() + static_cast<std::ptrdiff_t>(i));
+          any = true;
+        } else {
+          ++i;
+        }
+      }
+      return any;
+    };
+
+    const auto run_loop = [&] {
+      for (;;) {
+        if (g_stop_signal != 0 && stop_signal == 0) stop_signal = g_stop_signal;
+        if (stop_signal != 0) break;
+        const bool may_start = failures.empty() || options.keep_going;
+        while (running.size() < workers && next < pending.size() && may_start && g_stop_signal == 0) {
+          const std::size_t ji = pending[next++];
+          const SweepJob& job = jobs[ji];
+          std::error_code ec;
+          fs::remove_all(job.run_dir, ec);
+          if (ec) throw std::runtime_error("cannot clear " + job.run_dir + ": " + ec.message());
+          fs::create_directories(job.run_dir);
+          int fds[2];
+          if (::pipe2(fds, O_CLOEXEC) != 0) throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
+          std::fflush(nullptr);  // the worker must not inherit unwritten output
+          const pid_t self = ::getpid();
+          const pid_t pid = ::fork();
+          if (pid < 0) {
+            ::close(fds[0]);
+            ::close(fds[1]);
+            throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
+          }
+          if (pid == 0) {
+            ::close(fds[0]);
+            run_child(job, run_job, fds[1], self);
+          }
+          ::close(fds[1]);
+          ::fcntl(fds[0], F_SETFL, O_NONBLOCK);
+          running.push_back({ji, pid, fds[0]});
+        }
+        if (running.empty()) break;
+
+        const bool any = reap_finished();
+        progress.tick(running.size());
+        if (!any) sleep_ms(20);
+      }
+    };
+
+    // SIGTERM to every worker, SIGKILL to those still there after the grace time (or at once
+    // on a second signal), and wait for all of them.
+    const auto stop_workers = [&] {
+      stopping = true;
+      for (const auto& r : running) ::kill(r.pid, SIGTERM);
+      const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(options.term_grace_s);
+      const int count_at_stop = g_signal_count;
+      bool killed = false;
+      while (!running.empty()) {
+        const bool escalate = std::chrono::steady_clock::now() > deadline || g_signal_count != count_at_stop;
+        if (escalate && !killed) {
+          for (const auto& r : running) ::kill(r.pid, SIGKILL);
+          killed = true;
+        }
+        reap_finished();
+        if (!running.empty()) sleep_ms(20);
+      }
+    };
+
+    try {
+      run_loop();
+    } catch (...) {
+      stop_workers();  // no orphans when the sweep itself fails (fork, pipe, disk)
+      throw;
+    }
+
+    if (stop_signal != 0) {
+      progress.message(std::string("interrupted by ") + (stop_signal == SIGINT ? "SIGINT" : "SIGTERM") +
+                       ": stopping " + std::to_string(running.size()) + " running run(s)");
+      stop_workers();
+    }
+  }
+  progress.end();
+
+  if (stop_signal != 0) {
+    throw SweepInterrupted(stop_signal, std::string("sweep interrupted by ") +
+                                            (stop_signal == SIGINT ? "SIGINT" : "SIGTERM") + "; " +
+                                            std::to_string(result.skipped + result.ran) + " of " +
+                                            std::to_string(result.total) +
+                                            " runs finished, rerun the sweep to resume");
+  }
+  if (!failures.empty()) {
+    std::string what = std::to_string(failures.size()) + " run(s) of the sweep failed:";
+    for (const auto& [name, why] : failures) what += "\n  run " + name + ": " + why;
+    if (bad_input) throw InputError(what);
+    throw std::runtime_error(what);
+  }
+  result.summary_path = (fs::path(options.dir) / "summary.csv").string();
+  write_sweep_summary(result.summary_path, jobs);
+  return result;
+}
+
+
+}  // namespace wmsim
