@@ -25,8 +25,7 @@ void validate(const NetworkParams& p, std::string_view path) {
   NetworkParams copy = p;
   validate_fields(copy, std::string(path));
   for (const auto& [state, name] : {std::pair{&p.good, ".good"}, std::pair{&p.bad, ".bad"}}) {
-    // The gamma part needs a positive mean: shape and scale divide by mean - min (SPEC §3).
-    if (!(state->latency_mean > state->latency_min)) {
+    if (!state->latency_mean_exceeds_min()) {
       throw InputError(std::string(path) + name + ".latency_mean: must exceed " + std::string(path) + name +
                        ".latency_min (" + num(state->latency_min) + " s), got " + num(state->latency_mean) + " s");
     }

@@ -195,6 +195,10 @@ struct LinkStateParams {
   double latency_sd = 0.010;    ///< s
   double loss = 0.05;           ///< probability that a message is lost
 
+  // The gamma part needs a positive mean: shape and scale divide by mean - min (SPEC §3). The one
+  // relation between the keys that their ranges cannot state; checked by the scenario loader and
+  // the network alike.
+  bool latency_mean_exceeds_min() const { return latency_mean > latency_min; }
   double gamma_shape() const { const double m = (latency_mean - latency_min) / latency_sd; return m * m; }
   double gamma_scale() const { return latency_sd * latency_sd / (latency_mean - latency_min); }
 

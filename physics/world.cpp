@@ -29,7 +29,6 @@ constexpr std::uintptr_t kWallTag = 1, kBallTag = 2, kRobotTag = 16;
 
 b2Vec2 b2(Vec2 v) { return {static_cast<float>(v.x), static_cast<float>(v.y)}; }
 Vec2 vec(const b2Vec2& v) { return {v.x, v.y}; }
-b2Body* body_of(void* p) { return static_cast<b2Body*>(p); }
 
 }  // namespace
 
@@ -142,7 +141,7 @@ Vec2 World::clamp_to_free(Vec2 p) const {
 }
 
 BodyState World::robot(int i) const {
-  const b2Body* body = body_of(robots_[static_cast<std::size_t>(i)].body);
+  const b2Body* body = robots_[static_cast<std::size_t>(i)].body;
   return {{vec(body->GetPosition()), wrap_angle(body->GetAngle())}, vec(body->GetLinearVelocity()),
           body->GetAngularVelocity()};
 }
@@ -164,12 +163,12 @@ void World::set_ball(Vec2 position, Vec2 velocity) {
 }
 
 void World::set_robot_velocity(int i, Vec2 velocity_in_field) {
-  body_of(robots_[static_cast<std::size_t>(i)].body)->SetLinearVelocity(b2(velocity_in_field));
+  robots_[static_cast<std::size_t>(i)].body->SetLinearVelocity(b2(velocity_in_field));
 }
 
 void World::teleport_robot(int i, const Pose2& pose) {
   Robot& r = robots_[static_cast<std::size_t>(i)];
-  b2Body* body = body_of(r.body);
+  b2Body* body = r.body;
   body->SetTransform(b2(pose.p), static_cast<float>(pose.theta));
   body->SetLinearVelocity(b2Vec2(0.0f, 0.0f));
   body->SetAngularVelocity(0.0f);
@@ -249,7 +248,7 @@ void World::escape(Robot& r, Vec2 away, bool stop_dead) {
   r.hold = false;
   r.mode = Mode::roam;
   ++r.collision_stops;
-  const Vec2 p = vec(body_of(r.body)->GetPosition());
+  const Vec2 p = vec(r.body->GetPosition());
   const double dir = std::atan2(away.y, away.x) + r.rng.uniform(-kPi / 3, kPi / 3);
   const Vec2 t = clamp_to_free(p + scenario_.robots.planner.escape_distance * Vec2{std::cos(dir), std::sin(dir)});
   r.target = {t, r.rng.uniform(-kPi, kPi)};
@@ -259,7 +258,7 @@ void World::escape(Robot& r, Vec2 away, bool stop_dead) {
 void World::plan(Robot& r, double dt) {
   const RobotsParams& rp = scenario_.robots;
   const PlannerParams& pp = rp.planner;
-  const b2Body* body = body_of(r.body);
+  const b2Body* body = r.body;
   const Vec2 p = vec(body->GetPosition());
   const double theta = body->GetAngle();
   // Plans from the commanded motion (what the wheels do): while a robot is pushed or blocked its
@@ -330,7 +329,7 @@ void World::step() {
     plan(r, dt);
     // Wheel odometry dead-reckons the commanded motion the way the body integrates its own. It is
     // taken before a kinematic robot's collision stop: its wheels were driven, the body was blocked.
-    const Vec2 v_body = rotate(r.velocity, -body_of(r.body)->GetAngle());
+    const Vec2 v_body = rotate(r.velocity, -r.body->GetAngle());
     r.wheel_pose.p += dt * rotate(v_body, r.wheel_pose.theta);
     r.wheel_pose.theta += dt * r.omega;
   }
@@ -340,7 +339,7 @@ void World::step() {
     // another robot stops dead and re-plans away from the obstacle.
     for (std::size_t i = 0; i < robots_.size(); ++i) {
       Robot& r = robots_[i];
-      const Vec2 p = vec(body_of(r.body)->GetPosition());
+      const Vec2 p = vec(r.body->GetPosition());
       const Vec2 next = p + dt * r.velocity;
       Vec2 away{0, 0};
       // Only motion outwards counts, so a robot that starts in the band can still leave it.
@@ -351,7 +350,7 @@ void World::step() {
       for (std::size_t j = 0; j < robots_.size(); ++j) {
         if (j == i) continue;
         const Robot& o = robots_[j];
-        const Vec2 q = vec(body_of(o.body)->GetPosition());
+        const Vec2 q = vec(o.body->GetPosition());
         const Vec2 q_next = q + dt * o.velocity;
         // Approaching and touching at the next step.
         if (norm(next - q_next) < 2.0 * rad && dot(next - q_next, p - q) < norm_sq(p - q) + 1e-12) {
@@ -364,7 +363,7 @@ void World::step() {
   }
 
   for (Robot& r : robots_) {
-    b2Body* body = body_of(r.body);
+    b2Body* body = r.body;
     if (dynamic_) {
       // The drive: traction pulls the body's velocity towards the wheels' by at most the
       // acceleration limits per step. Driving freely the gap is one planner step, closed exactly;
@@ -397,7 +396,7 @@ void World::step() {
 
   for (Robot& r : robots_) {
     r.touching = false;
-    for (b2ContactEdge* e = body_of(r.body)->GetContactList(); e && !r.touching; e = e->next) r.touching = e->contact->IsTouching();
+    for (b2ContactEdge* e = r.body->GetContactList(); e && !r.touching; e = e->next) r.touching = e->contact->IsTouching();
     r.touching_steps += r.touching;
   }
   for (const Impl::Begun& c : impl_->begun) {

@@ -24,6 +24,8 @@
 #include "core/rng.hpp"
 #include "core/time.hpp"
 
+class b2Body;
+
 namespace wmsim {
 
 struct BodyState {
@@ -95,7 +97,7 @@ class World {
     Pose2 wheel_pose;     // dead reckoning of the commanded motion
     Pose2 wheel_taken;    // wheel_pose at the previous take_wheel_odometry
     Rng rng{0};
-    void* body = nullptr;  // b2Body*
+    b2Body* body = nullptr;
   };
   struct Impl;
   friend struct Impl;
@@ -109,7 +111,7 @@ class World {
   Vec2 free_half_extent() const;
   Vec2 clamp_to_free(Vec2 p) const;
 
-  const Scenario& scenario_;
+  const Scenario scenario_;  // a copy: the object never depends on the caller keeping its scenario alive
   std::unique_ptr<Impl> impl_;
   std::vector<Robot> robots_;
   Rng ball_rng_;

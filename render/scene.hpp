@@ -63,7 +63,7 @@ class ScenePainter {
   void draw_panel(double t);
   bool true_pose(double t, int object, Pose2* pose) const;
 
-  const Scenario& scenario_;
+  const Scenario scenario_;  // a copy: the object never depends on the caller keeping its scenario alive
   const Recording& rec_;
   RenderBackend& out_;
   SceneOptions options_;

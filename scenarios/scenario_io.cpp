@@ -560,7 +560,7 @@ void validate_impl(const Scenario& s, const std::string& source, const Marks* ma
   }
   for (const char* state : {"good", "bad"}) {
     const LinkStateParams& ls = std::string(state) == "good" ? s.network.good : s.network.bad;
-    if (!(ls.latency_mean > ls.latency_min))
+    if (!ls.latency_mean_exceeds_min())
       bad(std::string("network.") + state + ".latency_mean",
           shortest(ls.latency_mean) + " must exceed latency_min " + shortest(ls.latency_min));
   }

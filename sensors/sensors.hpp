@@ -69,7 +69,7 @@ class RobotSensors {
   bool visible(Vec2 target, int skip_robot, bool skip_ball, const std::vector<BodyState>& robots, const BodyState& ball) const;
   Vec2 noisy(Vec2 rel);
 
-  const Scenario& scenario_;
+  const Scenario scenario_;  // a copy: the object never depends on the caller keeping its scenario alive
   RobotId self_;
   Rng odometry_rng_, compass_rng_, vision_rng_;
   Pose2 previous_pose_;

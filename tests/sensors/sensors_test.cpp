@@ -113,9 +113,10 @@ TEST(Sensors, PartialOcclusionRuleIsTheCentreLine) {
   b.robots[1].pose.p = {1.5, r - 0.02};
   sensors.read(1, b.robots, b.ball, b.frame, b.truth);
   EXPECT_FALSE(b.frame.ball_seen);
-  // Without occlusion it is always seen.
+  // Without occlusion it is always seen (the sensors keep their own copy of the scenario).
   b.s.sensors.vision.occlusion = false;
-  sensors.read(2, b.robots, b.ball, b.frame, b.truth);
+  RobotSensors unoccluded(b.s, 0);
+  unoccluded.read(2, b.robots, b.ball, b.frame, b.truth);
   EXPECT_TRUE(b.frame.ball_seen);
 }
 
@@ -242,8 +243,10 @@ TEST(Sensors, WheelOdometryMeasuresTheWheelsNotTheTruth) {
   EXPECT_EQ(f.odometry, (Pose2{}));
   EXPECT_NEAR(t.odometry.p.x, 0.05, 1e-12);  // the true_* columns keep the truth
   s.sensors.odometry.source = "truth";
+  RobotSensors true_odometry(s, 0);
+  true_odometry.read(1, robots, ball, Pose2{}, f, t);
   robots[0].pose.p = {0.10, 0.0};
-  sensors.read(2, robots, ball, Pose2{{0.3, 0.0}, 0.0}, f, t);
+  true_odometry.read(2, robots, ball, Pose2{{0.3, 0.0}, 0.0}, f, t);
   EXPECT_NEAR(f.odometry.p.x, 0.05, 1e-12);
 }
 
