@@ -6,7 +6,7 @@
 // about the sensors, separate from SensorsParams (STYLE lesson 8), so a study can mis-specify it.
 // Where SPEC gives no value, the default was chosen by measurement on synthetic worlds (a 9 m x 6 m
 // field, 3 robots driving to random targets at up to 2 m/s, the random-walk ball, SPEC noise); the
-// figures measured are in the comment beside each such default.
+// figures measured are in docs/performance.md, "How the defaults were tuned".
 
 #include <string>
 
@@ -28,10 +28,8 @@ struct SensorModelParams {
   double odometry_variance_per_radian = 0.02;  ///< rad^2 per rad of rotation, on dtheta (SPEC silent: the same factor)
   // Added to every odometry component. A component with no motion reads exactly (SPEC §2: the
   // variance is proportional to the true motion), which at face value makes the odometry
-  // likelihood so sharp that the pose + twist filter is starved of particles. Measured (pose +
-  // twist filter, 120 seeds x 60 s; pose PF, 60 seeds): floor 1e-6: median pose error 0.034 m,
-  // lost (largest error 5.1 m; pose PF 2.7 m); 1e-4: 0.027 m, largest 0.41 m (pose PF 1.4 m);
-  // 1e-3: 0.026 m, largest 0.44 m (pose PF 0.18 m).
+  // likelihood so sharp that the pose + twist filter is starved of particles. The floor is measured
+  // in docs/performance.md.
   double odometry_variance_floor = 1e-3;       ///< m^2 (rad^2)
   double compass_sigma = 0.05;                 ///< rad
 
@@ -50,12 +48,8 @@ struct SensorModelParams {
 
 // AMCL recovery (SPEC §4.1): w_slow and w_fast follow the average weight at two rates; with
 // probability max(0, 1 - w_fast / w_slow) a particle is replaced by one drawn around the mean.
-// The cap on that probability is not in the thesis. Without it (1.0) the pose + twist filter was
-// lost for good in 1 of 12 synthetic minutes (largest error 5.2 m over 20 seeds x 60 s): once the
-// cloud is a little off, most particles are replaced every period, the cloud spreads, the average
-// weight falls further and the filter never settles again. Largest error over 60 seeds x 60 s
-// with cap 0.5: 2.3 m; 0.3: 0.32 m; 0.1: 0.32 m. A kidnapping by 1.5 m (8 seeds) was recovered
-// in 0.5-3.6 s with no cap, 0.5-6.0 s with 0.3 and not at all twice in 20 s with 0.1.
+// The cap on that probability is not in the thesis; without it a filter that is a little off can
+// spread for good (measurements in docs/performance.md).
 struct RecoveryParams {
   double slow_rate = 0.001;  ///< per update (Thrun et al., Probabilistic Robotics, table 8.3 style)
   double fast_rate = 0.1;    ///< per update
@@ -77,13 +71,8 @@ struct RecoveryParams {
 };
 
 // Pose particle filter (AMCL) of SPEC §4.1.
-// Defaults measured on synthetic runs (robot 0, 20 seeds x 60 s; median pose error of SPEC §6 /
-// largest error): particles 50: 0.033 m / 1.1 m, 100: 0.031 / 0.16, 150: 0.030 / 0.15,
-// 300: 0.029 / 0.15 at twice the cost of 150 (at alpha 2). alpha 1: 0.035, 2: 0.030, 4: 0.027,
-// 8: 0.028 (60 seeds: alpha 3: 0.028 / 0.23, 4: 0.027 / 0.20). Algorithm III.1 averages the
-// landmark likelihoods instead of multiplying them, so a frame with many landmarks is only as
-// sharp as one; alpha makes up for part of that. beta 2: 0.032 (worse); motion noise scale 2:
-// 0.030 (no better).
+// Algorithm III.1 averages the landmark likelihoods instead of multiplying them, so a frame with
+// many landmarks is only as sharp as one; alpha makes up for part of that.
 struct PosePfParams {
   int particles = 150;
   double alpha = 4.0;               ///< weight of the landmark log-likelihood
@@ -106,14 +95,8 @@ struct PosePfParams {
 
 // Pose + twist particle filter of SPEC §4.1: the twist does a random walk (white-noise
 // acceleration in the body frame) and odometry is a measurement of the integrated twist.
-// Defaults measured as for PosePfParams (median pose error / median twist error / largest pose
-// error): particles 50: 0.033 m / 0.33 m/s / 0.38 m, 100: 0.026 / 0.27 / 0.16,
-// 150: 0.024 / 0.25 / 0.13, 300: 0.022 / 0.22 / 0.12. At 150 particles: alpha 1 gamma 1: 0.030 / 0.27,
-// alpha 1 gamma 0.5: 0.028 / 0.26, alpha 2 gamma 0.5: 0.024 / 0.25, alpha 2 gamma 1: 0.024 / 0.25,
-// alpha 2 gamma 0.25: 0.024 / 0.25, alpha 4 gamma 0.5: 0.023 / 0.27. Acceleration sigma 1:
-// 0.025 / 0.22 but lost once (1.1 m), 2: 0.024 / 0.25, 3: 0.025 / 0.29: the planner turns the
-// body-frame velocity at up to |v| |omega| = 6 m/s^2, which the random walk must follow. Yaw
-// sigma 1.5: lost once (1.1 m), 3: as above, 6: 0.025 / 0.26.
+// The planner turns the body-frame velocity at up to |v| |omega| = 6 m/s^2, which the random walk
+// must follow.
 // The particle count comes from the accuracy-versus-cost curve of docs/performance.md (variant T,
 // thesis scenario, 5 seeds x 180 s; scripts/particle-curve.sh): each filter takes the count past
 // which one more doubling improves its own median error by less than 10 %.
@@ -146,11 +129,7 @@ struct PoseTwistPfParams {
 };
 
 // Ball Kalman filter of SPEC §4.2: state (x, vx, y, vy), white-noise acceleration q.
-// Measured on synthetic 3-robot matches (variant SC, good network, 5 seeds x 60 s; median ball
-// position error over all reports): q 0.16 (the simulated ball's own value) with sigma 0.05:
-// 0.064 m, 0.1: 0.062, 0.2: 0.074; sigma 0.1 with q 0.05: 0.070, 0.5: 0.063, 1.5: 0.067 (and a
-// worse velocity, 0.36 m/s against 0.31). sigma 0.1 is about the vision noise at 2 to 3 m plus
-// the observer's localization error.
+// sigma 0.1 is about the vision noise at 2 to 3 m plus the observer's localization error.
 struct BallKfParams {
   double process_noise = 0.16;       ///< q, (m/s)^2 per s
   double measurement_sigma = 0.1;    ///< m: R = sigma^2 I
@@ -164,11 +143,6 @@ struct BallKfParams {
 };
 
 // Ball particle filter of SPEC §4.2 and its optional (ball not seen) data of SPEC §4.3.
-// Measured as for BallKfParams (variant S; SB for unseen_inside_weight): particles 50: 0.073 m,
-// 100: 0.066, 150: 0.062, 300: 0.059 at twice the cost; observer variance 0: 0.068 (velocity
-// 0.34 m/s), 0.003: 0.062 (0.31 m/s); q 0.5: 0.062 but velocity 0.33 m/s. unseen_inside_weight
-// (SB, mean error, which the long unseen stretches dominate): 0.05: 0.28 m, 0.3: 0.25, 1 (no
-// information): 0.40. The synthetic world has no occlusion, so this is the favourable case.
 // The particle count comes from the accuracy-versus-cost curve of docs/performance.md (variant T,
 // thesis scenario, 5 seeds x 180 s; scripts/particle-curve.sh): each filter takes the count past
 // which one more doubling improves its own median error by less than 10 %.
@@ -197,13 +171,6 @@ struct BallPfParams {
 };
 
 // Vision-corrected teammate filter of SPEC §4.4: pose + twist particles, two measurement kinds.
-// Measured on synthetic matches (variant T, 5 seeds x 60 s; median teammate pose error, good
-// network / bad network (20 % good); raw teammates give 0.041 / 0.097 m): acceleration sigma 0.5:
-// 0.048 / 0.079, 1: 0.041 / 0.065, 2: 0.040 / 0.067, 3: 0.040 / 0.071 (teammate twist error
-// 0.28, 0.28, 0.31, 0.34 m/s in the good network); broadcast sigma_xy 0.1: 0.056 / 0.074, 0.05:
-// 0.045 / 0.068, 0.03 (about the teammates' localization error): 0.041 / 0.065; observer
-// variance 0: 0.040 / 0.068; particles 50: 0.043 / 0.070, 100: 0.041 / 0.065, 200: 0.040 / 0.062
-// at twice the cost.
 // The particle count comes from the accuracy-versus-cost curve of docs/performance.md (variant T,
 // thesis scenario, 5 seeds x 180 s; scripts/particle-curve.sh): each filter takes the count past
 // which one more doubling improves its own median error by less than 10 %.
@@ -237,11 +204,8 @@ struct TeammatePfParams {
 };
 
 // The out-of-sequence history of SPEC §4.3 (STYLE lesson 7): bounded by count and by age.
-// Measured (5 seeds x 60 s): the ball of variant S hardly depends on M (median 0.061 to 0.062 m
-// for M 4 to 32, good and bad networks alike: old sightings matter little, as the thesis says);
-// the teammates of variant T in the bad network do: M 4: 0.082 m, 8: 0.067, 16: 0.065,
-// 32: 0.065, since an own sighting enters every period and a broadcast 300 ms late must still
-// find its place. Cost grows with M through the replays.
+// An own sighting enters every period and a broadcast 300 ms late must still find its place, so
+// the teammates need more of M than the ball does (measured in docs/performance.md).
 struct HistoryParams {
   int max_count = 16;    ///< M: stored measurements (and states after them)
   double max_age = 1.0;  ///< s: entries older than this behind the newest are dropped
