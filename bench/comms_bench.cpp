@@ -14,8 +14,8 @@ namespace {
 
 void BM_NetworkSend(benchmark::State& state) {
   NetworkParams p;
-  p.condition = "medium";
-  p.links = state.range(1) ? "per_link" : "shared";
+  p.condition = NetworkCondition::medium;
+  p.links = state.range(1) ? LinkSharing::per_link : LinkSharing::shared;
   const int n_robots = static_cast<int>(state.range(0));
   Network net(p, n_robots, 1);
   std::vector<Delivery> out;
@@ -36,7 +36,7 @@ BENCHMARK(BM_NetworkSend)->Args({3, 0})->Args({3, 1})->Args({16, 1});
 // release what is due.
 void BM_QueueBroadcastAndRelease(benchmark::State& state) {
   NetworkParams p;
-  p.condition = "bad";
+  p.condition = NetworkCondition::bad;
   Network net(p, 3, 1);
   DeliveryQueue<TeammateMessage> q;
   q.reserve(1024);

@@ -22,8 +22,7 @@ std::string link_name(const char* what, int sender, int receiver) {
 
 void validate(const NetworkParams& p, std::string_view path) {
   // Ranges and choices come from the parameters' own description (core/params.hpp).
-  NetworkParams copy = p;
-  validate_fields(copy, std::string(path));
+  validate_fields(p, std::string(path));
   for (const auto& [state, name] : {std::pair{&p.good, ".good"}, std::pair{&p.bad, ".bad"}}) {
     if (!state->latency_mean_exceeds_min()) {
       throw InputError(std::string(path) + name + ".latency_mean: must exceed " + std::string(path) + name +
@@ -33,7 +32,7 @@ void validate(const NetworkParams& p, std::string_view path) {
 }
 
 Network::Network(const NetworkParams& params, int n_robots, std::uint64_t seed)
-    : n_robots_(n_robots), shared_(params.links == "shared") {
+    : n_robots_(n_robots), shared_(params.links == LinkSharing::shared) {
   validate(params);
   if (n_robots < 1) throw std::invalid_argument("Network: n_robots must be at least 1");
   models_[static_cast<int>(LinkState::good)] = {ShiftedGamma::of(params.good), params.good.loss};

@@ -33,16 +33,16 @@ struct SensorModelParams {
   double odometry_variance_floor = 1e-3;       ///< m^2 (rad^2)
   double compass_sigma = 0.05;                 ///< rad
 
-  template <class V> void visit(V& v) {
-    v("vision_variance_along", vision_variance_along, "assumed vision noise variance along the line of sight per metre of distance, m^2/m", Range::non_negative(10.0));
-    v("vision_variance_across", vision_variance_across, "assumed vision noise variance across the line of sight per metre of distance, m^2/m", Range::non_negative(10.0));
-    v("vision_variance_floor", vision_variance_floor, "variance added along and across, m^2", Range::positive(10.0));
-    v("vision_range", vision_range, "assumed vision range, m", Range::positive(100.0));
-    v("field_of_view", field_of_view, "assumed field of view centred on the heading, rad", Range{0.0, 2.0 * kPi, true, false});
-    v("odometry_variance_per_metre", odometry_variance_per_metre, "assumed odometry variance of dx and dy per metre of displacement, m^2/m", Range::non_negative(10.0));
-    v("odometry_variance_per_radian", odometry_variance_per_radian, "assumed odometry variance of dtheta per radian of rotation, rad^2/rad", Range::non_negative(10.0));
-    v("odometry_variance_floor", odometry_variance_floor, "odometry variance added to every component, m^2 (rad^2)", Range::positive(10.0));
-    v("compass_sigma", compass_sigma, "assumed compass standard deviation, rad", Range::positive(kPi));
+  template <class S, class V> static void fields(S& s, V& v) {
+    v("vision_variance_along", s.vision_variance_along, "assumed vision noise variance along the line of sight per metre of distance, m^2/m", Range::non_negative(10.0));
+    v("vision_variance_across", s.vision_variance_across, "assumed vision noise variance across the line of sight per metre of distance, m^2/m", Range::non_negative(10.0));
+    v("vision_variance_floor", s.vision_variance_floor, "variance added along and across, m^2", Range::positive(10.0));
+    v("vision_range", s.vision_range, "assumed vision range, m", Range::positive(100.0));
+    v("field_of_view", s.field_of_view, "assumed field of view centred on the heading, rad", Range{0.0, 2.0 * kPi, true, false});
+    v("odometry_variance_per_metre", s.odometry_variance_per_metre, "assumed odometry variance of dx and dy per metre of displacement, m^2/m", Range::non_negative(10.0));
+    v("odometry_variance_per_radian", s.odometry_variance_per_radian, "assumed odometry variance of dtheta per radian of rotation, rad^2/rad", Range::non_negative(10.0));
+    v("odometry_variance_floor", s.odometry_variance_floor, "odometry variance added to every component, m^2 (rad^2)", Range::positive(10.0));
+    v("compass_sigma", s.compass_sigma, "assumed compass standard deviation, rad", Range::positive(kPi));
   }
 };
 
@@ -59,14 +59,14 @@ struct RecoveryParams {
   double sigma_omega = 1.0;  ///< rad/s (filters with a yaw rate)
   double max_probability = 0.3;  ///< cap on the replacement probability per update
 
-  template <class V> void visit(V& v) {
-    v("slow_rate", slow_rate, "rate at which w_slow follows the average weight, per update (0: no recovery)", Range::probability());
-    v("fast_rate", fast_rate, "rate at which w_fast follows the average weight, per update", Range::probability());
-    v("sigma_xy", sigma_xy, "standard deviation of a recovery particle's position around the mean, m", Range::non_negative(100.0));
-    v("sigma_theta", sigma_theta, "standard deviation of its heading around the mean, rad", Range::non_negative(10.0));
-    v("sigma_v", sigma_v, "standard deviation of its velocity around the mean, m/s", Range::non_negative(100.0));
-    v("sigma_omega", sigma_omega, "standard deviation of its yaw rate around the mean, rad/s", Range::non_negative(100.0));
-    v("max_probability", max_probability, "largest probability of replacing a particle in one update", Range::probability());
+  template <class S, class V> static void fields(S& s, V& v) {
+    v("slow_rate", s.slow_rate, "rate at which w_slow follows the average weight, per update (0: no recovery)", Range::probability());
+    v("fast_rate", s.fast_rate, "rate at which w_fast follows the average weight, per update", Range::probability());
+    v("sigma_xy", s.sigma_xy, "standard deviation of a recovery particle's position around the mean, m", Range::non_negative(100.0));
+    v("sigma_theta", s.sigma_theta, "standard deviation of its heading around the mean, rad", Range::non_negative(10.0));
+    v("sigma_v", s.sigma_v, "standard deviation of its velocity around the mean, m/s", Range::non_negative(100.0));
+    v("sigma_omega", s.sigma_omega, "standard deviation of its yaw rate around the mean, rad/s", Range::non_negative(100.0));
+    v("max_probability", s.max_probability, "largest probability of replacing a particle in one update", Range::probability());
   }
 };
 
@@ -82,14 +82,14 @@ struct PosePfParams {
   double initial_sigma_theta = 0.05;  ///< rad
   RecoveryParams recovery;
 
-  template <class V> void visit(V& v) {
-    v("particles", particles, "number of particles", Range{1.0, 100000.0});
-    v("alpha", alpha, "weight of the landmark log-likelihood", Range::non_negative(1000.0));
-    v("beta", beta, "weight of the compass log-likelihood", Range::non_negative(1000.0));
-    v("motion_noise_scale", motion_noise_scale, "factor on the assumed odometry variance in the motion model", Range::non_negative(1000.0));
-    v("initial_sigma_xy", initial_sigma_xy, "spread of the initial particles around the initial pose, m", Range::non_negative(100.0));
-    v("initial_sigma_theta", initial_sigma_theta, "spread of the initial particles' heading, rad", Range::non_negative(10.0));
-    v("recovery", recovery, "AMCL recovery by random particles around the mean");
+  template <class S, class V> static void fields(S& s, V& v) {
+    v("particles", s.particles, "number of particles", Range{1.0, 100000.0});
+    v("alpha", s.alpha, "weight of the landmark log-likelihood", Range::non_negative(1000.0));
+    v("beta", s.beta, "weight of the compass log-likelihood", Range::non_negative(1000.0));
+    v("motion_noise_scale", s.motion_noise_scale, "factor on the assumed odometry variance in the motion model", Range::non_negative(1000.0));
+    v("initial_sigma_xy", s.initial_sigma_xy, "spread of the initial particles around the initial pose, m", Range::non_negative(100.0));
+    v("initial_sigma_theta", s.initial_sigma_theta, "spread of the initial particles' heading, rad", Range::non_negative(10.0));
+    v("recovery", s.recovery, "AMCL recovery by random particles around the mean");
   }
 };
 
@@ -113,18 +113,18 @@ struct PoseTwistPfParams {
   double initial_sigma_omega = 0.1;   ///< rad/s
   RecoveryParams recovery;
 
-  template <class V> void visit(V& v) {
-    v("particles", particles, "number of particles", Range{1.0, 100000.0});
-    v("alpha", alpha, "weight of the landmark log-likelihood", Range::non_negative(1000.0));
-    v("beta", beta, "weight of the compass log-likelihood", Range::non_negative(1000.0));
-    v("gamma", gamma, "weight of the odometry log-likelihood", Range::non_negative(1000.0));
-    v("linear_acceleration_sigma", linear_acceleration_sigma, "random-walk intensity of the body velocity, m/s^2 (variance sigma^2 dt)", Range::non_negative(1000.0));
-    v("angular_acceleration_sigma", angular_acceleration_sigma, "random-walk intensity of the yaw rate, rad/s^2", Range::non_negative(1000.0));
-    v("initial_sigma_xy", initial_sigma_xy, "spread of the initial particles around the initial pose, m", Range::non_negative(100.0));
-    v("initial_sigma_theta", initial_sigma_theta, "spread of the initial particles' heading, rad", Range::non_negative(10.0));
-    v("initial_sigma_v", initial_sigma_v, "spread of the initial particles' velocity around zero, m/s", Range::non_negative(100.0));
-    v("initial_sigma_omega", initial_sigma_omega, "spread of the initial particles' yaw rate around zero, rad/s", Range::non_negative(100.0));
-    v("recovery", recovery, "AMCL recovery by random particles around the mean");
+  template <class S, class V> static void fields(S& s, V& v) {
+    v("particles", s.particles, "number of particles", Range{1.0, 100000.0});
+    v("alpha", s.alpha, "weight of the landmark log-likelihood", Range::non_negative(1000.0));
+    v("beta", s.beta, "weight of the compass log-likelihood", Range::non_negative(1000.0));
+    v("gamma", s.gamma, "weight of the odometry log-likelihood", Range::non_negative(1000.0));
+    v("linear_acceleration_sigma", s.linear_acceleration_sigma, "random-walk intensity of the body velocity, m/s^2 (variance sigma^2 dt)", Range::non_negative(1000.0));
+    v("angular_acceleration_sigma", s.angular_acceleration_sigma, "random-walk intensity of the yaw rate, rad/s^2", Range::non_negative(1000.0));
+    v("initial_sigma_xy", s.initial_sigma_xy, "spread of the initial particles around the initial pose, m", Range::non_negative(100.0));
+    v("initial_sigma_theta", s.initial_sigma_theta, "spread of the initial particles' heading, rad", Range::non_negative(10.0));
+    v("initial_sigma_v", s.initial_sigma_v, "spread of the initial particles' velocity around zero, m/s", Range::non_negative(100.0));
+    v("initial_sigma_omega", s.initial_sigma_omega, "spread of the initial particles' yaw rate around zero, rad/s", Range::non_negative(100.0));
+    v("recovery", s.recovery, "AMCL recovery by random particles around the mean");
   }
 };
 
@@ -135,10 +135,10 @@ struct BallKfParams {
   double measurement_sigma = 0.1;    ///< m: R = sigma^2 I
   double initial_velocity_sigma = 1.0;  ///< m/s: velocity spread when the first sighting starts the filter
 
-  template <class V> void visit(V& v) {
-    v("process_noise", process_noise, "white-noise acceleration intensity q, (m/s)^2/s", Range::non_negative(1000.0));
-    v("measurement_sigma", measurement_sigma, "standard deviation of a ball position measurement, m", Range::positive(100.0));
-    v("initial_velocity_sigma", initial_velocity_sigma, "velocity standard deviation at the first sighting, m/s", Range::positive(100.0));
+  template <class S, class V> static void fields(S& s, V& v) {
+    v("process_noise", s.process_noise, "white-noise acceleration intensity q, (m/s)^2/s", Range::non_negative(1000.0));
+    v("measurement_sigma", s.measurement_sigma, "standard deviation of a ball position measurement, m", Range::positive(100.0));
+    v("initial_velocity_sigma", s.initial_velocity_sigma, "velocity standard deviation at the first sighting, m/s", Range::positive(100.0));
   }
 };
 
@@ -159,14 +159,14 @@ struct BallPfParams {
   double restart_log_likelihood = -50.0;
   RecoveryParams recovery{0.001, 0.1, 0.3, 0.0, 0.5, 0.0};
 
-  template <class V> void visit(V& v) {
-    v("particles", particles, "number of particles", Range{1.0, 100000.0});
-    v("process_noise", process_noise, "random-walk intensity of the velocity q, (m/s)^2/s", Range::non_negative(1000.0));
-    v("initial_velocity_sigma", initial_velocity_sigma, "velocity spread at the first sighting, m/s", Range::non_negative(100.0));
-    v("observer_variance", observer_variance, "isotropic variance added to the vision noise for the observer's pose error, m^2", Range::non_negative(100.0));
-    v("unseen_inside_weight", unseen_inside_weight, "weight of particles in view of an observer that did not see the ball (outside: 1)", Range::probability());
-    v("restart_log_likelihood", restart_log_likelihood, "a sighting less likely than this for every particle restarts the filter", Range{-1e9, 0.0});
-    v("recovery", recovery, "recovery by random particles around the mean");
+  template <class S, class V> static void fields(S& s, V& v) {
+    v("particles", s.particles, "number of particles", Range{1.0, 100000.0});
+    v("process_noise", s.process_noise, "random-walk intensity of the velocity q, (m/s)^2/s", Range::non_negative(1000.0));
+    v("initial_velocity_sigma", s.initial_velocity_sigma, "velocity spread at the first sighting, m/s", Range::non_negative(100.0));
+    v("observer_variance", s.observer_variance, "isotropic variance added to the vision noise for the observer's pose error, m^2", Range::non_negative(100.0));
+    v("unseen_inside_weight", s.unseen_inside_weight, "weight of particles in view of an observer that did not see the ball (outside: 1)", Range::probability());
+    v("restart_log_likelihood", s.restart_log_likelihood, "a sighting less likely than this for every particle restarts the filter", Range{-1e9, 0.0});
+    v("recovery", s.recovery, "recovery by random particles around the mean");
   }
 };
 
@@ -188,18 +188,18 @@ struct TeammatePfParams {
   double restart_log_likelihood = -50.0;  ///< a broadcast less likely than this restarts the filter
   RecoveryParams recovery{0.001, 0.1, 0.3, 0.1, 0.3, 0.5};
 
-  template <class V> void visit(V& v) {
-    v("particles", particles, "number of particles per teammate", Range{1.0, 100000.0});
-    v("linear_acceleration_sigma", linear_acceleration_sigma, "random-walk intensity of the body velocity, m/s^2", Range::non_negative(1000.0));
-    v("angular_acceleration_sigma", angular_acceleration_sigma, "random-walk intensity of the yaw rate, rad/s^2", Range::non_negative(1000.0));
-    v("broadcast_sigma_xy", broadcast_sigma_xy, "assumed error of a broadcast position, m", Range::positive(100.0));
-    v("broadcast_sigma_theta", broadcast_sigma_theta, "assumed error of a broadcast heading, rad", Range::positive(10.0));
-    v("broadcast_sigma_v", broadcast_sigma_v, "assumed error of a broadcast velocity, m/s", Range::positive(100.0));
-    v("broadcast_sigma_omega", broadcast_sigma_omega, "assumed error of a broadcast yaw rate, rad/s", Range::positive(100.0));
-    v("observer_variance", observer_variance, "isotropic variance added to the vision noise of a sighting, m^2", Range::non_negative(100.0));
-    v("assignment_gate", assignment_gate, "largest distance between a sighting and the identity it is assigned to, m", Range::positive(100.0));
-    v("restart_log_likelihood", restart_log_likelihood, "a broadcast less likely than this for every particle restarts the filter", Range{-1e9, 0.0});
-    v("recovery", recovery, "recovery by random particles around the mean");
+  template <class S, class V> static void fields(S& s, V& v) {
+    v("particles", s.particles, "number of particles per teammate", Range{1.0, 100000.0});
+    v("linear_acceleration_sigma", s.linear_acceleration_sigma, "random-walk intensity of the body velocity, m/s^2", Range::non_negative(1000.0));
+    v("angular_acceleration_sigma", s.angular_acceleration_sigma, "random-walk intensity of the yaw rate, rad/s^2", Range::non_negative(1000.0));
+    v("broadcast_sigma_xy", s.broadcast_sigma_xy, "assumed error of a broadcast position, m", Range::positive(100.0));
+    v("broadcast_sigma_theta", s.broadcast_sigma_theta, "assumed error of a broadcast heading, rad", Range::positive(10.0));
+    v("broadcast_sigma_v", s.broadcast_sigma_v, "assumed error of a broadcast velocity, m/s", Range::positive(100.0));
+    v("broadcast_sigma_omega", s.broadcast_sigma_omega, "assumed error of a broadcast yaw rate, rad/s", Range::positive(100.0));
+    v("observer_variance", s.observer_variance, "isotropic variance added to the vision noise of a sighting, m^2", Range::non_negative(100.0));
+    v("assignment_gate", s.assignment_gate, "largest distance between a sighting and the identity it is assigned to, m", Range::positive(100.0));
+    v("restart_log_likelihood", s.restart_log_likelihood, "a broadcast less likely than this for every particle restarts the filter", Range{-1e9, 0.0});
+    v("recovery", s.recovery, "recovery by random particles around the mean");
   }
 };
 
@@ -210,9 +210,9 @@ struct HistoryParams {
   int max_count = 16;    ///< M: stored measurements (and states after them)
   double max_age = 1.0;  ///< s: entries older than this behind the newest are dropped
 
-  template <class V> void visit(V& v) {
-    v("max_count", max_count, "number of measurements kept for late data (M)", Range{1.0, 100000.0});
-    v("max_age", max_age, "age behind the newest measurement after which entries are dropped, s", Range::positive(1e6));
+  template <class S, class V> static void fields(S& s, V& v) {
+    v("max_count", s.max_count, "number of measurements kept for late data (M)", Range{1.0, 100000.0});
+    v("max_age", s.max_age, "age behind the newest measurement after which entries are dropped, s", Range::positive(1e6));
   }
 };
 
@@ -231,23 +231,23 @@ struct EstimatorParams {
   TeammatePfParams teammate_pf;
   HistoryParams history;
 
-  template <class V> void visit(V& v) {
-    v("variant", variant, "world-model variant (SPEC §5)",
+  template <class S, class V> static void fields(S& s, V& v) {
+    v("variant", s.variant, "world-model variant (SPEC §5)",
       Choices{"O", "P", "Q", "R", "RB", "S", "SB", "SC", "SD", "T"});
-    v("localization", localization, "own localization, overriding the variant's",
+    v("localization", s.localization, "own localization, overriding the variant's",
       Choices{"preset", "naive", "pose_pf", "pose_twist_pf"});
-    v("ball", ball, "ball estimator, overriding the variant's",
+    v("ball", s.ball, "ball estimator, overriding the variant's",
       Choices{"preset", "raw", "kf", "pf", "oosm_pf", "oosm_pf_optional", "oosm_kf", "oosm_kf_combined"});
-    v("teammates", teammates, "teammate estimator, overriding the variant's", Choices{"preset", "raw", "vision_pf"});
-    v("time_compensation", time_compensation, "prediction of every estimate to the report time, overriding the variant's",
+    v("teammates", s.teammates, "teammate estimator, overriding the variant's", Choices{"preset", "raw", "vision_pf"});
+    v("time_compensation", s.time_compensation, "prediction of every estimate to the report time, overriding the variant's",
       Choices{"preset", "on", "off"});
-    v("sensor_model", sensor_model, "the estimators' assumed sensor noise");
-    v("pose_pf", pose_pf, "pose particle filter (AMCL)");
-    v("pose_twist_pf", pose_twist_pf, "pose + twist particle filter");
-    v("ball_kf", ball_kf, "ball Kalman filter");
-    v("ball_pf", ball_pf, "ball particle filter");
-    v("teammate_pf", teammate_pf, "vision-corrected teammate particle filter");
-    v("history", history, "out-of-sequence history of the OOSM filters");
+    v("sensor_model", s.sensor_model, "the estimators' assumed sensor noise");
+    v("pose_pf", s.pose_pf, "pose particle filter (AMCL)");
+    v("pose_twist_pf", s.pose_twist_pf, "pose + twist particle filter");
+    v("ball_kf", s.ball_kf, "ball Kalman filter");
+    v("ball_pf", s.ball_pf, "ball particle filter");
+    v("teammate_pf", s.teammate_pf, "vision-corrected teammate particle filter");
+    v("history", s.history, "out-of-sequence history of the OOSM filters");
   }
 };
 

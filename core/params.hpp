@@ -13,6 +13,22 @@
 
 namespace wmsim {
 
+// The fixed choices of the scenario, typed: each name is declared once, with its enum.
+enum class Dynamics { kinematic, dynamic };
+WMSIM_ENUM_NAMES(Dynamics, "kinematic", "dynamic");
+enum class Behaviour { roam, play };
+WMSIM_ENUM_NAMES(Behaviour, "roam", "play");
+enum class BallModel { random_walk, physical };
+WMSIM_ENUM_NAMES(BallModel, "random_walk", "physical");
+enum class OdometrySource { truth, wheels };
+WMSIM_ENUM_NAMES(OdometrySource, "truth", "wheels");
+enum class NetworkCondition { good, medium, bad, custom };
+WMSIM_ENUM_NAMES(NetworkCondition, "good", "medium", "bad", "custom");
+enum class LinkSharing { shared, per_link };
+WMSIM_ENUM_NAMES(LinkSharing, "shared", "per_link");
+enum class EventKind { teleport, hide };
+WMSIM_ENUM_NAMES(EventKind, "teleport", "hide");
+
 struct FieldParams {
   double length = 9.0;       ///< m, along x (SPEC §1)
   double width = 6.0;        ///< m, along y
@@ -21,10 +37,10 @@ struct FieldParams {
   double wall_half_x() const { return 0.5 * length + wall_margin; }
   double wall_half_y() const { return 0.5 * width + wall_margin; }
 
-  template <class V> void visit(V& v) {
-    v("length", length, "field length along x, m", Range{0.5, 1000.0});
-    v("width", width, "field width along y, m", Range{0.5, 1000.0});
-    v("wall_margin", wall_margin, "distance from the field lines out to the walls, m", Range{0.0, 100.0});
+  template <class S, class V> static void fields(S& s, V& v) {
+    v("length", s.length, "field length along x, m", Range{0.5, 1000.0});
+    v("width", s.width, "field width along y, m", Range{0.5, 1000.0});
+    v("wall_margin", s.wall_margin, "distance from the field lines out to the walls, m", Range{0.0, 100.0});
   }
 };
 
@@ -32,9 +48,9 @@ struct RobotSpec {
   std::string name;  ///< unique; used in every output file
   Pose2 start;       ///< initial pose in the field, m and rad
 
-  template <class V> void visit(V& v) {
-    v("name", name, "robot name (letters, digits, '_' or '-')");
-    v("start", start, "initial pose [x, y, theta] in the field, m, m, rad", Range{-1000.0, 1000.0});
+  template <class S, class V> static void fields(S& s, V& v) {
+    v("name", s.name, "robot name (letters, digits, '_' or '-')");
+    v("start", s.start, "initial pose [x, y, theta] in the field, m, m, rad", Range{-1000.0, 1000.0});
   }
 };
 
@@ -51,15 +67,15 @@ struct PlannerParams {
   double kick_speed_min = 2.0;       ///< m/s
   double kick_speed_max = 6.0;       ///< m/s
 
-  template <class V> void visit(V& v) {
-    v("target_margin", target_margin, "targets keep this far from the walls, beyond the radius, m", Range{0.0, 100.0});
-    v("position_tolerance", position_tolerance, "distance at which a target counts as reached, m", Range::positive(10.0));
-    v("heading_tolerance", heading_tolerance, "heading error at which a target counts as reached, rad", Range::positive(kPi));
-    v("max_leg_time", max_leg_time, "a target not reached in this time is replaced, s", Range::positive(1e6));
-    v("escape_distance", escape_distance, "length of the leg drawn after a collision, m", Range::positive(100.0));
-    v("chase_probability", chase_probability, "behaviour play: chance that a new leg goes for the ball", Range::probability());
-    v("kick_speed_min", kick_speed_min, "behaviour play: slowest kick, m/s", Range::positive(50.0));
-    v("kick_speed_max", kick_speed_max, "behaviour play: fastest kick, m/s", Range::positive(50.0));
+  template <class S, class V> static void fields(S& s, V& v) {
+    v("target_margin", s.target_margin, "targets keep this far from the walls, beyond the radius, m", Range{0.0, 100.0});
+    v("position_tolerance", s.position_tolerance, "distance at which a target counts as reached, m", Range::positive(10.0));
+    v("heading_tolerance", s.heading_tolerance, "heading error at which a target counts as reached, rad", Range::positive(kPi));
+    v("max_leg_time", s.max_leg_time, "a target not reached in this time is replaced, s", Range::positive(1e6));
+    v("escape_distance", s.escape_distance, "length of the leg drawn after a collision, m", Range::positive(100.0));
+    v("chase_probability", s.chase_probability, "behaviour play: chance that a new leg goes for the ball", Range::probability());
+    v("kick_speed_min", s.kick_speed_min, "behaviour play: slowest kick, m/s", Range::positive(50.0));
+    v("kick_speed_max", s.kick_speed_max, "behaviour play: fastest kick, m/s", Range::positive(50.0));
   }
 };
 
@@ -67,9 +83,9 @@ struct RobotsParams {
   // kinematic (the thesis): robots follow the planner exactly and stop dead on a collision;
   // dynamic (realism): bodies with mass driven by forces within their acceleration limits, so they
   // push each other and the ball physically.
-  std::string dynamics = "kinematic";
+  Dynamics dynamics = Dynamics::kinematic;
   // roam (the thesis): random target poses; play (realism): also chase, dribble and kick the ball.
-  std::string behaviour = "roam";
+  Behaviour behaviour = Behaviour::roam;
   double radius = 0.25;                  ///< m (KRI robots are about 50 cm across)
   double mass = 20.0;                    ///< kg
   double max_speed = 2.0;                ///< m/s
@@ -83,24 +99,24 @@ struct RobotsParams {
       {"gamma", {{1.0, -1.5}, kPi / 2}},
   };
 
-  template <class V> void visit(V& v) {
-    v("dynamics", dynamics, "kinematic: follow the planner exactly (thesis); dynamic: bodies with mass driven by forces", Choices{"kinematic", "dynamic"});
-    v("behaviour", behaviour, "roam: random target poses (thesis); play: also chase and kick the ball", Choices{"roam", "play"});
-    v("radius", radius, "robot radius, m", Range{0.01, 5.0});
-    v("mass", mass, "robot mass, kg", Range{0.01, 1e4});
-    v("max_speed", max_speed, "speed limit of the planner, m/s", Range::positive(100.0));
-    v("max_acceleration", max_acceleration, "acceleration limit of the planner, m/s^2", Range::positive(1000.0));
-    v("max_angular_speed", max_angular_speed, "yaw-rate limit, rad/s", Range::positive(1000.0));
-    v("max_angular_acceleration", max_angular_acceleration, "yaw-acceleration limit, rad/s^2", Range::positive(1e4));
-    v("planner", planner, "the random target-pose planner");
-    v("team", team, "the robots, in order; 1 to 64 of them");
+  template <class S, class V> static void fields(S& s, V& v) {
+    v("dynamics", s.dynamics, "kinematic: follow the planner exactly (thesis); dynamic: bodies with mass driven by forces");
+    v("behaviour", s.behaviour, "roam: random target poses (thesis); play: also chase and kick the ball");
+    v("radius", s.radius, "robot radius, m", Range{0.01, 5.0});
+    v("mass", s.mass, "robot mass, kg", Range{0.01, 1e4});
+    v("max_speed", s.max_speed, "speed limit of the planner, m/s", Range::positive(100.0));
+    v("max_acceleration", s.max_acceleration, "acceleration limit of the planner, m/s^2", Range::positive(1000.0));
+    v("max_angular_speed", s.max_angular_speed, "yaw-rate limit, rad/s", Range::positive(1000.0));
+    v("max_angular_acceleration", s.max_angular_acceleration, "yaw-acceleration limit, rad/s^2", Range::positive(1e4));
+    v("planner", s.planner, "the random target-pose planner");
+    v("team", s.team, "the robots, in order; 1 to 64 of them");
   }
 };
 
 struct BallParams {
   // random_walk (the thesis): velocity increments every period, speed capped;
   // physical (realism): rolls freely, slowed by rolling resistance, bounces, is kicked.
-  std::string model = "random_walk";
+  BallModel model = BallModel::random_walk;
   // Rolling resistance of the physical ball. A ball released from the 1 m test ramp of FIFA's and
   // EN 12234's ball-roll tests leaves it at about 3.4 m/s (sqrt(2 g h / (1 + 2/3)) for a hollow
   // sphere) and must roll 5 to 12 m on artificial turf (EN 12234), 4 to 10 m for FIFA Quality:
@@ -115,38 +131,38 @@ struct BallParams {
   Vec2 start{0.0, 0.0};               ///< m
   Vec2 start_velocity{0.0, 0.0};      ///< m/s
 
-  template <class V> void visit(V& v) {
-    v("model", model, "random_walk (thesis) or physical (rolling resistance, kicks)", Choices{"random_walk", "physical"});
-    v("rolling_deceleration", rolling_deceleration, "physical ball: deceleration by rolling resistance, m/s^2", Range::non_negative(100.0));
-    v("radius", radius, "ball radius, m", Range{0.01, 5.0});
-    v("mass", mass, "ball mass, kg", Range{0.001, 1e3});
-    v("acceleration_variance", acceleration_variance, "variance of each velocity increment per second of period, (m/s)^2/s", Range::non_negative(1e3));
-    v("max_speed", max_speed, "ball speed cap, m/s", Range::positive(100.0));
-    v("restitution", restitution, "restitution of the ball's contacts", Range{0.0, 1.0});
-    v("start", start, "initial position [x, y], m", Range{-1000.0, 1000.0});
-    v("start_velocity", start_velocity, "initial velocity [vx, vy], m/s", Range{-100.0, 100.0});
+  template <class S, class V> static void fields(S& s, V& v) {
+    v("model", s.model, "random_walk (thesis) or physical (rolling resistance, kicks)");
+    v("rolling_deceleration", s.rolling_deceleration, "physical ball: deceleration by rolling resistance, m/s^2", Range::non_negative(100.0));
+    v("radius", s.radius, "ball radius, m", Range{0.01, 5.0});
+    v("mass", s.mass, "ball mass, kg", Range{0.001, 1e3});
+    v("acceleration_variance", s.acceleration_variance, "variance of each velocity increment per second of period, (m/s)^2/s", Range::non_negative(1e3));
+    v("max_speed", s.max_speed, "ball speed cap, m/s", Range::positive(100.0));
+    v("restitution", s.restitution, "restitution of the ball's contacts", Range{0.0, 1.0});
+    v("start", s.start, "initial position [x, y], m", Range{-1000.0, 1000.0});
+    v("start_velocity", s.start_velocity, "initial velocity [vx, vy], m/s", Range{-100.0, 100.0});
   }
 };
 
 struct OdometryParams {
   // truth (the thesis): the true displacement plus noise; wheels (realism): the displacement the
   // wheels were commanded to make, so a push or a blocked robot makes odometry lie (slip).
-  std::string source = "truth";
+  OdometrySource source = OdometrySource::truth;
   double variance_per_metre = 0.02;   ///< m^2 per m of true displacement, on each axis (SPEC §2)
   double variance_per_radian = 0.02;  ///< rad^2 per rad of true rotation (thesis silent: the same factor)
 
-  template <class V> void visit(V& v) {
-    v("source", source, "truth: the true displacement (thesis); wheels: the commanded wheel motion, which slips", Choices{"truth", "wheels"});
-    v("variance_per_metre", variance_per_metre, "noise variance of dx and dy per metre of true displacement, m^2/m", Range::non_negative(10.0));
-    v("variance_per_radian", variance_per_radian, "noise variance of dtheta per radian of true rotation, rad^2/rad", Range::non_negative(10.0));
+  template <class S, class V> static void fields(S& s, V& v) {
+    v("source", s.source, "truth: the true displacement (thesis); wheels: the commanded wheel motion, which slips");
+    v("variance_per_metre", s.variance_per_metre, "noise variance of dx and dy per metre of true displacement, m^2/m", Range::non_negative(10.0));
+    v("variance_per_radian", s.variance_per_radian, "noise variance of dtheta per radian of true rotation, rad^2/rad", Range::non_negative(10.0));
   }
 };
 
 struct CompassParams {
   double sigma = 0.05;  ///< rad (thesis silent)
 
-  template <class V> void visit(V& v) {
-    v("sigma", sigma, "standard deviation of the heading reading, rad", Range::non_negative(kPi));
+  template <class S, class V> static void fields(S& s, V& v) {
+    v("sigma", s.sigma, "standard deviation of the heading reading, rad", Range::non_negative(kPi));
   }
 };
 
@@ -166,13 +182,13 @@ struct VisionParams {
       {4.5, -2.0}, {4.5, 2.0}, {3.5, -2.0}, {3.5, 2.0},
   };
 
-  template <class V> void visit(V& v) {
-    v("range", range, "vision range, m", Range::positive(100.0));
-    v("miss_probability", miss_probability, "probability that a visible object is missed", Range::probability());
-    v("variance_along", variance_along, "noise variance along the line of sight per metre of distance, m^2/m", Range::non_negative(10.0));
-    v("variance_across", variance_across, "noise variance across the line of sight per metre of distance, m^2/m", Range::non_negative(10.0));
-    v("occlusion", occlusion, "robots and the ball hide what is behind them");
-    v("landmarks", landmarks, "static landmark points [x, y] in the field, m", Range{-1000.0, 1000.0});
+  template <class S, class V> static void fields(S& s, V& v) {
+    v("range", s.range, "vision range, m", Range::positive(100.0));
+    v("miss_probability", s.miss_probability, "probability that a visible object is missed", Range::probability());
+    v("variance_along", s.variance_along, "noise variance along the line of sight per metre of distance, m^2/m", Range::non_negative(10.0));
+    v("variance_across", s.variance_across, "noise variance across the line of sight per metre of distance, m^2/m", Range::non_negative(10.0));
+    v("occlusion", s.occlusion, "robots and the ball hide what is behind them");
+    v("landmarks", s.landmarks, "static landmark points [x, y] in the field, m", Range{-1000.0, 1000.0});
   }
 };
 
@@ -181,10 +197,10 @@ struct SensorsParams {
   CompassParams compass;
   VisionParams vision;
 
-  template <class V> void visit(V& v) {
-    v("odometry", odometry, "odometry: displacement since the previous period");
-    v("compass", compass, "compass: absolute heading");
-    v("vision", vision, "vision of landmarks, ball and teammates");
+  template <class S, class V> static void fields(S& s, V& v) {
+    v("odometry", s.odometry, "odometry: displacement since the previous period");
+    v("compass", s.compass, "compass: absolute heading");
+    v("vision", s.vision, "vision of landmarks, ball and teammates");
   }
 };
 
@@ -202,38 +218,40 @@ struct LinkStateParams {
   double gamma_shape() const { const double m = (latency_mean - latency_min) / latency_sd; return m * m; }
   double gamma_scale() const { return latency_sd * latency_sd / (latency_mean - latency_min); }
 
-  template <class V> void visit(V& v) {
-    v("latency_min", latency_min, "minimum latency (gamma shift), s", Range::non_negative(1e3));
-    v("latency_mean", latency_mean, "mean latency, s; must exceed latency_min", Range::positive(1e3));
-    v("latency_sd", latency_sd, "standard deviation of latency, s", Range::positive(1e3));
-    v("loss", loss, "loss probability", Range::probability());
+  template <class S, class V> static void fields(S& s, V& v) {
+    v("latency_min", s.latency_min, "minimum latency (gamma shift), s", Range::non_negative(1e3));
+    v("latency_mean", s.latency_mean, "mean latency, s; must exceed latency_min", Range::positive(1e3));
+    v("latency_sd", s.latency_sd, "standard deviation of latency, s", Range::positive(1e3));
+    v("loss", s.loss, "loss probability", Range::probability());
   }
 };
 
 struct NetworkParams {
-  std::string condition = "good";  ///< good | medium | bad: stationary good fraction 0.8 / 0.5 / 0.2
+  NetworkCondition condition = NetworkCondition::good;  ///< stationary good fraction 0.8 / 0.5 / 0.2, or good_fraction
   double good_fraction = 0.8;      ///< used when condition is custom
   double mean_bad_dwell = 1.0;     ///< s: mean time in the bad state (thesis silent)
-  std::string links = "shared";    ///< shared: one state for all links; per_link: one per ordered pair
+  LinkSharing links = LinkSharing::shared;  ///< shared: one state for all links; per_link: one per ordered pair
   LinkStateParams good;
   LinkStateParams bad{0.150, 0.300, 0.100, 0.65};
 
   // The stationary fraction of time in the good state that `condition` stands for.
   double stationary_good_fraction() const {
-    if (condition == "good") return 0.8;
-    if (condition == "medium") return 0.5;
-    if (condition == "bad") return 0.2;
+    switch (condition) {
+      case NetworkCondition::good: return 0.8;
+      case NetworkCondition::medium: return 0.5;
+      case NetworkCondition::bad: return 0.2;
+      case NetworkCondition::custom: break;
+    }
     return good_fraction;
   }
 
-  template <class V> void visit(V& v) {
-    v("condition", condition, "network condition: good 80 %, medium 50 %, bad 20 % of time in the good state, or custom (good_fraction)",
-      Choices{"good", "medium", "bad", "custom"});
-    v("good_fraction", good_fraction, "stationary fraction of time in the good state when condition is custom", Range::probability());
-    v("mean_bad_dwell", mean_bad_dwell, "mean time spent in the bad state, s", Range{1e-3, 1e6});
-    v("links", links, "one hidden state shared by all links, or one per link", Choices{"shared", "per_link"});
-    v("good", good, "the good state");
-    v("bad", bad, "the bad state");
+  template <class S, class V> static void fields(S& s, V& v) {
+    v("condition", s.condition, "network condition: good 80 %, medium 50 %, bad 20 % of time in the good state, or custom (good_fraction)");
+    v("good_fraction", s.good_fraction, "stationary fraction of time in the good state when condition is custom", Range::probability());
+    v("mean_bad_dwell", s.mean_bad_dwell, "mean time spent in the bad state, s", Range{1e-3, 1e6});
+    v("links", s.links, "one hidden state shared by all links, or one per link");
+    v("good", s.good, "the good state");
+    v("bad", s.bad, "the bad state");
   }
 };
 
@@ -241,25 +259,25 @@ struct NetworkParams {
 // robot, a ball moved by hand), or hide an object from every robot's vision for a while.
 struct EventSpec {
   double t = 0.0;              ///< s of simulated time
-  std::string kind = "teleport";
+  EventKind kind = EventKind::teleport;
   std::string object;          ///< a robot's name or ball
   Pose2 to;                    ///< teleport: the new pose (the ball's theta is ignored), m and rad
   double duration = 0.0;       ///< hide: for how long, s
 
-  template <class V> void visit(V& v) {
-    v("t", t, "when, s of simulated time", Range::non_negative(1e6));
-    v("kind", kind, "teleport: move the object to `to`, at rest; hide: nobody sees it for `duration`", Choices{"teleport", "hide"});
-    v("object", object, "a robot's name or ball");
-    v("to", to, "teleport: the new pose [x, y, theta], m, m, rad", Range{-1000.0, 1000.0});
-    v("duration", duration, "hide: how long, s", Range::non_negative(1e6));
+  template <class S, class V> static void fields(S& s, V& v) {
+    v("t", s.t, "when, s of simulated time", Range::non_negative(1e6));
+    v("kind", s.kind, "teleport: move the object to `to`, at rest; hide: nobody sees it for `duration`");
+    v("object", s.object, "a robot's name or ball");
+    v("to", s.to, "teleport: the new pose [x, y, theta], m, m, rad", Range{-1000.0, 1000.0});
+    v("duration", s.duration, "hide: how long, s", Range::non_negative(1e6));
   }
 };
 
 struct EvaluationParams {
   double inertia_ratio = 0.4;  ///< I/M in units of r^2 for pose and twist distances (SPEC §6)
 
-  template <class V> void visit(V& v) {
-    v("inertia_ratio", inertia_ratio, "I/M of the robot in units of radius^2, for pose and twist errors", Range{0.0, 10.0});
+  template <class S, class V> static void fields(S& s, V& v) {
+    v("inertia_ratio", s.inertia_ratio, "I/M of the robot in units of radius^2, for pose and twist errors", Range{0.0, 10.0});
   }
 };
 
@@ -278,19 +296,19 @@ struct Scenario {
   EvaluationParams evaluation;
   std::vector<EventSpec> events;  ///< scripted faults, none in the thesis world
 
-  template <class V> void visit(V& v) {
-    v("seed", seed, "master seed of every random stream", Range{0.0, 18446744073709551615.0});
-    v("duration", duration, "simulated time of the run, s", Range{0.0, 1e6, true, false});
-    v("period", period, "period of sensors, world models and reports, s", Range{1e-4, 10.0});
-    v("physics_step", physics_step, "physics time step, s; divides the period", Range{1e-5, 0.1});
-    v("field", field, "the field and its walls");
-    v("robots", robots, "the team and its motion");
-    v("ball", ball, "the ball");
-    v("sensors", sensors, "each robot's sensors");
-    v("network", network, "the network between teammates");
-    v("estimators", estimators, "each robot's world model");
-    v("evaluation", evaluation, "how estimates are scored");
-    v("events", events, "scripted faults: teleports and hidden objects");
+  template <class S, class V> static void fields(S& s, V& v) {
+    v("seed", s.seed, "master seed of every random stream", Range{0.0, 18446744073709551615.0});
+    v("duration", s.duration, "simulated time of the run, s", Range{0.0, 1e6, true, false});
+    v("period", s.period, "period of sensors, world models and reports, s", Range{1e-4, 10.0});
+    v("physics_step", s.physics_step, "physics time step, s; divides the period", Range{1e-5, 0.1});
+    v("field", s.field, "the field and its walls");
+    v("robots", s.robots, "the team and its motion");
+    v("ball", s.ball, "the ball");
+    v("sensors", s.sensors, "each robot's sensors");
+    v("network", s.network, "the network between teammates");
+    v("estimators", s.estimators, "each robot's world model");
+    v("evaluation", s.evaluation, "how estimates are scored");
+    v("events", s.events, "scripted faults: teleports and hidden objects");
   }
 };
 

@@ -125,8 +125,7 @@ void check_recovery(const RecoveryParams& r, const std::string& key) {
 
 void validate(const EstimatorParams& params, std::string_view path) {
   // Ranges and choices as the scenario loader checks them, for params built in code.
-  EstimatorParams copy = params;
-  validate_fields(copy, std::string(path));
+  validate_fields(params, std::string(path));
   const std::string p(path);
   check_recovery(params.pose_pf.recovery, p + ".pose_pf.recovery");
   check_recovery(params.pose_twist_pf.recovery, p + ".pose_twist_pf.recovery");

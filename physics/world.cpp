@@ -54,9 +54,9 @@ World::World(const Scenario& scenario)
     : scenario_(scenario),
       impl_(std::make_unique<Impl>()),
       ball_rng_(scenario.seed, "ball"),
-      dynamic_(scenario.robots.dynamics == "dynamic"),
-      play_(scenario.robots.behaviour == "play"),
-      physical_ball_(scenario.ball.model == "physical"),
+      dynamic_(scenario.robots.dynamics == Dynamics::dynamic),
+      play_(scenario.robots.behaviour == Behaviour::play),
+      physical_ball_(scenario.ball.model == BallModel::physical),
       step_ns_(seconds_to_ns(scenario.physics_step)),
       step_s_(to_seconds(step_ns_)) {
   const double hx = scenario.field.wall_half_x(), hy = scenario.field.wall_half_y();

@@ -25,12 +25,8 @@ namespace {
 
 constexpr std::size_t kMaxScenarioBytes = 1 << 20;
 
-struct NullVisitor {
-  template <class... A>
-  void operator()(A&&...) const {}
-};
 template <class T>
-concept Section = requires(T& t, NullVisitor& v) { t.visit(v); };
+concept Section = Reflected<T>;
 template <class T>
 struct IsVector : std::false_type {};
 template <class T>
@@ -140,7 +136,7 @@ class Loader {
         }
       }
     };
-    obj.visit(visitor);
+    visit(obj, visitor);
     for (std::size_t i = 0; i < entries.size(); ++i) {
       if (!used[i]) {
         std::string list;
@@ -175,6 +171,12 @@ class Loader {
   void load_value(std::string& x, const YAML::Node& n, const std::string& path) {
     if (!n.IsScalar()) fail(at(n), path, "expected a word, got " + kind_of(n));
     x = n.Scalar();
+  }
+  template <NamedEnum E>
+  void load_value(E& x, const YAML::Node& n, const std::string& path) {
+    const std::optional<E> e = n.IsScalar() ? enum_from_name<E>(n.Scalar()) : std::nullopt;
+    if (!e) fail(at(n), path, kind_of(n) + " is not allowed; allowed: " + Choices::of<E>().describe());
+    x = *e;
   }
   void load_value(Vec2& x, const YAML::Node& n, const std::string& path, const Range& r) {
     double v[2];
@@ -298,9 +300,9 @@ class Writer {
   std::string out;
 
   template <class T>
-  void write_struct(T& obj, int indent) {
+  void write_struct(const T& obj, int indent) {
     auto v = [&](const char* key, auto& member, const char* doc, auto&&...) { write_key(key, member, doc, indent); };
-    obj.visit(v);
+    visit(obj, v);
   }
 
  private:
@@ -320,13 +322,15 @@ class Writer {
   static std::string value_text(std::uint64_t x) { return std::to_string(x); }
   static std::string value_text(bool x) { return x ? "true" : "false"; }
   static std::string value_text(const std::string& x) { return x; }
+  template <NamedEnum E>
+  static std::string value_text(E e) { return std::string(enum_name(e)); }
   static std::string value_text(const Vec2& v) { return "[" + shortest(v.x) + ", " + shortest(v.y) + "]"; }
   static std::string value_text(const Pose2& p) {
     return "[" + shortest(p.p.x) + ", " + shortest(p.p.y) + ", " + shortest(p.theta) + "]";
   }
 
   template <class T>
-  void write_key(const char* key, T& member, const char* doc, int indent) {
+  void write_key(const char* key, const T& member, const char* doc, int indent) {
     const std::string pad(static_cast<std::size_t>(indent + 2), ' ');
     if constexpr (Section<T>) {
       line(indent, key, "", doc);
@@ -340,7 +344,7 @@ class Writer {
           auto v = [&](const char* k, auto& m, const char*, auto&&...) {
             flow += (flow.empty() ? "" : ", ") + std::string(k) + ": " + value_text(m);
           };
-          item.visit(v);
+          visit(item, v);
           out += pad + "- {" + flow + "}\n";
         } else {
           out += pad + "- " + value_text(item) + "\n";
@@ -390,7 +394,7 @@ class Setter {
         step(member, depth + 1, p);
       }
     };
-    obj.visit(v);
+    visit(obj, v);
     if (!found) {
       std::string list;
       for (std::size_t j = 0; j < allowed.size(); ++j) list += (j ? ", " : "") + allowed[j];
@@ -546,7 +550,7 @@ void validate_impl(const Scenario& s, const std::string& source, const Marks* ma
     if (e.t > s.duration)
       bad(p + ".t", shortest(e.t) + " s is after the end of the run (duration " + shortest(s.duration) +
                         " s); allowed: 0 to the duration");
-    if (e.kind == "teleport") {
+    if (e.kind == EventKind::teleport) {
       const double rad = e.object == "ball" ? s.ball.radius : r;
       if (std::abs(e.to.p.x) + rad > hx || std::abs(e.to.p.y) + rad > hy)
         bad(p + ".to", "[" + shortest(e.to.p.x) + ", " + shortest(e.to.p.y) + "] is outside the walls");
@@ -573,8 +577,7 @@ void validate_scenario(const Scenario& s, const std::string& source) { validate_
 std::string scenario_to_yaml(const Scenario& s) {
   Writer w;
   w.out = "# wmsim scenario (fully resolved: every key, with the defaults filled in)\n";
-  Scenario copy = s;
-  w.write_struct(copy, 0);
+  w.write_struct(s, 0);
   return w.out;
 }
 

@@ -63,7 +63,7 @@ void RobotSensors::read(TimeNs t, const std::vector<BodyState>& robots, const Bo
   previous_pose_ = pose;
   has_previous_ = true;
   const OdometryParams& op = scenario_.sensors.odometry;
-  const Pose2 delta = op.source == "wheels" ? wheel_displacement : true_delta;
+  const Pose2 delta = op.source == OdometrySource::wheels ? wheel_displacement : true_delta;
   const double sd_xy = std::sqrt(op.variance_per_metre * norm(delta.p));
   const double sd_theta = std::sqrt(op.variance_per_radian * std::abs(delta.theta));
   truth.odometry = true_delta;

@@ -346,7 +346,7 @@ int cmd_run(const std::vector<std::string>& words) {
     if (o->empty()) throw InputError("--out: empty folder name");
     config.out_dir = *o;
   } else {
-    config.out_dir = "runs/" + run_name(s.estimators.variant, s.network.condition, s.seed);
+    config.out_dir = "runs/" + run_name(s.estimators.variant, enum_name(s.network.condition), s.seed);
   }
   std::error_code ec;
   if (std::filesystem::exists(config.out_dir, ec) && !std::filesystem::is_directory(config.out_dir, ec)) {
@@ -357,7 +357,7 @@ int cmd_run(const std::vector<std::string>& words) {
   std::signal(SIGINT, on_run_signal);
   std::signal(SIGTERM, on_run_signal);
   const RunResult r = run_scenario(s, config);
-  std::cout << "wmsim run: variant " << s.estimators.variant << ", network " << s.network.condition << ", seed " << s.seed
+  std::cout << "wmsim run: variant " << s.estimators.variant << ", network " << enum_name(s.network.condition) << ", seed " << s.seed
             << ", " << s.duration << " s simulated (" << r.periods << " periods, " << r.physics_steps
             << " physics steps)\n";
   print_summary(r.summary);

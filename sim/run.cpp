@@ -132,7 +132,7 @@ RunResult run_scenario(const Scenario& scenario, const RunConfig& config) {
     for (const EventSpec& e : scenario.events) {
       const TimeNs at = seconds_to_ns(e.t);
       const int who = object_index(e.object);
-      if (e.kind == "teleport" && at > t_ns - period_ns && at <= t_ns) {
+      if (e.kind == EventKind::teleport && at > t_ns - period_ns && at <= t_ns) {
         // A body is never put into another: it lands at the free place nearest to `to`.
         if (who >= 0) {
           world.teleport_robot(who, {world.free_position(e.to.p, who), e.to.theta});
@@ -140,7 +140,7 @@ RunResult run_scenario(const Scenario& scenario, const RunConfig& config) {
         } else {
           world.set_ball(world.free_position(e.to.p, -1), {0.0, 0.0});
         }
-      } else if (e.kind == "hide" && at <= t_ns && t_ns < at + seconds_to_ns(e.duration)) {
+      } else if (e.kind == EventKind::hide && at <= t_ns && t_ns < at + seconds_to_ns(e.duration)) {
         if (who >= 0) hidden.robots[static_cast<std::size_t>(who)] = true;
         else hidden.ball = true;
       }
@@ -199,7 +199,7 @@ RunResult run_scenario(const Scenario& scenario, const RunConfig& config) {
   }
   rec.commit();
   // summary.csv comes last: its presence marks the run as finished.
-  result.summary = evaluator.finish(dir.string(), scenario.estimators.variant, scenario.network.condition);
+  result.summary = evaluator.finish(dir.string(), scenario.estimators.variant, enum_name(scenario.network.condition));
   folder.commit();
   return result;
 }

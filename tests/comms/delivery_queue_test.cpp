@@ -88,7 +88,7 @@ TEST(DeliveryQueue, DeliversEveryMessageOnceInArrivalOrderThroughTheBadNetwork) 
   // Three robots broadcast every 30 ms in the bad state (wide latencies, 65 % loss) while the
   // queue is drained every millisecond, as a run loop would.
   NetworkParams p;
-  p.condition = "custom";
+  p.condition = NetworkCondition::custom;
   p.good_fraction = 0.0;
   Network net(p, 3, 31);
   DeliveryQueue<Sent> q;

@@ -19,17 +19,17 @@ namespace {
 
 constexpr TimeNs kPeriodNs = 30 * kNsPerMs;
 
-NetworkParams custom(double good_fraction, const char* links = "shared") {
+NetworkParams custom(double good_fraction, LinkSharing links = LinkSharing::shared) {
   NetworkParams p;
-  p.condition = "custom";
+  p.condition = NetworkCondition::custom;
   p.good_fraction = good_fraction;
   p.links = links;
   return p;
 }
 
-NetworkParams preset(const char* condition, const char* links = "shared") {
+NetworkParams preset(const char* condition, LinkSharing links = LinkSharing::shared) {
   NetworkParams p;
-  p.condition = condition;
+  p.condition = *enum_from_name<NetworkCondition>(condition);
   p.links = links;
   return p;
 }
@@ -150,7 +150,7 @@ TEST(Network, BadStateReordersMessagesAndNothingArrivesBeforeItIsSent) {
 
 TEST(Network, SharedStateIsTheSameOnEveryLink) {
   const int n_robots = 4;
-  Network net(preset("medium", "shared"), n_robots, 13);
+  Network net(preset("medium", LinkSharing::shared), n_robots, 13);
   std::vector<Delivery> out;
   int switches = 0;
   LinkState previous = net.state(0, 1, 0);
@@ -176,7 +176,7 @@ TEST(Network, PerLinkStatesAreIndependent) {
   // In the medium network two independent links agree with probability 1/2. The agreement
   // indicator, sampled every dt, has lag-j autocorrelation rho^(2j), rho = exp(-2 dt) (G = B = 1 s),
   // so the mean of n samples has variance 1/4 / n * (1 + rho^2) / (1 - rho^2).
-  Network net(preset("medium", "per_link"), 3, 17);
+  Network net(preset("medium", LinkSharing::per_link), 3, 17);
   ASSERT_TRUE(net.per_link());
   std::vector<Delivery> out;
   std::size_t n = 0, agree_reverse = 0, agree_sibling = 0;
@@ -213,22 +213,22 @@ bool same(const Delivery& a, const Delivery& b) {
 }
 
 TEST(Network, SameSeedSameDeliveriesDifferentSeedDifferent) {
-  for (const char* links : {"shared", "per_link"}) {
+  for (LinkSharing links : {LinkSharing::shared, LinkSharing::per_link}) {
     const NetworkParams p = preset("medium", links);
     const std::vector<Delivery> a = run(p, 99), b = run(p, 99), c = run(p, 100);
     ASSERT_EQ(a.size(), b.size());
     ASSERT_EQ(a.size(), c.size());
     std::size_t differ = 0;
     for (std::size_t i = 0; i < a.size(); ++i) {
-      ASSERT_TRUE(same(a[i], b[i])) << links << " " << i;
+      ASSERT_TRUE(same(a[i], b[i])) << enum_name(links) << " " << i;
       differ += !same(a[i], c[i]);
     }
-    EXPECT_GT(differ, a.size() / 2) << links;
+    EXPECT_GT(differ, a.size() / 2) << enum_name(links);
   }
 }
 
 TEST(Network, LossProbabilityChangesNeitherStatesNorLatencies) {
-  for (const char* links : {"shared", "per_link"}) {
+  for (LinkSharing links : {LinkSharing::shared, LinkSharing::per_link}) {
     NetworkParams lossy = preset("medium", links);
     lossy.good.loss = 0.5;
     lossy.bad.loss = 0.9;
@@ -236,7 +236,7 @@ TEST(Network, LossProbabilityChangesNeitherStatesNorLatencies) {
     ASSERT_EQ(a.size(), b.size());
     std::size_t both = 0, lost_more = 0;
     for (std::size_t i = 0; i < a.size(); ++i) {
-      ASSERT_EQ(a[i].state, b[i].state) << links << " " << i;
+      ASSERT_EQ(a[i].state, b[i].state) << enum_name(links) << " " << i;
       if (a[i].delivered && b[i].delivered) {
         ASSERT_EQ(a[i].arrival_ns, b[i].arrival_ns);
         ++both;
@@ -277,7 +277,7 @@ TEST(Network, RejectsTimeGoingBackwards) {
 }
 
 TEST(NetworkValidation, DefaultsAndPresetsAreValid) {
-  for (const char* condition : {"good", "medium", "bad"}) EXPECT_NO_THROW(validate(preset(condition, "per_link")));
+  for (const char* condition : {"good", "medium", "bad"}) EXPECT_NO_THROW(validate(preset(condition, LinkSharing::per_link)));
   EXPECT_NO_THROW(validate(custom(0.0)));
   EXPECT_NO_THROW(validate(custom(1.0)));
 }
@@ -298,8 +298,8 @@ TEST(NetworkValidation, ErrorsNameTheKey) {
       {"network.good_fraction", [](NetworkParams& p) { p.good_fraction = 1.01; }},
       {"network.mean_bad_dwell", [](NetworkParams& p) { p.mean_bad_dwell = 0.0; }},
       {"network.mean_bad_dwell", [](NetworkParams& p) { p.mean_bad_dwell = 1e-6; }},
-      {"network.condition", [](NetworkParams& p) { p.condition = "great"; }},
-      {"network.links", [](NetworkParams& p) { p.links = "mesh"; }},
+      {"network.condition", [](NetworkParams& p) { p.condition = static_cast<NetworkCondition>(7); }},
+      {"network.links", [](NetworkParams& p) { p.links = static_cast<LinkSharing>(5); }},
   };
   for (const auto& c : cases) {
     NetworkParams p;

@@ -23,7 +23,7 @@ Scenario lone_robot_in_corner() {
 
 TEST(Realism, PhysicalBallDeceleratesAtTheConfiguredRate) {
   Scenario s = lone_robot_in_corner();
-  s.ball.model = "physical";
+  s.ball.model = BallModel::physical;
   s.ball.rolling_deceleration = 0.5;
   World w(s);
   w.set_target(0, {{-4.5, -3.0}, 0.0}, true);
@@ -38,8 +38,8 @@ TEST(Realism, PhysicalBallDeceleratesAtTheConfiguredRate) {
 
 TEST(Realism, PlayingRobotsKickTheBallFasterThanTheRandomWalk) {
   Scenario s;
-  s.ball.model = "physical";
-  s.robots.behaviour = "play";
+  s.ball.model = BallModel::physical;
+  s.robots.behaviour = Behaviour::play;
   World w(s);
   double max_ball_speed = 0;
   for (int k = 0; k < 120.0 / s.period; ++k) {
@@ -56,8 +56,8 @@ TEST(Realism, PlayingRobotsKickTheBallFasterThanTheRandomWalk) {
 TEST(Realism, BallRobotCollisionConservesMomentum) {
   Scenario s = lone_robot_in_corner();
   s.robots.team[0].start = {{-3.0, 0.0}, 0.0};
-  s.robots.dynamics = "dynamic";
-  s.ball.model = "physical";
+  s.robots.dynamics = Dynamics::dynamic;
+  s.ball.model = BallModel::physical;
   s.ball.rolling_deceleration = 0.0;
   s.ball.start = {0.0, 0.0};
   World w(s);
@@ -83,7 +83,7 @@ TEST(Realism, BallRobotCollisionConservesMomentum) {
 // odometry slips when, and only when, they are pushed or blocked.
 TEST(Realism, DynamicRobotsKeepTheirLimitsAndSlipOnlyOnContact) {
   Scenario s;
-  s.robots.dynamics = "dynamic";
+  s.robots.dynamics = Dynamics::dynamic;
   World w(s);
   const int n = w.robot_count();
   std::vector<BodyState> prev(static_cast<std::size_t>(n));
@@ -129,7 +129,7 @@ TEST(Realism, DynamicRobotsKeepTheirLimitsAndSlipOnlyOnContact) {
 TEST(Realism, PushedRobotsWheelsDoNotSeeThePush) {
   Scenario s;
   s.robots.team = {{"alpha", {{-1.0, 0.0}, 0.0}}, {"beta", {{0.5, 0.0}, 0.0}}};
-  s.robots.dynamics = "dynamic";
+  s.robots.dynamics = Dynamics::dynamic;
   s.ball.start = {0.0, 3.0};
   s.ball.acceleration_variance = 0.0;
   World w(s);
@@ -148,7 +148,7 @@ TEST(Realism, PushedRobotsWheelsDoNotSeeThePush) {
 
 TEST(Realism, KinematicWheelOdometryMatchesTruthAwayFromCollisions) {
   Scenario s;
-  s.sensors.odometry.source = "wheels";
+  s.sensors.odometry.source = OdometrySource::wheels;
   World w(s);
   std::vector<Pose2> prev = {w.robot(0).pose, w.robot(1).pose, w.robot(2).pose};
   std::vector<int> stops = {0, 0, 0};

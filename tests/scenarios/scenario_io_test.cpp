@@ -60,7 +60,7 @@ TEST(ScenarioIo, WrittenScenarioLoadsBackIdentically) {
   s.seed = 18446744073709551615ULL;
   s.duration = 12.345678901234567;
   s.robots.team.push_back({"delta", {{-3.0, 2.0}, 0.1}});
-  s.network.condition = "custom";
+  s.network.condition = NetworkCondition::custom;
   s.network.good_fraction = 0.3;
   s.sensors.vision.occlusion = false;
   const std::string yaml = scenario_to_yaml(s);
@@ -199,10 +199,10 @@ TEST(ScenarioIo, EveryShippedScenarioLoads) {
   }
   EXPECT_GE(n, 5);
   const Scenario all = load_scenario_file(WMSIM_SOURCE_DIR "/scenarios/realism-all.yaml");
-  EXPECT_EQ(all.ball.model, "physical");
-  EXPECT_EQ(all.robots.dynamics, "dynamic");
-  EXPECT_EQ(all.robots.behaviour, "play");
-  EXPECT_EQ(all.sensors.odometry.source, "wheels");
+  EXPECT_EQ(all.ball.model, BallModel::physical);
+  EXPECT_EQ(all.robots.dynamics, Dynamics::dynamic);
+  EXPECT_EQ(all.robots.behaviour, Behaviour::play);
+  EXPECT_EQ(all.sensors.odometry.source, OdometrySource::wheels);
 }
 
 }  // namespace

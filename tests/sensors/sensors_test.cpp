@@ -226,7 +226,7 @@ namespace {
 
 TEST(Sensors, WheelOdometryMeasuresTheWheelsNotTheTruth) {
   Scenario s;
-  s.sensors.odometry.source = "wheels";
+  s.sensors.odometry.source = OdometrySource::wheels;
   s.sensors.odometry.variance_per_metre = 0.0;
   s.sensors.odometry.variance_per_radian = 0.0;
   std::vector<BodyState> robots(3);
@@ -242,7 +242,7 @@ TEST(Sensors, WheelOdometryMeasuresTheWheelsNotTheTruth) {
   sensors.read(1, robots, ball, Pose2{}, f, t);
   EXPECT_EQ(f.odometry, (Pose2{}));
   EXPECT_NEAR(t.odometry.p.x, 0.05, 1e-12);  // the true_* columns keep the truth
-  s.sensors.odometry.source = "truth";
+  s.sensors.odometry.source = OdometrySource::truth;
   RobotSensors true_odometry(s, 0);
   true_odometry.read(1, robots, ball, Pose2{}, f, t);
   robots[0].pose.p = {0.10, 0.0};
