@@ -12,6 +12,7 @@
 
 #include "core/geometry.hpp"
 #include "core/reflect.hpp"
+#include "core/variants.hpp"
 
 namespace wmsim {
 
@@ -232,13 +233,12 @@ struct EstimatorParams {
   HistoryParams history;
 
   template <class S, class V> static void fields(S& s, V& v) {
-    v("variant", s.variant, "world-model variant (SPEC §5)",
-      Choices{"O", "P", "Q", "R", "RB", "S", "SB", "SC", "SD", "T"});
-    v("localization", s.localization, "own localization, overriding the variant's",
-      Choices{"preset", "naive", "pose_pf", "pose_twist_pf"});
-    v("ball", s.ball, "ball estimator, overriding the variant's",
-      Choices{"preset", "raw", "kf", "pf", "oosm_pf", "oosm_pf_optional", "oosm_kf", "oosm_kf_combined"});
-    v("teammates", s.teammates, "teammate estimator, overriding the variant's", Choices{"preset", "raw", "vision_pf"});
+    v("variant", s.variant, "world-model variant (SPEC §5)", Choices(variant_names()));
+    // The components' names are those of the estimators' registry (estimators/components.hpp),
+    // which checks them: preset, or a registered localizer, ball tracker or teammate tracker.
+    v("localization", s.localization, "own localization, overriding the variant's");
+    v("ball", s.ball, "ball estimator, overriding the variant's");
+    v("teammates", s.teammates, "teammate estimator, overriding the variant's");
     v("time_compensation", s.time_compensation, "prediction of every estimate to the report time, overriding the variant's",
       Choices{"preset", "on", "off"});
     v("sensor_model", s.sensor_model, "the estimators' assumed sensor noise");

@@ -10,6 +10,10 @@ add_library(wmsim_estimators
   ball_pf.cpp
   teammate_pf.cpp
   assignment.cpp
+  localizers.cpp
+  ball_trackers.cpp
+  teammate_trackers.cpp
+  registry.cpp
   world_model.cpp
 )
 target_link_libraries(wmsim_estimators PUBLIC wmsim_core Eigen3::Eigen)

@@ -33,8 +33,6 @@ LandmarkModel::LandmarkModel(const SensorModel& sensor_model, std::vector<Vec2> 
     lx_.push_back(l.x);
     ly_.push_back(l.y);
   }
-  obs_.reserve(64);
-  scratch_.reserve(64);
   const SensorModelParams& p = sensor_model.params();
   // Bound on the ratio of the two variances over all distances: monotone in r, so the limits at
   // r = 0 (ratio 1, the floor alone) and r -> infinity bound it.
@@ -64,12 +62,13 @@ LandmarkModel::LandmarkModel(const SensorModel& sensor_model, std::vector<Vec2> 
   }
 }
 
-void LandmarkModel::set_observations(const std::vector<Vec2>& observed_in_robot) {
+void LandmarkFrame::observe(const LandmarkModel& map, const std::vector<Vec2>& observed_in_robot) {
+  map_ = &map;
   obs_.clear();
+  const SensorModel& sm = map.sensor_model();
   for (const Vec2& o : observed_in_robot) {
     const double r = norm(o);
-    Observation ob{o.x, o.y, 1.0, 0.0, 1.0 / sensor_model_.variance_along(r),
-                   1.0 / sensor_model_.variance_across(r)};
+    LandmarkModel::Observation ob{o.x, o.y, 1.0, 0.0, 1.0 / sm.variance_along(r), 1.0 / sm.variance_across(r)};
     if (r > 0.0) {
       ob.ux = o.x / r;
       ob.uy = o.y / r;
@@ -79,15 +78,7 @@ void LandmarkModel::set_observations(const std::vector<Vec2>& observed_in_robot)
   scratch_.resize(obs_.size());
 }
 
-inline double LandmarkModel::half_q(const Observation& o, double fx, double fy, double ufx, double ufy,
-                                    std::uint32_t j) const {
-  const double dx = lx_[j] - fx, dy = ly_[j] - fy;
-  const double a = dx * ufx + dy * ufy;
-  const double b = ufx * dy - ufy * dx;
-  return 0.5 * (a * a * o.inv_va + b * b * o.inv_vc);
-}
-
-inline double LandmarkModel::best_half_q(const Observation& o, double fx, double fy, double ufx, double ufy) const {
+double LandmarkModel::best_half_q(const Observation& o, double fx, double fy, double ufx, double ufy) const {
   const double gx = fx - x0_, gy = fy - y0_;
   double best = std::numeric_limits<double>::infinity();
   if (gx >= 0.0 && gx < nx_ * h_ && gy >= 0.0 && gy < ny_ * h_) {
@@ -103,39 +94,40 @@ inline double LandmarkModel::best_half_q(const Observation& o, double fx, double
   return best;
 }
 
-double LandmarkModel::log_likelihood(double x, double y, double c, double s) const {
-  if (obs_.empty() || landmarks_.empty()) return 0.0;
-  if (!has_grid()) return log_likelihood_exhaustive(x, y, c, s);
+double LandmarkFrame::log_likelihood(double x, double y, double c, double s) {
+  if (obs_.empty() || map_->landmark_count() == 0) return 0.0;
+  if (!map_->has_grid()) return log_likelihood_exhaustive(x, y, c, s);
   for (std::size_t k = 0; k < obs_.size(); ++k) {
-    const Observation& o = obs_[k];
+    const LandmarkModel::Observation& o = obs_[k];
     // The observation and its line of sight in the field, for this particle.
     const double fx = x + c * o.ox - s * o.oy, fy = y + s * o.ox + c * o.oy;
     const double ufx = c * o.ux - s * o.uy, ufy = s * o.ux + c * o.uy;
-    scratch_[k] = -best_half_q(o, fx, fy, ufx, ufy);
+    scratch_[k] = -map_->best_half_q(o, fx, fy, ufx, ufy);
   }
   return log_average();
 }
 
-void LandmarkModel::log_likelihoods(const double* x, const double* y, const double* c, const double* s,
-                                    std::size_t n, double* out) const {
-  if (obs_.empty() || landmarks_.empty()) {
+void LandmarkFrame::log_likelihoods(const double* x, const double* y, const double* c, const double* s,
+                                    std::size_t n, double* out) {
+  if (obs_.empty() || map_->landmark_count() == 0) {
     for (std::size_t i = 0; i < n; ++i) out[i] = 0.0;
     return;
   }
-  if (!has_grid()) {
+  if (!map_->has_grid()) {
     for (std::size_t i = 0; i < n; ++i) out[i] = log_likelihood_exhaustive(x[i], y[i], c[i], s[i]);
     return;
   }
   const std::size_t m = obs_.size();
   batch_.resize(m * n);
   sums_.assign(n, 0.0);
+  const LandmarkModel& map = *map_;
   for (std::size_t k = 0; k < m; ++k) {
-    const Observation& o = obs_[k];
+    const LandmarkModel::Observation& o = obs_[k];
     double* v = batch_.data() + k * n;
     for (std::size_t i = 0; i < n; ++i) {
       const double fx = x[i] + c[i] * o.ox - s[i] * o.oy, fy = y[i] + s[i] * o.ox + c[i] * o.oy;
       const double ufx = c[i] * o.ux - s[i] * o.uy, ufy = s[i] * o.ux + c[i] * o.uy;
-      v[i] = -best_half_q(o, fx, fy, ufx, ufy);
+      v[i] = -map.best_half_q(o, fx, fy, ufx, ufy);
     }
     // Each particle's likelihoods are added in observation order, as log_average() adds them.
     double* sum = sums_.data();
@@ -156,21 +148,21 @@ void LandmarkModel::log_likelihoods(const double* x, const double* y, const doub
   }
 }
 
-double LandmarkModel::log_likelihood_exhaustive(double x, double y, double c, double s) const {
-  if (obs_.empty() || landmarks_.empty()) return 0.0;
-  const std::uint32_t n_lm = static_cast<std::uint32_t>(landmarks_.size());
+double LandmarkFrame::log_likelihood_exhaustive(double x, double y, double c, double s) {
+  if (obs_.empty() || map_->landmark_count() == 0) return 0.0;
+  const std::uint32_t n_lm = static_cast<std::uint32_t>(map_->landmark_count());
   for (std::size_t k = 0; k < obs_.size(); ++k) {
-    const Observation& o = obs_[k];
+    const LandmarkModel::Observation& o = obs_[k];
     const double fx = x + c * o.ox - s * o.oy, fy = y + s * o.ox + c * o.oy;
     const double ufx = c * o.ux - s * o.uy, ufy = s * o.ux + c * o.uy;
     double best = std::numeric_limits<double>::infinity();
-    for (std::uint32_t j = 0; j < n_lm; ++j) best = std::min(best, half_q(o, fx, fy, ufx, ufy, j));
+    for (std::uint32_t j = 0; j < n_lm; ++j) best = std::min(best, map_->half_q(o, fx, fy, ufx, ufy, j));
     scratch_[k] = -best;
   }
   return log_average();
 }
 
-double LandmarkModel::log_average() const {
+double LandmarkFrame::log_average() const {
   // The likelihoods exp(scratch) lie in (0, 1], so their sum cannot overflow; only if all of them
   // underflow is the average redone in the log domain.
   const double sum = sum_exp_nonpositive(scratch_.data(), scratch_.size(), 0.0);

@@ -5,7 +5,7 @@
 
 namespace wmsim {
 
-PosePf::PosePf(const PosePfParams& p, const SensorModel& sensor_model, LandmarkModel& landmarks, Vec2 bounds)
+PosePf::PosePf(const PosePfParams& p, const SensorModel& sensor_model, const LandmarkModel& landmarks, Vec2 bounds)
     : p_(p), sensor_model_(sensor_model), landmarks_(&landmarks), bounds_(bounds) {
   scratch_.resize(static_cast<std::size_t>(p.particles));
 }
@@ -30,7 +30,7 @@ void PosePf::update(State& s, const SensorFrame& frame, Rng& rng) {
   const double sxy = std::sqrt(var.xy * p_.motion_noise_scale);
   const double sth = std::sqrt(var.theta * p_.motion_noise_scale);
   const Pose2& odo = frame.odometry;
-  landmarks_->set_observations(frame.landmarks);
+  frame_.observe(*landmarks_, frame.landmarks);
   double* log_w = scratch_.log_w.data();
   for (std::size_t i = 0; i < n; ++i) {
     const double dx = odo.p.x + sxy * standard_normal(rng);
@@ -46,7 +46,7 @@ void PosePf::update(State& s, const SensorFrame& frame, Rng& rng) {
     turn_heading(s.cos_theta[i], s.sin_theta[i], dth, sinc, versinc);
   }
   // Measurement (algorithm III.1): landmarks and compass at the new pose.
-  weigh_cloud(*landmarks_, s, n, bounds_, p_.alpha, log_w, scratch_.aux.data(), [&](std::size_t i, double ln) {
+  weigh_cloud(frame_, s, n, bounds_, p_.alpha, log_w, scratch_.aux.data(), [&](std::size_t i, double ln) {
     return ln + p_.beta * sensor_model_.compass_log_likelihood(s.theta[i], frame.compass);
   });
   double* w = scratch_.w.data();
@@ -62,7 +62,7 @@ void PosePf::update(State& s, const SensorFrame& frame, Rng& rng) {
   // Low-variance resampling, then AMCL recovery around the mean pose. Recovery follows the
   // average landmark factor alone, as in the pose + twist filter: it is what reveals a wrong
   // position. No landmark seen: nothing to follow.
-  const double prob = landmarks_->observation_count() > 0
+  const double prob = frame_.observation_count() > 0
                           ? update_recovery(s.recovery, p_.recovery, log_mean_exp(scratch_.aux.data(), n))
                           : 0.0;
   systematic_resample(w, n, rng.uniform(), scratch_.idx.data());

@@ -29,7 +29,7 @@ class PosePf {
 
   // `bounds`: half extents the robot's centre cannot leave (the walls less the radius); particles
   // outside get zero weight.
-  PosePf(const PosePfParams& p, const SensorModel& sensor_model, LandmarkModel& landmarks, Vec2 bounds);
+  PosePf(const PosePfParams& p, const SensorModel& sensor_model, const LandmarkModel& landmarks, Vec2 bounds);
 
   // Particles around a known pose.
   void initialize(State& s, const Pose2& pose, TimeNs t, Rng& rng) const;
@@ -41,7 +41,8 @@ class PosePf {
  private:
   PosePfParams p_;
   SensorModel sensor_model_;
-  LandmarkModel* landmarks_;
+  const LandmarkModel* landmarks_;  ///< the map, shared
+  LandmarkFrame frame_;              ///< this filter's view of the current frame
   Vec2 bounds_;
   ParticleScratch scratch_;
 };

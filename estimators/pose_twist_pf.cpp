@@ -6,7 +6,7 @@
 
 namespace wmsim {
 
-PoseTwistPf::PoseTwistPf(const PoseTwistPfParams& p, const SensorModel& sensor_model, LandmarkModel& landmarks,
+PoseTwistPf::PoseTwistPf(const PoseTwistPfParams& p, const SensorModel& sensor_model, const LandmarkModel& landmarks,
                          Vec2 bounds)
     : p_(p), sensor_model_(sensor_model), landmarks_(&landmarks), bounds_(bounds) {
   scratch_.resize(static_cast<std::size_t>(p.particles));
@@ -30,7 +30,7 @@ void PoseTwistPf::update(State& s, const SensorFrame& frame, Rng& rng) {
   const double sv = p_.linear_acceleration_sigma * std::sqrt(dt);
   const double sw = p_.angular_acceleration_sigma * std::sqrt(dt);
   const OdometryVariance odo_var = sensor_model_.odometry_variance(frame.odometry);
-  landmarks_->set_observations(frame.landmarks);
+  frame_.observe(*landmarks_, frame.landmarks);
   double* log_w = scratch_.log_w.data();
 
   // Motion: perturb the twist, then hold it for dt; the displacements are kept for the odometry.
@@ -45,7 +45,7 @@ void PoseTwistPf::update(State& s, const SensorFrame& frame, Rng& rng) {
     dth[i] = delta.theta;
   }
   // Measurement: landmarks and compass at the new pose, odometry against the displacement.
-  weigh_cloud(*landmarks_, s, n, bounds_, p_.alpha, log_w, scratch_.aux.data(), [&](std::size_t i, double ln) {
+  weigh_cloud(frame_, s, n, bounds_, p_.alpha, log_w, scratch_.aux.data(), [&](std::size_t i, double ln) {
     const double ln_compass = sensor_model_.compass_log_likelihood(s.theta[i], frame.compass);
     const double ln_odometry = sensor_model_.odometry_log_likelihood({{dx[i], dy[i]}, dth[i]}, frame.odometry, odo_var);
     return ln + p_.beta * ln_compass + p_.gamma * ln_odometry;
@@ -63,7 +63,7 @@ void PoseTwistPf::update(State& s, const SensorFrame& frame, Rng& rng) {
   // Recovery follows the average landmark factor alone: it is what reveals a wrong position, and
   // its scale does not change with speed the way the odometry factor's does. No landmark seen:
   // nothing to follow.
-  const double prob = landmarks_->observation_count() > 0
+  const double prob = frame_.observation_count() > 0
                           ? update_recovery(s.recovery, p_.recovery, log_mean_exp(scratch_.aux.data(), n))
                           : 0.0;
   systematic_resample(w, n, rng.uniform(), scratch_.idx.data());

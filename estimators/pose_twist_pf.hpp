@@ -29,7 +29,7 @@ class PoseTwistPf {
     bool initialized = false;
   };
 
-  PoseTwistPf(const PoseTwistPfParams& p, const SensorModel& sensor_model, LandmarkModel& landmarks, Vec2 bounds);
+  PoseTwistPf(const PoseTwistPfParams& p, const SensorModel& sensor_model, const LandmarkModel& landmarks, Vec2 bounds);
 
   // Particles around a known pose, at rest.
   void initialize(State& s, const Pose2& pose, TimeNs t, Rng& rng) const;
@@ -39,7 +39,8 @@ class PoseTwistPf {
  private:
   PoseTwistPfParams p_;
   SensorModel sensor_model_;
-  LandmarkModel* landmarks_;
+  const LandmarkModel* landmarks_;  ///< the map, shared
+  LandmarkFrame frame_;              ///< this filter's view of the current frame
   Vec2 bounds_;
   ParticleScratch scratch_;
 };

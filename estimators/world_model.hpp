@@ -45,28 +45,22 @@ struct Report {
   ObjectEstimate ball;
 };
 
-enum class LocalizationKind { naive, pose_pf, pose_twist_pf };
-enum class BallKind { raw, kf, pf, oosm_pf, oosm_pf_optional, oosm_kf, oosm_kf_combined };
-enum class TeammateKind { raw, vision_pf };
-
+// The components of a world model, by their registered names (estimators/components.hpp).
 struct Components {
-  LocalizationKind localization = LocalizationKind::pose_twist_pf;
-  BallKind ball = BallKind::oosm_pf;
-  TeammateKind teammates = TeammateKind::vision_pf;
+  std::string localization;
+  std::string ball;
+  std::string teammates;
   bool time_compensation = true;
 
   friend bool operator==(const Components&, const Components&) = default;
 };
 
-// The preset of a thesis variant, O to T (SPEC §5); InputError for any other name.
+// The preset of a variant (core/variants.hpp); InputError naming estimators.variant and the
+// variants there are for any other name.
 Components make_components(std::string_view variant);
 // The preset of params.variant with params' component overrides applied; InputError naming the
-// key for a bad value.
+// key, the bad value and the registered names for a component that is not registered.
 Components resolve_components(const EstimatorParams& params);
-
-std::string_view to_string(LocalizationKind k);
-std::string_view to_string(BallKind k);
-std::string_view to_string(TeammateKind k);
 
 // What one robot's world model allocates, by the keys that set it, for the run's memory estimate:
 // every particle array with its resampling scratch, and every out-of-sequence history slot

@@ -10,6 +10,7 @@
 
 #include "core/errors.hpp"
 #include "core/run_layout.hpp"
+#include "core/variants.hpp"
 
 namespace wmsim {
 
@@ -17,7 +18,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr std::string_view kVariantOrder[] = {"O", "P", "Q", "R", "RB", "S", "SB", "SC", "SD", "T"};
 constexpr std::string_view kNetworkOrder[] = {"good", "medium", "bad"};
 
 bool valid_part(std::string_view s) {
@@ -55,12 +55,6 @@ std::string run_name(std::string_view variant, std::string_view network, std::ui
 
 std::string SweepJob::name() const { return run_name(variant, network, seed); }
 
-int variant_rank(std::string_view variant) {
-  for (std::size_t i = 0; i < std::size(kVariantOrder); ++i) {
-    if (kVariantOrder[i] == variant) return static_cast<int>(i);
-  }
-  return static_cast<int>(std::size(kVariantOrder));
-}
 
 int network_rank(std::string_view network) {
   for (std::size_t i = 0; i < std::size(kNetworkOrder); ++i) {

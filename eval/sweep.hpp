@@ -15,6 +15,7 @@
 #include <string_view>
 #include <vector>
 
+#include "core/variants.hpp"
 #include "eval/samples.hpp"
 
 namespace wmsim {
@@ -35,8 +36,8 @@ struct SweepJob {
 // "R-good-3".
 std::string run_name(std::string_view variant, std::string_view network, std::uint64_t seed);
 
-// Sort ranks: the thesis order of variants, and good < medium < bad; unknown names rank after.
-int variant_rank(std::string_view variant);
+// Sort ranks: the thesis order of variants (core/variants.hpp variant_rank), and good < medium <
+// bad; unknown names rank after.
 int network_rank(std::string_view network);
 // Orders by (variant, network, seed) as above.
 bool canonical_less(std::string_view variant_a, std::string_view network_a, std::uint64_t seed_a,

@@ -16,6 +16,8 @@
 
 #include "core/errors.hpp"
 #include "core/run_layout.hpp"
+#include "core/variants.hpp"
+#include "estimators/world_model.hpp"
 #include "eval/plot.hpp"
 #include "eval/report.hpp"
 #include "sim/sweep_runner.hpp"
@@ -40,7 +42,7 @@ commands:
       SIZE (default half the physical memory) is refused
   sweep [SCENARIO] [--variants O,P,...] [--networks good,medium,bad] [--seeds K] [--duration S]
       [--set key.path=value]... [--jobs N] [--record LEVEL] [--max-memory SIZE] --out DIR
-      the grid variants x networks x seeds 1..K (default: all ten variants, the three networks,
+      the grid variants x networks x seeds 1..K (default: every built-in variant, the three networks,
       5 seeds, the scenario's 180 s) in N worker processes (default: all cores); resumable;
       DIR/runs/VARIANT-NETWORK-SEED/ per run (record level summary by default), DIR/summary.csv
   compare DIR A B [--network NET] [--against DIR2]
@@ -55,6 +57,8 @@ commands:
       most N frames (default 100000), said before the first is drawn
   validate [SCENARIO] [--variant V] [--network NET] [--seed N] [--duration S] [--set key.path=value]...
       check a scenario with run's options applied; print it fully resolved, or say what is wrong
+  variants
+      every variant name with its components and a one-line description
   help
       this text
 
@@ -138,7 +142,10 @@ Scenario resolve_scenario(const Args& a) {
   set_from("--network", "network.condition");
   set_from("--seed", "seed");
   set_from("--duration", "duration");
-  validate_scenario(s, a.positional.empty() ? "scenarios/thesis.yaml" : a.positional[0]);
+  const std::string source = a.positional.empty() ? "scenarios/thesis.yaml" : a.positional[0];
+  validate_scenario(s, source);
+  // The world model's components are the estimators' registry's to check (the message names the key).
+  validate(s.estimators);
   return s;
 }
 
@@ -201,7 +208,7 @@ int cmd_sweep(const std::vector<std::string>& words) {
   }
   const Scenario base = resolve_scenario(a);
   const std::vector<std::string> variants =
-      split_list("--variants", single(a, "--variants").value_or("O,P,Q,R,RB,S,SB,SC,SD,T"));
+      single(a, "--variants") ? split_list("--variants", *single(a, "--variants")) : builtin_variant_names();
   const std::vector<std::string> networks = split_list("--networks", single(a, "--networks").value_or("good,medium,bad"));
   const long long k = parse_count("--seeds", single(a, "--seeds").value_or("5"), 1, 100000);
   std::vector<std::uint64_t> seeds;
@@ -324,6 +331,17 @@ int cmd_render(const std::vector<std::string>& words) {
   return 0;
 }
 
+int cmd_variants(const std::vector<std::string>& words) {
+  const Args a = parse_args(words, 1, {}, {});
+  if (!a.positional.empty()) throw InputError("usage: wmsim variants");
+  std::printf("%-8s %-14s %-17s %-10s %-6s %s\n", "variant", "localization", "ball", "teammates", "comp.", "description");
+  for (const VariantPreset& v : variant_presets()) {
+    std::printf("%-8s %-14s %-17s %-10s %-6s %s\n", v.name.c_str(), v.localization.c_str(), v.ball.c_str(),
+                v.teammates.c_str(), v.time_compensation ? "on" : "off", v.description.c_str());
+  }
+  return 0;
+}
+
 int cmd_validate(const std::vector<std::string>& words) {
   const Args a = parse_args(words, 1, {"--set", "--variant", "--network", "--seed", "--duration", "--max-memory"}, {});
   const Scenario s = resolve_scenario(a);
@@ -384,7 +402,8 @@ int run_cli(const std::vector<std::string>& args) {
     if (cmd == "compare") return cmd_compare(args);
     if (cmd == "report") return cmd_report(args);
     if (cmd == "render") return cmd_render(args);
-    throw InputError("unknown command '" + cmd + "'; allowed: run, sweep, compare, report, render, validate, help");
+    if (cmd == "variants") return cmd_variants(args);
+    throw InputError("unknown command '" + cmd + "'; allowed: run, sweep, compare, report, render, validate, variants, help");
   } catch (const SweepInterrupted& e) {
     std::cerr << "wmsim: " << e.what() << "\n";
     return 128 + e.signal_number();

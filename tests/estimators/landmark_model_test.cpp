@@ -31,6 +31,7 @@ TEST(LandmarkModel, CloudAtOnceEqualsOneAtATime) {
   const SensorModel sm(SensorModelParams{});
   const std::vector<Vec2> map = VisionParams{}.landmarks;
   LandmarkModel lm(sm, map, {5.5, 4.0});
+  LandmarkFrame f;
   Rng rng(9, "cloud");
   const Pose2 truth{{1.0, -0.5}, 0.4};
   std::vector<Vec2> obs;
@@ -39,7 +40,7 @@ TEST(LandmarkModel, CloudAtOnceEqualsOneAtATime) {
     if (norm(rel) < 4.0) obs.push_back(rel + Vec2{0.03 * rng.normal(), 0.03 * rng.normal()});
   }
   ASSERT_GE(obs.size(), 3u);
-  lm.set_observations(obs);
+  f.observe(lm, obs);
   std::vector<double> x, y, c, s;
   for (int i = 0; i < 203; ++i) {
     const double spread = i % 3 == 0 ? 0.05 : (i % 3 == 1 ? 2.0 : 40.0);  // 40 m: off the grid
@@ -50,15 +51,15 @@ TEST(LandmarkModel, CloudAtOnceEqualsOneAtATime) {
     s.push_back(std::sin(th));
   }
   std::vector<double> out(x.size());
-  lm.log_likelihoods(x.data(), y.data(), c.data(), s.data(), x.size(), out.data());
+  f.log_likelihoods(x.data(), y.data(), c.data(), s.data(), x.size(), out.data());
   int underflowed = 0;
   for (std::size_t i = 0; i < x.size(); ++i) {
-    ASSERT_EQ(out[i], lm.log_likelihood(x[i], y[i], c[i], s[i])) << "particle " << i;
+    ASSERT_EQ(out[i], f.log_likelihood(x[i], y[i], c[i], s[i])) << "particle " << i;
     underflowed += out[i] < -700.0;
   }
   EXPECT_GT(underflowed, 0);
-  lm.set_observations({});
-  lm.log_likelihoods(x.data(), y.data(), c.data(), s.data(), x.size(), out.data());
+  f.observe(lm, {});
+  f.log_likelihoods(x.data(), y.data(), c.data(), s.data(), x.size(), out.data());
   EXPECT_EQ(*std::max_element(out.begin(), out.end()), 0.0);
   EXPECT_EQ(*std::min_element(out.begin(), out.end()), 0.0);
 }
@@ -69,6 +70,7 @@ TEST(LandmarkModel, MatchesAlgorithmIII1) {
   const SensorModel sm(SensorModelParams{});
   const std::vector<Vec2> map = VisionParams{}.landmarks;
   LandmarkModel lm(sm, map, {5.5, 4.0});
+  LandmarkFrame f;
   ASSERT_TRUE(lm.has_grid());
   Rng rng(5, "landmarks");
   for (int trial = 0; trial < 300; ++trial) {
@@ -78,14 +80,14 @@ TEST(LandmarkModel, MatchesAlgorithmIII1) {
       const Vec2 rel = to_frame(truth, l);
       if (norm(rel) < 4.0) obs.push_back(rel + Vec2{0.05 * rng.normal(), 0.05 * rng.normal()});
     }
-    lm.set_observations(obs);
+    f.observe(lm, obs);
     // Evaluate at the truth and at poses around it, near and far.
     for (double spread : {0.0, 0.1, 1.0, 4.0}) {
       const Pose2 p{{truth.p.x + spread * rng.normal(), truth.p.y + spread * rng.normal()},
                     truth.theta + 0.2 * spread * rng.normal()};
       const double c = std::cos(p.theta), s = std::sin(p.theta);
-      const double got = lm.log_likelihood(p.p.x, p.p.y, c, s);
-      const double exhaustive = lm.log_likelihood_exhaustive(p.p.x, p.p.y, c, s);
+      const double got = f.log_likelihood(p.p.x, p.p.y, c, s);
+      const double exhaustive = f.log_likelihood_exhaustive(p.p.x, p.p.y, c, s);
       // The grid never changes the result: the landmarks it skips cannot be the best match.
       ASSERT_EQ(got, exhaustive) << "trial " << trial;
       const double ref = reference(sm, map, p, obs);
@@ -101,24 +103,26 @@ TEST(LandmarkModel, MatchesAlgorithmIII1) {
 TEST(LandmarkModel, NothingObservedGivesZero) {
   const SensorModel sm(SensorModelParams{});
   LandmarkModel lm(sm, VisionParams{}.landmarks, {5.5, 4.0});
-  lm.set_observations({});
-  EXPECT_EQ(lm.log_likelihood(1.0, 2.0, 1.0, 0.0), 0.0);
+  LandmarkFrame f;
+  f.observe(lm, {});
+  EXPECT_EQ(f.log_likelihood(1.0, 2.0, 1.0, 0.0), 0.0);
 }
 
 TEST(LandmarkModel, TruePoseScoresBetterThanAShiftedOne) {
   const SensorModel sm(SensorModelParams{});
   const std::vector<Vec2> map = VisionParams{}.landmarks;
   LandmarkModel lm(sm, map, {5.5, 4.0});
+  LandmarkFrame f;
   const Pose2 truth{{-2.0, 0.5}, 0.3};
   std::vector<Vec2> obs;
   for (const Vec2& l : map) {
     if (norm(l - truth.p) < 4.0) obs.push_back(to_frame(truth, l));
   }
   ASSERT_GE(obs.size(), 3u);
-  lm.set_observations(obs);
-  const double at_truth = lm.log_likelihood(truth.p.x, truth.p.y, std::cos(truth.theta), std::sin(truth.theta));
+  f.observe(lm, obs);
+  const double at_truth = f.log_likelihood(truth.p.x, truth.p.y, std::cos(truth.theta), std::sin(truth.theta));
   EXPECT_NEAR(at_truth, 0.0, 1e-12);  // noiseless observations match exactly
-  const double shifted = lm.log_likelihood(truth.p.x + 0.2, truth.p.y, std::cos(truth.theta), std::sin(truth.theta));
+  const double shifted = f.log_likelihood(truth.p.x + 0.2, truth.p.y, std::cos(truth.theta), std::sin(truth.theta));
   EXPECT_LT(shifted, at_truth - 1.0);
 }
 
@@ -127,9 +131,10 @@ TEST(LandmarkModel, WithoutAnisotropyBoundItTriesEveryLandmark) {
   p.vision_variance_across = 0.0;  // the ratio of variances is unbounded: no grid
   const SensorModel sm(p);
   LandmarkModel lm(sm, VisionParams{}.landmarks, {5.5, 4.0});
+  LandmarkFrame f;
   EXPECT_FALSE(lm.has_grid());
-  lm.set_observations({{1.0, 0.0}});
-  EXPECT_EQ(lm.log_likelihood(-3.5, 2.0, 1.0, 0.0), lm.log_likelihood_exhaustive(-3.5, 2.0, 1.0, 0.0));
+  f.observe(lm, {{1.0, 0.0}});
+  EXPECT_EQ(f.log_likelihood(-3.5, 2.0, 1.0, 0.0), f.log_likelihood_exhaustive(-3.5, 2.0, 1.0, 0.0));
 }
 
 }  // namespace

@@ -11,29 +11,27 @@
 
 #include "core/errors.hpp"
 #include "core/params.hpp"
+#include "core/variants.hpp"
 #include "synthetic_team.hpp"
 
 namespace wmsim {
 namespace {
 
-using L = LocalizationKind;
-using B = BallKind;
-using T = TeammateKind;
 
 const std::vector<std::string> kVariants{"O", "P", "Q", "R", "RB", "S", "SB", "SC", "SD", "T"};
 
 TEST(WorldModelVariants, PresetsFollowTheTable) {
   // SPEC §5.
-  EXPECT_EQ(make_components("O"), (Components{L::naive, B::raw, T::raw, false}));
-  EXPECT_EQ(make_components("P"), (Components{L::pose_pf, B::kf, T::raw, true}));
-  EXPECT_EQ(make_components("Q"), (Components{L::pose_twist_pf, B::kf, T::raw, true}));
-  EXPECT_EQ(make_components("R"), (Components{L::pose_twist_pf, B::pf, T::raw, true}));
-  EXPECT_EQ(make_components("RB"), (Components{L::pose_twist_pf, B::pf, T::raw, false}));
-  EXPECT_EQ(make_components("S"), (Components{L::pose_twist_pf, B::oosm_pf, T::raw, true}));
-  EXPECT_EQ(make_components("SB"), (Components{L::pose_twist_pf, B::oosm_pf_optional, T::raw, true}));
-  EXPECT_EQ(make_components("SC"), (Components{L::pose_twist_pf, B::oosm_kf, T::raw, true}));
-  EXPECT_EQ(make_components("SD"), (Components{L::pose_twist_pf, B::oosm_kf_combined, T::raw, true}));
-  EXPECT_EQ(make_components("T"), (Components{L::pose_twist_pf, B::oosm_pf, T::vision_pf, true}));
+  EXPECT_EQ(make_components("O"), (Components{"naive", "raw", "raw", false}));
+  EXPECT_EQ(make_components("P"), (Components{"pose_pf", "kf", "raw", true}));
+  EXPECT_EQ(make_components("Q"), (Components{"pose_twist_pf", "kf", "raw", true}));
+  EXPECT_EQ(make_components("R"), (Components{"pose_twist_pf", "pf", "raw", true}));
+  EXPECT_EQ(make_components("RB"), (Components{"pose_twist_pf", "pf", "raw", false}));
+  EXPECT_EQ(make_components("S"), (Components{"pose_twist_pf", "oosm_pf", "raw", true}));
+  EXPECT_EQ(make_components("SB"), (Components{"pose_twist_pf", "oosm_pf_optional", "raw", true}));
+  EXPECT_EQ(make_components("SC"), (Components{"pose_twist_pf", "oosm_kf", "raw", true}));
+  EXPECT_EQ(make_components("SD"), (Components{"pose_twist_pf", "oosm_kf_combined", "raw", true}));
+  EXPECT_EQ(make_components("T"), (Components{"pose_twist_pf", "oosm_pf", "vision_pf", true}));
   EXPECT_THROW(make_components("U"), InputError);
 }
 
@@ -42,10 +40,10 @@ TEST(WorldModelVariants, OverridesReplaceSingleComponents) {
   p.variant = "P";
   p.ball = "oosm_pf_optional";
   p.time_compensation = "off";
-  EXPECT_EQ(resolve_components(p), (Components{L::pose_pf, B::oosm_pf_optional, T::raw, false}));
+  EXPECT_EQ(resolve_components(p), (Components{"pose_pf", "oosm_pf_optional", "raw", false}));
   p.teammates = "vision_pf";
   p.localization = "naive";
-  EXPECT_EQ(resolve_components(p), (Components{L::naive, B::oosm_pf_optional, T::vision_pf, false}));
+  EXPECT_EQ(resolve_components(p), (Components{"naive", "oosm_pf_optional", "vision_pf", false}));
   p.ball = "ekf";
   try {
     resolve_components(p);
@@ -54,9 +52,12 @@ TEST(WorldModelVariants, OverridesReplaceSingleComponents) {
     EXPECT_NE(std::string(e.what()).find("estimators.ball"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("ekf"), std::string::npos) << e.what();
   }
-  EXPECT_EQ(to_string(B::oosm_kf_combined), "oosm_kf_combined");
-  EXPECT_EQ(to_string(L::pose_twist_pf), "pose_twist_pf");
-  EXPECT_EQ(to_string(T::vision_pf), "vision_pf");
+  // Every variant's components are registered.
+  for (const VariantPreset& v : variant_presets()) {
+    EstimatorParams q;
+    q.variant = v.name;
+    EXPECT_NO_THROW(resolve_components(q)) << v.name;
+  }
 }
 
 TEST(WorldModelVariants, ValidationNamesTheKey) {

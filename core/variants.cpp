@@ -1,0 +1,77 @@
+#include "core/variants.hpp"
+
+#include "core/errors.hpp"
+
+namespace wmsim {
+
+namespace {
+
+std::vector<VariantPreset>& table() {
+  // SPEC §5: each builds on the one before it. Adding a variant is one line here.
+  static std::vector<VariantPreset> t = {
+      {"O", "naive", "raw", "raw", false, "odometry only; the newest ball sighting; teammates as they broadcast"},
+      {"P", "pose_pf", "kf", "raw", true, "pose particle filter (AMCL); ball Kalman filter"},
+      {"Q", "pose_twist_pf", "kf", "raw", true, "pose + twist particle filter; ball Kalman filter"},
+      {"R", "pose_twist_pf", "pf", "raw", true, "pose + twist particle filter; ball particle filter"},
+      {"RB", "pose_twist_pf", "pf", "raw", false, "R without time compensation"},
+      {"S", "pose_twist_pf", "oosm_pf", "raw", true, "out-of-sequence ball particle filter"},
+      {"SB", "pose_twist_pf", "oosm_pf_optional", "raw", true, "S with negative information (ball not seen)"},
+      {"SC", "pose_twist_pf", "oosm_kf", "raw", true, "out-of-sequence ball Kalman filter"},
+      {"SD", "pose_twist_pf", "oosm_kf_combined", "raw", true, "SC with same-time sightings combined"},
+      {"T", "pose_twist_pf", "oosm_pf", "vision_pf", true, "S with vision-corrected teammates (the thesis's best)"},
+  };
+  return t;
+}
+
+bool valid_variant_name(const std::string& s) {
+  if (s.empty() || s.size() > 32) return false;
+  for (char c : s) {
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_';
+    if (!ok) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+const std::vector<VariantPreset>& variant_presets() { return table(); }
+
+const VariantPreset* find_variant(std::string_view name) {
+  for (const VariantPreset& p : table())
+    if (p.name == name) return &p;
+  return nullptr;
+}
+
+std::vector<std::string> variant_names() {
+  std::vector<std::string> out;
+  for (const VariantPreset& p : table()) out.push_back(p.name);
+  return out;
+}
+
+std::vector<std::string> builtin_variant_names() {
+  std::vector<std::string> out;
+  for (const VariantPreset& p : table())
+    if (p.builtin) out.push_back(p.name);
+  return out;
+}
+
+int variant_rank(std::string_view name) {
+  int rank = 0;
+  for (const VariantPreset& p : table()) {
+    if (!p.builtin) continue;
+    if (p.name == name) return rank;
+    ++rank;
+  }
+  return rank;
+}
+
+void register_variant(VariantPreset preset) {
+  preset.builtin = false;
+  if (!valid_variant_name(preset.name)) {
+    throw InputError("variant name '" + preset.name + "' is not allowed; allowed: 1 to 32 letters, digits or '_'");
+  }
+  if (find_variant(preset.name)) throw InputError("variant " + preset.name + " is registered twice");
+  table().push_back(std::move(preset));
+}
+
+}  // namespace wmsim

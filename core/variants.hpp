@@ -1,0 +1,38 @@
+#pragma once
+// The world-model variants: each a named preset of components (SPEC §5), in the thesis's order.
+// This table is the one place a variant is defined; the scenario's allowed `estimators.variant`
+// values, the sweep's default list and order, and the command line's help all derive from it.
+// The component names are those of the estimators' registry (estimators/registry.hpp).
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace wmsim {
+
+struct VariantPreset {
+  std::string name;               ///< letters, digits or '_': it names run folders
+  std::string localization;       ///< own localization (a registered localizer)
+  std::string ball;               ///< ball tracker
+  std::string teammates;          ///< teammate tracker
+  bool time_compensation = true;  ///< every estimate predicted to the report time
+  std::string description;        ///< one line
+  bool builtin = true;            ///< false: registered at run time (a plugin's)
+};
+
+// The variants known now, the thesis's first (O, P, Q, R, RB, S, SB, SC, SD, T).
+const std::vector<VariantPreset>& variant_presets();
+// The preset of `name`, or nullptr.
+const VariantPreset* find_variant(std::string_view name);
+// The names, in the table's order.
+std::vector<std::string> variant_names();
+// The built-in variants' names (the thesis's), in its order: the sweep's default grid.
+std::vector<std::string> builtin_variant_names();
+// Sort rank of a variant name: its place among the built-in variants; every other name ranks
+// after them (callers break ties by name), so the order does not depend on what is registered.
+int variant_rank(std::string_view name);
+// Adds a variant after the known ones; InputError for a name that is taken or not letters,
+// digits or '_'.
+void register_variant(VariantPreset preset);
+
+}  // namespace wmsim

@@ -1,0 +1,241 @@
+// The built-in ball trackers (SPEC §4.2, §4.3): the newest sighting (raw), the Kalman and the
+// particle filter, and their out-of-sequence versions over one generic lag buffer.
+#include "estimators/ball_kf.hpp"
+#include "estimators/ball_pf.hpp"
+#include "estimators/builtin_components.hpp"
+#include "estimators/lag_buffer.hpp"
+
+namespace wmsim::builtin {
+namespace {
+
+ObjectEstimate from_kf(const BallKf::State& s) {
+  ObjectEstimate e;
+  e.pose.p = BallKf::position(s);
+  e.velocity_in_field = BallKf::velocity(s);
+  e.data_t = s.t;
+  e.valid = s.initialized;
+  return e;
+}
+
+ObjectEstimate from_pf(const BallPf::State& s) {
+  ObjectEstimate e;
+  e.pose.p = s.position;
+  e.velocity_in_field = s.velocity;
+  e.data_t = s.t;
+  e.valid = s.initialized;
+  return e;
+}
+
+// Variant O's ball: the newest sighting, its velocity from the one before.
+class RawBall final : public BallTracker {
+ public:
+  void take(TimeNs t, const Pose2& observer, bool seen, Vec2 ball_in_observer) override {
+    if (!seen) return;
+    if (valid_ && t <= t_) {
+      ++stale_;
+      return;
+    }
+    const Vec2 p = to_parent(observer, ball_in_observer);
+    velocity_ = valid_ ? (p - position_) / to_seconds(t - t_) : Vec2{};
+    position_ = p;
+    t_ = t;
+    valid_ = true;
+    ++used_;
+  }
+  ObjectEstimate estimate() const override {
+    ObjectEstimate e;
+    e.pose.p = position_;
+    e.velocity_in_field = velocity_;
+    e.data_t = t_;
+    e.valid = valid_;
+    return e;
+  }
+  void add_counters(WorldModelCounters& c) const override {
+    c.ball_stale_ignored += stale_;
+    c.ball_used += used_;
+  }
+
+ private:
+  Vec2 position_, velocity_;
+  TimeNs t_ = 0;
+  bool valid_ = false;
+  std::uint64_t stale_ = 0, used_ = 0;
+};
+
+// The Kalman filter on sightings in order; data not newer than the estimate is ignored.
+class KfBall final : public BallTracker {
+ public:
+  explicit KfBall(const ComponentContext& c) : kf_(c.params.ball_kf) {}
+  void take(TimeNs t, const Pose2& observer, bool seen, Vec2 ball_in_observer) override {
+    if (!seen) return;
+    if (state_.initialized && t <= state_.t) {
+      ++stale_;
+      return;
+    }
+    kf_.apply(state_, {to_parent(observer, ball_in_observer)}, t);
+    ++used_;
+  }
+  ObjectEstimate estimate() const override { return from_kf(state_); }
+  void add_counters(WorldModelCounters& c) const override {
+    c.ball_stale_ignored += stale_;
+    c.ball_used += used_;
+  }
+
+ private:
+  BallKf kf_;
+  BallKf::State state_;
+  std::uint64_t stale_ = 0, used_ = 0;
+};
+
+// The particle filter on sightings in order.
+class PfBall final : public BallTracker {
+ public:
+  PfBall(const ComponentContext& c, Rng& rng) : pf_(c.params.ball_pf, c.sensor_model, c.ball_bounds), rng_(rng) {}
+  void take(TimeNs t, const Pose2& observer, bool seen, Vec2 ball_in_observer) override {
+    if (!seen) return;
+    if (state_.initialized && t <= state_.t) {
+      ++stale_;
+      return;
+    }
+    pf_.apply(state_, {observer, true, ball_in_observer}, t, rng_);
+    ++used_;
+  }
+  ObjectEstimate estimate() const override { return from_pf(state_); }
+  void particles(std::vector<ParticleSample>& out) const override {
+    if (state_.initialized) append_cloud(ParticleSample::kBall, state_.x, state_.y, out);
+  }
+  void add_counters(WorldModelCounters& c) const override {
+    c.ball_stale_ignored += stale_;
+    c.ball_used += used_;
+  }
+
+ private:
+  BallPf pf_;
+  BallPf::State state_;
+  Rng& rng_;
+  std::uint64_t stale_ = 0, used_ = 0;
+};
+
+template <class Stats>
+void add_buffer_stats(const Stats& s, WorldModelCounters& c) {
+  c.ball_late_inserted += s.late;
+  c.ball_late_dropped += s.dropped;
+  c.ball_replayed += s.replayed;
+  c.ball_used += s.accepted;
+}
+
+// OOSM-PF: the particle filter over the lag buffer; with `optional`, the looks that did not see
+// the ball enter as negative information (SB).
+class OosmPfBall final : public BallTracker {
+ public:
+  OosmPfBall(const ComponentContext& c, Rng& rng, bool optional)
+      : pf_(c.params.ball_pf, c.sensor_model, c.ball_bounds), rng_(rng), optional_(optional),
+        buffer_(c.params.history, blank(c.params.ball_pf.particles)) {
+    buffer_.reset(BallPf::State{});
+  }
+  void take(TimeNs t, const Pose2& observer, bool seen, Vec2 ball_in_observer) override {
+    if (!seen && !optional_) return;
+    auto apply = [this](BallPf::State& s, const BallPf::Measurement& m, TimeNs tm) { pf_.apply(s, m, tm, rng_); };
+    buffer_.insert(t, {observer, seen, ball_in_observer}, apply);
+  }
+  ObjectEstimate estimate() const override { return from_pf(buffer_.latest()); }
+  void particles(std::vector<ParticleSample>& out) const override {
+    const BallPf::State& s = buffer_.latest();
+    if (s.initialized) append_cloud(ParticleSample::kBall, s.x, s.y, out);
+  }
+  void add_counters(WorldModelCounters& c) const override { add_buffer_stats(buffer_.stats(), c); }
+
+ private:
+  // Slots with particle arrays of full size, so the history never allocates while running.
+  static BallPf::State blank(int particles) {
+    BallPf::State b;
+    for (auto* v : {&b.x, &b.y, &b.vx, &b.vy}) v->resize(static_cast<std::size_t>(particles));
+    return b;
+  }
+  BallPf pf_;
+  Rng& rng_;
+  bool optional_;
+  LagBuffer<BallPf::State, BallPf::Measurement> buffer_;
+};
+
+// A ball position measurement for the Kalman histories: the sum of `count` sightings with the same
+// stamp (SPEC §4.3, OOSM-KF with combined data); count 1 otherwise.
+struct KfSightings {
+  Vec2 sum;
+  int count = 0;
+};
+
+// OOSM-KF: the Kalman filter over the lag buffer; with `combined`, sightings with the same stamp
+// are averaged into one measurement (SD).
+class OosmKfBall final : public BallTracker {
+ public:
+  OosmKfBall(const ComponentContext& c, bool combined)
+      : kf_(c.params.ball_kf), combined_(combined), buffer_(c.params.history, BallKf::State{}) {}
+  void take(TimeNs t, const Pose2& observer, bool seen, Vec2 ball_in_observer) override {
+    if (!seen) return;
+    auto apply = [this](BallKf::State& s, const KfSightings& m, TimeNs tm) {
+      kf_.apply(s, {m.sum / static_cast<double>(m.count)}, tm);
+    };
+    const KfSightings m{to_parent(observer, ball_in_observer), 1};
+    if (combined_) {
+      auto merge = [](KfSightings& stored, const KfSightings& more) {
+        stored.sum += more.sum;
+        stored.count += more.count;
+      };
+      buffer_.insert_or_merge(t, m, merge, apply);
+    } else {
+      buffer_.insert(t, m, apply);
+    }
+  }
+  ObjectEstimate estimate() const override { return from_kf(buffer_.latest()); }
+  void add_counters(WorldModelCounters& c) const override { add_buffer_stats(buffer_.stats(), c); }
+
+ private:
+  BallKf kf_;
+  bool combined_;
+  LagBuffer<BallKf::State, KfSightings> buffer_;
+};
+
+double pf_bytes(const EstimatorParams& p, int) { return cloud_bytes(p.ball_pf.particles, 4); }
+double oosm_pf_bytes(const EstimatorParams& p, int) {
+  const double slots = static_cast<double>(p.history.max_count) + 1.0;  // the ring and its spare
+  return cloud_bytes(p.ball_pf.particles, 4) + slots * p.ball_pf.particles * 4.0 * 8.0;
+}
+double no_bytes(const EstimatorParams&, int) { return 0.0; }
+
+}  // namespace
+
+const ComponentEntry<BallTracker> kRawBall{
+    "raw", "the newest sighting; velocity from the one before",
+    [](const ComponentContext&, Rng&) -> std::unique_ptr<BallTracker> { return std::make_unique<RawBall>(); },
+    no_bytes, ""};
+const ComponentEntry<BallTracker> kKfBall{
+    "kf", "Kalman filter, white-noise acceleration, data in order",
+    [](const ComponentContext& c, Rng&) -> std::unique_ptr<BallTracker> { return std::make_unique<KfBall>(c); },
+    no_bytes, ""};
+const ComponentEntry<BallTracker> kPfBall{
+    "pf", "particle filter, data in order",
+    [](const ComponentContext& c, Rng& rng) -> std::unique_ptr<BallTracker> { return std::make_unique<PfBall>(c, rng); },
+    pf_bytes, "estimators.ball_pf.particles"};
+const ComponentEntry<BallTracker> kOosmPfBall{
+    "oosm_pf", "particle filter with out-of-sequence replay of late data",
+    [](const ComponentContext& c, Rng& rng) -> std::unique_ptr<BallTracker> {
+      return std::make_unique<OosmPfBall>(c, rng, false);
+    },
+    oosm_pf_bytes, "estimators.ball_pf.particles x estimators.history.max_count"};
+const ComponentEntry<BallTracker> kOosmPfOptionalBall{
+    "oosm_pf_optional", "oosm_pf with negative information when the ball is not seen",
+    [](const ComponentContext& c, Rng& rng) -> std::unique_ptr<BallTracker> {
+      return std::make_unique<OosmPfBall>(c, rng, true);
+    },
+    oosm_pf_bytes, "estimators.ball_pf.particles x estimators.history.max_count"};
+const ComponentEntry<BallTracker> kOosmKfBall{
+    "oosm_kf", "Kalman filter with out-of-sequence replay of late data",
+    [](const ComponentContext& c, Rng&) -> std::unique_ptr<BallTracker> { return std::make_unique<OosmKfBall>(c, false); },
+    no_bytes, ""};
+const ComponentEntry<BallTracker> kOosmKfCombinedBall{
+    "oosm_kf_combined", "oosm_kf with sightings of the same time averaged",
+    [](const ComponentContext& c, Rng&) -> std::unique_ptr<BallTracker> { return std::make_unique<OosmKfBall>(c, true); },
+    no_bytes, ""};
+
+}  // namespace wmsim::builtin

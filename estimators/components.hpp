@@ -1,0 +1,97 @@
+#pragma once
+// The parts a world model is composed of, each behind a small interface, and the registry that
+// makes them by name (SPEC §4, §5). A variant (core/variants.hpp) names one localizer, one ball
+// tracker and one teammate tracker; `estimators.localization`, `.ball` and `.teammates` override
+// single choices by these names. Adding a ball filter is one new file with its class and factory
+// plus one line in ball_trackers() (estimators/registry.cpp).
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/estimator_params.hpp"
+#include "core/geometry.hpp"
+#include "core/messages.hpp"
+#include "core/rng.hpp"
+#include "core/time.hpp"
+#include "estimators/landmark_model.hpp"
+#include "estimators/odometry_localizer.hpp"
+#include "estimators/sensor_model.hpp"
+#include "estimators/world_model.hpp"
+
+namespace wmsim {
+
+// What every component of one robot's world model is built from.
+struct ComponentContext {
+  const EstimatorParams& params;
+  const WorldModelSetup& setup;
+  const SensorModel& sensor_model;
+  const LandmarkModel& landmarks;  ///< the map, shared by the localizers of one world model
+  Vec2 robot_bounds;         ///< m: half extents a robot's centre stays within
+  Vec2 ball_bounds;          ///< m: the same for the ball's centre
+};
+
+// Own localization from the own sensor frames.
+class Localizer {
+ public:
+  virtual ~Localizer() = default;
+  // The first frame of the match (first == true) starts the estimate at the setup's initial pose
+  // at `start`; dt is the time since the previous frame.
+  virtual void update(const SensorFrame& frame, bool first, double dt, TimeNs start) = 0;
+  virtual const SelfEstimate& estimate() const = 0;
+  // Appends the particles (filter ParticleSample::kSelf), if it has any.
+  virtual void particles(std::vector<ParticleSample>&) const {}
+};
+
+// The ball, from every observer's look at it (the own frames and the teammates' messages).
+class BallTracker {
+ public:
+  virtual ~BallTracker() = default;
+  // One observer's look at the ball at t: seen or not, and where in the observer's frame.
+  virtual void take(TimeNs t, const Pose2& observer, bool seen, Vec2 ball_in_observer) = 0;
+  // The newest estimate, at its data time.
+  virtual ObjectEstimate estimate() const = 0;
+  virtual void particles(std::vector<ParticleSample>&) const {}
+  virtual void add_counters(WorldModelCounters&) const {}
+};
+
+// The teammates, from their messages and the own sightings of them.
+class TeammateTracker {
+ public:
+  virtual ~TeammateTracker() = default;
+  virtual void message(const TeammateMessage& m) = 0;
+  // The own frame's (unlabeled) teammate sightings, seen from `self`.
+  virtual void sightings(const SensorFrame& frame, const Pose2& self) = 0;
+  // Teammate j's newest pose and twist (body frame) at its data time t; false if none yet.
+  virtual bool estimate(RobotId j, Pose2& pose, Twist2& twist, TimeNs& t) const = 0;
+  virtual void particles(std::vector<ParticleSample>&) const {}
+  virtual void add_counters(WorldModelCounters&) const {}
+};
+
+// A registered component: its name (as estimators.* keys give it), what it is, how to make it
+// (with the world model's random stream for it) and what it allocates (sim/memory.cpp).
+template <class Interface>
+struct ComponentEntry {
+  std::string_view name;
+  std::string_view description;
+  std::unique_ptr<Interface> (*make)(const ComponentContext& context, Rng& rng);
+  // Bytes of one robot's component, for a team of n_robots; keys: the scenario keys behind it.
+  double (*memory)(const EstimatorParams& params, int n_robots);
+  std::string_view memory_keys;
+};
+
+const std::vector<ComponentEntry<Localizer>>& localizers();
+const std::vector<ComponentEntry<BallTracker>>& ball_trackers();
+const std::vector<ComponentEntry<TeammateTracker>>& teammate_trackers();
+
+template <class Interface>
+const ComponentEntry<Interface>* find_component(const std::vector<ComponentEntry<Interface>>& registry,
+                                                std::string_view name) {
+  for (const auto& e : registry)
+    if (e.name == name) return &e;
+  return nullptr;
+}
+
+}  // namespace wmsim

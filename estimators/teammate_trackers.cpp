@@ -1,0 +1,189 @@
+// The built-in teammate trackers (SPEC §4.4): the teammates as they broadcast themselves (raw), and
+// the vision-corrected particle filter per teammate, fed by the broadcasts and by the own unlabeled
+// sightings assigned to identities, over the out-of-sequence lag buffer.
+#include <algorithm>
+
+#include "estimators/assignment.hpp"
+#include "estimators/builtin_components.hpp"
+#include "estimators/lag_buffer.hpp"
+#include "estimators/teammate_pf.hpp"
+
+namespace wmsim::builtin {
+namespace {
+
+class RawTeammates final : public TeammateTracker {
+ public:
+  explicit RawTeammates(const ComponentContext& c) : mates_(static_cast<std::size_t>(c.setup.n_robots)) {}
+  void message(const TeammateMessage& m) override {
+    Mate& r = mates_[static_cast<std::size_t>(m.sender)];
+    if (r.valid && m.stamp <= r.t) {
+      ++stale_;
+      return;
+    }
+    r = {m.pose, m.twist, m.stamp, true};
+  }
+  void sightings(const SensorFrame&, const Pose2&) override {}
+  bool estimate(RobotId j, Pose2& pose, Twist2& twist, TimeNs& t) const override {
+    const Mate& r = mates_[static_cast<std::size_t>(j)];
+    pose = r.pose;
+    twist = r.twist;
+    t = r.t;
+    return r.valid;
+  }
+  void add_counters(WorldModelCounters& c) const override { c.teammate_stale_ignored += stale_; }
+
+ private:
+  // A teammate's own broadcast motion.
+  struct Mate {
+    Pose2 pose;
+    Twist2 twist;
+    TimeNs t = 0;
+    bool valid = false;
+  };
+  std::vector<Mate> mates_;
+  std::uint64_t stale_ = 0;
+};
+
+class VisionPfTeammates final : public TeammateTracker {
+ public:
+  VisionPfTeammates(const ComponentContext& c, Rng& rng)
+      : pf_(c.params.teammate_pf, c.sensor_model, c.robot_bounds),
+        rng_(rng),
+        self_(c.setup.self),
+        n_(c.setup.n_robots),
+        gate_sq_(c.params.teammate_pf.assignment_gate * c.params.teammate_pf.assignment_gate) {
+    // Slots with particle arrays of full size, so the history never allocates while running.
+    TeammatePf::State blank;
+    for (auto* v : {&blank.x, &blank.y, &blank.theta, &blank.cos_theta, &blank.sin_theta, &blank.vx, &blank.vy,
+                    &blank.omega}) {
+      v->resize(static_cast<std::size_t>(c.params.teammate_pf.particles));
+    }
+    buffers_.reserve(static_cast<std::size_t>(n_));
+    for (int i = 0; i < n_; ++i) {
+      buffers_.emplace_back(c.params.history, blank);
+      buffers_.back().reset(TeammatePf::State{});
+    }
+    cost_.reserve(static_cast<std::size_t>(n_) * 16);
+    sighting_to_mate_.reserve(16);
+    identities_.reserve(static_cast<std::size_t>(n_));
+    predicted_.reserve(static_cast<std::size_t>(n_));
+  }
+
+  void message(const TeammateMessage& m) override {
+    TeammatePf::Measurement meas;
+    meas.kind = TeammatePf::Measurement::Kind::broadcast;
+    meas.pose = m.pose;
+    meas.twist = m.twist;
+    buffers_[static_cast<std::size_t>(m.sender)].insert(m.stamp, meas, apply_);
+  }
+
+  // Own sightings are assigned to identities by minimum total squared distance to their
+  // time-compensated estimates (SPEC §4.4), then fed to the identities' filters.
+  void sightings(const SensorFrame& f, const Pose2& self) override {
+    if (f.teammates.empty()) return;
+    identities_.clear();
+    predicted_.clear();
+    for (int j = 0; j < n_; ++j) {
+      if (j == self_) continue;
+      const TeammatePf::State& s = buffers_[static_cast<std::size_t>(j)].latest();
+      if (!s.initialized) continue;
+      identities_.push_back(j);
+      predicted_.push_back(integrate_twist(s.pose, s.twist, std::max(0.0, to_seconds(f.t - s.t))).p);
+    }
+    const int rows = static_cast<int>(f.teammates.size()), cols = static_cast<int>(identities_.size());
+    if (cols == 0) {
+      unassigned_ += static_cast<std::uint64_t>(rows);
+      return;
+    }
+    cost_.resize(static_cast<std::size_t>(rows) * cols);
+    sighting_to_mate_.resize(static_cast<std::size_t>(rows));
+    for (int r = 0; r < rows; ++r) {
+      const Vec2 abs = to_parent(self, f.teammates[static_cast<std::size_t>(r)]);
+      for (int c = 0; c < cols; ++c) {
+        cost_[static_cast<std::size_t>(r) * cols + c] = norm_sq(abs - predicted_[static_cast<std::size_t>(c)]);
+      }
+    }
+    solver_.solve(cost_.data(), rows, cols, sighting_to_mate_.data());
+    for (int r = 0; r < rows; ++r) {
+      const int c = sighting_to_mate_[static_cast<std::size_t>(r)];
+      if (c < 0 || cost_[static_cast<std::size_t>(r) * cols + c] > gate_sq_) {
+        ++unassigned_;
+        continue;
+      }
+      ++assigned_;
+      TeammatePf::Measurement meas;
+      meas.kind = TeammatePf::Measurement::Kind::sighting;
+      meas.pose = self;
+      meas.in_observer = f.teammates[static_cast<std::size_t>(r)];
+      buffers_[static_cast<std::size_t>(identities_[static_cast<std::size_t>(c)])].insert(f.t, meas, apply_);
+    }
+  }
+
+  bool estimate(RobotId j, Pose2& pose, Twist2& twist, TimeNs& t) const override {
+    const TeammatePf::State& s = buffers_[static_cast<std::size_t>(j)].latest();
+    pose = s.pose;
+    twist = s.twist;
+    t = s.t;
+    return s.initialized;
+  }
+
+  void particles(std::vector<ParticleSample>& out) const override {
+    for (std::size_t j = 0; j < buffers_.size(); ++j) {
+      if (static_cast<int>(j) == self_) continue;
+      const TeammatePf::State& s = buffers_[j].latest();
+      if (s.initialized) append_cloud(static_cast<int>(j), s.x, s.y, out);
+    }
+  }
+
+  void add_counters(WorldModelCounters& c) const override {
+    for (const auto& b : buffers_) {
+      c.teammate_late_inserted += b.stats().late;
+      c.teammate_late_dropped += b.stats().dropped;
+      c.teammate_replayed += b.stats().replayed;
+    }
+    c.sightings_assigned += assigned_;
+    c.sightings_unassigned += unassigned_;
+  }
+
+ private:
+  struct Apply {
+    VisionPfTeammates* self;
+    void operator()(TeammatePf::State& s, const TeammatePf::Measurement& m, TimeNs t) const {
+      self->pf_.apply(s, m, t, self->rng_);
+    }
+  };
+
+  TeammatePf pf_;
+  Rng& rng_;
+  RobotId self_;
+  int n_;
+  double gate_sq_;
+  std::vector<LagBuffer<TeammatePf::State, TeammatePf::Measurement>> buffers_;
+  Apply apply_{this};
+  AssignmentSolver solver_;
+  std::vector<double> cost_;
+  std::vector<int> sighting_to_mate_, identities_;
+  std::vector<Vec2> predicted_;
+  std::uint64_t assigned_ = 0, unassigned_ = 0;
+};
+
+}  // namespace
+
+const ComponentEntry<TeammateTracker> kRawTeammates{
+    "raw", "each teammate as it last broadcast itself",
+    [](const ComponentContext& c, Rng&) -> std::unique_ptr<TeammateTracker> { return std::make_unique<RawTeammates>(c); },
+    [](const EstimatorParams&, int) { return 0.0; }, ""};
+
+const ComponentEntry<TeammateTracker> kVisionPfTeammates{
+    "vision_pf", "a particle filter per teammate, corrected by the own unlabeled sightings",
+    [](const ComponentContext& c, Rng& rng) -> std::unique_ptr<TeammateTracker> {
+      return std::make_unique<VisionPfTeammates>(c, rng);
+    },
+    [](const EstimatorParams& p, int n_robots) {
+      // One filter and one history per robot of the team.
+      const double slots = static_cast<double>(p.history.max_count) + 1.0;
+      return n_robots * (cloud_bytes(p.teammate_pf.particles, 8) + slots * p.teammate_pf.particles * 8.0 * 8.0);
+    },
+    "estimators.teammate_pf.particles x estimators.history.max_count x robots.team"};
+
+}  // namespace wmsim::builtin
