@@ -62,7 +62,13 @@ Components resolve_components(const EstimatorParams& p) {
   return c;
 }
 
+bool has_components(std::string_view variant) {
+  const VariantPreset* v = find_variant(variant);
+  return v && !v->localization.empty();
+}
+
 std::vector<MemoryCost> world_model_memory(const EstimatorParams& p, int n_robots) {
+  if (!has_components(p.variant)) return {};  // a plugin's world model: its own business
   const Components c = resolve_components(p);
   std::vector<MemoryCost> out;
   const auto add = [&](const auto* entry) {
@@ -98,7 +104,53 @@ void validate(const EstimatorParams& params, std::string_view path) {
   check_recovery(params.pose_twist_pf.recovery, p + ".pose_twist_pf.recovery");
   check_recovery(params.ball_pf.recovery, p + ".ball_pf.recovery");
   check_recovery(params.teammate_pf.recovery, p + ".teammate_pf.recovery");
+  if (find_variant(params.variant) && !has_components(params.variant)) {
+    // A plugin's world model is whole: there are no components to override.
+    for (const auto& [key, value] : {std::pair{".localization", &params.localization}, std::pair{".ball", &params.ball},
+                                     std::pair{".teammates", &params.teammates}}) {
+      if (*value != "preset") {
+        throw InputError(p + key + ": '" + *value + "' cannot override a component of variant " + params.variant +
+                         ", which a plugin provides whole; allowed: preset");
+      }
+    }
+    return;
+  }
   resolve_components(params);
+}
+
+// ---- The registry of world models ---------------------------------------------------------------
+
+namespace {
+
+std::vector<WorldModelRegistration>& world_models() {
+  static std::vector<WorldModelRegistration> r = [] {
+    std::vector<WorldModelRegistration> builtins;
+    for (const VariantPreset& v : variant_presets()) {
+      if (v.localization.empty()) continue;
+      builtins.push_back({v.name, v.description, [](const WorldModelContext& c) -> std::unique_ptr<WorldModelInterface> {
+                            return std::make_unique<WorldModel>(c.params, c.setup);
+                          }});
+    }
+    return builtins;
+  }();
+  return r;
+}
+
+}  // namespace
+
+void register_world_model(WorldModelRegistration registration) {
+  world_models();  // the built-ins first
+  if (!registration.make) throw InputError("world model " + registration.name + ": no factory");
+  register_variant({registration.name, "", "", "", true, registration.description, false});
+  world_models().push_back(std::move(registration));
+}
+
+std::unique_ptr<WorldModelInterface> make_world_model(const EstimatorParams& params, const WorldModelSetup& setup) {
+  for (const WorldModelRegistration& r : world_models()) {
+    if (r.name == params.variant) return r.make(WorldModelContext{setup, params, r.name});
+  }
+  make_components(params.variant);  // the error naming the variants there are
+  throw InputError("estimators.variant: '" + params.variant + "' has no world model");
 }
 
 // ---- The world model ----------------------------------------------------------------------------
@@ -221,7 +273,7 @@ void WorldModel::on_message(const TeammateMessage& message) {
   m.ball->take(message.stamp, message.pose, message.ball_seen, message.ball);
 }
 
-void WorldModel::report(TimeNs now, Report& out) const {
+void WorldModel::report(TimeNs now, Report& out) {
   const Impl& m = *impl_;
   out.self = m.robot_estimate(m.self.pose, m.self.twist, m.self.t, m.has_frame, now);
   out.teammates.resize(static_cast<std::size_t>(m.setup.n_robots));

@@ -14,36 +14,12 @@
 #include "core/geometry.hpp"
 #include "core/messages.hpp"
 #include "core/time.hpp"
+#include "wmsim/world_model.hpp"
 
 namespace wmsim {
 
-// What a robot knows before the match.
-struct WorldModelSetup {
-  RobotId self = 0;
-  int n_robots = 1;
-  std::vector<Vec2> landmarks;         ///< the map, field frame, m
-  Pose2 initial_pose;                  ///< own start pose, field frame
-  double robot_radius = 0.25;          ///< m
-  double ball_radius = 0.11;           ///< m
-  double period_s = 0.03;              ///< s between sensor frames
-  Vec2 field_half_extent_walls{5.5, 4.0};  ///< m, half the walled area along x and y
-  std::uint64_t seed = 1;              ///< master seed: the filters' streams derive from it
-};
 
-// One tracked object as reported.
-struct ObjectEstimate {
-  Pose2 pose;               ///< field frame; the ball's theta is 0
-  Vec2 velocity_in_field;   ///< m/s
-  double omega = 0.0;       ///< rad/s; 0 for the ball
-  TimeNs data_t = 0;        ///< stamp of the newest data behind the estimate
-  bool valid = false;       ///< false until there is any data
-};
 
-struct Report {
-  ObjectEstimate self;
-  std::vector<ObjectEstimate> teammates;  ///< indexed by RobotId; the own slot is not valid
-  ObjectEstimate ball;
-};
 
 // The components of a world model, by their registered names (estimators/components.hpp).
 struct Components {
@@ -76,33 +52,21 @@ std::vector<MemoryCost> world_model_memory(const EstimatorParams& params, int n_
 // allowed, for anything the world model cannot run with.
 void validate(const EstimatorParams& params, std::string_view path = "estimators");
 
-struct WorldModelCounters {
-  std::uint64_t frames = 0;
-  std::uint64_t messages = 0;
-  std::uint64_t messages_ignored = 0;        ///< from itself or an unknown sender
-  std::uint64_t ball_used = 0;               ///< ball data taken in by the ball estimator
-  std::uint64_t ball_stale_ignored = 0;      ///< basic filters: ball data not newer than that held
-  std::uint64_t ball_late_inserted = 0;      ///< OOSM: inserted before newer data (or merged)
-  std::uint64_t ball_late_dropped = 0;       ///< OOSM: older than the history
-  std::uint64_t ball_replayed = 0;           ///< OOSM: stored measurements re-applied
-  std::uint64_t teammate_stale_ignored = 0;  ///< raw: a message not newer than the one held
-  std::uint64_t teammate_late_inserted = 0;  ///< vision-corrected: as for the ball
-  std::uint64_t teammate_late_dropped = 0;
-  std::uint64_t teammate_replayed = 0;
-  std::uint64_t sightings_assigned = 0;      ///< teammate sightings given to an identity
-  std::uint64_t sightings_unassigned = 0;    ///< beyond the gate, surplus, or nobody to give them to
-};
+// The registry of world models by variant name, built-in and from plugins alike: every built-in
+// variant (core/variants.hpp) is registered as a WorldModel of its components; a plugin's
+// registration adds its name to the variants. InputError for a name taken or not allowed.
+void register_world_model(WorldModelRegistration registration);
+// The world model of params.variant for one robot; InputError for an unknown variant.
+std::unique_ptr<WorldModelInterface> make_world_model(const EstimatorParams& params, const WorldModelSetup& setup);
+// Whether the variant is a composition of registered components (the built-ins) rather than a
+// whole world model of a plugin's.
+bool has_components(std::string_view variant);
 
-// One particle of one of the world model's particle clouds, for recording (particles.csv).
-struct ParticleSample {
-  static constexpr int kSelf = -1;  ///< `filter` of the own localization's particles
-  static constexpr int kBall = -2;  ///< `filter` of the ball's
-  int filter = kSelf;  ///< kSelf, kBall, or the RobotId of the teammate the cloud tracks
-  double x = 0.0, y = 0.0;  ///< field frame, m
-  double weight = 0.0;      ///< normalized within its cloud (the clouds sum to one each)
-};
 
-class WorldModel {
+
+// The built-in world model: a localizer, a ball tracker and a teammate tracker composed from the
+// registry (estimators/components.hpp) as its variant names them.
+class WorldModel final : public WorldModelInterface {
  public:
   // Validates params (InputError) and the setup (InputError for n_robots < 1, self out of range,
   // a period or radius that is not positive).
@@ -114,12 +78,12 @@ class WorldModel {
   // Own sensor data (frame.robot == self, stamps strictly increasing; std::logic_error otherwise):
   // localize, track the ball, correct teammates; fills `broadcast` with the own pose and twist and
   // the ball sighting, stamped frame.t.
-  void on_sensor_frame(const SensorFrame& frame, TeammateMessage& broadcast);
+  void on_sensor_frame(const SensorFrame& frame, TeammateMessage& broadcast) override;
   // A teammate's message, whenever it arrives.
-  void on_message(const TeammateMessage& message);
+  void on_message(const TeammateMessage& message) override;
   // Every object's estimate at `now` (time-compensated where the variant does it). `out` keeps
   // its capacity between calls.
-  void report(TimeNs now, Report& out) const;
+  void report(TimeNs now, Report& out) override;
 
   // Replaces `out` (keeping its capacity) by the current particles of every particle filter of
   // the variant: the own localization (pose PF or pose + twist PF), the ball (PF or OOSM-PF: the
@@ -127,9 +91,9 @@ class WorldModel {
   // each only once it has started. Filters resample at every update, so the stored particles
   // are equally weighted: weight 1 / n. Components that are not particle filters (odometry,
   // raw, Kalman) contribute nothing, so the naive variant O gives an empty list.
-  void particles(std::vector<ParticleSample>& out) const;
+  void particles(std::vector<ParticleSample>& out) const override;
 
-  WorldModelCounters counters() const;
+  WorldModelCounters counters() const override;
   RobotId self() const;
 
  private:

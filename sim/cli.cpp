@@ -24,6 +24,7 @@
 #include "render/render_run.hpp"
 #include "scenarios/scenario_io.hpp"
 #include "sim/memory.hpp"
+#include "sim/plugins.hpp"
 #include "sim/run.hpp"
 
 namespace wmsim {
@@ -35,13 +36,14 @@ constexpr const char* kUsage = R"(usage: wmsim COMMAND [ARGS]
 commands:
   run [SCENARIO] [--variant V] [--network good|medium|bad] [--seed N] [--duration S]
       [--set key.path=value]... [--record summary|errors|full|particles] [--out DIR]
-      [--max-memory SIZE]
+      [--max-memory SIZE] [--plugin PATH.so]... [--plugin-budget S]
       one run (SCENARIO defaults to the shipped scenarios/thesis.yaml, - reads standard input);
       writes its files into DIR (default runs/VARIANT-NETWORK-SEED), built in DIR.partial and
       renamed when complete; an earlier run in DIR is replaced; a run estimated to need more than
       SIZE (default half the physical memory) is refused
   sweep [SCENARIO] [--variants O,P,...] [--networks good,medium,bad] [--seeds K] [--duration S]
-      [--set key.path=value]... [--jobs N] [--record LEVEL] [--max-memory SIZE] --out DIR
+      [--set key.path=value]... [--jobs N] [--record LEVEL] [--max-memory SIZE]
+      [--plugin PATH.so]... [--plugin-budget S] --out DIR
       the grid variants x networks x seeds 1..K (default: every built-in variant, the three networks,
       5 seeds, the scenario's 180 s) in N worker processes (default: all cores); resumable;
       DIR/runs/VARIANT-NETWORK-SEED/ per run (record level summary by default), DIR/summary.csv
@@ -56,8 +58,9 @@ commands:
       replay a finished run (record level errors or more) as an H.264 MP4 or as PNG frames; at
       most N frames (default 100000), said before the first is drawn
   validate [SCENARIO] [--variant V] [--network NET] [--seed N] [--duration S] [--set key.path=value]...
+      [--max-memory SIZE] [--plugin PATH.so]...
       check a scenario with run's options applied; print it fully resolved, or say what is wrong
-  variants
+  variants [--plugin PATH.so]...
       every variant name with its components and a one-line description
   help
       this text
@@ -191,6 +194,23 @@ double parse_real(const std::string& option, const std::string& text) {
   return v;
 }
 
+// Every --plugin PATH, in the order given.
+void load_plugins(const Args& a) {
+  for (auto [b, e] = a.options.equal_range("--plugin"); b != e; ++b) {
+    if (b->second.empty()) throw InputError("--plugin: empty path");
+    load_plugin(b->second);
+  }
+}
+
+double parse_plugin_budget(const Args& a) {
+  if (auto v = single(a, "--plugin-budget")) {
+    const double s = parse_real("--plugin-budget", *v);
+    if (!(s > 0)) throw InputError("--plugin-budget " + *v + ": must be more than 0 seconds");
+    return s;
+  }
+  return RunConfig{}.plugin_call_budget_s;
+}
+
 // --max-memory SIZE, or the default limit.
 double parse_max_memory(const Args& a) {
   if (auto v = single(a, "--max-memory")) return parse_memory_size("--max-memory", *v);
@@ -198,7 +218,8 @@ double parse_max_memory(const Args& a) {
 }
 
 int cmd_sweep(const std::vector<std::string>& words) {
-  const Args a = parse_args(words, 1, {"--set", "--variants", "--networks", "--seeds", "--duration", "--jobs", "--record", "--out", "--max-memory"}, {});
+  const Args a = parse_args(words, 1, {"--set", "--variants", "--networks", "--seeds", "--duration", "--jobs", "--record", "--out", "--max-memory", "--plugin", "--plugin-budget"}, {});
+  load_plugins(a);
   const auto out = single(a, "--out");
   if (!out || out->empty()) throw InputError("sweep needs --out DIR");
   {
@@ -215,6 +236,7 @@ int cmd_sweep(const std::vector<std::string>& words) {
   for (long long i = 1; i <= k; ++i) seeds.push_back(static_cast<std::uint64_t>(i));
   RunConfig config;
   config.record = parse_record_level(single(a, "--record").value_or("summary"));
+  config.plugin_call_budget_s = parse_plugin_budget(a);
   SweepOptions options;
   options.dir = *out;
   if (auto j = single(a, "--jobs")) options.jobs = static_cast<unsigned>(parse_count("--jobs", *j, 1, 1024));
@@ -332,10 +354,15 @@ int cmd_render(const std::vector<std::string>& words) {
 }
 
 int cmd_variants(const std::vector<std::string>& words) {
-  const Args a = parse_args(words, 1, {}, {});
-  if (!a.positional.empty()) throw InputError("usage: wmsim variants");
+  const Args a = parse_args(words, 1, {"--plugin"}, {});
+  if (!a.positional.empty()) throw InputError("usage: wmsim variants [--plugin PATH]...");
+  load_plugins(a);
   std::printf("%-8s %-14s %-17s %-10s %-6s %s\n", "variant", "localization", "ball", "teammates", "comp.", "description");
   for (const VariantPreset& v : variant_presets()) {
+    if (v.localization.empty()) {
+      std::printf("%-8s %-49s %s\n", v.name.c_str(), ("plugin " + plugin_of(v.name)).c_str(), v.description.c_str());
+      continue;
+    }
     std::printf("%-8s %-14s %-17s %-10s %-6s %s\n", v.name.c_str(), v.localization.c_str(), v.ball.c_str(),
                 v.teammates.c_str(), v.time_compensation ? "on" : "off", v.description.c_str());
   }
@@ -343,7 +370,8 @@ int cmd_variants(const std::vector<std::string>& words) {
 }
 
 int cmd_validate(const std::vector<std::string>& words) {
-  const Args a = parse_args(words, 1, {"--set", "--variant", "--network", "--seed", "--duration", "--max-memory"}, {});
+  const Args a = parse_args(words, 1, {"--set", "--variant", "--network", "--seed", "--duration", "--max-memory", "--plugin"}, {});
+  load_plugins(a);
   const Scenario s = resolve_scenario(a);
   check_run_memory(s, parse_max_memory(a));
   std::cout << scenario_to_yaml(s);
@@ -355,10 +383,12 @@ void on_run_signal(int sig) { g_stop_signal = sig; }
 bool stop_requested() { return g_stop_signal != 0; }
 
 int cmd_run(const std::vector<std::string>& words) {
-  const Args a = parse_args(words, 1, {"--set", "--variant", "--network", "--seed", "--duration", "--record", "--out", "--max-memory"}, {});
+  const Args a = parse_args(words, 1, {"--set", "--variant", "--network", "--seed", "--duration", "--record", "--out", "--max-memory", "--plugin", "--plugin-budget"}, {});
+  load_plugins(a);
   const Scenario s = resolve_scenario(a);
   RunConfig config;
   config.max_memory_bytes = parse_max_memory(a);
+  config.plugin_call_budget_s = parse_plugin_budget(a);
   if (auto r = single(a, "--record")) config.record = parse_record_level(*r);
   if (auto o = single(a, "--out")) {
     if (o->empty()) throw InputError("--out: empty folder name");
@@ -413,6 +443,9 @@ int run_cli(const std::vector<std::string>& args) {
   } catch (const InputError& e) {
     std::cerr << "wmsim: " << e.what() << "\n";
     return 2;
+  } catch (const PluginError& e) {
+    std::cerr << "wmsim: " << e.what() << "\n";
+    return 1;
   } catch (const std::exception& e) {
     std::cerr << "wmsim: error: " << e.what() << "\n";
     return 1;

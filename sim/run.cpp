@@ -21,6 +21,7 @@
 #include "scenarios/scenario_io.hpp"
 #include "sensors/sensors.hpp"
 #include "sim/memory.hpp"
+#include "sim/plugins.hpp"
 #include "sim/recorder.hpp"
 
 namespace wmsim {
@@ -52,11 +53,13 @@ WorldModelSetup world_model_setup(const Scenario& s, RobotId i) {
   WorldModelSetup setup;
   setup.self = i;
   setup.n_robots = static_cast<int>(s.robots.team.size());
+  for (const RobotSpec& r : s.robots.team) setup.team_names.push_back(r.name);
   setup.landmarks = s.sensors.vision.landmarks;
   setup.initial_pose = s.robots.team[static_cast<std::size_t>(i)].start;
   setup.robot_radius = s.robots.radius;
   setup.ball_radius = s.ball.radius;
   setup.period_s = s.period;
+  setup.field_half_extent_lines = {0.5 * s.field.length, 0.5 * s.field.width};
   setup.field_half_extent_walls = {s.field.wall_half_x(), s.field.wall_half_y()};
   setup.seed = s.seed;
   return setup;
@@ -72,12 +75,20 @@ RunResult run_scenario(const Scenario& scenario, const RunConfig& config) {
   const int n = world.robot_count();
   Network network(scenario.network, n, scenario.seed);
   std::vector<RobotSensors> sensors;
-  std::vector<WorldModel> models;
+  std::vector<std::unique_ptr<WorldModelInterface>> models;
   sensors.reserve(static_cast<std::size_t>(n));
   models.reserve(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) {
     sensors.emplace_back(scenario, i);
-    models.emplace_back(scenario.estimators, world_model_setup(scenario, i));
+    std::unique_ptr<WorldModelInterface> model = make_world_model(scenario.estimators, world_model_setup(scenario, i));
+    // A plugin's world model answers for itself: its failures are reported as its own.
+    if (const std::string plugin = plugin_of(scenario.estimators.variant); !plugin.empty()) {
+      model = guard_plugin_model(std::move(model), {plugin, scenario.estimators.variant,
+                                                    scenario.robots.team[static_cast<std::size_t>(i)].name,
+                                                    config.plugin_call_budget_s,
+                                                    {scenario.field.wall_half_x(), scenario.field.wall_half_y()}});
+    }
+    models.push_back(std::move(model));
   }
 
   const TimeNs period_ns = seconds_to_ns(scenario.period);
@@ -151,14 +162,16 @@ RunResult run_scenario(const Scenario& scenario, const RunConfig& config) {
     rec.truth(t, ball_name, ball);
 
     // Messages that arrived since the previous tick, in arrival order.
-    while (in_flight.pop_due(t_ns, arrived)) models[static_cast<std::size_t>(arrived.receiver)].on_message(arrived.payload);
+    while (in_flight.pop_due(t_ns, arrived)) models[static_cast<std::size_t>(arrived.receiver)]->on_message(arrived.payload);
 
     // Each robot senses, updates its world model and broadcasts, stamped with the sensor time.
     for (int i = 0; i < n; ++i) {
       const auto ui = static_cast<std::size_t>(i);
       sensors[ui].read(t_ns, robots, ball, world.take_wheel_odometry(i), hidden, frame, truth);
       rec.sensors(t, frame, truth);
-      models[ui].on_sensor_frame(frame, broadcast);
+      models[ui]->on_sensor_frame(frame, broadcast);
+      broadcast.sender = i;
+      broadcast.stamp = frame.t;
       network.send(i, t_ns, deliveries);
       for (const Delivery& d : deliveries) rec.message(t_ns, i, d);
       in_flight.push(deliveries, broadcast);
@@ -167,7 +180,7 @@ RunResult run_scenario(const Scenario& scenario, const RunConfig& config) {
     // Reports, scored against the truth of now. An object without any data yet is not scored.
     for (int i = 0; i < n; ++i) {
       const auto ui = static_cast<std::size_t>(i);
-      models[ui].report(t_ns, report);
+      models[ui]->report(t_ns, report);
       for (int j = 0; j < n; ++j) {
         const auto uj = static_cast<std::size_t>(j);
         const ObjectEstimate& e = j == i ? report.self : report.teammates[uj];
@@ -179,7 +192,7 @@ RunResult run_scenario(const Scenario& scenario, const RunConfig& config) {
       }
       rec.estimate(t, i, ball_name, report.ball);
       if (record_particles) {
-        models[ui].particles(cloud);
+        models[ui]->particles(cloud);
         rec.particles(t, i, cloud);
       }
       if (k > 0 && report.ball.valid) {

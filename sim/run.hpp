@@ -28,6 +28,8 @@ struct RunConfig {
   // Refuse (InputError) a scenario whose estimated memory (sim/memory.hpp) exceeds this many
   // bytes; 0: default_memory_limit().
   double max_memory_bytes = 0;
+  // Wall-clock limit of one call of a plugin's world model (sim/plugins.hpp), s.
+  double plugin_call_budget_s = 10.0;
 };
 
 class RunInterrupted : public std::runtime_error {

@@ -98,6 +98,7 @@ class Team {
   const std::vector<Report>& reports() const { return reports_; }
   const World& world() const { return world_; }
   const WorldModel& model(int i) const { return models_[static_cast<std::size_t>(i)]; }
+  WorldModel& model(int i) { return models_[static_cast<std::size_t>(i)]; }
 
  private:
   struct Pending {

@@ -161,7 +161,7 @@ TEST(WorldModel, TimeCompensationPredictsToTheReportTime) {
   p.variant = "R";
   synthetic::Team team(p, {}, 13);
   team.run(5.0);
-  const WorldModel& m = team.model(0);
+  WorldModel& m = team.model(0);
   Report at_data, later;
   const TimeNs now = team.world().t();
   m.report(now, at_data);

@@ -1,0 +1,166 @@
+#include "sim/plugins.hpp"
+
+#include <dlfcn.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <set>
+
+#include "core/errors.hpp"
+#include "estimators/world_model.hpp"
+
+namespace wmsim {
+
+namespace {
+
+std::map<std::string, std::string>& variant_plugins() {
+  static std::map<std::string, std::string> m;
+  return m;
+}
+
+class Registry final : public PluginRegistry {
+ public:
+  explicit Registry(std::string path) : path_(std::move(path)) {}
+  void add_world_model(WorldModelRegistration r) override {
+    const std::string name = r.name;
+    try {
+      register_world_model(std::move(r));
+    } catch (const InputError& e) {
+      throw PluginError("plugin " + path_ + ": " + e.what());
+    }
+    variant_plugins()[name] = path_;
+  }
+
+ private:
+  std::string path_;
+};
+
+}  // namespace
+
+void load_plugin(const std::string& path) {
+  static std::set<std::string> loaded;
+  if (loaded.count(path)) return;
+  // A path without a slash would be searched for in the system's library folders: name it as given.
+  const std::string open_path = path.find('/') == std::string::npos ? "./" + path : path;
+  void* lib = ::dlopen(open_path.c_str(), RTLD_NOW | RTLD_LOCAL);
+  if (!lib) {
+    const char* why = ::dlerror();
+    throw PluginError("plugin " + path + ": cannot be loaded (" + std::string(why ? why : "unknown reason") + ")");
+  }
+  auto version = reinterpret_cast<wmsim_plugin_version_fn>(::dlsym(lib, "wmsim_plugin_interface_version"));
+  auto reg = reinterpret_cast<wmsim_plugin_register_fn>(::dlsym(lib, "wmsim_plugin_register"));
+  if (!version || !reg) {
+    throw PluginError("plugin " + path + ": not a wmsim plugin (no " +
+                      std::string(!version ? "wmsim_plugin_interface_version" : "wmsim_plugin_register") +
+                      "; define both with WMSIM_PLUGIN from wmsim/world_model.hpp)");
+  }
+  const int v = version();
+  if (v != kWorldModelInterfaceVersion) {
+    throw PluginError("plugin " + path + ": built for interface version " + std::to_string(v) + ", this wmsim has " +
+                      std::to_string(kWorldModelInterfaceVersion) + "; rebuild it against this wmsim's headers");
+  }
+  Registry registry(path);
+  try {
+    reg(&registry);
+  } catch (const PluginError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw PluginError("plugin " + path + ": its registration threw: " + e.what());
+  } catch (...) {
+    throw PluginError("plugin " + path + ": its registration threw an unknown exception");
+  }
+  loaded.insert(path);  // the library stays loaded for the process's life
+}
+
+std::string plugin_of(const std::string& variant) {
+  const auto it = variant_plugins().find(variant);
+  return it == variant_plugins().end() ? std::string() : it->second;
+}
+
+namespace {
+
+class GuardedModel final : public WorldModelInterface {
+ public:
+  GuardedModel(std::unique_ptr<WorldModelInterface> m, PluginGuardOptions o) : m_(std::move(m)), o_(std::move(o)) {}
+
+  void on_sensor_frame(const SensorFrame& frame, TeammateMessage& broadcast) override {
+    call(frame.t, "on_sensor_frame", [&] { m_->on_sensor_frame(frame, broadcast); });
+    check_finite(frame.t, "on_sensor_frame (the broadcast)", broadcast.pose.p.x, broadcast.pose.p.y, broadcast.pose.theta,
+                 broadcast.twist.v.x, broadcast.twist.v.y, broadcast.twist.omega);
+  }
+  void on_message(const TeammateMessage& message) override {
+    call(message.stamp, "on_message", [&] { m_->on_message(message); });
+  }
+  void report(TimeNs now, Report& out) override {
+    call(now, "report", [&] { m_->report(now, out); });
+    check(now, "self", out.self);
+    for (std::size_t j = 0; j < out.teammates.size(); ++j) check(now, "teammate " + std::to_string(j), out.teammates[j]);
+    check(now, "ball", out.ball);
+  }
+  void particles(std::vector<ParticleSample>& out) const override {
+    const_cast<GuardedModel*>(this)->call(0, "particles", [&] { m_->particles(out); });
+  }
+  WorldModelCounters counters() const override { return m_->counters(); }
+
+ private:
+  std::string where(TimeNs t, const std::string& call) const {
+    char time[32];
+    std::snprintf(time, sizeof time, "%.3f", to_seconds(t));
+    return "plugin " + o_.plugin + ": variant " + o_.variant + ", robot " + o_.robot + ", t = " + time + " s, " + call;
+  }
+
+  template <class F>
+  void call(TimeNs t, const char* name, F&& f) {
+    const auto start = std::chrono::steady_clock::now();  // wall time: never enters a result
+    try {
+      f();
+    } catch (const std::exception& e) {
+      throw PluginError(where(t, name) + ": threw " + e.what());
+    } catch (...) {
+      throw PluginError(where(t, name) + ": threw an unknown exception");
+    }
+    const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (took > o_.call_budget_s) {
+      char b[96];
+      std::snprintf(b, sizeof b, ": took %.3f s, more than the budget of %g s (--plugin-budget)", took, o_.call_budget_s);
+      throw PluginError(where(t, name) + b);
+    }
+  }
+
+  template <class... D>
+  void check_finite(TimeNs t, const std::string& what, D... values) const {
+    for (double x : {values...}) {
+      if (!std::isfinite(x)) throw PluginError(where(t, what) + ": not a finite number");
+    }
+  }
+
+  void check(TimeNs t, const std::string& object, const ObjectEstimate& e) const {
+    if (!e.valid) return;
+    const std::string what = "report (" + object + ")";
+    check_finite(t, what, e.pose.p.x, e.pose.p.y, e.pose.theta, e.velocity_in_field.x, e.velocity_in_field.y, e.omega);
+    if (std::abs(e.pose.p.x) > o_.field_half_extent_walls.x + 100.0 ||
+        std::abs(e.pose.p.y) > o_.field_half_extent_walls.y + 100.0) {
+      char b[96];
+      std::snprintf(b, sizeof b, ": the estimate [%g, %g] is more than 100 m outside the walls", e.pose.p.x, e.pose.p.y);
+      throw PluginError(where(t, what) + b);
+    }
+    if (e.has_covariance) {
+      const Covariance& c = e.covariance;
+      check_finite(t, what + " covariance", c.xx, c.xy, c.yy, c.theta, c.vxvx, c.vxvy, c.vyvy, c.omega);
+    }
+  }
+
+  std::unique_ptr<WorldModelInterface> m_;
+  PluginGuardOptions o_;
+};
+
+}  // namespace
+
+std::unique_ptr<WorldModelInterface> guard_plugin_model(std::unique_ptr<WorldModelInterface> model,
+                                                        PluginGuardOptions options) {
+  return std::make_unique<GuardedModel>(std::move(model), std::move(options));
+}
+
+}  // namespace wmsim

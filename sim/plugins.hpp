@@ -1,0 +1,45 @@
+#pragma once
+// C++ world-model plugins (wmsim/world_model.hpp): loading a shared library with --plugin, and
+// the guard that makes a plugin's failure the plugin's, never a crash of wmsim nor a result that
+// looks finished.
+
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include "wmsim/world_model.hpp"
+
+namespace wmsim {
+
+// A plugin failed: it could not be loaded, or a call of its world model threw, returned a
+// non-finite estimate or one far outside the walls, or overran its wall-clock budget. The
+// message is one line naming the plugin and, for a call, the variant, the robot, the simulated
+// time and the call. The command line exits with status 1.
+class PluginError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Loads the shared library at `path` and registers its world models as variants. PluginError
+// when it cannot be loaded, lacks wmsim_plugin_interface_version or wmsim_plugin_register, was
+// built for another interface version, or its registration throws; loading one path twice is a
+// no-op.
+void load_plugin(const std::string& path);
+
+// The plugin that registered `variant`, or "" for a built-in.
+std::string plugin_of(const std::string& variant);
+
+struct PluginGuardOptions {
+  std::string plugin;       ///< the library's path, for messages
+  std::string variant;
+  std::string robot;        ///< the robot's name
+  double call_budget_s = 10.0;   ///< wall-clock limit of one call
+  Vec2 field_half_extent_walls;  ///< estimates beyond these + 100 m are refused
+};
+
+// Wraps a plugin's world model: every call is timed and its exceptions caught, every report
+// checked, and any failure thrown as a PluginError.
+std::unique_ptr<WorldModelInterface> guard_plugin_model(std::unique_ptr<WorldModelInterface> model,
+                                                        PluginGuardOptions options);
+
+}  // namespace wmsim

@@ -1,0 +1,166 @@
+#pragma once
+// wmsim's world-model interface: what one robot's world model is given and what it answers.
+// The ten thesis variants are built on it (estimators/world_model.hpp) and so is every plugin
+// (docs/plugins.md): a C++ shared library loaded with --plugin PATH.so registers its world models
+// here, and they become variant names like the built-in ones.
+//
+// Frames and units: the field frame is the scenario's (origin at the centre spot, x along the
+// length, angles counter-clockwise from x); a robot frame has its origin at the robot's centre,
+// x forward. Lengths in m, angles in rad, velocities in m/s and rad/s, times as integer
+// nanoseconds of simulated time (core/time.hpp). Names say their frame: *_in_field,
+// *_in_robot, *_in_observer.
+//
+// A world model is called, for its robot, in this order within each period of setup.period_s:
+// the messages that arrived since the previous period (on_message, in arrival order), then the
+// own sensor frame (on_sensor_frame, which fills the broadcast), then report(). Calls come from one
+// thread. The world model must be deterministic given setup.seed: draw only from random streams
+// seeded from it.
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/estimator_params.hpp"
+#include "core/geometry.hpp"
+#include "core/messages.hpp"
+#include "core/time.hpp"
+
+namespace wmsim {
+
+// Raised when the interface changes incompatibly; a plugin built against another version is
+// refused when it is loaded.
+inline constexpr int kWorldModelInterfaceVersion = 1;
+
+// What a robot knows before the match.
+struct WorldModelSetup {
+  RobotId self = 0;
+  int n_robots = 1;
+  std::vector<std::string> team_names;     ///< indexed by RobotId (empty when built in code)
+  std::vector<Vec2> landmarks;             ///< the map, field frame, m
+  Pose2 initial_pose;                      ///< own start pose, field frame
+  double robot_radius = 0.25;              ///< m
+  double ball_radius = 0.11;               ///< m
+  double period_s = 0.03;                  ///< s between sensor frames
+  Vec2 field_half_extent_lines{4.5, 3.0};  ///< m, half the field inside its lines along x and y
+  Vec2 field_half_extent_walls{5.5, 4.0};  ///< m, half the walled area along x and y
+  std::uint64_t seed = 1;                  ///< master seed: the model's random streams derive from it
+};
+
+// An estimate's covariance (field frame): position, heading, velocity, yaw rate. Only the blocks
+// the estimate has are meaningful (a ball has no heading).
+struct Covariance {
+  double xx = 0, xy = 0, yy = 0;        ///< m^2
+  double theta = 0;                     ///< rad^2
+  double vxvx = 0, vxvy = 0, vyvy = 0;  ///< (m/s)^2
+  double omega = 0;                     ///< (rad/s)^2
+};
+
+// One tracked object as reported.
+struct ObjectEstimate {
+  Pose2 pose;               ///< field frame; the ball's theta is 0
+  Vec2 velocity_in_field;   ///< m/s
+  double omega = 0.0;       ///< rad/s; 0 for the ball
+  TimeNs data_t = 0;        ///< stamp of the newest data behind the estimate
+  bool valid = false;       ///< false until there is any data
+  bool has_covariance = false;
+  Covariance covariance;    ///< when has_covariance
+};
+
+struct Report {
+  ObjectEstimate self;
+  std::vector<ObjectEstimate> teammates;  ///< indexed by RobotId; the own slot is not valid
+  ObjectEstimate ball;
+};
+
+// One particle of one of the world model's particle clouds, for recording (particles.csv) and the
+// replay.
+struct ParticleSample {
+  static constexpr int kSelf = -1;  ///< `filter` of the own localization's particles
+  static constexpr int kBall = -2;  ///< `filter` of the ball's
+  int filter = kSelf;  ///< kSelf, kBall, or the RobotId of the teammate the cloud tracks
+  double x = 0.0, y = 0.0;  ///< field frame, m
+  double weight = 0.0;      ///< normalized within its cloud (the clouds sum to one each)
+};
+
+struct WorldModelCounters {
+  std::uint64_t frames = 0;
+  std::uint64_t messages = 0;
+  std::uint64_t messages_ignored = 0;        ///< from itself or an unknown sender
+  std::uint64_t ball_used = 0;               ///< ball data taken in by the ball estimator
+  std::uint64_t ball_stale_ignored = 0;      ///< basic filters: ball data not newer than that held
+  std::uint64_t ball_late_inserted = 0;      ///< OOSM: inserted before newer data (or merged)
+  std::uint64_t ball_late_dropped = 0;       ///< OOSM: older than the history
+  std::uint64_t ball_replayed = 0;           ///< OOSM: stored measurements re-applied
+  std::uint64_t teammate_stale_ignored = 0;  ///< raw: a message not newer than the one held
+  std::uint64_t teammate_late_inserted = 0;  ///< vision-corrected: as for the ball
+  std::uint64_t teammate_late_dropped = 0;
+  std::uint64_t teammate_replayed = 0;
+  std::uint64_t sightings_assigned = 0;      ///< teammate sightings given to an identity
+  std::uint64_t sightings_unassigned = 0;    ///< beyond the gate, surplus, or nobody to give them to
+};
+
+// One robot's world model.
+class WorldModelInterface {
+ public:
+  virtual ~WorldModelInterface() = default;
+
+  // The own sensor frame (frame.robot == setup.self, stamps strictly increasing): odometry in the
+  // robot frame of the previous period, the compass, and the unlabeled, shuffled vision
+  // detections in the robot frame. Fills `broadcast` (sender and stamp are set by wmsim: the
+  // model fills pose, twist, the ball sighting and, if it likes, the payload).
+  virtual void on_sensor_frame(const SensorFrame& frame, TeammateMessage& broadcast) = 0;
+  // A teammate's broadcast, when the network delivers it (late, out of order, or never).
+  virtual void on_message(const TeammateMessage& message) = 0;
+  // Every object's estimate at `now`: the own pose and twist, each teammate's (out.teammates has
+  // one slot per robot; the own slot stays invalid) and the ball's, each with an optional
+  // covariance.
+  virtual void report(TimeNs now, Report& out) = 0;
+  // The particles of its particle clouds, if any (record level particles and the replay).
+  virtual void particles(std::vector<ParticleSample>& out) const { out.clear(); }
+  virtual WorldModelCounters counters() const { return {}; }
+};
+
+// What a world model is made from: the robot's setup, the scenario's estimators.* parameters
+// (the assumed sensor model among them), and the variant name it was asked for.
+struct WorldModelContext {
+  const WorldModelSetup& setup;
+  const EstimatorParams& params;
+  const std::string& variant;
+};
+
+using WorldModelFactory = std::function<std::unique_ptr<WorldModelInterface>(const WorldModelContext&)>;
+
+// A world model offered under a variant name (letters, digits or '_', at most 32).
+struct WorldModelRegistration {
+  std::string name;
+  std::string description;  ///< one line, for `wmsim variants`
+  WorldModelFactory make;
+};
+
+// What a plugin's entry point registers its world models with.
+class PluginRegistry {
+ public:
+  virtual ~PluginRegistry() = default;
+  virtual void add_world_model(WorldModelRegistration registration) = 0;
+};
+
+}  // namespace wmsim
+
+// A plugin defines both entry points, most simply with WMSIM_PLUGIN(fn), fn being
+// void fn(wmsim::PluginRegistry&).
+extern "C" {
+using wmsim_plugin_version_fn = int (*)();
+using wmsim_plugin_register_fn = void (*)(wmsim::PluginRegistry*);
+}
+
+#define WMSIM_PLUGIN(register_function)                                                        \
+  extern "C" __attribute__((visibility("default"))) int wmsim_plugin_interface_version() {     \
+    return wmsim::kWorldModelInterfaceVersion;                                                 \
+  }                                                                                            \
+  extern "C" __attribute__((visibility("default"))) void wmsim_plugin_register(wmsim::PluginRegistry* r) { \
+    register_function(*r);                                                                     \
+  }
