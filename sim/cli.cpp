@@ -239,6 +239,8 @@ int cmd_sweep(const std::vector<std::string>& words) {
   config.plugin_call_budget_s = parse_plugin_budget(a);
   SweepOptions options;
   options.dir = *out;
+  // A failed run (a plugin's, say) does not stop the others; the sweep lists the failures at the end.
+  options.keep_going = true;
   if (auto j = single(a, "--jobs")) options.jobs = static_cast<unsigned>(parse_count("--jobs", *j, 1, 1024));
   config.max_memory_bytes = parse_max_memory(a);
 

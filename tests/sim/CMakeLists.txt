@@ -7,3 +7,15 @@ add_dependencies(sim_reliability_test wmsim)
 target_compile_definitions(sim_reliability_test PRIVATE WMSIM_EXE="$<TARGET_FILE:wmsim>")
 wmsim_test(sim_pinned_test pinned_test.cpp LIBS wmsim_sim)
 wmsim_test(sim_sweep_runner_test sweep_runner_test.cpp LIBS wmsim_sim)
+
+# Plugins built for the tests: one with well- and ill-behaved world models, one for another
+# interface version, one that is no plugin at all. Only the public header: no wmsim library.
+foreach(p test_plugins wrong_version no_entry)
+  add_library(wmsim_${p} MODULE plugins/${p}.cpp)
+  target_link_libraries(wmsim_${p} PRIVATE wmsim_options)
+endforeach()
+wmsim_test(sim_plugin_test plugin_test.cpp LIBS wmsim_core)
+add_dependencies(sim_plugin_test wmsim wmsim_test_plugins wmsim_wrong_version wmsim_no_entry)
+target_compile_definitions(sim_plugin_test PRIVATE WMSIM_EXE="$<TARGET_FILE:wmsim>"
+  TEST_PLUGIN="$<TARGET_FILE:wmsim_test_plugins>" WRONG_VERSION_PLUGIN="$<TARGET_FILE:wmsim_wrong_version>"
+  NO_ENTRY_PLUGIN="$<TARGET_FILE:wmsim_no_entry>")
