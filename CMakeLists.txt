@@ -22,9 +22,10 @@ add_library(wmsim_options INTERFACE)
 target_compile_options(wmsim_options INTERFACE -Wall -Wextra -Wpedantic
   # Identical floating point on every build: no fused multiply-add contraction.
   -ffp-contract=off)
-target_include_directories(wmsim_options INTERFACE ${PROJECT_SOURCE_DIR})
+target_include_directories(wmsim_options INTERFACE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:include/wmsim>)
 if(WMSIM_WERROR)
-  target_compile_options(wmsim_options INTERFACE -Werror)
+  target_compile_options(wmsim_options INTERFACE $<BUILD_INTERFACE:-Werror>)
 endif()
 if(WMSIM_FUZZ)
   # Coverage instrumentation for everything; the harnesses link libFuzzer's main.
@@ -32,11 +33,11 @@ if(WMSIM_FUZZ)
   target_link_options(wmsim_options INTERFACE -fsanitize=address,undefined)
 endif()
 if(WMSIM_SANITIZE)
-  target_compile_options(wmsim_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
-    -fno-sanitize-recover=undefined)
+  target_compile_options(wmsim_options INTERFACE $<BUILD_INTERFACE:-fsanitize=address,undefined
+    -fno-omit-frame-pointer -fno-sanitize-recover=undefined>)
   # The sanitizer build checks the internal invariants too (core/assert.hpp).
-  target_compile_definitions(wmsim_options INTERFACE WMSIM_ASSERTS)
-  target_link_options(wmsim_options INTERFACE -fsanitize=address,undefined)
+  target_compile_definitions(wmsim_options INTERFACE $<BUILD_INTERFACE:WMSIM_ASSERTS>)
+  target_link_options(wmsim_options INTERFACE $<BUILD_INTERFACE:-fsanitize=address,undefined>)
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -56,6 +57,28 @@ endforeach()
 if(WMSIM_FUZZ)
   add_subdirectory(fuzz)
 endif()
+
+# `cmake --install build --prefix P`: the program, the world-model interface with the headers
+# it needs, the core and estimators libraries a plugin may build on (position-independent, so a
+# plugin's shared library can take them in), and a CMake package: find_package(wmsim) gives
+# wmsim::core and wmsim::estimators (examples/cpp-plugin).
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+set_target_properties(wmsim_core wmsim_estimators PROPERTIES POSITION_INDEPENDENT_CODE ON)
+set_target_properties(wmsim_core PROPERTIES EXPORT_NAME core)
+set_target_properties(wmsim_estimators PROPERTIES EXPORT_NAME estimators)
+set_target_properties(wmsim_options PROPERTIES EXPORT_NAME options)
+install(TARGETS wmsim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS wmsim_options wmsim_core wmsim_estimators EXPORT wmsimTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY wmsim core estimators DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/wmsim
+  FILES_MATCHING PATTERN "*.hpp")
+install(EXPORT wmsimTargets NAMESPACE wmsim:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/wmsim)
+configure_package_config_file(cmake/wmsimConfig.cmake.in ${PROJECT_BINARY_DIR}/wmsimConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/wmsim)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/wmsimConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/wmsimConfig.cmake ${PROJECT_BINARY_DIR}/wmsimConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/wmsim)
 
 if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
   include(CTest)

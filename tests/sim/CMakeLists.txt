@@ -19,3 +19,9 @@ add_dependencies(sim_plugin_test wmsim wmsim_test_plugins wmsim_wrong_version wm
 target_compile_definitions(sim_plugin_test PRIVATE WMSIM_EXE="$<TARGET_FILE:wmsim>"
   TEST_PLUGIN="$<TARGET_FILE:wmsim_test_plugins>" WRONG_VERSION_PLUGIN="$<TARGET_FILE:wmsim_wrong_version>"
   NO_ENTRY_PLUGIN="$<TARGET_FILE:wmsim_no_entry>")
+
+# The example plugin, built against the installed package as a user would build it.
+add_test(NAME sim/ExamplePlugin.BuildsAgainstTheInstalledPackageAndIsScoredBesideT
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/example_plugin_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/example_plugin_work)
+set_tests_properties(sim/ExamplePlugin.BuildsAgainstTheInstalledPackageAndIsScoredBesideT PROPERTIES TIMEOUT 600)

@@ -97,7 +97,8 @@ TEST(Plugins, ASweepGoesOnPastAFailingPluginAndListsItsFailedRuns) {
                        "--duration 2 --jobs 2 --out " + (d / "s").string());
   EXPECT_EQ(r.status, 1) << r.err;
   EXPECT_NE(r.err.find("2 run(s) of the sweep failed"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("run Crash-good-1: killed by signal 11"), std::string::npos) << r.err;
+  // SIGSEGV, or SIGABRT where a sanitizer catches the crash first.
+  EXPECT_NE(r.err.find("run Crash-good-1: killed by signal "), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("run Throws-good-1: exit status 1: plugin " + kPlugin + ": variant Throws"), std::string::npos)
       << r.err;
   // The other runs finished; the sweep's summary is not written while runs are missing.
