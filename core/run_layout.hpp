@@ -29,7 +29,10 @@ inline const std::vector<std::string>& truth_columns() {
   return c;
 }
 inline const std::vector<std::string>& estimates_columns() {
-  static const std::vector<std::string> c{"t", "observer", "object", "x", "y", "theta", "vx", "vy", "omega"};
+  static const std::vector<std::string> c{"t",       "observer", "object",   "x",        "y",
+                                          "theta",   "vx",       "vy",       "omega",    "cov_xx",
+                                          "cov_xy",  "cov_yy",   "cov_theta", "cov_vxvx", "cov_vxvy",
+                                          "cov_vyvy", "cov_omega"};
   return c;
 }
 inline const std::vector<std::string>& sensors_columns() {

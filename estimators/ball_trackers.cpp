@@ -8,27 +8,44 @@
 namespace wmsim::builtin {
 namespace {
 
-ObjectEstimate from_kf(const BallKf::State& s) {
+// The Kalman filter's P, state order (x, vx, y, vy).
+ObjectEstimate from_kf(const BallKf::State& s, bool with_covariance) {
   ObjectEstimate e;
   e.pose.p = BallKf::position(s);
   e.velocity_in_field = BallKf::velocity(s);
   e.data_t = s.t;
   e.valid = s.initialized;
+  e.has_covariance = s.initialized && with_covariance;
+  e.covariance.xx = s.P(0, 0);
+  e.covariance.xy = s.P(0, 2);
+  e.covariance.yy = s.P(2, 2);
+  e.covariance.vxvx = s.P(1, 1);
+  e.covariance.vxvy = s.P(1, 3);
+  e.covariance.vyvy = s.P(3, 3);
   return e;
 }
 
-ObjectEstimate from_pf(const BallPf::State& s) {
+// The particles' sample covariance.
+ObjectEstimate from_pf(const BallPf::State& s, bool with_covariance) {
   ObjectEstimate e;
   e.pose.p = s.position;
   e.velocity_in_field = s.velocity;
   e.data_t = s.t;
   e.valid = s.initialized;
+  e.has_covariance = s.initialized && with_covariance;
+  if (e.has_covariance) {
+    e.covariance = cloud_covariance(s.x.size(), s.x.data(), s.y.data(), nullptr, nullptr, nullptr, s.vx.data(),
+                                    s.vy.data(), nullptr, {s.position, 0.0}, s.velocity, 0.0);
+  }
   return e;
 }
 
-// Variant O's ball: the newest sighting, its velocity from the one before.
+// Variant O's ball: the newest sighting, its velocity from the one before; its covariance the
+// assumed vision noise of that sighting (and, for the velocity, of the two sightings over their
+// time apart).
 class RawBall final : public BallTracker {
  public:
+  explicit RawBall(const ComponentContext& c) : sm_(c.sensor_model) {}
   void take(TimeNs t, const Pose2& observer, bool seen, Vec2 ball_in_observer) override {
     if (!seen) return;
     if (valid_ && t <= t_) {
@@ -36,18 +53,29 @@ class RawBall final : public BallTracker {
       return;
     }
     const Vec2 p = to_parent(observer, ball_in_observer);
+    Covariance c;
+    sighting_covariance(sm_, ball_in_observer, observer.theta, 0.0, c.xx, c.xy, c.yy);
+    if (valid_) {
+      const double dt = to_seconds(t - t_), k = 1.0 / (dt * dt);
+      c.vxvx = k * (c.xx + cov_.xx);
+      c.vxvy = k * (c.xy + cov_.xy);
+      c.vyvy = k * (c.yy + cov_.yy);
+    }
+    cov_ = c;
     velocity_ = valid_ ? (p - position_) / to_seconds(t - t_) : Vec2{};
     position_ = p;
     t_ = t;
     valid_ = true;
     ++used_;
   }
-  ObjectEstimate estimate() const override {
+  ObjectEstimate estimate(bool cov) const override {
     ObjectEstimate e;
     e.pose.p = position_;
     e.velocity_in_field = velocity_;
     e.data_t = t_;
     e.valid = valid_;
+    e.has_covariance = valid_ && cov;
+    e.covariance = cov_;
     return e;
   }
   void add_counters(WorldModelCounters& c) const override {
@@ -56,6 +84,8 @@ class RawBall final : public BallTracker {
   }
 
  private:
+  const SensorModel& sm_;
+  Covariance cov_;
   Vec2 position_, velocity_;
   TimeNs t_ = 0;
   bool valid_ = false;
@@ -75,7 +105,7 @@ class KfBall final : public BallTracker {
     kf_.apply(state_, {to_parent(observer, ball_in_observer)}, t);
     ++used_;
   }
-  ObjectEstimate estimate() const override { return from_kf(state_); }
+  ObjectEstimate estimate(bool cov) const override { return from_kf(state_, cov); }
   void add_counters(WorldModelCounters& c) const override {
     c.ball_stale_ignored += stale_;
     c.ball_used += used_;
@@ -100,7 +130,7 @@ class PfBall final : public BallTracker {
     pf_.apply(state_, {observer, true, ball_in_observer}, t, rng_);
     ++used_;
   }
-  ObjectEstimate estimate() const override { return from_pf(state_); }
+  ObjectEstimate estimate(bool cov) const override { return from_pf(state_, cov); }
   void particles(std::vector<ParticleSample>& out) const override {
     if (state_.initialized) append_cloud(ParticleSample::kBall, state_.x, state_.y, out);
   }
@@ -138,7 +168,7 @@ class OosmPfBall final : public BallTracker {
     auto apply = [this](BallPf::State& s, const BallPf::Measurement& m, TimeNs tm) { pf_.apply(s, m, tm, rng_); };
     buffer_.insert(t, {observer, seen, ball_in_observer}, apply);
   }
-  ObjectEstimate estimate() const override { return from_pf(buffer_.latest()); }
+  ObjectEstimate estimate(bool cov) const override { return from_pf(buffer_.latest(), cov); }
   void particles(std::vector<ParticleSample>& out) const override {
     const BallPf::State& s = buffer_.latest();
     if (s.initialized) append_cloud(ParticleSample::kBall, s.x, s.y, out);
@@ -187,7 +217,7 @@ class OosmKfBall final : public BallTracker {
       buffer_.insert(t, m, apply);
     }
   }
-  ObjectEstimate estimate() const override { return from_kf(buffer_.latest()); }
+  ObjectEstimate estimate(bool cov) const override { return from_kf(buffer_.latest(), cov); }
   void add_counters(WorldModelCounters& c) const override { add_buffer_stats(buffer_.stats(), c); }
 
  private:
@@ -207,7 +237,7 @@ double no_bytes(const EstimatorParams&, int) { return 0.0; }
 
 const ComponentEntry<BallTracker> kRawBall{
     "raw", "the newest sighting; velocity from the one before",
-    [](const ComponentContext&, Rng&) -> std::unique_ptr<BallTracker> { return std::make_unique<RawBall>(); },
+    [](const ComponentContext& c, Rng&) -> std::unique_ptr<BallTracker> { return std::make_unique<RawBall>(c); },
     no_bytes, ""};
 const ComponentEntry<BallTracker> kKfBall{
     "kf", "Kalman filter, white-noise acceleration, data in order",

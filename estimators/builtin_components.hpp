@@ -2,6 +2,8 @@
 // The built-in components of the registry (estimators/registry.cpp), one entry per component,
 // each defined in the file of its kind.
 
+#include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "estimators/components.hpp"
@@ -22,6 +24,63 @@ inline void append_cloud(int filter, const std::vector<double>& x, const std::ve
   const std::size_t n = std::min(x.size(), y.size());
   const double w = n ? 1.0 / static_cast<double>(n) : 0.0;
   for (std::size_t i = 0; i < n; ++i) out.push_back({filter, x[i], y[i], w});
+}
+
+// The sample covariance of an equally weighted cloud (filters resample every update) about its
+// reported estimate: positions x, y; headings theta (about `mean.theta`, wrapped), if given; and
+// the twist, given in the body frame (vx, vy rotated into the field by each particle's heading,
+// whose cosine and sine the cloud keeps) or, with theta null, already in the field frame. Null
+// arrays leave their blocks zero.
+inline Covariance cloud_covariance(std::size_t n, const double* x, const double* y, const double* theta,
+                                   const double* cos_theta, const double* sin_theta, const double* vx,
+                                   const double* vy, const double* omega, const Pose2& mean, Vec2 mean_v_field,
+                                   double mean_omega) {
+  Covariance c;
+  if (n == 0) return c;
+  const double inv = 1.0 / static_cast<double>(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double dx = x[i] - mean.p.x, dy = y[i] - mean.p.y;
+    c.xx += dx * dx;
+    c.xy += dx * dy;
+    c.yy += dy * dy;
+    if (theta) {
+      const double dt = wrap_angle(theta[i] - mean.theta);
+      c.theta += dt * dt;
+    }
+    if (vx && vy) {
+      double ux = vx[i], uy = vy[i];
+      if (cos_theta && sin_theta) {
+        const double cs = cos_theta[i], sn = sin_theta[i];
+        ux = cs * vx[i] - sn * vy[i];
+        uy = sn * vx[i] + cs * vy[i];
+      }
+      const double ex = ux - mean_v_field.x, ey = uy - mean_v_field.y;
+      c.vxvx += ex * ex;
+      c.vxvy += ex * ey;
+      c.vyvy += ey * ey;
+    }
+    if (omega) {
+      const double dw = omega[i] - mean_omega;
+      c.omega += dw * dw;
+    }
+  }
+  c.xx *= inv, c.xy *= inv, c.yy *= inv, c.theta *= inv;
+  c.vxvx *= inv, c.vxvy *= inv, c.vyvy *= inv, c.omega *= inv;
+  return c;
+}
+
+// The vision noise of a sighting at `in_observer` (observer frame) by an observer facing
+// `observer_theta`, in the field frame: the sensor model's variances along and across the line
+// of sight at the sighting's distance, rotated, plus an isotropic `extra` variance.
+inline void sighting_covariance(const SensorModel& m, Vec2 in_observer, double observer_theta, double extra,
+                                double& xx, double& xy, double& yy) {
+  const double d = norm(in_observer);
+  const double va = m.variance_along(d) + extra, vc = m.variance_across(d) + extra;
+  const double phi = observer_theta + std::atan2(in_observer.y, in_observer.x);
+  const double cs = std::cos(phi), sn = std::sin(phi);
+  xx = cs * cs * va + sn * sn * vc;
+  xy = cs * sn * (va - vc);
+  yy = sn * sn * va + cs * cs * vc;
 }
 
 // Bytes of a cloud of `particles` with k arrays of doubles, its resampling spares, three weight

@@ -41,6 +41,8 @@ class Localizer {
   // at `start`; dt is the time since the previous frame.
   virtual void update(const SensorFrame& frame, bool first, double dt, TimeNs start) = 0;
   virtual const SelfEstimate& estimate() const = 0;
+  // The estimate's covariance at its data time (field frame).
+  virtual Covariance covariance() const = 0;
   // Appends the particles (filter ParticleSample::kSelf), if it has any.
   virtual void particles(std::vector<ParticleSample>&) const {}
 };
@@ -51,8 +53,8 @@ class BallTracker {
   virtual ~BallTracker() = default;
   // One observer's look at the ball at t: seen or not, and where in the observer's frame.
   virtual void take(TimeNs t, const Pose2& observer, bool seen, Vec2 ball_in_observer) = 0;
-  // The newest estimate, at its data time.
-  virtual ObjectEstimate estimate() const = 0;
+  // The newest estimate, at its data time, with its covariance if `with_covariance`.
+  virtual ObjectEstimate estimate(bool with_covariance) const = 0;
   virtual void particles(std::vector<ParticleSample>&) const {}
   virtual void add_counters(WorldModelCounters&) const {}
 };
@@ -64,8 +66,9 @@ class TeammateTracker {
   virtual void message(const TeammateMessage& m) = 0;
   // The own frame's (unlabeled) teammate sightings, seen from `self`.
   virtual void sightings(const SensorFrame& frame, const Pose2& self) = 0;
-  // Teammate j's newest pose and twist (body frame) at its data time t; false if none yet.
-  virtual bool estimate(RobotId j, Pose2& pose, Twist2& twist, TimeNs& t) const = 0;
+  // Teammate j's newest pose and twist (body frame) at its data time t, and, if `covariance` is
+  // not null, their covariance (field frame); false if none yet.
+  virtual bool estimate(RobotId j, Pose2& pose, Twist2& twist, TimeNs& t, Covariance* covariance) const = 0;
   virtual void particles(std::vector<ParticleSample>&) const {}
   virtual void add_counters(WorldModelCounters&) const {}
 };

@@ -7,18 +7,35 @@
 namespace wmsim::builtin {
 namespace {
 
+// Dead reckoning; its covariance is the assumed odometry noise summed over the match (SPEC §2:
+// variance proportional to the motion, plus the floor), which is what it assumes of itself.
 class NaiveLocalizer final : public Localizer {
  public:
-  explicit NaiveLocalizer(const ComponentContext& c) : initial_(c.setup.initial_pose) {}
+  explicit NaiveLocalizer(const ComponentContext& c) : initial_(c.setup.initial_pose), sm_(c.params.sensor_model) {}
   void update(const SensorFrame& f, bool first, double dt, TimeNs start) override {
     if (first) OdometryLocalizer::initialize(state_, initial_, start);
     OdometryLocalizer::update(state_, f, dt);
+    const double step = norm(f.odometry.p), turn = std::abs(f.odometry.theta);
+    var_xy_ += sm_.odometry_variance_per_metre * step + sm_.odometry_variance_floor;
+    var_theta_ += sm_.odometry_variance_per_radian * turn + sm_.odometry_variance_floor;
+    var_v_ = dt > 0 ? 2.0 * (sm_.odometry_variance_per_metre * step + sm_.odometry_variance_floor) / (dt * dt) : 0.0;
+    var_omega_ = dt > 0 ? 2.0 * (sm_.odometry_variance_per_radian * turn + sm_.odometry_variance_floor) / (dt * dt) : 0.0;
   }
   const SelfEstimate& estimate() const override { return state_.estimate; }
+  Covariance covariance() const override {
+    Covariance c;
+    c.xx = c.yy = var_xy_;
+    c.theta = var_theta_;
+    c.vxvx = c.vyvy = var_v_;
+    c.omega = var_omega_;
+    return c;
+  }
 
  private:
   Pose2 initial_;
+  SensorModelParams sm_;
   OdometryLocalizer::State state_;
+  double var_xy_ = 0, var_theta_ = 0, var_v_ = 0, var_omega_ = 0;
 };
 
 // A particle localizer over filter F (PosePf or PoseTwistPf).
@@ -32,6 +49,18 @@ class ParticleLocalizer final : public Localizer {
     filter_.update(state_, f, rng_);
   }
   const SelfEstimate& estimate() const override { return state_.estimate; }
+  Covariance covariance() const override {
+    const SelfEstimate& e = state_.estimate;
+    const std::size_t n = state_.x.size();
+    if constexpr (requires { state_.vx; }) {
+      return cloud_covariance(n, state_.x.data(), state_.y.data(), state_.theta.data(), state_.cos_theta.data(),
+                              state_.sin_theta.data(), state_.vx.data(), state_.vy.data(), state_.omega.data(), e.pose,
+                              velocity_in_field(e.twist, e.pose.theta), e.twist.omega);
+    } else {
+      return cloud_covariance(n, state_.x.data(), state_.y.data(), state_.theta.data(), nullptr, nullptr, nullptr,
+                              nullptr, nullptr, e.pose, {}, 0.0);
+    }
+  }
   void particles(std::vector<ParticleSample>& out) const override {
     append_cloud(ParticleSample::kSelf, state_.x, state_.y, out);
   }

@@ -13,7 +13,11 @@ namespace {
 
 class RawTeammates final : public TeammateTracker {
  public:
-  explicit RawTeammates(const ComponentContext& c) : mates_(static_cast<std::size_t>(c.setup.n_robots)) {}
+  // Its covariance: the assumed error of a teammate's own broadcast estimate.
+  explicit RawTeammates(const ComponentContext& c)
+      : mates_(static_cast<std::size_t>(c.setup.n_robots)),
+        var_xy_(c.params.teammate_pf.broadcast_sigma_xy * c.params.teammate_pf.broadcast_sigma_xy),
+        var_theta_(c.params.teammate_pf.broadcast_sigma_theta * c.params.teammate_pf.broadcast_sigma_theta) {}
   void message(const TeammateMessage& m) override {
     Mate& r = mates_[static_cast<std::size_t>(m.sender)];
     if (r.valid && m.stamp <= r.t) {
@@ -23,11 +27,16 @@ class RawTeammates final : public TeammateTracker {
     r = {m.pose, m.twist, m.stamp, true};
   }
   void sightings(const SensorFrame&, const Pose2&) override {}
-  bool estimate(RobotId j, Pose2& pose, Twist2& twist, TimeNs& t) const override {
+  bool estimate(RobotId j, Pose2& pose, Twist2& twist, TimeNs& t, Covariance* cov) const override {
     const Mate& r = mates_[static_cast<std::size_t>(j)];
     pose = r.pose;
     twist = r.twist;
     t = r.t;
+    if (cov) {
+      *cov = {};
+      cov->xx = cov->yy = var_xy_;
+      cov->theta = var_theta_;
+    }
     return r.valid;
   }
   void add_counters(WorldModelCounters& c) const override { c.teammate_stale_ignored += stale_; }
@@ -41,6 +50,7 @@ class RawTeammates final : public TeammateTracker {
     bool valid = false;
   };
   std::vector<Mate> mates_;
+  double var_xy_, var_theta_;
   std::uint64_t stale_ = 0;
 };
 
@@ -119,11 +129,14 @@ class VisionPfTeammates final : public TeammateTracker {
     }
   }
 
-  bool estimate(RobotId j, Pose2& pose, Twist2& twist, TimeNs& t) const override {
+  bool estimate(RobotId j, Pose2& pose, Twist2& twist, TimeNs& t, Covariance* cov) const override {
     const TeammatePf::State& s = buffers_[static_cast<std::size_t>(j)].latest();
     pose = s.pose;
     twist = s.twist;
     t = s.t;
+    if (cov && s.initialized) *cov = cloud_covariance(s.x.size(), s.x.data(), s.y.data(), s.theta.data(), s.cos_theta.data(),
+                                           s.sin_theta.data(), s.vx.data(), s.vy.data(), s.omega.data(), s.pose,
+                                           velocity_in_field(s.twist, s.pose.theta), s.twist.omega);
     return s.initialized;
   }
 

@@ -276,6 +276,10 @@ void WorldModel::on_message(const TeammateMessage& message) {
 void WorldModel::report(TimeNs now, Report& out) {
   const Impl& m = *impl_;
   out.self = m.robot_estimate(m.self.pose, m.self.twist, m.self.t, m.has_frame, now);
+  if (m.has_frame && out.want_covariance) {
+    out.self.has_covariance = true;
+    out.self.covariance = m.localizer->covariance();
+  }
   out.teammates.resize(static_cast<std::size_t>(m.setup.n_robots));
   for (int j = 0; j < m.setup.n_robots; ++j) {
     ObjectEstimate& e = out.teammates[static_cast<std::size_t>(j)];
@@ -286,10 +290,13 @@ void WorldModel::report(TimeNs now, Report& out) {
     Pose2 pose;
     Twist2 twist;
     TimeNs t = 0;
-    const bool valid = m.mates->estimate(j, pose, twist, t);
+    Covariance cov;
+    const bool valid = m.mates->estimate(j, pose, twist, t, out.want_covariance ? &cov : nullptr);
     e = m.robot_estimate(pose, twist, t, valid, now);
+    e.has_covariance = valid && out.want_covariance;
+    e.covariance = cov;
   }
-  out.ball = m.ball->estimate();
+  out.ball = m.ball->estimate(out.want_covariance);
   // Constant velocity from the data time to now (SPEC §4).
   if (out.ball.valid && m.comp.time_compensation && now > out.ball.data_t) {
     out.ball.pose.p += to_seconds(now - out.ball.data_t) * out.ball.velocity_in_field;

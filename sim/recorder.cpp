@@ -49,6 +49,19 @@ void Recorder::estimate(double t, RobotId observer, const std::string& object, c
   CsvWriter& w = *estimates_;
   w.cell(t).cell(name(observer)).cell(object).cell(e.pose.p.x).cell(e.pose.p.y).cell(e.pose.theta);
   w.cell(e.velocity_in_field.x).cell(e.velocity_in_field.y).cell(e.omega);
+  // The covariance, field frame; empty where not reported (and the ball's heading blocks).
+  const bool robot = object != ball_;
+  const auto maybe = [&](bool has, double x) -> CsvWriter& { return has ? w.cell(x) : w.empty(); };
+  const Covariance& c = e.covariance;
+  const bool has = e.has_covariance;
+  maybe(has, c.xx);
+  maybe(has, c.xy);
+  maybe(has, c.yy);
+  maybe(has && robot, c.theta);
+  maybe(has, c.vxvx);
+  maybe(has, c.vxvy);
+  maybe(has, c.vyvy);
+  maybe(has && robot, c.omega);
   w.end_row();
 }
 

@@ -119,6 +119,7 @@ RunResult run_scenario(const Scenario& scenario, const RunConfig& config) {
   DeliveryQueue<TeammateMessage> in_flight;
   DeliveryQueue<TeammateMessage>::Item arrived;
   Report report;
+  report.want_covariance = config.record >= RecordLevel::errors;  // only estimates.csv has them
   std::vector<ParticleSample> cloud;
   const bool record_particles = config.record >= RecordLevel::particles;
   const std::string ball_name = "ball";

@@ -74,6 +74,9 @@ struct Report {
   ObjectEstimate self;
   std::vector<ObjectEstimate> teammates;  ///< indexed by RobotId; the own slot is not valid
   ObjectEstimate ball;
+  // Set by wmsim before report(): false when nothing uses the covariances (a run recorded at
+  // level summary), so a model may skip computing them.
+  bool want_covariance = true;
 };
 
 // One particle of one of the world model's particle clouds, for recording (particles.csv) and the

@@ -30,10 +30,10 @@ namespace fs = std::filesystem;
 // Variant -> FNV-1a of its run's files (name, NUL, bytes, in the order of run_layout::kFiles):
 // the thesis scenario, network medium, seed 7, 6 s, record level particles.
 const std::map<std::string, std::uint64_t> kPinned = {
-    {"O", 0xa334954ec393cb87ULL},  {"P", 0x3e3c6728e469882aULL},  {"Q", 0x18f0c2d4706e364eULL},
-    {"R", 0x1a2ae8fe9be639ccULL},  {"RB", 0xdd258315bedc738bULL}, {"S", 0xaf259688b1a65f9fULL},
-    {"SB", 0x919afbdde193f903ULL}, {"SC", 0x9840f774dbce2bedULL}, {"SD", 0xdfda6a5dff6412ffULL},
-    {"T", 0xeaaa3407d56799c3ULL},
+    {"O", 0xe614e30b75d4659cULL},  {"P", 0x17252814afaa4a44ULL},  {"Q", 0x936fdca095ce911aULL},
+    {"R", 0x06d14e51748781a1ULL},  {"RB", 0x546cc842c9b13c6aULL}, {"S", 0xc991a3932f5bd1bbULL},
+    {"SB", 0x34b918994cfffa7fULL}, {"SC", 0x4dafa225733314a1ULL}, {"SD", 0x991ab378130e6bf3ULL},
+    {"T", 0xf9426046e8a5b49eULL},
 };
 
 std::uint64_t hash_run(const fs::path& dir) {
