@@ -112,14 +112,28 @@ void read_estimates(Recording& rec, const Names& names, const std::string& path)
   const std::size_t ct = t.column("t"), cobs = t.column("observer"), co = t.column("object"), cx = t.column("x"),
                     cy = t.column("y"), cth = t.column("theta");
   rec.estimates.assign(static_cast<std::size_t>(rec.objects()) * rec.robots.size(), {});
+  // Recordings made before the covariance columns existed have none.
+  const auto& h = t.header();
+  rec.has_covariances = std::find(h.begin(), h.end(), "cov_xx") != h.end() &&
+                        std::find(h.begin(), h.end(), "cov_xy") != h.end() && std::find(h.begin(), h.end(), "cov_yy") != h.end();
+  rec.covariances.assign(rec.estimates.size(), {});
+  const std::size_t cxx = rec.has_covariances ? t.column("cov_xx") : 0, cxy = rec.has_covariances ? t.column("cov_xy") : 0,
+                    cyy = rec.has_covariances ? t.column("cov_yy") : 0;
   for (std::size_t r = 0; r < t.rows(); ++r) {
     const double time = time_cell(t, r, ct);
     const int observer = names.robot(t, r, cobs);
     const int obj = names.object(t, r, co, observer);
     const double theta = finite(t, r, cth, true);
     rec.estimates[observer * rec.objects() + obj].add(time, {{finite(t, r, cx), finite(t, r, cy)}, std::isnan(theta) ? 0.0 : theta});
+    if (rec.has_covariances) {
+      const double xx = finite(t, r, cxx, true), xy = finite(t, r, cxy, true), yy = finite(t, r, cyy, true);
+      if (!std::isnan(xx) && !std::isnan(xy) && !std::isnan(yy)) {
+        rec.covariances[observer * rec.objects() + obj].add({time, xx, xy, yy});
+      }
+    }
   }
   for (auto& track : rec.estimates) track.sort();
+  for (auto& track : rec.covariances) track.sort();
   rec.has_estimates = true;
 }
 
@@ -215,6 +229,16 @@ void read_particles(Recording& rec, const Names& names, const std::string& path)
 void PoseTrack::sort() {
   auto by_t = [](const Sample& a, const Sample& b) { return a.t < b.t; };
   if (!std::is_sorted(samples_.begin(), samples_.end(), by_t)) std::stable_sort(samples_.begin(), samples_.end(), by_t);
+}
+
+void CovarianceTrack::sort() {
+  std::stable_sort(samples_.begin(), samples_.end(), [](const Sample& a, const Sample& b) { return a.t < b.t; });
+}
+
+const CovarianceTrack::Sample* CovarianceTrack::at(double t, double max_age_s) const {
+  const auto later = std::upper_bound(samples_.begin(), samples_.end(), t, [](double x, const Sample& s) { return x < s.t; });
+  if (later == samples_.begin() || (later - 1)->t < t - max_age_s) return nullptr;
+  return &*(later - 1);
 }
 
 bool PoseTrack::at(double t, double hold_s, Pose2* pose) const {

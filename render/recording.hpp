@@ -36,6 +36,24 @@ class PoseTrack {
   std::vector<Sample> samples_;
 };
 
+// Position covariances of one estimated object over time (estimates.csv's cov_xx, cov_xy, cov_yy),
+// sorted by time; the replay draws them as 2-sigma ellipses.
+class CovarianceTrack {
+ public:
+  struct Sample {
+    double t;
+    double xx, xy, yy;  ///< m^2, field frame
+  };
+  void add(const Sample& s) { samples_.push_back(s); }
+  void sort();
+  bool empty() const { return samples_.empty(); }
+  // The latest sample at or before t, no older than max_age_s.
+  const Sample* at(double t, double max_age_s) const;
+
+ private:
+  std::vector<Sample> samples_;
+};
+
 enum class DetectionKind { landmark, ball, teammate };
 
 struct Detection {
@@ -78,6 +96,9 @@ struct Recording {
   bool has_estimates = false;
   std::vector<PoseTrack> estimates;  ///< [observer * objects() + object]
   const PoseTrack& estimate(int observer, int object) const { return estimates[observer * objects() + object]; }
+  bool has_covariances = false;  ///< estimates.csv has the covariance columns
+  std::vector<CovarianceTrack> covariances;  ///< [observer * objects() + object]
+  const CovarianceTrack& covariance(int observer, int object) const { return covariances[observer * objects() + object]; }
 
   bool has_sensors = false;
   std::vector<std::vector<Detection>> vision;  ///< per robot, sorted by time

@@ -1,6 +1,7 @@
 #include "render/scene.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 
@@ -379,6 +380,9 @@ void ScenePainter::draw_estimates(double t, int observer, double alpha) {
     if (!rec_.estimate(observer, k).at(t, hold, &est)) continue;
     const Px c = to_px(est.p);
     if (true_pose(t, k, &truth)) out_.line(c, to_px(truth.p), 1.2f, col.faded(0.75 * alpha));
+    if (rec_.has_covariances) {
+      if (const CovarianceTrack::Sample* cov = rec_.covariance(observer, k).at(t, hold)) covariance_ellipse(est.p, *cov, col, alpha);
+    }
     const bool ball = k == rec_.ball();
     // Ghosts ring the body just outside its outline, so that a good estimate still shows.
     const float r = (ball ? ball_r : robot_r) + u(3.0f);
@@ -399,6 +403,26 @@ void ScenePainter::draw_estimates(double t, int observer, double alpha) {
       }
     }
   }
+}
+
+void ScenePainter::covariance_ellipse(Vec2 centre, const CovarianceTrack::Sample& c, Rgba col, double alpha) {
+  // The 2-sigma ellipse: axes along the eigenvectors, half-lengths twice the square roots of the
+  // eigenvalues. Too small to see, or not a covariance: nothing.
+  const double m = 0.5 * (c.xx + c.yy), d = std::sqrt(0.25 * (c.xx - c.yy) * (c.xx - c.yy) + c.xy * c.xy);
+  const double l1 = m + d, l2 = m - d;
+  if (!(l1 > 0.0) || !(l2 >= 0.0) || !std::isfinite(l1)) return;
+  const double a = 2.0 * std::sqrt(l1), b = 2.0 * std::sqrt(l2);
+  if (a * scale_ < 2.0) return;
+  const double phi = 0.5 * std::atan2(2.0 * c.xy, c.xx - c.yy);
+  const double cp = std::cos(phi), sp = std::sin(phi);
+  constexpr int kPoints = 40;
+  std::array<Px, kPoints> pts;
+  for (int i = 0; i < kPoints; ++i) {
+    const double u = 2.0 * kPi * i / kPoints;
+    const double ex = a * std::cos(u), ey = b * std::sin(u);
+    pts[static_cast<std::size_t>(i)] = to_px({centre.x + cp * ex - sp * ey, centre.y + sp * ex + cp * ey});
+  }
+  out_.stroke_polyline(pts, true, 1.3f, col.faded(0.7 * alpha));
 }
 
 void ScenePainter::draw_panel(double t) {

@@ -60,6 +60,7 @@ class ScenePainter {
   void draw_truth(double t);
   void draw_particles(double t, int observer, double alpha);
   void draw_estimates(double t, int observer, double alpha);
+  void covariance_ellipse(Vec2 centre, const CovarianceTrack::Sample& c, Rgba col, double alpha);
   void draw_panel(double t);
   bool true_pose(double t, int object, Pose2* pose) const;
 
