@@ -66,6 +66,27 @@ TEST(Recording, OnlyTruthIsRequired) {
   EXPECT_EQ(rec.truth.size(), 4u);
 }
 
+TEST(Recording, ReadsCovariancesWhereEstimatesHaveThem) {
+  const auto d = fresh_dir("rec_cov");
+  write_text(d / "truth.csv", minimal_truth());
+  write_text(d / "estimates.csv",
+             "t,observer,object,x,y,theta,vx,vy,omega,cov_xx,cov_xy,cov_yy,cov_theta,cov_vxvx,cov_vxvy,cov_vyvy,cov_omega\n"
+             "0.000000,alpha,ball,1,2,0,0,0,0,0.04,0.01,0.09,,0,0,0,\n"
+             "0.030000,alpha,beta,1,2,0,0,0,0,,,,,,,,\n");
+  const Recording rec = read_recording(d.string(), Scenario{});
+  ASSERT_TRUE(rec.has_covariances);
+  const CovarianceTrack::Sample* c = rec.covariance(0, rec.ball()).at(0.01, 0.06);
+  ASSERT_NE(c, nullptr);
+  EXPECT_DOUBLE_EQ(c->xx, 0.04);
+  EXPECT_DOUBLE_EQ(c->xy, 0.01);
+  EXPECT_DOUBLE_EQ(c->yy, 0.09);
+  EXPECT_EQ(rec.covariance(0, rec.ball()).at(0.2, 0.06), nullptr);  // too old
+  EXPECT_TRUE(rec.covariance(0, 1).empty());                         // empty cells: none reported
+  // A recording from before the covariance columns reads as having none.
+  write_text(d / "estimates.csv", "t,observer,object,x,y,theta,vx,vy,omega\n0.000000,alpha,ball,1,2,0,0,0,0\n");
+  EXPECT_FALSE(read_recording(d.string(), Scenario{}).has_covariances);
+}
+
 TEST(Recording, InterpolatesPosesTheShortWayRound) {
   PoseTrack track;
   track.add(1.0, {{0.0, 0.0}, 3.0});
