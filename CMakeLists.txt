@@ -44,7 +44,15 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(box2d REQUIRED)
 find_package(Threads REQUIRED)
-find_package(Boost 1.74 REQUIRED CONFIG)  # Boost.Math, header-only: the incomplete gamma and binomial distributions
+find_package(Boost 1.74 REQUIRED CONFIG)
+# Python plugins run in an embedded CPython: Debian's, whose numpy the scripts install (not a
+# pyenv or virtualenv interpreter that comes first on PATH).
+if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python_EXECUTABLE /usr/bin/python3)
+endif()
+set(PYBIND11_FINDPYTHON ON)
+find_package(Python 3.11 REQUIRED COMPONENTS Interpreter Development)
+find_package(pybind11 2.10 REQUIRED CONFIG)  # Boost.Math, header-only: the incomplete gamma and binomial distributions
 
 # Layers, in dependency order: each may use only those listed before it.
 set(WMSIM_LAYERS core scenarios physics sensors comms estimators eval render sim)

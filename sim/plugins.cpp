@@ -10,6 +10,7 @@
 
 #include "core/errors.hpp"
 #include "estimators/world_model.hpp"
+#include "sim/python_plugins.hpp"
 
 namespace wmsim {
 
@@ -23,15 +24,7 @@ std::map<std::string, std::string>& variant_plugins() {
 class Registry final : public PluginRegistry {
  public:
   explicit Registry(std::string path) : path_(std::move(path)) {}
-  void add_world_model(WorldModelRegistration r) override {
-    const std::string name = r.name;
-    try {
-      register_world_model(std::move(r));
-    } catch (const InputError& e) {
-      throw PluginError("plugin " + path_ + ": " + e.what());
-    }
-    variant_plugins()[name] = path_;
-  }
+  void add_world_model(WorldModelRegistration r) override { register_plugin_world_model(path_, std::move(r)); }
 
  private:
   std::string path_;
@@ -39,9 +32,24 @@ class Registry final : public PluginRegistry {
 
 }  // namespace
 
+void register_plugin_world_model(const std::string& path, WorldModelRegistration r) {
+  const std::string name = r.name;
+  try {
+    register_world_model(std::move(r));
+  } catch (const InputError& e) {
+    throw PluginError("plugin " + path + ": " + e.what());
+  }
+  variant_plugins()[name] = path;
+}
+
 void load_plugin(const std::string& path) {
   static std::set<std::string> loaded;
   if (loaded.count(path)) return;
+  if (path.size() > 3 && path.compare(path.size() - 3, 3, ".py") == 0) {
+    load_python_plugin(path);
+    loaded.insert(path);
+    return;
+  }
   // A path without a slash would be searched for in the system's library folders: name it as given.
   const std::string open_path = path.find('/') == std::string::npos ? "./" + path : path;
   void* lib = ::dlopen(open_path.c_str(), RTLD_NOW | RTLD_LOCAL);

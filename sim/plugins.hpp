@@ -20,11 +20,16 @@ class PluginError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// Loads the shared library at `path` and registers its world models as variants. PluginError
+// Loads the plugin at `path`: a Python module if it ends in .py (sim/python_plugins.hpp), else a
+// shared library, and registers its world models as variants. For a library: PluginError
 // when it cannot be loaded, lacks wmsim_plugin_interface_version or wmsim_plugin_register, was
 // built for another interface version, or its registration throws; loading one path twice is a
 // no-op.
 void load_plugin(const std::string& path);
+
+// Registers a world model of the plugin at `path` (the C++ and the Python loaders use it):
+// PluginError naming the plugin if the name is taken or not allowed.
+void register_plugin_world_model(const std::string& path, WorldModelRegistration registration);
 
 // The plugin that registered `variant`, or "" for a built-in.
 std::string plugin_of(const std::string& variant);

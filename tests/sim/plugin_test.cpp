@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "cli_support.hpp"
@@ -106,6 +107,70 @@ TEST(Plugins, ASweepGoesOnPastAFailingPluginAndListsItsFailedRuns) {
   EXPECT_TRUE(fs::exists(d / "s" / "runs" / "DeadReckoning-good-1" / "summary.csv"));
   EXPECT_FALSE(fs::exists(d / "s" / "runs" / "Crash-good-1"));
   EXPECT_FALSE(fs::exists(d / "s" / "summary.csv"));
+}
+
+// ----- Python ------------------------------------------------------------------------------------
+
+const std::string kPythonExample = std::string(WMSIM_SOURCE_DIR) + "/examples/python/landmark_ekf.py";
+
+double ball_median(const fs::path& summary, const std::string& variant) {
+  const CsvTable t = CsvTable::read(summary.string(), {"variant", "target_kind", "quantity", "median"});
+  for (std::size_t r = 0; r < t.rows(); ++r) {
+    if (t.text(r, t.column("variant")) == variant && t.text(r, t.column("target_kind")) == "ball" &&
+        t.text(r, t.column("quantity")) == "position") {
+      return t.number(r, t.column("median"));
+    }
+  }
+  return -1;
+}
+
+TEST(PythonPlugins, TheNumpyExampleIsSweptBesideTAndScored) {
+  const auto d = fresh_dir("python_sweep");
+  const auto r = wmsim("sweep --plugin " + kPythonExample + " --variants O,T,PyEKF --networks good --seeds 1 --duration 10 "
+                       "--jobs 2 --out " + (d / "s").string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const double o = ball_median(d / "s" / "summary.csv", "O"), py = ball_median(d / "s" / "summary.csv", "PyEKF");
+  EXPECT_GT(py, 0.0);
+  EXPECT_LT(py, o) << "the Python EKF's ball error is below naive O's";
+  const auto rep = wmsim("report " + (d / "s").string());
+  EXPECT_EQ(rep.status, 0) << rep.err;
+  EXPECT_TRUE(fs::exists(d / "s" / "report.md"));
+  // It reports covariances, as estimates.csv shows.
+  const auto run = wmsim("run --plugin " + kPythonExample + " --variant PyEKF --duration 1 --record errors --out " +
+                         (d / "run").string());
+  ASSERT_EQ(run.status, 0) << run.err;
+  const CsvTable e = CsvTable::read((d / "run" / "estimates.csv").string(), {"object", "cov_xx", "cov_theta"});
+  ASSERT_GT(e.rows(), 0u);
+  EXPECT_FALSE(e.text(0, e.column("cov_xx")).empty());
+}
+
+TEST(PythonPlugins, APythonExceptionIsThePluginsWithItsTraceback) {
+  const auto d = fresh_dir("python_fail");
+  std::ofstream(d / "bad.py") << "class Bad:\n"
+                                 "    def __init__(self, setup):\n        self.n = 0\n"
+                                 "    def on_sensor_frame(self, f):\n        return {'pose': [0, 0, 0]}\n"
+                                 "    def on_message(self, m):\n        pass\n"
+                                 "    def report(self, t):\n        return self.helper(t)\n"
+                                 "    def helper(self, t):\n        raise ValueError('no estimate yet')\n"
+                                 "WORLD_MODELS = {'Bad': Bad}\n";
+  const std::string plugin = (d / "bad.py").string();
+  const auto r = wmsim("run --plugin " + plugin + " --variant Bad --duration 1 --out " + (d / "run").string());
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_NE(r.err.find("wmsim: plugin " + plugin + ": variant Bad, robot alpha, t = 0.000 s, report: threw ValueError: "
+                       "no estimate yet (traceback: "),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("bad.py:11 in helper"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(d / "run"));
+  // A module that does not import, or names no world models.
+  std::ofstream(d / "syntax.py") << "def broken(:\n";
+  const auto s = wmsim("variants --plugin " + (d / "syntax.py").string());
+  EXPECT_EQ(s.status, 1);
+  EXPECT_NE(s.err.find("cannot be loaded (SyntaxError"), std::string::npos) << s.err;
+  std::ofstream(d / "empty.py") << "x = 1\n";
+  const auto e = wmsim("variants --plugin " + (d / "empty.py").string());
+  EXPECT_EQ(e.status, 1);
+  EXPECT_NE(e.err.find("not a wmsim plugin (no WORLD_MODELS"), std::string::npos) << e.err;
 }
 
 }  // namespace
