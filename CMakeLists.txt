@@ -54,6 +54,10 @@ set(PYBIND11_FINDPYTHON ON)
 find_package(Python 3.11 REQUIRED COMPONENTS Interpreter Development)
 find_package(pybind11 2.10 REQUIRED CONFIG)  # Boost.Math, header-only: the incomplete gamma and binomial distributions
 
+# Every library is position-independent: the wmsim Python module and plugins link them into
+# shared objects.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+
 # Layers, in dependency order: each may use only those listed before it.
 set(WMSIM_LAYERS core scenarios physics sensors comms estimators eval render sim)
 foreach(layer IN LISTS WMSIM_LAYERS)
@@ -65,6 +69,7 @@ endforeach()
 if(WMSIM_FUZZ)
   add_subdirectory(fuzz)
 endif()
+add_subdirectory(python)
 
 # `cmake --install build --prefix P`: the program, the world-model interface with the headers
 # it needs, the core and estimators libraries a plugin may build on (position-independent, so a

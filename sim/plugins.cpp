@@ -10,7 +10,6 @@
 
 #include "core/errors.hpp"
 #include "estimators/world_model.hpp"
-#include "sim/python_plugins.hpp"
 
 namespace wmsim {
 
@@ -32,6 +31,12 @@ class Registry final : public PluginRegistry {
 
 }  // namespace
 
+namespace {
+PythonPluginLoader g_python_loader = nullptr;
+}  // namespace
+
+void set_python_plugin_loader(PythonPluginLoader loader) { g_python_loader = loader; }
+
 void register_plugin_world_model(const std::string& path, WorldModelRegistration r) {
   const std::string name = r.name;
   try {
@@ -46,7 +51,10 @@ void load_plugin(const std::string& path) {
   static std::set<std::string> loaded;
   if (loaded.count(path)) return;
   if (path.size() > 3 && path.compare(path.size() - 3, 3, ".py") == 0) {
-    load_python_plugin(path);
+    if (!g_python_loader) {
+      throw PluginError("plugin " + path + ": Python plugins run in the wmsim program or the wmsim Python module, not here");
+    }
+    g_python_loader(path);
     loaded.insert(path);
     return;
   }

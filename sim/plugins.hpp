@@ -27,6 +27,12 @@ class PluginError : public std::runtime_error {
 // no-op.
 void load_plugin(const std::string& path);
 
+// Python plugins need a Python: the wmsim program embeds one and the wmsim Python module runs in
+// one; each sets the loader (sim/python_plugins.hpp) before loading plugins. Without it a .py
+// plugin is refused with a PluginError.
+using PythonPluginLoader = void (*)(const std::string& path);
+void set_python_plugin_loader(PythonPluginLoader loader);
+
 // Registers a world model of the plugin at `path` (the C++ and the Python loaders use it):
 // PluginError naming the plugin if the name is taken or not allowed.
 void register_plugin_world_model(const std::string& path, WorldModelRegistration registration);

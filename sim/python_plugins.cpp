@@ -17,10 +17,12 @@ namespace wmsim {
 
 namespace {
 
-// The interpreter, started at the first Python plugin and kept for the process's life.
+// The interpreter: the one this code runs in (the wmsim Python module), or one started at the
+// first Python plugin and kept for the process's life (the wmsim program).
 void ensure_interpreter() {
   static std::once_flag once;
   std::call_once(once, [] {
+    if (Py_IsInitialized()) return;
     py::initialize_interpreter();
     std::atexit([] { py::finalize_interpreter(); });
   });
@@ -110,7 +112,9 @@ ObjectEstimate estimate_from(py::handle h, bool robot, TimeNs t, const char* wha
 
 class PythonModel final : public WorldModelInterface {
  public:
+  // Every call takes the interpreter's lock: the wmsim Python module runs the simulation without it.
   PythonModel(py::object cls, const WorldModelContext& c) : n_(c.setup.n_robots) {
+    py::gil_scoped_acquire gil;
     py::dict setup;
     setup["self"] = c.setup.self;
     setup["team"] = c.setup.team_names;
@@ -137,7 +141,13 @@ class PythonModel final : public WorldModelInterface {
     obj_ = guarded("__init__", [&] { return cls(setup); });
   }
 
+  ~PythonModel() override {
+    py::gil_scoped_acquire gil;
+    obj_ = py::object();
+  }
+
   void on_sensor_frame(const SensorFrame& f, TeammateMessage& broadcast) override {
+    py::gil_scoped_acquire gil;
     py::dict frame;
     frame["t"] = to_seconds(f.t);
     frame["odometry"] = vec({f.odometry.p.x, f.odometry.p.y, f.odometry.theta});
@@ -161,6 +171,7 @@ class PythonModel final : public WorldModelInterface {
   }
 
   void on_message(const TeammateMessage& m) override {
+    py::gil_scoped_acquire gil;
     py::dict msg;
     msg["sender"] = m.sender;
     msg["t"] = to_seconds(m.stamp);
@@ -171,6 +182,7 @@ class PythonModel final : public WorldModelInterface {
   }
 
   void report(TimeNs now, Report& out) override {
+    py::gil_scoped_acquire gil;
     py::object r = guarded("report", [&] { return obj_.attr("report")(to_seconds(now)); });
     guarded("report (its answer)", [&] {
       py::dict d = py::reinterpret_borrow<py::dict>(r);
@@ -228,9 +240,10 @@ void load_python_plugin(const std::string& path) {
     py::object doc = cls.attr("__doc__");
     std::string description = doc.is_none() ? std::string("a Python world model") : py::str(doc).cast<std::string>();
     if (const auto nl = description.find('\n'); nl != std::string::npos) description.resize(nl);
-    py::object c = py::reinterpret_borrow<py::object>(cls);
+    // The class lives as long as the process: its registration is never destroyed.
+    auto* c = new py::object(py::reinterpret_borrow<py::object>(cls));
     register_plugin_world_model(path, {name, description, [c](const WorldModelContext& ctx) -> std::unique_ptr<WorldModelInterface> {
-                                         return std::make_unique<PythonModel>(c, ctx);
+                                         return std::make_unique<PythonModel>(*c, ctx);
                                        }});
   }
 }

@@ -18,3 +18,6 @@ foreach(layer IN LISTS WMSIM_LAYERS)
     add_subdirectory(${layer})
   endif()
 endforeach()
+
+# `import wmsim` from Python (not a layer of the library, so listed on its own).
+add_subdirectory(python)

@@ -1,0 +1,207 @@
+// `import wmsim`: runs and sweeps from Python, with the same scenarios, variants and plugins as
+// the command line, returning the summary and the error samples as numpy arrays.
+//
+//   import wmsim, pandas as pd
+//   r = wmsim.run(variant="T", duration=60, overrides={"robots.max_speed": 1.5})
+//   pd.DataFrame(r["summary"])            # one row per target kind and quantity
+//   r["samples"]["ball.position"]         # every ball position error, float32, m
+//   s = wmsim.sweep(variants=["P", "T"], networks=["good"], seeds=3, duration=60)
+//   pd.DataFrame(s["summary"])            # pooled over the seeds, as the sweep's summary.csv
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <stdlib.h>
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/errors.hpp"
+#include "core/run_layout.hpp"
+#include "core/variants.hpp"
+#include "estimators/world_model.hpp"
+#include "eval/samples.hpp"
+#include "eval/sweep.hpp"
+#include "scenarios/scenario_io.hpp"
+#include "sim/plugins.hpp"
+#include "sim/python_plugins.hpp"
+#include "sim/run.hpp"
+
+namespace py = pybind11;
+namespace fs = std::filesystem;
+using namespace wmsim;
+
+namespace {
+
+// A Python value as the YAML text --set takes.
+std::string yaml_text(py::handle v) {
+  if (py::isinstance<py::bool_>(v)) return v.cast<bool>() ? "true" : "false";
+  if (py::isinstance<py::str>(v)) return v.cast<std::string>();
+  if (py::isinstance<py::list>(v) || py::isinstance<py::tuple>(v)) {
+    std::string s = "[";
+    for (py::handle x : v) s += (s.size() > 1 ? ", " : "") + yaml_text(x);
+    return s + "]";
+  }
+  return py::str(v).cast<std::string>();
+}
+
+Scenario make_scenario(const std::optional<std::string>& file, const py::dict& overrides) {
+  Scenario s = file ? load_scenario_file(*file) : load_default_scenario();
+  for (auto [k, v] : overrides) apply_override(s, py::str(k).cast<std::string>() + "=" + yaml_text(v));
+  return s;
+}
+
+void set(Scenario& s, const char* key, const std::string& value) { apply_override(s, std::string(key) + "=" + value); }
+
+void finish(Scenario& s, const std::string& source) {
+  validate_scenario(s, source);
+  validate(s.estimators);
+}
+
+// A folder of its own for one run, removed afterwards.
+struct TempDir {
+  fs::path path;
+  TempDir() {
+    std::string t = (fs::temp_directory_path() / "wmsim-python-XXXXXX").string();
+    if (!::mkdtemp(t.data())) throw std::runtime_error("cannot create a temporary folder");
+    path = t;
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path, ec);
+  }
+};
+
+py::dict summary_columns(const std::vector<SummaryRow>& rows) {
+  std::vector<std::string> variant, network, kind, quantity;
+  std::vector<std::size_t> n;
+  std::vector<double> mn, q1, med, q3, mx, mean;
+  for (const SummaryRow& r : rows) {
+    variant.push_back(r.variant);
+    network.push_back(r.network);
+    kind.emplace_back(target_kind_name(r.kind));
+    quantity.emplace_back(quantity_name(r.quantity));
+    n.push_back(r.summary.n);
+    mn.push_back(r.summary.min);
+    q1.push_back(r.summary.q1);
+    med.push_back(r.summary.median);
+    q3.push_back(r.summary.q3);
+    mx.push_back(r.summary.max);
+    mean.push_back(r.summary.mean);
+  }
+  py::dict d;
+  d["variant"] = variant;
+  d["network"] = network;
+  d["target_kind"] = kind;
+  d["quantity"] = quantity;
+  d["n"] = py::array_t<std::size_t>(static_cast<py::ssize_t>(n.size()), n.data());
+  for (auto [name, col] : {std::pair{"min", &mn}, {"q1", &q1}, {"median", &med}, {"q3", &q3}, {"max", &mx}, {"mean", &mean}}) {
+    d[name] = py::array_t<double>(static_cast<py::ssize_t>(col->size()), col->data());
+  }
+  return d;
+}
+
+py::dict sample_arrays(const ErrorSamples& s) {
+  py::dict d;
+  for (std::size_t i = 0; i < kNumStatistics; ++i) {
+    const std::string key = std::string(target_kind_name(kStatistics[i].kind)) + "." + std::string(quantity_name(kStatistics[i].quantity));
+    d[py::str(key)] = py::array_t<float>(static_cast<py::ssize_t>(s.series[i].size()), s.series[i].data());
+  }
+  return d;
+}
+
+void load_plugins(const std::vector<std::string>& plugins) {
+  for (const auto& p : plugins) load_plugin(p);
+}
+
+// One run in a temporary folder: its summary rows and samples.
+std::pair<std::vector<SummaryRow>, ErrorSamples> run_one(const Scenario& s) {
+  TempDir tmp;
+  RunConfig c;
+  c.out_dir = (tmp.path / "run").string();
+  c.record = RecordLevel::summary;
+  RunResult r;
+  {
+    py::gil_scoped_release release;  // a Python plugin takes the lock back for its calls
+    r = run_scenario(s, c);
+  }
+  return {r.summary, read_error_samples((fs::path(c.out_dir) / run_layout::kErrorsBin).string())};
+}
+
+py::dict run(std::optional<std::string> scenario, std::optional<std::string> variant, std::optional<std::string> network,
+             std::optional<std::uint64_t> seed, std::optional<double> duration, std::vector<std::string> plugins,
+             py::dict overrides) {
+  load_plugins(plugins);
+  Scenario s = make_scenario(scenario, overrides);
+  if (variant) set(s, "estimators.variant", *variant);
+  if (network) set(s, "network.condition", *network);
+  if (seed) s.seed = *seed;
+  if (duration) set(s, "duration", yaml_text(py::float_(*duration)));
+  finish(s, scenario.value_or("scenarios/thesis.yaml"));
+  auto [rows, samples] = run_one(s);
+  py::dict out;
+  out["summary"] = summary_columns(rows);
+  out["samples"] = sample_arrays(samples);
+  out["scenario"] = scenario_to_yaml(s);
+  return out;
+}
+
+py::dict sweep(std::optional<std::string> scenario, std::optional<std::vector<std::string>> variants,
+               std::vector<std::string> networks, int seeds, std::optional<double> duration,
+               std::vector<std::string> plugins, py::dict overrides) {
+  load_plugins(plugins);
+  if (seeds < 1) throw InputError("seeds: " + std::to_string(seeds) + "; allowed: 1 or more");
+  const std::vector<std::string> vs = variants.value_or(builtin_variant_names());
+  Scenario base = make_scenario(scenario, overrides);
+  if (duration) set(base, "duration", yaml_text(py::float_(*duration)));
+  std::vector<SummaryRow> rows;
+  py::dict samples;
+  // The grid in the sweep's canonical order; each (variant, network) pooled in seed order, as
+  // `wmsim sweep` pools it.
+  std::vector<std::pair<std::string, std::string>> cells;
+  for (const auto& v : vs)
+    for (const auto& n : networks) cells.emplace_back(v, n);
+  std::stable_sort(cells.begin(), cells.end(), [](const auto& a, const auto& b) {
+    return canonical_less(a.first, a.second, 0, b.first, b.second, 0);
+  });
+  for (const auto& [v, n] : cells) {
+    ErrorSamples pooled;
+    for (int k = 1; k <= seeds; ++k) {
+      Scenario s = base;
+      set(s, "estimators.variant", v);
+      set(s, "network.condition", n);
+      s.seed = static_cast<std::uint64_t>(k);
+      finish(s, scenario.value_or("scenarios/thesis.yaml"));
+      pooled.append(run_one(s).second);
+    }
+    for (auto& r : summary_rows(v, n, pooled)) rows.push_back(std::move(r));
+    samples[py::make_tuple(v, n)] = sample_arrays(pooled);
+  }
+  py::dict out;
+  out["summary"] = summary_columns(rows);
+  out["samples"] = samples;
+  return out;
+}
+
+}  // namespace
+
+PYBIND11_MODULE(wmsim, m) {
+  m.doc() = "wmsim: multi-robot world-state estimation under communication latency (runs and sweeps)";
+  set_python_plugin_loader(load_python_plugin);
+  py::register_exception<InputError>(m, "InputError", PyExc_ValueError);
+  py::register_exception<PluginError>(m, "PluginError", PyExc_RuntimeError);
+  m.def("run", &run, py::arg("scenario") = py::none(), py::arg("variant") = py::none(), py::arg("network") = py::none(),
+        py::arg("seed") = py::none(), py::arg("duration") = py::none(), py::arg("plugins") = std::vector<std::string>{},
+        py::arg("overrides") = py::dict(),
+        "One run of the scenario (a YAML file; None: the shipped thesis scenario) with the given variant, network, seed, "
+        "duration and key.path overrides. Returns {'summary': columns, 'samples': {'ball.position': float32 array, ...}, "
+        "'scenario': the resolved YAML}.");
+  m.def("sweep", &sweep, py::arg("scenario") = py::none(), py::arg("variants") = py::none(),
+        py::arg("networks") = std::vector<std::string>{"good", "medium", "bad"}, py::arg("seeds") = 5,
+        py::arg("duration") = py::none(), py::arg("plugins") = std::vector<std::string>{}, py::arg("overrides") = py::dict(),
+        "The grid variants x networks x seeds 1..K, run one after the other. Returns {'summary': columns pooled over the "
+        "seeds, as the sweep's summary.csv, 'samples': {(variant, network): {...}}}.");
+  m.def("variants", [] { return variant_names(); }, "Every variant name, built-in and from the plugins loaded.");
+}

@@ -1,0 +1,16 @@
+# `import wmsim`, tested from ctest with the Python the module was built for; one ctest per case.
+# In the sanitizer build the module needs the sanitizers' runtimes in a Python that has none.
+set(preload "")
+if(WMSIM_SANITIZE)
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so OUTPUT_VARIABLE asan OUTPUT_STRIP_TRAILING_WHITESPACE)
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libubsan.so OUTPUT_VARIABLE ubsan OUTPUT_STRIP_TRAILING_WHITESPACE)
+  # CPython itself keeps memory at exit that LeakSanitizer would report.
+  set(preload "LD_PRELOAD=${asan} ${ubsan};ASAN_OPTIONS=detect_leaks=0")
+endif()
+foreach(case run_matches_the_command_line sweep_pools_seeds_as_the_command_line_does plugins_and_bad_input)
+  add_test(NAME python/Module.${case}
+    COMMAND ${Python_EXECUTABLE} -m unittest -v wmsim_module_test.Module.test_${case}
+    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+  set_tests_properties(python/Module.${case} PROPERTIES TIMEOUT 600
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;WMSIM_EXE=$<TARGET_FILE:wmsim>;WMSIM_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1;${preload}")
+endforeach()

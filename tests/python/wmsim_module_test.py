@@ -1,0 +1,57 @@
+"""`import wmsim`: runs and sweeps from Python give the command line's numbers."""
+import csv
+import os
+import subprocess
+import tempfile
+import unittest
+
+import numpy as np
+
+import wmsim
+
+WMSIM = os.environ["WMSIM_EXE"]
+SOURCE = os.environ["WMSIM_SOURCE_DIR"]
+
+
+def cli_summary(args):
+    with tempfile.TemporaryDirectory() as d:
+        subprocess.run([WMSIM] + args + ["--out", os.path.join(d, "out")], check=True, capture_output=True)
+        path = os.path.join(d, "out", "summary.csv")
+        with open(path) as f:
+            return list(csv.DictReader(f))
+
+
+class Module(unittest.TestCase):
+    def test_run_matches_the_command_line(self):
+        r = wmsim.run(variant="T", network="medium", seed=3, duration=5, overrides={"robots.max_speed": 1.5})
+        rows = cli_summary(["run", "--variant", "T", "--network", "medium", "--seed", "3", "--duration", "5",
+                            "--set", "robots.max_speed=1.5", "--record", "summary"])
+        self.assertEqual(list(r["summary"]["quantity"]), [row["quantity"] for row in rows])
+        for i, row in enumerate(rows):
+            self.assertEqual(int(row["n"]), int(r["summary"]["n"][i]))
+            self.assertAlmostEqual(float(row["median"]), float(r["summary"]["median"][i]), places=6)
+        ball = r["samples"]["ball.position"]
+        self.assertEqual(ball.dtype, np.float32)
+        self.assertEqual(len(ball), int(r["summary"]["n"][4]))
+        self.assertIn("max_speed: 1.5", r["scenario"])
+
+    def test_sweep_pools_seeds_as_the_command_line_does(self):
+        s = wmsim.sweep(variants=["T", "P"], networks=["good"], seeds=2, duration=4)
+        rows = cli_summary(["sweep", "--variants", "T,P", "--networks", "good", "--seeds", "2", "--duration", "4",
+                            "--jobs", "1"])
+        self.assertEqual(list(s["summary"]["variant"]), [row["variant"] for row in rows])  # P before T
+        for i, row in enumerate(rows):
+            self.assertAlmostEqual(float(row["median"]), float(s["summary"]["median"][i]), places=6)
+        self.assertEqual(len(s["samples"][("P", "good")]["self.pose"]), int(s["summary"]["n"][0]))
+
+    def test_plugins_and_bad_input(self):
+        r = wmsim.run(variant="PyEKF", plugins=[os.path.join(SOURCE, "examples/python/landmark_ekf.py")], duration=3)
+        self.assertGreater(int(r["summary"]["n"][4]), 0)
+        self.assertIn("PyEKF", wmsim.variants())
+        with self.assertRaises(ValueError) as e:
+            wmsim.run(variant="ZZ")
+        self.assertIn("'ZZ' is not allowed", str(e.exception))
+
+
+if __name__ == "__main__":
+    unittest.main()
