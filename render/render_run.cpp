@@ -92,7 +92,7 @@ void render_run(const Scenario& scenario, const std::string& run_dir, const Rend
   }
   fs::path title = fs::path(run_dir).filename();
   if (title.empty()) title = fs::path(run_dir).parent_path().filename();
-  scene.title = title.string();
+  scene.title = title.string() + "  \xC2\xB7  " + scenario.estimators.variant + ", " + std::string(enum_name(scenario.network.condition));
 
   // Output checks come before the (possibly long) reading and rendering.
   Staging staging;

@@ -15,6 +15,7 @@
 #include <unistd.h>
 
 #include "core/errors.hpp"
+#include "core/files.hpp"
 #include "core/run_layout.hpp"
 #include "core/variants.hpp"
 #include "estimators/world_model.hpp"
@@ -341,6 +342,16 @@ int cmd_render(const std::vector<std::string>& words) {
   if (!std::filesystem::is_regular_file(std::filesystem::path(run_dir) / run_layout::kSummary))
     throw InputError(run_dir + ": not a finished run (no " + std::string(run_layout::kSummary) +
                      "); only a run that ran to its end can be rendered");
+  // A run of a plugin's variant replays without the plugin: its name is taken as recorded.
+  {
+    const std::string text = read_file_bounded(scenario_path, 1 << 20, "scenario file");
+    static const std::string key = "\n  variant: ";
+    if (const auto at = text.find(key); at != std::string::npos) {
+      const auto begin = at + key.size();
+      const std::string name = text.substr(begin, text.find_first_of(" \n#", begin) - begin);
+      if (!name.empty() && !find_variant(name)) register_variant({name, "", "", "", true, "the recorded run's variant"});
+    }
+  }
   const Scenario s = load_scenario_file(scenario_path);
   if (!o.focus.empty()) {
     bool known = false;

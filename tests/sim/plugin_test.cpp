@@ -142,6 +142,10 @@ TEST(PythonPlugins, TheNumpyExampleIsSweptBesideTAndScored) {
   const CsvTable e = CsvTable::read((d / "run" / "estimates.csv").string(), {"object", "cov_xx", "cov_theta"});
   ASSERT_GT(e.rows(), 0u);
   EXPECT_FALSE(e.text(0, e.column("cov_xx")).empty());
+  // The replay needs no plugin: the variant is shown as recorded.
+  const auto v = wmsim("render " + (d / "run").string() + " --frames " + (d / "frames").string() + " --size 320x180 --to 0.2");
+  EXPECT_EQ(v.status, 0) << v.err;
+  EXPECT_TRUE(fs::exists(d / "frames" / "frame_000000.png"));
 }
 
 TEST(PythonPlugins, APythonExceptionIsThePluginsWithItsTraceback) {
