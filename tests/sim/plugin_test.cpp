@@ -53,7 +53,7 @@ class PluginFailures : public ::testing::TestWithParam<FailCase> {};
 TEST_P(PluginFailures, EndTheRunWithExitOneNamingThePluginVariantRobotTimeAndCall) {
   const FailCase& c = GetParam();
   const auto d = fresh_dir(std::string("plugin_fail_") + c.variant);
-  const auto r = wmsim("run --plugin " + kPlugin + " --variant " + c.variant + " --duration 3 --plugin-budget 0.1 --out " +
+  const auto r = wmsim("run --plugin " + kPlugin + " --variant " + c.variant + " --duration 3 --plugin-budget 0.5 --out " +
                        (d / "run").string());
   EXPECT_EQ(r.status, 1) << r.err;
   EXPECT_NE(r.err.find("wmsim: plugin " + kPlugin + ": variant " + c.variant + ", robot alpha, t = 1.020 s, "),
@@ -69,7 +69,7 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(FailCase{"Throws", "on_sensor_frame: threw the filter diverged (on purpose)"},
                       FailCase{"NaN", "report (self): not a finite number"},
                       FailCase{"Far", "report (ball): the estimate [500, 0] is more than 100 m outside the walls"},
-                      FailCase{"Slow", "on_sensor_frame: took 0.3"}),
+                      FailCase{"Slow", "on_sensor_frame: took 1."}),
     [](const ::testing::TestParamInfo<FailCase>& i) { return std::string(i.param.variant); });
 
 TEST(Plugins, LibrariesThatAreNotPluginsOfThisVersionAreRefused) {

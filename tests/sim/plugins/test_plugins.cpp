@@ -29,7 +29,7 @@ class Faulty final : public WorldModelInterface {
     }
     if (t_ > kNsPerSecond) {
       if (fault_ == Fault::throws) throw std::runtime_error("the filter diverged (on purpose)");
-      if (fault_ == Fault::slow) std::this_thread::sleep_for(std::chrono::milliseconds(300));
+      if (fault_ == Fault::slow) std::this_thread::sleep_for(std::chrono::milliseconds(1000));
       if (fault_ == Fault::crash) std::raise(SIGSEGV);
     }
     broadcast.pose = pose_;
