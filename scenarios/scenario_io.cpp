@@ -1,6 +1,7 @@
 #include "scenarios/scenario_io.hpp"
 
 #include <yaml-cpp/depthguard.h>
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <charconv>
@@ -239,6 +240,20 @@ class Loader {
   bool positions_;
 };
 
+// Listens to the parser for where documents start, and to nothing else.
+struct DocumentMarks final : YAML::EventHandler {
+  YAML::Mark last_start = YAML::Mark::null_mark();
+  void OnDocumentStart(const YAML::Mark& mark) override { last_start = mark; }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+};
+
 YAML::Node parse_yaml(const std::string& text, const std::string& source) {
   if (text.size() > kMaxScenarioBytes) {
     throw InputError(source + ": file too large (" + std::to_string(text.size()) + " bytes; a scenario is at most " +
@@ -258,15 +273,20 @@ YAML::Node parse_yaml(const std::string& text, const std::string& source) {
     pos = eol + 1;
   }
   try {
+    YAML::Node root = YAML::Load(text);
     // A scenario is one YAML document: a second one would be silently ignored by a plain load.
-    std::vector<YAML::Node> docs = YAML::LoadAll(text);
-    if (docs.size() > 1) {
-      const YAML::Mark m = docs[1].Mark();
+    // The parser is asked for at most two documents (YAML::LoadAll can loop for ever on some
+    // malformed input).
+    std::istringstream in(text);
+    YAML::Parser parser(in);
+    DocumentMarks marks;
+    if (parser.HandleNextDocument(marks) && parser.HandleNextDocument(marks)) {
+      const YAML::Mark m = marks.last_start;
       Where w{source, m.line, m.column};
       if (m.is_null()) w.line = -1;
       fail(w, "", "a second YAML document (after '---'); a scenario file holds exactly one");
     }
-    return docs.empty() ? YAML::Node() : docs[0];
+    return root;
   } catch (const YAML::DeepRecursion& e) {
     fail({source, e.mark.line, e.mark.column}, "", "nesting too deep (more than " + std::to_string(e.depth()) + " levels)");
   } catch (const YAML::Exception& e) {

@@ -111,7 +111,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"event_after_end", "duration: 10\nevents:\n  - {t: 20, kind: hide, object: ball, duration: 1}\n",
                 "run %F --out %O", "events[0].t: 20 s is after the end of the run"},
         BadCase{"second_document", "duration: 10\n---\nduration: 20\n", "run %F --out %O",
-                "scenario.yaml:3:1: a second YAML document"},
+                "scenario.yaml:2:1: a second YAML document"},
         BadCase{"shorter_than_a_period", nullptr, "run --duration 1e-9 --out %O", "shorter than one period"},
         BadCase{"bad_variant_in_list", nullptr, "sweep --variants P,ZZ --seeds 1 --out %O", "--variants ZZ: estimators.variant: 'ZZ' is not allowed"},
         BadCase{"bad_network_in_list", nullptr, "sweep --networks good,awful --seeds 1 --out %O", "--networks awful:"},

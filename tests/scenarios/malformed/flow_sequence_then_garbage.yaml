@@ -1,0 +1,2 @@
+# expect: a second YAML document
+[ab:] , 0

@@ -1,0 +1,4 @@
+# expect: a second YAML document
+duration: 10
+---
+duration: 20
