@@ -5,6 +5,7 @@
 #include <pybind11/stl.h>
 
 #include <cstdlib>
+#include <deque>
 #include <mutex>
 
 #include "core/errors.hpp"
@@ -240,8 +241,11 @@ void load_python_plugin(const std::string& path) {
     py::object doc = cls.attr("__doc__");
     std::string description = doc.is_none() ? std::string("a Python world model") : py::str(doc).cast<std::string>();
     if (const auto nl = description.find('\n'); nl != std::string::npos) description.resize(nl);
-    // The class lives as long as the process: its registration is never destroyed.
-    auto* c = new py::object(py::reinterpret_borrow<py::object>(cls));
+    // The class lives as long as the process, as its registration does (a deque never moves its
+    // elements; it is never destroyed, since that would outlive the interpreter).
+    static auto* classes = new std::deque<py::object>();
+    classes->push_back(py::reinterpret_borrow<py::object>(cls));
+    const py::object* c = &classes->back();
     register_plugin_world_model(path, {name, description, [c](const WorldModelContext& ctx) -> std::unique_ptr<WorldModelInterface> {
                                          return std::make_unique<PythonModel>(*c, ctx);
                                        }});
