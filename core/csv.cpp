@@ -9,7 +9,6 @@
 #include <stdexcept>
 
 #include "core/assert.hpp"
-
 #include "core/errors.hpp"
 
 namespace wmsim {

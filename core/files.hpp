@@ -40,7 +40,6 @@ class FolderLock {
   ~FolderLock();
 
   bool held() const { return fd_ >= 0; }
-  int fd() const { return fd_; }
   void release();
 
  private:

@@ -19,7 +19,6 @@
 //     v(key, Struct&, doc)                                 a nested section (has visit())
 //     v(key, std::vector<Struct>&, doc)                    a list of sections
 
-#include <array>
 #include <cstddef>
 #include <initializer_list>
 #include <limits>

@@ -4,9 +4,9 @@
 // replaces them.
 
 #include <array>
+#include <string>
 #include <string_view>
 #include <vector>
-#include <string>
 
 namespace wmsim::run_layout {
 
@@ -33,6 +33,10 @@ inline const std::vector<std::string>& estimates_columns() {
                                           "theta",   "vx",       "vy",       "omega",    "cov_xx",
                                           "cov_xy",  "cov_yy",   "cov_theta", "cov_vxvx", "cov_vxvy",
                                           "cov_vyvy", "cov_omega"};
+  return c;
+}
+inline const std::vector<std::string>& errors_columns() {
+  static const std::vector<std::string> c{"t", "observer", "target", "quantity", "error"};
   return c;
 }
 inline const std::vector<std::string>& sensors_columns() {

@@ -23,16 +23,16 @@ std::vector<VariantPreset>& table() {
   return t;
 }
 
-bool valid_variant_name(const std::string& s) {
-  if (s.empty() || s.size() > 32) return false;
+}  // namespace
+
+bool is_name_part(std::string_view s) {
+  if (s.empty()) return false;
   for (char c : s) {
     const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_';
     if (!ok) return false;
   }
   return true;
 }
-
-}  // namespace
 
 const std::vector<VariantPreset>& variant_presets() { return table(); }
 
@@ -67,7 +67,7 @@ int variant_rank(std::string_view name) {
 
 void register_variant(VariantPreset preset) {
   preset.builtin = false;
-  if (!valid_variant_name(preset.name)) {
+  if (!is_name_part(preset.name) || preset.name.size() > 32) {
     throw InputError("variant name '" + preset.name + "' is not allowed; allowed: 1 to 32 letters, digits or '_'");
   }
   if (find_variant(preset.name)) throw InputError("variant " + preset.name + " is registered twice");

@@ -31,6 +31,10 @@ std::vector<std::string> builtin_variant_names();
 // Sort rank of a variant name: its place among the built-in variants; every other name ranks
 // after them (callers break ties by name), so the order does not depend on what is registered.
 int variant_rank(std::string_view name);
+// Whether `s` is a non-empty word of letters, digits or '_': the parts of a run folder's name
+// (VARIANT-NETWORK-SEED), so a variant's and a network's names.
+bool is_name_part(std::string_view s);
+
 // Adds a variant after the known ones; InputError for a name that is taken or not letters,
 // digits or '_'.
 void register_variant(VariantPreset preset);

@@ -40,18 +40,56 @@ ObjectEstimate from_pf(const BallPf::State& s, bool with_covariance) {
   return e;
 }
 
-// Variant O's ball: the newest sighting, its velocity from the one before; its covariance the
-// assumed vision noise of that sighting (and, for the velocity, of the two sightings over their
-// time apart).
-class RawBall final : public BallTracker {
+// The trackers that take sightings in order: a sighting not newer than the estimate is counted
+// and ignored; a look that did not see the ball carries nothing for them.
+class InOrderBall : public BallTracker {
  public:
-  explicit RawBall(const ComponentContext& c) : sm_(c.sensor_model) {}
-  void take(TimeNs t, const Pose2& observer, bool seen, Vec2 ball_in_observer) override {
+  void take(TimeNs t, const Pose2& observer, bool seen, Vec2 ball_in_observer) final {
     if (!seen) return;
-    if (valid_ && t <= t_) {
+    if (TimeNs held = 0; holds(held) && t <= held) {
       ++stale_;
       return;
     }
+    sighting(t, observer, ball_in_observer);
+    ++used_;
+  }
+  void add_counters(WorldModelCounters& c) const final {
+    c.ball_stale_ignored += stale_;
+    c.ball_used += used_;
+  }
+
+ protected:
+  // Whether there is an estimate yet, and its time.
+  virtual bool holds(TimeNs& t) const = 0;
+  virtual void sighting(TimeNs t, const Pose2& observer, Vec2 ball_in_observer) = 0;
+
+ private:
+  std::uint64_t stale_ = 0, used_ = 0;
+};
+
+// Variant O's ball: the newest sighting, its velocity from the one before; its covariance the
+// assumed vision noise of that sighting (and, for the velocity, of the two sightings over their
+// time apart).
+class RawBall final : public InOrderBall {
+ public:
+  explicit RawBall(const ComponentContext& c) : sm_(c.sensor_model) {}
+  ObjectEstimate estimate(bool cov) const override {
+    ObjectEstimate e;
+    e.pose.p = position_;
+    e.velocity_in_field = velocity_;
+    e.data_t = t_;
+    e.valid = valid_;
+    e.has_covariance = valid_ && cov;
+    e.covariance = cov_;
+    return e;
+  }
+
+ private:
+  bool holds(TimeNs& t) const override {
+    t = t_;
+    return valid_;
+  }
+  void sighting(TimeNs t, const Pose2& observer, Vec2 ball_in_observer) override {
     const Vec2 p = to_parent(observer, ball_in_observer);
     Covariance c;
     sighting_covariance(sm_, ball_in_observer, observer.theta, 0.0, c.xx, c.xy, c.yy);
@@ -66,84 +104,55 @@ class RawBall final : public BallTracker {
     position_ = p;
     t_ = t;
     valid_ = true;
-    ++used_;
-  }
-  ObjectEstimate estimate(bool cov) const override {
-    ObjectEstimate e;
-    e.pose.p = position_;
-    e.velocity_in_field = velocity_;
-    e.data_t = t_;
-    e.valid = valid_;
-    e.has_covariance = valid_ && cov;
-    e.covariance = cov_;
-    return e;
-  }
-  void add_counters(WorldModelCounters& c) const override {
-    c.ball_stale_ignored += stale_;
-    c.ball_used += used_;
   }
 
- private:
   const SensorModel& sm_;
   Covariance cov_;
   Vec2 position_, velocity_;
   TimeNs t_ = 0;
   bool valid_ = false;
-  std::uint64_t stale_ = 0, used_ = 0;
 };
 
-// The Kalman filter on sightings in order; data not newer than the estimate is ignored.
-class KfBall final : public BallTracker {
+// The Kalman filter on sightings in order.
+class KfBall final : public InOrderBall {
  public:
   explicit KfBall(const ComponentContext& c) : kf_(c.params.ball_kf) {}
-  void take(TimeNs t, const Pose2& observer, bool seen, Vec2 ball_in_observer) override {
-    if (!seen) return;
-    if (state_.initialized && t <= state_.t) {
-      ++stale_;
-      return;
-    }
-    kf_.apply(state_, {to_parent(observer, ball_in_observer)}, t);
-    ++used_;
-  }
   ObjectEstimate estimate(bool cov) const override { return from_kf(state_, cov); }
-  void add_counters(WorldModelCounters& c) const override {
-    c.ball_stale_ignored += stale_;
-    c.ball_used += used_;
-  }
 
  private:
+  bool holds(TimeNs& t) const override {
+    t = state_.t;
+    return state_.initialized;
+  }
+  void sighting(TimeNs t, const Pose2& observer, Vec2 ball_in_observer) override {
+    kf_.apply(state_, {to_parent(observer, ball_in_observer)}, t);
+  }
+
   BallKf kf_;
   BallKf::State state_;
-  std::uint64_t stale_ = 0, used_ = 0;
 };
 
 // The particle filter on sightings in order.
-class PfBall final : public BallTracker {
+class PfBall final : public InOrderBall {
  public:
   PfBall(const ComponentContext& c, Rng& rng) : pf_(c.params.ball_pf, c.sensor_model, c.ball_bounds), rng_(rng) {}
-  void take(TimeNs t, const Pose2& observer, bool seen, Vec2 ball_in_observer) override {
-    if (!seen) return;
-    if (state_.initialized && t <= state_.t) {
-      ++stale_;
-      return;
-    }
-    pf_.apply(state_, {observer, true, ball_in_observer}, t, rng_);
-    ++used_;
-  }
   ObjectEstimate estimate(bool cov) const override { return from_pf(state_, cov); }
   void particles(std::vector<ParticleSample>& out) const override {
     if (state_.initialized) append_cloud(ParticleSample::kBall, state_.x, state_.y, out);
   }
-  void add_counters(WorldModelCounters& c) const override {
-    c.ball_stale_ignored += stale_;
-    c.ball_used += used_;
-  }
 
  private:
+  bool holds(TimeNs& t) const override {
+    t = state_.t;
+    return state_.initialized;
+  }
+  void sighting(TimeNs t, const Pose2& observer, Vec2 ball_in_observer) override {
+    pf_.apply(state_, {observer, true, ball_in_observer}, t, rng_);
+  }
+
   BallPf pf_;
   BallPf::State state_;
   Rng& rng_;
-  std::uint64_t stale_ = 0, used_ = 0;
 };
 
 template <class Stats>

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "core/run_layout.hpp"
 #include "eval/metrics.hpp"
 
 namespace wmsim {
@@ -24,8 +25,7 @@ Evaluator::Evaluator(EvaluatorOptions options)
   }
   for (auto q : {Quantity::position, Quantity::velocity}) samples_.of(TargetKind::ball, q).reserve(ticks * n);
   if (!options_.errors_csv_path.empty()) {
-    errors_csv_ = std::make_unique<CsvWriter>(options_.errors_csv_path,
-                                              std::vector<std::string>{"t", "observer", "target", "quantity", "error"});
+    errors_csv_ = std::make_unique<CsvWriter>(options_.errors_csv_path, run_layout::errors_columns());
   }
 }
 
@@ -85,10 +85,10 @@ std::vector<SummaryRow> Evaluator::finish(const std::string& run_dir, std::strin
   std::filesystem::create_directories(run_dir);
   const std::filesystem::path dir(run_dir);
   if (errors_csv_) errors_csv_->commit();
-  write_error_samples((dir / "errors.bin").string(), samples_);
+  write_error_samples((dir / run_layout::kErrorsBin).string(), samples_);
   // Last: the marker of a finished run.
   std::vector<SummaryRow> rows = summary_rows(variant, network, samples_);
-  write_summary_csv((dir / "summary.csv").string(), rows);
+  write_summary_csv((dir / run_layout::kSummary).string(), rows);
   return rows;
 }
 

@@ -13,6 +13,7 @@
 #include <tuple>
 
 #include "core/errors.hpp"
+#include "core/run_layout.hpp"
 #include "core/files.hpp"
 
 namespace wmsim {
@@ -40,7 +41,7 @@ struct SweepStats {
 SweepStats gather(const SweepIndex& index) {
   SweepStats st;
   for (const auto& r : index.runs) {
-    const std::string path = (fs::path(r.run_dir) / "summary.csv").string();
+    const std::string path = (fs::path(r.run_dir) / run_layout::kSummary).string();
     auto& med = st.run_medians[{r.variant, r.network, r.seed}];
     med.fill(std::nan(""));
     for (const auto& row : read_summary_csv(path)) {

@@ -9,6 +9,7 @@
 #include <tuple>
 
 #include "core/errors.hpp"
+#include "core/params.hpp"
 #include "core/run_layout.hpp"
 #include "core/variants.hpp"
 
@@ -18,26 +19,16 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr std::string_view kNetworkOrder[] = {"good", "medium", "bad"};
-
-bool valid_part(std::string_view s) {
-  if (s.empty()) return false;
-  for (char c : s) {
-    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_';
-    if (!ok) return false;
-  }
-  return true;
-}
 
 bool job_less(const SweepJob& a, const SweepJob& b) {
   return canonical_less(a.variant, a.network, a.seed, b.variant, b.network, b.seed);
 }
 
-bool is_finished(const std::string& run_dir) { return fs::is_regular_file(fs::path(run_dir) / run_layout::kSummary); }
-
 }  // namespace
 
-bool is_finished_run(const std::string& run_dir) { return is_finished(run_dir); }
+bool is_finished_run(const std::string& run_dir) {
+  return fs::is_regular_file(fs::path(run_dir) / run_layout::kSummary);
+}
 
 bool made_from_scenario(const SweepJob& job) {
   if (job.scenario.empty()) return true;
@@ -57,10 +48,10 @@ std::string SweepJob::name() const { return run_name(variant, network, seed); }
 
 
 int network_rank(std::string_view network) {
-  for (std::size_t i = 0; i < std::size(kNetworkOrder); ++i) {
-    if (kNetworkOrder[i] == network) return static_cast<int>(i);
-  }
-  return static_cast<int>(std::size(kNetworkOrder));
+  // The three presets in their order (good, medium, bad); any other name, custom included, after.
+  constexpr int kOther = static_cast<int>(NetworkCondition::custom);
+  const auto c = enum_from_name<NetworkCondition>(network);
+  return c ? std::min(static_cast<int>(*c), kOther) : kOther;
 }
 
 bool canonical_less(std::string_view variant_a, std::string_view network_a, std::uint64_t seed_a,
@@ -76,10 +67,10 @@ std::vector<SweepJob> make_sweep_jobs(const std::string& dir, const std::vector<
   if (networks.empty()) throw InputError("sweep: no networks given");
   if (seeds.empty()) throw InputError("sweep: no seeds given");
   for (const auto& v : variants) {
-    if (!valid_part(v)) throw InputError("sweep: variant '" + v + "' must be letters, digits or '_'");
+    if (!is_name_part(v)) throw InputError("sweep: variant '" + v + "' must be letters, digits or '_'");
   }
   for (const auto& n : networks) {
-    if (!valid_part(n)) throw InputError("sweep: network '" + n + "' must be letters, digits or '_'");
+    if (!is_name_part(n)) throw InputError("sweep: network '" + n + "' must be letters, digits or '_'");
   }
   std::vector<SweepJob> jobs;
   std::set<std::string> names;
@@ -103,9 +94,9 @@ namespace {
 // Reads one finished run's samples, checked against its summary.csv.
 ErrorSamples read_run(const SweepJob& job) {
   const fs::path dir(job.run_dir);
-  const std::string summary_path = (dir / "summary.csv").string();
+  const std::string summary_path = (dir / run_layout::kSummary).string();
   const std::vector<SummaryRow> rows = read_summary_csv(summary_path);
-  ErrorSamples s = read_error_samples((dir / "errors.bin").string());
+  ErrorSamples s = read_error_samples((dir / run_layout::kErrorsBin).string());
   if (rows.size() != kNumStatistics) {
     throw InputError(summary_path + ": " + std::to_string(rows.size()) + " rows, expected " +
                      std::to_string(kNumStatistics));
@@ -190,11 +181,11 @@ SweepIndex scan_sweep(const std::string& dir) {
     SweepJob job{name.substr(0, d1), name.substr(d1 + 1, d2 - d1 - 1), 0, entry.path().string(), {}};
     const std::string_view seed_text = std::string_view(name).substr(d2 + 1);
     const auto r = std::from_chars(seed_text.data(), seed_text.data() + seed_text.size(), job.seed);
-    if (r.ec != std::errc() || r.ptr != seed_text.data() + seed_text.size() || !valid_part(job.variant) ||
-        !valid_part(job.network) || seed_text.empty()) {
+    if (r.ec != std::errc() || r.ptr != seed_text.data() + seed_text.size() || !is_name_part(job.variant) ||
+        !is_name_part(job.network) || seed_text.empty()) {
       continue;
     }
-    if (is_finished(job.run_dir)) {
+    if (is_finished_run(job.run_dir)) {
       index.runs.push_back(std::move(job));
     } else {
       index.unfinished.push_back(name);

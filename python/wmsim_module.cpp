@@ -116,18 +116,13 @@ void load_plugins(const std::vector<std::string>& plugins) {
   for (const auto& p : plugins) load_plugin(p);
 }
 
-// One run in a temporary folder: its summary rows and samples.
-std::pair<std::vector<SummaryRow>, ErrorSamples> run_one(const Scenario& s) {
-  TempDir tmp;
+// One run into `dir` at record level summary.
+RunResult run_into(const Scenario& s, const std::string& dir) {
   RunConfig c;
-  c.out_dir = (tmp.path / "run").string();
+  c.out_dir = dir;
   c.record = RecordLevel::summary;
-  RunResult r;
-  {
-    py::gil_scoped_release release;  // a Python plugin takes the lock back for its calls
-    r = run_scenario(s, c);
-  }
-  return {r.summary, read_error_samples((fs::path(c.out_dir) / run_layout::kErrorsBin).string())};
+  py::gil_scoped_release release;  // a Python plugin takes the lock back for its calls
+  return run_scenario(s, c);
 }
 
 py::dict run(std::optional<std::string> scenario, std::optional<std::string> variant, std::optional<std::string> network,
@@ -140,10 +135,12 @@ py::dict run(std::optional<std::string> scenario, std::optional<std::string> var
   if (seed) s.seed = *seed;
   if (duration) set(s, "duration", yaml_text(py::float_(*duration)));
   finish(s, scenario.value_or("scenarios/thesis.yaml"));
-  auto [rows, samples] = run_one(s);
+  TempDir tmp;
+  const fs::path dir = tmp.path / "run";
+  const RunResult r = run_into(s, dir.string());
   py::dict out;
-  out["summary"] = summary_columns(rows);
-  out["samples"] = sample_arrays(samples);
+  out["summary"] = summary_columns(r.summary);
+  out["samples"] = sample_arrays(read_error_samples((dir / run_layout::kErrorsBin).string()));
   out["scenario"] = scenario_to_yaml(s);
   return out;
 }
@@ -156,29 +153,28 @@ py::dict sweep(std::optional<std::string> scenario, std::optional<std::vector<st
   const std::vector<std::string> vs = variants.value_or(builtin_variant_names());
   Scenario base = make_scenario(scenario, overrides);
   if (duration) set(base, "duration", yaml_text(py::float_(*duration)));
-  std::vector<SummaryRow> rows;
-  py::dict samples;
-  // The grid in the sweep's canonical order; each (variant, network) pooled in seed order, as
-  // `wmsim sweep` pools it.
-  std::vector<std::pair<std::string, std::string>> cells;
-  for (const auto& v : vs)
-    for (const auto& n : networks) cells.emplace_back(v, n);
-  std::stable_sort(cells.begin(), cells.end(), [](const auto& a, const auto& b) {
-    return canonical_less(a.first, a.second, 0, b.first, b.second, 0);
-  });
-  for (const auto& [v, n] : cells) {
-    ErrorSamples pooled;
-    for (int k = 1; k <= seeds; ++k) {
-      Scenario s = base;
-      set(s, "estimators.variant", v);
-      set(s, "network.condition", n);
-      s.seed = static_cast<std::uint64_t>(k);
-      finish(s, scenario.value_or("scenarios/thesis.yaml"));
-      pooled.append(run_one(s).second);
-    }
-    for (auto& r : summary_rows(v, n, pooled)) rows.push_back(std::move(r));
-    samples[py::make_tuple(v, n)] = sample_arrays(pooled);
+  // The grid as `wmsim sweep` lays it out and pools it (in a folder of its own), run here one
+  // after the other.
+  TempDir tmp;
+  std::vector<std::uint64_t> seed_list;
+  for (int k = 1; k <= seeds; ++k) seed_list.push_back(static_cast<std::uint64_t>(k));
+  const std::vector<SweepJob> jobs = make_sweep_jobs(tmp.path.string(), vs, networks, seed_list);
+  for (const SweepJob& job : jobs) {
+    Scenario s = base;
+    set(s, "estimators.variant", job.variant);
+    set(s, "network.condition", job.network);
+    s.seed = job.seed;
+    finish(s, scenario.value_or("scenarios/thesis.yaml"));
+    run_into(s, job.run_dir);
   }
+  const std::string summary_path = (tmp.path / run_layout::kSummary).string();
+  write_sweep_summary(summary_path, jobs);
+  const SweepIndex index = scan_sweep(tmp.path.string());
+  py::dict samples;
+  for (const auto& v : index.variants())
+    for (const auto& n : index.networks())
+      if (index.has(v, n)) samples[py::make_tuple(v, n)] = sample_arrays(pooled_samples(index, v, n));
+  const std::vector<SummaryRow> rows = read_summary_csv(summary_path);
   py::dict out;
   out["summary"] = summary_columns(rows);
   out["samples"] = samples;

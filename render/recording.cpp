@@ -138,7 +138,7 @@ void read_estimates(Recording& rec, const Names& names, const std::string& path)
 }
 
 void read_sensors(Recording& rec, const Names& names, const std::string& path) {
-  const CsvTable t = CsvTable::read(path, {"t", "robot", "kind", "x", "y", "theta"});
+  const CsvTable t = CsvTable::read(path, run_layout::sensors_columns());
   const std::size_t ct = t.column("t"), crob = t.column("robot"), ck = t.column("kind"), cx = t.column("x"),
                     cy = t.column("y"), cth = t.column("theta");
   rec.vision.assign(rec.robots.size(), {});
@@ -168,7 +168,7 @@ void read_sensors(Recording& rec, const Names& names, const std::string& path) {
 }
 
 void read_messages(Recording& rec, const Names& names, const std::string& path) {
-  const CsvTable t = CsvTable::read(path, {"sent_t", "sender", "receiver", "network_state", "delivered", "latency"});
+  const CsvTable t = CsvTable::read(path, run_layout::messages_columns());
   const std::size_t ct = t.column("sent_t"), cs = t.column("sender"), cr = t.column("receiver"),
                     cn = t.column("network_state"), cd = t.column("delivered"), cl = t.column("latency");
   rec.messages.reserve(t.rows());
@@ -197,7 +197,7 @@ void read_messages(Recording& rec, const Names& names, const std::string& path) 
 }
 
 void read_particles(Recording& rec, const Names& names, const std::string& path) {
-  const CsvTable t = CsvTable::read(path, {"t", "observer", "filter", "x", "y", "weight"});
+  const CsvTable t = CsvTable::read(path, run_layout::particles_columns());
   const std::size_t ct = t.column("t"), cobs = t.column("observer"), cf = t.column("filter"), cx = t.column("x"),
                     cy = t.column("y"), cw = t.column("weight");
   rec.clouds.assign(static_cast<std::size_t>(rec.objects()) * rec.robots.size(), {});

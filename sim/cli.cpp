@@ -10,12 +10,10 @@
 #include <optional>
 #include <stdexcept>
 #include <thread>
-#include <tuple>
 
 #include <unistd.h>
 
 #include "core/errors.hpp"
-#include "core/files.hpp"
 #include "core/run_layout.hpp"
 #include "core/variants.hpp"
 #include "estimators/world_model.hpp"
@@ -122,6 +120,18 @@ std::optional<std::string> single(const Args& a, const std::string& name) {
   return b->second;
 }
 
+// Applies key=value as --set does, the message naming the option the user typed instead.
+void apply_option(Scenario& s, const std::string& option, const std::string& key, const std::string& value) {
+  try {
+    apply_override(s, key + "=" + value);
+  } catch (const InputError& e) {
+    std::string msg = e.what();
+    const std::string prefix = "--set " + key + "=" + value + ": ";
+    if (msg.rfind(prefix, 0) == 0) msg = msg.substr(prefix.size());
+    throw InputError(option + " " + value + ": " + msg);
+  }
+}
+
 // Loads the scenario named by the first positional word (or the default) and applies the
 // command-line settings, in the order: file, --set, then the dedicated options.
 Scenario resolve_scenario(const Args& a) {
@@ -131,15 +141,7 @@ Scenario resolve_scenario(const Args& a) {
   auto set_from = [&](const char* option, const char* key) {
     if (auto v = single(a, option)) {
       if (v->empty()) throw InputError(std::string(option) + ": empty value");
-      try {
-        apply_override(s, std::string(key) + "=" + *v);
-      } catch (const InputError& e) {
-        // Re-word the message so it names the option the user typed.
-        std::string msg = e.what();
-        const std::string prefix = "--set " + std::string(key) + "=" + *v + ": ";
-        if (msg.rfind(prefix, 0) == 0) msg = msg.substr(prefix.size());
-        throw InputError(std::string(option) + " " + *v + ": " + msg);
-      }
+      apply_option(s, option, key, *v);
     }
   };
   set_from("--variant", "estimators.variant");
@@ -248,8 +250,8 @@ int cmd_sweep(const std::vector<std::string>& words) {
   // One run's scenario: the base with the run's variant and network.
   auto scenario_for = [&](const std::string& variant, const std::string& network) {
     Scenario s = base;
-    apply_override(s, "estimators.variant=" + variant);
-    apply_override(s, "network.condition=" + network);
+    apply_option(s, "--variants", "estimators.variant", variant);
+    apply_option(s, "--networks", "network.condition", network);
     return s;
   };
   // Every variant and network name is checked before the first run starts, so a bad grid fails
@@ -257,19 +259,9 @@ int cmd_sweep(const std::vector<std::string>& words) {
   const unsigned concurrent = options.jobs ? options.jobs : std::max(1u, std::thread::hardware_concurrency());
   for (const auto& v : variants) {
     for (const auto& n : networks) {
-      Scenario s;
-      try {
-        s = scenario_for(v, n);
-      } catch (const InputError& e) {
-        std::string msg = e.what();
-        for (const auto& [key, option, value] : {std::tuple<std::string, std::string, std::string>{"estimators.variant", "--variants", v},
-                                                 {"network.condition", "--networks", n}}) {
-          const std::string prefix = "--set " + key + "=" + value + ": ";
-          if (msg.rfind(prefix, 0) == 0) throw InputError(option + " " + value + ": " + msg.substr(prefix.size()));
-        }
-        throw;
-      }
-      check_run_memory(s, config.max_memory_bytes > 0 ? config.max_memory_bytes : default_memory_limit(),
+      const Scenario s = scenario_for(v, n);
+      validate(s.estimators);  // the components of each variant (a plugin's has none to override)
+      check_run_memory(s, config.max_memory_bytes,
                        static_cast<unsigned>(std::min<std::size_t>(concurrent, variants.size() * networks.size() * seeds.size())));
     }
   }
@@ -342,15 +334,10 @@ int cmd_render(const std::vector<std::string>& words) {
   if (!std::filesystem::is_regular_file(std::filesystem::path(run_dir) / run_layout::kSummary))
     throw InputError(run_dir + ": not a finished run (no " + std::string(run_layout::kSummary) +
                      "); only a run that ran to its end can be rendered");
-  // A run of a plugin's variant replays without the plugin: its name is taken as recorded.
-  {
-    const std::string text = read_file_bounded(scenario_path, 1 << 20, "scenario file");
-    static const std::string key = "\n  variant: ";
-    if (const auto at = text.find(key); at != std::string::npos) {
-      const auto begin = at + key.size();
-      const std::string name = text.substr(begin, text.find_first_of(" \n#", begin) - begin);
-      if (!name.empty() && !find_variant(name)) register_variant({name, "", "", "", true, "the recorded run's variant"});
-    }
+  // A run of a plugin's variant replays without the plugin: the variant its summary names is
+  // taken as recorded.
+  for (const SummaryRow& row : read_summary_csv((std::filesystem::path(run_dir) / run_layout::kSummary).string())) {
+    if (!find_variant(row.variant)) register_variant({row.variant, "", "", "", true, "the recorded run's variant"});
   }
   const Scenario s = load_scenario_file(scenario_path);
   if (!o.focus.empty()) {

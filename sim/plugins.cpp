@@ -29,10 +29,8 @@ class Registry final : public PluginRegistry {
   std::string path_;
 };
 
-}  // namespace
-
-namespace {
 PythonPluginLoader g_python_loader = nullptr;
+
 }  // namespace
 
 void set_python_plugin_loader(PythonPluginLoader loader) { g_python_loader = loader; }
@@ -116,7 +114,7 @@ class GuardedModel final : public WorldModelInterface {
     check(now, "ball", out.ball);
   }
   void particles(std::vector<ParticleSample>& out) const override {
-    const_cast<GuardedModel*>(this)->call(0, "particles", [&] { m_->particles(out); });
+    call(0, "particles", [&] { m_->particles(out); });
   }
   WorldModelCounters counters() const override { return m_->counters(); }
 
@@ -128,7 +126,7 @@ class GuardedModel final : public WorldModelInterface {
   }
 
   template <class F>
-  void call(TimeNs t, const char* name, F&& f) {
+  void call(TimeNs t, const char* name, F&& f) const {
     const auto start = std::chrono::steady_clock::now();  // wall time: never enters a result
     try {
       f();

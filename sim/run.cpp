@@ -98,7 +98,7 @@ RunResult run_scenario(const Scenario& scenario, const RunConfig& config) {
   const double period_s = to_seconds(period_ns);
 
   // The run is built in out_dir.partial and appears under out_dir only when complete.
-  StagedFolder folder(config.out_dir, "run", [](const std::string& name) { return run_layout::is_run_file(name); });
+  StagedFolder folder(config.out_dir, "run", run_layout::is_run_file);
   const fs::path dir(folder.path());
   write_file_atomically((dir / run_layout::kScenario).string(), scenario_to_yaml(scenario));
   Recorder rec(dir.string(), config.record, scenario);

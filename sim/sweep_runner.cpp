@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "core/errors.hpp"
+#include "core/run_layout.hpp"
 #include "core/files.hpp"
 
 namespace wmsim {
@@ -232,8 +233,6 @@ void sleep_ms(int ms) {
   ::nanosleep(&ts, nullptr);  // a signal ends it early, which is what we want
 }
 
-bool is_finished(const std::string& run_dir) { return is_finished_run(run_dir); }
-bool same_scenario(const SweepJob& job) { return made_from_scenario(job); }
 
 }  // namespace
 
@@ -261,7 +260,7 @@ SweepResult run_sweep(const std::vector<SweepJob>& jobs, const SweepOptions& opt
   }
 
   // A summary of an earlier grid must not outlive this sweep if it stops early.
-  fs::remove(fs::path(options.dir) / "summary.csv");
+  fs::remove(fs::path(options.dir) / run_layout::kSummary);
 
   unsigned workers = options.jobs ? options.jobs : std::thread::hardware_concurrency();
   if (workers == 0) workers = 1;
@@ -270,9 +269,9 @@ SweepResult run_sweep(const std::vector<SweepJob>& jobs, const SweepOptions& opt
   result.total = jobs.size();
   std::vector<std::size_t> pending;
   for (std::size_t i = 0; i < jobs.size(); ++i) {
-    if (!is_finished(jobs[i].run_dir)) {
+    if (!is_finished_run(jobs[i].run_dir)) {
       pending.push_back(i);
-    } else if (!same_scenario(jobs[i])) {
+    } else if (!made_from_scenario(jobs[i])) {
       ++result.stale;
       pending.push_back(i);
     } else {
@@ -298,15 +297,15 @@ SweepResult run_sweep(const std::vector<SweepJob>& jobs, const SweepOptions& opt
       const SweepJob& job = jobs[r.job];
       if (stopping) {
         // Stopped on purpose: the run stays unfinished unless it completed first.
-        if (WIFEXITED(status) && WEXITSTATUS(status) == 0 && is_finished(job.run_dir)) ++result.ran;
+        if (WIFEXITED(status) && WEXITSTATUS(status) == 0 && is_finished_run(job.run_dir)) ++result.ran;
         return;
       }
       std::string why;
       if (!(WIFEXITED(status) && WEXITSTATUS(status) == 0)) {
         why = describe_status(status) + (message.empty() ? "" : ": " + message);
         if (WIFEXITED(status) && WEXITSTATUS(status) == 2) bad_input = true;
-      } else if (!is_finished(job.run_dir)) {
-        why = "the run ended without writing " + (fs::path(job.run_dir) / "summary.csv").string();
+      } else if (!is_finished_run(job.run_dir)) {
+        why = "the run ended without writing " + (fs::path(job.run_dir) / run_layout::kSummary).string();
       }
       if (why.empty()) {
         ++result.ran;
@@ -418,7 +417,7 @@ SweepResult run_sweep(const std::vector<SweepJob>& jobs, const SweepOptions& opt
     if (bad_input) throw InputError(what);
     throw std::runtime_error(what);
   }
-  result.summary_path = (fs::path(options.dir) / "summary.csv").string();
+  result.summary_path = (fs::path(options.dir) / run_layout::kSummary).string();
   write_sweep_summary(result.summary_path, jobs);
   return result;
 }
