@@ -63,6 +63,17 @@ CsvWriter& CsvWriter::cell(long long x) {
   return *this;
 }
 CsvWriter& CsvWriter::cell(std::string_view s) { sep(); buf_ += s; return *this; }
+CsvWriter& CsvWriter::text(std::string_view s) {
+  if (s.find_first_of(",\"\r\n") == std::string_view::npos) return cell(s);
+  sep();
+  buf_ += '"';
+  for (char c : s) {
+    if (c == '"') buf_ += '"';
+    buf_ += c;
+  }
+  buf_ += '"';
+  return *this;
+}
 CsvWriter& CsvWriter::empty() { sep(); return *this; }
 
 void CsvWriter::end_row() {

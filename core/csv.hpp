@@ -22,6 +22,8 @@ class CsvWriter {
   CsvWriter& cell(long long x);
   CsvWriter& cell(int x) { return cell(static_cast<long long>(x)); }
   CsvWriter& cell(std::string_view s);
+  // Free text: quoted (RFC 4180, inner quotes doubled) when it holds a comma, a quote or a line break.
+  CsvWriter& text(std::string_view s);
   CsvWriter& empty();  // an empty cell
   void end_row();      // checks the row has one cell per column
 

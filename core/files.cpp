@@ -115,7 +115,7 @@ void FolderLock::release() {
   fd_ = -1;
 }
 
-FolderLock FolderLock::try_acquire(const std::string& path, bool is_folder, double wait_s) {
+FolderLock FolderLock::try_acquire(const std::string& path, bool is_folder, double wait_s, bool shared) {
   const int flags = is_folder ? (O_RDONLY | O_DIRECTORY | O_CLOEXEC) : (O_RDWR | O_CREAT | O_CLOEXEC);
   const auto deadline_ns = static_cast<long long>(wait_s * 1e9);
   long long waited_ns = 0;
@@ -123,7 +123,7 @@ FolderLock FolderLock::try_acquire(const std::string& path, bool is_folder, doub
     const int fd = ::open(path.c_str(), flags, 0644);
     if (fd < 0 && is_folder && errno == ENOENT) return FolderLock();  // renamed away: the caller retries
     if (fd < 0) throw std::runtime_error("cannot open " + path + " to lock it: " + std::strerror(errno));
-    if (::flock(fd, LOCK_EX | LOCK_NB) == 0) {
+    if (::flock(fd, (shared ? LOCK_SH : LOCK_EX) | LOCK_NB) == 0) {
       // The path must still name what was locked: a holder may have renamed or removed it between
       // our open and our flock, and then the lock guards nothing.
       struct stat a {}, b {};

@@ -32,7 +32,8 @@ class FolderLock {
   FolderLock() = default;
   // Tries to lock for up to wait_s seconds (a holder that is dying lets go within that time);
   // returns a lock that is held() or not.
-  static FolderLock try_acquire(const std::string& path, bool is_folder, double wait_s);
+  // shared: a lock many holders may have at once (and that excludes an exclusive one).
+  static FolderLock try_acquire(const std::string& path, bool is_folder, double wait_s, bool shared = false);
   FolderLock(FolderLock&& o) noexcept : fd_(o.fd_) { o.fd_ = -1; }
   FolderLock& operator=(FolderLock&& o) noexcept;
   FolderLock(const FolderLock&) = delete;

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "core/run_layout.hpp"
+#include "eval/sketch.hpp"
 #include "eval/metrics.hpp"
 
 namespace wmsim {
@@ -85,7 +86,8 @@ std::vector<SummaryRow> Evaluator::finish(const std::string& run_dir, std::strin
   std::filesystem::create_directories(run_dir);
   const std::filesystem::path dir(run_dir);
   if (errors_csv_) errors_csv_->commit();
-  write_error_samples((dir / run_layout::kErrorsBin).string(), samples_);
+  if (options_.keep_samples) write_error_samples((dir / run_layout::kErrorsBin).string(), samples_);
+  write_error_sketches((dir / run_layout::kErrorsSketch).string(), ErrorSketches::of(samples_));
   // Last: the marker of a finished run.
   std::vector<SummaryRow> rows = summary_rows(variant, network, samples_);
   write_summary_csv((dir / run_layout::kSummary).string(), rows);

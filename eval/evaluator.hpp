@@ -4,7 +4,8 @@
 //
 // Files, in the order finish() writes them (each complete before the next, each renamed into
 // place when whole): errors.csv (only when asked for; rows are written during the run), errors.bin
-// (every sample, see eval/samples.hpp), summary.csv LAST: its presence marks the run finished.
+// (every sample, see eval/samples.hpp; only when keep_samples), errors.sketch (the samples'
+// quantile sketches, eval/sketch.hpp), summary.csv LAST: its presence marks the run finished.
 //
 // Non-finite errors: an estimate (or truth) with NaN or infinite components cannot be scored and
 // would poison the statistics, so score_* throws std::logic_error naming the time, observer,
@@ -31,6 +32,7 @@ struct EvaluatorOptions {
   EvaluationParams params;
   std::string errors_csv_path;           ///< where to write errors.csv; empty: not written
   std::size_t expected_ticks = 0;        ///< reporting ticks of the run, to reserve sample storage
+  bool keep_samples = true;              ///< write errors.bin (every sample); errors.sketch is always written
 };
 
 class Evaluator {
@@ -44,7 +46,7 @@ class Evaluator {
   // The observer's ball estimate: position and velocity in the field frame.
   void score_ball(TimeNs t, RobotId observer, Vec2 p_est, Vec2 v_est, Vec2 p_true, Vec2 v_true);
 
-  // Writes errors.csv (if asked for), errors.bin, then summary.csv into run_dir (created if
+  // Writes errors.csv (if asked for), errors.bin (if kept), errors.sketch, then summary.csv into run_dir (created if
   // needed), and returns summary.csv's rows. Call once, after the last score.
   std::vector<SummaryRow> finish(const std::string& run_dir, std::string_view variant, std::string_view network);
 

@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -17,6 +18,7 @@
 #include <stdexcept>
 
 #include "core/errors.hpp"
+#include "core/files.hpp"
 #include "eval/sweep.hpp"
 
 extern char** environ;
@@ -136,6 +138,21 @@ int spawn_and_wait(const std::string& program, const fs::path& script, const fs:
   return status;
 }
 
+// A panel's plot command over its clauses (an empty panel when there are none).
+void write_plot(std::ostream& gp, const std::vector<std::string>& clauses) {
+  if (clauses.empty()) {
+    gp << "plot 1/0 notitle\n";
+    return;
+  }
+  gp << "plot ";
+  for (std::size_t c = 0; c < clauses.size(); ++c) gp << (c ? ", \\\n     " : "") << clauses[c];
+  gp << "\n";
+}
+
+// Runs gnuplot on script (which writes png_path.partial), checks it and renames the PNG into place.
+void draw_with_gnuplot(const TempDir& tmp, const std::string& script, const std::string& png_path,
+                       const PlotOptions& options);
+
 }  // namespace
 
 std::string compare_figure_name(const std::string& a, const std::string& b, const std::string& network) {
@@ -149,8 +166,6 @@ void write_compare_figure(const CompareFigure& fig, const std::string& png_path,
     if (panel.size() != ngroups) throw std::invalid_argument("write_compare_figure: boxes do not match the groups");
   }
   TempDir tmp;
-  const fs::path script_path = tmp.path() / "figure.gp";
-  const fs::path log_path = tmp.path() / "gnuplot.log";
   const std::string partial = png_path + ".partial";
 
   // Data: one file per (panel, series), one row per group with data. Columns: x q1 whisker_lo
@@ -253,18 +268,22 @@ void write_compare_figure(const CompareFigure& fig, const std::string& png_path,
         gp << "set label \"no data\" at " << num(x) << ", graph 0.05 center font \",9\" tc rgb \"#999999\"\n";
       }
     }
-    if (!any) {
-      gp << "plot 1/0 notitle\n";
-    } else {
-      gp << "plot ";
-      for (std::size_t c = 0; c < clauses.size(); ++c) gp << (c ? ", \\\n     " : "") << clauses[c];
-      gp << "\n";
-    }
+    write_plot(gp, any ? clauses : std::vector<std::string>{});
   }
   gp << "unset multiplot\nset output\n";
+  draw_with_gnuplot(tmp, gp.str(), png_path, options);
+}
+
+namespace {
+
+void draw_with_gnuplot(const TempDir& tmp, const std::string& script, const std::string& png_path,
+                       const PlotOptions& options) {
+  const fs::path script_path = tmp.path() / "figure.gp";
+  const fs::path log_path = tmp.path() / "gnuplot.log";
+  const std::string partial = png_path + ".partial";
   {
     std::ofstream out(script_path);
-    out << gp.str();
+    out << script;
     if (!out) throw std::runtime_error("cannot write " + script_path.string());
   }
 
@@ -288,10 +307,34 @@ void write_compare_figure(const CompareFigure& fig, const std::string& png_path,
   }
 }
 
+}  // namespace
+
+namespace {
+
+std::string folder_name(const std::string& d) {
+  fs::path p = fs::path(d).lexically_normal();
+  if (p.filename().empty()) p = p.parent_path();
+  return p.filename().string();
+}
+
+std::string where_text(const Where& where) {
+  std::string out;
+  for (const auto& [k, v] : where) out += (out.empty() ? "" : ", ") + k + "=" + v;
+  return out;
+}
+
+}  // namespace
+
 std::string compare_variants(const std::string& dir, const std::string& a, const std::string& b,
                              const CompareOptions& options) {
-  const SweepIndex index_a = scan_sweep(dir);
-  const SweepIndex index_b = options.against.empty() ? index_a : scan_sweep(options.against);
+  const bool other_b = !options.against.empty() || !options.against_where.empty();
+  const SweepIndex index_a = select_runs(scan_sweep(dir), options.where);
+  const SweepIndex index_b =
+      other_b ? select_runs(scan_sweep(options.against.empty() ? dir : options.against),
+                            options.against_where.empty() ? options.where : options.against_where)
+              : index_a;
+  require_one_cell(index_a, "compare");
+  require_one_cell(index_b, "compare");
   const std::array<const SweepIndex*, 2> index = {&index_a, &index_b};
   const std::array<std::string, 2> variant = {a, b};
   const bool all = options.network.empty() || options.network == "all";
@@ -316,15 +359,23 @@ std::string compare_variants(const std::string& dir, const std::string& a, const
     groups.push_back(options.network);
   }
 
-  auto folder_name = [](const std::string& d) {
-    fs::path p = fs::path(d).lexically_normal();
-    if (p.filename().empty()) p = p.parent_path();
-    return p.filename().string();
+  // Series labels name where each side comes from when the two sides differ in more than the variant.
+  const auto origin = [&](const std::string& folder, const Where& w) {
+    std::string o = folder;
+    const std::string wt = where_text(w);
+    if (!wt.empty()) o += (o.empty() ? "" : ", ") + wt;
+    return o;
   };
   CompareFigure fig;
   fig.series = {a, b};
-  if (!options.against.empty()) {
-    fig.series = {a + " (" + folder_name(dir) + ")", b + " (" + folder_name(options.against) + ")"};
+  if (other_b) {
+    const Where& wb = options.against_where.empty() ? options.where : options.against_where;
+    // From one folder, the slices tell the sides apart; from two, the folders (and slices).
+    const bool one_folder = options.against.empty();
+    fig.series = {a + " (" + origin(one_folder ? "" : folder_name(dir), options.where) + ")",
+                  b + " (" + origin(one_folder ? "" : folder_name(options.against), wb) + ")"};
+  } else if (!options.where.empty()) {
+    fig.series = {a + " (" + where_text(options.where) + ")", b + " (" + where_text(options.where) + ")"};
   }
   fig.groups = groups;
   std::string nets;
@@ -333,16 +384,165 @@ std::string compare_variants(const std::string& dir, const std::string& a, const
   for (auto& panel : fig.boxes) panel.resize(groups.size());
   for (std::size_t g = 0; g < groups.size(); ++g) {
     for (std::size_t s = 0; s < 2; ++s) {
-      const ErrorSamples pooled = pooled_samples(*index[s], variant[s], groups[g]);
-      for (std::size_t p = 0; p < kNumStatistics; ++p) {
-        fig.boxes[p][g][s] = box_stats(std::span<const float>(pooled.series[p]));
-      }
+      const PooledRuns pooled = pool_runs(index[s]->runs_of(variant[s], groups[g]));
+      for (std::size_t p = 0; p < kNumStatistics; ++p) fig.boxes[p][g][s] = pooled.stats[p];
     }
   }
   std::string name = compare_figure_name(a, b, all ? "all" : options.network);
-  if (!options.against.empty()) name.insert(name.size() - 4, "-vs-" + folder_name(options.against));
+  std::string suffix;
+  if (!options.where.empty()) suffix += "-" + where_label(options.where);
+  if (other_b) {
+    suffix += "-vs";
+    if (!options.against.empty()) suffix += "-" + folder_name(options.against);
+    if (!options.against_where.empty()) suffix += "-" + where_label(options.against_where);
+  }
+  name.insert(name.size() - 4, suffix);
   const std::string png = (fs::path(dir) / "figures" / name).string();
   write_compare_figure(fig, png, options.plot);
+  return png;
+}
+
+// ----- sensitivity figures -----------------------------------------------------------------
+
+std::string sensitivity_figure_name(const std::string& x, const Statistic& statistic, const Where& where) {
+  std::string name = "sensitivity-" + file_name_part(x) + "-" +
+                     std::string(target_kind_name(statistic.kind)) + "-" + std::string(quantity_name(statistic.quantity));
+  if (!where.empty()) name += "-" + where_label(where);
+  return name + ".png";
+}
+
+std::string plot_sensitivity(const std::string& dir, const SensitivityOptions& options) {
+  const SweepIndex all_runs = scan_sweep(dir);
+  if (std::none_of(all_runs.axes.begin(), all_runs.axes.end(), [&](const GridAxis& a) { return a.key == options.x; })) {
+    std::string keys;
+    for (const auto& a : all_runs.axes) keys += (keys.empty() ? "" : ", ") + a.key;
+    throw InputError("--x " + options.x + ": not an axis of the sweep in " + dir +
+                     (keys.empty() ? std::string("; it has none (sweep with --grid KEY=V1,V2,... or --scenarios)")
+                                   : "; its axes: " + keys));
+  }
+  for (const auto& [k, v] : options.where) {
+    if (k == options.x) throw InputError("--where " + k + "=" + v + ": " + k + " is the x axis; it cannot also be fixed");
+  }
+  const SweepIndex index = select_runs(all_runs, options.where);
+  require_one_cell(index, "plot", options.x);
+  std::size_t axis = 0;
+  while (index.axes[axis].key != options.x) ++axis;
+  const std::vector<std::string> xs = index.values_of(options.x);
+  std::vector<std::string> variants = options.variants.empty() ? index.variants() : options.variants;
+  for (const auto& v : variants) {
+    if (!std::any_of(index.runs.begin(), index.runs.end(), [&](const SweepJob& r) { return r.variant == v; })) {
+      throw InputError("--variants: no finished runs of variant '" + v + "' in " + dir);
+    }
+  }
+  const std::vector<std::string> networks = index.networks();
+  const std::size_t stat = statistic_index(options.statistic.kind, options.statistic.quantity);
+
+  // Numeric x values are placed at their values (on a log axis when positive and spread over a
+  // factor 10 or more); others stand side by side, labelled.
+  std::vector<double> xnum;
+  bool numeric = true;
+  for (const auto& x : xs) {
+    double v = 0;
+    const auto r = std::from_chars(x.data(), x.data() + x.size(), v);
+    if (r.ec != std::errc() || r.ptr != x.data() + x.size() || !std::isfinite(v)) numeric = false;
+    xnum.push_back(v);
+  }
+  if (!numeric) {
+    for (std::size_t i = 0; i < xs.size(); ++i) xnum[i] = static_cast<double>(i + 1);
+  }
+  const double xlo = *std::min_element(xnum.begin(), xnum.end()), xhi = *std::max_element(xnum.begin(), xnum.end());
+  const bool log_x = numeric && xlo > 0 && xhi >= 10 * xlo;
+
+  TempDir tmp;
+  const std::string png = (fs::path(dir) / "figures" / sensitivity_figure_name(options.x, options.statistic, options.where)).string();
+  std::ostringstream csv;
+  csv << "variant,network," << options.x << ",seeds,n,q1,median,q3,mean\n";
+  std::vector<std::vector<bool>> has(networks.size(), std::vector<bool>(variants.size(), false));
+  double med_lo = std::numeric_limits<double>::infinity(), med_hi = 0, ymax = 0, ymin = std::numeric_limits<double>::infinity();
+  for (std::size_t n = 0; n < networks.size(); ++n) {
+    for (std::size_t v = 0; v < variants.size(); ++v) {
+      std::ostringstream data;
+      for (std::size_t i = 0; i < xs.size(); ++i) {
+        std::vector<const SweepJob*> runs;
+        for (const SweepJob* r : index.runs_of(variants[v], networks[n])) {
+          if (r->axis_values[axis] == xs[i]) runs.push_back(r);
+        }
+        if (runs.empty()) continue;
+        const Summary m = pool_runs(runs).stats[stat].summary;
+        csv << variants[v] << "," << networks[n] << "," << xs[i] << "," << runs.size() << "," << m.n << ","
+            << num(m.q1) << "," << num(m.median) << "," << num(m.q3) << "," << num(m.mean) << "\n";
+        if (m.n == 0) continue;
+        has[n][v] = true;
+        med_lo = std::min(med_lo, m.median);
+        med_hi = std::max(med_hi, m.median);
+        ymax = std::max(ymax, m.q3);
+        ymin = std::min(ymin, m.q1);
+        data << num(xnum[i]) << ' ' << num(m.q1) << ' ' << num(m.median) << ' ' << num(m.q3) << '\n';
+      }
+      std::ofstream out(tmp.path() / ("line-" + std::to_string(n) + "-" + std::to_string(v) + ".dat"));
+      out << data.str();
+      if (!out) throw std::runtime_error("cannot write the figure's data in " + tmp.path().string());
+    }
+  }
+  if (!std::isfinite(med_lo)) throw InputError("plot: no samples of " + panel_title(options.statistic) + " in " + dir);
+  const bool log_y = options.plot.log_ratio > 0 && med_lo > 0 && ymin > 0 && med_hi > options.plot.log_ratio * med_lo;
+
+  static constexpr const char* kColours[] = {"#4C72B0", "#DD8452", "#55A868", "#C44E52", "#8172B3",
+                                             "#937860", "#DA8BC3", "#8C8C8C", "#CCB974", "#64B5CD"};
+  std::ostringstream gp;
+  const int width = std::max(options.plot.width_px, 520 * static_cast<int>(networks.size()));
+  gp << "set terminal pngcairo size " << width << "," << options.plot.height_px * 2 / 3
+     << " font \"DejaVu Sans,11\" noenhanced\n";
+  gp << "set output " << single_quoted(png + ".partial") << "\n";
+  gp << "set encoding utf8\nset grid lc rgb \"#dddddd\" lw 1\nset border 3 lc rgb \"#555555\"\nset tics nomirror\n";
+  gp << "set style fill transparent solid 0.18 noborder\n";
+  gp << "set xlabel " << double_quoted(options.x + (log_x ? ", log scale" : "")) << "\n";
+  gp << "set ylabel " << double_quoted(panel_ylabel(options.statistic) + (log_y ? ", log scale" : "")) << "\n";
+  if (log_x) gp << "set logscale x\n";
+  const double pad = log_x ? 1.15 : 0.05 * std::max(xhi - xlo, 1e-9);
+  if (log_x) {
+    gp << "set xrange [" << num(xlo / pad) << ":" << num(xhi * pad) << "]\n";
+  } else {
+    gp << "set xrange [" << num(xlo - (numeric ? pad : 0.5)) << ":" << num(xhi + (numeric ? pad : 0.5)) << "]\n";
+  }
+  if (!numeric || xs.size() <= 12) {
+    gp << "set xtics (";
+    for (std::size_t i = 0; i < xs.size(); ++i) gp << (i ? ", " : "") << double_quoted(xs[i]) << " " << num(xnum[i]);
+    gp << ")\n";
+  }
+  if (log_y) {
+    gp << "set logscale y\nset yrange [" << num(0.8 * ymin) << ":" << num(1.25 * ymax) << "]\n";
+  } else {
+    gp << "set yrange [0:" << num(ymax > 0 ? 1.15 * ymax : 1.0) << "]\n";
+  }
+  std::string title = panel_title(options.statistic) + " error against " + options.x +
+                      ": median (line) and quartiles (band) over all seeds, robots and samples";
+  if (!options.where.empty()) title += " (" + where_text(options.where) + ")";
+  gp << "set multiplot layout 1," << networks.size() << " title " << double_quoted(title)
+     << " font \",13\" margins 0.07,0.98,0.14,0.80 spacing 0.06,0.1\n";
+  for (std::size_t n = 0; n < networks.size(); ++n) {
+    gp << "set title " << double_quoted(networks[n] + " network") << " font \",12\"\n";
+    if (n == 0) {
+      gp << "set key at screen 0.5,0.87 center center horizontal maxrows 1 samplen 2.5 width 2\n";
+    } else {
+      gp << "unset key\n";
+    }
+    std::vector<std::string> clauses;
+    for (std::size_t v = 0; v < variants.size(); ++v) {
+      if (!has[n][v]) continue;
+      const std::string src = single_quoted((tmp.path() / ("line-" + std::to_string(n) + "-" + std::to_string(v) + ".dat")).string());
+      const std::string colour = kColours[v % std::size(kColours)];
+      clauses.push_back(src + " using 1:2:4 with filledcurves lc rgb \"" + colour + "\" notitle");
+      clauses.push_back(src + " using 1:3 with linespoints lw 2 pt 7 ps 0.9 lc rgb \"" + colour + "\" title " +
+                        double_quoted(variants[v]));
+    }
+    write_plot(gp, clauses);
+  }
+  gp << "unset multiplot\nset output\n";
+  draw_with_gnuplot(tmp, gp.str(), png, options.plot);
+  std::string csv_path = png;
+  csv_path.replace(csv_path.size() - 4, 4, ".csv");
+  write_file_atomically(csv_path, csv.str());
   return png;
 }
 

@@ -21,6 +21,7 @@
 
 #include "eval/samples.hpp"
 #include "eval/statistics.hpp"
+#include "eval/sweep.hpp"
 
 namespace wmsim {
 
@@ -38,6 +39,11 @@ struct CompareOptions {
   // Another sweep folder to take variant B from (a study of one variant in two worlds, say);
   // empty: B comes from the same sweep as A. The series are then labelled "A (folder)".
   std::string against;
+  // The slice of the sweep (`--where KEY=VALUE`): each side must be one cell of its grid.
+  Where where;
+  // B's slice, when it differs from A's (`--against-where`): one variant in two worlds of one
+  // sweep, say; empty: B's slice is `where`.
+  Where against_where;
 };
 
 // One figure: for each statistic (kStatistics order) and each group (network), the boxes of the
@@ -56,10 +62,29 @@ void write_compare_figure(const CompareFigure& fig, const std::string& png_path,
 std::string compare_figure_name(const std::string& a, const std::string& b, const std::string& network);
 
 // `wmsim compare`: reads the sweep in dir (and B's from options.against when given), draws A
-// against B, returns the PNG's path: DIR/figures/compare-A-B-NET.png, with "-vs-FOLDER" added
-// before ".png" when B comes from another sweep. Variants or
-// networks without finished runs, and bad sweep files, are InputErrors.
+// against B, returns the PNG's path: DIR/figures/compare-A-B-NET.png, with "-WHERE" (the slice,
+// as where_label writes it) and "-vs-FOLDER" and/or "-vs-...-AGAINST_WHERE" added before ".png"
+// when the slice is given or B comes from elsewhere. Variants or networks without finished runs,
+// slices that leave more than one cell, and bad sweep files are InputErrors.
 std::string compare_variants(const std::string& dir, const std::string& a, const std::string& b,
                              const CompareOptions& options = {});
+
+// Sensitivity figures (`wmsim plot DIR --x KEY`): for one statistic, each variant's median (a
+// line with points) and quartile band against the values of the axis KEY, one panel per network,
+// pooled over seeds as summary.csv is. Numeric values sit at their values, on a log axis when
+// they are positive and span a factor 10 or more; other values stand side by side. The y axis is
+// logarithmic when the medians differ more than PlotOptions::log_ratio times. The other axes must
+// be fixed by `where` (or hold one value). Written to DIR/figures/sensitivity-KEY-TARGET-QUANTITY
+// [-WHERE].png, with the plotted numbers beside it in a .csv of the same name (columns variant,
+// network, KEY, seeds, n, q1, median, q3, mean).
+struct SensitivityOptions {
+  std::string x;                      ///< the axis key
+  std::vector<std::string> variants;  ///< empty: every variant of the sweep
+  Statistic statistic{TargetKind::ball, Quantity::position};
+  Where where;
+  PlotOptions plot;
+};
+std::string sensitivity_figure_name(const std::string& x, const Statistic& statistic, const Where& where);
+std::string plot_sensitivity(const std::string& dir, const SensitivityOptions& options);
 
 }  // namespace wmsim

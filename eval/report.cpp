@@ -55,9 +55,9 @@ SweepStats gather(const SweepIndex& index) {
   for (const auto& v : index.variants()) {
     for (const auto& n : index.networks()) {
       if (!index.has(v, n)) continue;
-      const ErrorSamples pooled = pooled_samples(index, v, n);
+      const PooledRuns pooled = pool_runs(index.runs_of(v, n));
       auto& out = st.pooled[{v, n}];
-      for (std::size_t i = 0; i < kNumStatistics; ++i) out[i] = summarize(std::span<const float>(pooled.series[i]));
+      for (std::size_t i = 0; i < kNumStatistics; ++i) out[i] = pooled.stats[i].summary;
     }
   }
   return st;
@@ -328,7 +328,8 @@ std::vector<FindingResult> evaluate_findings(const SweepIndex& index, const Repo
 }
 
 std::string write_report(const std::string& dir, const ReportOptions& options) {
-  const SweepIndex index = scan_sweep(dir);
+  const SweepIndex index = select_runs(scan_sweep(dir), options.where);
+  require_one_cell(index, "report");
   if (index.runs.empty()) throw InputError((fs::path(dir) / "runs").string() + ": no finished runs");
   const SweepStats st = gather(index);
   const std::vector<FindingResult> results = evaluate(st, options);
@@ -347,6 +348,7 @@ std::string write_report(const std::string& dir, const ReportOptions& options) {
       CompareOptions co;
       co.network = f.figure_network;
       co.plot = options.plot;
+      co.where = options.where;
       figures[i] = fs::path(compare_variants(dir, f.a, f.b, co)).filename().string();
     }
   }
@@ -359,6 +361,11 @@ std::string write_report(const std::string& dir, const ReportOptions& options) {
   md << " on networks ";
   for (std::size_t i = 0; i < networks.size(); ++i) md << (i ? ", " : "") << networks[i];
   md << ".";
+  if (!options.where.empty()) {
+    md << " The slice";
+    for (const auto& [k, v] : options.where) md << " " << k << " = " << v;
+    md << ".";
+  }
   if (!index.unfinished.empty()) {
     md << " " << index.unfinished.size() << " unfinished run folder(s) are left out (";
     for (std::size_t i = 0; i < index.unfinished.size() && i < 10; ++i) md << (i ? ", " : "") << index.unfinished[i];
@@ -396,7 +403,8 @@ std::string write_report(const std::string& dir, const ReportOptions& options) {
   for (std::size_t i = 0; i < results.size(); ++i) write_finding(md, results[i], figures[i], options.similar_tolerance);
   write_summary_tables(md, index, st);
 
-  const std::string path = (fs::path(dir) / "report.md").string();
+  const std::string path =
+      (fs::path(dir) / (options.where.empty() ? std::string("report.md") : "report-" + where_label(options.where) + ".md")).string();
   write_file_atomically(path, md.str());
   return path;
 }

@@ -58,6 +58,7 @@ struct ReportOptions {
   bool figures = true;             ///< draw the nine comparisons' figures (needs gnuplot)
   double confidence = 0.90;        ///< least coverage of the paired sign-test interval
   double similar_tolerance = 0.10; ///< "close to": the band, as a fraction of A's median
+  Where where;                     ///< the slice of a sweep with axes (`--where`): one cell
 };
 
 struct CheckResult {
@@ -78,8 +79,10 @@ struct FindingResult {
 // Judges every finding on the finished runs of a sweep.
 std::vector<FindingResult> evaluate_findings(const SweepIndex& index, const ReportOptions& options = {});
 
-// Writes DIR/report.md (atomically) and, when options.figures, DIR/figures/compare-*.png;
-// returns the report's path. A missing sweep folder or bad run files are InputErrors.
+// Writes DIR/report.md (DIR/report-WHERE.md for a slice, WHERE as where_label writes it;
+// atomically) and, when options.figures, DIR/figures/compare-*.png; returns the report's path. A
+// missing sweep folder, bad run files, and a sweep with axes not pinned to one cell by
+// options.where are InputErrors.
 std::string write_report(const std::string& dir, const ReportOptions& options = {});
 
 }  // namespace wmsim

@@ -14,8 +14,11 @@
 #include "core/errors.hpp"
 #include "core/files.hpp"
 #include "core/rng.hpp"
+#include "eval/binary_io.hpp"
 
 namespace wmsim {
+
+using namespace binary_io;
 
 namespace {
 
@@ -25,28 +28,6 @@ constexpr std::size_t kHeaderBytes = 16, kSeriesBytes = 16, kTrailerBytes = 8;
 
 const std::vector<std::string> kSummaryColumns = {"variant", "network", "target_kind", "quantity", "n", "min",
                                                   "q1",      "median",  "q3",          "max",      "mean"};
-
-// The checksum of n bytes (core's FNV-1a).
-std::uint64_t checksum(const unsigned char* p, std::size_t n) {
-  return fnv1a64(std::string_view(reinterpret_cast<const char*>(p), n));
-}
-
-void put_u32(std::vector<unsigned char>& out, std::uint32_t x) {
-  for (int i = 0; i < 4; ++i) out.push_back(static_cast<unsigned char>(x >> (8 * i)));
-}
-void put_u64(std::vector<unsigned char>& out, std::uint64_t x) {
-  for (int i = 0; i < 8; ++i) out.push_back(static_cast<unsigned char>(x >> (8 * i)));
-}
-std::uint32_t get_u32(const unsigned char* p) {
-  std::uint32_t x = 0;
-  for (int i = 0; i < 4; ++i) x |= static_cast<std::uint32_t>(p[i]) << (8 * i);
-  return x;
-}
-std::uint64_t get_u64(const unsigned char* p) {
-  std::uint64_t x = 0;
-  for (int i = 0; i < 8; ++i) x |= static_cast<std::uint64_t>(p[i]) << (8 * i);
-  return x;
-}
 
 bool parse_kind(std::string_view s, TargetKind& k) {
   for (auto c : {TargetKind::self, TargetKind::teammate, TargetKind::ball}) {
@@ -193,15 +174,21 @@ std::vector<SummaryRow> summary_rows(std::string_view variant, std::string_view 
   std::vector<SummaryRow> rows;
   for (std::size_t i = 0; i < kNumStatistics; ++i) {
     rows.push_back({std::string(variant), std::string(network), kStatistics[i].kind, kStatistics[i].quantity,
-                    summarize(std::span<const float>(samples.series[i]))});
+                    summarize(std::span<const float>(samples.series[i])), {}});
   }
   return rows;
 }
 
-void write_summary_csv(const std::string& path, const std::vector<SummaryRow>& rows) {
-  CsvWriter w(path, kSummaryColumns);
+void write_summary_csv(const std::string& path, const std::vector<SummaryRow>& rows,
+                       const std::vector<std::string>& axis_keys) {
+  std::vector<std::string> columns = kSummaryColumns;
+  columns.insert(columns.begin() + 2, axis_keys.begin(), axis_keys.end());
+  CsvWriter w(path, columns);
   for (const auto& r : rows) {
-    w.cell(r.variant).cell(r.network).cell(target_kind_name(r.kind)).cell(quantity_name(r.quantity));
+    if (r.axis_values.size() != axis_keys.size()) throw std::logic_error(path + ": a row's axis values do not match the columns");
+    w.cell(r.variant).cell(r.network);
+    for (const auto& v : r.axis_values) w.text(v);
+    w.cell(target_kind_name(r.kind)).cell(quantity_name(r.quantity));
     w.cell(static_cast<long long>(r.summary.n));
     for (double x : {r.summary.min, r.summary.q1, r.summary.median, r.summary.q3, r.summary.max, r.summary.mean}) {
       if (r.summary.n == 0) {

@@ -76,13 +76,17 @@ struct SummaryRow {
   TargetKind kind = TargetKind::self;
   Quantity quantity = Quantity::pose;
   Summary summary;
+  std::vector<std::string> axis_values;  ///< a sweep's summary: the cell's values, one per axis
 };
 
 // The six rows of one (variant, network) in kStatistics order.
 std::vector<SummaryRow> summary_rows(std::string_view variant, std::string_view network,
                                      const ErrorSamples& samples);
-// Writes rows as summary.csv atomically (written under .partial, renamed when whole).
-void write_summary_csv(const std::string& path, const std::vector<SummaryRow>& rows);
+// Writes rows as summary.csv atomically (written under .partial, renamed when whole). A sweep's
+// summary has a column per axis, named axis_keys[i], between network and target_kind, holding
+// each row's axis_values[i].
+void write_summary_csv(const std::string& path, const std::vector<SummaryRow>& rows,
+                       const std::vector<std::string>& axis_keys = {});
 // Reads and checks a summary.csv (columns, names, numbers, min <= q1 <= median <= q3 <= max);
 // problems are InputErrors naming the file and line.
 std::vector<SummaryRow> read_summary_csv(const std::string& path);

@@ -1,17 +1,27 @@
 #include "eval/sweep.hpp"
 
+#include <yaml-cpp/yaml.h>
+
 #include <algorithm>
+#include <cctype>
 #include <charconv>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <map>
+#include <optional>
 #include <set>
+#include <sstream>
 #include <tuple>
 
 #include "core/errors.hpp"
+#include "core/files.hpp"
 #include "core/params.hpp"
+#include "core/rng.hpp"
 #include "core/run_layout.hpp"
 #include "core/variants.hpp"
+#include "eval/sketch.hpp"
 
 namespace wmsim {
 
@@ -19,26 +29,70 @@ namespace fs = std::filesystem;
 
 namespace {
 
+auto job_key(const SweepJob& j) {
+  return std::make_tuple(variant_rank(j.variant), std::string_view(j.variant), network_rank(j.network),
+                         std::string_view(j.network), j.cell, j.seed);
+}
 
-bool job_less(const SweepJob& a, const SweepJob& b) {
-  return canonical_less(a.variant, a.network, a.seed, b.variant, b.network, b.seed);
+bool job_less(const SweepJob& a, const SweepJob& b) { return job_key(a) < job_key(b); }
+
+bool same_group(const SweepJob& a, const SweepJob& b) {
+  return a.variant == b.variant && a.network == b.network && a.cell == b.cell;
 }
 
 }  // namespace
 
-bool is_finished_run(const std::string& run_dir) {
-  return fs::is_regular_file(fs::path(run_dir) / run_layout::kSummary);
+std::string file_name_part(std::string_view s) {
+  static constexpr char kHex[] = "0123456789ABCDEF";
+  std::string out;
+  for (unsigned char c : s) {
+    if (std::isalnum(c) || c == '.' || c == '_' || c == '+' || c == '-') {
+      out += static_cast<char>(c);
+    } else {
+      out += '%';
+      out += kHex[c >> 4];
+      out += kHex[c & 15];
+    }
+  }
+  return out;
 }
 
-bool made_from_scenario(const SweepJob& job) {
-  if (job.scenario.empty()) return true;
-  std::ifstream in(fs::path(job.run_dir) / run_layout::kScenario, std::ios::binary);
-  if (!in) return false;
-  const std::string stored((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  return stored == job.scenario;
+namespace {
+
+std::string join(const std::vector<std::string>& v, const char* sep = ", ") {
+  std::string out;
+  for (std::size_t i = 0; i < v.size(); ++i) out += (i ? sep : "") + v[i];
+  return out;
 }
 
-// ----- names and jobs ----------------------------------------------------------------------
+std::optional<double> as_number(const std::string& s) {
+  double v = 0;
+  const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (s.empty() || r.ec != std::errc() || r.ptr != s.data() + s.size()) return std::nullopt;
+  return v;
+}
+
+}  // namespace
+
+// ----- the grid ----------------------------------------------------------------------------
+
+std::size_t SweepGrid::cells() const {
+  std::size_t c = 1;
+  for (const auto& a : axes) c *= a.values.size();
+  return c;
+}
+
+std::size_t SweepGrid::runs() const { return variants.size() * networks.size() * cells() * seeds.size(); }
+
+std::vector<std::string> SweepGrid::cell_values(std::size_t c) const {
+  std::vector<std::string> out(axes.size());
+  for (std::size_t i = axes.size(); i-- > 0;) {
+    const std::size_t k = axes[i].values.size();
+    out[i] = axes[i].values[c % k];
+    c /= k;
+  }
+  return out;
+}
 
 std::string run_name(std::string_view variant, std::string_view network, std::uint64_t seed) {
   return std::string(variant) + "-" + std::string(network) + "-" + std::to_string(seed);
@@ -46,6 +100,22 @@ std::string run_name(std::string_view variant, std::string_view network, std::ui
 
 std::string SweepJob::name() const { return run_name(variant, network, seed); }
 
+std::string SweepJob::folder() const { return cell_name.empty() ? name() : cell_name + "/" + name(); }
+
+std::string cell_folder_name(const std::vector<GridAxis>& axes, const std::vector<std::string>& values) {
+  std::string out;
+  for (std::size_t i = 0; i < axes.size() && i < values.size(); ++i) {
+    if (i) out += ',';
+    out += file_name_part(axes[i].key) + "=" + file_name_part(values[i]);
+  }
+  constexpr std::size_t kMax = 200;
+  if (out.size() > kMax) {
+    char hash[24];
+    std::snprintf(hash, sizeof hash, "~%016llx", static_cast<unsigned long long>(fnv1a64(out)));
+    out = out.substr(0, kMax - 17) + hash;
+  }
+  return out;
+}
 
 int network_rank(std::string_view network) {
   // The three presets in their order (good, medium, bad); any other name, custom included, after.
@@ -60,26 +130,62 @@ bool canonical_less(std::string_view variant_a, std::string_view network_a, std:
          std::make_tuple(variant_rank(variant_b), variant_b, network_rank(network_b), network_b, seed_b);
 }
 
-std::vector<SweepJob> make_sweep_jobs(const std::string& dir, const std::vector<std::string>& variants,
-                                      const std::vector<std::string>& networks,
-                                      const std::vector<std::uint64_t>& seeds) {
-  if (variants.empty()) throw InputError("sweep: no variants given");
-  if (networks.empty()) throw InputError("sweep: no networks given");
-  if (seeds.empty()) throw InputError("sweep: no seeds given");
-  for (const auto& v : variants) {
-    if (!is_name_part(v)) throw InputError("sweep: variant '" + v + "' must be letters, digits or '_'");
+void check_grid(const SweepGrid& grid) {
+  const auto names = [](const char* option, const char* what, const std::vector<std::string>& list) {
+    if (list.empty()) throw InputError(std::string("sweep: no ") + what + " given");
+    std::set<std::string> seen;
+    for (const auto& v : list) {
+      if (!is_name_part(v)) throw InputError(std::string(option) + ": " + what + " '" + v + "' must be letters, digits or '_'");
+      if (!seen.insert(v).second) throw InputError(std::string(option) + ": '" + v + "' listed twice");
+    }
+  };
+  names("--variants", "variants", grid.variants);
+  names("--networks", "networks", grid.networks);
+  if (grid.seeds.empty()) throw InputError("sweep: no seeds given");
+  std::set<std::uint64_t> seeds(grid.seeds.begin(), grid.seeds.end());
+  if (seeds.size() != grid.seeds.size()) throw InputError("--seeds: a seed is listed twice");
+  std::set<std::string> keys;
+  for (const auto& a : grid.axes) {
+    const std::string option = a.key == kScenarioAxis ? "--scenarios" : "--grid " + a.key;
+    if (a.key.empty()) throw InputError("--grid: an axis without a key");
+    if (!keys.insert(a.key).second) throw InputError(option + ": the axis " + a.key + " is given twice");
+    if (a.values.empty()) throw InputError(option + ": no values");
+    std::set<std::string> values;
+    for (const auto& v : a.values) {
+      if (v.empty()) throw InputError(option + ": an empty value");
+      if (!values.insert(v).second) throw InputError(option + ": the value " + v + " is listed twice");
+    }
   }
-  for (const auto& n : networks) {
-    if (!is_name_part(n)) throw InputError("sweep: network '" + n + "' must be letters, digits or '_'");
+}
+
+std::vector<SweepJob> make_sweep_jobs(const std::string& dir, const SweepGrid& grid) {
+  check_grid(grid);
+  const std::size_t cells = grid.cells();
+  std::vector<std::vector<std::string>> values(cells);
+  std::vector<std::string> cell_names(cells);
+  std::set<std::string> distinct;
+  for (std::size_t c = 0; c < cells; ++c) {
+    values[c] = grid.cell_values(c);
+    cell_names[c] = cell_folder_name(grid.axes, values[c]);
+    if (!distinct.insert(cell_names[c]).second) throw InputError("sweep: two cells of the grid share the folder " + cell_names[c]);
   }
   std::vector<SweepJob> jobs;
-  std::set<std::string> names;
-  for (const auto& v : variants) {
-    for (const auto& n : networks) {
-      for (auto s : seeds) {
-        SweepJob j{v, n, s, (fs::path(dir) / "runs" / run_name(v, n, s)).string(), {}};
-        if (!names.insert(j.name()).second) throw InputError("sweep: run " + j.name() + " listed twice");
-        jobs.push_back(std::move(j));
+  jobs.reserve(grid.runs());
+  const fs::path runs = fs::path(dir) / "runs";
+  for (const auto& v : grid.variants) {
+    for (const auto& n : grid.networks) {
+      for (std::size_t c = 0; c < cells; ++c) {
+        for (auto s : grid.seeds) {
+          SweepJob j;
+          j.variant = v;
+          j.network = n;
+          j.seed = s;
+          j.cell = c;
+          j.axis_values = values[c];
+          j.cell_name = cell_names[c];
+          j.run_dir = (runs / j.folder()).string();
+          jobs.push_back(std::move(j));
+        }
       }
     }
   }
@@ -87,29 +193,149 @@ std::vector<SweepJob> make_sweep_jobs(const std::string& dir, const std::vector<
   return jobs;
 }
 
+std::vector<SweepJob> make_sweep_jobs(const std::string& dir, const std::vector<std::string>& variants,
+                                      const std::vector<std::string>& networks,
+                                      const std::vector<std::uint64_t>& seeds) {
+  return make_sweep_jobs(dir, SweepGrid{variants, networks, seeds, {}});
+}
+
+std::vector<SweepJob> shard_jobs(const std::vector<SweepJob>& jobs, std::size_t k, std::size_t n) {
+  if (n == 0 || k == 0 || k > n) throw InputError("--shard " + std::to_string(k) + "/" + std::to_string(n) + ": need 1 <= K <= N");
+  std::vector<SweepJob> out;
+  for (std::size_t i = k - 1; i < jobs.size(); i += n) out.push_back(jobs[i]);
+  return out;
+}
+
+// ----- sweep.yaml --------------------------------------------------------------------------
+
+std::string sweep_definition_yaml(const SweepGrid& grid) {
+  YAML::Emitter e;
+  e << YAML::BeginMap;
+  e << YAML::Key << "variants" << YAML::Value << YAML::Flow << grid.variants;
+  e << YAML::Key << "networks" << YAML::Value << YAML::Flow << grid.networks;
+  e << YAML::Key << "seeds" << YAML::Value << YAML::Flow << grid.seeds;
+  e << YAML::Key << "axes" << YAML::Value << YAML::BeginSeq;
+  for (const auto& a : grid.axes) {
+    e << YAML::BeginMap << YAML::Key << "key" << YAML::Value << a.key << YAML::Key << "values" << YAML::Value
+      << YAML::Flow << YAML::BeginSeq;
+    for (const auto& v : a.values) e << YAML::DoubleQuoted << v;
+    e << YAML::EndSeq << YAML::EndMap;
+  }
+  e << YAML::EndSeq << YAML::EndMap;
+  return "# The grid of a wmsim sweep: what `wmsim sweep DIR --status`, --collect, compare, report and plot read.\n" +
+         std::string(e.c_str()) + "\n";
+}
+
+void write_sweep_definition(const std::string& dir, const SweepGrid& grid) {
+  fs::create_directories(dir);
+  write_file_atomically((fs::path(dir) / kSweepFile).string(), sweep_definition_yaml(grid));
+}
+
+SweepGrid read_sweep_definition(const std::string& dir) {
+  const std::string path = (fs::path(dir) / kSweepFile).string();
+  const std::string text = read_file_bounded(path, 64u << 20, "sweep definition");
+  const auto where = [&](const YAML::Node& n) {
+    const YAML::Mark m = n.Mark();
+    return m.is_null() ? path + ": " : path + ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1) + ": ";
+  };
+  SweepGrid g;
+  try {
+    const YAML::Node root = YAML::Load(text);
+    if (!root.IsMap()) throw InputError(path + ": expected a mapping with variants, networks, seeds and axes");
+    const auto list = [&](const char* key) {
+      const YAML::Node n = root[key];
+      if (!n || !n.IsSequence()) throw InputError(where(root) + "'" + key + "' must be a list");
+      return n;
+    };
+    for (const auto& x : list("variants")) g.variants.push_back(x.as<std::string>());
+    for (const auto& x : list("networks")) g.networks.push_back(x.as<std::string>());
+    for (const auto& x : list("seeds")) {
+      try {
+        g.seeds.push_back(x.as<std::uint64_t>());
+      } catch (const YAML::Exception&) {
+        throw InputError(where(x) + "seeds: '" + x.as<std::string>() + "' is not a whole number >= 0");
+      }
+    }
+    for (const auto& a : list("axes")) {
+      if (!a.IsMap() || !a["key"] || !a["values"] || !a["values"].IsSequence()) {
+        throw InputError(where(a) + "an axis needs 'key' and a list of 'values'");
+      }
+      GridAxis axis{a["key"].as<std::string>(), {}};
+      for (const auto& v : a["values"]) axis.values.push_back(v.as<std::string>());
+      g.axes.push_back(std::move(axis));
+    }
+  } catch (const YAML::Exception& e) {
+    throw InputError(path + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) + ": " + e.msg);
+  }
+  try {
+    check_grid(g);
+  } catch (const InputError& e) {
+    throw InputError(path + ": " + e.what());
+  }
+  return g;
+}
+
+// ----- finished runs -----------------------------------------------------------------------
+
+bool is_finished_run(const std::string& run_dir) {
+  return fs::is_regular_file(fs::path(run_dir) / run_layout::kSummary);
+}
+
+bool made_from_scenario(const SweepJob& job) {
+  if (job.scenario.empty()) return true;
+  std::ifstream in(fs::path(job.run_dir) / run_layout::kScenario, std::ios::binary);
+  if (!in) return false;
+  const std::string stored((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return stored == job.scenario;
+}
+
 // ----- pooling -----------------------------------------------------------------------------
 
 namespace {
 
-// Reads one finished run's samples, checked against its summary.csv.
-ErrorSamples read_run(const SweepJob& job) {
-  const fs::path dir(job.run_dir);
-  const std::string summary_path = (dir / run_layout::kSummary).string();
+// A finished run's summary.csv, checked against its folder; returns the sample counts.
+std::array<std::size_t, kNumStatistics> checked_counts(const SweepJob& job) {
+  const std::string summary_path = (fs::path(job.run_dir) / run_layout::kSummary).string();
   const std::vector<SummaryRow> rows = read_summary_csv(summary_path);
-  ErrorSamples s = read_error_samples((dir / run_layout::kErrorsBin).string());
   if (rows.size() != kNumStatistics) {
     throw InputError(summary_path + ": " + std::to_string(rows.size()) + " rows, expected " +
                      std::to_string(kNumStatistics));
   }
+  std::array<std::size_t, kNumStatistics> n{};
   for (const auto& r : rows) {
     if (r.variant != job.variant || r.network != job.network) {
       throw InputError(summary_path + ": holds variant " + r.variant + " on network " + r.network +
                        ", but the folder is " + job.name());
     }
-    if (r.summary.n != s.of(r.kind, r.quantity).size()) {
-      throw InputError(summary_path + ": " + std::string(target_kind_name(r.kind)) + " " +
-                       std::string(quantity_name(r.quantity)) + " has n = " + std::to_string(r.summary.n) +
-                       " but errors.bin holds " + std::to_string(s.of(r.kind, r.quantity).size()) + " samples");
+    n[statistic_index(r.kind, r.quantity)] = r.summary.n;
+  }
+  return n;
+}
+
+std::string count_mismatch(const SweepJob& job, std::size_t i, std::size_t summary_n, std::size_t file_n,
+                           std::string_view file) {
+  return (fs::path(job.run_dir) / run_layout::kSummary).string() + ": " +
+         std::string(target_kind_name(kStatistics[i].kind)) + " " + std::string(quantity_name(kStatistics[i].quantity)) +
+         " has n = " + std::to_string(summary_n) + " but " + std::string(file) + " holds " + std::to_string(file_n) +
+         " samples";
+}
+
+// Reads one finished run's samples, checked against its summary.csv.
+ErrorSamples read_run_samples(const SweepJob& job) {
+  const auto n = checked_counts(job);
+  ErrorSamples s = read_error_samples((fs::path(job.run_dir) / run_layout::kErrorsBin).string());
+  for (std::size_t i = 0; i < kNumStatistics; ++i) {
+    if (n[i] != s.series[i].size()) throw InputError(count_mismatch(job, i, n[i], s.series[i].size(), run_layout::kErrorsBin));
+  }
+  return s;
+}
+
+ErrorSketches read_run_sketches(const SweepJob& job) {
+  const auto n = checked_counts(job);
+  ErrorSketches s = read_error_sketches((fs::path(job.run_dir) / run_layout::kErrorsSketch).string());
+  for (std::size_t i = 0; i < kNumStatistics; ++i) {
+    if (n[i] != s.series[i].count()) {
+      throw InputError(count_mismatch(job, i, n[i], static_cast<std::size_t>(s.series[i].count()), run_layout::kErrorsSketch));
     }
   }
   return s;
@@ -117,22 +343,44 @@ ErrorSamples read_run(const SweepJob& job) {
 
 }  // namespace
 
-void write_sweep_summary(const std::string& path, const std::vector<SweepJob>& jobs) {
+PooledRuns pool_runs(const std::vector<const SweepJob*>& runs) {
+  PooledRuns out;
+  out.exact = std::all_of(runs.begin(), runs.end(), [](const SweepJob* r) {
+    return fs::is_regular_file(fs::path(r->run_dir) / run_layout::kErrorsBin);
+  });
+  if (out.exact) {
+    ErrorSamples pooled;
+    for (const SweepJob* r : runs) pooled.append(read_run_samples(*r));
+    for (std::size_t i = 0; i < kNumStatistics; ++i) out.stats[i] = box_stats(std::span<const float>(pooled.series[i]));
+  } else {
+    ErrorSketches pooled;
+    for (const SweepJob* r : runs) pooled.merge(read_run_sketches(*r));
+    for (std::size_t i = 0; i < kNumStatistics; ++i) out.stats[i] = pooled.series[i].box_stats();
+  }
+  return out;
+}
+
+void write_sweep_summary(const std::string& path, const std::vector<SweepJob>& jobs, const std::vector<GridAxis>& axes) {
   std::vector<SweepJob> sorted = jobs;
   std::sort(sorted.begin(), sorted.end(), job_less);
+  std::vector<std::string> keys;
+  for (const auto& a : axes) keys.push_back(a.key);
   std::vector<SummaryRow> rows;
   for (std::size_t i = 0; i < sorted.size();) {
     std::size_t j = i;
-    ErrorSamples pooled;
-    while (j < sorted.size() && sorted[j].variant == sorted[i].variant && sorted[j].network == sorted[i].network) {
-      pooled.append(read_run(sorted[j]));
-      ++j;
+    std::vector<const SweepJob*> group;
+    while (j < sorted.size() && same_group(sorted[j], sorted[i])) group.push_back(&sorted[j++]);
+    const PooledRuns pooled = pool_runs(group);
+    for (std::size_t k = 0; k < kNumStatistics; ++k) {
+      rows.push_back({sorted[i].variant, sorted[i].network, kStatistics[k].kind, kStatistics[k].quantity,
+                      pooled.stats[k].summary, sorted[i].axis_values});
     }
-    for (auto& r : summary_rows(sorted[i].variant, sorted[i].network, pooled)) rows.push_back(std::move(r));
     i = j;
   }
-  write_summary_csv(path, rows);
+  write_summary_csv(path, rows, keys);
 }
+
+// ----- the index ---------------------------------------------------------------------------
 
 std::vector<std::string> SweepIndex::variants() const {
   std::vector<std::string> out;
@@ -166,19 +414,56 @@ bool SweepIndex::has(std::string_view variant, std::string_view network) const {
                      [&](const SweepJob& r) { return r.variant == variant && r.network == network; });
 }
 
+std::vector<const SweepJob*> SweepIndex::runs_of(std::string_view variant, std::string_view network) const {
+  std::vector<const SweepJob*> out;
+  for (const auto& r : runs) {
+    if (r.variant == variant && r.network == network) out.push_back(&r);
+  }
+  std::stable_sort(out.begin(), out.end(), [](const SweepJob* a, const SweepJob* b) { return a->seed < b->seed; });
+  return out;
+}
+
+std::vector<std::string> SweepIndex::values_of(std::string_view key) const {
+  for (std::size_t i = 0; i < axes.size(); ++i) {
+    if (axes[i].key != key) continue;
+    std::vector<std::string> out;
+    for (const auto& v : axes[i].values) {
+      if (std::any_of(runs.begin(), runs.end(), [&](const SweepJob& r) { return r.axis_values[i] == v; })) out.push_back(v);
+    }
+    return out;
+  }
+  return {};
+}
+
 SweepIndex scan_sweep(const std::string& dir) {
   if (!fs::is_directory(dir)) throw InputError(dir + ": no such sweep folder");
   const fs::path runs_dir = fs::path(dir) / "runs";
   if (!fs::is_directory(runs_dir)) throw InputError(runs_dir.string() + ": missing; not a sweep folder");
   SweepIndex index;
   index.dir = dir;
+  if (fs::is_regular_file(fs::path(dir) / kSweepFile)) {
+    const SweepGrid grid = read_sweep_definition(dir);
+    index.axes = grid.axes;
+    for (SweepJob& job : make_sweep_jobs(dir, grid)) {
+      if (is_finished_run(job.run_dir)) {
+        index.runs.push_back(std::move(job));
+      } else if (fs::exists(job.run_dir) || fs::exists(job.run_dir + ".partial")) {
+        index.unfinished.push_back(job.folder());
+      }
+    }
+    return index;
+  }
+  // A sweep folder without sweep.yaml: every VARIANT-NETWORK-SEED folder.
   for (const auto& entry : fs::directory_iterator(runs_dir)) {
     if (!entry.is_directory()) continue;
     const std::string name = entry.path().filename().string();
     const auto d1 = name.find('-');
     const auto d2 = d1 == std::string::npos ? d1 : name.find('-', d1 + 1);
     if (d2 == std::string::npos || name.find('-', d2 + 1) != std::string::npos) continue;
-    SweepJob job{name.substr(0, d1), name.substr(d1 + 1, d2 - d1 - 1), 0, entry.path().string(), {}};
+    SweepJob job;
+    job.variant = name.substr(0, d1);
+    job.network = name.substr(d1 + 1, d2 - d1 - 1);
+    job.run_dir = entry.path().string();
     const std::string_view seed_text = std::string_view(name).substr(d2 + 1);
     const auto r = std::from_chars(seed_text.data(), seed_text.data() + seed_text.size(), job.seed);
     if (r.ec != std::errc() || r.ptr != seed_text.data() + seed_text.size() || !is_name_part(job.variant) ||
@@ -196,11 +481,70 @@ SweepIndex scan_sweep(const std::string& dir) {
   return index;
 }
 
+// ----- slices ------------------------------------------------------------------------------
+
+std::pair<std::string, std::string> parse_where(const std::string& option, const std::string& text) {
+  const auto eq = text.find('=');
+  if (eq == std::string::npos || eq == 0 || eq + 1 == text.size()) {
+    throw InputError(option + " " + text + ": expected KEY=VALUE, KEY an axis of the sweep");
+  }
+  return {text.substr(0, eq), text.substr(eq + 1)};
+}
+
+SweepIndex select_runs(const SweepIndex& index, const Where& where) {
+  SweepIndex out = index;
+  for (const auto& [key, value] : where) {
+    std::size_t a = index.axes.size();
+    for (std::size_t i = 0; i < index.axes.size(); ++i) {
+      if (index.axes[i].key == key) a = i;
+    }
+    if (a == index.axes.size()) {
+      std::vector<std::string> keys;
+      for (const auto& ax : index.axes) keys.push_back(ax.key);
+      throw InputError("--where " + key + "=" + value + ": " + key + " is not an axis of the sweep in " + index.dir +
+                       (keys.empty() ? std::string("; it has none") : "; its axes: " + join(keys)));
+    }
+    const auto num = as_number(value);
+    const auto matches = [&](const std::string& v) {
+      if (v == value) return true;
+      const auto vn = as_number(v);
+      return num && vn && *num == *vn;
+    };
+    std::vector<SweepJob> kept;
+    for (auto& r : out.runs) {
+      if (matches(r.axis_values[a])) kept.push_back(std::move(r));
+    }
+    if (kept.empty()) {
+      throw InputError("--where " + key + "=" + value + ": no finished runs with that value; the sweep holds " + key +
+                       " = " + join(index.values_of(key)));
+    }
+    out.runs = std::move(kept);
+  }
+  return out;
+}
+
+void require_one_cell(const SweepIndex& index, const std::string& command, std::string_view except) {
+  std::vector<std::string> open;
+  for (const auto& a : index.axes) {
+    if (a.key == except) continue;
+    const auto values = index.values_of(a.key);
+    if (values.size() > 1) open.push_back(a.key + " (" + join(values) + ")");
+  }
+  if (!open.empty()) {
+    throw InputError(command + ": the sweep in " + index.dir + " has more than one value of " + join(open, "; ") +
+                     "; pick one with --where KEY=VALUE");
+  }
+}
+
+std::string where_label(const Where& where) {
+  std::string out;
+  for (const auto& [k, v] : where) out += (out.empty() ? "" : ",") + file_name_part(k) + "=" + file_name_part(v);
+  return out;
+}
+
 ErrorSamples pooled_samples(const SweepIndex& index, std::string_view variant, std::string_view network) {
   ErrorSamples pooled;
-  for (const auto& r : index.runs) {
-    if (r.variant == variant && r.network == network) pooled.append(read_run(r));
-  }
+  for (const SweepJob* r : index.runs_of(variant, network)) pooled.append(read_run_samples(*r));
   return pooled;
 }
 

@@ -1,40 +1,88 @@
 #pragma once
-// Sweeps (DESIGN.md, `wmsim sweep`): the grid variant x network x seed, its run folders and the
-// pooled summary. Running the grid (worker processes, signals, the lock, progress) is the
-// application's job: sim/sweep_runner.hpp.
+// Sweeps (README "wmsim sweep"): the grid variant x network x axis values x seed, its run
+// folders, its definition file and the pooled summary. Running the grid (worker processes,
+// signals, the lock, progress) is the application's job: sim/sweep_runner.hpp.
 //
-// Layout: DIR/runs/VARIANT-NETWORK-SEED/ per run (its summary.csv marks it finished) and
-// DIR/summary.csv over all seeds, one row per variant x network x statistic, ordered by variant
-// (thesis order O, P, Q, R, RB, S, SB, SC, SD, T; other names after, alphabetically), network
-// (good, medium, bad; others after, alphabetically) and statistic (eval/samples.hpp). The pooled
-// statistics come from the runs' errors.bin, concatenated in seed order, so the file is
-// byte-identical whatever the worker count and however often the sweep was interrupted.
+// Axes. Besides variants, networks and seeds a grid may have axes: scenario key paths with their
+// values (`--grid KEY=V1,V2`) and the world itself (`--scenarios`, key "scenario", values the
+// scenario files' names without .yaml). A cell is one combination of axis values; cells are
+// numbered with the first axis varying slowest.
+//
+// Layout: DIR/sweep.yaml (the grid: what --collect, --status, compare and report read), one run
+// folder per job: DIR/runs/VARIANT-NETWORK-SEED/ without axes, DIR/runs/CELL/VARIANT-NETWORK-SEED/
+// with them, CELL being "KEY=VALUE,KEY=VALUE" over the axes in order (cell_folder_name), and
+// DIR/summary.csv, one row per variant x network x cell x statistic, ordered by variant (thesis
+// order O, P, Q, R, RB, S, SB, SC, SD, T; other names after, alphabetically), network (good,
+// medium, bad; others after, alphabetically), cell and statistic (eval/samples.hpp); its axis
+// columns, named by their keys, stand between network and target_kind.
+//
+// Pooling: over the seeds of a (variant, network, cell), in seed order. Quantiles are exact when
+// every run kept its samples (errors.bin, record level errors or more) and come from the merged
+// sketches (errors.sketch, eval/sketch.hpp: within 0.5 %) otherwise; n, min and max are exact
+// either way. The result is byte-identical whatever the worker count, the sharding and however
+// often the sweep was interrupted.
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "core/variants.hpp"
 #include "eval/samples.hpp"
+#include "eval/statistics.hpp"
 
 namespace wmsim {
+
+inline constexpr std::string_view kScenarioAxis = "scenario";
+inline constexpr std::string_view kSweepFile = "sweep.yaml";
+
+// An axis of a grid: a scenario key path (or "scenario") and its values, as YAML text.
+struct GridAxis {
+  std::string key;
+  std::vector<std::string> values;
+  bool operator==(const GridAxis&) const = default;
+};
+
+struct SweepGrid {
+  std::vector<std::string> variants, networks;
+  std::vector<std::uint64_t> seeds;
+  std::vector<GridAxis> axes;
+
+  std::size_t cells() const;  ///< the product of the axes' sizes (1 without axes)
+  std::size_t runs() const;   ///< variants x networks x cells x seeds
+  // The values of cell c, one per axis (first axis slowest).
+  std::vector<std::string> cell_values(std::size_t c) const;
+  bool operator==(const SweepGrid&) const = default;
+};
 
 struct SweepJob {
   std::string variant;
   std::string network;
   std::uint64_t seed = 0;
-  std::string run_dir;  ///< DIR/runs/VARIANT-NETWORK-SEED
+  std::string run_dir;  ///< DIR/runs/[CELL/]VARIANT-NETWORK-SEED
   // The scenario.yaml the run writes, if known: a finished run whose scenario.yaml differs (the
   // scenario, an override or a default changed since) is stale and run again. Empty: any
   // finished run counts.
   std::string scenario;
+  std::size_t cell = 0;                  ///< index of the cell (0 without axes)
+  std::vector<std::string> axis_values;  ///< the cell's values, one per axis
+  std::string cell_name;                 ///< cell_folder_name of the values; empty without axes
 
-  std::string name() const;  ///< VARIANT-NETWORK-SEED, e.g. "R-good-3"
+  std::string name() const;    ///< VARIANT-NETWORK-SEED, e.g. "R-good-3"
+  std::string folder() const;  ///< run_dir relative to DIR/runs: [CELL/]VARIANT-NETWORK-SEED
 };
 
+// A text as a part of a file name: letters, digits and . _ + - stand for themselves, every other
+// byte is %XX (hex).
+std::string file_name_part(std::string_view s);
 // "R-good-3".
 std::string run_name(std::string_view variant, std::string_view network, std::uint64_t seed);
+// The folder of a cell: "KEY=VALUE" per axis joined by ",", each KEY and VALUE as
+// file_name_part writes it; a name longer than 200 bytes is cut and ends in "~" and 16 hex
+// digits of its hash, so it stays unique. Empty for no axes.
+std::string cell_folder_name(const std::vector<GridAxis>& axes, const std::vector<std::string>& values);
 
 // Sort ranks: the thesis order of variants (core/variants.hpp variant_rank), and good < medium <
 // bad; unknown names rank after.
@@ -43,41 +91,82 @@ int network_rank(std::string_view network);
 bool canonical_less(std::string_view variant_a, std::string_view network_a, std::uint64_t seed_a,
                     std::string_view variant_b, std::string_view network_b, std::uint64_t seed_b);
 
-// The grid's jobs under dir, in canonical order. Names must be non-empty letters, digits or '_'
-// (the '-' separates the parts of a run's folder name); duplicates and empty lists are
-// InputErrors.
+// Checks a grid: names are non-empty letters, digits or '_' (the '-' separates the parts of a
+// run's folder name), no list is empty, nothing is listed twice, axis keys are distinct. Problems
+// are InputErrors naming the option (--variants, --networks, --grid, --scenarios).
+void check_grid(const SweepGrid& grid);
+// The grid's jobs under dir, in canonical order: variant, network, cell, seed.
+std::vector<SweepJob> make_sweep_jobs(const std::string& dir, const SweepGrid& grid);
+// The grid without axes.
 std::vector<SweepJob> make_sweep_jobs(const std::string& dir, const std::vector<std::string>& variants,
                                       const std::vector<std::string>& networks,
                                       const std::vector<std::uint64_t>& seeds);
+// Shard k of n (1 <= k <= n): the jobs whose position in canonical order is k - 1 modulo n, so
+// every shard gets a share of every variant.
+std::vector<SweepJob> shard_jobs(const std::vector<SweepJob>& jobs, std::size_t k, std::size_t n);
+
+// DIR/sweep.yaml: the grid, written atomically; read back with its errors (file, line, column)
+// as InputErrors.
+std::string sweep_definition_yaml(const SweepGrid& grid);
+void write_sweep_definition(const std::string& dir, const SweepGrid& grid);
+SweepGrid read_sweep_definition(const std::string& dir);
 
 // Whether run_dir holds a finished run (its summary.csv, written last).
 bool is_finished_run(const std::string& run_dir);
 // Whether the finished run in job.run_dir was made from job.scenario (always, if that is empty).
 bool made_from_scenario(const SweepJob& job);
 
-// Pools the jobs' errors.bin per (variant, network), in seed order, and writes summary.csv at
-// path atomically. Each run must be finished; a run's missing or corrupt summary.csv or
-// errors.bin, or one whose summary.csv disagrees with its folder name or sample counts, is an
+// Pooled statistics of some runs, kStatistics order: exact from the runs' errors.bin when every
+// run has one, else from their merged sketches. Each run must be finished; a run's missing or
+// corrupt files, or a summary.csv that disagrees with its folder name or sample counts, is an
 // InputError naming the file.
-void write_sweep_summary(const std::string& path, const std::vector<SweepJob>& jobs);
+struct PooledRuns {
+  std::array<BoxStats, kNumStatistics> stats;
+  bool exact = true;  ///< the quantiles are exact (every run kept its samples)
+};
+PooledRuns pool_runs(const std::vector<const SweepJob*>& runs);
 
-// The finished runs found under DIR/runs, for compare and report.
+// Pools the jobs per (variant, network, cell), in seed order, and writes summary.csv at path
+// atomically, with one column per axis (named by its key) between network and target_kind.
+void write_sweep_summary(const std::string& path, const std::vector<SweepJob>& jobs,
+                         const std::vector<GridAxis>& axes = {});
+
+// The finished runs of a sweep folder, for compare, report and plot.
 struct SweepIndex {
   std::string dir;
-  std::vector<SweepJob> runs;         ///< finished, in canonical order
-  std::vector<std::string> unfinished;///< names of run folders without summary.csv
+  std::vector<GridAxis> axes;          ///< the grid's axes (sweep.yaml); empty for a flat sweep
+  std::vector<SweepJob> runs;          ///< finished, in canonical order
+  std::vector<std::string> unfinished; ///< folders (relative to DIR/runs) of runs not finished
 
   std::vector<std::string> variants() const;  ///< in canonical order
   std::vector<std::string> networks() const;  ///< in canonical order
   std::vector<std::uint64_t> seeds(std::string_view variant, std::string_view network) const;
   bool has(std::string_view variant, std::string_view network) const;
+  // The finished runs of (variant, network), in seed order.
+  std::vector<const SweepJob*> runs_of(std::string_view variant, std::string_view network) const;
+  // The values of an axis that the finished runs hold, in the grid's order.
+  std::vector<std::string> values_of(std::string_view key) const;
 };
 
-// Lists DIR/runs. A missing DIR or DIR/runs is an InputError; folders whose names are not
-// VARIANT-NETWORK-SEED are ignored.
+// Lists the sweep in DIR: the jobs of DIR/sweep.yaml's grid if it exists, else every
+// DIR/runs/VARIANT-NETWORK-SEED folder. A missing DIR or DIR/runs is an InputError.
 SweepIndex scan_sweep(const std::string& dir);
 
-// The samples of every finished run of (variant, network), concatenated in seed order.
+// KEY=VALUE slices (`--where`): the runs whose axis KEY has VALUE (equal as text or as numbers).
+using Where = std::vector<std::pair<std::string, std::string>>;
+// Parses "KEY=VALUE" given to `option`.
+std::pair<std::string, std::string> parse_where(const std::string& option, const std::string& text);
+// The index restricted to the slice; an unknown key or value is an InputError listing what the
+// sweep has.
+SweepIndex select_runs(const SweepIndex& index, const Where& where);
+// Throws an InputError naming the axes that still hold more than one value (except `except`):
+// the slice a comparison pools over must be one cell.
+void require_one_cell(const SweepIndex& index, const std::string& command, std::string_view except = {});
+// "KEY=VALUE,..." of a slice, for file names (cell_folder_name's escaping); empty for none.
+std::string where_label(const Where& where);
+
+// The samples of every finished run of (variant, network), concatenated in seed order; the runs
+// must have kept them (errors.bin).
 ErrorSamples pooled_samples(const SweepIndex& index, std::string_view variant, std::string_view network);
 
 }  // namespace wmsim

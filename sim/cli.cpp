@@ -5,6 +5,9 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <tuple>
 #include <iostream>
 #include <map>
 #include <optional>
@@ -14,6 +17,7 @@
 #include <unistd.h>
 
 #include "core/errors.hpp"
+#include "core/files.hpp"
 #include "core/run_layout.hpp"
 #include "core/variants.hpp"
 #include "estimators/world_model.hpp"
@@ -25,6 +29,7 @@
 #include "sim/memory.hpp"
 #include "sim/plugins.hpp"
 #include "sim/run.hpp"
+#include "sim/slurm.hpp"
 
 namespace wmsim {
 
@@ -40,18 +45,28 @@ commands:
       writes its files into DIR (default runs/VARIANT-NETWORK-SEED), built in DIR.partial and
       renamed when complete; an earlier run in DIR is replaced; a run estimated to need more than
       SIZE (default half the physical memory) is refused
-  sweep [SCENARIO] [--variants O,P,...] [--networks good,medium,bad] [--seeds K] [--duration S]
-      [--set key.path=value]... [--jobs N] [--record LEVEL] [--max-memory SIZE]
-      [--plugin PATH.so]... [--plugin-budget S] --out DIR
-      the grid variants x networks x seeds 1..K (default: every built-in variant, the three networks,
-      5 seeds, the scenario's 180 s) in N worker processes (default: all cores); resumable;
-      DIR/runs/VARIANT-NETWORK-SEED/ per run (record level summary by default), DIR/summary.csv
-  compare DIR A B [--network NET] [--against DIR2]
+  sweep [SCENARIO | --scenarios A.yaml,B.yaml] [--variants O,P,...] [--networks good,medium,bad]
+      [--seeds K] [--grid KEY=V1,V2,...]... [--duration S] [--set key.path=value]... [--jobs N]
+      [--record LEVEL] [--max-memory SIZE] [--plugin PATH.so]... [--plugin-budget S] --out DIR
+      [--shard K/N | --collect | --slurm [--slurm-tasks N] [--slurm-option ARG]...]
+      the grid variants x networks x scenarios x grid values x seeds 1..K (default: every built-in
+      variant, the three networks, 5 seeds, the scenario's 180 s) in N worker processes (default:
+      the CPUs it may use); resumable; DIR/runs/[CELL/]VARIANT-NETWORK-SEED/ per run (record level
+      summary by default), DIR/sweep.yaml (the grid), DIR/summary.csv (a column per axis);
+      --shard K/N runs only the K-th of N slices, --collect pools the shards' runs (or says which
+      are missing), --slurm submits the shards as a Slurm array job and a collect job
+  sweep DIR --status
+      how far the sweep in DIR has got (wherever its shards run)
+  compare DIR A B [--network NET] [--where KEY=VALUE]... [--against DIR2] [--against-where KEY=VALUE]...
       box plots of variant A against B from the sweep in DIR: DIR/figures/compare-A-B-NET.png;
-      with --against, B comes from the sweep in DIR2 (one variant in two worlds, say) and the
-      figure is compare-A-B-NET-vs-NAME.png, NAME being DIR2's folder name
-  report DIR
-      DIR/report.md: the sweep's tables, the nine comparisons' figures, the thesis's findings checked
+      --where picks one cell of a sweep with axes; with --against, B comes from the sweep in DIR2
+      (one variant in two worlds, say), with --against-where from another cell of DIR (or DIR2)
+  report DIR [--where KEY=VALUE]...
+      DIR/report.md (report-SLICE.md): the sweep's tables, the nine comparisons' figures, the
+      thesis's findings checked
+  plot DIR --x KEY [--variants A,B,...] [--target ball] [--quantity position] [--where KEY=VALUE]...
+      each variant's median and quartile band against the axis KEY, one panel per network:
+      DIR/figures/sensitivity-KEY-TARGET-QUANTITY.png and .csv
   render RUN_DIR (--out FILE.mp4 | --frames DIR) [--size WxH] [--fps N] [--speed X] [--from S]
       [--to S] [--focus ROBOT] [--max-frames N]
       replay a finished run (record level errors or more) as an H.264 MP4 or as PNG frames; at
@@ -220,8 +235,222 @@ double parse_max_memory(const Args& a) {
   return default_memory_limit();
 }
 
+// The values of --grid KEY=V1,V2,...: split at the commas outside brackets, braces and quotes,
+// so a value may be a YAML list or a quoted text.
+std::vector<std::string> split_values(const std::string& option, const std::string& text) {
+  std::vector<std::string> out;
+  std::string cur;
+  int depth = 0;
+  char quote = 0;
+  for (char c : text) {
+    if (quote) {
+      if (c == quote) quote = 0;
+    } else if (c == '"' || c == '\'') {
+      quote = c;
+    } else if (c == '[' || c == '{') {
+      ++depth;
+    } else if ((c == ']' || c == '}') && depth > 0) {
+      --depth;
+    } else if (c == ',' && depth == 0) {
+      out.push_back(cur);
+      cur.clear();
+      continue;
+    }
+    cur += c;
+  }
+  out.push_back(cur);
+  for (const auto& v : out) {
+    if (v.empty()) throw InputError(option + ": an empty value in the list");
+  }
+  return out;
+}
+
+// A sweep's grid, the scenario of each of its cells and the jobs, from the command line.
+struct SweepPlan {
+  SweepGrid grid;
+  std::vector<Scenario> worlds;      ///< one per --scenarios entry (or the one scenario)
+  std::vector<std::string> sources;  ///< their files, for messages
+  std::vector<SweepJob> jobs;        ///< every job of the grid, its scenario.yaml known
+  std::size_t scenario_axis = SIZE_MAX;
+};
+
+// Which of the plan's worlds a cell is in.
+std::size_t world_of(const SweepPlan& plan, const std::vector<std::string>& axis_values) {
+  if (plan.scenario_axis == SIZE_MAX) return 0;
+  const auto& labels = plan.grid.axes[plan.scenario_axis].values;
+  return static_cast<std::size_t>(std::find(labels.begin(), labels.end(), axis_values[plan.scenario_axis]) - labels.begin());
+}
+
+// The scenario of one run of the plan (seed 0 when not given).
+Scenario plan_scenario(const SweepPlan& plan, const std::string& variant, const std::string& network,
+                       const std::vector<std::string>& axis_values) {
+  Scenario s = plan.worlds[world_of(plan, axis_values)];
+  for (std::size_t i = 0; i < plan.grid.axes.size(); ++i) {
+    if (i == plan.scenario_axis) continue;
+    apply_option(s, "--grid " + plan.grid.axes[i].key + "=" + axis_values[i], plan.grid.axes[i].key, axis_values[i]);
+  }
+  apply_option(s, "--variants", "estimators.variant", variant);
+  apply_option(s, "--networks", "network.condition", network);
+  return s;
+}
+
+SweepPlan make_plan(const Args& a, const std::string& out, double max_memory, unsigned concurrent) {
+  SweepPlan plan;
+  // The worlds: --scenarios A.yaml,B.yaml (an axis named "scenario"), or the one scenario.
+  if (auto list = single(a, "--scenarios")) {
+    if (!a.positional.empty()) {
+      throw InputError("sweep: give either a SCENARIO or --scenarios, not both ('" + a.positional[0] + "' and --scenarios)");
+    }
+    GridAxis axis{std::string(kScenarioAxis), {}};
+    for (const auto& file : split_list("--scenarios", *list)) {
+      Args one = a;
+      one.positional = {file};
+      plan.worlds.push_back(resolve_scenario(one));
+      plan.sources.push_back(file);
+      std::string label = std::filesystem::path(file).stem().string();
+      if (label.empty()) label = file;
+      if (std::find(axis.values.begin(), axis.values.end(), label) != axis.values.end()) {
+        throw InputError("--scenarios: two files are named " + label + " (the scenario axis names a world by its file name)");
+      }
+      axis.values.push_back(label);
+    }
+    plan.scenario_axis = 0;
+    plan.grid.axes.push_back(std::move(axis));
+  } else {
+    plan.worlds.push_back(resolve_scenario(a));
+    plan.sources.push_back(a.positional.empty() ? "scenarios/thesis.yaml" : a.positional[0]);
+  }
+  // --grid KEY=V1,V2,...: one axis per option, in the order given.
+  for (auto [b, e] = a.options.equal_range("--grid"); b != e; ++b) {
+    const std::string& text = b->second;
+    const auto eq = text.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == text.size()) {
+      throw InputError("--grid " + text + ": expected KEY=V1,V2,... (KEY a scenario key path as for --set)");
+    }
+    GridAxis axis{text.substr(0, eq), split_values("--grid " + text, text.substr(eq + 1))};
+    const std::map<std::string, std::string> reserved = {{"estimators.variant", "--variants"},
+                                                         {"network.condition", "--networks"},
+                                                         {"seed", "--seeds"},
+                                                         {std::string(kScenarioAxis), "--scenarios"}};
+    if (auto r = reserved.find(axis.key); r != reserved.end()) {
+      throw InputError("--grid " + text + ": " + axis.key + " is an axis of every sweep; give it with " + r->second);
+    }
+    plan.grid.axes.push_back(std::move(axis));
+  }
+  plan.grid.variants = single(a, "--variants") ? split_list("--variants", *single(a, "--variants")) : builtin_variant_names();
+  plan.grid.networks = split_list("--networks", single(a, "--networks").value_or("good,medium,bad"));
+  const long long k = parse_count("--seeds", single(a, "--seeds").value_or("5"), 1, 100000);
+  for (long long i = 1; i <= k; ++i) plan.grid.seeds.push_back(static_cast<std::uint64_t>(i));
+  check_grid(plan.grid);
+
+  // Every scenario of the grid (each variant, network and cell) is checked before the first run
+  // starts, so a bad grid fails at once, naming the option the user typed; so is the memory the
+  // runs need together.
+  const std::size_t cells = plan.grid.cells();
+  const unsigned together = static_cast<unsigned>(std::min<std::size_t>(concurrent, plan.grid.runs()));
+  std::map<std::tuple<std::string, std::string, std::size_t>, Scenario> scenarios;
+  for (const auto& v : plan.grid.variants) {
+    for (const auto& n : plan.grid.networks) {
+      for (std::size_t c = 0; c < cells; ++c) {
+        const auto values = plan.grid.cell_values(c);
+        Scenario s = plan_scenario(plan, v, n, values);
+        const std::string& where = plan.sources[world_of(plan, values)];
+        std::string cell_text;
+        for (std::size_t i = 0; i < values.size(); ++i) {
+          if (i != plan.scenario_axis) cell_text += " --grid " + plan.grid.axes[i].key + "=" + values[i];
+        }
+        try {
+          validate_scenario(s, where);
+          validate(s.estimators);
+        } catch (const InputError& e) {
+          throw InputError(std::string(e.what()) + (cell_text.empty() ? "" : " (in the cell" + cell_text + ")"));
+        }
+        check_run_memory(s, max_memory, together);
+        scenarios.emplace(std::make_tuple(v, n, c), std::move(s));
+      }
+    }
+  }
+  plan.jobs = make_sweep_jobs(out, plan.grid);
+  // What each run will write as its scenario.yaml: a finished run made from anything else is stale.
+  for (SweepJob& job : plan.jobs) {
+    Scenario s = scenarios.at({job.variant, job.network, job.cell});
+    s.seed = job.seed;
+    job.scenario = scenario_to_yaml(s);
+  }
+  return plan;
+}
+
+int sweep_status_command(const Args& a) {
+  if (a.positional.size() != 1) throw InputError("usage: wmsim sweep DIR --status");
+  const std::string dir = a.positional[0];
+  const SweepStatus st = sweep_status(dir);
+  const SweepGrid grid = read_sweep_definition(dir);
+  std::printf("wmsim sweep: %s: %zu of %zu runs finished, %zu started and not finished, %zu not started\n", dir.c_str(),
+              st.finished, st.total, st.in_progress, st.total - st.finished - st.in_progress);
+  std::printf("  grid: %zu variants x %zu networks x %zu cells x %zu seeds", grid.variants.size(), grid.networks.size(),
+              grid.cells(), grid.seeds.size());
+  for (std::size_t i = 0; i < grid.axes.size(); ++i) {
+    std::printf("%s%s (%zu values)", i ? ", " : "; axes ", grid.axes[i].key.c_str(), grid.axes[i].values.size());
+  }
+  std::printf("\n");
+  for (std::size_t i = 0; i < st.started.size() && i < 10; ++i) std::printf("  started: %s\n", st.started[i].c_str());
+  if (st.started.size() > 10) std::printf("  started: ... and %zu more\n", st.started.size() - 10);
+  std::printf("  %s\n", st.locked ? "a sweep, shard or collect is running in this folder now"
+                                  : "no sweep, shard or collect is running in this folder now (on this file system's locks)");
+  if (st.summary) {
+    std::printf("  summary.csv: written (%s)\n", (std::filesystem::path(dir) / run_layout::kSummary).c_str());
+  } else {
+    std::printf("  summary.csv: not yet; it is written when every run has finished (by the sweep, or by --collect after shards)\n");
+  }
+  std::ifstream jobs(std::filesystem::path(dir) / "slurm" / "jobs");
+  std::string array, collect, line;
+  while (std::getline(jobs, line)) {
+    std::istringstream ls(line);
+    ls >> array >> collect;
+  }
+  if (!array.empty()) {
+    std::printf("  Slurm: array job %s, collect job %s (the latest submission); watch them with\n"
+                "    squeue -j %s,%s    or    sacct -j %s,%s --format=JobID,State,Elapsed\n",
+                array.c_str(), collect.c_str(), array.c_str(), collect.c_str(), array.c_str(), collect.c_str());
+  }
+  return 0;
+}
+
+// The command a Slurm task runs: this sweep's words, with absolute paths, without the --slurm
+// options (the scripts add --shard or --collect).
+std::vector<std::string> slurm_command(const Args& a, const std::string& out) {
+  namespace fs = std::filesystem;
+  std::vector<std::string> cmd;
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  cmd.push_back(ec ? std::string("wmsim") : exe.string());
+  cmd.push_back("sweep");
+  for (const auto& p : a.positional) cmd.push_back(fs::absolute(p).string());
+  for (const auto& [name, value] : a.options) {
+    if (name == "--slurm" || name == "--slurm-tasks" || name == "--slurm-option") continue;
+    std::string v = value;
+    if (name == "--out") {
+      v = fs::absolute(out).lexically_normal().string();
+    } else if (name == "--plugin" || name == "--scenarios") {
+      std::string joined;
+      for (const auto& f : name == "--plugin" ? std::vector<std::string>{value} : split_list(name, value)) {
+        joined += (joined.empty() ? "" : ",") + fs::absolute(f).string();
+      }
+      v = joined;
+    }
+    cmd.push_back(name);
+    cmd.push_back(v);
+  }
+  return cmd;
+}
+
 int cmd_sweep(const std::vector<std::string>& words) {
-  const Args a = parse_args(words, 1, {"--set", "--variants", "--networks", "--seeds", "--duration", "--jobs", "--record", "--out", "--max-memory", "--plugin", "--plugin-budget"}, {});
+  const Args a = parse_args(words, 1,
+                            {"--set", "--variants", "--networks", "--seeds", "--duration", "--jobs", "--record", "--out",
+                             "--max-memory", "--plugin", "--plugin-budget", "--grid", "--scenarios", "--shard",
+                             "--slurm-tasks", "--slurm-option"},
+                            {"--collect", "--status", "--slurm"});
+  if (a.options.count("--status")) return sweep_status_command(a);
   load_plugins(a);
   const auto out = single(a, "--out");
   if (!out || out->empty()) throw InputError("sweep needs --out DIR");
@@ -230,78 +459,168 @@ int cmd_sweep(const std::vector<std::string>& words) {
     if (std::filesystem::exists(*out, ec) && !std::filesystem::is_directory(*out, ec))
       throw InputError("--out " + *out + ": exists and is not a folder");
   }
-  const Scenario base = resolve_scenario(a);
-  const std::vector<std::string> variants =
-      single(a, "--variants") ? split_list("--variants", *single(a, "--variants")) : builtin_variant_names();
-  const std::vector<std::string> networks = split_list("--networks", single(a, "--networks").value_or("good,medium,bad"));
-  const long long k = parse_count("--seeds", single(a, "--seeds").value_or("5"), 1, 100000);
-  std::vector<std::uint64_t> seeds;
-  for (long long i = 1; i <= k; ++i) seeds.push_back(static_cast<std::uint64_t>(i));
+  const bool collect = a.options.count("--collect") > 0, slurm = a.options.count("--slurm") > 0;
+  const auto shard = single(a, "--shard");
+  if (int(collect) + int(slurm) + int(shard.has_value()) > 1) {
+    throw InputError("sweep: --shard, --collect and --slurm exclude each other");
+  }
+  if (!slurm && (a.options.count("--slurm-tasks") || a.options.count("--slurm-option"))) {
+    throw InputError("sweep: --slurm-tasks and --slurm-option go with --slurm");
+  }
   RunConfig config;
   config.record = parse_record_level(single(a, "--record").value_or("summary"));
   config.plugin_call_budget_s = parse_plugin_budget(a);
+  config.max_memory_bytes = parse_max_memory(a);
   SweepOptions options;
   options.dir = *out;
   // A failed run (a plugin's, say) does not stop the others; the sweep lists the failures at the end.
   options.keep_going = true;
   if (auto j = single(a, "--jobs")) options.jobs = static_cast<unsigned>(parse_count("--jobs", *j, 1, 1024));
-  config.max_memory_bytes = parse_max_memory(a);
-
-  // One run's scenario: the base with the run's variant and network.
-  auto scenario_for = [&](const std::string& variant, const std::string& network) {
-    Scenario s = base;
-    apply_option(s, "--variants", "estimators.variant", variant);
-    apply_option(s, "--networks", "network.condition", network);
-    return s;
-  };
-  // Every variant and network name is checked before the first run starts, so a bad grid fails
-  // at once, naming the option the user typed; so is the memory the runs need together.
-  const unsigned concurrent = options.jobs ? options.jobs : std::max(1u, std::thread::hardware_concurrency());
-  for (const auto& v : variants) {
-    for (const auto& n : networks) {
-      const Scenario s = scenario_for(v, n);
-      validate(s.estimators);  // the components of each variant (a plugin's has none to override)
-      check_run_memory(s, config.max_memory_bytes,
-                       static_cast<unsigned>(std::min<std::size_t>(concurrent, variants.size() * networks.size() * seeds.size())));
-    }
+  const unsigned concurrent = options.jobs ? options.jobs : available_cpus();
+  std::size_t shard_k = 0, shard_n = 0;
+  if (shard) {
+    const auto slash = shard->find('/');
+    if (slash == std::string::npos) throw InputError("--shard " + *shard + ": expected K/N, e.g. 3/10");
+    shard_n = static_cast<std::size_t>(parse_count("--shard " + *shard + ": N", shard->substr(slash + 1), 1, 1000000));
+    shard_k = static_cast<std::size_t>(parse_count("--shard " + *shard + ": K", shard->substr(0, slash), 1, static_cast<long long>(shard_n)));
   }
-  std::vector<SweepJob> jobs = make_sweep_jobs(*out, variants, networks, seeds);
-  // What each run will write as its scenario.yaml: a finished run made from anything else is stale.
-  for (SweepJob& job : jobs) {
-    Scenario s = scenario_for(job.variant, job.network);
-    s.seed = job.seed;
-    job.scenario = scenario_to_yaml(s);
+
+  const SweepPlan plan = make_plan(a, *out, config.max_memory_bytes, concurrent);
+  options.grid = plan.grid;
+
+  if (slurm) {
+    SlurmPlan sp;
+    sp.dir = std::filesystem::absolute(*out).lexically_normal().string();
+    sp.command = slurm_command(a, *out);
+    const std::size_t tasks = static_cast<std::size_t>(
+        parse_count("--slurm-tasks", single(a, "--slurm-tasks").value_or(std::to_string(std::min<std::size_t>(plan.jobs.size(), 100))),
+                    1, 1000000));
+    sp.tasks = std::min(tasks, plan.jobs.size());
+    for (auto [b, e] = a.options.equal_range("--slurm-option"); b != e; ++b) {
+      if (b->second.empty() || b->second.find('\n') != std::string::npos) throw InputError("--slurm-option: an empty or multi-line option");
+      sp.sbatch_options.push_back(b->second);
+    }
+    sp.jobs_given = a.options.count("--jobs") > 0;
+    {
+      // The grid is written before anything is submitted, under the folder's lock.
+      std::filesystem::create_directories(*out);
+      const FolderLock lock = FolderLock::try_acquire((std::filesystem::path(*out) / ".sweep.lock").string(), false, 0.0);
+      if (!lock.held()) throw InputError(*out + ": a sweep is running in this folder; submit when it has ended");
+      write_sweep_definition(*out, plan.grid);
+    }
+    const SlurmSubmission sub = submit_slurm(sp);
+    std::printf("wmsim sweep: submitted %zu runs to Slurm as array job %s (%zu tasks, %s) and collect job %s (%s)\n",
+                plan.jobs.size(), sub.array_job.c_str(), sp.tasks, sub.sweep_script.c_str(), sub.collect_job.c_str(),
+                sub.collect_script.c_str());
+    std::printf("  watch:   squeue -j %s,%s    sacct -j %s,%s --format=JobID,State,Elapsed    wmsim sweep %s --status\n",
+                sub.array_job.c_str(), sub.collect_job.c_str(), sub.array_job.c_str(), sub.collect_job.c_str(), out->c_str());
+    std::printf("  logs:    %s/slurm/shard-TASK.log, %s/slurm/collect.log; summary: %s/summary.csv\n", sp.dir.c_str(),
+                sp.dir.c_str(), sp.dir.c_str());
+    return 0;
+  }
+  if (collect) {
+    const std::string path = collect_sweep(plan.jobs, options);
+    std::printf("wmsim sweep: %zu runs collected; summary in %s\n", plan.jobs.size(), path.c_str());
+    return 0;
+  }
+  std::vector<SweepJob> jobs = plan.jobs;
+  if (shard) {
+    jobs = shard_jobs(plan.jobs, shard_k, shard_n);
+    options.shard = true;
   }
   const SweepResult r = run_sweep(jobs, options, [&](const SweepJob& job) {
-    Scenario s = scenario_for(job.variant, job.network);
+    Scenario s = plan_scenario(plan, job.variant, job.network, job.axis_values);
     s.seed = job.seed;
     RunConfig c = config;
     c.out_dir = job.run_dir;
     run_scenario(s, c);
     return 0;
   });
+  if (shard) {
+    std::size_t finished = 0;
+    for (const SweepJob& j : plan.jobs) finished += is_finished_run(j.run_dir) ? 1 : 0;
+    std::printf("wmsim sweep: shard %zu/%zu: %zu runs (%zu done before, %zu run now", shard_k, shard_n, r.total, r.skipped, r.ran);
+    if (r.stale) std::printf(", %zu of them stale", r.stale);
+    std::printf("); %zu of the grid's %zu runs are finished%s\n", finished, plan.jobs.size(),
+                finished == plan.jobs.size() ? "; pool them with --collect" : "");
+    return 0;
+  }
   std::printf("wmsim sweep: %zu runs (%zu done before, %zu run now", r.total, r.skipped, r.ran);
   if (r.stale) std::printf(", %zu of them stale", r.stale);
   std::printf("); summary in %s\n", r.summary_path.c_str());
   return 0;
 }
 
+// --where KEY=VALUE, each time given.
+Where parse_where_options(const Args& a, const std::string& option) {
+  Where w;
+  for (auto [b, e] = a.options.equal_range(option); b != e; ++b) w.push_back(parse_where(option, b->second));
+  return w;
+}
+
 int cmd_compare(const std::vector<std::string>& words) {
-  const Args a = parse_args(words, 1, {"--network", "--against"}, {});
-  if (a.positional.size() != 3) throw InputError("usage: wmsim compare DIR A B [--network NET] [--against DIR2]");
+  const Args a = parse_args(words, 1, {"--network", "--against", "--where", "--against-where"}, {});
+  if (a.positional.size() != 3) {
+    throw InputError("usage: wmsim compare DIR A B [--network NET] [--where KEY=VALUE]... [--against DIR2] "
+                     "[--against-where KEY=VALUE]...");
+  }
   CompareOptions options;
   options.network = single(a, "--network").value_or("");
   options.against = single(a, "--against").value_or("");
+  options.where = parse_where_options(a, "--where");
+  options.against_where = parse_where_options(a, "--against-where");
   const std::string png = compare_variants(a.positional[0], a.positional[1], a.positional[2], options);
   std::printf("wmsim compare: %s\n", png.c_str());
   return 0;
 }
 
 int cmd_report(const std::vector<std::string>& words) {
-  const Args a = parse_args(words, 1, {}, {});
-  if (a.positional.size() != 1) throw InputError("usage: wmsim report DIR");
-  const std::string path = write_report(a.positional[0]);
+  const Args a = parse_args(words, 1, {"--where"}, {});
+  if (a.positional.size() != 1) throw InputError("usage: wmsim report DIR [--where KEY=VALUE]...");
+  ReportOptions options;
+  options.where = parse_where_options(a, "--where");
+  const std::string path = write_report(a.positional[0], options);
   std::printf("wmsim report: %s\n", path.c_str());
+  return 0;
+}
+
+int cmd_plot(const std::vector<std::string>& words) {
+  const Args a = parse_args(words, 1, {"--x", "--variants", "--target", "--quantity", "--where"}, {});
+  if (a.positional.size() != 1) {
+    throw InputError("usage: wmsim plot DIR --x KEY [--variants A,B,...] [--target self|teammate|ball] "
+                     "[--quantity pose|twist|position|velocity] [--where KEY=VALUE]...");
+  }
+  SensitivityOptions o;
+  const auto x = single(a, "--x");
+  if (!x || x->empty()) throw InputError("plot needs --x KEY, an axis of the sweep (a --grid key, or scenario)");
+  o.x = *x;
+  if (auto v = single(a, "--variants")) o.variants = split_list("--variants", *v);
+  o.where = parse_where_options(a, "--where");
+  const std::string target = single(a, "--target").value_or("ball");
+  const std::vector<Statistic> of_target = [&] {
+    std::vector<Statistic> out;
+    for (const Statistic& st : kStatistics) {
+      if (target_kind_name(st.kind) == target) out.push_back(st);
+    }
+    return out;
+  }();
+  if (of_target.empty()) throw InputError("--target " + target + ": allowed: self, teammate, ball");
+  o.statistic = of_target.front();
+  if (auto q = single(a, "--quantity")) {
+    bool found = false;
+    for (const Statistic& st : of_target) {
+      if (quantity_name(st.quantity) == *q) {
+        o.statistic = st;
+        found = true;
+      }
+    }
+    if (!found) {
+      throw InputError("--quantity " + *q + ": " + target + " has " + std::string(quantity_name(of_target[0].quantity)) +
+                       " and " + std::string(quantity_name(of_target[1].quantity)));
+    }
+  }
+  const std::string png = plot_sensitivity(a.positional[0], o);
+  std::printf("wmsim plot: %s\n", png.c_str());
   return 0;
 }
 
@@ -432,8 +751,9 @@ int run_cli(const std::vector<std::string>& args) {
     if (cmd == "compare") return cmd_compare(args);
     if (cmd == "report") return cmd_report(args);
     if (cmd == "render") return cmd_render(args);
+    if (cmd == "plot") return cmd_plot(args);
     if (cmd == "variants") return cmd_variants(args);
-    throw InputError("unknown command '" + cmd + "'; allowed: run, sweep, compare, report, render, validate, variants, help");
+    throw InputError("unknown command '" + cmd + "'; allowed: run, sweep, compare, report, plot, render, validate, variants, help");
   } catch (const SweepInterrupted& e) {
     std::cerr << "wmsim: " << e.what() << "\n";
     return 128 + e.signal_number();
@@ -443,6 +763,9 @@ int run_cli(const std::vector<std::string>& args) {
   } catch (const InputError& e) {
     std::cerr << "wmsim: " << e.what() << "\n";
     return 2;
+  } catch (const SweepIncomplete& e) {
+    std::cerr << "wmsim: " << e.what() << "\n";
+    return 1;
   } catch (const PluginError& e) {
     std::cerr << "wmsim: " << e.what() << "\n";
     return 1;

@@ -108,6 +108,8 @@ RunResult run_scenario(const Scenario& scenario, const RunConfig& config) {
   eval_options.params = scenario.evaluation;
   if (config.record >= RecordLevel::errors) eval_options.errors_csv_path = (dir / run_layout::kErrors).string();
   eval_options.expected_ticks = static_cast<std::size_t>(periods);
+  // At record level summary the folder stays small whatever the duration: the sketches only.
+  eval_options.keep_samples = config.record >= RecordLevel::errors;
   Evaluator evaluator(eval_options);
 
   std::vector<BodyState> robots(static_cast<std::size_t>(n));

@@ -1,6 +1,7 @@
 #include "sim/sweep_runner.hpp"
 
 #include <fcntl.h>
+#include <sched.h>
 #include <signal.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
@@ -238,32 +239,68 @@ void sleep_ms(int ms) {
 
 // ----- running -----------------------------------------------------------------------------
 
-SweepResult run_sweep(const std::vector<SweepJob>& jobs, const SweepOptions& options, const SweepCallback& run_job) {
+unsigned available_cpus() {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (::sched_getaffinity(0, sizeof set, &set) == 0) {
+    const int n = CPU_COUNT(&set);
+    if (n > 0) return static_cast<unsigned>(n);
+  }
+  return std::max(1u, std::thread::hardware_concurrency());
+}
+
+namespace {
+
+void check_layout(const std::vector<SweepJob>& jobs, const SweepOptions& options) {
   if (options.dir.empty()) throw std::invalid_argument("run_sweep: no sweep folder");
   const fs::path runs_dir = fs::path(options.dir) / "runs";
   std::set<std::string> names;
   for (const auto& j : jobs) {
     // A run folder is cleared before its run, so it must be where the layout puts it.
-    if (fs::path(j.run_dir).lexically_normal() != (runs_dir / j.name()).lexically_normal()) {
-      throw std::invalid_argument("run_sweep: run folder " + j.run_dir + " is not " + (runs_dir / j.name()).string());
+    if (fs::path(j.run_dir).lexically_normal() != (runs_dir / j.folder()).lexically_normal()) {
+      throw std::invalid_argument("run_sweep: run folder " + j.run_dir + " is not " + (runs_dir / j.folder()).string());
     }
-    if (!names.insert(j.name()).second) throw InputError("sweep: run " + j.name() + " listed twice");
+    if (!names.insert(j.folder()).second) throw InputError("sweep: run " + j.folder() + " listed twice");
   }
-  fs::create_directories(runs_dir);
-  // One sweep at a time per folder: two would clear each other's runs.
+}
+
+std::string lock_path_of(const std::string& dir) { return (fs::path(dir) / ".sweep.lock").string(); }
+
+// DIR/sweep.yaml, under the folder's lock. Shards of one grid write the same bytes; a shard of
+// another grid is refused before it touches anything.
+void write_definition(const SweepOptions& options) {
+  if (options.grid.variants.empty()) return;
+  const std::string text = sweep_definition_yaml(options.grid);
+  const fs::path path = fs::path(options.dir) / kSweepFile;
+  if (options.shard && fs::is_regular_file(path)) {
+    if (read_file_bounded(path.string(), 64u << 20, "sweep definition") == text) return;
+    throw InputError(path.string() + " holds another grid than this shard's; shards of one sweep must be given the "
+                     "same scenario and options (run the sweep unsharded, or --collect, to replace the grid)");
+  }
+  write_sweep_definition(options.dir, options.grid);
+}
+
+}  // namespace
+
+SweepResult run_sweep(const std::vector<SweepJob>& jobs, const SweepOptions& options, const SweepCallback& run_job) {
+  check_layout(jobs, options);
+  fs::create_directories(fs::path(options.dir) / "runs");
+  // One sweep at a time per folder: two would clear each other's runs. Shards of one grid share
+  // the folder (their runs are disjoint), so they share the lock.
   // The workers share the lock (they inherit it across fork) and die with the sweep, so the lock
   // is free as soon as a killed sweep's workers are gone: a resume waits for that, briefly.
-  const std::string lock_path = (fs::path(options.dir) / ".sweep.lock").string();
-  const FolderLock lock = FolderLock::try_acquire(lock_path, false, options.lock_wait_s);
+  const std::string lock_path = lock_path_of(options.dir);
+  const FolderLock lock = FolderLock::try_acquire(lock_path, false, options.lock_wait_s, options.shard);
   if (!lock.held()) {
-    throw InputError(options.dir + ": another sweep is running in this folder (" + lock_path + " is locked)");
+    throw InputError(options.dir + ": another sweep is running in this folder (" + lock_path + " is locked" +
+                     (options.shard ? " by a sweep that is not a shard, or by --collect)" : ")"));
   }
 
+  write_definition(options);
   // A summary of an earlier grid must not outlive this sweep if it stops early.
   fs::remove(fs::path(options.dir) / run_layout::kSummary);
 
-  unsigned workers = options.jobs ? options.jobs : std::thread::hardware_concurrency();
-  if (workers == 0) workers = 1;
+  const unsigned workers = options.jobs ? options.jobs : available_cpus();
 
   SweepResult result;
   result.total = jobs.size();
@@ -309,10 +346,10 @@ SweepResult run_sweep(const std::vector<SweepJob>& jobs, const SweepOptions& opt
       }
       if (why.empty()) {
         ++result.ran;
-        progress.finished(job.name());
+        progress.finished(job.folder());
       } else {
-        failures.emplace_back(job.name(), why);
-        progress.message("run " + job.name() + " FAILED: " + why);
+        failures.emplace_back(job.folder(), why);
+        progress.message("run " + job.folder() + " FAILED: " + why);
       }
     };
 
@@ -417,9 +454,69 @@ SweepResult run_sweep(const std::vector<SweepJob>& jobs, const SweepOptions& opt
     if (bad_input) throw InputError(what);
     throw std::runtime_error(what);
   }
-  result.summary_path = (fs::path(options.dir) / run_layout::kSummary).string();
-  write_sweep_summary(result.summary_path, jobs);
+  if (!options.shard) {
+    result.summary_path = (fs::path(options.dir) / run_layout::kSummary).string();
+    write_sweep_summary(result.summary_path, jobs, options.grid.axes);
+  }
   return result;
+}
+
+std::string collect_sweep(const std::vector<SweepJob>& jobs, const SweepOptions& options) {
+  check_layout(jobs, options);
+  fs::create_directories(options.dir);
+  const std::string lock_path = lock_path_of(options.dir);
+  const FolderLock lock = FolderLock::try_acquire(lock_path, false, options.lock_wait_s);
+  if (!lock.held()) {
+    throw SweepIncomplete(options.dir + ": a sweep or shard is still running in this folder (" + lock_path +
+                          " is locked); collect when it has ended");
+  }
+  write_definition(options);
+  std::vector<std::string> missing;
+  std::size_t stale = 0;
+  for (const auto& j : jobs) {
+    if (!is_finished_run(j.run_dir)) {
+      missing.push_back(j.folder());
+    } else if (!made_from_scenario(j)) {
+      missing.push_back(j.folder() + " (made from another scenario)");
+      ++stale;
+    }
+  }
+  if (!missing.empty()) {
+    std::string what = options.dir + ": " + std::to_string(missing.size()) + " of " + std::to_string(jobs.size()) +
+                       " runs are not finished";
+    if (stale) what += " (" + std::to_string(stale) + " of them stale)";
+    what += "; run the missing shards (or the sweep) again, then collect:";
+    for (std::size_t i = 0; i < missing.size() && i < 20; ++i) what += "\n  " + missing[i];
+    if (missing.size() > 20) what += "\n  ... and " + std::to_string(missing.size() - 20) + " more";
+    throw SweepIncomplete(what);
+  }
+  const std::string path = (fs::path(options.dir) / run_layout::kSummary).string();
+  write_sweep_summary(path, jobs, options.grid.axes);
+  return path;
+}
+
+SweepStatus sweep_status(const std::string& dir) {
+  if (!fs::is_regular_file(fs::path(dir) / kSweepFile)) {
+    throw InputError(dir + ": not a sweep folder (no " + std::string(kSweepFile) + ")");
+  }
+  const SweepGrid grid = read_sweep_definition(dir);
+  SweepStatus st;
+  for (const SweepJob& j : make_sweep_jobs(dir, grid)) {
+    ++st.total;
+    if (is_finished_run(j.run_dir)) {
+      ++st.finished;
+    } else if (fs::exists(j.run_dir) || fs::exists(j.run_dir + ".partial")) {
+      ++st.in_progress;
+      st.started.push_back(j.folder());
+    }
+  }
+  st.summary = fs::is_regular_file(fs::path(dir) / run_layout::kSummary);
+  // Whether someone holds the lock: a shared request fails only against an exclusive holder, an
+  // exclusive one against any; asked without waiting and let go at once.
+  if (fs::exists(lock_path_of(dir))) {
+    st.locked = !FolderLock::try_acquire(lock_path_of(dir), false, 0.0).held();
+  }
+  return st;
 }
 
 

@@ -21,20 +21,31 @@ enum class ProgressStyle {
 
 struct SweepOptions {
   std::string dir;                 ///< the sweep folder DIR (created if needed)
-  unsigned jobs = 0;               ///< worker processes; 0: std::thread::hardware_concurrency()
+  unsigned jobs = 0;               ///< worker processes; 0: the CPUs this process may run on (available_cpus)
   ProgressStyle progress = ProgressStyle::automatic;
   std::FILE* progress_stream = nullptr;  ///< nullptr: stderr
   bool keep_going = false;         ///< after a failed run, still start the remaining ones
   double term_grace_s = 5.0;       ///< on interruption, SIGKILL what SIGTERM has not ended by then
   double lock_wait_s = 3.0;        ///< how long to wait for the folder's lock (a killed sweep's dying workers)
+  // A shard (`--shard K/N`): the jobs are one slice of the grid, other shards may run in the same
+  // folder at the same time (the folder's lock is shared), and nothing is pooled.
+  bool shard = false;
+  // The grid, written to DIR/sweep.yaml once the folder's lock is held (a shard refuses a folder
+  // whose sweep.yaml holds another grid); its axes are summary.csv's axis columns. No variants:
+  // no sweep.yaml is written.
+  SweepGrid grid;
 };
+
+// The CPUs this process may run on (its affinity mask, which Slurm and taskset restrict), at
+// least 1.
+unsigned available_cpus();
 
 struct SweepResult {
   std::size_t total = 0;    ///< jobs in the grid
   std::size_t skipped = 0;  ///< already finished before this sweep, with the same scenario
   std::size_t stale = 0;    ///< finished before with another scenario, so run again
   std::size_t ran = 0;      ///< run (successfully) by this sweep
-  std::string summary_path; ///< DIR/summary.csv
+  std::string summary_path; ///< DIR/summary.csv; empty for a shard
 };
 
 // Thrown when SIGINT or SIGTERM stopped the sweep; the CLI exits non-zero (128 + signal_number
@@ -67,5 +78,24 @@ using SweepCallback = std::function<int(const SweepJob&)>;
 // workers die with the sweep (PR_SET_PDEATHSIG), also when it is killed outright, so running the
 // sweep again resumes at once. The process must not be multi-threaded when it calls this (fork).
 SweepResult run_sweep(const std::vector<SweepJob>& jobs, const SweepOptions& options, const SweepCallback& run_job);
+
+// `--collect`: pools the whole grid's jobs into DIR/summary.csv once every run is finished and
+// was made from its job's scenario. Takes the folder's lock (no sweep or shard may be running).
+// Otherwise throws SweepIncomplete, naming the missing runs (the first 20) and their count.
+class SweepIncomplete : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+std::string collect_sweep(const std::vector<SweepJob>& jobs, const SweepOptions& options);
+
+// `wmsim sweep DIR --status`: how far the sweep of DIR/sweep.yaml has got, wherever it runs.
+struct SweepStatus {
+  std::size_t total = 0, finished = 0;
+  std::size_t in_progress = 0;       ///< a run folder or RUN.partial exists, without summary.csv
+  std::vector<std::string> started;  ///< their folders (relative to DIR/runs)
+  bool summary = false;              ///< DIR/summary.csv exists (the grid was pooled)
+  bool locked = false;               ///< a sweep, shard or collect holds DIR/.sweep.lock now
+};
+SweepStatus sweep_status(const std::string& dir);
 
 }  // namespace wmsim

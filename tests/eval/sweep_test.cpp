@@ -98,9 +98,182 @@ TEST(Sweep, BadSweepFilesAreInputErrorsNamingTheFile) {
   expect_names(csv);
   fake_run(jobs[0], 20);
   // A run folder holding another variant's run.
-  fake_run(SweepJob{"S", "good", 2, jobs[1].run_dir, {}}, 20);
+  fake_run(SweepJob{"S", "good", 2, jobs[1].run_dir, {}, 0, {}, {}}, 20);
   expect_names(jobs[1].run_dir + "/summary.csv");
   EXPECT_FALSE(fs::exists(dir / "summary.csv"));
+}
+
+}  // namespace
+}  // namespace wmsim
+
+// ----- grids with axes -----------------------------------------------------------------------
+
+namespace wmsim {
+namespace {
+
+SweepGrid two_axis_grid() {
+  return SweepGrid{{"S", "P"}, {"good"}, {2, 1}, {{"scenario", {"thesis", "real/ball"}}, {"sensors.vision.range", {"4", "8", "[1, 2]"}}}};
+}
+
+TEST(SweepGrid, CellsAreTheProductOfTheAxesFirstAxisSlowest) {
+  const SweepGrid g = two_axis_grid();
+  EXPECT_EQ(g.cells(), 6u);
+  EXPECT_EQ(g.runs(), 2u * 1u * 6u * 2u);
+  EXPECT_EQ(g.cell_values(0), (std::vector<std::string>{"thesis", "4"}));
+  EXPECT_EQ(g.cell_values(2), (std::vector<std::string>{"thesis", "[1, 2]"}));
+  EXPECT_EQ(g.cell_values(3), (std::vector<std::string>{"real/ball", "4"}));
+}
+
+TEST(SweepGrid, RunFoldersNameTheCellReadablyAndUniquely) {
+  const auto jobs = make_sweep_jobs("/d", two_axis_grid());
+  ASSERT_EQ(jobs.size(), 24u);
+  // Canonical order: variant, network, cell, seed.
+  EXPECT_EQ(jobs[0].folder(), "scenario=thesis,sensors.vision.range=4/P-good-1");
+  EXPECT_EQ(jobs[1].folder(), "scenario=thesis,sensors.vision.range=4/P-good-2");
+  EXPECT_EQ(jobs[5].folder(), "scenario=thesis,sensors.vision.range=%5B1%2C%202%5D/P-good-2");
+  EXPECT_EQ(jobs[6].folder(), "scenario=real%2Fball,sensors.vision.range=4/P-good-1");
+  EXPECT_EQ(jobs[12].variant, "S");
+  EXPECT_EQ(jobs[6].run_dir, "/d/runs/scenario=real%2Fball,sensors.vision.range=4/P-good-1");
+  std::set<std::string> folders;
+  for (const auto& j : jobs) folders.insert(j.folder());
+  EXPECT_EQ(folders.size(), jobs.size());
+  // A very long cell name is cut and keeps a hash, so it stays unique.
+  const GridAxis longer{"x", {std::string(300, 'a') + "1", std::string(300, 'a') + "2"}};
+  const std::string a = cell_folder_name({longer}, {longer.values[0]}), b = cell_folder_name({longer}, {longer.values[1]});
+  EXPECT_LE(a.size(), 200u);
+  EXPECT_NE(a, b);
+}
+
+TEST(SweepGrid, ShardsPartitionTheGridAndShareEveryVariant) {
+  const auto jobs = make_sweep_jobs("/d", two_axis_grid());
+  for (std::size_t n : {1u, 2u, 5u, 24u, 30u}) {
+    std::multiset<std::string> seen;
+    for (std::size_t k = 1; k <= n; ++k) {
+      const auto shard = shard_jobs(jobs, k, n);
+      EXPECT_LE(shard.size(), (jobs.size() + n - 1) / n);
+      for (const auto& j : shard) seen.insert(j.folder());
+      if (n == 2) {
+        EXPECT_TRUE(std::any_of(shard.begin(), shard.end(), [](const SweepJob& j) { return j.variant == "S"; }));
+        EXPECT_TRUE(std::any_of(shard.begin(), shard.end(), [](const SweepJob& j) { return j.variant == "P"; }));
+      }
+    }
+    EXPECT_EQ(seen.size(), jobs.size());
+    EXPECT_EQ(std::set<std::string>(seen.begin(), seen.end()).size(), jobs.size()) << "each run in exactly one shard";
+  }
+  EXPECT_THROW(shard_jobs(jobs, 0, 2), InputError);
+  EXPECT_THROW(shard_jobs(jobs, 3, 2), InputError);
+}
+
+TEST(SweepGrid, BadGridsAreInputErrors) {
+  SweepGrid g = two_axis_grid();
+  g.axes[1].values.push_back("4");
+  EXPECT_THROW(check_grid(g), InputError);
+  g = two_axis_grid();
+  g.axes.push_back(g.axes[1]);
+  EXPECT_THROW(check_grid(g), InputError);
+  g = two_axis_grid();
+  g.axes[0].values.clear();
+  EXPECT_THROW(check_grid(g), InputError);
+  g = two_axis_grid();
+  g.variants.push_back("S");
+  EXPECT_THROW(check_grid(g), InputError);
+  g = two_axis_grid();
+  g.networks = {"go-od"};
+  EXPECT_THROW(check_grid(g), InputError);
+}
+
+TEST(SweepGrid, TheDefinitionFileRoundTripsAndNamesTheLineOfAnError) {
+  const auto dir = fresh_dir("sweep_yaml");
+  const SweepGrid g = two_axis_grid();
+  write_sweep_definition(dir.string(), g);
+  EXPECT_EQ(read_sweep_definition(dir.string()), g);
+  std::ofstream(dir / "sweep.yaml") << "variants: [S]\nnetworks: [good]\nseeds: [1, x]\naxes: []\n";
+  try {
+    read_sweep_definition(dir.string());
+    ADD_FAILURE() << "accepted a bad seed";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("sweep.yaml:3:"), std::string::npos) << e.what();
+  }
+  std::ofstream(dir / "sweep.yaml") << "variants: [S\n";
+  EXPECT_THROW(read_sweep_definition(dir.string()), InputError);
+  std::ofstream(dir / "sweep.yaml") << "variants: [S]\nnetworks: [good]\nseeds: [1]\naxes: [{key: a, values: [1, 1]}]\n";
+  EXPECT_THROW(read_sweep_definition(dir.string()), InputError);
+}
+
+// A grid of fake runs with one axis, its definition written: what compare, report and plot read.
+std::vector<SweepJob> fake_grid(const fs::path& dir, int ticks = 40) {
+  const SweepGrid g{{"R", "S"}, {"good"}, {1, 2, 3}, {{"k", {"0.5", "1", "2"}}}};
+  write_sweep_definition(dir.string(), g);
+  auto jobs = make_sweep_jobs(dir.string(), g);
+  for (const auto& j : jobs) {
+    const double k = std::stod(j.axis_values[0]);
+    fake_run(j, ticks, [k](const std::string& v, const std::string&, Statistic) { return (v == "S" ? 2.0 : 1.0) * k; });
+  }
+  return jobs;
+}
+
+TEST(SweepGrid, TheSummaryHasAColumnPerAxisAndPoolsEachCell) {
+  const auto dir = fresh_dir("grid_summary");
+  const auto jobs = fake_grid(dir);
+  write_sweep_summary((dir / "summary.csv").string(), jobs, read_sweep_definition(dir.string()).axes);
+  const std::string csv = slurp(dir / "summary.csv");
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), "variant,network,k,target_kind,quantity,n,min,q1,median,q3,max,mean");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 2 * 3 * 6);
+  EXPECT_NE(csv.find("\nR,good,0.5,self,pose,360,"), std::string::npos) << csv.substr(0, 300);
+}
+
+TEST(SweepGrid, PoolingIsExactWithSamplesAndWithinTheBoundWithSketchesOnly) {
+  const auto dir = fresh_dir("grid_pool");
+  const auto jobs = fake_grid(dir, 400);
+  const SweepIndex index = select_runs(scan_sweep(dir.string()), {{"k", "1"}});
+  const auto runs = index.runs_of("S", "good");
+  ASSERT_EQ(runs.size(), 3u);
+  const PooledRuns exact = pool_runs(runs);
+  EXPECT_TRUE(exact.exact);
+  const ErrorSamples all = pooled_samples(index, "S", "good");
+  for (std::size_t i = 0; i < kNumStatistics; ++i) {
+    const Summary e = summarize(std::span<const float>(all.series[i]));
+    EXPECT_EQ(exact.stats[i].summary.median, e.median);
+  }
+  // Without errors.bin (record level summary) the sketches pool: n, min and max exact, the
+  // quartiles within 0.5 %.
+  fs::remove(fs::path(runs[1]->run_dir) / "errors.bin");
+  const PooledRuns sketched = pool_runs(runs);
+  EXPECT_FALSE(sketched.exact);
+  for (std::size_t i = 0; i < kNumStatistics; ++i) {
+    const Summary& e = exact.stats[i].summary;
+    const Summary& s = sketched.stats[i].summary;
+    EXPECT_EQ(s.n, e.n);
+    EXPECT_EQ(s.min, e.min);
+    EXPECT_EQ(s.max, e.max);
+    for (auto [a, b] : {std::pair{s.q1, e.q1}, {s.median, e.median}, {s.q3, e.q3}}) EXPECT_LE(std::abs(a - b), 0.005 * b);
+    EXPECT_NEAR(s.mean, e.mean, 1e-12 * e.mean);
+  }
+  // A sketch that disagrees with its run's summary.csv is refused.
+  fs::copy_file(fs::path(runs[0]->run_dir) / "errors.sketch", fs::path(runs[1]->run_dir) / "errors.sketch",
+                fs::copy_options::overwrite_existing);
+  fake_run(SweepJob{"S", "good", 2, runs[0]->run_dir + "-other", {}, 0, {}, {}}, 10);
+  fs::copy_file(fs::path(runs[0]->run_dir + "-other") / "errors.sketch", fs::path(runs[1]->run_dir) / "errors.sketch",
+                fs::copy_options::overwrite_existing);
+  EXPECT_THROW(pool_runs(runs), InputError);
+}
+
+TEST(SweepGrid, SlicesPickACellAndNameWhatTheSweepHas) {
+  const auto dir = fresh_dir("grid_slices");
+  fake_grid(dir, 10);
+  const SweepIndex index = scan_sweep(dir.string());
+  EXPECT_EQ(index.runs.size(), 18u);
+  EXPECT_EQ(index.values_of("k"), (std::vector<std::string>{"0.5", "1", "2"}));
+  EXPECT_THROW(require_one_cell(index, "report"), InputError);
+  EXPECT_NO_THROW(require_one_cell(index, "plot", "k"));
+  const SweepIndex one = select_runs(index, {{"k", "2.0"}});  // equal as numbers
+  EXPECT_EQ(one.runs.size(), 6u);
+  EXPECT_NO_THROW(require_one_cell(one, "report"));
+  EXPECT_THROW(select_runs(index, {{"k", "3"}}), InputError);
+  EXPECT_THROW(select_runs(index, {{"q", "1"}}), InputError);
+  EXPECT_THROW(parse_where("--where", "k"), InputError);
+  EXPECT_EQ(parse_where("--where", "a.b=[1, 2]"), (std::pair<std::string, std::string>{"a.b", "[1, 2]"}));
+  EXPECT_EQ(where_label({{"a.b", "x y"}, {"c", "1"}}), "a.b=x%20y,c=1");
 }
 
 }  // namespace

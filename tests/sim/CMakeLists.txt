@@ -25,3 +25,8 @@ add_test(NAME sim/ExamplePlugin.BuildsAgainstTheInstalledPackageAndIsScoredBesid
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/example_plugin_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/example_plugin_work)
 set_tests_properties(sim/ExamplePlugin.BuildsAgainstTheInstalledPackageAndIsScoredBesideT PROPERTIES TIMEOUT 600)
+
+# Studies of any shape through the program: grids, worlds, slices, shards, collect, status, plot.
+wmsim_test(sim_study_test study_test.cpp LIBS wmsim_core)
+add_dependencies(sim_study_test wmsim)
+target_compile_definitions(sim_study_test PRIVATE WMSIM_EXE="$<TARGET_FILE:wmsim>")

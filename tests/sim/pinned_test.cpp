@@ -18,6 +18,7 @@
 
 #include "core/rng.hpp"
 #include "core/run_layout.hpp"
+#include "eval/sketch.hpp"
 #include "scenarios/scenario_io.hpp"
 #include "sim/run.hpp"
 #include "tests/temp_dir.hpp"
@@ -27,8 +28,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Variant -> FNV-1a of its run's files (name, NUL, bytes, in the order of run_layout::kFiles):
-// the thesis scenario, network medium, seed 7, 6 s, record level particles.
+// Variant -> FNV-1a of its run's files (name, NUL, bytes, in the order of run_layout::kFiles,
+// errors.sketch aside: it is checked to be the sketch of errors.bin's samples): the thesis
+// scenario, network medium, seed 7, 6 s, record level particles.
 const std::map<std::string, std::uint64_t> kPinned = {
     {"O", 0xe614e30b75d4659cULL},  {"P", 0x17252814afaa4a44ULL},  {"Q", 0x936fdca095ce911aULL},
     {"R", 0x06d14e51748781a1ULL},  {"RB", 0x546cc842c9b13c6aULL}, {"S", 0xc991a3932f5bd1bbULL},
@@ -39,6 +41,7 @@ const std::map<std::string, std::uint64_t> kPinned = {
 std::uint64_t hash_run(const fs::path& dir) {
   std::string all;
   for (std::string_view name : run_layout::kFiles) {
+    if (name == run_layout::kErrorsSketch) continue;
     std::ifstream in(dir / name, std::ios::binary);
     if (!in) continue;
     std::ostringstream ss;
@@ -61,6 +64,9 @@ TEST(Pinned, EveryVariantsOutputsAreThePinnedOnes) {
     c.record = RecordLevel::particles;
     run_scenario(s, c);
     const std::uint64_t h = hash_run(c.out_dir);
+    const ErrorSketches sketches = read_error_sketches((fs::path(c.out_dir) / run_layout::kErrorsSketch).string());
+    const ErrorSketches derived = ErrorSketches::of(read_error_samples((fs::path(c.out_dir) / run_layout::kErrorsBin).string()));
+    for (std::size_t i = 0; i < kNumStatistics; ++i) EXPECT_TRUE(sketches.series[i] == derived.series[i]) << variant;
     char line[96];
     std::snprintf(line, sizeof line, "    {\"%s\", 0x%016" PRIx64 "ULL},\n", variant.c_str(), h);
     report += line;

@@ -1,0 +1,174 @@
+// Studies of any shape, end to end through the program: grid axes, worlds as an axis, slices,
+// shards and collect, status, sensitivity figures, and the folder size at record level summary.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <set>
+#include <string>
+
+#include "tests/sim/cli_support.hpp"
+
+namespace wmsim::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kGrid =
+    "--variants S,T --networks good,bad --seeds 2 --duration 2 --grid network.bad.latency_mean=0.3,0.6 --jobs 2";
+
+std::string first_line(const std::string& text) { return text.substr(0, text.find('\n')); }
+
+TEST(Study, AGridAxisBecomesAColumnAndAFolderLevel) {
+  const auto d = fresh_dir("grid_axis") / "G";
+  const CliResult r = wmsim("sweep " + kGrid + " --out " + d.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string csv = slurp(d / "summary.csv");
+  EXPECT_EQ(first_line(csv),
+            "variant,network,network.bad.latency_mean,target_kind,quantity,n,min,q1,median,q3,max,mean");
+  // 2 variants x 2 networks x 2 values x 6 statistics, in order: variant, network, value.
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 2 * 2 * 2 * 6);
+  EXPECT_NE(csv.find("\nS,good,0.3,self,pose,"), std::string::npos);
+  EXPECT_LT(csv.find("\nS,good,0.6,"), csv.find("\nS,bad,0.3,"));
+  EXPECT_TRUE(fs::is_regular_file(d / "runs" / "network.bad.latency_mean=0.6" / "T-bad-2" / "summary.csv"));
+  EXPECT_NE(slurp(d / "runs" / "network.bad.latency_mean=0.6" / "T-bad-2" / "scenario.yaml").find("latency_mean: 0.6"),
+            std::string::npos);
+  EXPECT_NE(slurp(d / "sweep.yaml").find("network.bad.latency_mean"), std::string::npos);
+}
+
+TEST(Study, ScenariosAreAnAxisNamedByTheirFiles) {
+  const auto d = fresh_dir("scenarios");
+  const std::string src = std::string(WMSIM_SOURCE_DIR) + "/scenarios/";
+  const CliResult r = wmsim("sweep --scenarios " + src + "thesis.yaml," + src +
+                            "realism-ball.yaml --variants R --networks good --seeds 1 --duration 2 --out " +
+                            (d / "W").string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string csv = slurp(d / "W" / "summary.csv");
+  EXPECT_EQ(first_line(csv), "variant,network,scenario,target_kind,quantity,n,min,q1,median,q3,max,mean");
+  EXPECT_NE(csv.find("\nR,good,realism-ball,ball,position,"), std::string::npos);
+  // Each world's run is the run of that scenario file.
+  const CliResult one = wmsim("run " + src + "realism-ball.yaml --variant R --network good --seed 1 --duration 2 --record summary --out " +
+                              (d / "one").string());
+  ASSERT_EQ(one.status, 0) << one.err;
+  EXPECT_EQ(slurp(d / "W" / "runs" / "scenario=realism-ball" / "R-good-1" / "summary.csv"), slurp(d / "one" / "summary.csv"));
+  // A world and an axis together, and the two worlds compared in one figure.
+  const CliResult c = wmsim("compare " + (d / "W").string() + " R R --where scenario=thesis --against-where scenario=realism-ball");
+  ASSERT_EQ(c.status, 0) << c.err;
+  EXPECT_TRUE(fs::is_regular_file(d / "W" / "figures" / "compare-R-R-all-scenario=thesis-vs-scenario=realism-ball.png"));
+}
+
+TEST(Study, ShardsAndCollectGiveTheUnshardedSummaryByteForByte) {
+  const auto d = fresh_dir("shards");
+  ASSERT_EQ(wmsim("sweep " + kGrid + " --out " + (d / "whole").string()).status, 0);
+  const std::string out = " --out " + (d / "sharded").string();
+  // Nothing run yet: collect names what is missing and exits 1.
+  CliResult c = wmsim("sweep " + kGrid + out + " --collect");
+  EXPECT_EQ(c.status, 1);
+  EXPECT_NE(c.err.find("16 of 16 runs are not finished"), std::string::npos) << c.err;
+  ASSERT_EQ(wmsim("sweep " + kGrid + out + " --shard 2/3").status, 0);
+  c = wmsim("sweep " + kGrid + out + " --collect");
+  EXPECT_EQ(c.status, 1);
+  EXPECT_NE(c.err.find("11 of 16 runs are not finished"), std::string::npos) << c.err;
+  EXPECT_NE(c.err.find("network.bad.latency_mean=0.3/S-good-1"), std::string::npos) << c.err;
+  EXPECT_FALSE(fs::exists(d / "sharded" / "summary.csv"));
+  const CliResult st = wmsim("sweep " + (d / "sharded").string() + " --status");
+  ASSERT_EQ(st.status, 0) << st.err;
+  EXPECT_NE(st.out.find("5 of 16 runs finished"), std::string::npos) << st.out;
+  EXPECT_NE(st.out.find("summary.csv: not yet"), std::string::npos) << st.out;
+  ASSERT_EQ(wmsim("sweep " + kGrid + out + " --shard 1/3").status, 0);
+  ASSERT_EQ(wmsim("sweep " + kGrid + out + " --shard 3/3").status, 0);
+  c = wmsim("sweep " + kGrid + out + " --collect");
+  ASSERT_EQ(c.status, 0) << c.err;
+  EXPECT_EQ(slurp(d / "sharded" / "summary.csv"), slurp(d / "whole" / "summary.csv"));
+  EXPECT_EQ(slurp(d / "sharded" / "sweep.yaml"), slurp(d / "whole" / "sweep.yaml"));
+  // Shards of another slicing find every run finished and redo none.
+  const CliResult again = wmsim("sweep " + kGrid + out + " --shard 1/2");
+  ASSERT_EQ(again.status, 0) << again.err;
+  EXPECT_NE(again.out.find("8 done before, 0 run now"), std::string::npos) << again.out;
+  // A shard of another grid is refused before it touches anything.
+  const CliResult other = wmsim("sweep " + kGrid + " --grid duration=1,2" + out + " --shard 1/2");
+  EXPECT_EQ(other.status, 2);
+  EXPECT_NE(other.err.find("holds another grid"), std::string::npos) << other.err;
+}
+
+TEST(Study, SlicesAndFiguresOfAGrid) {
+  const auto d = fresh_dir("slices") / "G";
+  ASSERT_EQ(wmsim("sweep " + kGrid + " --out " + d.string()).status, 0);
+  // A comparison or report pools one cell: the open axis must be pinned.
+  CliResult r = wmsim("compare " + d.string() + " S T");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("more than one value of network.bad.latency_mean (0.3, 0.6)"), std::string::npos) << r.err;
+  r = wmsim("report " + d.string() + " --where network.bad.latency_mean=0.60");  // equal as numbers
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(fs::is_regular_file(d / "report-network.bad.latency_mean=0.60.md"));
+  r = wmsim("compare " + d.string() + " S T --where network.bad.latency_mean=0.45");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("the sweep holds network.bad.latency_mean = 0.3, 0.6"), std::string::npos) << r.err;
+  r = wmsim("compare " + d.string() + " S T --where seed=1");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("its axes: network.bad.latency_mean"), std::string::npos) << r.err;
+  // The sensitivity figure and its numbers.
+  r = wmsim("plot " + d.string() + " --x network.bad.latency_mean --target teammate --quantity twist");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const fs::path png = d / "figures" / "sensitivity-network.bad.latency_mean-teammate-twist.png";
+  const std::string bytes = slurp(png);
+  EXPECT_EQ(bytes.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
+  EXPECT_GT(bytes.size(), 10000u);
+  const std::string csv = slurp(fs::path(png).replace_extension(".csv"));
+  EXPECT_EQ(first_line(csv), "variant,network,network.bad.latency_mean,seeds,n,q1,median,q3,mean");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 2 * 2 * 2);
+  EXPECT_EQ(wmsim("plot " + d.string() + " --x duration").status, 2);
+  EXPECT_EQ(wmsim("plot " + d.string() + " --x network.bad.latency_mean --target ball --quantity pose").status, 2);
+  EXPECT_EQ(wmsim("plot " + d.string() + " --x network.bad.latency_mean --variants Q").status, 2);
+}
+
+TEST(Study, BadGridsAreRefusedNamingTheOption) {
+  const auto d = fresh_dir("bad_grid");
+  const std::string out = " --out " + (d / "G").string();
+  struct Case {
+    std::string args, expect;
+  } cases[] = {
+      {"--grid network.bad.latency_mean=0.1", "network.bad.latency_mean: 0.1 must exceed latency_min"},
+      {"--grid estimators.variant=S,T", "give it with --variants"},
+      {"--grid seed=1,2", "give it with --seeds"},
+      {"--grid no.such.key=1,2", "no.such.key"},
+      {"--grid duration=", "expected KEY=V1,V2"},
+      {"--grid duration=1,,2", "an empty value"},
+      {"--grid duration=1,1", "listed twice"},
+      {"--grid duration=1 --grid duration=2", "given twice"},
+      {"--shard 3/2", "--shard 3/2"},
+      {"--shard x", "expected K/N"},
+      {"--shard 1/2 --collect", "exclude each other"},
+      {"--slurm-tasks 3", "go with --slurm"},
+      {"thesis.yaml --scenarios a.yaml", "not both"},
+  };
+  for (const Case& c : cases) {
+    const CliResult r = wmsim("sweep --seeds 1 --variants S --networks good " + c.args + out);
+    EXPECT_EQ(r.status, 2) << c.args << ": " << r.err;
+    EXPECT_NE(r.err.find(c.expect), std::string::npos) << c.args << ": " << r.err;
+    EXPECT_FALSE(fs::exists(d / "G" / "runs")) << c.args;
+  }
+  EXPECT_EQ(wmsim("sweep " + (d / "nothing").string() + " --status").status, 2);
+}
+
+TEST(Study, ARunFolderAtRecordLevelSummaryStaysSmallWhateverItsDuration) {
+  const auto d = fresh_dir("small");
+  for (const char* duration : {"10", "600"}) {
+    const fs::path run = d / duration;
+    ASSERT_EQ(wmsim(std::string("run --variant T --duration ") + duration + " --record summary --out " + run.string()).status, 0);
+    std::uintmax_t bytes = 0;
+    std::set<std::string> names;
+    for (const auto& e : fs::directory_iterator(run)) {
+      bytes += e.file_size();
+      names.insert(e.path().filename().string());
+    }
+    EXPECT_EQ(names, (std::set<std::string>{"scenario.yaml", "summary.csv", "errors.sketch"}));
+    EXPECT_LE(bytes, 64u * 1024u) << duration << " s";
+    std::printf("a %s s run's folder at record level summary: %ju bytes\n", duration, bytes);
+  }
+}
+
+}  // namespace
+}  // namespace wmsim::test
