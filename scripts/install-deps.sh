@@ -13,6 +13,7 @@ packages=(
   libboost-math-dev
   pybind11-dev python3-dev python3-numpy
   clang-14 libclang-rt-14-dev
+  slurm-wlm munge
 )
 
 missing=()

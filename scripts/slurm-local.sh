@@ -51,7 +51,7 @@ write_conf() {
   cat > "$conf.new" <<CONF
 # Written by scripts/slurm-local.sh: one node, this machine.
 ClusterName=wmsim-local
-SlurmctldHost=$host
+SlurmctldHost=$host(127.0.0.1)
 SlurmUser=root
 SlurmdUser=root
 AuthType=auth/munge
@@ -77,7 +77,7 @@ MinJobAge=3600
 SlurmdTimeout=60
 InactiveLimit=0
 KillWait=10
-NodeName=$host CPUs=$cpus RealMemory=$mem_mb State=UNKNOWN
+NodeName=$host NodeAddr=127.0.0.1 CPUs=$cpus RealMemory=$mem_mb State=UNKNOWN
 PartitionName=local Nodes=$host Default=YES MaxTime=INFINITE State=UP
 CONF
   if ! cmp -s "$conf.new" "$conf" 2>/dev/null; then mv "$conf.new" "$conf"; else rm -f "$conf.new"; fi
@@ -95,6 +95,7 @@ start_munge() {
   chown munge:munge /run/munge /var/log/munge /var/lib/munge
   runuser -u munge -- /usr/sbin/munged --force
   wait_for 10 munged bash -c 'munge -n | unmunge'
+  touch "$state/munged.started"  # stop ends only the munged that start started
 }
 
 export SLURM_CONF="$conf"
@@ -127,7 +128,11 @@ case "$cmd" in
       fi
       rm -f "$state/$d.pid"
     done
-    echo "slurm-local: stopped (munged keeps running; it serves any other user of munge)"
+    if [ -f "$state/munged.started" ]; then
+      if [ -f /run/munge/munged.pid ]; then kill "$(cat /run/munge/munged.pid)" 2>/dev/null || true; fi
+      rm -f "$state/munged.started"
+    fi
+    echo "slurm-local: stopped"
     ;;
   status)
     if pid_alive "$state/slurmctld.pid" && pid_alive "$state/slurmd.pid" && scontrol ping >/dev/null 2>&1; then

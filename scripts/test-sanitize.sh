@@ -10,4 +10,6 @@ cmake --build "$build" -j"$(nproc)"
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
 export LSAN_OPTIONS="suppressions=$root/tests/lsan.supp:print_suppressions=0"
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-ctest --test-dir "$build" --output-on-failure -j"$(nproc)"
+# The Slurm test sends the same program through a real scheduler; the shard and collect code it
+# runs is under the sanitizers in sim/Study.* already.
+ctest --test-dir "$build" --output-on-failure -j"$(nproc)" -LE slurm

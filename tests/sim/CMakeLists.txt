@@ -30,3 +30,10 @@ set_tests_properties(sim/ExamplePlugin.BuildsAgainstTheInstalledPackageAndIsScor
 wmsim_test(sim_study_test study_test.cpp LIBS wmsim_core)
 add_dependencies(sim_study_test wmsim)
 target_compile_definitions(sim_study_test PRIVATE WMSIM_EXE="$<TARGET_FILE:wmsim>")
+
+# A sharded sweep through a real single-node Slurm (scripts/slurm-local.sh; needs root).
+add_test(NAME sim/Slurm.AShardedSweepCompletesAndResumesAfterAScancel
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/slurm_work)
+set_tests_properties(sim/Slurm.AShardedSweepCompletesAndResumesAfterAScancel PROPERTIES TIMEOUT 900 LABELS slurm
+  RUN_SERIAL TRUE)
