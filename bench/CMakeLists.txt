@@ -24,3 +24,6 @@ target_link_libraries(world_bench PRIVATE wmsim_scenarios wmsim_physics wmsim_se
 
 add_executable(frame_bench frame_bench.cpp)
 target_link_libraries(frame_bench PRIVATE wmsim_render benchmark::benchmark benchmark::benchmark_main)
+
+add_executable(pool_bench pool_bench.cpp)
+target_link_libraries(pool_bench PRIVATE wmsim_sim)

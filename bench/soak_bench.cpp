@@ -33,7 +33,7 @@ std::pair<double, double> run_child(const std::string& variant, double seconds, 
     s.duration = seconds;
     wmsim::RunConfig c;
     c.out_dir = dir;
-    c.record = wmsim::RecordLevel::summary;
+    c.record = wmsim::RecordLevel::samples;
     wmsim::run_scenario(s, c);
     _exit(0);
   }

@@ -282,11 +282,11 @@ bool is_finished_run(const std::string& run_dir) {
 }
 
 bool made_from_scenario(const SweepJob& job) {
-  if (job.scenario.empty()) return true;
+  if (job.scenario_hash == 0) return true;
   std::ifstream in(fs::path(job.run_dir) / run_layout::kScenario, std::ios::binary);
   if (!in) return false;
   const std::string stored((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  return stored == job.scenario;
+  return fnv1a64(stored) == job.scenario_hash;
 }
 
 // ----- pooling -----------------------------------------------------------------------------

@@ -62,10 +62,10 @@ struct SweepJob {
   std::string network;
   std::uint64_t seed = 0;
   std::string run_dir;  ///< DIR/runs/[CELL/]VARIANT-NETWORK-SEED
-  // The scenario.yaml the run writes, if known: a finished run whose scenario.yaml differs (the
-  // scenario, an override or a default changed since) is stale and run again. Empty: any
-  // finished run counts.
-  std::string scenario;
+  // FNV-1a 64 of the scenario.yaml the run writes, if known: a finished run whose scenario.yaml
+  // differs (the scenario, an override or a default changed since) is stale and run again. 0:
+  // any finished run counts. (A hash, not the text: a million-run grid's jobs fit in memory.)
+  std::uint64_t scenario_hash = 0;
   std::size_t cell = 0;                  ///< index of the cell (0 without axes)
   std::vector<std::string> axis_values;  ///< the cell's values, one per axis
   std::string cell_name;                 ///< cell_folder_name of the values; empty without axes
@@ -113,7 +113,7 @@ SweepGrid read_sweep_definition(const std::string& dir);
 
 // Whether run_dir holds a finished run (its summary.csv, written last).
 bool is_finished_run(const std::string& run_dir);
-// Whether the finished run in job.run_dir was made from job.scenario (always, if that is empty).
+// Whether the finished run in job.run_dir was made from the job's scenario (always, if its hash is 0).
 bool made_from_scenario(const SweepJob& job);
 
 // Pooled statistics of some runs, kStatistics order: exact from the runs' errors.bin when every

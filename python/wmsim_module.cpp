@@ -116,11 +116,11 @@ void load_plugins(const std::vector<std::string>& plugins) {
   for (const auto& p : plugins) load_plugin(p);
 }
 
-// One run into `dir` at record level errors.
+// One run into `dir` at record level samples.
 RunResult run_into(const Scenario& s, const std::string& dir) {
   RunConfig c;
   c.out_dir = dir;
-  c.record = RecordLevel::errors;  // errors.bin: the samples returned
+  c.record = RecordLevel::samples;  // errors.bin: the samples returned
   py::gil_scoped_release release;  // a Python plugin takes the lock back for its calls
   return run_scenario(s, c);
 }

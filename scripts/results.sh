@@ -9,7 +9,7 @@ out="${1:-$root/out/thesis}"
 bash "$root/scripts/build.sh"
 wmsim="${WMSIM_BUILD_DIR:-$root/build}/sim/wmsim"
 start=$(date +%s)
-"$wmsim" sweep --out "$out"
+"$wmsim" sweep --record samples --out "$out"  # every run keeps its samples: exact pooled quantiles
 took=$(( $(date +%s) - start ))
 "$wmsim" report "$out"
 mkdir -p "$root/docs/results"
@@ -17,7 +17,7 @@ cp "$out"/figures/*.png "$root/docs/results/"
 {
   echo "# Results: the thesis experiment reproduced"
   echo
-  echo "The full default sweep (10 variants x 3 networks x 5 seeds x 180 s of the thesis scenario, $(nproc) worker"
+  echo "The full default sweep (10 variants x 3 networks x 5 seeds x 180 s of the thesis scenario at record level samples, $(nproc) worker"
   echo "processes, ${took} s of wall time on the machine that made this page) and its report. Regenerate it with"
   echo
   echo "    bash scripts/results.sh"

@@ -18,6 +18,7 @@
 
 #include "core/errors.hpp"
 #include "core/files.hpp"
+#include "core/rng.hpp"
 #include "core/run_layout.hpp"
 #include "core/variants.hpp"
 #include "estimators/world_model.hpp"
@@ -39,7 +40,7 @@ constexpr const char* kUsage = R"(usage: wmsim COMMAND [ARGS]
 
 commands:
   run [SCENARIO] [--variant V] [--network good|medium|bad] [--seed N] [--duration S]
-      [--set key.path=value]... [--record summary|errors|full|particles] [--out DIR]
+      [--set key.path=value]... [--record summary|samples|errors|full|particles] [--out DIR]
       [--max-memory SIZE] [--plugin PATH.so]... [--plugin-budget S]
       one run (SCENARIO defaults to the shipped scenarios/thesis.yaml, - reads standard input);
       writes its files into DIR (default runs/VARIANT-NETWORK-SEED), built in DIR.partial and
@@ -270,9 +271,21 @@ struct SweepPlan {
   SweepGrid grid;
   std::vector<Scenario> worlds;      ///< one per --scenarios entry (or the one scenario)
   std::vector<std::string> sources;  ///< their files, for messages
-  std::vector<SweepJob> jobs;        ///< every job of the grid, its scenario.yaml known
+  std::vector<SweepJob> jobs;        ///< every job of the grid
   std::size_t scenario_axis = SIZE_MAX;
+  // The checked scenario of each variant, network and cell (seed 0).
+  std::map<std::tuple<std::string, std::string, std::size_t>, Scenario> scenarios;
 };
+
+// What each job's run will write as its scenario.yaml, hashed: a finished run made from anything
+// else is stale. Only for the jobs that need it (a shard's own), since it costs a YAML text each.
+void hash_scenarios(const SweepPlan& plan, std::vector<SweepJob>& jobs) {
+  for (SweepJob& job : jobs) {
+    Scenario s = plan.scenarios.at({job.variant, job.network, job.cell});
+    s.seed = job.seed;
+    job.scenario_hash = fnv1a64(scenario_to_yaml(s));
+  }
+}
 
 // Which of the plan's worlds a cell is in.
 std::size_t world_of(const SweepPlan& plan, const std::vector<std::string>& axis_values) {
@@ -348,7 +361,6 @@ SweepPlan make_plan(const Args& a, const std::string& out, double max_memory, un
   // runs need together.
   const std::size_t cells = plan.grid.cells();
   const unsigned together = static_cast<unsigned>(std::min<std::size_t>(concurrent, plan.grid.runs()));
-  std::map<std::tuple<std::string, std::string, std::size_t>, Scenario> scenarios;
   for (const auto& v : plan.grid.variants) {
     for (const auto& n : plan.grid.networks) {
       for (std::size_t c = 0; c < cells; ++c) {
@@ -366,17 +378,11 @@ SweepPlan make_plan(const Args& a, const std::string& out, double max_memory, un
           throw InputError(std::string(e.what()) + (cell_text.empty() ? "" : " (in the cell" + cell_text + ")"));
         }
         check_run_memory(s, max_memory, together);
-        scenarios.emplace(std::make_tuple(v, n, c), std::move(s));
+        plan.scenarios.emplace(std::make_tuple(v, n, c), std::move(s));
       }
     }
   }
   plan.jobs = make_sweep_jobs(out, plan.grid);
-  // What each run will write as its scenario.yaml: a finished run made from anything else is stale.
-  for (SweepJob& job : plan.jobs) {
-    Scenario s = scenarios.at({job.variant, job.network, job.cell});
-    s.seed = job.seed;
-    job.scenario = scenario_to_yaml(s);
-  }
   return plan;
 }
 
@@ -519,17 +525,17 @@ int cmd_sweep(const std::vector<std::string>& words) {
     return 0;
   }
   if (collect) {
-    const std::string path = collect_sweep(plan.jobs, options);
+    std::vector<SweepJob> jobs = plan.jobs;
+    hash_scenarios(plan, jobs);
+    const std::string path = collect_sweep(jobs, options);
     std::printf("wmsim sweep: %zu runs collected; summary in %s\n", plan.jobs.size(), path.c_str());
     return 0;
   }
-  std::vector<SweepJob> jobs = plan.jobs;
-  if (shard) {
-    jobs = shard_jobs(plan.jobs, shard_k, shard_n);
-    options.shard = true;
-  }
+  std::vector<SweepJob> jobs = shard ? shard_jobs(plan.jobs, shard_k, shard_n) : plan.jobs;
+  options.shard = shard.has_value();
+  hash_scenarios(plan, jobs);
   const SweepResult r = run_sweep(jobs, options, [&](const SweepJob& job) {
-    Scenario s = plan_scenario(plan, job.variant, job.network, job.axis_values);
+    Scenario s = plan.scenarios.at({job.variant, job.network, job.cell});
     s.seed = job.seed;
     RunConfig c = config;
     c.out_dir = job.run_dir;

@@ -28,15 +28,17 @@ namespace wmsim {
 
 RecordLevel parse_record_level(const std::string& s) {
   if (s == "summary") return RecordLevel::summary;
+  if (s == "samples") return RecordLevel::samples;
   if (s == "errors") return RecordLevel::errors;
   if (s == "full") return RecordLevel::full;
   if (s == "particles") return RecordLevel::particles;
-  throw InputError("--record: '" + s + "' is not a record level; allowed: summary, errors, full or particles");
+  throw InputError("--record: '" + s + "' is not a record level; allowed: summary, samples, errors, full or particles");
 }
 
 const char* to_string(RecordLevel level) {
   switch (level) {
     case RecordLevel::summary: return "summary";
+    case RecordLevel::samples: return "samples";
     case RecordLevel::errors: return "errors";
     case RecordLevel::full: return "full";
     case RecordLevel::particles: return "particles";
@@ -109,7 +111,7 @@ RunResult run_scenario(const Scenario& scenario, const RunConfig& config) {
   if (config.record >= RecordLevel::errors) eval_options.errors_csv_path = (dir / run_layout::kErrors).string();
   eval_options.expected_ticks = static_cast<std::size_t>(periods);
   // At record level summary the folder stays small whatever the duration: the sketches only.
-  eval_options.keep_samples = config.record >= RecordLevel::errors;
+  eval_options.keep_samples = config.record >= RecordLevel::samples;
   Evaluator evaluator(eval_options);
 
   std::vector<BodyState> robots(static_cast<std::size_t>(n));

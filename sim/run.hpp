@@ -10,9 +10,12 @@
 
 namespace wmsim {
 
-enum class RecordLevel { summary, errors, full, particles };
+// What a run keeps (README "Outputs of a run"): summary (scenario.yaml, summary.csv,
+// errors.sketch), samples (and errors.bin, every error sample), errors (and errors.csv,
+// truth.csv, estimates.csv), full (and sensors.csv, messages.csv), particles (and particles.csv).
+enum class RecordLevel { summary, samples, errors, full, particles };
 
-// Parses summary|errors|full|particles; throws InputError otherwise.
+// Parses summary|samples|errors|full|particles; throws InputError otherwise.
 RecordLevel parse_record_level(const std::string& s);
 const char* to_string(RecordLevel level);
 

@@ -38,7 +38,7 @@ class Module(unittest.TestCase):
     def test_sweep_pools_seeds_as_the_command_line_does(self):
         s = wmsim.sweep(variants=["T", "P"], networks=["good"], seeds=2, duration=4)
         rows = cli_summary(["sweep", "--variants", "T,P", "--networks", "good", "--seeds", "2", "--duration", "4",
-                            "--jobs", "1", "--record", "errors"])  # the module keeps every sample: exact pooling
+                            "--jobs", "1", "--record", "samples"])  # the module keeps every sample: exact pooling
         self.assertEqual(list(s["summary"]["variant"]), [row["variant"] for row in rows])  # P before T
         for i, row in enumerate(rows):
             self.assertAlmostEqual(float(row["median"]), float(s["summary"]["median"][i]), places=6)

@@ -11,11 +11,13 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <fstream>
 #include <set>
 #include <thread>
 
 #include "core/errors.hpp"
+#include "core/rng.hpp"
 #include "tests/eval/fake_run.hpp"
 
 namespace wmsim {
@@ -130,18 +132,23 @@ TEST(Sweep, FinishedRunsAreSkippedAndUnfinishedOnesClearedAndRerun) {
 TEST(Sweep, FinishedRunsFromAnotherScenarioAreRunAgain) {
   const auto dir = fresh_dir("sweep_stale");
   auto jobs = make_sweep_jobs(dir.string(), {"R"}, {"good"}, {1, 2, 3});
-  const auto writing_job = [](const SweepJob& job) {
-    std::ofstream(fs::path(job.run_dir) / "scenario.yaml", std::ios::binary) << job.scenario;
+  std::map<std::string, std::string> text;  // what each job's run writes as its scenario.yaml
+  const auto writing_job = [&](const SweepJob& job) {
+    std::ofstream(fs::path(job.run_dir) / "scenario.yaml", std::ios::binary) << text.at(job.name());
     return fake_job(job);
   };
-  for (auto& j : jobs) j.scenario = "particles: 100\n";
+  const auto set_scenario = [&](SweepJob& j, const std::string& yaml) {
+    text[j.name()] = yaml;
+    j.scenario_hash = fnv1a64(yaml);
+  };
+  for (auto& j : jobs) set_scenario(j, "particles: 100\n");
   SweepResult r = run_sweep(jobs, quiet(dir, 2), writing_job);
   EXPECT_EQ(r.ran, 3u);
   EXPECT_EQ(r.stale, 0u);
   r = run_sweep(jobs, quiet(dir, 2), writing_job);
   EXPECT_EQ(r.skipped, 3u);
   EXPECT_EQ(r.ran, 0u);
-  jobs[1].scenario = "particles: 200\n";
+  set_scenario(jobs[1], "particles: 200\n");
   r = run_sweep(jobs, quiet(dir, 2), writing_job);
   EXPECT_EQ(r.skipped, 2u);
   EXPECT_EQ(r.stale, 1u);
