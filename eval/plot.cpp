@@ -519,11 +519,11 @@ std::string plot_sensitivity(const std::string& dir, const SensitivityOptions& o
                       ": median (line) and quartiles (band) over all seeds, robots and samples";
   if (!options.where.empty()) title += " (" + where_text(options.where) + ")";
   gp << "set multiplot layout 1," << networks.size() << " title " << double_quoted(title)
-     << " font \",13\" margins 0.07,0.98,0.14,0.80 spacing 0.06,0.1\n";
+     << " font \",13\" margins 0.07,0.98,0.14,0.76 spacing 0.06,0.1\n";
   for (std::size_t n = 0; n < networks.size(); ++n) {
     gp << "set title " << double_quoted(networks[n] + " network") << " font \",12\"\n";
     if (n == 0) {
-      gp << "set key at screen 0.5,0.87 center center horizontal maxrows 1 samplen 2.5 width 2\n";
+      gp << "set key at screen 0.5,0.885 center center horizontal maxrows 1 samplen 2.5 width 2\n";
     } else {
       gp << "unset key\n";
     }

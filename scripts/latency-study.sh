@@ -17,9 +17,12 @@ variants="S,T,SC"
 # The thesis's bad state has a 0.15 s minimum latency, which a mean of 0.05 s cannot have: the
 # study lowers the minimum to the good state's 0.02 s at every point (sd stays 0.1 s).
 start=$(date +%s)
-"$wmsim" sweep --variants "$variants" --networks good,medium,bad --seeds "$seeds" --duration "$duration" \
-  --set network.bad.latency_min=0.02 --grid network.bad.latency_mean="$values" --out "$out"
+swept="$("$wmsim" sweep --variants "$variants" --networks good,medium,bad --seeds "$seeds" --duration "$duration" \
+  --set network.bad.latency_min=0.02 --grid network.bad.latency_mean="$values" --out "$out")"
 took=$(( $(date +%s) - start ))
+echo "$swept"
+# "315 runs (0 done before, 315 run now)": the wall time below is that of the runs run now.
+ran="$(sed -n 's/^wmsim sweep: \([0-9]* runs ([^)]*)\).*/\1/p' <<<"$swept")"
 
 figs="$root/docs/latency"
 mkdir -p "$figs"
@@ -47,7 +50,8 @@ ${values//,/, } s x ${seeds} seeds of ${duration} s of the thesis scenario, with
 means below it). Every other parameter is the thesis's: the bad state keeps its 0.1 s standard
 deviation and 65 % loss, and the networks differ in how much of the time they spend in it (good
 20 %, medium 50 %, bad 80 %). Medians and quartiles are pooled over seeds, robots and 30 ms samples
-from the runs' quantile sketches (within 0.5 %). The sweep took ${took} s of wall time on $(nproc) cores.
+from the runs' quantile sketches (within 0.5 %). The sweep, ${ran}, took ${took} s of wall time on
+$(nproc) cores.
 
     bash scripts/latency-study.sh ${seeds} ${duration}
 

@@ -2,7 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
+#include <map>
+#include <sstream>
 
 #include "core/errors.hpp"
 #include "eval/sweep.hpp"
@@ -91,6 +94,67 @@ TEST(Plot, UnknownVariantsOrNetworksAreInputErrors) {
   EXPECT_THROW(compare_variants(dir.string(), "R", "Q"), InputError);
   EXPECT_THROW(compare_variants(dir.string(), "R", "S", {"bad", {}, "", {}, {}}), InputError);
   EXPECT_THROW(compare_variants((dir / "missing").string(), "R", "S"), InputError);
+}
+
+// A sweep with one numeric axis k: errors grow as k for R and as 2k for S.
+fs::path make_grid(const std::string& name) {
+  const auto dir = fresh_dir(name);
+  const SweepGrid g{{"R", "S"}, {"good", "bad"}, {1, 2}, {{"k", {"0.05", "0.2", "1"}}, {"w", {"a", "b"}}}};
+  write_sweep_definition(dir.string(), g);
+  for (const auto& j : make_sweep_jobs(dir.string(), g)) {
+    const double k = std::stod(j.axis_values[0]);
+    fake_run(j, 60, [k](const std::string& v, const std::string&, Statistic) { return (v == "S" ? 2.0 : 1.0) * k; });
+  }
+  return dir;
+}
+
+TEST(Plot, SensitivityFigureDrawsEachVariantAgainstTheAxisWithItsNumbers) {
+  const auto dir = make_grid("plot_sensitivity");
+  SensitivityOptions o;
+  o.x = "k";
+  o.where = {{"w", "b"}};
+  const std::string png = plot_sensitivity(dir.string(), o);
+  EXPECT_EQ(png, (dir / "figures" / "sensitivity-k-ball-position-w=b.png").string());
+  const auto info = inspect_png(png);
+  EXPECT_TRUE(info.signature_ok);
+  EXPECT_GE(info.width, 1000u);
+  EXPECT_GT(info.distinct_colours, 20u);
+  // The numbers beside it: one row per variant, network and value; S's medians twice R's, and
+  // growing with k.
+  const std::string csv = testing::slurp(dir / "figures" / "sensitivity-k-ball-position-w=b.csv");
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), "variant,network,k,seeds,n,q1,median,q3,mean");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 2 * 2 * 3);
+  std::map<std::string, double> median;
+  std::istringstream lines(csv.substr(csv.find('\n') + 1));
+  for (std::string line; std::getline(lines, line);) {
+    std::vector<std::string> c;
+    std::istringstream cells(line);
+    for (std::string cell; std::getline(cells, cell, ',');) c.push_back(cell);
+    ASSERT_EQ(c.size(), 9u) << line;
+    EXPECT_EQ(c[3], "2");  // two seeds per point
+    median[c[0] + "-" + c[1] + "-" + c[2]] = std::stod(c[6]);
+  }
+  EXPECT_NEAR(median["S-good-0.2"] / median["R-good-0.2"], 2.0, 0.02);
+  EXPECT_LT(median["R-bad-0.05"], median["R-bad-0.2"]);
+  EXPECT_LT(median["R-bad-0.2"], median["R-bad-1"]);
+}
+
+TEST(Plot, SensitivityFigureRefusesWhatTheSweepDoesNotHold) {
+  const auto dir = make_grid("plot_sensitivity_input");
+  SensitivityOptions o;
+  o.x = "k";
+  EXPECT_THROW(plot_sensitivity(dir.string(), o), InputError);  // w is open
+  o.where = {{"w", "a"}};
+  o.x = "nope";
+  EXPECT_THROW(plot_sensitivity(dir.string(), o), InputError);
+  o.x = "k";
+  o.where = {{"k", "1"}};
+  EXPECT_THROW(plot_sensitivity(dir.string(), o), InputError);  // the x axis cannot be fixed
+  o.where = {{"w", "a"}};
+  o.variants = {"Q"};
+  EXPECT_THROW(plot_sensitivity(dir.string(), o), InputError);
+  o.variants = {"S"};
+  EXPECT_NO_THROW(plot_sensitivity(dir.string(), o));
 }
 
 }  // namespace

@@ -7,6 +7,7 @@ add_dependencies(sim_reliability_test wmsim)
 target_compile_definitions(sim_reliability_test PRIVATE WMSIM_EXE="$<TARGET_FILE:wmsim>")
 wmsim_test(sim_pinned_test pinned_test.cpp LIBS wmsim_sim)
 wmsim_test(sim_sweep_runner_test sweep_runner_test.cpp LIBS wmsim_sim)
+wmsim_test(sim_slurm_scripts_test slurm_scripts_test.cpp LIBS wmsim_sim)
 
 # Plugins built for the tests: one with well- and ill-behaved world models, one for another
 # interface version, one that is no plugin at all. Only the public header: no wmsim library.
