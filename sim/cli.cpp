@@ -316,6 +316,7 @@ SweepPlan make_plan(const Args& a, const std::string& out, double max_memory, un
     }
     GridAxis axis{std::string(kScenarioAxis), {}};
     for (const auto& file : split_list("--scenarios", *list)) {
+      if (file == "-") throw InputError("--scenarios: '-' (standard input) can be read only once; give files");
       Args one = a;
       one.positional = {file};
       plan.worlds.push_back(resolve_scenario(one));
@@ -469,6 +470,9 @@ int cmd_sweep(const std::vector<std::string>& words) {
   const auto shard = single(a, "--shard");
   if (int(collect) + int(slurm) + int(shard.has_value()) > 1) {
     throw InputError("sweep: --shard, --collect and --slurm exclude each other");
+  }
+  if (slurm && !a.positional.empty() && a.positional[0] == "-") {
+    throw InputError("--slurm: the scenario comes from standard input, which the cluster's tasks cannot read; give a file");
   }
   if (!slurm && (a.options.count("--slurm-tasks") || a.options.count("--slurm-option"))) {
     throw InputError("sweep: --slurm-tasks and --slurm-option go with --slurm");

@@ -143,6 +143,8 @@ TEST(Study, BadGridsAreRefusedNamingTheOption) {
       {"--shard 1/2 --collect", "exclude each other"},
       {"--slurm-tasks 3", "go with --slurm"},
       {"thesis.yaml --scenarios a.yaml", "not both"},
+      {"--scenarios -", "standard input"},
+      {"- --slurm", "the cluster's tasks cannot read"},
   };
   for (const Case& c : cases) {
     const CliResult r = wmsim("sweep --seeds 1 --variants S --networks good " + c.args + out);
