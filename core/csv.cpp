@@ -63,17 +63,17 @@ CsvWriter& CsvWriter::cell(long long x) {
   return *this;
 }
 CsvWriter& CsvWriter::cell(std::string_view s) { sep(); buf_ += s; return *this; }
-CsvWriter& CsvWriter::text(std::string_view s) {
-  if (s.find_first_of(",\"\r\n") == std::string_view::npos) return cell(s);
-  sep();
-  buf_ += '"';
+std::string csv_field(std::string_view s) {
+  if (s.find_first_of(",\"\r\n") == std::string_view::npos) return std::string(s);
+  std::string out = "\"";
   for (char c : s) {
-    if (c == '"') buf_ += '"';
-    buf_ += c;
+    if (c == '"') out += '"';
+    out += c;
   }
-  buf_ += '"';
-  return *this;
+  return out + "\"";
 }
+
+CsvWriter& CsvWriter::text(std::string_view s) { return cell(csv_field(s)); }
 CsvWriter& CsvWriter::empty() { sep(); return *this; }
 
 void CsvWriter::end_row() {

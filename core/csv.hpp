@@ -10,6 +10,10 @@
 
 namespace wmsim {
 
+// A CSV field of free text: as it is, or quoted (RFC 4180, inner quotes doubled) when it holds a
+// comma, a quote or a line break.
+std::string csv_field(std::string_view s);
+
 class CsvWriter {
  public:
   // Opens `path`.partial for writing; throws std::runtime_error when it cannot.

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <stdexcept>
 
 #include "core/run_layout.hpp"
@@ -48,10 +49,11 @@ void Evaluator::record(TimeNs t, RobotId observer, std::string_view target, Targ
 
 void Evaluator::check(TimeNs t, RobotId observer, std::string_view target, Quantity q, double error) const {
   if (finished_) throw std::logic_error("Evaluator: score after finish()");
-  if (!std::isfinite(error)) {
+  // Samples are kept as float32: an error beyond its range would become infinite there.
+  if (!std::isfinite(error) || error > std::numeric_limits<float>::max()) {
     throw std::logic_error("non-finite " + std::string(quantity_name(q)) + " error at t = " +
                            format_number(to_seconds(t)) + " s: observer " + name_of(observer) + ", target " +
-                           std::string(target) + " (a NaN or infinite estimate)");
+                           std::string(target) + " (a NaN, infinite or astronomically far estimate)");
   }
 }
 

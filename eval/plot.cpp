@@ -17,6 +17,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "core/csv.hpp"
 #include "core/errors.hpp"
 #include "core/files.hpp"
 #include "eval/sweep.hpp"
@@ -329,9 +330,14 @@ std::string compare_variants(const std::string& dir, const std::string& a, const
                              const CompareOptions& options) {
   const bool other_b = !options.against.empty() || !options.against_where.empty();
   const SweepIndex index_a = select_runs(scan_sweep(dir), options.where);
+  // B's slice: --against-where; else, within the same sweep, A's; from another sweep, none of A's
+  // (whose axes that sweep may not have).
+  const Where& where_b = !options.against_where.empty() ? options.against_where
+                         : options.against.empty()       ? options.where
+                                                         : Where{};
   const SweepIndex index_b =
-      other_b ? select_runs(scan_sweep(options.against.empty() ? dir : options.against),
-                            options.against_where.empty() ? options.where : options.against_where)
+      other_b ? select_runs(scan_sweep(options.against.empty() ? dir : options.against), where_b,
+                            options.against_where.empty() ? "--where" : "--against-where")
               : index_a;
   require_one_cell(index_a, "compare");
   require_one_cell(index_b, "compare");
@@ -369,7 +375,7 @@ std::string compare_variants(const std::string& dir, const std::string& a, const
   CompareFigure fig;
   fig.series = {a, b};
   if (other_b) {
-    const Where& wb = options.against_where.empty() ? options.where : options.against_where;
+    const Where& wb = where_b;
     // From one folder, the slices tell the sides apart; from two, the folders (and slices).
     const bool one_folder = options.against.empty();
     fig.series = {a + " (" + origin(one_folder ? "" : folder_name(dir), options.where) + ")",
@@ -427,7 +433,8 @@ std::string plot_sensitivity(const std::string& dir, const SensitivityOptions& o
   require_one_cell(index, "plot", options.x);
   std::size_t axis = 0;
   while (index.axes[axis].key != options.x) ++axis;
-  const std::vector<std::string> xs = index.values_of(options.x);
+  std::vector<std::string> xs = index.values_of(options.x);
+  if (xs.empty()) throw InputError("plot: no finished runs in " + dir + (options.where.empty() ? "" : " in that slice"));
   std::vector<std::string> variants = options.variants.empty() ? index.variants() : options.variants;
   for (const auto& v : variants) {
     if (!std::any_of(index.runs.begin(), index.runs.end(), [&](const SweepJob& r) { return r.variant == v; })) {
@@ -447,7 +454,20 @@ std::string plot_sensitivity(const std::string& dir, const SensitivityOptions& o
     if (r.ec != std::errc() || r.ptr != x.data() + x.size() || !std::isfinite(v)) numeric = false;
     xnum.push_back(v);
   }
-  if (!numeric) {
+  if (numeric) {
+    // Lines run from the smallest value to the largest, whatever the grid's order.
+    std::vector<std::size_t> order(xs.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return xnum[a] < xnum[b]; });
+    std::vector<std::string> sx;
+    std::vector<double> sn;
+    for (std::size_t i : order) {
+      sx.push_back(xs[i]);
+      sn.push_back(xnum[i]);
+    }
+    xs = std::move(sx);
+    xnum = std::move(sn);
+  } else {
     for (std::size_t i = 0; i < xs.size(); ++i) xnum[i] = static_cast<double>(i + 1);
   }
   const double xlo = *std::min_element(xnum.begin(), xnum.end()), xhi = *std::max_element(xnum.begin(), xnum.end());
@@ -456,7 +476,7 @@ std::string plot_sensitivity(const std::string& dir, const SensitivityOptions& o
   TempDir tmp;
   const std::string png = (fs::path(dir) / "figures" / sensitivity_figure_name(options.x, options.statistic, options.where)).string();
   std::ostringstream csv;
-  csv << "variant,network," << options.x << ",seeds,n,q1,median,q3,mean\n";
+  csv << "variant,network," << csv_field(options.x) << ",seeds,n,q1,median,q3,mean\n";
   std::vector<std::vector<bool>> has(networks.size(), std::vector<bool>(variants.size(), false));
   double med_lo = std::numeric_limits<double>::infinity(), med_hi = 0, ymax = 0, ymin = std::numeric_limits<double>::infinity();
   for (std::size_t n = 0; n < networks.size(); ++n) {
@@ -469,7 +489,7 @@ std::string plot_sensitivity(const std::string& dir, const SensitivityOptions& o
         }
         if (runs.empty()) continue;
         const Summary m = pool_runs(runs).stats[stat].summary;
-        csv << variants[v] << "," << networks[n] << "," << xs[i] << "," << runs.size() << "," << m.n << ","
+        csv << variants[v] << "," << networks[n] << "," << csv_field(xs[i]) << "," << runs.size() << "," << m.n << ","
             << num(m.q1) << "," << num(m.median) << "," << num(m.q3) << "," << num(m.mean) << "\n";
         if (m.n == 0) continue;
         has[n][v] = true;

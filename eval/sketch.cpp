@@ -45,7 +45,8 @@ void put_varint(std::vector<unsigned char>& out, std::uint64_t x) {
 }  // namespace
 
 std::int32_t QuantileSketch::bucket_of(double x) {
-  // x > 0 and finite: log(x) / log(gamma) lies within about +-19 000 for every double.
+  // x > 0 and finite: log(x) / log(gamma) lies within about +-76 000 for every double (+-10 500
+  // for a float's).
   return static_cast<std::int32_t>(std::ceil(std::log(x) / kLogGamma));
 }
 
@@ -303,7 +304,7 @@ ErrorSketches read_error_sketches(const std::string& path) {
     if (total != s.n_) throw bad("bucket counts do not add up to n in series " + std::to_string(i));
     if (s.n_ > 0 && !numbers_ok) throw bad("min, max or sum out of range in series " + std::to_string(i));
     if ((s.n_ == s.zeros_) != s.counts_.empty() && s.n_ > 0) throw bad("buckets present without samples");
-    if (s.first_ < -40000 || s.first_ > 40000) throw bad("bucket index out of range");
+    if (s.first_ < -80000 || s.first_ > 80000) throw bad("bucket index out of range");
   }
   if (p != body) throw bad("trailing bytes after the series");
   return out;

@@ -8,8 +8,10 @@
 // the value 2 gamma^i / (gamma + 1), which lies within a relative distance a of every sample in
 // it (DDSketch's mapping). a = kRelativeAccuracy = 0.49 %. The buckets span at most kMaxBuckets
 // consecutive indices: when the samples spread wider, the lowest buckets are folded into the
-// lowest one kept (a factor gamma^kMaxBuckets, about 5e8, below the largest sample). The result
-// depends only on the multiset of samples, never on their order or on how sketches were merged.
+// lowest one kept (a factor gamma^kMaxBuckets, about 5e8, below the largest sample). The counts,
+// and so every quantile, depend only on the multiset of samples, never on their order or on how
+// sketches were merged; the compensated sum (the mean) may differ in its last bits, so sweeps
+// merge in a fixed order.
 //
 // Error bound. A quantile is computed as Summary's (type 7, eval/statistics.hpp) with each order
 // statistic replaced by its bucket's value clamped to [min, max]; the smallest and the largest
@@ -53,7 +55,7 @@ class QuantileSketch {
 
   void add(double x);  ///< x finite and >= 0 (std::invalid_argument otherwise)
   void add(std::span<const float> xs);
-  // Merges other's samples into this one's; the same multiset gives the same sketch.
+  // Merges other's samples into this one's; the same multiset gives the same counts.
   void merge(const QuantileSketch& other);
 
   std::uint64_t count() const { return n_; }
@@ -65,6 +67,7 @@ class QuantileSketch {
   // the box (clamped to min and max), outliers counted by bucket.
   BoxStats box_stats() const;
 
+  // Equal counts, extremes and sums (bit for bit).
   bool operator==(const QuantileSketch& o) const;
 
   // The bucket that holds x > 0, and the value that stands for a bucket.

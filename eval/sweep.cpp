@@ -40,6 +40,17 @@ bool same_group(const SweepJob& a, const SweepJob& b) {
   return a.variant == b.variant && a.network == b.network && a.cell == b.cell;
 }
 
+// A name made of parts, cut like cell_folder_name's when too long for a file name.
+std::string bounded_name(std::string out) {
+  constexpr std::size_t kMax = 200;
+  if (out.size() > kMax) {
+    char hash[24];
+    std::snprintf(hash, sizeof hash, "~%016llx", static_cast<unsigned long long>(fnv1a64(out)));
+    out = out.substr(0, kMax - 17) + hash;
+  }
+  return out;
+}
+
 }  // namespace
 
 std::string file_name_part(std::string_view s) {
@@ -108,13 +119,7 @@ std::string cell_folder_name(const std::vector<GridAxis>& axes, const std::vecto
     if (i) out += ',';
     out += file_name_part(axes[i].key) + "=" + file_name_part(values[i]);
   }
-  constexpr std::size_t kMax = 200;
-  if (out.size() > kMax) {
-    char hash[24];
-    std::snprintf(hash, sizeof hash, "~%016llx", static_cast<unsigned long long>(fnv1a64(out)));
-    out = out.substr(0, kMax - 17) + hash;
-  }
-  return out;
+  return bounded_name(out);
 }
 
 int network_rank(std::string_view network) {
@@ -144,6 +149,13 @@ void check_grid(const SweepGrid& grid) {
   if (grid.seeds.empty()) throw InputError("sweep: no seeds given");
   std::set<std::uint64_t> seeds(grid.seeds.begin(), grid.seeds.end());
   if (seeds.size() != grid.seeds.size()) throw InputError("--seeds: a seed is listed twice");
+  // A grid's runs fit in memory and in a file system: at most kMaxRuns.
+  constexpr double kMaxRuns = 1e8;
+  double runs = static_cast<double>(grid.variants.size() * grid.networks.size() * grid.seeds.size());
+  for (const auto& a : grid.axes) runs *= static_cast<double>(std::max<std::size_t>(a.values.size(), 1));
+  if (runs > kMaxRuns) {
+    throw InputError("sweep: the grid has " + std::to_string(runs) + " runs; at most 100 000 000 are allowed (split the study)");
+  }
   std::set<std::string> keys;
   for (const auto& a : grid.axes) {
     const std::string option = a.key == kScenarioAxis ? "--scenarios" : "--grid " + a.key;
@@ -151,9 +163,14 @@ void check_grid(const SweepGrid& grid) {
     if (!keys.insert(a.key).second) throw InputError(option + ": the axis " + a.key + " is given twice");
     if (a.values.empty()) throw InputError(option + ": no values");
     std::set<std::string> values;
+    std::set<double> numbers;
     for (const auto& v : a.values) {
       if (v.empty()) throw InputError(option + ": an empty value");
       if (!values.insert(v).second) throw InputError(option + ": the value " + v + " is listed twice");
+      // 1 and 1.0 would be two cells that no --where could tell apart.
+      if (const auto x = as_number(v); x && !numbers.insert(*x).second) {
+        throw InputError(option + ": the value " + v + " equals another as a number");
+      }
     }
   }
 }
@@ -491,7 +508,7 @@ std::pair<std::string, std::string> parse_where(const std::string& option, const
   return {text.substr(0, eq), text.substr(eq + 1)};
 }
 
-SweepIndex select_runs(const SweepIndex& index, const Where& where) {
+SweepIndex select_runs(const SweepIndex& index, const Where& where, const std::string& option) {
   SweepIndex out = index;
   for (const auto& [key, value] : where) {
     std::size_t a = index.axes.size();
@@ -501,12 +518,14 @@ SweepIndex select_runs(const SweepIndex& index, const Where& where) {
     if (a == index.axes.size()) {
       std::vector<std::string> keys;
       for (const auto& ax : index.axes) keys.push_back(ax.key);
-      throw InputError("--where " + key + "=" + value + ": " + key + " is not an axis of the sweep in " + index.dir +
+      throw InputError(option + " " + key + "=" + value + ": " + key + " is not an axis of the sweep in " + index.dir +
                        (keys.empty() ? std::string("; it has none") : "; its axes: " + join(keys)));
     }
+    // The value as written, else the value equal as a number (0.60 for 0.6).
     const auto num = as_number(value);
+    const bool exact = std::any_of(out.runs.begin(), out.runs.end(), [&](const SweepJob& r) { return r.axis_values[a] == value; });
     const auto matches = [&](const std::string& v) {
-      if (v == value) return true;
+      if (exact) return v == value;
       const auto vn = as_number(v);
       return num && vn && *num == *vn;
     };
@@ -515,7 +534,7 @@ SweepIndex select_runs(const SweepIndex& index, const Where& where) {
       if (matches(r.axis_values[a])) kept.push_back(std::move(r));
     }
     if (kept.empty()) {
-      throw InputError("--where " + key + "=" + value + ": no finished runs with that value; the sweep holds " + key +
+      throw InputError(option + " " + key + "=" + value + ": no finished runs with that value; the sweep holds " + key +
                        " = " + join(index.values_of(key)));
     }
     out.runs = std::move(kept);
@@ -539,7 +558,7 @@ void require_one_cell(const SweepIndex& index, const std::string& command, std::
 std::string where_label(const Where& where) {
   std::string out;
   for (const auto& [k, v] : where) out += (out.empty() ? "" : ",") + file_name_part(k) + "=" + file_name_part(v);
-  return out;
+  return bounded_name(out);
 }
 
 ErrorSamples pooled_samples(const SweepIndex& index, std::string_view variant, std::string_view network) {

@@ -17,7 +17,7 @@
 // columns, named by their keys, stand between network and target_kind.
 //
 // Pooling: over the seeds of a (variant, network, cell), in seed order. Quantiles are exact when
-// every run kept its samples (errors.bin, record level errors or more) and come from the merged
+// every run kept its samples (errors.bin, record level samples or more) and come from the merged
 // sketches (errors.sketch, eval/sketch.hpp: within 0.5 %) otherwise; n, min and max are exact
 // either way. The result is byte-identical whatever the worker count, the sharding and however
 // often the sweep was interrupted.
@@ -102,7 +102,7 @@ std::vector<SweepJob> make_sweep_jobs(const std::string& dir, const std::vector<
                                       const std::vector<std::string>& networks,
                                       const std::vector<std::uint64_t>& seeds);
 // Shard k of n (1 <= k <= n): the jobs whose position in canonical order is k - 1 modulo n, so
-// every shard gets a share of every variant.
+// the variants' costs spread evenly over the shards.
 std::vector<SweepJob> shard_jobs(const std::vector<SweepJob>& jobs, std::size_t k, std::size_t n);
 
 // DIR/sweep.yaml: the grid, written atomically; read back with its errors (file, line, column)
@@ -158,7 +158,7 @@ using Where = std::vector<std::pair<std::string, std::string>>;
 std::pair<std::string, std::string> parse_where(const std::string& option, const std::string& text);
 // The index restricted to the slice; an unknown key or value is an InputError listing what the
 // sweep has.
-SweepIndex select_runs(const SweepIndex& index, const Where& where);
+SweepIndex select_runs(const SweepIndex& index, const Where& where, const std::string& option = "--where");
 // Throws an InputError naming the axes that still hold more than one value (except `except`):
 // the slice a comparison pools over must be one cell.
 void require_one_cell(const SweepIndex& index, const std::string& command, std::string_view except = {});

@@ -601,4 +601,10 @@ std::string scenario_to_yaml(const Scenario& s) {
   return w.out;
 }
 
+std::string canonical_key_path(std::string_view key) {
+  std::string out;
+  for (const auto& p : split_path(key)) out += (out.empty() ? "" : ".") + p;
+  return out;
+}
+
 }  // namespace wmsim

@@ -19,6 +19,10 @@ Scenario load_scenario_text(const std::string& text, const std::string& source);
 Scenario load_default_scenario();
 const std::string& default_scenario_text();
 
+// A key path in its canonical form: robots.team[1].name and robots.team.1.name are both
+// "robots.team.1.name".
+std::string canonical_key_path(std::string_view key);
+
 // Applies one `key.path=value` override (value in YAML; list entries by index: robots.team.1.name).
 void apply_override(Scenario& s, std::string_view assignment);
 

@@ -24,7 +24,7 @@ echo "filter,particles,seeds,self_pose_m,self_pose_range_m,ball_position_m,ball_
 for filter in pose_twist_pf ball_pf teammate_pf; do
   for n in $counts; do
     dir="$out/$filter-$n"
-    "$wmsim" sweep --variants T --networks medium --seeds "$seeds" --set "estimators.$filter.particles=$n" \
+    "$wmsim" sweep --variants T --networks medium --seeds "$seeds" --set "estimators.$filter.particles=$n" --record samples \
       --out "$dir" >"$dir.log" 2>&1 || { cat "$dir.log"; exit 1; }
     row="$filter,$n,$seeds"
     for target in "self pose" "ball position" "teammate pose"; do

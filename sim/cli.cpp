@@ -67,7 +67,7 @@ commands:
       thesis's findings checked
   plot DIR --x KEY [--variants A,B,...] [--target ball] [--quantity position] [--where KEY=VALUE]...
       each variant's median and quartile band against the axis KEY, one panel per network:
-      DIR/figures/sensitivity-KEY-TARGET-QUANTITY.png and .csv
+      DIR/figures/sensitivity-KEY-TARGET-QUANTITY[-WHERE].png and .csv
   render RUN_DIR (--out FILE.mp4 | --frames DIR) [--size WxH] [--fps N] [--speed X] [--from S]
       [--to S] [--focus ROBOT] [--max-frames N]
       replay a finished run (record level errors or more) as an H.264 MP4 or as PNG frames; at
@@ -243,23 +243,27 @@ std::vector<std::string> split_values(const std::string& option, const std::stri
   std::string cur;
   int depth = 0;
   char quote = 0;
+  const auto trimmed = [](const std::string& s) {
+    const auto b = s.find_first_not_of(" \t"), e = s.find_last_not_of(" \t");
+    return b == std::string::npos ? std::string() : s.substr(b, e - b + 1);
+  };
   for (char c : text) {
     if (quote) {
       if (c == quote) quote = 0;
-    } else if (c == '"' || c == '\'') {
-      quote = c;
+    } else if ((c == '"' || c == '\'') && trimmed(cur).empty()) {
+      quote = c;  // a quoted YAML scalar (a quote inside a plain one, as in o'neil, is a letter)
     } else if (c == '[' || c == '{') {
       ++depth;
     } else if ((c == ']' || c == '}') && depth > 0) {
       --depth;
     } else if (c == ',' && depth == 0) {
-      out.push_back(cur);
+      out.push_back(trimmed(cur));
       cur.clear();
       continue;
     }
     cur += c;
   }
-  out.push_back(cur);
+  out.push_back(trimmed(cur));
   for (const auto& v : out) {
     if (v.empty()) throw InputError(option + ": an empty value in the list");
   }
@@ -300,13 +304,14 @@ Scenario plan_scenario(const SweepPlan& plan, const std::string& variant, const 
   Scenario s = plan.worlds[world_of(plan, axis_values)];
   for (std::size_t i = 0; i < plan.grid.axes.size(); ++i) {
     if (i == plan.scenario_axis) continue;
-    apply_option(s, "--grid " + plan.grid.axes[i].key + "=" + axis_values[i], plan.grid.axes[i].key, axis_values[i]);
+    apply_option(s, "--grid " + plan.grid.axes[i].key, plan.grid.axes[i].key, axis_values[i]);
   }
   apply_option(s, "--variants", "estimators.variant", variant);
   apply_option(s, "--networks", "network.condition", network);
   return s;
 }
 
+// `concurrent`: how many of the grid's runs run at once here (the memory check's multiple).
 SweepPlan make_plan(const Args& a, const std::string& out, double max_memory, unsigned concurrent) {
   SweepPlan plan;
   // The worlds: --scenarios A.yaml,B.yaml (an axis named "scenario"), or the one scenario.
@@ -341,7 +346,9 @@ SweepPlan make_plan(const Args& a, const std::string& out, double max_memory, un
     if (eq == std::string::npos || eq == 0 || eq + 1 == text.size()) {
       throw InputError("--grid " + text + ": expected KEY=V1,V2,... (KEY a scenario key path as for --set)");
     }
-    GridAxis axis{text.substr(0, eq), split_values("--grid " + text, text.substr(eq + 1))};
+    // The key in its canonical form (robots.team[0].x is robots.team.0.x), so no axis hides another.
+    GridAxis axis{canonical_key_path(text.substr(0, eq)), split_values("--grid " + text, text.substr(eq + 1))};
+    if (axis.key.empty()) throw InputError("--grid " + text + ": expected KEY=V1,V2,... (KEY a scenario key path as for --set)");
     const std::map<std::string, std::string> reserved = {{"estimators.variant", "--variants"},
                                                          {"network.condition", "--networks"},
                                                          {"seed", "--seeds"},
@@ -402,8 +409,9 @@ int sweep_status_command(const Args& a) {
   std::printf("\n");
   for (std::size_t i = 0; i < st.started.size() && i < 10; ++i) std::printf("  started: %s\n", st.started[i].c_str());
   if (st.started.size() > 10) std::printf("  started: ... and %zu more\n", st.started.size() - 10);
-  std::printf("  %s\n", st.locked ? "a sweep, shard or collect is running in this folder now"
-                                  : "no sweep, shard or collect is running in this folder now (on this file system's locks)");
+  std::printf("  %s\n", !st.lock_known ? "whether a sweep is running here cannot be told (the folder is read-only to us)"
+                      : st.locked    ? "a sweep, shard or collect is running in this folder now"
+                                     : "no sweep, shard or collect is running in this folder now (on this file system's locks)");
   if (st.summary) {
     std::printf("  summary.csv: written (%s)\n", (std::filesystem::path(dir) / run_layout::kSummary).c_str());
   } else {
@@ -486,7 +494,10 @@ int cmd_sweep(const std::vector<std::string>& words) {
   // A failed run (a plugin's, say) does not stop the others; the sweep lists the failures at the end.
   options.keep_going = true;
   if (auto j = single(a, "--jobs")) options.jobs = static_cast<unsigned>(parse_count("--jobs", *j, 1, 1024));
-  const unsigned concurrent = options.jobs ? options.jobs : available_cpus();
+  options.require_samples = config.record >= RecordLevel::samples;
+  // Runs at once where this command runs them: none for --collect, a task's for --slurm (its
+  // --jobs, else the one CPU a task has by default), else --jobs or every CPU.
+  const unsigned concurrent = collect ? 1u : options.jobs ? options.jobs : slurm ? 1u : available_cpus();
   std::size_t shard_k = 0, shard_n = 0;
   if (shard) {
     const auto slash = shard->find('/');
@@ -511,13 +522,16 @@ int cmd_sweep(const std::vector<std::string>& words) {
       sp.sbatch_options.push_back(b->second);
     }
     sp.jobs_given = a.options.count("--jobs") > 0;
-    {
-      // The grid is written before anything is submitted, under the folder's lock.
-      std::filesystem::create_directories(*out);
-      const FolderLock lock = FolderLock::try_acquire((std::filesystem::path(*out) / ".sweep.lock").string(), false, 0.0);
-      if (!lock.held()) throw InputError(*out + ": a sweep is running in this folder; submit when it has ended");
-      write_sweep_definition(*out, plan.grid);
+    if (sp.dir.find_first_of(" \t\n%\"'") != std::string::npos) {
+      throw InputError("--out " + sp.dir + ": for --slurm the folder's path may not hold spaces, quotes or '%' "
+                       "(sbatch reads them in its #SBATCH lines)");
     }
+    // The grid is written and both jobs submitted under the folder's lock, so two submissions
+    // into one folder cannot cross.
+    std::filesystem::create_directories(*out);
+    const FolderLock lock = FolderLock::try_acquire((std::filesystem::path(*out) / ".sweep.lock").string(), false, 0.0);
+    if (!lock.held()) throw InputError(*out + ": a sweep is running in this folder; submit when it has ended");
+    write_sweep_definition(*out, plan.grid);
     const SlurmSubmission sub = submit_slurm(sp);
     std::printf("wmsim sweep: submitted %zu runs to Slurm as array job %s (%zu tasks, %s) and collect job %s (%s)\n",
                 plan.jobs.size(), sub.array_job.c_str(), sp.tasks, sub.sweep_script.c_str(), sub.collect_job.c_str(),
@@ -551,6 +565,7 @@ int cmd_sweep(const std::vector<std::string>& words) {
     for (const SweepJob& j : plan.jobs) finished += is_finished_run(j.run_dir) ? 1 : 0;
     std::printf("wmsim sweep: shard %zu/%zu: %zu runs (%zu done before, %zu run now", shard_k, shard_n, r.total, r.skipped, r.ran);
     if (r.stale) std::printf(", %zu of them stale", r.stale);
+    if (r.elsewhere) std::printf(", %zu left to another process running them", r.elsewhere);
     std::printf("); %zu of the grid's %zu runs are finished%s\n", finished, plan.jobs.size(),
                 finished == plan.jobs.size() ? "; pool them with --collect" : "");
     return 0;

@@ -266,16 +266,34 @@ void check_layout(const std::vector<SweepJob>& jobs, const SweepOptions& options
 
 std::string lock_path_of(const std::string& dir) { return (fs::path(dir) / ".sweep.lock").string(); }
 
+// A finished run kept its samples if the sweep asks for them (record level samples or more).
+bool has_wanted_samples(const SweepJob& job, const SweepOptions& options) {
+  return !options.require_samples || fs::is_regular_file(fs::path(job.run_dir) / run_layout::kErrorsBin);
+}
+
+// Whether another live process holds the run's staging folder.
+bool running_elsewhere(const SweepJob& job) {
+  const std::string partial = job.run_dir + ".partial";
+  if (!fs::is_directory(partial)) return false;
+  return !FolderLock::try_acquire(partial, true, 0.0).held() && fs::is_directory(partial);
+}
+
 // DIR/sweep.yaml, under the folder's lock. Shards of one grid write the same bytes; a shard of
 // another grid is refused before it touches anything.
 void write_definition(const SweepOptions& options) {
   if (options.grid.variants.empty()) return;
   const std::string text = sweep_definition_yaml(options.grid);
   const fs::path path = fs::path(options.dir) / kSweepFile;
+  // Shards starting together hold the folder's lock shared: the definition has a lock of its own,
+  // so one of them writes it while the others wait and then find it written.
+  const std::string def_lock = (fs::path(options.dir) / ".sweep.yaml.lock").string();
+  const FolderLock lock = FolderLock::try_acquire(def_lock, false, 30.0);
+  if (!lock.held()) throw std::runtime_error(def_lock + ": still locked after 30 s");
   if (options.shard && fs::is_regular_file(path)) {
     if (read_file_bounded(path.string(), 64u << 20, "sweep definition") == text) return;
-    throw InputError(path.string() + " holds another grid than this shard's; shards of one sweep must be given the "
-                     "same scenario and options (run the sweep unsharded, or --collect, to replace the grid)");
+    throw InputError(path.string() + " holds another grid than this shard's (variants, networks, seeds or axes "
+                     "differ); the shards of one sweep must be given the same grid (run the sweep unsharded, or "
+                     "--collect, to replace it)");
   }
   write_sweep_definition(options.dir, options.grid);
 }
@@ -308,7 +326,7 @@ SweepResult run_sweep(const std::vector<SweepJob>& jobs, const SweepOptions& opt
   for (std::size_t i = 0; i < jobs.size(); ++i) {
     if (!is_finished_run(jobs[i].run_dir)) {
       pending.push_back(i);
-    } else if (!made_from_scenario(jobs[i])) {
+    } else if (!made_from_scenario(jobs[i]) || !has_wanted_samples(jobs[i], options)) {
       ++result.stale;
       pending.push_back(i);
     } else {
@@ -377,6 +395,12 @@ SweepResult run_sweep(const std::vector<SweepJob>& jobs, const SweepOptions& opt
         while (running.size() < workers && next < pending.size() && may_start && g_stop_signal == 0) {
           const std::size_t ji = pending[next++];
           const SweepJob& job = jobs[ji];
+          if (options.shard && running_elsewhere(job)) {
+            // Another shard (an overlapping slicing, a resubmission) runs it: leave it to that one.
+            ++result.elsewhere;
+            progress.message("run " + job.folder() + " is being run by another process; left to it");
+            continue;
+          }
           std::error_code ec;
           fs::remove_all(job.run_dir, ec);
           if (ec) throw std::runtime_error("cannot clear " + job.run_dir + ": " + ec.message());
@@ -470,7 +494,6 @@ std::string collect_sweep(const std::vector<SweepJob>& jobs, const SweepOptions&
     throw SweepIncomplete(options.dir + ": a sweep or shard is still running in this folder (" + lock_path +
                           " is locked); collect when it has ended");
   }
-  write_definition(options);
   std::vector<std::string> missing;
   std::size_t stale = 0;
   for (const auto& j : jobs) {
@@ -478,6 +501,9 @@ std::string collect_sweep(const std::vector<SweepJob>& jobs, const SweepOptions&
       missing.push_back(j.folder());
     } else if (!made_from_scenario(j)) {
       missing.push_back(j.folder() + " (made from another scenario)");
+      ++stale;
+    } else if (!has_wanted_samples(j, options)) {
+      missing.push_back(j.folder() + " (recorded without its samples, errors.bin)");
       ++stale;
     }
   }
@@ -492,6 +518,8 @@ std::string collect_sweep(const std::vector<SweepJob>& jobs, const SweepOptions&
   }
   const std::string path = (fs::path(options.dir) / run_layout::kSummary).string();
   write_sweep_summary(path, jobs, options.grid.axes);
+  // Only a grid that is complete replaces the folder's definition (a mistyped --collect must not).
+  write_definition(options);
   return path;
 }
 
@@ -514,7 +542,11 @@ SweepStatus sweep_status(const std::string& dir) {
   // Whether someone holds the lock: a shared request fails only against an exclusive holder, an
   // exclusive one against any; asked without waiting and let go at once.
   if (fs::exists(lock_path_of(dir))) {
-    st.locked = !FolderLock::try_acquire(lock_path_of(dir), false, 0.0).held();
+    try {
+      st.locked = !FolderLock::try_acquire(lock_path_of(dir), false, 0.0).held();
+    } catch (const std::exception&) {
+      st.lock_known = false;  // a folder we may only read
+    }
   }
   return st;
 }

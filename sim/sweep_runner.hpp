@@ -30,6 +30,9 @@ struct SweepOptions {
   // A shard (`--shard K/N`): the jobs are one slice of the grid, other shards may run in the same
   // folder at the same time (the folder's lock is shared), and nothing is pooled.
   bool shard = false;
+  // Finished runs without errors.bin count as stale (record level samples or more asked for), so
+  // the pooled quantiles are exact.
+  bool require_samples = false;
   // The grid, written to DIR/sweep.yaml once the folder's lock is held (a shard refuses a folder
   // whose sweep.yaml holds another grid); its axes are summary.csv's axis columns. No variants:
   // no sweep.yaml is written.
@@ -45,6 +48,7 @@ struct SweepResult {
   std::size_t skipped = 0;  ///< already finished before this sweep, with the same scenario
   std::size_t stale = 0;    ///< finished before with another scenario, so run again
   std::size_t ran = 0;      ///< run (successfully) by this sweep
+  std::size_t elsewhere = 0;///< a shard's runs found running in another process, left to it
   std::string summary_path; ///< DIR/summary.csv; empty for a shard
 };
 
@@ -95,6 +99,7 @@ struct SweepStatus {
   std::vector<std::string> started;  ///< their folders (relative to DIR/runs)
   bool summary = false;              ///< DIR/summary.csv exists (the grid was pooled)
   bool locked = false;               ///< a sweep, shard or collect holds DIR/.sweep.lock now
+  bool lock_known = true;            ///< false: the lock could not be probed (a read-only folder)
 };
 SweepStatus sweep_status(const std::string& dir);
 

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <set>
 #include <string>
 
@@ -83,6 +84,10 @@ TEST(Study, ShardsAndCollectGiveTheUnshardedSummaryByteForByte) {
   ASSERT_EQ(c.status, 0) << c.err;
   EXPECT_EQ(slurp(d / "sharded" / "summary.csv"), slurp(d / "whole" / "summary.csv"));
   EXPECT_EQ(slurp(d / "sharded" / "sweep.yaml"), slurp(d / "whole" / "sweep.yaml"));
+  // A mistyped --collect (another grid) fails and leaves the folder's grid as it was.
+  const std::string yaml = slurp(d / "sharded" / "sweep.yaml");
+  EXPECT_EQ(wmsim("sweep " + kGrid + " --grid duration=1,2" + out + " --collect").status, 1);
+  EXPECT_EQ(slurp(d / "sharded" / "sweep.yaml"), yaml);
   // Shards of another slicing find every run finished and redo none.
   const CliResult again = wmsim("sweep " + kGrid + out + " --shard 1/2");
   ASSERT_EQ(again.status, 0) << again.err;
@@ -122,6 +127,41 @@ TEST(Study, SlicesAndFiguresOfAGrid) {
   EXPECT_EQ(wmsim("plot " + d.string() + " --x duration").status, 2);
   EXPECT_EQ(wmsim("plot " + d.string() + " --x network.bad.latency_mean --target ball --quantity pose").status, 2);
   EXPECT_EQ(wmsim("plot " + d.string() + " --x network.bad.latency_mean --variants Q").status, 2);
+  // A cell against a sweep without axes: B's slice is not A's.
+  const auto flat = d.parent_path() / "flat";
+  ASSERT_EQ(wmsim("sweep --variants T --networks good,bad --seeds 2 --duration 2 --out " + flat.string()).status, 0);
+  r = wmsim("compare " + d.string() + " T T --where network.bad.latency_mean=0.3 --against " + flat.string());
+  EXPECT_EQ(r.status, 0) << r.err;
+  // Values are trimmed; numeric ones are drawn in increasing order whatever the grid's.
+  const auto unsorted = d.parent_path() / "unsorted";
+  ASSERT_EQ(wmsim("sweep --variants T --networks bad --seeds 1 --duration 2 --grid 'network.bad.latency_mean=0.6, 0.3' --out " +
+                  unsorted.string()).status, 0);
+  EXPECT_TRUE(fs::is_directory(unsorted / "runs" / "network.bad.latency_mean=0.3"));
+  ASSERT_EQ(wmsim("plot " + unsorted.string() + " --x network.bad.latency_mean").status, 0);
+  const std::string rows = slurp(unsorted / "figures" / "sensitivity-network.bad.latency_mean-ball-position.csv");
+  EXPECT_LT(rows.find("T,bad,0.3,"), rows.find("T,bad,0.6,")) << rows;
+}
+
+TEST(Study, PlotOfASweepWithoutFinishedRunsIsRefused) {
+  const auto d = fresh_dir("plot_empty") / "G";
+  fs::create_directories(d / "runs");
+  std::ofstream(d / "sweep.yaml") << "variants: [T]\nnetworks: [good]\nseeds: [1]\naxes: [{key: duration, values: [\"1\", \"2\"]}]\n";
+  const CliResult r = wmsim("plot " + d.string() + " --x duration");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("no finished runs"), std::string::npos) << r.err;
+}
+
+TEST(Study, ASweepAskingForSamplesRerunsFinishedRunsWithoutThem) {
+  const auto d = fresh_dir("samples") / "G";
+  const std::string grid = "sweep --variants T --networks good --seeds 2 --duration 2 --out " + d.string();
+  ASSERT_EQ(wmsim(grid).status, 0);
+  EXPECT_FALSE(fs::exists(d / "runs" / "T-good-1" / "errors.bin"));
+  const CliResult r = wmsim(grid + " --record samples");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("2 run now, 2 of them stale"), std::string::npos) << r.out;
+  EXPECT_TRUE(fs::exists(d / "runs" / "T-good-1" / "errors.bin"));
+  // And a sweep at level summary takes them as they are.
+  EXPECT_NE(wmsim(grid).out.find("2 done before, 0 run now"), std::string::npos);
 }
 
 TEST(Study, BadGridsAreRefusedNamingTheOption) {
@@ -133,6 +173,9 @@ TEST(Study, BadGridsAreRefusedNamingTheOption) {
       {"--grid network.bad.latency_mean=0.1", "network.bad.latency_mean: 0.1 must exceed latency_min"},
       {"--grid estimators.variant=S,T", "give it with --variants"},
       {"--grid seed=1,2", "give it with --seeds"},
+      {"--grid [seed]=1,2", "give it with --seeds"},  // the key in its canonical form
+      {"--grid duration=1 --grid [duration]=2", "given twice"},
+      {"--grid duration=1,1.0", "equals another as a number"},
       {"--grid no.such.key=1,2", "no.such.key"},
       {"--grid duration=", "expected KEY=V1,V2"},
       {"--grid duration=1,,2", "an empty value"},
