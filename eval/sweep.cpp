@@ -377,11 +377,9 @@ PooledRuns pool_runs(const std::vector<const SweepJob*>& runs) {
   return out;
 }
 
-void write_sweep_summary(const std::string& path, const std::vector<SweepJob>& jobs, const std::vector<GridAxis>& axes) {
+std::vector<SummaryRow> sweep_summary_rows(const std::vector<SweepJob>& jobs) {
   std::vector<SweepJob> sorted = jobs;
   std::sort(sorted.begin(), sorted.end(), job_less);
-  std::vector<std::string> keys;
-  for (const auto& a : axes) keys.push_back(a.key);
   std::vector<SummaryRow> rows;
   for (std::size_t i = 0; i < sorted.size();) {
     std::size_t j = i;
@@ -394,7 +392,13 @@ void write_sweep_summary(const std::string& path, const std::vector<SweepJob>& j
     }
     i = j;
   }
-  write_summary_csv(path, rows, keys);
+  return rows;
+}
+
+void write_sweep_summary(const std::string& path, const std::vector<SweepJob>& jobs, const std::vector<GridAxis>& axes) {
+  std::vector<std::string> keys;
+  for (const auto& a : axes) keys.push_back(a.key);
+  write_summary_csv(path, sweep_summary_rows(jobs), keys);
 }
 
 // ----- the index ---------------------------------------------------------------------------

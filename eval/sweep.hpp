@@ -126,8 +126,11 @@ struct PooledRuns {
 };
 PooledRuns pool_runs(const std::vector<const SweepJob*>& runs);
 
-// Pools the jobs per (variant, network, cell), in seed order, and writes summary.csv at path
-// atomically, with one column per axis (named by its key) between network and target_kind.
+// The rows of a sweep's summary: the jobs pooled per (variant, network, cell), in seed order,
+// each row with its cell's axis values, in canonical order.
+std::vector<SummaryRow> sweep_summary_rows(const std::vector<SweepJob>& jobs);
+// Writes those rows as summary.csv at path atomically, with one column per axis (named by its
+// key) between network and target_kind.
 void write_sweep_summary(const std::string& path, const std::vector<SweepJob>& jobs,
                          const std::vector<GridAxis>& axes = {});
 

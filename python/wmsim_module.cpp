@@ -7,6 +7,8 @@
 //   r["samples"]["ball.position"]         # every ball position error, float32, m
 //   s = wmsim.sweep(variants=["P", "T"], networks=["good"], seeds=3, duration=60)
 //   pd.DataFrame(s["summary"])            # pooled over the seeds, as the sweep's summary.csv
+//   g = wmsim.sweep(variants=["S", "T"], networks=["bad"], seeds=3, grid={"network.bad.latency_mean": [0.3, 1.0]})
+//   g["samples"][("T", "bad", "1.0")]     # every sample of one cell
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -74,7 +76,7 @@ struct TempDir {
   }
 };
 
-py::dict summary_columns(const std::vector<SummaryRow>& rows) {
+py::dict summary_columns(const std::vector<SummaryRow>& rows, const std::vector<GridAxis>& axes = {}) {
   std::vector<std::string> variant, network, kind, quantity;
   std::vector<std::size_t> n;
   std::vector<double> mn, q1, med, q3, mx, mean;
@@ -94,6 +96,12 @@ py::dict summary_columns(const std::vector<SummaryRow>& rows) {
   py::dict d;
   d["variant"] = variant;
   d["network"] = network;
+  // A sweep's axes, each a column of its values as YAML text (as summary.csv has them).
+  for (std::size_t a = 0; a < axes.size(); ++a) {
+    std::vector<std::string> values;
+    for (const SummaryRow& r : rows) values.push_back(r.axis_values.at(a));
+    d[py::str(axes[a].key)] = values;
+  }
   d["target_kind"] = kind;
   d["quantity"] = quantity;
   d["n"] = py::array_t<std::size_t>(static_cast<py::ssize_t>(n.size()), n.data());
@@ -147,7 +155,7 @@ py::dict run(std::optional<std::string> scenario, std::optional<std::string> var
 
 py::dict sweep(std::optional<std::string> scenario, std::optional<std::vector<std::string>> variants,
                std::vector<std::string> networks, int seeds, std::optional<double> duration,
-               std::vector<std::string> plugins, py::dict overrides) {
+               std::vector<std::string> plugins, py::dict overrides, py::dict grid) {
   load_plugins(plugins);
   if (seeds < 1) throw InputError("seeds: " + std::to_string(seeds) + "; allowed: 1 or more");
   const std::vector<std::string> vs = variants.value_or(builtin_variant_names());
@@ -158,25 +166,41 @@ py::dict sweep(std::optional<std::string> scenario, std::optional<std::vector<st
   TempDir tmp;
   std::vector<std::uint64_t> seed_list;
   for (int k = 1; k <= seeds; ++k) seed_list.push_back(static_cast<std::uint64_t>(k));
-  const std::vector<SweepJob> jobs = make_sweep_jobs(tmp.path.string(), vs, networks, seed_list);
+  SweepGrid g{vs, networks, seed_list, {}};
+  for (auto [k, values] : grid) {
+    GridAxis axis{canonical_key_path(py::str(k).cast<std::string>()), {}};
+    for (py::handle v : values) axis.values.push_back(yaml_text(v));
+    g.axes.push_back(std::move(axis));
+  }
+  const std::vector<SweepJob> jobs = make_sweep_jobs(tmp.path.string(), g);
   for (const SweepJob& job : jobs) {
     Scenario s = base;
+    for (std::size_t a = 0; a < g.axes.size(); ++a) set(s, g.axes[a].key.c_str(), job.axis_values[a]);
     set(s, "estimators.variant", job.variant);
     set(s, "network.condition", job.network);
     s.seed = job.seed;
     finish(s, scenario.value_or("scenarios/thesis.yaml"));
     run_into(s, job.run_dir);
   }
-  const std::string summary_path = (tmp.path / run_layout::kSummary).string();
-  write_sweep_summary(summary_path, jobs);
-  const SweepIndex index = scan_sweep(tmp.path.string());
+  // Every sample of each (variant, network[, axis values...]), in seed order.
   py::dict samples;
-  for (const auto& v : index.variants())
-    for (const auto& n : index.networks())
-      if (index.has(v, n)) samples[py::make_tuple(v, n)] = sample_arrays(pooled_samples(index, v, n));
-  const std::vector<SummaryRow> rows = read_summary_csv(summary_path);
+  for (std::size_t i = 0; i < jobs.size();) {
+    std::size_t j = i;
+    ErrorSamples pooled;
+    while (j < jobs.size() && jobs[j].variant == jobs[i].variant && jobs[j].network == jobs[i].network &&
+           jobs[j].cell == jobs[i].cell) {
+      pooled.append(read_error_samples((fs::path(jobs[j].run_dir) / run_layout::kErrorsBin).string()));
+      ++j;
+    }
+    py::list key;
+    key.append(jobs[i].variant);
+    key.append(jobs[i].network);
+    for (const auto& v : jobs[i].axis_values) key.append(v);
+    samples[py::tuple(key)] = sample_arrays(pooled);
+    i = j;
+  }
   py::dict out;
-  out["summary"] = summary_columns(rows);
+  out["summary"] = summary_columns(sweep_summary_rows(jobs), g.axes);
   out["samples"] = samples;
   return out;
 }
@@ -197,7 +221,9 @@ PYBIND11_MODULE(wmsim, m) {
   m.def("sweep", &sweep, py::arg("scenario") = py::none(), py::arg("variants") = py::none(),
         py::arg("networks") = std::vector<std::string>{"good", "medium", "bad"}, py::arg("seeds") = 5,
         py::arg("duration") = py::none(), py::arg("plugins") = std::vector<std::string>{}, py::arg("overrides") = py::dict(),
-        "The grid variants x networks x seeds 1..K, run one after the other. Returns {'summary': columns pooled over the "
-        "seeds, as the sweep's summary.csv, 'samples': {(variant, network): {...}}}.");
+        py::arg("grid") = py::dict(),
+        "The grid variants x networks x grid values x seeds 1..K (grid: {key.path: [values]}, as --grid), run one after "
+        "the other. Returns {'summary': columns pooled over the "
+        "seeds, as the sweep's summary.csv (a column per grid key), 'samples': {(variant, network, *grid values): {...}}}.");
   m.def("variants", [] { return variant_names(); }, "Every variant name, built-in and from the plugins loaded.");
 }

@@ -44,6 +44,18 @@ class Module(unittest.TestCase):
             self.assertAlmostEqual(float(row["median"]), float(s["summary"]["median"][i]), places=6)
         self.assertEqual(len(s["samples"][("P", "good")]["self.pose"]), int(s["summary"]["n"][0]))
 
+    def test_a_grid_sweep_matches_the_command_lines(self):
+        s = wmsim.sweep(variants=["T"], networks=["bad"], seeds=2, duration=3,
+                        grid={"network.bad.latency_mean": [0.3, 0.6]})
+        rows = cli_summary(["sweep", "--variants", "T", "--networks", "bad", "--seeds", "2", "--duration", "3",
+                            "--grid", "network.bad.latency_mean=0.3,0.6", "--jobs", "1", "--record", "samples"])
+        self.assertEqual(list(s["summary"]["network.bad.latency_mean"]),
+                         [row["network.bad.latency_mean"] for row in rows])
+        for i, row in enumerate(rows):
+            self.assertAlmostEqual(float(row["median"]), float(s["summary"]["median"][i]), places=6)
+        ball = s["samples"][("T", "bad", "0.6")]["ball.position"]
+        self.assertEqual(len(ball), int(rows[6 + 4]["n"]))  # the second cell's ball position row
+
     def test_plugins_and_bad_input(self):
         r = wmsim.run(variant="PyEKF", plugins=[os.path.join(SOURCE, "examples/python/landmark_ekf.py")], duration=3)
         self.assertGreater(int(r["summary"]["n"][4]), 0)
