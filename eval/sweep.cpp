@@ -514,7 +514,10 @@ std::pair<std::string, std::string> parse_where(const std::string& option, const
 
 SweepIndex select_runs(const SweepIndex& index, const Where& where, const std::string& option) {
   SweepIndex out = index;
-  for (const auto& [key, value] : where) {
+  for (const auto& pinned : where) {
+    // Named copies: lambdas below use them (clang 14 cannot capture structured bindings).
+    const std::string& key = pinned.first;
+    const std::string& value = pinned.second;
     std::size_t a = index.axes.size();
     for (std::size_t i = 0; i < index.axes.size(); ++i) {
       if (index.axes[i].key == key) a = i;
