@@ -17,6 +17,7 @@
 #include <thread>
 
 #include "core/errors.hpp"
+#include "core/files.hpp"
 #include "core/rng.hpp"
 #include "tests/eval/fake_run.hpp"
 
@@ -349,6 +350,39 @@ TEST(Sweep, SigintStopsTheWorkersAndTheSweepResumes) {
   const SweepResult r = run_sweep(jobs, quiet(dir, 2), fake_job);
   EXPECT_EQ(r.skipped, static_cast<std::size_t>(finished));
   EXPECT_EQ(slurp(dir / "summary.csv"), reference_summary());
+}
+
+// Shards of one grid share the folder; a run another live process is staging is left to it, and
+// nothing is pooled until --collect.
+TEST(Sweep, AShardLeavesARunAnotherProcessRunsAndPoolsNothing) {
+  const auto dir = fresh_dir("sweep_shard_elsewhere");
+  const auto jobs = make_sweep_jobs(dir.string(), {"R"}, {"good"}, {1, 2, 3, 4});
+  SweepOptions o = quiet(dir, 2);
+  o.shard = true;
+  // Another process's run of R-good-2: its staging folder, locked.
+  fs::create_directories(jobs[1].run_dir + ".partial");
+  FolderLock other = FolderLock::try_acquire(jobs[1].run_dir + ".partial", true, 0.0);
+  ASSERT_TRUE(other.held());
+  const pid_t child = ::fork();
+  if (child == 0) {
+    // The lock belongs to the open file: the child holds it for as long as it lives.
+    ::pause();
+    ::_exit(0);
+  }
+  other.release();
+  const SweepResult r = run_sweep(shard_jobs(jobs, 1, 1), o, fake_job);
+  ::kill(child, SIGKILL);
+  ::waitpid(child, nullptr, 0);
+  EXPECT_EQ(r.ran, 3u);
+  EXPECT_EQ(r.elsewhere, 1u);
+  EXPECT_TRUE(r.summary_path.empty());
+  EXPECT_FALSE(fs::exists(dir / "summary.csv"));
+  EXPECT_FALSE(is_finished_run(jobs[1].run_dir));
+  EXPECT_TRUE(fs::is_directory(jobs[1].run_dir + ".partial")) << "the other process's folder is untouched";
+  // Once it is gone, the shard run again finishes the grid.
+  const SweepResult again = run_sweep(jobs, o, fake_job);
+  EXPECT_EQ(again.ran, 1u);
+  EXPECT_EQ(again.skipped, 3u);
 }
 
 }  // namespace
