@@ -110,7 +110,7 @@ case "$cmd" in
     fi
     wait_for 30 slurmctld scontrol ping
     if ! pid_alive "$state/slurmd.pid"; then
-      /usr/sbin/slurmd -f "$conf"
+      /usr/sbin/slurmd -f "$conf" -N "$(hostname -s)"  # the node name slurm.conf gives it
     fi
     host="$(hostname -s)"
     node_up() { sinfo -h -n "$host" -o '%T' | grep -Eq '^(idle|mixed|allocated)'; }
