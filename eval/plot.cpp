@@ -1,7 +1,5 @@
 #include "eval/plot.hpp"
 
-#include <fcntl.h>
-#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -20,9 +18,8 @@
 #include "core/csv.hpp"
 #include "core/errors.hpp"
 #include "core/files.hpp"
+#include "core/process.hpp"
 #include "eval/sweep.hpp"
-
-extern char** environ;
 
 namespace wmsim {
 
@@ -108,35 +105,11 @@ std::string panel_ylabel(const Statistic& s) {
   return "error";
 }
 
-std::string read_tail(const fs::path& p, std::size_t max) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  std::string s = ss.str();
+// The last `max` characters of a program's output, for a message.
+std::string tail_of(std::string s, std::size_t max) {
   if (s.size() > max) s = "..." + s.substr(s.size() - max);
   while (!s.empty() && (s.back() == '\n' || s.back() == '\r')) s.pop_back();
   return s;
-}
-
-// Runs `program script` with output to log; returns the wait status.
-int spawn_and_wait(const std::string& program, const fs::path& script, const fs::path& log) {
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&actions, 1, 2);
-  std::string script_s = script.string();
-  std::string prog = program;
-  char* argv[] = {prog.data(), script_s.data(), nullptr};
-  pid_t pid = -1;
-  const int rc = ::posix_spawnp(&pid, program.c_str(), &actions, nullptr, argv, environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (rc != 0) throw std::runtime_error("cannot run " + program + ": " + std::strerror(rc));
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0) {
-    if (errno != EINTR) throw std::runtime_error("waiting for " + program + ": " + std::strerror(errno));
-  }
-  return status;
 }
 
 // A panel's plot command over its clauses (an empty panel when there are none).
@@ -280,7 +253,6 @@ namespace {
 void draw_with_gnuplot(const TempDir& tmp, const std::string& script, const std::string& png_path,
                        const PlotOptions& options) {
   const fs::path script_path = tmp.path() / "figure.gp";
-  const fs::path log_path = tmp.path() / "gnuplot.log";
   const std::string partial = png_path + ".partial";
   {
     std::ofstream out(script_path);
@@ -291,17 +263,15 @@ void draw_with_gnuplot(const TempDir& tmp, const std::string& script, const std:
   const fs::path parent = fs::path(png_path).parent_path();
   if (!parent.empty()) fs::create_directories(parent);
   std::remove(partial.c_str());
-  const int status = spawn_and_wait(options.gnuplot, script_path, log_path);
-  const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+  const ProgramResult run = run_program({options.gnuplot, script_path.string()});
   std::error_code ec;
-  if (!ok || !fs::is_regular_file(partial) || fs::file_size(partial, ec) == 0) {
+  if (!run.succeeded() || !fs::is_regular_file(partial) || fs::file_size(partial, ec) == 0) {
     std::remove(partial.c_str());
-    std::string why = WIFEXITED(status) ? "exit status " + std::to_string(WEXITSTATUS(status))
-                                        : "killed by signal " + std::to_string(WTERMSIG(status));
-    if (WIFEXITED(status) && WEXITSTATUS(status) == 127) why += " (program not found?)";
-    if (ok) why = "no image written";
+    std::string why = run.describe();
+    if (WIFEXITED(run.status) && WEXITSTATUS(run.status) == 127) why += " (program not found?)";
+    if (run.succeeded()) why = "no image written";
     throw std::runtime_error(options.gnuplot + " failed drawing " + png_path + " (" + why + "): " +
-                             read_tail(log_path, 2000));
+                             tail_of(run.output, 2000));
   }
   if (std::rename(partial.c_str(), png_path.c_str()) != 0) {
     throw std::runtime_error("cannot rename " + partial + ": " + std::strerror(errno));

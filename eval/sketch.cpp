@@ -173,32 +173,12 @@ Summary QuantileSketch::summary() const {
 }
 
 BoxStats QuantileSketch::box_stats() const {
-  BoxStats b;
-  b.summary = summary();
-  if (n_ == 0) {
-    b.whisker_lo = b.whisker_hi = kNaN;
-    return b;
-  }
-  const double iqr = b.summary.q3 - b.summary.q1;
-  const double fence_lo = b.summary.q1 - 1.5 * iqr, fence_hi = b.summary.q3 + 1.5 * iqr;
-  b.whisker_lo = b.summary.q1;
-  b.whisker_hi = b.summary.q3;
-  const auto classify = [&](double x, std::uint64_t count) {
-    if (count == 0) return;
-    if (x < fence_lo) {
-      b.outliers_below += static_cast<std::size_t>(count);
-    } else if (x > fence_hi) {
-      b.outliers_above += static_cast<std::size_t>(count);
-    } else {
-      b.whisker_lo = std::min(b.whisker_lo, x);
-      b.whisker_hi = std::max(b.whisker_hi, x);
-    }
-  };
-  classify(0.0, zeros_);
+  WhiskerScan scan(summary());
+  scan.add(0.0, static_cast<std::size_t>(zeros_));
   for (std::size_t j = 0; j < counts_.size(); ++j) {
-    classify(std::clamp(bucket_value(first_ + static_cast<std::int32_t>(j)), min_, max_), counts_[j]);
+    scan.add(std::clamp(bucket_value(first_ + static_cast<std::int32_t>(j)), min_, max_), static_cast<std::size_t>(counts_[j]));
   }
-  return b;
+  return scan.box();
 }
 
 bool QuantileSketch::operator==(const QuantileSketch& o) const {

@@ -91,29 +91,35 @@ double quantile_sorted(std::span<const double> sorted, double p) {
 Summary summarize(std::span<const double> samples) { return summarize_any(samples); }
 Summary summarize(std::span<const float> samples) { return summarize_any(samples); }
 
+WhiskerScan::WhiskerScan(const Summary& summary) {
+  box_.summary = summary;
+  if (summary.n == 0) {
+    box_.whisker_lo = box_.whisker_hi = kNaN;
+    return;
+  }
+  const double iqr = summary.q3 - summary.q1;
+  fence_lo_ = summary.q1 - 1.5 * iqr;
+  fence_hi_ = summary.q3 + 1.5 * iqr;
+  box_.whisker_lo = summary.q1;
+  box_.whisker_hi = summary.q3;
+}
+
+void WhiskerScan::add(double x, std::size_t count) {
+  if (count == 0 || box_.summary.n == 0) return;
+  if (x < fence_lo_) {
+    box_.outliers_below += count;
+  } else if (x > fence_hi_) {
+    box_.outliers_above += count;
+  } else {
+    box_.whisker_lo = std::min(box_.whisker_lo, x);
+    box_.whisker_hi = std::max(box_.whisker_hi, x);
+  }
+}
+
 BoxStats box_stats(std::span<const float> samples) {
-  BoxStats b;
-  b.summary = summarize(samples);
-  if (samples.empty()) {
-    b.whisker_lo = b.whisker_hi = kNaN;
-    return b;
-  }
-  const double iqr = b.summary.q3 - b.summary.q1;
-  const double fence_lo = b.summary.q1 - 1.5 * iqr, fence_hi = b.summary.q3 + 1.5 * iqr;
-  b.whisker_lo = b.summary.q1;
-  b.whisker_hi = b.summary.q3;
-  for (float xf : samples) {
-    const double x = xf;
-    if (x < fence_lo) {
-      ++b.outliers_below;
-    } else if (x > fence_hi) {
-      ++b.outliers_above;
-    } else {
-      b.whisker_lo = std::min(b.whisker_lo, x);
-      b.whisker_hi = std::max(b.whisker_hi, x);
-    }
-  }
-  return b;
+  WhiskerScan scan(summarize(samples));
+  for (float x : samples) scan.add(x);
+  return scan.box();
 }
 
 Interval bootstrap_median_difference(std::span<const double> a, std::span<const double> b, Rng& rng,

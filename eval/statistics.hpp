@@ -36,6 +36,20 @@ struct BoxStats {
 };
 BoxStats box_stats(std::span<const float> samples);
 
+// The whiskers and outlier counts of a box over data whose summary is known, the data given value
+// by value (each with how many samples have it): what box_stats does for samples and the quantile
+// sketch for its buckets.
+class WhiskerScan {
+ public:
+  explicit WhiskerScan(const Summary& summary);
+  void add(double x, std::size_t count = 1);
+  const BoxStats& box() const { return box_; }
+
+ private:
+  BoxStats box_;
+  double fence_lo_ = 0, fence_hi_ = 0;
+};
+
 struct Interval {
   double estimate = 0;  ///< the point estimate
   double lo = 0, hi = 0;

@@ -40,16 +40,6 @@ bool same_group(const SweepJob& a, const SweepJob& b) {
   return a.variant == b.variant && a.network == b.network && a.cell == b.cell;
 }
 
-// A name made of parts, cut like cell_folder_name's when too long for a file name.
-std::string bounded_name(std::string out) {
-  constexpr std::size_t kMax = 200;
-  if (out.size() > kMax) {
-    char hash[24];
-    std::snprintf(hash, sizeof hash, "~%016llx", static_cast<unsigned long long>(fnv1a64(out)));
-    out = out.substr(0, kMax - 17) + hash;
-  }
-  return out;
-}
 
 }  // namespace
 
@@ -114,12 +104,9 @@ std::string SweepJob::name() const { return run_name(variant, network, seed); }
 std::string SweepJob::folder() const { return cell_name.empty() ? name() : cell_name + "/" + name(); }
 
 std::string cell_folder_name(const std::vector<GridAxis>& axes, const std::vector<std::string>& values) {
-  std::string out;
-  for (std::size_t i = 0; i < axes.size() && i < values.size(); ++i) {
-    if (i) out += ',';
-    out += file_name_part(axes[i].key) + "=" + file_name_part(values[i]);
-  }
-  return bounded_name(out);
+  Where pairs;
+  for (std::size_t i = 0; i < axes.size() && i < values.size(); ++i) pairs.emplace_back(axes[i].key, values[i]);
+  return where_label(pairs);
 }
 
 int network_rank(std::string_view network) {
@@ -127,12 +114,6 @@ int network_rank(std::string_view network) {
   constexpr int kOther = static_cast<int>(NetworkCondition::custom);
   const auto c = enum_from_name<NetworkCondition>(network);
   return c ? std::min(static_cast<int>(*c), kOther) : kOther;
-}
-
-bool canonical_less(std::string_view variant_a, std::string_view network_a, std::uint64_t seed_a,
-                    std::string_view variant_b, std::string_view network_b, std::uint64_t seed_b) {
-  return std::make_tuple(variant_rank(variant_a), variant_a, network_rank(network_a), network_a, seed_a) <
-         std::make_tuple(variant_rank(variant_b), variant_b, network_rank(network_b), network_b, seed_b);
 }
 
 void check_grid(const SweepGrid& grid) {
@@ -366,8 +347,7 @@ PooledRuns pool_runs(const std::vector<const SweepJob*>& runs) {
     return fs::is_regular_file(fs::path(r->run_dir) / run_layout::kErrorsBin);
   });
   if (out.exact) {
-    ErrorSamples pooled;
-    for (const SweepJob* r : runs) pooled.append(read_run_samples(*r));
+    const ErrorSamples pooled = pooled_samples(runs);
     for (std::size_t i = 0; i < kNumStatistics; ++i) out.stats[i] = box_stats(std::span<const float>(pooled.series[i]));
   } else {
     ErrorSketches pooled;
@@ -463,9 +443,9 @@ SweepIndex scan_sweep(const std::string& dir) {
   SweepIndex index;
   index.dir = dir;
   if (fs::is_regular_file(fs::path(dir) / kSweepFile)) {
-    const SweepGrid grid = read_sweep_definition(dir);
-    index.axes = grid.axes;
-    for (SweepJob& job : make_sweep_jobs(dir, grid)) {
+    index.grid = read_sweep_definition(dir);
+    index.axes = index.grid->axes;
+    for (SweepJob& job : make_sweep_jobs(dir, *index.grid)) {
       if (is_finished_run(job.run_dir)) {
         index.runs.push_back(std::move(job));
       } else if (fs::exists(job.run_dir) || fs::exists(job.run_dir + ".partial")) {
@@ -563,15 +543,26 @@ void require_one_cell(const SweepIndex& index, const std::string& command, std::
 }
 
 std::string where_label(const Where& where) {
+  // KEY=VALUE joined by ",", cut with a hash when too long for a file name.
   std::string out;
   for (const auto& [k, v] : where) out += (out.empty() ? "" : ",") + file_name_part(k) + "=" + file_name_part(v);
-  return bounded_name(out);
+  constexpr std::size_t kMax = 200;
+  if (out.size() > kMax) {
+    char hash[24];
+    std::snprintf(hash, sizeof hash, "~%016llx", static_cast<unsigned long long>(fnv1a64(out)));
+    out = out.substr(0, kMax - 17) + hash;
+  }
+  return out;
+}
+
+ErrorSamples pooled_samples(const std::vector<const SweepJob*>& runs) {
+  ErrorSamples pooled;
+  for (const SweepJob* r : runs) pooled.append(read_run_samples(*r));
+  return pooled;
 }
 
 ErrorSamples pooled_samples(const SweepIndex& index, std::string_view variant, std::string_view network) {
-  ErrorSamples pooled;
-  for (const SweepJob* r : index.runs_of(variant, network)) pooled.append(read_run_samples(*r));
-  return pooled;
+  return pooled_samples(index.runs_of(variant, network));
 }
 
 }  // namespace wmsim

@@ -23,6 +23,7 @@
 // often the sweep was interrupted.
 
 #include <array>
+#include <optional>
 #include <cstdint>
 #include <string>
 #include <string_view>
@@ -87,9 +88,6 @@ std::string cell_folder_name(const std::vector<GridAxis>& axes, const std::vecto
 // Sort ranks: the thesis order of variants (core/variants.hpp variant_rank), and good < medium <
 // bad; unknown names rank after.
 int network_rank(std::string_view network);
-// Orders by (variant, network, seed) as above.
-bool canonical_less(std::string_view variant_a, std::string_view network_a, std::uint64_t seed_a,
-                    std::string_view variant_b, std::string_view network_b, std::uint64_t seed_b);
 
 // Checks a grid: names are non-empty letters, digits or '_' (the '-' separates the parts of a
 // run's folder name), no list is empty, nothing is listed twice, axis keys are distinct. Problems
@@ -137,7 +135,8 @@ void write_sweep_summary(const std::string& path, const std::vector<SweepJob>& j
 // The finished runs of a sweep folder, for compare, report and plot.
 struct SweepIndex {
   std::string dir;
-  std::vector<GridAxis> axes;          ///< the grid's axes (sweep.yaml); empty for a flat sweep
+  std::optional<SweepGrid> grid;       ///< the grid of DIR/sweep.yaml, if the folder has one
+  std::vector<GridAxis> axes;          ///< its axes; empty for a flat sweep
   std::vector<SweepJob> runs;          ///< finished, in canonical order
   std::vector<std::string> unfinished; ///< folders (relative to DIR/runs) of runs not finished
 
@@ -168,8 +167,10 @@ void require_one_cell(const SweepIndex& index, const std::string& command, std::
 // "KEY=VALUE,..." of a slice, for file names (cell_folder_name's escaping); empty for none.
 std::string where_label(const Where& where);
 
-// The samples of every finished run of (variant, network), concatenated in seed order; the runs
-// must have kept them (errors.bin).
+// The samples of the runs, concatenated in their order, each run checked against its summary.csv;
+// the runs must have kept them (errors.bin).
+ErrorSamples pooled_samples(const std::vector<const SweepJob*>& runs);
+// Those of every finished run of (variant, network), in seed order.
 ErrorSamples pooled_samples(const SweepIndex& index, std::string_view variant, std::string_view network);
 
 }  // namespace wmsim

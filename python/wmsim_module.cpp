@@ -186,17 +186,16 @@ py::dict sweep(std::optional<std::string> scenario, std::optional<std::vector<st
   py::dict samples;
   for (std::size_t i = 0; i < jobs.size();) {
     std::size_t j = i;
-    ErrorSamples pooled;
+    std::vector<const SweepJob*> cell;
     while (j < jobs.size() && jobs[j].variant == jobs[i].variant && jobs[j].network == jobs[i].network &&
            jobs[j].cell == jobs[i].cell) {
-      pooled.append(read_error_samples((fs::path(jobs[j].run_dir) / run_layout::kErrorsBin).string()));
-      ++j;
+      cell.push_back(&jobs[j++]);
     }
     py::list key;
     key.append(jobs[i].variant);
     key.append(jobs[i].network);
     for (const auto& v : jobs[i].axis_values) key.append(v);
-    samples[py::tuple(key)] = sample_arrays(pooled);
+    samples[py::tuple(key)] = sample_arrays(pooled_samples(cell));
     i = j;
   }
   py::dict out;

@@ -273,10 +273,7 @@ std::vector<std::string> split_values(const std::string& option, const std::stri
 // A sweep's grid, the scenario of each of its cells and the jobs, from the command line.
 struct SweepPlan {
   SweepGrid grid;
-  std::vector<Scenario> worlds;      ///< one per --scenarios entry (or the one scenario)
-  std::vector<std::string> sources;  ///< their files, for messages
   std::vector<SweepJob> jobs;        ///< every job of the grid
-  std::size_t scenario_axis = SIZE_MAX;
   // The checked scenario of each variant, network and cell (seed 0).
   std::map<std::tuple<std::string, std::string, std::size_t>, Scenario> scenarios;
 };
@@ -291,29 +288,12 @@ void hash_scenarios(const SweepPlan& plan, std::vector<SweepJob>& jobs) {
   }
 }
 
-// Which of the plan's worlds a cell is in.
-std::size_t world_of(const SweepPlan& plan, const std::vector<std::string>& axis_values) {
-  if (plan.scenario_axis == SIZE_MAX) return 0;
-  const auto& labels = plan.grid.axes[plan.scenario_axis].values;
-  return static_cast<std::size_t>(std::find(labels.begin(), labels.end(), axis_values[plan.scenario_axis]) - labels.begin());
-}
-
-// The scenario of one run of the plan (seed 0 when not given).
-Scenario plan_scenario(const SweepPlan& plan, const std::string& variant, const std::string& network,
-                       const std::vector<std::string>& axis_values) {
-  Scenario s = plan.worlds[world_of(plan, axis_values)];
-  for (std::size_t i = 0; i < plan.grid.axes.size(); ++i) {
-    if (i == plan.scenario_axis) continue;
-    apply_option(s, "--grid " + plan.grid.axes[i].key, plan.grid.axes[i].key, axis_values[i]);
-  }
-  apply_option(s, "--variants", "estimators.variant", variant);
-  apply_option(s, "--networks", "network.condition", network);
-  return s;
-}
-
 // `concurrent`: how many of the grid's runs run at once here (the memory check's multiple).
 SweepPlan make_plan(const Args& a, const std::string& out, double max_memory, unsigned concurrent) {
   SweepPlan plan;
+  std::vector<Scenario> worlds;      // one per --scenarios entry (or the one scenario)
+  std::vector<std::string> sources;  // their files, for messages
+  const bool world_axis = a.options.count("--scenarios") > 0;  // then axis 0
   // The worlds: --scenarios A.yaml,B.yaml (an axis named "scenario"), or the one scenario.
   if (auto list = single(a, "--scenarios")) {
     if (!a.positional.empty()) {
@@ -324,8 +304,8 @@ SweepPlan make_plan(const Args& a, const std::string& out, double max_memory, un
       if (file == "-") throw InputError("--scenarios: '-' (standard input) can be read only once; give files");
       Args one = a;
       one.positional = {file};
-      plan.worlds.push_back(resolve_scenario(one));
-      plan.sources.push_back(file);
+      worlds.push_back(resolve_scenario(one));
+      sources.push_back(file);
       std::string label = std::filesystem::path(file).stem().string();
       if (label.empty()) label = file;
       if (std::find(axis.values.begin(), axis.values.end(), label) != axis.values.end()) {
@@ -333,13 +313,16 @@ SweepPlan make_plan(const Args& a, const std::string& out, double max_memory, un
       }
       axis.values.push_back(label);
     }
-    plan.scenario_axis = 0;
     plan.grid.axes.push_back(std::move(axis));
   } else {
-    plan.worlds.push_back(resolve_scenario(a));
-    plan.sources.push_back(a.positional.empty() ? "scenarios/thesis.yaml" : a.positional[0]);
+    worlds.push_back(resolve_scenario(a));
+    sources.push_back(a.positional.empty() ? "scenarios/thesis.yaml" : a.positional[0]);
   }
   // --grid KEY=V1,V2,...: one axis per option, in the order given.
+  const std::map<std::string, std::string> reserved = {{"estimators.variant", "--variants"},
+                                                       {"network.condition", "--networks"},
+                                                       {"seed", "--seeds"},
+                                                       {std::string(kScenarioAxis), "--scenarios"}};
   for (auto [b, e] = a.options.equal_range("--grid"); b != e; ++b) {
     const std::string& text = b->second;
     const auto eq = text.find('=');
@@ -349,10 +332,6 @@ SweepPlan make_plan(const Args& a, const std::string& out, double max_memory, un
     // The key in its canonical form (robots.team[0].x is robots.team.0.x), so no axis hides another.
     GridAxis axis{canonical_key_path(text.substr(0, eq)), split_values("--grid " + text, text.substr(eq + 1))};
     if (axis.key.empty()) throw InputError("--grid " + text + ": expected KEY=V1,V2,... (KEY a scenario key path as for --set)");
-    const std::map<std::string, std::string> reserved = {{"estimators.variant", "--variants"},
-                                                         {"network.condition", "--networks"},
-                                                         {"seed", "--seeds"},
-                                                         {std::string(kScenarioAxis), "--scenarios"}};
     if (auto r = reserved.find(axis.key); r != reserved.end()) {
       throw InputError("--grid " + text + ": " + axis.key + " is an axis of every sweep; give it with " + r->second);
     }
@@ -369,16 +348,23 @@ SweepPlan make_plan(const Args& a, const std::string& out, double max_memory, un
   // runs need together.
   const std::size_t cells = plan.grid.cells();
   const unsigned together = static_cast<unsigned>(std::min<std::size_t>(concurrent, plan.grid.runs()));
+  // Cells are numbered with the first axis slowest, so with the world axis first each world's
+  // cells are one consecutive block.
+  const std::size_t cells_per_world = cells / worlds.size();
   for (const auto& v : plan.grid.variants) {
     for (const auto& n : plan.grid.networks) {
       for (std::size_t c = 0; c < cells; ++c) {
         const auto values = plan.grid.cell_values(c);
-        Scenario s = plan_scenario(plan, v, n, values);
-        const std::string& where = plan.sources[world_of(plan, values)];
+        const std::size_t world = c / cells_per_world;
+        Scenario s = worlds[world];
         std::string cell_text;
-        for (std::size_t i = 0; i < values.size(); ++i) {
-          if (i != plan.scenario_axis) cell_text += " --grid " + plan.grid.axes[i].key + "=" + values[i];
+        for (std::size_t i = world_axis ? 1 : 0; i < values.size(); ++i) {
+          apply_option(s, "--grid " + plan.grid.axes[i].key, plan.grid.axes[i].key, values[i]);
+          cell_text += " --grid " + plan.grid.axes[i].key + "=" + values[i];
         }
+        apply_option(s, "--variants", "estimators.variant", v);
+        apply_option(s, "--networks", "network.condition", n);
+        const std::string& where = sources[world];
         try {
           validate_scenario(s, where);
           validate(s.estimators);
@@ -398,7 +384,7 @@ int sweep_status_command(const Args& a) {
   if (a.positional.size() != 1) throw InputError("usage: wmsim sweep DIR --status");
   const std::string dir = a.positional[0];
   const SweepStatus st = sweep_status(dir);
-  const SweepGrid grid = read_sweep_definition(dir);
+  const SweepGrid& grid = st.grid;
   std::printf("wmsim sweep: %s: %zu of %zu runs finished, %zu started and not finished, %zu not started\n", dir.c_str(),
               st.finished, st.total, st.in_progress, st.total - st.finished - st.in_progress);
   std::printf("  grid: %zu variants x %zu networks x %zu cells x %zu seeds", grid.variants.size(), grid.networks.size(),
@@ -529,7 +515,7 @@ int cmd_sweep(const std::vector<std::string>& words) {
     // The grid is written and both jobs submitted under the folder's lock, so two submissions
     // into one folder cannot cross.
     std::filesystem::create_directories(*out);
-    const FolderLock lock = FolderLock::try_acquire((std::filesystem::path(*out) / ".sweep.lock").string(), false, 0.0);
+    const FolderLock lock = FolderLock::try_acquire(sweep_lock_path(*out), false, 0.0);
     if (!lock.held()) throw InputError(*out + ": a sweep is running in this folder; submit when it has ended");
     write_sweep_definition(*out, plan.grid);
     const SlurmSubmission sub = submit_slurm(sp);

@@ -1,16 +1,11 @@
 #include "sim/slurm.hpp"
 
-#include <sys/wait.h>
-#include <unistd.h>
-
-#include <cerrno>
-#include <cstdio>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
 
 #include "core/files.hpp"
+#include "core/process.hpp"
 
 namespace wmsim {
 
@@ -47,51 +42,19 @@ std::string script(const SlurmPlan& plan, bool collect) {
   return s;
 }
 
-// Runs `sbatch ARGS`; returns what it printed on standard output, trimmed.
+// Runs `sbatch ARGS`; returns the job id it printed (--parsable: "ID" or "ID;CLUSTER").
 std::string run_sbatch(const std::vector<std::string>& args) {
-  int out[2];
-  if (::pipe(out) != 0) throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
-  std::fflush(nullptr);
-  const pid_t pid = ::fork();
-  if (pid < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
-  if (pid == 0) {
-    ::dup2(out[1], 1);
-    ::dup2(out[1], 2);
-    ::close(out[0]);
-    ::close(out[1]);
-    std::vector<char*> argv;
-    std::vector<std::string> words = {"sbatch"};
-    words.insert(words.end(), args.begin(), args.end());
-    for (auto& w : words) argv.push_back(w.data());
-    argv.push_back(nullptr);
-    ::execvp("sbatch", argv.data());
-    std::fprintf(stderr, "cannot run sbatch: %s (is Slurm's client installed and on PATH?)\n", std::strerror(errno));
-    ::_exit(127);
+  std::vector<std::string> argv = {"sbatch"};
+  argv.insert(argv.end(), args.begin(), args.end());
+  ProgramResult r;
+  try {
+    r = run_program(argv);
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(std::string(e.what()) + " (is Slurm's client installed and on PATH?)");
   }
-  ::close(out[1]);
-  std::string text;
-  char buf[512];
-  for (;;) {
-    const ssize_t r = ::read(out[0], buf, sizeof buf);
-    if (r > 0) {
-      text.append(buf, static_cast<std::size_t>(r));
-    } else if (r < 0 && errno == EINTR) {
-      continue;
-    } else {
-      break;
-    }
-  }
-  ::close(out[0]);
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
+  std::string text = r.output;
   while (!text.empty() && (text.back() == '\n' || text.back() == ' ')) text.pop_back();
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    throw std::runtime_error("sbatch failed (" +
-                             (WIFEXITED(status) ? "exit status " + std::to_string(WEXITSTATUS(status)) : std::string("killed")) +
-                             "): " + text);
-  }
-  // --parsable prints "ID" or "ID;CLUSTER".
+  if (!r.succeeded()) throw std::runtime_error("sbatch failed (" + r.describe() + "): " + text);
   const auto semi = text.find(';');
   return semi == std::string::npos ? text : text.substr(0, semi);
 }

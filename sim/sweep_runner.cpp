@@ -239,6 +239,8 @@ void sleep_ms(int ms) {
 
 // ----- running -----------------------------------------------------------------------------
 
+std::string sweep_lock_path(const std::string& dir) { return (fs::path(dir) / ".sweep.lock").string(); }
+
 unsigned available_cpus() {
   cpu_set_t set;
   CPU_ZERO(&set);
@@ -264,11 +266,16 @@ void check_layout(const std::vector<SweepJob>& jobs, const SweepOptions& options
   }
 }
 
-std::string lock_path_of(const std::string& dir) { return (fs::path(dir) / ".sweep.lock").string(); }
 
-// A finished run kept its samples if the sweep asks for them (record level samples or more).
-bool has_wanted_samples(const SweepJob& job, const SweepOptions& options) {
-  return !options.require_samples || fs::is_regular_file(fs::path(job.run_dir) / run_layout::kErrorsBin);
+// Why a job's run folder does not hold a run the sweep can keep: "" if it does; "unfinished"; or
+// why a finished run is stale (made from another scenario, or without the samples asked for).
+std::string why_not_kept(const SweepJob& job, const SweepOptions& options) {
+  if (!is_finished_run(job.run_dir)) return "unfinished";
+  if (!made_from_scenario(job)) return "made from another scenario";
+  if (options.require_samples && !fs::is_regular_file(fs::path(job.run_dir) / run_layout::kErrorsBin)) {
+    return "recorded without its samples, errors.bin";
+  }
+  return "";
 }
 
 // Whether another live process holds the run's staging folder.
@@ -307,7 +314,7 @@ SweepResult run_sweep(const std::vector<SweepJob>& jobs, const SweepOptions& opt
   // the folder (their runs are disjoint), so they share the lock.
   // The workers share the lock (they inherit it across fork) and die with the sweep, so the lock
   // is free as soon as a killed sweep's workers are gone: a resume waits for that, briefly.
-  const std::string lock_path = lock_path_of(options.dir);
+  const std::string lock_path = sweep_lock_path(options.dir);
   const FolderLock lock = FolderLock::try_acquire(lock_path, false, options.lock_wait_s, options.shard);
   if (!lock.held()) {
     throw InputError(options.dir + ": another sweep is running in this folder (" + lock_path + " is locked" +
@@ -324,14 +331,13 @@ SweepResult run_sweep(const std::vector<SweepJob>& jobs, const SweepOptions& opt
   result.total = jobs.size();
   std::vector<std::size_t> pending;
   for (std::size_t i = 0; i < jobs.size(); ++i) {
-    if (!is_finished_run(jobs[i].run_dir)) {
-      pending.push_back(i);
-    } else if (!made_from_scenario(jobs[i]) || !has_wanted_samples(jobs[i], options)) {
-      ++result.stale;
-      pending.push_back(i);
-    } else {
+    const std::string why = why_not_kept(jobs[i], options);
+    if (why.empty()) {
       ++result.skipped;
+      continue;
     }
+    if (why != "unfinished") ++result.stale;
+    pending.push_back(i);
   }
 
   std::FILE* out = options.progress_stream ? options.progress_stream : stderr;
@@ -488,7 +494,7 @@ SweepResult run_sweep(const std::vector<SweepJob>& jobs, const SweepOptions& opt
 std::string collect_sweep(const std::vector<SweepJob>& jobs, const SweepOptions& options) {
   check_layout(jobs, options);
   fs::create_directories(options.dir);
-  const std::string lock_path = lock_path_of(options.dir);
+  const std::string lock_path = sweep_lock_path(options.dir);
   const FolderLock lock = FolderLock::try_acquire(lock_path, false, options.lock_wait_s);
   if (!lock.held()) {
     throw SweepIncomplete(options.dir + ": a sweep or shard is still running in this folder (" + lock_path +
@@ -497,13 +503,12 @@ std::string collect_sweep(const std::vector<SweepJob>& jobs, const SweepOptions&
   std::vector<std::string> missing;
   std::size_t stale = 0;
   for (const auto& j : jobs) {
-    if (!is_finished_run(j.run_dir)) {
+    const std::string why = why_not_kept(j, options);
+    if (why.empty()) continue;
+    if (why == "unfinished") {
       missing.push_back(j.folder());
-    } else if (!made_from_scenario(j)) {
-      missing.push_back(j.folder() + " (made from another scenario)");
-      ++stale;
-    } else if (!has_wanted_samples(j, options)) {
-      missing.push_back(j.folder() + " (recorded without its samples, errors.bin)");
+    } else {
+      missing.push_back(j.folder() + " (" + why + ")");
       ++stale;
     }
   }
@@ -527,23 +532,19 @@ SweepStatus sweep_status(const std::string& dir) {
   if (!fs::is_regular_file(fs::path(dir) / kSweepFile)) {
     throw InputError(dir + ": not a sweep folder (no " + std::string(kSweepFile) + ")");
   }
-  const SweepGrid grid = read_sweep_definition(dir);
+  const SweepIndex index = scan_sweep(dir);
   SweepStatus st;
-  for (const SweepJob& j : make_sweep_jobs(dir, grid)) {
-    ++st.total;
-    if (is_finished_run(j.run_dir)) {
-      ++st.finished;
-    } else if (fs::exists(j.run_dir) || fs::exists(j.run_dir + ".partial")) {
-      ++st.in_progress;
-      st.started.push_back(j.folder());
-    }
-  }
+  st.grid = *index.grid;
+  st.total = st.grid.runs();
+  st.finished = index.runs.size();
+  st.in_progress = index.unfinished.size();
+  st.started = index.unfinished;
   st.summary = fs::is_regular_file(fs::path(dir) / run_layout::kSummary);
   // Whether someone holds the lock: a shared request fails only against an exclusive holder, an
   // exclusive one against any; asked without waiting and let go at once.
-  if (fs::exists(lock_path_of(dir))) {
+  if (fs::exists(sweep_lock_path(dir))) {
     try {
-      st.locked = !FolderLock::try_acquire(lock_path_of(dir), false, 0.0).held();
+      st.locked = !FolderLock::try_acquire(sweep_lock_path(dir), false, 0.0).held();
     } catch (const std::exception&) {
       st.lock_known = false;  // a folder we may only read
     }

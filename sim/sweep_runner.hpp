@@ -39,6 +39,9 @@ struct SweepOptions {
   SweepGrid grid;
 };
 
+// DIR/.sweep.lock: held exclusively by a sweep, --collect or a --slurm submission, shared by shards.
+std::string sweep_lock_path(const std::string& dir);
+
 // The CPUs this process may run on (its affinity mask, which Slurm and taskset restrict), at
 // least 1.
 unsigned available_cpus();
@@ -94,6 +97,7 @@ std::string collect_sweep(const std::vector<SweepJob>& jobs, const SweepOptions&
 
 // `wmsim sweep DIR --status`: how far the sweep of DIR/sweep.yaml has got, wherever it runs.
 struct SweepStatus {
+  SweepGrid grid;                    ///< DIR/sweep.yaml's
   std::size_t total = 0, finished = 0;
   std::size_t in_progress = 0;       ///< a run folder or RUN.partial exists, without summary.csv
   std::vector<std::string> started;  ///< their folders (relative to DIR/runs)
