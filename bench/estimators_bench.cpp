@@ -74,7 +74,7 @@ void BM_BallPfSighting(benchmark::State& state) {
   TimeNs t = 0;
   for (auto _ : state) {
     t += 30 * kNsPerMs;
-    pf.apply(s, {observer, true, {2.0 + 0.01 * rng.normal(), 0.5}}, t, rng);
+    pf.apply(s, {observer, true, {2.0 + 0.01 * rng.normal(), 0.5}, {}, 0.0}, t, rng);
   }
   state.SetItemsProcessed(state.iterations() * state.range(0));
 }

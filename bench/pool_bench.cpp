@@ -38,7 +38,7 @@ int main(int argc, char** argv) {
   const std::size_t n = argc > 1 ? std::strtoull(argv[1], nullptr, 10) : 10000;
   const fs::path dir = argc > 2 ? argv[2] : "/tmp/wmsim-pool-bench";
   const double duration = argc > 3 ? std::atof(argv[3]) : 180.0;
-  const std::vector<std::string> variants = builtin_variant_names();
+  const std::vector<std::string> variants = thesis_variant_names();
   const std::size_t seeds = std::max<std::size_t>(1, n / variants.size());
   fs::remove_all(dir);
 

@@ -224,6 +224,11 @@ struct EstimatorParams {
   std::string ball = "preset";               ///< raw | kf | pf | oosm_pf | oosm_pf_optional | oosm_kf | oosm_kf_combined
   std::string teammates = "preset";          ///< raw | vision_pf
   std::string time_compensation = "preset";  ///< on | off
+  // Whether the ball estimate respects the walls: its predictions bounce off them (or stop, with
+  // restitution 0) instead of leaving the walled field; "preset" keeps the variant's choice (off
+  // in the thesis's variants, on in those beyond it).
+  std::string ball_walls = "preset";         ///< on | off
+  double ball_wall_restitution = 1.0;        ///< share of the speed across a wall a bounce keeps
   SensorModelParams sensor_model;
   PosePfParams pose_pf;
   PoseTwistPfParams pose_twist_pf;
@@ -241,6 +246,9 @@ struct EstimatorParams {
     v("teammates", s.teammates, "teammate estimator, overriding the variant's");
     v("time_compensation", s.time_compensation, "prediction of every estimate to the report time, overriding the variant's",
       Choices{"preset", "on", "off"});
+    v("ball_walls", s.ball_walls, "ball predictions bounce off the walls, overriding the variant's", Choices{"preset", "on", "off"});
+    v("ball_wall_restitution", s.ball_wall_restitution, "share of the speed across a wall that a predicted bounce keeps (0: the ball stops there)",
+      Range::probability());
     v("sensor_model", s.sensor_model, "the estimators' assumed sensor noise");
     v("pose_pf", s.pose_pf, "pose particle filter (AMCL)");
     v("pose_twist_pf", s.pose_twist_pf, "pose + twist particle filter");

@@ -110,4 +110,15 @@ inline Twist2 twist_from_field(Vec2 v_in_field, double omega, double theta) {
   return {rotate(v_in_field, -theta), omega};
 }
 
+// True when the segment from a to b passes within `radius` of `centre`, strictly between them
+// (an object at b hidden from an eye at a by a disc at centre).
+inline bool segment_blocked(Vec2 a, Vec2 b, Vec2 centre, double radius) {
+  const Vec2 ab = b - a;
+  const double len_sq = norm_sq(ab);
+  if (len_sq <= 0.0) return false;
+  const double s = dot(centre - a, ab) / len_sq;
+  if (s <= 0.0 || s >= 1.0) return false;
+  return norm_sq(a + s * ab - centre) < radius * radius;
+}
+
 }  // namespace wmsim

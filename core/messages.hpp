@@ -2,6 +2,7 @@
 // What flows between components as plain data: one robot's sensor readings of one period, and the
 // message a world model broadcasts to its teammates. Estimators see only these, never the truth.
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -27,8 +28,18 @@ struct SensorFrame {
   Vec2 ball;  ///< relative ball position, valid when ball_seen
 };
 
+// A world model's own ball estimate with its covariance, state order (x, vx, y, vy) in the field,
+// at its data time t: what trackers that fuse estimates instead of sightings take from a teammate
+// (covariance intersection, estimators/ball_fusion.cpp).
+struct BallBelief {
+  bool valid = false;
+  TimeNs t = 0;
+  std::array<double, 4> x{};   ///< m, m/s
+  std::array<double, 16> P{};  ///< row-major 4 x 4
+};
+
 // A world model's broadcast: its own motion and, when it saw the ball, its sighting, all as they
-// were at the sensor timestamp `stamp`.
+// were at the sensor timestamp `stamp`; and its ball estimate.
 struct TeammateMessage {
   RobotId sender = 0;
   TimeNs stamp = 0;
@@ -36,6 +47,7 @@ struct TeammateMessage {
   Twist2 twist;       ///< sender's estimate of its own twist (body frame)
   bool ball_seen = false;
   Vec2 ball;          ///< sender's relative ball sighting (its own robot frame), when ball_seen
+  BallBelief ball_belief;  ///< sender's ball estimate (built-in world models fill it)
 };
 
 }  // namespace wmsim

@@ -14,6 +14,7 @@ inline constexpr std::string_view kScenario = "scenario.yaml";
 inline constexpr std::string_view kSummary = "summary.csv";  ///< written last: marks a finished run
 inline constexpr std::string_view kErrorsBin = "errors.bin";      ///< every sample (record level errors and above)
 inline constexpr std::string_view kErrorsSketch = "errors.sketch";  ///< the samples' quantile sketches (every level)
+inline constexpr std::string_view kConsistency = "consistency.csv";  ///< NEES sums of the reported covariances (every level)
 inline constexpr std::string_view kTruth = "truth.csv";
 inline constexpr std::string_view kEstimates = "estimates.csv";
 inline constexpr std::string_view kErrors = "errors.csv";
@@ -22,8 +23,9 @@ inline constexpr std::string_view kMessages = "messages.csv";
 inline constexpr std::string_view kParticles = "particles.csv";
 
 // Every file a run may write, in the order of the README's table.
-inline constexpr std::array<std::string_view, 10> kFiles = {kScenario, kSummary, kErrorsSketch, kErrorsBin, kTruth,
-                                                            kEstimates, kErrors, kSensors,    kMessages,  kParticles};
+inline constexpr std::array<std::string_view, 11> kFiles = {kScenario,  kSummary, kErrorsSketch, kConsistency,
+                                                            kErrorsBin, kTruth,   kEstimates,    kErrors,
+                                                            kSensors,   kMessages, kParticles};
 
 inline const std::vector<std::string>& truth_columns() {
   static const std::vector<std::string> c{"t", "object", "x", "y", "theta", "vx", "vy", "omega"};

@@ -6,6 +6,14 @@ namespace wmsim {
 
 namespace {
 
+VariantPreset beyond(std::string name, std::string localization, std::string ball, std::string teammates,
+                     std::string description) {
+  VariantPreset p{std::move(name), std::move(localization), std::move(ball), std::move(teammates), true, std::move(description)};
+  p.ball_walls = true;
+  p.thesis = false;
+  return p;
+}
+
 std::vector<VariantPreset>& table() {
   // SPEC §5: each builds on the one before it. Adding a variant is one line here.
   static std::vector<VariantPreset> t = {
@@ -19,6 +27,10 @@ std::vector<VariantPreset>& table() {
       {"SC", "pose_twist_pf", "oosm_kf", "raw", true, "out-of-sequence ball Kalman filter"},
       {"SD", "pose_twist_pf", "oosm_kf_combined", "raw", true, "SC with same-time sightings combined"},
       {"T", "pose_twist_pf", "oosm_pf", "vision_pf", true, "S with vision-corrected teammates (the thesis's best)"},
+      // Beyond the thesis (docs/results.md): each the test of one hypothesis, with the walls in
+      // the ball's predictions.
+      beyond("SBO", "pose_twist_pf", "oosm_pf_occlusion", "raw", "SB whose negative information respects occlusion"),
+      beyond("SX", "pose_twist_pf", "ci_kf", "raw", "teammates' ball estimates fused by covariance intersection"),
   };
   return t;
 }
@@ -48,10 +60,10 @@ std::vector<std::string> variant_names() {
   return out;
 }
 
-std::vector<std::string> builtin_variant_names() {
+std::vector<std::string> thesis_variant_names() {
   std::vector<std::string> out;
   for (const VariantPreset& p : table())
-    if (p.builtin) out.push_back(p.name);
+    if (p.builtin && p.thesis) out.push_back(p.name);
   return out;
 }
 

@@ -18,16 +18,21 @@ struct VariantPreset {
   bool time_compensation = true;  ///< every estimate predicted to the report time
   std::string description;        ///< one line
   bool builtin = true;            ///< false: registered at run time (a plugin's)
+  // The ball estimate respects the walls (estimators.ball_walls, estimators/ball_walls.hpp): off
+  // in the thesis's variants, on in those beyond it.
+  bool ball_walls = false;
+  bool thesis = true;             ///< one of the thesis's ten: the sweep's default grid
 };
 
-// The variants known now, the thesis's first (O, P, Q, R, RB, S, SB, SC, SD, T).
+// The variants known now: the thesis's first (O, P, Q, R, RB, S, SB, SC, SD, T), then the
+// built-in ones beyond it (docs/results.md, "Beyond the thesis"), then the plugins'.
 const std::vector<VariantPreset>& variant_presets();
 // The preset of `name`, or nullptr.
 const VariantPreset* find_variant(std::string_view name);
 // The names, in the table's order.
 std::vector<std::string> variant_names();
-// The built-in variants' names (the thesis's), in its order: the sweep's default grid.
-std::vector<std::string> builtin_variant_names();
+// The thesis's variants' names, in its order: the sweep's default grid.
+std::vector<std::string> thesis_variant_names();
 // Sort rank of a variant name: its place among the built-in variants; every other name ranks
 // after them (callers break ties by name), so the order does not depend on what is registered.
 int variant_rank(std::string_view name);

@@ -12,6 +12,7 @@ add_library(wmsim_estimators
   assignment.cpp
   localizers.cpp
   ball_trackers.cpp
+  ball_fusion.cpp
   teammate_trackers.cpp
   registry.cpp
   world_model.cpp

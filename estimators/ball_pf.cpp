@@ -101,7 +101,10 @@ void BallPf::apply(State& s, const Measurement& m, TimeNs t, Rng& rng) {
     for (std::size_t i = 0; i < n; ++i) {
       const double dx = s.x[i] - ox, dy = s.y[i] - oy;
       const Vec2 rel{c * dx + sn * dy, -sn * dx + c * dy};
-      const bool inside = sensor_model_.in_view(rel);
+      bool inside = sensor_model_.in_view(rel);
+      for (std::size_t k = 0; inside && k < m.occluders.size(); ++k) {
+        if (segment_blocked(m.observer.p, {s.x[i], s.y[i]}, m.occluders[k], m.occluder_radius)) inside = false;
+      }
       log_w[i] = inside ? log_unseen_inside_ : 0.0;
       any_inside |= inside;
       any_outside |= !inside;

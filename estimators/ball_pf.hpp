@@ -4,7 +4,8 @@
 // variance q dt) and integrates the position, reflecting off the walls. A sighting weighs each
 // particle by the exact anisotropic vision noise of its position relative to the observer's
 // estimated pose; a frame in which the observer did not see the ball weighs the particles it could
-// have seen by unseen_inside_weight and the others by 1. Recovery as in AMCL, around the mean.
+// have seen by unseen_inside_weight and the others by 1; with the measurement's occluders, a
+// particle hidden behind one of them counts as one it could not have seen. Recovery as in AMCL, around the mean.
 
 #include <vector>
 
@@ -30,6 +31,10 @@ class BallPf {
     Pose2 observer;          ///< the observer's estimated pose in the field
     bool seen = false;       ///< false: the observer looked and did not see the ball
     Vec2 ball_in_observer;   ///< the sighting, observer's frame, when seen
+    // Unseen looks of an occlusion-aware filter: the robots (field frame, discs of
+    // occluder_radius) that may hide the ball, so a particle behind one could not have been seen.
+    std::vector<Vec2> occluders;
+    double occluder_radius = 0.0;
   };
 
   // `bounds`: half extents the ball's centre stays within (the walls less its radius).

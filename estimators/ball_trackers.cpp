@@ -2,6 +2,7 @@
 // particle filter, and their out-of-sequence versions over one generic lag buffer.
 #include "estimators/ball_kf.hpp"
 #include "estimators/ball_pf.hpp"
+#include "estimators/ball_walls.hpp"
 #include "estimators/builtin_components.hpp"
 #include "estimators/lag_buffer.hpp"
 
@@ -24,6 +25,36 @@ ObjectEstimate from_kf(const BallKf::State& s, bool with_covariance) {
   e.covariance.vyvy = s.P(3, 3);
   return e;
 }
+
+// The Kalman filter's whole covariance, row-major.
+bool kf_covariance(const BallKf::State& s, std::array<double, 16>& P) {
+  if (!s.initialized) return false;
+  Eigen::Map<Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(P.data()) = s.P;
+  return true;
+}
+
+// The Kalman filter's step (initialize, or predict and update) with the walls in its prediction
+// when the world model has them (estimators.ball_walls).
+class WalledKf {
+ public:
+  explicit WalledKf(const ComponentContext& c)
+      : kf_(c.params.ball_kf), walls_(c.ball_walls), bounds_(c.ball_bounds), restitution_(c.params.ball_wall_restitution) {}
+  void apply(BallKf::State& s, Vec2 z, TimeNs t) const {
+    if (!walls_ || !s.initialized) {
+      kf_.apply(s, {z}, t);
+      return;
+    }
+    kf_.predict(s, t);
+    bounce_state(s.x, s.P, bounds_, restitution_);
+    kf_.update(s, z);
+  }
+
+ private:
+  BallKf kf_;
+  bool walls_;
+  Vec2 bounds_;
+  double restitution_;
+};
 
 // The particles' sample covariance.
 ObjectEstimate from_pf(const BallPf::State& s, bool with_covariance) {
@@ -116,8 +147,10 @@ class RawBall final : public InOrderBall {
 // The Kalman filter on sightings in order.
 class KfBall final : public InOrderBall {
  public:
-  explicit KfBall(const ComponentContext& c) : kf_(c.params.ball_kf) {}
+  explicit KfBall(const ComponentContext& c) : kf_(c), q_(c.params.ball_kf.process_noise) {}
   ObjectEstimate estimate(bool cov) const override { return from_kf(state_, cov); }
+  bool full_covariance(std::array<double, 16>& P) const override { return kf_covariance(state_, P); }
+  double process_noise() const override { return q_; }
 
  private:
   bool holds(TimeNs& t) const override {
@@ -125,18 +158,21 @@ class KfBall final : public InOrderBall {
     return state_.initialized;
   }
   void sighting(TimeNs t, const Pose2& observer, Vec2 ball_in_observer) override {
-    kf_.apply(state_, {to_parent(observer, ball_in_observer)}, t);
+    kf_.apply(state_, to_parent(observer, ball_in_observer), t);
   }
 
-  BallKf kf_;
+  WalledKf kf_;
+  double q_;
   BallKf::State state_;
 };
 
 // The particle filter on sightings in order.
 class PfBall final : public InOrderBall {
  public:
-  PfBall(const ComponentContext& c, Rng& rng) : pf_(c.params.ball_pf, c.sensor_model, c.ball_bounds), rng_(rng) {}
+  PfBall(const ComponentContext& c, Rng& rng)
+      : pf_(c.params.ball_pf, c.sensor_model, c.ball_bounds), q_(c.params.ball_pf.process_noise), rng_(rng) {}
   ObjectEstimate estimate(bool cov) const override { return from_pf(state_, cov); }
+  double process_noise() const override { return q_; }
   void particles(std::vector<ParticleSample>& out) const override {
     if (state_.initialized) append_cloud(ParticleSample::kBall, state_.x, state_.y, out);
   }
@@ -147,10 +183,11 @@ class PfBall final : public InOrderBall {
     return state_.initialized;
   }
   void sighting(TimeNs t, const Pose2& observer, Vec2 ball_in_observer) override {
-    pf_.apply(state_, {observer, true, ball_in_observer}, t, rng_);
+    pf_.apply(state_, {observer, true, ball_in_observer, {}, 0.0}, t, rng_);
   }
 
   BallPf pf_;
+  double q_;
   BallPf::State state_;
   Rng& rng_;
 };
@@ -164,19 +201,28 @@ void add_buffer_stats(const Stats& s, WorldModelCounters& c) {
 }
 
 // OOSM-PF: the particle filter over the lag buffer; with `optional`, the looks that did not see
-// the ball enter as negative information (SB).
+// the ball enter as negative information (SB); with `occlusion` as well, that information spares
+// the particles a robot hides from the observer.
 class OosmPfBall final : public BallTracker {
  public:
-  OosmPfBall(const ComponentContext& c, Rng& rng, bool optional)
-      : pf_(c.params.ball_pf, c.sensor_model, c.ball_bounds), rng_(rng), optional_(optional),
-        buffer_(c.params.history, blank(c.params.ball_pf.particles)) {
+  OosmPfBall(const ComponentContext& c, Rng& rng, bool optional, bool occlusion = false)
+      : pf_(c.params.ball_pf, c.sensor_model, c.ball_bounds), q_(c.params.ball_pf.process_noise), rng_(rng),
+        optional_(optional), occlusion_(occlusion), buffer_(c.params.history, blank(c.params.ball_pf.particles)) {
     buffer_.reset(BallPf::State{});
+    look_.occluder_radius = c.setup.robot_radius;
   }
   void take(TimeNs t, const Pose2& observer, bool seen, Vec2 ball_in_observer) override {
     if (!seen && !optional_) return;
     auto apply = [this](BallPf::State& s, const BallPf::Measurement& m, TimeNs tm) { pf_.apply(s, m, tm, rng_); };
-    buffer_.insert(t, {observer, seen, ball_in_observer}, apply);
+    look_.observer = observer;
+    look_.seen = seen;
+    look_.ball_in_observer = ball_in_observer;
+    if (seen) look_.occluders.clear();
+    buffer_.insert(t, look_, apply);
   }
+  bool wants_occluders() const override { return occlusion_; }
+  void occluders(const std::vector<Vec2>& robots) override { look_.occluders = robots; }
+  double process_noise() const override { return q_; }
   ObjectEstimate estimate(bool cov) const override { return from_pf(buffer_.latest(), cov); }
   void particles(std::vector<ParticleSample>& out) const override {
     const BallPf::State& s = buffer_.latest();
@@ -192,8 +238,10 @@ class OosmPfBall final : public BallTracker {
     return b;
   }
   BallPf pf_;
+  double q_;
   Rng& rng_;
-  bool optional_;
+  bool optional_, occlusion_;
+  BallPf::Measurement look_;  ///< the look being taken, its occluders' storage kept between looks
   LagBuffer<BallPf::State, BallPf::Measurement> buffer_;
 };
 
@@ -209,11 +257,11 @@ struct KfSightings {
 class OosmKfBall final : public BallTracker {
  public:
   OosmKfBall(const ComponentContext& c, bool combined)
-      : kf_(c.params.ball_kf), combined_(combined), buffer_(c.params.history, BallKf::State{}) {}
+      : kf_(c), q_(c.params.ball_kf.process_noise), combined_(combined), buffer_(c.params.history, BallKf::State{}) {}
   void take(TimeNs t, const Pose2& observer, bool seen, Vec2 ball_in_observer) override {
     if (!seen) return;
     auto apply = [this](BallKf::State& s, const KfSightings& m, TimeNs tm) {
-      kf_.apply(s, {m.sum / static_cast<double>(m.count)}, tm);
+      kf_.apply(s, m.sum / static_cast<double>(m.count), tm);
     };
     const KfSightings m{to_parent(observer, ball_in_observer), 1};
     if (combined_) {
@@ -227,10 +275,13 @@ class OosmKfBall final : public BallTracker {
     }
   }
   ObjectEstimate estimate(bool cov) const override { return from_kf(buffer_.latest(), cov); }
+  bool full_covariance(std::array<double, 16>& P) const override { return kf_covariance(buffer_.latest(), P); }
+  double process_noise() const override { return q_; }
   void add_counters(WorldModelCounters& c) const override { add_buffer_stats(buffer_.stats(), c); }
 
  private:
-  BallKf kf_;
+  WalledKf kf_;
+  double q_;
   bool combined_;
   LagBuffer<BallKf::State, KfSightings> buffer_;
 };
@@ -266,6 +317,12 @@ const ComponentEntry<BallTracker> kOosmPfOptionalBall{
     "oosm_pf_optional", "oosm_pf with negative information when the ball is not seen",
     [](const ComponentContext& c, Rng& rng) -> std::unique_ptr<BallTracker> {
       return std::make_unique<OosmPfBall>(c, rng, true);
+    },
+    oosm_pf_bytes, "estimators.ball_pf.particles x estimators.history.max_count"};
+const ComponentEntry<BallTracker> kOosmPfOcclusionBall{
+    "oosm_pf_occlusion", "oosm_pf_optional whose negative information spares the particles a robot hides from the observer",
+    [](const ComponentContext& c, Rng& rng) -> std::unique_ptr<BallTracker> {
+      return std::make_unique<OosmPfBall>(c, rng, true, true);
     },
     oosm_pf_bytes, "estimators.ball_pf.particles x estimators.history.max_count"};
 const ComponentEntry<BallTracker> kOosmKfBall{

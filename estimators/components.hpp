@@ -5,6 +5,7 @@
 // single choices by these names. Adding a ball filter is one new file with its class and factory
 // plus one line in ball_trackers() (estimators/registry.cpp).
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -31,6 +32,7 @@ struct ComponentContext {
   const LandmarkModel& landmarks;  ///< the map, shared by the localizers of one world model
   Vec2 robot_bounds;         ///< m: half extents a robot's centre stays within
   Vec2 ball_bounds;          ///< m: the same for the ball's centre
+  bool ball_walls = false;   ///< the ball's predictions respect the walls (estimators/ball_walls.hpp)
 };
 
 // Own localization from the own sensor frames.
@@ -53,6 +55,22 @@ class BallTracker {
   virtual ~BallTracker() = default;
   // One observer's look at the ball at t: seen or not, and where in the observer's frame.
   virtual void take(TimeNs t, const Pose2& observer, bool seen, Vec2 ball_in_observer) = 0;
+  // A teammate's message: by default its look at the ball (take); a tracker that fuses the
+  // teammates' estimates instead reads message.ball_belief.
+  virtual void message(const TeammateMessage& m) { take(m.stamp, m.pose, m.ball_seen, m.ball); }
+  // Whether take() wants the robots that may hide the ball from the next look's observer; if so,
+  // the world model calls occluders() before each take() with their estimated positions.
+  virtual bool wants_occluders() const { return false; }
+  virtual void occluders(const std::vector<Vec2>& /*robots_in_field*/) {}
+  // The whole (x, vx, y, vy) covariance of the newest estimate, row-major, if the tracker keeps it
+  // (a Kalman filter); false leaves the world model to the estimate's position and velocity blocks.
+  virtual bool full_covariance(std::array<double, 16>& /*P*/) const { return false; }
+  // The white-noise acceleration intensity q of the tracker's motion model, (m/s)^2/s: the world
+  // model predicts the covariance with it from the data time to the report time.
+  virtual double process_noise() const { return 0.0; }
+  // Whether it fuses the teammates' estimates (message.ball_belief), which the world models then
+  // broadcast.
+  virtual bool fuses_beliefs() const { return false; }
   // The newest estimate, at its data time, with its covariance if `with_covariance`.
   virtual ObjectEstimate estimate(bool with_covariance) const = 0;
   virtual void particles(std::vector<ParticleSample>&) const {}

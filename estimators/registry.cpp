@@ -18,6 +18,8 @@ const std::vector<ComponentEntry<BallTracker>>& ball_trackers() {
       builtin::kRawBall,     builtin::kKfBall,          builtin::kPfBall,
       builtin::kOosmPfBall,  builtin::kOosmPfOptionalBall, builtin::kOosmKfBall,
       builtin::kOosmKfCombinedBall,
+      // Beyond the thesis (docs/results.md).
+      builtin::kOosmPfOcclusionBall, builtin::kCiBall,
   };
   return r;
 }

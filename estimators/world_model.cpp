@@ -1,6 +1,8 @@
 #include "estimators/world_model.hpp"
 
+#include <Eigen/Core>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <memory>
 #include <sstream>
@@ -10,6 +12,8 @@
 #include "core/errors.hpp"
 #include "core/rng.hpp"
 #include "core/variants.hpp"
+#include "estimators/ball_walls.hpp"
+#include "estimators/cv_model.hpp"
 #include "estimators/components.hpp"
 #include "estimators/landmark_model.hpp"
 #include "estimators/sensor_model.hpp"
@@ -44,7 +48,7 @@ Components make_components(std::string_view variant) {
     throw InputError("estimators.variant: '" + std::string(variant) +
                      "' is not allowed; allowed: " + Choices(variant_names()).describe());
   }
-  return {p->localization, p->ball, p->teammates, p->time_compensation};
+  return {p->localization, p->ball, p->teammates, p->time_compensation, p->ball_walls};
 }
 
 Components resolve_components(const EstimatorParams& p) {
@@ -56,6 +60,10 @@ Components resolve_components(const EstimatorParams& p) {
   else if (p.time_compensation == "off") c.time_compensation = false;
   else if (p.time_compensation != "preset")
     throw InputError("estimators.time_compensation: '" + p.time_compensation + "' is not allowed; allowed: one of preset, on or off");
+  if (p.ball_walls == "on") c.ball_walls = true;
+  else if (p.ball_walls == "off") c.ball_walls = false;
+  else if (p.ball_walls != "preset")
+    throw InputError("estimators.ball_walls: '" + p.ball_walls + "' is not allowed; allowed: one of preset, on or off");
   check_component(localizers(), "estimators.localization", c.localization);
   check_component(ball_trackers(), "estimators.ball", c.ball);
   check_component(teammate_trackers(), "estimators.teammates", c.teammates);
@@ -168,6 +176,27 @@ void check_setup(const WorldModelSetup& s) {
   }
 }
 
+// The (x, vx, y, vy) covariance of an estimate's position and velocity blocks, row-major (no
+// position-velocity terms).
+std::array<double, 16> ball_covariance_blocks(const Covariance& c) {
+  return {c.xx, 0, c.xy, 0, 0, c.vxvx, 0, c.vxvy, c.xy, 0, c.yy, 0, 0, c.vxvy, 0, c.vyvy};
+}
+
+// A robot estimate's covariance after dt of its motion model: the pose gains the twist's
+// uncertainty integrated over dt and, like the twist, white-noise acceleration of intensities
+// sigma_a^2 (linear) and sigma_alpha^2 (angular). The blocks have no cross terms, so a
+// first-order propagation of each.
+void predict_robot_covariance(Covariance& c, double dt, double sigma_a, double sigma_alpha) {
+  const double dt2 = dt * dt, dt3 = dt2 * dt / 3.0, qa = sigma_a * sigma_a, qw = sigma_alpha * sigma_alpha;
+  c.xx += dt2 * c.vxvx + qa * dt3;
+  c.xy += dt2 * c.vxvy;
+  c.yy += dt2 * c.vyvy + qa * dt3;
+  c.theta += dt2 * c.omega + qw * dt3;
+  c.vxvx += qa * dt;
+  c.vyvy += qa * dt;
+  c.omega += qw * dt;
+}
+
 std::string stream_name(RobotId self, const std::string& what) {
   return "world_model/" + std::to_string(self) + "/" + what;
 }
@@ -191,7 +220,9 @@ struct WorldModel::Impl {
                                    sensor_model,
                                    landmarks,
                                    {s.field_half_extent_walls.x - s.robot_radius, s.field_half_extent_walls.y - s.robot_radius},
-                                   {s.field_half_extent_walls.x - s.ball_radius, s.field_half_extent_walls.y - s.ball_radius}};
+                                   {s.field_half_extent_walls.x - s.ball_radius, s.field_half_extent_walls.y - s.ball_radius},
+                                   comp.ball_walls};
+    ball_bounds = context.ball_bounds;
     localizer = find_component(localizers(), comp.localization)->make(context, loc_rng);
     ball = find_component(ball_trackers(), comp.ball)->make(context, ball_rng);
     mates = find_component(teammate_trackers(), comp.teammates)->make(context, mates_rng);
@@ -217,9 +248,27 @@ struct WorldModel::Impl {
     return e;
   }
 
+  // The teammates' estimated positions, but `skip`'s: the robots that may hide the ball from the
+  // observer `skip` (a look by a teammate also has the own robot in it, `with_self`).
+  void give_occluders(RobotId skip, bool with_self) {
+    if (!ball->wants_occluders()) return;
+    occluders.clear();
+    if (with_self) occluders.push_back(self.pose.p);
+    for (RobotId j = 0; j < setup.n_robots; ++j) {
+      if (j == setup.self || j == skip) continue;
+      Pose2 pose;
+      Twist2 twist;
+      TimeNs t = 0;
+      if (mates->estimate(j, pose, twist, t, nullptr)) occluders.push_back(pose.p);
+    }
+    ball->occluders(occluders);
+  }
+
   EstimatorParams params;
   WorldModelSetup setup;
   Components comp;
+  Vec2 ball_bounds;
+  std::vector<Vec2> occluders;
   SensorModel sensor_model;
   LandmarkModel landmarks;
   Rng loc_rng, ball_rng, mates_rng;
@@ -252,6 +301,7 @@ void WorldModel::on_sensor_frame(const SensorFrame& frame, TeammateMessage& broa
   }
   ++m.counters.frames;
   m.localize(frame);
+  m.give_occluders(m.setup.self, false);
   m.ball->take(frame.t, m.self.pose, frame.ball_seen, frame.ball);
   m.mates->sightings(frame, m.self.pose);
   broadcast.sender = m.setup.self;
@@ -260,6 +310,15 @@ void WorldModel::on_sensor_frame(const SensorFrame& frame, TeammateMessage& broa
   broadcast.twist = m.self.twist;
   broadcast.ball_seen = frame.ball_seen;
   broadcast.ball = frame.ball;
+  broadcast.ball_belief = BallBelief{};
+  if (m.ball->fuses_beliefs()) {
+    const ObjectEstimate e = m.ball->estimate(true);
+    BallBelief& b = broadcast.ball_belief;
+    b.valid = e.valid;
+    b.t = e.data_t;
+    b.x = {e.pose.p.x, e.velocity_in_field.x, e.pose.p.y, e.velocity_in_field.y};
+    if (!m.ball->full_covariance(b.P)) b.P = ball_covariance_blocks(e.covariance);
+  }
 }
 
 void WorldModel::on_message(const TeammateMessage& message) {
@@ -270,7 +329,8 @@ void WorldModel::on_message(const TeammateMessage& message) {
     return;
   }
   m.mates->message(message);
-  m.ball->take(message.stamp, message.pose, message.ball_seen, message.ball);
+  m.give_occluders(message.sender, true);
+  m.ball->message(message);
 }
 
 void WorldModel::report(TimeNs now, Report& out) {
@@ -295,11 +355,33 @@ void WorldModel::report(TimeNs now, Report& out) {
     e = m.robot_estimate(pose, twist, t, valid, now);
     e.has_covariance = valid && out.want_covariance;
     e.covariance = cov;
+    if (e.has_covariance && m.comp.time_compensation && now > t) {
+      const TeammatePfParams& tp = m.params.teammate_pf;
+      predict_robot_covariance(e.covariance, to_seconds(now - t), tp.linear_acceleration_sigma, tp.angular_acceleration_sigma);
+    }
   }
   out.ball = m.ball->estimate(out.want_covariance);
-  // Constant velocity from the data time to now (SPEC §4).
+  // Constant velocity from the data time to now (SPEC §4), the covariance with it.
   if (out.ball.valid && m.comp.time_compensation && now > out.ball.data_t) {
-    out.ball.pose.p += to_seconds(now - out.ball.data_t) * out.ball.velocity_in_field;
+    const double dt = to_seconds(now - out.ball.data_t);
+    ObjectEstimate& b = out.ball;
+    Eigen::Vector4d x(b.pose.p.x, b.velocity_in_field.x, b.pose.p.y, b.velocity_in_field.y);
+    b.pose.p += dt * b.velocity_in_field;
+    if (b.has_covariance) {
+      std::array<double, 16> full;
+      if (!m.ball->full_covariance(full)) full = ball_covariance_blocks(b.covariance);
+      Eigen::Matrix4d P = Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(full.data());
+      predict_cv(x, P, dt, m.ball->process_noise());
+      x(0) = b.pose.p.x;
+      x(2) = b.pose.p.y;
+      if (m.comp.ball_walls) bounce_state(x, P, m.ball_bounds, m.params.ball_wall_restitution);
+      b.pose.p = {x(0), x(2)};
+      b.velocity_in_field = {x(1), x(3)};
+      b.covariance.xx = P(0, 0), b.covariance.xy = P(0, 2), b.covariance.yy = P(2, 2);
+      b.covariance.vxvx = P(1, 1), b.covariance.vxvy = P(1, 3), b.covariance.vyvy = P(3, 3);
+    } else if (m.comp.ball_walls) {
+      bounce_point(b.pose.p, b.velocity_in_field, m.ball_bounds, m.params.ball_wall_restitution);
+    }
   }
 }
 

@@ -27,6 +27,7 @@ struct Components {
   std::string ball;
   std::string teammates;
   bool time_compensation = true;
+  bool ball_walls = false;  ///< the ball's predictions respect the walls
 
   friend bool operator==(const Components&, const Components&) = default;
 };

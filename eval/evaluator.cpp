@@ -13,7 +13,9 @@ namespace wmsim {
 
 Evaluator::Evaluator(EvaluatorOptions options)
     : options_(std::move(options)),
-      inertia_per_mass_m2_(inertia_per_mass(options_.params, options_.robot_radius)) {
+      inertia_per_mass_m2_(inertia_per_mass(options_.params, options_.robot_radius)),
+      inside2_(chi_square_quantile(0.95, 2.0)),
+      inside3_(chi_square_quantile(0.95, 3.0)) {
   if (options_.robot_names.empty()) throw std::invalid_argument("Evaluator needs the robots' names");
   if (!(inertia_per_mass_m2_ >= 0.0) || !std::isfinite(inertia_per_mass_m2_)) {
     throw std::invalid_argument("Evaluator: inertia_ratio and robot_radius must be finite and non-negative");
@@ -81,6 +83,20 @@ void Evaluator::score_ball(TimeNs t, RobotId observer, Vec2 p_est, Vec2 v_est, V
   record(t, observer, "ball", TargetKind::ball, Quantity::velocity, velocity);
 }
 
+void Evaluator::score_robot_consistency(RobotId observer, RobotId target, const Pose2& est, const Pose2& truth,
+                                        const Cov2& position, double theta_var) {
+  name_of(observer);
+  name_of(target);
+  const NeesTarget t = observer == target ? NeesTarget::self_pose : NeesTarget::teammate_pose;
+  nees_[static_cast<std::size_t>(t)].add(nees_pose(est, truth, position, theta_var), inside3_);
+}
+
+void Evaluator::score_ball_consistency(Vec2 p_est, Vec2 v_est, Vec2 p_true, Vec2 v_true, const Cov2& position,
+                                       const Cov2& velocity) {
+  nees_[static_cast<std::size_t>(NeesTarget::ball_position)].add(nees2(p_est - p_true, position), inside2_);
+  nees_[static_cast<std::size_t>(NeesTarget::ball_velocity)].add(nees2(v_est - v_true, velocity), inside2_);
+}
+
 std::vector<SummaryRow> Evaluator::finish(const std::string& run_dir, std::string_view variant,
                                           std::string_view network) {
   if (finished_) throw std::logic_error("Evaluator: finish() called twice");
@@ -90,6 +106,7 @@ std::vector<SummaryRow> Evaluator::finish(const std::string& run_dir, std::strin
   if (errors_csv_) errors_csv_->commit();
   if (options_.keep_samples) write_error_samples((dir / run_layout::kErrorsBin).string(), samples_);
   write_error_sketches((dir / run_layout::kErrorsSketch).string(), ErrorSketches::of(samples_));
+  write_consistency_csv((dir / run_layout::kConsistency).string(), variant, network, nees_);
   // Last: the marker of a finished run.
   std::vector<SummaryRow> rows = summary_rows(variant, network, samples_);
   write_summary_csv((dir / run_layout::kSummary).string(), rows);

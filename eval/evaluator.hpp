@@ -5,7 +5,7 @@
 // Files, in the order finish() writes them (each complete before the next, each renamed into
 // place when whole): errors.csv (only when asked for; rows are written during the run), errors.bin
 // (every sample, see eval/samples.hpp; only when keep_samples), errors.sketch (the samples'
-// quantile sketches, eval/sketch.hpp), summary.csv LAST: its presence marks the run finished.
+// quantile sketches, eval/sketch.hpp), consistency.csv (eval/consistency.hpp), summary.csv LAST: its presence marks the run finished.
 //
 // Non-finite errors: an estimate (or truth) with NaN or infinite components cannot be scored and
 // would poison the statistics, so score_* throws std::logic_error naming the time, observer,
@@ -22,6 +22,7 @@
 #include "core/messages.hpp"
 #include "core/params.hpp"
 #include "core/time.hpp"
+#include "eval/consistency.hpp"
 #include "eval/samples.hpp"
 
 namespace wmsim {
@@ -46,11 +47,21 @@ class Evaluator {
   // The observer's ball estimate: position and velocity in the field frame.
   void score_ball(TimeNs t, RobotId observer, Vec2 p_est, Vec2 v_est, Vec2 p_true, Vec2 v_true);
 
-  // Writes errors.csv (if asked for), errors.bin (if kept), errors.sketch, then summary.csv into run_dir (created if
-  // needed), and returns summary.csv's rows. Call once, after the last score.
+  // The NEES of an estimate's reported covariance (eval/consistency.hpp): a robot's pose (own when
+  // target == observer) with its position block and heading variance; the ball's position and
+  // velocity with theirs.
+  void score_robot_consistency(RobotId observer, RobotId target, const Pose2& est, const Pose2& truth,
+                               const Cov2& position, double theta_var);
+  void score_ball_consistency(Vec2 p_est, Vec2 v_est, Vec2 p_true, Vec2 v_true, const Cov2& position,
+                              const Cov2& velocity);
+
+  // Writes errors.csv (if asked for), errors.bin (if kept), errors.sketch, consistency.csv, then
+  // summary.csv into run_dir (created if needed), and returns summary.csv's rows. Call once, after
+  // the last score.
   std::vector<SummaryRow> finish(const std::string& run_dir, std::string_view variant, std::string_view network);
 
   const ErrorSamples& samples() const { return samples_; }
+  const NeesTable& consistency() const { return nees_; }
   double inertia_per_mass_m2() const { return inertia_per_mass_m2_; }
 
  private:
@@ -61,6 +72,8 @@ class Evaluator {
   EvaluatorOptions options_;
   double inertia_per_mass_m2_;
   ErrorSamples samples_;
+  NeesTable nees_{};
+  double inside2_, inside3_;  ///< chi-square 0.95 quantiles of 2 and 3 degrees of freedom
   std::unique_ptr<CsvWriter> errors_csv_;
   bool finished_ = false;
 };

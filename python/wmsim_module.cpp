@@ -158,7 +158,7 @@ py::dict sweep(std::optional<std::string> scenario, std::optional<std::vector<st
                std::vector<std::string> plugins, py::dict overrides, py::dict grid) {
   load_plugins(plugins);
   if (seeds < 1) throw InputError("seeds: " + std::to_string(seeds) + "; allowed: 1 or more");
-  const std::vector<std::string> vs = variants.value_or(builtin_variant_names());
+  const std::vector<std::string> vs = variants.value_or(thesis_variant_names());
   Scenario base = make_scenario(scenario, overrides);
   if (duration) set(base, "duration", yaml_text(py::float_(*duration)));
   // The grid as `wmsim sweep` lays it out and pools it (in a folder of its own), run here one

@@ -5,15 +5,6 @@
 
 namespace wmsim {
 
-bool segment_blocked(Vec2 a, Vec2 b, Vec2 centre, double radius) {
-  const Vec2 ab = b - a;
-  const double len_sq = norm_sq(ab);
-  if (len_sq <= 0.0) return false;
-  const double s = dot(centre - a, ab) / len_sq;
-  if (s <= 0.0 || s >= 1.0) return false;
-  return norm_sq(a + s * ab - centre) < radius * radius;
-}
-
 RobotSensors::RobotSensors(const Scenario& scenario, RobotId self)
     : scenario_(scenario),
       self_(self),

@@ -32,9 +32,6 @@ struct SensorTruth {
 // Relative position of `target` seen from `observer`, in the observer's frame.
 inline Vec2 relative_position(const Pose2& observer, Vec2 target_in_field) { return to_frame(observer, target_in_field); }
 
-// True when the segment from a to b passes within `radius` of `centre`, strictly between them.
-bool segment_blocked(Vec2 a, Vec2 b, Vec2 centre, double radius);
-
 // Objects nobody can see at the moment (scripted "hide" events), indexed like the team.
 struct Hidden {
   std::vector<bool> robots;

@@ -337,7 +337,7 @@ SweepPlan make_plan(const Args& a, const std::string& out, double max_memory, un
     }
     plan.grid.axes.push_back(std::move(axis));
   }
-  plan.grid.variants = single(a, "--variants") ? split_list("--variants", *single(a, "--variants")) : builtin_variant_names();
+  plan.grid.variants = single(a, "--variants") ? split_list("--variants", *single(a, "--variants")) : thesis_variant_names();
   plan.grid.networks = split_list("--networks", single(a, "--networks").value_or("good,medium,bad"));
   const long long k = parse_count("--seeds", single(a, "--seeds").value_or("5"), 1, 100000);
   for (long long i = 1; i <= k; ++i) plan.grid.seeds.push_back(static_cast<std::uint64_t>(i));

@@ -123,7 +123,7 @@ RunResult run_scenario(const Scenario& scenario, const RunConfig& config) {
   DeliveryQueue<TeammateMessage> in_flight;
   DeliveryQueue<TeammateMessage>::Item arrived;
   Report report;
-  report.want_covariance = config.record >= RecordLevel::errors;  // only estimates.csv has them
+  report.want_covariance = true;  // consistency.csv (and estimates.csv) have them
   std::vector<ParticleSample> cloud;
   const bool record_particles = config.record >= RecordLevel::particles;
   const std::string ball_name = "ball";
@@ -193,6 +193,10 @@ RunResult run_scenario(const Scenario& scenario, const RunConfig& config) {
         if (k > 0 && e.valid) {
           evaluator.score_robot(t_ns, i, j, e.pose, e.velocity_in_field, e.omega, robots[uj].pose,
                                 robots[uj].velocity_in_field, robots[uj].omega);
+          if (e.has_covariance) {
+            evaluator.score_robot_consistency(i, j, e.pose, robots[uj].pose, {e.covariance.xx, e.covariance.xy, e.covariance.yy},
+                                              e.covariance.theta);
+          }
         }
       }
       rec.estimate(t, i, ball_name, report.ball);
@@ -202,6 +206,11 @@ RunResult run_scenario(const Scenario& scenario, const RunConfig& config) {
       }
       if (k > 0 && report.ball.valid) {
         evaluator.score_ball(t_ns, i, report.ball.pose.p, report.ball.velocity_in_field, ball.pose.p, ball.velocity_in_field);
+        if (report.ball.has_covariance) {
+          const Covariance& c = report.ball.covariance;
+          evaluator.score_ball_consistency(report.ball.pose.p, report.ball.velocity_in_field, ball.pose.p,
+                                           ball.velocity_in_field, {c.xx, c.xy, c.yy}, {c.vxvx, c.vxvy, c.vyvy});
+        }
       }
     }
 

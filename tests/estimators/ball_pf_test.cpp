@@ -17,7 +17,7 @@ BallPf::Measurement sighting(const Pose2& observer, Vec2 ball, Rng& rng) {
   const Vec2 rel = to_frame(observer, ball);
   const double r = norm(rel);
   const Vec2 u = rel / r, n{-u.y, u.x};
-  return {observer, true, rel + (std::sqrt(0.0036 * r) * rng.normal()) * u + (std::sqrt(0.0009 * r) * rng.normal()) * n};
+  return {observer, true, rel + (std::sqrt(0.0036 * r) * rng.normal()) * u + (std::sqrt(0.0009 * r) * rng.normal()) * n, {}, 0.0};
 }
 
 TEST(BallPf, TracksTheRandomWalkBall) {
@@ -52,7 +52,7 @@ TEST(BallPf, ParticlesStayInsideTheWalls) {
   Rng rng(4, "ball_pf");
   BallPf::State s;
   // Seen once near a corner, moving fast into it, then predicted for 5 s.
-  pf.apply(s, {{{4.0, 2.5}, 0.0}, true, {1.2, 1.2}}, 0, rng);
+  pf.apply(s, {{{4.0, 2.5}, 0.0}, true, {1.2, 1.2}, {}, 0.0}, 0, rng);
   for (auto& v : s.vx) v = 2.0;
   for (auto& v : s.vy) v = 1.5;
   pf.predict(s, 5 * kNsPerSecond, rng);
@@ -74,7 +74,7 @@ TEST(BallPf, UnseenBallMovesWeightOutOfView) {
   BallPf pf(bp, sm, kBounds);
   Rng rng(5, "ball_pf");
   BallPf::State s;
-  pf.apply(s, {{{0.0, 0.0}, 0.0}, true, {0.0, 0.0}}, 0, rng);
+  pf.apply(s, {{{0.0, 0.0}, 0.0}, true, {0.0, 0.0}, {}, 0.0}, 0, rng);
   for (std::size_t i = 0; i < s.x.size(); ++i) {
     s.x[i] = rng.uniform(-2.0, 2.0);
     s.y[i] = rng.uniform(-2.0, 2.0);
@@ -86,7 +86,7 @@ TEST(BallPf, UnseenBallMovesWeightOutOfView) {
     return static_cast<double>(in) / static_cast<double>(s.x.size());
   };
   const double before = inside();
-  pf.apply(s, {{{0.0, 0.0}, 0.0}, false, {}}, 0, rng);  // dt = 0: no motion
+  pf.apply(s, {{{0.0, 0.0}, 0.0}, false, {}, {}, 0.0}, 0, rng);  // dt = 0: no motion
   const double after = inside();
   const double w = bp.unseen_inside_weight, expected = w * before / (w * before + 1.0 - before);
   // Resampling is unbiased; 5 binomial standard deviations of n draws.
@@ -101,9 +101,9 @@ TEST(BallPf, RestartsAtASightingFarFromEveryParticle) {
   Rng rng(6, "ball_pf");
   BallPf::State s;
   const Pose2 observer{{0.0, 0.0}, 0.5};
-  pf.apply(s, {observer, true, {1.0, 0.0}}, 0, rng);
+  pf.apply(s, {observer, true, {1.0, 0.0}, {}, 0.0}, 0, rng);
   // 30 ms later the ball is 2 m away from where it was: no particle explains that.
-  pf.apply(s, {observer, true, {1.0, 2.0}}, 30 * kNsPerMs, rng);
+  pf.apply(s, {observer, true, {1.0, 2.0}, {}, 0.0}, 30 * kNsPerMs, rng);
   const Vec2 there = to_parent(observer, {1.0, 2.0});
   EXPECT_LT(norm(s.position - there), 0.05);
   EXPECT_EQ(s.t, 30 * kNsPerMs);
@@ -115,9 +115,47 @@ TEST(BallPf, UnseenBeforeAnySightingOnlyAdvancesTime) {
   BallPf pf(bp, sm, kBounds);
   Rng rng(7, "ball_pf");
   BallPf::State s;
-  pf.apply(s, {{{0.0, 0.0}, 0.0}, false, {}}, 90 * kNsPerMs, rng);
+  pf.apply(s, {{{0.0, 0.0}, 0.0}, false, {}, {}, 0.0}, 90 * kNsPerMs, rng);
   EXPECT_FALSE(s.initialized);
   EXPECT_EQ(s.t, 90 * kNsPerMs);
+}
+
+// Occlusion-aware negative information: a particle a robot hides from the observer could not
+// have been seen, so an unseen look leaves it its weight while those in plain view lose theirs.
+TEST(BallPf, UnseenLooksSpareTheParticlesBehindAnOccluder) {
+  BallPfParams bp;
+  bp.particles = 2000;
+  bp.recovery.slow_rate = 0.0;
+  const SensorModel sm(SensorModelParams{});
+  BallPf pf(bp, sm, kBounds);
+  Rng rng(8, "ball_pf");
+  BallPf::State s;
+  pf.apply(s, {{{0.0, 0.0}, 0.0}, true, {2.0, 0.0}, {}, 0.0}, 0, rng);
+  // Spread them over the square 1 m to 3 m ahead: a robot at (1.5, 0) hides the strip behind it.
+  for (std::size_t i = 0; i < s.x.size(); ++i) {
+    s.x[i] = rng.uniform(1.0, 3.0);
+    s.y[i] = rng.uniform(-1.0, 1.0);
+    s.vx[i] = s.vy[i] = 0.0;
+  }
+  const BallPf::State start = s;
+  const Vec2 robot{1.5, 0.0};
+  const double radius = 0.25;
+  auto hidden_share = [&](const BallPf::State& st) {
+    int hidden = 0;
+    for (std::size_t i = 0; i < st.x.size(); ++i) hidden += segment_blocked({0.0, 0.0}, {st.x[i], st.y[i]}, robot, radius);
+    return static_cast<double>(hidden) / static_cast<double>(st.x.size());
+  };
+  const double before = hidden_share(s);
+  ASSERT_GT(before, 0.1);
+  BallPf::State with = start, without = start;
+  pf.apply(with, {{{0.0, 0.0}, 0.0}, false, {}, {robot}, radius}, 0, rng);
+  pf.apply(without, {{{0.0, 0.0}, 0.0}, false, {}, {}, 0.0}, 0, rng);
+  // With the occluder the hidden particles keep weight 1 against w in view: their share becomes
+  // h / (h + w (1 - h)); without it every particle is in view and nothing moves.
+  const double w = bp.unseen_inside_weight, expected = before / (before + w * (1.0 - before));
+  const double n = static_cast<double>(bp.particles);
+  EXPECT_NEAR(hidden_share(with), expected, 5.0 * std::sqrt(expected * (1.0 - expected) / n));
+  EXPECT_DOUBLE_EQ(hidden_share(without), before);
 }
 
 }  // namespace

@@ -32,10 +32,10 @@ namespace fs = std::filesystem;
 // errors.sketch aside: it is checked to be the sketch of errors.bin's samples): the thesis
 // scenario, network medium, seed 7, 6 s, record level particles.
 const std::map<std::string, std::uint64_t> kPinned = {
-    {"O", 0xe614e30b75d4659cULL},  {"P", 0x17252814afaa4a44ULL},  {"Q", 0x936fdca095ce911aULL},
-    {"R", 0x06d14e51748781a1ULL},  {"RB", 0x546cc842c9b13c6aULL}, {"S", 0xc991a3932f5bd1bbULL},
-    {"SB", 0x34b918994cfffa7fULL}, {"SC", 0x4dafa225733314a1ULL}, {"SD", 0x991ab378130e6bf3ULL},
-    {"T", 0xf9426046e8a5b49eULL},
+    {"O", 0x82ecbd7d7d49b735ULL},  {"P", 0x14563eb019e8bb14ULL},  {"Q", 0x7042a848cf81f155ULL},
+    {"R", 0x3d46a4ce3051bf18ULL},  {"RB", 0xf2bd8215d85ce417ULL}, {"S", 0x5031d987ecf1ba7dULL},
+    {"SB", 0xa92746f1638bd7caULL}, {"SC", 0x7ae303c829f640b1ULL}, {"SD", 0x0a7fd52420dff852ULL},
+    {"T", 0x615783320d3effbbULL},
 };
 
 std::uint64_t hash_run(const fs::path& dir) {

@@ -209,7 +209,7 @@ TEST(Study, ARunFolderAtRecordLevelSummaryStaysSmallWhateverItsDuration) {
       bytes += e.file_size();
       names.insert(e.path().filename().string());
     }
-    EXPECT_EQ(names, (std::set<std::string>{"scenario.yaml", "summary.csv", "errors.sketch"}));
+    EXPECT_EQ(names, (std::set<std::string>{"scenario.yaml", "summary.csv", "errors.sketch", "consistency.csv"}));
     EXPECT_LE(bytes, 64u * 1024u) << duration << " s";
     std::printf("a %s s run's folder at record level summary: %ju bytes\n", duration, bytes);
   }

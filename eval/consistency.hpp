@@ -1,0 +1,81 @@
+#pragma once
+// Consistency of the reported covariances (Bar-Shalom, Li and Kirubarajan, Estimation with
+// Applications to Tracking and Navigation, §5.4): the normalized estimation error squared
+// NEES = e' P^-1 e of every scored estimate that came with a covariance. Ball position and ball
+// velocity have 2 degrees of freedom each; a pose (own or teammate: x, y, heading) has 3, its
+// heading block independent of the position's as the world-model interface reports it.
+//
+// A consistent filter's NEES is chi-square with dof degrees of freedom: its mean is dof, and 95 %
+// of the samples lie inside the 95 % ellipse (NEES <= the chi-square 0.95 quantile). The average
+// over n samples is judged against the band [chi2_0.025(n dof) / n, chi2_0.975(n dof) / n], which
+// assumes independent samples: samples of one run are autocorrelated, so the band is a strict
+// test and the share inside the ellipse the more telling figure.
+//
+// Each run writes consistency.csv (before summary.csv): per target kind and quantity the count of
+// samples with a positive-definite covariance, the sum of their NEES, how many lie inside the 95 %
+// ellipse, and how many covariances were singular (not scored). Sums pool exactly over runs.
+
+#include <array>
+#include <cstddef>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/geometry.hpp"
+#include "eval/samples.hpp"
+
+namespace wmsim {
+
+// A 2 x 2 covariance (m^2 or (m/s)^2).
+struct Cov2 {
+  double xx = 0, xy = 0, yy = 0;
+};
+
+// e' P^-1 e; NaN when P is not positive definite.
+double nees2(Vec2 e, const Cov2& P);
+// The pose's: the position's with the heading's (wrapped dtheta^2 / theta_var) added; NaN when
+// either block is not positive definite.
+double nees_pose(const Pose2& estimate, const Pose2& truth, const Cov2& position, double theta_var);
+
+// The chi-square quantile of probability p with dof degrees of freedom (dof > 0).
+double chi_square_quantile(double p, double dof);
+
+// The estimates the NEES is computed of.
+enum class NeesTarget : unsigned char { self_pose = 0, teammate_pose = 1, ball_position = 2, ball_velocity = 3 };
+inline constexpr std::size_t kNumNeesTargets = 4;
+inline constexpr std::array<NeesTarget, kNumNeesTargets> kNeesTargets = {
+    NeesTarget::self_pose, NeesTarget::teammate_pose, NeesTarget::ball_position, NeesTarget::ball_velocity};
+TargetKind nees_kind(NeesTarget t);
+Quantity nees_quantity(NeesTarget t);  // pose, pose, position, velocity
+int nees_dof(NeesTarget t);            // 3, 3, 2, 2
+
+// The sums of one target's NEES samples.
+struct NeesSums {
+  std::size_t n = 0;         ///< samples with a positive-definite covariance
+  double sum = 0;            ///< of their NEES
+  std::size_t inside = 0;    ///< NEES <= chi2_0.95(dof)
+  std::size_t singular = 0;  ///< samples whose covariance was not positive definite
+
+  void add(double nees, double threshold);
+  NeesSums& operator+=(const NeesSums& o);
+};
+
+// What the report says of one target's pooled sums.
+struct NeesVerdict {
+  double mean = 0;              ///< average NEES (NaN without samples)
+  double band_lo = 0, band_hi = 0;  ///< 95 % band of the average
+  double inside_share = 0;      ///< share inside the 95 % ellipse (ideal 0.95)
+  bool in_band = false;
+};
+NeesVerdict judge_nees(const NeesSums& s, int dof);
+
+using NeesTable = std::array<NeesSums, kNumNeesTargets>;
+
+// consistency.csv of a run: columns variant, network, target_kind, quantity, dof, n, nees_sum,
+// inside_95, singular; one row per target with any sample.
+void write_consistency_csv(const std::string& path, std::string_view variant, std::string_view network,
+                           const NeesTable& table);
+// InputError naming the file, line and column for anything malformed.
+NeesTable read_consistency_csv(const std::string& path);
+
+}  // namespace wmsim

@@ -1,0 +1,87 @@
+// The covariance-intersection ball tracker (ci_kf), through the registry as the world model makes it.
+#include <gtest/gtest.h>
+
+#include <Eigen/Core>
+#include <array>
+
+#include "estimators/builtin_components.hpp"
+
+namespace wmsim {
+namespace {
+
+struct Fixture {
+  EstimatorParams params;
+  WorldModelSetup setup;
+  SensorModel sensor_model{params.sensor_model};
+  LandmarkModel landmarks{sensor_model, {}, setup.field_half_extent_walls};
+  Rng rng{1, "ci"};
+  std::unique_ptr<BallTracker> make() {
+    const ComponentContext c{params, setup, sensor_model, landmarks, {5.25, 3.75}, {5.39, 3.89}, true};
+    return find_component(ball_trackers(), "ci_kf")->make(c, rng);
+  }
+};
+
+Eigen::Matrix4d covariance_of(const BallTracker& t) {
+  std::array<double, 16> P{};
+  EXPECT_TRUE(t.full_covariance(P));
+  return Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(P.data());
+}
+
+TeammateMessage belief_message(const BallTracker& t, RobotId sender) {
+  TeammateMessage m;
+  m.sender = sender;
+  const ObjectEstimate e = t.estimate(true);
+  m.stamp = e.data_t;
+  m.ball_belief.valid = true;
+  m.ball_belief.t = e.data_t;
+  m.ball_belief.x = {e.pose.p.x, e.velocity_in_field.x, e.pose.p.y, e.velocity_in_field.y};
+  EXPECT_TRUE(t.full_covariance(m.ball_belief.P));
+  return m;
+}
+
+TEST(BallFusion, ItsOwnEstimateBroadcastBackChangesNothing) {
+  // Counted twice by a Kalman update, the same estimate would halve the covariance; covariance
+  // intersection of an estimate with itself is that estimate.
+  Fixture f;
+  auto a = f.make();
+  EXPECT_TRUE(a->fuses_beliefs());
+  a->take(0, {{0.0, 0.0}, 0.0}, true, {2.0, 0.5});
+  a->take(30 * kNsPerMs, {{0.0, 0.0}, 0.0}, true, {2.02, 0.5});
+  const Eigen::Matrix4d before = covariance_of(*a);
+  const ObjectEstimate e0 = a->estimate(false);
+  a->message(belief_message(*a, 1));
+  const Eigen::Matrix4d after = covariance_of(*a);
+  EXPECT_LT((after - before).norm(), 1e-9 * before.norm());
+  EXPECT_NEAR(a->estimate(false).pose.p.x, e0.pose.p.x, 1e-12);
+}
+
+TEST(BallFusion, ABetterTeammateEstimateIsTakenUpAndNeverWorsensTheTrace) {
+  Fixture f;
+  auto far = f.make(), near = f.make();
+  // One robot sees the ball from 3.5 m, the other from 0.5 m: the near one's estimate is sharper.
+  for (int k = 0; k < 10; ++k) {
+    far->take(k * 30 * kNsPerMs, {{-2.0, 0.0}, 0.0}, true, {3.5, 0.0});
+    near->take(k * 30 * kNsPerMs, {{1.0, 0.0}, 0.0}, true, {0.5, 0.0});
+  }
+  const double trace_far = covariance_of(*far).trace(), trace_near = covariance_of(*near).trace();
+  ASSERT_LT(trace_near, trace_far);
+  far->message(belief_message(*near, 1));
+  const double fused = covariance_of(*far).trace();
+  EXPECT_LE(fused, trace_near * (1.0 + 1e-9));
+  EXPECT_LE(fused, trace_far);
+  // An invalid belief is ignored.
+  TeammateMessage empty;
+  empty.sender = 2;
+  far->message(empty);
+  EXPECT_DOUBLE_EQ(covariance_of(*far).trace(), fused);
+}
+
+TEST(BallFusion, OwnLooksThatDidNotSeeTheBallCarryNothing) {
+  Fixture f;
+  auto a = f.make();
+  a->take(0, {{0.0, 0.0}, 0.0}, false, {});
+  EXPECT_FALSE(a->estimate(true).valid);
+}
+
+}  // namespace
+}  // namespace wmsim

@@ -1,0 +1,140 @@
+#include "eval/consistency.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+
+#include "core/errors.hpp"
+#include "core/rng.hpp"
+#include "estimators/ball_kf.hpp"
+#include "tests/temp_dir.hpp"
+
+namespace wmsim {
+namespace {
+
+TEST(Consistency, NeesOfHandComputedCases) {
+  // Diagonal: e = (1, 2), P = diag(4, 1): 1/4 + 4 = 4.25.
+  EXPECT_DOUBLE_EQ(nees2({1.0, 2.0}, {4.0, 0.0, 1.0}), 4.25);
+  // Correlated: P = [[2, 1], [1, 2]], P^-1 = [[2, -1], [-1, 2]] / 3; e = (1, 1): (2 - 2 + 2) / 3.
+  EXPECT_NEAR(nees2({1.0, 1.0}, {2.0, 1.0, 2.0}), 2.0 / 3.0, 1e-15);
+  // Singular or indefinite: not scored.
+  EXPECT_TRUE(std::isnan(nees2({1.0, 1.0}, {1.0, 1.0, 1.0})));
+  EXPECT_TRUE(std::isnan(nees2({1.0, 1.0}, {0.0, 0.0, 0.0})));
+  // A pose: the heading wraps, 2 pi - 0.1 from 0 is 0.1 off.
+  EXPECT_NEAR(nees_pose({{1.0, 0.0}, 2.0 * kPi - 0.1}, {{0.0, 0.0}, 0.0}, {1.0, 0.0, 1.0}, 0.01), 1.0 + 1.0, 1e-9);
+  EXPECT_TRUE(std::isnan(nees_pose({}, {}, {1.0, 0.0, 1.0}, 0.0)));
+}
+
+TEST(Consistency, ChiSquareQuantilesAndBand) {
+  EXPECT_NEAR(chi_square_quantile(0.95, 2.0), 5.991464547, 1e-8);
+  EXPECT_NEAR(chi_square_quantile(0.95, 3.0), 7.814727903, 1e-8);
+  // 100 samples of 2 dof: chi2(200) quantiles 162.728 and 241.058 (tables), over 100.
+  NeesSums s;
+  for (int i = 0; i < 100; ++i) s.add(2.0, 5.99);
+  const NeesVerdict v = judge_nees(s, 2);
+  EXPECT_NEAR(v.band_lo, 1.62728, 1e-4);
+  EXPECT_NEAR(v.band_hi, 2.41058, 1e-4);
+  EXPECT_DOUBLE_EQ(v.mean, 2.0);
+  EXPECT_TRUE(v.in_band);
+  EXPECT_DOUBLE_EQ(v.inside_share, 1.0);
+  NeesSums none;
+  none.add(std::nan(""), 5.99);
+  EXPECT_EQ(none.singular, 1u);
+  EXPECT_TRUE(std::isnan(judge_nees(none, 2).mean));
+}
+
+// A Kalman filter whose model is exact (constant velocity with white-noise acceleration, position
+// measurements with noise R) is consistent: its NEES is chi-square. Independent tracks, NEES taken
+// at one time step each (the last), so the band of the average holds exactly.
+TEST(Consistency, AnExactKalmanFilterIsConsistent) {
+  BallKfParams p;
+  p.process_noise = 0.5;
+  p.measurement_sigma = 0.05;
+  p.initial_velocity_sigma = 1.0;
+  const BallKf kf(p);
+  Rng rng(11, "consistency");
+  NeesSums position, velocity;
+  const double threshold = chi_square_quantile(0.95, 2.0);
+  const int tracks = 2000, steps = 40;
+  const double dt = 0.03;
+  for (int k = 0; k < tracks; ++k) {
+    // The truth starts where the first measurement's noise says, at a velocity the prior allows.
+    Vec2 x{0.0, 0.0}, v{rng.normal(0.0, p.initial_velocity_sigma), rng.normal(0.0, p.initial_velocity_sigma)};
+    BallKf::State s;
+    kf.apply(s, {{x.x + rng.normal(0.0, p.measurement_sigma), x.y + rng.normal(0.0, p.measurement_sigma)}}, 0);
+    for (int i = 1; i <= steps; ++i) {
+      // Exact discretization of white-noise acceleration over dt for each axis.
+      for (int axis = 0; axis < 2; ++axis) {
+        const double q = p.process_noise;
+        const double a = std::sqrt(q * dt * dt * dt / 3.0), b = q * dt * dt / 2.0 / a, c = std::sqrt(q * dt - b * b);
+        const double n1 = rng.normal(), n2 = rng.normal();
+        double& xp = axis ? x.y : x.x;
+        double& vp = axis ? v.y : v.x;
+        xp += vp * dt + a * n1;
+        vp += b * n1 + c * n2;
+      }
+      kf.apply(s, {{x.x + rng.normal(0.0, p.measurement_sigma), x.y + rng.normal(0.0, p.measurement_sigma)}},
+               seconds_to_ns(i * dt));
+    }
+    position.add(nees2(BallKf::position(s) - x, {s.P(0, 0), s.P(0, 2), s.P(2, 2)}), threshold);
+    velocity.add(nees2(BallKf::velocity(s) - v, {s.P(1, 1), s.P(1, 3), s.P(3, 3)}), threshold);
+  }
+  for (const NeesSums* s : {&position, &velocity}) {
+    const NeesVerdict j = judge_nees(*s, 2);
+    EXPECT_TRUE(j.in_band) << j.mean << " outside [" << j.band_lo << ", " << j.band_hi << "]";
+    // The share inside is binomial(2000, 0.95): 4 standard deviations.
+    EXPECT_NEAR(j.inside_share, 0.95, 4.0 * std::sqrt(0.95 * 0.05 / tracks));
+  }
+  // The same filter told a measurement noise 3x too small is not: its NEES leaves the band.
+  BallKfParams wrong = p;
+  wrong.measurement_sigma = p.measurement_sigma / 3.0;
+  const BallKf overconfident(wrong);
+  NeesSums bad;
+  for (int k = 0; k < 200; ++k) {
+    BallKf::State s;
+    Vec2 x{0.0, 0.0};
+    for (int i = 0; i <= steps; ++i) {
+      overconfident.apply(s, {{x.x + rng.normal(0.0, p.measurement_sigma), x.y + rng.normal(0.0, p.measurement_sigma)}},
+                          seconds_to_ns(i * dt));
+    }
+    bad.add(nees2(BallKf::position(s) - x, {s.P(0, 0), s.P(0, 2), s.P(2, 2)}), threshold);
+  }
+  const NeesVerdict jb = judge_nees(bad, 2);
+  EXPECT_GT(jb.mean, jb.band_hi);
+  EXPECT_LT(jb.inside_share, 0.8);
+}
+
+TEST(Consistency, CsvRoundTripsAndRefusesBadRows) {
+  const auto dir = test_support::fresh_test_dir("consistency");
+  NeesTable t{};
+  t[static_cast<std::size_t>(NeesTarget::ball_position)] = {10, 21.5, 9, 1};
+  t[static_cast<std::size_t>(NeesTarget::self_pose)] = {4, 12.25, 4, 0};
+  const std::string path = (dir / "consistency.csv").string();
+  write_consistency_csv(path, "T", "good", t);
+  const NeesTable back = read_consistency_csv(path);
+  for (NeesTarget target : kNeesTargets) {
+    const auto i = static_cast<std::size_t>(target);
+    EXPECT_EQ(back[i].n, t[i].n);
+    EXPECT_DOUBLE_EQ(back[i].sum, t[i].sum);
+    EXPECT_EQ(back[i].inside, t[i].inside);
+    EXPECT_EQ(back[i].singular, t[i].singular);
+  }
+  auto refused = [&](const std::string& row, const std::string& words) {
+    std::ofstream(path) << "variant,network,target_kind,quantity,dof,n,nees_sum,inside_95,singular\n" << row << "\n";
+    try {
+      read_consistency_csv(path);
+      ADD_FAILURE() << "accepted " << row;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("consistency.csv:2"), std::string::npos) << e.what();
+    }
+  };
+  refused("T,good,ball,twist,2,1,1,1,0", "is not one of");
+  refused("T,good,ball,position,3,1,1,1,0", "dof 3 is not 2");
+  refused("T,good,ball,position,2,1.5,1,1,0", "is not a count");
+  refused("T,good,ball,position,2,1,1,2,0", "inside_95 at most n");
+}
+
+}  // namespace
+}  // namespace wmsim
