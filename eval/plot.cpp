@@ -1,5 +1,7 @@
 #include "eval/plot.hpp"
 
+#include "eval/consistency.hpp"
+
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -19,6 +21,7 @@
 #include "core/errors.hpp"
 #include "core/files.hpp"
 #include "core/process.hpp"
+#include "eval/consistency.hpp"
 #include "eval/sweep.hpp"
 
 namespace wmsim {
@@ -533,6 +536,72 @@ std::string plot_sensitivity(const std::string& dir, const SensitivityOptions& o
   std::string csv_path = png;
   csv_path.replace(csv_path.size() - 4, 4, ".csv");
   write_file_atomically(csv_path, csv.str());
+  return png;
+}
+
+std::string plot_consistency(const std::string& dir, const std::vector<ConsistencyBar>& bars, const Where& where,
+                             const PlotOptions& options) {
+  std::vector<std::string> variants, networks;
+  for (const ConsistencyBar& b : bars) {
+    if (std::find(variants.begin(), variants.end(), b.variant) == variants.end()) variants.push_back(b.variant);
+    if (std::find(networks.begin(), networks.end(), b.network) == networks.end()) networks.push_back(b.network);
+  }
+  if (bars.empty()) throw InputError("plot: no covariances to judge in " + dir);
+  std::stable_sort(variants.begin(), variants.end(), [](const std::string& a, const std::string& b) {
+    return std::make_pair(variant_rank(a), a) < std::make_pair(variant_rank(b), b);
+  });
+  std::stable_sort(networks.begin(), networks.end(), [](const std::string& a, const std::string& b) {
+    return std::make_pair(network_rank(a), a) < std::make_pair(network_rank(b), b);
+  });
+  TempDir tmp;
+  const std::string png = (fs::path(dir) / "figures" /
+                           (where.empty() ? std::string("consistency.png") : "consistency-" + where_label(where) + ".png"))
+                              .string();
+  static constexpr const char* kColours[] = {"#4C72B0", "#DD8452", "#55A868", "#C44E52", "#8172B3"};
+  const double width = 0.8 / static_cast<double>(networks.size());
+  for (std::size_t t = 0; t < kNumNeesTargets; ++t) {
+    for (std::size_t n = 0; n < networks.size(); ++n) {
+      std::ofstream out(tmp.path() / ("bars-" + std::to_string(t) + "-" + std::to_string(n) + ".dat"));
+      for (const ConsistencyBar& b : bars) {
+        if (b.target != t || b.network != networks[n]) continue;
+        const auto v = static_cast<std::size_t>(std::find(variants.begin(), variants.end(), b.variant) - variants.begin());
+        const double x = static_cast<double>(v) - 0.4 + width * (static_cast<double>(n) + 0.5);
+        out << num(x) << ' ' << num(b.inside_share) << '\n';
+      }
+      if (!out) throw std::runtime_error("cannot write the figure's data in " + tmp.path().string());
+    }
+  }
+  std::ostringstream gp;
+  const int w = std::max(options.width_px, 90 * static_cast<int>(variants.size()) * 2);
+  gp << "set terminal pngcairo size " << w << "," << options.height_px << " font \"DejaVu Sans,11\" noenhanced\n";
+  gp << "set output " << single_quoted(png + ".partial") << "\n";
+  gp << "set encoding utf8\nset grid ytics lc rgb \"#dddddd\" lw 1\nset border 3 lc rgb \"#555555\"\nset tics nomirror\n";
+  gp << "set style fill solid 0.85 noborder\nset boxwidth " << num(0.95 * width) << " absolute\n";
+  gp << "set yrange [0:1.05]\nset ylabel \"share of samples inside the 95 % ellipse\"\n";
+  gp << "set xrange [-0.6:" << num(static_cast<double>(variants.size()) - 0.4) << "]\nset xtics (";
+  for (std::size_t v = 0; v < variants.size(); ++v) gp << (v ? ", " : "") << double_quoted(variants[v]) << " " << v;
+  gp << ")\n";
+  std::string title = "Consistency of the reported covariances: share of NEES samples inside the 95 % ellipse (ideal 0.95, dashed)";
+  if (!where.empty()) title += " (" + where_text(where) + ")";
+  gp << "set multiplot layout 2,2 title " << double_quoted(title) << " font \",13\" margins 0.06,0.98,0.07,0.88 spacing 0.07,0.1\n";
+  for (std::size_t t = 0; t < kNumNeesTargets; ++t) {
+    const NeesTarget target = kNeesTargets[t];
+    gp << "set title " << double_quoted(std::string(target_kind_name(nees_kind(target))) + " " +
+                                        std::string(quantity_name(nees_quantity(target))) + " (" +
+                                        std::to_string(nees_dof(target)) + " dof)")
+       << " font \",12\"\n";
+    gp << (t == 0 ? "set key at screen 0.5,0.945 center center horizontal maxrows 1 samplen 2.5 width 2\n" : "unset key\n");
+    std::vector<std::string> clauses;
+    for (std::size_t n = 0; n < networks.size(); ++n) {
+      const std::string src = single_quoted((tmp.path() / ("bars-" + std::to_string(t) + "-" + std::to_string(n) + ".dat")).string());
+      clauses.push_back(src + " using 1:2 with boxes lc rgb \"" + std::string(kColours[n % std::size(kColours)]) +
+                        "\" title " + double_quoted(networks[n]));
+    }
+    clauses.push_back("0.95 with lines dt 2 lw 2 lc rgb \"#333333\" notitle");
+    write_plot(gp, clauses);
+  }
+  gp << "unset multiplot\nset output\n";
+  draw_with_gnuplot(tmp, gp.str(), png, options);
   return png;
 }
 

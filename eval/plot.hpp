@@ -87,4 +87,16 @@ struct SensitivityOptions {
 std::string sensitivity_figure_name(const std::string& x, const Statistic& statistic, const Where& where);
 std::string plot_sensitivity(const std::string& dir, const SensitivityOptions& options);
 
+// One bar of the consistency figure: the share of a variant's samples of one NEES target inside
+// the 95 % ellipse, on one network.
+struct ConsistencyBar {
+  std::string variant, network;
+  std::size_t target = 0;  ///< index into kNeesTargets (eval/consistency.hpp)
+  double inside_share = 0;
+};
+// Draws DIR/figures/consistency[-WHERE].png: one panel per NEES target, the variants along x, one
+// bar per network, a line at the ideal 0.95; returns its path.
+std::string plot_consistency(const std::string& dir, const std::vector<ConsistencyBar>& bars, const Where& where,
+                             const PlotOptions& options = {});
+
 }  // namespace wmsim

@@ -15,6 +15,7 @@
 #include "core/errors.hpp"
 #include "core/run_layout.hpp"
 #include "core/files.hpp"
+#include "eval/consistency.hpp"
 
 namespace wmsim {
 
@@ -36,6 +37,8 @@ using SeedKey = std::tuple<std::string, std::string, std::uint64_t>;
 struct SweepStats {
   std::map<Key, std::array<Summary, kNumStatistics>> pooled;
   std::map<SeedKey, std::array<double, kNumStatistics>> run_medians;
+  std::map<Key, NeesTable> nees;  ///< pooled consistency.csv sums of the runs that have one
+  std::map<Key, bool> exact;      ///< every run kept its samples (95th percentiles can be given)
 };
 
 SweepStats gather(const SweepIndex& index) {
@@ -58,6 +61,17 @@ SweepStats gather(const SweepIndex& index) {
       const PooledRuns pooled = pool_runs(index.runs_of(v, n));
       auto& out = st.pooled[{v, n}];
       for (std::size_t i = 0; i < kNumStatistics; ++i) out[i] = pooled.stats[i].summary;
+      st.exact[{v, n}] = pooled.exact;
+      NeesTable nees{};
+      bool any = false;
+      for (const SweepJob* r : index.runs_of(v, n)) {
+        const fs::path path = fs::path(r->run_dir) / run_layout::kConsistency;
+        if (!fs::exists(path)) continue;  // a run of an earlier version
+        const NeesTable t = read_consistency_csv(path.string());
+        for (std::size_t k = 0; k < kNumNeesTargets; ++k) nees[k] += t[k];
+        any = true;
+      }
+      if (any) st.nees[{v, n}] = nees;
     }
   }
   return st;
@@ -148,9 +162,10 @@ Verdict combine(const std::vector<CheckResult>& checks) {
   return all_agree ? Verdict::agrees : Verdict::inconclusive;
 }
 
-std::vector<FindingResult> evaluate(const SweepStats& st, const ReportOptions& opt) {
+std::vector<FindingResult> evaluate(const SweepStats& st, const std::vector<Finding>& findings,
+                                    const ReportOptions& opt) {
   std::vector<FindingResult> out;
-  for (const auto& f : thesis_findings()) {
+  for (const auto& f : findings) {
     FindingResult fr;
     fr.finding = f;
     for (const auto& c : f.checks) fr.checks.push_back(judge(c, st, opt));
@@ -209,11 +224,12 @@ void write_summary_tables(std::ostream& md, const SweepIndex& index, const Sweep
   }
 }
 
-void write_finding(std::ostream& md, const FindingResult& fr, const std::string& figure, double similar_tolerance) {
+void write_finding(std::ostream& md, const FindingResult& fr, const std::string& figure, double similar_tolerance,
+                   const std::string& heading, const std::string& claim_source) {
   const Finding& f = fr.finding;
-  md << "### Finding " << f.number << ": " << f.a << " vs " << f.b << " ("
+  md << "### " << heading << ": " << f.a << " vs " << f.b << " ("
      << (f.figure_network == "all" ? "every network" : f.figure_network + " network") << ")\n\n";
-  md << "**Claim (SPEC §7):** " << f.claim << "\n\n";
+  md << "**" << claim_source << ":** " << f.claim << "\n\n";
   if (!figure.empty()) md << "![" << f.a << " vs " << f.b << "](figures/" << figure << ")\n\n";
   md << "| check | network | median A | median B | B/A | mean A | mean B | seeds | median of paired Δ | interval | "
         "verdict |\n"
@@ -260,6 +276,177 @@ void write_finding(std::ostream& md, const FindingResult& fr, const std::string&
     case Verdict::not_run: md << " (the sweep lacks these variants or networks)"; break;
   }
   md << "\n\n";
+}
+
+
+// The comparison figure of a finding (DIR/figures/compare-*.png), if the report draws figures and
+// the sweep holds both variants on its network; its file name, or empty.
+std::string finding_figure(const std::string& dir, const SweepIndex& index, const Finding& f, const ReportOptions& options) {
+  if (!options.figures) return "";
+  const bool all = f.figure_network == "all";
+  bool drawable = false;
+  for (const auto& n : index.networks()) {
+    if ((all || n == f.figure_network) && index.has(f.a, n) && index.has(f.b, n)) drawable = true;
+  }
+  if (!drawable) return "";
+  CompareOptions co;
+  co.network = f.figure_network;
+  co.plot = options.plot;
+  co.where = options.where;
+  return fs::path(compare_variants(dir, f.a, f.b, co)).filename().string();
+}
+
+// The 95th percentile of one statistic over the runs, when they all kept their samples.
+double percentile95(const std::vector<const SweepJob*>& runs, std::size_t stat) {
+  if (runs.empty() || !pool_runs(runs).exact) return std::nan("");
+  const ErrorSamples samples = pooled_samples(runs);
+  std::vector<double> v(samples.series[stat].begin(), samples.series[stat].end());
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  return quantile_sorted(v, 0.95);
+}
+
+void write_consistency(std::ostream& md, const std::string& dir, const SweepIndex& index, const SweepStats& st,
+                       const ReportOptions& options) {
+  if (st.nees.empty()) return;
+  std::vector<Key> canonical_keys;
+  for (const auto& v : index.variants())
+    for (const auto& n : index.networks())
+      if (st.nees.count({v, n})) canonical_keys.emplace_back(v, n);
+  md << "## Consistency of the reported covariances\n\n"
+     << "For every scored estimate that came with a covariance, the NEES e' P^-1 e (ball position and velocity: 2 "
+        "degrees of freedom; own and teammate pose: 3, the heading's variance beside the position's block). A "
+        "consistent filter's NEES is chi-square: its average is the degrees of freedom, and 95 % of the samples lie "
+        "inside the 95 % ellipse. The band is that of the average of n independent samples "
+        "[chi2_0.025(n dof) / n, chi2_0.975(n dof) / n]; samples of a run are autocorrelated, so the band is a strict "
+        "test and the share inside the ellipse the more telling figure. Above the band: overconfident (the "
+        "covariance is too small); below: too cautious. Singular covariances are not scored and are counted.\n\n";
+  std::vector<ConsistencyBar> bars;
+  std::string figure;
+  for (std::size_t k = 0; k < kNumNeesTargets; ++k) {
+    for (const auto& [key, table] : st.nees) {
+      const NeesSums& s = table[k];
+      if (s.n) bars.push_back({key.first, key.second, k, static_cast<double>(s.inside) / static_cast<double>(s.n)});
+    }
+  }
+  if (options.figures && !bars.empty()) figure = fs::path(plot_consistency(dir, bars, options.where, options.plot)).filename().string();
+  if (!figure.empty()) md << "![consistency](figures/" << figure << ")\n\n";
+  md << "| variant | network | target | dof | n | average NEES | 95 % band | in band | inside 95 % ellipse | singular |\n"
+     << "|---|---|---|--:|--:|--:|---|---|--:|--:|\n";
+  for (std::size_t k = 0; k < kNumNeesTargets; ++k) {
+    for (const auto& [variant, network] : canonical_keys) {
+      const NeesSums& s = st.nees.at({variant, network})[k];
+      if (s.n == 0 && s.singular == 0) continue;
+      const NeesTarget t = kNeesTargets[k];
+      const NeesVerdict v = judge_nees(s, nees_dof(t));
+      md << "| " << variant << " | " << network << " | " << target_kind_name(nees_kind(t)) << " "
+         << quantity_name(nees_quantity(t)) << " | " << nees_dof(t) << " | " << s.n << " | " << fmt(v.mean, "%.3g")
+         << " | [" << fmt(v.band_lo, "%.3f") << ", " << fmt(v.band_hi, "%.3f") << "] | "
+         << (s.n == 0 ? "–" : v.in_band ? "yes" : (v.mean > v.band_hi ? "no (over)" : "no (under)")) << " | "
+         << fmt(s.n ? v.inside_share : std::nan(""), "%.3f") << " | " << s.singular << " |\n";
+    }
+  }
+  md << "\n";
+}
+
+bool has_variant(const SweepIndex& index, const std::string& v) {
+  for (const auto& n : index.networks())
+    if (index.has(v, n)) return true;
+  return false;
+}
+
+// What the walls in the ball's predictions do (a sweep with an estimators.ball_walls axis): every
+// ball variant's mean and 95th percentile with them off and on, in the report's slice otherwise.
+void write_walls(std::ostream& md, const SweepIndex& full, const ReportOptions& options) {
+  const std::string key = "estimators.ball_walls";
+  auto slice = [&](const std::string& value) {
+    Where w;
+    for (const auto& kv : options.where)
+      if (kv.first != key) w.push_back(kv);
+    w.emplace_back(key, value);
+    return select_runs(full, w);
+  };
+  const std::vector<std::string> values = full.values_of(key);
+  if (std::find(values.begin(), values.end(), "off") == values.end() ||
+      std::find(values.begin(), values.end(), "on") == values.end()) {
+    return;
+  }
+  const SweepIndex off = slice("off"), on = slice("on");
+  md << "### The walls in the ball's predictions\n\n"
+     << "Every ball variant with estimators.ball_walls off (predictions at constant velocity without limit) and on "
+        "(they bounce off the walls), pooled over seeds and robots: the mean and the tail (95th percentile), which "
+        "an unseen ball extrapolated out of the field inflates.\n\n"
+     << "| variant | network | position mean off | on | position p95 off | on | velocity mean off | on | velocity p95 off | on |\n"
+     << "|---|---|--:|--:|--:|--:|--:|--:|--:|--:|\n";
+  const std::size_t pos = statistic_index(TargetKind::ball, Quantity::position);
+  const std::size_t vel = statistic_index(TargetKind::ball, Quantity::velocity);
+  for (const auto& v : off.variants()) {
+    for (const auto& n : off.networks()) {
+      if (!off.has(v, n) || !on.has(v, n)) continue;
+      const PooledRuns a = pool_runs(off.runs_of(v, n)), b = pool_runs(on.runs_of(v, n));
+      md << "| " << v << " | " << n;
+      for (std::size_t stat : {pos, vel}) {
+        md << " | " << fmt(a.stats[stat].summary.mean) << " | " << fmt(b.stats[stat].summary.mean) << " | "
+           << fmt(percentile95(off.runs_of(v, n), stat)) << " | " << fmt(percentile95(on.runs_of(v, n), stat));
+      }
+      md << " |\n";
+    }
+  }
+  md << "\n";
+}
+
+// Whether the sweep holds any run of the variants a finding compares.
+bool ran_any(const SweepIndex& index, const Finding& f) {
+  for (const auto& n : index.networks())
+    if (index.has(f.a, n) || index.has(f.b, n)) return true;
+  return false;
+}
+
+void write_beyond(std::ostream& md, const std::string& dir, const SweepIndex& index, const SweepIndex& full,
+                  const SweepStats& st, const ReportOptions& options) {
+  std::vector<const Hypothesis*> hypotheses;
+  for (const Hypothesis& h : beyond_thesis_hypotheses())
+    if (ran_any(index, h.finding)) hypotheses.push_back(&h);
+  const Finding best = best_variant_finding(index.networks());
+  const bool has_best = has_variant(index, "U") && has_variant(index, "T");
+  const bool walls_axis = std::any_of(full.axes.begin(), full.axes.end(), [](const GridAxis& a) { return a.key == "estimators.ball_walls"; });
+  if (hypotheses.empty() && !has_best && !walls_axis) return;
+  md << "## Beyond the thesis\n\n"
+     << "Each hypothesis puts a new component's variant against the variant it changes one part of, judged by the "
+        "verdict rule above (paired per-seed medians, sign-test interval).\n\n";
+  if (!hypotheses.empty()) {
+    std::vector<Finding> fs_;
+    for (const Hypothesis* h : hypotheses) fs_.push_back(h->finding);
+    const std::vector<FindingResult> results = evaluate(st, fs_, options);
+    md << "| hypothesis | comparison | verdict |\n|---|---|---|\n";
+    for (std::size_t i = 0; i < results.size(); ++i) {
+      md << "| " << hypotheses[i]->tag << " | " << results[i].finding.a << " vs " << results[i].finding.b << " | "
+         << bold_verdict(results[i].verdict) << " |\n";
+    }
+    md << "\n";
+    for (std::size_t i = 0; i < results.size(); ++i) {
+      write_finding(md, results[i], finding_figure(dir, index, results[i].finding, options), options.similar_tolerance,
+                    "Hypothesis " + hypotheses[i]->tag, "Hypothesis");
+    }
+  }
+  if (has_best) {
+    const FindingResult r = evaluate(st, {best}, options).front();
+    write_finding(md, r, finding_figure(dir, index, best, options), options.similar_tolerance, "The best variant", "Goal");
+    md << "Means and 95th percentiles, pooled over seeds (95th percentiles need runs recorded at level samples or "
+          "above):\n\n"
+       << "| target | network | mean T | mean U | U/T | p95 T | p95 U | U/T |\n|---|---|--:|--:|--:|--:|--:|--:|\n";
+    for (const auto& n : index.networks()) {
+      if (!index.has("T", n) || !index.has("U", n)) continue;
+      for (std::size_t i = 0; i < kNumStatistics; ++i) {
+        const double mt = st.pooled.at({"T", n})[i].mean, mu = st.pooled.at({"U", n})[i].mean;
+        const double pt = percentile95(index.runs_of("T", n), i), pu = percentile95(index.runs_of("U", n), i);
+        md << "| " << stat_name(kStatistics[i]) << " | " << n << " | " << fmt(mt) << " | " << fmt(mu) << " | "
+           << fmt(mu / mt, "%.2f") << " | " << fmt(pt) << " | " << fmt(pu) << " | " << fmt(pu / pt, "%.2f") << " |\n";
+      }
+    }
+    md << "\n";
+  }
+  if (walls_axis) write_walls(md, full, options);
 }
 
 }  // namespace
@@ -324,34 +511,88 @@ const std::vector<Finding>& thesis_findings() {
 }
 
 std::vector<FindingResult> evaluate_findings(const SweepIndex& index, const ReportOptions& options) {
-  return evaluate(gather(index), options);
+  return evaluate(gather(index), thesis_findings(), options);
+}
+
+std::vector<FindingResult> evaluate_findings(const SweepIndex& index, const std::vector<Finding>& findings,
+                                             const ReportOptions& options) {
+  return evaluate(gather(index), findings, options);
+}
+
+const std::vector<Hypothesis>& beyond_thesis_hypotheses() {
+  using E = Expectation;
+  static const std::vector<Hypothesis> h = {
+      {"a",
+       {0, "SC", "SV", "good",
+        "the Kalman filter lost to the particle filter (findings 3 and 7) because it assumed a uniform vision noise: "
+        "with the true anisotropic, distance-dependent noise rotated into the field (SV), the OOSM Kalman filter's "
+        "ball errors are lower than SC's.",
+        {{"SC", "SV", "good", kBallPos, E::lower, ""},
+         {"SC", "SV", "good", kBallVel, E::lower, ""},
+         {"SC", "SV", "bad", kBallPos, E::lower, ""},
+         {"SC", "SV", "bad", kBallVel, E::lower, ""}}}},
+      {"b",
+       {0, "SB", "SBO", "good",
+        "SB's worse velocity (finding 6) comes from negative information that ignores occlusion: an observer that "
+        "does not see the ball lowering only the particles it could have seen (SBO) gives a lower velocity error "
+        "and no worse position.",
+        {{"SB", "SBO", "good", kBallVel, E::lower, ""}, {"SB", "SBO", "good", kBallPos, E::lower, ""}}}},
+      {"c",
+       {0, "SV", "SI", "good",
+        "a physical ball rolls and is kicked or bounced (docs/realism.md): an interacting-multiple-model filter with "
+        "a rolling and a kicked mode (SI) tracks it better than the single-model filter with the same noise (SV). "
+        "Judged in the world the sweep ran: realism-all is where it is meant.",
+        {{"SV", "SI", "good", kBallPos, E::lower, ""},
+         {"SV", "SI", "good", kBallVel, E::lower, ""},
+         {"SV", "SI", "bad", kBallPos, E::lower, ""},
+         {"SV", "SI", "bad", kBallVel, E::lower, ""}}}},
+      {"d",
+       {0, "SV", "SX", "all",
+        "teammates' sightings replayed into one's own filter count the information they share twice; "
+        "broadcasting estimates with their covariance and fusing them by covariance intersection (SX) loses "
+        "nothing in accuracy (close to SV) while staying consistent (see Consistency).",
+        {{"SV", "SX", "good", kBallPos, E::similar, ""},
+         {"SV", "SX", "medium", kBallPos, E::similar, ""},
+         {"SV", "SX", "bad", kBallPos, E::similar, ""}}}},
+      {"e",
+       {0, "SV", "SR", "all",
+        "one-step out-of-sequence updates by retrodiction (Bar-Shalom's A1, SR) are as accurate as replaying the "
+        "history (SV) at a fraction of the cost (the cost is measured apart: docs/results.md).",
+        {{"SV", "SR", "good", kBallPos, E::similar, ""},
+         {"SV", "SR", "medium", kBallPos, E::similar, ""},
+         {"SV", "SR", "bad", kBallPos, E::similar, ""},
+         {"SV", "SR", "bad", kBallVel, E::similar, ""}}}},
+      {"f",
+       {0, "T", "TK", "all",
+        "KLD-sampling (TK: the particle count follows the spread, as nav2's AMCL does) localizes as well as T's "
+        "fixed count at less cost.",
+        {{"T", "TK", "good", kSelfPose, E::similar, ""},
+         {"T", "TK", "bad", kSelfPose, E::similar, ""},
+         {"T", "TK", "good", kSelfTwist, E::similar, ""}}}},
+  };
+  return h;
+}
+
+Finding best_variant_finding(const std::vector<std::string>& networks) {
+  Finding f{0, "T", "U", "all",
+            "U, made of what measurably helps, has a lower median than T for every target kind, quantity and network.",
+            {}};
+  for (const auto& n : networks)
+    for (const Statistic& s : kStatistics) f.checks.push_back({"T", "U", n, s, Expectation::lower, ""});
+  return f;
 }
 
 std::string write_report(const std::string& dir, const ReportOptions& options) {
-  const SweepIndex index = select_runs(scan_sweep(dir), options.where);
+  const SweepIndex full = scan_sweep(dir);
+  const SweepIndex index = select_runs(full, options.where);
   require_one_cell(index, "report");
   if (index.runs.empty()) throw InputError((fs::path(dir) / "runs").string() + ": no finished runs");
   const SweepStats st = gather(index);
-  const std::vector<FindingResult> results = evaluate(st, options);
+  const std::vector<FindingResult> results = evaluate(st, thesis_findings(), options);
 
   // The figures of the nine comparisons, where the sweep holds both variants.
   std::vector<std::string> figures(results.size());
-  if (options.figures) {
-    for (std::size_t i = 0; i < results.size(); ++i) {
-      const Finding& f = results[i].finding;
-      const bool all = f.figure_network == "all";
-      bool drawable = false;
-      for (const auto& n : index.networks()) {
-        if ((all || n == f.figure_network) && index.has(f.a, n) && index.has(f.b, n)) drawable = true;
-      }
-      if (!drawable) continue;
-      CompareOptions co;
-      co.network = f.figure_network;
-      co.plot = options.plot;
-      co.where = options.where;
-      figures[i] = fs::path(compare_variants(dir, f.a, f.b, co)).filename().string();
-    }
-  }
+  for (std::size_t i = 0; i < results.size(); ++i) figures[i] = finding_figure(dir, index, results[i].finding, options);
 
   std::ostringstream md;
   md << "# Sweep report\n\n";
@@ -400,7 +641,12 @@ std::string write_report(const std::string& dir, const ReportOptions& options) {
        << bold_verdict(fr.verdict) << " |\n";
   }
   md << "\n";
-  for (std::size_t i = 0; i < results.size(); ++i) write_finding(md, results[i], figures[i], options.similar_tolerance);
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    write_finding(md, results[i], figures[i], options.similar_tolerance, "Finding " + std::to_string(results[i].finding.number),
+                  "Claim (SPEC §7)");
+  }
+  write_consistency(md, dir, index, st, options);
+  write_beyond(md, dir, index, full, st, options);
   write_summary_tables(md, index, st);
 
   const std::string path =

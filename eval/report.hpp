@@ -1,7 +1,11 @@
 #pragma once
 // `wmsim report DIR`: DIR/report.md with the sweep's summary tables, the figures of the nine
 // comparisons of SPEC §7 and, for each of the thesis's nine findings, the claim, the measured
-// medians and means, and a verdict.
+// medians and means, and a verdict; the consistency of every variant's reported covariances
+// (eval/consistency.hpp) with its figure; and, where the sweep ran the variants beyond the thesis,
+// a "Beyond the thesis" section: each hypothesis judged the same way, the best variant U against T
+// on every target, quantity and network (with means and 95th percentiles), and, for a sweep with
+// an estimators.ball_walls axis, what the walls do to every ball variant's mean and tail.
 //
 // Verdict rule. Runs are the independent units (samples within a run are autocorrelated), so a
 // check compares the per-run medians of variant B with those of variant A, paired by seed (one
@@ -53,6 +57,18 @@ struct Finding {
 // The nine findings of SPEC §7, with the checks the report judges them by.
 const std::vector<Finding>& thesis_findings();
 
+// A hypothesis beyond the thesis (docs/results.md, "Beyond the thesis"): a new component's variant
+// (finding.b) against the variant it changes one part of (finding.a), judged by the same rule.
+// finding.number is 0; `tag` names it (a to f, as in the report).
+struct Hypothesis {
+  std::string tag;
+  Finding finding;
+};
+const std::vector<Hypothesis>& beyond_thesis_hypotheses();
+// The best variant's check: U against T, lower on every target and quantity, on each of
+// `networks`.
+Finding best_variant_finding(const std::vector<std::string>& networks);
+
 struct ReportOptions {
   PlotOptions plot;
   bool figures = true;             ///< draw the nine comparisons' figures (needs gnuplot)
@@ -78,6 +94,9 @@ struct FindingResult {
 
 // Judges every finding on the finished runs of a sweep.
 std::vector<FindingResult> evaluate_findings(const SweepIndex& index, const ReportOptions& options = {});
+// Judges any findings (the hypotheses', the best variant's) on them.
+std::vector<FindingResult> evaluate_findings(const SweepIndex& index, const std::vector<Finding>& findings,
+                                             const ReportOptions& options = {});
 
 // Writes DIR/report.md (DIR/report-WHERE.md for a slice, WHERE as where_label writes it;
 // atomically) and, when options.figures, DIR/figures/compare-*.png; returns the report's path. A
