@@ -38,3 +38,6 @@ add_test(NAME sim/Slurm.AShardedSweepCompletesAndResumesAfterAScancel
           ${CMAKE_CURRENT_BINARY_DIR}/slurm_work)
 set_tests_properties(sim/Slurm.AShardedSweepCompletesAndResumesAfterAScancel PROPERTIES TIMEOUT 900 LABELS slurm
   RUN_SERIAL TRUE)
+wmsim_test(sim_beyond_test beyond_test.cpp LIBS wmsim_core)
+add_dependencies(sim_beyond_test wmsim)
+target_compile_definitions(sim_beyond_test PRIVATE WMSIM_EXE="$<TARGET_FILE:wmsim>")

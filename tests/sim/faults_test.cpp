@@ -54,6 +54,19 @@ struct Faulty {
     return xs[xs.size() / 2];
   }
 
+  // Largest error of (observer, target, quantity) over t in [from, to).
+  double max(const std::string& observer, const std::string& target, const std::string& quantity, double from,
+             double to) const {
+    const CsvTable t = CsvTable::read((dir / "errors.csv").string(), {"t", "observer", "target", "quantity", "error"});
+    double m = 0.0;
+    for (std::size_t r = 0; r < t.rows(); ++r) {
+      const double time = t.number(r, 0);
+      if (time < from || time >= to || t.text(r, 1) != observer || t.text(r, 2) != target || t.text(r, 3) != quantity) continue;
+      m = std::max(m, t.number(r, 4));
+    }
+    return m;
+  }
+
   std::size_t samples(std::string_view kind, std::string_view quantity) const {
     for (const auto& r : summary)
       if (target_kind_name(r.kind) == kind && quantity_name(r.quantity) == quantity) return r.summary.n;
@@ -94,6 +107,25 @@ TEST(Faults, BallOutOfSightForAMinuteIsFoundAgain) {
   EXPECT_LT(before, 0.2);
   EXPECT_GT(f.median("beta", "ball", "position", 40, 70), 1.0);  // lost while hidden
   EXPECT_LT(f.median("beta", "ball", "position", 75, 100), 0.3);  // found within 5 s of reappearing
+}
+
+TEST(Faults, AnUnseenBallStaysInsideTheWallsWhenTheyAreOn) {
+  // Hidden for a minute, the ball is extrapolated from its last estimate at constant velocity:
+  // without the walls it drifts far out of the field; with them no estimate leaves it, so no
+  // error exceeds the walled field's diagonal (11 m x 8 m less the ball's radius).
+  const double diagonal = 2.0 * std::hypot(5.5 - 0.11, 4.0 - 0.11);
+  for (const char* v : {"T", "SC"}) {
+    const std::vector<std::string> common = {std::string("estimators.variant=") + v, "duration=70",
+                                             "events=[{t: 5, kind: hide, object: ball, duration: 65}]"};
+    std::vector<std::string> off = common, on = common;
+    off.push_back("estimators.ball_walls=off");
+    on.push_back("estimators.ball_walls=on");
+    const Faulty unbounded(std::string("walls_off_") + v, off), bounded(std::string("walls_on_") + v, on);
+    EXPECT_GT(unbounded.max("beta", "ball", "position", 5, 70), diagonal) << v;
+    EXPECT_LE(bounded.max("beta", "ball", "position", 5, 70), diagonal) << v;
+    // Before the ball hides, the walls change little: the same order of error.
+    EXPECT_LT(bounded.median("beta", "ball", "position", 1, 5), 0.3) << v;
+  }
 }
 
 TEST(Faults, KidnappedRobotRecovers) {
