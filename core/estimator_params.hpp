@@ -135,11 +135,42 @@ struct BallKfParams {
   double process_noise = 0.16;       ///< q, (m/s)^2 per s
   double measurement_sigma = 0.1;    ///< m: R = sigma^2 I
   double initial_velocity_sigma = 1.0;  ///< m/s: velocity spread when the first sighting starts the filter
+  // The trackers with the vision noise of each sighting (oosm_kf_vision, oosm_kf_retrodiction,
+  // oosm_imm) use the sensor model's variances along and across the line of sight, rotated into
+  // the field, plus this isotropic variance for the observer's own pose error; its default is the
+  // ball particle filter's observer_variance, so those filters and the PF assume the same noise.
+  double observer_variance = 0.003;  ///< m^2
 
   template <class S, class V> static void fields(S& s, V& v) {
     v("process_noise", s.process_noise, "white-noise acceleration intensity q, (m/s)^2/s", Range::non_negative(1000.0));
     v("measurement_sigma", s.measurement_sigma, "standard deviation of a ball position measurement, m", Range::positive(100.0));
     v("initial_velocity_sigma", s.initial_velocity_sigma, "velocity standard deviation at the first sighting, m/s", Range::positive(100.0));
+    v("observer_variance", s.observer_variance, "isotropic variance added to the vision noise of a sighting for the observer's pose error (vision-noise filters), m^2", Range::non_negative(100.0));
+  }
+};
+
+// Interacting multiple model ball filter (oosm_imm): two constant-velocity Kalman modes, rolling
+// (low white-noise acceleration) and kicked or bounced (high), with Markov switching at rates per
+// second (over dt: p = 1 - exp(-rate dt)), each with the vision noise of a sighting
+// (ball_kf.observer_variance) and the velocity spread ball_kf.initial_velocity_sigma at start.
+// q_roll is a third of ball_kf.process_noise, for a ball left to itself; q_kick 20 (m/s)^2/s lets
+// the velocity change by about 0.8 m/s within one 30 ms period (sqrt(20 * 0.03)), a kick or a
+// wall bounce. rate_to_kick 0.5/s: a kick or bounce every 2 s or so; rate_to_roll 5/s: the kicked
+// mode lasts about 0.2 s (some 7 periods), the time a kick's velocity change takes to settle.
+// Not tuned by measurement yet.
+struct BallImmParams {
+  double q_roll = 0.05;            ///< (m/s)^2 per s
+  double q_kick = 20.0;            ///< (m/s)^2 per s
+  double rate_to_kick = 0.5;       ///< per s
+  double rate_to_roll = 5.0;       ///< per s
+  double initial_kick_probability = 0.1;  ///< the rolling mode starts with the rest
+
+  template <class S, class V> static void fields(S& s, V& v) {
+    v("q_roll", s.q_roll, "white-noise acceleration intensity of the rolling mode, (m/s)^2/s", Range::non_negative(1000.0));
+    v("q_kick", s.q_kick, "white-noise acceleration intensity of the kicked or bounced mode, (m/s)^2/s", Range::non_negative(10000.0));
+    v("rate_to_kick", s.rate_to_kick, "rate of switching from rolling to kicked, 1/s", Range::non_negative(1000.0));
+    v("rate_to_roll", s.rate_to_roll, "rate of switching from kicked to rolling, 1/s", Range::non_negative(1000.0));
+    v("initial_kick_probability", s.initial_kick_probability, "probability of the kicked mode at the first sighting", Range::probability());
   }
 };
 
@@ -221,7 +252,7 @@ struct EstimatorParams {
   std::string variant = "T";  ///< the thesis variant whose components the world model uses (SPEC §5)
   // Overrides of single components of the variant; "preset" keeps the variant's choice.
   std::string localization = "preset";       ///< naive | pose_pf | pose_twist_pf
-  std::string ball = "preset";               ///< raw | kf | pf | oosm_pf | oosm_pf_optional | oosm_kf | oosm_kf_combined
+  std::string ball = "preset";               ///< raw | kf | pf | oosm_pf | oosm_pf_optional | oosm_kf | oosm_kf_combined | oosm_kf_vision | oosm_kf_retrodiction | oosm_imm
   std::string teammates = "preset";          ///< raw | vision_pf
   std::string time_compensation = "preset";  ///< on | off
   SensorModelParams sensor_model;
@@ -229,6 +260,7 @@ struct EstimatorParams {
   PoseTwistPfParams pose_twist_pf;
   BallKfParams ball_kf;
   BallPfParams ball_pf;
+  BallImmParams ball_imm;
   TeammatePfParams teammate_pf;
   HistoryParams history;
 
@@ -246,6 +278,7 @@ struct EstimatorParams {
     v("pose_twist_pf", s.pose_twist_pf, "pose + twist particle filter");
     v("ball_kf", s.ball_kf, "ball Kalman filter");
     v("ball_pf", s.ball_pf, "ball particle filter");
+    v("ball_imm", s.ball_imm, "interacting multiple model ball filter (oosm_imm)");
     v("teammate_pf", s.teammate_pf, "vision-corrected teammate particle filter");
     v("history", s.history, "out-of-sequence history of the OOSM filters");
   }

@@ -52,4 +52,64 @@ void BallKf::apply(State& s, const Measurement& m, TimeNs t) const {
   update(s, m.position_in_field);
 }
 
+void BallKf::initialize(State& s, Vec2 z, const Eigen::Matrix2d& R, TimeNs t) const {
+  const double v = p_.initial_velocity_sigma * p_.initial_velocity_sigma;
+  s.x << z.x, 0.0, z.y, 0.0;
+  s.P = Matrix4::Zero();
+  s.P(0, 0) = R(0, 0);
+  s.P(0, 2) = s.P(2, 0) = 0.5 * (R(0, 1) + R(1, 0));
+  s.P(2, 2) = R(1, 1);
+  s.P(1, 1) = v;
+  s.P(3, 3) = v;
+  s.t = t;
+  s.initialized = true;
+}
+
+void BallKf::update(State& s, Vec2 z, const Eigen::Matrix2d& R, Innovation* innovation) const {
+  const Eigen::Matrix<double, 2, 4> H = measurement_matrix();
+  const Eigen::Matrix2d S = H * s.P * H.transpose() + R;
+  const Eigen::Matrix<double, 4, 2> K = s.P * H.transpose() * S.inverse();
+  const Eigen::Vector2d nu(z.x - s.x(0), z.y - s.x(2));
+  s.x += K * nu;
+  const Matrix4 IKH = Matrix4::Identity() - K * H;
+  s.P = IKH * s.P * IKH.transpose() + K * R * K.transpose();
+  s.P = 0.5 * (s.P + s.P.transpose()).eval();
+  if (innovation) {
+    innovation->nu = nu;
+    innovation->S = S;
+  }
+}
+
+void BallKf::apply_vision(State& s, const VisionMeasurement& m, TimeNs t) const {
+  if (!s.initialized) {
+    initialize(s, m.position_in_field, m.R, t);
+    return;
+  }
+  predict(s, t);
+  update(s, m.position_in_field, m.R);
+}
+
+BallKf::Matrix4 BallKf::transition(double dt) {
+  Matrix4 A = Matrix4::Identity();
+  A(0, 1) = dt;
+  A(2, 3) = dt;
+  return A;
+}
+
+BallKf::Matrix4 BallKf::process_noise(double q, double dt) {
+  const double d = dt < 0.0 ? -dt : dt;
+  const double qpp = q * d * d * d / 3.0, qpv = q * d * d / 2.0, qvv = q * d;
+  Matrix4 Q = Matrix4::Zero();
+  Q(0, 0) = qpp; Q(0, 1) = qpv; Q(1, 0) = qpv; Q(1, 1) = qvv;
+  Q(2, 2) = qpp; Q(2, 3) = qpv; Q(3, 2) = qpv; Q(3, 3) = qvv;
+  return Q;
+}
+
+Eigen::Matrix<double, 2, 4> BallKf::measurement_matrix() {
+  Eigen::Matrix<double, 2, 4> H = Eigen::Matrix<double, 2, 4>::Zero();
+  H(0, 0) = 1.0;
+  H(1, 2) = 1.0;
+  return H;
+}
+
 }  // namespace wmsim

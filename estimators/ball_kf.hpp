@@ -1,7 +1,8 @@
 #pragma once
 // Ball Kalman filter (SPEC §4.2): state (x, vx, y, vy) in the field, constant-velocity transition
 // with white-noise acceleration q (velocity variance q dt, position variance q dt^3 / 3,
-// covariance q dt^2 / 2), measurement of the absolute position with R = sigma^2 I.
+// covariance q dt^2 / 2), measurement of the absolute position with R = sigma^2 I, or with a
+// given 2x2 R per measurement (the vision noise of a sighting rotated into the field).
 
 #include <Eigen/Core>
 
@@ -27,6 +28,17 @@ class BallKf {
     Vec2 position_in_field;
   };
 
+  // A ball position in the field with its own 2x2 noise covariance R (field frame).
+  struct VisionMeasurement {
+    Vec2 position_in_field;
+    Eigen::Matrix2d R = Eigen::Matrix2d::Identity();
+  };
+  // The innovation of an update and its covariance S = H P H' + R.
+  struct Innovation {
+    Eigen::Vector2d nu = Eigen::Vector2d::Zero();
+    Eigen::Matrix2d S = Eigen::Matrix2d::Identity();
+  };
+
   explicit BallKf(const BallKfParams& p) : p_(p) {}
 
   // Starts the filter at a first sighting: position variance sigma^2, velocity zero with variance
@@ -37,6 +49,21 @@ class BallKf {
   void update(State& s, Vec2 position_in_field) const;
   // initialize, or predict to t and update: the step the lag buffer replays.
   void apply(State& s, const Measurement& m, TimeNs t) const;
+
+  // The same with a measurement's own R: initialize with position covariance R (velocity as
+  // above), update in Joseph form (returning the innovation if `innovation` is not null), and the
+  // step the lag buffer replays.
+  void initialize(State& s, Vec2 position_in_field, const Eigen::Matrix2d& R, TimeNs t) const;
+  void update(State& s, Vec2 position_in_field, const Eigen::Matrix2d& R, Innovation* innovation = nullptr) const;
+  void apply_vision(State& s, const VisionMeasurement& m, TimeNs t) const;
+
+  const BallKfParams& params() const { return p_; }
+  // The constant-velocity transition over dt (negative dt: backwards) and the white-noise
+  // acceleration covariance of intensity q accumulated over |dt|, the matrices predict uses.
+  static Matrix4 transition(double dt);
+  static Matrix4 process_noise(double q, double dt);
+  // The measurement matrix: the position rows of (x, vx, y, vy).
+  static Eigen::Matrix<double, 2, 4> measurement_matrix();
 
   static Vec2 position(const State& s) { return {s.x(0), s.x(2)}; }
   static Vec2 velocity(const State& s) { return {s.x(1), s.x(3)}; }

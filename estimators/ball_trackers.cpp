@@ -235,6 +235,41 @@ class OosmKfBall final : public BallTracker {
   LagBuffer<BallKf::State, KfSightings> buffer_;
 };
 
+// The assumed vision noise of a sighting in the field frame (sighting_covariance) as a 2x2 R,
+// with `extra` added isotropically for the observer's pose error.
+Eigen::Matrix2d vision_noise(const SensorModel& sm, Vec2 ball_in_observer, double observer_theta, double extra) {
+  double xx = 0.0, xy = 0.0, yy = 0.0;
+  sighting_covariance(sm, ball_in_observer, observer_theta, extra, xx, xy, yy);
+  Eigen::Matrix2d R;
+  R << xx, xy, xy, yy;
+  return R;
+}
+
+// OOSM-KF with the vision noise: the Kalman filter over the lag buffer as oosm_kf, but each
+// sighting's R is the anisotropic, distance-dependent vision noise rotated into the field plus
+// ball_kf.observer_variance, and the first sighting's position covariance is that R.
+class OosmKfVisionBall final : public BallTracker {
+ public:
+  explicit OosmKfVisionBall(const ComponentContext& c)
+      : kf_(c.params.ball_kf), sm_(c.sensor_model), extra_(c.params.ball_kf.observer_variance),
+        buffer_(c.params.history, BallKf::State{}) {}
+  void take(TimeNs t, const Pose2& observer, bool seen, Vec2 ball_in_observer) override {
+    if (!seen) return;
+    auto apply = [this](BallKf::State& s, const BallKf::VisionMeasurement& m, TimeNs tm) { kf_.apply_vision(s, m, tm); };
+    const BallKf::VisionMeasurement m{to_parent(observer, ball_in_observer),
+                                      vision_noise(sm_, ball_in_observer, observer.theta, extra_)};
+    buffer_.insert(t, m, apply);
+  }
+  ObjectEstimate estimate(bool cov) const override { return from_kf(buffer_.latest(), cov); }
+  void add_counters(WorldModelCounters& c) const override { add_buffer_stats(buffer_.stats(), c); }
+
+ private:
+  BallKf kf_;
+  const SensorModel& sm_;
+  double extra_;
+  LagBuffer<BallKf::State, BallKf::VisionMeasurement> buffer_;
+};
+
 double pf_bytes(const EstimatorParams& p, int) { return cloud_bytes(p.ball_pf.particles, 4); }
 double oosm_pf_bytes(const EstimatorParams& p, int) {
   const double slots = static_cast<double>(p.history.max_count) + 1.0;  // the ring and its spare
@@ -275,6 +310,11 @@ const ComponentEntry<BallTracker> kOosmKfBall{
 const ComponentEntry<BallTracker> kOosmKfCombinedBall{
     "oosm_kf_combined", "oosm_kf with sightings of the same time averaged",
     [](const ComponentContext& c, Rng&) -> std::unique_ptr<BallTracker> { return std::make_unique<OosmKfBall>(c, true); },
+    no_bytes, ""};
+
+const ComponentEntry<BallTracker> kOosmKfVisionBall{
+    "oosm_kf_vision", "oosm_kf with each sighting's vision noise (along/across the line of sight, by distance) as R",
+    [](const ComponentContext& c, Rng&) -> std::unique_ptr<BallTracker> { return std::make_unique<OosmKfVisionBall>(c); },
     no_bytes, ""};
 
 }  // namespace wmsim::builtin

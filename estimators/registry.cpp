@@ -17,7 +17,7 @@ const std::vector<ComponentEntry<BallTracker>>& ball_trackers() {
   static const std::vector<ComponentEntry<BallTracker>> r = {
       builtin::kRawBall,     builtin::kKfBall,          builtin::kPfBall,
       builtin::kOosmPfBall,  builtin::kOosmPfOptionalBall, builtin::kOosmKfBall,
-      builtin::kOosmKfCombinedBall,
+      builtin::kOosmKfCombinedBall, builtin::kOosmKfVisionBall,
   };
   return r;
 }

@@ -7,6 +7,8 @@
 #include <cmath>
 
 #include "core/rng.hpp"
+#include "estimators/components.hpp"
+#include "tests/estimators/ball_kf_truth.hpp"
 
 namespace wmsim {
 namespace {
@@ -138,6 +140,160 @@ TEST(BallKf, IsConsistentOnItsOwnModel) {
     nees_sum += e.dot(s.P.inverse() * e);
   }
   EXPECT_NEAR(nees_sum / runs, 4.0, 5.0 * std::sqrt(8.0 / runs));
+}
+
+// The vision-noise update (oosm_kf_vision): R from a sighting 2 m straight ahead of an observer
+// facing +x is diag(along, across); the gain is smaller along the line of sight, where the
+// noise is larger. The same sighting by an observer facing +y (the ball at 90 degrees in the
+// field) swaps the axes.
+TEST(BallKf, VisionUpdateGainAlongAndAcrossTheLineOfSight) {
+  const SensorModel sm(SensorModelParams{});
+  const double extra = 0.003;
+  const double along = 0.0036 * 2.0 + 1e-6 + extra, across = 0.0009 * 2.0 + 1e-6 + extra;
+  const Eigen::Matrix2d R0 = test::vision_r(sm, {2.0, 0.0}, 0.0, extra);
+  EXPECT_NEAR(R0(0, 0), along, 1e-15);
+  EXPECT_NEAR(R0(1, 1), across, 1e-15);
+  EXPECT_NEAR(R0(0, 1), 0.0, 1e-15);
+  const Eigen::Matrix2d R90 = test::vision_r(sm, {2.0, 0.0}, 0.5 * kPi, extra);
+  EXPECT_NEAR(R90(0, 0), across, 1e-15);
+  EXPECT_NEAR(R90(1, 1), along, 1e-15);
+  EXPECT_NEAR(R90(0, 1), 0.0, 1e-15);
+
+  BallKf kf(params());
+  const double p = 0.02;
+  for (const bool ahead : {true, false}) {
+    BallKf::State s;
+    s.initialized = true;
+    s.x << 0.0, 1.0, 0.0, -1.0;
+    s.P = BallKf::Matrix4::Zero();
+    s.P.diagonal() << p, 0.5, p, 0.5;
+    s.P(0, 1) = s.P(1, 0) = 0.01;  // x position and velocity correlated
+    const Eigen::Matrix2d& R = ahead ? R0 : R90;
+    kf.update(s, {0.1, 0.2}, R);
+    const double rx = ahead ? along : across, ry = ahead ? across : along;
+    // x axis: S = p + rx, K = (p, 0.01) / S; y axis: S = p + ry, K = (p, 0) / S.
+    const double kx = p / (p + rx), kvx = 0.01 / (p + rx), ky = p / (p + ry);
+    EXPECT_NEAR(s.x(0), kx * 0.1, 1e-12);
+    EXPECT_NEAR(s.x(1), 1.0 + kvx * 0.1, 1e-12);
+    EXPECT_NEAR(s.x(2), ky * 0.2, 1e-12);
+    EXPECT_NEAR(s.x(3), -1.0, 1e-12);
+    // P = P - K S K^T per axis: pp p r / (p + r), pv 0.01 r / (p + r), vv 0.5 - 0.01^2 / (p + r).
+    EXPECT_NEAR(s.P(0, 0), p * rx / (p + rx), 1e-12);
+    EXPECT_NEAR(s.P(0, 1), 0.01 * rx / (p + rx), 1e-12);
+    EXPECT_NEAR(s.P(1, 1), 0.5 - 0.01 * 0.01 / (p + rx), 1e-12);
+    EXPECT_NEAR(s.P(2, 2), p * ry / (p + ry), 1e-12);
+    EXPECT_NEAR(s.P(3, 3), 0.5, 1e-12);
+    EXPECT_NEAR(s.P(0, 2), 0.0, 1e-15);
+    // Along the line of sight the gain is the smaller one.
+    if (ahead) EXPECT_LT(kx, ky);
+    else EXPECT_GT(kx, ky);
+  }
+}
+
+TEST(BallKf, VisionInitializeTakesTheSightingsR) {
+  BallKf kf(params());
+  Eigen::Matrix2d R;
+  R << 0.02, 0.005, 0.005, 0.01;
+  BallKf::State s;
+  kf.apply_vision(s, {{1.0, 2.0}, R}, 7);
+  EXPECT_TRUE(s.initialized);
+  EXPECT_EQ(s.t, 7);
+  EXPECT_DOUBLE_EQ(s.P(0, 0), 0.02);
+  EXPECT_DOUBLE_EQ(s.P(0, 2), 0.005);
+  EXPECT_DOUBLE_EQ(s.P(2, 0), 0.005);
+  EXPECT_DOUBLE_EQ(s.P(2, 2), 0.01);
+  EXPECT_DOUBLE_EQ(s.P(1, 1), 1.0);
+  EXPECT_DOUBLE_EQ(s.P(3, 3), 1.0);
+  EXPECT_DOUBLE_EQ(s.P(0, 1), 0.0);
+}
+
+// The update with a scalar R through the 2x2 overload equals the sigma^2 I update exactly in value.
+TEST(BallKf, VisionUpdateWithIsotropicRMatchesTheScalarUpdate) {
+  BallKf kf(params());
+  BallKf::State a;
+  a.initialized = true;
+  a.x << 0.3, 1.0, -0.2, 0.5;
+  a.P.diagonal() << 0.03, 0.4, 0.05, 0.3;
+  a.P(0, 1) = a.P(1, 0) = 0.02;
+  BallKf::State b = a;
+  kf.update(a, {0.4, -0.1});
+  kf.update(b, {0.4, -0.1}, 0.01 * Eigen::Matrix2d::Identity());
+  EXPECT_LT((a.x - b.x).cwiseAbs().maxCoeff(), 1e-14);
+  EXPECT_LT((a.P - b.P).cwiseAbs().maxCoeff(), 1e-14);
+}
+
+// Consistency on the exact model: the truth moves with the filter's q, each sighting is drawn with
+// the R the filter is given (an observer at the field's centre, turning, so the line of sight and
+// the distance change). The position NEES (2 dof) at the end of each of 400 independent runs is
+// chi-square(2); their mean lies in the 95 % band of chi-square(800) / 400.
+TEST(BallKf, VisionFilterIsConsistentOnItsOwnModel) {
+  const BallKfParams p = params();
+  BallKf kf(p);
+  const SensorModel sm(SensorModelParams{});
+  Rng rng(21, "kf-vision");
+  const double dt = 0.03;
+  const int runs = 400, steps = 80;
+  double nees_sum = 0.0;
+  for (int run = 0; run < runs; ++run) {
+    test::BallTruth truth{1.5 + rng.normal(), p.initial_velocity_sigma * rng.normal(), 0.5 + rng.normal(),
+                          p.initial_velocity_sigma * rng.normal()};
+    BallKf::State s;
+    Pose2 observer{{0.0, 0.0}, 0.0};
+    for (int k = 0; k < steps; ++k) {
+      if (k > 0) truth.step(p.process_noise, dt, rng);
+      observer.theta = wrap_angle(observer.theta + 0.1);
+      const Vec2 in_observer = to_frame(observer, truth.position());
+      const Eigen::Matrix2d R = test::vision_r(sm, in_observer, observer.theta, p.observer_variance);
+      const BallKf::VisionMeasurement m{test::draw(truth.position(), R, rng), R};
+      if (k == 0) {
+        kf.initialize(s, m.position_in_field, R, 0);
+      } else {
+        kf.apply_vision(s, m, seconds_to_ns(k * dt));
+      }
+    }
+    const Eigen::Vector2d e(s.x(0) - truth.x, s.x(2) - truth.y);
+    Eigen::Matrix2d Pp;
+    Pp << s.P(0, 0), s.P(0, 2), s.P(2, 0), s.P(2, 2);
+    nees_sum += e.dot(Pp.inverse() * e);
+  }
+  const auto band = test::chi_square_mean_band(runs, 2);
+  const double mean = nees_sum / runs;
+  EXPECT_GT(mean, band.lo);
+  EXPECT_LT(mean, band.hi);
+}
+
+// The registered tracker: late data are replayed and counted like oosm_kf's; the estimate carries
+// the covariance.
+ComponentContext context_for(const EstimatorParams& p, const SensorModel& sm, const LandmarkModel& lm,
+                             const WorldModelSetup& setup) {
+  return {p, setup, sm, lm, {5.25, 3.75}, {5.39, 3.89}};
+}
+
+TEST(BallKf, VisionTrackerIsRegisteredAndTakesLateData) {
+  EstimatorParams p;
+  const SensorModel sm(p.sensor_model);
+  const LandmarkModel lm(sm, {}, {5.5, 4.0});
+  const WorldModelSetup setup;
+  const auto* entry = find_component(ball_trackers(), "oosm_kf_vision");
+  ASSERT_NE(entry, nullptr);
+  EXPECT_FALSE(entry->description.empty());
+  Rng rng(1, "t");
+  auto tracker = entry->make(context_for(p, sm, lm, setup), rng);
+  const Pose2 observer{{0.0, 0.0}, 0.0};
+  tracker->take(30 * kNsPerMs, observer, true, {2.0, 0.0});
+  tracker->take(90 * kNsPerMs, observer, true, {2.06, 0.0});
+  tracker->take(60 * kNsPerMs, observer, true, {2.03, 0.0});  // late
+  tracker->take(120 * kNsPerMs, observer, false, {});
+  const ObjectEstimate e = tracker->estimate(true);
+  EXPECT_TRUE(e.valid);
+  EXPECT_TRUE(e.has_covariance);
+  EXPECT_EQ(e.data_t, 90 * kNsPerMs);
+  EXPECT_GT(e.covariance.xx, e.covariance.yy);  // along the line of sight the noise is larger
+  EXPECT_GT(e.velocity_in_field.x, 0.0);
+  WorldModelCounters c;
+  tracker->add_counters(c);
+  EXPECT_EQ(c.ball_used, 3u);
+  EXPECT_EQ(c.ball_late_inserted, 1u);
 }
 
 }  // namespace
