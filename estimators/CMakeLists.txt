@@ -7,6 +7,7 @@ add_library(wmsim_estimators
   pose_pf.cpp
   pose_twist_pf.cpp
   ball_kf.cpp
+  ball_retrodiction.cpp
   ball_pf.cpp
   teammate_pf.cpp
   assignment.cpp

@@ -2,6 +2,7 @@
 // particle filter, and their out-of-sequence versions over one generic lag buffer.
 #include "estimators/ball_kf.hpp"
 #include "estimators/ball_pf.hpp"
+#include "estimators/ball_retrodiction.hpp"
 #include "estimators/builtin_components.hpp"
 #include "estimators/lag_buffer.hpp"
 
@@ -270,6 +271,41 @@ class OosmKfVisionBall final : public BallTracker {
   LagBuffer<BallKf::State, BallKf::VisionMeasurement> buffer_;
 };
 
+// OOSM-KF by retrodiction: the vision-noise Kalman filter of oosm_kf_vision, with a late sighting
+// applied in one step by Bar-Shalom's algorithm A1 (estimators/ball_retrodiction.hpp) instead of
+// a history replay; one more than history.max_age behind the newest is dropped, and so is one
+// whose retrodicted covariance is not positive definite (both counted as ball_late_dropped).
+class OosmKfRetrodictionBall final : public BallTracker {
+ public:
+  explicit OosmKfRetrodictionBall(const ComponentContext& c)
+      : filter_(c.params.ball_kf, c.params.history.max_age), sm_(c.sensor_model),
+        extra_(c.params.ball_kf.observer_variance) {}
+  void take(TimeNs t, const Pose2& observer, bool seen, Vec2 ball_in_observer) override {
+    if (!seen) return;
+    const BallKf::VisionMeasurement m{to_parent(observer, ball_in_observer),
+                                      vision_noise(sm_, ball_in_observer, observer.theta, extra_)};
+    switch (filter_.take(state_, m, t)) {
+      case BallRetrodiction::Outcome::in_sequence: ++used_; break;
+      case BallRetrodiction::Outcome::retrodicted: ++used_, ++late_; break;
+      case BallRetrodiction::Outcome::dropped:
+      case BallRetrodiction::Outcome::rejected: ++dropped_; break;
+    }
+  }
+  ObjectEstimate estimate(bool cov) const override { return from_kf(state_.kf, cov); }
+  void add_counters(WorldModelCounters& c) const override {
+    c.ball_used += used_;
+    c.ball_late_inserted += late_;
+    c.ball_late_dropped += dropped_;
+  }
+
+ private:
+  BallRetrodiction filter_;
+  const SensorModel& sm_;
+  double extra_;
+  BallRetrodiction::State state_;
+  std::uint64_t used_ = 0, late_ = 0, dropped_ = 0;
+};
+
 double pf_bytes(const EstimatorParams& p, int) { return cloud_bytes(p.ball_pf.particles, 4); }
 double oosm_pf_bytes(const EstimatorParams& p, int) {
   const double slots = static_cast<double>(p.history.max_count) + 1.0;  // the ring and its spare
@@ -315,6 +351,13 @@ const ComponentEntry<BallTracker> kOosmKfCombinedBall{
 const ComponentEntry<BallTracker> kOosmKfVisionBall{
     "oosm_kf_vision", "oosm_kf with each sighting's vision noise (along/across the line of sight, by distance) as R",
     [](const ComponentContext& c, Rng&) -> std::unique_ptr<BallTracker> { return std::make_unique<OosmKfVisionBall>(c); },
+    no_bytes, ""};
+
+const ComponentEntry<BallTracker> kOosmKfRetrodictionBall{
+    "oosm_kf_retrodiction", "oosm_kf_vision with late data applied in one step by retrodiction (Bar-Shalom A1)",
+    [](const ComponentContext& c, Rng&) -> std::unique_ptr<BallTracker> {
+      return std::make_unique<OosmKfRetrodictionBall>(c);
+    },
     no_bytes, ""};
 
 }  // namespace wmsim::builtin

@@ -14,7 +14,7 @@ namespace wmsim::builtin {
 extern const ComponentEntry<Localizer> kNaiveLocalizer, kPosePfLocalizer, kPoseTwistPfLocalizer;
 // estimators/ball_trackers.cpp
 extern const ComponentEntry<BallTracker> kRawBall, kKfBall, kPfBall, kOosmPfBall, kOosmPfOptionalBall, kOosmKfBall,
-    kOosmKfCombinedBall, kOosmKfVisionBall;
+    kOosmKfCombinedBall, kOosmKfVisionBall, kOosmKfRetrodictionBall;
 // estimators/teammate_trackers.cpp
 extern const ComponentEntry<TeammateTracker> kRawTeammates, kVisionPfTeammates;
 
