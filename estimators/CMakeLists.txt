@@ -8,6 +8,7 @@ add_library(wmsim_estimators
   pose_twist_pf.cpp
   ball_kf.cpp
   ball_retrodiction.cpp
+  ball_imm.cpp
   ball_pf.cpp
   teammate_pf.cpp
   assignment.cpp

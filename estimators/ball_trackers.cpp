@@ -1,5 +1,6 @@
 // The built-in ball trackers (SPEC §4.2, §4.3): the newest sighting (raw), the Kalman and the
 // particle filter, and their out-of-sequence versions over one generic lag buffer.
+#include "estimators/ball_imm.hpp"
 #include "estimators/ball_kf.hpp"
 #include "estimators/ball_pf.hpp"
 #include "estimators/ball_retrodiction.hpp"
@@ -306,6 +307,31 @@ class OosmKfRetrodictionBall final : public BallTracker {
   std::uint64_t used_ = 0, late_ = 0, dropped_ = 0;
 };
 
+// OOSM-IMM: the two-mode (rolling, kicked) interacting multiple model filter over the lag buffer
+// with history replay, each sighting with the vision noise of oosm_kf_vision; the estimate is
+// the combined mean and the mixture covariance.
+class OosmImmBall final : public BallTracker {
+ public:
+  explicit OosmImmBall(const ComponentContext& c)
+      : imm_(c.params.ball_kf, c.params.ball_imm), sm_(c.sensor_model), extra_(c.params.ball_kf.observer_variance),
+        buffer_(c.params.history, BallImm::State{}) {}
+  void take(TimeNs t, const Pose2& observer, bool seen, Vec2 ball_in_observer) override {
+    if (!seen) return;
+    auto apply = [this](BallImm::State& s, const BallKf::VisionMeasurement& m, TimeNs tm) { imm_.apply(s, m, tm); };
+    const BallKf::VisionMeasurement m{to_parent(observer, ball_in_observer),
+                                      vision_noise(sm_, ball_in_observer, observer.theta, extra_)};
+    buffer_.insert(t, m, apply);
+  }
+  ObjectEstimate estimate(bool cov) const override { return from_kf(buffer_.latest().combined, cov); }
+  void add_counters(WorldModelCounters& c) const override { add_buffer_stats(buffer_.stats(), c); }
+
+ private:
+  BallImm imm_;
+  const SensorModel& sm_;
+  double extra_;
+  LagBuffer<BallImm::State, BallKf::VisionMeasurement> buffer_;
+};
+
 double pf_bytes(const EstimatorParams& p, int) { return cloud_bytes(p.ball_pf.particles, 4); }
 double oosm_pf_bytes(const EstimatorParams& p, int) {
   const double slots = static_cast<double>(p.history.max_count) + 1.0;  // the ring and its spare
@@ -358,6 +384,11 @@ const ComponentEntry<BallTracker> kOosmKfRetrodictionBall{
     [](const ComponentContext& c, Rng&) -> std::unique_ptr<BallTracker> {
       return std::make_unique<OosmKfRetrodictionBall>(c);
     },
+    no_bytes, ""};
+
+const ComponentEntry<BallTracker> kOosmImmBall{
+    "oosm_imm", "two-mode (rolling, kicked) IMM Kalman filter, vision noise, out-of-sequence replay",
+    [](const ComponentContext& c, Rng&) -> std::unique_ptr<BallTracker> { return std::make_unique<OosmImmBall>(c); },
     no_bytes, ""};
 
 }  // namespace wmsim::builtin

@@ -14,7 +14,7 @@ namespace wmsim::builtin {
 extern const ComponentEntry<Localizer> kNaiveLocalizer, kPosePfLocalizer, kPoseTwistPfLocalizer;
 // estimators/ball_trackers.cpp
 extern const ComponentEntry<BallTracker> kRawBall, kKfBall, kPfBall, kOosmPfBall, kOosmPfOptionalBall, kOosmKfBall,
-    kOosmKfCombinedBall, kOosmKfVisionBall, kOosmKfRetrodictionBall;
+    kOosmKfCombinedBall, kOosmKfVisionBall, kOosmKfRetrodictionBall, kOosmImmBall;
 // estimators/teammate_trackers.cpp
 extern const ComponentEntry<TeammateTracker> kRawTeammates, kVisionPfTeammates;
 

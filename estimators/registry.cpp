@@ -18,7 +18,7 @@ const std::vector<ComponentEntry<BallTracker>>& ball_trackers() {
       builtin::kRawBall,     builtin::kKfBall,          builtin::kPfBall,
       builtin::kOosmPfBall,  builtin::kOosmPfOptionalBall, builtin::kOosmKfBall,
       builtin::kOosmKfCombinedBall, builtin::kOosmKfVisionBall,
-      builtin::kOosmKfRetrodictionBall,
+      builtin::kOosmKfRetrodictionBall, builtin::kOosmImmBall,
   };
   return r;
 }

@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 
 #include <cmath>
+#include <string>
 
 #include <boost/math/distributions/chi_squared.hpp>
 

@@ -223,6 +223,7 @@ TEST(BallKfRetrodiction, IsConsistentWithOneStepLateData) {
   EXPECT_GT(late, 0u);
   const auto band = test::chi_square_mean_band(runs, 2);
   const double mean = nees_sum / runs;
+  RecordProperty("mean_nees", std::to_string(mean));
   EXPECT_GT(mean, band.lo);
   EXPECT_LT(mean, band.hi);
 }
