@@ -12,6 +12,7 @@
 #include "estimators/assignment.hpp"
 #include "estimators/ball_kf.hpp"
 #include "estimators/ball_pf.hpp"
+#include "estimators/components.hpp"
 #include "estimators/lag_buffer.hpp"
 #include "estimators/pose_pf.hpp"
 #include "estimators/pose_twist_pf.hpp"
@@ -158,6 +159,47 @@ void BM_LagBufferLateKf(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 BENCHMARK(BM_LagBufferLateKf)->Arg(1)->Arg(4)->Arg(12);
+
+// A registered ball tracker under a stream with late data: every 30 ms period an own sighting in
+// order and a teammate's sighting of the same ball stamped `range(0)` periods earlier (a late
+// one), in the default history (16 entries, 1 s). The counter per_take is the CPU time of one
+// take(), averaged over both kinds, in seconds.
+void ball_tracker_late(benchmark::State& state, const char* name) {
+  const EstimatorParams p;
+  const SensorModel sm(p.sensor_model);
+  const LandmarkModel lm(sm, {}, {5.5, 4.0});
+  const WorldModelSetup setup;
+  Rng rng(5, "bench");
+  auto tracker = find_component(ball_trackers(), name)->make({p, setup, sm, lm, {5.25, 3.75}, {5.39, 3.89}}, rng);
+  const TimeNs period = 30 * kNsPerMs, late = state.range(0) * period;
+  const Pose2 self{{-1.0, 0.0}, 0.2}, mate{{1.5, -1.0}, 2.0};
+  // The ball rolls on a circle of 1 m about the centre at 1 rad/s.
+  auto ball_at = [](TimeNs t) {
+    const double s = to_seconds(t);
+    return Vec2{std::cos(s), std::sin(s)};
+  };
+  TimeNs t = 0;
+  for (int k = 0; k < 40; ++k) {
+    t += period;
+    tracker->take(t, self, true, to_frame(self, ball_at(t)));
+  }
+  for (auto _ : state) {
+    t += period;
+    tracker->take(t, self, true, to_frame(self, ball_at(t)) + Vec2{0.01 * rng.normal(), 0.01 * rng.normal()});
+    const TimeNs tl = t - late + 1;
+    tracker->take(tl, mate, true, to_frame(mate, ball_at(tl)) + Vec2{0.01 * rng.normal(), 0.01 * rng.normal()});
+  }
+  state.counters["per_take"] =
+      benchmark::Counter(2.0, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+void BM_BallOosmKfLate(benchmark::State& s) { ball_tracker_late(s, "oosm_kf"); }
+void BM_BallOosmKfVisionLate(benchmark::State& s) { ball_tracker_late(s, "oosm_kf_vision"); }
+void BM_BallOosmKfRetrodictionLate(benchmark::State& s) { ball_tracker_late(s, "oosm_kf_retrodiction"); }
+void BM_BallOosmImmLate(benchmark::State& s) { ball_tracker_late(s, "oosm_imm"); }
+BENCHMARK(BM_BallOosmKfLate)->Arg(1)->Arg(4);
+BENCHMARK(BM_BallOosmKfVisionLate)->Arg(1)->Arg(4);
+BENCHMARK(BM_BallOosmKfRetrodictionLate)->Arg(1)->Arg(4);
+BENCHMARK(BM_BallOosmImmLate)->Arg(1)->Arg(4);
 
 void BM_Assignment(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
