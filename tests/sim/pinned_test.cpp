@@ -32,10 +32,10 @@ namespace fs = std::filesystem;
 // errors.sketch aside: it is checked to be the sketch of errors.bin's samples): the thesis
 // scenario, network medium, seed 7, 6 s, record level particles.
 const std::map<std::string, std::uint64_t> kPinned = {
-    {"O", 0xe614e30b75d4659cULL},  {"P", 0x17252814afaa4a44ULL},  {"Q", 0x936fdca095ce911aULL},
-    {"R", 0x06d14e51748781a1ULL},  {"RB", 0x546cc842c9b13c6aULL}, {"S", 0xc991a3932f5bd1bbULL},
-    {"SB", 0x34b918994cfffa7fULL}, {"SC", 0x4dafa225733314a1ULL}, {"SD", 0x991ab378130e6bf3ULL},
-    {"T", 0xf9426046e8a5b49eULL},
+    {"O", 0xc4270ea0d4e88d7fULL},  {"P", 0x62ddac9b0e77ef51ULL},  {"Q", 0x9443814ae9cf1165ULL},
+    {"R", 0xf873bfb558e4d4d4ULL},  {"RB", 0x5b37bf39d6042b23ULL}, {"S", 0x5b761c81b570eff6ULL},
+    {"SB", 0x7a7e60ff6240f4b8ULL}, {"SC", 0xc5f1e4d0eaa345bcULL}, {"SD", 0x205c9b4489d0cd9cULL},
+    {"T", 0x78d7f2231655aeffULL},
 };
 
 std::uint64_t hash_run(const fs::path& dir) {

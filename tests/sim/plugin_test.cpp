@@ -8,6 +8,7 @@
 
 #include "cli_support.hpp"
 #include "core/csv.hpp"
+#include "wmsim/world_model.hpp"
 
 namespace wmsim {
 namespace {
@@ -76,7 +77,10 @@ TEST(Plugins, LibrariesThatAreNotPluginsOfThisVersionAreRefused) {
   struct Case {
     std::string path, expect;
   };
-  for (const Case& c : {Case{WRONG_VERSION_PLUGIN, "built for interface version 2, this wmsim has 1"},
+  // The wrong-version plugin reports this wmsim's version plus one.
+  const std::string wrong_version = "built for interface version " + std::to_string(kWorldModelInterfaceVersion + 1) +
+                                    ", this wmsim has " + std::to_string(kWorldModelInterfaceVersion);
+  for (const Case& c : {Case{WRONG_VERSION_PLUGIN, wrong_version},
                         Case{NO_ENTRY_PLUGIN, "not a wmsim plugin (no wmsim_plugin_interface_version"},
                         Case{"/nonexistent/plugin.so", "cannot be loaded"}}) {
     const auto r = wmsim("variants --plugin " + c.path);
