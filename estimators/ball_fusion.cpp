@@ -9,9 +9,7 @@
 #include <cmath>
 
 #include "estimators/ball_kf.hpp"
-#include "estimators/ball_walls.hpp"
 #include "estimators/builtin_components.hpp"
-#include "estimators/cv_model.hpp"
 
 namespace wmsim::builtin {
 namespace {
@@ -22,12 +20,7 @@ using Matrix4 = BallKf::Matrix4;
 class CiBall final : public BallTracker {
  public:
   explicit CiBall(const ComponentContext& c)
-      : sm_(c.sensor_model),
-        p_(c.params.ball_kf),
-        observer_variance_(c.params.ball_pf.observer_variance),
-        walls_(c.ball_walls),
-        bounds_(c.ball_bounds),
-        restitution_(c.params.ball_wall_restitution) {}
+      : sm_(c.sensor_model), kf_(c.params.ball_kf, c.walls()), observer_variance_(c.params.ball_kf.observer_variance) {}
 
   void take(TimeNs t, const Pose2& observer, bool seen, Vec2 ball_in_observer) override {
     if (!seen) return;
@@ -36,30 +29,14 @@ class CiBall final : public BallTracker {
     sighting_covariance(sm_, ball_in_observer, observer.theta, observer_variance_, R(0, 0), R(0, 1), R(1, 1));
     R(1, 0) = R(0, 1);
     if (!s_.initialized) {
-      const double v = p_.initial_velocity_sigma * p_.initial_velocity_sigma;
-      s_.x << z.x, 0.0, z.y, 0.0;
-      s_.P.setZero();
-      s_.P(0, 0) = R(0, 0), s_.P(0, 2) = s_.P(2, 0) = R(0, 1), s_.P(2, 2) = R(1, 1);
-      s_.P(1, 1) = s_.P(3, 3) = v;
-      s_.t = t;
-      s_.initialized = true;
-      ++used_;
-      return;
-    }
-    if (t < s_.t) {  // older than what a teammate's estimate brought: its information is in there
+      kf_.initialize(s_, z, R, t);
+    } else if (t < s_.t) {  // older than what a teammate's estimate brought: its information is in there
       ++stale_;
       return;
+    } else {
+      kf_.predict(s_, t);
+      kf_.update(s_, z, R);
     }
-    advance(s_.x, s_.P, s_.t, t);
-    s_.t = t;
-    Eigen::Matrix<double, 2, 4> H = Eigen::Matrix<double, 2, 4>::Zero();
-    H(0, 0) = 1.0;
-    H(1, 2) = 1.0;
-    const Eigen::Matrix2d S = H * s_.P * H.transpose() + R;
-    const Eigen::Matrix<double, 4, 2> K = s_.P * H.transpose() * S.inverse();
-    s_.x += K * Eigen::Vector2d(z.x - s_.x(0), z.y - s_.x(2));
-    const Matrix4 IKH = Matrix4::Identity() - K * H;
-    s_.P = IKH * s_.P * IKH.transpose() + K * R * K.transpose();
     ++used_;
   }
 
@@ -75,10 +52,12 @@ class CiBall final : public BallTracker {
       return;
     }
     // Both at the newer of the two times.
+    BallKf::State other;
+    other.x = xb, other.P = Pb, other.t = b.t, other.initialized = true;
     const TimeNs t = std::max(s_.t, b.t);
-    advance(xb, Pb, b.t, t);
-    advance(s_.x, s_.P, s_.t, t);
-    s_.t = t;
+    kf_.predict(other, t);
+    kf_.predict(s_, t);
+    xb = other.x, Pb = other.P;
     if (intersect(s_.x, s_.P, xb, Pb)) ++fused_;
     else ++rejected_;
   }
@@ -99,7 +78,7 @@ class CiBall final : public BallTracker {
     Eigen::Map<Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(P.data()) = s_.P;
     return true;
   }
-  double process_noise() const override { return p_.process_noise; }
+  double process_noise() const override { return kf_.params().process_noise; }
   bool fuses_beliefs() const override { return true; }
   void add_counters(WorldModelCounters& c) const override {
     c.ball_used += used_ + fused_;
@@ -107,12 +86,6 @@ class CiBall final : public BallTracker {
   }
 
  private:
-  void advance(Vector4& x, Matrix4& P, TimeNs from, TimeNs to) const {
-    if (to <= from) return;
-    predict_cv(x, P, to_seconds(to - from), p_.process_noise);
-    if (walls_) bounce_state(x, P, bounds_, restitution_);
-  }
-
   // Covariance intersection of (xa, Pa) and (xb, Pb) into (xa, Pa): P^-1 = w Pa^-1 + (1 - w) Pb^-1,
   // x = P (w Pa^-1 xa + (1 - w) Pb^-1 xb), with the w in [0, 1] of the smallest trace of P
   // (golden-section search; the trace is convex in w). False, leaving (xa, Pa), if Pb is not
@@ -144,11 +117,8 @@ class CiBall final : public BallTracker {
   }
 
   const SensorModel& sm_;
-  BallKfParams p_;
+  BallKf kf_;
   double observer_variance_;
-  bool walls_;
-  Vec2 bounds_;
-  double restitution_;
   BallKf::State s_;
   std::uint64_t used_ = 0, fused_ = 0, stale_ = 0, rejected_ = 0;
 };

@@ -1,7 +1,9 @@
 // The built-in ball trackers (SPEC §4.2, §4.3): the newest sighting (raw), the Kalman and the
 // particle filter, and their out-of-sequence versions over one generic lag buffer.
+#include "estimators/ball_imm.hpp"
 #include "estimators/ball_kf.hpp"
 #include "estimators/ball_pf.hpp"
+#include "estimators/ball_retrodiction.hpp"
 #include "estimators/ball_walls.hpp"
 #include "estimators/builtin_components.hpp"
 #include "estimators/lag_buffer.hpp"
@@ -32,29 +34,6 @@ bool kf_covariance(const BallKf::State& s, std::array<double, 16>& P) {
   Eigen::Map<Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(P.data()) = s.P;
   return true;
 }
-
-// The Kalman filter's step (initialize, or predict and update) with the walls in its prediction
-// when the world model has them (estimators.ball_walls).
-class WalledKf {
- public:
-  explicit WalledKf(const ComponentContext& c)
-      : kf_(c.params.ball_kf), walls_(c.ball_walls), bounds_(c.ball_bounds), restitution_(c.params.ball_wall_restitution) {}
-  void apply(BallKf::State& s, Vec2 z, TimeNs t) const {
-    if (!walls_ || !s.initialized) {
-      kf_.apply(s, {z}, t);
-      return;
-    }
-    kf_.predict(s, t);
-    bounce_state(s.x, s.P, bounds_, restitution_);
-    kf_.update(s, z);
-  }
-
- private:
-  BallKf kf_;
-  bool walls_;
-  Vec2 bounds_;
-  double restitution_;
-};
 
 // The particles' sample covariance.
 ObjectEstimate from_pf(const BallPf::State& s, bool with_covariance) {
@@ -147,7 +126,7 @@ class RawBall final : public InOrderBall {
 // The Kalman filter on sightings in order.
 class KfBall final : public InOrderBall {
  public:
-  explicit KfBall(const ComponentContext& c) : kf_(c), q_(c.params.ball_kf.process_noise) {}
+  explicit KfBall(const ComponentContext& c) : kf_(c.params.ball_kf, c.walls()), q_(c.params.ball_kf.process_noise) {}
   ObjectEstimate estimate(bool cov) const override { return from_kf(state_, cov); }
   bool full_covariance(std::array<double, 16>& P) const override { return kf_covariance(state_, P); }
   double process_noise() const override { return q_; }
@@ -158,10 +137,10 @@ class KfBall final : public InOrderBall {
     return state_.initialized;
   }
   void sighting(TimeNs t, const Pose2& observer, Vec2 ball_in_observer) override {
-    kf_.apply(state_, to_parent(observer, ball_in_observer), t);
+    kf_.apply(state_, {to_parent(observer, ball_in_observer)}, t);
   }
 
-  WalledKf kf_;
+  BallKf kf_;
   double q_;
   BallKf::State state_;
 };
@@ -257,11 +236,12 @@ struct KfSightings {
 class OosmKfBall final : public BallTracker {
  public:
   OosmKfBall(const ComponentContext& c, bool combined)
-      : kf_(c), q_(c.params.ball_kf.process_noise), combined_(combined), buffer_(c.params.history, BallKf::State{}) {}
+      : kf_(c.params.ball_kf, c.walls()), q_(c.params.ball_kf.process_noise), combined_(combined),
+        buffer_(c.params.history, BallKf::State{}) {}
   void take(TimeNs t, const Pose2& observer, bool seen, Vec2 ball_in_observer) override {
     if (!seen) return;
     auto apply = [this](BallKf::State& s, const KfSightings& m, TimeNs tm) {
-      kf_.apply(s, m.sum / static_cast<double>(m.count), tm);
+      kf_.apply(s, {m.sum / static_cast<double>(m.count)}, tm);
     };
     const KfSightings m{to_parent(observer, ball_in_observer), 1};
     if (combined_) {
@@ -280,10 +260,117 @@ class OosmKfBall final : public BallTracker {
   void add_counters(WorldModelCounters& c) const override { add_buffer_stats(buffer_.stats(), c); }
 
  private:
-  WalledKf kf_;
+  BallKf kf_;
   double q_;
   bool combined_;
   LagBuffer<BallKf::State, KfSightings> buffer_;
+};
+
+// The assumed vision noise of a sighting in the field frame (sighting_covariance) as a 2x2 R,
+// with `extra` added isotropically for the observer's pose error.
+Eigen::Matrix2d vision_noise(const SensorModel& sm, Vec2 ball_in_observer, double observer_theta, double extra) {
+  double xx = 0.0, xy = 0.0, yy = 0.0;
+  sighting_covariance(sm, ball_in_observer, observer_theta, extra, xx, xy, yy);
+  Eigen::Matrix2d R;
+  R << xx, xy, xy, yy;
+  return R;
+}
+
+// OOSM-KF with the vision noise: the Kalman filter over the lag buffer as oosm_kf, but each
+// sighting's R is the anisotropic, distance-dependent vision noise rotated into the field plus
+// ball_kf.observer_variance, and the first sighting's position covariance is that R.
+class OosmKfVisionBall final : public BallTracker {
+ public:
+  explicit OosmKfVisionBall(const ComponentContext& c)
+      : kf_(c.params.ball_kf, c.walls()), sm_(c.sensor_model), extra_(c.params.ball_kf.observer_variance),
+        buffer_(c.params.history, BallKf::State{}) {}
+  void take(TimeNs t, const Pose2& observer, bool seen, Vec2 ball_in_observer) override {
+    if (!seen) return;
+    auto apply = [this](BallKf::State& s, const BallKf::VisionMeasurement& m, TimeNs tm) { kf_.apply_vision(s, m, tm); };
+    const BallKf::VisionMeasurement m{to_parent(observer, ball_in_observer),
+                                      vision_noise(sm_, ball_in_observer, observer.theta, extra_)};
+    buffer_.insert(t, m, apply);
+  }
+  ObjectEstimate estimate(bool cov) const override { return from_kf(buffer_.latest(), cov); }
+  bool full_covariance(std::array<double, 16>& P) const override { return kf_covariance(buffer_.latest(), P); }
+  double process_noise() const override { return kf_.params().process_noise; }
+  void add_counters(WorldModelCounters& c) const override { add_buffer_stats(buffer_.stats(), c); }
+
+ private:
+  BallKf kf_;
+  const SensorModel& sm_;
+  double extra_;
+  LagBuffer<BallKf::State, BallKf::VisionMeasurement> buffer_;
+};
+
+// OOSM-KF by retrodiction: the vision-noise Kalman filter of oosm_kf_vision, with a late sighting
+// applied in one step by Bar-Shalom's algorithm A1 (estimators/ball_retrodiction.hpp) instead of
+// a history replay; one more than history.max_age behind the newest is dropped, and so is one
+// whose retrodicted covariance is not positive definite (both counted as ball_late_dropped).
+class OosmKfRetrodictionBall final : public BallTracker {
+ public:
+  explicit OosmKfRetrodictionBall(const ComponentContext& c)
+      : filter_(c.params.ball_kf, c.params.history.max_age, c.walls()), sm_(c.sensor_model),
+        extra_(c.params.ball_kf.observer_variance), q_(c.params.ball_kf.process_noise) {}
+  void take(TimeNs t, const Pose2& observer, bool seen, Vec2 ball_in_observer) override {
+    if (!seen) return;
+    const BallKf::VisionMeasurement m{to_parent(observer, ball_in_observer),
+                                      vision_noise(sm_, ball_in_observer, observer.theta, extra_)};
+    switch (filter_.take(state_, m, t)) {
+      case BallRetrodiction::Outcome::in_sequence: ++used_; break;
+      case BallRetrodiction::Outcome::retrodicted: ++used_, ++late_; break;
+      case BallRetrodiction::Outcome::dropped:
+      case BallRetrodiction::Outcome::rejected: ++dropped_; break;
+    }
+  }
+  ObjectEstimate estimate(bool cov) const override { return from_kf(state_.kf, cov); }
+  bool full_covariance(std::array<double, 16>& P) const override { return kf_covariance(state_.kf, P); }
+  double process_noise() const override { return q_; }
+  void add_counters(WorldModelCounters& c) const override {
+    c.ball_used += used_;
+    c.ball_late_inserted += late_;
+    c.ball_late_dropped += dropped_;
+  }
+
+ private:
+  BallRetrodiction filter_;
+  const SensorModel& sm_;
+  double extra_, q_;
+  BallRetrodiction::State state_;
+  std::uint64_t used_ = 0, late_ = 0, dropped_ = 0;
+};
+
+// OOSM-IMM: the two-mode (rolling, kicked) interacting multiple model filter over the lag buffer
+// with history replay, each sighting with the vision noise of oosm_kf_vision; the estimate is
+// the combined mean and the mixture covariance.
+class OosmImmBall final : public BallTracker {
+ public:
+  explicit OosmImmBall(const ComponentContext& c)
+      : imm_(c.params.ball_kf, c.params.ball_imm, c.walls()), sm_(c.sensor_model),
+        extra_(c.params.ball_kf.observer_variance), q_(mixture_q(c.params.ball_imm)), buffer_(c.params.history, BallImm::State{}) {}
+  void take(TimeNs t, const Pose2& observer, bool seen, Vec2 ball_in_observer) override {
+    if (!seen) return;
+    auto apply = [this](BallImm::State& s, const BallKf::VisionMeasurement& m, TimeNs tm) { imm_.apply(s, m, tm); };
+    const BallKf::VisionMeasurement m{to_parent(observer, ball_in_observer),
+                                      vision_noise(sm_, ball_in_observer, observer.theta, extra_)};
+    buffer_.insert(t, m, apply);
+  }
+  ObjectEstimate estimate(bool cov) const override { return from_kf(buffer_.latest().combined, cov); }
+  bool full_covariance(std::array<double, 16>& P) const override { return kf_covariance(buffer_.latest().combined, P); }
+  // The report-time prediction takes the modes' q weighted by the stationary mode probabilities.
+  double process_noise() const override { return q_; }
+  void add_counters(WorldModelCounters& c) const override { add_buffer_stats(buffer_.stats(), c); }
+
+ private:
+  static double mixture_q(const BallImmParams& p) {
+    const double rates = p.rate_to_kick + p.rate_to_roll;
+    const double kick = rates > 0.0 ? p.rate_to_kick / rates : 0.0;
+    return (1.0 - kick) * p.q_roll + kick * p.q_kick;
+  }
+  BallImm imm_;
+  const SensorModel& sm_;
+  double extra_, q_;
+  LagBuffer<BallImm::State, BallKf::VisionMeasurement> buffer_;
 };
 
 double pf_bytes(const EstimatorParams& p, int) { return cloud_bytes(p.ball_pf.particles, 4); }
@@ -332,6 +419,23 @@ const ComponentEntry<BallTracker> kOosmKfBall{
 const ComponentEntry<BallTracker> kOosmKfCombinedBall{
     "oosm_kf_combined", "oosm_kf with sightings of the same time averaged",
     [](const ComponentContext& c, Rng&) -> std::unique_ptr<BallTracker> { return std::make_unique<OosmKfBall>(c, true); },
+    no_bytes, ""};
+
+const ComponentEntry<BallTracker> kOosmKfVisionBall{
+    "oosm_kf_vision", "oosm_kf with each sighting's vision noise (along/across the line of sight, by distance) as R",
+    [](const ComponentContext& c, Rng&) -> std::unique_ptr<BallTracker> { return std::make_unique<OosmKfVisionBall>(c); },
+    no_bytes, ""};
+
+const ComponentEntry<BallTracker> kOosmKfRetrodictionBall{
+    "oosm_kf_retrodiction", "oosm_kf_vision with late data applied in one step by retrodiction (Bar-Shalom A1)",
+    [](const ComponentContext& c, Rng&) -> std::unique_ptr<BallTracker> {
+      return std::make_unique<OosmKfRetrodictionBall>(c);
+    },
+    no_bytes, ""};
+
+const ComponentEntry<BallTracker> kOosmImmBall{
+    "oosm_imm", "two-mode (rolling, kicked) IMM Kalman filter, vision noise, out-of-sequence replay",
+    [](const ComponentContext& c, Rng&) -> std::unique_ptr<BallTracker> { return std::make_unique<OosmImmBall>(c); },
     no_bytes, ""};
 
 }  // namespace wmsim::builtin

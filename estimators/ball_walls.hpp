@@ -12,6 +12,14 @@
 
 namespace wmsim {
 
+// The walls a ball filter's predictions respect (estimators.ball_walls): off, or the half extents
+// the ball's centre stays within and the share of the speed across a wall a bounce keeps.
+struct BallWalls {
+  bool on = false;
+  Vec2 bounds;
+  double restitution = 1.0;
+};
+
 // Folds one axis's position p into [-b, b] with its velocity v; returns the derivative of the new
 // position (and velocity) with respect to the old: (-restitution)^bounces.
 inline double bounce_axis(double& p, double& v, double b, double restitution) {

@@ -17,6 +17,7 @@
 #include "core/messages.hpp"
 #include "core/rng.hpp"
 #include "core/time.hpp"
+#include "estimators/ball_walls.hpp"
 #include "estimators/landmark_model.hpp"
 #include "estimators/odometry_localizer.hpp"
 #include "estimators/sensor_model.hpp"
@@ -33,6 +34,9 @@ struct ComponentContext {
   Vec2 robot_bounds;         ///< m: half extents a robot's centre stays within
   Vec2 ball_bounds;          ///< m: the same for the ball's centre
   bool ball_walls = false;   ///< the ball's predictions respect the walls (estimators/ball_walls.hpp)
+
+  // The walls as the ball filters take them.
+  BallWalls walls() const { return {ball_walls, ball_bounds, params.ball_wall_restitution}; }
 };
 
 // Own localization from the own sensor frames.

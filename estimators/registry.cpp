@@ -19,6 +19,7 @@ const std::vector<ComponentEntry<BallTracker>>& ball_trackers() {
       builtin::kOosmPfBall,  builtin::kOosmPfOptionalBall, builtin::kOosmKfBall,
       builtin::kOosmKfCombinedBall,
       // Beyond the thesis (docs/results.md).
+      builtin::kOosmKfVisionBall, builtin::kOosmKfRetrodictionBall, builtin::kOosmImmBall,
       builtin::kOosmPfOcclusionBall, builtin::kCiBall,
   };
   return r;

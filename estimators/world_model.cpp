@@ -12,8 +12,8 @@
 #include "core/errors.hpp"
 #include "core/rng.hpp"
 #include "core/variants.hpp"
+#include "estimators/ball_kf.hpp"
 #include "estimators/ball_walls.hpp"
-#include "estimators/cv_model.hpp"
 #include "estimators/components.hpp"
 #include "estimators/landmark_model.hpp"
 #include "estimators/sensor_model.hpp"
@@ -371,7 +371,9 @@ void WorldModel::report(TimeNs now, Report& out) {
       std::array<double, 16> full;
       if (!m.ball->full_covariance(full)) full = ball_covariance_blocks(b.covariance);
       Eigen::Matrix4d P = Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(full.data());
-      predict_cv(x, P, dt, m.ball->process_noise());
+      const Eigen::Matrix4d A = BallKf::transition(dt);
+      x = A * x;
+      P = A * P * A.transpose() + BallKf::process_noise(m.ball->process_noise(), dt);
       x(0) = b.pose.p.x;
       x(2) = b.pose.p.y;
       if (m.comp.ball_walls) bounce_state(x, P, m.ball_bounds, m.params.ball_wall_restitution);

@@ -13,3 +13,5 @@ wmsim_test(estimators_teammate_pf_test teammate_pf_test.cpp LIBS wmsim_estimator
 wmsim_test(estimators_world_model_test world_model_test.cpp LIBS wmsim_estimators)
 wmsim_test(estimators_ball_walls_test ball_walls_test.cpp LIBS wmsim_estimators)
 wmsim_test(estimators_ball_fusion_test ball_fusion_test.cpp LIBS wmsim_estimators)
+wmsim_test(estimators_ball_retrodiction_test ball_retrodiction_test.cpp LIBS wmsim_estimators)
+wmsim_test(estimators_ball_imm_test ball_imm_test.cpp LIBS wmsim_estimators)

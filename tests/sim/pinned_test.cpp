@@ -32,10 +32,10 @@ namespace fs = std::filesystem;
 // errors.sketch aside: it is checked to be the sketch of errors.bin's samples): the thesis
 // scenario, network medium, seed 7, 6 s, record level particles.
 const std::map<std::string, std::uint64_t> kPinned = {
-    {"O", 0x82ecbd7d7d49b735ULL},  {"P", 0x14563eb019e8bb14ULL},  {"Q", 0x7042a848cf81f155ULL},
-    {"R", 0x3d46a4ce3051bf18ULL},  {"RB", 0xf2bd8215d85ce417ULL}, {"S", 0x5031d987ecf1ba7dULL},
-    {"SB", 0xa92746f1638bd7caULL}, {"SC", 0x7ae303c829f640b1ULL}, {"SD", 0x0a7fd52420dff852ULL},
-    {"T", 0x615783320d3effbbULL},
+    {"O", 0x549befffd080b818ULL},  {"P", 0x586ef1c60bd43395ULL},  {"Q", 0x033083dd97d90f1aULL},
+    {"R", 0x4cede5c23f77b361ULL},  {"RB", 0xacb656a9814fa8caULL}, {"S", 0x0b2cca4b9b1213d0ULL},
+    {"SB", 0x5a6a24d0ef6d1c49ULL}, {"SC", 0xf8074962edd711b8ULL}, {"SD", 0xdb7b6bb53668c389ULL},
+    {"T", 0x20692909474c4602ULL},
 };
 
 std::uint64_t hash_run(const fs::path& dir) {

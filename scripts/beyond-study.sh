@@ -1,0 +1,84 @@
+#!/usr/bin/env bash
+# Beyond the thesis: the hypotheses of the new components, the walls in the ball's predictions and
+# the best variant U against T, in the thesis world and in realism-all, and what each variant
+# costs. Writes docs/beyond.md (the generated part; called by scripts/results.sh, which appends
+# it to docs/results.md) with its figures under docs/results/beyond/.
+# Usage: scripts/beyond-study.sh [SEEDS] [DURATION_S] [OUT_DIR]   (defaults 5, 180, out/beyond)
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+seeds="${1:-5}"
+duration="${2:-180}"
+out="${3:-$root/out/beyond}"
+bash "$root/scripts/build.sh"
+wmsim="${WMSIM_BUILD_DIR:-$root/build}/sim/wmsim"
+# Every ball variant (for the walls), the baselines of the hypotheses, the new variants and U.
+thesis_variants=O,P,R,S,SB,SC,SD,T,SV,SBO,SI,SX,SR,TK,U
+# In realism-all: the physical ball's hypothesis (SV against SI) and U against T.
+realism_variants=S,SC,T,SV,SI,U
+
+start=$(date +%s)
+# The walls as an axis: the hypotheses are judged with them on for every variant (one factor at a
+# time); off against on measures them.
+"$wmsim" sweep --variants "$thesis_variants" --networks good,medium,bad --seeds "$seeds" --duration "$duration" \
+  --grid estimators.ball_walls=off,on --record samples --out "$out/thesis"
+"$wmsim" sweep --scenarios "$root/scenarios/realism-all.yaml" --variants "$realism_variants" --networks good,medium,bad \
+  --seeds "$seeds" --duration "$duration" --grid estimators.ball_walls=on --record samples --out "$out/realism-all"
+took=$(( $(date +%s) - start ))
+"$wmsim" report "$out/thesis" --where estimators.ball_walls=on >/dev/null
+"$wmsim" report "$out/realism-all" >/dev/null  # one cell: realism-all, walls on
+
+figs="$root/docs/results/beyond"
+rm -rf "$figs"
+mkdir -p "$figs/thesis" "$figs/realism-all"
+cp "$out"/thesis/figures/*estimators.ball_walls=on*.png "$figs/thesis/"
+cp "$out"/realism-all/figures/*.png "$figs/realism-all/"
+
+# section REPORT WORLD: the report's consistency and Beyond sections, one heading level down, the
+# figure links pointing at docs/results/beyond/WORLD.
+section() {
+  sed -n '/^## Consistency of the reported covariances/,/^## Summary tables/p' "$1" | sed -e '$d' \
+    -e 's/^## Beyond the thesis$/### The hypotheses and the best variant/' -e 's/^## /### /' -e 's/^### Hypothesis/#### Hypothesis/' \
+    -e 's/^### The best variant/#### The best variant/' -e 's/^### The walls/#### The walls/' \
+    -e "s|](figures/|](results/beyond/$2/|g"
+}
+
+# The cost of each variant: one 180 s run of the thesis scenario, alone on one core, at record
+# level summary (what a sweep does); real-time factor = simulated / wall seconds.
+cost_rows() {
+  local v wall
+  for v in ${thesis_variants//,/ }; do
+    rm -rf "$out/cost"
+    wall=$( { /usr/bin/time -f %e taskset -c 0 "$wmsim" run --variant "$v" --network medium --seed 1 --duration 180 \
+      --record summary --out "$out/cost" >/dev/null 2>/dev/null; } 2>&1 | tail -1)
+    awk -v v="$v" -v w="$wall" 'BEGIN { printf "| %s | %.2f | %.0fx |\n", v, w, 180 / w }'
+  done
+  rm -rf "$out/cost"
+}
+
+{
+  echo "The beyond-the-thesis sweeps ($seeds seeds x ${duration} s, networks good, medium and bad, record level samples;"
+  echo "$(nproc) worker processes, ${took} s of wall time on the machine that made this page). Regenerate with"
+  echo
+  echo "    bash scripts/beyond-study.sh"
+  echo
+  echo "### What each variant costs"
+  echo
+  echo "One ${duration} s run of the thesis scenario (network medium, seed 1, record level summary), alone on one core"
+  echo "(\`taskset -c 0\`), timed with \`/usr/bin/time\`; the real-time factor is simulated over wall seconds."
+  echo
+  echo "| variant | wall s | real time x |"
+  echo "|---|--:|--:|"
+  cost_rows
+  echo
+  echo "## Beyond the thesis: the thesis world"
+  echo
+  echo "Every variant with the walls on (\`--where estimators.ball_walls=on\`), the walls table comparing both cells."
+  echo
+  section "$out/thesis/report-estimators.ball_walls=on.md" thesis
+  echo "## Beyond the thesis: realism-all"
+  echo
+  echo "The same rule in the realistic world (physical ball, wheel odometry, robot dynamics)."
+  echo
+  section "$out/realism-all/report.md" realism-all
+} > "$root/docs/beyond.md"
+echo "wrote $root/docs/beyond.md and $figs/"
