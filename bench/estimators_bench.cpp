@@ -63,6 +63,43 @@ void BM_PoseTwistPfUpdate(benchmark::State& state) { localization_update<PoseTwi
 BENCHMARK(BM_PosePfUpdate)->Arg(100)->Arg(150)->Arg(300);
 BENCHMARK(BM_PoseTwistPfUpdate)->Arg(100)->Arg(200)->Arg(400);
 
+// The pose + twist filter fixed at range(0) particles against KLD-sampling with max_particles
+// range(0) (other KLD parameters at their defaults) on the same frames: time per update, and the
+// mean particle count after resampling (`particles`).
+template <class Pf>
+void pose_twist_update(benchmark::State& state) {
+  const auto frames = frames_of_robot0();
+  const SensorModel sm(SensorModelParams{});
+  LandmarkModel lm(sm, VisionParams{}.landmarks, {5.5, 4.0});
+  PoseTwistPfParams p;
+  p.particles = static_cast<int>(state.range(0));
+  p.kld.max_particles = static_cast<int>(state.range(0));
+  Pf pf(p, sm, lm, {5.25, 3.75});
+  Rng rng(1, "bench");
+  PoseTwistPf::State s;
+  std::size_t k = 0;
+  TimeNs t0 = 0;
+  double count = 0.0;
+  pf.initialize(s, {{-2.0, 0.0}, 0.0}, 0, rng);
+  for (auto _ : state) {
+    SensorFrame f = frames[k];
+    f.t += t0;
+    pf.update(s, f, rng);
+    count += static_cast<double>(s.x.size());
+    if (++k == frames.size()) {
+      k = 0;
+      t0 = s.estimate.t;
+    }
+  }
+  state.counters["particles"] = benchmark::Counter(count, benchmark::Counter::kAvgIterations);
+  state.counters["ns_per_update"] = benchmark::Counter(static_cast<double>(state.iterations()) * 1e-9,
+                                                      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+void BM_PoseTwistPfFixedVsKld_Fixed(benchmark::State& state) { pose_twist_update<PoseTwistPf>(state); }
+void BM_PoseTwistPfFixedVsKld_Kld(benchmark::State& state) { pose_twist_update<PoseTwistPfKld>(state); }
+BENCHMARK(BM_PoseTwistPfFixedVsKld_Fixed)->Arg(200)->Arg(400);
+BENCHMARK(BM_PoseTwistPfFixedVsKld_Kld)->Arg(200)->Arg(400);
+
 void BM_BallPfSighting(benchmark::State& state) {
   BallPfParams p;
   p.particles = static_cast<int>(state.range(0));

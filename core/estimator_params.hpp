@@ -94,6 +94,46 @@ struct PosePfParams {
   }
 };
 
+// KLD-sampling (Fox 2003, "Adapting the sample size in particle filters through KLD-sampling";
+// as nav2 AMCL's min_particles, max_particles, pf_err, pf_z): after weighting, the filter
+// resamples particle by particle and stops once the count reaches
+//   n(k) = (k - 1) / (2 error) (1 - 2 / (9 (k - 1)) + sqrt(2 / (9 (k - 1))) z)^3,
+// k the number of (x, y, theta) histogram bins the drawn particles occupy so far, clamped to
+// [min_particles, max_particles] (k <= 1: min_particles). Only the pose_twist_pf_kld localizer
+// uses it; it starts with max_particles and ignores `particles`.
+// z is the standard normal quantile of `quantile` (Fox's 1 - delta), computed once: 0.99 gives
+// z = 2.326. (nav2's pf_z = 0.99 is put into the formula as z itself, which is the quantile of a
+// probability of 0.84.) error is far above nav2's 0.01, which is meant for thousands of
+// particles: at 0.01 two occupied bins already ask for 329, beyond max_particles, so the count
+// would never adapt; at 0.05 the bound is 66 for k = 2, 114 for 4, 185 for 8 and passes 200 at 9.
+// Measured on the synthetic world of the tests (6 seeds x 30 s; mean count, median / largest pose
+// error): fixed 200: 0.0233 / 0.091 m, fixed 100: 0.0257 / 0.12 m. KLD, bins 0.2 m x 0.2 rad:
+// error 0.02: 196, 0.0241 / 0.10 m; 0.05: 117 (4.3 bins), 0.0269 / 0.15 m; 0.1: 57, 0.0339 /
+// 0.27 m. Bins of 0.1 m x 0.1 rad, error 0.05: 194 (11 bins); of 0.5 m x 0.2 rad: 77, 0.0308 /
+// 0.21 m. So at these defaults a converged cloud keeps about 60 % of max_particles at about the
+// fixed filter's accuracy at 100; a cloud spread over a metre (start, recovery) takes max. The
+// bins are about eight times the converged median error and close to nav2's 10 degrees. On the
+// thesis scenario (variant T, seed 1, 180 s) the own pose's median error is 0.0287 m with KLD
+// against 0.0237 m fixed at 200: the adaptation saves particles, not error. Headings near +-pi
+// fall into two bins (as in nav2), which only adds a few particles there.
+struct KldParams {
+  int min_particles = 50;
+  int max_particles = 200;     ///< the fixed filter's count, its measured knee (docs/performance.md)
+  double bin_xy = 0.2;         ///< m: histogram bin edge in x and y
+  double bin_theta = 0.2;      ///< rad: histogram bin width in heading
+  double error = 0.05;         ///< epsilon: the bound on the Kullback-Leibler divergence
+  double quantile = 0.99;      ///< 1 - delta: probability that the divergence stays below epsilon
+
+  template <class S, class V> static void fields(S& s, V& v) {
+    v("min_particles", s.min_particles, "fewest particles KLD-sampling resamples to", Range{1.0, 100000.0});
+    v("max_particles", s.max_particles, "most particles KLD-sampling resamples to (and the initial count); at least min_particles", Range{1.0, 100000.0});
+    v("bin_xy", s.bin_xy, "edge of a histogram bin in x and y, m", Range::positive(100.0));
+    v("bin_theta", s.bin_theta, "width of a histogram bin in heading, rad", Range::positive(2.0 * kPi));
+    v("error", s.error, "bound epsilon on the Kullback-Leibler divergence between the sample and the true distribution", Range{0.0, 10.0, true, false});
+    v("quantile", s.quantile, "probability 1 - delta that the divergence stays below the error; z is its standard normal quantile", Range{0.5, 1.0, true, true});
+  }
+};
+
 // Pose + twist particle filter of SPEC §4.1: the twist does a random walk (white-noise
 // acceleration in the body frame) and odometry is a measurement of the integrated twist.
 // The planner turns the body-frame velocity at up to |v| |omega| = 6 m/s^2, which the random walk
@@ -113,6 +153,7 @@ struct PoseTwistPfParams {
   double initial_sigma_v = 0.1;       ///< m/s
   double initial_sigma_omega = 0.1;   ///< rad/s
   RecoveryParams recovery;
+  KldParams kld;  ///< pose_twist_pf_kld only
 
   template <class S, class V> static void fields(S& s, V& v) {
     v("particles", s.particles, "number of particles", Range{1.0, 100000.0});
@@ -126,6 +167,7 @@ struct PoseTwistPfParams {
     v("initial_sigma_v", s.initial_sigma_v, "spread of the initial particles' velocity around zero, m/s", Range::non_negative(100.0));
     v("initial_sigma_omega", s.initial_sigma_omega, "spread of the initial particles' yaw rate around zero, rad/s", Range::non_negative(100.0));
     v("recovery", s.recovery, "AMCL recovery by random particles around the mean");
+    v("kld", s.kld, "KLD-sampling of pose_twist_pf_kld: the particle count adapts to the spread");
   }
 };
 
@@ -220,7 +262,7 @@ struct HistoryParams {
 struct EstimatorParams {
   std::string variant = "T";  ///< the thesis variant whose components the world model uses (SPEC §5)
   // Overrides of single components of the variant; "preset" keeps the variant's choice.
-  std::string localization = "preset";       ///< naive | pose_pf | pose_twist_pf
+  std::string localization = "preset";       ///< naive | pose_pf | pose_twist_pf | pose_twist_pf_kld
   std::string ball = "preset";               ///< raw | kf | pf | oosm_pf | oosm_pf_optional | oosm_kf | oosm_kf_combined
   std::string teammates = "preset";          ///< raw | vision_pf
   std::string time_compensation = "preset";  ///< on | off

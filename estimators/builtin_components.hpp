@@ -11,7 +11,8 @@
 namespace wmsim::builtin {
 
 // estimators/localizers.cpp
-extern const ComponentEntry<Localizer> kNaiveLocalizer, kPosePfLocalizer, kPoseTwistPfLocalizer;
+extern const ComponentEntry<Localizer> kNaiveLocalizer, kPosePfLocalizer, kPoseTwistPfLocalizer,
+    kPoseTwistPfKldLocalizer;
 // estimators/ball_trackers.cpp
 extern const ComponentEntry<BallTracker> kRawBall, kKfBall, kPfBall, kOosmPfBall, kOosmPfOptionalBall, kOosmKfBall,
     kOosmKfCombinedBall;

@@ -1,5 +1,7 @@
 // The built-in localizers: odometry alone (naive), the pose particle filter (AMCL) and the pose +
-// twist particle filter (SPEC §4.1).
+// twist particle filter (SPEC §4.1), fixed or with KLD-sampling.
+#include <bit>
+
 #include "estimators/builtin_components.hpp"
 #include "estimators/pose_pf.hpp"
 #include "estimators/pose_twist_pf.hpp"
@@ -38,7 +40,9 @@ class NaiveLocalizer final : public Localizer {
   double var_xy_ = 0, var_theta_ = 0, var_v_ = 0, var_omega_ = 0;
 };
 
-// A particle localizer over filter F (PosePf or PoseTwistPf).
+// A particle localizer over filter F (PosePf, PoseTwistPf or PoseTwistPfKld); with KLD-sampling
+// the cloud's size changes from update to update, and both the covariance and the particles
+// take the current one.
 template <class F, class P>
 class ParticleLocalizer final : public Localizer {
  public:
@@ -93,5 +97,19 @@ const ComponentEntry<Localizer> kPoseTwistPfLocalizer{
     },
     [](const EstimatorParams& p, int) { return cloud_bytes(p.pose_twist_pf.particles, 8); },
     "estimators.pose_twist_pf.particles"};
+
+// Memory: the cloud at max_particles (every array is sized for it once) and the bin set, a
+// 64-bit key and a 32-bit stamp per slot, at least twice max_particles slots (a power of two).
+const ComponentEntry<Localizer> kPoseTwistPfKldLocalizer{
+    "pose_twist_pf_kld", "pose + twist particle filter with KLD-sampling: the particle count adapts to the spread",
+    [](const ComponentContext& c, Rng& rng) -> std::unique_ptr<Localizer> {
+      return std::make_unique<ParticleLocalizer<PoseTwistPfKld, PoseTwistPfParams>>(c, c.params.pose_twist_pf, rng);
+    },
+    [](const EstimatorParams& p, int) {
+      const double max = p.pose_twist_pf.kld.max_particles;
+      const double slots = std::bit_ceil(static_cast<unsigned long>(std::max(2.0 * max, 2.0)));
+      return cloud_bytes(max, 8) + 12.0 * slots;
+    },
+    "estimators.pose_twist_pf.kld.max_particles"};
 
 }  // namespace wmsim::builtin

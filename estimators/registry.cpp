@@ -9,6 +9,7 @@ const std::vector<ComponentEntry<Localizer>>& localizers() {
       builtin::kNaiveLocalizer,
       builtin::kPosePfLocalizer,
       builtin::kPoseTwistPfLocalizer,
+      builtin::kPoseTwistPfKldLocalizer,
   };
   return r;
 }

@@ -12,6 +12,7 @@
 #include "core/variants.hpp"
 #include "estimators/components.hpp"
 #include "estimators/landmark_model.hpp"
+#include "estimators/pose_twist_pf.hpp"
 #include "estimators/sensor_model.hpp"
 
 namespace wmsim {
@@ -104,6 +105,7 @@ void validate(const EstimatorParams& params, std::string_view path) {
   check_recovery(params.pose_twist_pf.recovery, p + ".pose_twist_pf.recovery");
   check_recovery(params.ball_pf.recovery, p + ".ball_pf.recovery");
   check_recovery(params.teammate_pf.recovery, p + ".teammate_pf.recovery");
+  check_kld(params.pose_twist_pf.kld, p + ".pose_twist_pf.kld");
   if (find_variant(params.variant) && !has_components(params.variant)) {
     // A plugin's world model is whole: there are no components to override.
     for (const auto& [key, value] : {std::pair{".localization", &params.localization}, std::pair{".ball", &params.ball},

@@ -142,6 +142,13 @@ estimators:                               # each robot's world model
       sigma_v: 0.5                        # standard deviation of its velocity around the mean, m/s
       sigma_omega: 1                      # standard deviation of its yaw rate around the mean, rad/s
       max_probability: 0.3                # largest probability of replacing a particle in one update
+    kld:                                  # KLD-sampling of pose_twist_pf_kld: the particle count adapts to the spread
+      min_particles: 50                   # fewest particles KLD-sampling resamples to
+      max_particles: 200                  # most particles KLD-sampling resamples to (and the initial count); at least min_particles
+      bin_xy: 0.2                         # edge of a histogram bin in x and y, m
+      bin_theta: 0.2                      # width of a histogram bin in heading, rad
+      error: 0.05                         # bound epsilon on the Kullback-Leibler divergence between the sample and the true distribution
+      quantile: 0.99                      # probability 1 - delta that the divergence stays below the error; z is its standard normal quantile
   ball_kf:                                # ball Kalman filter
     process_noise: 0.16                   # white-noise acceleration intensity q, (m/s)^2/s
     measurement_sigma: 0.1                # standard deviation of a ball position measurement, m

@@ -33,7 +33,7 @@ namespace wmsim {
 
 // Raised when the interface changes incompatibly; a plugin built against another version is
 // refused when it is loaded.
-inline constexpr int kWorldModelInterfaceVersion = 1;
+inline constexpr int kWorldModelInterfaceVersion = 2;
 
 // What a robot knows before the match.
 struct WorldModelSetup {

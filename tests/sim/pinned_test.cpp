@@ -32,10 +32,10 @@ namespace fs = std::filesystem;
 // errors.sketch aside: it is checked to be the sketch of errors.bin's samples): the thesis
 // scenario, network medium, seed 7, 6 s, record level particles.
 const std::map<std::string, std::uint64_t> kPinned = {
-    {"O", 0xe614e30b75d4659cULL},  {"P", 0x17252814afaa4a44ULL},  {"Q", 0x936fdca095ce911aULL},
-    {"R", 0x06d14e51748781a1ULL},  {"RB", 0x546cc842c9b13c6aULL}, {"S", 0xc991a3932f5bd1bbULL},
-    {"SB", 0x34b918994cfffa7fULL}, {"SC", 0x4dafa225733314a1ULL}, {"SD", 0x991ab378130e6bf3ULL},
-    {"T", 0xf9426046e8a5b49eULL},
+    {"O", 0x488fb03e41e5ead2ULL},  {"P", 0xb9a82fb61ccc6d94ULL},  {"Q", 0x78591771cac3b4b4ULL},
+    {"R", 0xa5bb6b2307090dc5ULL},  {"RB", 0x51e510f41d1c2a3aULL}, {"S", 0xec4deb3168814b1dULL},
+    {"SB", 0xf1fc30f87d3ce621ULL}, {"SC", 0x865b784194363d05ULL}, {"SD", 0xd53cad21781c0975ULL},
+    {"T", 0xaf36377e8ab7d88eULL},
 };
 
 std::uint64_t hash_run(const fs::path& dir) {

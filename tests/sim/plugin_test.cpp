@@ -76,7 +76,7 @@ TEST(Plugins, LibrariesThatAreNotPluginsOfThisVersionAreRefused) {
   struct Case {
     std::string path, expect;
   };
-  for (const Case& c : {Case{WRONG_VERSION_PLUGIN, "built for interface version 2, this wmsim has 1"},
+  for (const Case& c : {Case{WRONG_VERSION_PLUGIN, "built for interface version 3, this wmsim has 2"},
                         Case{NO_ENTRY_PLUGIN, "not a wmsim plugin (no wmsim_plugin_interface_version"},
                         Case{"/nonexistent/plugin.so", "cannot be loaded"}}) {
     const auto r = wmsim("variants --plugin " + c.path);
