@@ -98,6 +98,8 @@ estimators:                               # each robot's world model
   ball: preset                            # ball estimator, overriding the variant's
   teammates: preset                       # teammate estimator, overriding the variant's
   time_compensation: preset               # prediction of every estimate to the report time, overriding the variant's
+  ball_walls: preset                      # ball predictions bounce off the walls, overriding the variant's
+  ball_wall_restitution: 1                # share of the speed across a wall that a predicted bounce keeps (0: the ball stops there)
   sensor_model:                           # the estimators' assumed sensor noise
     vision_variance_along: 0.0036         # assumed vision noise variance along the line of sight per metre of distance, m^2/m
     vision_variance_across: 0.0009        # assumed vision noise variance across the line of sight per metre of distance, m^2/m
@@ -142,10 +144,18 @@ estimators:                               # each robot's world model
       sigma_v: 0.5                        # standard deviation of its velocity around the mean, m/s
       sigma_omega: 1                      # standard deviation of its yaw rate around the mean, rad/s
       max_probability: 0.3                # largest probability of replacing a particle in one update
+    kld:                                  # KLD-sampling of pose_twist_pf_kld: the particle count adapts to the spread
+      min_particles: 50                   # fewest particles KLD-sampling resamples to
+      max_particles: 200                  # most particles KLD-sampling resamples to (and the initial count); at least min_particles
+      bin_xy: 0.2                         # edge of a histogram bin in x and y, m
+      bin_theta: 0.2                      # width of a histogram bin in heading, rad
+      error: 0.05                         # bound epsilon on the Kullback-Leibler divergence between the sample and the true distribution
+      quantile: 0.99                      # probability 1 - delta that the divergence stays below the error; z is its standard normal quantile
   ball_kf:                                # ball Kalman filter
     process_noise: 0.16                   # white-noise acceleration intensity q, (m/s)^2/s
     measurement_sigma: 0.1                # standard deviation of a ball position measurement, m
     initial_velocity_sigma: 1             # velocity standard deviation at the first sighting, m/s
+    observer_variance: 0.003              # isotropic variance added to the vision noise of a sighting for the observer's pose error (vision-noise filters), m^2
   ball_pf:                                # ball particle filter
     particles: 100                        # number of particles
     process_noise: 0.16                   # random-walk intensity of the velocity q, (m/s)^2/s
@@ -161,6 +171,12 @@ estimators:                               # each robot's world model
       sigma_v: 0.5                        # standard deviation of its velocity around the mean, m/s
       sigma_omega: 0                      # standard deviation of its yaw rate around the mean, rad/s
       max_probability: 0.3                # largest probability of replacing a particle in one update
+  ball_imm:                               # interacting multiple model ball filter (oosm_imm)
+    q_roll: 0.05                          # white-noise acceleration intensity of the rolling mode, (m/s)^2/s
+    q_kick: 20                            # white-noise acceleration intensity of the kicked or bounced mode, (m/s)^2/s
+    rate_to_kick: 0.5                     # rate of switching from rolling to kicked, 1/s
+    rate_to_roll: 5                       # rate of switching from kicked to rolling, 1/s
+    initial_kick_probability: 0.1         # probability of the kicked mode at the first sighting
   teammate_pf:                            # vision-corrected teammate particle filter
     particles: 50                         # number of particles per teammate
     linear_acceleration_sigma: 1          # random-walk intensity of the body velocity, m/s^2

@@ -32,10 +32,10 @@ namespace fs = std::filesystem;
 // errors.sketch aside: it is checked to be the sketch of errors.bin's samples): the thesis
 // scenario, network medium, seed 7, 6 s, record level particles.
 const std::map<std::string, std::uint64_t> kPinned = {
-    {"O", 0x549befffd080b818ULL},  {"P", 0x586ef1c60bd43395ULL},  {"Q", 0x033083dd97d90f1aULL},
-    {"R", 0x4cede5c23f77b361ULL},  {"RB", 0xacb656a9814fa8caULL}, {"S", 0x0b2cca4b9b1213d0ULL},
-    {"SB", 0x5a6a24d0ef6d1c49ULL}, {"SC", 0xf8074962edd711b8ULL}, {"SD", 0xdb7b6bb53668c389ULL},
-    {"T", 0x20692909474c4602ULL},
+    {"O", 0x9cd4db07daed5d68ULL},  {"P", 0x2f38b5677687b537ULL},  {"Q", 0xc4f9f3d6615fcc4eULL},
+    {"R", 0xe0cc05642a950863ULL},  {"RB", 0x56f17ba8d591814cULL}, {"S", 0x3d3f7b9093d93540ULL},
+    {"SB", 0xb2225ff648658675ULL}, {"SC", 0x41eaad3842841db2ULL}, {"SD", 0x723cee3a1e87c899ULL},
+    {"T", 0x1a097f7f1654e2dcULL},
 };
 
 std::uint64_t hash_run(const fs::path& dir) {
