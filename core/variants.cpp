@@ -29,8 +29,13 @@ std::vector<VariantPreset>& table() {
       {"T", "pose_twist_pf", "oosm_pf", "vision_pf", true, "S with vision-corrected teammates (the thesis's best)"},
       // Beyond the thesis (docs/results.md): each the test of one hypothesis, with the walls in
       // the ball's predictions.
+      beyond("SV", "pose_twist_pf", "oosm_kf_vision", "raw", "SC with the anisotropic vision noise as R"),
       beyond("SBO", "pose_twist_pf", "oosm_pf_occlusion", "raw", "SB whose negative information respects occlusion"),
+      beyond("SI", "pose_twist_pf", "oosm_imm", "raw", "interacting multiple models (rolling, kicked) for the ball"),
       beyond("SX", "pose_twist_pf", "ci_kf", "raw", "teammates' ball estimates fused by covariance intersection"),
+      beyond("SR", "pose_twist_pf", "oosm_kf_retrodiction", "raw", "SV with late data by one-step retrodiction"),
+      beyond("TK", "pose_twist_pf_kld", "oosm_pf", "vision_pf", "T with KLD-sampling localization"),
+      beyond("U", "pose_twist_pf", "oosm_kf_vision", "vision_pf", "the best variant: T with the vision-noise OOSM Kalman ball filter and the walls"),
   };
   return t;
 }

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Beyond the thesis: the hypotheses of the new components, the walls in the ball's predictions and
 # the best variant U against T, in the thesis world and in realism-all, and what each variant
-# costs. Writes docs/beyond.md (the generated part; called by scripts/results.sh, which appends
-# it to docs/results.md) with its figures under docs/results/beyond/.
+# costs. Writes OUT_DIR/beyond.md, the generated part of docs/results.md's "Beyond the thesis"
+# (scripts/results.sh runs this script and puts it there), and its figures under
+# docs/results/beyond/.
 # Usage: scripts/beyond-study.sh [SEEDS] [DURATION_S] [OUT_DIR]   (defaults 5, 180, out/beyond)
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -48,18 +49,19 @@ cost_rows() {
   local v wall
   for v in ${thesis_variants//,/ }; do
     rm -rf "$out/cost"
-    wall=$( { /usr/bin/time -f %e taskset -c 0 "$wmsim" run --variant "$v" --network medium --seed 1 --duration 180 \
-      --record summary --out "$out/cost" >/dev/null 2>/dev/null; } 2>&1 | tail -1)
-    awk -v v="$v" -v w="$wall" 'BEGIN { printf "| %s | %.2f | %.0fx |\n", v, w, 180 / w }'
+    /usr/bin/time -f %e -o "$out/cost.time" taskset -c 0 "$wmsim" run --variant "$v" --network medium --seed 1 \
+      --duration "$duration" --record summary --out "$out/cost" >/dev/null
+    wall=$(tail -1 "$out/cost.time")
+    awk -v v="$v" -v w="$wall" -v d="$duration" 'BEGIN { printf "| %s | %.2f | %.0fx |\n", v, w, d / w }'
   done
-  rm -rf "$out/cost"
+  rm -rf "$out/cost" "$out/cost.time"
 }
 
 {
   echo "The beyond-the-thesis sweeps ($seeds seeds x ${duration} s, networks good, medium and bad, record level samples;"
   echo "$(nproc) worker processes, ${took} s of wall time on the machine that made this page). Regenerate with"
   echo
-  echo "    bash scripts/beyond-study.sh"
+  echo "    bash scripts/results.sh   # or, for this part alone: bash scripts/beyond-study.sh"
   echo
   echo "### What each variant costs"
   echo
@@ -80,5 +82,5 @@ cost_rows() {
   echo "The same rule in the realistic world (physical ball, wheel odometry, robot dynamics)."
   echo
   section "$out/realism-all/report.md" realism-all
-} > "$root/docs/beyond.md"
-echo "wrote $root/docs/beyond.md and $figs/"
+} > "$out/beyond.md"
+echo "wrote $out/beyond.md and $figs/"

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The thesis experiment (all ten variants, three networks, 5 seeds, 180 s) and its report, copied
 # into docs/results.md with its figures under docs/results/, so a reader sees the results without
-# running anything.
+# running anything; then "Beyond the thesis" (scripts/beyond-study.sh) after it.
 # Usage: scripts/results.sh [OUT_DIR]   (default out/thesis; an interrupted sweep resumes there)
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -11,6 +11,8 @@ wmsim="${WMSIM_BUILD_DIR:-$root/build}/sim/wmsim"
 start=$(date +%s)
 "$wmsim" sweep --record samples --out "$out"  # every run keeps its samples: exact pooled quantiles
 took=$(( $(date +%s) - start ))
+beyond="$(dirname "$out")/beyond"
+bash "$root/scripts/beyond-study.sh" 5 180 "$beyond"
 "$wmsim" report "$out"
 mkdir -p "$root/docs/results"
 cp "$out"/figures/*.png "$root/docs/results/"
@@ -27,5 +29,12 @@ cp "$out"/figures/*.png "$root/docs/results/"
   # The discussion is written by hand from the numbers below; check it after every regeneration.
   cat "$root/docs/results-discussion.md"
   sed -e '1d' -e 's|](figures/|](results/|g' -e "s|Sweep folder \`[^\`]*\`|Sweep folder \`out/thesis\`|" "$out/report.md"
+  echo
+  echo "# Beyond the thesis"
+  echo
+  # Written by hand from the generated part after it; check it after every regeneration.
+  cat "$root/docs/results-beyond-discussion.md"
+  echo
+  cat "$beyond/beyond.md"
 } > "$root/docs/results.md"
 echo "wrote $root/docs/results.md and $root/docs/results/"

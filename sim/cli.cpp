@@ -687,14 +687,15 @@ int cmd_variants(const std::vector<std::string>& words) {
   const Args a = parse_args(words, 1, {"--plugin"}, {});
   if (!a.positional.empty()) throw InputError("usage: wmsim variants [--plugin PATH]...");
   load_plugins(a);
-  std::printf("%-8s %-14s %-17s %-10s %-6s %s\n", "variant", "localization", "ball", "teammates", "comp.", "description");
+  std::printf("%-8s %-17s %-20s %-10s %-6s %-6s %s\n", "variant", "localization", "ball", "teammates", "comp.", "walls",
+              "description");
   for (const VariantPreset& v : variant_presets()) {
     if (v.localization.empty()) {
-      std::printf("%-8s %-49s %s\n", v.name.c_str(), ("plugin " + plugin_of(v.name)).c_str(), v.description.c_str());
+      std::printf("%-8s %-63s %s\n", v.name.c_str(), ("plugin " + plugin_of(v.name)).c_str(), v.description.c_str());
       continue;
     }
-    std::printf("%-8s %-14s %-17s %-10s %-6s %s\n", v.name.c_str(), v.localization.c_str(), v.ball.c_str(),
-                v.teammates.c_str(), v.time_compensation ? "on" : "off", v.description.c_str());
+    std::printf("%-8s %-17s %-20s %-10s %-6s %-6s %s\n", v.name.c_str(), v.localization.c_str(), v.ball.c_str(),
+                v.teammates.c_str(), v.time_compensation ? "on" : "off", v.ball_walls ? "on" : "off", v.description.c_str());
   }
   return 0;
 }

@@ -41,5 +41,31 @@ TEST(Beyond, TheReportJudgesAHypothesisTheCovariancesAndTheWalls) {
          }();
 }
 
+TEST(Beyond, EveryNewVariantRunsScoresItsCovariancesAndStaysOutOfTheThesisGrid) {
+  const fs::path dir = fresh_dir("beyond_variants");
+  const std::string variants = "SV,SBO,SI,SX,SR,TK,U";
+  const auto sweep = wmsim("sweep --variants " + variants + " --networks bad --seeds 1 --duration 3 --jobs 2 --out " + dir.string());
+  ASSERT_EQ(sweep.status, 0) << sweep.err;
+  for (const char* v : {"SV", "SBO", "SI", "SX", "SR", "TK", "U"}) {
+    const std::string csv = slurp(dir / "runs" / (std::string(v) + "-bad-1") / "consistency.csv");
+    EXPECT_NE(csv.find(std::string(v) + ",bad,ball,position,2,"), std::string::npos) << v << ":\n" << csv;
+    EXPECT_NE(csv.find(std::string(v) + ",bad,self,pose,3,"), std::string::npos) << v << ":\n" << csv;
+  }
+  // They are listed with their walls on, after the thesis's ten, and a default sweep runs the ten.
+  const auto listed = wmsim("variants");
+  ASSERT_EQ(listed.status, 0);
+  EXPECT_LT(listed.out.find("\nT "), listed.out.find("\nSV "));
+  const std::string u = listed.out.substr(listed.out.find("\nU "), 80);
+  EXPECT_NE(u.find("oosm_kf_vision"), std::string::npos) << u;
+  EXPECT_NE(u.find(" on     on "), std::string::npos) << u;
+  const fs::path plain = fresh_dir("beyond_default");
+  const auto def = wmsim("sweep --networks good --seeds 1 --duration 1 --jobs 2 --out " + plain.string());
+  ASSERT_EQ(def.status, 0) << def.err;
+  std::size_t runs = 0;
+  for (const auto& e : fs::directory_iterator(plain / "runs")) runs += e.is_directory();
+  EXPECT_EQ(runs, 10u);
+}
+
+
 }  // namespace
-}  // namespace wmsim
+}  // namespace wmsim::test
