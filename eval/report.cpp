@@ -395,18 +395,14 @@ void write_walls(std::ostream& md, const SweepIndex& full, const ReportOptions& 
   md << "\n";
 }
 
-// Whether the sweep holds any run of the variants a finding compares.
-bool ran_any(const SweepIndex& index, const Finding& f) {
-  for (const auto& n : index.networks())
-    if (index.has(f.a, n) || index.has(f.b, n)) return true;
-  return false;
-}
+// Whether the sweep ran both variants a finding compares.
+bool ran_both(const SweepIndex& index, const Finding& f) { return has_variant(index, f.a) && has_variant(index, f.b); }
 
 void write_beyond(std::ostream& md, const std::string& dir, const SweepIndex& index, const SweepIndex& full,
                   const SweepStats& st, const ReportOptions& options) {
   std::vector<const Hypothesis*> hypotheses;
   for (const Hypothesis& h : beyond_thesis_hypotheses())
-    if (ran_any(index, h.finding)) hypotheses.push_back(&h);
+    if (ran_both(index, h.finding)) hypotheses.push_back(&h);
   const Finding best = best_variant_finding(index.networks());
   const bool has_best = has_variant(index, "U") && has_variant(index, "T");
   const bool walls_axis = std::any_of(full.axes.begin(), full.axes.end(), [](const GridAxis& a) { return a.key == "estimators.ball_walls"; });

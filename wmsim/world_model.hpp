@@ -74,8 +74,9 @@ struct Report {
   ObjectEstimate self;
   std::vector<ObjectEstimate> teammates;  ///< indexed by RobotId; the own slot is not valid
   ObjectEstimate ball;
-  // Set by wmsim before report(): false when nothing uses the covariances (a run recorded at
-  // level summary), so a model may skip computing them.
+  // Set by wmsim before report(): false when nothing uses the covariances, so a model may skip
+  // computing them. Every run scores them (consistency.csv), so wmsim sets it true; a caller of
+  // its own (a benchmark) may not.
   bool want_covariance = true;
 };
 
