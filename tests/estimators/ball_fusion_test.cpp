@@ -2,7 +2,9 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
+#include <Eigen/LU>
 #include <array>
+#include <cmath>
 
 #include "estimators/builtin_components.hpp"
 
@@ -81,6 +83,53 @@ TEST(BallFusion, OwnLooksThatDidNotSeeTheBallCarryNothing) {
   auto a = f.make();
   a->take(0, {{0.0, 0.0}, 0.0}, false, {});
   EXPECT_FALSE(a->estimate(true).valid);
+}
+
+// Covariance intersection is consistent whatever the correlation of the estimates it fuses: two
+// estimates of one truth whose errors are 90 % correlated, fused by ci_kf (the first adopted, the
+// second intersected). A Kalman update would treat them as independent and halve the covariance;
+// CI's fused NEES stays at or below its 2 degrees of freedom on average.
+TEST(BallFusion, CorrelatedEstimatesFuseConsistently) {
+  Fixture f;
+  Rng rng(5, "ci_consistency");
+  const int trials = 2000;
+  const double rho = 0.9;
+  // Each estimate's position error: sd 0.1 m along x, 0.05 m along y; velocity errors 0.3 m/s.
+  const std::array<double, 4> sd = {0.1, 0.3, 0.05, 0.3};
+  double nees_sum = 0.0, naive_sum = 0.0;
+  for (int k = 0; k < trials; ++k) {
+    auto t = f.make();
+    std::array<double, 4> ea{}, eb{};
+    for (int i = 0; i < 4; ++i) {
+      const double common = rng.normal(), own_a = rng.normal(), own_b = rng.normal();
+      ea[static_cast<std::size_t>(i)] = sd[static_cast<std::size_t>(i)] * (std::sqrt(rho) * common + std::sqrt(1.0 - rho) * own_a);
+      eb[static_cast<std::size_t>(i)] = sd[static_cast<std::size_t>(i)] * (std::sqrt(rho) * common + std::sqrt(1.0 - rho) * own_b);
+    }
+    // Truth at the origin, at rest: the beliefs are the errors themselves.
+    for (const auto& e : {ea, eb}) {
+      TeammateMessage m;
+      m.sender = 1;
+      m.ball_belief.valid = true;
+      m.ball_belief.t = 0;
+      m.ball_belief.x = e;
+      for (int i = 0; i < 4; ++i) m.ball_belief.P[static_cast<std::size_t>(5 * i)] = sd[static_cast<std::size_t>(i)] * sd[static_cast<std::size_t>(i)];
+      t->message(m);
+    }
+    const ObjectEstimate e = t->estimate(true);
+    const Eigen::Matrix4d P = covariance_of(*t);
+    const Eigen::Vector2d err(e.pose.p.x, e.pose.p.y);
+    Eigen::Matrix2d Pp;
+    Pp << P(0, 0), P(0, 2), P(2, 0), P(2, 2);
+    nees_sum += err.dot(Pp.inverse() * err);
+    // What a Kalman update would claim: half the covariance, around the average.
+    const Eigen::Vector2d avg(0.5 * (ea[0] + eb[0]), 0.5 * (ea[2] + eb[2]));
+    naive_sum += avg.dot((0.5 * Eigen::Vector2d(sd[0] * sd[0], sd[2] * sd[2])).cwiseInverse().cwiseProduct(avg));
+  }
+  const double nees = nees_sum / trials, naive = naive_sum / trials;
+  // The mean of 2000 chi-square(2) draws has sd 2 / sqrt(1000) = 0.063: 4 sd above 2 at most.
+  EXPECT_LT(nees, 2.0 + 4.0 * 0.063) << "CI overconfident";
+  // The naive fusion is far above: (1 + rho) x 2 = 3.8 on average.
+  EXPECT_GT(naive, 3.4);
 }
 
 }  // namespace
