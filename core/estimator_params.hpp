@@ -171,6 +171,37 @@ struct PoseTwistPfParams {
   }
 };
 
+// Pose + twist extended Kalman filter (estimators/pose_twist_ekf.hpp): the initial spread is
+// pose_twist_pf's; the random walk of the twist, the measurement weights and the gate are its own.
+// The weights divide the assumed measurement variances (weight 0.5: the measurement counts half).
+// A landmark sighting is used only if its squared Mahalanobis distance to the best matching
+// landmark is below the gate (chi-square with 2 degrees of freedom: 9.21 is its 99 % quantile).
+// Chosen by measurement (thesis scenario, variant T with this localizer, medium network, seeds 1
+// to 3 x 180 s; docs in the commit that added it): linear_acceleration_sigma 1 m/s^2 instead of the
+// particle filter's 2 cuts the median own twist error from 0.28 to 0.18 m/s and the pose error
+// from 0.019 to 0.017 m; vision_weight 0.5 (twice the assumed vision variance) gains about 0.001
+// m of median pose error over 1 and brings the own pose NEES (3 dof) from 2.7 to 1.5; the
+// odometry weight (0.5 to 2) and the gate (5.99 to 25) change the medians by under 2 %.
+struct PoseTwistEkfParams {
+  double linear_acceleration_sigma = 1.0;   ///< m/s^2: body velocity variance grows by sigma^2 dt
+  double angular_acceleration_sigma = 3.0;  ///< rad/s^2
+  double vision_weight = 0.5;    ///< landmark sightings
+  double compass_weight = 1.0;
+  double odometry_weight = 1.0;
+  double gate = 9.21;            ///< squared Mahalanobis distance
+  double association_margin = 1.0;  ///< m: landmarks farther than the sighting's distance plus this are not tried
+
+  template <class S, class V> static void fields(S& s, V& v) {
+    v("linear_acceleration_sigma", s.linear_acceleration_sigma, "random-walk intensity of the body velocity, m/s^2 (variance sigma^2 dt)", Range::non_negative(1000.0));
+    v("angular_acceleration_sigma", s.angular_acceleration_sigma, "random-walk intensity of the yaw rate, rad/s^2", Range::non_negative(1000.0));
+    v("vision_weight", s.vision_weight, "weight of a landmark sighting: its assumed vision variance is divided by it (0: landmarks unused)", Range::non_negative(1000.0));
+    v("compass_weight", s.compass_weight, "weight of the compass: its assumed variance is divided by it (0: unused)", Range::non_negative(1000.0));
+    v("odometry_weight", s.odometry_weight, "weight of the odometry: its assumed variance is divided by it (0: unused)", Range::non_negative(1000.0));
+    v("gate", s.gate, "largest squared Mahalanobis distance of a sighting to the landmark it is associated with", Range::positive(1e6));
+    v("association_margin", s.association_margin, "landmarks farther from the estimated position than a sighting's distance plus this are not tried, m", Range::non_negative(100.0));
+  }
+};
+
 // Ball Kalman filter of SPEC §4.2: state (x, vx, y, vy), white-noise acceleration q.
 // sigma 0.1 is about the vision noise at 2 to 3 m plus the observer's localization error.
 struct BallKfParams {
@@ -293,7 +324,7 @@ struct HistoryParams {
 struct EstimatorParams {
   std::string variant = "T";  ///< the thesis variant whose components the world model uses (SPEC §5)
   // Overrides of single components of the variant; "preset" keeps the variant's choice.
-  std::string localization = "preset";       ///< naive | pose_pf | pose_twist_pf | pose_twist_pf_kld
+  std::string localization = "preset";       ///< naive | pose_pf | pose_twist_pf | pose_twist_pf_kld | pose_twist_ekf
   std::string ball = "preset";               ///< raw | kf | pf | oosm_pf | oosm_pf_optional | oosm_kf | oosm_kf_combined | oosm_kf_vision | oosm_kf_retrodiction | oosm_imm | oosm_pf_occlusion | ci_kf
   std::string teammates = "preset";          ///< raw | vision_pf
   std::string time_compensation = "preset";  ///< on | off
@@ -305,6 +336,7 @@ struct EstimatorParams {
   SensorModelParams sensor_model;
   PosePfParams pose_pf;
   PoseTwistPfParams pose_twist_pf;
+  PoseTwistEkfParams pose_twist_ekf;
   BallKfParams ball_kf;
   BallPfParams ball_pf;
   BallImmParams ball_imm;
@@ -326,6 +358,7 @@ struct EstimatorParams {
     v("sensor_model", s.sensor_model, "the estimators' assumed sensor noise");
     v("pose_pf", s.pose_pf, "pose particle filter (AMCL)");
     v("pose_twist_pf", s.pose_twist_pf, "pose + twist particle filter");
+    v("pose_twist_ekf", s.pose_twist_ekf, "pose + twist extended Kalman filter (initial spread: pose_twist_pf's)");
     v("ball_kf", s.ball_kf, "ball Kalman filter");
     v("ball_pf", s.ball_pf, "ball particle filter");
     v("ball_imm", s.ball_imm, "interacting multiple model ball filter (oosm_imm)");

@@ -6,6 +6,7 @@ add_library(wmsim_estimators
   odometry_localizer.cpp
   pose_pf.cpp
   pose_twist_pf.cpp
+  pose_twist_ekf.cpp
   ball_kf.cpp
   ball_retrodiction.cpp
   ball_imm.cpp

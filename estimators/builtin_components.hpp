@@ -12,7 +12,7 @@ namespace wmsim::builtin {
 
 // estimators/localizers.cpp
 extern const ComponentEntry<Localizer> kNaiveLocalizer, kPosePfLocalizer, kPoseTwistPfLocalizer,
-    kPoseTwistPfKldLocalizer;
+    kPoseTwistPfKldLocalizer, kPoseTwistEkfLocalizer;
 // estimators/ball_trackers.cpp
 extern const ComponentEntry<BallTracker> kRawBall, kKfBall, kPfBall, kOosmPfBall, kOosmPfOptionalBall, kOosmKfBall,
     kOosmKfCombinedBall, kOosmPfOcclusionBall, kOosmKfVisionBall, kOosmKfRetrodictionBall, kOosmImmBall;

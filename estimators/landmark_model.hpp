@@ -36,6 +36,7 @@ class LandmarkModel {
   // Average number of candidate landmarks per grid cell (a measure of the saving).
   double mean_candidates() const;
   std::size_t landmark_count() const { return landmarks_.size(); }
+  const std::vector<Vec2>& landmarks() const { return landmarks_; }  ///< in the field
   const SensorModel& sensor_model() const { return sensor_model_; }
 
   // One observation of a frame, with its variances at its observed distance.

@@ -1,9 +1,11 @@
 // The built-in localizers: odometry alone (naive), the pose particle filter (AMCL) and the pose +
-// twist particle filter (SPEC §4.1), fixed or with KLD-sampling.
+// twist particle filter (SPEC §4.1), fixed or with KLD-sampling, and the pose + twist extended
+// Kalman filter.
 #include <bit>
 
 #include "estimators/builtin_components.hpp"
 #include "estimators/pose_pf.hpp"
+#include "estimators/pose_twist_ekf.hpp"
 #include "estimators/pose_twist_pf.hpp"
 
 namespace wmsim::builtin {
@@ -76,6 +78,25 @@ class ParticleLocalizer final : public Localizer {
   Rng& rng_;
 };
 
+// The pose + twist extended Kalman filter.
+class EkfLocalizer final : public Localizer {
+ public:
+  explicit EkfLocalizer(const ComponentContext& c)
+      : filter_(c.params.pose_twist_pf, c.sensor_model, c.landmarks, c.robot_bounds, c.params.pose_twist_ekf),
+        initial_(c.setup.initial_pose) {}
+  void update(const SensorFrame& f, bool first, double, TimeNs start) override {
+    if (first) filter_.initialize(state_, initial_, start);
+    filter_.update(state_, f);
+  }
+  const SelfEstimate& estimate() const override { return state_.estimate; }
+  Covariance covariance() const override { return filter_.covariance(state_); }
+
+ private:
+  PoseTwistEkf filter_;
+  PoseTwistEkf::State state_;
+  Pose2 initial_;
+};
+
 }  // namespace
 
 const ComponentEntry<Localizer> kNaiveLocalizer{
@@ -111,5 +132,11 @@ const ComponentEntry<Localizer> kPoseTwistPfKldLocalizer{
       return cloud_bytes(max, 8) + 12.0 * slots;
     },
     "estimators.pose_twist_pf.kld.max_particles"};
+
+// Memory: the state and its covariance live in the localizer object itself.
+const ComponentEntry<Localizer> kPoseTwistEkfLocalizer{
+    "pose_twist_ekf", "pose + twist extended Kalman filter, gated nearest-landmark association",
+    [](const ComponentContext& c, Rng&) -> std::unique_ptr<Localizer> { return std::make_unique<EkfLocalizer>(c); },
+    [](const EstimatorParams&, int) { return 0.0; }, ""};
 
 }  // namespace wmsim::builtin

@@ -10,6 +10,7 @@ const std::vector<ComponentEntry<Localizer>>& localizers() {
       builtin::kPosePfLocalizer,
       builtin::kPoseTwistPfLocalizer,
       builtin::kPoseTwistPfKldLocalizer,
+      builtin::kPoseTwistEkfLocalizer,
   };
   return r;
 }

@@ -151,6 +151,14 @@ estimators:                               # each robot's world model
       bin_theta: 0.2                      # width of a histogram bin in heading, rad
       error: 0.05                         # bound epsilon on the Kullback-Leibler divergence between the sample and the true distribution
       quantile: 0.99                      # probability 1 - delta that the divergence stays below the error; z is its standard normal quantile
+  pose_twist_ekf:                         # pose + twist extended Kalman filter (initial spread: pose_twist_pf's)
+    linear_acceleration_sigma: 1          # random-walk intensity of the body velocity, m/s^2 (variance sigma^2 dt)
+    angular_acceleration_sigma: 3         # random-walk intensity of the yaw rate, rad/s^2
+    vision_weight: 0.5                    # weight of a landmark sighting: its assumed vision variance is divided by it (0: landmarks unused)
+    compass_weight: 1                     # weight of the compass: its assumed variance is divided by it (0: unused)
+    odometry_weight: 1                    # weight of the odometry: its assumed variance is divided by it (0: unused)
+    gate: 9.21                            # largest squared Mahalanobis distance of a sighting to the landmark it is associated with
+    association_margin: 1                 # landmarks farther from the estimated position than a sighting's distance plus this are not tried, m
   ball_kf:                                # ball Kalman filter
     process_noise: 0.16                   # white-noise acceleration intensity q, (m/s)^2/s
     measurement_sigma: 0.1                # standard deviation of a ball position measurement, m

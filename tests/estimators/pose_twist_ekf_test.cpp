@@ -1,0 +1,242 @@
+#include "estimators/pose_twist_ekf.hpp"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <new>
+#include <vector>
+
+#include "estimators/components.hpp"
+#include "estimators/pose_twist_pf.hpp"
+#include "localization_harness.hpp"
+
+// Every allocation of this test program is counted, so that a test can check that an update
+// allocates nothing (as in pose_twist_pf_test.cpp).
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+namespace {
+std::atomic<long> g_allocations{0};
+}  // namespace
+void* operator new(std::size_t n) {
+  ++g_allocations;
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace wmsim {
+namespace {
+
+using synthetic::RunErrors;
+using EkfLocalization = synthetic::Localization<PoseTwistEkf, PoseTwistPfParams>;
+
+struct Fixture {
+  SensorModel sm{SensorModelParams{}};
+  LandmarkModel lm;
+  PoseTwistEkf ekf;
+  // vision_weight 1: the assumed vision noise as it is, for the hand computations.
+  explicit Fixture(std::vector<Vec2> landmarks, PoseTwistEkfParams e = with_vision_weight(1.0))
+      : lm(sm, std::move(landmarks), {5.5, 4.0}), ekf(PoseTwistPfParams{}, sm, lm, {}, e) {}
+  static PoseTwistEkfParams with_vision_weight(double w) {
+    PoseTwistEkfParams e;
+    e.vision_weight = w;
+    return e;
+  }
+};
+
+TEST(PoseTwistEkf, CompassUpdateMatchesHandComputation) {
+  // Prior theta 0.1 with variance 0.05^2 (initial_sigma_theta), compass 0.2 with variance 0.05^2:
+  // gain 1/2, posterior theta 0.15, variance 0.05^2 / 2 = 0.00125; the other components keep
+  // their values (no correlation yet).
+  Fixture f({{3.0, 0.0}});
+  PoseTwistEkf::State s;
+  f.ekf.initialize(s, {{1.0, 2.0}, 0.1}, 0);
+  f.ekf.update_compass(s, 0.2);
+  EXPECT_NEAR(s.x(2), 0.15, 1e-12);
+  EXPECT_NEAR(s.P(2, 2), 0.00125, 1e-12);
+  EXPECT_NEAR(s.x(0), 1.0, 1e-15);
+  EXPECT_NEAR(s.P(0, 0), 0.0025, 1e-15);
+  // Across the wrap: prior 3.1, compass -3.1 is 0.0832 rad away, not 6.2.
+  f.ekf.initialize(s, {{0.0, 0.0}, 3.1}, 0);
+  f.ekf.update_compass(s, -3.1);
+  EXPECT_NEAR(wrap_angle(s.x(2) - (3.1 + 0.5 * (2.0 * kPi - 6.2))), 0.0, 1e-12);
+}
+
+TEST(PoseTwistEkf, LandmarkShrinksThePositionVarianceAlongTheLineOfSight) {
+  // A landmark 2 m ahead on x, seen where expected. Along the line of sight (x) the sighting
+  // measures the position alone: P_xx falls to 1 / (1 / 0.05^2 + 1 / var_along(2)) = 0.001856.
+  // Across it (y) the heading's uncertainty (0.05 rad at 2 m: variance 0.01) explains most of the
+  // sighting, so P_yy falls only by 0.0025^2 / (0.0025 + 0.01 + var_across(2)) to 0.002063 and the
+  // heading variance by 0.005^2 / 0.0143 to 0.00075.
+  Fixture f({{3.0, 0.0}});
+  PoseTwistEkf::State s;
+  f.ekf.initialize(s, {{1.0, 0.0}, 0.0}, 0);
+  const double pxx = s.P(0, 0), pyy = s.P(1, 1);
+  ASSERT_TRUE(f.ekf.update_landmark(s, {2.0, 0.0}));
+  const double va = f.sm.variance_along(2.0), vc = f.sm.variance_across(2.0);
+  EXPECT_NEAR(s.P(0, 0), 1.0 / (1.0 / pxx + 1.0 / va), 1e-12);
+  EXPECT_NEAR(s.P(0, 0), 0.001856, 1e-6);
+  EXPECT_NEAR(s.P(1, 1), pyy - pyy * pyy / (pyy + 4.0 * 0.0025 + vc), 1e-12);
+  EXPECT_NEAR(s.P(2, 2), 0.0025 - 0.005 * 0.005 / (pyy + 4.0 * 0.0025 + vc), 1e-12);
+  EXPECT_LT(s.P(1, 1), pyy);  // both shrink
+  EXPECT_GT(pxx - s.P(0, 0), pyy - s.P(1, 1));                // along more than across
+  EXPECT_NEAR(s.x(0), 1.0, 1e-12);  // seen where expected: the mean stays
+  EXPECT_NEAR(s.x(1), 0.0, 1e-12);
+}
+
+TEST(PoseTwistEkf, GateRefusesASightingFarFromEveryLandmark) {
+  // Sightings 1 m off every landmark of a sparse map (landmarks 4 m apart) change nothing, with
+  // the default weights.
+  Fixture f({{3.0, 0.0}, {-1.0, 0.0}, {1.0, 4.0}}, PoseTwistEkfParams{});
+  PoseTwistEkf::State s;
+  f.ekf.initialize(s, {{1.0, 0.0}, 0.0}, 0);
+  const PoseTwistEkf::State before = s;
+  EXPECT_FALSE(f.ekf.update_landmark(s, {2.0, 1.0}));   // landmark (3, 0) is at (2, 0)
+  EXPECT_FALSE(f.ekf.update_landmark(s, {-3.0, 0.0}));  // landmark (-1, 0) is at (-2, 0)
+  EXPECT_EQ(s.x, before.x);
+  EXPECT_EQ(s.P, before.P);
+  // The right one is taken.
+  EXPECT_TRUE(f.ekf.update_landmark(s, {2.02, 0.01}));
+}
+
+TEST(PoseTwistEkf, PredictJacobianMatchesNumericalDifferences) {
+  Fixture f({{3.0, 0.0}});
+  PoseTwistEkf::State s;
+  f.ekf.initialize(s, {{0.3, -0.2}, 0.7}, 0);
+  s.x(3) = 1.2, s.x(4) = -0.4, s.x(5) = 2.1;
+  // With P = e_i e_i' (and no process noise) predict gives F e_i e_i' F' = f_i f_i', f_i column i
+  // of F; F's diagonal is 1, so column i of that P is f_i.
+  PoseTwistEkfParams quiet;
+  quiet.linear_acceleration_sigma = quiet.angular_acceleration_sigma = 0.0;
+  const PoseTwistEkf ekf(PoseTwistPfParams{}, f.sm, f.lm, {}, quiet);
+  const double dt = 0.03, h = 1e-6;
+  for (int i = 0; i < 6; ++i) {
+    PoseTwistEkf::State a = s, b = s, c = s;
+    c.P.setZero();
+    c.P(i, i) = 1.0;
+    ekf.predict(c, dt);
+    a.x(i) += h, b.x(i) -= h;
+    ekf.predict(a, dt);
+    ekf.predict(b, dt);
+    PoseTwistEkf::Vec6 col = (a.x - b.x) / (2 * h);
+    col(2) = wrap_angle(a.x(2) - b.x(2)) / (2 * h);
+    for (int k = 0; k < 6; ++k) EXPECT_NEAR(c.P(k, i), col(k), 1e-6) << "column " << i << " row " << k;
+  }
+}
+
+RunErrors run_ekf(std::uint64_t seed, double seconds) {
+  return synthetic::run_localization<PoseTwistEkf>(seed, seconds, PoseTwistPfParams{}, "pose_twist_ekf");
+}
+
+TEST(PoseTwistEkf, AtLeastAsAccurateAsTheParticleFilter) {
+  // Synthetic world, 3 seeds x 30 s, pooled after the first 50 periods. Measured: median pose
+  // error 0.0162 m against the particle filter's 0.0235 m, median twist error 0.169 m/s against
+  // 0.229 m/s.
+  std::vector<double> ekf_all, pf_all, ekf_twist, pf_twist;
+  for (std::uint64_t seed : {1, 2, 3}) {
+    const RunErrors e = run_ekf(seed, 30.0);
+    const RunErrors p = synthetic::run_localization<PoseTwistPf>(seed, 30.0, PoseTwistPfParams{}, "pose_twist_pf");
+    EXPECT_LT(e.max_error, 0.5) << "seed " << seed;
+    ekf_all.insert(ekf_all.end(), e.pose_error.begin() + 50, e.pose_error.end());
+    pf_all.insert(pf_all.end(), p.pose_error.begin() + 50, p.pose_error.end());
+    ekf_twist.insert(ekf_twist.end(), e.twist_error.begin() + 50, e.twist_error.end());
+    pf_twist.insert(pf_twist.end(), p.twist_error.begin() + 50, p.twist_error.end());
+  }
+  std::printf("median pose error: ekf %.4f pf %.4f; median twist error: ekf %.4f pf %.4f\n",
+              synthetic::median(ekf_all), synthetic::median(pf_all), synthetic::median(ekf_twist),
+              synthetic::median(pf_twist));
+  EXPECT_LE(synthetic::median(ekf_all), synthetic::median(pf_all));
+  EXPECT_LE(synthetic::median(ekf_twist), 1.1 * synthetic::median(pf_twist));
+}
+
+TEST(PoseTwistEkf, PositionErrorIsConsistentWithTheCovariance) {
+  // Time-averaged NEES of the position (2 degrees of freedom, expected 2) after the first 50
+  // periods. Measured 0.92, 0.98 and 0.97 for seeds 1 to 3 (with vision_weight 1: about 1.8).
+  // Bounds: 0.5 to 4.
+  for (std::uint64_t seed : {1, 2, 3}) {
+    EkfLocalization loc(seed, PoseTwistPfParams{}, "pose_twist_ekf");
+    double sum = 0.0;
+    int n = 0;
+    for (int k = 0; k < 1000; ++k) {
+      loc.step();
+      if (k < 50) continue;
+      const Eigen::Vector2d e(loc.s.x(0) - loc.w.pose(0).p.x, loc.s.x(1) - loc.w.pose(0).p.y);
+      sum += e.dot(loc.s.P.block<2, 2>(0, 0).inverse() * e);
+      ++n;
+    }
+    const double nees = sum / n;
+    std::printf("seed %d: position NEES %.3f\n", static_cast<int>(seed), nees);
+    EXPECT_GT(nees, 0.5) << "seed " << seed;
+    EXPECT_LT(nees, 4.0) << "seed " << seed;
+  }
+}
+
+// The synthetic world's robot 0 with the filter's own parameters: pooled median pose and twist
+// errors and the mean position NEES over seeds 1 to 3, 30 s each, after the first 50 periods.
+struct Pooled {
+  double pose = 0, twist = 0, nees = 0;
+};
+Pooled pooled(const PoseTwistEkfParams& ekf) {
+  std::vector<double> pose, twist;
+  double nees = 0;
+  int n = 0;
+  for (std::uint64_t seed : {1, 2, 3}) {
+    synthetic::World w({}, seed);
+    const SensorModel sm{SensorModelParams{}};
+    const LandmarkModel lm(sm, w.params().landmarks, w.params().wall_half);
+    const PoseTwistEkf f(PoseTwistPfParams{}, sm, lm, {}, ekf);
+    PoseTwistEkf::State s;
+    f.initialize(s, w.pose(0), 0);
+    for (int k = 0; k < 1000; ++k) {
+      w.step();
+      f.update(s, w.sense(0));
+      if (k < 50) continue;
+      pose.push_back(synthetic::pose_error(s.estimate.pose, w.pose(0)));
+      twist.push_back(norm(rotate(s.estimate.twist.v, s.estimate.pose.theta) - w.velocity_in_field(0)));
+      const Eigen::Vector2d e(s.x(0) - w.pose(0).p.x, s.x(1) - w.pose(0).p.y);
+      nees += e.dot(s.P.block<2, 2>(0, 0).inverse() * e);
+      ++n;
+    }
+  }
+  return {synthetic::median(pose), synthetic::median(twist), nees / n};
+}
+
+// By hand (--gtest_also_run_disabled_tests): the weights and the gate against the synthetic world.
+TEST(PoseTwistEkf, DISABLED_WeightSweep) {
+  for (double ow : {0.25, 0.5, 1.0, 2.0})
+    for (double vw : {0.5, 1.0})
+      for (double la : {1.0, 2.0, 4.0}) {
+        PoseTwistEkfParams e;
+        e.linear_acceleration_sigma = la;
+        e.odometry_weight = ow;
+        e.vision_weight = vw;
+        const Pooled r = pooled(e);
+        std::printf("odometry %.2f vision %.2f lin_acc %.1f: pose %.4f twist %.4f nees %.3f\n", ow, vw, la, r.pose,
+                    r.twist, r.nees);
+      }
+}
+
+TEST(PoseTwistEkf, UpdateAllocatesNothing) {
+  EkfLocalization loc(6, PoseTwistPfParams{}, "pose_twist_ekf");
+  std::vector<SensorFrame> frames;
+  for (int k = 0; k < 200; ++k) {
+    loc.w.step();
+    frames.push_back(loc.w.sense(0));
+  }
+  const long before = g_allocations.load();
+  for (const SensorFrame& f : frames) loc.pf.update(loc.s, f, loc.rng);
+  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_GT(loc.s.accepted, 0);
+}
+
+TEST(PoseTwistEkf, IsRegistered) {
+  const auto* e = find_component(localizers(), "pose_twist_ekf");
+  ASSERT_NE(e, nullptr);
+  EXPECT_EQ(e->memory(EstimatorParams{}, 3), 0.0);
+}
+
+}  // namespace
+}  // namespace wmsim
