@@ -177,7 +177,7 @@ struct PoseTwistPfParams {
 // A landmark sighting is used only if its squared Mahalanobis distance to the best matching
 // landmark is below the gate (chi-square with 2 degrees of freedom: 9.21 is its 99 % quantile).
 // Chosen by measurement (thesis scenario, variant T with this localizer, medium network, seeds 1
-// to 3 x 180 s; docs in the commit that added it): linear_acceleration_sigma 1 m/s^2 instead of the
+// to 3 x 180 s, means of the per-seed medians): linear_acceleration_sigma 1 m/s^2 instead of the
 // particle filter's 2 cuts the median own twist error from 0.28 to 0.18 m/s and the pose error
 // from 0.019 to 0.017 m; vision_weight 0.5 (twice the assumed vision variance) gains about 0.001
 // m of median pose error over 1 and brings the own pose NEES (3 dof) from 2.7 to 1.5; the

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -230,6 +231,29 @@ TEST(PoseTwistEkf, UpdateAllocatesNothing) {
   for (const SensorFrame& f : frames) loc.pf.update(loc.s, f, loc.rng);
   EXPECT_EQ(g_allocations.load() - before, 0);
   EXPECT_GT(loc.s.accepted, 0);
+}
+
+// By hand (--gtest_also_run_disabled_tests): microseconds per update of this filter and of
+// pose_twist_pf, over the same 2000 recorded frames of the synthetic world.
+template <class F, class Params>
+double micros_per_update(const Params& params, const char* stream) {
+  synthetic::Localization<F, Params> loc(8, params, stream);
+  std::vector<SensorFrame> frames;
+  for (int k = 0; k < 2000; ++k) {
+    loc.w.step();
+    frames.push_back(loc.w.sense(0));
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  for (const SensorFrame& f : frames) loc.pf.update(loc.s, f, loc.rng);
+  const auto t1 = std::chrono::steady_clock::now();
+  return std::chrono::duration<double, std::micro>(t1 - t0).count() / static_cast<double>(frames.size());
+}
+
+TEST(PoseTwistEkf, DISABLED_CostPerUpdate) {
+  for (int rep = 0; rep < 3; ++rep)
+    std::printf("per update: pose_twist_ekf %.2f us, pose_twist_pf %.2f us\n",
+                micros_per_update<PoseTwistEkf>(PoseTwistPfParams{}, "pose_twist_ekf"),
+                micros_per_update<PoseTwistPf>(PoseTwistPfParams{}, "pose_twist_pf"));
 }
 
 TEST(PoseTwistEkf, IsRegistered) {
