@@ -565,6 +565,16 @@ const std::vector<Hypothesis>& beyond_thesis_hypotheses() {
         {{"T", "TK", "good", kSelfPose, E::similar, ""},
          {"T", "TK", "bad", kSelfPose, E::similar, ""},
          {"T", "TK", "good", kSelfTwist, E::similar, ""}}}},
+      {"g",
+       {0, "T", "TE", "all",
+        "with a known start, a map and a compass, localization is close to linear-Gaussian: an extended Kalman "
+        "filter on the same pose + twist state (TE: landmarks associated by Mahalanobis distance, gated) is more "
+        "accurate than T's 200 particles, own and teammates' estimates alike, at a fraction of the cost.",
+        {{"T", "TE", "good", kSelfPose, E::lower, ""},
+         {"T", "TE", "good", kSelfTwist, E::lower, ""},
+         {"T", "TE", "good", kMatePose, E::lower, ""},
+         {"T", "TE", "bad", kMatePose, E::lower, ""},
+         {"T", "TE", "bad", kMateTwist, E::lower, ""}}}},
   };
   return h;
 }

@@ -13,9 +13,9 @@ out="${3:-$root/out/beyond}"
 bash "$root/scripts/build.sh"
 wmsim="${WMSIM_BUILD_DIR:-$root/build}/sim/wmsim"
 # Every ball variant (for the walls), the baselines of the hypotheses, the new variants and U.
-thesis_variants=O,P,R,S,SB,SC,SD,T,SV,SBO,SI,SX,SR,TK,U
-# In realism-all: the physical ball's hypothesis (SV against SI) and U against T.
-realism_variants=S,SC,T,SV,SI,U
+thesis_variants=O,P,R,S,SB,SC,SD,T,SV,SBO,SI,SX,SR,TK,TE,U
+# In realism-all: the physical ball's hypothesis (SV against SI), the EKF localizer (TE) and U against T.
+realism_variants=S,SC,T,SV,SI,TE,U
 
 start=$(date +%s)
 # The walls as an axis: the hypotheses are judged with them on for every variant (one factor at a

@@ -32,10 +32,10 @@ namespace fs = std::filesystem;
 // errors.sketch aside: it is checked to be the sketch of errors.bin's samples): the thesis
 // scenario, network medium, seed 7, 6 s, record level particles.
 const std::map<std::string, std::uint64_t> kPinned = {
-    {"O", 0x9cd4db07daed5d68ULL},  {"P", 0x2f38b5677687b537ULL},  {"Q", 0xc4f9f3d6615fcc4eULL},
-    {"R", 0xe0cc05642a950863ULL},  {"RB", 0x56f17ba8d591814cULL}, {"S", 0x3d3f7b9093d93540ULL},
-    {"SB", 0xb2225ff648658675ULL}, {"SC", 0x41eaad3842841db2ULL}, {"SD", 0x723cee3a1e87c899ULL},
-    {"T", 0x1a097f7f1654e2dcULL},
+    {"O", 0x705202ba86c572abULL},  {"P", 0x3ea26c1d1c9e798aULL},  {"Q", 0x753ec4c08e3a970fULL},
+    {"R", 0x5e04bb467dd3cfd6ULL},  {"RB", 0x05aa4e70df84d3edULL}, {"S", 0x8a4d696ff66b7bd7ULL},
+    {"SB", 0x91b014e6ce64877cULL}, {"SC", 0x79170765087caa6fULL}, {"SD", 0x63f080e2833f8618ULL},
+    {"T", 0xa7474a19b0bf8ff9ULL},
 };
 
 std::uint64_t hash_run(const fs::path& dir) {
