@@ -32,7 +32,10 @@ TEST(WorldModelVariants, PresetsFollowTheTable) {
   EXPECT_EQ(make_components("SC"), (Components{"pose_twist_pf", "oosm_kf", "raw", true}));
   EXPECT_EQ(make_components("SD"), (Components{"pose_twist_pf", "oosm_kf_combined", "raw", true}));
   EXPECT_EQ(make_components("T"), (Components{"pose_twist_pf", "oosm_pf", "vision_pf", true}));
-  EXPECT_THROW(make_components("U"), InputError);
+  // Beyond the thesis: their ball predictions respect the walls.
+  EXPECT_EQ(make_components("SV"), (Components{"pose_twist_pf", "oosm_kf_vision", "raw", true, true}));
+  EXPECT_EQ(make_components("U"), (Components{"pose_twist_ekf", "oosm_kf_vision", "vision_pf", true, true}));
+  EXPECT_THROW(make_components("Z9"), InputError);
 }
 
 TEST(WorldModelVariants, OverridesReplaceSingleComponents) {

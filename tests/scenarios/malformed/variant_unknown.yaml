@@ -1,3 +1,3 @@
-# expect: estimators.variant: 'U' is not allowed; allowed: one of O, P
+# expect: estimators.variant: 'Z9' is not allowed; allowed: one of O, P
 estimators:
-  variant: U
+  variant: Z9
