@@ -43,16 +43,24 @@ section() {
     -e "s|](figures/|](results/beyond/$2/|g"
 }
 
-# The cost of each variant: one 180 s run of the thesis scenario, alone on one core, at record
-# level summary (what a sweep does); real-time factor = simulated / wall seconds.
+# The cost of each variant: a run of the thesis scenario, alone on one core, at record level
+# summary (what a sweep does); three rounds over all the variants, and each variant's fastest run
+# (the least disturbed by anything else on the machine, spread over the variants alike);
+# real-time factor = simulated / wall seconds.
 cost_rows() {
-  local v wall
+  local v wall k
+  declare -A best=()
+  for k in 1 2 3; do
+    for v in ${thesis_variants//,/ }; do
+      rm -rf "$out/cost"
+      /usr/bin/time -f %e -o "$out/cost.time" taskset -c 0 "$wmsim" run --variant "$v" --network medium --seed 1 \
+        --duration "$duration" --record summary --out "$out/cost" >/dev/null
+      wall=$(tail -1 "$out/cost.time")
+      best[$v]=$(awk -v a="${best[$v]:-}" -v b="$wall" 'BEGIN { print (a == "" || b < a) ? b : a }')
+    done
+  done
   for v in ${thesis_variants//,/ }; do
-    rm -rf "$out/cost"
-    /usr/bin/time -f %e -o "$out/cost.time" taskset -c 0 "$wmsim" run --variant "$v" --network medium --seed 1 \
-      --duration "$duration" --record summary --out "$out/cost" >/dev/null
-    wall=$(tail -1 "$out/cost.time")
-    awk -v v="$v" -v w="$wall" -v d="$duration" 'BEGIN { printf "| %s | %.2f | %.0fx |\n", v, w, d / w }'
+    awk -v v="$v" -v w="${best[$v]}" -v d="$duration" 'BEGIN { printf "| %s | %.2f | %.0fx |\n", v, w, d / w }'
   done
   rm -rf "$out/cost" "$out/cost.time"
 }
@@ -65,8 +73,9 @@ cost_rows() {
   echo
   echo "### What each variant costs"
   echo
-  echo "One ${duration} s run of the thesis scenario (network medium, seed 1, record level summary), alone on one core"
-  echo "(\`taskset -c 0\`), timed with \`/usr/bin/time\`; the real-time factor is simulated over wall seconds."
+  echo "A ${duration} s run of the thesis scenario (network medium, seed 1, record level summary), alone on one core"
+  echo "(\`taskset -c 0\`), timed with \`/usr/bin/time\`, the fastest of three rounds over all the variants; the real-time factor is simulated over wall"
+  echo "seconds."
   echo
   echo "| variant | wall s | real time x |"
   echo "|---|--:|--:|"
