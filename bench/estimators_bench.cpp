@@ -15,6 +15,7 @@
 #include "estimators/components.hpp"
 #include "estimators/lag_buffer.hpp"
 #include "estimators/pose_pf.hpp"
+#include "estimators/pose_twist_ekf.hpp"
 #include "estimators/pose_twist_pf.hpp"
 #include "estimators/teammate_pf.hpp"
 #include "estimators/world_model.hpp"
@@ -63,6 +64,29 @@ void BM_PosePfUpdate(benchmark::State& state) { localization_update<PosePf, Pose
 void BM_PoseTwistPfUpdate(benchmark::State& state) { localization_update<PoseTwistPf, PoseTwistPfParams>(state); }
 BENCHMARK(BM_PosePfUpdate)->Arg(100)->Arg(150)->Arg(300);
 BENCHMARK(BM_PoseTwistPfUpdate)->Arg(100)->Arg(200)->Arg(400);
+
+// The pose + twist EKF on the same frames (one "particle": items are updates).
+void BM_PoseTwistEkfUpdate(benchmark::State& state) {
+  const auto frames = frames_of_robot0();
+  const SensorModel sm(SensorModelParams{});
+  LandmarkModel lm(sm, VisionParams{}.landmarks, {5.5, 4.0});
+  const PoseTwistEkf ekf(PoseTwistPfParams{}, sm, lm);
+  PoseTwistEkf::State s;
+  std::size_t k = 0;
+  TimeNs t0 = 0;
+  ekf.initialize(s, {{-2.0, 0.0}, 0.0}, 0);
+  for (auto _ : state) {
+    SensorFrame f = frames[k];
+    f.t += t0;
+    ekf.update(s, f);
+    if (++k == frames.size()) {
+      k = 0;
+      t0 = s.estimate.t;
+    }
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_PoseTwistEkfUpdate);
 
 // The pose + twist filter fixed at range(0) particles against KLD-sampling with max_particles
 // range(0) (other KLD parameters at their defaults) on the same frames: time per update, and the

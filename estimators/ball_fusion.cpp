@@ -62,22 +62,8 @@ class CiBall final : public BallTracker {
     else ++rejected_;
   }
 
-  ObjectEstimate estimate(bool cov) const override {
-    ObjectEstimate e;
-    e.pose.p = BallKf::position(s_);
-    e.velocity_in_field = BallKf::velocity(s_);
-    e.data_t = s_.t;
-    e.valid = s_.initialized;
-    e.has_covariance = s_.initialized && cov;
-    e.covariance.xx = s_.P(0, 0), e.covariance.xy = s_.P(0, 2), e.covariance.yy = s_.P(2, 2);
-    e.covariance.vxvx = s_.P(1, 1), e.covariance.vxvy = s_.P(1, 3), e.covariance.vyvy = s_.P(3, 3);
-    return e;
-  }
-  bool full_covariance(std::array<double, 16>& P) const override {
-    if (!s_.initialized) return false;
-    Eigen::Map<Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(P.data()) = s_.P;
-    return true;
-  }
+  ObjectEstimate estimate(bool cov) const override { return from_kf(s_, cov); }
+  bool full_covariance(std::array<double, 16>& P) const override { return kf_covariance(s_, P); }
   double process_noise() const override { return kf_.params().process_noise; }
   bool fuses_beliefs() const override { return true; }
   void add_counters(WorldModelCounters& c) const override {

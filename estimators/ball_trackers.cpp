@@ -11,30 +11,6 @@
 namespace wmsim::builtin {
 namespace {
 
-// The Kalman filter's P, state order (x, vx, y, vy).
-ObjectEstimate from_kf(const BallKf::State& s, bool with_covariance) {
-  ObjectEstimate e;
-  e.pose.p = BallKf::position(s);
-  e.velocity_in_field = BallKf::velocity(s);
-  e.data_t = s.t;
-  e.valid = s.initialized;
-  e.has_covariance = s.initialized && with_covariance;
-  e.covariance.xx = s.P(0, 0);
-  e.covariance.xy = s.P(0, 2);
-  e.covariance.yy = s.P(2, 2);
-  e.covariance.vxvx = s.P(1, 1);
-  e.covariance.vxvy = s.P(1, 3);
-  e.covariance.vyvy = s.P(3, 3);
-  return e;
-}
-
-// The Kalman filter's whole covariance, row-major.
-bool kf_covariance(const BallKf::State& s, std::array<double, 16>& P) {
-  if (!s.initialized) return false;
-  Eigen::Map<Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(P.data()) = s.P;
-  return true;
-}
-
 // The particles' sample covariance.
 ObjectEstimate from_pf(const BallPf::State& s, bool with_covariance) {
   ObjectEstimate e;

@@ -2,10 +2,13 @@
 // The built-in components of the registry (estimators/registry.cpp), one entry per component,
 // each defined in the file of its kind.
 
+#include <Eigen/Core>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <vector>
 
+#include "estimators/ball_kf.hpp"
 #include "estimators/components.hpp"
 
 namespace wmsim::builtin {
@@ -20,6 +23,30 @@ extern const ComponentEntry<BallTracker> kRawBall, kKfBall, kPfBall, kOosmPfBall
 extern const ComponentEntry<BallTracker> kCiBall;
 // estimators/teammate_trackers.cpp
 extern const ComponentEntry<TeammateTracker> kRawTeammates, kVisionPfTeammates;
+
+// The Kalman filter's P, state order (x, vx, y, vy).
+inline ObjectEstimate from_kf(const BallKf::State& s, bool with_covariance) {
+  ObjectEstimate e;
+  e.pose.p = BallKf::position(s);
+  e.velocity_in_field = BallKf::velocity(s);
+  e.data_t = s.t;
+  e.valid = s.initialized;
+  e.has_covariance = s.initialized && with_covariance;
+  e.covariance.xx = s.P(0, 0);
+  e.covariance.xy = s.P(0, 2);
+  e.covariance.yy = s.P(2, 2);
+  e.covariance.vxvx = s.P(1, 1);
+  e.covariance.vxvy = s.P(1, 3);
+  e.covariance.vyvy = s.P(3, 3);
+  return e;
+}
+
+// The Kalman filter's whole covariance, row-major.
+inline bool kf_covariance(const BallKf::State& s, std::array<double, 16>& P) {
+  if (!s.initialized) return false;
+  Eigen::Map<Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(P.data()) = s.P;
+  return true;
+}
 
 // Appends a cloud's positions with equal weights (filters resample every update).
 inline void append_cloud(int filter, const std::vector<double>& x, const std::vector<double>& y,

@@ -175,51 +175,6 @@ TEST(PoseTwistEkf, PositionErrorIsConsistentWithTheCovariance) {
   }
 }
 
-// The synthetic world's robot 0 with the filter's own parameters: pooled median pose and twist
-// errors and the mean position NEES over seeds 1 to 3, 30 s each, after the first 50 periods.
-struct Pooled {
-  double pose = 0, twist = 0, nees = 0;
-};
-Pooled pooled(const PoseTwistEkfParams& ekf) {
-  std::vector<double> pose, twist;
-  double nees = 0;
-  int n = 0;
-  for (std::uint64_t seed : {1, 2, 3}) {
-    synthetic::World w({}, seed);
-    const SensorModel sm{SensorModelParams{}};
-    const LandmarkModel lm(sm, w.params().landmarks, w.params().wall_half);
-    const PoseTwistEkf f(PoseTwistPfParams{}, sm, lm, {}, ekf);
-    PoseTwistEkf::State s;
-    f.initialize(s, w.pose(0), 0);
-    for (int k = 0; k < 1000; ++k) {
-      w.step();
-      f.update(s, w.sense(0));
-      if (k < 50) continue;
-      pose.push_back(synthetic::pose_error(s.estimate.pose, w.pose(0)));
-      twist.push_back(norm(rotate(s.estimate.twist.v, s.estimate.pose.theta) - w.velocity_in_field(0)));
-      const Eigen::Vector2d e(s.x(0) - w.pose(0).p.x, s.x(1) - w.pose(0).p.y);
-      nees += e.dot(s.P.block<2, 2>(0, 0).inverse() * e);
-      ++n;
-    }
-  }
-  return {synthetic::median(pose), synthetic::median(twist), nees / n};
-}
-
-// By hand (--gtest_also_run_disabled_tests): the weights and the gate against the synthetic world.
-TEST(PoseTwistEkf, DISABLED_WeightSweep) {
-  for (double ow : {0.25, 0.5, 1.0, 2.0})
-    for (double vw : {0.5, 1.0})
-      for (double la : {1.0, 2.0, 4.0}) {
-        PoseTwistEkfParams e;
-        e.linear_acceleration_sigma = la;
-        e.odometry_weight = ow;
-        e.vision_weight = vw;
-        const Pooled r = pooled(e);
-        std::printf("odometry %.2f vision %.2f lin_acc %.1f: pose %.4f twist %.4f nees %.3f\n", ow, vw, la, r.pose,
-                    r.twist, r.nees);
-      }
-}
-
 TEST(PoseTwistEkf, UpdateAllocatesNothing) {
   EkfLocalization loc(6, PoseTwistPfParams{}, "pose_twist_ekf");
   std::vector<SensorFrame> frames;
@@ -231,29 +186,6 @@ TEST(PoseTwistEkf, UpdateAllocatesNothing) {
   for (const SensorFrame& f : frames) loc.pf.update(loc.s, f, loc.rng);
   EXPECT_EQ(g_allocations.load() - before, 0);
   EXPECT_GT(loc.s.accepted, 0);
-}
-
-// By hand (--gtest_also_run_disabled_tests): microseconds per update of this filter and of
-// pose_twist_pf, over the same 2000 recorded frames of the synthetic world.
-template <class F, class Params>
-double micros_per_update(const Params& params, const char* stream) {
-  synthetic::Localization<F, Params> loc(8, params, stream);
-  std::vector<SensorFrame> frames;
-  for (int k = 0; k < 2000; ++k) {
-    loc.w.step();
-    frames.push_back(loc.w.sense(0));
-  }
-  const auto t0 = std::chrono::steady_clock::now();
-  for (const SensorFrame& f : frames) loc.pf.update(loc.s, f, loc.rng);
-  const auto t1 = std::chrono::steady_clock::now();
-  return std::chrono::duration<double, std::micro>(t1 - t0).count() / static_cast<double>(frames.size());
-}
-
-TEST(PoseTwistEkf, DISABLED_CostPerUpdate) {
-  for (int rep = 0; rep < 3; ++rep)
-    std::printf("per update: pose_twist_ekf %.2f us, pose_twist_pf %.2f us\n",
-                micros_per_update<PoseTwistEkf>(PoseTwistPfParams{}, "pose_twist_ekf"),
-                micros_per_update<PoseTwistPf>(PoseTwistPfParams{}, "pose_twist_pf"));
 }
 
 TEST(PoseTwistEkf, IsRegistered) {
