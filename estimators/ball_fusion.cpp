@@ -24,19 +24,11 @@ class CiBall final : public BallTracker {
 
   void take(TimeNs t, const Pose2& observer, bool seen, Vec2 ball_in_observer) override {
     if (!seen) return;
-    const Vec2 z = to_parent(observer, ball_in_observer);
-    Eigen::Matrix2d R;
-    sighting_covariance(sm_, ball_in_observer, observer.theta, observer_variance_, R(0, 0), R(0, 1), R(1, 1));
-    R(1, 0) = R(0, 1);
-    if (!s_.initialized) {
-      kf_.initialize(s_, z, R, t);
-    } else if (t < s_.t) {  // older than what a teammate's estimate brought: its information is in there
+    if (s_.initialized && t < s_.t) {  // older than what a teammate's estimate brought: its information is in there
       ++stale_;
       return;
-    } else {
-      kf_.predict(s_, t);
-      kf_.update(s_, z, R);
     }
+    kf_.apply_vision(s_, vision_sighting(sm_, observer, ball_in_observer, observer_variance_), t);
     ++used_;
   }
 

@@ -27,8 +27,7 @@ void BallRetrodiction::in_sequence(State& s, const BallKf::VisionMeasurement& m,
   }
   kf_.predict(s.kf, t);
   s.prior = s.kf.P;
-  kf_.update(s.kf, m.position_in_field, m.R, &s.innovation);
-  symmetrize(s.kf.P);
+  kf_.update(s.kf, m.position_in_field, m.R, &s.innovation);  // leaves P symmetric
   s.started_only = false;
 }
 

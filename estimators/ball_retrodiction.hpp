@@ -42,6 +42,8 @@ class BallRetrodiction {
     bool started_only = true;
     BallKf::VisionMeasurement first;
   };
+  const BallKfParams& params() const { return kf_.params(); }
+
   // dropped: older than max_lag; rejected: the retrodicted covariance was not positive definite.
   enum class Outcome { in_sequence, retrodicted, dropped, rejected };
 

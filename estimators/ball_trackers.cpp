@@ -102,10 +102,10 @@ class RawBall final : public InOrderBall {
 // The Kalman filter on sightings in order.
 class KfBall final : public InOrderBall {
  public:
-  explicit KfBall(const ComponentContext& c) : kf_(c.params.ball_kf, c.walls()), q_(c.params.ball_kf.process_noise) {}
+  explicit KfBall(const ComponentContext& c) : kf_(c.params.ball_kf, c.walls()) {}
   ObjectEstimate estimate(bool cov) const override { return from_kf(state_, cov); }
   bool full_covariance(std::array<double, 16>& P) const override { return kf_covariance(state_, P); }
-  double process_noise() const override { return q_; }
+  double process_noise() const override { return kf_.params().process_noise; }
 
  private:
   bool holds(TimeNs& t) const override {
@@ -117,7 +117,6 @@ class KfBall final : public InOrderBall {
   }
 
   BallKf kf_;
-  double q_;
   BallKf::State state_;
 };
 
@@ -212,8 +211,7 @@ struct KfSightings {
 class OosmKfBall final : public BallTracker {
  public:
   OosmKfBall(const ComponentContext& c, bool combined)
-      : kf_(c.params.ball_kf, c.walls()), q_(c.params.ball_kf.process_noise), combined_(combined),
-        buffer_(c.params.history, BallKf::State{}) {}
+      : kf_(c.params.ball_kf, c.walls()), combined_(combined), buffer_(c.params.history, BallKf::State{}) {}
   void take(TimeNs t, const Pose2& observer, bool seen, Vec2 ball_in_observer) override {
     if (!seen) return;
     auto apply = [this](BallKf::State& s, const KfSightings& m, TimeNs tm) {
@@ -232,25 +230,14 @@ class OosmKfBall final : public BallTracker {
   }
   ObjectEstimate estimate(bool cov) const override { return from_kf(buffer_.latest(), cov); }
   bool full_covariance(std::array<double, 16>& P) const override { return kf_covariance(buffer_.latest(), P); }
-  double process_noise() const override { return q_; }
+  double process_noise() const override { return kf_.params().process_noise; }
   void add_counters(WorldModelCounters& c) const override { add_buffer_stats(buffer_.stats(), c); }
 
  private:
   BallKf kf_;
-  double q_;
   bool combined_;
   LagBuffer<BallKf::State, KfSightings> buffer_;
 };
-
-// The assumed vision noise of a sighting in the field frame (sighting_covariance) as a 2x2 R,
-// with `extra` added isotropically for the observer's pose error.
-Eigen::Matrix2d vision_noise(const SensorModel& sm, Vec2 ball_in_observer, double observer_theta, double extra) {
-  double xx = 0.0, xy = 0.0, yy = 0.0;
-  sighting_covariance(sm, ball_in_observer, observer_theta, extra, xx, xy, yy);
-  Eigen::Matrix2d R;
-  R << xx, xy, xy, yy;
-  return R;
-}
 
 // OOSM-KF with the vision noise: the Kalman filter over the lag buffer as oosm_kf, but each
 // sighting's R is the anisotropic, distance-dependent vision noise rotated into the field plus
@@ -263,8 +250,7 @@ class OosmKfVisionBall final : public BallTracker {
   void take(TimeNs t, const Pose2& observer, bool seen, Vec2 ball_in_observer) override {
     if (!seen) return;
     auto apply = [this](BallKf::State& s, const BallKf::VisionMeasurement& m, TimeNs tm) { kf_.apply_vision(s, m, tm); };
-    const BallKf::VisionMeasurement m{to_parent(observer, ball_in_observer),
-                                      vision_noise(sm_, ball_in_observer, observer.theta, extra_)};
+    const BallKf::VisionMeasurement m = vision_sighting(sm_, observer, ball_in_observer, extra_);
     buffer_.insert(t, m, apply);
   }
   ObjectEstimate estimate(bool cov) const override { return from_kf(buffer_.latest(), cov); }
@@ -287,11 +273,10 @@ class OosmKfRetrodictionBall final : public BallTracker {
  public:
   explicit OosmKfRetrodictionBall(const ComponentContext& c)
       : filter_(c.params.ball_kf, c.params.history.max_age, c.walls()), sm_(c.sensor_model),
-        extra_(c.params.ball_kf.observer_variance), q_(c.params.ball_kf.process_noise) {}
+        extra_(c.params.ball_kf.observer_variance) {}
   void take(TimeNs t, const Pose2& observer, bool seen, Vec2 ball_in_observer) override {
     if (!seen) return;
-    const BallKf::VisionMeasurement m{to_parent(observer, ball_in_observer),
-                                      vision_noise(sm_, ball_in_observer, observer.theta, extra_)};
+    const BallKf::VisionMeasurement m = vision_sighting(sm_, observer, ball_in_observer, extra_);
     switch (filter_.take(state_, m, t)) {
       case BallRetrodiction::Outcome::in_sequence: ++used_; break;
       case BallRetrodiction::Outcome::retrodicted: ++used_, ++late_; break;
@@ -301,7 +286,7 @@ class OosmKfRetrodictionBall final : public BallTracker {
   }
   ObjectEstimate estimate(bool cov) const override { return from_kf(state_.kf, cov); }
   bool full_covariance(std::array<double, 16>& P) const override { return kf_covariance(state_.kf, P); }
-  double process_noise() const override { return q_; }
+  double process_noise() const override { return filter_.params().process_noise; }
   void add_counters(WorldModelCounters& c) const override {
     c.ball_used += used_;
     c.ball_late_inserted += late_;
@@ -311,7 +296,7 @@ class OosmKfRetrodictionBall final : public BallTracker {
  private:
   BallRetrodiction filter_;
   const SensorModel& sm_;
-  double extra_, q_;
+  double extra_;
   BallRetrodiction::State state_;
   std::uint64_t used_ = 0, late_ = 0, dropped_ = 0;
 };
@@ -327,8 +312,7 @@ class OosmImmBall final : public BallTracker {
   void take(TimeNs t, const Pose2& observer, bool seen, Vec2 ball_in_observer) override {
     if (!seen) return;
     auto apply = [this](BallImm::State& s, const BallKf::VisionMeasurement& m, TimeNs tm) { imm_.apply(s, m, tm); };
-    const BallKf::VisionMeasurement m{to_parent(observer, ball_in_observer),
-                                      vision_noise(sm_, ball_in_observer, observer.theta, extra_)};
+    const BallKf::VisionMeasurement m = vision_sighting(sm_, observer, ball_in_observer, extra_);
     buffer_.insert(t, m, apply);
   }
   ObjectEstimate estimate(bool cov) const override { return from_kf(buffer_.latest().combined, cov); }

@@ -113,6 +113,19 @@ inline void sighting_covariance(const SensorModel& m, Vec2 in_observer, double o
   yy = sn * sn * va + cs * cs * vc;
 }
 
+// A sighting as the vision-noise Kalman filters take it: the ball's position in the field and
+// the sighting's noise there (sighting_covariance) as a 2x2 R, with `extra` added isotropically
+// for the observer's pose error.
+inline BallKf::VisionMeasurement vision_sighting(const SensorModel& sm, const Pose2& observer, Vec2 ball_in_observer,
+                                                 double extra) {
+  double xx = 0.0, xy = 0.0, yy = 0.0;
+  sighting_covariance(sm, ball_in_observer, observer.theta, extra, xx, xy, yy);
+  BallKf::VisionMeasurement m;
+  m.position_in_field = to_parent(observer, ball_in_observer);
+  m.R << xx, xy, xy, yy;
+  return m;
+}
+
 // Bytes of a cloud of `particles` with k arrays of doubles, its resampling spares, three weight
 // arrays and a 32-bit index per particle (estimators/particles.hpp).
 inline double cloud_bytes(double particles, double k) { return particles * (8.0 * (2.0 * k + 3.0) + 4.0); }

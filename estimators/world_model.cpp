@@ -178,9 +178,12 @@ void check_setup(const WorldModelSetup& s) {
   }
 }
 
-// The (x, vx, y, vy) covariance of an estimate's position and velocity blocks, row-major (no
-// position-velocity terms).
-std::array<double, 16> ball_covariance_blocks(const Covariance& c) {
+// The (x, vx, y, vy) covariance of a ball estimate, row-major: the tracker's whole covariance if
+// it keeps one, else the estimate's position and velocity blocks (no position-velocity terms).
+std::array<double, 16> ball_covariance(const BallTracker& tracker, const ObjectEstimate& e) {
+  std::array<double, 16> P;
+  if (tracker.full_covariance(P)) return P;
+  const Covariance& c = e.covariance;
   return {c.xx, 0, c.xy, 0, 0, c.vxvx, 0, c.vxvy, c.xy, 0, c.yy, 0, 0, c.vxvy, 0, c.vyvy};
 }
 
@@ -224,7 +227,7 @@ struct WorldModel::Impl {
                                    {s.field_half_extent_walls.x - s.robot_radius, s.field_half_extent_walls.y - s.robot_radius},
                                    {s.field_half_extent_walls.x - s.ball_radius, s.field_half_extent_walls.y - s.ball_radius},
                                    comp.ball_walls};
-    ball_bounds = context.ball_bounds;
+    ball_walls = context.walls();
     localizer = find_component(localizers(), comp.localization)->make(context, loc_rng);
     ball = find_component(ball_trackers(), comp.ball)->make(context, ball_rng);
     mates = find_component(teammate_trackers(), comp.teammates)->make(context, mates_rng);
@@ -269,7 +272,7 @@ struct WorldModel::Impl {
   EstimatorParams params;
   WorldModelSetup setup;
   Components comp;
-  Vec2 ball_bounds;
+  BallWalls ball_walls;  ///< as the ball tracker has them, for the report-time prediction
   std::vector<Vec2> occluders;
   SensorModel sensor_model;
   LandmarkModel landmarks;
@@ -319,7 +322,7 @@ void WorldModel::on_sensor_frame(const SensorFrame& frame, TeammateMessage& broa
     b.valid = e.valid;
     b.t = e.data_t;
     b.x = {e.pose.p.x, e.velocity_in_field.x, e.pose.p.y, e.velocity_in_field.y};
-    if (!m.ball->full_covariance(b.P)) b.P = ball_covariance_blocks(e.covariance);
+    b.P = ball_covariance(*m.ball, e);
   }
 }
 
@@ -367,24 +370,21 @@ void WorldModel::report(TimeNs now, Report& out) {
   if (out.ball.valid && m.comp.time_compensation && now > out.ball.data_t) {
     const double dt = to_seconds(now - out.ball.data_t);
     ObjectEstimate& b = out.ball;
-    Eigen::Vector4d x(b.pose.p.x, b.velocity_in_field.x, b.pose.p.y, b.velocity_in_field.y);
     b.pose.p += dt * b.velocity_in_field;
+    const BallWalls& w = m.ball_walls;
     if (b.has_covariance) {
-      std::array<double, 16> full;
-      if (!m.ball->full_covariance(full)) full = ball_covariance_blocks(b.covariance);
+      const std::array<double, 16> full = ball_covariance(*m.ball, b);
       Eigen::Matrix4d P = Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(full.data());
       const Eigen::Matrix4d A = BallKf::transition(dt);
-      x = A * x;
       P = A * P * A.transpose() + BallKf::process_noise(m.ball->process_noise(), dt);
-      x(0) = b.pose.p.x;
-      x(2) = b.pose.p.y;
-      if (m.comp.ball_walls) bounce_state(x, P, m.ball_bounds, m.params.ball_wall_restitution);
+      Eigen::Vector4d x(b.pose.p.x, b.velocity_in_field.x, b.pose.p.y, b.velocity_in_field.y);
+      if (w.on) bounce_state(x, P, w.bounds, w.restitution);
       b.pose.p = {x(0), x(2)};
       b.velocity_in_field = {x(1), x(3)};
       b.covariance.xx = P(0, 0), b.covariance.xy = P(0, 2), b.covariance.yy = P(2, 2);
       b.covariance.vxvx = P(1, 1), b.covariance.vxvy = P(1, 3), b.covariance.vyvy = P(3, 3);
-    } else if (m.comp.ball_walls) {
-      bounce_point(b.pose.p, b.velocity_in_field, m.ball_bounds, m.params.ball_wall_restitution);
+    } else if (w.on) {
+      bounce_point(b.pose.p, b.velocity_in_field, w.bounds, w.restitution);
     }
   }
 }

@@ -31,6 +31,9 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr const char* kSeriesColour[2] = {"#4C72B0", "#DD8452"};
+// The colours of many series (variants, networks), in turn.
+constexpr const char* kPalette[] = {"#4C72B0", "#DD8452", "#55A868", "#C44E52", "#8172B3",
+                                    "#937860", "#DA8BC3", "#8C8C8C", "#CCB974", "#64B5CD"};
 constexpr double kBoxOffset = 0.18, kBoxWidth = 0.3;
 
 // A private temporary folder, removed with everything in it.
@@ -480,8 +483,6 @@ std::string plot_sensitivity(const std::string& dir, const SensitivityOptions& o
   if (!std::isfinite(med_lo)) throw InputError("plot: no samples of " + panel_title(options.statistic) + " in " + dir);
   const bool log_y = options.plot.log_ratio > 0 && med_lo > 0 && ymin > 0 && med_hi > options.plot.log_ratio * med_lo;
 
-  static constexpr const char* kColours[] = {"#4C72B0", "#DD8452", "#55A868", "#C44E52", "#8172B3",
-                                             "#937860", "#DA8BC3", "#8C8C8C", "#CCB974", "#64B5CD"};
   std::ostringstream gp;
   const int width = std::max(options.plot.width_px, 520 * static_cast<int>(networks.size()));
   gp << "set terminal pngcairo size " << width << "," << options.plot.height_px * 2 / 3
@@ -524,7 +525,7 @@ std::string plot_sensitivity(const std::string& dir, const SensitivityOptions& o
     for (std::size_t v = 0; v < variants.size(); ++v) {
       if (!has[n][v]) continue;
       const std::string src = single_quoted((tmp.path() / ("line-" + std::to_string(n) + "-" + std::to_string(v) + ".dat")).string());
-      const std::string colour = kColours[v % std::size(kColours)];
+      const std::string colour = kPalette[v % std::size(kPalette)];
       clauses.push_back(src + " using 1:2:4 with filledcurves lc rgb \"" + colour + "\" notitle");
       clauses.push_back(src + " using 1:3 with linespoints lw 2 pt 7 ps 0.9 lc rgb \"" + colour + "\" title " +
                         double_quoted(variants[v]));
@@ -557,7 +558,6 @@ std::string plot_consistency(const std::string& dir, const std::vector<Consisten
   const std::string png = (fs::path(dir) / "figures" /
                            (where.empty() ? std::string("consistency.png") : "consistency-" + where_label(where) + ".png"))
                               .string();
-  static constexpr const char* kColours[] = {"#4C72B0", "#DD8452", "#55A868", "#C44E52", "#8172B3"};
   const double width = 0.8 / static_cast<double>(networks.size());
   for (std::size_t t = 0; t < kNumNeesTargets; ++t) {
     for (std::size_t n = 0; n < networks.size(); ++n) {
@@ -594,7 +594,7 @@ std::string plot_consistency(const std::string& dir, const std::vector<Consisten
     std::vector<std::string> clauses;
     for (std::size_t n = 0; n < networks.size(); ++n) {
       const std::string src = single_quoted((tmp.path() / ("bars-" + std::to_string(t) + "-" + std::to_string(n) + ".dat")).string());
-      clauses.push_back(src + " using 1:2 with boxes lc rgb \"" + std::string(kColours[n % std::size(kColours)]) +
+      clauses.push_back(src + " using 1:2 with boxes lc rgb \"" + std::string(kPalette[n % std::size(kPalette)]) +
                         "\" title " + double_quoted(networks[n]));
     }
     clauses.push_back("0.95 with lines dt 2 lw 2 lc rgb \"#333333\" notitle");

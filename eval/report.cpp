@@ -38,7 +38,6 @@ struct SweepStats {
   std::map<Key, std::array<Summary, kNumStatistics>> pooled;
   std::map<SeedKey, std::array<double, kNumStatistics>> run_medians;
   std::map<Key, NeesTable> nees;  ///< pooled consistency.csv sums of the runs that have one
-  std::map<Key, bool> exact;      ///< every run kept its samples (95th percentiles can be given)
 };
 
 SweepStats gather(const SweepIndex& index) {
@@ -61,7 +60,6 @@ SweepStats gather(const SweepIndex& index) {
       const PooledRuns pooled = pool_runs(index.runs_of(v, n));
       auto& out = st.pooled[{v, n}];
       for (std::size_t i = 0; i < kNumStatistics; ++i) out[i] = pooled.stats[i].summary;
-      st.exact[{v, n}] = pooled.exact;
       NeesTable nees{};
       bool any = false;
       for (const SweepJob* r : index.runs_of(v, n)) {
@@ -296,14 +294,29 @@ std::string finding_figure(const std::string& dir, const SweepIndex& index, cons
   return fs::path(compare_variants(dir, f.a, f.b, co)).filename().string();
 }
 
-// The 95th percentile of one statistic over the runs, when they all kept their samples.
-double percentile95(const std::vector<const SweepJob*>& runs, std::size_t stat) {
-  if (runs.empty() || !pool_runs(runs).exact) return std::nan("");
+// Each statistic's mean and 95th percentile over the runs, from one read of their samples; when
+// a run kept only its sketch, the means come from the sketches and the percentiles are NaN.
+struct MeansAndTails {
+  std::array<double, kNumStatistics> mean{}, p95{};
+};
+MeansAndTails means_and_tails(const std::vector<const SweepJob*>& runs) {
+  MeansAndTails out;
+  out.p95.fill(std::nan(""));
+  if (!runs_kept_samples(runs)) {
+    const PooledRuns pooled = pool_runs(runs);
+    for (std::size_t i = 0; i < kNumStatistics; ++i) out.mean[i] = pooled.stats[i].summary.mean;
+    return out;
+  }
   const ErrorSamples samples = pooled_samples(runs);
-  std::vector<double> v(samples.series[stat].begin(), samples.series[stat].end());
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  return quantile_sorted(v, 0.95);
+  for (std::size_t i = 0; i < kNumStatistics; ++i) {
+    const std::span<const float> series(samples.series[i]);
+    out.mean[i] = summarize(series).mean;
+    if (series.empty()) continue;
+    std::vector<double> v(series.begin(), series.end());
+    std::sort(v.begin(), v.end());
+    out.p95[i] = quantile_sorted(v, 0.95);
+  }
+  return out;
 }
 
 void write_consistency(std::ostream& md, const std::string& dir, const SweepIndex& index, const SweepStats& st,
@@ -383,11 +396,11 @@ void write_walls(std::ostream& md, const SweepIndex& full, const ReportOptions& 
   for (const auto& v : off.variants()) {
     for (const auto& n : off.networks()) {
       if (!off.has(v, n) || !on.has(v, n)) continue;
-      const PooledRuns a = pool_runs(off.runs_of(v, n)), b = pool_runs(on.runs_of(v, n));
+      const MeansAndTails a = means_and_tails(off.runs_of(v, n)), b = means_and_tails(on.runs_of(v, n));
       md << "| " << v << " | " << n;
       for (std::size_t stat : {pos, vel}) {
-        md << " | " << fmt(a.stats[stat].summary.mean) << " | " << fmt(b.stats[stat].summary.mean) << " | "
-           << fmt(percentile95(off.runs_of(v, n), stat)) << " | " << fmt(percentile95(on.runs_of(v, n), stat));
+        md << " | " << fmt(a.mean[stat]) << " | " << fmt(b.mean[stat]) << " | " << fmt(a.p95[stat]) << " | "
+           << fmt(b.p95[stat]);
       }
       md << " |\n";
     }
@@ -433,9 +446,9 @@ void write_beyond(std::ostream& md, const std::string& dir, const SweepIndex& in
        << "| target | network | mean T | mean U | U/T | p95 T | p95 U | U/T |\n|---|---|--:|--:|--:|--:|--:|--:|\n";
     for (const auto& n : index.networks()) {
       if (!index.has("T", n) || !index.has("U", n)) continue;
+      const MeansAndTails t = means_and_tails(index.runs_of("T", n)), u = means_and_tails(index.runs_of("U", n));
       for (std::size_t i = 0; i < kNumStatistics; ++i) {
-        const double mt = st.pooled.at({"T", n})[i].mean, mu = st.pooled.at({"U", n})[i].mean;
-        const double pt = percentile95(index.runs_of("T", n), i), pu = percentile95(index.runs_of("U", n), i);
+        const double mt = t.mean[i], mu = u.mean[i], pt = t.p95[i], pu = u.p95[i];
         md << "| " << stat_name(kStatistics[i]) << " | " << n << " | " << fmt(mt) << " | " << fmt(mu) << " | "
            << fmt(mu / mt, "%.2f") << " | " << fmt(pt) << " | " << fmt(pu) << " | " << fmt(pu / pt, "%.2f") << " |\n";
       }

@@ -341,11 +341,15 @@ ErrorSketches read_run_sketches(const SweepJob& job) {
 
 }  // namespace
 
-PooledRuns pool_runs(const std::vector<const SweepJob*>& runs) {
-  PooledRuns out;
-  out.exact = std::all_of(runs.begin(), runs.end(), [](const SweepJob* r) {
+bool runs_kept_samples(const std::vector<const SweepJob*>& runs) {
+  return std::all_of(runs.begin(), runs.end(), [](const SweepJob* r) {
     return fs::is_regular_file(fs::path(r->run_dir) / run_layout::kErrorsBin);
   });
+}
+
+PooledRuns pool_runs(const std::vector<const SweepJob*>& runs) {
+  PooledRuns out;
+  out.exact = runs_kept_samples(runs);
   if (out.exact) {
     const ErrorSamples pooled = pooled_samples(runs);
     for (std::size_t i = 0; i < kNumStatistics; ++i) out.stats[i] = box_stats(std::span<const float>(pooled.series[i]));

@@ -123,6 +123,8 @@ struct PooledRuns {
   bool exact = true;  ///< the quantiles are exact (every run kept its samples)
 };
 PooledRuns pool_runs(const std::vector<const SweepJob*>& runs);
+// Whether every run kept its samples (errors.bin), so pooling them is exact.
+bool runs_kept_samples(const std::vector<const SweepJob*>& runs);
 
 // The rows of a sweep's summary: the jobs pooled per (variant, network, cell), in seed order,
 // each row with its cell's axis values, in canonical order.

@@ -265,21 +265,12 @@ TEST(BallKf, VisionFilterIsConsistentOnItsOwnModel) {
 
 // The registered tracker: late data are replayed and counted like oosm_kf's; the estimate carries
 // the covariance.
-ComponentContext context_for(const EstimatorParams& p, const SensorModel& sm, const LandmarkModel& lm,
-                             const WorldModelSetup& setup) {
-  return {p, setup, sm, lm, {5.25, 3.75}, {5.39, 3.89}};
-}
-
 TEST(BallKf, VisionTrackerIsRegisteredAndTakesLateData) {
   EstimatorParams p;
-  const SensorModel sm(p.sensor_model);
-  const LandmarkModel lm(sm, {}, {5.5, 4.0});
-  const WorldModelSetup setup;
-  const auto* entry = find_component(ball_trackers(), "oosm_kf_vision");
-  ASSERT_NE(entry, nullptr);
-  EXPECT_FALSE(entry->description.empty());
-  Rng rng(1, "t");
-  auto tracker = entry->make(context_for(p, sm, lm, setup), rng);
+  test::RegisteredBallTracker made("oosm_kf_vision", p);
+  ASSERT_NE(made.entry, nullptr);
+  EXPECT_FALSE(made.entry->description.empty());
+  BallTracker* tracker = made.tracker.get();
   const Pose2 observer{{0.0, 0.0}, 0.0};
   tracker->take(30 * kNsPerMs, observer, true, {2.0, 0.0});
   tracker->take(90 * kNsPerMs, observer, true, {2.06, 0.0});

@@ -8,7 +8,9 @@
 #include <Eigen/Core>
 
 #include <cmath>
+#include <memory>
 #include <string>
+#include <string_view>
 
 #include <boost/math/distributions/chi_squared.hpp>
 
@@ -63,5 +65,22 @@ inline Band chi_square_mean_band(int n, int dof) {
   const boost::math::chi_squared d(static_cast<double>(n) * dof);
   return {boost::math::quantile(d, 0.025) / n, boost::math::quantile(d, 0.975) / n};
 }
+
+// A registered ball tracker as a world model makes it: `params`, the default setup, the thesis
+// field's bounds, no map. The registry entry must exist (checked by the caller).
+struct RegisteredBallTracker {
+  EstimatorParams params;
+  WorldModelSetup setup;
+  SensorModel sensor_model{params.sensor_model};
+  LandmarkModel landmarks{sensor_model, {}, {5.5, 4.0}};
+  Rng rng{1, "t"};
+  const ComponentEntry<BallTracker>* entry = nullptr;
+  std::unique_ptr<BallTracker> tracker;
+
+  RegisteredBallTracker(std::string_view name, const EstimatorParams& p) : params(p) {
+    entry = find_component(ball_trackers(), name);
+    if (entry) tracker = entry->make(ComponentContext{params, setup, sensor_model, landmarks, {5.25, 3.75}, {5.39, 3.89}}, rng);
+  }
+};
 
 }  // namespace wmsim::test

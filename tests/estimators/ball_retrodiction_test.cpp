@@ -231,14 +231,10 @@ TEST(BallKfRetrodiction, IsConsistentWithOneStepLateData) {
 TEST(BallKfRetrodiction, TrackerIsRegisteredAndCountsLateData) {
   EstimatorParams p;
   p.history.max_age = 0.1;
-  const SensorModel sm(p.sensor_model);
-  const LandmarkModel lm(sm, {}, {5.5, 4.0});
-  const WorldModelSetup setup;
-  const auto* entry = find_component(ball_trackers(), "oosm_kf_retrodiction");
-  ASSERT_NE(entry, nullptr);
-  EXPECT_FALSE(entry->description.empty());
-  Rng rng(1, "t");
-  auto tracker = entry->make(ComponentContext{p, setup, sm, lm, {5.25, 3.75}, {5.39, 3.89}}, rng);
+  test::RegisteredBallTracker made("oosm_kf_retrodiction", p);
+  ASSERT_NE(made.entry, nullptr);
+  EXPECT_FALSE(made.entry->description.empty());
+  BallTracker* tracker = made.tracker.get();
   const Pose2 observer{{0.0, 0.0}, 0.0};
   tracker->take(30 * kNsPerMs, observer, true, {2.0, 0.0});
   tracker->take(90 * kNsPerMs, observer, true, {2.06, 0.0});
