@@ -305,16 +305,22 @@ std::string where_text(const Where& where) {
 std::string compare_variants(const std::string& dir, const std::string& a, const std::string& b,
                              const CompareOptions& options) {
   const bool other_b = !options.against.empty() || !options.against_where.empty();
-  const SweepIndex index_a = select_runs(scan_sweep(dir), options.where);
+  const SweepIndex swept_a = scan_sweep(dir);
+  const SweepIndex index_a = select_runs(swept_a, at_baseline(swept_a, options.where));
   // B's slice: --against-where; else, within the same sweep, A's; from another sweep, none of A's
   // (whose axes that sweep may not have).
   const Where& where_b = !options.against_where.empty() ? options.against_where
                          : options.against.empty()       ? options.where
                                                          : Where{};
   const SweepIndex index_b =
-      other_b ? select_runs(scan_sweep(options.against.empty() ? dir : options.against), where_b,
-                            options.against_where.empty() ? "--where" : "--against-where")
-              : index_a;
+      !other_b ? index_a
+      : options.against.empty()
+          ? select_runs(swept_a, at_baseline(swept_a, where_b), options.against_where.empty() ? "--where" : "--against-where")
+          : [&] {
+              const SweepIndex swept_b = scan_sweep(options.against);
+              return select_runs(swept_b, at_baseline(swept_b, where_b),
+                                 options.against_where.empty() ? "--where" : "--against-where");
+            }();
   require_one_cell(index_a, "compare");
   require_one_cell(index_b, "compare");
   const std::array<const SweepIndex*, 2> index = {&index_a, &index_b};
@@ -405,7 +411,7 @@ std::string plot_sensitivity(const std::string& dir, const SensitivityOptions& o
   for (const auto& [k, v] : options.where) {
     if (k == options.x) throw InputError("--where " + k + "=" + v + ": " + k + " is the x axis; it cannot also be fixed");
   }
-  const SweepIndex index = select_runs(all_runs, options.where);
+  const SweepIndex index = select_runs(all_runs, at_baseline(all_runs, options.where, options.x));
   require_one_cell(index, "plot", options.x);
   std::size_t axis = 0;
   while (index.axes[axis].key != options.x) ++axis;
@@ -603,6 +609,78 @@ std::string plot_consistency(const std::string& dir, const std::vector<Consisten
   gp << "unset multiplot\nset output\n";
   draw_with_gnuplot(tmp, gp.str(), png, options);
   return png;
+}
+
+void write_robustness_figure(const RobustnessFigure& fig, const std::string& png_path, const PlotOptions& options) {
+  if (fig.panels.empty() || fig.xs.empty()) throw std::runtime_error("a robustness figure needs values and panels: " + png_path);
+  TempDir tmp;
+  const std::size_t panels = fig.panels.size();
+  const std::size_t cols = std::min<std::size_t>(panels, 3), rows = (panels + cols - 1) / cols;
+  std::ostringstream gp;
+  // Each value needs room for its two-line label ("0.025 (default)", "inconclusive").
+  const int panel_px = std::max(options.width_px / 3, 130 * static_cast<int>(fig.xs.size()));
+  gp << "set terminal pngcairo size " << std::max<int>(panel_px * static_cast<int>(cols), 640) << ","
+     << options.height_px * static_cast<int>(rows) / 2 + 120 << " font \"DejaVu Sans,11\" noenhanced\n";
+  gp << "set output " << single_quoted(png_path + ".partial") << "\n";
+  gp << "set encoding utf8\nset grid ytics lc rgb \"#dddddd\" lw 1\nset border 3 lc rgb \"#555555\"\nset tics nomirror\n";
+  gp << "set style fill transparent solid 0.18 noborder\n";
+  gp << "set xlabel " << double_quoted(fig.x_label)
+     << " offset 0,-0.6\n";
+  gp << "set xrange [0.5:" << num(static_cast<double>(fig.xs.size()) + 0.5) << "]\n";
+  gp << "set xtics (";
+  for (std::size_t k = 0; k < fig.xs.size(); ++k) {
+    gp << (k ? ", " : "") << double_quoted(fig.xs[k] + (k == fig.baseline ? " (default)" : "") + "\n" + fig.verdicts[k])
+       << " " << k + 1;
+  }
+  gp << ")\n";
+  // The baseline and the flips, in every panel.
+  gp << "set arrow from first " << fig.baseline + 1 << ", graph 0 to first " << fig.baseline + 1
+     << ", graph 1 nohead lc rgb \"#aaaaaa\" lw 1\n";
+  for (std::size_t k : fig.flips) {
+    gp << "set arrow from first " << num(static_cast<double>(k) + 0.5) << ", graph 0 to first "
+       << num(static_cast<double>(k) + 0.5) << ", graph 1 nohead dt 2 lc rgb \"#C44E52\" lw 2 front\n";
+  }
+  gp << "set multiplot layout " << rows << "," << cols << " title " << double_quoted(fig.title)
+     << " font \",12\" margins 0.1,0.98,0.17,0.76 spacing 0.09,0.2\n";
+  for (std::size_t p = 0; p < panels; ++p) {
+    const RobustnessPanel& panel = fig.panels[p];
+    double ymax = 0;
+    std::vector<std::string> clauses;
+    for (std::size_t s = 0; s < 2; ++s) {
+      std::ostringstream data;
+      for (std::size_t k = 0; k < panel.values[s].size(); ++k) {
+        const Summary& m = panel.values[s][k];
+        if (m.n == 0) continue;
+        ymax = std::max(ymax, m.q3);
+        data << k + 1 << ' ' << num(m.q1) << ' ' << num(m.median) << ' ' << num(m.q3) << '\n';
+      }
+      const fs::path file = tmp.path() / ("panel-" + std::to_string(p) + "-" + std::to_string(s) + ".dat");
+      std::ofstream out(file);
+      out << data.str();
+      if (!out) throw std::runtime_error("cannot write the figure's data in " + tmp.path().string());
+      if (data.str().empty()) continue;
+      const std::string src = single_quoted(file.string());
+      clauses.push_back(src + " using 1:2:4 with filledcurves lc rgb \"" + kSeriesColour[s] + "\" notitle");
+      clauses.push_back(src + " using 1:3 with linespoints lw 2 pt 7 ps 0.9 lc rgb \"" + kSeriesColour[s] + "\" title " +
+                        double_quoted(panel.series[s]));
+    }
+    gp << "set title " << double_quoted(panel.title) << " font \",12\"\n";
+    gp << "set ylabel " << double_quoted(panel_ylabel(panel.statistic)) << "\n";
+    gp << "set yrange [0:" << num(ymax > 0 ? 1.25 * ymax : 1.0) << "]\n";
+    gp << "set key bottom right horizontal samplen 2 width 1\n";
+    // The check's own verdict at each value, along the panel's top: a tick, a cross or a query.
+    for (std::size_t k = 0; k < panel.verdicts.size(); ++k) {
+      const std::string& v = panel.verdicts[k];
+      const char* mark = v == "agrees" ? "✓" : v == "differs" ? "✗" : v == "inconclusive" ? "?" : "–";
+      const char* colour = v == "agrees" ? "#55A868" : v == "differs" ? "#C44E52" : "#777777";
+      gp << "set label " << k + 1 << " " << double_quoted(mark) << " at first " << k + 1 << ", graph 0.93 center font \",14\" tc rgb \""
+         << colour << "\"\n";
+    }
+    write_plot(gp, clauses);
+    gp << "unset label\n";
+  }
+  gp << "unset multiplot\nset output\n";
+  draw_with_gnuplot(tmp, gp.str(), png_path, options);
 }
 
 }  // namespace wmsim

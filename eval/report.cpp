@@ -16,6 +16,7 @@
 #include "core/run_layout.hpp"
 #include "core/files.hpp"
 #include "eval/consistency.hpp"
+#include "eval/robustness.hpp"
 
 namespace wmsim {
 
@@ -278,9 +279,12 @@ void write_finding(std::ostream& md, const FindingResult& fr, const std::string&
 
 
 // The comparison figure of a finding (DIR/figures/compare-*.png), if the report draws figures and
-// the sweep holds both variants on its network; its file name, or empty.
-std::string finding_figure(const std::string& dir, const SweepIndex& index, const Finding& f, const ReportOptions& options) {
+// the sweep in DIR (not the ones pooled with it) holds both variants on its network; its file
+// name, or empty.
+std::string finding_figure(const std::string& dir, const Finding& f, const ReportOptions& options) {
   if (!options.figures) return "";
+  const SweepIndex swept = scan_sweep(dir);
+  const SweepIndex index = select_runs(swept, at_baseline(swept, options.where));
   const bool all = f.figure_network == "all";
   bool drawable = false;
   for (const auto& n : index.networks()) {
@@ -434,13 +438,13 @@ void write_beyond(std::ostream& md, const std::string& dir, const SweepIndex& in
     }
     md << "\n";
     for (std::size_t i = 0; i < results.size(); ++i) {
-      write_finding(md, results[i], finding_figure(dir, index, results[i].finding, options), options.similar_tolerance,
+      write_finding(md, results[i], finding_figure(dir, results[i].finding, options), options.similar_tolerance,
                     "Hypothesis " + hypotheses[i]->tag, "Hypothesis");
     }
   }
   if (has_best) {
     const FindingResult r = evaluate(st, {best}, options).front();
-    write_finding(md, r, finding_figure(dir, index, best, options), options.similar_tolerance, "The best variant", "Goal");
+    write_finding(md, r, finding_figure(dir, best, options), options.similar_tolerance, "The best variant", "Goal");
     md << "Means and 95th percentiles, pooled over seeds (95th percentiles need runs recorded at level samples or "
           "above):\n\n"
        << "| target | network | mean T | mean U | U/T | p95 T | p95 U | U/T |\n|---|---|--:|--:|--:|--:|--:|--:|\n";
@@ -602,16 +606,26 @@ Finding best_variant_finding(const std::vector<std::string>& networks) {
 }
 
 std::string write_report(const std::string& dir, const ReportOptions& options) {
-  const SweepIndex full = scan_sweep(dir);
-  const SweepIndex index = select_runs(full, options.where);
+  const SweepIndex scanned = scan_sweep(dir);
+  // A one-at-a-time sweep is judged at its baseline, with the runs of the sweeps it is given.
+  const bool one_at_a_time = scanned.grid && scanned.grid->one_at_a_time();
+  std::vector<std::string> study;
+  if (one_at_a_time) study.push_back(dir);
+  study.insert(study.end(), options.robustness.begin(), options.robustness.end());
+  const SweepIndex full = one_at_a_time ? pool_one_at_a_time(study) : scanned;
+  const SweepIndex index = select_runs(full, at_baseline(full, options.where));
   require_one_cell(index, "report");
   if (index.runs.empty()) throw InputError((fs::path(dir) / "runs").string() + ": no finished runs");
   const SweepStats st = gather(index);
   const std::vector<FindingResult> results = evaluate(st, thesis_findings(), options);
+  // The robustness of the verdicts, for the whole design (not for one of its cells).
+  Robustness robustness;
+  if (!study.empty() && options.where.empty()) robustness = judge_robustness(study, thesis_findings(), options);
+  const bool robust = !robustness.axes.empty();
 
   // The figures of the nine comparisons, where the sweep holds both variants.
   std::vector<std::string> figures(results.size());
-  for (std::size_t i = 0; i < results.size(); ++i) figures[i] = finding_figure(dir, index, results[i].finding, options);
+  for (std::size_t i = 0; i < results.size(); ++i) figures[i] = finding_figure(dir, results[i].finding, options);
 
   std::ostringstream md;
   md << "# Sweep report\n\n";
@@ -654,16 +668,21 @@ std::string write_report(const std::string& dir, const ReportOptions& options) {
         "differs. Words like \"enormously\" or \"3x\" are not judged: compare the B/A column.\n\n";
 
   md << "## Findings of the thesis (SPEC §7)\n\n";
-  md << "| finding | comparison | verdict |\n|--:|---|---|\n";
-  for (const auto& fr : results) {
+  md << "| finding | comparison | verdict |" << (robust ? " holds over the unstated parameters (Robustness of the verdicts) |" : "")
+     << "\n|--:|---|---|" << (robust ? "---|" : "") << "\n";
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    const FindingResult& fr = results[i];
     md << "| " << fr.finding.number << " | " << fr.finding.a << " vs " << fr.finding.b << " | "
-       << bold_verdict(fr.verdict) << " |\n";
+       << bold_verdict(fr.verdict) << " |";
+    if (robust) md << " " << holds_over(robustness, i) << " |";
+    md << "\n";
   }
   md << "\n";
   for (std::size_t i = 0; i < results.size(); ++i) {
     write_finding(md, results[i], figures[i], options.similar_tolerance, "Finding " + std::to_string(results[i].finding.number),
                   "Claim (SPEC §7)");
   }
+  if (robust) write_robustness(md, dir, robustness, results, options);
   write_consistency(md, dir, index, st, options);
   write_beyond(md, dir, index, full, st, options);
   write_summary_tables(md, index, st);

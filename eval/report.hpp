@@ -75,6 +75,10 @@ struct ReportOptions {
   double confidence = 0.90;        ///< least coverage of the paired sign-test interval
   double similar_tolerance = 0.10; ///< "close to": the band, as a fraction of A's median
   Where where;                     ///< the slice of a sweep with axes (`--where`): one cell
+  // One-at-a-time sweeps (`--robustness DIR`, eval/robustness.hpp) whose runs judge how the
+  // verdicts depend on their axes. A one-at-a-time DIR is one itself: the report pools these
+  // with it, judges its findings at the baseline and adds "Robustness of the verdicts".
+  std::vector<std::string> robustness;
 };
 
 struct CheckResult {

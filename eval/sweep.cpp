@@ -58,6 +58,19 @@ std::string file_name_part(std::string_view s) {
   return out;
 }
 
+std::optional<double> axis_number(std::string_view s) {
+  double v = 0;
+  const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (s.empty() || r.ec != std::errc() || r.ptr != s.data() + s.size()) return std::nullopt;
+  return v;
+}
+
+bool same_axis_value(std::string_view a, std::string_view b) {
+  if (a == b) return true;
+  const auto x = axis_number(a), y = axis_number(b);
+  return x && y && *x == *y;
+}
+
 namespace {
 
 std::string join(const std::vector<std::string>& v, const char* sep = ", ") {
@@ -66,12 +79,6 @@ std::string join(const std::vector<std::string>& v, const char* sep = ", ") {
   return out;
 }
 
-std::optional<double> as_number(const std::string& s) {
-  double v = 0;
-  const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
-  if (s.empty() || r.ec != std::errc() || r.ptr != s.data() + s.size()) return std::nullopt;
-  return v;
-}
 
 }  // namespace
 
@@ -79,6 +86,10 @@ std::optional<double> as_number(const std::string& s) {
 
 std::size_t SweepGrid::cells() const {
   std::size_t c = 1;
+  if (one_at_a_time()) {
+    for (const auto& a : axes) c += a.values.size() - 1;  // check_grid: the baseline is one of them
+    return c;
+  }
   for (const auto& a : axes) c *= a.values.size();
   return c;
 }
@@ -86,6 +97,21 @@ std::size_t SweepGrid::cells() const {
 std::size_t SweepGrid::runs() const { return variants.size() * networks.size() * cells() * seeds.size(); }
 
 std::vector<std::string> SweepGrid::cell_values(std::size_t c) const {
+  if (one_at_a_time()) {
+    std::vector<std::string> out = baseline;
+    if (c == 0) return out;
+    std::size_t k = c - 1;
+    for (std::size_t i = 0; i < axes.size(); ++i) {
+      for (const auto& v : axes[i].values) {
+        if (v == baseline[i]) continue;
+        if (k-- == 0) {
+          out[i] = v;
+          return out;
+        }
+      }
+    }
+    throw std::out_of_range("SweepGrid::cell_values: no cell " + std::to_string(c));
+  }
   std::vector<std::string> out(axes.size());
   for (std::size_t i = axes.size(); i-- > 0;) {
     const std::size_t k = axes[i].values.size();
@@ -93,6 +119,15 @@ std::vector<std::string> SweepGrid::cell_values(std::size_t c) const {
     c /= k;
   }
   return out;
+}
+
+std::string SweepGrid::cell_name(std::size_t c) const {
+  const std::vector<std::string> values = cell_values(c);
+  if (!one_at_a_time()) return cell_folder_name(axes, values);
+  for (std::size_t i = 0; i < axes.size(); ++i) {
+    if (values[i] != baseline[i]) return cell_folder_name({axes[i]}, {values[i]});
+  }
+  return "baseline";
 }
 
 std::string run_name(std::string_view variant, std::string_view network, std::uint64_t seed) {
@@ -133,7 +168,13 @@ void check_grid(const SweepGrid& grid) {
   // A grid's runs fit in memory and in a file system: at most kMaxRuns.
   constexpr double kMaxRuns = 1e8;
   double runs = static_cast<double>(grid.variants.size() * grid.networks.size() * grid.seeds.size());
-  for (const auto& a : grid.axes) runs *= static_cast<double>(std::max<std::size_t>(a.values.size(), 1));
+  if (grid.one_at_a_time()) {
+    double cells = 1;
+    for (const auto& a : grid.axes) cells += static_cast<double>(a.values.size());
+    runs *= cells;
+  } else {
+    for (const auto& a : grid.axes) runs *= static_cast<double>(std::max<std::size_t>(a.values.size(), 1));
+  }
   if (runs > kMaxRuns) {
     throw InputError("sweep: the grid has " + std::to_string(runs) + " runs; at most 100 000 000 are allowed (split the study)");
   }
@@ -149,8 +190,21 @@ void check_grid(const SweepGrid& grid) {
       if (v.empty()) throw InputError(option + ": an empty value");
       if (!values.insert(v).second) throw InputError(option + ": the value " + v + " is listed twice");
       // 1 and 1.0 would be two cells that no --where could tell apart.
-      if (const auto x = as_number(v); x && !numbers.insert(*x).second) {
+      if (const auto x = axis_number(v); x && !numbers.insert(*x).second) {
         throw InputError(option + ": the value " + v + " equals another as a number");
+      }
+    }
+  }
+  if (grid.one_at_a_time()) {
+    if (grid.baseline.size() != grid.axes.size()) {
+      throw InputError("--vary: " + std::to_string(grid.baseline.size()) + " baseline values for " +
+                       std::to_string(grid.axes.size()) + " axes");
+    }
+    for (std::size_t i = 0; i < grid.axes.size(); ++i) {
+      const auto& a = grid.axes[i];
+      if (a.key == kScenarioAxis) throw InputError("--vary: the world (--scenarios) cannot be varied one at a time");
+      if (std::find(a.values.begin(), a.values.end(), grid.baseline[i]) == a.values.end()) {
+        throw InputError("--vary " + a.key + ": the baseline value " + grid.baseline[i] + " is not one of its values");
       }
     }
   }
@@ -164,7 +218,7 @@ std::vector<SweepJob> make_sweep_jobs(const std::string& dir, const SweepGrid& g
   std::set<std::string> distinct;
   for (std::size_t c = 0; c < cells; ++c) {
     values[c] = grid.cell_values(c);
-    cell_names[c] = cell_folder_name(grid.axes, values[c]);
+    cell_names[c] = grid.cell_name(c);
     if (!distinct.insert(cell_names[c]).second) throw InputError("sweep: two cells of the grid share the folder " + cell_names[c]);
   }
   std::vector<SweepJob> jobs;
@@ -194,7 +248,7 @@ std::vector<SweepJob> make_sweep_jobs(const std::string& dir, const SweepGrid& g
 std::vector<SweepJob> make_sweep_jobs(const std::string& dir, const std::vector<std::string>& variants,
                                       const std::vector<std::string>& networks,
                                       const std::vector<std::uint64_t>& seeds) {
-  return make_sweep_jobs(dir, SweepGrid{variants, networks, seeds, {}});
+  return make_sweep_jobs(dir, SweepGrid{variants, networks, seeds, {}, {}});
 }
 
 std::vector<SweepJob> shard_jobs(const std::vector<SweepJob>& jobs, std::size_t k, std::size_t n) {
@@ -213,13 +267,18 @@ std::string sweep_definition_yaml(const SweepGrid& grid) {
   e << YAML::Key << "networks" << YAML::Value << YAML::Flow << grid.networks;
   e << YAML::Key << "seeds" << YAML::Value << YAML::Flow << grid.seeds;
   e << YAML::Key << "axes" << YAML::Value << YAML::BeginSeq;
-  for (const auto& a : grid.axes) {
+  for (std::size_t i = 0; i < grid.axes.size(); ++i) {
+    const GridAxis& a = grid.axes[i];
     e << YAML::BeginMap << YAML::Key << "key" << YAML::Value << a.key << YAML::Key << "values" << YAML::Value
       << YAML::Flow << YAML::BeginSeq;
     for (const auto& v : a.values) e << YAML::DoubleQuoted << v;
-    e << YAML::EndSeq << YAML::EndMap;
+    e << YAML::EndSeq;
+    if (grid.one_at_a_time()) e << YAML::Key << "baseline" << YAML::Value << YAML::DoubleQuoted << grid.baseline[i];
+    e << YAML::EndMap;
   }
-  e << YAML::EndSeq << YAML::EndMap;
+  e << YAML::EndSeq;
+  if (grid.one_at_a_time()) e << YAML::Key << "design" << YAML::Value << "one_at_a_time";
+  e << YAML::EndMap;
   return "# The grid of a wmsim sweep: what `wmsim sweep DIR --status`, --collect, compare, report and plot read.\n" +
          std::string(e.c_str()) + "\n";
 }
@@ -254,14 +313,27 @@ SweepGrid read_sweep_definition(const std::string& dir) {
         throw InputError(where(x) + "seeds: '" + x.as<std::string>() + "' is not a whole number >= 0");
       }
     }
+    bool one_at_a_time = false;
+    if (const YAML::Node d = root["design"]) {
+      const std::string design = d.as<std::string>();
+      if (design != "one_at_a_time" && design != "product") {
+        throw InputError(where(d) + "design: '" + design + "' is not allowed; allowed: product or one_at_a_time");
+      }
+      one_at_a_time = design == "one_at_a_time";
+    }
     for (const auto& a : list("axes")) {
       if (!a.IsMap() || !a["key"] || !a["values"] || !a["values"].IsSequence()) {
         throw InputError(where(a) + "an axis needs 'key' and a list of 'values'");
       }
       GridAxis axis{a["key"].as<std::string>(), {}};
       for (const auto& v : a["values"]) axis.values.push_back(v.as<std::string>());
+      if (one_at_a_time) {
+        if (!a["baseline"]) throw InputError(where(a) + "an axis of a one_at_a_time design needs its 'baseline'");
+        g.baseline.push_back(a["baseline"].as<std::string>());
+      }
       g.axes.push_back(std::move(axis));
     }
+    if (one_at_a_time && g.axes.empty()) throw InputError(where(root) + "a one_at_a_time design needs axes");
   } catch (const YAML::Exception& e) {
     throw InputError(path + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) + ": " + e.msg);
   }
@@ -513,13 +585,8 @@ SweepIndex select_runs(const SweepIndex& index, const Where& where, const std::s
                        (keys.empty() ? std::string("; it has none") : "; its axes: " + join(keys)));
     }
     // The value as written, else the value equal as a number (0.60 for 0.6).
-    const auto num = as_number(value);
     const bool exact = std::any_of(out.runs.begin(), out.runs.end(), [&](const SweepJob& r) { return r.axis_values[a] == value; });
-    const auto matches = [&](const std::string& v) {
-      if (exact) return v == value;
-      const auto vn = as_number(v);
-      return num && vn && *num == *vn;
-    };
+    const auto matches = [&](const std::string& v) { return exact ? v == value : same_axis_value(v, value); };
     std::vector<SweepJob> kept;
     for (auto& r : out.runs) {
       if (matches(r.axis_values[a])) kept.push_back(std::move(r));
@@ -529,6 +596,19 @@ SweepIndex select_runs(const SweepIndex& index, const Where& where, const std::s
                        " = " + join(index.values_of(key)));
     }
     out.runs = std::move(kept);
+  }
+  return out;
+}
+
+Where at_baseline(const SweepIndex& index, const Where& where, std::string_view except) {
+  if (!index.grid || !index.grid->one_at_a_time()) return where;
+  Where out = where;
+  for (std::size_t i = 0; i < index.axes.size(); ++i) {
+    const std::string& key = index.axes[i].key;
+    if (key == except) continue;
+    if (std::none_of(where.begin(), where.end(), [&](const auto& kv) { return kv.first == key; })) {
+      out.emplace_back(key, index.grid->baseline[i]);
+    }
   }
   return out;
 }

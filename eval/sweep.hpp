@@ -8,6 +8,14 @@
 // scenario files' names without .yaml). A cell is one combination of axis values; cells are
 // numbered with the first axis varying slowest.
 //
+// One at a time (`--vary KEY=V1,V2`): a grid whose `baseline` holds each axis's value in the
+// scenario is a one-at-a-time design instead of a product. Its cells are the baseline (cell 0,
+// folder "baseline": every axis at its scenario value) and, axis by axis in order, one cell per
+// other value of that axis with every other axis at its baseline (folder "KEY=VALUE"). Each
+// axis's values include its baseline value. Jobs keep one value per axis, so slices, summary.csv
+// and plots read the design as they read a product; at_baseline() pins the axes a slice leaves
+// open to their baselines.
+//
 // Layout: DIR/sweep.yaml (the grid: what --collect, --status, compare and report read), one run
 // folder per job: DIR/runs/VARIANT-NETWORK-SEED/ without axes, DIR/runs/CELL/VARIANT-NETWORK-SEED/
 // with them, CELL being "KEY=VALUE,KEY=VALUE" over the axes in order (cell_folder_name), and
@@ -50,11 +58,19 @@ struct SweepGrid {
   std::vector<std::string> variants, networks;
   std::vector<std::uint64_t> seeds;
   std::vector<GridAxis> axes;
+  // One-at-a-time design: each axis's baseline value, one of its values (as text); empty for a
+  // product grid.
+  std::vector<std::string> baseline;
 
-  std::size_t cells() const;  ///< the product of the axes' sizes (1 without axes)
+  bool one_at_a_time() const { return !baseline.empty(); }
+  // The product of the axes' sizes (1 without axes); one at a time: 1 + the axes' other values.
+  std::size_t cells() const;
   std::size_t runs() const;   ///< variants x networks x cells x seeds
-  // The values of cell c, one per axis (first axis slowest).
+  // The values of cell c, one per axis (first axis slowest; one at a time, as described above).
   std::vector<std::string> cell_values(std::size_t c) const;
+  // The folder of cell c: cell_folder_name of its values; one at a time "baseline" or the
+  // varied axis's "KEY=VALUE".
+  std::string cell_name(std::size_t c) const;
   bool operator==(const SweepGrid&) const = default;
 };
 
@@ -78,6 +94,10 @@ struct SweepJob {
 // A text as a part of a file name: letters, digits and . _ + - stand for themselves, every other
 // byte is %XX (hex).
 std::string file_name_part(std::string_view s);
+// An axis value as a number, if it is one (the whole text, as from_chars reads it).
+std::optional<double> axis_number(std::string_view s);
+// Whether two values of an axis are one: equal as text or as numbers (1 and 1.0).
+bool same_axis_value(std::string_view a, std::string_view b);
 // "R-good-3".
 std::string run_name(std::string_view variant, std::string_view network, std::uint64_t seed);
 // The folder of a cell: "KEY=VALUE" per axis joined by ",", each KEY and VALUE as
@@ -163,6 +183,9 @@ std::pair<std::string, std::string> parse_where(const std::string& option, const
 // The index restricted to the slice; an unknown key or value is an InputError listing what the
 // sweep has.
 SweepIndex select_runs(const SweepIndex& index, const Where& where, const std::string& option = "--where");
+// `where` with every axis of a one-at-a-time sweep that it leaves open (other than `except`)
+// pinned to its baseline value: the cell the slice means. Unchanged for a product grid.
+Where at_baseline(const SweepIndex& index, const Where& where, std::string_view except = {});
 // Throws an InputError naming the axes that still hold more than one value (except `except`):
 // the slice a comparison pools over must be one cell.
 void require_one_cell(const SweepIndex& index, const std::string& command, std::string_view except = {});

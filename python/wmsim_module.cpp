@@ -166,7 +166,7 @@ py::dict sweep(std::optional<std::string> scenario, std::optional<std::vector<st
   TempDir tmp;
   std::vector<std::uint64_t> seed_list;
   for (int k = 1; k <= seeds; ++k) seed_list.push_back(static_cast<std::uint64_t>(k));
-  SweepGrid g{vs, networks, seed_list, {}};
+  SweepGrid g{vs, networks, seed_list, {}, {}};
   for (auto [k, values] : grid) {
     GridAxis axis{canonical_key_path(py::str(k).cast<std::string>()), {}};
     for (py::handle v : values) axis.values.push_back(yaml_text(v));

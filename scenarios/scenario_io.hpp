@@ -23,6 +23,10 @@ const std::string& default_scenario_text();
 // "robots.team.1.name".
 std::string canonical_key_path(std::string_view key);
 
+// The value at a key path of the resolved scenario, as YAML text (a scalar as written in
+// scenario.yaml, a list or map in flow style); an unknown key is an InputError.
+std::string scenario_value_yaml(const Scenario& s, std::string_view key);
+
 // Applies one `key.path=value` override (value in YAML; list entries by index: robots.team.1.name).
 void apply_override(Scenario& s, std::string_view assignment);
 

@@ -47,13 +47,16 @@ commands:
       renamed when complete; an earlier run in DIR is replaced; a run estimated to need more than
       SIZE (default half the physical memory) is refused
   sweep [SCENARIO | --scenarios A.yaml,B.yaml] [--variants O,P,...] [--networks good,medium,bad]
-      [--seeds K] [--grid KEY=V1,V2,...]... [--duration S] [--set key.path=value]... [--jobs N]
+      [--seeds K] [--grid KEY=V1,V2,...]... [--vary KEY=V1,V2,...]... [--duration S]
+      [--set key.path=value]... [--jobs N]
       [--record LEVEL] [--max-memory SIZE] [--plugin PATH.so]... [--plugin-budget S] --out DIR
       [--shard K/N | --collect | --slurm [--slurm-tasks N] [--slurm-option ARG]...]
       the grid variants x networks x scenarios x grid values x seeds 1..K (default: every built-in
       variant, the three networks, 5 seeds, the scenario's 180 s) in N worker processes (default:
       the CPUs it may use); resumable; DIR/runs/[CELL/]VARIANT-NETWORK-SEED/ per run (record level
       summary by default), DIR/sweep.yaml (the grid), DIR/summary.csv (a column per axis);
+      --vary instead of --grid: one key at a time, the others at the scenario's values (a baseline
+      cell and one cell per other value: DIR/runs/baseline/, DIR/runs/KEY=VALUE/);
       --shard K/N runs only the K-th of N slices, --collect pools the shards' runs (or says which
       are missing), --slurm submits the shards as a Slurm array job and a collect job
   sweep DIR --status
@@ -62,9 +65,10 @@ commands:
       box plots of variant A against B from the sweep in DIR: DIR/figures/compare-A-B-NET.png;
       --where picks one cell of a sweep with axes; with --against, B comes from the sweep in DIR2
       (one variant in two worlds, say), with --against-where from another cell of DIR (or DIR2)
-  report DIR [--where KEY=VALUE]...
+  report DIR [--where KEY=VALUE]... [--robustness DIR2]...
       DIR/report.md (report-SLICE.md): the sweep's tables, the nine comparisons' figures, the
-      thesis's findings checked
+      thesis's findings checked; for a --vary sweep (or with --robustness and such sweeps,
+      pooled), how each verdict holds as each varied key moves
   plot DIR --x KEY [--variants A,B,...] [--target ball] [--quantity position] [--where KEY=VALUE]...
       each variant's median and quartile band against the axis KEY, one panel per network:
       DIR/figures/sensitivity-KEY-TARGET-QUANTITY[-WHERE].png and .csv
@@ -288,6 +292,46 @@ void hash_scenarios(const SweepPlan& plan, std::vector<SweepJob>& jobs) {
   }
 }
 
+// The baseline of a one-at-a-time design: each axis's value in the scenario, written as the
+// axis's value equal to it (as text or as a number) when it lists one, else added to its values
+// (in increasing order when all are numbers).
+void set_baseline(SweepGrid& grid, const Scenario& scenario) {
+  grid.baseline.clear();
+  for (GridAxis& axis : grid.axes) {
+    // An unknown key is reported as --set reports it (with the keys allowed there).
+    Scenario probe = scenario;
+    apply_option(probe, "--vary " + axis.key, axis.key, axis.values.front());
+    const std::string base = scenario_value_yaml(scenario, axis.key);
+    const auto bn = axis_number(base);
+    const auto same = std::find_if(axis.values.begin(), axis.values.end(),
+                                   [&](const std::string& v) { return same_axis_value(v, base); });
+    if (same != axis.values.end()) {
+      grid.baseline.push_back(*same);
+      continue;
+    }
+    auto at = axis.values.end();
+    if (bn && std::all_of(axis.values.begin(), axis.values.end(), [](const std::string& v) { return axis_number(v).has_value(); })) {
+      at = std::find_if(axis.values.begin(), axis.values.end(), [&](const std::string& v) { return *axis_number(v) > *bn; });
+    }
+    axis.values.insert(at, base);
+    grid.baseline.push_back(base);
+  }
+}
+
+// A variant or network preset may set a varied key itself; the design has one baseline, so a
+// baseline cell whose value differs from it is refused.
+void check_baseline(const SweepGrid& grid, const Scenario& s, const std::string& variant, const std::string& network) {
+  for (std::size_t i = 0; i < grid.axes.size(); ++i) {
+    const std::string here = scenario_value_yaml(s, grid.axes[i].key);
+    const std::string& base = grid.baseline[i];
+    if (!same_axis_value(here, base)) {
+      throw InputError("--vary " + grid.axes[i].key + ": variant " + variant + " on network " + network + " has " + here +
+                       ", the scenario " + base + "; a one-at-a-time design needs one baseline value (vary it with "
+                       "--grid instead)");
+    }
+  }
+}
+
 // `concurrent`: how many of the grid's runs run at once here (the memory check's multiple).
 SweepPlan make_plan(const Args& a, const std::string& out, double max_memory, unsigned concurrent) {
   SweepPlan plan;
@@ -323,17 +367,25 @@ SweepPlan make_plan(const Args& a, const std::string& out, double max_memory, un
                                                        {"network.condition", "--networks"},
                                                        {"seed", "--seeds"},
                                                        {std::string(kScenarioAxis), "--scenarios"}};
-  for (auto [b, e] = a.options.equal_range("--grid"); b != e; ++b) {
+  // --vary KEY=V1,V2,...: the same syntax, a one-at-a-time design (eval/sweep.hpp).
+  const bool vary = a.options.count("--vary") > 0;
+  if (vary && (a.options.count("--grid") || world_axis)) {
+    throw InputError(std::string("sweep: --vary cannot be combined with ") + (world_axis ? "--scenarios" : "--grid") +
+                     " (a one-at-a-time design varies each key from the one scenario's value; sweep another world "
+                     "by giving its file as SCENARIO)");
+  }
+  const std::string axis_option = vary ? "--vary" : "--grid";
+  for (auto [b, e] = a.options.equal_range(axis_option); b != e; ++b) {
     const std::string& text = b->second;
+    const std::string usage =
+        axis_option + " " + text + ": expected KEY=V1,V2,... (KEY a scenario key path as for --set)";
     const auto eq = text.find('=');
-    if (eq == std::string::npos || eq == 0 || eq + 1 == text.size()) {
-      throw InputError("--grid " + text + ": expected KEY=V1,V2,... (KEY a scenario key path as for --set)");
-    }
+    if (eq == std::string::npos || eq == 0 || eq + 1 == text.size()) throw InputError(usage);
     // The key in its canonical form (robots.team[0].x is robots.team.0.x), so no axis hides another.
-    GridAxis axis{canonical_key_path(text.substr(0, eq)), split_values("--grid " + text, text.substr(eq + 1))};
-    if (axis.key.empty()) throw InputError("--grid " + text + ": expected KEY=V1,V2,... (KEY a scenario key path as for --set)");
+    GridAxis axis{canonical_key_path(text.substr(0, eq)), split_values(axis_option + " " + text, text.substr(eq + 1))};
+    if (axis.key.empty()) throw InputError(usage);
     if (auto r = reserved.find(axis.key); r != reserved.end()) {
-      throw InputError("--grid " + text + ": " + axis.key + " is an axis of every sweep; give it with " + r->second);
+      throw InputError(axis_option + " " + text + ": " + axis.key + " is an axis of every sweep; give it with " + r->second);
     }
     plan.grid.axes.push_back(std::move(axis));
   }
@@ -341,6 +393,7 @@ SweepPlan make_plan(const Args& a, const std::string& out, double max_memory, un
   plan.grid.networks = split_list("--networks", single(a, "--networks").value_or("good,medium,bad"));
   const long long k = parse_count("--seeds", single(a, "--seeds").value_or("5"), 1, 100000);
   for (long long i = 1; i <= k; ++i) plan.grid.seeds.push_back(static_cast<std::uint64_t>(i));
+  if (vary) set_baseline(plan.grid, worlds[0]);
   check_grid(plan.grid);
 
   // Every scenario of the grid (each variant, network and cell) is checked before the first run
@@ -359,11 +412,14 @@ SweepPlan make_plan(const Args& a, const std::string& out, double max_memory, un
         Scenario s = worlds[world];
         std::string cell_text;
         for (std::size_t i = world_axis ? 1 : 0; i < values.size(); ++i) {
-          apply_option(s, "--grid " + plan.grid.axes[i].key, plan.grid.axes[i].key, values[i]);
-          cell_text += " --grid " + plan.grid.axes[i].key + "=" + values[i];
+          // One at a time, the axes at their baseline keep the scenario's value untouched.
+          if (vary && values[i] == plan.grid.baseline[i]) continue;
+          apply_option(s, axis_option + " " + plan.grid.axes[i].key, plan.grid.axes[i].key, values[i]);
+          cell_text += " " + axis_option + " " + plan.grid.axes[i].key + "=" + values[i];
         }
         apply_option(s, "--variants", "estimators.variant", v);
         apply_option(s, "--networks", "network.condition", n);
+        if (vary && c == 0) check_baseline(plan.grid, s, v, n);
         const std::string& where = sources[world];
         try {
           validate_scenario(s, where);
@@ -387,8 +443,8 @@ int sweep_status_command(const Args& a) {
   const SweepGrid& grid = st.grid;
   std::printf("wmsim sweep: %s: %zu of %zu runs finished, %zu started and not finished, %zu not started\n", dir.c_str(),
               st.finished, st.total, st.in_progress, st.total - st.finished - st.in_progress);
-  std::printf("  grid: %zu variants x %zu networks x %zu cells x %zu seeds", grid.variants.size(), grid.networks.size(),
-              grid.cells(), grid.seeds.size());
+  std::printf("  grid: %zu variants x %zu networks x %zu cells%s x %zu seeds", grid.variants.size(), grid.networks.size(),
+              grid.cells(), grid.one_at_a_time() ? " (one axis at a time)" : "", grid.seeds.size());
   for (std::size_t i = 0; i < grid.axes.size(); ++i) {
     std::printf("%s%s (%zu values)", i ? ", " : "; axes ", grid.axes[i].key.c_str(), grid.axes[i].values.size());
   }
@@ -448,7 +504,7 @@ std::vector<std::string> slurm_command(const Args& a, const std::string& out) {
 int cmd_sweep(const std::vector<std::string>& words) {
   const Args a = parse_args(words, 1,
                             {"--set", "--variants", "--networks", "--seeds", "--duration", "--jobs", "--record", "--out",
-                             "--max-memory", "--plugin", "--plugin-budget", "--grid", "--scenarios", "--shard",
+                             "--max-memory", "--plugin", "--plugin-budget", "--grid", "--vary", "--scenarios", "--shard",
                              "--slurm-tasks", "--slurm-option"},
                             {"--collect", "--status", "--slurm"});
   if (a.options.count("--status")) return sweep_status_command(a);
@@ -586,10 +642,14 @@ int cmd_compare(const std::vector<std::string>& words) {
 }
 
 int cmd_report(const std::vector<std::string>& words) {
-  const Args a = parse_args(words, 1, {"--where"}, {});
-  if (a.positional.size() != 1) throw InputError("usage: wmsim report DIR [--where KEY=VALUE]...");
+  const Args a = parse_args(words, 1, {"--where", "--robustness"}, {});
+  if (a.positional.size() != 1) throw InputError("usage: wmsim report DIR [--where KEY=VALUE]... [--robustness DIR2]...");
   ReportOptions options;
   options.where = parse_where_options(a, "--where");
+  for (auto [b, e] = a.options.equal_range("--robustness"); b != e; ++b) {
+    if (b->second.empty()) throw InputError("--robustness: an empty folder name");
+    options.robustness.push_back(b->second);
+  }
   const std::string path = write_report(a.positional[0], options);
   std::printf("wmsim report: %s\n", path.c_str());
   return 0;

@@ -112,7 +112,7 @@ namespace wmsim {
 namespace {
 
 SweepGrid two_axis_grid() {
-  return SweepGrid{{"S", "P"}, {"good"}, {2, 1}, {{"scenario", {"thesis", "real/ball"}}, {"sensors.vision.range", {"4", "8", "[1, 2]"}}}};
+  return SweepGrid{{"S", "P"}, {"good"}, {2, 1}, {{"scenario", {"thesis", "real/ball"}}, {"sensors.vision.range", {"4", "8", "[1, 2]"}}}, {}};
 }
 
 TEST(SweepGrid, CellsAreTheProductOfTheAxesFirstAxisSlowest) {
@@ -202,7 +202,7 @@ TEST(SweepGrid, TheDefinitionFileRoundTripsAndNamesTheLineOfAnError) {
 
 // A grid of fake runs with one axis, its definition written: what compare, report and plot read.
 std::vector<SweepJob> fake_grid(const fs::path& dir, int ticks = 40) {
-  const SweepGrid g{{"R", "S"}, {"good"}, {1, 2, 3}, {{"k", {"0.5", "1", "2"}}}};
+  const SweepGrid g{{"R", "S"}, {"good"}, {1, 2, 3}, {{"k", {"0.5", "1", "2"}}}, {}};
   write_sweep_definition(dir.string(), g);
   auto jobs = make_sweep_jobs(dir.string(), g);
   for (const auto& j : jobs) {
@@ -274,6 +274,97 @@ TEST(SweepGrid, SlicesPickACellAndNameWhatTheSweepHas) {
   EXPECT_THROW(parse_where("--where", "k"), InputError);
   EXPECT_EQ(parse_where("--where", "a.b=[1, 2]"), (std::pair<std::string, std::string>{"a.b", "[1, 2]"}));
   EXPECT_EQ(where_label({{"a.b", "x y"}, {"c", "1"}}), "a.b=x%20y,c=1");
+}
+
+// ----- one at a time ------------------------------------------------------------------------
+
+SweepGrid one_at_a_time_grid() {
+  return SweepGrid{{"R", "S"}, {"good"}, {1, 2}, {{"a", {"1", "2", "4"}}, {"b", {"x", "y"}}}, {"2", "x"}};
+}
+
+using Values = std::vector<std::string>;
+
+TEST(OneAtATime, CellsAreTheBaselineAndEachOtherValueAlone) {
+  const SweepGrid g = one_at_a_time_grid();
+  ASSERT_TRUE(g.one_at_a_time());
+  EXPECT_EQ(g.cells(), 4u);  // the baseline, a = 1, a = 4, b = y
+  EXPECT_EQ(g.runs(), 2u * 1u * 4u * 2u);
+  EXPECT_EQ(g.cell_values(0), (Values{"2", "x"}));
+  EXPECT_EQ(g.cell_values(1), (Values{"1", "x"}));
+  EXPECT_EQ(g.cell_values(2), (Values{"4", "x"}));
+  EXPECT_EQ(g.cell_values(3), (Values{"2", "y"}));
+  EXPECT_THROW(g.cell_values(4), std::out_of_range);
+  EXPECT_EQ(g.cell_name(0), "baseline");
+  EXPECT_EQ(g.cell_name(1), "a=1");
+  EXPECT_EQ(g.cell_name(3), "b=y");
+  const auto jobs = make_sweep_jobs("/nonexistent", g);
+  ASSERT_EQ(jobs.size(), 16u);
+  EXPECT_EQ(jobs.front().folder(), "baseline/R-good-1");
+  EXPECT_EQ(jobs.back().folder(), "b=y/S-good-2");
+  EXPECT_EQ(jobs[2].axis_values, (Values{"1", "x"}));
+  // The same axes as a product: 3 x 2 cells.
+  SweepGrid product = g;
+  product.baseline.clear();
+  EXPECT_EQ(product.cells(), 6u);
+}
+
+TEST(OneAtATime, TheDefinitionKeepsItsDesignAndBaselines) {
+  const auto dir = fresh_dir("oat_definition");
+  const SweepGrid g = one_at_a_time_grid();
+  write_sweep_definition(dir.string(), g);
+  const std::string text = slurp(dir / "sweep.yaml");
+  EXPECT_NE(text.find("design: one_at_a_time"), std::string::npos) << text;
+  EXPECT_NE(text.find("baseline: \"2\""), std::string::npos) << text;
+  EXPECT_EQ(read_sweep_definition(dir.string()), g);
+  // A product grid's definition has neither.
+  SweepGrid product = g;
+  product.baseline.clear();
+  write_sweep_definition(dir.string(), product);
+  EXPECT_EQ(slurp(dir / "sweep.yaml").find("baseline"), std::string::npos);
+  EXPECT_EQ(read_sweep_definition(dir.string()), product);
+  // Broken ones name the file and what is wrong.
+  const auto refused = [&](const std::string& yaml, const std::string& what) {
+    std::ofstream(dir / "sweep.yaml") << yaml;
+    try {
+      read_sweep_definition(dir.string());
+      ADD_FAILURE() << "accepted: " << yaml;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find((dir / "sweep.yaml").string()), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+    }
+  };
+  refused("variants: [R]\nnetworks: [good]\nseeds: [1]\naxes:\n  - {key: a, values: [\"1\", \"2\"]}\ndesign: one_at_a_time\n",
+          "needs its 'baseline'");
+  refused("variants: [R]\nnetworks: [good]\nseeds: [1]\naxes: []\ndesign: sideways\n", "'sideways' is not allowed");
+  refused("variants: [R]\nnetworks: [good]\nseeds: [1]\naxes:\n  - {key: a, values: [\"1\", \"2\"], baseline: \"3\"}\n"
+          "design: one_at_a_time\n",
+          "the baseline value 3 is not one of its values");
+}
+
+TEST(OneAtATime, SlicesPinTheAxesTheyLeaveOpenToTheBaseline) {
+  const auto dir = fresh_dir("oat_slices");
+  const SweepGrid g = one_at_a_time_grid();
+  write_sweep_definition(dir.string(), g);
+  for (const auto& j : make_sweep_jobs(dir.string(), g)) fake_run(j, 20);
+  const SweepIndex index = scan_sweep(dir.string());
+  ASSERT_EQ(index.runs.size(), 16u);
+  EXPECT_EQ(index.values_of("a"), (Values{"1", "2", "4"}));
+  EXPECT_EQ(at_baseline(index, {}), (Where{{"a", "2"}, {"b", "x"}}));
+  EXPECT_EQ(at_baseline(index, {{"a", "4"}}), (Where{{"a", "4"}, {"b", "x"}}));
+  EXPECT_EQ(at_baseline(index, {}, "a"), (Where{{"b", "x"}}));
+  const SweepIndex cell = select_runs(index, at_baseline(index, {{"a", "4"}}));
+  ASSERT_EQ(cell.runs.size(), 4u);
+  for (const auto& r : cell.runs) EXPECT_EQ(r.cell_name, "a=4");
+  EXPECT_NO_THROW(require_one_cell(cell, "report"));
+  // Along a: the baseline and a's other cells, b at its baseline.
+  const SweepIndex line = select_runs(index, at_baseline(index, {}, "a"));
+  EXPECT_EQ(line.runs.size(), 12u);
+  // Without the pinning, b = x holds the baseline and a's cells: more than one cell.
+  EXPECT_THROW(require_one_cell(select_runs(index, {{"b", "x"}}), "report"), InputError);
+  // A product grid's slices are left as they are.
+  SweepIndex product = index;
+  product.grid->baseline.clear();
+  EXPECT_EQ(at_baseline(product, {{"a", "4"}}), (Where{{"a", "4"}}));
 }
 
 }  // namespace

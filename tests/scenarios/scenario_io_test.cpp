@@ -71,6 +71,18 @@ TEST(ScenarioIo, WrittenScenarioLoadsBackIdentically) {
   EXPECT_EQ(back.robots.team.size(), 4u);
 }
 
+TEST(ScenarioIo, AValueAtAKeyPathIsItsYamlText) {
+  Scenario s = load_default_scenario();
+  EXPECT_EQ(scenario_value_yaml(s, "estimators.ball_pf.particles"), "100");
+  EXPECT_EQ(scenario_value_yaml(s, "estimators.ball_kf.process_noise"), "0.16");
+  EXPECT_EQ(scenario_value_yaml(s, "robots.team[1].name"), "beta");
+  EXPECT_EQ(scenario_value_yaml(s, "robots.team.0.start"), "[-2, 0, 0]");
+  apply_override(s, "estimators.ball_kf.process_noise=0.64");
+  EXPECT_EQ(scenario_value_yaml(s, "estimators.ball_kf.process_noise"), "0.64");
+  EXPECT_THROW(scenario_value_yaml(s, "estimators.no_such"), InputError);
+  EXPECT_THROW(scenario_value_yaml(s, "robots.team.7.name"), InputError);
+}
+
 TEST(ScenarioIo, PartialFileKeepsDefaults) {
   const Scenario s = load_scenario_text("duration: 30\nrobots:\n  max_speed: 1.5\n", "p.yaml");
   EXPECT_DOUBLE_EQ(s.duration, 30.0);

@@ -188,6 +188,11 @@ TEST(Study, BadGridsAreRefusedNamingTheOption) {
       {"thesis.yaml --scenarios a.yaml", "not both"},
       {"--scenarios -", "standard input"},
       {"- --slurm", "the cluster's tasks cannot read"},
+      {"--vary duration=1,2 --grid seed_of=1", "--vary cannot be combined with --grid"},
+      {"--vary no.such.key=1,2", "no.such.key"},
+      {"--vary estimators.ball_pf.particles=0", "estimators.ball_pf.particles"},
+      {"--vary estimators.variant=S", "give it with --variants"},
+      {"--vary duration=1,1.0", "equals another as a number"},
   };
   for (const Case& c : cases) {
     const CliResult r = wmsim("sweep --seeds 1 --variants S --networks good " + c.args + out);
@@ -213,6 +218,58 @@ TEST(Study, ARunFolderAtRecordLevelSummaryStaysSmallWhateverItsDuration) {
     EXPECT_LE(bytes, 64u * 1024u) << duration << " s";
     std::printf("a %s s run's folder at record level summary: %ju bytes\n", duration, bytes);
   }
+}
+
+TEST(Study, VaryOneKeyAtATimeFromTheScenariosValue) {
+  const auto d = fresh_dir("vary") / "V";
+  const CliResult r = wmsim("sweep --variants S,SC --networks good --seeds 2 --duration 2 --jobs 2 "
+                            "--vary estimators.ball_pf.particles=50,200 --vary estimators.history.max_count=4,16 --out " +
+                            d.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  // The baseline (particles 100, max_count 16 as shipped) and one cell per other value.
+  const std::string yaml = slurp(d / "sweep.yaml");
+  EXPECT_NE(yaml.find("values: [\"50\", \"100\", \"200\"]"), std::string::npos) << yaml;
+  EXPECT_NE(yaml.find("design: one_at_a_time"), std::string::npos) << yaml;
+  std::set<std::string> cells;
+  for (const auto& e : fs::directory_iterator(d / "runs")) cells.insert(e.path().filename().string());
+  EXPECT_EQ(cells, (std::set<std::string>{"baseline", "estimators.ball_pf.particles=200", "estimators.ball_pf.particles=50",
+                                          "estimators.history.max_count=4"}));
+  // The baseline is the scenario's run, a cell the run with its one key set.
+  const auto one = [&](const std::string& set, const std::string& name) {
+    const CliResult o = wmsim("run --variant S --network good --seed 2 --duration 2 --record summary " + set + " --out " +
+                              (d.parent_path() / name).string());
+    EXPECT_EQ(o.status, 0) << o.err;
+    return slurp(d.parent_path() / name / "summary.csv");
+  };
+  EXPECT_EQ(slurp(d / "runs" / "baseline" / "S-good-2" / "summary.csv"), one("", "plain"));
+  EXPECT_EQ(slurp(d / "runs" / "estimators.ball_pf.particles=50" / "S-good-2" / "summary.csv"),
+            one("--set estimators.ball_pf.particles=50", "fifty"));
+  // summary.csv has a column per key, each cell's row with the baseline's other values.
+  const std::string csv = slurp(d / "summary.csv");
+  EXPECT_EQ(first_line(csv), "variant,network,estimators.ball_pf.particles,estimators.history.max_count,target_kind,"
+                             "quantity,n,min,q1,median,q3,max,mean");
+  EXPECT_NE(csv.find("\nS,good,50,16,ball,position,"), std::string::npos);
+  EXPECT_EQ(csv.find("\nS,good,50,4,"), std::string::npos);
+  // The status says what the design is; a plot along one key pins the other to its baseline.
+  EXPECT_NE(wmsim("sweep " + d.string() + " --status").out.find("4 cells (one axis at a time)"), std::string::npos);
+  const CliResult p = wmsim("plot " + d.string() + " --x estimators.ball_pf.particles");
+  ASSERT_EQ(p.status, 0) << p.err;
+  // The report: the findings at the baseline, and how they move one key at a time.
+  const CliResult rep = wmsim("report " + d.string());
+  ASSERT_EQ(rep.status, 0) << rep.err;
+  const std::string md = slurp(d / "report.md");
+  EXPECT_NE(md.find("## Robustness of the verdicts"), std::string::npos);
+  EXPECT_NE(md.find("| ball_pf.particles | 50, **100**, 200 |"), std::string::npos);
+  EXPECT_NE(md.find("| history.max_count | 4, **16** |"), std::string::npos);
+  // --robustness takes one-at-a-time sweeps only.
+  const auto flat = d.parent_path() / "flat";
+  ASSERT_EQ(wmsim("sweep --variants S --networks good --seeds 1 --duration 1 --out " + flat.string()).status, 0);
+  const CliResult bad = wmsim("report " + d.string() + " --robustness " + flat.string());
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("not a one-at-a-time sweep"), std::string::npos) << bad.err;
+  const CliResult good = wmsim("report " + flat.string() + " --robustness " + d.string());
+  EXPECT_EQ(good.status, 0) << good.err;
+  EXPECT_NE(slurp(flat / "report.md").find("## Robustness of the verdicts"), std::string::npos);
 }
 
 }  // namespace
