@@ -111,6 +111,16 @@ bool RobustnessAxis::holds_everywhere(std::size_t f) const {
   return std::all_of(row.begin(), row.end(), [&](const FindingResult& r) { return r.verdict == row[baseline].verdict; });
 }
 
+bool RobustnessAxis::checks_change(std::size_t f) const {
+  const auto& row = results[f];
+  for (const FindingResult& r : row) {
+    for (std::size_t c = 0; c < r.checks.size(); ++c) {
+      if (r.checks[c].verdict != row[baseline].checks[c].verdict) return true;
+    }
+  }
+  return false;
+}
+
 std::pair<std::size_t, std::size_t> RobustnessAxis::holding_range(std::size_t f) const {
   const auto& row = results[f];
   std::size_t lo = baseline, hi = baseline;
@@ -192,18 +202,23 @@ std::string value_range(const RobustnessAxis& axis, std::size_t first, std::size
 
 std::string holds_over(const Robustness& r, std::size_t f) {
   if (r.axes.front().results[f][r.axes.front().baseline].verdict == Verdict::not_run) return "not run";
-  std::string out;
+  std::string out, checks;
   bool swept = false;
   for (const RobustnessAxis& axis : r.axes) {
     if (!axis.depends[f]) continue;
     swept = true;
-    if (axis.holds_everywhere(f)) continue;
+    if (axis.holds_everywhere(f)) {
+      if (axis.checks_change(f)) checks += (checks.empty() ? "" : ", ") + short_key(axis.key);
+      continue;
+    }
     const auto [lo, hi] = axis.holding_range(f);
     out += (out.empty() ? "" : "; ") + short_key(axis.key) + " " + value_range(axis, lo, hi) + " of " +
            value_range(axis, 0, axis.values.size() - 1);
   }
   if (!swept) return "depends on none of the swept parameters";
-  return out.empty() ? "every value swept" : out;
+  if (out.empty()) out = "every value swept";
+  if (!checks.empty()) out += " (a check's verdict changes with " + checks + ")";
+  return out;
 }
 
 void write_robustness(std::ostream& md, const std::string& dir, const Robustness& r,
@@ -237,8 +252,9 @@ void write_robustness(std::ostream& md, const std::string& dir, const Robustness
 
   // Finding x parameter.
   md << "### Where each verdict holds, parameter by parameter\n\n"
-     << "Each cell: \"–\" where the finding does not depend on the parameter, \"all\" where its verdict is the "
-        "baseline's at every value swept, else the verdict value by value.\n\n| parameter | values |";
+     << "Each cell: \"–\" where the finding does not depend on the parameter, \"all\" where its verdict and every "
+        "check's are the baseline's at every value swept, \"all, checks change\" where the finding's verdict is but a "
+        "check's is not, else the finding's verdict value by value.\n\n| parameter | values |";
   for (const Finding& f : r.findings) md << " " << finding_label(f) << " |";
   md << "\n|---|---|";
   for (std::size_t f = 0; f < r.findings.size(); ++f) md << "---|";
@@ -255,7 +271,7 @@ void write_robustness(std::ostream& md, const std::string& dir, const Robustness
       } else if (!axis.depends[f]) {
         md << " – |";
       } else if (axis.holds_everywhere(f)) {
-        md << " all |";
+        md << (axis.checks_change(f) ? " all, checks change |" : " all |");
       } else {
         md << " " << verdict_runs(axis, f) << " |";
       }
@@ -264,16 +280,23 @@ void write_robustness(std::ostream& md, const std::string& dir, const Robustness
   }
   md << "\n";
 
-  // Each flip: its figure and, check by check, the pooled medians of A and B and the verdict.
+  // Each change: the figure of a flip and, check by check, the pooled medians of A and B and the
+  // verdict.
   bool any = false;
   for (std::size_t f = 0; f < r.findings.size(); ++f) {
     const Finding& finding = r.findings[f];
     for (const RobustnessAxis& axis : r.axes) {
-      if (!axis.depends[f] || axis.holds_everywhere(f)) continue;
-      if (!any) md << "### The flips\n\n";
+      const bool flips = axis.depends[f] && !axis.holds_everywhere(f);
+      if (!flips && !axis.checks_change(f)) continue;
+      if (!any) {
+        md << "### Where verdicts change\n\n"
+           << "Each finding and parameter along which the finding's verdict flips (with its figure) or only a "
+              "check's verdict changes: every check's pooled medians of A and B and its verdict at each value.\n\n";
+      }
       any = true;
-      md << "#### Finding " << finding_label(finding) << " against " << short_key(axis.key) << "\n\n";
-      if (options.figures) {
+      md << "#### Finding " << finding_label(finding) << " against " << short_key(axis.key)
+         << (flips ? "" : " (the finding's verdict holds; a check's changes)") << "\n\n";
+      if (options.figures && flips) {
         const std::string name = "robustness-" + (finding.number ? std::to_string(finding.number) : finding.a + "-" + finding.b) +
                                  "-" + file_name_part(axis.key) + ".png";
         write_robustness_figure(flip_figure(finding, axis, f), (fs::path(dir) / "figures" / name).string(), options.plot);
@@ -303,7 +326,7 @@ void write_robustness(std::ostream& md, const std::string& dir, const Robustness
             "kept no samples); the verdicts by the paired rule on each run's exact median.\n\n";
     }
   }
-  if (!any) md << "No verdict changes along any parameter swept.\n\n";
+  if (!any) md << "No finding's or check's verdict changes along any parameter swept.\n\n";
 }
 
 }  // namespace wmsim

@@ -32,6 +32,8 @@ struct RobustnessAxis {
 
   // Whether finding f's verdict is the same at every value (and was judged at every value).
   bool holds_everywhere(std::size_t f) const;
+  // Whether some check of finding f has another verdict at some value than at the baseline.
+  bool checks_change(std::size_t f) const;
   // The first and last index of the values around the baseline where f's verdict is the baseline's.
   std::pair<std::size_t, std::size_t> holding_range(std::size_t f) const;
 };
@@ -56,12 +58,14 @@ Robustness judge_robustness(const std::vector<std::string>& folders, const std::
 // "25–1000" style text of a range of an axis's values, or the one value.
 std::string value_range(const RobustnessAxis& axis, std::size_t first, std::size_t last);
 // What the findings table says of finding f over every axis: "every value swept" when it holds
-// everywhere, else each axis where it does not, with the range where it holds.
+// everywhere, else each axis where it does not, with the range where it holds; and the axes along
+// which only a check's verdict changes.
 std::string holds_over(const Robustness& r, std::size_t f);
 
-// The section "## Robustness of the verdicts": the method, the table finding x parameter, each
-// parameter's verdicts value by value and, when options.figures, one figure per finding and axis
-// along which the verdict changes, DIR/figures/robustness-FINDING-KEY.png. `verdicts_here` (may
+// The section "## Robustness of the verdicts": the method, the table finding x parameter, and for
+// each finding and axis along which its verdict or a check's changes, every check's verdict value
+// by value with, when options.figures and the finding's verdict flips, its figure,
+// DIR/figures/robustness-FINDING-KEY.png. `verdicts_here` (may
 // be empty) are the report's own verdicts, checked against the study's at its baseline.
 void write_robustness(std::ostream& md, const std::string& dir, const Robustness& r,
                       const std::vector<FindingResult>& verdicts_here, const ReportOptions& options);

@@ -91,6 +91,37 @@ TEST(Robustness, NumbersSortAndTheBaselineIsFoundWhereverItStands) {
   EXPECT_EQ(value_range(k, 1, 1), "1");
 }
 
+TEST(Robustness, ACheckThatChangesUnderAVerdictThatHoldsIsReported) {
+  // Finding 7 differs at every value of m (S's ball position 2 against SC's 1.5); its velocity
+  // check agrees at m = 1 (S 1) and differs at m = 3 (S 2).
+  const auto dir = fresh_dir("robustness_checks");
+  const SweepGrid g{{"S", "SC"}, {"good"}, {1, 2, 3, 4, 5}, {{"m", {"1", "3"}}}, {"1"}};
+  write_sweep_definition(dir.string(), g);
+  for (const auto& j : make_sweep_jobs(dir.string(), g)) {
+    const double m = std::stod(j.axis_values[0]);
+    fake_run(j, 30, [m](const std::string& v, const std::string&, Statistic s) {
+      if (s.kind != TargetKind::ball) return 0.1;
+      if (v == "SC") return 1.5;
+      return s.quantity == Quantity::position ? 2.0 : (m > 1 ? 2.0 : 1.0);
+    });
+  }
+  const Robustness r = judge_robustness({dir.string()}, thesis_findings());
+  const RobustnessAxis& m = axis_of(r, "m");
+  const std::size_t f7 = finding_index(7);
+  EXPECT_EQ(m.results[f7][0].verdict, Verdict::differs);
+  EXPECT_EQ(m.results[f7][1].verdict, Verdict::differs);
+  EXPECT_TRUE(m.holds_everywhere(f7));
+  EXPECT_TRUE(m.checks_change(f7));
+  EXPECT_EQ(holds_over(r, f7), "every value swept (a check's verdict changes with m)");
+  ReportOptions options;
+  options.figures = false;
+  options.robustness = {dir.string()};
+  const std::string md = slurp(write_report(dir.string(), options));
+  EXPECT_NE(md.find("| m | **1**, 3 |"), std::string::npos);
+  EXPECT_NE(md.find(" all, checks change |"), std::string::npos);
+  EXPECT_NE(md.find("#### Finding 7 (S vs SC) against m (the finding's verdict holds; a check's changes)"), std::string::npos);
+}
+
 TEST(Robustness, SweepsOfOneDesignPoolAndOthersAreRefused) {
   const auto root = fresh_dir("robustness_pool");
   run_design(root / "both", {"S", "SC"});
