@@ -59,6 +59,9 @@ void validate(const RenderOptions& o, bool video) {
     throw InputError("--speed " + number_text(o.speed) + ": must be more than 0 and at most 1000");
   if (!(std::isfinite(o.t_from) && o.t_from >= 0.0))
     throw InputError("--from " + number_text(o.t_from) + ": must be a time of 0 s or more");
+  render::VideoSettings settings;
+  if (!render::named_video_settings(o.quality, &settings))
+    throw InputError("--quality " + o.quality + ": allowed: " + render::kVideoQualities);
   if (!(o.t_to > o.t_from))
     throw InputError("--to " + number_text(o.t_to) + ": must be later than --from " + number_text(o.t_from));
 }
@@ -126,6 +129,7 @@ void render_run(const Scenario& scenario, const std::string& run_dir, const Rend
   painter.draw_static();
   if (video) {
     render::VideoSettings settings;
+    render::named_video_settings(options.quality, &settings);
     settings.input = render::PixelFormat::rgba;
     render::VideoEncoder encoder(out_mp4, options.width, options.height, options.fps, settings);
     for (std::size_t k = 0; k < frames; ++k) {

@@ -18,6 +18,7 @@ struct RenderOptions {
   double t_from = 0;  ///< s of simulated time of the first frame
   double t_to = std::numeric_limits<double>::infinity();  ///< s; clipped to the end of the recording
   std::string focus;  ///< robot whose world model is shown in full; empty: all alike
+  std::string quality = "small";  ///< the video's encoder settings (render::named_video_settings)
   // A render writing more frames than this is refused before the first (InputError naming
   // --max-frames): 100000 frames are 55 min of video at 30 fps.
   std::size_t max_frames = 100000;

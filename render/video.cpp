@@ -30,6 +30,23 @@ std::string number_text(double x) {
 
 }  // namespace
 
+bool named_video_settings(std::string_view name, VideoSettings* settings) {
+  const VideoSettings defaults;
+  if (name == "small") {
+    settings->preset = defaults.preset;
+    settings->crf = defaults.crf;
+    settings->x264_params = defaults.x264_params;
+    return true;
+  }
+  if (name == "fast") {
+    settings->preset = "ultrafast";
+    settings->crf = 20;
+    settings->x264_params.clear();
+    return true;
+  }
+  return false;
+}
+
 VideoEncoder::VideoEncoder(std::string path, int width, int height, double fps, const VideoSettings& settings)
     : path_(std::move(path)), partial_(path_ + ".partial"), width_(width), height_(height), input_(settings.input) {
   if (width <= 0 || height <= 0 || width % 2 != 0 || height % 2 != 0)
@@ -69,6 +86,10 @@ VideoEncoder::VideoEncoder(std::string path, int width, int height, double fps, 
                         "yuv420p", "-colorspace", "bt709", "-color_primaries", "bt709", "-color_trc", "iec61966-2-1",
                         "-color_range", "tv", "-movflags", "+faststart", "-f", "mp4"})
     args.emplace_back(a);
+  if (!settings.x264_params.empty()) {
+    args.emplace_back("-x264-params");
+    args.push_back(settings.x264_params);
+  }
   args.push_back(partial_);
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());

@@ -19,6 +19,7 @@
 #include <mutex>
 #include <span>
 #include <string>
+#include <string_view>
 #include <thread>
 #include <vector>
 
@@ -28,14 +29,25 @@ namespace wmsim::render {
 
 struct VideoSettings {
   std::string ffmpeg = "ffmpeg";  ///< program, looked up in PATH
-  // x264's fastest preset: the replay is flat colour and thin lines, which it codes well anyway.
-  std::string preset = "ultrafast";
-  int crf = 20;  ///< constant quality, 0 (lossless) to 51; 20 keeps the text sharp
+  // x264's settings: the "small" quality (named_video_settings). The frames are flat colour and
+  // thin lines on a static field; what moves is small and antialiased, which motion search
+  // predicts poorly, so each coded frame costs much unless the static background is coded once
+  // well and then skipped: x264's macroblock tree (mbtree, which needs a lookahead) does that.
+  std::string preset = "superfast";
+  int crf = 26;  ///< constant quality, 0 (lossless) to 51
+  std::string x264_params = "mbtree=1:rc-lookahead=10";  ///< -x264-params, empty for none
   // Layout of the frames handed over. kRgba frames are converted here, on the writer thread, and
   // reach ffmpeg as yuv420p, which it only copies: half the bytes of RGB and no work on
   // ffmpeg's side. kRgb and kBgr go as they are and ffmpeg converts them (bgr24 the faster).
   PixelFormat input = PixelFormat::rgb;
 };
+
+// The encoder settings `wmsim render --quality NAME` chooses, on top of `base` (program and
+// input layout kept): "small" (the default: x264 superfast, crf 26, macroblock tree over a
+// 10-frame lookahead; about 30 MB for 3 minutes at 1280x720) or "fast" (x264 ultrafast, crf 20:
+// the earlier default, about 4 times the size for a little less CPU). False for another name.
+bool named_video_settings(std::string_view name, VideoSettings* settings);
+inline constexpr const char* kVideoQualities = "small, fast";
 
 class VideoEncoder {
  public:

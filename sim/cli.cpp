@@ -73,9 +73,10 @@ commands:
       each variant's median and quartile band against the axis KEY, one panel per network:
       DIR/figures/sensitivity-KEY-TARGET-QUANTITY[-WHERE].png and .csv
   render RUN_DIR (--out FILE.mp4 | --frames DIR) [--size WxH] [--fps N] [--speed X] [--from S]
-      [--to S] [--focus ROBOT] [--max-frames N]
+      [--to S] [--focus ROBOT] [--quality small|fast] [--max-frames N]
       replay a finished run (record level errors or more) as an H.264 MP4 or as PNG frames; at
-      most N frames (default 100000), said before the first is drawn
+      most N frames (default 100000), said before the first is drawn; --quality small (default: about 30 MB for 3 minutes at
+      1280x720) or fast (the earlier encoding: about 4 times the size, a little less CPU)
   validate [SCENARIO] [--variant V] [--network NET] [--seed N] [--duration S] [--set key.path=value]...
       [--max-memory SIZE] [--plugin PATH.so]...
       check a scenario with run's options applied; print it fully resolved, or say what is wrong
@@ -696,7 +697,7 @@ int cmd_plot(const std::vector<std::string>& words) {
 }
 
 int cmd_render(const std::vector<std::string>& words) {
-  const Args a = parse_args(words, 1, {"--out", "--frames", "--size", "--fps", "--speed", "--from", "--to", "--focus", "--max-frames"}, {});
+  const Args a = parse_args(words, 1, {"--out", "--frames", "--size", "--fps", "--speed", "--from", "--to", "--focus", "--max-frames", "--quality"}, {});
   if (a.positional.size() != 1) throw InputError("usage: wmsim render RUN_DIR (--out FILE.mp4 | --frames DIR) [options]");
   const std::string run_dir = a.positional[0];
   const auto out = single(a, "--out"), frames = single(a, "--frames");
@@ -716,6 +717,7 @@ int cmd_render(const std::vector<std::string>& words) {
   if (auto v = single(a, "--from")) o.t_from = parse_real("--from", *v);
   if (auto v = single(a, "--to")) o.t_to = parse_real("--to", *v);
   if (auto v = single(a, "--focus")) o.focus = *v;
+  if (auto v = single(a, "--quality")) o.quality = *v;
   if (auto v = single(a, "--max-frames")) o.max_frames = static_cast<std::size_t>(parse_count("--max-frames", *v, 1, 100000000));
   validate(o, out.has_value());
   const std::string scenario_path = (std::filesystem::path(run_dir) / run_layout::kScenario).string();
