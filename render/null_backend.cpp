@@ -20,6 +20,7 @@ void NullBackend::end_static() { in_static_ = false; }
 
 void NullBackend::begin_frame() {
   frame_ = static_;
+  frame_texts_.clear();
   in_static_ = false;
   clipped_ = false;
 }
@@ -36,7 +37,10 @@ void NullBackend::line(Px, Px, float, Rgba) { ++current().lines; }
 void NullBackend::fill_polygon(std::span<const Px>, Rgba) { ++current().polygons; }
 void NullBackend::stroke_polyline(std::span<const Px>, bool, float, Rgba) { ++current().polygons; }
 void NullBackend::fill_dots(std::span<const Px> centres, float, Rgba) { current().dots += centres.size(); }
-void NullBackend::text(Px, std::string_view, float, Rgba, TextAlign) { ++current().texts; }
+void NullBackend::text(Px, std::string_view utf8, float, Rgba, TextAlign) {
+  ++current().texts;
+  if (!in_static_) frame_texts_.emplace_back(utf8);
+}
 
 float NullBackend::text_width(std::string_view utf8, float size_px) {
   // A typical advance of a proportional sans face, without a font to measure.

@@ -4,6 +4,8 @@
 // and exercised.
 
 #include <cstddef>
+#include <string>
+#include <vector>
 
 #include "render/backend.hpp"
 
@@ -42,6 +44,8 @@ class NullBackend final : public RenderBackend {
   void read_pixels(std::span<std::uint8_t> pixels, PixelFormat format) override;
 
   const Counts& counts() const { return frame_; }
+  // The text drawn since the last begin_frame() (not the static layer's), in drawing order.
+  const std::vector<std::string>& frame_texts() const { return frame_texts_; }
   bool clipped() const { return clipped_; }
   std::size_t frames() const { return frames_; }
 
@@ -53,6 +57,7 @@ class NullBackend final : public RenderBackend {
   bool clipped_ = false;
   Counts static_;
   Counts frame_;
+  std::vector<std::string> frame_texts_;
   Rgba background_;
   std::size_t frames_ = 0;
 };

@@ -22,6 +22,10 @@ constexpr Rgba kVision{255, 255, 255, 255};
 constexpr double kWallThickness = 0.06;  // m, drawn outside the walls' inner faces
 constexpr double kLostShowS = 0.3;       // s a lost message stays drawn, fading
 constexpr double kLostWindowS = 1.0;    // s over which the panel counts lost messages
+constexpr std::size_t kInboxRows = 4;    // messages the focus robot received or lost, listed
+constexpr double kInboxLookbackS = 10.0; // s: older arrivals and losses are not listed
+constexpr float kOthersAlpha = 0.35f;    // messages not to the focus robot, when there is one
+constexpr Rgba kWaiting{255, 255, 255, 255};  // a message the focus robot is waiting for
 
 constexpr Rgba kPalette[] = {
     {66, 133, 244, 255},  {236, 64, 150, 255},  {0, 216, 240, 255},  {171, 128, 255, 255},
@@ -52,6 +56,48 @@ Rgba robot_colour(int index) {
   return hsv(h > 80.0 && h < 160.0 ? h + 80.0 : h, 0.7, 0.95);
 }
 
+void inbox_at(const Recording& rec, int robot, double t, std::size_t max_done, double lookback_s,
+              std::vector<std::size_t>* waiting, std::vector<InboxEvent>* done) {
+  waiting->clear();
+  done->clear();
+  if (!rec.has_messages) return;
+  const auto& m = rec.messages;
+  const auto sent_before = [](const MessageRow& r, double x) { return r.sent_t < x; };
+  const std::size_t later = static_cast<std::size_t>(
+      std::upper_bound(m.begin(), m.end(), t, [](double x, const MessageRow& r) { return x < r.sent_t; }) - m.begin());
+  // In flight at t: sent no earlier than t - max_latency_s (a little earlier, for rounding; the
+  // test below is exact).
+  const double max_lat = rec.max_latency_s;
+  for (auto i = static_cast<std::size_t>(std::lower_bound(m.begin(), m.begin() + static_cast<std::ptrdiff_t>(later),
+                                                          t - max_lat - 1e-9, sent_before) - m.begin());
+       i < later; ++i) {
+    const MessageRow& r = m[i];
+    if (r.receiver == robot && r.delivered && t < r.sent_t + r.latency_s) waiting->push_back(i);
+  }
+  if (max_done == 0) return;
+  // Arrivals and losses, latest first: back from the last message sent by t until no earlier one
+  // can arrive late enough to make the list (an arrival is at most max_latency_s after sending).
+  const double oldest = t - lookback_s;
+  for (std::size_t i = later; i-- > 0;) {
+    const MessageRow& r = m[i];
+    const double latest_arrival = r.sent_t + max_lat;
+    if (latest_arrival < oldest) break;
+    if (done->size() == max_done && latest_arrival < done->back().t) break;
+    if (r.receiver != robot) continue;
+    const double e = r.delivered ? r.sent_t + r.latency_s : r.sent_t;
+    if (e > t || e < oldest) continue;
+    // After the ones at the same time: they were sent later.
+    auto k = static_cast<std::size_t>(
+        std::upper_bound(done->begin(), done->end(), e, [](double x, const InboxEvent& ev) { return x > ev.t; }) -
+        done->begin());
+    if (done->size() == max_done) {
+      if (k == done->size()) continue;
+      done->pop_back();
+    }
+    done->insert(done->begin() + static_cast<std::ptrdiff_t>(k), InboxEvent{i, e});
+  }
+}
+
 ScenePainter::ScenePainter(const Scenario& scenario, const Recording& recording, RenderBackend& backend,
                            SceneOptions options)
     : scenario_(scenario), rec_(recording), out_(backend), options_(std::move(options)) {
@@ -71,6 +117,8 @@ ScenePainter::ScenePainter(const Scenario& scenario, const Recording& recording,
   dots_.reserve(4096);
   in_flight_.assign(n * n, 0);
   lost_age_.assign(n * n, 0.0);
+  waiting_.reserve(256);
+  done_.reserve(kInboxRows);
 }
 
 bool ScenePainter::true_pose(double t, int object, Pose2* pose) const {
@@ -152,7 +200,8 @@ void ScenePainter::draw_walls() {
 }
 
 void ScenePainter::draw_legend(float x, float y_top, float y_bottom) {
-  const float row = ts(21.0f), fs = ts(13.0f), icon = ts(9.0f);
+  float row = ts(21.0f);
+  const float fs = ts(13.0f), icon = ts(9.0f);
   const float tx = x + ts(28.0f);
   struct Item { int kind; int robot; const char* text; };
   // Robots and the ball first, then what each mark means.
@@ -169,8 +218,17 @@ void ScenePainter::draw_legend(float x, float y_top, float y_bottom) {
   items.push_back({7, 0, "vision range, detections"});
   items.push_back({8, 0, "message in flight"});
   items.push_back({9, 0, "message lost"});
-  // Small frames: what does not fit below the panel's live part is left out, explanations first.
-  while (!items.empty() && y_bottom - row * static_cast<float>(items.size()) - ts(40.0f) < y_top) items.pop_back();
+  if (options_.focus >= 0 && rec_.has_messages) items.push_back({10, 0, "message to the focus, age so far"});
+  // Rows close up to 17 px (at 720 rows) to fit; then what still does not fit below the panel's
+  // live part is left out, explanations first.
+  while (!items.empty()) {
+    const float fit = (y_bottom - ts(40.0f) - y_top) / static_cast<float>(items.size());
+    if (fit >= ts(17.0f)) {
+      row = std::min(row, fit);
+      break;
+    }
+    items.pop_back();
+  }
   if (items.empty()) return;
   const Rgba c0 = robot_colour(0);
   float y = y_bottom - row * static_cast<float>(items.size());
@@ -222,6 +280,11 @@ void ScenePainter::draw_legend(float x, float y_top, float y_bottom) {
       case 9:
         dashed_line({c.x - icon, c.y}, {c.x + icon, c.y}, ts(4.0f), ts(3.0f), 1.5f, kLostColour.faded(0.85));
         break;
+      case 10:
+        out_.line({c.x - icon, c.y}, {c.x + icon, c.y}, 1.5f, c0.faded(0.7));
+        out_.fill_circle({c.x + icon * 0.2f, c.y}, 2.5f, c0);
+        out_.stroke_circle({c.x + icon * 0.2f, c.y}, icon * 0.55f, 1.3f, kWaiting);
+        break;
     }
     label({tx, y + row * 0.5f + fs * 0.36f}, it.text, fs, kText, TextAlign::left);
     y += row;
@@ -250,7 +313,7 @@ void ScenePainter::draw_static() {
   label({x, y}, buf, ts(13.0f), kMuted, TextAlign::left);
   panel_y_ = y + ts(14.0f);
   // The live part below: time, network and one row of errors per robot (see draw_panel).
-  const float live_bottom = panel_y_ + ts(172.0f) + ts(20.0f) * static_cast<float>(error_rows());
+  const float live_bottom = panel_y_ + ts(172.0f) + ts(20.0f) * static_cast<float>(error_rows()) + inbox_height();
   draw_legend(x, live_bottom, h - ts(16.0f));
   out_.end_static();
 }
@@ -280,9 +343,25 @@ void ScenePainter::draw_vision(double t, int robot, double alpha) {
   }
 }
 
+bool ScenePainter::message_dot(double t, const MessageRow& msg, Px* dot) {
+  Pose2 ps, pr;
+  if (!true_pose(t, msg.sender, &ps) || !true_pose(t, msg.receiver, &pr)) return false;
+  const double f = msg.latency_s > 0.0 ? (t - msg.sent_t) / msg.latency_s : 1.0;
+  const Px a = to_px(ps.p), b = to_px(pr.p);
+  const float dx = b.x - a.x, dy = b.y - a.y, len = std::sqrt(dx * dx + dy * dy);
+  if (len < 1.0f) return false;
+  // On its direction's lane (see draw_messages).
+  const float lane = u(3.0f);
+  *dot = {a.x + static_cast<float>(f) * dx - dy / len * lane, a.y + static_cast<float>(f) * dy + dx / len * lane};
+  return true;
+}
+
 void ScenePainter::draw_messages(double t) {
   if (!rec_.has_messages || rec_.messages.empty()) return;
   const int n = static_cast<int>(rec_.robots.size());
+  const int focus = options_.focus;
+  // With a focus robot, what is sent to it stands out; the rest fades.
+  auto alpha_to = [focus](int receiver) { return focus < 0 || receiver == focus ? 1.0 : kOthersAlpha; };
   std::fill(in_flight_.begin(), in_flight_.end(), 0);
   std::fill(lost_age_.begin(), lost_age_.end(), INFINITY);
   const auto& m = rec_.messages;
@@ -310,22 +389,44 @@ void ScenePainter::draw_messages(double t) {
       const Px off{-dy / len * lane, dx / len * lane};
       a = px_add(a, off);
       b = px_add(b, off);
-      if (in_flight_[pair] > 0) out_.line(a, b, 1.4f, robot_colour(s).faded(0.55));
+      const double alpha = alpha_to(r);
+      if (in_flight_[pair] > 0) out_.line(a, b, 1.4f, robot_colour(s).faded(0.55 * alpha));
       if (std::isfinite(lost_age_[pair]))
-        dashed_line(a, b, u(7.0f), u(5.0f), 1.6f, kLostColour.faded(0.9 * (1.0 - lost_age_[pair] / kLostShowS)));
+        dashed_line(a, b, u(7.0f), u(5.0f), 1.6f, kLostColour.faded(0.9 * alpha * (1.0 - lost_age_[pair] / kLostShowS)));
     }
   // A dot per delivered message, at the fraction of its latency already spent.
   for (auto it = first; it != m.end() && it->sent_t <= t; ++it) {
     if (!it->delivered || t >= it->sent_t + it->latency_s) continue;
-    if (!true_pose(t, it->sender, &ps) || !true_pose(t, it->receiver, &pr)) continue;
-    const double f = it->latency_s > 0.0 ? (t - it->sent_t) / it->latency_s : 1.0;
-    Px a = to_px(ps.p), b = to_px(pr.p);
-    const float dx = b.x - a.x, dy = b.y - a.y, len = std::sqrt(dx * dx + dy * dy);
-    if (len < 1.0f) continue;
-    const Px off{-dy / len * lane, dx / len * lane};
-    const Px p{a.x + static_cast<float>(f) * dx + off.x, a.y + static_cast<float>(f) * dy + off.y};
-    out_.fill_circle(p, u(3.2f), kInk.faded(0.6));
-    out_.fill_circle(p, u(2.4f), robot_colour(it->sender));
+    Px p;
+    if (!message_dot(t, *it, &p)) continue;
+    const double alpha = alpha_to(it->receiver);
+    out_.fill_circle(p, u(3.2f), kInk.faded(0.6 * alpha));
+    out_.fill_circle(p, u(2.4f), robot_colour(it->sender).faded(alpha));
+  }
+}
+
+void ScenePainter::draw_waiting_ages(double t) {
+  // The focus robot's awaited messages: a ring round each dot and, where there is room, its age
+  // so far, oldest first (labels that would overlap one already placed are left out).
+  std::array<Px, 24> placed;
+  std::size_t n_placed = 0;
+  const float fs = ts(12.0f), w = ts(46.0f), h = ts(15.0f);
+  char buf[32];
+  for (const std::size_t i : waiting_) {
+    const MessageRow& msg = rec_.messages[i];
+    Px p;
+    if (!message_dot(t, msg, &p)) continue;
+    out_.stroke_circle(p, u(5.0f), 2.6f, kInk.faded(0.6));
+    out_.stroke_circle(p, u(5.0f), 1.3f, kWaiting);
+    const Px at{p.x + u(7.0f), p.y - u(5.0f)};
+    bool clear = n_placed < placed.size();
+    for (std::size_t k = 0; k < n_placed && clear; ++k)
+      clear = std::fabs(placed[k].x - at.x) >= w || std::fabs(placed[k].y - at.y) >= h;
+    if (!clear) continue;
+    placed[n_placed++] = at;
+    std::snprintf(buf, sizeof buf, "%.0f ms", 1e3 * (t - msg.sent_t));
+    label({at.x + 1.0f, at.y + 1.0f}, buf, fs, kInk.faded(0.85), TextAlign::left);
+    label(at, buf, fs, kWaiting, TextAlign::left);
   }
 }
 
@@ -410,8 +511,10 @@ void ScenePainter::covariance_ellipse(Vec2 centre, const CovarianceTrack::Sample
   // eigenvalues. Too small to see, or not a covariance: nothing.
   const double m = 0.5 * (c.xx + c.yy), d = std::sqrt(0.25 * (c.xx - c.yy) * (c.xx - c.yy) + c.xy * c.xy);
   const double l1 = m + d, l2 = m - d;
-  if (!(l1 > 0.0) || !(l2 >= 0.0) || !std::isfinite(l1)) return;
-  const double a = 2.0 * std::sqrt(l1), b = 2.0 * std::sqrt(l2);
+  // A singular covariance (a flat ellipse) can come out a rounding error below zero: drawn as the
+  // segment it is.
+  if (!(l1 > 0.0) || !(l2 >= -1e-9 * l1) || !std::isfinite(l1)) return;
+  const double a = 2.0 * std::sqrt(l1), b = 2.0 * std::sqrt(std::max(l2, 0.0));
   if (a * scale_ < 2.0) return;
   const double phi = 0.5 * std::atan2(2.0 * c.xy, c.xx - c.yy);
   const double cp = std::cos(phi), sp = std::sin(phi);
@@ -462,27 +565,71 @@ void ScenePainter::draw_panel(double t) {
     label({x, y}, buf, ts(13.0f), kText, TextAlign::left);
   }
 
-  if (!rec_.has_estimates) return;
-  y += ts(34.0f);
-  label({x, y}, "ESTIMATE ERROR (m)", ts(12.0f), kMuted, TextAlign::left);
-  const float c_self = right - ts(70.0f), c_ball = right;
-  label({c_self, y}, "self", ts(12.0f), kMuted, TextAlign::right);
-  label({c_ball, y}, "ball", ts(12.0f), kMuted, TextAlign::right);
-  const float row = ts(20.0f);
-  const double hold = 2.0 * scenario_.period;
-  for (int i = 0; i < error_rows(); ++i) {
-    y += row;
-    out_.fill_circle({x + ts(6.0f), y - ts(4.5f)}, ts(5.5f), robot_colour(i));
-    label({x + ts(20.0f), y}, rec_.robots[i].c_str(), ts(14.0f), kText, TextAlign::left);
-    for (const int k : {i, rec_.ball()}) {
-      Pose2 est, truth;
-      if (rec_.estimate(i, k).at(t, hold, &est) && true_pose(t, k, &truth))
-        std::snprintf(buf, sizeof buf, "%.3f", norm(est.p - truth.p));
-      else
-        std::snprintf(buf, sizeof buf, "\xE2\x80\x93");
-      label({k == i ? c_self : c_ball, y}, buf, ts(14.0f), kText, TextAlign::right);
+  if (rec_.has_estimates) {
+    y += ts(34.0f);
+    label({x, y}, "ESTIMATE ERROR (m)", ts(12.0f), kMuted, TextAlign::left);
+    const float c_self = right - ts(70.0f), c_ball = right;
+    label({c_self, y}, "self", ts(12.0f), kMuted, TextAlign::right);
+    label({c_ball, y}, "ball", ts(12.0f), kMuted, TextAlign::right);
+    const float row = ts(20.0f);
+    const double hold = 2.0 * scenario_.period;
+    for (int i = 0; i < error_rows(); ++i) {
+      y += row;
+      out_.fill_circle({x + ts(6.0f), y - ts(4.5f)}, ts(5.5f), robot_colour(i));
+      label({x + ts(20.0f), y}, rec_.robots[i].c_str(), ts(14.0f), kText, TextAlign::left);
+      for (const int k : {i, rec_.ball()}) {
+        Pose2 est, truth;
+        if (rec_.estimate(i, k).at(t, hold, &est) && true_pose(t, k, &truth))
+          std::snprintf(buf, sizeof buf, "%.3f", norm(est.p - truth.p));
+        else
+          std::snprintf(buf, sizeof buf, "\xE2\x80\x93");
+        label({k == i ? c_self : c_ball, y}, buf, ts(14.0f), kText, TextAlign::right);
+      }
     }
   }
+  if (options_.focus >= 0 && rec_.has_messages) draw_inbox(t, x, right, y);
+}
+
+float ScenePainter::inbox_height() const {
+  if (options_.focus < 0 || !rec_.has_messages) return 0.0f;
+  return ts(30.0f) + ts(18.0f) + ts(16.0f) + ts(17.0f) * static_cast<float>(kInboxRows);
+}
+
+void ScenePainter::draw_inbox(double t, float x, float right, float y) {
+  // The focus robot's messages: how many it is waiting for, and the last few that arrived (with
+  // their latency) or were lost. waiting_ and done_ hold them for this frame (draw_frame).
+  const int focus = options_.focus;
+  char buf[128];
+  y += ts(30.0f);
+  std::snprintf(buf, sizeof buf, "MESSAGES TO %s", rec_.robots[focus].c_str());
+  label({x, y}, buf, ts(12.0f), kMuted, TextAlign::left);
+  y += ts(18.0f);
+  const Px icon{x + ts(6.0f), y - ts(4.5f)};
+  if (waiting_.empty()) {
+    label({x + ts(20.0f), y}, "none in flight", ts(13.0f), kMuted, TextAlign::left);
+  } else {
+    const MessageRow& oldest = rec_.messages[waiting_.front()];
+    out_.stroke_circle(icon, ts(5.0f), 1.3f, kWaiting);
+    std::snprintf(buf, sizeof buf, "%zu in flight  \xC2\xB7  oldest %.0f ms", waiting_.size(), 1e3 * (t - oldest.sent_t));
+    label({x + ts(20.0f), y}, buf, ts(13.0f), kWaiting, TextAlign::left);
+  }
+  y += ts(16.0f);
+  const float c_sent = right - ts(80.0f);
+  label({x + ts(20.0f), y}, "from", ts(11.0f), kMuted, TextAlign::left);
+  label({c_sent, y}, "sent (s)", ts(11.0f), kMuted, TextAlign::right);
+  label({right, y}, "latency", ts(11.0f), kMuted, TextAlign::right);
+  for (const InboxEvent& ev : done_) {
+    y += ts(17.0f);
+    const MessageRow& msg = rec_.messages[ev.message];
+    out_.fill_circle({x + ts(6.0f), y - ts(4.5f)}, ts(5.0f), robot_colour(msg.sender));
+    label({x + ts(20.0f), y}, rec_.robots[msg.sender].c_str(), ts(13.0f), kText, TextAlign::left);
+    std::snprintf(buf, sizeof buf, "%.2f", msg.sent_t);
+    label({c_sent, y}, buf, ts(13.0f), kText, TextAlign::right);
+    if (msg.delivered) std::snprintf(buf, sizeof buf, "%.0f ms", 1e3 * msg.latency_s);
+    else std::snprintf(buf, sizeof buf, "lost");
+    label({right, y}, buf, ts(13.0f), msg.delivered ? kText : kLostColour, TextAlign::right);
+  }
+  if (done_.empty()) label({x + ts(20.0f), y + ts(17.0f)}, "none received yet", ts(13.0f), kMuted, TextAlign::left);
 }
 
 void ScenePainter::draw_frame(double t) {
@@ -494,6 +641,7 @@ void ScenePainter::draw_frame(double t) {
                 static_cast<int>(std::ceil(hi.y)));
   const int n = static_cast<int>(rec_.robots.size());
   const int focus = options_.focus;
+  if (focus >= 0) inbox_at(rec_, focus, t, kInboxRows, kInboxLookbackS, &waiting_, &done_);
   for (int i = 0; i < n; ++i)
     if (focus < 0 || focus == i) draw_vision(t, i, focus < 0 ? 0.45 : 1.0);
   draw_messages(t);
@@ -506,6 +654,8 @@ void ScenePainter::draw_frame(double t) {
   for (int i = 0; i < n; ++i)
     if (i != focus) draw_estimates(t, i, focus < 0 ? 1.0 : 0.3);
   if (focus >= 0) draw_estimates(t, focus, 1.0);
+  // The ages of the messages the focus robot waits for, over everything on the field.
+  if (focus >= 0) draw_waiting_ages(t);
   out_.reset_clip();
   draw_panel(t);
 }

@@ -5,6 +5,7 @@
 // the network state, estimate errors and a legend. Built on any RenderBackend.
 
 #include <algorithm>
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -23,6 +24,20 @@ inline constexpr Rgba kLostColour{235, 64, 52, 255};
 
 // One colour per robot, in team order.
 Rgba robot_colour(int index);
+
+// What one robot's inbox holds at a time, for the focus view. Indices are into
+// Recording::messages.
+struct InboxEvent {
+  std::size_t message;
+  double t;  ///< s: when it arrived (sent_t + latency_s), or, for a lost one, when it was sent
+};
+// `waiting`: the messages to `robot` sent at or before t that are delivered after t (in flight
+// at t; a lost message is never waited for in this sense), in sent order. `done`: the latest
+// `max_done` messages to it that arrived or were lost at or before t and no earlier than
+// t - lookback_s, latest first (ties: the later-sent first). Both are cleared first; neither
+// allocates once it holds its largest size.
+void inbox_at(const Recording& recording, int robot, double t, std::size_t max_done, double lookback_s,
+              std::vector<std::size_t>* waiting, std::vector<InboxEvent>* done);
 
 struct SceneOptions {
   int focus = -1;         ///< robot whose world model is shown in full; -1: all robots alike
@@ -57,6 +72,10 @@ class ScenePainter {
   void draw_legend(float x, float y_top, float y_bottom);
   void draw_vision(double t, int robot, double alpha);
   void draw_messages(double t);
+  bool message_dot(double t, const MessageRow& message, Px* dot);
+  void draw_waiting_ages(double t);
+  void draw_inbox(double t, float x, float right, float y);
+  float inbox_height() const;
   void draw_truth(double t);
   void draw_particles(double t, int observer, double alpha);
   void draw_estimates(double t, int observer, double alpha);
@@ -78,6 +97,9 @@ class ScenePainter {
   std::vector<Px> dots_;
   std::vector<int> in_flight_;     ///< per ordered (sender, receiver) pair
   std::vector<double> lost_age_;   ///< per pair: age of its latest lost message, s
+  // The focus robot's inbox at the frame's time (inbox_at).
+  std::vector<std::size_t> waiting_;
+  std::vector<InboxEvent> done_;
 };
 
 }  // namespace wmsim::render

@@ -75,7 +75,9 @@ commands:
   render RUN_DIR (--out FILE.mp4 | --frames DIR) [--size WxH] [--fps N] [--speed X] [--from S]
       [--to S] [--focus ROBOT] [--quality small|fast] [--max-frames N]
       replay a finished run (record level errors or more) as an H.264 MP4 or as PNG frames; at
-      most N frames (default 100000), said before the first is drawn; --quality small (default: about 30 MB for 3 minutes at
+      most N frames (default 100000), said before the first is drawn; --focus shows that robot's
+      world model in full and the messages to it (in flight with their age, the last arrived
+      with their latency, the lost); --quality small (default: about 30 MB for 3 minutes at
       1280x720) or fast (the earlier encoding: about 4 times the size, a little less CPU)
   validate [SCENARIO] [--variant V] [--network NET] [--seed N] [--duration S] [--set key.path=value]...
       [--max-memory SIZE] [--plugin PATH.so]...

@@ -2,7 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
 #include <cstdlib>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -146,6 +150,185 @@ TEST(Scene, NullBackendDrawsMoreForRicherRecordings) {
   EXPECT_LT(n_focus, n_full);  // detections of the focused robot only
   EXPECT_EQ(dots_all, 3u * 4u * 60u);  // every filter's latest cloud
   EXPECT_EQ(dots_focus, dots_all);     // clouds stay, faded, for the robots out of focus
+}
+
+// Three robots standing in a row (alpha at x = -2 m, beta at 0, gamma at 2) and the ball, with
+// hand-written messages; no files.
+Recording inbox_recording() {
+  Recording rec;
+  rec.robots = {"alpha", "beta", "gamma"};
+  rec.truth.resize(4);
+  for (int k = 0; k < 4; ++k) {
+    const Pose2 p{{-2.0 + 2.0 * k, k == 3 ? -2.0 : 0.0}, 0.0};
+    rec.truth[static_cast<std::size_t>(k)].add(0.0, p);
+    rec.truth[static_cast<std::size_t>(k)].add(2.0, p);
+  }
+  rec.t_end = 2.0;
+  rec.has_messages = true;
+  auto msg = [&](double sent, int from, int to, double latency) {
+    const bool delivered = !std::isnan(latency);
+    rec.messages.push_back({sent, from, to, false, delivered, latency});
+    if (delivered) rec.max_latency_s = std::max(rec.max_latency_s, latency);
+  };
+  const double lost = NAN;
+  msg(0.00, 1, 0, 0.06);  // 0: beta to alpha, arrives 0.06
+  msg(0.00, 2, 0, lost);  // 1
+  msg(0.10, 1, 0, 0.40);  // 2: arrives 0.50
+  msg(0.10, 2, 0, 0.08);  // 3: arrives 0.18
+  msg(0.10, 0, 1, 0.50);  // 4: alpha to beta, arrives 0.60
+  msg(0.20, 1, 0, 0.03);  // 5: arrives 0.23
+  msg(0.20, 2, 0, lost);  // 6
+  msg(0.30, 2, 0, 0.12);  // 7: arrives 0.42
+  msg(0.34, 1, 2, 0.25);  // 8: beta to gamma
+  return rec;
+}
+
+std::vector<std::size_t> messages_of(const std::vector<InboxEvent>& events) {
+  std::vector<std::size_t> v;
+  for (const InboxEvent& e : events) v.push_back(e.message);
+  return v;
+}
+
+TEST(SceneInbox, ListsTheMessagesInFlightToTheRobotAndTheLatestArrivals) {
+  const Recording rec = inbox_recording();
+  std::vector<std::size_t> waiting;
+  std::vector<InboxEvent> done;
+  inbox_at(rec, 0, 0.36, 10, 10.0, &waiting, &done);
+  EXPECT_EQ(waiting, (std::vector<std::size_t>{2, 7}));
+  // Latest first; a lost message counts at its sent time.
+  EXPECT_EQ(messages_of(done), (std::vector<std::size_t>{5, 6, 3, 0, 1}));
+  EXPECT_DOUBLE_EQ(done[0].t, 0.20 + 0.03);
+  EXPECT_DOUBLE_EQ(done[1].t, 0.20);
+  inbox_at(rec, 0, 0.36, 3, 10.0, &waiting, &done);
+  EXPECT_EQ(messages_of(done), (std::vector<std::size_t>{5, 6, 3}));
+  inbox_at(rec, 0, 0.36, 10, 0.16, &waiting, &done);  // back to 0.20 s
+  EXPECT_EQ(messages_of(done), (std::vector<std::size_t>{5, 6}));
+  // At the moment it arrives, a message is no longer waited for and heads the list.
+  inbox_at(rec, 0, 0.30 + 0.12, 10, 10.0, &waiting, &done);
+  EXPECT_EQ(waiting, (std::vector<std::size_t>{2}));
+  EXPECT_EQ(done.front().message, 7u);
+  // Beta waits for alpha's message only; gamma for beta's from 0.34 s on.
+  inbox_at(rec, 1, 0.36, 10, 10.0, &waiting, &done);
+  EXPECT_EQ(waiting, (std::vector<std::size_t>{4}));
+  EXPECT_TRUE(done.empty());
+  inbox_at(rec, 2, 0.33, 10, 10.0, &waiting, &done);
+  EXPECT_TRUE(waiting.empty());
+  inbox_at(rec, 2, 0.34, 10, 10.0, &waiting, &done);
+  EXPECT_EQ(waiting, (std::vector<std::size_t>{8}));
+  // Before anything was sent, and with no messages recorded.
+  inbox_at(rec, 0, -1.0, 10, 10.0, &waiting, &done);
+  EXPECT_TRUE(waiting.empty() && done.empty());
+  Recording none = inbox_recording();
+  none.has_messages = false;
+  inbox_at(none, 0, 0.36, 10, 10.0, &waiting, &done);
+  EXPECT_TRUE(waiting.empty() && done.empty());
+}
+
+TEST(SceneInbox, MatchesTheDefinitionOnARandomTraffic) {
+  // 3000 messages over 30 s among four robots, a fifth of them lost; deterministic.
+  Recording rec;
+  rec.robots = {"a", "b", "c", "d"};
+  rec.has_messages = true;
+  std::mt19937 g(7);
+  auto unit = [&g] { return static_cast<double>(g()) / 4294967296.0; };
+  for (int k = 0; k < 3000; ++k) {
+    const int from = static_cast<int>(g() % 4), to = (from + 1 + static_cast<int>(g() % 3)) % 4;
+    const bool delivered = unit() > 0.2;
+    const double latency = delivered ? 0.8 * unit() * unit() : NAN;
+    rec.messages.push_back({0.01 * k, from, to, false, delivered, latency});
+    if (delivered) rec.max_latency_s = std::max(rec.max_latency_s, latency);
+  }
+  std::vector<std::size_t> waiting, want_waiting;
+  std::vector<InboxEvent> done, want_done;
+  for (int q = 0; q < 400; ++q) {
+    const double t = 31.0 * unit();
+    const int robot = q % 4;
+    const std::size_t max_done = 1 + static_cast<std::size_t>(q % 7);
+    const double lookback = q % 3 == 0 ? 0.5 : 10.0;
+    inbox_at(rec, robot, t, max_done, lookback, &waiting, &done);
+    want_waiting.clear();
+    want_done.clear();
+    for (std::size_t i = 0; i < rec.messages.size(); ++i) {
+      const MessageRow& m = rec.messages[i];
+      if (m.receiver != robot || m.sent_t > t) continue;
+      const double e = m.delivered ? m.sent_t + m.latency_s : m.sent_t;
+      if (m.delivered && t < e) want_waiting.push_back(i);
+      else if (e >= t - lookback) want_done.push_back({i, e});
+    }
+    std::sort(want_done.begin(), want_done.end(),
+              [](const InboxEvent& a, const InboxEvent& b) { return a.t != b.t ? a.t > b.t : a.message > b.message; });
+    if (want_done.size() > max_done) want_done.resize(max_done);
+    ASSERT_EQ(waiting, want_waiting) << "t " << t << " robot " << robot;
+    ASSERT_EQ(messages_of(done), messages_of(want_done)) << "t " << t << " robot " << robot;
+  }
+}
+
+// The texts of `want` appear in `texts` in this order (others may come between).
+void expect_in_order(const std::vector<std::string>& texts, const std::vector<std::string>& want) {
+  std::size_t k = 0;
+  for (const std::string& s : texts)
+    if (k < want.size() && s == want[k]) ++k;
+  EXPECT_EQ(k, want.size()) << "missing from the frame's texts: \"" << (k < want.size() ? want[k] : "") << "\"";
+}
+
+TEST(SceneInbox, TheFocusPanelListsWaitingArrivedAndLostMessages) {
+  const Recording rec = inbox_recording();
+  Scenario sc;
+  NullBackend b(1280, 720);
+  ScenePainter painter(sc, rec, b, {0, 1.0, "run"});
+  painter.draw_static();
+  painter.draw_frame(0.36);
+  const std::vector<std::string>& texts = b.frame_texts();
+  // On the field: the age so far of both messages alpha waits for, the oldest first.
+  expect_in_order(texts, {"260 ms", "60 ms", "MESSAGES TO alpha", "2 in flight  \xC2\xB7  oldest 260 ms"});
+  // The panel's rows: sender, sent time, latency or lost; the latest four first.
+  expect_in_order(texts, {"MESSAGES TO alpha", "beta", "0.20", "30 ms", "gamma", "0.20", "lost", "gamma", "0.10",
+                          "80 ms", "beta", "0.00", "60 ms"});
+  EXPECT_EQ(std::count(texts.begin(), texts.end(), std::string("lost")), 1);
+  // Without a focus there is no inbox.
+  NullBackend all(1280, 720);
+  ScenePainter all_painter(sc, rec, all, {-1, 1.0, "run"});
+  all_painter.draw_static();
+  all_painter.draw_frame(0.36);
+  EXPECT_EQ(std::count(all.frame_texts().begin(), all.frame_texts().end(), std::string("MESSAGES TO alpha")), 0);
+  EXPECT_EQ(std::count(all.frame_texts().begin(), all.frame_texts().end(), std::string("260 ms")), 0);
+  // Beta at the same time: alpha's message on its way, nothing arrived yet.
+  NullBackend beta(1280, 720);
+  ScenePainter beta_painter(sc, rec, beta, {1, 1.0, "run"});
+  beta_painter.draw_static();
+  beta_painter.draw_frame(0.36);
+  expect_in_order(beta.frame_texts(), {"260 ms", "MESSAGES TO beta", "1 in flight  \xC2\xB7  oldest 260 ms", "none received yet"});
+}
+
+TEST(Scene, EveryCovarianceDrawsAnEllipseEvenASingularOne) {
+  Recording rec = inbox_recording();
+  rec.has_messages = false;
+  rec.has_estimates = rec.has_covariances = true;
+  rec.estimates.assign(12, {});
+  rec.covariances.assign(12, {});
+  auto polygons = [&](std::vector<CovarianceTrack::Sample> covs) {
+    // Alpha's estimate of the ball, 1 m off, with the given covariances.
+    Recording r = rec;
+    r.estimates[3] = {};
+    r.estimates[3].add(0.0, {{1.0, -1.0}, 0.0});
+    r.estimates[3].add(2.0, {{1.0, -1.0}, 0.0});
+    for (const auto& c : covs) r.covariances[3].add(c);
+    Scenario sc;
+    NullBackend b(1280, 720);
+    ScenePainter painter(sc, r, b, {});
+    painter.draw_static();
+    b.begin_frame();
+    const std::size_t before = b.counts().polygons;
+    painter.draw_frame(1.0);
+    return b.counts().polygons - before;
+  };
+  const std::size_t none = polygons({});
+  EXPECT_EQ(polygons({{1.0, 0.04, 0.0, 0.04}}), none + 1);
+  // xx yy = xy^2: the smaller eigenvalue comes out -7e-18.
+  EXPECT_EQ(polygons({{1.0, 0.09, 0.03, 0.01}}), none + 1);
+  // Not a covariance: nothing.
+  EXPECT_EQ(polygons({{1.0, -0.04, 0.0, 0.04}}), none);
+  EXPECT_EQ(polygons({{1.0, NAN, 0.0, 0.04}}), none);
 }
 
 }  // namespace
