@@ -139,6 +139,9 @@ TEST(RenderRun, BadOptionsAreInputErrors) {
   o.t_to = 0.5;
   fails_with(o, "--to", out, "");
   o = small();
+  o.quality = "best";
+  fails_with(o, "--quality best: allowed: small, fast", out, "");
+  o = small();
   o.t_from = 10.0;
   fails_with(o, "after the end", out, "");
   o = small();

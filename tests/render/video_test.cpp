@@ -26,6 +26,26 @@ std::vector<std::uint8_t> solid(int w, int h, std::uint8_t r, std::uint8_t g, st
   return rgb;
 }
 
+TEST(Video, NamedQualities) {
+  VideoSettings s;
+  s.ffmpeg = "my-ffmpeg";
+  s.input = PixelFormat::rgba;
+  ASSERT_TRUE(named_video_settings("fast", &s));
+  EXPECT_EQ(s.preset, "ultrafast");
+  EXPECT_EQ(s.crf, 20);
+  EXPECT_EQ(s.x264_params, "");
+  ASSERT_TRUE(named_video_settings("small", &s));  // the defaults
+  const VideoSettings defaults;
+  EXPECT_EQ(s.preset, defaults.preset);
+  EXPECT_EQ(s.crf, defaults.crf);
+  EXPECT_EQ(s.x264_params, defaults.x264_params);
+  EXPECT_EQ(s.x264_params, "mbtree=1:rc-lookahead=10");
+  // The program and the input layout stay.
+  EXPECT_EQ(s.ffmpeg, "my-ffmpeg");
+  EXPECT_EQ(s.input, PixelFormat::rgba);
+  EXPECT_FALSE(named_video_settings("best", &s));
+}
+
 TEST(Video, WritesAPlayableH264Mp4) {
   const auto d = fresh_dir("video_ok");
   const std::string path = (d / "v.mp4").string();
