@@ -271,6 +271,10 @@ TEST(Reliability, RenderOptionsNameTheirRealLimits) {
   EXPECT_EQ(avi.status, 2);
   EXPECT_NE(avi.err.find("name it FILE.mp4"), std::string::npos) << avi.err;
   EXPECT_FALSE(fs::exists(d / "x.avi"));
+  const auto quality = wmsim("render " + (d / "run").string() + " --out " + (d / "x.mp4").string() + " --quality best");
+  EXPECT_EQ(quality.status, 2);
+  EXPECT_NE(quality.err.find("--quality best: allowed: small, fast"), std::string::npos) << quality.err;
+  EXPECT_FALSE(fs::exists(d / "x.mp4"));
 }
 
 TEST(Reliability, RecordingsWhoseTimesAreNotTheRunsPeriodsAreRefused) {
