@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The thesis experiment (all ten variants, three networks, 5 seeds, 180 s) and its report, copied
 # into docs/results.md with its figures under docs/results/, so a reader sees the results without
-# running anything; then "Beyond the thesis" (scripts/beyond-study.sh) after it.
+# running anything, with the robustness of every verdict to the parameters the thesis does not
+# state (scripts/robustness-study.sh); then "Beyond the thesis" (scripts/beyond-study.sh) after it.
 # Usage: scripts/results.sh [OUT_DIR]   (default out/thesis; an interrupted sweep resumes there)
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -9,11 +10,18 @@ out="${1:-$root/out/thesis}"
 bash "$root/scripts/build.sh"
 wmsim="${WMSIM_BUILD_DIR:-$root/build}/sim/wmsim"
 start=$(date +%s)
-"$wmsim" sweep --record samples --out "$out"  # every run keeps its samples: exact pooled quantiles
+swept="$("$wmsim" sweep --record samples --out "$out")"  # every run keeps its samples: exact pooled quantiles
 took=$(( $(date +%s) - start ))
+echo "$swept"
+# The page quotes the wall time of the sweep that made every run; a resumed sweep keeps it.
+if grep -q "(0 done before" <<<"$swept"; then echo "$took" > "$out/wall-seconds"; fi
+took="$(cat "$out/wall-seconds" 2>/dev/null || echo "$took")"
 beyond="$(dirname "$out")/beyond"
 bash "$root/scripts/beyond-study.sh" 5 180 "$beyond"
-"$wmsim" report "$out"
+# The robustness of each verdict to the parameters the thesis leaves unstated.
+robustness="$(dirname "$out")/robustness"
+bash "$root/scripts/robustness-study.sh" 5 180 "$robustness"
+"$wmsim" report "$out" --robustness "$robustness/good" --robustness "$robustness/networks"
 mkdir -p "$root/docs/results"
 cp "$out"/figures/*.png "$root/docs/results/"
 {
@@ -28,7 +36,8 @@ cp "$out"/figures/*.png "$root/docs/results/"
   echo
   # The discussion is written by hand from the numbers below; check it after every regeneration.
   cat "$root/docs/results-discussion.md"
-  sed -e '1d' -e 's|](figures/|](results/|g' -e "s|Sweep folder \`[^\`]*\`|Sweep folder \`out/thesis\`|" "$out/report.md"
+  sed -e '1d' -e 's|](figures/|](results/|g' -e "s|Sweep folder \`[^\`]*\`|Sweep folder \`out/thesis\`|" -e "s|$root/||g" \
+    "$out/report.md"
   echo
   echo "# Beyond the thesis"
   echo
