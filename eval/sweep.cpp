@@ -515,10 +515,12 @@ std::vector<std::string> SweepIndex::values_of(std::string_view key) const {
 SweepIndex scan_sweep(const std::string& dir) {
   if (!fs::is_directory(dir)) throw InputError(dir + ": no such sweep folder");
   const fs::path runs_dir = fs::path(dir) / "runs";
-  if (!fs::is_directory(runs_dir)) throw InputError(runs_dir.string() + ": missing; not a sweep folder");
+  const bool defined = fs::is_regular_file(fs::path(dir) / kSweepFile);
+  // A defined sweep whose runs have not started yet (a Slurm array still queued) has none.
+  if (!defined && !fs::is_directory(runs_dir)) throw InputError(runs_dir.string() + ": missing; not a sweep folder");
   SweepIndex index;
   index.dir = dir;
-  if (fs::is_regular_file(fs::path(dir) / kSweepFile)) {
+  if (defined) {
     index.grid = read_sweep_definition(dir);
     index.axes = index.grid->axes;
     for (SweepJob& job : make_sweep_jobs(dir, *index.grid)) {

@@ -172,8 +172,9 @@ struct SweepIndex {
   std::vector<std::string> values_of(std::string_view key) const;
 };
 
-// Lists the sweep in DIR: the jobs of DIR/sweep.yaml's grid if it exists, else every
-// DIR/runs/VARIANT-NETWORK-SEED folder. A missing DIR or DIR/runs is an InputError.
+// Lists the sweep in DIR: the jobs of DIR/sweep.yaml's grid if it exists (none finished while
+// DIR/runs does not exist yet), else every DIR/runs/VARIANT-NETWORK-SEED folder. A missing DIR, or
+// DIR/runs without DIR/sweep.yaml, is an InputError.
 SweepIndex scan_sweep(const std::string& dir);
 
 // KEY=VALUE slices (`--where`): the runs whose axis KEY has VALUE (equal as text or as numbers).

@@ -341,6 +341,18 @@ TEST(OneAtATime, TheDefinitionKeepsItsDesignAndBaselines) {
           "the baseline value 3 is not one of its values");
 }
 
+TEST(SweepIndex, ADefinedSweepWhoseRunsHaveNotStartedHasNone) {
+  // A sweep submitted to a cluster has its definition before any task made DIR/runs.
+  const auto dir = fresh_dir("defined_no_runs");
+  write_sweep_definition(dir.string(), one_at_a_time_grid());
+  const SweepIndex index = scan_sweep(dir.string());
+  EXPECT_TRUE(index.runs.empty());
+  EXPECT_TRUE(index.unfinished.empty());
+  EXPECT_THROW(scan_sweep((dir / "nothing").string()), InputError);
+  fs::remove(dir / "sweep.yaml");
+  EXPECT_THROW(scan_sweep(dir.string()), InputError);  // neither a definition nor runs
+}
+
 TEST(OneAtATime, SlicesPinTheAxesTheyLeaveOpenToTheBaseline) {
   const auto dir = fresh_dir("oat_slices");
   const SweepGrid g = one_at_a_time_grid();
