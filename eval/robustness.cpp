@@ -203,10 +203,10 @@ std::string value_range(const RobustnessAxis& axis, std::size_t first, std::size
 std::string holds_over(const Robustness& r, std::size_t f) {
   if (r.axes.front().results[f][r.axes.front().baseline].verdict == Verdict::not_run) return "not run";
   std::string out, checks;
-  bool swept = false;
+  std::size_t swept = 0;
   for (const RobustnessAxis& axis : r.axes) {
     if (!axis.depends[f]) continue;
-    swept = true;
+    ++swept;
     if (axis.holds_everywhere(f)) {
       if (axis.checks_change(f)) checks += (checks.empty() ? "" : ", ") + short_key(axis.key);
       continue;
@@ -216,7 +216,10 @@ std::string holds_over(const Robustness& r, std::size_t f) {
            value_range(axis, 0, axis.values.size() - 1);
   }
   if (!swept) return "depends on none of the swept parameters";
-  if (out.empty()) out = "every value swept";
+  if (out.empty()) {
+    out = swept == 1 ? std::string("every value of the one parameter it depends on")
+                     : "every value of the " + std::to_string(swept) + " parameters it depends on";
+  }
   if (!checks.empty()) out += " (a check's verdict changes with " + checks + ")";
   return out;
 }

@@ -57,8 +57,8 @@ Robustness judge_robustness(const std::vector<std::string>& folders, const std::
 
 // "25–1000" style text of a range of an axis's values, or the one value.
 std::string value_range(const RobustnessAxis& axis, std::size_t first, std::size_t last);
-// What the findings table says of finding f over every axis: "every value swept" when it holds
-// everywhere, else each axis where it does not, with the range where it holds; and the axes along
+// What the findings table says of finding f over every axis: "every value of the N parameters it
+// depends on" when it holds everywhere, else each axis where it does not, with the range where it holds; and the axes along
 // which only a check's verdict changes.
 std::string holds_over(const Robustness& r, std::size_t f);
 

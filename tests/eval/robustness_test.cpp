@@ -112,7 +112,7 @@ TEST(Robustness, ACheckThatChangesUnderAVerdictThatHoldsIsReported) {
   EXPECT_EQ(m.results[f7][1].verdict, Verdict::differs);
   EXPECT_TRUE(m.holds_everywhere(f7));
   EXPECT_TRUE(m.checks_change(f7));
-  EXPECT_EQ(holds_over(r, f7), "every value swept (a check's verdict changes with m)");
+  EXPECT_EQ(holds_over(r, f7), "every value of the one parameter it depends on (a check's verdict changes with m)");
   ReportOptions options;
   options.figures = false;
   options.robustness = {dir.string()};
