@@ -59,7 +59,7 @@ find_package(pybind11 2.10 REQUIRED CONFIG)  # Boost.Math, header-only: the inco
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 # Layers, in dependency order: each may use only those listed before it.
-set(WMSIM_LAYERS core scenarios physics sensors comms estimators eval render sim)
+set(WMSIM_LAYERS core scenarios physics sensors comms estimators eval render export sim)
 foreach(layer IN LISTS WMSIM_LAYERS)
   if(EXISTS ${PROJECT_SOURCE_DIR}/${layer}/CMakeLists.txt)
     add_subdirectory(${layer})

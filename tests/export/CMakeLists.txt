@@ -1,0 +1,1 @@
+wmsim_test(export_mcap_writer_test mcap_writer_test.cpp LIBS wmsim_export)
