@@ -103,6 +103,7 @@ class Writer {
   void finish();
 
   std::uint64_t message_count() const { return message_count_; }
+  std::uint32_t channel_count() const { return static_cast<std::uint32_t>(channels_.size()); }
   std::uint32_t chunk_count() const { return static_cast<std::uint32_t>(chunk_indexes_.size()); }
 
  private:

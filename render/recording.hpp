@@ -27,6 +27,7 @@ class PoseTrack {
   double t_first() const { return samples_.front().t; }
   double t_last() const { return samples_.back().t; }
   std::size_t size() const { return samples_.size(); }
+  const std::vector<Sample>& samples() const { return samples_; }
 
   // The pose at t, linear between the samples around it (the heading along the shorter way).
   // Outside the samples: false, unless t lies within `hold_s` of them, where the nearest one holds.
@@ -47,6 +48,7 @@ class CovarianceTrack {
   void add(const Sample& s) { samples_.push_back(s); }
   void sort();
   bool empty() const { return samples_.empty(); }
+  const std::vector<Sample>& samples() const { return samples_; }
   // The latest sample at or before t, no older than max_age_s.
   const Sample* at(double t, double max_age_s) const;
 

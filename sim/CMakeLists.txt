@@ -1,6 +1,6 @@
 # The application layer: the only place that wires every component together.
 add_library(wmsim_sim run.cpp recorder.cpp memory.cpp plugins.cpp sweep_runner.cpp slurm.cpp cli.cpp)
-target_link_libraries(wmsim_sim PUBLIC wmsim_core wmsim_scenarios wmsim_physics wmsim_sensors wmsim_comms wmsim_estimators wmsim_eval wmsim_render)
+target_link_libraries(wmsim_sim PUBLIC wmsim_core wmsim_scenarios wmsim_physics wmsim_sensors wmsim_comms wmsim_estimators wmsim_eval wmsim_render wmsim_export)
 
 # Python world models: the bridge, for the program (which embeds CPython) and the wmsim Python
 # module (which runs inside one); headers only here, the Python library comes with each.

@@ -24,6 +24,7 @@
 #include "estimators/world_model.hpp"
 #include "eval/plot.hpp"
 #include "eval/report.hpp"
+#include "export/mcap_export.hpp"
 #include "sim/sweep_runner.hpp"
 #include "render/render_run.hpp"
 #include "scenarios/scenario_io.hpp"
@@ -76,6 +77,10 @@ commands:
       [--to S] [--focus ROBOT] [--max-frames N]
       replay a finished run (record level errors or more) as an H.264 MP4 or as PNG frames; at
       most N frames (default 100000), said before the first is drawn
+  export RUN_DIR --mcap FILE.mcap
+      a finished run (record level errors or more) as an MCAP file for Foxglove: the 3-D scene,
+      frames, estimates, particles, error series, sensor readings and messages (docs/mcap.md);
+      written as FILE.mcap.partial and renamed when complete
   validate [SCENARIO] [--variant V] [--network NET] [--seed N] [--duration S] [--set key.path=value]...
       [--max-memory SIZE] [--plugin PATH.so]...
       check a scenario with run's options applied; print it fully resolved, or say what is wrong
@@ -743,6 +748,19 @@ int cmd_render(const std::vector<std::string>& words) {
   return 0;
 }
 
+int cmd_export(const std::vector<std::string>& words) {
+  const Args a = parse_args(words, 1, {"--mcap"}, {});
+  if (a.positional.size() != 1) throw InputError("usage: wmsim export RUN_DIR --mcap FILE.mcap");
+  const auto out = single(a, "--mcap");
+  if (!out) throw InputError("export needs --mcap FILE.mcap (the one format it writes)");
+  if (out->empty()) throw InputError("--mcap: empty file name");
+  if (std::filesystem::path(*out).extension() != ".mcap") throw InputError("--mcap " + *out + ": name the file FILE.mcap");
+  const McapExportStats st = export_run_mcap(a.positional[0], *out);
+  std::printf("wmsim export: %s (%llu messages on %u channels, %u chunks, %llu bytes)\n", out->c_str(),
+              static_cast<unsigned long long>(st.messages), st.channels, st.chunks, static_cast<unsigned long long>(st.bytes));
+  return 0;
+}
+
 int cmd_variants(const std::vector<std::string>& words) {
   const Args a = parse_args(words, 1, {"--plugin"}, {});
   if (!a.positional.empty()) throw InputError("usage: wmsim variants [--plugin PATH]...");
@@ -823,9 +841,10 @@ int run_cli(const std::vector<std::string>& args) {
     if (cmd == "compare") return cmd_compare(args);
     if (cmd == "report") return cmd_report(args);
     if (cmd == "render") return cmd_render(args);
+    if (cmd == "export") return cmd_export(args);
     if (cmd == "plot") return cmd_plot(args);
     if (cmd == "variants") return cmd_variants(args);
-    throw InputError("unknown command '" + cmd + "'; allowed: run, sweep, compare, report, plot, render, validate, variants, help");
+    throw InputError("unknown command '" + cmd + "'; allowed: run, sweep, compare, report, plot, render, export, validate, variants, help");
   } catch (const SweepInterrupted& e) {
     std::cerr << "wmsim: " << e.what() << "\n";
     return 128 + e.signal_number();
