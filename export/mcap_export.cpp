@@ -102,6 +102,10 @@ class Json {
     raw("{\"x\":").num(x).raw(",\"y\":").num(y).raw(",\"z\":").num(z).raw("}");
     return *this;
   }
+  Json& size9(double x, double y, double z) {  // computed sizes (ellipses), 9 significant digits
+    raw("{\"x\":").num9(x).raw(",\"y\":").num9(y).raw(",\"z\":").num9(z).raw("}");
+    return *this;
+  }
   Json& yaw(double theta) {  // a quaternion about z
     raw("{\"x\":0,\"y\":0,\"z\":").num9(std::sin(0.5 * theta)).raw(",\"w\":").num9(std::cos(0.5 * theta)).raw("}");
     return *this;
@@ -154,7 +158,7 @@ void box(std::string& list, double x, double y, double z, double theta, double s
 void cylinder(std::string& list, double x, double y, double z, double theta, double sx, double sy, double sz, Rgba c) {
   sep(list);
   Json j(list);
-  j.raw("{\"pose\":").pose(x, y, z, theta).raw(",\"size\":").vec3(sx, sy, sz).raw(",\"bottom_scale\":1,\"top_scale\":1,\"color\":");
+  j.raw("{\"pose\":").pose(x, y, z, theta).raw(",\"size\":").size9(sx, sy, sz).raw(",\"bottom_scale\":1,\"top_scale\":1,\"color\":");
   color(j, c);
   j.raw("}");
 }
@@ -244,6 +248,9 @@ class Exporter {
     scene_ = w_.add_channel(scene_schema, "/scene", "json");
     tf_ = w_.add_channel(tf_schema, "/tf", "json");
     add_truth_sources();
+    // The ghosts on a channel of their own: a viewer that seeks takes the latest message of each
+    // channel, so the static scene stays the latest (and only) message on /scene.
+    if (rec_.has_estimates) ghosts_ = w_.add_channel(scene_schema, "/scene/estimates", "json");
     if (rec_.has_estimates) add_estimate_sources(json("foxglove.PoseInFrame", mcap_export::foxglove_schema(mcap_export::FoxgloveSchema::pose_in_frame)));
     if (rec_.has_particles) add_particle_sources(json("foxglove.PosesInFrame", mcap_export::foxglove_schema(mcap_export::FoxgloveSchema::poses_in_frame)));
     const fs::path dir(run_dir);
@@ -390,7 +397,7 @@ class Exporter {
       }
     }
     j_.raw("]}");
-    write(scene_, t);
+    write(ghosts_, t);
   }
 
   void add_particle_sources(std::uint16_t schema) {
@@ -535,7 +542,7 @@ class Exporter {
   Json j_;
   Parts parts_;
   std::vector<std::string> names_;
-  std::uint16_t scene_ = 0, tf_ = 0;
+  std::uint16_t scene_ = 0, ghosts_ = 0, tf_ = 0;
   std::vector<Source> sources_;
   std::vector<double> scene_times_;
   std::vector<std::size_t> pose_cursor_, cov_cursor_;

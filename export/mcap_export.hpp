@@ -1,9 +1,10 @@
 #pragma once
 // `wmsim export RUN_DIR --mcap FILE.mcap`: a finished run folder as an MCAP file for Foxglove
 // (docs/mcap.md). Channels, all JSON-encoded:
-//   /scene                      foxglove.SceneUpdate: the field, walls and landmarks, the true robots
-//                               and ball (locked to their /tf frames), each robot's estimates as
-//                               translucent ghosts with 2-sigma covariance ellipses
+//   /scene                      foxglove.SceneUpdate, once: the field, walls and landmarks, the true
+//                               robots and ball (locked to their /tf frames)
+//   /scene/estimates            foxglove.SceneUpdate: each robot's estimates as translucent ghosts
+//                               with 2-sigma covariance ellipses, at each estimate time
 //   /tf                         foxglove.FrameTransform: world -> each robot's frame and the ball's
 //   /estimates/OBSERVER/OBJECT  foxglove.PoseInFrame: one per estimates.csv row
 //   /particles/OBSERVER/FILTER  foxglove.PosesInFrame: one cloud per message (record level particles)

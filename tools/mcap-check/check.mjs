@@ -1,7 +1,8 @@
 // Checks a `wmsim export --mcap` file with the reference MCAP library (@mcap/core):
 //   - the indexed reader opens it (Footer, summary and its CRC) and reads every message through the
 //     chunk indexes with the chunks' CRCs validated; the streaming reader reads it front to back
-//     with CRCs validated; the DataEnd record's CRC matches the data section;
+//     with CRCs validated, finding the messages stored in log-time order; the DataEnd record's CRC
+//     matches the data section;
 //   - every channel is JSON with a jsonschema schema; every message parses as JSON and is valid
 //     under its channel's schema (ajv);
 //   - schemas named foxglove.* are the ones @foxglove/schemas publishes, to the byte of their JSON;
@@ -56,10 +57,9 @@ if (estimates) {
     count(expected, `/estimates/${r.observer}/${object}`);
     times.add(Number(r.t));
   }
-  expected.set("/scene", 1 + times.size); // the static scene, then one per estimate time
-} else {
-  expected.set("/scene", 1);
+  expected.set("/scene/estimates", times.size); // one scene of ghosts per estimate time
 }
+expected.set("/scene", 1); // the static scene
 const particles = await csv("particles.csv");
 if (particles) {
   let last = "";
@@ -122,7 +122,6 @@ for (const [id, channel] of reader.channelsById) {
 }
 
 const got = new Map(); // topic -> count
-let lastTime = -1n;
 let total = 0;
 const decoder = new TextDecoder();
 try {
@@ -131,8 +130,6 @@ for await (const m of reader.readMessages({ validateCrcs: true })) {
   const topic = channel.topic;
   count(got, topic);
   ++total;
-  if (m.logTime < lastTime) fail(`${topic}: message at ${m.logTime} ns read after one at ${lastTime} ns`);
-  lastTime = m.logTime;
   if (m.publishTime !== m.logTime) fail(`${topic}: publish time ${m.publishTime} is not the log time ${m.logTime}`);
   let value;
   try {
@@ -175,7 +172,14 @@ else {
   let streamed = 0;
   try {
     stream.append(bytes);
-    for (let record; (record = stream.nextRecord()); ) if (record.type === "Message") ++streamed;
+    let lastTime = -1n;
+    for (let record; (record = stream.nextRecord()); ) {
+      if (record.type !== "Message") continue;
+      ++streamed;
+      // The file holds the messages in log-time order (a player streams it front to back).
+      if (record.logTime < lastTime) fail(`message at ${record.logTime} ns stored after one at ${lastTime} ns`);
+      lastTime = record.logTime;
+    }
     if (!stream.done()) fail("the streaming reader did not reach the end of the file");
   } catch (e) {
     fail(`the streaming reader refuses the file: ${e.message}`);
