@@ -1,4 +1,4 @@
-# Exports of a recorded run to other tools' formats: MCAP for Foxglove and the ROS tools.
+# Exports of a recorded run to other tools' formats: MCAP, for Foxglove and any MCAP reader.
 find_package(ZLIB REQUIRED)
 
 # Foxglove's JSON schemas, embedded so the program carries them.

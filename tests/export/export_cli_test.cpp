@@ -82,6 +82,7 @@ TEST(ExportCli, BadInputIsRefusedWithExitTwoAndNoFile) {
       {"export " + run + " --mcap " + (d / "x.mp4").string(), "FILE.mcap"},
       {"export --mcap " + out, "usage: wmsim export"},
   };
+  EXPECT_NE(test::wmsim("help").out.find("export RUN_DIR --mcap FILE.mcap"), std::string::npos);
   for (const Case& c : cases) {
     const auto r = test::wmsim(c.args);
     EXPECT_EQ(r.status, 2) << c.args << "\n" << r.err;
