@@ -582,7 +582,7 @@ McapExportStats export_run_mcap(const std::string& run_dir, const std::string& o
   McapExportStats stats;
   try {
     mcap::FileOutput file(f, partial);
-    mcap::Writer w(file, {"", "wmsim", chunk_bytes});
+    mcap::Writer w(file, {"", "wmsim", chunk_bytes, "zstd", 3});
     Exporter(scenario, rec, w).run(run_dir);
     w.finish();
     stats.messages = w.message_count();

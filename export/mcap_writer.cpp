@@ -1,5 +1,7 @@
 #include "export/mcap_writer.hpp"
 
+#include <zstd.h>
+
 #include <zlib.h>
 
 #include <algorithm>
@@ -65,6 +67,9 @@ void FileOutput::put(std::string_view b) {
 }
 
 Writer::Writer(Output& out, Options options) : out_(out), options_(std::move(options)) {
+  if (options_.compression != "" && options_.compression != "zstd") {
+    throw std::invalid_argument("mcap: compression '" + options_.compression + "' is not written; allowed: zstd or none");
+  }
   chunk_records_.reserve(options_.chunk_bytes + options_.chunk_bytes / 8 + 4096);
   out_.write(kMagic);
   scratch_.clear();
@@ -142,21 +147,30 @@ void Writer::write_message(std::uint16_t channel_id, std::uint64_t log_time, std
 
 void Writer::flush_chunk() {
   if (chunk_records_.empty()) return;
+  const bool zstd = options_.compression == "zstd";
+  const std::string& stored = zstd ? compressed_ : chunk_records_;
+  if (zstd) {
+    compressed_.resize(ZSTD_compressBound(chunk_records_.size()));
+    const std::size_t n = ZSTD_compress(compressed_.data(), compressed_.size(), chunk_records_.data(),
+                                        chunk_records_.size(), options_.zstd_level);
+    if (ZSTD_isError(n)) throw std::runtime_error(std::string("mcap: zstd: ") + ZSTD_getErrorName(n));
+    compressed_.resize(n);
+  }
   ChunkIndex ci{chunk_has_messages_ ? chunk_start_ : 0, chunk_has_messages_ ? chunk_end_ : 0, out_.offset(), 0, 0,
-                chunk_records_.size(), {}};
+                chunk_records_.size(), stored.size(), {}};
   scratch_.clear();
   const std::size_t at = begin_record(scratch_, Op::chunk);
   put_u64(scratch_, ci.start_time);
   put_u64(scratch_, ci.end_time);
   put_u64(scratch_, chunk_records_.size());  // uncompressed size
-  put_u32(scratch_, mcap::crc32(chunk_records_));
-  put_string(scratch_, "");  // no compression
-  put_u64(scratch_, chunk_records_.size());
+  put_u32(scratch_, mcap::crc32(chunk_records_));  // of the uncompressed records
+  put_string(scratch_, zstd ? "zstd" : "");
+  put_u64(scratch_, stored.size());
   // The length field counts the records too, which are written straight from their buffer.
-  const std::uint64_t len = scratch_.size() - at - 9 + chunk_records_.size();
+  const std::uint64_t len = scratch_.size() - at - 9 + stored.size();
   for (std::size_t i = 0; i < 8; ++i) scratch_[at + 1 + i] = static_cast<char>((len >> (8 * i)) & 0xFFu);
   out_.write(scratch_);
-  out_.write(chunk_records_);
+  out_.write(stored);
   ci.chunk_length = out_.offset() - ci.chunk_offset;
 
   // One Message Index record per channel with messages here, in channel order, entries by log time.
@@ -248,8 +262,8 @@ void Writer::finish() {
         put_u64(scratch_, offset);
       }
       put_u64(scratch_, ci.index_length);
-      put_string(scratch_, "");
-      put_u64(scratch_, ci.records_size);  // compressed size: the same, uncompressed
+      put_string(scratch_, options_.compression);
+      put_u64(scratch_, ci.stored_size);  // compressed size
       put_u64(scratch_, ci.records_size);
       patch_length(scratch_, r);
       out_.write(scratch_);

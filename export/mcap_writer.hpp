@@ -1,6 +1,7 @@
 #pragma once
 // An MCAP writer (https://mcap.dev/spec, major version 0): records stream out as they are made;
-// messages go into uncompressed Chunk records of about Options::chunk_bytes, each followed by its
+// messages go into Chunk records of about Options::chunk_bytes (zstd-compressed unless the
+// options say none), each followed by its
 // Message Index records; finish() writes DataEnd (the data section's CRC-32), the summary section
 // (Schema, Channel, Statistics and Chunk Index records), one Summary Offset record per group of
 // the summary and the Footer (with the summary's CRC-32), so a reader seeks to any time at once.
@@ -82,6 +83,10 @@ class Writer {
     std::string profile;          ///< Header.profile ("" : none of the well-known profiles)
     std::string library;          ///< Header.library, e.g. "wmsim 0.1.0"
     std::size_t chunk_bytes = 1u << 20;  ///< a chunk is closed once its records reach this size
+    // Chunk compression: "zstd" (what MCAP readers and Foxglove read; JSON messages shrink about
+    // tenfold) or "" (none).
+    std::string compression = "zstd";
+    int zstd_level = 3;  ///< zstd's default trade of speed for size
   };
 
   // Writes the magic and the Header.
@@ -112,7 +117,7 @@ class Writer {
     std::uint64_t messages = 0;
   };
   struct ChunkIndex {
-    std::uint64_t start_time, end_time, chunk_offset, chunk_length, index_length, records_size;
+    std::uint64_t start_time, end_time, chunk_offset, chunk_length, index_length, records_size, stored_size;
     std::vector<std::pair<std::uint16_t, std::uint64_t>> index_offsets;
   };
   void flush_chunk();
@@ -127,6 +132,7 @@ class Writer {
 
   // The open chunk.
   std::string chunk_records_;
+  std::string compressed_;  ///< the current chunk's records, compressed
   std::uint64_t chunk_start_ = 0, chunk_end_ = 0;
   bool chunk_has_messages_ = false;
   std::vector<std::vector<std::pair<std::uint64_t, std::uint64_t>>> chunk_index_;  ///< per channel: (log time, offset)

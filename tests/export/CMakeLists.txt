@@ -1,4 +1,5 @@
-wmsim_test(export_mcap_writer_test mcap_writer_test.cpp LIBS wmsim_export)
+find_package(zstd REQUIRED CONFIG)  # the writer test decompresses the chunks itself
+wmsim_test(export_mcap_writer_test mcap_writer_test.cpp LIBS wmsim_export zstd::libzstd_shared)
 
 wmsim_test(export_cli_test export_cli_test.cpp LIBS wmsim_core)
 add_dependencies(export_cli_test wmsim)

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <zstd.h>
+
 #include <string>
 
 #include "tests/export/mcap_reader.hpp"
@@ -14,9 +16,9 @@ using test::records;
 
 constexpr std::string_view kMagicBytes{"\x89\x4D\x43\x41\x50\x30\x0D\x0A", 8};
 
-std::string small_file(std::size_t chunk_bytes, int messages) {
+std::string small_file(std::size_t chunk_bytes, int messages, const std::string& compression = "") {
   StringOutput out;
-  Writer w(out, {"", "wmsim test", chunk_bytes});
+  Writer w(out, {"", "wmsim test", chunk_bytes, compression, 3});
   const std::uint16_t schema = w.add_schema("test.Point", "jsonschema", R"({"type":"object"})");
   const std::uint16_t a = w.add_channel(schema, "/a", "json", {{"k", "v"}});
   const std::uint16_t b = w.add_channel(schema, "/b", "json");
@@ -38,7 +40,7 @@ TEST(Crc32, MatchesTheCheckValueOfCrc32IsoHdlc) {
 
 TEST(McapWriter, AnEmptyFileIsMagicHeaderDataEndSummaryFooterMagicByteForByte) {
   StringOutput out;
-  Writer w(out, {"", "L", 1024});
+  Writer w(out, {"", "L", 1024, "", 3});
   w.finish();
   const std::string& f = out.bytes();
   ASSERT_GE(f.size(), 16u);
@@ -72,7 +74,7 @@ TEST(McapWriter, AnEmptyFileIsMagicHeaderDataEndSummaryFooterMagicByteForByte) {
 
 TEST(McapWriter, MessageRecordLayoutInsideAChunk) {
   StringOutput out;
-  Writer w(out, {"", "", 1u << 20});
+  Writer w(out, {"", "", 1u << 20, "", 3});
   const std::uint16_t s = w.add_schema("S", "jsonschema", "{}");
   const std::uint16_t ch = w.add_channel(s, "/t", "json");
   EXPECT_EQ(s, 1);
@@ -242,7 +244,7 @@ TEST(McapWriter, TheSameCallsGiveTheSameBytes) {
 
 TEST(McapWriter, MisuseIsRefused) {
   StringOutput out;
-  Writer w(out, {"", "", 1024});
+  Writer w(out, {"", "", 1024, "", 3});
   EXPECT_THROW(w.add_channel(1, "/x", "json"), std::invalid_argument);  // no schema 1 yet
   EXPECT_THROW(w.write_message(1, 0, 0, "{}"), std::invalid_argument);
   const std::uint16_t ch = w.add_channel(0, "/x", "json");  // schemaless is allowed
@@ -250,6 +252,48 @@ TEST(McapWriter, MisuseIsRefused) {
   w.finish();
   EXPECT_THROW(w.finish(), std::logic_error);
   EXPECT_THROW(w.write_message(ch, 0, 0, "{}"), std::logic_error);
+}
+
+// The chunk records (opcode 0x06) of a file, in order.
+std::vector<std::string_view> chunk_bodies(const std::string& f) {
+  std::vector<std::string_view> out;
+  for (const auto& r : records(f, 8, f.size() - 8)) {
+    if (r.op == 0x06) out.push_back(r.body);
+    if (r.op == 0x0F) break;  // DataEnd: the summary follows
+  }
+  return out;
+}
+
+TEST(McapWriter, ZstdChunksHoldTheSameRecordsWithTheCrcOfTheUncompressed) {
+  const std::string plain = small_file(4096, 2000), packed = small_file(4096, 2000, "zstd");
+  EXPECT_LT(packed.size(), plain.size() * 3 / 4);  // repetitive records compress
+  const auto a = chunk_bodies(plain), b = chunk_bodies(packed);
+  ASSERT_EQ(a.size(), b.size());
+  ASSERT_GT(a.size(), 3u);
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    Cursor ca{a[i]}, cb{b[i]};
+    EXPECT_EQ(ca.u64(), cb.u64());  // start
+    EXPECT_EQ(ca.u64(), cb.u64());  // end
+    const std::uint64_t size = cb.u64();
+    EXPECT_EQ(ca.u64(), size);
+    const std::uint32_t crc = cb.u32();
+    EXPECT_EQ(ca.u32(), crc);
+    EXPECT_EQ(ca.str(), "");
+    EXPECT_EQ(cb.str(), "zstd");
+    const std::string_view records_plain = ca.bytes(ca.u64());
+    const std::string_view stored = cb.bytes(cb.u64());
+    EXPECT_TRUE(cb.done());
+    std::string unpacked(size, '\0');
+    const std::size_t n = ZSTD_decompress(unpacked.data(), unpacked.size(), stored.data(), stored.size());
+    ASSERT_FALSE(ZSTD_isError(n)) << ZSTD_getErrorName(n);
+    ASSERT_EQ(n, size);
+    EXPECT_EQ(unpacked, records_plain);
+    EXPECT_EQ(crc32(unpacked), crc);
+  }
+  // The same bytes every time, and an unknown compression refused.
+  EXPECT_EQ(packed, small_file(4096, 2000, "zstd"));
+  StringOutput out;
+  EXPECT_THROW(Writer(out, {"", "", 1024, "lz4", 3}), std::invalid_argument);
 }
 
 }  // namespace

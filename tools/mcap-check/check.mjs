@@ -10,6 +10,7 @@
 //     record's counts match what was read.
 // Usage: node tools/mcap-check/check.mjs FILE.mcap RUN_DIR    (exit 0: all checks pass)
 import { McapIndexedReader, McapStreamReader } from "@mcap/core";
+import { decompress as zstdDecompress } from "fzstd";
 import { FileHandleReadable } from "@mcap/nodejs";
 import * as foxglove from "@foxglove/schemas/jsonschema.js";
 import { crc32 } from "@foxglove/crc";
@@ -77,12 +78,22 @@ for (const r of sensors ?? []) count(expected, `/sensors/${r.robot}`);
 const messages = await csv("messages.csv");
 if (messages) expected.set("/messages", messages.length);
 
+// Chunks are zstd-compressed: decompressed with fzstd (pure JavaScript), checked against the size
+// the chunk states.
+const decompressHandlers = {
+  zstd: (data, size) => {
+    const out = zstdDecompress(data);
+    if (BigInt(out.byteLength) !== size) fail(`a zstd chunk holds ${out.byteLength} bytes, its record says ${size}`);
+    return out;
+  },
+};
+
 // ---- The file through the indexed reader.
 const bytes = await readFile(file);
 const handle = await open(file, "r");
 let reader;
 try {
-  reader = await McapIndexedReader.Initialize({ readable: new FileHandleReadable(handle) });
+  reader = await McapIndexedReader.Initialize({ readable: new FileHandleReadable(handle), decompressHandlers });
 } catch (e) {
   console.error(`${file}: the indexed reader refuses it: ${e.message}`);
   process.exit(1);
@@ -168,7 +179,7 @@ else {
 
 // ---- The streaming reader, front to back, CRCs validated.
 {
-  const stream = new McapStreamReader({ validateCrcs: true });
+  const stream = new McapStreamReader({ validateCrcs: true, decompressHandlers });
   let streamed = 0;
   try {
     stream.append(bytes);
