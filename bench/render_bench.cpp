@@ -6,7 +6,7 @@
 // quality small, rgba as `wmsim render` uses them: converted to yuv420p on the encoder's thread
 // (bgr and rgb hand ffmpeg packed RGB to convert itself), no focus robot, 1280x720). QUALITY is a
 // `--quality` name or, to try other settings, PRESET:CRF[:X264PARAMS], e.g.
-// superfast:26:mbtree=1:rc-lookahead=10. FOCUS is a robot's index (0 to 2) or -1 for none.
+// ultrafast:28:mbtree=1:rc-lookahead=10:cabac=1:bframes=3:deblock=0,0. FOCUS is a robot's index (0 to 2) or -1 for none.
 
 #include <sys/resource.h>
 

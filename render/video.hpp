@@ -33,9 +33,12 @@ struct VideoSettings {
   // thin lines on a static field; what moves is small and antialiased, which motion search
   // predicts poorly, so each coded frame costs much unless the static background is coded once
   // well and then skipped: x264's macroblock tree (mbtree, which needs a lookahead) does that.
-  std::string preset = "superfast";
-  int crf = 26;  ///< constant quality, 0 (lossless) to 51
-  std::string x264_params = "mbtree=1:rc-lookahead=10";  ///< -x264-params, empty for none
+  // On ultrafast's cheap motion search, with CABAC, three B-frames and the deblocking filter
+  // (which ultrafast leaves off) back: as small as superfast at crf 26 for about 2 ms less CPU a
+  // frame (docs/performance.md).
+  std::string preset = "ultrafast";
+  int crf = 28;  ///< constant quality, 0 (lossless) to 51
+  std::string x264_params = "mbtree=1:rc-lookahead=10:cabac=1:bframes=3:deblock=0,0";  ///< -x264-params, empty for none
   // Layout of the frames handed over. kRgba frames are converted here, on the writer thread, and
   // reach ffmpeg as yuv420p, which it only copies: half the bytes of RGB and no work on
   // ffmpeg's side. kRgb and kBgr go as they are and ffmpeg converts them (bgr24 the faster).
@@ -43,9 +46,10 @@ struct VideoSettings {
 };
 
 // The encoder settings `wmsim render --quality NAME` chooses, on top of `base` (program and
-// input layout kept): "small" (the default: x264 superfast, crf 26, macroblock tree over a
-// 10-frame lookahead; about 30 MB for 3 minutes at 1280x720) or "fast" (x264 ultrafast, crf 20:
-// the earlier default, about 4 times the size for a little less CPU). False for another name.
+// input layout kept): "small" (the default: x264 ultrafast with a macroblock tree over a 10-frame
+// lookahead, CABAC, 3 B-frames and deblocking, crf 28; under 30 MB for 3 minutes at 1280x720) or
+// "fast" (x264 ultrafast, crf 20: the earlier default, about 4.5 times the size for a little less
+// CPU). False for another name.
 bool named_video_settings(std::string_view name, VideoSettings* settings);
 inline constexpr const char* kVideoQualities = "small, fast";
 

@@ -39,7 +39,7 @@ TEST(Video, NamedQualities) {
   EXPECT_EQ(s.preset, defaults.preset);
   EXPECT_EQ(s.crf, defaults.crf);
   EXPECT_EQ(s.x264_params, defaults.x264_params);
-  EXPECT_EQ(s.x264_params, "mbtree=1:rc-lookahead=10");
+  EXPECT_EQ(s.x264_params, "mbtree=1:rc-lookahead=10:cabac=1:bframes=3:deblock=0,0");
   // The program and the input layout stay.
   EXPECT_EQ(s.ffmpeg, "my-ffmpeg");
   EXPECT_EQ(s.input, PixelFormat::rgba);
