@@ -22,6 +22,7 @@
 #include "export/mcap_writer.hpp"
 #include "export/schemas.hpp"
 #include "render/recording.hpp"
+#include "render/scene.hpp"
 #include "scenarios/scenario_io.hpp"
 
 namespace wmsim {
@@ -36,6 +37,10 @@ std::uint64_t to_ns(double t) { return static_cast<std::uint64_t>(std::llround(t
 // The schemas of wmsim's own channels.
 constexpr std::string_view kErrorSchema = R"({"title":"wmsim.ErrorSample","description":"One sample of an error series (errors.csv): an observer's error about a target, at the message's log time","type":"object","properties":{"error":{"type":["number","null"],"description":"the error: m for position and pose, m/s for velocity and twist; null when not defined"}},"required":["error"]})";
 constexpr std::string_view kSensorSchema = R"({"title":"wmsim.SensorReading","description":"One row of sensors.csv: a reading of a robot's sensor in its own frame, and the true value","type":"object","properties":{"kind":{"type":"string","enum":["odometry","compass","landmark","ball","teammate"]},"x":{"type":["number","null"],"description":"m"},"y":{"type":["number","null"],"description":"m"},"theta":{"type":["number","null"],"description":"rad"},"true_x":{"type":["number","null"],"description":"m"},"true_y":{"type":["number","null"],"description":"m"},"true_theta":{"type":["number","null"],"description":"rad"}},"required":["kind","x","y","theta","true_x","true_y","true_theta"]})";
+constexpr std::string_view kInboxSchema = R"json({"title":"wmsim.Inbox","description":"What one robot is waiting for and what it last received, at a truth time (the replay's --focus panel)","type":"object","properties":{"robot":{"type":"string"},"waiting":{"type":"array","description":"messages to the robot sent and not yet delivered, in sent order","items":{"type":"object","properties":{"sender":{"type":"string"},"sent_t":{"type":"number"},"age_s":{"type":"number","description":"s since it was sent"},"latency_s":{"type":"number","description":"s from sending to its delivery, still ahead"}},"required":["sender","sent_t","age_s","latency_s"]}},"oldest_age_s":{"type":["number","null"],"description":"age of the oldest message waited for; null when none"},"last":{"type":"array","description":"the latest messages to the robot that arrived or were lost in the last second, latest first","items":{"type":"object","properties":{"sender":{"type":"string"},"sent_t":{"type":"number"},"lost":{"type":"boolean"},"latency_s":{"type":["number","null"],"description":"how late it arrived; null when lost"}},"required":["sender","sent_t","lost","latency_s"]}}},"required":["robot","waiting","oldest_age_s","last"]})json";
+constexpr std::size_t kInboxLast = 4;       ///< received or lost messages listed, as the replay's panel
+constexpr double kInboxLookback = 1.0;      ///< s: how far back they are listed
+
 constexpr std::string_view kMessageSchema = R"({"title":"wmsim.RadioMessage","description":"One row of messages.csv: a world-model message between teammates, at the time it was sent","type":"object","properties":{"sender":{"type":"string"},"receiver":{"type":"string"},"network_state":{"type":"string","enum":["good","bad"],"description":"the link's state when sent"},"delivered":{"type":"boolean"},"latency_s":{"type":["number","null"],"description":"s from sending to delivery; null when lost"},"delivered_t":{"type":["number","null"],"description":"simulated time of delivery, s; null when lost"}},"required":["sender","receiver","network_state","delivered","latency_s","delivered_t"]})";
 
 // Appends JSON text to a buffer that is kept from one message to the next.
@@ -258,6 +263,7 @@ class Exporter {
     if (fs::exists(dir / run_layout::kErrors, ec)) add_error_source((dir / run_layout::kErrors).string(), json);
     if (fs::exists(dir / run_layout::kSensors, ec)) add_sensor_source((dir / run_layout::kSensors).string(), json);
     if (rec_.has_messages) add_message_source(json("wmsim.RadioMessage", kMessageSchema));
+    if (rec_.has_messages) add_inbox_sources(json("wmsim.Inbox", kInboxSchema));
     merge();
   }
 
@@ -520,6 +526,39 @@ class Exporter {
                         }});
   }
 
+  // Each robot's inbox (render::inbox_at, what the replay's --focus panel shows) at each of its
+  // truth times: /inbox/ROBOT.
+  void add_inbox_sources(std::uint16_t schema) {
+    for (int k = 0; k < rec_.ball(); ++k) {
+      const std::uint16_t ch = w_.add_channel(schema, "/inbox/" + rec_.robots[k], "json");
+      const auto& samples = rec_.truth[k].samples();
+      sources_.push_back({0, samples.size(), [&samples](std::size_t i) { return to_ns(samples[i].t); },
+                          [this, &samples, k, ch](std::size_t i) {
+                            const double now = samples[i].t;
+                            render::inbox_at(rec_, k, now, kInboxLast, kInboxLookback, &waiting_, &done_);
+                            buf_.clear();
+                            j_.raw("{\"robot\":").str(rec_.robots[k]).raw(",\"waiting\":[");
+                            for (std::size_t w = 0; w < waiting_.size(); ++w) {
+                              const auto& m = rec_.messages[waiting_[w]];
+                              j_.raw(w ? ",{\"sender\":" : "{\"sender\":").str(rec_.robots[m.sender]);
+                              j_.raw(",\"sent_t\":").num(m.sent_t).raw(",\"age_s\":").num(now - m.sent_t);
+                              j_.raw(",\"latency_s\":").num(m.latency_s).raw("}");
+                            }
+                            j_.raw("],\"oldest_age_s\":")
+                                .num(waiting_.empty() ? std::nan("") : now - rec_.messages[waiting_.front()].sent_t)
+                                .raw(",\"last\":[");
+                            for (std::size_t d = 0; d < done_.size(); ++d) {
+                              const auto& m = rec_.messages[done_[d].message];
+                              j_.raw(d ? ",{\"sender\":" : "{\"sender\":").str(rec_.robots[m.sender]);
+                              j_.raw(",\"sent_t\":").num(m.sent_t).raw(",\"lost\":").raw(m.delivered ? "false" : "true");
+                              j_.raw(",\"latency_s\":").num(m.delivered ? m.latency_s : std::nan("")).raw("}");
+                            }
+                            j_.raw("]}");
+                            write(ch, to_ns(now));
+                          }});
+    }
+  }
+
   // Every source's messages by log time; ties go to the source added first, then to row order.
   void merge() {
     using Item = std::pair<std::uint64_t, std::size_t>;
@@ -542,6 +581,8 @@ class Exporter {
   Json j_;
   Parts parts_;
   std::vector<std::string> names_;
+  std::vector<std::size_t> waiting_;           ///< one inbox's messages in flight (reused)
+  std::vector<render::InboxEvent> done_;       ///< and its latest arrivals and losses
   std::uint16_t scene_ = 0, ghosts_ = 0, tf_ = 0;
   std::vector<Source> sources_;
   std::vector<double> scene_times_;

@@ -77,6 +77,18 @@ const sensors = await csv("sensors.csv");
 for (const r of sensors ?? []) count(expected, `/sensors/${r.robot}`);
 const messages = await csv("messages.csv");
 if (messages) expected.set("/messages", messages.length);
+// Each robot's inbox at each of its truth times, when the run kept its messages; and, to check
+// its content, the messages delivered to each robot (sent time, latency).
+const delivered = new Map(); // robot -> [[sent_t, latency]]
+if (messages) {
+  for (const r of truth) if (r.object !== "ball") count(expected, `/inbox/${r.object}`);
+  for (const r of messages) {
+    if (r.delivered !== "1" && r.delivered !== "true") continue;
+    if (!delivered.has(r.receiver)) delivered.set(r.receiver, []);
+    delivered.get(r.receiver).push([Number(r.sent_t), Number(r.latency)]);
+  }
+}
+let inboxChecked = 0;
 
 // Chunks are zstd-compressed: decompressed with fzstd (pure JavaScript), checked against the size
 // the chunk states.
@@ -152,6 +164,13 @@ for await (const m of reader.readMessages({ validateCrcs: true })) {
   const validate = validators.get(m.channelId);
   if (validate && !validate(value))
     fail(`${topic}: message ${m.sequence} at ${m.logTime} ns does not match its schema: ${ajv.errorsText(validate.errors)}`);
+  // An inbox waits for exactly the messages to its robot sent by then and delivered later.
+  if (topic.startsWith("/inbox/") && value.waiting) {
+    const t = Number(m.logTime) / 1e9;
+    const want = (delivered.get(value.robot) ?? []).filter(([sent, lat]) => sent <= t + 1e-9 && t + 1e-9 < sent + lat).length;
+    if (want !== value.waiting.length) fail(`${topic}: ${value.waiting.length} messages waited for at ${t} s, messages.csv says ${want}`);
+    ++inboxChecked;
+  }
   // Foxglove timestamps agree with the log time.
   if (value.timestamp && BigInt(value.timestamp.sec) * 1000000000n + BigInt(value.timestamp.nsec) !== m.logTime)
     fail(`${topic}: timestamp ${JSON.stringify(value.timestamp)} is not the log time ${m.logTime} ns`);
@@ -202,4 +221,4 @@ if (failures.length > 0) {
   for (const f of failures) console.error(`mcap-check: ${f}`);
   process.exit(1);
 }
-console.log(`mcap-check: ${file}: ${total} messages on ${reader.channelsById.size} channels in ${reader.chunkIndexes.length} chunks; CRCs, schemas and counts check`);
+console.log(`mcap-check: ${file}: ${total} messages on ${reader.channelsById.size} channels in ${reader.chunkIndexes.length} chunks; CRCs, schemas and counts check${inboxChecked ? `, and ${inboxChecked} inbox states against messages.csv` : ""}`);
