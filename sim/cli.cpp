@@ -79,7 +79,7 @@ commands:
       most N frames (default 100000), said before the first is drawn; --focus shows that robot's
       world model in full and the messages to it (in flight with their age, the last arrived
       with their latency, the lost); --quality small (default: about 30 MB for 3 minutes at
-      1280x720) or fast (the earlier encoding: about 4 times the size, a little less CPU)
+      1280x720) or fast (the earlier encoding: about 5 times the size, much the same CPU)
   export RUN_DIR --mcap FILE.mcap
       a finished run (record level errors or more) as an MCAP file for Foxglove: the 3-D scene,
       frames, estimates, particles, error series, sensor readings and messages (docs/mcap.md);
