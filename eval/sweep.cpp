@@ -13,6 +13,7 @@
 #include <optional>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 #include <tuple>
 
 #include "core/errors.hpp"
@@ -207,6 +208,30 @@ void check_grid(const SweepGrid& grid) {
         throw InputError("--vary " + a.key + ": the baseline value " + grid.baseline[i] + " is not one of its values");
       }
     }
+  }
+}
+
+void set_one_at_a_time_baselines(SweepGrid& grid, const std::vector<std::string>& scenario_values) {
+  if (scenario_values.size() != grid.axes.size()) {
+    throw std::invalid_argument("set_one_at_a_time_baselines: one scenario value per axis");
+  }
+  grid.baseline.clear();
+  for (std::size_t i = 0; i < grid.axes.size(); ++i) {
+    GridAxis& axis = grid.axes[i];
+    const std::string& base = scenario_values[i];
+    const auto same = std::find_if(axis.values.begin(), axis.values.end(),
+                                   [&](const std::string& v) { return same_axis_value(v, base); });
+    if (same != axis.values.end()) {
+      grid.baseline.push_back(*same);
+      continue;
+    }
+    auto at = axis.values.end();
+    const auto bn = axis_number(base);
+    if (bn && std::all_of(axis.values.begin(), axis.values.end(), [](const std::string& v) { return axis_number(v).has_value(); })) {
+      at = std::find_if(axis.values.begin(), axis.values.end(), [&](const std::string& v) { return *axis_number(v) > *bn; });
+    }
+    axis.values.insert(at, base);
+    grid.baseline.push_back(base);
   }
 }
 

@@ -109,6 +109,12 @@ std::string cell_folder_name(const std::vector<GridAxis>& axes, const std::vecto
 // bad; unknown names rank after.
 int network_rank(std::string_view network);
 
+// Makes `grid` a one-at-a-time design whose axes' baselines are `scenario_values` (each axis's
+// value in the scenario, as YAML text): a baseline is written as the axis's value equal to it (as
+// text or as a number) when the axis lists one, else added to its values (in increasing order
+// when they are all numbers).
+void set_one_at_a_time_baselines(SweepGrid& grid, const std::vector<std::string>& scenario_values);
+
 // Checks a grid: names are non-empty letters, digits or '_' (the '-' separates the parts of a
 // run's folder name), no list is empty, nothing is listed twice, axis keys are distinct. Problems
 // are InputErrors naming the option (--variants, --networks, --grid, --scenarios).

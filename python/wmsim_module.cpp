@@ -155,7 +155,7 @@ py::dict run(std::optional<std::string> scenario, std::optional<std::string> var
 
 py::dict sweep(std::optional<std::string> scenario, std::optional<std::vector<std::string>> variants,
                std::vector<std::string> networks, int seeds, std::optional<double> duration,
-               std::vector<std::string> plugins, py::dict overrides, py::dict grid) {
+               std::vector<std::string> plugins, py::dict overrides, py::dict grid, py::dict vary) {
   load_plugins(plugins);
   if (seeds < 1) throw InputError("seeds: " + std::to_string(seeds) + "; allowed: 1 or more");
   const std::vector<std::string> vs = variants.value_or(thesis_variant_names());
@@ -167,15 +167,25 @@ py::dict sweep(std::optional<std::string> scenario, std::optional<std::vector<st
   std::vector<std::uint64_t> seed_list;
   for (int k = 1; k <= seeds; ++k) seed_list.push_back(static_cast<std::uint64_t>(k));
   SweepGrid g{vs, networks, seed_list, {}, {}};
-  for (auto [k, values] : grid) {
+  if (!grid.empty() && !vary.empty()) throw InputError("sweep: give grid or vary, not both");
+  // vary: one key at a time, the others at the scenario's values (as `wmsim sweep --vary`).
+  for (auto [k, values] : vary.empty() ? grid : vary) {
     GridAxis axis{canonical_key_path(py::str(k).cast<std::string>()), {}};
     for (py::handle v : values) axis.values.push_back(yaml_text(v));
     g.axes.push_back(std::move(axis));
   }
+  if (!vary.empty()) {
+    std::vector<std::string> base_values;
+    for (const GridAxis& axis : g.axes) base_values.push_back(scenario_value_yaml(base, axis.key));
+    set_one_at_a_time_baselines(g, base_values);
+  }
   const std::vector<SweepJob> jobs = make_sweep_jobs(tmp.path.string(), g);
   for (const SweepJob& job : jobs) {
     Scenario s = base;
-    for (std::size_t a = 0; a < g.axes.size(); ++a) set(s, g.axes[a].key.c_str(), job.axis_values[a]);
+    for (std::size_t a = 0; a < g.axes.size(); ++a) {
+      if (g.one_at_a_time() && job.axis_values[a] == g.baseline[a]) continue;  // the scenario's own value
+      set(s, g.axes[a].key.c_str(), job.axis_values[a]);
+    }
     set(s, "estimators.variant", job.variant);
     set(s, "network.condition", job.network);
     s.seed = job.seed;
@@ -220,9 +230,10 @@ PYBIND11_MODULE(wmsim, m) {
   m.def("sweep", &sweep, py::arg("scenario") = py::none(), py::arg("variants") = py::none(),
         py::arg("networks") = std::vector<std::string>{"good", "medium", "bad"}, py::arg("seeds") = 5,
         py::arg("duration") = py::none(), py::arg("plugins") = std::vector<std::string>{}, py::arg("overrides") = py::dict(),
-        py::arg("grid") = py::dict(),
-        "The grid variants x networks x grid values x seeds 1..K (grid: {key.path: [values]}, as --grid), run one after "
-        "the other. Returns {'summary': columns pooled over the "
-        "seeds, as the sweep's summary.csv (a column per grid key), 'samples': {(variant, network, *grid values): {...}}}.");
+        py::arg("grid") = py::dict(), py::arg("vary") = py::dict(),
+        "The grid variants x networks x grid values x seeds 1..K (grid: {key.path: [values]}, as --grid; or vary: the "
+        "same, one key at a time from the scenario's values, as --vary), run one after the other. Returns {'summary': "
+        "columns pooled over the seeds, as the sweep's summary.csv (a column per key), 'samples': {(variant, network, "
+        "*key values): {...}}}.");
   m.def("variants", [] { return variant_names(); }, "Every variant name, built-in and from the plugins loaded.");
 }

@@ -300,30 +300,17 @@ void hash_scenarios(const SweepPlan& plan, std::vector<SweepJob>& jobs) {
   }
 }
 
-// The baseline of a one-at-a-time design: each axis's value in the scenario, written as the
-// axis's value equal to it (as text or as a number) when it lists one, else added to its values
-// (in increasing order when all are numbers).
+// The baselines of a one-at-a-time design: each axis's value in the scenario
+// (set_one_at_a_time_baselines).
 void set_baseline(SweepGrid& grid, const Scenario& scenario) {
-  grid.baseline.clear();
-  for (GridAxis& axis : grid.axes) {
+  std::vector<std::string> values;
+  for (const GridAxis& axis : grid.axes) {
     // An unknown key is reported as --set reports it (with the keys allowed there).
     Scenario probe = scenario;
     apply_option(probe, "--vary " + axis.key, axis.key, axis.values.front());
-    const std::string base = scenario_value_yaml(scenario, axis.key);
-    const auto bn = axis_number(base);
-    const auto same = std::find_if(axis.values.begin(), axis.values.end(),
-                                   [&](const std::string& v) { return same_axis_value(v, base); });
-    if (same != axis.values.end()) {
-      grid.baseline.push_back(*same);
-      continue;
-    }
-    auto at = axis.values.end();
-    if (bn && std::all_of(axis.values.begin(), axis.values.end(), [](const std::string& v) { return axis_number(v).has_value(); })) {
-      at = std::find_if(axis.values.begin(), axis.values.end(), [&](const std::string& v) { return *axis_number(v) > *bn; });
-    }
-    axis.values.insert(at, base);
-    grid.baseline.push_back(base);
+    values.push_back(scenario_value_yaml(scenario, axis.key));
   }
+  set_one_at_a_time_baselines(grid, values);
 }
 
 // A variant or network preset may set a varied key itself; the design has one baseline, so a

@@ -308,6 +308,18 @@ TEST(OneAtATime, CellsAreTheBaselineAndEachOtherValueAlone) {
   EXPECT_EQ(product.cells(), 6u);
 }
 
+TEST(OneAtATime, TheBaselineIsTheScenariosValueAddedWhereItBelongs) {
+  SweepGrid g{{"S"}, {"good"}, {1}, {{"n", {"50", "200"}}, {"q", {"0.10", "0.4"}}, {"m", {"a", "b"}}}, {}};
+  set_one_at_a_time_baselines(g, {"100", "0.1", "c"});
+  EXPECT_EQ(g.axes[0].values, (Values{"50", "100", "200"}));  // in increasing order
+  EXPECT_EQ(g.axes[1].values, (Values{"0.10", "0.4"}));       // listed already, as written there
+  EXPECT_EQ(g.axes[2].values, (Values{"a", "b", "c"}));       // not numbers: after the others
+  EXPECT_EQ(g.baseline, (Values{"100", "0.10", "c"}));
+  EXPECT_EQ(g.cells(), 1u + 2u + 1u + 2u);
+  EXPECT_NO_THROW(check_grid(g));
+  EXPECT_THROW(set_one_at_a_time_baselines(g, {"1"}), std::invalid_argument);
+}
+
 TEST(OneAtATime, TheDefinitionKeepsItsDesignAndBaselines) {
   const auto dir = fresh_dir("oat_definition");
   const SweepGrid g = one_at_a_time_grid();

@@ -56,6 +56,25 @@ class Module(unittest.TestCase):
         ball = s["samples"][("T", "bad", "0.6")]["ball.position"]
         self.assertEqual(len(ball), int(rows[6 + 4]["n"]))  # the second cell's ball position row
 
+    def test_a_one_at_a_time_sweep_matches_the_command_lines(self):
+        vary = {"estimators.ball_pf.particles": [50, 200], "estimators.history.max_count": [4]}
+        s = wmsim.sweep(variants=["S"], networks=["good"], seeds=2, duration=3, vary=vary)
+        rows = cli_summary(["sweep", "--variants", "S", "--networks", "good", "--seeds", "2", "--duration", "3",
+                            "--vary", "estimators.ball_pf.particles=50,200", "--vary", "estimators.history.max_count=4",
+                            "--jobs", "1", "--record", "samples"])
+        # The baseline (100 and 16, the scenario's) and one cell per other value, as summary.csv.
+        self.assertEqual(len(rows), 4 * 6)
+        self.assertEqual(list(s["summary"]["estimators.ball_pf.particles"]),
+                         [row["estimators.ball_pf.particles"] for row in rows])
+        self.assertEqual(list(s["summary"]["estimators.history.max_count"]),
+                         [row["estimators.history.max_count"] for row in rows])
+        for i, row in enumerate(rows):
+            self.assertAlmostEqual(float(row["median"]), float(s["summary"]["median"][i]), places=6)
+        self.assertIn(("S", "good", "100", "4"), s["samples"])
+        with self.assertRaises(ValueError):
+            wmsim.sweep(variants=["S"], networks=["good"], seeds=1, duration=1, vary=vary,
+                        grid={"duration": [1, 2]})
+
     def test_plugins_and_bad_input(self):
         r = wmsim.run(variant="PyEKF", plugins=[os.path.join(SOURCE, "examples/python/landmark_ekf.py")], duration=3)
         self.assertGreater(int(r["summary"]["n"][4]), 0)
