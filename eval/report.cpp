@@ -279,12 +279,11 @@ void write_finding(std::ostream& md, const FindingResult& fr, const std::string&
 
 
 // The comparison figure of a finding (DIR/figures/compare-*.png), if the report draws figures and
-// the sweep in DIR (not the ones pooled with it) holds both variants on its network; its file
-// name, or empty.
-std::string finding_figure(const std::string& dir, const Finding& f, const ReportOptions& options) {
+// `own`, the slice of the sweep in DIR alone (not the ones pooled with it), holds both variants
+// on its network; its file name, or empty.
+std::string finding_figure(const std::string& dir, const SweepIndex& own, const Finding& f, const ReportOptions& options) {
   if (!options.figures) return "";
-  const SweepIndex swept = scan_sweep(dir);
-  const SweepIndex index = select_runs(swept, at_baseline(swept, options.where));
+  const SweepIndex& index = own;
   const bool all = f.figure_network == "all";
   bool drawable = false;
   for (const auto& n : index.networks()) {
@@ -415,7 +414,7 @@ void write_walls(std::ostream& md, const SweepIndex& full, const ReportOptions& 
 // Whether the sweep ran both variants a finding compares.
 bool ran_both(const SweepIndex& index, const Finding& f) { return has_variant(index, f.a) && has_variant(index, f.b); }
 
-void write_beyond(std::ostream& md, const std::string& dir, const SweepIndex& index, const SweepIndex& full,
+void write_beyond(std::ostream& md, const std::string& dir, const SweepIndex& index, const SweepIndex& own, const SweepIndex& full,
                   const SweepStats& st, const ReportOptions& options) {
   std::vector<const Hypothesis*> hypotheses;
   for (const Hypothesis& h : beyond_thesis_hypotheses())
@@ -438,13 +437,13 @@ void write_beyond(std::ostream& md, const std::string& dir, const SweepIndex& in
     }
     md << "\n";
     for (std::size_t i = 0; i < results.size(); ++i) {
-      write_finding(md, results[i], finding_figure(dir, results[i].finding, options), options.similar_tolerance,
+      write_finding(md, results[i], finding_figure(dir, own, results[i].finding, options), options.similar_tolerance,
                     "Hypothesis " + hypotheses[i]->tag, "Hypothesis");
     }
   }
   if (has_best) {
     const FindingResult r = evaluate(st, {best}, options).front();
-    write_finding(md, r, finding_figure(dir, best, options), options.similar_tolerance, "The best variant", "Goal");
+    write_finding(md, r, finding_figure(dir, own, best, options), options.similar_tolerance, "The best variant", "Goal");
     md << "Means and 95th percentiles, pooled over seeds (95th percentiles need runs recorded at level samples or "
           "above):\n\n"
        << "| target | network | mean T | mean U | U/T | p95 T | p95 U | U/T |\n|---|---|--:|--:|--:|--:|--:|--:|\n";
@@ -614,18 +613,22 @@ std::string write_report(const std::string& dir, const ReportOptions& options) {
   study.insert(study.end(), options.robustness.begin(), options.robustness.end());
   const SweepIndex full = one_at_a_time ? pool_one_at_a_time(study) : scanned;
   const SweepIndex index = select_runs(full, at_baseline(full, options.where));
+  // The comparison figures draw from DIR's own runs only.
+  const SweepIndex own = one_at_a_time ? select_runs(scanned, at_baseline(scanned, options.where)) : index;
   require_one_cell(index, "report");
   if (index.runs.empty()) throw InputError((fs::path(dir) / "runs").string() + ": no finished runs");
   const SweepStats st = gather(index);
   const std::vector<FindingResult> results = evaluate(st, thesis_findings(), options);
   // The robustness of the verdicts, for the whole design (not for one of its cells).
   Robustness robustness;
-  if (!study.empty() && options.where.empty()) robustness = judge_robustness(study, thesis_findings(), options);
+  if (!study.empty() && options.where.empty()) {
+    robustness = judge_robustness(one_at_a_time ? full : pool_one_at_a_time(study), study, thesis_findings(), options);
+  }
   const bool robust = !robustness.axes.empty();
 
   // The figures of the nine comparisons, where the sweep holds both variants.
   std::vector<std::string> figures(results.size());
-  for (std::size_t i = 0; i < results.size(); ++i) figures[i] = finding_figure(dir, results[i].finding, options);
+  for (std::size_t i = 0; i < results.size(); ++i) figures[i] = finding_figure(dir, own, results[i].finding, options);
 
   std::ostringstream md;
   md << "# Sweep report\n\n";
@@ -684,7 +687,7 @@ std::string write_report(const std::string& dir, const ReportOptions& options) {
   }
   if (robust) write_robustness(md, dir, robustness, results, options);
   write_consistency(md, dir, index, st, options);
-  write_beyond(md, dir, index, full, st, options);
+  write_beyond(md, dir, index, own, full, st, options);
   write_summary_tables(md, index, st);
 
   const std::string path =

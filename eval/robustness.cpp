@@ -159,7 +159,11 @@ SweepIndex pool_one_at_a_time(const std::vector<std::string>& folders) {
 
 Robustness judge_robustness(const std::vector<std::string>& folders, const std::vector<Finding>& findings,
                             const ReportOptions& options) {
-  const SweepIndex index = pool_one_at_a_time(folders);
+  return judge_robustness(pool_one_at_a_time(folders), folders, findings, options);
+}
+
+Robustness judge_robustness(const SweepIndex& index, const std::vector<std::string>& folders,
+                            const std::vector<Finding>& findings, const ReportOptions& options) {
   Robustness r;
   r.folders = folders;
   r.findings = findings;
@@ -167,6 +171,8 @@ Robustness judge_robustness(const std::vector<std::string>& folders, const std::
   std::map<std::tuple<std::string, std::string, std::size_t>, std::set<std::uint64_t>> seeds;
   for (const SweepJob& job : index.runs) seeds[{job.variant, job.network, job.cell}].insert(job.seed);
   for (const auto& kv : seeds) r.seeds = std::max(r.seeds, kv.second.size());
+  std::vector<FindingResult> judged, baseline_results;
+  bool baseline_judged = false;
   for (std::size_t a = 0; a < index.axes.size(); ++a) {
     RobustnessAxis axis;
     axis.key = index.axes[a].key;
@@ -180,9 +186,18 @@ Robustness judge_robustness(const std::vector<std::string>& folders, const std::
     axis.baseline = static_cast<std::size_t>(std::find(axis.values.begin(), axis.values.end(), base) - axis.values.begin());
     axis.results.assign(findings.size(), {});
     for (const std::string& value : axis.values) {
-      const SweepIndex cell = select_runs(index, at_baseline(index, {{axis.key, value}}), "--robustness");
-      const std::vector<FindingResult> judged = evaluate_findings(cell, findings, options);
-      for (std::size_t f = 0; f < findings.size(); ++f) axis.results[f].push_back(judged[f]);
+      // The baseline cell lies on every axis: judged once.
+      const bool at_base = value == base;
+      if (!at_base || !baseline_judged) {
+        const SweepIndex cell = select_runs(index, at_baseline(index, {{axis.key, value}}), "--robustness");
+        judged = evaluate_findings(cell, findings, options);
+        if (at_base) {
+          baseline_results = judged;
+          baseline_judged = true;
+        }
+      }
+      const std::vector<FindingResult>& here = at_base ? baseline_results : judged;
+      for (std::size_t f = 0; f < findings.size(); ++f) axis.results[f].push_back(here[f]);
     }
     axis.depends.assign(findings.size(), false);
     for (std::size_t f = 0; f < findings.size(); ++f) {

@@ -54,6 +54,9 @@ SweepIndex pool_one_at_a_time(const std::vector<std::string>& folders);
 // Judges `findings` along every axis of the pooled sweeps.
 Robustness judge_robustness(const std::vector<std::string>& folders, const std::vector<Finding>& findings,
                             const ReportOptions& options = {});
+// The same on sweeps already pooled (pool_one_at_a_time of `folders`).
+Robustness judge_robustness(const SweepIndex& pooled, const std::vector<std::string>& folders,
+                            const std::vector<Finding>& findings, const ReportOptions& options = {});
 
 // "25–1000" style text of a range of an axis's values, or the one value.
 std::string value_range(const RobustnessAxis& axis, std::size_t first, std::size_t last);
