@@ -175,9 +175,9 @@ py::dict sweep(std::optional<std::string> scenario, std::optional<std::vector<st
     g.axes.push_back(std::move(axis));
   }
   if (!vary.empty()) {
-    std::vector<std::string> base_values;
-    for (const GridAxis& axis : g.axes) base_values.push_back(scenario_value_yaml(base, axis.key));
-    set_one_at_a_time_baselines(g, base_values);
+    std::vector<std::string> keys;
+    for (const GridAxis& axis : g.axes) keys.push_back(axis.key);
+    set_one_at_a_time_baselines(g, scenario_values_yaml(base, keys));
   }
   const std::vector<SweepJob> jobs = make_sweep_jobs(tmp.path.string(), g);
   for (const SweepJob& job : jobs) {

@@ -601,32 +601,45 @@ std::string scenario_to_yaml(const Scenario& s) {
   return w.out;
 }
 
-std::string scenario_value_yaml(const Scenario& s, std::string_view key) {
+std::vector<std::string> scenario_values_yaml(const Scenario& s, const std::vector<std::string>& keys) {
   const YAML::Node root = YAML::Load(scenario_to_yaml(s));
-  YAML::Node node = root;
-  std::string path;
-  for (const auto& part : split_path(key)) {
-    path += (path.empty() ? "" : ".") + part;
-    const YAML::Node here = node;
-    YAML::Node next;
-    bool found = false;
-    if (here.IsMap()) {
-      const YAML::Node child = here[part];  // a missing key gives an invalid node, which reset() refuses
-      found = child.IsDefined();
-      if (found) next.reset(child);
-    } else if (here.IsSequence()) {
-      std::size_t i = 0;
-      const auto r = std::from_chars(part.data(), part.data() + part.size(), i);
-      found = r.ec == std::errc() && r.ptr == part.data() + part.size() && i < here.size();
-      if (found) next.reset(here[i]);
+  std::vector<std::string> out;
+  out.reserve(keys.size());
+  for (const std::string& key : keys) {
+    YAML::Node node;
+    node.reset(root);
+    std::string path;
+    for (const auto& part : split_path(key)) {
+      path += (path.empty() ? "" : ".") + part;
+      const YAML::Node here = node;
+      YAML::Node next;
+      bool found = false;
+      if (here.IsMap()) {
+        const YAML::Node child = here[part];  // a missing key gives an invalid node, which reset() refuses
+        found = child.IsDefined();
+        if (found) next.reset(child);
+      } else if (here.IsSequence()) {
+        std::size_t i = 0;
+        const auto r = std::from_chars(part.data(), part.data() + part.size(), i);
+        found = r.ec == std::errc() && r.ptr == part.data() + part.size() && i < here.size();
+        if (found) next.reset(here[i]);
+      }
+      if (!found) throw InputError(path + ": no such key in the scenario");
+      node.reset(next);
     }
-    if (!found) throw InputError(path + ": no such key in the scenario");
-    node.reset(next);
+    if (node.IsScalar()) {
+      out.push_back(node.Scalar());
+    } else {
+      YAML::Emitter e;
+      e << YAML::Flow << node;
+      out.emplace_back(e.c_str());
+    }
   }
-  if (node.IsScalar()) return node.Scalar();
-  YAML::Emitter e;
-  e << YAML::Flow << node;
-  return e.c_str();
+  return out;
+}
+
+std::string scenario_value_yaml(const Scenario& s, std::string_view key) {
+  return scenario_values_yaml(s, {std::string(key)}).front();
 }
 
 std::string canonical_key_path(std::string_view key) {

@@ -6,6 +6,7 @@
 
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "core/params.hpp"
 
@@ -26,6 +27,8 @@ std::string canonical_key_path(std::string_view key);
 // The value at a key path of the resolved scenario, as YAML text (a scalar as written in
 // scenario.yaml, a list or map in flow style); an unknown key is an InputError.
 std::string scenario_value_yaml(const Scenario& s, std::string_view key);
+// The same for several keys, from one writing of the scenario.
+std::vector<std::string> scenario_values_yaml(const Scenario& s, const std::vector<std::string>& keys);
 
 // Applies one `key.path=value` override (value in YAML; list entries by index: robots.team.1.name).
 void apply_override(Scenario& s, std::string_view assignment);

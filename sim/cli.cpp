@@ -302,22 +302,27 @@ void hash_scenarios(const SweepPlan& plan, std::vector<SweepJob>& jobs) {
 
 // The baselines of a one-at-a-time design: each axis's value in the scenario
 // (set_one_at_a_time_baselines).
+std::vector<std::string> axis_keys(const SweepGrid& grid) {
+  std::vector<std::string> keys;
+  for (const GridAxis& axis : grid.axes) keys.push_back(axis.key);
+  return keys;
+}
+
 void set_baseline(SweepGrid& grid, const Scenario& scenario) {
-  std::vector<std::string> values;
   for (const GridAxis& axis : grid.axes) {
     // An unknown key is reported as --set reports it (with the keys allowed there).
     Scenario probe = scenario;
     apply_option(probe, "--vary " + axis.key, axis.key, axis.values.front());
-    values.push_back(scenario_value_yaml(scenario, axis.key));
   }
-  set_one_at_a_time_baselines(grid, values);
+  set_one_at_a_time_baselines(grid, scenario_values_yaml(scenario, axis_keys(grid)));
 }
 
 // A variant or network preset may set a varied key itself; the design has one baseline, so a
 // baseline cell whose value differs from it is refused.
 void check_baseline(const SweepGrid& grid, const Scenario& s, const std::string& variant, const std::string& network) {
+  const std::vector<std::string> values = scenario_values_yaml(s, axis_keys(grid));
   for (std::size_t i = 0; i < grid.axes.size(); ++i) {
-    const std::string here = scenario_value_yaml(s, grid.axes[i].key);
+    const std::string& here = values[i];
     const std::string& base = grid.baseline[i];
     if (!same_axis_value(here, base)) {
       throw InputError("--vary " + grid.axes[i].key + ": variant " + variant + " on network " + network + " has " + here +
