@@ -37,9 +37,7 @@ std::uint64_t to_ns(double t) { return static_cast<std::uint64_t>(std::llround(t
 // The schemas of wmsim's own channels.
 constexpr std::string_view kErrorSchema = R"({"title":"wmsim.ErrorSample","description":"One sample of an error series (errors.csv): an observer's error about a target, at the message's log time","type":"object","properties":{"error":{"type":["number","null"],"description":"the error: m for position and pose, m/s for velocity and twist; null when not defined"}},"required":["error"]})";
 constexpr std::string_view kSensorSchema = R"({"title":"wmsim.SensorReading","description":"One row of sensors.csv: a reading of a robot's sensor in its own frame, and the true value","type":"object","properties":{"kind":{"type":"string","enum":["odometry","compass","landmark","ball","teammate"]},"x":{"type":["number","null"],"description":"m"},"y":{"type":["number","null"],"description":"m"},"theta":{"type":["number","null"],"description":"rad"},"true_x":{"type":["number","null"],"description":"m"},"true_y":{"type":["number","null"],"description":"m"},"true_theta":{"type":["number","null"],"description":"rad"}},"required":["kind","x","y","theta","true_x","true_y","true_theta"]})";
-constexpr std::string_view kInboxSchema = R"json({"title":"wmsim.Inbox","description":"What one robot is waiting for and what it last received, at a truth time (the replay's --focus panel)","type":"object","properties":{"robot":{"type":"string"},"waiting":{"type":"array","description":"messages to the robot sent and not yet delivered, in sent order","items":{"type":"object","properties":{"sender":{"type":"string"},"sent_t":{"type":"number"},"age_s":{"type":"number","description":"s since it was sent"},"latency_s":{"type":"number","description":"s from sending to its delivery, still ahead"}},"required":["sender","sent_t","age_s","latency_s"]}},"oldest_age_s":{"type":["number","null"],"description":"age of the oldest message waited for; null when none"},"last":{"type":"array","description":"the latest messages to the robot that arrived or were lost in the last second, latest first","items":{"type":"object","properties":{"sender":{"type":"string"},"sent_t":{"type":"number"},"lost":{"type":"boolean"},"latency_s":{"type":["number","null"],"description":"how late it arrived; null when lost"}},"required":["sender","sent_t","lost","latency_s"]}}},"required":["robot","waiting","oldest_age_s","last"]})json";
-constexpr std::size_t kInboxLast = 4;       ///< received or lost messages listed, as the replay's panel
-constexpr double kInboxLookback = 1.0;      ///< s: how far back they are listed
+constexpr std::string_view kInboxSchema = R"json({"title":"wmsim.Inbox","description":"What one robot is waiting for and what it last received, at a truth time (the replay's --focus panel)","type":"object","properties":{"robot":{"type":"string"},"waiting":{"type":"array","description":"messages to the robot sent and not yet delivered, in sent order","items":{"type":"object","properties":{"sender":{"type":"string"},"sent_t":{"type":"number"},"age_s":{"type":"number","description":"s since it was sent"},"latency_s":{"type":"number","description":"s from sending to its delivery, still ahead"}},"required":["sender","sent_t","age_s","latency_s"]}},"oldest_age_s":{"type":["number","null"],"description":"age of the oldest message waited for; null when none"},"last":{"type":"array","description":"the latest messages to the robot that arrived or were lost in the last 10 s, latest first","items":{"type":"object","properties":{"sender":{"type":"string"},"sent_t":{"type":"number"},"lost":{"type":"boolean"},"latency_s":{"type":["number","null"],"description":"how late it arrived; null when lost"}},"required":["sender","sent_t","lost","latency_s"]}}},"required":["robot","waiting","oldest_age_s","last"]})json";
 
 constexpr std::string_view kMessageSchema = R"({"title":"wmsim.RadioMessage","description":"One row of messages.csv: a world-model message between teammates, at the time it was sent","type":"object","properties":{"sender":{"type":"string"},"receiver":{"type":"string"},"network_state":{"type":"string","enum":["good","bad"],"description":"the link's state when sent"},"delivered":{"type":"boolean"},"latency_s":{"type":["number","null"],"description":"s from sending to delivery; null when lost"},"delivered_t":{"type":["number","null"],"description":"simulated time of delivery, s; null when lost"}},"required":["sender","receiver","network_state","delivered","latency_s","delivered_t"]})";
 
@@ -53,35 +51,12 @@ class Json {
     return *this;
   }
   // Shortest text that reads back as the same double; null for NaN and infinities.
-  Json& num(double x) {
-    if (!std::isfinite(x)) return raw("null");
-    char b[32];
-    const auto r = std::to_chars(b, b + sizeof b, x);
-    s.append(b, r.ptr);
-    return *this;
-  }
+  Json& num(double x) { return std::isfinite(x) ? chars(x) : raw("null"); }
   // A float's own shortest text (particles are recorded as floats).
-  Json& num(float x) {
-    if (!std::isfinite(x)) return raw("null");
-    char b[32];
-    const auto r = std::to_chars(b, b + sizeof b, x);
-    s.append(b, r.ptr);
-    return *this;
-  }
+  Json& num(float x) { return std::isfinite(x) ? chars(x) : raw("null"); }
   // A computed value (a quaternion, an ellipse) to 9 significant digits: the files stay small.
-  Json& num9(double x) {
-    if (!std::isfinite(x)) return raw("null");
-    char b[32];
-    const auto r = std::to_chars(b, b + sizeof b, x, std::chars_format::general, 9);
-    s.append(b, r.ptr);
-    return *this;
-  }
-  Json& integer(std::uint64_t x) {
-    char b[24];
-    const auto r = std::to_chars(b, b + sizeof b, x);
-    s.append(b, r.ptr);
-    return *this;
-  }
+  Json& num9(double x) { return std::isfinite(x) ? chars(x, std::chars_format::general, 9) : raw("null"); }
+  Json& integer(std::uint64_t x) { return chars(x); }
   Json& str(std::string_view v) {
     s.push_back('"');
     for (const char c : v) {
@@ -119,6 +94,16 @@ class Json {
     raw("{\"position\":").vec3(x, y, z).raw(",\"orientation\":").yaw(theta).raw("}");
     return *this;
   }
+
+ private:
+  // std::to_chars of x (with the format arguments given), appended.
+  template <class T, class... Format>
+  Json& chars(T x, Format... format) {
+    char b[32];
+    const auto r = std::to_chars(b, b + sizeof b, x, format...);
+    s.append(b, r.ptr);
+    return *this;
+  }
 };
 
 struct Rgba {
@@ -128,13 +113,11 @@ Rgba with_alpha(Rgba c, double a) { return {c.r, c.g, c.b, a}; }
 
 void color(Json& j, Rgba c) { j.raw("{\"r\":").num(c.r).raw(",\"g\":").num(c.g).raw(",\"b\":").num(c.b).raw(",\"a\":").num(c.a).raw("}"); }
 
-// One robot colour per team position (observers' ghosts take their robot's colour).
-Rgba team_color(int i) {
-  static constexpr Rgba kPalette[] = {{0.12, 0.47, 0.71, 1.0}, {0.84, 0.15, 0.16, 1.0}, {0.58, 0.40, 0.74, 1.0},
-                                      {1.00, 0.50, 0.05, 1.0}, {0.09, 0.75, 0.81, 1.0}, {0.55, 0.34, 0.29, 1.0}};
-  return kPalette[static_cast<std::size_t>(i) % (sizeof kPalette / sizeof kPalette[0])];
-}
-constexpr Rgba kBallColor{1.0, 1.0, 1.0, 1.0};
+// The replay's colours (render/scene.hpp), as Foxglove's 0-1 components.
+Rgba unit_color(render::Rgba c) { return {c.r / 255.0, c.g / 255.0, c.b / 255.0, c.a / 255.0}; }
+// A robot's colour by team position, as in the replay (observers' ghosts take their robot's).
+Rgba team_color(int i) { return unit_color(render::robot_colour(i)); }
+const Rgba kBallColor = unit_color(render::kBallColour);
 
 // The primitives of one SceneEntity, each list's JSON without its brackets, in buffers kept.
 struct Parts {
@@ -535,7 +518,7 @@ class Exporter {
       sources_.push_back({0, samples.size(), [&samples](std::size_t i) { return to_ns(samples[i].t); },
                           [this, &samples, k, ch](std::size_t i) {
                             const double now = samples[i].t;
-                            render::inbox_at(rec_, k, now, kInboxLast, kInboxLookback, &waiting_, &done_);
+                            render::inbox_at(rec_, k, now, render::kInboxRows, render::kInboxLookbackS, &waiting_, &done_);
                             buf_.clear();
                             j_.raw("{\"robot\":").str(rec_.robots[k]).raw(",\"waiting\":[");
                             for (std::size_t w = 0; w < waiting_.size(); ++w) {

@@ -29,9 +29,10 @@ void put_string(std::string& s, std::string_view v) {
   put_u32(s, static_cast<std::uint32_t>(v.size()));
   s.append(v);
 }
-// Overwrites the 8-byte record length at `at` (just after the opcode) with the bytes that follow it.
-void patch_length(std::string& s, std::size_t record_start) {
-  const std::uint64_t len = s.size() - record_start - 9;
+// Overwrites the 8-byte record length at `at` (just after the opcode) with the bytes that follow it
+// in s, plus `more` written after s from another buffer.
+void patch_length(std::string& s, std::size_t record_start, std::uint64_t more = 0) {
+  const std::uint64_t len = s.size() - record_start - 9 + more;
   for (std::size_t i = 0; i < 8; ++i) s[record_start + 1 + i] = static_cast<char>((len >> (8 * i)) & 0xFFu);
 }
 // Starts a record (opcode, length to patch) at the end of s; returns where it starts.
@@ -167,8 +168,7 @@ void Writer::flush_chunk() {
   put_string(scratch_, zstd ? "zstd" : "");
   put_u64(scratch_, stored.size());
   // The length field counts the records too, which are written straight from their buffer.
-  const std::uint64_t len = scratch_.size() - at - 9 + stored.size();
-  for (std::size_t i = 0; i < 8; ++i) scratch_[at + 1 + i] = static_cast<char>((len >> (8 * i)) & 0xFFu);
+  patch_length(scratch_, at, stored.size());
   out_.write(scratch_);
   out_.write(stored);
   ci.chunk_length = out_.offset() - ci.chunk_offset;

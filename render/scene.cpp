@@ -22,8 +22,6 @@ constexpr Rgba kVision{255, 255, 255, 255};
 constexpr double kWallThickness = 0.06;  // m, drawn outside the walls' inner faces
 constexpr double kLostShowS = 0.3;       // s a lost message stays drawn, fading
 constexpr double kLostWindowS = 1.0;    // s over which the panel counts lost messages
-constexpr std::size_t kInboxRows = 4;    // messages the focus robot received or lost, listed
-constexpr double kInboxLookbackS = 10.0; // s: older arrivals and losses are not listed
 constexpr float kOthersAlpha = 0.35f;    // messages not to the focus robot, when there is one
 constexpr Rgba kWaiting{255, 255, 255, 255};  // a message the focus robot is waiting for
 

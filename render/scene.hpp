@@ -38,6 +38,10 @@ struct InboxEvent {
 // allocates once it holds its largest size.
 void inbox_at(const Recording& recording, int robot, double t, std::size_t max_done, double lookback_s,
               std::vector<std::size_t>* waiting, std::vector<InboxEvent>* done);
+// What the focus view lists (and the MCAP export's /inbox channels): the latest kInboxRows
+// messages that arrived or were lost, no older than kInboxLookbackS.
+inline constexpr std::size_t kInboxRows = 4;
+inline constexpr double kInboxLookbackS = 10.0;
 
 struct SceneOptions {
   int focus = -1;         ///< robot whose world model is shown in full; -1: all robots alike
