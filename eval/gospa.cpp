@@ -1,0 +1,102 @@
+#include "eval/gospa.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+#include <stdexcept>
+
+#include "estimators/assignment.hpp"
+
+namespace wmsim {
+
+namespace {
+
+void require_finite(std::span<const Vec2> points) {
+  for (const Vec2 v : points) {
+    if (!std::isfinite(v.x) || !std::isfinite(v.y)) throw std::invalid_argument("GOSPA: a point is not finite");
+  }
+}
+
+}  // namespace
+
+GospaScorer::GospaScorer(double cutoff, double order, double alpha)
+    : cutoff_(cutoff), order_(order), alpha_(alpha), cutoff_p_(std::pow(cutoff, order)),
+      solver_(std::make_unique<AssignmentSolver>()) {
+  if (!(cutoff > 0.0) || !std::isfinite(cutoff) || !(order >= 1.0) || !std::isfinite(order) || !(alpha > 0.0) ||
+      !(alpha <= 2.0) || !std::isfinite(cutoff_p_)) {
+    throw std::invalid_argument("GOSPA needs cut-off c > 0, order 1 <= p and 0 < alpha <= 2, all finite");
+  }
+}
+
+GospaScorer::~GospaScorer() = default;
+GospaScorer::GospaScorer(GospaScorer&&) noexcept = default;
+GospaScorer& GospaScorer::operator=(GospaScorer&&) noexcept = default;
+
+GospaScorer::Matching GospaScorer::match(std::span<const Vec2> estimates, std::span<const Vec2> truth) {
+  require_finite(estimates);
+  require_finite(truth);
+  const int rows = static_cast<int>(estimates.size()), cols = static_cast<int>(truth.size());
+  // Estimates are rows, true points columns; resize keeps the capacity, so no allocation once the
+  // largest sizes have been seen.
+  cost_.resize(estimates.size() * truth.size());
+  row_to_col_.resize(estimates.size());
+  for (int i = 0; i < rows; ++i) {
+    for (int j = 0; j < cols; ++j) {
+      cost_[static_cast<std::size_t>(i) * cols + j] = std::pow(std::min(norm(estimates[i] - truth[j]), cutoff_), order_);
+    }
+  }
+  solver_->solve(cost_.data(), rows, cols, row_to_col_.data());
+  Matching m;
+  for (int i = 0; i < rows; ++i) {
+    const int j = row_to_col_[i];
+    if (j < 0) continue;
+    if (norm(estimates[i] - truth[j]) < cutoff_) {
+      ++m.assigned;
+      m.localization_sum += cost_[static_cast<std::size_t>(i) * cols + j];
+    } else {
+      ++m.far_pairs;  // one missed target and one false estimate
+    }
+  }
+  return m;
+}
+
+GospaParts GospaScorer::gospa(std::span<const Vec2> estimates, std::span<const Vec2> truth) {
+  const Matching m = match(estimates, truth);
+  const int nx = static_cast<int>(estimates.size()), ny = static_cast<int>(truth.size());
+  const double inv_p = 1.0 / order_;
+  GospaParts r;
+  r.assigned = m.assigned;
+  r.missed_targets = ny - m.assigned;
+  r.false_estimates = nx - m.assigned;
+  r.cardinality_error = std::abs(nx - ny);
+  r.localization = std::pow(m.localization_sum, inv_p);
+  // The permutation form: far pairs at c^p, the unpaired points of the larger set at c^p / alpha.
+  r.gospa = std::pow(m.localization_sum + cutoff_p_ * m.far_pairs + cutoff_p_ / alpha_ * r.cardinality_error, inv_p);
+  if (alpha_ == 2.0) {
+    r.missed = std::pow(cutoff_p_ / 2.0 * r.missed_targets, inv_p);
+    r.false_tracks = std::pow(cutoff_p_ / 2.0 * r.false_estimates, inv_p);
+  } else {
+    r.missed = r.false_tracks = std::numeric_limits<double>::quiet_NaN();
+  }
+  return r;
+}
+
+double GospaScorer::ospa(std::span<const Vec2> estimates, std::span<const Vec2> truth) {
+  const std::size_t n = std::max(estimates.size(), truth.size()), m = std::min(estimates.size(), truth.size());
+  if (n == 0) return 0.0;
+  const Matching mt = match(estimates, truth);
+  const double sum = mt.localization_sum + cutoff_p_ * static_cast<double>(static_cast<std::size_t>(mt.far_pairs) + (n - m));
+  return std::pow(sum / static_cast<double>(n), 1.0 / order_);
+}
+
+GospaParts gospa(std::span<const Vec2> estimates, std::span<const Vec2> truth, double cutoff, double order,
+                 double alpha) {
+  return GospaScorer(cutoff, order, alpha).gospa(estimates, truth);
+}
+
+double ospa(std::span<const Vec2> estimates, std::span<const Vec2> truth, double cutoff, double order) {
+  return GospaScorer(cutoff, order).ospa(estimates, truth);
+}
+
+}  // namespace wmsim
