@@ -172,6 +172,7 @@ struct VisionParams {
   double variance_along = 0.0036;     ///< m^2 per m of distance, along the line of sight
   double variance_across = 0.0009;    ///< m^2 per m of distance, across it
   bool occlusion = true;              ///< bodies hide what is behind them
+  double team_misread_probability = 0.0;  ///< chance that a seen robot's team colour is read wrong
   std::vector<Vec2> landmarks = {
       // The four field corners, the ends of the halfway line, where the centre circle (r = 1 m)
       // meets the halfway line, and the corners of the two penalty areas (1 m deep, 4 m wide),
@@ -188,6 +189,7 @@ struct VisionParams {
     v("variance_along", s.variance_along, "noise variance along the line of sight per metre of distance, m^2/m", Range::non_negative(10.0));
     v("variance_across", s.variance_across, "noise variance across the line of sight per metre of distance, m^2/m", Range::non_negative(10.0));
     v("occlusion", s.occlusion, "robots and the ball hide what is behind them");
+    v("team_misread_probability", s.team_misread_probability, "probability that vision reads a robot's team colour wrong", Range::probability());
     v("landmarks", s.landmarks, "static landmark points [x, y] in the field, m", Range{-1000.0, 1000.0});
   }
 };

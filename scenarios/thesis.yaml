@@ -60,6 +60,7 @@ sensors:                                  # each robot's sensors
     variance_along: 0.0036                # noise variance along the line of sight per metre of distance, m^2/m
     variance_across: 0.0009               # noise variance across the line of sight per metre of distance, m^2/m
     occlusion: true                       # robots and the ball hide what is behind them
+    team_misread_probability: 0           # probability that vision reads a robot's team colour wrong
     landmarks:                            # static landmark points [x, y] in the field, m
       - [-4.5, -3]
       - [-4.5, 3]

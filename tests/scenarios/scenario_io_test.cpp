@@ -50,6 +50,7 @@ TEST(ScenarioIo, ThesisValues) {
   EXPECT_DOUBLE_EQ(s.field.wall_half_x(), 5.5);
   EXPECT_DOUBLE_EQ(s.period, 0.03);
   EXPECT_EQ(s.sensors.vision.landmarks.size(), 16u);
+  EXPECT_EQ(s.sensors.vision.team_misread_probability, 0.0);
   EXPECT_DOUBLE_EQ(s.network.bad.loss, 0.65);
   EXPECT_NEAR(s.network.good.gamma_shape(), 2.25, 1e-12);
   EXPECT_NEAR(s.network.bad.gamma_scale(), 0.0666667, 1e-6);
@@ -130,6 +131,8 @@ TEST(ScenarioIo, OutOfRangeAndNonFinite) {
   EXPECT_CONTAINS(load_error("duration: 1e999\n"), "not a finite number");
   EXPECT_CONTAINS(load_error("network:\n  bad:\n    loss: 1.5\n"), "network.bad.loss: 1.5 is out of range; allowed: [0, 1]");
   EXPECT_CONTAINS(load_error("network:\n  good:\n    latency_sd: -0.01\n"), "network.good.latency_sd");
+  EXPECT_CONTAINS(load_error("sensors:\n  vision:\n    team_misread_probability: 1.5\n"),
+                  "sensors.vision.team_misread_probability: 1.5 is out of range; allowed: [0, 1]");
 }
 
 TEST(ScenarioIo, EmptyNonYamlAndBinary) {
