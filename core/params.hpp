@@ -111,6 +111,13 @@ struct RobotsParams {
     v("planner", s.planner, "the random target-pose planner");
     v("team", s.team, "the robots, in order; 1 to 64 of them");
   }
+
+  // The same parameters without a robot: the opponents of a scenario that has none.
+  static RobotsParams no_team() {
+    RobotsParams p;
+    p.team.clear();
+    return p;
+  }
 };
 
 struct BallParams {
@@ -291,6 +298,9 @@ struct Scenario {
   double physics_step = 0.005;  ///< s: Box2D step; the period must be a whole multiple of it
   FieldParams field;
   RobotsParams robots;
+  // The opposing team: bodies on the field like the robots, moved by the same planner with their
+  // own parameters, but with no world model and no messages. None in the thesis world.
+  RobotsParams opponents = RobotsParams::no_team();
   BallParams ball;
   SensorsParams sensors;
   NetworkParams network;
@@ -305,6 +315,7 @@ struct Scenario {
     v("physics_step", s.physics_step, "physics time step, s; divides the period", Range{1e-5, 0.1});
     v("field", s.field, "the field and its walls");
     v("robots", s.robots, "the team and its motion");
+    v("opponents", s.opponents, "the opposing team: no world model, no messages; keys left out take robots' values");
     v("ball", s.ball, "the ball");
     v("sensors", s.sensors, "each robot's sensors");
     v("network", s.network, "the network between teammates");

@@ -12,6 +12,7 @@
 #include <map>
 #include <sstream>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "core/errors.hpp"
@@ -318,10 +319,13 @@ std::string pretty(double x) {
 class Writer {
  public:
   std::string out;
+  const void* omit = nullptr;  // a section left out of the text altogether
 
   template <class T>
   void write_struct(const T& obj, int indent) {
-    auto v = [&](const char* key, auto& member, const char* doc, auto&&...) { write_key(key, member, doc, indent); };
+    auto v = [&](const char* key, auto& member, const char* doc, auto&&...) {
+      if (static_cast<const void*>(&member) != omit) write_key(key, member, doc, indent);
+    };
     visit(obj, v);
   }
 
@@ -468,7 +472,15 @@ Scenario load_scenario_text(const std::string& text, const std::string& source) 
   Scenario s;
   Marks marks;
   try {
-    Loader(source, &marks).load_struct(s, root, "");
+    Loader loader(source, &marks);
+    loader.load_struct(s, root, "");
+    // Keys of opponents that the file leaves out take the values of its robots (not their team):
+    // the section is loaded once more, over those. The first load has checked it already.
+    if (const YAML::Node opponents = root["opponents"]) {
+      s.opponents = s.robots;
+      s.opponents.team.clear();
+      loader.load_struct(s.opponents, opponents, "opponents");
+    }
   } catch (const YAML::Exception& e) {
     fail({source, e.mark.line, e.mark.column}, "", "YAML error: " + e.msg);
   }
@@ -536,42 +548,63 @@ void validate_impl(const Scenario& s, const std::string& source, const Marks* ma
   const auto& team = s.robots.team;
   if (team.empty() || team.size() > 64)
     bad("robots.team", std::to_string(team.size()) + " robots; allowed: 1 to 64");
+  if (s.opponents.team.size() > 64)
+    bad("opponents.team", std::to_string(s.opponents.team.size()) + " opponents; allowed: 0 to 64");
   const double hx = s.field.wall_half_x(), hy = s.field.wall_half_y();
-  const double r = s.robots.radius;
-  for (std::size_t i = 0; i < team.size(); ++i) {
-    const std::string p = "robots.team[" + std::to_string(i) + "]";
-    if (!valid_name(team[i].name))
-      bad(p + ".name", "'" + team[i].name + "' is not allowed; allowed: 1 to 32 letters, digits, '_' or '-', not 'ball' or 'self'");
+  // Every body of both teams, the robots first: names are unique across the teams, and no two
+  // bodies start in each other.
+  struct Body {
+    std::string path;
+    const RobotSpec* spec;
+    double radius;
+  };
+  std::vector<Body> bodies;
+  const std::pair<const char*, const RobotsParams*> teams[] = {{"robots", &s.robots}, {"opponents", &s.opponents}};
+  for (const auto& [key, rp] : teams) {
+    for (std::size_t i = 0; i < rp->team.size(); ++i)
+      bodies.push_back({std::string(key) + ".team[" + std::to_string(i) + "]", &rp->team[i], rp->radius});
+  }
+  for (std::size_t i = 0; i < bodies.size(); ++i) {
+    const std::string& p = bodies[i].path;
+    const RobotSpec& spec = *bodies[i].spec;
+    const double r = bodies[i].radius;
+    if (!valid_name(spec.name))
+      bad(p + ".name", "'" + spec.name + "' is not allowed; allowed: 1 to 32 letters, digits, '_' or '-', not 'ball' or 'self'");
     for (std::size_t j = 0; j < i; ++j)
-      if (team[j].name == team[i].name) bad(p + ".name", "'" + team[i].name + "' is the name of robots.team[" + std::to_string(j) + "] too");
-    const Vec2 q = team[i].start.p;
+      if (bodies[j].spec->name == spec.name) bad(p + ".name", "'" + spec.name + "' is the name of " + bodies[j].path + " too");
+    const Vec2 q = spec.start.p;
     if (std::abs(q.x) + r > hx || std::abs(q.y) + r > hy)
       bad(p + ".start", "[" + shortest(q.x) + ", " + shortest(q.y) + "] puts the robot (radius " + shortest(r) +
                             ") through the walls at x = +-" + shortest(hx) + ", y = +-" + shortest(hy));
-    for (std::size_t j = 0; j < i; ++j)
-      if (norm(team[j].start.p - q) < 2 * r)
-        bad(p + ".start", "overlaps robots.team[" + std::to_string(j) + "] (centres " + pretty(norm(team[j].start.p - q)) +
-                              " m apart, less than two radii " + shortest(2 * r) + " m)");
+    for (std::size_t j = 0; j < i; ++j) {
+      const double d = norm(bodies[j].spec->start.p - q), rr = bodies[j].radius + r;
+      if (d < rr)
+        bad(p + ".start", "overlaps " + bodies[j].path + " (centres " + pretty(d) + " m apart, less than " +
+                              (bodies[j].radius == r ? "two radii " : "their radii summed, ") + shortest(rr) + " m)");
+    }
   }
   const Vec2 b = s.ball.start;
   if (std::abs(b.x) + s.ball.radius > hx || std::abs(b.y) + s.ball.radius > hy)
     bad("ball.start", "[" + shortest(b.x) + ", " + shortest(b.y) + "] is outside the walls");
-  for (std::size_t j = 0; j < team.size(); ++j)
-    if (norm(team[j].start.p - b) < r + s.ball.radius)
-      bad("ball.start", "overlaps robots.team[" + std::to_string(j) + "]");
+  for (const Body& body : bodies)
+    if (norm(body.spec->start.p - b) < body.radius + s.ball.radius) bad("ball.start", "overlaps " + body.path);
   if (2 * (s.robots.radius + s.robots.planner.target_margin) >= std::min(2 * hx, 2 * hy))
     bad("robots.planner.target_margin", "leaves no room for targets inside the walls");
+  // An empty team's parameters move nothing: a small field without opponents needs no room for them.
+  if (!s.opponents.team.empty() && 2 * (s.opponents.radius + s.opponents.planner.target_margin) >= std::min(2 * hx, 2 * hy))
+    bad("opponents.planner.target_margin", "leaves no room for targets inside the walls");
   for (std::size_t i = 0; i < s.events.size(); ++i) {
     const EventSpec& e = s.events[i];
     const std::string p = "events[" + std::to_string(i) + "]";
-    bool known = e.object == "ball";
-    for (const RobotSpec& r : team) known |= r.name == e.object;
-    if (!known) bad(p + ".object", "'" + e.object + "' is not a robot of the team or ball");
+    const Body* body = nullptr;
+    for (const Body& c : bodies)
+      if (c.spec->name == e.object) body = &c;
+    if (!body && e.object != "ball") bad(p + ".object", "'" + e.object + "' is not a robot of either team or ball");
     if (e.t > s.duration)
       bad(p + ".t", shortest(e.t) + " s is after the end of the run (duration " + shortest(s.duration) +
                         " s); allowed: 0 to the duration");
     if (e.kind == EventKind::teleport) {
-      const double rad = e.object == "ball" ? s.ball.radius : r;
+      const double rad = body ? body->radius : s.ball.radius;
       if (std::abs(e.to.p.x) + rad > hx || std::abs(e.to.p.y) + rad > hy)
         bad(p + ".to", "[" + shortest(e.to.p.x) + ", " + shortest(e.to.p.y) + "] is outside the walls");
     }
@@ -597,6 +630,9 @@ void validate_scenario(const Scenario& s, const std::string& source) { validate_
 std::string scenario_to_yaml(const Scenario& s) {
   Writer w;
   w.out = "# wmsim scenario (fully resolved: every key, with the defaults filled in)\n";
+  // A scenario without opponents is written without the section: an empty team's parameters move
+  // nothing, and the text stays the thesis world's.
+  if (s.opponents.team.empty()) w.omit = &s.opponents;
   w.write_struct(s, 0);
   return w.out;
 }

@@ -12,7 +12,8 @@
 
 namespace wmsim {
 
-// The scenario in a YAML file. Keys left out keep their defaults (the thesis world).
+// The scenario in a YAML file. Keys left out keep their defaults (the thesis world), except that
+// those of an `opponents` section take the values of the file's robots (their team excepted).
 Scenario load_scenario_file(const std::string& path);
 // The scenario in YAML text; `source` names it in error messages.
 Scenario load_scenario_text(const std::string& text, const std::string& source);
@@ -34,12 +35,13 @@ std::vector<std::string> scenario_values_yaml(const Scenario& s, const std::vect
 void apply_override(Scenario& s, std::string_view assignment);
 
 // Checks what single keys cannot: relations between values (the period a multiple of the physics
-// step, latency mean above its minimum, unique robot names, bodies inside the walls and apart).
+// step, latency mean above its minimum, robot names unique across both teams, bodies of either
+// team inside the walls and apart).
 // `source` prefixes the message.
 void validate_scenario(const Scenario& s, const std::string& source);
 
-// The fully resolved scenario as YAML, every key written, with its documentation as comments.
-// Loading it gives back the same scenario.
+// The fully resolved scenario as YAML, every key written, with its documentation as comments;
+// without opponents, no opponents section. Loading it gives back the same scenario.
 std::string scenario_to_yaml(const Scenario& s);
 
 }  // namespace wmsim

@@ -222,3 +222,155 @@ TEST(ScenarioIo, EveryShippedScenarioLoads) {
 
 }  // namespace
 }  // namespace wmsim
+
+namespace wmsim {
+namespace {
+
+// A section's text as the writer gives it, for comparing whole sections.
+template <class T>
+std::string yaml_of(const T& section) {
+  Scenario s;
+  s.robots = section;
+  const std::string all = scenario_to_yaml(s);
+  const auto a = all.find("\nrobots:"), b = all.find("\nball:");
+  return all.substr(a, b - a);
+}
+
+TEST(Opponents, NoneInTheThesisWorldAndNoneWritten) {
+  const Scenario s = load_default_scenario();
+  EXPECT_TRUE(s.opponents.team.empty());
+  EXPECT_TRUE(Scenario{}.opponents.team.empty());
+  EXPECT_EQ(Scenario{}.robots.team.size(), 3u);
+  EXPECT_EQ(scenario_to_yaml(s).find("opponents"), std::string::npos);
+  // Parameters of an empty team are not written either: they move nothing.
+  Scenario other = s;
+  other.opponents.max_speed = 0.5;
+  EXPECT_EQ(scenario_to_yaml(other), scenario_to_yaml(s));
+  EXPECT_THROW(scenario_value_yaml(s, "opponents.max_speed"), InputError);
+}
+
+TEST(Opponents, KeysLeftOutTakeTheRobotsValues) {
+  // The opponents come first in the file: robots' values are still the ones they take.
+  const Scenario s = load_scenario_text(
+      "opponents:\n  radius: 0.3\n  planner:\n    escape_distance: 1\n  team:\n"
+      "    - {name: opp1, start: [3, 0, 3.14]}\n    - {name: opp2, start: [3, 1.5, 3.14]}\n"
+      "robots:\n  max_speed: 1.5\n  dynamics: dynamic\n  planner:\n    max_leg_time: 7\n",
+      "o.yaml");
+  ASSERT_EQ(s.opponents.team.size(), 2u);
+  EXPECT_EQ(s.opponents.team[1].name, "opp2");
+  EXPECT_EQ(s.robots.team.size(), 3u);  // the robots' team is not the opponents'
+  EXPECT_DOUBLE_EQ(s.opponents.radius, 0.3);
+  EXPECT_DOUBLE_EQ(s.robots.radius, 0.25);
+  EXPECT_DOUBLE_EQ(s.opponents.max_speed, 1.5);
+  EXPECT_EQ(s.opponents.dynamics, Dynamics::dynamic);
+  EXPECT_DOUBLE_EQ(s.opponents.planner.max_leg_time, 7.0);
+  EXPECT_DOUBLE_EQ(s.opponents.planner.escape_distance, 1.0);
+  EXPECT_DOUBLE_EQ(s.robots.planner.escape_distance, 1.5);
+  EXPECT_DOUBLE_EQ(s.opponents.max_acceleration, 1.5);  // left out in both: the default
+  // Without a team the section still takes the robots' values.
+  const Scenario none = load_scenario_text("robots:\n  mass: 30\nopponents:\n  max_speed: 1\n", "o.yaml");
+  EXPECT_TRUE(none.opponents.team.empty());
+  EXPECT_DOUBLE_EQ(none.opponents.mass, 30.0);
+  EXPECT_DOUBLE_EQ(none.opponents.max_speed, 1.0);
+}
+
+TEST(Opponents, OverridesApplyToTheLoadedValues) {
+  Scenario s = load_scenario_text("robots:\n  max_speed: 1.5\nopponents:\n  team:\n    - {name: opp1, start: [3, 0, 0]}\n",
+                                  "o.yaml");
+  apply_override(s, "opponents.max_acceleration=1");
+  apply_override(s, "opponents.team.0.name=rival");
+  apply_override(s, "opponents.team[0].start=[2, -2, 0.5]");
+  validate_scenario(s, "o.yaml");
+  EXPECT_DOUBLE_EQ(s.opponents.max_speed, 1.5);
+  EXPECT_DOUBLE_EQ(s.opponents.max_acceleration, 1.0);
+  EXPECT_DOUBLE_EQ(s.robots.max_acceleration, 1.5);
+  EXPECT_EQ(s.opponents.team[0].name, "rival");
+  EXPECT_DOUBLE_EQ(s.opponents.team[0].start.p.y, -2.0);
+  EXPECT_EQ(scenario_value_yaml(s, "opponents.team.0.name"), "rival");
+  EXPECT_CONTAINS(override_error("opponents.max_sped=1"), "opponents.max_sped: unknown key");
+  EXPECT_CONTAINS(override_error("opponents.team=[{name: alpha, start: [3, 0, 0]}]"),
+                  "opponents.team[0].name: 'alpha' is the name of robots.team[0] too");
+}
+
+TEST(Opponents, WrittenScenarioLoadsBackIdentically) {
+  Scenario s;
+  s.robots.max_speed = 1.25;
+  s.opponents.team = {{"opp1", {{3.0, 0.0}, kPi}}, {"opp2", {{3.0, 1.5}, -3.0}}};
+  s.opponents.radius = 0.2;
+  s.opponents.dynamics = Dynamics::dynamic;
+  s.opponents.behaviour = Behaviour::play;
+  s.opponents.planner.kick_speed_max = 4.5;
+  const std::string yaml = scenario_to_yaml(s);
+  EXPECT_NE(yaml.find("\nopponents:"), std::string::npos);
+  const Scenario back = load_scenario_text(yaml, "written.yaml");
+  EXPECT_EQ(scenario_to_yaml(back), yaml);
+  EXPECT_EQ(yaml_of(back.opponents), yaml_of(s.opponents));
+  EXPECT_DOUBLE_EQ(back.opponents.max_speed, 2.0);  // written in full: the robots' 1.25 is not taken
+  EXPECT_EQ(back.opponents.behaviour, Behaviour::play);
+  EXPECT_EQ(back.opponents.team[1].start, s.opponents.team[1].start);
+  // And without opponents.
+  const Scenario plain = load_scenario_text(scenario_to_yaml(Scenario{}), "written.yaml");
+  EXPECT_TRUE(plain.opponents.team.empty());
+  EXPECT_EQ(scenario_to_yaml(plain), scenario_to_yaml(Scenario{}));
+}
+
+std::string with_opponents(const std::string& team, const std::string& more = "") {
+  return "opponents:\n" + more + "  team:\n" + team;
+}
+
+TEST(Opponents, ValidationCoversBothTeams) {
+  const std::string dup = load_error(with_opponents("    - {name: opp1, start: [3, 0, 0]}\n    - {name: gamma, start: [3, 1, 0]}\n"));
+  EXPECT_CONTAINS(dup, "test.yaml:4:8: opponents.team[1].name: 'gamma' is the name of robots.team[2] too");
+  EXPECT_CONTAINS(load_error(with_opponents("    - {name: opp1, start: [3, 0, 0]}\n    - {name: opp1, start: [3, 1, 0]}\n")),
+                  "opponents.team[1].name: 'opp1' is the name of opponents.team[0] too");
+  EXPECT_CONTAINS(load_error(with_opponents("    - {name: ball, start: [3, 0, 0]}\n")),
+                  "opponents.team[0].name: 'ball' is not allowed");
+  // A robot's name taken by an opponent listed in the file before the robots: the robot is first.
+  EXPECT_CONTAINS(load_error(with_opponents("    - {name: delta, start: [3, 0, 0]}\n") +
+                             "robots:\n  team:\n    - {name: delta, start: [0, 1, 0]}\n"),
+                  "test.yaml:3:8: opponents.team[0].name: 'delta' is the name of robots.team[0] too");
+
+  const std::string overlap = load_error(with_opponents("    - {name: opp1, start: [1.2, 1.5, 0]}\n"));
+  EXPECT_CONTAINS(overlap, "test.yaml:3:20: opponents.team[0].start: overlaps robots.team[1] (centres 0.2 m apart, less than two radii 0.5 m)");
+  EXPECT_CONTAINS(load_error(with_opponents("    - {name: opp1, start: [1.4, 1.5, 0]}\n", "  radius: 0.2\n")),
+                  "opponents.team[0].start: overlaps robots.team[1] (centres 0.4 m apart, less than their radii summed, 0.45 m)");
+  EXPECT_CONTAINS(load_error(with_opponents("    - {name: opp1, start: [3, 0, 0]}\n    - {name: opp2, start: [3, 0.4, 0]}\n")),
+                  "opponents.team[1].start: overlaps opponents.team[0]");
+  EXPECT_CONTAINS(load_error(with_opponents("    - {name: opp1, start: [0.3, 0, 0]}\n")), "ball.start: overlaps opponents.team[0]");
+
+  EXPECT_CONTAINS(load_error(with_opponents("    - {name: opp1, start: [5.3, 0, 0]}\n", "  radius: 0.3\n")),
+                  "test.yaml:4:20: opponents.team[0].start: [5.3, 0] puts the robot (radius 0.3) through the walls at x = +-5.5, y = +-4");
+  EXPECT_NO_THROW(load_scenario_text(with_opponents("    - {name: opp1, start: [5.3, 0, 0]}\n", "  radius: 0.2\n"), "test.yaml"));
+
+  std::string crowd;
+  for (int i = 0; i < 65; ++i)
+    crowd += "    - {name: o" + std::to_string(i) + ", start: [" + std::to_string(-4.8 + 0.6 * (i % 17)) + ", " +
+             std::to_string(-3.3 + 0.6 * (i / 17)) + ", 0]}\n";
+  EXPECT_CONTAINS(load_error(with_opponents(crowd, "  radius: 0.1\n")), "test.yaml:3:3: opponents.team: 65 opponents; allowed: 0 to 64");
+  EXPECT_NO_THROW(load_scenario_text("opponents:\n  team: []\n", "test.yaml"));
+
+  EXPECT_CONTAINS(load_error(with_opponents("    - {name: opp1, start: [3, 0, 0]}\n", "  planner:\n    target_margin: 4\n")),
+                  "opponents.planner.target_margin: leaves no room for targets inside the walls");
+  // Without a team the opponents' parameters need no room: a small field stays valid.
+  EXPECT_NO_THROW(load_scenario_text("field: {length: 1, width: 1, wall_margin: 0.2}\n"
+                                     "robots:\n  radius: 0.1\n  planner: {target_margin: 0.1}\n  team:\n"
+                                     "    - {name: a, start: [0.3, 0.3, 0]}\nsensors: {vision: {landmarks: []}}\n",
+                                     "test.yaml"));
+  EXPECT_CONTAINS(load_error("opponents:\n  max_sped: 1\n"), "test.yaml:2:3: opponents.max_sped: unknown key");
+  EXPECT_CONTAINS(load_error("opponents:\n  radius: -1\n"), "test.yaml:2:11: opponents.radius: -1 is out of range");
+}
+
+TEST(Opponents, EventsMayNameAnOpponent) {
+  const std::string team = "    - {name: opp1, start: [3, 0, 0]}\n";
+  EXPECT_NO_THROW(load_scenario_text(with_opponents(team) + "events:\n  - {t: 1, kind: teleport, object: opp1, to: [-3, 2, 0]}\n",
+                                     "test.yaml"));
+  EXPECT_CONTAINS(load_error(with_opponents(team) + "events:\n  - {t: 1, kind: hide, object: opp2, duration: 1}\n"),
+                  "events[0].object: 'opp2' is not a robot of either team or ball");
+  // The teleport's bounds are the opponent's own radius.
+  const std::string to_edge = "events:\n  - {t: 1, kind: teleport, object: opp1, to: [5.2, 0, 0]}\n";
+  EXPECT_NO_THROW(load_scenario_text(with_opponents(team, "  radius: 0.2\n") + to_edge, "test.yaml"));
+  EXPECT_CONTAINS(load_error(with_opponents(team, "  radius: 0.4\n") + to_edge), "events[0].to: [5.2, 0] is outside the walls");
+}
+
+}  // namespace
+}  // namespace wmsim
