@@ -24,7 +24,8 @@ constexpr int kPositionIterations = 3;
 // Box2D's default restitution threshold (1 m/s) would make slow bounces inelastic: the ball of
 // the thesis rolls at up to 2 m/s, mostly slower.
 constexpr float kRestitutionThreshold = 0.01f;
-// Fixture tags (b2FixtureUserData::pointer): walls, the ball, robot i as kRobotTag + i.
+// Fixture tags (b2FixtureUserData::pointer): walls, the ball, robot i as kRobotTag + i and
+// opponent k as kRobotTag + robot count + k (the body's index in robots_).
 constexpr std::uintptr_t kWallTag = 1, kBallTag = 2, kRobotTag = 16;
 
 b2Vec2 b2(Vec2 v) { return {static_cast<float>(v.x), static_cast<float>(v.y)}; }
@@ -53,9 +54,8 @@ struct World::Impl : public b2ContactListener {
 World::World(const Scenario& scenario)
     : scenario_(scenario),
       impl_(std::make_unique<Impl>()),
+      n_team_(static_cast<int>(scenario.robots.team.size())),
       ball_rng_(scenario.seed, "ball"),
-      dynamic_(scenario.robots.dynamics == Dynamics::dynamic),
-      play_(scenario.robots.behaviour == Behaviour::play),
       physical_ball_(scenario.ball.model == BallModel::physical),
       step_ns_(seconds_to_ns(scenario.physics_step)),
       step_s_(to_seconds(step_ns_)) {
@@ -99,52 +99,62 @@ World::World(const Scenario& scenario)
   ball_fix.userData.pointer = kBallTag;
   impl_->ball->CreateFixture(&ball_fix);
 
-  const RobotsParams& rp = scenario.robots;
-  robots_.reserve(rp.team.size());
-  for (std::size_t i = 0; i < rp.team.size(); ++i) {
-    const RobotSpec& spec = rp.team[i];
-    b2BodyDef def;
-    def.type = dynamic_ ? b2_dynamicBody : b2_kinematicBody;
-    def.position = b2(spec.start.p);
-    def.angle = static_cast<float>(spec.start.theta);
-    b2Body* body = impl_->world.CreateBody(&def);
-    b2CircleShape shape;
-    shape.m_radius = static_cast<float>(rp.radius);
-    b2FixtureDef fix;
-    fix.shape = &shape;
-    fix.density = static_cast<float>(rp.mass / (kPi * rp.radius * rp.radius));
-    fix.friction = 0.0f;
-    fix.restitution = 0.0f;
-    fix.restitutionThreshold = kRestitutionThreshold;
-    fix.userData.pointer = kRobotTag + i;
-    body->CreateFixture(&fix);
-    Robot r{};
-    r.target = spec.start;
-    r.wheel_pose = r.wheel_taken = spec.start;
-    r.rng = Rng(scenario.seed, "planner/" + spec.name);
-    r.body = body;
-    robots_.push_back(std::move(r));
+  // The team, then the opponents: without opponents the bodies and their order are the team's.
+  robots_.reserve(scenario.robots.team.size() + scenario.opponents.team.size());
+  for (const RobotsParams* rp : {&scenario_.robots, &scenario_.opponents}) {
+    const bool dynamic = rp->dynamics == Dynamics::dynamic;
+    for (const RobotSpec& spec : rp->team) {
+      b2BodyDef def;
+      def.type = dynamic ? b2_dynamicBody : b2_kinematicBody;
+      def.position = b2(spec.start.p);
+      def.angle = static_cast<float>(spec.start.theta);
+      b2Body* body = impl_->world.CreateBody(&def);
+      b2CircleShape shape;
+      shape.m_radius = static_cast<float>(rp->radius);
+      b2FixtureDef fix;
+      fix.shape = &shape;
+      fix.density = static_cast<float>(rp->mass / (kPi * rp->radius * rp->radius));
+      fix.friction = 0.0f;
+      fix.restitution = 0.0f;
+      fix.restitutionThreshold = kRestitutionThreshold;
+      fix.userData.pointer = kRobotTag + robots_.size();
+      body->CreateFixture(&fix);
+      Robot r{};
+      r.params = rp;
+      r.dynamic = dynamic;
+      r.play = rp->behaviour == Behaviour::play;
+      r.target = spec.start;
+      r.wheel_pose = r.wheel_taken = spec.start;
+      // Names are unique across the teams, so every body has a stream of its own.
+      r.rng = Rng(scenario.seed, "planner/" + spec.name);
+      r.body = body;
+      robots_.push_back(std::move(r));
+    }
   }
   for (Robot& r : robots_) new_leg(r);
 }
 
 World::~World() = default;
 
-Vec2 World::free_half_extent() const {
-  const double keep = scenario_.robots.radius + 2.0 * scenario_.ball.radius + 0.02;
+Vec2 World::free_half_extent(double radius) const {
+  const double keep = radius + 2.0 * scenario_.ball.radius + 0.02;
   return {scenario_.field.wall_half_x() - keep, scenario_.field.wall_half_y() - keep};
 }
 
-Vec2 World::clamp_to_free(Vec2 p) const {
-  const Vec2 h = free_half_extent();
+Vec2 World::clamp_to_free(Vec2 p, double radius) const {
+  const Vec2 h = free_half_extent(radius);
   return {std::clamp(p.x, -h.x, h.x), std::clamp(p.y, -h.y, h.y)};
 }
 
-BodyState World::robot(int i) const {
-  const b2Body* body = robots_[static_cast<std::size_t>(i)].body;
+BodyState World::state_of(const Robot& r) {
+  const b2Body* body = r.body;
   return {{vec(body->GetPosition()), wrap_angle(body->GetAngle())}, vec(body->GetLinearVelocity()),
           body->GetAngularVelocity()};
 }
+
+BodyState World::robot(int i) const { return state_of(robots_[static_cast<std::size_t>(i)]); }
+
+BodyState World::opponent(int k) const { return state_of(robots_[opponent_index(k)]); }
 
 BodyState World::ball() const {
   return {{vec(impl_->ball->GetPosition()), 0.0}, vec(impl_->ball->GetLinearVelocity()), 0.0};
@@ -166,8 +176,11 @@ void World::set_robot_velocity(int i, Vec2 velocity_in_field) {
   robots_[static_cast<std::size_t>(i)].body->SetLinearVelocity(b2(velocity_in_field));
 }
 
-void World::teleport_robot(int i, const Pose2& pose) {
-  Robot& r = robots_[static_cast<std::size_t>(i)];
+void World::teleport_robot(int i, const Pose2& pose) { teleport(robots_[static_cast<std::size_t>(i)], pose); }
+
+void World::teleport_opponent(int k, const Pose2& pose) { teleport(robots_[opponent_index(k)], pose); }
+
+void World::teleport(Robot& r, const Pose2& pose) {
   b2Body* body = r.body;
   body->SetTransform(b2(pose.p), static_cast<float>(pose.theta));
   body->SetLinearVelocity(b2Vec2(0.0f, 0.0f));
@@ -179,14 +192,15 @@ void World::teleport_robot(int i, const Pose2& pose) {
 }
 
 Vec2 World::free_position(Vec2 want, int who) const {
-  const double r_robot = scenario_.robots.radius, r_ball = scenario_.ball.radius;
-  const double rad = who >= 0 ? r_robot : r_ball;
+  const double r_ball = scenario_.ball.radius;
+  const double rad = who >= 0 ? robots_[static_cast<std::size_t>(who)].params->radius : r_ball;
   const double hx = scenario_.field.wall_half_x() - rad, hy = scenario_.field.wall_half_y() - rad;
   constexpr double kClearance = 0.01;  // m between the bodies
   const auto free = [&](Vec2 q) {
     if (std::abs(q.x) > hx || std::abs(q.y) > hy) return false;
-    for (int j = 0; j < robot_count(); ++j) {
-      if (j != who && norm(robot(j).pose.p - q) < rad + r_robot + kClearance) return false;
+    for (std::size_t j = 0; j < robots_.size(); ++j) {
+      const Robot& o = robots_[j];
+      if (static_cast<int>(j) != who && norm(vec(o.body->GetPosition()) - q) < rad + o.params->radius + kClearance) return false;
     }
     return who < 0 || norm(ball().pose.p - q) >= rad + r_ball + kClearance;
   };
@@ -205,7 +219,14 @@ Vec2 World::free_position(Vec2 want, int who) const {
 }
 
 void World::set_target(int i, const Pose2& target, bool hold) {
-  Robot& r = robots_[static_cast<std::size_t>(i)];
+  set_target_of(robots_[static_cast<std::size_t>(i)], target, hold);
+}
+
+void World::set_opponent_target(int k, const Pose2& target, bool hold) {
+  set_target_of(robots_[opponent_index(k)], target, hold);
+}
+
+void World::set_target_of(Robot& r, const Pose2& target, bool hold) {
   r.target = target;
   r.mode = Mode::roam;
   r.leg_time = 0.0;
@@ -214,7 +235,7 @@ void World::set_target(int i, const Pose2& target, bool hold) {
 
 void World::new_leg(Robot& r) {
   r.leg_time = 0.0;
-  if (play_ && r.rng.bernoulli(scenario_.robots.planner.chase_probability)) {
+  if (r.play && r.rng.bernoulli(r.params->planner.chase_probability)) {
     // Go for the ball and kick it towards a random point of the field.
     r.mode = Mode::chase;
     const double fx = 0.5 * scenario_.field.length, fy = 0.5 * scenario_.field.width;
@@ -223,9 +244,9 @@ void World::new_leg(Robot& r) {
     return;
   }
   r.mode = Mode::roam;
-  const Vec2 h = free_half_extent();
-  const double mx = std::max(0.0, h.x - scenario_.robots.planner.target_margin);
-  const double my = std::max(0.0, h.y - scenario_.robots.planner.target_margin);
+  const Vec2 h = free_half_extent(r.params->radius);
+  const double mx = std::max(0.0, h.x - r.params->planner.target_margin);
+  const double my = std::max(0.0, h.y - r.params->planner.target_margin);
   r.target = {{r.rng.uniform(-mx, mx), r.rng.uniform(-my, my)}, r.rng.uniform(-kPi, kPi)};
 }
 
@@ -235,8 +256,8 @@ void World::chase(Robot& r) {
   Vec2 dir = r.kick_target - ball;
   const double n = norm(dir);
   dir = n > 1e-9 ? dir / n : Vec2{1, 0};
-  const double behind = scenario_.robots.radius + scenario_.ball.radius + 0.02;
-  r.target = {clamp_to_free(ball - behind * dir), std::atan2(dir.y, dir.x)};
+  const double behind = r.params->radius + scenario_.ball.radius + 0.02;
+  r.target = {clamp_to_free(ball - behind * dir, r.params->radius), std::atan2(dir.y, dir.x)};
 }
 
 void World::escape(Robot& r, Vec2 away, bool stop_dead) {
@@ -250,20 +271,20 @@ void World::escape(Robot& r, Vec2 away, bool stop_dead) {
   ++r.collision_stops;
   const Vec2 p = vec(r.body->GetPosition());
   const double dir = std::atan2(away.y, away.x) + r.rng.uniform(-kPi / 3, kPi / 3);
-  const Vec2 t = clamp_to_free(p + scenario_.robots.planner.escape_distance * Vec2{std::cos(dir), std::sin(dir)});
+  const Vec2 t = clamp_to_free(p + r.params->planner.escape_distance * Vec2{std::cos(dir), std::sin(dir)}, r.params->radius);
   r.target = {t, r.rng.uniform(-kPi, kPi)};
   r.leg_time = 0.0;
 }
 
 void World::plan(Robot& r, double dt) {
-  const RobotsParams& rp = scenario_.robots;
+  const RobotsParams& rp = *r.params;
   const PlannerParams& pp = rp.planner;
   const b2Body* body = r.body;
   const Vec2 p = vec(body->GetPosition());
   const double theta = body->GetAngle();
   // Plans from the commanded motion (what the wheels do): while a robot is pushed or blocked its
   // wheels do not follow its body. Once free, the controller takes up the body's motion again.
-  if (dynamic_ && !r.touching) {
+  if (r.dynamic && !r.touching) {
     r.velocity = vec(body->GetLinearVelocity());
     r.omega = body->GetAngularVelocity();
   }
@@ -315,16 +336,15 @@ void World::plan(Robot& r, double dt) {
 }
 
 void World::on_contact(int a, int b, Vec2 away_for_a) {
-  // Robot a touched a wall (b < 0) or robot b. Kinematic robots never touch: the geometric check
-  // stops them first; dynamic robots are re-planned away from what they touched.
-  if (dynamic_) escape(robots_[static_cast<std::size_t>(a)], away_for_a, false);
-  if (dynamic_ && b >= 0) escape(robots_[static_cast<std::size_t>(b)], -away_for_a, false);
+  // Body a touched a wall (b < 0) or body b, of either team. Kinematic bodies never touch one
+  // another: the geometric check stops them first. Each dynamic body is re-planned away from what
+  // it touched; a kinematic body that a dynamic one ran into is not (nothing can push it).
+  if (robots_[static_cast<std::size_t>(a)].dynamic) escape(robots_[static_cast<std::size_t>(a)], away_for_a, false);
+  if (b >= 0 && robots_[static_cast<std::size_t>(b)].dynamic) escape(robots_[static_cast<std::size_t>(b)], -away_for_a, false);
 }
 
 void World::step() {
   const double dt = step_s_;
-  const double rad = scenario_.robots.radius;
-  const Vec2 h = free_half_extent();
   for (Robot& r : robots_) {
     plan(r, dt);
     // Wheel odometry dead-reckons the commanded motion the way the body integrates its own. It is
@@ -334,41 +354,41 @@ void World::step() {
     r.wheel_pose.theta += dt * r.omega;
   }
 
-  if (!dynamic_) {
-    // Kinematic robots: one whose next position would cross the walls' keep-out band or touch
-    // another robot stops dead and re-plans away from the obstacle.
-    for (std::size_t i = 0; i < robots_.size(); ++i) {
-      Robot& r = robots_[i];
-      const Vec2 p = vec(r.body->GetPosition());
-      const Vec2 next = p + dt * r.velocity;
-      Vec2 away{0, 0};
-      // Only motion outwards counts, so a robot that starts in the band can still leave it.
-      if (next.x > h.x && r.velocity.x > 0) away.x -= 1;
-      if (next.x < -h.x && r.velocity.x < 0) away.x += 1;
-      if (next.y > h.y && r.velocity.y > 0) away.y -= 1;
-      if (next.y < -h.y && r.velocity.y < 0) away.y += 1;
-      for (std::size_t j = 0; j < robots_.size(); ++j) {
-        if (j == i) continue;
-        const Robot& o = robots_[j];
-        const Vec2 q = vec(o.body->GetPosition());
-        const Vec2 q_next = q + dt * o.velocity;
-        // Approaching and touching at the next step.
-        if (norm(next - q_next) < 2.0 * rad && dot(next - q_next, p - q) < norm_sq(p - q) + 1e-12) {
-          const Vec2 d = p - q;
-          away += norm(d) > 1e-9 ? d / norm(d) : Vec2{1, 0};
-        }
+  // Kinematic bodies: one whose next position would cross the walls' keep-out band or touch
+  // another body of either team stops dead and re-plans away from the obstacle.
+  for (std::size_t i = 0; i < robots_.size(); ++i) {
+    Robot& r = robots_[i];
+    if (r.dynamic) continue;
+    const Vec2 h = free_half_extent(r.params->radius);
+    const Vec2 p = vec(r.body->GetPosition());
+    const Vec2 next = p + dt * r.velocity;
+    Vec2 away{0, 0};
+    // Only motion outwards counts, so a robot that starts in the band can still leave it.
+    if (next.x > h.x && r.velocity.x > 0) away.x -= 1;
+    if (next.x < -h.x && r.velocity.x < 0) away.x += 1;
+    if (next.y > h.y && r.velocity.y > 0) away.y -= 1;
+    if (next.y < -h.y && r.velocity.y < 0) away.y += 1;
+    for (std::size_t j = 0; j < robots_.size(); ++j) {
+      if (j == i) continue;
+      const Robot& o = robots_[j];
+      const Vec2 q = vec(o.body->GetPosition());
+      const Vec2 q_next = q + dt * o.velocity;
+      // Approaching and touching at the next step.
+      if (norm(next - q_next) < r.params->radius + o.params->radius && dot(next - q_next, p - q) < norm_sq(p - q) + 1e-12) {
+        const Vec2 d = p - q;
+        away += norm(d) > 1e-9 ? d / norm(d) : Vec2{1, 0};
       }
-      if (away.x != 0.0 || away.y != 0.0) escape(r, away, true);
     }
+    if (away.x != 0.0 || away.y != 0.0) escape(r, away, true);
   }
 
   for (Robot& r : robots_) {
     b2Body* body = r.body;
-    if (dynamic_) {
+    if (r.dynamic) {
       // The drive: traction pulls the body's velocity towards the wheels' by at most the
       // acceleration limits per step. Driving freely the gap is one planner step, closed exactly;
       // after a push or a block it takes a while, and meanwhile the wheel odometry slips.
-      const RobotsParams& rp = scenario_.robots;
+      const RobotsParams& rp = *r.params;
       Vec2 dv = r.velocity - vec(body->GetLinearVelocity());
       const double dv_max = rp.max_acceleration * dt;
       if (norm(dv) > dv_max) dv = (dv_max / norm(dv)) * dv;

@@ -15,6 +15,13 @@
 // ball.model = physical makes the ball roll freely under rolling resistance. The wheel odometry
 // (take_wheel_odometry) is the motion the drive commanded, which differs from the true motion
 // exactly when a robot is pushed or blocked.
+//
+// Opponents (scenario.opponents, none in the thesis world) are bodies like the robots, created
+// after them and moved by the same planner with their own parameters (radius, mass, limits,
+// planner, dynamics, behaviour, starts). Every check between bodies covers both teams: kinematic
+// bodies stop before touching a body of either team (their radii summed), a contact re-plans
+// each dynamic body involved, and kicks by opponents that play count in kicks(). The robots keep
+// indices 0 to robot_count() - 1 everywhere; opponents have opponent_* functions of their own.
 
 #include <memory>
 #include <vector>
@@ -48,9 +55,12 @@ class World {
   void tick_period(double period_s);
 
   TimeNs time() const { return t_ns_; }
-  int robot_count() const { return static_cast<int>(robots_.size()); }
+  int robot_count() const { return n_team_; }
   BodyState robot(int i) const;
   BodyState ball() const;
+  // The opposing team: opponent k of scenario.opponents.team.
+  int opponent_count() const { return static_cast<int>(robots_.size()) - n_team_; }
+  BodyState opponent(int k) const;
 
   // The displacement robot i's wheels were driven through since the previous call, in the robot
   // frame of then, as wheel odometry measures it (dead reckoning of the commanded motion).
@@ -60,14 +70,19 @@ class World {
   // A held robot stays at its target once there instead of drawing a new one (until it collides).
   Pose2 target(int i) const { return robots_[static_cast<std::size_t>(i)].target; }
   void set_target(int i, const Pose2& target, bool hold = false);
-  // How many times robot i has been re-planned for a collision so far.
+  Pose2 opponent_target(int k) const { return robots_[opponent_index(k)].target; }
+  void set_opponent_target(int k, const Pose2& target, bool hold = false);
+  // How many times robot i (opponent k) has been re-planned for a collision so far.
   int collision_stops(int i) const { return robots_[static_cast<std::size_t>(i)].collision_stops; }
-  // Contacts begun by robot i with anything (walls, robots, the ball), and by the ball.
+  int opponent_collision_stops(int k) const { return robots_[opponent_index(k)].collision_stops; }
+  // Contacts begun by robot i (opponent k) with anything (walls, bodies of either team, the ball),
+  // and by the ball.
   int robot_contacts(int i) const { return robots_[static_cast<std::size_t>(i)].contacts; }
+  int opponent_contacts(int k) const { return robots_[opponent_index(k)].contacts; }
   // Physics steps so far at whose end robot i was touching something.
   long long robot_touching_steps(int i) const { return robots_[static_cast<std::size_t>(i)].touching_steps; }
   int ball_contacts() const { return ball_contacts_; }
-  // Kicks made so far (behaviour play).
+  // Kicks made so far (behaviour play), by robots and opponents.
   int kicks() const { return kicks_; }
   // Teleports the ball / sets a robot's velocity (tests).
   void set_ball(Vec2 position, Vec2 velocity);
@@ -75,14 +90,21 @@ class World {
   // Moves robot i to `pose`, at rest, as if carried there (a kidnapped robot); its wheels do not
   // turn, and it picks a new target.
   void teleport_robot(int i, const Pose2& pose);
-  // The place nearest to `want` where robot `who` (-1: the ball) fits: inside the walls and clear
-  // of every other robot and the ball. `want` itself when it is free; otherwise the first free
-  // point on rings around it (deterministic), so a scripted teleport never merges two bodies.
+  void teleport_opponent(int k, const Pose2& pose);
+  // The place nearest to `want` where body `who` fits: inside the walls and clear of every other
+  // body of both teams and the ball. `who` is robot i's index i, opponent_body(k) for opponent k,
+  // or -1 for the ball. `want` itself when it is free; otherwise the first free point on rings
+  // around it (deterministic), so a scripted teleport never merges two bodies.
   Vec2 free_position(Vec2 want, int who) const;
+  int opponent_body(int k) const { return n_team_ + k; }
 
  private:
   enum class Mode { roam, chase };
+  // A body of either team.
   struct Robot {
+    const RobotsParams* params = nullptr;  // its team's: scenario_.robots or scenario_.opponents
+    bool dynamic = false;  // params->dynamics is dynamic
+    bool play = false;     // params->behaviour is play
     Pose2 target;
     Mode mode = Mode::roam;
     Vec2 kick_target;
@@ -102,20 +124,25 @@ class World {
   struct Impl;
   friend struct Impl;
 
+  std::size_t opponent_index(int k) const { return static_cast<std::size_t>(n_team_ + k); }
+  static BodyState state_of(const Robot& r);
+  static void set_target_of(Robot& r, const Pose2& target, bool hold);
+  void teleport(Robot& r, const Pose2& pose);
   void plan(Robot& r, double dt);
   void new_leg(Robot& r);
   void chase(Robot& r);
   void escape(Robot& r, Vec2 away, bool stop_dead);
-  void on_contact(int robot_a, int robot_b_or_minus, Vec2 away_for_a);
-  // Where a robot centre may be: the walls less the robot radius and a ball's width.
-  Vec2 free_half_extent() const;
-  Vec2 clamp_to_free(Vec2 p) const;
+  void on_contact(int body_a, int body_b_or_minus, Vec2 away_for_a);
+  // Where the centre of a body of this radius may be: the walls less the radius and a ball's width.
+  Vec2 free_half_extent(double radius) const;
+  Vec2 clamp_to_free(Vec2 p, double radius) const;
 
   const Scenario scenario_;  // a copy: the object never depends on the caller keeping its scenario alive
   std::unique_ptr<Impl> impl_;
-  std::vector<Robot> robots_;
+  std::vector<Robot> robots_;  // the team, then the opponents; index = fixture tag - kRobotTag
+  int n_team_;
   Rng ball_rng_;
-  bool dynamic_, play_, physical_ball_;
+  bool physical_ball_;
   int ball_contacts_ = 0;
   int kicks_ = 0;
   TimeNs t_ns_ = 0;

@@ -1,2 +1,3 @@
 wmsim_test(physics_world_test world_test.cpp LIBS wmsim_physics)
 wmsim_test(physics_realism_test realism_test.cpp LIBS wmsim_physics)
+wmsim_test(physics_opponents_test opponents_test.cpp LIBS wmsim_physics)
