@@ -212,7 +212,13 @@ TEST(ScenarioIo, EveryShippedScenarioLoads) {
     ++n;
     EXPECT_NO_THROW(load_scenario_file(e.path().string())) << e.path();
   }
-  EXPECT_GE(n, 5);
+  EXPECT_GE(n, 6);
+  const Scenario match = load_scenario_file(WMSIM_SOURCE_DIR "/scenarios/match.yaml");
+  ASSERT_EQ(match.opponents.team.size(), 3u);
+  EXPECT_EQ(match.opponents.team[2].name, "opp3");
+  EXPECT_EQ(match.robots.team[0].name, "alpha");
+  EXPECT_EQ(match.opponents.dynamics, Dynamics::kinematic);
+  EXPECT_DOUBLE_EQ(match.opponents.radius, match.robots.radius);
   const Scenario all = load_scenario_file(WMSIM_SOURCE_DIR "/scenarios/realism-all.yaml");
   EXPECT_EQ(all.ball.model, BallModel::physical);
   EXPECT_EQ(all.robots.dynamics, Dynamics::dynamic);
