@@ -111,6 +111,13 @@ struct RobotsParams {
     v("planner", s.planner, "the random target-pose planner");
     v("team", s.team, "the robots, in order; 1 to 64 of them");
   }
+
+  // The same parameters without a robot: the opponents of a scenario that has none.
+  static RobotsParams no_team() {
+    RobotsParams p;
+    p.team.clear();
+    return p;
+  }
 };
 
 struct BallParams {
@@ -172,6 +179,7 @@ struct VisionParams {
   double variance_along = 0.0036;     ///< m^2 per m of distance, along the line of sight
   double variance_across = 0.0009;    ///< m^2 per m of distance, across it
   bool occlusion = true;              ///< bodies hide what is behind them
+  double team_misread_probability = 0.0;  ///< chance that a seen robot's team colour is read wrong
   std::vector<Vec2> landmarks = {
       // The four field corners, the ends of the halfway line, where the centre circle (r = 1 m)
       // meets the halfway line, and the corners of the two penalty areas (1 m deep, 4 m wide),
@@ -188,6 +196,7 @@ struct VisionParams {
     v("variance_along", s.variance_along, "noise variance along the line of sight per metre of distance, m^2/m", Range::non_negative(10.0));
     v("variance_across", s.variance_across, "noise variance across the line of sight per metre of distance, m^2/m", Range::non_negative(10.0));
     v("occlusion", s.occlusion, "robots and the ball hide what is behind them");
+    v("team_misread_probability", s.team_misread_probability, "probability that vision reads a robot's team colour wrong", Range::probability());
     v("landmarks", s.landmarks, "static landmark points [x, y] in the field, m", Range{-1000.0, 1000.0});
   }
 };
@@ -289,6 +298,9 @@ struct Scenario {
   double physics_step = 0.005;  ///< s: Box2D step; the period must be a whole multiple of it
   FieldParams field;
   RobotsParams robots;
+  // The opposing team: bodies on the field like the robots, moved by the same planner with their
+  // own parameters, but with no world model and no messages. None in the thesis world.
+  RobotsParams opponents = RobotsParams::no_team();
   BallParams ball;
   SensorsParams sensors;
   NetworkParams network;
@@ -303,6 +315,7 @@ struct Scenario {
     v("physics_step", s.physics_step, "physics time step, s; divides the period", Range{1e-5, 0.1});
     v("field", s.field, "the field and its walls");
     v("robots", s.robots, "the team and its motion");
+    v("opponents", s.opponents, "the opposing team: no world model, no messages; keys left out take robots' values");
     v("ball", s.ball, "the ball");
     v("sensors", s.sensors, "each robot's sensors");
     v("network", s.network, "the network between teammates");
