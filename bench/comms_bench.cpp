@@ -47,7 +47,7 @@ void BM_QueueBroadcastAndRelease(benchmark::State& state) {
   int sender = 0;
   for (auto _ : state) {
     net.send(sender, t_ns, out);
-    q.push(out, TeammateMessage{sender, t_ns, {}, {}, false, {}, {}});
+    q.push(out, TeammateMessage{sender, t_ns, {}, {}, false, {}, {}, {}});
     while (q.pop_due(t_ns, item)) benchmark::DoNotOptimize(item.payload.stamp);
     sender = (sender + 1) % 3;
     t_ns += 10 * kNsPerMs;

@@ -321,12 +321,53 @@ struct HistoryParams {
   }
 };
 
+// The opponent tracker gnn (estimators/opponent_tracker.hpp): one constant-velocity Kalman filter
+// per track (the ball's, with the vision noise of each sighting), global nearest-neighbour
+// assignment of each look's sightings to the tracks within a chi-square gate, M-of-N confirmation
+// over the looks that had the track in view, deletion after consecutive misses in view or a coast
+// without any update. Late sightings (a teammate's, through the network) update by retrodiction.
+// Robots accelerate at up to 1.5 m/s^2 and turn at any time: q = 2 (m/s)^2/s lets the velocity
+// change by about 0.25 m/s within one 30 ms period. The confirmation, deletion and coast settings
+// were chosen by GOSPA on scenarios/match.yaml (docs/opponents.md).
+struct OpponentTrackerParams {
+  double process_noise = 2.0;            ///< q, (m/s)^2 per s
+  double initial_velocity_sigma = 1.0;   ///< m/s at a track's birth
+  double observer_variance = 0.004;      ///< m^2 added to the vision noise for the observer's pose error
+  double gate = 9.21;                    ///< squared Mahalanobis distance (chi-square 2 dof, 99 %)
+  int confirm_hits = 2;                  ///< M: hits ...
+  int confirm_looks = 3;                 ///< N: ... in the first N looks in view confirm a track
+  int delete_misses = 6;                 ///< consecutive looks in view without a hit delete a track
+  // A track whose position is this uncertain (standard deviation along its larger axis) may be
+  // anywhere, hidden or out of view: a look that does not see it is no evidence against it.
+  double miss_sigma = 0.3;               ///< m
+  double max_coast = 1.5;                ///< s without any update delete a track
+  double tentative_coast = 0.5;          ///< s without a hit delete a tentative track (above most lags)
+  double max_lag = 1.0;                  ///< s: later sightings are dropped
+  bool use_teammates = true;             ///< take the teammates' broadcast sightings
+
+  template <class S, class V> static void fields(S& s, V& v) {
+    v("process_noise", s.process_noise, "white-noise acceleration intensity q of a track, (m/s)^2/s", Range::non_negative(1000.0));
+    v("initial_velocity_sigma", s.initial_velocity_sigma, "velocity standard deviation of a new track, m/s", Range::positive(100.0));
+    v("observer_variance", s.observer_variance, "isotropic variance added to the vision noise of a sighting for the observer's pose error, m^2", Range::non_negative(100.0));
+    v("gate", s.gate, "largest squared Mahalanobis distance of a sighting to the track it updates", Range::positive(1e6));
+    v("confirm_hits", s.confirm_hits, "M of M-of-N confirmation: hits needed ...", Range{1.0, 1000.0});
+    v("confirm_looks", s.confirm_looks, "N of M-of-N confirmation: ... within this many looks in view", Range{1.0, 1000.0});
+    v("delete_misses", s.delete_misses, "consecutive looks in view without a hit that delete a track", Range{1.0, 100000.0});
+    v("miss_sigma", s.miss_sigma, "a look that misses a track counts only while the track's position standard deviation is below this, m", Range::positive(100.0));
+    v("max_coast", s.max_coast, "time without any update that deletes a track, s", Range::positive(1e6));
+    v("tentative_coast", s.tentative_coast, "time without a hit that deletes a tentative track, s", Range::positive(1e6));
+    v("max_lag", s.max_lag, "late sightings older than this behind a track are dropped, s", Range::non_negative(1e6));
+    v("use_teammates", s.use_teammates, "take the teammates' broadcast opponent sightings (false: the own only)");
+  }
+};
+
 struct EstimatorParams {
   std::string variant = "T";  ///< the thesis variant whose components the world model uses (SPEC §5)
   // Overrides of single components of the variant; "preset" keeps the variant's choice.
   std::string localization = "preset";       ///< naive | pose_pf | pose_twist_pf | pose_twist_pf_kld | pose_twist_ekf
   std::string ball = "preset";               ///< raw | kf | pf | oosm_pf | oosm_pf_optional | oosm_kf | oosm_kf_combined | oosm_kf_vision | oosm_kf_retrodiction | oosm_imm | oosm_pf_occlusion | ci_kf
   std::string teammates = "preset";          ///< raw | vision_pf
+  std::string opponents = "gnn";             ///< a registered opponent tracker (estimators/components.hpp)
   std::string time_compensation = "preset";  ///< on | off
   // Whether the ball estimate respects the walls: its predictions bounce off them (or stop, with
   // restitution 0) instead of leaving the walled field; "preset" keeps the variant's choice (off
@@ -342,6 +383,7 @@ struct EstimatorParams {
   BallImmParams ball_imm;
   TeammatePfParams teammate_pf;
   HistoryParams history;
+  OpponentTrackerParams opponent_tracker;
 
   template <class S, class V> static void fields(S& s, V& v) {
     v("variant", s.variant, "world-model variant (SPEC §5)", Choices(variant_names()));
@@ -350,6 +392,7 @@ struct EstimatorParams {
     v("localization", s.localization, "own localization, overriding the variant's");
     v("ball", s.ball, "ball estimator, overriding the variant's");
     v("teammates", s.teammates, "teammate estimator, overriding the variant's");
+    v("opponents", s.opponents, "opponent tracker (every built-in variant's: gnn; none tracks nothing)");
     v("time_compensation", s.time_compensation, "prediction of every estimate to the report time, overriding the variant's",
       Choices{"preset", "on", "off"});
     v("ball_walls", s.ball_walls, "ball predictions bounce off the walls, overriding the variant's", Choices{"preset", "on", "off"});
@@ -364,6 +407,7 @@ struct EstimatorParams {
     v("ball_imm", s.ball_imm, "interacting multiple model ball filter (oosm_imm)");
     v("teammate_pf", s.teammate_pf, "vision-corrected teammate particle filter");
     v("history", s.history, "out-of-sequence history of the OOSM filters");
+    v("opponent_tracker", s.opponent_tracker, "the opponent tracker gnn");
   }
 };
 

@@ -23,7 +23,10 @@ struct SensorFrame {
   double compass = 0.0;  ///< absolute heading, rad
   // Vision, in the robot frame, unlabeled and in random order.
   std::vector<Vec2> landmarks;
+  // Robots, as vision reads their team colour: the own team's and the other team's (vision reads a
+  // colour wrong with sensors.vision.team_misread_probability).
   std::vector<Vec2> teammates;
+  std::vector<Vec2> opponents;
   bool ball_seen = false;
   Vec2 ball;  ///< relative ball position, valid when ball_seen
 };
@@ -39,7 +42,7 @@ struct BallBelief {
 };
 
 // A world model's broadcast: its own motion and, when it saw the ball, its sighting, all as they
-// were at the sensor timestamp `stamp`; and its ball estimate.
+// were at the sensor timestamp `stamp`; its ball estimate; and its opponent sightings.
 struct TeammateMessage {
   RobotId sender = 0;
   TimeNs stamp = 0;
@@ -48,6 +51,7 @@ struct TeammateMessage {
   bool ball_seen = false;
   Vec2 ball;          ///< sender's relative ball sighting (its own robot frame), when ball_seen
   BallBelief ball_belief;  ///< sender's ball estimate (built-in world models fill it)
+  std::vector<Vec2> opponents;  ///< sender's opponent sightings (its own robot frame), as its frame had them
 };
 
 }  // namespace wmsim

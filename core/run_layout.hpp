@@ -27,6 +27,10 @@ inline constexpr std::array<std::string_view, 11> kFiles = {kScenario,  kSummary
                                                             kErrorsBin, kTruth,   kEstimates,    kErrors,
                                                             kSensors,   kMessages, kParticles};
 
+// An opponent track's object name in estimates.csv: this prefix and the track's id.
+inline constexpr std::string_view kOpponentTrackPrefix = "opponent:";
+inline bool is_opponent_track(std::string_view object) { return object.substr(0, kOpponentTrackPrefix.size()) == kOpponentTrackPrefix; }
+
 inline const std::vector<std::string>& truth_columns() {
   static const std::vector<std::string> c{"t", "object", "x", "y", "theta", "vx", "vy", "omega"};
   return c;

@@ -17,6 +17,7 @@ add_library(wmsim_estimators
   ball_trackers.cpp
   ball_fusion.cpp
   teammate_trackers.cpp
+  opponent_tracker.cpp
   registry.cpp
   world_model.cpp
 )

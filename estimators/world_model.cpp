@@ -16,6 +16,7 @@
 #include "estimators/ball_walls.hpp"
 #include "estimators/components.hpp"
 #include "estimators/landmark_model.hpp"
+#include "estimators/opponent_tracker.hpp"
 #include "estimators/pose_twist_pf.hpp"
 #include "estimators/sensor_model.hpp"
 
@@ -49,7 +50,7 @@ Components make_components(std::string_view variant) {
     throw InputError("estimators.variant: '" + std::string(variant) +
                      "' is not allowed; allowed: " + Choices(variant_names()).describe());
   }
-  return {p->localization, p->ball, p->teammates, p->time_compensation, p->ball_walls};
+  return {p->localization, p->ball, p->teammates, p->time_compensation, p->ball_walls, "gnn"};
 }
 
 Components resolve_components(const EstimatorParams& p) {
@@ -57,6 +58,7 @@ Components resolve_components(const EstimatorParams& p) {
   if (p.localization != "preset") c.localization = p.localization;
   if (p.ball != "preset") c.ball = p.ball;
   if (p.teammates != "preset") c.teammates = p.teammates;
+  c.opponents = p.opponents;
   if (p.time_compensation == "on") c.time_compensation = true;
   else if (p.time_compensation == "off") c.time_compensation = false;
   else if (p.time_compensation != "preset")
@@ -68,6 +70,11 @@ Components resolve_components(const EstimatorParams& p) {
   check_component(localizers(), "estimators.localization", c.localization);
   check_component(ball_trackers(), "estimators.ball", c.ball);
   check_component(teammate_trackers(), "estimators.teammates", c.teammates);
+  if (!find_opponent_tracker(c.opponents)) {
+    std::vector<std::string> names;
+    for (const auto& r : opponent_trackers()) names.push_back(r.name);
+    throw InputError("estimators.opponents: '" + c.opponents + "' is not allowed; allowed: " + Choices(std::move(names)).describe());
+  }
   return c;
 }
 
@@ -231,6 +238,7 @@ struct WorldModel::Impl {
     localizer = find_component(localizers(), comp.localization)->make(context, loc_rng);
     ball = find_component(ball_trackers(), comp.ball)->make(context, ball_rng);
     mates = find_component(teammate_trackers(), comp.teammates)->make(context, mates_rng);
+    opponents = find_opponent_tracker(comp.opponents)->make(OpponentTrackerContext{setup, params});
     self.pose = s.initial_pose;
   }
 
@@ -280,6 +288,7 @@ struct WorldModel::Impl {
   std::unique_ptr<Localizer> localizer;
   std::unique_ptr<BallTracker> ball;
   std::unique_ptr<TeammateTracker> mates;
+  std::unique_ptr<OpponentTracker> opponents;
   SelfEstimate self;
   bool has_frame = false;
   WorldModelCounters counters;
@@ -309,6 +318,7 @@ void WorldModel::on_sensor_frame(const SensorFrame& frame, TeammateMessage& broa
   m.give_occluders(m.setup.self, false);
   m.ball->take(frame.t, m.self.pose, frame.ball_seen, frame.ball);
   m.mates->sightings(frame, m.self.pose);
+  m.opponents->look(frame.t, m.self.pose, frame.opponents, true);
   broadcast.sender = m.setup.self;
   broadcast.stamp = frame.t;
   broadcast.pose = m.self.pose;
@@ -316,6 +326,7 @@ void WorldModel::on_sensor_frame(const SensorFrame& frame, TeammateMessage& broa
   broadcast.ball_seen = frame.ball_seen;
   broadcast.ball = frame.ball;
   broadcast.ball_belief = BallBelief{};
+  broadcast.opponents = frame.opponents;
   if (m.ball->fuses_beliefs()) {
     const ObjectEstimate e = m.ball->estimate(true);
     BallBelief& b = broadcast.ball_belief;
@@ -336,6 +347,7 @@ void WorldModel::on_message(const TeammateMessage& message) {
   m.mates->message(message);
   m.give_occluders(message.sender, true);
   m.ball->message(message);
+  m.opponents->look(message.stamp, message.pose, message.opponents, false);
 }
 
 void WorldModel::report(TimeNs now, Report& out) {
@@ -365,6 +377,7 @@ void WorldModel::report(TimeNs now, Report& out) {
       predict_robot_covariance(e.covariance, to_seconds(now - t), tp.linear_acceleration_sigma, tp.angular_acceleration_sigma);
     }
   }
+  m.opponents->report(now, m.comp.time_compensation, out.want_covariance, out.opponents);
   out.ball = m.ball->estimate(out.want_covariance);
   // Constant velocity from the data time to now (SPEC §4), the covariance with it.
   if (out.ball.valid && m.comp.time_compensation && now > out.ball.data_t) {
@@ -402,6 +415,7 @@ WorldModelCounters WorldModel::counters() const {
   WorldModelCounters c = m.counters;
   m.ball->add_counters(c);
   m.mates->add_counters(c);
+  m.opponents->add_counters(c);
   return c;
 }
 

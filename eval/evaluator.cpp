@@ -28,6 +28,9 @@ Evaluator::Evaluator(EvaluatorOptions options)
     samples_.of(TargetKind::teammate, q).reserve(ticks * n * (n - 1));
   }
   for (auto q : {Quantity::position, Quantity::velocity}) samples_.of(TargetKind::ball, q).reserve(ticks * n);
+  if (options_.opponents) {
+    for (std::size_t i = kNumStatistics; i < kNumAllStatistics; ++i) samples_.series[i].reserve(ticks * n);
+  }
   if (!options_.errors_csv_path.empty()) {
     errors_csv_ = std::make_unique<CsvWriter>(options_.errors_csv_path, run_layout::errors_columns());
   }
@@ -81,6 +84,23 @@ void Evaluator::score_ball(TimeNs t, RobotId observer, Vec2 p_est, Vec2 v_est, V
   check(t, observer, "ball", Quantity::velocity, velocity);
   record(t, observer, "ball", TargetKind::ball, Quantity::position, position);
   record(t, observer, "ball", TargetKind::ball, Quantity::velocity, velocity);
+}
+
+void Evaluator::score_opponents(TimeNs t, RobotId observer, std::span<const Vec2> tracks, std::span<const Vec2> truth) {
+  name_of(observer);  // validates the id
+  for (const Vec2& p : tracks) check(t, observer, "opponents", Quantity::gospa, norm(p));
+  const GospaParts g = gospa_.gospa(tracks, truth);
+  const double ospa = gospa_.ospa(tracks, truth);
+  const std::pair<Quantity, double> values[] = {
+      {Quantity::gospa, g.gospa},
+      {Quantity::gospa_localization, g.localization},
+      {Quantity::gospa_missed, g.missed},
+      {Quantity::gospa_false, g.false_tracks},
+      {Quantity::cardinality_error, g.cardinality_error},
+      {Quantity::ospa, ospa},
+  };
+  for (const auto& [q, x] : values) check(t, observer, "opponents", q, x);
+  for (const auto& [q, x] : values) record(t, observer, "opponents", TargetKind::opponents, q, x);
 }
 
 void Evaluator::score_robot_consistency(RobotId observer, RobotId target, const Pose2& est, const Pose2& truth,

@@ -13,6 +13,7 @@
 // summary.csv is never written, a sweep sees the run as unfinished.
 
 #include <memory>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -23,6 +24,7 @@
 #include "core/params.hpp"
 #include "core/time.hpp"
 #include "eval/consistency.hpp"
+#include "eval/gospa.hpp"
 #include "eval/samples.hpp"
 
 namespace wmsim {
@@ -34,6 +36,7 @@ struct EvaluatorOptions {
   std::string errors_csv_path;           ///< where to write errors.csv; empty: not written
   std::size_t expected_ticks = 0;        ///< reporting ticks of the run, to reserve sample storage
   bool keep_samples = true;              ///< write errors.bin (every sample); errors.sketch is always written
+  bool opponents = false;                ///< the run has opponents: reserve their samples
 };
 
 class Evaluator {
@@ -46,6 +49,11 @@ class Evaluator {
                    double omega_est, const Pose2& truth, Vec2 v_true_in_field, double omega_true);
   // The observer's ball estimate: position and velocity in the field frame.
   void score_ball(TimeNs t, RobotId observer, Vec2 p_est, Vec2 v_est, Vec2 p_true, Vec2 v_true);
+
+  // The observer's opponent tracks against the true opponents, as sets (eval/gospa.hpp): GOSPA
+  // (c = 1 m, p = 2, alpha = 2) and its parts, the cardinality error and OSPA (c = 1 m, p = 2),
+  // target "opponents" in errors.csv.
+  void score_opponents(TimeNs t, RobotId observer, std::span<const Vec2> tracks, std::span<const Vec2> truth);
 
   // The NEES of an estimate's reported covariance (eval/consistency.hpp): a robot's pose (own when
   // target == observer) with its position block and heading variance; the ball's position and
@@ -75,6 +83,7 @@ class Evaluator {
   NeesTable nees_{};
   double inside2_, inside3_;  ///< chi-square 0.95 quantiles of 2 and 3 degrees of freedom
   std::unique_ptr<CsvWriter> errors_csv_;
+  GospaScorer gospa_{1.0, 2.0, 2.0};
   bool finished_ = false;
 };
 

@@ -107,6 +107,12 @@ std::string panel_ylabel(const Statistic& s) {
     case Quantity::twist: return "twist error (m/s-equiv.)";
     case Quantity::position: return "position error (m)";
     case Quantity::velocity: return "velocity error (m/s)";
+    case Quantity::gospa: return "GOSPA (m)";
+    case Quantity::gospa_localization: return "GOSPA localization part (m)";
+    case Quantity::gospa_missed: return "GOSPA missed part (m)";
+    case Quantity::gospa_false: return "GOSPA false part (m)";
+    case Quantity::cardinality_error: return "cardinality error (targets)";
+    case Quantity::ospa: return "OSPA (m)";
   }
   return "error";
 }

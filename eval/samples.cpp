@@ -1,5 +1,6 @@
 #include "eval/samples.hpp"
 
+#include <algorithm>
 #include <bit>
 #include <cerrno>
 #include <cmath>
@@ -30,14 +31,14 @@ const std::vector<std::string> kSummaryColumns = {"variant", "network", "target_
                                                   "q1",      "median",  "q3",          "max",      "mean"};
 
 bool parse_kind(std::string_view s, TargetKind& k) {
-  for (auto c : {TargetKind::self, TargetKind::teammate, TargetKind::ball}) {
+  for (auto c : {TargetKind::self, TargetKind::teammate, TargetKind::ball, TargetKind::opponents}) {
     if (target_kind_name(c) == s) { k = c; return true; }
   }
   return false;
 }
 bool parse_quantity(std::string_view s, Quantity& q) {
-  for (auto c : {Quantity::pose, Quantity::twist, Quantity::position, Quantity::velocity}) {
-    if (quantity_name(c) == s) { q = c; return true; }
+  for (const Statistic& st : kAllStatistics) {
+    if (quantity_name(st.quantity) == s) { q = st.quantity; return true; }
   }
   return false;
 }
@@ -49,6 +50,7 @@ std::string_view target_kind_name(TargetKind k) {
     case TargetKind::self: return "self";
     case TargetKind::teammate: return "teammate";
     case TargetKind::ball: return "ball";
+    case TargetKind::opponents: return "opponents";
   }
   return "?";
 }
@@ -59,6 +61,12 @@ std::string_view quantity_name(Quantity q) {
     case Quantity::twist: return "twist";
     case Quantity::position: return "position";
     case Quantity::velocity: return "velocity";
+    case Quantity::gospa: return "gospa";
+    case Quantity::gospa_localization: return "gospa_localization";
+    case Quantity::gospa_missed: return "gospa_missed";
+    case Quantity::gospa_false: return "gospa_false";
+    case Quantity::cardinality_error: return "cardinality_error";
+    case Quantity::ospa: return "ospa";
   }
   return "?";
 }
@@ -69,40 +77,54 @@ std::string_view quantity_unit(Quantity q) {
     case Quantity::twist: return "m/s-equiv.";
     case Quantity::position: return "m";
     case Quantity::velocity: return "m/s";
+    case Quantity::cardinality_error: return "targets";
+    case Quantity::gospa:
+    case Quantity::gospa_localization:
+    case Quantity::gospa_missed:
+    case Quantity::gospa_false:
+    case Quantity::ospa: return "m";
   }
   return "?";
 }
 
 std::size_t statistic_index(TargetKind k, Quantity q) {
-  for (std::size_t i = 0; i < kNumStatistics; ++i) {
-    if (kStatistics[i].kind == k && kStatistics[i].quantity == q) return i;
+  for (std::size_t i = 0; i < kNumAllStatistics; ++i) {
+    if (kAllStatistics[i].kind == k && kAllStatistics[i].quantity == q) return i;
   }
   throw std::invalid_argument("no statistic " + std::string(target_kind_name(k)) + " " +
                               std::string(quantity_name(q)));
 }
 
+bool ErrorSamples::has_opponents() const {
+  for (std::size_t i = kNumStatistics; i < kNumAllStatistics; ++i)
+    if (!series[i].empty()) return true;
+  return false;
+}
+
 void ErrorSamples::append(const ErrorSamples& other) {
-  for (std::size_t i = 0; i < kNumStatistics; ++i) {
+  for (std::size_t i = 0; i < kNumAllStatistics; ++i) {
     series[i].insert(series[i].end(), other.series[i].begin(), other.series[i].end());
   }
 }
 
 void write_error_samples(const std::string& path, const ErrorSamples& samples) {
+  // A run without opponents writes the six series of the thesis world only.
+  const std::size_t nseries = samples.has_opponents() ? kNumAllStatistics : kNumStatistics;
   std::size_t total = 0;
-  for (const auto& s : samples.series) total += s.size();
+  for (std::size_t i = 0; i < nseries; ++i) total += samples.series[i].size();
   std::vector<unsigned char> out;
-  out.reserve(kHeaderBytes + kNumStatistics * kSeriesBytes + 4 * total + kTrailerBytes);
+  out.reserve(kHeaderBytes + nseries * kSeriesBytes + 4 * total + kTrailerBytes);
   out.insert(out.end(), std::begin(kMagic), std::end(kMagic));
   put_u32(out, kVersion);
-  put_u32(out, static_cast<std::uint32_t>(kNumStatistics));
-  for (std::size_t i = 0; i < kNumStatistics; ++i) {
-    out.push_back(static_cast<unsigned char>(kStatistics[i].kind));
-    out.push_back(static_cast<unsigned char>(kStatistics[i].quantity));
+  put_u32(out, static_cast<std::uint32_t>(nseries));
+  for (std::size_t i = 0; i < nseries; ++i) {
+    out.push_back(static_cast<unsigned char>(kAllStatistics[i].kind));
+    out.push_back(static_cast<unsigned char>(kAllStatistics[i].quantity));
     out.insert(out.end(), 6, 0);
     put_u64(out, samples.series[i].size());
   }
-  for (const auto& s : samples.series) {
-    for (float x : s) {
+  for (std::size_t i = 0; i < nseries; ++i) {
+    for (float x : samples.series[i]) {
       if (!std::isfinite(x) || x < 0.0f) throw std::logic_error(path + ": an error sample is negative or not finite");
       put_u32(out, std::bit_cast<std::uint32_t>(x));
     }
@@ -123,17 +145,19 @@ ErrorSamples read_error_samples(const std::string& path) {
   const std::uint32_t version = get_u32(data.data() + 8);
   if (version != kVersion) throw bad("format version " + std::to_string(version) + ", expected 1");
   const std::uint32_t nseries = get_u32(data.data() + 12);
-  if (nseries != kNumStatistics) throw bad(std::to_string(nseries) + " series, expected 6");
+  if (nseries != kNumStatistics && nseries != kNumAllStatistics) {
+    throw bad(std::to_string(nseries) + " series, expected 6 (12 with opponents)");
+  }
   if (data.size() < kHeaderBytes + nseries * kSeriesBytes) throw bad("truncated series table");
 
   ErrorSamples out;
-  std::array<std::uint64_t, kNumStatistics> counts{};
-  std::array<std::size_t, kNumStatistics> slot{};
-  std::array<bool, kNumStatistics> seen{};
+  std::array<std::uint64_t, kNumAllStatistics> counts{};
+  std::array<std::size_t, kNumAllStatistics> slot{};
+  std::array<bool, kNumAllStatistics> seen{};
   std::uint64_t total = 0;
   for (std::size_t i = 0; i < nseries; ++i) {
     const unsigned char* e = data.data() + kHeaderBytes + i * kSeriesBytes;
-    if (e[0] > 2 || e[1] > 3) throw bad("unknown statistic code in series " + std::to_string(i));
+    if (e[0] > 3 || e[1] > 9) throw bad("unknown statistic code in series " + std::to_string(i));
     std::size_t idx;
     try {
       idx = statistic_index(static_cast<TargetKind>(e[0]), static_cast<Quantity>(e[1]));
@@ -172,8 +196,9 @@ ErrorSamples read_error_samples(const std::string& path) {
 std::vector<SummaryRow> summary_rows(std::string_view variant, std::string_view network,
                                      const ErrorSamples& samples) {
   std::vector<SummaryRow> rows;
-  for (std::size_t i = 0; i < kNumStatistics; ++i) {
-    rows.push_back({std::string(variant), std::string(network), kStatistics[i].kind, kStatistics[i].quantity,
+  const std::size_t n = samples.has_opponents() ? kNumAllStatistics : kNumStatistics;
+  for (std::size_t i = 0; i < n; ++i) {
+    rows.push_back({std::string(variant), std::string(network), kAllStatistics[i].kind, kAllStatistics[i].quantity,
                     summarize(std::span<const float>(samples.series[i])), {}});
   }
   return rows;
@@ -215,11 +240,16 @@ std::vector<SummaryRow> read_summary_csv(const std::string& path) {
     row.network = std::string(t.text(r, col[1]));
     if (row.variant.empty() || row.network.empty()) throw InputError(where + "empty variant or network");
     if (!parse_kind(t.text(r, col[2]), row.kind)) {
-      throw InputError(where + "target_kind '" + std::string(t.text(r, col[2])) + "' is not self, teammate or ball");
+      throw InputError(where + "target_kind '" + std::string(t.text(r, col[2])) + "' is not self, teammate, ball or opponents");
     }
     if (!parse_quantity(t.text(r, col[3]), row.quantity)) {
       throw InputError(where + "quantity '" + std::string(t.text(r, col[3])) +
-                       "' is not pose, twist, position or velocity");
+                       "' is not pose, twist, position, velocity, gospa, gospa_localization, gospa_missed, gospa_false, cardinality_error or ospa");
+    }
+    if (std::none_of(kAllStatistics.begin(), kAllStatistics.end(),
+                     [&](const Statistic& st) { return st.kind == row.kind && st.quantity == row.quantity; })) {
+      throw InputError(where + "target_kind " + std::string(target_kind_name(row.kind)) + " has no quantity " +
+                       std::string(quantity_name(row.quantity)));
     }
     const double n = t.number(r, col[4]);
     if (!(n >= 0) || n != std::floor(n) || n > 1e15) {

@@ -28,35 +28,60 @@
 
 namespace wmsim {
 
-enum class TargetKind : unsigned char { self = 0, teammate = 1, ball = 2 };
-enum class Quantity : unsigned char { pose = 0, twist = 1, position = 2, velocity = 3 };
+enum class TargetKind : unsigned char { self = 0, teammate = 1, ball = 2, opponents = 3 };
+// The opponents' quantities (eval/gospa.hpp): GOSPA (c = 1 m, p = 2, alpha = 2) and its parts in
+// metres, whose squares add up to its square (localization, missed, false), the cardinality error
+// | |tracks| - |opponents| | (a count), and OSPA (c = 1 m, p = 2).
+enum class Quantity : unsigned char {
+  pose = 0, twist = 1, position = 2, velocity = 3,
+  gospa = 4, gospa_localization = 5, gospa_missed = 6, gospa_false = 7, cardinality_error = 8, ospa = 9,
+};
 
 struct Statistic {
   TargetKind kind;
   Quantity quantity;
 };
 
-// The rows of every summary, in order (SPEC §6).
+// Every statistic a run may have, in the order of its rows: first the six of SPEC §6, which every
+// run has (kStatistics), then those of a run with opponents. The files of a run without opponents
+// (the thesis world) hold the first six only, exactly as before opponents existed.
 inline constexpr std::size_t kNumStatistics = 6;
-inline constexpr std::array<Statistic, kNumStatistics> kStatistics = {{
+inline constexpr std::size_t kNumAllStatistics = 12;
+inline constexpr std::array<Statistic, kNumAllStatistics> kAllStatistics = {{
     {TargetKind::self, Quantity::pose},
     {TargetKind::self, Quantity::twist},
     {TargetKind::teammate, Quantity::pose},
     {TargetKind::teammate, Quantity::twist},
     {TargetKind::ball, Quantity::position},
     {TargetKind::ball, Quantity::velocity},
+    {TargetKind::opponents, Quantity::gospa},
+    {TargetKind::opponents, Quantity::gospa_localization},
+    {TargetKind::opponents, Quantity::gospa_missed},
+    {TargetKind::opponents, Quantity::gospa_false},
+    {TargetKind::opponents, Quantity::cardinality_error},
+    {TargetKind::opponents, Quantity::ospa},
 }};
+// The rows of every summary, in order (SPEC §6).
+inline constexpr std::array<Statistic, kNumStatistics> kStatistics = [] {
+  std::array<Statistic, kNumStatistics> first{};
+  for (std::size_t i = 0; i < kNumStatistics; ++i) first[i] = kAllStatistics[i];
+  return first;
+}();
 
-std::string_view target_kind_name(TargetKind k);  // self | teammate | ball
-std::string_view quantity_name(Quantity q);       // pose | twist | position | velocity
-// Index of a statistic in kStatistics.
+std::string_view target_kind_name(TargetKind k);  // self | teammate | ball | opponents
+std::string_view quantity_name(Quantity q);       // pose | twist | position | velocity | gospa | ...
+// Index of a statistic in kAllStatistics (so in kStatistics for the first six).
 std::size_t statistic_index(TargetKind k, Quantity q);
-// Axis unit of a statistic's errors: "m", "m/s", "m-equiv." (pose), "m/s-equiv." (twist).
+// Axis unit of a statistic's errors: "m", "m/s", "m-equiv." (pose), "m/s-equiv." (twist),
+// "targets" (cardinality error).
 std::string_view quantity_unit(Quantity q);
 
-// The samples of the six statistics, indexed as kStatistics.
+// The samples of every statistic, indexed as kAllStatistics.
 struct ErrorSamples {
-  std::array<std::vector<float>, kNumStatistics> series;
+  std::array<std::vector<float>, kNumAllStatistics> series;
+
+  // Whether any opponent statistic has samples: then the files list all twelve series.
+  bool has_opponents() const;
 
   std::vector<float>& of(TargetKind k, Quantity q) { return series[statistic_index(k, q)]; }
   const std::vector<float>& of(TargetKind k, Quantity q) const { return series[statistic_index(k, q)]; }
@@ -79,7 +104,7 @@ struct SummaryRow {
   std::vector<std::string> axis_values;  ///< a sweep's summary: the cell's values, one per axis
 };
 
-// The six rows of one (variant, network) in kStatistics order.
+// The rows of one (variant, network) in kAllStatistics order: six, or twelve with opponents.
 std::vector<SummaryRow> summary_rows(std::string_view variant, std::string_view network,
                                      const ErrorSamples& samples);
 // Writes rows as summary.csv atomically (written under .partial, renamed when whole). A sweep's

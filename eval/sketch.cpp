@@ -189,12 +189,18 @@ bool QuantileSketch::operator==(const QuantileSketch& o) const {
 
 ErrorSketches ErrorSketches::of(const ErrorSamples& samples) {
   ErrorSketches s;
-  for (std::size_t i = 0; i < kNumStatistics; ++i) s.series[i].add(std::span<const float>(samples.series[i]));
+  for (std::size_t i = 0; i < kNumAllStatistics; ++i) s.series[i].add(std::span<const float>(samples.series[i]));
   return s;
 }
 
 void ErrorSketches::merge(const ErrorSketches& other) {
-  for (std::size_t i = 0; i < kNumStatistics; ++i) series[i].merge(other.series[i]);
+  for (std::size_t i = 0; i < kNumAllStatistics; ++i) series[i].merge(other.series[i]);
+}
+
+bool ErrorSketches::has_opponents() const {
+  for (std::size_t i = kNumStatistics; i < kNumAllStatistics; ++i)
+    if (series[i].count() > 0) return true;
+  return false;
 }
 
 // ----- errors.sketch -----------------------------------------------------------------------
@@ -203,13 +209,14 @@ void write_error_sketches(const std::string& path, const ErrorSketches& sketches
   std::vector<unsigned char> out;
   out.insert(out.end(), std::begin(kMagic), std::end(kMagic));
   put_u32(out, kVersion);
-  put_u32(out, static_cast<std::uint32_t>(kNumStatistics));
+  const std::size_t nseries = sketches.has_opponents() ? kNumAllStatistics : kNumStatistics;
+  put_u32(out, static_cast<std::uint32_t>(nseries));
   put_f64(out, QuantileSketch::kRelativeAccuracy);
   put_u32(out, QuantileSketch::kMaxBuckets);
-  for (std::size_t i = 0; i < kNumStatistics; ++i) {
+  for (std::size_t i = 0; i < nseries; ++i) {
     const QuantileSketch& s = sketches.series[i];
-    out.push_back(static_cast<unsigned char>(kStatistics[i].kind));
-    out.push_back(static_cast<unsigned char>(kStatistics[i].quantity));
+    out.push_back(static_cast<unsigned char>(kAllStatistics[i].kind));
+    out.push_back(static_cast<unsigned char>(kAllStatistics[i].quantity));
     out.insert(out.end(), 6, 0);
     put_u64(out, s.n_);
     put_u64(out, s.zeros_);
@@ -231,7 +238,10 @@ ErrorSketches read_error_sketches(const std::string& path) {
   if (std::memcmp(data, kMagic, sizeof kMagic) != 0) throw bad("wrong magic bytes");
   const std::uint32_t version = get_u32(data + 8);
   if (version != kVersion) throw bad("format version " + std::to_string(version) + ", expected 1");
-  if (get_u32(data + 12) != kNumStatistics) throw bad(std::to_string(get_u32(data + 12)) + " series, expected 6");
+  const std::uint32_t nseries = get_u32(data + 12);
+  if (nseries != kNumStatistics && nseries != kNumAllStatistics) {
+    throw bad(std::to_string(nseries) + " series, expected 6 (12 with opponents)");
+  }
   const std::size_t body = size - kTrailerBytes;
   if (checksum(data, body) != get_u64(data + body)) throw bad("checksum mismatch (truncated or corrupt)");
   if (get_f64(data + 16) != QuantileSketch::kRelativeAccuracy || get_u32(data + 24) != QuantileSketch::kMaxBuckets) {
@@ -240,14 +250,14 @@ ErrorSketches read_error_sketches(const std::string& path) {
               std::to_string(QuantileSketch::kRelativeAccuracy) + " and " + std::to_string(QuantileSketch::kMaxBuckets));
   }
   ErrorSketches out;
-  std::array<bool, kNumStatistics> seen{};
+  std::array<bool, kNumAllStatistics> seen{};
   std::size_t p = kHeaderBytes;
-  for (std::size_t i = 0; i < kNumStatistics; ++i) {
+  for (std::size_t i = 0; i < nseries; ++i) {
     if (body - p < kSeriesHeaderBytes) throw bad("truncated series " + std::to_string(i));
     const unsigned char* e = data + p;
     std::size_t idx = 0;
     try {
-      if (e[0] > 2 || e[1] > 3) throw std::invalid_argument("code");
+      if (e[0] > 3 || e[1] > 9) throw std::invalid_argument("code");
       idx = statistic_index(static_cast<TargetKind>(e[0]), static_cast<Quantity>(e[1]));
     } catch (const std::invalid_argument&) {
       throw bad("unknown statistic in series " + std::to_string(i));

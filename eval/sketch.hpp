@@ -24,7 +24,7 @@
 // errors.sketch, the file of a run's six sketches (kStatistics order), little-endian:
 //   offset 0   8 bytes  magic "WMSSKTC\0"
 //          8   u32      format version, 1
-//         12   u32      number of series S (6)
+//         12   u32      number of series S (6, or 12 with opponents)
 //         16   f64      relative accuracy a
 //         24   u32      kMaxBuckets
 //         28   S series, each:
@@ -88,9 +88,12 @@ class QuantileSketch {
   std::vector<std::uint64_t> counts_;  ///< consecutive buckets from first_; empty: none
 };
 
-// The six sketches of a run, indexed as kStatistics.
+// The sketches of a run, indexed as kAllStatistics; the file holds the first six, or all twelve
+// when an opponent statistic has samples (as errors.bin).
 struct ErrorSketches {
-  std::array<QuantileSketch, kNumStatistics> series;
+  std::array<QuantileSketch, kNumAllStatistics> series;
+
+  bool has_opponents() const;
 
   static ErrorSketches of(const ErrorSamples& samples);
   void merge(const ErrorSketches& other);

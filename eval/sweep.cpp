@@ -389,14 +389,14 @@ bool made_from_scenario(const SweepJob& job) {
 namespace {
 
 // A finished run's summary.csv, checked against its folder; returns the sample counts.
-std::array<std::size_t, kNumStatistics> checked_counts(const SweepJob& job) {
+std::array<std::size_t, kNumAllStatistics> checked_counts(const SweepJob& job) {
   const std::string summary_path = (fs::path(job.run_dir) / run_layout::kSummary).string();
   const std::vector<SummaryRow> rows = read_summary_csv(summary_path);
-  if (rows.size() != kNumStatistics) {
+  if (rows.size() != kNumStatistics && rows.size() != kNumAllStatistics) {
     throw InputError(summary_path + ": " + std::to_string(rows.size()) + " rows, expected " +
-                     std::to_string(kNumStatistics));
+                     std::to_string(kNumStatistics) + " (" + std::to_string(kNumAllStatistics) + " with opponents)");
   }
-  std::array<std::size_t, kNumStatistics> n{};
+  std::array<std::size_t, kNumAllStatistics> n{};
   for (const auto& r : rows) {
     if (r.variant != job.variant || r.network != job.network) {
       throw InputError(summary_path + ": holds variant " + r.variant + " on network " + r.network +
@@ -410,7 +410,7 @@ std::array<std::size_t, kNumStatistics> checked_counts(const SweepJob& job) {
 std::string count_mismatch(const SweepJob& job, std::size_t i, std::size_t summary_n, std::size_t file_n,
                            std::string_view file) {
   return (fs::path(job.run_dir) / run_layout::kSummary).string() + ": " +
-         std::string(target_kind_name(kStatistics[i].kind)) + " " + std::string(quantity_name(kStatistics[i].quantity)) +
+         std::string(target_kind_name(kAllStatistics[i].kind)) + " " + std::string(quantity_name(kAllStatistics[i].quantity)) +
          " has n = " + std::to_string(summary_n) + " but " + std::string(file) + " holds " + std::to_string(file_n) +
          " samples";
 }
@@ -419,7 +419,7 @@ std::string count_mismatch(const SweepJob& job, std::size_t i, std::size_t summa
 ErrorSamples read_run_samples(const SweepJob& job) {
   const auto n = checked_counts(job);
   ErrorSamples s = read_error_samples((fs::path(job.run_dir) / run_layout::kErrorsBin).string());
-  for (std::size_t i = 0; i < kNumStatistics; ++i) {
+  for (std::size_t i = 0; i < kNumAllStatistics; ++i) {
     if (n[i] != s.series[i].size()) throw InputError(count_mismatch(job, i, n[i], s.series[i].size(), run_layout::kErrorsBin));
   }
   return s;
@@ -428,7 +428,7 @@ ErrorSamples read_run_samples(const SweepJob& job) {
 ErrorSketches read_run_sketches(const SweepJob& job) {
   const auto n = checked_counts(job);
   ErrorSketches s = read_error_sketches((fs::path(job.run_dir) / run_layout::kErrorsSketch).string());
-  for (std::size_t i = 0; i < kNumStatistics; ++i) {
+  for (std::size_t i = 0; i < kNumAllStatistics; ++i) {
     if (n[i] != s.series[i].count()) {
       throw InputError(count_mismatch(job, i, n[i], static_cast<std::size_t>(s.series[i].count()), run_layout::kErrorsSketch));
     }
@@ -449,11 +449,11 @@ PooledRuns pool_runs(const std::vector<const SweepJob*>& runs) {
   out.exact = runs_kept_samples(runs);
   if (out.exact) {
     const ErrorSamples pooled = pooled_samples(runs);
-    for (std::size_t i = 0; i < kNumStatistics; ++i) out.stats[i] = box_stats(std::span<const float>(pooled.series[i]));
+    for (std::size_t i = 0; i < kNumAllStatistics; ++i) out.stats[i] = box_stats(std::span<const float>(pooled.series[i]));
   } else {
     ErrorSketches pooled;
     for (const SweepJob* r : runs) pooled.merge(read_run_sketches(*r));
-    for (std::size_t i = 0; i < kNumStatistics; ++i) out.stats[i] = pooled.series[i].box_stats();
+    for (std::size_t i = 0; i < kNumAllStatistics; ++i) out.stats[i] = pooled.series[i].box_stats();
   }
   return out;
 }
@@ -467,8 +467,12 @@ std::vector<SummaryRow> sweep_summary_rows(const std::vector<SweepJob>& jobs) {
     std::vector<const SweepJob*> group;
     while (j < sorted.size() && same_group(sorted[j], sorted[i])) group.push_back(&sorted[j++]);
     const PooledRuns pooled = pool_runs(group);
-    for (std::size_t k = 0; k < kNumStatistics; ++k) {
-      rows.push_back({sorted[i].variant, sorted[i].network, kStatistics[k].kind, kStatistics[k].quantity,
+    // The opponents' rows when the cell's runs had opponents.
+    std::size_t n_rows = kNumStatistics;
+    for (std::size_t k = kNumStatistics; k < kNumAllStatistics; ++k)
+      if (pooled.stats[k].summary.n > 0) n_rows = kNumAllStatistics;
+    for (std::size_t k = 0; k < n_rows; ++k) {
+      rows.push_back({sorted[i].variant, sorted[i].network, kAllStatistics[k].kind, kAllStatistics[k].quantity,
                       pooled.stats[k].summary, sorted[i].axis_values});
     }
     i = j;

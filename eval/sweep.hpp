@@ -145,7 +145,7 @@ bool made_from_scenario(const SweepJob& job);
 // corrupt files, or a summary.csv that disagrees with its folder name or sample counts, is an
 // InputError naming the file.
 struct PooledRuns {
-  std::array<BoxStats, kNumStatistics> stats;
+  std::array<BoxStats, kNumAllStatistics> stats;  ///< kAllStatistics order (opponents' n = 0 without them)
   bool exact = true;  ///< the quantiles are exact (every run kept its samples)
 };
 PooledRuns pool_runs(const std::vector<const SweepJob*>& runs);

@@ -98,6 +98,7 @@ estimators:                               # each robot's world model
   localization: preset                    # own localization, overriding the variant's
   ball: preset                            # ball estimator, overriding the variant's
   teammates: preset                       # teammate estimator, overriding the variant's
+  opponents: gnn                          # opponent tracker (every built-in variant's: gnn; none tracks nothing)
   time_compensation: preset               # prediction of every estimate to the report time, overriding the variant's
   ball_walls: preset                      # ball predictions bounce off the walls, overriding the variant's
   ball_wall_restitution: 1                # share of the speed across a wall that a predicted bounce keeps (0: the ball stops there)
@@ -208,6 +209,19 @@ estimators:                               # each robot's world model
   history:                                # out-of-sequence history of the OOSM filters
     max_count: 16                         # number of measurements kept for late data (M)
     max_age: 1                            # age behind the newest measurement after which entries are dropped, s
+  opponent_tracker:                       # the opponent tracker gnn
+    process_noise: 2                      # white-noise acceleration intensity q of a track, (m/s)^2/s
+    initial_velocity_sigma: 1             # velocity standard deviation of a new track, m/s
+    observer_variance: 0.004              # isotropic variance added to the vision noise of a sighting for the observer's pose error, m^2
+    gate: 9.21                            # largest squared Mahalanobis distance of a sighting to the track it updates
+    confirm_hits: 2                       # M of M-of-N confirmation: hits needed ...
+    confirm_looks: 3                      # N of M-of-N confirmation: ... within this many looks in view
+    delete_misses: 6                      # consecutive looks in view without a hit that delete a track
+    miss_sigma: 0.3                       # a look that misses a track counts only while the track's position standard deviation is below this, m
+    max_coast: 1.5                        # time without any update that deletes a track, s
+    tentative_coast: 0.5                  # time without a hit that deletes a tentative track, s
+    max_lag: 1                            # late sightings older than this behind a track are dropped, s
+    use_teammates: true                   # take the teammates' broadcast opponent sightings (false: the own only)
 evaluation:                               # how estimates are scored
   inertia_ratio: 0.4                      # I/M of the robot in units of radius^2, for pose and twist errors
 events: []                                # scripted faults: teleports and hidden objects

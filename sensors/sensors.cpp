@@ -11,13 +11,14 @@ RobotSensors::RobotSensors(const Scenario& scenario, RobotId self)
       odometry_rng_(scenario.seed, "odometry/" + scenario.robots.team[static_cast<std::size_t>(self)].name),
       compass_rng_(scenario.seed, "compass/" + scenario.robots.team[static_cast<std::size_t>(self)].name),
       vision_rng_(scenario.seed, "vision/" + scenario.robots.team[static_cast<std::size_t>(self)].name) {
-  const std::size_t cap = scenario.sensors.vision.landmarks.size() + scenario.robots.team.size();
+  const std::size_t cap =
+      scenario.sensors.vision.landmarks.size() + scenario.robots.team.size() + scenario.opponents.team.size();
   order_.reserve(cap);
-  scratch_measured_.reserve(cap);
-  scratch_true_.reserve(cap);
+  for (auto* v : {&scratch_measured_, &scratch_true_, &scratch_other_measured_, &scratch_other_true_}) v->reserve(cap);
 }
 
-bool RobotSensors::visible(Vec2 target, int skip_robot, bool skip_ball, const std::vector<BodyState>& robots,
+bool RobotSensors::visible(Vec2 target, int skip_robot, int skip_opponent, bool skip_ball,
+                           const std::vector<BodyState>& robots, const std::vector<BodyState>& opponents,
                            const BodyState& ball) const {
   const Vec2 eye = robots[static_cast<std::size_t>(self_)].pose.p;
   const double range = scenario_.sensors.vision.range;
@@ -26,6 +27,10 @@ bool RobotSensors::visible(Vec2 target, int skip_robot, bool skip_ball, const st
   for (std::size_t j = 0; j < robots.size(); ++j) {
     if (static_cast<int>(j) == self_ || static_cast<int>(j) == skip_robot) continue;
     if (segment_blocked(eye, target, robots[j].pose.p, scenario_.robots.radius)) return false;
+  }
+  for (std::size_t k = 0; k < opponents.size(); ++k) {
+    if (static_cast<int>(k) == skip_opponent) continue;
+    if (segment_blocked(eye, target, opponents[k].pose.p, scenario_.opponents.radius)) return false;
   }
   return skip_ball || !segment_blocked(eye, target, ball.pose.p, scenario_.ball.radius);
 }
@@ -41,9 +46,23 @@ Vec2 RobotSensors::noisy(Vec2 rel) {
   return rel + n_along * along + n_across * across;
 }
 
-void RobotSensors::read(TimeNs t, const std::vector<BodyState>& robots, const BodyState& ball,
-                        const Pose2& wheel_displacement, const Hidden& hidden, SensorFrame& frame,
-                        SensorTruth& truth) {
+void RobotSensors::emit_shuffled(const std::vector<Vec2>& measured, const std::vector<Vec2>& true_rel,
+                                 std::vector<Vec2>& measured_out, std::vector<Vec2>& true_out) {
+  const std::size_t n = measured.size();
+  order_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) order_[i] = i;
+  for (std::size_t i = n; i > 1; --i) std::swap(order_[i - 1], order_[vision_rng_.below(i)]);
+  measured_out.clear();
+  true_out.clear();
+  for (std::size_t i : order_) {
+    measured_out.push_back(measured[i]);
+    true_out.push_back(true_rel[i]);
+  }
+}
+
+void RobotSensors::read(TimeNs t, const std::vector<BodyState>& robots, const std::vector<BodyState>& opponents,
+                        const BodyState& ball, const Pose2& wheel_displacement, const Hidden& hidden,
+                        SensorFrame& frame, SensorTruth& truth) {
   const Pose2 pose = robots[static_cast<std::size_t>(self_)].pose;
   frame.t = t;
   frame.robot = self_;
@@ -65,48 +84,52 @@ void RobotSensors::read(TimeNs t, const std::vector<BodyState>& robots, const Bo
   frame.compass = wrap_angle(pose.theta + compass_rng_.normal(0.0, scenario_.sensors.compass.sigma));
 
   const double miss = scenario_.sensors.vision.miss_probability;
-  // Unlabeled detections come out in a random order: shuffle measured and true alike.
-  auto emit_shuffled = [&](std::vector<Vec2>& measured_out, std::vector<Vec2>& true_out) {
-    const std::size_t n = scratch_measured_.size();
-    order_.resize(n);
-    for (std::size_t i = 0; i < n; ++i) order_[i] = i;
-    for (std::size_t i = n; i > 1; --i) std::swap(order_[i - 1], order_[vision_rng_.below(i)]);
-    measured_out.clear();
-    true_out.clear();
-    for (std::size_t i : order_) {
-      measured_out.push_back(scratch_measured_[i]);
-      true_out.push_back(scratch_true_[i]);
-    }
-  };
+  const double misread = scenario_.sensors.vision.team_misread_probability;
 
   // Landmarks.
   scratch_measured_.clear();
   scratch_true_.clear();
   for (const Vec2& l : scenario_.sensors.vision.landmarks) {
-    if (!visible(l, -1, false, robots, ball)) continue;
+    if (!visible(l, -1, -1, false, robots, opponents, ball)) continue;
     if (vision_rng_.bernoulli(miss)) continue;
     const Vec2 rel = relative_position(pose, l);
     scratch_true_.push_back(rel);
     scratch_measured_.push_back(noisy(rel));
   }
-  emit_shuffled(frame.landmarks, truth.landmarks);
+  emit_shuffled(scratch_measured_, scratch_true_, frame.landmarks, truth.landmarks);
 
-  // Teammates.
+  // Robots of both teams, by the colour vision reads: the own team's into the first scratch
+  // lists, the other team's into the second. A misread is drawn only where it can happen, so a
+  // world without opponents and misreads draws exactly the numbers it drew before they existed.
   scratch_measured_.clear();
   scratch_true_.clear();
+  scratch_other_measured_.clear();
+  scratch_other_true_.clear();
+  const auto sight = [&](Vec2 p, bool teammate) {
+    const Vec2 rel = relative_position(pose, p);
+    const Vec2 m = noisy(rel);
+    const bool read_as_teammate = misread > 0.0 && vision_rng_.bernoulli(misread) ? !teammate : teammate;
+    (read_as_teammate ? scratch_true_ : scratch_other_true_).push_back(rel);
+    (read_as_teammate ? scratch_measured_ : scratch_other_measured_).push_back(m);
+  };
   for (std::size_t j = 0; j < robots.size(); ++j) {
     if (static_cast<int>(j) == self_ || hidden.robot(j)) continue;
-    if (!visible(robots[j].pose.p, static_cast<int>(j), false, robots, ball)) continue;
+    if (!visible(robots[j].pose.p, static_cast<int>(j), -1, false, robots, opponents, ball)) continue;
     if (vision_rng_.bernoulli(miss)) continue;
-    const Vec2 rel = relative_position(pose, robots[j].pose.p);
-    scratch_true_.push_back(rel);
-    scratch_measured_.push_back(noisy(rel));
+    sight(robots[j].pose.p, true);
   }
-  emit_shuffled(frame.teammates, truth.teammates);
+  for (std::size_t k = 0; k < opponents.size(); ++k) {
+    if (hidden.opponent(k)) continue;
+    if (!visible(opponents[k].pose.p, -1, static_cast<int>(k), false, robots, opponents, ball)) continue;
+    if (vision_rng_.bernoulli(miss)) continue;
+    sight(opponents[k].pose.p, false);
+  }
+  emit_shuffled(scratch_measured_, scratch_true_, frame.teammates, truth.teammates);
+  emit_shuffled(scratch_other_measured_, scratch_other_true_, frame.opponents, truth.opponents);
 
   // Ball.
   frame.ball_seen = false;
-  if (!hidden.ball && visible(ball.pose.p, -1, true, robots, ball) && !vision_rng_.bernoulli(miss)) {
+  if (!hidden.ball && visible(ball.pose.p, -1, -1, true, robots, opponents, ball) && !vision_rng_.bernoulli(miss)) {
     truth.ball = relative_position(pose, ball.pose.p);
     frame.ball = noisy(truth.ball);
     frame.ball_seen = true;

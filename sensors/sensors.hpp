@@ -4,7 +4,7 @@
 //
 // Vision is omnidirectional with a range limit. Occlusion rule: an object is visible when the
 // straight segment from the observer's centre to the object's centre passes clear of every other
-// body (the other robots and the ball, as circles). A partly hidden robot or ball whose centre
+// body (the other robots, the opponents and the ball, as circles). A partly hidden robot or ball whose centre
 // can be seen is therefore seen; one whose centre is hidden is not. Landmarks are points and never
 // hide anything. A visible object is missed with the configured probability; the rest are
 // reported with anisotropic noise (variance along and across the line of sight proportional to
@@ -26,29 +26,39 @@ struct SensorTruth {
   double compass = 0.0;
   std::vector<Vec2> landmarks;
   std::vector<Vec2> teammates;
+  std::vector<Vec2> opponents;
   Vec2 ball;
 };
 
 // Relative position of `target` seen from `observer`, in the observer's frame.
 inline Vec2 relative_position(const Pose2& observer, Vec2 target_in_field) { return to_frame(observer, target_in_field); }
 
-// Objects nobody can see at the moment (scripted "hide" events), indexed like the team.
+// Objects nobody can see at the moment (scripted "hide" events), indexed like the teams.
 struct Hidden {
   std::vector<bool> robots;
+  std::vector<bool> opponents;
   bool ball = false;
   bool robot(std::size_t i) const { return i < robots.size() && robots[i]; }
+  bool opponent(std::size_t i) const { return i < opponents.size() && opponents[i]; }
 };
 
 class RobotSensors {
  public:
   RobotSensors(const Scenario& scenario, RobotId self);
 
-  // Reads all sensors at time t from the true state of every robot and the ball. Odometry measures
-  // the true displacement since the previous read (sensors.odometry.source = truth) or, with
-  // source = wheels, `wheel_displacement`: the motion the wheels were driven through, which slips.
-  // Reuses the frame's and the truth's storage.
+  // Reads all sensors at time t from the true state of every robot, every opponent and the ball.
+  // Odometry measures the true displacement since the previous read (sensors.odometry.source =
+  // truth) or, with source = wheels, `wheel_displacement`: the motion the wheels were driven
+  // through, which slips. Robots are reported by the team colour vision reads (teammates or
+  // opponents), which it reads wrong with sensors.vision.team_misread_probability; opponents hide
+  // what is behind them like robots do. Reuses the frame's and the truth's storage.
+  void read(TimeNs t, const std::vector<BodyState>& robots, const std::vector<BodyState>& opponents,
+            const BodyState& ball, const Pose2& wheel_displacement, const Hidden& hidden, SensorFrame& frame,
+            SensorTruth& truth);
   void read(TimeNs t, const std::vector<BodyState>& robots, const BodyState& ball, const Pose2& wheel_displacement,
-            const Hidden& hidden, SensorFrame& frame, SensorTruth& truth);
+            const Hidden& hidden, SensorFrame& frame, SensorTruth& truth) {
+    read(t, robots, {}, ball, wheel_displacement, hidden, frame, truth);
+  }
   void read(TimeNs t, const std::vector<BodyState>& robots, const BodyState& ball, const Pose2& wheel_displacement,
             SensorFrame& frame, SensorTruth& truth) {
     read(t, robots, ball, wheel_displacement, Hidden{}, frame, truth);
@@ -63,8 +73,12 @@ class RobotSensors {
   void carried_to(const Pose2& pose) { previous_pose_ = pose; }
 
  private:
-  bool visible(Vec2 target, int skip_robot, bool skip_ball, const std::vector<BodyState>& robots, const BodyState& ball) const;
+  bool visible(Vec2 target, int skip_robot, int skip_opponent, bool skip_ball, const std::vector<BodyState>& robots,
+               const std::vector<BodyState>& opponents, const BodyState& ball) const;
   Vec2 noisy(Vec2 rel);
+  // Unlabeled detections in a random order: the scratch lists, shuffled alike, into the outputs.
+  void emit_shuffled(const std::vector<Vec2>& measured, const std::vector<Vec2>& true_rel,
+                     std::vector<Vec2>& measured_out, std::vector<Vec2>& true_out);
 
   const Scenario scenario_;  // a copy: the object never depends on the caller keeping its scenario alive
   RobotId self_;
@@ -72,7 +86,7 @@ class RobotSensors {
   Pose2 previous_pose_;
   bool has_previous_ = false;
   std::vector<std::size_t> order_;  // scratch for shuffling
-  std::vector<Vec2> scratch_measured_, scratch_true_;
+  std::vector<Vec2> scratch_measured_, scratch_true_, scratch_other_measured_, scratch_other_true_;
 };
 
 }  // namespace wmsim

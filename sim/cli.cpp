@@ -184,10 +184,13 @@ Scenario resolve_scenario(const Args& a) {
 }
 
 void print_summary(const std::vector<SummaryRow>& rows) {
-  std::printf("%-9s %-9s %8s %9s %9s %9s %9s  %s\n", "target", "quantity", "n", "q1", "median", "q3", "mean", "unit");
+  // The quantity column as wide as its longest name (the opponents' are longer).
+  int w = 9;
+  for (const SummaryRow& r : rows) w = std::max(w, static_cast<int>(quantity_name(r.quantity).size()));
+  std::printf("%-9s %-*s %8s %9s %9s %9s %9s  %s\n", "target", w, "quantity", "n", "q1", "median", "q3", "mean", "unit");
   for (const SummaryRow& r : rows) {
     const Summary& m = r.summary;
-    std::printf("%-9s %-9s %8zu %9.4f %9.4f %9.4f %9.4f  %s\n", std::string(target_kind_name(r.kind)).c_str(),
+    std::printf("%-9s %-*s %8zu %9.4f %9.4f %9.4f %9.4f  %s\n", std::string(target_kind_name(r.kind)).c_str(), w,
                 std::string(quantity_name(r.quantity)).c_str(), m.n, m.q1, m.median, m.q3, m.mean,
                 std::string(quantity_unit(r.quantity)).c_str());
   }
@@ -658,8 +661,8 @@ int cmd_report(const std::vector<std::string>& words) {
 int cmd_plot(const std::vector<std::string>& words) {
   const Args a = parse_args(words, 1, {"--x", "--variants", "--target", "--quantity", "--where"}, {});
   if (a.positional.size() != 1) {
-    throw InputError("usage: wmsim plot DIR --x KEY [--variants A,B,...] [--target self|teammate|ball] "
-                     "[--quantity pose|twist|position|velocity] [--where KEY=VALUE]...");
+    throw InputError("usage: wmsim plot DIR --x KEY [--variants A,B,...] [--target self|teammate|ball|opponents] "
+                     "[--quantity pose|twist|position|velocity|gospa|...] [--where KEY=VALUE]...");
   }
   SensitivityOptions o;
   const auto x = single(a, "--x");
@@ -670,12 +673,12 @@ int cmd_plot(const std::vector<std::string>& words) {
   const std::string target = single(a, "--target").value_or("ball");
   const std::vector<Statistic> of_target = [&] {
     std::vector<Statistic> out;
-    for (const Statistic& st : kStatistics) {
+    for (const Statistic& st : kAllStatistics) {
       if (target_kind_name(st.kind) == target) out.push_back(st);
     }
     return out;
   }();
-  if (of_target.empty()) throw InputError("--target " + target + ": allowed: self, teammate, ball");
+  if (of_target.empty()) throw InputError("--target " + target + ": allowed: self, teammate, ball, opponents");
   o.statistic = of_target.front();
   if (auto q = single(a, "--quantity")) {
     bool found = false;
@@ -686,8 +689,9 @@ int cmd_plot(const std::vector<std::string>& words) {
       }
     }
     if (!found) {
-      throw InputError("--quantity " + *q + ": " + target + " has " + std::string(quantity_name(of_target[0].quantity)) +
-                       " and " + std::string(quantity_name(of_target[1].quantity)));
+      std::vector<std::string> names;
+      for (const Statistic& st : of_target) names.emplace_back(quantity_name(st.quantity));
+      throw InputError("--quantity " + *q + ": " + target + " has " + Choices(std::move(names)).describe());
     }
   }
   const std::string png = plot_sensitivity(a.positional[0], o);

@@ -9,6 +9,7 @@
 #include <set>
 
 #include "core/errors.hpp"
+#include "estimators/opponent_tracker.hpp"
 #include "estimators/world_model.hpp"
 
 namespace wmsim {
@@ -24,6 +25,13 @@ class Registry final : public PluginRegistry {
  public:
   explicit Registry(std::string path) : path_(std::move(path)) {}
   void add_world_model(WorldModelRegistration r) override { register_plugin_world_model(path_, std::move(r)); }
+  void add_opponent_tracker(OpponentTrackerRegistration r) override {
+    try {
+      register_opponent_tracker(std::move(r));
+    } catch (const InputError& e) {
+      throw PluginError("plugin " + path_ + ": " + e.what());
+    }
+  }
 
  private:
   std::string path_;
@@ -112,6 +120,7 @@ class GuardedModel final : public WorldModelInterface {
     check(now, "self", out.self);
     for (std::size_t j = 0; j < out.teammates.size(); ++j) check(now, "teammate " + std::to_string(j), out.teammates[j]);
     check(now, "ball", out.ball);
+    for (const OpponentTrack& o : out.opponents) check(now, "opponent track " + std::to_string(o.id), o.estimate);
   }
   void particles(std::vector<ParticleSample>& out) const override {
     call(0, "particles", [&] { m_->particles(out); });

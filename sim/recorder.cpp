@@ -49,8 +49,9 @@ void Recorder::estimate(double t, RobotId observer, const std::string& object, c
   CsvWriter& w = *estimates_;
   w.cell(t).cell(name(observer)).cell(object).cell(e.pose.p.x).cell(e.pose.p.y).cell(e.pose.theta);
   w.cell(e.velocity_in_field.x).cell(e.velocity_in_field.y).cell(e.omega);
-  // The covariance, field frame; empty where not reported (and the ball's heading blocks).
-  const bool robot = object != ball_;
+  // The covariance, field frame; empty where not reported (and the heading blocks of the ball
+  // and of opponent tracks, which have no heading).
+  const bool robot = object != ball_ && !run_layout::is_opponent_track(object);
   const auto maybe = [&](bool has, double x) -> CsvWriter& { return has ? w.cell(x) : w.empty(); };
   const Covariance& c = e.covariance;
   const bool has = e.has_covariance;
@@ -88,6 +89,7 @@ void Recorder::sensors(double t, const SensorFrame& f, const SensorTruth& tr) {
   };
   for (std::size_t i = 0; i < f.landmarks.size(); ++i) point("landmark", f.landmarks[i], tr.landmarks[i]);
   for (std::size_t i = 0; i < f.teammates.size(); ++i) point("teammate", f.teammates[i], tr.teammates[i]);
+  for (std::size_t i = 0; i < f.opponents.size(); ++i) point("opponent", f.opponents[i], tr.opponents[i]);
   if (f.ball_seen) point("ball", f.ball, tr.ball);
 }
 

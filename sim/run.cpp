@@ -75,6 +75,7 @@ RunResult run_scenario(const Scenario& scenario, const RunConfig& config) {
   // Build every component first: a scenario they refuse is bad input, and nothing is written yet.
   World world(scenario);
   const int n = world.robot_count();
+  const int n_opp = world.opponent_count();
   Network network(scenario.network, n, scenario.seed);
   std::vector<RobotSensors> sensors;
   std::vector<std::unique_ptr<WorldModelInterface>> models;
@@ -112,9 +113,13 @@ RunResult run_scenario(const Scenario& scenario, const RunConfig& config) {
   eval_options.expected_ticks = static_cast<std::size_t>(periods);
   // At record level summary the folder stays small whatever the duration: the sketches only.
   eval_options.keep_samples = config.record >= RecordLevel::samples;
+  eval_options.opponents = n_opp > 0;
   Evaluator evaluator(eval_options);
 
   std::vector<BodyState> robots(static_cast<std::size_t>(n));
+  std::vector<BodyState> opponents(static_cast<std::size_t>(n_opp));
+  std::vector<Vec2> true_opponents(static_cast<std::size_t>(n_opp)), tracks;
+  std::string track_name;
   SensorFrame frame;
   SensorTruth truth;
   TeammateMessage broadcast;
@@ -129,10 +134,14 @@ RunResult run_scenario(const Scenario& scenario, const RunConfig& config) {
   const std::string ball_name = "ball";
   Hidden hidden;
   hidden.robots.assign(static_cast<std::size_t>(n), false);
+  hidden.opponents.assign(static_cast<std::size_t>(n_opp), false);
+  // An event's object: robot i (i), opponent k (-2 - k) or the ball (-1).
   auto object_index = [&](const std::string& name) {
     for (int i = 0; i < n; ++i)
       if (scenario.robots.team[static_cast<std::size_t>(i)].name == name) return i;
-    return -1;  // the ball
+    for (int k = 0; k < n_opp; ++k)
+      if (scenario.opponents.team[static_cast<std::size_t>(k)].name == name) return -2 - k;
+    return -1;
   };
 
   RunResult result;
@@ -144,6 +153,7 @@ RunResult run_scenario(const Scenario& scenario, const RunConfig& config) {
     // Scripted faults: teleports due since the previous tick happen now; hidden objects are
     // those whose hide window covers now.
     std::fill(hidden.robots.begin(), hidden.robots.end(), false);
+    std::fill(hidden.opponents.begin(), hidden.opponents.end(), false);
     hidden.ball = false;
     for (const EventSpec& e : scenario.events) {
       const TimeNs at = seconds_to_ns(e.t);
@@ -153,18 +163,26 @@ RunResult run_scenario(const Scenario& scenario, const RunConfig& config) {
         if (who >= 0) {
           world.teleport_robot(who, {world.free_position(e.to.p, who), e.to.theta});
           sensors[static_cast<std::size_t>(who)].carried_to(world.robot(who).pose);
+        } else if (who <= -2) {
+          world.teleport_opponent(-2 - who, {world.free_position(e.to.p, world.opponent_body(-2 - who)), e.to.theta});
         } else {
           world.set_ball(world.free_position(e.to.p, -1), {0.0, 0.0});
         }
       } else if (e.kind == EventKind::hide && at <= t_ns && t_ns < at + seconds_to_ns(e.duration)) {
         if (who >= 0) hidden.robots[static_cast<std::size_t>(who)] = true;
+        else if (who <= -2) hidden.opponents[static_cast<std::size_t>(-2 - who)] = true;
         else hidden.ball = true;
       }
     }
     for (int i = 0; i < n; ++i) robots[static_cast<std::size_t>(i)] = world.robot(i);
+    for (int k = 0; k < n_opp; ++k) {
+      opponents[static_cast<std::size_t>(k)] = world.opponent(k);
+      true_opponents[static_cast<std::size_t>(k)] = opponents[static_cast<std::size_t>(k)].pose.p;
+    }
     const BodyState ball = world.ball();
     for (int i = 0; i < n; ++i) rec.truth(t, scenario.robots.team[static_cast<std::size_t>(i)].name, robots[static_cast<std::size_t>(i)]);
     rec.truth(t, ball_name, ball);
+    for (int k = 0; k < n_opp; ++k) rec.truth(t, scenario.opponents.team[static_cast<std::size_t>(k)].name, opponents[static_cast<std::size_t>(k)]);
 
     // Messages that arrived since the previous tick, in arrival order.
     while (in_flight.pop_due(t_ns, arrived)) models[static_cast<std::size_t>(arrived.receiver)]->on_message(arrived.payload);
@@ -172,7 +190,7 @@ RunResult run_scenario(const Scenario& scenario, const RunConfig& config) {
     // Each robot senses, updates its world model and broadcasts, stamped with the sensor time.
     for (int i = 0; i < n; ++i) {
       const auto ui = static_cast<std::size_t>(i);
-      sensors[ui].read(t_ns, robots, ball, world.take_wheel_odometry(i), hidden, frame, truth);
+      sensors[ui].read(t_ns, robots, opponents, ball, world.take_wheel_odometry(i), hidden, frame, truth);
       rec.sensors(t, frame, truth);
       models[ui]->on_sensor_frame(frame, broadcast);
       broadcast.sender = i;
@@ -200,6 +218,16 @@ RunResult run_scenario(const Scenario& scenario, const RunConfig& config) {
         }
       }
       rec.estimate(t, i, ball_name, report.ball);
+      // The opponents as a set: every track as object opponent:<id>, scored against the true
+      // opponents when the scenario has any.
+      tracks.clear();
+      for (const OpponentTrack& o : report.opponents) {
+        track_name.assign(run_layout::kOpponentTrackPrefix);
+        track_name += std::to_string(o.id);
+        rec.estimate(t, i, track_name, o.estimate);
+        if (o.estimate.valid) tracks.push_back(o.estimate.pose.p);
+      }
+      if (k > 0 && n_opp > 0) evaluator.score_opponents(t_ns, i, tracks, true_opponents);
       if (record_particles) {
         models[ui]->particles(cloud);
         rec.particles(t, i, cloud);

@@ -33,7 +33,7 @@ namespace wmsim {
 
 // Raised when the interface changes incompatibly; a plugin built against another version is
 // refused when it is loaded.
-inline constexpr int kWorldModelInterfaceVersion = 2;
+inline constexpr int kWorldModelInterfaceVersion = 3;
 
 // What a robot knows before the match.
 struct WorldModelSetup {
@@ -70,10 +70,18 @@ struct ObjectEstimate {
   Covariance covariance;    ///< when has_covariance
 };
 
+// One tracked opponent: its track id, the same while the track lives and never reused by the
+// tracker, and its estimate (position and velocity with their covariance; no heading: theta 0).
+struct OpponentTrack {
+  std::uint64_t id = 0;
+  ObjectEstimate estimate;
+};
+
 struct Report {
   ObjectEstimate self;
   std::vector<ObjectEstimate> teammates;  ///< indexed by RobotId; the own slot is not valid
   ObjectEstimate ball;
+  std::vector<OpponentTrack> opponents;   ///< the opponents as a set: every track the model reports
   // Set by wmsim before report(): false when nothing uses the covariances, so a model may skip
   // computing them. Every run scores them (consistency.csv), so wmsim sets it true; a caller of
   // its own (a benchmark) may not.
@@ -105,6 +113,11 @@ struct WorldModelCounters {
   std::uint64_t teammate_replayed = 0;
   std::uint64_t sightings_assigned = 0;      ///< teammate sightings given to an identity
   std::uint64_t sightings_unassigned = 0;    ///< beyond the gate, surplus, or nobody to give them to
+  std::uint64_t opponent_sightings = 0;      ///< opponent sightings taken in (own and teammates')
+  std::uint64_t opponent_late = 0;           ///< of those, older than the track they updated (retrodicted)
+  std::uint64_t opponent_late_dropped = 0;   ///< older than the tracker's lag limit
+  std::uint64_t opponent_tracks_born = 0;    ///< tentative tracks started
+  std::uint64_t opponent_tracks_confirmed = 0;
 };
 
 // One robot's world model.
@@ -126,6 +139,39 @@ class WorldModelInterface {
   // The particles of its particle clouds, if any (record level particles and the replay).
   virtual void particles(std::vector<ParticleSample>& out) const { out.clear(); }
   virtual WorldModelCounters counters() const { return {}; }
+};
+
+// The opponents' tracker of the built-in world models, a component of their registry
+// (estimators.opponents names it): it keeps the opponents as a set of tracks from unlabeled
+// sightings of robots in the other team's colour, the own and the teammates'. A plugin may bring
+// its own (PluginRegistry::add_opponent_tracker); a plugin's whole world model reports its
+// opponents in Report::opponents itself.
+class OpponentTracker {
+ public:
+  virtual ~OpponentTracker() = default;
+  // One look by one observer at time t: its estimated pose (field frame) and the opponents it saw
+  // (its robot frame; possibly none: a look that saw nothing is evidence too). `own`: the robot's
+  // own look, stamps increasing; otherwise a teammate's, which may be late and out of order.
+  virtual void look(TimeNs t, const Pose2& observer, const std::vector<Vec2>& sightings_in_observer, bool own) = 0;
+  // The tracks to report at `now`: predicted from their data time to now if `predict`, with their
+  // covariances if `with_covariance`. `out` keeps its capacity between calls.
+  virtual void report(TimeNs now, bool predict, bool with_covariance, std::vector<OpponentTrack>& out) const = 0;
+  virtual void add_counters(WorldModelCounters&) const {}
+};
+
+// What an opponent tracker is made from: the robot's setup and the scenario's estimators.*.
+struct OpponentTrackerContext {
+  const WorldModelSetup& setup;
+  const EstimatorParams& params;
+};
+
+using OpponentTrackerFactory = std::function<std::unique_ptr<OpponentTracker>(const OpponentTrackerContext&)>;
+
+// An opponent tracker offered under a name for estimators.opponents (letters, digits or '_').
+struct OpponentTrackerRegistration {
+  std::string name;
+  std::string description;  ///< one line
+  OpponentTrackerFactory make;
 };
 
 // What a world model is made from: the robot's setup, the scenario's estimators.* parameters
@@ -150,6 +196,7 @@ class PluginRegistry {
  public:
   virtual ~PluginRegistry() = default;
   virtual void add_world_model(WorldModelRegistration registration) = 0;
+  virtual void add_opponent_tracker(OpponentTrackerRegistration registration) = 0;
 };
 
 }  // namespace wmsim

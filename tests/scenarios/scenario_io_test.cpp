@@ -247,7 +247,7 @@ TEST(Opponents, NoneInTheThesisWorldAndNoneWritten) {
   EXPECT_TRUE(s.opponents.team.empty());
   EXPECT_TRUE(Scenario{}.opponents.team.empty());
   EXPECT_EQ(Scenario{}.robots.team.size(), 3u);
-  EXPECT_EQ(scenario_to_yaml(s).find("opponents"), std::string::npos);
+  EXPECT_EQ(scenario_to_yaml(s).find("\nopponents:"), std::string::npos);
   // Parameters of an empty team are not written either: they move nothing.
   Scenario other = s;
   other.opponents.max_speed = 0.5;

@@ -32,10 +32,10 @@ namespace fs = std::filesystem;
 // errors.sketch aside: it is checked to be the sketch of errors.bin's samples): the thesis
 // scenario, network medium, seed 7, 6 s, record level particles.
 const std::map<std::string, std::uint64_t> kPinned = {
-    {"O", 0x705202ba86c572abULL},  {"P", 0x3ea26c1d1c9e798aULL},  {"Q", 0x753ec4c08e3a970fULL},
-    {"R", 0x5e04bb467dd3cfd6ULL},  {"RB", 0x05aa4e70df84d3edULL}, {"S", 0x8a4d696ff66b7bd7ULL},
-    {"SB", 0x91b014e6ce64877cULL}, {"SC", 0x79170765087caa6fULL}, {"SD", 0x63f080e2833f8618ULL},
-    {"T", 0xa7474a19b0bf8ff9ULL},
+    {"O", 0x069af4dbbfa08ce5ULL},  {"P", 0xae479f3ff1aa93d2ULL},  {"Q", 0xfbb6b0bfc36627b1ULL},
+    {"R", 0x9b96d25cb49a5fdeULL},  {"RB", 0xc954a5ac40bfdbd5ULL}, {"S", 0xb9351012d178171dULL},
+    {"SB", 0x38e9cee1fad65e46ULL}, {"SC", 0x3f3219dc128d6adfULL}, {"SD", 0x9d8ce6974f929fa2ULL},
+    {"T", 0x03ef027df3258cb1ULL},
 };
 
 std::uint64_t hash_run(const fs::path& dir) {

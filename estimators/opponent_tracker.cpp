@@ -1,0 +1,246 @@
+#include "estimators/opponent_tracker.hpp"
+
+#include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
+
+#include "core/errors.hpp"
+#include "core/variants.hpp"
+#include "estimators/builtin_components.hpp"
+
+namespace wmsim {
+
+namespace {
+
+// The ball filter's parameters as a track's: its q, velocity spread at birth and observer error
+// (measurement_sigma is unused: every sighting brings its own R).
+BallKfParams track_filter_params(const OpponentTrackerParams& p) {
+  BallKfParams k;
+  k.process_noise = p.process_noise;
+  k.initial_velocity_sigma = p.initial_velocity_sigma;
+  k.observer_variance = p.observer_variance;
+  return k;
+}
+
+// A cost no gated pair reaches: pairs at it are not taken.
+constexpr double kNoPair = 1e12;
+
+}  // namespace
+
+GnnOpponentTracker::GnnOpponentTracker(const OpponentTrackerParams& p, const SensorModelParams& sensor_model,
+                                       double robot_radius)
+    : p_(p),
+      sensor_model_(sensor_model),
+      robot_radius_(robot_radius),
+      filter_(track_filter_params(p), p.max_lag) {
+  tracks_.reserve(16);
+  measurements_.reserve(16);
+  positions_.reserve(16);
+  cost_.reserve(256);
+  track_to_sighting_.reserve(16);
+  taken_.reserve(16);
+}
+
+bool GnnOpponentTracker::certain(const Eigen::Matrix2d& P) const {
+  // The larger eigenvalue of the symmetric 2 x 2 position covariance.
+  const double m = 0.5 * (P(0, 0) + P(1, 1)), d = 0.5 * (P(0, 0) - P(1, 1));
+  return m + std::sqrt(d * d + P(0, 1) * P(0, 1)) < p_.miss_sigma * p_.miss_sigma;
+}
+
+void GnnOpponentTracker::predicted_at(const Track& k, TimeNs t, Vec2& p, Eigen::Matrix2d& P) const {
+  const BallKf::State& s = k.filter.kf;
+  const double dt = to_seconds(t - s.t);  // negative: retrodicted
+  const BallKf::Matrix4 F = BallKf::transition(dt);
+  const BallKf::Vector4 x = F * s.x;
+  const BallKf::Matrix4 C = F * s.P * F.transpose() + BallKf::process_noise(p_.process_noise, std::abs(dt));
+  p = {x(0), x(2)};
+  P << C(0, 0), C(0, 2), C(2, 0), C(2, 2);
+}
+
+bool GnnOpponentTracker::in_view(const Pose2& observer, Vec2 p, std::size_t skip) const {
+  if (!sensor_model_.in_view(to_frame(observer, p))) return false;
+  // Hidden behind another track (the tracks' positions as they are: a look's time is close).
+  for (std::size_t j = 0; j < tracks_.size(); ++j) {
+    if (j == skip) continue;
+    if (segment_blocked(observer.p, p, BallKf::position(tracks_[j].filter.kf), robot_radius_)) return false;
+  }
+  return true;
+}
+
+void GnnOpponentTracker::look(TimeNs t, const Pose2& observer, const std::vector<Vec2>& sightings, bool own) {
+  if (!own && !p_.use_teammates) return;
+  if (own) {
+    newest_ = has_own_ ? std::max(newest_, t) : t;
+    has_own_ = true;
+  }
+  // A look older than the lag limit behind the newest own look is no longer useful.
+  if (has_own_ && newest_ - t > seconds_to_ns(p_.max_lag)) {
+    counters_.opponent_late_dropped += sightings.size();
+    return;
+  }
+  const SensorModel& sm = sensor_model_;
+  measurements_.clear();
+  for (const Vec2& s : sightings) measurements_.push_back(builtin::vision_sighting(sm, observer, s, p_.observer_variance));
+  const int n_tracks = static_cast<int>(tracks_.size()), n_sightings = static_cast<int>(measurements_.size());
+  counters_.opponent_sightings += measurements_.size();
+
+  // Gated squared Mahalanobis distances, tracks x sightings.
+  positions_.resize(tracks_.size());
+  sure_.resize(tracks_.size());
+  cost_.assign(static_cast<std::size_t>(n_tracks) * static_cast<std::size_t>(n_sightings), kNoPair);
+  for (int i = 0; i < n_tracks; ++i) {
+    Eigen::Matrix2d P;
+    predicted_at(tracks_[static_cast<std::size_t>(i)], t, positions_[static_cast<std::size_t>(i)], P);
+    sure_[static_cast<std::size_t>(i)] = certain(P);
+    for (int j = 0; j < n_sightings; ++j) {
+      const BallKf::VisionMeasurement& m = measurements_[static_cast<std::size_t>(j)];
+      const Eigen::Vector2d nu(m.position_in_field.x - positions_[static_cast<std::size_t>(i)].x,
+                               m.position_in_field.y - positions_[static_cast<std::size_t>(i)].y);
+      const double d2 = nu.dot((P + m.R).inverse() * nu);
+      if (d2 < p_.gate) cost_[static_cast<std::size_t>(i * n_sightings + j)] = d2;
+    }
+  }
+  track_to_sighting_.assign(tracks_.size(), -1);
+  if (n_tracks > 0 && n_sightings > 0) solver_.solve(cost_.data(), n_tracks, n_sightings, track_to_sighting_.data());
+  taken_.assign(measurements_.size(), 0);
+
+  for (int i = 0; i < n_tracks; ++i) {
+    Track& k = tracks_[static_cast<std::size_t>(i)];
+    int j = track_to_sighting_[static_cast<std::size_t>(i)];
+    if (j >= 0 && cost_[static_cast<std::size_t>(i * n_sightings + j)] >= kNoPair) j = -1;
+    const bool late = t < k.filter.kf.t;
+    if (j >= 0) {
+      taken_[static_cast<std::size_t>(j)] = 1;
+      const BallRetrodiction::Outcome o = filter_.take(k.filter, measurements_[static_cast<std::size_t>(j)], t);
+      if (o == BallRetrodiction::Outcome::dropped) {
+        ++counters_.opponent_late_dropped;
+        continue;
+      }
+      if (late) ++counters_.opponent_late;
+      k.last_update = std::max(k.last_update, t);
+      k.misses = 0;
+      if (!k.confirmed && t >= k.born) {
+        ++k.looks;
+        ++k.hits;
+      }
+    } else if (t >= k.born && sure_[static_cast<std::size_t>(i)] &&
+               in_view(observer, positions_[static_cast<std::size_t>(i)], static_cast<std::size_t>(i))) {
+      ++k.misses;
+      if (!k.confirmed) ++k.looks;
+    }
+    if (!k.confirmed && k.hits >= p_.confirm_hits) {
+      k.confirmed = true;
+      ++counters_.opponent_tracks_confirmed;
+    }
+  }
+
+  // Births: every sighting no track took.
+  for (int j = 0; j < n_sightings; ++j) {
+    if (taken_[static_cast<std::size_t>(j)]) continue;
+    Track k;
+    k.id = next_id_++;
+    filter_.in_sequence(k.filter, measurements_[static_cast<std::size_t>(j)], t);
+    k.born = k.last_update = t;
+    k.looks = k.hits = 1;
+    k.confirmed = k.hits >= p_.confirm_hits;
+    ++counters_.opponent_tracks_born;
+    if (k.confirmed) ++counters_.opponent_tracks_confirmed;
+    tracks_.push_back(k);
+  }
+  manage(has_own_ ? newest_ : t);
+}
+
+void GnnOpponentTracker::manage(TimeNs now) {
+  const TimeNs coast = seconds_to_ns(p_.max_coast), tentative_coast = seconds_to_ns(p_.tentative_coast);
+  const auto dead = [&](const Track& k) {
+    if (k.confirmed) return k.misses >= p_.delete_misses || now - k.last_update > coast;
+    return k.looks >= p_.confirm_looks || now - k.last_update > tentative_coast;
+  };
+  tracks_.erase(std::remove_if(tracks_.begin(), tracks_.end(), dead), tracks_.end());
+  // Two confirmed tracks closer than a robot radius follow one opponent: the younger goes (the ids
+  // count up, so it is the later one of the two in the list).
+  for (std::size_t a = 0; a < tracks_.size(); ++a) {
+    if (!tracks_[a].confirmed) continue;
+    for (std::size_t b = a + 1; b < tracks_.size();) {
+      const Vec2 pa = BallKf::position(tracks_[a].filter.kf), pb = BallKf::position(tracks_[b].filter.kf);
+      if (tracks_[b].confirmed && norm(pa - pb) < robot_radius_) {
+        tracks_.erase(tracks_.begin() + static_cast<std::ptrdiff_t>(b));
+      } else {
+        ++b;
+      }
+    }
+  }
+}
+
+void GnnOpponentTracker::report(TimeNs now, bool predict, bool with_covariance, std::vector<OpponentTrack>& out) const {
+  out.clear();
+  for (const Track& k : tracks_) {
+    if (!k.confirmed) continue;
+    BallKf::State s = k.filter.kf;
+    if (predict && now > s.t) {
+      const double dt = to_seconds(now - s.t);
+      const BallKf::Matrix4 F = BallKf::transition(dt);
+      s.x = F * s.x;
+      s.P = F * s.P * F.transpose() + BallKf::process_noise(p_.process_noise, dt);
+    }
+    OpponentTrack o;
+    o.id = k.id;
+    o.estimate = builtin::from_kf(s, with_covariance);
+    o.estimate.data_t = k.filter.kf.t;
+    out.push_back(o);
+  }
+}
+
+void GnnOpponentTracker::add_counters(WorldModelCounters& c) const {
+  c.opponent_sightings += counters_.opponent_sightings;
+  c.opponent_late += counters_.opponent_late;
+  c.opponent_late_dropped += counters_.opponent_late_dropped;
+  c.opponent_tracks_born += counters_.opponent_tracks_born;
+  c.opponent_tracks_confirmed += counters_.opponent_tracks_confirmed;
+}
+
+// ---- The registry -------------------------------------------------------------------------------
+
+namespace {
+
+// Tracks nothing: a world model that ignores the opponents.
+class NoOpponents final : public OpponentTracker {
+ public:
+  void look(TimeNs, const Pose2&, const std::vector<Vec2>&, bool) override {}
+  void report(TimeNs, bool, bool, std::vector<OpponentTrack>& out) const override { out.clear(); }
+};
+
+std::vector<OpponentTrackerRegistration>& registry() {
+  static std::vector<OpponentTrackerRegistration> r = {
+      {"gnn", "constant-velocity Kalman tracks, global nearest-neighbour assignment, M-of-N confirmation, retrodicted late sightings",
+       [](const OpponentTrackerContext& c) -> std::unique_ptr<OpponentTracker> {
+         return std::make_unique<GnnOpponentTracker>(c.params.opponent_tracker, c.params.sensor_model, c.setup.robot_radius);
+       }},
+      {"none", "tracks no opponents",
+       [](const OpponentTrackerContext&) -> std::unique_ptr<OpponentTracker> { return std::make_unique<NoOpponents>(); }},
+  };
+  return r;
+}
+
+}  // namespace
+
+const std::vector<OpponentTrackerRegistration>& opponent_trackers() { return registry(); }
+
+const OpponentTrackerRegistration* find_opponent_tracker(std::string_view name) {
+  for (const auto& r : registry())
+    if (r.name == name) return &r;
+  return nullptr;
+}
+
+void register_opponent_tracker(OpponentTrackerRegistration registration) {
+  if (!is_name_part(registration.name) || registration.name.size() > 32) {
+    throw InputError("opponent tracker '" + registration.name + "': not allowed; allowed: 1 to 32 letters, digits or '_'");
+  }
+  if (find_opponent_tracker(registration.name)) {
+    throw InputError("opponent tracker '" + registration.name + "' is registered already");
+  }
+  if (!registration.make) throw InputError("opponent tracker " + registration.name + ": no factory");
+  registry().push_back(std::move(registration));
+}
+
+}  // namespace wmsim

@@ -1,0 +1,95 @@
+#pragma once
+// The built-in opponent tracker gnn: the opponents as a set of tracks, each a constant-velocity
+// Kalman filter (the ball's, estimators/ball_kf.hpp, with the vision noise of each sighting along
+// and across its line of sight plus the observer's pose error), from the looks of every robot of
+// the team.
+//
+// A look (one observer's sightings at one time) is assigned to the tracks by global nearest
+// neighbour: the assignment of sightings to tracks of least total squared Mahalanobis distance
+// (the Hungarian algorithm), a pair counting only within the gate. A look older than a track
+// (a teammate's, through the network) is gated against the track retrodicted to the look's time
+// and applied by Bar-Shalom's one-step retrodiction (estimators/ball_retrodiction.hpp), so a late
+// sighting refines the present estimate instead of being dropped or replayed.
+//
+// Track management (M-of-N confirmation): a sighting no track takes starts a tentative track; it is
+// confirmed when M of its first N looks in view hit it and deleted when they do not, or when no
+// look hits it for `tentative_coast`. A confirmed track is deleted after `delete_misses`
+// consecutive looks that had it in view (within the assumed vision range and field of view, not
+// hidden behind another track, and known to within `miss_sigma`: an uncertain track may be
+// anywhere) without a hit, or after `max_coast` without any update (it left every robot's view),
+// or when it comes closer than a robot radius to an older track (two tracks of one opponent).
+// Only confirmed tracks are reported.
+// Ids count up from 1 and are never reused.
+//
+// Why this and not JPDA or a PHD filter: the opponents are few (three in a match), seen one at a
+// time per look with small noise (a few cm at 2 m), and hard to confuse except when they touch;
+// the hard assignment costs a few microseconds a look, and its ids are what a robot's behaviour
+// needs. docs/opponents.md measures it on scenarios/match.yaml.
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "core/estimator_params.hpp"
+#include "estimators/assignment.hpp"
+#include "estimators/ball_retrodiction.hpp"
+#include "estimators/sensor_model.hpp"
+#include "wmsim/world_model.hpp"
+
+namespace wmsim {
+
+class GnnOpponentTracker final : public OpponentTracker {
+ public:
+  GnnOpponentTracker(const OpponentTrackerParams& p, const SensorModelParams& sensor_model, double robot_radius);
+
+  void look(TimeNs t, const Pose2& observer, const std::vector<Vec2>& sightings_in_observer, bool own) override;
+  void report(TimeNs now, bool predict, bool with_covariance, std::vector<OpponentTrack>& out) const override;
+  void add_counters(WorldModelCounters& c) const override;
+
+  // Every track, tentative ones too (tests).
+  struct Track {
+    std::uint64_t id = 0;
+    BallRetrodiction::State filter;
+    TimeNs born = 0;
+    TimeNs last_update = 0;  ///< newest stamp of a sighting it took
+    int looks = 0;           ///< looks in view while tentative
+    int hits = 0;            ///< of those, hits
+    int misses = 0;          ///< consecutive looks in view without a hit
+    bool confirmed = false;
+  };
+  const std::vector<Track>& tracks() const { return tracks_; }
+
+ private:
+  // A track's position and its covariance predicted (or retrodicted) to t, for gating.
+  void predicted_at(const Track& k, TimeNs t, Vec2& p, Eigen::Matrix2d& P) const;
+  bool in_view(const Pose2& observer, Vec2 p, std::size_t skip) const;
+  // Whether a position covariance is tight enough for a miss to count (miss_sigma).
+  bool certain(const Eigen::Matrix2d& P) const;
+  void manage(TimeNs t);
+
+  OpponentTrackerParams p_;
+  SensorModel sensor_model_;
+  double robot_radius_;
+  BallRetrodiction filter_;
+  std::vector<Track> tracks_;
+  std::uint64_t next_id_ = 1;
+  TimeNs newest_ = 0;  ///< newest own look
+  bool has_own_ = false;
+  // Scratch, kept between looks.
+  std::vector<BallKf::VisionMeasurement> measurements_;
+  std::vector<Vec2> positions_;
+  std::vector<char> sure_;
+  std::vector<double> cost_;
+  std::vector<int> track_to_sighting_;
+  std::vector<char> taken_;
+  AssignmentSolver solver_;
+  WorldModelCounters counters_;
+};
+
+// The registry of opponent trackers (estimators.opponents): gnn and none, then the plugins'.
+const std::vector<OpponentTrackerRegistration>& opponent_trackers();
+const OpponentTrackerRegistration* find_opponent_tracker(std::string_view name);
+// Adds a plugin's tracker; InputError for a name that is taken or not letters, digits or '_'.
+void register_opponent_tracker(OpponentTrackerRegistration registration);
+
+}  // namespace wmsim
