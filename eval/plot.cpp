@@ -148,8 +148,9 @@ std::string compare_figure_name(const std::string& a, const std::string& b, cons
 void write_compare_figure(const CompareFigure& fig, const std::string& png_path, const PlotOptions& options) {
   const std::size_t ngroups = fig.groups.size();
   if (ngroups == 0) throw std::invalid_argument("write_compare_figure: no groups");
-  for (const auto& panel : fig.boxes) {
-    if (panel.size() != ngroups) throw std::invalid_argument("write_compare_figure: boxes do not match the groups");
+  if (fig.first != 0 && fig.first != kNumStatistics) throw std::invalid_argument("write_compare_figure: first must be 0 or 6");
+  for (std::size_t p = 0; p < kNumStatistics; ++p) {
+    if (fig.boxes[fig.first + p].size() != ngroups) throw std::invalid_argument("write_compare_figure: boxes do not match the groups");
   }
   TempDir tmp;
   const std::string partial = png_path + ".partial";
@@ -164,9 +165,9 @@ void write_compare_figure(const CompareFigure& fig, const std::string& png_path,
   for (std::size_t p = 0; p < kNumStatistics; ++p) {
     for (std::size_t s = 0; s < 2; ++s) {
       std::ostringstream data;
-      data << "# " << panel_title(kStatistics[p]) << " " << fig.series[s] << "\n";
+      data << "# " << panel_title(kAllStatistics[fig.first + p]) << " " << fig.series[s] << "\n";
       for (std::size_t g = 0; g < ngroups; ++g) {
-        const BoxStats& b = fig.boxes[p][g][s];
+        const BoxStats& b = fig.boxes[fig.first + p][g][s];
         if (b.summary.n == 0) continue;
         has_rows[p][s] = true;
         ymax[p] = std::max(ymax[p], b.whisker_hi);
@@ -208,7 +209,7 @@ void write_compare_figure(const CompareFigure& fig, const std::string& png_path,
     // Boxes of very different sizes (the thesis's O against P) would squash the smaller ones on a
     // linear axis: then the axis is logarithmic, from just below the lowest box.
     double med_lo = std::numeric_limits<double>::infinity(), med_hi = 0.0, bottom = med_lo;
-    for (const auto& group : fig.boxes[p]) {
+    for (const auto& group : fig.boxes[fig.first + p]) {
       for (const BoxStats& b : group) {
         if (b.summary.n == 0) continue;
         med_lo = std::min(med_lo, b.summary.median);
@@ -217,8 +218,8 @@ void write_compare_figure(const CompareFigure& fig, const std::string& png_path,
       }
     }
     const bool log_y = options.log_ratio > 0.0 && med_lo > 0.0 && bottom > 0.0 && med_hi > options.log_ratio * med_lo;
-    gp << "set title " << double_quoted(panel_title(kStatistics[p])) << " font \",12\"\n";
-    gp << "set ylabel " << double_quoted(panel_ylabel(kStatistics[p]) + (log_y ? ", log scale" : "")) << "\n";
+    gp << "set title " << double_quoted(panel_title(kAllStatistics[fig.first + p])) << " font \",12\"\n";
+    gp << "set ylabel " << double_quoted(panel_ylabel(kAllStatistics[fig.first + p]) + (log_y ? ", log scale" : "")) << "\n";
     if (log_y) {
       gp << "set logscale y\nset yrange [" << num(0.8 * bottom) << ":" << num(1.4 * ymax[p]) << "]\n";
     } else {
@@ -249,7 +250,7 @@ void write_compare_figure(const CompareFigure& fig, const std::string& png_path,
     }
     for (std::size_t g = 0; g < ngroups; ++g) {
       for (std::size_t s = 0; s < 2; ++s) {
-        if (fig.boxes[p][g][s].summary.n != 0) continue;
+        if (fig.boxes[fig.first + p][g][s].summary.n != 0) continue;
         const double x = static_cast<double>(g + 1) + (s == 0 ? -kBoxOffset : kBoxOffset);
         gp << "set label \"no data\" at " << num(x) << ", graph 0.05 center font \",9\" tc rgb \"#999999\"\n";
       }
@@ -379,9 +380,12 @@ std::string compare_variants(const std::string& dir, const std::string& a, const
   for (std::size_t g = 0; g < groups.size(); ++g) {
     for (std::size_t s = 0; s < 2; ++s) {
       const PooledRuns pooled = pool_runs(index[s]->runs_of(variant[s], groups[g]));
-      for (std::size_t p = 0; p < kNumStatistics; ++p) fig.boxes[p][g][s] = pooled.stats[p];
+      for (std::size_t p = 0; p < kNumAllStatistics; ++p) fig.boxes[p][g][s] = pooled.stats[p];
     }
   }
+  bool opponents = false;
+  for (std::size_t p = kNumStatistics; p < kNumAllStatistics; ++p)
+    for (const auto& group : fig.boxes[p]) opponents |= group[0].summary.n > 0 || group[1].summary.n > 0;
   std::string name = compare_figure_name(a, b, all ? "all" : options.network);
   std::string suffix;
   if (!options.where.empty()) suffix += "-" + where_label(options.where);
@@ -393,7 +397,18 @@ std::string compare_variants(const std::string& dir, const std::string& a, const
   name.insert(name.size() - 4, suffix);
   const std::string png = (fs::path(dir) / "figures" / name).string();
   write_compare_figure(fig, png, options.plot);
+  if (opponents) {
+    fig.first = kNumStatistics;
+    fig.title += ": opponents";
+    write_compare_figure(fig, opponents_figure_path(png), options.plot);
+  }
   return png;
+}
+
+std::string opponents_figure_path(const std::string& png) {
+  std::string out = png;
+  out.insert(out.size() - 4, "-opponents");
+  return out;
 }
 
 // ----- sensitivity figures -----------------------------------------------------------------

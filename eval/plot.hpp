@@ -46,13 +46,15 @@ struct CompareOptions {
   Where against_where;
 };
 
-// One figure: for each statistic (kStatistics order) and each group (network), the boxes of the
-// two series (variants). A box with summary.n == 0 is drawn as "no data".
+// One figure: for each statistic (kAllStatistics order) and each group (network), the boxes of
+// the two series (variants); six panels, from statistic `first` on: the six of SPEC §6 (0), or the
+// opponents' (kNumStatistics). A box with summary.n == 0 is drawn as "no data".
 struct CompareFigure {
   std::string title;
   std::array<std::string, 2> series;
   std::vector<std::string> groups;
-  std::array<std::vector<std::array<BoxStats, 2>>, kNumStatistics> boxes;  ///< [statistic][group][series]
+  std::array<std::vector<std::array<BoxStats, 2>>, kNumAllStatistics> boxes;  ///< [statistic][group][series]
+  std::size_t first = 0;
 };
 
 // Draws fig into png_path; throws std::runtime_error when gnuplot cannot be run or fails.
@@ -64,10 +66,14 @@ std::string compare_figure_name(const std::string& a, const std::string& b, cons
 // `wmsim compare`: reads the sweep in dir (and B's from options.against when given), draws A
 // against B, returns the PNG's path: DIR/figures/compare-A-B-NET.png, with "-WHERE" (the slice,
 // as where_label writes it) and "-vs-FOLDER" and/or "-vs-...-AGAINST_WHERE" added before ".png"
-// when the slice is given or B comes from elsewhere. Variants or networks without finished runs,
+// when the slice is given or B comes from elsewhere. When the runs have opponents, the opponents'
+// statistics go into a second figure beside it, named with "-opponents" before ".png"
+// (opponents_figure_path). Variants or networks without finished runs,
 // slices that leave more than one cell, and bad sweep files are InputErrors.
 std::string compare_variants(const std::string& dir, const std::string& a, const std::string& b,
                              const CompareOptions& options = {});
+// The opponents' figure beside a comparison figure: "-opponents" inserted before ".png".
+std::string opponents_figure_path(const std::string& png);
 
 // Sensitivity figures (`wmsim plot DIR --x KEY`): for one statistic, each variant's median (a
 // line with points) and quartile band against the values of the axis KEY, one panel per network,

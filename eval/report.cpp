@@ -39,6 +39,9 @@ struct SweepStats {
   std::map<Key, std::array<Summary, kNumStatistics>> pooled;
   std::map<SeedKey, std::array<double, kNumStatistics>> run_medians;
   std::map<Key, NeesTable> nees;  ///< pooled consistency.csv sums of the runs that have one
+  // The opponents' statistics (kAllStatistics after the first six), of the cells whose runs had
+  // opponents.
+  std::map<Key, std::array<Summary, kNumAllStatistics - kNumStatistics>> opponents;
 };
 
 SweepStats gather(const SweepIndex& index) {
@@ -52,7 +55,8 @@ SweepStats gather(const SweepIndex& index) {
         throw InputError(path + ": holds variant " + row.variant + " on network " + row.network +
                          ", but the folder is " + r.name());
       }
-      med[statistic_index(row.kind, row.quantity)] = row.summary.n ? row.summary.median : std::nan("");
+      const std::size_t i = statistic_index(row.kind, row.quantity);
+      if (i < kNumStatistics) med[i] = row.summary.n ? row.summary.median : std::nan("");
     }
   }
   for (const auto& v : index.variants()) {
@@ -61,6 +65,10 @@ SweepStats gather(const SweepIndex& index) {
       const PooledRuns pooled = pool_runs(index.runs_of(v, n));
       auto& out = st.pooled[{v, n}];
       for (std::size_t i = 0; i < kNumStatistics; ++i) out[i] = pooled.stats[i].summary;
+      if (pooled.stats[kNumStatistics].summary.n > 0) {
+        auto& opp = st.opponents[{v, n}];
+        for (std::size_t i = kNumStatistics; i < kNumAllStatistics; ++i) opp[i - kNumStatistics] = pooled.stats[i].summary;
+      }
       NeesTable nees{};
       bool any = false;
       for (const SweepJob* r : index.runs_of(v, n)) {
@@ -221,6 +229,32 @@ void write_summary_tables(std::ostream& md, const SweepIndex& index, const Sweep
     }
     md << "\n";
   }
+}
+
+// The opponents' statistics, for sweeps whose runs had opponents: GOSPA (c = 1 m, p = 2,
+// alpha = 2) between each robot's tracks and the true opponents every period, its parts, the
+// cardinality error and OSPA.
+void write_opponent_tables(std::ostream& md, const SweepIndex& index, const SweepStats& st) {
+  if (st.opponents.empty()) return;
+  md << "## Opponents\n\n"
+     << "Each robot's opponent tracks against the true opponents, every period, pooled over all seeds: GOSPA "
+        "(c = 1 m, p = 2, alpha = 2) with its localization, missed and false parts (in m; their squares add up to "
+        "GOSPA's square), the cardinality error (| tracks - opponents |) and OSPA (c = 1 m, p = 2). `wmsim compare` "
+        "draws them beside each comparison (`compare-A-B-NET-opponents.png`).\n\n"
+     << "| variant | network | seeds | n | GOSPA median | GOSPA mean | localization mean | missed mean | false mean | "
+        "cardinality error mean | OSPA mean |\n"
+     << "|---|---|--:|--:|--:|--:|--:|--:|--:|--:|--:|\n";
+  for (const auto& v : index.variants()) {
+    for (const auto& n : index.networks()) {
+      const auto it = st.opponents.find({v, n});
+      if (it == st.opponents.end()) continue;
+      const auto& o = it->second;
+      md << "| " << v << " | " << n << " | " << index.seeds(v, n).size() << " | " << o[0].n << " | " << fmt(o[0].median)
+         << " | " << fmt(o[0].mean) << " | " << fmt(o[1].mean) << " | " << fmt(o[2].mean) << " | " << fmt(o[3].mean)
+         << " | " << fmt(o[4].mean) << " | " << fmt(o[5].mean) << " |\n";
+    }
+  }
+  md << "\n";
 }
 
 void write_finding(std::ostream& md, const FindingResult& fr, const std::string& figure, double similar_tolerance,
@@ -689,6 +723,7 @@ std::string write_report(const std::string& dir, const ReportOptions& options) {
   write_consistency(md, dir, index, st, options);
   write_beyond(md, dir, index, own, full, st, options);
   write_summary_tables(md, index, st);
+  write_opponent_tables(md, index, st);
 
   const std::string path =
       (fs::path(dir) / (options.where.empty() ? std::string("report.md") : "report-" + where_label(options.where) + ".md")).string();

@@ -113,8 +113,10 @@ py::dict summary_columns(const std::vector<SummaryRow>& rows, const std::vector<
 
 py::dict sample_arrays(const ErrorSamples& s) {
   py::dict d;
-  for (std::size_t i = 0; i < kNumStatistics; ++i) {
-    const std::string key = std::string(target_kind_name(kStatistics[i].kind)) + "." + std::string(quantity_name(kStatistics[i].quantity));
+  // The six of every run, and the opponents' when the run had opponents.
+  const std::size_t n = s.has_opponents() ? kNumAllStatistics : kNumStatistics;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::string key = std::string(target_kind_name(kAllStatistics[i].kind)) + "." + std::string(quantity_name(kAllStatistics[i].quantity));
     d[py::str(key)] = py::array_t<float>(static_cast<py::ssize_t>(s.series[i].size()), s.series[i].data());
   }
   return d;

@@ -641,6 +641,7 @@ int cmd_compare(const std::vector<std::string>& words) {
   options.against_where = parse_where_options(a, "--against-where");
   const std::string png = compare_variants(a.positional[0], a.positional[1], a.positional[2], options);
   std::printf("wmsim compare: %s\n", png.c_str());
+  if (const std::string opp = opponents_figure_path(png); std::filesystem::exists(opp)) std::printf("wmsim compare: %s\n", opp.c_str());
   return 0;
 }
 

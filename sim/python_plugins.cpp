@@ -155,6 +155,7 @@ class PythonModel final : public WorldModelInterface {
     frame["compass"] = f.compass;
     frame["landmarks"] = points(f.landmarks);
     frame["teammates"] = points(f.teammates);
+    frame["opponents"] = points(f.opponents);
     frame["ball"] = f.ball_seen ? py::object(vec({f.ball.x, f.ball.y})) : py::object(py::none());
     py::object b = guarded("on_sensor_frame", [&] { return obj_.attr("on_sensor_frame")(frame); });
     guarded("on_sensor_frame (its broadcast)", [&] {
@@ -167,6 +168,7 @@ class PythonModel final : public WorldModelInterface {
       }
       broadcast.ball_seen = f.ball_seen;
       broadcast.ball = f.ball;
+      broadcast.opponents = f.opponents;
       return py::none();
     });
   }
@@ -179,6 +181,7 @@ class PythonModel final : public WorldModelInterface {
     msg["pose"] = vec({m.pose.p.x, m.pose.p.y, m.pose.theta});
     msg["twist"] = vec({m.twist.v.x, m.twist.v.y, m.twist.omega});
     msg["ball"] = m.ball_seen ? py::object(vec({m.ball.x, m.ball.y})) : py::object(py::none());
+    msg["opponents"] = points(m.opponents);
     guarded("on_message", [&] { return obj_.attr("on_message")(msg); });
   }
 
@@ -196,6 +199,18 @@ class PythonModel final : public WorldModelInterface {
         }
       }
       out.ball = d.contains("ball") ? estimate_from(d["ball"], false, now, "ball") : ObjectEstimate{};
+      // The opponents as a set: {id: B} with B as for the ball, ids the model's own (non-negative).
+      out.opponents.clear();
+      if (d.contains("opponents") && !d["opponents"].is_none()) {
+        for (auto [k, v] : py::reinterpret_borrow<py::dict>(d["opponents"])) {
+          const long long id = k.cast<long long>();
+          if (id < 0) throw std::runtime_error("report: opponent track id " + std::to_string(id) + " is negative");
+          OpponentTrack o;
+          o.id = static_cast<std::uint64_t>(id);
+          o.estimate = estimate_from(v, false, now, "opponent track");
+          if (o.estimate.valid) out.opponents.push_back(o);
+        }
+      }
       return py::none();
     });
   }

@@ -42,6 +42,40 @@ TEST(Evaluator, ScoresEachQuantityIntoItsStatistic) {
   EXPECT_DOUBLE_EQ(ev.inertia_per_mass_m2(), 0.025);
 }
 
+TEST(Evaluator, ScoresOpponentTracksAsASetAndWritesTheirRowsOnlyThen) {
+  const auto d = fresh_dir("evaluator_opponents");
+  Evaluator ev(two_robots((d / "errors.csv").string()));
+  const std::vector<Vec2> truth = {{0, 0}, {3, 0}};
+  // alpha: one track 0.3 m off the first opponent, a false one far away, the second missed.
+  const std::vector<Vec2> tracks = {{3.0, 3.0}, {0.3, 0.0}};
+  ev.score_opponents(30 * kNsPerMs, 0, tracks, truth);
+  // beta: no tracks at all.
+  ev.score_opponents(30 * kNsPerMs, 1, {}, truth);
+  const auto& s = ev.samples();
+  EXPECT_FLOAT_EQ(s.of(TargetKind::opponents, Quantity::gospa)[0], static_cast<float>(std::sqrt(0.09 + 0.5 + 0.5)));
+  EXPECT_FLOAT_EQ(s.of(TargetKind::opponents, Quantity::gospa_localization)[0], 0.3f);
+  EXPECT_FLOAT_EQ(s.of(TargetKind::opponents, Quantity::gospa_missed)[0], static_cast<float>(std::sqrt(0.5)));
+  EXPECT_FLOAT_EQ(s.of(TargetKind::opponents, Quantity::gospa_false)[0], static_cast<float>(std::sqrt(0.5)));
+  EXPECT_FLOAT_EQ(s.of(TargetKind::opponents, Quantity::cardinality_error)[0], 0.0f);
+  EXPECT_FLOAT_EQ(s.of(TargetKind::opponents, Quantity::ospa)[0], static_cast<float>(std::sqrt((0.09 + 1.0) / 2)));
+  EXPECT_FLOAT_EQ(s.of(TargetKind::opponents, Quantity::gospa)[1], 1.0f);  // sqrt(2 x 1/2)
+  EXPECT_FLOAT_EQ(s.of(TargetKind::opponents, Quantity::cardinality_error)[1], 2.0f);
+  EXPECT_TRUE(s.has_opponents());
+  ev.finish(d.string(), "T", "good");
+  const std::string csv = slurp(d / "errors.csv");
+  EXPECT_NE(csv.find("0.030000,alpha,opponents,gospa_missed,0.707107\n"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("0.030000,beta,opponents,cardinality_error,2.000000\n"), std::string::npos) << csv;
+  // Twelve statistics in every file, read back alike.
+  const ErrorSamples back = read_error_samples((d / "errors.bin").string());
+  for (std::size_t i = 0; i < kNumAllStatistics; ++i) EXPECT_EQ(back.series[i], ev.samples().series[i]) << i;
+  const auto rows = read_summary_csv((d / "summary.csv").string());
+  ASSERT_EQ(rows.size(), kNumAllStatistics);
+  EXPECT_EQ(rows[6].kind, TargetKind::opponents);
+  EXPECT_EQ(rows[6].quantity, Quantity::gospa);
+  EXPECT_EQ(rows[6].summary.n, 2u);
+  EXPECT_EQ(rows[0].summary.n, 0u);
+}
+
 TEST(Evaluator, FinishWritesErrorsCsvErrorsBinAndSummary) {
   const auto d = fresh_dir("evaluator_finish");
   Evaluator ev(two_robots((d / "errors.csv").string()));

@@ -74,6 +74,27 @@ TEST(Samples, ErrorsBinRoundTripsExactly) {
   EXPECT_EQ(static_cast<unsigned char>(bytes[16 + 4 * 16 + 8]), s.series[4].size());
 }
 
+TEST(Samples, AnOpponentsRunsErrorsBinHoldsTwelveSeriesAndRoundTrips) {
+  const auto d = fresh_dir("bin_opponents");
+  ErrorSamples s = some_samples();
+  EXPECT_FALSE(s.has_opponents());
+  s.of(TargetKind::opponents, Quantity::gospa) = {0.5f, 1.0f};
+  s.of(TargetKind::opponents, Quantity::cardinality_error) = {0.0f, 2.0f, 1.0f};
+  EXPECT_TRUE(s.has_opponents());
+  const std::string p = (d / "errors.bin").string();
+  write_error_samples(p, s);
+  EXPECT_EQ(static_cast<unsigned char>(slurp(p)[12]), 12);
+  const ErrorSamples r = read_error_samples(p);
+  for (std::size_t i = 0; i < kNumAllStatistics; ++i) EXPECT_EQ(r.series[i], s.series[i]) << i;
+  const auto rows = summary_rows("T", "good", s);
+  ASSERT_EQ(rows.size(), kNumAllStatistics);
+  EXPECT_EQ(target_kind_name(rows[10].kind), "opponents");
+  EXPECT_EQ(quantity_name(rows[10].quantity), "cardinality_error");
+  EXPECT_EQ(quantity_unit(rows[10].quantity), "targets");
+  write_summary_csv((d / "summary.csv").string(), rows);
+  EXPECT_EQ(read_summary_csv((d / "summary.csv").string()).size(), kNumAllStatistics);
+}
+
 TEST(Samples, TruncatedOrCorruptErrorsBinIsAnInputErrorNamingTheFile) {
   const auto d = fresh_dir("bin_corrupt");
   const std::string good = (d / "good.bin").string();

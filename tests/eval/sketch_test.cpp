@@ -134,6 +134,20 @@ ErrorSketches six(std::size_t n, unsigned seed) {
   return ErrorSketches::of(samples);
 }
 
+TEST(Sketch, AnOpponentsRunsSketchesRoundTripAllTwelve) {
+  const fs::path dir = test_support::fresh_test_dir("sketch_opponents");
+  const std::string path = (dir / "errors.sketch").string();
+  ErrorSamples samples;
+  samples.of(TargetKind::self, Quantity::pose) = {0.1f, 0.2f};
+  samples.of(TargetKind::opponents, Quantity::ospa) = {0.3f, 1.0f, 0.7f};
+  const ErrorSketches s = ErrorSketches::of(samples);
+  EXPECT_TRUE(s.has_opponents());
+  write_error_sketches(path, s);
+  const ErrorSketches back = read_error_sketches(path);
+  for (std::size_t i = 0; i < kNumAllStatistics; ++i) EXPECT_TRUE(back.series[i] == s.series[i]) << i;
+  EXPECT_EQ(back.series[statistic_index(TargetKind::opponents, Quantity::ospa)].count(), 3u);
+}
+
 TEST(Sketch, FileRoundTripsAndRejectsDamage) {
   const fs::path dir = test_support::fresh_test_dir("sketch_file");
   const std::string path = (dir / "errors.sketch").string();

@@ -252,3 +252,70 @@ TEST(Sensors, WheelOdometryMeasuresTheWheelsNotTheTruth) {
 
 }  // namespace
 }  // namespace wmsim
+
+namespace wmsim {
+namespace {
+
+// Two opponents: one in plain view, one behind the first.
+struct OpponentBench : Bench {
+  std::vector<BodyState> opponents;
+  OpponentBench() {
+    s.opponents.team = {{"o1", {{2.0, 1.0}, 0}}, {"o2", {{4.0, 2.0}, 0}}};
+    robots[2].pose.p = {1.0, -2.0};  // both teammates in range
+    opponents.resize(2);
+    opponents[0].pose = {{1.5, 0.75}, 0};  // in front of the second as seen from the origin
+    opponents[1].pose = {{3.0, 1.5}, 0};
+  }
+  void read(RobotSensors& sensors, TimeNs t = 0) {
+    sensors.read(t, robots, opponents, ball, Pose2{}, Hidden{}, frame, truth);
+  }
+};
+
+TEST(Sensors, OpponentsAreSeenUnlabeledAndHideWhatIsBehindThem) {
+  OpponentBench b;
+  RobotSensors sensors(b.s, 0);
+  b.read(sensors);
+  ASSERT_EQ(b.frame.opponents.size(), 1u);  // the second is hidden behind the first
+  EXPECT_NEAR(norm(b.truth.opponents[0] - relative_position(b.robots[0].pose, b.opponents[0].pose.p)), 0.0, 1e-12);
+  EXPECT_EQ(b.frame.teammates.size(), 2u);
+  // An opponent between the observer and the ball hides the ball.
+  b.ball.pose.p = {3.0, 1.5};
+  b.opponents[1].pose.p = {-3.0, 2.0};
+  b.read(sensors, 1);
+  EXPECT_FALSE(b.frame.ball_seen);
+  EXPECT_EQ(b.frame.opponents.size(), 2u);
+}
+
+TEST(Sensors, TeamColourMisreadsSwapTheLists) {
+  OpponentBench b;
+  b.opponents[1].pose.p = {-3.0, 2.0};  // both opponents in view
+  b.s.sensors.vision.team_misread_probability = 1.0;
+  RobotSensors always(b.s, 0);
+  b.read(always);
+  EXPECT_EQ(b.frame.teammates.size(), 2u);  // the two opponents, read as teammates
+  EXPECT_EQ(b.frame.opponents.size(), 2u);  // the two teammates, read as opponents
+  for (const Vec2& t : b.truth.opponents) {
+    bool teammate = false;
+    for (int j = 1; j < 3; ++j) teammate |= norm(t - relative_position(b.robots[0].pose, b.robots[static_cast<std::size_t>(j)].pose.p)) < 1e-12;
+    EXPECT_TRUE(teammate);
+  }
+  // At 0.25, about a quarter of 4 x 20000 sightings change lists (5-sigma bound of a binomial).
+  b.s.sensors.vision.team_misread_probability = 0.25;
+  RobotSensors sometimes(b.s, 0);
+  const int n = 20000;
+  double swapped = 0;
+  for (int i = 0; i < n; ++i) {
+    b.read(sometimes, i);
+    for (const Vec2& t : b.truth.opponents) {
+      for (int j = 1; j < 3; ++j) swapped += norm(t - relative_position(b.robots[0].pose, b.robots[static_cast<std::size_t>(j)].pose.p)) < 1e-12;
+    }
+    for (const Vec2& t : b.truth.teammates) {
+      for (const BodyState& o : b.opponents) swapped += norm(t - relative_position(b.robots[0].pose, o.pose.p)) < 1e-12;
+    }
+  }
+  const double trials = 4.0 * n;
+  EXPECT_NEAR(swapped / trials, 0.25, 5.0 * std::sqrt(0.25 * 0.75 / trials));
+}
+
+}  // namespace
+}  // namespace wmsim

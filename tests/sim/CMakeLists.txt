@@ -6,6 +6,7 @@ wmsim_test(sim_reliability_test reliability_test.cpp LIBS wmsim_core)
 add_dependencies(sim_reliability_test wmsim)
 target_compile_definitions(sim_reliability_test PRIVATE WMSIM_EXE="$<TARGET_FILE:wmsim>")
 wmsim_test(sim_pinned_test pinned_test.cpp LIBS wmsim_sim)
+wmsim_test(sim_opponents_test opponents_test.cpp LIBS wmsim_sim)
 wmsim_test(sim_sweep_runner_test sweep_runner_test.cpp LIBS wmsim_sim)
 wmsim_test(sim_slurm_scripts_test slurm_scripts_test.cpp LIBS wmsim_sim)
 

@@ -73,6 +73,20 @@ INSTANTIATE_TEST_SUITE_P(
                       FailCase{"Slow", "on_sensor_frame: took 1."}),
     [](const ::testing::TestParamInfo<FailCase>& i) { return std::string(i.param.variant); });
 
+TEST(Plugins, APluginsOpponentTrackerServesTheBuiltInWorldModels) {
+  const auto d = fresh_dir("plugin_opponents");
+  const auto r = wmsim("run " + std::string(WMSIM_SOURCE_DIR) + "/scenarios/match.yaml --plugin " + kPlugin +
+                       " --set estimators.opponents=LastSightings --duration 3 --record errors --out " + (d / "run").string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string estimates = slurp(d / "run" / "estimates.csv");
+  EXPECT_NE(estimates.find(",opponent:1,"), std::string::npos);
+  EXPECT_NE(slurp(d / "run" / "summary.csv").find("T,good,opponents,gospa,"), std::string::npos);
+  // Without the plugin the name is unknown, and the message lists the built-in trackers.
+  const auto bad = wmsim("validate " + std::string(WMSIM_SOURCE_DIR) + "/scenarios/match.yaml --set estimators.opponents=LastSightings");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("estimators.opponents: 'LastSightings' is not allowed; allowed: one of gnn or none"), std::string::npos) << bad.err;
+}
+
 TEST(Plugins, LibrariesThatAreNotPluginsOfThisVersionAreRefused) {
   struct Case {
     std::string path, expect;

@@ -57,7 +57,36 @@ class Faulty final : public WorldModelInterface {
   int n_;
 };
 
+// An opponent tracker for the built-in world models: the own newest look's sightings, each a track
+// numbered by its place in the look.
+class LastSightings final : public OpponentTracker {
+ public:
+  void look(TimeNs t, const Pose2& observer, const std::vector<Vec2>& sightings, bool own) override {
+    if (!own) return;
+    t_ = t;
+    last_.clear();
+    for (const Vec2& s : sightings) last_.push_back(to_parent(observer, s));
+  }
+  void report(TimeNs, bool, bool, std::vector<OpponentTrack>& out) const override {
+    out.clear();
+    for (std::size_t i = 0; i < last_.size(); ++i) {
+      OpponentTrack o;
+      o.id = i + 1;
+      o.estimate.valid = true;
+      o.estimate.data_t = t_;
+      o.estimate.pose.p = last_[i];
+      out.push_back(o);
+    }
+  }
+
+ private:
+  TimeNs t_ = 0;
+  std::vector<Vec2> last_;
+};
+
 void register_all(PluginRegistry& r) {
+  r.add_opponent_tracker({"LastSightings", "test plugin: the newest own sightings",
+                          [](const OpponentTrackerContext&) { return std::make_unique<LastSightings>(); }});
   const std::pair<const char*, Fault> faults[] = {{"DeadReckoning", Fault::none}, {"Throws", Fault::throws},
                                                   {"NaN", Fault::nan},           {"Far", Fault::far},
                                                   {"Slow", Fault::slow},         {"Crash", Fault::crash}};
