@@ -1,8 +1,10 @@
 // End-to-end speed: the real-time factor of one 180 s run of each variant on one core (record level
 // summary), and its peak memory, each run in a forked child so the figures do not mix; or the wall
 // time of the whole thesis grid (`wmsim sweep` with its defaults: 150 runs x 180 s).
-// Usage: run_bench [simulated_seconds] [variant,variant,...]
+// Usage: run_bench [simulated_seconds] [variant,variant,...] [scenario.yaml]
 //        run_bench grid [jobs]   (default 2 jobs)
+// The scenario defaults to the thesis world; scenarios/match.yaml times a match (three opponents
+// tracked by every robot, scored by GOSPA).
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -65,7 +67,7 @@ int main(int argc, char** argv) {
     const pid_t pid = fork();
     if (pid == 0) {
       close(pipe_fd[0]);
-      Scenario s = load_default_scenario();
+      Scenario s = argc > 3 ? load_scenario_file(argv[3]) : load_default_scenario();
       apply_override(s, "estimators.variant=" + v);
       s.duration = seconds;
       RunConfig c;
@@ -91,9 +93,13 @@ int main(int argc, char** argv) {
     total += wall;
     std::printf("%-3s %9.0f %9.3f %9.0fx %9.1f\n", v.c_str(), seconds, wall, seconds / wall, ru.ru_maxrss / 1024.0);
   }
-  std::printf("all %zu variants: %.2f s of wall time for one seed on one network; the thesis grid (x 3 networks x 5 seeds)\n"
-              "would take about %.0f s on one core, %.0f s on two\n",
-              variants.size(), total, total * 15, total * 15 / 2);
+  if (argc > 3) {
+    std::printf("all %zu variants: %.2f s of wall time for one seed on one network of %s\n", variants.size(), total, argv[3]);
+  } else {
+    std::printf("all %zu variants: %.2f s of wall time for one seed on one network; the thesis grid (x 3 networks x 5 seeds)\n"
+                "would take about %.0f s on one core, %.0f s on two\n",
+                variants.size(), total, total * 15, total * 15 / 2);
+  }
   std::filesystem::remove_all(dir);
   return 0;
 }
