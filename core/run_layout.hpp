@@ -59,6 +59,14 @@ inline const std::vector<std::string>& particles_columns() {
   return c;
 }
 
+// A figure `wmsim plot RUN_DIR --over-time` draws into a finished run's folder: time-TARGET.png.
+inline bool is_run_figure(std::string_view name) {
+  constexpr std::string_view prefix = "time-", suffix = ".png";
+  return name.size() > prefix.size() + suffix.size() && name.substr(0, prefix.size()) == prefix &&
+         name.substr(name.size() - suffix.size()) == suffix &&
+         name.find('/') == std::string_view::npos;
+}
+
 // Whether a folder entry is a file a run writes (or one of its files under its temporary name):
 // what replacing an earlier run may remove.
 inline bool is_run_file(std::string_view name) {
@@ -68,7 +76,7 @@ inline bool is_run_file(std::string_view name) {
   }
   for (std::string_view f : kFiles)
     if (f == name) return true;
-  return false;
+  return is_run_figure(name);
 }
 
 }  // namespace wmsim::run_layout

@@ -21,6 +21,7 @@
 #include "core/errors.hpp"
 #include "core/files.hpp"
 #include "core/process.hpp"
+#include "core/run_layout.hpp"
 #include "eval/consistency.hpp"
 #include "eval/sweep.hpp"
 
@@ -564,6 +565,79 @@ std::string plot_sensitivity(const std::string& dir, const SensitivityOptions& o
   std::string csv_path = png;
   csv_path.replace(csv_path.size() - 4, 4, ".csv");
   write_file_atomically(csv_path, csv.str());
+  return png;
+}
+
+std::string plot_over_time(const std::string& run_dir, TargetKind target, const PlotOptions& options) {
+  const fs::path errors = fs::path(run_dir) / run_layout::kErrors;
+  if (!fs::is_regular_file(errors)) {
+    throw InputError(run_dir + ": no " + std::string(run_layout::kErrors) +
+                     " (a run recorded at level errors or more has it; run with --record errors)");
+  }
+  const CsvTable t = CsvTable::read(errors.string(), run_layout::errors_columns());
+  std::vector<Statistic> panels;
+  for (const Statistic& st : kAllStatistics)
+    if (st.kind == target) panels.push_back(st);
+  // Lines: (observer, target) pairs in order of appearance; the teammates' rows name the teammate.
+  std::vector<std::string> lines;
+  TempDir tmp;
+  std::vector<std::vector<std::ostringstream>> out(panels.size());
+  for (std::size_t r = 0; r < t.rows(); ++r) {
+    const std::string_view who = t.text(r, 2);
+    const bool of_kind = target == TargetKind::self ? who == "self"
+                         : target == TargetKind::ball ? who == "ball"
+                         : target == TargetKind::opponents ? who == "opponents"
+                                                           : who != "self" && who != "ball" && who != "opponents";
+    if (!of_kind) continue;
+    const auto q = std::find_if(panels.begin(), panels.end(),
+                                [&](const Statistic& st) { return quantity_name(st.quantity) == t.text(r, 3); });
+    if (q == panels.end()) continue;
+    std::string line(t.text(r, 1));
+    if (target == TargetKind::teammate) line += " on " + std::string(who);
+    auto l = std::find(lines.begin(), lines.end(), line);
+    if (l == lines.end()) l = lines.insert(lines.end(), line);
+    const auto p = static_cast<std::size_t>(q - panels.begin()), k = static_cast<std::size_t>(l - lines.begin());
+    auto& streams = out[p];
+    if (streams.size() <= k) streams.resize(k + 1);
+    streams[k] << t.text(r, 0) << ' ' << t.text(r, 4) << '\n';
+  }
+  if (lines.empty()) {
+    throw InputError(errors.string() + ": no rows of target kind " + std::string(target_kind_name(target)) +
+                     (target == TargetKind::opponents ? " (the scenario has no opponents)" : ""));
+  }
+  const auto file = [&](std::size_t p, std::size_t k) {
+    return tmp.path() / ("time-" + std::to_string(p) + "-" + std::to_string(k) + ".dat");
+  };
+  for (std::size_t p = 0; p < panels.size(); ++p) {
+    for (std::size_t k = 0; k < out[p].size(); ++k) {
+      std::ofstream f(file(p, k));
+      f << out[p][k].str();
+      if (!f) throw std::runtime_error("cannot write the figure's data in " + tmp.path().string());
+    }
+  }
+  const std::string png = (fs::path(run_dir) / ("time-" + std::string(target_kind_name(target)) + ".png")).string();
+  const std::size_t cols = panels.size() > 2 ? 3 : panels.size(), rows = (panels.size() + cols - 1) / cols;
+  std::ostringstream gp;
+  gp << "set terminal pngcairo size " << options.width_px << "," << options.height_px << " font \"DejaVu Sans,11\" noenhanced\n";
+  gp << "set output " << single_quoted(png + ".partial") << "\n";
+  gp << "set encoding utf8\nset grid ytics lc rgb \"#dddddd\" lw 1\nset border 3 lc rgb \"#555555\"\nset tics nomirror\n";
+  gp << "set xlabel \"t (s)\"\nset yrange [0:*]\n";
+  gp << "set multiplot layout " << rows << "," << cols << " columnsfirst title "
+     << double_quoted(folder_name(run_dir) + ": " + std::string(target_kind_name(target)) + " errors over time, per observer")
+     << " font \",13\" margins 0.06,0.98,0.08,0.86 spacing 0.07,0.12\n";
+  for (std::size_t p = 0; p < panels.size(); ++p) {
+    gp << "set title " << double_quoted(panel_title(panels[p])) << " font \",12\"\n";
+    gp << "set ylabel " << double_quoted(panel_ylabel(panels[p])) << "\n";
+    gp << (p == 0 ? "set key at screen 0.5,0.925 center center horizontal maxrows 1 samplen 2.5 width 2\n" : "unset key\n");
+    std::vector<std::string> clauses;
+    for (std::size_t k = 0; k < out[p].size(); ++k) {
+      clauses.push_back(single_quoted(file(p, k).string()) + " using 1:2 with lines lw 1 lc rgb \"" +
+                        kPalette[k % std::size(kPalette)] + "\" title " + double_quoted(lines[k]));
+    }
+    write_plot(gp, clauses);
+  }
+  gp << "unset multiplot\nset output\n";
+  draw_with_gnuplot(tmp, gp.str(), png, options);
   return png;
 }
 

@@ -93,6 +93,15 @@ struct SensitivityOptions {
 std::string sensitivity_figure_name(const std::string& x, const Statistic& statistic, const Where& where);
 std::string plot_sensitivity(const std::string& dir, const SensitivityOptions& options);
 
+// A run's errors over time (`wmsim plot RUN_DIR --over-time`): one panel per quantity of the
+// target kind (opponents: GOSPA, its parts, the cardinality error and OSPA; ball: position and
+// velocity; self and teammate: pose and twist), one line per observer (and, for teammates, per
+// observed teammate), from the run's errors.csv (record level errors or more). Written to
+// RUN_DIR/time-TARGET.png (a file the run folder may hold: run_layout::is_run_figure); returns its
+// path. A run without errors.csv, or without rows of
+// the target kind, is an InputError.
+std::string plot_over_time(const std::string& run_dir, TargetKind target, const PlotOptions& options = {});
+
 // One bar of the consistency figure: the share of a variant's samples of one NEES target inside
 // the 95 % ellipse, on one network.
 struct ConsistencyBar {

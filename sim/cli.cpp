@@ -73,6 +73,9 @@ commands:
   plot DIR --x KEY [--variants A,B,...] [--target ball] [--quantity position] [--where KEY=VALUE]...
       each variant's median and quartile band against the axis KEY, one panel per network:
       DIR/figures/sensitivity-KEY-TARGET-QUANTITY[-WHERE].png and .csv
+  plot RUN_DIR --over-time [--target opponents|ball|self|teammate]
+      one run's errors over time, a panel per quantity, a line per observer (from its errors.csv):
+      RUN_DIR/time-TARGET.png (default target: opponents if the run has them, else ball)
   render RUN_DIR (--out FILE.mp4 | --frames DIR) [--size WxH] [--fps N] [--speed X] [--from S]
       [--to S] [--focus ROBOT] [--quality small|fast] [--max-frames N]
       replay a finished run (record level errors or more) as an H.264 MP4 or as PNG frames; at
@@ -660,10 +663,32 @@ int cmd_report(const std::vector<std::string>& words) {
 }
 
 int cmd_plot(const std::vector<std::string>& words) {
-  const Args a = parse_args(words, 1, {"--x", "--variants", "--target", "--quantity", "--where"}, {});
+  const Args a = parse_args(words, 1, {"--x", "--variants", "--target", "--quantity", "--where"}, {"--over-time"});
   if (a.positional.size() != 1) {
     throw InputError("usage: wmsim plot DIR --x KEY [--variants A,B,...] [--target self|teammate|ball|opponents] "
-                     "[--quantity pose|twist|position|velocity|gospa|...] [--where KEY=VALUE]...");
+                     "[--quantity pose|twist|position|velocity|gospa|...] [--where KEY=VALUE]..., or "
+                     "wmsim plot RUN_DIR --over-time [--target self|teammate|ball|opponents]");
+  }
+  if (a.options.count("--over-time")) {
+    for (const char* o : {"--x", "--variants", "--quantity", "--where"}) {
+      if (a.options.count(o)) throw InputError(std::string(o) + ": not an option of plot --over-time, which draws one run");
+    }
+    const std::string run_dir = a.positional[0];
+    std::string target = single(a, "--target").value_or("");
+    if (target.empty()) {
+      // The opponents when the run has them, else the ball.
+      target = "ball";
+      const std::filesystem::path summary = std::filesystem::path(run_dir) / run_layout::kSummary;
+      if (std::filesystem::is_regular_file(summary)) {
+        for (const SummaryRow& r : read_summary_csv(summary.string())) if (r.kind == TargetKind::opponents) target = "opponents";
+      }
+    }
+    std::optional<TargetKind> kind;
+    for (const Statistic& st : kAllStatistics)
+      if (target_kind_name(st.kind) == target) kind = st.kind;
+    if (!kind) throw InputError("--target " + target + ": allowed: self, teammate, ball, opponents");
+    std::printf("wmsim plot: %s\n", plot_over_time(run_dir, *kind).c_str());
+    return 0;
   }
   SensitivityOptions o;
   const auto x = single(a, "--x");

@@ -389,3 +389,33 @@ TEST(Cli, RenderRejectsBadRecordingsAndArguments) {
 
 }  // namespace
 }  // namespace wmsim
+
+namespace wmsim {
+namespace {
+
+TEST(Cli, PlotOverTimeDrawsARunsOpponentsIntoItsFolderWhichARunStillReplaces) {
+  const auto d = fresh_dir("plot_over_time");
+  const std::string run = (d / "match").string();
+  ASSERT_EQ(wmsim("run " + std::string(WMSIM_SOURCE_DIR) + "/scenarios/match.yaml --duration 4 --record errors --out " + run).status, 0);
+  const auto r = wmsim("plot " + run + " --over-time");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("time-opponents.png"), std::string::npos) << r.out;
+  EXPECT_EQ(slurp(d / "match" / "time-opponents.png").substr(1, 3), "PNG");
+  ASSERT_EQ(wmsim("plot " + run + " --over-time --target teammate").status, 0);
+  EXPECT_TRUE(std::filesystem::exists(d / "match" / "time-teammate.png"));
+  // A run into the same folder replaces it, figures and all.
+  ASSERT_EQ(wmsim("run --duration 2 --record errors --out " + run).status, 0);
+  EXPECT_FALSE(std::filesystem::exists(d / "match" / "time-opponents.png"));
+  // The thesis world has no opponents to draw; a run without errors.csv nothing at all.
+  const auto none = wmsim("plot " + run + " --over-time --target opponents");
+  EXPECT_EQ(none.status, 2);
+  EXPECT_NE(none.err.find("no rows of target kind opponents (the scenario has no opponents)"), std::string::npos) << none.err;
+  ASSERT_EQ(wmsim("run --duration 2 --record summary --out " + (d / "small").string()).status, 0);
+  const auto small = wmsim("plot " + (d / "small").string() + " --over-time");
+  EXPECT_EQ(small.status, 2);
+  EXPECT_NE(small.err.find("no errors.csv"), std::string::npos) << small.err;
+  EXPECT_EQ(wmsim("plot " + run + " --over-time --x seed").status, 2);
+}
+
+}  // namespace
+}  // namespace wmsim
