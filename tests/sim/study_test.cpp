@@ -274,3 +274,37 @@ TEST(Study, VaryOneKeyAtATimeFromTheScenariosValue) {
 
 }  // namespace
 }  // namespace wmsim::test
+
+namespace wmsim::test {
+namespace {
+
+TEST(Study, AMatchSweepPoolsComparesAndReportsTheOpponents) {
+  const auto d = fresh_dir("match_sweep") / "M";
+  const std::string match = std::string(WMSIM_SOURCE_DIR) + "/scenarios/match.yaml";
+  const CliResult r = wmsim("sweep " + match + " --variants O,T --networks good --seeds 2 --duration 3 --jobs 2 --record samples --out " +
+                            d.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string summary = slurp(d / "summary.csv");
+  EXPECT_NE(summary.find("T,good,opponents,gospa,"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("O,good,opponents,ospa,"), std::string::npos) << summary;
+  const CliResult c = wmsim("compare " + d.string() + " O T");
+  ASSERT_EQ(c.status, 0) << c.err;
+  EXPECT_NE(c.out.find("compare-O-T-all-opponents.png"), std::string::npos) << c.out;
+  EXPECT_EQ(slurp(d / "figures" / "compare-O-T-all-opponents.png").substr(1, 3), "PNG");
+  const CliResult p = wmsim("plot " + d.string() + " --x seed --target opponents --quantity gospa");
+  EXPECT_EQ(p.status, 2);  // seed is no axis: the message says which there are
+  const CliResult rep = wmsim("report " + d.string());
+  ASSERT_EQ(rep.status, 0) << rep.err;
+  const std::string md = slurp(d / "report.md");
+  EXPECT_NE(md.find("## Opponents"), std::string::npos);
+  EXPECT_NE(md.find("| T | good | 2 | "), std::string::npos);
+  // A thesis sweep's report has no such section.
+  const auto t = fresh_dir("thesis_sweep_no_opponents") / "S";
+  ASSERT_EQ(wmsim("sweep --variants T --networks good --seeds 1 --duration 2 --out " + t.string()).status, 0);
+  ASSERT_EQ(wmsim("report " + t.string()).status, 0);
+  EXPECT_EQ(slurp(t / "report.md").find("## Opponents"), std::string::npos);
+  EXPECT_EQ(slurp(t / "summary.csv").find("opponents"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace wmsim::test
