@@ -1,6 +1,7 @@
 #include "render/recording.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <string_view>
@@ -37,13 +38,15 @@ double time_cell(const CsvTable& t, std::size_t row, std::size_t col) {
 
 class Names {
  public:
-  explicit Names(const std::vector<std::string>& robots) : robots_(robots) {
+  Names(const std::vector<std::string>& robots, const std::vector<std::string>& opponents)
+      : robots_(robots), opponents_(opponents) {
     for (int i = 0; i < static_cast<int>(robots.size()); ++i) index_.emplace(robots[i], i);
+    for (int i = 0; i < static_cast<int>(opponents.size()); ++i) opponent_index_.emplace(opponents[i], i);
   }
   // A robot's index; InputError naming the allowed names otherwise.
   int robot(const CsvTable& t, std::size_t row, std::size_t col) const {
     const auto it = index_.find(t.text(row, col));
-    if (it == index_.end()) throw unknown(t, row, col, false);
+    if (it == index_.end()) throw unknown(t, row, col, false, false);
     return it->second;
   }
   // A robot's index, or the ball's (robots.size()); `self` stands for the observer where given.
@@ -52,20 +55,36 @@ class Names {
     if (s == "ball") return static_cast<int>(robots_.size());
     if (s == "self" && observer >= 0) return observer;
     const auto it = index_.find(s);
-    if (it == index_.end()) throw unknown(t, row, col, true);
+    if (it == index_.end()) throw unknown(t, row, col, true, false);
     return it->second;
+  }
+  // What a truth.csv row is of: an object's index (robots, then the ball), or -1 with *opponent
+  // set to the opponent's index.
+  int truth_object(const CsvTable& t, std::size_t row, std::size_t col, int* opponent) const {
+    const std::string_view s = t.text(row, col);
+    *opponent = -1;
+    if (s == "ball") return static_cast<int>(robots_.size());
+    if (const auto it = index_.find(s); it != index_.end()) return it->second;
+    if (const auto it = opponent_index_.find(s); it != opponent_index_.end()) {
+      *opponent = it->second;
+      return -1;
+    }
+    throw unknown(t, row, col, true, true);
   }
 
  private:
-  InputError unknown(const CsvTable& t, std::size_t row, std::size_t col, bool ball) const {
+  InputError unknown(const CsvTable& t, std::size_t row, std::size_t col, bool ball, bool opponents) const {
     std::string allowed;
     for (const auto& r : robots_) allowed += (allowed.empty() ? "" : ", ") + r;
     if (ball) allowed += ", ball";
+    if (opponents)
+      for (const auto& r : opponents_) allowed += ", " + r;
     return InputError(where(t, row) + "column '" + t.header()[col] + "': '" + std::string(t.text(row, col)) +
                       "' is not one of the scenario's " + (ball ? "objects" : "robots") + " (" + allowed + ")");
   }
   const std::vector<std::string>& robots_;
-  std::unordered_map<std::string_view, int> index_;
+  const std::vector<std::string>& opponents_;
+  std::unordered_map<std::string_view, int> index_, opponent_index_;
 };
 
 // Truth rows come at the run's periods, from 0 to its duration: anything else is not this run's.
@@ -85,26 +104,40 @@ void read_truth(Recording& rec, const Names& names, const std::string& path, con
   const std::size_t ct = t.column("t"), co = t.column("object"), cx = t.column("x"), cy = t.column("y"),
                     cth = t.column("theta"), cvx = t.column("vx"), cvy = t.column("vy"), cw = t.column("omega");
   rec.truth.assign(rec.objects(), {});
+  rec.opponent_truth.assign(rec.opponents.size(), {});
   for (std::size_t r = 0; r < t.rows(); ++r) {
     const double time = time_cell(t, r, ct);
     check_period_time(t, r, ct, time, scenario);
-    const int obj = names.object(t, r, co);
+    int opponent = -1;
+    const int obj = names.truth_object(t, r, co, &opponent);
     const Pose2 pose{{finite(t, r, cx), finite(t, r, cy)}, finite(t, r, cth)};
     finite(t, r, cvx);
     finite(t, r, cvy);
     finite(t, r, cw);
-    rec.truth[obj].add(time, pose);
+    (obj >= 0 ? rec.truth[obj] : rec.opponent_truth[opponent]).add(time, pose);
   }
   rec.t_begin = INFINITY;
   rec.t_end = -INFINITY;
-  for (int k = 0; k < rec.objects(); ++k) {
-    PoseTrack& track = rec.truth[k];
-    if (track.empty())
-      throw InputError(path + ": no rows for " + (k == rec.ball() ? std::string("the ball") : "robot '" + rec.robots[k] + "'"));
+  auto span = [&](PoseTrack& track, const std::string& what) {
+    if (track.empty()) throw InputError(path + ": no rows for " + what);
     track.sort();
     rec.t_begin = std::min(rec.t_begin, track.t_first());
     rec.t_end = std::max(rec.t_end, track.t_last());
-  }
+  };
+  for (int k = 0; k < rec.objects(); ++k)
+    span(rec.truth[k], k == rec.ball() ? std::string("the ball") : "robot '" + rec.robots[k] + "'");
+  for (std::size_t k = 0; k < rec.opponents.size(); ++k) span(rec.opponent_truth[k], "opponent '" + rec.opponents[k] + "'");
+}
+
+// The id of an opponent track's object name (run_layout::kOpponentTrackPrefix and a whole number).
+int track_id(const CsvTable& t, std::size_t row, std::size_t col) {
+  const std::string_view s = t.text(row, col), digits = s.substr(run_layout::kOpponentTrackPrefix.size());
+  int id = -1;
+  const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), id);
+  if (digits.empty() || ec != std::errc() || end != digits.data() + digits.size() || id < 0)
+    throw InputError(where(t, row) + "column '" + t.header()[col] + "': '" + std::string(s) + "' is not an opponent track (" +
+                     std::string(run_layout::kOpponentTrackPrefix) + "<id>, the id a whole number)");
+  return id;
 }
 
 void read_estimates(Recording& rec, const Names& names, const std::string& path) {
@@ -119,9 +152,38 @@ void read_estimates(Recording& rec, const Names& names, const std::string& path)
   rec.covariances.assign(rec.estimates.size(), {});
   const std::size_t cxx = rec.has_covariances ? t.column("cov_xx") : 0, cxy = rec.has_covariances ? t.column("cov_xy") : 0,
                     cyy = rec.has_covariances ? t.column("cov_yy") : 0;
+  // Opponent tracks: their rows (observer, time, row) are gathered, then grouped into reports.
+  const bool has_velocity = std::find(h.begin(), h.end(), "vx") != h.end() && std::find(h.begin(), h.end(), "vy") != h.end();
+  const std::size_t cvx = has_velocity ? t.column("vx") : 0, cvy = has_velocity ? t.column("vy") : 0;
+  struct TrackRow {
+    int observer;
+    double t;
+    std::size_t row;
+    OpponentTrack track;
+  };
+  std::vector<TrackRow> track_rows;
+  std::vector<std::vector<double>> report_times(rec.robots.size());
   for (std::size_t r = 0; r < t.rows(); ++r) {
     const double time = time_cell(t, r, ct);
     const int observer = names.robot(t, r, cobs);
+    std::vector<double>& times = report_times[observer];
+    if (times.empty() || times.back() != time) times.push_back(time);
+    if (run_layout::is_opponent_track(t.text(r, co))) {
+      const int id = track_id(t, r, co);
+      finite(t, r, cth, true);
+      OpponentTrack track{id, {finite(t, r, cx), finite(t, r, cy)}, {NAN, NAN}, NAN, NAN, NAN};
+      if (has_velocity) track.v = {finite(t, r, cvx, true), finite(t, r, cvy, true)};
+      if (rec.has_covariances) {
+        const double xx = finite(t, r, cxx, true), xy = finite(t, r, cxy, true), yy = finite(t, r, cyy, true);
+        if (!std::isnan(xx) && !std::isnan(xy) && !std::isnan(yy)) {
+          track.xx = xx;
+          track.xy = xy;
+          track.yy = yy;
+        }
+      }
+      track_rows.push_back({observer, time, r, track});
+      continue;
+    }
     const int obj = names.object(t, r, co, observer);
     const double theta = finite(t, r, cth, true);
     rec.estimates[observer * rec.objects() + obj].add(time, {{finite(t, r, cx), finite(t, r, cy)}, std::isnan(theta) ? 0.0 : theta});
@@ -134,6 +196,34 @@ void read_estimates(Recording& rec, const Names& names, const std::string& path)
   }
   for (auto& track : rec.estimates) track.sort();
   for (auto& track : rec.covariances) track.sort();
+
+  std::stable_sort(track_rows.begin(), track_rows.end(), [](const TrackRow& a, const TrackRow& b) {
+    if (a.observer != b.observer) return a.observer < b.observer;
+    if (a.t != b.t) return a.t < b.t;
+    return a.track.id < b.track.id;
+  });
+  rec.has_opponent_tracks = !track_rows.empty();
+  rec.opponent_tracks.reserve(track_rows.size());
+  rec.opponent_reports.assign(rec.robots.size(), {});
+  std::size_t next = 0;
+  for (int o = 0; o < static_cast<int>(rec.robots.size()); ++o) {
+    std::vector<double>& times = report_times[o];
+    std::sort(times.begin(), times.end());
+    times.erase(std::unique(times.begin(), times.end()), times.end());
+    auto& reports = rec.opponent_reports[o];
+    reports.reserve(times.size());
+    for (const double time : times) {
+      const std::size_t begin = rec.opponent_tracks.size();
+      for (; next < track_rows.size() && track_rows[next].observer == o && track_rows[next].t == time; ++next) {
+        const TrackRow& row = track_rows[next];
+        if (rec.opponent_tracks.size() > begin && rec.opponent_tracks.back().id == row.track.id)
+          throw InputError(where(t, row.row) + "column 'object': '" + std::string(t.text(row.row, co)) + "' twice in " +
+                           rec.robots[o] + "'s report at t = " + std::string(t.text(row.row, ct)) + " s");
+        rec.opponent_tracks.push_back(row.track);
+      }
+      reports.push_back({time, begin, rec.opponent_tracks.size()});
+    }
+  }
   rec.has_estimates = true;
 }
 
@@ -150,6 +240,7 @@ void read_sensors(Recording& rec, const Names& names, const std::string& path) {
     if (kind == "landmark") k = DetectionKind::landmark;
     else if (kind == "ball") k = DetectionKind::ball;
     else if (kind == "teammate") k = DetectionKind::teammate;
+    else if (kind == "opponent") k = DetectionKind::opponent;
     else if (kind == "odometry" || kind == "compass") {
       finite(t, r, cx, true);
       finite(t, r, cy, true);
@@ -157,7 +248,7 @@ void read_sensors(Recording& rec, const Names& names, const std::string& path) {
       continue;
     } else {
       throw InputError(where(t, r) + "column 'kind': '" + std::string(kind) +
-                       "' is not one of odometry, compass, landmark, ball, teammate");
+                       "' is not one of odometry, compass, landmark, ball, teammate, opponent");
     }
     rec.vision[robot].push_back({time, k, {finite(t, r, cx), finite(t, r, cy)}});
   }
@@ -267,9 +358,10 @@ Recording read_recording(const std::string& run_dir, const Scenario& scenario) {
   Recording rec;
   for (const auto& r : scenario.robots.team) rec.robots.push_back(r.name);
   if (rec.robots.empty()) throw InputError("the scenario has no robots");
+  for (const auto& r : scenario.opponents.team) rec.opponents.push_back(r.name);
   std::error_code ec;
   if (!fs::is_directory(run_dir, ec)) throw InputError(run_dir + ": not a folder (the run to render)");
-  const Names names(rec.robots);
+  const Names names(rec.robots, rec.opponents);
   const fs::path dir(run_dir);
   const std::string truth = (dir / run_layout::kTruth).string();
   if (!fs::exists(truth, ec))
@@ -297,6 +389,14 @@ bool latest_detections(const Recording& rec, int robot, double t, double max_age
   *begin = static_cast<std::size_t>(first - v.begin());
   *end = static_cast<std::size_t>(later - v.begin());
   return true;
+}
+
+const OpponentReport* latest_opponent_report(const Recording& rec, int observer, double t, double max_age_s) {
+  if (!rec.has_estimates) return nullptr;
+  const auto& r = rec.opponent_reports[observer];
+  const auto later = std::upper_bound(r.begin(), r.end(), t, [](double x, const OpponentReport& p) { return x < p.t; });
+  if (later == r.begin() || (later - 1)->t < t - max_age_s) return nullptr;
+  return &*(later - 1);
 }
 
 const ParticleCloud* latest_cloud(const Recording& rec, int observer, int object, double t, double max_age_s) {

@@ -3,7 +3,10 @@
 // estimates.csv, sensors.csv, messages.csv and particles.csv are drawn when present. Every table is
 // checked on loading; problems are InputErrors naming the file, the line and the bad cell.
 //
-// Objects are numbered like the scenario: robots 0 .. n-1 in team order, then the ball (n).
+// Objects are numbered like the scenario: robots 0 .. n-1 in team order, then the ball (n). The
+// opponents (scenario.opponents, none in the thesis world) are not objects: their truth and each
+// observer's opponent tracks are held apart (Recording::opponent_truth, opponent_tracks), so that
+// everything indexed by object reads as it does for a run without opponents.
 
 #include <cstddef>
 #include <string>
@@ -56,12 +59,30 @@ class CovarianceTrack {
   std::vector<Sample> samples_;
 };
 
-enum class DetectionKind { landmark, ball, teammate };
+enum class DetectionKind { landmark, ball, teammate, opponent };
 
 struct Detection {
   double t;
   DetectionKind kind;
   Vec2 measured_in_robot;  ///< m, in the observing robot's frame
+};
+
+// One opponent track in one report of an observer's world model (an estimates.csv row whose object
+// is `opponent:<id>`, run_layout::kOpponentTrackPrefix).
+struct OpponentTrack {
+  int id;             ///< the track's id: stable while the track lives, never reused by the observer
+  Vec2 p;             ///< m, field frame
+  Vec2 v;             ///< m/s; NaN where the row has none
+  double xx, xy, yy;  ///< position covariance, m^2; NaN where the row has none
+};
+
+// One report of an observer's opponent tracks: tracks [begin, end) of Recording::opponent_tracks,
+// in id order. There is a report at every time the observer has any row in estimates.csv, so a
+// report with no tracks (begin == end) says that it tracked no opponent then.
+struct OpponentReport {
+  double t;
+  std::size_t begin;
+  std::size_t end;
 };
 
 struct MessageRow {
@@ -95,12 +116,20 @@ struct Recording {
 
   std::vector<PoseTrack> truth;  ///< per object
 
+  std::vector<std::string> opponents;     ///< scenario.opponents' team order; empty without opponents
+  std::vector<PoseTrack> opponent_truth;  ///< per opponent (truth.csv rows naming it)
+
   bool has_estimates = false;
   std::vector<PoseTrack> estimates;  ///< [observer * objects() + object]
   const PoseTrack& estimate(int observer, int object) const { return estimates[observer * objects() + object]; }
   bool has_covariances = false;  ///< estimates.csv has the covariance columns
   std::vector<CovarianceTrack> covariances;  ///< [observer * objects() + object]
   const CovarianceTrack& covariance(int observer, int object) const { return covariances[observer * objects() + object]; }
+
+  // Opponent tracks (read with the estimates): has_opponent_tracks when estimates.csv has any.
+  bool has_opponent_tracks = false;
+  std::vector<OpponentTrack> opponent_tracks;
+  std::vector<std::vector<OpponentReport>> opponent_reports;  ///< per observer, sorted by time
 
   bool has_sensors = false;
   std::vector<std::vector<Detection>> vision;  ///< per robot, sorted by time
@@ -124,6 +153,10 @@ Recording read_recording(const std::string& run_dir, const Scenario& scenario);
 // [*begin, *end) of recording.vision[robot]; false when there is none.
 bool latest_detections(const Recording& recording, int robot, double t, double max_age_s, std::size_t* begin,
                        std::size_t* end);
+
+// The observer's latest opponent report at or before t, no older than max_age_s; nullptr when none
+// (no estimates, or none of the observer's then).
+const OpponentReport* latest_opponent_report(const Recording& recording, int observer, double t, double max_age_s);
 
 // The latest cloud of a filter at or before t, no older than max_age_s; nullptr when none.
 const ParticleCloud* latest_cloud(const Recording& recording, int observer, int object, double t, double max_age_s);
