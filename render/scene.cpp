@@ -208,10 +208,13 @@ void ScenePainter::draw_legend(float x, float y_top, float y_bottom) {
   const int shown = std::min(n, 8);
   for (int i = 0; i < shown; ++i) items.push_back({0, i, rec_.robots[i].c_str()});
   items.push_back({1, 0, "ball"});
+  if (!rec_.opponents.empty()) items.push_back({11, 0, "opponents"});
   items.push_back({2, 0, "landmark"});
   items.push_back({3, 0, "own pose estimate"});
   items.push_back({4, 0, "estimate of a teammate / ball"});
   items.push_back({5, 0, "estimate error (to truth)"});
+  if (rec_.has_opponent_tracks) items.push_back({12, 0, "opponent track #id, velocity"});
+  if (shows_tracks()) items.push_back({13, 0, "opponent with no track within 1 m"});
   if (rec_.has_particles) items.push_back({6, 0, "particles"});
   items.push_back({7, 0, "vision range, detections"});
   items.push_back({8, 0, "message in flight"});
@@ -283,6 +286,21 @@ void ScenePainter::draw_legend(float x, float y_top, float y_bottom) {
         out_.fill_circle({c.x + icon * 0.2f, c.y}, 2.5f, c0);
         out_.stroke_circle({c.x + icon * 0.2f, c.y}, icon * 0.55f, 1.3f, kWaiting);
         break;
+      case 11:
+        out_.fill_circle(c, icon * 0.85f, kOpponentColour);
+        out_.stroke_circle(c, icon * 0.85f, 1.2f, kOpponentRim.faded(0.85));
+        break;
+      case 12: {
+        const float s = icon * 0.9f;
+        const std::array<Px, 4> d{Px{c.x, c.y - s}, Px{c.x + s, c.y}, Px{c.x, c.y + s}, Px{c.x - s, c.y}};
+        out_.stroke_polyline(d, true, 1.7f, c0);
+        out_.line(c, {c.x + icon * 0.9f, c.y - icon * 0.6f}, 1.4f, c0.faded(0.85));
+        break;
+      }
+      case 13:
+        out_.fill_circle(c, icon * 0.6f, kOpponentColour);
+        dashed_circle(c, icon * 0.95f, 8, 0.0f, 1.7f, kLostColour);
+        break;
     }
     label({tx, y + row * 0.5f + fs * 0.36f}, it.text, fs, kText, TextAlign::left);
     y += row;
@@ -335,6 +353,7 @@ void ScenePainter::draw_vision(double t, int robot, double alpha) {
     Rgba col = kVision;
     if (d.kind == DetectionKind::ball) col = kBallColour;
     if (d.kind == DetectionKind::teammate) col = robot_colour(robot);
+    if (d.kind == DetectionKind::opponent) col = kOpponentColour;
     const double a = d.kind == DetectionKind::landmark ? 0.45 : 0.8;
     out_.line(from, to, 1.1f, col.faded(a * alpha));
     out_.stroke_circle(to, u(4.0f), 1.3f, col.faded(std::min(1.0, 1.2 * a) * alpha));
@@ -428,23 +447,32 @@ void ScenePainter::draw_waiting_ages(double t) {
   }
 }
 
+void ScenePainter::draw_body(Px c, float r, double theta, Rgba fill, Rgba rim, const char* name, float name_lift) {
+  const float fs = ts(13.0f);
+  out_.fill_circle({c.x + 1.5f, c.y + 2.0f}, r + 1.0f, kInk.faded(0.35));
+  out_.fill_circle(c, r, fill);
+  out_.stroke_circle(c, r, std::max(1.5f, u(1.6f)), rim);
+  const Px tip{c.x + static_cast<float>(std::cos(theta)) * r * 0.92f, c.y - static_cast<float>(std::sin(theta)) * r * 0.92f};
+  out_.line(c, tip, std::max(2.0f, 0.14f * r), is_light(fill) ? kInk : Rgba{255, 255, 255, 255});
+  const Px at{c.x, c.y - r - u(6.0f) - name_lift};
+  label({at.x + 1.0f, at.y + 1.0f}, name, fs, kInk.faded(0.8), TextAlign::center);
+  label(at, name, fs, kText, TextAlign::center);
+}
+
 void ScenePainter::draw_truth(double t) {
   Pose2 pose;
+  // The opponents first: the team's robots are the picture's subject.
+  const float opp_r = static_cast<float>(scenario_.opponents.radius * scale_);
+  // Opponent names clear of the track diamonds round the bodies (draw_tracks).
+  const float lift = rec_.has_opponent_tracks ? u(3.0f) * static_cast<float>(std::min(static_cast<int>(rec_.robots.size()), 4)) : 0.0f;
+  for (std::size_t k = 0; k < rec_.opponents.size(); ++k) {
+    if (!rec_.opponent_truth[k].at(t, INFINITY, &pose)) continue;
+    draw_body(to_px(pose.p), opp_r, pose.theta, kOpponentColour, kOpponentRim.faded(0.85), rec_.opponents[k].c_str(), lift);
+  }
   const float r = static_cast<float>(scenario_.robots.radius * scale_);
-  const float fs = ts(13.0f);
   for (int i = 0; i < static_cast<int>(rec_.robots.size()); ++i) {
     if (!true_pose(t, i, &pose)) continue;
-    const Px c = to_px(pose.p);
-    const Rgba col = robot_colour(i);
-    out_.fill_circle({c.x + 1.5f, c.y + 2.0f}, r + 1.0f, kInk.faded(0.35));
-    out_.fill_circle(c, r, col);
-    out_.stroke_circle(c, r, std::max(1.5f, u(1.6f)), kInk.faded(0.75));
-    const Px tip{c.x + static_cast<float>(std::cos(pose.theta)) * r * 0.92f,
-                 c.y - static_cast<float>(std::sin(pose.theta)) * r * 0.92f};
-    out_.line(c, tip, std::max(2.0f, 0.14f * r), is_light(col) ? kInk : Rgba{255, 255, 255, 255});
-    const Px name{c.x, c.y - r - u(6.0f)};
-    label({name.x + 1.0f, name.y + 1.0f}, rec_.robots[i].c_str(), fs, kInk.faded(0.8), TextAlign::center);
-    label(name, rec_.robots[i].c_str(), fs, kText, TextAlign::center);
+    draw_body(to_px(pose.p), r, pose.theta, robot_colour(i), kInk.faded(0.75), rec_.robots[i].c_str(), 0.0f);
   }
   // The ball last: it is small, and never hidden under a robot.
   if (true_pose(t, rec_.ball(), &pose)) {
@@ -453,6 +481,76 @@ void ScenePainter::draw_truth(double t) {
     out_.fill_circle({c.x + 1.0f, c.y + 1.5f}, br + 1.0f, kInk.faded(0.35));  // shadow
     out_.fill_circle(c, br, kBallColour);
     out_.stroke_circle(c, br, 1.2f, kInk.faded(0.7));
+  }
+}
+
+bool ScenePainter::tracked(double t, Vec2 p) const {
+  const double hold = 2.0 * scenario_.period;
+  for (int o = 0; o < static_cast<int>(rec_.robots.size()); ++o) {
+    if (options_.focus >= 0 && o != options_.focus) continue;
+    const OpponentReport* report = latest_opponent_report(rec_, o, t, hold);
+    if (!report) continue;
+    for (std::size_t i = report->begin; i < report->end; ++i)
+      if (norm(rec_.opponent_tracks[i].p - p) <= kUntrackedDistanceM) return true;
+  }
+  return false;
+}
+
+void ScenePainter::draw_untracked(double t) {
+  // A red dashed ring round each true opponent that no track (of the focus robot, or of any robot)
+  // comes within the GOSPA cut-off of, and the word under it.
+  if (!shows_tracks()) return;
+  const float r = static_cast<float>(scenario_.opponents.radius * scale_) + u(7.0f);
+  const float fs = ts(12.0f);
+  Pose2 pose;
+  for (std::size_t k = 0; k < rec_.opponents.size(); ++k) {
+    if (!rec_.opponent_truth[k].at(t, INFINITY, &pose) || tracked(t, pose.p)) continue;
+    const Px c = to_px(pose.p);
+    dashed_circle(c, r, 12, 0.0f, 4.6f, kInk.faded(0.5));
+    dashed_circle(c, r, 12, 0.0f, 2.6f, kLostColour);
+    const Px at{c.x, c.y + r + fs + u(2.0f)};
+    label({at.x + 1.0f, at.y + 1.0f}, "untracked", fs, kInk.faded(0.85), TextAlign::center);
+    label(at, "untracked", fs, kLostColour, TextAlign::center);
+  }
+}
+
+void ScenePainter::draw_tracks(double t, int observer, double alpha) {
+  // The observer's opponent tracks: a diamond each (the observers' nested, so that tracks of one
+  // opponent by several robots all show), the velocity for the next half second, the 2-sigma
+  // ellipse and the track's id beside it.
+  const OpponentReport* report = latest_opponent_report(rec_, observer, t, 2.0 * scenario_.period);
+  if (!report) return;
+  const Rgba col = robot_colour(observer);
+  const int n = static_cast<int>(rec_.robots.size());
+  const int rank = observer % 4;
+  const float d = static_cast<float>(scenario_.opponents.radius * scale_) + u(3.0f) + u(3.0f) * static_cast<float>(rank);
+  const float fs = ts(12.0f), step = ts(13.0f);
+  char buf[16];
+  for (std::size_t i = report->begin; i < report->end; ++i) {
+    const OpponentTrack& track = rec_.opponent_tracks[i];
+    if (!std::isnan(track.xx)) covariance_ellipse(track.p, {report->t, track.xx, track.xy, track.yy}, col, alpha);
+    const Px c = to_px(track.p);
+    const std::array<Px, 4> diamond{Px{c.x, c.y - d}, Px{c.x + d, c.y}, Px{c.x, c.y + d}, Px{c.x - d, c.y}};
+    out_.stroke_polyline(diamond, true, 3.8f, kInk.faded(0.45 * alpha));
+    out_.stroke_polyline(diamond, true, 1.9f, col.faded(alpha));
+    if (std::isfinite(track.v.x) && std::isfinite(track.v.y)) out_.line(c, to_px(track.p + 0.5 * track.v), 1.6f, col.faded(0.85 * alpha));
+    // The ids of several observers' tracks of one opponent stack beside it, in team order; a label
+    // that would cover one already placed moves down or up a row, and on until it is clear.
+    std::snprintf(buf, sizeof buf, "#%d", track.id);
+    const float stack = options_.focus >= 0 ? 0.0f : static_cast<float>(rank) - 0.5f * static_cast<float>(std::min(n, 4) - 1);
+    Px at{c.x + d + u(3.0f), c.y + 0.36f * fs + step * stack};
+    const float w = out_.text_width(buf, fs) + u(3.0f), y0 = at.y;
+    for (int k = 1; k <= 8; ++k) {
+      bool clear = true;
+      for (std::size_t j = 0; j < n_track_labels_ && clear; ++j)
+        clear = !(std::fabs(track_labels_[j].p.y - at.y) < step && at.x < track_labels_[j].p.x + track_labels_[j].w &&
+                  track_labels_[j].p.x < at.x + w);
+      if (clear) break;
+      at.y = y0 + step * static_cast<float>(k % 2 == 1 ? (k + 1) / 2 : -(k / 2));
+    }
+    if (n_track_labels_ < track_labels_.size()) track_labels_[n_track_labels_++] = {at, w};
+    label({at.x + 1.0f, at.y + 1.0f}, buf, fs, kInk.faded(0.85 * alpha), TextAlign::left);
+    label(at, buf, fs, col.faded(alpha), TextAlign::left);
   }
 }
 
@@ -565,10 +663,14 @@ void ScenePainter::draw_panel(double t) {
 
   if (rec_.has_estimates) {
     y += ts(34.0f);
-    label({x, y}, "ESTIMATE ERROR (m)", ts(12.0f), kMuted, TextAlign::left);
-    const float c_self = right - ts(70.0f), c_ball = right;
+    // (Shorter beside the tracks column, which needs the room.)
+    label({x, y}, shows_tracks() ? "ERROR (m)" : "ESTIMATE ERROR (m)", ts(12.0f), kMuted, TextAlign::left);
+    // With opponents, a column more: how many opponents the robot tracks.
+    const float c_tracks = right, shift = shows_tracks() ? ts(64.0f) : 0.0f;
+    const float c_self = right - ts(70.0f) - shift, c_ball = right - shift;
     label({c_self, y}, "self", ts(12.0f), kMuted, TextAlign::right);
     label({c_ball, y}, "ball", ts(12.0f), kMuted, TextAlign::right);
+    if (shows_tracks()) label({c_tracks, y}, "tracks", ts(12.0f), kMuted, TextAlign::right);
     const float row = ts(20.0f);
     const double hold = 2.0 * scenario_.period;
     for (int i = 0; i < error_rows(); ++i) {
@@ -582,6 +684,13 @@ void ScenePainter::draw_panel(double t) {
         else
           std::snprintf(buf, sizeof buf, "\xE2\x80\x93");
         label({k == i ? c_self : c_ball, y}, buf, ts(14.0f), kText, TextAlign::right);
+      }
+      if (shows_tracks()) {
+        if (const OpponentReport* report = latest_opponent_report(rec_, i, t, hold))
+          std::snprintf(buf, sizeof buf, "%zu / %zu", report->end - report->begin, rec_.opponents.size());
+        else
+          std::snprintf(buf, sizeof buf, "\xE2\x80\x93");
+        label({c_tracks, y}, buf, ts(14.0f), kText, TextAlign::right);
       }
     }
   }
@@ -648,10 +757,16 @@ void ScenePainter::draw_frame(double t) {
     if (i != focus) draw_particles(t, i, focus < 0 ? 1.0 : 0.3);
   if (focus >= 0) draw_particles(t, focus, 1.0);
   draw_truth(t);
-  // The focused world model on top, the others faded beneath it.
+  draw_untracked(t);
+  // The focused world model on top, the others faded beneath it; opponent tracks of the focus
+  // robot only.
   for (int i = 0; i < n; ++i)
     if (i != focus) draw_estimates(t, i, focus < 0 ? 1.0 : 0.3);
   if (focus >= 0) draw_estimates(t, focus, 1.0);
+  n_track_labels_ = 0;
+  if (rec_.has_opponent_tracks)
+    for (int i = 0; i < n; ++i)
+      if (focus < 0 || i == focus) draw_tracks(t, i, 1.0);
   // The ages of the messages the focus robot waits for, over everything on the field.
   if (focus >= 0) draw_waiting_ages(t);
   out_.reset_clip();

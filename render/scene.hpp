@@ -1,10 +1,12 @@
 #pragma once
-// The replay picture: the field and its walls, true robots and ball, each world model's estimates
-// as ghosts in the observer's colour (with particles or the error to truth as a hint of
-// uncertainty), vision range and detections, messages in flight, and a side panel with the time,
-// the network state, estimate errors and a legend. Built on any RenderBackend.
+// The replay picture: the field and its walls, true robots, opponents and ball, each world model's
+// estimates as ghosts in the observer's colour (with particles or the error to truth as a hint of
+// uncertainty) and its opponent tracks as numbered diamonds, true opponents no track follows,
+// vision range and detections, messages in flight, and a side panel with the time, the network
+// state, estimate errors and a legend. Built on any RenderBackend.
 
 #include <algorithm>
+#include <array>
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -21,6 +23,12 @@ inline constexpr Rgba kFieldDark{52, 128, 58, 255};
 inline constexpr Rgba kSurround{38, 96, 44, 255};        ///< between the field lines and the walls
 inline constexpr Rgba kBallColour{255, 140, 0, 255};
 inline constexpr Rgba kLostColour{235, 64, 52, 255};
+// The opponents' bodies: charcoal, apart from every team colour, the ball and the field.
+inline constexpr Rgba kOpponentColour{40, 42, 52, 255};
+inline constexpr Rgba kOpponentRim{214, 218, 226, 255};  ///< their outline, so the dark body stands out
+// A true opponent with no opponent track within this distance (m) is marked untracked: the
+// cut-off of the evaluator's GOSPA (eval/evaluator.hpp), beyond which a track counts as missing it.
+inline constexpr double kUntrackedDistanceM = 1.0;
 
 // One colour per robot, in team order.
 Rgba robot_colour(int index);
@@ -68,6 +76,7 @@ class ScenePainter {
   float u(float base_px) const { return base_px * ui_; }  // sizes scale with the frame height
   float ts(float base_px) const { return base_px * text_ui_; }  // text too, but stays legible
   int error_rows() const { return rec_.has_estimates ? std::min(static_cast<int>(rec_.robots.size()), 8) : 0; }
+  bool shows_tracks() const { return rec_.has_estimates && !rec_.opponents.empty(); }  // the panel's tracks column, the untracked marks
   void dashed_line(Px a, Px b, float dash_px, float gap_px, float width_px, Rgba colour);
   void dashed_circle(Px c, float radius_px, int dashes, float phase, float width_px, Rgba colour);
   void label(Px baseline, const char* s, float size_px, Rgba colour, TextAlign align);
@@ -81,6 +90,10 @@ class ScenePainter {
   void draw_inbox(double t, float x, float right, float y);
   float inbox_height() const;
   void draw_truth(double t);
+  void draw_body(Px c, float r, double theta, Rgba fill, Rgba rim, const char* name, float name_lift);
+  void draw_untracked(double t);
+  bool tracked(double t, Vec2 p) const;
+  void draw_tracks(double t, int observer, double alpha);
   void draw_particles(double t, int observer, double alpha);
   void draw_estimates(double t, int observer, double alpha);
   void covariance_ellipse(Vec2 centre, const CovarianceTrack::Sample& c, Rgba col, double alpha);
@@ -104,6 +117,13 @@ class ScenePainter {
   // The focus robot's inbox at the frame's time (inbox_at).
   std::vector<std::size_t> waiting_;
   std::vector<InboxEvent> done_;
+  // The opponent tracks' id labels placed so far in the frame (draw_tracks keeps them apart).
+  struct PlacedLabel {
+    Px p;     ///< left end of the baseline
+    float w;  ///< px
+  };
+  std::array<PlacedLabel, 64> track_labels_{};
+  std::size_t n_track_labels_ = 0;
 };
 
 }  // namespace wmsim::render
