@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "core/errors.hpp"
 #include "tests/render/test_support.hpp"
@@ -85,6 +86,141 @@ TEST(Recording, ReadsCovariancesWhereEstimatesHaveThem) {
   // A recording from before the covariance columns reads as having none.
   write_text(d / "estimates.csv", "t,observer,object,x,y,theta,vx,vy,omega\n0.000000,alpha,ball,1,2,0,0,0,0\n");
   EXPECT_FALSE(read_recording(d.string(), Scenario{}).has_covariances);
+}
+
+// The default team and two opponents.
+Scenario with_opponents() {
+  Scenario sc;
+  sc.opponents.team = {{"opp1", {{3.0, 0.0}, kPi}}, {"opp2", {{3.0, 1.5}, kPi}}};
+  return sc;
+}
+
+// minimal_truth() and the opponents' rows.
+std::string opponents_truth() {
+  std::string s = minimal_truth();
+  for (const char* t : {"0.000000", "0.990000"}) {
+    s += std::string(t) + ",opp1,3,0,3.14,0,0,0\n";
+    s += std::string(t) + ",opp2,3,1.5,3.14,0,0,0\n";
+  }
+  return s;
+}
+
+const char* const kEstimatesHeader =
+    "t,observer,object,x,y,theta,vx,vy,omega,cov_xx,cov_xy,cov_yy,cov_theta,cov_vxvx,cov_vxvy,cov_vyvy,cov_omega\n";
+
+TEST(Recording, ReadsTheOpponentsTruthTracksAndDetections) {
+  const auto d = fresh_dir("rec_opponents");
+  const Scenario sc = with_opponents();
+  write_text(d / "truth.csv", opponents_truth());
+  // Alpha tracks two opponents at 0 s (rows out of id order), one at 0.03 s, none at 0.06 s; beta
+  // one at 0.03 s, without covariance.
+  write_text(d / "estimates.csv",
+             std::string(kEstimatesHeader) +
+                 "0.000000,alpha,alpha,-2,0,0,0,0,0,0.01,0,0.01,0.001,0,0,0,0\n"
+                 "0.000000,alpha,opponent:7,3.1,1.4,0,0.5,-0.25,0,0.04,0.01,0.09,,1,0,1,\n"
+                 "0.000000,alpha,opponent:2,2.9,0.1,0,0,0,0,0.01,0,0.02,,1,0,1,\n"
+                 "0.030000,alpha,alpha,-2,0,0,0,0,0,0.01,0,0.01,0.001,0,0,0,0\n"
+                 "0.030000,alpha,opponent:7,3.2,1.3,0,0.5,-0.25,0,0.04,0.01,0.09,,1,0,1,\n"
+                 "0.030000,beta,opponent:1,3.0,0.0,0,,,0,,,,,,,,\n"
+                 "0.060000,alpha,alpha,-2,0,0,0,0,0,0.01,0,0.01,0.001,0,0,0,0\n");
+  write_text(d / "sensors.csv",
+             "t,robot,kind,x,y,theta,true_x,true_y,true_theta\n"
+             "0.000000,alpha,opponent,5.0,0.1,,5.0,0.0,\n"
+             "0.000000,alpha,teammate,3.0,1.5,,3.0,1.5,\n");
+  const Recording rec = read_recording(d.string(), sc);
+  // The opponents' truth apart from the objects, whose numbering stays the team's and the ball.
+  ASSERT_EQ(rec.opponents, (std::vector<std::string>{"opp1", "opp2"}));
+  EXPECT_EQ(rec.objects(), 4);
+  ASSERT_EQ(rec.truth.size(), 4u);
+  ASSERT_EQ(rec.opponent_truth.size(), 2u);
+  Pose2 p;
+  ASSERT_TRUE(rec.opponent_truth[1].at(0.5, 0.0, &p));
+  EXPECT_DOUBLE_EQ(p.p.y, 1.5);
+  EXPECT_EQ(rec.opponent_truth[0].size(), 2u);
+  // The tracks: a report per estimate time of the observer, tracks in id order.
+  ASSERT_TRUE(rec.has_opponent_tracks);
+  ASSERT_EQ(rec.opponent_reports.size(), 3u);
+  ASSERT_EQ(rec.opponent_reports[0].size(), 3u);
+  const OpponentReport& first = rec.opponent_reports[0][0];
+  ASSERT_EQ(first.end - first.begin, 2u);
+  const OpponentTrack& a = rec.opponent_tracks[first.begin];
+  const OpponentTrack& b = rec.opponent_tracks[first.begin + 1];
+  EXPECT_EQ(a.id, 2);
+  EXPECT_EQ(b.id, 7);
+  EXPECT_DOUBLE_EQ(b.p.x, 3.1);
+  EXPECT_DOUBLE_EQ(b.p.y, 1.4);
+  EXPECT_DOUBLE_EQ(b.v.x, 0.5);
+  EXPECT_DOUBLE_EQ(b.v.y, -0.25);
+  EXPECT_DOUBLE_EQ(b.xx, 0.04);
+  EXPECT_DOUBLE_EQ(b.xy, 0.01);
+  EXPECT_DOUBLE_EQ(b.yy, 0.09);
+  // The latest report at or before t, no older than the age given; an empty one says "none".
+  const OpponentReport* r = latest_opponent_report(rec, 0, 0.04, 0.06);
+  ASSERT_NE(r, nullptr);
+  EXPECT_NEAR(r->t, 0.03, 1e-12);
+  ASSERT_EQ(r->end - r->begin, 1u);
+  EXPECT_EQ(rec.opponent_tracks[r->begin].id, 7);
+  r = latest_opponent_report(rec, 0, 0.07, 0.06);
+  ASSERT_NE(r, nullptr);
+  EXPECT_EQ(r->begin, r->end);
+  EXPECT_EQ(latest_opponent_report(rec, 0, 0.5, 0.06), nullptr);  // too old
+  EXPECT_EQ(latest_opponent_report(rec, 2, 0.03, 0.06), nullptr);  // gamma reported nothing
+  // Beta's track without velocity and covariance.
+  r = latest_opponent_report(rec, 1, 0.03, 0.06);
+  ASSERT_NE(r, nullptr);
+  ASSERT_EQ(r->end - r->begin, 1u);
+  EXPECT_EQ(rec.opponent_tracks[r->begin].id, 1);
+  EXPECT_TRUE(std::isnan(rec.opponent_tracks[r->begin].v.x));
+  EXPECT_TRUE(std::isnan(rec.opponent_tracks[r->begin].xx));
+  // Tracks are no objects' estimates.
+  EXPECT_EQ(rec.estimate(0, 0).size(), 3u);
+  for (int k = 1; k < rec.objects(); ++k) EXPECT_TRUE(rec.estimate(0, k).empty()) << k;
+  // Detections of opponents, like those of teammates.
+  ASSERT_EQ(rec.vision[0].size(), 2u);
+  EXPECT_EQ(rec.vision[0][0].kind, DetectionKind::opponent);
+  EXPECT_DOUBLE_EQ(rec.vision[0][0].measured_in_robot.x, 5.0);
+  EXPECT_EQ(rec.vision[0][1].kind, DetectionKind::teammate);
+}
+
+TEST(Recording, WithoutOpponentsThereAreNoneAndNoTracks) {
+  const auto d = fresh_dir("rec_no_opponents");
+  Scenario sc;
+  testing::write_run(d, sc, {});
+  const Recording rec = read_recording(d.string(), sc);
+  EXPECT_TRUE(rec.opponents.empty() && rec.opponent_truth.empty());
+  EXPECT_FALSE(rec.has_opponent_tracks);
+  EXPECT_TRUE(rec.opponent_tracks.empty());
+  ASSERT_EQ(rec.opponent_reports.size(), 3u);
+  // A report at every estimate time, each empty.
+  EXPECT_EQ(rec.opponent_reports[0].size(), rec.estimate(0, 0).size());
+  const OpponentReport* r = latest_opponent_report(rec, 0, 1.0, 0.06);
+  ASSERT_NE(r, nullptr);
+  EXPECT_EQ(r->begin, r->end);
+}
+
+TEST(Recording, OpponentTruthErrorsNameTheOpponents) {
+  const auto d = fresh_dir("rec_opponent_truth");
+  const Scenario sc = with_opponents();
+  auto error = [&](const std::string& truth) -> std::string {
+    write_text(d / "truth.csv", truth);
+    try {
+      read_recording(d.string(), sc);
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  // The scenario's opponents must all be there.
+  std::string msg = error(minimal_truth());
+  EXPECT_NE(msg.find("truth.csv: no rows for opponent 'opp1'"), std::string::npos) << msg;
+  // An unknown name lists them among the objects.
+  msg = error(opponents_truth() + "0.990000,opp9,0,0,0,0,0,0\n");
+  EXPECT_NE(msg.find("truth.csv:"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("'opp9' is not one of the scenario's objects (alpha, beta, gamma, ball, opp1, opp2)"), std::string::npos) << msg;
+  // Without opponents in the scenario their rows are not this run's.
+  write_text(d / "truth.csv", opponents_truth());
+  msg = error_of(d);
+  EXPECT_NE(msg.find("'opp1' is not one of the scenario's objects (alpha, beta, gamma, ball)"), std::string::npos) << msg;
 }
 
 TEST(Recording, InterpolatesPosesTheShortWayRound) {
@@ -178,6 +314,27 @@ INSTANTIATE_TEST_SUITE_P(
                 "'ball' is not one of the scenario's robots"},
         BadCase{"estimate_ragged", "estimates.csv", "t,observer,object,x,y,theta,vx,vy,omega\n0,alpha,alpha,0\n",
                 "row has 4 cells"},
+        BadCase{"track_id", "estimates.csv", std::string(kEstimatesHeader) + "0,alpha,opponent:x7,1,1,0,0,0,0,,,,,,,,\n",
+                "estimates.csv:2: column 'object': 'opponent:x7' is not an opponent track"},
+        BadCase{"track_no_id", "estimates.csv", std::string(kEstimatesHeader) + "0,alpha,opponent:,1,1,0,0,0,0,,,,,,,,\n",
+                "estimates.csv:2: column 'object': 'opponent:' is not an opponent track"},
+        BadCase{"track_negative_id", "estimates.csv", std::string(kEstimatesHeader) + "0,alpha,opponent:-3,1,1,0,0,0,0,,,,,,,,\n",
+                "estimates.csv:2: column 'object': 'opponent:-3' is not an opponent track"},
+        BadCase{"track_position", "estimates.csv",
+                std::string(kEstimatesHeader) + "0,alpha,alpha,0,0,0,0,0,0,,,,,,,,\n0,alpha,opponent:3,nan,1,0,0,0,0,,,,,,,,\n",
+                "estimates.csv:3: column 'x'"},
+        BadCase{"track_empty_position", "estimates.csv", std::string(kEstimatesHeader) + "0,alpha,opponent:3,1,,0,0,0,0,,,,,,,,\n",
+                "estimates.csv:2: column 'y'"},
+        BadCase{"track_velocity", "estimates.csv", std::string(kEstimatesHeader) + "0,alpha,opponent:3,1,1,0,inf,0,0,,,,,,,,\n",
+                "estimates.csv:2: column 'vx': 'inf' is not a finite number"},
+        BadCase{"track_covariance", "estimates.csv", std::string(kEstimatesHeader) + "0,alpha,opponent:3,1,1,0,0,0,0,zero,0,1,,,,,\n",
+                "estimates.csv:2: column 'cov_xx'"},
+        BadCase{"track_twice", "estimates.csv",
+                std::string(kEstimatesHeader) + "0,alpha,opponent:3,1,1,0,0,0,0,,,,,,,,\n0,beta,opponent:3,1,1,0,0,0,0,,,,,,,,\n"
+                                                "0,alpha,opponent:3,2,1,0,0,0,0,,,,,,,,\n",
+                "estimates.csv:4: column 'object': 'opponent:3' twice in alpha's report at t = 0 s"},
+        BadCase{"track_observer", "estimates.csv", std::string(kEstimatesHeader) + "0,opp1,opponent:3,1,1,0,0,0,0,,,,,,,,\n",
+                "'opp1' is not one of the scenario's robots"},
         BadCase{"sensor_kind", "sensors.csv",
                 "t,robot,kind,x,y,theta,true_x,true_y,true_theta\n0,alpha,sonar,1,1,,1,1,\n", "'sonar'"},
         BadCase{"sensor_empty_position", "sensors.csv",

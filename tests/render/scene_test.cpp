@@ -331,5 +331,149 @@ TEST(Scene, EveryCovarianceDrawsAnEllipseEvenASingularOne) {
   EXPECT_EQ(polygons({{1.0, NAN, 0.0, 0.04}}), none);
 }
 
+// Three against three, standing still (still_run and three opponents), with opponent tracks:
+// alpha tracks opp1 (#4) and opp2 (#9), beta opp1 (#2), gamma a track 1.3 m from opp3 (#5), so
+// that no track comes within 1 m of opp3.
+Scenario match_scenario() {
+  Scenario sc;
+  sc.opponents.team = {{"opp1", {{3.0, 0.5}, kPi}}, {"opp2", {{-2.0, 2.2}, 0.0}}, {"opp3", {{-2.5, -2.0}, kPi / 2}}};
+  sc.sensors.vision.range = 0.5;  // keeps the range circles clear of the opponents
+  return sc;
+}
+
+std::filesystem::path match_run(const std::string& name, bool estimates = true) {
+  const auto d = still_run(name);
+  std::string truth = testing::read_text(d / "truth.csv");
+  for (const char* t : {"0.000000", "0.990000"}) {
+    truth += std::string(t) + ",opp1,3.0,0.5,3.141593,0,0,0\n";
+    truth += std::string(t) + ",opp2,-2.0,2.2,0.0,0,0,0\n";
+    truth += std::string(t) + ",opp3,-2.5,-2.0,1.570796,0,0,0\n";
+  }
+  write_text(d / "truth.csv", truth);
+  if (!estimates) return d;
+  std::string e = "t,observer,object,x,y,theta,vx,vy,omega,cov_xx,cov_xy,cov_yy,cov_theta,cov_vxvx,cov_vxvy,cov_vyvy,cov_omega\n";
+  for (const char* t : {"0.480000", "0.510000"}) {
+    const std::string row = std::string(t) + ",";
+    e += row + "alpha,self,-2.0,0.0,0.0,0,0,0,0.01,0,0.01,0.001,0,0,0,0\n";
+    e += row + "alpha,opponent:4,3.05,0.45,0,0.2,0,0,0.04,0,0.04,,1,0,1,\n";
+    e += row + "alpha,opponent:9,-2.0,2.2,0,0,0,0,0.02,0,0.02,,1,0,1,\n";
+    e += row + "beta,self,1.0,1.5,-1.570796,0,0,0,0.01,0,0.01,0.001,0,0,0,0\n";
+    e += row + "beta,opponent:2,3.0,0.6,0,0,0,0,0.03,0,0.03,,1,0,1,\n";
+    e += row + "gamma,self,1.0,-1.5,1.570796,0,0,0,0.01,0,0.01,0.001,0,0,0,0\n";
+    e += row + "gamma,opponent:5,-2.5,-0.7,0,0,0,0,0.02,0,0.02,,1,0,1,\n";
+  }
+  write_text(d / "estimates.csv", e);
+  return d;
+}
+
+// The smallest colour distance to `c` within `radius` px of p.
+int nearest(const Rendered& f, Px p, Rgba c, int radius = 2) {
+  int best = 1 << 20;
+  for (int dy = -radius; dy <= radius; ++dy)
+    for (int dx = -radius; dx <= radius; ++dx) best = std::min(best, distance(c, f.at({p.x + dx, p.y + dy})));
+  return best;
+}
+
+TEST(SceneOpponents, OpponentsInTheirColourAndARedRingWhereNoTrackIsNear) {
+  const auto d = match_run("scene_opponents");
+  const Scenario sc = match_scenario();
+  const Recording rec = read_recording(d.string(), sc);
+  // How many of the 12 dashes of an untracked ring round an opponent show red in their middle.
+  auto red_dashes = [&](const ScenePainter& painter, const Rendered& f, Vec2 centre) {
+    const Px c = painter.to_px(centre);
+    const double ring = sc.opponents.radius * painter.px_per_m() + 7.0 * kH / 720.0;
+    int red = 0;
+    for (int i = 0; i < 12; ++i) {
+      const double a = (i + 0.3) * 2.0 * kPi / 12.0;
+      const Px p{static_cast<float>(c.x + ring * std::cos(a)), static_cast<float>(c.y - ring * std::sin(a))};
+      if (nearest(f, p, kLostColour, 1) <= 40) ++red;
+    }
+    return red;
+  };
+  for (const int focus : {-1, 1}) {
+    OsmesaBackend b(kW, kH);
+    ScenePainter painter(sc, rec, b, {focus, 1.0, "match"});
+    painter.draw_static();
+    painter.draw_frame(0.5);
+    Rendered f;
+    b.read_rgb(f.rgb);
+    const double r = sc.opponents.radius;
+    // The bodies, behind their centres (the heading line runs forwards).
+    EXPECT_LE(distance(kOpponentColour, f.at(painter.to_px({3.0 + 0.4 * r, 0.5}))), 6) << "opp1, heading -x";
+    EXPECT_LE(distance(kOpponentColour, f.at(painter.to_px({-2.0 - 0.4 * r, 2.2}))), 6) << "opp2, heading +x";
+    EXPECT_LE(distance(kOpponentColour, f.at(painter.to_px({-2.5, -2.0 - 0.4 * r}))), 6) << "opp3, heading +y";
+    // opp3 has no track within 1 m; opp1 has; opp2 has alpha's only.
+    EXPECT_GE(red_dashes(painter, f, {-2.5, -2.0}), 10) << "opp3 untracked, focus " << focus;
+    EXPECT_EQ(red_dashes(painter, f, {3.0, 0.5}), 0) << "opp1 tracked, focus " << focus;
+    if (focus < 0)
+      EXPECT_EQ(red_dashes(painter, f, {-2.0, 2.2}), 0) << "opp2 tracked by alpha";
+    else
+      EXPECT_GE(red_dashes(painter, f, {-2.0, 2.2}), 10) << "opp2 untracked by beta";
+  }
+}
+
+TEST(SceneOpponents, TracksAreLabelledByIdAndTheFocusShowsOnlyItsOwn) {
+  const auto d = match_run("scene_tracks");
+  const Scenario sc = match_scenario();
+  const Recording rec = read_recording(d.string(), sc);
+  auto texts_at = [&](int focus, double t) {
+    NullBackend b(1280, 720);
+    ScenePainter painter(sc, rec, b, {focus, 1.0, "match"});
+    painter.draw_static();
+    painter.draw_frame(t);
+    return b.frame_texts();
+  };
+  // Labels on the field are drawn twice, their shadow and then themselves.
+  auto count = [](const std::vector<std::string>& texts, const char* s) {
+    return std::count(texts.begin(), texts.end(), std::string(s)) / 2;
+  };
+  const auto all = texts_at(-1, 0.52);
+  for (const char* id : {"#4", "#9", "#2", "#5"}) EXPECT_EQ(count(all, id), 1) << id;
+  EXPECT_EQ(count(all, "untracked"), 1);
+  for (const char* name : {"opp1", "opp2", "opp3"}) EXPECT_EQ(count(all, name), 1) << name;
+  // The panel's tracks column: how many of the three opponents each robot tracks.
+  expect_in_order(all, {"tracks", "alpha", "2 / 3", "beta", "1 / 3", "gamma", "1 / 3"});
+  const auto beta = texts_at(1, 0.52);
+  EXPECT_EQ(count(beta, "#2"), 1);
+  for (const char* id : {"#4", "#9", "#5"}) EXPECT_EQ(count(beta, id), 0) << id;
+  EXPECT_EQ(count(beta, "untracked"), 2);
+  // Tracks are shown up to two periods after their report, then not: all three untracked.
+  const auto late = texts_at(-1, 0.51 + 2.5 * sc.period);
+  EXPECT_EQ(count(late, "#4"), 0);
+  EXPECT_EQ(count(late, "untracked"), 3);
+  expect_in_order(late, {"tracks", "alpha", "\xE2\x80\x93"});
+  // Without estimates nothing is tracked, and nothing is marked untracked.
+  const auto bare_dir = match_run("scene_tracks_bare", false);
+  const Recording bare = read_recording(bare_dir.string(), sc);
+  NullBackend b(1280, 720);
+  ScenePainter painter(sc, bare, b, {-1, 1.0, "match"});
+  painter.draw_static();
+  painter.draw_frame(0.5);
+  EXPECT_EQ(count(b.frame_texts(), "untracked"), 0);
+  EXPECT_EQ(count(b.frame_texts(), "opp3"), 1);
+}
+
+TEST(SceneOpponents, EachTrackIsADiamondAndAnEllipse) {
+  // Per track: its diamond twice (underlay and colour) and its 2-sigma ellipse.
+  const auto d = match_run("scene_track_shapes");
+  const Scenario sc = match_scenario();
+  const Recording rec = read_recording(d.string(), sc);
+  const auto bare_dir = match_run("scene_track_shapes_bare", false);
+  const Recording bare = read_recording(bare_dir.string(), sc);
+  auto polygons = [&](const Recording& r, int focus) {
+    NullBackend b(1280, 720);
+    ScenePainter painter(sc, r, b, {focus, 1.0, "match"});
+    painter.draw_static();
+    b.begin_frame();
+    const std::size_t before = b.counts().polygons;
+    painter.draw_frame(0.5);
+    return b.counts().polygons - before;
+  };
+  // Estimates add the self ghosts' ellipses (3) and the tracks (4 tracks, 3 polylines each).
+  EXPECT_EQ(polygons(rec, -1), polygons(bare, -1) + 3 + 4 * 3);
+  // With the focus on beta: the three self ellipses, beta's one track.
+  EXPECT_EQ(polygons(rec, 1), polygons(bare, 1) + 3 + 1 * 3);
+}
+
 }  // namespace
 }  // namespace wmsim::render
