@@ -36,8 +36,10 @@ std::uint64_t to_ns(double t) { return static_cast<std::uint64_t>(std::llround(t
 
 // The schemas of wmsim's own channels.
 constexpr std::string_view kErrorSchema = R"({"title":"wmsim.ErrorSample","description":"One sample of an error series (errors.csv): an observer's error about a target, at the message's log time","type":"object","properties":{"error":{"type":["number","null"],"description":"the error: m for position and pose, m/s for velocity and twist; null when not defined"}},"required":["error"]})";
-constexpr std::string_view kSensorSchema = R"({"title":"wmsim.SensorReading","description":"One row of sensors.csv: a reading of a robot's sensor in its own frame, and the true value","type":"object","properties":{"kind":{"type":"string","enum":["odometry","compass","landmark","ball","teammate"]},"x":{"type":["number","null"],"description":"m"},"y":{"type":["number","null"],"description":"m"},"theta":{"type":["number","null"],"description":"rad"},"true_x":{"type":["number","null"],"description":"m"},"true_y":{"type":["number","null"],"description":"m"},"true_theta":{"type":["number","null"],"description":"rad"}},"required":["kind","x","y","theta","true_x","true_y","true_theta"]})";
+constexpr std::string_view kSensorSchema = R"({"title":"wmsim.SensorReading","description":"One row of sensors.csv: a reading of a robot's sensor in its own frame, and the true value","type":"object","properties":{"kind":{"type":"string","enum":["odometry","compass","landmark","ball","teammate","opponent"]},"x":{"type":["number","null"],"description":"m"},"y":{"type":["number","null"],"description":"m"},"theta":{"type":["number","null"],"description":"rad"},"true_x":{"type":["number","null"],"description":"m"},"true_y":{"type":["number","null"],"description":"m"},"true_theta":{"type":["number","null"],"description":"rad"}},"required":["kind","x","y","theta","true_x","true_y","true_theta"]})";
 constexpr std::string_view kInboxSchema = R"json({"title":"wmsim.Inbox","description":"What one robot is waiting for and what it last received, at a truth time (the replay's --focus panel)","type":"object","properties":{"robot":{"type":"string"},"waiting":{"type":"array","description":"messages to the robot sent and not yet delivered, in sent order","items":{"type":"object","properties":{"sender":{"type":"string"},"sent_t":{"type":"number"},"age_s":{"type":"number","description":"s since it was sent"},"latency_s":{"type":"number","description":"s from sending to its delivery, still ahead"}},"required":["sender","sent_t","age_s","latency_s"]}},"oldest_age_s":{"type":["number","null"],"description":"age of the oldest message waited for; null when none"},"last":{"type":"array","description":"the latest messages to the robot that arrived or were lost in the last 10 s, latest first","items":{"type":"object","properties":{"sender":{"type":"string"},"sent_t":{"type":"number"},"lost":{"type":"boolean"},"latency_s":{"type":["number","null"],"description":"how late it arrived; null when lost"}},"required":["sender","sent_t","lost","latency_s"]}}},"required":["robot","waiting","oldest_age_s","last"]})json";
+
+constexpr std::string_view kOpponentTracksSchema = R"json({"title":"wmsim.OpponentTracks","description":"An observer's opponent tracks at one of its estimate times (the estimates.csv rows opponent:<id>); no tracks: it tracked no opponent then","type":"object","properties":{"timestamp":{"type":"object","properties":{"sec":{"type":"integer","minimum":0},"nsec":{"type":"integer","minimum":0,"maximum":999999999}},"required":["sec","nsec"]},"observer":{"type":"string"},"tracks":{"type":"array","description":"in id order","items":{"type":"object","properties":{"id":{"type":"integer","minimum":0,"description":"the track's id, stable while it lives; a new track gets a new one"},"x":{"type":"number","description":"m"},"y":{"type":"number","description":"m"},"vx":{"type":["number","null"],"description":"m/s; null when not reported"},"vy":{"type":["number","null"],"description":"m/s; null when not reported"},"cov_xx":{"type":["number","null"],"description":"position covariance, m^2; null when not reported"},"cov_xy":{"type":["number","null"],"description":"m^2"},"cov_yy":{"type":["number","null"],"description":"m^2"}},"required":["id","x","y","vx","vy","cov_xx","cov_xy","cov_yy"]}}},"required":["timestamp","observer","tracks"]})json";
 
 constexpr std::string_view kMessageSchema = R"({"title":"wmsim.RadioMessage","description":"One row of messages.csv: a world-model message between teammates, at the time it was sent","type":"object","properties":{"sender":{"type":"string"},"receiver":{"type":"string"},"network_state":{"type":"string","enum":["good","bad"],"description":"the link's state when sent"},"delivered":{"type":"boolean"},"latency_s":{"type":["number","null"],"description":"s from sending to delivery; null when lost"},"delivered_t":{"type":["number","null"],"description":"simulated time of delivery, s; null when lost"}},"required":["sender","receiver","network_state","delivered","latency_s","delivered_t"]})";
 
@@ -118,6 +120,7 @@ Rgba unit_color(render::Rgba c) { return {c.r / 255.0, c.g / 255.0, c.b / 255.0,
 // A robot's colour by team position, as in the replay (observers' ghosts take their robot's).
 Rgba team_color(int i) { return unit_color(render::robot_colour(i)); }
 const Rgba kBallColor = unit_color(render::kBallColour);
+const Rgba kOpponentColor = unit_color(render::kOpponentColour);
 
 // The primitives of one SceneEntity, each list's JSON without its brackets, in buffers kept.
 struct Parts {
@@ -230,6 +233,8 @@ class Exporter {
   void run(const std::string& run_dir) {
     // Channels first, in a fixed order; then every message by log time.
     for (int i = 0; i < rec_.objects(); ++i) names_.push_back(i == rec_.ball() ? "ball" : rec_.robots[i]);
+    // Opponent tracks on /estimates/OBSERVER/opponents when there are opponents (or tracks).
+    with_tracks_ = rec_.has_estimates && (!rec_.opponents.empty() || rec_.has_opponent_tracks);
     const auto json = [&](std::string_view name, std::string_view schema) { return w_.add_schema(name, "jsonschema", schema); };
     const std::uint16_t scene_schema = json("foxglove.SceneUpdate", mcap_export::foxglove_schema(mcap_export::FoxgloveSchema::scene_update));
     const std::uint16_t tf_schema = json("foxglove.FrameTransform", mcap_export::foxglove_schema(mcap_export::FoxgloveSchema::frame_transform));
@@ -239,7 +244,9 @@ class Exporter {
     // The ghosts on a channel of their own: a viewer that seeks takes the latest message of each
     // channel, so the static scene stays the latest (and only) message on /scene.
     if (rec_.has_estimates) ghosts_ = w_.add_channel(scene_schema, "/scene/estimates", "json");
-    if (rec_.has_estimates) add_estimate_sources(json("foxglove.PoseInFrame", mcap_export::foxglove_schema(mcap_export::FoxgloveSchema::pose_in_frame)));
+    if (rec_.has_estimates)
+      add_estimate_sources(json("foxglove.PoseInFrame", mcap_export::foxglove_schema(mcap_export::FoxgloveSchema::pose_in_frame)),
+                           with_tracks_ ? json("wmsim.OpponentTracks", kOpponentTracksSchema) : std::uint16_t{0});
     if (rec_.has_particles) add_particle_sources(json("foxglove.PosesInFrame", mcap_export::foxglove_schema(mcap_export::FoxgloveSchema::poses_in_frame)));
     const fs::path dir(run_dir);
     std::error_code ec;
@@ -270,6 +277,18 @@ class Exporter {
                             const std::uint64_t t = to_ns(p.t);
                             buf_.clear();
                             j_.raw("{\"timestamp\":").time(t).raw(",\"parent_frame_id\":\"world\",\"child_frame_id\":").str(names_[k]);
+                            j_.raw(",\"translation\":").vec3(p.pose.p.x, p.pose.p.y, 0).raw(",\"rotation\":").yaw(p.pose.theta).raw("}");
+                            write(tf_, t);
+                          }});
+    }
+    for (std::size_t k = 0; k < rec_.opponents.size(); ++k) {
+      const auto& samples = rec_.opponent_truth[k].samples();
+      sources_.push_back({0, samples.size(), [&samples](std::size_t i) { return to_ns(samples[i].t); },
+                          [this, &samples, k](std::size_t i) {
+                            const auto& p = samples[i];
+                            const std::uint64_t t = to_ns(p.t);
+                            buf_.clear();
+                            j_.raw("{\"timestamp\":").time(t).raw(",\"parent_frame_id\":\"world\",\"child_frame_id\":").str(rec_.opponents[k]);
                             j_.raw(",\"translation\":").vec3(p.pose.p.x, p.pose.p.y, 0).raw(",\"rotation\":").yaw(p.pose.theta).raw("}");
                             write(tf_, t);
                           }});
@@ -309,15 +328,27 @@ class Exporter {
       j_.raw(",");
       entity(j_, t, names_[k], "truth/" + names_[k], 0, true, parts_);
     }
+    // The opponents, likewise, in their colour.
+    for (const std::string& name : rec_.opponents) {
+      parts_.clear();
+      const double r = s_.opponents.radius;
+      cylinder(parts_.cylinders, 0, 0, 0.2, 0, 2 * r, 2 * r, 0.4, kOpponentColor);
+      arrow(parts_.arrows, 0, 0, 0.42, 0, 1.6 * r, {1, 1, 1, 1});
+      text(parts_.texts, 0, 0, 0.7, name, {1, 1, 1, 1});
+      j_.raw(",");
+      entity(j_, t, name, "truth/" + name, 0, true, parts_);
+    }
     j_.raw("]}");
     write(scene_, t);
   }
 
-  // Each estimate on its own channel, and at each estimate time a scene of the ghosts.
-  void add_estimate_sources(std::uint16_t schema) {
+  // Each estimate on its own channel, each observer's opponent tracks on one (tracks_schema, when
+  // with_tracks_), and at each estimate time a scene of the ghosts.
+  void add_estimate_sources(std::uint16_t schema, std::uint16_t tracks_schema) {
     const int n = static_cast<int>(rec_.robots.size());
     std::vector<double> times;
     for (int o = 0; o < n; ++o) {
+      if (with_tracks_) add_track_source(tracks_schema, o);
       for (int k = 0; k < rec_.objects(); ++k) {
         const auto& samples = rec_.estimate(o, k).samples();
         if (samples.empty()) continue;
@@ -339,16 +370,73 @@ class Exporter {
     scene_times_ = std::move(times);
     pose_cursor_.assign(rec_.estimates.size(), 0);
     cov_cursor_.assign(rec_.covariances.size(), 0);
+    report_cursor_.assign(rec_.robots.size(), 0);
     sources_.push_back({0, scene_times_.size(), [this](std::size_t i) { return to_ns(scene_times_[i]); },
                         [this](std::size_t i) { ghost_scene(scene_times_[i]); }});
+  }
+
+  // One observer's opponent tracks at each of its reports: /estimates/OBSERVER/opponents.
+  void add_track_source(std::uint16_t schema, int o) {
+    const auto& reports = rec_.opponent_reports[o];
+    const std::uint16_t ch = w_.add_channel(schema, "/estimates/" + names_[o] + "/opponents", "json");
+    sources_.push_back({0, reports.size(), [&reports](std::size_t i) { return to_ns(reports[i].t); },
+                        [this, &reports, o, ch](std::size_t i) {
+                          const render::OpponentReport& r = reports[i];
+                          const std::uint64_t t = to_ns(r.t);
+                          buf_.clear();
+                          j_.raw("{\"timestamp\":").time(t).raw(",\"observer\":").str(names_[o]).raw(",\"tracks\":[");
+                          for (std::size_t k = r.begin; k < r.end; ++k) {
+                            const render::OpponentTrack& tr = rec_.opponent_tracks[k];
+                            j_.raw(k > r.begin ? ",{\"id\":" : "{\"id\":").integer(static_cast<std::uint64_t>(tr.id));
+                            j_.raw(",\"x\":").num(tr.p.x).raw(",\"y\":").num(tr.p.y).raw(",\"vx\":").num(tr.v.x).raw(",\"vy\":").num(tr.v.y);
+                            j_.raw(",\"cov_xx\":").num(tr.xx).raw(",\"cov_xy\":").num(tr.xy).raw(",\"cov_yy\":").num(tr.yy).raw("}");
+                          }
+                          j_.raw("]}");
+                          write(ch, t);
+                        }});
+  }
+
+  // The observer's report at this time (the cursors move forward only), or nullptr; *previous:
+  // its report before, or nullptr.
+  const render::OpponentReport* report_at(int o, double time, const render::OpponentReport** previous) {
+    const auto& reports = rec_.opponent_reports[o];
+    std::size_t& c = report_cursor_[o];
+    while (c < reports.size() && reports[c].t < time) ++c;
+    *previous = c > 0 ? &reports[c - 1] : nullptr;
+    return c < reports.size() && reports[c].t == time ? &reports[c] : nullptr;
+  }
+
+  void track_id(int o, int id) {
+    char b[16];
+    std::snprintf(b, sizeof b, "%d", id);
+    id_.assign("estimate/").append(names_[o]).append("/").append(run_layout::kOpponentTrackPrefix).append(b);
   }
 
   void ghost_scene(double time) {
     const std::uint64_t t = to_ns(time);
     buf_.clear();
-    j_.raw("{\"deletions\":[],\"entities\":[");
-    bool first = true;
+    j_.raw("{\"deletions\":[");
     const int n = static_cast<int>(rec_.robots.size());
+    // A track the observer reported last time and not now is gone: its entity is deleted.
+    bool first = true;
+    if (with_tracks_) {
+      for (int o = 0; o < n; ++o) {
+        const render::OpponentReport* before = nullptr;
+        const render::OpponentReport* now = report_at(o, time, &before);
+        if (!now || !before) continue;
+        std::size_t k = now->begin;
+        for (std::size_t i = before->begin; i < before->end; ++i) {
+          const int id = rec_.opponent_tracks[i].id;
+          while (k < now->end && rec_.opponent_tracks[k].id < id) ++k;
+          if (k < now->end && rec_.opponent_tracks[k].id == id) continue;
+          track_id(o, id);
+          j_.raw(first ? "{\"timestamp\":" : ",{\"timestamp\":").time(t).raw(",\"type\":0,\"id\":").str(id_).raw("}");
+          first = false;
+        }
+      }
+    }
+    j_.raw("],\"entities\":[");
+    first = true;
     for (int o = 0; o < n; ++o) {
       for (int k = 0; k < rec_.objects(); ++k) {
         const std::size_t idx = static_cast<std::size_t>(o) * rec_.objects() + k;
@@ -383,6 +471,32 @@ class Exporter {
         id_.assign("estimate/").append(names_[o]).append("/").append(names_[k]);
         // Gone a second after its last update unless replaced.
         entity(j_, t, "world", id_, 1000000000u, false, parts_);
+      }
+      if (with_tracks_) {
+        const render::OpponentReport* before = nullptr;
+        if (const render::OpponentReport* now = report_at(o, time, &before)) {
+          for (std::size_t k = now->begin; k < now->end; ++k) {
+            const render::OpponentTrack& tr = rec_.opponent_tracks[k];
+            parts_.clear();
+            const double r = s_.opponents.radius;
+            cylinder(parts_.cylinders, tr.p.x, tr.p.y, 0.2, 0, 2 * r, 2 * r, 0.4, with_alpha(team_color(o), 0.35));
+            const double speed = std::hypot(tr.v.x, tr.v.y);
+            if (speed > 1e-3) arrow(parts_.arrows, tr.p.x, tr.p.y, 0.42, std::atan2(tr.v.y, tr.v.x), 0.5 * speed, with_alpha(team_color(o), 0.8));
+            if (!std::isnan(tr.xx)) {
+              double major, minor, angle;
+              ellipse(tr.xx, tr.xy, tr.yy, &major, &minor, &angle);
+              cylinder(parts_.cylinders, tr.p.x, tr.p.y, 0.01, angle, std::max(major, 1e-3), std::max(minor, 1e-3), 0.005,
+                       with_alpha(team_color(o), 0.25));
+            }
+            char label[16];
+            std::snprintf(label, sizeof label, "#%d", tr.id);
+            text(parts_.texts, tr.p.x, tr.p.y, 0.55, label, team_color(o));
+            if (!first) j_.raw(",");
+            first = false;
+            track_id(o, tr.id);
+            entity(j_, t, "world", id_, 1000000000u, false, parts_);
+          }
+        }
       }
     }
     j_.raw("]}");
@@ -437,9 +551,12 @@ class Exporter {
       times[r] = time_cell(e, r, ct);
       robot_index(e, r, co);
       const std::string_view target = e.text(r, cg), quantity = e.text(r, cq);
-      const bool known_target = target == "self" || std::find(names_.begin(), names_.end(), target) != names_.end();
+      const bool known_target = target == "self" || std::find(names_.begin(), names_.end(), target) != names_.end() ||
+                                (target == "opponents" && !rec_.opponents.empty());
       if (!known_target)
-        throw InputError(where(e, r) + "column 'target': '" + std::string(target) + "' is not self, ball or a robot of the scenario");
+        throw InputError(where(e, r) + "column 'target': '" + std::string(target) +
+                         (rec_.opponents.empty() ? "' is not self, ball or a robot of the scenario"
+                                                 : "' is not self, ball, a robot of the scenario or opponents"));
       if (quantity.empty() || !std::all_of(quantity.begin(), quantity.end(), [](char c) { return (c >= 'a' && c <= 'z') || c == '_'; }))
         throw InputError(where(e, r) + "column 'quantity': '" + std::string(quantity) + "' is not a quantity's name");
       optional_number(e, r, cv);
@@ -569,7 +686,8 @@ class Exporter {
   std::uint16_t scene_ = 0, ghosts_ = 0, tf_ = 0;
   std::vector<Source> sources_;
   std::vector<double> scene_times_;
-  std::vector<std::size_t> pose_cursor_, cov_cursor_;
+  std::vector<std::size_t> pose_cursor_, cov_cursor_, report_cursor_;
+  bool with_tracks_ = false;  ///< opponent tracks exported (/estimates/OBSERVER/opponents, their ghosts)
   CsvTable errors_, sensors_;
   std::vector<double> error_times_, sensor_times_;
   std::vector<std::uint32_t> error_order_, sensor_order_;

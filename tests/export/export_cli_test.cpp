@@ -54,6 +54,43 @@ TEST(ExportCli, TheSameRunFolderGivesTheSameBytesWithEveryChannelOfItsFiles) {
   for (const auto& t : topics) EXPECT_NE(t.rfind("/particles/", 0), 0u) << t;
 }
 
+// The names of the Schema records in the summary.
+std::set<std::string> summary_schemas(const std::string& f) {
+  const test::Footer ft = test::footer(f);
+  std::set<std::string> names;
+  for (const auto& r : test::records(f, ft.summary_start, ft.summary_offset_start)) {
+    if (r.op != 0x03) continue;
+    test::Cursor c{r.body};
+    c.u16();
+    names.emplace(c.str());
+  }
+  return names;
+}
+
+TEST(ExportCli, AMatchRunHasEachObserversOpponentTracksAndTheirErrors) {
+  const auto d = test::fresh_dir("export_match");
+  const std::string run = (d / "run").string();
+  const std::string scenario = std::string(WMSIM_SOURCE_DIR) + "/scenarios/match.yaml";
+  ASSERT_EQ(test::wmsim("run " + scenario + " --duration 1 --record full --out " + run).status, 0);
+  const auto a = test::wmsim("export " + run + " --mcap " + (d / "a.mcap").string());
+  ASSERT_EQ(a.status, 0) << a.err;
+  ASSERT_EQ(test::wmsim("export " + run + " --mcap " + (d / "b.mcap").string()).status, 0);
+  const std::string fa = test::slurp(d / "a.mcap");
+  EXPECT_EQ(fa, test::slurp(d / "b.mcap"));
+  const auto topics = summary_topics(fa);
+  for (const char* t : {"/scene", "/scene/estimates", "/tf", "/estimates/alpha/opponents", "/estimates/beta/opponents",
+                        "/estimates/gamma/opponents", "/estimates/alpha/alpha", "/errors/alpha/opponents/gospa",
+                        "/errors/gamma/opponents/cardinality_error", "/sensors/beta", "/inbox/alpha"}) {
+    EXPECT_EQ(topics.count(t), 1u) << t;
+  }
+  // Tracks are not objects with a channel each, and the opponents have no inbox.
+  for (const auto& t : topics) {
+    EXPECT_EQ(t.find("opponent:"), std::string::npos) << t;
+    EXPECT_EQ(t.find("opp1"), std::string::npos) << t;
+  }
+  EXPECT_EQ(summary_schemas(fa).count("wmsim.OpponentTracks"), 1u);
+}
+
 TEST(ExportCli, BadInputIsRefusedWithExitTwoAndNoFile) {
   const auto d = test::fresh_dir("export_bad");
   const std::string run = (d / "run").string(), low = (d / "low").string();

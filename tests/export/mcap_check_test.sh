@@ -31,5 +31,20 @@ if node "$check/check.mjs" "$work/run.mcap" "$work/run" >"$work/count.log" 2>&1;
   exit 1
 fi
 grep -q "/messages: " "$work/count.log" || { cat "$work/count.log" >&2; exit 1; }
+
+# Three against three: the opponents in /scene and /tf, each observer's opponent tracks on
+# /estimates/OBSERVER/opponents, checked report by report against estimates.csv.
+"$build/sim/wmsim" run "$src/scenarios/match.yaml" --duration 3 --record particles --out "$work/match" >/dev/null
+"$build/sim/wmsim" export "$work/match" --mcap "$work/match.mcap"
+node "$check/check.mjs" "$work/match.mcap" "$work/match" | tee "$work/match.log"
+grep -q "opponent-track reports against estimates.csv" "$work/match.log" || { echo "no opponent tracks were checked" >&2; exit 1; }
+# One opponent-track row less in estimates.csv than the file's tracks.
+row=$(grep -n -m 1 ',opponent:' "$work/match/estimates.csv" | cut -d: -f1)
+sed -i "${row}d" "$work/match/estimates.csv"
+if node "$check/check.mjs" "$work/match.mcap" "$work/match" >"$work/tracks.log" 2>&1; then
+  echo "a missing opponent track passed the check" >&2
+  exit 1
+fi
+grep -q "/opponents: .* tracks at" "$work/tracks.log" || { cat "$work/tracks.log" >&2; exit 1; }
 rm -rf "$work"
 echo "mcap check: passed"

@@ -7,7 +7,10 @@
 //     under its channel's schema (ajv);
 //   - schemas named foxglove.* are the ones @foxglove/schemas publishes, to the byte of their JSON;
 //   - the message count of every channel matches the run folder's CSV rows, and the Statistics
-//     record's counts match what was read.
+//     record's counts match what was read;
+//   - /scene has an entity truth/NAME for every object of truth.csv (robots, ball, opponents), and
+//     each /estimates/OBSERVER/opponents message holds the observer's opponent-track rows of
+//     estimates.csv at its time.
 // Usage: node tools/mcap-check/check.mjs FILE.mcap RUN_DIR    (exit 0: all checks pass)
 import { McapIndexedReader, McapStreamReader } from "@mcap/core";
 import { decompress as zstdDecompress } from "fzstd";
@@ -51,15 +54,41 @@ if (!truth) {
 }
 expected.set("/tf", truth.length);
 const estimates = await csv("estimates.csv");
+const errors = await csv("errors.csv");
+const sensors = await csv("sensors.csv");
+const messages = await csv("messages.csv");
+// The team: every robot that observes, senses or sends; the other objects of truth.csv but the
+// ball are opponents.
+const team = new Set();
+for (const r of estimates ?? []) team.add(r.observer);
+for (const r of errors ?? []) team.add(r.observer);
+for (const r of sensors ?? []) team.add(r.robot);
+for (const r of messages ?? []) team.add(r.sender).add(r.receiver);
+const truthObjects = new Set(truth.map((r) => r.object));
+const isTrack = (object) => object.startsWith("opponent:");
+const hasOpponents = [...truthObjects].some((o) => o !== "ball" && !team.has(o)) || (estimates ?? []).some((r) => isTrack(r.object));
+// Opponent tracks: one message per estimate time of each observer, holding that time's track rows.
+const trackRows = new Map(); // `${observer},${log time ns}` -> rows
+const ns = (t) => BigInt(Math.round(Number(t) * 1e9));
 if (estimates) {
   const times = new Set();
+  const observerTimes = new Set();
   for (const r of estimates) {
+    times.add(Number(r.t));
+    if (hasOpponents && !observerTimes.has(`${r.observer},${r.t}`)) {
+      observerTimes.add(`${r.observer},${r.t}`);
+      count(expected, `/estimates/${r.observer}/opponents`);
+    }
+    if (isTrack(r.object)) {
+      count(trackRows, `${r.observer},${ns(r.t)}`);
+      continue;
+    }
     const object = r.object === "self" ? r.observer : r.object;
     count(expected, `/estimates/${r.observer}/${object}`);
-    times.add(Number(r.t));
   }
   expected.set("/scene/estimates", times.size); // one scene of ghosts per estimate time
 }
+let tracksChecked = 0;
 expected.set("/scene", 1); // the static scene
 const particles = await csv("particles.csv");
 if (particles) {
@@ -71,17 +100,14 @@ if (particles) {
     last = key;
   }
 }
-const errors = await csv("errors.csv");
 for (const r of errors ?? []) count(expected, `/errors/${r.observer}/${r.target}/${r.quantity}`);
-const sensors = await csv("sensors.csv");
 for (const r of sensors ?? []) count(expected, `/sensors/${r.robot}`);
-const messages = await csv("messages.csv");
 if (messages) expected.set("/messages", messages.length);
 // Each robot's inbox at each of its truth times, when the run kept its messages; and, to check
 // its content, the messages delivered to each robot (sent time, latency).
 const delivered = new Map(); // robot -> [[sent_t, latency]]
 if (messages) {
-  for (const r of truth) if (r.object !== "ball") count(expected, `/inbox/${r.object}`);
+  for (const r of truth) if (team.has(r.object)) count(expected, `/inbox/${r.object}`);
   for (const r of messages) {
     if (r.delivered !== "1" && r.delivered !== "true") continue;
     if (!delivered.has(r.receiver)) delivered.set(r.receiver, []);
@@ -171,6 +197,17 @@ for await (const m of reader.readMessages({ validateCrcs: true })) {
     if (want !== value.waiting.length) fail(`${topic}: ${value.waiting.length} messages waited for at ${t} s, messages.csv says ${want}`);
     ++inboxChecked;
   }
+  // The static scene shows every object of truth.csv.
+  if (topic === "/scene" && value.entities) {
+    const ids = new Set(value.entities.map((e) => e.id));
+    for (const o of truthObjects) if (!ids.has(`truth/${o}`)) fail(`/scene: no entity truth/${o}`);
+  }
+  // An observer's opponent tracks are its track rows of that time.
+  if (topic.startsWith("/estimates/") && topic.endsWith("/opponents") && value.tracks) {
+    const want = trackRows.get(`${value.observer},${m.logTime}`) ?? 0;
+    if (value.tracks.length !== want) fail(`${topic}: ${value.tracks.length} tracks at ${m.logTime} ns, estimates.csv has ${want}`);
+    ++tracksChecked;
+  }
   // Foxglove timestamps agree with the log time.
   if (value.timestamp && BigInt(value.timestamp.sec) * 1000000000n + BigInt(value.timestamp.nsec) !== m.logTime)
     fail(`${topic}: timestamp ${JSON.stringify(value.timestamp)} is not the log time ${m.logTime} ns`);
@@ -221,4 +258,4 @@ if (failures.length > 0) {
   for (const f of failures) console.error(`mcap-check: ${f}`);
   process.exit(1);
 }
-console.log(`mcap-check: ${file}: ${total} messages on ${reader.channelsById.size} channels in ${reader.chunkIndexes.length} chunks; CRCs, schemas and counts check${inboxChecked ? `, and ${inboxChecked} inbox states against messages.csv` : ""}`);
+console.log(`mcap-check: ${file}: ${total} messages on ${reader.channelsById.size} channels in ${reader.chunkIndexes.length} chunks; CRCs, schemas and counts check${inboxChecked ? `, and ${inboxChecked} inbox states against messages.csv` : ""}${tracksChecked ? `, and ${tracksChecked} opponent-track reports against estimates.csv` : ""}`);
