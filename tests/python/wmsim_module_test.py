@@ -35,6 +35,20 @@ class Module(unittest.TestCase):
         self.assertEqual(len(ball), int(r["summary"]["n"][4]))
         self.assertIn("max_speed: 1.5", r["scenario"])
 
+    def test_a_match_gives_the_opponents_statistics_and_samples(self):
+        match = os.path.join(SOURCE, "scenarios", "match.yaml")
+        r = wmsim.run(scenario=match, duration=4)
+        rows = cli_summary(["run", match, "--duration", "4", "--record", "summary"])
+        self.assertEqual(list(r["summary"]["quantity"]), [row["quantity"] for row in rows])
+        kinds = list(r["summary"]["target_kind"])
+        self.assertEqual(kinds.count("opponents"), 6)
+        gospa = r["samples"]["opponents.gospa"]
+        self.assertEqual(len(gospa), 3 * 133)  # three robots, every period after the first
+        i = [q for q in r["summary"]["quantity"]].index("gospa")
+        self.assertAlmostEqual(float(np.median(gospa)), float(r["summary"]["median"][i]), places=5)
+        # The thesis world has none.
+        self.assertNotIn("opponents.gospa", wmsim.run(duration=2)["samples"])
+
     def test_sweep_pools_seeds_as_the_command_line_does(self):
         s = wmsim.sweep(variants=["T", "P"], networks=["good"], seeds=2, duration=4)
         rows = cli_summary(["sweep", "--variants", "T,P", "--networks", "good", "--seeds", "2", "--duration", "4",
