@@ -329,6 +329,13 @@ struct HistoryParams {
 // Robots accelerate at up to 1.5 m/s^2 and turn at any time: q = 2 (m/s)^2/s lets the velocity
 // change by about 0.25 m/s within one 30 ms period. The confirmation, deletion and coast settings
 // were chosen by GOSPA on scenarios/match.yaml (docs/opponents.md).
+// How the opponent tracker takes a look older than the track it updates (a teammate's, late
+// through the network): retrodict (Bar-Shalom's one-step update at the look's time), or
+// as_current (the sighting taken as if made at the track's time: what a tracker without
+// out-of-sequence handling does).
+enum class LateSightings { retrodict, as_current };
+WMSIM_ENUM_NAMES(LateSightings, "retrodict", "as_current");
+
 struct OpponentTrackerParams {
   double process_noise = 2.0;            ///< q, (m/s)^2 per s
   double initial_velocity_sigma = 1.0;   ///< m/s at a track's birth
@@ -344,6 +351,7 @@ struct OpponentTrackerParams {
   double tentative_coast = 0.5;          ///< s without a hit delete a tentative track (above most lags)
   double max_lag = 1.0;                  ///< s: later sightings are dropped
   bool use_teammates = true;             ///< take the teammates' broadcast sightings
+  LateSightings late = LateSightings::retrodict;
 
   template <class S, class V> static void fields(S& s, V& v) {
     v("process_noise", s.process_noise, "white-noise acceleration intensity q of a track, (m/s)^2/s", Range::non_negative(1000.0));
@@ -358,6 +366,7 @@ struct OpponentTrackerParams {
     v("tentative_coast", s.tentative_coast, "time without a hit that deletes a tentative track, s", Range::positive(1e6));
     v("max_lag", s.max_lag, "late sightings older than this behind a track are dropped, s", Range::non_negative(1e6));
     v("use_teammates", s.use_teammates, "take the teammates' broadcast opponent sightings (false: the own only)");
+    v("late", s.late, "a sighting older than its track: retrodict (one-step out-of-sequence update) or as_current (taken as if made now)");
   }
 };
 

@@ -78,6 +78,9 @@ void GnnOpponentTracker::look(TimeNs t, const Pose2& observer, const std::vector
     counters_.opponent_late_dropped += sightings.size();
     return;
   }
+  // Without out-of-sequence handling a late look is taken as if it had been made at the newest
+  // own look's time.
+  if (p_.late == LateSightings::as_current && has_own_ && t < newest_) t = newest_;
   const SensorModel& sm = sensor_model_;
   measurements_.clear();
   for (const Vec2& s : sightings) measurements_.push_back(builtin::vision_sighting(sm, observer, s, p_.observer_variance));

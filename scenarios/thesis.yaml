@@ -222,6 +222,7 @@ estimators:                               # each robot's world model
     tentative_coast: 0.5                  # time without a hit that deletes a tentative track, s
     max_lag: 1                            # late sightings older than this behind a track are dropped, s
     use_teammates: true                   # take the teammates' broadcast opponent sightings (false: the own only)
+    late: retrodict                       # a sighting older than its track: retrodict (one-step out-of-sequence update) or as_current (taken as if made now)
 evaluation:                               # how estimates are scored
   inertia_ratio: 0.4                      # I/M of the robot in units of radius^2, for pose and twist errors
 events: []                                # scripted faults: teleports and hidden objects

@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
 # The opponents study on scenarios/match.yaml (three against three): how much the teammates'
 # shared sightings improve each robot's opponent tracks (GOSPA) on each network, and how the
-# tracker's settings were chosen. Two sweeps and the write-up docs/opponents.md:
+# tracker's settings were chosen. Three sweeps and the write-up docs/opponents.md:
 #   out/opponents/sharing: variants O and T x networks good, medium, bad x
 #     estimators.opponent_tracker.use_teammates = true, false x SEEDS seeds;
+#   out/opponents/late: T x the three networks x estimators.opponent_tracker.late = retrodict,
+#     as_current (late sightings with and without out-of-sequence handling) x SEEDS seeds;
 #   out/opponents/tuning: T on the good and bad networks, one tracker setting at a time (--vary).
 # Usage: scripts/opponents-study.sh [SEEDS] [DURATION_S] [OUT_DIR]   (defaults 10, 180, out/opponents)
 set -euo pipefail
@@ -20,6 +22,10 @@ start=$(date +%s)
 "$wmsim" sweep "$match" --variants O,T --networks good,medium,bad --seeds "$seeds" --duration "$duration" \
   --grid "$key.use_teammates=true,false" --record samples --out "$out/sharing"
 sharing_s=$(( $(date +%s) - start ))
+start=$(date +%s)
+"$wmsim" sweep "$match" --variants T --networks good,medium,bad --seeds "$seeds" --duration "$duration" \
+  --grid "$key.late=retrodict,as_current" --record samples --out "$out/late"
+late_s=$(( $(date +%s) - start ))
 tuning_seeds=$(( seeds < 4 ? seeds : 4 ))
 start=$(date +%s)
 "$wmsim" sweep "$match" --variants T --networks good,bad --seeds "$tuning_seeds" --duration "$duration" --record samples \
@@ -40,9 +46,9 @@ done
 
 doc="$root/docs/opponents.md"
 source "$root/scripts/study-doc.sh"
-python3 - "$out" "$seeds" "$duration" "$tuning_seeds" "$sharing_s" "$tuning_s" "$(nproc)" <<'PY' |
+python3 - "$out" "$seeds" "$duration" "$tuning_seeds" "$sharing_s" "$tuning_s" "$(nproc)" "$late_s" <<'PY' |
 import csv, math, os, sys
-out, seeds, duration, tuning_seeds, sharing_s, tuning_s, cores = sys.argv[1:]
+out, seeds, duration, tuning_seeds, sharing_s, tuning_s, cores, late_s = sys.argv[1:]
 key = "estimators.opponent_tracker.use_teammates"
 nets = ["good", "medium", "bad"]
 parts = ["gospa", "gospa_localization", "gospa_missed", "gospa_false", "cardinality_error", "ospa"]
@@ -66,7 +72,7 @@ def run_mean(variant, net, share, seed):
 print(f"""
 ## The study
 
-Two sweeps of `scenarios/match.yaml` (the thesis world with three opponents roaming under the
+Three sweeps of `scenarios/match.yaml` (the thesis world with three opponents roaming under the
 robots' planner), {duration} s runs, every robot's tracks scored against the true opponents every
 30 ms by GOSPA (c = 1 m, p = 2, alpha = 2). Means and medians are pooled over seeds, robots and
 periods from the runs' samples (record level samples: exact).
@@ -77,6 +83,8 @@ periods from the runs' samples (record level samples: exact).
   `estimators.opponent_tracker.use_teammates` = true (the default: each tracker takes its own
   sightings and the teammates' broadcast ones) or false (its own only) x {seeds} seeds:
   {sharing_s} s of wall time on {cores} cores.
+- `out/opponents/late`: T x the three networks x `estimators.opponent_tracker.late` = retrodict (the
+  default) or as_current x {seeds} seeds: {late_s} s.
 - `out/opponents/tuning`: T on the good and bad networks, one tracker setting at a time around the
   defaults (`--vary`), {tuning_seeds} seeds: {tuning_s} s.
 
@@ -110,6 +118,29 @@ for variant in ["T", "O"]:
             print(row)
     print()
 print("![T, own sightings only (A) against shared (B), on the bad network](opponents/compare-T-own-shared-bad-opponents.png)\n")
+
+late_key = "estimators.opponent_tracker.late"
+late = {}
+for r in csv.DictReader(open(os.path.join(out, "late", "summary.csv"))):
+    if r["target_kind"] == "opponents":
+        late[(r["network"], r[late_key], r["quantity"])] = float(r["mean"])
+print("""## Late sightings: retrodicted or taken as current
+
+T with sharing; a teammate's sighting older than the track it updates is retrodicted (Bar-Shalom's
+one-step update at its time, the default) or taken as if made at the newest own look's time (no
+out-of-sequence handling). Means (m); "gain" is the drop of the mean GOSPA from as_current to
+retrodict.
+""")
+print("| network | late | GOSPA | localization | missed | false | OSPA | gain |")
+print("|---|---|--:|--:|--:|--:|--:|--:|")
+for net in nets:
+    for mode in ["as_current", "retrodict"]:
+        q = lambda p: late[(net, mode, p)]
+        before = late[(net, "as_current", "gospa")]
+        gain = 100.0 * (before - q("gospa")) / before if mode == "retrodict" else None
+        print(f"| {net} | {mode} | {q('gospa'):.3f} | {q('gospa_localization'):.3f} | {q('gospa_missed'):.3f} | "
+              f"{q('gospa_false'):.3f} | {q('ospa'):.3f} | " + ("" if gain is None else f"{gain:.1f} %") + " |")
+print()
 
 tuning = list(csv.DictReader(open(os.path.join(out, "tuning", "summary.csv"))))
 keys = [k for k in tuning[0] if k.startswith("estimators.")]

@@ -238,3 +238,35 @@ TEST(OpponentTracker, RegistryHasTheBuiltInsAndRefusesBadNames) {
 
 }  // namespace
 }  // namespace wmsim
+
+namespace wmsim {
+namespace {
+
+TEST(OpponentTracker, WithoutOutOfSequenceHandlingLateSightingsLagTheTrack) {
+  // The teammate alone sees the opponent, 210 ms late, while it moves at 2 m/s: taken as if made
+  // now, its sightings put the track about 0.4 m behind; retrodicted, the track is predicted over
+  // the lag.
+  const auto error = [](LateSightings late) {
+    Scene s;
+    s.params.late = late;
+    GnnOpponentTracker tracker(s.params, s.sensor, 0.25);
+    const Pose2 self{{-4.0, 0.0}, 0.0}, mate{{2.0, 0.0}, kPi};
+    const auto p = [](double t) { return Vec2{3.0, -2.0 + 2.0 * t}; };
+    const TimeNs lag = 7 * kPeriod;
+    for (int k = 0; k <= 60; ++k) {
+      const TimeNs t = k * kPeriod;
+      tracker.look(t, self, s.look_at(self, {p(to_seconds(t))}), true);
+      if (k >= 7) tracker.look(t - lag, mate, s.look_at(mate, {p(to_seconds(t - lag))}), false);
+    }
+    std::vector<OpponentTrack> out;
+    tracker.report(60 * kPeriod, true, true, out);
+    EXPECT_EQ(out.size(), 1u);
+    return out.empty() ? 1e9 : norm(out[0].estimate.pose.p - p(to_seconds(60 * kPeriod)));
+  };
+  const double retrodicted = error(LateSightings::retrodict), as_current = error(LateSightings::as_current);
+  EXPECT_LT(retrodicted, 0.15);
+  EXPECT_GT(as_current, 0.3);
+}
+
+}  // namespace
+}  // namespace wmsim

@@ -32,10 +32,10 @@ namespace fs = std::filesystem;
 // errors.sketch aside: it is checked to be the sketch of errors.bin's samples): the thesis
 // scenario, network medium, seed 7, 6 s, record level particles.
 const std::map<std::string, std::uint64_t> kPinned = {
-    {"O", 0x069af4dbbfa08ce5ULL},  {"P", 0xae479f3ff1aa93d2ULL},  {"Q", 0xfbb6b0bfc36627b1ULL},
-    {"R", 0x9b96d25cb49a5fdeULL},  {"RB", 0xc954a5ac40bfdbd5ULL}, {"S", 0xb9351012d178171dULL},
-    {"SB", 0x38e9cee1fad65e46ULL}, {"SC", 0x3f3219dc128d6adfULL}, {"SD", 0x9d8ce6974f929fa2ULL},
-    {"T", 0x03ef027df3258cb1ULL},
+    {"O", 0x339f0356eeae0226ULL},  {"P", 0xa2d061151d0cf1c9ULL},  {"Q", 0x0503e37bed28c44cULL},
+    {"R", 0xceea290d4d4ad159ULL},  {"RB", 0x38bfb81c7b1bb9eeULL}, {"S", 0xc40cd9428c309e0aULL},
+    {"SB", 0xc1ff08aff96a6963ULL}, {"SC", 0x51accbc4f1d0aba8ULL}, {"SD", 0xa26f7937f12bad97ULL},
+    {"T", 0x65e7f0806d64ad86ULL},
 };
 
 std::uint64_t hash_run(const fs::path& dir) {
