@@ -21,11 +21,69 @@ std::map<std::string, std::string>& variant_plugins() {
   return m;
 }
 
+// A plugin's opponent tracker, as the built-in world models use it: whatever it throws, and any
+// track it reports that is not finite, is the plugin's failure (a PluginError naming the plugin,
+// the tracker, the robot, the time and the call), never wmsim's.
+class GuardedTracker final : public OpponentTracker {
+ public:
+  GuardedTracker(std::unique_ptr<OpponentTracker> t, std::string where) : t_(std::move(t)), where_(std::move(where)) {}
+  void look(TimeNs t, const Pose2& observer, const std::vector<Vec2>& sightings, bool own) override {
+    call(t, "look", [&] { t_->look(t, observer, sightings, own); });
+  }
+  void report(TimeNs now, bool predict, bool with_covariance, std::vector<OpponentTrack>& out) const override {
+    call(now, "report", [&] { t_->report(now, predict, with_covariance, out); });
+    for (const OpponentTrack& o : out) {
+      const ObjectEstimate& e = o.estimate;
+      const Covariance& c = e.covariance;
+      for (double x : {e.pose.p.x, e.pose.p.y, e.velocity_in_field.x, e.velocity_in_field.y, c.xx, c.xy, c.yy, c.vxvx, c.vxvy, c.vyvy}) {
+        if (!std::isfinite(x)) throw PluginError(at(now, "report (track " + std::to_string(o.id) + ")") + ": not a finite number");
+      }
+    }
+  }
+  void add_counters(WorldModelCounters& c) const override { t_->add_counters(c); }
+
+ private:
+  std::string at(TimeNs t, const std::string& call) const {
+    char time[32];
+    std::snprintf(time, sizeof time, "%.3f", to_seconds(t));
+    return where_ + ", t = " + time + " s, " + call;
+  }
+  template <class F>
+  void call(TimeNs t, const char* name, F&& f) const {
+    try {
+      f();
+    } catch (const PluginError&) {
+      throw;
+    } catch (const std::exception& e) {
+      throw PluginError(at(t, name) + ": threw " + e.what());
+    } catch (...) {
+      throw PluginError(at(t, name) + ": threw an unknown exception");
+    }
+  }
+
+  std::unique_ptr<OpponentTracker> t_;
+  std::string where_;
+};
+
 class Registry final : public PluginRegistry {
  public:
   explicit Registry(std::string path) : path_(std::move(path)) {}
   void add_world_model(WorldModelRegistration r) override { register_plugin_world_model(path_, std::move(r)); }
   void add_opponent_tracker(OpponentTrackerRegistration r) override {
+    if (r.make) {
+      r.make = [make = std::move(r.make), name = r.name, path = path_](const OpponentTrackerContext& c) -> std::unique_ptr<OpponentTracker> {
+        const auto self = static_cast<std::size_t>(c.setup.self);
+        const std::string robot = self < c.setup.team_names.size() ? c.setup.team_names[self] : std::to_string(c.setup.self);
+        std::unique_ptr<OpponentTracker> t;
+        try {
+          t = make(c);
+        } catch (const std::exception& e) {
+          throw PluginError("plugin " + path + ": opponent tracker " + name + ", robot " + robot + ": its factory threw " + e.what());
+        }
+        if (!t) throw PluginError("plugin " + path + ": opponent tracker " + name + ": its factory made nothing");
+        return std::make_unique<GuardedTracker>(std::move(t), "plugin " + path + ": opponent tracker " + name + ", robot " + robot);
+      };
+    }
     try {
       register_opponent_tracker(std::move(r));
     } catch (const InputError& e) {

@@ -81,6 +81,13 @@ TEST(Plugins, APluginsOpponentTrackerServesTheBuiltInWorldModels) {
   const std::string estimates = slurp(d / "run" / "estimates.csv");
   EXPECT_NE(estimates.find(",opponent:1,"), std::string::npos);
   EXPECT_NE(slurp(d / "run" / "summary.csv").find("T,good,opponents,gospa,"), std::string::npos);
+  // A tracker that throws ends the run as the plugin's failure, leaving no folder behind.
+  const auto fail = wmsim("run " + std::string(WMSIM_SOURCE_DIR) + "/scenarios/match.yaml --plugin " + kPlugin +
+                          " --set estimators.opponents=ThrowingTracker --duration 3 --out " + (d / "fail").string());
+  EXPECT_EQ(fail.status, 1) << fail.err;
+  EXPECT_NE(fail.err.find("wmsim: plugin " + kPlugin + ": opponent tracker ThrowingTracker, robot "), std::string::npos) << fail.err;
+  EXPECT_NE(fail.err.find(": threw lost track of its tracks (on purpose)"), std::string::npos) << fail.err;
+  EXPECT_FALSE(fs::exists(d / "fail"));
   // Without the plugin the name is unknown, and the message lists the built-in trackers.
   const auto bad = wmsim("validate " + std::string(WMSIM_SOURCE_DIR) + "/scenarios/match.yaml --set estimators.opponents=LastSightings");
   EXPECT_EQ(bad.status, 2);

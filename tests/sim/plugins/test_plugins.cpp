@@ -61,7 +61,9 @@ class Faulty final : public WorldModelInterface {
 // numbered by its place in the look.
 class LastSightings final : public OpponentTracker {
  public:
+  explicit LastSightings(bool throws = false) : throws_(throws) {}
   void look(TimeNs t, const Pose2& observer, const std::vector<Vec2>& sightings, bool own) override {
+    if (throws_ && t > kNsPerSecond) throw std::runtime_error("lost track of its tracks (on purpose)");
     if (!own) return;
     t_ = t;
     last_.clear();
@@ -80,6 +82,7 @@ class LastSightings final : public OpponentTracker {
   }
 
  private:
+  bool throws_;
   TimeNs t_ = 0;
   std::vector<Vec2> last_;
 };
@@ -87,6 +90,8 @@ class LastSightings final : public OpponentTracker {
 void register_all(PluginRegistry& r) {
   r.add_opponent_tracker({"LastSightings", "test plugin: the newest own sightings",
                           [](const OpponentTrackerContext&) { return std::make_unique<LastSightings>(); }});
+  r.add_opponent_tracker({"ThrowingTracker", "test plugin: throws after 1 s",
+                          [](const OpponentTrackerContext&) { return std::make_unique<LastSightings>(true); }});
   const std::pair<const char*, Fault> faults[] = {{"DeadReckoning", Fault::none}, {"Throws", Fault::throws},
                                                   {"NaN", Fault::nan},           {"Far", Fault::far},
                                                   {"Slow", Fault::slow},         {"Crash", Fault::crash}};
