@@ -378,15 +378,14 @@ std::string compare_variants(const std::string& dir, const std::string& a, const
   for (std::size_t g = 0; g < groups.size(); ++g) nets += (g ? ", " : "") + groups[g];
   fig.title = fig.series[0] + " vs " + fig.series[1] + " (" + (groups.size() == 1 ? nets + " network" : "networks " + nets) + ")";
   for (auto& panel : fig.boxes) panel.resize(groups.size());
+  bool opponents = false;  // either side's runs had opponents: their figure too
   for (std::size_t g = 0; g < groups.size(); ++g) {
     for (std::size_t s = 0; s < 2; ++s) {
       const PooledRuns pooled = pool_runs(index[s]->runs_of(variant[s], groups[g]));
       for (std::size_t p = 0; p < kNumAllStatistics; ++p) fig.boxes[p][g][s] = pooled.stats[p];
+      opponents |= pooled.has_opponents();
     }
   }
-  bool opponents = false;
-  for (std::size_t p = kNumStatistics; p < kNumAllStatistics; ++p)
-    for (const auto& group : fig.boxes[p]) opponents |= group[0].summary.n > 0 || group[1].summary.n > 0;
   std::string name = compare_figure_name(a, b, all ? "all" : options.network);
   std::string suffix;
   if (!options.where.empty()) suffix += "-" + where_label(options.where);

@@ -65,7 +65,7 @@ SweepStats gather(const SweepIndex& index) {
       const PooledRuns pooled = pool_runs(index.runs_of(v, n));
       auto& out = st.pooled[{v, n}];
       for (std::size_t i = 0; i < kNumStatistics; ++i) out[i] = pooled.stats[i].summary;
-      if (pooled.stats[kNumStatistics].summary.n > 0) {
+      if (pooled.has_opponents()) {
         auto& opp = st.opponents[{v, n}];
         for (std::size_t i = kNumStatistics; i < kNumAllStatistics; ++i) opp[i - kNumStatistics] = pooled.stats[i].summary;
       }

@@ -468,9 +468,7 @@ std::vector<SummaryRow> sweep_summary_rows(const std::vector<SweepJob>& jobs) {
     while (j < sorted.size() && same_group(sorted[j], sorted[i])) group.push_back(&sorted[j++]);
     const PooledRuns pooled = pool_runs(group);
     // The opponents' rows when the cell's runs had opponents.
-    std::size_t n_rows = kNumStatistics;
-    for (std::size_t k = kNumStatistics; k < kNumAllStatistics; ++k)
-      if (pooled.stats[k].summary.n > 0) n_rows = kNumAllStatistics;
+    const std::size_t n_rows = pooled.has_opponents() ? kNumAllStatistics : kNumStatistics;
     for (std::size_t k = 0; k < n_rows; ++k) {
       rows.push_back({sorted[i].variant, sorted[i].network, kAllStatistics[k].kind, kAllStatistics[k].quantity,
                       pooled.stats[k].summary, sorted[i].axis_values});

@@ -146,6 +146,8 @@ bool made_from_scenario(const SweepJob& job);
 // InputError naming the file.
 struct PooledRuns {
   std::array<BoxStats, kNumAllStatistics> stats;  ///< kAllStatistics order (opponents' n = 0 without them)
+  // Whether the runs had opponents: their statistics have samples.
+  bool has_opponents() const { return stats[kNumStatistics].summary.n > 0; }
   bool exact = true;  ///< the quantiles are exact (every run kept its samples)
 };
 PooledRuns pool_runs(const std::vector<const SweepJob*>& runs);

@@ -266,33 +266,25 @@ class Exporter {
 
   void write(std::uint16_t channel, std::uint64_t t_ns) { w_.write_message(channel, t_ns, t_ns, buf_); }
 
+  // Each truth sample of one body on /tf, as the frame `frame`.
+  void add_tf_source(const render::PoseTrack& track, const std::string& frame) {
+    const auto& samples = track.samples();
+    sources_.push_back({0, samples.size(), [&samples](std::size_t i) { return to_ns(samples[i].t); },
+                        [this, &samples, frame](std::size_t i) {
+                          const auto& p = samples[i];
+                          const std::uint64_t t = to_ns(p.t);
+                          buf_.clear();
+                          j_.raw("{\"timestamp\":").time(t).raw(",\"parent_frame_id\":\"world\",\"child_frame_id\":").str(frame);
+                          j_.raw(",\"translation\":").vec3(p.pose.p.x, p.pose.p.y, 0).raw(",\"rotation\":").yaw(p.pose.theta).raw("}");
+                          write(tf_, t);
+                        }});
+  }
+
   // The static scene (once, at the first truth time) and each truth sample on /tf.
   void add_truth_sources() {
     sources_.push_back({0, 1, [this](std::size_t) { return to_ns(rec_.t_begin); }, [this](std::size_t) { static_scene(); }});
-    for (int k = 0; k < rec_.objects(); ++k) {
-      const auto& samples = rec_.truth[k].samples();
-      sources_.push_back({0, samples.size(), [&samples](std::size_t i) { return to_ns(samples[i].t); },
-                          [this, &samples, k](std::size_t i) {
-                            const auto& p = samples[i];
-                            const std::uint64_t t = to_ns(p.t);
-                            buf_.clear();
-                            j_.raw("{\"timestamp\":").time(t).raw(",\"parent_frame_id\":\"world\",\"child_frame_id\":").str(names_[k]);
-                            j_.raw(",\"translation\":").vec3(p.pose.p.x, p.pose.p.y, 0).raw(",\"rotation\":").yaw(p.pose.theta).raw("}");
-                            write(tf_, t);
-                          }});
-    }
-    for (std::size_t k = 0; k < rec_.opponents.size(); ++k) {
-      const auto& samples = rec_.opponent_truth[k].samples();
-      sources_.push_back({0, samples.size(), [&samples](std::size_t i) { return to_ns(samples[i].t); },
-                          [this, &samples, k](std::size_t i) {
-                            const auto& p = samples[i];
-                            const std::uint64_t t = to_ns(p.t);
-                            buf_.clear();
-                            j_.raw("{\"timestamp\":").time(t).raw(",\"parent_frame_id\":\"world\",\"child_frame_id\":").str(rec_.opponents[k]);
-                            j_.raw(",\"translation\":").vec3(p.pose.p.x, p.pose.p.y, 0).raw(",\"rotation\":").yaw(p.pose.theta).raw("}");
-                            write(tf_, t);
-                          }});
-    }
+    for (int k = 0; k < rec_.objects(); ++k) add_tf_source(rec_.truth[k], names_[k]);
+    for (std::size_t k = 0; k < rec_.opponents.size(); ++k) add_tf_source(rec_.opponent_truth[k], rec_.opponents[k]);
   }
 
   void static_scene() {

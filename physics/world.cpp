@@ -121,8 +121,6 @@ World::World(const Scenario& scenario)
       body->CreateFixture(&fix);
       Robot r{};
       r.params = rp;
-      r.dynamic = dynamic;
-      r.play = rp->behaviour == Behaviour::play;
       r.target = spec.start;
       r.wheel_pose = r.wheel_taken = spec.start;
       // Names are unique across the teams, so every body has a stream of its own.
@@ -235,7 +233,7 @@ void World::set_target_of(Robot& r, const Pose2& target, bool hold) {
 
 void World::new_leg(Robot& r) {
   r.leg_time = 0.0;
-  if (r.play && r.rng.bernoulli(r.params->planner.chase_probability)) {
+  if (r.play() && r.rng.bernoulli(r.params->planner.chase_probability)) {
     // Go for the ball and kick it towards a random point of the field.
     r.mode = Mode::chase;
     const double fx = 0.5 * scenario_.field.length, fy = 0.5 * scenario_.field.width;
@@ -284,7 +282,7 @@ void World::plan(Robot& r, double dt) {
   const double theta = body->GetAngle();
   // Plans from the commanded motion (what the wheels do): while a robot is pushed or blocked its
   // wheels do not follow its body. Once free, the controller takes up the body's motion again.
-  if (r.dynamic && !r.touching) {
+  if (r.dynamic() && !r.touching) {
     r.velocity = vec(body->GetLinearVelocity());
     r.omega = body->GetAngularVelocity();
   }
@@ -339,8 +337,8 @@ void World::on_contact(int a, int b, Vec2 away_for_a) {
   // Body a touched a wall (b < 0) or body b, of either team. Kinematic bodies never touch one
   // another: the geometric check stops them first. Each dynamic body is re-planned away from what
   // it touched; a kinematic body that a dynamic one ran into is not (nothing can push it).
-  if (robots_[static_cast<std::size_t>(a)].dynamic) escape(robots_[static_cast<std::size_t>(a)], away_for_a, false);
-  if (b >= 0 && robots_[static_cast<std::size_t>(b)].dynamic) escape(robots_[static_cast<std::size_t>(b)], -away_for_a, false);
+  if (robots_[static_cast<std::size_t>(a)].dynamic()) escape(robots_[static_cast<std::size_t>(a)], away_for_a, false);
+  if (b >= 0 && robots_[static_cast<std::size_t>(b)].dynamic()) escape(robots_[static_cast<std::size_t>(b)], -away_for_a, false);
 }
 
 void World::step() {
@@ -358,7 +356,7 @@ void World::step() {
   // another body of either team stops dead and re-plans away from the obstacle.
   for (std::size_t i = 0; i < robots_.size(); ++i) {
     Robot& r = robots_[i];
-    if (r.dynamic) continue;
+    if (r.dynamic()) continue;
     const Vec2 h = free_half_extent(r.params->radius);
     const Vec2 p = vec(r.body->GetPosition());
     const Vec2 next = p + dt * r.velocity;
@@ -384,7 +382,7 @@ void World::step() {
 
   for (Robot& r : robots_) {
     b2Body* body = r.body;
-    if (r.dynamic) {
+    if (r.dynamic()) {
       // The drive: traction pulls the body's velocity towards the wheels' by at most the
       // acceleration limits per step. Driving freely the gap is one planner step, closed exactly;
       // after a push or a block it takes a while, and meanwhile the wheel odometry slips.

@@ -103,8 +103,8 @@ class World {
   // A body of either team.
   struct Robot {
     const RobotsParams* params = nullptr;  // its team's: scenario_.robots or scenario_.opponents
-    bool dynamic = false;  // params->dynamics is dynamic
-    bool play = false;     // params->behaviour is play
+    bool dynamic() const { return params->dynamics == Dynamics::dynamic; }
+    bool play() const { return params->behaviour == Behaviour::play; }
     Pose2 target;
     Mode mode = Mode::roam;
     Vec2 kick_target;

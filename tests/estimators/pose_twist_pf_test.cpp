@@ -15,20 +15,7 @@
 #include "localization_harness.hpp"
 #include "synthetic_team.hpp"
 
-// Every allocation of this test program is counted, so that a test can check that a filter's
-// update allocates nothing. (GCC takes the replaced operator new for malloc's and sees the
-// frees that match it as mismatched.)
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-void* operator new(std::size_t n) {
-  ++g_allocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#include "tests/allocation_counter.hpp"
 
 namespace wmsim {
 namespace {

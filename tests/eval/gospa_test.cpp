@@ -15,19 +15,7 @@
 #include "core/rng.hpp"
 #include "estimators/assignment.hpp"
 
-// Every allocation of this test program is counted, so that a test can check that scoring
-// allocates nothing once the scratch is sized (as in tests/estimators/pose_twist_pf_test.cpp).
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-void* operator new(std::size_t n) {
-  ++g_allocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#include "tests/allocation_counter.hpp"
 
 namespace wmsim {
 namespace {

@@ -5,15 +5,10 @@
 #include <cmath>
 
 #include "physics/world.hpp"
+#include "tests/physics/advance_period.hpp"
 
 namespace wmsim {
 namespace {
-
-void advance_period(World& w, const Scenario& s) {
-  const long long steps = seconds_to_ns(s.period) / seconds_to_ns(s.physics_step);
-  for (long long i = 0; i < steps; ++i) w.step();
-  w.tick_period(s.period);
-}
 
 Scenario lone_robot_in_corner() {
   Scenario s;

@@ -1,4 +1,5 @@
 #include "physics/world.hpp"
+#include "tests/physics/advance_period.hpp"
 
 #include <gtest/gtest.h>
 
@@ -6,13 +7,6 @@
 
 namespace wmsim {
 namespace {
-
-// Steps a world through one period and applies the ball's random walk, as the run loop does.
-void advance_period(World& w, const Scenario& s) {
-  const long long steps = seconds_to_ns(s.period) / seconds_to_ns(s.physics_step);
-  for (long long i = 0; i < steps; ++i) w.step();
-  w.tick_period(s.period);
-}
 
 TEST(World, TenMinutesStayInsideWallsAndWithinLimits) {
   const Scenario s;
