@@ -1,11 +1,14 @@
 #include "core/process.hpp"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <spawn.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
 #include <stdexcept>
 
@@ -59,6 +62,54 @@ ProgramResult run_program(const std::vector<std::string>& argv) {
     if (errno != EINTR) throw std::runtime_error("waiting for " + argv[0] + ": " + std::strerror(errno));
   }
   return r;
+}
+
+ForkedChild fork_child(const std::function<void(int msg_fd)>& body, const char* what) {
+  int fds[2];
+  if (::pipe2(fds, O_CLOEXEC) != 0) throw std::runtime_error(std::string(what) + ": pipe: " + std::strerror(errno));
+  std::fflush(nullptr);  // the child must not inherit unwritten output
+  const pid_t parent = ::getpid();
+  const pid_t pid = ::fork();
+  if (pid < 0) {
+    const int e = errno;
+    ::close(fds[0]);
+    ::close(fds[1]);
+    throw std::runtime_error(std::string(what) + ": fork: " + std::strerror(e));
+  }
+  if (pid == 0) {
+    ::close(fds[0]);
+    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (::getppid() != parent) ::_exit(1);  // the parent died before the line above
+    body(fds[1]);
+    ::_exit(1);  // body must not return
+  }
+  ::close(fds[1]);
+  ::fcntl(fds[0], F_SETFL, O_NONBLOCK);
+  return {pid, fds[0]};
+}
+
+void write_message(int fd, std::string_view message) {
+  std::size_t off = 0;
+  while (off < message.size()) {
+    const ssize_t w = ::write(fd, message.data() + off, message.size() - off);
+    if (w < 0 && errno == EINTR) continue;
+    if (w <= 0) break;
+    off += static_cast<std::size_t>(w);
+  }
+}
+
+void read_messages(int fd, std::string& into) {
+  char buf[4096];
+  for (;;) {
+    const ssize_t r = ::read(fd, buf, sizeof buf);
+    if (r > 0) {
+      into.append(buf, static_cast<std::size_t>(r));
+    } else if (r < 0 && errno == EINTR) {
+      continue;
+    } else {
+      return;
+    }
+  }
 }
 
 }  // namespace wmsim

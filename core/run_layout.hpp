@@ -11,6 +11,7 @@
 namespace wmsim::run_layout {
 
 inline constexpr std::string_view kScenario = "scenario.yaml";
+inline constexpr std::string_view kProvenance = "provenance.yaml";  ///< the code that made the run (eval/provenance.hpp)
 inline constexpr std::string_view kSummary = "summary.csv";  ///< written last: marks a finished run
 inline constexpr std::string_view kErrorsBin = "errors.bin";      ///< every sample (record level errors and above)
 inline constexpr std::string_view kErrorsSketch = "errors.sketch";  ///< the samples' quantile sketches (every level)
@@ -23,7 +24,7 @@ inline constexpr std::string_view kMessages = "messages.csv";
 inline constexpr std::string_view kParticles = "particles.csv";
 
 // Every file a run may write, in the order of the README's table.
-inline constexpr std::array<std::string_view, 11> kFiles = {kScenario,  kSummary, kErrorsSketch, kConsistency,
+inline constexpr std::array<std::string_view, 12> kFiles = {kScenario,  kProvenance, kSummary, kErrorsSketch, kConsistency,
                                                             kErrorsBin, kTruth,   kEstimates,    kErrors,
                                                             kSensors,   kMessages, kParticles};
 

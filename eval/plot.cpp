@@ -202,6 +202,10 @@ void write_compare_figure(const CompareFigure& fig, const std::string& png_path,
      << double_quoted("boxes: quartiles (type 7); bar: median; cross: mean; whiskers: the most extreme samples within "
                       "1.5 IQR of the box; samples beyond are not drawn, their share is printed above the whisker")
      << " at screen 0.5,0.018 center font \",9\" tc rgb \"#444444\"\n";
+  if (!fig.made_by.empty()) {
+    gp << "set label 101 " << double_quoted("made by " + fig.made_by)
+       << " at screen 0.5,0.905 center font \",9\" tc rgb \"#444444\"\n";
+  }
   gp << "set multiplot layout 2,3 columnsfirst title " << double_quoted(fig.title)
      << " font \",14\" margins 0.07,0.98,0.09,0.85 spacing 0.075,0.12\n";
   // columnsfirst: panel order self pose, self twist, teammate pose, ... fills column by column,
@@ -313,7 +317,7 @@ std::string where_text(const Where& where) {
 std::string compare_variants(const std::string& dir, const std::string& a, const std::string& b,
                              const CompareOptions& options) {
   const bool other_b = !options.against.empty() || !options.against_where.empty();
-  const SweepIndex swept_a = scan_sweep(dir);
+  const SweepIndex swept_a = scan_sweep(dir, options.reuse_stale);
   const SweepIndex index_a = select_runs(swept_a, at_baseline(swept_a, options.where));
   // B's slice: --against-where; else, within the same sweep, A's; from another sweep, none of A's
   // (whose axes that sweep may not have).
@@ -325,7 +329,7 @@ std::string compare_variants(const std::string& dir, const std::string& a, const
       : options.against.empty()
           ? select_runs(swept_a, at_baseline(swept_a, where_b), options.against_where.empty() ? "--where" : "--against-where")
           : [&] {
-              const SweepIndex swept_b = scan_sweep(options.against);
+              const SweepIndex swept_b = scan_sweep(options.against, options.reuse_stale);
               return select_runs(swept_b, at_baseline(swept_b, where_b),
                                  options.against_where.empty() ? "--where" : "--against-where");
             }();
@@ -377,6 +381,14 @@ std::string compare_variants(const std::string& dir, const std::string& a, const
   std::string nets;
   for (std::size_t g = 0; g < groups.size(); ++g) nets += (g ? ", " : "") + groups[g];
   fig.title = fig.series[0] + " vs " + fig.series[1] + " (" + (groups.size() == 1 ? nets + " network" : "networks " + nets) + ")";
+  {
+    const auto code = [](const SweepIndex& ix, const std::string& v) {
+      const auto it = ix.made_by.find(v);
+      return it == ix.made_by.end() ? std::string("unknown code") : it->second;
+    };
+    const std::string ca = code(index_a, a), cb = code(index_b, b);
+    fig.made_by = ca == cb ? ca : a + ": " + ca + "; " + b + ": " + cb;
+  }
   for (auto& panel : fig.boxes) panel.resize(groups.size());
   bool opponents = false;  // either side's runs had opponents: their figure too
   for (std::size_t g = 0; g < groups.size(); ++g) {
@@ -421,7 +433,7 @@ std::string sensitivity_figure_name(const std::string& x, const Statistic& stati
 }
 
 std::string plot_sensitivity(const std::string& dir, const SensitivityOptions& options) {
-  const SweepIndex all_runs = scan_sweep(dir);
+  const SweepIndex all_runs = scan_sweep(dir, options.reuse_stale);
   if (std::none_of(all_runs.axes.begin(), all_runs.axes.end(), [&](const GridAxis& a) { return a.key == options.x; })) {
     std::string keys;
     for (const auto& a : all_runs.axes) keys += (keys.empty() ? "" : ", ") + a.key;

@@ -44,6 +44,7 @@ struct CompareOptions {
   // B's slice, when it differs from A's (`--against-where`): one variant in two worlds of one
   // sweep, say; empty: B's slice is `where`.
   Where against_where;
+  bool reuse_stale = false;  ///< pool runs made by different code (`--reuse-stale`), else MixedProvenance
 };
 
 // One figure: for each statistic (kAllStatistics order) and each group (network), the boxes of
@@ -55,6 +56,7 @@ struct CompareFigure {
   std::vector<std::string> groups;
   std::array<std::vector<std::array<BoxStats, 2>>, kNumAllStatistics> boxes;  ///< [statistic][group][series]
   std::size_t first = 0;
+  std::string made_by;  ///< the code that made the runs (eval/provenance.hpp), printed under the title
 };
 
 // Draws fig into png_path; throws std::runtime_error when gnuplot cannot be run or fails.
@@ -89,6 +91,7 @@ struct SensitivityOptions {
   Statistic statistic{TargetKind::ball, Quantity::position};
   Where where;
   PlotOptions plot;
+  bool reuse_stale = false;  ///< pool runs made by different code (`--reuse-stale`), else MixedProvenance
 };
 std::string sensitivity_figure_name(const std::string& x, const Statistic& statistic, const Where& where);
 std::string plot_sensitivity(const std::string& dir, const SensitivityOptions& options);

@@ -328,6 +328,7 @@ std::string finding_figure(const std::string& dir, const SweepIndex& own, const 
   co.network = f.figure_network;
   co.plot = options.plot;
   co.where = options.where;
+  co.reuse_stale = options.reuse_stale;
   return fs::path(compare_variants(dir, f.a, f.b, co)).filename().string();
 }
 
@@ -639,13 +640,13 @@ Finding best_variant_finding(const std::vector<std::string>& networks) {
 }
 
 std::string write_report(const std::string& dir, const ReportOptions& options) {
-  const SweepIndex scanned = scan_sweep(dir);
+  const SweepIndex scanned = scan_sweep(dir, options.reuse_stale);
   // A one-at-a-time sweep is judged at its baseline, with the runs of the sweeps it is given.
   const bool one_at_a_time = scanned.grid && scanned.grid->one_at_a_time();
   std::vector<std::string> study;
   if (one_at_a_time) study.push_back(dir);
   study.insert(study.end(), options.robustness.begin(), options.robustness.end());
-  const SweepIndex full = one_at_a_time ? pool_one_at_a_time(study) : scanned;
+  const SweepIndex full = one_at_a_time ? pool_one_at_a_time(study, options.reuse_stale) : scanned;
   const SweepIndex index = select_runs(full, at_baseline(full, options.where));
   // The comparison figures draw from DIR's own runs only.
   const SweepIndex own = one_at_a_time ? select_runs(scanned, at_baseline(scanned, options.where)) : index;
@@ -656,7 +657,7 @@ std::string write_report(const std::string& dir, const ReportOptions& options) {
   // The robustness of the verdicts, for the whole design (not for one of its cells).
   Robustness robustness;
   if (!study.empty() && options.where.empty()) {
-    robustness = judge_robustness(one_at_a_time ? full : pool_one_at_a_time(study), study, thesis_findings(), options);
+    robustness = judge_robustness(one_at_a_time ? full : pool_one_at_a_time(study, options.reuse_stale), study, thesis_findings(), options);
   }
   const bool robust = !robustness.axes.empty();
 
@@ -683,6 +684,28 @@ std::string write_report(const std::string& dir, const ReportOptions& options) {
     md << (index.unfinished.size() > 10 ? ", ..." : "") << "); rerun the sweep to finish them.";
   }
   md << "\n\n";
+  // The code behind every number below (eval/provenance.hpp).
+  {
+    std::map<std::string, std::vector<std::string>> by_code;  // code -> variants
+    for (const auto& v : variants) {
+      const auto it = index.made_by.find(v);
+      by_code[it == index.made_by.end() ? std::string("unknown code") : it->second].push_back(v);
+    }
+    md << "Made by ";
+    if (by_code.size() == 1) {
+      md << by_code.begin()->first << ".";
+    } else {
+      bool first = true;
+      for (const auto& [code, vs] : by_code) {
+        md << (first ? "" : "; ") << code << " (";
+        for (std::size_t i = 0; i < vs.size(); ++i) md << (i ? ", " : "") << vs[i];
+        md << ")";
+        first = false;
+      }
+      md << ".";
+    }
+    md << "\n\n";
+  }
   md << "## Method\n\n"
      << "- Errors (SPEC §6), sampled every reporting period from every robot's world model: position and velocity "
         "are Euclidean distances; a pose error is sqrt(|dp|^2 + |e^{i dtheta} - 1|^2 I/M) and a twist error "

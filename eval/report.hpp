@@ -79,6 +79,7 @@ struct ReportOptions {
   // verdicts depend on their axes. A one-at-a-time DIR is one itself: the report pools these
   // with it, judges its findings at the baseline and adds "Robustness of the verdicts".
   std::vector<std::string> robustness;
+  bool reuse_stale = false;  ///< pool runs made by different code (`--reuse-stale`), else MixedProvenance
 };
 
 struct CheckResult {

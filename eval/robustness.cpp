@@ -129,12 +129,12 @@ std::pair<std::size_t, std::size_t> RobustnessAxis::holding_range(std::size_t f)
   return {lo, hi};
 }
 
-SweepIndex pool_one_at_a_time(const std::vector<std::string>& folders) {
+SweepIndex pool_one_at_a_time(const std::vector<std::string>& folders, bool allow_mixed_code) {
   if (folders.empty()) throw InputError("--robustness: no sweep folder given");
   SweepIndex pooled;
   std::set<std::tuple<std::string, std::string, std::size_t, std::uint64_t>> seen;
   for (const std::string& dir : folders) {
-    SweepIndex index = scan_sweep(dir);
+    SweepIndex index = scan_sweep(dir, allow_mixed_code);
     if (!index.grid || !index.grid->one_at_a_time()) {
       throw InputError("--robustness " + dir + ": not a one-at-a-time sweep (sweep it with --vary KEY=V1,V2,...)");
     }
@@ -154,12 +154,13 @@ SweepIndex pool_one_at_a_time(const std::vector<std::string>& folders) {
     }
     for (std::string& u : index.unfinished) pooled.unfinished.push_back(dir + "/runs/" + u);
   }
+  pooled.made_by = runs_made_by(pooled.runs, allow_mixed_code);
   return pooled;
 }
 
 Robustness judge_robustness(const std::vector<std::string>& folders, const std::vector<Finding>& findings,
                             const ReportOptions& options) {
-  return judge_robustness(pool_one_at_a_time(folders), folders, findings, options);
+  return judge_robustness(pool_one_at_a_time(folders, options.reuse_stale), folders, findings, options);
 }
 
 Robustness judge_robustness(const SweepIndex& index, const std::vector<std::string>& folders,

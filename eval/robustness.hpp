@@ -49,7 +49,8 @@ struct Robustness {
 // The runs of the one-at-a-time sweeps in `folders` as one index: they must share the design (the
 // same axes, values and baselines) and are pooled; a run both hold counts once (the first
 // folder's). Another design, a product grid or a folder without sweep.yaml is an InputError.
-SweepIndex pool_one_at_a_time(const std::vector<std::string>& folders);
+// Runs made by different code are refused (MixedProvenance) unless allow_mixed_code.
+SweepIndex pool_one_at_a_time(const std::vector<std::string>& folders, bool allow_mixed_code = false);
 
 // Judges `findings` along every axis of the pooled sweeps.
 Robustness judge_robustness(const std::vector<std::string>& folders, const std::vector<Finding>& findings,

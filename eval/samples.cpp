@@ -199,15 +199,16 @@ std::vector<SummaryRow> summary_rows(std::string_view variant, std::string_view 
   const std::size_t n = samples.has_opponents() ? kNumAllStatistics : kNumStatistics;
   for (std::size_t i = 0; i < n; ++i) {
     rows.push_back({std::string(variant), std::string(network), kAllStatistics[i].kind, kAllStatistics[i].quantity,
-                    summarize(std::span<const float>(samples.series[i])), {}});
+                    summarize(std::span<const float>(samples.series[i])), {}, {}});
   }
   return rows;
 }
 
 void write_summary_csv(const std::string& path, const std::vector<SummaryRow>& rows,
-                       const std::vector<std::string>& axis_keys) {
+                       const std::vector<std::string>& axis_keys, bool with_made_by) {
   std::vector<std::string> columns = kSummaryColumns;
   columns.insert(columns.begin() + 2, axis_keys.begin(), axis_keys.end());
+  if (with_made_by) columns.push_back("made_by");
   CsvWriter w(path, columns);
   for (const auto& r : rows) {
     if (r.axis_values.size() != axis_keys.size()) throw std::logic_error(path + ": a row's axis values do not match the columns");
@@ -222,6 +223,7 @@ void write_summary_csv(const std::string& path, const std::vector<SummaryRow>& r
         w.cell(x);
       }
     }
+    if (with_made_by) w.text(r.made_by);
     w.end_row();
   }
   w.commit();

@@ -102,6 +102,7 @@ struct SummaryRow {
   Quantity quantity = Quantity::pose;
   Summary summary;
   std::vector<std::string> axis_values;  ///< a sweep's summary: the cell's values, one per axis
+  std::string made_by;                   ///< a sweep's summary: the code that made the runs (eval/provenance.hpp)
 };
 
 // The rows of one (variant, network) in kAllStatistics order: six, or twelve with opponents.
@@ -109,9 +110,9 @@ std::vector<SummaryRow> summary_rows(std::string_view variant, std::string_view 
                                      const ErrorSamples& samples);
 // Writes rows as summary.csv atomically (written under .partial, renamed when whole). A sweep's
 // summary has a column per axis, named axis_keys[i], between network and target_kind, holding
-// each row's axis_values[i].
+// each row's axis_values[i]; with_made_by: a last column made_by holding each row's made_by.
 void write_summary_csv(const std::string& path, const std::vector<SummaryRow>& rows,
-                       const std::vector<std::string>& axis_keys = {});
+                       const std::vector<std::string>& axis_keys = {}, bool with_made_by = false);
 // Reads and checks a summary.csv (columns, names, numbers, min <= q1 <= median <= q3 <= max);
 // problems are InputErrors naming the file and line.
 std::vector<SummaryRow> read_summary_csv(const std::string& path);

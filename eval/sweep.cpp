@@ -17,6 +17,7 @@
 #include <tuple>
 
 #include "core/errors.hpp"
+#include "eval/provenance.hpp"
 #include "core/files.hpp"
 #include "core/params.hpp"
 #include "core/rng.hpp"
@@ -471,17 +472,69 @@ std::vector<SummaryRow> sweep_summary_rows(const std::vector<SweepJob>& jobs) {
     const std::size_t n_rows = pooled.has_opponents() ? kNumAllStatistics : kNumStatistics;
     for (std::size_t k = 0; k < n_rows; ++k) {
       rows.push_back({sorted[i].variant, sorted[i].network, kAllStatistics[k].kind, kAllStatistics[k].quantity,
-                      pooled.stats[k].summary, sorted[i].axis_values});
+                      pooled.stats[k].summary, sorted[i].axis_values, {}});
     }
     i = j;
   }
   return rows;
 }
 
-void write_sweep_summary(const std::string& path, const std::vector<SweepJob>& jobs, const std::vector<GridAxis>& axes) {
+std::map<std::string, std::string> runs_made_by(const std::vector<SweepJob>& runs, bool allow_mixed) {
+  // The distinct identities (scenario aside), and a run of each, for the message.
+  struct Seen {
+    RunIdentity code;
+    const SweepJob* run;
+  };
+  std::vector<Seen> seen;
+  std::map<std::string, std::vector<std::size_t>> of_variant;  // variant -> indices into seen
+  const auto folder = [](const SweepJob& j) { return j.run_dir; };
+  for (const SweepJob& r : runs) {
+    const std::optional<RunIdentity> stored = read_provenance(r.run_dir);
+    RunIdentity code = stored ? *stored : RunIdentity{};
+    code.scenario_sha256.clear();
+    std::size_t k = 0;
+    while (k < seen.size() && !(seen[k].code == code)) ++k;
+    if (k == seen.size()) seen.push_back({code, &r});
+    auto& list = of_variant[r.variant];
+    if (std::find(list.begin(), list.end(), k) == list.end()) list.push_back(k);
+    if (allow_mixed) continue;
+    const Seen& first = seen.front();
+    const auto unknown = [](const RunIdentity& c) { return c.build_id.empty(); };
+    std::string why;
+    if (first.code.version != code.version || first.code.build_id != code.build_id) {
+      why = unknown(first.code) || unknown(code) ? "one of them has no provenance.yaml" : "they were made by different builds";
+      why += " (" + first.code.code_label() + " against " + code.code_label() + ")";
+      throw MixedProvenance("runs made by different code cannot be pooled: " + folder(*first.run) + " and " + folder(r) + ": " +
+                            why + "; run the sweep again to remake the stale runs, or give --reuse-stale to pool them anyway");
+    }
+    if (list.size() > 1) {
+      const Seen& other = seen[list.front()];
+      throw MixedProvenance("runs of variant " + r.variant + " made by different plugin files cannot be pooled: " +
+                            folder(*other.run) + " (" + other.code.code_label() + ") and " + folder(r) + " (" +
+                            code.code_label() + "); run the sweep again to remake the stale runs, or give --reuse-stale "
+                            "to pool them anyway");
+    }
+  }
+  std::map<std::string, std::string> out;
+  for (const auto& [variant, list] : of_variant) {
+    std::string label;
+    for (std::size_t k : list) {
+      const std::string one = seen[k].code.build_id.empty() ? std::string("unknown (no provenance.yaml)") : seen[k].code.code_label();
+      label += (label.empty() ? "" : " | ") + one;
+    }
+    out[variant] = list.size() > 1 ? "mixed: " + label : label;
+  }
+  return out;
+}
+
+void write_sweep_summary(const std::string& path, const std::vector<SweepJob>& jobs, const std::vector<GridAxis>& axes,
+                         bool allow_mixed) {
   std::vector<std::string> keys;
   for (const auto& a : axes) keys.push_back(a.key);
-  write_summary_csv(path, sweep_summary_rows(jobs), keys);
+  const std::map<std::string, std::string> made_by = runs_made_by(jobs, allow_mixed);
+  std::vector<SummaryRow> rows = sweep_summary_rows(jobs);
+  for (SummaryRow& r : rows) r.made_by = made_by.at(r.variant);
+  write_summary_csv(path, rows, keys, true);
 }
 
 // ----- the index ---------------------------------------------------------------------------
@@ -539,7 +592,19 @@ std::vector<std::string> SweepIndex::values_of(std::string_view key) const {
   return {};
 }
 
-SweepIndex scan_sweep(const std::string& dir) {
+namespace {
+SweepIndex scan_sweep_folders(const std::string& dir);
+}  // namespace
+
+SweepIndex scan_sweep(const std::string& dir, bool allow_mixed_code) {
+  SweepIndex index = scan_sweep_folders(dir);
+  index.made_by = runs_made_by(index.runs, allow_mixed_code);
+  return index;
+}
+
+namespace {
+
+SweepIndex scan_sweep_folders(const std::string& dir) {
   if (!fs::is_directory(dir)) throw InputError(dir + ": no such sweep folder");
   const fs::path runs_dir = fs::path(dir) / "runs";
   const bool defined = fs::is_regular_file(fs::path(dir) / kSweepFile);
@@ -586,6 +651,8 @@ SweepIndex scan_sweep(const std::string& dir) {
   std::sort(index.unfinished.begin(), index.unfinished.end());
   return index;
 }
+
+}  // namespace
 
 // ----- slices ------------------------------------------------------------------------------
 

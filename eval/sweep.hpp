@@ -31,6 +31,7 @@
 // often the sweep was interrupted.
 
 #include <array>
+#include <map>
 #include <optional>
 #include <cstdint>
 #include <string>
@@ -157,10 +158,17 @@ bool runs_kept_samples(const std::vector<const SweepJob*>& runs);
 // The rows of a sweep's summary: the jobs pooled per (variant, network, cell), in seed order,
 // each row with its cell's axis values, in canonical order.
 std::vector<SummaryRow> sweep_summary_rows(const std::vector<SweepJob>& jobs);
+// The code that made finished runs, from their provenance.yaml (eval/provenance.hpp): per
+// variant the label of its runs' code (RunIdentity::code_label). Every run must have been made by
+// one build, and the runs of one variant with one set of plugin files: otherwise MixedProvenance
+// naming two runs that differ and how, unless allow_mixed, when a variant of mixed runs gets a
+// label "mixed: A | B" of its distinct identities.
+std::map<std::string, std::string> runs_made_by(const std::vector<SweepJob>& runs, bool allow_mixed);
 // Writes those rows as summary.csv at path atomically, with one column per axis (named by its
-// key) between network and target_kind.
+// key) between network and target_kind, and a last column made_by: the code that made the row's
+// runs (runs_made_by; MixedProvenance unless allow_mixed).
 void write_sweep_summary(const std::string& path, const std::vector<SweepJob>& jobs,
-                         const std::vector<GridAxis>& axes = {});
+                         const std::vector<GridAxis>& axes = {}, bool allow_mixed = false);
 
 // The finished runs of a sweep folder, for compare, report and plot.
 struct SweepIndex {
@@ -169,6 +177,7 @@ struct SweepIndex {
   std::vector<GridAxis> axes;          ///< its axes; empty for a flat sweep
   std::vector<SweepJob> runs;          ///< finished, in canonical order
   std::vector<std::string> unfinished; ///< folders (relative to DIR/runs) of runs not finished
+  std::map<std::string, std::string> made_by;  ///< per variant, the code of its finished runs (runs_made_by)
 
   std::vector<std::string> variants() const;  ///< in canonical order
   std::vector<std::string> networks() const;  ///< in canonical order
@@ -183,7 +192,9 @@ struct SweepIndex {
 // Lists the sweep in DIR: the jobs of DIR/sweep.yaml's grid if it exists (none finished while
 // DIR/runs does not exist yet), else every DIR/runs/VARIANT-NETWORK-SEED folder. A missing DIR, or
 // DIR/runs without DIR/sweep.yaml, is an InputError.
-SweepIndex scan_sweep(const std::string& dir);
+// The runs' code is checked (runs_made_by): runs made by different code are refused
+// (MixedProvenance) unless allow_mixed_code.
+SweepIndex scan_sweep(const std::string& dir, bool allow_mixed_code = false);
 
 // KEY=VALUE slices (`--where`): the runs whose axis KEY has VALUE (equal as text or as numbers).
 using Where = std::vector<std::pair<std::string, std::string>>;

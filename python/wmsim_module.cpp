@@ -15,11 +15,13 @@
 
 #include <stdlib.h>
 
+#include <cmath>
 #include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "core/csv.hpp"
 #include "core/errors.hpp"
 #include "core/run_layout.hpp"
 #include "core/variants.hpp"
@@ -127,9 +129,13 @@ void load_plugins(const std::vector<std::string>& plugins) {
 }
 
 // One run into `dir` at record level samples.
-RunResult run_into(const Scenario& s, const std::string& dir) {
+RunResult run_into(const Scenario& s, const std::string& dir, double plugin_budget) {
+  if (!(plugin_budget > 0) || !std::isfinite(plugin_budget)) {
+    throw InputError("plugin_budget: " + format_number(plugin_budget) + "; allowed: a number of seconds above 0");
+  }
   RunConfig c;
   c.out_dir = dir;
+  c.plugin_call_budget_s = plugin_budget;
   c.record = RecordLevel::samples;  // errors.bin: the samples returned
   py::gil_scoped_release release;  // a Python plugin takes the lock back for its calls
   return run_scenario(s, c);
@@ -137,7 +143,7 @@ RunResult run_into(const Scenario& s, const std::string& dir) {
 
 py::dict run(std::optional<std::string> scenario, std::optional<std::string> variant, std::optional<std::string> network,
              std::optional<std::uint64_t> seed, std::optional<double> duration, std::vector<std::string> plugins,
-             py::dict overrides) {
+             py::dict overrides, double plugin_budget) {
   load_plugins(plugins);
   Scenario s = make_scenario(scenario, overrides);
   if (variant) set(s, "estimators.variant", *variant);
@@ -147,7 +153,7 @@ py::dict run(std::optional<std::string> scenario, std::optional<std::string> var
   finish(s, scenario.value_or("scenarios/thesis.yaml"));
   TempDir tmp;
   const fs::path dir = tmp.path / "run";
-  const RunResult r = run_into(s, dir.string());
+  const RunResult r = run_into(s, dir.string(), plugin_budget);
   py::dict out;
   out["summary"] = summary_columns(r.summary);
   out["samples"] = sample_arrays(read_error_samples((dir / run_layout::kErrorsBin).string()));
@@ -157,7 +163,7 @@ py::dict run(std::optional<std::string> scenario, std::optional<std::string> var
 
 py::dict sweep(std::optional<std::string> scenario, std::optional<std::vector<std::string>> variants,
                std::vector<std::string> networks, int seeds, std::optional<double> duration,
-               std::vector<std::string> plugins, py::dict overrides, py::dict grid, py::dict vary) {
+               std::vector<std::string> plugins, py::dict overrides, py::dict grid, py::dict vary, double plugin_budget) {
   load_plugins(plugins);
   if (seeds < 1) throw InputError("seeds: " + std::to_string(seeds) + "; allowed: 1 or more");
   const std::vector<std::string> vs = variants.value_or(thesis_variant_names());
@@ -192,7 +198,7 @@ py::dict sweep(std::optional<std::string> scenario, std::optional<std::vector<st
     set(s, "network.condition", job.network);
     s.seed = job.seed;
     finish(s, scenario.value_or("scenarios/thesis.yaml"));
-    run_into(s, job.run_dir);
+    run_into(s, job.run_dir, plugin_budget);
   }
   // Every sample of each (variant, network[, axis values...]), in seed order.
   py::dict samples;
@@ -225,14 +231,15 @@ PYBIND11_MODULE(wmsim, m) {
   py::register_exception<PluginError>(m, "PluginError", PyExc_RuntimeError);
   m.def("run", &run, py::arg("scenario") = py::none(), py::arg("variant") = py::none(), py::arg("network") = py::none(),
         py::arg("seed") = py::none(), py::arg("duration") = py::none(), py::arg("plugins") = std::vector<std::string>{},
-        py::arg("overrides") = py::dict(),
+        py::arg("overrides") = py::dict(), py::arg("plugin_budget") = 10.0,
         "One run of the scenario (a YAML file; None: the shipped thesis scenario) with the given variant, network, seed, "
-        "duration and key.path overrides. Returns {'summary': columns, 'samples': {'ball.position': float32 array, ...}, "
+        "duration and key.path overrides; a plugin's call that takes more than plugin_budget seconds ends the run (a "
+        "plugin runs in a supervised child process: its crash or hang raises PluginError). Returns {'summary': columns, 'samples': {'ball.position': float32 array, ...}, "
         "'scenario': the resolved YAML}.");
   m.def("sweep", &sweep, py::arg("scenario") = py::none(), py::arg("variants") = py::none(),
         py::arg("networks") = std::vector<std::string>{"good", "medium", "bad"}, py::arg("seeds") = 5,
         py::arg("duration") = py::none(), py::arg("plugins") = std::vector<std::string>{}, py::arg("overrides") = py::dict(),
-        py::arg("grid") = py::dict(), py::arg("vary") = py::dict(),
+        py::arg("grid") = py::dict(), py::arg("vary") = py::dict(), py::arg("plugin_budget") = 10.0,
         "The grid variants x networks x grid values x seeds 1..K (grid: {key.path: [values]}, as --grid; or vary: the "
         "same, one key at a time from the scenario's values, as --vary), run one after the other. Returns {'summary': "
         "columns pooled over the seeds, as the sweep's summary.csv (a column per key), 'samples': {(variant, network, "

@@ -11,7 +11,7 @@ packages=(
   libosmesa6-dev libfreetype-dev fonts-dejavu-core libpng-dev
   ffmpeg gnuplot-nox time
   libboost-math-dev
-  zlib1g-dev libzstd-dev
+  zlib1g-dev libzstd-dev libssl-dev
   pybind11-dev python3-dev python3-numpy
   clang-14 libclang-rt-14-dev
   slurm-wlm munge

@@ -1,6 +1,26 @@
 # The application layer: the only place that wires every component together.
-add_library(wmsim_sim run.cpp recorder.cpp memory.cpp plugins.cpp sweep_runner.cpp slurm.cpp cli.cpp)
-target_link_libraries(wmsim_sim PUBLIC wmsim_core wmsim_scenarios wmsim_physics wmsim_sensors wmsim_comms wmsim_estimators wmsim_eval wmsim_render wmsim_export)
+
+# The build's identity (sim/build_info.hpp), written at every build: the build id hashes the
+# sources of every layer a run executes, so a run made by other code is told apart (provenance).
+set(WMSIM_BUILD_INFO_CPP ${CMAKE_CURRENT_BINARY_DIR}/build_info.cpp)
+add_custom_target(wmsim_build_info_gen
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUTPUT=${WMSIM_BUILD_INFO_CPP}
+          -DVERSION=${PROJECT_VERSION} -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
+          "-DCOMPILER=${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"
+          "-DHASHED_DIRS=core;scenarios;physics;sensors;comms;estimators;wmsim"
+          "-DHASHED_FILES=CMakeLists.txt;eval/CMakeLists.txt;eval/evaluator.cpp;eval/evaluator.hpp;eval/metrics.cpp;eval/metrics.hpp;eval/gospa.cpp;eval/gospa.hpp;eval/consistency.cpp;eval/consistency.hpp;eval/samples.cpp;eval/samples.hpp;eval/sketch.cpp;eval/sketch.hpp;eval/binary_io.hpp;eval/statistics.cpp;eval/statistics.hpp;sim/CMakeLists.txt;sim/run.cpp;sim/run.hpp;sim/recorder.cpp;sim/recorder.hpp;sim/memory.cpp;sim/memory.hpp;sim/plugins.cpp;sim/plugins.hpp;sim/python_plugins.cpp;sim/python_plugins.hpp;sim/supervisor.cpp;sim/supervisor.hpp"
+          -P ${PROJECT_SOURCE_DIR}/cmake/build_info.cmake
+  BYPRODUCTS ${WMSIM_BUILD_INFO_CPP}
+  COMMENT "wmsim build id"
+  VERBATIM)
+add_library(wmsim_build_info STATIC ${WMSIM_BUILD_INFO_CPP})
+add_dependencies(wmsim_build_info wmsim_build_info_gen)
+target_link_libraries(wmsim_build_info PUBLIC wmsim_options)
+
+find_package(OpenSSL 3 REQUIRED COMPONENTS Crypto)  # SHA-256 of plugins and scenarios (provenance)
+add_library(wmsim_sim run.cpp recorder.cpp memory.cpp plugins.cpp provenance.cpp supervisor.cpp sweep_runner.cpp slurm.cpp cli.cpp)
+target_link_libraries(wmsim_sim PUBLIC wmsim_core wmsim_scenarios wmsim_physics wmsim_sensors wmsim_comms wmsim_estimators wmsim_eval wmsim_render wmsim_export wmsim_build_info
+  PRIVATE OpenSSL::Crypto)
 
 # Python world models: the bridge, for the program (which embeds CPython) and the wmsim Python
 # module (which runs inside one); headers only here, the Python library comes with each.

@@ -30,6 +30,8 @@
 #include "scenarios/scenario_io.hpp"
 #include "sim/memory.hpp"
 #include "sim/plugins.hpp"
+#include "sim/build_info.hpp"
+#include "sim/provenance.hpp"
 #include "sim/run.hpp"
 #include "sim/slurm.hpp"
 
@@ -93,7 +95,13 @@ commands:
   variants [--plugin PATH.so]...
       every variant name with its components and a one-line description
   help
-      this text
+      this text, after the version line
+  --version
+      the version, the build id (what a run's provenance.yaml records), the git commit, the build type
+
+options of compare, report, plot and sweep:
+  --reuse-stale  pool (and, for sweep, keep) runs made by other code than this build and the plugin
+      files loaded now; a warning is printed and every output names the code of its runs
 
 exit status: 0 success, 2 bad input, 1 anything else; a run or sweep stopped by SIGINT or
 SIGTERM: 128 + the signal (130 for Ctrl-C)
@@ -449,6 +457,10 @@ int sweep_status_command(const Args& a) {
   const SweepGrid& grid = st.grid;
   std::printf("wmsim sweep: %s: %zu of %zu runs finished, %zu started and not finished, %zu not started\n", dir.c_str(),
               st.finished, st.total, st.in_progress, st.total - st.finished - st.in_progress);
+  if (st.stale) {
+    std::printf("  stale: %zu of the finished runs were not made by this wmsim's code; the sweep runs them again:\n", st.stale);
+    for (const auto& [why, n] : st.stale_reasons) std::printf("    %zu %s\n", n, why.c_str());
+  }
   std::printf("  grid: %zu variants x %zu networks x %zu cells%s x %zu seeds", grid.variants.size(), grid.networks.size(),
               grid.cells(), grid.one_at_a_time() ? " (one axis at a time)" : "", grid.seeds.size());
   for (std::size_t i = 0; i < grid.axes.size(); ++i) {
@@ -507,12 +519,24 @@ std::vector<std::string> slurm_command(const Args& a, const std::string& out) {
   return cmd;
 }
 
+// ", 3 of them stale: 2 made by another build (...), 1 made from another scenario" and, with
+// --reuse-stale, ", 4 kept though made by other code".
+void print_stale(const SweepResult& r) {
+  if (r.stale) {
+    std::printf(", %zu of them stale:", r.stale);
+    for (std::size_t i = 0; i < r.stale_reasons.size(); ++i) {
+      std::printf("%s %zu %s", i ? "," : "", r.stale_reasons[i].second, r.stale_reasons[i].first.c_str());
+    }
+  }
+  if (r.reused_stale) std::printf(", %zu kept though made by other code (--reuse-stale)", r.reused_stale);
+}
+
 int cmd_sweep(const std::vector<std::string>& words) {
   const Args a = parse_args(words, 1,
                             {"--set", "--variants", "--networks", "--seeds", "--duration", "--jobs", "--record", "--out",
                              "--max-memory", "--plugin", "--plugin-budget", "--grid", "--vary", "--scenarios", "--shard",
                              "--slurm-tasks", "--slurm-option"},
-                            {"--collect", "--status", "--slurm"});
+                            {"--collect", "--status", "--slurm", "--reuse-stale"});
   if (a.options.count("--status")) return sweep_status_command(a);
   load_plugins(a);
   const auto out = single(a, "--out");
@@ -556,6 +580,11 @@ int cmd_sweep(const std::vector<std::string>& words) {
 
   const SweepPlan plan = make_plan(a, *out, config.max_memory_bytes, concurrent);
   options.grid = plan.grid;
+  // A finished run is current only when made by this code: this build and the plugin files loaded now.
+  options.code_identity = [&plan](const SweepJob& job) {
+    return code_identity(plan.scenarios.at({job.variant, job.network, job.cell}));
+  };
+  options.reuse_stale = a.options.count("--reuse-stale") > 0;
 
   if (slurm) {
     SlurmPlan sp;
@@ -580,6 +609,8 @@ int cmd_sweep(const std::vector<std::string>& words) {
     const FolderLock lock = FolderLock::try_acquire(sweep_lock_path(*out), false, 0.0);
     if (!lock.held()) throw InputError(*out + ": a sweep is running in this folder; submit when it has ended");
     write_sweep_definition(*out, plan.grid);
+    // A summary of an earlier grid must not stand under its real name until this grid is collected.
+    std::filesystem::remove(std::filesystem::path(*out) / run_layout::kSummary);
     const SlurmSubmission sub = submit_slurm(sp);
     std::printf("wmsim sweep: submitted %zu runs to Slurm as array job %s (%zu tasks, %s) and collect job %s (%s)\n",
                 plan.jobs.size(), sub.array_job.c_str(), sp.tasks, sub.sweep_script.c_str(), sub.collect_job.c_str(),
@@ -612,14 +643,14 @@ int cmd_sweep(const std::vector<std::string>& words) {
     std::size_t finished = 0;
     for (const SweepJob& j : plan.jobs) finished += is_finished_run(j.run_dir) ? 1 : 0;
     std::printf("wmsim sweep: shard %zu/%zu: %zu runs (%zu done before, %zu run now", shard_k, shard_n, r.total, r.skipped, r.ran);
-    if (r.stale) std::printf(", %zu of them stale", r.stale);
+    print_stale(r);
     if (r.elsewhere) std::printf(", %zu left to another process running them", r.elsewhere);
     std::printf("); %zu of the grid's %zu runs are finished%s\n", finished, plan.jobs.size(),
                 finished == plan.jobs.size() ? "; pool them with --collect" : "");
     return 0;
   }
   std::printf("wmsim sweep: %zu runs (%zu done before, %zu run now", r.total, r.skipped, r.ran);
-  if (r.stale) std::printf(", %zu of them stale", r.stale);
+  print_stale(r);
   std::printf("); summary in %s\n", r.summary_path.c_str());
   return 0;
 }
@@ -631,8 +662,16 @@ Where parse_where_options(const Args& a, const std::string& option) {
   return w;
 }
 
+// --reuse-stale: pool runs made by different code, with a warning.
+bool reuse_stale(const Args& a) {
+  if (!a.options.count("--reuse-stale")) return false;
+  std::fprintf(stderr, "wmsim: warning: --reuse-stale: runs made by different code may be pooled; the numbers are then "
+                       "not one code's\n");
+  return true;
+}
+
 int cmd_compare(const std::vector<std::string>& words) {
-  const Args a = parse_args(words, 1, {"--network", "--against", "--where", "--against-where"}, {});
+  const Args a = parse_args(words, 1, {"--network", "--against", "--where", "--against-where"}, {"--reuse-stale"});
   if (a.positional.size() != 3) {
     throw InputError("usage: wmsim compare DIR A B [--network NET] [--where KEY=VALUE]... [--against DIR2] "
                      "[--against-where KEY=VALUE]...");
@@ -642,6 +681,7 @@ int cmd_compare(const std::vector<std::string>& words) {
   options.against = single(a, "--against").value_or("");
   options.where = parse_where_options(a, "--where");
   options.against_where = parse_where_options(a, "--against-where");
+  options.reuse_stale = reuse_stale(a);
   const std::string png = compare_variants(a.positional[0], a.positional[1], a.positional[2], options);
   std::printf("wmsim compare: %s\n", png.c_str());
   if (const std::string opp = opponents_figure_path(png); std::filesystem::exists(opp)) std::printf("wmsim compare: %s\n", opp.c_str());
@@ -649,7 +689,7 @@ int cmd_compare(const std::vector<std::string>& words) {
 }
 
 int cmd_report(const std::vector<std::string>& words) {
-  const Args a = parse_args(words, 1, {"--where", "--robustness"}, {});
+  const Args a = parse_args(words, 1, {"--where", "--robustness"}, {"--reuse-stale"});
   if (a.positional.size() != 1) throw InputError("usage: wmsim report DIR [--where KEY=VALUE]... [--robustness DIR2]...");
   ReportOptions options;
   options.where = parse_where_options(a, "--where");
@@ -657,13 +697,14 @@ int cmd_report(const std::vector<std::string>& words) {
     if (b->second.empty()) throw InputError("--robustness: an empty folder name");
     options.robustness.push_back(b->second);
   }
+  options.reuse_stale = reuse_stale(a);
   const std::string path = write_report(a.positional[0], options);
   std::printf("wmsim report: %s\n", path.c_str());
   return 0;
 }
 
 int cmd_plot(const std::vector<std::string>& words) {
-  const Args a = parse_args(words, 1, {"--x", "--variants", "--target", "--quantity", "--where"}, {"--over-time"});
+  const Args a = parse_args(words, 1, {"--x", "--variants", "--target", "--quantity", "--where"}, {"--over-time", "--reuse-stale"});
   if (a.positional.size() != 1) {
     throw InputError("usage: wmsim plot DIR --x KEY [--variants A,B,...] [--target self|teammate|ball|opponents] "
                      "[--quantity pose|twist|position|velocity|gospa|...] [--where KEY=VALUE]..., or "
@@ -696,6 +737,7 @@ int cmd_plot(const std::vector<std::string>& words) {
   o.x = *x;
   if (auto v = single(a, "--variants")) o.variants = split_list("--variants", *v);
   o.where = parse_where_options(a, "--where");
+  o.reuse_stale = reuse_stale(a);
   const std::string target = single(a, "--target").value_or("ball");
   const std::vector<Statistic> of_target = [&] {
     std::vector<Statistic> out;
@@ -858,7 +900,17 @@ int run_cli(const std::vector<std::string>& args) {
     }
     const std::string& cmd = args[0];
     if (cmd == "help" || cmd == "--help" || cmd == "-h") {
-      std::cout << kUsage;
+      std::cout << version_text() << "\n\n" << kUsage;
+      return 0;
+    }
+    if (cmd == "--version" || cmd == "version") {
+      if (args.size() > 1) throw InputError("--version takes no arguments");
+      const BuildInfo& b = build_info();
+      std::cout << "wmsim " << b.version << "\n"
+                << "build id " << b.build_id << " (SHA-256 of the " << b.hashed_files << " source files that can change a result)\n"
+                << "commit " << (b.git_commit.empty() ? std::string_view("unknown (not built from a git checkout)") : b.git_commit) << "\n"
+                << "build type " << (b.build_type.empty() ? std::string_view("none") : b.build_type) << ", compiler " << b.compiler << "\n"
+                << "plugin interface version " << kWorldModelInterfaceVersion << "\n";
       return 0;
     }
     if (cmd == "run") return cmd_run(args);
@@ -870,7 +922,7 @@ int run_cli(const std::vector<std::string>& args) {
     if (cmd == "export") return cmd_export(args);
     if (cmd == "plot") return cmd_plot(args);
     if (cmd == "variants") return cmd_variants(args);
-    throw InputError("unknown command '" + cmd + "'; allowed: run, sweep, compare, report, plot, render, export, validate, variants, help");
+    throw InputError("unknown command '" + cmd + "'; allowed: run, sweep, compare, report, plot, render, export, validate, variants, help, --version");
   } catch (const SweepInterrupted& e) {
     std::cerr << "wmsim: " << e.what() << "\n";
     return 128 + e.signal_number();
@@ -884,6 +936,9 @@ int run_cli(const std::vector<std::string>& args) {
     std::cerr << "wmsim: " << e.what() << "\n";
     return 1;
   } catch (const PluginError& e) {
+    std::cerr << "wmsim: " << e.what() << "\n";
+    return 1;
+  } catch (const MixedProvenance& e) {
     std::cerr << "wmsim: " << e.what() << "\n";
     return 1;
   } catch (const std::exception& e) {

@@ -8,9 +8,13 @@
 #include <map>
 #include <set>
 
+#include <filesystem>
+
 #include "core/errors.hpp"
 #include "estimators/opponent_tracker.hpp"
 #include "estimators/world_model.hpp"
+#include "sim/provenance.hpp"
+#include "sim/supervisor.hpp"
 
 namespace wmsim {
 
@@ -21,12 +25,39 @@ std::map<std::string, std::string>& variant_plugins() {
   return m;
 }
 
+std::map<std::string, std::string>& tracker_plugins() {
+  static std::map<std::string, std::string> m;
+  return m;
+}
+
+// Each loaded plugin's identity, taken when it was loaded (the file a run records is the one
+// whose code it ran, even if the file is rebuilt while wmsim runs).
+std::map<std::string, PluginIdentity>& plugin_identities() {
+  static std::map<std::string, PluginIdentity> m;
+  return m;
+}
+
+void record_identity(const std::string& path, int interface_version) {
+  PluginIdentity id;
+  std::error_code ec;
+  const std::filesystem::path abs = std::filesystem::absolute(path, ec);
+  id.path = ec ? path : abs.lexically_normal().string();
+  try {
+    id.sha256 = sha256_file(path);
+  } catch (const std::exception& e) {
+    throw PluginError("plugin " + path + ": " + e.what());
+  }
+  id.interface_version = interface_version;
+  plugin_identities()[path] = std::move(id);
+}
+
 // A plugin's opponent tracker, as the built-in world models use it: whatever it throws, and any
 // track it reports that is not finite, is the plugin's failure (a PluginError naming the plugin,
 // the tracker, the robot, the time and the call), never wmsim's.
 class GuardedTracker final : public OpponentTracker {
  public:
-  GuardedTracker(std::unique_ptr<OpponentTracker> t, std::string where) : t_(std::move(t)), where_(std::move(where)) {}
+  GuardedTracker(std::unique_ptr<OpponentTracker> t, std::string where, int site)
+      : t_(std::move(t)), where_(std::move(where)), site_(site) {}
   void look(TimeNs t, const Pose2& observer, const std::vector<Vec2>& sightings, bool own) override {
     call(t, "look", [&] { t_->look(t, observer, sightings, own); });
   }
@@ -50,6 +81,7 @@ class GuardedTracker final : public OpponentTracker {
   }
   template <class F>
   void call(TimeNs t, const char* name, F&& f) const {
+    const WatchedCall watched(site_, name, t);
     try {
       f();
     } catch (const PluginError&) {
@@ -63,6 +95,7 @@ class GuardedTracker final : public OpponentTracker {
 
   std::unique_ptr<OpponentTracker> t_;
   std::string where_;
+  int site_;
 };
 
 class Registry final : public PluginRegistry {
@@ -75,20 +108,24 @@ class Registry final : public PluginRegistry {
         const auto self = static_cast<std::size_t>(c.setup.self);
         const std::string robot = self < c.setup.team_names.size() ? c.setup.team_names[self] : std::to_string(c.setup.self);
         std::unique_ptr<OpponentTracker> t;
+        const int site = watch_site(path, "opponent tracker " + name, robot);
         try {
+          const WatchedCall watched(site, "its factory", 0);
           t = make(c);
         } catch (const std::exception& e) {
           throw PluginError("plugin " + path + ": opponent tracker " + name + ", robot " + robot + ": its factory threw " + e.what());
         }
-        if (!t) throw PluginError("plugin " + path + ": opponent tracker " + name + ": its factory made nothing");
-        return std::make_unique<GuardedTracker>(std::move(t), "plugin " + path + ": opponent tracker " + name + ", robot " + robot);
+        if (!t) throw PluginError("plugin " + path + ": opponent tracker " + name + ", robot " + robot + ": its factory made nothing (a null pointer)");
+        return std::make_unique<GuardedTracker>(std::move(t), "plugin " + path + ": opponent tracker " + name + ", robot " + robot, site);
       };
     }
+    const std::string name = r.name;
     try {
       register_opponent_tracker(std::move(r));
     } catch (const InputError& e) {
       throw PluginError("plugin " + path_ + ": " + e.what());
     }
+    tracker_plugins()[name] = path_;
   }
 
  private:
@@ -118,6 +155,8 @@ void load_plugin(const std::string& path) {
     if (!g_python_loader) {
       throw PluginError("plugin " + path + ": Python plugins run in the wmsim program or the wmsim Python module, not here");
     }
+    // Hashed before it is run: the module file its variants' runs record.
+    record_identity(path, kWorldModelInterfaceVersion);
     g_python_loader(path);
     loaded.insert(path);
     return;
@@ -141,6 +180,7 @@ void load_plugin(const std::string& path) {
     throw PluginError("plugin " + path + ": built for interface version " + std::to_string(v) + ", this wmsim has " +
                       std::to_string(kWorldModelInterfaceVersion) + "; rebuild it against this wmsim's headers");
   }
+  record_identity(path, v);
   Registry registry(path);
   try {
     reg(&registry);
@@ -159,11 +199,23 @@ std::string plugin_of(const std::string& variant) {
   return it == variant_plugins().end() ? std::string() : it->second;
 }
 
+std::string plugin_of_opponent_tracker(const std::string& tracker) {
+  const auto it = tracker_plugins().find(tracker);
+  return it == tracker_plugins().end() ? std::string() : it->second;
+}
+
+const PluginIdentity* loaded_plugin_identity(const std::string& path) {
+  if (path.empty()) return nullptr;
+  const auto it = plugin_identities().find(path);
+  return it == plugin_identities().end() ? nullptr : &it->second;
+}
+
 namespace {
 
 class GuardedModel final : public WorldModelInterface {
  public:
-  GuardedModel(std::unique_ptr<WorldModelInterface> m, PluginGuardOptions o) : m_(std::move(m)), o_(std::move(o)) {}
+  GuardedModel(std::unique_ptr<WorldModelInterface> m, PluginGuardOptions o)
+      : m_(std::move(m)), o_(std::move(o)), site_(watch_site(o_.plugin, "variant " + o_.variant, o_.robot)) {}
 
   void on_sensor_frame(const SensorFrame& frame, TeammateMessage& broadcast) override {
     call(frame.t, "on_sensor_frame", [&] { m_->on_sensor_frame(frame, broadcast); });
@@ -194,9 +246,12 @@ class GuardedModel final : public WorldModelInterface {
 
   template <class F>
   void call(TimeNs t, const char* name, F&& f) const {
+    const WatchedCall watched(site_, name, t);
     const auto start = std::chrono::steady_clock::now();  // wall time: never enters a result
     try {
       f();
+    } catch (const PluginAnswerError& e) {
+      throw PluginError(where(t, name) + ": " + e.what());
     } catch (const std::exception& e) {
       throw PluginError(where(t, name) + ": threw " + e.what());
     } catch (...) {
@@ -235,6 +290,7 @@ class GuardedModel final : public WorldModelInterface {
 
   std::unique_ptr<WorldModelInterface> m_;
   PluginGuardOptions o_;
+  int site_;
 };
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "eval/provenance.hpp"
 #include "wmsim/world_model.hpp"
 
 namespace wmsim {
@@ -16,6 +17,14 @@ namespace wmsim {
 // message is one line naming the plugin and, for a call, the variant, the robot, the simulated
 // time and the call. The command line exits with status 1.
 class PluginError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// A plugin's answer that breaks the interface (a Python report that is not a dict, an unknown key,
+// a missing velocity): thrown by the bridge inside a call, reported by the guard as
+// "plugin P: variant V, robot R, t = T s, CALL: its answer ...: <what>".
+class PluginAnswerError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
@@ -39,6 +48,11 @@ void register_plugin_world_model(const std::string& path, WorldModelRegistration
 
 // The plugin that registered `variant`, or "" for a built-in.
 std::string plugin_of(const std::string& variant);
+// The plugin that registered the opponent tracker `tracker`, or "" for a built-in.
+std::string plugin_of_opponent_tracker(const std::string& tracker);
+// The identity of the plugin loaded from `path` (its absolute path, the SHA-256 of its file when
+// it was loaded, its interface version; role and name empty), or nullptr if none was.
+const PluginIdentity* loaded_plugin_identity(const std::string& path);
 
 struct PluginGuardOptions {
   std::string plugin;       ///< the library's path, for messages

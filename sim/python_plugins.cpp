@@ -66,55 +66,129 @@ py::array_t<double> points(const std::vector<Vec2>& v) {
   return a;
 }
 
-std::vector<double> numbers(py::handle h, std::size_t n, const char* what) {
-  py::array_t<double, py::array::c_style | py::array::forcecast> a = py::array_t<double>::ensure(h);
-  if (!a || static_cast<std::size_t>(a.size()) != n)
-    throw std::runtime_error(std::string(what) + ": expected " + std::to_string(n) + " numbers");
+// What a Python value is, for messages: "None", "a list of 3", "a float64 array of shape (2, 2)".
+std::string given(py::handle h) {
+  if (h.is_none()) return "None";
+  if (py::isinstance<py::array>(h)) {
+    const py::array a = py::reinterpret_borrow<py::array>(h);
+    std::string shape;
+    for (py::ssize_t i = 0; i < a.ndim(); ++i) shape += (i ? ", " : "") + std::to_string(a.shape(i));
+    if (a.ndim() == 1) shape += ",";
+    return "a " + py::str(a.dtype()).cast<std::string>() + " array of shape (" + shape + ")";
+  }
+  const std::string type = py::str(h.get_type().attr("__name__")).cast<std::string>();
+  if (py::isinstance<py::list>(h) || py::isinstance<py::tuple>(h) || py::isinstance<py::dict>(h)) {
+    return "a " + type + " of " + std::to_string(py::len(h));
+  }
+  std::string repr = py::repr(h).cast<std::string>();
+  if (repr.size() > 40) repr = repr.substr(0, 37) + "...";
+  return "a " + type + " (" + repr + ")";
+}
+
+[[noreturn]] void bad(const std::string& what) { throw PluginAnswerError(what); }
+
+// n finite numbers (a list, tuple or array of any shape with n elements, e.g. 2 x 2 for n = 4).
+std::vector<double> numbers(py::handle h, std::size_t n, const std::string& what, const char* expected) {
+  if (h.is_none() || py::isinstance<py::str>(h) || py::isinstance<py::dict>(h)) {
+    bad(what + ": got " + given(h) + "; expected " + expected);
+  }
+  py::array_t<double, py::array::c_style | py::array::forcecast> a;
+  try {
+    a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(h);
+  } catch (const std::exception&) {
+  }
+  if (!a || static_cast<std::size_t>(a.size()) != n) {
+    PyErr_Clear();
+    bad(what + ": got " + given(h) + "; expected " + expected);
+  }
   return {a.data(), a.data() + n};
 }
 
-// An estimate from {"pose": [x, y, theta] | "position": [x, y], "velocity": [vx, vy], "omega": w,
-// "cov": 3x3 (x, y, theta) or 2x2 (x, y), "velocity_cov": 2x2}; None: not valid.
-ObjectEstimate estimate_from(py::handle h, bool robot, TimeNs t, const char* what) {
+double number(py::handle h, const std::string& what) {
+  if (!py::isinstance<py::float_>(h) && !py::isinstance<py::int_>(h) &&
+      !(py::isinstance<py::array>(h) && py::reinterpret_borrow<py::array>(h).size() == 1)) {
+    bad(what + ": got " + given(h) + "; expected a number");
+  }
+  return numbers(h, 1, what, "a number")[0];
+}
+
+py::dict as_dict(py::handle h, const std::string& what, const char* expected) {
+  if (!py::isinstance<py::dict>(h)) bad(what + ": got " + given(h) + "; expected " + expected);
+  return py::reinterpret_borrow<py::dict>(h);
+}
+
+// Every key of d is one of `allowed`; every one of `required` is there.
+void check_keys(const py::dict& d, const std::string& what, std::initializer_list<const char*> allowed,
+                std::initializer_list<const char*> required, const char* hint = "") {
+  std::string list;
+  for (const char* a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
+  for (auto [k, v] : d) {
+    const std::string key = py::isinstance<py::str>(k) ? k.cast<std::string>() : py::repr(k).cast<std::string>();
+    bool known = false;
+    for (const char* a : allowed) known |= key == a;
+    if (!known) bad(what + ": unknown key '" + key + "'; allowed: " + list);
+  }
+  std::string needs;
+  for (const char* r : required) needs += (needs.empty() ? "" : ", ") + std::string(r);
+  for (const char* r : required) {
+    if (!d.contains(r)) bad(what + ": no '" + std::string(r) + "'; it needs " + needs + hint);
+  }
+}
+
+// An estimate: a robot's {"pose": [x, y, theta], "velocity": [vx, vy] (field frame), "omega": w,
+// "cov": 3 x 3 over (x, y, theta) or None, "velocity_cov": 2 x 2 or None}, a point's {"position":
+// [x, y], "velocity": [vx, vy], "cov": 2 x 2 or None, "velocity_cov": 2 x 2 or None}; None: not known yet.
+ObjectEstimate estimate_from(py::handle h, bool robot, TimeNs t, const std::string& what) {
   ObjectEstimate e;
   if (h.is_none()) return e;
-  py::dict d = py::reinterpret_borrow<py::dict>(h);
+  const py::dict d = as_dict(h, what, robot ? "None or a dict with pose, velocity, omega (and cov, velocity_cov)"
+                                            : "None or a dict with position, velocity (and cov, velocity_cov)");
+  if (robot) {
+    check_keys(d, what, {"pose", "velocity", "omega", "cov", "velocity_cov"}, {"pose", "velocity", "omega"});
+  } else {
+    check_keys(d, what, {"position", "velocity", "cov", "velocity_cov"}, {"position", "velocity"});
+  }
   e.valid = true;
   e.data_t = t;
   if (robot) {
-    const auto p = numbers(d["pose"], 3, what);
+    const auto p = numbers(d["pose"], 3, what + ": pose", "[x, y, theta]");
     e.pose = {{p[0], p[1]}, p[2]};
-    if (d.contains("omega")) e.omega = d["omega"].cast<double>();
+    e.omega = number(d["omega"], what + ": omega");
   } else {
-    const auto p = numbers(d["position"], 2, what);
+    const auto p = numbers(d["position"], 2, what + ": position", "[x, y]");
     e.pose.p = {p[0], p[1]};
   }
-  if (d.contains("velocity")) {
-    const auto v = numbers(d["velocity"], 2, what);
-    e.velocity_in_field = {v[0], v[1]};
-  }
+  const auto v = numbers(d["velocity"], 2, what + ": velocity", "[vx, vy] in the field frame");
+  e.velocity_in_field = {v[0], v[1]};
   if (d.contains("cov") && !d["cov"].is_none()) {
     const std::size_t k = robot ? 3 : 2;
-    const auto c = numbers(d["cov"], k * k, what);
+    const auto c = numbers(d["cov"], k * k, what + ": cov", robot ? "a 3 x 3 matrix over (x, y, theta)" : "a 2 x 2 matrix over (x, y)");
     e.has_covariance = true;
     e.covariance.xx = c[0];
     e.covariance.xy = c[1];
     e.covariance.yy = c[k + 1];
     if (robot) e.covariance.theta = c[8];
-    if (d.contains("velocity_cov") && !d["velocity_cov"].is_none()) {
-      const auto v = numbers(d["velocity_cov"], 4, what);
-      e.covariance.vxvx = v[0];
-      e.covariance.vxvy = v[1];
-      e.covariance.vyvy = v[3];
-    }
+  }
+  if (d.contains("velocity_cov") && !d["velocity_cov"].is_none()) {
+    const auto c = numbers(d["velocity_cov"], 4, what + ": velocity_cov", "a 2 x 2 matrix over (vx, vy)");
+    if (!e.has_covariance) bad(what + ": velocity_cov without cov; give the position's cov too");
+    e.covariance.vxvx = c[0];
+    e.covariance.vxvy = c[1];
+    e.covariance.vyvy = c[3];
   }
   return e;
+}
+
+// A whole number key of a dict (a robot index, a track id).
+long long index_key(py::handle k, const std::string& what) {
+  if (!py::isinstance<py::int_>(k) || py::isinstance<py::bool_>(k)) bad(what + ": key " + given(k) + " is not a whole number");
+  return k.cast<long long>();
 }
 
 class PythonModel final : public WorldModelInterface {
  public:
   // Every call takes the interpreter's lock: the wmsim Python module runs the simulation without it.
-  PythonModel(py::object cls, const WorldModelContext& c) : n_(c.setup.n_robots) {
+  PythonModel(py::object cls, const WorldModelContext& c) : n_(c.setup.n_robots), self_(c.setup.self) {
     py::gil_scoped_acquire gil;
     py::dict setup;
     setup["self"] = c.setup.self;
@@ -159,13 +233,12 @@ class PythonModel final : public WorldModelInterface {
     frame["ball"] = f.ball_seen ? py::object(vec({f.ball.x, f.ball.y})) : py::object(py::none());
     py::object b = guarded("on_sensor_frame", [&] { return obj_.attr("on_sensor_frame")(frame); });
     guarded("on_sensor_frame (its broadcast)", [&] {
-      py::dict d = py::reinterpret_borrow<py::dict>(b);
-      const auto p = numbers(d["pose"], 3, "broadcast pose");
+      const py::dict d = as_dict(b, "its answer (the broadcast)", "a dict {\"pose\": [x, y, theta], \"twist\": [vx, vy, omega]}");
+      check_keys(d, "its answer (the broadcast)", {"pose", "twist"}, {"pose", "twist"});
+      const auto p = numbers(d["pose"], 3, "its answer (the broadcast): pose", "[x, y, theta] in the field frame");
       broadcast.pose = {{p[0], p[1]}, p[2]};
-      if (d.contains("twist")) {
-        const auto w = numbers(d["twist"], 3, "broadcast twist");
-        broadcast.twist = {{w[0], w[1]}, w[2]};
-      }
+      const auto w = numbers(d["twist"], 3, "its answer (the broadcast): twist", "[vx, vy, omega] in the body frame");
+      broadcast.twist = {{w[0], w[1]}, w[2]};
       broadcast.ball_seen = f.ball_seen;
       broadcast.ball = f.ball;
       broadcast.opponents = f.opponents;
@@ -189,25 +262,32 @@ class PythonModel final : public WorldModelInterface {
     py::gil_scoped_acquire gil;
     py::object r = guarded("report", [&] { return obj_.attr("report")(to_seconds(now)); });
     guarded("report (its answer)", [&] {
-      py::dict d = py::reinterpret_borrow<py::dict>(r);
-      out.self = d.contains("self") ? estimate_from(d["self"], true, now, "self") : ObjectEstimate{};
+      const std::string what = "its answer";
+      const py::dict d = as_dict(r, what, "a dict {\"self\": E, \"teammates\": {index: E}, \"ball\": B} (a forgotten return?)");
+      check_keys(d, what, {"self", "teammates", "ball", "opponents"}, {"self", "teammates", "ball"},
+                 " (None for what is not known yet)");
+      out.self = estimate_from(d["self"], true, now, what + ": self");
       out.teammates.assign(static_cast<std::size_t>(n_), ObjectEstimate{});
-      if (d.contains("teammates")) {
-        for (auto [k, v] : py::reinterpret_borrow<py::dict>(d["teammates"])) {
-          const int j = k.cast<int>();
-          if (j >= 0 && j < n_) out.teammates[static_cast<std::size_t>(j)] = estimate_from(v, true, now, "teammate");
+      if (!d["teammates"].is_none()) {
+        for (auto [k, v] : as_dict(d["teammates"], what + ": teammates", "a dict {robot index: E or None}")) {
+          const long long j = index_key(k, what + ": teammates");
+          if (j < 0 || j >= n_) {
+            bad(what + ": teammates: key " + std::to_string(j) + " is not a robot of the team; allowed: 0 to " + std::to_string(n_ - 1));
+          }
+          if (j == self_) continue;  // the robot itself: its estimate is "self"
+          out.teammates[static_cast<std::size_t>(j)] = estimate_from(v, true, now, what + ": teammates: " + std::to_string(j));
         }
       }
-      out.ball = d.contains("ball") ? estimate_from(d["ball"], false, now, "ball") : ObjectEstimate{};
+      out.ball = estimate_from(d["ball"], false, now, what + ": ball");
       // The opponents as a set: {id: B} with B as for the ball, ids the model's own (non-negative).
       out.opponents.clear();
       if (d.contains("opponents") && !d["opponents"].is_none()) {
-        for (auto [k, v] : py::reinterpret_borrow<py::dict>(d["opponents"])) {
-          const long long id = k.cast<long long>();
-          if (id < 0) throw std::runtime_error("report: opponent track id " + std::to_string(id) + " is negative");
+        for (auto [k, v] : as_dict(d["opponents"], what + ": opponents", "a dict {track id: B}")) {
+          const long long id = index_key(k, what + ": opponents");
+          if (id < 0) bad(what + ": opponents: track id " + std::to_string(id) + " is negative");
           OpponentTrack o;
           o.id = static_cast<std::uint64_t>(id);
-          o.estimate = estimate_from(v, false, now, "opponent track");
+          o.estimate = estimate_from(v, false, now, what + ": opponents: " + std::to_string(id));
           if (o.estimate.valid) out.opponents.push_back(o);
         }
       }
@@ -223,11 +303,12 @@ class PythonModel final : public WorldModelInterface {
     } catch (py::error_already_set& e) {
       throw std::runtime_error(describe(e));
     } catch (const py::cast_error& e) {
-      throw std::runtime_error(std::string(call) + " returned something else than documented: " + e.what());
+      throw PluginAnswerError(std::string(call) + " returned something else than documented: " + e.what());
     }
   }
 
   int n_;
+  int self_;
   py::object obj_;
 };
 

@@ -22,7 +22,9 @@
 #include "sensors/sensors.hpp"
 #include "sim/memory.hpp"
 #include "sim/plugins.hpp"
+#include "sim/provenance.hpp"
 #include "sim/recorder.hpp"
+#include "sim/supervisor.hpp"
 
 namespace wmsim {
 
@@ -67,9 +69,30 @@ WorldModelSetup world_model_setup(const Scenario& s, RobotId i) {
   return setup;
 }
 
-}  // namespace
+// Robot i's world model. A plugin's factory answers for itself: what it throws, or a null model,
+// is the plugin's failure, naming the plugin, the variant and the robot.
+std::unique_ptr<WorldModelInterface> make_model(const Scenario& s, int i, const std::string& plugin) {
+  if (plugin.empty()) return make_world_model(s.estimators, world_model_setup(s, i));
+  const std::string& robot = s.robots.team[static_cast<std::size_t>(i)].name;
+  const std::string where = "plugin " + plugin + ": variant " + s.estimators.variant + ", robot " + robot;
+  std::unique_ptr<WorldModelInterface> model;
+  {
+    const WatchedCall watched(watch_site(plugin, "variant " + s.estimators.variant, robot), "its factory", 0);
+    try {
+      model = make_world_model(s.estimators, world_model_setup(s, i));
+    } catch (const PluginError&) {
+      throw;
+    } catch (const std::exception& e) {
+      throw PluginError(where + ", its factory: threw " + e.what());
+    } catch (...) {
+      throw PluginError(where + ", its factory: threw an unknown exception");
+    }
+  }
+  if (!model) throw PluginError(where + ", its factory: made no world model (a null pointer)");
+  return model;
+}
 
-RunResult run_scenario(const Scenario& scenario, const RunConfig& config) {
+RunResult run_in_process(const Scenario& scenario, const RunConfig& config) {
   // A scenario the machine cannot hold is refused before anything is allocated.
   check_run_memory(scenario, config.max_memory_bytes > 0 ? config.max_memory_bytes : default_memory_limit());
   // Build every component first: a scenario they refuse is bad input, and nothing is written yet.
@@ -81,11 +104,12 @@ RunResult run_scenario(const Scenario& scenario, const RunConfig& config) {
   std::vector<std::unique_ptr<WorldModelInterface>> models;
   sensors.reserve(static_cast<std::size_t>(n));
   models.reserve(static_cast<std::size_t>(n));
+  const std::string variant_plugin = plugin_of(scenario.estimators.variant);
   for (int i = 0; i < n; ++i) {
     sensors.emplace_back(scenario, i);
-    std::unique_ptr<WorldModelInterface> model = make_world_model(scenario.estimators, world_model_setup(scenario, i));
+    std::unique_ptr<WorldModelInterface> model = make_model(scenario, i, variant_plugin);
     // A plugin's world model answers for itself: its failures are reported as its own.
-    if (const std::string plugin = plugin_of(scenario.estimators.variant); !plugin.empty()) {
+    if (const std::string& plugin = variant_plugin; !plugin.empty()) {
       model = guard_plugin_model(std::move(model), {plugin, scenario.estimators.variant,
                                                     scenario.robots.team[static_cast<std::size_t>(i)].name,
                                                     config.plugin_call_budget_s,
@@ -103,7 +127,10 @@ RunResult run_scenario(const Scenario& scenario, const RunConfig& config) {
   // The run is built in out_dir.partial and appears under out_dir only when complete.
   StagedFolder folder(config.out_dir, "run", run_layout::is_run_file);
   const fs::path dir(folder.path());
-  write_file_atomically((dir / run_layout::kScenario).string(), scenario_to_yaml(scenario));
+  const std::string scenario_yaml = scenario_to_yaml(scenario);
+  write_file_atomically((dir / run_layout::kScenario).string(), scenario_yaml);
+  // The code that made the run, beside what it was made from.
+  write_file_atomically((dir / run_layout::kProvenance).string(), provenance_yaml(run_identity(scenario, scenario_yaml)));
   Recorder rec(dir.string(), config.record, scenario);
   EvaluatorOptions eval_options;
   for (const RobotSpec& r : scenario.robots.team) eval_options.robot_names.push_back(r.name);
@@ -257,6 +284,14 @@ RunResult run_scenario(const Scenario& scenario, const RunConfig& config) {
   result.summary = evaluator.finish(dir.string(), scenario.estimators.variant, enum_name(scenario.network.condition));
   folder.commit();
   return result;
+}
+
+}  // namespace
+
+RunResult run_scenario(const Scenario& scenario, const RunConfig& config) {
+  // Plugin code runs in a child process the caller watches (sim/supervisor.hpp).
+  if (config.supervise_plugins && run_uses_plugin(scenario)) return run_supervised(scenario, config, run_in_process);
+  return run_in_process(scenario, config);
 }
 
 }  // namespace wmsim

@@ -31,8 +31,13 @@ struct RunConfig {
   // Refuse (InputError) a scenario whose estimated memory (sim/memory.hpp) exceeds this many
   // bytes; 0: default_memory_limit().
   double max_memory_bytes = 0;
-  // Wall-clock limit of one call of a plugin's world model (sim/plugins.hpp), s.
+  // Wall-clock limit of one call of a plugin's world model or opponent tracker (sim/plugins.hpp),
+  // s: a call still running then is ended (sim/supervisor.hpp).
   double plugin_call_budget_s = 10.0;
+  // A run that uses a plugin runs in a supervised child process (sim/supervisor.hpp), so that the
+  // plugin can neither hang nor crash the caller. false: in this process (the budget is then only
+  // checked when a call returns).
+  bool supervise_plugins = true;
 };
 
 class RunInterrupted : public std::runtime_error {
@@ -46,7 +51,7 @@ struct RunResult {
   std::vector<SummaryRow> summary;  ///< what summary.csv holds
 };
 
-// Runs the scenario to its duration. A pure function of (scenario, record level): the files in
+// Runs the scenario to its duration (in a supervised child process when it uses a plugin). A pure function of (scenario, record level): the files in
 // out_dir are byte-identical for the same inputs. out_dir appears under its real name only when
 // the run is complete; an interrupted or failed run leaves neither it nor the earlier run there.
 RunResult run_scenario(const Scenario& scenario, const RunConfig& config);

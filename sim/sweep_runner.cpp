@@ -12,12 +12,15 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <map>
 #include <set>
 #include <thread>
 
 #include "core/errors.hpp"
 #include "core/run_layout.hpp"
 #include "core/files.hpp"
+#include "core/process.hpp"
+#include "sim/provenance.hpp"
 
 namespace wmsim {
 
@@ -63,11 +66,9 @@ class SignalGuard {
 
 constexpr std::size_t kMaxMessage = 4000;  // below the pipe buffer, so a worker never blocks on it
 
-[[noreturn]] void run_child(const SweepJob& job, const SweepCallback& run_job, int msg_fd, pid_t parent) {
-  // The worker dies with the sweep, even when the sweep is killed outright (SIGKILL), so no
-  // worker outlives it and keeps its lock or its run folder.
-  ::prctl(PR_SET_PDEATHSIG, SIGKILL);
-  if (::getppid() != parent) ::_exit(1);  // the sweep died before the line above
+// The worker dies with the sweep, even when the sweep is killed outright (SIGKILL), so no worker
+// outlives it and keeps its lock or its run folder (fork_child).
+[[noreturn]] void run_child(const SweepJob& job, const SweepCallback& run_job, int msg_fd) {
   // The worker stops on the default action of SIGINT and SIGTERM.
   struct sigaction sa {};
   sa.sa_handler = SIG_DFL;
@@ -90,15 +91,8 @@ constexpr std::size_t kMaxMessage = 4000;  // below the pipe buffer, so a worker
     status = 1;
     message = "unknown exception";
   }
-  if (!message.empty()) {
-    if (message.size() > kMaxMessage) message.resize(kMaxMessage);
-    std::size_t off = 0;
-    while (off < message.size()) {
-      const ssize_t w = ::write(msg_fd, message.data() + off, message.size() - off);
-      if (w <= 0) break;
-      off += static_cast<std::size_t>(w);
-    }
-  }
+  if (message.size() > kMaxMessage) message.resize(kMaxMessage);
+  write_message(msg_fd, message);
   std::fflush(nullptr);
   ::_exit(status);
 }
@@ -111,17 +105,7 @@ struct Running {
 
 std::string read_all(int fd) {
   std::string s;
-  char buf[1024];
-  for (;;) {
-    const ssize_t r = ::read(fd, buf, sizeof buf);
-    if (r > 0) {
-      s.append(buf, static_cast<std::size_t>(r));
-    } else if (r < 0 && errno == EINTR) {
-      continue;
-    } else {
-      break;
-    }
-  }
+  read_messages(fd, s);
   return s;
 }
 
@@ -154,14 +138,15 @@ std::string format_duration(double s) {
 // Progress is reported against the wall clock, which never enters a run's outputs.
 class Progress {
  public:
-  Progress(ProgressStyle style, std::FILE* out, std::size_t total, std::size_t skipped, std::size_t stale)
+  Progress(ProgressStyle style, std::FILE* out, std::size_t total, std::size_t skipped,
+           const std::vector<std::pair<std::string, std::size_t>>& stale)
       : style_(style), out_(out), total_(total), skipped_(skipped), start_(std::chrono::steady_clock::now()) {
     if (style_ == ProgressStyle::automatic) style_ = ::isatty(::fileno(out_)) ? ProgressStyle::bar : ProgressStyle::lines;
     if (style_ != ProgressStyle::none && skipped_ > 0) {
       std::fprintf(out_, "%zu of %zu runs already finished, skipped\n", skipped_, total_);
     }
-    if (style_ != ProgressStyle::none && stale > 0) {
-      std::fprintf(out_, "%zu finished run(s) were made from another scenario and are run again\n", stale);
+    if (style_ != ProgressStyle::none) {
+      for (const auto& [why, n] : stale) std::fprintf(out_, "%zu finished run(s) %s: run again\n", n, why.c_str());
     }
     std::fflush(out_);
   }
@@ -268,14 +253,37 @@ void check_layout(const std::vector<SweepJob>& jobs, const SweepOptions& options
 
 
 // Why a job's run folder does not hold a run the sweep can keep: "" if it does; "unfinished"; or
-// why a finished run is stale (made from another scenario, or without the samples asked for).
-std::string why_not_kept(const SweepJob& job, const SweepOptions& options) {
+// why a finished run is stale (made from another scenario, by other code, or without the samples
+// asked for). `reused`: set when the run is stale only for its code and options.reuse_stale keeps it.
+std::string why_not_kept(const SweepJob& job, const SweepOptions& options, bool* reused = nullptr) {
   if (!is_finished_run(job.run_dir)) return "unfinished";
   if (!made_from_scenario(job)) return "made from another scenario";
   if (options.require_samples && !fs::is_regular_file(fs::path(job.run_dir) / run_layout::kErrorsBin)) {
     return "recorded without its samples, errors.bin";
   }
+  if (options.code_identity) {
+    std::string why;
+    try {
+      why = code_difference(read_provenance(job.run_dir), options.code_identity(job));
+    } catch (const InputError& e) {
+      why = std::string("its provenance cannot be read (") + e.what() + ")";
+    }
+    if (!why.empty()) {
+      if (!options.reuse_stale) return why;
+      if (reused) *reused = true;
+    }
+  }
   return "";
+}
+
+void count_reason(std::vector<std::pair<std::string, std::size_t>>& reasons, const std::string& why) {
+  for (auto& [r, n] : reasons) {
+    if (r == why) {
+      ++n;
+      return;
+    }
+  }
+  reasons.emplace_back(why, 1);
 }
 
 // Whether another live process holds the run's staging folder.
@@ -331,17 +339,26 @@ SweepResult run_sweep(const std::vector<SweepJob>& jobs, const SweepOptions& opt
   result.total = jobs.size();
   std::vector<std::size_t> pending;
   for (std::size_t i = 0; i < jobs.size(); ++i) {
-    const std::string why = why_not_kept(jobs[i], options);
+    bool reused = false;
+    const std::string why = why_not_kept(jobs[i], options, &reused);
     if (why.empty()) {
       ++result.skipped;
+      result.reused_stale += reused ? 1 : 0;
       continue;
     }
-    if (why != "unfinished") ++result.stale;
+    if (why != "unfinished") {
+      ++result.stale;
+      count_reason(result.stale_reasons, why);
+    }
     pending.push_back(i);
   }
 
   std::FILE* out = options.progress_stream ? options.progress_stream : stderr;
-  Progress progress(options.progress, out, result.total, result.skipped, result.stale);
+  if (result.reused_stale > 0) {
+    std::fprintf(out, "wmsim: warning: --reuse-stale: %zu finished run(s) made by other code than this wmsim's are kept, "
+                      "not run again; their numbers are not this code's\n", result.reused_stale);
+  }
+  Progress progress(options.progress, out, result.total, result.skipped, result.stale_reasons);
   std::vector<Running> running;
   std::vector<std::pair<std::string, std::string>> failures;  // (run name, message)
   bool bad_input = false;
@@ -411,23 +428,8 @@ SweepResult run_sweep(const std::vector<SweepJob>& jobs, const SweepOptions& opt
           fs::remove_all(job.run_dir, ec);
           if (ec) throw std::runtime_error("cannot clear " + job.run_dir + ": " + ec.message());
           fs::create_directories(job.run_dir);
-          int fds[2];
-          if (::pipe2(fds, O_CLOEXEC) != 0) throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
-          std::fflush(nullptr);  // the worker must not inherit unwritten output
-          const pid_t self = ::getpid();
-          const pid_t pid = ::fork();
-          if (pid < 0) {
-            ::close(fds[0]);
-            ::close(fds[1]);
-            throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
-          }
-          if (pid == 0) {
-            ::close(fds[0]);
-            run_child(job, run_job, fds[1], self);
-          }
-          ::close(fds[1]);
-          ::fcntl(fds[0], F_SETFL, O_NONBLOCK);
-          running.push_back({ji, pid, fds[0]});
+          const ForkedChild child = fork_child([&](int msg_fd) { run_child(job, run_job, msg_fd); }, "sweep worker");
+          running.push_back({ji, child.pid, child.msg_fd});
         }
         if (running.empty()) break;
 
@@ -486,7 +488,7 @@ SweepResult run_sweep(const std::vector<SweepJob>& jobs, const SweepOptions& opt
   }
   if (!options.shard) {
     result.summary_path = (fs::path(options.dir) / run_layout::kSummary).string();
-    write_sweep_summary(result.summary_path, jobs, options.grid.axes);
+    write_sweep_summary(result.summary_path, jobs, options.grid.axes, options.reuse_stale);
   }
   return result;
 }
@@ -502,8 +504,11 @@ std::string collect_sweep(const std::vector<SweepJob>& jobs, const SweepOptions&
   }
   std::vector<std::string> missing;
   std::size_t stale = 0;
+  std::size_t reused = 0;
   for (const auto& j : jobs) {
-    const std::string why = why_not_kept(j, options);
+    bool kept_stale = false;
+    const std::string why = why_not_kept(j, options, &kept_stale);
+    reused += kept_stale ? 1 : 0;
     if (why.empty()) continue;
     if (why == "unfinished") {
       missing.push_back(j.folder());
@@ -521,8 +526,12 @@ std::string collect_sweep(const std::vector<SweepJob>& jobs, const SweepOptions&
     if (missing.size() > 20) what += "\n  ... and " + std::to_string(missing.size() - 20) + " more";
     throw SweepIncomplete(what);
   }
+  if (reused > 0) {
+    std::fprintf(stderr, "wmsim: warning: --reuse-stale: %zu finished run(s) made by other code than this wmsim's are "
+                         "pooled; their numbers are not this code's\n", reused);
+  }
   const std::string path = (fs::path(options.dir) / run_layout::kSummary).string();
-  write_sweep_summary(path, jobs, options.grid.axes);
+  write_sweep_summary(path, jobs, options.grid.axes, options.reuse_stale);
   // Only a grid that is complete replaces the folder's definition (a mistyped --collect must not).
   write_definition(options);
   return path;
@@ -532,7 +541,8 @@ SweepStatus sweep_status(const std::string& dir) {
   if (!fs::is_regular_file(fs::path(dir) / kSweepFile)) {
     throw InputError(dir + ": not a sweep folder (no " + std::string(kSweepFile) + ")");
   }
-  const SweepIndex index = scan_sweep(dir);
+  // The runs of other code are counted here, not refused.
+  const SweepIndex index = scan_sweep(dir, true);
   SweepStatus st;
   st.grid = *index.grid;
   st.total = st.grid.runs();
@@ -540,6 +550,20 @@ SweepStatus sweep_status(const std::string& dir) {
   st.in_progress = index.unfinished.size();
   st.started = index.unfinished;
   st.summary = fs::is_regular_file(fs::path(dir) / run_layout::kSummary);
+  // Stale: made by another build than this one, or by a plugin file that is not the one at its
+  // path now (each file hashed once).
+  std::map<std::string, std::string> hashes;
+  for (const SweepJob& job : index.runs) {
+    std::string why;
+    try {
+      why = stale_code(read_provenance(job.run_dir), hashes);
+    } catch (const InputError& e) {
+      why = std::string("its provenance cannot be read (") + e.what() + ")";
+    }
+    if (why.empty()) continue;
+    ++st.stale;
+    count_reason(st.stale_reasons, why);
+  }
   // Whether someone holds the lock: a shared request fails only against an exclusive holder, an
   // exclusive one against any; asked without waiting and let go at once.
   if (fs::exists(sweep_lock_path(dir))) {

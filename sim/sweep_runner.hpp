@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "eval/provenance.hpp"
 #include "eval/sweep.hpp"
 
 namespace wmsim {
@@ -33,6 +34,13 @@ struct SweepOptions {
   // Finished runs without errors.bin count as stale (record level samples or more asked for), so
   // the pooled quantiles are exact.
   bool require_samples = false;
+  // The code identity a run of the job would record now (sim/provenance.hpp code_identity): a
+  // finished run whose provenance.yaml names other code (another build, another plugin file) is
+  // stale and run again. Empty: the code is not compared.
+  std::function<RunIdentity(const SweepJob&)> code_identity;
+  // Keep finished runs made by other code instead of running them again (`--reuse-stale`): the
+  // sweep says how many it kept and why they are stale. Runs of another scenario are rerun still.
+  bool reuse_stale = false;
   // The grid, written to DIR/sweep.yaml once the folder's lock is held (a shard refuses a folder
   // whose sweep.yaml holds another grid); its axes are summary.csv's axis columns. No variants:
   // no sweep.yaml is written.
@@ -49,7 +57,10 @@ unsigned available_cpus();
 struct SweepResult {
   std::size_t total = 0;    ///< jobs in the grid
   std::size_t skipped = 0;  ///< already finished before this sweep, with the same scenario
-  std::size_t stale = 0;    ///< finished before with another scenario, so run again
+  std::size_t stale = 0;    ///< finished before from another scenario or by other code, so run again
+  // Why the stale runs were stale, each distinct reason with its count, in order of first sight.
+  std::vector<std::pair<std::string, std::size_t>> stale_reasons;
+  std::size_t reused_stale = 0;  ///< made by other code, kept because of reuse_stale
   std::size_t ran = 0;      ///< run (successfully) by this sweep
   std::size_t elsewhere = 0;///< a shard's runs found running in another process, left to it
   std::string summary_path; ///< DIR/summary.csv; empty for a shard
@@ -100,6 +111,10 @@ struct SweepStatus {
   SweepGrid grid;                    ///< DIR/sweep.yaml's
   std::size_t total = 0, finished = 0;
   std::size_t in_progress = 0;       ///< a run folder or RUN.partial exists, without summary.csv
+  // Finished runs not made by this wmsim's build, or by a plugin file that has changed since (or
+  // is gone), with the distinct reasons and their counts; they are counted in `finished` too.
+  std::size_t stale = 0;
+  std::vector<std::pair<std::string, std::size_t>> stale_reasons;
   std::vector<std::string> started;  ///< their folders (relative to DIR/runs)
   bool summary = false;              ///< DIR/summary.csv exists (the grid was pooled)
   bool locked = false;               ///< a sweep, shard or collect holds DIR/.sweep.lock now

@@ -127,6 +127,7 @@ class PyEKF:
         out = {"self": {"pose": self.x, "velocity": v, "omega": self.twist[2], "cov": self.P}}
         out["teammates"] = {j: {"pose": m["pose"], "omega": m["twist"][2],
                                 "velocity": rot(m["pose"][2]) @ m["twist"][:2]} for j, m in self.mates.items()}
+        out["ball"] = None  # not seen yet
         if self.ball is not None:
             b, P, t0 = self.ball
             b, P = self.predict_ball(b, P, max(0.0, now - t0))

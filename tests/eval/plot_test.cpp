@@ -35,7 +35,7 @@ fs::path make_sweep(const std::string& name, const std::vector<std::string>& net
 
 TEST(Plot, CompareWritesAReadablePng) {
   const auto dir = make_sweep("plot_one", {"good", "bad"});
-  const std::string png = compare_variants(dir.string(), "R", "S", {"good", {}, "", {}, {}});
+  const std::string png = compare_variants(dir.string(), "R", "S", {"good", {}, "", {}, {}, false});
   EXPECT_EQ(png, (dir / "figures" / "compare-R-S-good.png").string());
   EXPECT_FALSE(fs::exists(png + ".partial"));
   const auto info = inspect_png(png);

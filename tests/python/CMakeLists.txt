@@ -10,7 +10,8 @@ endif()
 foreach(case run_matches_the_command_line sweep_pools_seeds_as_the_command_line_does a_grid_sweep_matches_the_command_lines
     a_one_at_a_time_sweep_matches_the_command_lines
     a_match_gives_the_opponents_statistics_and_samples
-    plugins_and_bad_input)
+    plugins_and_bad_input
+    a_failing_plugin_raises_plugin_error_and_the_interpreter_lives_on)
   add_test(NAME python/Module.${case}
     COMMAND ${Python_EXECUTABLE} -m unittest -v wmsim_module_test.Module.test_${case}
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})

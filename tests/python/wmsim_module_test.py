@@ -97,6 +97,24 @@ class Module(unittest.TestCase):
             wmsim.run(variant="ZZ")
         self.assertIn("'ZZ' is not allowed", str(e.exception))
 
+    def test_a_failing_plugin_raises_plugin_error_and_the_interpreter_lives_on(self):
+        faults = os.path.join(SOURCE, "tests/sim/plugins/python_faults.py")
+        cases = {
+            "ForgottenReturn": "report: its answer: got None",
+            "NeverReturns": "on_sensor_frame: did not return within the budget of 1 s",
+            "ExitsZero": "ended the run's process (exit status 0) in report of variant ExitsZero",
+        }
+        for variant, expect in cases.items():
+            with self.subTest(variant=variant):
+                with self.assertRaises(wmsim.PluginError) as e:
+                    wmsim.run(variant=variant, plugins=[faults], duration=2, plugin_budget=1)
+                self.assertIn(expect, str(e.exception))
+        # Still here, and still running models.
+        r = wmsim.run(variant="Base", plugins=[faults], duration=1)
+        self.assertGreater(int(r["summary"]["n"][0]), 0)
+        with self.assertRaises(ValueError):
+            wmsim.run(variant="Base", plugins=[faults], duration=1, plugin_budget=0)
+
 
 if __name__ == "__main__":
     unittest.main()

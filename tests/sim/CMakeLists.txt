@@ -42,3 +42,9 @@ set_tests_properties(sim/Slurm.AShardedSweepCompletesAndResumesAfterAScancel PRO
 wmsim_test(sim_beyond_test beyond_test.cpp LIBS wmsim_core)
 add_dependencies(sim_beyond_test wmsim)
 target_compile_definitions(sim_beyond_test PRIVATE WMSIM_EXE="$<TARGET_FILE:wmsim>")
+
+# Provenance: what a run records of the code that made it, and what sweeps and pooling do with it.
+wmsim_test(sim_provenance_test provenance_test.cpp LIBS wmsim_core)
+add_dependencies(sim_provenance_test wmsim wmsim_test_plugins)
+target_compile_definitions(sim_provenance_test PRIVATE WMSIM_EXE="$<TARGET_FILE:wmsim>"
+  TEST_PLUGIN="$<TARGET_FILE:wmsim_test_plugins>" WMSIM_VERSION="${PROJECT_VERSION}")

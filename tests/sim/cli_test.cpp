@@ -264,7 +264,7 @@ TEST(Cli, SweepIsByteIdenticalWithOneAndTwoJobsAndAfterAnInterruption) {
   // The same folder with another scenario (an override here): every finished run is stale.
   const auto changed = test::wmsim(grid + "--set estimators.teammate_pf.particles=20 --jobs 2 --out " + (d / "two").string());
   ASSERT_EQ(changed.status, 0) << changed.err;
-  EXPECT_NE(changed.out.find("8 runs (0 done before, 8 run now, 8 of them stale)"), std::string::npos) << changed.out;
+  EXPECT_NE(changed.out.find("8 runs (0 done before, 8 run now, 8 of them stale: 8 made from another scenario)"), std::string::npos) << changed.out;
   EXPECT_NE(test::slurp(d / "two" / "runs" / "T-bad-1" / "scenario.yaml").find("particles: 20 "), std::string::npos);
 }
 
@@ -312,10 +312,10 @@ TEST(Cli, KilledRunLeavesNoFileThatLooksComplete) {
   int status = 0;
   waitpid(pid, &status, 0);
   // The run folder is not there under its real name; its staging folder holds only the resolved
-  // scenario whole, every recording still .partial, and no summary.
+  // scenario and its provenance whole, every recording still .partial, and no summary.
   EXPECT_FALSE(fs::exists(d));
   const auto [whole, partial] = leftovers(staging);
-  EXPECT_EQ(whole, (std::set<std::string>{"scenario.yaml"}));
+  EXPECT_EQ(whole, (std::set<std::string>{"scenario.yaml", "provenance.yaml"}));
   EXPECT_TRUE(partial.count("truth.csv.partial"));
   // The next run into the folder takes the staging folder over and completes.
   const auto r = test::wmsim("run --duration 1 --record summary --out " + d.string());

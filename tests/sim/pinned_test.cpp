@@ -29,7 +29,7 @@ namespace {
 namespace fs = std::filesystem;
 
 // Variant -> FNV-1a of its run's files (name, NUL, bytes, in the order of run_layout::kFiles,
-// errors.sketch aside: it is checked to be the sketch of errors.bin's samples): the thesis
+// errors.sketch and provenance.yaml aside: the sketch is checked to be the sketch of errors.bin's samples): the thesis
 // scenario, network medium, seed 7, 6 s, record level particles.
 const std::map<std::string, std::uint64_t> kPinned = {
     {"O", 0x339f0356eeae0226ULL},  {"P", 0xa2d061151d0cf1c9ULL},  {"Q", 0x0503e37bed28c44cULL},
@@ -41,7 +41,9 @@ const std::map<std::string, std::uint64_t> kPinned = {
 std::uint64_t hash_run(const fs::path& dir) {
   std::string all;
   for (std::string_view name : run_layout::kFiles) {
-    if (name == run_layout::kErrorsSketch) continue;
+    // errors.sketch is checked below; provenance.yaml names the build, which every change of the
+    // sources changes (tests/sim/provenance_test.cpp).
+    if (name == run_layout::kErrorsSketch || name == run_layout::kProvenance) continue;
     std::ifstream in(dir / name, std::ios::binary);
     if (!in) continue;
     std::ostringstream ss;

@@ -2,6 +2,10 @@
 // way a plugin can fail reported as the plugin's, with exit status 1 and no finished-looking result.
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+
+#include <chrono>
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -70,8 +74,86 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(FailCase{"Throws", "on_sensor_frame: threw the filter diverged (on purpose)"},
                       FailCase{"NaN", "report (self): not a finite number"},
                       FailCase{"Far", "report (ball): the estimate [500, 0] is more than 100 m outside the walls"},
-                      FailCase{"Slow", "on_sensor_frame: took 1."}),
+                      // A call past the budget is stopped there, not when it returns.
+                      FailCase{"Slow", "on_sensor_frame: did not return within the budget of 0.5 s (--plugin-budget)"}),
     [](const ::testing::TestParamInfo<FailCase>& i) { return std::string(i.param.variant); });
+
+// A plugin that never returns, crashes or ends the process: the run is supervised (a child
+// process), so each is the plugin's failure, named with its call, and no folder is left.
+struct FatalCase {
+  const char* variant;
+  std::string expect;        ///< in the one line of stderr
+  std::string under_sanitizer;  ///< what a sanitizer's own handler makes of it, if it intervenes
+};
+
+class PluginFatal : public ::testing::TestWithParam<FatalCase> {};
+
+TEST_P(PluginFatal, EndsTheRunWithExitOneNamingTheCallAndLeavesNoFolder) {
+  const FatalCase& c = GetParam();
+  const auto d = fresh_dir(std::string("plugin_fatal_") + c.variant);
+  const auto start = std::chrono::steady_clock::now();
+  const auto r = wmsim("run --plugin " + kPlugin + " --variant " + c.variant + " --duration 3 --plugin-budget 1 --out " +
+                       (d / "run").string());
+  const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_TRUE(r.err.find(c.expect) != std::string::npos ||
+              (!c.under_sanitizer.empty() && r.err.find(c.under_sanitizer) != std::string::npos))
+      << r.err;
+  EXPECT_LT(took, 20.0) << "a hung plugin is stopped at its budget";
+  EXPECT_FALSE(fs::exists(d / "run"));
+  EXPECT_FALSE(fs::exists(d / "run.partial"));
+}
+
+const std::string kAt = " of variant ";
+INSTANTIATE_TEST_SUITE_P(
+    Cases, PluginFatal,
+    ::testing::Values(
+        FatalCase{"Hang", "wmsim: plugin " + kPlugin + ": variant Hang, robot alpha, t = 1.020 s, on_sensor_frame: did not "
+                          "return within the budget of 1 s (--plugin-budget); it was stopped", ""},
+        FatalCase{"HangInReport", "variant HangInReport, robot alpha, t = 1.020 s, report: did not return within the budget", ""},
+        FatalCase{"Crash", "wmsim: plugin " + kPlugin + " crashed (SIGSEGV) in on_sensor_frame of variant Crash, robot alpha, "
+                           "at t = 1.020 s", "ended the run's process (exit status "},
+        FatalCase{"Terminate", "crashed (SIGABRT) in on_sensor_frame of variant Terminate, robot alpha, at t = 1.020 s",
+                  "ended the run's process (exit status "},
+        FatalCase{"Overflow", "crashed (SIGSEGV) in on_sensor_frame of variant Overflow, robot alpha, at t = 1.020 s",
+                  "ended the run's process (exit status "},
+        FatalCase{"ExitZero", "wmsim: plugin " + kPlugin + " ended the run's process (exit status 0) in on_sensor_frame of "
+                              "variant ExitZero, robot alpha, at t = 1.020 s, before the run finished", ""},
+        FatalCase{"NullFactory", "wmsim: plugin " + kPlugin + ": variant NullFactory, robot alpha, its factory: made no world "
+                                 "model (a null pointer)", ""},
+        FatalCase{"FactoryThrows", "wmsim: plugin " + kPlugin + ": variant FactoryThrows, robot alpha, its factory: threw no "
+                                   "map for this field (on purpose)", ""}),
+    [](const ::testing::TestParamInfo<FatalCase>& i) { return std::string(i.param.variant); });
+
+TEST(Plugins, AHungOpponentTrackerIsStoppedAtItsBudget) {
+  const auto d = fresh_dir("plugin_hung_tracker");
+  const auto r = wmsim("run " + std::string(WMSIM_SOURCE_DIR) + "/scenarios/match.yaml --plugin " + kPlugin +
+                       " --set estimators.opponents=HangingTracker --duration 3 --plugin-budget 1 --out " + (d / "run").string());
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_NE(r.err.find("wmsim: plugin " + kPlugin + ": opponent tracker HangingTracker, robot alpha, t = 1.020 s, look: did "
+                       "not return within the budget of 1 s"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(d / "run"));
+}
+
+TEST(Plugins, SigtermEndsARunWhosePluginNeverReturns) {
+  const auto d = fresh_dir("plugin_sigterm");
+  const auto start = std::chrono::steady_clock::now();
+  const pid_t pid = test::spawn_wmsim("run --plugin " + kPlugin + " --variant Hang --duration 3 --plugin-budget 1000 --out " +
+                                      (d / "run").string());
+  // Into the hang (it starts at t = 1 s, a few milliseconds in).
+  usleep(1500000);
+  ::kill(pid, SIGTERM);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 128 + SIGTERM);
+  EXPECT_LT(took, 10.0);
+  EXPECT_FALSE(fs::exists(d / "run"));
+  EXPECT_FALSE(fs::exists(d / "run.partial"));
+}
 
 TEST(Plugins, APluginsOpponentTrackerServesTheBuiltInWorldModels) {
   const auto d = fresh_dir("plugin_opponents");
@@ -121,8 +203,12 @@ TEST(Plugins, ASweepGoesOnPastAFailingPluginAndListsItsFailedRuns) {
                        "--duration 2 --jobs 2 --out " + (d / "s").string());
   EXPECT_EQ(r.status, 1) << r.err;
   EXPECT_NE(r.err.find("2 run(s) of the sweep failed"), std::string::npos) << r.err;
-  // SIGSEGV, or SIGABRT where a sanitizer catches the crash first.
-  EXPECT_NE(r.err.find("run Crash-good-1: killed by signal "), std::string::npos) << r.err;
+  // SIGSEGV, or an exit where a sanitizer catches the crash first.
+  EXPECT_TRUE(r.err.find("run Crash-good-1: exit status 1: plugin " + kPlugin + " crashed (SIGSEGV) in on_sensor_frame of "
+                         "variant Crash, robot alpha, at t = 1.020 s") != std::string::npos ||
+              r.err.find("run Crash-good-1: exit status 1: plugin " + kPlugin + " ended the run's process (exit status ") !=
+                  std::string::npos)
+      << r.err;
   EXPECT_NE(r.err.find("run Throws-good-1: exit status 1: plugin " + kPlugin + ": variant Throws"), std::string::npos)
       << r.err;
   // The other runs finished; the sweep's summary is not written while runs are missing.
@@ -175,7 +261,7 @@ TEST(PythonPlugins, APythonExceptionIsThePluginsWithItsTraceback) {
   const auto d = fresh_dir("python_fail");
   std::ofstream(d / "bad.py") << "class Bad:\n"
                                  "    def __init__(self, setup):\n        self.n = 0\n"
-                                 "    def on_sensor_frame(self, f):\n        return {'pose': [0, 0, 0]}\n"
+                                 "    def on_sensor_frame(self, f):\n        return {'pose': [0, 0, 0], 'twist': [0, 0, 0]}\n"
                                  "    def on_message(self, m):\n        pass\n"
                                  "    def report(self, t):\n        return self.helper(t)\n"
                                  "    def helper(self, t):\n        raise ValueError('no estimate yet')\n"
@@ -199,6 +285,49 @@ TEST(PythonPlugins, APythonExceptionIsThePluginsWithItsTraceback) {
   EXPECT_EQ(e.status, 1);
   EXPECT_NE(e.err.find("not a wmsim plugin (no WORLD_MODELS"), std::string::npos) << e.err;
 }
+
+// A Python answer is checked against the interface: a wrong one is an error naming the key, what
+// was given and what is allowed, never a crash or a run scored on a guess.
+const std::string kPythonFaults = std::string(WMSIM_SOURCE_DIR) + "/tests/sim/plugins/python_faults.py";
+
+class PythonFaults : public ::testing::TestWithParam<FatalCase> {};
+
+TEST_P(PythonFaults, EndTheRunWithExitOneSayingWhatIsWrong) {
+  const FatalCase& c = GetParam();
+  const auto d = fresh_dir(std::string("python_fault_") + c.variant);
+  const auto r = wmsim("run --plugin " + kPythonFaults + " --variant " + c.variant + " --duration 2 --plugin-budget 1 --out " +
+                       (d / "run").string());
+  EXPECT_EQ(r.status, c.expect.empty() ? 0 : 1) << r.err;
+  if (!c.expect.empty()) {
+    EXPECT_NE(r.err.find("wmsim: plugin " + kPythonFaults), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(c.expect), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_FALSE(fs::exists(d / "run"));
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, PythonFaults,
+    ::testing::Values(
+        FatalCase{"Base", "", ""},
+        FatalCase{"ForgottenReturn", ": variant ForgottenReturn, robot alpha, t = 0.000 s, report: its answer: got None; "
+                                     "expected a dict {\"self\": E, \"teammates\": {index: E}, \"ball\": B} (a forgotten return?)", ""},
+        FatalCase{"MisspeltSelf", "report: its answer: unknown key 'slef'; allowed: self, teammates, ball, opponents", ""},
+        FatalCase{"MisspeltVelocity", "report: its answer: self: unknown key 'velocty'; allowed: pose, velocity, omega, cov, "
+                                      "velocity_cov", ""},
+        FatalCase{"TeammatesAsList", "report: its answer: teammates: got a list of 3; expected a dict {robot index: E or None}", ""},
+        FatalCase{"NoSelf", "report: its answer: no 'self'; it needs self, teammates, ball (None for what is not known yet)", ""},
+        FatalCase{"NoVelocity", "report: its answer: self: no 'velocity'; it needs pose, velocity, omega", ""},
+        FatalCase{"PoseOfTwo", "report: its answer: self: pose: got a list of 2; expected [x, y, theta]", ""},
+        FatalCase{"TeammateNine", "report: its answer: teammates: key 9 is not a robot of the team; allowed: 0 to 2", ""},
+        FatalCase{"BroadcastWithoutTwist", "on_sensor_frame: its answer (the broadcast): no 'twist'; it needs pose, twist", ""},
+        FatalCase{"InitRaises", ": variant InitRaises, robot alpha, its factory: threw RuntimeError: cannot read the map "
+                                "(traceback: ", ""},
+        FatalCase{"NeverReturns", ": variant NeverReturns, robot alpha, t = 1.020 s, on_sensor_frame: did not return within "
+                                  "the budget of 1 s", ""},
+        FatalCase{"ExitsZero", " ended the run's process (exit status 0) in report of variant ExitsZero, robot alpha, at t = "
+                               "1.020 s, before the run finished", ""}),
+    [](const ::testing::TestParamInfo<FatalCase>& i) { return std::string(i.param.variant); });
 
 }  // namespace
 }  // namespace wmsim

@@ -91,7 +91,7 @@ TEST(Reliability, ALowerRecordLevelKeepsNoFileOfTheEarlierRun) {
   ASSERT_EQ(wmsim("run --duration 2 --record summary --seed 3 --out " + d.string()).status, 0);
   std::set<std::string> names;
   for (const auto& e : fs::directory_iterator(d)) names.insert(e.path().filename().string());
-  EXPECT_EQ(names, (std::set<std::string>{"scenario.yaml", "summary.csv", "errors.sketch", "consistency.csv"}));
+  EXPECT_EQ(names, (std::set<std::string>{"scenario.yaml", "provenance.yaml", "summary.csv", "errors.sketch", "consistency.csv"}));
   EXPECT_NE(slurp(d / "scenario.yaml").find("seed: 3"), std::string::npos);
 }
 

@@ -1,8 +1,11 @@
 // World models that misbehave on purpose, for the end-to-end tests of plugin failures, and one
 // that behaves: each variant's name says what it does.
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <csignal>
+#include <cstdlib>
+#include <exception>
 #include <limits>
 #include <stdexcept>
 #include <thread>
@@ -13,7 +16,15 @@ namespace {
 
 using namespace wmsim;
 
-enum class Fault { none, throws, nan, far, slow, crash };
+enum class Fault { none, throws, nan, far, slow, crash, hang, exit0, terminate, overflow, hang_report };
+
+// Recurses until the stack is gone (the volatile buffer keeps every frame).
+int overflow(int depth) {
+  if (depth < 0) return 0;  // never: the stack ends first
+  volatile char frame[4096];
+  frame[0] = static_cast<char>(depth);
+  return overflow(depth + 1) + frame[0];
+}
 
 // Dead reckoning from odometry; the ball at its last own sighting. After 1 s of simulated time,
 // the fault.
@@ -31,11 +42,21 @@ class Faulty final : public WorldModelInterface {
       if (fault_ == Fault::throws) throw std::runtime_error("the filter diverged (on purpose)");
       if (fault_ == Fault::slow) std::this_thread::sleep_for(std::chrono::milliseconds(1000));
       if (fault_ == Fault::crash) std::raise(SIGSEGV);
+      if (fault_ == Fault::hang) {
+        std::atomic<unsigned> spin{0};
+        for (;;) spin.fetch_add(1, std::memory_order_relaxed);
+      }
+      if (fault_ == Fault::exit0) std::exit(0);
+      if (fault_ == Fault::terminate) std::terminate();
+      if (fault_ == Fault::overflow) seen_ = overflow(0) != 0;
     }
     broadcast.pose = pose_;
   }
   void on_message(const TeammateMessage&) override {}
   void report(TimeNs, Report& out) override {
+    if (t_ > kNsPerSecond && fault_ == Fault::hang_report) {
+      for (;;) std::this_thread::sleep_for(std::chrono::seconds(1));
+    }
     out.self = {};
     out.self.pose = pose_;
     out.self.valid = true;
@@ -61,9 +82,10 @@ class Faulty final : public WorldModelInterface {
 // numbered by its place in the look.
 class LastSightings final : public OpponentTracker {
  public:
-  explicit LastSightings(bool throws = false) : throws_(throws) {}
+  explicit LastSightings(bool throws = false, bool hangs = false) : throws_(throws), hangs_(hangs) {}
   void look(TimeNs t, const Pose2& observer, const std::vector<Vec2>& sightings, bool own) override {
     if (throws_ && t > kNsPerSecond) throw std::runtime_error("lost track of its tracks (on purpose)");
+    while (hangs_ && t > kNsPerSecond) std::this_thread::sleep_for(std::chrono::seconds(1));
     if (!own) return;
     t_ = t;
     last_.clear();
@@ -82,7 +104,7 @@ class LastSightings final : public OpponentTracker {
   }
 
  private:
-  bool throws_;
+  bool throws_, hangs_;
   TimeNs t_ = 0;
   std::vector<Vec2> last_;
 };
@@ -90,11 +112,22 @@ class LastSightings final : public OpponentTracker {
 void register_all(PluginRegistry& r) {
   r.add_opponent_tracker({"LastSightings", "test plugin: the newest own sightings",
                           [](const OpponentTrackerContext&) { return std::make_unique<LastSightings>(); }});
+  r.add_world_model({"NullFactory", "test plugin: its factory makes nothing",
+                     [](const WorldModelContext&) -> std::unique_ptr<WorldModelInterface> { return nullptr; }});
+  r.add_world_model({"FactoryThrows", "test plugin: its factory throws",
+                     [](const WorldModelContext&) -> std::unique_ptr<WorldModelInterface> {
+                       throw std::runtime_error("no map for this field (on purpose)");
+                     }});
+  r.add_opponent_tracker({"HangingTracker", "test plugin: its look never returns after 1 s",
+                          [](const OpponentTrackerContext&) { return std::make_unique<LastSightings>(false, true); }});
   r.add_opponent_tracker({"ThrowingTracker", "test plugin: throws after 1 s",
                           [](const OpponentTrackerContext&) { return std::make_unique<LastSightings>(true); }});
   const std::pair<const char*, Fault> faults[] = {{"DeadReckoning", Fault::none}, {"Throws", Fault::throws},
                                                   {"NaN", Fault::nan},           {"Far", Fault::far},
-                                                  {"Slow", Fault::slow},         {"Crash", Fault::crash}};
+                                                  {"Slow", Fault::slow},         {"Crash", Fault::crash},
+                                                  {"Hang", Fault::hang},         {"ExitZero", Fault::exit0},
+                                                  {"Terminate", Fault::terminate}, {"Overflow", Fault::overflow},
+                                                  {"HangInReport", Fault::hang_report}};
   for (const auto& [name, fault] : faults) {
     const Fault f = fault;
     r.add_world_model({name, std::string("test plugin: ") + name,
