@@ -161,6 +161,12 @@ std::size_t CsvTable::column(std::string_view name) const {
   throw InputError(path_ + ":1: missing column '" + std::string(name) + "'");
 }
 
+bool CsvTable::has_column(std::string_view name) const {
+  for (const std::string& h : header_)
+    if (h == name) return true;
+  return false;
+}
+
 double CsvTable::number(std::size_t row, std::size_t col, bool allow_empty) const {
   std::string_view s = rows_[row][col];
   if (s.empty()) {

@@ -62,6 +62,7 @@ class CsvTable {
   std::size_t rows() const { return rows_.size(); }
   // Column index of a header name; throws InputError if absent.
   std::size_t column(std::string_view name) const;
+  bool has_column(std::string_view name) const;
   std::string_view text(std::size_t row, std::size_t col) const { return rows_[row][col]; }
   // The cell as a number; an empty cell gives NaN only when allow_empty, else an InputError.
   double number(std::size_t row, std::size_t col, bool allow_empty = false) const;

@@ -129,6 +129,12 @@ std::vector<SummaryRow> Evaluator::finish(const std::string& run_dir, std::strin
   write_consistency_csv((dir / run_layout::kConsistency).string(), variant, network, nees_);
   // Last: the marker of a finished run.
   std::vector<SummaryRow> rows = summary_rows(variant, network, samples_);
+  // Report slots: every observer at every scored period, for itself, each teammate, the ball and
+  // the opponents as a set.
+  const std::size_t n = options_.robot_names.size(), ticks = options_.expected_ticks;
+  for (SummaryRow& r : rows) {
+    r.report_times = ticks * (r.kind == TargetKind::teammate ? n * (n > 0 ? n - 1 : 0) : n);
+  }
   write_summary_csv((dir / run_layout::kSummary).string(), rows);
   return rows;
 }

@@ -34,7 +34,7 @@ struct EvaluatorOptions {
   double robot_radius = 0.25;            ///< m: I/M = inertia_ratio * radius^2 (SPEC §6)
   EvaluationParams params;
   std::string errors_csv_path;           ///< where to write errors.csv; empty: not written
-  std::size_t expected_ticks = 0;        ///< reporting ticks of the run, to reserve sample storage
+  std::size_t expected_ticks = 0;        ///< scored periods of the run: the report slots (coverage) and reserved storage
   bool keep_samples = true;              ///< write errors.bin (every sample); errors.sketch is always written
   bool opponents = false;                ///< the run has opponents: reserve their samples
 };

@@ -202,6 +202,11 @@ void write_compare_figure(const CompareFigure& fig, const std::string& png_path,
      << double_quoted("boxes: quartiles (type 7); bar: median; cross: mean; whiskers: the most extreme samples within "
                       "1.5 IQR of the box; samples beyond are not drawn, their share is printed above the whisker")
      << " at screen 0.5,0.018 center font \",9\" tc rgb \"#444444\"\n";
+  if (!fig.coverage_notes.empty()) {
+    std::string text;
+    for (const std::string& n : fig.coverage_notes) text += (text.empty() ? "" : "; ") + n;
+    gp << "set label 102 " << double_quoted(text) << " at screen 0.5,0.045 center font \",10\" tc rgb \"#b00020\"\n";
+  }
   if (!fig.made_by.empty()) {
     gp << "set label 101 " << double_quoted("made by " + fig.made_by)
        << " at screen 0.5,0.905 center font \",9\" tc rgb \"#444444\"\n";
@@ -390,12 +395,30 @@ std::string compare_variants(const std::string& dir, const std::string& a, const
     fig.made_by = ca == cb ? ca : a + ": " + ca + "; " + b + ": " + cb;
   }
   for (auto& panel : fig.boxes) panel.resize(groups.size());
+  std::array<std::vector<std::array<double, 2>>, kNumAllStatistics> coverage;
+  for (auto& panel : coverage) panel.resize(groups.size());
   bool opponents = false;  // either side's runs had opponents: their figure too
   for (std::size_t g = 0; g < groups.size(); ++g) {
     for (std::size_t s = 0; s < 2; ++s) {
       const PooledRuns pooled = pool_runs(index[s]->runs_of(variant[s], groups[g]));
-      for (std::size_t p = 0; p < kNumAllStatistics; ++p) fig.boxes[p][g][s] = pooled.stats[p];
+      for (std::size_t p = 0; p < kNumAllStatistics; ++p) {
+        fig.boxes[p][g][s] = pooled.stats[p];
+        coverage[p][g][s] = pooled.coverage(p);
+      }
       opponents |= pooled.has_opponents();
+    }
+  }
+  // A comparison of two sides scored on different shares of their report times says so.
+  for (std::size_t p = 0; p < kNumStatistics; ++p) {
+    for (std::size_t g = 0; g < groups.size(); ++g) {
+      const double ca = coverage[p][g][0], cb = coverage[p][g][1];
+      if (!coverages_differ(ca, cb)) continue;
+      char note[200];
+      std::snprintf(note, sizeof note, "%s %s%s%s: %s scored on %.1f %% of report times, %s on %.1f %%",
+                    std::string(target_kind_name(kAllStatistics[p].kind)).c_str(),
+                    std::string(quantity_name(kAllStatistics[p].quantity)).c_str(), groups.size() > 1 ? ", " : "",
+                    groups.size() > 1 ? groups[g].c_str() : "", a.c_str(), 100.0 * ca, b.c_str(), 100.0 * cb);
+      fig.coverage_notes.push_back(note);
     }
   }
   std::string name = compare_figure_name(a, b, all ? "all" : options.network);

@@ -57,6 +57,9 @@ struct CompareFigure {
   std::array<std::vector<std::array<BoxStats, 2>>, kNumAllStatistics> boxes;  ///< [statistic][group][series]
   std::size_t first = 0;
   std::string made_by;  ///< the code that made the runs (eval/provenance.hpp), printed under the title
+  // Where the two series were scored on different shares of their report times (a model that
+  // reports only when sure): one line per statistic, printed in red at the bottom.
+  std::vector<std::string> coverage_notes;
 };
 
 // Draws fig into png_path; throws std::runtime_error when gnuplot cannot be run or fails.

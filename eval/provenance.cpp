@@ -25,7 +25,11 @@ std::string plugin_label(const PluginIdentity& p) {
 std::string RunIdentity::code_label() const {
   std::string s = "wmsim " + (version.empty() ? std::string("?") : version) + " build " +
                   (build_id.empty() ? std::string("unknown") : short_hash(build_id));
-  for (const PluginIdentity& p : plugins) s += "; plugin " + plugin_label(p) + " sha256 " + short_hash(p.sha256);
+  for (const PluginIdentity& p : plugins) {
+    const std::string file = fs::path(p.path).filename().string();
+    s += p.role == "opponent_tracker" ? "; opponent tracker " + p.name + " of plugin " + file : "; plugin " + file;
+    s += " sha256 " + short_hash(p.sha256);
+  }
   return s;
 }
 

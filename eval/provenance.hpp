@@ -40,7 +40,8 @@ struct RunIdentity {
   std::string scenario_sha256;
 
   // The code part, on one line without commas (a CSV cell): "wmsim 0.1.0 build 3fa2c1d9e0b1"
-  // and, per plugin, "; plugin libx.so (EKF) sha256 ab12cd34ef56".
+  // and, per plugin, "; plugin libx.so sha256 ab12cd34ef56" (for an opponent tracker "; opponent
+  // tracker NAME of plugin libx.so sha256 ...").
   std::string code_label() const;
   bool operator==(const RunIdentity&) const = default;
 };

@@ -39,6 +39,7 @@ struct SweepStats {
   std::map<Key, std::array<Summary, kNumStatistics>> pooled;
   std::map<SeedKey, std::array<double, kNumStatistics>> run_medians;
   std::map<Key, NeesTable> nees;  ///< pooled consistency.csv sums of the runs that have one
+  std::map<Key, std::array<double, kNumStatistics>> coverage;  ///< pooled share of report times scored (NaN: unknown)
   // The opponents' statistics (kAllStatistics after the first six), of the cells whose runs had
   // opponents.
   std::map<Key, std::array<Summary, kNumAllStatistics - kNumStatistics>> opponents;
@@ -65,6 +66,8 @@ SweepStats gather(const SweepIndex& index) {
       const PooledRuns pooled = pool_runs(index.runs_of(v, n));
       auto& out = st.pooled[{v, n}];
       for (std::size_t i = 0; i < kNumStatistics; ++i) out[i] = pooled.stats[i].summary;
+      auto& cov = st.coverage[{v, n}];
+      for (std::size_t i = 0; i < kNumStatistics; ++i) cov[i] = pooled.coverage(i);
       if (pooled.has_opponents()) {
         auto& opp = st.opponents[{v, n}];
         for (std::size_t i = kNumStatistics; i < kNumAllStatistics; ++i) opp[i - kNumStatistics] = pooled.stats[i].summary;
@@ -94,6 +97,12 @@ std::map<std::uint64_t, double> medians_by_seed(const SweepStats& st, const std:
   return out;
 }
 
+}  // namespace
+
+bool CheckResult::coverage_differs() const { return coverages_differ(coverage_a, coverage_b); }
+
+namespace {
+
 CheckResult judge(const FindingCheck& c, const SweepStats& st, const ReportOptions& opt) {
   CheckResult r;
   r.check = c;
@@ -102,6 +111,9 @@ CheckResult judge(const FindingCheck& c, const SweepStats& st, const ReportOptio
   if (pa == st.pooled.end() || pb == st.pooled.end()) return r;  // not run
   r.pooled_a = pa->second[stat];
   r.pooled_b = pb->second[stat];
+  r.coverage_a = st.coverage.at({c.a, c.network})[stat];
+  r.coverage_b = st.coverage.at({c.b, c.network})[stat];
+  r.ran = true;
   if (r.pooled_a.n == 0 || r.pooled_b.n == 0) return r;
 
   const auto ma = medians_by_seed(st, c.a, c.network, stat), mb = medians_by_seed(st, c.b, c.network, stat);
@@ -270,6 +282,11 @@ void write_finding(std::ostream& md, const FindingResult& fr, const std::string&
   for (const auto& r : fr.checks) {
     const auto& c = r.check;
     md << "| " << describe_check(c) << " | " << c.network << " | ";
+    if (r.verdict == Verdict::not_run && r.ran) {
+      md << fmt(r.pooled_a.median) << " | " << fmt(r.pooled_b.median) << " | – | – | – | – | – | – | no estimates to compare (n = "
+         << r.pooled_a.n << " for A, " << r.pooled_b.n << " for B) |\n";
+      continue;
+    }
     if (r.verdict == Verdict::not_run) {
       md << "– | – | – | – | – | – | – | – | not run (" << c.a << " or " << c.b << " on " << c.network
          << (c.expect == Expectation::gain_shrinks ? " or " + c.reference_network : std::string()) << ") |\n";
@@ -291,7 +308,9 @@ void write_finding(std::ostream& md, const FindingResult& fr, const std::string&
         md << "too few seeds | ";
       }
     }
-    md << verdict_name(r.verdict) << " |\n";
+    md << verdict_name(r.verdict);
+    if (r.coverage_differs()) md << " (" << coverage_note(r.coverage_a, r.coverage_b) << ")";
+    md << " |\n";
   }
   md << "\nA = the first variant of each check, B = the second; Δ = B − A per seed";
   bool gain = false, similar = false;
@@ -630,6 +649,19 @@ const std::vector<Hypothesis>& beyond_thesis_hypotheses() {
   return h;
 }
 
+std::vector<Finding> baseline_findings(const std::string& baseline, const std::vector<std::string>& variants,
+                                       const std::vector<std::string>& networks) {
+  std::vector<Finding> out;
+  for (const std::string& v : variants) {
+    if (v == baseline) continue;
+    Finding f{0, baseline, v, "all", v + " has a lower median than " + baseline + " for every target kind, quantity and network.", {}};
+    for (const auto& n : networks)
+      for (const Statistic& s : kStatistics) f.checks.push_back({baseline, v, n, s, Expectation::lower, ""});
+    out.push_back(std::move(f));
+  }
+  return out;
+}
+
 Finding best_variant_finding(const std::vector<std::string>& networks) {
   Finding f{0, "T", "U", "all",
             "U, made of what measurably helps, has a lower median than T for every target kind, quantity and network.",
@@ -653,10 +685,19 @@ std::string write_report(const std::string& dir, const ReportOptions& options) {
   require_one_cell(index, "report");
   if (index.runs.empty()) throw InputError((fs::path(dir) / "runs").string() + ": no finished runs");
   const SweepStats st = gather(index);
-  const std::vector<FindingResult> results = evaluate(st, thesis_findings(), options);
+  // --baseline: the sweep's variants against one of them, instead of the thesis's findings.
+  const bool against_baseline = !options.baseline.empty();
+  if (against_baseline && !index.has_variant(options.baseline)) {
+    std::string list;
+    for (const auto& v : index.variants()) list += (list.empty() ? "" : ", ") + v;
+    throw InputError("--baseline " + options.baseline + ": not a variant of the sweep in " + dir + "; it has " + list);
+  }
+  const std::vector<Finding> findings =
+      against_baseline ? baseline_findings(options.baseline, index.variants(), index.networks()) : thesis_findings();
+  const std::vector<FindingResult> results = evaluate(st, findings, options);
   // The robustness of the verdicts, for the whole design (not for one of its cells).
   Robustness robustness;
-  if (!study.empty() && options.where.empty()) {
+  if (!study.empty() && options.where.empty() && !against_baseline) {
     robustness = judge_robustness(one_at_a_time ? full : pool_one_at_a_time(study, options.reuse_stale), study, thesis_findings(), options);
   }
   const bool robust = !robustness.axes.empty();
@@ -727,24 +768,44 @@ std::string write_report(const std::string& dir, const ReportOptions& options) {
         "zero. Anything else is inconclusive. A finding agrees when all its checks agree and differs when any "
         "differs. Words like \"enormously\" or \"3x\" are not judged: compare the B/A column.\n\n";
 
-  md << "## Findings of the thesis (SPEC §7)\n\n";
-  md << "| finding | comparison | verdict |" << (robust ? " holds over the unstated parameters (Robustness of the verdicts) |" : "")
-     << "\n|--:|---|---|" << (robust ? "---|" : "") << "\n";
-  for (std::size_t i = 0; i < results.size(); ++i) {
-    const FindingResult& fr = results[i];
-    md << "| " << fr.finding.number << " | " << fr.finding.a << " vs " << fr.finding.b << " | "
-       << bold_verdict(fr.verdict) << " |";
-    if (robust) md << " " << holds_over(robustness, i) << " |";
+  if (against_baseline) {
+    md << "## Against the baseline " << options.baseline << "\n\n"
+       << "Each variant (B) against " << options.baseline << " (A), paired by seed, on every network both ran: "
+       << "\"agrees\" where B is lower, \"differs\" where B is higher, by the rule above.\n\n";
+    md << "| variant | verdict | checks lower | checks higher | inconclusive |\n|---|---|--:|--:|--:|\n";
+    for (const FindingResult& fr : results) {
+      std::size_t lower = 0, higher = 0, open = 0;
+      for (const CheckResult& c : fr.checks) {
+        lower += c.verdict == Verdict::agrees;
+        higher += c.verdict == Verdict::differs;
+        open += c.verdict == Verdict::inconclusive;
+      }
+      md << "| " << fr.finding.b << " | " << bold_verdict(fr.verdict) << " | " << lower << " | " << higher << " | " << open << " |\n";
+    }
     md << "\n";
-  }
-  md << "\n";
-  for (std::size_t i = 0; i < results.size(); ++i) {
-    write_finding(md, results[i], figures[i], options.similar_tolerance, "Finding " + std::to_string(results[i].finding.number),
-                  "Claim (SPEC §7)");
+    for (std::size_t i = 0; i < results.size(); ++i) {
+      write_finding(md, results[i], figures[i], options.similar_tolerance, results[i].finding.b, "Claim");
+    }
+  } else {
+    md << "## Findings of the thesis (SPEC §7)\n\n";
+    md << "| finding | comparison | verdict |" << (robust ? " holds over the unstated parameters (Robustness of the verdicts) |" : "")
+       << "\n|--:|---|---|" << (robust ? "---|" : "") << "\n";
+    for (std::size_t i = 0; i < results.size(); ++i) {
+      const FindingResult& fr = results[i];
+      md << "| " << fr.finding.number << " | " << fr.finding.a << " vs " << fr.finding.b << " | "
+         << bold_verdict(fr.verdict) << " |";
+      if (robust) md << " " << holds_over(robustness, i) << " |";
+      md << "\n";
+    }
+    md << "\n";
+    for (std::size_t i = 0; i < results.size(); ++i) {
+      write_finding(md, results[i], figures[i], options.similar_tolerance, "Finding " + std::to_string(results[i].finding.number),
+                    "Claim (SPEC §7)");
+    }
   }
   if (robust) write_robustness(md, dir, robustness, results, options);
   write_consistency(md, dir, index, st, options);
-  write_beyond(md, dir, index, own, full, st, options);
+  if (!against_baseline) write_beyond(md, dir, index, own, full, st, options);
   write_summary_tables(md, index, st);
   write_opponent_tables(md, index, st);
 

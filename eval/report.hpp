@@ -22,6 +22,7 @@
 // all its checks agree, differs when any differs, and is inconclusive otherwise; checks whose
 // variants or networks were not run are listed as not run.
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -80,11 +81,24 @@ struct ReportOptions {
   // with it, judges its findings at the baseline and adds "Robustness of the verdicts".
   std::vector<std::string> robustness;
   bool reuse_stale = false;  ///< pool runs made by different code (`--reuse-stale`), else MixedProvenance
+  // `--baseline V`: instead of the thesis's findings, every other variant of the sweep against V
+  // (baseline_findings), by the same rule; a variant of the sweep.
+  std::string baseline;
 };
+
+// Each variant of `variants` other than `baseline` against it: for every network of `networks`
+// and every target and quantity, "lower than the baseline" (A = the baseline, B = the variant).
+std::vector<Finding> baseline_findings(const std::string& baseline, const std::vector<std::string>& variants,
+                                       const std::vector<std::string>& networks);
 
 struct CheckResult {
   FindingCheck check;
   Summary pooled_a, pooled_b;      ///< pooled over seeds, on check.network
+  // The share of report times each side was scored on (NaN: unknown); sides that differ by more
+  // than kCoverageTolerance are flagged: a model that reports only when it is sure looks better.
+  double coverage_a = std::nan(""), coverage_b = std::nan("");
+  bool coverage_differs() const;
+  bool ran = false;                ///< both variants ran on check.network (a not_run verdict then means n = 0)
   std::vector<double> paired;      ///< per-seed differences (see the verdict rule)
   Interval interval;
   double tolerance = 0;            ///< kSimilar: the band's half-width

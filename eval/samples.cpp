@@ -9,6 +9,7 @@
 #include <cstring>
 #include <fstream>
 #include <iterator>
+#include <limits>
 #include <stdexcept>
 
 #include "core/csv.hpp"
@@ -199,7 +200,7 @@ std::vector<SummaryRow> summary_rows(std::string_view variant, std::string_view 
   const std::size_t n = samples.has_opponents() ? kNumAllStatistics : kNumStatistics;
   for (std::size_t i = 0; i < n; ++i) {
     rows.push_back({std::string(variant), std::string(network), kAllStatistics[i].kind, kAllStatistics[i].quantity,
-                    summarize(std::span<const float>(samples.series[i])), {}, {}});
+                    summarize(std::span<const float>(samples.series[i])), 0, {}, {}});
   }
   return rows;
 }
@@ -208,6 +209,8 @@ void write_summary_csv(const std::string& path, const std::vector<SummaryRow>& r
                        const std::vector<std::string>& axis_keys, bool with_made_by) {
   std::vector<std::string> columns = kSummaryColumns;
   columns.insert(columns.begin() + 2, axis_keys.begin(), axis_keys.end());
+  columns.push_back("report_times");
+  columns.push_back("coverage");
   if (with_made_by) columns.push_back("made_by");
   CsvWriter w(path, columns);
   for (const auto& r : rows) {
@@ -223,16 +226,40 @@ void write_summary_csv(const std::string& path, const std::vector<SummaryRow>& r
         w.cell(x);
       }
     }
+    if (r.report_times > 0) {
+      w.cell(static_cast<long long>(r.report_times));
+      w.cell(r.coverage());
+    } else {
+      w.empty().empty();
+    }
     if (with_made_by) w.text(r.made_by);
     w.end_row();
   }
   w.commit();
 }
 
+bool coverages_differ(double a, double b) {
+  return std::isfinite(a) && std::isfinite(b) && std::abs(a - b) > kCoverageTolerance;
+}
+
+std::string coverage_note(double a, double b) {
+  char s[160];
+  std::snprintf(s, sizeof s, "coverage differs: A scored on %.1f %% of report times, B on %.1f %%", 100.0 * a, 100.0 * b);
+  return s;
+}
+
+double SummaryRow::coverage() const {
+  return report_times > 0 ? static_cast<double>(summary.n) / static_cast<double>(report_times)
+                          : std::numeric_limits<double>::quiet_NaN();
+}
+
 std::vector<SummaryRow> read_summary_csv(const std::string& path) {
   const CsvTable t = CsvTable::read(path, kSummaryColumns);
   std::vector<std::size_t> col;
   for (const auto& c : kSummaryColumns) col.push_back(t.column(c));
+  // report_times is optional: a summary written before it has none.
+  const bool has_report_times = t.has_column("report_times");
+  const std::size_t report_col = has_report_times ? t.column("report_times") : 0;
   std::vector<SummaryRow> rows;
   for (std::size_t r = 0; r < t.rows(); ++r) {
     // Data rows start on line 2.
@@ -270,6 +297,14 @@ std::vector<SummaryRow> read_summary_csv(const std::string& path) {
     if (s.n > 0 && !(s.min <= s.q1 && s.q1 <= s.median && s.median <= s.q3 && s.q3 <= s.max &&
                      s.min - 1e-6 <= s.mean && s.mean <= s.max + 1e-6)) {
       throw InputError(where + "statistics out of order (need min <= q1 <= median <= q3 <= max, min <= mean <= max)");
+    }
+    if (has_report_times && !t.text(r, report_col).empty()) {
+      const double m = t.number(r, report_col);
+      if (!(m >= static_cast<double>(s.n)) || m != std::floor(m) || m > 1e15) {
+        throw InputError(where + "report_times '" + std::string(t.text(r, report_col)) +
+                         "' is not a count of at least n = " + std::to_string(s.n));
+      }
+      row.report_times = static_cast<std::size_t>(m);
     }
     rows.push_back(std::move(row));
   }

@@ -101,14 +101,28 @@ struct SummaryRow {
   TargetKind kind = TargetKind::self;
   Quantity quantity = Quantity::pose;
   Summary summary;
+  // Report slots of the target: one per observer (and, for teammates, per observed teammate) per
+  // scored period, whether the world model had an estimate then or not; summary.n of them were
+  // scored. coverage() = n / report_times: a model that reports only when it is sure is seen.
+  // 0: not known (a summary.csv from before the column).
+  std::size_t report_times = 0;
+  double coverage() const;  ///< NaN when report_times is 0
   std::vector<std::string> axis_values;  ///< a sweep's summary: the cell's values, one per axis
   std::string made_by;                   ///< a sweep's summary: the code that made the runs (eval/provenance.hpp)
 };
 
+// Two coverages (shares of the report times scored) further apart than this are flagged by
+// compare and report: a model that reports only when it is sure would look better.
+inline constexpr double kCoverageTolerance = 0.01;
+bool coverages_differ(double coverage_a, double coverage_b);  ///< both known and apart by more than the tolerance
+// "coverage differs: A scored on 71.0 % of report times, B on 100.0 %".
+std::string coverage_note(double coverage_a, double coverage_b);
+
 // The rows of one (variant, network) in kAllStatistics order: six, or twelve with opponents.
 std::vector<SummaryRow> summary_rows(std::string_view variant, std::string_view network,
                                      const ErrorSamples& samples);
-// Writes rows as summary.csv atomically (written under .partial, renamed when whole). A sweep's
+// Writes rows as summary.csv atomically (written under .partial, renamed when whole), with the
+// columns report_times and coverage after mean (empty where report_times is 0). A sweep's
 // summary has a column per axis, named axis_keys[i], between network and target_kind, holding
 // each row's axis_values[i]; with_made_by: a last column made_by holding each row's made_by.
 void write_summary_csv(const std::string& path, const std::vector<SummaryRow>& rows,

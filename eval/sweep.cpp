@@ -7,6 +7,7 @@
 #include <charconv>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <fstream>
 #include <iterator>
 #include <map>
@@ -389,8 +390,10 @@ bool made_from_scenario(const SweepJob& job) {
 
 namespace {
 
-// A finished run's summary.csv, checked against its folder; returns the sample counts.
-std::array<std::size_t, kNumAllStatistics> checked_counts(const SweepJob& job) {
+// A finished run's summary.csv, checked against its folder; returns the sample counts (and, if
+// asked, the report slots).
+std::array<std::size_t, kNumAllStatistics> checked_counts(const SweepJob& job,
+                                                          std::array<std::size_t, kNumAllStatistics>* report_times = nullptr) {
   const std::string summary_path = (fs::path(job.run_dir) / run_layout::kSummary).string();
   const std::vector<SummaryRow> rows = read_summary_csv(summary_path);
   if (rows.size() != kNumStatistics && rows.size() != kNumAllStatistics) {
@@ -404,6 +407,7 @@ std::array<std::size_t, kNumAllStatistics> checked_counts(const SweepJob& job) {
                        ", but the folder is " + job.name());
     }
     n[statistic_index(r.kind, r.quantity)] = r.summary.n;
+    if (report_times) (*report_times)[statistic_index(r.kind, r.quantity)] = r.report_times;
   }
   return n;
 }
@@ -445,8 +449,22 @@ bool runs_kept_samples(const std::vector<const SweepJob*>& runs) {
   });
 }
 
+double PooledRuns::coverage(std::size_t statistic) const {
+  const std::size_t m = report_times[statistic];
+  return m > 0 ? static_cast<double>(stats[statistic].summary.n) / static_cast<double>(m) : std::numeric_limits<double>::quiet_NaN();
+}
+
 PooledRuns pool_runs(const std::vector<const SweepJob*>& runs) {
   PooledRuns out;
+  // The report slots: summed only when every run says (one summary.csv without them: unknown).
+  bool all_known = true;
+  for (const SweepJob* r : runs) {
+    std::array<std::size_t, kNumAllStatistics> m{};
+    checked_counts(*r, &m);
+    for (std::size_t i = 0; i < kNumAllStatistics; ++i) out.report_times[i] += m[i];
+    all_known &= m[0] > 0;
+  }
+  if (!all_known) out.report_times.fill(0);
   out.exact = runs_kept_samples(runs);
   if (out.exact) {
     const ErrorSamples pooled = pooled_samples(runs);
@@ -471,8 +489,9 @@ std::vector<SummaryRow> sweep_summary_rows(const std::vector<SweepJob>& jobs) {
     // The opponents' rows when the cell's runs had opponents.
     const std::size_t n_rows = pooled.has_opponents() ? kNumAllStatistics : kNumStatistics;
     for (std::size_t k = 0; k < n_rows; ++k) {
-      rows.push_back({sorted[i].variant, sorted[i].network, kAllStatistics[k].kind, kAllStatistics[k].quantity,
-                      pooled.stats[k].summary, sorted[i].axis_values, {}});
+      SummaryRow row{sorted[i].variant, sorted[i].network, kAllStatistics[k].kind, kAllStatistics[k].quantity,
+                     pooled.stats[k].summary, pooled.report_times[k], sorted[i].axis_values, {}};
+      rows.push_back(std::move(row));
     }
     i = j;
   }
@@ -564,6 +583,10 @@ std::vector<std::uint64_t> SweepIndex::seeds(std::string_view variant, std::stri
     if (r.variant == variant && r.network == network) out.push_back(r.seed);
   }
   return out;
+}
+
+bool SweepIndex::has_variant(std::string_view variant) const {
+  return std::any_of(runs.begin(), runs.end(), [&](const SweepJob& r) { return r.variant == variant; });
 }
 
 bool SweepIndex::has(std::string_view variant, std::string_view network) const {

@@ -150,6 +150,10 @@ struct PooledRuns {
   // Whether the runs had opponents: their statistics have samples.
   bool has_opponents() const { return stats[kNumStatistics].summary.n > 0; }
   bool exact = true;  ///< the quantiles are exact (every run kept its samples)
+  // The runs' report slots per statistic, summed (SummaryRow::report_times; 0 where a run's
+  // summary.csv does not say), and the share of them scored.
+  std::array<std::size_t, kNumAllStatistics> report_times{};
+  double coverage(std::size_t statistic) const;
 };
 PooledRuns pool_runs(const std::vector<const SweepJob*>& runs);
 // Whether every run kept its samples (errors.bin), so pooling them is exact.
@@ -183,6 +187,7 @@ struct SweepIndex {
   std::vector<std::string> networks() const;  ///< in canonical order
   std::vector<std::uint64_t> seeds(std::string_view variant, std::string_view network) const;
   bool has(std::string_view variant, std::string_view network) const;
+  bool has_variant(std::string_view variant) const;
   // The finished runs of (variant, network), in seed order.
   std::vector<const SweepJob*> runs_of(std::string_view variant, std::string_view network) const;
   // The values of an axis that the finished runs hold, in the grid's order.

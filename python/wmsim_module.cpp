@@ -81,8 +81,11 @@ struct TempDir {
 py::dict summary_columns(const std::vector<SummaryRow>& rows, const std::vector<GridAxis>& axes = {}) {
   std::vector<std::string> variant, network, kind, quantity;
   std::vector<std::size_t> n;
-  std::vector<double> mn, q1, med, q3, mx, mean;
+  std::vector<double> mn, q1, med, q3, mx, mean, coverage;
+  std::vector<std::size_t> report_times;
   for (const SummaryRow& r : rows) {
+    report_times.push_back(r.report_times);
+    coverage.push_back(r.coverage());
     variant.push_back(r.variant);
     network.push_back(r.network);
     kind.emplace_back(target_kind_name(r.kind));
@@ -110,6 +113,8 @@ py::dict summary_columns(const std::vector<SummaryRow>& rows, const std::vector<
   for (auto [name, col] : {std::pair{"min", &mn}, {"q1", &q1}, {"median", &med}, {"q3", &q3}, {"max", &mx}, {"mean", &mean}}) {
     d[name] = py::array_t<double>(static_cast<py::ssize_t>(col->size()), col->data());
   }
+  d["report_times"] = py::array_t<std::size_t>(static_cast<py::ssize_t>(report_times.size()), report_times.data());
+  d["coverage"] = py::array_t<double>(static_cast<py::ssize_t>(coverage.size()), coverage.data());
   return d;
 }
 

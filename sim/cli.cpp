@@ -68,10 +68,11 @@ commands:
       box plots of variant A against B from the sweep in DIR: DIR/figures/compare-A-B-NET.png;
       --where picks one cell of a sweep with axes; with --against, B comes from the sweep in DIR2
       (one variant in two worlds, say), with --against-where from another cell of DIR (or DIR2)
-  report DIR [--where KEY=VALUE]... [--robustness DIR2]...
+  report DIR [--where KEY=VALUE]... [--robustness DIR2]... [--baseline V]
       DIR/report.md (report-SLICE.md): the sweep's tables, the nine comparisons' figures, the
       thesis's findings checked; for a --vary sweep (or with --robustness and such sweeps,
-      pooled), how each verdict holds as each varied key moves
+      pooled), how each verdict holds as each varied key moves; --baseline V: every other variant
+      against V (paired by seed, the same rule) instead of the thesis's findings
   plot DIR --x KEY [--variants A,B,...] [--target ball] [--quantity position] [--where KEY=VALUE]...
       each variant's median and quartile band against the axis KEY, one panel per network:
       DIR/figures/sensitivity-KEY-TARGET-QUANTITY[-WHERE].png and .csv
@@ -198,11 +199,12 @@ void print_summary(const std::vector<SummaryRow>& rows) {
   // The quantity column as wide as its longest name (the opponents' are longer).
   int w = 9;
   for (const SummaryRow& r : rows) w = std::max(w, static_cast<int>(quantity_name(r.quantity).size()));
-  std::printf("%-9s %-*s %8s %9s %9s %9s %9s  %s\n", "target", w, "quantity", "n", "q1", "median", "q3", "mean", "unit");
+  std::printf("%-9s %-*s %8s %9s %9s %9s %9s %9s  %s\n", "target", w, "quantity", "n", "coverage", "q1", "median", "q3",
+              "mean", "unit");
   for (const SummaryRow& r : rows) {
     const Summary& m = r.summary;
-    std::printf("%-9s %-*s %8zu %9.4f %9.4f %9.4f %9.4f  %s\n", std::string(target_kind_name(r.kind)).c_str(), w,
-                std::string(quantity_name(r.quantity)).c_str(), m.n, m.q1, m.median, m.q3, m.mean,
+    std::printf("%-9s %-*s %8zu %8.1f%% %9.4f %9.4f %9.4f %9.4f  %s\n", std::string(target_kind_name(r.kind)).c_str(), w,
+                std::string(quantity_name(r.quantity)).c_str(), m.n, 100.0 * r.coverage(), m.q1, m.median, m.q3, m.mean,
                 std::string(quantity_unit(r.quantity)).c_str());
   }
 }
@@ -689,8 +691,8 @@ int cmd_compare(const std::vector<std::string>& words) {
 }
 
 int cmd_report(const std::vector<std::string>& words) {
-  const Args a = parse_args(words, 1, {"--where", "--robustness"}, {"--reuse-stale"});
-  if (a.positional.size() != 1) throw InputError("usage: wmsim report DIR [--where KEY=VALUE]... [--robustness DIR2]...");
+  const Args a = parse_args(words, 1, {"--where", "--robustness", "--baseline"}, {"--reuse-stale"});
+  if (a.positional.size() != 1) throw InputError("usage: wmsim report DIR [--where KEY=VALUE]... [--robustness DIR2]... [--baseline V]");
   ReportOptions options;
   options.where = parse_where_options(a, "--where");
   for (auto [b, e] = a.options.equal_range("--robustness"); b != e; ++b) {
@@ -698,6 +700,11 @@ int cmd_report(const std::vector<std::string>& words) {
     options.robustness.push_back(b->second);
   }
   options.reuse_stale = reuse_stale(a);
+  if (auto b = single(a, "--baseline")) {
+    if (b->empty()) throw InputError("--baseline: empty variant name");
+    if (!options.robustness.empty()) throw InputError("--baseline: not with --robustness (which judges the thesis's findings)");
+    options.baseline = *b;
+  }
   const std::string path = write_report(a.positional[0], options);
   std::printf("wmsim report: %s\n", path.c_str());
   return 0;

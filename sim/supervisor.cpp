@@ -37,6 +37,7 @@ struct Site {
 struct SummaryCell {
   int kind = 0, quantity = 0;
   Summary summary;
+  std::size_t report_times = 0;
 };
 
 // Shared by the supervised process (which writes) and its supervisor (which reads). Its atomics
@@ -164,7 +165,7 @@ enum ChildStatus { kOk = 0, kError = 1, kBadInput = 2, kInterrupted = 3, kPlugin
     shared->n_rows = static_cast<int>(std::min<std::size_t>(r.summary.size(), kMaxRows));
     for (int i = 0; i < shared->n_rows; ++i) {
       const SummaryRow& row = r.summary[static_cast<std::size_t>(i)];
-      shared->rows[i] = {static_cast<int>(row.kind), static_cast<int>(row.quantity), row.summary};
+      shared->rows[i] = {static_cast<int>(row.kind), static_cast<int>(row.quantity), row.summary, row.report_times};
     }
     shared->finished.store(1, std::memory_order_release);
     status = kOk;
@@ -296,7 +297,8 @@ RunResult run_supervised(const Scenario& scenario, const RunConfig& config,
     for (int i = 0; i < shared->n_rows; ++i) {
       const SummaryCell& c = shared->rows[i];
       r.summary.push_back({scenario.estimators.variant, std::string(enum_name(scenario.network.condition)),
-                           static_cast<TargetKind>(c.kind), static_cast<Quantity>(c.quantity), c.summary, {}, {}});
+                           static_cast<TargetKind>(c.kind), static_cast<Quantity>(c.quantity), c.summary, c.report_times,
+                           {}, {}});
     }
     return r;
   }

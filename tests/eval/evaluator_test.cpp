@@ -78,7 +78,9 @@ TEST(Evaluator, ScoresOpponentTracksAsASetAndWritesTheirRowsOnlyThen) {
 
 TEST(Evaluator, FinishWritesErrorsCsvErrorsBinAndSummary) {
   const auto d = fresh_dir("evaluator_finish");
-  Evaluator ev(two_robots((d / "errors.csv").string()));
+  EvaluatorOptions o = two_robots((d / "errors.csv").string());
+  o.expected_ticks = 2;  // two scored periods: 2 x 2 report times for self and the ball, 2 x 2 x 1 for teammates
+  Evaluator ev(o);
   ev.score_robot(30 * kNsPerMs, 0, 0, {{1.5, 1}, 0.0}, {0, 0}, 0.0, {{1, 1}, 0.0}, {0, 0}, 0.0);
   ev.score_robot(30 * kNsPerMs, 1, 0, {{1, 1.25}, 0.0}, {0, 0}, 0.0, {{1, 1}, 0.0}, {0, 0}, 0.0);
   ev.score_ball(60 * kNsPerMs, 0, {1, 0}, {0, 0}, {0, 0}, {0, 0});
@@ -95,13 +97,16 @@ TEST(Evaluator, FinishWritesErrorsCsvErrorsBinAndSummary) {
   const ErrorSamples back = read_error_samples((d / "errors.bin").string());
   for (std::size_t i = 0; i < kNumStatistics; ++i) EXPECT_EQ(back.series[i], ev.samples().series[i]);
   EXPECT_EQ(slurp(d / "summary.csv"),
-            "variant,network,target_kind,quantity,n,min,q1,median,q3,max,mean\n"
-            "R,good,self,pose,1,0.500000,0.500000,0.500000,0.500000,0.500000,0.500000\n"
-            "R,good,self,twist,1,0.000000,0.000000,0.000000,0.000000,0.000000,0.000000\n"
-            "R,good,teammate,pose,1,0.250000,0.250000,0.250000,0.250000,0.250000,0.250000\n"
-            "R,good,teammate,twist,1,0.000000,0.000000,0.000000,0.000000,0.000000,0.000000\n"
-            "R,good,ball,position,1,1.000000,1.000000,1.000000,1.000000,1.000000,1.000000\n"
-            "R,good,ball,velocity,1,0.000000,0.000000,0.000000,0.000000,0.000000,0.000000\n");
+            "variant,network,target_kind,quantity,n,min,q1,median,q3,max,mean,report_times,coverage\n"
+            "R,good,self,pose,1,0.500000,0.500000,0.500000,0.500000,0.500000,0.500000,4,0.250000\n"
+            "R,good,self,twist,1,0.000000,0.000000,0.000000,0.000000,0.000000,0.000000,4,0.250000\n"
+            "R,good,teammate,pose,1,0.250000,0.250000,0.250000,0.250000,0.250000,0.250000,4,0.250000\n"
+            "R,good,teammate,twist,1,0.000000,0.000000,0.000000,0.000000,0.000000,0.000000,4,0.250000\n"
+            "R,good,ball,position,1,1.000000,1.000000,1.000000,1.000000,1.000000,1.000000,4,0.250000\n"
+            "R,good,ball,velocity,1,0.000000,0.000000,0.000000,0.000000,0.000000,0.000000,4,0.250000\n");
+  const auto rows = read_summary_csv((d / "summary.csv").string());
+  EXPECT_EQ(rows[0].report_times, 4u);
+  EXPECT_DOUBLE_EQ(rows[0].coverage(), 0.25);
   EXPECT_THROW(ev.finish(d.string(), "R", "good"), std::logic_error);
   EXPECT_THROW(ev.score_ball(90 * kNsPerMs, 0, {}, {}, {}, {}), std::logic_error);
 }

@@ -145,8 +145,9 @@ TEST(Samples, SummaryCsvRoundTrips) {
   const auto rows = summary_rows("R", "good", some_samples());
   write_summary_csv(p, rows);
   const std::string text = slurp(p);
-  EXPECT_EQ(text.substr(0, text.find('\n')), "variant,network,target_kind,quantity,n,min,q1,median,q3,max,mean");
-  EXPECT_NE(text.find("\nR,good,teammate,twist,0,,,,,,\n"), std::string::npos) << text;
+  EXPECT_EQ(text.substr(0, text.find('\n')), "variant,network,target_kind,quantity,n,min,q1,median,q3,max,mean,report_times,coverage");
+  // Unknown report times (none given): both columns empty.
+  EXPECT_NE(text.find("\nR,good,teammate,twist,0,,,,,,,,\n"), std::string::npos) << text;
   const auto back = read_summary_csv(p);
   ASSERT_EQ(back.size(), 6u);
   for (std::size_t i = 0; i < 6; ++i) {

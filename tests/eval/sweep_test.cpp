@@ -217,7 +217,7 @@ TEST(SweepGrid, TheSummaryHasAColumnPerAxisAndPoolsEachCell) {
   const auto jobs = fake_grid(dir);
   write_sweep_summary((dir / "summary.csv").string(), jobs, read_sweep_definition(dir.string()).axes);
   const std::string csv = slurp(dir / "summary.csv");
-  EXPECT_EQ(csv.substr(0, csv.find('\n')), "variant,network,k,target_kind,quantity,n,min,q1,median,q3,max,mean,made_by");
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), "variant,network,k,target_kind,quantity,n,min,q1,median,q3,max,mean,report_times,coverage,made_by");
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 2 * 3 * 6);
   EXPECT_NE(csv.find("\nR,good,0.5,self,pose,360,"), std::string::npos) << csv.substr(0, 300);
 }

@@ -32,10 +32,10 @@ namespace fs = std::filesystem;
 // errors.sketch and provenance.yaml aside: the sketch is checked to be the sketch of errors.bin's samples): the thesis
 // scenario, network medium, seed 7, 6 s, record level particles.
 const std::map<std::string, std::uint64_t> kPinned = {
-    {"O", 0x339f0356eeae0226ULL},  {"P", 0xa2d061151d0cf1c9ULL},  {"Q", 0x0503e37bed28c44cULL},
-    {"R", 0xceea290d4d4ad159ULL},  {"RB", 0x38bfb81c7b1bb9eeULL}, {"S", 0xc40cd9428c309e0aULL},
-    {"SB", 0xc1ff08aff96a6963ULL}, {"SC", 0x51accbc4f1d0aba8ULL}, {"SD", 0xa26f7937f12bad97ULL},
-    {"T", 0x65e7f0806d64ad86ULL},
+    {"O", 0xfee77cf8e4b52809ULL},  {"P", 0x85e233d4497b799eULL},  {"Q", 0xa4306e1169bb88ffULL},
+    {"R", 0xbf7e5ff72cdc5c08ULL},  {"RB", 0x39fa420122626e2fULL}, {"S", 0x731b840771a416cdULL},
+    {"SB", 0x74a1238bdddea906ULL}, {"SC", 0xb08296015a1ffe83ULL}, {"SD", 0x1c10b80f7d09588cULL},
+    {"T", 0xedca16d46f953a35ULL},
 };
 
 std::uint64_t hash_run(const fs::path& dir) {

@@ -125,6 +125,37 @@ INSTANTIATE_TEST_SUITE_P(
                                    "map for this field (on purpose)", ""}),
     [](const ::testing::TestParamInfo<FatalCase>& i) { return std::string(i.param.variant); });
 
+TEST(Plugins, SelectiveReportingIsVisibleAndTheReportJudgesPluginsAgainstABaseline) {
+  const auto d = fresh_dir("plugin_coverage");
+  const auto r = wmsim("sweep --plugin " + kPlugin + " --variants DeadReckoning,SeenBallOnly --networks good,bad --seeds 2 "
+                       "--duration 4 --jobs 2 --out " + (d / "s").string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  // Every run's summary.csv and the pooled one give each target's report times and coverage.
+  const CsvTable t = CsvTable::read((d / "s" / "summary.csv").string(), {"variant", "target_kind", "n", "report_times", "coverage"});
+  double full = -1, selective = -1;
+  for (std::size_t i = 0; i < t.rows(); ++i) {
+    if (t.text(i, t.column("target_kind")) != "ball") continue;
+    const double c = t.number(i, t.column("coverage"));
+    EXPECT_NEAR(c, t.number(i, t.column("n")) / t.number(i, t.column("report_times")), 1e-6);
+    (t.text(i, 0) == "SeenBallOnly" ? selective : full) = c;
+  }
+  EXPECT_GT(full, 0.9);
+  EXPECT_LT(selective, full - 0.05);
+  const auto rep = wmsim("report " + (d / "s").string() + " --baseline DeadReckoning");
+  ASSERT_EQ(rep.status, 0) << rep.err;
+  const std::string md = slurp(d / "s" / "report.md");
+  EXPECT_NE(md.find("## Against the baseline DeadReckoning"), std::string::npos);
+  EXPECT_NE(md.find("### SeenBallOnly: DeadReckoning vs SeenBallOnly"), std::string::npos);
+  EXPECT_NE(md.find("(coverage differs: A scored on 100.0 % of report times, B on "), std::string::npos) << md.substr(0, 4000);
+  // Not the thesis's findings, which these variants cannot answer.
+  EXPECT_EQ(md.find("Findings of the thesis"), std::string::npos);
+  EXPECT_EQ(md.find("not run ("), std::string::npos);
+  const auto bad = wmsim("report " + (d / "s").string() + " --baseline T");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("--baseline T: not a variant of the sweep in "), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("it has DeadReckoning, SeenBallOnly"), std::string::npos) << bad.err;
+}
+
 TEST(Plugins, AHungOpponentTrackerIsStoppedAtItsBudget) {
   const auto d = fresh_dir("plugin_hung_tracker");
   const auto r = wmsim("run " + std::string(WMSIM_SOURCE_DIR) + "/scenarios/match.yaml --plugin " + kPlugin +

@@ -28,7 +28,7 @@ TEST(Study, AGridAxisBecomesAColumnAndAFolderLevel) {
   ASSERT_EQ(r.status, 0) << r.err;
   const std::string csv = slurp(d / "summary.csv");
   EXPECT_EQ(first_line(csv),
-            "variant,network,network.bad.latency_mean,target_kind,quantity,n,min,q1,median,q3,max,mean,made_by");
+            "variant,network,network.bad.latency_mean,target_kind,quantity,n,min,q1,median,q3,max,mean,report_times,coverage,made_by");
   // 2 variants x 2 networks x 2 values x 6 statistics, in order: variant, network, value.
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 2 * 2 * 2 * 6);
   EXPECT_NE(csv.find("\nS,good,0.3,self,pose,"), std::string::npos);
@@ -47,7 +47,7 @@ TEST(Study, ScenariosAreAnAxisNamedByTheirFiles) {
                             (d / "W").string());
   ASSERT_EQ(r.status, 0) << r.err;
   const std::string csv = slurp(d / "W" / "summary.csv");
-  EXPECT_EQ(first_line(csv), "variant,network,scenario,target_kind,quantity,n,min,q1,median,q3,max,mean,made_by");
+  EXPECT_EQ(first_line(csv), "variant,network,scenario,target_kind,quantity,n,min,q1,median,q3,max,mean,report_times,coverage,made_by");
   EXPECT_NE(csv.find("\nR,good,realism-ball,ball,position,"), std::string::npos);
   // Each world's run is the run of that scenario file.
   const CliResult one = wmsim("run " + src + "realism-ball.yaml --variant R --network good --seed 1 --duration 2 --record summary --out " +
@@ -247,7 +247,7 @@ TEST(Study, VaryOneKeyAtATimeFromTheScenariosValue) {
   // summary.csv has a column per key, each cell's row with the baseline's other values.
   const std::string csv = slurp(d / "summary.csv");
   EXPECT_EQ(first_line(csv), "variant,network,estimators.ball_pf.particles,estimators.history.max_count,target_kind,"
-                             "quantity,n,min,q1,median,q3,max,mean,made_by");
+                             "quantity,n,min,q1,median,q3,max,mean,report_times,coverage,made_by");
   EXPECT_NE(csv.find("\nS,good,50,16,ball,position,"), std::string::npos);
   EXPECT_EQ(csv.find("\nS,good,50,4,"), std::string::npos);
   // The status says what the design is; a plot along one key pins the other to its baseline.

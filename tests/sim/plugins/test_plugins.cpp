@@ -16,7 +16,7 @@ namespace {
 
 using namespace wmsim;
 
-enum class Fault { none, throws, nan, far, slow, crash, hang, exit0, terminate, overflow, hang_report };
+enum class Fault { none, throws, nan, far, slow, crash, hang, exit0, terminate, overflow, hang_report, seen_ball_only };
 
 // Recurses until the stack is gone (the volatile buffer keeps every frame).
 int overflow(int depth) {
@@ -34,6 +34,7 @@ class Faulty final : public WorldModelInterface {
   void on_sensor_frame(const SensorFrame& frame, TeammateMessage& broadcast) override {
     pose_ = compose(pose_, frame.odometry);
     t_ = frame.t;
+    seen_now_ = frame.ball_seen;
     if (frame.ball_seen) {
       ball_ = to_parent(pose_, frame.ball);
       seen_ = true;
@@ -63,7 +64,8 @@ class Faulty final : public WorldModelInterface {
     out.self.data_t = t_;
     out.teammates.assign(static_cast<std::size_t>(n_), ObjectEstimate{});
     out.ball = {};
-    out.ball.valid = seen_;
+    // SeenBallOnly: the ball only while it is in sight, an easier score on fewer report times.
+    out.ball.valid = fault_ == Fault::seen_ball_only ? seen_now_ : seen_;
     out.ball.pose.p = ball_;
     if (t_ > kNsPerSecond && fault_ == Fault::nan) out.self.pose.p.x = std::numeric_limits<double>::quiet_NaN();
     if (t_ > kNsPerSecond && fault_ == Fault::far) out.ball.pose.p = {500.0, 0.0};
@@ -72,7 +74,7 @@ class Faulty final : public WorldModelInterface {
  private:
   Pose2 pose_;
   Vec2 ball_;
-  bool seen_ = false;
+  bool seen_ = false, seen_now_ = false;
   TimeNs t_ = 0;
   Fault fault_;
   int n_;
@@ -127,7 +129,8 @@ void register_all(PluginRegistry& r) {
                                                   {"Slow", Fault::slow},         {"Crash", Fault::crash},
                                                   {"Hang", Fault::hang},         {"ExitZero", Fault::exit0},
                                                   {"Terminate", Fault::terminate}, {"Overflow", Fault::overflow},
-                                                  {"HangInReport", Fault::hang_report}};
+                                                  {"HangInReport", Fault::hang_report},
+                                                  {"SeenBallOnly", Fault::seen_ball_only}};
   for (const auto& [name, fault] : faults) {
     const Fault f = fault;
     r.add_world_model({name, std::string("test plugin: ") + name,
