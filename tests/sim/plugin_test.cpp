@@ -82,8 +82,8 @@ INSTANTIATE_TEST_SUITE_P(
 // process), so each is the plugin's failure, named with its call, and no folder is left.
 struct FatalCase {
   const char* variant;
-  std::string expect;        ///< in the one line of stderr
-  std::string under_sanitizer;  ///< what a sanitizer's own handler makes of it, if it intervenes
+  std::string expect;           ///< in the one line of stderr
+  std::string under_sanitizer;  ///< or this: a sanitizer's own handler (abort_on_error, its leak check at exit) intervened
 };
 
 class PluginFatal : public ::testing::TestWithParam<FatalCase> {};
@@ -112,13 +112,13 @@ INSTANTIATE_TEST_SUITE_P(
                           "return within the budget of 1 s (--plugin-budget); it was stopped", ""},
         FatalCase{"HangInReport", "variant HangInReport, robot alpha, t = 1.020 s, report: did not return within the budget", ""},
         FatalCase{"Crash", "wmsim: plugin " + kPlugin + " crashed (SIGSEGV) in on_sensor_frame of variant Crash, robot alpha, "
-                           "at t = 1.020 s", "ended the run's process (exit status "},
-        FatalCase{"Terminate", "crashed (SIGABRT) in on_sensor_frame of variant Terminate, robot alpha, at t = 1.020 s",
-                  "ended the run's process (exit status "},
+                           "at t = 1.020 s", "crashed (SIGABRT) in on_sensor_frame of variant Crash, robot alpha, at t = 1.020 s"},
+        FatalCase{"Terminate", "crashed (SIGABRT) in on_sensor_frame of variant Terminate, robot alpha, at t = 1.020 s", ""},
         FatalCase{"Overflow", "crashed (SIGSEGV) in on_sensor_frame of variant Overflow, robot alpha, at t = 1.020 s",
-                  "ended the run's process (exit status "},
+                  "crashed (SIGABRT) in on_sensor_frame of variant Overflow, robot alpha, at t = 1.020 s"},
         FatalCase{"ExitZero", "wmsim: plugin " + kPlugin + " ended the run's process (exit status 0) in on_sensor_frame of "
-                              "variant ExitZero, robot alpha, at t = 1.020 s, before the run finished", ""},
+                              "variant ExitZero, robot alpha, at t = 1.020 s, before the run finished",
+                  "ended the run's process (exit status "},
         FatalCase{"NullFactory", "wmsim: plugin " + kPlugin + ": variant NullFactory, robot alpha, its factory: made no world "
                                  "model (a null pointer)", ""},
         FatalCase{"FactoryThrows", "wmsim: plugin " + kPlugin + ": variant FactoryThrows, robot alpha, its factory: threw no "
@@ -234,12 +234,9 @@ TEST(Plugins, ASweepGoesOnPastAFailingPluginAndListsItsFailedRuns) {
                        "--duration 2 --jobs 2 --out " + (d / "s").string());
   EXPECT_EQ(r.status, 1) << r.err;
   EXPECT_NE(r.err.find("2 run(s) of the sweep failed"), std::string::npos) << r.err;
-  // SIGSEGV, or an exit where a sanitizer catches the crash first.
-  EXPECT_TRUE(r.err.find("run Crash-good-1: exit status 1: plugin " + kPlugin + " crashed (SIGSEGV) in on_sensor_frame of "
-                         "variant Crash, robot alpha, at t = 1.020 s") != std::string::npos ||
-              r.err.find("run Crash-good-1: exit status 1: plugin " + kPlugin + " ended the run's process (exit status ") !=
-                  std::string::npos)
-      << r.err;
+  // SIGSEGV, or SIGABRT where a sanitizer catches the crash first (abort_on_error).
+  EXPECT_NE(r.err.find("run Crash-good-1: exit status 1: plugin " + kPlugin + " crashed (SIG"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(") in on_sensor_frame of variant Crash, robot alpha, at t = 1.020 s"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("run Throws-good-1: exit status 1: plugin " + kPlugin + ": variant Throws"), std::string::npos)
       << r.err;
   // The other runs finished; the sweep's summary is not written while runs are missing.
