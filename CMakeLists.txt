@@ -17,9 +17,11 @@ option(WMSIM_WERROR "Treat warnings as errors" OFF)
 option(WMSIM_BUILD_BENCH "Build the benchmarks" ON)
 option(WMSIM_FUZZ "Build the libFuzzer harnesses (needs clang)" OFF)
 
-# One interface target carries the project-wide compile options.
+# One interface target carries the project-wide compile options. The warnings are the project's
+# own (BUILD_INTERFACE): a plugin built against the installed package keeps its own; what it gets
+# is what a result depends on.
 add_library(wmsim_options INTERFACE)
-target_compile_options(wmsim_options INTERFACE -Wall -Wextra -Wpedantic
+target_compile_options(wmsim_options INTERFACE $<BUILD_INTERFACE:-Wall -Wextra -Wpedantic>
   # Identical floating point on every build: no fused multiply-add contraction.
   -ffp-contract=off)
 target_include_directories(wmsim_options INTERFACE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
@@ -87,6 +89,13 @@ install(TARGETS wmsim_options wmsim_core wmsim_estimators EXPORT wmsimTargets
 install(DIRECTORY wmsim core estimators DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/wmsim
   FILES_MATCHING PATTERN "*.hpp")
 install(EXPORT wmsimTargets NAMESPACE wmsim:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/wmsim)
+# `import wmsim` where Debian's python3 looks (PREFIX/lib/python3.11/dist-packages: on its path
+# for the prefix /usr/local; for another prefix, PYTHONPATH=PREFIX/lib/python3.11/dist-packages),
+# the shipped scenarios and the examples (PREFIX/share/wmsim).
+set(WMSIM_PYTHON_DIR lib/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/dist-packages)
+install(TARGETS wmsim_python LIBRARY DESTINATION ${WMSIM_PYTHON_DIR})
+install(DIRECTORY scenarios/ DESTINATION ${CMAKE_INSTALL_DATADIR}/wmsim/scenarios FILES_MATCHING PATTERN "*.yaml")
+install(DIRECTORY examples/ DESTINATION ${CMAKE_INSTALL_DATADIR}/wmsim/examples PATTERN "build" EXCLUDE)
 configure_package_config_file(cmake/wmsimConfig.cmake.in ${PROJECT_BINARY_DIR}/wmsimConfig.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/wmsim)
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/wmsimConfigVersion.cmake COMPATIBILITY SameMinorVersion)

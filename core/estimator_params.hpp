@@ -8,6 +8,7 @@
 // field, 3 robots driving to random targets at up to 2 m/s, the random-walk ball, SPEC noise); the
 // figures measured are in docs/performance.md, "How the defaults were tuned".
 
+#include <map>
 #include <string>
 
 #include "core/geometry.hpp"
@@ -370,6 +371,10 @@ struct OpponentTrackerParams {
   }
 };
 
+// A plugin's own parameters (the scenario's section plugins.NAME, NAME the variant or opponent
+// tracker a plugin registers): key -> value as YAML text (a number, a word, a flow list).
+using PluginParams = std::map<std::string, std::string>;
+
 struct EstimatorParams {
   std::string variant = "T";  ///< the thesis variant whose components the world model uses (SPEC §5)
   // Overrides of single components of the variant; "preset" keeps the variant's choice.
@@ -393,6 +398,16 @@ struct EstimatorParams {
   TeammatePfParams teammate_pf;
   HistoryParams history;
   OpponentTrackerParams opponent_tracker;
+  // Every plugin's own parameters, by variant or tracker name: the scenario's plugins section,
+  // handed to the world models and trackers with these (not an estimators.* key).
+  std::map<std::string, PluginParams> plugin_params;
+
+  // The section of `name` (empty when the scenario has none).
+  const PluginParams& plugin_params_of(const std::string& name) const {
+    static const PluginParams kNone;
+    const auto it = plugin_params.find(name);
+    return it == plugin_params.end() ? kNone : it->second;
+  }
 
   template <class S, class V> static void fields(S& s, V& v) {
     v("variant", s.variant, "world-model variant (SPEC §5)", Choices(variant_names()));

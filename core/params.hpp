@@ -4,6 +4,7 @@
 // Units are in each key's doc string. scenarios/ loads, validates and writes them.
 
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -307,6 +308,13 @@ struct Scenario {
   EstimatorParams estimators;
   EvaluationParams evaluation;
   std::vector<EventSpec> events;  ///< scripted faults, none in the thesis world
+  // Each plugin's own parameters: plugins.NAME.KEY, NAME a variant or opponent tracker a plugin
+  // registers (checked by the plugin, sim/plugins.hpp); none in the thesis world, and a scenario
+  // without any is written without the section.
+  std::map<std::string, PluginParams> plugins;
+  // Where each plugins.NAME.KEY was given ("file:line:col"), for the plugin's refusals; not part
+  // of the scenario's text.
+  std::map<std::string, std::string> plugin_param_sources;
 
   template <class S, class V> static void fields(S& s, V& v) {
     v("seed", s.seed, "master seed of every random stream", Range{0.0, 18446744073709551615.0});
@@ -322,6 +330,7 @@ struct Scenario {
     v("estimators", s.estimators, "each robot's world model");
     v("evaluation", s.evaluation, "how estimates are scored");
     v("events", s.events, "scripted faults: teleports and hidden objects");
+    v("plugins", s.plugins, "each plugin's own parameters, by the variant or tracker name it registers");
   }
 };
 

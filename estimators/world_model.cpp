@@ -47,8 +47,8 @@ void check_component(const std::vector<ComponentEntry<Interface>>& registry, con
 Components make_components(std::string_view variant) {
   const VariantPreset* p = find_variant(variant);
   if (!p) {
-    throw InputError("estimators.variant: '" + std::string(variant) +
-                     "' is not allowed; allowed: " + Choices(variant_names()).describe());
+    throw InputError("estimators.variant: '" + std::string(variant) + "' is not allowed; allowed: " +
+                     Choices(variant_names()).describe() + " (a plugin's variant needs its plugin: --plugin PATH.so or PATH.py)");
   }
   return {p->localization, p->ball, p->teammates, p->time_compensation, p->ball_walls, "gnn"};
 }
@@ -73,7 +73,8 @@ Components resolve_components(const EstimatorParams& p) {
   if (!find_opponent_tracker(c.opponents)) {
     std::vector<std::string> names;
     for (const auto& r : opponent_trackers()) names.push_back(r.name);
-    throw InputError("estimators.opponents: '" + c.opponents + "' is not allowed; allowed: " + Choices(std::move(names)).describe());
+    throw InputError("estimators.opponents: '" + c.opponents + "' is not allowed; allowed: " + Choices(std::move(names)).describe() +
+                     " (a plugin's tracker needs its plugin: --plugin PATH.so)");
   }
   return c;
 }
@@ -160,6 +161,12 @@ void register_world_model(WorldModelRegistration registration) {
   if (!registration.make) throw InputError("world model " + registration.name + ": no factory");
   register_variant({registration.name, "", "", "", true, registration.description, false});
   world_models().push_back(std::move(registration));
+}
+
+const WorldModelRegistration* find_world_model(std::string_view name) {
+  for (const WorldModelRegistration& r : world_models())
+    if (r.name == name) return &r;
+  return nullptr;
 }
 
 std::unique_ptr<WorldModelInterface> make_world_model(const EstimatorParams& params, const WorldModelSetup& setup) {

@@ -58,6 +58,8 @@ void validate(const EstimatorParams& params, std::string_view path = "estimators
 // variant (core/variants.hpp) is registered as a WorldModel of its components; a plugin's
 // registration adds its name to the variants. InputError for a name taken or not allowed.
 void register_world_model(WorldModelRegistration registration);
+// The registration of variant `name` (built-in or a plugin's), or nullptr.
+const WorldModelRegistration* find_world_model(std::string_view name);
 // The world model of params.variant for one robot; InputError for an unknown variant.
 std::unique_ptr<WorldModelInterface> make_world_model(const EstimatorParams& params, const WorldModelSetup& setup);
 // Whether the variant is a composition of registered components (the built-ins) rather than a

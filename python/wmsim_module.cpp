@@ -62,6 +62,7 @@ void set(Scenario& s, const char* key, const std::string& value) { apply_overrid
 void finish(Scenario& s, const std::string& source) {
   validate_scenario(s, source);
   validate(s.estimators);
+  check_plugin_params(s);
 }
 
 // A folder of its own for one run, removed afterwards.
@@ -192,8 +193,9 @@ py::dict sweep(std::optional<std::string> scenario, std::optional<std::vector<st
     for (const GridAxis& axis : g.axes) keys.push_back(axis.key);
     set_one_at_a_time_baselines(g, scenario_values_yaml(base, keys));
   }
-  const std::vector<SweepJob> jobs = make_sweep_jobs(tmp.path.string(), g);
-  for (const SweepJob& job : jobs) {
+  const std::vector<SweepJob> all_jobs = make_sweep_jobs(tmp.path.string(), g);
+  py::dict failures;  // run folder -> the plugin's failure
+  for (const SweepJob& job : all_jobs) {
     Scenario s = base;
     for (std::size_t a = 0; a < g.axes.size(); ++a) {
       if (g.one_at_a_time() && job.axis_values[a] == g.baseline[a]) continue;  // the scenario's own value
@@ -203,8 +205,16 @@ py::dict sweep(std::optional<std::string> scenario, std::optional<std::vector<st
     set(s, "network.condition", job.network);
     s.seed = job.seed;
     finish(s, scenario.value_or("scenarios/thesis.yaml"));
-    run_into(s, job.run_dir, plugin_budget);
+    // A plugin's failure fails its run, not the sweep: the others are run and pooled.
+    try {
+      run_into(s, job.run_dir, plugin_budget);
+    } catch (const PluginError& e) {
+      failures[py::str(job.folder())] = e.what();
+    }
   }
+  std::vector<SweepJob> jobs;
+  for (const SweepJob& job : all_jobs)
+    if (is_finished_run(job.run_dir)) jobs.push_back(job);
   // Every sample of each (variant, network[, axis values...]), in seed order.
   py::dict samples;
   for (std::size_t i = 0; i < jobs.size();) {
@@ -224,6 +234,7 @@ py::dict sweep(std::optional<std::string> scenario, std::optional<std::vector<st
   py::dict out;
   out["summary"] = summary_columns(sweep_summary_rows(jobs), g.axes);
   out["samples"] = samples;
+  out["failures"] = failures;
   return out;
 }
 
@@ -248,6 +259,7 @@ PYBIND11_MODULE(wmsim, m) {
         "The grid variants x networks x grid values x seeds 1..K (grid: {key.path: [values]}, as --grid; or vary: the "
         "same, one key at a time from the scenario's values, as --vary), run one after the other. Returns {'summary': "
         "columns pooled over the seeds, as the sweep's summary.csv (a column per key), 'samples': {(variant, network, "
-        "*key values): {...}}}.");
+        "*key values): {...}}, 'failures': {run: the plugin's failure}}: a run whose plugin fails is listed there and "
+        "the others are pooled (over the runs that finished).");
   m.def("variants", [] { return variant_names(); }, "Every variant name, built-in and from the plugins loaded.");
 }

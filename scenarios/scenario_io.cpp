@@ -4,6 +4,8 @@
 #include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <cstdio>
 #include <cmath>
@@ -166,8 +168,11 @@ class Loader {
     fail(at(n), path, "expected true or false, got " + kind_of(n));
   }
   void load_value(std::string& x, const YAML::Node& n, const std::string& path, const Choices& c) {
-    if (!n.IsScalar() || !c.contains(n.Scalar()))
-      fail(at(n), path, kind_of(n) + " is not allowed; allowed: " + c.describe());
+    if (!n.IsScalar() || !c.contains(n.Scalar())) {
+      // A variant name that is no built-in's may be a plugin's that was not given.
+      const char* hint = path == "estimators.variant" ? " (a plugin's variant needs its plugin: --plugin PATH.so or PATH.py)" : "";
+      fail(at(n), path, kind_of(n) + " is not allowed; allowed: " + c.describe() + hint);
+    }
     x = n.Scalar();
   }
   void load_value(std::string& x, const YAML::Node& n, const std::string& path) {
@@ -196,6 +201,65 @@ class Loader {
     for (std::size_t i = 0; i < n.size(); ++i) load_value(out[i], n[i], path + "[" + std::to_string(i) + "]", r);
     x = std::move(out);
   }
+  // plugins: {NAME: {KEY: VALUE}}, NAME and KEY plain words, VALUE a scalar or a flow list of
+  // scalars, kept as its YAML text for the plugin to read.
+  void load_value(std::map<std::string, PluginParams>& x, const YAML::Node& n, const std::string& path) {
+    if (n.IsNull()) {
+      x.clear();
+      return;
+    }
+    if (!n.IsMap()) fail(at(n), path, "expected a mapping of plugin names to their parameters, got " + kind_of(n));
+    std::map<std::string, PluginParams> out;
+    for (auto it = n.begin(); it != n.end(); ++it) {
+      const YAML::Node k = it->first;
+      if (!k.IsScalar() || !is_word(k.Scalar())) {
+        fail(at(k), path, kind_of(k) + " is not a plugin's name; allowed: the letters, digits and '_' of a variant or tracker name");
+      }
+      const std::string p = join_path(path, k.Scalar());
+      if (out.count(k.Scalar())) fail(at(k), p, "duplicated key");
+      if (marks_) (*marks_)[p] = k.Mark();
+      load_section(out[k.Scalar()], it->second, p);
+    }
+    x = std::move(out);
+  }
+  void load_section(PluginParams& x, const YAML::Node& n, const std::string& path) {
+    if (n.IsNull()) {
+      x.clear();
+      return;
+    }
+    if (!n.IsMap()) fail(at(n), path, "expected a mapping of the plugin's keys to values, got " + kind_of(n));
+    PluginParams out;
+    for (auto it = n.begin(); it != n.end(); ++it) {
+      const YAML::Node k = it->first;
+      if (!k.IsScalar() || !is_word(k.Scalar())) {
+        fail(at(k), path, kind_of(k) + " is not a parameter's name; allowed: letters, digits and '_'");
+      }
+      const std::string p = join_path(path, k.Scalar());
+      if (out.count(k.Scalar())) fail(at(k), p, "duplicated key");
+      if (marks_) (*marks_)[p] = k.Mark();
+      out[k.Scalar()] = param_text(it->second, p);
+    }
+    x = std::move(out);
+  }
+  std::string param_text(const YAML::Node& v, const std::string& path) {
+    if (v.IsScalar()) return v.Scalar();
+    if (v.IsSequence()) {
+      for (std::size_t i = 0; i < v.size(); ++i) {
+        if (!v[i].IsScalar()) fail(at(v[i]), path, "a list of plain values only, got " + kind_of(v[i]) + " in it");
+      }
+      YAML::Emitter e;
+      e << YAML::Flow << v;
+      return e.c_str();
+    }
+    fail(at(v), path, "expected a value or a list of values, got " + kind_of(v));
+  }
+  static bool is_word(const std::string& s) {
+    if (s.empty() || s.size() > 64) return false;
+    for (char c : s)
+      if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_')) return false;
+    return true;
+  }
+
   template <class T>
   void load_value(std::vector<T>& x, const YAML::Node& n, const std::string& path) {
     if (!n.IsSequence()) fail(at(n), path, "expected a list, got " + kind_of(n));
@@ -319,12 +383,12 @@ std::string pretty(double x) {
 class Writer {
  public:
   std::string out;
-  const void* omit = nullptr;  // a section left out of the text altogether
+  std::vector<const void*> omit;  // sections left out of the text altogether
 
   template <class T>
   void write_struct(const T& obj, int indent) {
     auto v = [&](const char* key, auto& member, const char* doc, auto&&...) {
-      if (static_cast<const void*>(&member) != omit) write_key(key, member, doc, indent);
+      if (std::find(omit.begin(), omit.end(), static_cast<const void*>(&member)) == omit.end()) write_key(key, member, doc, indent);
     };
     visit(obj, v);
   }
@@ -359,6 +423,12 @@ class Writer {
     if constexpr (Section<T>) {
       line(indent, key, "", doc);
       write_struct(member, indent + 2);
+    } else if constexpr (std::is_same_v<T, std::map<std::string, PluginParams>>) {
+      line(indent, key, member.empty() ? "{}" : "", doc);
+      for (const auto& [name, params] : member) {
+        line(indent + 2, name, params.empty() ? "{}" : "", nullptr);
+        for (const auto& [k, value] : params) line(indent + 4, k, value, nullptr);
+      }
     } else if constexpr (IsVector<T>::value) {
       line(indent, key, member.empty() ? "[]" : "", doc);
       for (auto& item : member) {
@@ -444,6 +514,20 @@ class Setter {
       } else {
         descend(member[i], depth + 1, p);
       }
+    } else if constexpr (std::is_same_v<T, std::map<std::string, PluginParams>>) {
+      // plugins.NAME (a whole section) or plugins.NAME.KEY (one value).
+      const std::string& name = parts_[depth];
+      if (!Loader::is_word(name)) fail({source_}, path, "'" + name + "' is not a plugin's name; allowed: letters, digits and '_'");
+      const std::string p = join_path(path, name);
+      if (depth + 1 == parts_.size()) {
+        loader_.load_section(member[name], value_, p);
+      } else if (depth + 2 == parts_.size()) {
+        const std::string& key = parts_[depth + 1];
+        if (!Loader::is_word(key)) fail({source_}, p, "'" + key + "' is not a parameter's name; allowed: letters, digits and '_'");
+        member[name][key] = loader_.param_text(value_, join_path(p, key));
+      } else {
+        fail({source_}, join_path(p, parts_[depth + 1]), "unknown key: a plugin's parameter has no keys below it");
+      }
     } else {
       fail({source_}, path + "." + parts_[depth], "unknown key: " + path + " has no keys below it");
     }
@@ -484,6 +568,15 @@ Scenario load_scenario_text(const std::string& text, const std::string& source) 
   } catch (const YAML::Exception& e) {
     fail({source, e.mark.line, e.mark.column}, "", "YAML error: " + e.msg);
   }
+  // Where each plugin parameter was written, for the plugin's refusals (sim/plugins.hpp).
+  for (const auto& [name, params] : s.plugins) {
+    for (const auto& [key, value] : params) {
+      const std::string path = "plugins." + name + "." + key;
+      const auto m = marks.find(path);
+      s.plugin_param_sources[path] =
+          m == marks.end() ? source : source + ":" + std::to_string(m->second.line + 1) + ":" + std::to_string(m->second.column + 1);
+    }
+  }
   validate_impl(s, source, &marks);
   return s;
 }
@@ -517,6 +610,13 @@ void apply_override(Scenario& s, std::string_view assignment) {
     throw InputError(source + ": the value is not valid YAML: " + e.msg);
   }
   Setter(parts, value, source).descend(s, 0, "");
+  // A plugin parameter set here is reported as this option's.
+  if (parts.size() >= 2 && parts[0] == "plugins") {
+    for (const auto& [key, v] : s.plugins[parts[1]]) {
+      const std::string path = "plugins." + parts[1] + "." + key;
+      if (parts.size() == 2 || parts[2] == key) s.plugin_param_sources[path] = source;
+    }
+  }
 }
 
 namespace {
@@ -632,7 +732,9 @@ std::string scenario_to_yaml(const Scenario& s) {
   w.out = "# wmsim scenario (fully resolved: every key, with the defaults filled in)\n";
   // A scenario without opponents is written without the section: an empty team's parameters move
   // nothing, and the text stays the thesis world's.
-  if (s.opponents.team.empty()) w.omit = &s.opponents;
+  if (s.opponents.team.empty()) w.omit.push_back(&s.opponents);
+  // Likewise without plugins' parameters.
+  if (s.plugins.empty()) w.omit.push_back(&s.plugins);
   w.write_struct(s, 0);
   return w.out;
 }

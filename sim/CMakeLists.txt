@@ -25,7 +25,7 @@ target_link_libraries(wmsim_sim PUBLIC wmsim_core wmsim_scenarios wmsim_physics 
 # Python world models: the bridge, for the program (which embeds CPython) and the wmsim Python
 # module (which runs inside one); headers only here, the Python library comes with each.
 add_library(wmsim_python_plugins python_plugins.cpp)
-target_link_libraries(wmsim_python_plugins PUBLIC wmsim_sim PRIVATE pybind11::headers)
+target_link_libraries(wmsim_python_plugins PUBLIC wmsim_sim PRIVATE pybind11::headers yaml-cpp)
 target_include_directories(wmsim_python_plugins PRIVATE ${Python_INCLUDE_DIRS})
 
 add_executable(wmsim main.cpp)

@@ -170,6 +170,10 @@ void apply_option(Scenario& s, const std::string& option, const std::string& key
     if (msg.rfind(prefix, 0) == 0) msg = msg.substr(prefix.size());
     throw InputError(option + " " + value + ": " + msg);
   }
+  // A plugin's parameter set here is refused (if it is) as this option's.
+  for (auto& [path, source] : s.plugin_param_sources) {
+    if (source == "--set " + key + "=" + value) source = option + (option.find('=') == std::string::npos ? "=" : " ") + value;
+  }
 }
 
 // Loads the scenario named by the first positional word (or the default) and applies the
@@ -192,6 +196,7 @@ Scenario resolve_scenario(const Args& a) {
   validate_scenario(s, source);
   // The world model's components are the estimators' registry's to check (the message names the key).
   validate(s.estimators);
+  check_plugin_params(s);
   return s;
 }
 
@@ -440,6 +445,7 @@ SweepPlan make_plan(const Args& a, const std::string& out, double max_memory, un
         try {
           validate_scenario(s, where);
           validate(s.estimators);
+          check_plugin_params(s);
         } catch (const InputError& e) {
           throw InputError(std::string(e.what()) + (cell_text.empty() ? "" : " (in the cell" + cell_text + ")"));
         }

@@ -204,6 +204,53 @@ std::string plugin_of_opponent_tracker(const std::string& tracker) {
   return it == tracker_plugins().end() ? std::string() : it->second;
 }
 
+void check_plugin_params(const Scenario& s) {
+  for (const auto& [name, params] : s.plugins) {
+    const std::string model_plugin = plugin_of(name), tracker_plugin = plugin_of_opponent_tracker(name);
+    const std::string& plugin = !model_plugin.empty() ? model_plugin : tracker_plugin;
+    const std::string section = "plugins." + name;
+    // Where a key was given: its file:line:col or its --set option; the section's first key's for
+    // a key it does not give.
+    const auto where = [&](const std::string& key) {
+      auto it = s.plugin_param_sources.find(section + "." + key);
+      if (it == s.plugin_param_sources.end()) it = s.plugin_param_sources.lower_bound(section + ".");
+      const bool ours = it != s.plugin_param_sources.end() && it->first.rfind(section + ".", 0) == 0;
+      return (ours ? it->second + ": " : std::string()) + section + (key.empty() ? "" : "." + key);
+    };
+    const std::string first = params.empty() ? std::string() : params.begin()->first;
+    if (plugin.empty()) {
+      std::vector<std::string> names;
+      for (const auto& [v, p] : variant_plugins()) names.push_back(v);
+      for (const auto& [t, p] : tracker_plugins()) names.push_back(t);
+      throw InputError(where(first) + ": no plugin loaded registers a variant or opponent tracker " + name +
+                       (names.empty() ? std::string("; no plugin is loaded (give it with --plugin PATH)")
+                                      : "; the loaded plugins register " + Choices(std::move(names)).describe()));
+    }
+    const PluginParamCheck* check = nullptr;
+    if (!model_plugin.empty()) {
+      if (const WorldModelRegistration* r = find_world_model(name)) check = &r->check_params;
+    } else if (const OpponentTrackerRegistration* r = find_opponent_tracker(name)) {
+      check = &r->check_params;
+    }
+    if (!check || !*check) {
+      if (params.empty()) continue;
+      throw InputError(where(first) + ": " + params.begin()->second + " is refused: " + name + " of plugin " + plugin +
+                       " takes no parameters");
+    }
+    try {
+      (*check)(params);
+    } catch (const PluginParamError& e) {
+      const auto it = params.find(e.key());
+      throw InputError(where(e.key()) + ": " + (it == params.end() ? std::string("(not given)") : it->second) +
+                       " is refused by plugin " + plugin + ": " + e.what());
+    } catch (const std::exception& e) {
+      throw PluginError("plugin " + plugin + ": " + name + ", check_params: threw " + e.what());
+    } catch (...) {
+      throw PluginError("plugin " + plugin + ": " + name + ", check_params: threw an unknown exception");
+    }
+  }
+}
+
 const PluginIdentity* loaded_plugin_identity(const std::string& path) {
   if (path.empty()) return nullptr;
   const auto it = plugin_identities().find(path);

@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/params.hpp"
 #include "eval/provenance.hpp"
 #include "wmsim/world_model.hpp"
 
@@ -45,6 +46,13 @@ void set_python_plugin_loader(PythonPluginLoader loader);
 // Registers a world model of the plugin at `path` (the C++ and the Python loaders use it):
 // PluginError naming the plugin if the name is taken or not allowed.
 void register_plugin_world_model(const std::string& path, WorldModelRegistration registration);
+
+// Each plugins.NAME section of the scenario, checked by the plugin that registers NAME (a variant
+// or an opponent tracker) with its check_params: a NAME no loaded plugin registers, a section for
+// one that takes no parameters, or a value the plugin refuses is an InputError naming where it
+// was given (file:line:col, or the --set option), the key and value, and the plugin's reason;
+// anything else the check throws is a PluginError.
+void check_plugin_params(const Scenario& scenario);
 
 // The plugin that registered `variant`, or "" for a built-in.
 std::string plugin_of(const std::string& variant);

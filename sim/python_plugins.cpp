@@ -4,6 +4,9 @@
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
+#include <yaml-cpp/yaml.h>
+
+#include <charconv>
 #include <cstdlib>
 #include <deque>
 #include <mutex>
@@ -185,6 +188,34 @@ long long index_key(py::handle k, const std::string& what) {
   return k.cast<long long>();
 }
 
+// A plugin parameter's YAML text as Python: an int, a float, True/False, a str, or a list of those.
+py::object param_value(const std::string& text) {
+  const auto scalar = [](const std::string& s) -> py::object {
+    if (s == "true") return py::bool_(true);
+    if (s == "false") return py::bool_(false);
+    long long i = 0;
+    auto ri = std::from_chars(s.data(), s.data() + s.size(), i);
+    if (!s.empty() && ri.ec == std::errc() && ri.ptr == s.data() + s.size()) return py::int_(i);
+    double x = 0;
+    auto rd = std::from_chars(s.data(), s.data() + s.size(), x);
+    if (!s.empty() && rd.ec == std::errc() && rd.ptr == s.data() + s.size()) return py::float_(x);
+    return py::str(s);
+  };
+  if (text.size() >= 2 && text.front() == '[' && text.back() == ']') {
+    py::list out;
+    const YAML::Node n = YAML::Load(text);
+    for (std::size_t i = 0; i < n.size(); ++i) out.append(scalar(n[i].Scalar()));
+    return out;
+  }
+  return scalar(text);
+}
+
+py::dict params_dict(const PluginParams& params) {
+  py::dict d;
+  for (const auto& [k, v] : params) d[py::str(k)] = param_value(v);
+  return d;
+}
+
 class PythonModel final : public WorldModelInterface {
  public:
   // Every call takes the interpreter's lock: the wmsim Python module runs the simulation without it.
@@ -213,6 +244,8 @@ class PythonModel final : public WorldModelInterface {
     sensor["odometry_variance_floor"] = m.odometry_variance_floor;
     sensor["compass_sigma"] = m.compass_sigma;
     setup["sensor_model"] = sensor;
+    // Its own parameters: the scenario's plugins.VARIANT section, accepted by check_params.
+    setup["params"] = params_dict(c.plugin_params());
     obj_ = guarded("__init__", [&] { return cls(setup); });
   }
 
@@ -323,7 +356,14 @@ void load_python_plugin(const std::string& path) {
     py::object spec = util.attr("spec_from_file_location")(name, path);
     if (spec.is_none()) throw PluginError("plugin " + path + ": cannot be loaded (not a Python module)");
     py::object module = util.attr("module_from_spec")(spec);
-    py::module_::import("sys").attr("modules")[py::str(name)] = module;
+    py::module_ sys = py::module_::import("sys");
+    sys.attr("modules")[py::str(name)] = module;
+    // The plugin's own folder first on sys.path, so that it imports its helper modules as a
+    // script in that folder would.
+    const std::string folder = py::module_::import("os.path").attr("dirname")(
+        py::module_::import("os.path").attr("abspath")(path)).cast<std::string>();
+    py::list sys_path = sys.attr("path");
+    if (!sys_path.contains(py::str(folder))) sys_path.insert(0, py::str(folder));
     spec.attr("loader").attr("exec_module")(module);
     if (!py::hasattr(module, "WORLD_MODELS") || !py::isinstance<py::dict>(module.attr("WORLD_MODELS"))) {
       throw PluginError("plugin " + path + ": not a wmsim plugin (no WORLD_MODELS dict of variant name -> class)");
@@ -342,9 +382,29 @@ void load_python_plugin(const std::string& path) {
     static auto* classes = new std::deque<py::object>();
     classes->push_back(py::reinterpret_borrow<py::object>(cls));
     const py::object* c = &classes->back();
-    register_plugin_world_model(path, {name, description, [c](const WorldModelContext& ctx) -> std::unique_ptr<WorldModelInterface> {
-                                         return std::make_unique<PythonModel>(*c, ctx);
-                                       }});
+    WorldModelRegistration registration{name, description,
+                                        [c](const WorldModelContext& ctx) -> std::unique_ptr<WorldModelInterface> {
+                                          return std::make_unique<PythonModel>(*c, ctx);
+                                        }};
+    // A class may check its parameters: check_params(params) raises ValueError(key, reason) for a
+    // value it refuses.
+    if (py::hasattr(cls, "check_params")) {
+      registration.check_params = [c](const PluginParams& params) {
+        py::gil_scoped_acquire gil;
+        try {
+          c->attr("check_params")(params_dict(params));
+        } catch (py::error_already_set& e) {
+          if (e.matches(PyExc_ValueError)) {
+            const py::tuple args = e.value().attr("args");
+            if (args.size() == 2) throw PluginParamError(py::str(args[0]).cast<std::string>(), py::str(args[1]).cast<std::string>());
+            throw PluginParamError(params.empty() ? std::string() : params.begin()->first,
+                                   args.size() == 1 ? py::str(args[0]).cast<std::string>() : py::str(e.value()).cast<std::string>());
+          }
+          throw std::runtime_error(describe(e));
+        }
+      };
+    }
+    register_plugin_world_model(path, std::move(registration));
   }
 }
 

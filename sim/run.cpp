@@ -71,15 +71,16 @@ WorldModelSetup world_model_setup(const Scenario& s, RobotId i) {
 
 // Robot i's world model. A plugin's factory answers for itself: what it throws, or a null model,
 // is the plugin's failure, naming the plugin, the variant and the robot.
-std::unique_ptr<WorldModelInterface> make_model(const Scenario& s, int i, const std::string& plugin) {
-  if (plugin.empty()) return make_world_model(s.estimators, world_model_setup(s, i));
+std::unique_ptr<WorldModelInterface> make_model(const Scenario& s, const EstimatorParams& params, int i,
+                                                const std::string& plugin) {
+  if (plugin.empty()) return make_world_model(params, world_model_setup(s, i));
   const std::string& robot = s.robots.team[static_cast<std::size_t>(i)].name;
   const std::string where = "plugin " + plugin + ": variant " + s.estimators.variant + ", robot " + robot;
   std::unique_ptr<WorldModelInterface> model;
   {
     const WatchedCall watched(watch_site(plugin, "variant " + s.estimators.variant, robot), "its factory", 0);
     try {
-      model = make_world_model(s.estimators, world_model_setup(s, i));
+      model = make_world_model(params, world_model_setup(s, i));
     } catch (const PluginError&) {
       throw;
     } catch (const std::exception& e) {
@@ -105,9 +106,13 @@ RunResult run_in_process(const Scenario& scenario, const RunConfig& config) {
   sensors.reserve(static_cast<std::size_t>(n));
   models.reserve(static_cast<std::size_t>(n));
   const std::string variant_plugin = plugin_of(scenario.estimators.variant);
+  // The world models get the plugins' own parameters with the estimators' (a plugin checked them).
+  check_plugin_params(scenario);
+  EstimatorParams estimator_params = scenario.estimators;
+  estimator_params.plugin_params = scenario.plugins;
   for (int i = 0; i < n; ++i) {
     sensors.emplace_back(scenario, i);
-    std::unique_ptr<WorldModelInterface> model = make_model(scenario, i, variant_plugin);
+    std::unique_ptr<WorldModelInterface> model = make_model(scenario, estimator_params, i, variant_plugin);
     // A plugin's world model answers for itself: its failures are reported as its own.
     if (const std::string& plugin = variant_plugin; !plugin.empty()) {
       model = guard_plugin_model(std::move(model), {plugin, scenario.estimators.variant,

@@ -19,8 +19,11 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <cstdio>
 #include <functional>
+#include <initializer_list>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -33,7 +36,7 @@ namespace wmsim {
 
 // Raised when the interface changes incompatibly; a plugin built against another version is
 // refused when it is loaded.
-inline constexpr int kWorldModelInterfaceVersion = 3;
+inline constexpr int kWorldModelInterfaceVersion = 4;
 
 // What a robot knows before the match.
 struct WorldModelSetup {
@@ -159,7 +162,58 @@ class OpponentTracker {
   virtual void add_counters(WorldModelCounters&) const {}
 };
 
-// What an opponent tracker is made from: the robot's setup and the scenario's estimators.*.
+// A plugin's check of its own parameters (the scenario's plugins.NAME section, a key -> YAML text
+// map, PluginParams of core/estimator_params.hpp), called before any run starts: it throws
+// PluginParamError for a value it refuses, which wmsim reports as bad input (exit 2) naming the
+// file, line and column where the value was given, the value and the plugin's reason.
+class PluginParamError : public std::runtime_error {
+ public:
+  PluginParamError(std::string key, const std::string& why) : std::runtime_error(why), key_(std::move(key)) {}
+  const std::string& key() const { return key_; }  ///< the refused key of the section
+
+ private:
+  std::string key_;
+};
+using PluginParamCheck = std::function<void(const PluginParams&)>;
+
+// The number under `key` of a plugin's section, or `fallback` when the section has none;
+// PluginParamError when the value is not a finite number or lies outside [lo, hi].
+inline double param_number(const PluginParams& params, const std::string& key, double fallback,
+                           double lo = -1.7976931348623157e308, double hi = 1.7976931348623157e308) {
+  const auto it = params.find(key);
+  if (it == params.end()) return fallback;
+  const std::string& text = it->second;
+  std::size_t used = 0;
+  double x = 0;
+  try {
+    x = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text.size() || !(x == x) || x - x != 0) throw PluginParamError(key, key + " must be a number");
+  if (x < lo || x > hi) {
+    char range[80];
+    std::snprintf(range, sizeof range, " must be from %g to %g", lo, hi);
+    throw PluginParamError(key, key + range);
+  }
+  return x;
+}
+
+// Refuses every key of `params` that `known` does not list.
+inline void param_keys(const PluginParams& params, std::initializer_list<const char*> known) {
+  for (const auto& [key, value] : params) {
+    bool ok = false;
+    std::string list;
+    for (const char* k : known) {
+      ok |= key == k;
+      list += (list.empty() ? "" : ", ") + std::string(k);
+    }
+    if (!ok) throw PluginParamError(key, "unknown parameter " + key + "; allowed: " + (list.empty() ? "none" : list));
+  }
+}
+
+// What an opponent tracker is made from: the robot's setup and the scenario's estimators.*; its
+// own parameters, if a plugin's, are params.plugin_params_of(its name).
 struct OpponentTrackerContext {
   const WorldModelSetup& setup;
   const EstimatorParams& params;
@@ -172,6 +226,8 @@ struct OpponentTrackerRegistration {
   std::string name;
   std::string description;  ///< one line
   OpponentTrackerFactory make;
+  // The check of its plugins.NAME section; empty: it takes no parameters (a section is refused).
+  PluginParamCheck check_params = {};
 };
 
 // What a world model is made from: the robot's setup, the scenario's estimators.* parameters
@@ -180,6 +236,9 @@ struct WorldModelContext {
   const WorldModelSetup& setup;
   const EstimatorParams& params;
   const std::string& variant;
+  // The plugin's own parameters: the scenario's plugins.VARIANT section (empty without one),
+  // already accepted by the registration's check_params.
+  const PluginParams& plugin_params() const { return params.plugin_params_of(variant); }
 };
 
 using WorldModelFactory = std::function<std::unique_ptr<WorldModelInterface>(const WorldModelContext&)>;
@@ -189,6 +248,8 @@ struct WorldModelRegistration {
   std::string name;
   std::string description;  ///< one line, for `wmsim variants`
   WorldModelFactory make;
+  // The check of its plugins.NAME section; empty: it takes no parameters (a section is refused).
+  PluginParamCheck check_params = {};
 };
 
 // What a plugin's entry point registers its world models with.

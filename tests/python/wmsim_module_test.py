@@ -114,6 +114,13 @@ class Module(unittest.TestCase):
         self.assertGreater(int(r["summary"]["n"][0]), 0)
         with self.assertRaises(ValueError):
             wmsim.run(variant="Base", plugins=[faults], duration=1, plugin_budget=0)
+        # A sweep goes on past a failing plugin, pools the runs that finished and lists the failures.
+        s = wmsim.sweep(variants=["Base", "ExitsZero"], networks=["good"], seeds=2, duration=2, plugins=[faults],
+                        plugin_budget=1)
+        self.assertEqual(sorted(s["failures"]), ["ExitsZero-good-1", "ExitsZero-good-2"])
+        self.assertIn("ended the run's process (exit status 0)", s["failures"]["ExitsZero-good-1"])
+        self.assertEqual(set(s["summary"]["variant"]), {"Base"})
+        self.assertEqual(len(s["samples"][("Base", "good")]["self.pose"]), int(s["summary"]["n"][0]))
 
 
 if __name__ == "__main__":

@@ -72,6 +72,34 @@ TEST(ScenarioIo, WrittenScenarioLoadsBackIdentically) {
   EXPECT_EQ(back.robots.team.size(), 4u);
 }
 
+TEST(ScenarioIo, PluginsSectionsAreReadWrittenSetAndLocated) {
+  const Scenario s = load_scenario_text("duration: 2\nplugins:\n  EKF:\n    gain: 0.5\n    modes: [a, b]\n  Other: {}\n", "p.yaml");
+  ASSERT_EQ(s.plugins.size(), 2u);
+  EXPECT_EQ(s.plugins.at("EKF").at("gain"), "0.5");
+  EXPECT_EQ(s.plugins.at("EKF").at("modes"), "[a, b]");
+  EXPECT_TRUE(s.plugins.at("Other").empty());
+  EXPECT_EQ(s.plugin_param_sources.at("plugins.EKF.gain"), "p.yaml:4:5");
+  // Written as a section that loads back the same; a scenario without any has none.
+  const std::string yaml = scenario_to_yaml(s);
+  EXPECT_NE(yaml.find("\nplugins:"), std::string::npos) << yaml;
+  EXPECT_EQ(scenario_to_yaml(load_scenario_text(yaml, "written.yaml")), yaml);
+  EXPECT_EQ(scenario_to_yaml(Scenario{}).find("plugins"), std::string::npos);
+  // --set reaches one key or a whole section, and names itself as the source.
+  Scenario t;
+  apply_override(t, "plugins.EKF.gain=2");
+  apply_override(t, "plugins.Mine={a: 1, b: [1, 2]}");
+  EXPECT_EQ(t.plugins.at("EKF").at("gain"), "2");
+  EXPECT_EQ(t.plugins.at("Mine").at("b"), "[1, 2]");
+  EXPECT_EQ(t.plugin_param_sources.at("plugins.EKF.gain"), "--set plugins.EKF.gain=2");
+  EXPECT_EQ(scenario_value_yaml(t, "plugins.EKF.gain"), "2");
+  // Shapes a plugin's section cannot have, with where they are.
+  EXPECT_CONTAINS(load_error("plugins: [1, 2]\n"), "test.yaml:1:10: plugins: expected a mapping of plugin names");
+  EXPECT_CONTAINS(load_error("plugins:\n  EKF: 3\n"), "test.yaml:2:8: plugins.EKF: expected a mapping of the plugin's keys");
+  EXPECT_CONTAINS(load_error("plugins:\n  EKF:\n    g: {x: 1}\n"), "test.yaml:3:8: plugins.EKF.g: expected a value or a list of values");
+  EXPECT_CONTAINS(load_error("plugins:\n  bad-name:\n    g: 1\n"), "is not a plugin's name");
+  EXPECT_CONTAINS(override_error("plugins.EKF.g.h=1"), "a plugin's parameter has no keys below it");
+}
+
 TEST(ScenarioIo, AValueAtAKeyPathIsItsYamlText) {
   Scenario s = load_default_scenario();
   EXPECT_EQ(scenario_value_yaml(s, "estimators.ball_pf.particles"), "100");

@@ -34,6 +34,7 @@ TEST(Plugins, VariantsListsThePluginsWorldModels) {
   const auto bad = wmsim("validate --variant DeadReckoning");
   EXPECT_EQ(bad.status, 2);
   EXPECT_NE(bad.err.find("'DeadReckoning' is not allowed"), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("(a plugin's variant needs its plugin: --plugin PATH.so or PATH.py)"), std::string::npos) << bad.err;
 }
 
 TEST(Plugins, APluginVariantRunsAndIsScoredLikeABuiltIn) {
@@ -154,6 +155,60 @@ TEST(Plugins, SelectiveReportingIsVisibleAndTheReportJudgesPluginsAgainstABaseli
   EXPECT_EQ(bad.status, 2);
   EXPECT_NE(bad.err.find("--baseline T: not a variant of the sweep in "), std::string::npos) << bad.err;
   EXPECT_NE(bad.err.find("it has DeadReckoning, SeenBallOnly"), std::string::npos) << bad.err;
+}
+
+// A plugin's own parameters: a scenario section plugins.NAME handed to the plugin at set-up,
+// checked by it (a refusal is bad input with where it was given), recorded in scenario.yaml and
+// sweepable as any key.
+TEST(Plugins, APluginsOwnParametersAreCheckedRecordedAndSwept) {
+  const auto d = fresh_dir("plugin_params");
+  for (const std::string& plugin : {kPlugin, std::string(WMSIM_SOURCE_DIR) + "/tests/sim/plugins/python_faults.py"}) {
+    SCOPED_TRACE(plugin);
+    const auto run = wmsim("run --plugin " + plugin + " --variant Tunable --set plugins.Tunable.offset=2 --duration 2 "
+                           "--record summary --out " + (d / "run").string());
+    ASSERT_EQ(run.status, 0) << run.err;
+    const std::string yaml = slurp(d / "run" / "scenario.yaml");
+    EXPECT_NE(yaml.find("\nplugins:"), std::string::npos) << yaml;
+    EXPECT_NE(yaml.find("  Tunable:\n    offset: 2\n"), std::string::npos) << yaml;
+    // The model got it: its own x is 2 m off.
+    const auto rows = CsvTable::read((d / "run" / "summary.csv").string(), {"target_kind", "quantity", "median"});
+    EXPECT_NEAR(rows.number(0, rows.column("median")), 2.0, 0.5);
+    // Refused with the file, line and column where it was given.
+    std::ofstream(d / "bad.yaml") << "duration: 2\nestimators:\n  variant: Tunable\nplugins:\n  Tunable:\n    offset: 7\n";
+    const auto bad = wmsim("run " + (d / "bad.yaml").string() + " --plugin " + plugin + " --out " + (d / "bad").string());
+    EXPECT_EQ(bad.status, 2) << bad.err;
+    EXPECT_NE(bad.err.find((d / "bad.yaml").string() + ":6:5: plugins.Tunable.offset: 7 is refused by plugin " + plugin + ": "),
+              std::string::npos)
+        << bad.err;
+    EXPECT_FALSE(fs::exists(d / "bad"));
+    const auto unknown = wmsim("validate --plugin " + plugin + " --variant Tunable --set plugins.Tunable.ofset=1");
+    EXPECT_EQ(unknown.status, 2);
+    EXPECT_NE(unknown.err.find("--set plugins.Tunable.ofset=1: plugins.Tunable.ofset: 1 is refused by plugin "), std::string::npos)
+        << unknown.err;
+  }
+  // A section for a name no plugin registers, or for one that takes no parameters.
+  const auto none = wmsim("validate --set plugins.Nope.x=1");
+  EXPECT_EQ(none.status, 2);
+  EXPECT_NE(none.err.find("plugins.Nope.x: no plugin loaded registers a variant or opponent tracker Nope; no plugin is loaded"),
+            std::string::npos)
+      << none.err;
+  const auto fixed = wmsim("validate --plugin " + kPlugin + " --set plugins.DeadReckoning.x=1");
+  EXPECT_EQ(fixed.status, 2);
+  EXPECT_NE(fixed.err.find("1 is refused: DeadReckoning of plugin " + kPlugin + " takes no parameters"), std::string::npos)
+      << fixed.err;
+  // An axis of a sweep like any key; a refused value names the option and the cell.
+  const auto sweep = wmsim("sweep --plugin " + kPlugin + " --variants Tunable --networks good --seeds 1 --duration 2 "
+                           "--grid plugins.Tunable.offset=0,1 --out " + (d / "s").string());
+  ASSERT_EQ(sweep.status, 0) << sweep.err;
+  const CsvTable t = CsvTable::read((d / "s" / "summary.csv").string(), {"plugins.Tunable.offset", "quantity", "median"});
+  ASSERT_GE(t.rows(), 7u);
+  EXPECT_LT(t.number(0, t.column("median")), 0.5);           // offset 0, self pose
+  EXPECT_GT(t.number(6, t.column("median")), 0.5);           // offset 1, self pose
+  const auto grid = wmsim("sweep --plugin " + kPlugin + " --variants Tunable --networks good --seeds 1 --duration 2 "
+                          "--grid plugins.Tunable.offset=0,9 --out " + (d / "s2").string());
+  EXPECT_EQ(grid.status, 2);
+  EXPECT_NE(grid.err.find("--grid plugins.Tunable.offset=9: plugins.Tunable.offset: 9 is refused by plugin "), std::string::npos)
+      << grid.err;
 }
 
 TEST(Plugins, AHungOpponentTrackerIsStoppedAtItsBudget) {
@@ -312,6 +367,23 @@ TEST(PythonPlugins, APythonExceptionIsThePluginsWithItsTraceback) {
   const auto e = wmsim("variants --plugin " + (d / "empty.py").string());
   EXPECT_EQ(e.status, 1);
   EXPECT_NE(e.err.find("not a wmsim plugin (no WORLD_MODELS"), std::string::npos) << e.err;
+}
+
+TEST(PythonPlugins, APluginImportsTheModulesBesideIt) {
+  const auto d = fresh_dir("python_helper");
+  std::ofstream(d / "mine_helpers.py") << "START = 'from the helper'\n";
+  std::ofstream(d / "mine.py") << "import mine_helpers\n"
+                                  "class Mine:\n"
+                                  "    def __init__(self, setup):\n        self.p = list(setup['start_pose'])\n"
+                                  "    def on_sensor_frame(self, f):\n        return {'pose': self.p, 'twist': [0, 0, 0]}\n"
+                                  "    def on_message(self, m):\n        pass\n"
+                                  "    def report(self, t):\n"
+                                  "        return {'self': {'pose': self.p, 'velocity': [0, 0], 'omega': 0}, 'teammates': {}, 'ball': None}\n"
+                                  "WORLD_MODELS = {'Mine': Mine}\n";
+  const auto r = wmsim("run --plugin " + (d / "mine.py").string() + " --variant Mine --duration 1 --record summary --out " +
+                       (d / "run").string());
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(fs::exists(d / "run" / "summary.csv"));
 }
 
 // A Python answer is checked against the interface: a wrong one is an error naming the key, what

@@ -12,6 +12,7 @@
 
 #include "cli_support.hpp"
 #include "core/csv.hpp"
+#include "wmsim/world_model.hpp"
 
 namespace wmsim {
 namespace {
@@ -88,7 +89,7 @@ TEST(Provenance, ARunFolderRecordsItsBuildPluginsAndScenario) {
   EXPECT_NE(q.find("name: DeadReckoning"), std::string::npos) << q;
   EXPECT_NE(q.find("path: " + fs::absolute(kPlugin).lexically_normal().string()), std::string::npos) << q;
   EXPECT_NE(q.find("sha256: " + sha256sum(kPlugin)), std::string::npos) << q;
-  EXPECT_NE(q.find("interface_version: 3"), std::string::npos) << q;
+  EXPECT_NE(q.find("interface_version: " + std::to_string(kWorldModelInterfaceVersion)), std::string::npos) << q;
   // Same inputs, same bytes: the file names no time or host.
   ASSERT_EQ(wmsim("run --plugin " + kPlugin + " --variant DeadReckoning --duration 1 --record summary --out " +
                   (d / "p2").string()).status, 0);

@@ -86,6 +86,27 @@ class ExitsZero(Base):
         return super().report(t)
 
 
+class Tunable(Base):
+    """Its own x moved by its parameter offset (plugins.Tunable.offset, 0 to 5 m)."""
+
+    def __init__(self, setup):
+        super().__init__(setup)
+        self.offset = float(setup["params"].get("offset", 0.0))
+
+    @staticmethod
+    def check_params(params):
+        for key in params:
+            if key != "offset":
+                raise ValueError(key, "unknown parameter; allowed: offset")
+        if not 0 <= params.get("offset", 0) <= 5:
+            raise ValueError("offset", "must be from 0 to 5 m")
+
+    def estimate(self):
+        e = super().estimate()
+        e["pose"] = [self.pose[0] + self.offset, self.pose[1], self.pose[2]]
+        return e
+
+
 WORLD_MODELS = {cls.__name__: cls for cls in [
     Base, ForgottenReturn, MisspeltSelf, MisspeltVelocity, TeammatesAsList, NoSelf, NoVelocity, PoseOfTwo,
-    TeammateNine, BroadcastWithoutTwist, InitRaises, NeverReturns, ExitsZero]}
+    TeammateNine, BroadcastWithoutTwist, InitRaises, NeverReturns, ExitsZero, Tunable]}

@@ -16,7 +16,7 @@ namespace {
 
 using namespace wmsim;
 
-enum class Fault { none, throws, nan, far, slow, crash, hang, exit0, terminate, overflow, hang_report, seen_ball_only };
+enum class Fault { none, throws, nan, far, slow, crash, hang, exit0, terminate, overflow, hang_report, seen_ball_only, tunable };
 
 // Recurses until the stack is gone (the volatile buffer keeps every frame).
 int overflow(int depth) {
@@ -30,7 +30,10 @@ int overflow(int depth) {
 // the fault.
 class Faulty final : public WorldModelInterface {
  public:
-  Faulty(const WorldModelContext& c, Fault f) : pose_(c.setup.initial_pose), fault_(f), n_(c.setup.n_robots) {}
+  Faulty(const WorldModelContext& c, Fault f)
+      : pose_(c.setup.initial_pose), fault_(f), n_(c.setup.n_robots),
+        // Tunable: its own parameter, plugins.Tunable.offset (m added to its own x).
+        offset_(f == Fault::tunable ? param_number(c.plugin_params(), "offset", 0.0) : 0.0) {}
   void on_sensor_frame(const SensorFrame& frame, TeammateMessage& broadcast) override {
     pose_ = compose(pose_, frame.odometry);
     t_ = frame.t;
@@ -60,6 +63,7 @@ class Faulty final : public WorldModelInterface {
     }
     out.self = {};
     out.self.pose = pose_;
+    out.self.pose.p.x += offset_;
     out.self.valid = true;
     out.self.data_t = t_;
     out.teammates.assign(static_cast<std::size_t>(n_), ObjectEstimate{});
@@ -78,6 +82,7 @@ class Faulty final : public WorldModelInterface {
   TimeNs t_ = 0;
   Fault fault_;
   int n_;
+  double offset_;
 };
 
 // An opponent tracker for the built-in world models: the own newest look's sightings, each a track
@@ -131,6 +136,12 @@ void register_all(PluginRegistry& r) {
                                                   {"Terminate", Fault::terminate}, {"Overflow", Fault::overflow},
                                                   {"HangInReport", Fault::hang_report},
                                                   {"SeenBallOnly", Fault::seen_ball_only}};
+  r.add_world_model({"Tunable", "test plugin: dead reckoning, its x moved by plugins.Tunable.offset (0 to 5 m)",
+                     [](const WorldModelContext& c) { return std::make_unique<Faulty>(c, Fault::tunable); },
+                     [](const PluginParams& p) {
+                       param_keys(p, {"offset"});
+                       param_number(p, "offset", 0.0, 0.0, 5.0);
+                     }});
   for (const auto& [name, fault] : faults) {
     const Fault f = fault;
     r.add_world_model({name, std::string("test plugin: ") + name,
