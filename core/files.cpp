@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <ctime>
@@ -178,10 +179,15 @@ StagedFolder::StagedFolder(const std::string& dir, std::string_view what,
     }
     fs::create_directory(staging_, ec);
     if (ec) throw InputError(staging_ + ": cannot create the folder (" + ec.message() + ")");
-    lock_ = FolderLock::try_acquire(staging_, true, 2.0);
+    // A writer that is finishing lets go within a moment: wait for it, briefly, and say so.
+    lock_ = FolderLock::try_acquire(staging_, true, 0.0);
+    if (!lock_.held()) {
+      const auto start = std::chrono::steady_clock::now();
+      lock_ = FolderLock::try_acquire(staging_, true, 2.0);
+      waited_s_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    }
     if (!lock_.held() && fs::exists(staging_, ec)) {
-      throw InputError(dir_ + ": another " + std::string(what) + " is running in this folder (" + staging_ +
-                       " is locked)");
+      throw FolderBusy(dir_ + ": another " + std::string(what) + " is running in this folder (" + staging_ + " is locked)");
     }
   }
   // A constructor that throws runs no destructor: the claimed staging folder goes here.
@@ -206,6 +212,7 @@ void StagedFolder::claim(const std::function<bool(const std::string&)>& replacea
     }
   }
   for (const auto& entry : fs::directory_iterator(staging_)) fs::remove_all(entry.path());
+  replaced_ = fs::is_directory(dir_, ec);
   fs::remove_all(dir_, ec);
   if (ec) throw std::runtime_error("cannot remove the earlier result in " + dir_ + ": " + ec.message());
 }

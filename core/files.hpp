@@ -49,8 +49,9 @@ class FolderLock {
 };
 
 // A folder DIR written as a whole. The constructor claims DIR:
-//  - DIR.partial/ is created (or reused from a killed writer) and locked; if another live process
-//    holds it, an InputError "DIR: another <what> is running in this folder (DIR.partial is locked)";
+//  - DIR.partial/ is created (or reused from a killed writer) and locked, waiting up to 2 s for a
+//    writer that is finishing; if another live process holds it still, a FolderBusy "DIR: another
+//    <what> is running in this folder (DIR.partial is locked)";
 //  - if DIR exists it must be a folder whose every entry `replaceable(name)` accepts (the files of
 //    an earlier result): anything else is an InputError naming the entry, and nothing is touched;
 //  - DIR.partial/ is emptied and DIR is removed, so an interrupted or failed writer leaves no
@@ -67,6 +68,10 @@ class StagedFolder {
 
   const std::string& path() const { return staging_; }  ///< DIR.partial
   const std::string& final_path() const { return dir_; }
+  // How long the claim waited for another writer of DIR to let go (0: it did not), and whether
+  // an earlier result in DIR was replaced: a writer that waited and replaced says so.
+  double waited_s() const { return waited_s_; }
+  bool replaced() const { return replaced_; }
   // Renames the staging folder to DIR; std::runtime_error if that fails.
   void commit();
 
@@ -75,6 +80,8 @@ class StagedFolder {
   std::string dir_, staging_;
   FolderLock lock_;
   bool committed_ = false;
+  double waited_s_ = 0;
+  bool replaced_ = false;
 };
 
 }  // namespace wmsim

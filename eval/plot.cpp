@@ -473,6 +473,10 @@ std::string plot_sensitivity(const std::string& dir, const SensitivityOptions& o
   while (index.axes[axis].key != options.x) ++axis;
   std::vector<std::string> xs = index.values_of(options.x);
   if (xs.empty()) throw InputError("plot: no finished runs in " + dir + (options.where.empty() ? "" : " in that slice"));
+  if (xs.size() < 2) {
+    throw InputError("--x " + options.x + ": the finished runs hold one value of it (" + xs.front() +
+                     "); a sensitivity figure needs two or more (sweep more values with --grid " + options.x + "=...)");
+  }
   std::vector<std::string> variants = options.variants.empty() ? index.variants() : options.variants;
   for (const auto& v : variants) {
     if (!std::any_of(index.runs.begin(), index.runs.end(), [&](const SweepJob& r) { return r.variant == v; })) {

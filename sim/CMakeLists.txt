@@ -20,7 +20,7 @@ target_link_libraries(wmsim_build_info PUBLIC wmsim_options)
 find_package(OpenSSL 3 REQUIRED COMPONENTS Crypto)  # SHA-256 of plugins and scenarios (provenance)
 add_library(wmsim_sim run.cpp recorder.cpp memory.cpp plugins.cpp provenance.cpp supervisor.cpp sweep_runner.cpp slurm.cpp cli.cpp)
 target_link_libraries(wmsim_sim PUBLIC wmsim_core wmsim_scenarios wmsim_physics wmsim_sensors wmsim_comms wmsim_estimators wmsim_eval wmsim_render wmsim_export wmsim_build_info
-  PRIVATE OpenSSL::Crypto)
+  PRIVATE OpenSSL::Crypto yaml-cpp)
 
 # Python world models: the bridge, for the program (which embeds CPython) and the wmsim Python
 # module (which runs inside one); headers only here, the Python library comes with each.

@@ -16,6 +16,8 @@
 
 #include <unistd.h>
 
+#include <yaml-cpp/yaml.h>
+
 #include "core/errors.hpp"
 #include "core/files.hpp"
 #include "core/rng.hpp"
@@ -303,6 +305,23 @@ std::vector<std::string> split_values(const std::string& option, const std::stri
   return out;
 }
 
+// The most runs one sweep plans (their jobs are held in memory, each a few hundred bytes).
+constexpr std::size_t kMaxSweepRuns = 5000000;
+
+// An axis value in one spelling: a YAML list or mapping in flow form with single spaces, a
+// scalar as written.
+std::string canonical_yaml_value(const std::string& option, const std::string& value) {
+  if (value.empty() || (value.front() != '[' && value.front() != '{')) return value;
+  try {
+    const YAML::Node n = YAML::Load(value);
+    YAML::Emitter e;
+    e << YAML::Flow << n;
+    return e.good() ? std::string(e.c_str()) : value;
+  } catch (const YAML::Exception& e) {
+    throw InputError(option + ": " + value + " is not valid YAML: " + e.msg);
+  }
+}
+
 // A sweep's grid, the scenario of each of its cells and the jobs, from the command line.
 struct SweepPlan {
   SweepGrid grid;
@@ -405,6 +424,20 @@ SweepPlan make_plan(const Args& a, const std::string& out, double max_memory, un
     // The key in its canonical form (robots.team[0].x is robots.team.0.x), so no axis hides another.
     GridAxis axis{canonical_key_path(text.substr(0, eq)), split_values(axis_option + " " + text, text.substr(eq + 1))};
     if (axis.key.empty()) throw InputError(usage);
+    // One spelling per value: a list or mapping in YAML's flow form ([1,2] and [1, 2] are one).
+    for (std::string& v : axis.values) v = canonical_yaml_value(axis_option + " " + text, v);
+    // A key given a value by --set or --duration and made an axis too: the axis would win silently.
+    for (auto [b, e] = a.options.equal_range("--set"); b != e; ++b) {
+      const auto set_eq = b->second.find('=');
+      if (set_eq != std::string::npos && canonical_key_path(b->second.substr(0, set_eq)) == axis.key) {
+        throw InputError("--set " + b->second + ": " + axis.key + " is an axis of the sweep too (" + axis_option + " " + text +
+                         "); give its values there only");
+      }
+    }
+    if (axis.key == "duration" && a.options.count("--duration")) {
+      throw InputError("--duration " + single(a, "--duration").value_or("") + ": duration is an axis of the sweep too (" +
+                       axis_option + " " + text + "); give its values there only");
+    }
     if (auto r = reserved.find(axis.key); r != reserved.end()) {
       throw InputError(axis_option + " " + text + ": " + axis.key + " is an axis of every sweep; give it with " + r->second);
     }
@@ -416,6 +449,27 @@ SweepPlan make_plan(const Args& a, const std::string& out, double max_memory, un
   for (long long i = 1; i <= k; ++i) plan.grid.seeds.push_back(static_cast<std::uint64_t>(i));
   if (vary) set_baseline(plan.grid, worlds[0]);
   check_grid(plan.grid);
+  // Counted before anything is built: a grid past the bound is refused, with its product.
+  {
+    const double runs = static_cast<double>(plan.grid.variants.size()) * static_cast<double>(plan.grid.networks.size()) *
+                        static_cast<double>(plan.grid.cells()) * static_cast<double>(plan.grid.seeds.size());
+    if (runs > kMaxSweepRuns) {
+      std::string product = std::to_string(plan.grid.variants.size()) + " variants x " + std::to_string(plan.grid.networks.size()) +
+                            " networks x " + std::to_string(plan.grid.cells()) + " cells";
+      if (!plan.grid.axes.empty()) {
+        product += " (";
+        for (std::size_t i = 0; i < plan.grid.axes.size(); ++i) {
+          product += (i ? " x " : "") + std::to_string(plan.grid.axes[i].values.size()) + " " + plan.grid.axes[i].key;
+        }
+        product += ")";
+      }
+      product += " x " + std::to_string(plan.grid.seeds.size()) + " seeds";
+      char n[32];
+      std::snprintf(n, sizeof n, "%.4g", runs);
+      throw InputError("sweep: the grid has " + product + " = " + n + " runs; at most " + std::to_string(kMaxSweepRuns) +
+                       " are planned at once (split it: --variants, --networks or fewer values per axis)");
+    }
+  }
 
   // Every scenario of the grid (each variant, network and cell) is checked before the first run
   // starts, so a bad grid fails at once, naming the option the user typed; so is the memory the
@@ -615,7 +669,7 @@ int cmd_sweep(const std::vector<std::string>& words) {
     // into one folder cannot cross.
     std::filesystem::create_directories(*out);
     const FolderLock lock = FolderLock::try_acquire(sweep_lock_path(*out), false, 0.0);
-    if (!lock.held()) throw InputError(*out + ": a sweep is running in this folder; submit when it has ended");
+    if (!lock.held()) throw FolderBusy(*out + ": a sweep is running in this folder; submit when it has ended");
     write_sweep_definition(*out, plan.grid);
     // A summary of an earlier grid must not stand under its real name until this grid is collected.
     std::filesystem::remove(std::filesystem::path(*out) / run_layout::kSummary);
@@ -666,7 +720,16 @@ int cmd_sweep(const std::vector<std::string>& words) {
 // --where KEY=VALUE, each time given.
 Where parse_where_options(const Args& a, const std::string& option) {
   Where w;
-  for (auto [b, e] = a.options.equal_range(option); b != e; ++b) w.push_back(parse_where(option, b->second));
+  for (auto [b, e] = a.options.equal_range(option); b != e; ++b) {
+    auto kv = parse_where(option, b->second);
+    for (const auto& [k, v] : w) {
+      if (k == kv.first) {
+        throw InputError(option + " " + kv.first + "=" + kv.second + ": " + k + " is given twice (" + k + "=" + v +
+                         " too); a slice fixes each axis to one value");
+      }
+    }
+    w.push_back(std::move(kv));
+  }
   return w;
 }
 
@@ -819,7 +882,16 @@ int cmd_render(const std::vector<std::string>& words) {
   if (!o.focus.empty()) {
     bool known = false;
     for (const auto& r : s.robots.team) known |= r.name == o.focus;
-    if (!known) throw InputError("--focus " + o.focus + ": no robot of that name in " + scenario_path);
+    if (!known) {
+      std::vector<std::string> team;
+      for (const auto& r : s.robots.team) team.push_back(r.name);
+      bool opponent = false;
+      for (const auto& r : s.opponents.team) opponent |= r.name == o.focus;
+      throw InputError("--focus " + o.focus + ": " +
+                       (opponent ? "an opponent, which has no world model to show"
+                                 : "no robot of that name in " + scenario_path) +
+                       "; allowed: a robot of the team, " + Choices(std::move(team)).describe());
+    }
   }
   render_run(s, run_dir, o, out.value_or(""), frames.value_or(""), [](std::size_t n, double seconds) {
     std::printf("wmsim render: %zu frames (%.1f s of video)\n", n, seconds);
@@ -949,6 +1021,9 @@ int run_cli(const std::vector<std::string>& args) {
     std::cerr << "wmsim: " << e.what() << "\n";
     return 1;
   } catch (const PluginError& e) {
+    std::cerr << "wmsim: " << e.what() << "\n";
+    return 1;
+  } catch (const FolderBusy& e) {
     std::cerr << "wmsim: " << e.what() << "\n";
     return 1;
   } catch (const MixedProvenance& e) {

@@ -1,5 +1,6 @@
 #include "sim/run.hpp"
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -131,6 +132,10 @@ RunResult run_in_process(const Scenario& scenario, const RunConfig& config) {
 
   // The run is built in out_dir.partial and appears under out_dir only when complete.
   StagedFolder folder(config.out_dir, "run", run_layout::is_run_file);
+  if (folder.waited_s() > 0 && folder.replaced()) {
+    std::fprintf(stderr, "wmsim: %s: waited %.1f s for another run writing it to finish; its result is replaced by this run\n",
+                 folder.final_path().c_str(), folder.waited_s());
+  }
   const fs::path dir(folder.path());
   const std::string scenario_yaml = scenario_to_yaml(scenario);
   write_file_atomically((dir / run_layout::kScenario).string(), scenario_yaml);

@@ -325,7 +325,7 @@ SweepResult run_sweep(const std::vector<SweepJob>& jobs, const SweepOptions& opt
   const std::string lock_path = sweep_lock_path(options.dir);
   const FolderLock lock = FolderLock::try_acquire(lock_path, false, options.lock_wait_s, options.shard);
   if (!lock.held()) {
-    throw InputError(options.dir + ": another sweep is running in this folder (" + lock_path + " is locked" +
+    throw FolderBusy(options.dir + ": another sweep is running in this folder (" + lock_path + " is locked" +
                      (options.shard ? " by a sweep that is not a shard, or by --collect)" : ")"));
   }
 
@@ -495,8 +495,16 @@ SweepResult run_sweep(const std::vector<SweepJob>& jobs, const SweepOptions& opt
 
 std::string collect_sweep(const std::vector<SweepJob>& jobs, const SweepOptions& options) {
   check_layout(jobs, options);
-  fs::create_directories(options.dir);
+  // Nothing has run into a folder that does not exist: every run is missing, and none is made.
+  const bool exists = fs::is_directory(options.dir);
   const std::string lock_path = sweep_lock_path(options.dir);
+  if (!exists) {
+    std::string what = options.dir + ": " + std::to_string(jobs.size()) + " of " + std::to_string(jobs.size()) +
+                       " runs are not finished (the folder does not exist); run the shards (or the sweep) into it, then collect:";
+    for (std::size_t i = 0; i < jobs.size() && i < 20; ++i) what += "\n  " + jobs[i].folder();
+    if (jobs.size() > 20) what += "\n  ... and " + std::to_string(jobs.size() - 20) + " more";
+    throw SweepIncomplete(what);
+  }
   const FolderLock lock = FolderLock::try_acquire(lock_path, false, options.lock_wait_s);
   if (!lock.held()) {
     throw SweepIncomplete(options.dir + ": a sweep or shard is still running in this folder (" + lock_path +

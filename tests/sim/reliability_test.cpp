@@ -111,13 +111,48 @@ TEST(Reliability, ASecondRunIntoABusyFolderIsRefused) {
   const pid_t first = spawn("run --duration 3600 --seed 1 --out " + d.string());
   ASSERT_TRUE(wait_for([&] { return fs::exists(fs::path(d.string() + ".partial") / "scenario.yaml"); }));
   const auto second = wmsim("run --duration 30 --seed 2 --out " + d.string());
-  EXPECT_EQ(second.status, 2);
+  EXPECT_EQ(second.status, 1) << "a busy folder is no bad input";
   EXPECT_NE(second.err.find(d.string() + ": another run is running in this folder (" + d.string() + ".partial is locked)"),
             std::string::npos)
       << second.err;
   kill(first, SIGINT);
   EXPECT_EQ(wait_status(first), 130);
   EXPECT_FALSE(fs::exists(d));
+}
+
+// A second run that waited for the first to finish and replaced its result says so; it never
+// replaces it silently. (Which of the two happens depends on the machine's speed.)
+TEST(Reliability, ARunThatWaitedForAnotherAndReplacedItSaysSo) {
+  const auto d = fresh_dir("waited") / "D";
+  const pid_t first = spawn("run --duration 120 --record summary --seed 1 --out " + d.string());
+  ASSERT_TRUE(wait_for([&] { return fs::exists(fs::path(d.string() + ".partial") / "scenario.yaml"); }));
+  const auto second = wmsim("run --duration 1 --record summary --seed 2 --out " + d.string());
+  const int first_status = wait_status(first);
+  if (second.status == 0) {
+    EXPECT_EQ(first_status, 0);
+    EXPECT_NE(second.err.find(d.string() + ": waited "), std::string::npos) << second.err;
+    EXPECT_NE(second.err.find(" s for another run writing it to finish; its result is replaced by this run"), std::string::npos)
+        << second.err;
+    EXPECT_NE(slurp(d / "scenario.yaml").find("seed: 2"), std::string::npos);
+  } else {
+    EXPECT_EQ(second.status, 1) << second.err;
+    EXPECT_NE(second.err.find("another run is running in this folder"), std::string::npos) << second.err;
+  }
+}
+
+// A sweep whose run's folder another process holds fails that run (exit 1: not bad input).
+TEST(Reliability, ASweepWhoseRunFolderIsBusyExitsOne) {
+  const auto d = fresh_dir("sweep_busy");
+  const fs::path run = d / "s" / "runs" / "O-good-1";
+  const pid_t holder = spawn("run --duration 3600 --record summary --out " + run.string());
+  ASSERT_TRUE(wait_for([&] { return fs::exists(fs::path(run.string() + ".partial") / "scenario.yaml"); }));
+  const auto r = wmsim("sweep --variants O --networks good --seeds 1 --duration 1 --jobs 1 --out " + (d / "s").string());
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_NE(r.err.find("run O-good-1: exit status 1: " + run.string() + ": another run is running in this folder"),
+            std::string::npos)
+      << r.err;
+  kill(holder, SIGINT);
+  EXPECT_EQ(wait_status(holder), 130);
 }
 
 // 3. A scenario that needs more memory than the machine is refused up front, naming the keys.

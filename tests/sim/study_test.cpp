@@ -86,14 +86,14 @@ TEST(Study, ShardsAndCollectGiveTheUnshardedSummaryByteForByte) {
   EXPECT_EQ(slurp(d / "sharded" / "sweep.yaml"), slurp(d / "whole" / "sweep.yaml"));
   // A mistyped --collect (another grid) fails and leaves the folder's grid as it was.
   const std::string yaml = slurp(d / "sharded" / "sweep.yaml");
-  EXPECT_EQ(wmsim("sweep " + kGrid + " --grid duration=1,2" + out + " --collect").status, 1);
+  EXPECT_EQ(wmsim("sweep " + kGrid + " --grid robots.max_speed=1,2" + out + " --collect").status, 1);
   EXPECT_EQ(slurp(d / "sharded" / "sweep.yaml"), yaml);
   // Shards of another slicing find every run finished and redo none.
   const CliResult again = wmsim("sweep " + kGrid + out + " --shard 1/2");
   ASSERT_EQ(again.status, 0) << again.err;
   EXPECT_NE(again.out.find("8 done before, 0 run now"), std::string::npos) << again.out;
   // A shard of another grid is refused before it touches anything.
-  const CliResult other = wmsim("sweep " + kGrid + " --grid duration=1,2" + out + " --shard 1/2");
+  const CliResult other = wmsim("sweep " + kGrid + " --grid robots.max_speed=1,2" + out + " --shard 1/2");
   EXPECT_EQ(other.status, 2);
   EXPECT_NE(other.err.find("holds another grid"), std::string::npos) << other.err;
 }
@@ -304,6 +304,63 @@ TEST(Study, AMatchSweepPoolsComparesAndReportsTheOpponents) {
   ASSERT_EQ(wmsim("report " + t.string()).status, 0);
   EXPECT_EQ(slurp(t / "report.md").find("## Opponents"), std::string::npos);
   EXPECT_EQ(slurp(t / "summary.csv").find("opponents"), std::string::npos);
+}
+
+// Grids and slices that would say one thing and do another are refused with what to do instead.
+TEST(Study, AmbiguousGridsAndSlicesAreRefused) {
+  const auto d = fresh_dir("study_ambiguous");
+  const std::string base = "sweep --variants O --networks good --seeds 1 --duration 1 ";
+  struct Case {
+    std::string args, expect;
+  };
+  const Case cases[] = {
+      // [1,2] and [1, 2] are one value.
+      {base + "--grid \"robots.team.0.start=[-2,0,0],[-2, 0, 0]\" --out " + (d / "a").string(),
+       "--grid robots.team.0.start: the value [-2, 0, 0] is listed twice"},
+      // --set or --duration on an axis would lose to it silently.
+      {base + "--grid robots.max_speed=1,2 --set robots.max_speed=3 --out " + (d / "b").string(),
+       "--set robots.max_speed=3: robots.max_speed is an axis of the sweep too (--grid robots.max_speed=1,2); give its values there only"},
+      {"sweep --variants O --networks good --seeds 1 --grid duration=1,2 --duration 3 --out " + (d / "c").string(),
+       "--duration 3: duration is an axis of the sweep too"},
+      // A grid past the bound is refused before it is built, with its product.
+      {"sweep --seeds 100000 --grid robots.max_speed=1,2,3,4,5,6 --out " + (d / "e").string(),
+       "the grid has 10 variants x 3 networks x 6 cells (6 robots.max_speed) x 100000 seeds = 1.8e+07 runs; at most 5000000"},
+  };
+  for (const Case& c : cases) {
+    const auto r = wmsim(c.args);
+    EXPECT_EQ(r.status, 2) << c.args << "\n" << r.err;
+    EXPECT_NE(r.err.find(c.expect), std::string::npos) << c.args << "\n" << r.err;
+  }
+  // --collect of a folder that does not exist says every run is missing, and creates nothing.
+  const auto collect = wmsim(base + "--collect --out " + (d / "nowhere").string());
+  EXPECT_EQ(collect.status, 1);
+  EXPECT_NE(collect.err.find("1 of 1 runs are not finished (the folder does not exist)"), std::string::npos) << collect.err;
+  EXPECT_FALSE(fs::exists(d / "nowhere"));
+  // The README's own example of list values: two cells, and a slice may fix an axis once only.
+  const auto ok = wmsim(base + "--grid \"robots.team.0.start=[-2, 0, 0],[-3, 1, 0]\" --out " + (d / "ok").string());
+  ASSERT_EQ(ok.status, 0) << ok.err;
+  const auto twice = wmsim("compare " + (d / "ok").string() + " O O --where \"robots.team.0.start=[-2, 0, 0]\" "
+                           "--where \"robots.team.0.start=[-3, 1, 0]\"");
+  EXPECT_EQ(twice.status, 2);
+  EXPECT_NE(twice.err.find("robots.team.0.start is given twice (robots.team.0.start=[-2, 0, 0] too)"), std::string::npos) << twice.err;
+  // A sensitivity figure over an axis with one value says so (not gnuplot's "empty x range").
+  ASSERT_EQ(wmsim(base + "--grid robots.max_speed=1 --out " + (d / "one").string()).status, 0);
+  const auto plot = wmsim("plot " + (d / "one").string() + " --x robots.max_speed");
+  EXPECT_EQ(plot.status, 2);
+  EXPECT_NE(plot.err.find("--x robots.max_speed: the finished runs hold one value of it (1); a sensitivity figure needs two or more"),
+            std::string::npos)
+      << plot.err;
+}
+
+TEST(Study, FocusOnAnOpponentSaysItIsOne) {
+  const auto d = fresh_dir("study_focus");
+  ASSERT_EQ(wmsim("run " + std::string(WMSIM_SOURCE_DIR) + "/scenarios/match.yaml --duration 1 --out " + (d / "m").string()).status, 0);
+  const auto r = wmsim("render " + (d / "m").string() + " --focus opp1 --frames " + (d / "f").string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("--focus opp1: an opponent, which has no world model to show; allowed: a robot of the team, one of alpha, "
+                       "beta or gamma"),
+            std::string::npos)
+      << r.err;
 }
 
 }  // namespace

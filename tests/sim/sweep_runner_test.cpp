@@ -232,7 +232,7 @@ TEST(Sweep, OneSweepAtATimePerFolder) {
   const auto nested = [&](const SweepJob& j) {
     try {
       run_sweep(jobs, quiet(dir, 1), fake_job);
-    } catch (const InputError& e) {
+    } catch (const FolderBusy& e) {
       fake_run(j, 10);
       return std::string(e.what()).find("another sweep") != std::string::npos ? 0 : 5;
     }
