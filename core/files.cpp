@@ -1,10 +1,12 @@
 #include "core/files.hpp"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cstdio>
@@ -145,6 +147,50 @@ FolderLock FolderLock::try_acquire(const std::string& path, bool is_folder, doub
   }
 }
 
+FolderLock hold_for_reading(const std::string& dir, std::string_view what, double wait_s) {
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) throw InputError(dir + ": no such " + std::string(what) + " folder");
+  FolderLock lock = FolderLock::try_acquire(dir, true, wait_s, true);
+  if (!lock.held()) {
+    if (!fs::is_directory(dir, ec)) {
+      throw InputError(dir + ": no such " + std::string(what) + " folder (it was replaced or removed while being opened)");
+    }
+    throw FolderBusy(dir + ": being replaced by a new " + std::string(what) + "; read it when that has finished");
+  }
+  return lock;
+}
+
+namespace {
+
+char g_partial_path[4096];
+volatile sig_atomic_t g_partial_armed = 0;
+struct sigaction g_partial_old_int {}, g_partial_old_term {};
+
+extern "C" void remove_partial_and_exit(int sig) {
+  if (g_partial_armed) ::unlink(g_partial_path);
+  ::_exit(128 + sig);
+}
+
+}  // namespace
+
+PartialFileGuard::PartialFileGuard(const std::string& path) {
+  const std::size_t n = std::min(path.size(), sizeof g_partial_path - 1);
+  std::memcpy(g_partial_path, path.data(), n);
+  g_partial_path[n] = '\0';
+  g_partial_armed = 1;
+  struct sigaction sa {};
+  sa.sa_handler = remove_partial_and_exit;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, &g_partial_old_int);
+  sigaction(SIGTERM, &sa, &g_partial_old_term);
+}
+
+PartialFileGuard::~PartialFileGuard() {
+  sigaction(SIGINT, &g_partial_old_int, nullptr);
+  sigaction(SIGTERM, &g_partial_old_term, nullptr);
+  g_partial_armed = 0;
+}
+
 // ----- staged folders -----------------------------------------------------------------------------
 
 namespace {
@@ -213,6 +259,15 @@ void StagedFolder::claim(const std::function<bool(const std::string&)>& replacea
   }
   for (const auto& entry : fs::directory_iterator(staging_)) fs::remove_all(entry.path());
   replaced_ = fs::is_directory(dir_, ec);
+  // Readers of the earlier result (render, export, plot) finish first: they see it whole.
+  FolderLock readers;
+  if (replaced_) {
+    readers = FolderLock::try_acquire(dir_, true, 2.0);
+    if (!readers.held() && fs::exists(dir_, ec)) {
+      throw FolderBusy(dir_ + ": being read (a render, export or plot of the earlier " + std::string(what) +
+                       " is running); write it when that has finished");
+    }
+  }
   fs::remove_all(dir_, ec);
   if (ec) throw std::runtime_error("cannot remove the earlier result in " + dir_ + ": " + ec.message());
 }

@@ -48,12 +48,30 @@ class FolderLock {
   int fd_ = -1;
 };
 
+// A reader's hold on a finished result's folder (a run being rendered, exported or plotted): a
+// shared lock on the folder itself, which a writer replacing the folder takes exclusively first,
+// so a reader sees the whole result or none. An InputError when the folder does not exist (or
+// went away); a FolderBusy when a writer has held it for `wait_s`.
+FolderLock hold_for_reading(const std::string& dir, std::string_view what, double wait_s = 2.0);
+
+// While it lives, SIGINT and SIGTERM remove `path` (a .partial file being written) before the
+// process ends with 128 + the signal, so an interrupted writer leaves nothing behind. One at a time.
+class PartialFileGuard {
+ public:
+  explicit PartialFileGuard(const std::string& path);
+  ~PartialFileGuard();
+  PartialFileGuard(const PartialFileGuard&) = delete;
+  PartialFileGuard& operator=(const PartialFileGuard&) = delete;
+};
+
 // A folder DIR written as a whole. The constructor claims DIR:
 //  - DIR.partial/ is created (or reused from a killed writer) and locked, waiting up to 2 s for a
 //    writer that is finishing; if another live process holds it still, a FolderBusy "DIR: another
 //    <what> is running in this folder (DIR.partial is locked)";
 //  - if DIR exists it must be a folder whose every entry `replaceable(name)` accepts (the files of
 //    an earlier result): anything else is an InputError naming the entry, and nothing is touched;
+//    it is removed under an exclusive lock, after any reader (hold_for_reading) has let go
+//    (FolderBusy when one still reads after 2 s);
 //  - DIR.partial/ is emptied and DIR is removed, so an interrupted or failed writer leaves no
 //    earlier result behind that could be taken for the new one.
 // The writer puts its files into path(); commit() renames DIR.partial to DIR. Destroyed

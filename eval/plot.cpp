@@ -607,6 +607,11 @@ std::string plot_sensitivity(const std::string& dir, const SensitivityOptions& o
 }
 
 std::string plot_over_time(const std::string& run_dir, TargetKind target, const PlotOptions& options) {
+  // The run stays whole while it is read and drawn into: a new run into the folder waits for this.
+  const FolderLock hold = hold_for_reading(run_dir, "run");
+  if (!fs::is_regular_file(fs::path(run_dir) / run_layout::kSummary)) {
+    throw InputError(run_dir + ": not a finished run (no " + std::string(run_layout::kSummary) + ")");
+  }
   const fs::path errors = fs::path(run_dir) / run_layout::kErrors;
   if (!fs::is_regular_file(errors)) {
     throw InputError(run_dir + ": no " + std::string(run_layout::kErrors) +

@@ -1,5 +1,7 @@
 #include "export/mcap_export.hpp"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <array>
 #include <cerrno>
@@ -16,6 +18,7 @@
 
 #include "core/csv.hpp"
 #include "core/errors.hpp"
+#include "core/files.hpp"
 #include "core/run_layout.hpp"
 #include "core/variants.hpp"
 #include "eval/samples.hpp"
@@ -693,12 +696,15 @@ McapExportStats export_run_mcap(const std::string& run_dir, const std::string& o
   const fs::path dir(run_dir);
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) throw InputError(run_dir + ": no such run folder");
+  // The run stays whole while it is read: a new run into the folder waits for this.
+  const FolderLock hold = hold_for_reading(run_dir, "run");
   if (!fs::is_regular_file(dir / run_layout::kSummary, ec))
     throw InputError(run_dir + ": not a finished run (no " + std::string(run_layout::kSummary) +
                      "); only a run that ran to its end can be exported");
   if (!fs::is_regular_file(dir / run_layout::kTruth, ec))
     throw InputError(run_dir + ": no " + std::string(run_layout::kTruth) +
                      "; the run was recorded below level errors (record it with --record errors or more to export it)");
+  render::require_whole_run(run_dir);
   // A run of a plugin's variant exports without the plugin: the variant its summary names is taken as recorded.
   for (const SummaryRow& row : read_summary_csv((dir / run_layout::kSummary).string()))
     if (!find_variant(row.variant)) register_variant({row.variant, "", "", "", true, "the recorded run's variant"});
@@ -710,7 +716,10 @@ McapExportStats export_run_mcap(const std::string& run_dir, const std::string& o
     fs::create_directories(out.parent_path(), ec);
     if (ec) throw InputError(out.parent_path().string() + ": cannot create the output folder (" + ec.message() + ")");
   }
-  const std::string partial = out_path + ".partial";
+  // A temporary name of this writer's own (two exports to one file never share one), removed if
+  // the export is interrupted; the finished file replaces FILE.mcap whole.
+  const std::string partial = out_path + ".partial-" + std::to_string(::getpid());
+  const PartialFileGuard guard(partial);
   std::FILE* f = std::fopen(partial.c_str(), "wb");
   if (!f) throw std::runtime_error(partial + ": cannot create (" + std::string(std::strerror(errno)) + ")");
   McapExportStats stats;

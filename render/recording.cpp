@@ -354,6 +354,23 @@ bool PoseTrack::at(double t, double hold_s, Pose2* pose) const {
   return true;
 }
 
+void require_whole_run(const std::string& run_dir) {
+  const fs::path dir(run_dir);
+  std::error_code ec;
+  const auto promised = [&](std::string_view file, std::string_view because) {
+    if (!fs::exists(dir / file, ec)) {
+      throw InputError((dir / file).string() + ": missing, though the run has " + std::string(because) +
+                       " (a run recorded at that level writes both); the folder is not a whole run");
+    }
+  };
+  if (fs::exists(dir / run_layout::kTruth, ec)) {
+    promised(run_layout::kEstimates, run_layout::kTruth);
+    promised(run_layout::kErrors, run_layout::kTruth);
+  }
+  if (fs::exists(dir / run_layout::kSensors, ec)) promised(run_layout::kMessages, run_layout::kSensors);
+  if (fs::exists(dir / run_layout::kMessages, ec)) promised(run_layout::kSensors, run_layout::kMessages);
+}
+
 Recording read_recording(const std::string& run_dir, const Scenario& scenario) {
   Recording rec;
   for (const auto& r : scenario.robots.team) rec.robots.push_back(r.name);

@@ -147,6 +147,11 @@ struct Recording {
 };
 
 // Reads the recordings in run_dir for the scenario's team.
+// Every file a run's record level writes is there: truth.csv (level errors) with estimates.csv
+// and errors.csv, sensors.csv (level full) with messages.csv and the other way round; else an
+// InputError naming the missing file. What render and export check before reading a run.
+void require_whole_run(const std::string& run_dir);
+
 Recording read_recording(const std::string& run_dir, const Scenario& scenario);
 
 // The detections of the robot's latest sensor frame at or before t, no older than max_age_s:

@@ -28,6 +28,7 @@
 #include "eval/report.hpp"
 #include "export/mcap_export.hpp"
 #include "sim/sweep_runner.hpp"
+#include "render/recording.hpp"
 #include "render/render_run.hpp"
 #include "scenarios/scenario_io.hpp"
 #include "sim/memory.hpp"
@@ -91,7 +92,7 @@ commands:
   export RUN_DIR --mcap FILE.mcap
       a finished run (record level errors or more) as an MCAP file for Foxglove: the 3-D scene,
       frames, estimates, particles, error series, sensor readings and messages (docs/mcap.md);
-      written as FILE.mcap.partial and renamed when complete
+      written as FILE.mcap.partial-PID and renamed when complete (removed if interrupted)
   validate [SCENARIO] [--variant V] [--network NET] [--seed N] [--duration S] [--set key.path=value]...
       [--max-memory SIZE] [--plugin PATH.so]...
       check a scenario with run's options applied; print it fully resolved, or say what is wrong
@@ -869,10 +870,13 @@ int cmd_render(const std::vector<std::string>& words) {
   validate(o, out.has_value());
   const std::string scenario_path = (std::filesystem::path(run_dir) / run_layout::kScenario).string();
   if (!std::filesystem::is_directory(run_dir)) throw InputError(run_dir + ": no such run folder");
+  // The run stays whole while it is replayed: a new run into the folder waits for this.
+  const FolderLock hold = hold_for_reading(run_dir, "run");
   // Only a finished run is replayed: its summary.csv is written last.
   if (!std::filesystem::is_regular_file(std::filesystem::path(run_dir) / run_layout::kSummary))
     throw InputError(run_dir + ": not a finished run (no " + std::string(run_layout::kSummary) +
                      "); only a run that ran to its end can be rendered");
+  render::require_whole_run(run_dir);
   // A run of a plugin's variant replays without the plugin: the variant its summary names is
   // taken as recorded.
   for (const SummaryRow& row : read_summary_csv((std::filesystem::path(run_dir) / run_layout::kSummary).string())) {

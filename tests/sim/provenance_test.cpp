@@ -7,7 +7,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <string>
 
 #include "cli_support.hpp"
@@ -39,12 +38,13 @@ std::string sha256sum(const fs::path& p) {
   return std::string(buf, n);
 }
 
-// The build id `wmsim --version` prints.
+// The build id `wmsim --version` prints: 64 hex digits after "build id ".
 std::string build_id() {
   const auto r = wmsim("--version");
-  std::smatch m;
-  const std::regex re("build id ([0-9a-f]{64})");
-  return std::regex_search(r.out, m, re) ? m[1].str() : std::string();
+  const auto at = r.out.find("build id ");
+  if (at == std::string::npos || at + 9 + 64 > r.out.size()) return "";
+  const std::string id = r.out.substr(at + 9, 64);
+  return id.find_first_not_of("0123456789abcdef") == std::string::npos ? id : std::string();
 }
 
 // Replaces the build id a run's provenance.yaml records: the run looks made by another build.

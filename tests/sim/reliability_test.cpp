@@ -18,6 +18,7 @@
 
 #include "cli_support.hpp"
 #include "core/csv.hpp"
+#include "core/files.hpp"
 
 namespace wmsim {
 namespace {
@@ -153,6 +154,78 @@ TEST(Reliability, ASweepWhoseRunFolderIsBusyExitsOne) {
       << r.err;
   kill(holder, SIGINT);
   EXPECT_EQ(wait_status(holder), 130);
+}
+
+// Readers and writers of one run folder. A reader (render, export, plot) holds the folder shared;
+// a writer replacing it takes it exclusively first. Here the test process plays the other side.
+TEST(Reliability, ReadersOfARunSeeItWholeOrRefuse) {
+  const auto d = fresh_dir("readers");
+  const fs::path run = d / "run";
+  ASSERT_EQ(wmsim("run --duration 2 --record full --out " + run.string()).status, 0);
+  ASSERT_EQ(wmsim("export " + run.string() + " --mcap " + (d / "clean.mcap").string()).status, 0);
+  const std::string summary = slurp(run / "summary.csv");
+  {
+    // A reader holds the run: a new run into its folder waits, then is refused, and the run stays.
+    const FolderLock reader = FolderLock::try_acquire(run.string(), true, 0.0, true);
+    ASSERT_TRUE(reader.held());
+    const auto r = wmsim("run --duration 1 --seed 5 --out " + run.string());
+    EXPECT_EQ(r.status, 1) << r.err;
+    EXPECT_NE(r.err.find(run.string() + ": being read (a render, export or plot of the earlier run is running)"),
+              std::string::npos)
+        << r.err;
+    EXPECT_EQ(slurp(run / "summary.csv"), summary);
+  }
+  {
+    // A writer is replacing the run: readers refuse instead of reading half of it.
+    const FolderLock writer = FolderLock::try_acquire(run.string(), true, 0.0);
+    ASSERT_TRUE(writer.held());
+    for (const std::string& cmd : {"export " + run.string() + " --mcap " + (d / "x.mcap").string(),
+                                   "render " + run.string() + " --frames " + (d / "frames").string() + " --to 0.1",
+                                   "plot " + run.string() + " --over-time"}) {
+      const auto r = wmsim(cmd);
+      EXPECT_EQ(r.status, 1) << cmd << "\n" << r.err;
+      EXPECT_NE(r.err.find(run.string() + ": being replaced by a new run"), std::string::npos) << cmd << "\n" << r.err;
+    }
+    EXPECT_FALSE(fs::exists(d / "x.mcap"));
+  }
+  // Two exports to one file at once: each writes its own temporary file, and the file is whole.
+  const pid_t a = spawn("export " + run.string() + " --mcap " + (d / "two.mcap").string());
+  const pid_t b = spawn("export " + run.string() + " --mcap " + (d / "two.mcap").string());
+  EXPECT_EQ(wait_status(a), 0);
+  EXPECT_EQ(wait_status(b), 0);
+  EXPECT_EQ(slurp(d / "two.mcap"), slurp(d / "clean.mcap"));
+  for (const auto& e : fs::directory_iterator(d)) EXPECT_EQ(e.path().string().find(".partial"), std::string::npos) << e.path();
+  // A folder missing a file its record level promises is not a whole run.
+  fs::remove(run / "estimates.csv");
+  for (const std::string& cmd : {"export " + run.string() + " --mcap " + (d / "y.mcap").string(),
+                                 "render " + run.string() + " --frames " + (d / "frames2").string() + " --to 0.1"}) {
+    const auto r = wmsim(cmd);
+    EXPECT_EQ(r.status, 2) << cmd;
+    EXPECT_NE(r.err.find((run / "estimates.csv").string() + ": missing, though the run has truth.csv"), std::string::npos)
+        << cmd << "\n" << r.err;
+  }
+  EXPECT_FALSE(fs::exists(d / "y.mcap"));
+}
+
+// An interrupted export leaves no temporary file behind.
+TEST(Reliability, AnInterruptedExportLeavesNothing) {
+  const auto d = fresh_dir("export_sigint");
+  ASSERT_EQ(wmsim("run --duration 300 --record full --out " + (d / "run").string()).status, 0);
+  const pid_t pid = spawn("export " + (d / "run").string() + " --mcap " + (d / "out.mcap").string());
+  const bool started = wait_for([&] {
+    for (const auto& e : fs::directory_iterator(d))
+      if (e.path().filename().string().rfind("out.mcap.partial", 0) == 0) return true;
+    return false;
+  });
+  kill(pid, SIGINT);
+  const int status = wait_status(pid);
+  if (started) {
+    EXPECT_TRUE(status == 130 || status == 0) << status;  // 0: it had just finished
+  }
+  for (const auto& e : fs::directory_iterator(d)) EXPECT_EQ(e.path().string().find(".partial"), std::string::npos) << e.path();
+  if (status == 130) {
+    EXPECT_FALSE(fs::exists(d / "out.mcap"));
+  }
 }
 
 // 3. A scenario that needs more memory than the machine is refused up front, naming the keys.
