@@ -686,8 +686,20 @@ void validate_impl(const Scenario& s, const std::string& source, const Marks* ma
   const Vec2 b = s.ball.start;
   if (std::abs(b.x) + s.ball.radius > hx || std::abs(b.y) + s.ball.radius > hy)
     bad("ball.start", "[" + shortest(b.x) + ", " + shortest(b.y) + "] is outside the walls");
-  for (const Body& body : bodies)
-    if (norm(body.spec->start.p - b) < body.radius + s.ball.radius) bad("ball.start", "overlaps " + body.path);
+  // A body on the ball: the key the file wrote is the one to blame (the robot's start when the
+  // file moved the robot and left the ball where it was).
+  for (const Body& body : bodies) {
+    const double d = norm(body.spec->start.p - b), rr = body.radius + s.ball.radius;
+    if (d >= rr) continue;
+    const std::string apart = "centres " + pretty(d) + " m apart, less than the radii summed, " + shortest(rr) + " m";
+    const bool body_written = marks && marks->count(body.path + ".start"), ball_written = marks && marks->count("ball.start");
+    if (body_written && !ball_written) {
+      bad(body.path + ".start", "[" + shortest(body.spec->start.p.x) + ", " + shortest(body.spec->start.p.y) +
+                                    "] overlaps the ball at ball.start [" + shortest(b.x) + ", " + shortest(b.y) + "] (" + apart + ")");
+    }
+    bad("ball.start", "[" + shortest(b.x) + ", " + shortest(b.y) + "] overlaps " + body.path + " (its start [" +
+                          shortest(body.spec->start.p.x) + ", " + shortest(body.spec->start.p.y) + "]; " + apart + ")");
+  }
   if (2 * (s.robots.radius + s.robots.planner.target_margin) >= std::min(2 * hx, 2 * hy))
     bad("robots.planner.target_margin", "leaves no room for targets inside the walls");
   // An empty team's parameters move nothing: a small field without opponents needs no room for them.

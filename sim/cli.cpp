@@ -47,11 +47,11 @@ constexpr const char* kUsage = R"(usage: wmsim COMMAND [ARGS]
 commands:
   run [SCENARIO] [--variant V] [--network good|medium|bad] [--seed N] [--duration S]
       [--set key.path=value]... [--record summary|samples|errors|full|particles] [--out DIR]
-      [--max-memory SIZE] [--plugin PATH.so]... [--plugin-budget S]
+      [--max-memory SIZE] [--max-hours H] [--plugin PATH.so]... [--plugin-budget S]
       one run (SCENARIO defaults to the shipped scenarios/thesis.yaml, - reads standard input);
       writes its files into DIR (default runs/VARIANT-NETWORK-SEED), built in DIR.partial and
       renamed when complete; an earlier run in DIR is replaced; a run estimated to need more than
-      SIZE (default half the physical memory) is refused
+      SIZE (default half the physical memory) or more CPU than H hours (default 24) is refused
   sweep [SCENARIO | --scenarios A.yaml,B.yaml] [--variants O,P,...] [--networks good,medium,bad]
       [--seeds K] [--grid KEY=V1,V2,...]... [--vary KEY=V1,V2,...]... [--duration S]
       [--set key.path=value]... [--jobs N]
@@ -266,6 +266,16 @@ double parse_plugin_budget(const Args& a) {
   return RunConfig{}.plugin_call_budget_s;
 }
 
+// --max-hours H (of CPU for one run), or the default limit, in seconds.
+double parse_max_time(const Args& a) {
+  if (auto v = single(a, "--max-hours")) {
+    const double h = parse_real("--max-hours", *v);
+    if (!(h > 0)) throw InputError("--max-hours " + *v + ": must be more than 0 hours");
+    return h * 3600.0;
+  }
+  return kDefaultRunTimeLimitS;
+}
+
 // --max-memory SIZE, or the default limit.
 double parse_max_memory(const Args& a) {
   if (auto v = single(a, "--max-memory")) return parse_memory_size("--max-memory", *v);
@@ -374,7 +384,7 @@ void check_baseline(const SweepGrid& grid, const Scenario& s, const std::string&
 }
 
 // `concurrent`: how many of the grid's runs run at once here (the memory check's multiple).
-SweepPlan make_plan(const Args& a, const std::string& out, double max_memory, unsigned concurrent) {
+SweepPlan make_plan(const Args& a, const std::string& out, double max_memory, unsigned concurrent, double max_time) {
   SweepPlan plan;
   std::vector<Scenario> worlds;      // one per --scenarios entry (or the one scenario)
   std::vector<std::string> sources;  // their files, for messages
@@ -505,6 +515,7 @@ SweepPlan make_plan(const Args& a, const std::string& out, double max_memory, un
           throw InputError(std::string(e.what()) + (cell_text.empty() ? "" : " (in the cell" + cell_text + ")"));
         }
         check_run_memory(s, max_memory, together);
+        check_run_time(s, max_time);
         plan.scenarios.emplace(std::make_tuple(v, n, c), std::move(s));
       }
     }
@@ -597,7 +608,7 @@ void print_stale(const SweepResult& r) {
 int cmd_sweep(const std::vector<std::string>& words) {
   const Args a = parse_args(words, 1,
                             {"--set", "--variants", "--networks", "--seeds", "--duration", "--jobs", "--record", "--out",
-                             "--max-memory", "--plugin", "--plugin-budget", "--grid", "--vary", "--scenarios", "--shard",
+                             "--max-memory", "--max-hours", "--plugin", "--plugin-budget", "--grid", "--vary", "--scenarios", "--shard",
                              "--slurm-tasks", "--slurm-option"},
                             {"--collect", "--status", "--slurm", "--reuse-stale"});
   if (a.options.count("--status")) return sweep_status_command(a);
@@ -624,6 +635,7 @@ int cmd_sweep(const std::vector<std::string>& words) {
   config.record = parse_record_level(single(a, "--record").value_or("summary"));
   config.plugin_call_budget_s = parse_plugin_budget(a);
   config.max_memory_bytes = parse_max_memory(a);
+  config.max_time_s = parse_max_time(a);
   SweepOptions options;
   options.dir = *out;
   // A failed run (a plugin's, say) does not stop the others; the sweep lists the failures at the end.
@@ -641,7 +653,7 @@ int cmd_sweep(const std::vector<std::string>& words) {
     shard_k = static_cast<std::size_t>(parse_count("--shard " + *shard + ": K", shard->substr(0, slash), 1, static_cast<long long>(shard_n)));
   }
 
-  const SweepPlan plan = make_plan(a, *out, config.max_memory_bytes, concurrent);
+  const SweepPlan plan = make_plan(a, *out, config.max_memory_bytes, concurrent, config.max_time_s);
   options.grid = plan.grid;
   // A finished run is current only when made by this code: this build and the plugin files loaded now.
   options.code_identity = [&plan](const SweepJob& job) {
@@ -936,10 +948,11 @@ int cmd_variants(const std::vector<std::string>& words) {
 }
 
 int cmd_validate(const std::vector<std::string>& words) {
-  const Args a = parse_args(words, 1, {"--set", "--variant", "--network", "--seed", "--duration", "--max-memory", "--plugin"}, {});
+  const Args a = parse_args(words, 1, {"--set", "--variant", "--network", "--seed", "--duration", "--max-memory", "--max-hours", "--plugin"}, {});
   load_plugins(a);
   const Scenario s = resolve_scenario(a);
   check_run_memory(s, parse_max_memory(a));
+  check_run_time(s, parse_max_time(a));
   std::cout << scenario_to_yaml(s);
   return 0;
 }
@@ -949,11 +962,12 @@ void on_run_signal(int sig) { g_stop_signal = sig; }
 bool stop_requested() { return g_stop_signal != 0; }
 
 int cmd_run(const std::vector<std::string>& words) {
-  const Args a = parse_args(words, 1, {"--set", "--variant", "--network", "--seed", "--duration", "--record", "--out", "--max-memory", "--plugin", "--plugin-budget"}, {});
+  const Args a = parse_args(words, 1, {"--set", "--variant", "--network", "--seed", "--duration", "--record", "--out", "--max-memory", "--max-hours", "--plugin", "--plugin-budget"}, {});
   load_plugins(a);
   const Scenario s = resolve_scenario(a);
   RunConfig config;
   config.max_memory_bytes = parse_max_memory(a);
+  config.max_time_s = parse_max_time(a);
   config.plugin_call_budget_s = parse_plugin_budget(a);
   if (auto r = single(a, "--record")) config.record = parse_record_level(*r);
   if (auto o = single(a, "--out")) {

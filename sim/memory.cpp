@@ -37,10 +37,38 @@ MemoryEstimate estimate_run_memory(const Scenario& s) {
                                     static_cast<double>(seconds_to_ns(s.period))) + 1.0;
   const double samples = periods * n * (n + 1.0) * 2.0;
   e.items.push_back({"duration / period x robots.team^2 (error samples)", samples * 4.0 * 3.0});
+  // With opponents, every observer's six set statistics per period too.
+  if (!s.opponents.team.empty()) {
+    e.items.push_back({"duration / period x robots.team (the opponents' error samples)", periods * n * 6.0 * 4.0 * 3.0});
+  }
   e.items.push_back({"the program, the physics and the recorders", kBaseBytes});
   std::stable_sort(e.items.begin(), e.items.end(), [](const MemoryItem& a, const MemoryItem& b) { return a.bytes > b.bytes; });
   for (const MemoryItem& i : e.items) e.total += i.bytes;
   return e;
+}
+
+double estimate_run_seconds(const Scenario& s) {
+  const double n = static_cast<double>(s.robots.team.size());
+  const double bodies = n + static_cast<double>(s.opponents.team.size()) + 1.0;
+  const double periods = std::floor(static_cast<double>(seconds_to_ns(s.duration)) / static_cast<double>(seconds_to_ns(s.period))) + 1.0;
+  const double steps = periods * std::max(1.0, std::floor(s.period / s.physics_step + 0.5));
+  // Per robot and period the world model's work grows with the memory its filters touch (their
+  // particles and histories); per physics step, with the bodies. Measured on the thesis world
+  // (T: about 5 ms of CPU per simulated second on one core, estimated at about 7 ms).
+  double model_bytes = 0;
+  for (const MemoryCost& c : world_model_memory(s.estimators, static_cast<int>(n))) model_bytes += c.bytes;
+  return periods * n * (20e-6 + 1e-10 * model_bytes + 3e-6 * n) + steps * bodies * 1e-6;
+}
+
+void check_run_time(const Scenario& s, double limit_s) {
+  const double need = estimate_run_seconds(s);
+  if (need <= limit_s) return;
+  char b[320];
+  std::snprintf(b, sizeof b,
+                "the run would take about %.3g hours of CPU, more than the limit of %.3g hours (duration %g s at period %g s "
+                "and physics_step %g s, %zu robots)",
+                need / 3600.0, limit_s / 3600.0, s.duration, s.period, s.physics_step, s.robots.team.size());
+  throw InputError(std::string(b) + "; shorten duration, lengthen physics_step, or raise the limit with --max-hours H");
 }
 
 double default_memory_limit() {

@@ -40,4 +40,13 @@ std::string format_bytes(double bytes);
 // estimate, the limit, the costliest keys and the option that raises the limit.
 void check_run_memory(const Scenario& s, double limit_bytes, unsigned concurrent = 1);
 
+// The CPU seconds a run of `s` takes on one core, roughly (an upper estimate for the machines
+// wmsim is measured on): periods x robots x its world model's work, and physics steps x bodies.
+double estimate_run_seconds(const Scenario& s);
+// The default limit of check_run_time: 24 hours of CPU for one run.
+inline constexpr double kDefaultRunTimeLimitS = 24.0 * 3600.0;
+// Refuses (InputError) a run estimated to take more than limit_s, naming the keys that cost and
+// the option that raises the limit (--max-hours).
+void check_run_time(const Scenario& s, double limit_s);
+
 }  // namespace wmsim

@@ -97,6 +97,7 @@ std::unique_ptr<WorldModelInterface> make_model(const Scenario& s, const Estimat
 RunResult run_in_process(const Scenario& scenario, const RunConfig& config) {
   // A scenario the machine cannot hold is refused before anything is allocated.
   check_run_memory(scenario, config.max_memory_bytes > 0 ? config.max_memory_bytes : default_memory_limit());
+  check_run_time(scenario, config.max_time_s > 0 ? config.max_time_s : kDefaultRunTimeLimitS);
   // Build every component first: a scenario they refuse is bad input, and nothing is written yet.
   World world(scenario);
   const int n = world.robot_count();

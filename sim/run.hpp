@@ -31,6 +31,9 @@ struct RunConfig {
   // Refuse (InputError) a scenario whose estimated memory (sim/memory.hpp) exceeds this many
   // bytes; 0: default_memory_limit().
   double max_memory_bytes = 0;
+  // Refuse (InputError) a scenario estimated to take more CPU than this (sim/memory.hpp
+  // estimate_run_seconds); 0: kDefaultRunTimeLimitS.
+  double max_time_s = 0;
   // Wall-clock limit of one call of a plugin's world model or opponent tracker (sim/plugins.hpp),
   // s: a call still running then is ended (sim/supervisor.hpp).
   double plugin_call_budget_s = 10.0;

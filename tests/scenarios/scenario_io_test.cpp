@@ -197,7 +197,7 @@ TEST(ScenarioIo, CrossFieldChecks) {
   EXPECT_CONTAINS(load_error("sensors:\n  vision:\n    landmarks: [[0, 0], [7, 0]]\n"),
                   "sensors.vision.landmarks[1]: [7, 0] is outside the walls");
   EXPECT_CONTAINS(load_error("network:\n  good:\n    latency_mean: 0.01\n"), "network.good.latency_mean: 0.01 must exceed latency_min 0.02");
-  EXPECT_CONTAINS(load_error("ball:\n  start: [-2, 0]\n"), "ball.start: overlaps robots.team[0]");
+  EXPECT_CONTAINS(load_error("ball:\n  start: [-2, 0]\n"), "ball.start: [-2, 0] overlaps robots.team[0] (its start [-2, 0]; ");
 }
 
 TEST(ScenarioIo, Overrides) {
@@ -370,7 +370,9 @@ TEST(Opponents, ValidationCoversBothTeams) {
                   "opponents.team[0].start: overlaps robots.team[1] (centres 0.4 m apart, less than their radii summed, 0.45 m)");
   EXPECT_CONTAINS(load_error(with_opponents("    - {name: opp1, start: [3, 0, 0]}\n    - {name: opp2, start: [3, 0.4, 0]}\n")),
                   "opponents.team[1].start: overlaps opponents.team[0]");
-  EXPECT_CONTAINS(load_error(with_opponents("    - {name: opp1, start: [0.3, 0, 0]}\n")), "ball.start: overlaps opponents.team[0]");
+  // The file moved the opponent onto the ball, and left the ball where it was: the opponent is blamed.
+  EXPECT_CONTAINS(load_error(with_opponents("    - {name: opp1, start: [0.3, 0, 0]}\n")),
+                  "opponents.team[0].start: [0.3, 0] overlaps the ball at ball.start [0, 0] (centres 0.3 m apart");
 
   EXPECT_CONTAINS(load_error(with_opponents("    - {name: opp1, start: [5.3, 0, 0]}\n", "  radius: 0.3\n")),
                   "test.yaml:4:20: opponents.team[0].start: [5.3, 0] puts the robot (radius 0.3) through the walls at x = +-5.5, y = +-4");

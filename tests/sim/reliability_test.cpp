@@ -257,6 +257,34 @@ TEST(Reliability, AScenarioTooLargeForMemoryIsRefusedNamingTheKeys) {
   EXPECT_FALSE(fs::exists(d / "s" / "runs"));
 }
 
+// A run whose estimated CPU time is past the limit is refused up front, naming the keys, as
+// one too large for memory is; --max-hours moves the limit.
+TEST(Reliability, ARunTooLongIsRefusedNamingTheKeys) {
+  const auto d = fresh_dir("too_long");
+  const auto r = wmsim("run --duration 1e6 --set physics_step=1e-5 --out " + (d / "out").string());
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("the run would take about "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("hours of CPU, more than the limit of 24 hours (duration 1e+06 s at period 0.03 s and physics_step "
+                       "1e-05 s, 3 robots)"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("--max-hours H"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(d / "out"));
+  EXPECT_EQ(wmsim("validate --duration 1e6 --set physics_step=1e-5 --max-hours 1000").status, 0);
+  EXPECT_EQ(wmsim("validate --duration 180 --max-hours 0.000001").status, 2);
+  const auto s = wmsim("sweep --variants T --networks good --seeds 1 --duration 1e6 --set physics_step=1e-5 --out " +
+                       (d / "s").string());
+  EXPECT_EQ(s.status, 2) << s.err;
+  // The opponents' error samples count in the memory estimate: a match needs more than the
+  // thesis world at the same team size.
+  const auto match = wmsim("validate " + std::string(WMSIM_SOURCE_DIR) + "/scenarios/match.yaml --duration 100000 --max-hours 100 --max-memory 200M");
+  const auto thesis = wmsim("validate --duration 100000 --max-hours 100 --max-memory 200M");
+  EXPECT_EQ(match.status, 2) << match.err;
+  EXPECT_NE(match.err.find("the opponents' error samples"), std::string::npos) << match.err;
+  EXPECT_EQ(thesis.status, 2);
+  EXPECT_EQ(thesis.err.find("the opponents' error samples"), std::string::npos) << thesis.err;
+}
+
 TEST(Reliability, SixtyFourRobotsRun) {
   const auto d = fresh_dir("robots64");
   std::ofstream(d / "robots-64.yaml") << team_scenario(64);
