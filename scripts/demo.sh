@@ -23,7 +23,8 @@ echo
 cat <<MSG
 
 Where to look:
-  $out/run/           the run: scenario.yaml, truth, sensors, messages, estimates, errors, summary.csv
+  $out/run/           the run: scenario.yaml, provenance.yaml (the code that made it), truth, sensors,
+                      messages, estimates, errors, summary.csv
   $out/run.mp4        its replay (H.264, plays in a browser)
   $out/sweep/summary.csv                    P and T on the three networks, pooled over seeds
   $out/sweep/figures/compare-P-T-all.png    their box plots, like the thesis's figures
