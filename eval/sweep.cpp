@@ -374,6 +374,34 @@ SweepGrid read_sweep_definition(const std::string& dir) {
 
 // ----- finished runs -----------------------------------------------------------------------
 
+void write_sweep_plan(const std::string& dir, const std::vector<SweepJob>& jobs) {
+  std::string text = "wmsim-sweep-plan 1 " + std::to_string(jobs.size()) + "\n";
+  text.reserve(text.size() + 17 * jobs.size());
+  char line[24];
+  for (const SweepJob& j : jobs) {
+    std::snprintf(line, sizeof line, "%016llx\n", static_cast<unsigned long long>(j.scenario_hash));
+    text += line;
+  }
+  write_file_atomically((fs::path(dir) / kPlanFile).string(), text);
+}
+
+std::vector<std::uint64_t> read_sweep_plan(const std::string& dir, std::size_t expected) {
+  std::ifstream in(fs::path(dir) / kPlanFile);
+  std::string magic, version;
+  std::size_t n = 0;
+  if (!(in >> magic >> version >> n) || magic != "wmsim-sweep-plan" || version != "1" || n != expected) return {};
+  std::vector<std::uint64_t> out;
+  out.reserve(n);
+  std::string h;
+  while (out.size() < n && in >> h) {
+    std::uint64_t v = 0;
+    const auto r = std::from_chars(h.data(), h.data() + h.size(), v, 16);
+    if (r.ec != std::errc() || r.ptr != h.data() + h.size()) return {};
+    out.push_back(v);
+  }
+  return out.size() == n ? out : std::vector<std::uint64_t>{};
+}
+
 bool is_finished_run(const std::string& run_dir) {
   return fs::is_regular_file(fs::path(run_dir) / run_layout::kSummary);
 }

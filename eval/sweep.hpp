@@ -136,6 +136,14 @@ std::string sweep_definition_yaml(const SweepGrid& grid);
 void write_sweep_definition(const std::string& dir, const SweepGrid& grid);
 SweepGrid read_sweep_definition(const std::string& dir);
 
+// DIR/.sweep.plan: each job's scenario hash (SweepJob::scenario_hash), in canonical order, as the
+// latest unsharded sweep, submission or --collect planned them: what `--status` compares the
+// finished runs' scenario.yaml with. Written atomically; read back only when it holds `expected`
+// hashes (else empty: another grid's, or none).
+inline constexpr std::string_view kPlanFile = ".sweep.plan";
+void write_sweep_plan(const std::string& dir, const std::vector<SweepJob>& jobs);
+std::vector<std::uint64_t> read_sweep_plan(const std::string& dir, std::size_t expected);
+
 // Whether run_dir holds a finished run (its summary.csv, written last).
 bool is_finished_run(const std::string& run_dir);
 // Whether the finished run in job.run_dir was made from the job's scenario (always, if its hash is 0).

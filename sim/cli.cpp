@@ -532,8 +532,12 @@ int sweep_status_command(const Args& a) {
   std::printf("wmsim sweep: %s: %zu of %zu runs finished, %zu started and not finished, %zu not started\n", dir.c_str(),
               st.finished, st.total, st.in_progress, st.total - st.finished - st.in_progress);
   if (st.stale) {
-    std::printf("  stale: %zu of the finished runs were not made by this wmsim's code; the sweep runs them again:\n", st.stale);
+    std::printf("  stale: %zu of the finished runs are not what the sweep would make now; it runs them again:\n", st.stale);
     for (const auto& [why, n] : st.stale_reasons) std::printf("    %zu %s\n", n, why.c_str());
+  }
+  if (!st.plan_known && st.finished > 0) {
+    std::printf("  (runs made from a changed scenario are not counted: no unsharded sweep, submission or --collect has "
+                "planned this grid here)\n");
   }
   std::printf("  grid: %zu variants x %zu networks x %zu cells%s x %zu seeds", grid.variants.size(), grid.networks.size(),
               grid.cells(), grid.one_at_a_time() ? " (one axis at a time)" : "", grid.seeds.size());
@@ -684,6 +688,11 @@ int cmd_sweep(const std::vector<std::string>& words) {
     const FolderLock lock = FolderLock::try_acquire(sweep_lock_path(*out), false, 0.0);
     if (!lock.held()) throw FolderBusy(*out + ": a sweep is running in this folder; submit when it has ended");
     write_sweep_definition(*out, plan.grid);
+    {
+      std::vector<SweepJob> all = plan.jobs;
+      hash_scenarios(plan, all);
+      write_sweep_plan(*out, all);
+    }
     // A summary of an earlier grid must not stand under its real name until this grid is collected.
     std::filesystem::remove(std::filesystem::path(*out) / run_layout::kSummary);
     const SlurmSubmission sub = submit_slurm(sp);

@@ -330,6 +330,10 @@ SweepResult run_sweep(const std::vector<SweepJob>& jobs, const SweepOptions& opt
   }
 
   write_definition(options);
+  // The plan --status compares finished runs with: the whole grid's, so not a shard's.
+  if (!options.shard && !options.grid.variants.empty() && !jobs.empty() && jobs.front().scenario_hash != 0) {
+    write_sweep_plan(options.dir, jobs);
+  }
   // A summary of an earlier grid must not outlive this sweep if it stops early.
   fs::remove(fs::path(options.dir) / run_layout::kSummary);
 
@@ -542,6 +546,7 @@ std::string collect_sweep(const std::vector<SweepJob>& jobs, const SweepOptions&
   write_sweep_summary(path, jobs, options.grid.axes, options.reuse_stale);
   // Only a grid that is complete replaces the folder's definition (a mistyped --collect must not).
   write_definition(options);
+  if (!jobs.empty() && jobs.front().scenario_hash != 0) write_sweep_plan(options.dir, jobs);
   return path;
 }
 
@@ -560,13 +565,27 @@ SweepStatus sweep_status(const std::string& dir) {
   st.summary = fs::is_regular_file(fs::path(dir) / run_layout::kSummary);
   // Stale: made by another build than this one, or by a plugin file that is not the one at its
   // path now (each file hashed once).
+  // Stale: made from another scenario than the latest plan of the grid (a changed --set,
+  // --duration or scenario file since: each finished run's scenario.yaml against .sweep.plan), or
+  // by another build than this one, or by a plugin file that is not the one at its path now (each
+  // file hashed once). One reason per run, the scenario's first.
+  const std::vector<SweepJob> all = make_sweep_jobs(dir, st.grid);
+  const std::vector<std::uint64_t> plan = read_sweep_plan(dir, all.size());
+  st.plan_known = !plan.empty();
   std::map<std::string, std::string> hashes;
-  for (const SweepJob& job : index.runs) {
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    SweepJob job = all[i];
+    if (!is_finished_run(job.run_dir)) continue;
     std::string why;
-    try {
-      why = stale_code(read_provenance(job.run_dir), hashes);
-    } catch (const InputError& e) {
-      why = std::string("its provenance cannot be read (") + e.what() + ")";
+    job.scenario_hash = st.plan_known ? plan[i] : 0;
+    if (!made_from_scenario(job)) {
+      why = "made from another scenario than the latest sweep or submission planned";
+    } else {
+      try {
+        why = stale_code(read_provenance(job.run_dir), hashes);
+      } catch (const InputError& e) {
+        why = std::string("its provenance cannot be read (") + e.what() + ")";
+      }
     }
     if (why.empty()) continue;
     ++st.stale;

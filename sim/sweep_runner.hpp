@@ -115,6 +115,7 @@ struct SweepStatus {
   // is gone), with the distinct reasons and their counts; they are counted in `finished` too.
   std::size_t stale = 0;
   std::vector<std::pair<std::string, std::size_t>> stale_reasons;
+  bool plan_known = false;  ///< DIR/.sweep.plan holds this grid's plan, so changed scenarios are counted
   std::vector<std::string> started;  ///< their folders (relative to DIR/runs)
   bool summary = false;              ///< DIR/summary.csv exists (the grid was pooled)
   bool locked = false;               ///< a sweep, shard or collect holds DIR/.sweep.lock now

@@ -125,7 +125,7 @@ TEST(Provenance, ASweepRunsAgainTheRunsOfARebuiltCppPlugin) {
   // Another build of the library: other bytes (a trailing byte an ELF loader ignores).
   std::ofstream(d / "plugin.so", std::ios::app | std::ios::binary) << '\0';
   const auto status = wmsim("sweep " + (d / "s").string() + " --status");
-  EXPECT_NE(status.out.find("stale: 1 of the finished runs"), std::string::npos) << status.out;
+  EXPECT_NE(status.out.find("stale: 1 of the finished runs are not what the sweep would make now"), std::string::npos) << status.out;
   EXPECT_NE(status.out.find("made with another plugin plugin.so (DeadReckoning)"), std::string::npos) << status.out;
   const auto r = wmsim(sweep);
   ASSERT_EQ(r.status, 0) << r.err;
@@ -142,7 +142,8 @@ TEST(Provenance, ARunOfAnotherBuildIsRunAgainOrKeptWithAWarning) {
   const fs::path run = d / "s" / "runs" / "P-good-2";
   pretend_another_build(run);
   const auto st = wmsim("sweep " + (d / "s").string() + " --status");
-  EXPECT_NE(st.out.find("stale: 1 of the finished runs were not made by this wmsim's code"), std::string::npos) << st.out;
+  EXPECT_NE(st.out.find("stale: 1 of the finished runs are not what the sweep would make now"), std::string::npos) << st.out;
+  EXPECT_NE(st.out.find("1 made by another build"), std::string::npos) << st.out;
   const auto r = wmsim(sweep);
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("(3 done before, 1 run now, 1 of them stale: 1 made by another build (wmsim " + std::string(WMSIM_VERSION) +
@@ -197,6 +198,32 @@ TEST(Provenance, PoolingRunsOfDifferentBuildsIsRefusedNamingThem) {
   EXPECT_NE(anyway.err.find("warning: --reuse-stale"), std::string::npos);
   EXPECT_NE(slurp(d / "s" / "report.md").find("Made by mixed: wmsim " + std::string(WMSIM_VERSION) + " build "),
             std::string::npos);
+}
+
+// --status counts the runs a sweep would run again because their scenario changed since the
+// grid was planned (a changed --set or --duration, say, with the same grid), as a resubmission to
+// Slurm leaves them until its shards run.
+TEST(Provenance, StatusCountsRunsOfAChangedScenarioAsStale) {
+  const auto d = fresh_dir("prov_status");
+  const std::string grid = "--variants O,P --networks good --seeds 2 --jobs 1 --out " + (d / "s").string();
+  ASSERT_EQ(wmsim("sweep " + grid + " --duration 1").status, 0);
+  EXPECT_TRUE(fs::exists(d / "s" / ".sweep.plan"));
+  EXPECT_EQ(wmsim("sweep " + (d / "s").string() + " --status").out.find("stale"), std::string::npos);
+  // The same grid planned anew with another duration (what a --slurm resubmission does too).
+  ASSERT_EQ(wmsim("sweep " + grid + " --duration 2 --collect").status, 1);  // its runs are not there yet
+  const auto planned = wmsim("sweep " + grid + " --duration 2 --shard 1/2");
+  ASSERT_EQ(planned.status, 0) << planned.err;
+  // A shard plans nothing: the latest plan is still the first sweep's, so the shard's two runs
+  // are the stale ones.
+  const auto st = wmsim("sweep " + (d / "s").string() + " --status");
+  EXPECT_NE(st.out.find("stale: 2 of the finished runs are not what the sweep would make now"), std::string::npos) << st.out;
+  EXPECT_NE(st.out.find("2 made from another scenario than the latest sweep or submission planned"), std::string::npos) << st.out;
+  // The unsharded sweep with the new duration plans it and reruns the rest.
+  const auto again = wmsim("sweep " + grid + " --duration 2");
+  ASSERT_EQ(again.status, 0) << again.err;
+  EXPECT_NE(again.out.find("(2 done before, 2 run now, 2 of them stale: 2 made from another scenario)"), std::string::npos)
+      << again.out;
+  EXPECT_EQ(wmsim("sweep " + (d / "s").string() + " --status").out.find("stale"), std::string::npos);
 }
 
 }  // namespace
