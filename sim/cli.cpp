@@ -993,9 +993,13 @@ int cmd_run(const std::vector<std::string>& words) {
   config.should_stop = stop_requested;
   std::signal(SIGINT, on_run_signal);
   std::signal(SIGTERM, on_run_signal);
-  const RunResult r = run_scenario(s, config);
+  // Said before the run, and flushed: an interrupted run's output (a pipe, a file) still says
+  // what it was.
   std::cout << "wmsim run: variant " << s.estimators.variant << ", network " << enum_name(s.network.condition) << ", seed " << s.seed
-            << ", " << s.duration << " s simulated (" << r.periods << " periods, " << r.physics_steps
+            << ", " << s.duration << " s to simulate into " << config.out_dir << "/ (record level " << to_string(config.record)
+            << ")" << std::endl;
+  const RunResult r = run_scenario(s, config);
+  std::cout << "wmsim run: " << s.duration << " s simulated (" << r.periods << " periods, " << r.physics_steps
             << " physics steps)\n";
   print_summary(r.summary);
   std::cout << "outputs (record level " << to_string(config.record) << ") in " << config.out_dir << "/\n";

@@ -228,6 +228,26 @@ TEST(Reliability, AnInterruptedExportLeavesNothing) {
   }
 }
 
+// An interrupted run's standard output, a file or a pipe, still says what the run was.
+TEST(Reliability, AnInterruptedRunsOutputSaysWhatItWas) {
+  const auto d = fresh_dir("interrupted_stdout");
+  const fs::path out = d / "stdout.txt";
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const std::string cmd = std::string("exec ") + WMSIM_EXE + " run --duration 3600 --record summary --seed 3 --out " +
+                            (d / "run").string() + " >" + out.string() + " 2>/dev/null </dev/null";
+    execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  ASSERT_TRUE(wait_for([&] { return fs::exists(fs::path((d / "run").string() + ".partial") / "scenario.yaml"); }));
+  kill(pid, SIGINT);
+  EXPECT_EQ(wait_status(pid), 130);
+  EXPECT_NE(slurp(out).find("wmsim run: variant T, network good, seed 3, 3600 s to simulate into " + (d / "run").string() +
+                            "/ (record level summary)\n"),
+            std::string::npos)
+      << slurp(out);
+}
+
 // 3. A scenario that needs more memory than the machine is refused up front, naming the keys.
 std::string team_scenario(int n) {
   std::ostringstream s;
