@@ -406,12 +406,54 @@ bool is_finished_run(const std::string& run_dir) {
   return fs::is_regular_file(fs::path(run_dir) / run_layout::kSummary);
 }
 
+namespace {
+// The top-level "seed: N" line of a written scenario (at the start of a line, no indentation):
+// where it starts and ends (after its newline); npos when there is none.
+std::pair<std::size_t, std::size_t> seed_line(std::string_view yaml) {
+  std::size_t at = yaml.rfind("seed: ", 0) == 0 ? 0 : yaml.find("\nseed: ");
+  if (at == std::string_view::npos) return {at, at};
+  if (at > 0 || yaml[0] == '\n') ++at;
+  const std::size_t end = yaml.find('\n', at);
+  return {at, end == std::string_view::npos ? yaml.size() : end + 1};
+}
+}  // namespace
+
+std::uint64_t scenario_yaml_hash_unseeded(std::string_view yaml) {
+  const auto [b, e] = seed_line(yaml);
+  if (b == std::string_view::npos) return fnv1a64(yaml);
+  std::uint64_t h = fnv1a64(yaml.substr(0, b));
+  for (char c : yaml.substr(e)) {  // FNV-1a continued over the text after the line
+    h ^= static_cast<unsigned char>(c);
+    h *= 0x100000001b3ULL;
+  }
+  return h;
+}
+
+std::uint64_t seeded_scenario_hash(std::uint64_t unseeded, std::uint64_t seed) {
+  std::uint64_t h = unseeded;
+  for (int i = 0; i < 8; ++i) {
+    h ^= (seed >> (8 * i)) & 0xff;
+    h *= 0x100000001b3ULL;
+  }
+  return h == 0 ? 1 : h;  // 0 means "not known"
+}
+
+std::uint64_t scenario_yaml_hash(std::string_view yaml) {
+  const auto [b, e] = seed_line(yaml);
+  std::uint64_t seed = 0;
+  if (b != std::string_view::npos) {
+    const std::string_view line = yaml.substr(b + 6, e - b - 6);
+    std::from_chars(line.data(), line.data() + line.size(), seed);
+  }
+  return seeded_scenario_hash(scenario_yaml_hash_unseeded(yaml), seed);
+}
+
 bool made_from_scenario(const SweepJob& job) {
   if (job.scenario_hash == 0) return true;
   std::ifstream in(fs::path(job.run_dir) / run_layout::kScenario, std::ios::binary);
   if (!in) return false;
   const std::string stored((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  return fnv1a64(stored) == job.scenario_hash;
+  return scenario_yaml_hash(stored) == job.scenario_hash;
 }
 
 // ----- pooling -----------------------------------------------------------------------------

@@ -80,9 +80,10 @@ struct SweepJob {
   std::string network;
   std::uint64_t seed = 0;
   std::string run_dir;  ///< DIR/runs/[CELL/]VARIANT-NETWORK-SEED
-  // FNV-1a 64 of the scenario.yaml the run writes, if known: a finished run whose scenario.yaml
-  // differs (the scenario, an override or a default changed since) is stale and run again. 0:
-  // any finished run counts. (A hash, not the text: a million-run grid's jobs fit in memory.)
+  // scenario_yaml_hash of the scenario.yaml the run writes, if known: a finished run whose
+  // scenario.yaml differs (the scenario, an override or a default changed since) is stale and run
+  // again. 0: any finished run counts. (A hash, not the text: a million-run grid's jobs fit in
+  // memory.)
   std::uint64_t scenario_hash = 0;
   std::size_t cell = 0;                  ///< index of the cell (0 without axes)
   std::vector<std::string> axis_values;  ///< the cell's values, one per axis
@@ -146,6 +147,13 @@ std::vector<std::uint64_t> read_sweep_plan(const std::string& dir, std::size_t e
 
 // Whether run_dir holds a finished run (its summary.csv, written last).
 bool is_finished_run(const std::string& run_dir);
+// The identity of a scenario.yaml text: FNV-1a 64 of the text with its top-level seed line left
+// out, mixed with the seed. So the hash of every seed of one cell follows from one text:
+// scenario_yaml_hash(text of seed s) == seeded_scenario_hash(scenario_yaml_hash_unseeded(any
+// seed's text), s), and planning a grid costs one text per cell, not one per run.
+std::uint64_t scenario_yaml_hash_unseeded(std::string_view yaml);
+std::uint64_t seeded_scenario_hash(std::uint64_t unseeded, std::uint64_t seed);
+std::uint64_t scenario_yaml_hash(std::string_view yaml);
 // Whether the finished run in job.run_dir was made from the job's scenario (always, if its hash is 0).
 bool made_from_scenario(const SweepJob& job);
 

@@ -1,6 +1,7 @@
 #include "sim/cli.hpp"
 
 #include <charconv>
+#include <chrono>
 #include <csignal>
 #include <cmath>
 #include <cstdio>
@@ -341,13 +342,15 @@ struct SweepPlan {
   std::map<std::tuple<std::string, std::string, std::size_t>, Scenario> scenarios;
 };
 
-// What each job's run will write as its scenario.yaml, hashed: a finished run made from anything
-// else is stale. Only for the jobs that need it (a shard's own), since it costs a YAML text each.
+// What each job's run will write as its scenario.yaml, hashed (scenario_yaml_hash): a finished run
+// made from anything else is stale. One YAML text per cell, whatever its seeds.
 void hash_scenarios(const SweepPlan& plan, std::vector<SweepJob>& jobs) {
+  std::map<std::tuple<std::string, std::string, std::size_t>, std::uint64_t> unseeded;
   for (SweepJob& job : jobs) {
-    Scenario s = plan.scenarios.at({job.variant, job.network, job.cell});
-    s.seed = job.seed;
-    job.scenario_hash = fnv1a64(scenario_to_yaml(s));
+    const auto key = std::make_tuple(job.variant, job.network, job.cell);
+    auto it = unseeded.find(key);
+    if (it == unseeded.end()) it = unseeded.emplace(key, scenario_yaml_hash_unseeded(scenario_to_yaml(plan.scenarios.at(key)))).first;
+    job.scenario_hash = seeded_scenario_hash(it->second, job.seed);
   }
 }
 
@@ -490,9 +493,21 @@ SweepPlan make_plan(const Args& a, const std::string& out, double max_memory, un
   // Cells are numbered with the first axis slowest, so with the world axis first each world's
   // cells are one consecutive block.
   const std::size_t cells_per_world = cells / worlds.size();
+  // Planning a large grid takes a while: past a second, a line on stderr each second says how far.
+  const auto plan_start = std::chrono::steady_clock::now();
+  auto last_said = plan_start;
+  const std::size_t to_check = plan.grid.variants.size() * plan.grid.networks.size() * cells;
+  std::size_t checked = 0;
+  const auto progress = [&] {
+    const auto now = std::chrono::steady_clock::now();
+    if (now - plan_start < std::chrono::seconds(1) || now - last_said < std::chrono::seconds(1)) return;
+    last_said = now;
+    std::fprintf(stderr, "wmsim sweep: planning: %zu of %zu cells checked\n", checked, to_check);
+  };
   for (const auto& v : plan.grid.variants) {
     for (const auto& n : plan.grid.networks) {
-      for (std::size_t c = 0; c < cells; ++c) {
+      for (std::size_t c = 0; c < cells; ++c, ++checked) {
+        if ((checked & 63) == 0) progress();
         const auto values = plan.grid.cell_values(c);
         const std::size_t world = c / cells_per_world;
         Scenario s = worlds[world];
@@ -519,6 +534,9 @@ SweepPlan make_plan(const Args& a, const std::string& out, double max_memory, un
         plan.scenarios.emplace(std::make_tuple(v, n, c), std::move(s));
       }
     }
+  }
+  if (std::chrono::steady_clock::now() - plan_start > std::chrono::seconds(1)) {
+    std::fprintf(stderr, "wmsim sweep: planning: %zu cells checked; listing %zu runs\n", to_check, plan.grid.runs());
   }
   plan.jobs = make_sweep_jobs(out, plan.grid);
   return plan;

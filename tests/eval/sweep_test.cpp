@@ -212,6 +212,23 @@ std::vector<SweepJob> fake_grid(const fs::path& dir, int ticks = 40) {
   return jobs;
 }
 
+// The identity of a scenario text: one text per cell gives every seed's hash.
+TEST(SweepGrid, AScenariosHashFollowsFromItsCellsTextAndTheSeed) {
+  const auto text = [](const std::string& seed, const std::string& rest) {
+    std::string line = "seed: " + seed;
+    line.resize(40, ' ');
+    return "# wmsim scenario\n" + line + "# master seed\nduration: 2\n" + rest;
+  };
+  const std::uint64_t cell = scenario_yaml_hash_unseeded(text("0", "period: 0.03\n"));
+  for (std::uint64_t seed : {1ULL, 7ULL, 123456ULL, 18446744073709551615ULL}) {
+    EXPECT_EQ(scenario_yaml_hash(text(std::to_string(seed), "period: 0.03\n")), seeded_scenario_hash(cell, seed)) << seed;
+  }
+  EXPECT_NE(scenario_yaml_hash(text("1", "period: 0.03\n")), scenario_yaml_hash(text("2", "period: 0.03\n")));
+  EXPECT_NE(scenario_yaml_hash(text("1", "period: 0.03\n")), scenario_yaml_hash(text("1", "period: 0.04\n")));
+  // A seed elsewhere (a nested key) is part of the text, not the run's seed.
+  EXPECT_NE(scenario_yaml_hash_unseeded(text("0", "  seed: 3\n")), scenario_yaml_hash_unseeded(text("0", "  seed: 4\n")));
+}
+
 TEST(SweepGrid, TheSummaryHasAColumnPerAxisAndPoolsEachCell) {
   const auto dir = fresh_dir("grid_summary");
   const auto jobs = fake_grid(dir);

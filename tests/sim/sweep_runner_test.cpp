@@ -140,7 +140,7 @@ TEST(Sweep, FinishedRunsFromAnotherScenarioAreRunAgain) {
   };
   const auto set_scenario = [&](SweepJob& j, const std::string& yaml) {
     text[j.name()] = yaml;
-    j.scenario_hash = fnv1a64(yaml);
+    j.scenario_hash = scenario_yaml_hash(yaml);
   };
   for (auto& j : jobs) set_scenario(j, "particles: 100\n");
   SweepResult r = run_sweep(jobs, quiet(dir, 2), writing_job);
