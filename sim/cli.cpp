@@ -55,8 +55,8 @@ commands:
       SIZE (default half the physical memory) or more CPU than H hours (default 24) is refused
   sweep [SCENARIO | --scenarios A.yaml,B.yaml] [--variants O,P,...] [--networks good,medium,bad]
       [--seeds K] [--grid KEY=V1,V2,...]... [--vary KEY=V1,V2,...]... [--duration S]
-      [--set key.path=value]... [--jobs N]
-      [--record LEVEL] [--max-memory SIZE] [--plugin PATH.so]... [--plugin-budget S] --out DIR
+      [--set key.path=value]... [--jobs N] [--record LEVEL] [--max-memory SIZE] [--max-hours H]
+      [--plugin PATH.so]... [--plugin-budget S] [--reuse-stale] --out DIR
       [--shard K/N | --collect | --slurm [--slurm-tasks N] [--slurm-option ARG]...]
       the grid variants x networks x scenarios x grid values x seeds 1..K (default: every built-in
       variant, the three networks, 5 seeds, the scenario's 180 s) in N worker processes (default:
@@ -95,7 +95,7 @@ commands:
       frames, estimates, particles, error series, sensor readings and messages (docs/mcap.md);
       written as FILE.mcap.partial-PID and renamed when complete (removed if interrupted)
   validate [SCENARIO] [--variant V] [--network NET] [--seed N] [--duration S] [--set key.path=value]...
-      [--max-memory SIZE] [--plugin PATH.so]...
+      [--max-memory SIZE] [--max-hours H] [--plugin PATH.so]...
       check a scenario with run's options applied; print it fully resolved, or say what is wrong
   variants [--plugin PATH.so]...
       every variant name with its components and a one-line description
