@@ -429,8 +429,19 @@ SweepResult run_sweep(const std::vector<SweepJob>& jobs, const SweepOptions& opt
             continue;
           }
           std::error_code ec;
-          fs::remove_all(job.run_dir, ec);
-          if (ec) throw std::runtime_error("cannot clear " + job.run_dir + ": " + ec.message());
+          // A reader of the earlier run (render, export, plot: hold_for_reading) finishes first;
+          // one that still reads fails this run, not the sweep.
+          if (fs::is_directory(job.run_dir, ec)) {
+            const FolderLock readers = FolderLock::try_acquire(job.run_dir, true, 2.0);
+            if (!readers.held() && fs::is_directory(job.run_dir, ec)) {
+              const std::string why = job.run_dir + ": being read (a render, export or plot of the earlier run is running)";
+              failures.emplace_back(job.folder(), why);
+              progress.message("run " + job.folder() + " FAILED: " + why);
+              continue;
+            }
+            fs::remove_all(job.run_dir, ec);
+            if (ec) throw std::runtime_error("cannot clear " + job.run_dir + ": " + ec.message());
+          }
           fs::create_directories(job.run_dir);
           const ForkedChild child = fork_child([&](int msg_fd) { run_child(job, run_job, msg_fd); }, "sweep worker");
           running.push_back({ji, child.pid, child.msg_fd});

@@ -207,6 +207,27 @@ TEST(Reliability, ReadersOfARunSeeItWholeOrRefuse) {
   EXPECT_FALSE(fs::exists(d / "y.mcap"));
 }
 
+// A sweep running a run again waits for a reader of the earlier one, and fails that run (not the
+// others) while it still reads.
+TEST(Reliability, ASweepDoesNotClearARunBeingRead) {
+  const auto d = fresh_dir("sweep_reader");
+  const std::string sweep = "sweep --variants O --networks good --seeds 2 --duration 1 --jobs 1 --out " + (d / "s").string();
+  ASSERT_EQ(wmsim(sweep).status, 0);
+  const fs::path run = d / "s" / "runs" / "O-good-1";
+  fs::remove(run / "summary.csv");  // unfinished now: the sweep runs it again
+  {
+    const FolderLock reader = FolderLock::try_acquire(run.string(), true, 0.0, true);
+    ASSERT_TRUE(reader.held());
+    const auto r = wmsim(sweep);
+    EXPECT_EQ(r.status, 1) << r.err;
+    EXPECT_NE(r.err.find("run O-good-1: " + run.string() + ": being read"), std::string::npos) << r.err;
+    EXPECT_TRUE(fs::exists(run / "scenario.yaml")) << "the folder being read is left as it was";
+  }
+  const auto again = wmsim(sweep);
+  EXPECT_EQ(again.status, 0) << again.err;
+  EXPECT_TRUE(fs::exists(run / "summary.csv"));
+}
+
 // An interrupted export leaves no temporary file behind.
 TEST(Reliability, AnInterruptedExportLeavesNothing) {
   const auto d = fresh_dir("export_sigint");
