@@ -410,7 +410,7 @@ struct EstimatorParams {
   }
 
   template <class S, class V> static void fields(S& s, V& v) {
-    v("variant", s.variant, "world-model variant (SPEC §5)", Choices(variant_names()));
+    v("variant", s.variant, "world-model variant (SPEC §5)", Choices(variant_names(), kPluginVariantHint));
     // The components' names are those of the estimators' registry (estimators/components.hpp),
     // which checks them: preset, or a registered localizer, ball tracker or teammate tracker.
     v("localization", s.localization, "own localization, overriding the variant's");

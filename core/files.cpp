@@ -160,6 +160,19 @@ FolderLock hold_for_reading(const std::string& dir, std::string_view what, doubl
   return lock;
 }
 
+bool remove_after_readers(const std::string& dir, double wait_s) {
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) {
+    fs::remove(dir, ec);  // a stray file under the name, or nothing
+    return true;
+  }
+  const FolderLock readers = FolderLock::try_acquire(dir, true, wait_s);
+  if (!readers.held() && fs::exists(dir, ec)) return false;
+  fs::remove_all(dir, ec);
+  if (ec) throw std::runtime_error("cannot remove the earlier result in " + dir + ": " + ec.message());
+  return true;
+}
+
 namespace {
 
 char g_partial_path[4096];
@@ -260,16 +273,10 @@ void StagedFolder::claim(const std::function<bool(const std::string&)>& replacea
   for (const auto& entry : fs::directory_iterator(staging_)) fs::remove_all(entry.path());
   replaced_ = fs::is_directory(dir_, ec);
   // Readers of the earlier result (render, export, plot) finish first: they see it whole.
-  FolderLock readers;
-  if (replaced_) {
-    readers = FolderLock::try_acquire(dir_, true, 2.0);
-    if (!readers.held() && fs::exists(dir_, ec)) {
-      throw FolderBusy(dir_ + ": being read (a render, export or plot of the earlier " + std::string(what) +
-                       " is running); write it when that has finished");
-    }
+  if (!remove_after_readers(dir_)) {
+    throw FolderBusy(dir_ + ": being read (a render, export or plot of the earlier " + std::string(what) +
+                     " is running); write it when that has finished");
   }
-  fs::remove_all(dir_, ec);
-  if (ec) throw std::runtime_error("cannot remove the earlier result in " + dir_ + ": " + ec.message());
 }
 
 StagedFolder::~StagedFolder() {

@@ -54,6 +54,11 @@ class FolderLock {
 // went away); a FolderBusy when a writer has held it for `wait_s`.
 FolderLock hold_for_reading(const std::string& dir, std::string_view what, double wait_s = 2.0);
 
+// Removes the folder of an earlier result once its readers (hold_for_reading) have let go,
+// waiting up to `wait_s`: false, and nothing removed, when one still reads; true when it is gone
+// (or was never there; a file under its name is removed). std::runtime_error when it cannot be removed.
+bool remove_after_readers(const std::string& dir, double wait_s = 2.0);
+
 // While it lives, SIGINT and SIGTERM remove `path` (a .partial file being written) before the
 // process ends with 128 + the signal, so an interrupted writer leaves nothing behind. One at a time.
 class PartialFileGuard {

@@ -96,8 +96,10 @@ struct Range {
 
 struct Choices {
   std::vector<std::string> words;
+  // Said after the list when a word is refused (where the other allowed words come from).
+  std::string hint;
   Choices(std::initializer_list<const char*> w) : words(w.begin(), w.end()) {}
-  explicit Choices(std::vector<std::string> w) : words(std::move(w)) {}
+  explicit Choices(std::vector<std::string> w, std::string hint_text = {}) : words(std::move(w)), hint(std::move(hint_text)) {}
   template <NamedEnum E>
   static Choices of() {
     std::vector<std::string> w;
@@ -131,7 +133,7 @@ struct FieldChecker {
     }
   }
   void operator()(const char* key, const std::string& member, const char*, const Choices& c) {
-    if (!c.contains(member)) field_error(path + "." + key, "'" + member + "' is not allowed; allowed: " + c.describe());
+    if (!c.contains(member)) field_error(path + "." + key, "'" + member + "' is not allowed; allowed: " + c.describe() + c.hint);
   }
   template <class M>
   void operator()(const char* key, const M& member, const char*) {

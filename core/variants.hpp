@@ -10,6 +10,9 @@
 
 namespace wmsim {
 
+// Said after the list of variant names when a name is none of them.
+inline constexpr const char* kPluginVariantHint = " (a plugin's variant needs its plugin: --plugin PATH.so or PATH.py)";
+
 struct VariantPreset {
   std::string name;               ///< letters, digits or '_': it names run folders
   std::string localization;       ///< own localization (a registered localizer)

@@ -48,7 +48,7 @@ Components make_components(std::string_view variant) {
   const VariantPreset* p = find_variant(variant);
   if (!p) {
     throw InputError("estimators.variant: '" + std::string(variant) + "' is not allowed; allowed: " +
-                     Choices(variant_names()).describe() + " (a plugin's variant needs its plugin: --plugin PATH.so or PATH.py)");
+                     Choices(variant_names()).describe() + kPluginVariantHint);
   }
   return {p->localization, p->ball, p->teammates, p->time_compensation, p->ball_walls, "gnn"};
 }

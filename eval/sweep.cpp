@@ -490,9 +490,12 @@ std::string count_mismatch(const SweepJob& job, std::size_t i, std::size_t summa
          " samples";
 }
 
-// Reads one finished run's samples, checked against its summary.csv.
-ErrorSamples read_run_samples(const SweepJob& job) {
-  const auto n = checked_counts(job);
+using ReportTimes = std::array<std::size_t, kNumAllStatistics>;
+
+// Reads one finished run's samples, checked against its summary.csv (whose report times go to
+// `report_times` when given).
+ErrorSamples read_run_samples(const SweepJob& job, ReportTimes* report_times = nullptr) {
+  const auto n = checked_counts(job, report_times);
   ErrorSamples s = read_error_samples((fs::path(job.run_dir) / run_layout::kErrorsBin).string());
   for (std::size_t i = 0; i < kNumAllStatistics; ++i) {
     if (n[i] != s.series[i].size()) throw InputError(count_mismatch(job, i, n[i], s.series[i].size(), run_layout::kErrorsBin));
@@ -500,8 +503,8 @@ ErrorSamples read_run_samples(const SweepJob& job) {
   return s;
 }
 
-ErrorSketches read_run_sketches(const SweepJob& job) {
-  const auto n = checked_counts(job);
+ErrorSketches read_run_sketches(const SweepJob& job, ReportTimes* report_times) {
+  const auto n = checked_counts(job, report_times);
   ErrorSketches s = read_error_sketches((fs::path(job.run_dir) / run_layout::kErrorsSketch).string());
   for (std::size_t i = 0; i < kNumAllStatistics; ++i) {
     if (n[i] != s.series[i].count()) {
@@ -526,24 +529,32 @@ double PooledRuns::coverage(std::size_t statistic) const {
 
 PooledRuns pool_runs(const std::vector<const SweepJob*>& runs) {
   PooledRuns out;
-  // The report slots: summed only when every run says (one summary.csv without them: unknown).
+  // The report slots, from each summary.csv as it is read for its counts: summed only when every
+  // run says (one summary.csv without them: unknown).
   bool all_known = true;
-  for (const SweepJob* r : runs) {
-    std::array<std::size_t, kNumAllStatistics> m{};
-    checked_counts(*r, &m);
+  const auto add = [&](const ReportTimes& m) {
     for (std::size_t i = 0; i < kNumAllStatistics; ++i) out.report_times[i] += m[i];
     all_known &= m[0] > 0;
-  }
-  if (!all_known) out.report_times.fill(0);
+  };
   out.exact = runs_kept_samples(runs);
   if (out.exact) {
-    const ErrorSamples pooled = pooled_samples(runs);
+    ErrorSamples pooled;
+    for (const SweepJob* r : runs) {
+      ReportTimes m{};
+      pooled.append(read_run_samples(*r, &m));
+      add(m);
+    }
     for (std::size_t i = 0; i < kNumAllStatistics; ++i) out.stats[i] = box_stats(std::span<const float>(pooled.series[i]));
   } else {
     ErrorSketches pooled;
-    for (const SweepJob* r : runs) pooled.merge(read_run_sketches(*r));
+    for (const SweepJob* r : runs) {
+      ReportTimes m{};
+      pooled.merge(read_run_sketches(*r, &m));
+      add(m);
+    }
     for (std::size_t i = 0; i < kNumAllStatistics; ++i) out.stats[i] = pooled.series[i].box_stats();
   }
+  if (!all_known) out.report_times.fill(0);
   return out;
 }
 

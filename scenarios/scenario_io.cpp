@@ -168,11 +168,7 @@ class Loader {
     fail(at(n), path, "expected true or false, got " + kind_of(n));
   }
   void load_value(std::string& x, const YAML::Node& n, const std::string& path, const Choices& c) {
-    if (!n.IsScalar() || !c.contains(n.Scalar())) {
-      // A variant name that is no built-in's may be a plugin's that was not given.
-      const char* hint = path == "estimators.variant" ? " (a plugin's variant needs its plugin: --plugin PATH.so or PATH.py)" : "";
-      fail(at(n), path, kind_of(n) + " is not allowed; allowed: " + c.describe() + hint);
-    }
+    if (!n.IsScalar() || !c.contains(n.Scalar())) fail(at(n), path, kind_of(n) + " is not allowed; allowed: " + c.describe() + c.hint);
     x = n.Scalar();
   }
   void load_value(std::string& x, const YAML::Node& n, const std::string& path) {
@@ -204,42 +200,35 @@ class Loader {
   // plugins: {NAME: {KEY: VALUE}}, NAME and KEY plain words, VALUE a scalar or a flow list of
   // scalars, kept as its YAML text for the plugin to read.
   void load_value(std::map<std::string, PluginParams>& x, const YAML::Node& n, const std::string& path) {
-    if (n.IsNull()) {
-      x.clear();
-      return;
-    }
-    if (!n.IsMap()) fail(at(n), path, "expected a mapping of plugin names to their parameters, got " + kind_of(n));
     std::map<std::string, PluginParams> out;
-    for (auto it = n.begin(); it != n.end(); ++it) {
-      const YAML::Node k = it->first;
-      if (!k.IsScalar() || !is_word(k.Scalar())) {
-        fail(at(k), path, kind_of(k) + " is not a plugin's name; allowed: the letters, digits and '_' of a variant or tracker name");
-      }
-      const std::string p = join_path(path, k.Scalar());
-      if (out.count(k.Scalar())) fail(at(k), p, "duplicated key");
-      if (marks_) (*marks_)[p] = k.Mark();
-      load_section(out[k.Scalar()], it->second, p);
-    }
+    load_word_map(n, path, "expected a mapping of plugin names to their parameters, got ",
+                  " is not a plugin's name; allowed: the letters, digits and '_' of a variant or tracker name",
+                  [&](const std::string& name, const YAML::Node& v, const std::string& p) { load_section(out[name], v, p); });
     x = std::move(out);
   }
   void load_section(PluginParams& x, const YAML::Node& n, const std::string& path) {
-    if (n.IsNull()) {
-      x.clear();
-      return;
-    }
-    if (!n.IsMap()) fail(at(n), path, "expected a mapping of the plugin's keys to values, got " + kind_of(n));
     PluginParams out;
+    load_word_map(n, path, "expected a mapping of the plugin's keys to values, got ",
+                  " is not a parameter's name; allowed: letters, digits and '_'",
+                  [&](const std::string& key, const YAML::Node& v, const std::string& p) { out[key] = param_text(v, p); });
+    x = std::move(out);
+  }
+  // A mapping (or nothing) whose keys are plain words, each given once: `each(key, value, path)`
+  // for every entry, its key's mark recorded.
+  template <class F>
+  void load_word_map(const YAML::Node& n, const std::string& path, const char* not_a_map, const char* not_a_word, F&& each) {
+    if (n.IsNull()) return;
+    if (!n.IsMap()) fail(at(n), path, not_a_map + kind_of(n));
+    std::vector<std::string> seen;
     for (auto it = n.begin(); it != n.end(); ++it) {
       const YAML::Node k = it->first;
-      if (!k.IsScalar() || !is_word(k.Scalar())) {
-        fail(at(k), path, kind_of(k) + " is not a parameter's name; allowed: letters, digits and '_'");
-      }
+      if (!k.IsScalar() || !is_word(k.Scalar())) fail(at(k), path, kind_of(k) + not_a_word);
       const std::string p = join_path(path, k.Scalar());
-      if (out.count(k.Scalar())) fail(at(k), p, "duplicated key");
+      if (std::find(seen.begin(), seen.end(), k.Scalar()) != seen.end()) fail(at(k), p, "duplicated key");
+      seen.push_back(k.Scalar());
       if (marks_) (*marks_)[p] = k.Mark();
-      out[k.Scalar()] = param_text(it->second, p);
+      each(k.Scalar(), it->second, p);
     }
-    x = std::move(out);
   }
   std::string param_text(const YAML::Node& v, const std::string& path) {
     if (v.IsScalar()) return v.Scalar();
@@ -594,7 +583,7 @@ const std::string& default_scenario_text() {
 
 Scenario load_default_scenario() { return load_scenario_text(default_scenario_text(), "scenarios/thesis.yaml"); }
 
-void apply_override(Scenario& s, std::string_view assignment) {
+void apply_override(Scenario& s, std::string_view assignment, std::string_view origin) {
   const std::string source = "--set " + std::string(assignment);
   const auto eq = assignment.find('=');
   if (eq == std::string_view::npos || eq == 0) {
@@ -614,7 +603,7 @@ void apply_override(Scenario& s, std::string_view assignment) {
   if (parts.size() >= 2 && parts[0] == "plugins") {
     for (const auto& [key, v] : s.plugins[parts[1]]) {
       const std::string path = "plugins." + parts[1] + "." + key;
-      if (parts.size() == 2 || parts[2] == key) s.plugin_param_sources[path] = source;
+      if (parts.size() == 2 || parts[2] == key) s.plugin_param_sources[path] = origin.empty() ? source : std::string(origin);
     }
   }
 }

@@ -32,7 +32,9 @@ std::string scenario_value_yaml(const Scenario& s, std::string_view key);
 std::vector<std::string> scenario_values_yaml(const Scenario& s, const std::vector<std::string>& keys);
 
 // Applies one `key.path=value` override (value in YAML; list entries by index: robots.team.1.name).
-void apply_override(Scenario& s, std::string_view assignment);
+// A plugin parameter it sets records `origin` as where it was given (default "--set KEY=VALUE"),
+// for the plugin's refusals.
+void apply_override(Scenario& s, std::string_view assignment, std::string_view origin = {});
 
 // Checks what single keys cannot: relations between values (the period a multiple of the physics
 // step, latency mean above its minimum, robot names unique across both teams, bodies of either

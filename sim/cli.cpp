@@ -167,16 +167,13 @@ std::optional<std::string> single(const Args& a, const std::string& name) {
 // Applies key=value as --set does, the message naming the option the user typed instead.
 void apply_option(Scenario& s, const std::string& option, const std::string& key, const std::string& value) {
   try {
-    apply_override(s, key + "=" + value);
+    // A plugin's parameter set here is refused (if it is) as this option's.
+    apply_override(s, key + "=" + value, option + (option.find('=') == std::string::npos ? "=" : " ") + value);
   } catch (const InputError& e) {
     std::string msg = e.what();
     const std::string prefix = "--set " + key + "=" + value + ": ";
     if (msg.rfind(prefix, 0) == 0) msg = msg.substr(prefix.size());
     throw InputError(option + " " + value + ": " + msg);
-  }
-  // A plugin's parameter set here is refused (if it is) as this option's.
-  for (auto& [path, source] : s.plugin_param_sources) {
-    if (source == "--set " + key + "=" + value) source = option + (option.find('=') == std::string::npos ? "=" : " ") + value;
   }
 }
 

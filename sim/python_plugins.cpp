@@ -88,12 +88,23 @@ std::string given(py::handle h) {
   return "a " + type + " (" + repr + ")";
 }
 
-[[noreturn]] void bad(const std::string& what) { throw PluginAnswerError(what); }
+[[noreturn]] void bad(const std::string& message) { throw PluginAnswerError(message); }
+
+// Where a value is in a plugin's answer ("its answer: teammates: 2: velocity"): a chain on the
+// stack, written out only for a message, so a well-formed answer costs no string.
+struct AnswerPath {
+  const AnswerPath* parent = nullptr;
+  const char* key = nullptr;  ///< or, when null, the entry `index`
+  long long index = -1;
+  std::string str() const {
+    return (parent ? parent->str() + ": " : std::string()) + (key ? std::string(key) : std::to_string(index));
+  }
+};
 
 // n finite numbers (a list, tuple or array of any shape with n elements, e.g. 2 x 2 for n = 4).
-std::vector<double> numbers(py::handle h, std::size_t n, const std::string& what, const char* expected) {
+std::vector<double> numbers(py::handle h, std::size_t n, const AnswerPath& what, const char* expected) {
   if (h.is_none() || py::isinstance<py::str>(h) || py::isinstance<py::dict>(h)) {
-    bad(what + ": got " + given(h) + "; expected " + expected);
+    bad(what.str() + ": got " + given(h) + "; expected " + expected);
   }
   py::array_t<double, py::array::c_style | py::array::forcecast> a;
   try {
@@ -102,46 +113,52 @@ std::vector<double> numbers(py::handle h, std::size_t n, const std::string& what
   }
   if (!a || static_cast<std::size_t>(a.size()) != n) {
     PyErr_Clear();
-    bad(what + ": got " + given(h) + "; expected " + expected);
+    bad(what.str() + ": got " + given(h) + "; expected " + expected);
   }
   return {a.data(), a.data() + n};
 }
 
-double number(py::handle h, const std::string& what) {
+double number(py::handle h, const AnswerPath& what) {
   if (!py::isinstance<py::float_>(h) && !py::isinstance<py::int_>(h) &&
       !(py::isinstance<py::array>(h) && py::reinterpret_borrow<py::array>(h).size() == 1)) {
-    bad(what + ": got " + given(h) + "; expected a number");
+    bad(what.str() + ": got " + given(h) + "; expected a number");
   }
   return numbers(h, 1, what, "a number")[0];
 }
 
-py::dict as_dict(py::handle h, const std::string& what, const char* expected) {
-  if (!py::isinstance<py::dict>(h)) bad(what + ": got " + given(h) + "; expected " + expected);
+py::dict as_dict(py::handle h, const AnswerPath& what, const char* expected) {
+  if (!py::isinstance<py::dict>(h)) bad(what.str() + ": got " + given(h) + "; expected " + expected);
   return py::reinterpret_borrow<py::dict>(h);
 }
 
-// Every key of d is one of `allowed`; every one of `required` is there.
-void check_keys(const py::dict& d, const std::string& what, std::initializer_list<const char*> allowed,
+// Every key of d is one of `allowed`; every one of `required` is there. The lists are written
+// out only for a message.
+void check_keys(const py::dict& d, const AnswerPath& what, std::initializer_list<const char*> allowed,
                 std::initializer_list<const char*> required, const char* hint = "") {
-  std::string list;
-  for (const char* a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
+  const auto join = [](std::initializer_list<const char*> words) {
+    std::string list;
+    for (const char* w : words) list += (list.empty() ? "" : ", ") + std::string(w);
+    return list;
+  };
   for (auto [k, v] : d) {
-    const std::string key = py::isinstance<py::str>(k) ? k.cast<std::string>() : py::repr(k).cast<std::string>();
     bool known = false;
-    for (const char* a : allowed) known |= key == a;
-    if (!known) bad(what + ": unknown key '" + key + "'; allowed: " + list);
+    if (PyUnicode_Check(k.ptr())) {
+      for (const char* a : allowed) known |= PyUnicode_CompareWithASCIIString(k.ptr(), a) == 0;
+    }
+    if (!known) {
+      const std::string key = py::isinstance<py::str>(k) ? k.cast<std::string>() : py::repr(k).cast<std::string>();
+      bad(what.str() + ": unknown key '" + key + "'; allowed: " + join(allowed));
+    }
   }
-  std::string needs;
-  for (const char* r : required) needs += (needs.empty() ? "" : ", ") + std::string(r);
   for (const char* r : required) {
-    if (!d.contains(r)) bad(what + ": no '" + std::string(r) + "'; it needs " + needs + hint);
+    if (!d.contains(r)) bad(what.str() + ": no '" + std::string(r) + "'; it needs " + join(required) + hint);
   }
 }
 
 // An estimate: a robot's {"pose": [x, y, theta], "velocity": [vx, vy] (field frame), "omega": w,
 // "cov": 3 x 3 over (x, y, theta) or None, "velocity_cov": 2 x 2 or None}, a point's {"position":
 // [x, y], "velocity": [vx, vy], "cov": 2 x 2 or None, "velocity_cov": 2 x 2 or None}; None: not known yet.
-ObjectEstimate estimate_from(py::handle h, bool robot, TimeNs t, const std::string& what) {
+ObjectEstimate estimate_from(py::handle h, bool robot, TimeNs t, const AnswerPath& what) {
   ObjectEstimate e;
   if (h.is_none()) return e;
   const py::dict d = as_dict(h, what, robot ? "None or a dict with pose, velocity, omega (and cov, velocity_cov)"
@@ -154,18 +171,18 @@ ObjectEstimate estimate_from(py::handle h, bool robot, TimeNs t, const std::stri
   e.valid = true;
   e.data_t = t;
   if (robot) {
-    const auto p = numbers(d["pose"], 3, what + ": pose", "[x, y, theta]");
+    const auto p = numbers(d["pose"], 3, AnswerPath{&what, "pose"}, "[x, y, theta]");
     e.pose = {{p[0], p[1]}, p[2]};
-    e.omega = number(d["omega"], what + ": omega");
+    e.omega = number(d["omega"], AnswerPath{&what, "omega"});
   } else {
-    const auto p = numbers(d["position"], 2, what + ": position", "[x, y]");
+    const auto p = numbers(d["position"], 2, AnswerPath{&what, "position"}, "[x, y]");
     e.pose.p = {p[0], p[1]};
   }
-  const auto v = numbers(d["velocity"], 2, what + ": velocity", "[vx, vy] in the field frame");
+  const auto v = numbers(d["velocity"], 2, AnswerPath{&what, "velocity"}, "[vx, vy] in the field frame");
   e.velocity_in_field = {v[0], v[1]};
   if (d.contains("cov") && !d["cov"].is_none()) {
     const std::size_t k = robot ? 3 : 2;
-    const auto c = numbers(d["cov"], k * k, what + ": cov", robot ? "a 3 x 3 matrix over (x, y, theta)" : "a 2 x 2 matrix over (x, y)");
+    const auto c = numbers(d["cov"], k * k, AnswerPath{&what, "cov"}, robot ? "a 3 x 3 matrix over (x, y, theta)" : "a 2 x 2 matrix over (x, y)");
     e.has_covariance = true;
     e.covariance.xx = c[0];
     e.covariance.xy = c[1];
@@ -173,8 +190,8 @@ ObjectEstimate estimate_from(py::handle h, bool robot, TimeNs t, const std::stri
     if (robot) e.covariance.theta = c[8];
   }
   if (d.contains("velocity_cov") && !d["velocity_cov"].is_none()) {
-    const auto c = numbers(d["velocity_cov"], 4, what + ": velocity_cov", "a 2 x 2 matrix over (vx, vy)");
-    if (!e.has_covariance) bad(what + ": velocity_cov without cov; give the position's cov too");
+    const auto c = numbers(d["velocity_cov"], 4, AnswerPath{&what, "velocity_cov"}, "a 2 x 2 matrix over (vx, vy)");
+    if (!e.has_covariance) bad(what.str() + ": velocity_cov without cov; give the position's cov too");
     e.covariance.vxvx = c[0];
     e.covariance.vxvy = c[1];
     e.covariance.vyvy = c[3];
@@ -183,8 +200,8 @@ ObjectEstimate estimate_from(py::handle h, bool robot, TimeNs t, const std::stri
 }
 
 // A whole number key of a dict (a robot index, a track id).
-long long index_key(py::handle k, const std::string& what) {
-  if (!py::isinstance<py::int_>(k) || py::isinstance<py::bool_>(k)) bad(what + ": key " + given(k) + " is not a whole number");
+long long index_key(py::handle k, const AnswerPath& what) {
+  if (!py::isinstance<py::int_>(k) || py::isinstance<py::bool_>(k)) bad(what.str() + ": key " + given(k) + " is not a whole number");
   return k.cast<long long>();
 }
 
@@ -266,11 +283,12 @@ class PythonModel final : public WorldModelInterface {
     frame["ball"] = f.ball_seen ? py::object(vec({f.ball.x, f.ball.y})) : py::object(py::none());
     py::object b = guarded("on_sensor_frame", [&] { return obj_.attr("on_sensor_frame")(frame); });
     guarded("on_sensor_frame (its broadcast)", [&] {
-      const py::dict d = as_dict(b, "its answer (the broadcast)", "a dict {\"pose\": [x, y, theta], \"twist\": [vx, vy, omega]}");
-      check_keys(d, "its answer (the broadcast)", {"pose", "twist"}, {"pose", "twist"});
-      const auto p = numbers(d["pose"], 3, "its answer (the broadcast): pose", "[x, y, theta] in the field frame");
+      const AnswerPath what{nullptr, "its answer (the broadcast)"};
+      const py::dict d = as_dict(b, what, "a dict {\"pose\": [x, y, theta], \"twist\": [vx, vy, omega]}");
+      check_keys(d, what, {"pose", "twist"}, {"pose", "twist"});
+      const auto p = numbers(d["pose"], 3, AnswerPath{&what, "pose"}, "[x, y, theta] in the field frame");
       broadcast.pose = {{p[0], p[1]}, p[2]};
-      const auto w = numbers(d["twist"], 3, "its answer (the broadcast): twist", "[vx, vy, omega] in the body frame");
+      const auto w = numbers(d["twist"], 3, AnswerPath{&what, "twist"}, "[vx, vy, omega] in the body frame");
       broadcast.twist = {{w[0], w[1]}, w[2]};
       broadcast.ball_seen = f.ball_seen;
       broadcast.ball = f.ball;
@@ -295,32 +313,34 @@ class PythonModel final : public WorldModelInterface {
     py::gil_scoped_acquire gil;
     py::object r = guarded("report", [&] { return obj_.attr("report")(to_seconds(now)); });
     guarded("report (its answer)", [&] {
-      const std::string what = "its answer";
+      const AnswerPath what{nullptr, "its answer"};
       const py::dict d = as_dict(r, what, "a dict {\"self\": E, \"teammates\": {index: E}, \"ball\": B} (a forgotten return?)");
       check_keys(d, what, {"self", "teammates", "ball", "opponents"}, {"self", "teammates", "ball"},
                  " (None for what is not known yet)");
-      out.self = estimate_from(d["self"], true, now, what + ": self");
+      out.self = estimate_from(d["self"], true, now, AnswerPath{&what, "self"});
       out.teammates.assign(static_cast<std::size_t>(n_), ObjectEstimate{});
       if (!d["teammates"].is_none()) {
-        for (auto [k, v] : as_dict(d["teammates"], what + ": teammates", "a dict {robot index: E or None}")) {
-          const long long j = index_key(k, what + ": teammates");
+        const AnswerPath mates{&what, "teammates"};
+        for (auto [k, v] : as_dict(d["teammates"], mates, "a dict {robot index: E or None}")) {
+          const long long j = index_key(k, mates);
           if (j < 0 || j >= n_) {
-            bad(what + ": teammates: key " + std::to_string(j) + " is not a robot of the team; allowed: 0 to " + std::to_string(n_ - 1));
+            bad(mates.str() + ": key " + std::to_string(j) + " is not a robot of the team; allowed: 0 to " + std::to_string(n_ - 1));
           }
           if (j == self_) continue;  // the robot itself: its estimate is "self"
-          out.teammates[static_cast<std::size_t>(j)] = estimate_from(v, true, now, what + ": teammates: " + std::to_string(j));
+          out.teammates[static_cast<std::size_t>(j)] = estimate_from(v, true, now, AnswerPath{&mates, nullptr, j});
         }
       }
-      out.ball = estimate_from(d["ball"], false, now, what + ": ball");
+      out.ball = estimate_from(d["ball"], false, now, AnswerPath{&what, "ball"});
       // The opponents as a set: {id: B} with B as for the ball, ids the model's own (non-negative).
       out.opponents.clear();
       if (d.contains("opponents") && !d["opponents"].is_none()) {
-        for (auto [k, v] : as_dict(d["opponents"], what + ": opponents", "a dict {track id: B}")) {
-          const long long id = index_key(k, what + ": opponents");
-          if (id < 0) bad(what + ": opponents: track id " + std::to_string(id) + " is negative");
+        const AnswerPath tracks{&what, "opponents"};
+        for (auto [k, v] : as_dict(d["opponents"], tracks, "a dict {track id: B}")) {
+          const long long id = index_key(k, tracks);
+          if (id < 0) bad(tracks.str() + ": track id " + std::to_string(id) + " is negative");
           OpponentTrack o;
           o.id = static_cast<std::uint64_t>(id);
-          o.estimate = estimate_from(v, false, now, what + ": opponents: " + std::to_string(id));
+          o.estimate = estimate_from(v, false, now, AnswerPath{&tracks, nullptr, id});
           if (o.estimate.valid) out.opponents.push_back(o);
         }
       }

@@ -428,19 +428,13 @@ SweepResult run_sweep(const std::vector<SweepJob>& jobs, const SweepOptions& opt
             progress.message("run " + job.folder() + " is being run by another process; left to it");
             continue;
           }
-          std::error_code ec;
           // A reader of the earlier run (render, export, plot: hold_for_reading) finishes first;
           // one that still reads fails this run, not the sweep.
-          if (fs::is_directory(job.run_dir, ec)) {
-            const FolderLock readers = FolderLock::try_acquire(job.run_dir, true, 2.0);
-            if (!readers.held() && fs::is_directory(job.run_dir, ec)) {
-              const std::string why = job.run_dir + ": being read (a render, export or plot of the earlier run is running)";
-              failures.emplace_back(job.folder(), why);
-              progress.message("run " + job.folder() + " FAILED: " + why);
-              continue;
-            }
-            fs::remove_all(job.run_dir, ec);
-            if (ec) throw std::runtime_error("cannot clear " + job.run_dir + ": " + ec.message());
+          if (!remove_after_readers(job.run_dir)) {
+            const std::string why = job.run_dir + ": being read (a render, export or plot of the earlier run is running)";
+            failures.emplace_back(job.folder(), why);
+            progress.message("run " + job.folder() + " FAILED: " + why);
+            continue;
           }
           fs::create_directories(job.run_dir);
           const ForkedChild child = fork_child([&](int msg_fd) { run_child(job, run_job, msg_fd); }, "sweep worker");

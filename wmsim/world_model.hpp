@@ -17,6 +17,7 @@
 // seeded from it.
 
 #include <array>
+#include <charconv>
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
@@ -24,6 +25,7 @@
 #include <initializer_list>
 #include <memory>
 #include <stdexcept>
+#include <system_error>
 #include <string>
 #include <vector>
 
@@ -182,15 +184,13 @@ inline double param_number(const PluginParams& params, const std::string& key, d
                            double lo = -1.7976931348623157e308, double hi = 1.7976931348623157e308) {
   const auto it = params.find(key);
   if (it == params.end()) return fallback;
+  // The whole text, read as the scenario's numbers are (from_chars: no locale, no leading '+').
   const std::string& text = it->second;
-  std::size_t used = 0;
   double x = 0;
-  try {
-    x = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
+  const auto r = std::from_chars(text.data(), text.data() + text.size(), x);
+  if (text.empty() || r.ec != std::errc() || r.ptr != text.data() + text.size() || !(x == x) || x - x != 0) {
+    throw PluginParamError(key, key + " must be a number");
   }
-  if (used == 0 || used != text.size() || !(x == x) || x - x != 0) throw PluginParamError(key, key + " must be a number");
   if (x < lo || x > hi) {
     char range[80];
     std::snprintf(range, sizeof range, " must be from %g to %g", lo, hi);
