@@ -67,9 +67,9 @@ int main(int argc, char** argv) {
   write_sweep_definition(sweep_dir, grid);
   const auto jobs = make_sweep_jobs(sweep_dir, grid);
   for (const auto& j : jobs) {
-    fs::create_directories(j.run_dir);
-    for (const auto& e : fs::directory_iterator(dir / "templates" / j.variant)) {
-      fs::copy_file(e.path(), fs::path(j.run_dir) / e.path().filename());
+    fs::create_directories(j.run_dir());
+    for (const auto& e : fs::directory_iterator(dir / "templates" / j.variant())) {
+      fs::copy_file(e.path(), fs::path(j.run_dir()) / e.path().filename());
     }
   }
   std::printf("  %zu run folders written\n", jobs.size());

@@ -345,7 +345,7 @@ std::string compare_variants(const std::string& dir, const std::string& a, const
   const bool all = options.network.empty() || options.network == "all";
   for (std::size_t s = 0; s < 2; ++s) {
     const SweepIndex& ix = *index[s];
-    if (std::none_of(ix.runs.begin(), ix.runs.end(), [&](const SweepJob& r) { return r.variant == variant[s]; })) {
+    if (std::none_of(ix.runs.begin(), ix.runs.end(), [&](const SweepJob& r) { return r.variant() == variant[s]; })) {
       throw InputError(ix.dir + ": no finished runs of variant '" + variant[s] + "' under " + (fs::path(ix.dir) / "runs").string());
     }
   }
@@ -479,7 +479,7 @@ std::string plot_sensitivity(const std::string& dir, const SensitivityOptions& o
   }
   std::vector<std::string> variants = options.variants.empty() ? index.variants() : options.variants;
   for (const auto& v : variants) {
-    if (!std::any_of(index.runs.begin(), index.runs.end(), [&](const SweepJob& r) { return r.variant == v; })) {
+    if (!std::any_of(index.runs.begin(), index.runs.end(), [&](const SweepJob& r) { return r.variant() == v; })) {
       throw InputError("--variants: no finished runs of variant '" + v + "' in " + dir);
     }
   }
@@ -527,7 +527,7 @@ std::string plot_sensitivity(const std::string& dir, const SensitivityOptions& o
       for (std::size_t i = 0; i < xs.size(); ++i) {
         std::vector<const SweepJob*> runs;
         for (const SweepJob* r : index.runs_of(variants[v], networks[n])) {
-          if (r->axis_values[axis] == xs[i]) runs.push_back(r);
+          if (r->axis_values()[axis] == xs[i]) runs.push_back(r);
         }
         if (runs.empty()) continue;
         const Summary m = pool_runs(runs).stats[stat].summary;

@@ -48,11 +48,11 @@ struct SweepStats {
 SweepStats gather(const SweepIndex& index) {
   SweepStats st;
   for (const auto& r : index.runs) {
-    const std::string path = (fs::path(r.run_dir) / run_layout::kSummary).string();
-    auto& med = st.run_medians[{r.variant, r.network, r.seed}];
+    const std::string path = (fs::path(r.run_dir()) / run_layout::kSummary).string();
+    auto& med = st.run_medians[{r.variant(), r.network(), r.seed}];
     med.fill(std::nan(""));
     for (const auto& row : read_summary_csv(path)) {
-      if (row.variant != r.variant || row.network != r.network) {
+      if (row.variant != r.variant() || row.network != r.network()) {
         throw InputError(path + ": holds variant " + row.variant + " on network " + row.network +
                          ", but the folder is " + r.name());
       }
@@ -75,7 +75,7 @@ SweepStats gather(const SweepIndex& index) {
       NeesTable nees{};
       bool any = false;
       for (const SweepJob* r : index.runs_of(v, n)) {
-        const fs::path path = fs::path(r->run_dir) / run_layout::kConsistency;
+        const fs::path path = fs::path(r->run_dir()) / run_layout::kConsistency;
         if (!fs::exists(path)) continue;  // a run of an earlier version
         const NeesTable t = read_consistency_csv(path.string());
         for (std::size_t k = 0; k < kNumNeesTargets; ++k) nees[k] += t[k];

@@ -150,7 +150,7 @@ SweepIndex pool_one_at_a_time(const std::vector<std::string>& folders, bool allo
       pooled.axes = index.axes;
     }
     for (SweepJob& job : index.runs) {
-      if (seen.emplace(job.variant, job.network, job.cell, job.seed).second) pooled.runs.push_back(std::move(job));
+      if (seen.emplace(job.variant(), job.network(), job.cell, job.seed).second) pooled.runs.push_back(std::move(job));
     }
     for (std::string& u : index.unfinished) pooled.unfinished.push_back(dir + "/runs/" + u);
   }
@@ -170,7 +170,7 @@ Robustness judge_robustness(const SweepIndex& index, const std::vector<std::stri
   r.findings = findings;
   r.runs = index.runs.size();
   std::map<std::tuple<std::string, std::string, std::size_t>, std::set<std::uint64_t>> seeds;
-  for (const SweepJob& job : index.runs) seeds[{job.variant, job.network, job.cell}].insert(job.seed);
+  for (const SweepJob& job : index.runs) seeds[{job.variant(), job.network(), job.cell}].insert(job.seed);
   for (const auto& kv : seeds) r.seeds = std::max(r.seeds, kv.second.size());
   std::vector<FindingResult> judged, baseline_results;
   bool baseline_judged = false;

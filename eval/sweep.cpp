@@ -11,6 +11,7 @@
 #include <fstream>
 #include <iterator>
 #include <map>
+#include <memory>
 #include <optional>
 #include <set>
 #include <sstream>
@@ -33,14 +34,14 @@ namespace fs = std::filesystem;
 namespace {
 
 auto job_key(const SweepJob& j) {
-  return std::make_tuple(variant_rank(j.variant), std::string_view(j.variant), network_rank(j.network),
-                         std::string_view(j.network), j.cell, j.seed);
+  return std::make_tuple(variant_rank(j.variant()), std::string_view(j.variant()), network_rank(j.network()),
+                         std::string_view(j.network()), j.cell, j.seed);
 }
 
 bool job_less(const SweepJob& a, const SweepJob& b) { return job_key(a) < job_key(b); }
 
 bool same_group(const SweepJob& a, const SweepJob& b) {
-  return a.variant == b.variant && a.network == b.network && a.cell == b.cell;
+  return a.variant() == b.variant() && a.network() == b.network() && a.cell == b.cell;
 }
 
 
@@ -137,9 +138,26 @@ std::string run_name(std::string_view variant, std::string_view network, std::ui
   return std::string(variant) + "-" + std::string(network) + "-" + std::to_string(seed);
 }
 
-std::string SweepJob::name() const { return run_name(variant, network, seed); }
+SweepJob::SweepJob(std::shared_ptr<const SweepJobNames> names, std::uint16_t variant, std::uint16_t network,
+                   std::uint32_t cell_index, std::uint64_t seed_value)
+    : seed(seed_value), cell(cell_index), names_(std::move(names)), variant_(variant), network_(network) {}
 
-std::string SweepJob::folder() const { return cell_name.empty() ? name() : cell_name + "/" + name(); }
+SweepJob SweepJob::alone(const std::string& runs_dir, const std::string& variant, const std::string& network,
+                         std::uint64_t seed) {
+  auto names = std::make_shared<SweepJobNames>();
+  names->runs_dir = runs_dir;
+  names->variants = {variant};
+  names->networks = {network};
+  names->cell_values = {{}};
+  names->cell_names = {""};
+  return SweepJob(std::move(names), 0, 0, 0, seed);
+}
+
+std::string SweepJob::name() const { return run_name(variant(), network(), seed); }
+
+std::string SweepJob::folder() const { return cell_name().empty() ? name() : cell_name() + "/" + name(); }
+
+std::string SweepJob::run_dir() const { return names_->runs_dir + "/" + folder(); }
 
 std::string cell_folder_name(const std::vector<GridAxis>& axes, const std::vector<std::string>& values) {
   Where pairs;
@@ -240,30 +258,35 @@ void set_one_at_a_time_baselines(SweepGrid& grid, const std::vector<std::string>
 std::vector<SweepJob> make_sweep_jobs(const std::string& dir, const SweepGrid& grid) {
   check_grid(grid);
   const std::size_t cells = grid.cells();
-  std::vector<std::vector<std::string>> values(cells);
-  std::vector<std::string> cell_names(cells);
+  if (grid.variants.size() > std::numeric_limits<std::uint16_t>::max() ||
+      grid.networks.size() > std::numeric_limits<std::uint16_t>::max() ||
+      cells > std::numeric_limits<std::uint32_t>::max()) {
+    throw InputError("sweep: " + std::to_string(grid.variants.size()) + " variants, " +
+                     std::to_string(grid.networks.size()) + " networks and " + std::to_string(cells) +
+                     " cells; at most 65535, 65535 and 4294967295");
+  }
+  auto names = std::make_shared<SweepJobNames>();
+  names->runs_dir = (fs::path(dir) / "runs").string();
+  names->variants = grid.variants;
+  names->networks = grid.networks;
+  names->cell_values.resize(cells);
+  names->cell_names.resize(cells);
   std::set<std::string> distinct;
   for (std::size_t c = 0; c < cells; ++c) {
-    values[c] = grid.cell_values(c);
-    cell_names[c] = grid.cell_name(c);
-    if (!distinct.insert(cell_names[c]).second) throw InputError("sweep: two cells of the grid share the folder " + cell_names[c]);
+    names->cell_values[c] = grid.cell_values(c);
+    names->cell_names[c] = grid.cell_name(c);
+    if (!distinct.insert(names->cell_names[c]).second) {
+      throw InputError("sweep: two cells of the grid share the folder " + names->cell_names[c]);
+    }
   }
   std::vector<SweepJob> jobs;
   jobs.reserve(grid.runs());
-  const fs::path runs = fs::path(dir) / "runs";
-  for (const auto& v : grid.variants) {
-    for (const auto& n : grid.networks) {
+  for (std::size_t v = 0; v < grid.variants.size(); ++v) {
+    for (std::size_t n = 0; n < grid.networks.size(); ++n) {
       for (std::size_t c = 0; c < cells; ++c) {
         for (auto s : grid.seeds) {
-          SweepJob j;
-          j.variant = v;
-          j.network = n;
-          j.seed = s;
-          j.cell = c;
-          j.axis_values = values[c];
-          j.cell_name = cell_names[c];
-          j.run_dir = (runs / j.folder()).string();
-          jobs.push_back(std::move(j));
+          jobs.emplace_back(names, static_cast<std::uint16_t>(v), static_cast<std::uint16_t>(n),
+                            static_cast<std::uint32_t>(c), s);
         }
       }
     }
@@ -450,7 +473,7 @@ std::uint64_t scenario_yaml_hash(std::string_view yaml) {
 
 bool made_from_scenario(const SweepJob& job) {
   if (job.scenario_hash == 0) return true;
-  std::ifstream in(fs::path(job.run_dir) / run_layout::kScenario, std::ios::binary);
+  std::ifstream in(fs::path(job.run_dir()) / run_layout::kScenario, std::ios::binary);
   if (!in) return false;
   const std::string stored((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   return scenario_yaml_hash(stored) == job.scenario_hash;
@@ -464,7 +487,7 @@ namespace {
 // asked, the report slots).
 std::array<std::size_t, kNumAllStatistics> checked_counts(const SweepJob& job,
                                                           std::array<std::size_t, kNumAllStatistics>* report_times = nullptr) {
-  const std::string summary_path = (fs::path(job.run_dir) / run_layout::kSummary).string();
+  const std::string summary_path = (fs::path(job.run_dir()) / run_layout::kSummary).string();
   const std::vector<SummaryRow> rows = read_summary_csv(summary_path);
   if (rows.size() != kNumStatistics && rows.size() != kNumAllStatistics) {
     throw InputError(summary_path + ": " + std::to_string(rows.size()) + " rows, expected " +
@@ -472,7 +495,7 @@ std::array<std::size_t, kNumAllStatistics> checked_counts(const SweepJob& job,
   }
   std::array<std::size_t, kNumAllStatistics> n{};
   for (const auto& r : rows) {
-    if (r.variant != job.variant || r.network != job.network) {
+    if (r.variant != job.variant() || r.network != job.network()) {
       throw InputError(summary_path + ": holds variant " + r.variant + " on network " + r.network +
                        ", but the folder is " + job.name());
     }
@@ -484,7 +507,7 @@ std::array<std::size_t, kNumAllStatistics> checked_counts(const SweepJob& job,
 
 std::string count_mismatch(const SweepJob& job, std::size_t i, std::size_t summary_n, std::size_t file_n,
                            std::string_view file) {
-  return (fs::path(job.run_dir) / run_layout::kSummary).string() + ": " +
+  return (fs::path(job.run_dir()) / run_layout::kSummary).string() + ": " +
          std::string(target_kind_name(kAllStatistics[i].kind)) + " " + std::string(quantity_name(kAllStatistics[i].quantity)) +
          " has n = " + std::to_string(summary_n) + " but " + std::string(file) + " holds " + std::to_string(file_n) +
          " samples";
@@ -496,7 +519,7 @@ using ReportTimes = std::array<std::size_t, kNumAllStatistics>;
 // `report_times` when given).
 ErrorSamples read_run_samples(const SweepJob& job, ReportTimes* report_times = nullptr) {
   const auto n = checked_counts(job, report_times);
-  ErrorSamples s = read_error_samples((fs::path(job.run_dir) / run_layout::kErrorsBin).string());
+  ErrorSamples s = read_error_samples((fs::path(job.run_dir()) / run_layout::kErrorsBin).string());
   for (std::size_t i = 0; i < kNumAllStatistics; ++i) {
     if (n[i] != s.series[i].size()) throw InputError(count_mismatch(job, i, n[i], s.series[i].size(), run_layout::kErrorsBin));
   }
@@ -505,7 +528,7 @@ ErrorSamples read_run_samples(const SweepJob& job, ReportTimes* report_times = n
 
 ErrorSketches read_run_sketches(const SweepJob& job, ReportTimes* report_times) {
   const auto n = checked_counts(job, report_times);
-  ErrorSketches s = read_error_sketches((fs::path(job.run_dir) / run_layout::kErrorsSketch).string());
+  ErrorSketches s = read_error_sketches((fs::path(job.run_dir()) / run_layout::kErrorsSketch).string());
   for (std::size_t i = 0; i < kNumAllStatistics; ++i) {
     if (n[i] != s.series[i].count()) {
       throw InputError(count_mismatch(job, i, n[i], static_cast<std::size_t>(s.series[i].count()), run_layout::kErrorsSketch));
@@ -518,7 +541,7 @@ ErrorSketches read_run_sketches(const SweepJob& job, ReportTimes* report_times) 
 
 bool runs_kept_samples(const std::vector<const SweepJob*>& runs) {
   return std::all_of(runs.begin(), runs.end(), [](const SweepJob* r) {
-    return fs::is_regular_file(fs::path(r->run_dir) / run_layout::kErrorsBin);
+    return fs::is_regular_file(fs::path(r->run_dir()) / run_layout::kErrorsBin);
   });
 }
 
@@ -570,8 +593,8 @@ std::vector<SummaryRow> sweep_summary_rows(const std::vector<SweepJob>& jobs) {
     // The opponents' rows when the cell's runs had opponents.
     const std::size_t n_rows = pooled.has_opponents() ? kNumAllStatistics : kNumStatistics;
     for (std::size_t k = 0; k < n_rows; ++k) {
-      SummaryRow row{sorted[i].variant, sorted[i].network, kAllStatistics[k].kind, kAllStatistics[k].quantity,
-                     pooled.stats[k].summary, pooled.report_times[k], sorted[i].axis_values, {}};
+      SummaryRow row{sorted[i].variant(), sorted[i].network(), kAllStatistics[k].kind, kAllStatistics[k].quantity,
+                     pooled.stats[k].summary, pooled.report_times[k], sorted[i].axis_values(), {}};
       rows.push_back(std::move(row));
     }
     i = j;
@@ -587,15 +610,15 @@ std::map<std::string, std::string> runs_made_by(const std::vector<SweepJob>& run
   };
   std::vector<Seen> seen;
   std::map<std::string, std::vector<std::size_t>> of_variant;  // variant -> indices into seen
-  const auto folder = [](const SweepJob& j) { return j.run_dir; };
+  const auto folder = [](const SweepJob& j) { return j.run_dir(); };
   for (const SweepJob& r : runs) {
-    const std::optional<RunIdentity> stored = read_provenance(r.run_dir);
+    const std::optional<RunIdentity> stored = read_provenance(r.run_dir());
     RunIdentity code = stored ? *stored : RunIdentity{};
     code.scenario_sha256.clear();
     std::size_t k = 0;
     while (k < seen.size() && !(seen[k].code == code)) ++k;
     if (k == seen.size()) seen.push_back({code, &r});
-    auto& list = of_variant[r.variant];
+    auto& list = of_variant[r.variant()];
     if (std::find(list.begin(), list.end(), k) == list.end()) list.push_back(k);
     if (allow_mixed) continue;
     const Seen& first = seen.front();
@@ -609,7 +632,7 @@ std::map<std::string, std::string> runs_made_by(const std::vector<SweepJob>& run
     }
     if (list.size() > 1) {
       const Seen& other = seen[list.front()];
-      throw MixedProvenance("runs of variant " + r.variant + " made by different plugin files cannot be pooled: " +
+      throw MixedProvenance("runs of variant " + r.variant() + " made by different plugin files cannot be pooled: " +
                             folder(*other.run) + " (" + other.code.code_label() + ") and " + folder(r) + " (" +
                             code.code_label() + "); run the sweep again to remake the stale runs, or give --reuse-stale "
                             "to pool them anyway");
@@ -642,7 +665,7 @@ void write_sweep_summary(const std::string& path, const std::vector<SweepJob>& j
 std::vector<std::string> SweepIndex::variants() const {
   std::vector<std::string> out;
   for (const auto& r : runs) {
-    if (std::find(out.begin(), out.end(), r.variant) == out.end()) out.push_back(r.variant);
+    if (std::find(out.begin(), out.end(), r.variant()) == out.end()) out.push_back(r.variant());
   }
   return out;  // runs are sorted, so these are in canonical order
 }
@@ -650,7 +673,7 @@ std::vector<std::string> SweepIndex::variants() const {
 std::vector<std::string> SweepIndex::networks() const {
   std::vector<std::string> out;
   for (const auto& r : runs) {
-    if (std::find(out.begin(), out.end(), r.network) == out.end()) out.push_back(r.network);
+    if (std::find(out.begin(), out.end(), r.network()) == out.end()) out.push_back(r.network());
   }
   std::sort(out.begin(), out.end(), [](const std::string& a, const std::string& b) {
     return std::make_tuple(network_rank(a), a) < std::make_tuple(network_rank(b), b);
@@ -661,24 +684,24 @@ std::vector<std::string> SweepIndex::networks() const {
 std::vector<std::uint64_t> SweepIndex::seeds(std::string_view variant, std::string_view network) const {
   std::vector<std::uint64_t> out;
   for (const auto& r : runs) {
-    if (r.variant == variant && r.network == network) out.push_back(r.seed);
+    if (r.variant() == variant && r.network() == network) out.push_back(r.seed);
   }
   return out;
 }
 
 bool SweepIndex::has_variant(std::string_view variant) const {
-  return std::any_of(runs.begin(), runs.end(), [&](const SweepJob& r) { return r.variant == variant; });
+  return std::any_of(runs.begin(), runs.end(), [&](const SweepJob& r) { return r.variant() == variant; });
 }
 
 bool SweepIndex::has(std::string_view variant, std::string_view network) const {
   return std::any_of(runs.begin(), runs.end(),
-                     [&](const SweepJob& r) { return r.variant == variant && r.network == network; });
+                     [&](const SweepJob& r) { return r.variant() == variant && r.network() == network; });
 }
 
 std::vector<const SweepJob*> SweepIndex::runs_of(std::string_view variant, std::string_view network) const {
   std::vector<const SweepJob*> out;
   for (const auto& r : runs) {
-    if (r.variant == variant && r.network == network) out.push_back(&r);
+    if (r.variant() == variant && r.network() == network) out.push_back(&r);
   }
   std::stable_sort(out.begin(), out.end(), [](const SweepJob* a, const SweepJob* b) { return a->seed < b->seed; });
   return out;
@@ -689,7 +712,7 @@ std::vector<std::string> SweepIndex::values_of(std::string_view key) const {
     if (axes[i].key != key) continue;
     std::vector<std::string> out;
     for (const auto& v : axes[i].values) {
-      if (std::any_of(runs.begin(), runs.end(), [&](const SweepJob& r) { return r.axis_values[i] == v; })) out.push_back(v);
+      if (std::any_of(runs.begin(), runs.end(), [&](const SweepJob& r) { return r.axis_values()[i] == v; })) out.push_back(v);
     }
     return out;
   }
@@ -720,32 +743,48 @@ SweepIndex scan_sweep_folders(const std::string& dir) {
     index.grid = read_sweep_definition(dir);
     index.axes = index.grid->axes;
     for (SweepJob& job : make_sweep_jobs(dir, *index.grid)) {
-      if (is_finished_run(job.run_dir)) {
+      if (is_finished_run(job.run_dir())) {
         index.runs.push_back(std::move(job));
-      } else if (fs::exists(job.run_dir) || fs::exists(job.run_dir + ".partial")) {
+      } else if (fs::exists(job.run_dir()) || fs::exists(job.run_dir() + ".partial")) {
         index.unfinished.push_back(job.folder());
       }
     }
     return index;
   }
   // A sweep folder without sweep.yaml: every VARIANT-NETWORK-SEED folder.
+  const auto flat = std::make_shared<SweepJobNames>();
+  flat->runs_dir = runs_dir.string();
+  flat->cell_values = {{}};
+  flat->cell_names = {""};
   for (const auto& entry : fs::directory_iterator(runs_dir)) {
     if (!entry.is_directory()) continue;
     const std::string name = entry.path().filename().string();
     const auto d1 = name.find('-');
     const auto d2 = d1 == std::string::npos ? d1 : name.find('-', d1 + 1);
     if (d2 == std::string::npos || name.find('-', d2 + 1) != std::string::npos) continue;
-    SweepJob job;
-    job.variant = name.substr(0, d1);
-    job.network = name.substr(d1 + 1, d2 - d1 - 1);
-    job.run_dir = entry.path().string();
+    const std::string variant = name.substr(0, d1);
+    const std::string network = name.substr(d1 + 1, d2 - d1 - 1);
+    std::uint64_t seed = 0;
     const std::string_view seed_text = std::string_view(name).substr(d2 + 1);
-    const auto r = std::from_chars(seed_text.data(), seed_text.data() + seed_text.size(), job.seed);
-    if (r.ec != std::errc() || r.ptr != seed_text.data() + seed_text.size() || !is_name_part(job.variant) ||
-        !is_name_part(job.network) || seed_text.empty()) {
+    const auto r = std::from_chars(seed_text.data(), seed_text.data() + seed_text.size(), seed);
+    if (r.ec != std::errc() || r.ptr != seed_text.data() + seed_text.size() || !is_name_part(variant) ||
+        !is_name_part(network) || seed_text.empty()) {
       continue;
     }
-    if (is_finished_run(job.run_dir)) {
+    // One shared table of the folder's names (variants and networks in order of first sight).
+    const auto index_of = [](std::vector<std::string>& list, const std::string& v) {
+      const auto it = std::find(list.begin(), list.end(), v);
+      if (it != list.end()) return static_cast<std::size_t>(it - list.begin());
+      list.push_back(v);
+      return list.size() - 1;
+    };
+    const std::size_t vi = index_of(flat->variants, variant);
+    const std::size_t ni = index_of(flat->networks, network);
+    if (vi > std::numeric_limits<std::uint16_t>::max() || ni > std::numeric_limits<std::uint16_t>::max()) {
+      throw InputError(runs_dir.string() + ": more than 65536 variants or networks");
+    }
+    SweepJob job(flat, static_cast<std::uint16_t>(vi), static_cast<std::uint16_t>(ni), 0, seed);
+    if (is_finished_run(job.run_dir())) {
       index.runs.push_back(std::move(job));
     } else {
       index.unfinished.push_back(name);
@@ -785,11 +824,11 @@ SweepIndex select_runs(const SweepIndex& index, const Where& where, const std::s
                        (keys.empty() ? std::string("; it has none") : "; its axes: " + join(keys)));
     }
     // The value as written, else the value equal as a number (0.60 for 0.6).
-    const bool exact = std::any_of(out.runs.begin(), out.runs.end(), [&](const SweepJob& r) { return r.axis_values[a] == value; });
+    const bool exact = std::any_of(out.runs.begin(), out.runs.end(), [&](const SweepJob& r) { return r.axis_values()[a] == value; });
     const auto matches = [&](const std::string& v) { return exact ? v == value : same_axis_value(v, value); };
     std::vector<SweepJob> kept;
     for (auto& r : out.runs) {
-      if (matches(r.axis_values[a])) kept.push_back(std::move(r));
+      if (matches(r.axis_values()[a])) kept.push_back(std::move(r));
     }
     if (kept.empty()) {
       throw InputError(option + " " + key + "=" + value + ": no finished runs with that value; the sweep holds " + key +

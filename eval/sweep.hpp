@@ -32,6 +32,7 @@
 
 #include <array>
 #include <map>
+#include <memory>
 #include <optional>
 #include <cstdint>
 #include <string>
@@ -75,22 +76,47 @@ struct SweepGrid {
   bool operator==(const SweepGrid&) const = default;
 };
 
-struct SweepJob {
-  std::string variant;
-  std::string network;
+// The names a grid's jobs share, held once however many jobs there are: a planned job is a few
+// indices and two numbers (sizeof(SweepJob) is 40 bytes), so a grid of millions of runs fits in
+// memory.
+struct SweepJobNames {
+  std::string runs_dir;                               ///< DIR/runs
+  std::vector<std::string> variants;
+  std::vector<std::string> networks;
+  std::vector<std::vector<std::string>> cell_values;  ///< per cell, one value per axis
+  std::vector<std::string> cell_names;                ///< per cell; "" without axes
+};
+
+class SweepJob {
+ public:
+  SweepJob() = default;
+  // Job (variant, network, cell, seed) of `names`, by index.
+  SweepJob(std::shared_ptr<const SweepJobNames> names, std::uint16_t variant, std::uint16_t network,
+           std::uint32_t cell, std::uint64_t seed);
+  // A run outside any grid: DIR/runs/VARIANT-NETWORK-SEED for runs_dir = DIR/runs.
+  static SweepJob alone(const std::string& runs_dir, const std::string& variant, const std::string& network,
+                        std::uint64_t seed);
+
+  const std::string& variant() const { return names_->variants[variant_]; }
+  const std::string& network() const { return names_->networks[network_]; }
+  const std::vector<std::string>& axis_values() const { return names_->cell_values[cell]; }  ///< one per axis
+  const std::string& cell_name() const { return names_->cell_names[cell]; }  ///< cell_folder_name; "" without axes
+  std::string name() const;     ///< VARIANT-NETWORK-SEED, e.g. "R-good-3"
+  std::string folder() const;   ///< relative to DIR/runs: [CELL/]VARIANT-NETWORK-SEED
+  std::string run_dir() const;  ///< DIR/runs/[CELL/]VARIANT-NETWORK-SEED
+  const std::string& runs_dir() const { return names_->runs_dir; }  ///< DIR/runs
+
   std::uint64_t seed = 0;
-  std::string run_dir;  ///< DIR/runs/[CELL/]VARIANT-NETWORK-SEED
   // scenario_yaml_hash of the scenario.yaml the run writes, if known: a finished run whose
   // scenario.yaml differs (the scenario, an override or a default changed since) is stale and run
-  // again. 0: any finished run counts. (A hash, not the text: a million-run grid's jobs fit in
-  // memory.)
+  // again. 0: any finished run counts.
   std::uint64_t scenario_hash = 0;
-  std::size_t cell = 0;                  ///< index of the cell (0 without axes)
-  std::vector<std::string> axis_values;  ///< the cell's values, one per axis
-  std::string cell_name;                 ///< cell_folder_name of the values; empty without axes
+  std::uint32_t cell = 0;  ///< index of the cell (0 without axes)
 
-  std::string name() const;    ///< VARIANT-NETWORK-SEED, e.g. "R-good-3"
-  std::string folder() const;  ///< run_dir relative to DIR/runs: [CELL/]VARIANT-NETWORK-SEED
+ private:
+  std::shared_ptr<const SweepJobNames> names_;
+  std::uint16_t variant_ = 0;
+  std::uint16_t network_ = 0;
 };
 
 // A text as a part of a file name: letters, digits and . _ + - stand for themselves, every other

@@ -198,36 +198,36 @@ py::dict sweep(std::optional<std::string> scenario, std::optional<std::vector<st
   for (const SweepJob& job : all_jobs) {
     Scenario s = base;
     for (std::size_t a = 0; a < g.axes.size(); ++a) {
-      if (g.one_at_a_time() && job.axis_values[a] == g.baseline[a]) continue;  // the scenario's own value
-      set(s, g.axes[a].key.c_str(), job.axis_values[a]);
+      if (g.one_at_a_time() && job.axis_values()[a] == g.baseline[a]) continue;  // the scenario's own value
+      set(s, g.axes[a].key.c_str(), job.axis_values()[a]);
     }
-    set(s, "estimators.variant", job.variant);
-    set(s, "network.condition", job.network);
+    set(s, "estimators.variant", job.variant());
+    set(s, "network.condition", job.network());
     s.seed = job.seed;
     finish(s, scenario.value_or("scenarios/thesis.yaml"));
     // A plugin's failure fails its run, not the sweep: the others are run and pooled.
     try {
-      run_into(s, job.run_dir, plugin_budget);
+      run_into(s, job.run_dir(), plugin_budget);
     } catch (const PluginError& e) {
       failures[py::str(job.folder())] = e.what();
     }
   }
   std::vector<SweepJob> jobs;
   for (const SweepJob& job : all_jobs)
-    if (is_finished_run(job.run_dir)) jobs.push_back(job);
+    if (is_finished_run(job.run_dir())) jobs.push_back(job);
   // Every sample of each (variant, network[, axis values...]), in seed order.
   py::dict samples;
   for (std::size_t i = 0; i < jobs.size();) {
     std::size_t j = i;
     std::vector<const SweepJob*> cell;
-    while (j < jobs.size() && jobs[j].variant == jobs[i].variant && jobs[j].network == jobs[i].network &&
+    while (j < jobs.size() && jobs[j].variant() == jobs[i].variant() && jobs[j].network() == jobs[i].network() &&
            jobs[j].cell == jobs[i].cell) {
       cell.push_back(&jobs[j++]);
     }
     py::list key;
-    key.append(jobs[i].variant);
-    key.append(jobs[i].network);
-    for (const auto& v : jobs[i].axis_values) key.append(v);
+    key.append(jobs[i].variant());
+    key.append(jobs[i].network());
+    for (const auto& v : jobs[i].axis_values()) key.append(v);
     samples[py::tuple(key)] = sample_arrays(pooled_samples(cell));
     i = j;
   }

@@ -341,10 +341,10 @@ struct SweepPlan {
 
 // What each job's run will write as its scenario.yaml, hashed (scenario_yaml_hash): a finished run
 // made from anything else is stale. One YAML text per cell, whatever its seeds.
-void hash_scenarios(const SweepPlan& plan, std::vector<SweepJob>& jobs) {
+void hash_scenarios(SweepPlan& plan) {
   std::map<std::tuple<std::string, std::string, std::size_t>, std::uint64_t> unseeded;
-  for (SweepJob& job : jobs) {
-    const auto key = std::make_tuple(job.variant, job.network, job.cell);
+  for (SweepJob& job : plan.jobs) {
+    const auto key = std::make_tuple(job.variant(), job.network(), job.cell);
     auto it = unseeded.find(key);
     if (it == unseeded.end()) it = unseeded.emplace(key, scenario_yaml_hash_unseeded(scenario_to_yaml(plan.scenarios.at(key)))).first;
     job.scenario_hash = seeded_scenario_hash(it->second, job.seed);
@@ -672,11 +672,11 @@ int cmd_sweep(const std::vector<std::string>& words) {
     shard_k = static_cast<std::size_t>(parse_count("--shard " + *shard + ": K", shard->substr(0, slash), 1, static_cast<long long>(shard_n)));
   }
 
-  const SweepPlan plan = make_plan(a, *out, config.max_memory_bytes, concurrent, config.max_time_s);
+  SweepPlan plan = make_plan(a, *out, config.max_memory_bytes, concurrent, config.max_time_s);
   options.grid = plan.grid;
   // A finished run is current only when made by this code: this build and the plugin files loaded now.
   options.code_identity = [&plan](const SweepJob& job) {
-    return code_identity(plan.scenarios.at({job.variant, job.network, job.cell}));
+    return code_identity(plan.scenarios.at({job.variant(), job.network(), job.cell}));
   };
   options.reuse_stale = a.options.count("--reuse-stale") > 0;
 
@@ -703,11 +703,8 @@ int cmd_sweep(const std::vector<std::string>& words) {
     const FolderLock lock = FolderLock::try_acquire(sweep_lock_path(*out), false, 0.0);
     if (!lock.held()) throw FolderBusy(*out + ": a sweep is running in this folder; submit when it has ended");
     write_sweep_definition(*out, plan.grid);
-    {
-      std::vector<SweepJob> all = plan.jobs;
-      hash_scenarios(plan, all);
-      write_sweep_plan(*out, all);
-    }
+    hash_scenarios(plan);
+    write_sweep_plan(*out, plan.jobs);
     // A summary of an earlier grid must not stand under its real name until this grid is collected.
     std::filesystem::remove(std::filesystem::path(*out) / run_layout::kSummary);
     const SlurmSubmission sub = submit_slurm(sp);
@@ -721,26 +718,26 @@ int cmd_sweep(const std::vector<std::string>& words) {
     return 0;
   }
   if (collect) {
-    std::vector<SweepJob> jobs = plan.jobs;
-    hash_scenarios(plan, jobs);
-    const std::string path = collect_sweep(jobs, options);
+    hash_scenarios(plan);
+    const std::string path = collect_sweep(plan.jobs, options);
     std::printf("wmsim sweep: %zu runs collected; summary in %s\n", plan.jobs.size(), path.c_str());
     return 0;
   }
-  std::vector<SweepJob> jobs = shard ? shard_jobs(plan.jobs, shard_k, shard_n) : plan.jobs;
+  hash_scenarios(plan);
+  const std::vector<SweepJob> sharded = shard ? shard_jobs(plan.jobs, shard_k, shard_n) : std::vector<SweepJob>{};
+  const std::vector<SweepJob>& jobs = shard ? sharded : plan.jobs;
   options.shard = shard.has_value();
-  hash_scenarios(plan, jobs);
   const SweepResult r = run_sweep(jobs, options, [&](const SweepJob& job) {
-    Scenario s = plan.scenarios.at({job.variant, job.network, job.cell});
+    Scenario s = plan.scenarios.at({job.variant(), job.network(), job.cell});
     s.seed = job.seed;
     RunConfig c = config;
-    c.out_dir = job.run_dir;
+    c.out_dir = job.run_dir();
     run_scenario(s, c);
     return 0;
   });
   if (shard) {
     std::size_t finished = 0;
-    for (const SweepJob& j : plan.jobs) finished += is_finished_run(j.run_dir) ? 1 : 0;
+    for (const SweepJob& j : plan.jobs) finished += is_finished_run(j.run_dir()) ? 1 : 0;
     std::printf("wmsim sweep: shard %zu/%zu: %zu runs (%zu done before, %zu run now", shard_k, shard_n, r.total, r.skipped, r.ran);
     print_stale(r);
     if (r.elsewhere) std::printf(", %zu left to another process running them", r.elsewhere);

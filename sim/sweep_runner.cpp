@@ -240,31 +240,42 @@ namespace {
 
 void check_layout(const std::vector<SweepJob>& jobs, const SweepOptions& options) {
   if (options.dir.empty()) throw std::invalid_argument("run_sweep: no sweep folder");
-  const fs::path runs_dir = fs::path(options.dir) / "runs";
-  std::set<std::string> names;
+  const fs::path runs_dir = (fs::path(options.dir) / "runs").lexically_normal();
+  // A run folder is cleared before its run, so it must be where the layout puts it.
+  const std::string* checked = nullptr;  // the last runs_dir found right (jobs share a few)
   for (const auto& j : jobs) {
-    // A run folder is cleared before its run, so it must be where the layout puts it.
-    if (fs::path(j.run_dir).lexically_normal() != (runs_dir / j.folder()).lexically_normal()) {
-      throw std::invalid_argument("run_sweep: run folder " + j.run_dir + " is not " + (runs_dir / j.folder()).string());
+    if (checked == &j.runs_dir()) continue;
+    if (fs::path(j.runs_dir()).lexically_normal() != runs_dir) {
+      throw std::invalid_argument("run_sweep: run folder " + j.run_dir() + " is not under " + runs_dir.string());
     }
-    if (!names.insert(j.folder()).second) throw InputError("sweep: run " + j.folder() + " listed twice");
+    checked = &j.runs_dir();
+  }
+  // No folder twice: the folders' hashes sorted (8 bytes a job, not a set of names), and the
+  // names compared where two hashes meet.
+  std::vector<std::pair<std::uint64_t, std::size_t>> hashes(jobs.size());
+  for (std::size_t i = 0; i < jobs.size(); ++i) hashes[i] = {std::hash<std::string>{}(jobs[i].folder()), i};
+  std::sort(hashes.begin(), hashes.end());
+  for (std::size_t i = 1; i < hashes.size(); ++i) {
+    for (std::size_t k = i; k-- > 0 && hashes[k].first == hashes[i].first;) {
+      const std::string f = jobs[hashes[i].second].folder();
+      if (f == jobs[hashes[k].second].folder()) throw InputError("sweep: run " + f + " listed twice");
+    }
   }
 }
-
 
 // Why a job's run folder does not hold a run the sweep can keep: "" if it does; "unfinished"; or
 // why a finished run is stale (made from another scenario, by other code, or without the samples
 // asked for). `reused`: set when the run is stale only for its code and options.reuse_stale keeps it.
 std::string why_not_kept(const SweepJob& job, const SweepOptions& options, bool* reused = nullptr) {
-  if (!is_finished_run(job.run_dir)) return "unfinished";
+  if (!is_finished_run(job.run_dir())) return "unfinished";
   if (!made_from_scenario(job)) return "made from another scenario";
-  if (options.require_samples && !fs::is_regular_file(fs::path(job.run_dir) / run_layout::kErrorsBin)) {
+  if (options.require_samples && !fs::is_regular_file(fs::path(job.run_dir()) / run_layout::kErrorsBin)) {
     return "recorded without its samples, errors.bin";
   }
   if (options.code_identity) {
     std::string why;
     try {
-      why = code_difference(read_provenance(job.run_dir), options.code_identity(job));
+      why = code_difference(read_provenance(job.run_dir()), options.code_identity(job));
     } catch (const InputError& e) {
       why = std::string("its provenance cannot be read (") + e.what() + ")";
     }
@@ -288,7 +299,7 @@ void count_reason(std::vector<std::pair<std::string, std::size_t>>& reasons, con
 
 // Whether another live process holds the run's staging folder.
 bool running_elsewhere(const SweepJob& job) {
-  const std::string partial = job.run_dir + ".partial";
+  const std::string partial = job.run_dir() + ".partial";
   if (!fs::is_directory(partial)) return false;
   return !FolderLock::try_acquire(partial, true, 0.0).held() && fs::is_directory(partial);
 }
@@ -379,15 +390,15 @@ SweepResult run_sweep(const std::vector<SweepJob>& jobs, const SweepOptions& opt
       const SweepJob& job = jobs[r.job];
       if (stopping) {
         // Stopped on purpose: the run stays unfinished unless it completed first.
-        if (WIFEXITED(status) && WEXITSTATUS(status) == 0 && is_finished_run(job.run_dir)) ++result.ran;
+        if (WIFEXITED(status) && WEXITSTATUS(status) == 0 && is_finished_run(job.run_dir())) ++result.ran;
         return;
       }
       std::string why;
       if (!(WIFEXITED(status) && WEXITSTATUS(status) == 0)) {
         why = describe_status(status) + (message.empty() ? "" : ": " + message);
         if (WIFEXITED(status) && WEXITSTATUS(status) == 2) bad_input = true;
-      } else if (!is_finished_run(job.run_dir)) {
-        why = "the run ended without writing " + (fs::path(job.run_dir) / run_layout::kSummary).string();
+      } else if (!is_finished_run(job.run_dir())) {
+        why = "the run ended without writing " + (fs::path(job.run_dir()) / run_layout::kSummary).string();
       }
       if (why.empty()) {
         ++result.ran;
@@ -430,13 +441,13 @@ SweepResult run_sweep(const std::vector<SweepJob>& jobs, const SweepOptions& opt
           }
           // A reader of the earlier run (render, export, plot: hold_for_reading) finishes first;
           // one that still reads fails this run, not the sweep.
-          if (!remove_after_readers(job.run_dir)) {
-            const std::string why = job.run_dir + ": being read (a render, export or plot of the earlier run is running)";
+          if (!remove_after_readers(job.run_dir())) {
+            const std::string why = job.run_dir() + ": being read (a render, export or plot of the earlier run is running)";
             failures.emplace_back(job.folder(), why);
             progress.message("run " + job.folder() + " FAILED: " + why);
             continue;
           }
-          fs::create_directories(job.run_dir);
+          fs::create_directories(job.run_dir());
           const ForkedChild child = fork_child([&](int msg_fd) { run_child(job, run_job, msg_fd); }, "sweep worker");
           running.push_back({ji, child.pid, child.msg_fd});
         }
@@ -519,7 +530,10 @@ std::string collect_sweep(const std::vector<SweepJob>& jobs, const SweepOptions&
     throw SweepIncomplete(options.dir + ": a sweep or shard is still running in this folder (" + lock_path +
                           " is locked); collect when it has ended");
   }
-  std::vector<std::string> missing;
+  // The first 20 missing runs are named, the rest counted.
+  constexpr std::size_t kNamed = 20;
+  std::vector<std::string> named;
+  std::size_t missing = 0;
   std::size_t stale = 0;
   std::size_t reused = 0;
   for (const auto& j : jobs) {
@@ -527,20 +541,17 @@ std::string collect_sweep(const std::vector<SweepJob>& jobs, const SweepOptions&
     const std::string why = why_not_kept(j, options, &kept_stale);
     reused += kept_stale ? 1 : 0;
     if (why.empty()) continue;
-    if (why == "unfinished") {
-      missing.push_back(j.folder());
-    } else {
-      missing.push_back(j.folder() + " (" + why + ")");
-      ++stale;
-    }
+    ++missing;
+    if (why != "unfinished") ++stale;
+    if (named.size() < kNamed) named.push_back(why == "unfinished" ? j.folder() : j.folder() + " (" + why + ")");
   }
-  if (!missing.empty()) {
-    std::string what = options.dir + ": " + std::to_string(missing.size()) + " of " + std::to_string(jobs.size()) +
+  if (missing > 0) {
+    std::string what = options.dir + ": " + std::to_string(missing) + " of " + std::to_string(jobs.size()) +
                        " runs are not finished";
     if (stale) what += " (" + std::to_string(stale) + " of them stale)";
     what += "; run the missing shards (or the sweep) again, then collect:";
-    for (std::size_t i = 0; i < missing.size() && i < 20; ++i) what += "\n  " + missing[i];
-    if (missing.size() > 20) what += "\n  ... and " + std::to_string(missing.size() - 20) + " more";
+    for (const std::string& n : named) what += "\n  " + n;
+    if (missing > kNamed) what += "\n  ... and " + std::to_string(missing - kNamed) + " more";
     throw SweepIncomplete(what);
   }
   if (reused > 0) {
@@ -580,14 +591,14 @@ SweepStatus sweep_status(const std::string& dir) {
   std::map<std::string, std::string> hashes;
   for (std::size_t i = 0; i < all.size(); ++i) {
     SweepJob job = all[i];
-    if (!is_finished_run(job.run_dir)) continue;
+    if (!is_finished_run(job.run_dir())) continue;
     std::string why;
     job.scenario_hash = st.plan_known ? plan[i] : 0;
     if (!made_from_scenario(job)) {
       why = "made from another scenario than the latest sweep or submission planned";
     } else {
       try {
-        why = stale_code(read_provenance(job.run_dir), hashes);
+        why = stale_code(read_provenance(job.run_dir()), hashes);
       } catch (const InputError& e) {
         why = std::string("its provenance cannot be read (") + e.what() + ")";
       }

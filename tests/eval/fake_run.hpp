@@ -22,14 +22,16 @@ using ScaleFn = std::function<double(const std::string& variant, const std::stri
 
 inline double unit_scale(const std::string&, const std::string&, Statistic) { return 1.0; }
 
-// Scores `ticks` reporting periods of a 3-robot team and finishes the run in job.run_dir.
-inline void fake_run(const SweepJob& job, int ticks = 100, const ScaleFn& scale = unit_scale) {
+// Scores `ticks` reporting periods of a 3-robot team and finishes the run in `run_dir` (default:
+// job.run_dir()).
+inline void fake_run(const SweepJob& job, int ticks = 100, const ScaleFn& scale = unit_scale,
+                     const std::string& run_dir = {}) {
   EvaluatorOptions opt;
   opt.robot_names = {"alpha", "beta", "gamma"};
   opt.expected_ticks = static_cast<std::size_t>(ticks);
   Evaluator ev(opt);
   Rng truth_rng(job.seed, "fake/truth"), noise(job.seed, "fake/noise");
-  const auto k = [&](TargetKind kind, Quantity q) { return scale(job.variant, job.network, {kind, q}); };
+  const auto k = [&](TargetKind kind, Quantity q) { return scale(job.variant(), job.network(), {kind, q}); };
   for (int i = 0; i < ticks; ++i) {
     const TimeNs t = (i + 1) * 30 * kNsPerMs;
     for (RobotId obs = 0; obs < 3; ++obs) {
@@ -50,7 +52,7 @@ inline void fake_run(const SweepJob& job, int ticks = 100, const ScaleFn& scale 
                     p, v);
     }
   }
-  ev.finish(job.run_dir, job.variant, job.network);
+  ev.finish(run_dir.empty() ? job.run_dir() : run_dir, job.variant(), job.network());
 }
 
 inline std::string slurp(const std::filesystem::path& p) {

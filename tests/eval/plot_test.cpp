@@ -102,7 +102,7 @@ fs::path make_grid(const std::string& name) {
   const SweepGrid g{{"R", "S"}, {"good", "bad"}, {1, 2}, {{"k", {"0.05", "0.2", "1"}}, {"w", {"a", "b"}}}, {}};
   write_sweep_definition(dir.string(), g);
   for (const auto& j : make_sweep_jobs(dir.string(), g)) {
-    const double k = std::stod(j.axis_values[0]);
+    const double k = std::stod(j.axis_values()[0]);
     fake_run(j, 60, [k](const std::string& v, const std::string&, Statistic) { return (v == "S" ? 2.0 : 1.0) * k; });
   }
   return dir;

@@ -124,7 +124,7 @@ TEST(Report, BadInputIsAnInputErrorNamingTheFile) {
   EXPECT_THROW(write_report(dir.string()), InputError);  // no finished runs
   const auto jobs = make_sweep_jobs(dir.string(), {"R"}, {"good"}, {1});
   fake_run(jobs[0], 10);
-  const std::string bin = jobs[0].run_dir + "/errors.bin";
+  const std::string bin = jobs[0].run_dir() + "/errors.bin";
   std::ofstream(bin, std::ios::binary) << "WMSERRS";
   ReportOptions o;
   o.figures = false;

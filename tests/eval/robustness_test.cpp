@@ -28,7 +28,7 @@ void run_design(const fs::path& dir, const std::vector<std::string>& variants) {
   const SweepGrid g = design(variants);
   write_sweep_definition(dir.string(), g);
   for (const auto& j : make_sweep_jobs(dir.string(), g)) {
-    const double k = std::stod(j.axis_values[0]);
+    const double k = std::stod(j.axis_values()[0]);
     fake_run(j, 30, [k](const std::string& v, const std::string&, Statistic s) {
       if (s.kind != TargetKind::ball) return 0.1;
       return v == "S" ? k : 1.5;
@@ -80,7 +80,7 @@ TEST(Robustness, NumbersSortAndTheBaselineIsFoundWhereverItStands) {
   SweepGrid g{{"S", "SC"}, {"good"}, {1, 2, 3, 4, 5}, {{"k", {"2", "0.5", "1"}}}, {"1"}};
   write_sweep_definition(dir.string(), g);
   for (const auto& j : make_sweep_jobs(dir.string(), g)) {
-    const double k = std::stod(j.axis_values[0]);
+    const double k = std::stod(j.axis_values()[0]);
     fake_run(j, 30, [k](const std::string& v, const std::string&, Statistic) { return v == "S" ? k : 1.5; });
   }
   const Robustness r = judge_robustness({dir.string()}, thesis_findings());
@@ -98,7 +98,7 @@ TEST(Robustness, ACheckThatChangesUnderAVerdictThatHoldsIsReported) {
   const SweepGrid g{{"S", "SC"}, {"good"}, {1, 2, 3, 4, 5}, {{"m", {"1", "3"}}}, {"1"}};
   write_sweep_definition(dir.string(), g);
   for (const auto& j : make_sweep_jobs(dir.string(), g)) {
-    const double m = std::stod(j.axis_values[0]);
+    const double m = std::stod(j.axis_values()[0]);
     fake_run(j, 30, [m](const std::string& v, const std::string&, Statistic s) {
       if (s.kind != TargetKind::ball) return 0.1;
       if (v == "SC") return 1.5;

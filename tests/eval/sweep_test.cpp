@@ -37,7 +37,7 @@ TEST(Sweep, JobsAreInCanonicalOrderWithTheirFolders) {
   EXPECT_EQ(jobs[3].name(), "P-bad-1");
   EXPECT_EQ(jobs[6].name(), "R-good-1");
   EXPECT_EQ(jobs[17].name(), "S-bad-3");
-  EXPECT_EQ(jobs[0].run_dir, "/tmp/x/runs/P-good-1");
+  EXPECT_EQ(jobs[0].run_dir(), "/tmp/x/runs/P-good-1");
   EXPECT_LT(variant_rank("RB"), variant_rank("S"));
   EXPECT_LT(variant_rank("T"), variant_rank("custom"));
   EXPECT_LT(network_rank("medium"), network_rank("bad"));
@@ -52,7 +52,7 @@ TEST(Sweep, ScanListsFinishedAndUnfinishedRuns) {
   for (const auto& j : jobs) {
     if (j.seed == 1) fake_run(j, 20);
   }
-  fs::create_directories(fs::path(jobs[1].run_dir));          // R-good-2 unfinished
+  fs::create_directories(fs::path(jobs[1].run_dir()));          // R-good-2 unfinished
   fs::create_directories(dir / "runs" / "not-a-run-folder-x");  // ignored
   const SweepIndex index = scan_sweep(dir.string());
   ASSERT_EQ(index.runs.size(), 4u);
@@ -86,20 +86,20 @@ TEST(Sweep, BadSweepFilesAreInputErrorsNamingTheFile) {
     }
   };
   // A truncated errors.bin.
-  const std::string bin = jobs[1].run_dir + "/errors.bin";
+  const std::string bin = jobs[1].run_dir() + "/errors.bin";
   const std::string bytes = slurp(bin);
   std::ofstream(bin, std::ios::binary) << bytes.substr(0, bytes.size() / 2);
   expect_names(bin);
   fake_run(jobs[1], 20);
   // A summary.csv cut mid-row.
-  const std::string csv = jobs[0].run_dir + "/summary.csv";
+  const std::string csv = jobs[0].run_dir() + "/summary.csv";
   const std::string text = slurp(csv);
   std::ofstream(csv, std::ios::binary) << text.substr(0, text.size() - 7);
   expect_names(csv);
   fake_run(jobs[0], 20);
   // A run folder holding another variant's run.
-  fake_run(SweepJob{"S", "good", 2, jobs[1].run_dir, {}, 0, {}, {}}, 20);
-  expect_names(jobs[1].run_dir + "/summary.csv");
+  fake_run(SweepJob::alone((dir / "runs").string(), "S", "good", 2), 20, testing::unit_scale, jobs[1].run_dir());
+  expect_names(jobs[1].run_dir() + "/summary.csv");
   EXPECT_FALSE(fs::exists(dir / "summary.csv"));
 }
 
@@ -132,8 +132,8 @@ TEST(SweepGrid, RunFoldersNameTheCellReadablyAndUniquely) {
   EXPECT_EQ(jobs[1].folder(), "scenario=thesis,sensors.vision.range=4/P-good-2");
   EXPECT_EQ(jobs[5].folder(), "scenario=thesis,sensors.vision.range=%5B1%2C%202%5D/P-good-2");
   EXPECT_EQ(jobs[6].folder(), "scenario=real%2Fball,sensors.vision.range=4/P-good-1");
-  EXPECT_EQ(jobs[12].variant, "S");
-  EXPECT_EQ(jobs[6].run_dir, "/d/runs/scenario=real%2Fball,sensors.vision.range=4/P-good-1");
+  EXPECT_EQ(jobs[12].variant(), "S");
+  EXPECT_EQ(jobs[6].run_dir(), "/d/runs/scenario=real%2Fball,sensors.vision.range=4/P-good-1");
   std::set<std::string> folders;
   for (const auto& j : jobs) folders.insert(j.folder());
   EXPECT_EQ(folders.size(), jobs.size());
@@ -142,6 +142,22 @@ TEST(SweepGrid, RunFoldersNameTheCellReadablyAndUniquely) {
   const std::string a = cell_folder_name({longer}, {longer.values[0]}), b = cell_folder_name({longer}, {longer.values[1]});
   EXPECT_LE(a.size(), 200u);
   EXPECT_NE(a, b);
+}
+
+TEST(SweepGrid, APlannedJobIsAFewNumbersAndSharesItsGridsNames) {
+  // A grid of millions of runs is planned in memory: a job holds no text of its own.
+  static_assert(sizeof(SweepJob) <= 48, "a planned job must stay a few numbers");
+  const auto jobs = make_sweep_jobs("/d", two_axis_grid());
+  ASSERT_EQ(jobs.size(), 24u);
+  // Two seeds of one cell share the cell's values and name, and every job its variant's name.
+  EXPECT_EQ(&jobs[0].axis_values(), &jobs[1].axis_values());
+  EXPECT_EQ(&jobs[0].cell_name(), &jobs[1].cell_name());
+  EXPECT_EQ(&jobs[0].variant(), &jobs[11].variant());
+  EXPECT_NE(&jobs[0].cell_name(), &jobs[2].cell_name());
+  // A copy (a shard, a slice) keeps the names alive.
+  const SweepJob copy = [] { return make_sweep_jobs("/e", two_axis_grid())[7]; }();
+  EXPECT_EQ(copy.run_dir(), "/e/runs/" + copy.folder());
+  EXPECT_EQ(copy.variant(), "P");
 }
 
 TEST(SweepGrid, ShardsPartitionTheGridAndShareEveryVariant) {
@@ -153,8 +169,8 @@ TEST(SweepGrid, ShardsPartitionTheGridAndShareEveryVariant) {
       EXPECT_LE(shard.size(), (jobs.size() + n - 1) / n);
       for (const auto& j : shard) seen.insert(j.folder());
       if (n == 2) {
-        EXPECT_TRUE(std::any_of(shard.begin(), shard.end(), [](const SweepJob& j) { return j.variant == "S"; }));
-        EXPECT_TRUE(std::any_of(shard.begin(), shard.end(), [](const SweepJob& j) { return j.variant == "P"; }));
+        EXPECT_TRUE(std::any_of(shard.begin(), shard.end(), [](const SweepJob& j) { return j.variant() == "S"; }));
+        EXPECT_TRUE(std::any_of(shard.begin(), shard.end(), [](const SweepJob& j) { return j.variant() == "P"; }));
       }
     }
     EXPECT_EQ(seen.size(), jobs.size());
@@ -206,7 +222,7 @@ std::vector<SweepJob> fake_grid(const fs::path& dir, int ticks = 40) {
   write_sweep_definition(dir.string(), g);
   auto jobs = make_sweep_jobs(dir.string(), g);
   for (const auto& j : jobs) {
-    const double k = std::stod(j.axis_values[0]);
+    const double k = std::stod(j.axis_values()[0]);
     fake_run(j, ticks, [k](const std::string& v, const std::string&, Statistic) { return (v == "S" ? 2.0 : 1.0) * k; });
   }
   return jobs;
@@ -254,7 +270,7 @@ TEST(SweepGrid, PoolingIsExactWithSamplesAndWithinTheBoundWithSketchesOnly) {
   }
   // Without errors.bin (record level summary) the sketches pool: n, min and max exact, the
   // quartiles within 0.5 %.
-  fs::remove(fs::path(runs[1]->run_dir) / "errors.bin");
+  fs::remove(fs::path(runs[1]->run_dir()) / "errors.bin");
   const PooledRuns sketched = pool_runs(runs);
   EXPECT_FALSE(sketched.exact);
   for (std::size_t i = 0; i < kNumStatistics; ++i) {
@@ -267,10 +283,10 @@ TEST(SweepGrid, PoolingIsExactWithSamplesAndWithinTheBoundWithSketchesOnly) {
     EXPECT_NEAR(s.mean, e.mean, 1e-12 * e.mean);
   }
   // A sketch that disagrees with its run's summary.csv is refused.
-  fs::copy_file(fs::path(runs[0]->run_dir) / "errors.sketch", fs::path(runs[1]->run_dir) / "errors.sketch",
+  fs::copy_file(fs::path(runs[0]->run_dir()) / "errors.sketch", fs::path(runs[1]->run_dir()) / "errors.sketch",
                 fs::copy_options::overwrite_existing);
-  fake_run(SweepJob{"S", "good", 2, runs[0]->run_dir + "-other", {}, 0, {}, {}}, 10);
-  fs::copy_file(fs::path(runs[0]->run_dir + "-other") / "errors.sketch", fs::path(runs[1]->run_dir) / "errors.sketch",
+  fake_run(SweepJob::alone((dir / "runs").string(), "S", "good", 2), 10, testing::unit_scale, runs[0]->run_dir() + "-other");
+  fs::copy_file(fs::path(runs[0]->run_dir() + "-other") / "errors.sketch", fs::path(runs[1]->run_dir()) / "errors.sketch",
                 fs::copy_options::overwrite_existing);
   EXPECT_THROW(pool_runs(runs), InputError);
 }
@@ -318,7 +334,7 @@ TEST(OneAtATime, CellsAreTheBaselineAndEachOtherValueAlone) {
   ASSERT_EQ(jobs.size(), 16u);
   EXPECT_EQ(jobs.front().folder(), "baseline/R-good-1");
   EXPECT_EQ(jobs.back().folder(), "b=y/S-good-2");
-  EXPECT_EQ(jobs[2].axis_values, (Values{"1", "x"}));
+  EXPECT_EQ(jobs[2].axis_values(), (Values{"1", "x"}));
   // The same axes as a product: 3 x 2 cells.
   SweepGrid product = g;
   product.baseline.clear();
@@ -395,7 +411,7 @@ TEST(OneAtATime, SlicesPinTheAxesTheyLeaveOpenToTheBaseline) {
   EXPECT_EQ(at_baseline(index, {}, "a"), (Where{{"b", "x"}}));
   const SweepIndex cell = select_runs(index, at_baseline(index, {{"a", "4"}}));
   ASSERT_EQ(cell.runs.size(), 4u);
-  for (const auto& r : cell.runs) EXPECT_EQ(r.cell_name, "a=4");
+  for (const auto& r : cell.runs) EXPECT_EQ(r.cell_name(), "a=4");
   EXPECT_NO_THROW(require_one_cell(cell, "report"));
   // Along a: the baseline and a's other cells, b at its baseline.
   const SweepIndex line = select_runs(index, at_baseline(index, {}, "a"));

@@ -93,8 +93,8 @@ TEST(Sweep, PooledRowsAreTheSummariesOfTheConcatenatedSamples) {
   const auto dir = fresh_dir("sweep_pool");
   const auto jobs = make_sweep_jobs(dir.string(), {"R"}, {"good"}, {1, 2});
   run_sweep(jobs, quiet(dir, 2), fake_job);
-  ErrorSamples all = read_error_samples(jobs[0].run_dir + "/errors.bin");
-  all.append(read_error_samples(jobs[1].run_dir + "/errors.bin"));
+  ErrorSamples all = read_error_samples(jobs[0].run_dir() + "/errors.bin");
+  all.append(read_error_samples(jobs[1].run_dir() + "/errors.bin"));
   const auto rows = read_summary_csv((dir / "summary.csv").string());
   for (std::size_t i = 0; i < kNumStatistics; ++i) {
     const Summary s = summarize(std::span<const float>(all.series[i]));
@@ -115,13 +115,13 @@ TEST(Sweep, FinishedRunsAreSkippedAndUnfinishedOnesClearedAndRerun) {
   // A first sweep finished only some runs: run them directly.
   for (std::size_t i = 0; i < 5; ++i) fake_run(jobs[i], 40);
   // One run left half-written: a stray file and no summary.csv.
-  fs::create_directories(jobs[7].run_dir);
-  std::ofstream(fs::path(jobs[7].run_dir) / "errors.csv.partial") << "t,observer\n0.03,al";
+  fs::create_directories(jobs[7].run_dir());
+  std::ofstream(fs::path(jobs[7].run_dir()) / "errors.csv.partial") << "t,observer\n0.03,al";
   const SweepResult r = run_sweep(jobs, quiet(dir, 2), logging_job);
   EXPECT_EQ(r.skipped, 5u);
   EXPECT_EQ(r.ran, 13u);
-  EXPECT_FALSE(fs::exists(fs::path(jobs[7].run_dir) / "errors.csv.partial"));
-  EXPECT_TRUE(fs::exists(fs::path(jobs[7].run_dir) / "summary.csv"));
+  EXPECT_FALSE(fs::exists(fs::path(jobs[7].run_dir()) / "errors.csv.partial"));
+  EXPECT_TRUE(fs::exists(fs::path(jobs[7].run_dir()) / "summary.csv"));
   const std::string calls = slurp(log);
   EXPECT_EQ(std::count(calls.begin(), calls.end(), '\n'), 13);
   EXPECT_EQ(calls.find(jobs[0].name() + "\n"), std::string::npos);
@@ -135,7 +135,7 @@ TEST(Sweep, FinishedRunsFromAnotherScenarioAreRunAgain) {
   auto jobs = make_sweep_jobs(dir.string(), {"R"}, {"good"}, {1, 2, 3});
   std::map<std::string, std::string> text;  // what each job's run writes as its scenario.yaml
   const auto writing_job = [&](const SweepJob& job) {
-    std::ofstream(fs::path(job.run_dir) / "scenario.yaml", std::ios::binary) << text.at(job.name());
+    std::ofstream(fs::path(job.run_dir()) / "scenario.yaml", std::ios::binary) << text.at(job.name());
     return fake_job(job);
   };
   const auto set_scenario = [&](SweepJob& j, const std::string& yaml) {
@@ -154,9 +154,9 @@ TEST(Sweep, FinishedRunsFromAnotherScenarioAreRunAgain) {
   EXPECT_EQ(r.skipped, 2u);
   EXPECT_EQ(r.stale, 1u);
   EXPECT_EQ(r.ran, 1u);
-  EXPECT_EQ(slurp(fs::path(jobs[1].run_dir) / "scenario.yaml"), "particles: 200\n");
+  EXPECT_EQ(slurp(fs::path(jobs[1].run_dir()) / "scenario.yaml"), "particles: 200\n");
   // A finished run without its scenario.yaml cannot be checked: it is stale too.
-  fs::remove(fs::path(jobs[2].run_dir) / "scenario.yaml");
+  fs::remove(fs::path(jobs[2].run_dir()) / "scenario.yaml");
   r = run_sweep(jobs, quiet(dir, 2), writing_job);
   EXPECT_EQ(r.stale, 1u);
   EXPECT_EQ(r.skipped, 2u);
@@ -172,7 +172,7 @@ TEST(Sweep, AFailingRunFailsTheSweepWithItsMessageAndResumes) {
       // Dies half-way: some scores, no finish.
       EvaluatorOptions o;
       o.robot_names = {"alpha"};
-      o.errors_csv_path = j.run_dir + "/errors.csv";
+      o.errors_csv_path = j.run_dir() + "/errors.csv";
       Evaluator ev(o);
       ev.score_ball(0, 0, {}, {}, {}, {});
       throw std::runtime_error("the ball left the field");
@@ -193,7 +193,7 @@ TEST(Sweep, AFailingRunFailsTheSweepWithItsMessageAndResumes) {
   // One worker, canonical order: the 6 P runs and R-good-1 finished, nothing after the failure.
   EXPECT_EQ(count_finished(dir), 7);
   EXPECT_FALSE(fs::exists(dir / "summary.csv"));
-  EXPECT_FALSE(fs::exists(fs::path(jobs[7].run_dir) / "summary.csv"));
+  EXPECT_FALSE(fs::exists(fs::path(jobs[7].run_dir()) / "summary.csv"));
   fs::remove(trap);
   const SweepResult r = run_sweep(jobs, quiet(dir, 2), job);
   EXPECT_EQ(r.skipped, 7u);
@@ -222,7 +222,7 @@ TEST(Sweep, ExitStatusSignalsAndMissingSummaryAreFailures) {
     EXPECT_NE(m.find("R-good-3: the run ended without writing"), std::string::npos) << m;
   }
   // keep_going: the last run still ran.
-  EXPECT_TRUE(fs::exists(fs::path(jobs[3].run_dir) / "summary.csv"));
+  EXPECT_TRUE(fs::exists(fs::path(jobs[3].run_dir()) / "summary.csv"));
 }
 
 TEST(Sweep, OneSweepAtATimePerFolder) {
@@ -291,7 +291,7 @@ TEST(Sweep, SigintStopsTheWorkersAndTheSweepResumes) {
   const auto jobs = make_sweep_jobs(dir.string(), kVariants, kNetworks, kSeeds);
   // Each run records its worker's pid, then takes 150 ms.
   const auto slow_job = [](const SweepJob& j) {
-    std::ofstream(fs::path(j.run_dir) / "pid") << ::getpid();
+    std::ofstream(fs::path(j.run_dir()) / "pid") << ::getpid();
     std::this_thread::sleep_for(std::chrono::milliseconds(150));
     return fake_job(j);
   };
@@ -360,8 +360,8 @@ TEST(Sweep, AShardLeavesARunAnotherProcessRunsAndPoolsNothing) {
   SweepOptions o = quiet(dir, 2);
   o.shard = true;
   // Another process's run of R-good-2: its staging folder, locked.
-  fs::create_directories(jobs[1].run_dir + ".partial");
-  FolderLock other = FolderLock::try_acquire(jobs[1].run_dir + ".partial", true, 0.0);
+  fs::create_directories(jobs[1].run_dir() + ".partial");
+  FolderLock other = FolderLock::try_acquire(jobs[1].run_dir() + ".partial", true, 0.0);
   ASSERT_TRUE(other.held());
   const pid_t child = ::fork();
   if (child == 0) {
@@ -377,8 +377,8 @@ TEST(Sweep, AShardLeavesARunAnotherProcessRunsAndPoolsNothing) {
   EXPECT_EQ(r.elsewhere, 1u);
   EXPECT_TRUE(r.summary_path.empty());
   EXPECT_FALSE(fs::exists(dir / "summary.csv"));
-  EXPECT_FALSE(is_finished_run(jobs[1].run_dir));
-  EXPECT_TRUE(fs::is_directory(jobs[1].run_dir + ".partial")) << "the other process's folder is untouched";
+  EXPECT_FALSE(is_finished_run(jobs[1].run_dir()));
+  EXPECT_TRUE(fs::is_directory(jobs[1].run_dir() + ".partial")) << "the other process's folder is untouched";
   // Once it is gone, the shard run again finishes the grid.
   const SweepResult again = run_sweep(jobs, o, fake_job);
   EXPECT_EQ(again.ran, 1u);
