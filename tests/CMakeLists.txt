@@ -21,3 +21,9 @@ endforeach()
 
 # `import wmsim` from Python (not a layer of the library, so listed on its own).
 add_subdirectory(python)
+
+# Every wmsim command, option example and example error line in the README, run as a reader runs it.
+add_test(NAME readme/Readme.EveryCommandOptionAndErrorExampleRunsAsShown
+  COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/readme_test.py ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/readme_work ${Python_EXECUTABLE})
+set_tests_properties(readme/Readme.EveryCommandOptionAndErrorExampleRunsAsShown PROPERTIES TIMEOUT 900)
