@@ -10,7 +10,10 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
-set(CMAKE_CXX_FLAGS_RELEASE "-O2")
+# Release is -O2 with NDEBUG: the internal invariants (WMSIM_ASSERT, core/assert.hpp) and Eigen's
+# own asserts are compiled out of the hot paths; Debug and the sanitizer build (WMSIM_SANITIZE)
+# check them. Bad input is checked in every build (InputError), never by an assert.
+set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG")
 
 option(WMSIM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(WMSIM_WERROR "Treat warnings as errors" OFF)
