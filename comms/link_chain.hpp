@@ -1,5 +1,5 @@
 #pragma once
-// The hidden state of a network link (SPEC §3): a two-state Markov chain in continuous simulated
+// The hidden state of a network link (docs/thesis.md §3): a two-state Markov chain in continuous simulated
 // time, good or bad, with exponential dwell times.
 
 #include <limits>

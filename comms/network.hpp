@@ -1,5 +1,5 @@
 #pragma once
-// The simulated network between teammates (SPEC §3): a hidden two-state Markov chain, shared by
+// The simulated network between teammates (docs/thesis.md §3): a hidden two-state Markov chain, shared by
 // all links or one per ordered sender->receiver link, picks for each message a state; the state
 // gives a shifted-gamma latency and a loss probability.
 

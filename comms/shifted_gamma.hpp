@@ -1,5 +1,5 @@
 #pragma once
-// The latency law of SPEC §3: a gamma distribution shifted by a minimum latency.
+// The latency law of docs/thesis.md §3: a gamma distribution shifted by a minimum latency.
 
 #include "core/params.hpp"
 #include "core/rng.hpp"
@@ -17,7 +17,7 @@ struct ShiftedGamma {
   double shape = 1.0;
   double scale_s = 1.0;
 
-  // k = ((mean - min) / sd)^2, theta = sd^2 / (mean - min) (SPEC §3).
+  // k = ((mean - min) / sd)^2, theta = sd^2 / (mean - min) (docs/thesis.md §3).
   static ShiftedGamma of(const LinkStateParams& p) {
     return {p.latency_min, p.gamma_shape(), p.gamma_scale()};
   }

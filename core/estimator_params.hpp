@@ -1,11 +1,11 @@
 #pragma once
-// Parameters of each robot's world model (SPEC §4, §5).
+// Parameters of each robot's world model (docs/thesis.md §4, §5).
 //
-// `variant` picks a preset of components (SPEC §5); the component keys override single choices of
+// `variant` picks a preset of components (docs/thesis.md §5); the component keys override single choices of
 // the preset ("preset" keeps the variant's). The sensor model is the estimators' own assumption
 // about the sensors, separate from SensorsParams (STYLE lesson 8), so a study can mis-specify it.
-// Where SPEC gives no value, the default was chosen by measurement on synthetic worlds (a 9 m x 6 m
-// field, 3 robots driving to random targets at up to 2 m/s, the random-walk ball, SPEC noise); the
+// Where the thesis gives no value, the default was chosen by measurement on synthetic worlds (a 9 m x 6 m
+// field, 3 robots driving to random targets at up to 2 m/s, the random-walk ball, the thesis's noise); the
 // figures measured are in docs/performance.md, "How the defaults were tuned".
 
 #include <map>
@@ -17,7 +17,7 @@
 
 namespace wmsim {
 
-// What the estimators assume about the sensors; defaults are the simulator's values (SPEC §2).
+// What the estimators assume about the sensors; defaults are the simulator's values (docs/thesis.md §2).
 struct SensorModelParams {
   double vision_variance_along = 0.0036;   ///< m^2 per m of distance, along the line of sight
   double vision_variance_across = 0.0009;  ///< m^2 per m of distance, across it
@@ -27,8 +27,8 @@ struct SensorModelParams {
   double vision_range = 4.0;               ///< m
   double field_of_view = 2.0 * kPi;        ///< rad, centred on the robot's heading (2 pi: all round)
   double odometry_variance_per_metre = 0.02;   ///< m^2 per m of displacement, on dx and dy
-  double odometry_variance_per_radian = 0.02;  ///< rad^2 per rad of rotation, on dtheta (SPEC silent: the same factor)
-  // Added to every odometry component. A component with no motion reads exactly (SPEC §2: the
+  double odometry_variance_per_radian = 0.02;  ///< rad^2 per rad of rotation, on dtheta (the thesis is silent: the same factor)
+  // Added to every odometry component. A component with no motion reads exactly (docs/thesis.md §2: the
   // variance is proportional to the true motion), which at face value makes the odometry
   // likelihood so sharp that the pose + twist filter is starved of particles. The floor is measured
   // in docs/performance.md.
@@ -48,7 +48,7 @@ struct SensorModelParams {
   }
 };
 
-// AMCL recovery (SPEC §4.1): w_slow and w_fast follow the average weight at two rates; with
+// AMCL recovery (docs/thesis.md §4.1): w_slow and w_fast follow the average weight at two rates; with
 // probability max(0, 1 - w_fast / w_slow) a particle is replaced by one drawn around the mean.
 // The cap on that probability is not in the thesis; without it a filter that is a little off can
 // spread for good (measurements in docs/performance.md).
@@ -72,7 +72,7 @@ struct RecoveryParams {
   }
 };
 
-// Pose particle filter (AMCL) of SPEC §4.1.
+// Pose particle filter (AMCL) of docs/thesis.md §4.1.
 // Algorithm III.1 averages the landmark likelihoods instead of multiplying them, so a frame with
 // many landmarks is only as sharp as one; alpha makes up for part of that.
 struct PosePfParams {
@@ -135,7 +135,7 @@ struct KldParams {
   }
 };
 
-// Pose + twist particle filter of SPEC §4.1: the twist does a random walk (white-noise
+// Pose + twist particle filter of docs/thesis.md §4.1: the twist does a random walk (white-noise
 // acceleration in the body frame) and odometry is a measurement of the integrated twist.
 // The planner turns the body-frame velocity at up to |v| |omega| = 6 m/s^2, which the random walk
 // must follow.
@@ -203,7 +203,7 @@ struct PoseTwistEkfParams {
   }
 };
 
-// Ball Kalman filter of SPEC §4.2: state (x, vx, y, vy), white-noise acceleration q.
+// Ball Kalman filter of docs/thesis.md §4.2: state (x, vx, y, vy), white-noise acceleration q.
 // sigma 0.1 is about the vision noise at 2 to 3 m plus the observer's localization error.
 struct BallKfParams {
   double process_noise = 0.16;       ///< q, (m/s)^2 per s
@@ -248,7 +248,7 @@ struct BallImmParams {
   }
 };
 
-// Ball particle filter of SPEC §4.2 and its optional (ball not seen) data of SPEC §4.3.
+// Ball particle filter of docs/thesis.md §4.2 and its optional (ball not seen) data of docs/thesis.md §4.3.
 // The particle count comes from the accuracy-versus-cost curve of docs/performance.md (variant T,
 // thesis scenario, 5 seeds x 180 s; scripts/particle-curve.sh): each filter takes the count past
 // which one more doubling improves its own median error by less than 10 %.
@@ -276,7 +276,7 @@ struct BallPfParams {
   }
 };
 
-// Vision-corrected teammate filter of SPEC §4.4: pose + twist particles, two measurement kinds.
+// Vision-corrected teammate filter of docs/thesis.md §4.4: pose + twist particles, two measurement kinds.
 // The particle count comes from the accuracy-versus-cost curve of docs/performance.md (variant T,
 // thesis scenario, 5 seeds x 180 s; scripts/particle-curve.sh): each filter takes the count past
 // which one more doubling improves its own median error by less than 10 %.
@@ -309,7 +309,7 @@ struct TeammatePfParams {
   }
 };
 
-// The out-of-sequence history of SPEC §4.3 (STYLE lesson 7): bounded by count and by age.
+// The out-of-sequence history of docs/thesis.md §4.3 (STYLE lesson 7): bounded by count and by age.
 // An own sighting enters every period and a broadcast 300 ms late must still find its place, so
 // the teammates need more of M than the ball does (measured in docs/performance.md).
 struct HistoryParams {
@@ -376,7 +376,7 @@ struct OpponentTrackerParams {
 using PluginParams = std::map<std::string, std::string>;
 
 struct EstimatorParams {
-  std::string variant = "T";  ///< the thesis variant whose components the world model uses (SPEC §5)
+  std::string variant = "T";  ///< the thesis variant whose components the world model uses (docs/thesis.md §5)
   // Overrides of single components of the variant; "preset" keeps the variant's choice.
   std::string localization = "preset";       ///< naive | pose_pf | pose_twist_pf | pose_twist_pf_kld | pose_twist_ekf
   std::string ball = "preset";               ///< raw | kf | pf | oosm_pf | oosm_pf_optional | oosm_kf | oosm_kf_combined | oosm_kf_vision | oosm_kf_retrodiction | oosm_imm | oosm_pf_occlusion | ci_kf
@@ -410,7 +410,7 @@ struct EstimatorParams {
   }
 
   template <class S, class V> static void fields(S& s, V& v) {
-    v("variant", s.variant, "world-model variant (SPEC §5)", Choices(variant_names(), kPluginVariantHint));
+    v("variant", s.variant, "world-model variant (docs/thesis.md §5)", Choices(variant_names(), kPluginVariantHint));
     // The components' names are those of the estimators' registry (estimators/components.hpp),
     // which checks them: preset, or a registered localizer, ball tracker or teammate tracker.
     v("localization", s.localization, "own localization, overriding the variant's");

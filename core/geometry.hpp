@@ -79,7 +79,7 @@ inline Vec2 to_frame(const Pose2& frame, Vec2 point_in_parent) {
 }
 
 // Displacement of a constant twist held for d seconds, in the body frame at the start
-// (SPEC §4, thesis eq. II.1): dp = v (i - i e^{i w d}) / w, dtheta = w d, in complex notation.
+// (docs/thesis.md §4, thesis eq. II.1): dp = v (i - i e^{i w d}) / w, dtheta = w d, in complex notation.
 // Written as v * (sin(phi)/w + i (1 - cos(phi))/w) with phi = w d; the w -> 0 limit (v d) is
 // taken by series where the closed form would lose precision.
 inline Pose2 twist_displacement(const Twist2& twist, double d) {

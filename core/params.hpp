@@ -1,6 +1,6 @@
 #pragma once
 // Parameter ("def") structs of the simulated world, its sensors and its network, with the
-// defaults of SPEC.md. Plain data: every component takes the struct it needs by const reference.
+// defaults of docs/thesis.md. Plain data: every component takes the struct it needs by const reference.
 // Units are in each key's doc string. scenarios/ loads, validates and writes them.
 
 #include <cstdint>
@@ -31,7 +31,7 @@ enum class EventKind { teleport, hide };
 WMSIM_ENUM_NAMES(EventKind, "teleport", "hide");
 
 struct FieldParams {
-  double length = 9.0;       ///< m, along x (SPEC §1)
+  double length = 9.0;       ///< m, along x (docs/thesis.md §1)
   double width = 6.0;        ///< m, along y
   double wall_margin = 1.0;  ///< m between the field lines and the walls on every side
 
@@ -55,7 +55,7 @@ struct RobotSpec {
   }
 };
 
-// The random target-pose planner of SPEC §1: drive straight to a random target while rotating.
+// The random target-pose planner of docs/thesis.md §1: drive straight to a random target while rotating.
 struct PlannerParams {
   double target_margin = 0.5;      ///< m: targets keep this far inside the walls (beyond the radius)
   double position_tolerance = 0.05;  ///< m: target reached when this close ...
@@ -156,7 +156,7 @@ struct OdometryParams {
   // truth (the thesis): the true displacement plus noise; wheels (realism): the displacement the
   // wheels were commanded to make, so a push or a blocked robot makes odometry lie (slip).
   OdometrySource source = OdometrySource::truth;
-  double variance_per_metre = 0.02;   ///< m^2 per m of true displacement, on each axis (SPEC §2)
+  double variance_per_metre = 0.02;   ///< m^2 per m of true displacement, on each axis (docs/thesis.md §2)
   double variance_per_radian = 0.02;  ///< rad^2 per rad of true rotation (thesis silent: the same factor)
 
   template <class S, class V> static void fields(S& s, V& v) {
@@ -214,14 +214,14 @@ struct SensorsParams {
   }
 };
 
-// One hidden state of the network: shifted-gamma latency and a loss probability (SPEC §3).
+// One hidden state of the network: shifted-gamma latency and a loss probability (docs/thesis.md §3).
 struct LinkStateParams {
   double latency_min = 0.020;   ///< s, the shift of the gamma
   double latency_mean = 0.035;  ///< s
   double latency_sd = 0.010;    ///< s
   double loss = 0.05;           ///< probability that a message is lost
 
-  // The gamma part needs a positive mean: shape and scale divide by mean - min (SPEC §3). The one
+  // The gamma part needs a positive mean: shape and scale divide by mean - min (docs/thesis.md §3). The one
   // relation between the keys that their ranges cannot state; checked by the scenario loader and
   // the network alike.
   bool latency_mean_exceeds_min() const { return latency_mean > latency_min; }
@@ -284,7 +284,7 @@ struct EventSpec {
 };
 
 struct EvaluationParams {
-  double inertia_ratio = 0.4;  ///< I/M in units of r^2 for pose and twist distances (SPEC §6)
+  double inertia_ratio = 0.4;  ///< I/M in units of r^2 for pose and twist distances (docs/thesis.md §6)
 
   template <class S, class V> static void fields(S& s, V& v) {
     v("inertia_ratio", s.inertia_ratio, "I/M of the robot in units of radius^2, for pose and twist errors", Range{0.0, 10.0});
@@ -295,7 +295,7 @@ struct EvaluationParams {
 struct Scenario {
   std::uint64_t seed = 1;       ///< master seed: every random stream derives from it
   double duration = 180.0;      ///< s of simulated time (the thesis's 3-minute runs)
-  double period = 0.03;         ///< s: sensors, world models and reports (SPEC §1)
+  double period = 0.03;         ///< s: sensors, world models and reports (docs/thesis.md §1)
   double physics_step = 0.005;  ///< s: Box2D step; the period must be a whole multiple of it
   FieldParams field;
   RobotsParams robots;

@@ -15,7 +15,7 @@ VariantPreset beyond(std::string name, std::string localization, std::string bal
 }
 
 std::vector<VariantPreset>& table() {
-  // SPEC §5: each builds on the one before it. Adding a variant is one line here.
+  // docs/thesis.md §5: each builds on the one before it. Adding a variant is one line here.
   static std::vector<VariantPreset> t = {
       {"O", "naive", "raw", "raw", false, "odometry only; the newest ball sighting; teammates as they broadcast"},
       {"P", "pose_pf", "kf", "raw", true, "pose particle filter (AMCL); ball Kalman filter"},

@@ -1,5 +1,5 @@
 #pragma once
-// Assignment of unlabeled sightings to identities (SPEC §4.4): the pairing of rows with distinct
+// Assignment of unlabeled sightings to identities (docs/thesis.md §4.4): the pairing of rows with distinct
 // columns of minimum total cost, min(rows, cols) pairs, so more sightings than identities and fewer
 // are both handled. The Hungarian algorithm (shortest augmenting paths with potentials, O(n^2 m))
 // and brute force, which checks it.

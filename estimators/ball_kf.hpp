@@ -1,5 +1,5 @@
 #pragma once
-// Ball Kalman filter (SPEC §4.2): state (x, vx, y, vy) in the field, constant-velocity transition
+// Ball Kalman filter (docs/thesis.md §4.2): state (x, vx, y, vy) in the field, constant-velocity transition
 // with white-noise acceleration q (velocity variance q dt, position variance q dt^3 / 3,
 // covariance q dt^2 / 2), measurement of the absolute position with R = sigma^2 I, or with a
 // given 2x2 R per measurement (the vision noise of a sighting rotated into the field).

@@ -43,7 +43,7 @@ BallPf::BallPf(const BallPfParams& p, const SensorModel& sensor_model, Vec2 boun
 void BallPf::initialize(State& s, const Measurement& m, TimeNs t, Rng& rng) const {
   const std::size_t n = static_cast<std::size_t>(p_.particles);
   for (auto* v : {&s.x, &s.y, &s.vx, &s.vy}) v->resize(n);
-  // Positions drawn from the vision noise around the sighting (SPEC §2), in the observer's frame.
+  // Positions drawn from the vision noise around the sighting (docs/thesis.md §2), in the observer's frame.
   const Vec2 rel = m.ball_in_observer;
   const double r = norm(rel);
   const Vec2 u = r > 0.0 ? rel / r : Vec2{1.0, 0.0}, nrm{-u.y, u.x};
@@ -74,7 +74,7 @@ void BallPf::predict(State& s, TimeNs t, Rng& rng) const {
     s.vy[i] += sv * standard_normal(rng);
     s.x[i] += s.vx[i] * dt;
     s.y[i] += s.vy[i] * dt;
-    // The walls reflect the ball (SPEC §1).
+    // The walls reflect the ball (docs/thesis.md §1).
     reflect(s.x[i], s.vx[i], bounds_.x);
     reflect(s.y[i], s.vy[i], bounds_.y);
   }

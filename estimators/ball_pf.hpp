@@ -1,5 +1,5 @@
 #pragma once
-// Ball particle filter (SPEC §4.2) and its optional data (SPEC §4.3, variant SB). Particles hold
+// Ball particle filter (docs/thesis.md §4.2) and its optional data (docs/thesis.md §4.3, variant SB). Particles hold
 // position and velocity in the field. Motion perturbs the velocity (white-noise acceleration,
 // variance q dt) and integrates the position, reflecting off the walls. A sighting weighs each
 // particle by the exact anisotropic vision noise of its position relative to the observer's

@@ -1,4 +1,4 @@
-// The built-in ball trackers (SPEC §4.2, §4.3): the newest sighting (raw), the Kalman and the
+// The built-in ball trackers (docs/thesis.md §4.2, §4.3): the newest sighting (raw), the Kalman and the
 // particle filter, and their out-of-sequence versions over one generic lag buffer.
 #include "estimators/ball_imm.hpp"
 #include "estimators/ball_kf.hpp"
@@ -200,7 +200,7 @@ class OosmPfBall final : public BallTracker {
 };
 
 // A ball position measurement for the Kalman histories: the sum of `count` sightings with the same
-// stamp (SPEC §4.3, OOSM-KF with combined data); count 1 otherwise.
+// stamp (docs/thesis.md §4.3, OOSM-KF with combined data); count 1 otherwise.
 struct KfSightings {
   Vec2 sum;
   int count = 0;

@@ -1,6 +1,6 @@
 #pragma once
 // The parts a world model is composed of, each behind a small interface, and the registry that
-// makes them by name (SPEC §4, §5). A variant (core/variants.hpp) names one localizer, one ball
+// makes them by name (docs/thesis.md §4, §5). A variant (core/variants.hpp) names one localizer, one ball
 // tracker and one teammate tracker; `estimators.localization`, `.ball` and `.teammates` override
 // single choices by these names. Adding a ball filter is one new file with its class and factory
 // plus one line in ball_trackers() (estimators/registry.cpp).

@@ -1,5 +1,5 @@
 #pragma once
-// The out-of-sequence measurement history of SPEC §4.3 (STYLE lesson 7), generic over a filter's
+// The out-of-sequence measurement history of docs/thesis.md §4.3 (STYLE lesson 7), generic over a filter's
 // copyable State and its Measurement: an ordered history of (timestamp, measurement, state after
 // it). A late measurement is inserted at its place and every stored measurement after it is
 // replayed from the state before it; one older than anything the history can rebuild is dropped

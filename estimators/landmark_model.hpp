@@ -1,5 +1,5 @@
 #pragma once
-// The landmark measurement model of thesis algorithm III.1 (SPEC §4.1): landmarks are unlabeled,
+// The landmark measurement model of thesis algorithm III.1 (docs/thesis.md §4.1): landmarks are unlabeled,
 // so each observation takes its best likelihood over all map landmarks; the likelihoods are
 // averaged over the observations and the log taken.
 //

@@ -1,5 +1,5 @@
 // The built-in localizers: odometry alone (naive), the pose particle filter (AMCL) and the pose +
-// twist particle filter (SPEC §4.1), fixed or with KLD-sampling, and the pose + twist extended
+// twist particle filter (docs/thesis.md §4.1), fixed or with KLD-sampling, and the pose + twist extended
 // Kalman filter.
 #include <bit>
 
@@ -11,7 +11,7 @@
 namespace wmsim::builtin {
 namespace {
 
-// Dead reckoning; its covariance is the assumed odometry noise summed over the match (SPEC §2:
+// Dead reckoning; its covariance is the assumed odometry noise summed over the match (docs/thesis.md §2:
 // variance proportional to the motion, plus the floor), which is what it assumes of itself.
 class NaiveLocalizer final : public Localizer {
  public:

@@ -1,5 +1,5 @@
 #pragma once
-// Naive localization (SPEC §4.1, variant O): accumulate odometry, no correction. Also the
+// Naive localization (docs/thesis.md §4.1, variant O): accumulate odometry, no correction. Also the
 // conversion of a pose displacement back to the twist that produces it, used wherever a twist is
 // derived from successive poses.
 
@@ -10,7 +10,7 @@
 namespace wmsim {
 
 // The constant twist that moves a body by `delta` (in its frame at the start) in d > 0 seconds:
-// the exact inverse of twist_displacement (SPEC §4, thesis eq. II.1).
+// the exact inverse of twist_displacement (docs/thesis.md §4, thesis eq. II.1).
 Twist2 twist_from_displacement(const Pose2& delta, double d);
 
 // An own pose and twist estimate at time t.

@@ -1,6 +1,6 @@
 #pragma once
 // Particle-filter building blocks shared by every filter: log-domain weights, low-variance
-// resampling, weighted and circular means, and the AMCL w_slow / w_fast recovery (SPEC §4.1).
+// resampling, weighted and circular means, and the AMCL w_slow / w_fast recovery (docs/thesis.md §4.1).
 // Particles are stored as structures of arrays (one std::vector<double> per component).
 
 #include <array>
@@ -140,7 +140,7 @@ inline void turn_heading(double& c, double& s, double phi, double sinc, double v
 
 // One pose + twist particle through dt seconds: the body-frame twist takes a white-noise
 // acceleration step (standard deviations sv and sw, already scaled by sqrt(dt)), then the pose
-// moves by holding the new twist for dt (SPEC §4, the exact twist integration of
+// moves by holding the new twist for dt (docs/thesis.md §4, the exact twist integration of
 // integrate_twist). The heading's cosine c and sine s are kept beside it and turned by the same
 // angle, so a step costs two short polynomials of the small turn and no trigonometry of the
 // heading. Returns the displacement, in the body frame at the start.

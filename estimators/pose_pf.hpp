@@ -1,5 +1,5 @@
 #pragma once
-// Pose particle filter, AMCL (SPEC §4.1, variants P): particles are poses moved by displacements
+// Pose particle filter, AMCL (docs/thesis.md §4.1, variants P): particles are poses moved by displacements
 // sampled around the odometry reading; weighted by thesis algorithm III.1,
 // exp(alpha ln_vision + beta ln_compass); the estimate is the weighted mean position and circular
 // mean heading, its twist the difference of successive estimates over dt; low-variance resampling,

@@ -1,5 +1,5 @@
 #pragma once
-// Pose + twist particle filter (SPEC §4.1, variants Q to T): each particle holds a pose and a
+// Pose + twist particle filter (docs/thesis.md §4.1, variants Q to T): each particle holds a pose and a
 // body-frame twist. Motion perturbs the twist (white-noise acceleration) and integrates the pose
 // with it exactly (twist_displacement); odometry is not used in motion but weighed as a
 // measurement of the displacement the particle's twist produces over dt, beside the landmarks and

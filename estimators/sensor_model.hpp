@@ -1,5 +1,5 @@
 #pragma once
-// The estimators' assumed sensor noise (SPEC §2), written once and used by every filter
+// The estimators' assumed sensor noise (docs/thesis.md §2), written once and used by every filter
 // (STYLE lesson 8). Log-likelihoods are those of a Gaussian up to a constant: -0.5 d^2 / var
 // (thesis algorithm III.1, "compare").
 
@@ -22,7 +22,7 @@ class SensorModel {
 
   const SensorModelParams& params() const { return p_; }
 
-  // Variance along and across the line of sight of an object at distance r (SPEC §2).
+  // Variance along and across the line of sight of an object at distance r (docs/thesis.md §2).
   double variance_along(double r) const { return p_.vision_variance_along * r + p_.vision_variance_floor; }
   double variance_across(double r) const { return p_.vision_variance_across * r + p_.vision_variance_floor; }
 
@@ -49,7 +49,7 @@ class SensorModel {
   }
 
   // The noise of an odometry reading, from the reading itself (the truth is unknown): dx and dy
-  // with variance per metre of distance, dtheta per radian of rotation (SPEC §2).
+  // with variance per metre of distance, dtheta per radian of rotation (docs/thesis.md §2).
   OdometryVariance odometry_variance(const Pose2& odometry) const {
     const double xy = p_.odometry_variance_per_metre * norm(odometry.p) + p_.odometry_variance_floor;
     const double th = p_.odometry_variance_per_radian * std::abs(odometry.theta) + p_.odometry_variance_floor;

@@ -1,5 +1,5 @@
 #pragma once
-// Vision-corrected teammate filter (SPEC §4.4, variant T): pose + twist particles moved as in the
+// Vision-corrected teammate filter (docs/thesis.md §4.4, variant T): pose + twist particles moved as in the
 // pose + twist localization (white-noise acceleration of the body twist, exact twist integration),
 // weighed by two kinds of measurement: the teammate's broadcast pose and twist (compared directly,
 // with the broadcast sigmas), and own sightings of it (its position relative to the observer's

@@ -1,4 +1,4 @@
-// The built-in teammate trackers (SPEC §4.4): the teammates as they broadcast themselves (raw), and
+// The built-in teammate trackers (docs/thesis.md §4.4): the teammates as they broadcast themselves (raw), and
 // the vision-corrected particle filter per teammate, fed by the broadcasts and by the own unlabeled
 // sightings assigned to identities, over the out-of-sequence lag buffer.
 #include <algorithm>
@@ -88,7 +88,7 @@ class VisionPfTeammates final : public TeammateTracker {
   }
 
   // Own sightings are assigned to identities by minimum total squared distance to their
-  // time-compensated estimates (SPEC §4.4), then fed to the identities' filters.
+  // time-compensated estimates (docs/thesis.md §4.4), then fed to the identities' filters.
   void sightings(const SensorFrame& f, const Pose2& self) override {
     if (f.teammates.empty()) return;
     identities_.clear();

@@ -386,7 +386,7 @@ void WorldModel::report(TimeNs now, Report& out) {
   }
   m.opponents->report(now, m.comp.time_compensation, out.want_covariance, out.opponents);
   out.ball = m.ball->estimate(out.want_covariance);
-  // Constant velocity from the data time to now (SPEC §4), the covariance with it.
+  // Constant velocity from the data time to now (docs/thesis.md §4), the covariance with it.
   if (out.ball.valid && m.comp.time_compensation && now > out.ball.data_t) {
     const double dt = to_seconds(now - out.ball.data_t);
     ObjectEstimate& b = out.ball;

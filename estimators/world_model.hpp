@@ -1,7 +1,7 @@
 #pragma once
-// The world model of one robot (SPEC §4): its own localization, the ball, and its teammates, from
+// The world model of one robot (docs/thesis.md §4): its own localization, the ball, and its teammates, from
 // its own sensor frames and its teammates' messages; reported every period, time-compensated to
-// the report time where its variant does it. A variant (SPEC §5) is a preset of components, and
+// the report time where its variant does it. A variant (docs/thesis.md §5) is a preset of components, and
 // EstimatorParams may override single components and every filter parameter.
 
 #include <cstdint>

@@ -1,5 +1,5 @@
 #pragma once
-// The evaluator of one run (SPEC §6): scores every world model's reported estimates against
+// The evaluator of one run (docs/thesis.md §6): scores every world model's reported estimates against
 // ground truth every reporting period and writes the run's error files.
 //
 // Files, in the order finish() writes them (each complete before the next, each renamed into
@@ -31,7 +31,7 @@ namespace wmsim {
 
 struct EvaluatorOptions {
   std::vector<std::string> robot_names;  ///< the team, indexed by RobotId; names appear in errors.csv
-  double robot_radius = 0.25;            ///< m: I/M = inertia_ratio * radius^2 (SPEC §6)
+  double robot_radius = 0.25;            ///< m: I/M = inertia_ratio * radius^2 (docs/thesis.md §6)
   EvaluationParams params;
   std::string errors_csv_path;           ///< where to write errors.csv; empty: not written
   std::size_t expected_ticks = 0;        ///< scored periods of the run: the report slots (coverage) and reserved storage

@@ -1,5 +1,5 @@
 #pragma once
-// Error metrics of SPEC §6. Positions and velocities: Euclidean distance. Poses and twists: the
+// Error metrics of docs/thesis.md §6. Positions and velocities: Euclidean distance. Poses and twists: the
 // RMS distance (or RMS velocity difference) between corresponding points of the robot's body,
 // after Bregier et al. 2018 reduced to 2-D, which needs the body's I/M (m^2).
 
@@ -8,7 +8,7 @@
 
 namespace wmsim {
 
-// I/M of the robot body, m^2: inertia_ratio * r^2 (SPEC §6 reads 0.4 as 0.4 r^2).
+// I/M of the robot body, m^2: inertia_ratio * r^2 (docs/thesis.md §6 reads 0.4 as 0.4 r^2).
 inline double inertia_per_mass(const EvaluationParams& params, double robot_radius_m) {
   return params.inertia_ratio * robot_radius_m * robot_radius_m;
 }

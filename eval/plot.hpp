@@ -48,7 +48,7 @@ struct CompareOptions {
 };
 
 // One figure: for each statistic (kAllStatistics order) and each group (network), the boxes of
-// the two series (variants); six panels, from statistic `first` on: the six of SPEC §6 (0), or the
+// the two series (variants); six panels, from statistic `first` on: the six of docs/thesis.md §6 (0), or the
 // opponents' (kNumStatistics). A box with summary.n == 0 is drawn as "no data".
 struct CompareFigure {
   std::string title;

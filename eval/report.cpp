@@ -748,7 +748,7 @@ std::string write_report(const std::string& dir, const ReportOptions& options) {
     md << "\n\n";
   }
   md << "## Method\n\n"
-     << "- Errors (SPEC §6), sampled every reporting period from every robot's world model: position and velocity "
+     << "- Errors (docs/thesis.md §6), sampled every reporting period from every robot's world model: position and velocity "
         "are Euclidean distances; a pose error is sqrt(|dp|^2 + |e^{i dtheta} - 1|^2 I/M) and a twist error "
         "sqrt(|dv|^2 + domega^2 I/M), with I/M = inertia_ratio r^2 (r the robot radius), i.e. RMS distances over "
         "the robot's body.\n"
@@ -787,7 +787,7 @@ std::string write_report(const std::string& dir, const ReportOptions& options) {
       write_finding(md, results[i], figures[i], options.similar_tolerance, results[i].finding.b, "Claim");
     }
   } else {
-    md << "## Findings of the thesis (SPEC §7)\n\n";
+    md << "## Findings of the thesis (docs/thesis.md §7)\n\n";
     md << "| finding | comparison | verdict |" << (robust ? " holds over the unstated parameters (Robustness of the verdicts) |" : "")
        << "\n|--:|---|---|" << (robust ? "---|" : "") << "\n";
     for (std::size_t i = 0; i < results.size(); ++i) {
@@ -800,7 +800,7 @@ std::string write_report(const std::string& dir, const ReportOptions& options) {
     md << "\n";
     for (std::size_t i = 0; i < results.size(); ++i) {
       write_finding(md, results[i], figures[i], options.similar_tolerance, "Finding " + std::to_string(results[i].finding.number),
-                    "Claim (SPEC §7)");
+                    "Claim (docs/thesis.md §7)");
     }
   }
   if (robust) write_robustness(md, dir, robustness, results, options);

@@ -1,6 +1,6 @@
 #pragma once
 // `wmsim report DIR`: DIR/report.md with the sweep's summary tables, the figures of the nine
-// comparisons of SPEC §7 and, for each of the thesis's nine findings, the claim, the measured
+// comparisons of docs/thesis.md §7 and, for each of the thesis's nine findings, the claim, the measured
 // medians and means, and a verdict; the consistency of every variant's reported covariances
 // (eval/consistency.hpp) with its figure; and, where the sweep ran the variants beyond the thesis,
 // a "Beyond the thesis" section: each hypothesis judged the same way, the best variant U against T
@@ -49,13 +49,13 @@ struct FindingCheck {
 
 struct Finding {
   int number = 0;
-  std::string a, b;             ///< the comparison of SPEC §7 (and its figure)
+  std::string a, b;             ///< the comparison of docs/thesis.md §7 (and its figure)
   std::string figure_network;   ///< "good", or "all" for the findings about every network
-  std::string claim;            ///< in English, from SPEC §7
+  std::string claim;            ///< in English, from docs/thesis.md §7
   std::vector<FindingCheck> checks;
 };
 
-// The nine findings of SPEC §7, with the checks the report judges them by.
+// The nine findings of docs/thesis.md §7, with the checks the report judges them by.
 const std::vector<Finding>& thesis_findings();
 
 // A hypothesis beyond the thesis (docs/results.md, "Beyond the thesis"): a new component's variant

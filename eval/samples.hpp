@@ -1,5 +1,5 @@
 #pragma once
-// The six error statistics of SPEC §6 and the two files a run keeps them in:
+// The six error statistics of docs/thesis.md §6 and the two files a run keeps them in:
 //
 // summary.csv: `variant,network,target_kind,quantity,n,min,q1,median,q3,max,mean`, one row per
 //   statistic in the fixed order of kStatistics; numbers as core/csv.hpp writes them; a statistic
@@ -42,7 +42,7 @@ struct Statistic {
   Quantity quantity;
 };
 
-// Every statistic a run may have, in the order of its rows: first the six of SPEC §6, which every
+// Every statistic a run may have, in the order of its rows: first the six of docs/thesis.md §6, which every
 // run has (kStatistics), then those of a run with opponents. The files of a run without opponents
 // (the thesis world) hold the first six only, exactly as before opponents existed.
 inline constexpr std::size_t kNumStatistics = 6;
@@ -61,7 +61,7 @@ inline constexpr std::array<Statistic, kNumAllStatistics> kAllStatistics = {{
     {TargetKind::opponents, Quantity::cardinality_error},
     {TargetKind::opponents, Quantity::ospa},
 }};
-// The rows of every summary, in order (SPEC §6).
+// The rows of every summary, in order (docs/thesis.md §6).
 inline constexpr std::array<Statistic, kNumStatistics> kStatistics = [] {
   std::array<Statistic, kNumStatistics> first{};
   for (std::size_t i = 0; i < kNumStatistics; ++i) first[i] = kAllStatistics[i];

@@ -1,5 +1,5 @@
 #pragma once
-// Summary statistics of error samples (SPEC §6) and the intervals the report judges findings by.
+// Summary statistics of error samples (docs/thesis.md §6) and the intervals the report judges findings by.
 //
 // Quantiles use linear interpolation between order statistics, Hyndman and Fan's definition 7
 // (the default of R's quantile() and of NumPy): for sorted x_0..x_{n-1} and probability p,

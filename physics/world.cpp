@@ -430,7 +430,7 @@ void World::step() {
 
 void World::tick_period(double period_s) {
   if (physical_ball_) return;
-  // SPEC §1: each period, vx and vy each get an increment ~ Normal(0, q dt); speed capped.
+  // docs/thesis.md §1: each period, vx and vy each get an increment ~ Normal(0, q dt); speed capped.
   const BallParams& bp = scenario_.ball;
   const double sigma = std::sqrt(bp.acceleration_variance * period_s);
   Vec2 v = vec(impl_->ball->GetLinearVelocity());

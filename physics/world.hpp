@@ -1,5 +1,5 @@
 #pragma once
-// The Box2D world of SPEC §1: a walled field, robots driven by the random target-pose planner, and
+// The Box2D world of docs/thesis.md §1: a walled field, robots driven by the random target-pose planner, and
 // the ball. It produces the ground truth every other component is scored against.
 //
 // The thesis world (the defaults): robots are kinematic bodies following the planner exactly,
@@ -51,7 +51,7 @@ class World {
   // Advances by one physics step (scenario.physics_step).
   void step();
   // The per-period part of the ball model, called by the run loop at every period tick after the
-  // first: the random walk's velocity increment (SPEC §1). The physical ball has none.
+  // first: the random walk's velocity increment (docs/thesis.md §1). The physical ball has none.
   void tick_period(double period_s);
 
   TimeNs time() const { return t_ns_; }

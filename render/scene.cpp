@@ -161,7 +161,7 @@ void ScenePainter::draw_field() {
   const double sw = f.length / stripes;
   for (int i = 0; i < stripes; i += 2) rect(-hl + i * sw, -hw, -hl + (i + 1) * sw, hw, kFieldLight);
 
-  // Lines (SPEC §1): outer lines, halfway line, centre circle r = 1 m, penalty areas 1 m x 4 m.
+  // Lines (docs/thesis.md §1): outer lines, halfway line, centre circle r = 1 m, penalty areas 1 m x 4 m.
   const float lw = static_cast<float>(std::clamp(0.03 * scale_, 1.5, 6.0));
   const Px outer[4] = {to_px({-hl, -hw}), to_px({hl, -hw}), to_px({hl, hw}), to_px({-hl, hw})};
   out_.stroke_polyline(outer, true, lw, kLine);

@@ -1,7 +1,7 @@
-# The thesis world (SPEC.md §1-§3): a 9 m x 6 m KRI wheeled-soccer field walled 1 m outside its
+# The thesis world (docs/thesis.md §1-§3): a 9 m x 6 m KRI wheeled-soccer field walled 1 m outside its
 # lines, three robots driven by a random target-pose planner, a random-walk ball, odometry,
 # compass and vision every 30 ms, and the two-state network. Values the thesis does not give are
-# SPEC.md's documented defaults (angular limits, robot and ball radii, compass sigma, miss
+# docs/thesis.md's stated defaults (angular limits, robot and ball radii, compass sigma, miss
 # probability, landmark set, switching rate). This is the default scenario of every command;
 # `wmsim validate scenarios/thesis.yaml` prints it fully resolved.
 # The estimators section holds the defaults chosen where the thesis gives no value; the reasons
@@ -94,7 +94,7 @@ network:                                  # the network between teammates
     latency_sd: 0.1                       # standard deviation of latency, s
     loss: 0.65                            # loss probability
 estimators:                               # each robot's world model
-  variant: T                              # world-model variant (SPEC §5)
+  variant: T                              # world-model variant (docs/thesis.md §5)
   localization: preset                    # own localization, overriding the variant's
   ball: preset                            # ball estimator, overriding the variant's
   teammates: preset                       # teammate estimator, overriding the variant's

@@ -40,7 +40,7 @@ source "$root/scripts/study-doc.sh"
 
 The thesis's world is idealized in three ways: the ball moves by a random walk capped at 2 m/s,
 odometry measures the true displacement, and robots stop dead before touching anything. Each
-realism switch replaces one of them (SPEC.md §1; the shipped scenarios):
+realism switch replaces one of them (docs/thesis.md §1; the shipped scenarios):
 
 | world | what changes |
 |---|---|
@@ -50,7 +50,7 @@ realism switch replaces one of them (SPEC.md §1; the shipped scenarios):
 | \`realism-dynamics\` | robots are bodies with mass (20 kg) driven within their limits; they push each other and the ball |
 | \`realism-all\` | all of the above (with dynamic robots, wheel odometry slips for as long as a push lasts) |
 
-Variants P, R, S and T (SPEC §5), networks good / medium / bad, ${seeds} seeds of ${duration} s per
+Variants P, R, S and T (docs/thesis.md §5), networks good / medium / bad, ${seeds} seeds of ${duration} s per
 cell; every number is a median (or a mean, where the table says so) over all robots, seeds and
 30 ms samples (the sweep's pooled summary.csv, exact: every run kept its samples).
 The estimators are unchanged between worlds: they still assume the thesis's models (a random-walk

@@ -36,7 +36,7 @@ bool RobotSensors::visible(Vec2 target, int skip_robot, int skip_opponent, bool 
 }
 
 Vec2 RobotSensors::noisy(Vec2 rel) {
-  // SPEC §2: variance 0.0036 d along the line of sight, 0.0009 d across it.
+  // docs/thesis.md §2: variance 0.0036 d along the line of sight, 0.0009 d across it.
   const VisionParams& vp = scenario_.sensors.vision;
   const double d = norm(rel);
   if (d <= 0.0) return rel;

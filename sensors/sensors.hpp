@@ -1,5 +1,5 @@
 #pragma once
-// One robot's sensors (SPEC §2), read every period from the ground truth: odometry, compass and
+// One robot's sensors (docs/thesis.md §2), read every period from the ground truth: odometry, compass and
 // vision of the landmarks, the ball and the teammates.
 //
 // Vision is omnidirectional with a range limit. Occlusion rule: an object is visible when the

@@ -27,3 +27,8 @@ add_test(NAME readme/Readme.EveryCommandOptionAndErrorExampleRunsAsShown
   COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/readme_test.py ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/readme_work ${Python_EXECUTABLE})
 set_tests_properties(readme/Readme.EveryCommandOptionAndErrorExampleRunsAsShown PROPERTIES TIMEOUT 900)
+# The documents: docs/thesis.md's sections cited as they exist, links that reach their files.
+add_test(NAME docs/Docs.EveryThesisCitationNamesASectionOfDocsThesis
+  COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/docs_test.py ${PROJECT_SOURCE_DIR} citations)
+add_test(NAME docs/Docs.EveryRelativeLinkReachesAFile
+  COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/docs_test.py ${PROJECT_SOURCE_DIR} links)

@@ -50,7 +50,7 @@ TEST(LinkChain, FractionsZeroAndOneNeverSwitch) {
 }
 
 TEST(LinkChain, StationaryFractionAndDwellTimesOfEachPreset) {
-  // SPEC §3 presets with the default mean bad dwell of 1 s.
+  // docs/thesis.md §3 presets with the default mean bad dwell of 1 s.
   const double bad_dwell_s = 1.0;
   const double horizon_s = 200000.0;
   for (double f : {0.8, 0.5, 0.2}) {

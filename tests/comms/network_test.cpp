@@ -34,7 +34,7 @@ NetworkParams preset(const char* condition, LinkSharing links = LinkSharing::sha
   return p;
 }
 
-// What SPEC §3 says of one state, written out rather than read back from the defaults.
+// What docs/thesis.md §3 says of one state, written out rather than read back from the defaults.
 struct SpecState {
   const char* name;
   double good_fraction;  ///< forces the state

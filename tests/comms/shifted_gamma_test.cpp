@@ -33,7 +33,7 @@ TEST(RegularizedGammaP, MatchesClosedForms) {
     // Shape 1 is the exponential law; shape 1/2 gives erf(sqrt(x)).
     EXPECT_NEAR(regularized_gamma_p(1.0, x), -std::expm1(-x), 1e-14) << x;
     EXPECT_NEAR(regularized_gamma_p(0.5, x), std::erf(std::sqrt(x)), 1e-14) << x;
-    // Recurrence P(a + 1, x) = P(a, x) - x^a e^-x / Gamma(a + 1), at the SPEC's shape 2.25.
+    // Recurrence P(a + 1, x) = P(a, x) - x^a e^-x / Gamma(a + 1), at the thesis's shape 2.25 (docs/thesis.md §3).
     const double a = 1.25;
     const double step = std::exp(a * std::log(x) - x - std::lgamma(a + 1.0));
     EXPECT_NEAR(regularized_gamma_p(a + 1.0, x), regularized_gamma_p(a, x) - step, 1e-14) << x;
@@ -58,7 +58,7 @@ TEST(RegularizedGammaP, EdgesAndContinuityAtTheBranchSwitch) {
 }
 
 TEST(ShiftedGamma, ShapeAndScaleOfTheSpecStates) {
-  // SPEC §3: k = 2.25 in both states, theta = 6.67 ms (good) and 66.7 ms (bad).
+  // docs/thesis.md §3: k = 2.25 in both states, theta = 6.67 ms (good) and 66.7 ms (bad).
   const ShiftedGamma good = ShiftedGamma::of(LinkStateParams{});
   const ShiftedGamma bad = ShiftedGamma::of(NetworkParams{}.bad);
   EXPECT_NEAR(good.shape, 2.25, 1e-12);

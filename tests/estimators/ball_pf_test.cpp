@@ -12,7 +12,7 @@ namespace {
 
 const Vec2 kBounds{5.39, 3.89};  // walls 5.5 x 4.0 less the ball radius
 
-// A sighting of `ball` by an observer at `observer` with the SPEC §2 vision noise.
+// A sighting of `ball` by an observer at `observer` with the docs/thesis.md §2 vision noise.
 BallPf::Measurement sighting(const Pose2& observer, Vec2 ball, Rng& rng) {
   const Vec2 rel = to_frame(observer, ball);
   const double r = norm(rel);

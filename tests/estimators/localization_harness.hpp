@@ -41,7 +41,7 @@ struct Localization {
 };
 
 struct RunErrors {
-  std::vector<double> pose_error;  ///< per period, SPEC §6
+  std::vector<double> pose_error;  ///< per period, docs/thesis.md §6
   std::vector<double> twist_error;
   double max_error = 0.0;
 };

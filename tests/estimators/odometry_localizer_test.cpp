@@ -42,7 +42,7 @@ TEST(OdometryLocalizer, NoiselessOdometryReproducesTheTrajectory) {
 }
 
 TEST(OdometryLocalizer, NoisyOdometryDrifts) {
-  // SPEC §7 finding 1: without correction the error grows without bound.
+  // docs/thesis.md §7 finding 1: without correction the error grows without bound.
   synthetic::World w({}, 4);
   OdometryLocalizer::State s;
   OdometryLocalizer::initialize(s, w.pose(0), 0);

@@ -22,7 +22,7 @@ TEST(PosePf, ConvergesAndStaysWithinBounds) {
     const RunErrors r = run(seed, 30.0);
     EXPECT_LT(synthetic::median(r.pose_error), 0.06) << "seed " << seed;
     EXPECT_LT(r.max_error, 0.5) << "seed " << seed;
-    // Twist by differencing is noisy (SPEC §7 finding 1), but bounded.
+    // Twist by differencing is noisy (docs/thesis.md §7 finding 1), but bounded.
     EXPECT_LT(synthetic::median(r.twist_error), 1.5) << "seed " << seed;
   }
 }

@@ -29,7 +29,7 @@ RunErrors run(std::uint64_t seed, double seconds, const PoseTwistPfParams& pp = 
 TEST(PoseTwistPf, ConvergesAndStaysWithinBounds) {
   // Measured over 20 seeds x 60 s: median pose error 0.026 m, 90 % below 0.050 m, largest 0.16 m
   // (120 seeds: 0.44 m); median twist error 0.27 m/s, under a third of the pose PF's 0.94 m/s
-  // (SPEC §7 finding 2).
+  // (docs/thesis.md §7 finding 2).
   for (std::uint64_t seed : {1, 2, 3}) {
     const RunErrors r = run(seed, 30.0);
     EXPECT_LT(synthetic::median(r.pose_error), 0.06) << "seed " << seed;

@@ -1,8 +1,8 @@
 #pragma once
 // A synthetic match for the world-model tests: the synthetic world of synthetic_world.hpp, one
-// WorldModel per robot, and a two-state network (SPEC §3: shifted-gamma latency and loss, a shared
+// WorldModel per robot, and a two-state network (docs/thesis.md §3: shifted-gamma latency and loss, a shared
 // hidden state) between them. Each period: messages due by now are delivered, every robot takes
-// its sensor frame and broadcasts, and every world model reports; the errors of SPEC §6 against
+// its sensor frame and broadcasts, and every world model reports; the errors of docs/thesis.md §6 against
 // the truth are collected.
 
 #include <algorithm>
@@ -18,7 +18,7 @@ namespace wmsim::synthetic {
 
 struct TeamParams {
   WorldParams world;
-  double good_fraction = 0.8;  ///< SPEC §3: good 0.8, medium 0.5, bad 0.2
+  double good_fraction = 0.8;  ///< docs/thesis.md §3: good 0.8, medium 0.5, bad 0.2
   double mean_bad_dwell = 1.0;
   LinkStateParams good;
   LinkStateParams bad{0.150, 0.300, 0.100, 0.65};
@@ -109,7 +109,7 @@ class Team {
     bool operator>(const Pending& o) const { return arrival != o.arrival ? arrival > o.arrival : seq > o.seq; }
   };
 
-  // The shared hidden state, switching once per period with the dwell times of SPEC §3.
+  // The shared hidden state, switching once per period with the dwell times of docs/thesis.md §3.
   void advance_network() {
     const double dt = tp_.world.period_s;
     const double p_bad_to_good = dt / tp_.mean_bad_dwell;

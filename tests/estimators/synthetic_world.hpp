@@ -1,6 +1,6 @@
 #pragma once
 // A synthetic world for the estimator tests: kinematic robots driving to random targets under the
-// SPEC §1 limits, the random-walk ball bouncing off the walls, and readings with the SPEC §2 noise
+// docs/thesis.md §1 limits, the random-walk ball bouncing off the walls, and readings with the docs/thesis.md §2 noise
 // (no physics engine, no occlusion). Truth and readings come from seeded streams, so every test
 // run sees the same world.
 
@@ -81,7 +81,7 @@ class World {
         for (auto& r : robots_) drive(r, h);
       }
     }
-    // The random-walk ball (SPEC §1): velocity increments ~ N(0, 0.16 dt) per period, capped.
+    // The random-walk ball (docs/thesis.md §1): velocity increments ~ N(0, 0.16 dt) per period, capped.
     const double sv = std::sqrt(p_.ball_accel_variance * p_.period_s);
     ball_v_.x += sv * motion_rng_.normal();
     ball_v_.y += sv * motion_rng_.normal();
@@ -94,7 +94,7 @@ class World {
     t_ += seconds_to_ns(p_.period_s);
   }
 
-  // Robot i's readings of the current period (SPEC §2).
+  // Robot i's readings of the current period (docs/thesis.md §2).
   SensorFrame sense(int i) {
     SensorFrame f;
     sense_into(i, f);
@@ -104,7 +104,7 @@ class World {
     const Robot& r = robots_[i];
     f.t = t_;
     f.robot = i;
-    // Odometry: variance 0.02 x distance on dx and dy, 0.02 x rotation on dtheta (SPEC §2).
+    // Odometry: variance 0.02 x distance on dx and dy, 0.02 x rotation on dtheta (docs/thesis.md §2).
     const Pose2 d = between(r.prev_pose, r.pose);
     const double so = std::sqrt(p_.odometry_variance_per_metre * norm(d.p));
     const double sth = std::sqrt(p_.odometry_variance_per_radian * std::abs(d.theta));
@@ -139,7 +139,7 @@ class World {
   }
 
   // Straight to the target while rotating towards its heading, within the speed and acceleration
-  // limits (SPEC §1).
+  // limits (docs/thesis.md §1).
   void drive(Robot& r, double h) {
     const Vec2 to = r.target.p - r.pose.p;
     const double dist = norm(to);
@@ -183,7 +183,7 @@ class World {
   TimeNs t_ = 0;
 };
 
-// Pose error of SPEC §6 with I/M = 0.4 r^2.
+// Pose error of docs/thesis.md §6 with I/M = 0.4 r^2.
 inline double pose_error(const Pose2& a, const Pose2& b, double radius = 0.25) {
   const double dth = wrap_angle(a.theta - b.theta);
   const double chord_sq = 2.0 - 2.0 * std::cos(dth);  // |e^{i dth} - 1|^2

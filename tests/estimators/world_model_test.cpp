@@ -21,7 +21,7 @@ namespace {
 const std::vector<std::string> kVariants{"O", "P", "Q", "R", "RB", "S", "SB", "SC", "SD", "T"};
 
 TEST(WorldModelVariants, PresetsFollowTheTable) {
-  // SPEC §5.
+  // docs/thesis.md §5.
   EXPECT_EQ(make_components("O"), (Components{"naive", "raw", "raw", false}));
   EXPECT_EQ(make_components("P"), (Components{"pose_pf", "kf", "raw", true}));
   EXPECT_EQ(make_components("Q"), (Components{"pose_twist_pf", "kf", "raw", true}));
@@ -148,7 +148,7 @@ TEST(WorldModel, EveryVariantGivesFiniteEstimatesAndFiltersBeatOdometry) {
 }
 
 TEST(WorldModel, PoseTwistFilterGivesBetterTwistThanPosePf) {
-  // SPEC §7 finding 2; measured (5 seeds x 60 s): median own twist error P 0.94 m/s, Q 0.27 m/s.
+  // docs/thesis.md §7 finding 2; measured (5 seeds x 60 s): median own twist error P 0.94 m/s, Q 0.27 m/s.
   EstimatorParams p;
   p.variant = "P";
   synthetic::Team tp(p, {}, 12);
@@ -195,7 +195,7 @@ TEST(WorldModel, TimeCompensationPredictsToTheReportTime) {
 }
 
 TEST(WorldModel, CompensationHelpsUnderLatency) {
-  // SPEC §7 finding 4: R against RB, same world and network. Measured (5 seeds x 60 s): median
+  // docs/thesis.md §7 finding 4: R against RB, same world and network. Measured (5 seeds x 60 s): median
   // teammate pose error 0.041 m against 0.076 m.
   EstimatorParams p;
   p.variant = "R";
@@ -241,7 +241,7 @@ TEST(WorldModel, BroadcastCarriesTheOwnEstimate) {
 }
 
 TEST(WorldModel, BasicFiltersIgnoreSimultaneousTeammateSightingsAndOosmUsesThem) {
-  // SPEC §4.3: a teammate's sighting stamped like the own one always arrives after it.
+  // docs/thesis.md §4.3: a teammate's sighting stamped like the own one always arrives after it.
   TeammateMessage mate;
   mate.sender = 1;
   mate.stamp = 30 * kNsPerMs;
@@ -348,7 +348,7 @@ TEST(WorldModel, RawTeammatesKeepTheNewestMessage) {
 }
 
 TEST(WorldModel, VisionCorrectedTeammatesBeatRawInABadNetwork) {
-  // SPEC §7 finding 9 (medium and bad networks). Measured (5 seeds x 60 s, 20 % good): median
+  // docs/thesis.md §7 finding 9 (medium and bad networks). Measured (5 seeds x 60 s, 20 % good): median
   // teammate pose error T 0.065 m, S (raw teammates) 0.097 m.
   synthetic::TeamParams tp;
   tp.good_fraction = 0.2;

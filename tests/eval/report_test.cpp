@@ -98,7 +98,7 @@ TEST(Report, WritesMarkdownWithTablesAndFigures) {
   EXPECT_EQ(path, (dir / "report.md").string());
   const std::string md = slurp(path);
   EXPECT_NE(md.find("### Finding 1: O vs P (good network)"), std::string::npos);
-  EXPECT_NE(md.find("**Claim (SPEC §7):** O vs P (good network): filtering improves"), std::string::npos);
+  EXPECT_NE(md.find("**Claim (docs/thesis.md §7):** O vs P (good network): filtering improves"), std::string::npos);
   EXPECT_NE(md.find("![O vs P](figures/compare-O-P-good.png)"), std::string::npos);
   EXPECT_NE(md.find("![R vs S](figures/compare-R-S-all.png)"), std::string::npos);
   EXPECT_NE(md.find("![S vs T](figures/compare-S-T-all.png)"), std::string::npos);
