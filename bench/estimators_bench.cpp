@@ -118,7 +118,7 @@ void pose_twist_update(benchmark::State& state) {
   }
   state.counters["particles"] = benchmark::Counter(count, benchmark::Counter::kAvgIterations);
   state.counters["ns_per_update"] = benchmark::Counter(static_cast<double>(state.iterations()) * 1e-9,
-                                                      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+                                                       benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 void BM_PoseTwistPfFixedVsKld_Fixed(benchmark::State& state) { pose_twist_update<PoseTwistPf>(state); }
 void BM_PoseTwistPfFixedVsKld_Kld(benchmark::State& state) { pose_twist_update<PoseTwistPfKld>(state); }
@@ -198,8 +198,6 @@ void BM_LagBufferLateTeammatePf(benchmark::State& state) {
   state.counters["particles"] = p.particles;
 }
 BENCHMARK(BM_LagBufferLateTeammatePf)->Arg(1)->Arg(4)->Arg(12);
-
-
 
 // A measurement `range(0)` periods late into a full Kalman history of 16: it replays that many.
 void BM_LagBufferLateKf(benchmark::State& state) {
@@ -284,8 +282,8 @@ void match(benchmark::State& state, const char* variant) {
     team.run(seconds);
     benchmark::DoNotOptimize(team.reports().data());
   }
-  state.counters["robot_steps"] = benchmark::Counter(3.0 * seconds / 0.03, benchmark::Counter::kIsIterationInvariantRate,
-                                                     benchmark::Counter::OneK::kIs1000);
+  state.counters["robot_steps"] = benchmark::Counter(
+      3.0 * seconds / 0.03, benchmark::Counter::kIsIterationInvariantRate, benchmark::Counter::OneK::kIs1000);
 }
 void BM_MatchO(benchmark::State& s) { match(s, "O"); }
 void BM_MatchP(benchmark::State& s) { match(s, "P"); }

@@ -24,8 +24,9 @@ int main(int argc, char** argv) {
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     best = wall < best ? wall : best;
   }
-  std::printf("physics: %.0f s simulated (%lld steps of %.0f ms) in %.4f s wall: real-time factor %.0fx, %.2f us/step\n",
-              seconds, periods * steps_per_period, s.physics_step * 1e3, best, seconds / best,
-              best / static_cast<double>(periods * steps_per_period) * 1e6);
+  std::printf(
+      "physics: %.0f s simulated (%lld steps of %.0f ms) in %.4f s wall: real-time factor %.0fx, %.2f us/step\n",
+      seconds, periods * steps_per_period, s.physics_step * 1e3, best, seconds / best,
+      best / static_cast<double>(periods * steps_per_period) * 1e6);
   return 0;
 }

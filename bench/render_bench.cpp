@@ -6,7 +6,8 @@
 // quality small, rgba as `wmsim render` uses them: converted to yuv420p on the encoder's thread
 // (bgr and rgb hand ffmpeg packed RGB to convert itself), no focus robot, 1280x720). QUALITY is a
 // `--quality` name or, to try other settings, PRESET:CRF[:X264PARAMS], e.g.
-// ultrafast:28:mbtree=1:rc-lookahead=10:cabac=1:bframes=3:deblock=0,0. FOCUS is a robot's index (0 to 2) or -1 for none.
+// ultrafast:28:mbtree=1:rc-lookahead=10:cabac=1:bframes=3:deblock=0,0. FOCUS is a robot's index (0 to 2) or -1 for
+// none.
 
 #include <sys/resource.h>
 
@@ -34,7 +35,8 @@ double cpu_seconds() {
   for (const int who : {RUSAGE_SELF, RUSAGE_CHILDREN}) {
     rusage u{};
     getrusage(who, &u);
-    s += static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+    s += static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
   }
   return s;
 }
@@ -60,7 +62,7 @@ int main(int argc, char** argv) {
     video.x264_params = c2 == std::string::npos ? "" : quality.substr(c2 + 1);
   }
   const std::string layout = argc > 3 ? argv[3] : "rgba";
-  video.input = layout == "rgb" ? render::PixelFormat::rgb
+  video.input = layout == "rgb"   ? render::PixelFormat::rgb
                 : layout == "bgr" ? render::PixelFormat::bgr
                                   : render::PixelFormat::rgba;
   render::SceneOptions scene;
@@ -101,8 +103,9 @@ int main(int argc, char** argv) {
     backend.read_pixels(rgba, render::PixelFormat::rgba);
   }
   const double render_s = seconds_since(t0), render_cpu = cpu_seconds() - cpu0;
-  std::printf("render only:     %4d frames in %6.3f s = %7.1f fps, %6.2f ms CPU a frame (%zu triangles in the last frame)\n",
-              frames, render_s, frames / render_s, 1e3 * render_cpu / frames, backend.last_triangles());
+  std::printf(
+      "render only:     %4d frames in %6.3f s = %7.1f fps, %6.2f ms CPU a frame (%zu triangles in the last frame)\n",
+      frames, render_s, frames / render_s, 1e3 * render_cpu / frames, backend.last_triangles());
 
   // Render + encode.
   const std::string out = (dir / "bench.mp4").string();
@@ -118,10 +121,14 @@ int main(int argc, char** argv) {
     encoder.finish();
   }
   const double encode_s = seconds_since(t0), encode_cpu = cpu_seconds() - cpu0;
-  std::printf("render + encode: %4d frames in %6.3f s = %7.1f fps, %6.2f ms CPU a frame (preset %s, crf %d, x264 %s, %s, %.0f kB)\n",
-              frames, encode_s, frames / encode_s, 1e3 * encode_cpu / frames, video.preset.c_str(), video.crf,
-              video.x264_params.empty() ? "-" : video.x264_params.c_str(),
-              video.input == render::PixelFormat::rgba ? "rgba, yuv420p to ffmpeg" : video.input == render::PixelFormat::bgr ? "bgr24" : "rgb24",
-              static_cast<double>(std::filesystem::file_size(out)) / 1024.0);
+  std::printf(
+      "render + encode: %4d frames in %6.3f s = %7.1f fps, %6.2f ms CPU a frame (preset %s, crf %d, x264 %s, %s, %.0f "
+      "kB)\n",
+      frames, encode_s, frames / encode_s, 1e3 * encode_cpu / frames, video.preset.c_str(), video.crf,
+      video.x264_params.empty() ? "-" : video.x264_params.c_str(),
+      video.input == render::PixelFormat::rgba  ? "rgba, yuv420p to ffmpeg"
+      : video.input == render::PixelFormat::bgr ? "bgr24"
+                                                : "rgb24",
+      static_cast<double>(std::filesystem::file_size(out)) / 1024.0);
   return 0;
 }

@@ -33,12 +33,13 @@ int grid(const std::string& jobs) {
   getrusage(RUSAGE_CHILDREN, &children);
   std::filesystem::remove_all(dir);
   if (status != 0) return status;
-  std::printf("thesis grid (150 runs x 180 s, %s jobs): %.1f s of wall time, %.1f s of CPU in the workers, "
-              "largest worker %.1f MB\n",
-              jobs.c_str(), wall,
-              static_cast<double>(children.ru_utime.tv_sec + children.ru_stime.tv_sec) +
-                  1e-6 * static_cast<double>(children.ru_utime.tv_usec + children.ru_stime.tv_usec),
-              children.ru_maxrss / 1024.0);
+  std::printf(
+      "thesis grid (150 runs x 180 s, %s jobs): %.1f s of wall time, %.1f s of CPU in the workers, "
+      "largest worker %.1f MB\n",
+      jobs.c_str(), wall,
+      static_cast<double>(children.ru_utime.tv_sec + children.ru_stime.tv_sec) +
+          1e-6 * static_cast<double>(children.ru_utime.tv_usec + children.ru_stime.tv_usec),
+      children.ru_maxrss / 1024.0);
   return 0;
 }
 
@@ -94,11 +95,13 @@ int main(int argc, char** argv) {
     std::printf("%-3s %9.0f %9.3f %9.0fx %9.1f\n", v.c_str(), seconds, wall, seconds / wall, ru.ru_maxrss / 1024.0);
   }
   if (argc > 3) {
-    std::printf("all %zu variants: %.2f s of wall time for one seed on one network of %s\n", variants.size(), total, argv[3]);
+    std::printf("all %zu variants: %.2f s of wall time for one seed on one network of %s\n", variants.size(), total,
+                argv[3]);
   } else {
-    std::printf("all %zu variants: %.2f s of wall time for one seed on one network; the thesis grid (x 3 networks x 5 seeds)\n"
-                "would take about %.0f s on one core, %.0f s on two\n",
-                variants.size(), total, total * 15, total * 15 / 2);
+    std::printf(
+        "all %zu variants: %.2f s of wall time for one seed on one network; the thesis grid (x 3 networks x 5 seeds)\n"
+        "would take about %.0f s on one core, %.0f s on two\n",
+        variants.size(), total, total * 15, total * 15 / 2);
   }
   std::filesystem::remove_all(dir);
   return 0;

@@ -79,9 +79,11 @@ int main(int argc, char** argv) {
   std::printf("\n");
   for (const Statistic& st : kStatistics) {
     const std::vector<float>& xs = samples.of(st.kind, st.quantity);
-    std::printf("%-8s %-9s", std::string(target_kind_name(st.kind)).c_str(), std::string(quantity_name(st.quantity)).c_str());
+    std::printf("%-8s %-9s", std::string(target_kind_name(st.kind)).c_str(),
+                std::string(quantity_name(st.quantity)).c_str());
     for (int w = 0; w < windows; ++w) {
-      const std::size_t a = xs.size() * static_cast<std::size_t>(w) / windows, b = xs.size() * static_cast<std::size_t>(w + 1) / windows;
+      const std::size_t a = xs.size() * static_cast<std::size_t>(w) / windows,
+                        b = xs.size() * static_cast<std::size_t>(w + 1) / windows;
       const Summary m = summarize(std::span<const float>(xs.data() + a, b - a));
       std::printf(" %8.4f", m.median);
     }

@@ -21,7 +21,7 @@ struct Delivery {
   RobotId receiver = 0;
   LinkState state = LinkState::good;  ///< the link's state when the message was sent
   bool delivered = false;
-  TimeNs arrival_ns = kNeverNs;       ///< when it arrives; kNeverNs when lost
+  TimeNs arrival_ns = kNeverNs;  ///< when it arrives; kNeverNs when lost
 };
 
 // Throws InputError naming the key (path + ".good.latency_mean", ...), the bad value and what is

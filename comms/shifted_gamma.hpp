@@ -18,16 +18,12 @@ struct ShiftedGamma {
   double scale_s = 1.0;
 
   // k = ((mean - min) / sd)^2, theta = sd^2 / (mean - min) (docs/thesis.md §3).
-  static ShiftedGamma of(const LinkStateParams& p) {
-    return {p.latency_min, p.gamma_shape(), p.gamma_scale()};
-  }
+  static ShiftedGamma of(const LinkStateParams& p) { return {p.latency_min, p.gamma_shape(), p.gamma_scale()}; }
 
   double sample(Rng& rng) const { return shift_s + rng.gamma(shape, scale_s); }
   double mean() const { return shift_s + shape * scale_s; }
   double variance() const { return shape * scale_s * scale_s; }
-  double cdf(double x_s) const {
-    return x_s <= shift_s ? 0.0 : regularized_gamma_p(shape, (x_s - shift_s) / scale_s);
-  }
+  double cdf(double x_s) const { return x_s <= shift_s ? 0.0 : regularized_gamma_p(shape, (x_s - shift_s) / scale_s); }
 };
 
 }  // namespace wmsim

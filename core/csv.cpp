@@ -54,7 +54,11 @@ void CsvWriter::sep() {
   if (col_++) buf_ += ',';
 }
 
-CsvWriter& CsvWriter::cell(double x) { sep(); append_number(buf_, x); return *this; }
+CsvWriter& CsvWriter::cell(double x) {
+  sep();
+  append_number(buf_, x);
+  return *this;
+}
 CsvWriter& CsvWriter::cell(long long x) {
   sep();
   char tmp[32];
@@ -62,7 +66,11 @@ CsvWriter& CsvWriter::cell(long long x) {
   buf_.append(tmp, r.ptr);
   return *this;
 }
-CsvWriter& CsvWriter::cell(std::string_view s) { sep(); buf_ += s; return *this; }
+CsvWriter& CsvWriter::cell(std::string_view s) {
+  sep();
+  buf_ += s;
+  return *this;
+}
 std::string csv_field(std::string_view s) {
   if (s.find_first_of(",\"\r\n") == std::string_view::npos) return std::string(s);
   std::string out = "\"";
@@ -74,7 +82,10 @@ std::string csv_field(std::string_view s) {
 }
 
 CsvWriter& CsvWriter::text(std::string_view s) { return cell(csv_field(s)); }
-CsvWriter& CsvWriter::empty() { sep(); return *this; }
+CsvWriter& CsvWriter::empty() {
+  sep();
+  return *this;
+}
 
 void CsvWriter::end_row() {
   WMSIM_ASSERT(col_ == ncols_, "a CSV row has fewer cells than the file has columns");
@@ -110,7 +121,8 @@ CsvTable CsvTable::read(const std::string& path, const std::vector<std::string>&
   return parse(ss.str(), path, required_columns);
 }
 
-CsvTable CsvTable::parse(std::string text, const std::string& source, const std::vector<std::string>& required_columns) {
+CsvTable CsvTable::parse(std::string text, const std::string& source,
+                         const std::vector<std::string>& required_columns) {
   CsvTable t;
   const std::string& path = source;
   t.path_ = source;
@@ -176,8 +188,8 @@ double CsvTable::number(std::size_t row, std::size_t col, bool allow_empty) cons
     auto r = std::from_chars(s.data(), s.data() + s.size(), x);
     if (r.ec == std::errc() && r.ptr == s.data() + s.size()) return x;
   }
-  throw InputError(path_ + ":" + std::to_string(line_of_row_[row]) + ": column '" + header_[col] +
-                   "': '" + std::string(s) + "' is not a number");
+  throw InputError(path_ + ":" + std::to_string(line_of_row_[row]) + ": column '" + header_[col] + "': '" +
+                   std::string(s) + "' is not a number");
 }
 
 }  // namespace wmsim

@@ -23,27 +23,35 @@ struct SensorModelParams {
   double vision_variance_across = 0.0009;  ///< m^2 per m of distance, across it
   // Keeps an object at (almost) zero distance from getting a zero variance; 1 mm^2 is far below
   // the variance at any distance that occurs (0.0009 m^2 at 1 m).
-  double vision_variance_floor = 1e-6;     ///< m^2, added along and across
-  double vision_range = 4.0;               ///< m
-  double field_of_view = 2.0 * kPi;        ///< rad, centred on the robot's heading (2 pi: all round)
-  double odometry_variance_per_metre = 0.02;   ///< m^2 per m of displacement, on dx and dy
-  double odometry_variance_per_radian = 0.02;  ///< rad^2 per rad of rotation, on dtheta (the thesis is silent: the same factor)
+  double vision_variance_floor = 1e-6;        ///< m^2, added along and across
+  double vision_range = 4.0;                  ///< m
+  double field_of_view = 2.0 * kPi;           ///< rad, centred on the robot's heading (2 pi: all round)
+  double odometry_variance_per_metre = 0.02;  ///< m^2 per m of displacement, on dx and dy
+  double odometry_variance_per_radian =
+      0.02;  ///< rad^2 per rad of rotation, on dtheta (the thesis is silent: the same factor)
   // Added to every odometry component. A component with no motion reads exactly (docs/thesis.md §2: the
   // variance is proportional to the true motion), which at face value makes the odometry
   // likelihood so sharp that the pose + twist filter is starved of particles. The floor is measured
   // in docs/performance.md.
-  double odometry_variance_floor = 1e-3;       ///< m^2 (rad^2)
-  double compass_sigma = 0.05;                 ///< rad
+  double odometry_variance_floor = 1e-3;  ///< m^2 (rad^2)
+  double compass_sigma = 0.05;            ///< rad
 
-  template <class S, class V> static void fields(S& s, V& v) {
-    v("vision_variance_along", s.vision_variance_along, "assumed vision noise variance along the line of sight per metre of distance, m^2/m", Range::non_negative(10.0));
-    v("vision_variance_across", s.vision_variance_across, "assumed vision noise variance across the line of sight per metre of distance, m^2/m", Range::non_negative(10.0));
+  template <class S, class V>
+  static void fields(S& s, V& v) {
+    v("vision_variance_along", s.vision_variance_along,
+      "assumed vision noise variance along the line of sight per metre of distance, m^2/m", Range::non_negative(10.0));
+    v("vision_variance_across", s.vision_variance_across,
+      "assumed vision noise variance across the line of sight per metre of distance, m^2/m", Range::non_negative(10.0));
     v("vision_variance_floor", s.vision_variance_floor, "variance added along and across, m^2", Range::positive(10.0));
     v("vision_range", s.vision_range, "assumed vision range, m", Range::positive(100.0));
-    v("field_of_view", s.field_of_view, "assumed field of view centred on the heading, rad", Range{0.0, 2.0 * kPi, true, false});
-    v("odometry_variance_per_metre", s.odometry_variance_per_metre, "assumed odometry variance of dx and dy per metre of displacement, m^2/m", Range::non_negative(10.0));
-    v("odometry_variance_per_radian", s.odometry_variance_per_radian, "assumed odometry variance of dtheta per radian of rotation, rad^2/rad", Range::non_negative(10.0));
-    v("odometry_variance_floor", s.odometry_variance_floor, "odometry variance added to every component, m^2 (rad^2)", Range::positive(10.0));
+    v("field_of_view", s.field_of_view, "assumed field of view centred on the heading, rad",
+      Range{0.0, 2.0 * kPi, true, false});
+    v("odometry_variance_per_metre", s.odometry_variance_per_metre,
+      "assumed odometry variance of dx and dy per metre of displacement, m^2/m", Range::non_negative(10.0));
+    v("odometry_variance_per_radian", s.odometry_variance_per_radian,
+      "assumed odometry variance of dtheta per radian of rotation, rad^2/rad", Range::non_negative(10.0));
+    v("odometry_variance_floor", s.odometry_variance_floor, "odometry variance added to every component, m^2 (rad^2)",
+      Range::positive(10.0));
     v("compass_sigma", s.compass_sigma, "assumed compass standard deviation, rad", Range::positive(kPi));
   }
 };
@@ -53,22 +61,28 @@ struct SensorModelParams {
 // The cap on that probability is not in the thesis; without it a filter that is a little off can
 // spread for good (measurements in docs/performance.md).
 struct RecoveryParams {
-  double slow_rate = 0.001;  ///< per update (Thrun et al., Probabilistic Robotics, table 8.3 style)
-  double fast_rate = 0.1;    ///< per update
-  double sigma_xy = 1.0;     ///< m: spread of a recovery particle around the mean position
-  double sigma_theta = 0.3;  ///< rad
-  double sigma_v = 0.5;      ///< m/s (filters with a velocity)
-  double sigma_omega = 1.0;  ///< rad/s (filters with a yaw rate)
+  double slow_rate = 0.001;      ///< per update (Thrun et al., Probabilistic Robotics, table 8.3 style)
+  double fast_rate = 0.1;        ///< per update
+  double sigma_xy = 1.0;         ///< m: spread of a recovery particle around the mean position
+  double sigma_theta = 0.3;      ///< rad
+  double sigma_v = 0.5;          ///< m/s (filters with a velocity)
+  double sigma_omega = 1.0;      ///< rad/s (filters with a yaw rate)
   double max_probability = 0.3;  ///< cap on the replacement probability per update
 
-  template <class S, class V> static void fields(S& s, V& v) {
-    v("slow_rate", s.slow_rate, "rate at which w_slow follows the average weight, per update (0: no recovery)", Range::probability());
+  template <class S, class V>
+  static void fields(S& s, V& v) {
+    v("slow_rate", s.slow_rate, "rate at which w_slow follows the average weight, per update (0: no recovery)",
+      Range::probability());
     v("fast_rate", s.fast_rate, "rate at which w_fast follows the average weight, per update", Range::probability());
-    v("sigma_xy", s.sigma_xy, "standard deviation of a recovery particle's position around the mean, m", Range::non_negative(100.0));
-    v("sigma_theta", s.sigma_theta, "standard deviation of its heading around the mean, rad", Range::non_negative(10.0));
+    v("sigma_xy", s.sigma_xy, "standard deviation of a recovery particle's position around the mean, m",
+      Range::non_negative(100.0));
+    v("sigma_theta", s.sigma_theta, "standard deviation of its heading around the mean, rad",
+      Range::non_negative(10.0));
     v("sigma_v", s.sigma_v, "standard deviation of its velocity around the mean, m/s", Range::non_negative(100.0));
-    v("sigma_omega", s.sigma_omega, "standard deviation of its yaw rate around the mean, rad/s", Range::non_negative(100.0));
-    v("max_probability", s.max_probability, "largest probability of replacing a particle in one update", Range::probability());
+    v("sigma_omega", s.sigma_omega, "standard deviation of its yaw rate around the mean, rad/s",
+      Range::non_negative(100.0));
+    v("max_probability", s.max_probability, "largest probability of replacing a particle in one update",
+      Range::probability());
   }
 };
 
@@ -77,20 +91,24 @@ struct RecoveryParams {
 // many landmarks is only as sharp as one; alpha makes up for part of that.
 struct PosePfParams {
   int particles = 150;
-  double alpha = 4.0;               ///< weight of the landmark log-likelihood
-  double beta = 1.0;                ///< weight of the compass log-likelihood
-  double motion_noise_scale = 1.0;  ///< multiplies the assumed odometry variance when sampling motion
-  double initial_sigma_xy = 0.05;   ///< m: spread around the known initial pose
+  double alpha = 4.0;                 ///< weight of the landmark log-likelihood
+  double beta = 1.0;                  ///< weight of the compass log-likelihood
+  double motion_noise_scale = 1.0;    ///< multiplies the assumed odometry variance when sampling motion
+  double initial_sigma_xy = 0.05;     ///< m: spread around the known initial pose
   double initial_sigma_theta = 0.05;  ///< rad
   RecoveryParams recovery;
 
-  template <class S, class V> static void fields(S& s, V& v) {
+  template <class S, class V>
+  static void fields(S& s, V& v) {
     v("particles", s.particles, "number of particles", Range{1.0, 100000.0});
     v("alpha", s.alpha, "weight of the landmark log-likelihood", Range::non_negative(1000.0));
     v("beta", s.beta, "weight of the compass log-likelihood", Range::non_negative(1000.0));
-    v("motion_noise_scale", s.motion_noise_scale, "factor on the assumed odometry variance in the motion model", Range::non_negative(1000.0));
-    v("initial_sigma_xy", s.initial_sigma_xy, "spread of the initial particles around the initial pose, m", Range::non_negative(100.0));
-    v("initial_sigma_theta", s.initial_sigma_theta, "spread of the initial particles' heading, rad", Range::non_negative(10.0));
+    v("motion_noise_scale", s.motion_noise_scale, "factor on the assumed odometry variance in the motion model",
+      Range::non_negative(1000.0));
+    v("initial_sigma_xy", s.initial_sigma_xy, "spread of the initial particles around the initial pose, m",
+      Range::non_negative(100.0));
+    v("initial_sigma_theta", s.initial_sigma_theta, "spread of the initial particles' heading, rad",
+      Range::non_negative(10.0));
     v("recovery", s.recovery, "AMCL recovery by random particles around the mean");
   }
 };
@@ -119,19 +137,24 @@ struct PosePfParams {
 // fall into two bins (as in nav2), which only adds a few particles there.
 struct KldParams {
   int min_particles = 50;
-  int max_particles = 200;     ///< the fixed filter's count, its measured knee (docs/performance.md)
-  double bin_xy = 0.2;         ///< m: histogram bin edge in x and y
-  double bin_theta = 0.2;      ///< rad: histogram bin width in heading
-  double error = 0.05;         ///< epsilon: the bound on the Kullback-Leibler divergence
-  double quantile = 0.99;      ///< 1 - delta: probability that the divergence stays below epsilon
+  int max_particles = 200;  ///< the fixed filter's count, its measured knee (docs/performance.md)
+  double bin_xy = 0.2;      ///< m: histogram bin edge in x and y
+  double bin_theta = 0.2;   ///< rad: histogram bin width in heading
+  double error = 0.05;      ///< epsilon: the bound on the Kullback-Leibler divergence
+  double quantile = 0.99;   ///< 1 - delta: probability that the divergence stays below epsilon
 
-  template <class S, class V> static void fields(S& s, V& v) {
+  template <class S, class V>
+  static void fields(S& s, V& v) {
     v("min_particles", s.min_particles, "fewest particles KLD-sampling resamples to", Range{1.0, 100000.0});
-    v("max_particles", s.max_particles, "most particles KLD-sampling resamples to (and the initial count); at least min_particles", Range{1.0, 100000.0});
+    v("max_particles", s.max_particles,
+      "most particles KLD-sampling resamples to (and the initial count); at least min_particles", Range{1.0, 100000.0});
     v("bin_xy", s.bin_xy, "edge of a histogram bin in x and y, m", Range::positive(100.0));
     v("bin_theta", s.bin_theta, "width of a histogram bin in heading, rad", Range::positive(2.0 * kPi));
-    v("error", s.error, "bound epsilon on the Kullback-Leibler divergence between the sample and the true distribution", Range{0.0, 10.0, true, false});
-    v("quantile", s.quantile, "probability 1 - delta that the divergence stays below the error; z is its standard normal quantile", Range{0.5, 1.0, true, true});
+    v("error", s.error, "bound epsilon on the Kullback-Leibler divergence between the sample and the true distribution",
+      Range{0.0, 10.0, true, false});
+    v("quantile", s.quantile,
+      "probability 1 - delta that the divergence stays below the error; z is its standard normal quantile",
+      Range{0.5, 1.0, true, true});
   }
 };
 
@@ -144,29 +167,36 @@ struct KldParams {
 // which one more doubling improves its own median error by less than 10 %.
 struct PoseTwistPfParams {
   int particles = 200;
-  double alpha = 2.0;  ///< weight of the landmark log-likelihood
-  double beta = 1.0;   ///< weight of the compass log-likelihood
-  double gamma = 0.5;  ///< weight of the odometry log-likelihood
+  double alpha = 2.0;                       ///< weight of the landmark log-likelihood
+  double beta = 1.0;                        ///< weight of the compass log-likelihood
+  double gamma = 0.5;                       ///< weight of the odometry log-likelihood
   double linear_acceleration_sigma = 2.0;   ///< m/s^2: velocity variance grows by sigma^2 dt
   double angular_acceleration_sigma = 3.0;  ///< rad/s^2
-  double initial_sigma_xy = 0.05;     ///< m
-  double initial_sigma_theta = 0.05;  ///< rad
-  double initial_sigma_v = 0.1;       ///< m/s
-  double initial_sigma_omega = 0.1;   ///< rad/s
+  double initial_sigma_xy = 0.05;           ///< m
+  double initial_sigma_theta = 0.05;        ///< rad
+  double initial_sigma_v = 0.1;             ///< m/s
+  double initial_sigma_omega = 0.1;         ///< rad/s
   RecoveryParams recovery;
   KldParams kld;  ///< pose_twist_pf_kld only
 
-  template <class S, class V> static void fields(S& s, V& v) {
+  template <class S, class V>
+  static void fields(S& s, V& v) {
     v("particles", s.particles, "number of particles", Range{1.0, 100000.0});
     v("alpha", s.alpha, "weight of the landmark log-likelihood", Range::non_negative(1000.0));
     v("beta", s.beta, "weight of the compass log-likelihood", Range::non_negative(1000.0));
     v("gamma", s.gamma, "weight of the odometry log-likelihood", Range::non_negative(1000.0));
-    v("linear_acceleration_sigma", s.linear_acceleration_sigma, "random-walk intensity of the body velocity, m/s^2 (variance sigma^2 dt)", Range::non_negative(1000.0));
-    v("angular_acceleration_sigma", s.angular_acceleration_sigma, "random-walk intensity of the yaw rate, rad/s^2", Range::non_negative(1000.0));
-    v("initial_sigma_xy", s.initial_sigma_xy, "spread of the initial particles around the initial pose, m", Range::non_negative(100.0));
-    v("initial_sigma_theta", s.initial_sigma_theta, "spread of the initial particles' heading, rad", Range::non_negative(10.0));
-    v("initial_sigma_v", s.initial_sigma_v, "spread of the initial particles' velocity around zero, m/s", Range::non_negative(100.0));
-    v("initial_sigma_omega", s.initial_sigma_omega, "spread of the initial particles' yaw rate around zero, rad/s", Range::non_negative(100.0));
+    v("linear_acceleration_sigma", s.linear_acceleration_sigma,
+      "random-walk intensity of the body velocity, m/s^2 (variance sigma^2 dt)", Range::non_negative(1000.0));
+    v("angular_acceleration_sigma", s.angular_acceleration_sigma, "random-walk intensity of the yaw rate, rad/s^2",
+      Range::non_negative(1000.0));
+    v("initial_sigma_xy", s.initial_sigma_xy, "spread of the initial particles around the initial pose, m",
+      Range::non_negative(100.0));
+    v("initial_sigma_theta", s.initial_sigma_theta, "spread of the initial particles' heading, rad",
+      Range::non_negative(10.0));
+    v("initial_sigma_v", s.initial_sigma_v, "spread of the initial particles' velocity around zero, m/s",
+      Range::non_negative(100.0));
+    v("initial_sigma_omega", s.initial_sigma_omega, "spread of the initial particles' yaw rate around zero, rad/s",
+      Range::non_negative(100.0));
     v("recovery", s.recovery, "AMCL recovery by random particles around the mean");
     v("kld", s.kld, "KLD-sampling of pose_twist_pf_kld: the particle count adapts to the spread");
   }
@@ -186,28 +216,38 @@ struct PoseTwistPfParams {
 struct PoseTwistEkfParams {
   double linear_acceleration_sigma = 1.0;   ///< m/s^2: body velocity variance grows by sigma^2 dt
   double angular_acceleration_sigma = 3.0;  ///< rad/s^2
-  double vision_weight = 0.5;    ///< landmark sightings
+  double vision_weight = 0.5;               ///< landmark sightings
   double compass_weight = 1.0;
   double odometry_weight = 1.0;
-  double gate = 9.21;            ///< squared Mahalanobis distance
+  double gate = 9.21;               ///< squared Mahalanobis distance
   double association_margin = 1.0;  ///< m: landmarks farther than the sighting's distance plus this are not tried
 
-  template <class S, class V> static void fields(S& s, V& v) {
-    v("linear_acceleration_sigma", s.linear_acceleration_sigma, "random-walk intensity of the body velocity, m/s^2 (variance sigma^2 dt)", Range::non_negative(1000.0));
-    v("angular_acceleration_sigma", s.angular_acceleration_sigma, "random-walk intensity of the yaw rate, rad/s^2", Range::non_negative(1000.0));
-    v("vision_weight", s.vision_weight, "weight of a landmark sighting: its assumed vision variance is divided by it (0: landmarks unused)", Range::non_negative(1000.0));
-    v("compass_weight", s.compass_weight, "weight of the compass: its assumed variance is divided by it (0: unused)", Range::non_negative(1000.0));
-    v("odometry_weight", s.odometry_weight, "weight of the odometry: its assumed variance is divided by it (0: unused)", Range::non_negative(1000.0));
-    v("gate", s.gate, "largest squared Mahalanobis distance of a sighting to the landmark it is associated with", Range::positive(1e6));
-    v("association_margin", s.association_margin, "landmarks farther from the estimated position than a sighting's distance plus this are not tried, m", Range::non_negative(100.0));
+  template <class S, class V>
+  static void fields(S& s, V& v) {
+    v("linear_acceleration_sigma", s.linear_acceleration_sigma,
+      "random-walk intensity of the body velocity, m/s^2 (variance sigma^2 dt)", Range::non_negative(1000.0));
+    v("angular_acceleration_sigma", s.angular_acceleration_sigma, "random-walk intensity of the yaw rate, rad/s^2",
+      Range::non_negative(1000.0));
+    v("vision_weight", s.vision_weight,
+      "weight of a landmark sighting: its assumed vision variance is divided by it (0: landmarks unused)",
+      Range::non_negative(1000.0));
+    v("compass_weight", s.compass_weight, "weight of the compass: its assumed variance is divided by it (0: unused)",
+      Range::non_negative(1000.0));
+    v("odometry_weight", s.odometry_weight, "weight of the odometry: its assumed variance is divided by it (0: unused)",
+      Range::non_negative(1000.0));
+    v("gate", s.gate, "largest squared Mahalanobis distance of a sighting to the landmark it is associated with",
+      Range::positive(1e6));
+    v("association_margin", s.association_margin,
+      "landmarks farther from the estimated position than a sighting's distance plus this are not tried, m",
+      Range::non_negative(100.0));
   }
 };
 
 // Ball Kalman filter of docs/thesis.md §4.2: state (x, vx, y, vy), white-noise acceleration q.
 // sigma 0.1 is about the vision noise at 2 to 3 m plus the observer's localization error.
 struct BallKfParams {
-  double process_noise = 0.16;       ///< q, (m/s)^2 per s
-  double measurement_sigma = 0.1;    ///< m: R = sigma^2 I
+  double process_noise = 0.16;          ///< q, (m/s)^2 per s
+  double measurement_sigma = 0.1;       ///< m: R = sigma^2 I
   double initial_velocity_sigma = 1.0;  ///< m/s: velocity spread when the first sighting starts the filter
   // The trackers with the vision noise of each sighting (oosm_kf_vision, oosm_kf_retrodiction,
   // oosm_imm) use the sensor model's variances along and across the line of sight, rotated into
@@ -215,11 +255,17 @@ struct BallKfParams {
   // ball particle filter's observer_variance, so those filters and the PF assume the same noise.
   double observer_variance = 0.003;  ///< m^2
 
-  template <class S, class V> static void fields(S& s, V& v) {
+  template <class S, class V>
+  static void fields(S& s, V& v) {
     v("process_noise", s.process_noise, "white-noise acceleration intensity q, (m/s)^2/s", Range::non_negative(1000.0));
-    v("measurement_sigma", s.measurement_sigma, "standard deviation of a ball position measurement, m", Range::positive(100.0));
-    v("initial_velocity_sigma", s.initial_velocity_sigma, "velocity standard deviation at the first sighting, m/s", Range::positive(100.0));
-    v("observer_variance", s.observer_variance, "isotropic variance added to the vision noise of a sighting for the observer's pose error (vision-noise filters), m^2", Range::non_negative(100.0));
+    v("measurement_sigma", s.measurement_sigma, "standard deviation of a ball position measurement, m",
+      Range::positive(100.0));
+    v("initial_velocity_sigma", s.initial_velocity_sigma, "velocity standard deviation at the first sighting, m/s",
+      Range::positive(100.0));
+    v("observer_variance", s.observer_variance,
+      "isotropic variance added to the vision noise of a sighting for the observer's pose error (vision-noise "
+      "filters), m^2",
+      Range::non_negative(100.0));
   }
 };
 
@@ -233,18 +279,22 @@ struct BallKfParams {
 // mode lasts about 0.2 s (some 7 periods), the time a kick's velocity change takes to settle.
 // Not tuned by measurement yet.
 struct BallImmParams {
-  double q_roll = 0.05;            ///< (m/s)^2 per s
-  double q_kick = 20.0;            ///< (m/s)^2 per s
-  double rate_to_kick = 0.5;       ///< per s
-  double rate_to_roll = 5.0;       ///< per s
+  double q_roll = 0.05;                   ///< (m/s)^2 per s
+  double q_kick = 20.0;                   ///< (m/s)^2 per s
+  double rate_to_kick = 0.5;              ///< per s
+  double rate_to_roll = 5.0;              ///< per s
   double initial_kick_probability = 0.1;  ///< the rolling mode starts with the rest
 
-  template <class S, class V> static void fields(S& s, V& v) {
-    v("q_roll", s.q_roll, "white-noise acceleration intensity of the rolling mode, (m/s)^2/s", Range::non_negative(1000.0));
-    v("q_kick", s.q_kick, "white-noise acceleration intensity of the kicked or bounced mode, (m/s)^2/s", Range::non_negative(10000.0));
+  template <class S, class V>
+  static void fields(S& s, V& v) {
+    v("q_roll", s.q_roll, "white-noise acceleration intensity of the rolling mode, (m/s)^2/s",
+      Range::non_negative(1000.0));
+    v("q_kick", s.q_kick, "white-noise acceleration intensity of the kicked or bounced mode, (m/s)^2/s",
+      Range::non_negative(10000.0));
     v("rate_to_kick", s.rate_to_kick, "rate of switching from rolling to kicked, 1/s", Range::non_negative(1000.0));
     v("rate_to_roll", s.rate_to_roll, "rate of switching from kicked to rolling, 1/s", Range::non_negative(1000.0));
-    v("initial_kick_probability", s.initial_kick_probability, "probability of the kicked mode at the first sighting", Range::probability());
+    v("initial_kick_probability", s.initial_kick_probability, "probability of the kicked mode at the first sighting",
+      Range::probability());
   }
 };
 
@@ -257,7 +307,7 @@ struct BallPfParams {
   double process_noise = 0.16;          ///< (m/s)^2 per s: velocity variance grows by q dt
   double initial_velocity_sigma = 0.5;  ///< m/s, around zero at the first sighting
   // The observer's own pose is uncertain; this isotropic variance is added to the vision noise.
-  double observer_variance = 0.003;     ///< m^2
+  double observer_variance = 0.003;  ///< m^2
   // Relative weight of a particle inside the observer's view when the ball was not seen (those
   // outside keep 1): the chance of missing a visible ball, occlusion included.
   double unseen_inside_weight = 0.3;
@@ -265,13 +315,19 @@ struct BallPfParams {
   double restart_log_likelihood = -50.0;
   RecoveryParams recovery{0.001, 0.1, 0.3, 0.0, 0.5, 0.0};
 
-  template <class S, class V> static void fields(S& s, V& v) {
+  template <class S, class V>
+  static void fields(S& s, V& v) {
     v("particles", s.particles, "number of particles", Range{1.0, 100000.0});
-    v("process_noise", s.process_noise, "random-walk intensity of the velocity q, (m/s)^2/s", Range::non_negative(1000.0));
-    v("initial_velocity_sigma", s.initial_velocity_sigma, "velocity spread at the first sighting, m/s", Range::non_negative(100.0));
-    v("observer_variance", s.observer_variance, "isotropic variance added to the vision noise for the observer's pose error, m^2", Range::non_negative(100.0));
-    v("unseen_inside_weight", s.unseen_inside_weight, "weight of particles in view of an observer that did not see the ball (outside: 1)", Range::probability());
-    v("restart_log_likelihood", s.restart_log_likelihood, "a sighting less likely than this for every particle restarts the filter", Range{-1e9, 0.0});
+    v("process_noise", s.process_noise, "random-walk intensity of the velocity q, (m/s)^2/s",
+      Range::non_negative(1000.0));
+    v("initial_velocity_sigma", s.initial_velocity_sigma, "velocity spread at the first sighting, m/s",
+      Range::non_negative(100.0));
+    v("observer_variance", s.observer_variance,
+      "isotropic variance added to the vision noise for the observer's pose error, m^2", Range::non_negative(100.0));
+    v("unseen_inside_weight", s.unseen_inside_weight,
+      "weight of particles in view of an observer that did not see the ball (outside: 1)", Range::probability());
+    v("restart_log_likelihood", s.restart_log_likelihood,
+      "a sighting less likely than this for every particle restarts the filter", Range{-1e9, 0.0});
     v("recovery", s.recovery, "recovery by random particles around the mean");
   }
 };
@@ -285,26 +341,34 @@ struct TeammatePfParams {
   double linear_acceleration_sigma = 1.0;   ///< m/s^2
   double angular_acceleration_sigma = 3.0;  ///< rad/s^2
   // How far the teammate's own broadcast estimate is trusted (its localization error).
-  double broadcast_sigma_xy = 0.03;     ///< m
-  double broadcast_sigma_theta = 0.05;  ///< rad
-  double broadcast_sigma_v = 0.3;       ///< m/s
-  double broadcast_sigma_omega = 0.5;   ///< rad/s
-  double observer_variance = 0.004;     ///< m^2 added to the vision noise of a sighting
-  double assignment_gate = 1.0;         ///< m: a sighting farther than this from its identity is unused
+  double broadcast_sigma_xy = 0.03;       ///< m
+  double broadcast_sigma_theta = 0.05;    ///< rad
+  double broadcast_sigma_v = 0.3;         ///< m/s
+  double broadcast_sigma_omega = 0.5;     ///< rad/s
+  double observer_variance = 0.004;       ///< m^2 added to the vision noise of a sighting
+  double assignment_gate = 1.0;           ///< m: a sighting farther than this from its identity is unused
   double restart_log_likelihood = -50.0;  ///< a broadcast less likely than this restarts the filter
   RecoveryParams recovery{0.001, 0.1, 0.3, 0.1, 0.3, 0.5};
 
-  template <class S, class V> static void fields(S& s, V& v) {
+  template <class S, class V>
+  static void fields(S& s, V& v) {
     v("particles", s.particles, "number of particles per teammate", Range{1.0, 100000.0});
-    v("linear_acceleration_sigma", s.linear_acceleration_sigma, "random-walk intensity of the body velocity, m/s^2", Range::non_negative(1000.0));
-    v("angular_acceleration_sigma", s.angular_acceleration_sigma, "random-walk intensity of the yaw rate, rad/s^2", Range::non_negative(1000.0));
+    v("linear_acceleration_sigma", s.linear_acceleration_sigma, "random-walk intensity of the body velocity, m/s^2",
+      Range::non_negative(1000.0));
+    v("angular_acceleration_sigma", s.angular_acceleration_sigma, "random-walk intensity of the yaw rate, rad/s^2",
+      Range::non_negative(1000.0));
     v("broadcast_sigma_xy", s.broadcast_sigma_xy, "assumed error of a broadcast position, m", Range::positive(100.0));
-    v("broadcast_sigma_theta", s.broadcast_sigma_theta, "assumed error of a broadcast heading, rad", Range::positive(10.0));
+    v("broadcast_sigma_theta", s.broadcast_sigma_theta, "assumed error of a broadcast heading, rad",
+      Range::positive(10.0));
     v("broadcast_sigma_v", s.broadcast_sigma_v, "assumed error of a broadcast velocity, m/s", Range::positive(100.0));
-    v("broadcast_sigma_omega", s.broadcast_sigma_omega, "assumed error of a broadcast yaw rate, rad/s", Range::positive(100.0));
-    v("observer_variance", s.observer_variance, "isotropic variance added to the vision noise of a sighting, m^2", Range::non_negative(100.0));
-    v("assignment_gate", s.assignment_gate, "largest distance between a sighting and the identity it is assigned to, m", Range::positive(100.0));
-    v("restart_log_likelihood", s.restart_log_likelihood, "a broadcast less likely than this for every particle restarts the filter", Range{-1e9, 0.0});
+    v("broadcast_sigma_omega", s.broadcast_sigma_omega, "assumed error of a broadcast yaw rate, rad/s",
+      Range::positive(100.0));
+    v("observer_variance", s.observer_variance, "isotropic variance added to the vision noise of a sighting, m^2",
+      Range::non_negative(100.0));
+    v("assignment_gate", s.assignment_gate, "largest distance between a sighting and the identity it is assigned to, m",
+      Range::positive(100.0));
+    v("restart_log_likelihood", s.restart_log_likelihood,
+      "a broadcast less likely than this for every particle restarts the filter", Range{-1e9, 0.0});
     v("recovery", s.recovery, "recovery by random particles around the mean");
   }
 };
@@ -316,9 +380,11 @@ struct HistoryParams {
   int max_count = 16;    ///< M: stored measurements (and states after them)
   double max_age = 1.0;  ///< s: entries older than this behind the newest are dropped
 
-  template <class S, class V> static void fields(S& s, V& v) {
+  template <class S, class V>
+  static void fields(S& s, V& v) {
     v("max_count", s.max_count, "number of measurements kept for late data (M)", Range{1.0, 100000.0});
-    v("max_age", s.max_age, "age behind the newest measurement after which entries are dropped, s", Range::positive(1e6));
+    v("max_age", s.max_age, "age behind the newest measurement after which entries are dropped, s",
+      Range::positive(1e6));
   }
 };
 
@@ -338,36 +404,49 @@ enum class LateSightings { retrodict, as_current };
 WMSIM_ENUM_NAMES(LateSightings, "retrodict", "as_current");
 
 struct OpponentTrackerParams {
-  double process_noise = 2.0;            ///< q, (m/s)^2 per s
-  double initial_velocity_sigma = 1.0;   ///< m/s at a track's birth
-  double observer_variance = 0.004;      ///< m^2 added to the vision noise for the observer's pose error
-  double gate = 9.21;                    ///< squared Mahalanobis distance (chi-square 2 dof, 99 %)
-  int confirm_hits = 2;                  ///< M: hits ...
-  int confirm_looks = 3;                 ///< N: ... in the first N looks in view confirm a track
-  int delete_misses = 6;                 ///< consecutive looks in view without a hit delete a track
+  double process_noise = 2.0;           ///< q, (m/s)^2 per s
+  double initial_velocity_sigma = 1.0;  ///< m/s at a track's birth
+  double observer_variance = 0.004;     ///< m^2 added to the vision noise for the observer's pose error
+  double gate = 9.21;                   ///< squared Mahalanobis distance (chi-square 2 dof, 99 %)
+  int confirm_hits = 2;                 ///< M: hits ...
+  int confirm_looks = 3;                ///< N: ... in the first N looks in view confirm a track
+  int delete_misses = 6;                ///< consecutive looks in view without a hit delete a track
   // A track whose position is this uncertain (standard deviation along its larger axis) may be
   // anywhere, hidden or out of view: a look that does not see it is no evidence against it.
-  double miss_sigma = 0.3;               ///< m
-  double max_coast = 1.5;                ///< s without any update delete a track
-  double tentative_coast = 0.5;          ///< s without a hit delete a tentative track (above most lags)
-  double max_lag = 1.0;                  ///< s: later sightings are dropped
-  bool use_teammates = true;             ///< take the teammates' broadcast sightings
+  double miss_sigma = 0.3;       ///< m
+  double max_coast = 1.5;        ///< s without any update delete a track
+  double tentative_coast = 0.5;  ///< s without a hit delete a tentative track (above most lags)
+  double max_lag = 1.0;          ///< s: later sightings are dropped
+  bool use_teammates = true;     ///< take the teammates' broadcast sightings
   LateSightings late = LateSightings::retrodict;
 
-  template <class S, class V> static void fields(S& s, V& v) {
-    v("process_noise", s.process_noise, "white-noise acceleration intensity q of a track, (m/s)^2/s", Range::non_negative(1000.0));
-    v("initial_velocity_sigma", s.initial_velocity_sigma, "velocity standard deviation of a new track, m/s", Range::positive(100.0));
-    v("observer_variance", s.observer_variance, "isotropic variance added to the vision noise of a sighting for the observer's pose error, m^2", Range::non_negative(100.0));
-    v("gate", s.gate, "largest squared Mahalanobis distance of a sighting to the track it updates", Range::positive(1e6));
+  template <class S, class V>
+  static void fields(S& s, V& v) {
+    v("process_noise", s.process_noise, "white-noise acceleration intensity q of a track, (m/s)^2/s",
+      Range::non_negative(1000.0));
+    v("initial_velocity_sigma", s.initial_velocity_sigma, "velocity standard deviation of a new track, m/s",
+      Range::positive(100.0));
+    v("observer_variance", s.observer_variance,
+      "isotropic variance added to the vision noise of a sighting for the observer's pose error, m^2",
+      Range::non_negative(100.0));
+    v("gate", s.gate, "largest squared Mahalanobis distance of a sighting to the track it updates",
+      Range::positive(1e6));
     v("confirm_hits", s.confirm_hits, "M of M-of-N confirmation: hits needed ...", Range{1.0, 1000.0});
-    v("confirm_looks", s.confirm_looks, "N of M-of-N confirmation: ... within this many looks in view", Range{1.0, 1000.0});
-    v("delete_misses", s.delete_misses, "consecutive looks in view without a hit that delete a track", Range{1.0, 100000.0});
-    v("miss_sigma", s.miss_sigma, "a look that misses a track counts only while the track's position standard deviation is below this, m", Range::positive(100.0));
+    v("confirm_looks", s.confirm_looks, "N of M-of-N confirmation: ... within this many looks in view",
+      Range{1.0, 1000.0});
+    v("delete_misses", s.delete_misses, "consecutive looks in view without a hit that delete a track",
+      Range{1.0, 100000.0});
+    v("miss_sigma", s.miss_sigma,
+      "a look that misses a track counts only while the track's position standard deviation is below this, m",
+      Range::positive(100.0));
     v("max_coast", s.max_coast, "time without any update that deletes a track, s", Range::positive(1e6));
-    v("tentative_coast", s.tentative_coast, "time without a hit that deletes a tentative track, s", Range::positive(1e6));
+    v("tentative_coast", s.tentative_coast, "time without a hit that deletes a tentative track, s",
+      Range::positive(1e6));
     v("max_lag", s.max_lag, "late sightings older than this behind a track are dropped, s", Range::non_negative(1e6));
     v("use_teammates", s.use_teammates, "take the teammates' broadcast opponent sightings (false: the own only)");
-    v("late", s.late, "a sighting older than its track: retrodict (one-step out-of-sequence update) or as_current (taken as if made now)");
+    v("late", s.late,
+      "a sighting older than its track: retrodict (one-step out-of-sequence update) or as_current (taken as if made "
+      "now)");
   }
 };
 
@@ -378,16 +457,17 @@ using PluginParams = std::map<std::string, std::string>;
 struct EstimatorParams {
   std::string variant = "T";  ///< the thesis variant whose components the world model uses (docs/thesis.md §5)
   // Overrides of single components of the variant; "preset" keeps the variant's choice.
-  std::string localization = "preset";       ///< naive | pose_pf | pose_twist_pf | pose_twist_pf_kld | pose_twist_ekf
-  std::string ball = "preset";               ///< raw | kf | pf | oosm_pf | oosm_pf_optional | oosm_kf | oosm_kf_combined | oosm_kf_vision | oosm_kf_retrodiction | oosm_imm | oosm_pf_occlusion | ci_kf
+  std::string localization = "preset";  ///< naive | pose_pf | pose_twist_pf | pose_twist_pf_kld | pose_twist_ekf
+  std::string ball = "preset";          ///< raw | kf | pf | oosm_pf | oosm_pf_optional | oosm_kf | oosm_kf_combined |
+                                ///< oosm_kf_vision | oosm_kf_retrodiction | oosm_imm | oosm_pf_occlusion | ci_kf
   std::string teammates = "preset";          ///< raw | vision_pf
   std::string opponents = "gnn";             ///< a registered opponent tracker (estimators/components.hpp)
   std::string time_compensation = "preset";  ///< on | off
   // Whether the ball estimate respects the walls: its predictions bounce off them (or stop, with
   // restitution 0) instead of leaving the walled field; "preset" keeps the variant's choice (off
   // in the thesis's variants, on in those beyond it).
-  std::string ball_walls = "preset";         ///< on | off
-  double ball_wall_restitution = 1.0;        ///< share of the speed across a wall a bounce keeps
+  std::string ball_walls = "preset";   ///< on | off
+  double ball_wall_restitution = 1.0;  ///< share of the speed across a wall a bounce keeps
   SensorModelParams sensor_model;
   PosePfParams pose_pf;
   PoseTwistPfParams pose_twist_pf;
@@ -409,7 +489,8 @@ struct EstimatorParams {
     return it == plugin_params.end() ? kNone : it->second;
   }
 
-  template <class S, class V> static void fields(S& s, V& v) {
+  template <class S, class V>
+  static void fields(S& s, V& v) {
     v("variant", s.variant, "world-model variant (docs/thesis.md §5)", Choices(variant_names(), kPluginVariantHint));
     // The components' names are those of the estimators' registry (estimators/components.hpp),
     // which checks them: preset, or a registered localizer, ball tracker or teammate tracker.
@@ -417,11 +498,12 @@ struct EstimatorParams {
     v("ball", s.ball, "ball estimator, overriding the variant's");
     v("teammates", s.teammates, "teammate estimator, overriding the variant's");
     v("opponents", s.opponents, "opponent tracker (every built-in variant's: gnn; none tracks nothing)");
-    v("time_compensation", s.time_compensation, "prediction of every estimate to the report time, overriding the variant's",
+    v("time_compensation", s.time_compensation,
+      "prediction of every estimate to the report time, overriding the variant's", Choices{"preset", "on", "off"});
+    v("ball_walls", s.ball_walls, "ball predictions bounce off the walls, overriding the variant's",
       Choices{"preset", "on", "off"});
-    v("ball_walls", s.ball_walls, "ball predictions bounce off the walls, overriding the variant's", Choices{"preset", "on", "off"});
-    v("ball_wall_restitution", s.ball_wall_restitution, "share of the speed across a wall that a predicted bounce keeps (0: the ball stops there)",
-      Range::probability());
+    v("ball_wall_restitution", s.ball_wall_restitution,
+      "share of the speed across a wall that a predicted bounce keeps (0: the ball stops there)", Range::probability());
     v("sensor_model", s.sensor_model, "the estimators' assumed sensor noise");
     v("pose_pf", s.pose_pf, "pose particle filter (AMCL)");
     v("pose_twist_pf", s.pose_twist_pf, "pose + twist particle filter");

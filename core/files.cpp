@@ -91,8 +91,8 @@ std::string read_file_bounded(const std::string& path, std::size_t max_bytes, st
     if (r == 0) break;
     if (text.size() + static_cast<std::size_t>(r) > max_bytes) {
       if (!is_stdin) ::close(fd);
-      throw InputError(name + ": too large (more than " + std::to_string(max_bytes) + " bytes; a " +
-                       std::string(what) + " is at most " + std::to_string(max_bytes) + " bytes)");
+      throw InputError(name + ": too large (more than " + std::to_string(max_bytes) + " bytes; a " + std::string(what) +
+                       " is at most " + std::to_string(max_bytes) + " bytes)");
     }
     text.append(buf, static_cast<std::size_t>(r));
   }
@@ -129,7 +129,8 @@ FolderLock FolderLock::try_acquire(const std::string& path, bool is_folder, doub
     if (::flock(fd, (shared ? LOCK_SH : LOCK_EX) | LOCK_NB) == 0) {
       // The path must still name what was locked: a holder may have renamed or removed it between
       // our open and our flock, and then the lock guards nothing.
-      struct stat a {}, b {};
+      struct stat a {
+      }, b{};
       if (::fstat(fd, &a) == 0 && ::stat(path.c_str(), &b) == 0 && a.st_dev == b.st_dev && a.st_ino == b.st_ino) {
         return FolderLock(fd);
       }
@@ -141,7 +142,9 @@ FolderLock FolderLock::try_acquire(const std::string& path, bool is_folder, doub
     ::close(fd);
     if (e != EWOULDBLOCK && e != EINTR) throw std::runtime_error("cannot lock " + path + ": " + std::strerror(e));
     if (waited_ns >= deadline_ns) return FolderLock();
-    struct timespec ts {0, 20'000'000};
+    struct timespec ts {
+      0, 20'000'000
+    };
     ::nanosleep(&ts, nullptr);
     waited_ns += 20'000'000;
   }
@@ -153,7 +156,8 @@ FolderLock hold_for_reading(const std::string& dir, std::string_view what, doubl
   FolderLock lock = FolderLock::try_acquire(dir, true, wait_s, true);
   if (!lock.held()) {
     if (!fs::is_directory(dir, ec)) {
-      throw InputError(dir + ": no such " + std::string(what) + " folder (it was replaced or removed while being opened)");
+      throw InputError(dir + ": no such " + std::string(what) +
+                       " folder (it was replaced or removed while being opened)");
     }
     throw FolderBusy(dir + ": being replaced by a new " + std::string(what) + "; read it when that has finished");
   }
@@ -177,7 +181,8 @@ namespace {
 
 char g_partial_path[4096];
 volatile sig_atomic_t g_partial_armed = 0;
-struct sigaction g_partial_old_int {}, g_partial_old_term {};
+struct sigaction g_partial_old_int {
+}, g_partial_old_term{};
 
 extern "C" void remove_partial_and_exit(int sig) {
   if (g_partial_armed) ::unlink(g_partial_path);
@@ -213,7 +218,8 @@ std::string clean_folder_name(const std::string& dir) {
   if (p.has_filename() == false) p = p.parent_path();  // "out/run/" names "out/run"
   const std::string leaf = p.filename().string();
   if (dir.empty() || leaf.empty() || leaf == "." || leaf == ".." || p == p.root_path()) {
-    throw InputError(dir + ": not a folder name that a result can be written under; name a new or earlier result's folder");
+    throw InputError(dir +
+                     ": not a folder name that a result can be written under; name a new or earlier result's folder");
   }
   return p.string();
 }
@@ -246,7 +252,8 @@ StagedFolder::StagedFolder(const std::string& dir, std::string_view what,
       waited_s_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     }
     if (!lock_.held() && fs::exists(staging_, ec)) {
-      throw FolderBusy(dir_ + ": another " + std::string(what) + " is running in this folder (" + staging_ + " is locked)");
+      throw FolderBusy(dir_ + ": another " + std::string(what) + " is running in this folder (" + staging_ +
+                       " is locked)");
     }
   }
   // A constructor that throws runs no destructor: the claimed staging folder goes here.
@@ -265,8 +272,8 @@ void StagedFolder::claim(const std::function<bool(const std::string&)>& replacea
     for (const auto& entry : fs::directory_iterator(dir_)) {
       const std::string name = entry.path().filename().string();
       if (!replaceable(name) || entry.is_directory()) {
-        throw InputError(dir_ + ": holds " + name + ", which is not a file of a " + std::string(what) +
-                         "; a " + std::string(what) + " replaces its folder whole, so move that away or choose another folder");
+        throw InputError(dir_ + ": holds " + name + ", which is not a file of a " + std::string(what) + "; a " +
+                         std::string(what) + " replaces its folder whole, so move that away or choose another folder");
       }
     }
   }

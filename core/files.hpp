@@ -84,7 +84,8 @@ class PartialFileGuard {
 // which is never taken for a result and is cleared by the next writer.
 class StagedFolder {
  public:
-  StagedFolder(const std::string& dir, std::string_view what, const std::function<bool(const std::string&)>& replaceable);
+  StagedFolder(const std::string& dir, std::string_view what,
+               const std::function<bool(const std::string&)>& replaceable);
   ~StagedFolder();
   StagedFolder(const StagedFolder&) = delete;
   StagedFolder& operator=(const StagedFolder&) = delete;

@@ -12,9 +12,21 @@ struct Vec2 {
   double x = 0.0;
   double y = 0.0;
 
-  constexpr Vec2& operator+=(Vec2 o) { x += o.x; y += o.y; return *this; }
-  constexpr Vec2& operator-=(Vec2 o) { x -= o.x; y -= o.y; return *this; }
-  constexpr Vec2& operator*=(double s) { x *= s; y *= s; return *this; }
+  constexpr Vec2& operator+=(Vec2 o) {
+    x += o.x;
+    y += o.y;
+    return *this;
+  }
+  constexpr Vec2& operator-=(Vec2 o) {
+    x -= o.x;
+    y -= o.y;
+    return *this;
+  }
+  constexpr Vec2& operator*=(double s) {
+    x *= s;
+    y *= s;
+    return *this;
+  }
   friend constexpr Vec2 operator+(Vec2 a, Vec2 b) { return {a.x + b.x, a.y + b.y}; }
   friend constexpr Vec2 operator-(Vec2 a, Vec2 b) { return {a.x - b.x, a.y - b.y}; }
   friend constexpr Vec2 operator-(Vec2 a) { return {-a.x, -a.y}; }
@@ -46,16 +58,16 @@ inline double wrap_angle(double a) {
 }
 
 struct Pose2 {
-  Vec2 p;             ///< position, m
-  double theta = 0;   ///< heading, rad
+  Vec2 p;            ///< position, m
+  double theta = 0;  ///< heading, rad
 
   friend constexpr bool operator==(const Pose2&, const Pose2&) = default;
 };
 
 // Velocity of a rigid body: linear velocity v expressed in the body's own frame, and yaw rate.
 struct Twist2 {
-  Vec2 v;             ///< linear velocity in the body frame, m/s
-  double omega = 0;   ///< yaw rate, rad/s
+  Vec2 v;            ///< linear velocity in the body frame, m/s
+  double omega = 0;  ///< yaw rate, rad/s
 
   friend constexpr bool operator==(const Twist2&, const Twist2&) = default;
 };
@@ -71,9 +83,7 @@ inline Pose2 between(const Pose2& a, const Pose2& b) {
 }
 
 // A point given in the frame of `frame` mapped into the parent frame, and back.
-inline Vec2 to_parent(const Pose2& frame, Vec2 point_in_frame) {
-  return frame.p + rotate(point_in_frame, frame.theta);
-}
+inline Vec2 to_parent(const Pose2& frame, Vec2 point_in_frame) { return frame.p + rotate(point_in_frame, frame.theta); }
 inline Vec2 to_frame(const Pose2& frame, Vec2 point_in_parent) {
   return rotate(point_in_parent - frame.p, -frame.theta);
 }

@@ -46,11 +46,11 @@ struct BallBelief {
 struct TeammateMessage {
   RobotId sender = 0;
   TimeNs stamp = 0;
-  Pose2 pose;         ///< sender's estimate of its own pose in the field
-  Twist2 twist;       ///< sender's estimate of its own twist (body frame)
+  Pose2 pose;    ///< sender's estimate of its own pose in the field
+  Twist2 twist;  ///< sender's estimate of its own twist (body frame)
   bool ball_seen = false;
-  Vec2 ball;          ///< sender's relative ball sighting (its own robot frame), when ball_seen
-  BallBelief ball_belief;  ///< sender's ball estimate (built-in world models fill it)
+  Vec2 ball;                    ///< sender's relative ball sighting (its own robot frame), when ball_seen
+  BallBelief ball_belief;       ///< sender's ball estimate (built-in world models fill it)
   std::vector<Vec2> opponents;  ///< sender's opponent sightings (its own robot frame), as its frame had them
 };
 

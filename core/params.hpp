@@ -38,7 +38,8 @@ struct FieldParams {
   double wall_half_x() const { return 0.5 * length + wall_margin; }
   double wall_half_y() const { return 0.5 * width + wall_margin; }
 
-  template <class S, class V> static void fields(S& s, V& v) {
+  template <class S, class V>
+  static void fields(S& s, V& v) {
     v("length", s.length, "field length along x, m", Range{0.5, 1000.0});
     v("width", s.width, "field width along y, m", Range{0.5, 1000.0});
     v("wall_margin", s.wall_margin, "distance from the field lines out to the walls, m", Range{0.0, 100.0});
@@ -49,7 +50,8 @@ struct RobotSpec {
   std::string name;  ///< unique; used in every output file
   Pose2 start;       ///< initial pose in the field, m and rad
 
-  template <class S, class V> static void fields(S& s, V& v) {
+  template <class S, class V>
+  static void fields(S& s, V& v) {
     v("name", s.name, "robot name (letters, digits, '_' or '-')");
     v("start", s.start, "initial pose [x, y, theta] in the field, m, m, rad", Range{-1000.0, 1000.0});
   }
@@ -57,24 +59,29 @@ struct RobotSpec {
 
 // The random target-pose planner of docs/thesis.md §1: drive straight to a random target while rotating.
 struct PlannerParams {
-  double target_margin = 0.5;      ///< m: targets keep this far inside the walls (beyond the radius)
+  double target_margin = 0.5;        ///< m: targets keep this far inside the walls (beyond the radius)
   double position_tolerance = 0.05;  ///< m: target reached when this close ...
   double heading_tolerance = 0.05;   ///< rad: ... and this well aligned
   double max_leg_time = 15.0;        ///< s: a target not reached by then is replaced
   double escape_distance = 1.5;      ///< m: how far the target drawn after a collision leads away
   // Playing robots (behaviour "play", a realism feature): now and then a robot goes for the ball,
   // lines up behind it and kicks it towards a random point of the field.
-  double chase_probability = 0.5;    ///< chance that a new leg goes for the ball
-  double kick_speed_min = 2.0;       ///< m/s
-  double kick_speed_max = 6.0;       ///< m/s
+  double chase_probability = 0.5;  ///< chance that a new leg goes for the ball
+  double kick_speed_min = 2.0;     ///< m/s
+  double kick_speed_max = 6.0;     ///< m/s
 
-  template <class S, class V> static void fields(S& s, V& v) {
-    v("target_margin", s.target_margin, "targets keep this far from the walls, beyond the radius, m", Range{0.0, 100.0});
-    v("position_tolerance", s.position_tolerance, "distance at which a target counts as reached, m", Range::positive(10.0));
-    v("heading_tolerance", s.heading_tolerance, "heading error at which a target counts as reached, rad", Range::positive(kPi));
+  template <class S, class V>
+  static void fields(S& s, V& v) {
+    v("target_margin", s.target_margin, "targets keep this far from the walls, beyond the radius, m",
+      Range{0.0, 100.0});
+    v("position_tolerance", s.position_tolerance, "distance at which a target counts as reached, m",
+      Range::positive(10.0));
+    v("heading_tolerance", s.heading_tolerance, "heading error at which a target counts as reached, rad",
+      Range::positive(kPi));
     v("max_leg_time", s.max_leg_time, "a target not reached in this time is replaced, s", Range::positive(1e6));
     v("escape_distance", s.escape_distance, "length of the leg drawn after a collision, m", Range::positive(100.0));
-    v("chase_probability", s.chase_probability, "behaviour play: chance that a new leg goes for the ball", Range::probability());
+    v("chase_probability", s.chase_probability, "behaviour play: chance that a new leg goes for the ball",
+      Range::probability());
     v("kick_speed_min", s.kick_speed_min, "behaviour play: slowest kick, m/s", Range::positive(50.0));
     v("kick_speed_max", s.kick_speed_max, "behaviour play: fastest kick, m/s", Range::positive(50.0));
   }
@@ -87,12 +94,12 @@ struct RobotsParams {
   Dynamics dynamics = Dynamics::kinematic;
   // roam (the thesis): random target poses; play (realism): also chase, dribble and kick the ball.
   Behaviour behaviour = Behaviour::roam;
-  double radius = 0.25;                  ///< m (KRI robots are about 50 cm across)
-  double mass = 20.0;                    ///< kg
-  double max_speed = 2.0;                ///< m/s
-  double max_acceleration = 1.5;         ///< m/s^2
-  double max_angular_speed = 3.0;        ///< rad/s (thesis silent)
-  double max_angular_acceleration = 6.0; ///< rad/s^2 (thesis silent)
+  double radius = 0.25;                   ///< m (KRI robots are about 50 cm across)
+  double mass = 20.0;                     ///< kg
+  double max_speed = 2.0;                 ///< m/s
+  double max_acceleration = 1.5;          ///< m/s^2
+  double max_angular_speed = 3.0;         ///< rad/s (thesis silent)
+  double max_angular_acceleration = 6.0;  ///< rad/s^2 (thesis silent)
   PlannerParams planner;
   std::vector<RobotSpec> team = {
       {"alpha", {{-2.0, 0.0}, 0.0}},
@@ -100,8 +107,10 @@ struct RobotsParams {
       {"gamma", {{1.0, -1.5}, kPi / 2}},
   };
 
-  template <class S, class V> static void fields(S& s, V& v) {
-    v("dynamics", s.dynamics, "kinematic: follow the planner exactly (thesis); dynamic: bodies with mass driven by forces");
+  template <class S, class V>
+  static void fields(S& s, V& v) {
+    v("dynamics", s.dynamics,
+      "kinematic: follow the planner exactly (thesis); dynamic: bodies with mass driven by forces");
     v("behaviour", s.behaviour, "roam: random target poses (thesis); play: also chase and kick the ball");
     v("radius", s.radius, "robot radius, m", Range{0.01, 5.0});
     v("mass", s.mass, "robot mass, kg", Range{0.01, 1e4});
@@ -130,21 +139,24 @@ struct BallParams {
   // sphere) and must roll 5 to 12 m on artificial turf (EN 12234), 4 to 10 m for FIFA Quality:
   // v^2 / (2 d) gives 0.5 to 1.5 m/s^2 at the ramp's ideal speed, less after its losses; 0.5 m/s^2
   // is a fast pitch or the carpet of indoor robot soccer, within the 0.3-0.6 m/s^2 usually quoted.
-  double rolling_deceleration = 0.5;  ///< m/s^2
-  double radius = 0.11;               ///< m (size-5 football)
-  double mass = 0.45;                 ///< kg
-  double acceleration_variance = 0.16;///< (m/s)^2 per s: per-period velocity increment variance / dt
-  double max_speed = 2.0;             ///< m/s, applied after each increment
-  double restitution = 0.8;           ///< of ball contacts (walls and robots)
-  Vec2 start{0.0, 0.0};               ///< m
-  Vec2 start_velocity{0.0, 0.0};      ///< m/s
+  double rolling_deceleration = 0.5;    ///< m/s^2
+  double radius = 0.11;                 ///< m (size-5 football)
+  double mass = 0.45;                   ///< kg
+  double acceleration_variance = 0.16;  ///< (m/s)^2 per s: per-period velocity increment variance / dt
+  double max_speed = 2.0;               ///< m/s, applied after each increment
+  double restitution = 0.8;             ///< of ball contacts (walls and robots)
+  Vec2 start{0.0, 0.0};                 ///< m
+  Vec2 start_velocity{0.0, 0.0};        ///< m/s
 
-  template <class S, class V> static void fields(S& s, V& v) {
+  template <class S, class V>
+  static void fields(S& s, V& v) {
     v("model", s.model, "random_walk (thesis) or physical (rolling resistance, kicks)");
-    v("rolling_deceleration", s.rolling_deceleration, "physical ball: deceleration by rolling resistance, m/s^2", Range::non_negative(100.0));
+    v("rolling_deceleration", s.rolling_deceleration, "physical ball: deceleration by rolling resistance, m/s^2",
+      Range::non_negative(100.0));
     v("radius", s.radius, "ball radius, m", Range{0.01, 5.0});
     v("mass", s.mass, "ball mass, kg", Range{0.001, 1e3});
-    v("acceleration_variance", s.acceleration_variance, "variance of each velocity increment per second of period, (m/s)^2/s", Range::non_negative(1e3));
+    v("acceleration_variance", s.acceleration_variance,
+      "variance of each velocity increment per second of period, (m/s)^2/s", Range::non_negative(1e3));
     v("max_speed", s.max_speed, "ball speed cap, m/s", Range::positive(100.0));
     v("restitution", s.restitution, "restitution of the ball's contacts", Range{0.0, 1.0});
     v("start", s.start, "initial position [x, y], m", Range{-1000.0, 1000.0});
@@ -159,45 +171,51 @@ struct OdometryParams {
   double variance_per_metre = 0.02;   ///< m^2 per m of true displacement, on each axis (docs/thesis.md §2)
   double variance_per_radian = 0.02;  ///< rad^2 per rad of true rotation (thesis silent: the same factor)
 
-  template <class S, class V> static void fields(S& s, V& v) {
+  template <class S, class V>
+  static void fields(S& s, V& v) {
     v("source", s.source, "truth: the true displacement (thesis); wheels: the commanded wheel motion, which slips");
-    v("variance_per_metre", s.variance_per_metre, "noise variance of dx and dy per metre of true displacement, m^2/m", Range::non_negative(10.0));
-    v("variance_per_radian", s.variance_per_radian, "noise variance of dtheta per radian of true rotation, rad^2/rad", Range::non_negative(10.0));
+    v("variance_per_metre", s.variance_per_metre, "noise variance of dx and dy per metre of true displacement, m^2/m",
+      Range::non_negative(10.0));
+    v("variance_per_radian", s.variance_per_radian, "noise variance of dtheta per radian of true rotation, rad^2/rad",
+      Range::non_negative(10.0));
   }
 };
 
 struct CompassParams {
   double sigma = 0.05;  ///< rad (thesis silent)
 
-  template <class S, class V> static void fields(S& s, V& v) {
+  template <class S, class V>
+  static void fields(S& s, V& v) {
     v("sigma", s.sigma, "standard deviation of the heading reading, rad", Range::non_negative(kPi));
   }
 };
 
 struct VisionParams {
-  double range = 4.0;                 ///< m
-  double miss_probability = 0.05;     ///< chance that a visible object is not detected
-  double variance_along = 0.0036;     ///< m^2 per m of distance, along the line of sight
-  double variance_across = 0.0009;    ///< m^2 per m of distance, across it
-  bool occlusion = true;              ///< bodies hide what is behind them
+  double range = 4.0;                     ///< m
+  double miss_probability = 0.05;         ///< chance that a visible object is not detected
+  double variance_along = 0.0036;         ///< m^2 per m of distance, along the line of sight
+  double variance_across = 0.0009;        ///< m^2 per m of distance, across it
+  bool occlusion = true;                  ///< bodies hide what is behind them
   double team_misread_probability = 0.0;  ///< chance that a seen robot's team colour is read wrong
   std::vector<Vec2> landmarks = {
       // The four field corners, the ends of the halfway line, where the centre circle (r = 1 m)
       // meets the halfway line, and the corners of the two penalty areas (1 m deep, 4 m wide),
       // on the 9 m x 6 m field.
-      {-4.5, -3.0}, {-4.5, 3.0}, {4.5, -3.0}, {4.5, 3.0},
-      {0.0, -3.0}, {0.0, 3.0}, {0.0, -1.0}, {0.0, 1.0},
-      {-4.5, -2.0}, {-4.5, 2.0}, {-3.5, -2.0}, {-3.5, 2.0},
-      {4.5, -2.0}, {4.5, 2.0}, {3.5, -2.0}, {3.5, 2.0},
+      {-4.5, -3.0}, {-4.5, 3.0}, {4.5, -3.0},  {4.5, 3.0},  {0.0, -3.0}, {0.0, 3.0}, {0.0, -1.0}, {0.0, 1.0},
+      {-4.5, -2.0}, {-4.5, 2.0}, {-3.5, -2.0}, {-3.5, 2.0}, {4.5, -2.0}, {4.5, 2.0}, {3.5, -2.0}, {3.5, 2.0},
   };
 
-  template <class S, class V> static void fields(S& s, V& v) {
+  template <class S, class V>
+  static void fields(S& s, V& v) {
     v("range", s.range, "vision range, m", Range::positive(100.0));
     v("miss_probability", s.miss_probability, "probability that a visible object is missed", Range::probability());
-    v("variance_along", s.variance_along, "noise variance along the line of sight per metre of distance, m^2/m", Range::non_negative(10.0));
-    v("variance_across", s.variance_across, "noise variance across the line of sight per metre of distance, m^2/m", Range::non_negative(10.0));
+    v("variance_along", s.variance_along, "noise variance along the line of sight per metre of distance, m^2/m",
+      Range::non_negative(10.0));
+    v("variance_across", s.variance_across, "noise variance across the line of sight per metre of distance, m^2/m",
+      Range::non_negative(10.0));
     v("occlusion", s.occlusion, "robots and the ball hide what is behind them");
-    v("team_misread_probability", s.team_misread_probability, "probability that vision reads a robot's team colour wrong", Range::probability());
+    v("team_misread_probability", s.team_misread_probability,
+      "probability that vision reads a robot's team colour wrong", Range::probability());
     v("landmarks", s.landmarks, "static landmark points [x, y] in the field, m", Range{-1000.0, 1000.0});
   }
 };
@@ -207,7 +225,8 @@ struct SensorsParams {
   CompassParams compass;
   VisionParams vision;
 
-  template <class S, class V> static void fields(S& s, V& v) {
+  template <class S, class V>
+  static void fields(S& s, V& v) {
     v("odometry", s.odometry, "odometry: displacement since the previous period");
     v("compass", s.compass, "compass: absolute heading");
     v("vision", s.vision, "vision of landmarks, ball and teammates");
@@ -225,10 +244,14 @@ struct LinkStateParams {
   // relation between the keys that their ranges cannot state; checked by the scenario loader and
   // the network alike.
   bool latency_mean_exceeds_min() const { return latency_mean > latency_min; }
-  double gamma_shape() const { const double m = (latency_mean - latency_min) / latency_sd; return m * m; }
+  double gamma_shape() const {
+    const double m = (latency_mean - latency_min) / latency_sd;
+    return m * m;
+  }
   double gamma_scale() const { return latency_sd * latency_sd / (latency_mean - latency_min); }
 
-  template <class S, class V> static void fields(S& s, V& v) {
+  template <class S, class V>
+  static void fields(S& s, V& v) {
     v("latency_min", s.latency_min, "minimum latency (gamma shift), s", Range::non_negative(1e3));
     v("latency_mean", s.latency_mean, "mean latency, s; must exceed latency_min", Range::positive(1e3));
     v("latency_sd", s.latency_sd, "standard deviation of latency, s", Range::positive(1e3));
@@ -238,8 +261,8 @@ struct LinkStateParams {
 
 struct NetworkParams {
   NetworkCondition condition = NetworkCondition::good;  ///< stationary good fraction 0.8 / 0.5 / 0.2, or good_fraction
-  double good_fraction = 0.8;      ///< used when condition is custom
-  double mean_bad_dwell = 1.0;     ///< s: mean time in the bad state (thesis silent)
+  double good_fraction = 0.8;                           ///< used when condition is custom
+  double mean_bad_dwell = 1.0;                          ///< s: mean time in the bad state (thesis silent)
   LinkSharing links = LinkSharing::shared;  ///< shared: one state for all links; per_link: one per ordered pair
   LinkStateParams good;
   LinkStateParams bad{0.150, 0.300, 0.100, 0.65};
@@ -247,17 +270,24 @@ struct NetworkParams {
   // The stationary fraction of time in the good state that `condition` stands for.
   double stationary_good_fraction() const {
     switch (condition) {
-      case NetworkCondition::good: return 0.8;
-      case NetworkCondition::medium: return 0.5;
-      case NetworkCondition::bad: return 0.2;
-      case NetworkCondition::custom: break;
+      case NetworkCondition::good:
+        return 0.8;
+      case NetworkCondition::medium:
+        return 0.5;
+      case NetworkCondition::bad:
+        return 0.2;
+      case NetworkCondition::custom:
+        break;
     }
     return good_fraction;
   }
 
-  template <class S, class V> static void fields(S& s, V& v) {
-    v("condition", s.condition, "network condition: good 80 %, medium 50 %, bad 20 % of time in the good state, or custom (good_fraction)");
-    v("good_fraction", s.good_fraction, "stationary fraction of time in the good state when condition is custom", Range::probability());
+  template <class S, class V>
+  static void fields(S& s, V& v) {
+    v("condition", s.condition,
+      "network condition: good 80 %, medium 50 %, bad 20 % of time in the good state, or custom (good_fraction)");
+    v("good_fraction", s.good_fraction, "stationary fraction of time in the good state when condition is custom",
+      Range::probability());
     v("mean_bad_dwell", s.mean_bad_dwell, "mean time spent in the bad state, s", Range{1e-3, 1e6});
     v("links", s.links, "one hidden state shared by all links, or one per link");
     v("good", s.good, "the good state");
@@ -268,13 +298,14 @@ struct NetworkParams {
 // A scripted fault, for reliability studies: at time t, teleport a robot or the ball (a kidnapped
 // robot, a ball moved by hand), or hide an object from every robot's vision for a while.
 struct EventSpec {
-  double t = 0.0;              ///< s of simulated time
+  double t = 0.0;  ///< s of simulated time
   EventKind kind = EventKind::teleport;
-  std::string object;          ///< a robot's name or ball
-  Pose2 to;                    ///< teleport: the new pose (the ball's theta is ignored), m and rad
-  double duration = 0.0;       ///< hide: for how long, s
+  std::string object;     ///< a robot's name or ball
+  Pose2 to;               ///< teleport: the new pose (the ball's theta is ignored), m and rad
+  double duration = 0.0;  ///< hide: for how long, s
 
-  template <class S, class V> static void fields(S& s, V& v) {
+  template <class S, class V>
+  static void fields(S& s, V& v) {
     v("t", s.t, "when, s of simulated time", Range::non_negative(1e6));
     v("kind", s.kind, "teleport: move the object to `to`, at rest; hide: nobody sees it for `duration`");
     v("object", s.object, "a robot's name or ball");
@@ -286,8 +317,10 @@ struct EventSpec {
 struct EvaluationParams {
   double inertia_ratio = 0.4;  ///< I/M in units of r^2 for pose and twist distances (docs/thesis.md §6)
 
-  template <class S, class V> static void fields(S& s, V& v) {
-    v("inertia_ratio", s.inertia_ratio, "I/M of the robot in units of radius^2, for pose and twist errors", Range{0.0, 10.0});
+  template <class S, class V>
+  static void fields(S& s, V& v) {
+    v("inertia_ratio", s.inertia_ratio, "I/M of the robot in units of radius^2, for pose and twist errors",
+      Range{0.0, 10.0});
   }
 };
 
@@ -316,7 +349,8 @@ struct Scenario {
   // of the scenario's text.
   std::map<std::string, std::string> plugin_param_sources;
 
-  template <class S, class V> static void fields(S& s, V& v) {
+  template <class S, class V>
+  static void fields(S& s, V& v) {
     v("seed", s.seed, "master seed of every random stream", Range{0.0, 18446744073709551615.0});
     v("duration", s.duration, "simulated time of the run, s", Range{0.0, 1e6, true, false});
     v("period", s.period, "period of sensors, world models and reports, s", Range{1e-4, 10.0});

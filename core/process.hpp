@@ -12,9 +12,9 @@
 namespace wmsim {
 
 struct ProgramResult {
-  int status = 0;      ///< the wait status (WIFEXITED, WEXITSTATUS, ...)
-  std::string output;  ///< what it wrote on standard output and standard error, interleaved
-  bool succeeded() const;  ///< exited with status 0
+  int status = 0;                ///< the wait status (WIFEXITED, WEXITSTATUS, ...)
+  std::string output;            ///< what it wrote on standard output and standard error, interleaved
+  bool succeeded() const;        ///< exited with status 0
   std::string describe() const;  ///< "exit status 3", "killed by signal 9"
 };
 

@@ -45,7 +45,9 @@ struct NoVisitor {
 
 // A struct with a key list.
 template <class T>
-concept Reflected = requires(T& t, detail::NoVisitor& v) { std::remove_const_t<T>::fields(t, v); };
+concept Reflected = requires(T& t, detail::NoVisitor& v) {
+  std::remove_const_t<T>::fields(t, v);
+};
 
 // The names of an enum's values, in the order of its enumerators (0, 1, ...), declared once beside
 // the enum with WMSIM_ENUM_NAMES(Enum, "first", "second", ...) in namespace wmsim. The loader, the
@@ -53,14 +55,16 @@ concept Reflected = requires(T& t, detail::NoVisitor& v) { std::remove_const_t<T
 template <class E>
 struct EnumNames;
 
-#define WMSIM_ENUM_NAMES(Enum, ...)                                             \
-  template <>                                                                   \
-  struct EnumNames<Enum> {                                                      \
-    static constexpr std::string_view names[] = {__VA_ARGS__};                  \
+#define WMSIM_ENUM_NAMES(Enum, ...)                            \
+  template <>                                                  \
+  struct EnumNames<Enum> {                                     \
+    static constexpr std::string_view names[] = {__VA_ARGS__}; \
   }
 
 template <class E>
-concept NamedEnum = std::is_enum_v<E> && requires { EnumNames<E>::names; };
+concept NamedEnum = std::is_enum_v<E> && requires {
+  EnumNames<E>::names;
+};
 
 template <NamedEnum E>
 constexpr std::string_view enum_name(E e) {
@@ -99,7 +103,8 @@ struct Choices {
   // Said after the list when a word is refused (where the other allowed words come from).
   std::string hint;
   Choices(std::initializer_list<const char*> w) : words(w.begin(), w.end()) {}
-  explicit Choices(std::vector<std::string> w, std::string hint_text = {}) : words(std::move(w)), hint(std::move(hint_text)) {}
+  explicit Choices(std::vector<std::string> w, std::string hint_text = {})
+      : words(std::move(w)), hint(std::move(hint_text)) {}
   template <NamedEnum E>
   static Choices of() {
     std::vector<std::string> w;
@@ -107,7 +112,8 @@ struct Choices {
     return Choices(std::move(w));
   }
   bool contains(const std::string& s) const {
-    for (const auto& w : words) if (w == s) return true;
+    for (const auto& w : words)
+      if (w == s) return true;
     return false;
   }
   std::string describe() const;
@@ -129,11 +135,13 @@ struct FieldChecker {
   void operator()(const char* key, const M& member, const char*, const Range& r) {
     if constexpr (std::is_arithmetic_v<M>) {
       if (!r.contains(static_cast<double>(member)))
-        field_error(path + "." + key, field_text(static_cast<double>(member)) + " is out of range; allowed: " + r.describe());
+        field_error(path + "." + key,
+                    field_text(static_cast<double>(member)) + " is out of range; allowed: " + r.describe());
     }
   }
   void operator()(const char* key, const std::string& member, const char*, const Choices& c) {
-    if (!c.contains(member)) field_error(path + "." + key, "'" + member + "' is not allowed; allowed: " + c.describe() + c.hint);
+    if (!c.contains(member))
+      field_error(path + "." + key, "'" + member + "' is not allowed; allowed: " + c.describe() + c.hint);
   }
   template <class M>
   void operator()(const char* key, const M& member, const char*) {

@@ -11,11 +11,13 @@
 namespace wmsim::run_layout {
 
 inline constexpr std::string_view kScenario = "scenario.yaml";
-inline constexpr std::string_view kProvenance = "provenance.yaml";  ///< the code that made the run (eval/provenance.hpp)
-inline constexpr std::string_view kSummary = "summary.csv";  ///< written last: marks a finished run
-inline constexpr std::string_view kErrorsBin = "errors.bin";      ///< every sample (record level errors and above)
+inline constexpr std::string_view kProvenance =
+    "provenance.yaml";                                        ///< the code that made the run (eval/provenance.hpp)
+inline constexpr std::string_view kSummary = "summary.csv";   ///< written last: marks a finished run
+inline constexpr std::string_view kErrorsBin = "errors.bin";  ///< every sample (record level errors and above)
 inline constexpr std::string_view kErrorsSketch = "errors.sketch";  ///< the samples' quantile sketches (every level)
-inline constexpr std::string_view kConsistency = "consistency.csv";  ///< NEES sums of the reported covariances (every level)
+inline constexpr std::string_view kConsistency =
+    "consistency.csv";  ///< NEES sums of the reported covariances (every level)
 inline constexpr std::string_view kTruth = "truth.csv";
 inline constexpr std::string_view kEstimates = "estimates.csv";
 inline constexpr std::string_view kErrors = "errors.csv";
@@ -24,23 +26,24 @@ inline constexpr std::string_view kMessages = "messages.csv";
 inline constexpr std::string_view kParticles = "particles.csv";
 
 // Every file a run may write, in the order of the README's table.
-inline constexpr std::array<std::string_view, 12> kFiles = {kScenario,  kProvenance, kSummary, kErrorsSketch, kConsistency,
-                                                            kErrorsBin, kTruth,   kEstimates,    kErrors,
-                                                            kSensors,   kMessages, kParticles};
+inline constexpr std::array<std::string_view, 12> kFiles = {kScenario,    kProvenance, kSummary,  kErrorsSketch,
+                                                            kConsistency, kErrorsBin,  kTruth,    kEstimates,
+                                                            kErrors,      kSensors,    kMessages, kParticles};
 
 // An opponent track's object name in estimates.csv: this prefix and the track's id.
 inline constexpr std::string_view kOpponentTrackPrefix = "opponent:";
-inline bool is_opponent_track(std::string_view object) { return object.substr(0, kOpponentTrackPrefix.size()) == kOpponentTrackPrefix; }
+inline bool is_opponent_track(std::string_view object) {
+  return object.substr(0, kOpponentTrackPrefix.size()) == kOpponentTrackPrefix;
+}
 
 inline const std::vector<std::string>& truth_columns() {
   static const std::vector<std::string> c{"t", "object", "x", "y", "theta", "vx", "vy", "omega"};
   return c;
 }
 inline const std::vector<std::string>& estimates_columns() {
-  static const std::vector<std::string> c{"t",       "observer", "object",   "x",        "y",
-                                          "theta",   "vx",       "vy",       "omega",    "cov_xx",
-                                          "cov_xy",  "cov_yy",   "cov_theta", "cov_vxvx", "cov_vxvy",
-                                          "cov_vyvy", "cov_omega"};
+  static const std::vector<std::string> c{"t",         "observer", "object",   "x",        "y",        "theta",
+                                          "vx",        "vy",       "omega",    "cov_xx",   "cov_xy",   "cov_yy",
+                                          "cov_theta", "cov_vxvx", "cov_vxvy", "cov_vyvy", "cov_omega"};
   return c;
 }
 inline const std::vector<std::string>& errors_columns() {
@@ -64,8 +67,7 @@ inline const std::vector<std::string>& particles_columns() {
 inline bool is_run_figure(std::string_view name) {
   constexpr std::string_view prefix = "time-", suffix = ".png";
   return name.size() > prefix.size() + suffix.size() && name.substr(0, prefix.size()) == prefix &&
-         name.substr(name.size() - suffix.size()) == suffix &&
-         name.find('/') == std::string_view::npos;
+         name.substr(name.size() - suffix.size()) == suffix && name.find('/') == std::string_view::npos;
 }
 
 // Whether a folder entry is a file a run writes (or one of its files under its temporary name):

@@ -8,7 +8,8 @@ namespace {
 
 VariantPreset beyond(std::string name, std::string localization, std::string ball, std::string teammates,
                      std::string description) {
-  VariantPreset p{std::move(name), std::move(localization), std::move(ball), std::move(teammates), true, std::move(description)};
+  VariantPreset p{std::move(name),       std::move(localization), std::move(ball), std::move(teammates), true,
+                  std::move(description)};
   p.ball_walls = true;
   p.thesis = false;
   return p;
@@ -35,8 +36,10 @@ std::vector<VariantPreset>& table() {
       beyond("SX", "pose_twist_pf", "ci_kf", "raw", "teammates' ball estimates fused by covariance intersection"),
       beyond("SR", "pose_twist_pf", "oosm_kf_retrodiction", "raw", "SV with late data by one-step retrodiction"),
       beyond("TK", "pose_twist_pf_kld", "oosm_pf", "vision_pf", "T with KLD-sampling localization"),
-      beyond("TE", "pose_twist_ekf", "oosm_pf", "vision_pf", "T with the pose + twist extended Kalman filter localizer"),
-      beyond("U", "pose_twist_ekf", "oosm_kf_vision", "vision_pf", "the best variant: EKF localization, the vision-noise OOSM Kalman ball filter, the walls"),
+      beyond("TE", "pose_twist_ekf", "oosm_pf", "vision_pf",
+             "T with the pose + twist extended Kalman filter localizer"),
+      beyond("U", "pose_twist_ekf", "oosm_kf_vision", "vision_pf",
+             "the best variant: EKF localization, the vision-noise OOSM Kalman ball filter, the walls"),
   };
   return t;
 }

@@ -24,7 +24,7 @@ struct VariantPreset {
   // The ball estimate respects the walls (estimators.ball_walls, estimators/ball_walls.hpp): off
   // in the thesis's variants, on in those beyond it.
   bool ball_walls = false;
-  bool thesis = true;             ///< one of the thesis's ten: the sweep's default grid
+  bool thesis = true;  ///< one of the thesis's ten: the sweep's default grid
 };
 
 // The variants known now: the thesis's first (O, P, Q, R, RB, S, SB, SC, SD, T), then the

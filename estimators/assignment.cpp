@@ -14,7 +14,8 @@ double AssignmentSolver::solve(const double* cost, int rows, int cols, int* row_
   if (transpose) {
     transposed_.resize(static_cast<std::size_t>(n) * m);
     for (int r = 0; r < rows; ++r) {
-      for (int c = 0; c < cols; ++c) transposed_[static_cast<std::size_t>(c) * m + r] = cost[static_cast<std::size_t>(r) * cols + c];
+      for (int c = 0; c < cols; ++c)
+        transposed_[static_cast<std::size_t>(c) * m + r] = cost[static_cast<std::size_t>(r) * cols + c];
     }
     a = transposed_.data();
   }

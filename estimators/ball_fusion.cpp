@@ -50,8 +50,10 @@ class CiBall final : public BallTracker {
     kf_.predict(other, t);
     kf_.predict(s_, t);
     xb = other.x, Pb = other.P;
-    if (intersect(s_.x, s_.P, xb, Pb)) ++fused_;
-    else ++rejected_;
+    if (intersect(s_.x, s_.P, xb, Pb))
+      ++fused_;
+    else
+      ++rejected_;
   }
 
   ObjectEstimate estimate(bool cov) const override { return from_kf(s_, cov); }

@@ -22,9 +22,9 @@ class BallImm {
  public:
   static constexpr int kRoll = 0, kKick = 1;
   struct State {
-    std::array<BallKf::State, 2> mode;  ///< the mode-matched estimates, kRoll and kKick
+    std::array<BallKf::State, 2> mode;                        ///< the mode-matched estimates, kRoll and kKick
     Eigen::Vector2d probability = Eigen::Vector2d(1.0, 0.0);  ///< of each mode
-    BallKf::State combined;  ///< the moment-matched mixture: what the filter reports
+    BallKf::State combined;                                   ///< the moment-matched mixture: what the filter reports
   };
 
   // `kf`: initial_velocity_sigma; its process_noise is unused (the modes have theirs).

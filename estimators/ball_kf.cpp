@@ -94,8 +94,14 @@ BallKf::Matrix4 BallKf::process_noise(double q, double dt) {
   const double d = dt < 0.0 ? -dt : dt;
   const double qpp = q * d * d * d / 3.0, qpv = q * d * d / 2.0, qvv = q * d;
   Matrix4 Q = Matrix4::Zero();
-  Q(0, 0) = qpp; Q(0, 1) = qpv; Q(1, 0) = qpv; Q(1, 1) = qvv;
-  Q(2, 2) = qpp; Q(2, 3) = qpv; Q(3, 2) = qpv; Q(3, 3) = qvv;
+  Q(0, 0) = qpp;
+  Q(0, 1) = qpv;
+  Q(1, 0) = qpv;
+  Q(1, 1) = qvv;
+  Q(2, 2) = qpp;
+  Q(2, 3) = qpv;
+  Q(3, 2) = qpv;
+  Q(3, 3) = qvv;
   return Q;
 }
 

@@ -70,7 +70,6 @@ class BallKf {
   static Vec2 position(const State& s) { return {s.x(0), s.x(2)}; }
   static Vec2 velocity(const State& s) { return {s.x(1), s.x(3)}; }
 
-
  private:
   BallKfParams p_;
   BallWalls walls_;

@@ -22,15 +22,15 @@ class BallPf {
   struct State {
     std::vector<double> x, y, vx, vy;  ///< particles, field frame
     RecoveryState recovery;
-    Vec2 position, velocity;           ///< the estimate: weighted means
-    TimeNs t = 0;                      ///< of the estimate
+    Vec2 position, velocity;  ///< the estimate: weighted means
+    TimeNs t = 0;             ///< of the estimate
     bool initialized = false;
   };
   // One observer's look at the ball at the measurement's stamp.
   struct Measurement {
-    Pose2 observer;          ///< the observer's estimated pose in the field
-    bool seen = false;       ///< false: the observer looked and did not see the ball
-    Vec2 ball_in_observer;   ///< the sighting, observer's frame, when seen
+    Pose2 observer;         ///< the observer's estimated pose in the field
+    bool seen = false;      ///< false: the observer looked and did not see the ball
+    Vec2 ball_in_observer;  ///< the sighting, observer's frame, when seen
     // Unseen looks of an occlusion-aware filter: the robots (field frame, discs of
     // occluder_radius) that may hide the ball, so a particle behind one could not have been seen.
     std::vector<Vec2> occluders;
@@ -47,7 +47,6 @@ class BallPf {
   // Starts the filter at its first sighting (an unseen measurement before that only moves s.t),
   // otherwise predicts to t and weighs; the step the lag buffer replays.
   void apply(State& s, const Measurement& m, TimeNs t, Rng& rng);
-
 
  private:
   void resample(State& s, Rng& rng);

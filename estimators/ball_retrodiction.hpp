@@ -35,9 +35,9 @@ namespace wmsim {
 class BallRetrodiction {
  public:
   struct State {
-    BallKf::State kf;  ///< x_k|k, P_k|k at t_k = kf.t
+    BallKf::State kf;                                     ///< x_k|k, P_k|k at t_k = kf.t
     BallKf::Matrix4 prior = BallKf::Matrix4::Identity();  ///< P_k|k-1
-    BallKf::Innovation innovation;  ///< nu_k and S_k
+    BallKf::Innovation innovation;                        ///< nu_k and S_k
     // Whether t_k's step was the filter's start (no prior yet), and that first measurement.
     bool started_only = true;
     BallKf::VisionMeasurement first;

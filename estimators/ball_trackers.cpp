@@ -160,8 +160,12 @@ void add_buffer_stats(const Stats& s, WorldModelCounters& c) {
 class OosmPfBall final : public BallTracker {
  public:
   OosmPfBall(const ComponentContext& c, Rng& rng, bool optional, bool occlusion = false)
-      : pf_(c.params.ball_pf, c.sensor_model, c.ball_bounds), q_(c.params.ball_pf.process_noise), rng_(rng),
-        optional_(optional), occlusion_(occlusion), buffer_(c.params.history, blank(c.params.ball_pf.particles)) {
+      : pf_(c.params.ball_pf, c.sensor_model, c.ball_bounds),
+        q_(c.params.ball_pf.process_noise),
+        rng_(rng),
+        optional_(optional),
+        occlusion_(occlusion),
+        buffer_(c.params.history, blank(c.params.ball_pf.particles)) {
     buffer_.reset(BallPf::State{});
     look_.occluder_radius = c.setup.robot_radius;
   }
@@ -245,11 +249,15 @@ class OosmKfBall final : public BallTracker {
 class OosmKfVisionBall final : public BallTracker {
  public:
   explicit OosmKfVisionBall(const ComponentContext& c)
-      : kf_(c.params.ball_kf, c.walls()), sm_(c.sensor_model), extra_(c.params.ball_kf.observer_variance),
+      : kf_(c.params.ball_kf, c.walls()),
+        sm_(c.sensor_model),
+        extra_(c.params.ball_kf.observer_variance),
         buffer_(c.params.history, BallKf::State{}) {}
   void take(TimeNs t, const Pose2& observer, bool seen, Vec2 ball_in_observer) override {
     if (!seen) return;
-    auto apply = [this](BallKf::State& s, const BallKf::VisionMeasurement& m, TimeNs tm) { kf_.apply_vision(s, m, tm); };
+    auto apply = [this](BallKf::State& s, const BallKf::VisionMeasurement& m, TimeNs tm) {
+      kf_.apply_vision(s, m, tm);
+    };
     const BallKf::VisionMeasurement m = vision_sighting(sm_, observer, ball_in_observer, extra_);
     buffer_.insert(t, m, apply);
   }
@@ -272,16 +280,23 @@ class OosmKfVisionBall final : public BallTracker {
 class OosmKfRetrodictionBall final : public BallTracker {
  public:
   explicit OosmKfRetrodictionBall(const ComponentContext& c)
-      : filter_(c.params.ball_kf, c.params.history.max_age, c.walls()), sm_(c.sensor_model),
+      : filter_(c.params.ball_kf, c.params.history.max_age, c.walls()),
+        sm_(c.sensor_model),
         extra_(c.params.ball_kf.observer_variance) {}
   void take(TimeNs t, const Pose2& observer, bool seen, Vec2 ball_in_observer) override {
     if (!seen) return;
     const BallKf::VisionMeasurement m = vision_sighting(sm_, observer, ball_in_observer, extra_);
     switch (filter_.take(state_, m, t)) {
-      case BallRetrodiction::Outcome::in_sequence: ++used_; break;
-      case BallRetrodiction::Outcome::retrodicted: ++used_, ++late_; break;
+      case BallRetrodiction::Outcome::in_sequence:
+        ++used_;
+        break;
+      case BallRetrodiction::Outcome::retrodicted:
+        ++used_, ++late_;
+        break;
       case BallRetrodiction::Outcome::dropped:
-      case BallRetrodiction::Outcome::rejected: ++dropped_; break;
+      case BallRetrodiction::Outcome::rejected:
+        ++dropped_;
+        break;
     }
   }
   ObjectEstimate estimate(bool cov) const override { return from_kf(state_.kf, cov); }
@@ -307,8 +322,11 @@ class OosmKfRetrodictionBall final : public BallTracker {
 class OosmImmBall final : public BallTracker {
  public:
   explicit OosmImmBall(const ComponentContext& c)
-      : imm_(c.params.ball_kf, c.params.ball_imm, c.walls()), sm_(c.sensor_model),
-        extra_(c.params.ball_kf.observer_variance), q_(mixture_q(c.params.ball_imm)), buffer_(c.params.history, BallImm::State{}) {}
+      : imm_(c.params.ball_kf, c.params.ball_imm, c.walls()),
+        sm_(c.sensor_model),
+        extra_(c.params.ball_kf.observer_variance),
+        q_(mixture_q(c.params.ball_imm)),
+        buffer_(c.params.history, BallImm::State{}) {}
   void take(TimeNs t, const Pose2& observer, bool seen, Vec2 ball_in_observer) override {
     if (!seen) return;
     auto apply = [this](BallImm::State& s, const BallKf::VisionMeasurement& m, TimeNs tm) { imm_.apply(s, m, tm); };
@@ -350,16 +368,17 @@ const ComponentEntry<BallTracker> kKfBall{
     "kf", "Kalman filter, white-noise acceleration, data in order",
     [](const ComponentContext& c, Rng&) -> std::unique_ptr<BallTracker> { return std::make_unique<KfBall>(c); },
     no_bytes, ""};
-const ComponentEntry<BallTracker> kPfBall{
-    "pf", "particle filter, data in order",
-    [](const ComponentContext& c, Rng& rng) -> std::unique_ptr<BallTracker> { return std::make_unique<PfBall>(c, rng); },
-    pf_bytes, "estimators.ball_pf.particles"};
-const ComponentEntry<BallTracker> kOosmPfBall{
-    "oosm_pf", "particle filter with out-of-sequence replay of late data",
-    [](const ComponentContext& c, Rng& rng) -> std::unique_ptr<BallTracker> {
-      return std::make_unique<OosmPfBall>(c, rng, false);
-    },
-    oosm_pf_bytes, "estimators.ball_pf.particles x estimators.history.max_count"};
+const ComponentEntry<BallTracker> kPfBall{"pf", "particle filter, data in order",
+                                          [](const ComponentContext& c, Rng& rng) -> std::unique_ptr<BallTracker> {
+                                            return std::make_unique<PfBall>(c, rng);
+                                          },
+                                          pf_bytes, "estimators.ball_pf.particles"};
+const ComponentEntry<BallTracker> kOosmPfBall{"oosm_pf", "particle filter with out-of-sequence replay of late data",
+                                              [](const ComponentContext& c, Rng& rng) -> std::unique_ptr<BallTracker> {
+                                                return std::make_unique<OosmPfBall>(c, rng, false);
+                                              },
+                                              oosm_pf_bytes,
+                                              "estimators.ball_pf.particles x estimators.history.max_count"};
 const ComponentEntry<BallTracker> kOosmPfOptionalBall{
     "oosm_pf_optional", "oosm_pf with negative information when the ball is not seen",
     [](const ComponentContext& c, Rng& rng) -> std::unique_ptr<BallTracker> {
@@ -367,23 +386,29 @@ const ComponentEntry<BallTracker> kOosmPfOptionalBall{
     },
     oosm_pf_bytes, "estimators.ball_pf.particles x estimators.history.max_count"};
 const ComponentEntry<BallTracker> kOosmPfOcclusionBall{
-    "oosm_pf_occlusion", "oosm_pf_optional whose negative information spares the particles a robot hides from the observer",
+    "oosm_pf_occlusion",
+    "oosm_pf_optional whose negative information spares the particles a robot hides from the observer",
     [](const ComponentContext& c, Rng& rng) -> std::unique_ptr<BallTracker> {
       return std::make_unique<OosmPfBall>(c, rng, true, true);
     },
     oosm_pf_bytes, "estimators.ball_pf.particles x estimators.history.max_count"};
-const ComponentEntry<BallTracker> kOosmKfBall{
-    "oosm_kf", "Kalman filter with out-of-sequence replay of late data",
-    [](const ComponentContext& c, Rng&) -> std::unique_ptr<BallTracker> { return std::make_unique<OosmKfBall>(c, false); },
-    no_bytes, ""};
+const ComponentEntry<BallTracker> kOosmKfBall{"oosm_kf", "Kalman filter with out-of-sequence replay of late data",
+                                              [](const ComponentContext& c, Rng&) -> std::unique_ptr<BallTracker> {
+                                                return std::make_unique<OosmKfBall>(c, false);
+                                              },
+                                              no_bytes, ""};
 const ComponentEntry<BallTracker> kOosmKfCombinedBall{
     "oosm_kf_combined", "oosm_kf with sightings of the same time averaged",
-    [](const ComponentContext& c, Rng&) -> std::unique_ptr<BallTracker> { return std::make_unique<OosmKfBall>(c, true); },
+    [](const ComponentContext& c, Rng&) -> std::unique_ptr<BallTracker> {
+      return std::make_unique<OosmKfBall>(c, true);
+    },
     no_bytes, ""};
 
 const ComponentEntry<BallTracker> kOosmKfVisionBall{
     "oosm_kf_vision", "oosm_kf with each sighting's vision noise (along/across the line of sight, by distance) as R",
-    [](const ComponentContext& c, Rng&) -> std::unique_ptr<BallTracker> { return std::make_unique<OosmKfVisionBall>(c); },
+    [](const ComponentContext& c, Rng&) -> std::unique_ptr<BallTracker> {
+      return std::make_unique<OosmKfVisionBall>(c);
+    },
     no_bytes, ""};
 
 const ComponentEntry<BallTracker> kOosmKfRetrodictionBall{

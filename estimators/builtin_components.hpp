@@ -62,9 +62,8 @@ inline void append_cloud(int filter, const std::vector<double>& x, const std::ve
 // whose cosine and sine the cloud keeps) or, with theta null, already in the field frame. Null
 // arrays leave their blocks zero.
 inline Covariance cloud_covariance(std::size_t n, const double* x, const double* y, const double* theta,
-                                   const double* cos_theta, const double* sin_theta, const double* vx,
-                                   const double* vy, const double* omega, const Pose2& mean, Vec2 mean_v_field,
-                                   double mean_omega) {
+                                   const double* cos_theta, const double* sin_theta, const double* vx, const double* vy,
+                                   const double* omega, const Pose2& mean, Vec2 mean_v_field, double mean_omega) {
   Covariance c;
   if (n == 0) return c;
   const double inv = 1.0 / static_cast<double>(n);
@@ -102,8 +101,8 @@ inline Covariance cloud_covariance(std::size_t n, const double* x, const double*
 // The vision noise of a sighting at `in_observer` (observer frame) by an observer facing
 // `observer_theta`, in the field frame: the sensor model's variances along and across the line
 // of sight at the sighting's distance, rotated, plus an isotropic `extra` variance.
-inline void sighting_covariance(const SensorModel& m, Vec2 in_observer, double observer_theta, double extra,
-                                double& xx, double& xy, double& yy) {
+inline void sighting_covariance(const SensorModel& m, Vec2 in_observer, double observer_theta, double extra, double& xx,
+                                double& xy, double& yy) {
   const double d = norm(in_observer);
   const double va = m.variance_along(d) + extra, vc = m.variance_across(d) + extra;
   const double phi = observer_theta + std::atan2(in_observer.y, in_observer.x);

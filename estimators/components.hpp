@@ -31,9 +31,9 @@ struct ComponentContext {
   const WorldModelSetup& setup;
   const SensorModel& sensor_model;
   const LandmarkModel& landmarks;  ///< the map, shared by the localizers of one world model
-  Vec2 robot_bounds;         ///< m: half extents a robot's centre stays within
-  Vec2 ball_bounds;          ///< m: the same for the ball's centre
-  bool ball_walls = false;   ///< the ball's predictions respect the walls (estimators/ball_walls.hpp)
+  Vec2 robot_bounds;               ///< m: half extents a robot's centre stays within
+  Vec2 ball_bounds;                ///< m: the same for the ball's centre
+  bool ball_walls = false;         ///< the ball's predictions respect the walls (estimators/ball_walls.hpp)
 
   // The walls as the ball filters take them.
   BallWalls walls() const { return {ball_walls, ball_bounds, params.ball_wall_restitution}; }

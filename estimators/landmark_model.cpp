@@ -82,8 +82,8 @@ double LandmarkModel::best_half_q(const Observation& o, double fx, double fy, do
   const double gx = fx - x0_, gy = fy - y0_;
   double best = std::numeric_limits<double>::infinity();
   if (gx >= 0.0 && gx < nx_ * h_ && gy >= 0.0 && gy < ny_ * h_) {
-    const std::size_t cell = static_cast<std::size_t>(gx * inv_h_) * static_cast<std::size_t>(ny_) +
-                             static_cast<std::size_t>(gy * inv_h_);
+    const std::size_t cell =
+        static_cast<std::size_t>(gx * inv_h_) * static_cast<std::size_t>(ny_) + static_cast<std::size_t>(gy * inv_h_);
     for (std::uint32_t q = cell_start_[cell]; q < cell_start_[cell + 1]; ++q) {
       best = std::min(best, half_q(o, fx, fy, ufx, ufy, candidates_[q]));
     }
@@ -107,8 +107,8 @@ double LandmarkFrame::log_likelihood(double x, double y, double c, double s) {
   return log_average();
 }
 
-void LandmarkFrame::log_likelihoods(const double* x, const double* y, const double* c, const double* s,
-                                    std::size_t n, double* out) {
+void LandmarkFrame::log_likelihoods(const double* x, const double* y, const double* c, const double* s, std::size_t n,
+                                    double* out) {
   if (obs_.empty() || map_->landmark_count() == 0) {
     for (std::size_t i = 0; i < n; ++i) out[i] = 0.0;
     return;

@@ -102,8 +102,8 @@ class LandmarkFrame {
 // log_w[i] = more(i, landmark_factor[i]), where `more` adds the filter's other factors to that
 // partial sum. A particle off the field (|x| > bounds.x or |y| > bounds.y) gets -infinity in both.
 template <class Cloud, class More>
-void weigh_cloud(LandmarkFrame& landmarks, const Cloud& s, std::size_t n, Vec2 bounds, double alpha,
-                 double* log_w, double* landmark_factor, More&& more) {
+void weigh_cloud(LandmarkFrame& landmarks, const Cloud& s, std::size_t n, Vec2 bounds, double alpha, double* log_w,
+                 double* landmark_factor, More&& more) {
   landmarks.log_likelihoods(s.x.data(), s.y.data(), s.cos_theta.data(), s.sin_theta.data(), n, landmark_factor);
   for (std::size_t i = 0; i < n; ++i) {
     if (std::abs(s.x[i]) > bounds.x || std::abs(s.y[i]) > bounds.y) {

@@ -23,7 +23,8 @@ class NaiveLocalizer final : public Localizer {
     var_xy_ += sm_.odometry_variance_per_metre * step + sm_.odometry_variance_floor;
     var_theta_ += sm_.odometry_variance_per_radian * turn + sm_.odometry_variance_floor;
     var_v_ = dt > 0 ? 2.0 * (sm_.odometry_variance_per_metre * step + sm_.odometry_variance_floor) / (dt * dt) : 0.0;
-    var_omega_ = dt > 0 ? 2.0 * (sm_.odometry_variance_per_radian * turn + sm_.odometry_variance_floor) / (dt * dt) : 0.0;
+    var_omega_ =
+        dt > 0 ? 2.0 * (sm_.odometry_variance_per_radian * turn + sm_.odometry_variance_floor) / (dt * dt) : 0.0;
   }
   const SelfEstimate& estimate() const override { return state_.estimate; }
   Covariance covariance() const override {

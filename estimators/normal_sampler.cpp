@@ -24,7 +24,8 @@ Tables::Tables() {
   x[0] = kV / f;
   x[1] = kR;
   x[kLayers] = 0.0;
-  for (int i = 2; i < kLayers; ++i) x[i] = std::sqrt(-2.0 * std::log(kV / x[i - 1] + std::exp(-0.5 * x[i - 1] * x[i - 1])));
+  for (int i = 2; i < kLayers; ++i)
+    x[i] = std::sqrt(-2.0 * std::log(kV / x[i - 1] + std::exp(-0.5 * x[i - 1] * x[i - 1])));
   for (int i = 0; i < kLayers; ++i) ratio[i] = x[i + 1] / x[i];
 }
 

@@ -36,7 +36,7 @@ inline double standard_normal(Rng& rng) {
   const std::uint64_t r = rng.next_u64();
   const int i = static_cast<int>(r & (ziggurat::kLayers - 1));
   const double u = 2.0 * (static_cast<double>(r >> 11) * 0x1.0p-53) - 1.0;  // in [-1, 1)
-  if (std::abs(u) < t.ratio[i]) return u * t.x[i];  // inside the rectangle of layer i
+  if (std::abs(u) < t.ratio[i]) return u * t.x[i];                          // inside the rectangle of layer i
   return ziggurat::slow_path(rng, i, u);
 }
 

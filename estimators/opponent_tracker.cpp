@@ -29,10 +29,7 @@ constexpr double kNoPair = 1e12;
 
 GnnOpponentTracker::GnnOpponentTracker(const OpponentTrackerParams& p, const SensorModelParams& sensor_model,
                                        double robot_radius)
-    : p_(p),
-      sensor_model_(sensor_model),
-      robot_radius_(robot_radius),
-      filter_(track_filter_params(p), p.max_lag) {
+    : p_(p), sensor_model_(sensor_model), robot_radius_(robot_radius), filter_(track_filter_params(p), p.max_lag) {
   tracks_.reserve(16);
   measurements_.reserve(16);
   positions_.reserve(16);
@@ -83,7 +80,8 @@ void GnnOpponentTracker::look(TimeNs t, const Pose2& observer, const std::vector
   if (p_.late == LateSightings::as_current && has_own_ && t < newest_) t = newest_;
   const SensorModel& sm = sensor_model_;
   measurements_.clear();
-  for (const Vec2& s : sightings) measurements_.push_back(builtin::vision_sighting(sm, observer, s, p_.observer_variance));
+  for (const Vec2& s : sightings)
+    measurements_.push_back(builtin::vision_sighting(sm, observer, s, p_.observer_variance));
   const int n_tracks = static_cast<int>(tracks_.size()), n_sightings = static_cast<int>(measurements_.size());
   counters_.opponent_sightings += measurements_.size();
 
@@ -215,12 +213,17 @@ class NoOpponents final : public OpponentTracker {
 
 std::vector<OpponentTrackerRegistration>& registry() {
   static std::vector<OpponentTrackerRegistration> r = {
-      {"gnn", "constant-velocity Kalman tracks, global nearest-neighbour assignment, M-of-N confirmation, retrodicted late sightings",
+      {"gnn",
+       "constant-velocity Kalman tracks, global nearest-neighbour assignment, M-of-N confirmation, retrodicted late "
+       "sightings",
        [](const OpponentTrackerContext& c) -> std::unique_ptr<OpponentTracker> {
-         return std::make_unique<GnnOpponentTracker>(c.params.opponent_tracker, c.params.sensor_model, c.setup.robot_radius);
+         return std::make_unique<GnnOpponentTracker>(c.params.opponent_tracker, c.params.sensor_model,
+                                                     c.setup.robot_radius);
        }},
       {"none", "tracks no opponents",
-       [](const OpponentTrackerContext&) -> std::unique_ptr<OpponentTracker> { return std::make_unique<NoOpponents>(); }},
+       [](const OpponentTrackerContext&) -> std::unique_ptr<OpponentTracker> {
+         return std::make_unique<NoOpponents>();
+       }},
   };
   return r;
 }
@@ -237,7 +240,8 @@ const OpponentTrackerRegistration* find_opponent_tracker(std::string_view name) 
 
 void register_opponent_tracker(OpponentTrackerRegistration registration) {
   if (!is_name_part(registration.name) || registration.name.size() > 32) {
-    throw InputError("opponent tracker '" + registration.name + "': not allowed; allowed: 1 to 32 letters, digits or '_'");
+    throw InputError("opponent tracker '" + registration.name +
+                     "': not allowed; allowed: 1 to 32 letters, digits or '_'");
   }
   if (find_opponent_tracker(registration.name)) {
     throw InputError("opponent tracker '" + registration.name + "' is registered already");

@@ -20,7 +20,7 @@ namespace wmsim {
 class PosePf {
  public:
   struct State {
-    std::vector<double> x, y, theta;  ///< particles: pose in the field
+    std::vector<double> x, y, theta;           ///< particles: pose in the field
     std::vector<double> cos_theta, sin_theta;  ///< of each particle's heading, kept beside it
     RecoveryState recovery;
     SelfEstimate estimate;
@@ -37,12 +37,11 @@ class PosePf {
   // and resampling.
   void update(State& s, const SensorFrame& frame, Rng& rng);
 
-
  private:
   PosePfParams p_;
   SensorModel sensor_model_;
   const LandmarkModel* landmarks_;  ///< the map, shared
-  LandmarkFrame frame_;              ///< this filter's view of the current frame
+  LandmarkFrame frame_;             ///< this filter's view of the current frame
   Vec2 bounds_;
   ParticleScratch scratch_;
 };

@@ -30,8 +30,8 @@ void displacement_terms(double w, double d, double& a, double& b, double& da, do
     const double phi2 = phi * phi, d2 = d * d;
     a = d * (1.0 - phi2 / 6.0);
     b = d * phi * (0.5 - phi2 / 24.0);
-    da = -d2 * phi / 3.0;              // d/dw of d - w^2 d^3 / 6
-    db = d2 * (0.5 - phi2 / 8.0);      // d/dw of w d^2 / 2 - w^3 d^4 / 24
+    da = -d2 * phi / 3.0;          // d/dw of d - w^2 d^3 / 6
+    db = d2 * (0.5 - phi2 / 8.0);  // d/dw of w d^2 / 2 - w^3 d^4 / 24
     return;
   }
   const double s = std::sin(phi), c = std::cos(phi);

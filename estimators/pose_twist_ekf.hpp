@@ -49,9 +49,15 @@ class PoseTwistEkf {
 
   // At `pose` at rest, P the initial spread squared. The Rng is unused (the particle filters'
   // signature).
-  template <class R> void initialize(State& s, const Pose2& pose, TimeNs t, R&) const { initialize(s, pose, t); }
+  template <class R>
+  void initialize(State& s, const Pose2& pose, TimeNs t, R&) const {
+    initialize(s, pose, t);
+  }
   void initialize(State& s, const Pose2& pose, TimeNs t) const;
-  template <class R> void update(State& s, const SensorFrame& frame, R&) const { update(s, frame); }
+  template <class R>
+  void update(State& s, const SensorFrame& frame, R&) const {
+    update(s, frame);
+  }
   void update(State& s, const SensorFrame& frame) const;
 
   // The single steps, public for the tests.

@@ -207,7 +207,8 @@ std::size_t PoseTwistPf::kld_resample(State& s, std::size_t n, Rng& rng) {
 
   // The copy into the spares, swapped in. Every array has capacity for max_particles (initialize
   // and the constructor sized them so, swaps only exchange them), so the resizes never allocate.
-  const std::array<std::vector<double>*, 8> cloud{&s.x, &s.y, &s.theta, &s.cos_theta, &s.sin_theta, &s.vx, &s.vy, &s.omega};
+  const std::array<std::vector<double>*, 8> cloud{&s.x,         &s.y,  &s.theta, &s.cos_theta,
+                                                  &s.sin_theta, &s.vx, &s.vy,    &s.omega};
   for (std::size_t k = 0; k < cloud.size(); ++k) {
     std::vector<double>& to = scratch_.spare[k];
     to.resize(m);

@@ -59,9 +59,9 @@ class BinSet {
 class PoseTwistPf {
  public:
   struct State {
-    std::vector<double> x, y, theta;   ///< pose in the field
+    std::vector<double> x, y, theta;           ///< pose in the field
     std::vector<double> cos_theta, sin_theta;  ///< of each heading, kept beside it
-    std::vector<double> vx, vy, omega; ///< twist, body frame
+    std::vector<double> vx, vy, omega;         ///< twist, body frame
     RecoveryState recovery;
     SelfEstimate estimate;
     bool initialized = false;
@@ -84,11 +84,11 @@ class PoseTwistPf {
 
   PoseTwistPfParams p_;
   bool kld_ = false;
-  double kld_z_ = 0.0;     ///< the normal quantile of p_.kld.quantile
+  double kld_z_ = 0.0;  ///< the normal quantile of p_.kld.quantile
   BinSet bins_;
   SensorModel sensor_model_;
   const LandmarkModel* landmarks_;  ///< the map, shared
-  LandmarkFrame frame_;              ///< this filter's view of the current frame
+  LandmarkFrame frame_;             ///< this filter's view of the current frame
   Vec2 bounds_;
   ParticleScratch scratch_;
 };

@@ -33,8 +33,8 @@ void TeammatePf::predict(State& s, TimeNs t, Rng& rng) const {
   const double sw = p_.angular_acceleration_sigma * std::sqrt(dt);
   const std::size_t n = s.x.size();
   for (std::size_t i = 0; i < n; ++i) {
-    propagate_pose_twist(s.x[i], s.y[i], s.theta[i], s.cos_theta[i], s.sin_theta[i], s.vx[i], s.vy[i], s.omega[i],
-                         dt, sv, sw, rng);
+    propagate_pose_twist(s.x[i], s.y[i], s.theta[i], s.cos_theta[i], s.sin_theta[i], s.vx[i], s.vy[i], s.omega[i], dt,
+                         sv, sw, rng);
     s.x[i] = std::clamp(s.x[i], -bounds_.x, bounds_.x);
     s.y[i] = std::clamp(s.y[i], -bounds_.y, bounds_.y);
   }

@@ -23,7 +23,7 @@ class TeammatePf {
     std::vector<double> x, y, theta, vx, vy, omega;  ///< pose in the field, body-frame twist
     std::vector<double> cos_theta, sin_theta;        ///< of each heading, kept beside it
     RecoveryState recovery;
-    Pose2 pose;    ///< the estimate: weighted means
+    Pose2 pose;  ///< the estimate: weighted means
     Twist2 twist;
     TimeNs t = 0;
     bool initialized = false;
@@ -31,8 +31,8 @@ class TeammatePf {
   struct Measurement {
     enum class Kind : std::uint8_t { broadcast, sighting };
     Kind kind = Kind::broadcast;
-    Pose2 pose;    ///< broadcast: the teammate's pose; sighting: the observer's estimated pose
-    Twist2 twist;  ///< broadcast: the teammate's twist
+    Pose2 pose;        ///< broadcast: the teammate's pose; sighting: the observer's estimated pose
+    Twist2 twist;      ///< broadcast: the teammate's twist
     Vec2 in_observer;  ///< sighting: the teammate's position in the observer's frame
   };
 
@@ -44,7 +44,6 @@ class TeammatePf {
   // Motion to t (t >= s.t); the estimate is left as it was.
   void predict(State& s, TimeNs t, Rng& rng) const;
   void apply(State& s, const Measurement& m, TimeNs t, Rng& rng);
-
 
  private:
   TeammatePfParams p_;

@@ -64,8 +64,8 @@ class VisionPfTeammates final : public TeammateTracker {
         gate_sq_(c.params.teammate_pf.assignment_gate * c.params.teammate_pf.assignment_gate) {
     // Slots with particle arrays of full size, so the history never allocates while running.
     TeammatePf::State blank;
-    for (auto* v : {&blank.x, &blank.y, &blank.theta, &blank.cos_theta, &blank.sin_theta, &blank.vx, &blank.vy,
-                    &blank.omega}) {
+    for (auto* v :
+         {&blank.x, &blank.y, &blank.theta, &blank.cos_theta, &blank.sin_theta, &blank.vx, &blank.vy, &blank.omega}) {
       v->resize(static_cast<std::size_t>(c.params.teammate_pf.particles));
     }
     buffers_.reserve(static_cast<std::size_t>(n_));
@@ -134,9 +134,10 @@ class VisionPfTeammates final : public TeammateTracker {
     pose = s.pose;
     twist = s.twist;
     t = s.t;
-    if (cov && s.initialized) *cov = cloud_covariance(s.x.size(), s.x.data(), s.y.data(), s.theta.data(), s.cos_theta.data(),
-                                           s.sin_theta.data(), s.vx.data(), s.vy.data(), s.omega.data(), s.pose,
-                                           velocity_in_field(s.twist, s.pose.theta), s.twist.omega);
+    if (cov && s.initialized)
+      *cov = cloud_covariance(s.x.size(), s.x.data(), s.y.data(), s.theta.data(), s.cos_theta.data(),
+                              s.sin_theta.data(), s.vx.data(), s.vy.data(), s.omega.data(), s.pose,
+                              velocity_in_field(s.twist, s.pose.theta), s.twist.omega);
     return s.initialized;
   }
 
@@ -184,7 +185,9 @@ class VisionPfTeammates final : public TeammateTracker {
 
 const ComponentEntry<TeammateTracker> kRawTeammates{
     "raw", "each teammate as it last broadcast itself",
-    [](const ComponentContext& c, Rng&) -> std::unique_ptr<TeammateTracker> { return std::make_unique<RawTeammates>(c); },
+    [](const ComponentContext& c, Rng&) -> std::unique_ptr<TeammateTracker> {
+      return std::make_unique<RawTeammates>(c);
+    },
     [](const EstimatorParams&, int) { return 0.0; }, ""};
 
 const ComponentEntry<TeammateTracker> kVisionPfTeammates{

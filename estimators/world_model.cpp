@@ -47,8 +47,8 @@ void check_component(const std::vector<ComponentEntry<Interface>>& registry, con
 Components make_components(std::string_view variant) {
   const VariantPreset* p = find_variant(variant);
   if (!p) {
-    throw InputError("estimators.variant: '" + std::string(variant) + "' is not allowed; allowed: " +
-                     Choices(variant_names()).describe() + kPluginVariantHint);
+    throw InputError("estimators.variant: '" + std::string(variant) +
+                     "' is not allowed; allowed: " + Choices(variant_names()).describe() + kPluginVariantHint);
   }
   return {p->localization, p->ball, p->teammates, p->time_compensation, p->ball_walls, "gnn"};
 }
@@ -59,12 +59,17 @@ Components resolve_components(const EstimatorParams& p) {
   if (p.ball != "preset") c.ball = p.ball;
   if (p.teammates != "preset") c.teammates = p.teammates;
   c.opponents = p.opponents;
-  if (p.time_compensation == "on") c.time_compensation = true;
-  else if (p.time_compensation == "off") c.time_compensation = false;
+  if (p.time_compensation == "on")
+    c.time_compensation = true;
+  else if (p.time_compensation == "off")
+    c.time_compensation = false;
   else if (p.time_compensation != "preset")
-    throw InputError("estimators.time_compensation: '" + p.time_compensation + "' is not allowed; allowed: one of preset, on or off");
-  if (p.ball_walls == "on") c.ball_walls = true;
-  else if (p.ball_walls == "off") c.ball_walls = false;
+    throw InputError("estimators.time_compensation: '" + p.time_compensation +
+                     "' is not allowed; allowed: one of preset, on or off");
+  if (p.ball_walls == "on")
+    c.ball_walls = true;
+  else if (p.ball_walls == "off")
+    c.ball_walls = false;
   else if (p.ball_walls != "preset")
     throw InputError("estimators.ball_walls: '" + p.ball_walls + "' is not allowed; allowed: one of preset, on or off");
   check_component(localizers(), "estimators.localization", c.localization);
@@ -73,8 +78,8 @@ Components resolve_components(const EstimatorParams& p) {
   if (!find_opponent_tracker(c.opponents)) {
     std::vector<std::string> names;
     for (const auto& r : opponent_trackers()) names.push_back(r.name);
-    throw InputError("estimators.opponents: '" + c.opponents + "' is not allowed; allowed: " + Choices(std::move(names)).describe() +
-                     " (a plugin's tracker needs its plugin: --plugin PATH.so)");
+    throw InputError("estimators.opponents: '" + c.opponents + "' is not allowed; allowed: " +
+                     Choices(std::move(names)).describe() + " (a plugin's tracker needs its plugin: --plugin PATH.so)");
   }
   return c;
 }
@@ -145,9 +150,10 @@ std::vector<WorldModelRegistration>& world_models() {
     std::vector<WorldModelRegistration> builtins;
     for (const VariantPreset& v : variant_presets()) {
       if (v.localization.empty()) continue;
-      builtins.push_back({v.name, v.description, [](const WorldModelContext& c) -> std::unique_ptr<WorldModelInterface> {
-                            return std::make_unique<WorldModel>(c.params, c.setup);
-                          }});
+      builtins.push_back(
+          {v.name, v.description, [](const WorldModelContext& c) -> std::unique_ptr<WorldModelInterface> {
+             return std::make_unique<WorldModel>(c.params, c.setup);
+           }});
     }
     return builtins;
   }();
@@ -234,13 +240,14 @@ struct WorldModel::Impl {
         loc_rng(s.seed, stream_name(s.self, "localization")),
         ball_rng(s.seed, stream_name(s.self, "ball")),
         mates_rng(s.seed, stream_name(s.self, "teammates")) {
-    const ComponentContext context{params,
-                                   setup,
-                                   sensor_model,
-                                   landmarks,
-                                   {s.field_half_extent_walls.x - s.robot_radius, s.field_half_extent_walls.y - s.robot_radius},
-                                   {s.field_half_extent_walls.x - s.ball_radius, s.field_half_extent_walls.y - s.ball_radius},
-                                   comp.ball_walls};
+    const ComponentContext context{
+        params,
+        setup,
+        sensor_model,
+        landmarks,
+        {s.field_half_extent_walls.x - s.robot_radius, s.field_half_extent_walls.y - s.robot_radius},
+        {s.field_half_extent_walls.x - s.ball_radius, s.field_half_extent_walls.y - s.ball_radius},
+        comp.ball_walls};
     ball_walls = context.walls();
     localizer = find_component(localizers(), comp.localization)->make(context, loc_rng);
     ball = find_component(ball_trackers(), comp.ball)->make(context, ball_rng);
@@ -381,7 +388,8 @@ void WorldModel::report(TimeNs now, Report& out) {
     e.covariance = cov;
     if (e.has_covariance && m.comp.time_compensation && now > t) {
       const TeammatePfParams& tp = m.params.teammate_pf;
-      predict_robot_covariance(e.covariance, to_seconds(now - t), tp.linear_acceleration_sigma, tp.angular_acceleration_sigma);
+      predict_robot_covariance(e.covariance, to_seconds(now - t), tp.linear_acceleration_sigma,
+                               tp.angular_acceleration_sigma);
     }
   }
   m.opponents->report(now, m.comp.time_compensation, out.want_covariance, out.opponents);

@@ -18,16 +18,13 @@
 
 namespace wmsim {
 
-
-
-
 // The components of a world model, by their registered names (estimators/components.hpp).
 struct Components {
   std::string localization;
   std::string ball;
   std::string teammates;
   bool time_compensation = true;
-  bool ball_walls = false;  ///< the ball's predictions respect the walls
+  bool ball_walls = false;        ///< the ball's predictions respect the walls
   std::string opponents = "gnn";  ///< a registered opponent tracker (estimators/opponent_tracker.hpp)
 
   friend bool operator==(const Components&, const Components&) = default;
@@ -65,8 +62,6 @@ std::unique_ptr<WorldModelInterface> make_world_model(const EstimatorParams& par
 // Whether the variant is a composition of registered components (the built-ins) rather than a
 // whole world model of a plugin's.
 bool has_components(std::string_view variant);
-
-
 
 // The built-in world model: a localizer, a ball tracker and a teammate tracker composed from the
 // registry (estimators/components.hpp) as its variant names them.

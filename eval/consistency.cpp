@@ -11,8 +11,8 @@ namespace wmsim {
 
 namespace {
 
-const std::vector<std::string> kColumns = {"variant", "network", "target_kind", "quantity", "dof",
-                                           "n", "nees_sum", "inside_95", "singular"};
+const std::vector<std::string> kColumns = {"variant", "network",  "target_kind", "quantity", "dof",
+                                           "n",       "nees_sum", "inside_95",   "singular"};
 
 double nan() { return std::numeric_limits<double>::quiet_NaN(); }
 
@@ -36,17 +36,23 @@ double chi_square_quantile(double p, double dof) {
 
 TargetKind nees_kind(NeesTarget t) {
   switch (t) {
-    case NeesTarget::self_pose: return TargetKind::self;
-    case NeesTarget::teammate_pose: return TargetKind::teammate;
-    default: return TargetKind::ball;
+    case NeesTarget::self_pose:
+      return TargetKind::self;
+    case NeesTarget::teammate_pose:
+      return TargetKind::teammate;
+    default:
+      return TargetKind::ball;
   }
 }
 
 Quantity nees_quantity(NeesTarget t) {
   switch (t) {
-    case NeesTarget::ball_position: return Quantity::position;
-    case NeesTarget::ball_velocity: return Quantity::velocity;
-    default: return Quantity::pose;
+    case NeesTarget::ball_position:
+      return Quantity::position;
+    case NeesTarget::ball_velocity:
+      return Quantity::velocity;
+    default:
+      return Quantity::pose;
   }
 }
 
@@ -118,13 +124,14 @@ NeesTable read_consistency_csv(const std::string& path) {
     auto count = [&](std::size_t c) {
       const double x = t.number(r, col[c]);
       if (!(x >= 0) || x != std::floor(x) || x > 1e15) {
-        throw InputError(where + "column '" + kColumns[c] + "': '" + std::string(t.text(r, col[c])) + "' is not a count");
+        throw InputError(where + "column '" + kColumns[c] + "': '" + std::string(t.text(r, col[c])) +
+                         "' is not a count");
       }
       return static_cast<std::size_t>(x);
     };
     if (count(4) != static_cast<std::size_t>(nees_dof(*target))) {
-      throw InputError(where + "dof " + std::string(t.text(r, col[4])) + " is not " + std::to_string(nees_dof(*target)) +
-                       " for " + std::string(kind) + " " + std::string(quantity));
+      throw InputError(where + "dof " + std::string(t.text(r, col[4])) + " is not " +
+                       std::to_string(nees_dof(*target)) + " for " + std::string(kind) + " " + std::string(quantity));
     }
     NeesSums s;
     s.n = count(5);

@@ -62,9 +62,9 @@ struct NeesSums {
 
 // What the report says of one target's pooled sums.
 struct NeesVerdict {
-  double mean = 0;              ///< average NEES (NaN without samples)
+  double mean = 0;                  ///< average NEES (NaN without samples)
   double band_lo = 0, band_hi = 0;  ///< 95 % band of the average
-  double inside_share = 0;      ///< share inside the 95 % ellipse (ideal 0.95)
+  double inside_share = 0;          ///< share inside the 95 % ellipse (ideal 0.95)
   bool in_band = false;
 };
 NeesVerdict judge_nees(const NeesSums& s, int dof);

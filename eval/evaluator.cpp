@@ -43,8 +43,7 @@ const std::string& Evaluator::name_of(RobotId id) const {
   return options_.robot_names[static_cast<std::size_t>(id)];
 }
 
-void Evaluator::record(TimeNs t, RobotId observer, std::string_view target, TargetKind kind, Quantity q,
-                       double error) {
+void Evaluator::record(TimeNs t, RobotId observer, std::string_view target, TargetKind kind, Quantity q, double error) {
   samples_.of(kind, q).push_back(static_cast<float>(error));
   if (errors_csv_) {
     errors_csv_->cell(to_seconds(t)).cell(name_of(observer)).cell(target).cell(quantity_name(q)).cell(error);
@@ -56,9 +55,9 @@ void Evaluator::check(TimeNs t, RobotId observer, std::string_view target, Quant
   if (finished_) throw std::logic_error("Evaluator: score after finish()");
   // Samples are kept as float32: an error beyond its range would become infinite there.
   if (!std::isfinite(error) || error > std::numeric_limits<float>::max()) {
-    throw std::logic_error("non-finite " + std::string(quantity_name(q)) + " error at t = " +
-                           format_number(to_seconds(t)) + " s: observer " + name_of(observer) + ", target " +
-                           std::string(target) + " (a NaN, infinite or astronomically far estimate)");
+    throw std::logic_error("non-finite " + std::string(quantity_name(q)) +
+                           " error at t = " + format_number(to_seconds(t)) + " s: observer " + name_of(observer) +
+                           ", target " + std::string(target) + " (a NaN, infinite or astronomically far estimate)");
   }
 }
 

@@ -5,7 +5,8 @@
 // Files, in the order finish() writes them (each complete before the next, each renamed into
 // place when whole): errors.csv (only when asked for; rows are written during the run), errors.bin
 // (every sample, see eval/samples.hpp; only when keep_samples), errors.sketch (the samples'
-// quantile sketches, eval/sketch.hpp), consistency.csv (eval/consistency.hpp), summary.csv LAST: its presence marks the run finished.
+// quantile sketches, eval/sketch.hpp), consistency.csv (eval/consistency.hpp), summary.csv LAST: its presence marks the
+// run finished.
 //
 // Non-finite errors: an estimate (or truth) with NaN or infinite components cannot be scored and
 // would poison the statistics, so score_* throws std::logic_error naming the time, observer,
@@ -33,10 +34,10 @@ struct EvaluatorOptions {
   std::vector<std::string> robot_names;  ///< the team, indexed by RobotId; names appear in errors.csv
   double robot_radius = 0.25;            ///< m: I/M = inertia_ratio * radius^2 (docs/thesis.md §6)
   EvaluationParams params;
-  std::string errors_csv_path;           ///< where to write errors.csv; empty: not written
-  std::size_t expected_ticks = 0;        ///< scored periods of the run: the report slots (coverage) and reserved storage
-  bool keep_samples = true;              ///< write errors.bin (every sample); errors.sketch is always written
-  bool opponents = false;                ///< the run has opponents: reserve their samples
+  std::string errors_csv_path;     ///< where to write errors.csv; empty: not written
+  std::size_t expected_ticks = 0;  ///< scored periods of the run: the report slots (coverage) and reserved storage
+  bool keep_samples = true;        ///< write errors.bin (every sample); errors.sketch is always written
+  bool opponents = false;          ///< the run has opponents: reserve their samples
 };
 
 class Evaluator {
@@ -45,8 +46,8 @@ class Evaluator {
 
   // Own pose and twist when target == observer ("self"), else a teammate's. Linear velocities
   // are in the field frame.
-  void score_robot(TimeNs t, RobotId observer, RobotId target, const Pose2& est, Vec2 v_est_in_field,
-                   double omega_est, const Pose2& truth, Vec2 v_true_in_field, double omega_true);
+  void score_robot(TimeNs t, RobotId observer, RobotId target, const Pose2& est, Vec2 v_est_in_field, double omega_est,
+                   const Pose2& truth, Vec2 v_true_in_field, double omega_true);
   // The observer's ball estimate: position and velocity in the field frame.
   void score_ball(TimeNs t, RobotId observer, Vec2 p_est, Vec2 v_est, Vec2 p_true, Vec2 v_true);
 

@@ -21,7 +21,10 @@ void require_finite(std::span<const Vec2> points) {
 }  // namespace
 
 GospaScorer::GospaScorer(double cutoff, double order, double alpha)
-    : cutoff_(cutoff), order_(order), alpha_(alpha), cutoff_p_(std::pow(cutoff, order)),
+    : cutoff_(cutoff),
+      order_(order),
+      alpha_(alpha),
+      cutoff_p_(std::pow(cutoff, order)),
       solver_(std::make_unique<AssignmentSolver>()) {
   if (!(cutoff > 0.0) || !std::isfinite(cutoff) || !(order >= 1.0) || !std::isfinite(order) || !(alpha > 0.0) ||
       !(alpha <= 2.0) || !std::isfinite(cutoff_p_)) {
@@ -43,7 +46,8 @@ GospaScorer::Matching GospaScorer::match(std::span<const Vec2> estimates, std::s
   row_to_col_.resize(estimates.size());
   for (int i = 0; i < rows; ++i) {
     for (int j = 0; j < cols; ++j) {
-      cost_[static_cast<std::size_t>(i) * cols + j] = std::pow(std::min(norm(estimates[i] - truth[j]), cutoff_), order_);
+      cost_[static_cast<std::size_t>(i) * cols + j] =
+          std::pow(std::min(norm(estimates[i] - truth[j]), cutoff_), order_);
     }
   }
   solver_->solve(cost_.data(), rows, cols, row_to_col_.data());
@@ -86,7 +90,8 @@ double GospaScorer::ospa(std::span<const Vec2> estimates, std::span<const Vec2> 
   const std::size_t n = std::max(estimates.size(), truth.size()), m = std::min(estimates.size(), truth.size());
   if (n == 0) return 0.0;
   const Matching mt = match(estimates, truth);
-  const double sum = mt.localization_sum + cutoff_p_ * static_cast<double>(static_cast<std::size_t>(mt.far_pairs) + (n - m));
+  const double sum =
+      mt.localization_sum + cutoff_p_ * static_cast<double>(static_cast<std::size_t>(mt.far_pairs) + (n - m));
   return std::pow(sum / static_cast<double>(n), 1.0 / order_);
 }
 

@@ -24,7 +24,6 @@ double pose_distance(const Pose2& a, const Pose2& b, double inertia_per_mass_m2)
 
 // sqrt(|dv|^2 + domega^2 I/M), m/s, with both linear velocities in the field frame: the RMS
 // difference of the field-frame velocities of the body's points.
-double twist_distance(Vec2 v_a_in_field, double omega_a, Vec2 v_b_in_field, double omega_b,
-                      double inertia_per_mass_m2);
+double twist_distance(Vec2 v_a_in_field, double omega_a, Vec2 v_b_in_field, double omega_b, double inertia_per_mass_m2);
 
 }  // namespace wmsim

@@ -42,7 +42,8 @@ class TempDir {
  public:
   TempDir() {
     std::string tmpl = (fs::temp_directory_path() / "wmsim-plot-XXXXXX").string();
-    if (!::mkdtemp(tmpl.data())) throw std::runtime_error(std::string("cannot create a temporary folder: ") + std::strerror(errno));
+    if (!::mkdtemp(tmpl.data()))
+      throw std::runtime_error(std::string("cannot create a temporary folder: ") + std::strerror(errno));
     path_ = tmpl;
   }
   ~TempDir() {
@@ -104,16 +105,26 @@ std::string panel_title(const Statistic& s) {
 
 std::string panel_ylabel(const Statistic& s) {
   switch (s.quantity) {
-    case Quantity::pose: return "pose error (m-equiv.)";
-    case Quantity::twist: return "twist error (m/s-equiv.)";
-    case Quantity::position: return "position error (m)";
-    case Quantity::velocity: return "velocity error (m/s)";
-    case Quantity::gospa: return "GOSPA (m)";
-    case Quantity::gospa_localization: return "GOSPA localization part (m)";
-    case Quantity::gospa_missed: return "GOSPA missed part (m)";
-    case Quantity::gospa_false: return "GOSPA false part (m)";
-    case Quantity::cardinality_error: return "cardinality error (targets)";
-    case Quantity::ospa: return "OSPA (m)";
+    case Quantity::pose:
+      return "pose error (m-equiv.)";
+    case Quantity::twist:
+      return "twist error (m/s-equiv.)";
+    case Quantity::position:
+      return "position error (m)";
+    case Quantity::velocity:
+      return "velocity error (m/s)";
+    case Quantity::gospa:
+      return "GOSPA (m)";
+    case Quantity::gospa_localization:
+      return "GOSPA localization part (m)";
+    case Quantity::gospa_missed:
+      return "GOSPA missed part (m)";
+    case Quantity::gospa_false:
+      return "GOSPA false part (m)";
+    case Quantity::cardinality_error:
+      return "cardinality error (targets)";
+    case Quantity::ospa:
+      return "OSPA (m)";
   }
   return "error";
 }
@@ -149,9 +160,11 @@ std::string compare_figure_name(const std::string& a, const std::string& b, cons
 void write_compare_figure(const CompareFigure& fig, const std::string& png_path, const PlotOptions& options) {
   const std::size_t ngroups = fig.groups.size();
   if (ngroups == 0) throw std::invalid_argument("write_compare_figure: no groups");
-  if (fig.first != 0 && fig.first != kNumStatistics) throw std::invalid_argument("write_compare_figure: first must be 0 or 6");
+  if (fig.first != 0 && fig.first != kNumStatistics)
+    throw std::invalid_argument("write_compare_figure: first must be 0 or 6");
   for (std::size_t p = 0; p < kNumStatistics; ++p) {
-    if (fig.boxes[fig.first + p].size() != ngroups) throw std::invalid_argument("write_compare_figure: boxes do not match the groups");
+    if (fig.boxes[fig.first + p].size() != ngroups)
+      throw std::invalid_argument("write_compare_figure: boxes do not match the groups");
   }
   TempDir tmp;
   const std::string partial = png_path + ".partial";
@@ -199,8 +212,9 @@ void write_compare_figure(const CompareFigure& fig, const std::string& png_path,
   gp << ")\n";
   // The reading guide goes at the bottom, in small print, drawn with the first panel.
   gp << "set label 100 "
-     << double_quoted("boxes: quartiles (type 7); bar: median; cross: mean; whiskers: the most extreme samples within "
-                      "1.5 IQR of the box; samples beyond are not drawn, their share is printed above the whisker")
+     << double_quoted(
+            "boxes: quartiles (type 7); bar: median; cross: mean; whiskers: the most extreme samples within "
+            "1.5 IQR of the box; samples beyond are not drawn, their share is printed above the whisker")
      << " at screen 0.5,0.018 center font \",9\" tc rgb \"#444444\"\n";
   if (!fig.coverage_notes.empty()) {
     std::string text;
@@ -229,7 +243,8 @@ void write_compare_figure(const CompareFigure& fig, const std::string& png_path,
     }
     const bool log_y = options.log_ratio > 0.0 && med_lo > 0.0 && bottom > 0.0 && med_hi > options.log_ratio * med_lo;
     gp << "set title " << double_quoted(panel_title(kAllStatistics[fig.first + p])) << " font \",12\"\n";
-    gp << "set ylabel " << double_quoted(panel_ylabel(kAllStatistics[fig.first + p]) + (log_y ? ", log scale" : "")) << "\n";
+    gp << "set ylabel " << double_quoted(panel_ylabel(kAllStatistics[fig.first + p]) + (log_y ? ", log scale" : ""))
+       << "\n";
     if (log_y) {
       gp << "set logscale y\nset yrange [" << num(0.8 * bottom) << ":" << num(1.4 * ymax[p]) << "]\n";
     } else {
@@ -247,8 +262,8 @@ void write_compare_figure(const CompareFigure& fig, const std::string& png_path,
       if (!has_rows[p][s]) continue;
       any = true;
       const std::string src = single_quoted(data_file(p, s).string());
-      clauses.push_back(src + " using 1:2:3:4:5 with candlesticks whiskerbars 0.5 lw 1.5 lc rgb \"" +
-                        kSeriesColour[s] + "\" title " + double_quoted(fig.series[s]));
+      clauses.push_back(src + " using 1:2:3:4:5 with candlesticks whiskerbars 0.5 lw 1.5 lc rgb \"" + kSeriesColour[s] +
+                        "\" title " + double_quoted(fig.series[s]));
       clauses.push_back(src + " using 1:6:6:6:6 with candlesticks lw 2.5 lc rgb \"#111111\" notitle");
     }
     for (std::size_t s = 0; s < 2; ++s) {
@@ -293,8 +308,8 @@ void draw_with_gnuplot(const TempDir& tmp, const std::string& script, const std:
     std::string why = run.describe();
     if (WIFEXITED(run.status) && WEXITSTATUS(run.status) == 127) why += " (program not found?)";
     if (run.succeeded()) why = "no image written";
-    throw std::runtime_error(options.gnuplot + " failed drawing " + png_path + " (" + why + "): " +
-                             tail_of(run.output, 2000));
+    throw std::runtime_error(options.gnuplot + " failed drawing " + png_path + " (" + why +
+                             "): " + tail_of(run.output, 2000));
   }
   if (std::rename(partial.c_str(), png_path.c_str()) != 0) {
     throw std::runtime_error("cannot rename " + partial + ": " + std::strerror(errno));
@@ -327,17 +342,17 @@ std::string compare_variants(const std::string& dir, const std::string& a, const
   // B's slice: --against-where; else, within the same sweep, A's; from another sweep, none of A's
   // (whose axes that sweep may not have).
   const Where& where_b = !options.against_where.empty() ? options.against_where
-                         : options.against.empty()       ? options.where
-                                                         : Where{};
-  const SweepIndex index_b =
-      !other_b ? index_a
-      : options.against.empty()
-          ? select_runs(swept_a, at_baseline(swept_a, where_b), options.against_where.empty() ? "--where" : "--against-where")
-          : [&] {
-              const SweepIndex swept_b = scan_sweep(options.against, options.reuse_stale);
-              return select_runs(swept_b, at_baseline(swept_b, where_b),
-                                 options.against_where.empty() ? "--where" : "--against-where");
-            }();
+                         : options.against.empty()      ? options.where
+                                                        : Where{};
+  const SweepIndex index_b = !other_b ? index_a
+                             : options.against.empty()
+                                 ? select_runs(swept_a, at_baseline(swept_a, where_b),
+                                               options.against_where.empty() ? "--where" : "--against-where")
+                                 : [&] {
+                                     const SweepIndex swept_b = scan_sweep(options.against, options.reuse_stale);
+                                     return select_runs(swept_b, at_baseline(swept_b, where_b),
+                                                        options.against_where.empty() ? "--where" : "--against-where");
+                                   }();
   require_one_cell(index_a, "compare");
   require_one_cell(index_b, "compare");
   const std::array<const SweepIndex*, 2> index = {&index_a, &index_b};
@@ -346,7 +361,8 @@ std::string compare_variants(const std::string& dir, const std::string& a, const
   for (std::size_t s = 0; s < 2; ++s) {
     const SweepIndex& ix = *index[s];
     if (std::none_of(ix.runs.begin(), ix.runs.end(), [&](const SweepJob& r) { return r.variant() == variant[s]; })) {
-      throw InputError(ix.dir + ": no finished runs of variant '" + variant[s] + "' under " + (fs::path(ix.dir) / "runs").string());
+      throw InputError(ix.dir + ": no finished runs of variant '" + variant[s] + "' under " +
+                       (fs::path(ix.dir) / "runs").string());
     }
   }
   std::vector<std::string> groups;
@@ -354,11 +370,13 @@ std::string compare_variants(const std::string& dir, const std::string& a, const
     for (const auto& n : index_a.networks()) {
       if (index_a.has(a, n) && index_b.has(b, n)) groups.push_back(n);
     }
-    if (groups.empty()) throw InputError(dir + ": variants " + a + " and " + b + " share no network with finished runs");
+    if (groups.empty())
+      throw InputError(dir + ": variants " + a + " and " + b + " share no network with finished runs");
   } else {
     for (std::size_t s = 0; s < 2; ++s) {
       if (!index[s]->has(variant[s], options.network)) {
-        throw InputError(index[s]->dir + ": no finished runs of variant '" + variant[s] + "' on network '" + options.network + "'");
+        throw InputError(index[s]->dir + ": no finished runs of variant '" + variant[s] + "' on network '" +
+                         options.network + "'");
       }
     }
     groups.push_back(options.network);
@@ -385,7 +403,8 @@ std::string compare_variants(const std::string& dir, const std::string& a, const
   fig.groups = groups;
   std::string nets;
   for (std::size_t g = 0; g < groups.size(); ++g) nets += (g ? ", " : "") + groups[g];
-  fig.title = fig.series[0] + " vs " + fig.series[1] + " (" + (groups.size() == 1 ? nets + " network" : "networks " + nets) + ")";
+  fig.title = fig.series[0] + " vs " + fig.series[1] + " (" +
+              (groups.size() == 1 ? nets + " network" : "networks " + nets) + ")";
   {
     const auto code = [](const SweepIndex& ix, const std::string& v) {
       const auto it = ix.made_by.find(v);
@@ -449,8 +468,8 @@ std::string opponents_figure_path(const std::string& png) {
 // ----- sensitivity figures -----------------------------------------------------------------
 
 std::string sensitivity_figure_name(const std::string& x, const Statistic& statistic, const Where& where) {
-  std::string name = "sensitivity-" + file_name_part(x) + "-" +
-                     std::string(target_kind_name(statistic.kind)) + "-" + std::string(quantity_name(statistic.quantity));
+  std::string name = "sensitivity-" + file_name_part(x) + "-" + std::string(target_kind_name(statistic.kind)) + "-" +
+                     std::string(quantity_name(statistic.quantity));
   if (!where.empty()) name += "-" + where_label(where);
   return name + ".png";
 }
@@ -465,14 +484,16 @@ std::string plot_sensitivity(const std::string& dir, const SensitivityOptions& o
                                    : "; its axes: " + keys));
   }
   for (const auto& [k, v] : options.where) {
-    if (k == options.x) throw InputError("--where " + k + "=" + v + ": " + k + " is the x axis; it cannot also be fixed");
+    if (k == options.x)
+      throw InputError("--where " + k + "=" + v + ": " + k + " is the x axis; it cannot also be fixed");
   }
   const SweepIndex index = select_runs(all_runs, at_baseline(all_runs, options.where, options.x));
   require_one_cell(index, "plot", options.x);
   std::size_t axis = 0;
   while (index.axes[axis].key != options.x) ++axis;
   std::vector<std::string> xs = index.values_of(options.x);
-  if (xs.empty()) throw InputError("plot: no finished runs in " + dir + (options.where.empty() ? "" : " in that slice"));
+  if (xs.empty())
+    throw InputError("plot: no finished runs in " + dir + (options.where.empty() ? "" : " in that slice"));
   if (xs.size() < 2) {
     throw InputError("--x " + options.x + ": the finished runs hold one value of it (" + xs.front() +
                      "); a sensitivity figure needs two or more (sweep more values with --grid " + options.x + "=...)");
@@ -516,11 +537,13 @@ std::string plot_sensitivity(const std::string& dir, const SensitivityOptions& o
   const bool log_x = numeric && xlo > 0 && xhi >= 10 * xlo;
 
   TempDir tmp;
-  const std::string png = (fs::path(dir) / "figures" / sensitivity_figure_name(options.x, options.statistic, options.where)).string();
+  const std::string png =
+      (fs::path(dir) / "figures" / sensitivity_figure_name(options.x, options.statistic, options.where)).string();
   std::ostringstream csv;
   csv << "variant,network," << csv_field(options.x) << ",seeds,n,q1,median,q3,mean\n";
   std::vector<std::vector<bool>> has(networks.size(), std::vector<bool>(variants.size(), false));
-  double med_lo = std::numeric_limits<double>::infinity(), med_hi = 0, ymax = 0, ymin = std::numeric_limits<double>::infinity();
+  double med_lo = std::numeric_limits<double>::infinity(), med_hi = 0, ymax = 0,
+         ymin = std::numeric_limits<double>::infinity();
   for (std::size_t n = 0; n < networks.size(); ++n) {
     for (std::size_t v = 0; v < variants.size(); ++v) {
       std::ostringstream data;
@@ -590,7 +613,8 @@ std::string plot_sensitivity(const std::string& dir, const SensitivityOptions& o
     std::vector<std::string> clauses;
     for (std::size_t v = 0; v < variants.size(); ++v) {
       if (!has[n][v]) continue;
-      const std::string src = single_quoted((tmp.path() / ("line-" + std::to_string(n) + "-" + std::to_string(v) + ".dat")).string());
+      const std::string src =
+          single_quoted((tmp.path() / ("line-" + std::to_string(n) + "-" + std::to_string(v) + ".dat")).string());
       const std::string colour = kPalette[v % std::size(kPalette)];
       clauses.push_back(src + " using 1:2:4 with filledcurves lc rgb \"" + colour + "\" notitle");
       clauses.push_back(src + " using 1:3 with linespoints lw 2 pt 7 ps 0.9 lc rgb \"" + colour + "\" title " +
@@ -627,8 +651,8 @@ std::string plot_over_time(const std::string& run_dir, TargetKind target, const 
   std::vector<std::vector<std::ostringstream>> out(panels.size());
   for (std::size_t r = 0; r < t.rows(); ++r) {
     const std::string_view who = t.text(r, 2);
-    const bool of_kind = target == TargetKind::self ? who == "self"
-                         : target == TargetKind::ball ? who == "ball"
+    const bool of_kind = target == TargetKind::self        ? who == "self"
+                         : target == TargetKind::ball      ? who == "ball"
                          : target == TargetKind::opponents ? who == "opponents"
                                                            : who != "self" && who != "ball" && who != "opponents";
     if (!of_kind) continue;
@@ -661,17 +685,21 @@ std::string plot_over_time(const std::string& run_dir, TargetKind target, const 
   const std::string png = (fs::path(run_dir) / ("time-" + std::string(target_kind_name(target)) + ".png")).string();
   const std::size_t cols = panels.size() > 2 ? 3 : panels.size(), rows = (panels.size() + cols - 1) / cols;
   std::ostringstream gp;
-  gp << "set terminal pngcairo size " << options.width_px << "," << options.height_px << " font \"DejaVu Sans,11\" noenhanced\n";
+  gp << "set terminal pngcairo size " << options.width_px << "," << options.height_px
+     << " font \"DejaVu Sans,11\" noenhanced\n";
   gp << "set output " << single_quoted(png + ".partial") << "\n";
-  gp << "set encoding utf8\nset grid ytics lc rgb \"#dddddd\" lw 1\nset border 3 lc rgb \"#555555\"\nset tics nomirror\n";
+  gp << "set encoding utf8\nset grid ytics lc rgb \"#dddddd\" lw 1\nset border 3 lc rgb \"#555555\"\nset tics "
+        "nomirror\n";
   gp << "set xlabel \"t (s)\"\nset yrange [0:*]\n";
   gp << "set multiplot layout " << rows << "," << cols << " columnsfirst title "
-     << double_quoted(folder_name(run_dir) + ": " + std::string(target_kind_name(target)) + " errors over time, per observer")
+     << double_quoted(folder_name(run_dir) + ": " + std::string(target_kind_name(target)) +
+                      " errors over time, per observer")
      << " font \",13\" margins 0.06,0.98,0.08,0.86 spacing 0.07,0.12\n";
   for (std::size_t p = 0; p < panels.size(); ++p) {
     gp << "set title " << double_quoted(panel_title(panels[p])) << " font \",12\"\n";
     gp << "set ylabel " << double_quoted(panel_ylabel(panels[p])) << "\n";
-    gp << (p == 0 ? "set key at screen 0.5,0.925 center center horizontal maxrows 1 samplen 2.5 width 2\n" : "unset key\n");
+    gp << (p == 0 ? "set key at screen 0.5,0.925 center center horizontal maxrows 1 samplen 2.5 width 2\n"
+                  : "unset key\n");
     std::vector<std::string> clauses;
     for (std::size_t k = 0; k < out[p].size(); ++k) {
       clauses.push_back(single_quoted(file(p, k).string()) + " using 1:2 with lines lw 1 lc rgb \"" +
@@ -699,16 +727,18 @@ std::string plot_consistency(const std::string& dir, const std::vector<Consisten
     return std::make_pair(network_rank(a), a) < std::make_pair(network_rank(b), b);
   });
   TempDir tmp;
-  const std::string png = (fs::path(dir) / "figures" /
-                           (where.empty() ? std::string("consistency.png") : "consistency-" + where_label(where) + ".png"))
-                              .string();
+  const std::string png =
+      (fs::path(dir) / "figures" /
+       (where.empty() ? std::string("consistency.png") : "consistency-" + where_label(where) + ".png"))
+          .string();
   const double width = 0.8 / static_cast<double>(networks.size());
   for (std::size_t t = 0; t < kNumNeesTargets; ++t) {
     for (std::size_t n = 0; n < networks.size(); ++n) {
       std::ofstream out(tmp.path() / ("bars-" + std::to_string(t) + "-" + std::to_string(n) + ".dat"));
       for (const ConsistencyBar& b : bars) {
         if (b.target != t || b.network != networks[n]) continue;
-        const auto v = static_cast<std::size_t>(std::find(variants.begin(), variants.end(), b.variant) - variants.begin());
+        const auto v =
+            static_cast<std::size_t>(std::find(variants.begin(), variants.end(), b.variant) - variants.begin());
         const double x = static_cast<double>(v) - 0.4 + width * (static_cast<double>(n) + 0.5);
         out << num(x) << ' ' << num(b.inside_share) << '\n';
       }
@@ -719,25 +749,31 @@ std::string plot_consistency(const std::string& dir, const std::vector<Consisten
   const int w = std::max(options.width_px, 90 * static_cast<int>(variants.size()) * 2);
   gp << "set terminal pngcairo size " << w << "," << options.height_px << " font \"DejaVu Sans,11\" noenhanced\n";
   gp << "set output " << single_quoted(png + ".partial") << "\n";
-  gp << "set encoding utf8\nset grid ytics lc rgb \"#dddddd\" lw 1\nset border 3 lc rgb \"#555555\"\nset tics nomirror\n";
+  gp << "set encoding utf8\nset grid ytics lc rgb \"#dddddd\" lw 1\nset border 3 lc rgb \"#555555\"\nset tics "
+        "nomirror\n";
   gp << "set style fill solid 0.85 noborder\nset boxwidth " << num(0.95 * width) << " absolute\n";
   gp << "set yrange [0:1.05]\nset ylabel \"share of samples inside the 95 % ellipse\"\n";
   gp << "set xrange [-0.6:" << num(static_cast<double>(variants.size()) - 0.4) << "]\nset xtics (";
   for (std::size_t v = 0; v < variants.size(); ++v) gp << (v ? ", " : "") << double_quoted(variants[v]) << " " << v;
   gp << ")\n";
-  std::string title = "Consistency of the reported covariances: share of NEES samples inside the 95 % ellipse (ideal 0.95, dashed)";
+  std::string title =
+      "Consistency of the reported covariances: share of NEES samples inside the 95 % ellipse (ideal 0.95, dashed)";
   if (!where.empty()) title += " (" + where_text(where) + ")";
-  gp << "set multiplot layout 2,2 title " << double_quoted(title) << " font \",13\" margins 0.06,0.98,0.07,0.88 spacing 0.07,0.1\n";
+  gp << "set multiplot layout 2,2 title " << double_quoted(title)
+     << " font \",13\" margins 0.06,0.98,0.07,0.88 spacing 0.07,0.1\n";
   for (std::size_t t = 0; t < kNumNeesTargets; ++t) {
     const NeesTarget target = kNeesTargets[t];
-    gp << "set title " << double_quoted(std::string(target_kind_name(nees_kind(target))) + " " +
-                                        std::string(quantity_name(nees_quantity(target))) + " (" +
-                                        std::to_string(nees_dof(target)) + " dof)")
+    gp << "set title "
+       << double_quoted(std::string(target_kind_name(nees_kind(target))) + " " +
+                        std::string(quantity_name(nees_quantity(target))) + " (" + std::to_string(nees_dof(target)) +
+                        " dof)")
        << " font \",12\"\n";
-    gp << (t == 0 ? "set key at screen 0.5,0.945 center center horizontal maxrows 1 samplen 2.5 width 2\n" : "unset key\n");
+    gp << (t == 0 ? "set key at screen 0.5,0.945 center center horizontal maxrows 1 samplen 2.5 width 2\n"
+                  : "unset key\n");
     std::vector<std::string> clauses;
     for (std::size_t n = 0; n < networks.size(); ++n) {
-      const std::string src = single_quoted((tmp.path() / ("bars-" + std::to_string(t) + "-" + std::to_string(n) + ".dat")).string());
+      const std::string src =
+          single_quoted((tmp.path() / ("bars-" + std::to_string(t) + "-" + std::to_string(n) + ".dat")).string());
       clauses.push_back(src + " using 1:2 with boxes lc rgb \"" + std::string(kPalette[n % std::size(kPalette)]) +
                         "\" title " + double_quoted(networks[n]));
     }
@@ -750,7 +786,8 @@ std::string plot_consistency(const std::string& dir, const std::vector<Consisten
 }
 
 void write_robustness_figure(const RobustnessFigure& fig, const std::string& png_path, const PlotOptions& options) {
-  if (fig.panels.empty() || fig.xs.empty()) throw std::runtime_error("a robustness figure needs values and panels: " + png_path);
+  if (fig.panels.empty() || fig.xs.empty())
+    throw std::runtime_error("a robustness figure needs values and panels: " + png_path);
   TempDir tmp;
   const std::size_t panels = fig.panels.size();
   const std::size_t cols = std::min<std::size_t>(panels, 3), rows = (panels + cols - 1) / cols;
@@ -760,10 +797,10 @@ void write_robustness_figure(const RobustnessFigure& fig, const std::string& png
   gp << "set terminal pngcairo size " << std::max<int>(panel_px * static_cast<int>(cols), 640) << ","
      << options.height_px * static_cast<int>(rows) / 2 + 120 << " font \"DejaVu Sans,11\" noenhanced\n";
   gp << "set output " << single_quoted(png_path + ".partial") << "\n";
-  gp << "set encoding utf8\nset grid ytics lc rgb \"#dddddd\" lw 1\nset border 3 lc rgb \"#555555\"\nset tics nomirror\n";
+  gp << "set encoding utf8\nset grid ytics lc rgb \"#dddddd\" lw 1\nset border 3 lc rgb \"#555555\"\nset tics "
+        "nomirror\n";
   gp << "set style fill transparent solid 0.18 noborder\n";
-  gp << "set xlabel " << double_quoted(fig.x_label)
-     << " offset 0,-0.6\n";
+  gp << "set xlabel " << double_quoted(fig.x_label) << " offset 0,-0.6\n";
   gp << "set xrange [0.5:" << num(static_cast<double>(fig.xs.size()) + 0.5) << "]\n";
   gp << "set xtics (";
   for (std::size_t k = 0; k < fig.xs.size(); ++k) {
@@ -799,8 +836,8 @@ void write_robustness_figure(const RobustnessFigure& fig, const std::string& png
       if (data.str().empty()) continue;
       const std::string src = single_quoted(file.string());
       clauses.push_back(src + " using 1:2:4 with filledcurves lc rgb \"" + kSeriesColour[s] + "\" notitle");
-      clauses.push_back(src + " using 1:3 with linespoints lw 2 pt 7 ps 0.9 lc rgb \"" + kSeriesColour[s] + "\" title " +
-                        double_quoted(panel.series[s]));
+      clauses.push_back(src + " using 1:3 with linespoints lw 2 pt 7 ps 0.9 lc rgb \"" + kSeriesColour[s] +
+                        "\" title " + double_quoted(panel.series[s]));
     }
     gp << "set title " << double_quoted(panel.title) << " font \",12\"\n";
     gp << "set ylabel " << double_quoted(panel_ylabel(panel.statistic)) << "\n";
@@ -811,8 +848,8 @@ void write_robustness_figure(const RobustnessFigure& fig, const std::string& png
       const std::string& v = panel.verdicts[k];
       const char* mark = v == "agrees" ? "✓" : v == "differs" ? "✗" : v == "inconclusive" ? "?" : "–";
       const char* colour = v == "agrees" ? "#55A868" : v == "differs" ? "#C44E52" : "#777777";
-      gp << "set label " << k + 1 << " " << double_quoted(mark) << " at first " << k + 1 << ", graph 0.93 center font \",14\" tc rgb \""
-         << colour << "\"\n";
+      gp << "set label " << k + 1 << " " << double_quoted(mark) << " at first " << k + 1
+         << ", graph 0.93 center font \",14\" tc rgb \"" << colour << "\"\n";
     }
     write_plot(gp, clauses);
     gp << "unset label\n";

@@ -29,8 +29,8 @@ struct PlotOptions {
   std::string gnuplot = "gnuplot";  ///< the gnuplot program (looked up in PATH)
   int width_px = 1500;              ///< PNG size, pixels
   int height_px = 950;
-  double log_ratio = 8.0;           ///< log y axis in a panel whose largest median exceeds its smallest this
-                                    ///< many times; 0: always linear
+  double log_ratio = 8.0;  ///< log y axis in a panel whose largest median exceeds its smallest this
+                           ///< many times; 0: always linear
 };
 
 struct CompareOptions {
@@ -123,14 +123,14 @@ std::string plot_consistency(const std::string& dir, const std::vector<Consisten
 // A robustness figure (report.md's "Robustness of the verdicts", eval/robustness.hpp): one
 // finding along one parameter. The values stand side by side, labelled; each panel (a check
 // whose verdict changes) draws the pooled median (line) and quartiles (band) of its two variants
-// and the check's verdict at each value (a tick, a cross or a query); a dashed line between two values marks each flip of the
-// finding's verdict, a grey one the baseline.
+// and the check's verdict at each value (a tick, a cross or a query); a dashed line between two values marks each flip
+// of the finding's verdict, a grey one the baseline.
 struct RobustnessPanel {
   std::string title;
   Statistic statistic{TargetKind::ball, Quantity::position};  ///< for the y axis's label
-  std::array<std::string, 2> series;                        ///< the check's variants A and B
-  std::array<std::vector<Summary>, 2> values;               ///< [series][value]; n == 0: no data
-  std::vector<std::string> verdicts;                        ///< the check's verdict at each value
+  std::array<std::string, 2> series;                          ///< the check's variants A and B
+  std::array<std::vector<Summary>, 2> values;                 ///< [series][value]; n == 0: no data
+  std::vector<std::string> verdicts;                          ///< the check's verdict at each value
 };
 struct RobustnessFigure {
   std::string title;
@@ -138,7 +138,7 @@ struct RobustnessFigure {
   std::vector<std::string> xs;        ///< the values, in order
   std::vector<std::string> verdicts;  ///< the finding's verdict at each value
   std::size_t baseline = 0;
-  std::vector<std::size_t> flips;     ///< k: the verdict at xs[k] is not that at xs[k - 1]
+  std::vector<std::size_t> flips;  ///< k: the verdict at xs[k] is not that at xs[k - 1]
   std::vector<RobustnessPanel> panels;
 };
 // Draws fig into png_path; throws std::runtime_error when gnuplot cannot be run or fails.

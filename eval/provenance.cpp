@@ -16,9 +16,7 @@ namespace {
 
 std::string short_hash(const std::string& h) { return h.substr(0, 12); }
 
-std::string plugin_label(const PluginIdentity& p) {
-  return fs::path(p.path).filename().string() + " (" + p.name + ")";
-}
+std::string plugin_label(const PluginIdentity& p) { return fs::path(p.path).filename().string() + " (" + p.name + ")"; }
 
 }  // namespace
 
@@ -67,7 +65,8 @@ std::optional<RunIdentity> read_provenance(const std::string& run_dir) {
   const std::string text = read_file_bounded(path.string(), 1u << 20, "provenance file");
   const auto where = [&](const YAML::Node& n, const std::string& key) {
     const YAML::Mark m = n.Mark();
-    return path.string() + (m.is_null() ? std::string() : ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1)) +
+    return path.string() +
+           (m.is_null() ? std::string() : ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1)) +
            ": " + key;
   };
   try {
@@ -106,7 +105,8 @@ std::optional<RunIdentity> read_provenance(const std::string& run_dir) {
     id.scenario_sha256 = text_of(root, "scenario_sha256", "");
     return id;
   } catch (const YAML::Exception& e) {
-    throw InputError(path.string() + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) + ": " + e.msg);
+    throw InputError(path.string() + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
+                     ": " + e.msg);
   }
 }
 

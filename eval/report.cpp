@@ -70,7 +70,8 @@ SweepStats gather(const SweepIndex& index) {
       for (std::size_t i = 0; i < kNumStatistics; ++i) cov[i] = pooled.coverage(i);
       if (pooled.has_opponents()) {
         auto& opp = st.opponents[{v, n}];
-        for (std::size_t i = kNumStatistics; i < kNumAllStatistics; ++i) opp[i - kNumStatistics] = pooled.stats[i].summary;
+        for (std::size_t i = kNumStatistics; i < kNumAllStatistics; ++i)
+          opp[i - kNumStatistics] = pooled.stats[i].summary;
       }
       NeesTable nees{};
       bool any = false;
@@ -210,9 +211,12 @@ std::string stat_name(const Statistic& s) {
 std::string describe_check(const FindingCheck& c) {
   const std::string s = stat_name(c.statistic);
   switch (c.expect) {
-    case Expectation::lower: return s + ": " + c.b + " lower than " + c.a;
-    case Expectation::higher: return s + ": " + c.b + " higher than " + c.a;
-    case Expectation::similar: return s + ": " + c.b + " close to " + c.a;
+    case Expectation::lower:
+      return s + ": " + c.b + " lower than " + c.a;
+    case Expectation::higher:
+      return s + ": " + c.b + " higher than " + c.a;
+    case Expectation::similar:
+      return s + ": " + c.b + " close to " + c.a;
     case Expectation::gain_shrinks:
       return s + ": gain of " + c.b + " over " + c.a + " smaller than on " + c.reference_network;
   }
@@ -283,8 +287,9 @@ void write_finding(std::ostream& md, const FindingResult& fr, const std::string&
     const auto& c = r.check;
     md << "| " << describe_check(c) << " | " << c.network << " | ";
     if (r.verdict == Verdict::not_run && r.ran) {
-      md << fmt(r.pooled_a.median) << " | " << fmt(r.pooled_b.median) << " | – | – | – | – | – | – | no estimates to compare (n = "
-         << r.pooled_a.n << " for A, " << r.pooled_b.n << " for B) |\n";
+      md << fmt(r.pooled_a.median) << " | " << fmt(r.pooled_b.median)
+         << " | – | – | – | – | – | – | no estimates to compare (n = " << r.pooled_a.n << " for A, " << r.pooled_b.n
+         << " for B) |\n";
       continue;
     }
     if (r.verdict == Verdict::not_run) {
@@ -322,19 +327,27 @@ void write_finding(std::ostream& md, const FindingResult& fr, const std::string&
   if (similar) md << "; \"close to\" means within ±" << fmt(100.0 * similar_tolerance, "%.0f") << " % of A's median";
   md << ".\n\n**Verdict: " << verdict_name(fr.verdict) << "**";
   switch (fr.verdict) {
-    case Verdict::agrees: md << " (every check agrees)"; break;
-    case Verdict::differs: md << " (at least one check points the other way)"; break;
-    case Verdict::inconclusive: md << " (not every check is decided)"; break;
-    case Verdict::not_run: md << " (the sweep lacks these variants or networks)"; break;
+    case Verdict::agrees:
+      md << " (every check agrees)";
+      break;
+    case Verdict::differs:
+      md << " (at least one check points the other way)";
+      break;
+    case Verdict::inconclusive:
+      md << " (not every check is decided)";
+      break;
+    case Verdict::not_run:
+      md << " (the sweep lacks these variants or networks)";
+      break;
   }
   md << "\n\n";
 }
 
-
 // The comparison figure of a finding (DIR/figures/compare-*.png), if the report draws figures and
 // `own`, the slice of the sweep in DIR alone (not the ones pooled with it), holds both variants
 // on its network; its file name, or empty.
-std::string finding_figure(const std::string& dir, const SweepIndex& own, const Finding& f, const ReportOptions& options) {
+std::string finding_figure(const std::string& dir, const SweepIndex& own, const Finding& f,
+                           const ReportOptions& options) {
   if (!options.figures) return "";
   const SweepIndex& index = own;
   const bool all = f.figure_network == "all";
@@ -399,9 +412,11 @@ void write_consistency(std::ostream& md, const std::string& dir, const SweepInde
       if (s.n) bars.push_back({key.first, key.second, k, static_cast<double>(s.inside) / static_cast<double>(s.n)});
     }
   }
-  if (options.figures && !bars.empty()) figure = fs::path(plot_consistency(dir, bars, options.where, options.plot)).filename().string();
+  if (options.figures && !bars.empty())
+    figure = fs::path(plot_consistency(dir, bars, options.where, options.plot)).filename().string();
   if (!figure.empty()) md << "![consistency](figures/" << figure << ")\n\n";
-  md << "| variant | network | target | dof | n | average NEES | 95 % band | in band | inside 95 % ellipse | singular |\n"
+  md << "| variant | network | target | dof | n | average NEES | 95 % band | in band | inside 95 % ellipse | singular "
+        "|\n"
      << "|---|---|---|--:|--:|--:|---|---|--:|--:|\n";
   for (std::size_t k = 0; k < kNumNeesTargets; ++k) {
     for (const auto& [variant, network] : canonical_keys) {
@@ -412,8 +427,10 @@ void write_consistency(std::ostream& md, const std::string& dir, const SweepInde
       md << "| " << variant << " | " << network << " | " << target_kind_name(nees_kind(t)) << " "
          << quantity_name(nees_quantity(t)) << " | " << nees_dof(t) << " | " << s.n << " | " << fmt(v.mean, "%.3g")
          << " | [" << fmt(v.band_lo, "%.3f") << ", " << fmt(v.band_hi, "%.3f") << "] | "
-         << (s.n == 0 ? "–" : v.in_band ? "yes" : (v.mean > v.band_hi ? "no (over)" : "no (under)")) << " | "
-         << fmt(s.n ? v.inside_share : std::nan(""), "%.3f") << " | " << s.singular << " |\n";
+         << (s.n == 0    ? "–"
+             : v.in_band ? "yes"
+                         : (v.mean > v.band_hi ? "no (over)" : "no (under)"))
+         << " | " << fmt(s.n ? v.inside_share : std::nan(""), "%.3f") << " | " << s.singular << " |\n";
     }
   }
   md << "\n";
@@ -446,7 +463,8 @@ void write_walls(std::ostream& md, const SweepIndex& full, const ReportOptions& 
      << "Every ball variant with estimators.ball_walls off (predictions at constant velocity without limit) and on "
         "(they bounce off the walls), pooled over seeds and robots: the mean and the tail (95th percentile), which "
         "an unseen ball extrapolated out of the field inflates.\n\n"
-     << "| variant | network | position mean off | on | position p95 off | on | velocity mean off | on | velocity p95 off | on |\n"
+     << "| variant | network | position mean off | on | position p95 off | on | velocity mean off | on | velocity p95 "
+        "off | on |\n"
      << "|---|---|--:|--:|--:|--:|--:|--:|--:|--:|\n";
   const std::size_t pos = statistic_index(TargetKind::ball, Quantity::position);
   const std::size_t vel = statistic_index(TargetKind::ball, Quantity::velocity);
@@ -468,14 +486,15 @@ void write_walls(std::ostream& md, const SweepIndex& full, const ReportOptions& 
 // Whether the sweep ran both variants a finding compares.
 bool ran_both(const SweepIndex& index, const Finding& f) { return has_variant(index, f.a) && has_variant(index, f.b); }
 
-void write_beyond(std::ostream& md, const std::string& dir, const SweepIndex& index, const SweepIndex& own, const SweepIndex& full,
-                  const SweepStats& st, const ReportOptions& options) {
+void write_beyond(std::ostream& md, const std::string& dir, const SweepIndex& index, const SweepIndex& own,
+                  const SweepIndex& full, const SweepStats& st, const ReportOptions& options) {
   std::vector<const Hypothesis*> hypotheses;
   for (const Hypothesis& h : beyond_thesis_hypotheses())
     if (ran_both(index, h.finding)) hypotheses.push_back(&h);
   const Finding best = best_variant_finding(index.networks());
   const bool has_best = has_variant(index, "U") && has_variant(index, "T");
-  const bool walls_axis = std::any_of(full.axes.begin(), full.axes.end(), [](const GridAxis& a) { return a.key == "estimators.ball_walls"; });
+  const bool walls_axis = std::any_of(full.axes.begin(), full.axes.end(),
+                                      [](const GridAxis& a) { return a.key == "estimators.ball_walls"; });
   if (hypotheses.empty() && !has_best && !walls_axis) return;
   md << "## Beyond the thesis\n\n"
      << "Each hypothesis puts a new component's variant against the variant it changes one part of, judged by the "
@@ -497,7 +516,8 @@ void write_beyond(std::ostream& md, const std::string& dir, const SweepIndex& in
   }
   if (has_best) {
     const FindingResult r = evaluate(st, {best}, options).front();
-    write_finding(md, r, finding_figure(dir, own, best, options), options.similar_tolerance, "The best variant", "Goal");
+    write_finding(md, r, finding_figure(dir, own, best, options), options.similar_tolerance, "The best variant",
+                  "Goal");
     md << "Means and 95th percentiles, pooled over seeds (95th percentiles need runs recorded at level samples or "
           "above):\n\n"
        << "| target | network | mean T | mean U | U/T | p95 T | p95 U | U/T |\n|---|---|--:|--:|--:|--:|--:|--:|\n";
@@ -519,10 +539,14 @@ void write_beyond(std::ostream& md, const std::string& dir, const SweepIndex& in
 
 std::string_view verdict_name(Verdict v) {
   switch (v) {
-    case Verdict::agrees: return "agrees";
-    case Verdict::differs: return "differs";
-    case Verdict::inconclusive: return "inconclusive";
-    case Verdict::not_run: return "not run";
+    case Verdict::agrees:
+      return "agrees";
+    case Verdict::differs:
+      return "differs";
+    case Verdict::inconclusive:
+      return "inconclusive";
+    case Verdict::not_run:
+      return "not run";
   }
   return "?";
 }
@@ -530,40 +554,71 @@ std::string_view verdict_name(Verdict v) {
 const std::vector<Finding>& thesis_findings() {
   using E = Expectation;
   static const std::vector<Finding> findings = {
-      {1, "O", "P", "good",
+      {1,
+       "O",
+       "P",
+       "good",
        "O vs P (good network): filtering improves localization enormously; O's error spreads over the whole "
        "10.82 m field diagonal. P's twist is barely better than raw odometry. Better positions give better ball "
        "velocity.",
        {{"O", "P", "good", kSelfPose, E::lower, ""},
         {"O", "P", "good", kSelfTwist, E::similar, ""},
         {"O", "P", "good", kBallVel, E::lower, ""}}},
-      {2, "P", "Q", "good",
+      {2,
+       "P",
+       "Q",
+       "good",
        "P vs Q: the pose + twist filter is better, especially for twist (median twist error about 3x smaller); "
        "better localization slightly improves the ball too.",
        {{"P", "Q", "good", kSelfPose, E::lower, ""},
         {"P", "Q", "good", kSelfTwist, E::lower, ""},
         {"P", "Q", "good", kBallPos, E::lower, ""}}},
-      {3, "Q", "R", "good", "Q vs R: ball PF slightly better than ball KF.",
+      {3,
+       "Q",
+       "R",
+       "good",
+       "Q vs R: ball PF slightly better than ball KF.",
        {{"Q", "R", "good", kBallPos, E::lower, ""}, {"Q", "R", "good", kBallVel, E::lower, ""}}},
-      {4, "R", "RB", "good", "R vs RB: without time compensation the position errors are noticeably worse.",
+      {4,
+       "R",
+       "RB",
+       "good",
+       "R vs RB: without time compensation the position errors are noticeably worse.",
        {{"R", "RB", "good", kMatePose, E::higher, ""}, {"R", "RB", "good", kBallPos, E::higher, ""}}},
-      {5, "R", "S", "all",
+      {5,
+       "R",
+       "S",
+       "all",
        "R vs S: OOSM-PF improves ball position in the good network; the gain shrinks in medium and bad.",
        {{"R", "S", "good", kBallPos, E::lower, ""},
         {"R", "S", "medium", kBallPos, E::gain_shrinks, "good"},
         {"R", "S", "bad", kBallPos, E::gain_shrinks, "good"}}},
-      {6, "S", "SB", "good",
+      {6,
+       "S",
+       "SB",
+       "good",
        "S vs SB: optional data changes position error little and makes velocity worse (the thesis blames ignoring "
        "occlusion: unseen-ball evidence pushes particles outward and speeds them up).",
        {{"S", "SB", "good", kBallPos, E::similar, ""}, {"S", "SB", "good", kBallVel, E::higher, ""}}},
-      {7, "S", "SC", "good", "S vs SC: OOSM-KF worse in position and velocity (uniform noise model again).",
+      {7,
+       "S",
+       "SC",
+       "good",
+       "S vs SC: OOSM-KF worse in position and velocity (uniform noise model again).",
        {{"S", "SC", "good", kBallPos, E::higher, ""}, {"S", "SC", "good", kBallVel, E::higher, ""}}},
-      {8, "S", "SD", "good", "S vs SD: worse, close to SC.",
+      {8,
+       "S",
+       "SD",
+       "good",
+       "S vs SD: worse, close to SC.",
        {{"S", "SD", "good", kBallPos, E::higher, ""},
         {"S", "SD", "good", kBallVel, E::higher, ""},
         {"SC", "SD", "good", kBallPos, E::similar, ""},
         {"SC", "SD", "good", kBallVel, E::similar, ""}}},
-      {9, "S", "T", "all",
+      {9,
+       "S",
+       "T",
+       "all",
        "S vs T: vision correction makes teammate estimates slightly worse in the good network and better in medium "
        "and bad networks.",
        {{"S", "T", "good", kMatePose, E::higher, ""},
@@ -589,7 +644,10 @@ const std::vector<Hypothesis>& beyond_thesis_hypotheses() {
   using E = Expectation;
   static const std::vector<Hypothesis> h = {
       {"a",
-       {0, "SC", "SV", "good",
+       {0,
+        "SC",
+        "SV",
+        "good",
         "the Kalman filter lost to the particle filter (findings 3 and 7) because it assumed a uniform vision noise: "
         "with the true anisotropic, distance-dependent noise rotated into the field (SV), the OOSM Kalman filter's "
         "ball errors are lower than SC's.",
@@ -598,13 +656,19 @@ const std::vector<Hypothesis>& beyond_thesis_hypotheses() {
          {"SC", "SV", "bad", kBallPos, E::lower, ""},
          {"SC", "SV", "bad", kBallVel, E::lower, ""}}}},
       {"b",
-       {0, "SB", "SBO", "good",
+       {0,
+        "SB",
+        "SBO",
+        "good",
         "SB's worse velocity (finding 6) comes from negative information that ignores occlusion: an observer that "
         "does not see the ball lowering only the particles it could have seen (SBO) gives a lower velocity error "
         "and no worse position.",
         {{"SB", "SBO", "good", kBallVel, E::lower, ""}, {"SB", "SBO", "good", kBallPos, E::lower, ""}}}},
       {"c",
-       {0, "SV", "SI", "good",
+       {0,
+        "SV",
+        "SI",
+        "good",
         "a physical ball rolls and is kicked or bounced (docs/realism.md): an interacting-multiple-model filter with "
         "a rolling and a kicked mode (SI) tracks it better than the single-model filter with the same noise (SV). "
         "Judged in the world the sweep ran: realism-all is where it is meant.",
@@ -613,7 +677,10 @@ const std::vector<Hypothesis>& beyond_thesis_hypotheses() {
          {"SV", "SI", "bad", kBallPos, E::lower, ""},
          {"SV", "SI", "bad", kBallVel, E::lower, ""}}}},
       {"d",
-       {0, "SV", "SX", "all",
+       {0,
+        "SV",
+        "SX",
+        "all",
         "teammates' sightings replayed into one's own filter count the information they share twice; "
         "broadcasting estimates with their covariance and fusing them by covariance intersection (SX) loses "
         "nothing in accuracy (close to SV) while staying consistent (see Consistency).",
@@ -621,7 +688,10 @@ const std::vector<Hypothesis>& beyond_thesis_hypotheses() {
          {"SV", "SX", "medium", kBallPos, E::similar, ""},
          {"SV", "SX", "bad", kBallPos, E::similar, ""}}}},
       {"e",
-       {0, "SV", "SR", "all",
+       {0,
+        "SV",
+        "SR",
+        "all",
         "one-step out-of-sequence updates by retrodiction (Bar-Shalom's A1, SR) are as accurate as replaying the "
         "history (SV) at a fraction of the cost (the cost is measured apart: docs/results.md).",
         {{"SV", "SR", "good", kBallPos, E::similar, ""},
@@ -629,14 +699,20 @@ const std::vector<Hypothesis>& beyond_thesis_hypotheses() {
          {"SV", "SR", "bad", kBallPos, E::similar, ""},
          {"SV", "SR", "bad", kBallVel, E::similar, ""}}}},
       {"f",
-       {0, "T", "TK", "all",
+       {0,
+        "T",
+        "TK",
+        "all",
         "KLD-sampling (TK: the particle count follows the spread, as nav2's AMCL does) localizes as well as T's "
         "fixed count at less cost.",
         {{"T", "TK", "good", kSelfPose, E::similar, ""},
          {"T", "TK", "bad", kSelfPose, E::similar, ""},
          {"T", "TK", "good", kSelfTwist, E::similar, ""}}}},
       {"g",
-       {0, "T", "TE", "all",
+       {0,
+        "T",
+        "TE",
+        "all",
         "with a known start, a map and a compass, localization is close to linear-Gaussian: an extended Kalman "
         "filter on the same pose + twist state (TE: landmarks associated by Mahalanobis distance, gated) is more "
         "accurate than T's 200 particles, own and teammates' estimates alike, at a fraction of the cost.",
@@ -654,7 +730,12 @@ std::vector<Finding> baseline_findings(const std::string& baseline, const std::v
   std::vector<Finding> out;
   for (const std::string& v : variants) {
     if (v == baseline) continue;
-    Finding f{0, baseline, v, "all", v + " has a lower median than " + baseline + " for every target kind, quantity and network.", {}};
+    Finding f{0,
+              baseline,
+              v,
+              "all",
+              v + " has a lower median than " + baseline + " for every target kind, quantity and network.",
+              {}};
     for (const auto& n : networks)
       for (const Statistic& s : kStatistics) f.checks.push_back({baseline, v, n, s, Expectation::lower, ""});
     out.push_back(std::move(f));
@@ -663,7 +744,10 @@ std::vector<Finding> baseline_findings(const std::string& baseline, const std::v
 }
 
 Finding best_variant_finding(const std::vector<std::string>& networks) {
-  Finding f{0, "T", "U", "all",
+  Finding f{0,
+            "T",
+            "U",
+            "all",
             "U, made of what measurably helps, has a lower median than T for every target kind, quantity and network.",
             {}};
   for (const auto& n : networks)
@@ -698,7 +782,8 @@ std::string write_report(const std::string& dir, const ReportOptions& options) {
   // The robustness of the verdicts, for the whole design (not for one of its cells).
   Robustness robustness;
   if (!study.empty() && options.where.empty() && !against_baseline) {
-    robustness = judge_robustness(one_at_a_time ? full : pool_one_at_a_time(study, options.reuse_stale), study, thesis_findings(), options);
+    robustness = judge_robustness(one_at_a_time ? full : pool_one_at_a_time(study, options.reuse_stale), study,
+                                  thesis_findings(), options);
   }
   const bool robust = !robustness.axes.empty();
 
@@ -748,7 +833,8 @@ std::string write_report(const std::string& dir, const ReportOptions& options) {
     md << "\n\n";
   }
   md << "## Method\n\n"
-     << "- Errors (docs/thesis.md §6), sampled every reporting period from every robot's world model: position and velocity "
+     << "- Errors (docs/thesis.md §6), sampled every reporting period from every robot's world model: position and "
+        "velocity "
         "are Euclidean distances; a pose error is sqrt(|dp|^2 + |e^{i dtheta} - 1|^2 I/M) and a twist error "
         "sqrt(|dv|^2 + domega^2 I/M), with I/M = inertia_ratio r^2 (r the robot radius), i.e. RMS distances over "
         "the robot's body.\n"
@@ -759,7 +845,8 @@ std::string write_report(const std::string& dir, const ReportOptions& options) {
         "coverage at least "
      << fmt(100.0 * options.confidence, "%.0f")
      << " % (exact binomial: the interval from the smallest to the largest Δ covers 1 - 2^(1-n), so it needs "
-     << min_seeds(options.confidence) << " seeds or more). A \"lower\" claim agrees when the interval lies "
+     << min_seeds(options.confidence)
+     << " seeds or more). A \"lower\" claim agrees when the interval lies "
         "below zero and differs when it lies above; \"higher\" is the mirror image; \"close to\" agrees when the "
         "interval lies within ±"
      << fmt(100.0 * options.similar_tolerance, "%.0f")
@@ -780,7 +867,8 @@ std::string write_report(const std::string& dir, const ReportOptions& options) {
         higher += c.verdict == Verdict::differs;
         open += c.verdict == Verdict::inconclusive;
       }
-      md << "| " << fr.finding.b << " | " << bold_verdict(fr.verdict) << " | " << lower << " | " << higher << " | " << open << " |\n";
+      md << "| " << fr.finding.b << " | " << bold_verdict(fr.verdict) << " | " << lower << " | " << higher << " | "
+         << open << " |\n";
     }
     md << "\n";
     for (std::size_t i = 0; i < results.size(); ++i) {
@@ -788,8 +876,9 @@ std::string write_report(const std::string& dir, const ReportOptions& options) {
     }
   } else {
     md << "## Findings of the thesis (docs/thesis.md §7)\n\n";
-    md << "| finding | comparison | verdict |" << (robust ? " holds over the unstated parameters (Robustness of the verdicts) |" : "")
-       << "\n|--:|---|---|" << (robust ? "---|" : "") << "\n";
+    md << "| finding | comparison | verdict |"
+       << (robust ? " holds over the unstated parameters (Robustness of the verdicts) |" : "") << "\n|--:|---|---|"
+       << (robust ? "---|" : "") << "\n";
     for (std::size_t i = 0; i < results.size(); ++i) {
       const FindingResult& fr = results[i];
       md << "| " << fr.finding.number << " | " << fr.finding.a << " vs " << fr.finding.b << " | "
@@ -799,8 +888,8 @@ std::string write_report(const std::string& dir, const ReportOptions& options) {
     }
     md << "\n";
     for (std::size_t i = 0; i < results.size(); ++i) {
-      write_finding(md, results[i], figures[i], options.similar_tolerance, "Finding " + std::to_string(results[i].finding.number),
-                    "Claim (docs/thesis.md §7)");
+      write_finding(md, results[i], figures[i], options.similar_tolerance,
+                    "Finding " + std::to_string(results[i].finding.number), "Claim (docs/thesis.md §7)");
     }
   }
   if (robust) write_robustness(md, dir, robustness, results, options);
@@ -809,8 +898,9 @@ std::string write_report(const std::string& dir, const ReportOptions& options) {
   write_summary_tables(md, index, st);
   write_opponent_tables(md, index, st);
 
-  const std::string path =
-      (fs::path(dir) / (options.where.empty() ? std::string("report.md") : "report-" + where_label(options.where) + ".md")).string();
+  const std::string path = (fs::path(dir) / (options.where.empty() ? std::string("report.md")
+                                                                   : "report-" + where_label(options.where) + ".md"))
+                               .string();
   write_file_atomically(path, md.str());
   return path;
 }

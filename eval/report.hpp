@@ -40,8 +40,8 @@ std::string_view verdict_name(Verdict v);  // agrees | differs | inconclusive | 
 enum class Expectation { lower, higher, similar, gain_shrinks };
 
 struct FindingCheck {
-  std::string a, b;             ///< variants: b is judged against a
-  std::string network;          ///< the network judged on
+  std::string a, b;     ///< variants: b is judged against a
+  std::string network;  ///< the network judged on
   Statistic statistic;
   Expectation expect;
   std::string reference_network;  ///< kGainShrinks: the network where the gain should be larger
@@ -49,9 +49,9 @@ struct FindingCheck {
 
 struct Finding {
   int number = 0;
-  std::string a, b;             ///< the comparison of docs/thesis.md §7 (and its figure)
-  std::string figure_network;   ///< "good", or "all" for the findings about every network
-  std::string claim;            ///< in English, from docs/thesis.md §7
+  std::string a, b;            ///< the comparison of docs/thesis.md §7 (and its figure)
+  std::string figure_network;  ///< "good", or "all" for the findings about every network
+  std::string claim;           ///< in English, from docs/thesis.md §7
   std::vector<FindingCheck> checks;
 };
 
@@ -72,10 +72,10 @@ Finding best_variant_finding(const std::vector<std::string>& networks);
 
 struct ReportOptions {
   PlotOptions plot;
-  bool figures = true;             ///< draw the nine comparisons' figures (needs gnuplot)
-  double confidence = 0.90;        ///< least coverage of the paired sign-test interval
-  double similar_tolerance = 0.10; ///< "close to": the band, as a fraction of A's median
-  Where where;                     ///< the slice of a sweep with axes (`--where`): one cell
+  bool figures = true;              ///< draw the nine comparisons' figures (needs gnuplot)
+  double confidence = 0.90;         ///< least coverage of the paired sign-test interval
+  double similar_tolerance = 0.10;  ///< "close to": the band, as a fraction of A's median
+  Where where;                      ///< the slice of a sweep with axes (`--where`): one cell
   // One-at-a-time sweeps (`--robustness DIR`, eval/robustness.hpp) whose runs judge how the
   // verdicts depend on their axes. A one-at-a-time DIR is one itself: the report pools these
   // with it, judges its findings at the baseline and adds "Robustness of the verdicts".
@@ -93,15 +93,15 @@ std::vector<Finding> baseline_findings(const std::string& baseline, const std::v
 
 struct CheckResult {
   FindingCheck check;
-  Summary pooled_a, pooled_b;      ///< pooled over seeds, on check.network
+  Summary pooled_a, pooled_b;  ///< pooled over seeds, on check.network
   // The share of report times each side was scored on (NaN: unknown); sides that differ by more
   // than kCoverageTolerance are flagged: a model that reports only when it is sure looks better.
   double coverage_a = std::nan(""), coverage_b = std::nan("");
   bool coverage_differs() const;
-  bool ran = false;                ///< both variants ran on check.network (a not_run verdict then means n = 0)
-  std::vector<double> paired;      ///< per-seed differences (see the verdict rule)
+  bool ran = false;            ///< both variants ran on check.network (a not_run verdict then means n = 0)
+  std::vector<double> paired;  ///< per-seed differences (see the verdict rule)
   Interval interval;
-  double tolerance = 0;            ///< kSimilar: the band's half-width
+  double tolerance = 0;  ///< kSimilar: the band's half-width
   Verdict verdict = Verdict::not_run;
 };
 

@@ -68,12 +68,12 @@ std::string verdict_runs(const RobustnessAxis& axis, std::size_t f) {
   return out;
 }
 
-
 // The figure of finding f's flips along an axis: a panel per check whose verdict changes.
 RobustnessFigure flip_figure(const Finding& finding, const RobustnessAxis& axis, std::size_t f) {
   RobustnessFigure fig;
   fig.title = "Finding " + finding_label(finding) + " against " + axis.key +
-              "\nmedians (lines) and quartiles (bands) pooled over seeds; under each value the finding's verdict, dashed where it "
+              "\nmedians (lines) and quartiles (bands) pooled over seeds; under each value the finding's verdict, "
+              "dashed where it "
               "flips\nat the top, each check's verdict: ✓ agrees, ✗ differs, ? inconclusive";
   fig.x_label = axis.key;
   fig.xs = axis.values;
@@ -90,8 +90,8 @@ RobustnessFigure flip_figure(const Finding& finding, const RobustnessAxis& axis,
     if (!changes) continue;
     const FindingCheck& check = finding.checks[c];
     RobustnessPanel p;
-    p.title = std::string(target_kind_name(check.statistic.kind)) + " " + std::string(quantity_name(check.statistic.quantity)) +
-              ", " + check.network + " network";
+    p.title = std::string(target_kind_name(check.statistic.kind)) + " " +
+              std::string(quantity_name(check.statistic.quantity)) + ", " + check.network + " network";
     p.statistic = check.statistic;
     p.series = {check.a, check.b};
     for (const FindingResult& fr : row) {
@@ -108,7 +108,8 @@ RobustnessFigure flip_figure(const Finding& finding, const RobustnessAxis& axis,
 
 bool RobustnessAxis::holds_everywhere(std::size_t f) const {
   const auto& row = results[f];
-  return std::all_of(row.begin(), row.end(), [&](const FindingResult& r) { return r.verdict == row[baseline].verdict; });
+  return std::all_of(row.begin(), row.end(),
+                     [&](const FindingResult& r) { return r.verdict == row[baseline].verdict; });
 }
 
 bool RobustnessAxis::checks_change(std::size_t f) const {
@@ -180,11 +181,13 @@ Robustness judge_robustness(const SweepIndex& index, const std::vector<std::stri
     axis.values = index.values_of(axis.key);
     const std::string& base = index.grid->baseline[a];
     if (std::find(axis.values.begin(), axis.values.end(), base) == axis.values.end()) continue;  // baseline unfinished
-    if (std::all_of(axis.values.begin(), axis.values.end(), [](const std::string& v) { return axis_number(v).has_value(); })) {
+    if (std::all_of(axis.values.begin(), axis.values.end(),
+                    [](const std::string& v) { return axis_number(v).has_value(); })) {
       std::stable_sort(axis.values.begin(), axis.values.end(),
                        [](const std::string& x, const std::string& y) { return *axis_number(x) < *axis_number(y); });
     }
-    axis.baseline = static_cast<std::size_t>(std::find(axis.values.begin(), axis.values.end(), base) - axis.values.begin());
+    axis.baseline =
+        static_cast<std::size_t>(std::find(axis.values.begin(), axis.values.end(), base) - axis.values.begin());
     axis.results.assign(findings.size(), {});
     for (const std::string& value : axis.values) {
       // The baseline cell lies on every axis: judged once.
@@ -316,9 +319,11 @@ void write_robustness(std::ostream& md, const std::string& dir, const Robustness
       md << "#### Finding " << finding_label(finding) << " against " << short_key(axis.key)
          << (flips ? "" : " (the finding's verdict holds; a check's changes)") << "\n\n";
       if (options.figures && flips) {
-        const std::string name = "robustness-" + (finding.number ? std::to_string(finding.number) : finding.a + "-" + finding.b) +
-                                 "-" + file_name_part(axis.key) + ".png";
-        write_robustness_figure(flip_figure(finding, axis, f), (fs::path(dir) / "figures" / name).string(), options.plot);
+        const std::string name = "robustness-" +
+                                 (finding.number ? std::to_string(finding.number) : finding.a + "-" + finding.b) + "-" +
+                                 file_name_part(axis.key) + ".png";
+        write_robustness_figure(flip_figure(finding, axis, f), (fs::path(dir) / "figures" / name).string(),
+                                options.plot);
         md << "![finding " << finding_label(finding) << " against " << axis.key << "](figures/" << name << ")\n\n";
       }
       md << "| check (A → B) |";

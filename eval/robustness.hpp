@@ -28,7 +28,7 @@ struct RobustnessAxis {
   std::size_t baseline = 0;         ///< index of the baseline value in `values`
   // results[f][k]: finding f judged in the cell where this axis has values[k].
   std::vector<std::vector<FindingResult>> results;
-  std::vector<bool> depends;        ///< per finding: some number it is judged by changes along the axis
+  std::vector<bool> depends;  ///< per finding: some number it is judged by changes along the axis
 
   // Whether finding f's verdict is the same at every value (and was judged at every value).
   bool holds_everywhere(std::size_t f) const;
@@ -62,8 +62,8 @@ Robustness judge_robustness(const SweepIndex& pooled, const std::vector<std::str
 // "25–1000" style text of a range of an axis's values, or the one value.
 std::string value_range(const RobustnessAxis& axis, std::size_t first, std::size_t last);
 // What the findings table says of finding f over every axis: "every value of the N parameters it
-// depends on" when it holds everywhere, else each axis where it does not, with the range where it holds; and the axes along
-// which only a check's verdict changes.
+// depends on" when it holds everywhere, else each axis where it does not, with the range where it holds; and the axes
+// along which only a check's verdict changes.
 std::string holds_over(const Robustness& r, std::size_t f);
 
 // The section "## Robustness of the verdicts": the method, the table finding x parameter, and for

@@ -28,18 +28,24 @@ constexpr char kMagic[8] = {'W', 'M', 'S', 'E', 'R', 'R', 'S', '\0'};
 constexpr std::uint32_t kVersion = 1;
 constexpr std::size_t kHeaderBytes = 16, kSeriesBytes = 16, kTrailerBytes = 8;
 
-const std::vector<std::string> kSummaryColumns = {"variant", "network", "target_kind", "quantity", "n", "min",
+const std::vector<std::string> kSummaryColumns = {"variant", "network", "target_kind", "quantity", "n",   "min",
                                                   "q1",      "median",  "q3",          "max",      "mean"};
 
 bool parse_kind(std::string_view s, TargetKind& k) {
   for (auto c : {TargetKind::self, TargetKind::teammate, TargetKind::ball, TargetKind::opponents}) {
-    if (target_kind_name(c) == s) { k = c; return true; }
+    if (target_kind_name(c) == s) {
+      k = c;
+      return true;
+    }
   }
   return false;
 }
 bool parse_quantity(std::string_view s, Quantity& q) {
   for (const Statistic& st : kAllStatistics) {
-    if (quantity_name(st.quantity) == s) { q = st.quantity; return true; }
+    if (quantity_name(st.quantity) == s) {
+      q = st.quantity;
+      return true;
+    }
   }
   return false;
 }
@@ -48,42 +54,62 @@ bool parse_quantity(std::string_view s, Quantity& q) {
 
 std::string_view target_kind_name(TargetKind k) {
   switch (k) {
-    case TargetKind::self: return "self";
-    case TargetKind::teammate: return "teammate";
-    case TargetKind::ball: return "ball";
-    case TargetKind::opponents: return "opponents";
+    case TargetKind::self:
+      return "self";
+    case TargetKind::teammate:
+      return "teammate";
+    case TargetKind::ball:
+      return "ball";
+    case TargetKind::opponents:
+      return "opponents";
   }
   return "?";
 }
 
 std::string_view quantity_name(Quantity q) {
   switch (q) {
-    case Quantity::pose: return "pose";
-    case Quantity::twist: return "twist";
-    case Quantity::position: return "position";
-    case Quantity::velocity: return "velocity";
-    case Quantity::gospa: return "gospa";
-    case Quantity::gospa_localization: return "gospa_localization";
-    case Quantity::gospa_missed: return "gospa_missed";
-    case Quantity::gospa_false: return "gospa_false";
-    case Quantity::cardinality_error: return "cardinality_error";
-    case Quantity::ospa: return "ospa";
+    case Quantity::pose:
+      return "pose";
+    case Quantity::twist:
+      return "twist";
+    case Quantity::position:
+      return "position";
+    case Quantity::velocity:
+      return "velocity";
+    case Quantity::gospa:
+      return "gospa";
+    case Quantity::gospa_localization:
+      return "gospa_localization";
+    case Quantity::gospa_missed:
+      return "gospa_missed";
+    case Quantity::gospa_false:
+      return "gospa_false";
+    case Quantity::cardinality_error:
+      return "cardinality_error";
+    case Quantity::ospa:
+      return "ospa";
   }
   return "?";
 }
 
 std::string_view quantity_unit(Quantity q) {
   switch (q) {
-    case Quantity::pose: return "m-equiv.";
-    case Quantity::twist: return "m/s-equiv.";
-    case Quantity::position: return "m";
-    case Quantity::velocity: return "m/s";
-    case Quantity::cardinality_error: return "targets";
+    case Quantity::pose:
+      return "m-equiv.";
+    case Quantity::twist:
+      return "m/s-equiv.";
+    case Quantity::position:
+      return "m";
+    case Quantity::velocity:
+      return "m/s";
+    case Quantity::cardinality_error:
+      return "targets";
     case Quantity::gospa:
     case Quantity::gospa_localization:
     case Quantity::gospa_missed:
     case Quantity::gospa_false:
-    case Quantity::ospa: return "m";
+    case Quantity::ospa:
+      return "m";
   }
   return "?";
 }
@@ -92,8 +118,7 @@ std::size_t statistic_index(TargetKind k, Quantity q) {
   for (std::size_t i = 0; i < kNumAllStatistics; ++i) {
     if (kAllStatistics[i].kind == k && kAllStatistics[i].quantity == q) return i;
   }
-  throw std::invalid_argument("no statistic " + std::string(target_kind_name(k)) + " " +
-                              std::string(quantity_name(q)));
+  throw std::invalid_argument("no statistic " + std::string(target_kind_name(k)) + " " + std::string(quantity_name(q)));
 }
 
 bool ErrorSamples::has_opponents() const {
@@ -174,9 +199,9 @@ ErrorSamples read_error_samples(const std::string& path) {
   }
   const std::uint64_t expected = kHeaderBytes + nseries * kSeriesBytes + 4 * total + kTrailerBytes;
   if (data.size() != expected) {
-    throw bad(data.size() < expected ? "truncated (" + std::to_string(data.size()) + " of " +
-                                           std::to_string(expected) + " bytes)"
-                                     : "trailing bytes after the samples");
+    throw bad(data.size() < expected
+                  ? "truncated (" + std::to_string(data.size()) + " of " + std::to_string(expected) + " bytes)"
+                  : "trailing bytes after the samples");
   }
   const std::size_t body = data.size() - kTrailerBytes;
   if (checksum(data.data(), body) != get_u64(data.data() + body)) throw bad("checksum mismatch (corrupt)");
@@ -194,13 +219,18 @@ ErrorSamples read_error_samples(const std::string& path) {
   return out;
 }
 
-std::vector<SummaryRow> summary_rows(std::string_view variant, std::string_view network,
-                                     const ErrorSamples& samples) {
+std::vector<SummaryRow> summary_rows(std::string_view variant, std::string_view network, const ErrorSamples& samples) {
   std::vector<SummaryRow> rows;
   const std::size_t n = samples.has_opponents() ? kNumAllStatistics : kNumStatistics;
   for (std::size_t i = 0; i < n; ++i) {
-    rows.push_back({std::string(variant), std::string(network), kAllStatistics[i].kind, kAllStatistics[i].quantity,
-                    summarize(std::span<const float>(samples.series[i])), 0, {}, {}});
+    rows.push_back({std::string(variant),
+                    std::string(network),
+                    kAllStatistics[i].kind,
+                    kAllStatistics[i].quantity,
+                    summarize(std::span<const float>(samples.series[i])),
+                    0,
+                    {},
+                    {}});
   }
   return rows;
 }
@@ -214,7 +244,8 @@ void write_summary_csv(const std::string& path, const std::vector<SummaryRow>& r
   if (with_made_by) columns.push_back("made_by");
   CsvWriter w(path, columns);
   for (const auto& r : rows) {
-    if (r.axis_values.size() != axis_keys.size()) throw std::logic_error(path + ": a row's axis values do not match the columns");
+    if (r.axis_values.size() != axis_keys.size())
+      throw std::logic_error(path + ": a row's axis values do not match the columns");
     w.cell(r.variant).cell(r.network);
     for (const auto& v : r.axis_values) w.text(v);
     w.cell(target_kind_name(r.kind)).cell(quantity_name(r.quantity));
@@ -244,7 +275,8 @@ bool coverages_differ(double a, double b) {
 
 std::string coverage_note(double a, double b) {
   char s[160];
-  std::snprintf(s, sizeof s, "coverage differs: A scored on %.1f %% of report times, B on %.1f %%", 100.0 * a, 100.0 * b);
+  std::snprintf(s, sizeof s, "coverage differs: A scored on %.1f %% of report times, B on %.1f %%", 100.0 * a,
+                100.0 * b);
   return s;
 }
 
@@ -269,11 +301,13 @@ std::vector<SummaryRow> read_summary_csv(const std::string& path) {
     row.network = std::string(t.text(r, col[1]));
     if (row.variant.empty() || row.network.empty()) throw InputError(where + "empty variant or network");
     if (!parse_kind(t.text(r, col[2]), row.kind)) {
-      throw InputError(where + "target_kind '" + std::string(t.text(r, col[2])) + "' is not self, teammate, ball or opponents");
+      throw InputError(where + "target_kind '" + std::string(t.text(r, col[2])) +
+                       "' is not self, teammate, ball or opponents");
     }
     if (!parse_quantity(t.text(r, col[3]), row.quantity)) {
       throw InputError(where + "quantity '" + std::string(t.text(r, col[3])) +
-                       "' is not pose, twist, position, velocity, gospa, gospa_localization, gospa_missed, gospa_false, cardinality_error or ospa");
+                       "' is not pose, twist, position, velocity, gospa, gospa_localization, gospa_missed, "
+                       "gospa_false, cardinality_error or ospa");
     }
     if (std::none_of(kAllStatistics.begin(), kAllStatistics.end(),
                      [&](const Statistic& st) { return st.kind == row.kind && st.quantity == row.quantity; })) {
@@ -285,7 +319,7 @@ std::vector<SummaryRow> read_summary_csv(const std::string& path) {
       throw InputError(where + "n '" + std::string(t.text(r, col[4])) + "' is not a count");
     }
     row.summary.n = static_cast<std::size_t>(n);
-    double* fields[] = {&row.summary.min, &row.summary.q1, &row.summary.median,
+    double* fields[] = {&row.summary.min, &row.summary.q1,  &row.summary.median,
                         &row.summary.q3,  &row.summary.max, &row.summary.mean};
     for (int i = 0; i < 6; ++i) {
       *fields[i] = t.number(r, col[5 + i], row.summary.n == 0);
@@ -294,8 +328,8 @@ std::vector<SummaryRow> read_summary_csv(const std::string& path) {
       }
     }
     const Summary& s = row.summary;
-    if (s.n > 0 && !(s.min <= s.q1 && s.q1 <= s.median && s.median <= s.q3 && s.q3 <= s.max &&
-                     s.min - 1e-6 <= s.mean && s.mean <= s.max + 1e-6)) {
+    if (s.n > 0 && !(s.min <= s.q1 && s.q1 <= s.median && s.median <= s.q3 && s.q3 <= s.max && s.min - 1e-6 <= s.mean &&
+                     s.mean <= s.max + 1e-6)) {
       throw InputError(where + "statistics out of order (need min <= q1 <= median <= q3 <= max, min <= mean <= max)");
     }
     if (has_report_times && !t.text(r, report_col).empty()) {

@@ -33,8 +33,16 @@ enum class TargetKind : unsigned char { self = 0, teammate = 1, ball = 2, oppone
 // metres, whose squares add up to its square (localization, missed, false), the cardinality error
 // | |tracks| - |opponents| | (a count), and OSPA (c = 1 m, p = 2).
 enum class Quantity : unsigned char {
-  pose = 0, twist = 1, position = 2, velocity = 3,
-  gospa = 4, gospa_localization = 5, gospa_missed = 6, gospa_false = 7, cardinality_error = 8, ospa = 9,
+  pose = 0,
+  twist = 1,
+  position = 2,
+  velocity = 3,
+  gospa = 4,
+  gospa_localization = 5,
+  gospa_missed = 6,
+  gospa_false = 7,
+  cardinality_error = 8,
+  ospa = 9,
 };
 
 struct Statistic {
@@ -106,7 +114,7 @@ struct SummaryRow {
   // scored. coverage() = n / report_times: a model that reports only when it is sure is seen.
   // 0: not known (a summary.csv from before the column).
   std::size_t report_times = 0;
-  double coverage() const;  ///< NaN when report_times is 0
+  double coverage() const;               ///< NaN when report_times is 0
   std::vector<std::string> axis_values;  ///< a sweep's summary: the cell's values, one per axis
   std::string made_by;                   ///< a sweep's summary: the code that made the runs (eval/provenance.hpp)
 };
@@ -119,8 +127,7 @@ bool coverages_differ(double coverage_a, double coverage_b);  ///< both known an
 std::string coverage_note(double coverage_a, double coverage_b);
 
 // The rows of one (variant, network) in kAllStatistics order: six, or twelve with opponents.
-std::vector<SummaryRow> summary_rows(std::string_view variant, std::string_view network,
-                                     const ErrorSamples& samples);
+std::vector<SummaryRow> summary_rows(std::string_view variant, std::string_view network, const ErrorSamples& samples);
 // Writes rows as summary.csv atomically (written under .partial, renamed when whole), with the
 // columns report_times and coverage after mean (empty where report_times is 0). A sweep's
 // summary has a column per axis, named axis_keys[i], between network and target_kind, holding

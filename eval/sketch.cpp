@@ -119,7 +119,8 @@ void QuantileSketch::merge(const QuantileSketch& o) {
     return;
   }
   const std::int32_t top = std::max(first_ + static_cast<std::int32_t>(counts_.size()),
-                                    o.first_ + static_cast<std::int32_t>(o.counts_.size())) - 1;
+                                    o.first_ + static_cast<std::int32_t>(o.counts_.size())) -
+                           1;
   const std::int32_t floor = top - static_cast<std::int32_t>(kMaxBuckets) + 1;
   fold_below(floor);
   const std::int32_t lo = std::max(std::min(first_, o.first_), floor);
@@ -176,7 +177,8 @@ BoxStats QuantileSketch::box_stats() const {
   WhiskerScan scan(summary());
   scan.add(0.0, static_cast<std::size_t>(zeros_));
   for (std::size_t j = 0; j < counts_.size(); ++j) {
-    scan.add(std::clamp(bucket_value(first_ + static_cast<std::int32_t>(j)), min_, max_), static_cast<std::size_t>(counts_[j]));
+    scan.add(std::clamp(bucket_value(first_ + static_cast<std::int32_t>(j)), min_, max_),
+             static_cast<std::size_t>(counts_[j]));
   }
   return scan.box();
 }
@@ -247,7 +249,8 @@ ErrorSketches read_error_sketches(const std::string& path) {
   if (get_f64(data + 16) != QuantileSketch::kRelativeAccuracy || get_u32(data + 24) != QuantileSketch::kMaxBuckets) {
     throw bad("written with relative accuracy " + std::to_string(get_f64(data + 16)) + " and " +
               std::to_string(get_u32(data + 24)) + " buckets; this wmsim reads only " +
-              std::to_string(QuantileSketch::kRelativeAccuracy) + " and " + std::to_string(QuantileSketch::kMaxBuckets));
+              std::to_string(QuantileSketch::kRelativeAccuracy) + " and " +
+              std::to_string(QuantileSketch::kMaxBuckets));
   }
   ErrorSketches out;
   std::array<bool, kNumAllStatistics> seen{};
@@ -274,7 +277,8 @@ ErrorSketches read_error_sketches(const std::string& path) {
     s.first_ = static_cast<std::int32_t>(get_u32(e + 56));
     const std::uint32_t buckets = get_u32(e + 60);
     p += kSeriesHeaderBytes;
-    if (buckets > QuantileSketch::kMaxBuckets) throw bad("more than " + std::to_string(QuantileSketch::kMaxBuckets) + " buckets");
+    if (buckets > QuantileSketch::kMaxBuckets)
+      throw bad("more than " + std::to_string(QuantileSketch::kMaxBuckets) + " buckets");
     s.counts_.resize(buckets);
     std::uint64_t total = s.zeros_;
     for (auto& c : s.counts_) {

@@ -58,8 +58,8 @@ struct Interval {
 };
 
 struct BootstrapParams {
-  int resamples = 2000;     ///< bootstrap replicates
-  double confidence = 0.95; ///< two-sided, percentile interval
+  int resamples = 2000;      ///< bootstrap replicates
+  double confidence = 0.95;  ///< two-sided, percentile interval
 };
 
 // The median of v (the mean of the two middle values for an even count); throws

@@ -44,7 +44,6 @@ bool same_group(const SweepJob& a, const SweepJob& b) {
   return a.variant() == b.variant() && a.network() == b.network() && a.cell == b.cell;
 }
 
-
 }  // namespace
 
 std::string file_name_part(std::string_view s) {
@@ -82,7 +81,6 @@ std::string join(const std::vector<std::string>& v, const char* sep = ", ") {
   for (std::size_t i = 0; i < v.size(); ++i) out += (i ? sep : "") + v[i];
   return out;
 }
-
 
 }  // namespace
 
@@ -177,7 +175,8 @@ void check_grid(const SweepGrid& grid) {
     if (list.empty()) throw InputError(std::string("sweep: no ") + what + " given");
     std::set<std::string> seen;
     for (const auto& v : list) {
-      if (!is_name_part(v)) throw InputError(std::string(option) + ": " + what + " '" + v + "' must be letters, digits or '_'");
+      if (!is_name_part(v))
+        throw InputError(std::string(option) + ": " + what + " '" + v + "' must be letters, digits or '_'");
       if (!seen.insert(v).second) throw InputError(std::string(option) + ": '" + v + "' listed twice");
     }
   };
@@ -197,7 +196,8 @@ void check_grid(const SweepGrid& grid) {
     for (const auto& a : grid.axes) runs *= static_cast<double>(std::max<std::size_t>(a.values.size(), 1));
   }
   if (runs > kMaxRuns) {
-    throw InputError("sweep: the grid has " + std::to_string(runs) + " runs; at most 100 000 000 are allowed (split the study)");
+    throw InputError("sweep: the grid has " + std::to_string(runs) +
+                     " runs; at most 100 000 000 are allowed (split the study)");
   }
   std::set<std::string> keys;
   for (const auto& a : grid.axes) {
@@ -247,8 +247,10 @@ void set_one_at_a_time_baselines(SweepGrid& grid, const std::vector<std::string>
     }
     auto at = axis.values.end();
     const auto bn = axis_number(base);
-    if (bn && std::all_of(axis.values.begin(), axis.values.end(), [](const std::string& v) { return axis_number(v).has_value(); })) {
-      at = std::find_if(axis.values.begin(), axis.values.end(), [&](const std::string& v) { return *axis_number(v) > *bn; });
+    if (bn && std::all_of(axis.values.begin(), axis.values.end(),
+                          [](const std::string& v) { return axis_number(v).has_value(); })) {
+      at = std::find_if(axis.values.begin(), axis.values.end(),
+                        [&](const std::string& v) { return *axis_number(v) > *bn; });
     }
     axis.values.insert(at, base);
     grid.baseline.push_back(base);
@@ -302,7 +304,8 @@ std::vector<SweepJob> make_sweep_jobs(const std::string& dir, const std::vector<
 }
 
 std::vector<SweepJob> shard_jobs(const std::vector<SweepJob>& jobs, std::size_t k, std::size_t n) {
-  if (n == 0 || k == 0 || k > n) throw InputError("--shard " + std::to_string(k) + "/" + std::to_string(n) + ": need 1 <= K <= N");
+  if (n == 0 || k == 0 || k > n)
+    throw InputError("--shard " + std::to_string(k) + "/" + std::to_string(n) + ": need 1 <= K <= N");
   std::vector<SweepJob> out;
   for (std::size_t i = k - 1; i < jobs.size(); i += n) out.push_back(jobs[i]);
   return out;
@@ -343,7 +346,8 @@ SweepGrid read_sweep_definition(const std::string& dir) {
   const std::string text = read_file_bounded(path, 64u << 20, "sweep definition");
   const auto where = [&](const YAML::Node& n) {
     const YAML::Mark m = n.Mark();
-    return m.is_null() ? path + ": " : path + ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1) + ": ";
+    return m.is_null() ? path + ": "
+                       : path + ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1) + ": ";
   };
   SweepGrid g;
   try {
@@ -385,7 +389,8 @@ SweepGrid read_sweep_definition(const std::string& dir) {
     }
     if (one_at_a_time && g.axes.empty()) throw InputError(where(root) + "a one_at_a_time design needs axes");
   } catch (const YAML::Exception& e) {
-    throw InputError(path + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) + ": " + e.msg);
+    throw InputError(path + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) + ": " +
+                     e.msg);
   }
   try {
     check_grid(g);
@@ -485,8 +490,8 @@ namespace {
 
 // A finished run's summary.csv, checked against its folder; returns the sample counts (and, if
 // asked, the report slots).
-std::array<std::size_t, kNumAllStatistics> checked_counts(const SweepJob& job,
-                                                          std::array<std::size_t, kNumAllStatistics>* report_times = nullptr) {
+std::array<std::size_t, kNumAllStatistics> checked_counts(
+    const SweepJob& job, std::array<std::size_t, kNumAllStatistics>* report_times = nullptr) {
   const std::string summary_path = (fs::path(job.run_dir()) / run_layout::kSummary).string();
   const std::vector<SummaryRow> rows = read_summary_csv(summary_path);
   if (rows.size() != kNumStatistics && rows.size() != kNumAllStatistics) {
@@ -508,9 +513,9 @@ std::array<std::size_t, kNumAllStatistics> checked_counts(const SweepJob& job,
 std::string count_mismatch(const SweepJob& job, std::size_t i, std::size_t summary_n, std::size_t file_n,
                            std::string_view file) {
   return (fs::path(job.run_dir()) / run_layout::kSummary).string() + ": " +
-         std::string(target_kind_name(kAllStatistics[i].kind)) + " " + std::string(quantity_name(kAllStatistics[i].quantity)) +
-         " has n = " + std::to_string(summary_n) + " but " + std::string(file) + " holds " + std::to_string(file_n) +
-         " samples";
+         std::string(target_kind_name(kAllStatistics[i].kind)) + " " +
+         std::string(quantity_name(kAllStatistics[i].quantity)) + " has n = " + std::to_string(summary_n) + " but " +
+         std::string(file) + " holds " + std::to_string(file_n) + " samples";
 }
 
 using ReportTimes = std::array<std::size_t, kNumAllStatistics>;
@@ -521,7 +526,8 @@ ErrorSamples read_run_samples(const SweepJob& job, ReportTimes* report_times = n
   const auto n = checked_counts(job, report_times);
   ErrorSamples s = read_error_samples((fs::path(job.run_dir()) / run_layout::kErrorsBin).string());
   for (std::size_t i = 0; i < kNumAllStatistics; ++i) {
-    if (n[i] != s.series[i].size()) throw InputError(count_mismatch(job, i, n[i], s.series[i].size(), run_layout::kErrorsBin));
+    if (n[i] != s.series[i].size())
+      throw InputError(count_mismatch(job, i, n[i], s.series[i].size(), run_layout::kErrorsBin));
   }
   return s;
 }
@@ -531,7 +537,8 @@ ErrorSketches read_run_sketches(const SweepJob& job, ReportTimes* report_times) 
   ErrorSketches s = read_error_sketches((fs::path(job.run_dir()) / run_layout::kErrorsSketch).string());
   for (std::size_t i = 0; i < kNumAllStatistics; ++i) {
     if (n[i] != s.series[i].count()) {
-      throw InputError(count_mismatch(job, i, n[i], static_cast<std::size_t>(s.series[i].count()), run_layout::kErrorsSketch));
+      throw InputError(
+          count_mismatch(job, i, n[i], static_cast<std::size_t>(s.series[i].count()), run_layout::kErrorsSketch));
     }
   }
   return s;
@@ -547,7 +554,8 @@ bool runs_kept_samples(const std::vector<const SweepJob*>& runs) {
 
 double PooledRuns::coverage(std::size_t statistic) const {
   const std::size_t m = report_times[statistic];
-  return m > 0 ? static_cast<double>(stats[statistic].summary.n) / static_cast<double>(m) : std::numeric_limits<double>::quiet_NaN();
+  return m > 0 ? static_cast<double>(stats[statistic].summary.n) / static_cast<double>(m)
+               : std::numeric_limits<double>::quiet_NaN();
 }
 
 PooledRuns pool_runs(const std::vector<const SweepJob*>& runs) {
@@ -567,7 +575,8 @@ PooledRuns pool_runs(const std::vector<const SweepJob*>& runs) {
       pooled.append(read_run_samples(*r, &m));
       add(m);
     }
-    for (std::size_t i = 0; i < kNumAllStatistics; ++i) out.stats[i] = box_stats(std::span<const float>(pooled.series[i]));
+    for (std::size_t i = 0; i < kNumAllStatistics; ++i)
+      out.stats[i] = box_stats(std::span<const float>(pooled.series[i]));
   } else {
     ErrorSketches pooled;
     for (const SweepJob* r : runs) {
@@ -593,8 +602,9 @@ std::vector<SummaryRow> sweep_summary_rows(const std::vector<SweepJob>& jobs) {
     // The opponents' rows when the cell's runs had opponents.
     const std::size_t n_rows = pooled.has_opponents() ? kNumAllStatistics : kNumStatistics;
     for (std::size_t k = 0; k < n_rows; ++k) {
-      SummaryRow row{sorted[i].variant(), sorted[i].network(), kAllStatistics[k].kind, kAllStatistics[k].quantity,
-                     pooled.stats[k].summary, pooled.report_times[k], sorted[i].axis_values(), {}};
+      SummaryRow row{
+          sorted[i].variant(),     sorted[i].network(),    kAllStatistics[k].kind,  kAllStatistics[k].quantity,
+          pooled.stats[k].summary, pooled.report_times[k], sorted[i].axis_values(), {}};
       rows.push_back(std::move(row));
     }
     i = j;
@@ -625,16 +635,19 @@ std::map<std::string, std::string> runs_made_by(const std::vector<SweepJob>& run
     const auto unknown = [](const RunIdentity& c) { return c.build_id.empty(); };
     std::string why;
     if (first.code.version != code.version || first.code.build_id != code.build_id) {
-      why = unknown(first.code) || unknown(code) ? "one of them has no provenance.yaml" : "they were made by different builds";
+      why = unknown(first.code) || unknown(code) ? "one of them has no provenance.yaml"
+                                                 : "they were made by different builds";
       why += " (" + first.code.code_label() + " against " + code.code_label() + ")";
-      throw MixedProvenance("runs made by different code cannot be pooled: " + folder(*first.run) + " and " + folder(r) + ": " +
-                            why + "; run the sweep again to remake the stale runs, or give --reuse-stale to pool them anyway");
+      throw MixedProvenance(
+          "runs made by different code cannot be pooled: " + folder(*first.run) + " and " + folder(r) + ": " + why +
+          "; run the sweep again to remake the stale runs, or give --reuse-stale to pool them anyway");
     }
     if (list.size() > 1) {
       const Seen& other = seen[list.front()];
-      throw MixedProvenance("runs of variant " + r.variant() + " made by different plugin files cannot be pooled: " +
-                            folder(*other.run) + " (" + other.code.code_label() + ") and " + folder(r) + " (" +
-                            code.code_label() + "); run the sweep again to remake the stale runs, or give --reuse-stale "
+      throw MixedProvenance("runs of variant " + r.variant() +
+                            " made by different plugin files cannot be pooled: " + folder(*other.run) + " (" +
+                            other.code.code_label() + ") and " + folder(r) + " (" + code.code_label() +
+                            "); run the sweep again to remake the stale runs, or give --reuse-stale "
                             "to pool them anyway");
     }
   }
@@ -642,7 +655,8 @@ std::map<std::string, std::string> runs_made_by(const std::vector<SweepJob>& run
   for (const auto& [variant, list] : of_variant) {
     std::string label;
     for (std::size_t k : list) {
-      const std::string one = seen[k].code.build_id.empty() ? std::string("unknown (no provenance.yaml)") : seen[k].code.code_label();
+      const std::string one =
+          seen[k].code.build_id.empty() ? std::string("unknown (no provenance.yaml)") : seen[k].code.code_label();
       label += (label.empty() ? "" : " | ") + one;
     }
     out[variant] = list.size() > 1 ? "mixed: " + label : label;
@@ -712,7 +726,8 @@ std::vector<std::string> SweepIndex::values_of(std::string_view key) const {
     if (axes[i].key != key) continue;
     std::vector<std::string> out;
     for (const auto& v : axes[i].values) {
-      if (std::any_of(runs.begin(), runs.end(), [&](const SweepJob& r) { return r.axis_values()[i] == v; })) out.push_back(v);
+      if (std::any_of(runs.begin(), runs.end(), [&](const SweepJob& r) { return r.axis_values()[i] == v; }))
+        out.push_back(v);
     }
     return out;
   }
@@ -824,7 +839,8 @@ SweepIndex select_runs(const SweepIndex& index, const Where& where, const std::s
                        (keys.empty() ? std::string("; it has none") : "; its axes: " + join(keys)));
     }
     // The value as written, else the value equal as a number (0.60 for 0.6).
-    const bool exact = std::any_of(out.runs.begin(), out.runs.end(), [&](const SweepJob& r) { return r.axis_values()[a] == value; });
+    const bool exact =
+        std::any_of(out.runs.begin(), out.runs.end(), [&](const SweepJob& r) { return r.axis_values()[a] == value; });
     const auto matches = [&](const std::string& v) { return exact ? v == value : same_axis_value(v, value); };
     std::vector<SweepJob> kept;
     for (auto& r : out.runs) {

@@ -67,7 +67,7 @@ struct SweepGrid {
   bool one_at_a_time() const { return !baseline.empty(); }
   // The product of the axes' sizes (1 without axes); one at a time: 1 + the axes' other values.
   std::size_t cells() const;
-  std::size_t runs() const;   ///< variants x networks x cells x seeds
+  std::size_t runs() const;  ///< variants x networks x cells x seeds
   // The values of cell c, one per axis (first axis slowest; one at a time, as described above).
   std::vector<std::string> cell_values(std::size_t c) const;
   // The folder of cell c: cell_folder_name of its values; one at a time "baseline" or the
@@ -80,7 +80,7 @@ struct SweepGrid {
 // indices and two numbers (sizeof(SweepJob) is 40 bytes), so a grid of millions of runs fits in
 // memory.
 struct SweepJobNames {
-  std::string runs_dir;                               ///< DIR/runs
+  std::string runs_dir;  ///< DIR/runs
   std::vector<std::string> variants;
   std::vector<std::string> networks;
   std::vector<std::vector<std::string>> cell_values;  ///< per cell, one value per axis
@@ -91,8 +91,8 @@ class SweepJob {
  public:
   SweepJob() = default;
   // Job (variant, network, cell, seed) of `names`, by index.
-  SweepJob(std::shared_ptr<const SweepJobNames> names, std::uint16_t variant, std::uint16_t network,
-           std::uint32_t cell, std::uint64_t seed);
+  SweepJob(std::shared_ptr<const SweepJobNames> names, std::uint16_t variant, std::uint16_t network, std::uint32_t cell,
+           std::uint64_t seed);
   // A run outside any grid: DIR/runs/VARIANT-NETWORK-SEED for runs_dir = DIR/runs.
   static SweepJob alone(const std::string& runs_dir, const std::string& variant, const std::string& network,
                         std::uint64_t seed);
@@ -101,7 +101,7 @@ class SweepJob {
   const std::string& network() const { return names_->networks[network_]; }
   const std::vector<std::string>& axis_values() const { return names_->cell_values[cell]; }  ///< one per axis
   const std::string& cell_name() const { return names_->cell_names[cell]; }  ///< cell_folder_name; "" without axes
-  std::string name() const;     ///< VARIANT-NETWORK-SEED, e.g. "R-good-3"
+  std::string name() const;                                                  ///< VARIANT-NETWORK-SEED, e.g. "R-good-3"
   std::string folder() const;   ///< relative to DIR/runs: [CELL/]VARIANT-NETWORK-SEED
   std::string run_dir() const;  ///< DIR/runs/[CELL/]VARIANT-NETWORK-SEED
   const std::string& runs_dir() const { return names_->runs_dir; }  ///< DIR/runs
@@ -219,10 +219,10 @@ void write_sweep_summary(const std::string& path, const std::vector<SweepJob>& j
 // The finished runs of a sweep folder, for compare, report and plot.
 struct SweepIndex {
   std::string dir;
-  std::optional<SweepGrid> grid;       ///< the grid of DIR/sweep.yaml, if the folder has one
-  std::vector<GridAxis> axes;          ///< its axes; empty for a flat sweep
-  std::vector<SweepJob> runs;          ///< finished, in canonical order
-  std::vector<std::string> unfinished; ///< folders (relative to DIR/runs) of runs not finished
+  std::optional<SweepGrid> grid;               ///< the grid of DIR/sweep.yaml, if the folder has one
+  std::vector<GridAxis> axes;                  ///< its axes; empty for a flat sweep
+  std::vector<SweepJob> runs;                  ///< finished, in canonical order
+  std::vector<std::string> unfinished;         ///< folders (relative to DIR/runs) of runs not finished
   std::map<std::string, std::string> made_by;  ///< per variant, the code of its finished runs (runs_made_by)
 
   std::vector<std::string> variants() const;  ///< in canonical order

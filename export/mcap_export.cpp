@@ -38,13 +38,18 @@ using render::Recording;
 std::uint64_t to_ns(double t) { return static_cast<std::uint64_t>(std::llround(t * 1e9)); }
 
 // The schemas of wmsim's own channels.
-constexpr std::string_view kErrorSchema = R"({"title":"wmsim.ErrorSample","description":"One sample of an error series (errors.csv): an observer's error about a target, at the message's log time","type":"object","properties":{"error":{"type":["number","null"],"description":"the error: m for position and pose, m/s for velocity and twist; null when not defined"}},"required":["error"]})";
-constexpr std::string_view kSensorSchema = R"({"title":"wmsim.SensorReading","description":"One row of sensors.csv: a reading of a robot's sensor in its own frame, and the true value","type":"object","properties":{"kind":{"type":"string","enum":["odometry","compass","landmark","ball","teammate","opponent"]},"x":{"type":["number","null"],"description":"m"},"y":{"type":["number","null"],"description":"m"},"theta":{"type":["number","null"],"description":"rad"},"true_x":{"type":["number","null"],"description":"m"},"true_y":{"type":["number","null"],"description":"m"},"true_theta":{"type":["number","null"],"description":"rad"}},"required":["kind","x","y","theta","true_x","true_y","true_theta"]})";
-constexpr std::string_view kInboxSchema = R"json({"title":"wmsim.Inbox","description":"What one robot is waiting for and what it last received, at a truth time (the replay's --focus panel)","type":"object","properties":{"robot":{"type":"string"},"waiting":{"type":"array","description":"messages to the robot sent and not yet delivered, in sent order","items":{"type":"object","properties":{"sender":{"type":"string"},"sent_t":{"type":"number"},"age_s":{"type":"number","description":"s since it was sent"},"latency_s":{"type":"number","description":"s from sending to its delivery, still ahead"}},"required":["sender","sent_t","age_s","latency_s"]}},"oldest_age_s":{"type":["number","null"],"description":"age of the oldest message waited for; null when none"},"last":{"type":"array","description":"the latest messages to the robot that arrived or were lost in the last 10 s, latest first","items":{"type":"object","properties":{"sender":{"type":"string"},"sent_t":{"type":"number"},"lost":{"type":"boolean"},"latency_s":{"type":["number","null"],"description":"how late it arrived; null when lost"}},"required":["sender","sent_t","lost","latency_s"]}}},"required":["robot","waiting","oldest_age_s","last"]})json";
+constexpr std::string_view kErrorSchema =
+    R"({"title":"wmsim.ErrorSample","description":"One sample of an error series (errors.csv): an observer's error about a target, at the message's log time","type":"object","properties":{"error":{"type":["number","null"],"description":"the error: m for position and pose, m/s for velocity and twist; null when not defined"}},"required":["error"]})";
+constexpr std::string_view kSensorSchema =
+    R"({"title":"wmsim.SensorReading","description":"One row of sensors.csv: a reading of a robot's sensor in its own frame, and the true value","type":"object","properties":{"kind":{"type":"string","enum":["odometry","compass","landmark","ball","teammate","opponent"]},"x":{"type":["number","null"],"description":"m"},"y":{"type":["number","null"],"description":"m"},"theta":{"type":["number","null"],"description":"rad"},"true_x":{"type":["number","null"],"description":"m"},"true_y":{"type":["number","null"],"description":"m"},"true_theta":{"type":["number","null"],"description":"rad"}},"required":["kind","x","y","theta","true_x","true_y","true_theta"]})";
+constexpr std::string_view kInboxSchema =
+    R"json({"title":"wmsim.Inbox","description":"What one robot is waiting for and what it last received, at a truth time (the replay's --focus panel)","type":"object","properties":{"robot":{"type":"string"},"waiting":{"type":"array","description":"messages to the robot sent and not yet delivered, in sent order","items":{"type":"object","properties":{"sender":{"type":"string"},"sent_t":{"type":"number"},"age_s":{"type":"number","description":"s since it was sent"},"latency_s":{"type":"number","description":"s from sending to its delivery, still ahead"}},"required":["sender","sent_t","age_s","latency_s"]}},"oldest_age_s":{"type":["number","null"],"description":"age of the oldest message waited for; null when none"},"last":{"type":"array","description":"the latest messages to the robot that arrived or were lost in the last 10 s, latest first","items":{"type":"object","properties":{"sender":{"type":"string"},"sent_t":{"type":"number"},"lost":{"type":"boolean"},"latency_s":{"type":["number","null"],"description":"how late it arrived; null when lost"}},"required":["sender","sent_t","lost","latency_s"]}}},"required":["robot","waiting","oldest_age_s","last"]})json";
 
-constexpr std::string_view kOpponentTracksSchema = R"json({"title":"wmsim.OpponentTracks","description":"An observer's opponent tracks at one of its estimate times (the estimates.csv rows opponent:<id>); no tracks: it tracked no opponent then","type":"object","properties":{"timestamp":{"type":"object","properties":{"sec":{"type":"integer","minimum":0},"nsec":{"type":"integer","minimum":0,"maximum":999999999}},"required":["sec","nsec"]},"observer":{"type":"string"},"tracks":{"type":"array","description":"in id order","items":{"type":"object","properties":{"id":{"type":"integer","minimum":0,"description":"the track's id, stable while it lives; a new track gets a new one"},"x":{"type":"number","description":"m"},"y":{"type":"number","description":"m"},"vx":{"type":["number","null"],"description":"m/s; null when not reported"},"vy":{"type":["number","null"],"description":"m/s; null when not reported"},"cov_xx":{"type":["number","null"],"description":"position covariance, m^2; null when not reported"},"cov_xy":{"type":["number","null"],"description":"m^2"},"cov_yy":{"type":["number","null"],"description":"m^2"}},"required":["id","x","y","vx","vy","cov_xx","cov_xy","cov_yy"]}}},"required":["timestamp","observer","tracks"]})json";
+constexpr std::string_view kOpponentTracksSchema =
+    R"json({"title":"wmsim.OpponentTracks","description":"An observer's opponent tracks at one of its estimate times (the estimates.csv rows opponent:<id>); no tracks: it tracked no opponent then","type":"object","properties":{"timestamp":{"type":"object","properties":{"sec":{"type":"integer","minimum":0},"nsec":{"type":"integer","minimum":0,"maximum":999999999}},"required":["sec","nsec"]},"observer":{"type":"string"},"tracks":{"type":"array","description":"in id order","items":{"type":"object","properties":{"id":{"type":"integer","minimum":0,"description":"the track's id, stable while it lives; a new track gets a new one"},"x":{"type":"number","description":"m"},"y":{"type":"number","description":"m"},"vx":{"type":["number","null"],"description":"m/s; null when not reported"},"vy":{"type":["number","null"],"description":"m/s; null when not reported"},"cov_xx":{"type":["number","null"],"description":"position covariance, m^2; null when not reported"},"cov_xy":{"type":["number","null"],"description":"m^2"},"cov_yy":{"type":["number","null"],"description":"m^2"}},"required":["id","x","y","vx","vy","cov_xx","cov_xy","cov_yy"]}}},"required":["timestamp","observer","tracks"]})json";
 
-constexpr std::string_view kMessageSchema = R"({"title":"wmsim.RadioMessage","description":"One row of messages.csv: a world-model message between teammates, at the time it was sent","type":"object","properties":{"sender":{"type":"string"},"receiver":{"type":"string"},"network_state":{"type":"string","enum":["good","bad"],"description":"the link's state when sent"},"delivered":{"type":"boolean"},"latency_s":{"type":["number","null"],"description":"s from sending to delivery; null when lost"},"delivered_t":{"type":["number","null"],"description":"simulated time of delivery, s; null when lost"}},"required":["sender","receiver","network_state","delivered","latency_s","delivered_t"]})";
+constexpr std::string_view kMessageSchema =
+    R"({"title":"wmsim.RadioMessage","description":"One row of messages.csv: a world-model message between teammates, at the time it was sent","type":"object","properties":{"sender":{"type":"string"},"receiver":{"type":"string"},"network_state":{"type":"string","enum":["good","bad"],"description":"the link's state when sent"},"delivered":{"type":"boolean"},"latency_s":{"type":["number","null"],"description":"s from sending to delivery; null when lost"},"delivered_t":{"type":["number","null"],"description":"simulated time of delivery, s; null when lost"}},"required":["sender","receiver","network_state","delivered","latency_s","delivered_t"]})";
 
 // Appends JSON text to a buffer that is kept from one message to the next.
 class Json {
@@ -116,7 +121,9 @@ struct Rgba {
 };
 Rgba with_alpha(Rgba c, double a) { return {c.r, c.g, c.b, a}; }
 
-void color(Json& j, Rgba c) { j.raw("{\"r\":").num(c.r).raw(",\"g\":").num(c.g).raw(",\"b\":").num(c.b).raw(",\"a\":").num(c.a).raw("}"); }
+void color(Json& j, Rgba c) {
+  j.raw("{\"r\":").num(c.r).raw(",\"g\":").num(c.g).raw(",\"b\":").num(c.b).raw(",\"a\":").num(c.a).raw("}");
+}
 
 // The replay's colours (render/scene.hpp), as Foxglove's 0-1 components.
 Rgba unit_color(render::Rgba c) { return {c.r / 255.0, c.g / 255.0, c.b / 255.0, c.a / 255.0}; }
@@ -152,15 +159,28 @@ void box(std::string& list, double x, double y, double z, double theta, double s
 void cylinder(std::string& list, double x, double y, double z, double theta, double sx, double sy, double sz, Rgba c) {
   sep(list);
   Json j(list);
-  j.raw("{\"pose\":").pose(x, y, z, theta).raw(",\"size\":").size9(sx, sy, sz).raw(",\"bottom_scale\":1,\"top_scale\":1,\"color\":");
+  j.raw("{\"pose\":")
+      .pose(x, y, z, theta)
+      .raw(",\"size\":")
+      .size9(sx, sy, sz)
+      .raw(",\"bottom_scale\":1,\"top_scale\":1,\"color\":");
   color(j, c);
   j.raw("}");
 }
 void arrow(std::string& list, double x, double y, double z, double theta, double length, Rgba c) {
   sep(list);
   Json j(list);
-  j.raw("{\"pose\":").pose(x, y, z, theta).raw(",\"shaft_length\":").num(0.7 * length).raw(",\"shaft_diameter\":")
-      .num(0.08 * length).raw(",\"head_length\":").num(0.3 * length).raw(",\"head_diameter\":").num(0.2 * length).raw(",\"color\":");
+  j.raw("{\"pose\":")
+      .pose(x, y, z, theta)
+      .raw(",\"shaft_length\":")
+      .num(0.7 * length)
+      .raw(",\"shaft_diameter\":")
+      .num(0.08 * length)
+      .raw(",\"head_length\":")
+      .num(0.3 * length)
+      .raw(",\"head_diameter\":")
+      .num(0.2 * length)
+      .raw(",\"color\":");
   color(j, c);
   j.raw("}");
 }
@@ -168,8 +188,13 @@ void arrow(std::string& list, double x, double y, double z, double theta, double
 void line(std::string& list, int type, const std::vector<Vec2>& points, double z, double thickness, Rgba c) {
   sep(list);
   Json j(list);
-  j.raw("{\"type\":").integer(static_cast<std::uint64_t>(type)).raw(",\"pose\":").pose(0, 0, 0, 0).raw(",\"thickness\":")
-      .num(thickness).raw(",\"scale_invariant\":false,\"points\":[");
+  j.raw("{\"type\":")
+      .integer(static_cast<std::uint64_t>(type))
+      .raw(",\"pose\":")
+      .pose(0, 0, 0, 0)
+      .raw(",\"thickness\":")
+      .num(thickness)
+      .raw(",\"scale_invariant\":false,\"points\":[");
   for (std::size_t i = 0; i < points.size(); ++i) {
     if (i > 0) j.raw(",");
     j.vec3(points[i].x, points[i].y, z);
@@ -188,8 +213,17 @@ void text(std::string& list, double x, double y, double z, std::string_view t, R
 
 void entity(Json& j, std::uint64_t t_ns, std::string_view frame, std::string_view id, std::uint64_t lifetime_ns,
             bool frame_locked, const Parts& p) {
-  j.raw("{\"timestamp\":").time(t_ns).raw(",\"frame_id\":").str(frame).raw(",\"id\":").str(id).raw(",\"lifetime\":")
-      .time(lifetime_ns).raw(",\"frame_locked\":").raw(frame_locked ? "true" : "false").raw(",\"metadata\":[]");
+  j.raw("{\"timestamp\":")
+      .time(t_ns)
+      .raw(",\"frame_id\":")
+      .str(frame)
+      .raw(",\"id\":")
+      .str(id)
+      .raw(",\"lifetime\":")
+      .time(lifetime_ns)
+      .raw(",\"frame_locked\":")
+      .raw(frame_locked ? "true" : "false")
+      .raw(",\"metadata\":[]");
   j.raw(",\"arrows\":[").raw(p.arrows).raw("],\"cubes\":[").raw(p.cubes).raw("],\"spheres\":[").raw(p.spheres);
   j.raw("],\"cylinders\":[").raw(p.cylinders).raw("],\"lines\":[").raw(p.lines).raw("],\"triangles\":[],\"texts\":[");
   j.raw(p.texts).raw("],\"models\":[]}");
@@ -238,9 +272,13 @@ class Exporter {
     for (int i = 0; i < rec_.objects(); ++i) names_.push_back(i == rec_.ball() ? "ball" : rec_.robots[i]);
     // Opponent tracks on /estimates/OBSERVER/opponents when there are opponents (or tracks).
     with_tracks_ = rec_.has_estimates && (!rec_.opponents.empty() || rec_.has_opponent_tracks);
-    const auto json = [&](std::string_view name, std::string_view schema) { return w_.add_schema(name, "jsonschema", schema); };
-    const std::uint16_t scene_schema = json("foxglove.SceneUpdate", mcap_export::foxglove_schema(mcap_export::FoxgloveSchema::scene_update));
-    const std::uint16_t tf_schema = json("foxglove.FrameTransform", mcap_export::foxglove_schema(mcap_export::FoxgloveSchema::frame_transform));
+    const auto json = [&](std::string_view name, std::string_view schema) {
+      return w_.add_schema(name, "jsonschema", schema);
+    };
+    const std::uint16_t scene_schema =
+        json("foxglove.SceneUpdate", mcap_export::foxglove_schema(mcap_export::FoxgloveSchema::scene_update));
+    const std::uint16_t tf_schema =
+        json("foxglove.FrameTransform", mcap_export::foxglove_schema(mcap_export::FoxgloveSchema::frame_transform));
     scene_ = w_.add_channel(scene_schema, "/scene", "json");
     tf_ = w_.add_channel(tf_schema, "/tf", "json");
     add_truth_sources();
@@ -248,9 +286,12 @@ class Exporter {
     // channel, so the static scene stays the latest (and only) message on /scene.
     if (rec_.has_estimates) ghosts_ = w_.add_channel(scene_schema, "/scene/estimates", "json");
     if (rec_.has_estimates)
-      add_estimate_sources(json("foxglove.PoseInFrame", mcap_export::foxglove_schema(mcap_export::FoxgloveSchema::pose_in_frame)),
-                           with_tracks_ ? json("wmsim.OpponentTracks", kOpponentTracksSchema) : std::uint16_t{0});
-    if (rec_.has_particles) add_particle_sources(json("foxglove.PosesInFrame", mcap_export::foxglove_schema(mcap_export::FoxgloveSchema::poses_in_frame)));
+      add_estimate_sources(
+          json("foxglove.PoseInFrame", mcap_export::foxglove_schema(mcap_export::FoxgloveSchema::pose_in_frame)),
+          with_tracks_ ? json("wmsim.OpponentTracks", kOpponentTracksSchema) : std::uint16_t{0});
+    if (rec_.has_particles)
+      add_particle_sources(
+          json("foxglove.PosesInFrame", mcap_export::foxglove_schema(mcap_export::FoxgloveSchema::poses_in_frame)));
     const fs::path dir(run_dir);
     std::error_code ec;
     if (fs::exists(dir / run_layout::kErrors, ec)) add_error_source((dir / run_layout::kErrors).string(), json);
@@ -272,20 +313,22 @@ class Exporter {
   // Each truth sample of one body on /tf, as the frame `frame`.
   void add_tf_source(const render::PoseTrack& track, const std::string& frame) {
     const auto& samples = track.samples();
-    sources_.push_back({0, samples.size(), [&samples](std::size_t i) { return to_ns(samples[i].t); },
-                        [this, &samples, frame](std::size_t i) {
-                          const auto& p = samples[i];
-                          const std::uint64_t t = to_ns(p.t);
-                          buf_.clear();
-                          j_.raw("{\"timestamp\":").time(t).raw(",\"parent_frame_id\":\"world\",\"child_frame_id\":").str(frame);
-                          j_.raw(",\"translation\":").vec3(p.pose.p.x, p.pose.p.y, 0).raw(",\"rotation\":").yaw(p.pose.theta).raw("}");
-                          write(tf_, t);
-                        }});
+    sources_.push_back(
+        {0, samples.size(), [&samples](std::size_t i) { return to_ns(samples[i].t); },
+         [this, &samples, frame](std::size_t i) {
+           const auto& p = samples[i];
+           const std::uint64_t t = to_ns(p.t);
+           buf_.clear();
+           j_.raw("{\"timestamp\":").time(t).raw(",\"parent_frame_id\":\"world\",\"child_frame_id\":").str(frame);
+           j_.raw(",\"translation\":").vec3(p.pose.p.x, p.pose.p.y, 0).raw(",\"rotation\":").yaw(p.pose.theta).raw("}");
+           write(tf_, t);
+         }});
   }
 
   // The static scene (once, at the first truth time) and each truth sample on /tf.
   void add_truth_sources() {
-    sources_.push_back({0, 1, [this](std::size_t) { return to_ns(rec_.t_begin); }, [this](std::size_t) { static_scene(); }});
+    sources_.push_back(
+        {0, 1, [this](std::size_t) { return to_ns(rec_.t_begin); }, [this](std::size_t) { static_scene(); }});
     for (int k = 0; k < rec_.objects(); ++k) add_tf_source(rec_.truth[k], names_[k]);
     for (std::size_t k = 0; k < rec_.opponents.size(); ++k) add_tf_source(rec_.opponent_truth[k], rec_.opponents[k]);
   }
@@ -300,13 +343,16 @@ class Exporter {
     parts_.clear();
     box(parts_.cubes, 0, 0, -0.02, 0, 2 * wx, 2 * wy, 0.02, {0.16, 0.42, 0.20, 1.0});
     box(parts_.cubes, 0, 0, -0.005, 0, f.length, f.width, 0.01, {0.20, 0.55, 0.24, 1.0});
-    box(parts_.cubes, 0, wy + 0.5 * kWall, 0.5 * kWallHeight, 0, 2 * wx + 2 * kWall, kWall, kWallHeight, {0.35, 0.35, 0.38, 1.0});
-    box(parts_.cubes, 0, -wy - 0.5 * kWall, 0.5 * kWallHeight, 0, 2 * wx + 2 * kWall, kWall, kWallHeight, {0.35, 0.35, 0.38, 1.0});
+    box(parts_.cubes, 0, wy + 0.5 * kWall, 0.5 * kWallHeight, 0, 2 * wx + 2 * kWall, kWall, kWallHeight,
+        {0.35, 0.35, 0.38, 1.0});
+    box(parts_.cubes, 0, -wy - 0.5 * kWall, 0.5 * kWallHeight, 0, 2 * wx + 2 * kWall, kWall, kWallHeight,
+        {0.35, 0.35, 0.38, 1.0});
     box(parts_.cubes, wx + 0.5 * kWall, 0, 0.5 * kWallHeight, 0, kWall, 2 * wy, kWallHeight, {0.35, 0.35, 0.38, 1.0});
     box(parts_.cubes, -wx - 0.5 * kWall, 0, 0.5 * kWallHeight, 0, kWall, 2 * wy, kWallHeight, {0.35, 0.35, 0.38, 1.0});
     line(parts_.lines, 1, {{-hx, -hy}, {hx, -hy}, {hx, hy}, {-hx, hy}}, 0.002, 0.05, {1, 1, 1, 1});
     line(parts_.lines, 2, {{0, -hy}, {0, hy}}, 0.002, 0.05, {1, 1, 1, 1});
-    for (const Vec2& l : s_.sensors.vision.landmarks) cylinder(parts_.cylinders, l.x, l.y, 0.3, 0, 0.1, 0.1, 0.6, {1.0, 0.84, 0.0, 1.0});
+    for (const Vec2& l : s_.sensors.vision.landmarks)
+      cylinder(parts_.cylinders, l.x, l.y, 0.3, 0, 0.1, 0.1, 0.6, {1.0, 0.84, 0.0, 1.0});
     entity(j_, t, "world", "field", 0, false, parts_);
     // The true robots and ball, locked to their frames on /tf.
     for (int k = 0; k < rec_.objects(); ++k) {
@@ -354,8 +400,11 @@ class Exporter {
                               const auto& p = samples[i];
                               const std::uint64_t t = to_ns(p.t);
                               buf_.clear();
-                              j_.raw("{\"timestamp\":").time(t).raw(",\"frame_id\":\"world\",\"pose\":")
-                                  .pose(p.pose.p.x, p.pose.p.y, 0, p.pose.theta).raw("}");
+                              j_.raw("{\"timestamp\":")
+                                  .time(t)
+                                  .raw(",\"frame_id\":\"world\",\"pose\":")
+                                  .pose(p.pose.p.x, p.pose.p.y, 0, p.pose.theta)
+                                  .raw("}");
                               write(ch, t);
                             }});
       }
@@ -374,21 +423,29 @@ class Exporter {
   void add_track_source(std::uint16_t schema, int o) {
     const auto& reports = rec_.opponent_reports[o];
     const std::uint16_t ch = w_.add_channel(schema, "/estimates/" + names_[o] + "/opponents", "json");
-    sources_.push_back({0, reports.size(), [&reports](std::size_t i) { return to_ns(reports[i].t); },
-                        [this, &reports, o, ch](std::size_t i) {
-                          const render::OpponentReport& r = reports[i];
-                          const std::uint64_t t = to_ns(r.t);
-                          buf_.clear();
-                          j_.raw("{\"timestamp\":").time(t).raw(",\"observer\":").str(names_[o]).raw(",\"tracks\":[");
-                          for (std::size_t k = r.begin; k < r.end; ++k) {
-                            const render::OpponentTrack& tr = rec_.opponent_tracks[k];
-                            j_.raw(k > r.begin ? ",{\"id\":" : "{\"id\":").integer(static_cast<std::uint64_t>(tr.id));
-                            j_.raw(",\"x\":").num(tr.p.x).raw(",\"y\":").num(tr.p.y).raw(",\"vx\":").num(tr.v.x).raw(",\"vy\":").num(tr.v.y);
-                            j_.raw(",\"cov_xx\":").num(tr.xx).raw(",\"cov_xy\":").num(tr.xy).raw(",\"cov_yy\":").num(tr.yy).raw("}");
-                          }
-                          j_.raw("]}");
-                          write(ch, t);
-                        }});
+    sources_.push_back(
+        {0, reports.size(), [&reports](std::size_t i) { return to_ns(reports[i].t); },
+         [this, &reports, o, ch](std::size_t i) {
+           const render::OpponentReport& r = reports[i];
+           const std::uint64_t t = to_ns(r.t);
+           buf_.clear();
+           j_.raw("{\"timestamp\":").time(t).raw(",\"observer\":").str(names_[o]).raw(",\"tracks\":[");
+           for (std::size_t k = r.begin; k < r.end; ++k) {
+             const render::OpponentTrack& tr = rec_.opponent_tracks[k];
+             j_.raw(k > r.begin ? ",{\"id\":" : "{\"id\":").integer(static_cast<std::uint64_t>(tr.id));
+             j_.raw(",\"x\":")
+                 .num(tr.p.x)
+                 .raw(",\"y\":")
+                 .num(tr.p.y)
+                 .raw(",\"vx\":")
+                 .num(tr.v.x)
+                 .raw(",\"vy\":")
+                 .num(tr.v.y);
+             j_.raw(",\"cov_xx\":").num(tr.xx).raw(",\"cov_xy\":").num(tr.xy).raw(",\"cov_yy\":").num(tr.yy).raw("}");
+           }
+           j_.raw("]}");
+           write(ch, t);
+         }});
   }
 
   // The observer's report at this time (the cursors move forward only), or nullptr; *previous:
@@ -476,12 +533,14 @@ class Exporter {
             const double r = s_.opponents.radius;
             cylinder(parts_.cylinders, tr.p.x, tr.p.y, 0.2, 0, 2 * r, 2 * r, 0.4, with_alpha(team_color(o), 0.35));
             const double speed = std::hypot(tr.v.x, tr.v.y);
-            if (speed > 1e-3) arrow(parts_.arrows, tr.p.x, tr.p.y, 0.42, std::atan2(tr.v.y, tr.v.x), 0.5 * speed, with_alpha(team_color(o), 0.8));
+            if (speed > 1e-3)
+              arrow(parts_.arrows, tr.p.x, tr.p.y, 0.42, std::atan2(tr.v.y, tr.v.x), 0.5 * speed,
+                    with_alpha(team_color(o), 0.8));
             if (!std::isnan(tr.xx)) {
               double major, minor, angle;
               ellipse(tr.xx, tr.xy, tr.yy, &major, &minor, &angle);
-              cylinder(parts_.cylinders, tr.p.x, tr.p.y, 0.01, angle, std::max(major, 1e-3), std::max(minor, 1e-3), 0.005,
-                       with_alpha(team_color(o), 0.25));
+              cylinder(parts_.cylinders, tr.p.x, tr.p.y, 0.01, angle, std::max(major, 1e-3), std::max(minor, 1e-3),
+                       0.005, with_alpha(team_color(o), 0.25));
             }
             char label[16];
             std::snprintf(label, sizeof label, "#%d", tr.id);
@@ -513,7 +572,10 @@ class Exporter {
                               j_.raw("{\"timestamp\":").time(t).raw(",\"frame_id\":\"world\",\"poses\":[");
                               for (std::size_t p = c.begin; p < c.end; ++p) {
                                 if (p > c.begin) j_.raw(",");
-                                j_.raw("{\"position\":{\"x\":").num(rec_.particles[p].x).raw(",\"y\":").num(rec_.particles[p].y)
+                                j_.raw("{\"position\":{\"x\":")
+                                    .num(rec_.particles[p].x)
+                                    .raw(",\"y\":")
+                                    .num(rec_.particles[p].y)
                                     .raw(",\"z\":0.02}")
                                     .raw(",\"orientation\":{\"x\":0,\"y\":0,\"z\":0,\"w\":1}}");
                               }
@@ -528,7 +590,8 @@ class Exporter {
     const std::string_view v = t.text(row, col);
     for (int i = 0; i < static_cast<int>(rec_.robots.size()); ++i)
       if (rec_.robots[i] == v) return i;
-    throw InputError(where(t, row) + "column '" + t.header()[col] + "': '" + std::string(v) + "' is not one of the scenario's robots");
+    throw InputError(where(t, row) + "column '" + t.header()[col] + "': '" + std::string(v) +
+                     "' is not one of the scenario's robots");
   }
 
   template <class Schema>
@@ -552,7 +615,8 @@ class Exporter {
         throw InputError(where(e, r) + "column 'target': '" + std::string(target) +
                          (rec_.opponents.empty() ? "' is not self, ball or a robot of the scenario"
                                                  : "' is not self, ball, a robot of the scenario or opponents"));
-      if (quantity.empty() || !std::all_of(quantity.begin(), quantity.end(), [](char c) { return (c >= 'a' && c <= 'z') || c == '_'; }))
+      if (quantity.empty() ||
+          !std::all_of(quantity.begin(), quantity.end(), [](char c) { return (c >= 'a' && c <= 'z') || c == '_'; }))
         throw InputError(where(e, r) + "column 'quantity': '" + std::string(quantity) + "' is not a quantity's name");
       optional_number(e, r, cv);
       topic.assign("/errors/").append(e.text(r, co)).append("/").append(target).append("/").append(quantity);
@@ -579,7 +643,8 @@ class Exporter {
     const std::size_t ct = t.column("t"), cr = t.column("robot");
     const std::uint16_t schema = json("wmsim.SensorReading", kSensorSchema);
     std::vector<std::uint16_t> per_robot(rec_.robots.size(), 0);
-    for (std::size_t i = 0; i < rec_.robots.size(); ++i) per_robot[i] = w_.add_channel(schema, "/sensors/" + rec_.robots[i], "json");
+    for (std::size_t i = 0; i < rec_.robots.size(); ++i)
+      per_robot[i] = w_.add_channel(schema, "/sensors/" + rec_.robots[i], "json");
     sensor_times_.resize(t.rows());
     sensor_channel_.resize(t.rows());
     for (std::size_t r = 0; r < t.rows(); ++r) {
@@ -587,9 +652,11 @@ class Exporter {
       sensor_channel_[r] = per_robot[static_cast<std::size_t>(robot_index(t, r, cr))];
     }
     sensor_order_ = time_order(sensor_times_);
-    sensor_cols_ = {t.column("x"), t.column("y"), t.column("theta"), t.column("true_x"), t.column("true_y"), t.column("true_theta")};
+    sensor_cols_ = {t.column("x"),      t.column("y"),      t.column("theta"),
+                    t.column("true_x"), t.column("true_y"), t.column("true_theta")};
     const std::size_t ck = t.column("kind");
-    sources_.push_back({0, sensor_order_.size(), [this](std::size_t i) { return to_ns(sensor_times_[sensor_order_[i]]); },
+    sources_.push_back({0, sensor_order_.size(),
+                        [this](std::size_t i) { return to_ns(sensor_times_[sensor_order_[i]]); },
                         [this, ck](std::size_t i) {
                           static constexpr const char* kKeys[6] = {"x", "y", "theta", "true_x", "true_y", "true_theta"};
                           const std::size_t r = sensor_order_[i];
@@ -606,19 +673,20 @@ class Exporter {
 
   void add_message_source(std::uint16_t schema) {
     const std::uint16_t ch = w_.add_channel(schema, "/messages", "json");
-    sources_.push_back({0, rec_.messages.size(), [this](std::size_t i) { return to_ns(rec_.messages[i].sent_t); },
-                        [this, ch](std::size_t i) {
-                          const auto& m = rec_.messages[i];
-                          const std::uint64_t t = to_ns(m.sent_t);
-                          buf_.clear();
-                          j_.raw("{\"sender\":").str(rec_.robots[m.sender]).raw(",\"receiver\":").str(rec_.robots[m.receiver]);
-                          j_.raw(",\"network_state\":").raw(m.sent_in_bad_state ? "\"bad\"" : "\"good\"");
-                          j_.raw(",\"delivered\":").raw(m.delivered ? "true" : "false");
-                          const double nan = std::nan("");
-                          j_.raw(",\"latency_s\":").num(m.delivered ? m.latency_s : nan);
-                          j_.raw(",\"delivered_t\":").num(m.delivered ? m.sent_t + m.latency_s : nan).raw("}");
-                          write(ch, t);
-                        }});
+    sources_.push_back(
+        {0, rec_.messages.size(), [this](std::size_t i) { return to_ns(rec_.messages[i].sent_t); },
+         [this, ch](std::size_t i) {
+           const auto& m = rec_.messages[i];
+           const std::uint64_t t = to_ns(m.sent_t);
+           buf_.clear();
+           j_.raw("{\"sender\":").str(rec_.robots[m.sender]).raw(",\"receiver\":").str(rec_.robots[m.receiver]);
+           j_.raw(",\"network_state\":").raw(m.sent_in_bad_state ? "\"bad\"" : "\"good\"");
+           j_.raw(",\"delivered\":").raw(m.delivered ? "true" : "false");
+           const double nan = std::nan("");
+           j_.raw(",\"latency_s\":").num(m.delivered ? m.latency_s : nan);
+           j_.raw(",\"delivered_t\":").num(m.delivered ? m.sent_t + m.latency_s : nan).raw("}");
+           write(ch, t);
+         }});
   }
 
   // Each robot's inbox (render::inbox_at, what the replay's --focus panel shows) at each of its
@@ -627,30 +695,31 @@ class Exporter {
     for (int k = 0; k < rec_.ball(); ++k) {
       const std::uint16_t ch = w_.add_channel(schema, "/inbox/" + rec_.robots[k], "json");
       const auto& samples = rec_.truth[k].samples();
-      sources_.push_back({0, samples.size(), [&samples](std::size_t i) { return to_ns(samples[i].t); },
-                          [this, &samples, k, ch](std::size_t i) {
-                            const double now = samples[i].t;
-                            render::inbox_at(rec_, k, now, render::kInboxRows, render::kInboxLookbackS, &waiting_, &done_);
-                            buf_.clear();
-                            j_.raw("{\"robot\":").str(rec_.robots[k]).raw(",\"waiting\":[");
-                            for (std::size_t w = 0; w < waiting_.size(); ++w) {
-                              const auto& m = rec_.messages[waiting_[w]];
-                              j_.raw(w ? ",{\"sender\":" : "{\"sender\":").str(rec_.robots[m.sender]);
-                              j_.raw(",\"sent_t\":").num(m.sent_t).raw(",\"age_s\":").num(now - m.sent_t);
-                              j_.raw(",\"latency_s\":").num(m.latency_s).raw("}");
-                            }
-                            j_.raw("],\"oldest_age_s\":")
-                                .num(waiting_.empty() ? std::nan("") : now - rec_.messages[waiting_.front()].sent_t)
-                                .raw(",\"last\":[");
-                            for (std::size_t d = 0; d < done_.size(); ++d) {
-                              const auto& m = rec_.messages[done_[d].message];
-                              j_.raw(d ? ",{\"sender\":" : "{\"sender\":").str(rec_.robots[m.sender]);
-                              j_.raw(",\"sent_t\":").num(m.sent_t).raw(",\"lost\":").raw(m.delivered ? "false" : "true");
-                              j_.raw(",\"latency_s\":").num(m.delivered ? m.latency_s : std::nan("")).raw("}");
-                            }
-                            j_.raw("]}");
-                            write(ch, to_ns(now));
-                          }});
+      sources_.push_back(
+          {0, samples.size(), [&samples](std::size_t i) { return to_ns(samples[i].t); },
+           [this, &samples, k, ch](std::size_t i) {
+             const double now = samples[i].t;
+             render::inbox_at(rec_, k, now, render::kInboxRows, render::kInboxLookbackS, &waiting_, &done_);
+             buf_.clear();
+             j_.raw("{\"robot\":").str(rec_.robots[k]).raw(",\"waiting\":[");
+             for (std::size_t w = 0; w < waiting_.size(); ++w) {
+               const auto& m = rec_.messages[waiting_[w]];
+               j_.raw(w ? ",{\"sender\":" : "{\"sender\":").str(rec_.robots[m.sender]);
+               j_.raw(",\"sent_t\":").num(m.sent_t).raw(",\"age_s\":").num(now - m.sent_t);
+               j_.raw(",\"latency_s\":").num(m.latency_s).raw("}");
+             }
+             j_.raw("],\"oldest_age_s\":")
+                 .num(waiting_.empty() ? std::nan("") : now - rec_.messages[waiting_.front()].sent_t)
+                 .raw(",\"last\":[");
+             for (std::size_t d = 0; d < done_.size(); ++d) {
+               const auto& m = rec_.messages[done_[d].message];
+               j_.raw(d ? ",{\"sender\":" : "{\"sender\":").str(rec_.robots[m.sender]);
+               j_.raw(",\"sent_t\":").num(m.sent_t).raw(",\"lost\":").raw(m.delivered ? "false" : "true");
+               j_.raw(",\"latency_s\":").num(m.delivered ? m.latency_s : std::nan("")).raw("}");
+             }
+             j_.raw("]}");
+             write(ch, to_ns(now));
+           }});
     }
   }
 
@@ -676,8 +745,8 @@ class Exporter {
   Json j_;
   Parts parts_;
   std::vector<std::string> names_;
-  std::vector<std::size_t> waiting_;           ///< one inbox's messages in flight (reused)
-  std::vector<render::InboxEvent> done_;       ///< and its latest arrivals and losses
+  std::vector<std::size_t> waiting_;      ///< one inbox's messages in flight (reused)
+  std::vector<render::InboxEvent> done_;  ///< and its latest arrivals and losses
   std::uint16_t scene_ = 0, ghosts_ = 0, tf_ = 0;
   std::vector<Source> sources_;
   std::vector<double> scene_times_;

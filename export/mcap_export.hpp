@@ -30,6 +30,7 @@ struct McapExportStats {
 // Writes FILE through FILE.partial, renamed once whole. InputError (with nothing written) for a
 // missing run folder, an unfinished run (no summary.csv), a run recorded below level errors (no
 // truth.csv) or a table that does not read; std::runtime_error when the file cannot be written.
-McapExportStats export_run_mcap(const std::string& run_dir, const std::string& out_path, std::size_t chunk_bytes = 1u << 20);
+McapExportStats export_run_mcap(const std::string& run_dir, const std::string& out_path,
+                                std::size_t chunk_bytes = 1u << 20);
 
 }  // namespace wmsim

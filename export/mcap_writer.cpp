@@ -18,14 +18,16 @@ void put_u8(std::string& s, std::uint8_t v) { s.push_back(static_cast<char>(v));
 template <typename T>
 void put_le(std::string& s, T v) {
   char b[sizeof(T)];
-  for (std::size_t i = 0; i < sizeof(T); ++i) b[i] = static_cast<char>((static_cast<std::uint64_t>(v) >> (8 * i)) & 0xFFu);
+  for (std::size_t i = 0; i < sizeof(T); ++i)
+    b[i] = static_cast<char>((static_cast<std::uint64_t>(v) >> (8 * i)) & 0xFFu);
   s.append(b, sizeof(T));
 }
 void put_u16(std::string& s, std::uint16_t v) { put_le(s, v); }
 void put_u32(std::string& s, std::uint32_t v) { put_le(s, v); }
 void put_u64(std::string& s, std::uint64_t v) { put_le(s, v); }
 void put_string(std::string& s, std::string_view v) {
-  if (v.size() > std::numeric_limits<std::uint32_t>::max()) throw std::length_error("mcap: a string of more than 4 GiB");
+  if (v.size() > std::numeric_limits<std::uint32_t>::max())
+    throw std::length_error("mcap: a string of more than 4 GiB");
   put_u32(s, static_cast<std::uint32_t>(v.size()));
   s.append(v);
 }
@@ -69,7 +71,8 @@ void FileOutput::put(std::string_view b) {
 
 Writer::Writer(Output& out, Options options) : out_(out), options_(std::move(options)) {
   if (options_.compression != "" && options_.compression != "zstd") {
-    throw std::invalid_argument("mcap: compression '" + options_.compression + "' is not written; allowed: zstd or none");
+    throw std::invalid_argument("mcap: compression '" + options_.compression +
+                                "' is not written; allowed: zstd or none");
   }
   chunk_records_.reserve(options_.chunk_bytes + options_.chunk_bytes / 8 + 4096);
   out_.write(kMagic);
@@ -100,7 +103,8 @@ std::uint16_t Writer::add_schema(std::string_view name, std::string_view encodin
 std::uint16_t Writer::add_channel(std::uint16_t schema_id, std::string_view topic, std::string_view message_encoding,
                                   const std::vector<std::pair<std::string, std::string>>& metadata) {
   if (finished_) throw std::logic_error("mcap: add_channel after finish");
-  if (schema_id > schemas_.size()) throw std::invalid_argument("mcap: channel " + std::string(topic) + ": no schema " + std::to_string(schema_id));
+  if (schema_id > schemas_.size())
+    throw std::invalid_argument("mcap: channel " + std::string(topic) + ": no schema " + std::to_string(schema_id));
   if (channels_.size() >= 0xFFFEu) throw std::length_error("mcap: too many channels");
   const auto id = static_cast<std::uint16_t>(channels_.size() + 1);
   std::string rec;
@@ -122,11 +126,14 @@ std::uint16_t Writer::add_channel(std::uint16_t schema_id, std::string_view topi
   return id;
 }
 
-void Writer::write_message(std::uint16_t channel_id, std::uint64_t log_time, std::uint64_t publish_time, std::string_view data) {
+void Writer::write_message(std::uint16_t channel_id, std::uint64_t log_time, std::uint64_t publish_time,
+                           std::string_view data) {
   if (finished_) throw std::logic_error("mcap: write_message after finish");
-  if (channel_id == 0 || channel_id > channels_.size()) throw std::invalid_argument("mcap: no channel " + std::to_string(channel_id));
+  if (channel_id == 0 || channel_id > channels_.size())
+    throw std::invalid_argument("mcap: no channel " + std::to_string(channel_id));
   ChannelInfo& ch = channels_[channel_id - 1];
-  if (ch.messages > std::numeric_limits<std::uint32_t>::max()) throw std::length_error("mcap: more than 2^32 messages on a channel");
+  if (ch.messages > std::numeric_limits<std::uint32_t>::max())
+    throw std::length_error("mcap: more than 2^32 messages on a channel");
   const std::uint64_t offset = chunk_records_.size();
   put_u8(chunk_records_, static_cast<std::uint8_t>(Op::message));
   put_u64(chunk_records_, 2 + 4 + 8 + 8 + data.size());
@@ -157,13 +164,19 @@ void Writer::flush_chunk() {
     if (ZSTD_isError(n)) throw std::runtime_error(std::string("mcap: zstd: ") + ZSTD_getErrorName(n));
     compressed_.resize(n);
   }
-  ChunkIndex ci{chunk_has_messages_ ? chunk_start_ : 0, chunk_has_messages_ ? chunk_end_ : 0, out_.offset(), 0, 0,
-                chunk_records_.size(), stored.size(), {}};
+  ChunkIndex ci{chunk_has_messages_ ? chunk_start_ : 0,
+                chunk_has_messages_ ? chunk_end_ : 0,
+                out_.offset(),
+                0,
+                0,
+                chunk_records_.size(),
+                stored.size(),
+                {}};
   scratch_.clear();
   const std::size_t at = begin_record(scratch_, Op::chunk);
   put_u64(scratch_, ci.start_time);
   put_u64(scratch_, ci.end_time);
-  put_u64(scratch_, chunk_records_.size());  // uncompressed size
+  put_u64(scratch_, chunk_records_.size());        // uncompressed size
   put_u32(scratch_, mcap::crc32(chunk_records_));  // of the uncompressed records
   put_string(scratch_, zstd ? "zstd" : "");
   put_u64(scratch_, stored.size());

@@ -80,8 +80,8 @@ class FileOutput final : public Output {
 class Writer {
  public:
   struct Options {
-    std::string profile;          ///< Header.profile ("" : none of the well-known profiles)
-    std::string library;          ///< Header.library, e.g. "wmsim 0.1.0"
+    std::string profile;                 ///< Header.profile ("" : none of the well-known profiles)
+    std::string library;                 ///< Header.library, e.g. "wmsim 0.1.0"
     std::size_t chunk_bytes = 1u << 20;  ///< a chunk is closed once its records reach this size
     // Chunk compression: "zstd" (what MCAP readers and Foxglove read; JSON messages shrink about
     // tenfold) or "" (none).
@@ -101,7 +101,8 @@ class Writer {
                             const std::vector<std::pair<std::string, std::string>>& metadata = {});
 
   // A Message record on a channel of add_channel; its sequence number is the channel's count so far.
-  void write_message(std::uint16_t channel_id, std::uint64_t log_time, std::uint64_t publish_time, std::string_view data);
+  void write_message(std::uint16_t channel_id, std::uint64_t log_time, std::uint64_t publish_time,
+                     std::string_view data);
 
   // Closes the open chunk and writes DataEnd, the summary, the summary offsets, the Footer and the
   // closing magic. No call may follow.
@@ -136,7 +137,7 @@ class Writer {
   std::uint64_t chunk_start_ = 0, chunk_end_ = 0;
   bool chunk_has_messages_ = false;
   std::vector<std::vector<std::pair<std::uint64_t, std::uint64_t>>> chunk_index_;  ///< per channel: (log time, offset)
-  std::string scratch_;  ///< one record being built
+  std::string scratch_;                                                            ///< one record being built
 };
 
 }  // namespace wmsim::mcap

@@ -8,7 +8,8 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   try {
-    const wmsim::CsvTable t = wmsim::CsvTable::parse(std::string(reinterpret_cast<const char*>(data), size), "fuzz.csv", {"t"});
+    const wmsim::CsvTable t =
+        wmsim::CsvTable::parse(std::string(reinterpret_cast<const char*>(data), size), "fuzz.csv", {"t"});
     const std::size_t col = t.column("t");
     for (std::size_t r = 0; r < t.rows(); ++r) {
       for (std::size_t c = 0; c < t.header().size(); ++c) (void)t.text(r, c);

@@ -146,7 +146,8 @@ Vec2 World::clamp_to_free(Vec2 p, double radius) const {
 
 BodyState World::state_of(const Robot& r) {
   const b2Body* body = r.body;
-  return {{vec(body->GetPosition()), wrap_angle(body->GetAngle())}, vec(body->GetLinearVelocity()),
+  return {{vec(body->GetPosition()), wrap_angle(body->GetAngle())},
+          vec(body->GetLinearVelocity()),
           body->GetAngularVelocity()};
 }
 
@@ -198,7 +199,8 @@ Vec2 World::free_position(Vec2 want, int who) const {
     if (std::abs(q.x) > hx || std::abs(q.y) > hy) return false;
     for (std::size_t j = 0; j < robots_.size(); ++j) {
       const Robot& o = robots_[j];
-      if (static_cast<int>(j) != who && norm(vec(o.body->GetPosition()) - q) < rad + o.params->radius + kClearance) return false;
+      if (static_cast<int>(j) != who && norm(vec(o.body->GetPosition()) - q) < rad + o.params->radius + kClearance)
+        return false;
     }
     return who < 0 || norm(ball().pose.p - q) >= rad + r_ball + kClearance;
   };
@@ -269,7 +271,8 @@ void World::escape(Robot& r, Vec2 away, bool stop_dead) {
   ++r.collision_stops;
   const Vec2 p = vec(r.body->GetPosition());
   const double dir = std::atan2(away.y, away.x) + r.rng.uniform(-kPi / 3, kPi / 3);
-  const Vec2 t = clamp_to_free(p + r.params->planner.escape_distance * Vec2{std::cos(dir), std::sin(dir)}, r.params->radius);
+  const Vec2 t =
+      clamp_to_free(p + r.params->planner.escape_distance * Vec2{std::cos(dir), std::sin(dir)}, r.params->radius);
   r.target = {t, r.rng.uniform(-kPi, kPi)};
   r.leg_time = 0.0;
 }
@@ -328,7 +331,8 @@ void World::plan(Robot& r, double dt) {
 
   // Angular: the same profile on the heading error.
   const double w_des = std::copysign(
-      std::min(rp.max_angular_speed, std::sqrt(2.0 * rp.max_angular_acceleration * std::abs(heading_err))), heading_err);
+      std::min(rp.max_angular_speed, std::sqrt(2.0 * rp.max_angular_acceleration * std::abs(heading_err))),
+      heading_err);
   const double dw_max = rp.max_angular_acceleration * dt;
   r.omega = w_now + std::clamp(w_des - w_now, -dw_max, dw_max);
 }
@@ -338,7 +342,8 @@ void World::on_contact(int a, int b, Vec2 away_for_a) {
   // another: the geometric check stops them first. Each dynamic body is re-planned away from what
   // it touched; a kinematic body that a dynamic one ran into is not (nothing can push it).
   if (robots_[static_cast<std::size_t>(a)].dynamic()) escape(robots_[static_cast<std::size_t>(a)], away_for_a, false);
-  if (b >= 0 && robots_[static_cast<std::size_t>(b)].dynamic()) escape(robots_[static_cast<std::size_t>(b)], -away_for_a, false);
+  if (b >= 0 && robots_[static_cast<std::size_t>(b)].dynamic())
+    escape(robots_[static_cast<std::size_t>(b)], -away_for_a, false);
 }
 
 void World::step() {
@@ -372,7 +377,8 @@ void World::step() {
       const Vec2 q = vec(o.body->GetPosition());
       const Vec2 q_next = q + dt * o.velocity;
       // Approaching and touching at the next step.
-      if (norm(next - q_next) < r.params->radius + o.params->radius && dot(next - q_next, p - q) < norm_sq(p - q) + 1e-12) {
+      if (norm(next - q_next) < r.params->radius + o.params->radius &&
+          dot(next - q_next, p - q) < norm_sq(p - q) + 1e-12) {
         const Vec2 d = p - q;
         away += norm(d) > 1e-9 ? d / norm(d) : Vec2{1, 0};
       }
@@ -414,7 +420,8 @@ void World::step() {
 
   for (Robot& r : robots_) {
     r.touching = false;
-    for (b2ContactEdge* e = r.body->GetContactList(); e && !r.touching; e = e->next) r.touching = e->contact->IsTouching();
+    for (b2ContactEdge* e = r.body->GetContactList(); e && !r.touching; e = e->next)
+      r.touching = e->contact->IsTouching();
     r.touching_steps += r.touching;
   }
   for (const Impl::Begun& c : impl_->begun) {
@@ -423,8 +430,10 @@ void World::step() {
     if (c.a == kBallTag || c.b == kBallTag) ++ball_contacts_;
     if (ra >= 0) ++robots_[static_cast<std::size_t>(ra)].contacts;
     if (rb >= 0) ++robots_[static_cast<std::size_t>(rb)].contacts;
-    if (ra >= 0 && (rb >= 0 || c.b == kWallTag)) on_contact(ra, rb, -c.normal);
-    else if (rb >= 0 && c.a == kWallTag) on_contact(rb, -1, c.normal);
+    if (ra >= 0 && (rb >= 0 || c.b == kWallTag))
+      on_contact(ra, rb, -c.normal);
+    else if (rb >= 0 && c.a == kWallTag)
+      on_contact(rb, -1, c.normal);
   }
 }
 

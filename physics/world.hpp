@@ -108,16 +108,16 @@ class World {
     Pose2 target;
     Mode mode = Mode::roam;
     Vec2 kick_target;
-    Vec2 velocity;        // commanded this step, field frame
-    double omega = 0.0;   // commanded this step
+    Vec2 velocity;       // commanded this step, field frame
+    double omega = 0.0;  // commanded this step
     double leg_time = 0.0;
     int collision_stops = 0;
     int contacts = 0;
     long long touching_steps = 0;
     bool touching = false;  // at the end of the last step
     bool hold = false;
-    Pose2 wheel_pose;     // dead reckoning of the commanded motion
-    Pose2 wheel_taken;    // wheel_pose at the previous take_wheel_odometry
+    Pose2 wheel_pose;   // dead reckoning of the commanded motion
+    Pose2 wheel_taken;  // wheel_pose at the previous take_wheel_odometry
     Rng rng{0};
     b2Body* body = nullptr;
   };

@@ -111,7 +111,8 @@ py::dict summary_columns(const std::vector<SummaryRow>& rows, const std::vector<
   d["target_kind"] = kind;
   d["quantity"] = quantity;
   d["n"] = py::array_t<std::size_t>(static_cast<py::ssize_t>(n.size()), n.data());
-  for (auto [name, col] : {std::pair{"min", &mn}, {"q1", &q1}, {"median", &med}, {"q3", &q3}, {"max", &mx}, {"mean", &mean}}) {
+  for (auto [name, col] :
+       {std::pair{"min", &mn}, {"q1", &q1}, {"median", &med}, {"q3", &q3}, {"max", &mx}, {"mean", &mean}}) {
     d[name] = py::array_t<double>(static_cast<py::ssize_t>(col->size()), col->data());
   }
   d["report_times"] = py::array_t<std::size_t>(static_cast<py::ssize_t>(report_times.size()), report_times.data());
@@ -124,7 +125,8 @@ py::dict sample_arrays(const ErrorSamples& s) {
   // The six of every run, and the opponents' when the run had opponents.
   const std::size_t n = s.has_opponents() ? kNumAllStatistics : kNumStatistics;
   for (std::size_t i = 0; i < n; ++i) {
-    const std::string key = std::string(target_kind_name(kAllStatistics[i].kind)) + "." + std::string(quantity_name(kAllStatistics[i].quantity));
+    const std::string key = std::string(target_kind_name(kAllStatistics[i].kind)) + "." +
+                            std::string(quantity_name(kAllStatistics[i].quantity));
     d[py::str(key)] = py::array_t<float>(static_cast<py::ssize_t>(s.series[i].size()), s.series[i].data());
   }
   return d;
@@ -143,13 +145,13 @@ RunResult run_into(const Scenario& s, const std::string& dir, double plugin_budg
   c.out_dir = dir;
   c.plugin_call_budget_s = plugin_budget;
   c.record = RecordLevel::samples;  // errors.bin: the samples returned
-  py::gil_scoped_release release;  // a Python plugin takes the lock back for its calls
+  py::gil_scoped_release release;   // a Python plugin takes the lock back for its calls
   return run_scenario(s, c);
 }
 
-py::dict run(std::optional<std::string> scenario, std::optional<std::string> variant, std::optional<std::string> network,
-             std::optional<std::uint64_t> seed, std::optional<double> duration, std::vector<std::string> plugins,
-             py::dict overrides, double plugin_budget) {
+py::dict run(std::optional<std::string> scenario, std::optional<std::string> variant,
+             std::optional<std::string> network, std::optional<std::uint64_t> seed, std::optional<double> duration,
+             std::vector<std::string> plugins, py::dict overrides, double plugin_budget) {
   load_plugins(plugins);
   Scenario s = make_scenario(scenario, overrides);
   if (variant) set(s, "estimators.variant", *variant);
@@ -169,7 +171,8 @@ py::dict run(std::optional<std::string> scenario, std::optional<std::string> var
 
 py::dict sweep(std::optional<std::string> scenario, std::optional<std::vector<std::string>> variants,
                std::vector<std::string> networks, int seeds, std::optional<double> duration,
-               std::vector<std::string> plugins, py::dict overrides, py::dict grid, py::dict vary, double plugin_budget) {
+               std::vector<std::string> plugins, py::dict overrides, py::dict grid, py::dict vary,
+               double plugin_budget) {
   load_plugins(plugins);
   if (seeds < 1) throw InputError("seeds: " + std::to_string(seeds) + "; allowed: 1 or more");
   const std::vector<std::string> vs = variants.value_or(thesis_variant_names());
@@ -245,21 +248,25 @@ PYBIND11_MODULE(wmsim, m) {
   set_python_plugin_loader(load_python_plugin);
   py::register_exception<InputError>(m, "InputError", PyExc_ValueError);
   py::register_exception<PluginError>(m, "PluginError", PyExc_RuntimeError);
-  m.def("run", &run, py::arg("scenario") = py::none(), py::arg("variant") = py::none(), py::arg("network") = py::none(),
-        py::arg("seed") = py::none(), py::arg("duration") = py::none(), py::arg("plugins") = std::vector<std::string>{},
-        py::arg("overrides") = py::dict(), py::arg("plugin_budget") = 10.0,
-        "One run of the scenario (a YAML file; None: the shipped thesis scenario) with the given variant, network, seed, "
-        "duration and key.path overrides; a plugin's call that takes more than plugin_budget seconds ends the run (a "
-        "plugin runs in a supervised child process: its crash or hang raises PluginError). Returns {'summary': columns, 'samples': {'ball.position': float32 array, ...}, "
-        "'scenario': the resolved YAML}.");
+  m.def(
+      "run", &run, py::arg("scenario") = py::none(), py::arg("variant") = py::none(), py::arg("network") = py::none(),
+      py::arg("seed") = py::none(), py::arg("duration") = py::none(), py::arg("plugins") = std::vector<std::string>{},
+      py::arg("overrides") = py::dict(), py::arg("plugin_budget") = 10.0,
+      "One run of the scenario (a YAML file; None: the shipped thesis scenario) with the given variant, network, seed, "
+      "duration and key.path overrides; a plugin's call that takes more than plugin_budget seconds ends the run (a "
+      "plugin runs in a supervised child process: its crash or hang raises PluginError). Returns {'summary': columns, "
+      "'samples': {'ball.position': float32 array, ...}, "
+      "'scenario': the resolved YAML}.");
   m.def("sweep", &sweep, py::arg("scenario") = py::none(), py::arg("variants") = py::none(),
         py::arg("networks") = std::vector<std::string>{"good", "medium", "bad"}, py::arg("seeds") = 5,
-        py::arg("duration") = py::none(), py::arg("plugins") = std::vector<std::string>{}, py::arg("overrides") = py::dict(),
-        py::arg("grid") = py::dict(), py::arg("vary") = py::dict(), py::arg("plugin_budget") = 10.0,
+        py::arg("duration") = py::none(), py::arg("plugins") = std::vector<std::string>{},
+        py::arg("overrides") = py::dict(), py::arg("grid") = py::dict(), py::arg("vary") = py::dict(),
+        py::arg("plugin_budget") = 10.0,
         "The grid variants x networks x grid values x seeds 1..K (grid: {key.path: [values]}, as --grid; or vary: the "
         "same, one key at a time from the scenario's values, as --vary), run one after the other. Returns {'summary': "
         "columns pooled over the seeds, as the sweep's summary.csv (a column per key), 'samples': {(variant, network, "
         "*key values): {...}}, 'failures': {run: the plugin's failure}}: a run whose plugin fails is listed there and "
         "the others are pooled (over the runs that finished).");
-  m.def("variants", [] { return variant_names(); }, "Every variant name, built-in and from the plugins loaded.");
+  m.def(
+      "variants", [] { return variant_names(); }, "Every variant name, built-in and from the plugins loaded.");
 }

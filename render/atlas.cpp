@@ -44,7 +44,8 @@ struct Atlas::FtState {
   }
 };
 
-Atlas::Atlas(const std::string& font_path) : ft_(std::make_unique<FtState>()), pixels_(std::size_t{kWidth} * kHeight, 0) {
+Atlas::Atlas(const std::string& font_path)
+    : ft_(std::make_unique<FtState>()), pixels_(std::size_t{kWidth} * kHeight, 0) {
   if (FT_Init_FreeType(&ft_->library) != 0) throw std::runtime_error("FreeType: cannot initialise the library");
   if (FT_New_Face(ft_->library, font_path.c_str(), 0, &ft_->face) != 0)
     throw std::runtime_error(font_path + ": cannot load the font (install fonts-dejavu-core)");
@@ -158,10 +159,17 @@ char32_t Atlas::next_code_point(const char* s, std::size_t n, std::size_t& i) {
   if (b0 < 0x80) return b0;
   int extra = 0;
   char32_t cp = 0;
-  if ((b0 & 0xE0) == 0xC0) { extra = 1; cp = b0 & 0x1F; }
-  else if ((b0 & 0xF0) == 0xE0) { extra = 2; cp = b0 & 0x0F; }
-  else if ((b0 & 0xF8) == 0xF0) { extra = 3; cp = b0 & 0x07; }
-  else return 0xFFFD;
+  if ((b0 & 0xE0) == 0xC0) {
+    extra = 1;
+    cp = b0 & 0x1F;
+  } else if ((b0 & 0xF0) == 0xE0) {
+    extra = 2;
+    cp = b0 & 0x0F;
+  } else if ((b0 & 0xF8) == 0xF0) {
+    extra = 3;
+    cp = b0 & 0x07;
+  } else
+    return 0xFFFD;
   for (int k = 0; k < extra; ++k) {
     if (i >= n || (static_cast<unsigned char>(s[i]) & 0xC0) != 0x80) return 0xFFFD;
     cp = (cp << 6) | (static_cast<unsigned char>(s[i++]) & 0x3F);

@@ -6,8 +6,8 @@
 namespace wmsim::render {
 namespace {
 
-constexpr float kFeather = 0.5f;   // px of a polygon's rim on each side of its edge
-constexpr float kMargin = 0.51f;   // px a shape's quad reaches beyond the shape: coverage reaches 0.5
+constexpr float kFeather = 0.5f;         // px of a polygon's rim on each side of its edge
+constexpr float kMargin = 0.51f;         // px a shape's quad reaches beyond the shape: coverage reaches 0.5
 constexpr float kBandSegmentPx = 24.0f;  // px of arc per quad of a large ring
 constexpr float kTwoPi = 6.28318530717958647692f;
 
@@ -27,10 +27,14 @@ inline float span(float x, float len) { return std::max(0.0f, std::min(x + 0.5f,
 
 float coverage(ShapeKind kind, const float s[4]) {
   switch (kind) {
-    case ShapeKind::disc: return std::min(1.0f, band(std::hypot(s[0], s[1]), s[2]));
-    case ShapeKind::ring: return std::min(1.0f, band(std::fabs(std::hypot(s[0], s[1]) - s[2]), s[3]));
-    case ShapeKind::line: return std::min(1.0f, band(std::fabs(s[1]), s[3])) * std::min(1.0f, span(s[0], s[2]));
-    case ShapeKind::atlas: break;
+    case ShapeKind::disc:
+      return std::min(1.0f, band(std::hypot(s[0], s[1]), s[2]));
+    case ShapeKind::ring:
+      return std::min(1.0f, band(std::fabs(std::hypot(s[0], s[1]) - s[2]), s[3]));
+    case ShapeKind::line:
+      return std::min(1.0f, band(std::fabs(s[1]), s[3])) * std::min(1.0f, span(s[0], s[2]));
+    case ShapeKind::atlas:
+      break;
   }
   return 1.0f;  // atlas coverage needs the texture: the opaque block's
 }
@@ -80,7 +84,8 @@ void Mesh::ring_band(Px c, float r, float hw, float a0, float a1, Rgba colour) {
   for (int i = 1; i <= n; ++i) {
     const float a = a0 + step * static_cast<float>(i);
     const float c1 = std::cos(a), s1 = -std::sin(a);
-    const Px off[4] = {{c0 * r_in, s0 * r_in}, {c0 * r_out, s0 * r_out}, {c1 * r_out, s1 * r_out}, {c1 * r_in, s1 * r_in}};
+    const Px off[4] = {
+        {c0 * r_in, s0 * r_in}, {c0 * r_out, s0 * r_out}, {c1 * r_out, s1 * r_out}, {c1 * r_in, s1 * r_in}};
     Px p[4];
     float s[4][4];
     for (int k = 0; k < 4; ++k) {
@@ -103,7 +108,8 @@ void Mesh::stroke_circle(Px c, float radius_px, float width_px, Rgba colour) {
   if (h <= kBandSegmentPx) {
     // Small rings: one quad; the hole costs fewer pixels than extra triangles would.
     const Px p[4] = {{c.x - h, c.y - h}, {c.x + h, c.y - h}, {c.x + h, c.y + h}, {c.x - h, c.y + h}};
-    const float s[4][4] = {{-h, -h, radius_px, hw}, {h, -h, radius_px, hw}, {h, h, radius_px, hw}, {-h, h, radius_px, hw}};
+    const float s[4][4] = {
+        {-h, -h, radius_px, hw}, {h, -h, radius_px, hw}, {h, h, radius_px, hw}, {-h, h, radius_px, hw}};
     shape_quad(p, s, ShapeKind::ring, colour);
     return;
   }
@@ -155,7 +161,10 @@ void Mesh::stroke_polyline(std::span<const Px> points, bool closed, float width_
     const Px n1 = has_next ? normal(i, (i + 1) % n) : Px{0, 0};
     Px m = add(n0, n1);
     const float ml = length(m);
-    if (ml < 1e-6f) { offsets_[i] = has_next ? n1 : n0; continue; }
+    if (ml < 1e-6f) {
+      offsets_[i] = has_next ? n1 : n0;
+      continue;
+    }
     m = mul(m, 1.0f / ml);
     const Px ref = (n1.x != 0.0f || n1.y != 0.0f) ? n1 : n0;
     const float c = std::max(m.x * ref.x + m.y * ref.y, 0.3f);
@@ -163,7 +172,10 @@ void Mesh::stroke_polyline(std::span<const Px> points, bool closed, float width_
   }
   const float hw = 0.5f * width_px;
   float core_hw = hw - kFeather, fade = 1.0f;
-  if (core_hw < 0.0f) { fade = width_px / (2.0f * kFeather); core_hw = 0.0f; }
+  if (core_hw < 0.0f) {
+    fade = width_px / (2.0f * kFeather);
+    core_hw = 0.0f;
+  }
   const Rgba core = colour.faded(fade), rim = clear_of(colour);
   const float across[4] = {-(core_hw + 2.0f * kFeather), -core_hw, core_hw, core_hw + 2.0f * kFeather};
   const Rgba shade[4] = {rim, core, core, rim};
@@ -172,8 +184,8 @@ void Mesh::stroke_polyline(std::span<const Px> points, bool closed, float width_
     const std::size_t i = s, k = (s + 1) % n;
     for (int j = 0; j < 3; ++j) {
       if (j == 1 && core_hw == 0.0f) continue;
-      atlas_quad(add(points[i], mul(offsets_[i], across[j])), shade[j], add(points[k], mul(offsets_[k], across[j])), shade[j],
-                 add(points[k], mul(offsets_[k], across[j + 1])), shade[j + 1],
+      atlas_quad(add(points[i], mul(offsets_[i], across[j])), shade[j], add(points[k], mul(offsets_[k], across[j])),
+                 shade[j], add(points[k], mul(offsets_[k], across[j + 1])), shade[j + 1],
                  add(points[i], mul(offsets_[i], across[j + 1])), shade[j + 1]);
     }
   }
@@ -200,7 +212,10 @@ void Mesh::fill_polygon(std::span<const Px> points, Rgba colour) {
     const Px n0 = outward((i + n - 1) % n, i), n1 = outward(i, (i + 1) % n);
     Px m = add(n0, n1);
     const float ml = length(m);
-    if (ml < 1e-6f) { offsets_[i] = n1; continue; }
+    if (ml < 1e-6f) {
+      offsets_[i] = n1;
+      continue;
+    }
     m = mul(m, 1.0f / ml);
     const float c = std::max(m.x * n1.x + m.y * n1.y, 0.3f);
     offsets_[i] = mul(m, kFeather / c);
@@ -240,7 +255,8 @@ void Mesh::fill_dots(std::span<const Px> centres, float radius_px, Rgba colour) 
 float Mesh::text_width(std::string_view utf8, float size_px) {
   const int face = atlas_.face_for_size(size_px);
   float w = 0.0f;
-  for (std::size_t i = 0; i < utf8.size();) w += atlas_.glyph(face, Atlas::next_code_point(utf8.data(), utf8.size(), i)).advance;
+  for (std::size_t i = 0; i < utf8.size();)
+    w += atlas_.glyph(face, Atlas::next_code_point(utf8.data(), utf8.size(), i)).advance;
   return w;
 }
 

@@ -25,10 +25,10 @@ enum class ShapeKind : std::uint8_t {
 };
 
 struct Vertex {
-  float x, y;        ///< px
-  float s[4];        ///< shape coordinates, see ShapeKind
+  float x, y;  ///< px
+  float s[4];  ///< shape coordinates, see ShapeKind
   Rgba colour;
-  std::uint8_t kind; ///< a ShapeKind
+  std::uint8_t kind;  ///< a ShapeKind
   std::uint8_t pad[3];
 };
 

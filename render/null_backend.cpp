@@ -49,8 +49,9 @@ float NullBackend::text_width(std::string_view utf8, float size_px) {
 
 void NullBackend::read_pixels(std::span<std::uint8_t> pixels, PixelFormat format) {
   const std::size_t n = frame_bytes(format, width_, height_);
-  if (pixels.size() != n) throw std::invalid_argument("read_pixels: buffer holds " + std::to_string(pixels.size()) +
-                                                      " bytes, the frame needs " + std::to_string(n));
+  if (pixels.size() != n)
+    throw std::invalid_argument("read_pixels: buffer holds " + std::to_string(pixels.size()) +
+                                " bytes, the frame needs " + std::to_string(n));
   const bool bgr = format == PixelFormat::bgr;
   const std::size_t step = format == PixelFormat::rgba ? 4 : 3;
   for (std::size_t i = 0; i < n; i += step) {

@@ -15,7 +15,7 @@ class NullBackend final : public RenderBackend {
  public:
   // Shapes requested since the last begin_frame(), static layer included.
   struct Counts {
-    std::size_t circles = 0;   ///< filled and outlined
+    std::size_t circles = 0;  ///< filled and outlined
     std::size_t lines = 0;
     std::size_t polygons = 0;  ///< filled polygons and polylines
     std::size_t dots = 0;

@@ -19,6 +19,7 @@ namespace {
 // OSMesa is loaded when the first backend is made, not when the program starts: the library
 // pulls in LLVM, whose loading and relocation cost a run or a sweep that never renders about
 // 60 ms and 45 MB. The headers give each function's type; the library gives its address.
+// clang-format off
 #define WMSIM_OSMESA_FUNCTIONS(X) \
   X(OSMesaCreateContextAttribs) X(OSMesaDestroyContext) X(OSMesaGetCurrentContext) X(OSMesaMakeCurrent) \
   X(glAttachShader) X(glBindAttribLocation) X(glBindBuffer) X(glBindFramebuffer) X(glBindTexture) \
@@ -29,6 +30,7 @@ namespace {
   X(glGetShaderiv) X(glGetString) X(glLinkProgram) X(glPixelStorei) X(glReadPixels) X(glScissor) \
   X(glShaderSource) X(glTexImage2D) X(glTexParameteri) X(glTexSubImage2D) X(glUniform1i) X(glUniform2f) \
   X(glUseProgram) X(glVertexAttribPointer) X(glViewport)
+// clang-format on
 
 struct OsmesaApi {
 #define WMSIM_OSMESA_POINTER(name) decltype(&::name) name = nullptr;
@@ -53,9 +55,9 @@ void load_api() {
               " (install libosmesa6)";
       return;
     }
-#define WMSIM_OSMESA_LOOKUP(name)                                                  \
-    api.name = reinterpret_cast<decltype(api.name)>(dlsym(lib, #name));            \
-    if (!api.name && error.empty()) error = "OSMesa: the library lacks " #name;
+#define WMSIM_OSMESA_LOOKUP(name)                                     \
+  api.name = reinterpret_cast<decltype(api.name)>(dlsym(lib, #name)); \
+  if (!api.name && error.empty()) error = "OSMesa: the library lacks " #name;
     WMSIM_OSMESA_FUNCTIONS(WMSIM_OSMESA_LOOKUP)
 #undef WMSIM_OSMESA_LOOKUP
   });
@@ -134,8 +136,17 @@ OsmesaBackend::OsmesaBackend(int width, int height, const std::string& font_path
   if (width <= 0 || height <= 0 || width > 16384 || height > 16384)
     throw std::invalid_argument("OsmesaBackend: frame size must be 1 to 16384 px each way");
   load_api();
-  const int attributes[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 0, OSMESA_STENCIL_BITS, 0,
-                            OSMESA_ACCUM_BITS, 0, OSMESA_PROFILE, OSMESA_COMPAT_PROFILE, 0};
+  const int attributes[] = {OSMESA_FORMAT,
+                            OSMESA_RGBA,
+                            OSMESA_DEPTH_BITS,
+                            0,
+                            OSMESA_STENCIL_BITS,
+                            0,
+                            OSMESA_ACCUM_BITS,
+                            0,
+                            OSMESA_PROFILE,
+                            OSMESA_COMPAT_PROFILE,
+                            0};
   gl_->context = api.OSMesaCreateContextAttribs(attributes, nullptr);
   if (!gl_->context) throw std::runtime_error("OSMesa: cannot create an off-screen GL context");
   make_current();
@@ -187,7 +198,8 @@ OsmesaBackend::OsmesaBackend(int width, int height, const std::string& font_path
   api.glUniform1i(api.glGetUniformLocation(gl_->program, "atlas"), 0);
   // Pixel coordinates with y down mapped onto GL's rows bottom first: row 0 in memory is then
   // the top of the picture, as images and video frames store it.
-  api.glUniform2f(api.glGetUniformLocation(gl_->program, "to_ndc"), 2.0f / static_cast<float>(width), 2.0f / static_cast<float>(height));
+  api.glUniform2f(api.glGetUniformLocation(gl_->program, "to_ndc"), 2.0f / static_cast<float>(width),
+                  2.0f / static_cast<float>(height));
 
   api.glGenBuffers(1, &gl_->vertices);
   api.glBindBuffer(GL_ARRAY_BUFFER, gl_->vertices);
@@ -236,16 +248,23 @@ void OsmesaBackend::set_clip(int x0, int y0, int x1, int y1) {
   Batch b;
   b.first = mesh_.vertices().size();
   b.clipped = true;
-  b.x0 = x0; b.y0 = y0; b.x1 = x1; b.y1 = y1;
-  if (batches_.back().first == b.first) batches_.back() = b;
-  else batches_.push_back(b);
+  b.x0 = x0;
+  b.y0 = y0;
+  b.x1 = x1;
+  b.y1 = y1;
+  if (batches_.back().first == b.first)
+    batches_.back() = b;
+  else
+    batches_.push_back(b);
 }
 
 void OsmesaBackend::reset_clip() {
   Batch b;
   b.first = mesh_.vertices().size();
-  if (batches_.back().first == b.first) batches_.back() = b;
-  else batches_.push_back(b);
+  if (batches_.back().first == b.first)
+    batches_.back() = b;
+  else
+    batches_.push_back(b);
 }
 
 void OsmesaBackend::fill_circle(Px c, float r, Rgba colour) { mesh_.fill_circle(c, r, colour); }
@@ -268,7 +287,7 @@ void OsmesaBackend::draw(const Mesh& mesh, const std::vector<Batch>& batches) {
   if (atlas_.take_changed()) {
     api.glBindTexture(GL_TEXTURE_2D, gl_->atlas);
     api.glTexImage2D(GL_TEXTURE_2D, 0, GL_ALPHA8, Atlas::kWidth, Atlas::kHeight, 0, GL_ALPHA, GL_UNSIGNED_BYTE,
-                 atlas_.pixels());
+                     atlas_.pixels());
   }
   api.glBindTexture(GL_TEXTURE_2D, gl_->atlas);
   const auto v = mesh.vertices();

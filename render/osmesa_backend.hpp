@@ -2,9 +2,9 @@
 // The off-screen OpenGL backend: Mesa's OSMesa software rasterizer (llvmpipe), GL 2.1 with a
 // framebuffer object. Shapes become a Mesh (render/mesh.hpp) whose quads a small GLSL 1.20
 // fragment shader covers analytically (discs, rings, lines) or from the Atlas (text, dots,
-// polygons), with "over" blending, one vertex buffer and a draw call per clip rectangle. The static picture is drawn once and kept as an image; each frame starts by copying
-// it into the render target, which costs a memcpy where redrawing the field would cost a full
-// software fill of the frame. This is the only file pair that sees GL headers.
+// polygons), with "over" blending, one vertex buffer and a draw call per clip rectangle. The static picture is drawn
+// once and kept as an image; each frame starts by copying it into the render target, which costs a memcpy where
+// redrawing the field would cost a full software fill of the frame. This is the only file pair that sees GL headers.
 
 #include <memory>
 #include <string>

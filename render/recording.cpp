@@ -126,7 +126,8 @@ void read_truth(Recording& rec, const Names& names, const std::string& path, con
   };
   for (int k = 0; k < rec.objects(); ++k)
     span(rec.truth[k], k == rec.ball() ? std::string("the ball") : "robot '" + rec.robots[k] + "'");
-  for (std::size_t k = 0; k < rec.opponents.size(); ++k) span(rec.opponent_truth[k], "opponent '" + rec.opponents[k] + "'");
+  for (std::size_t k = 0; k < rec.opponents.size(); ++k)
+    span(rec.opponent_truth[k], "opponent '" + rec.opponents[k] + "'");
 }
 
 // The id of an opponent track's object name (run_layout::kOpponentTrackPrefix and a whole number).
@@ -135,8 +136,9 @@ int track_id(const CsvTable& t, std::size_t row, std::size_t col) {
   int id = -1;
   const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), id);
   if (digits.empty() || ec != std::errc() || end != digits.data() + digits.size() || id < 0)
-    throw InputError(where(t, row) + "column '" + t.header()[col] + "': '" + std::string(s) + "' is not an opponent track (" +
-                     std::string(run_layout::kOpponentTrackPrefix) + "<id>, the id a whole number)");
+    throw InputError(where(t, row) + "column '" + t.header()[col] + "': '" + std::string(s) +
+                     "' is not an opponent track (" + std::string(run_layout::kOpponentTrackPrefix) +
+                     "<id>, the id a whole number)");
   return id;
 }
 
@@ -148,12 +150,15 @@ void read_estimates(Recording& rec, const Names& names, const std::string& path)
   // Recordings made before the covariance columns existed have none.
   const auto& h = t.header();
   rec.has_covariances = std::find(h.begin(), h.end(), "cov_xx") != h.end() &&
-                        std::find(h.begin(), h.end(), "cov_xy") != h.end() && std::find(h.begin(), h.end(), "cov_yy") != h.end();
+                        std::find(h.begin(), h.end(), "cov_xy") != h.end() &&
+                        std::find(h.begin(), h.end(), "cov_yy") != h.end();
   rec.covariances.assign(rec.estimates.size(), {});
-  const std::size_t cxx = rec.has_covariances ? t.column("cov_xx") : 0, cxy = rec.has_covariances ? t.column("cov_xy") : 0,
+  const std::size_t cxx = rec.has_covariances ? t.column("cov_xx") : 0,
+                    cxy = rec.has_covariances ? t.column("cov_xy") : 0,
                     cyy = rec.has_covariances ? t.column("cov_yy") : 0;
   // Opponent tracks: their rows (observer, time, row) are gathered, then grouped into reports.
-  const bool has_velocity = std::find(h.begin(), h.end(), "vx") != h.end() && std::find(h.begin(), h.end(), "vy") != h.end();
+  const bool has_velocity =
+      std::find(h.begin(), h.end(), "vx") != h.end() && std::find(h.begin(), h.end(), "vy") != h.end();
   const std::size_t cvx = has_velocity ? t.column("vx") : 0, cvy = has_velocity ? t.column("vy") : 0;
   struct TrackRow {
     int observer;
@@ -186,7 +191,8 @@ void read_estimates(Recording& rec, const Names& names, const std::string& path)
     }
     const int obj = names.object(t, r, co, observer);
     const double theta = finite(t, r, cth, true);
-    rec.estimates[observer * rec.objects() + obj].add(time, {{finite(t, r, cx), finite(t, r, cy)}, std::isnan(theta) ? 0.0 : theta});
+    rec.estimates[observer * rec.objects() + obj].add(
+        time, {{finite(t, r, cx), finite(t, r, cy)}, std::isnan(theta) ? 0.0 : theta});
     if (rec.has_covariances) {
       const double xx = finite(t, r, cxx, true), xy = finite(t, r, cxy, true), yy = finite(t, r, cyy, true);
       if (!std::isnan(xx) && !std::isnan(xy) && !std::isnan(yy)) {
@@ -237,10 +243,14 @@ void read_sensors(Recording& rec, const Names& names, const std::string& path) {
     const int robot = names.robot(t, r, crob);
     const std::string_view kind = t.text(r, ck);
     DetectionKind k;
-    if (kind == "landmark") k = DetectionKind::landmark;
-    else if (kind == "ball") k = DetectionKind::ball;
-    else if (kind == "teammate") k = DetectionKind::teammate;
-    else if (kind == "opponent") k = DetectionKind::opponent;
+    if (kind == "landmark")
+      k = DetectionKind::landmark;
+    else if (kind == "ball")
+      k = DetectionKind::ball;
+    else if (kind == "teammate")
+      k = DetectionKind::teammate;
+    else if (kind == "opponent")
+      k = DetectionKind::opponent;
     else if (kind == "odometry" || kind == "compass") {
       finite(t, r, cx, true);
       finite(t, r, cy, true);
@@ -307,7 +317,8 @@ void read_particles(Recording& rec, const Names& names, const std::string& path)
       key = k;
       cloud_t = time;
     }
-    rec.particles.push_back({static_cast<float>(finite(t, r, cx)), static_cast<float>(finite(t, r, cy)), static_cast<float>(w)});
+    rec.particles.push_back(
+        {static_cast<float>(finite(t, r, cx)), static_cast<float>(finite(t, r, cy)), static_cast<float>(w)});
     rec.clouds[k].back().end = rec.particles.size();
   }
   for (auto& c : rec.clouds)
@@ -327,7 +338,8 @@ void CovarianceTrack::sort() {
 }
 
 const CovarianceTrack::Sample* CovarianceTrack::at(double t, double max_age_s) const {
-  const auto later = std::upper_bound(samples_.begin(), samples_.end(), t, [](double x, const Sample& s) { return x < s.t; });
+  const auto later =
+      std::upper_bound(samples_.begin(), samples_.end(), t, [](double x, const Sample& s) { return x < s.t; });
   if (later == samples_.begin() || (later - 1)->t < t - max_age_s) return nullptr;
   return &*(later - 1);
 }
@@ -344,7 +356,8 @@ bool PoseTrack::at(double t, double hold_s, Pose2* pose) const {
     *pose = samples_.back().pose;
     return true;
   }
-  const auto it = std::upper_bound(samples_.begin(), samples_.end(), t, [](double x, const Sample& s) { return x < s.t; });
+  const auto it =
+      std::upper_bound(samples_.begin(), samples_.end(), t, [](double x, const Sample& s) { return x < s.t; });
   const Sample& b = *it;
   const Sample& a = *(it - 1);
   const double dt = b.t - a.t;
@@ -395,7 +408,8 @@ Recording read_recording(const std::string& run_dir, const Scenario& scenario) {
   return rec;
 }
 
-bool latest_detections(const Recording& rec, int robot, double t, double max_age_s, std::size_t* begin, std::size_t* end) {
+bool latest_detections(const Recording& rec, int robot, double t, double max_age_s, std::size_t* begin,
+                       std::size_t* end) {
   if (!rec.has_sensors) return false;
   const auto& v = rec.vision[robot];
   const auto later = std::upper_bound(v.begin(), v.end(), t, [](double x, const Detection& d) { return x < d.t; });

@@ -122,9 +122,11 @@ struct Recording {
   bool has_estimates = false;
   std::vector<PoseTrack> estimates;  ///< [observer * objects() + object]
   const PoseTrack& estimate(int observer, int object) const { return estimates[observer * objects() + object]; }
-  bool has_covariances = false;  ///< estimates.csv has the covariance columns
+  bool has_covariances = false;              ///< estimates.csv has the covariance columns
   std::vector<CovarianceTrack> covariances;  ///< [observer * objects() + object]
-  const CovarianceTrack& covariance(int observer, int object) const { return covariances[observer * objects() + object]; }
+  const CovarianceTrack& covariance(int observer, int object) const {
+    return covariances[observer * objects() + object];
+  }
 
   // Opponent tracks (read with the estimates): has_opponent_tracks when estimates.csv has any.
   bool has_opponent_tracks = false;

@@ -95,7 +95,8 @@ void render_run(const Scenario& scenario, const std::string& run_dir, const Rend
   }
   fs::path title = fs::path(run_dir).filename();
   if (title.empty()) title = fs::path(run_dir).parent_path().filename();
-  scene.title = title.string() + "  \xC2\xB7  " + scenario.estimators.variant + ", " + std::string(enum_name(scenario.network.condition));
+  scene.title = title.string() + "  \xC2\xB7  " + scenario.estimators.variant + ", " +
+                std::string(enum_name(scenario.network.condition));
 
   // Output checks come before the (possibly long) reading and rendering.
   Staging staging;
@@ -157,7 +158,8 @@ void render_run(const Scenario& scenario, const std::string& run_dir, const Rend
     render::write_png((staging.path / name).string(), options.width, options.height, rgb);
   }
   fs::rename(staging.path, dir, ec);
-  if (ec) throw std::runtime_error(dir.string() + ": cannot move the finished frames into place (" + ec.message() + ")");
+  if (ec)
+    throw std::runtime_error(dir.string() + ": cannot move the finished frames into place (" + ec.message() + ")");
   staging.committed = true;
 }
 

@@ -11,13 +11,13 @@
 namespace wmsim {
 
 struct RenderOptions {
-  int width = 1280;   ///< px
-  int height = 720;   ///< px
-  double fps = 30;    ///< frames per second of the video
-  double speed = 1;   ///< simulated seconds per second of video
-  double t_from = 0;  ///< s of simulated time of the first frame
+  int width = 1280;                                       ///< px
+  int height = 720;                                       ///< px
+  double fps = 30;                                        ///< frames per second of the video
+  double speed = 1;                                       ///< simulated seconds per second of video
+  double t_from = 0;                                      ///< s of simulated time of the first frame
   double t_to = std::numeric_limits<double>::infinity();  ///< s; clipped to the end of the recording
-  std::string focus;  ///< robot whose world model is shown in full; empty: all alike
+  std::string focus;              ///< robot whose world model is shown in full; empty: all alike
   std::string quality = "small";  ///< the video's encoder settings (render::named_video_settings)
   // A render writing more frames than this is refused before the first (InputError naming
   // --max-frames): 100000 frames are 55 min of video at 30 fps.

@@ -19,22 +19,39 @@ constexpr Rgba kMuted{150, 158, 168, 255};
 constexpr Rgba kGood{92, 204, 110, 255};
 constexpr Rgba kVision{255, 255, 255, 255};
 
-constexpr double kWallThickness = 0.06;  // m, drawn outside the walls' inner faces
-constexpr double kLostShowS = 0.3;       // s a lost message stays drawn, fading
-constexpr double kLostWindowS = 1.0;    // s over which the panel counts lost messages
-constexpr float kOthersAlpha = 0.35f;    // messages not to the focus robot, when there is one
+constexpr double kWallThickness = 0.06;       // m, drawn outside the walls' inner faces
+constexpr double kLostShowS = 0.3;            // s a lost message stays drawn, fading
+constexpr double kLostWindowS = 1.0;          // s over which the panel counts lost messages
+constexpr float kOthersAlpha = 0.35f;         // messages not to the focus robot, when there is one
 constexpr Rgba kWaiting{255, 255, 255, 255};  // a message the focus robot is waiting for
 
 constexpr Rgba kPalette[] = {
-    {66, 133, 244, 255},  {236, 64, 150, 255},  {0, 216, 240, 255},  {171, 128, 255, 255},
-    {245, 245, 245, 255}, {255, 112, 67, 255},  {141, 110, 99, 255}, {200, 230, 60, 255},
+    {66, 133, 244, 255},  {236, 64, 150, 255}, {0, 216, 240, 255},  {171, 128, 255, 255},
+    {245, 245, 245, 255}, {255, 112, 67, 255}, {141, 110, 99, 255}, {200, 230, 60, 255},
 };
 
 Rgba hsv(double h, double s, double v) {
   const double c = v * s, x = c * (1.0 - std::fabs(std::fmod(h / 60.0, 2.0) - 1.0)), m = v - c;
   double r = 0, g = 0, b = 0;
-  if (h < 60) { r = c; g = x; } else if (h < 120) { r = x; g = c; } else if (h < 180) { g = c; b = x; }
-  else if (h < 240) { g = x; b = c; } else if (h < 300) { r = x; b = c; } else { r = c; b = x; }
+  if (h < 60) {
+    r = c;
+    g = x;
+  } else if (h < 120) {
+    r = x;
+    g = c;
+  } else if (h < 180) {
+    g = c;
+    b = x;
+  } else if (h < 240) {
+    g = x;
+    b = c;
+  } else if (h < 300) {
+    r = x;
+    b = c;
+  } else {
+    r = c;
+    b = x;
+  }
   auto q = [&](double z) { return static_cast<std::uint8_t>(std::lround((z + m) * 255.0)); };
   return {q(r), q(g), q(b), 255};
 }
@@ -67,7 +84,8 @@ void inbox_at(const Recording& rec, int robot, double t, std::size_t max_done, d
   // test below is exact).
   const double max_lat = rec.max_latency_s;
   for (auto i = static_cast<std::size_t>(std::lower_bound(m.begin(), m.begin() + static_cast<std::ptrdiff_t>(later),
-                                                          t - max_lat - 1e-9, sent_before) - m.begin());
+                                                          t - max_lat - 1e-9, sent_before) -
+                                         m.begin());
        i < later; ++i) {
     const MessageRow& r = m[i];
     if (r.receiver == robot && r.delivered && t < r.sent_t + r.latency_s) waiting->push_back(i);
@@ -180,7 +198,8 @@ void ScenePainter::draw_field() {
   const float lm = std::max(3.5f, u(5.0f));
   for (const Vec2& p : scenario_.sensors.vision.landmarks) {
     const Px c = to_px(p);
-    const Px outline[4] = {{c.x, c.y - lm - 1.5f}, {c.x + lm + 1.5f, c.y}, {c.x, c.y + lm + 1.5f}, {c.x - lm - 1.5f, c.y}};
+    const Px outline[4] = {
+        {c.x, c.y - lm - 1.5f}, {c.x + lm + 1.5f, c.y}, {c.x, c.y + lm + 1.5f}, {c.x - lm - 1.5f, c.y}};
     const Px inside[4] = {{c.x, c.y - lm}, {c.x + lm, c.y}, {c.x, c.y + lm}, {c.x - lm, c.y}};
     out_.fill_polygon(outline, kInk.faded(0.8));
     out_.fill_polygon(inside, kLandmark);
@@ -201,7 +220,11 @@ void ScenePainter::draw_legend(float x, float y_top, float y_bottom) {
   float row = ts(21.0f);
   const float fs = ts(13.0f), icon = ts(9.0f);
   const float tx = x + ts(28.0f);
-  struct Item { int kind; int robot; const char* text; };
+  struct Item {
+    int kind;
+    int robot;
+    const char* text;
+  };
   // Robots and the ball first, then what each mark means.
   std::vector<Item> items;
   const int n = static_cast<int>(rec_.robots.size());
@@ -271,7 +294,8 @@ void ScenePainter::draw_legend(float x, float y_top, float y_bottom) {
       }
       case 7:
         out_.stroke_circle(c, icon * 0.95f, 1.0f, kVision.faded(0.6));
-        out_.line({c.x - icon * 0.3f, c.y + icon * 0.3f}, {c.x + icon * 0.55f, c.y - icon * 0.45f}, 1.0f, kVision.faded(0.7));
+        out_.line({c.x - icon * 0.3f, c.y + icon * 0.3f}, {c.x + icon * 0.55f, c.y - icon * 0.45f}, 1.0f,
+                  kVision.faded(0.7));
         out_.fill_circle({c.x - icon * 0.3f, c.y + icon * 0.3f}, 1.8f, kVision.faded(0.8));
         break;
       case 8:
@@ -324,8 +348,10 @@ void ScenePainter::draw_static() {
   std::snprintf(buf, sizeof buf, "%s", options_.title.c_str());
   label({x, y}, buf, ts(13.0f), kMuted, TextAlign::left);
   y += ts(19.0f);
-  if (options_.focus >= 0) std::snprintf(buf, sizeof buf, "focus: %s", rec_.robots[options_.focus].c_str());
-  else std::snprintf(buf, sizeof buf, "focus: all robots");
+  if (options_.focus >= 0)
+    std::snprintf(buf, sizeof buf, "focus: %s", rec_.robots[options_.focus].c_str());
+  else
+    std::snprintf(buf, sizeof buf, "focus: all robots");
   label({x, y}, buf, ts(13.0f), kMuted, TextAlign::left);
   panel_y_ = y + ts(14.0f);
   // The live part below: time, network and one row of errors per robot (see draw_panel).
@@ -383,7 +409,8 @@ void ScenePainter::draw_messages(double t) {
   std::fill(lost_age_.begin(), lost_age_.end(), INFINITY);
   const auto& m = rec_.messages;
   const double window = std::max(rec_.max_latency_s, kLostShowS);
-  auto first = std::lower_bound(m.begin(), m.end(), t - window, [](const MessageRow& r, double x) { return r.sent_t < x; });
+  auto first =
+      std::lower_bound(m.begin(), m.end(), t - window, [](const MessageRow& r, double x) { return r.sent_t < x; });
   Pose2 ps, pr;
   // Lanes: each direction of a pair drawn a little to its own right, so both stay visible.
   const float lane = u(3.0f);
@@ -409,7 +436,8 @@ void ScenePainter::draw_messages(double t) {
       const double alpha = alpha_to(r);
       if (in_flight_[pair] > 0) out_.line(a, b, 1.4f, robot_colour(s).faded(0.55 * alpha));
       if (std::isfinite(lost_age_[pair]))
-        dashed_line(a, b, u(7.0f), u(5.0f), 1.6f, kLostColour.faded(0.9 * alpha * (1.0 - lost_age_[pair] / kLostShowS)));
+        dashed_line(a, b, u(7.0f), u(5.0f), 1.6f,
+                    kLostColour.faded(0.9 * alpha * (1.0 - lost_age_[pair] / kLostShowS)));
     }
   // A dot per delivered message, at the fraction of its latency already spent.
   for (auto it = first; it != m.end() && it->sent_t <= t; ++it) {
@@ -452,7 +480,8 @@ void ScenePainter::draw_body(Px c, float r, double theta, Rgba fill, Rgba rim, c
   out_.fill_circle({c.x + 1.5f, c.y + 2.0f}, r + 1.0f, kInk.faded(0.35));
   out_.fill_circle(c, r, fill);
   out_.stroke_circle(c, r, std::max(1.5f, u(1.6f)), rim);
-  const Px tip{c.x + static_cast<float>(std::cos(theta)) * r * 0.92f, c.y - static_cast<float>(std::sin(theta)) * r * 0.92f};
+  const Px tip{c.x + static_cast<float>(std::cos(theta)) * r * 0.92f,
+               c.y - static_cast<float>(std::sin(theta)) * r * 0.92f};
   out_.line(c, tip, std::max(2.0f, 0.14f * r), is_light(fill) ? kInk : Rgba{255, 255, 255, 255});
   const Px at{c.x, c.y - r - u(6.0f) - name_lift};
   label({at.x + 1.0f, at.y + 1.0f}, name, fs, kInk.faded(0.8), TextAlign::center);
@@ -464,10 +493,12 @@ void ScenePainter::draw_truth(double t) {
   // The opponents first: the team's robots are the picture's subject.
   const float opp_r = static_cast<float>(scenario_.opponents.radius * scale_);
   // Opponent names clear of the track diamonds round the bodies (draw_tracks).
-  const float lift = rec_.has_opponent_tracks ? u(3.0f) * static_cast<float>(std::min(static_cast<int>(rec_.robots.size()), 4)) : 0.0f;
+  const float lift =
+      rec_.has_opponent_tracks ? u(3.0f) * static_cast<float>(std::min(static_cast<int>(rec_.robots.size()), 4)) : 0.0f;
   for (std::size_t k = 0; k < rec_.opponents.size(); ++k) {
     if (!rec_.opponent_truth[k].at(t, INFINITY, &pose)) continue;
-    draw_body(to_px(pose.p), opp_r, pose.theta, kOpponentColour, kOpponentRim.faded(0.85), rec_.opponents[k].c_str(), lift);
+    draw_body(to_px(pose.p), opp_r, pose.theta, kOpponentColour, kOpponentRim.faded(0.85), rec_.opponents[k].c_str(),
+              lift);
   }
   const float r = static_cast<float>(scenario_.robots.radius * scale_);
   for (int i = 0; i < static_cast<int>(rec_.robots.size()); ++i) {
@@ -523,7 +554,8 @@ void ScenePainter::draw_tracks(double t, int observer, double alpha) {
   const Rgba col = robot_colour(observer);
   const int n = static_cast<int>(rec_.robots.size());
   const int rank = observer % 4;
-  const float d = static_cast<float>(scenario_.opponents.radius * scale_) + u(3.0f) + u(3.0f) * static_cast<float>(rank);
+  const float d =
+      static_cast<float>(scenario_.opponents.radius * scale_) + u(3.0f) + u(3.0f) * static_cast<float>(rank);
   const float fs = ts(12.0f), step = ts(13.0f);
   char buf[16];
   for (std::size_t i = report->begin; i < report->end; ++i) {
@@ -533,11 +565,13 @@ void ScenePainter::draw_tracks(double t, int observer, double alpha) {
     const std::array<Px, 4> diamond{Px{c.x, c.y - d}, Px{c.x + d, c.y}, Px{c.x, c.y + d}, Px{c.x - d, c.y}};
     out_.stroke_polyline(diamond, true, 3.8f, kInk.faded(0.45 * alpha));
     out_.stroke_polyline(diamond, true, 1.9f, col.faded(alpha));
-    if (std::isfinite(track.v.x) && std::isfinite(track.v.y)) out_.line(c, to_px(track.p + 0.5 * track.v), 1.6f, col.faded(0.85 * alpha));
+    if (std::isfinite(track.v.x) && std::isfinite(track.v.y))
+      out_.line(c, to_px(track.p + 0.5 * track.v), 1.6f, col.faded(0.85 * alpha));
     // The ids of several observers' tracks of one opponent stack beside it, in team order; a label
     // that would cover one already placed moves down or up a row, and on until it is clear.
     std::snprintf(buf, sizeof buf, "#%d", track.id);
-    const float stack = options_.focus >= 0 ? 0.0f : static_cast<float>(rank) - 0.5f * static_cast<float>(std::min(n, 4) - 1);
+    const float stack =
+        options_.focus >= 0 ? 0.0f : static_cast<float>(rank) - 0.5f * static_cast<float>(std::min(n, 4) - 1);
     Px at{c.x + d + u(3.0f), c.y + 0.36f * fs + step * stack};
     const float w = out_.text_width(buf, fs) + u(3.0f), y0 = at.y;
     for (int k = 1; k <= 8; ++k) {
@@ -561,7 +595,8 @@ void ScenePainter::draw_particles(double t, int observer, double alpha) {
     const ParticleCloud* cloud = latest_cloud(rec_, observer, k, t, 2.0 * scenario_.period);
     if (!cloud) continue;
     dots_.clear();
-    for (std::size_t i = cloud->begin; i < cloud->end; ++i) dots_.push_back(to_px({rec_.particles[i].x, rec_.particles[i].y}));
+    for (std::size_t i = cloud->begin; i < cloud->end; ++i)
+      dots_.push_back(to_px({rec_.particles[i].x, rec_.particles[i].y}));
     out_.fill_dots(dots_, std::max(1.0f, u(1.4f)), col.faded(0.5 * alpha));
   }
 }
@@ -578,7 +613,8 @@ void ScenePainter::draw_estimates(double t, int observer, double alpha) {
     const Px c = to_px(est.p);
     if (true_pose(t, k, &truth)) out_.line(c, to_px(truth.p), 1.2f, col.faded(0.75 * alpha));
     if (rec_.has_covariances) {
-      if (const CovarianceTrack::Sample* cov = rec_.covariance(observer, k).at(t, hold)) covariance_ellipse(est.p, *cov, col, alpha);
+      if (const CovarianceTrack::Sample* cov = rec_.covariance(observer, k).at(t, hold))
+        covariance_ellipse(est.p, *cov, col, alpha);
     }
     const bool ball = k == rec_.ball();
     // Ghosts ring the body just outside its outline, so that a good estimate still shows.
@@ -586,16 +622,19 @@ void ScenePainter::draw_estimates(double t, int observer, double alpha) {
     if (k == observer) {
       out_.stroke_circle(c, r, 4.0f, kInk.faded(0.55 * alpha));
       out_.stroke_circle(c, r, 2.2f, col.faded(alpha));
-      const Px tip{c.x + static_cast<float>(std::cos(est.theta)) * r, c.y - static_cast<float>(std::sin(est.theta)) * r};
+      const Px tip{c.x + static_cast<float>(std::cos(est.theta)) * r,
+                   c.y - static_cast<float>(std::sin(est.theta)) * r};
       out_.line(c, tip, 2.2f, col.faded(alpha));
     } else {
       // Each observer's dashes fall in their own gaps, so that several ghosts in one place interleave.
       const int dashes = ball ? 6 : 10;
-      const float phase = static_cast<float>(observer) / static_cast<float>(std::max<std::size_t>(rec_.robots.size(), 1));
+      const float phase =
+          static_cast<float>(observer) / static_cast<float>(std::max<std::size_t>(rec_.robots.size(), 1));
       dashed_circle(c, r, dashes, phase, 3.6f, kInk.faded(0.45 * alpha));
       dashed_circle(c, r, dashes, phase, 1.8f, col.faded(alpha));
       if (!ball) {
-        const Px tip{c.x + static_cast<float>(std::cos(est.theta)) * r, c.y - static_cast<float>(std::sin(est.theta)) * r};
+        const Px tip{c.x + static_cast<float>(std::cos(est.theta)) * r,
+                     c.y - static_cast<float>(std::sin(est.theta)) * r};
         out_.line(c, tip, 1.4f, col.faded(0.8 * alpha));
       }
     }
@@ -631,14 +670,16 @@ void ScenePainter::draw_panel(double t) {
   std::snprintf(buf, sizeof buf, "t = %.2f s", t);
   label({x, y}, buf, ts(30.0f), kText, TextAlign::left);
   y += ts(20.0f);
-  std::snprintf(buf, sizeof buf, "run %.2f \xE2\x80\x93 %.2f s  \xC2\xB7  speed %gx", rec_.t_begin, rec_.t_end, options_.speed);
+  std::snprintf(buf, sizeof buf, "run %.2f \xE2\x80\x93 %.2f s  \xC2\xB7  speed %gx", rec_.t_begin, rec_.t_end,
+                options_.speed);
   label({x, y}, buf, ts(13.0f), kMuted, TextAlign::left);
 
   y += ts(34.0f);
   label({x, y}, "NETWORK", ts(12.0f), kMuted, TextAlign::left);
   y += ts(22.0f);
   const auto& m = rec_.messages;
-  const auto later = std::upper_bound(m.begin(), m.end(), t, [](double x0, const MessageRow& r) { return x0 < r.sent_t; });
+  const auto later =
+      std::upper_bound(m.begin(), m.end(), t, [](double x0, const MessageRow& r) { return x0 < r.sent_t; });
   if (!rec_.has_messages) {
     label({x, y}, "no messages recorded", ts(15.0f), kMuted, TextAlign::left);
   } else if (later == m.begin()) {
@@ -651,7 +692,7 @@ void ScenePainter::draw_panel(double t) {
     label({x + ts(20.0f), y}, buf, ts(16.0f), sc, TextAlign::left);
     int flying = 0, lost = 0;
     for (auto it = std::lower_bound(m.begin(), later, t - std::max(rec_.max_latency_s, kLostWindowS),
-                                    [](const MessageRow& r, double x0) { return r.sent_t < x0; });
+                                    [](const MessageRow&r, double x0) { return r.sent_t < x0; });
          it != later; ++it) {
       if (it->delivered && t < it->sent_t + it->latency_s) ++flying;
       if (!it->delivered && t - it->sent_t <= kLostWindowS) ++lost;
@@ -717,7 +758,8 @@ void ScenePainter::draw_inbox(double t, float x, float right, float y) {
   } else {
     const MessageRow& oldest = rec_.messages[waiting_.front()];
     out_.stroke_circle(icon, ts(5.0f), 1.3f, kWaiting);
-    std::snprintf(buf, sizeof buf, "%zu in flight  \xC2\xB7  oldest %.0f ms", waiting_.size(), 1e3 * (t - oldest.sent_t));
+    std::snprintf(buf, sizeof buf, "%zu in flight  \xC2\xB7  oldest %.0f ms", waiting_.size(),
+                  1e3 * (t - oldest.sent_t));
     label({x + ts(20.0f), y}, buf, ts(13.0f), kWaiting, TextAlign::left);
   }
   y += ts(16.0f);
@@ -732,8 +774,10 @@ void ScenePainter::draw_inbox(double t, float x, float right, float y) {
     label({x + ts(20.0f), y}, rec_.robots[msg.sender].c_str(), ts(13.0f), kText, TextAlign::left);
     std::snprintf(buf, sizeof buf, "%.2f", msg.sent_t);
     label({c_sent, y}, buf, ts(13.0f), kText, TextAlign::right);
-    if (msg.delivered) std::snprintf(buf, sizeof buf, "%.0f ms", 1e3 * msg.latency_s);
-    else std::snprintf(buf, sizeof buf, "lost");
+    if (msg.delivered)
+      std::snprintf(buf, sizeof buf, "%.0f ms", 1e3 * msg.latency_s);
+    else
+      std::snprintf(buf, sizeof buf, "lost");
     label({right, y}, buf, ts(13.0f), msg.delivered ? kText : kLostColour, TextAlign::right);
   }
   if (done_.empty()) label({x + ts(20.0f), y + ts(17.0f)}, "none received yet", ts(13.0f), kMuted, TextAlign::left);
@@ -744,8 +788,8 @@ void ScenePainter::draw_frame(double t) {
   // What moves stays inside the walls (vision range circles reach beyond them).
   const FieldParams& f = scenario_.field;
   const Px lo = to_px({-f.wall_half_x(), f.wall_half_y()}), hi = to_px({f.wall_half_x(), -f.wall_half_y()});
-  out_.set_clip(static_cast<int>(std::floor(lo.x)), static_cast<int>(std::floor(lo.y)), static_cast<int>(std::ceil(hi.x)),
-                static_cast<int>(std::ceil(hi.y)));
+  out_.set_clip(static_cast<int>(std::floor(lo.x)), static_cast<int>(std::floor(lo.y)),
+                static_cast<int>(std::ceil(hi.x)), static_cast<int>(std::ceil(hi.y)));
   const int n = static_cast<int>(rec_.robots.size());
   const int focus = options_.focus;
   if (focus >= 0) inbox_at(rec_, focus, t, kInboxRows, kInboxLookbackS, &waiting_, &done_);

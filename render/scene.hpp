@@ -17,10 +17,10 @@
 
 namespace wmsim::render {
 
-inline constexpr Rgba kBackground{22, 26, 31, 255};      ///< outside the walls and the panel
-inline constexpr Rgba kFieldLight{58, 140, 64, 255};     ///< the field's stripes, alternately
+inline constexpr Rgba kBackground{22, 26, 31, 255};   ///< outside the walls and the panel
+inline constexpr Rgba kFieldLight{58, 140, 64, 255};  ///< the field's stripes, alternately
 inline constexpr Rgba kFieldDark{52, 128, 58, 255};
-inline constexpr Rgba kSurround{38, 96, 44, 255};        ///< between the field lines and the walls
+inline constexpr Rgba kSurround{38, 96, 44, 255};  ///< between the field lines and the walls
 inline constexpr Rgba kBallColour{255, 140, 0, 255};
 inline constexpr Rgba kLostColour{235, 64, 52, 255};
 // The opponents' bodies: charcoal, apart from every team colour, the ball and the field.
@@ -52,9 +52,9 @@ inline constexpr std::size_t kInboxRows = 4;
 inline constexpr double kInboxLookbackS = 10.0;
 
 struct SceneOptions {
-  int focus = -1;         ///< robot whose world model is shown in full; -1: all robots alike
-  double speed = 1.0;     ///< replay speed, shown in the panel
-  std::string title;      ///< shown under the panel's heading (e.g. the run folder)
+  int focus = -1;      ///< robot whose world model is shown in full; -1: all robots alike
+  double speed = 1.0;  ///< replay speed, shown in the panel
+  std::string title;   ///< shown under the panel's heading (e.g. the run folder)
 };
 
 class ScenePainter {
@@ -73,10 +73,12 @@ class ScenePainter {
   double px_per_m() const { return scale_; }
 
  private:
-  float u(float base_px) const { return base_px * ui_; }  // sizes scale with the frame height
+  float u(float base_px) const { return base_px * ui_; }        // sizes scale with the frame height
   float ts(float base_px) const { return base_px * text_ui_; }  // text too, but stays legible
   int error_rows() const { return rec_.has_estimates ? std::min(static_cast<int>(rec_.robots.size()), 8) : 0; }
-  bool shows_tracks() const { return rec_.has_estimates && !rec_.opponents.empty(); }  // the panel's tracks column, the untracked marks
+  bool shows_tracks() const {
+    return rec_.has_estimates && !rec_.opponents.empty();
+  }  // the panel's tracks column, the untracked marks
   void dashed_line(Px a, Px b, float dash_px, float gap_px, float width_px, Rgba colour);
   void dashed_circle(Px c, float radius_px, int dashes, float phase, float width_px, Rgba colour);
   void label(Px baseline, const char* s, float size_px, Rgba colour, TextAlign align);
@@ -104,16 +106,16 @@ class ScenePainter {
   const Recording& rec_;
   RenderBackend& out_;
   SceneOptions options_;
-  double scale_ = 1.0;          ///< px per m
+  double scale_ = 1.0;                      ///< px per m
   double origin_x_ = 0.0, origin_y_ = 0.0;  ///< px of the field's centre
-  float ui_ = 1.0f;             ///< frame height / 720
-  float text_ui_ = 1.0f;        ///< the same, but at least 0.8: smaller text is illegible
-  float panel_x_ = 0.0f;        ///< left edge of the side panel
-  float panel_y_ = 0.0f;        ///< where the panel's dynamic part starts
+  float ui_ = 1.0f;                         ///< frame height / 720
+  float text_ui_ = 1.0f;                    ///< the same, but at least 0.8: smaller text is illegible
+  float panel_x_ = 0.0f;                    ///< left edge of the side panel
+  float panel_y_ = 0.0f;                    ///< where the panel's dynamic part starts
   // Scratch, sized once: no allocation per frame.
   std::vector<Px> dots_;
-  std::vector<int> in_flight_;     ///< per ordered (sender, receiver) pair
-  std::vector<double> lost_age_;   ///< per pair: age of its latest lost message, s
+  std::vector<int> in_flight_;    ///< per ordered (sender, receiver) pair
+  std::vector<double> lost_age_;  ///< per pair: age of its latest lost message, s
   // The focus robot's inbox at the frame's time (inbox_at).
   std::vector<std::size_t> waiting_;
   std::vector<InboxEvent> done_;

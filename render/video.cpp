@@ -56,7 +56,8 @@ VideoEncoder::VideoEncoder(std::string path, int width, int height, double fps, 
   frame_bytes_ = frame_bytes(settings.input, width, height);
   // The buffers first: if they cannot be had, there is no ffmpeg yet to stop.
   for (auto& slot : slots_) slot.resize(frame_bytes_);
-  if (settings.input == PixelFormat::rgba) yuv_.resize(static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * 3 / 2);
+  if (settings.input == PixelFormat::rgba)
+    yuv_.resize(static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * 3 / 2);
 
   // A socket rather than a pipe: send(MSG_NOSIGNAL) reports a dead ffmpeg as EPIPE without
   // raising SIGPIPE in the whole process.
@@ -77,14 +78,32 @@ VideoEncoder::VideoEncoder(std::string path, int width, int height, double fps, 
   const std::string rate = number_text(fps), crf = std::to_string(settings.crf);
   const bool convert_here = settings.input == PixelFormat::rgba;
   const char* input = convert_here ? "yuv420p" : settings.input == PixelFormat::bgr ? "bgr24" : "rgb24";
-  std::vector<std::string> args = {settings.ffmpeg, "-hide_banner", "-nostats", "-loglevel", "error", "-y",
-                                   "-f", "rawvideo", "-pix_fmt", input, "-s", size, "-r", rate, "-i", "-", "-an"};
+  std::vector<std::string> args = {
+      settings.ffmpeg, "-hide_banner", "-nostats", "-loglevel", "error", "-y", "-f", "rawvideo", "-pix_fmt",
+      input,           "-s",           size,       "-r",        rate,    "-i", "-",  "-an"};
   if (!convert_here) {
     for (const char* a : {"-vf", "scale=out_color_matrix=bt709:out_range=tv"}) args.emplace_back(a);
   }
-  for (const char* a : {"-c:v", "libx264", "-preset", settings.preset.c_str(), "-crf", crf.c_str(), "-pix_fmt",
-                        "yuv420p", "-colorspace", "bt709", "-color_primaries", "bt709", "-color_trc", "iec61966-2-1",
-                        "-color_range", "tv", "-movflags", "+faststart", "-f", "mp4"})
+  for (const char* a : {"-c:v",
+                        "libx264",
+                        "-preset",
+                        settings.preset.c_str(),
+                        "-crf",
+                        crf.c_str(),
+                        "-pix_fmt",
+                        "yuv420p",
+                        "-colorspace",
+                        "bt709",
+                        "-color_primaries",
+                        "bt709",
+                        "-color_trc",
+                        "iec61966-2-1",
+                        "-color_range",
+                        "tv",
+                        "-movflags",
+                        "+faststart",
+                        "-f",
+                        "mp4"})
     args.emplace_back(a);
   if (!settings.x264_params.empty()) {
     args.emplace_back("-x264-params");
@@ -197,7 +216,10 @@ void VideoEncoder::check_writer() {
 int VideoEncoder::wait_child() {
   int status = 0;
   while (waitpid(pid_, &status, 0) < 0) {
-    if (errno != EINTR) { status = -1; break; }
+    if (errno != EINTR) {
+      status = -1;
+      break;
+    }
   }
   pid_ = -1;
   return status;
@@ -217,15 +239,20 @@ std::string VideoEncoder::log_tail() const {
 }
 
 void VideoEncoder::fail(const std::string& what) {
-  if (fd_ >= 0) { close(fd_); fd_ = -1; }
+  if (fd_ >= 0) {
+    close(fd_);
+    fd_ = -1;
+  }
   fail_with(what, pid_ > 0 ? wait_child() : 0);
 }
 
 void VideoEncoder::fail_with(const std::string& what, int status) {
   std::remove(partial_.c_str());
   std::string msg = path_ + ": " + what;
-  if (WIFEXITED(status)) msg += " (exit status " + std::to_string(WEXITSTATUS(status)) + ")";
-  else if (WIFSIGNALED(status)) msg += " (killed by signal " + std::to_string(WTERMSIG(status)) + ")";
+  if (WIFEXITED(status))
+    msg += " (exit status " + std::to_string(WEXITSTATUS(status)) + ")";
+  else if (WIFSIGNALED(status))
+    msg += " (killed by signal " + std::to_string(WTERMSIG(status)) + ")";
   const std::string tail = log_tail();
   if (!tail.empty()) msg += ": " + tail;
   throw std::runtime_error(msg);

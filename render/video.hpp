@@ -96,7 +96,7 @@ class VideoEncoder {
   int width_, height_;
   PixelFormat input_;
   std::size_t frame_bytes_;
-  int fd_ = -1;          ///< our end of the socket that is ffmpeg's standard input
+  int fd_ = -1;               ///< our end of the socket that is ffmpeg's standard input
   std::FILE* log_ = nullptr;  ///< ffmpeg's standard error
   pid_t pid_ = -1;
   std::size_t frames_ = 0;

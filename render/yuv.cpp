@@ -23,8 +23,8 @@ constexpr std::int32_t kYOffset = (16 << 16) + (1 << 15), kCOffset = (128 << 16)
 
 // Built for AVX2 as well as for the baseline, chosen when the program loads: the loops below
 // vectorize well only with AVX2's byte shuffles (integer arithmetic: both give the same bytes).
-__attribute__((target_clones("avx2", "default")))
-void rgba_to_i420(std::span<const std::uint8_t> rgba, int width, int height, std::span<std::uint8_t> i420) {
+__attribute__((target_clones("avx2", "default"))) void rgba_to_i420(std::span<const std::uint8_t> rgba, int width,
+                                                                    int height, std::span<std::uint8_t> i420) {
   if (width <= 0 || height <= 0 || width % 2 != 0 || height % 2 != 0)
     throw std::invalid_argument("rgba_to_i420: " + std::to_string(width) + "x" + std::to_string(height) +
                                 ": width and height must be positive and even");

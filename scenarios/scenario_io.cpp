@@ -45,7 +45,7 @@ using Marks = std::map<std::string, YAML::Mark>;
 // Where an error points: "file:line:col: key.path: message".
 struct Where {
   std::string source;
-  int line = -1;    // 0-based, as yaml-cpp counts; -1 when unknown
+  int line = -1;  // 0-based, as yaml-cpp counts; -1 when unknown
   int column = -1;
 };
 
@@ -64,17 +64,20 @@ Where where(const std::string& source, const YAML::Node& n) {
 
 std::string kind_of(const YAML::Node& n) {
   switch (n.Type()) {
-    case YAML::NodeType::Null: return "nothing";
-    case YAML::NodeType::Scalar: return "'" + n.Scalar() + "'";
-    case YAML::NodeType::Sequence: return "a list";
-    case YAML::NodeType::Map: return "a mapping";
-    default: return "an undefined value";
+    case YAML::NodeType::Null:
+      return "nothing";
+    case YAML::NodeType::Scalar:
+      return "'" + n.Scalar() + "'";
+    case YAML::NodeType::Sequence:
+      return "a list";
+    case YAML::NodeType::Map:
+      return "a mapping";
+    default:
+      return "an undefined value";
   }
 }
 
-std::string join_path(const std::string& base, const std::string& key) {
-  return base.empty() ? key : base + "." + key;
-}
+std::string join_path(const std::string& base, const std::string& key) { return base.empty() ? key : base + "." + key; }
 
 void check_range(double x, const Range& r, const Where& w, const std::string& path, const std::string& text) {
   if (!r.contains(x)) fail(w, path, text + " is out of range; allowed: " + r.describe());
@@ -93,8 +96,8 @@ class Loader {
   double parse_number(const YAML::Node& n, const std::string& path) {
     if (!n.IsScalar()) fail(at(n), path, "expected a number, got " + kind_of(n));
     const std::string& s = n.Scalar();
-    static const char* const kNonFinite[] = {".nan", ".NaN", ".NAN", ".inf", ".Inf", ".INF", "-.inf",
-                                             "-.Inf", "-.INF", "+.inf", "nan", "inf", "-inf"};
+    static const char* const kNonFinite[] = {".nan",  ".NaN",  ".NAN",  ".inf", ".Inf", ".INF", "-.inf",
+                                             "-.Inf", "-.INF", "+.inf", "nan",  "inf",  "-inf"};
     for (const char* bad : kNonFinite)
       if (s == bad) fail(at(n), path, s + " is not allowed: the value must be a finite number");
     double x = 0;
@@ -104,11 +107,9 @@ class Loader {
     auto r = std::from_chars(b, e, x);
     if (s.empty() || r.ec == std::errc::invalid_argument || r.ptr != e)
       fail(at(n), path, "expected a number, got " + kind_of(n));
-    if (r.ec == std::errc::result_out_of_range || !std::isfinite(x))
-      fail(at(n), path, s + " is not a finite number");
+    if (r.ec == std::errc::result_out_of_range || !std::isfinite(x)) fail(at(n), path, s + " is not a finite number");
     return x;
   }
-
 
   template <class T>
   void load_struct(T& obj, const YAML::Node& node, const std::string& path) {
@@ -145,8 +146,7 @@ class Loader {
       if (!used[i]) {
         std::string list;
         for (std::size_t j = 0; j < allowed.size(); ++j) list += (j ? ", " : "") + allowed[j];
-        fail(at(entries[i].first), join_path(path, entries[i].first.Scalar()),
-             "unknown key; allowed here: " + list);
+        fail(at(entries[i].first), join_path(path, entries[i].first.Scalar()), "unknown key; allowed here: " + list);
       }
     }
   }
@@ -163,12 +163,19 @@ class Loader {
     x = parse_integer(n, path, r);
   }
   void load_value(bool& x, const YAML::Node& n, const std::string& path) {
-    if (n.IsScalar() && n.Scalar() == "true") { x = true; return; }
-    if (n.IsScalar() && n.Scalar() == "false") { x = false; return; }
+    if (n.IsScalar() && n.Scalar() == "true") {
+      x = true;
+      return;
+    }
+    if (n.IsScalar() && n.Scalar() == "false") {
+      x = false;
+      return;
+    }
     fail(at(n), path, "expected true or false, got " + kind_of(n));
   }
   void load_value(std::string& x, const YAML::Node& n, const std::string& path, const Choices& c) {
-    if (!n.IsScalar() || !c.contains(n.Scalar())) fail(at(n), path, kind_of(n) + " is not allowed; allowed: " + c.describe() + c.hint);
+    if (!n.IsScalar() || !c.contains(n.Scalar()))
+      fail(at(n), path, kind_of(n) + " is not allowed; allowed: " + c.describe() + c.hint);
     x = n.Scalar();
   }
   void load_value(std::string& x, const YAML::Node& n, const std::string& path) {
@@ -201,22 +208,25 @@ class Loader {
   // scalars, kept as its YAML text for the plugin to read.
   void load_value(std::map<std::string, PluginParams>& x, const YAML::Node& n, const std::string& path) {
     std::map<std::string, PluginParams> out;
-    load_word_map(n, path, "expected a mapping of plugin names to their parameters, got ",
-                  " is not a plugin's name; allowed: the letters, digits and '_' of a variant or tracker name",
-                  [&](const std::string& name, const YAML::Node& v, const std::string& p) { load_section(out[name], v, p); });
+    load_word_map(
+        n, path, "expected a mapping of plugin names to their parameters, got ",
+        " is not a plugin's name; allowed: the letters, digits and '_' of a variant or tracker name",
+        [&](const std::string& name, const YAML::Node& v, const std::string& p) { load_section(out[name], v, p); });
     x = std::move(out);
   }
   void load_section(PluginParams& x, const YAML::Node& n, const std::string& path) {
     PluginParams out;
-    load_word_map(n, path, "expected a mapping of the plugin's keys to values, got ",
-                  " is not a parameter's name; allowed: letters, digits and '_'",
-                  [&](const std::string& key, const YAML::Node& v, const std::string& p) { out[key] = param_text(v, p); });
+    load_word_map(
+        n, path, "expected a mapping of the plugin's keys to values, got ",
+        " is not a parameter's name; allowed: letters, digits and '_'",
+        [&](const std::string& key, const YAML::Node& v, const std::string& p) { out[key] = param_text(v, p); });
     x = std::move(out);
   }
   // A mapping (or nothing) whose keys are plain words, each given once: `each(key, value, path)`
   // for every entry, its key's mark recorded.
   template <class F>
-  void load_word_map(const YAML::Node& n, const std::string& path, const char* not_a_map, const char* not_a_word, F&& each) {
+  void load_word_map(const YAML::Node& n, const std::string& path, const char* not_a_map, const char* not_a_word,
+                     F&& each) {
     if (n.IsNull()) return;
     if (!n.IsMap()) fail(at(n), path, not_a_map + kind_of(n));
     std::vector<std::string> seen;
@@ -280,8 +290,9 @@ class Loader {
   void load_tuple(double* v, std::size_t count, const YAML::Node& n, const std::string& path, const Range& r,
                   const char* shape) {
     if (!n.IsSequence() || n.size() != count)
-      fail(at(n), path, std::string("expected ") + shape + ", got " + kind_of(n) +
-                                        (n.IsSequence() ? " of " + std::to_string(n.size()) : ""));
+      fail(at(n), path,
+           std::string("expected ") + shape + ", got " + kind_of(n) +
+               (n.IsSequence() ? " of " + std::to_string(n.size()) : ""));
     for (std::size_t i = 0; i < count; ++i) {
       v[i] = parse_number(n[i], path + "[" + std::to_string(i) + "]");
       // The range bounds positions; angles (the third entry) only need to be finite.
@@ -342,7 +353,8 @@ YAML::Node parse_yaml(const std::string& text, const std::string& source) {
     }
     return root;
   } catch (const YAML::DeepRecursion& e) {
-    fail({source, e.mark.line, e.mark.column}, "", "nesting too deep (more than " + std::to_string(e.depth()) + " levels)");
+    fail({source, e.mark.line, e.mark.column}, "",
+         "nesting too deep (more than " + std::to_string(e.depth()) + " levels)");
   } catch (const YAML::Exception& e) {
     Where w{source, e.mark.line, e.mark.column};
     if (e.mark.is_null()) w.line = -1;
@@ -377,7 +389,8 @@ class Writer {
   template <class T>
   void write_struct(const T& obj, int indent) {
     auto v = [&](const char* key, auto& member, const char* doc, auto&&...) {
-      if (std::find(omit.begin(), omit.end(), static_cast<const void*>(&member)) == omit.end()) write_key(key, member, doc, indent);
+      if (std::find(omit.begin(), omit.end(), static_cast<const void*>(&member)) == omit.end())
+        write_key(key, member, doc, indent);
     };
     visit(obj, v);
   }
@@ -400,7 +413,9 @@ class Writer {
   static std::string value_text(bool x) { return x ? "true" : "false"; }
   static std::string value_text(const std::string& x) { return x; }
   template <NamedEnum E>
-  static std::string value_text(E e) { return std::string(enum_name(e)); }
+  static std::string value_text(E e) {
+    return std::string(enum_name(e));
+  }
   static std::string value_text(const Vec2& v) { return "[" + shortest(v.x) + ", " + shortest(v.y) + "]"; }
   static std::string value_text(const Pose2& p) {
     return "[" + shortest(p.p.x) + ", " + shortest(p.p.y) + ", " + shortest(p.theta) + "]";
@@ -460,7 +475,10 @@ std::vector<std::string> split_path(std::string_view key) {
 class Setter {
  public:
   Setter(std::vector<std::string> parts, YAML::Node value, std::string source)
-      : parts_(std::move(parts)), value_(std::move(value)), loader_(source, nullptr, false), source_(std::move(source)) {}
+      : parts_(std::move(parts)),
+        value_(std::move(value)),
+        loader_(source, nullptr, false),
+        source_(std::move(source)) {}
 
   template <class T>
   void descend(T& obj, std::size_t depth, const std::string& path) {
@@ -495,7 +513,8 @@ class Setter {
       std::size_t i = 0;
       auto r = std::from_chars(idx.data(), idx.data() + idx.size(), i);
       if (r.ec != std::errc() || r.ptr != idx.data() + idx.size() || i >= member.size()) {
-        fail({source_}, path, "'" + idx + "' is not an entry; allowed: 0 to " + std::to_string(member.size()) + " (exclusive)");
+        fail({source_}, path,
+             "'" + idx + "' is not an entry; allowed: 0 to " + std::to_string(member.size()) + " (exclusive)");
       }
       const std::string p = path + "[" + idx + "]";
       if (depth + 1 == parts_.size()) {
@@ -506,13 +525,15 @@ class Setter {
     } else if constexpr (std::is_same_v<T, std::map<std::string, PluginParams>>) {
       // plugins.NAME (a whole section) or plugins.NAME.KEY (one value).
       const std::string& name = parts_[depth];
-      if (!Loader::is_word(name)) fail({source_}, path, "'" + name + "' is not a plugin's name; allowed: letters, digits and '_'");
+      if (!Loader::is_word(name))
+        fail({source_}, path, "'" + name + "' is not a plugin's name; allowed: letters, digits and '_'");
       const std::string p = join_path(path, name);
       if (depth + 1 == parts_.size()) {
         loader_.load_section(member[name], value_, p);
       } else if (depth + 2 == parts_.size()) {
         const std::string& key = parts_[depth + 1];
-        if (!Loader::is_word(key)) fail({source_}, p, "'" + key + "' is not a parameter's name; allowed: letters, digits and '_'");
+        if (!Loader::is_word(key))
+          fail({source_}, p, "'" + key + "' is not a parameter's name; allowed: letters, digits and '_'");
         member[name][key] = loader_.param_text(value_, join_path(p, key));
       } else {
         fail({source_}, join_path(p, parts_[depth + 1]), "unknown key: a plugin's parameter has no keys below it");
@@ -541,7 +562,8 @@ void validate_impl(const Scenario& s, const std::string& source, const Marks* ma
 
 Scenario load_scenario_text(const std::string& text, const std::string& source) {
   const YAML::Node root = parse_yaml(text, source);
-  if (root.IsNull()) throw InputError(source + ": empty scenario (expected a mapping of keys such as duration, robots, ball)");
+  if (root.IsNull())
+    throw InputError(source + ": empty scenario (expected a mapping of keys such as duration, robots, ball)");
   Scenario s;
   Marks marks;
   try {
@@ -562,8 +584,9 @@ Scenario load_scenario_text(const std::string& text, const std::string& source) 
     for (const auto& [key, value] : params) {
       const std::string path = "plugins." + name + "." + key;
       const auto m = marks.find(path);
-      s.plugin_param_sources[path] =
-          m == marks.end() ? source : source + ":" + std::to_string(m->second.line + 1) + ":" + std::to_string(m->second.column + 1);
+      s.plugin_param_sources[path] = m == marks.end() ? source
+                                                      : source + ":" + std::to_string(m->second.line + 1) + ":" +
+                                                            std::to_string(m->second.column + 1);
     }
   }
   validate_impl(s, source, &marks);
@@ -603,7 +626,8 @@ void apply_override(Scenario& s, std::string_view assignment, std::string_view o
   if (parts.size() >= 2 && parts[0] == "plugins") {
     for (const auto& [key, v] : s.plugins[parts[1]]) {
       const std::string path = "plugins." + parts[1] + "." + key;
-      if (parts.size() == 2 || parts[2] == key) s.plugin_param_sources[path] = origin.empty() ? source : std::string(origin);
+      if (parts.size() == 2 || parts[2] == key)
+        s.plugin_param_sources[path] = origin.empty() ? source : std::string(origin);
     }
   }
 }
@@ -635,8 +659,7 @@ void validate_impl(const Scenario& s, const std::string& source, const Marks* ma
                         " s); a run needs at least one period");
 
   const auto& team = s.robots.team;
-  if (team.empty() || team.size() > 64)
-    bad("robots.team", std::to_string(team.size()) + " robots; allowed: 1 to 64");
+  if (team.empty() || team.size() > 64) bad("robots.team", std::to_string(team.size()) + " robots; allowed: 1 to 64");
   if (s.opponents.team.size() > 64)
     bad("opponents.team", std::to_string(s.opponents.team.size()) + " opponents; allowed: 0 to 64");
   const double hx = s.field.wall_half_x(), hy = s.field.wall_half_y();
@@ -658,9 +681,11 @@ void validate_impl(const Scenario& s, const std::string& source, const Marks* ma
     const RobotSpec& spec = *bodies[i].spec;
     const double r = bodies[i].radius;
     if (!valid_name(spec.name))
-      bad(p + ".name", "'" + spec.name + "' is not allowed; allowed: 1 to 32 letters, digits, '_' or '-', not 'ball' or 'self'");
+      bad(p + ".name",
+          "'" + spec.name + "' is not allowed; allowed: 1 to 32 letters, digits, '_' or '-', not 'ball' or 'self'");
     for (std::size_t j = 0; j < i; ++j)
-      if (bodies[j].spec->name == spec.name) bad(p + ".name", "'" + spec.name + "' is the name of " + bodies[j].path + " too");
+      if (bodies[j].spec->name == spec.name)
+        bad(p + ".name", "'" + spec.name + "' is the name of " + bodies[j].path + " too");
     const Vec2 q = spec.start.p;
     if (std::abs(q.x) + r > hx || std::abs(q.y) + r > hy)
       bad(p + ".start", "[" + shortest(q.x) + ", " + shortest(q.y) + "] puts the robot (radius " + shortest(r) +
@@ -681,10 +706,12 @@ void validate_impl(const Scenario& s, const std::string& source, const Marks* ma
     const double d = norm(body.spec->start.p - b), rr = body.radius + s.ball.radius;
     if (d >= rr) continue;
     const std::string apart = "centres " + pretty(d) + " m apart, less than the radii summed, " + shortest(rr) + " m";
-    const bool body_written = marks && marks->count(body.path + ".start"), ball_written = marks && marks->count("ball.start");
+    const bool body_written = marks && marks->count(body.path + ".start"),
+               ball_written = marks && marks->count("ball.start");
     if (body_written && !ball_written) {
       bad(body.path + ".start", "[" + shortest(body.spec->start.p.x) + ", " + shortest(body.spec->start.p.y) +
-                                    "] overlaps the ball at ball.start [" + shortest(b.x) + ", " + shortest(b.y) + "] (" + apart + ")");
+                                    "] overlaps the ball at ball.start [" + shortest(b.x) + ", " + shortest(b.y) +
+                                    "] (" + apart + ")");
     }
     bad("ball.start", "[" + shortest(b.x) + ", " + shortest(b.y) + "] overlaps " + body.path + " (its start [" +
                           shortest(body.spec->start.p.x) + ", " + shortest(body.spec->start.p.y) + "]; " + apart + ")");
@@ -692,7 +719,8 @@ void validate_impl(const Scenario& s, const std::string& source, const Marks* ma
   if (2 * (s.robots.radius + s.robots.planner.target_margin) >= std::min(2 * hx, 2 * hy))
     bad("robots.planner.target_margin", "leaves no room for targets inside the walls");
   // An empty team's parameters move nothing: a small field without opponents needs no room for them.
-  if (!s.opponents.team.empty() && 2 * (s.opponents.radius + s.opponents.planner.target_margin) >= std::min(2 * hx, 2 * hy))
+  if (!s.opponents.team.empty() &&
+      2 * (s.opponents.radius + s.opponents.planner.target_margin) >= std::min(2 * hx, 2 * hy))
     bad("opponents.planner.target_margin", "leaves no room for targets inside the walls");
   for (std::size_t i = 0; i < s.events.size(); ++i) {
     const EventSpec& e = s.events[i];
@@ -713,8 +741,9 @@ void validate_impl(const Scenario& s, const std::string& source, const Marks* ma
   for (std::size_t i = 0; i < s.sensors.vision.landmarks.size(); ++i) {
     const Vec2 l = s.sensors.vision.landmarks[i];
     if (std::abs(l.x) > hx || std::abs(l.y) > hy)
-      bad("sensors.vision.landmarks[" + std::to_string(i) + "]",
-          "[" + shortest(l.x) + ", " + shortest(l.y) + "] is outside the walls (x = +-" + shortest(hx) + ", y = +-" + shortest(hy) + ")");
+      bad("sensors.vision.landmarks[" + std::to_string(i) + "]", "[" + shortest(l.x) + ", " + shortest(l.y) +
+                                                                     "] is outside the walls (x = +-" + shortest(hx) +
+                                                                     ", y = +-" + shortest(hy) + ")");
   }
   for (const char* state : {"good", "bad"}) {
     const LinkStateParams& ls = std::string(state) == "good" ? s.network.good : s.network.bad;

@@ -13,7 +13,7 @@ packages=(
   libboost-math-dev
   zlib1g-dev libzstd-dev libssl-dev
   pybind11-dev python3-dev python3-numpy
-  clang-14 libclang-rt-14-dev
+  clang-14 libclang-rt-14-dev clang-format
   slurm-wlm munge
 )
 

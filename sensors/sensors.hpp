@@ -31,7 +31,9 @@ struct SensorTruth {
 };
 
 // Relative position of `target` seen from `observer`, in the observer's frame.
-inline Vec2 relative_position(const Pose2& observer, Vec2 target_in_field) { return to_frame(observer, target_in_field); }
+inline Vec2 relative_position(const Pose2& observer, Vec2 target_in_field) {
+  return to_frame(observer, target_in_field);
+}
 
 // Objects nobody can see at the moment (scripted "hide" events), indexed like the teams.
 struct Hidden {

@@ -7,9 +7,10 @@
 namespace wmsim {
 
 struct BuildInfo {
-  std::string_view version;     ///< CMake's project(VERSION), e.g. "0.1.0"
-  std::string_view build_id;    ///< SHA-256 (hex) of every source and build file that can change a run's result
-  std::string_view git_commit;  ///< short commit of the checkout it was built from ("-dirty" when modified); empty outside git
+  std::string_view version;   ///< CMake's project(VERSION), e.g. "0.1.0"
+  std::string_view build_id;  ///< SHA-256 (hex) of every source and build file that can change a run's result
+  std::string_view
+      git_commit;  ///< short commit of the checkout it was built from ("-dirty" when modified); empty outside git
   std::string_view build_type;  ///< CMAKE_BUILD_TYPE
   std::string_view compiler;    ///< compiler id and version (part of the build id)
   int hashed_files = 0;         ///< how many files the build id covers

@@ -118,11 +118,12 @@ struct Args {
   std::multimap<std::string, std::string> options;
 };
 
-Args parse_args(const std::vector<std::string>& words, std::size_t first,
-                const std::vector<std::string>& value_options, const std::vector<std::string>& flag_options) {
+Args parse_args(const std::vector<std::string>& words, std::size_t first, const std::vector<std::string>& value_options,
+                const std::vector<std::string>& flag_options) {
   Args a;
   auto known = [](const std::vector<std::string>& list, const std::string& w) {
-    for (const auto& x : list) if (x == w) return true;
+    for (const auto& x : list)
+      if (x == w) return true;
     return false;
   };
   for (std::size_t i = first; i < words.size(); ++i) {
@@ -180,7 +181,8 @@ void apply_option(Scenario& s, const std::string& option, const std::string& key
 // Loads the scenario named by the first positional word (or the default) and applies the
 // command-line settings, in the order: file, --set, then the dedicated options.
 Scenario resolve_scenario(const Args& a) {
-  if (a.positional.size() > 1) throw InputError("expected at most one scenario file, got '" + a.positional[1] + "' too");
+  if (a.positional.size() > 1)
+    throw InputError("expected at most one scenario file, got '" + a.positional[1] + "' too");
   Scenario s = a.positional.empty() ? load_default_scenario() : load_scenario_file(a.positional[0]);
   for (auto [b, e] = a.options.equal_range("--set"); b != e; ++b) apply_override(s, b->second);
   auto set_from = [&](const char* option, const char* key) {
@@ -209,9 +211,9 @@ void print_summary(const std::vector<SummaryRow>& rows) {
               "mean", "unit");
   for (const SummaryRow& r : rows) {
     const Summary& m = r.summary;
-    std::printf("%-9s %-*s %8zu %8.1f%% %9.4f %9.4f %9.4f %9.4f  %s\n", std::string(target_kind_name(r.kind)).c_str(), w,
-                std::string(quantity_name(r.quantity)).c_str(), m.n, 100.0 * r.coverage(), m.q1, m.median, m.q3, m.mean,
-                std::string(quantity_unit(r.quantity)).c_str());
+    std::printf("%-9s %-*s %8zu %8.1f%% %9.4f %9.4f %9.4f %9.4f  %s\n", std::string(target_kind_name(r.kind)).c_str(),
+                w, std::string(quantity_name(r.quantity)).c_str(), m.n, 100.0 * r.coverage(), m.q1, m.median, m.q3,
+                m.mean, std::string(quantity_unit(r.quantity)).c_str());
   }
 }
 
@@ -233,7 +235,8 @@ long long parse_count(const std::string& option, const std::string& text, long l
   long long v = 0;
   auto r = std::from_chars(text.data(), text.data() + text.size(), v);
   if (text.empty() || r.ec != std::errc() || r.ptr != text.data() + text.size() || v < lo || v > hi) {
-    throw InputError(option + " " + text + ": expected a whole number from " + std::to_string(lo) + " to " + std::to_string(hi));
+    throw InputError(option + " " + text + ": expected a whole number from " + std::to_string(lo) + " to " +
+                     std::to_string(hi));
   }
   return v;
 }
@@ -334,7 +337,7 @@ std::string canonical_yaml_value(const std::string& option, const std::string& v
 // A sweep's grid, the scenario of each of its cells and the jobs, from the command line.
 struct SweepPlan {
   SweepGrid grid;
-  std::vector<SweepJob> jobs;        ///< every job of the grid
+  std::vector<SweepJob> jobs;  ///< every job of the grid
   // The checked scenario of each variant, network and cell (seed 0).
   std::map<std::tuple<std::string, std::string, std::size_t>, Scenario> scenarios;
 };
@@ -346,7 +349,8 @@ void hash_scenarios(SweepPlan& plan) {
   for (SweepJob& job : plan.jobs) {
     const auto key = std::make_tuple(job.variant(), job.network(), job.cell);
     auto it = unseeded.find(key);
-    if (it == unseeded.end()) it = unseeded.emplace(key, scenario_yaml_hash_unseeded(scenario_to_yaml(plan.scenarios.at(key)))).first;
+    if (it == unseeded.end())
+      it = unseeded.emplace(key, scenario_yaml_hash_unseeded(scenario_to_yaml(plan.scenarios.at(key)))).first;
     job.scenario_hash = seeded_scenario_hash(it->second, job.seed);
   }
 }
@@ -376,8 +380,9 @@ void check_baseline(const SweepGrid& grid, const Scenario& s, const std::string&
     const std::string& here = values[i];
     const std::string& base = grid.baseline[i];
     if (!same_axis_value(here, base)) {
-      throw InputError("--vary " + grid.axes[i].key + ": variant " + variant + " on network " + network + " has " + here +
-                       ", the scenario " + base + "; a one-at-a-time design needs one baseline value (vary it with "
+      throw InputError("--vary " + grid.axes[i].key + ": variant " + variant + " on network " + network + " has " +
+                       here + ", the scenario " + base +
+                       "; a one-at-a-time design needs one baseline value (vary it with "
                        "--grid instead)");
     }
   }
@@ -386,13 +391,14 @@ void check_baseline(const SweepGrid& grid, const Scenario& s, const std::string&
 // `concurrent`: how many of the grid's runs run at once here (the memory check's multiple).
 SweepPlan make_plan(const Args& a, const std::string& out, double max_memory, unsigned concurrent, double max_time) {
   SweepPlan plan;
-  std::vector<Scenario> worlds;      // one per --scenarios entry (or the one scenario)
-  std::vector<std::string> sources;  // their files, for messages
+  std::vector<Scenario> worlds;                                // one per --scenarios entry (or the one scenario)
+  std::vector<std::string> sources;                            // their files, for messages
   const bool world_axis = a.options.count("--scenarios") > 0;  // then axis 0
   // The worlds: --scenarios A.yaml,B.yaml (an axis named "scenario"), or the one scenario.
   if (auto list = single(a, "--scenarios")) {
     if (!a.positional.empty()) {
-      throw InputError("sweep: give either a SCENARIO or --scenarios, not both ('" + a.positional[0] + "' and --scenarios)");
+      throw InputError("sweep: give either a SCENARIO or --scenarios, not both ('" + a.positional[0] +
+                       "' and --scenarios)");
     }
     GridAxis axis{std::string(kScenarioAxis), {}};
     for (const auto& file : split_list("--scenarios", *list)) {
@@ -404,7 +410,8 @@ SweepPlan make_plan(const Args& a, const std::string& out, double max_memory, un
       std::string label = std::filesystem::path(file).stem().string();
       if (label.empty()) label = file;
       if (std::find(axis.values.begin(), axis.values.end(), label) != axis.values.end()) {
-        throw InputError("--scenarios: two files are named " + label + " (the scenario axis names a world by its file name)");
+        throw InputError("--scenarios: two files are named " + label +
+                         " (the scenario axis names a world by its file name)");
       }
       axis.values.push_back(label);
     }
@@ -441,20 +448,23 @@ SweepPlan make_plan(const Args& a, const std::string& out, double max_memory, un
     for (auto [b, e] = a.options.equal_range("--set"); b != e; ++b) {
       const auto set_eq = b->second.find('=');
       if (set_eq != std::string::npos && canonical_key_path(b->second.substr(0, set_eq)) == axis.key) {
-        throw InputError("--set " + b->second + ": " + axis.key + " is an axis of the sweep too (" + axis_option + " " + text +
-                         "); give its values there only");
+        throw InputError("--set " + b->second + ": " + axis.key + " is an axis of the sweep too (" + axis_option + " " +
+                         text + "); give its values there only");
       }
     }
     if (axis.key == "duration" && a.options.count("--duration")) {
-      throw InputError("--duration " + single(a, "--duration").value_or("") + ": duration is an axis of the sweep too (" +
-                       axis_option + " " + text + "); give its values there only");
+      throw InputError("--duration " + single(a, "--duration").value_or("") +
+                       ": duration is an axis of the sweep too (" + axis_option + " " + text +
+                       "); give its values there only");
     }
     if (auto r = reserved.find(axis.key); r != reserved.end()) {
-      throw InputError(axis_option + " " + text + ": " + axis.key + " is an axis of every sweep; give it with " + r->second);
+      throw InputError(axis_option + " " + text + ": " + axis.key + " is an axis of every sweep; give it with " +
+                       r->second);
     }
     plan.grid.axes.push_back(std::move(axis));
   }
-  plan.grid.variants = single(a, "--variants") ? split_list("--variants", *single(a, "--variants")) : thesis_variant_names();
+  plan.grid.variants =
+      single(a, "--variants") ? split_list("--variants", *single(a, "--variants")) : thesis_variant_names();
   plan.grid.networks = split_list("--networks", single(a, "--networks").value_or("good,medium,bad"));
   const long long k = parse_count("--seeds", single(a, "--seeds").value_or("5"), 1, 100000);
   for (long long i = 1; i <= k; ++i) plan.grid.seeds.push_back(static_cast<std::uint64_t>(i));
@@ -462,11 +472,13 @@ SweepPlan make_plan(const Args& a, const std::string& out, double max_memory, un
   check_grid(plan.grid);
   // Counted before anything is built: a grid past the bound is refused, with its product.
   {
-    const double runs = static_cast<double>(plan.grid.variants.size()) * static_cast<double>(plan.grid.networks.size()) *
-                        static_cast<double>(plan.grid.cells()) * static_cast<double>(plan.grid.seeds.size());
+    const double runs = static_cast<double>(plan.grid.variants.size()) *
+                        static_cast<double>(plan.grid.networks.size()) * static_cast<double>(plan.grid.cells()) *
+                        static_cast<double>(plan.grid.seeds.size());
     if (runs > kMaxSweepRuns) {
-      std::string product = std::to_string(plan.grid.variants.size()) + " variants x " + std::to_string(plan.grid.networks.size()) +
-                            " networks x " + std::to_string(plan.grid.cells()) + " cells";
+      std::string product = std::to_string(plan.grid.variants.size()) + " variants x " +
+                            std::to_string(plan.grid.networks.size()) + " networks x " +
+                            std::to_string(plan.grid.cells()) + " cells";
       if (!plan.grid.axes.empty()) {
         product += " (";
         for (std::size_t i = 0; i < plan.grid.axes.size(); ++i) {
@@ -477,7 +489,8 @@ SweepPlan make_plan(const Args& a, const std::string& out, double max_memory, un
       product += " x " + std::to_string(plan.grid.seeds.size()) + " seeds";
       char n[32];
       std::snprintf(n, sizeof n, "%.4g", runs);
-      throw InputError("sweep: the grid has " + product + " = " + n + " runs; at most " + std::to_string(kMaxSweepRuns) +
+      throw InputError("sweep: the grid has " + product + " = " + n + " runs; at most " +
+                       std::to_string(kMaxSweepRuns) +
                        " are planned at once (split it: --variants, --networks or fewer values per axis)");
     }
   }
@@ -547,28 +560,34 @@ int sweep_status_command(const Args& a) {
   std::printf("wmsim sweep: %s: %zu of %zu runs finished, %zu started and not finished, %zu not started\n", dir.c_str(),
               st.finished, st.total, st.in_progress, st.total - st.finished - st.in_progress);
   if (st.stale) {
-    std::printf("  stale: %zu of the finished runs are not what the sweep would make now; it runs them again:\n", st.stale);
+    std::printf("  stale: %zu of the finished runs are not what the sweep would make now; it runs them again:\n",
+                st.stale);
     for (const auto& [why, n] : st.stale_reasons) std::printf("    %zu %s\n", n, why.c_str());
   }
   if (!st.plan_known && st.finished > 0) {
-    std::printf("  (runs made from a changed scenario are not counted: no unsharded sweep, submission or --collect has "
-                "planned this grid here)\n");
+    std::printf(
+        "  (runs made from a changed scenario are not counted: no unsharded sweep, submission or --collect has "
+        "planned this grid here)\n");
   }
-  std::printf("  grid: %zu variants x %zu networks x %zu cells%s x %zu seeds", grid.variants.size(), grid.networks.size(),
-              grid.cells(), grid.one_at_a_time() ? " (one axis at a time)" : "", grid.seeds.size());
+  std::printf("  grid: %zu variants x %zu networks x %zu cells%s x %zu seeds", grid.variants.size(),
+              grid.networks.size(), grid.cells(), grid.one_at_a_time() ? " (one axis at a time)" : "",
+              grid.seeds.size());
   for (std::size_t i = 0; i < grid.axes.size(); ++i) {
     std::printf("%s%s (%zu values)", i ? ", " : "; axes ", grid.axes[i].key.c_str(), grid.axes[i].values.size());
   }
   std::printf("\n");
   for (std::size_t i = 0; i < st.started.size() && i < 10; ++i) std::printf("  started: %s\n", st.started[i].c_str());
   if (st.started.size() > 10) std::printf("  started: ... and %zu more\n", st.started.size() - 10);
-  std::printf("  %s\n", !st.lock_known ? "whether a sweep is running here cannot be told (the folder is read-only to us)"
-                      : st.locked    ? "a sweep, shard or collect is running in this folder now"
-                                     : "no sweep, shard or collect is running in this folder now (on this file system's locks)");
+  std::printf("  %s\n",
+              !st.lock_known ? "whether a sweep is running here cannot be told (the folder is read-only to us)"
+              : st.locked    ? "a sweep, shard or collect is running in this folder now"
+                          : "no sweep, shard or collect is running in this folder now (on this file system's locks)");
   if (st.summary) {
     std::printf("  summary.csv: written (%s)\n", (std::filesystem::path(dir) / run_layout::kSummary).c_str());
   } else {
-    std::printf("  summary.csv: not yet; it is written when every run has finished (by the sweep, or by --collect after shards)\n");
+    std::printf(
+        "  summary.csv: not yet; it is written when every run has finished (by the sweep, or by --collect after "
+        "shards)\n");
   }
   std::ifstream jobs(std::filesystem::path(dir) / "slurm" / "jobs");
   std::string array, collect, line;
@@ -577,9 +596,10 @@ int sweep_status_command(const Args& a) {
     ls >> array >> collect;
   }
   if (!array.empty()) {
-    std::printf("  Slurm: array job %s, collect job %s (the latest submission); watch them with\n"
-                "    squeue -j %s,%s    or    sacct -j %s,%s --format=JobID,State,Elapsed\n",
-                array.c_str(), collect.c_str(), array.c_str(), collect.c_str(), array.c_str(), collect.c_str());
+    std::printf(
+        "  Slurm: array job %s, collect job %s (the latest submission); watch them with\n"
+        "    squeue -j %s,%s    or    sacct -j %s,%s --format=JobID,State,Elapsed\n",
+        array.c_str(), collect.c_str(), array.c_str(), collect.c_str(), array.c_str(), collect.c_str());
   }
   return 0;
 }
@@ -626,9 +646,9 @@ void print_stale(const SweepResult& r) {
 
 int cmd_sweep(const std::vector<std::string>& words) {
   const Args a = parse_args(words, 1,
-                            {"--set", "--variants", "--networks", "--seeds", "--duration", "--jobs", "--record", "--out",
-                             "--max-memory", "--max-hours", "--plugin", "--plugin-budget", "--grid", "--vary", "--scenarios", "--shard",
-                             "--slurm-tasks", "--slurm-option"},
+                            {"--set", "--variants", "--networks", "--seeds", "--duration", "--jobs", "--record",
+                             "--out", "--max-memory", "--max-hours", "--plugin", "--plugin-budget", "--grid", "--vary",
+                             "--scenarios", "--shard", "--slurm-tasks", "--slurm-option"},
                             {"--collect", "--status", "--slurm", "--reuse-stale"});
   if (a.options.count("--status")) return sweep_status_command(a);
   load_plugins(a);
@@ -645,7 +665,8 @@ int cmd_sweep(const std::vector<std::string>& words) {
     throw InputError("sweep: --shard, --collect and --slurm exclude each other");
   }
   if (slurm && !a.positional.empty() && a.positional[0] == "-") {
-    throw InputError("--slurm: the scenario comes from standard input, which the cluster's tasks cannot read; give a file");
+    throw InputError(
+        "--slurm: the scenario comes from standard input, which the cluster's tasks cannot read; give a file");
   }
   if (!slurm && (a.options.count("--slurm-tasks") || a.options.count("--slurm-option"))) {
     throw InputError("sweep: --slurm-tasks and --slurm-option go with --slurm");
@@ -669,7 +690,8 @@ int cmd_sweep(const std::vector<std::string>& words) {
     const auto slash = shard->find('/');
     if (slash == std::string::npos) throw InputError("--shard " + *shard + ": expected K/N, e.g. 3/10");
     shard_n = static_cast<std::size_t>(parse_count("--shard " + *shard + ": N", shard->substr(slash + 1), 1, 1000000));
-    shard_k = static_cast<std::size_t>(parse_count("--shard " + *shard + ": K", shard->substr(0, slash), 1, static_cast<long long>(shard_n)));
+    shard_k = static_cast<std::size_t>(
+        parse_count("--shard " + *shard + ": K", shard->substr(0, slash), 1, static_cast<long long>(shard_n)));
   }
 
   SweepPlan plan = make_plan(a, *out, config.max_memory_bytes, concurrent, config.max_time_s);
@@ -684,17 +706,19 @@ int cmd_sweep(const std::vector<std::string>& words) {
     SlurmPlan sp;
     sp.dir = std::filesystem::absolute(*out).lexically_normal().string();
     sp.command = slurm_command(a, *out);
-    const std::size_t tasks = static_cast<std::size_t>(
-        parse_count("--slurm-tasks", single(a, "--slurm-tasks").value_or(std::to_string(std::min<std::size_t>(plan.jobs.size(), 100))),
-                    1, 1000000));
+    const std::size_t tasks = static_cast<std::size_t>(parse_count(
+        "--slurm-tasks",
+        single(a, "--slurm-tasks").value_or(std::to_string(std::min<std::size_t>(plan.jobs.size(), 100))), 1, 1000000));
     sp.tasks = std::min(tasks, plan.jobs.size());
     for (auto [b, e] = a.options.equal_range("--slurm-option"); b != e; ++b) {
-      if (b->second.empty() || b->second.find('\n') != std::string::npos) throw InputError("--slurm-option: an empty or multi-line option");
+      if (b->second.empty() || b->second.find('\n') != std::string::npos)
+        throw InputError("--slurm-option: an empty or multi-line option");
       sp.sbatch_options.push_back(b->second);
     }
     sp.jobs_given = a.options.count("--jobs") > 0;
     if (sp.dir.find_first_of(" \t\n%\"'") != std::string::npos) {
-      throw InputError("--out " + sp.dir + ": for --slurm the folder's path may not hold spaces, quotes or '%' "
+      throw InputError("--out " + sp.dir +
+                       ": for --slurm the folder's path may not hold spaces, quotes or '%' "
                        "(sbatch reads them in its #SBATCH lines)");
     }
     // The grid is written and both jobs submitted under the folder's lock, so two submissions
@@ -711,8 +735,9 @@ int cmd_sweep(const std::vector<std::string>& words) {
     std::printf("wmsim sweep: submitted %zu runs to Slurm as array job %s (%zu tasks, %s) and collect job %s (%s)\n",
                 plan.jobs.size(), sub.array_job.c_str(), sp.tasks, sub.sweep_script.c_str(), sub.collect_job.c_str(),
                 sub.collect_script.c_str());
-    std::printf("  watch:   squeue -j %s,%s    sacct -j %s,%s --format=JobID,State,Elapsed    wmsim sweep %s --status\n",
-                sub.array_job.c_str(), sub.collect_job.c_str(), sub.array_job.c_str(), sub.collect_job.c_str(), out->c_str());
+    std::printf(
+        "  watch:   squeue -j %s,%s    sacct -j %s,%s --format=JobID,State,Elapsed    wmsim sweep %s --status\n",
+        sub.array_job.c_str(), sub.collect_job.c_str(), sub.array_job.c_str(), sub.collect_job.c_str(), out->c_str());
     std::printf("  logs:    %s/slurm/shard-TASK.log, %s/slurm/collect.log; summary: %s/summary.csv\n", sp.dir.c_str(),
                 sp.dir.c_str(), sp.dir.c_str());
     return 0;
@@ -738,7 +763,8 @@ int cmd_sweep(const std::vector<std::string>& words) {
   if (shard) {
     std::size_t finished = 0;
     for (const SweepJob& j : plan.jobs) finished += is_finished_run(j.run_dir()) ? 1 : 0;
-    std::printf("wmsim sweep: shard %zu/%zu: %zu runs (%zu done before, %zu run now", shard_k, shard_n, r.total, r.skipped, r.ran);
+    std::printf("wmsim sweep: shard %zu/%zu: %zu runs (%zu done before, %zu run now", shard_k, shard_n, r.total,
+                r.skipped, r.ran);
     print_stale(r);
     if (r.elsewhere) std::printf(", %zu left to another process running them", r.elsewhere);
     std::printf("); %zu of the grid's %zu runs are finished%s\n", finished, plan.jobs.size(),
@@ -770,16 +796,18 @@ Where parse_where_options(const Args& a, const std::string& option) {
 // --reuse-stale: pool runs made by different code, with a warning.
 bool reuse_stale(const Args& a) {
   if (!a.options.count("--reuse-stale")) return false;
-  std::fprintf(stderr, "wmsim: warning: --reuse-stale: runs made by different code may be pooled; the numbers are then "
-                       "not one code's\n");
+  std::fprintf(stderr,
+               "wmsim: warning: --reuse-stale: runs made by different code may be pooled; the numbers are then "
+               "not one code's\n");
   return true;
 }
 
 int cmd_compare(const std::vector<std::string>& words) {
   const Args a = parse_args(words, 1, {"--network", "--against", "--where", "--against-where"}, {"--reuse-stale"});
   if (a.positional.size() != 3) {
-    throw InputError("usage: wmsim compare DIR A B [--network NET] [--where KEY=VALUE]... [--against DIR2] "
-                     "[--against-where KEY=VALUE]...");
+    throw InputError(
+        "usage: wmsim compare DIR A B [--network NET] [--where KEY=VALUE]... [--against DIR2] "
+        "[--against-where KEY=VALUE]...");
   }
   CompareOptions options;
   options.network = single(a, "--network").value_or("");
@@ -789,13 +817,15 @@ int cmd_compare(const std::vector<std::string>& words) {
   options.reuse_stale = reuse_stale(a);
   const std::string png = compare_variants(a.positional[0], a.positional[1], a.positional[2], options);
   std::printf("wmsim compare: %s\n", png.c_str());
-  if (const std::string opp = opponents_figure_path(png); std::filesystem::exists(opp)) std::printf("wmsim compare: %s\n", opp.c_str());
+  if (const std::string opp = opponents_figure_path(png); std::filesystem::exists(opp))
+    std::printf("wmsim compare: %s\n", opp.c_str());
   return 0;
 }
 
 int cmd_report(const std::vector<std::string>& words) {
   const Args a = parse_args(words, 1, {"--where", "--robustness", "--baseline"}, {"--reuse-stale"});
-  if (a.positional.size() != 1) throw InputError("usage: wmsim report DIR [--where KEY=VALUE]... [--robustness DIR2]... [--baseline V]");
+  if (a.positional.size() != 1)
+    throw InputError("usage: wmsim report DIR [--where KEY=VALUE]... [--robustness DIR2]... [--baseline V]");
   ReportOptions options;
   options.where = parse_where_options(a, "--where");
   for (auto [b, e] = a.options.equal_range("--robustness"); b != e; ++b) {
@@ -805,7 +835,8 @@ int cmd_report(const std::vector<std::string>& words) {
   options.reuse_stale = reuse_stale(a);
   if (auto b = single(a, "--baseline")) {
     if (b->empty()) throw InputError("--baseline: empty variant name");
-    if (!options.robustness.empty()) throw InputError("--baseline: not with --robustness (which judges the thesis's findings)");
+    if (!options.robustness.empty())
+      throw InputError("--baseline: not with --robustness (which judges the thesis's findings)");
     options.baseline = *b;
   }
   const std::string path = write_report(a.positional[0], options);
@@ -814,15 +845,18 @@ int cmd_report(const std::vector<std::string>& words) {
 }
 
 int cmd_plot(const std::vector<std::string>& words) {
-  const Args a = parse_args(words, 1, {"--x", "--variants", "--target", "--quantity", "--where"}, {"--over-time", "--reuse-stale"});
+  const Args a = parse_args(words, 1, {"--x", "--variants", "--target", "--quantity", "--where"},
+                            {"--over-time", "--reuse-stale"});
   if (a.positional.size() != 1) {
-    throw InputError("usage: wmsim plot DIR --x KEY [--variants A,B,...] [--target self|teammate|ball|opponents] "
-                     "[--quantity pose|twist|position|velocity|gospa|...] [--where KEY=VALUE]..., or "
-                     "wmsim plot RUN_DIR --over-time [--target self|teammate|ball|opponents]");
+    throw InputError(
+        "usage: wmsim plot DIR --x KEY [--variants A,B,...] [--target self|teammate|ball|opponents] "
+        "[--quantity pose|twist|position|velocity|gospa|...] [--where KEY=VALUE]..., or "
+        "wmsim plot RUN_DIR --over-time [--target self|teammate|ball|opponents]");
   }
   if (a.options.count("--over-time")) {
     for (const char* o : {"--x", "--variants", "--quantity", "--where"}) {
-      if (a.options.count(o)) throw InputError(std::string(o) + ": not an option of plot --over-time, which draws one run");
+      if (a.options.count(o))
+        throw InputError(std::string(o) + ": not an option of plot --over-time, which draws one run");
     }
     const std::string run_dir = a.positional[0];
     std::string target = single(a, "--target").value_or("");
@@ -831,7 +865,8 @@ int cmd_plot(const std::vector<std::string>& words) {
       target = "ball";
       const std::filesystem::path summary = std::filesystem::path(run_dir) / run_layout::kSummary;
       if (std::filesystem::is_regular_file(summary)) {
-        for (const SummaryRow& r : read_summary_csv(summary.string())) if (r.kind == TargetKind::opponents) target = "opponents";
+        for (const SummaryRow& r : read_summary_csv(summary.string()))
+          if (r.kind == TargetKind::opponents) target = "opponents";
       }
     }
     std::optional<TargetKind> kind;
@@ -878,11 +913,16 @@ int cmd_plot(const std::vector<std::string>& words) {
 }
 
 int cmd_render(const std::vector<std::string>& words) {
-  const Args a = parse_args(words, 1, {"--out", "--frames", "--size", "--fps", "--speed", "--from", "--to", "--focus", "--max-frames", "--quality"}, {});
-  if (a.positional.size() != 1) throw InputError("usage: wmsim render RUN_DIR (--out FILE.mp4 | --frames DIR) [options]");
+  const Args a = parse_args(
+      words, 1,
+      {"--out", "--frames", "--size", "--fps", "--speed", "--from", "--to", "--focus", "--max-frames", "--quality"},
+      {});
+  if (a.positional.size() != 1)
+    throw InputError("usage: wmsim render RUN_DIR (--out FILE.mp4 | --frames DIR) [options]");
   const std::string run_dir = a.positional[0];
   const auto out = single(a, "--out"), frames = single(a, "--frames");
-  if (out.has_value() == frames.has_value()) throw InputError("render needs exactly one of --out FILE.mp4 and --frames DIR");
+  if (out.has_value() == frames.has_value())
+    throw InputError("render needs exactly one of --out FILE.mp4 and --frames DIR");
   if ((out && out->empty()) || (frames && frames->empty())) throw InputError("render: empty output name");
   if (out && std::filesystem::path(*out).extension() != ".mp4")
     throw InputError("--out " + *out + ": the video is an MP4; name it FILE.mp4 (or use --frames DIR for PNG frames)");
@@ -899,7 +939,8 @@ int cmd_render(const std::vector<std::string>& words) {
   if (auto v = single(a, "--to")) o.t_to = parse_real("--to", *v);
   if (auto v = single(a, "--focus")) o.focus = *v;
   if (auto v = single(a, "--quality")) o.quality = *v;
-  if (auto v = single(a, "--max-frames")) o.max_frames = static_cast<std::size_t>(parse_count("--max-frames", *v, 1, 100000000));
+  if (auto v = single(a, "--max-frames"))
+    o.max_frames = static_cast<std::size_t>(parse_count("--max-frames", *v, 1, 100000000));
   validate(o, out.has_value());
   const std::string scenario_path = (std::filesystem::path(run_dir) / run_layout::kScenario).string();
   if (!std::filesystem::is_directory(run_dir)) throw InputError(run_dir + ": no such run folder");
@@ -924,10 +965,10 @@ int cmd_render(const std::vector<std::string>& words) {
       for (const auto& r : s.robots.team) team.push_back(r.name);
       bool opponent = false;
       for (const auto& r : s.opponents.team) opponent |= r.name == o.focus;
-      throw InputError("--focus " + o.focus + ": " +
-                       (opponent ? "an opponent, which has no world model to show"
-                                 : "no robot of that name in " + scenario_path) +
-                       "; allowed: a robot of the team, " + Choices(std::move(team)).describe());
+      throw InputError(
+          "--focus " + o.focus + ": " +
+          (opponent ? "an opponent, which has no world model to show" : "no robot of that name in " + scenario_path) +
+          "; allowed: a robot of the team, " + Choices(std::move(team)).describe());
     }
   }
   render_run(s, run_dir, o, out.value_or(""), frames.value_or(""), [](std::size_t n, double seconds) {
@@ -944,10 +985,12 @@ int cmd_export(const std::vector<std::string>& words) {
   const auto out = single(a, "--mcap");
   if (!out) throw InputError("export needs --mcap FILE.mcap (the one format it writes)");
   if (out->empty()) throw InputError("--mcap: empty file name");
-  if (std::filesystem::path(*out).extension() != ".mcap") throw InputError("--mcap " + *out + ": name the file FILE.mcap");
+  if (std::filesystem::path(*out).extension() != ".mcap")
+    throw InputError("--mcap " + *out + ": name the file FILE.mcap");
   const McapExportStats st = export_run_mcap(a.positional[0], *out);
   std::printf("wmsim export: %s (%llu messages on %u channels, %u chunks, %llu bytes)\n", out->c_str(),
-              static_cast<unsigned long long>(st.messages), st.channels, st.chunks, static_cast<unsigned long long>(st.bytes));
+              static_cast<unsigned long long>(st.messages), st.channels, st.chunks,
+              static_cast<unsigned long long>(st.bytes));
   return 0;
 }
 
@@ -963,13 +1006,16 @@ int cmd_variants(const std::vector<std::string>& words) {
       continue;
     }
     std::printf("%-8s %-17s %-20s %-10s %-6s %-6s %s\n", v.name.c_str(), v.localization.c_str(), v.ball.c_str(),
-                v.teammates.c_str(), v.time_compensation ? "on" : "off", v.ball_walls ? "on" : "off", v.description.c_str());
+                v.teammates.c_str(), v.time_compensation ? "on" : "off", v.ball_walls ? "on" : "off",
+                v.description.c_str());
   }
   return 0;
 }
 
 int cmd_validate(const std::vector<std::string>& words) {
-  const Args a = parse_args(words, 1, {"--set", "--variant", "--network", "--seed", "--duration", "--max-memory", "--max-hours", "--plugin"}, {});
+  const Args a = parse_args(
+      words, 1, {"--set", "--variant", "--network", "--seed", "--duration", "--max-memory", "--max-hours", "--plugin"},
+      {});
   load_plugins(a);
   const Scenario s = resolve_scenario(a);
   check_run_memory(s, parse_max_memory(a));
@@ -983,7 +1029,10 @@ void on_run_signal(int sig) { g_stop_signal = sig; }
 bool stop_requested() { return g_stop_signal != 0; }
 
 int cmd_run(const std::vector<std::string>& words) {
-  const Args a = parse_args(words, 1, {"--set", "--variant", "--network", "--seed", "--duration", "--record", "--out", "--max-memory", "--max-hours", "--plugin", "--plugin-budget"}, {});
+  const Args a = parse_args(words, 1,
+                            {"--set", "--variant", "--network", "--seed", "--duration", "--record", "--out",
+                             "--max-memory", "--max-hours", "--plugin", "--plugin-budget"},
+                            {});
   load_plugins(a);
   const Scenario s = resolve_scenario(a);
   RunConfig config;
@@ -1007,9 +1056,9 @@ int cmd_run(const std::vector<std::string>& words) {
   std::signal(SIGTERM, on_run_signal);
   // Said before the run, and flushed: an interrupted run's output (a pipe, a file) still says
   // what it was.
-  std::cout << "wmsim run: variant " << s.estimators.variant << ", network " << enum_name(s.network.condition) << ", seed " << s.seed
-            << ", " << s.duration << " s to simulate into " << config.out_dir << "/ (record level " << to_string(config.record)
-            << ")" << std::endl;
+  std::cout << "wmsim run: variant " << s.estimators.variant << ", network " << enum_name(s.network.condition)
+            << ", seed " << s.seed << ", " << s.duration << " s to simulate into " << config.out_dir
+            << "/ (record level " << to_string(config.record) << ")" << std::endl;
   const RunResult r = run_scenario(s, config);
   std::cout << "wmsim run: " << s.duration << " s simulated (" << r.periods << " periods, " << r.physics_steps
             << " physics steps)\n";
@@ -1035,9 +1084,13 @@ int run_cli(const std::vector<std::string>& args) {
       if (args.size() > 1) throw InputError("--version takes no arguments");
       const BuildInfo& b = build_info();
       std::cout << "wmsim " << b.version << "\n"
-                << "build id " << b.build_id << " (SHA-256 of the " << b.hashed_files << " source files that can change a result)\n"
-                << "commit " << (b.git_commit.empty() ? std::string_view("unknown (not built from a git checkout)") : b.git_commit) << "\n"
-                << "build type " << (b.build_type.empty() ? std::string_view("none") : b.build_type) << ", compiler " << b.compiler << "\n"
+                << "build id " << b.build_id << " (SHA-256 of the " << b.hashed_files
+                << " source files that can change a result)\n"
+                << "commit "
+                << (b.git_commit.empty() ? std::string_view("unknown (not built from a git checkout)") : b.git_commit)
+                << "\n"
+                << "build type " << (b.build_type.empty() ? std::string_view("none") : b.build_type) << ", compiler "
+                << b.compiler << "\n"
                 << "plugin interface version " << kWorldModelInterfaceVersion << "\n";
       return 0;
     }
@@ -1050,7 +1103,9 @@ int run_cli(const std::vector<std::string>& args) {
     if (cmd == "export") return cmd_export(args);
     if (cmd == "plot") return cmd_plot(args);
     if (cmd == "variants") return cmd_variants(args);
-    throw InputError("unknown command '" + cmd + "'; allowed: run, sweep, compare, report, plot, render, export, validate, variants, help, --version");
+    throw InputError(
+        "unknown command '" + cmd +
+        "'; allowed: run, sweep, compare, report, plot, render, export, validate, variants, help, --version");
   } catch (const SweepInterrupted& e) {
     std::cerr << "wmsim: " << e.what() << "\n";
     return 128 + e.signal_number();

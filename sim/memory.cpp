@@ -33,16 +33,18 @@ MemoryEstimate estimate_run_memory(const Scenario& s) {
   // The evaluator keeps every error sample as float32: per period n self, n (n - 1) teammate and
   // n ball samples of two quantities each; writing errors.bin and summarizing copies them, so
   // three times that at the end of the run.
-  const double periods = std::floor(static_cast<double>(seconds_to_ns(s.duration)) /
-                                    static_cast<double>(seconds_to_ns(s.period))) + 1.0;
+  const double periods =
+      std::floor(static_cast<double>(seconds_to_ns(s.duration)) / static_cast<double>(seconds_to_ns(s.period))) + 1.0;
   const double samples = periods * n * (n + 1.0) * 2.0;
   e.items.push_back({"duration / period x robots.team^2 (error samples)", samples * 4.0 * 3.0});
   // With opponents, every observer's six set statistics per period too.
   if (!s.opponents.team.empty()) {
-    e.items.push_back({"duration / period x robots.team (the opponents' error samples)", periods * n * 6.0 * 4.0 * 3.0});
+    e.items.push_back(
+        {"duration / period x robots.team (the opponents' error samples)", periods * n * 6.0 * 4.0 * 3.0});
   }
   e.items.push_back({"the program, the physics and the recorders", kBaseBytes});
-  std::stable_sort(e.items.begin(), e.items.end(), [](const MemoryItem& a, const MemoryItem& b) { return a.bytes > b.bytes; });
+  std::stable_sort(e.items.begin(), e.items.end(),
+                   [](const MemoryItem& a, const MemoryItem& b) { return a.bytes > b.bytes; });
   for (const MemoryItem& i : e.items) e.total += i.bytes;
   return e;
 }
@@ -50,7 +52,8 @@ MemoryEstimate estimate_run_memory(const Scenario& s) {
 double estimate_run_seconds(const Scenario& s) {
   const double n = static_cast<double>(s.robots.team.size());
   const double bodies = n + static_cast<double>(s.opponents.team.size()) + 1.0;
-  const double periods = std::floor(static_cast<double>(seconds_to_ns(s.duration)) / static_cast<double>(seconds_to_ns(s.period))) + 1.0;
+  const double periods =
+      std::floor(static_cast<double>(seconds_to_ns(s.duration)) / static_cast<double>(seconds_to_ns(s.period))) + 1.0;
   const double steps = periods * std::max(1.0, std::floor(s.period / s.physics_step + 0.5));
   // Per robot and period the world model's work grows with the memory its filters touch (their
   // particles and histories); per physics step, with the bodies. Measured on the thesis world
@@ -64,10 +67,11 @@ void check_run_time(const Scenario& s, double limit_s) {
   const double need = estimate_run_seconds(s);
   if (need <= limit_s) return;
   char b[320];
-  std::snprintf(b, sizeof b,
-                "the run would take about %.3g hours of CPU, more than the limit of %.3g hours (duration %g s at period %g s "
-                "and physics_step %g s, %zu robots)",
-                need / 3600.0, limit_s / 3600.0, s.duration, s.period, s.physics_step, s.robots.team.size());
+  std::snprintf(
+      b, sizeof b,
+      "the run would take about %.3g hours of CPU, more than the limit of %.3g hours (duration %g s at period %g s "
+      "and physics_step %g s, %zu robots)",
+      need / 3600.0, limit_s / 3600.0, s.duration, s.period, s.physics_step, s.robots.team.size());
   throw InputError(std::string(b) + "; shorten duration, lengthen physics_step, or raise the limit with --max-hours H");
 }
 
@@ -87,11 +91,16 @@ double parse_memory_size(const std::string& option, const std::string& text) {
     const char u = static_cast<char>(std::toupper(static_cast<unsigned char>(*r.ptr)));
     const std::string rest(r.ptr + 1, end);
     ok = rest.empty() || rest == "B" || rest == "iB" || rest == "b";
-    if (u == 'K') unit = 1024.0;
-    else if (u == 'M') unit = 1024.0 * 1024;
-    else if (u == 'G') unit = 1024.0 * 1024 * 1024;
-    else if (u == 'T') unit = 1024.0 * 1024 * 1024 * 1024;
-    else ok = false;
+    if (u == 'K')
+      unit = 1024.0;
+    else if (u == 'M')
+      unit = 1024.0 * 1024;
+    else if (u == 'G')
+      unit = 1024.0 * 1024 * 1024;
+    else if (u == 'T')
+      unit = 1024.0 * 1024 * 1024 * 1024;
+    else
+      ok = false;
   }
   if (!ok) throw InputError(option + " " + text + ": expected a size such as 800M, 16G or 2.5G (bytes, or K, M, G, T)");
   return v * unit;

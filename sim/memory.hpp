@@ -17,7 +17,7 @@ struct MemoryItem {
 };
 
 struct MemoryEstimate {
-  double total = 0;              ///< bytes
+  double total = 0;               ///< bytes
   std::vector<MemoryItem> items;  ///< the parts, largest first
 };
 

@@ -66,8 +66,10 @@ class GuardedTracker final : public OpponentTracker {
     for (const OpponentTrack& o : out) {
       const ObjectEstimate& e = o.estimate;
       const Covariance& c = e.covariance;
-      for (double x : {e.pose.p.x, e.pose.p.y, e.velocity_in_field.x, e.velocity_in_field.y, c.xx, c.xy, c.yy, c.vxvx, c.vxvy, c.vyvy}) {
-        if (!std::isfinite(x)) throw PluginError(at(now, "report (track " + std::to_string(o.id) + ")") + ": not a finite number");
+      for (double x : {e.pose.p.x, e.pose.p.y, e.velocity_in_field.x, e.velocity_in_field.y, c.xx, c.xy, c.yy, c.vxvx,
+                       c.vxvy, c.vyvy}) {
+        if (!std::isfinite(x))
+          throw PluginError(at(now, "report (track " + std::to_string(o.id) + ")") + ": not a finite number");
       }
     }
   }
@@ -104,19 +106,25 @@ class Registry final : public PluginRegistry {
   void add_world_model(WorldModelRegistration r) override { register_plugin_world_model(path_, std::move(r)); }
   void add_opponent_tracker(OpponentTrackerRegistration r) override {
     if (r.make) {
-      r.make = [make = std::move(r.make), name = r.name, path = path_](const OpponentTrackerContext& c) -> std::unique_ptr<OpponentTracker> {
+      r.make = [make = std::move(r.make), name = r.name,
+                path = path_](const OpponentTrackerContext& c) -> std::unique_ptr<OpponentTracker> {
         const auto self = static_cast<std::size_t>(c.setup.self);
-        const std::string robot = self < c.setup.team_names.size() ? c.setup.team_names[self] : std::to_string(c.setup.self);
+        const std::string robot =
+            self < c.setup.team_names.size() ? c.setup.team_names[self] : std::to_string(c.setup.self);
         std::unique_ptr<OpponentTracker> t;
         const int site = watch_site(path, "opponent tracker " + name, robot);
         try {
           const WatchedCall watched(site, "its factory", 0);
           t = make(c);
         } catch (const std::exception& e) {
-          throw PluginError("plugin " + path + ": opponent tracker " + name + ", robot " + robot + ": its factory threw " + e.what());
+          throw PluginError("plugin " + path + ": opponent tracker " + name + ", robot " + robot +
+                            ": its factory threw " + e.what());
         }
-        if (!t) throw PluginError("plugin " + path + ": opponent tracker " + name + ", robot " + robot + ": its factory made nothing (a null pointer)");
-        return std::make_unique<GuardedTracker>(std::move(t), "plugin " + path + ": opponent tracker " + name + ", robot " + robot, site);
+        if (!t)
+          throw PluginError("plugin " + path + ": opponent tracker " + name + ", robot " + robot +
+                            ": its factory made nothing (a null pointer)");
+        return std::make_unique<GuardedTracker>(
+            std::move(t), "plugin " + path + ": opponent tracker " + name + ", robot " + robot, site);
       };
     }
     const std::string name = r.name;
@@ -153,7 +161,8 @@ void load_plugin(const std::string& path) {
   if (loaded.count(path)) return;
   if (path.size() > 3 && path.compare(path.size() - 3, 3, ".py") == 0) {
     if (!g_python_loader) {
-      throw PluginError("plugin " + path + ": Python plugins run in the wmsim program or the wmsim Python module, not here");
+      throw PluginError("plugin " + path +
+                        ": Python plugins run in the wmsim program or the wmsim Python module, not here");
     }
     // Hashed before it is run: the module file its variants' runs record.
     record_identity(path, kWorldModelInterfaceVersion);
@@ -266,8 +275,8 @@ class GuardedModel final : public WorldModelInterface {
 
   void on_sensor_frame(const SensorFrame& frame, TeammateMessage& broadcast) override {
     call(frame.t, "on_sensor_frame", [&] { m_->on_sensor_frame(frame, broadcast); });
-    check_finite(frame.t, "on_sensor_frame (the broadcast)", broadcast.pose.p.x, broadcast.pose.p.y, broadcast.pose.theta,
-                 broadcast.twist.v.x, broadcast.twist.v.y, broadcast.twist.omega);
+    check_finite(frame.t, "on_sensor_frame (the broadcast)", broadcast.pose.p.x, broadcast.pose.p.y,
+                 broadcast.pose.theta, broadcast.twist.v.x, broadcast.twist.v.y, broadcast.twist.omega);
   }
   void on_message(const TeammateMessage& message) override {
     call(message.stamp, "on_message", [&] { m_->on_message(message); });
@@ -275,7 +284,8 @@ class GuardedModel final : public WorldModelInterface {
   void report(TimeNs now, Report& out) override {
     call(now, "report", [&] { m_->report(now, out); });
     check(now, "self", out.self);
-    for (std::size_t j = 0; j < out.teammates.size(); ++j) check(now, "teammate " + std::to_string(j), out.teammates[j]);
+    for (std::size_t j = 0; j < out.teammates.size(); ++j)
+      check(now, "teammate " + std::to_string(j), out.teammates[j]);
     check(now, "ball", out.ball);
     for (const OpponentTrack& o : out.opponents) check(now, "opponent track " + std::to_string(o.id), o.estimate);
   }
@@ -307,7 +317,8 @@ class GuardedModel final : public WorldModelInterface {
     const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (took > o_.call_budget_s) {
       char b[96];
-      std::snprintf(b, sizeof b, ": took %.3f s, more than the budget of %g s (--plugin-budget)", took, o_.call_budget_s);
+      std::snprintf(b, sizeof b, ": took %.3f s, more than the budget of %g s (--plugin-budget)", took,
+                    o_.call_budget_s);
       throw PluginError(where(t, name) + b);
     }
   }
@@ -326,7 +337,8 @@ class GuardedModel final : public WorldModelInterface {
     if (std::abs(e.pose.p.x) > o_.field_half_extent_walls.x + 100.0 ||
         std::abs(e.pose.p.y) > o_.field_half_extent_walls.y + 100.0) {
       char b[96];
-      std::snprintf(b, sizeof b, ": the estimate [%g, %g] is more than 100 m outside the walls", e.pose.p.x, e.pose.p.y);
+      std::snprintf(b, sizeof b, ": the estimate [%g, %g] is more than 100 m outside the walls", e.pose.p.x,
+                    e.pose.p.y);
       throw PluginError(where(t, what) + b);
     }
     if (e.has_covariance) {

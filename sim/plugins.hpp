@@ -63,9 +63,9 @@ std::string plugin_of_opponent_tracker(const std::string& tracker);
 const PluginIdentity* loaded_plugin_identity(const std::string& path);
 
 struct PluginGuardOptions {
-  std::string plugin;       ///< the library's path, for messages
+  std::string plugin;  ///< the library's path, for messages
   std::string variant;
-  std::string robot;        ///< the robot's name
+  std::string robot;             ///< the robot's name
   double call_budget_s = 10.0;   ///< wall-clock limit of one call
   Vec2 field_half_extent_walls;  ///< estimates beyond these + 100 m are refused
 };

@@ -35,7 +35,8 @@ void ensure_interpreter() {
 // "ValueError: bad (at model.py:12 in report; model.py:30 in helper)": the exception and where it
 // was raised, innermost last, on one line.
 std::string describe(const py::error_already_set& e) {
-  std::string what = py::str(e.type().attr("__name__")).cast<std::string>() + ": " + py::str(e.value()).cast<std::string>();
+  std::string what =
+      py::str(e.type().attr("__name__")).cast<std::string>() + ": " + py::str(e.value()).cast<std::string>();
   try {
     py::object tb = e.trace();
     std::string where;
@@ -161,8 +162,9 @@ void check_keys(const py::dict& d, const AnswerPath& what, std::initializer_list
 ObjectEstimate estimate_from(py::handle h, bool robot, TimeNs t, const AnswerPath& what) {
   ObjectEstimate e;
   if (h.is_none()) return e;
-  const py::dict d = as_dict(h, what, robot ? "None or a dict with pose, velocity, omega (and cov, velocity_cov)"
-                                            : "None or a dict with position, velocity (and cov, velocity_cov)");
+  const py::dict d = as_dict(h, what,
+                             robot ? "None or a dict with pose, velocity, omega (and cov, velocity_cov)"
+                                   : "None or a dict with position, velocity (and cov, velocity_cov)");
   if (robot) {
     check_keys(d, what, {"pose", "velocity", "omega", "cov", "velocity_cov"}, {"pose", "velocity", "omega"});
   } else {
@@ -182,7 +184,8 @@ ObjectEstimate estimate_from(py::handle h, bool robot, TimeNs t, const AnswerPat
   e.velocity_in_field = {v[0], v[1]};
   if (d.contains("cov") && !d["cov"].is_none()) {
     const std::size_t k = robot ? 3 : 2;
-    const auto c = numbers(d["cov"], k * k, AnswerPath{&what, "cov"}, robot ? "a 3 x 3 matrix over (x, y, theta)" : "a 2 x 2 matrix over (x, y)");
+    const auto c = numbers(d["cov"], k * k, AnswerPath{&what, "cov"},
+                           robot ? "a 3 x 3 matrix over (x, y, theta)" : "a 2 x 2 matrix over (x, y)");
     e.has_covariance = true;
     e.covariance.xx = c[0];
     e.covariance.xy = c[1];
@@ -201,7 +204,8 @@ ObjectEstimate estimate_from(py::handle h, bool robot, TimeNs t, const AnswerPat
 
 // A whole number key of a dict (a robot index, a track id).
 long long index_key(py::handle k, const AnswerPath& what) {
-  if (!py::isinstance<py::int_>(k) || py::isinstance<py::bool_>(k)) bad(what.str() + ": key " + given(k) + " is not a whole number");
+  if (!py::isinstance<py::int_>(k) || py::isinstance<py::bool_>(k))
+    bad(what.str() + ": key " + given(k) + " is not a whole number");
   return k.cast<long long>();
 }
 
@@ -314,7 +318,8 @@ class PythonModel final : public WorldModelInterface {
     py::object r = guarded("report", [&] { return obj_.attr("report")(to_seconds(now)); });
     guarded("report (its answer)", [&] {
       const AnswerPath what{nullptr, "its answer"};
-      const py::dict d = as_dict(r, what, "a dict {\"self\": E, \"teammates\": {index: E}, \"ball\": B} (a forgotten return?)");
+      const py::dict d =
+          as_dict(r, what, "a dict {\"self\": E, \"teammates\": {index: E}, \"ball\": B} (a forgotten return?)");
       check_keys(d, what, {"self", "teammates", "ball", "opponents"}, {"self", "teammates", "ball"},
                  " (None for what is not known yet)");
       out.self = estimate_from(d["self"], true, now, AnswerPath{&what, "self"});
@@ -324,7 +329,8 @@ class PythonModel final : public WorldModelInterface {
         for (auto [k, v] : as_dict(d["teammates"], mates, "a dict {robot index: E or None}")) {
           const long long j = index_key(k, mates);
           if (j < 0 || j >= n_) {
-            bad(mates.str() + ": key " + std::to_string(j) + " is not a robot of the team; allowed: 0 to " + std::to_string(n_ - 1));
+            bad(mates.str() + ": key " + std::to_string(j) + " is not a robot of the team; allowed: 0 to " +
+                std::to_string(n_ - 1));
           }
           if (j == self_) continue;  // the robot itself: its estimate is "self"
           out.teammates[static_cast<std::size_t>(j)] = estimate_from(v, true, now, AnswerPath{&mates, nullptr, j});
@@ -380,8 +386,9 @@ void load_python_plugin(const std::string& path) {
     sys.attr("modules")[py::str(name)] = module;
     // The plugin's own folder first on sys.path, so that it imports its helper modules as a
     // script in that folder would.
-    const std::string folder = py::module_::import("os.path").attr("dirname")(
-        py::module_::import("os.path").attr("abspath")(path)).cast<std::string>();
+    const std::string folder = py::module_::import("os.path")
+                                   .attr("dirname")(py::module_::import("os.path").attr("abspath")(path))
+                                   .cast<std::string>();
     py::list sys_path = sys.attr("path");
     if (!sys_path.contains(py::str(folder))) sys_path.insert(0, py::str(folder));
     spec.attr("loader").attr("exec_module")(module);
@@ -416,9 +423,11 @@ void load_python_plugin(const std::string& path) {
         } catch (py::error_already_set& e) {
           if (e.matches(PyExc_ValueError)) {
             const py::tuple args = e.value().attr("args");
-            if (args.size() == 2) throw PluginParamError(py::str(args[0]).cast<std::string>(), py::str(args[1]).cast<std::string>());
-            throw PluginParamError(params.empty() ? std::string() : params.begin()->first,
-                                   args.size() == 1 ? py::str(args[0]).cast<std::string>() : py::str(e.value()).cast<std::string>());
+            if (args.size() == 2)
+              throw PluginParamError(py::str(args[0]).cast<std::string>(), py::str(args[1]).cast<std::string>());
+            throw PluginParamError(
+                params.empty() ? std::string() : params.begin()->first,
+                args.size() == 1 ? py::str(args[0]).cast<std::string>() : py::str(e.value()).cast<std::string>());
           }
           throw std::runtime_error(describe(e));
         }

@@ -37,7 +37,12 @@ void Recorder::particles(double t, RobotId observer, const std::vector<ParticleS
     const int f = cloud[a].filter;
     const std::string& filter = f == ParticleSample::kSelf ? self_ : f == ParticleSample::kBall ? ball_ : name(f);
     for (std::size_t i = a; i < b; i += step) {
-      w.cell(t).cell(name(observer)).cell(filter).cell(cloud[i].x).cell(cloud[i].y).cell(1.0 / static_cast<double>(kept));
+      w.cell(t)
+          .cell(name(observer))
+          .cell(filter)
+          .cell(cloud[i].x)
+          .cell(cloud[i].y)
+          .cell(1.0 / static_cast<double>(kept));
       w.end_row();
     }
     a = b;

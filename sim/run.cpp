@@ -40,11 +40,16 @@ RecordLevel parse_record_level(const std::string& s) {
 
 const char* to_string(RecordLevel level) {
   switch (level) {
-    case RecordLevel::summary: return "summary";
-    case RecordLevel::samples: return "samples";
-    case RecordLevel::errors: return "errors";
-    case RecordLevel::full: return "full";
-    case RecordLevel::particles: return "particles";
+    case RecordLevel::summary:
+      return "summary";
+    case RecordLevel::samples:
+      return "samples";
+    case RecordLevel::errors:
+      return "errors";
+    case RecordLevel::full:
+      return "full";
+    case RecordLevel::particles:
+      return "particles";
   }
   return "?";
 }
@@ -117,7 +122,8 @@ RunResult run_in_process(const Scenario& scenario, const RunConfig& config) {
     std::unique_ptr<WorldModelInterface> model = make_model(scenario, estimator_params, i, variant_plugin);
     // A plugin's world model answers for itself: its failures are reported as its own.
     if (const std::string& plugin = variant_plugin; !plugin.empty()) {
-      model = guard_plugin_model(std::move(model), {plugin, scenario.estimators.variant,
+      model = guard_plugin_model(std::move(model), {plugin,
+                                                    scenario.estimators.variant,
                                                     scenario.robots.team[static_cast<std::size_t>(i)].name,
                                                     config.plugin_call_budget_s,
                                                     {scenario.field.wall_half_x(), scenario.field.wall_half_y()}});
@@ -134,14 +140,16 @@ RunResult run_in_process(const Scenario& scenario, const RunConfig& config) {
   // The run is built in out_dir.partial and appears under out_dir only when complete.
   StagedFolder folder(config.out_dir, "run", run_layout::is_run_file);
   if (folder.waited_s() > 0 && folder.replaced()) {
-    std::fprintf(stderr, "wmsim: %s: waited %.1f s for another run writing it to finish; its result is replaced by this run\n",
+    std::fprintf(stderr,
+                 "wmsim: %s: waited %.1f s for another run writing it to finish; its result is replaced by this run\n",
                  folder.final_path().c_str(), folder.waited_s());
   }
   const fs::path dir(folder.path());
   const std::string scenario_yaml = scenario_to_yaml(scenario);
   write_file_atomically((dir / run_layout::kScenario).string(), scenario_yaml);
   // The code that made the run, beside what it was made from.
-  write_file_atomically((dir / run_layout::kProvenance).string(), provenance_yaml(run_identity(scenario, scenario_yaml)));
+  write_file_atomically((dir / run_layout::kProvenance).string(),
+                        provenance_yaml(run_identity(scenario, scenario_yaml)));
   Recorder rec(dir.string(), config.record, scenario);
   EvaluatorOptions eval_options;
   for (const RobotSpec& r : scenario.robots.team) eval_options.robot_names.push_back(r.name);
@@ -207,9 +215,12 @@ RunResult run_in_process(const Scenario& scenario, const RunConfig& config) {
           world.set_ball(world.free_position(e.to.p, -1), {0.0, 0.0});
         }
       } else if (e.kind == EventKind::hide && at <= t_ns && t_ns < at + seconds_to_ns(e.duration)) {
-        if (who >= 0) hidden.robots[static_cast<std::size_t>(who)] = true;
-        else if (who <= -2) hidden.opponents[static_cast<std::size_t>(-2 - who)] = true;
-        else hidden.ball = true;
+        if (who >= 0)
+          hidden.robots[static_cast<std::size_t>(who)] = true;
+        else if (who <= -2)
+          hidden.opponents[static_cast<std::size_t>(-2 - who)] = true;
+        else
+          hidden.ball = true;
       }
     }
     for (int i = 0; i < n; ++i) robots[static_cast<std::size_t>(i)] = world.robot(i);
@@ -218,12 +229,15 @@ RunResult run_in_process(const Scenario& scenario, const RunConfig& config) {
       true_opponents[static_cast<std::size_t>(k)] = opponents[static_cast<std::size_t>(k)].pose.p;
     }
     const BodyState ball = world.ball();
-    for (int i = 0; i < n; ++i) rec.truth(t, scenario.robots.team[static_cast<std::size_t>(i)].name, robots[static_cast<std::size_t>(i)]);
+    for (int i = 0; i < n; ++i)
+      rec.truth(t, scenario.robots.team[static_cast<std::size_t>(i)].name, robots[static_cast<std::size_t>(i)]);
     rec.truth(t, ball_name, ball);
-    for (int k = 0; k < n_opp; ++k) rec.truth(t, scenario.opponents.team[static_cast<std::size_t>(k)].name, opponents[static_cast<std::size_t>(k)]);
+    for (int k = 0; k < n_opp; ++k)
+      rec.truth(t, scenario.opponents.team[static_cast<std::size_t>(k)].name, opponents[static_cast<std::size_t>(k)]);
 
     // Messages that arrived since the previous tick, in arrival order.
-    while (in_flight.pop_due(t_ns, arrived)) models[static_cast<std::size_t>(arrived.receiver)]->on_message(arrived.payload);
+    while (in_flight.pop_due(t_ns, arrived))
+      models[static_cast<std::size_t>(arrived.receiver)]->on_message(arrived.payload);
 
     // Each robot senses, updates its world model and broadcasts, stamped with the sensor time.
     for (int i = 0; i < n; ++i) {
@@ -250,8 +264,8 @@ RunResult run_in_process(const Scenario& scenario, const RunConfig& config) {
           evaluator.score_robot(t_ns, i, j, e.pose, e.velocity_in_field, e.omega, robots[uj].pose,
                                 robots[uj].velocity_in_field, robots[uj].omega);
           if (e.has_covariance) {
-            evaluator.score_robot_consistency(i, j, e.pose, robots[uj].pose, {e.covariance.xx, e.covariance.xy, e.covariance.yy},
-                                              e.covariance.theta);
+            evaluator.score_robot_consistency(i, j, e.pose, robots[uj].pose,
+                                              {e.covariance.xx, e.covariance.xy, e.covariance.yy}, e.covariance.theta);
           }
         }
       }
@@ -271,7 +285,8 @@ RunResult run_in_process(const Scenario& scenario, const RunConfig& config) {
         rec.particles(t, i, cloud);
       }
       if (k > 0 && report.ball.valid) {
-        evaluator.score_ball(t_ns, i, report.ball.pose.p, report.ball.velocity_in_field, ball.pose.p, ball.velocity_in_field);
+        evaluator.score_ball(t_ns, i, report.ball.pose.p, report.ball.velocity_in_field, ball.pose.p,
+                             ball.velocity_in_field);
         if (report.ball.has_covariance) {
           const Covariance& c = report.ball.covariance;
           evaluator.score_ball_consistency(report.ball.pose.p, report.ball.velocity_in_field, ball.pose.p,

@@ -49,14 +49,14 @@ class RunInterrupted : public std::runtime_error {
 };
 
 struct RunResult {
-  long long periods = 0;      ///< period ticks simulated
+  long long periods = 0;  ///< period ticks simulated
   long long physics_steps = 0;
   std::vector<SummaryRow> summary;  ///< what summary.csv holds
 };
 
-// Runs the scenario to its duration (in a supervised child process when it uses a plugin). A pure function of (scenario, record level): the files in
-// out_dir are byte-identical for the same inputs. out_dir appears under its real name only when
-// the run is complete; an interrupted or failed run leaves neither it nor the earlier run there.
+// Runs the scenario to its duration (in a supervised child process when it uses a plugin). A pure function of
+// (scenario, record level): the files in out_dir are byte-identical for the same inputs. out_dir appears under its real
+// name only when the run is complete; an interrupted or failed run leaves neither it nor the earlier run there.
 RunResult run_scenario(const Scenario& scenario, const RunConfig& config);
 
 }  // namespace wmsim

@@ -16,11 +16,11 @@
 namespace wmsim {
 
 struct SlurmPlan {
-  std::string dir;                   ///< the sweep folder (absolute)
-  std::vector<std::string> command;  ///< wmsim sweep and its arguments, absolute paths, no --slurm options
-  std::size_t tasks = 1;             ///< array tasks = shards
+  std::string dir;                          ///< the sweep folder (absolute)
+  std::vector<std::string> command;         ///< wmsim sweep and its arguments, absolute paths, no --slurm options
+  std::size_t tasks = 1;                    ///< array tasks = shards
   std::vector<std::string> sbatch_options;  ///< --slurm-option ARGs, as #SBATCH lines of both scripts
-  bool jobs_given = false;           ///< the command sets --jobs; else each task uses its CPUs
+  bool jobs_given = false;                  ///< the command sets --jobs; else each task uses its CPUs
 };
 
 struct SlurmSubmission {

@@ -43,7 +43,7 @@ struct SummaryCell {
 // Shared by the supervised process (which writes) and its supervisor (which reads). Its atomics
 // are lock-free, so they work across processes.
 struct Shared {
-  std::atomic<unsigned> seq{0};   ///< incremented at every call start
+  std::atomic<unsigned> seq{0};  ///< incremented at every call start
   std::atomic<int> in_call{0};
   std::atomic<int> site{-1};
   std::atomic<long long> sim_t_ns{0};
@@ -78,21 +78,32 @@ extern "C" void on_child_stop(int) { g_child_stop = 1; }
 bool child_should_stop() { return g_child_stop != 0; }
 
 void sleep_ms(int ms) {
-  struct timespec ts {0, static_cast<long>(ms) * 1000000L};
+  struct timespec ts {
+    0, static_cast<long>(ms) * 1000000L
+  };
   ::nanosleep(&ts, nullptr);
 }
 
 std::string signal_name(int sig) {
   switch (sig) {
-    case SIGSEGV: return "SIGSEGV";
-    case SIGABRT: return "SIGABRT";
-    case SIGBUS: return "SIGBUS";
-    case SIGFPE: return "SIGFPE";
-    case SIGILL: return "SIGILL";
-    case SIGKILL: return "SIGKILL";
-    case SIGTERM: return "SIGTERM";
-    case SIGINT: return "SIGINT";
-    default: return "signal " + std::to_string(sig);
+    case SIGSEGV:
+      return "SIGSEGV";
+    case SIGABRT:
+      return "SIGABRT";
+    case SIGBUS:
+      return "SIGBUS";
+    case SIGFPE:
+      return "SIGFPE";
+    case SIGILL:
+      return "SIGILL";
+    case SIGKILL:
+      return "SIGKILL";
+    case SIGTERM:
+      return "SIGTERM";
+    case SIGINT:
+      return "SIGINT";
+    default:
+      return "signal " + std::to_string(sig);
   }
 }
 
@@ -122,13 +133,14 @@ Snapshot snapshot(const Shared& s) {
 
 // "plugin P: variant V, robot R, t = 1.020 s, CALL"
 std::string where(const Snapshot& s) {
-  return "plugin " + std::string(s.site.plugin) + ": " + s.site.what + ", robot " + s.site.robot + ", t = " +
-         seconds_text(s.sim_t_ns) + " s, " + s.call;
+  return "plugin " + std::string(s.site.plugin) + ": " + s.site.what + ", robot " + s.site.robot +
+         ", t = " + seconds_text(s.sim_t_ns) + " s, " + s.call;
 }
 
 // "in CALL of variant V, robot R, at t = 1.020 s"
 std::string in_call(const Snapshot& s) {
-  return "in " + s.call + " of " + s.site.what + ", robot " + s.site.robot + ", at t = " + seconds_text(s.sim_t_ns) + " s";
+  return "in " + s.call + " of " + s.site.what + ", robot " + s.site.robot + ", at t = " + seconds_text(s.sim_t_ns) +
+         " s";
 }
 
 // Removes what the dead child left of the run: its staging folder, when nobody else holds it.
@@ -193,7 +205,8 @@ enum ChildStatus { kOk = 0, kError = 1, kBadInput = 2, kInterrupted = 3, kPlugin
 }  // namespace
 
 bool run_uses_plugin(const Scenario& scenario) {
-  return !plugin_of(scenario.estimators.variant).empty() || !plugin_of_opponent_tracker(scenario.estimators.opponents).empty();
+  return !plugin_of(scenario.estimators.variant).empty() ||
+         !plugin_of_opponent_tracker(scenario.estimators.opponents).empty();
 }
 
 int watch_site(const std::string& plugin, const std::string& what, const std::string& robot) {
@@ -296,9 +309,14 @@ RunResult run_supervised(const Scenario& scenario, const RunConfig& config,
     r.physics_steps = shared->physics_steps;
     for (int i = 0; i < shared->n_rows; ++i) {
       const SummaryCell& c = shared->rows[i];
-      r.summary.push_back({scenario.estimators.variant, std::string(enum_name(scenario.network.condition)),
-                           static_cast<TargetKind>(c.kind), static_cast<Quantity>(c.quantity), c.summary, c.report_times,
-                           {}, {}});
+      r.summary.push_back({scenario.estimators.variant,
+                           std::string(enum_name(scenario.network.condition)),
+                           static_cast<TargetKind>(c.kind),
+                           static_cast<Quantity>(c.quantity),
+                           c.summary,
+                           c.report_times,
+                           {},
+                           {}});
     }
     return r;
   }
@@ -313,26 +331,31 @@ RunResult run_supervised(const Scenario& scenario, const RunConfig& config,
   const std::string removed = "; the unfinished run was removed, " + config.out_dir + " was not written";
   if (timed_out) {
     char b[96];
-    std::snprintf(b, sizeof b, ": did not return within the budget of %g s (--plugin-budget)", config.plugin_call_budget_s);
+    std::snprintf(b, sizeof b, ": did not return within the budget of %g s (--plugin-budget)",
+                  config.plugin_call_budget_s);
     throw PluginError(where(seen) + b + "; it was stopped" + removed);
   }
   if (stop_forwarded) {
     std::string what = "interrupted at t = " + seconds_text(seen.sim_t_ns) + " s";
-    if (stop_killed && seen.in_call) what += ", killed in a call of plugin " + std::string(seen.site.plugin) + " (" + in_call(seen) + ")";
+    if (stop_killed && seen.in_call)
+      what += ", killed in a call of plugin " + std::string(seen.site.plugin) + " (" + in_call(seen) + ")";
     throw RunInterrupted(what + removed);
   }
   if (!exited) {
     const std::string sig = signal_name(WTERMSIG(status));
-    if (seen.in_call) throw PluginError("plugin " + std::string(seen.site.plugin) + " crashed (" + sig + ") " + in_call(seen) + removed);
-    throw std::runtime_error("the run's process crashed (" + sig + ") outside any plugin call, at t = " +
-                             seconds_text(seen.sim_t_ns) + " s" + removed);
+    if (seen.in_call)
+      throw PluginError("plugin " + std::string(seen.site.plugin) + " crashed (" + sig + ") " + in_call(seen) +
+                        removed);
+    throw std::runtime_error("the run's process crashed (" + sig +
+                             ") outside any plugin call, at t = " + seconds_text(seen.sim_t_ns) + " s" + removed);
   }
   // Exited without finishing and without a word: a plugin's exit() or os._exit(), or a sanitizer.
   if (seen.in_call) {
     throw PluginError("plugin " + std::string(seen.site.plugin) + " ended the run's process (exit status " +
                       std::to_string(code) + ") " + in_call(seen) + ", before the run finished" + removed);
   }
-  throw std::runtime_error("the run's process ended (exit status " + std::to_string(code) + ") before the run finished" + removed);
+  throw std::runtime_error("the run's process ended (exit status " + std::to_string(code) +
+                           ") before the run finished" + removed);
 }
 
 }  // namespace wmsim

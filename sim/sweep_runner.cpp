@@ -141,7 +141,8 @@ class Progress {
   Progress(ProgressStyle style, std::FILE* out, std::size_t total, std::size_t skipped,
            const std::vector<std::pair<std::string, std::size_t>>& stale)
       : style_(style), out_(out), total_(total), skipped_(skipped), start_(std::chrono::steady_clock::now()) {
-    if (style_ == ProgressStyle::automatic) style_ = ::isatty(::fileno(out_)) ? ProgressStyle::bar : ProgressStyle::lines;
+    if (style_ == ProgressStyle::automatic)
+      style_ = ::isatty(::fileno(out_)) ? ProgressStyle::bar : ProgressStyle::lines;
     if (style_ != ProgressStyle::none && skipped_ > 0) {
       std::fprintf(out_, "%zu of %zu runs already finished, skipped\n", skipped_, total_);
     }
@@ -215,10 +216,11 @@ class Progress {
 };
 
 void sleep_ms(int ms) {
-  struct timespec ts {0, static_cast<long>(ms) * 1000000L};
+  struct timespec ts {
+    0, static_cast<long>(ms) * 1000000L
+  };
   ::nanosleep(&ts, nullptr);  // a signal ends it early, which is what we want
 }
-
 
 }  // namespace
 
@@ -317,7 +319,8 @@ void write_definition(const SweepOptions& options) {
   if (!lock.held()) throw std::runtime_error(def_lock + ": still locked after 30 s");
   if (options.shard && fs::is_regular_file(path)) {
     if (read_file_bounded(path.string(), 64u << 20, "sweep definition") == text) return;
-    throw InputError(path.string() + " holds another grid than this shard's (variants, networks, seeds or axes "
+    throw InputError(path.string() +
+                     " holds another grid than this shard's (variants, networks, seeds or axes "
                      "differ); the shards of one sweep must be given the same grid (run the sweep unsharded, or "
                      "--collect, to replace it)");
   }
@@ -370,8 +373,10 @@ SweepResult run_sweep(const std::vector<SweepJob>& jobs, const SweepOptions& opt
 
   std::FILE* out = options.progress_stream ? options.progress_stream : stderr;
   if (result.reused_stale > 0) {
-    std::fprintf(out, "wmsim: warning: --reuse-stale: %zu finished run(s) made by other code than this wmsim's are kept, "
-                      "not run again; their numbers are not this code's\n", result.reused_stale);
+    std::fprintf(out,
+                 "wmsim: warning: --reuse-stale: %zu finished run(s) made by other code than this wmsim's are kept, "
+                 "not run again; their numbers are not this code's\n",
+                 result.reused_stale);
   }
   Progress progress(options.progress, out, result.total, result.skipped, result.stale_reasons);
   std::vector<Running> running;
@@ -442,7 +447,8 @@ SweepResult run_sweep(const std::vector<SweepJob>& jobs, const SweepOptions& opt
           // A reader of the earlier run (render, export, plot: hold_for_reading) finishes first;
           // one that still reads fails this run, not the sweep.
           if (!remove_after_readers(job.run_dir())) {
-            const std::string why = job.run_dir() + ": being read (a render, export or plot of the earlier run is running)";
+            const std::string why =
+                job.run_dir() + ": being read (a render, export or plot of the earlier run is running)";
             failures.emplace_back(job.folder(), why);
             progress.message("run " + job.folder() + " FAILED: " + why);
             continue;
@@ -486,8 +492,8 @@ SweepResult run_sweep(const std::vector<SweepJob>& jobs, const SweepOptions& opt
     }
 
     if (stop_signal != 0) {
-      progress.message(std::string("interrupted by ") + (stop_signal == SIGINT ? "SIGINT" : "SIGTERM") +
-                       ": stopping " + std::to_string(running.size()) + " running run(s)");
+      progress.message(std::string("interrupted by ") + (stop_signal == SIGINT ? "SIGINT" : "SIGTERM") + ": stopping " +
+                       std::to_string(running.size()) + " running run(s)");
       stop_workers();
     }
   }
@@ -497,8 +503,7 @@ SweepResult run_sweep(const std::vector<SweepJob>& jobs, const SweepOptions& opt
     throw SweepInterrupted(stop_signal, std::string("sweep interrupted by ") +
                                             (stop_signal == SIGINT ? "SIGINT" : "SIGTERM") + "; " +
                                             std::to_string(result.skipped + result.ran) + " of " +
-                                            std::to_string(result.total) +
-                                            " runs finished, rerun the sweep to resume");
+                                            std::to_string(result.total) + " runs finished, rerun the sweep to resume");
   }
   if (!failures.empty()) {
     std::string what = std::to_string(failures.size()) + " run(s) of the sweep failed:";
@@ -519,8 +524,9 @@ std::string collect_sweep(const std::vector<SweepJob>& jobs, const SweepOptions&
   const bool exists = fs::is_directory(options.dir);
   const std::string lock_path = sweep_lock_path(options.dir);
   if (!exists) {
-    std::string what = options.dir + ": " + std::to_string(jobs.size()) + " of " + std::to_string(jobs.size()) +
-                       " runs are not finished (the folder does not exist); run the shards (or the sweep) into it, then collect:";
+    std::string what =
+        options.dir + ": " + std::to_string(jobs.size()) + " of " + std::to_string(jobs.size()) +
+        " runs are not finished (the folder does not exist); run the shards (or the sweep) into it, then collect:";
     for (std::size_t i = 0; i < jobs.size() && i < 20; ++i) what += "\n  " + jobs[i].folder();
     if (jobs.size() > 20) what += "\n  ... and " + std::to_string(jobs.size() - 20) + " more";
     throw SweepIncomplete(what);
@@ -546,8 +552,8 @@ std::string collect_sweep(const std::vector<SweepJob>& jobs, const SweepOptions&
     if (named.size() < kNamed) named.push_back(why == "unfinished" ? j.folder() : j.folder() + " (" + why + ")");
   }
   if (missing > 0) {
-    std::string what = options.dir + ": " + std::to_string(missing) + " of " + std::to_string(jobs.size()) +
-                       " runs are not finished";
+    std::string what =
+        options.dir + ": " + std::to_string(missing) + " of " + std::to_string(jobs.size()) + " runs are not finished";
     if (stale) what += " (" + std::to_string(stale) + " of them stale)";
     what += "; run the missing shards (or the sweep) again, then collect:";
     for (const std::string& n : named) what += "\n  " + n;
@@ -555,8 +561,10 @@ std::string collect_sweep(const std::vector<SweepJob>& jobs, const SweepOptions&
     throw SweepIncomplete(what);
   }
   if (reused > 0) {
-    std::fprintf(stderr, "wmsim: warning: --reuse-stale: %zu finished run(s) made by other code than this wmsim's are "
-                         "pooled; their numbers are not this code's\n", reused);
+    std::fprintf(stderr,
+                 "wmsim: warning: --reuse-stale: %zu finished run(s) made by other code than this wmsim's are "
+                 "pooled; their numbers are not this code's\n",
+                 reused);
   }
   const std::string path = (fs::path(options.dir) / run_layout::kSummary).string();
   write_sweep_summary(path, jobs, options.grid.axes, options.reuse_stale);
@@ -618,6 +626,5 @@ SweepStatus sweep_status(const std::string& dir) {
   }
   return st;
 }
-
 
 }  // namespace wmsim

@@ -14,20 +14,20 @@
 namespace wmsim {
 
 enum class ProgressStyle {
-  automatic,   ///< a live bar when the stream is a terminal, plain lines otherwise
-  bar,    ///< "[#####-----] 12/150  8 %  2 running  ETA 40 s", redrawn in place
-  lines,  ///< "[12/150] R-good-3 done (ETA 40 s)", one line per finished run
+  automatic,  ///< a live bar when the stream is a terminal, plain lines otherwise
+  bar,        ///< "[#####-----] 12/150  8 %  2 running  ETA 40 s", redrawn in place
+  lines,      ///< "[12/150] R-good-3 done (ETA 40 s)", one line per finished run
   none,
 };
 
 struct SweepOptions {
-  std::string dir;                 ///< the sweep folder DIR (created if needed)
-  unsigned jobs = 0;               ///< worker processes; 0: the CPUs this process may run on (available_cpus)
+  std::string dir;    ///< the sweep folder DIR (created if needed)
+  unsigned jobs = 0;  ///< worker processes; 0: the CPUs this process may run on (available_cpus)
   ProgressStyle progress = ProgressStyle::automatic;
   std::FILE* progress_stream = nullptr;  ///< nullptr: stderr
-  bool keep_going = false;         ///< after a failed run, still start the remaining ones
-  double term_grace_s = 5.0;       ///< on interruption, SIGKILL what SIGTERM has not ended by then
-  double lock_wait_s = 3.0;        ///< how long to wait for the folder's lock (a killed sweep's dying workers)
+  bool keep_going = false;               ///< after a failed run, still start the remaining ones
+  double term_grace_s = 5.0;             ///< on interruption, SIGKILL what SIGTERM has not ended by then
+  double lock_wait_s = 3.0;              ///< how long to wait for the folder's lock (a killed sweep's dying workers)
   // A shard (`--shard K/N`): the jobs are one slice of the grid, other shards may run in the same
   // folder at the same time (the folder's lock is shared), and nothing is pooled.
   bool shard = false;
@@ -61,9 +61,9 @@ struct SweepResult {
   // Why the stale runs were stale, each distinct reason with its count, in order of first sight.
   std::vector<std::pair<std::string, std::size_t>> stale_reasons;
   std::size_t reused_stale = 0;  ///< made by other code, kept because of reuse_stale
-  std::size_t ran = 0;      ///< run (successfully) by this sweep
-  std::size_t elsewhere = 0;///< a shard's runs found running in another process, left to it
-  std::string summary_path; ///< DIR/summary.csv; empty for a shard
+  std::size_t ran = 0;           ///< run (successfully) by this sweep
+  std::size_t elsewhere = 0;     ///< a shard's runs found running in another process, left to it
+  std::string summary_path;      ///< DIR/summary.csv; empty for a shard
 };
 
 // Thrown when SIGINT or SIGTERM stopped the sweep; the CLI exits non-zero (128 + signal_number
@@ -108,14 +108,14 @@ std::string collect_sweep(const std::vector<SweepJob>& jobs, const SweepOptions&
 
 // `wmsim sweep DIR --status`: how far the sweep of DIR/sweep.yaml has got, wherever it runs.
 struct SweepStatus {
-  SweepGrid grid;                    ///< DIR/sweep.yaml's
+  SweepGrid grid;  ///< DIR/sweep.yaml's
   std::size_t total = 0, finished = 0;
-  std::size_t in_progress = 0;       ///< a run folder or RUN.partial exists, without summary.csv
+  std::size_t in_progress = 0;  ///< a run folder or RUN.partial exists, without summary.csv
   // Finished runs not made by this wmsim's build, or by a plugin file that has changed since (or
   // is gone), with the distinct reasons and their counts; they are counted in `finished` too.
   std::size_t stale = 0;
   std::vector<std::pair<std::string, std::size_t>> stale_reasons;
-  bool plan_known = false;  ///< DIR/.sweep.plan holds this grid's plan, so changed scenarios are counted
+  bool plan_known = false;           ///< DIR/.sweep.plan holds this grid's plan, so changed scenarios are counted
   std::vector<std::string> started;  ///< their folders (relative to DIR/runs)
   bool summary = false;              ///< DIR/summary.csv exists (the grid was pooled)
   bool locked = false;               ///< a sweep, shard or collect holds DIR/.sweep.lock now

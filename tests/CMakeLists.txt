@@ -32,3 +32,9 @@ add_test(NAME docs/Docs.EveryThesisCitationNamesASectionOfDocsThesis
   COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/docs_test.py ${PROJECT_SOURCE_DIR} citations)
 add_test(NAME docs/Docs.EveryRelativeLinkReachesAFile
   COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/docs_test.py ${PROJECT_SOURCE_DIR} links)
+# The layout of every C++ file, as .clang-format says (Debian's clang-format 14).
+find_program(WMSIM_CLANG_FORMAT NAMES clang-format-14 clang-format)
+if(WMSIM_CLANG_FORMAT)
+  add_test(NAME format/Format.EveryCppFileIsLaidOutAsClangFormatSays
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/format_test.sh ${PROJECT_SOURCE_DIR} ${WMSIM_CLANG_FORMAT})
+endif()

@@ -66,13 +66,13 @@ struct Covariance {
 
 // One tracked object as reported.
 struct ObjectEstimate {
-  Pose2 pose;               ///< field frame; the ball's theta is 0
-  Vec2 velocity_in_field;   ///< m/s
-  double omega = 0.0;       ///< rad/s; 0 for the ball
-  TimeNs data_t = 0;        ///< stamp of the newest data behind the estimate
-  bool valid = false;       ///< false until there is any data
+  Pose2 pose;              ///< field frame; the ball's theta is 0
+  Vec2 velocity_in_field;  ///< m/s
+  double omega = 0.0;      ///< rad/s; 0 for the ball
+  TimeNs data_t = 0;       ///< stamp of the newest data behind the estimate
+  bool valid = false;      ///< false until there is any data
   bool has_covariance = false;
-  Covariance covariance;    ///< when has_covariance
+  Covariance covariance;  ///< when has_covariance
 };
 
 // One tracked opponent: its track id, the same while the track lives and never reused by the
@@ -86,7 +86,7 @@ struct Report {
   ObjectEstimate self;
   std::vector<ObjectEstimate> teammates;  ///< indexed by RobotId; the own slot is not valid
   ObjectEstimate ball;
-  std::vector<OpponentTrack> opponents;   ///< the opponents as a set: every track the model reports
+  std::vector<OpponentTrack> opponents;  ///< the opponents as a set: every track the model reports
   // Set by wmsim before report(): false when nothing uses the covariances, so a model may skip
   // computing them. Every run scores them (consistency.csv), so wmsim sets it true; a caller of
   // its own (a benchmark) may not.
@@ -98,9 +98,9 @@ struct Report {
 struct ParticleSample {
   static constexpr int kSelf = -1;  ///< `filter` of the own localization's particles
   static constexpr int kBall = -2;  ///< `filter` of the ball's
-  int filter = kSelf;  ///< kSelf, kBall, or the RobotId of the teammate the cloud tracks
-  double x = 0.0, y = 0.0;  ///< field frame, m
-  double weight = 0.0;      ///< normalized within its cloud (the clouds sum to one each)
+  int filter = kSelf;               ///< kSelf, kBall, or the RobotId of the teammate the cloud tracks
+  double x = 0.0, y = 0.0;          ///< field frame, m
+  double weight = 0.0;              ///< normalized within its cloud (the clouds sum to one each)
 };
 
 struct WorldModelCounters {
@@ -116,12 +116,12 @@ struct WorldModelCounters {
   std::uint64_t teammate_late_inserted = 0;  ///< vision-corrected: as for the ball
   std::uint64_t teammate_late_dropped = 0;
   std::uint64_t teammate_replayed = 0;
-  std::uint64_t sightings_assigned = 0;      ///< teammate sightings given to an identity
-  std::uint64_t sightings_unassigned = 0;    ///< beyond the gate, surplus, or nobody to give them to
-  std::uint64_t opponent_sightings = 0;      ///< opponent sightings taken in (own and teammates')
-  std::uint64_t opponent_late = 0;           ///< of those, older than the track they updated (retrodicted)
-  std::uint64_t opponent_late_dropped = 0;   ///< older than the tracker's lag limit
-  std::uint64_t opponent_tracks_born = 0;    ///< tentative tracks started
+  std::uint64_t sightings_assigned = 0;     ///< teammate sightings given to an identity
+  std::uint64_t sightings_unassigned = 0;   ///< beyond the gate, surplus, or nobody to give them to
+  std::uint64_t opponent_sightings = 0;     ///< opponent sightings taken in (own and teammates')
+  std::uint64_t opponent_late = 0;          ///< of those, older than the track they updated (retrodicted)
+  std::uint64_t opponent_late_dropped = 0;  ///< older than the tracker's lag limit
+  std::uint64_t opponent_tracks_born = 0;   ///< tentative tracks started
   std::uint64_t opponent_tracks_confirmed = 0;
 };
 
@@ -269,10 +269,10 @@ using wmsim_plugin_version_fn = int (*)();
 using wmsim_plugin_register_fn = void (*)(wmsim::PluginRegistry*);
 }
 
-#define WMSIM_PLUGIN(register_function)                                                        \
-  extern "C" __attribute__((visibility("default"))) int wmsim_plugin_interface_version() {     \
-    return wmsim::kWorldModelInterfaceVersion;                                                 \
-  }                                                                                            \
+#define WMSIM_PLUGIN(register_function)                                                                    \
+  extern "C" __attribute__((visibility("default"))) int wmsim_plugin_interface_version() {                 \
+    return wmsim::kWorldModelInterfaceVersion;                                                             \
+  }                                                                                                        \
   extern "C" __attribute__((visibility("default"))) void wmsim_plugin_register(wmsim::PluginRegistry* r) { \
-    register_function(*r);                                                                     \
+    register_function(*r);                                                                                 \
   }

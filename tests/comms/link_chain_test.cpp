@@ -74,10 +74,10 @@ TEST(LinkChain, StationaryFractionAndDwellTimesOfEachPreset) {
     EXPECT_LT(test::ks_statistic(dwells, [&](double x) { return -std::expm1(-x / b); }),
               test::ks_critical(dwells.size()))
         << f;
-    std::printf("good fraction %.1f: measured %.4f (bound %.4f), mean bad dwell %.4f s over %zu dwells, "
-                "mean good dwell %.4f s (expected %.4f)\n",
-                f, fraction, test::kSigmas * std::sqrt(var), bad_dwells.mean, run.bad_dwells_s.size(),
-                good_dwells.mean, g);
+    std::printf(
+        "good fraction %.1f: measured %.4f (bound %.4f), mean bad dwell %.4f s over %zu dwells, "
+        "mean good dwell %.4f s (expected %.4f)\n",
+        f, fraction, test::kSigmas * std::sqrt(var), bad_dwells.mean, run.bad_dwells_s.size(), good_dwells.mean, g);
   }
 }
 

@@ -81,10 +81,11 @@ TEST_P(NetworkPerState, LatencyAndLossFollowSpec) {
   EXPECT_LT(d, test::ks_critical(n));
   const double loss = static_cast<double>(n_lost) / static_cast<double>(n_deliveries);
   EXPECT_NEAR(loss, spec.loss, test::proportion_bound(spec.loss, n_deliveries));
-  std::printf("%s: %zu latencies, min %.2f ms, mean %.3f ms, sd %.3f ms, KS D %.5f (critical %.5f), "
-              "loss %.4f of %zu\n",
-              spec.name, n, 1e3 * m.min, 1e3 * m.mean, 1e3 * std::sqrt(m.variance), d, test::ks_critical(n), loss,
-              n_deliveries);
+  std::printf(
+      "%s: %zu latencies, min %.2f ms, mean %.3f ms, sd %.3f ms, KS D %.5f (critical %.5f), "
+      "loss %.4f of %zu\n",
+      spec.name, n, 1e3 * m.min, 1e3 * m.mean, 1e3 * std::sqrt(m.variance), d, test::ks_critical(n), loss,
+      n_deliveries);
 }
 
 INSTANTIATE_TEST_SUITE_P(Spec, NetworkPerState,
@@ -277,7 +278,8 @@ TEST(Network, RejectsTimeGoingBackwards) {
 }
 
 TEST(NetworkValidation, DefaultsAndPresetsAreValid) {
-  for (const char* condition : {"good", "medium", "bad"}) EXPECT_NO_THROW(validate(preset(condition, LinkSharing::per_link)));
+  for (const char* condition : {"good", "medium", "bad"})
+    EXPECT_NO_THROW(validate(preset(condition, LinkSharing::per_link)));
   EXPECT_NO_THROW(validate(custom(0.0)));
   EXPECT_NO_THROW(validate(custom(1.0)));
 }
@@ -318,7 +320,8 @@ TEST(NetworkValidation, ErrorsNameTheKey) {
     validate(p, "scenario.network");
     ADD_FAILURE();
   } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "scenario.network.bad.latency_mean: must exceed scenario.network.bad.latency_min (0.15 s), got 0.1 s");
+    EXPECT_STREQ(e.what(),
+                 "scenario.network.bad.latency_mean: must exceed scenario.network.bad.latency_min (0.15 s), got 0.1 s");
   }
 }
 

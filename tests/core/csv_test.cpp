@@ -47,7 +47,11 @@ TEST(Csv, WriterCommitsUnderRealNameOnly) {
 TEST(Csv, UncommittedWriterLeavesNothing) {
   const auto d = temp_dir("abandon");
   const std::string p = (d / "t.csv").string();
-  { CsvWriter w(p, {"a"}); w.cell(1); w.end_row(); }
+  {
+    CsvWriter w(p, {"a"});
+    w.cell(1);
+    w.end_row();
+  }
   EXPECT_FALSE(fs::exists(p));
   EXPECT_FALSE(fs::exists(p + ".partial"));
 }
@@ -76,7 +80,10 @@ TEST(CsvDeathTest, WrongCellCountIsAnInternalError) {
 TEST(Csv, ReaderRoundTripsAndReportsBadCells) {
   const auto d = temp_dir("read");
   const std::string p = (d / "t.csv").string();
-  { std::ofstream o(p); o << "t,name,x\n0.5,alpha,1.25\n1.0,beta,\n2.0,gamma,zz\n"; }
+  {
+    std::ofstream o(p);
+    o << "t,name,x\n0.5,alpha,1.25\n1.0,beta,\n2.0,gamma,zz\n";
+  }
   const CsvTable t = CsvTable::read(p, {"t", "x"});
   ASSERT_EQ(t.rows(), 3u);
   EXPECT_EQ(t.text(1, t.column("name")), "beta");
@@ -96,13 +103,22 @@ TEST(Csv, ReaderRejectsMissingTruncatedRaggedAndMissingColumn) {
   const auto d = temp_dir("bad");
   EXPECT_THROW(CsvTable::read((d / "none.csv").string(), {}), InputError);
   const std::string trunc = (d / "trunc.csv").string();
-  { std::ofstream o(trunc); o << "a,b\n1,2\n3"; }
+  {
+    std::ofstream o(trunc);
+    o << "a,b\n1,2\n3";
+  }
   EXPECT_THROW(CsvTable::read(trunc, {}), InputError);
   const std::string ragged = (d / "ragged.csv").string();
-  { std::ofstream o(ragged); o << "a,b\n1,2,3\n"; }
+  {
+    std::ofstream o(ragged);
+    o << "a,b\n1,2,3\n";
+  }
   EXPECT_THROW(CsvTable::read(ragged, {}), InputError);
   const std::string ok = (d / "ok.csv").string();
-  { std::ofstream o(ok); o << "a,b\n1,2\n"; }
+  {
+    std::ofstream o(ok);
+    o << "a,b\n1,2\n";
+  }
   EXPECT_THROW(CsvTable::read(ok, {"c"}), InputError);
   const std::string empty = (d / "empty.csv").string();
   { std::ofstream o(empty); }

@@ -54,7 +54,8 @@ TEST(Assignment, LargerThanBruteForceCanReach) {
   const int n = 40;
   std::vector<double> cost(static_cast<std::size_t>(n) * n);
   for (int r = 0; r < n; ++r) {
-    for (int c = 0; c < n; ++c) cost[static_cast<std::size_t>(r) * n + c] = r == c ? rng.uniform(0.0, 0.1) : 1.0 + rng.uniform();
+    for (int c = 0; c < n; ++c)
+      cost[static_cast<std::size_t>(r) * n + c] = r == c ? rng.uniform(0.0, 0.1) : 1.0 + rng.uniform();
   }
   AssignmentSolver solver;
   std::vector<int> a(n);

@@ -102,8 +102,10 @@ TEST(BallFusion, CorrelatedEstimatesFuseConsistently) {
     std::array<double, 4> ea{}, eb{};
     for (int i = 0; i < 4; ++i) {
       const double common = rng.normal(), own_a = rng.normal(), own_b = rng.normal();
-      ea[static_cast<std::size_t>(i)] = sd[static_cast<std::size_t>(i)] * (std::sqrt(rho) * common + std::sqrt(1.0 - rho) * own_a);
-      eb[static_cast<std::size_t>(i)] = sd[static_cast<std::size_t>(i)] * (std::sqrt(rho) * common + std::sqrt(1.0 - rho) * own_b);
+      ea[static_cast<std::size_t>(i)] =
+          sd[static_cast<std::size_t>(i)] * (std::sqrt(rho) * common + std::sqrt(1.0 - rho) * own_a);
+      eb[static_cast<std::size_t>(i)] =
+          sd[static_cast<std::size_t>(i)] * (std::sqrt(rho) * common + std::sqrt(1.0 - rho) * own_b);
     }
     // Truth at the origin, at rest: the beliefs are the errors themselves.
     for (const auto& e : {ea, eb}) {
@@ -112,7 +114,9 @@ TEST(BallFusion, CorrelatedEstimatesFuseConsistently) {
       m.ball_belief.valid = true;
       m.ball_belief.t = 0;
       m.ball_belief.x = e;
-      for (int i = 0; i < 4; ++i) m.ball_belief.P[static_cast<std::size_t>(5 * i)] = sd[static_cast<std::size_t>(i)] * sd[static_cast<std::size_t>(i)];
+      for (int i = 0; i < 4; ++i)
+        m.ball_belief.P[static_cast<std::size_t>(5 * i)] =
+            sd[static_cast<std::size_t>(i)] * sd[static_cast<std::size_t>(i)];
       t->message(m);
     }
     const ObjectEstimate e = t->estimate(true);

@@ -113,7 +113,8 @@ TEST(BallImm, ModeProbabilitiesFollowAKick) {
   auto step = [&] {
     pos = pos + vel * dt;
     ++k;
-    imm.apply(s, {{pos.x + sigma * rng.normal(), pos.y + sigma * rng.normal()}, iso(sigma * sigma)}, seconds_to_ns(k * dt));
+    imm.apply(s, {{pos.x + sigma * rng.normal(), pos.y + sigma * rng.normal()}, iso(sigma * sigma)},
+              seconds_to_ns(k * dt));
   };
   imm.apply(s, {pos, iso(sigma * sigma)}, 0);
   for (int i = 0; i < 60; ++i) step();

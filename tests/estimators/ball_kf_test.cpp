@@ -185,8 +185,10 @@ TEST(BallKf, VisionUpdateGainAlongAndAcrossTheLineOfSight) {
     EXPECT_NEAR(s.P(3, 3), 0.5, 1e-12);
     EXPECT_NEAR(s.P(0, 2), 0.0, 1e-15);
     // Along the line of sight the gain is the smaller one.
-    if (ahead) EXPECT_LT(kx, ky);
-    else EXPECT_GT(kx, ky);
+    if (ahead)
+      EXPECT_LT(kx, ky);
+    else
+      EXPECT_GT(kx, ky);
   }
 }
 

@@ -17,7 +17,11 @@ BallPf::Measurement sighting(const Pose2& observer, Vec2 ball, Rng& rng) {
   const Vec2 rel = to_frame(observer, ball);
   const double r = norm(rel);
   const Vec2 u = rel / r, n{-u.y, u.x};
-  return {observer, true, rel + (std::sqrt(0.0036 * r) * rng.normal()) * u + (std::sqrt(0.0009 * r) * rng.normal()) * n, {}, 0.0};
+  return {observer,
+          true,
+          rel + (std::sqrt(0.0036 * r) * rng.normal()) * u + (std::sqrt(0.0009 * r) * rng.normal()) * n,
+          {},
+          0.0};
 }
 
 TEST(BallPf, TracksTheRandomWalkBall) {
@@ -142,7 +146,8 @@ TEST(BallPf, UnseenLooksSpareTheParticlesBehindAnOccluder) {
   const double radius = 0.25;
   auto hidden_share = [&](const BallPf::State& st) {
     int hidden = 0;
-    for (std::size_t i = 0; i < st.x.size(); ++i) hidden += segment_blocked({0.0, 0.0}, {st.x[i], st.y[i]}, robot, radius);
+    for (std::size_t i = 0; i < st.x.size(); ++i)
+      hidden += segment_blocked({0.0, 0.0}, {st.x[i], st.y[i]}, robot, radius);
     return static_cast<double>(hidden) / static_cast<double>(st.x.size());
   };
   const double before = hidden_share(s);

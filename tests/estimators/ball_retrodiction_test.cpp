@@ -37,7 +37,8 @@ std::vector<Stamped> stream(int n, Rng& rng) {
     Eigen::Matrix2d rot;
     rot << std::cos(phi), -std::sin(phi), std::sin(phi), std::cos(phi);
     R = rot * Eigen::Vector2d(a, c).asDiagonal() * rot.transpose();
-    out.push_back({seconds_to_ns(t), {{1.0 + 0.8 * t + 0.05 * rng.normal(), -0.5 + 0.3 * t * t + 0.05 * rng.normal()}, R}});
+    out.push_back(
+        {seconds_to_ns(t), {{1.0 + 0.8 * t + 0.05 * rng.normal(), -0.5 + 0.3 * t * t + 0.05 * rng.normal()}, R}});
   }
   return out;
 }
@@ -238,7 +239,7 @@ TEST(BallKfRetrodiction, TrackerIsRegisteredAndCountsLateData) {
   const Pose2 observer{{0.0, 0.0}, 0.0};
   tracker->take(30 * kNsPerMs, observer, true, {2.0, 0.0});
   tracker->take(90 * kNsPerMs, observer, true, {2.06, 0.0});
-  tracker->take(60 * kNsPerMs, observer, true, {2.03, 0.0});   // late, applied
+  tracker->take(60 * kNsPerMs, observer, true, {2.03, 0.0});  // late, applied
   tracker->take(300 * kNsPerMs, observer, true, {2.3, 0.0});
   tracker->take(150 * kNsPerMs, observer, true, {2.15, 0.0});  // 150 ms behind: dropped
   tracker->take(330 * kNsPerMs, observer, false, {});

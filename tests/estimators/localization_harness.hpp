@@ -26,7 +26,10 @@ struct Localization {
   typename Pf::State s;
 
   Localization(std::uint64_t seed, const Params& params, const char* stream)
-      : w({}, seed), lm(sm, w.params().landmarks, w.params().wall_half), pf(params, sm, lm, {5.25, 3.75}), rng(seed, stream) {
+      : w({}, seed),
+        lm(sm, w.params().landmarks, w.params().wall_half),
+        pf(params, sm, lm, {5.25, 3.75}),
+        rng(seed, stream) {
     pf.initialize(s, w.pose(0), 0, rng);
   }
 
@@ -57,7 +60,8 @@ RunErrors run_localization(std::uint64_t seed, double seconds, const Params& par
     const double e = pose_error(loc.s.estimate.pose, loc.w.pose(0));
     r.pose_error.push_back(e);
     r.max_error = std::max(r.max_error, e);
-    r.twist_error.push_back(norm(rotate(loc.s.estimate.twist.v, loc.s.estimate.pose.theta) - loc.w.velocity_in_field(0)));
+    r.twist_error.push_back(
+        norm(rotate(loc.s.estimate.twist.v, loc.s.estimate.pose.theta) - loc.w.velocity_in_field(0)));
   }
   return r;
 }

@@ -13,7 +13,8 @@ namespace {
 TEST(OdometryLocalizer, TwistFromDisplacementInvertsTwistIntegration) {
   Rng rng(1, "twist");
   for (int i = 0; i < 1000; ++i) {
-    const Twist2 tw{{rng.uniform(-2.0, 2.0), rng.uniform(-2.0, 2.0)}, rng.uniform(-6.0, 6.0) * (i % 5 == 0 ? 1e-6 : 1.0)};
+    const Twist2 tw{{rng.uniform(-2.0, 2.0), rng.uniform(-2.0, 2.0)},
+                    rng.uniform(-6.0, 6.0) * (i % 5 == 0 ? 1e-6 : 1.0)};
     const double d = rng.uniform(0.001, 0.5);
     const Twist2 back = twist_from_displacement(twist_displacement(tw, d), d);
     ASSERT_NEAR(back.v.x, tw.v.x, 1e-9);

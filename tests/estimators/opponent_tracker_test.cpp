@@ -205,11 +205,14 @@ TEST(OpponentTracker, ASpuriousSightingIsNeverConfirmedAndIdsAreNotReused) {
   for (int k = 0; k < 100; ++k) {
     const TimeNs t = k * kPeriod;
     std::vector<Vec2> seen = s.look_at(observer, {{2.0, 0.0}});
-    if (k % 10 == 3) seen.push_back({1.5 * std::cos(0.7 * k), 1.5 * std::sin(0.7 * k)});  // clutter, each somewhere else
+    if (k % 10 == 3)
+      seen.push_back({1.5 * std::cos(0.7 * k), 1.5 * std::sin(0.7 * k)});  // clutter, each somewhere else
     s.tracker.look(t, observer, seen, true);
     for (const auto& tr : s.report(t)) ids.insert(tr.id);
-    for (const auto& tr : s.tracker.tracks()) EXPECT_LE(std::count_if(s.tracker.tracks().begin(), s.tracker.tracks().end(),
-                                                                       [&](const auto& o) { return o.id == tr.id; }), 1);
+    for (const auto& tr : s.tracker.tracks())
+      EXPECT_LE(std::count_if(s.tracker.tracks().begin(), s.tracker.tracks().end(),
+                              [&](const auto& o) { return o.id == tr.id; }),
+                1);
   }
   EXPECT_EQ(ids.size(), 1u) << "only the real opponent's track is ever reported";
   WorldModelCounters c;
@@ -222,17 +225,22 @@ TEST(OpponentTracker, RegistryHasTheBuiltInsAndRefusesBadNames) {
   EXPECT_NE(find_opponent_tracker("gnn"), nullptr);
   EXPECT_NE(find_opponent_tracker("none"), nullptr);
   EXPECT_EQ(find_opponent_tracker("jpda"), nullptr);
-  EXPECT_THROW(register_opponent_tracker({"gnn", "again", [](const OpponentTrackerContext&) -> std::unique_ptr<OpponentTracker> { return nullptr; }}),
-               std::exception);
-  EXPECT_THROW(register_opponent_tracker({"bad name", "x", [](const OpponentTrackerContext&) -> std::unique_ptr<OpponentTracker> { return nullptr; }}),
-               std::exception);
+  EXPECT_THROW(
+      register_opponent_tracker(
+          {"gnn", "again", [](const OpponentTrackerContext&) -> std::unique_ptr<OpponentTracker> { return nullptr; }}),
+      std::exception);
+  EXPECT_THROW(
+      register_opponent_tracker(
+          {"bad name", "x", [](const OpponentTrackerContext&) -> std::unique_ptr<OpponentTracker> { return nullptr; }}),
+      std::exception);
   EstimatorParams p;
   p.opponents = "jpda";
   try {
     resolve_components(p);
     ADD_FAILURE() << "an unknown tracker was accepted";
   } catch (const std::exception& e) {
-    EXPECT_NE(std::string(e.what()).find("estimators.opponents: 'jpda' is not allowed; allowed:"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("estimators.opponents: 'jpda' is not allowed; allowed:"), std::string::npos)
+        << e.what();
   }
 }
 

@@ -70,9 +70,9 @@ TEST(PoseTwistEkf, LandmarkShrinksThePositionVarianceAlongTheLineOfSight) {
   EXPECT_NEAR(s.P(0, 0), 0.001856, 1e-6);
   EXPECT_NEAR(s.P(1, 1), pyy - pyy * pyy / (pyy + 4.0 * 0.0025 + vc), 1e-12);
   EXPECT_NEAR(s.P(2, 2), 0.0025 - 0.005 * 0.005 / (pyy + 4.0 * 0.0025 + vc), 1e-12);
-  EXPECT_LT(s.P(1, 1), pyy);  // both shrink
-  EXPECT_GT(pxx - s.P(0, 0), pyy - s.P(1, 1));                // along more than across
-  EXPECT_NEAR(s.x(0), 1.0, 1e-12);  // seen where expected: the mean stays
+  EXPECT_LT(s.P(1, 1), pyy);                    // both shrink
+  EXPECT_GT(pxx - s.P(0, 0), pyy - s.P(1, 1));  // along more than across
+  EXPECT_NEAR(s.x(0), 1.0, 1e-12);              // seen where expected: the mean stays
   EXPECT_NEAR(s.x(1), 0.0, 1e-12);
 }
 
@@ -134,9 +134,8 @@ TEST(PoseTwistEkf, AtLeastAsAccurateAsTheParticleFilter) {
     ekf_twist.insert(ekf_twist.end(), e.twist_error.begin() + 50, e.twist_error.end());
     pf_twist.insert(pf_twist.end(), p.twist_error.begin() + 50, p.twist_error.end());
   }
-  std::printf("median pose error: ekf %.4f pf %.4f; median twist error: ekf %.4f pf %.4f\n",
-              synthetic::median(ekf_all), synthetic::median(pf_all), synthetic::median(ekf_twist),
-              synthetic::median(pf_twist));
+  std::printf("median pose error: ekf %.4f pf %.4f; median twist error: ekf %.4f pf %.4f\n", synthetic::median(ekf_all),
+              synthetic::median(pf_all), synthetic::median(ekf_twist), synthetic::median(pf_twist));
   EXPECT_LE(synthetic::median(ekf_all), synthetic::median(pf_all));
   EXPECT_LE(synthetic::median(ekf_twist), 1.1 * synthetic::median(pf_twist));
 }

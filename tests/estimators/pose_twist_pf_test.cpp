@@ -60,7 +60,6 @@ TEST(PoseTwistPf, SameSeedSameEstimates) {
 }  // namespace
 }  // namespace wmsim
 
-
 // ---- KLD-sampling (pose_twist_pf_kld) -----------------------------------------------------------
 
 namespace wmsim {
@@ -127,7 +126,8 @@ TEST(PoseTwistPfKld, ConvergedCloudShrinksSpreadCloudKeepsMax) {
       const std::size_t n = loc.s.x.size();
       EXPECT_GE(n, static_cast<std::size_t>(pp.kld.min_particles));
       EXPECT_LE(n, max);
-      for (const auto* v : {&loc.s.y, &loc.s.theta, &loc.s.cos_theta, &loc.s.sin_theta, &loc.s.vx, &loc.s.vy, &loc.s.omega})
+      for (const auto* v :
+           {&loc.s.y, &loc.s.theta, &loc.s.cos_theta, &loc.s.sin_theta, &loc.s.vx, &loc.s.vy, &loc.s.omega})
         ASSERT_EQ(v->size(), n);
       if (k >= 200) sum += static_cast<double>(n), least = std::min(least, n);
     }

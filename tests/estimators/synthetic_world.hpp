@@ -89,8 +89,14 @@ class World {
     if (speed > p_.ball_max_speed) ball_v_ *= p_.ball_max_speed / speed;
     ball_ += p_.period_s * ball_v_;
     const Vec2 lim{p_.wall_half.x - p_.ball_radius, p_.wall_half.y - p_.ball_radius};
-    if (std::abs(ball_.x) > lim.x) { ball_.x = std::copysign(2 * lim.x, ball_.x) - ball_.x; ball_v_.x = -ball_v_.x; }
-    if (std::abs(ball_.y) > lim.y) { ball_.y = std::copysign(2 * lim.y, ball_.y) - ball_.y; ball_v_.y = -ball_v_.y; }
+    if (std::abs(ball_.x) > lim.x) {
+      ball_.x = std::copysign(2 * lim.x, ball_.x) - ball_.x;
+      ball_v_.x = -ball_v_.x;
+    }
+    if (std::abs(ball_.y) > lim.y) {
+      ball_.y = std::copysign(2 * lim.y, ball_.y) - ball_.y;
+      ball_v_.y = -ball_v_.y;
+    }
     t_ += seconds_to_ns(p_.period_s);
   }
 
@@ -151,7 +157,8 @@ class World {
     const double dvn = norm(dv), dv_max = p_.max_accel * h;
     if (dvn > dv_max) dv *= dv_max / dvn;
     r.v_field += dv;
-    const double want_w = std::clamp(std::copysign(std::sqrt(2.0 * p_.max_alpha * std::abs(dth)), dth), -p_.max_omega, p_.max_omega);
+    const double want_w =
+        std::clamp(std::copysign(std::sqrt(2.0 * p_.max_alpha * std::abs(dth)), dth), -p_.max_omega, p_.max_omega);
     r.omega += std::clamp(want_w - r.omega, -p_.max_alpha * h, p_.max_alpha * h);
     r.pose.p += h * r.v_field;
     r.pose.theta = wrap_angle(r.pose.theta + h * r.omega);

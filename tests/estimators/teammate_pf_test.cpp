@@ -27,7 +27,8 @@ TEST(TeammatePf, FollowsNoisyBroadcasts) {
     TeammatePf::Measurement m;
     m.kind = TeammatePf::Measurement::Kind::broadcast;
     const Pose2 truth = w.pose(1);
-    m.pose = {{truth.p.x + 0.03 * noise.normal(), truth.p.y + 0.03 * noise.normal()}, truth.theta + 0.05 * noise.normal()};
+    m.pose = {{truth.p.x + 0.03 * noise.normal(), truth.p.y + 0.03 * noise.normal()},
+              truth.theta + 0.05 * noise.normal()};
     const Twist2 tw = w.twist(1);
     m.twist = {{tw.v.x + 0.3 * noise.normal(), tw.v.y + 0.3 * noise.normal()}, tw.omega + 0.3 * noise.normal()};
     pf.apply(s, m, w.t(), rng);

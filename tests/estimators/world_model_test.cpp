@@ -17,7 +17,6 @@
 namespace wmsim {
 namespace {
 
-
 const std::vector<std::string> kVariants{"O", "P", "Q", "R", "RB", "S", "SB", "SC", "SD", "T"};
 
 TEST(WorldModelVariants, PresetsFollowTheTable) {
@@ -129,7 +128,8 @@ TEST(WorldModel, EveryVariantGivesFiniteEstimatesAndFiltersBeatOdometry) {
         ASSERT_TRUE(e->valid) << v << " robot " << i;
         ASSERT_TRUE(std::isfinite(e->pose.p.x) && std::isfinite(e->pose.p.y) && std::isfinite(e->pose.theta)) << v;
         ASSERT_TRUE(std::isfinite(e->velocity_in_field.x) && std::isfinite(e->velocity_in_field.y) &&
-                    std::isfinite(e->omega)) << v;
+                    std::isfinite(e->omega))
+            << v;
         ASSERT_LE(e->data_t, team.world().t()) << v;
       }
     }
@@ -412,8 +412,12 @@ TEST(WorldModel, ParticleViewListsEachCloudAroundItsEstimate) {
   EXPECT_EQ(by_filter.count(0), 0u);
   for (const auto& [f, s] : by_filter) EXPECT_NEAR(s.w, 1.0, 1e-9) << f;
   // Within 0.5 m: the cloud is the posterior before the time compensation of one period or so.
-  EXPECT_LT(std::hypot(by_filter[ParticleSample::kSelf].x - r.self.pose.p.x, by_filter[ParticleSample::kSelf].y - r.self.pose.p.y), 0.5);
-  EXPECT_LT(std::hypot(by_filter[ParticleSample::kBall].x - r.ball.pose.p.x, by_filter[ParticleSample::kBall].y - r.ball.pose.p.y), 0.5);
+  EXPECT_LT(std::hypot(by_filter[ParticleSample::kSelf].x - r.self.pose.p.x,
+                       by_filter[ParticleSample::kSelf].y - r.self.pose.p.y),
+            0.5);
+  EXPECT_LT(std::hypot(by_filter[ParticleSample::kBall].x - r.ball.pose.p.x,
+                       by_filter[ParticleSample::kBall].y - r.ball.pose.p.y),
+            0.5);
   EXPECT_LT(std::hypot(by_filter[1].x - r.teammates[1].pose.p.x, by_filter[1].y - r.teammates[1].pose.p.y), 0.5);
 
   // No particle filter at all in variant O; only the pose PF's cloud in P (Kalman ball, raw mates).

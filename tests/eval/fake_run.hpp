@@ -48,8 +48,8 @@ inline void fake_run(const SweepJob& job, int ticks = 100, const ScaleFn& scale 
       const Vec2 p{truth_rng.uniform(-4, 4), truth_rng.uniform(-3, 3)};
       const Vec2 v{truth_rng.uniform(-2, 2), truth_rng.uniform(-2, 2)};
       const double sp = k(TargetKind::ball, Quantity::position), sv = k(TargetKind::ball, Quantity::velocity);
-      ev.score_ball(t, obs, p + sp * Vec2{noise.normal(), noise.normal()}, v + sv * Vec2{noise.normal(), noise.normal()},
-                    p, v);
+      ev.score_ball(t, obs, p + sp * Vec2{noise.normal(), noise.normal()},
+                    v + sv * Vec2{noise.normal(), noise.normal()}, p, v);
     }
   }
   ev.finish(run_dir.empty() ? job.run_dir() : run_dir, job.variant(), job.network());

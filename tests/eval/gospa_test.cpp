@@ -64,8 +64,8 @@ double brute_cutoff_sum(const Points& x, const Points& y, double c, double p) {
 }
 
 void expect_parts_add_up(const GospaParts& g, double p) {
-  EXPECT_NEAR(std::pow(g.gospa, p),
-              std::pow(g.localization, p) + std::pow(g.missed, p) + std::pow(g.false_tracks, p), 1e-12);
+  EXPECT_NEAR(std::pow(g.gospa, p), std::pow(g.localization, p) + std::pow(g.missed, p) + std::pow(g.false_tracks, p),
+              1e-12);
 }
 
 TEST(Gospa, BothEmptyIsZero) {
@@ -251,7 +251,8 @@ TEST(Ospa, HandComputedCases) {
   // One matched at 0 and one extra estimate: (0 + c^2) / 2.
   EXPECT_NEAR(ospa(Points{{0.0, 0.0}, {4.0, 4.0}}, Points{{0.0, 0.0}}, kC, kP), std::sqrt(0.5), kTol);
   // A pair beyond the cut-off counts c: (0.5^2 + 1) / 2.
-  EXPECT_NEAR(ospa(Points{{0.0, 0.0}, {9.0, 0.0}}, Points{{0.5, 0.0}, {0.0, 9.0}}, kC, kP), std::sqrt(1.25 / 2.0), kTol);
+  EXPECT_NEAR(ospa(Points{{0.0, 0.0}, {9.0, 0.0}}, Points{{0.5, 0.0}, {0.0, 9.0}}, kC, kP), std::sqrt(1.25 / 2.0),
+              kTol);
 }
 
 TEST(Gospa, InvalidParametersThrow) {

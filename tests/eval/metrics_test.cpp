@@ -59,8 +59,8 @@ TEST(Metrics, TwistComparesFieldFrameVelocities) {
   // The same field velocity seen by robots at different headings is no error; the same body
   // velocity at different headings is.
   const Twist2 body{{1.0, 0.0}, 0.0};
-  EXPECT_NEAR(twist_distance(velocity_in_field(body, 0.0), 0, velocity_in_field(body, kPi / 2), 0, kIm),
-              std::sqrt(2.0), 1e-12);
+  EXPECT_NEAR(twist_distance(velocity_in_field(body, 0.0), 0, velocity_in_field(body, kPi / 2), 0, kIm), std::sqrt(2.0),
+              1e-12);
   EXPECT_EQ(twist_distance({0.0, 1.0}, 0, {0.0, 1.0}, 0, kIm), 0.0);
 }
 

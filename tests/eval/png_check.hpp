@@ -28,8 +28,8 @@ inline PngInfo inspect_png(const std::string& path) {
   PngInfo info;
   const std::string bytes = slurp(path);
   static const char kSig[] = "\x89PNG\r\n\x1a\n";
-  info.signature_ok = bytes.size() > 33 && bytes.compare(0, 8, std::string(kSig, 8)) == 0 &&
-                      bytes.compare(12, 4, "IHDR") == 0;
+  info.signature_ok =
+      bytes.size() > 33 && bytes.compare(0, 8, std::string(kSig, 8)) == 0 && bytes.compare(12, 4, "IHDR") == 0;
   if (!info.signature_ok) return info;
   info.width = be32(bytes, 16);
   info.height = be32(bytes, 20);

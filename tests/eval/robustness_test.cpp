@@ -119,7 +119,8 @@ TEST(Robustness, ACheckThatChangesUnderAVerdictThatHoldsIsReported) {
   const std::string md = slurp(write_report(dir.string(), options));
   EXPECT_NE(md.find("| m | **1**, 3 |"), std::string::npos);
   EXPECT_NE(md.find(" all, checks change |"), std::string::npos);
-  EXPECT_NE(md.find("#### Finding 7 (S vs SC) against m (the finding's verdict holds; a check's changes)"), std::string::npos);
+  EXPECT_NE(md.find("#### Finding 7 (S vs SC) against m (the finding's verdict holds; a check's changes)"),
+            std::string::npos);
 }
 
 TEST(Robustness, SweepsOfOneDesignPoolAndOthersAreRefused) {

@@ -101,8 +101,8 @@ TEST(Samples, TruncatedOrCorruptErrorsBinIsAnInputErrorNamingTheFile) {
   write_error_samples(good, some_samples());
   const std::string bytes = slurp(good);
   const std::string p = (d / "errors.bin").string();
-  for (std::size_t len : {std::size_t{0}, std::size_t{7}, std::size_t{15}, std::size_t{60}, bytes.size() - 9,
-                          bytes.size() - 1}) {
+  for (std::size_t len :
+       {std::size_t{0}, std::size_t{7}, std::size_t{15}, std::size_t{60}, bytes.size() - 9, bytes.size() - 1}) {
     write_bytes(p, bytes.substr(0, len));
     expect_input_error_naming(p, [&] { read_error_samples(p); });
   }
@@ -145,7 +145,8 @@ TEST(Samples, SummaryCsvRoundTrips) {
   const auto rows = summary_rows("R", "good", some_samples());
   write_summary_csv(p, rows);
   const std::string text = slurp(p);
-  EXPECT_EQ(text.substr(0, text.find('\n')), "variant,network,target_kind,quantity,n,min,q1,median,q3,max,mean,report_times,coverage");
+  EXPECT_EQ(text.substr(0, text.find('\n')),
+            "variant,network,target_kind,quantity,n,min,q1,median,q3,max,mean,report_times,coverage");
   // Unknown report times (none given): both columns empty.
   EXPECT_NE(text.find("\nR,good,teammate,twist,0,,,,,,,,\n"), std::string::npos) << text;
   const auto back = read_summary_csv(p);
@@ -165,17 +166,17 @@ TEST(Samples, BadSummaryCsvIsAnInputErrorNamingTheFile) {
   const std::string p = (d / "summary.csv").string();
   const std::string header = "variant,network,target_kind,quantity,n,min,q1,median,q3,max,mean\n";
   for (const std::string& body : std::vector<std::string>{
-           std::string(""),                                                       // empty
-           header + "R,good,self,pose,3,0.1,0.2,0.3,0.4,0.5,0.3",                 // truncated last line
-           header + "R,good,self,pose,3,0.1,0.2,0.3,0.4,0.5\n",                   // a cell short
-           header + "R,good,robot,pose,3,0.1,0.2,0.3,0.4,0.5,0.3\n",              // bad kind
-           header + "R,good,self,angle,3,0.1,0.2,0.3,0.4,0.5,0.3\n",              // bad quantity
-           header + "R,good,self,pose,2.5,0.1,0.2,0.3,0.4,0.5,0.3\n",             // n not a count
-           header + "R,good,self,pose,3,0.1,0.2,0.3,0.4,x,0.3\n",                 // not a number
-           header + "R,good,self,pose,3,0.1,0.2,0.3,0.4,nan,0.3\n",               // not finite
-           header + "R,good,self,pose,3,0.1,0.4,0.3,0.2,0.5,0.3\n",               // out of order
-           header + "R,good,self,pose,3,,,,,,\n",                                 // empty with n > 0
-           std::string("variant,network\nR,good\n"),                              // columns missing
+           std::string(""),                                            // empty
+           header + "R,good,self,pose,3,0.1,0.2,0.3,0.4,0.5,0.3",      // truncated last line
+           header + "R,good,self,pose,3,0.1,0.2,0.3,0.4,0.5\n",        // a cell short
+           header + "R,good,robot,pose,3,0.1,0.2,0.3,0.4,0.5,0.3\n",   // bad kind
+           header + "R,good,self,angle,3,0.1,0.2,0.3,0.4,0.5,0.3\n",   // bad quantity
+           header + "R,good,self,pose,2.5,0.1,0.2,0.3,0.4,0.5,0.3\n",  // n not a count
+           header + "R,good,self,pose,3,0.1,0.2,0.3,0.4,x,0.3\n",      // not a number
+           header + "R,good,self,pose,3,0.1,0.2,0.3,0.4,nan,0.3\n",    // not finite
+           header + "R,good,self,pose,3,0.1,0.4,0.3,0.2,0.5,0.3\n",    // out of order
+           header + "R,good,self,pose,3,,,,,,\n",                      // empty with n > 0
+           std::string("variant,network\nR,good\n"),                   // columns missing
        }) {
     write_bytes(p, body);
     expect_input_error_naming(p, [&] { read_summary_csv(p); });

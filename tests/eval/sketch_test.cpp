@@ -33,11 +33,21 @@ std::vector<float> data(int shape, std::size_t n, unsigned seed) {
   std::student_t_distribution<double> heavy(1.5);
   for (auto& x : xs) {
     switch (shape) {
-      case 0: x = static_cast<float>(lognormal(rng)); break;
-      case 1: x = static_cast<float>(uniform(rng)); break;
-      case 2: x = static_cast<float>(expo(rng)); break;
-      case 3: x = static_cast<float>(std::abs(heavy(rng)) * 0.1); break;  // heavy tail
-      default: x = (rng() % 4 == 0) ? 0.0f : static_cast<float>(expo(rng)); break;  // a quarter exact zeros
+      case 0:
+        x = static_cast<float>(lognormal(rng));
+        break;
+      case 1:
+        x = static_cast<float>(uniform(rng));
+        break;
+      case 2:
+        x = static_cast<float>(expo(rng));
+        break;
+      case 3:
+        x = static_cast<float>(std::abs(heavy(rng)) * 0.1);
+        break;  // heavy tail
+      default:
+        x = (rng() % 4 == 0) ? 0.0f : static_cast<float>(expo(rng));
+        break;  // a quarter exact zeros
     }
   }
   return xs;
@@ -80,7 +90,8 @@ TEST(Sketch, MergingGivesTheSketchOfAllSamplesInAnyOrderAndSplit) {
     for (std::size_t i = parts; i-- > 0;) backward.merge(pieces[i]);
     for (const QuantileSketch* m : {&forward, &backward}) {
       EXPECT_EQ(m->count(), whole.count());
-      for (double p : {0.0, 0.1, 0.25, 0.5, 0.75, 0.9, 1.0}) EXPECT_EQ(m->quantile(p), whole.quantile(p)) << parts << " " << p;
+      for (double p : {0.0, 0.1, 0.25, 0.5, 0.75, 0.9, 1.0})
+        EXPECT_EQ(m->quantile(p), whole.quantile(p)) << parts << " " << p;
       EXPECT_NEAR(m->summary().mean, whole.summary().mean, 1e-12 * whole.summary().mean);
     }
   }

@@ -112,7 +112,11 @@ namespace wmsim {
 namespace {
 
 SweepGrid two_axis_grid() {
-  return SweepGrid{{"S", "P"}, {"good"}, {2, 1}, {{"scenario", {"thesis", "real/ball"}}, {"sensors.vision.range", {"4", "8", "[1, 2]"}}}, {}};
+  return SweepGrid{{"S", "P"},
+                   {"good"},
+                   {2, 1},
+                   {{"scenario", {"thesis", "real/ball"}}, {"sensors.vision.range", {"4", "8", "[1, 2]"}}},
+                   {}};
 }
 
 TEST(SweepGrid, CellsAreTheProductOfTheAxesFirstAxisSlowest) {
@@ -139,7 +143,8 @@ TEST(SweepGrid, RunFoldersNameTheCellReadablyAndUniquely) {
   EXPECT_EQ(folders.size(), jobs.size());
   // A very long cell name is cut and keeps a hash, so it stays unique.
   const GridAxis longer{"x", {std::string(300, 'a') + "1", std::string(300, 'a') + "2"}};
-  const std::string a = cell_folder_name({longer}, {longer.values[0]}), b = cell_folder_name({longer}, {longer.values[1]});
+  const std::string a = cell_folder_name({longer}, {longer.values[0]}),
+                    b = cell_folder_name({longer}, {longer.values[1]});
   EXPECT_LE(a.size(), 200u);
   EXPECT_NE(a, b);
 }
@@ -212,7 +217,8 @@ TEST(SweepGrid, TheDefinitionFileRoundTripsAndNamesTheLineOfAnError) {
   }
   std::ofstream(dir / "sweep.yaml") << "variants: [S\n";
   EXPECT_THROW(read_sweep_definition(dir.string()), InputError);
-  std::ofstream(dir / "sweep.yaml") << "variants: [S]\nnetworks: [good]\nseeds: [1]\naxes: [{key: a, values: [1, 1]}]\n";
+  std::ofstream(dir / "sweep.yaml")
+      << "variants: [S]\nnetworks: [good]\nseeds: [1]\naxes: [{key: a, values: [1, 1]}]\n";
   EXPECT_THROW(read_sweep_definition(dir.string()), InputError);
 }
 
@@ -237,12 +243,14 @@ TEST(SweepGrid, AScenariosHashFollowsFromItsCellsTextAndTheSeed) {
   };
   const std::uint64_t cell = scenario_yaml_hash_unseeded(text("0", "period: 0.03\n"));
   for (std::uint64_t seed : {1ULL, 7ULL, 123456ULL, 18446744073709551615ULL}) {
-    EXPECT_EQ(scenario_yaml_hash(text(std::to_string(seed), "period: 0.03\n")), seeded_scenario_hash(cell, seed)) << seed;
+    EXPECT_EQ(scenario_yaml_hash(text(std::to_string(seed), "period: 0.03\n")), seeded_scenario_hash(cell, seed))
+        << seed;
   }
   EXPECT_NE(scenario_yaml_hash(text("1", "period: 0.03\n")), scenario_yaml_hash(text("2", "period: 0.03\n")));
   EXPECT_NE(scenario_yaml_hash(text("1", "period: 0.03\n")), scenario_yaml_hash(text("1", "period: 0.04\n")));
   // A seed elsewhere (a nested key) is part of the text, not the run's seed.
-  EXPECT_NE(scenario_yaml_hash_unseeded(text("0", "  seed: 3\n")), scenario_yaml_hash_unseeded(text("0", "  seed: 4\n")));
+  EXPECT_NE(scenario_yaml_hash_unseeded(text("0", "  seed: 3\n")),
+            scenario_yaml_hash_unseeded(text("0", "  seed: 4\n")));
 }
 
 TEST(SweepGrid, TheSummaryHasAColumnPerAxisAndPoolsEachCell) {
@@ -250,7 +258,8 @@ TEST(SweepGrid, TheSummaryHasAColumnPerAxisAndPoolsEachCell) {
   const auto jobs = fake_grid(dir);
   write_sweep_summary((dir / "summary.csv").string(), jobs, read_sweep_definition(dir.string()).axes);
   const std::string csv = slurp(dir / "summary.csv");
-  EXPECT_EQ(csv.substr(0, csv.find('\n')), "variant,network,k,target_kind,quantity,n,min,q1,median,q3,max,mean,report_times,coverage,made_by");
+  EXPECT_EQ(csv.substr(0, csv.find('\n')),
+            "variant,network,k,target_kind,quantity,n,min,q1,median,q3,max,mean,report_times,coverage,made_by");
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 2 * 3 * 6);
   EXPECT_NE(csv.find("\nR,good,0.5,self,pose,360,"), std::string::npos) << csv.substr(0, 300);
 }
@@ -279,15 +288,17 @@ TEST(SweepGrid, PoolingIsExactWithSamplesAndWithinTheBoundWithSketchesOnly) {
     EXPECT_EQ(s.n, e.n);
     EXPECT_EQ(s.min, e.min);
     EXPECT_EQ(s.max, e.max);
-    for (auto [a, b] : {std::pair{s.q1, e.q1}, {s.median, e.median}, {s.q3, e.q3}}) EXPECT_LE(std::abs(a - b), 0.005 * b);
+    for (auto [a, b] : {std::pair{s.q1, e.q1}, {s.median, e.median}, {s.q3, e.q3}})
+      EXPECT_LE(std::abs(a - b), 0.005 * b);
     EXPECT_NEAR(s.mean, e.mean, 1e-12 * e.mean);
   }
   // A sketch that disagrees with its run's summary.csv is refused.
   fs::copy_file(fs::path(runs[0]->run_dir()) / "errors.sketch", fs::path(runs[1]->run_dir()) / "errors.sketch",
                 fs::copy_options::overwrite_existing);
-  fake_run(SweepJob::alone((dir / "runs").string(), "S", "good", 2), 10, testing::unit_scale, runs[0]->run_dir() + "-other");
-  fs::copy_file(fs::path(runs[0]->run_dir() + "-other") / "errors.sketch", fs::path(runs[1]->run_dir()) / "errors.sketch",
-                fs::copy_options::overwrite_existing);
+  fake_run(SweepJob::alone((dir / "runs").string(), "S", "good", 2), 10, testing::unit_scale,
+           runs[0]->run_dir() + "-other");
+  fs::copy_file(fs::path(runs[0]->run_dir() + "-other") / "errors.sketch",
+                fs::path(runs[1]->run_dir()) / "errors.sketch", fs::copy_options::overwrite_existing);
   EXPECT_THROW(pool_runs(runs), InputError);
 }
 
@@ -378,12 +389,15 @@ TEST(OneAtATime, TheDefinitionKeepsItsDesignAndBaselines) {
       EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
     }
   };
-  refused("variants: [R]\nnetworks: [good]\nseeds: [1]\naxes:\n  - {key: a, values: [\"1\", \"2\"]}\ndesign: one_at_a_time\n",
-          "needs its 'baseline'");
+  refused(
+      "variants: [R]\nnetworks: [good]\nseeds: [1]\naxes:\n  - {key: a, values: [\"1\", \"2\"]}\ndesign: "
+      "one_at_a_time\n",
+      "needs its 'baseline'");
   refused("variants: [R]\nnetworks: [good]\nseeds: [1]\naxes: []\ndesign: sideways\n", "'sideways' is not allowed");
-  refused("variants: [R]\nnetworks: [good]\nseeds: [1]\naxes:\n  - {key: a, values: [\"1\", \"2\"], baseline: \"3\"}\n"
-          "design: one_at_a_time\n",
-          "the baseline value 3 is not one of its values");
+  refused(
+      "variants: [R]\nnetworks: [good]\nseeds: [1]\naxes:\n  - {key: a, values: [\"1\", \"2\"], baseline: \"3\"}\n"
+      "design: one_at_a_time\n",
+      "the baseline value 3 is not one of its values");
 }
 
 TEST(SweepIndex, ADefinedSweepWhoseRunsHaveNotStartedHasNone) {

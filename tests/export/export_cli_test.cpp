@@ -46,8 +46,8 @@ TEST(ExportCli, TheSameRunFolderGivesTheSameBytesWithEveryChannelOfItsFiles) {
   ASSERT_GT(fa.size(), 1000u);
   EXPECT_EQ(fa.substr(0, 8), std::string("\x89MCAP0\r\n", 8));
   const auto topics = summary_topics(fa);
-  for (const char* t : {"/scene", "/scene/estimates", "/tf", "/estimates/alpha/alpha", "/estimates/alpha/ball", "/errors/alpha/self/pose",
-                        "/errors/beta/ball/position", "/sensors/gamma", "/messages"}) {
+  for (const char* t : {"/scene", "/scene/estimates", "/tf", "/estimates/alpha/alpha", "/estimates/alpha/ball",
+                        "/errors/alpha/self/pose", "/errors/beta/ball/position", "/sensors/gamma", "/messages"}) {
     EXPECT_EQ(topics.count(t), 1u) << t;
   }
   // Level full has no particles.

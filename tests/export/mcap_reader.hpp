@@ -20,7 +20,8 @@ struct Cursor {
   std::uint64_t le(std::size_t n) {
     need(n);
     std::uint64_t v = 0;
-    for (std::size_t i = 0; i < n; ++i) v |= static_cast<std::uint64_t>(static_cast<unsigned char>(s[at + i])) << (8 * i);
+    for (std::size_t i = 0; i < n; ++i)
+      v |= static_cast<std::uint64_t>(static_cast<unsigned char>(s[at + i])) << (8 * i);
     at += n;
     return v;
   }
@@ -40,8 +41,8 @@ struct Cursor {
 
 struct Record {
   std::uint8_t op;
-  std::size_t offset;       ///< of the opcode, in the buffer walked
-  std::string_view body;    ///< the content
+  std::size_t offset;     ///< of the opcode, in the buffer walked
+  std::string_view body;  ///< the content
 };
 
 // The records of a run of records [begin, end) of `s`.

@@ -24,7 +24,8 @@ std::string small_file(std::size_t chunk_bytes, int messages, const std::string&
   const std::uint16_t b = w.add_channel(schema, "/b", "json");
   for (int i = 0; i < messages; ++i) {
     const std::string data = "{\"i\":" + std::to_string(i) + "}";
-    w.write_message(i % 3 == 2 ? b : a, 1000u * static_cast<std::uint64_t>(i), 1000u * static_cast<std::uint64_t>(i), data);
+    w.write_message(i % 3 == 2 ? b : a, 1000u * static_cast<std::uint64_t>(i), 1000u * static_cast<std::uint64_t>(i),
+                    data);
   }
   w.finish();
   return out.bytes();
@@ -47,7 +48,11 @@ TEST(McapWriter, AnEmptyFileIsMagicHeaderDataEndSummaryFooterMagicByteForByte) {
   EXPECT_EQ(f.substr(0, 8), kMagicBytes);
   EXPECT_EQ(f.substr(f.size() - 8), kMagicBytes);
   // Header: opcode 1, length 9 (two strings: "" and "L").
-  const std::string header("\x01\x09\0\0\0\0\0\0\0" "\0\0\0\0" "\x01\0\0\0L", 18);
+  const std::string header(
+      "\x01\x09\0\0\0\0\0\0\0"
+      "\0\0\0\0"
+      "\x01\0\0\0L",
+      18);
   EXPECT_EQ(f.substr(8, 18), header);
   // DataEnd: opcode 0x0F, length 4, the CRC of everything before it.
   Cursor c{f, 26};
@@ -103,8 +108,14 @@ TEST(McapWriter, MessageRecordLayoutInsideAChunk) {
   ASSERT_EQ(in.size(), 3u);  // Schema, Channel, Message
   EXPECT_EQ(in[0].op, 0x03);
   EXPECT_EQ(in[1].op, 0x04);
-  const std::string message("\x05\x18\0\0\0\0\0\0\0" "\x01\0" "\0\0\0\0" "\x08\x07\x06\x05\x04\x03\x02\x01"
-                            "\x07\0\0\0\0\0\0\0" "xy", 33);
+  const std::string message(
+      "\x05\x18\0\0\0\0\0\0\0"
+      "\x01\0"
+      "\0\0\0\0"
+      "\x08\x07\x06\x05\x04\x03\x02\x01"
+      "\x07\0\0\0\0\0\0\0"
+      "xy",
+      33);
   EXPECT_EQ(inner.substr(in[2].offset), message);
   // The message index points at the message inside the chunk's records.
   Cursor mi{data[2].body};

@@ -128,8 +128,8 @@ TEST(Opponents, DynamicOpponentsPush) {
   s.ball.start = {0.0, 3.0};
   s.ball.acceleration_variance = 0.0;
   World w(s);
-  w.set_target(0, {{0.5, 0.0}, 0.0}, true);              // alpha stands still
-  w.set_opponent_target(0, {{4.9, 0.0}, 0.0}, true);     // the opponent rams it
+  w.set_target(0, {{0.5, 0.0}, 0.0}, true);           // alpha stands still
+  w.set_opponent_target(0, {{4.9, 0.0}, 0.0}, true);  // the opponent rams it
   const Vec2 alpha_start = w.robot(0).pose.p;
   for (int i = 0; i < 400 && w.opponent_contacts(0) == 0; ++i) w.step();
   ASSERT_EQ(w.opponent_contacts(0), 1);

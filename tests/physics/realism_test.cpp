@@ -128,8 +128,8 @@ TEST(Realism, PushedRobotsWheelsDoNotSeeThePush) {
   s.ball.start = {0.0, 3.0};
   s.ball.acceleration_variance = 0.0;
   World w(s);
-  w.set_target(1, {{0.5, 0.0}, 0.0}, true);   // beta stands still
-  w.set_robot_velocity(0, {2.0, 0.0});        // alpha rams it
+  w.set_target(1, {{0.5, 0.0}, 0.0}, true);  // beta stands still
+  w.set_robot_velocity(0, {2.0, 0.0});       // alpha rams it
   w.set_target(0, {{4.9, 0.0}, 0.0}, true);
   const Pose2 beta_start = w.robot(1).pose;
   for (int i = 0; i < 200 && w.robot_contacts(1) == 0; ++i) w.step();
@@ -137,7 +137,7 @@ TEST(Realism, PushedRobotsWheelsDoNotSeeThePush) {
   for (int i = 0; i < 6; ++i) w.step();
   const Pose2 truth = between(beta_start, w.robot(1).pose);
   const Pose2 wheels = w.take_wheel_odometry(1);
-  EXPECT_GT(truth.p.x, 0.01);                     // beta was pushed ...
+  EXPECT_GT(truth.p.x, 0.01);                          // beta was pushed ...
   EXPECT_GT(truth.p.x - wheels.p.x, 0.8 * truth.p.x);  // ... and its wheels hardly saw it
 }
 

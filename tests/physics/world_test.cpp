@@ -29,7 +29,8 @@ TEST(World, TenMinutesStayInsideWallsAndWithinLimits) {
       const BodyState r = w.robot(i);
       ASSERT_LE(std::abs(r.pose.p.x) + s.robots.radius, hx) << "robot through a wall";
       ASSERT_LE(std::abs(r.pose.p.y) + s.robots.radius, hy) << "robot through a wall";
-      for (int j = 0; j < i; ++j) ASSERT_GE(norm(r.pose.p - w.robot(j).pose.p), 2 * s.robots.radius - 0.02) << "robots overlap";
+      for (int j = 0; j < i; ++j)
+        ASSERT_GE(norm(r.pose.p - w.robot(j).pose.p), 2 * s.robots.radius - 0.02) << "robots overlap";
       max_speed = std::max(max_speed, norm(r.velocity_in_field));
       max_omega = std::max(max_omega, std::abs(r.omega));
       // Acceleration over the period, except where a collision stop (a contact impulse) happened.

@@ -18,8 +18,10 @@ double covered_area(const Mesh& mesh, int w, int h) {
     const Vertex &a = v[t], &b = v[t + 1], &c = v[t + 2];
     const double area = (b.x - a.x) * (c.y - a.y) - (c.x - a.x) * (b.y - a.y);
     if (area == 0.0) continue;
-    const int x0 = static_cast<int>(std::floor(std::min({a.x, b.x, c.x}))), x1 = static_cast<int>(std::ceil(std::max({a.x, b.x, c.x})));
-    const int y0 = static_cast<int>(std::floor(std::min({a.y, b.y, c.y}))), y1 = static_cast<int>(std::ceil(std::max({a.y, b.y, c.y})));
+    const int x0 = static_cast<int>(std::floor(std::min({a.x, b.x, c.x}))),
+              x1 = static_cast<int>(std::ceil(std::max({a.x, b.x, c.x})));
+    const int y0 = static_cast<int>(std::floor(std::min({a.y, b.y, c.y}))),
+              y1 = static_cast<int>(std::ceil(std::max({a.y, b.y, c.y})));
     for (int y = std::max(y0, 0); y <= std::min(y1, h - 1); ++y)
       for (int x = std::max(x0, 0); x <= std::min(x1, w - 1); ++x) {
         const double px = x + 0.5, py = y + 0.5;
@@ -38,7 +40,8 @@ double covered_area(const Mesh& mesh, int w, int h) {
 }
 
 TEST(Mesh, CoverageIsBoxFilteredDistance) {
-  const float inside[4] = {0.0f, 0.0f, 5.0f, 0.0f}, edge[4] = {5.0f, 0.0f, 5.0f, 0.0f}, out[4] = {5.6f, 0.0f, 5.0f, 0.0f};
+  const float inside[4] = {0.0f, 0.0f, 5.0f, 0.0f}, edge[4] = {5.0f, 0.0f, 5.0f, 0.0f},
+              out[4] = {5.6f, 0.0f, 5.0f, 0.0f};
   EXPECT_FLOAT_EQ(coverage(ShapeKind::disc, inside), 1.0f);
   EXPECT_FLOAT_EQ(coverage(ShapeKind::disc, edge), 0.5f);
   EXPECT_FLOAT_EQ(coverage(ShapeKind::disc, out), 0.0f);

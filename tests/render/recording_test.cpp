@@ -70,10 +70,11 @@ TEST(Recording, OnlyTruthIsRequired) {
 TEST(Recording, ReadsCovariancesWhereEstimatesHaveThem) {
   const auto d = fresh_dir("rec_cov");
   write_text(d / "truth.csv", minimal_truth());
-  write_text(d / "estimates.csv",
-             "t,observer,object,x,y,theta,vx,vy,omega,cov_xx,cov_xy,cov_yy,cov_theta,cov_vxvx,cov_vxvy,cov_vyvy,cov_omega\n"
-             "0.000000,alpha,ball,1,2,0,0,0,0,0.04,0.01,0.09,,0,0,0,\n"
-             "0.030000,alpha,beta,1,2,0,0,0,0,,,,,,,,\n");
+  write_text(
+      d / "estimates.csv",
+      "t,observer,object,x,y,theta,vx,vy,omega,cov_xx,cov_xy,cov_yy,cov_theta,cov_vxvx,cov_vxvy,cov_vyvy,cov_omega\n"
+      "0.000000,alpha,ball,1,2,0,0,0,0,0.04,0.01,0.09,,0,0,0,\n"
+      "0.030000,alpha,beta,1,2,0,0,0,0,,,,,,,,\n");
   const Recording rec = read_recording(d.string(), Scenario{});
   ASSERT_TRUE(rec.has_covariances);
   const CovarianceTrack::Sample* c = rec.covariance(0, rec.ball()).at(0.01, 0.06);
@@ -82,7 +83,7 @@ TEST(Recording, ReadsCovariancesWhereEstimatesHaveThem) {
   EXPECT_DOUBLE_EQ(c->xy, 0.01);
   EXPECT_DOUBLE_EQ(c->yy, 0.09);
   EXPECT_EQ(rec.covariance(0, rec.ball()).at(0.2, 0.06), nullptr);  // too old
-  EXPECT_TRUE(rec.covariance(0, 1).empty());                         // empty cells: none reported
+  EXPECT_TRUE(rec.covariance(0, 1).empty());                        // empty cells: none reported
   // A recording from before the covariance columns reads as having none.
   write_text(d / "estimates.csv", "t,observer,object,x,y,theta,vx,vy,omega\n0.000000,alpha,ball,1,2,0,0,0,0\n");
   EXPECT_FALSE(read_recording(d.string(), Scenario{}).has_covariances);
@@ -114,15 +115,14 @@ TEST(Recording, ReadsTheOpponentsTruthTracksAndDetections) {
   write_text(d / "truth.csv", opponents_truth());
   // Alpha tracks two opponents at 0 s (rows out of id order), one at 0.03 s, none at 0.06 s; beta
   // one at 0.03 s, without covariance.
-  write_text(d / "estimates.csv",
-             std::string(kEstimatesHeader) +
-                 "0.000000,alpha,alpha,-2,0,0,0,0,0,0.01,0,0.01,0.001,0,0,0,0\n"
-                 "0.000000,alpha,opponent:7,3.1,1.4,0,0.5,-0.25,0,0.04,0.01,0.09,,1,0,1,\n"
-                 "0.000000,alpha,opponent:2,2.9,0.1,0,0,0,0,0.01,0,0.02,,1,0,1,\n"
-                 "0.030000,alpha,alpha,-2,0,0,0,0,0,0.01,0,0.01,0.001,0,0,0,0\n"
-                 "0.030000,alpha,opponent:7,3.2,1.3,0,0.5,-0.25,0,0.04,0.01,0.09,,1,0,1,\n"
-                 "0.030000,beta,opponent:1,3.0,0.0,0,,,0,,,,,,,,\n"
-                 "0.060000,alpha,alpha,-2,0,0,0,0,0,0.01,0,0.01,0.001,0,0,0,0\n");
+  write_text(d / "estimates.csv", std::string(kEstimatesHeader) +
+                                      "0.000000,alpha,alpha,-2,0,0,0,0,0,0.01,0,0.01,0.001,0,0,0,0\n"
+                                      "0.000000,alpha,opponent:7,3.1,1.4,0,0.5,-0.25,0,0.04,0.01,0.09,,1,0,1,\n"
+                                      "0.000000,alpha,opponent:2,2.9,0.1,0,0,0,0,0.01,0,0.02,,1,0,1,\n"
+                                      "0.030000,alpha,alpha,-2,0,0,0,0,0,0.01,0,0.01,0.001,0,0,0,0\n"
+                                      "0.030000,alpha,opponent:7,3.2,1.3,0,0.5,-0.25,0,0.04,0.01,0.09,,1,0,1,\n"
+                                      "0.030000,beta,opponent:1,3.0,0.0,0,,,0,,,,,,,,\n"
+                                      "0.060000,alpha,alpha,-2,0,0,0,0,0,0.01,0,0.01,0.001,0,0,0,0\n");
   write_text(d / "sensors.csv",
              "t,robot,kind,x,y,theta,true_x,true_y,true_theta\n"
              "0.000000,alpha,opponent,5.0,0.1,,5.0,0.0,\n"
@@ -163,7 +163,7 @@ TEST(Recording, ReadsTheOpponentsTruthTracksAndDetections) {
   r = latest_opponent_report(rec, 0, 0.07, 0.06);
   ASSERT_NE(r, nullptr);
   EXPECT_EQ(r->begin, r->end);
-  EXPECT_EQ(latest_opponent_report(rec, 0, 0.5, 0.06), nullptr);  // too old
+  EXPECT_EQ(latest_opponent_report(rec, 0, 0.5, 0.06), nullptr);   // too old
   EXPECT_EQ(latest_opponent_report(rec, 2, 0.03, 0.06), nullptr);  // gamma reported nothing
   // Beta's track without velocity and covariance.
   r = latest_opponent_report(rec, 1, 0.03, 0.06);
@@ -216,11 +216,14 @@ TEST(Recording, OpponentTruthErrorsNameTheOpponents) {
   // An unknown name lists them among the objects.
   msg = error(opponents_truth() + "0.990000,opp9,0,0,0,0,0,0\n");
   EXPECT_NE(msg.find("truth.csv:"), std::string::npos) << msg;
-  EXPECT_NE(msg.find("'opp9' is not one of the scenario's objects (alpha, beta, gamma, ball, opp1, opp2)"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("'opp9' is not one of the scenario's objects (alpha, beta, gamma, ball, opp1, opp2)"),
+            std::string::npos)
+      << msg;
   // Without opponents in the scenario their rows are not this run's.
   write_text(d / "truth.csv", opponents_truth());
   msg = error_of(d);
-  EXPECT_NE(msg.find("'opp1' is not one of the scenario's objects (alpha, beta, gamma, ball)"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("'opp1' is not one of the scenario's objects (alpha, beta, gamma, ball)"), std::string::npos)
+      << msg;
 }
 
 TEST(Recording, InterpolatesPosesTheShortWayRound) {
@@ -301,39 +304,50 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"not_a_number", "truth.csv", minimal_truth() + "1.5,alpha,zero,0,0,0,0,0\n", "'zero' is not a number"},
         BadCase{"infinite", "truth.csv", minimal_truth() + "1.5,alpha,inf,0,0,0,0,0\n", "not a finite number"},
         BadCase{"negative_time", "truth.csv", minimal_truth() + "-1.0,alpha,0,0,0,0,0,0\n", "negative"},
-        BadCase{"time_far_away", "truth.csv", minimal_truth() + "1e308,alpha,0,0,0,0,0,0\n", "is not one of the run's periods"},
-        BadCase{"time_between_periods", "truth.csv", minimal_truth() + "0.5,alpha,0,0,0,0,0,0\n", "is not one of the run's periods"},
+        BadCase{"time_far_away", "truth.csv", minimal_truth() + "1e308,alpha,0,0,0,0,0,0\n",
+                "is not one of the run's periods"},
+        BadCase{"time_between_periods", "truth.csv", minimal_truth() + "0.5,alpha,0,0,0,0,0,0\n",
+                "is not one of the run's periods"},
         BadCase{"unknown_robot", "truth.csv", minimal_truth() + "1.5,delta,0,0,0,0,0,0\n", "'delta' is not one of"},
         BadCase{"missing_column", "truth.csv", "t,object,x,y,theta\n0,alpha,0,0,0\n", "missing column 'vx'"},
-        BadCase{"empty", "truth.csv", "", "empty file"},
-        BadCase{"no_rows", "truth.csv", kTruthHeader, "no rows"},
+        BadCase{"empty", "truth.csv", "", "empty file"}, BadCase{"no_rows", "truth.csv", kTruthHeader, "no rows"},
         BadCase{"robot_absent", "truth.csv", std::string(kTruthHeader) + "0,alpha,0,0,0,0,0,0\n0,ball,0,0,0,0,0,0\n",
                 "no rows for robot 'beta'"},
         BadCase{"binary", "truth.csv", std::string("t,object\0\x01", 10) + "\n", "binary"},
-        BadCase{"estimate_observer", "estimates.csv", "t,observer,object,x,y,theta,vx,vy,omega\n0,ball,alpha,0,0,0,0,0,0\n",
+        BadCase{"estimate_observer", "estimates.csv",
+                "t,observer,object,x,y,theta,vx,vy,omega\n0,ball,alpha,0,0,0,0,0,0\n",
                 "'ball' is not one of the scenario's robots"},
         BadCase{"estimate_ragged", "estimates.csv", "t,observer,object,x,y,theta,vx,vy,omega\n0,alpha,alpha,0\n",
                 "row has 4 cells"},
-        BadCase{"track_id", "estimates.csv", std::string(kEstimatesHeader) + "0,alpha,opponent:x7,1,1,0,0,0,0,,,,,,,,\n",
+        BadCase{"track_id", "estimates.csv",
+                std::string(kEstimatesHeader) + "0,alpha,opponent:x7,1,1,0,0,0,0,,,,,,,,\n",
                 "estimates.csv:2: column 'object': 'opponent:x7' is not an opponent track"},
-        BadCase{"track_no_id", "estimates.csv", std::string(kEstimatesHeader) + "0,alpha,opponent:,1,1,0,0,0,0,,,,,,,,\n",
+        BadCase{"track_no_id", "estimates.csv",
+                std::string(kEstimatesHeader) + "0,alpha,opponent:,1,1,0,0,0,0,,,,,,,,\n",
                 "estimates.csv:2: column 'object': 'opponent:' is not an opponent track"},
-        BadCase{"track_negative_id", "estimates.csv", std::string(kEstimatesHeader) + "0,alpha,opponent:-3,1,1,0,0,0,0,,,,,,,,\n",
+        BadCase{"track_negative_id", "estimates.csv",
+                std::string(kEstimatesHeader) + "0,alpha,opponent:-3,1,1,0,0,0,0,,,,,,,,\n",
                 "estimates.csv:2: column 'object': 'opponent:-3' is not an opponent track"},
         BadCase{"track_position", "estimates.csv",
-                std::string(kEstimatesHeader) + "0,alpha,alpha,0,0,0,0,0,0,,,,,,,,\n0,alpha,opponent:3,nan,1,0,0,0,0,,,,,,,,\n",
+                std::string(kEstimatesHeader) +
+                    "0,alpha,alpha,0,0,0,0,0,0,,,,,,,,\n0,alpha,opponent:3,nan,1,0,0,0,0,,,,,,,,\n",
                 "estimates.csv:3: column 'x'"},
-        BadCase{"track_empty_position", "estimates.csv", std::string(kEstimatesHeader) + "0,alpha,opponent:3,1,,0,0,0,0,,,,,,,,\n",
+        BadCase{"track_empty_position", "estimates.csv",
+                std::string(kEstimatesHeader) + "0,alpha,opponent:3,1,,0,0,0,0,,,,,,,,\n",
                 "estimates.csv:2: column 'y'"},
-        BadCase{"track_velocity", "estimates.csv", std::string(kEstimatesHeader) + "0,alpha,opponent:3,1,1,0,inf,0,0,,,,,,,,\n",
+        BadCase{"track_velocity", "estimates.csv",
+                std::string(kEstimatesHeader) + "0,alpha,opponent:3,1,1,0,inf,0,0,,,,,,,,\n",
                 "estimates.csv:2: column 'vx': 'inf' is not a finite number"},
-        BadCase{"track_covariance", "estimates.csv", std::string(kEstimatesHeader) + "0,alpha,opponent:3,1,1,0,0,0,0,zero,0,1,,,,,\n",
+        BadCase{"track_covariance", "estimates.csv",
+                std::string(kEstimatesHeader) + "0,alpha,opponent:3,1,1,0,0,0,0,zero,0,1,,,,,\n",
                 "estimates.csv:2: column 'cov_xx'"},
         BadCase{"track_twice", "estimates.csv",
-                std::string(kEstimatesHeader) + "0,alpha,opponent:3,1,1,0,0,0,0,,,,,,,,\n0,beta,opponent:3,1,1,0,0,0,0,,,,,,,,\n"
-                                                "0,alpha,opponent:3,2,1,0,0,0,0,,,,,,,,\n",
+                std::string(kEstimatesHeader) +
+                    "0,alpha,opponent:3,1,1,0,0,0,0,,,,,,,,\n0,beta,opponent:3,1,1,0,0,0,0,,,,,,,,\n"
+                    "0,alpha,opponent:3,2,1,0,0,0,0,,,,,,,,\n",
                 "estimates.csv:4: column 'object': 'opponent:3' twice in alpha's report at t = 0 s"},
-        BadCase{"track_observer", "estimates.csv", std::string(kEstimatesHeader) + "0,opp1,opponent:3,1,1,0,0,0,0,,,,,,,,\n",
+        BadCase{"track_observer", "estimates.csv",
+                std::string(kEstimatesHeader) + "0,opp1,opponent:3,1,1,0,0,0,0,,,,,,,,\n",
                 "'opp1' is not one of the scenario's robots"},
         BadCase{"sensor_kind", "sensors.csv",
                 "t,robot,kind,x,y,theta,true_x,true_y,true_theta\n0,alpha,sonar,1,1,,1,1,\n", "'sonar'"},

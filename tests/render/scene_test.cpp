@@ -36,7 +36,9 @@ std::filesystem::path still_run(const std::string& name) {
   return d;
 }
 
-int distance(Rgba a, const std::uint8_t* p) { return std::abs(a.r - p[0]) + std::abs(a.g - p[1]) + std::abs(a.b - p[2]); }
+int distance(Rgba a, const std::uint8_t* p) {
+  return std::abs(a.r - p[0]) + std::abs(a.g - p[1]) + std::abs(a.b - p[2]);
+}
 
 struct Rendered {
   std::vector<std::uint8_t> rgb = std::vector<std::uint8_t>(kW * kH * 3);
@@ -58,7 +60,7 @@ TEST(Scene, MapsTheFieldIntoTheFrameBesideThePanel) {
   EXPECT_NEAR(centre.y, 360.0f, 0.5f);
   EXPECT_LT(centre.x, 640.0f);  // left of the frame's middle: the panel is on the right
   const Px up = painter.to_px({0.0, 1.0});
-  EXPECT_LT(up.y, centre.y);    // +y of the field points up the screen
+  EXPECT_LT(up.y, centre.y);  // +y of the field points up the screen
   const Px corner = painter.to_px({sc.field.wall_half_x(), sc.field.wall_half_y()});
   EXPECT_GT(corner.x, 0.0f);
   EXPECT_LT(corner.x, 1280.0f * 0.76f);
@@ -147,7 +149,7 @@ TEST(Scene, NullBackendDrawsMoreForRicherRecordings) {
   const std::size_t n_focus = shapes(full_dir, 1, &dots_focus);
   EXPECT_GT(n_bare, 50u);  // field, legend, robots
   EXPECT_GT(n_full, n_bare + 50);
-  EXPECT_LT(n_focus, n_full);  // detections of the focused robot only
+  EXPECT_LT(n_focus, n_full);          // detections of the focused robot only
   EXPECT_EQ(dots_all, 3u * 4u * 60u);  // every filter's latest cloud
   EXPECT_EQ(dots_focus, dots_all);     // clouds stay, faded, for the robots out of focus
 }
@@ -252,8 +254,10 @@ TEST(SceneInbox, MatchesTheDefinitionOnARandomTraffic) {
       const MessageRow& m = rec.messages[i];
       if (m.receiver != robot || m.sent_t > t) continue;
       const double e = m.delivered ? m.sent_t + m.latency_s : m.sent_t;
-      if (m.delivered && t < e) want_waiting.push_back(i);
-      else if (e >= t - lookback) want_done.push_back({i, e});
+      if (m.delivered && t < e)
+        want_waiting.push_back(i);
+      else if (e >= t - lookback)
+        want_done.push_back({i, e});
     }
     std::sort(want_done.begin(), want_done.end(),
               [](const InboxEvent& a, const InboxEvent& b) { return a.t != b.t ? a.t > b.t : a.message > b.message; });
@@ -297,7 +301,8 @@ TEST(SceneInbox, TheFocusPanelListsWaitingArrivedAndLostMessages) {
   ScenePainter beta_painter(sc, rec, beta, {1, 1.0, "run"});
   beta_painter.draw_static();
   beta_painter.draw_frame(0.36);
-  expect_in_order(beta.frame_texts(), {"260 ms", "MESSAGES TO beta", "1 in flight  \xC2\xB7  oldest 260 ms", "none received yet"});
+  expect_in_order(beta.frame_texts(),
+                  {"260 ms", "MESSAGES TO beta", "1 in flight  \xC2\xB7  oldest 260 ms", "none received yet"});
 }
 
 TEST(Scene, EveryCovarianceDrawsAnEllipseEvenASingularOne) {
@@ -351,7 +356,8 @@ std::filesystem::path match_run(const std::string& name, bool estimates = true) 
   }
   write_text(d / "truth.csv", truth);
   if (!estimates) return d;
-  std::string e = "t,observer,object,x,y,theta,vx,vy,omega,cov_xx,cov_xy,cov_yy,cov_theta,cov_vxvx,cov_vxvy,cov_vyvy,cov_omega\n";
+  std::string e =
+      "t,observer,object,x,y,theta,vx,vy,omega,cov_xx,cov_xy,cov_yy,cov_theta,cov_vxvx,cov_vxvy,cov_vyvy,cov_omega\n";
   for (const char* t : {"0.480000", "0.510000"}) {
     const std::string row = std::string(t) + ",";
     e += row + "alpha,self,-2.0,0.0,0.0,0,0,0,0.01,0,0.01,0.001,0,0,0,0\n";

@@ -34,7 +34,7 @@ inline Vec2 estimate_error(int observer, int object, double t) {
 }
 
 struct RunContent {
-  double duration = 2.0;    ///< s
+  double duration = 2.0;  ///< s
   bool estimates = true;
   bool sensors = true;
   bool messages = true;
@@ -102,7 +102,8 @@ inline void write_run(const fs::path& dir, const Scenario& sc, const RunContent&
     w.commit();
   }
   if (c.messages) {
-    CsvWriter w((dir / "messages.csv").string(), {"sent_t", "sender", "receiver", "network_state", "delivered", "latency"});
+    CsvWriter w((dir / "messages.csv").string(),
+                {"sent_t", "sender", "receiver", "network_state", "delivered", "latency"});
     int count = 0;
     for (int s = 0; s <= steps; ++s) {
       const double t = s * sc.period;
@@ -114,7 +115,10 @@ inline void write_run(const fs::path& dir, const Scenario& sc, const RunContent&
           const bool lost = bad ? (count % 3 == 0) : (count % 20 == 0);
           ++count;
           w.cell(t).cell(team[a].name).cell(team[b].name).cell(bad ? "bad" : "good").cell(lost ? 0 : 1);
-          if (lost) w.empty(); else w.cell(bad ? 0.25 : 0.035);
+          if (lost)
+            w.empty();
+          else
+            w.cell(bad ? 0.25 : 0.035);
           w.end_row();
         }
     }
@@ -153,9 +157,11 @@ inline std::string read_text(const fs::path& p) {
 // ffprobe's view of a video's first stream: codec_name, pix_fmt, width, height, nb_read_frames,
 // color_space, color_range, and the container's duration; empty when ffprobe fails.
 inline std::map<std::string, std::string> probe(const fs::path& video) {
-  const std::string cmd = "ffprobe -v error -select_streams v:0 -count_frames -show_entries "
-                          "stream=codec_name,pix_fmt,width,height,nb_read_frames,color_space,color_range:format=duration "
-                          "-of default=noprint_wrappers=1 '" + video.string() + "' 2>&1";
+  const std::string cmd =
+      "ffprobe -v error -select_streams v:0 -count_frames -show_entries "
+      "stream=codec_name,pix_fmt,width,height,nb_read_frames,color_space,color_range:format=duration "
+      "-of default=noprint_wrappers=1 '" +
+      video.string() + "' 2>&1";
   std::map<std::string, std::string> out;
   FILE* p = popen(cmd.c_str(), "r");
   if (!p) return out;

@@ -130,8 +130,8 @@ TEST(Video, TakesRgbaFramesInPlace) {
   EXPECT_EQ(p["color_space"], "bt709");
   for (const int k : {0, 7, 19}) {
     const std::string png = (d / ("f" + std::to_string(k) + ".png")).string();
-    const std::string cmd = "ffmpeg -v error -y -i '" + path + "' -vf 'select=eq(n\\," + std::to_string(k) +
-                            ")' -frames:v 1 '" + png + "'";
+    const std::string cmd =
+        "ffmpeg -v error -y -i '" + path + "' -vf 'select=eq(n\\," + std::to_string(k) + ")' -frames:v 1 '" + png + "'";
     ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
     const RgbImage img = read_png(png);
     for (int c = 0; c < 3; ++c) EXPECT_NEAR(img.at(32, 24)[c], 10 * k, 3) << "frame " << k;

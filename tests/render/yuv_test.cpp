@@ -47,7 +47,9 @@ TEST(Yuv, ReferenceValuesOfBt709LimitedRange) {
 TEST(Yuv, GreysAreExact) {
   for (int v = 0; v < 256; ++v) {
     const int w = 4, h = 2;
-    const auto rgba = frame(w, h, [&](int, int) { return std::array<std::uint8_t, 3>{std::uint8_t(v), std::uint8_t(v), std::uint8_t(v)}; });
+    const auto rgba = frame(w, h, [&](int, int) {
+      return std::array<std::uint8_t, 3>{std::uint8_t(v), std::uint8_t(v), std::uint8_t(v)};
+    });
     std::vector<std::uint8_t> out(w * h * 3 / 2);
     rgba_to_i420(rgba, w, h, out);
     for (int i = 0; i < w * h; ++i) ASSERT_EQ(out[i], rounded(to_ycbcr(v, v, v).y)) << "grey " << v;
@@ -82,7 +84,8 @@ TEST(Yuv, WithinOneOfTheReference) {
         for (int dx = 0; dx < 2; ++dx)
           for (int k = 0; k < 3; ++k) m[k] += colours[static_cast<std::size_t>(2 * y + dy) * w + 2 * x + dx][k] / 4.0;
       const Ycbcr ref = to_ycbcr(m[0], m[1], m[2]);
-      const int dcb = std::abs(cb[y * (w / 2) + x] - rounded(ref.cb)), dcr = std::abs(cr[y * (w / 2) + x] - rounded(ref.cr));
+      const int dcb = std::abs(cb[y * (w / 2) + x] - rounded(ref.cb)),
+                dcr = std::abs(cr[y * (w / 2) + x] - rounded(ref.cr));
       ASSERT_LE(dcb, 1) << x << "," << y;
       ASSERT_LE(dcr, 1) << x << "," << y;
       off_by_one += dcb + dcr;

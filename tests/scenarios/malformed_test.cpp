@@ -91,7 +91,8 @@ TEST_F(Generated, DeepNesting) {
   const std::string deep = "duration: " + std::string(100000, '[') + std::string(100000, ']') + "\n";
   EXPECT_NE(refusal(write("deep.yaml", deep)).find("nesting too deep"), std::string::npos);
   std::string maps = "robots:\n";
-  for (int i = 0; i < 1000; ++i) maps += std::string(static_cast<std::size_t>(1 + i), ' ') + "k" + std::to_string(i) + ":\n";
+  for (int i = 0; i < 1000; ++i)
+    maps += std::string(static_cast<std::size_t>(1 + i), ' ') + "k" + std::to_string(i) + ":\n";
   EXPECT_NE(refusal(write("deep_maps.yaml", maps)).find("nesting too deep"), std::string::npos);
 }
 

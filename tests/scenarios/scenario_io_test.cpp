@@ -73,7 +73,8 @@ TEST(ScenarioIo, WrittenScenarioLoadsBackIdentically) {
 }
 
 TEST(ScenarioIo, PluginsSectionsAreReadWrittenSetAndLocated) {
-  const Scenario s = load_scenario_text("duration: 2\nplugins:\n  EKF:\n    gain: 0.5\n    modes: [a, b]\n  Other: {}\n", "p.yaml");
+  const Scenario s =
+      load_scenario_text("duration: 2\nplugins:\n  EKF:\n    gain: 0.5\n    modes: [a, b]\n  Other: {}\n", "p.yaml");
   ASSERT_EQ(s.plugins.size(), 2u);
   EXPECT_EQ(s.plugins.at("EKF").at("gain"), "0.5");
   EXPECT_EQ(s.plugins.at("EKF").at("modes"), "[a, b]");
@@ -94,8 +95,10 @@ TEST(ScenarioIo, PluginsSectionsAreReadWrittenSetAndLocated) {
   EXPECT_EQ(scenario_value_yaml(t, "plugins.EKF.gain"), "2");
   // Shapes a plugin's section cannot have, with where they are.
   EXPECT_CONTAINS(load_error("plugins: [1, 2]\n"), "test.yaml:1:10: plugins: expected a mapping of plugin names");
-  EXPECT_CONTAINS(load_error("plugins:\n  EKF: 3\n"), "test.yaml:2:8: plugins.EKF: expected a mapping of the plugin's keys");
-  EXPECT_CONTAINS(load_error("plugins:\n  EKF:\n    g: {x: 1}\n"), "test.yaml:3:8: plugins.EKF.g: expected a value or a list of values");
+  EXPECT_CONTAINS(load_error("plugins:\n  EKF: 3\n"),
+                  "test.yaml:2:8: plugins.EKF: expected a mapping of the plugin's keys");
+  EXPECT_CONTAINS(load_error("plugins:\n  EKF:\n    g: {x: 1}\n"),
+                  "test.yaml:3:8: plugins.EKF.g: expected a value or a list of values");
   EXPECT_CONTAINS(load_error("plugins:\n  bad-name:\n    g: 1\n"), "is not a plugin's name");
   EXPECT_CONTAINS(override_error("plugins.EKF.g.h=1"), "a plugin's parameter has no keys below it");
 }
@@ -157,7 +160,8 @@ TEST(ScenarioIo, OutOfRangeAndNonFinite) {
   EXPECT_CONTAINS(load_error("duration: .inf\n"), "finite");
   EXPECT_CONTAINS(load_error("duration: 1e300\n"), "out of range");
   EXPECT_CONTAINS(load_error("duration: 1e999\n"), "not a finite number");
-  EXPECT_CONTAINS(load_error("network:\n  bad:\n    loss: 1.5\n"), "network.bad.loss: 1.5 is out of range; allowed: [0, 1]");
+  EXPECT_CONTAINS(load_error("network:\n  bad:\n    loss: 1.5\n"),
+                  "network.bad.loss: 1.5 is out of range; allowed: [0, 1]");
   EXPECT_CONTAINS(load_error("network:\n  good:\n    latency_sd: -0.01\n"), "network.good.latency_sd");
   EXPECT_CONTAINS(load_error("sensors:\n  vision:\n    team_misread_probability: 1.5\n"),
                   "sensors.vision.team_misread_probability: 1.5 is out of range; allowed: [0, 1]");
@@ -184,9 +188,11 @@ TEST(ScenarioIo, MissingAndTooLargeFiles) {
 
 TEST(ScenarioIo, CrossFieldChecks) {
   EXPECT_CONTAINS(load_error("physics_step: 0.007\n"), "physics_step: 0.007 does not divide the period 0.03");
-  EXPECT_CONTAINS(load_error("robots:\n  team:\n    - {name: a, start: [0, 0, 0]}\n    - {name: a, start: [2, 0, 0]}\n"),
-                  "robots.team[1].name: 'a' is the name of robots.team[0] too");
-  const std::string overlap = load_error("robots:\n  team:\n    - {name: a, start: [1, 1, 0]}\n    - {name: b, start: [1.2, 1, 0]}\n");
+  EXPECT_CONTAINS(
+      load_error("robots:\n  team:\n    - {name: a, start: [0, 0, 0]}\n    - {name: a, start: [2, 0, 0]}\n"),
+      "robots.team[1].name: 'a' is the name of robots.team[0] too");
+  const std::string overlap =
+      load_error("robots:\n  team:\n    - {name: a, start: [1, 1, 0]}\n    - {name: b, start: [1.2, 1, 0]}\n");
   EXPECT_CONTAINS(overlap, "test.yaml:4:17");
   EXPECT_CONTAINS(overlap, "centres 0.2 m apart");
   EXPECT_CONTAINS(overlap, "robots.team[1].start: overlaps robots.team[0]");
@@ -196,8 +202,10 @@ TEST(ScenarioIo, CrossFieldChecks) {
   EXPECT_CONTAINS(load_error("robots:\n  team:\n    - {start: [0, 0, 0]}\n"), "robots.team[0].name");
   EXPECT_CONTAINS(load_error("sensors:\n  vision:\n    landmarks: [[0, 0], [7, 0]]\n"),
                   "sensors.vision.landmarks[1]: [7, 0] is outside the walls");
-  EXPECT_CONTAINS(load_error("network:\n  good:\n    latency_mean: 0.01\n"), "network.good.latency_mean: 0.01 must exceed latency_min 0.02");
-  EXPECT_CONTAINS(load_error("ball:\n  start: [-2, 0]\n"), "ball.start: [-2, 0] overlaps robots.team[0] (its start [-2, 0]; ");
+  EXPECT_CONTAINS(load_error("network:\n  good:\n    latency_mean: 0.01\n"),
+                  "network.good.latency_mean: 0.01 must exceed latency_min 0.02");
+  EXPECT_CONTAINS(load_error("ball:\n  start: [-2, 0]\n"),
+                  "ball.start: [-2, 0] overlaps robots.team[0] (its start [-2, 0]; ");
 }
 
 TEST(ScenarioIo, Overrides) {
@@ -309,8 +317,8 @@ TEST(Opponents, KeysLeftOutTakeTheRobotsValues) {
 }
 
 TEST(Opponents, OverridesApplyToTheLoadedValues) {
-  Scenario s = load_scenario_text("robots:\n  max_speed: 1.5\nopponents:\n  team:\n    - {name: opp1, start: [3, 0, 0]}\n",
-                                  "o.yaml");
+  Scenario s = load_scenario_text(
+      "robots:\n  max_speed: 1.5\nopponents:\n  team:\n    - {name: opp1, start: [3, 0, 0]}\n", "o.yaml");
   apply_override(s, "opponents.max_acceleration=1");
   apply_override(s, "opponents.team.0.name=rival");
   apply_override(s, "opponents.team[0].start=[2, -2, 0.5]");
@@ -353,10 +361,12 @@ std::string with_opponents(const std::string& team, const std::string& more = ""
 }
 
 TEST(Opponents, ValidationCoversBothTeams) {
-  const std::string dup = load_error(with_opponents("    - {name: opp1, start: [3, 0, 0]}\n    - {name: gamma, start: [3, 1, 0]}\n"));
+  const std::string dup =
+      load_error(with_opponents("    - {name: opp1, start: [3, 0, 0]}\n    - {name: gamma, start: [3, 1, 0]}\n"));
   EXPECT_CONTAINS(dup, "test.yaml:4:8: opponents.team[1].name: 'gamma' is the name of robots.team[2] too");
-  EXPECT_CONTAINS(load_error(with_opponents("    - {name: opp1, start: [3, 0, 0]}\n    - {name: opp1, start: [3, 1, 0]}\n")),
-                  "opponents.team[1].name: 'opp1' is the name of opponents.team[0] too");
+  EXPECT_CONTAINS(
+      load_error(with_opponents("    - {name: opp1, start: [3, 0, 0]}\n    - {name: opp1, start: [3, 1, 0]}\n")),
+      "opponents.team[1].name: 'opp1' is the name of opponents.team[0] too");
   EXPECT_CONTAINS(load_error(with_opponents("    - {name: ball, start: [3, 0, 0]}\n")),
                   "opponents.team[0].name: 'ball' is not allowed");
   // A robot's name taken by an opponent listed in the file before the robots: the robot is first.
@@ -365,47 +375,57 @@ TEST(Opponents, ValidationCoversBothTeams) {
                   "test.yaml:3:8: opponents.team[0].name: 'delta' is the name of robots.team[0] too");
 
   const std::string overlap = load_error(with_opponents("    - {name: opp1, start: [1.2, 1.5, 0]}\n"));
-  EXPECT_CONTAINS(overlap, "test.yaml:3:20: opponents.team[0].start: overlaps robots.team[1] (centres 0.2 m apart, less than two radii 0.5 m)");
-  EXPECT_CONTAINS(load_error(with_opponents("    - {name: opp1, start: [1.4, 1.5, 0]}\n", "  radius: 0.2\n")),
-                  "opponents.team[0].start: overlaps robots.team[1] (centres 0.4 m apart, less than their radii summed, 0.45 m)");
-  EXPECT_CONTAINS(load_error(with_opponents("    - {name: opp1, start: [3, 0, 0]}\n    - {name: opp2, start: [3, 0.4, 0]}\n")),
-                  "opponents.team[1].start: overlaps opponents.team[0]");
+  EXPECT_CONTAINS(overlap,
+                  "test.yaml:3:20: opponents.team[0].start: overlaps robots.team[1] (centres 0.2 m apart, less than "
+                  "two radii 0.5 m)");
+  EXPECT_CONTAINS(
+      load_error(with_opponents("    - {name: opp1, start: [1.4, 1.5, 0]}\n", "  radius: 0.2\n")),
+      "opponents.team[0].start: overlaps robots.team[1] (centres 0.4 m apart, less than their radii summed, 0.45 m)");
+  EXPECT_CONTAINS(
+      load_error(with_opponents("    - {name: opp1, start: [3, 0, 0]}\n    - {name: opp2, start: [3, 0.4, 0]}\n")),
+      "opponents.team[1].start: overlaps opponents.team[0]");
   // The file moved the opponent onto the ball, and left the ball where it was: the opponent is blamed.
   EXPECT_CONTAINS(load_error(with_opponents("    - {name: opp1, start: [0.3, 0, 0]}\n")),
                   "opponents.team[0].start: [0.3, 0] overlaps the ball at ball.start [0, 0] (centres 0.3 m apart");
 
   EXPECT_CONTAINS(load_error(with_opponents("    - {name: opp1, start: [5.3, 0, 0]}\n", "  radius: 0.3\n")),
-                  "test.yaml:4:20: opponents.team[0].start: [5.3, 0] puts the robot (radius 0.3) through the walls at x = +-5.5, y = +-4");
-  EXPECT_NO_THROW(load_scenario_text(with_opponents("    - {name: opp1, start: [5.3, 0, 0]}\n", "  radius: 0.2\n"), "test.yaml"));
+                  "test.yaml:4:20: opponents.team[0].start: [5.3, 0] puts the robot (radius 0.3) through the walls at "
+                  "x = +-5.5, y = +-4");
+  EXPECT_NO_THROW(
+      load_scenario_text(with_opponents("    - {name: opp1, start: [5.3, 0, 0]}\n", "  radius: 0.2\n"), "test.yaml"));
 
   std::string crowd;
   for (int i = 0; i < 65; ++i)
     crowd += "    - {name: o" + std::to_string(i) + ", start: [" + std::to_string(-4.8 + 0.6 * (i % 17)) + ", " +
              std::to_string(-3.3 + 0.6 * (i / 17)) + ", 0]}\n";
-  EXPECT_CONTAINS(load_error(with_opponents(crowd, "  radius: 0.1\n")), "test.yaml:3:3: opponents.team: 65 opponents; allowed: 0 to 64");
+  EXPECT_CONTAINS(load_error(with_opponents(crowd, "  radius: 0.1\n")),
+                  "test.yaml:3:3: opponents.team: 65 opponents; allowed: 0 to 64");
   EXPECT_NO_THROW(load_scenario_text("opponents:\n  team: []\n", "test.yaml"));
 
-  EXPECT_CONTAINS(load_error(with_opponents("    - {name: opp1, start: [3, 0, 0]}\n", "  planner:\n    target_margin: 4\n")),
-                  "opponents.planner.target_margin: leaves no room for targets inside the walls");
+  EXPECT_CONTAINS(
+      load_error(with_opponents("    - {name: opp1, start: [3, 0, 0]}\n", "  planner:\n    target_margin: 4\n")),
+      "opponents.planner.target_margin: leaves no room for targets inside the walls");
   // Without a team the opponents' parameters need no room: a small field stays valid.
-  EXPECT_NO_THROW(load_scenario_text("field: {length: 1, width: 1, wall_margin: 0.2}\n"
-                                     "robots:\n  radius: 0.1\n  planner: {target_margin: 0.1}\n  team:\n"
-                                     "    - {name: a, start: [0.3, 0.3, 0]}\nsensors: {vision: {landmarks: []}}\n",
-                                     "test.yaml"));
+  EXPECT_NO_THROW(
+      load_scenario_text("field: {length: 1, width: 1, wall_margin: 0.2}\n"
+                         "robots:\n  radius: 0.1\n  planner: {target_margin: 0.1}\n  team:\n"
+                         "    - {name: a, start: [0.3, 0.3, 0]}\nsensors: {vision: {landmarks: []}}\n",
+                         "test.yaml"));
   EXPECT_CONTAINS(load_error("opponents:\n  max_sped: 1\n"), "test.yaml:2:3: opponents.max_sped: unknown key");
   EXPECT_CONTAINS(load_error("opponents:\n  radius: -1\n"), "test.yaml:2:11: opponents.radius: -1 is out of range");
 }
 
 TEST(Opponents, EventsMayNameAnOpponent) {
   const std::string team = "    - {name: opp1, start: [3, 0, 0]}\n";
-  EXPECT_NO_THROW(load_scenario_text(with_opponents(team) + "events:\n  - {t: 1, kind: teleport, object: opp1, to: [-3, 2, 0]}\n",
-                                     "test.yaml"));
+  EXPECT_NO_THROW(load_scenario_text(
+      with_opponents(team) + "events:\n  - {t: 1, kind: teleport, object: opp1, to: [-3, 2, 0]}\n", "test.yaml"));
   EXPECT_CONTAINS(load_error(with_opponents(team) + "events:\n  - {t: 1, kind: hide, object: opp2, duration: 1}\n"),
                   "events[0].object: 'opp2' is not a robot of either team or ball");
   // The teleport's bounds are the opponent's own radius.
   const std::string to_edge = "events:\n  - {t: 1, kind: teleport, object: opp1, to: [5.2, 0, 0]}\n";
   EXPECT_NO_THROW(load_scenario_text(with_opponents(team, "  radius: 0.2\n") + to_edge, "test.yaml"));
-  EXPECT_CONTAINS(load_error(with_opponents(team, "  radius: 0.4\n") + to_edge), "events[0].to: [5.2, 0] is outside the walls");
+  EXPECT_CONTAINS(load_error(with_opponents(team, "  radius: 0.4\n") + to_edge),
+                  "events[0].to: [5.2, 0] is outside the walls");
 }
 
 }  // namespace

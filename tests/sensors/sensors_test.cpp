@@ -158,7 +158,8 @@ TEST(Sensors, LandmarksAreUnlabeledAndShuffled) {
     sensors.read(i, b.robots, b.ball, b.frame, b.truth);
     same_first += b.truth.landmarks.at(0) == first;
     // Measured and true stay paired: each measurement is near its truth.
-    for (std::size_t k = 0; k < b.truth.landmarks.size(); ++k) EXPECT_LT(norm(b.frame.landmarks[k] - b.truth.landmarks[k]), 0.6);
+    for (std::size_t k = 0; k < b.truth.landmarks.size(); ++k)
+      EXPECT_LT(norm(b.frame.landmarks[k] - b.truth.landmarks[k]), 0.6);
   }
   EXPECT_LT(same_first, 100);
 }
@@ -296,7 +297,8 @@ TEST(Sensors, TeamColourMisreadsSwapTheLists) {
   EXPECT_EQ(b.frame.opponents.size(), 2u);  // the two teammates, read as opponents
   for (const Vec2& t : b.truth.opponents) {
     bool teammate = false;
-    for (int j = 1; j < 3; ++j) teammate |= norm(t - relative_position(b.robots[0].pose, b.robots[static_cast<std::size_t>(j)].pose.p)) < 1e-12;
+    for (int j = 1; j < 3; ++j)
+      teammate |= norm(t - relative_position(b.robots[0].pose, b.robots[static_cast<std::size_t>(j)].pose.p)) < 1e-12;
     EXPECT_TRUE(teammate);
   }
   // At 0.25, about a quarter of 4 x 20000 sightings change lists (5-sigma bound of a binomial).
@@ -307,7 +309,8 @@ TEST(Sensors, TeamColourMisreadsSwapTheLists) {
   for (int i = 0; i < n; ++i) {
     b.read(sometimes, i);
     for (const Vec2& t : b.truth.opponents) {
-      for (int j = 1; j < 3; ++j) swapped += norm(t - relative_position(b.robots[0].pose, b.robots[static_cast<std::size_t>(j)].pose.p)) < 1e-12;
+      for (int j = 1; j < 3; ++j)
+        swapped += norm(t - relative_position(b.robots[0].pose, b.robots[static_cast<std::size_t>(j)].pose.p)) < 1e-12;
     }
     for (const Vec2& t : b.truth.teammates) {
       for (const BodyState& o : b.opponents) swapped += norm(t - relative_position(b.robots[0].pose, o.pose.p)) < 1e-12;

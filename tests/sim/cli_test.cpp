@@ -46,8 +46,11 @@ TEST(Cli, RunWritesScenarioAndTruthDeterministically) {
 
 TEST(Cli, ResolvedScenarioReproducesTheRun) {
   const auto d = fresh_dir("reproduce");
-  ASSERT_EQ(wmsim("run --duration 3 --seed 7 --set robots.max_speed=1.2 --record errors --out " + (d / "a").string()).status, 0);
-  ASSERT_EQ(wmsim("run " + (d / "a" / "scenario.yaml").string() + " --record errors --out " + (d / "b").string()).status, 0);
+  ASSERT_EQ(
+      wmsim("run --duration 3 --seed 7 --set robots.max_speed=1.2 --record errors --out " + (d / "a").string()).status,
+      0);
+  ASSERT_EQ(
+      wmsim("run " + (d / "a" / "scenario.yaml").string() + " --record errors --out " + (d / "b").string()).status, 0);
   EXPECT_EQ(slurp(d / "a" / "truth.csv"), slurp(d / "b" / "truth.csv"));
   EXPECT_EQ(slurp(d / "a" / "scenario.yaml"), slurp(d / "b" / "scenario.yaml"));
 }
@@ -90,7 +93,8 @@ TEST_P(CliBadInput, ExitsTwoWithMessageAndWritesNothing) {
 INSTANTIATE_TEST_SUITE_P(
     Cases, CliBadInput,
     ::testing::Values(
-        BadCase{"unknown_key", "duration: 3\nbal:\n  radius: 0.1\n", "run %F --out %O", "scenario.yaml:2:1: bal: unknown key"},
+        BadCase{"unknown_key", "duration: 3\nbal:\n  radius: 0.1\n", "run %F --out %O",
+                "scenario.yaml:2:1: bal: unknown key"},
         BadCase{"duplicated_key", "duration: 3\nduration: 4\n", "run %F --out %O", "duration: duplicated key"},
         BadCase{"wrong_type", "duration: long\n", "run %F --out %O", "duration: expected a number, got 'long'"},
         BadCase{"negative_duration", "duration: -1\n", "run %F --out %O", "duration: -1 is out of range"},
@@ -103,7 +107,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"bad_duration", nullptr, "run --duration -3 --out %O", "--duration -3: duration: -3 is out of range"},
         BadCase{"bad_network", nullptr, "run --network awful --out %O", "one of good, medium, bad or custom"},
         BadCase{"bad_variant", nullptr, "run --variant Z --out %O", "--variant Z"},
-        BadCase{"bad_record", nullptr, "run --record everything --out %O", "--record: 'everything' is not a record level"},
+        BadCase{"bad_record", nullptr, "run --record everything --out %O",
+                "--record: 'everything' is not a record level"},
         BadCase{"bad_set", nullptr, "run --set robots.radius=-1 --out %O", "robots.radius: -1 is out of range"},
         BadCase{"two_scenarios", nullptr, "run a.yaml b.yaml --out %O", "at most one scenario"},
         BadCase{"repeated_option", nullptr, "run --seed 1 --seed 2 --out %O", "--seed given more than once"},
@@ -113,7 +118,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"second_document", "duration: 10\n---\nduration: 20\n", "run %F --out %O",
                 "scenario.yaml:2:1: a second YAML document"},
         BadCase{"shorter_than_a_period", nullptr, "run --duration 1e-9 --out %O", "shorter than one period"},
-        BadCase{"bad_variant_in_list", nullptr, "sweep --variants P,ZZ --seeds 1 --out %O", "--variants ZZ: estimators.variant: 'ZZ' is not allowed"},
+        BadCase{"bad_variant_in_list", nullptr, "sweep --variants P,ZZ --seeds 1 --out %O",
+                "--variants ZZ: estimators.variant: 'ZZ' is not allowed"},
         BadCase{"bad_network_in_list", nullptr, "sweep --networks good,awful --seeds 1 --out %O", "--networks awful:"},
         BadCase{"bad_memory_size", nullptr, "run --max-memory lots --out %O", "--max-memory lots: expected a size"}),
     [](const ::testing::TestParamInfo<BadCase>& i) { return std::string(i.param.name); });
@@ -135,9 +141,11 @@ TEST(Cli, FullRecordWritesSensorsAndMessagesWithDocumentedColumns) {
   const auto d = test::fresh_dir("full");
   ASSERT_EQ(test::wmsim("run --duration 20 --network bad --record full --out " + d.string()).status, 0);
   const CsvTable sensors = CsvTable::read((d / "sensors.csv").string(), {});
-  EXPECT_EQ(sensors.header(), (std::vector<std::string>{"t", "robot", "kind", "x", "y", "theta", "true_x", "true_y", "true_theta"}));
+  EXPECT_EQ(sensors.header(),
+            (std::vector<std::string>{"t", "robot", "kind", "x", "y", "theta", "true_x", "true_y", "true_theta"}));
   const CsvTable messages = CsvTable::read((d / "messages.csv").string(), {});
-  EXPECT_EQ(messages.header(), (std::vector<std::string>{"sent_t", "sender", "receiver", "network_state", "delivered", "latency"}));
+  EXPECT_EQ(messages.header(),
+            (std::vector<std::string>{"sent_t", "sender", "receiver", "network_state", "delivered", "latency"}));
 
   // Every kind appears, and vision errors are small relative to the range: the files alone
   // let anyone check the sensor model.
@@ -148,7 +156,8 @@ TEST(Cli, FullRecordWritesSensorsAndMessagesWithDocumentedColumns) {
     ++kinds[k];
     if (k == "compass") {
       EXPECT_TRUE(sensors.text(r, sensors.column("x")).empty());
-      EXPECT_LT(std::abs(sensors.number(r, sensors.column("theta")) - sensors.number(r, sensors.column("true_theta"))), 2 * kPi);
+      EXPECT_LT(std::abs(sensors.number(r, sensors.column("theta")) - sensors.number(r, sensors.column("true_theta"))),
+                2 * kPi);
     } else if (k != "odometry") {
       EXPECT_TRUE(sensors.text(r, sensors.column("theta")).empty());
       const double tx = sensors.number(r, sensors.column("true_x")), ty = sensors.number(r, sensors.column("true_y"));
@@ -193,7 +202,10 @@ std::map<std::string, std::string> folder_files(const fs::path& dir) {
 TEST(Cli, RunIsAPureFunctionOfScenarioAndSeed) {
   const auto d = test::fresh_dir("pure");
   for (const char* name : {"a", "b"}) {
-    ASSERT_EQ(test::wmsim("run --variant T --network bad --duration 6 --seed 3 --record full --out " + (d / name).string()).status, 0);
+    ASSERT_EQ(
+        test::wmsim("run --variant T --network bad --duration 6 --seed 3 --record full --out " + (d / name).string())
+            .status,
+        0);
   }
   const auto a = folder_files(d / "a"), b = folder_files(d / "b");
   for (const char* f : {"scenario.yaml", "truth.csv", "sensors.csv", "messages.csv", "estimates.csv", "errors.csv",
@@ -209,13 +221,17 @@ TEST(Cli, EveryVariantRunsOnEveryNetworkWithFiniteEstimates) {
   for (const char* v : {"O", "P", "Q", "R", "RB", "S", "SB", "SC", "SD", "T"}) {
     for (const char* net : {"good", "medium", "bad"}) {
       const fs::path out = d / (std::string(v) + "-" + net);
-      const auto r = test::wmsim(std::string("run --variant ") + v + " --network " + net + " --duration 30 --record errors --out " + out.string());
+      const auto r = test::wmsim(std::string("run --variant ") + v + " --network " + net +
+                                 " --duration 30 --record errors --out " + out.string());
       ASSERT_EQ(r.status, 0) << v << " " << net << ": " << r.err;
-      const CsvTable est = CsvTable::read((out / "estimates.csv").string(), {"observer", "object", "x", "y", "theta", "vx", "vy", "omega"});
+      const CsvTable est = CsvTable::read((out / "estimates.csv").string(),
+                                          {"observer", "object", "x", "y", "theta", "vx", "vy", "omega"});
       std::map<std::string, int> pairs;
       for (std::size_t i = 0; i < est.rows(); ++i) {
-        for (const char* c : {"x", "y", "theta", "vx", "vy", "omega"}) ASSERT_TRUE(std::isfinite(est.number(i, est.column(c)))) << v << " " << net;
-        ++pairs[std::string(est.text(i, est.column("observer"))) + ">" + std::string(est.text(i, est.column("object")))];
+        for (const char* c : {"x", "y", "theta", "vx", "vy", "omega"})
+          ASSERT_TRUE(std::isfinite(est.number(i, est.column(c)))) << v << " " << net;
+        ++pairs[std::string(est.text(i, est.column("observer"))) + ">" +
+                std::string(est.text(i, est.column("object")))];
       }
       // Every robot estimates itself, both teammates and the ball.
       EXPECT_EQ(pairs.size(), 12u) << v << " " << net;
@@ -227,7 +243,8 @@ TEST(Cli, EveryVariantRunsOnEveryNetworkWithFiniteEstimates) {
 double median_of(const fs::path& run, const std::string& kind, const std::string& quantity) {
   const CsvTable t = CsvTable::read((run / "summary.csv").string(), {"target_kind", "quantity", "median"});
   for (std::size_t i = 0; i < t.rows(); ++i)
-    if (t.text(i, t.column("target_kind")) == kind && t.text(i, t.column("quantity")) == quantity) return t.number(i, t.column("median"));
+    if (t.text(i, t.column("target_kind")) == kind && t.text(i, t.column("quantity")) == quantity)
+      return t.number(i, t.column("median"));
   ADD_FAILURE() << "no " << kind << " " << quantity << " in " << run;
   return 0;
 }
@@ -235,7 +252,10 @@ double median_of(const fs::path& run, const std::string& kind, const std::string
 TEST(Cli, FilteringLocalizesFarBetterThanOdometry) {
   const auto d = test::fresh_dir("filtering");
   for (const char* v : {"O", "P", "T"}) {
-    ASSERT_EQ(test::wmsim(std::string("run --variant ") + v + " --duration 60 --record summary --out " + (d / v).string()).status, 0);
+    ASSERT_EQ(
+        test::wmsim(std::string("run --variant ") + v + " --duration 60 --record summary --out " + (d / v).string())
+            .status,
+        0);
   }
   const double o = median_of(d / "O", "self", "pose");
   EXPECT_GT(o, 0.5);
@@ -251,7 +271,10 @@ TEST(Cli, SweepIsByteIdenticalWithOneAndTwoJobsAndAfterAnInterruption) {
   EXPECT_EQ(one, test::slurp(d / "two" / "summary.csv"));
   EXPECT_EQ(std::count(one.begin(), one.end(), '\n'), 1 + 2 * 2 * 6);
   // A run inside the sweep equals the same run made alone.
-  ASSERT_EQ(test::wmsim("run --variant T --network bad --seed 2 --duration 4 --record summary --out " + (d / "alone").string()).status, 0);
+  ASSERT_EQ(test::wmsim("run --variant T --network bad --seed 2 --duration 4 --record summary --out " +
+                        (d / "alone").string())
+                .status,
+            0);
   EXPECT_EQ(test::slurp(d / "alone" / "summary.csv"), test::slurp(d / "one" / "runs" / "T-bad-2" / "summary.csv"));
   // Interrupted: one run left half-written (no summary.csv), another never started.
   fs::remove(d / "two" / "runs" / "P-bad-1" / "summary.csv");
@@ -262,9 +285,12 @@ TEST(Cli, SweepIsByteIdenticalWithOneAndTwoJobsAndAfterAnInterruption) {
   EXPECT_NE(resumed.out.find("8 runs (6 done before, 2 run now)"), std::string::npos) << resumed.out;
   EXPECT_EQ(one, test::slurp(d / "two" / "summary.csv"));
   // The same folder with another scenario (an override here): every finished run is stale.
-  const auto changed = test::wmsim(grid + "--set estimators.teammate_pf.particles=20 --jobs 2 --out " + (d / "two").string());
+  const auto changed =
+      test::wmsim(grid + "--set estimators.teammate_pf.particles=20 --jobs 2 --out " + (d / "two").string());
   ASSERT_EQ(changed.status, 0) << changed.err;
-  EXPECT_NE(changed.out.find("8 runs (0 done before, 8 run now, 8 of them stale: 8 made from another scenario)"), std::string::npos) << changed.out;
+  EXPECT_NE(changed.out.find("8 runs (0 done before, 8 run now, 8 of them stale: 8 made from another scenario)"),
+            std::string::npos)
+      << changed.out;
   EXPECT_NE(test::slurp(d / "two" / "runs" / "T-bad-1" / "scenario.yaml").find("particles: 20 "), std::string::npos);
 }
 
@@ -348,7 +374,8 @@ namespace {
 TEST(Cli, RenderMakesAVideoAndFramesOfARun) {
   const auto d = test::fresh_dir("render");
   ASSERT_EQ(test::wmsim("run --duration 2 --record full --out " + (d / "run").string()).status, 0);
-  const auto v = test::wmsim("render " + (d / "run").string() + " --out " + (d / "run.mp4").string() + " --size 320x180");
+  const auto v =
+      test::wmsim("render " + (d / "run").string() + " --out " + (d / "run.mp4").string() + " --size 320x180");
   ASSERT_EQ(v.status, 0) << v.err;
   EXPECT_GT(fs::file_size(d / "run.mp4"), 1000u);
   const auto f = test::wmsim("render " + (d / "run").string() + " --frames " + (d / "frames").string() +
@@ -361,7 +388,9 @@ TEST(Cli, RenderRejectsBadRecordingsAndArguments) {
   const auto d = test::fresh_dir("render_bad");
   ASSERT_EQ(test::wmsim("run --duration 1 --record errors --out " + (d / "run").string()).status, 0);
   const std::string run = (d / "run").string();
-  struct Case { std::string args, expect; };
+  struct Case {
+    std::string args, expect;
+  };
   // A truncated copy of the run.
   fs::create_directories(d / "cut");
   fs::copy_file(d / "run" / "scenario.yaml", d / "cut" / "scenario.yaml");
@@ -396,7 +425,10 @@ namespace {
 TEST(Cli, PlotOverTimeDrawsARunsOpponentsIntoItsFolderWhichARunStillReplaces) {
   const auto d = fresh_dir("plot_over_time");
   const std::string run = (d / "match").string();
-  ASSERT_EQ(wmsim("run " + std::string(WMSIM_SOURCE_DIR) + "/scenarios/match.yaml --duration 4 --record errors --out " + run).status, 0);
+  ASSERT_EQ(
+      wmsim("run " + std::string(WMSIM_SOURCE_DIR) + "/scenarios/match.yaml --duration 4 --record errors --out " + run)
+          .status,
+      0);
   const auto r = wmsim("plot " + run + " --over-time");
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("time-opponents.png"), std::string::npos) << r.out;
@@ -409,7 +441,8 @@ TEST(Cli, PlotOverTimeDrawsARunsOpponentsIntoItsFolderWhichARunStillReplaces) {
   // The thesis world has no opponents to draw; a run without errors.csv nothing at all.
   const auto none = wmsim("plot " + run + " --over-time --target opponents");
   EXPECT_EQ(none.status, 2);
-  EXPECT_NE(none.err.find("no rows of target kind opponents (the scenario has no opponents)"), std::string::npos) << none.err;
+  EXPECT_NE(none.err.find("no rows of target kind opponents (the scenario has no opponents)"), std::string::npos)
+      << none.err;
   ASSERT_EQ(wmsim("run --duration 2 --record summary --out " + (d / "small").string()).status, 0);
   const auto small = wmsim("plot " + (d / "small").string() + " --over-time");
   EXPECT_EQ(small.status, 2);

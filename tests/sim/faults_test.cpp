@@ -46,7 +46,8 @@ struct Faulty {
     std::vector<double> xs;
     for (std::size_t r = 0; r < t.rows(); ++r) {
       const double time = t.number(r, 0);
-      if (time < from || time >= to || t.text(r, 1) != observer || t.text(r, 2) != target || t.text(r, 3) != quantity) continue;
+      if (time < from || time >= to || t.text(r, 1) != observer || t.text(r, 2) != target || t.text(r, 3) != quantity)
+        continue;
       xs.push_back(t.number(r, 4));
     }
     if (xs.empty()) return std::nan("");
@@ -61,7 +62,8 @@ struct Faulty {
     double m = 0.0;
     for (std::size_t r = 0; r < t.rows(); ++r) {
       const double time = t.number(r, 0);
-      if (time < from || time >= to || t.text(r, 1) != observer || t.text(r, 2) != target || t.text(r, 3) != quantity) continue;
+      if (time < from || time >= to || t.text(r, 1) != observer || t.text(r, 2) != target || t.text(r, 3) != quantity)
+        continue;
       m = std::max(m, t.number(r, 4));
     }
     return m;
@@ -101,11 +103,11 @@ TEST(Faults, NoLandmarksAtAll) {
 }
 
 TEST(Faults, BallOutOfSightForAMinuteIsFoundAgain) {
-  const Faulty f("hidden_ball", {"estimators.variant=T", "duration=100",
-                                 "events=[{t: 10, kind: hide, object: ball, duration: 60}]"});
+  const Faulty f("hidden_ball",
+                 {"estimators.variant=T", "duration=100", "events=[{t: 10, kind: hide, object: ball, duration: 60}]"});
   const double before = f.median("beta", "ball", "position", 0, 10);
   EXPECT_LT(before, 0.2);
-  EXPECT_GT(f.median("beta", "ball", "position", 40, 70), 1.0);  // lost while hidden
+  EXPECT_GT(f.median("beta", "ball", "position", 40, 70), 1.0);   // lost while hidden
   EXPECT_LT(f.median("beta", "ball", "position", 75, 100), 0.3);  // found within 5 s of reappearing
 }
 
@@ -140,8 +142,10 @@ TEST(Faults, KidnappedRobotRecovers) {
 }
 
 TEST(Faults, EventsAreValidated) {
-  EXPECT_THROW(load_scenario_text("events:\n  - {t: 1, kind: teleport, object: delta, to: [0, 0, 0]}\n", "e.yaml"), InputError);
-  EXPECT_THROW(load_scenario_text("events:\n  - {t: 1, kind: teleport, object: ball, to: [9, 0, 0]}\n", "e.yaml"), InputError);
+  EXPECT_THROW(load_scenario_text("events:\n  - {t: 1, kind: teleport, object: delta, to: [0, 0, 0]}\n", "e.yaml"),
+               InputError);
+  EXPECT_THROW(load_scenario_text("events:\n  - {t: 1, kind: teleport, object: ball, to: [9, 0, 0]}\n", "e.yaml"),
+               InputError);
   EXPECT_THROW(load_scenario_text("events:\n  - {t: 1, kind: vanish, object: ball}\n", "e.yaml"), InputError);
 }
 

@@ -90,8 +90,8 @@ TEST(Opponents, AMatchRecordsTracksAndScoresTheOpponents) {
     const std::string object(est.text(r, 2));
     if (!run_layout::is_opponent_track(object)) continue;
     times[{std::string(est.text(r, 1)), object}].push_back(est.number(r, 0));
-    EXPECT_FALSE(est.text(r, 9).empty());   // cov_xx
-    EXPECT_TRUE(est.text(r, 12).empty());   // cov_theta
+    EXPECT_FALSE(est.text(r, 9).empty());  // cov_xx
+    EXPECT_TRUE(est.text(r, 12).empty());  // cov_theta
   }
   ASSERT_GE(times.size(), 9u);  // at least three tracks per robot
   for (const auto& [key, ts] : times) {
@@ -112,16 +112,20 @@ TEST(Opponents, AMatchIsAPureFunctionOfItsScenario) {
 
 TEST(Opponents, SharedSightingsReachTheTrackers) {
   const auto gospa_mean = [](const fs::path& dir) {
-    return row(read_summary_csv((dir / run_layout::kSummary).string()), TargetKind::opponents, Quantity::gospa).summary.mean;
+    return row(read_summary_csv((dir / run_layout::kSummary).string()), TargetKind::opponents, Quantity::gospa)
+        .summary.mean;
   };
   const double shared = gospa_mean(run("shared", match(30.0), RecordLevel::summary));
-  const double own = gospa_mean(run("own", match(30.0, {"estimators.opponent_tracker.use_teammates=false"}), RecordLevel::summary));
+  const double own =
+      gospa_mean(run("own", match(30.0, {"estimators.opponent_tracker.use_teammates=false"}), RecordLevel::summary));
   EXPECT_NE(shared, own);
   // With vision range 2 m each robot sees a small part of the field; the teammates' sightings
   // cover what the own robot cannot see, so the shared trackers miss less.
-  const double shared_blind = gospa_mean(run("shared-blind", match(30.0, {"sensors.vision.range=2"}), RecordLevel::summary));
-  const double own_blind = gospa_mean(run("own-blind", match(30.0, {"sensors.vision.range=2", "estimators.opponent_tracker.use_teammates=false"}),
-                                          RecordLevel::summary));
+  const double shared_blind =
+      gospa_mean(run("shared-blind", match(30.0, {"sensors.vision.range=2"}), RecordLevel::summary));
+  const double own_blind = gospa_mean(
+      run("own-blind", match(30.0, {"sensors.vision.range=2", "estimators.opponent_tracker.use_teammates=false"}),
+          RecordLevel::summary));
   EXPECT_LT(shared_blind, own_blind);
 }
 

@@ -34,7 +34,8 @@ TEST(Plugins, VariantsListsThePluginsWorldModels) {
   const auto bad = wmsim("validate --variant DeadReckoning");
   EXPECT_EQ(bad.status, 2);
   EXPECT_NE(bad.err.find("'DeadReckoning' is not allowed"), std::string::npos) << bad.err;
-  EXPECT_NE(bad.err.find("(a plugin's variant needs its plugin: --plugin PATH.so or PATH.py)"), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("(a plugin's variant needs its plugin: --plugin PATH.so or PATH.py)"), std::string::npos)
+      << bad.err;
 }
 
 TEST(Plugins, APluginVariantRunsAndIsScoredLikeABuiltIn) {
@@ -59,8 +60,8 @@ class PluginFailures : public ::testing::TestWithParam<FailCase> {};
 TEST_P(PluginFailures, EndTheRunWithExitOneNamingThePluginVariantRobotTimeAndCall) {
   const FailCase& c = GetParam();
   const auto d = fresh_dir(std::string("plugin_fail_") + c.variant);
-  const auto r = wmsim("run --plugin " + kPlugin + " --variant " + c.variant + " --duration 3 --plugin-budget 0.5 --out " +
-                       (d / "run").string());
+  const auto r = wmsim("run --plugin " + kPlugin + " --variant " + c.variant +
+                       " --duration 3 --plugin-budget 0.5 --out " + (d / "run").string());
   EXPECT_EQ(r.status, 1) << r.err;
   EXPECT_NE(r.err.find("wmsim: plugin " + kPlugin + ": variant " + c.variant + ", robot alpha, t = 1.020 s, "),
             std::string::npos)
@@ -83,8 +84,9 @@ INSTANTIATE_TEST_SUITE_P(
 // process), so each is the plugin's failure, named with its call, and no folder is left.
 struct FatalCase {
   const char* variant;
-  std::string expect;           ///< in the one line of stderr
-  std::string under_sanitizer;  ///< or this: a sanitizer's own handler (abort_on_error, its leak check at exit) intervened
+  std::string expect;  ///< in the one line of stderr
+  std::string
+      under_sanitizer;  ///< or this: a sanitizer's own handler (abort_on_error, its leak check at exit) intervened
 };
 
 class PluginFatal : public ::testing::TestWithParam<FatalCase> {};
@@ -93,8 +95,8 @@ TEST_P(PluginFatal, EndsTheRunWithExitOneNamingTheCallAndLeavesNoFolder) {
   const FatalCase& c = GetParam();
   const auto d = fresh_dir(std::string("plugin_fatal_") + c.variant);
   const auto start = std::chrono::steady_clock::now();
-  const auto r = wmsim("run --plugin " + kPlugin + " --variant " + c.variant + " --duration 3 --plugin-budget 1 --out " +
-                       (d / "run").string());
+  const auto r = wmsim("run --plugin " + kPlugin + " --variant " + c.variant +
+                       " --duration 3 --plugin-budget 1 --out " + (d / "run").string());
   const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   EXPECT_EQ(r.status, 1) << r.err;
   EXPECT_TRUE(r.err.find(c.expect) != std::string::npos ||
@@ -109,30 +111,49 @@ const std::string kAt = " of variant ";
 INSTANTIATE_TEST_SUITE_P(
     Cases, PluginFatal,
     ::testing::Values(
-        FatalCase{"Hang", "wmsim: plugin " + kPlugin + ": variant Hang, robot alpha, t = 1.020 s, on_sensor_frame: did not "
-                          "return within the budget of 1 s (--plugin-budget); it was stopped", ""},
-        FatalCase{"HangInReport", "variant HangInReport, robot alpha, t = 1.020 s, report: did not return within the budget", ""},
-        FatalCase{"Crash", "wmsim: plugin " + kPlugin + " crashed (SIGSEGV) in on_sensor_frame of variant Crash, robot alpha, "
-                           "at t = 1.020 s", "crashed (SIGABRT) in on_sensor_frame of variant Crash, robot alpha, at t = 1.020 s"},
-        FatalCase{"Terminate", "crashed (SIGABRT) in on_sensor_frame of variant Terminate, robot alpha, at t = 1.020 s", ""},
+        FatalCase{"Hang",
+                  "wmsim: plugin " + kPlugin +
+                      ": variant Hang, robot alpha, t = 1.020 s, on_sensor_frame: did not "
+                      "return within the budget of 1 s (--plugin-budget); it was stopped",
+                  ""},
+        FatalCase{"HangInReport",
+                  "variant HangInReport, robot alpha, t = 1.020 s, report: did not return within the budget", ""},
+        FatalCase{"Crash",
+                  "wmsim: plugin " + kPlugin +
+                      " crashed (SIGSEGV) in on_sensor_frame of variant Crash, robot alpha, "
+                      "at t = 1.020 s",
+                  "crashed (SIGABRT) in on_sensor_frame of variant Crash, robot alpha, at t = 1.020 s"},
+        FatalCase{"Terminate", "crashed (SIGABRT) in on_sensor_frame of variant Terminate, robot alpha, at t = 1.020 s",
+                  ""},
         FatalCase{"Overflow", "crashed (SIGSEGV) in on_sensor_frame of variant Overflow, robot alpha, at t = 1.020 s",
                   "crashed (SIGABRT) in on_sensor_frame of variant Overflow, robot alpha, at t = 1.020 s"},
-        FatalCase{"ExitZero", "wmsim: plugin " + kPlugin + " ended the run's process (exit status 0) in on_sensor_frame of "
-                              "variant ExitZero, robot alpha, at t = 1.020 s, before the run finished",
+        FatalCase{"ExitZero",
+                  "wmsim: plugin " + kPlugin +
+                      " ended the run's process (exit status 0) in on_sensor_frame of "
+                      "variant ExitZero, robot alpha, at t = 1.020 s, before the run finished",
                   "ended the run's process (exit status "},
-        FatalCase{"NullFactory", "wmsim: plugin " + kPlugin + ": variant NullFactory, robot alpha, its factory: made no world "
-                                 "model (a null pointer)", ""},
-        FatalCase{"FactoryThrows", "wmsim: plugin " + kPlugin + ": variant FactoryThrows, robot alpha, its factory: threw no "
-                                   "map for this field (on purpose)", ""}),
+        FatalCase{"NullFactory",
+                  "wmsim: plugin " + kPlugin +
+                      ": variant NullFactory, robot alpha, its factory: made no world "
+                      "model (a null pointer)",
+                  ""},
+        FatalCase{"FactoryThrows",
+                  "wmsim: plugin " + kPlugin +
+                      ": variant FactoryThrows, robot alpha, its factory: threw no "
+                      "map for this field (on purpose)",
+                  ""}),
     [](const ::testing::TestParamInfo<FatalCase>& i) { return std::string(i.param.variant); });
 
 TEST(Plugins, SelectiveReportingIsVisibleAndTheReportJudgesPluginsAgainstABaseline) {
   const auto d = fresh_dir("plugin_coverage");
-  const auto r = wmsim("sweep --plugin " + kPlugin + " --variants DeadReckoning,SeenBallOnly --networks good,bad --seeds 2 "
-                       "--duration 4 --jobs 2 --out " + (d / "s").string());
+  const auto r = wmsim("sweep --plugin " + kPlugin +
+                       " --variants DeadReckoning,SeenBallOnly --networks good,bad --seeds 2 "
+                       "--duration 4 --jobs 2 --out " +
+                       (d / "s").string());
   ASSERT_EQ(r.status, 0) << r.err;
   // Every run's summary.csv and the pooled one give each target's report times and coverage.
-  const CsvTable t = CsvTable::read((d / "s" / "summary.csv").string(), {"variant", "target_kind", "n", "report_times", "coverage"});
+  const CsvTable t =
+      CsvTable::read((d / "s" / "summary.csv").string(), {"variant", "target_kind", "n", "report_times", "coverage"});
   double full = -1, selective = -1;
   for (std::size_t i = 0; i < t.rows(); ++i) {
     if (t.text(i, t.column("target_kind")) != "ball") continue;
@@ -147,7 +168,8 @@ TEST(Plugins, SelectiveReportingIsVisibleAndTheReportJudgesPluginsAgainstABaseli
   const std::string md = slurp(d / "s" / "report.md");
   EXPECT_NE(md.find("## Against the baseline DeadReckoning"), std::string::npos);
   EXPECT_NE(md.find("### SeenBallOnly: DeadReckoning vs SeenBallOnly"), std::string::npos);
-  EXPECT_NE(md.find("(coverage differs: A scored on 100.0 % of report times, B on "), std::string::npos) << md.substr(0, 4000);
+  EXPECT_NE(md.find("(coverage differs: A scored on 100.0 % of report times, B on "), std::string::npos)
+      << md.substr(0, 4000);
   // Not the thesis's findings, which these variants cannot answer.
   EXPECT_EQ(md.find("Findings of the thesis"), std::string::npos);
   EXPECT_EQ(md.find("not run ("), std::string::npos);
@@ -164,8 +186,10 @@ TEST(Plugins, APluginsOwnParametersAreCheckedRecordedAndSwept) {
   const auto d = fresh_dir("plugin_params");
   for (const std::string& plugin : {kPlugin, std::string(WMSIM_SOURCE_DIR) + "/tests/sim/plugins/python_faults.py"}) {
     SCOPED_TRACE(plugin);
-    const auto run = wmsim("run --plugin " + plugin + " --variant Tunable --set plugins.Tunable.offset=2 --duration 2 "
-                           "--record summary --out " + (d / "run").string());
+    const auto run = wmsim("run --plugin " + plugin +
+                           " --variant Tunable --set plugins.Tunable.offset=2 --duration 2 "
+                           "--record summary --out " +
+                           (d / "run").string());
     ASSERT_EQ(run.status, 0) << run.err;
     const std::string yaml = slurp(d / "run" / "scenario.yaml");
     EXPECT_NE(yaml.find("\nplugins:"), std::string::npos) << yaml;
@@ -174,49 +198,63 @@ TEST(Plugins, APluginsOwnParametersAreCheckedRecordedAndSwept) {
     const auto rows = CsvTable::read((d / "run" / "summary.csv").string(), {"target_kind", "quantity", "median"});
     EXPECT_NEAR(rows.number(0, rows.column("median")), 2.0, 0.5);
     // Refused with the file, line and column where it was given.
-    std::ofstream(d / "bad.yaml") << "duration: 2\nestimators:\n  variant: Tunable\nplugins:\n  Tunable:\n    offset: 7\n";
-    const auto bad = wmsim("run " + (d / "bad.yaml").string() + " --plugin " + plugin + " --out " + (d / "bad").string());
+    std::ofstream(d / "bad.yaml")
+        << "duration: 2\nestimators:\n  variant: Tunable\nplugins:\n  Tunable:\n    offset: 7\n";
+    const auto bad =
+        wmsim("run " + (d / "bad.yaml").string() + " --plugin " + plugin + " --out " + (d / "bad").string());
     EXPECT_EQ(bad.status, 2) << bad.err;
-    EXPECT_NE(bad.err.find((d / "bad.yaml").string() + ":6:5: plugins.Tunable.offset: 7 is refused by plugin " + plugin + ": "),
+    EXPECT_NE(bad.err.find((d / "bad.yaml").string() + ":6:5: plugins.Tunable.offset: 7 is refused by plugin " +
+                           plugin + ": "),
               std::string::npos)
         << bad.err;
     EXPECT_FALSE(fs::exists(d / "bad"));
     const auto unknown = wmsim("validate --plugin " + plugin + " --variant Tunable --set plugins.Tunable.ofset=1");
     EXPECT_EQ(unknown.status, 2);
-    EXPECT_NE(unknown.err.find("--set plugins.Tunable.ofset=1: plugins.Tunable.ofset: 1 is refused by plugin "), std::string::npos)
+    EXPECT_NE(unknown.err.find("--set plugins.Tunable.ofset=1: plugins.Tunable.ofset: 1 is refused by plugin "),
+              std::string::npos)
         << unknown.err;
   }
   // A section for a name no plugin registers, or for one that takes no parameters.
   const auto none = wmsim("validate --set plugins.Nope.x=1");
   EXPECT_EQ(none.status, 2);
-  EXPECT_NE(none.err.find("plugins.Nope.x: no plugin loaded registers a variant or opponent tracker Nope; no plugin is loaded"),
+  EXPECT_NE(none.err.find(
+                "plugins.Nope.x: no plugin loaded registers a variant or opponent tracker Nope; no plugin is loaded"),
             std::string::npos)
       << none.err;
   const auto fixed = wmsim("validate --plugin " + kPlugin + " --set plugins.DeadReckoning.x=1");
   EXPECT_EQ(fixed.status, 2);
-  EXPECT_NE(fixed.err.find("1 is refused: DeadReckoning of plugin " + kPlugin + " takes no parameters"), std::string::npos)
+  EXPECT_NE(fixed.err.find("1 is refused: DeadReckoning of plugin " + kPlugin + " takes no parameters"),
+            std::string::npos)
       << fixed.err;
   // An axis of a sweep like any key; a refused value names the option and the cell.
-  const auto sweep = wmsim("sweep --plugin " + kPlugin + " --variants Tunable --networks good --seeds 1 --duration 2 "
-                           "--grid plugins.Tunable.offset=0,1 --out " + (d / "s").string());
+  const auto sweep = wmsim("sweep --plugin " + kPlugin +
+                           " --variants Tunable --networks good --seeds 1 --duration 2 "
+                           "--grid plugins.Tunable.offset=0,1 --out " +
+                           (d / "s").string());
   ASSERT_EQ(sweep.status, 0) << sweep.err;
-  const CsvTable t = CsvTable::read((d / "s" / "summary.csv").string(), {"plugins.Tunable.offset", "quantity", "median"});
+  const CsvTable t =
+      CsvTable::read((d / "s" / "summary.csv").string(), {"plugins.Tunable.offset", "quantity", "median"});
   ASSERT_GE(t.rows(), 7u);
-  EXPECT_LT(t.number(0, t.column("median")), 0.5);           // offset 0, self pose
-  EXPECT_GT(t.number(6, t.column("median")), 0.5);           // offset 1, self pose
-  const auto grid = wmsim("sweep --plugin " + kPlugin + " --variants Tunable --networks good --seeds 1 --duration 2 "
-                          "--grid plugins.Tunable.offset=0,9 --out " + (d / "s2").string());
+  EXPECT_LT(t.number(0, t.column("median")), 0.5);  // offset 0, self pose
+  EXPECT_GT(t.number(6, t.column("median")), 0.5);  // offset 1, self pose
+  const auto grid = wmsim("sweep --plugin " + kPlugin +
+                          " --variants Tunable --networks good --seeds 1 --duration 2 "
+                          "--grid plugins.Tunable.offset=0,9 --out " +
+                          (d / "s2").string());
   EXPECT_EQ(grid.status, 2);
-  EXPECT_NE(grid.err.find("--grid plugins.Tunable.offset=9: plugins.Tunable.offset: 9 is refused by plugin "), std::string::npos)
+  EXPECT_NE(grid.err.find("--grid plugins.Tunable.offset=9: plugins.Tunable.offset: 9 is refused by plugin "),
+            std::string::npos)
       << grid.err;
 }
 
 TEST(Plugins, AHungOpponentTrackerIsStoppedAtItsBudget) {
   const auto d = fresh_dir("plugin_hung_tracker");
-  const auto r = wmsim("run " + std::string(WMSIM_SOURCE_DIR) + "/scenarios/match.yaml --plugin " + kPlugin +
-                       " --set estimators.opponents=HangingTracker --duration 3 --plugin-budget 1 --out " + (d / "run").string());
+  const auto r =
+      wmsim("run " + std::string(WMSIM_SOURCE_DIR) + "/scenarios/match.yaml --plugin " + kPlugin +
+            " --set estimators.opponents=HangingTracker --duration 3 --plugin-budget 1 --out " + (d / "run").string());
   EXPECT_EQ(r.status, 1) << r.err;
-  EXPECT_NE(r.err.find("wmsim: plugin " + kPlugin + ": opponent tracker HangingTracker, robot alpha, t = 1.020 s, look: did "
+  EXPECT_NE(r.err.find("wmsim: plugin " + kPlugin +
+                       ": opponent tracker HangingTracker, robot alpha, t = 1.020 s, look: did "
                        "not return within the budget of 1 s"),
             std::string::npos)
       << r.err;
@@ -226,8 +264,8 @@ TEST(Plugins, AHungOpponentTrackerIsStoppedAtItsBudget) {
 TEST(Plugins, SigtermEndsARunWhosePluginNeverReturns) {
   const auto d = fresh_dir("plugin_sigterm");
   const auto start = std::chrono::steady_clock::now();
-  const pid_t pid = test::spawn_wmsim("run --plugin " + kPlugin + " --variant Hang --duration 3 --plugin-budget 1000 --out " +
-                                      (d / "run").string());
+  const pid_t pid = test::spawn_wmsim(
+      "run --plugin " + kPlugin + " --variant Hang --duration 3 --plugin-budget 1000 --out " + (d / "run").string());
   // Into the hang (it starts at t = 1 s, a few milliseconds in).
   usleep(1500000);
   ::kill(pid, SIGTERM);
@@ -243,8 +281,9 @@ TEST(Plugins, SigtermEndsARunWhosePluginNeverReturns) {
 
 TEST(Plugins, APluginsOpponentTrackerServesTheBuiltInWorldModels) {
   const auto d = fresh_dir("plugin_opponents");
-  const auto r = wmsim("run " + std::string(WMSIM_SOURCE_DIR) + "/scenarios/match.yaml --plugin " + kPlugin +
-                       " --set estimators.opponents=LastSightings --duration 3 --record errors --out " + (d / "run").string());
+  const auto r =
+      wmsim("run " + std::string(WMSIM_SOURCE_DIR) + "/scenarios/match.yaml --plugin " + kPlugin +
+            " --set estimators.opponents=LastSightings --duration 3 --record errors --out " + (d / "run").string());
   ASSERT_EQ(r.status, 0) << r.err;
   const std::string estimates = slurp(d / "run" / "estimates.csv");
   EXPECT_NE(estimates.find(",opponent:1,"), std::string::npos);
@@ -253,23 +292,28 @@ TEST(Plugins, APluginsOpponentTrackerServesTheBuiltInWorldModels) {
   const auto fail = wmsim("run " + std::string(WMSIM_SOURCE_DIR) + "/scenarios/match.yaml --plugin " + kPlugin +
                           " --set estimators.opponents=ThrowingTracker --duration 3 --out " + (d / "fail").string());
   EXPECT_EQ(fail.status, 1) << fail.err;
-  EXPECT_NE(fail.err.find("wmsim: plugin " + kPlugin + ": opponent tracker ThrowingTracker, robot "), std::string::npos) << fail.err;
+  EXPECT_NE(fail.err.find("wmsim: plugin " + kPlugin + ": opponent tracker ThrowingTracker, robot "), std::string::npos)
+      << fail.err;
   EXPECT_NE(fail.err.find(": threw lost track of its tracks (on purpose)"), std::string::npos) << fail.err;
   EXPECT_FALSE(fs::exists(d / "fail"));
   // Without the plugin the name is unknown, and the message lists the built-in trackers.
-  const auto bad = wmsim("validate " + std::string(WMSIM_SOURCE_DIR) + "/scenarios/match.yaml --set estimators.opponents=LastSightings");
+  const auto bad = wmsim("validate " + std::string(WMSIM_SOURCE_DIR) +
+                         "/scenarios/match.yaml --set estimators.opponents=LastSightings");
   EXPECT_EQ(bad.status, 2);
-  EXPECT_NE(bad.err.find("estimators.opponents: 'LastSightings' is not allowed; allowed: one of gnn or none"), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("estimators.opponents: 'LastSightings' is not allowed; allowed: one of gnn or none"),
+            std::string::npos)
+      << bad.err;
 }
 
 TEST(Plugins, LibrariesThatAreNotPluginsOfThisVersionAreRefused) {
   struct Case {
     std::string path, expect;
   };
-  for (const Case& c : {Case{WRONG_VERSION_PLUGIN, "built for interface version " + std::to_string(kWorldModelInterfaceVersion + 1) +
-                                                    ", this wmsim has " + std::to_string(kWorldModelInterfaceVersion)},
-                        Case{NO_ENTRY_PLUGIN, "not a wmsim plugin (no wmsim_plugin_interface_version"},
-                        Case{"/nonexistent/plugin.so", "cannot be loaded"}}) {
+  for (const Case& c :
+       {Case{WRONG_VERSION_PLUGIN, "built for interface version " + std::to_string(kWorldModelInterfaceVersion + 1) +
+                                       ", this wmsim has " + std::to_string(kWorldModelInterfaceVersion)},
+        Case{NO_ENTRY_PLUGIN, "not a wmsim plugin (no wmsim_plugin_interface_version"},
+        Case{"/nonexistent/plugin.so", "cannot be loaded"}}) {
     const auto r = wmsim("variants --plugin " + c.path);
     EXPECT_EQ(r.status, 1) << c.path << "\n" << r.err;
     EXPECT_NE(r.err.find("wmsim: plugin " + c.path + ": " + c.expect), std::string::npos) << r.err;
@@ -285,13 +329,17 @@ TEST(Plugins, APluginVariantHasNoComponentsToOverride) {
 
 TEST(Plugins, ASweepGoesOnPastAFailingPluginAndListsItsFailedRuns) {
   const auto d = fresh_dir("plugin_sweep");
-  const auto r = wmsim("sweep --plugin " + kPlugin + " --variants T,DeadReckoning,Crash,Throws --networks good --seeds 1 "
-                       "--duration 2 --jobs 2 --out " + (d / "s").string());
+  const auto r = wmsim("sweep --plugin " + kPlugin +
+                       " --variants T,DeadReckoning,Crash,Throws --networks good --seeds 1 "
+                       "--duration 2 --jobs 2 --out " +
+                       (d / "s").string());
   EXPECT_EQ(r.status, 1) << r.err;
   EXPECT_NE(r.err.find("2 run(s) of the sweep failed"), std::string::npos) << r.err;
   // SIGSEGV, or SIGABRT where a sanitizer catches the crash first (abort_on_error).
-  EXPECT_NE(r.err.find("run Crash-good-1: exit status 1: plugin " + kPlugin + " crashed (SIG"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find(") in on_sensor_frame of variant Crash, robot alpha, at t = 1.020 s"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("run Crash-good-1: exit status 1: plugin " + kPlugin + " crashed (SIG"), std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find(") in on_sensor_frame of variant Crash, robot alpha, at t = 1.020 s"), std::string::npos)
+      << r.err;
   EXPECT_NE(r.err.find("run Throws-good-1: exit status 1: plugin " + kPlugin + ": variant Throws"), std::string::npos)
       << r.err;
   // The other runs finished; the sweep's summary is not written while runs are missing.
@@ -318,8 +366,10 @@ double ball_median(const fs::path& summary, const std::string& variant) {
 
 TEST(PythonPlugins, TheNumpyExampleIsSweptBesideTAndScored) {
   const auto d = fresh_dir("python_sweep");
-  const auto r = wmsim("sweep --plugin " + kPythonExample + " --variants O,T,PyEKF --networks good --seeds 1 --duration 10 "
-                       "--jobs 2 --out " + (d / "s").string());
+  const auto r = wmsim("sweep --plugin " + kPythonExample +
+                       " --variants O,T,PyEKF --networks good --seeds 1 --duration 10 "
+                       "--jobs 2 --out " +
+                       (d / "s").string());
   ASSERT_EQ(r.status, 0) << r.err;
   const double o = ball_median(d / "s" / "summary.csv", "O"), py = ball_median(d / "s" / "summary.csv", "PyEKF");
   EXPECT_GT(py, 0.0);
@@ -335,24 +385,27 @@ TEST(PythonPlugins, TheNumpyExampleIsSweptBesideTAndScored) {
   ASSERT_GT(e.rows(), 0u);
   EXPECT_FALSE(e.text(0, e.column("cov_xx")).empty());
   // The replay needs no plugin: the variant is shown as recorded.
-  const auto v = wmsim("render " + (d / "run").string() + " --frames " + (d / "frames").string() + " --size 320x180 --to 0.2");
+  const auto v =
+      wmsim("render " + (d / "run").string() + " --frames " + (d / "frames").string() + " --size 320x180 --to 0.2");
   EXPECT_EQ(v.status, 0) << v.err;
   EXPECT_TRUE(fs::exists(d / "frames" / "frame_000000.png"));
 }
 
 TEST(PythonPlugins, APythonExceptionIsThePluginsWithItsTraceback) {
   const auto d = fresh_dir("python_fail");
-  std::ofstream(d / "bad.py") << "class Bad:\n"
-                                 "    def __init__(self, setup):\n        self.n = 0\n"
-                                 "    def on_sensor_frame(self, f):\n        return {'pose': [0, 0, 0], 'twist': [0, 0, 0]}\n"
-                                 "    def on_message(self, m):\n        pass\n"
-                                 "    def report(self, t):\n        return self.helper(t)\n"
-                                 "    def helper(self, t):\n        raise ValueError('no estimate yet')\n"
-                                 "WORLD_MODELS = {'Bad': Bad}\n";
+  std::ofstream(d / "bad.py")
+      << "class Bad:\n"
+         "    def __init__(self, setup):\n        self.n = 0\n"
+         "    def on_sensor_frame(self, f):\n        return {'pose': [0, 0, 0], 'twist': [0, 0, 0]}\n"
+         "    def on_message(self, m):\n        pass\n"
+         "    def report(self, t):\n        return self.helper(t)\n"
+         "    def helper(self, t):\n        raise ValueError('no estimate yet')\n"
+         "WORLD_MODELS = {'Bad': Bad}\n";
   const std::string plugin = (d / "bad.py").string();
   const auto r = wmsim("run --plugin " + plugin + " --variant Bad --duration 1 --out " + (d / "run").string());
   EXPECT_EQ(r.status, 1) << r.err;
-  EXPECT_NE(r.err.find("wmsim: plugin " + plugin + ": variant Bad, robot alpha, t = 0.000 s, report: threw ValueError: "
+  EXPECT_NE(r.err.find("wmsim: plugin " + plugin +
+                       ": variant Bad, robot alpha, t = 0.000 s, report: threw ValueError: "
                        "no estimate yet (traceback: "),
             std::string::npos)
       << r.err;
@@ -372,16 +425,17 @@ TEST(PythonPlugins, APythonExceptionIsThePluginsWithItsTraceback) {
 TEST(PythonPlugins, APluginImportsTheModulesBesideIt) {
   const auto d = fresh_dir("python_helper");
   std::ofstream(d / "mine_helpers.py") << "START = 'from the helper'\n";
-  std::ofstream(d / "mine.py") << "import mine_helpers\n"
-                                  "class Mine:\n"
-                                  "    def __init__(self, setup):\n        self.p = list(setup['start_pose'])\n"
-                                  "    def on_sensor_frame(self, f):\n        return {'pose': self.p, 'twist': [0, 0, 0]}\n"
-                                  "    def on_message(self, m):\n        pass\n"
-                                  "    def report(self, t):\n"
-                                  "        return {'self': {'pose': self.p, 'velocity': [0, 0], 'omega': 0}, 'teammates': {}, 'ball': None}\n"
-                                  "WORLD_MODELS = {'Mine': Mine}\n";
-  const auto r = wmsim("run --plugin " + (d / "mine.py").string() + " --variant Mine --duration 1 --record summary --out " +
-                       (d / "run").string());
+  std::ofstream(d / "mine.py")
+      << "import mine_helpers\n"
+         "class Mine:\n"
+         "    def __init__(self, setup):\n        self.p = list(setup['start_pose'])\n"
+         "    def on_sensor_frame(self, f):\n        return {'pose': self.p, 'twist': [0, 0, 0]}\n"
+         "    def on_message(self, m):\n        pass\n"
+         "    def report(self, t):\n"
+         "        return {'self': {'pose': self.p, 'velocity': [0, 0], 'omega': 0}, 'teammates': {}, 'ball': None}\n"
+         "WORLD_MODELS = {'Mine': Mine}\n";
+  const auto r = wmsim("run --plugin " + (d / "mine.py").string() +
+                       " --variant Mine --duration 1 --record summary --out " + (d / "run").string());
   EXPECT_EQ(r.status, 0) << r.err;
   EXPECT_TRUE(fs::exists(d / "run" / "summary.csv"));
 }
@@ -395,8 +449,8 @@ class PythonFaults : public ::testing::TestWithParam<FatalCase> {};
 TEST_P(PythonFaults, EndTheRunWithExitOneSayingWhatIsWrong) {
   const FatalCase& c = GetParam();
   const auto d = fresh_dir(std::string("python_fault_") + c.variant);
-  const auto r = wmsim("run --plugin " + kPythonFaults + " --variant " + c.variant + " --duration 2 --plugin-budget 1 --out " +
-                       (d / "run").string());
+  const auto r = wmsim("run --plugin " + kPythonFaults + " --variant " + c.variant +
+                       " --duration 2 --plugin-budget 1 --out " + (d / "run").string());
   EXPECT_EQ(r.status, c.expect.empty() ? 0 : 1) << r.err;
   if (!c.expect.empty()) {
     EXPECT_NE(r.err.find("wmsim: plugin " + kPythonFaults), std::string::npos) << r.err;
@@ -410,23 +464,38 @@ INSTANTIATE_TEST_SUITE_P(
     Cases, PythonFaults,
     ::testing::Values(
         FatalCase{"Base", "", ""},
-        FatalCase{"ForgottenReturn", ": variant ForgottenReturn, robot alpha, t = 0.000 s, report: its answer: got None; "
-                                     "expected a dict {\"self\": E, \"teammates\": {index: E}, \"ball\": B} (a forgotten return?)", ""},
-        FatalCase{"MisspeltSelf", "report: its answer: unknown key 'slef'; allowed: self, teammates, ball, opponents", ""},
-        FatalCase{"MisspeltVelocity", "report: its answer: self: unknown key 'velocty'; allowed: pose, velocity, omega, cov, "
-                                      "velocity_cov", ""},
-        FatalCase{"TeammatesAsList", "report: its answer: teammates: got a list of 3; expected a dict {robot index: E or None}", ""},
-        FatalCase{"NoSelf", "report: its answer: no 'self'; it needs self, teammates, ball (None for what is not known yet)", ""},
+        FatalCase{"ForgottenReturn",
+                  ": variant ForgottenReturn, robot alpha, t = 0.000 s, report: its answer: got None; "
+                  "expected a dict {\"self\": E, \"teammates\": {index: E}, \"ball\": B} (a forgotten return?)",
+                  ""},
+        FatalCase{"MisspeltSelf", "report: its answer: unknown key 'slef'; allowed: self, teammates, ball, opponents",
+                  ""},
+        FatalCase{"MisspeltVelocity",
+                  "report: its answer: self: unknown key 'velocty'; allowed: pose, velocity, omega, cov, "
+                  "velocity_cov",
+                  ""},
+        FatalCase{"TeammatesAsList",
+                  "report: its answer: teammates: got a list of 3; expected a dict {robot index: E or None}", ""},
+        FatalCase{"NoSelf",
+                  "report: its answer: no 'self'; it needs self, teammates, ball (None for what is not known yet)", ""},
         FatalCase{"NoVelocity", "report: its answer: self: no 'velocity'; it needs pose, velocity, omega", ""},
         FatalCase{"PoseOfTwo", "report: its answer: self: pose: got a list of 2; expected [x, y, theta]", ""},
-        FatalCase{"TeammateNine", "report: its answer: teammates: key 9 is not a robot of the team; allowed: 0 to 2", ""},
-        FatalCase{"BroadcastWithoutTwist", "on_sensor_frame: its answer (the broadcast): no 'twist'; it needs pose, twist", ""},
-        FatalCase{"InitRaises", ": variant InitRaises, robot alpha, its factory: threw RuntimeError: cannot read the map "
-                                "(traceback: ", ""},
-        FatalCase{"NeverReturns", ": variant NeverReturns, robot alpha, t = 1.020 s, on_sensor_frame: did not return within "
-                                  "the budget of 1 s", ""},
-        FatalCase{"ExitsZero", " ended the run's process (exit status 0) in report of variant ExitsZero, robot alpha, at t = "
-                               "1.020 s, before the run finished", ""}),
+        FatalCase{"TeammateNine", "report: its answer: teammates: key 9 is not a robot of the team; allowed: 0 to 2",
+                  ""},
+        FatalCase{"BroadcastWithoutTwist",
+                  "on_sensor_frame: its answer (the broadcast): no 'twist'; it needs pose, twist", ""},
+        FatalCase{"InitRaises",
+                  ": variant InitRaises, robot alpha, its factory: threw RuntimeError: cannot read the map "
+                  "(traceback: ",
+                  ""},
+        FatalCase{"NeverReturns",
+                  ": variant NeverReturns, robot alpha, t = 1.020 s, on_sensor_frame: did not return within "
+                  "the budget of 1 s",
+                  ""},
+        FatalCase{"ExitsZero",
+                  " ended the run's process (exit status 0) in report of variant ExitsZero, robot alpha, at t = "
+                  "1.020 s, before the run finished",
+                  ""}),
     [](const ::testing::TestParamInfo<FatalCase>& i) { return std::string(i.param.variant); });
 
 }  // namespace

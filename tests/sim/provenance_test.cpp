@@ -67,7 +67,8 @@ TEST(Provenance, VersionNamesTheVersionBuildIdCommitAndBuildType) {
   EXPECT_NE(r.out.find("\nbuild type "), std::string::npos) << r.out;
   const auto help = wmsim("help");
   ASSERT_EQ(help.status, 0);
-  EXPECT_EQ(help.out.rfind(std::string("wmsim ") + WMSIM_VERSION + " (build " + build_id().substr(0, 12), 0), 0u) << help.out;
+  EXPECT_EQ(help.out.rfind(std::string("wmsim ") + WMSIM_VERSION + " (build " + build_id().substr(0, 12), 0), 0u)
+      << help.out;
 }
 
 TEST(Provenance, ARunFolderRecordsItsBuildPluginsAndScenario) {
@@ -92,7 +93,9 @@ TEST(Provenance, ARunFolderRecordsItsBuildPluginsAndScenario) {
   EXPECT_NE(q.find("interface_version: " + std::to_string(kWorldModelInterfaceVersion)), std::string::npos) << q;
   // Same inputs, same bytes: the file names no time or host.
   ASSERT_EQ(wmsim("run --plugin " + kPlugin + " --variant DeadReckoning --duration 1 --record summary --out " +
-                  (d / "p2").string()).status, 0);
+                  (d / "p2").string())
+                .status,
+            0);
   EXPECT_EQ(slurp(d / "p2" / "provenance.yaml"), q);
 }
 
@@ -100,7 +103,8 @@ TEST(Provenance, ASweepRunsAgainTheRunsOfAChangedPythonPlugin) {
   const auto d = fresh_dir("prov_py");
   fs::copy_file(kPythonExample, d / "model.py");
   const std::string sweep = "sweep --plugin " + (d / "model.py").string() +
-                            " --variants PyEKF --networks good --seeds 2 --duration 1 --jobs 1 --out " + (d / "s").string();
+                            " --variants PyEKF --networks good --seeds 2 --duration 1 --jobs 1 --out " +
+                            (d / "s").string();
   const auto first = wmsim(sweep);
   ASSERT_EQ(first.status, 0) << first.err;
   EXPECT_NE(first.out.find("(0 done before, 2 run now)"), std::string::npos) << first.out;
@@ -113,41 +117,47 @@ TEST(Provenance, ASweepRunsAgainTheRunsOfAChangedPythonPlugin) {
   EXPECT_NE(edited.out.find("(0 done before, 2 run now, 2 of them stale: 2 made with another plugin model.py (PyEKF)"),
             std::string::npos)
       << edited.out;
-  EXPECT_NE(slurp(d / "s" / "runs" / "PyEKF-good-1" / "provenance.yaml").find(sha256sum(d / "model.py")), std::string::npos);
+  EXPECT_NE(slurp(d / "s" / "runs" / "PyEKF-good-1" / "provenance.yaml").find(sha256sum(d / "model.py")),
+            std::string::npos);
 }
 
 TEST(Provenance, ASweepRunsAgainTheRunsOfARebuiltCppPlugin) {
   const auto d = fresh_dir("prov_cpp");
   fs::copy_file(kPlugin, d / "plugin.so");
   const std::string sweep = "sweep --plugin " + (d / "plugin.so").string() +
-                            " --variants O,DeadReckoning --networks good --seeds 1 --duration 1 --jobs 1 --out " + (d / "s").string();
+                            " --variants O,DeadReckoning --networks good --seeds 1 --duration 1 --jobs 1 --out " +
+                            (d / "s").string();
   ASSERT_EQ(wmsim(sweep).status, 0);
   // Another build of the library: other bytes (a trailing byte an ELF loader ignores).
   std::ofstream(d / "plugin.so", std::ios::app | std::ios::binary) << '\0';
   const auto status = wmsim("sweep " + (d / "s").string() + " --status");
-  EXPECT_NE(status.out.find("stale: 1 of the finished runs are not what the sweep would make now"), std::string::npos) << status.out;
+  EXPECT_NE(status.out.find("stale: 1 of the finished runs are not what the sweep would make now"), std::string::npos)
+      << status.out;
   EXPECT_NE(status.out.find("made with another plugin plugin.so (DeadReckoning)"), std::string::npos) << status.out;
   const auto r = wmsim(sweep);
   ASSERT_EQ(r.status, 0) << r.err;
   // Only the plugin's run: the built-in O is the same code.
-  EXPECT_NE(r.out.find("(1 done before, 1 run now, 1 of them stale: 1 made with another plugin plugin.so (DeadReckoning)"),
-            std::string::npos)
+  EXPECT_NE(
+      r.out.find("(1 done before, 1 run now, 1 of them stale: 1 made with another plugin plugin.so (DeadReckoning)"),
+      std::string::npos)
       << r.out;
 }
 
 TEST(Provenance, ARunOfAnotherBuildIsRunAgainOrKeptWithAWarning) {
   const auto d = fresh_dir("prov_build");
-  const std::string sweep = "sweep --variants O,P --networks good --seeds 2 --duration 1 --jobs 1 --out " + (d / "s").string();
+  const std::string sweep =
+      "sweep --variants O,P --networks good --seeds 2 --duration 1 --jobs 1 --out " + (d / "s").string();
   ASSERT_EQ(wmsim(sweep).status, 0);
   const fs::path run = d / "s" / "runs" / "P-good-2";
   pretend_another_build(run);
   const auto st = wmsim("sweep " + (d / "s").string() + " --status");
-  EXPECT_NE(st.out.find("stale: 1 of the finished runs are not what the sweep would make now"), std::string::npos) << st.out;
+  EXPECT_NE(st.out.find("stale: 1 of the finished runs are not what the sweep would make now"), std::string::npos)
+      << st.out;
   EXPECT_NE(st.out.find("1 made by another build"), std::string::npos) << st.out;
   const auto r = wmsim(sweep);
   ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_NE(r.out.find("(3 done before, 1 run now, 1 of them stale: 1 made by another build (wmsim " + std::string(WMSIM_VERSION) +
-                       " build 000000000000, now"),
+  EXPECT_NE(r.out.find("(3 done before, 1 run now, 1 of them stale: 1 made by another build (wmsim " +
+                       std::string(WMSIM_VERSION) + " build 000000000000, now"),
             std::string::npos)
       << r.out;
   EXPECT_NE(slurp(run / "provenance.yaml").find(build_id()), std::string::npos);
@@ -156,8 +166,10 @@ TEST(Provenance, ARunOfAnotherBuildIsRunAgainOrKeptWithAWarning) {
   pretend_another_build(run);
   const auto kept = wmsim(sweep + " --reuse-stale");
   ASSERT_EQ(kept.status, 0) << kept.err;
-  EXPECT_NE(kept.err.find("warning: --reuse-stale: 1 finished run(s) made by other code"), std::string::npos) << kept.err;
-  EXPECT_NE(kept.out.find("(4 done before, 0 run now, 1 kept though made by other code (--reuse-stale))"), std::string::npos)
+  EXPECT_NE(kept.err.find("warning: --reuse-stale: 1 finished run(s) made by other code"), std::string::npos)
+      << kept.err;
+  EXPECT_NE(kept.out.find("(4 done before, 0 run now, 1 kept though made by other code (--reuse-stale))"),
+            std::string::npos)
       << kept.out;
   const CsvTable t = CsvTable::read((d / "s" / "summary.csv").string(), {"variant", "made_by"});
   bool mixed = false;
@@ -173,14 +185,17 @@ TEST(Provenance, ARunOfAnotherBuildIsRunAgainOrKeptWithAWarning) {
 
 TEST(Provenance, PoolingRunsOfDifferentBuildsIsRefusedNamingThem) {
   const auto d = fresh_dir("prov_pool");
-  ASSERT_EQ(wmsim("sweep --variants O,P --networks good --seeds 2 --duration 1 --jobs 1 --out " + (d / "s").string()).status, 0);
+  ASSERT_EQ(
+      wmsim("sweep --variants O,P --networks good --seeds 2 --duration 1 --jobs 1 --out " + (d / "s").string()).status,
+      0);
   const std::string label = "wmsim " + std::string(WMSIM_VERSION) + " build " + build_id().substr(0, 12);
   const auto rep = wmsim("report " + (d / "s").string());
   ASSERT_EQ(rep.status, 0) << rep.err;
   EXPECT_NE(slurp(d / "s" / "report.md").find("Made by " + label + "."), std::string::npos);
   pretend_another_build(d / "s" / "runs" / "O-good-1");
-  for (const std::string& cmd : {"compare " + (d / "s").string() + " O P", "report " + (d / "s").string(),
-                                 "sweep --variants O,P --networks good --seeds 2 --duration 1 --collect --out " + (d / "s").string()}) {
+  for (const std::string& cmd :
+       {"compare " + (d / "s").string() + " O P", "report " + (d / "s").string(),
+        "sweep --variants O,P --networks good --seeds 2 --duration 1 --collect --out " + (d / "s").string()}) {
     const auto r = wmsim(cmd);
     if (cmd.rfind("sweep", 0) == 0) {
       // --collect takes the stale run for a missing one.
@@ -216,12 +231,15 @@ TEST(Provenance, StatusCountsRunsOfAChangedScenarioAsStale) {
   // A shard plans nothing: the latest plan is still the first sweep's, so the shard's two runs
   // are the stale ones.
   const auto st = wmsim("sweep " + (d / "s").string() + " --status");
-  EXPECT_NE(st.out.find("stale: 2 of the finished runs are not what the sweep would make now"), std::string::npos) << st.out;
-  EXPECT_NE(st.out.find("2 made from another scenario than the latest sweep or submission planned"), std::string::npos) << st.out;
+  EXPECT_NE(st.out.find("stale: 2 of the finished runs are not what the sweep would make now"), std::string::npos)
+      << st.out;
+  EXPECT_NE(st.out.find("2 made from another scenario than the latest sweep or submission planned"), std::string::npos)
+      << st.out;
   // The unsharded sweep with the new duration plans it and reruns the rest.
   const auto again = wmsim("sweep " + grid + " --duration 2");
   ASSERT_EQ(again.status, 0) << again.err;
-  EXPECT_NE(again.out.find("(2 done before, 2 run now, 2 of them stale: 2 made from another scenario)"), std::string::npos)
+  EXPECT_NE(again.out.find("(2 done before, 2 run now, 2 of them stale: 2 made from another scenario)"),
+            std::string::npos)
       << again.out;
   EXPECT_EQ(wmsim("sweep " + (d / "s").string() + " --status").out.find("stale"), std::string::npos);
 }

@@ -92,7 +92,8 @@ TEST(Reliability, ALowerRecordLevelKeepsNoFileOfTheEarlierRun) {
   ASSERT_EQ(wmsim("run --duration 2 --record summary --seed 3 --out " + d.string()).status, 0);
   std::set<std::string> names;
   for (const auto& e : fs::directory_iterator(d)) names.insert(e.path().filename().string());
-  EXPECT_EQ(names, (std::set<std::string>{"scenario.yaml", "provenance.yaml", "summary.csv", "errors.sketch", "consistency.csv"}));
+  EXPECT_EQ(names, (std::set<std::string>{"scenario.yaml", "provenance.yaml", "summary.csv", "errors.sketch",
+                                          "consistency.csv"}));
   EXPECT_NE(slurp(d / "scenario.yaml").find("seed: 3"), std::string::npos);
 }
 
@@ -113,8 +114,9 @@ TEST(Reliability, ASecondRunIntoABusyFolderIsRefused) {
   ASSERT_TRUE(wait_for([&] { return fs::exists(fs::path(d.string() + ".partial") / "scenario.yaml"); }));
   const auto second = wmsim("run --duration 30 --seed 2 --out " + d.string());
   EXPECT_EQ(second.status, 1) << "a busy folder is no bad input";
-  EXPECT_NE(second.err.find(d.string() + ": another run is running in this folder (" + d.string() + ".partial is locked)"),
-            std::string::npos)
+  EXPECT_NE(
+      second.err.find(d.string() + ": another run is running in this folder (" + d.string() + ".partial is locked)"),
+      std::string::npos)
       << second.err;
   kill(first, SIGINT);
   EXPECT_EQ(wait_status(first), 130);
@@ -132,7 +134,8 @@ TEST(Reliability, ARunThatWaitedForAnotherAndReplacedItSaysSo) {
   if (second.status == 0) {
     EXPECT_EQ(first_status, 0);
     EXPECT_NE(second.err.find(d.string() + ": waited "), std::string::npos) << second.err;
-    EXPECT_NE(second.err.find(" s for another run writing it to finish; its result is replaced by this run"), std::string::npos)
+    EXPECT_NE(second.err.find(" s for another run writing it to finish; its result is replaced by this run"),
+              std::string::npos)
         << second.err;
     EXPECT_NE(slurp(d / "scenario.yaml").find("seed: 2"), std::string::npos);
   } else {
@@ -147,7 +150,8 @@ TEST(Reliability, ASweepWhoseRunFolderIsBusyExitsOne) {
   const fs::path run = d / "s" / "runs" / "O-good-1";
   const pid_t holder = spawn("run --duration 3600 --record summary --out " + run.string());
   ASSERT_TRUE(wait_for([&] { return fs::exists(fs::path(run.string() + ".partial") / "scenario.yaml"); }));
-  const auto r = wmsim("sweep --variants O --networks good --seeds 1 --duration 1 --jobs 1 --out " + (d / "s").string());
+  const auto r =
+      wmsim("sweep --variants O --networks good --seeds 1 --duration 1 --jobs 1 --out " + (d / "s").string());
   EXPECT_EQ(r.status, 1) << r.err;
   EXPECT_NE(r.err.find("run O-good-1: exit status 1: " + run.string() + ": another run is running in this folder"),
             std::string::npos)
@@ -194,15 +198,18 @@ TEST(Reliability, ReadersOfARunSeeItWholeOrRefuse) {
   EXPECT_EQ(wait_status(a), 0);
   EXPECT_EQ(wait_status(b), 0);
   EXPECT_EQ(slurp(d / "two.mcap"), slurp(d / "clean.mcap"));
-  for (const auto& e : fs::directory_iterator(d)) EXPECT_EQ(e.path().string().find(".partial"), std::string::npos) << e.path();
+  for (const auto& e : fs::directory_iterator(d))
+    EXPECT_EQ(e.path().string().find(".partial"), std::string::npos) << e.path();
   // A folder missing a file its record level promises is not a whole run.
   fs::remove(run / "estimates.csv");
   for (const std::string& cmd : {"export " + run.string() + " --mcap " + (d / "y.mcap").string(),
                                  "render " + run.string() + " --frames " + (d / "frames2").string() + " --to 0.1"}) {
     const auto r = wmsim(cmd);
     EXPECT_EQ(r.status, 2) << cmd;
-    EXPECT_NE(r.err.find((run / "estimates.csv").string() + ": missing, though the run has truth.csv"), std::string::npos)
-        << cmd << "\n" << r.err;
+    EXPECT_NE(r.err.find((run / "estimates.csv").string() + ": missing, though the run has truth.csv"),
+              std::string::npos)
+        << cmd << "\n"
+        << r.err;
   }
   EXPECT_FALSE(fs::exists(d / "y.mcap"));
 }
@@ -211,7 +218,8 @@ TEST(Reliability, ReadersOfARunSeeItWholeOrRefuse) {
 // others) while it still reads.
 TEST(Reliability, ASweepDoesNotClearARunBeingRead) {
   const auto d = fresh_dir("sweep_reader");
-  const std::string sweep = "sweep --variants O --networks good --seeds 2 --duration 1 --jobs 1 --out " + (d / "s").string();
+  const std::string sweep =
+      "sweep --variants O --networks good --seeds 2 --duration 1 --jobs 1 --out " + (d / "s").string();
   ASSERT_EQ(wmsim(sweep).status, 0);
   const fs::path run = d / "s" / "runs" / "O-good-1";
   fs::remove(run / "summary.csv");  // unfinished now: the sweep runs it again
@@ -243,7 +251,8 @@ TEST(Reliability, AnInterruptedExportLeavesNothing) {
   if (started) {
     EXPECT_TRUE(status == 130 || status == 0) << status;  // 0: it had just finished
   }
-  for (const auto& e : fs::directory_iterator(d)) EXPECT_EQ(e.path().string().find(".partial"), std::string::npos) << e.path();
+  for (const auto& e : fs::directory_iterator(d))
+    EXPECT_EQ(e.path().string().find(".partial"), std::string::npos) << e.path();
   if (status == 130) {
     EXPECT_FALSE(fs::exists(d / "out.mcap"));
   }
@@ -263,8 +272,8 @@ TEST(Reliability, AnInterruptedRunsOutputSaysWhatItWas) {
   ASSERT_TRUE(wait_for([&] { return fs::exists(fs::path((d / "run").string() + ".partial") / "scenario.yaml"); }));
   kill(pid, SIGINT);
   EXPECT_EQ(wait_status(pid), 130);
-  EXPECT_NE(slurp(out).find("wmsim run: variant T, network good, seed 3, 3600 s to simulate into " + (d / "run").string() +
-                            "/ (record level summary)\n"),
+  EXPECT_NE(slurp(out).find("wmsim run: variant T, network good, seed 3, 3600 s to simulate into " +
+                            (d / "run").string() + "/ (record level summary)\n"),
             std::string::npos)
       << slurp(out);
 }
@@ -293,7 +302,8 @@ TEST(Reliability, AScenarioTooLargeForMemoryIsRefusedNamingTheKeys) {
   // The same limit applies to validate and sweep, and --max-memory moves it.
   EXPECT_EQ(wmsim("validate --max-memory 1M").status, 2);
   EXPECT_EQ(wmsim("validate --max-memory 1G").status, 0);
-  const auto s = wmsim("sweep --variants T --networks good --seeds 1 --duration 1 --max-memory 1M --out " + (d / "s").string());
+  const auto s =
+      wmsim("sweep --variants T --networks good --seeds 1 --duration 1 --max-memory 1M --out " + (d / "s").string());
   EXPECT_EQ(s.status, 2) << s.err;
   EXPECT_FALSE(fs::exists(d / "s" / "runs"));
 }
@@ -305,9 +315,10 @@ TEST(Reliability, ARunTooLongIsRefusedNamingTheKeys) {
   const auto r = wmsim("run --duration 1e6 --set physics_step=1e-5 --out " + (d / "out").string());
   EXPECT_EQ(r.status, 2) << r.err;
   EXPECT_NE(r.err.find("the run would take about "), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("hours of CPU, more than the limit of 24 hours (duration 1e+06 s at period 0.03 s and physics_step "
-                       "1e-05 s, 3 robots)"),
-            std::string::npos)
+  EXPECT_NE(
+      r.err.find("hours of CPU, more than the limit of 24 hours (duration 1e+06 s at period 0.03 s and physics_step "
+                 "1e-05 s, 3 robots)"),
+      std::string::npos)
       << r.err;
   EXPECT_NE(r.err.find("--max-hours H"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(d / "out"));
@@ -318,7 +329,8 @@ TEST(Reliability, ARunTooLongIsRefusedNamingTheKeys) {
   EXPECT_EQ(s.status, 2) << s.err;
   // The opponents' error samples count in the memory estimate: a match needs more than the
   // thesis world at the same team size.
-  const auto match = wmsim("validate " + std::string(WMSIM_SOURCE_DIR) + "/scenarios/match.yaml --duration 100000 --max-hours 100 --max-memory 200M");
+  const auto match = wmsim("validate " + std::string(WMSIM_SOURCE_DIR) +
+                           "/scenarios/match.yaml --duration 100000 --max-hours 100 --max-memory 200M");
   const auto thesis = wmsim("validate --duration 100000 --max-hours 100 --max-memory 200M");
   EXPECT_EQ(match.status, 2) << match.err;
   EXPECT_NE(match.err.find("the opponents' error samples"), std::string::npos) << match.err;
@@ -329,7 +341,8 @@ TEST(Reliability, ARunTooLongIsRefusedNamingTheKeys) {
 TEST(Reliability, SixtyFourRobotsRun) {
   const auto d = fresh_dir("robots64");
   std::ofstream(d / "robots-64.yaml") << team_scenario(64);
-  const auto r = wmsim("run " + (d / "robots-64.yaml").string() + " --duration 0.3 --record summary --out " + (d / "out").string());
+  const auto r = wmsim("run " + (d / "robots-64.yaml").string() + " --duration 0.3 --record summary --out " +
+                       (d / "out").string());
   EXPECT_EQ(r.status, 0) << r.err;
   EXPECT_TRUE(fs::exists(d / "out" / "summary.csv"));
 }
@@ -346,13 +359,13 @@ TEST(Reliability, DevicesAndFifosAreRefusedAndStandardInputIsRead) {
   EXPECT_EQ(fifo.status, 2);
   EXPECT_NE(fifo.err.find("is a FIFO (named pipe), not a scenario file"), std::string::npos) << fifo.err;
   std::ofstream(d / "s.yaml") << "duration: 7\n";
-  const std::string cmd = std::string("timeout 20 ") + WMSIM_EXE + " validate - < " + (d / "s.yaml").string() +
-                          " > " + (d / "out").string() + " 2>&1";
+  const std::string cmd = std::string("timeout 20 ") + WMSIM_EXE + " validate - < " + (d / "s.yaml").string() + " > " +
+                          (d / "out").string() + " 2>&1";
   EXPECT_EQ(WEXITSTATUS(std::system(cmd.c_str())), 0) << slurp(d / "out");
   EXPECT_NE(slurp(d / "out").find("duration: 7"), std::string::npos);
   // An endless stream on standard input stops at the cap.
-  const std::string endless = std::string("timeout 20 ") + WMSIM_EXE + " validate - < /dev/zero > " +
-                              (d / "out2").string() + " 2>&1";
+  const std::string endless =
+      std::string("timeout 20 ") + WMSIM_EXE + " validate - < /dev/zero > " + (d / "out2").string() + " 2>&1";
   EXPECT_EQ(WEXITSTATUS(std::system(endless.c_str())), 2);
   EXPECT_NE(slurp(d / "out2").find("standard input: too large"), std::string::npos) << slurp(d / "out2");
 }
@@ -374,7 +387,8 @@ TEST(Reliability, AKilledSweepsWorkersDieWithItAndTheSweepResumesAtOnce) {
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
   kill(sweep, SIGKILL);
   EXPECT_EQ(wait_status(sweep), 128 + SIGKILL);
-  for (pid_t w : workers) EXPECT_TRUE(wait_for([&] { return !alive(w); }, 5)) << "worker " << w << " outlived the sweep";
+  for (pid_t w : workers)
+    EXPECT_TRUE(wait_for([&] { return !alive(w); }, 5)) << "worker " << w << " outlived the sweep";
   const auto again = wmsim(args);
   EXPECT_EQ(again.status, 0) << again.err;
   EXPECT_TRUE(fs::exists(d / "summary.csv"));
@@ -390,8 +404,8 @@ TEST(Reliability, RenderIsBoundedAndCountsItsFramesFirst) {
             std::string::npos)
       << slow.err;
   EXPECT_FALSE(fs::exists(d / "v.mp4"));
-  const auto ok = wmsim("render " + (d / "run").string() + " --frames " + (d / "f").string() +
-                        " --size 64x36 --fps 5 --to 1");
+  const auto ok =
+      wmsim("render " + (d / "run").string() + " --frames " + (d / "f").string() + " --size 64x36 --fps 5 --to 1");
   EXPECT_EQ(ok.status, 0) << ok.err;
   EXPECT_NE(ok.out.find("wmsim render: 6 frames (1.2 s of video)"), std::string::npos) << ok.out;
   const auto capped = wmsim("render " + (d / "run").string() + " --frames " + (d / "g").string() +
@@ -422,9 +436,11 @@ TEST(Reliability, TeleportsNeverMergeBodies) {
   EXPECT_GE(dist(102, "beta", "ball"), 0.35);
   // ... and both robots drive on afterwards.
   EXPECT_GT(dist(102, "alpha", "alpha") + std::hypot(at.at({102, "alpha"}).first - at.at({501, "alpha"}).first,
-                                                     at.at({102, "alpha"}).second - at.at({501, "alpha"}).second), 0.3);
+                                                     at.at({102, "alpha"}).second - at.at({501, "alpha"}).second),
+            0.3);
   EXPECT_GT(std::hypot(at.at({102, "beta"}).first - at.at({501, "beta"}).first,
-                       at.at({102, "beta"}).second - at.at({501, "beta"}).second), 0.3);
+                       at.at({102, "beta"}).second - at.at({501, "beta"}).second),
+            0.3);
 }
 
 TEST(Reliability, SweepIntoAFileIsBadInput) {

@@ -28,7 +28,8 @@ TEST(Study, AGridAxisBecomesAColumnAndAFolderLevel) {
   ASSERT_EQ(r.status, 0) << r.err;
   const std::string csv = slurp(d / "summary.csv");
   EXPECT_EQ(first_line(csv),
-            "variant,network,network.bad.latency_mean,target_kind,quantity,n,min,q1,median,q3,max,mean,report_times,coverage,made_by");
+            "variant,network,network.bad.latency_mean,target_kind,quantity,n,min,q1,median,q3,max,mean,report_times,"
+            "coverage,made_by");
   // 2 variants x 2 networks x 2 values x 6 statistics, in order: variant, network, value.
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 2 * 2 * 2 * 6);
   EXPECT_NE(csv.find("\nS,good,0.3,self,pose,"), std::string::npos);
@@ -42,22 +43,27 @@ TEST(Study, AGridAxisBecomesAColumnAndAFolderLevel) {
 TEST(Study, ScenariosAreAnAxisNamedByTheirFiles) {
   const auto d = fresh_dir("scenarios");
   const std::string src = std::string(WMSIM_SOURCE_DIR) + "/scenarios/";
-  const CliResult r = wmsim("sweep --scenarios " + src + "thesis.yaml," + src +
-                            "realism-ball.yaml --variants R --networks good --seeds 1 --duration 2 --out " +
-                            (d / "W").string());
+  const CliResult r =
+      wmsim("sweep --scenarios " + src + "thesis.yaml," + src +
+            "realism-ball.yaml --variants R --networks good --seeds 1 --duration 2 --out " + (d / "W").string());
   ASSERT_EQ(r.status, 0) << r.err;
   const std::string csv = slurp(d / "W" / "summary.csv");
-  EXPECT_EQ(first_line(csv), "variant,network,scenario,target_kind,quantity,n,min,q1,median,q3,max,mean,report_times,coverage,made_by");
+  EXPECT_EQ(first_line(csv),
+            "variant,network,scenario,target_kind,quantity,n,min,q1,median,q3,max,mean,report_times,coverage,made_by");
   EXPECT_NE(csv.find("\nR,good,realism-ball,ball,position,"), std::string::npos);
   // Each world's run is the run of that scenario file.
-  const CliResult one = wmsim("run " + src + "realism-ball.yaml --variant R --network good --seed 1 --duration 2 --record summary --out " +
-                              (d / "one").string());
+  const CliResult one = wmsim(
+      "run " + src + "realism-ball.yaml --variant R --network good --seed 1 --duration 2 --record summary --out " +
+      (d / "one").string());
   ASSERT_EQ(one.status, 0) << one.err;
-  EXPECT_EQ(slurp(d / "W" / "runs" / "scenario=realism-ball" / "R-good-1" / "summary.csv"), slurp(d / "one" / "summary.csv"));
+  EXPECT_EQ(slurp(d / "W" / "runs" / "scenario=realism-ball" / "R-good-1" / "summary.csv"),
+            slurp(d / "one" / "summary.csv"));
   // A world and an axis together, and the two worlds compared in one figure.
-  const CliResult c = wmsim("compare " + (d / "W").string() + " R R --where scenario=thesis --against-where scenario=realism-ball");
+  const CliResult c =
+      wmsim("compare " + (d / "W").string() + " R R --where scenario=thesis --against-where scenario=realism-ball");
   ASSERT_EQ(c.status, 0) << c.err;
-  EXPECT_TRUE(fs::is_regular_file(d / "W" / "figures" / "compare-R-R-all-scenario=thesis-vs-scenario=realism-ball.png"));
+  EXPECT_TRUE(
+      fs::is_regular_file(d / "W" / "figures" / "compare-R-R-all-scenario=thesis-vs-scenario=realism-ball.png"));
 }
 
 TEST(Study, ShardsAndCollectGiveTheUnshardedSummaryByteForByte) {
@@ -134,8 +140,12 @@ TEST(Study, SlicesAndFiguresOfAGrid) {
   EXPECT_EQ(r.status, 0) << r.err;
   // Values are trimmed; numeric ones are drawn in increasing order whatever the grid's.
   const auto unsorted = d.parent_path() / "unsorted";
-  ASSERT_EQ(wmsim("sweep --variants T --networks bad --seeds 1 --duration 2 --grid 'network.bad.latency_mean=0.6, 0.3' --out " +
-                  unsorted.string()).status, 0);
+  ASSERT_EQ(
+      wmsim(
+          "sweep --variants T --networks bad --seeds 1 --duration 2 --grid 'network.bad.latency_mean=0.6, 0.3' --out " +
+          unsorted.string())
+          .status,
+      0);
   EXPECT_TRUE(fs::is_directory(unsorted / "runs" / "network.bad.latency_mean=0.3"));
   ASSERT_EQ(wmsim("plot " + unsorted.string() + " --x network.bad.latency_mean").status, 0);
   const std::string rows = slurp(unsorted / "figures" / "sensitivity-network.bad.latency_mean-ball-position.csv");
@@ -145,7 +155,8 @@ TEST(Study, SlicesAndFiguresOfAGrid) {
 TEST(Study, PlotOfASweepWithoutFinishedRunsIsRefused) {
   const auto d = fresh_dir("plot_empty") / "G";
   fs::create_directories(d / "runs");
-  std::ofstream(d / "sweep.yaml") << "variants: [T]\nnetworks: [good]\nseeds: [1]\naxes: [{key: duration, values: [\"1\", \"2\"]}]\n";
+  std::ofstream(d / "sweep.yaml")
+      << "variants: [T]\nnetworks: [good]\nseeds: [1]\naxes: [{key: duration, values: [\"1\", \"2\"]}]\n";
   const CliResult r = wmsim("plot " + d.string() + " --x duration");
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("no finished runs"), std::string::npos) << r.err;
@@ -207,14 +218,17 @@ TEST(Study, ARunFolderAtRecordLevelSummaryStaysSmallWhateverItsDuration) {
   const auto d = fresh_dir("small");
   for (const char* duration : {"10", "600"}) {
     const fs::path run = d / duration;
-    ASSERT_EQ(wmsim(std::string("run --variant T --duration ") + duration + " --record summary --out " + run.string()).status, 0);
+    ASSERT_EQ(
+        wmsim(std::string("run --variant T --duration ") + duration + " --record summary --out " + run.string()).status,
+        0);
     std::uintmax_t bytes = 0;
     std::set<std::string> names;
     for (const auto& e : fs::directory_iterator(run)) {
       bytes += e.file_size();
       names.insert(e.path().filename().string());
     }
-    EXPECT_EQ(names, (std::set<std::string>{"scenario.yaml", "provenance.yaml", "summary.csv", "errors.sketch", "consistency.csv"}));
+    EXPECT_EQ(names, (std::set<std::string>{"scenario.yaml", "provenance.yaml", "summary.csv", "errors.sketch",
+                                            "consistency.csv"}));
     EXPECT_LE(bytes, 64u * 1024u) << duration << " s";
     std::printf("a %s s run's folder at record level summary: %ju bytes\n", duration, bytes);
   }
@@ -222,9 +236,10 @@ TEST(Study, ARunFolderAtRecordLevelSummaryStaysSmallWhateverItsDuration) {
 
 TEST(Study, VaryOneKeyAtATimeFromTheScenariosValue) {
   const auto d = fresh_dir("vary") / "V";
-  const CliResult r = wmsim("sweep --variants S,SC --networks good --seeds 2 --duration 2 --jobs 2 "
-                            "--vary estimators.ball_pf.particles=50,200 --vary estimators.history.max_count=4,16 --out " +
-                            d.string());
+  const CliResult r = wmsim(
+      "sweep --variants S,SC --networks good --seeds 2 --duration 2 --jobs 2 "
+      "--vary estimators.ball_pf.particles=50,200 --vary estimators.history.max_count=4,16 --out " +
+      d.string());
   ASSERT_EQ(r.status, 0) << r.err;
   // The baseline (particles 100, max_count 16 as shipped) and one cell per other value.
   const std::string yaml = slurp(d / "sweep.yaml");
@@ -232,12 +247,12 @@ TEST(Study, VaryOneKeyAtATimeFromTheScenariosValue) {
   EXPECT_NE(yaml.find("design: one_at_a_time"), std::string::npos) << yaml;
   std::set<std::string> cells;
   for (const auto& e : fs::directory_iterator(d / "runs")) cells.insert(e.path().filename().string());
-  EXPECT_EQ(cells, (std::set<std::string>{"baseline", "estimators.ball_pf.particles=200", "estimators.ball_pf.particles=50",
-                                          "estimators.history.max_count=4"}));
+  EXPECT_EQ(cells, (std::set<std::string>{"baseline", "estimators.ball_pf.particles=200",
+                                          "estimators.ball_pf.particles=50", "estimators.history.max_count=4"}));
   // The baseline is the scenario's run, a cell the run with its one key set.
   const auto one = [&](const std::string& set, const std::string& name) {
-    const CliResult o = wmsim("run --variant S --network good --seed 2 --duration 2 --record summary " + set + " --out " +
-                              (d.parent_path() / name).string());
+    const CliResult o = wmsim("run --variant S --network good --seed 2 --duration 2 --record summary " + set +
+                              " --out " + (d.parent_path() / name).string());
     EXPECT_EQ(o.status, 0) << o.err;
     return slurp(d.parent_path() / name / "summary.csv");
   };
@@ -246,8 +261,9 @@ TEST(Study, VaryOneKeyAtATimeFromTheScenariosValue) {
             one("--set estimators.ball_pf.particles=50", "fifty"));
   // summary.csv has a column per key, each cell's row with the baseline's other values.
   const std::string csv = slurp(d / "summary.csv");
-  EXPECT_EQ(first_line(csv), "variant,network,estimators.ball_pf.particles,estimators.history.max_count,target_kind,"
-                             "quantity,n,min,q1,median,q3,max,mean,report_times,coverage,made_by");
+  EXPECT_EQ(first_line(csv),
+            "variant,network,estimators.ball_pf.particles,estimators.history.max_count,target_kind,"
+            "quantity,n,min,q1,median,q3,max,mean,report_times,coverage,made_by");
   EXPECT_NE(csv.find("\nS,good,50,16,ball,position,"), std::string::npos);
   EXPECT_EQ(csv.find("\nS,good,50,4,"), std::string::npos);
   // The status says what the design is; a plot along one key pins the other to its baseline.
@@ -281,8 +297,9 @@ namespace {
 TEST(Study, AMatchSweepPoolsComparesAndReportsTheOpponents) {
   const auto d = fresh_dir("match_sweep") / "M";
   const std::string match = std::string(WMSIM_SOURCE_DIR) + "/scenarios/match.yaml";
-  const CliResult r = wmsim("sweep " + match + " --variants O,T --networks good --seeds 2 --duration 3 --jobs 2 --record samples --out " +
-                            d.string());
+  const CliResult r =
+      wmsim("sweep " + match +
+            " --variants O,T --networks good --seeds 2 --duration 3 --jobs 2 --record samples --out " + d.string());
   ASSERT_EQ(r.status, 0) << r.err;
   const std::string summary = slurp(d / "summary.csv");
   EXPECT_NE(summary.find("T,good,opponents,gospa,"), std::string::npos) << summary;
@@ -319,12 +336,14 @@ TEST(Study, AmbiguousGridsAndSlicesAreRefused) {
        "--grid robots.team.0.start: the value [-2, 0, 0] is listed twice"},
       // --set or --duration on an axis would lose to it silently.
       {base + "--grid robots.max_speed=1,2 --set robots.max_speed=3 --out " + (d / "b").string(),
-       "--set robots.max_speed=3: robots.max_speed is an axis of the sweep too (--grid robots.max_speed=1,2); give its values there only"},
+       "--set robots.max_speed=3: robots.max_speed is an axis of the sweep too (--grid robots.max_speed=1,2); give its "
+       "values there only"},
       {"sweep --variants O --networks good --seeds 1 --grid duration=1,2 --duration 3 --out " + (d / "c").string(),
        "--duration 3: duration is an axis of the sweep too"},
       // A grid past the bound is refused before it is built, with its product.
       {"sweep --seeds 100000 --grid robots.max_speed=1,2,3,4,5,6 --out " + (d / "e").string(),
-       "the grid has 10 variants x 3 networks x 6 cells (6 robots.max_speed) x 100000 seeds = 1.8e+07 runs; at most 5000000"},
+       "the grid has 10 variants x 3 networks x 6 cells (6 robots.max_speed) x 100000 seeds = 1.8e+07 runs; at most "
+       "5000000"},
   };
   for (const Case& c : cases) {
     const auto r = wmsim(c.args);
@@ -334,32 +353,43 @@ TEST(Study, AmbiguousGridsAndSlicesAreRefused) {
   // --collect of a folder that does not exist says every run is missing, and creates nothing.
   const auto collect = wmsim(base + "--collect --out " + (d / "nowhere").string());
   EXPECT_EQ(collect.status, 1);
-  EXPECT_NE(collect.err.find("1 of 1 runs are not finished (the folder does not exist)"), std::string::npos) << collect.err;
+  EXPECT_NE(collect.err.find("1 of 1 runs are not finished (the folder does not exist)"), std::string::npos)
+      << collect.err;
   EXPECT_FALSE(fs::exists(d / "nowhere"));
   // The README's own example of list values: two cells, and a slice may fix an axis once only.
   const auto ok = wmsim(base + "--grid \"robots.team.0.start=[-2, 0, 0],[-3, 1, 0]\" --out " + (d / "ok").string());
   ASSERT_EQ(ok.status, 0) << ok.err;
-  const auto twice = wmsim("compare " + (d / "ok").string() + " O O --where \"robots.team.0.start=[-2, 0, 0]\" "
+  const auto twice = wmsim("compare " + (d / "ok").string() +
+                           " O O --where \"robots.team.0.start=[-2, 0, 0]\" "
                            "--where \"robots.team.0.start=[-3, 1, 0]\"");
   EXPECT_EQ(twice.status, 2);
-  EXPECT_NE(twice.err.find("robots.team.0.start is given twice (robots.team.0.start=[-2, 0, 0] too)"), std::string::npos) << twice.err;
+  EXPECT_NE(twice.err.find("robots.team.0.start is given twice (robots.team.0.start=[-2, 0, 0] too)"),
+            std::string::npos)
+      << twice.err;
   // A sensitivity figure over an axis with one value says so (not gnuplot's "empty x range").
   ASSERT_EQ(wmsim(base + "--grid robots.max_speed=1 --out " + (d / "one").string()).status, 0);
   const auto plot = wmsim("plot " + (d / "one").string() + " --x robots.max_speed");
   EXPECT_EQ(plot.status, 2);
-  EXPECT_NE(plot.err.find("--x robots.max_speed: the finished runs hold one value of it (1); a sensitivity figure needs two or more"),
-            std::string::npos)
+  EXPECT_NE(
+      plot.err.find(
+          "--x robots.max_speed: the finished runs hold one value of it (1); a sensitivity figure needs two or more"),
+      std::string::npos)
       << plot.err;
 }
 
 TEST(Study, FocusOnAnOpponentSaysItIsOne) {
   const auto d = fresh_dir("study_focus");
-  ASSERT_EQ(wmsim("run " + std::string(WMSIM_SOURCE_DIR) + "/scenarios/match.yaml --duration 1 --out " + (d / "m").string()).status, 0);
+  ASSERT_EQ(
+      wmsim("run " + std::string(WMSIM_SOURCE_DIR) + "/scenarios/match.yaml --duration 1 --out " + (d / "m").string())
+          .status,
+      0);
   const auto r = wmsim("render " + (d / "m").string() + " --focus opp1 --frames " + (d / "f").string());
   EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.err.find("--focus opp1: an opponent, which has no world model to show; allowed: a robot of the team, one of alpha, "
-                       "beta or gamma"),
-            std::string::npos)
+  EXPECT_NE(
+      r.err.find(
+          "--focus opp1: an opponent, which has no world model to show; allowed: a robot of the team, one of alpha, "
+          "beta or gamma"),
+      std::string::npos)
       << r.err;
 }
 

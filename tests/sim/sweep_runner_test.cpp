@@ -33,7 +33,6 @@ const std::vector<std::string> kVariants = {"S", "R", "P"};  // given out of ord
 const std::vector<std::string> kNetworks = {"bad", "good"};
 const std::vector<std::uint64_t> kSeeds = {2, 1, 3};
 
-
 SweepOptions quiet(const fs::path& dir, unsigned jobs) {
   SweepOptions o;
   o.dir = dir.string();

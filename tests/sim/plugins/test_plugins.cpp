@@ -16,7 +16,21 @@ namespace {
 
 using namespace wmsim;
 
-enum class Fault { none, throws, nan, far, slow, crash, hang, exit0, terminate, overflow, hang_report, seen_ball_only, tunable };
+enum class Fault {
+  none,
+  throws,
+  nan,
+  far,
+  slow,
+  crash,
+  hang,
+  exit0,
+  terminate,
+  overflow,
+  hang_report,
+  seen_ball_only,
+  tunable
+};
 
 // Recurses until the stack is gone (the volatile buffer keeps every frame).
 int overflow(int depth) {
@@ -31,7 +45,9 @@ int overflow(int depth) {
 class Faulty final : public WorldModelInterface {
  public:
   Faulty(const WorldModelContext& c, Fault f)
-      : pose_(c.setup.initial_pose), fault_(f), n_(c.setup.n_robots),
+      : pose_(c.setup.initial_pose),
+        fault_(f),
+        n_(c.setup.n_robots),
         // Tunable: its own parameter, plugins.Tunable.offset (m added to its own x).
         offset_(f == Fault::tunable ? param_number(c.plugin_params(), "offset", 0.0) : 0.0) {}
   void on_sensor_frame(const SensorFrame& frame, TeammateMessage& broadcast) override {
@@ -129,11 +145,16 @@ void register_all(PluginRegistry& r) {
                           [](const OpponentTrackerContext&) { return std::make_unique<LastSightings>(false, true); }});
   r.add_opponent_tracker({"ThrowingTracker", "test plugin: throws after 1 s",
                           [](const OpponentTrackerContext&) { return std::make_unique<LastSightings>(true); }});
-  const std::pair<const char*, Fault> faults[] = {{"DeadReckoning", Fault::none}, {"Throws", Fault::throws},
-                                                  {"NaN", Fault::nan},           {"Far", Fault::far},
-                                                  {"Slow", Fault::slow},         {"Crash", Fault::crash},
-                                                  {"Hang", Fault::hang},         {"ExitZero", Fault::exit0},
-                                                  {"Terminate", Fault::terminate}, {"Overflow", Fault::overflow},
+  const std::pair<const char*, Fault> faults[] = {{"DeadReckoning", Fault::none},
+                                                  {"Throws", Fault::throws},
+                                                  {"NaN", Fault::nan},
+                                                  {"Far", Fault::far},
+                                                  {"Slow", Fault::slow},
+                                                  {"Crash", Fault::crash},
+                                                  {"Hang", Fault::hang},
+                                                  {"ExitZero", Fault::exit0},
+                                                  {"Terminate", Fault::terminate},
+                                                  {"Overflow", Fault::overflow},
                                                   {"HangInReport", Fault::hang_report},
                                                   {"SeenBallOnly", Fault::seen_ball_only}};
   r.add_world_model({"Tunable", "test plugin: dead reckoning, its x moved by plugins.Tunable.offset (0 to 5 m)",
