@@ -1,7 +1,12 @@
-// Pinned results (as Box2D pins its samples' final states): a short run of every thesis variant,
-// every file recorded, hashed with FNV-1a and compared with the value pinned below. Two runs of
-// one build agreeing with each other is checked elsewhere (determinism); this notices a change
-// that alters any result anywhere, on purpose or not.
+// Pinned results (as Box2D pins its samples' final states): a short run of every built-in
+// variant, and a match, every file recorded, hashed with FNV-1a and compared with the value pinned
+// below. Two runs of one build agreeing with each other is checked elsewhere (determinism); this
+// notices a change that alters any result anywhere, on purpose or not.
+//
+// scenario.yaml is left out of the hash (a new scenario key or a changed description would re-pin
+// every variant): it is checked instead to load back into the scenario that was run, written the
+// same. provenance.yaml names the build, which every change of the sources changes
+// (tests/sim/provenance_test.cpp); errors.sketch is checked to be the sketch of errors.bin.
 //
 // If a change is meant to alter results, run this test, check that the new numbers are what the
 // change intends (docs/results.md regenerated, the reason in the commit message), and replace the
@@ -17,6 +22,7 @@
 #include <string>
 
 #include "core/rng.hpp"
+#include "core/variants.hpp"
 #include "core/run_layout.hpp"
 #include "eval/sketch.hpp"
 #include "scenarios/scenario_io.hpp"
@@ -28,22 +34,29 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Variant -> FNV-1a of its run's files (name, NUL, bytes, in the order of run_layout::kFiles,
-// errors.sketch and provenance.yaml aside: the sketch is checked to be the sketch of errors.bin's samples): the thesis
-// scenario, network medium, seed 7, 6 s, record level particles.
+// Variant -> FNV-1a of its run's files (name, NUL, bytes, in the order of run_layout::kFiles;
+// scenario.yaml, errors.sketch and provenance.yaml aside): the thesis scenario, network medium,
+// seed 7, 6 s, record level particles. Every built-in variant is here (checked below).
 const std::map<std::string, std::uint64_t> kPinned = {
-    {"O", 0xfee77cf8e4b52809ULL},  {"P", 0x85e233d4497b799eULL},  {"Q", 0xa4306e1169bb88ffULL},
-    {"R", 0xbf7e5ff72cdc5c08ULL},  {"RB", 0x39fa420122626e2fULL}, {"S", 0x731b840771a416cdULL},
-    {"SB", 0x74a1238bdddea906ULL}, {"SC", 0xb08296015a1ffe83ULL}, {"SD", 0x1c10b80f7d09588cULL},
-    {"T", 0xedca16d46f953a35ULL},
+    {"O", 0x11631a3b5581f6b2ULL},  {"P", 0x1d62bdeffe4c058cULL},   {"Q", 0x0b02fc95c3b921a4ULL},
+    {"R", 0x1b56cf39de596210ULL},  {"RB", 0x2fb4d38846bf89fdULL},  {"S", 0xcf83600b8e25ac66ULL},
+    {"SB", 0x35a61b968cf43781ULL}, {"SBO", 0x127a145c24317607ULL}, {"SC", 0xa31fd3ab71a34df7ULL},
+    {"SD", 0xd917cde2ea10b071ULL}, {"SI", 0x3cdd19e430e5f594ULL},  {"SR", 0x4dac7ddf92c6d4c3ULL},
+    {"SV", 0x16fdf0afaeb001f9ULL}, {"SX", 0xacd96e5a4933b04dULL},  {"T", 0xa22a576faf2a1df7ULL},
+    {"TE", 0xc24cb4dff7ec973bULL}, {"TK", 0x959f4136a82051c5ULL},  {"U", 0xb3f3b6feb8185d02ULL},
+};
+
+// The same for scenarios/match.yaml (three opponents, tracked), network good.
+const std::map<std::string, std::uint64_t> kPinnedMatch = {
+    {"O", 0x0b41cd0439356804ULL},
+    {"T", 0xdaa4421a5fc21ba1ULL},
+    {"U", 0xffca99795318ada7ULL},
 };
 
 std::uint64_t hash_run(const fs::path& dir) {
   std::string all;
   for (std::string_view name : run_layout::kFiles) {
-    // errors.sketch is checked below; provenance.yaml names the build, which every change of the
-    // sources changes (tests/sim/provenance_test.cpp).
-    if (name == run_layout::kErrorsSketch || name == run_layout::kProvenance) continue;
+    if (name == run_layout::kErrorsSketch || name == run_layout::kProvenance || name == run_layout::kScenario) continue;
     std::ifstream in(dir / name, std::ios::binary);
     if (!in) continue;
     std::ostringstream ss;
@@ -53,32 +66,58 @@ std::uint64_t hash_run(const fs::path& dir) {
   return fnv1a64(all);
 }
 
-TEST(Pinned, EveryVariantsOutputsAreThePinnedOnes) {
+// Runs `s` as `variant` and checks its files: the sketch is errors.bin's, scenario.yaml loads back
+// into the scenario run and is written the same. Returns the hash of the rest.
+std::uint64_t pinned_run(Scenario s, const std::string& variant, const std::string& folder) {
+  apply_override(s, "estimators.variant=" + variant);
+  s.seed = 7;
+  s.duration = 6;
+  RunConfig c;
+  c.out_dir = (test_support::fresh_test_dir("pinned") / folder).string();
+  c.record = RecordLevel::particles;
+  run_scenario(s, c);
+  const fs::path dir(c.out_dir);
+  const ErrorSketches sketches = read_error_sketches((dir / run_layout::kErrorsSketch).string());
+  const ErrorSketches derived = ErrorSketches::of(read_error_samples((dir / run_layout::kErrorsBin).string()));
+  for (std::size_t i = 0; i < kNumStatistics; ++i) EXPECT_TRUE(sketches.series[i] == derived.series[i]) << variant;
+  std::ifstream in(dir / run_layout::kScenario, std::ios::binary);
+  std::ostringstream written;
+  written << in.rdbuf();
+  EXPECT_EQ(written.str(), scenario_to_yaml(s)) << folder << ": scenario.yaml is not the scenario run";
+  EXPECT_EQ(scenario_to_yaml(load_scenario_file((dir / run_layout::kScenario).string())), written.str())
+      << folder << ": scenario.yaml does not load back into itself";
+  return hash_run(dir);
+}
+
+void check_pins(const std::map<std::string, std::uint64_t>& pins, const Scenario& base, const std::string& name,
+                const std::string& what) {
   std::string report;
-  for (const auto& [variant, pinned] : kPinned) {
-    Scenario s = load_default_scenario();
-    apply_override(s, "estimators.variant=" + variant);
-    apply_override(s, "network.condition=medium");
-    s.seed = 7;
-    s.duration = 6;
-    RunConfig c;
-    c.out_dir = (test_support::fresh_test_dir("pinned") / variant).string();
-    c.record = RecordLevel::particles;
-    run_scenario(s, c);
-    const std::uint64_t h = hash_run(c.out_dir);
-    const ErrorSketches sketches = read_error_sketches((fs::path(c.out_dir) / run_layout::kErrorsSketch).string());
-    const ErrorSketches derived = ErrorSketches::of(read_error_samples((fs::path(c.out_dir) / run_layout::kErrorsBin).string()));
-    for (std::size_t i = 0; i < kNumStatistics; ++i) EXPECT_TRUE(sketches.series[i] == derived.series[i]) << variant;
+  for (const auto& [variant, pinned] : pins) {
+    const std::uint64_t h = pinned_run(base, variant, name + "-" + variant);
     char line[96];
     std::snprintf(line, sizeof line, "    {\"%s\", 0x%016" PRIx64 "ULL},\n", variant.c_str(), h);
     report += line;
-    EXPECT_EQ(h, pinned) << "variant " << variant << "'s outputs changed";
+    EXPECT_EQ(h, pinned) << "variant " << variant << "'s outputs changed (" << what << ")";
   }
   if (::testing::Test::HasFailure()) {
-    ADD_FAILURE() << "The results differ from the pinned ones. If that is the change's purpose, replace kPinned in "
-                     "tests/sim/pinned_test.cpp with:\n"
+    ADD_FAILURE() << "The results differ from the pinned ones. If that is the change's purpose, replace " << name
+                  << " in tests/sim/pinned_test.cpp with:\n"
                   << report;
   }
+}
+
+TEST(Pinned, EveryBuiltInVariantsOutputsAreThePinnedOnes) {
+  // A new built-in variant must be pinned too.
+  for (const std::string& v : variant_names()) EXPECT_EQ(kPinned.count(v), 1u) << "variant " << v << " is not pinned";
+  Scenario s = load_default_scenario();
+  apply_override(s, "network.condition=medium");
+  check_pins(kPinned, s, "kPinned", "the thesis scenario, network medium");
+}
+
+TEST(Pinned, AMatchsOutputsAreThePinnedOnes) {
+  Scenario s = load_scenario_file(WMSIM_SOURCE_DIR "/scenarios/match.yaml");
+  apply_override(s, "network.condition=good");
+  check_pins(kPinnedMatch, s, "kPinnedMatch", "scenarios/match.yaml, network good");
 }
 
 }  // namespace
