@@ -1,19 +1,13 @@
 #!/usr/bin/env bash
-# Installs the dependencies (if missing) and builds wmsim in Release into build/.
+# Builds wmsim in Release into build/ (or $WMSIM_BUILD_DIR). It installs nothing: the
+# dependencies come from scripts/install-deps.sh, which the quick-start scripts (demo.sh, test.sh)
+# run; a missing one is named here before the build starts.
 # Usage: scripts/build.sh [extra cmake -D options]
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-bash "$root/scripts/install-deps.sh"
-# The MCAP export's check reads files with the reference MCAP library (tools/mcap-check): npm ci
-# from its package-lock.json, skipped when node_modules already holds exactly that lock.
-check="$root/tools/mcap-check"
-if ! cmp -s "$check/package-lock.json" "$check/node_modules/.wmsim-installed-lock" 2>/dev/null; then
-  if command -v npm >/dev/null; then
-    (cd "$check" && npm ci --no-audit --no-fund --loglevel=error)
-    cp "$check/package-lock.json" "$check/node_modules/.wmsim-installed-lock"
-  else
-    echo "build: npm not found; the MCAP check test (export/McapCheck) needs node 18+ and npm" >&2
-  fi
+if ! what=$(bash "$root/scripts/install-deps.sh" --check); then
+  echo "build: $what; install them with: bash scripts/install-deps.sh (as root)" >&2
+  exit 1
 fi
 build="${WMSIM_BUILD_DIR:-$root/build}"
 # Warnings are errors in every build of the scripts (and so in CI): Debian 12 pins the compiler.

@@ -7,6 +7,7 @@
 # Usage: scripts/demo.sh [OUT_DIR]   (default out/demo)
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+bash "$root/scripts/install-deps.sh"
 bash "$root/scripts/build.sh"
 wmsim="${WMSIM_BUILD_DIR:-$root/build}/sim/wmsim"
 out="${1:-$root/out/demo}"
