@@ -27,6 +27,10 @@ add_test(NAME readme/Readme.EveryCommandOptionAndErrorExampleRunsAsShown
   COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/readme_test.py ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/readme_work ${Python_EXECUTABLE})
 set_tests_properties(readme/Readme.EveryCommandOptionAndErrorExampleRunsAsShown PROPERTIES TIMEOUT 900)
+
+# The layer order of WMSIM_LAYERS, held by every #include of the sources and tests.
+add_test(NAME layers/Layers.EveryIncludeFollowsTheLayerOrderAndResolves
+  COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/layers_test.py ${PROJECT_SOURCE_DIR})
 # The documents: docs/thesis.md's sections cited as they exist, links that reach their files.
 add_test(NAME docs/Docs.EveryThesisCitationNamesASectionOfDocsThesis
   COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/docs_test.py ${PROJECT_SOURCE_DIR} citations)
@@ -38,3 +42,5 @@ if(WMSIM_CLANG_FORMAT)
   add_test(NAME format/Format.EveryCppFileIsLaidOutAsClangFormatSays
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/format_test.sh ${PROJECT_SOURCE_DIR} ${WMSIM_CLANG_FORMAT})
 endif()
+add_test(NAME docs/Docs.TheCommandReferenceHasEverySynopsisOfWmsimHelp
+  COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/docs_test.py ${PROJECT_SOURCE_DIR} cli $<TARGET_FILE:wmsim>)

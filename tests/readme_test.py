@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""Every wmsim command the README shows, run as a reader would run it.
+"""Every wmsim command the README (and docs/cli.md, its command reference) shows, run as a reader
+would run it.
 
 Usage: readme_test.py SOURCE_DIR BUILD_DIR WORK_DIR PYTHON3
 
@@ -23,7 +24,8 @@ import sys
 
 source, build, work, python3 = sys.argv[1:5]
 wmsim = os.path.join(build, "sim", "wmsim")
-readme = open(os.path.join(source, "README.md"), encoding="utf-8").read()
+# The README and the command reference it points to.
+readme = "\n".join(open(os.path.join(source, name), encoding="utf-8").read() for name in ("README.md", "docs/cli.md"))
 
 # Spans that are parts of sentences, not commands, with what stands in for them.
 FRAGMENTS = {
