@@ -10,7 +10,7 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
-# Release is -O2 with NDEBUG: the internal invariants (WMSIM_ASSERT, core/assert.hpp) and Eigen's
+# Release is -O2 with NDEBUG: the internal invariants (WMSIM_ASSERT, base/assert.hpp) and Eigen's
 # own asserts are compiled out of the hot paths; Debug and the sanitizer build (WMSIM_SANITIZE)
 # check them. Bad input is checked in every build (InputError), never by an assert.
 set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG")
@@ -40,7 +40,7 @@ endif()
 if(WMSIM_SANITIZE)
   target_compile_options(wmsim_options INTERFACE $<BUILD_INTERFACE:-fsanitize=address,undefined
     -fno-omit-frame-pointer -fno-sanitize-recover=undefined>)
-  # The sanitizer build checks the internal invariants too (core/assert.hpp).
+  # The sanitizer build checks the internal invariants too (base/assert.hpp).
   target_compile_definitions(wmsim_options INTERFACE $<BUILD_INTERFACE:WMSIM_ASSERTS>)
   target_link_options(wmsim_options INTERFACE $<BUILD_INTERFACE:-fsanitize=address,undefined>)
 endif()
@@ -64,7 +64,7 @@ find_package(pybind11 2.10 REQUIRED CONFIG)  # Boost.Math, header-only: the inco
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 # Layers, in dependency order: each may use only those listed before it.
-set(WMSIM_LAYERS core scenarios physics sensors comms estimators eval render export sim)
+set(WMSIM_LAYERS base model scenarios physics sensors comms estimators eval study replay render export sim)
 foreach(layer IN LISTS WMSIM_LAYERS)
   if(EXISTS ${PROJECT_SOURCE_DIR}/${layer}/CMakeLists.txt)
     add_subdirectory(${layer})
@@ -77,19 +77,20 @@ endif()
 add_subdirectory(python)
 
 # `cmake --install build --prefix P`: the program, the world-model interface with the headers
-# it needs, the core and estimators libraries a plugin may build on (position-independent, so a
+# it needs, the base, model and estimators libraries a plugin may build on (position-independent, so a
 # plugin's shared library can take them in), and a CMake package: find_package(wmsim) gives
-# wmsim::core and wmsim::estimators (examples/cpp-plugin).
+# wmsim::base, wmsim::model and wmsim::estimators (examples/cpp-plugin).
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
-set_target_properties(wmsim_core wmsim_estimators PROPERTIES POSITION_INDEPENDENT_CODE ON)
-set_target_properties(wmsim_core PROPERTIES EXPORT_NAME core)
+set_target_properties(wmsim_base wmsim_model wmsim_estimators PROPERTIES POSITION_INDEPENDENT_CODE ON)
+set_target_properties(wmsim_base PROPERTIES EXPORT_NAME base)
+set_target_properties(wmsim_model PROPERTIES EXPORT_NAME model)
 set_target_properties(wmsim_estimators PROPERTIES EXPORT_NAME estimators)
 set_target_properties(wmsim_options PROPERTIES EXPORT_NAME options)
 install(TARGETS wmsim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(TARGETS wmsim_options wmsim_core wmsim_estimators EXPORT wmsimTargets
+install(TARGETS wmsim_options wmsim_base wmsim_model wmsim_estimators EXPORT wmsimTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(DIRECTORY wmsim core estimators DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/wmsim
+install(DIRECTORY wmsim base model estimators DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/wmsim
   FILES_MATCHING PATTERN "*.hpp")
 install(EXPORT wmsimTargets NAMESPACE wmsim:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/wmsim)
 # `import wmsim` where Debian's python3 looks (PREFIX/lib/python3.11/dist-packages: on its path

@@ -11,7 +11,7 @@ add_executable(render_bench render_bench.cpp)
 target_link_libraries(render_bench PRIVATE wmsim_render)
 
 add_executable(run_bench run_bench.cpp)
-target_link_libraries(run_bench PRIVATE wmsim_sim)
+target_link_libraries(run_bench PRIVATE wmsim_cli)
 
 add_executable(estimators_bench estimators_bench.cpp)
 target_link_libraries(estimators_bench PRIVATE wmsim_estimators benchmark::benchmark benchmark::benchmark_main)

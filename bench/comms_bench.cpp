@@ -7,7 +7,7 @@
 
 #include "comms/delivery_queue.hpp"
 #include "comms/network.hpp"
-#include "core/messages.hpp"
+#include "model/messages.hpp"
 
 namespace wmsim {
 namespace {

@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "core/params.hpp"
-#include "estimators/assignment.hpp"
+#include "model/params.hpp"
+#include "base/assignment.hpp"
 #include "estimators/ball_kf.hpp"
 #include "estimators/ball_pf.hpp"
 #include "estimators/components.hpp"

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "render/osmesa_backend.hpp"
-#include "render/recording.hpp"
+#include "replay/recording.hpp"
 #include "render/scene.hpp"
 #include "render/yuv.hpp"
 #include "tests/render/test_support.hpp"

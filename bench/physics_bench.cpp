@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <cstdlib>
 
-#include "core/params.hpp"
+#include "model/params.hpp"
 #include "physics/world.hpp"
 
 int main(int argc, char** argv) {

@@ -12,8 +12,8 @@
 #include <filesystem>
 #include <string>
 
-#include "core/variants.hpp"
-#include "eval/sweep.hpp"
+#include "model/variants.hpp"
+#include "study/sweep.hpp"
 #include "scenarios/scenario_io.hpp"
 #include "sim/run.hpp"
 

@@ -18,7 +18,7 @@
 #include <vector>
 
 #include "render/osmesa_backend.hpp"
-#include "render/recording.hpp"
+#include "replay/recording.hpp"
 #include "render/scene.hpp"
 #include "render/video.hpp"
 #include "tests/render/test_support.hpp"
@@ -82,7 +82,7 @@ int main(int argc, char** argv) {
   render::testing::write_run(dir, scenario, content);
 
   auto t0 = Clock::now();
-  const render::Recording rec = render::read_recording(dir.string(), scenario);
+  const replay::Recording rec = replay::read_recording(dir.string(), scenario);
   std::printf("recording: %zu particles, %zu messages, read in %.3f s\n", rec.particles.size(), rec.messages.size(),
               seconds_since(t0));
 

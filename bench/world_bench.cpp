@@ -6,7 +6,7 @@
 
 #include <vector>
 
-#include "core/messages.hpp"
+#include "model/messages.hpp"
 #include "physics/world.hpp"
 #include "scenarios/scenario_io.hpp"
 #include "sensors/sensors.hpp"

@@ -1,2 +1,2 @@
 add_library(wmsim_comms shifted_gamma.cpp link_chain.cpp network.cpp)
-target_link_libraries(wmsim_comms PUBLIC wmsim_core PRIVATE Boost::headers)
+target_link_libraries(wmsim_comms PUBLIC wmsim_model PRIVATE Boost::headers)

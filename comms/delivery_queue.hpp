@@ -11,8 +11,8 @@
 
 #include "comms/link_chain.hpp"
 #include "comms/network.hpp"
-#include "core/messages.hpp"
-#include "core/time.hpp"
+#include "model/messages.hpp"
+#include "base/time.hpp"
 
 namespace wmsim {
 

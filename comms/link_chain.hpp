@@ -4,8 +4,8 @@
 
 #include <limits>
 
-#include "core/rng.hpp"
-#include "core/time.hpp"
+#include "base/rng.hpp"
+#include "base/time.hpp"
 
 namespace wmsim {
 

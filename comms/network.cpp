@@ -5,8 +5,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "core/assert.hpp"
-#include "core/errors.hpp"
+#include "base/assert.hpp"
+#include "base/errors.hpp"
 
 namespace wmsim {
 
@@ -21,7 +21,7 @@ std::string link_name(const char* what, int sender, int receiver) {
 }  // namespace
 
 void validate(const NetworkParams& p, std::string_view path) {
-  // Ranges and choices come from the parameters' own description (core/params.hpp).
+  // Ranges and choices come from the parameters' own description (model/params.hpp).
   validate_fields(p, std::string(path));
   for (const auto& [state, name] : {std::pair{&p.good, ".good"}, std::pair{&p.bad, ".bad"}}) {
     if (!state->latency_mean_exceeds_min()) {

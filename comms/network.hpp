@@ -9,10 +9,10 @@
 
 #include "comms/link_chain.hpp"
 #include "comms/shifted_gamma.hpp"
-#include "core/messages.hpp"
-#include "core/params.hpp"
-#include "core/rng.hpp"
-#include "core/time.hpp"
+#include "model/messages.hpp"
+#include "model/params.hpp"
+#include "base/rng.hpp"
+#include "base/time.hpp"
 
 namespace wmsim {
 

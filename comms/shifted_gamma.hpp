@@ -1,8 +1,8 @@
 #pragma once
 // The latency law of docs/thesis.md §3: a gamma distribution shifted by a minimum latency.
 
-#include "core/params.hpp"
-#include "core/rng.hpp"
+#include "model/params.hpp"
+#include "base/rng.hpp"
 
 namespace wmsim {
 

@@ -12,7 +12,6 @@ add_library(wmsim_estimators
   ball_imm.cpp
   ball_pf.cpp
   teammate_pf.cpp
-  assignment.cpp
   localizers.cpp
   ball_trackers.cpp
   ball_fusion.cpp
@@ -21,7 +20,7 @@ add_library(wmsim_estimators
   registry.cpp
   world_model.cpp
 )
-target_link_libraries(wmsim_estimators PUBLIC wmsim_core Eigen3::Eigen)
+target_link_libraries(wmsim_estimators PUBLIC wmsim_model Eigen3::Eigen)
 # The particle loops gain about 7 % fewer instructions at -O3 (vectorized copies and means;
 # docs/performance.md); no fast-math, so results stay IEEE-exact. -fno-trapping-math only lets
 # the compiler evaluate both sides of a select (the weights' exp loops then vectorize): nothing

@@ -12,8 +12,8 @@
 
 #include <Eigen/Core>
 
-#include "core/estimator_params.hpp"
-#include "core/time.hpp"
+#include "model/estimator_params.hpp"
+#include "base/time.hpp"
 #include "estimators/ball_kf.hpp"
 
 namespace wmsim {

@@ -6,9 +6,9 @@
 
 #include <Eigen/Core>
 
-#include "core/estimator_params.hpp"
-#include "core/geometry.hpp"
-#include "core/time.hpp"
+#include "model/estimator_params.hpp"
+#include "base/geometry.hpp"
+#include "base/time.hpp"
 #include "estimators/ball_walls.hpp"
 
 namespace wmsim {

@@ -8,7 +8,7 @@
 #include <Eigen/Core>
 #include <cmath>
 
-#include "core/geometry.hpp"
+#include "base/geometry.hpp"
 
 namespace wmsim {
 

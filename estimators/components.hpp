@@ -1,6 +1,6 @@
 #pragma once
 // The parts a world model is composed of, each behind a small interface, and the registry that
-// makes them by name (docs/thesis.md §4, §5). A variant (core/variants.hpp) names one localizer, one ball
+// makes them by name (docs/thesis.md §4, §5). A variant (model/variants.hpp) names one localizer, one ball
 // tracker and one teammate tracker; `estimators.localization`, `.ball` and `.teammates` override
 // single choices by these names. Adding a ball filter is one new file with its class and factory
 // plus one line in ball_trackers() (estimators/registry.cpp).
@@ -12,11 +12,11 @@
 #include <string_view>
 #include <vector>
 
-#include "core/estimator_params.hpp"
-#include "core/geometry.hpp"
-#include "core/messages.hpp"
-#include "core/rng.hpp"
-#include "core/time.hpp"
+#include "model/estimator_params.hpp"
+#include "base/geometry.hpp"
+#include "model/messages.hpp"
+#include "base/rng.hpp"
+#include "base/time.hpp"
 #include "estimators/ball_walls.hpp"
 #include "estimators/landmark_model.hpp"
 #include "estimators/odometry_localizer.hpp"

@@ -16,10 +16,10 @@
 #include <utility>
 #include <vector>
 
-#include "core/assert.hpp"
+#include "base/assert.hpp"
 
-#include "core/estimator_params.hpp"
-#include "core/time.hpp"
+#include "model/estimator_params.hpp"
+#include "base/time.hpp"
 
 namespace wmsim {
 

@@ -18,7 +18,7 @@
 #include <limits>
 #include <vector>
 
-#include "core/geometry.hpp"
+#include "base/geometry.hpp"
 #include "estimators/sensor_model.hpp"
 
 namespace wmsim {

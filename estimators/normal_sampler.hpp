@@ -8,7 +8,7 @@
 #include <cmath>
 #include <cstdint>
 
-#include "core/rng.hpp"
+#include "base/rng.hpp"
 
 namespace wmsim {
 

@@ -3,9 +3,9 @@
 // conversion of a pose displacement back to the twist that produces it, used wherever a twist is
 // derived from successive poses.
 
-#include "core/geometry.hpp"
-#include "core/messages.hpp"
-#include "core/time.hpp"
+#include "base/geometry.hpp"
+#include "model/messages.hpp"
+#include "base/time.hpp"
 
 namespace wmsim {
 

@@ -4,8 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "core/errors.hpp"
-#include "core/variants.hpp"
+#include "base/errors.hpp"
+#include "model/variants.hpp"
 #include "estimators/builtin_components.hpp"
 
 namespace wmsim {

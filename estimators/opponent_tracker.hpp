@@ -30,8 +30,8 @@
 #include <memory>
 #include <vector>
 
-#include "core/estimator_params.hpp"
-#include "estimators/assignment.hpp"
+#include "model/estimator_params.hpp"
+#include "base/assignment.hpp"
 #include "estimators/ball_retrodiction.hpp"
 #include "estimators/sensor_model.hpp"
 #include "wmsim/world_model.hpp"

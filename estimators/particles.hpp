@@ -9,9 +9,9 @@
 #include <cstdint>
 #include <vector>
 
-#include "core/estimator_params.hpp"
-#include "core/geometry.hpp"
-#include "core/rng.hpp"
+#include "model/estimator_params.hpp"
+#include "base/geometry.hpp"
+#include "base/rng.hpp"
 #include "estimators/normal_sampler.hpp"
 
 namespace wmsim {

@@ -7,9 +7,9 @@
 
 #include <vector>
 
-#include "core/estimator_params.hpp"
-#include "core/messages.hpp"
-#include "core/rng.hpp"
+#include "model/estimator_params.hpp"
+#include "model/messages.hpp"
+#include "base/rng.hpp"
 #include "estimators/landmark_model.hpp"
 #include "estimators/odometry_localizer.hpp"
 #include "estimators/particles.hpp"

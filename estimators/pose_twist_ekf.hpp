@@ -18,8 +18,8 @@
 
 #include <Eigen/Dense>
 
-#include "core/estimator_params.hpp"
-#include "core/messages.hpp"
+#include "model/estimator_params.hpp"
+#include "model/messages.hpp"
 #include "estimators/landmark_model.hpp"
 #include "estimators/odometry_localizer.hpp"
 #include "estimators/sensor_model.hpp"

@@ -7,7 +7,7 @@
 #include <limits>
 #include <sstream>
 
-#include "core/errors.hpp"
+#include "base/errors.hpp"
 
 namespace wmsim {
 

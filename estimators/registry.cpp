@@ -1,5 +1,5 @@
 // The registry of the world model's components: one line per component. A variant
-// (core/variants.hpp) and the estimators.* keys name them.
+// (model/variants.hpp) and the estimators.* keys name them.
 #include "estimators/builtin_components.hpp"
 
 namespace wmsim {

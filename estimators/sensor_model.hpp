@@ -5,8 +5,8 @@
 
 #include <cmath>
 
-#include "core/estimator_params.hpp"
-#include "core/geometry.hpp"
+#include "model/estimator_params.hpp"
+#include "base/geometry.hpp"
 
 namespace wmsim {
 

@@ -9,9 +9,9 @@
 #include <cstdint>
 #include <vector>
 
-#include "core/estimator_params.hpp"
-#include "core/rng.hpp"
-#include "core/time.hpp"
+#include "model/estimator_params.hpp"
+#include "base/rng.hpp"
+#include "base/time.hpp"
 #include "estimators/particles.hpp"
 #include "estimators/sensor_model.hpp"
 

@@ -3,7 +3,7 @@
 // sightings assigned to identities, over the out-of-sequence lag buffer.
 #include <algorithm>
 
-#include "estimators/assignment.hpp"
+#include "base/assignment.hpp"
 #include "estimators/builtin_components.hpp"
 #include "estimators/lag_buffer.hpp"
 #include "estimators/teammate_pf.hpp"

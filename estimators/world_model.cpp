@@ -9,9 +9,9 @@
 #include <stdexcept>
 #include <string>
 
-#include "core/errors.hpp"
-#include "core/rng.hpp"
-#include "core/variants.hpp"
+#include "base/errors.hpp"
+#include "base/rng.hpp"
+#include "model/variants.hpp"
 #include "estimators/ball_kf.hpp"
 #include "estimators/ball_walls.hpp"
 #include "estimators/components.hpp"

@@ -10,10 +10,10 @@
 #include <string_view>
 #include <vector>
 
-#include "core/estimator_params.hpp"
-#include "core/geometry.hpp"
-#include "core/messages.hpp"
-#include "core/time.hpp"
+#include "model/estimator_params.hpp"
+#include "base/geometry.hpp"
+#include "model/messages.hpp"
+#include "base/time.hpp"
 #include "wmsim/world_model.hpp"
 
 namespace wmsim {
@@ -30,7 +30,7 @@ struct Components {
   friend bool operator==(const Components&, const Components&) = default;
 };
 
-// The preset of a variant (core/variants.hpp); InputError naming estimators.variant and the
+// The preset of a variant (model/variants.hpp); InputError naming estimators.variant and the
 // variants there are for any other name.
 Components make_components(std::string_view variant);
 // The preset of params.variant with params' component overrides applied; InputError naming the
@@ -52,7 +52,7 @@ std::vector<MemoryCost> world_model_memory(const EstimatorParams& params, int n_
 void validate(const EstimatorParams& params, std::string_view path = "estimators");
 
 // The registry of world models by variant name, built-in and from plugins alike: every built-in
-// variant (core/variants.hpp) is registered as a WorldModel of its components; a plugin's
+// variant (model/variants.hpp) is registered as a WorldModel of its components; a plugin's
 // registration adds its name to the variants. InputError for a name taken or not allowed.
 void register_world_model(WorldModelRegistration registration);
 // The registration of variant `name` (built-in or a plugin's), or nullptr.

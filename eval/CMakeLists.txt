@@ -1,3 +1,5 @@
-add_library(wmsim_eval metrics.cpp statistics.cpp samples.cpp sketch.cpp consistency.cpp evaluator.cpp sweep.cpp plot.cpp report.cpp robustness.cpp gospa.cpp provenance.cpp)
-# wmsim_estimators: the Hungarian solver behind GOSPA and OSPA (estimators/assignment.hpp).
-target_link_libraries(wmsim_eval PUBLIC wmsim_core PRIVATE wmsim_estimators Boost::headers yaml-cpp)
+# Scoring one run: the metrics, GOSPA, consistency, the evaluator and the run files it writes
+# (errors.bin, errors.sketch, summary.csv), provenance records, and the statistics they share
+# with the studies.
+add_library(wmsim_eval metrics.cpp statistics.cpp samples.cpp sketch.cpp consistency.cpp evaluator.cpp gospa.cpp provenance.cpp)
+target_link_libraries(wmsim_eval PUBLIC wmsim_model PRIVATE Boost::headers yaml-cpp)

@@ -7,7 +7,7 @@
 #include <string_view>
 #include <vector>
 
-#include "core/rng.hpp"
+#include "base/rng.hpp"
 
 namespace wmsim::binary_io {
 

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <limits>
 
-#include "core/csv.hpp"
-#include "core/errors.hpp"
+#include "base/csv.hpp"
+#include "base/errors.hpp"
 
 namespace wmsim {
 

@@ -21,7 +21,7 @@
 #include <string_view>
 #include <vector>
 
-#include "core/geometry.hpp"
+#include "base/geometry.hpp"
 #include "eval/samples.hpp"
 
 namespace wmsim {

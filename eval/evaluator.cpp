@@ -5,7 +5,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include "core/run_layout.hpp"
+#include "model/run_layout.hpp"
 #include "eval/sketch.hpp"
 #include "eval/metrics.hpp"
 

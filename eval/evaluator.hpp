@@ -19,11 +19,11 @@
 #include <string_view>
 #include <vector>
 
-#include "core/csv.hpp"
-#include "core/geometry.hpp"
-#include "core/messages.hpp"
-#include "core/params.hpp"
-#include "core/time.hpp"
+#include "base/csv.hpp"
+#include "base/geometry.hpp"
+#include "model/messages.hpp"
+#include "model/params.hpp"
+#include "base/time.hpp"
 #include "eval/consistency.hpp"
 #include "eval/gospa.hpp"
 #include "eval/samples.hpp"

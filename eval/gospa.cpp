@@ -6,7 +6,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include "estimators/assignment.hpp"
+#include "base/assignment.hpp"
 
 namespace wmsim {
 

@@ -24,13 +24,13 @@
 // c; GOSPA is not normalized, so it grows with the number of targets missed or invented.
 //
 // Both minimize over the same cost matrix d_c^p with the Hungarian solver of
-// estimators/assignment.hpp.
+// base/assignment.hpp.
 
 #include <memory>
 #include <span>
 #include <vector>
 
-#include "core/geometry.hpp"
+#include "base/geometry.hpp"
 
 namespace wmsim {
 

@@ -3,8 +3,8 @@
 // RMS distance (or RMS velocity difference) between corresponding points of the robot's body,
 // after Bregier et al. 2018 reduced to 2-D, which needs the body's I/M (m^2).
 
-#include "core/geometry.hpp"
-#include "core/params.hpp"
+#include "base/geometry.hpp"
+#include "model/params.hpp"
 
 namespace wmsim {
 

@@ -4,9 +4,9 @@
 
 #include <filesystem>
 
-#include "core/errors.hpp"
-#include "core/files.hpp"
-#include "core/run_layout.hpp"
+#include "base/errors.hpp"
+#include "base/files.hpp"
+#include "model/run_layout.hpp"
 
 namespace wmsim {
 

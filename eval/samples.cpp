@@ -12,10 +12,10 @@
 #include <limits>
 #include <stdexcept>
 
-#include "core/csv.hpp"
-#include "core/errors.hpp"
-#include "core/files.hpp"
-#include "core/rng.hpp"
+#include "base/csv.hpp"
+#include "base/errors.hpp"
+#include "base/files.hpp"
+#include "base/rng.hpp"
 #include "eval/binary_io.hpp"
 
 namespace wmsim {

@@ -2,7 +2,7 @@
 // The six error statistics of docs/thesis.md §6 and the two files a run keeps them in:
 //
 // summary.csv: `variant,network,target_kind,quantity,n,min,q1,median,q3,max,mean`, one row per
-//   statistic in the fixed order of kStatistics; numbers as core/csv.hpp writes them; a statistic
+//   statistic in the fixed order of kStatistics; numbers as base/csv.hpp writes them; a statistic
 //   without samples has n = 0 and empty cells.
 //
 // errors.bin: every sample, so that runs pool exactly across seeds. Little-endian:

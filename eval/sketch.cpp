@@ -8,8 +8,8 @@
 #include <limits>
 #include <stdexcept>
 
-#include "core/errors.hpp"
-#include "core/files.hpp"
+#include "base/errors.hpp"
+#include "base/files.hpp"
 #include "eval/binary_io.hpp"
 
 namespace wmsim {

@@ -9,7 +9,7 @@
 #include <span>
 #include <vector>
 
-#include "core/rng.hpp"
+#include "base/rng.hpp"
 
 namespace wmsim {
 

@@ -10,4 +10,4 @@ endforeach()
 configure_file(schemas.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/schemas.cpp @ONLY)
 
 add_library(wmsim_export mcap_writer.cpp mcap_export.cpp ${CMAKE_CURRENT_BINARY_DIR}/schemas.cpp)
-target_link_libraries(wmsim_export PUBLIC wmsim_core PRIVATE wmsim_scenarios wmsim_eval wmsim_render ZLIB::ZLIB zstd::libzstd_shared)
+target_link_libraries(wmsim_export PUBLIC wmsim_model PRIVATE wmsim_scenarios wmsim_eval wmsim_replay ZLIB::ZLIB zstd::libzstd_shared)

@@ -16,23 +16,24 @@
 #include <string_view>
 #include <vector>
 
-#include "core/csv.hpp"
-#include "core/errors.hpp"
-#include "core/files.hpp"
-#include "core/run_layout.hpp"
-#include "core/variants.hpp"
+#include "base/csv.hpp"
+#include "base/errors.hpp"
+#include "base/files.hpp"
+#include "model/run_layout.hpp"
+#include "model/variants.hpp"
 #include "eval/samples.hpp"
 #include "export/mcap_writer.hpp"
 #include "export/schemas.hpp"
-#include "render/recording.hpp"
-#include "render/scene.hpp"
+#include "replay/recording.hpp"
+#include "replay/inbox.hpp"
+#include "replay/palette.hpp"
 #include "scenarios/scenario_io.hpp"
 
 namespace wmsim {
 namespace {
 
 namespace fs = std::filesystem;
-using render::Recording;
+using replay::Recording;
 
 // Simulated seconds to log time: nanoseconds from the run's start.
 std::uint64_t to_ns(double t) { return static_cast<std::uint64_t>(std::llround(t * 1e9)); }
@@ -125,12 +126,12 @@ void color(Json& j, Rgba c) {
   j.raw("{\"r\":").num(c.r).raw(",\"g\":").num(c.g).raw(",\"b\":").num(c.b).raw(",\"a\":").num(c.a).raw("}");
 }
 
-// The replay's colours (render/scene.hpp), as Foxglove's 0-1 components.
-Rgba unit_color(render::Rgba c) { return {c.r / 255.0, c.g / 255.0, c.b / 255.0, c.a / 255.0}; }
+// The replay's colours (replay/palette.hpp), as Foxglove's 0-1 components.
+Rgba unit_color(replay::Rgba c) { return {c.r / 255.0, c.g / 255.0, c.b / 255.0, c.a / 255.0}; }
 // A robot's colour by team position, as in the replay (observers' ghosts take their robot's).
-Rgba team_color(int i) { return unit_color(render::robot_colour(i)); }
-const Rgba kBallColor = unit_color(render::kBallColour);
-const Rgba kOpponentColor = unit_color(render::kOpponentColour);
+Rgba team_color(int i) { return unit_color(replay::robot_colour(i)); }
+const Rgba kBallColor = unit_color(replay::kBallColour);
+const Rgba kOpponentColor = unit_color(replay::kOpponentColour);
 
 // The primitives of one SceneEntity, each list's JSON without its brackets, in buffers kept.
 struct Parts {
@@ -229,12 +230,13 @@ void entity(Json& j, std::uint64_t t_ns, std::string_view frame, std::string_vie
   j.raw(p.texts).raw("],\"models\":[]}");
 }
 
-// 2-sigma ellipse of a 2x2 covariance: full axes and the major axis' angle.
+// The 2-sigma ellipse of a 2x2 covariance (base/geometry.hpp, as the replay draws it): full axes
+// and the major axis' angle.
 void ellipse(double xx, double xy, double yy, double* major, double* minor, double* angle) {
-  const double mean = 0.5 * (xx + yy), d = std::sqrt(0.25 * (xx - yy) * (xx - yy) + xy * xy);
-  *major = 4.0 * std::sqrt(std::max(mean + d, 0.0));
-  *minor = 4.0 * std::sqrt(std::max(mean - d, 0.0));
-  *angle = 0.5 * std::atan2(2.0 * xy, xx - yy);
+  const TwoSigmaEllipse e = two_sigma_ellipse(xx, xy, yy);
+  *major = 2.0 * e.a;
+  *minor = 2.0 * e.b;
+  *angle = e.phi;
 }
 
 // Rows of a table in time order (stable: rows of one time keep the file's order).
@@ -311,7 +313,7 @@ class Exporter {
   void write(std::uint16_t channel, std::uint64_t t_ns) { w_.write_message(channel, t_ns, t_ns, buf_); }
 
   // Each truth sample of one body on /tf, as the frame `frame`.
-  void add_tf_source(const render::PoseTrack& track, const std::string& frame) {
+  void add_tf_source(const replay::PoseTrack& track, const std::string& frame) {
     const auto& samples = track.samples();
     sources_.push_back(
         {0, samples.size(), [&samples](std::size_t i) { return to_ns(samples[i].t); },
@@ -426,12 +428,12 @@ class Exporter {
     sources_.push_back(
         {0, reports.size(), [&reports](std::size_t i) { return to_ns(reports[i].t); },
          [this, &reports, o, ch](std::size_t i) {
-           const render::OpponentReport& r = reports[i];
+           const replay::OpponentReport& r = reports[i];
            const std::uint64_t t = to_ns(r.t);
            buf_.clear();
            j_.raw("{\"timestamp\":").time(t).raw(",\"observer\":").str(names_[o]).raw(",\"tracks\":[");
            for (std::size_t k = r.begin; k < r.end; ++k) {
-             const render::OpponentTrack& tr = rec_.opponent_tracks[k];
+             const replay::OpponentTrack& tr = rec_.opponent_tracks[k];
              j_.raw(k > r.begin ? ",{\"id\":" : "{\"id\":").integer(static_cast<std::uint64_t>(tr.id));
              j_.raw(",\"x\":")
                  .num(tr.p.x)
@@ -450,7 +452,7 @@ class Exporter {
 
   // The observer's report at this time (the cursors move forward only), or nullptr; *previous:
   // its report before, or nullptr.
-  const render::OpponentReport* report_at(int o, double time, const render::OpponentReport** previous) {
+  const replay::OpponentReport* report_at(int o, double time, const replay::OpponentReport** previous) {
     const auto& reports = rec_.opponent_reports[o];
     std::size_t& c = report_cursor_[o];
     while (c < reports.size() && reports[c].t < time) ++c;
@@ -473,8 +475,8 @@ class Exporter {
     bool first = true;
     if (with_tracks_) {
       for (int o = 0; o < n; ++o) {
-        const render::OpponentReport* before = nullptr;
-        const render::OpponentReport* now = report_at(o, time, &before);
+        const replay::OpponentReport* before = nullptr;
+        const replay::OpponentReport* now = report_at(o, time, &before);
         if (!now || !before) continue;
         std::size_t k = now->begin;
         for (std::size_t i = before->begin; i < before->end; ++i) {
@@ -525,10 +527,10 @@ class Exporter {
         entity(j_, t, "world", id_, 1000000000u, false, parts_);
       }
       if (with_tracks_) {
-        const render::OpponentReport* before = nullptr;
-        if (const render::OpponentReport* now = report_at(o, time, &before)) {
+        const replay::OpponentReport* before = nullptr;
+        if (const replay::OpponentReport* now = report_at(o, time, &before)) {
           for (std::size_t k = now->begin; k < now->end; ++k) {
-            const render::OpponentTrack& tr = rec_.opponent_tracks[k];
+            const replay::OpponentTrack& tr = rec_.opponent_tracks[k];
             parts_.clear();
             const double r = s_.opponents.radius;
             cylinder(parts_.cylinders, tr.p.x, tr.p.y, 0.2, 0, 2 * r, 2 * r, 0.4, with_alpha(team_color(o), 0.35));
@@ -689,7 +691,7 @@ class Exporter {
          }});
   }
 
-  // Each robot's inbox (render::inbox_at, what the replay's --focus panel shows) at each of its
+  // Each robot's inbox (replay::inbox_at, what the replay's --focus panel shows) at each of its
   // truth times: /inbox/ROBOT.
   void add_inbox_sources(std::uint16_t schema) {
     for (int k = 0; k < rec_.ball(); ++k) {
@@ -699,7 +701,7 @@ class Exporter {
           {0, samples.size(), [&samples](std::size_t i) { return to_ns(samples[i].t); },
            [this, &samples, k, ch](std::size_t i) {
              const double now = samples[i].t;
-             render::inbox_at(rec_, k, now, render::kInboxRows, render::kInboxLookbackS, &waiting_, &done_);
+             replay::inbox_at(rec_, k, now, replay::kInboxRows, replay::kInboxLookbackS, &waiting_, &done_);
              buf_.clear();
              j_.raw("{\"robot\":").str(rec_.robots[k]).raw(",\"waiting\":[");
              for (std::size_t w = 0; w < waiting_.size(); ++w) {
@@ -746,7 +748,7 @@ class Exporter {
   Parts parts_;
   std::vector<std::string> names_;
   std::vector<std::size_t> waiting_;      ///< one inbox's messages in flight (reused)
-  std::vector<render::InboxEvent> done_;  ///< and its latest arrivals and losses
+  std::vector<replay::InboxEvent> done_;  ///< and its latest arrivals and losses
   std::uint16_t scene_ = 0, ghosts_ = 0, tf_ = 0;
   std::vector<Source> sources_;
   std::vector<double> scene_times_;
@@ -773,12 +775,12 @@ McapExportStats export_run_mcap(const std::string& run_dir, const std::string& o
   if (!fs::is_regular_file(dir / run_layout::kTruth, ec))
     throw InputError(run_dir + ": no " + std::string(run_layout::kTruth) +
                      "; the run was recorded below level errors (record it with --record errors or more to export it)");
-  render::require_whole_run(run_dir);
+  replay::require_whole_run(run_dir);
   // A run of a plugin's variant exports without the plugin: the variant its summary names is taken as recorded.
   for (const SummaryRow& row : read_summary_csv((dir / run_layout::kSummary).string()))
     if (!find_variant(row.variant)) register_variant({row.variant, "", "", "", true, "the recorded run's variant"});
   const Scenario scenario = load_scenario_file((dir / run_layout::kScenario).string());
-  const Recording rec = render::read_recording(run_dir, scenario);
+  const Recording rec = replay::read_recording(run_dir, scenario);
 
   const fs::path out(out_path);
   if (out.has_parent_path()) {

@@ -3,8 +3,8 @@
 #include <cstdint>
 #include <string>
 
-#include "core/csv.hpp"
-#include "core/errors.hpp"
+#include "base/csv.hpp"
+#include "base/errors.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   try {

@@ -4,7 +4,7 @@
 #include <cstdlib>
 #include <string>
 
-#include "core/errors.hpp"
+#include "base/errors.hpp"
 #include "scenarios/scenario_io.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -9,8 +9,8 @@
 #include <fstream>
 #include <string>
 
-#include "core/errors.hpp"
-#include "core/rng.hpp"
+#include "base/errors.hpp"
+#include "base/rng.hpp"
 #include "eval/sketch.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -1,5 +1,5 @@
 add_library(wmsim_physics world.cpp)
-target_link_libraries(wmsim_physics PUBLIC wmsim_core PRIVATE box2d::box2d)
+target_link_libraries(wmsim_physics PUBLIC wmsim_model PRIVATE box2d::box2d)
 # world.cpp replaces Box2D's profiling timer; the executable must export it for the library's
 # calls to reach it.
 target_link_options(wmsim_physics INTERFACE "LINKER:--export-dynamic-symbol=_ZN7b2Timer*"

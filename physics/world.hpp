@@ -26,10 +26,10 @@
 #include <memory>
 #include <vector>
 
-#include "core/geometry.hpp"
-#include "core/params.hpp"
-#include "core/rng.hpp"
-#include "core/time.hpp"
+#include "base/geometry.hpp"
+#include "model/params.hpp"
+#include "base/rng.hpp"
+#include "base/time.hpp"
 
 class b2Body;
 

@@ -21,13 +21,13 @@
 #include <string>
 #include <vector>
 
-#include "core/csv.hpp"
-#include "core/errors.hpp"
-#include "core/run_layout.hpp"
-#include "core/variants.hpp"
+#include "base/csv.hpp"
+#include "base/errors.hpp"
+#include "model/run_layout.hpp"
+#include "model/variants.hpp"
 #include "estimators/world_model.hpp"
 #include "eval/samples.hpp"
-#include "eval/sweep.hpp"
+#include "study/sweep.hpp"
 #include "scenarios/scenario_io.hpp"
 #include "sim/plugins.hpp"
 #include "sim/python_plugins.hpp"

@@ -13,7 +13,6 @@ add_library(wmsim_render
   null_backend.cpp
   osmesa_backend.cpp
   png.cpp
-  recording.cpp
   render_run.cpp
   scene.cpp
   video.cpp
@@ -23,7 +22,7 @@ add_library(wmsim_render
 file(REAL_PATH "${OSMESA_LIBRARY}" osmesa_real)
 get_filename_component(osmesa_file "${osmesa_real}" NAME)
 string(REGEX REPLACE "^(.*\\.so\\.[0-9]+).*$" "\\1" osmesa_soname "${osmesa_file}")
-target_link_libraries(wmsim_render PUBLIC wmsim_core PRIVATE Freetype::Freetype PNG::PNG ${CMAKE_DL_LIBS})
+target_link_libraries(wmsim_render PUBLIC wmsim_replay PRIVATE Freetype::Freetype PNG::PNG ${CMAKE_DL_LIBS})
 set_source_files_properties(osmesa_backend.cpp PROPERTIES COMPILE_DEFINITIONS
   "WMSIM_OSMESA_SONAME=\"${osmesa_soname}\";WMSIM_OSMESA_LIBRARY=\"${OSMESA_LIBRARY}\"")
 # GL headers are seen by osmesa_backend.cpp only; the include path is private.

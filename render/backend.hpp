@@ -12,18 +12,12 @@
 #include <span>
 #include <string_view>
 
+#include "replay/palette.hpp"
+
 namespace wmsim::render {
 
-struct Rgba {
-  std::uint8_t r = 0, g = 0, b = 0, a = 255;
-
-  friend constexpr bool operator==(const Rgba&, const Rgba&) = default;
-  // The same colour with its alpha scaled by f in [0, 1].
-  constexpr Rgba faded(double f) const {
-    const double x = f <= 0.0 ? 0.0 : (f >= 1.0 ? 1.0 : f);
-    return {r, g, b, static_cast<std::uint8_t>(a * x + 0.5)};
-  }
-};
+// Colours (Rgba) are the replay's (replay/palette.hpp), shared with the MCAP export.
+using replay::Rgba;
 
 // A point in pixels.
 struct Px {

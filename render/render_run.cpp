@@ -6,10 +6,10 @@
 #include <memory>
 #include <vector>
 
-#include "core/errors.hpp"
+#include "base/errors.hpp"
 #include "render/osmesa_backend.hpp"
 #include "render/png.hpp"
-#include "render/recording.hpp"
+#include "replay/recording.hpp"
 #include "render/scene.hpp"
 #include "render/video.hpp"
 
@@ -113,7 +113,7 @@ void render_run(const Scenario& scenario, const std::string& run_dir, const Rend
     make_parent(fs::absolute(frames_dir));
   }
 
-  const render::Recording rec = render::read_recording(run_dir, scenario);
+  const replay::Recording rec = replay::read_recording(run_dir, scenario);
   const std::size_t frames = frame_count(options, rec.t_end);
   if (frames == 0)
     throw InputError("--from " + number_text(options.t_from) + ": after the end of the recording (" +

@@ -6,7 +6,7 @@
 #include <limits>
 #include <string>
 
-#include "core/params.hpp"
+#include "model/params.hpp"
 
 namespace wmsim {
 

@@ -25,94 +25,12 @@ constexpr double kLostWindowS = 1.0;          // s over which the panel counts l
 constexpr float kOthersAlpha = 0.35f;         // messages not to the focus robot, when there is one
 constexpr Rgba kWaiting{255, 255, 255, 255};  // a message the focus robot is waiting for
 
-constexpr Rgba kPalette[] = {
-    {66, 133, 244, 255},  {236, 64, 150, 255}, {0, 216, 240, 255},  {171, 128, 255, 255},
-    {245, 245, 245, 255}, {255, 112, 67, 255}, {141, 110, 99, 255}, {200, 230, 60, 255},
-};
-
-Rgba hsv(double h, double s, double v) {
-  const double c = v * s, x = c * (1.0 - std::fabs(std::fmod(h / 60.0, 2.0) - 1.0)), m = v - c;
-  double r = 0, g = 0, b = 0;
-  if (h < 60) {
-    r = c;
-    g = x;
-  } else if (h < 120) {
-    r = x;
-    g = c;
-  } else if (h < 180) {
-    g = c;
-    b = x;
-  } else if (h < 240) {
-    g = x;
-    b = c;
-  } else if (h < 300) {
-    r = x;
-    b = c;
-  } else {
-    r = c;
-    b = x;
-  }
-  auto q = [&](double z) { return static_cast<std::uint8_t>(std::lround((z + m) * 255.0)); };
-  return {q(r), q(g), q(b), 255};
-}
-
 // Whether dark ink reads better than white on this colour.
 bool is_light(Rgba c) { return 0.299 * c.r + 0.587 * c.g + 0.114 * c.b > 150.0; }
 
 Px px_add(Px a, Px b) { return {a.x + b.x, a.y + b.y}; }
 
 }  // namespace
-
-Rgba robot_colour(int index) {
-  constexpr int n = static_cast<int>(std::size(kPalette));
-  if (index < n) return kPalette[index];
-  // Beyond the palette: hues spread by the golden angle, away from the field's green.
-  const double h = std::fmod(200.0 + 137.508 * (index - n), 360.0);
-  return hsv(h > 80.0 && h < 160.0 ? h + 80.0 : h, 0.7, 0.95);
-}
-
-void inbox_at(const Recording& rec, int robot, double t, std::size_t max_done, double lookback_s,
-              std::vector<std::size_t>* waiting, std::vector<InboxEvent>* done) {
-  waiting->clear();
-  done->clear();
-  if (!rec.has_messages) return;
-  const auto& m = rec.messages;
-  const auto sent_before = [](const MessageRow& r, double x) { return r.sent_t < x; };
-  const std::size_t later = static_cast<std::size_t>(
-      std::upper_bound(m.begin(), m.end(), t, [](double x, const MessageRow& r) { return x < r.sent_t; }) - m.begin());
-  // In flight at t: sent no earlier than t - max_latency_s (a little earlier, for rounding; the
-  // test below is exact).
-  const double max_lat = rec.max_latency_s;
-  for (auto i = static_cast<std::size_t>(std::lower_bound(m.begin(), m.begin() + static_cast<std::ptrdiff_t>(later),
-                                                          t - max_lat - 1e-9, sent_before) -
-                                         m.begin());
-       i < later; ++i) {
-    const MessageRow& r = m[i];
-    if (r.receiver == robot && r.delivered && t < r.sent_t + r.latency_s) waiting->push_back(i);
-  }
-  if (max_done == 0) return;
-  // Arrivals and losses, latest first: back from the last message sent by t until no earlier one
-  // can arrive late enough to make the list (an arrival is at most max_latency_s after sending).
-  const double oldest = t - lookback_s;
-  for (std::size_t i = later; i-- > 0;) {
-    const MessageRow& r = m[i];
-    const double latest_arrival = r.sent_t + max_lat;
-    if (latest_arrival < oldest) break;
-    if (done->size() == max_done && latest_arrival < done->back().t) break;
-    if (r.receiver != robot) continue;
-    const double e = r.delivered ? r.sent_t + r.latency_s : r.sent_t;
-    if (e > t || e < oldest) continue;
-    // After the ones at the same time: they were sent later.
-    auto k = static_cast<std::size_t>(
-        std::upper_bound(done->begin(), done->end(), e, [](double x, const InboxEvent& ev) { return x > ev.t; }) -
-        done->begin());
-    if (done->size() == max_done) {
-      if (k == done->size()) continue;
-      done->pop_back();
-    }
-    done->insert(done->begin() + static_cast<std::ptrdiff_t>(k), InboxEvent{i, e});
-  }
-}
 
 ScenePainter::ScenePainter(const Scenario& scenario, const Recording& recording, RenderBackend& backend,
                            SceneOptions options)
@@ -642,16 +560,12 @@ void ScenePainter::draw_estimates(double t, int observer, double alpha) {
 }
 
 void ScenePainter::covariance_ellipse(Vec2 centre, const CovarianceTrack::Sample& c, Rgba col, double alpha) {
-  // The 2-sigma ellipse: axes along the eigenvectors, half-lengths twice the square roots of the
-  // eigenvalues. Too small to see, or not a covariance: nothing.
-  const double m = 0.5 * (c.xx + c.yy), d = std::sqrt(0.25 * (c.xx - c.yy) * (c.xx - c.yy) + c.xy * c.xy);
-  const double l1 = m + d, l2 = m - d;
-  // A singular covariance (a flat ellipse) can come out a rounding error below zero: drawn as the
-  // segment it is.
-  if (!(l1 > 0.0) || !(l2 >= -1e-9 * l1) || !std::isfinite(l1)) return;
-  const double a = 2.0 * std::sqrt(l1), b = 2.0 * std::sqrt(std::max(l2, 0.0));
+  // The 2-sigma ellipse (base/geometry.hpp). Too small to see, or not a covariance: nothing.
+  const TwoSigmaEllipse e = two_sigma_ellipse(c.xx, c.xy, c.yy);
+  if (!e.valid) return;
+  const double a = e.a, b = e.b;
   if (a * scale_ < 2.0) return;
-  const double phi = 0.5 * std::atan2(2.0 * c.xy, c.xx - c.yy);
+  const double phi = e.phi;
   const double cp = std::cos(phi), sp = std::sin(phi);
   constexpr int kPoints = 40;
   std::array<Px, kPoints> pts;

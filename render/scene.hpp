@@ -11,45 +11,25 @@
 #include <string>
 #include <vector>
 
-#include "core/params.hpp"
+#include "model/params.hpp"
 #include "render/backend.hpp"
-#include "render/recording.hpp"
+#include "replay/inbox.hpp"
+#include "replay/recording.hpp"
 
 namespace wmsim::render {
+
+// The recorded run the scene draws (replay/): its tables and inboxes, by their names here.
+using namespace ::wmsim::replay;  // NOLINT(google-build-using-namespace)
 
 inline constexpr Rgba kBackground{22, 26, 31, 255};   ///< outside the walls and the panel
 inline constexpr Rgba kFieldLight{58, 140, 64, 255};  ///< the field's stripes, alternately
 inline constexpr Rgba kFieldDark{52, 128, 58, 255};
 inline constexpr Rgba kSurround{38, 96, 44, 255};  ///< between the field lines and the walls
-inline constexpr Rgba kBallColour{255, 140, 0, 255};
 inline constexpr Rgba kLostColour{235, 64, 52, 255};
-// The opponents' bodies: charcoal, apart from every team colour, the ball and the field.
-inline constexpr Rgba kOpponentColour{40, 42, 52, 255};
 inline constexpr Rgba kOpponentRim{214, 218, 226, 255};  ///< their outline, so the dark body stands out
 // A true opponent with no opponent track within this distance (m) is marked untracked: the
 // cut-off of the evaluator's GOSPA (eval/evaluator.hpp), beyond which a track counts as missing it.
 inline constexpr double kUntrackedDistanceM = 1.0;
-
-// One colour per robot, in team order.
-Rgba robot_colour(int index);
-
-// What one robot's inbox holds at a time, for the focus view. Indices are into
-// Recording::messages.
-struct InboxEvent {
-  std::size_t message;
-  double t;  ///< s: when it arrived (sent_t + latency_s), or, for a lost one, when it was sent
-};
-// `waiting`: the messages to `robot` sent at or before t that are delivered after t (in flight
-// at t; a lost message is never waited for in this sense), in sent order. `done`: the latest
-// `max_done` messages to it that arrived or were lost at or before t and no earlier than
-// t - lookback_s, latest first (ties: the later-sent first). Both are cleared first; neither
-// allocates once it holds its largest size.
-void inbox_at(const Recording& recording, int robot, double t, std::size_t max_done, double lookback_s,
-              std::vector<std::size_t>* waiting, std::vector<InboxEvent>* done);
-// What the focus view lists (and the MCAP export's /inbox channels): the latest kInboxRows
-// messages that arrived or were lost, no older than kInboxLookbackS.
-inline constexpr std::size_t kInboxRows = 4;
-inline constexpr double kInboxLookbackS = 10.0;
 
 struct SceneOptions {
   int focus = -1;      ///< robot whose world model is shown in full; -1: all robots alike

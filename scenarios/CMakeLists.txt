@@ -4,4 +4,4 @@ configure_file(thesis_yaml.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/thesis_yaml.cpp @O
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS thesis.yaml)
 
 add_library(wmsim_scenarios scenario_io.cpp ${CMAKE_CURRENT_BINARY_DIR}/thesis_yaml.cpp)
-target_link_libraries(wmsim_scenarios PUBLIC wmsim_core PRIVATE yaml-cpp)
+target_link_libraries(wmsim_scenarios PUBLIC wmsim_model PRIVATE yaml-cpp)

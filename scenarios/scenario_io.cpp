@@ -17,9 +17,9 @@
 #include <utility>
 #include <vector>
 
-#include "core/errors.hpp"
-#include "core/files.hpp"
-#include "core/time.hpp"
+#include "base/errors.hpp"
+#include "base/files.hpp"
+#include "base/time.hpp"
 
 namespace wmsim {
 

@@ -1,6 +1,6 @@
 #pragma once
 // Loading, overriding, validating and writing scenarios. The YAML loader walks the visit() lists
-// of core/params.hpp, so every parameter can be set from a file and an unknown key is an error.
+// of model/params.hpp, so every parameter can be set from a file and an unknown key is an error.
 // Every problem is a wmsim::InputError whose one-line message names the file, the line and column,
 // the key path, the bad value and what is allowed.
 
@@ -8,7 +8,7 @@
 #include <string_view>
 #include <vector>
 
-#include "core/params.hpp"
+#include "model/params.hpp"
 
 namespace wmsim {
 

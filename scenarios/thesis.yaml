@@ -5,7 +5,7 @@
 # probability, landmark set, switching rate). This is the default scenario of every command;
 # `wmsim validate scenarios/thesis.yaml` prints it fully resolved.
 # The estimators section holds the defaults chosen where the thesis gives no value; the reasons
-# and the measurements behind them are next to each default in core/estimator_params.hpp and in
+# and the measurements behind them are next to each default in model/estimator_params.hpp and in
 # docs/performance.md (particle counts).
 seed: 1                                   # master seed of every random stream
 duration: 180                             # simulated time of the run, s

@@ -156,7 +156,7 @@ for r in tuning:
     cells.setdefault(moved[0] if moved else "defaults", {})[(r["network"], r["quantity"])] = float(r["mean"])
 print("""## How the tracker's settings were chosen
 
-T, one setting moved at a time from the defaults (core/estimator_params.hpp,
+T, one setting moved at a time from the defaults (model/estimator_params.hpp,
 `OpponentTrackerParams`), mean GOSPA and its parts (m) on the good and the bad network:
 """)
 print("| setting | good GOSPA | localization | missed | false | bad GOSPA | localization | missed | false |")

@@ -1,2 +1,2 @@
 add_library(wmsim_sensors sensors.cpp)
-target_link_libraries(wmsim_sensors PUBLIC wmsim_core wmsim_physics)
+target_link_libraries(wmsim_sensors PUBLIC wmsim_model wmsim_physics)

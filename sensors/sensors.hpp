@@ -12,9 +12,9 @@
 
 #include <vector>
 
-#include "core/messages.hpp"
-#include "core/params.hpp"
-#include "core/rng.hpp"
+#include "model/messages.hpp"
+#include "model/params.hpp"
+#include "base/rng.hpp"
 #include "physics/world.hpp"
 
 namespace wmsim {

@@ -19,17 +19,17 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "core/errors.hpp"
-#include "core/files.hpp"
-#include "core/rng.hpp"
-#include "core/run_layout.hpp"
-#include "core/variants.hpp"
+#include "base/errors.hpp"
+#include "base/files.hpp"
+#include "base/rng.hpp"
+#include "model/run_layout.hpp"
+#include "model/variants.hpp"
 #include "estimators/world_model.hpp"
-#include "eval/plot.hpp"
-#include "eval/report.hpp"
+#include "study/plot.hpp"
+#include "study/report.hpp"
 #include "export/mcap_export.hpp"
 #include "sim/sweep_runner.hpp"
-#include "render/recording.hpp"
+#include "replay/recording.hpp"
 #include "render/render_run.hpp"
 #include "scenarios/scenario_io.hpp"
 #include "sim/memory.hpp"
@@ -425,7 +425,7 @@ SweepPlan make_plan(const Args& a, const std::string& out, double max_memory, un
                                                        {"network.condition", "--networks"},
                                                        {"seed", "--seeds"},
                                                        {std::string(kScenarioAxis), "--scenarios"}};
-  // --vary KEY=V1,V2,...: the same syntax, a one-at-a-time design (eval/sweep.hpp).
+  // --vary KEY=V1,V2,...: the same syntax, a one-at-a-time design (study/sweep.hpp).
   const bool vary = a.options.count("--vary") > 0;
   if (vary && (a.options.count("--grid") || world_axis)) {
     throw InputError(std::string("sweep: --vary cannot be combined with ") + (world_axis ? "--scenarios" : "--grid") +
@@ -950,7 +950,7 @@ int cmd_render(const std::vector<std::string>& words) {
   if (!std::filesystem::is_regular_file(std::filesystem::path(run_dir) / run_layout::kSummary))
     throw InputError(run_dir + ": not a finished run (no " + std::string(run_layout::kSummary) +
                      "); only a run that ran to its end can be rendered");
-  render::require_whole_run(run_dir);
+  replay::require_whole_run(run_dir);
   // A run of a plugin's variant replays without the plugin: the variant its summary names is
   // taken as recorded.
   for (const SummaryRow& row : read_summary_csv((std::filesystem::path(run_dir) / run_layout::kSummary).string())) {

@@ -8,8 +8,8 @@
 #include <cmath>
 #include <cstdio>
 
-#include "core/errors.hpp"
-#include "core/time.hpp"
+#include "base/errors.hpp"
+#include "base/time.hpp"
 #include "estimators/world_model.hpp"
 
 namespace wmsim {

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "core/params.hpp"
+#include "model/params.hpp"
 #include "sim/run.hpp"
 
 namespace wmsim {

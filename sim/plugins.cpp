@@ -10,7 +10,7 @@
 
 #include <filesystem>
 
-#include "core/errors.hpp"
+#include "base/errors.hpp"
 #include "estimators/opponent_tracker.hpp"
 #include "estimators/world_model.hpp"
 #include "sim/provenance.hpp"

@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "core/params.hpp"
+#include "model/params.hpp"
 #include "eval/provenance.hpp"
 #include "wmsim/world_model.hpp"
 

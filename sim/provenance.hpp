@@ -9,7 +9,7 @@
 #include <string_view>
 #include <vector>
 
-#include "core/params.hpp"
+#include "model/params.hpp"
 #include "eval/provenance.hpp"
 
 namespace wmsim {

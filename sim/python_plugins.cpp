@@ -11,7 +11,7 @@
 #include <deque>
 #include <mutex>
 
-#include "core/errors.hpp"
+#include "base/errors.hpp"
 #include "estimators/world_model.hpp"
 #include "sim/plugins.hpp"
 

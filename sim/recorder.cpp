@@ -2,7 +2,7 @@
 
 #include <filesystem>
 
-#include "core/run_layout.hpp"
+#include "model/run_layout.hpp"
 
 namespace wmsim {
 

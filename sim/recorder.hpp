@@ -1,16 +1,16 @@
 #pragma once
 // The CSV recordings of a run (README "Outputs of a run"), by record level: one writer per file,
-// with the layouts of core/run_layout.hpp. Each file is written under its .partial name and
+// with the layouts of model/run_layout.hpp. Each file is written under its .partial name and
 // renamed by commit().
 
 #include <memory>
 #include <string>
 #include <vector>
 
-#include "core/csv.hpp"
-#include "core/messages.hpp"
-#include "core/params.hpp"
-#include "core/time.hpp"
+#include "base/csv.hpp"
+#include "model/messages.hpp"
+#include "model/params.hpp"
+#include "base/time.hpp"
 #include "comms/network.hpp"
 #include "physics/world.hpp"
 #include "sensors/sensors.hpp"

@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "core/params.hpp"
+#include "model/params.hpp"
 #include "eval/samples.hpp"
 
 namespace wmsim {
@@ -22,7 +22,7 @@ const char* to_string(RecordLevel level);
 struct RunConfig {
   // The run folder. The run is built in out_dir.partial/ (locked while the run lives) and renamed
   // to out_dir when complete; an existing out_dir must hold an earlier run's files only, and is
-  // removed when the run starts (core/files.hpp StagedFolder). Created with its parents.
+  // removed when the run starts (base/files.hpp StagedFolder). Created with its parents.
   std::string out_dir;
   RecordLevel record = RecordLevel::full;
   // Polled once per period: when it returns true the run stops, removes its unfinished files and

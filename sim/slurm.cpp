@@ -4,8 +4,8 @@
 #include <fstream>
 #include <stdexcept>
 
-#include "core/files.hpp"
-#include "core/process.hpp"
+#include "base/files.hpp"
+#include "base/process.hpp"
 
 namespace wmsim {
 

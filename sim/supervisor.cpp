@@ -14,9 +14,9 @@
 #include <new>
 #include <stdexcept>
 
-#include "core/errors.hpp"
-#include "core/files.hpp"
-#include "core/process.hpp"
+#include "base/errors.hpp"
+#include "base/files.hpp"
+#include "base/process.hpp"
 #include "sim/plugins.hpp"
 
 namespace wmsim {

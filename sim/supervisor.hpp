@@ -17,7 +17,7 @@
 
 #include <string>
 
-#include "core/time.hpp"
+#include "base/time.hpp"
 #include "sim/run.hpp"
 
 namespace wmsim {

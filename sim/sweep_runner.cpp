@@ -16,10 +16,10 @@
 #include <set>
 #include <thread>
 
-#include "core/errors.hpp"
-#include "core/run_layout.hpp"
-#include "core/files.hpp"
-#include "core/process.hpp"
+#include "base/errors.hpp"
+#include "model/run_layout.hpp"
+#include "base/files.hpp"
+#include "base/process.hpp"
 #include "sim/provenance.hpp"
 
 namespace wmsim {

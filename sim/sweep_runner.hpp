@@ -1,5 +1,5 @@
 #pragma once
-// Runs a sweep's grid (eval/sweep.hpp) in parallel worker processes: one forked process per run,
+// Runs a sweep's grid (study/sweep.hpp) in parallel worker processes: one forked process per run,
 // resumable, interruptible, one sweep per folder, progress on a terminal; then pools it.
 
 #include <cstdio>
@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "eval/provenance.hpp"
-#include "eval/sweep.hpp"
+#include "study/sweep.hpp"
 
 namespace wmsim {
 

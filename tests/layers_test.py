@@ -22,7 +22,7 @@ if not m:
 layers = m.group(1).split()
 rank = {name: i for i, name in enumerate(layers)}
 # What the public interface (wmsim/) may include besides itself.
-PUBLIC_MAY = {"core"}
+PUBLIC_MAY = {"base", "model"}
 
 include = re.compile(r'^\s*#\s*include\s+"([^"]+)"', re.M)
 problems = []

@@ -7,7 +7,7 @@
 // Frames and units: the field frame is the scenario's (origin at the centre spot, x along the
 // length, angles counter-clockwise from x); a robot frame has its origin at the robot's centre,
 // x forward. Lengths in m, angles in rad, velocities in m/s and rad/s, times as integer
-// nanoseconds of simulated time (core/time.hpp). Names say their frame: *_in_field,
+// nanoseconds of simulated time (base/time.hpp). Names say their frame: *_in_field,
 // *_in_robot, *_in_observer.
 //
 // A world model is called, for its robot, in this order within each period of setup.period_s:
@@ -29,10 +29,10 @@
 #include <string>
 #include <vector>
 
-#include "core/estimator_params.hpp"
-#include "core/geometry.hpp"
-#include "core/messages.hpp"
-#include "core/time.hpp"
+#include "model/estimator_params.hpp"
+#include "base/geometry.hpp"
+#include "model/messages.hpp"
+#include "base/time.hpp"
 
 namespace wmsim {
 
@@ -165,7 +165,7 @@ class OpponentTracker {
 };
 
 // A plugin's check of its own parameters (the scenario's plugins.NAME section, a key -> YAML text
-// map, PluginParams of core/estimator_params.hpp), called before any run starts: it throws
+// map, PluginParams of model/estimator_params.hpp), called before any run starts: it throws
 // PluginParamError for a value it refuses, which wmsim reports as bad input (exit 2) naming the
 // file, line and column where the value was given, the value and the plugin's reason.
 class PluginParamError : public std::runtime_error {

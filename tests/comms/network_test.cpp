@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "core/assert.hpp"
+#include "base/assert.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "core/errors.hpp"
+#include "base/errors.hpp"
 #include "tests/comms/stats.hpp"
 
 namespace wmsim {

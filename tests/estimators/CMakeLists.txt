@@ -7,7 +7,6 @@ wmsim_test(estimators_odometry_localizer_test odometry_localizer_test.cpp LIBS w
 wmsim_test(estimators_pose_pf_test pose_pf_test.cpp LIBS wmsim_estimators)
 wmsim_test(estimators_pose_twist_pf_test pose_twist_pf_test.cpp LIBS wmsim_estimators)
 wmsim_test(estimators_normal_sampler_test normal_sampler_test.cpp LIBS wmsim_estimators)
-wmsim_test(estimators_assignment_test assignment_test.cpp LIBS wmsim_estimators)
 wmsim_test(estimators_ball_pf_test ball_pf_test.cpp LIBS wmsim_estimators)
 wmsim_test(estimators_teammate_pf_test teammate_pf_test.cpp LIBS wmsim_estimators)
 wmsim_test(estimators_world_model_test world_model_test.cpp LIBS wmsim_estimators)

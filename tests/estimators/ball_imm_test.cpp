@@ -6,7 +6,7 @@
 
 #include <cmath>
 
-#include "core/rng.hpp"
+#include "base/rng.hpp"
 #include "estimators/components.hpp"
 #include "tests/estimators/ball_kf_truth.hpp"
 

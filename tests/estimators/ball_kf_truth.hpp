@@ -14,7 +14,7 @@
 
 #include <boost/math/distributions/chi_squared.hpp>
 
-#include "core/rng.hpp"
+#include "base/rng.hpp"
 #include "estimators/builtin_components.hpp"
 #include "estimators/sensor_model.hpp"
 

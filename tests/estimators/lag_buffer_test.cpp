@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <vector>
 
-#include "core/rng.hpp"
+#include "base/rng.hpp"
 #include "estimators/ball_kf.hpp"
 
 namespace wmsim {

@@ -7,8 +7,8 @@
 #include <limits>
 #include <vector>
 
-#include "core/params.hpp"
-#include "core/rng.hpp"
+#include "model/params.hpp"
+#include "base/rng.hpp"
 
 namespace wmsim {
 namespace {

@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "core/rng.hpp"
+#include "base/rng.hpp"
 #include "synthetic_world.hpp"
 
 namespace wmsim {

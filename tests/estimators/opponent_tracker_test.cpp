@@ -10,7 +10,7 @@
 #include <map>
 #include <set>
 
-#include "core/rng.hpp"
+#include "base/rng.hpp"
 #include "estimators/world_model.hpp"
 
 namespace wmsim {

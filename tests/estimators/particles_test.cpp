@@ -8,8 +8,8 @@
 #include <numeric>
 #include <vector>
 
-#include "core/geometry.hpp"
-#include "core/rng.hpp"
+#include "base/geometry.hpp"
+#include "base/rng.hpp"
 
 namespace wmsim {
 namespace {

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "core/errors.hpp"
+#include "base/errors.hpp"
 #include "estimators/components.hpp"
 #include "estimators/world_model.hpp"
 #include "localization_harness.hpp"

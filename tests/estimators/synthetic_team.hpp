@@ -10,7 +10,7 @@
 #include <queue>
 #include <vector>
 
-#include "core/params.hpp"
+#include "model/params.hpp"
 #include "estimators/world_model.hpp"
 #include "synthetic_world.hpp"
 

@@ -8,11 +8,11 @@
 #include <cmath>
 #include <vector>
 
-#include "core/geometry.hpp"
-#include "core/messages.hpp"
-#include "core/params.hpp"
-#include "core/rng.hpp"
-#include "core/time.hpp"
+#include "base/geometry.hpp"
+#include "model/messages.hpp"
+#include "model/params.hpp"
+#include "base/rng.hpp"
+#include "base/time.hpp"
 
 namespace wmsim::synthetic {
 

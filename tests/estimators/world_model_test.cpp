@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
-#include "core/errors.hpp"
-#include "core/params.hpp"
-#include "core/variants.hpp"
+#include "base/errors.hpp"
+#include "model/params.hpp"
+#include "model/variants.hpp"
 #include "synthetic_team.hpp"
 
 namespace wmsim {

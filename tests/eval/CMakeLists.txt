@@ -1,13 +1,8 @@
-find_package(PNG REQUIRED)  # decodes the figures in plot_test and report_test only
 
 wmsim_test(eval_metrics_test metrics_test.cpp LIBS wmsim_eval)
 wmsim_test(eval_statistics_test statistics_test.cpp LIBS wmsim_eval)
 wmsim_test(eval_samples_test samples_test.cpp LIBS wmsim_eval)
 wmsim_test(eval_sketch_test sketch_test.cpp LIBS wmsim_eval)
 wmsim_test(eval_evaluator_test evaluator_test.cpp LIBS wmsim_eval)
-wmsim_test(eval_sweep_test sweep_test.cpp LIBS wmsim_eval)
-wmsim_test(eval_plot_test plot_test.cpp LIBS wmsim_eval PNG::PNG)
-wmsim_test(eval_report_test report_test.cpp LIBS wmsim_eval PNG::PNG)
-wmsim_test(eval_robustness_test robustness_test.cpp LIBS wmsim_eval PNG::PNG)
 wmsim_test(eval_consistency_test consistency_test.cpp LIBS wmsim_eval wmsim_estimators)
 wmsim_test(eval_gospa_test gospa_test.cpp LIBS wmsim_eval wmsim_estimators)

@@ -5,10 +5,10 @@
 #include <cmath>
 #include <fstream>
 
-#include "core/errors.hpp"
-#include "core/rng.hpp"
+#include "base/errors.hpp"
+#include "base/rng.hpp"
 #include "estimators/ball_kf.hpp"
-#include "tests/temp_dir.hpp"
+#include "tests/support/files.hpp"
 
 namespace wmsim {
 namespace {

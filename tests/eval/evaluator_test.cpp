@@ -7,14 +7,14 @@
 #include <limits>
 
 #include "eval/metrics.hpp"
-#include "fake_run.hpp"
+#include "tests/support/files.hpp"
 
 namespace wmsim {
 namespace {
 
 namespace fs = std::filesystem;
-using testing::fresh_dir;
-using testing::slurp;
+std::filesystem::path fresh_dir(const std::string& name) { return test_support::fresh_test_dir("eval/" + name); }
+using test_support::slurp;
 
 EvaluatorOptions two_robots(const std::string& errors_csv = "") {
   EvaluatorOptions o;

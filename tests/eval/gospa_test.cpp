@@ -12,8 +12,8 @@
 #include <utility>
 #include <vector>
 
-#include "core/rng.hpp"
-#include "estimators/assignment.hpp"
+#include "base/rng.hpp"
+#include "base/assignment.hpp"
 
 #include "tests/allocation_counter.hpp"
 

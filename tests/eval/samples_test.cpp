@@ -8,16 +8,16 @@
 #include <fstream>
 #include <limits>
 
-#include "core/errors.hpp"
-#include "core/rng.hpp"
-#include "fake_run.hpp"
+#include "base/errors.hpp"
+#include "base/rng.hpp"
+#include "tests/support/files.hpp"
 
 namespace wmsim {
 namespace {
 
 namespace fs = std::filesystem;
-using testing::fresh_dir;
-using testing::slurp;
+std::filesystem::path fresh_dir(const std::string& name) { return test_support::fresh_test_dir("eval/" + name); }
+using test_support::slurp;
 
 ErrorSamples some_samples() {
   ErrorSamples s;

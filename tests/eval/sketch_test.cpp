@@ -13,8 +13,8 @@
 #include <string>
 #include <vector>
 
-#include "core/errors.hpp"
-#include "tests/temp_dir.hpp"
+#include "base/errors.hpp"
+#include "tests/support/files.hpp"
 
 namespace wmsim {
 namespace {

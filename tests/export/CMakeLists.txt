@@ -1,7 +1,7 @@
 find_package(zstd REQUIRED CONFIG)  # the writer test decompresses the chunks itself
 wmsim_test(export_mcap_writer_test mcap_writer_test.cpp LIBS wmsim_export zstd::libzstd_shared)
 
-wmsim_test(export_cli_test export_cli_test.cpp LIBS wmsim_core)
+wmsim_test(export_cli_test export_cli_test.cpp LIBS wmsim_model)
 add_dependencies(export_cli_test wmsim)
 target_compile_definitions(export_cli_test PRIVATE WMSIM_EXE="$<TARGET_FILE:wmsim>")
 

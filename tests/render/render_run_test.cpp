@@ -7,7 +7,7 @@
 #include <functional>
 #include <string>
 
-#include "core/errors.hpp"
+#include "base/errors.hpp"
 #include "render/png.hpp"
 #include "tests/render/test_support.hpp"
 

@@ -10,10 +10,10 @@
 #include <map>
 #include <string>
 
-#include "core/csv.hpp"
-#include "core/geometry.hpp"
-#include "core/params.hpp"
-#include "tests/temp_dir.hpp"
+#include "base/csv.hpp"
+#include "base/geometry.hpp"
+#include "model/params.hpp"
+#include "tests/support/files.hpp"
 
 namespace wmsim::render::testing {
 

@@ -8,7 +8,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "core/rng.hpp"
+#include "base/rng.hpp"
 
 namespace wmsim::render {
 namespace {

@@ -9,9 +9,9 @@
 #include <fstream>
 #include <sstream>
 
-#include "core/errors.hpp"
+#include "base/errors.hpp"
 #include "scenarios/scenario_io.hpp"
-#include "tests/temp_dir.hpp"
+#include "tests/support/files.hpp"
 
 namespace wmsim {
 namespace {

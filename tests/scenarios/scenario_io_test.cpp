@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "core/errors.hpp"
+#include "base/errors.hpp"
 
 namespace wmsim {
 namespace {

@@ -1,8 +1,8 @@
-wmsim_test(sim_cli_test cli_test.cpp LIBS wmsim_core)
+wmsim_test(sim_cli_test cli_test.cpp LIBS wmsim_model)
 add_dependencies(sim_cli_test wmsim)
 target_compile_definitions(sim_cli_test PRIVATE WMSIM_EXE="$<TARGET_FILE:wmsim>")
 wmsim_test(sim_faults_test faults_test.cpp LIBS wmsim_sim)
-wmsim_test(sim_reliability_test reliability_test.cpp LIBS wmsim_core)
+wmsim_test(sim_reliability_test reliability_test.cpp LIBS wmsim_model)
 add_dependencies(sim_reliability_test wmsim)
 target_compile_definitions(sim_reliability_test PRIVATE WMSIM_EXE="$<TARGET_FILE:wmsim>")
 wmsim_test(sim_pinned_test pinned_test.cpp LIBS wmsim_sim)
@@ -16,7 +16,7 @@ foreach(p test_plugins wrong_version no_entry)
   add_library(wmsim_${p} MODULE plugins/${p}.cpp)
   target_link_libraries(wmsim_${p} PRIVATE wmsim_options)
 endforeach()
-wmsim_test(sim_plugin_test plugin_test.cpp LIBS wmsim_core)
+wmsim_test(sim_plugin_test plugin_test.cpp LIBS wmsim_model)
 add_dependencies(sim_plugin_test wmsim wmsim_test_plugins wmsim_wrong_version wmsim_no_entry)
 target_compile_definitions(sim_plugin_test PRIVATE WMSIM_EXE="$<TARGET_FILE:wmsim>"
   TEST_PLUGIN="$<TARGET_FILE:wmsim_test_plugins>" WRONG_VERSION_PLUGIN="$<TARGET_FILE:wmsim_wrong_version>"
@@ -29,7 +29,7 @@ add_test(NAME sim/ExamplePlugin.BuildsAgainstTheInstalledPackageAndIsScoredBesid
 set_tests_properties(sim/ExamplePlugin.BuildsAgainstTheInstalledPackageAndIsScoredBesideT PROPERTIES TIMEOUT 600)
 
 # Studies of any shape through the program: grids, worlds, slices, shards, collect, status, plot.
-wmsim_test(sim_study_test study_test.cpp LIBS wmsim_core)
+wmsim_test(sim_study_test study_test.cpp LIBS wmsim_model)
 add_dependencies(sim_study_test wmsim)
 target_compile_definitions(sim_study_test PRIVATE WMSIM_EXE="$<TARGET_FILE:wmsim>")
 
@@ -39,12 +39,12 @@ add_test(NAME sim/Slurm.AShardedSweepCompletesAndResumesAfterAScancel
           ${CMAKE_CURRENT_BINARY_DIR}/slurm_work)
 set_tests_properties(sim/Slurm.AShardedSweepCompletesAndResumesAfterAScancel PROPERTIES TIMEOUT 900 LABELS slurm
   RUN_SERIAL TRUE)
-wmsim_test(sim_beyond_test beyond_test.cpp LIBS wmsim_core)
+wmsim_test(sim_beyond_test beyond_test.cpp LIBS wmsim_model)
 add_dependencies(sim_beyond_test wmsim)
 target_compile_definitions(sim_beyond_test PRIVATE WMSIM_EXE="$<TARGET_FILE:wmsim>")
 
 # Provenance: what a run records of the code that made it, and what sweeps and pooling do with it.
-wmsim_test(sim_provenance_test provenance_test.cpp LIBS wmsim_core)
+wmsim_test(sim_provenance_test provenance_test.cpp LIBS wmsim_model)
 add_dependencies(sim_provenance_test wmsim wmsim_test_plugins)
 target_compile_definitions(sim_provenance_test PRIVATE WMSIM_EXE="$<TARGET_FILE:wmsim>"
   TEST_PLUGIN="$<TARGET_FILE:wmsim_test_plugins>" WMSIM_VERSION="${PROJECT_VERSION}")

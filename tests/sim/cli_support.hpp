@@ -10,7 +10,7 @@
 #include <sstream>
 #include <string>
 
-#include "tests/temp_dir.hpp"
+#include "tests/support/files.hpp"
 
 namespace wmsim::test {
 
@@ -19,12 +19,7 @@ struct CliResult {
   std::string out, err;
 };
 
-inline std::string slurp(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using test_support::slurp;
 
 // A new empty folder of this test process (two test runs at once never share one).
 inline std::filesystem::path fresh_dir(const std::string& name) { return test_support::fresh_test_dir("cli/" + name); }

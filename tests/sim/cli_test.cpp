@@ -12,8 +12,8 @@
 #include <unistd.h>
 
 #include "cli_support.hpp"
-#include "core/csv.hpp"
-#include "core/geometry.hpp"
+#include "base/csv.hpp"
+#include "base/geometry.hpp"
 
 namespace wmsim {
 namespace {

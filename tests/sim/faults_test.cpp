@@ -11,11 +11,11 @@
 
 #include <unistd.h>
 
-#include "core/csv.hpp"
-#include "core/errors.hpp"
+#include "base/csv.hpp"
+#include "base/errors.hpp"
 #include "scenarios/scenario_io.hpp"
 #include "sim/run.hpp"
-#include "tests/temp_dir.hpp"
+#include "tests/support/files.hpp"
 
 namespace wmsim {
 namespace {

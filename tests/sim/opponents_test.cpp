@@ -13,12 +13,12 @@
 #include <string>
 #include <vector>
 
-#include "core/csv.hpp"
-#include "core/run_layout.hpp"
+#include "base/csv.hpp"
+#include "model/run_layout.hpp"
 #include "eval/samples.hpp"
 #include "scenarios/scenario_io.hpp"
 #include "sim/run.hpp"
-#include "tests/temp_dir.hpp"
+#include "tests/support/files.hpp"
 
 namespace wmsim {
 namespace {
@@ -42,12 +42,7 @@ fs::path run(const std::string& name, const Scenario& s, RecordLevel level = Rec
   return dir;
 }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using test_support::slurp;
 
 const SummaryRow& row(const std::vector<SummaryRow>& rows, TargetKind k, Quantity q) {
   for (const auto& r : rows)

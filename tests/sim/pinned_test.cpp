@@ -21,13 +21,13 @@
 #include <sstream>
 #include <string>
 
-#include "core/rng.hpp"
-#include "core/variants.hpp"
-#include "core/run_layout.hpp"
+#include "base/rng.hpp"
+#include "model/variants.hpp"
+#include "model/run_layout.hpp"
 #include "eval/sketch.hpp"
 #include "scenarios/scenario_io.hpp"
 #include "sim/run.hpp"
-#include "tests/temp_dir.hpp"
+#include "tests/support/files.hpp"
 
 namespace wmsim {
 namespace {

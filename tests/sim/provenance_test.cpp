@@ -10,7 +10,7 @@
 #include <string>
 
 #include "cli_support.hpp"
-#include "core/csv.hpp"
+#include "base/csv.hpp"
 #include "wmsim/world_model.hpp"
 
 namespace wmsim {

@@ -17,8 +17,8 @@
 #include <thread>
 
 #include "cli_support.hpp"
-#include "core/csv.hpp"
-#include "core/files.hpp"
+#include "base/csv.hpp"
+#include "base/files.hpp"
 
 namespace wmsim {
 namespace {

@@ -9,19 +9,14 @@
 #include <fstream>
 #include <sstream>
 
-#include "tests/temp_dir.hpp"
+#include "tests/support/files.hpp"
 
 namespace wmsim {
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string slurp(const std::string& p) {
-  std::ifstream in(p);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using test_support::slurp;
 
 TEST(SlurmScripts, ShellQuotingKeepsEveryWordWhole) {
   EXPECT_EQ(shell_quote("--seeds"), "--seeds");

@@ -16,10 +16,10 @@
 #include <set>
 #include <thread>
 
-#include "core/errors.hpp"
-#include "core/files.hpp"
-#include "core/rng.hpp"
-#include "tests/eval/fake_run.hpp"
+#include "base/errors.hpp"
+#include "base/files.hpp"
+#include "base/rng.hpp"
+#include "tests/study/fake_run.hpp"
 
 namespace wmsim {
 namespace {

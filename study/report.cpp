@@ -1,0 +1,908 @@
+#include "study/report.hpp"
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+#include <tuple>
+
+#include "base/errors.hpp"
+#include "model/run_layout.hpp"
+#include "base/files.hpp"
+#include "eval/consistency.hpp"
+#include "study/robustness.hpp"
+
+namespace wmsim {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr Statistic kSelfPose{TargetKind::self, Quantity::pose};
+constexpr Statistic kSelfTwist{TargetKind::self, Quantity::twist};
+constexpr Statistic kMatePose{TargetKind::teammate, Quantity::pose};
+constexpr Statistic kMateTwist{TargetKind::teammate, Quantity::twist};
+constexpr Statistic kBallPos{TargetKind::ball, Quantity::position};
+constexpr Statistic kBallVel{TargetKind::ball, Quantity::velocity};
+
+using Key = std::pair<std::string, std::string>;  // (variant, network)
+using SeedKey = std::tuple<std::string, std::string, std::uint64_t>;
+
+// What the verdicts and tables need from a sweep: pooled summaries and per-run medians.
+struct SweepStats {
+  std::map<Key, std::array<Summary, kNumStatistics>> pooled;
+  std::map<SeedKey, std::array<double, kNumStatistics>> run_medians;
+  std::map<Key, NeesTable> nees;  ///< pooled consistency.csv sums of the runs that have one
+  std::map<Key, std::array<double, kNumStatistics>> coverage;  ///< pooled share of report times scored (NaN: unknown)
+  // The opponents' statistics (kAllStatistics after the first six), of the cells whose runs had
+  // opponents.
+  std::map<Key, std::array<Summary, kNumAllStatistics - kNumStatistics>> opponents;
+};
+
+SweepStats gather(const SweepIndex& index) {
+  SweepStats st;
+  for (const auto& r : index.runs) {
+    const std::string path = (fs::path(r.run_dir()) / run_layout::kSummary).string();
+    auto& med = st.run_medians[{r.variant(), r.network(), r.seed}];
+    med.fill(std::nan(""));
+    for (const auto& row : read_summary_csv(path)) {
+      if (row.variant != r.variant() || row.network != r.network()) {
+        throw InputError(path + ": holds variant " + row.variant + " on network " + row.network +
+                         ", but the folder is " + r.name());
+      }
+      const std::size_t i = statistic_index(row.kind, row.quantity);
+      if (i < kNumStatistics) med[i] = row.summary.n ? row.summary.median : std::nan("");
+    }
+  }
+  for (const auto& v : index.variants()) {
+    for (const auto& n : index.networks()) {
+      if (!index.has(v, n)) continue;
+      const PooledRuns pooled = pool_runs(index.runs_of(v, n));
+      auto& out = st.pooled[{v, n}];
+      for (std::size_t i = 0; i < kNumStatistics; ++i) out[i] = pooled.stats[i].summary;
+      auto& cov = st.coverage[{v, n}];
+      for (std::size_t i = 0; i < kNumStatistics; ++i) cov[i] = pooled.coverage(i);
+      if (pooled.has_opponents()) {
+        auto& opp = st.opponents[{v, n}];
+        for (std::size_t i = kNumStatistics; i < kNumAllStatistics; ++i)
+          opp[i - kNumStatistics] = pooled.stats[i].summary;
+      }
+      NeesTable nees{};
+      bool any = false;
+      for (const SweepJob* r : index.runs_of(v, n)) {
+        const fs::path path = fs::path(r->run_dir()) / run_layout::kConsistency;
+        if (!fs::exists(path)) continue;  // a run of an earlier version
+        const NeesTable t = read_consistency_csv(path.string());
+        for (std::size_t k = 0; k < kNumNeesTargets; ++k) nees[k] += t[k];
+        any = true;
+      }
+      if (any) st.nees[{v, n}] = nees;
+    }
+  }
+  return st;
+}
+
+// Per-seed medians of one statistic of (variant, network), by seed.
+std::map<std::uint64_t, double> medians_by_seed(const SweepStats& st, const std::string& v, const std::string& n,
+                                                std::size_t stat) {
+  std::map<std::uint64_t, double> out;
+  for (const auto& [key, med] : st.run_medians) {
+    if (std::get<0>(key) == v && std::get<1>(key) == n && std::isfinite(med[stat])) out[std::get<2>(key)] = med[stat];
+  }
+  return out;
+}
+
+}  // namespace
+
+bool CheckResult::coverage_differs() const { return coverages_differ(coverage_a, coverage_b); }
+
+namespace {
+
+CheckResult judge(const FindingCheck& c, const SweepStats& st, const ReportOptions& opt) {
+  CheckResult r;
+  r.check = c;
+  const std::size_t stat = statistic_index(c.statistic.kind, c.statistic.quantity);
+  const auto pa = st.pooled.find({c.a, c.network}), pb = st.pooled.find({c.b, c.network});
+  if (pa == st.pooled.end() || pb == st.pooled.end()) return r;  // not run
+  r.pooled_a = pa->second[stat];
+  r.pooled_b = pb->second[stat];
+  r.coverage_a = st.coverage.at({c.a, c.network})[stat];
+  r.coverage_b = st.coverage.at({c.b, c.network})[stat];
+  r.ran = true;
+  if (r.pooled_a.n == 0 || r.pooled_b.n == 0) return r;
+
+  const auto ma = medians_by_seed(st, c.a, c.network, stat), mb = medians_by_seed(st, c.b, c.network, stat);
+  std::vector<double> a_meds;
+  if (c.expect == Expectation::gain_shrinks) {
+    if (!st.pooled.count({c.a, c.reference_network}) || !st.pooled.count({c.b, c.reference_network})) return r;
+    const auto ra = medians_by_seed(st, c.a, c.reference_network, stat);
+    const auto rb = medians_by_seed(st, c.b, c.reference_network, stat);
+    for (const auto& [seed, a] : ma) {
+      if (!mb.count(seed) || !ra.count(seed) || !rb.count(seed)) continue;
+      const double gain = a - mb.at(seed), gain_ref = ra.at(seed) - rb.at(seed);
+      r.paired.push_back(gain - gain_ref);
+    }
+  } else {
+    for (const auto& [seed, a] : ma) {
+      if (!mb.count(seed)) continue;
+      r.paired.push_back(mb.at(seed) - a);
+      a_meds.push_back(a);
+    }
+  }
+  r.verdict = Verdict::inconclusive;
+  if (r.paired.empty()) return r;
+  r.interval = sign_test_median_interval(r.paired, opt.confidence);
+  if (!r.interval.valid) return r;
+  const double lo = r.interval.lo, hi = r.interval.hi;
+  switch (c.expect) {
+    case Expectation::lower:
+    case Expectation::gain_shrinks:
+      if (hi < 0) r.verdict = Verdict::agrees;
+      if (lo > 0) r.verdict = Verdict::differs;
+      break;
+    case Expectation::higher:
+      if (lo > 0) r.verdict = Verdict::agrees;
+      if (hi < 0) r.verdict = Verdict::differs;
+      break;
+    case Expectation::similar:
+      r.tolerance = opt.similar_tolerance * median(a_meds);
+      if (lo >= -r.tolerance && hi <= r.tolerance) r.verdict = Verdict::agrees;
+      if (lo > r.tolerance || hi < -r.tolerance) r.verdict = Verdict::differs;
+      break;
+  }
+  return r;
+}
+
+// The fewest seeds for which the widest sign-test interval [min, max] reaches the confidence.
+int min_seeds(double confidence) {
+  int n = 1;
+  while (n < 64 && 1.0 - std::ldexp(1.0, 1 - n) < confidence) ++n;
+  return n;
+}
+
+Verdict combine(const std::vector<CheckResult>& checks) {
+  bool any_run = false, all_agree = true, any_differs = false;
+  for (const auto& c : checks) {
+    if (c.verdict == Verdict::not_run) {
+      all_agree = false;
+      continue;
+    }
+    any_run = true;
+    if (c.verdict != Verdict::agrees) all_agree = false;
+    if (c.verdict == Verdict::differs) any_differs = true;
+  }
+  if (!any_run) return Verdict::not_run;
+  if (any_differs) return Verdict::differs;
+  return all_agree ? Verdict::agrees : Verdict::inconclusive;
+}
+
+std::vector<FindingResult> evaluate(const SweepStats& st, const std::vector<Finding>& findings,
+                                    const ReportOptions& opt) {
+  std::vector<FindingResult> out;
+  for (const auto& f : findings) {
+    FindingResult fr;
+    fr.finding = f;
+    for (const auto& c : f.checks) fr.checks.push_back(judge(c, st, opt));
+    fr.verdict = combine(fr.checks);
+    out.push_back(std::move(fr));
+  }
+  return out;
+}
+
+// ----- markdown ----------------------------------------------------------------------------
+
+std::string fmt(double x, const char* f = "%.4f") {
+  if (!std::isfinite(x)) return "–";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, x);
+  return buf;
+}
+
+std::string stat_name(const Statistic& s) {
+  return std::string(target_kind_name(s.kind)) + " " + std::string(quantity_name(s.quantity));
+}
+
+std::string describe_check(const FindingCheck& c) {
+  const std::string s = stat_name(c.statistic);
+  switch (c.expect) {
+    case Expectation::lower:
+      return s + ": " + c.b + " lower than " + c.a;
+    case Expectation::higher:
+      return s + ": " + c.b + " higher than " + c.a;
+    case Expectation::similar:
+      return s + ": " + c.b + " close to " + c.a;
+    case Expectation::gain_shrinks:
+      return s + ": gain of " + c.b + " over " + c.a + " smaller than on " + c.reference_network;
+  }
+  return s;
+}
+
+std::string bold_verdict(Verdict v) { return "**" + std::string(verdict_name(v)) + "**"; }
+
+void write_summary_tables(std::ostream& md, const SweepIndex& index, const SweepStats& st) {
+  md << "## Summary tables\n\n"
+     << "Pooled over all seeds of each variant and network (the rows of the sweep's summary.csv). Errors in m "
+        "(position), m/s (velocity), m-equiv. (pose: RMS distance over the body) and m/s-equiv. (twist).\n\n";
+  for (std::size_t i = 0; i < kNumStatistics; ++i) {
+    md << "### " << stat_name(kStatistics[i]) << " (" << quantity_unit(kStatistics[i].quantity) << ")\n\n"
+       << "| variant | network | seeds | n | min | q1 | median | q3 | max | mean |\n"
+       << "|---|---|--:|--:|--:|--:|--:|--:|--:|--:|\n";
+    for (const auto& v : index.variants()) {
+      for (const auto& n : index.networks()) {
+        const auto it = st.pooled.find({v, n});
+        if (it == st.pooled.end()) continue;
+        const Summary& s = it->second[i];
+        md << "| " << v << " | " << n << " | " << index.seeds(v, n).size() << " | " << s.n << " | " << fmt(s.min)
+           << " | " << fmt(s.q1) << " | " << fmt(s.median) << " | " << fmt(s.q3) << " | " << fmt(s.max) << " | "
+           << fmt(s.mean) << " |\n";
+      }
+    }
+    md << "\n";
+  }
+}
+
+// The opponents' statistics, for sweeps whose runs had opponents: GOSPA (c = 1 m, p = 2,
+// alpha = 2) between each robot's tracks and the true opponents every period, its parts, the
+// cardinality error and OSPA.
+void write_opponent_tables(std::ostream& md, const SweepIndex& index, const SweepStats& st) {
+  if (st.opponents.empty()) return;
+  md << "## Opponents\n\n"
+     << "Each robot's opponent tracks against the true opponents, every period, pooled over all seeds: GOSPA "
+        "(c = 1 m, p = 2, alpha = 2) with its localization, missed and false parts (in m; their squares add up to "
+        "GOSPA's square), the cardinality error (| tracks - opponents |) and OSPA (c = 1 m, p = 2). `wmsim compare` "
+        "draws them beside each comparison (`compare-A-B-NET-opponents.png`).\n\n"
+     << "| variant | network | seeds | n | GOSPA median | GOSPA mean | localization mean | missed mean | false mean | "
+        "cardinality error mean | OSPA mean |\n"
+     << "|---|---|--:|--:|--:|--:|--:|--:|--:|--:|--:|\n";
+  for (const auto& v : index.variants()) {
+    for (const auto& n : index.networks()) {
+      const auto it = st.opponents.find({v, n});
+      if (it == st.opponents.end()) continue;
+      const auto& o = it->second;
+      md << "| " << v << " | " << n << " | " << index.seeds(v, n).size() << " | " << o[0].n << " | " << fmt(o[0].median)
+         << " | " << fmt(o[0].mean) << " | " << fmt(o[1].mean) << " | " << fmt(o[2].mean) << " | " << fmt(o[3].mean)
+         << " | " << fmt(o[4].mean) << " | " << fmt(o[5].mean) << " |\n";
+    }
+  }
+  md << "\n";
+}
+
+void write_finding(std::ostream& md, const FindingResult& fr, const std::string& figure, double similar_tolerance,
+                   const std::string& heading, const std::string& claim_source) {
+  const Finding& f = fr.finding;
+  md << "### " << heading << ": " << f.a << " vs " << f.b << " ("
+     << (f.figure_network == "all" ? "every network" : f.figure_network + " network") << ")\n\n";
+  md << "**" << claim_source << ":** " << f.claim << "\n\n";
+  if (!figure.empty()) md << "![" << f.a << " vs " << f.b << "](figures/" << figure << ")\n\n";
+  md << "| check | network | median A | median B | B/A | mean A | mean B | seeds | median of paired Δ | interval | "
+        "verdict |\n"
+     << "|---|---|--:|--:|--:|--:|--:|--:|--:|---|---|\n";
+  for (const auto& r : fr.checks) {
+    const auto& c = r.check;
+    md << "| " << describe_check(c) << " | " << c.network << " | ";
+    if (r.verdict == Verdict::not_run && r.ran) {
+      md << fmt(r.pooled_a.median) << " | " << fmt(r.pooled_b.median)
+         << " | – | – | – | – | – | – | no estimates to compare (n = " << r.pooled_a.n << " for A, " << r.pooled_b.n
+         << " for B) |\n";
+      continue;
+    }
+    if (r.verdict == Verdict::not_run) {
+      md << "– | – | – | – | – | – | – | – | not run (" << c.a << " or " << c.b << " on " << c.network
+         << (c.expect == Expectation::gain_shrinks ? " or " + c.reference_network : std::string()) << ") |\n";
+      continue;
+    }
+    const double ratio = r.pooled_a.median > 0 ? r.pooled_b.median / r.pooled_a.median : std::nan("");
+    md << fmt(r.pooled_a.median) << " | " << fmt(r.pooled_b.median) << " | " << fmt(ratio, "%.2f") << " | "
+       << fmt(r.pooled_a.mean) << " | " << fmt(r.pooled_b.mean) << " | " << r.paired.size() << " | ";
+    if (r.paired.empty()) {
+      md << "– | – | ";
+    } else {
+      md << fmt(r.interval.valid ? r.interval.estimate : median(r.paired), "%+.4f") << " | ";
+      if (r.interval.valid) {
+        md << "[" << fmt(r.interval.lo, "%+.4f") << ", " << fmt(r.interval.hi, "%+.4f") << "] ("
+           << fmt(100.0 * r.interval.confidence, "%.1f") << " %)";
+        if (c.expect == Expectation::similar) md << ", band ±" << fmt(r.tolerance);
+        md << " | ";
+      } else {
+        md << "too few seeds | ";
+      }
+    }
+    md << verdict_name(r.verdict);
+    if (r.coverage_differs()) md << " (" << coverage_note(r.coverage_a, r.coverage_b) << ")";
+    md << " |\n";
+  }
+  md << "\nA = the first variant of each check, B = the second; Δ = B − A per seed";
+  bool gain = false, similar = false;
+  for (const auto& r : fr.checks) {
+    gain = gain || r.check.expect == Expectation::gain_shrinks;
+    similar = similar || r.check.expect == Expectation::similar;
+  }
+  if (gain) md << " (gain checks: Δ = gain of B over A on the network minus the gain on the reference network)";
+  if (similar) md << "; \"close to\" means within ±" << fmt(100.0 * similar_tolerance, "%.0f") << " % of A's median";
+  md << ".\n\n**Verdict: " << verdict_name(fr.verdict) << "**";
+  switch (fr.verdict) {
+    case Verdict::agrees:
+      md << " (every check agrees)";
+      break;
+    case Verdict::differs:
+      md << " (at least one check points the other way)";
+      break;
+    case Verdict::inconclusive:
+      md << " (not every check is decided)";
+      break;
+    case Verdict::not_run:
+      md << " (the sweep lacks these variants or networks)";
+      break;
+  }
+  md << "\n\n";
+}
+
+// The comparison figure of a finding (DIR/figures/compare-*.png), if the report draws figures and
+// `own`, the slice of the sweep in DIR alone (not the ones pooled with it), holds both variants
+// on its network; its file name, or empty.
+std::string finding_figure(const std::string& dir, const SweepIndex& own, const Finding& f,
+                           const ReportOptions& options) {
+  if (!options.figures) return "";
+  const SweepIndex& index = own;
+  const bool all = f.figure_network == "all";
+  bool drawable = false;
+  for (const auto& n : index.networks()) {
+    if ((all || n == f.figure_network) && index.has(f.a, n) && index.has(f.b, n)) drawable = true;
+  }
+  if (!drawable) return "";
+  CompareOptions co;
+  co.network = f.figure_network;
+  co.plot = options.plot;
+  co.where = options.where;
+  co.reuse_stale = options.reuse_stale;
+  return fs::path(compare_variants(dir, f.a, f.b, co)).filename().string();
+}
+
+// Each statistic's mean and 95th percentile over the runs, from one read of their samples; when
+// a run kept only its sketch, the means come from the sketches and the percentiles are NaN.
+struct MeansAndTails {
+  std::array<double, kNumStatistics> mean{}, p95{};
+};
+MeansAndTails means_and_tails(const std::vector<const SweepJob*>& runs) {
+  MeansAndTails out;
+  out.p95.fill(std::nan(""));
+  if (!runs_kept_samples(runs)) {
+    const PooledRuns pooled = pool_runs(runs);
+    for (std::size_t i = 0; i < kNumStatistics; ++i) out.mean[i] = pooled.stats[i].summary.mean;
+    return out;
+  }
+  const ErrorSamples samples = pooled_samples(runs);
+  for (std::size_t i = 0; i < kNumStatistics; ++i) {
+    const std::span<const float> series(samples.series[i]);
+    out.mean[i] = summarize(series).mean;
+    if (series.empty()) continue;
+    std::vector<double> v(series.begin(), series.end());
+    std::sort(v.begin(), v.end());
+    out.p95[i] = quantile_sorted(v, 0.95);
+  }
+  return out;
+}
+
+void write_consistency(std::ostream& md, const std::string& dir, const SweepIndex& index, const SweepStats& st,
+                       const ReportOptions& options) {
+  if (st.nees.empty()) return;
+  std::vector<Key> canonical_keys;
+  for (const auto& v : index.variants())
+    for (const auto& n : index.networks())
+      if (st.nees.count({v, n})) canonical_keys.emplace_back(v, n);
+  md << "## Consistency of the reported covariances\n\n"
+     << "For every scored estimate that came with a covariance, the NEES e' P^-1 e (ball position and velocity: 2 "
+        "degrees of freedom; own and teammate pose: 3, the heading's variance beside the position's block). A "
+        "consistent filter's NEES is chi-square: its average is the degrees of freedom, and 95 % of the samples lie "
+        "inside the 95 % ellipse. The band is that of the average of n independent samples "
+        "[chi2_0.025(n dof) / n, chi2_0.975(n dof) / n]; samples of a run are autocorrelated, so the band is a strict "
+        "test and the share inside the ellipse the more telling figure. Above the band: overconfident (the "
+        "covariance is too small); below: too cautious. Singular covariances are not scored and are counted.\n\n";
+  std::vector<ConsistencyBar> bars;
+  std::string figure;
+  for (std::size_t k = 0; k < kNumNeesTargets; ++k) {
+    for (const auto& [key, table] : st.nees) {
+      const NeesSums& s = table[k];
+      if (s.n) bars.push_back({key.first, key.second, k, static_cast<double>(s.inside) / static_cast<double>(s.n)});
+    }
+  }
+  if (options.figures && !bars.empty())
+    figure = fs::path(plot_consistency(dir, bars, options.where, options.plot)).filename().string();
+  if (!figure.empty()) md << "![consistency](figures/" << figure << ")\n\n";
+  md << "| variant | network | target | dof | n | average NEES | 95 % band | in band | inside 95 % ellipse | singular "
+        "|\n"
+     << "|---|---|---|--:|--:|--:|---|---|--:|--:|\n";
+  for (std::size_t k = 0; k < kNumNeesTargets; ++k) {
+    for (const auto& [variant, network] : canonical_keys) {
+      const NeesSums& s = st.nees.at({variant, network})[k];
+      if (s.n == 0 && s.singular == 0) continue;
+      const NeesTarget t = kNeesTargets[k];
+      const NeesVerdict v = judge_nees(s, nees_dof(t));
+      md << "| " << variant << " | " << network << " | " << target_kind_name(nees_kind(t)) << " "
+         << quantity_name(nees_quantity(t)) << " | " << nees_dof(t) << " | " << s.n << " | " << fmt(v.mean, "%.3g")
+         << " | [" << fmt(v.band_lo, "%.3f") << ", " << fmt(v.band_hi, "%.3f") << "] | "
+         << (s.n == 0    ? "–"
+             : v.in_band ? "yes"
+                         : (v.mean > v.band_hi ? "no (over)" : "no (under)"))
+         << " | " << fmt(s.n ? v.inside_share : std::nan(""), "%.3f") << " | " << s.singular << " |\n";
+    }
+  }
+  md << "\n";
+}
+
+bool has_variant(const SweepIndex& index, const std::string& v) {
+  for (const auto& n : index.networks())
+    if (index.has(v, n)) return true;
+  return false;
+}
+
+// What the walls in the ball's predictions do (a sweep with an estimators.ball_walls axis): every
+// ball variant's mean and 95th percentile with them off and on, in the report's slice otherwise.
+void write_walls(std::ostream& md, const SweepIndex& full, const ReportOptions& options) {
+  const std::string key = "estimators.ball_walls";
+  auto slice = [&](const std::string& value) {
+    Where w;
+    for (const auto& kv : options.where)
+      if (kv.first != key) w.push_back(kv);
+    w.emplace_back(key, value);
+    return select_runs(full, w);
+  };
+  const std::vector<std::string> values = full.values_of(key);
+  if (std::find(values.begin(), values.end(), "off") == values.end() ||
+      std::find(values.begin(), values.end(), "on") == values.end()) {
+    return;
+  }
+  const SweepIndex off = slice("off"), on = slice("on");
+  md << "### The walls in the ball's predictions\n\n"
+     << "Every ball variant with estimators.ball_walls off (predictions at constant velocity without limit) and on "
+        "(they bounce off the walls), pooled over seeds and robots: the mean and the tail (95th percentile), which "
+        "an unseen ball extrapolated out of the field inflates.\n\n"
+     << "| variant | network | position mean off | on | position p95 off | on | velocity mean off | on | velocity p95 "
+        "off | on |\n"
+     << "|---|---|--:|--:|--:|--:|--:|--:|--:|--:|\n";
+  const std::size_t pos = statistic_index(TargetKind::ball, Quantity::position);
+  const std::size_t vel = statistic_index(TargetKind::ball, Quantity::velocity);
+  for (const auto& v : off.variants()) {
+    for (const auto& n : off.networks()) {
+      if (!off.has(v, n) || !on.has(v, n)) continue;
+      const MeansAndTails a = means_and_tails(off.runs_of(v, n)), b = means_and_tails(on.runs_of(v, n));
+      md << "| " << v << " | " << n;
+      for (std::size_t stat : {pos, vel}) {
+        md << " | " << fmt(a.mean[stat]) << " | " << fmt(b.mean[stat]) << " | " << fmt(a.p95[stat]) << " | "
+           << fmt(b.p95[stat]);
+      }
+      md << " |\n";
+    }
+  }
+  md << "\n";
+}
+
+// Whether the sweep ran both variants a finding compares.
+bool ran_both(const SweepIndex& index, const Finding& f) { return has_variant(index, f.a) && has_variant(index, f.b); }
+
+void write_beyond(std::ostream& md, const std::string& dir, const SweepIndex& index, const SweepIndex& own,
+                  const SweepIndex& full, const SweepStats& st, const ReportOptions& options) {
+  std::vector<const Hypothesis*> hypotheses;
+  for (const Hypothesis& h : beyond_thesis_hypotheses())
+    if (ran_both(index, h.finding)) hypotheses.push_back(&h);
+  const Finding best = best_variant_finding(index.networks());
+  const bool has_best = has_variant(index, "U") && has_variant(index, "T");
+  const bool walls_axis = std::any_of(full.axes.begin(), full.axes.end(),
+                                      [](const GridAxis& a) { return a.key == "estimators.ball_walls"; });
+  if (hypotheses.empty() && !has_best && !walls_axis) return;
+  md << "## Beyond the thesis\n\n"
+     << "Each hypothesis puts a new component's variant against the variant it changes one part of, judged by the "
+        "verdict rule above (paired per-seed medians, sign-test interval).\n\n";
+  if (!hypotheses.empty()) {
+    std::vector<Finding> fs_;
+    for (const Hypothesis* h : hypotheses) fs_.push_back(h->finding);
+    const std::vector<FindingResult> results = evaluate(st, fs_, options);
+    md << "| hypothesis | comparison | verdict |\n|---|---|---|\n";
+    for (std::size_t i = 0; i < results.size(); ++i) {
+      md << "| " << hypotheses[i]->tag << " | " << results[i].finding.a << " vs " << results[i].finding.b << " | "
+         << bold_verdict(results[i].verdict) << " |\n";
+    }
+    md << "\n";
+    for (std::size_t i = 0; i < results.size(); ++i) {
+      write_finding(md, results[i], finding_figure(dir, own, results[i].finding, options), options.similar_tolerance,
+                    "Hypothesis " + hypotheses[i]->tag, "Hypothesis");
+    }
+  }
+  if (has_best) {
+    const FindingResult r = evaluate(st, {best}, options).front();
+    write_finding(md, r, finding_figure(dir, own, best, options), options.similar_tolerance, "The best variant",
+                  "Goal");
+    md << "Means and 95th percentiles, pooled over seeds (95th percentiles need runs recorded at level samples or "
+          "above):\n\n"
+       << "| target | network | mean T | mean U | U/T | p95 T | p95 U | U/T |\n|---|---|--:|--:|--:|--:|--:|--:|\n";
+    for (const auto& n : index.networks()) {
+      if (!index.has("T", n) || !index.has("U", n)) continue;
+      const MeansAndTails t = means_and_tails(index.runs_of("T", n)), u = means_and_tails(index.runs_of("U", n));
+      for (std::size_t i = 0; i < kNumStatistics; ++i) {
+        const double mt = t.mean[i], mu = u.mean[i], pt = t.p95[i], pu = u.p95[i];
+        md << "| " << stat_name(kStatistics[i]) << " | " << n << " | " << fmt(mt) << " | " << fmt(mu) << " | "
+           << fmt(mu / mt, "%.2f") << " | " << fmt(pt) << " | " << fmt(pu) << " | " << fmt(pu / pt, "%.2f") << " |\n";
+      }
+    }
+    md << "\n";
+  }
+  if (walls_axis) write_walls(md, full, options);
+}
+
+}  // namespace
+
+std::string_view verdict_name(Verdict v) {
+  switch (v) {
+    case Verdict::agrees:
+      return "agrees";
+    case Verdict::differs:
+      return "differs";
+    case Verdict::inconclusive:
+      return "inconclusive";
+    case Verdict::not_run:
+      return "not run";
+  }
+  return "?";
+}
+
+const std::vector<Finding>& thesis_findings() {
+  using E = Expectation;
+  static const std::vector<Finding> findings = {
+      {1,
+       "O",
+       "P",
+       "good",
+       "O vs P (good network): filtering improves localization enormously; O's error spreads over the whole "
+       "10.82 m field diagonal. P's twist is barely better than raw odometry. Better positions give better ball "
+       "velocity.",
+       {{"O", "P", "good", kSelfPose, E::lower, ""},
+        {"O", "P", "good", kSelfTwist, E::similar, ""},
+        {"O", "P", "good", kBallVel, E::lower, ""}}},
+      {2,
+       "P",
+       "Q",
+       "good",
+       "P vs Q: the pose + twist filter is better, especially for twist (median twist error about 3x smaller); "
+       "better localization slightly improves the ball too.",
+       {{"P", "Q", "good", kSelfPose, E::lower, ""},
+        {"P", "Q", "good", kSelfTwist, E::lower, ""},
+        {"P", "Q", "good", kBallPos, E::lower, ""}}},
+      {3,
+       "Q",
+       "R",
+       "good",
+       "Q vs R: ball PF slightly better than ball KF.",
+       {{"Q", "R", "good", kBallPos, E::lower, ""}, {"Q", "R", "good", kBallVel, E::lower, ""}}},
+      {4,
+       "R",
+       "RB",
+       "good",
+       "R vs RB: without time compensation the position errors are noticeably worse.",
+       {{"R", "RB", "good", kMatePose, E::higher, ""}, {"R", "RB", "good", kBallPos, E::higher, ""}}},
+      {5,
+       "R",
+       "S",
+       "all",
+       "R vs S: OOSM-PF improves ball position in the good network; the gain shrinks in medium and bad.",
+       {{"R", "S", "good", kBallPos, E::lower, ""},
+        {"R", "S", "medium", kBallPos, E::gain_shrinks, "good"},
+        {"R", "S", "bad", kBallPos, E::gain_shrinks, "good"}}},
+      {6,
+       "S",
+       "SB",
+       "good",
+       "S vs SB: optional data changes position error little and makes velocity worse (the thesis blames ignoring "
+       "occlusion: unseen-ball evidence pushes particles outward and speeds them up).",
+       {{"S", "SB", "good", kBallPos, E::similar, ""}, {"S", "SB", "good", kBallVel, E::higher, ""}}},
+      {7,
+       "S",
+       "SC",
+       "good",
+       "S vs SC: OOSM-KF worse in position and velocity (uniform noise model again).",
+       {{"S", "SC", "good", kBallPos, E::higher, ""}, {"S", "SC", "good", kBallVel, E::higher, ""}}},
+      {8,
+       "S",
+       "SD",
+       "good",
+       "S vs SD: worse, close to SC.",
+       {{"S", "SD", "good", kBallPos, E::higher, ""},
+        {"S", "SD", "good", kBallVel, E::higher, ""},
+        {"SC", "SD", "good", kBallPos, E::similar, ""},
+        {"SC", "SD", "good", kBallVel, E::similar, ""}}},
+      {9,
+       "S",
+       "T",
+       "all",
+       "S vs T: vision correction makes teammate estimates slightly worse in the good network and better in medium "
+       "and bad networks.",
+       {{"S", "T", "good", kMatePose, E::higher, ""},
+        {"S", "T", "good", kMateTwist, E::higher, ""},
+        {"S", "T", "medium", kMatePose, E::lower, ""},
+        {"S", "T", "medium", kMateTwist, E::lower, ""},
+        {"S", "T", "bad", kMatePose, E::lower, ""},
+        {"S", "T", "bad", kMateTwist, E::lower, ""}}},
+  };
+  return findings;
+}
+
+std::vector<FindingResult> evaluate_findings(const SweepIndex& index, const ReportOptions& options) {
+  return evaluate(gather(index), thesis_findings(), options);
+}
+
+std::vector<FindingResult> evaluate_findings(const SweepIndex& index, const std::vector<Finding>& findings,
+                                             const ReportOptions& options) {
+  return evaluate(gather(index), findings, options);
+}
+
+const std::vector<Hypothesis>& beyond_thesis_hypotheses() {
+  using E = Expectation;
+  static const std::vector<Hypothesis> h = {
+      {"a",
+       {0,
+        "SC",
+        "SV",
+        "good",
+        "the Kalman filter lost to the particle filter (findings 3 and 7) because it assumed a uniform vision noise: "
+        "with the true anisotropic, distance-dependent noise rotated into the field (SV), the OOSM Kalman filter's "
+        "ball errors are lower than SC's.",
+        {{"SC", "SV", "good", kBallPos, E::lower, ""},
+         {"SC", "SV", "good", kBallVel, E::lower, ""},
+         {"SC", "SV", "bad", kBallPos, E::lower, ""},
+         {"SC", "SV", "bad", kBallVel, E::lower, ""}}}},
+      {"b",
+       {0,
+        "SB",
+        "SBO",
+        "good",
+        "SB's worse velocity (finding 6) comes from negative information that ignores occlusion: an observer that "
+        "does not see the ball lowering only the particles it could have seen (SBO) gives a lower velocity error "
+        "and no worse position.",
+        {{"SB", "SBO", "good", kBallVel, E::lower, ""}, {"SB", "SBO", "good", kBallPos, E::lower, ""}}}},
+      {"c",
+       {0,
+        "SV",
+        "SI",
+        "good",
+        "a physical ball rolls and is kicked or bounced (docs/realism.md): an interacting-multiple-model filter with "
+        "a rolling and a kicked mode (SI) tracks it better than the single-model filter with the same noise (SV). "
+        "Judged in the world the sweep ran: realism-all is where it is meant.",
+        {{"SV", "SI", "good", kBallPos, E::lower, ""},
+         {"SV", "SI", "good", kBallVel, E::lower, ""},
+         {"SV", "SI", "bad", kBallPos, E::lower, ""},
+         {"SV", "SI", "bad", kBallVel, E::lower, ""}}}},
+      {"d",
+       {0,
+        "SV",
+        "SX",
+        "all",
+        "teammates' sightings replayed into one's own filter count the information they share twice; "
+        "broadcasting estimates with their covariance and fusing them by covariance intersection (SX) loses "
+        "nothing in accuracy (close to SV) while staying consistent (see Consistency).",
+        {{"SV", "SX", "good", kBallPos, E::similar, ""},
+         {"SV", "SX", "medium", kBallPos, E::similar, ""},
+         {"SV", "SX", "bad", kBallPos, E::similar, ""}}}},
+      {"e",
+       {0,
+        "SV",
+        "SR",
+        "all",
+        "one-step out-of-sequence updates by retrodiction (Bar-Shalom's A1, SR) are as accurate as replaying the "
+        "history (SV) at a fraction of the cost (the cost is measured apart: docs/results.md).",
+        {{"SV", "SR", "good", kBallPos, E::similar, ""},
+         {"SV", "SR", "medium", kBallPos, E::similar, ""},
+         {"SV", "SR", "bad", kBallPos, E::similar, ""},
+         {"SV", "SR", "bad", kBallVel, E::similar, ""}}}},
+      {"f",
+       {0,
+        "T",
+        "TK",
+        "all",
+        "KLD-sampling (TK: the particle count follows the spread, as nav2's AMCL does) localizes as well as T's "
+        "fixed count at less cost.",
+        {{"T", "TK", "good", kSelfPose, E::similar, ""},
+         {"T", "TK", "bad", kSelfPose, E::similar, ""},
+         {"T", "TK", "good", kSelfTwist, E::similar, ""}}}},
+      {"g",
+       {0,
+        "T",
+        "TE",
+        "all",
+        "with a known start, a map and a compass, localization is close to linear-Gaussian: an extended Kalman "
+        "filter on the same pose + twist state (TE: landmarks associated by Mahalanobis distance, gated) is more "
+        "accurate than T's 200 particles, own and teammates' estimates alike, at a fraction of the cost.",
+        {{"T", "TE", "good", kSelfPose, E::lower, ""},
+         {"T", "TE", "good", kSelfTwist, E::lower, ""},
+         {"T", "TE", "good", kMatePose, E::lower, ""},
+         {"T", "TE", "bad", kMatePose, E::lower, ""},
+         {"T", "TE", "bad", kMateTwist, E::lower, ""}}}},
+  };
+  return h;
+}
+
+std::vector<Finding> baseline_findings(const std::string& baseline, const std::vector<std::string>& variants,
+                                       const std::vector<std::string>& networks) {
+  std::vector<Finding> out;
+  for (const std::string& v : variants) {
+    if (v == baseline) continue;
+    Finding f{0,
+              baseline,
+              v,
+              "all",
+              v + " has a lower median than " + baseline + " for every target kind, quantity and network.",
+              {}};
+    for (const auto& n : networks)
+      for (const Statistic& s : kStatistics) f.checks.push_back({baseline, v, n, s, Expectation::lower, ""});
+    out.push_back(std::move(f));
+  }
+  return out;
+}
+
+Finding best_variant_finding(const std::vector<std::string>& networks) {
+  Finding f{0,
+            "T",
+            "U",
+            "all",
+            "U, made of what measurably helps, has a lower median than T for every target kind, quantity and network.",
+            {}};
+  for (const auto& n : networks)
+    for (const Statistic& s : kStatistics) f.checks.push_back({"T", "U", n, s, Expectation::lower, ""});
+  return f;
+}
+
+std::string write_report(const std::string& dir, const ReportOptions& options) {
+  const SweepIndex scanned = scan_sweep(dir, options.reuse_stale);
+  // A one-at-a-time sweep is judged at its baseline, with the runs of the sweeps it is given.
+  const bool one_at_a_time = scanned.grid && scanned.grid->one_at_a_time();
+  std::vector<std::string> study;
+  if (one_at_a_time) study.push_back(dir);
+  study.insert(study.end(), options.robustness.begin(), options.robustness.end());
+  const SweepIndex full = one_at_a_time ? pool_one_at_a_time(study, options.reuse_stale) : scanned;
+  const SweepIndex index = select_runs(full, at_baseline(full, options.where));
+  // The comparison figures draw from DIR's own runs only.
+  const SweepIndex own = one_at_a_time ? select_runs(scanned, at_baseline(scanned, options.where)) : index;
+  require_one_cell(index, "report");
+  if (index.runs.empty()) throw InputError((fs::path(dir) / "runs").string() + ": no finished runs");
+  const SweepStats st = gather(index);
+  // --baseline: the sweep's variants against one of them, instead of the thesis's findings.
+  const bool against_baseline = !options.baseline.empty();
+  if (against_baseline && !index.has_variant(options.baseline)) {
+    std::string list;
+    for (const auto& v : index.variants()) list += (list.empty() ? "" : ", ") + v;
+    throw InputError("--baseline " + options.baseline + ": not a variant of the sweep in " + dir + "; it has " + list);
+  }
+  const std::vector<Finding> findings =
+      against_baseline ? baseline_findings(options.baseline, index.variants(), index.networks()) : thesis_findings();
+  const std::vector<FindingResult> results = evaluate(st, findings, options);
+  // The robustness of the verdicts, for the whole design (not for one of its cells).
+  Robustness robustness;
+  if (!study.empty() && options.where.empty() && !against_baseline) {
+    robustness = judge_robustness(one_at_a_time ? full : pool_one_at_a_time(study, options.reuse_stale), study,
+                                  thesis_findings(), options);
+  }
+  const bool robust = !robustness.axes.empty();
+
+  // The figures of the nine comparisons, where the sweep holds both variants.
+  std::vector<std::string> figures(results.size());
+  for (std::size_t i = 0; i < results.size(); ++i) figures[i] = finding_figure(dir, own, results[i].finding, options);
+
+  std::ostringstream md;
+  md << "# Sweep report\n\n";
+  md << "Sweep folder `" << dir << "`: " << index.runs.size() << " finished runs of variants ";
+  const auto variants = index.variants(), networks = index.networks();
+  for (std::size_t i = 0; i < variants.size(); ++i) md << (i ? ", " : "") << variants[i];
+  md << " on networks ";
+  for (std::size_t i = 0; i < networks.size(); ++i) md << (i ? ", " : "") << networks[i];
+  md << ".";
+  if (!options.where.empty()) {
+    md << " The slice";
+    for (const auto& [k, v] : options.where) md << " " << k << " = " << v;
+    md << ".";
+  }
+  if (!index.unfinished.empty()) {
+    md << " " << index.unfinished.size() << " unfinished run folder(s) are left out (";
+    for (std::size_t i = 0; i < index.unfinished.size() && i < 10; ++i) md << (i ? ", " : "") << index.unfinished[i];
+    md << (index.unfinished.size() > 10 ? ", ..." : "") << "); rerun the sweep to finish them.";
+  }
+  md << "\n\n";
+  // The code behind every number below (eval/provenance.hpp).
+  {
+    std::map<std::string, std::vector<std::string>> by_code;  // code -> variants
+    for (const auto& v : variants) {
+      const auto it = index.made_by.find(v);
+      by_code[it == index.made_by.end() ? std::string("unknown code") : it->second].push_back(v);
+    }
+    md << "Made by ";
+    if (by_code.size() == 1) {
+      md << by_code.begin()->first << ".";
+    } else {
+      bool first = true;
+      for (const auto& [code, vs] : by_code) {
+        md << (first ? "" : "; ") << code << " (";
+        for (std::size_t i = 0; i < vs.size(); ++i) md << (i ? ", " : "") << vs[i];
+        md << ")";
+        first = false;
+      }
+      md << ".";
+    }
+    md << "\n\n";
+  }
+  md << "## Method\n\n"
+     << "- Errors (docs/thesis.md §6), sampled every reporting period from every robot's world model: position and "
+        "velocity "
+        "are Euclidean distances; a pose error is sqrt(|dp|^2 + |e^{i dtheta} - 1|^2 I/M) and a twist error "
+        "sqrt(|dv|^2 + domega^2 I/M), with I/M = inertia_ratio r^2 (r the robot radius), i.e. RMS distances over "
+        "the robot's body.\n"
+     << "- Quartiles and medians: linear interpolation between order statistics (R's type 7).\n"
+     << "- Verdicts: runs are the independent units, since samples within a run are autocorrelated. Each check "
+        "pairs the per-run medians of the two variants by seed (a seed fixes the truth and the sensor noise), "
+        "takes the differences Δ = B − A, and the distribution-free sign-test interval of their median with "
+        "coverage at least "
+     << fmt(100.0 * options.confidence, "%.0f")
+     << " % (exact binomial: the interval from the smallest to the largest Δ covers 1 - 2^(1-n), so it needs "
+     << min_seeds(options.confidence)
+     << " seeds or more). A \"lower\" claim agrees when the interval lies "
+        "below zero and differs when it lies above; \"higher\" is the mirror image; \"close to\" agrees when the "
+        "interval lies within ±"
+     << fmt(100.0 * options.similar_tolerance, "%.0f")
+     << " % of A's median and differs when it lies wholly outside; a \"gain shrinks\" check takes Δ = (gain of "
+        "B over A on the network) − (that gain on the reference network) and agrees when its interval lies below "
+        "zero. Anything else is inconclusive. A finding agrees when all its checks agree and differs when any "
+        "differs. Words like \"enormously\" or \"3x\" are not judged: compare the B/A column.\n\n";
+
+  if (against_baseline) {
+    md << "## Against the baseline " << options.baseline << "\n\n"
+       << "Each variant (B) against " << options.baseline << " (A), paired by seed, on every network both ran: "
+       << "\"agrees\" where B is lower, \"differs\" where B is higher, by the rule above.\n\n";
+    md << "| variant | verdict | checks lower | checks higher | inconclusive |\n|---|---|--:|--:|--:|\n";
+    for (const FindingResult& fr : results) {
+      std::size_t lower = 0, higher = 0, open = 0;
+      for (const CheckResult& c : fr.checks) {
+        lower += c.verdict == Verdict::agrees;
+        higher += c.verdict == Verdict::differs;
+        open += c.verdict == Verdict::inconclusive;
+      }
+      md << "| " << fr.finding.b << " | " << bold_verdict(fr.verdict) << " | " << lower << " | " << higher << " | "
+         << open << " |\n";
+    }
+    md << "\n";
+    for (std::size_t i = 0; i < results.size(); ++i) {
+      write_finding(md, results[i], figures[i], options.similar_tolerance, results[i].finding.b, "Claim");
+    }
+  } else {
+    md << "## Findings of the thesis (docs/thesis.md §7)\n\n";
+    md << "| finding | comparison | verdict |"
+       << (robust ? " holds over the unstated parameters (Robustness of the verdicts) |" : "") << "\n|--:|---|---|"
+       << (robust ? "---|" : "") << "\n";
+    for (std::size_t i = 0; i < results.size(); ++i) {
+      const FindingResult& fr = results[i];
+      md << "| " << fr.finding.number << " | " << fr.finding.a << " vs " << fr.finding.b << " | "
+         << bold_verdict(fr.verdict) << " |";
+      if (robust) md << " " << holds_over(robustness, i) << " |";
+      md << "\n";
+    }
+    md << "\n";
+    for (std::size_t i = 0; i < results.size(); ++i) {
+      write_finding(md, results[i], figures[i], options.similar_tolerance,
+                    "Finding " + std::to_string(results[i].finding.number), "Claim (docs/thesis.md §7)");
+    }
+  }
+  if (robust) write_robustness(md, dir, robustness, results, options);
+  write_consistency(md, dir, index, st, options);
+  if (!against_baseline) write_beyond(md, dir, index, own, full, st, options);
+  write_summary_tables(md, index, st);
+  write_opponent_tables(md, index, st);
+
+  const std::string path = (fs::path(dir) / (options.where.empty() ? std::string("report.md")
+                                                                   : "report-" + where_label(options.where) + ".md"))
+                               .string();
+  write_file_atomically(path, md.str());
+  return path;
+}
+
+}  // namespace wmsim

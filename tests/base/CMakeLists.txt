@@ -1,0 +1,6 @@
+wmsim_test(base_geometry_test geometry_test.cpp LIBS wmsim_base)
+wmsim_test(base_rng_test rng_test.cpp LIBS wmsim_base)
+wmsim_test(base_csv_test csv_test.cpp LIBS wmsim_base)
+wmsim_test(base_files_test files_test.cpp LIBS wmsim_base)
+wmsim_test(base_process_test process_test.cpp LIBS wmsim_base)
+wmsim_test(base_assignment_test assignment_test.cpp LIBS wmsim_base)

@@ -1,0 +1,1 @@
+wmsim_test(replay_recording_test recording_test.cpp LIBS wmsim_replay)

@@ -1,0 +1,141 @@
+#include "study/report.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "base/errors.hpp"
+#include "fake_run.hpp"
+#include "png_check.hpp"
+
+namespace wmsim {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::fake_run;
+using testing::fresh_dir;
+using testing::slurp;
+
+// Every variant sees the same noise (fake_run), so per-seed medians order as the scales do and
+// each verdict below is decided by construction:
+//  finding 1 (O vs P): P's self pose 10x better (agrees), self twist equal (close: agrees), ball
+//    velocity 2x worse (differs) -> differs;
+//  finding 5 (R vs S): S's ball position gains 2, 1 and 0.5 on good, medium, bad -> agrees;
+//  finding 9 (S vs T): T only on good with 3 seeds -> inconclusive there, not run elsewhere.
+double scale(const std::string& variant, const std::string& network, Statistic s) {
+  const bool self = s.kind == TargetKind::self, ball = s.kind == TargetKind::ball;
+  if (variant == "O" && self && s.quantity == Quantity::pose) return 1.0;
+  if (variant == "P" && ball && s.quantity == Quantity::velocity) return 0.2;
+  if (ball && s.quantity == Quantity::position) {
+    if (variant == "R") return 0.3;
+    if (variant == "S") return network == "good" ? 0.1 : network == "medium" ? 0.2 : 0.25;
+  }
+  return 0.1;
+}
+
+fs::path make_sweep(const std::string& name) {
+  const auto dir = fresh_dir(name);
+  const auto run = [&](const std::vector<std::string>& v, const std::vector<std::string>& n,
+                       const std::vector<std::uint64_t>& seeds) {
+    for (const auto& j : make_sweep_jobs(dir.string(), v, n, seeds)) fake_run(j, 60, scale);
+  };
+  run({"O", "P"}, {"good"}, {1, 2, 3, 4, 5});
+  run({"R", "S"}, {"good", "medium", "bad"}, {1, 2, 3, 4, 5});
+  run({"T"}, {"good"}, {1, 2, 3});
+  return dir;
+}
+
+const FindingResult& finding(const std::vector<FindingResult>& rs, int number) {
+  for (const auto& r : rs) {
+    if (r.finding.number == number) return r;
+  }
+  throw std::logic_error("no finding");
+}
+
+TEST(Report, NineFindingsWithChecks) {
+  const auto& f = thesis_findings();
+  ASSERT_EQ(f.size(), 9u);
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    EXPECT_EQ(f[i].number, static_cast<int>(i + 1));
+    EXPECT_FALSE(f[i].checks.empty());
+    EXPECT_FALSE(f[i].claim.empty());
+  }
+  EXPECT_EQ(f[4].figure_network, "all");
+  EXPECT_EQ(f[8].figure_network, "all");
+  EXPECT_EQ(f[0].figure_network, "good");
+}
+
+TEST(Report, VerdictsFollowTheRule) {
+  const auto dir = make_sweep("report_verdicts");
+  const auto results = evaluate_findings(scan_sweep(dir.string()));
+  const auto& f1 = finding(results, 1);
+  ASSERT_EQ(f1.checks.size(), 3u);
+  EXPECT_EQ(f1.checks[0].verdict, Verdict::agrees);
+  EXPECT_EQ(f1.checks[0].paired.size(), 5u);
+  EXPECT_LT(f1.checks[0].interval.hi, 0.0);
+  EXPECT_LT(f1.checks[0].pooled_b.median, 0.2 * f1.checks[0].pooled_a.median);
+  EXPECT_EQ(f1.checks[1].verdict, Verdict::agrees);  // identical errors: within the band
+  EXPECT_EQ(f1.checks[1].interval.lo, 0.0);
+  EXPECT_EQ(f1.checks[2].verdict, Verdict::differs);
+  EXPECT_EQ(f1.verdict, Verdict::differs);
+
+  const auto& f5 = finding(results, 5);
+  for (const auto& c : f5.checks) EXPECT_EQ(c.verdict, Verdict::agrees) << c.check.network;
+  EXPECT_EQ(f5.verdict, Verdict::agrees);
+
+  EXPECT_EQ(finding(results, 2).verdict, Verdict::not_run);  // no Q
+  const auto& f9 = finding(results, 9);
+  EXPECT_EQ(f9.checks[0].verdict, Verdict::inconclusive);  // 3 seeds: too few
+  EXPECT_FALSE(f9.checks[0].interval.valid);
+  EXPECT_EQ(f9.checks[2].verdict, Verdict::not_run);
+  EXPECT_EQ(f9.verdict, Verdict::inconclusive);
+}
+
+TEST(Report, WritesMarkdownWithTablesAndFigures) {
+  const auto dir = make_sweep("report_write");
+  fs::create_directories(dir / "runs" / "R-good-9");  // an unfinished run
+  const std::string path = write_report(dir.string());
+  EXPECT_EQ(path, (dir / "report.md").string());
+  const std::string md = slurp(path);
+  EXPECT_NE(md.find("### Finding 1: O vs P (good network)"), std::string::npos);
+  EXPECT_NE(md.find("**Claim (docs/thesis.md §7):** O vs P (good network): filtering improves"), std::string::npos);
+  EXPECT_NE(md.find("![O vs P](figures/compare-O-P-good.png)"), std::string::npos);
+  EXPECT_NE(md.find("![R vs S](figures/compare-R-S-all.png)"), std::string::npos);
+  EXPECT_NE(md.find("![S vs T](figures/compare-S-T-all.png)"), std::string::npos);
+  EXPECT_EQ(md.find("compare-P-Q"), std::string::npos);  // Q was not run
+  EXPECT_NE(md.find("| 1 | O vs P | **differs** |"), std::string::npos);
+  EXPECT_NE(md.find("| 5 | R vs S | **agrees** |"), std::string::npos);
+  EXPECT_NE(md.find("| 2 | P vs Q | **not run** |"), std::string::npos);
+  EXPECT_NE(md.find("### ball position (m)"), std::string::npos);
+  EXPECT_NE(md.find("| R | medium | 5 | 900 |"), std::string::npos);
+  EXPECT_NE(md.find("R-good-9"), std::string::npos);  // the unfinished run is named
+  EXPECT_NE(md.find("sign-test"), std::string::npos);
+  for (const char* f : {"compare-O-P-good.png", "compare-R-S-all.png", "compare-S-T-all.png"}) {
+    const auto info = testing::inspect_png((dir / "figures" / f).string());
+    EXPECT_TRUE(info.signature_ok) << f;
+    EXPECT_GT(info.distinct_colours, 100u) << f;
+  }
+}
+
+TEST(Report, BadInputIsAnInputErrorNamingTheFile) {
+  const auto dir = fresh_dir("report_bad");
+  EXPECT_THROW(write_report((dir / "missing").string()), InputError);
+  fs::create_directories(dir / "runs");
+  EXPECT_THROW(write_report(dir.string()), InputError);  // no finished runs
+  const auto jobs = make_sweep_jobs(dir.string(), {"R"}, {"good"}, {1});
+  fake_run(jobs[0], 10);
+  const std::string bin = jobs[0].run_dir() + "/errors.bin";
+  std::ofstream(bin, std::ios::binary) << "WMSERRS";
+  ReportOptions o;
+  o.figures = false;
+  try {
+    write_report(dir.string(), o);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(bin), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(dir / "report.md"));
+}
+
+}  // namespace
+}  // namespace wmsim
