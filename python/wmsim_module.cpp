@@ -32,6 +32,8 @@
 #include "sim/plugins.hpp"
 #include "sim/python_plugins.hpp"
 #include "sim/run.hpp"
+#include "sim/sweep_plan.hpp"
+#include "sim/memory.hpp"
 
 namespace py = pybind11;
 namespace fs = std::filesystem;
@@ -178,39 +180,38 @@ py::dict sweep(std::optional<std::string> scenario, std::optional<std::vector<st
   const std::vector<std::string> vs = variants.value_or(thesis_variant_names());
   Scenario base = make_scenario(scenario, overrides);
   if (duration) set(base, "duration", yaml_text(py::float_(*duration)));
-  // The grid as `wmsim sweep` lays it out and pools it (in a folder of its own), run here one
-  // after the other.
-  TempDir tmp;
-  std::vector<std::uint64_t> seed_list;
-  for (int k = 1; k <= seeds; ++k) seed_list.push_back(static_cast<std::uint64_t>(k));
-  SweepGrid g{vs, networks, seed_list, {}, {}};
   if (!grid.empty() && !vary.empty()) throw InputError("sweep: give grid or vary, not both");
-  // vary: one key at a time, the others at the scenario's values (as `wmsim sweep --vary`).
+  // The grid as `wmsim sweep` plans it (sim/sweep_plan.hpp: the same checks, the options named as
+  // here), laid out and pooled in a folder of its own, and run here one after the other.
+  SweepRequest r;
+  r.worlds = {base};
+  r.sources = {scenario.value_or("scenarios/thesis.yaml")};
+  r.one_at_a_time = !vary.empty();
   for (auto [k, values] : vary.empty() ? grid : vary) {
-    GridAxis axis{canonical_key_path(py::str(k).cast<std::string>()), {}};
+    SweepAxisRequest axis{py::str(k).cast<std::string>(), {}, {}};
     for (py::handle v : values) axis.values.push_back(yaml_text(v));
-    g.axes.push_back(std::move(axis));
+    for (std::size_t i = 0; i < axis.values.size(); ++i) axis.text += (i ? "," : "") + axis.values[i];
+    axis.text = axis.key + "=" + axis.text;
+    r.axes.push_back(std::move(axis));
   }
-  if (!vary.empty()) {
-    std::vector<std::string> keys;
-    for (const GridAxis& axis : g.axes) keys.push_back(axis.key);
-    set_one_at_a_time_baselines(g, scenario_values_yaml(base, keys));
-  }
-  const std::vector<SweepJob> all_jobs = make_sweep_jobs(tmp.path.string(), g);
+  for (auto [k, v] : overrides) r.set_texts.push_back(py::str(k).cast<std::string>() + "=" + yaml_text(v));
+  if (duration) r.duration = yaml_text(py::float_(*duration));
+  r.variants = vs;
+  r.networks = networks;
+  r.seeds = static_cast<std::uint64_t>(seeds);
+  r.max_memory_bytes = default_memory_limit();
+  r.concurrent = 1;
+  r.max_time_s = kDefaultRunTimeLimitS;
+  r.names = {"grid", "vary", "overrides", "duration", "variants", "networks", "seeds", "scenario"};
+  TempDir tmp;
+  const SweepPlan plan = plan_sweep(r, tmp.path.string());
+  const SweepGrid& g = plan.grid;
+  const std::vector<SweepJob>& all_jobs = plan.jobs;
   py::dict failures;  // run folder -> the plugin's failure
   for (const SweepJob& job : all_jobs) {
-    Scenario s = base;
-    for (std::size_t a = 0; a < g.axes.size(); ++a) {
-      if (g.one_at_a_time() && job.axis_values()[a] == g.baseline[a]) continue;  // the scenario's own value
-      set(s, g.axes[a].key.c_str(), job.axis_values()[a]);
-    }
-    set(s, "estimators.variant", job.variant());
-    set(s, "network.condition", job.network());
-    s.seed = job.seed;
-    finish(s, scenario.value_or("scenarios/thesis.yaml"));
     // A plugin's failure fails its run, not the sweep: the others are run and pooled.
     try {
-      run_into(s, job.run_dir(), plugin_budget);
+      run_into(plan.scenario_of(job), job.run_dir(), plugin_budget);
     } catch (const PluginError& e) {
       failures[py::str(job.folder())] = e.what();
     }

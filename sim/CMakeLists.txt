@@ -18,7 +18,7 @@ add_dependencies(wmsim_build_info wmsim_build_info_gen)
 target_link_libraries(wmsim_build_info PUBLIC wmsim_options)
 
 find_package(OpenSSL 3 REQUIRED COMPONENTS Crypto)  # SHA-256 of plugins and scenarios (provenance)
-add_library(wmsim_sim run.cpp recorder.cpp memory.cpp plugins.cpp provenance.cpp supervisor.cpp sweep_runner.cpp slurm.cpp)
+add_library(wmsim_sim run.cpp recorder.cpp memory.cpp plugins.cpp provenance.cpp supervisor.cpp sweep_plan.cpp sweep_runner.cpp slurm.cpp)
 target_link_libraries(wmsim_sim PUBLIC wmsim_model wmsim_scenarios wmsim_physics wmsim_sensors wmsim_comms wmsim_estimators wmsim_eval wmsim_study wmsim_replay wmsim_render wmsim_export wmsim_build_info
   PRIVATE OpenSSL::Crypto yaml-cpp)
 

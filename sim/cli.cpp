@@ -38,6 +38,7 @@
 #include "sim/provenance.hpp"
 #include "sim/run.hpp"
 #include "sim/slurm.hpp"
+#include "sim/sweep_plan.hpp"
 
 namespace wmsim {
 
@@ -163,19 +164,6 @@ std::optional<std::string> single(const Args& a, const std::string& name) {
   if (b == e) return std::nullopt;
   if (std::next(b) != e) throw InputError("option " + name + " given more than once");
   return b->second;
-}
-
-// Applies key=value as --set does, the message naming the option the user typed instead.
-void apply_option(Scenario& s, const std::string& option, const std::string& key, const std::string& value) {
-  try {
-    // A plugin's parameter set here is refused (if it is) as this option's.
-    apply_override(s, key + "=" + value, option + (option.find('=') == std::string::npos ? "=" : " ") + value);
-  } catch (const InputError& e) {
-    std::string msg = e.what();
-    const std::string prefix = "--set " + key + "=" + value + ": ";
-    if (msg.rfind(prefix, 0) == 0) msg = msg.substr(prefix.size());
-    throw InputError(option + " " + value + ": " + msg);
-  }
 }
 
 // Loads the scenario named by the first positional word (or the default) and applies the
@@ -318,239 +306,6 @@ std::vector<std::string> split_values(const std::string& option, const std::stri
 }
 
 // The most runs one sweep plans (their jobs are held in memory, each a few hundred bytes).
-constexpr std::size_t kMaxSweepRuns = 5000000;
-
-// An axis value in one spelling: a YAML list or mapping in flow form with single spaces, a
-// scalar as written.
-std::string canonical_yaml_value(const std::string& option, const std::string& value) {
-  if (value.empty() || (value.front() != '[' && value.front() != '{')) return value;
-  try {
-    const YAML::Node n = YAML::Load(value);
-    YAML::Emitter e;
-    e << YAML::Flow << n;
-    return e.good() ? std::string(e.c_str()) : value;
-  } catch (const YAML::Exception& e) {
-    throw InputError(option + ": " + value + " is not valid YAML: " + e.msg);
-  }
-}
-
-// A sweep's grid, the scenario of each of its cells and the jobs, from the command line.
-struct SweepPlan {
-  SweepGrid grid;
-  std::vector<SweepJob> jobs;  ///< every job of the grid
-  // The checked scenario of each variant, network and cell (seed 0).
-  std::map<std::tuple<std::string, std::string, std::size_t>, Scenario> scenarios;
-};
-
-// What each job's run will write as its scenario.yaml, hashed (scenario_yaml_hash): a finished run
-// made from anything else is stale. One YAML text per cell, whatever its seeds.
-void hash_scenarios(SweepPlan& plan) {
-  std::map<std::tuple<std::string, std::string, std::size_t>, std::uint64_t> unseeded;
-  for (SweepJob& job : plan.jobs) {
-    const auto key = std::make_tuple(job.variant(), job.network(), job.cell);
-    auto it = unseeded.find(key);
-    if (it == unseeded.end())
-      it = unseeded.emplace(key, scenario_yaml_hash_unseeded(scenario_to_yaml(plan.scenarios.at(key)))).first;
-    job.scenario_hash = seeded_scenario_hash(it->second, job.seed);
-  }
-}
-
-// The baselines of a one-at-a-time design: each axis's value in the scenario
-// (set_one_at_a_time_baselines).
-std::vector<std::string> axis_keys(const SweepGrid& grid) {
-  std::vector<std::string> keys;
-  for (const GridAxis& axis : grid.axes) keys.push_back(axis.key);
-  return keys;
-}
-
-void set_baseline(SweepGrid& grid, const Scenario& scenario) {
-  for (const GridAxis& axis : grid.axes) {
-    // An unknown key is reported as --set reports it (with the keys allowed there).
-    Scenario probe = scenario;
-    apply_option(probe, "--vary " + axis.key, axis.key, axis.values.front());
-  }
-  set_one_at_a_time_baselines(grid, scenario_values_yaml(scenario, axis_keys(grid)));
-}
-
-// A variant or network preset may set a varied key itself; the design has one baseline, so a
-// baseline cell whose value differs from it is refused.
-void check_baseline(const SweepGrid& grid, const Scenario& s, const std::string& variant, const std::string& network) {
-  const std::vector<std::string> values = scenario_values_yaml(s, axis_keys(grid));
-  for (std::size_t i = 0; i < grid.axes.size(); ++i) {
-    const std::string& here = values[i];
-    const std::string& base = grid.baseline[i];
-    if (!same_axis_value(here, base)) {
-      throw InputError("--vary " + grid.axes[i].key + ": variant " + variant + " on network " + network + " has " +
-                       here + ", the scenario " + base +
-                       "; a one-at-a-time design needs one baseline value (vary it with "
-                       "--grid instead)");
-    }
-  }
-}
-
-// `concurrent`: how many of the grid's runs run at once here (the memory check's multiple).
-SweepPlan make_plan(const Args& a, const std::string& out, double max_memory, unsigned concurrent, double max_time) {
-  SweepPlan plan;
-  std::vector<Scenario> worlds;                                // one per --scenarios entry (or the one scenario)
-  std::vector<std::string> sources;                            // their files, for messages
-  const bool world_axis = a.options.count("--scenarios") > 0;  // then axis 0
-  // The worlds: --scenarios A.yaml,B.yaml (an axis named "scenario"), or the one scenario.
-  if (auto list = single(a, "--scenarios")) {
-    if (!a.positional.empty()) {
-      throw InputError("sweep: give either a SCENARIO or --scenarios, not both ('" + a.positional[0] +
-                       "' and --scenarios)");
-    }
-    GridAxis axis{std::string(kScenarioAxis), {}};
-    for (const auto& file : split_list("--scenarios", *list)) {
-      if (file == "-") throw InputError("--scenarios: '-' (standard input) can be read only once; give files");
-      Args one = a;
-      one.positional = {file};
-      worlds.push_back(resolve_scenario(one));
-      sources.push_back(file);
-      std::string label = std::filesystem::path(file).stem().string();
-      if (label.empty()) label = file;
-      if (std::find(axis.values.begin(), axis.values.end(), label) != axis.values.end()) {
-        throw InputError("--scenarios: two files are named " + label +
-                         " (the scenario axis names a world by its file name)");
-      }
-      axis.values.push_back(label);
-    }
-    plan.grid.axes.push_back(std::move(axis));
-  } else {
-    worlds.push_back(resolve_scenario(a));
-    sources.push_back(a.positional.empty() ? "scenarios/thesis.yaml" : a.positional[0]);
-  }
-  // --grid KEY=V1,V2,...: one axis per option, in the order given.
-  const std::map<std::string, std::string> reserved = {{"estimators.variant", "--variants"},
-                                                       {"network.condition", "--networks"},
-                                                       {"seed", "--seeds"},
-                                                       {std::string(kScenarioAxis), "--scenarios"}};
-  // --vary KEY=V1,V2,...: the same syntax, a one-at-a-time design (study/sweep.hpp).
-  const bool vary = a.options.count("--vary") > 0;
-  if (vary && (a.options.count("--grid") || world_axis)) {
-    throw InputError(std::string("sweep: --vary cannot be combined with ") + (world_axis ? "--scenarios" : "--grid") +
-                     " (a one-at-a-time design varies each key from the one scenario's value; sweep another world "
-                     "by giving its file as SCENARIO)");
-  }
-  const std::string axis_option = vary ? "--vary" : "--grid";
-  for (auto [b, e] = a.options.equal_range(axis_option); b != e; ++b) {
-    const std::string& text = b->second;
-    const std::string usage =
-        axis_option + " " + text + ": expected KEY=V1,V2,... (KEY a scenario key path as for --set)";
-    const auto eq = text.find('=');
-    if (eq == std::string::npos || eq == 0 || eq + 1 == text.size()) throw InputError(usage);
-    // The key in its canonical form (robots.team[0].x is robots.team.0.x), so no axis hides another.
-    GridAxis axis{canonical_key_path(text.substr(0, eq)), split_values(axis_option + " " + text, text.substr(eq + 1))};
-    if (axis.key.empty()) throw InputError(usage);
-    // One spelling per value: a list or mapping in YAML's flow form ([1,2] and [1, 2] are one).
-    for (std::string& v : axis.values) v = canonical_yaml_value(axis_option + " " + text, v);
-    // A key given a value by --set or --duration and made an axis too: the axis would win silently.
-    for (auto [b, e] = a.options.equal_range("--set"); b != e; ++b) {
-      const auto set_eq = b->second.find('=');
-      if (set_eq != std::string::npos && canonical_key_path(b->second.substr(0, set_eq)) == axis.key) {
-        throw InputError("--set " + b->second + ": " + axis.key + " is an axis of the sweep too (" + axis_option + " " +
-                         text + "); give its values there only");
-      }
-    }
-    if (axis.key == "duration" && a.options.count("--duration")) {
-      throw InputError("--duration " + single(a, "--duration").value_or("") +
-                       ": duration is an axis of the sweep too (" + axis_option + " " + text +
-                       "); give its values there only");
-    }
-    if (auto r = reserved.find(axis.key); r != reserved.end()) {
-      throw InputError(axis_option + " " + text + ": " + axis.key + " is an axis of every sweep; give it with " +
-                       r->second);
-    }
-    plan.grid.axes.push_back(std::move(axis));
-  }
-  plan.grid.variants =
-      single(a, "--variants") ? split_list("--variants", *single(a, "--variants")) : thesis_variant_names();
-  plan.grid.networks = split_list("--networks", single(a, "--networks").value_or("good,medium,bad"));
-  const long long k = parse_count("--seeds", single(a, "--seeds").value_or("5"), 1, 100000);
-  for (long long i = 1; i <= k; ++i) plan.grid.seeds.push_back(static_cast<std::uint64_t>(i));
-  if (vary) set_baseline(plan.grid, worlds[0]);
-  check_grid(plan.grid);
-  // Counted before anything is built: a grid past the bound is refused, with its product.
-  {
-    const double runs = static_cast<double>(plan.grid.variants.size()) *
-                        static_cast<double>(plan.grid.networks.size()) * static_cast<double>(plan.grid.cells()) *
-                        static_cast<double>(plan.grid.seeds.size());
-    if (runs > kMaxSweepRuns) {
-      std::string product = std::to_string(plan.grid.variants.size()) + " variants x " +
-                            std::to_string(plan.grid.networks.size()) + " networks x " +
-                            std::to_string(plan.grid.cells()) + " cells";
-      if (!plan.grid.axes.empty()) {
-        product += " (";
-        for (std::size_t i = 0; i < plan.grid.axes.size(); ++i) {
-          product += (i ? " x " : "") + std::to_string(plan.grid.axes[i].values.size()) + " " + plan.grid.axes[i].key;
-        }
-        product += ")";
-      }
-      product += " x " + std::to_string(plan.grid.seeds.size()) + " seeds";
-      char n[32];
-      std::snprintf(n, sizeof n, "%.4g", runs);
-      throw InputError("sweep: the grid has " + product + " = " + n + " runs; at most " +
-                       std::to_string(kMaxSweepRuns) +
-                       " are planned at once (split it: --variants, --networks or fewer values per axis)");
-    }
-  }
-
-  // Every scenario of the grid (each variant, network and cell) is checked before the first run
-  // starts, so a bad grid fails at once, naming the option the user typed; so is the memory the
-  // runs need together.
-  const std::size_t cells = plan.grid.cells();
-  const unsigned together = static_cast<unsigned>(std::min<std::size_t>(concurrent, plan.grid.runs()));
-  // Cells are numbered with the first axis slowest, so with the world axis first each world's
-  // cells are one consecutive block.
-  const std::size_t cells_per_world = cells / worlds.size();
-  // Planning a large grid takes a while: past a second, a line on stderr each second says how far.
-  const auto plan_start = std::chrono::steady_clock::now();
-  auto last_said = plan_start;
-  const std::size_t to_check = plan.grid.variants.size() * plan.grid.networks.size() * cells;
-  std::size_t checked = 0;
-  const auto progress = [&] {
-    const auto now = std::chrono::steady_clock::now();
-    if (now - plan_start < std::chrono::seconds(1) || now - last_said < std::chrono::seconds(1)) return;
-    last_said = now;
-    std::fprintf(stderr, "wmsim sweep: planning: %zu of %zu cells checked\n", checked, to_check);
-  };
-  for (const auto& v : plan.grid.variants) {
-    for (const auto& n : plan.grid.networks) {
-      for (std::size_t c = 0; c < cells; ++c, ++checked) {
-        if ((checked & 63) == 0) progress();
-        const auto values = plan.grid.cell_values(c);
-        const std::size_t world = c / cells_per_world;
-        Scenario s = worlds[world];
-        std::string cell_text;
-        for (std::size_t i = world_axis ? 1 : 0; i < values.size(); ++i) {
-          // One at a time, the axes at their baseline keep the scenario's value untouched.
-          if (vary && values[i] == plan.grid.baseline[i]) continue;
-          apply_option(s, axis_option + " " + plan.grid.axes[i].key, plan.grid.axes[i].key, values[i]);
-          cell_text += " " + axis_option + " " + plan.grid.axes[i].key + "=" + values[i];
-        }
-        apply_option(s, "--variants", "estimators.variant", v);
-        apply_option(s, "--networks", "network.condition", n);
-        if (vary && c == 0) check_baseline(plan.grid, s, v, n);
-        const std::string& where = sources[world];
-        try {
-          validate_scenario(s, where);
-          validate(s.estimators);
-          check_plugin_params(s);
-        } catch (const InputError& e) {
-          throw InputError(std::string(e.what()) + (cell_text.empty() ? "" : " (in the cell" + cell_text + ")"));
-        }
-        check_run_memory(s, max_memory, together);
-        check_run_time(s, max_time);
-        plan.scenarios.emplace(std::make_tuple(v, n, c), std::move(s));
-      }
-    }
-  }
-  if (std::chrono::steady_clock::now() - plan_start > std::chrono::seconds(1)) {
-    std::fprintf(stderr, "wmsim sweep: planning: %zu cells checked; listing %zu runs\n", to_check, plan.grid.runs());
-  }
-  plan.jobs = make_sweep_jobs(out, plan.grid);
-  return plan;
-}
 
 int sweep_status_command(const Args& a) {
   if (a.positional.size() != 1) throw InputError("usage: wmsim sweep DIR --status");
@@ -642,6 +397,61 @@ void print_stale(const SweepResult& r) {
     }
   }
   if (r.reused_stale) std::printf(", %zu kept though made by other code (--reuse-stale)", r.reused_stale);
+}
+
+// The sweep the command line asks for, planned (sim/sweep_plan.hpp). `concurrent`: how many of the
+// grid's runs run at once here (the memory check's multiple).
+SweepPlan make_plan(const Args& a, const std::string& out, double max_memory, unsigned concurrent, double max_time) {
+  SweepRequest r;
+  // The worlds: --scenarios A.yaml,B.yaml (an axis named "scenario"), or the one scenario.
+  if (auto list = single(a, "--scenarios")) {
+    if (!a.positional.empty()) {
+      throw InputError("sweep: give either a SCENARIO or --scenarios, not both ('" + a.positional[0] +
+                       "' and --scenarios)");
+    }
+    for (const auto& file : split_list("--scenarios", *list)) {
+      if (file == "-") throw InputError("--scenarios: '-' (standard input) can be read only once; give files");
+      Args one = a;
+      one.positional = {file};
+      r.worlds.push_back(resolve_scenario(one));
+      r.sources.push_back(file);
+      std::string label = std::filesystem::path(file).stem().string();
+      if (label.empty()) label = file;
+      if (std::find(r.world_labels.begin(), r.world_labels.end(), label) != r.world_labels.end()) {
+        throw InputError("--scenarios: two files are named " + label +
+                         " (the scenario axis names a world by its file name)");
+      }
+      r.world_labels.push_back(label);
+    }
+  } else {
+    r.worlds.push_back(resolve_scenario(a));
+    r.sources.push_back(a.positional.empty() ? "scenarios/thesis.yaml" : a.positional[0]);
+  }
+  // --grid KEY=V1,V2,... (one axis per option, in the order given), or --vary with the same syntax.
+  r.one_at_a_time = a.options.count("--vary") > 0;
+  if (r.one_at_a_time && a.options.count("--grid")) {
+    throw InputError(
+        "sweep: --vary cannot be combined with --grid (a one-at-a-time design varies each key from the one scenario's "
+        "value; sweep another world by giving its file as SCENARIO)");
+  }
+  const std::string axis_option = r.one_at_a_time ? "--vary" : "--grid";
+  for (auto [b, e] = a.options.equal_range(axis_option); b != e; ++b) {
+    const std::string& text = b->second;
+    const auto eq = text.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == text.size()) {
+      throw InputError(axis_option + " " + text + ": expected KEY=V1,V2,... (KEY a scenario key path as for --set)");
+    }
+    r.axes.push_back({text.substr(0, eq), split_values(axis_option + " " + text, text.substr(eq + 1)), text});
+  }
+  for (auto [b, e] = a.options.equal_range("--set"); b != e; ++b) r.set_texts.push_back(b->second);
+  r.duration = single(a, "--duration");
+  if (auto v = single(a, "--variants")) r.variants = split_list("--variants", *v);
+  r.networks = split_list("--networks", single(a, "--networks").value_or("good,medium,bad"));
+  r.seeds = static_cast<std::uint64_t>(parse_count("--seeds", single(a, "--seeds").value_or("5"), 1, 100000));
+  r.max_memory_bytes = max_memory;
+  r.concurrent = concurrent;
+  r.max_time_s = max_time;
+  return plan_sweep(r, out);
 }
 
 int cmd_sweep(const std::vector<std::string>& words) {
@@ -753,8 +563,7 @@ int cmd_sweep(const std::vector<std::string>& words) {
   const std::vector<SweepJob>& jobs = shard ? sharded : plan.jobs;
   options.shard = shard.has_value();
   const SweepResult r = run_sweep(jobs, options, [&](const SweepJob& job) {
-    Scenario s = plan.scenarios.at({job.variant(), job.network(), job.cell});
-    s.seed = job.seed;
+    Scenario s = plan.scenario_of(job);
     RunConfig c = config;
     c.out_dir = job.run_dir();
     run_scenario(s, c);

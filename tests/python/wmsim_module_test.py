@@ -97,6 +97,24 @@ class Module(unittest.TestCase):
             wmsim.run(variant="ZZ")
         self.assertIn("'ZZ' is not allowed", str(e.exception))
 
+    def test_a_sweep_is_planned_as_the_command_line_plans_it(self):
+        # The one planner (sim/sweep_plan.hpp): a reserved axis, an axis given a fixed value too, two
+        # values equal as numbers and a bad value are refused before anything runs, named as here.
+        cases = [
+            (dict(grid={"seed": [1, 2]}), "grid seed=1,2: seed is an axis of every sweep; give it with seeds"),
+            (dict(grid={"duration": [1, 2]}, duration=2), "duration is an axis of the sweep too"),
+            (dict(overrides={"sensors.vision.range": 3}, grid={"sensors.vision.range": [3, 4]}),
+             "overrides sensors.vision.range=3: sensors.vision.range is an axis of the sweep too"),
+            (dict(grid={"sensors.vision.range": [3, 3.0]}), "the value 3.0 equals another as a number"),
+            (dict(grid={"estimators.ball_pf.particles": [10**9]}), "1000000000 is out of range"),
+        ]
+        for kw, message in cases:
+            with self.subTest(kw=kw):
+                with self.assertRaises(ValueError) as e:
+                    wmsim.sweep(variants=["O"], networks=["good"], seeds=1, duration=1, **kw) if "duration" not in kw \
+                        else wmsim.sweep(variants=["O"], networks=["good"], seeds=1, **kw)
+                self.assertIn(message, str(e.exception))
+
     def test_a_failing_plugin_raises_plugin_error_and_the_interpreter_lives_on(self):
         faults = os.path.join(SOURCE, "tests/sim/plugins/python_faults.py")
         cases = {

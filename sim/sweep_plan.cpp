@@ -1,0 +1,236 @@
+#include "sim/sweep_plan.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <stdexcept>
+
+#include "base/errors.hpp"
+#include "estimators/world_model.hpp"
+#include "model/variants.hpp"
+#include "sim/memory.hpp"
+#include "sim/plugins.hpp"
+
+namespace wmsim {
+
+// Applies key=value as --set does, the message naming the option the user typed instead.
+void apply_option(Scenario& s, const std::string& option, const std::string& key, const std::string& value) {
+  try {
+    // A plugin's parameter set here is refused (if it is) as this option's.
+    apply_override(s, key + "=" + value, option + (option.find('=') == std::string::npos ? "=" : " ") + value);
+  } catch (const InputError& e) {
+    std::string msg = e.what();
+    const std::string prefix = "--set " + key + "=" + value + ": ";
+    if (msg.rfind(prefix, 0) == 0) msg = msg.substr(prefix.size());
+    throw InputError(option + " " + value + ": " + msg);
+  }
+}
+
+// An axis value in one spelling: a YAML list or mapping in flow form with single spaces, a
+// scalar as written.
+std::string canonical_yaml_value(const std::string& option, const std::string& value) {
+  if (value.empty() || (value.front() != '[' && value.front() != '{')) return value;
+  try {
+    const YAML::Node n = YAML::Load(value);
+    YAML::Emitter e;
+    e << YAML::Flow << n;
+    return e.good() ? std::string(e.c_str()) : value;
+  } catch (const YAML::Exception& e) {
+    throw InputError(option + ": " + value + " is not valid YAML: " + e.msg);
+  }
+}
+
+Scenario SweepPlan::scenario_of(const SweepJob& j) const {
+  Scenario s = scenarios.at({j.variant(), j.network(), j.cell});
+  s.seed = j.seed;
+  return s;
+}
+
+void hash_scenarios(SweepPlan& plan) {
+  std::map<std::tuple<std::string, std::string, std::size_t>, std::uint64_t> unseeded;
+  for (SweepJob& job : plan.jobs) {
+    const auto key = std::make_tuple(job.variant(), job.network(), job.cell);
+    auto it = unseeded.find(key);
+    if (it == unseeded.end())
+      it = unseeded.emplace(key, scenario_yaml_hash_unseeded(scenario_to_yaml(plan.scenarios.at(key)))).first;
+    job.scenario_hash = seeded_scenario_hash(it->second, job.seed);
+  }
+}
+
+namespace {
+
+// The baselines of a one-at-a-time design: each axis's value in the scenario
+// (set_one_at_a_time_baselines).
+std::vector<std::string> axis_keys(const SweepGrid& grid) {
+  std::vector<std::string> keys;
+  for (const GridAxis& axis : grid.axes) keys.push_back(axis.key);
+  return keys;
+}
+
+void set_baseline(SweepGrid& grid, const Scenario& scenario, const std::string& vary_option) {
+  for (const GridAxis& axis : grid.axes) {
+    // An unknown key is reported as --set reports it (with the keys allowed there).
+    Scenario probe = scenario;
+    apply_option(probe, vary_option + " " + axis.key, axis.key, axis.values.front());
+  }
+  set_one_at_a_time_baselines(grid, scenario_values_yaml(scenario, axis_keys(grid)));
+}
+
+// A variant or network preset may set a varied key itself; the design has one baseline, so a
+// baseline cell whose value differs from it is refused.
+void check_baseline(const SweepGrid& grid, const Scenario& s, const std::string& variant, const std::string& network,
+                    const std::string& vary_option, const std::string& grid_option) {
+  const std::vector<std::string> values = scenario_values_yaml(s, axis_keys(grid));
+  for (std::size_t i = 0; i < grid.axes.size(); ++i) {
+    const std::string& here = values[i];
+    const std::string& base = grid.baseline[i];
+    if (!same_axis_value(here, base)) {
+      throw InputError(vary_option + " " + grid.axes[i].key + ": variant " + variant + " on network " + network +
+                       " has " + here + ", the scenario " + base +
+                       "; a one-at-a-time design needs one baseline value (vary it with " + grid_option + " instead)");
+    }
+  }
+}
+
+}  // namespace
+
+SweepPlan plan_sweep(const SweepRequest& r, const std::string& out) {
+  SweepPlan plan;
+  const std::vector<Scenario>& worlds = r.worlds;
+  const std::vector<std::string>& sources = r.sources;
+  if (worlds.empty() || worlds.size() != sources.size() ||
+      (!r.world_labels.empty() && r.world_labels.size() != worlds.size())) {
+    throw std::invalid_argument("plan_sweep: one source per world, and one label per world or none");
+  }
+  const bool world_axis = !r.world_labels.empty();  // then axis 0
+  if (world_axis) plan.grid.axes.push_back(GridAxis{std::string(kScenarioAxis), r.world_labels});
+  const std::map<std::string, std::string> reserved = {{"estimators.variant", r.names.variants},
+                                                       {"network.condition", r.names.networks},
+                                                       {"seed", r.names.seeds},
+                                                       {std::string(kScenarioAxis), r.names.scenarios}};
+  const bool vary = r.one_at_a_time;
+  if (vary && world_axis) {
+    throw InputError("sweep: " + r.names.vary + " cannot be combined with " + r.names.scenarios +
+                     " (a one-at-a-time design varies each key from the one scenario's value; sweep another world "
+                     "by giving its file as SCENARIO)");
+  }
+  const std::string& axis_option = vary ? r.names.vary : r.names.grid;
+  for (const SweepAxisRequest& given : r.axes) {
+    const std::string& text = given.text;
+    // The key in its canonical form (robots.team[0].x is robots.team.0.x), so no axis hides another.
+    GridAxis axis{canonical_key_path(given.key), given.values};
+    if (axis.key.empty()) {
+      throw InputError(axis_option + " " + text + ": expected KEY=V1,V2,... (KEY a scenario key path as for " +
+                       r.names.set + ")");
+    }
+    // One spelling per value: a list or mapping in YAML's flow form ([1,2] and [1, 2] are one).
+    for (std::string& v : axis.values) v = canonical_yaml_value(axis_option + " " + text, v);
+    // A key given a value by --set or --duration and made an axis too: the axis would win silently.
+    for (const std::string& set : r.set_texts) {
+      const auto set_eq = set.find('=');
+      if (set_eq != std::string::npos && canonical_key_path(set.substr(0, set_eq)) == axis.key) {
+        throw InputError(r.names.set + " " + set + ": " + axis.key + " is an axis of the sweep too (" + axis_option +
+                         " " + text + "); give its values there only");
+      }
+    }
+    if (axis.key == "duration" && r.duration) {
+      throw InputError(r.names.duration + " " + *r.duration + ": duration is an axis of the sweep too (" + axis_option +
+                       " " + text + "); give its values there only");
+    }
+    if (auto res = reserved.find(axis.key); res != reserved.end()) {
+      throw InputError(axis_option + " " + text + ": " + axis.key + " is an axis of every sweep; give it with " +
+                       res->second);
+    }
+    plan.grid.axes.push_back(std::move(axis));
+  }
+  plan.grid.variants = r.variants.empty() ? thesis_variant_names() : r.variants;
+  plan.grid.networks = r.networks;
+  if (r.seeds < 1) throw InputError(r.names.seeds + " " + std::to_string(r.seeds) + ": allowed: 1 or more");
+  for (std::uint64_t i = 1; i <= r.seeds; ++i) plan.grid.seeds.push_back(i);
+  if (vary) set_baseline(plan.grid, worlds[0], r.names.vary);
+  check_grid(plan.grid);
+  // Counted before anything is built: a grid past the bound is refused, with its product.
+  {
+    const double runs = static_cast<double>(plan.grid.variants.size()) *
+                        static_cast<double>(plan.grid.networks.size()) * static_cast<double>(plan.grid.cells()) *
+                        static_cast<double>(plan.grid.seeds.size());
+    if (runs > kMaxSweepRuns) {
+      std::string product = std::to_string(plan.grid.variants.size()) + " variants x " +
+                            std::to_string(plan.grid.networks.size()) + " networks x " +
+                            std::to_string(plan.grid.cells()) + " cells";
+      if (!plan.grid.axes.empty()) {
+        product += " (";
+        for (std::size_t i = 0; i < plan.grid.axes.size(); ++i) {
+          product += (i ? " x " : "") + std::to_string(plan.grid.axes[i].values.size()) + " " + plan.grid.axes[i].key;
+        }
+        product += ")";
+      }
+      product += " x " + std::to_string(plan.grid.seeds.size()) + " seeds";
+      char n[32];
+      std::snprintf(n, sizeof n, "%.4g", runs);
+      throw InputError("sweep: the grid has " + product + " = " + n + " runs; at most " +
+                       std::to_string(kMaxSweepRuns) + " are planned at once (split it: " + r.names.variants + ", " +
+                       r.names.networks + " or fewer values per axis)");
+    }
+  }
+
+  // Every scenario of the grid (each variant, network and cell) is checked before the first run
+  // starts, so a bad grid fails at once, naming the option the user typed; so is the memory the
+  // runs need together.
+  const std::size_t cells = plan.grid.cells();
+  const unsigned together = static_cast<unsigned>(std::min<std::size_t>(r.concurrent, plan.grid.runs()));
+  // Cells are numbered with the first axis slowest, so with the world axis first each world's
+  // cells are one consecutive block.
+  const std::size_t cells_per_world = cells / worlds.size();
+  // Planning a large grid takes a while: past a second, a line on stderr each second says how far.
+  const auto plan_start = std::chrono::steady_clock::now();
+  auto last_said = plan_start;
+  const std::size_t to_check = plan.grid.variants.size() * plan.grid.networks.size() * cells;
+  std::size_t checked = 0;
+  const auto progress = [&] {
+    const auto now = std::chrono::steady_clock::now();
+    if (now - plan_start < std::chrono::seconds(1) || now - last_said < std::chrono::seconds(1)) return;
+    last_said = now;
+    std::fprintf(stderr, "wmsim sweep: planning: %zu of %zu cells checked\n", checked, to_check);
+  };
+  for (const auto& v : plan.grid.variants) {
+    for (const auto& n : plan.grid.networks) {
+      for (std::size_t c = 0; c < cells; ++c, ++checked) {
+        if ((checked & 63) == 0) progress();
+        const auto values = plan.grid.cell_values(c);
+        const std::size_t world = c / cells_per_world;
+        Scenario s = worlds[world];
+        std::string cell_text;
+        for (std::size_t i = world_axis ? 1 : 0; i < values.size(); ++i) {
+          // One at a time, the axes at their baseline keep the scenario's value untouched.
+          if (vary && values[i] == plan.grid.baseline[i]) continue;
+          apply_option(s, axis_option + " " + plan.grid.axes[i].key, plan.grid.axes[i].key, values[i]);
+          cell_text += " " + axis_option + " " + plan.grid.axes[i].key + "=" + values[i];
+        }
+        apply_option(s, r.names.variants, "estimators.variant", v);
+        apply_option(s, r.names.networks, "network.condition", n);
+        if (vary && c == 0) check_baseline(plan.grid, s, v, n, r.names.vary, r.names.grid);
+        const std::string& where = sources[world];
+        try {
+          validate_scenario(s, where);
+          validate(s.estimators);
+          check_plugin_params(s);
+        } catch (const InputError& e) {
+          throw InputError(std::string(e.what()) + (cell_text.empty() ? "" : " (in the cell" + cell_text + ")"));
+        }
+        check_run_memory(s, r.max_memory_bytes, together);
+        check_run_time(s, r.max_time_s);
+        plan.scenarios.emplace(std::make_tuple(v, n, c), std::move(s));
+      }
+    }
+  }
+  if (std::chrono::steady_clock::now() - plan_start > std::chrono::seconds(1)) {
+    std::fprintf(stderr, "wmsim sweep: planning: %zu cells checked; listing %zu runs\n", to_check, plan.grid.runs());
+  }
+  plan.jobs = make_sweep_jobs(out, plan.grid);
+  return plan;
+}
+
+}  // namespace wmsim
