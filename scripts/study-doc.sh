@@ -18,12 +18,14 @@ write_doc() {
   rm -f "$body"
 }
 
-# quantity_unit QUANTITY: the unit of a summary.csv quantity's errors.
+# quantity_unit QUANTITY: the unit of a summary.csv quantity's errors, as quantity_unit in
+# eval/samples.cpp says (tests/docs_test.py checks that the two agree).
 quantity_unit() {
   case "$1" in
     velocity) echo "m/s" ;;
     pose) echo "m-equiv." ;;
     twist) echo "m/s-equiv." ;;
+    cardinality_error) echo "targets" ;;
     *) echo "m" ;;
   esac
 }

@@ -44,3 +44,5 @@ if(WMSIM_CLANG_FORMAT)
 endif()
 add_test(NAME docs/Docs.TheCommandReferenceHasEverySynopsisOfWmsimHelp
   COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/docs_test.py ${PROJECT_SOURCE_DIR} cli $<TARGET_FILE:wmsim>)
+add_test(NAME docs/Docs.TheStudyScriptsUnitsAreTheProgramsUnits
+  COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/docs_test.py ${PROJECT_SOURCE_DIR} units)

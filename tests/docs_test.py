@@ -6,6 +6,8 @@ Usage: docs_test.py SOURCE_DIR CASE [WMSIM]
 CASE citations: every "docs/thesis.md §N" cited in the sources, tests, scripts, scenarios and docs
 names a section of docs/thesis.md, and nothing cites a file outside the repository (SPEC.md).
 CASE links: every relative Markdown link of README.md and docs/*.md reaches a file that exists.
+CASE units: scripts/study-doc.sh's quantity_unit gives each quantity the unit eval/samples.cpp's
+quantity_unit gives it.
 CASE cli: docs/cli.md has a section for every command `WMSIM help` lists, with the same synopsis
 (whitespace aside), and no synopsis the program does not print.
 """
@@ -64,6 +66,28 @@ elif case == "links":
             if not os.path.exists(os.path.join(os.path.dirname(path), target)):
                 problems.append(f"{os.path.relpath(path, source)}: links {target}, which does not exist")
     print(f"{count} relative links checked")
+elif case == "units":
+    cpp = open(os.path.join(source, "eval", "samples.cpp"), encoding="utf-8").read()
+    body = cpp[cpp.index("std::string_view quantity_unit(Quantity q) {"):]
+    body = body[:body.index("\n}\n")]
+    program, pending = {}, []
+    for m in re.finditer(r"case Quantity::(\w+):|return \"([^\"]*)\";", body):
+        if m.group(1):
+            pending.append(m.group(1))
+        else:
+            for q in pending:
+                program[q] = m.group(2)
+            pending = []
+    sh = open(os.path.join(source, "scripts", "study-doc.sh"), encoding="utf-8").read()
+    sh = sh[sh.index("quantity_unit() {"):]
+    sh = sh[:sh.index("esac")]
+    script = dict(re.findall(r"^\s*([\w]+)\) echo \"([^\"]*)\" ;;", sh, re.M))
+    default = re.search(r"^\s*\*\) echo \"([^\"]*)\" ;;", sh, re.M).group(1)
+    for q, unit in sorted(program.items()):
+        if script.get(q, default) != unit:
+            problems.append(f"scripts/study-doc.sh: quantity_unit {q} gives {script.get(q, default)}; "
+                            f"eval/samples.cpp gives {unit}")
+    print(f"{len(program)} quantities' units checked")
 elif case == "cli":
     import subprocess
     text = subprocess.run([sys.argv[3], "help"], capture_output=True, text=True, check=True).stdout
