@@ -509,30 +509,11 @@ std::string plot_sensitivity(const std::string& dir, const SensitivityOptions& o
 
   // Numeric x values are placed at their values (on a log axis when positive and spread over a
   // factor 10 or more); others stand side by side, labelled.
+  // Lines run from the smallest value to the largest, whatever the grid's order.
+  const bool numeric = order_axis_values(xs);
   std::vector<double> xnum;
-  bool numeric = true;
-  for (const auto& x : xs) {
-    double v = 0;
-    const auto r = std::from_chars(x.data(), x.data() + x.size(), v);
-    if (r.ec != std::errc() || r.ptr != x.data() + x.size() || !std::isfinite(v)) numeric = false;
-    xnum.push_back(v);
-  }
-  if (numeric) {
-    // Lines run from the smallest value to the largest, whatever the grid's order.
-    std::vector<std::size_t> order(xs.size());
-    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return xnum[a] < xnum[b]; });
-    std::vector<std::string> sx;
-    std::vector<double> sn;
-    for (std::size_t i : order) {
-      sx.push_back(xs[i]);
-      sn.push_back(xnum[i]);
-    }
-    xs = std::move(sx);
-    xnum = std::move(sn);
-  } else {
-    for (std::size_t i = 0; i < xs.size(); ++i) xnum[i] = static_cast<double>(i + 1);
-  }
+  for (std::size_t i = 0; i < xs.size(); ++i)
+    xnum.push_back(numeric ? *axis_number(xs[i]) : static_cast<double>(i + 1));
   const double xlo = *std::min_element(xnum.begin(), xnum.end()), xhi = *std::max_element(xnum.begin(), xnum.end());
   const bool log_x = numeric && xlo > 0 && xhi >= 10 * xlo;
 

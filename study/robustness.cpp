@@ -181,11 +181,7 @@ Robustness judge_robustness(const SweepIndex& index, const std::vector<std::stri
     axis.values = index.values_of(axis.key);
     const std::string& base = index.grid->baseline[a];
     if (std::find(axis.values.begin(), axis.values.end(), base) == axis.values.end()) continue;  // baseline unfinished
-    if (std::all_of(axis.values.begin(), axis.values.end(),
-                    [](const std::string& v) { return axis_number(v).has_value(); })) {
-      std::stable_sort(axis.values.begin(), axis.values.end(),
-                       [](const std::string& x, const std::string& y) { return *axis_number(x) < *axis_number(y); });
-    }
+    order_axis_values(axis.values);
     axis.baseline =
         static_cast<std::size_t>(std::find(axis.values.begin(), axis.values.end(), base) - axis.values.begin());
     axis.results.assign(findings.size(), {});

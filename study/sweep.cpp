@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cctype>
 #include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <limits>
@@ -66,6 +67,16 @@ std::optional<double> axis_number(std::string_view s) {
   const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
   if (s.empty() || r.ec != std::errc() || r.ptr != s.data() + s.size()) return std::nullopt;
   return v;
+}
+
+bool order_axis_values(std::vector<std::string>& values) {
+  for (const std::string& v : values) {
+    const auto x = axis_number(v);
+    if (!x || !std::isfinite(*x)) return false;
+  }
+  std::stable_sort(values.begin(), values.end(),
+                   [](const std::string& x, const std::string& y) { return *axis_number(x) < *axis_number(y); });
+  return true;
 }
 
 bool same_axis_value(std::string_view a, std::string_view b) {

@@ -124,6 +124,10 @@ class SweepJob {
 std::string file_name_part(std::string_view s);
 // An axis value as a number, if it is one (the whole text, as from_chars reads it).
 std::optional<double> axis_number(std::string_view s);
+// Puts an axis's values in increasing numeric order (stable) when every one is a finite number,
+// and leaves them in the given order otherwise; returns whether they are all finite numbers. The
+// figures and the robustness tables order an axis this way.
+bool order_axis_values(std::vector<std::string>& values);
 // Whether two values of an axis are one: equal as text or as numbers (1 and 1.0).
 bool same_axis_value(std::string_view a, std::string_view b);
 // "R-good-3".

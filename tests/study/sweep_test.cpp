@@ -149,6 +149,18 @@ TEST(SweepGrid, RunFoldersNameTheCellReadablyAndUniquely) {
   EXPECT_NE(a, b);
 }
 
+TEST(SweepGrid, AnAxisIsOrderedByNumberOnlyWhenEveryValueIsOne) {
+  std::vector<std::string> v = {"0.5", "1e-2", "3", "-1"};
+  EXPECT_TRUE(order_axis_values(v));
+  EXPECT_EQ(v, (std::vector<std::string>{"-1", "1e-2", "0.5", "3"}));
+  std::vector<std::string> w = {"b", "2", "a"};
+  EXPECT_FALSE(order_axis_values(w));
+  EXPECT_EQ(w, (std::vector<std::string>{"b", "2", "a"}));  // as given
+  std::vector<std::string> inf = {"2", "inf", "1"};
+  EXPECT_FALSE(order_axis_values(inf));  // not a finite number: as given
+  EXPECT_EQ(inf.front(), "2");
+}
+
 TEST(SweepGrid, APlannedJobIsAFewNumbersAndSharesItsGridsNames) {
   // A grid of millions of runs is planned in memory: a job holds no text of its own.
   static_assert(sizeof(SweepJob) <= 48, "a planned job must stay a few numbers");
