@@ -6,9 +6,11 @@
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <utility>
 #include <vector>
 
+#include "base/assert.hpp"
 #include "comms/link_chain.hpp"
 #include "comms/network.hpp"
 #include "model/messages.hpp"
@@ -44,6 +46,8 @@ class DeliveryQueue {
     std::pop_heap(heap_.begin(), heap_.end(), later);
     out = std::move(heap_.back());
     heap_.pop_back();
+    WMSIM_ASSERT(out.arrival_ns >= last_popped_ns_, "DeliveryQueue: an item popped before an earlier one");
+    last_popped_ns_ = out.arrival_ns;
     return true;
   }
 
@@ -52,7 +56,10 @@ class DeliveryQueue {
   std::size_t size() const { return heap_.size(); }
   bool empty() const { return heap_.empty(); }
   // Keeps the storage: pushes after it allocate only beyond the largest size reached so far.
-  void clear() { heap_.clear(); }
+  void clear() {
+    heap_.clear();
+    last_popped_ns_ = std::numeric_limits<TimeNs>::min();
+  }
   void reserve(std::size_t n) { heap_.reserve(n); }
 
  private:
@@ -63,6 +70,7 @@ class DeliveryQueue {
 
   std::vector<Item> heap_;
   std::uint64_t next_seq_ = 0;
+  TimeNs last_popped_ns_ = std::numeric_limits<TimeNs>::min();  ///< for the order assertion
 };
 
 }  // namespace wmsim

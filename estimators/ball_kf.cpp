@@ -2,6 +2,9 @@
 
 #include <Eigen/LU>
 
+#include "base/assert.hpp"
+#include "estimators/invariants.hpp"
+
 namespace wmsim {
 
 void BallKf::initialize(State& s, Vec2 z, TimeNs t) const {
@@ -20,6 +23,7 @@ void BallKf::predict(State& s, TimeNs t) const {
   const Matrix4 A = transition(dt);
   s.x = A * s.x;
   s.P = A * s.P * A.transpose() + process_noise(p_.process_noise, dt);
+  WMSIM_ASSERT(is_covariance(s.P), "BallKf::predict: the covariance is no longer one");
   if (walls_.on) bounce_state(s.x, s.P, walls_.bounds, walls_.restitution);
 }
 
@@ -35,6 +39,7 @@ void BallKf::update(State& s, Vec2 z) const {
   // Joseph form: stays symmetric and positive semi-definite under rounding.
   const Matrix4 IKH = Matrix4::Identity() - K * H;
   s.P = IKH * s.P * IKH.transpose() + r * K * K.transpose();
+  WMSIM_ASSERT(is_covariance(s.P), "BallKf::update: the covariance is no longer one");
 }
 
 void BallKf::apply(State& s, const Measurement& m, TimeNs t) const {
@@ -68,6 +73,7 @@ void BallKf::update(State& s, Vec2 z, const Eigen::Matrix2d& R, Innovation* inno
   const Matrix4 IKH = Matrix4::Identity() - K * H;
   s.P = IKH * s.P * IKH.transpose() + K * R * K.transpose();
   s.P = 0.5 * (s.P + s.P.transpose()).eval();
+  WMSIM_ASSERT(is_covariance(s.P), "BallKf::update: the covariance is no longer one");
   if (innovation) {
     innovation->nu = nu;
     innovation->S = S;

@@ -62,6 +62,8 @@ class LagBuffer {
     Entry& e = slot(pos);
     e.t = t;
     e.measurement = m;
+    WMSIM_ASSERT((pos == 0 || slot(pos - 1).t <= t) && (pos + 1 == size_ || t < slot(pos + 1).t),
+                 "LagBuffer: a measurement out of time order");
     recompute_from(pos, apply);
     ++stats_.accepted;
     if (late) ++stats_.late;

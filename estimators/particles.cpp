@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "base/assert.hpp"
+
 namespace wmsim {
 
 double log_mean_exp(const double* v, std::size_t n) {
@@ -39,6 +41,8 @@ double normalize_log_weights(const double* log_w, std::size_t n, double* w) {
   }
   double s = 0.0;
   for (std::size_t j = 0; j < n; ++j) s += w[j];
+  // The largest weight is exp(0) = 1 before normalizing, so the sum is at least 1.
+  WMSIM_ASSERT(s >= 1.0 && std::isfinite(s), "normalize_log_weights: the weights do not sum to a finite total >= 1");
   const double inv = 1.0 / s;
   for (std::size_t j = 0; j < n; ++j) w[j] *= inv;
   return m + std::log(s / static_cast<double>(n));

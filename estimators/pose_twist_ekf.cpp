@@ -3,6 +3,9 @@
 #include <cmath>
 #include <limits>
 
+#include "base/assert.hpp"
+#include "estimators/invariants.hpp"
+
 namespace wmsim {
 
 namespace {
@@ -21,6 +24,7 @@ void joseph_update(Vec6& x, Mat6& P, const Eigen::Matrix<double, M, 1>& y, const
   const Mat6 IKH = Mat6::Identity() - K * H;
   P = IKH * P * IKH.transpose() + K * R * K.transpose();
   P = 0.5 * (P + P.transpose());
+  WMSIM_ASSERT(is_covariance(P), "PoseTwistEkf: the covariance after an update is no longer one");
 }
 
 // (sin phi)/w, (1 - cos phi)/w with phi = w d, and their derivatives by w; by series near w d = 0.

@@ -16,3 +16,4 @@ wmsim_test(estimators_ball_retrodiction_test ball_retrodiction_test.cpp LIBS wms
 wmsim_test(estimators_ball_imm_test ball_imm_test.cpp LIBS wmsim_estimators)
 wmsim_test(estimators_pose_twist_ekf_test pose_twist_ekf_test.cpp LIBS wmsim_estimators)
 wmsim_test(estimators_opponent_tracker_test opponent_tracker_test.cpp LIBS wmsim_estimators)
+wmsim_test(estimators_invariants_test invariants_test.cpp LIBS wmsim_estimators)
