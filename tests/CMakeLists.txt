@@ -19,6 +19,18 @@ foreach(layer IN LISTS WMSIM_LAYERS)
   endif()
 endforeach()
 
+# In the sanitizer build, a Python that imports the module needs the sanitizers' runtimes first
+# (CPython itself keeps memory at exit that LeakSanitizer would report): the environment of every
+# test that runs one.
+set(WMSIM_PYTHON_PRELOAD "")
+set(WMSIM_SANITIZER_RUNTIMES "")
+if(WMSIM_SANITIZE)
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so OUTPUT_VARIABLE asan OUTPUT_STRIP_TRAILING_WHITESPACE)
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libubsan.so OUTPUT_VARIABLE ubsan OUTPUT_STRIP_TRAILING_WHITESPACE)
+  set(WMSIM_SANITIZER_RUNTIMES "${asan} ${ubsan}")
+  set(WMSIM_PYTHON_PRELOAD "LD_PRELOAD=${WMSIM_SANITIZER_RUNTIMES};ASAN_OPTIONS=detect_leaks=0")
+endif()
+
 # `import wmsim` from Python (not a layer of the library, so listed on its own).
 add_subdirectory(python)
 
@@ -26,7 +38,9 @@ add_subdirectory(python)
 add_test(NAME readme/Readme.EveryCommandOptionAndErrorExampleRunsAsShown
   COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/readme_test.py ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/readme_work ${Python_EXECUTABLE})
-set_tests_properties(readme/Readme.EveryCommandOptionAndErrorExampleRunsAsShown PROPERTIES TIMEOUT 900)
+# Its Python one-liner preloads the sanitizers' runtimes, if any (README_TEST_PRELOAD).
+set_tests_properties(readme/Readme.EveryCommandOptionAndErrorExampleRunsAsShown PROPERTIES TIMEOUT 900
+  ENVIRONMENT "README_TEST_PRELOAD=${WMSIM_SANITIZER_RUNTIMES}")
 
 # The layer order of WMSIM_LAYERS, held by every #include of the sources and tests.
 add_test(NAME layers/Layers.EveryIncludeFollowsTheLayerOrderAndResolves

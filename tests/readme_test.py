@@ -128,7 +128,12 @@ for c in ("wmsim help", "wmsim --version", "wmsim variants", "wmsim validate --d
 
 # The Python one-liner.
 for span in re.findall(r"`(PYTHONPATH=[^`]+)`", readme):
-    run(re.sub(r"\bpython3\b", python3, span), work)
+    command = re.sub(r"\bpython3\b", python3, span)
+    # In the sanitizer build the interpreter needs the sanitizers' runtimes first.
+    preload = os.environ.get("README_TEST_PRELOAD", "")
+    if preload:
+        command = f"LD_PRELOAD={shlex.quote(preload)} ASAN_OPTIONS=detect_leaks=0 " + command
+    run(command, work)
     ran += 1
 
 # ---- the example options: each --set a scenario takes, each --grid a sweep plans -------------

@@ -1,12 +1,7 @@
 # `import wmsim`, tested from ctest with the Python the module was built for; one ctest per case.
-# In the sanitizer build the module needs the sanitizers' runtimes in a Python that has none.
-set(preload "")
-if(WMSIM_SANITIZE)
-  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so OUTPUT_VARIABLE asan OUTPUT_STRIP_TRAILING_WHITESPACE)
-  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libubsan.so OUTPUT_VARIABLE ubsan OUTPUT_STRIP_TRAILING_WHITESPACE)
-  # CPython itself keeps memory at exit that LeakSanitizer would report.
-  set(preload "LD_PRELOAD=${asan} ${ubsan};ASAN_OPTIONS=detect_leaks=0")
-endif()
+# In the sanitizer build the module needs the sanitizers' runtimes in a Python that has none
+# (WMSIM_PYTHON_PRELOAD, tests/CMakeLists.txt).
+set(preload "${WMSIM_PYTHON_PRELOAD}")
 foreach(case run_matches_the_command_line sweep_pools_seeds_as_the_command_line_does a_grid_sweep_matches_the_command_lines
     a_one_at_a_time_sweep_matches_the_command_lines
     a_match_gives_the_opponents_statistics_and_samples
