@@ -15,7 +15,8 @@ Evaluator::Evaluator(EvaluatorOptions options)
     : options_(std::move(options)),
       inertia_per_mass_m2_(inertia_per_mass(options_.params, options_.robot_radius)),
       inside2_(chi_square_quantile(0.95, 2.0)),
-      inside3_(chi_square_quantile(0.95, 3.0)) {
+      inside3_(chi_square_quantile(0.95, 3.0)),
+      gospa_(options_.params.gospa.cutoff, options_.params.gospa.order, 2.0) {
   if (options_.robot_names.empty()) throw std::invalid_argument("Evaluator needs the robots' names");
   if (!(inertia_per_mass_m2_ >= 0.0) || !std::isfinite(inertia_per_mass_m2_)) {
     throw std::invalid_argument("Evaluator: inertia_ratio and robot_radius must be finite and non-negative");

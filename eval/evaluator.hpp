@@ -52,8 +52,8 @@ class Evaluator {
   void score_ball(TimeNs t, RobotId observer, Vec2 p_est, Vec2 v_est, Vec2 p_true, Vec2 v_true);
 
   // The observer's opponent tracks against the true opponents, as sets (eval/gospa.hpp): GOSPA
-  // (c = 1 m, p = 2, alpha = 2) and its parts, the cardinality error and OSPA (c = 1 m, p = 2),
-  // target "opponents" in errors.csv.
+  // (c and p of the scenario's evaluation.gospa, by default 1 m and 2; alpha = 2) and its parts,
+  // the cardinality error and OSPA (the same c and p), target "opponents" in errors.csv.
   void score_opponents(TimeNs t, RobotId observer, std::span<const Vec2> tracks, std::span<const Vec2> truth);
 
   // The NEES of an estimate's reported covariance (eval/consistency.hpp): a robot's pose (own when
@@ -84,7 +84,7 @@ class Evaluator {
   NeesTable nees_{};
   double inside2_, inside3_;  ///< chi-square 0.95 quantiles of 2 and 3 degrees of freedom
   std::unique_ptr<CsvWriter> errors_csv_;
-  GospaScorer gospa_{1.0, 2.0, 2.0};
+  GospaScorer gospa_;
   bool finished_ = false;
 };
 

@@ -314,13 +314,29 @@ struct EventSpec {
   }
 };
 
+// How the opponents' tracks are scored as a set (eval/gospa.hpp): GOSPA's cut-off c and order p,
+// which OSPA takes too; the replay marks an opponent no track comes within c of. GOSPA's alpha is
+// 2, the one value for which it splits into localization, missed and false parts.
+struct GospaParams {
+  double cutoff = 1.0;  ///< m: c, the distance past which a track counts as missing its target
+  double order = 2.0;   ///< p
+
+  template <class S, class V>
+  static void fields(S& s, V& v) {
+    v("cutoff", s.cutoff, "GOSPA's and OSPA's cut-off c, m", Range{0.0, 100.0, true, false});
+    v("order", s.order, "GOSPA's and OSPA's order p", Range{1.0, 100.0});
+  }
+};
+
 struct EvaluationParams {
   double inertia_ratio = 0.4;  ///< I/M in units of r^2 for pose and twist distances (docs/thesis.md §6)
+  GospaParams gospa;
 
   template <class S, class V>
   static void fields(S& s, V& v) {
     v("inertia_ratio", s.inertia_ratio, "I/M of the robot in units of radius^2, for pose and twist errors",
       Range{0.0, 10.0});
+    v("gospa", s.gospa, "how the opponents' tracks are scored as a set (GOSPA, OSPA)");
   }
 };
 

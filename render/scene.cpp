@@ -155,7 +155,10 @@ void ScenePainter::draw_legend(float x, float y_top, float y_bottom) {
   items.push_back({4, 0, "estimate of a teammate / ball"});
   items.push_back({5, 0, "estimate error (to truth)"});
   if (rec_.has_opponent_tracks) items.push_back({12, 0, "opponent track #id, velocity"});
-  if (shows_tracks()) items.push_back({13, 0, "opponent with no track within 1 m"});
+  // "1 m" for the default cut-off (evaluation.gospa.cutoff).
+  char untracked[64];
+  std::snprintf(untracked, sizeof untracked, "opponent with no track within %g m", scenario_.evaluation.gospa.cutoff);
+  if (shows_tracks()) items.push_back({13, 0, untracked});
   if (rec_.has_particles) items.push_back({6, 0, "particles"});
   items.push_back({7, 0, "vision range, detections"});
   items.push_back({8, 0, "message in flight"});
@@ -440,7 +443,9 @@ bool ScenePainter::tracked(double t, Vec2 p) const {
     const OpponentReport* report = latest_opponent_report(rec_, o, t, hold);
     if (!report) continue;
     for (std::size_t i = report->begin; i < report->end; ++i)
-      if (norm(rec_.opponent_tracks[i].p - p) <= kUntrackedDistanceM) return true;
+      // Within the cut-off of the evaluator's GOSPA (evaluation.gospa.cutoff), beyond which a
+      // track counts as missing its target.
+      if (norm(rec_.opponent_tracks[i].p - p) <= scenario_.evaluation.gospa.cutoff) return true;
   }
   return false;
 }

@@ -27,9 +27,6 @@ inline constexpr Rgba kFieldDark{52, 128, 58, 255};
 inline constexpr Rgba kSurround{38, 96, 44, 255};  ///< between the field lines and the walls
 inline constexpr Rgba kLostColour{235, 64, 52, 255};
 inline constexpr Rgba kOpponentRim{214, 218, 226, 255};  ///< their outline, so the dark body stands out
-// A true opponent with no opponent track within this distance (m) is marked untracked: the
-// cut-off of the evaluator's GOSPA (eval/evaluator.hpp), beyond which a track counts as missing it.
-inline constexpr double kUntrackedDistanceM = 1.0;
 
 struct SceneOptions {
   int focus = -1;      ///< robot whose world model is shown in full; -1: all robots alike

@@ -225,4 +225,7 @@ estimators:                               # each robot's world model
     late: retrodict                       # a sighting older than its track: retrodict (one-step out-of-sequence update) or as_current (taken as if made now)
 evaluation:                               # how estimates are scored
   inertia_ratio: 0.4                      # I/M of the robot in units of radius^2, for pose and twist errors
+  gospa:                                  # how the opponents' tracks are scored as a set (GOSPA, OSPA)
+    cutoff: 1                             # GOSPA's and OSPA's cut-off c, m
+    order: 2                              # GOSPA's and OSPA's order p
 events: []                                # scripted faults: teleports and hidden objects

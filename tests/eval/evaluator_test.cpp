@@ -76,6 +76,24 @@ TEST(Evaluator, ScoresOpponentTracksAsASetAndWritesTheirRowsOnlyThen) {
   EXPECT_EQ(rows[0].summary.n, 0u);
 }
 
+TEST(Evaluator, TheSetScoresTakeTheScenariosCutOffAndOrder) {
+  // The same tracks as above, scored with c = 2 m and p = 1 (evaluation.gospa).
+  EvaluatorOptions o = two_robots("");
+  o.params.gospa = {2.0, 1.0};
+  Evaluator ev(o);
+  const std::vector<Vec2> truth = {{0, 0}, {3, 0}};
+  const std::vector<Vec2> tracks = {{3.0, 3.0}, {0.3, 0.0}};
+  ev.score_opponents(30 * kNsPerMs, 0, tracks, truth);
+  const auto& s = ev.samples();
+  // p = 1: the assigned pair's 0.3 m, and c for the pair farther apart than c (3 m > 2 m), which
+  // is one missed target and one false track at c / 2 each.
+  EXPECT_FLOAT_EQ(s.of(TargetKind::opponents, Quantity::gospa)[0], 0.3f + 2.0f);
+  EXPECT_FLOAT_EQ(s.of(TargetKind::opponents, Quantity::gospa_missed)[0], 1.0f);
+  EXPECT_FLOAT_EQ(s.of(TargetKind::opponents, Quantity::gospa_false)[0], 1.0f);
+  // OSPA with c = 2 and p = 1: (0.3 + 2) / 2.
+  EXPECT_FLOAT_EQ(s.of(TargetKind::opponents, Quantity::ospa)[0], static_cast<float>((0.3 + 2.0) / 2));
+}
+
 TEST(Evaluator, FinishWritesErrorsCsvErrorsBinAndSummary) {
   const auto d = fresh_dir("evaluator_finish");
   EvaluatorOptions o = two_robots((d / "errors.csv").string());
