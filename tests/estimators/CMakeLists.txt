@@ -18,3 +18,4 @@ wmsim_test(estimators_pose_twist_ekf_test pose_twist_ekf_test.cpp LIBS wmsim_est
 wmsim_test(estimators_opponent_tracker_test opponent_tracker_test.cpp LIBS wmsim_estimators)
 wmsim_test(estimators_invariants_test invariants_test.cpp LIBS wmsim_estimators)
 wmsim_test(estimators_ball_tracker_conformance_test ball_tracker_conformance_test.cpp LIBS wmsim_estimators)
+wmsim_test(estimators_localizer_conformance_test localizer_conformance_test.cpp LIBS wmsim_estimators)
