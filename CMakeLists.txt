@@ -19,6 +19,11 @@ option(WMSIM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitize
 option(WMSIM_WERROR "Treat warnings as errors" OFF)
 option(WMSIM_BUILD_BENCH "Build the benchmarks" ON)
 option(WMSIM_FUZZ "Build the libFuzzer harnesses (needs clang)" OFF)
+# The heavy parts, each optional: the estimators, the run, sweeps and reports build without them.
+# OFF, the command that needs one says so and exits 1; the tests need all three.
+option(WMSIM_PYTHON "Python: world-model plugins in Python (embedded CPython) and import wmsim" ON)
+option(WMSIM_RENDER "The OSMesa renderer behind wmsim render (the no-op backend always builds)" ON)
+option(WMSIM_MCAP "The MCAP export behind wmsim export (zstd, zlib)" ON)
 
 # One interface target carries the project-wide compile options. The warnings are the project's
 # own (BUILD_INTERFACE): a plugin built against the installed package keeps its own; what it gets
@@ -55,9 +60,15 @@ find_package(Boost 1.74 REQUIRED CONFIG)
 if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
   set(Python_EXECUTABLE /usr/bin/python3)
 endif()
-set(PYBIND11_FINDPYTHON ON)
-find_package(Python 3.11 REQUIRED COMPONENTS Interpreter Development)
-find_package(pybind11 2.10 REQUIRED CONFIG)  # Boost.Math, header-only: the incomplete gamma and binomial distributions
+if(WMSIM_PYTHON)
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(Python 3.11 REQUIRED COMPONENTS Interpreter Development)
+  find_package(pybind11 2.10 REQUIRED CONFIG)
+endif()
+if(BUILD_TESTING AND CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR AND NOT (WMSIM_PYTHON AND WMSIM_RENDER AND WMSIM_MCAP))
+  message(FATAL_ERROR "the tests need every part (WMSIM_PYTHON, WMSIM_RENDER, WMSIM_MCAP ON); "
+                      "configure a build without one with -DBUILD_TESTING=OFF")
+endif()  # Boost.Math, header-only: the incomplete gamma and binomial distributions
 
 # Every library is position-independent: the wmsim Python module and plugins link them into
 # shared objects.
@@ -66,6 +77,9 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 # Layers, in dependency order: each may use only those listed before it.
 set(WMSIM_LAYERS base model scenarios physics sensors comms estimators eval study replay render export sim)
 foreach(layer IN LISTS WMSIM_LAYERS)
+  if(layer STREQUAL "export" AND NOT WMSIM_MCAP)
+    continue()
+  endif()
   if(EXISTS ${PROJECT_SOURCE_DIR}/${layer}/CMakeLists.txt)
     add_subdirectory(${layer})
   endif()
@@ -74,7 +88,9 @@ endforeach()
 if(WMSIM_FUZZ)
   add_subdirectory(fuzz)
 endif()
-add_subdirectory(python)
+if(WMSIM_PYTHON)
+  add_subdirectory(python)
+endif()
 
 # `cmake --install build --prefix P`: the program, the world-model interface with the headers
 # it needs, the base, model and estimators libraries a plugin may build on (position-independent, so a
@@ -96,8 +112,10 @@ install(EXPORT wmsimTargets NAMESPACE wmsim:: DESTINATION ${CMAKE_INSTALL_LIBDIR
 # `import wmsim` where Debian's python3 looks (PREFIX/lib/python3.11/dist-packages: on its path
 # for the prefix /usr/local; for another prefix, PYTHONPATH=PREFIX/lib/python3.11/dist-packages),
 # the shipped scenarios and the examples (PREFIX/share/wmsim).
-set(WMSIM_PYTHON_DIR lib/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/dist-packages)
-install(TARGETS wmsim_python LIBRARY DESTINATION ${WMSIM_PYTHON_DIR})
+if(WMSIM_PYTHON)
+  set(WMSIM_PYTHON_DIR lib/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/dist-packages)
+  install(TARGETS wmsim_python LIBRARY DESTINATION ${WMSIM_PYTHON_DIR})
+endif()
 install(DIRECTORY scenarios/ DESTINATION ${CMAKE_INSTALL_DATADIR}/wmsim/scenarios FILES_MATCHING PATTERN "*.yaml")
 install(DIRECTORY examples/ DESTINATION ${CMAKE_INSTALL_DATADIR}/wmsim/examples PATTERN "build" EXCLUDE)
 configure_package_config_file(cmake/wmsimConfig.cmake.in ${PROJECT_BINARY_DIR}/wmsimConfig.cmake

@@ -4,10 +4,15 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <stdexcept>
 #include <vector>
 
 #include "base/errors.hpp"
+#if WMSIM_WITH_OSMESA
 #include "render/osmesa_backend.hpp"
+#else
+#include "render/null_backend.hpp"
+#endif
 #include "render/png.hpp"
 #include "replay/recording.hpp"
 #include "render/scene.hpp"
@@ -82,6 +87,11 @@ void render_run(const Scenario& scenario, const std::string& run_dir, const Rend
     throw InputError("render: give exactly one of --out FILE.mp4 and --frames DIR");
   const bool video = !out_mp4.empty();
   validate(options, video);
+#if !WMSIM_WITH_OSMESA
+  throw std::runtime_error(
+      "render: this wmsim was built without the OSMesa renderer (WMSIM_RENDER=OFF); build it "
+      "with -DWMSIM_RENDER=ON and libosmesa6-dev to render");
+#endif
 
   render::SceneOptions scene;
   scene.speed = options.speed;
@@ -125,7 +135,11 @@ void render_run(const Scenario& scenario, const std::string& run_dir, const Rend
                      std::to_string(options.max_frames) + "; raise --speed, narrow --from/--to, or raise --max-frames");
   if (on_start) on_start(frames, static_cast<double>(frames) / options.fps);
 
+#if WMSIM_WITH_OSMESA
   render::OsmesaBackend backend(options.width, options.height);
+#else
+  render::NullBackend backend(options.width, options.height);  // not reached: refused above
+#endif
   render::ScenePainter painter(scenario, rec, backend, scene);
   painter.draw_static();
   if (video) {

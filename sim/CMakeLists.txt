@@ -19,18 +19,32 @@ target_link_libraries(wmsim_build_info PUBLIC wmsim_options)
 
 find_package(OpenSSL 3 REQUIRED COMPONENTS Crypto)  # SHA-256 of plugins and scenarios (provenance)
 add_library(wmsim_sim run.cpp recorder.cpp memory.cpp plugins.cpp provenance.cpp supervisor.cpp sweep_plan.cpp sweep_runner.cpp slurm.cpp)
-target_link_libraries(wmsim_sim PUBLIC wmsim_model wmsim_scenarios wmsim_physics wmsim_sensors wmsim_comms wmsim_estimators wmsim_eval wmsim_study wmsim_replay wmsim_render wmsim_export wmsim_build_info
+target_link_libraries(wmsim_sim PUBLIC wmsim_model wmsim_scenarios wmsim_physics wmsim_sensors wmsim_comms wmsim_estimators wmsim_eval wmsim_study wmsim_replay wmsim_build_info
   PRIVATE OpenSSL::Crypto yaml-cpp)
 
 # Python world models: the bridge, for the program (which embeds CPython) and the wmsim Python
 # module (which runs inside one); headers only here, the Python library comes with each.
-add_library(wmsim_python_plugins python_plugins.cpp)
-target_link_libraries(wmsim_python_plugins PUBLIC wmsim_sim PRIVATE pybind11::headers yaml-cpp)
-target_include_directories(wmsim_python_plugins PRIVATE ${Python_INCLUDE_DIRS})
+if(WMSIM_PYTHON)
+  add_library(wmsim_python_plugins python_plugins.cpp)
+  target_link_libraries(wmsim_python_plugins PUBLIC wmsim_sim PRIVATE pybind11::headers yaml-cpp)
+  target_include_directories(wmsim_python_plugins PRIVATE ${Python_INCLUDE_DIRS})
+endif()
 
 # The command line is the application, not the library: its own target, which the program (and
 # the grid benchmark) link; the Python module links wmsim_sim alone.
 add_library(wmsim_cli STATIC cli.cpp)
-target_link_libraries(wmsim_cli PUBLIC wmsim_sim PRIVATE yaml-cpp)
+target_link_libraries(wmsim_cli PUBLIC wmsim_sim PRIVATE wmsim_render yaml-cpp)
+if(WMSIM_MCAP)
+  target_link_libraries(wmsim_cli PRIVATE wmsim_export)
+  target_compile_definitions(wmsim_cli PRIVATE WMSIM_WITH_MCAP=1)
+else()
+  target_compile_definitions(wmsim_cli PRIVATE WMSIM_WITH_MCAP=0)
+endif()
 add_executable(wmsim main.cpp)
-target_link_libraries(wmsim PRIVATE wmsim_cli wmsim_python_plugins pybind11::embed)
+target_link_libraries(wmsim PRIVATE wmsim_cli)
+if(WMSIM_PYTHON)
+  target_link_libraries(wmsim PRIVATE wmsim_python_plugins pybind11::embed)
+  target_compile_definitions(wmsim PRIVATE WMSIM_WITH_PYTHON=1)
+else()
+  target_compile_definitions(wmsim PRIVATE WMSIM_WITH_PYTHON=0)
+endif()

@@ -27,7 +27,9 @@
 #include "estimators/world_model.hpp"
 #include "study/plot.hpp"
 #include "study/report.hpp"
+#if WMSIM_WITH_MCAP
 #include "export/mcap_export.hpp"
+#endif
 #include "sim/sweep_runner.hpp"
 #include "replay/recording.hpp"
 #include "render/render_run.hpp"
@@ -796,11 +798,17 @@ int cmd_export(const std::vector<std::string>& words) {
   if (out->empty()) throw InputError("--mcap: empty file name");
   if (std::filesystem::path(*out).extension() != ".mcap")
     throw InputError("--mcap " + *out + ": name the file FILE.mcap");
+#if WMSIM_WITH_MCAP
   const McapExportStats st = export_run_mcap(a.positional[0], *out);
   std::printf("wmsim export: %s (%llu messages on %u channels, %u chunks, %llu bytes)\n", out->c_str(),
               static_cast<unsigned long long>(st.messages), st.channels, st.chunks,
               static_cast<unsigned long long>(st.bytes));
   return 0;
+#else
+  throw std::runtime_error(
+      "export: this wmsim was built without the MCAP export (WMSIM_MCAP=OFF); build it with "
+      "-DWMSIM_MCAP=ON and libzstd-dev to export");
+#endif
 }
 
 int cmd_variants(const std::vector<std::string>& words) {

@@ -162,7 +162,8 @@ void load_plugin(const std::string& path) {
   if (path.size() > 3 && path.compare(path.size() - 3, 3, ".py") == 0) {
     if (!g_python_loader) {
       throw PluginError("plugin " + path +
-                        ": Python plugins run in the wmsim program or the wmsim Python module, not here");
+                        ": this program cannot load Python plugins (a wmsim built with WMSIM_PYTHON=OFF, or a "
+                        "program that embeds no Python); load it in a wmsim built with Python or the wmsim module");
     }
     // Hashed before it is run: the module file its variants' runs record.
     record_identity(path, kWorldModelInterfaceVersion);
