@@ -9,9 +9,9 @@
 
 namespace wmsim {
 
-// 64-bit FNV-1a: a stable hash of a stream name.
-constexpr std::uint64_t fnv1a64(std::string_view s) {
-  std::uint64_t h = 0xcbf29ce484222325ULL;
+// 64-bit FNV-1a: a stable hash of a stream name. `h`: the hash so far, to continue one over more
+// bytes (fnv1a64(b, fnv1a64(a)) is the hash of a followed by b).
+constexpr std::uint64_t fnv1a64(std::string_view s, std::uint64_t h = 0xcbf29ce484222325ULL) {
   for (char c : s) {
     h ^= static_cast<unsigned char>(c);
     h *= 0x100000001b3ULL;

@@ -46,8 +46,10 @@ class DeliveryQueue {
     std::pop_heap(heap_.begin(), heap_.end(), later);
     out = std::move(heap_.back());
     heap_.pop_back();
+#if WMSIM_ASSERTS_ON
     WMSIM_ASSERT(out.arrival_ns >= last_popped_ns_, "DeliveryQueue: an item popped before an earlier one");
     last_popped_ns_ = out.arrival_ns;
+#endif
     return true;
   }
 
@@ -58,7 +60,9 @@ class DeliveryQueue {
   // Keeps the storage: pushes after it allocate only beyond the largest size reached so far.
   void clear() {
     heap_.clear();
+#if WMSIM_ASSERTS_ON
     last_popped_ns_ = std::numeric_limits<TimeNs>::min();
+#endif
   }
   void reserve(std::size_t n) { heap_.reserve(n); }
 
@@ -70,7 +74,9 @@ class DeliveryQueue {
 
   std::vector<Item> heap_;
   std::uint64_t next_seq_ = 0;
+#if WMSIM_ASSERTS_ON
   TimeNs last_popped_ns_ = std::numeric_limits<TimeNs>::min();  ///< for the order assertion
+#endif
 };
 
 }  // namespace wmsim

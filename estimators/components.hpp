@@ -37,6 +37,20 @@ struct ComponentContext {
 
   // The walls as the ball filters take them.
   BallWalls walls() const { return {ball_walls, ball_bounds, params.ball_wall_restitution}; }
+
+  // The context of one robot's world model: the bounds are the setup's walls less the robot's and
+  // the ball's radius.
+  static ComponentContext of(const EstimatorParams& params, const WorldModelSetup& setup,
+                             const SensorModel& sensor_model, const LandmarkModel& landmarks, bool ball_walls = false) {
+    const Vec2 w = setup.field_half_extent_walls;
+    return {params,
+            setup,
+            sensor_model,
+            landmarks,
+            {w.x - setup.robot_radius, w.y - setup.robot_radius},
+            {w.x - setup.ball_radius, w.y - setup.ball_radius},
+            ball_walls};
+  }
 };
 
 // Own localization from the own sensor frames.
@@ -110,6 +124,14 @@ struct ComponentEntry {
 const std::vector<ComponentEntry<Localizer>>& localizers();
 const std::vector<ComponentEntry<BallTracker>>& ball_trackers();
 const std::vector<ComponentEntry<TeammateTracker>>& teammate_trackers();
+
+// The names of a registry's components, in its order.
+template <class Interface>
+std::vector<std::string> component_names(const std::vector<ComponentEntry<Interface>>& registry) {
+  std::vector<std::string> names;
+  for (const auto& e : registry) names.emplace_back(e.name);
+  return names;
+}
 
 template <class Interface>
 const ComponentEntry<Interface>* find_component(const std::vector<ComponentEntry<Interface>>& registry,

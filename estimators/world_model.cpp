@@ -28,9 +28,8 @@ namespace {
 
 template <class Interface>
 std::string names_of(const std::vector<ComponentEntry<Interface>>& registry, bool with_preset) {
-  std::vector<std::string> words;
-  if (with_preset) words.emplace_back("preset");
-  for (const auto& e : registry) words.emplace_back(e.name);
+  std::vector<std::string> words = component_names(registry);
+  if (with_preset) words.insert(words.begin(), "preset");
   return Choices(std::move(words)).describe();
 }
 
@@ -240,14 +239,7 @@ struct WorldModel::Impl {
         loc_rng(s.seed, stream_name(s.self, "localization")),
         ball_rng(s.seed, stream_name(s.self, "ball")),
         mates_rng(s.seed, stream_name(s.self, "teammates")) {
-    const ComponentContext context{
-        params,
-        setup,
-        sensor_model,
-        landmarks,
-        {s.field_half_extent_walls.x - s.robot_radius, s.field_half_extent_walls.y - s.robot_radius},
-        {s.field_half_extent_walls.x - s.ball_radius, s.field_half_extent_walls.y - s.ball_radius},
-        comp.ball_walls};
+    const ComponentContext context = ComponentContext::of(params, setup, sensor_model, landmarks, comp.ball_walls);
     ball_walls = context.walls();
     localizer = find_component(localizers(), comp.localization)->make(context, loc_rng);
     ball = find_component(ball_trackers(), comp.ball)->make(context, ball_rng);

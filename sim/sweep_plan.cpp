@@ -49,13 +49,18 @@ Scenario SweepPlan::scenario_of(const SweepJob& j) const {
 }
 
 void hash_scenarios(SweepPlan& plan) {
-  std::map<std::tuple<std::string, std::string, std::size_t>, std::uint64_t> unseeded;
+  // The jobs come in canonical order, each cell's seeds one after another: a cell's text is made
+  // when its first job comes.
+  const SweepJob* previous = nullptr;
+  std::uint64_t unseeded = 0;
   for (SweepJob& job : plan.jobs) {
-    const auto key = std::make_tuple(job.variant(), job.network(), job.cell);
-    auto it = unseeded.find(key);
-    if (it == unseeded.end())
-      it = unseeded.emplace(key, scenario_yaml_hash_unseeded(scenario_to_yaml(plan.scenarios.at(key)))).first;
-    job.scenario_hash = seeded_scenario_hash(it->second, job.seed);
+    if (!previous || job.cell != previous->cell || job.variant() != previous->variant() ||
+        job.network() != previous->network()) {
+      unseeded =
+          scenario_yaml_hash_unseeded(scenario_to_yaml(plan.scenarios.at({job.variant(), job.network(), job.cell})));
+    }
+    job.scenario_hash = seeded_scenario_hash(unseeded, job.seed);
+    previous = &job;
   }
 }
 

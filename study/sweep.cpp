@@ -460,20 +460,13 @@ std::pair<std::size_t, std::size_t> seed_line(std::string_view yaml) {
 std::uint64_t scenario_yaml_hash_unseeded(std::string_view yaml) {
   const auto [b, e] = seed_line(yaml);
   if (b == std::string_view::npos) return fnv1a64(yaml);
-  std::uint64_t h = fnv1a64(yaml.substr(0, b));
-  for (char c : yaml.substr(e)) {  // FNV-1a continued over the text after the line
-    h ^= static_cast<unsigned char>(c);
-    h *= 0x100000001b3ULL;
-  }
-  return h;
+  return fnv1a64(yaml.substr(e), fnv1a64(yaml.substr(0, b)));  // the text before the line, then after it
 }
 
 std::uint64_t seeded_scenario_hash(std::uint64_t unseeded, std::uint64_t seed) {
-  std::uint64_t h = unseeded;
-  for (int i = 0; i < 8; ++i) {
-    h ^= (seed >> (8 * i)) & 0xff;
-    h *= 0x100000001b3ULL;
-  }
+  char bytes[8];  // the seed's bytes, least significant first
+  for (int i = 0; i < 8; ++i) bytes[i] = static_cast<char>((seed >> (8 * i)) & 0xff);
+  const std::uint64_t h = fnv1a64(std::string_view(bytes, 8), unseeded);
   return h == 0 ? 1 : h;  // 0 means "not known"
 }
 
@@ -778,6 +771,12 @@ SweepIndex scan_sweep_folders(const std::string& dir) {
     return index;
   }
   // A sweep folder without sweep.yaml: every VARIANT-NETWORK-SEED folder.
+  const auto index_of = [](std::vector<std::string>& list, const std::string& v) {
+    const auto it = std::find(list.begin(), list.end(), v);
+    if (it != list.end()) return static_cast<std::size_t>(it - list.begin());
+    list.push_back(v);
+    return list.size() - 1;
+  };
   const auto flat = std::make_shared<SweepJobNames>();
   flat->runs_dir = runs_dir.string();
   flat->cell_values = {{}};
@@ -798,12 +797,6 @@ SweepIndex scan_sweep_folders(const std::string& dir) {
       continue;
     }
     // One shared table of the folder's names (variants and networks in order of first sight).
-    const auto index_of = [](std::vector<std::string>& list, const std::string& v) {
-      const auto it = std::find(list.begin(), list.end(), v);
-      if (it != list.end()) return static_cast<std::size_t>(it - list.begin());
-      list.push_back(v);
-      return list.size() - 1;
-    };
     const std::size_t vi = index_of(flat->variants, variant);
     const std::size_t ni = index_of(flat->networks, network);
     if (vi > std::numeric_limits<std::uint16_t>::max() || ni > std::numeric_limits<std::uint16_t>::max()) {

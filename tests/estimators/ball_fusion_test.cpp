@@ -18,7 +18,7 @@ struct Fixture {
   LandmarkModel landmarks{sensor_model, {}, setup.field_half_extent_walls};
   Rng rng{1, "ci"};
   std::unique_ptr<BallTracker> make() {
-    const ComponentContext c{params, setup, sensor_model, landmarks, {5.25, 3.75}, {5.39, 3.89}, true};
+    const ComponentContext c = ComponentContext::of(params, setup, sensor_model, landmarks, true);
     return find_component(ball_trackers(), "ci_kf")->make(c, rng);
   }
 };

@@ -79,8 +79,7 @@ struct RegisteredBallTracker {
 
   RegisteredBallTracker(std::string_view name, const EstimatorParams& p) : params(p) {
     entry = find_component(ball_trackers(), name);
-    if (entry)
-      tracker = entry->make(ComponentContext{params, setup, sensor_model, landmarks, {5.25, 3.75}, {5.39, 3.89}}, rng);
+    if (entry) tracker = entry->make(ComponentContext::of(params, setup, sensor_model, landmarks), rng);
   }
 };
 

@@ -17,12 +17,6 @@
 namespace wmsim {
 namespace {
 
-std::vector<std::string> tracker_names() {
-  std::vector<std::string> names;
-  for (const auto& e : ball_trackers()) names.emplace_back(e.name);
-  return names;
-}
-
 class BallTrackerConformance : public ::testing::TestWithParam<std::string> {
  protected:
   static constexpr TimeNs kPeriod = 30 * kNsPerMs;
@@ -87,7 +81,8 @@ TEST_P(BallTrackerConformance, AllocatesNothingOnceWarmedUp) {
   EXPECT_EQ(g_allocations.load() - before, 0) << GetParam();
 }
 
-INSTANTIATE_TEST_SUITE_P(EveryRegisteredTracker, BallTrackerConformance, ::testing::ValuesIn(tracker_names()),
+INSTANTIATE_TEST_SUITE_P(EveryRegisteredTracker, BallTrackerConformance,
+                         ::testing::ValuesIn(component_names(ball_trackers())),
                          [](const ::testing::TestParamInfo<std::string>& info) { return info.param; });
 
 }  // namespace

@@ -17,12 +17,6 @@
 namespace wmsim {
 namespace {
 
-std::vector<std::string> localizer_names() {
-  std::vector<std::string> names;
-  for (const auto& e : localizers()) names.emplace_back(e.name);
-  return names;
-}
-
 // A registered localizer as a world model makes it, on robot 0 of a synthetic world.
 struct Registered {
   synthetic::World world{{}, 3};
@@ -38,9 +32,7 @@ struct Registered {
     setup.initial_pose = world.pose(0);
     setup.landmarks = world.params().landmarks;
     const auto* entry = find_component(localizers(), name);
-    if (entry)
-      localizer =
-          entry->make(ComponentContext{params, setup, sensor_model, landmarks, {5.25, 3.75}, {5.39, 3.89}}, rng);
+    if (entry) localizer = entry->make(ComponentContext::of(params, setup, sensor_model, landmarks), rng);
   }
   // One period, as the world model localizes (estimators/world_model.cpp).
   void step() {
@@ -89,7 +81,8 @@ TEST_P(LocalizerConformance, AllocatesNothingOnceWarmedUp) {
   EXPECT_EQ(g_allocations.load() - before, 0) << GetParam();
 }
 
-INSTANTIATE_TEST_SUITE_P(EveryRegisteredLocalizer, LocalizerConformance, ::testing::ValuesIn(localizer_names()),
+INSTANTIATE_TEST_SUITE_P(EveryRegisteredLocalizer, LocalizerConformance,
+                         ::testing::ValuesIn(component_names(localizers())),
                          [](const ::testing::TestParamInfo<std::string>& info) { return info.param; });
 
 }  // namespace

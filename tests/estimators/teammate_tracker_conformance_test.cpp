@@ -19,12 +19,6 @@
 namespace wmsim {
 namespace {
 
-std::vector<std::string> tracker_names() {
-  std::vector<std::string> names;
-  for (const auto& e : teammate_trackers()) names.emplace_back(e.name);
-  return names;
-}
-
 // The scene, recorded first: robot 0's frames, every robot's true pose and twist each period.
 struct Scene {
   struct Period {
@@ -73,8 +67,7 @@ struct Registered {
     setup.initial_pose = scene.periods.front().poses.front();
     setup.landmarks = scene.world.params().landmarks;
     const auto* entry = find_component(teammate_trackers(), name);
-    if (entry)
-      tracker = entry->make(ComponentContext{params, setup, sensor_model, landmarks, {5.25, 3.75}, {5.39, 3.89}}, rng);
+    if (entry) tracker = entry->make(ComponentContext::of(params, setup, sensor_model, landmarks), rng);
   }
   // Period k: the messages of period k - 1 (each fourth period those of k - 1 after those of k,
   // so one arrives late), then the own frame.
@@ -141,7 +134,8 @@ TEST_P(TeammateTrackerConformance, AllocatesNothingOnceWarmedUp) {
   EXPECT_EQ(g_allocations.load() - before, 0) << GetParam();
 }
 
-INSTANTIATE_TEST_SUITE_P(EveryRegisteredTracker, TeammateTrackerConformance, ::testing::ValuesIn(tracker_names()),
+INSTANTIATE_TEST_SUITE_P(EveryRegisteredTracker, TeammateTrackerConformance,
+                         ::testing::ValuesIn(component_names(teammate_trackers())),
                          [](const ::testing::TestParamInfo<std::string>& info) { return info.param; });
 
 }  // namespace
