@@ -92,22 +92,22 @@ if(WMSIM_PYTHON)
   add_subdirectory(python)
 endif()
 
-# `cmake --install build --prefix P`: the program, the world-model interface with the headers
-# it needs, the base, model and estimators libraries a plugin may build on (position-independent, so a
-# plugin's shared library can take them in), and a CMake package: find_package(wmsim) gives
-# wmsim::base, wmsim::model and wmsim::estimators (examples/cpp-plugin).
+# `cmake --install build --prefix P`: the program, the public headers (wmsim/, all a plugin sees)
+# and a CMake package: find_package(wmsim) gives wmsim::interface, those headers and nothing to
+# link (examples/cpp-plugin). A plugin never carries a copy of wmsim: what it uses of the
+# built-ins, wmsim builds for it (wmsim/world_model.hpp). The libraries are position-independent
+# for the Python module, a shared library that takes them in.
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 set_target_properties(wmsim_base wmsim_model wmsim_estimators PROPERTIES POSITION_INDEPENDENT_CODE ON)
-set_target_properties(wmsim_base PROPERTIES EXPORT_NAME base)
-set_target_properties(wmsim_model PROPERTIES EXPORT_NAME model)
-set_target_properties(wmsim_estimators PROPERTIES EXPORT_NAME estimators)
-set_target_properties(wmsim_options PROPERTIES EXPORT_NAME options)
+add_library(wmsim_interface INTERFACE)
+target_include_directories(wmsim_interface INTERFACE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(wmsim_interface INTERFACE cxx_std_20)
+set_target_properties(wmsim_interface PROPERTIES EXPORT_NAME interface)
 install(TARGETS wmsim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(TARGETS wmsim_options wmsim_base wmsim_model wmsim_estimators EXPORT wmsimTargets
-  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(DIRECTORY wmsim base model estimators DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/wmsim
-  FILES_MATCHING PATTERN "*.hpp")
+install(TARGETS wmsim_interface EXPORT wmsimTargets)
+install(DIRECTORY wmsim DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.hpp")
 install(EXPORT wmsimTargets NAMESPACE wmsim:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/wmsim)
 # `import wmsim` where Debian's python3 looks (PREFIX/lib/python3.11/dist-packages: on its path
 # for the prefix /usr/local; for another prefix, PYTHONPATH=PREFIX/lib/python3.11/dist-packages),

@@ -7,7 +7,7 @@
 
 #include "comms/delivery_queue.hpp"
 #include "comms/network.hpp"
-#include "model/messages.hpp"
+#include "wmsim/types.hpp"
 
 namespace wmsim {
 namespace {

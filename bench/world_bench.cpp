@@ -6,7 +6,7 @@
 
 #include <vector>
 
-#include "model/messages.hpp"
+#include "wmsim/types.hpp"
 #include "physics/world.hpp"
 #include "scenarios/scenario_io.hpp"
 #include "sensors/sensors.hpp"

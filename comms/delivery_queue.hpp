@@ -13,8 +13,7 @@
 #include "base/assert.hpp"
 #include "comms/link_chain.hpp"
 #include "comms/network.hpp"
-#include "model/messages.hpp"
-#include "base/time.hpp"
+#include "wmsim/types.hpp"
 
 namespace wmsim {
 

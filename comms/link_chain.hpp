@@ -5,7 +5,7 @@
 #include <limits>
 
 #include "base/rng.hpp"
-#include "base/time.hpp"
+#include "wmsim/types.hpp"
 
 namespace wmsim {
 

@@ -9,10 +9,9 @@
 
 #include "comms/link_chain.hpp"
 #include "comms/shifted_gamma.hpp"
-#include "model/messages.hpp"
+#include "wmsim/types.hpp"
 #include "model/params.hpp"
 #include "base/rng.hpp"
-#include "base/time.hpp"
 
 namespace wmsim {
 

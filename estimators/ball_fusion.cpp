@@ -60,9 +60,9 @@ class CiBall final : public BallTracker {
   bool full_covariance(std::array<double, 16>& P) const override { return kf_covariance(s_, P); }
   double process_noise() const override { return kf_.params().process_noise; }
   bool fuses_beliefs() const override { return true; }
-  void add_counters(WorldModelCounters& c) const override {
-    c.ball_used += used_ + fused_;
-    c.ball_stale_ignored += stale_ + rejected_;
+  void add_counters(Counters& c) const override {
+    add_count(c, "ball_used", used_ + fused_);
+    add_count(c, "ball_stale_ignored", stale_ + rejected_);
   }
 
  private:
@@ -105,7 +105,7 @@ class CiBall final : public BallTracker {
 
 }  // namespace
 
-const ComponentEntry<BallTracker> kCiBall{
+const BuiltinComponent<BallTracker> kCiBall{
     "ci_kf", "Kalman filter on the own sightings (vision noise) + covariance intersection of the teammates' estimates",
     [](const ComponentContext& c, Rng&) -> std::unique_ptr<BallTracker> { return std::make_unique<CiBall>(c); },
     [](const EstimatorParams&, int) { return 0.0; }, ""};

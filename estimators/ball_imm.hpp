@@ -13,7 +13,7 @@
 #include <Eigen/Core>
 
 #include "model/estimator_params.hpp"
-#include "base/time.hpp"
+#include "wmsim/types.hpp"
 #include "estimators/ball_kf.hpp"
 
 namespace wmsim {

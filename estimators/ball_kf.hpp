@@ -8,7 +8,7 @@
 
 #include "model/estimator_params.hpp"
 #include "base/geometry.hpp"
-#include "base/time.hpp"
+#include "wmsim/types.hpp"
 #include "estimators/ball_walls.hpp"
 
 namespace wmsim {

@@ -11,7 +11,7 @@
 
 #include "model/estimator_params.hpp"
 #include "base/rng.hpp"
-#include "base/time.hpp"
+#include "wmsim/types.hpp"
 #include "estimators/particles.hpp"
 #include "estimators/sensor_model.hpp"
 

@@ -39,9 +39,9 @@ class InOrderBall : public BallTracker {
     sighting(t, observer, ball_in_observer);
     ++used_;
   }
-  void add_counters(WorldModelCounters& c) const final {
-    c.ball_stale_ignored += stale_;
-    c.ball_used += used_;
+  void add_counters(Counters& c) const final {
+    add_count(c, "ball_stale_ignored", stale_);
+    add_count(c, "ball_used", used_);
   }
 
  protected:
@@ -147,11 +147,11 @@ class PfBall final : public InOrderBall {
 };
 
 template <class Stats>
-void add_buffer_stats(const Stats& s, WorldModelCounters& c) {
-  c.ball_late_inserted += s.late;
-  c.ball_late_dropped += s.dropped;
-  c.ball_replayed += s.replayed;
-  c.ball_used += s.accepted;
+void add_buffer_stats(const Stats& s, Counters& c) {
+  add_count(c, "ball_late_inserted", s.late);
+  add_count(c, "ball_late_dropped", s.dropped);
+  add_count(c, "ball_replayed", s.replayed);
+  add_count(c, "ball_used", s.accepted);
 }
 
 // OOSM-PF: the particle filter over the lag buffer; with `optional`, the looks that did not see
@@ -186,7 +186,7 @@ class OosmPfBall final : public BallTracker {
     const BallPf::State& s = buffer_.latest();
     if (s.initialized) append_cloud(ParticleSample::kBall, s.x, s.y, out);
   }
-  void add_counters(WorldModelCounters& c) const override { add_buffer_stats(buffer_.stats(), c); }
+  void add_counters(Counters& c) const override { add_buffer_stats(buffer_.stats(), c); }
 
  private:
   // Slots with particle arrays of full size, so the history never allocates while running.
@@ -235,7 +235,7 @@ class OosmKfBall final : public BallTracker {
   ObjectEstimate estimate(bool cov) const override { return from_kf(buffer_.latest(), cov); }
   bool full_covariance(std::array<double, 16>& P) const override { return kf_covariance(buffer_.latest(), P); }
   double process_noise() const override { return kf_.params().process_noise; }
-  void add_counters(WorldModelCounters& c) const override { add_buffer_stats(buffer_.stats(), c); }
+  void add_counters(Counters& c) const override { add_buffer_stats(buffer_.stats(), c); }
 
  private:
   BallKf kf_;
@@ -264,7 +264,7 @@ class OosmKfVisionBall final : public BallTracker {
   ObjectEstimate estimate(bool cov) const override { return from_kf(buffer_.latest(), cov); }
   bool full_covariance(std::array<double, 16>& P) const override { return kf_covariance(buffer_.latest(), P); }
   double process_noise() const override { return kf_.params().process_noise; }
-  void add_counters(WorldModelCounters& c) const override { add_buffer_stats(buffer_.stats(), c); }
+  void add_counters(Counters& c) const override { add_buffer_stats(buffer_.stats(), c); }
 
  private:
   BallKf kf_;
@@ -302,10 +302,10 @@ class OosmKfRetrodictionBall final : public BallTracker {
   ObjectEstimate estimate(bool cov) const override { return from_kf(state_.kf, cov); }
   bool full_covariance(std::array<double, 16>& P) const override { return kf_covariance(state_.kf, P); }
   double process_noise() const override { return filter_.params().process_noise; }
-  void add_counters(WorldModelCounters& c) const override {
-    c.ball_used += used_;
-    c.ball_late_inserted += late_;
-    c.ball_late_dropped += dropped_;
+  void add_counters(Counters& c) const override {
+    add_count(c, "ball_used", used_);
+    add_count(c, "ball_late_inserted", late_);
+    add_count(c, "ball_late_dropped", dropped_);
   }
 
  private:
@@ -337,7 +337,7 @@ class OosmImmBall final : public BallTracker {
   bool full_covariance(std::array<double, 16>& P) const override { return kf_covariance(buffer_.latest().combined, P); }
   // The report-time prediction takes the modes' q weighted by the stationary mode probabilities.
   double process_noise() const override { return q_; }
-  void add_counters(WorldModelCounters& c) const override { add_buffer_stats(buffer_.stats(), c); }
+  void add_counters(Counters& c) const override { add_buffer_stats(buffer_.stats(), c); }
 
  private:
   static double mixture_q(const BallImmParams& p) {
@@ -360,65 +360,65 @@ double no_bytes(const EstimatorParams&, int) { return 0.0; }
 
 }  // namespace
 
-const ComponentEntry<BallTracker> kRawBall{
+const BuiltinComponent<BallTracker> kRawBall{
     "raw", "the newest sighting; velocity from the one before",
     [](const ComponentContext& c, Rng&) -> std::unique_ptr<BallTracker> { return std::make_unique<RawBall>(c); },
     no_bytes, ""};
-const ComponentEntry<BallTracker> kKfBall{
+const BuiltinComponent<BallTracker> kKfBall{
     "kf", "Kalman filter, white-noise acceleration, data in order",
     [](const ComponentContext& c, Rng&) -> std::unique_ptr<BallTracker> { return std::make_unique<KfBall>(c); },
     no_bytes, ""};
-const ComponentEntry<BallTracker> kPfBall{"pf", "particle filter, data in order",
-                                          [](const ComponentContext& c, Rng& rng) -> std::unique_ptr<BallTracker> {
-                                            return std::make_unique<PfBall>(c, rng);
-                                          },
-                                          pf_bytes, "estimators.ball_pf.particles"};
-const ComponentEntry<BallTracker> kOosmPfBall{"oosm_pf", "particle filter with out-of-sequence replay of late data",
-                                              [](const ComponentContext& c, Rng& rng) -> std::unique_ptr<BallTracker> {
-                                                return std::make_unique<OosmPfBall>(c, rng, false);
-                                              },
-                                              oosm_pf_bytes,
-                                              "estimators.ball_pf.particles x estimators.history.max_count"};
-const ComponentEntry<BallTracker> kOosmPfOptionalBall{
+const BuiltinComponent<BallTracker> kPfBall{"pf", "particle filter, data in order",
+                                            [](const ComponentContext& c, Rng& rng) -> std::unique_ptr<BallTracker> {
+                                              return std::make_unique<PfBall>(c, rng);
+                                            },
+                                            pf_bytes, "estimators.ball_pf.particles"};
+const BuiltinComponent<BallTracker> kOosmPfBall{
+    "oosm_pf", "particle filter with out-of-sequence replay of late data",
+    [](const ComponentContext& c, Rng& rng) -> std::unique_ptr<BallTracker> {
+      return std::make_unique<OosmPfBall>(c, rng, false);
+    },
+    oosm_pf_bytes, "estimators.ball_pf.particles x estimators.history.max_count"};
+const BuiltinComponent<BallTracker> kOosmPfOptionalBall{
     "oosm_pf_optional", "oosm_pf with negative information when the ball is not seen",
     [](const ComponentContext& c, Rng& rng) -> std::unique_ptr<BallTracker> {
       return std::make_unique<OosmPfBall>(c, rng, true);
     },
     oosm_pf_bytes, "estimators.ball_pf.particles x estimators.history.max_count"};
-const ComponentEntry<BallTracker> kOosmPfOcclusionBall{
+const BuiltinComponent<BallTracker> kOosmPfOcclusionBall{
     "oosm_pf_occlusion",
     "oosm_pf_optional whose negative information spares the particles a robot hides from the observer",
     [](const ComponentContext& c, Rng& rng) -> std::unique_ptr<BallTracker> {
       return std::make_unique<OosmPfBall>(c, rng, true, true);
     },
     oosm_pf_bytes, "estimators.ball_pf.particles x estimators.history.max_count"};
-const ComponentEntry<BallTracker> kOosmKfBall{"oosm_kf", "Kalman filter with out-of-sequence replay of late data",
-                                              [](const ComponentContext& c, Rng&) -> std::unique_ptr<BallTracker> {
-                                                return std::make_unique<OosmKfBall>(c, false);
-                                              },
-                                              no_bytes, ""};
-const ComponentEntry<BallTracker> kOosmKfCombinedBall{
+const BuiltinComponent<BallTracker> kOosmKfBall{"oosm_kf", "Kalman filter with out-of-sequence replay of late data",
+                                                [](const ComponentContext& c, Rng&) -> std::unique_ptr<BallTracker> {
+                                                  return std::make_unique<OosmKfBall>(c, false);
+                                                },
+                                                no_bytes, ""};
+const BuiltinComponent<BallTracker> kOosmKfCombinedBall{
     "oosm_kf_combined", "oosm_kf with sightings of the same time averaged",
     [](const ComponentContext& c, Rng&) -> std::unique_ptr<BallTracker> {
       return std::make_unique<OosmKfBall>(c, true);
     },
     no_bytes, ""};
 
-const ComponentEntry<BallTracker> kOosmKfVisionBall{
+const BuiltinComponent<BallTracker> kOosmKfVisionBall{
     "oosm_kf_vision", "oosm_kf with each sighting's vision noise (along/across the line of sight, by distance) as R",
     [](const ComponentContext& c, Rng&) -> std::unique_ptr<BallTracker> {
       return std::make_unique<OosmKfVisionBall>(c);
     },
     no_bytes, ""};
 
-const ComponentEntry<BallTracker> kOosmKfRetrodictionBall{
+const BuiltinComponent<BallTracker> kOosmKfRetrodictionBall{
     "oosm_kf_retrodiction", "oosm_kf_vision with late data applied in one step by retrodiction (Bar-Shalom A1)",
     [](const ComponentContext& c, Rng&) -> std::unique_ptr<BallTracker> {
       return std::make_unique<OosmKfRetrodictionBall>(c);
     },
     no_bytes, ""};
 
-const ComponentEntry<BallTracker> kOosmImmBall{
+const BuiltinComponent<BallTracker> kOosmImmBall{
     "oosm_imm", "two-mode (rolling, kicked) IMM Kalman filter, vision noise, out-of-sequence replay",
     [](const ComponentContext& c, Rng&) -> std::unique_ptr<BallTracker> { return std::make_unique<OosmImmBall>(c); },
     no_bytes, ""};

@@ -14,15 +14,17 @@
 namespace wmsim::builtin {
 
 // estimators/localizers.cpp
-extern const ComponentEntry<Localizer> kNaiveLocalizer, kPosePfLocalizer, kPoseTwistPfLocalizer,
+extern const BuiltinComponent<Localizer> kNaiveLocalizer, kPosePfLocalizer, kPoseTwistPfLocalizer,
     kPoseTwistPfKldLocalizer, kPoseTwistEkfLocalizer;
 // estimators/ball_trackers.cpp
-extern const ComponentEntry<BallTracker> kRawBall, kKfBall, kPfBall, kOosmPfBall, kOosmPfOptionalBall, kOosmKfBall,
+extern const BuiltinComponent<BallTracker> kRawBall, kKfBall, kPfBall, kOosmPfBall, kOosmPfOptionalBall, kOosmKfBall,
     kOosmKfCombinedBall, kOosmPfOcclusionBall, kOosmKfVisionBall, kOosmKfRetrodictionBall, kOosmImmBall;
 // estimators/ball_fusion.cpp
-extern const ComponentEntry<BallTracker> kCiBall;
+extern const BuiltinComponent<BallTracker> kCiBall;
 // estimators/teammate_trackers.cpp
-extern const ComponentEntry<TeammateTracker> kRawTeammates, kVisionPfTeammates;
+extern const BuiltinComponent<TeammateTracker> kRawTeammates, kVisionPfTeammates;
+// estimators/opponent_tracker.cpp
+extern const BuiltinComponent<OpponentTracker> kGnnOpponents, kNoOpponents;
 
 // The Kalman filter's P, state order (x, vx, y, vy).
 inline ObjectEstimate from_kf(const BallKf::State& s, bool with_covariance) {

@@ -19,7 +19,7 @@
 #include "base/assert.hpp"
 
 #include "model/estimator_params.hpp"
-#include "base/time.hpp"
+#include "wmsim/types.hpp"
 
 namespace wmsim {
 

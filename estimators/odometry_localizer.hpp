@@ -4,21 +4,13 @@
 // derived from successive poses.
 
 #include "base/geometry.hpp"
-#include "model/messages.hpp"
-#include "base/time.hpp"
+#include "wmsim/types.hpp"
 
 namespace wmsim {
 
 // The constant twist that moves a body by `delta` (in its frame at the start) in d > 0 seconds:
 // the exact inverse of twist_displacement (docs/thesis.md §4, thesis eq. II.1).
 Twist2 twist_from_displacement(const Pose2& delta, double d);
-
-// An own pose and twist estimate at time t.
-struct SelfEstimate {
-  Pose2 pose;
-  Twist2 twist;
-  TimeNs t = 0;
-};
 
 class OdometryLocalizer {
  public:

@@ -192,12 +192,12 @@ void GnnOpponentTracker::report(TimeNs now, bool predict, bool with_covariance, 
   }
 }
 
-void GnnOpponentTracker::add_counters(WorldModelCounters& c) const {
-  c.opponent_sightings += counters_.opponent_sightings;
-  c.opponent_late += counters_.opponent_late;
-  c.opponent_late_dropped += counters_.opponent_late_dropped;
-  c.opponent_tracks_born += counters_.opponent_tracks_born;
-  c.opponent_tracks_confirmed += counters_.opponent_tracks_confirmed;
+void GnnOpponentTracker::add_counters(Counters& c) const {
+  add_count(c, "opponent_sightings", counters_.opponent_sightings);
+  add_count(c, "opponent_late", counters_.opponent_late);
+  add_count(c, "opponent_late_dropped", counters_.opponent_late_dropped);
+  add_count(c, "opponent_tracks_born", counters_.opponent_tracks_born);
+  add_count(c, "opponent_tracks_confirmed", counters_.opponent_tracks_confirmed);
 }
 
 // ---- The registry -------------------------------------------------------------------------------
@@ -211,43 +211,24 @@ class NoOpponents final : public OpponentTracker {
   void report(TimeNs, bool, bool, std::vector<OpponentTrack>& out) const override { out.clear(); }
 };
 
-std::vector<OpponentTrackerRegistration>& registry() {
-  static std::vector<OpponentTrackerRegistration> r = {
-      {"gnn",
-       "constant-velocity Kalman tracks, global nearest-neighbour assignment, M-of-N confirmation, retrodicted late "
-       "sightings",
-       [](const OpponentTrackerContext& c) -> std::unique_ptr<OpponentTracker> {
-         return std::make_unique<GnnOpponentTracker>(c.params.opponent_tracker, c.params.sensor_model,
-                                                     c.setup.robot_radius);
-       }},
-      {"none", "tracks no opponents",
-       [](const OpponentTrackerContext&) -> std::unique_ptr<OpponentTracker> {
-         return std::make_unique<NoOpponents>();
-       }},
-  };
-  return r;
-}
-
 }  // namespace
 
-const std::vector<OpponentTrackerRegistration>& opponent_trackers() { return registry(); }
+namespace builtin {
 
-const OpponentTrackerRegistration* find_opponent_tracker(std::string_view name) {
-  for (const auto& r : registry())
-    if (r.name == name) return &r;
-  return nullptr;
-}
+const BuiltinComponent<OpponentTracker> kGnnOpponents{
+    "gnn",
+    "constant-velocity Kalman tracks, global nearest-neighbour assignment, M-of-N confirmation, retrodicted late "
+    "sightings",
+    [](const ComponentContext& c, Rng&) -> std::unique_ptr<OpponentTracker> {
+      return std::make_unique<GnnOpponentTracker>(c.params.opponent_tracker, c.params.sensor_model,
+                                                  c.setup.robot_radius);
+    },
+    nullptr, ""};
+const BuiltinComponent<OpponentTracker> kNoOpponents{
+    "none", "tracks no opponents",
+    [](const ComponentContext&, Rng&) -> std::unique_ptr<OpponentTracker> { return std::make_unique<NoOpponents>(); },
+    nullptr, ""};
 
-void register_opponent_tracker(OpponentTrackerRegistration registration) {
-  if (!is_name_part(registration.name) || registration.name.size() > 32) {
-    throw InputError("opponent tracker '" + registration.name +
-                     "': not allowed; allowed: 1 to 32 letters, digits or '_'");
-  }
-  if (find_opponent_tracker(registration.name)) {
-    throw InputError("opponent tracker '" + registration.name + "' is registered already");
-  }
-  if (!registration.make) throw InputError("opponent tracker " + registration.name + ": no factory");
-  registry().push_back(std::move(registration));
-}
+}  // namespace builtin
 
 }  // namespace wmsim

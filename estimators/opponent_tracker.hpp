@@ -34,7 +34,7 @@
 #include "base/assignment.hpp"
 #include "estimators/ball_retrodiction.hpp"
 #include "estimators/sensor_model.hpp"
-#include "wmsim/world_model.hpp"
+#include "wmsim/components.hpp"
 
 namespace wmsim {
 
@@ -44,7 +44,7 @@ class GnnOpponentTracker final : public OpponentTracker {
 
   void look(TimeNs t, const Pose2& observer, const std::vector<Vec2>& sightings_in_observer, bool own) override;
   void report(TimeNs now, bool predict, bool with_covariance, std::vector<OpponentTrack>& out) const override;
-  void add_counters(WorldModelCounters& c) const override;
+  void add_counters(Counters& c) const override;
 
   // Every track, tentative ones too (tests).
   struct Track {
@@ -83,13 +83,10 @@ class GnnOpponentTracker final : public OpponentTracker {
   std::vector<int> track_to_sighting_;
   std::vector<char> taken_;
   AssignmentSolver solver_;
-  WorldModelCounters counters_;
+  struct {
+    std::uint64_t opponent_sightings = 0, opponent_late = 0, opponent_late_dropped = 0, opponent_tracks_born = 0,
+                  opponent_tracks_confirmed = 0;
+  } counters_;
 };
-
-// The registry of opponent trackers (estimators.opponents): gnn and none, then the plugins'.
-const std::vector<OpponentTrackerRegistration>& opponent_trackers();
-const OpponentTrackerRegistration* find_opponent_tracker(std::string_view name);
-// Adds a plugin's tracker; InputError for a name that is taken or not letters, digits or '_'.
-void register_opponent_tracker(OpponentTrackerRegistration registration);
 
 }  // namespace wmsim

@@ -19,7 +19,7 @@
 #include <Eigen/Dense>
 
 #include "model/estimator_params.hpp"
-#include "model/messages.hpp"
+#include "wmsim/types.hpp"
 #include "estimators/landmark_model.hpp"
 #include "estimators/odometry_localizer.hpp"
 #include "estimators/sensor_model.hpp"

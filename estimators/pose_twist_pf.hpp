@@ -17,7 +17,7 @@
 #include <vector>
 
 #include "model/estimator_params.hpp"
-#include "model/messages.hpp"
+#include "wmsim/types.hpp"
 #include "base/rng.hpp"
 #include "estimators/landmark_model.hpp"
 #include "estimators/odometry_localizer.hpp"

@@ -39,7 +39,7 @@ class RawTeammates final : public TeammateTracker {
     }
     return r.valid;
   }
-  void add_counters(WorldModelCounters& c) const override { c.teammate_stale_ignored += stale_; }
+  void add_counters(Counters& c) const override { add_count(c, "teammate_stale_ignored", stale_); }
 
  private:
   // A teammate's own broadcast motion.
@@ -149,14 +149,14 @@ class VisionPfTeammates final : public TeammateTracker {
     }
   }
 
-  void add_counters(WorldModelCounters& c) const override {
+  void add_counters(Counters& c) const override {
     for (const auto& b : buffers_) {
-      c.teammate_late_inserted += b.stats().late;
-      c.teammate_late_dropped += b.stats().dropped;
-      c.teammate_replayed += b.stats().replayed;
+      add_count(c, "teammate_late_inserted", b.stats().late);
+      add_count(c, "teammate_late_dropped", b.stats().dropped);
+      add_count(c, "teammate_replayed", b.stats().replayed);
     }
-    c.sightings_assigned += assigned_;
-    c.sightings_unassigned += unassigned_;
+    add_count(c, "sightings_assigned", assigned_);
+    add_count(c, "sightings_unassigned", unassigned_);
   }
 
  private:
@@ -183,14 +183,14 @@ class VisionPfTeammates final : public TeammateTracker {
 
 }  // namespace
 
-const ComponentEntry<TeammateTracker> kRawTeammates{
+const BuiltinComponent<TeammateTracker> kRawTeammates{
     "raw", "each teammate as it last broadcast itself",
     [](const ComponentContext& c, Rng&) -> std::unique_ptr<TeammateTracker> {
       return std::make_unique<RawTeammates>(c);
     },
     [](const EstimatorParams&, int) { return 0.0; }, ""};
 
-const ComponentEntry<TeammateTracker> kVisionPfTeammates{
+const BuiltinComponent<TeammateTracker> kVisionPfTeammates{
     "vision_pf", "a particle filter per teammate, corrected by the own unlabeled sightings",
     [](const ComponentContext& c, Rng& rng) -> std::unique_ptr<TeammateTracker> {
       return std::make_unique<VisionPfTeammates>(c, rng);

@@ -74,11 +74,9 @@ Components resolve_components(const EstimatorParams& p) {
   check_component(localizers(), "estimators.localization", c.localization);
   check_component(ball_trackers(), "estimators.ball", c.ball);
   check_component(teammate_trackers(), "estimators.teammates", c.teammates);
-  if (!find_opponent_tracker(c.opponents)) {
-    std::vector<std::string> names;
-    for (const auto& r : opponent_trackers()) names.push_back(r.name);
+  if (!find_component(opponent_trackers(), c.opponents)) {
     throw InputError("estimators.opponents: '" + c.opponents + "' is not allowed; allowed: " +
-                     Choices(std::move(names)).describe() + " (a plugin's tracker needs its plugin: --plugin PATH.so)");
+                     names_of(opponent_trackers(), false) + " (a plugin's tracker needs its plugin: --plugin PATH.so)");
   }
   return c;
 }
@@ -93,6 +91,7 @@ std::vector<MemoryCost> world_model_memory(const EstimatorParams& p, int n_robot
   const Components c = resolve_components(p);
   std::vector<MemoryCost> out;
   const auto add = [&](const auto* entry) {
+    if (!entry->memory) return;  // a plugin's component: its own business
     const double bytes = entry->memory(p, n_robots);
     if (bytes > 0) out.push_back({std::string(entry->memory_keys), bytes});
   };
@@ -144,15 +143,15 @@ void validate(const EstimatorParams& params, std::string_view path) {
 
 namespace {
 
-std::vector<WorldModelRegistration>& world_models() {
-  static std::vector<WorldModelRegistration> r = [] {
-    std::vector<WorldModelRegistration> builtins;
+std::unique_ptr<WorldModelInterface> make_composed(const EstimatorParams& params, const WorldModelSetup& setup) {
+  return std::make_unique<WorldModel>(params, setup);
+}
+
+std::vector<WorldModelEntry>& world_models() {
+  static std::vector<WorldModelEntry> r = [] {
+    std::vector<WorldModelEntry> builtins;
     for (const VariantPreset& v : variant_presets()) {
-      if (v.localization.empty()) continue;
-      builtins.push_back(
-          {v.name, v.description, [](const WorldModelContext& c) -> std::unique_ptr<WorldModelInterface> {
-             return std::make_unique<WorldModel>(c.params, c.setup);
-           }});
+      if (!v.localization.empty()) builtins.push_back({v.name, v.description, make_composed});
     }
     return builtins;
   }();
@@ -165,18 +164,56 @@ void register_world_model(WorldModelRegistration registration) {
   world_models();  // the built-ins first
   if (!registration.make) throw InputError("world model " + registration.name + ": no factory");
   register_variant({registration.name, "", "", "", true, registration.description, false});
-  world_models().push_back(std::move(registration));
+  WorldModelEntry entry{registration.name, registration.description, {}, std::move(registration.check_params)};
+  entry.make = [make = std::move(registration.make), name = registration.name](const EstimatorParams& params,
+                                                                               const WorldModelSetup& setup) {
+    // The context owns nothing; make_variant keeps copies, so a model may call it at any time.
+    const WorldModelContext context{setup, params.sensor_model, params.plugin_params_of(name), name,
+                                    [params, setup](const std::string& variant) {
+                                      EstimatorParams p = params;
+                                      p.variant = variant;
+                                      return make_world_model(p, setup);
+                                    }};
+    return make(context);
+  };
+  world_models().push_back(std::move(entry));
 }
 
-const WorldModelRegistration* find_world_model(std::string_view name) {
-  for (const WorldModelRegistration& r : world_models())
+void register_variant_line(const VariantRegistration& line) {
+  world_models();  // the built-ins first
+  const VariantPreset* like = find_variant(line.like);
+  if (!like || !like->builtin || like->localization.empty()) {
+    std::vector<std::string> builtins;
+    for (const VariantPreset& v : variant_presets())
+      if (v.builtin) builtins.push_back(v.name);
+    throw InputError("variant " + line.name + ": like '" + line.like +
+                     "' is not allowed; allowed: a built-in variant, " + Choices(std::move(builtins)).describe());
+  }
+  VariantPreset preset = *like;
+  preset.name = line.name;
+  preset.description = line.description;
+  preset.builtin = false;
+  preset.thesis = false;
+  if (!line.localization.empty()) preset.localization = line.localization;
+  if (!line.ball.empty()) preset.ball = line.ball;
+  if (!line.teammates.empty()) preset.teammates = line.teammates;
+  const std::string where = "variant " + line.name;
+  check_component(localizers(), where + ": localization", preset.localization);
+  check_component(ball_trackers(), where + ": ball", preset.ball);
+  check_component(teammate_trackers(), where + ": teammates", preset.teammates);
+  register_variant(preset);
+  world_models().push_back({line.name, line.description, make_composed});
+}
+
+const WorldModelEntry* find_world_model(std::string_view name) {
+  for (const WorldModelEntry& r : world_models())
     if (r.name == name) return &r;
   return nullptr;
 }
 
 std::unique_ptr<WorldModelInterface> make_world_model(const EstimatorParams& params, const WorldModelSetup& setup) {
-  for (const WorldModelRegistration& r : world_models()) {
-    if (r.name == params.variant) return r.make(WorldModelContext{setup, params, r.name});
+  for (const WorldModelEntry& r : world_models()) {
+    if (r.name == params.variant) return r.make(params, setup);
   }
   make_components(params.variant);  // the error naming the variants there are
   throw InputError("estimators.variant: '" + params.variant + "' has no world model");
@@ -238,13 +275,14 @@ struct WorldModel::Impl {
         landmarks(sensor_model, s.landmarks, s.field_half_extent_walls),
         loc_rng(s.seed, stream_name(s.self, "localization")),
         ball_rng(s.seed, stream_name(s.self, "ball")),
-        mates_rng(s.seed, stream_name(s.self, "teammates")) {
+        mates_rng(s.seed, stream_name(s.self, "teammates")),
+        opponents_rng(s.seed, stream_name(s.self, "opponents")) {
     const ComponentContext context = ComponentContext::of(params, setup, sensor_model, landmarks, comp.ball_walls);
     ball_walls = context.walls();
     localizer = find_component(localizers(), comp.localization)->make(context, loc_rng);
     ball = find_component(ball_trackers(), comp.ball)->make(context, ball_rng);
     mates = find_component(teammate_trackers(), comp.teammates)->make(context, mates_rng);
-    opponents = find_opponent_tracker(comp.opponents)->make(OpponentTrackerContext{setup, params});
+    opponents = find_component(opponent_trackers(), comp.opponents)->make(context, opponents_rng);
     self.pose = s.initial_pose;
   }
 
@@ -290,14 +328,14 @@ struct WorldModel::Impl {
   std::vector<Vec2> occluders;
   SensorModel sensor_model;
   LandmarkModel landmarks;
-  Rng loc_rng, ball_rng, mates_rng;
+  Rng loc_rng, ball_rng, mates_rng, opponents_rng;
   std::unique_ptr<Localizer> localizer;
   std::unique_ptr<BallTracker> ball;
   std::unique_ptr<TeammateTracker> mates;
   std::unique_ptr<OpponentTracker> opponents;
   SelfEstimate self;
   bool has_frame = false;
-  WorldModelCounters counters;
+  std::uint64_t frames = 0, messages = 0, messages_ignored = 0;
 };
 
 WorldModel::WorldModel(const EstimatorParams& params, const WorldModelSetup& setup) {
@@ -319,7 +357,7 @@ void WorldModel::on_sensor_frame(const SensorFrame& frame, TeammateMessage& broa
   if (m.has_frame && frame.t <= m.self.t) {
     throw std::logic_error("WorldModel::on_sensor_frame: sensor stamps must increase");
   }
-  ++m.counters.frames;
+  ++m.frames;
   m.localize(frame);
   m.give_occluders(m.setup.self, false);
   m.ball->take(frame.t, m.self.pose, frame.ball_seen, frame.ball);
@@ -345,9 +383,9 @@ void WorldModel::on_sensor_frame(const SensorFrame& frame, TeammateMessage& broa
 
 void WorldModel::on_message(const TeammateMessage& message) {
   Impl& m = *impl_;
-  ++m.counters.messages;
+  ++m.messages;
   if (message.sender == m.setup.self || message.sender < 0 || message.sender >= m.setup.n_robots) {
-    ++m.counters.messages_ignored;
+    ++m.messages_ignored;
     return;
   }
   m.mates->message(message);
@@ -356,10 +394,10 @@ void WorldModel::on_message(const TeammateMessage& message) {
   m.opponents->look(message.stamp, message.pose, message.opponents, false);
 }
 
-void WorldModel::report(TimeNs now, Report& out) {
+void WorldModel::report(TimeNs now, bool with_covariance, Report& out) {
   const Impl& m = *impl_;
   out.self = m.robot_estimate(m.self.pose, m.self.twist, m.self.t, m.has_frame, now);
-  if (m.has_frame && out.want_covariance) {
+  if (m.has_frame && with_covariance) {
     out.self.has_covariance = true;
     out.self.covariance = m.localizer->covariance();
   }
@@ -374,9 +412,9 @@ void WorldModel::report(TimeNs now, Report& out) {
     Twist2 twist;
     TimeNs t = 0;
     Covariance cov;
-    const bool valid = m.mates->estimate(j, pose, twist, t, out.want_covariance ? &cov : nullptr);
+    const bool valid = m.mates->estimate(j, pose, twist, t, with_covariance ? &cov : nullptr);
     e = m.robot_estimate(pose, twist, t, valid, now);
-    e.has_covariance = valid && out.want_covariance;
+    e.has_covariance = valid && with_covariance;
     e.covariance = cov;
     if (e.has_covariance && m.comp.time_compensation && now > t) {
       const TeammatePfParams& tp = m.params.teammate_pf;
@@ -384,8 +422,8 @@ void WorldModel::report(TimeNs now, Report& out) {
                                tp.angular_acceleration_sigma);
     }
   }
-  m.opponents->report(now, m.comp.time_compensation, out.want_covariance, out.opponents);
-  out.ball = m.ball->estimate(out.want_covariance);
+  m.opponents->report(now, m.comp.time_compensation, with_covariance, out.opponents);
+  out.ball = m.ball->estimate(with_covariance);
   // Constant velocity from the data time to now (docs/thesis.md §4), the covariance with it.
   if (out.ball.valid && m.comp.time_compensation && now > out.ball.data_t) {
     const double dt = to_seconds(now - out.ball.data_t);
@@ -417,13 +455,15 @@ void WorldModel::particles(std::vector<ParticleSample>& out) const {
   m.mates->particles(out);
 }
 
-WorldModelCounters WorldModel::counters() const {
+void WorldModel::add_counters(Counters& c) const {
   const Impl& m = *impl_;
-  WorldModelCounters c = m.counters;
+  add_count(c, "frames", m.frames);
+  add_count(c, "messages", m.messages);
+  add_count(c, "messages_ignored", m.messages_ignored);
+  m.localizer->add_counters(c);
   m.ball->add_counters(c);
   m.mates->add_counters(c);
   m.opponents->add_counters(c);
-  return c;
 }
 
 RobotId WorldModel::self() const { return impl_->setup.self; }

@@ -5,6 +5,7 @@
 // EstimatorParams may override single components and every filter parameter.
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -12,8 +13,7 @@
 
 #include "model/estimator_params.hpp"
 #include "base/geometry.hpp"
-#include "model/messages.hpp"
-#include "base/time.hpp"
+#include "wmsim/types.hpp"
 #include "wmsim/world_model.hpp"
 
 namespace wmsim {
@@ -51,12 +51,25 @@ std::vector<MemoryCost> world_model_memory(const EstimatorParams& params, int n_
 // allowed, for anything the world model cannot run with.
 void validate(const EstimatorParams& params, std::string_view path = "estimators");
 
+// A registered world model: how to make it from the scenario's estimators.* and the robot's setup.
+struct WorldModelEntry {
+  std::string name;
+  std::string description;
+  std::function<std::unique_ptr<WorldModelInterface>(const EstimatorParams&, const WorldModelSetup&)> make;
+  PluginParamCheck check_params = {};  ///< a plugin's check of its plugins.NAME section
+};
+
 // The registry of world models by variant name, built-in and from plugins alike: every built-in
 // variant (model/variants.hpp) is registered as a WorldModel of its components; a plugin's
-// registration adds its name to the variants. InputError for a name taken or not allowed.
+// registration adds its name to the variants, its factory given a WorldModelContext (whose
+// make_variant builds any registered variant). InputError for a name taken or not allowed.
 void register_world_model(WorldModelRegistration registration);
-// The registration of variant `name` (built-in or a plugin's), or nullptr.
-const WorldModelRegistration* find_world_model(std::string_view name);
+// A variant line (wmsim/world_model.hpp): a new variant composed of registered components, made
+// as the built-in WorldModel. InputError for a name taken or not allowed, a `like` that is no
+// built-in variant, or a component that is not registered.
+void register_variant_line(const VariantRegistration& line);
+// The world model of variant `name` (built-in or a plugin's), or nullptr.
+const WorldModelEntry* find_world_model(std::string_view name);
 // The world model of params.variant for one robot; InputError for an unknown variant.
 std::unique_ptr<WorldModelInterface> make_world_model(const EstimatorParams& params, const WorldModelSetup& setup);
 // Whether the variant is a composition of registered components (the built-ins) rather than a
@@ -82,7 +95,7 @@ class WorldModel final : public WorldModelInterface {
   void on_message(const TeammateMessage& message) override;
   // Every object's estimate at `now` (time-compensated where the variant does it). `out` keeps
   // its capacity between calls.
-  void report(TimeNs now, Report& out) override;
+  void report(TimeNs now, bool with_covariance, Report& out) override;
 
   // Replaces `out` (keeping its capacity) by the current particles of every particle filter of
   // the variant: the own localization (pose PF or pose + twist PF), the ball (PF or OOSM-PF: the
@@ -92,7 +105,7 @@ class WorldModel final : public WorldModelInterface {
   // raw, Kalman) contribute nothing, so the naive variant O gives an empty list.
   void particles(std::vector<ParticleSample>& out) const override;
 
-  WorldModelCounters counters() const override;
+  void add_counters(Counters& out) const override;
   RobotId self() const;
 
  private:

@@ -21,9 +21,8 @@
 
 #include "base/csv.hpp"
 #include "base/geometry.hpp"
-#include "model/messages.hpp"
+#include "wmsim/types.hpp"
 #include "model/params.hpp"
-#include "base/time.hpp"
 #include "eval/consistency.hpp"
 #include "eval/gospa.hpp"
 #include "eval/samples.hpp"

@@ -433,7 +433,7 @@ class Exporter {
            buf_.clear();
            j_.raw("{\"timestamp\":").time(t).raw(",\"observer\":").str(names_[o]).raw(",\"tracks\":[");
            for (std::size_t k = r.begin; k < r.end; ++k) {
-             const replay::OpponentTrack& tr = rec_.opponent_tracks[k];
+             const replay::RecordedOpponentTrack& tr = rec_.opponent_tracks[k];
              j_.raw(k > r.begin ? ",{\"id\":" : "{\"id\":").integer(static_cast<std::uint64_t>(tr.id));
              j_.raw(",\"x\":")
                  .num(tr.p.x)
@@ -530,7 +530,7 @@ class Exporter {
         const replay::OpponentReport* before = nullptr;
         if (const replay::OpponentReport* now = report_at(o, time, &before)) {
           for (std::size_t k = now->begin; k < now->end; ++k) {
-            const replay::OpponentTrack& tr = rec_.opponent_tracks[k];
+            const replay::RecordedOpponentTrack& tr = rec_.opponent_tracks[k];
             parts_.clear();
             const double r = s_.opponents.radius;
             cylinder(parts_.cylinders, tr.p.x, tr.p.y, 0.2, 0, 2 * r, 2 * r, 0.4, with_alpha(team_color(o), 0.35));

@@ -17,25 +17,8 @@
 
 namespace wmsim {
 
-// What the estimators assume about the sensors; defaults are the simulator's values (docs/thesis.md §2).
-struct SensorModelParams {
-  double vision_variance_along = 0.0036;   ///< m^2 per m of distance, along the line of sight
-  double vision_variance_across = 0.0009;  ///< m^2 per m of distance, across it
-  // Keeps an object at (almost) zero distance from getting a zero variance; 1 mm^2 is far below
-  // the variance at any distance that occurs (0.0009 m^2 at 1 m).
-  double vision_variance_floor = 1e-6;        ///< m^2, added along and across
-  double vision_range = 4.0;                  ///< m
-  double field_of_view = 2.0 * kPi;           ///< rad, centred on the robot's heading (2 pi: all round)
-  double odometry_variance_per_metre = 0.02;  ///< m^2 per m of displacement, on dx and dy
-  double odometry_variance_per_radian =
-      0.02;  ///< rad^2 per rad of rotation, on dtheta (the thesis is silent: the same factor)
-  // Added to every odometry component. A component with no motion reads exactly (docs/thesis.md §2: the
-  // variance is proportional to the true motion), which at face value makes the odometry
-  // likelihood so sharp that the pose + twist filter is starved of particles. The floor is measured
-  // in docs/performance.md.
-  double odometry_variance_floor = 1e-3;  ///< m^2 (rad^2)
-  double compass_sigma = 0.05;            ///< rad
-
+// The estimators' assumed sensor model (wmsim/types.hpp) with its scenario keys.
+struct SensorModelParams : AssumedSensorModel {
   template <class S, class V>
   static void fields(S& s, V& v) {
     v("vision_variance_along", s.vision_variance_along,
@@ -452,8 +435,6 @@ struct OpponentTrackerParams {
 
 // A plugin's own parameters (the scenario's section plugins.NAME, NAME the variant or opponent
 // tracker a plugin registers): key -> value as YAML text (a number, a word, a flow list).
-using PluginParams = std::map<std::string, std::string>;
-
 struct EstimatorParams {
   std::string variant = "T";  ///< the thesis variant whose components the world model uses (docs/thesis.md §5)
   // Overrides of single components of the variant; "preset" keeps the variant's choice.

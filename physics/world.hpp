@@ -29,7 +29,7 @@
 #include "base/geometry.hpp"
 #include "model/params.hpp"
 #include "base/rng.hpp"
-#include "base/time.hpp"
+#include "wmsim/types.hpp"
 
 class b2Body;
 

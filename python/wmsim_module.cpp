@@ -249,6 +249,8 @@ PYBIND11_MODULE(wmsim, m) {
   set_python_plugin_loader(load_python_plugin);
   py::register_exception<InputError>(m, "InputError", PyExc_ValueError);
   py::register_exception<PluginError>(m, "PluginError", PyExc_RuntimeError);
+  // The version of the Python plugin protocol a plugin module declares (INTERFACE_VERSION).
+  m.attr("PLUGIN_INTERFACE_VERSION") = kPythonPluginInterfaceVersion;
   m.def(
       "run", &run, py::arg("scenario") = py::none(), py::arg("variant") = py::none(), py::arg("network") = py::none(),
       py::arg("seed") = py::none(), py::arg("duration") = py::none(), py::arg("plugins") = std::vector<std::string>{},

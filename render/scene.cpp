@@ -482,7 +482,7 @@ void ScenePainter::draw_tracks(double t, int observer, double alpha) {
   const float fs = ts(12.0f), step = ts(13.0f);
   char buf[16];
   for (std::size_t i = report->begin; i < report->end; ++i) {
-    const OpponentTrack& track = rec_.opponent_tracks[i];
+    const RecordedOpponentTrack& track = rec_.opponent_tracks[i];
     if (!std::isnan(track.xx)) covariance_ellipse(track.p, {report->t, track.xx, track.xy, track.yy}, col, alpha);
     const Px c = to_px(track.p);
     const std::array<Px, 4> diamond{Px{c.x, c.y - d}, Px{c.x + d, c.y}, Px{c.x, c.y + d}, Px{c.x - d, c.y}};

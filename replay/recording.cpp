@@ -164,7 +164,7 @@ void read_estimates(Recording& rec, const Names& names, const std::string& path)
     int observer;
     double t;
     std::size_t row;
-    OpponentTrack track;
+    RecordedOpponentTrack track;
   };
   std::vector<TrackRow> track_rows;
   std::vector<std::vector<double>> report_times(rec.robots.size());
@@ -176,7 +176,7 @@ void read_estimates(Recording& rec, const Names& names, const std::string& path)
     if (run_layout::is_opponent_track(t.text(r, co))) {
       const int id = track_id(t, r, co);
       finite(t, r, cth, true);
-      OpponentTrack track{id, {finite(t, r, cx), finite(t, r, cy)}, {NAN, NAN}, NAN, NAN, NAN};
+      RecordedOpponentTrack track{id, {finite(t, r, cx), finite(t, r, cy)}, {NAN, NAN}, NAN, NAN, NAN};
       if (has_velocity) track.v = {finite(t, r, cvx, true), finite(t, r, cvy, true)};
       if (rec.has_covariances) {
         const double xx = finite(t, r, cxx, true), xy = finite(t, r, cxy, true), yy = finite(t, r, cyy, true);

@@ -69,7 +69,7 @@ struct Detection {
 
 // One opponent track in one report of an observer's world model (an estimates.csv row whose object
 // is `opponent:<id>`, run_layout::kOpponentTrackPrefix).
-struct OpponentTrack {
+struct RecordedOpponentTrack {
   int id;             ///< the track's id: stable while the track lives, never reused by the observer
   Vec2 p;             ///< m, field frame
   Vec2 v;             ///< m/s; NaN where the row has none
@@ -130,7 +130,7 @@ struct Recording {
 
   // Opponent tracks (read with the estimates): has_opponent_tracks when estimates.csv has any.
   bool has_opponent_tracks = false;
-  std::vector<OpponentTrack> opponent_tracks;
+  std::vector<RecordedOpponentTrack> opponent_tracks;
   std::vector<std::vector<OpponentReport>> opponent_reports;  ///< per observer, sorted by time
 
   bool has_sensors = false;

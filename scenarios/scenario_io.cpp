@@ -19,7 +19,7 @@
 
 #include "base/errors.hpp"
 #include "base/files.hpp"
-#include "base/time.hpp"
+#include "wmsim/types.hpp"
 
 namespace wmsim {
 

@@ -12,7 +12,7 @@
 
 #include <vector>
 
-#include "model/messages.hpp"
+#include "wmsim/types.hpp"
 #include "model/params.hpp"
 #include "base/rng.hpp"
 #include "physics/world.hpp"

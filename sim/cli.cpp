@@ -24,6 +24,7 @@
 #include "base/rng.hpp"
 #include "model/run_layout.hpp"
 #include "model/variants.hpp"
+#include "estimators/components.hpp"
 #include "estimators/world_model.hpp"
 #include "study/plot.hpp"
 #include "study/report.hpp"
@@ -102,6 +103,9 @@ commands:
       check a scenario with run's options applied; print it fully resolved, or say what is wrong
   variants [--plugin PATH.so]...
       every variant name with its components and a one-line description
+  components [--plugin PATH.so]...
+      every component the estimators.* keys may name (localization, ball, teammates, opponents),
+      built-in and from plugins, with a one-line description
   help
       this text, after the version line
   --version
@@ -822,10 +826,30 @@ int cmd_variants(const std::vector<std::string>& words) {
       std::printf("%-8s %-63s %s\n", v.name.c_str(), ("plugin " + plugin_of(v.name)).c_str(), v.description.c_str());
       continue;
     }
-    std::printf("%-8s %-17s %-20s %-10s %-6s %-6s %s\n", v.name.c_str(), v.localization.c_str(), v.ball.c_str(),
+    const std::string plugin = v.builtin ? std::string() : registered_by(v.name);
+    std::printf("%-8s %-17s %-20s %-10s %-6s %-6s %s%s\n", v.name.c_str(), v.localization.c_str(), v.ball.c_str(),
                 v.teammates.c_str(), v.time_compensation ? "on" : "off", v.ball_walls ? "on" : "off",
-                v.description.c_str());
+                v.description.c_str(), plugin.empty() ? "" : (" (plugin " + plugin + ")").c_str());
   }
+  return 0;
+}
+
+int cmd_components(const std::vector<std::string>& words) {
+  const Args a = parse_args(words, 1, {"--plugin"}, {});
+  if (!a.positional.empty()) throw InputError("usage: wmsim components [--plugin PATH]...");
+  load_plugins(a);
+  std::printf("%-13s %-20s %s\n", "key", "component", "description");
+  const auto list = [](const char* key, const auto& registry) {
+    for (const auto& e : registry) {
+      const std::string plugin = registered_by(e.name);
+      std::printf("%-13s %-20s %s%s\n", key, e.name.c_str(), e.description.c_str(),
+                  plugin.empty() ? "" : (" (plugin " + plugin + ")").c_str());
+    }
+  };
+  list("localization", localizers());
+  list("ball", ball_trackers());
+  list("teammates", teammate_trackers());
+  list("opponents", opponent_trackers());
   return 0;
 }
 
@@ -920,9 +944,10 @@ int run_cli(const std::vector<std::string>& args) {
     if (cmd == "export") return cmd_export(args);
     if (cmd == "plot") return cmd_plot(args);
     if (cmd == "variants") return cmd_variants(args);
-    throw InputError(
-        "unknown command '" + cmd +
-        "'; allowed: run, sweep, compare, report, plot, render, export, validate, variants, help, --version");
+    if (cmd == "components") return cmd_components(args);
+    throw InputError("unknown command '" + cmd +
+                     "'; allowed: run, sweep, compare, report, plot, render, export, validate, variants, components, "
+                     "help, --version");
   } catch (const SweepInterrupted& e) {
     std::cerr << "wmsim: " << e.what() << "\n";
     return 128 + e.signal_number();

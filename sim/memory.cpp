@@ -9,7 +9,7 @@
 #include <cstdio>
 
 #include "base/errors.hpp"
-#include "base/time.hpp"
+#include "wmsim/types.hpp"
 #include "estimators/world_model.hpp"
 
 namespace wmsim {

@@ -11,7 +11,7 @@
 #include <filesystem>
 
 #include "base/errors.hpp"
-#include "estimators/opponent_tracker.hpp"
+#include "estimators/components.hpp"
 #include "estimators/world_model.hpp"
 #include "sim/provenance.hpp"
 #include "sim/supervisor.hpp"
@@ -20,13 +20,20 @@ namespace wmsim {
 
 namespace {
 
+// What each plugin registered: the whole world models by variant name, and every other name it
+// registered (a component or a variant line) with its role and its check of plugins.NAME.
 std::map<std::string, std::string>& variant_plugins() {
   static std::map<std::string, std::string> m;
   return m;
 }
 
-std::map<std::string, std::string>& tracker_plugins() {
-  static std::map<std::string, std::string> m;
+struct Owned {
+  std::string role;  ///< PluginUse::role
+  std::string plugin;
+  PluginParamCheck check;
+};
+std::map<std::string, Owned>& owned_names() {
+  static std::map<std::string, Owned> m;
   return m;
 }
 
@@ -51,39 +58,20 @@ void record_identity(const std::string& path, int interface_version) {
   plugin_identities()[path] = std::move(id);
 }
 
-// A plugin's opponent tracker, as the built-in world models use it: whatever it throws, and any
-// track it reports that is not finite, is the plugin's failure (a PluginError naming the plugin,
-// the tracker, the robot, the time and the call), never wmsim's.
-class GuardedTracker final : public OpponentTracker {
- public:
-  GuardedTracker(std::unique_ptr<OpponentTracker> t, std::string where, int site)
-      : t_(std::move(t)), where_(std::move(where)), site_(site) {}
-  void look(TimeNs t, const Pose2& observer, const std::vector<Vec2>& sightings, bool own) override {
-    call(t, "look", [&] { t_->look(t, observer, sightings, own); });
-  }
-  void report(TimeNs now, bool predict, bool with_covariance, std::vector<OpponentTrack>& out) const override {
-    call(now, "report", [&] { t_->report(now, predict, with_covariance, out); });
-    for (const OpponentTrack& o : out) {
-      const ObjectEstimate& e = o.estimate;
-      const Covariance& c = e.covariance;
-      for (double x : {e.pose.p.x, e.pose.p.y, e.velocity_in_field.x, e.velocity_in_field.y, c.xx, c.xy, c.yy, c.vxvx,
-                       c.vxvy, c.vyvy}) {
-        if (!std::isfinite(x))
-          throw PluginError(at(now, "report (track " + std::to_string(o.id) + ")") + ": not a finite number");
-      }
-    }
-  }
-  void add_counters(WorldModelCounters& c) const override { t_->add_counters(c); }
+// Where a plugin's component runs, for its messages: the plugin, the component, the robot.
+struct Site {
+  std::string where;  ///< "plugin P: ball tracker NAME, robot R"
+  int site = -1;      ///< its watch site (sim/supervisor.hpp)
 
- private:
   std::string at(TimeNs t, const std::string& call) const {
     char time[32];
     std::snprintf(time, sizeof time, "%.3f", to_seconds(t));
-    return where_ + ", t = " + time + " s, " + call;
+    return where + ", t = " + time + " s, " + call;
   }
+  // Runs a call of the component: whatever it throws is the plugin's failure.
   template <class F>
   void call(TimeNs t, const char* name, F&& f) const {
-    const WatchedCall watched(site_, name, t);
+    const WatchedCall watched(site, name, t);
     try {
       f();
     } catch (const PluginError&) {
@@ -94,49 +82,234 @@ class GuardedTracker final : public OpponentTracker {
       throw PluginError(at(t, name) + ": threw an unknown exception");
     }
   }
-
-  std::unique_ptr<OpponentTracker> t_;
-  std::string where_;
-  int site_;
+  template <class... D>
+  void finite(TimeNs t, const std::string& what, D... values) const {
+    for (double x : {values...}) {
+      if (!std::isfinite(x)) throw PluginError(at(t, what) + ": not a finite number");
+    }
+  }
+  void finite(TimeNs t, const std::string& what, const Covariance& c) const {
+    finite(t, what + " covariance", c.xx, c.xy, c.yy, c.theta, c.vxvx, c.vxvy, c.vyvy, c.omega);
+  }
+  void finite(TimeNs t, const std::string& what, const ObjectEstimate& e) const {
+    if (!e.valid) return;
+    finite(t, what, e.pose.p.x, e.pose.p.y, e.pose.theta, e.velocity_in_field.x, e.velocity_in_field.y, e.omega);
+    if (e.has_covariance) finite(t, what, e.covariance);
+  }
 };
+
+// A plugin's components, as the built-in world models use them: whatever they throw, and any
+// estimate they give that is not finite, is the plugin's failure (a PluginError naming the
+// plugin, the component, the robot, the time and the call), never wmsim's.
+class GuardedLocalizer final : public Localizer {
+ public:
+  GuardedLocalizer(std::unique_ptr<Localizer> c, Site s) : c_(std::move(c)), s_(std::move(s)) {}
+  void update(const SensorFrame& frame, bool first, double dt, TimeNs start) override {
+    s_.call(frame.t, "update", [&] { c_->update(frame, first, dt, start); });
+    const SelfEstimate* e = nullptr;
+    s_.call(frame.t, "estimate", [&] { e = &c_->estimate(); });
+    s_.finite(frame.t, "estimate", e->pose.p.x, e->pose.p.y, e->pose.theta, e->twist.v.x, e->twist.v.y, e->twist.omega);
+    t_ = frame.t;
+  }
+  const SelfEstimate& estimate() const override { return c_->estimate(); }
+  Covariance covariance() const override {
+    Covariance c;
+    s_.call(t_, "covariance", [&] { c = c_->covariance(); });
+    s_.finite(t_, "covariance", c);
+    return c;
+  }
+  void particles(std::vector<ParticleSample>& out) const override {
+    s_.call(t_, "particles", [&] { c_->particles(out); });
+  }
+  void add_counters(Counters& out) const override { c_->add_counters(out); }
+
+ private:
+  std::unique_ptr<Localizer> c_;
+  Site s_;
+  TimeNs t_ = 0;
+};
+
+class GuardedBall final : public BallTracker {
+ public:
+  GuardedBall(std::unique_ptr<BallTracker> c, Site s)
+      : c_(std::move(c)), s_(std::move(s)), occluders_(c_->wants_occluders()), fuses_(c_->fuses_beliefs()) {}
+  void take(TimeNs t, const Pose2& observer, bool seen, Vec2 ball) override {
+    s_.call(t, "take", [&] { c_->take(t, observer, seen, ball); });
+    t_ = std::max(t_, t);
+  }
+  void message(const TeammateMessage& m) override {
+    s_.call(m.stamp, "message", [&] { c_->message(m); });
+  }
+  bool wants_occluders() const override { return occluders_; }
+  void occluders(const std::vector<Vec2>& robots) override {
+    s_.call(t_, "occluders", [&] { c_->occluders(robots); });
+  }
+  bool full_covariance(std::array<double, 16>& P) const override {
+    bool has = false;
+    s_.call(t_, "full_covariance", [&] { has = c_->full_covariance(P); });
+    if (has) {
+      for (double x : P) s_.finite(t_, "full_covariance", x);
+    }
+    return has;
+  }
+  double process_noise() const override {
+    double q = 0.0;
+    s_.call(t_, "process_noise", [&] { q = c_->process_noise(); });
+    s_.finite(t_, "process_noise", q);
+    return q;
+  }
+  bool fuses_beliefs() const override { return fuses_; }
+  ObjectEstimate estimate(bool with_covariance) const override {
+    ObjectEstimate e;
+    s_.call(t_, "estimate", [&] { e = c_->estimate(with_covariance); });
+    s_.finite(t_, "estimate", e);
+    return e;
+  }
+  void particles(std::vector<ParticleSample>& out) const override {
+    s_.call(t_, "particles", [&] { c_->particles(out); });
+  }
+  void add_counters(Counters& out) const override { c_->add_counters(out); }
+
+ private:
+  std::unique_ptr<BallTracker> c_;
+  Site s_;
+  bool occluders_, fuses_;  ///< asked once: they do not change
+  TimeNs t_ = 0;            ///< newest data time given, for the messages
+};
+
+class GuardedTeammates final : public TeammateTracker {
+ public:
+  GuardedTeammates(std::unique_ptr<TeammateTracker> c, Site s) : c_(std::move(c)), s_(std::move(s)) {}
+  void message(const TeammateMessage& m) override {
+    s_.call(m.stamp, "message", [&] { c_->message(m); });
+  }
+  void sightings(const SensorFrame& frame, const Pose2& self) override {
+    s_.call(frame.t, "sightings", [&] { c_->sightings(frame, self); });
+    t_ = frame.t;
+  }
+  bool estimate(RobotId j, Pose2& pose, Twist2& twist, TimeNs& t, Covariance* covariance) const override {
+    bool valid = false;
+    s_.call(t_, "estimate", [&] { valid = c_->estimate(j, pose, twist, t, covariance); });
+    if (valid) {
+      const std::string what = "estimate (teammate " + std::to_string(j) + ")";
+      s_.finite(t_, what, pose.p.x, pose.p.y, pose.theta, twist.v.x, twist.v.y, twist.omega);
+      if (covariance) s_.finite(t_, what, *covariance);
+    }
+    return valid;
+  }
+  void particles(std::vector<ParticleSample>& out) const override {
+    s_.call(t_, "particles", [&] { c_->particles(out); });
+  }
+  void add_counters(Counters& out) const override { c_->add_counters(out); }
+
+ private:
+  std::unique_ptr<TeammateTracker> c_;
+  Site s_;
+  TimeNs t_ = 0;
+};
+
+class GuardedOpponents final : public OpponentTracker {
+ public:
+  GuardedOpponents(std::unique_ptr<OpponentTracker> c, Site s) : c_(std::move(c)), s_(std::move(s)) {}
+  void look(TimeNs t, const Pose2& observer, const std::vector<Vec2>& sightings, bool own) override {
+    s_.call(t, "look", [&] { c_->look(t, observer, sightings, own); });
+  }
+  void report(TimeNs now, bool predict, bool with_covariance, std::vector<OpponentTrack>& out) const override {
+    s_.call(now, "report", [&] { c_->report(now, predict, with_covariance, out); });
+    for (const OpponentTrack& o : out) s_.finite(now, "report (track " + std::to_string(o.id) + ")", o.estimate);
+  }
+  void add_counters(Counters& out) const override { c_->add_counters(out); }
+
+ private:
+  std::unique_ptr<OpponentTracker> c_;
+  Site s_;
+};
+
+template <class Interface>
+struct Guarded;
+template <>
+struct Guarded<Localizer> {
+  using type = GuardedLocalizer;
+  static constexpr const char* role = "localizer";
+  static constexpr const char* kind = "localizer";
+};
+template <>
+struct Guarded<BallTracker> {
+  using type = GuardedBall;
+  static constexpr const char* role = "ball_tracker";
+  static constexpr const char* kind = "ball tracker";
+};
+template <>
+struct Guarded<TeammateTracker> {
+  using type = GuardedTeammates;
+  static constexpr const char* role = "teammate_tracker";
+  static constexpr const char* kind = "teammate tracker";
+};
+template <>
+struct Guarded<OpponentTracker> {
+  using type = GuardedOpponents;
+  static constexpr const char* role = "opponent_tracker";
+  static constexpr const char* kind = "opponent tracker";
+};
+
+// Every name a plugin registers addresses its plugins.NAME section: one owner each.
+void claim(const std::string& path, const std::string& name, const char* role, const PluginParamCheck& check) {
+  const auto it = owned_names().find(name);
+  if (it != owned_names().end()) {
+    throw PluginError("plugin " + path + ": " + name + " is registered already (a " + it->second.role + " of plugin " +
+                      it->second.plugin + ")");
+  }
+  owned_names()[name] = {role, path, check};
+}
 
 class Registry final : public PluginRegistry {
  public:
   explicit Registry(std::string path) : path_(std::move(path)) {}
-  void add_world_model(WorldModelRegistration r) override { register_plugin_world_model(path_, std::move(r)); }
-  void add_opponent_tracker(OpponentTrackerRegistration r) override {
-    if (r.make) {
-      r.make = [make = std::move(r.make), name = r.name,
-                path = path_](const OpponentTrackerContext& c) -> std::unique_ptr<OpponentTracker> {
-        const auto self = static_cast<std::size_t>(c.setup.self);
-        const std::string robot =
-            self < c.setup.team_names.size() ? c.setup.team_names[self] : std::to_string(c.setup.self);
-        std::unique_ptr<OpponentTracker> t;
-        const int site = watch_site(path, "opponent tracker " + name, robot);
-        try {
-          const WatchedCall watched(site, "its factory", 0);
-          t = make(c);
-        } catch (const std::exception& e) {
-          throw PluginError("plugin " + path + ": opponent tracker " + name + ", robot " + robot +
-                            ": its factory threw " + e.what());
-        }
-        if (!t)
-          throw PluginError("plugin " + path + ": opponent tracker " + name + ", robot " + robot +
-                            ": its factory made nothing (a null pointer)");
-        return std::make_unique<GuardedTracker>(
-            std::move(t), "plugin " + path + ": opponent tracker " + name + ", robot " + robot, site);
-      };
-    }
-    const std::string name = r.name;
+  void add(WorldModelRegistration r) override { register_plugin_world_model(path_, std::move(r)); }
+  void add(LocalizerRegistration r) override { add_component(std::move(r)); }
+  void add(BallTrackerRegistration r) override { add_component(std::move(r)); }
+  void add(TeammateTrackerRegistration r) override { add_component(std::move(r)); }
+  void add(OpponentTrackerRegistration r) override { add_component(std::move(r)); }
+  void add(VariantRegistration r) override {
+    claim(path_, r.name, "variant", {});
     try {
-      register_opponent_tracker(std::move(r));
+      register_variant_line(r);
     } catch (const InputError& e) {
+      owned_names().erase(r.name);
       throw PluginError("plugin " + path_ + ": " + e.what());
     }
-    tracker_plugins()[name] = path_;
   }
 
  private:
+  template <class Interface>
+  void add_component(Registration<Interface, ComponentSetup> r) {
+    using G = Guarded<Interface>;
+    claim(path_, r.name, G::role, r.check_params);
+    ComponentEntry<Interface> entry(
+        r.name, r.description,
+        [make = std::move(r.make), name = r.name, path = path_](const ComponentContext& c,
+                                                                Rng& rng) -> std::unique_ptr<Interface> {
+          const auto self = static_cast<std::size_t>(c.setup.self);
+          const std::string robot =
+              self < c.setup.team_names.size() ? c.setup.team_names[self] : std::to_string(c.setup.self);
+          const std::string where = "plugin " + path + ": " + G::kind + " " + name + ", robot " + robot;
+          Site site{where, watch_site(path, std::string(G::kind) + " " + name, robot)};
+          std::unique_ptr<Interface> made;
+          site.call(0, "its factory", [&] {
+            if (make) made = make(c.for_plugin(name, rng));
+          });
+          if (!made) throw PluginError(where + ": its factory made nothing (a null pointer)");
+          return std::make_unique<typename G::type>(std::move(made), std::move(site));
+        },
+        r.check_params);
+    try {
+      register_component(std::move(entry));
+    } catch (const InputError& e) {
+      owned_names().erase(r.name);
+      throw PluginError("plugin " + path_ + ": " + e.what());
+    }
+  }
+
   std::string path_;
 };
 
@@ -148,9 +321,11 @@ void set_python_plugin_loader(PythonPluginLoader loader) { g_python_loader = loa
 
 void register_plugin_world_model(const std::string& path, WorldModelRegistration r) {
   const std::string name = r.name;
+  claim(path, name, "world_model", r.check_params);
   try {
     register_world_model(std::move(r));
   } catch (const InputError& e) {
+    owned_names().erase(name);
     throw PluginError("plugin " + path + ": " + e.what());
   }
   variant_plugins()[name] = path;
@@ -209,15 +384,33 @@ std::string plugin_of(const std::string& variant) {
   return it == variant_plugins().end() ? std::string() : it->second;
 }
 
-std::string plugin_of_opponent_tracker(const std::string& tracker) {
-  const auto it = tracker_plugins().find(tracker);
-  return it == tracker_plugins().end() ? std::string() : it->second;
+std::string registered_by(const std::string& name) {
+  const auto it = owned_names().find(name);
+  return it == owned_names().end() ? std::string() : it->second.plugin;
+}
+
+std::vector<PluginUse> plugins_used(const Scenario& s) {
+  std::vector<PluginUse> out;
+  const auto use = [&](const std::string& name, const char* role) {
+    const auto it = owned_names().find(name);
+    if (it != owned_names().end() && it->second.role == role) out.push_back({role, name, it->second.plugin});
+  };
+  const EstimatorParams& e = s.estimators;
+  use(e.variant, "world_model");
+  use(e.variant, "variant");
+  if (has_components(e.variant)) {
+    const Components c = resolve_components(e);
+    use(c.localization, "localizer");
+    use(c.ball, "ball_tracker");
+    use(c.teammates, "teammate_tracker");
+  }
+  use(e.opponents, "opponent_tracker");
+  return out;
 }
 
 void check_plugin_params(const Scenario& s) {
   for (const auto& [name, params] : s.plugins) {
-    const std::string model_plugin = plugin_of(name), tracker_plugin = plugin_of_opponent_tracker(name);
-    const std::string& plugin = !model_plugin.empty() ? model_plugin : tracker_plugin;
+    const auto owner = owned_names().find(name);
     const std::string section = "plugins." + name;
     // Where a key was given: its file:line:col or its --set option; the section's first key's for
     // a key it does not give.
@@ -228,27 +421,22 @@ void check_plugin_params(const Scenario& s) {
       return (ours ? it->second + ": " : std::string()) + section + (key.empty() ? "" : "." + key);
     };
     const std::string first = params.empty() ? std::string() : params.begin()->first;
-    if (plugin.empty()) {
+    if (owner == owned_names().end()) {
       std::vector<std::string> names;
-      for (const auto& [v, p] : variant_plugins()) names.push_back(v);
-      for (const auto& [t, p] : tracker_plugins()) names.push_back(t);
-      throw InputError(where(first) + ": no plugin loaded registers a variant or opponent tracker " + name +
+      for (const auto& [n, o] : owned_names()) names.push_back(n);
+      throw InputError(where(first) + ": no plugin loaded registers a variant or component " + name +
                        (names.empty() ? std::string("; no plugin is loaded (give it with --plugin PATH)")
                                       : "; the loaded plugins register " + Choices(std::move(names)).describe()));
     }
-    const PluginParamCheck* check = nullptr;
-    if (!model_plugin.empty()) {
-      if (const WorldModelRegistration* r = find_world_model(name)) check = &r->check_params;
-    } else if (const OpponentTrackerRegistration* r = find_opponent_tracker(name)) {
-      check = &r->check_params;
-    }
-    if (!check || !*check) {
+    const std::string& plugin = owner->second.plugin;
+    const PluginParamCheck& check = owner->second.check;
+    if (!check) {
       if (params.empty()) continue;
       throw InputError(where(first) + ": " + params.begin()->second + " is refused: " + name + " of plugin " + plugin +
                        " takes no parameters");
     }
     try {
-      (*check)(params);
+      check(params);
     } catch (const PluginParamError& e) {
       const auto it = params.find(e.key());
       throw InputError(where(e.key()) + ": " + (it == params.end() ? std::string("(not given)") : it->second) +
@@ -282,8 +470,8 @@ class GuardedModel final : public WorldModelInterface {
   void on_message(const TeammateMessage& message) override {
     call(message.stamp, "on_message", [&] { m_->on_message(message); });
   }
-  void report(TimeNs now, Report& out) override {
-    call(now, "report", [&] { m_->report(now, out); });
+  void report(TimeNs now, bool with_covariance, Report& out) override {
+    call(now, "report", [&] { m_->report(now, with_covariance, out); });
     check(now, "self", out.self);
     for (std::size_t j = 0; j < out.teammates.size(); ++j)
       check(now, "teammate " + std::to_string(j), out.teammates[j]);
@@ -293,7 +481,7 @@ class GuardedModel final : public WorldModelInterface {
   void particles(std::vector<ParticleSample>& out) const override {
     call(0, "particles", [&] { m_->particles(out); });
   }
-  WorldModelCounters counters() const override { return m_->counters(); }
+  void add_counters(Counters& out) const override { m_->add_counters(out); }
 
  private:
   std::string where(TimeNs t, const std::string& call) const {

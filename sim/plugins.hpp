@@ -6,6 +6,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "model/params.hpp"
 #include "eval/provenance.hpp"
@@ -48,16 +49,28 @@ void set_python_plugin_loader(PythonPluginLoader loader);
 void register_plugin_world_model(const std::string& path, WorldModelRegistration registration);
 
 // Each plugins.NAME section of the scenario, checked by the plugin that registers NAME (a variant
-// or an opponent tracker) with its check_params: a NAME no loaded plugin registers, a section for
+// or a component) with its check_params: a NAME no loaded plugin registers, a section for
 // one that takes no parameters, or a value the plugin refuses is an InputError naming where it
 // was given (file:line:col, or the --set option), the key and value, and the plugin's reason;
 // anything else the check throws is a PluginError.
 void check_plugin_params(const Scenario& scenario);
 
-// The plugin that registered `variant`, or "" for a built-in.
+// The plugin that registered `variant` as a whole world model, or "" for any other.
 std::string plugin_of(const std::string& variant);
-// The plugin that registered the opponent tracker `tracker`, or "" for a built-in.
-std::string plugin_of_opponent_tracker(const std::string& tracker);
+
+// The plugin that registered `name` (a variant or a component), or "" for a built-in.
+std::string registered_by(const std::string& name);
+
+// A plugin's part in a run: a whole world model (role world_model, named by its variant), a
+// variant line (variant), or a component the run's estimators.* name (localizer, ball_tracker,
+// teammate_tracker, opponent_tracker).
+struct PluginUse {
+  std::string role;
+  std::string name;
+  std::string plugin;  ///< the path it was loaded from
+};
+// What the plugins contribute to a run of `scenario`, in that order.
+std::vector<PluginUse> plugins_used(const Scenario& scenario);
 // The identity of the plugin loaded from `path` (its absolute path, the SHA-256 of its file when
 // it was loaded, its interface version; role and name empty), or nullptr if none was.
 const PluginIdentity* loaded_plugin_identity(const std::string& path);

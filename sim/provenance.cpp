@@ -65,17 +65,13 @@ RunIdentity code_identity(const Scenario& scenario) {
   RunIdentity id;
   id.version = std::string(build_info().version);
   id.build_id = std::string(build_info().build_id);
-  if (const PluginIdentity* p = loaded_plugin_identity(plugin_of(scenario.estimators.variant))) {
-    PluginIdentity q = *p;
-    q.role = "world_model";
-    q.name = scenario.estimators.variant;
-    id.plugins.push_back(std::move(q));
-  }
-  if (const PluginIdentity* p = loaded_plugin_identity(plugin_of_opponent_tracker(scenario.estimators.opponents))) {
-    PluginIdentity q = *p;
-    q.role = "opponent_tracker";
-    q.name = scenario.estimators.opponents;
-    id.plugins.push_back(std::move(q));
+  for (const PluginUse& u : plugins_used(scenario)) {
+    if (const PluginIdentity* p = loaded_plugin_identity(u.plugin)) {
+      PluginIdentity q = *p;
+      q.role = u.role;
+      q.name = u.name;
+      id.plugins.push_back(std::move(q));
+    }
   }
   return id;
 }

@@ -254,7 +254,7 @@ class PythonModel final : public WorldModelInterface {
     setup["ball_radius"] = c.setup.ball_radius;
     setup["period"] = c.setup.period_s;
     setup["seed"] = c.setup.seed;
-    const SensorModelParams& m = c.params.sensor_model;
+    const AssumedSensorModel& m = c.sensor_model;
     py::dict sensor;
     sensor["vision_variance_along"] = m.vision_variance_along;
     sensor["vision_variance_across"] = m.vision_variance_across;
@@ -266,7 +266,7 @@ class PythonModel final : public WorldModelInterface {
     sensor["compass_sigma"] = m.compass_sigma;
     setup["sensor_model"] = sensor;
     // Its own parameters: the scenario's plugins.VARIANT section, accepted by check_params.
-    setup["params"] = params_dict(c.plugin_params());
+    setup["params"] = params_dict(c.params);
     obj_ = guarded("__init__", [&] { return cls(setup); });
   }
 
@@ -313,7 +313,8 @@ class PythonModel final : public WorldModelInterface {
     guarded("on_message", [&] { return obj_.attr("on_message")(msg); });
   }
 
-  void report(TimeNs now, Report& out) override {
+  // A Python model's answer says which covariances it has, asked or not.
+  void report(TimeNs now, bool /*with_covariance*/, Report& out) override {
     py::gil_scoped_acquire gil;
     py::object r = guarded("report", [&] { return obj_.attr("report")(to_seconds(now)); });
     guarded("report (its answer)", [&] {
@@ -394,6 +395,17 @@ void load_python_plugin(const std::string& path) {
     spec.attr("loader").attr("exec_module")(module);
     if (!py::hasattr(module, "WORLD_MODELS") || !py::isinstance<py::dict>(module.attr("WORLD_MODELS"))) {
       throw PluginError("plugin " + path + ": not a wmsim plugin (no WORLD_MODELS dict of variant name -> class)");
+    }
+    if (!py::hasattr(module, "INTERFACE_VERSION")) {
+      throw PluginError("plugin " + path + ": declares no INTERFACE_VERSION; this wmsim has Python plugin interface " +
+                        std::to_string(kPythonPluginInterfaceVersion) + " (docs/plugins.md): set INTERFACE_VERSION = " +
+                        std::to_string(kPythonPluginInterfaceVersion) + " once the module follows it");
+    }
+    const py::object declared = module.attr("INTERFACE_VERSION");
+    if (!py::isinstance<py::int_>(declared) || declared.cast<long long>() != kPythonPluginInterfaceVersion) {
+      throw PluginError("plugin " + path + ": written for Python plugin interface " +
+                        py::str(declared).cast<std::string>() + ", this wmsim has " +
+                        std::to_string(kPythonPluginInterfaceVersion) + " (docs/plugins.md lists what changed)");
     }
     world_models = module.attr("WORLD_MODELS");
   } catch (py::error_already_set& e) {

@@ -8,9 +8,8 @@
 #include <vector>
 
 #include "base/csv.hpp"
-#include "model/messages.hpp"
+#include "wmsim/types.hpp"
 #include "model/params.hpp"
-#include "base/time.hpp"
 #include "comms/network.hpp"
 #include "physics/world.hpp"
 #include "sensors/sensors.hpp"

@@ -13,8 +13,7 @@
 #include "base/errors.hpp"
 #include "base/files.hpp"
 #include "model/run_layout.hpp"
-#include "model/messages.hpp"
-#include "base/time.hpp"
+#include "wmsim/types.hpp"
 #include "estimators/world_model.hpp"
 #include "eval/evaluator.hpp"
 #include "eval/samples.hpp"
@@ -174,7 +173,6 @@ RunResult run_in_process(const Scenario& scenario, const RunConfig& config) {
   DeliveryQueue<TeammateMessage> in_flight;
   DeliveryQueue<TeammateMessage>::Item arrived;
   Report report;
-  report.want_covariance = true;  // consistency.csv (and estimates.csv) have them
   std::vector<ParticleSample> cloud;
   const bool record_particles = config.record >= RecordLevel::particles;
   const std::string ball_name = "ball";
@@ -255,7 +253,7 @@ RunResult run_in_process(const Scenario& scenario, const RunConfig& config) {
     // Reports, scored against the truth of now. An object without any data yet is not scored.
     for (int i = 0; i < n; ++i) {
       const auto ui = static_cast<std::size_t>(i);
-      models[ui]->report(t_ns, report);
+      models[ui]->report(t_ns, true, report);  // consistency.csv (and estimates.csv) score the covariances
       for (int j = 0; j < n; ++j) {
         const auto uj = static_cast<std::size_t>(j);
         const ObjectEstimate& e = j == i ? report.self : report.teammates[uj];

@@ -204,10 +204,7 @@ enum ChildStatus { kOk = 0, kError = 1, kBadInput = 2, kInterrupted = 3, kPlugin
 
 }  // namespace
 
-bool run_uses_plugin(const Scenario& scenario) {
-  return !plugin_of(scenario.estimators.variant).empty() ||
-         !plugin_of_opponent_tracker(scenario.estimators.opponents).empty();
-}
+bool run_uses_plugin(const Scenario& scenario) { return !plugins_used(scenario).empty(); }
 
 int watch_site(const std::string& plugin, const std::string& what, const std::string& robot) {
   if (!g_shared) return -1;

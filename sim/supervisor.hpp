@@ -17,7 +17,7 @@
 
 #include <string>
 
-#include "base/time.hpp"
+#include "wmsim/types.hpp"
 #include "sim/run.hpp"
 
 namespace wmsim {

@@ -45,6 +45,11 @@ set_tests_properties(readme/Readme.EveryCommandOptionAndErrorExampleRunsAsShown 
 # The layer order of WMSIM_LAYERS, held by every #include of the sources and tests.
 add_test(NAME layers/Layers.EveryIncludeFollowsTheLayerOrderAndResolves
   COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/layers_test.py ${PROJECT_SOURCE_DIR})
+# The public interface's version, held to its headers' code (wmsim/interface.sha256).
+add_test(NAME interface/Interface.TheVersionChangesWithThePublicHeaders
+  COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/interface_test.py ${PROJECT_SOURCE_DIR})
+add_test(NAME interface/Interface.TheCheckFailsOnADeclarationNotOnAComment
+  COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/interface_test.py ${PROJECT_SOURCE_DIR} --self-test)
 # The documents: docs/thesis.md's sections cited as they exist, links that reach their files.
 add_test(NAME docs/Docs.EveryThesisCitationNamesASectionOfDocsThesis
   COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/docs_test.py ${PROJECT_SOURCE_DIR} citations)

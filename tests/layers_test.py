@@ -21,8 +21,8 @@ if not m:
     sys.exit("CMakeLists.txt: no set(WMSIM_LAYERS ...)")
 layers = m.group(1).split()
 rank = {name: i for i, name in enumerate(layers)}
-# What the public interface (wmsim/) may include besides itself.
-PUBLIC_MAY = {"base", "model"}
+# What the public interface (wmsim/) may include besides itself: nothing of the internals.
+PUBLIC_MAY = set()
 
 include = re.compile(r'^\s*#\s*include\s+"([^"]+)"', re.M)
 problems = []

@@ -1,14 +1,11 @@
 #pragma once
-// wmsim's world-model interface: what one robot's world model is given and what it answers.
-// The ten thesis variants are built on it (estimators/world_model.hpp) and so is every plugin
-// (docs/plugins.md): a C++ shared library loaded with --plugin PATH.so registers its world models
-// here, and they become variant names like the built-in ones.
-//
-// Frames and units: the field frame is the scenario's (origin at the centre spot, x along the
-// length, angles counter-clockwise from x); a robot frame has its origin at the robot's centre,
-// x forward. Lengths in m, angles in rad, velocities in m/s and rad/s, times as integer
-// nanoseconds of simulated time (base/time.hpp). Names say their frame: *_in_field,
-// *_in_robot, *_in_observer.
+// wmsim's world-model interface: what one robot's world model is given and what it answers, and
+// what a plugin registers. The built-in variants are built on it (estimators/world_model.hpp) and
+// so is every plugin (docs/plugins.md): a C++ shared library loaded with --plugin PATH.so registers
+// whole world models, single components (wmsim/components.hpp) and variants composed of them, and
+// they are chosen by name like the built-in ones. The public headers (wmsim/) include nothing of
+// wmsim's internals; a plugin links nothing of wmsim: what it uses of the built-ins, wmsim builds
+// for it (WorldModelContext::make_variant, a variant line).
 //
 // A world model is called, for its robot, in this order within each period of setup.period_s:
 // the messages that arrived since the previous period (on_message, in arrival order), then the
@@ -16,7 +13,6 @@
 // thread. The world model must be deterministic given setup.seed: draw only from random streams
 // seeded from it.
 
-#include <array>
 #include <charconv>
 #include <cstddef>
 #include <cstdint>
@@ -25,104 +21,26 @@
 #include <initializer_list>
 #include <memory>
 #include <stdexcept>
-#include <system_error>
 #include <string>
+#include <system_error>
+#include <utility>
 #include <vector>
 
-#include "model/estimator_params.hpp"
-#include "base/geometry.hpp"
-#include "model/messages.hpp"
-#include "base/time.hpp"
+#include "wmsim/components.hpp"
+#include "wmsim/types.hpp"
 
 namespace wmsim {
 
-// Raised when the interface changes incompatibly; a plugin built against another version is
-// refused when it is loaded.
-inline constexpr int kWorldModelInterfaceVersion = 4;
-
-// What a robot knows before the match.
-struct WorldModelSetup {
-  RobotId self = 0;
-  int n_robots = 1;
-  std::vector<std::string> team_names;     ///< indexed by RobotId (empty when built in code)
-  std::vector<Vec2> landmarks;             ///< the map, field frame, m
-  Pose2 initial_pose;                      ///< own start pose, field frame
-  double robot_radius = 0.25;              ///< m
-  double ball_radius = 0.11;               ///< m
-  double period_s = 0.03;                  ///< s between sensor frames
-  Vec2 field_half_extent_lines{4.5, 3.0};  ///< m, half the field inside its lines along x and y
-  Vec2 field_half_extent_walls{5.5, 4.0};  ///< m, half the walled area along x and y
-  std::uint64_t seed = 1;                  ///< master seed: the model's random streams derive from it
-};
-
-// An estimate's covariance (field frame): position, heading, velocity, yaw rate. Only the blocks
-// the estimate has are meaningful (a ball has no heading).
-struct Covariance {
-  double xx = 0, xy = 0, yy = 0;        ///< m^2
-  double theta = 0;                     ///< rad^2
-  double vxvx = 0, vxvy = 0, vyvy = 0;  ///< (m/s)^2
-  double omega = 0;                     ///< (rad/s)^2
-};
-
-// One tracked object as reported.
-struct ObjectEstimate {
-  Pose2 pose;              ///< field frame; the ball's theta is 0
-  Vec2 velocity_in_field;  ///< m/s
-  double omega = 0.0;      ///< rad/s; 0 for the ball
-  TimeNs data_t = 0;       ///< stamp of the newest data behind the estimate
-  bool valid = false;      ///< false until there is any data
-  bool has_covariance = false;
-  Covariance covariance;  ///< when has_covariance
-};
-
-// One tracked opponent: its track id, the same while the track lives and never reused by the
-// tracker, and its estimate (position and velocity with their covariance; no heading: theta 0).
-struct OpponentTrack {
-  std::uint64_t id = 0;
-  ObjectEstimate estimate;
-};
+// Raised whenever a public header (wmsim/) changes: a plugin built against another version is
+// refused when it is loaded. tests/interface_test.py holds it to the headers' text
+// (wmsim/interface.sha256); its history is in docs/plugins.md.
+inline constexpr int kWorldModelInterfaceVersion = 5;
 
 struct Report {
   ObjectEstimate self;
   std::vector<ObjectEstimate> teammates;  ///< indexed by RobotId; the own slot is not valid
   ObjectEstimate ball;
   std::vector<OpponentTrack> opponents;  ///< the opponents as a set: every track the model reports
-  // Set by wmsim before report(): false when nothing uses the covariances, so a model may skip
-  // computing them. Every run scores them (consistency.csv), so wmsim sets it true; a caller of
-  // its own (a benchmark) may not.
-  bool want_covariance = true;
-};
-
-// One particle of one of the world model's particle clouds, for recording (particles.csv) and the
-// replay.
-struct ParticleSample {
-  static constexpr int kSelf = -1;  ///< `filter` of the own localization's particles
-  static constexpr int kBall = -2;  ///< `filter` of the ball's
-  int filter = kSelf;               ///< kSelf, kBall, or the RobotId of the teammate the cloud tracks
-  double x = 0.0, y = 0.0;          ///< field frame, m
-  double weight = 0.0;              ///< normalized within its cloud (the clouds sum to one each)
-};
-
-struct WorldModelCounters {
-  std::uint64_t frames = 0;
-  std::uint64_t messages = 0;
-  std::uint64_t messages_ignored = 0;        ///< from itself or an unknown sender
-  std::uint64_t ball_used = 0;               ///< ball data taken in by the ball estimator
-  std::uint64_t ball_stale_ignored = 0;      ///< basic filters: ball data not newer than that held
-  std::uint64_t ball_late_inserted = 0;      ///< OOSM: inserted before newer data (or merged)
-  std::uint64_t ball_late_dropped = 0;       ///< OOSM: older than the history
-  std::uint64_t ball_replayed = 0;           ///< OOSM: stored measurements re-applied
-  std::uint64_t teammate_stale_ignored = 0;  ///< raw: a message not newer than the one held
-  std::uint64_t teammate_late_inserted = 0;  ///< vision-corrected: as for the ball
-  std::uint64_t teammate_late_dropped = 0;
-  std::uint64_t teammate_replayed = 0;
-  std::uint64_t sightings_assigned = 0;     ///< teammate sightings given to an identity
-  std::uint64_t sightings_unassigned = 0;   ///< beyond the gate, surplus, or nobody to give them to
-  std::uint64_t opponent_sightings = 0;     ///< opponent sightings taken in (own and teammates')
-  std::uint64_t opponent_late = 0;          ///< of those, older than the track they updated (retrodicted)
-  std::uint64_t opponent_late_dropped = 0;  ///< older than the tracker's lag limit
-  std::uint64_t opponent_tracks_born = 0;   ///< tentative tracks started
-  std::uint64_t opponent_tracks_confirmed = 0;
 };
 
 // One robot's world model.
@@ -133,39 +51,22 @@ class WorldModelInterface {
   // The own sensor frame (frame.robot == setup.self, stamps strictly increasing): odometry in the
   // robot frame of the previous period, the compass, and the unlabeled, shuffled vision
   // detections in the robot frame. Fills `broadcast` (sender and stamp are set by wmsim: the
-  // model fills pose, twist, the ball sighting and, if it likes, the payload).
+  // model fills pose, twist, the ball sighting and, if it likes, the rest).
   virtual void on_sensor_frame(const SensorFrame& frame, TeammateMessage& broadcast) = 0;
   // A teammate's broadcast, when the network delivers it (late, out of order, or never).
   virtual void on_message(const TeammateMessage& message) = 0;
   // Every object's estimate at `now`: the own pose and twist, each teammate's (out.teammates has
-  // one slot per robot; the own slot stays invalid) and the ball's, each with an optional
-  // covariance.
-  virtual void report(TimeNs now, Report& out) = 0;
+  // one slot per robot; the own slot stays invalid), the ball's and the opponents', each with its
+  // covariance if `with_covariance` (every run of wmsim asks for them: consistency.csv scores
+  // them; a caller of its own, a benchmark, may not). `out` keeps its capacity between calls.
+  virtual void report(TimeNs now, bool with_covariance, Report& out) = 0;
   // The particles of its particle clouds, if any (record level particles and the replay).
   virtual void particles(std::vector<ParticleSample>& out) const { out.clear(); }
-  virtual WorldModelCounters counters() const { return {}; }
+  // Appends its counts (Counter): the built-in world models count frames, messages, late data...
+  virtual void add_counters(Counters&) const {}
 };
 
-// The opponents' tracker of the built-in world models, a component of their registry
-// (estimators.opponents names it): it keeps the opponents as a set of tracks from unlabeled
-// sightings of robots in the other team's colour, the own and the teammates'. A plugin may bring
-// its own (PluginRegistry::add_opponent_tracker); a plugin's whole world model reports its
-// opponents in Report::opponents itself.
-class OpponentTracker {
- public:
-  virtual ~OpponentTracker() = default;
-  // One look by one observer at time t: its estimated pose (field frame) and the opponents it saw
-  // (its robot frame; possibly none: a look that saw nothing is evidence too). `own`: the robot's
-  // own look, stamps increasing; otherwise a teammate's, which may be late and out of order.
-  virtual void look(TimeNs t, const Pose2& observer, const std::vector<Vec2>& sightings_in_observer, bool own) = 0;
-  // The tracks to report at `now`: predicted from their data time to now if `predict`, with their
-  // covariances if `with_covariance`. `out` keeps its capacity between calls.
-  virtual void report(TimeNs now, bool predict, bool with_covariance, std::vector<OpponentTrack>& out) const = 0;
-  virtual void add_counters(WorldModelCounters&) const {}
-};
-
-// A plugin's check of its own parameters (the scenario's plugins.NAME section, a key -> YAML text
-// map, PluginParams of model/estimator_params.hpp), called before any run starts: it throws
+// map, PluginParams of wmsim/types.hpp), called before any run starts: it throws
 // PluginParamError for a value it refuses, which wmsim reports as bad input (exit 2) naming the
 // file, line and column where the value was given, the value and the plugin's reason.
 class PluginParamError : public std::runtime_error {
@@ -213,51 +114,54 @@ inline void param_keys(const PluginParams& params, std::initializer_list<const c
 }
 
 // What an opponent tracker is made from: the robot's setup and the scenario's estimators.*; its
-// own parameters, if a plugin's, are params.plugin_params_of(its name).
-struct OpponentTrackerContext {
-  const WorldModelSetup& setup;
-  const EstimatorParams& params;
-};
 
-using OpponentTrackerFactory = std::function<std::unique_ptr<OpponentTracker>(const OpponentTrackerContext&)>;
-
-// An opponent tracker offered under a name for estimators.opponents (letters, digits or '_').
-struct OpponentTrackerRegistration {
-  std::string name;
-  std::string description;  ///< one line
-  OpponentTrackerFactory make;
-  // The check of its plugins.NAME section; empty: it takes no parameters (a section is refused).
-  PluginParamCheck check_params = {};
-};
-
-// What a world model is made from: the robot's setup, the scenario's estimators.* parameters
-// (the assumed sensor model among them), and the variant name it was asked for.
+// What a plugin's whole world model is made from.
 struct WorldModelContext {
   const WorldModelSetup& setup;
-  const EstimatorParams& params;
-  const std::string& variant;
-  // The plugin's own parameters: the scenario's plugins.VARIANT section (empty without one),
-  // already accepted by the registration's check_params.
-  const PluginParams& plugin_params() const { return params.plugin_params_of(variant); }
+  const AssumedSensorModel& sensor_model;  ///< the scenario's estimators.sensor_model
+  const PluginParams& params;              ///< its plugins.VARIANT section, accepted by its check_params
+  const std::string& variant;              ///< the name it was asked for
+  // The world model of another registered variant (built-in or a plugin's) for the same robot,
+  // with the scenario's estimators.* parameters: a plugin that refines a built-in wraps it.
+  std::function<std::unique_ptr<WorldModelInterface>(const std::string& variant)> make_variant;
 };
 
-using WorldModelFactory = std::function<std::unique_ptr<WorldModelInterface>(const WorldModelContext&)>;
-
-// A world model offered under a variant name (letters, digits or '_', at most 32).
-struct WorldModelRegistration {
+// One thing a plugin offers under a name (1 to 32 letters, digits or '_'): a whole world model
+// (a variant), or a component for estimators.localization, .ball, .teammates or .opponents.
+template <class Interface, class Context>
+struct Registration {
   std::string name;
-  std::string description;  ///< one line, for `wmsim variants`
-  WorldModelFactory make;
+  std::string description;  ///< one line, for `wmsim variants` and `wmsim components`
+  std::function<std::unique_ptr<Interface>(const Context&)> make;
   // The check of its plugins.NAME section; empty: it takes no parameters (a section is refused).
   PluginParamCheck check_params = {};
 };
 
-// What a plugin's entry point registers its world models with.
+using WorldModelRegistration = Registration<WorldModelInterface, WorldModelContext>;
+using LocalizerRegistration = Registration<Localizer, ComponentSetup>;
+using BallTrackerRegistration = Registration<BallTracker, ComponentSetup>;
+using TeammateTrackerRegistration = Registration<TeammateTracker, ComponentSetup>;
+using OpponentTrackerRegistration = Registration<OpponentTracker, ComponentSetup>;
+
+// A variant line: a variant composed of registered components (built-in or a plugin's), those of
+// variant `like` except the ones it names. Its time compensation and walls are `like`'s.
+struct VariantRegistration {
+  std::string name;
+  std::string description;                                   ///< one line
+  std::string like = "T";                                    ///< a built-in variant
+  std::string localization = {}, ball = {}, teammates = {};  ///< empty: as `like` has it
+};
+
+// What a plugin's entry point registers with.
 class PluginRegistry {
  public:
   virtual ~PluginRegistry() = default;
-  virtual void add_world_model(WorldModelRegistration registration) = 0;
-  virtual void add_opponent_tracker(OpponentTrackerRegistration registration) = 0;
+  virtual void add(WorldModelRegistration registration) = 0;
+  virtual void add(LocalizerRegistration registration) = 0;
+  virtual void add(BallTrackerRegistration registration) = 0;
+  virtual void add(TeammateTrackerRegistration registration) = 0;
+  virtual void add(OpponentTrackerRegistration registration) = 0;
+  virtual void add(VariantRegistration registration) = 0;
 };
 
 }  // namespace wmsim

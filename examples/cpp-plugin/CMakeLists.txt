@@ -1,4 +1,4 @@
-# A wmsim world-model plugin: copy this folder to start your own.
+# A wmsim plugin: copy this folder to start your own.
 #   cmake -S . -B build -DCMAKE_PREFIX_PATH=/where/wmsim/is/installed && cmake --build build
 #   wmsim run --plugin build/libball_ekf.so --variant EKF
 cmake_minimum_required(VERSION 3.25)
@@ -10,7 +10,9 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 find_package(wmsim REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)  # this plugin's own choice of linear algebra
 
-# MODULE: a library wmsim loads with dlopen; wmsim::estimators brings the built-in filters.
+# MODULE: a library wmsim loads with dlopen. wmsim::interface is the public headers only: a plugin
+# links nothing of wmsim, so it never carries a second copy of it.
 add_library(ball_ekf MODULE ball_ekf.cpp)
-target_link_libraries(ball_ekf PRIVATE wmsim::estimators)
+target_link_libraries(ball_ekf PRIVATE wmsim::interface Eigen3::Eigen)

@@ -135,4 +135,7 @@ class PyEKF:
         return out
 
 
+# The Python plugin interface this module follows (docs/plugins.md).
+INTERFACE_VERSION = 1
+
 WORLD_MODELS = {"PyEKF": PyEKF}

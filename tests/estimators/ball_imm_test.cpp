@@ -9,8 +9,11 @@
 #include "base/rng.hpp"
 #include "estimators/components.hpp"
 #include "tests/estimators/ball_kf_truth.hpp"
+#include "tests/support/counters.hpp"
 
 namespace wmsim {
+
+using test_support::counters_of;
 namespace {
 
 BallKfParams kf_params() {
@@ -196,10 +199,10 @@ TEST(BallImm, TrackerIsRegisteredAndTakesLateData) {
   EXPECT_EQ(e.data_t, 90 * kNsPerMs);
   EXPECT_GT(e.covariance.xx, e.covariance.yy);
   EXPECT_GT(e.velocity_in_field.x, 0.0);
-  WorldModelCounters c;
+  Counters c;
   tracker->add_counters(c);
-  EXPECT_EQ(c.ball_used, 3u);
-  EXPECT_EQ(c.ball_late_inserted, 1u);
+  EXPECT_EQ(count_of(c, "ball_used"), 3u);
+  EXPECT_EQ(count_of(c, "ball_late_inserted"), 1u);
 }
 
 }  // namespace

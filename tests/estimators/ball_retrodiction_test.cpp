@@ -10,8 +10,11 @@
 #include "base/rng.hpp"
 #include "estimators/components.hpp"
 #include "tests/estimators/ball_kf_truth.hpp"
+#include "tests/support/counters.hpp"
 
 namespace wmsim {
+
+using test_support::counters_of;
 namespace {
 
 BallKfParams params(double q) {
@@ -249,11 +252,11 @@ TEST(BallKfRetrodiction, TrackerIsRegisteredAndCountsLateData) {
   EXPECT_EQ(e.data_t, 300 * kNsPerMs);
   EXPECT_GT(e.covariance.xx, e.covariance.yy);
   EXPECT_NEAR(e.velocity_in_field.x, 1.0, 0.3);
-  WorldModelCounters c;
+  Counters c;
   tracker->add_counters(c);
-  EXPECT_EQ(c.ball_used, 4u);
-  EXPECT_EQ(c.ball_late_inserted, 1u);
-  EXPECT_EQ(c.ball_late_dropped, 1u);
+  EXPECT_EQ(count_of(c, "ball_used"), 4u);
+  EXPECT_EQ(count_of(c, "ball_late_inserted"), 1u);
+  EXPECT_EQ(count_of(c, "ball_late_dropped"), 1u);
 }
 
 }  // namespace

@@ -9,12 +9,15 @@
 #include <string>
 #include <vector>
 
-#include "base/time.hpp"
+#include "wmsim/types.hpp"
 #include "estimators/invariants.hpp"
 #include "tests/allocation_counter.hpp"
 #include "tests/estimators/ball_kf_truth.hpp"
+#include "tests/support/counters.hpp"
 
 namespace wmsim {
+
+using test_support::counters_of;
 namespace {
 
 class BallTrackerConformance : public ::testing::TestWithParam<std::string> {
@@ -62,10 +65,11 @@ TEST_P(BallTrackerConformance, LateLooksAreCountedEitherTakenOrSetAside) {
   test::RegisteredBallTracker r(GetParam(), EstimatorParams{});
   ASSERT_NE(r.tracker, nullptr);
   for (int k = 1; k <= 60; ++k) feed(*r.tracker, k);
-  WorldModelCounters c;
+  Counters c;
   r.tracker->add_counters(c);
   // 20 late looks (k = 3, 6, ..., 60): each inserted, dropped or ignored as stale, and counted so.
-  const std::uint64_t accounted = c.ball_late_inserted + c.ball_late_dropped + c.ball_stale_ignored;
+  const std::uint64_t accounted =
+      count_of(c, "ball_late_inserted") + count_of(c, "ball_late_dropped") + count_of(c, "ball_stale_ignored");
   EXPECT_GE(accounted, 20u) << GetParam();
 }
 

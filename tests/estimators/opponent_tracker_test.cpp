@@ -1,6 +1,8 @@
 // The opponent tracker gnn on scripted scenes: opponents moving on known paths, seen by scripted
 // observers with the sensor model's noise, every 30 ms. Bounds are loose multiples of the vision
 // noise (a few cm at 2 m), so the tests check what the tracker does, not its tuning.
+#include "base/errors.hpp"
+#include "estimators/components.hpp"
 #include "estimators/opponent_tracker.hpp"
 
 #include <gtest/gtest.h>
@@ -12,8 +14,11 @@
 
 #include "base/rng.hpp"
 #include "estimators/world_model.hpp"
+#include "tests/support/counters.hpp"
 
 namespace wmsim {
+
+using test_support::counters_of;
 namespace {
 
 constexpr TimeNs kPeriod = 30'000'000;
@@ -145,7 +150,7 @@ TEST(OpponentTracker, OneLeavingEveryRobotsViewIsDeleted) {
 }
 
 // A teammate's looks, 210 ms late, at an opponent moving +y at 0.5 m/s; the own robot at `self`.
-WorldModelCounters late_scene(Scene& s, const Pose2& self, std::vector<OpponentTrack>& tracks, Vec2& truth_now) {
+Counters late_scene(Scene& s, const Pose2& self, std::vector<OpponentTrack>& tracks, Vec2& truth_now) {
   const Pose2 mate{{3.0, 0.0}, kPi};
   const auto p = [](double t) { return Vec2{3.5, -1.0 + 0.5 * t}; };
   const TimeNs lag = 7 * kPeriod;
@@ -160,7 +165,7 @@ WorldModelCounters late_scene(Scene& s, const Pose2& self, std::vector<OpponentT
   const TimeNs now = 100 * kPeriod;
   tracks = s.report(now);
   truth_now = p(to_seconds(now));
-  WorldModelCounters c;
+  Counters c;
   s.tracker.add_counters(c);
   return c;
 }
@@ -169,23 +174,23 @@ TEST(OpponentTracker, TeammatesLateSightingsTrackWhatTheOwnRobotCannotSee) {
   Scene s;
   std::vector<OpponentTrack> tracks;
   Vec2 truth;
-  const WorldModelCounters c = late_scene(s, {{-4.0, 0.0}, 0.0}, tracks, truth);  // 7.5 m away: out of view
+  const Counters c = late_scene(s, {{-4.0, 0.0}, 0.0}, tracks, truth);  // 7.5 m away: out of view
   ASSERT_EQ(tracks.size(), 1u);
   // Predicted over the 210 ms lag to now.
   EXPECT_LT(norm(tracks[0].estimate.pose.p - truth), 0.15);
   EXPECT_NEAR(tracks[0].estimate.velocity_in_field.y, 0.5, 0.25);
-  EXPECT_EQ(c.opponent_tracks_born, 1u);
+  EXPECT_EQ(count_of(c, "opponent_tracks_born"), 1u);
 }
 
 TEST(OpponentTracker, LateSightingsRefineTheOwnTrackByRetrodiction) {
   Scene s;
   std::vector<OpponentTrack> tracks;
   Vec2 truth;
-  const WorldModelCounters c = late_scene(s, {{0.5, 0.0}, 0.0}, tracks, truth);  // 3 m away: in view
+  const Counters c = late_scene(s, {{0.5, 0.0}, 0.0}, tracks, truth);  // 3 m away: in view
   ASSERT_EQ(tracks.size(), 1u);
   EXPECT_LT(norm(tracks[0].estimate.pose.p - truth), 0.1);
-  EXPECT_GT(c.opponent_late, 80u);  // the teammate's sightings were older than the track they updated
-  EXPECT_EQ(c.opponent_tracks_born, 1u);
+  EXPECT_GT(count_of(c, "opponent_late"), 80u);  // the teammate's sightings were older than the track they updated
+  EXPECT_EQ(count_of(c, "opponent_tracks_born"), 1u);
 }
 
 TEST(OpponentTracker, TeammatesSightingsAreIgnoredWhenSwitchedOff) {
@@ -215,24 +220,20 @@ TEST(OpponentTracker, ASpuriousSightingIsNeverConfirmedAndIdsAreNotReused) {
                 1);
   }
   EXPECT_EQ(ids.size(), 1u) << "only the real opponent's track is ever reported";
-  WorldModelCounters c;
+  Counters c;
   s.tracker.add_counters(c);
-  EXPECT_EQ(c.opponent_tracks_born, 11u);  // the opponent's and ten clutter tracks, each a new id
-  EXPECT_EQ(c.opponent_tracks_confirmed, 1u);
+  EXPECT_EQ(count_of(c, "opponent_tracks_born"), 11u);  // the opponent's and ten clutter tracks, each a new id
+  EXPECT_EQ(count_of(c, "opponent_tracks_confirmed"), 1u);
 }
 
 TEST(OpponentTracker, RegistryHasTheBuiltInsAndRefusesBadNames) {
-  EXPECT_NE(find_opponent_tracker("gnn"), nullptr);
-  EXPECT_NE(find_opponent_tracker("none"), nullptr);
-  EXPECT_EQ(find_opponent_tracker("jpda"), nullptr);
-  EXPECT_THROW(
-      register_opponent_tracker(
-          {"gnn", "again", [](const OpponentTrackerContext&) -> std::unique_ptr<OpponentTracker> { return nullptr; }}),
-      std::exception);
-  EXPECT_THROW(
-      register_opponent_tracker(
-          {"bad name", "x", [](const OpponentTrackerContext&) -> std::unique_ptr<OpponentTracker> { return nullptr; }}),
-      std::exception);
+  EXPECT_NE(find_component(opponent_trackers(), "gnn"), nullptr);
+  EXPECT_NE(find_component(opponent_trackers(), "none"), nullptr);
+  EXPECT_EQ(find_component(opponent_trackers(), "jpda"), nullptr);
+  const auto nothing = [](const ComponentContext&, Rng&) -> std::unique_ptr<OpponentTracker> { return nullptr; };
+  EXPECT_THROW(register_component(ComponentEntry<OpponentTracker>("gnn", "again", nothing)), InputError);
+  EXPECT_THROW(register_component(ComponentEntry<OpponentTracker>("bad name", "x", nothing)), InputError);
+  EXPECT_THROW(register_component(ComponentEntry<OpponentTracker>("no_factory", "x", {})), InputError);
   EstimatorParams p;
   p.opponents = "jpda";
   try {

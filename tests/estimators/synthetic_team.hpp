@@ -74,7 +74,7 @@ class Team {
     const bool collect = to_seconds(now) >= tp_.warmup_s;
     for (int i = 0; i < world_.n_robots(); ++i) {
       Report& r = reports_[static_cast<std::size_t>(i)];
-      models_[static_cast<std::size_t>(i)].report(now, r);
+      models_[static_cast<std::size_t>(i)].report(now, true, r);
       if (!collect) continue;
       add_robot(r.self, i, errors_.self_pose, errors_.self_twist);
       for (int j = 0; j < world_.n_robots(); ++j) {

@@ -9,10 +9,9 @@
 #include <vector>
 
 #include "base/geometry.hpp"
-#include "model/messages.hpp"
+#include "wmsim/types.hpp"
 #include "model/params.hpp"
 #include "base/rng.hpp"
-#include "base/time.hpp"
 
 namespace wmsim::synthetic {
 

@@ -15,8 +15,11 @@
 #include "estimators/invariants.hpp"
 #include "tests/allocation_counter.hpp"
 #include "tests/estimators/synthetic_world.hpp"
+#include "tests/support/counters.hpp"
 
 namespace wmsim {
+
+using test_support::counters_of;
 namespace {
 
 // The scene, recorded first: robot 0's frames, every robot's true pose and twist each period.
@@ -118,9 +121,10 @@ TEST_P(TeammateTrackerConformance, LateMessagesAreCountedEitherTakenOrSetAside) 
   Registered r(GetParam(), scene);
   ASSERT_NE(r.tracker, nullptr);
   for (int k = 0; k < 120; ++k) r.step(scene, k);
-  WorldModelCounters c;
+  Counters c;
   r.tracker->add_counters(c);
-  const std::uint64_t accounted = c.teammate_stale_ignored + c.teammate_late_inserted + c.teammate_late_dropped;
+  const std::uint64_t accounted = count_of(c, "teammate_stale_ignored") + count_of(c, "teammate_late_inserted") +
+                                  count_of(c, "teammate_late_dropped");
   EXPECT_GE(accounted, static_cast<std::uint64_t>(r.late)) << GetParam();
 }
 

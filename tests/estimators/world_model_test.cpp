@@ -13,8 +13,11 @@
 #include "model/params.hpp"
 #include "model/variants.hpp"
 #include "synthetic_team.hpp"
+#include "tests/support/counters.hpp"
 
 namespace wmsim {
+
+using test_support::counters_of;
 namespace {
 
 const std::vector<std::string> kVariants{"O", "P", "Q", "R", "RB", "S", "SB", "SC", "SD", "T"};
@@ -167,8 +170,8 @@ TEST(WorldModel, TimeCompensationPredictsToTheReportTime) {
   WorldModel& m = team.model(0);
   Report at_data, later;
   const TimeNs now = team.world().t();
-  m.report(now, at_data);
-  m.report(now + 300 * kNsPerMs, later);
+  m.report(now, true, at_data);
+  m.report(now + 300 * kNsPerMs, true, later);
   // Robots: constant twist, integrated exactly.
   const ObjectEstimate& self = at_data.self;
   const Twist2 tw = twist_from_field(self.velocity_in_field, self.omega, self.pose.theta);
@@ -187,8 +190,8 @@ TEST(WorldModel, TimeCompensationPredictsToTheReportTime) {
   synthetic::Team rb(p, {}, 13);
   rb.run(5.0);
   Report a, b;
-  rb.model(0).report(rb.world().t(), a);
-  rb.model(0).report(rb.world().t() + 300 * kNsPerMs, b);
+  rb.model(0).report(rb.world().t(), true, a);
+  rb.model(0).report(rb.world().t() + 300 * kNsPerMs, true, b);
   EXPECT_EQ(a.self.pose, b.self.pose);
   EXPECT_EQ(a.ball.pose, b.ball.pose);
   EXPECT_EQ(a.teammates[1].pose, b.teammates[1].pose);
@@ -225,7 +228,7 @@ TEST(WorldModel, BroadcastCarriesTheOwnEstimate) {
   TeammateMessage out;
   m.on_sensor_frame(still_frame(30 * kNsPerMs, true, {1.5, 0.5}), out);
   Report r;
-  m.report(30 * kNsPerMs, r);
+  m.report(30 * kNsPerMs, true, r);
   EXPECT_EQ(out.sender, 0);
   EXPECT_EQ(out.stamp, 30 * kNsPerMs);
   EXPECT_TRUE(out.ball_seen);
@@ -255,12 +258,12 @@ TEST(WorldModel, BasicFiltersIgnoreSimultaneousTeammateSightingsAndOosmUsesThem)
     TeammateMessage out;
     m.on_sensor_frame(still_frame(30 * kNsPerMs, true, {2.4, 0.0}), out);  // (0.4, 0.0) in the field
     m.on_message(mate);
-    const WorldModelCounters c = m.counters();
+    const Counters c = counters_of(m);
     const bool oosm = std::string(v).size() > 1 || std::string(v) == "S";
-    EXPECT_EQ(c.ball_stale_ignored, oosm ? 0u : 1u) << v;
-    EXPECT_EQ(c.ball_used, oosm ? 2u : 1u) << v;
-    EXPECT_EQ(c.ball_late_inserted, std::string(v) == "SD" ? 1u : 0u) << v;  // merged into the own
-    EXPECT_EQ(c.messages, 1u);
+    EXPECT_EQ(count_of(c, "ball_stale_ignored"), oosm ? 0u : 1u) << v;
+    EXPECT_EQ(count_of(c, "ball_used"), oosm ? 2u : 1u) << v;
+    EXPECT_EQ(count_of(c, "ball_late_inserted"), std::string(v) == "SD" ? 1u : 0u) << v;  // merged into the own
+    EXPECT_EQ(count_of(c, "messages"), 1u);
   }
 }
 
@@ -282,17 +285,17 @@ TEST(WorldModel, CombinedDataAveragesSimultaneousSightings) {
   sd.on_sensor_frame(still_frame(30 * kNsPerMs, true, {2.4, 0.0}), out);
   sc.on_sensor_frame(still_frame(30 * kNsPerMs, true, {2.4, 0.0}), out);
   Report r;
-  sd.report(30 * kNsPerMs, r);
+  sd.report(30 * kNsPerMs, true, r);
   const Vec2 own = to_parent(out.pose, {2.4, 0.0});
   EXPECT_NEAR(r.ball.pose.p.x, own.x, 1e-12);
   sd.on_message(mate);
   sc.on_message(mate);
   const Vec2 theirs = to_parent(mate.pose, mate.ball);
-  sd.report(30 * kNsPerMs, r);
+  sd.report(30 * kNsPerMs, true, r);
   EXPECT_NEAR(r.ball.pose.p.x, 0.5 * (own.x + theirs.x), 1e-12);
   EXPECT_NEAR(r.ball.pose.p.y, 0.5 * (own.y + theirs.y), 1e-12);
   Report rc;
-  sc.report(30 * kNsPerMs, rc);
+  sc.report(30 * kNsPerMs, true, rc);
   // Two equal-variance sightings through the KF: also between them, but not the plain mean
   // (the first one's velocity prior shares the update).
   EXPECT_GT(rc.ball.pose.p.x, std::min(own.x, theirs.x) - 1e-9);
@@ -311,7 +314,7 @@ TEST(WorldModel, OptionalDataAdvancesTheBallEstimate) {
     m.on_sensor_frame(still_frame(60 * kNsPerMs, false), out);
     m.on_sensor_frame(still_frame(90 * kNsPerMs, false), out);
     Report r;
-    m.report(90 * kNsPerMs, r);
+    m.report(90 * kNsPerMs, true, r);
     EXPECT_EQ(r.ball.data_t, std::string(v) == "SB" ? 90 * kNsPerMs : 30 * kNsPerMs) << v;
   }
 }
@@ -333,15 +336,15 @@ TEST(WorldModel, RawTeammatesKeepTheNewestMessage) {
   TeammateMessage self_msg = a;
   self_msg.sender = 0;
   m.on_message(self_msg);
-  EXPECT_EQ(m.counters().teammate_stale_ignored, 1u);
-  EXPECT_EQ(m.counters().messages_ignored, 1u);
+  EXPECT_EQ(count_of(counters_of(m), "teammate_stale_ignored"), 1u);
+  EXPECT_EQ(count_of(counters_of(m), "messages_ignored"), 1u);
   Report r;
-  m.report(90 * kNsPerMs, r);
+  m.report(90 * kNsPerMs, true, r);
   EXPECT_TRUE(r.teammates[1].valid);
   EXPECT_FALSE(r.teammates[2].valid);
   EXPECT_EQ(r.teammates[1].data_t, 90 * kNsPerMs);
   EXPECT_EQ(r.teammates[1].pose, a.pose);
-  m.report(390 * kNsPerMs, r);
+  m.report(390 * kNsPerMs, true, r);
   const Pose2 expect = integrate_twist(a.pose, a.twist, 0.3);
   EXPECT_NEAR(r.teammates[1].pose.p.x, expect.p.x, 1e-12);
   EXPECT_NEAR(r.teammates[1].pose.p.y, expect.p.y, 1e-12);
@@ -360,9 +363,9 @@ TEST(WorldModel, VisionCorrectedTeammatesBeatRawInABadNetwork) {
   synthetic::Team s(p, tp, 15);
   s.run(40.0);
   EXPECT_LT(1.15 * synthetic::median(t.errors().mate_pose), synthetic::median(s.errors().mate_pose));
-  const WorldModelCounters c = t.model(0).counters();
-  EXPECT_GT(c.sightings_assigned, 100u);
-  EXPECT_GT(c.teammate_late_inserted, 100u);
+  const Counters c = counters_of(t.model(0));
+  EXPECT_GT(count_of(c, "sightings_assigned"), 100u);
+  EXPECT_GT(count_of(c, "teammate_late_inserted"), 100u);
 }
 
 TEST(WorldModel, SameSeedSameReports) {
@@ -449,9 +452,26 @@ TEST(WorldModel, MovesKeepTheFilters) {
   }
   WorldModel moved = std::move(models[1]);
   Report r;
-  moved.report(30 * kNsPerMs, r);
+  moved.report(30 * kNsPerMs, true, r);
   EXPECT_TRUE(r.self.valid);
   EXPECT_EQ(moved.self(), 1);
+}
+
+// A variant line composes registered components; one naming any other, or a `like` that is no
+// built-in variant, is refused and registers nothing.
+TEST(WorldModel, AVariantLineNamesOnlyRegisteredComponents) {
+  EXPECT_THROW(register_variant_line({"LineLost", "x", "T", "", "no_such_ball"}), InputError);
+  EXPECT_THROW(register_variant_line({"LineLost2", "x", "NotAVariant"}), InputError);
+  EXPECT_EQ(find_variant("LineLost"), nullptr);
+  EXPECT_EQ(find_variant("LineLost2"), nullptr);
+  register_variant_line({"LineKf", "T with the Kalman ball", "T", "", "kf"});
+  const Components c = make_components("LineKf");
+  EXPECT_EQ(c.localization, "pose_twist_pf");
+  EXPECT_EQ(c.ball, "kf");
+  EXPECT_EQ(c.teammates, "vision_pf");
+  EstimatorParams p;
+  p.variant = "LineKf";
+  EXPECT_NE(make_world_model(p, WorldModelSetup{}), nullptr);
 }
 
 }  // namespace

@@ -1,7 +1,7 @@
 #pragma once
 // Steps a world through one period and applies the ball's random walk, as the run loop does.
 #include "model/params.hpp"
-#include "base/time.hpp"
+#include "wmsim/types.hpp"
 #include "physics/world.hpp"
 
 namespace wmsim {

@@ -90,6 +90,7 @@ class Module(unittest.TestCase):
                         grid={"duration": [1, 2]})
 
     def test_plugins_and_bad_input(self):
+        self.assertEqual(wmsim.PLUGIN_INTERFACE_VERSION, 1)
         r = wmsim.run(variant="PyEKF", plugins=[os.path.join(SOURCE, "examples/python/landmark_ekf.py")], duration=3)
         self.assertGreater(int(r["summary"]["n"][4]), 0)
         self.assertIn("PyEKF", wmsim.variants())

@@ -143,8 +143,8 @@ TEST(Recording, ReadsTheOpponentsTruthTracksAndDetections) {
   ASSERT_EQ(rec.opponent_reports[0].size(), 3u);
   const OpponentReport& first = rec.opponent_reports[0][0];
   ASSERT_EQ(first.end - first.begin, 2u);
-  const OpponentTrack& a = rec.opponent_tracks[first.begin];
-  const OpponentTrack& b = rec.opponent_tracks[first.begin + 1];
+  const RecordedOpponentTrack& a = rec.opponent_tracks[first.begin];
+  const RecordedOpponentTrack& b = rec.opponent_tracks[first.begin + 1];
   EXPECT_EQ(a.id, 2);
   EXPECT_EQ(b.id, 7);
   EXPECT_DOUBLE_EQ(b.p.x, 3.1);

@@ -217,9 +217,9 @@ TEST(Plugins, APluginsOwnParametersAreCheckedRecordedAndSwept) {
   // A section for a name no plugin registers, or for one that takes no parameters.
   const auto none = wmsim("validate --set plugins.Nope.x=1");
   EXPECT_EQ(none.status, 2);
-  EXPECT_NE(none.err.find(
-                "plugins.Nope.x: no plugin loaded registers a variant or opponent tracker Nope; no plugin is loaded"),
-            std::string::npos)
+  EXPECT_NE(
+      none.err.find("plugins.Nope.x: no plugin loaded registers a variant or component Nope; no plugin is loaded"),
+      std::string::npos)
       << none.err;
   const auto fixed = wmsim("validate --plugin " + kPlugin + " --set plugins.DeadReckoning.x=1");
   EXPECT_EQ(fixed.status, 2);
@@ -303,6 +303,74 @@ TEST(Plugins, APluginsOpponentTrackerServesTheBuiltInWorldModels) {
   EXPECT_NE(bad.err.find("estimators.opponents: 'LastSightings' is not allowed; allowed: one of gnn or none"),
             std::string::npos)
       << bad.err;
+}
+
+TEST(Plugins, APluginsComponentsAreComposedWithTheBuiltInsByAVariantLine) {
+  const auto d = fresh_dir("plugin_components");
+  // The variant line: T with the plugin's ball tracker; the same runs twice byte for byte.
+  for (const char* out : {"a", "b"}) {
+    const auto r =
+        wmsim("run --plugin " + kPlugin + " --variant TLast --duration 3 --record errors --out " + (d / out).string());
+    ASSERT_EQ(r.status, 0) << r.err;
+  }
+  EXPECT_EQ(slurp(d / "a" / "estimates.csv"), slurp(d / "b" / "estimates.csv"));
+  const std::string provenance = slurp(d / "a" / "provenance.yaml");
+  EXPECT_NE(provenance.find("role: variant\n    name: TLast"), std::string::npos) << provenance;
+  EXPECT_NE(provenance.find("role: ball_tracker\n    name: last_sighting"), std::string::npos) << provenance;
+  // T's own localization and teammates: the same self estimates as T's run, the ball the plugin's.
+  const auto t = wmsim("run --variant T --duration 3 --record errors --out " + (d / "t").string());
+  ASSERT_EQ(t.status, 0) << t.err;
+  const auto rows_of = [](const std::string& csv, const std::string& object) {
+    std::string out;
+    std::size_t at = 0;
+    for (std::size_t nl; (nl = csv.find('\n', at)) != std::string::npos; at = nl + 1) {
+      const std::string line = csv.substr(at, nl - at);
+      if (line.find("," + object + ",") != std::string::npos) out += line + "\n";
+    }
+    return out;
+  };
+  const std::string mine = slurp(d / "a" / "estimates.csv"), theirs = slurp(d / "t" / "estimates.csv");
+  EXPECT_FALSE(rows_of(mine, "alpha,alpha").empty());  // robot alpha's own estimates
+  EXPECT_EQ(rows_of(mine, "alpha,alpha"), rows_of(theirs, "alpha,alpha"));
+  EXPECT_FALSE(rows_of(mine, "alpha,ball").empty());
+  EXPECT_NE(rows_of(mine, "alpha,ball"), rows_of(theirs, "alpha,ball"));
+  // A component by its key, in a built-in variant; the plugin's localizer too.
+  const auto u = wmsim("run --plugin " + kPlugin +
+                       " --variant U --set estimators.ball=last_sighting --duration 2 --out " + (d / "u").string());
+  EXPECT_EQ(u.status, 0) << u.err;
+  const auto odo = wmsim("run --plugin " + kPlugin + " --variant OdoT --duration 2 --out " + (d / "odo").string());
+  EXPECT_EQ(odo.status, 0) << odo.err;
+  EXPECT_NE(slurp(d / "odo" / "provenance.yaml").find("role: localizer\n    name: dead_reckoning"), std::string::npos);
+  // Without the plugin the component is unknown, and the message lists the built-ins.
+  const auto bad = wmsim("validate --set estimators.ball=last_sighting");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("estimators.ball: 'last_sighting' is not allowed; allowed: one of preset, raw, kf"),
+            std::string::npos)
+      << bad.err;
+  const auto listed = wmsim("components --plugin " + kPlugin);
+  ASSERT_EQ(listed.status, 0) << listed.err;
+  EXPECT_NE(listed.out.find("last_sighting"), std::string::npos) << listed.out;
+  EXPECT_NE(listed.out.find("(plugin " + kPlugin + ")"), std::string::npos) << listed.out;
+}
+
+TEST(Plugins, AFailingComponentIsThePluginsFailure) {
+  const auto d = fresh_dir("plugin_component_faults");
+  struct Case {
+    const char* variant;
+    std::string expect;
+  };
+  for (const Case& c : {Case{"TThrows",
+                             ": ball tracker throwing_ball, robot alpha, t = 1.020 s, take: threw lost the "
+                             "ball (on purpose)"},
+                        Case{"TNaN", ": ball tracker nan_ball, robot alpha, t = "}}) {
+    const auto r = wmsim("run --plugin " + kPlugin + " --variant " + c.variant + " --duration 3 --out " +
+                         (d / c.variant).string());
+    EXPECT_EQ(r.status, 1) << r.err;
+    EXPECT_NE(r.err.find("wmsim: plugin " + kPlugin + c.expect), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(d / c.variant));
+  }
+  const auto nan = wmsim("run --plugin " + kPlugin + " --variant TNaN --duration 3 --out " + (d / "nan").string());
+  EXPECT_NE(nan.err.find("estimate: not a finite number"), std::string::npos) << nan.err;
 }
 
 TEST(Plugins, LibrariesThatAreNotPluginsOfThisVersionAreRefused) {
@@ -400,6 +468,7 @@ TEST(PythonPlugins, APythonExceptionIsThePluginsWithItsTraceback) {
          "    def on_message(self, m):\n        pass\n"
          "    def report(self, t):\n        return self.helper(t)\n"
          "    def helper(self, t):\n        raise ValueError('no estimate yet')\n"
+         "INTERFACE_VERSION = 1\n"
          "WORLD_MODELS = {'Bad': Bad}\n";
   const std::string plugin = (d / "bad.py").string();
   const auto r = wmsim("run --plugin " + plugin + " --variant Bad --duration 1 --out " + (d / "run").string());
@@ -416,10 +485,20 @@ TEST(PythonPlugins, APythonExceptionIsThePluginsWithItsTraceback) {
   const auto s = wmsim("variants --plugin " + (d / "syntax.py").string());
   EXPECT_EQ(s.status, 1);
   EXPECT_NE(s.err.find("cannot be loaded (SyntaxError"), std::string::npos) << s.err;
-  std::ofstream(d / "empty.py") << "x = 1\n";
+  std::ofstream(d / "empty.py") << "INTERFACE_VERSION = 1\n";
   const auto e = wmsim("variants --plugin " + (d / "empty.py").string());
   EXPECT_EQ(e.status, 1);
   EXPECT_NE(e.err.find("not a wmsim plugin (no WORLD_MODELS"), std::string::npos) << e.err;
+  // A module that does not say which interface it follows, or follows another.
+  std::ofstream(d / "unversioned.py") << "WORLD_MODELS = {}\n";
+  const auto u = wmsim("variants --plugin " + (d / "unversioned.py").string());
+  EXPECT_EQ(u.status, 1);
+  EXPECT_NE(u.err.find("declares no INTERFACE_VERSION; this wmsim has Python plugin interface 1"), std::string::npos)
+      << u.err;
+  std::ofstream(d / "old.py") << "INTERFACE_VERSION = 0\nWORLD_MODELS = {}\n";
+  const auto o = wmsim("variants --plugin " + (d / "old.py").string());
+  EXPECT_EQ(o.status, 1);
+  EXPECT_NE(o.err.find("written for Python plugin interface 0, this wmsim has 1"), std::string::npos) << o.err;
 }
 
 TEST(PythonPlugins, APluginImportsTheModulesBesideIt) {
@@ -433,6 +512,7 @@ TEST(PythonPlugins, APluginImportsTheModulesBesideIt) {
          "    def on_message(self, m):\n        pass\n"
          "    def report(self, t):\n"
          "        return {'self': {'pose': self.p, 'velocity': [0, 0], 'omega': 0}, 'teammates': {}, 'ball': None}\n"
+         "INTERFACE_VERSION = 1\n"
          "WORLD_MODELS = {'Mine': Mine}\n";
   const auto r = wmsim("run --plugin " + (d / "mine.py").string() +
                        " --variant Mine --duration 1 --record summary --out " + (d / "run").string());

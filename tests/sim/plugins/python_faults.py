@@ -107,6 +107,9 @@ class Tunable(Base):
         return e
 
 
+# The Python plugin interface this module follows (docs/plugins.md).
+INTERFACE_VERSION = 1
+
 WORLD_MODELS = {cls.__name__: cls for cls in [
     Base, ForgottenReturn, MisspeltSelf, MisspeltVelocity, TeammatesAsList, NoSelf, NoVelocity, PoseOfTwo,
     TeammateNine, BroadcastWithoutTwist, InitRaises, NeverReturns, ExitsZero, Tunable]}

@@ -49,7 +49,7 @@ class Faulty final : public WorldModelInterface {
         fault_(f),
         n_(c.setup.n_robots),
         // Tunable: its own parameter, plugins.Tunable.offset (m added to its own x).
-        offset_(f == Fault::tunable ? param_number(c.plugin_params(), "offset", 0.0) : 0.0) {}
+        offset_(f == Fault::tunable ? param_number(c.params, "offset", 0.0) : 0.0) {}
   void on_sensor_frame(const SensorFrame& frame, TeammateMessage& broadcast) override {
     pose_ = compose(pose_, frame.odometry);
     t_ = frame.t;
@@ -73,7 +73,7 @@ class Faulty final : public WorldModelInterface {
     broadcast.pose = pose_;
   }
   void on_message(const TeammateMessage&) override {}
-  void report(TimeNs, Report& out) override {
+  void report(TimeNs, bool, Report& out) override {
     if (t_ > kNsPerSecond && fault_ == Fault::hang_report) {
       for (;;) std::this_thread::sleep_for(std::chrono::seconds(1));
     }
@@ -132,19 +132,77 @@ class LastSightings final : public OpponentTracker {
   std::vector<Vec2> last_;
 };
 
+// A ball tracker: the ball where the newest sighting put it, no velocity; with a fault after 1 s.
+enum class BallFault { none, throws, nan };
+class LastBall final : public BallTracker {
+ public:
+  explicit LastBall(BallFault f) : fault_(f) {}
+  void take(TimeNs t, const Pose2& observer, bool seen, Vec2 ball) override {
+    if (fault_ == BallFault::throws && t > kNsPerSecond) throw std::runtime_error("lost the ball (on purpose)");
+    if (!seen || t < e_.data_t) return;
+    e_.valid = true;
+    e_.data_t = t;
+    e_.pose.p = to_parent(observer, ball);
+    if (fault_ == BallFault::nan && t > kNsPerSecond) e_.pose.p.x = std::numeric_limits<double>::quiet_NaN();
+    ++taken_;
+  }
+  ObjectEstimate estimate(bool) const override { return e_; }
+  void add_counters(Counters& c) const override { add_count(c, "last_ball_taken", taken_); }
+
+ private:
+  BallFault fault_;
+  ObjectEstimate e_;
+  std::uint64_t taken_ = 0;
+};
+
+// A localizer: odometry only, with a jitter on x drawn from its own seed (so that a run shows
+// whether the seed is its own and the same on every run).
+class Odometry final : public Localizer {
+ public:
+  explicit Odometry(const ComponentSetup& c) : start_(c.setup.initial_pose), jitter_(1e-9 * (c.seed % 1000)) {}
+  void update(const SensorFrame& frame, bool first, double, TimeNs start) override {
+    if (first) e_ = {start_, {}, start};
+    e_.pose = compose(e_.pose, frame.odometry);
+    e_.pose.p.x += jitter_;
+    e_.t = frame.t;
+  }
+  const SelfEstimate& estimate() const override { return e_; }
+  Covariance covariance() const override { return {0.01, 0.0, 0.01, 0.01, 0.01, 0.0, 0.01, 0.01}; }
+
+ private:
+  Pose2 start_;
+  double jitter_;
+  SelfEstimate e_;
+};
+
 void register_all(PluginRegistry& r) {
-  r.add_opponent_tracker({"LastSightings", "test plugin: the newest own sightings",
-                          [](const OpponentTrackerContext&) { return std::make_unique<LastSightings>(); }});
-  r.add_world_model({"NullFactory", "test plugin: its factory makes nothing",
-                     [](const WorldModelContext&) -> std::unique_ptr<WorldModelInterface> { return nullptr; }});
-  r.add_world_model({"FactoryThrows", "test plugin: its factory throws",
-                     [](const WorldModelContext&) -> std::unique_ptr<WorldModelInterface> {
-                       throw std::runtime_error("no map for this field (on purpose)");
-                     }});
-  r.add_opponent_tracker({"HangingTracker", "test plugin: its look never returns after 1 s",
-                          [](const OpponentTrackerContext&) { return std::make_unique<LastSightings>(false, true); }});
-  r.add_opponent_tracker({"ThrowingTracker", "test plugin: throws after 1 s",
-                          [](const OpponentTrackerContext&) { return std::make_unique<LastSightings>(true); }});
+  r.add(OpponentTrackerRegistration{"LastSightings", "test plugin: the newest own sightings",
+                                    [](const ComponentSetup&) { return std::make_unique<LastSightings>(); }});
+  r.add(
+      WorldModelRegistration{"NullFactory", "test plugin: its factory makes nothing",
+                             [](const WorldModelContext&) -> std::unique_ptr<WorldModelInterface> { return nullptr; }});
+  r.add(WorldModelRegistration{"FactoryThrows", "test plugin: its factory throws",
+                               [](const WorldModelContext&) -> std::unique_ptr<WorldModelInterface> {
+                                 throw std::runtime_error("no map for this field (on purpose)");
+                               }});
+  r.add(
+      OpponentTrackerRegistration{"HangingTracker", "test plugin: its look never returns after 1 s",
+                                  [](const ComponentSetup&) { return std::make_unique<LastSightings>(false, true); }});
+  r.add(OpponentTrackerRegistration{"ThrowingTracker", "test plugin: throws after 1 s",
+                                    [](const ComponentSetup&) { return std::make_unique<LastSightings>(true); }});
+  // Single components, composed with the built-ins by variant lines.
+  r.add(BallTrackerRegistration{"last_sighting", "test plugin: the ball at the newest sighting, no velocity",
+                                [](const ComponentSetup&) { return std::make_unique<LastBall>(BallFault::none); }});
+  r.add(BallTrackerRegistration{"throwing_ball", "test plugin: a ball tracker that throws after 1 s",
+                                [](const ComponentSetup&) { return std::make_unique<LastBall>(BallFault::throws); }});
+  r.add(BallTrackerRegistration{"nan_ball", "test plugin: a ball tracker whose estimate is NaN after 1 s",
+                                [](const ComponentSetup&) { return std::make_unique<LastBall>(BallFault::nan); }});
+  r.add(LocalizerRegistration{"dead_reckoning", "test plugin: odometry only, its own seed's jitter on x",
+                              [](const ComponentSetup& c) { return std::make_unique<Odometry>(c); }});
+  r.add(VariantRegistration{"TLast", "test plugin: T with the ball at its newest sighting", "T", "", "last_sighting"});
+  r.add(VariantRegistration{"TThrows", "test plugin: T with a ball tracker that throws", "T", "", "throwing_ball"});
+  r.add(VariantRegistration{"TNaN", "test plugin: T with a NaN ball", "T", "", "nan_ball"});
+  r.add(VariantRegistration{"OdoT", "test plugin: T with the plugin's own odometry", "T", "dead_reckoning"});
   const std::pair<const char*, Fault> faults[] = {{"DeadReckoning", Fault::none},
                                                   {"Throws", Fault::throws},
                                                   {"NaN", Fault::nan},
@@ -157,16 +215,17 @@ void register_all(PluginRegistry& r) {
                                                   {"Overflow", Fault::overflow},
                                                   {"HangInReport", Fault::hang_report},
                                                   {"SeenBallOnly", Fault::seen_ball_only}};
-  r.add_world_model({"Tunable", "test plugin: dead reckoning, its x moved by plugins.Tunable.offset (0 to 5 m)",
-                     [](const WorldModelContext& c) { return std::make_unique<Faulty>(c, Fault::tunable); },
-                     [](const PluginParams& p) {
-                       param_keys(p, {"offset"});
-                       param_number(p, "offset", 0.0, 0.0, 5.0);
-                     }});
+  r.add(WorldModelRegistration{"Tunable",
+                               "test plugin: dead reckoning, its x moved by plugins.Tunable.offset (0 to 5 m)",
+                               [](const WorldModelContext& c) { return std::make_unique<Faulty>(c, Fault::tunable); },
+                               [](const PluginParams& p) {
+                                 param_keys(p, {"offset"});
+                                 param_number(p, "offset", 0.0, 0.0, 5.0);
+                               }});
   for (const auto& [name, fault] : faults) {
     const Fault f = fault;
-    r.add_world_model({name, std::string("test plugin: ") + name,
-                       [f](const WorldModelContext& c) { return std::make_unique<Faulty>(c, f); }});
+    r.add(WorldModelRegistration{name, std::string("test plugin: ") + name,
+                                 [f](const WorldModelContext& c) { return std::make_unique<Faulty>(c, f); }});
   }
 }
 
