@@ -155,7 +155,7 @@ SweepPlan plan_sweep(const SweepRequest& r, const std::string& out) {
   if (r.seeds < 1) throw InputError(r.names.seeds + " " + std::to_string(r.seeds) + ": allowed: 1 or more");
   for (std::uint64_t i = 1; i <= r.seeds; ++i) plan.grid.seeds.push_back(i);
   if (vary) set_baseline(plan.grid, worlds[0], r.names.vary);
-  check_grid(plan.grid);
+  check_grid(plan.grid, r.names);
   // Counted before anything is built: a grid past the bound is refused, with its product.
   {
     const double runs = static_cast<double>(plan.grid.variants.size()) *

@@ -16,18 +16,6 @@
 
 namespace wmsim {
 
-// How the caller spells each of its options, for messages ("--grid" or "grid=").
-struct SweepOptionNames {
-  std::string grid = "--grid";
-  std::string vary = "--vary";
-  std::string set = "--set";
-  std::string duration = "--duration";
-  std::string variants = "--variants";
-  std::string networks = "--networks";
-  std::string seeds = "--seeds";
-  std::string scenarios = "--scenarios";
-};
-
 // One axis as the caller gave it: the key and values as typed, and the whole option's text for
 // messages (e.g. "sensors.vision.range=3,4").
 struct SweepAxisRequest {

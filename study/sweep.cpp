@@ -181,21 +181,20 @@ int network_rank(std::string_view network) {
   return c ? std::min(static_cast<int>(*c), kOther) : kOther;
 }
 
-void check_grid(const SweepGrid& grid) {
-  const auto names = [](const char* option, const char* what, const std::vector<std::string>& list) {
+void check_grid(const SweepGrid& grid, const SweepOptionNames& o) {
+  const auto names = [](const std::string& option, const char* what, const std::vector<std::string>& list) {
     if (list.empty()) throw InputError(std::string("sweep: no ") + what + " given");
     std::set<std::string> seen;
     for (const auto& v : list) {
-      if (!is_name_part(v))
-        throw InputError(std::string(option) + ": " + what + " '" + v + "' must be letters, digits or '_'");
-      if (!seen.insert(v).second) throw InputError(std::string(option) + ": '" + v + "' listed twice");
+      if (!is_name_part(v)) throw InputError(option + ": " + what + " '" + v + "' must be letters, digits or '_'");
+      if (!seen.insert(v).second) throw InputError(option + ": '" + v + "' listed twice");
     }
   };
-  names("--variants", "variants", grid.variants);
-  names("--networks", "networks", grid.networks);
+  names(o.variants, "variants", grid.variants);
+  names(o.networks, "networks", grid.networks);
   if (grid.seeds.empty()) throw InputError("sweep: no seeds given");
   std::set<std::uint64_t> seeds(grid.seeds.begin(), grid.seeds.end());
-  if (seeds.size() != grid.seeds.size()) throw InputError("--seeds: a seed is listed twice");
+  if (seeds.size() != grid.seeds.size()) throw InputError(o.seeds + ": a seed is listed twice");
   // A grid's runs fit in memory and in a file system: at most kMaxRuns.
   constexpr double kMaxRuns = 1e8;
   double runs = static_cast<double>(grid.variants.size() * grid.networks.size() * grid.seeds.size());
@@ -212,8 +211,9 @@ void check_grid(const SweepGrid& grid) {
   }
   std::set<std::string> keys;
   for (const auto& a : grid.axes) {
-    const std::string option = a.key == kScenarioAxis ? "--scenarios" : "--grid " + a.key;
-    if (a.key.empty()) throw InputError("--grid: an axis without a key");
+    const std::string axis_option = grid.one_at_a_time() ? o.vary : o.grid;
+    const std::string option = a.key == kScenarioAxis ? o.scenarios : axis_option + " " + a.key;
+    if (a.key.empty()) throw InputError(axis_option + ": an axis without a key");
     if (!keys.insert(a.key).second) throw InputError(option + ": the axis " + a.key + " is given twice");
     if (a.values.empty()) throw InputError(option + ": no values");
     std::set<std::string> values;
@@ -229,14 +229,17 @@ void check_grid(const SweepGrid& grid) {
   }
   if (grid.one_at_a_time()) {
     if (grid.baseline.size() != grid.axes.size()) {
-      throw InputError("--vary: " + std::to_string(grid.baseline.size()) + " baseline values for " +
+      throw InputError(o.vary + ": " + std::to_string(grid.baseline.size()) + " baseline values for " +
                        std::to_string(grid.axes.size()) + " axes");
     }
     for (std::size_t i = 0; i < grid.axes.size(); ++i) {
       const auto& a = grid.axes[i];
-      if (a.key == kScenarioAxis) throw InputError("--vary: the world (--scenarios) cannot be varied one at a time");
+      if (a.key == kScenarioAxis) {
+        throw InputError(o.vary + ": the world (" + o.scenarios + ") cannot be varied one at a time");
+      }
       if (std::find(a.values.begin(), a.values.end(), grid.baseline[i]) == a.values.end()) {
-        throw InputError("--vary " + a.key + ": the baseline value " + grid.baseline[i] + " is not one of its values");
+        throw InputError(o.vary + " " + a.key + ": the baseline value " + grid.baseline[i] +
+                         " is not one of its values");
       }
     }
   }

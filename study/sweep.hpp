@@ -147,10 +147,23 @@ int network_rank(std::string_view network);
 // when they are all numbers).
 void set_one_at_a_time_baselines(SweepGrid& grid, const std::vector<std::string>& scenario_values);
 
+// How the caller spells each of its options, for messages ("--grid" or "grid=").
+struct SweepOptionNames {
+  std::string grid = "--grid";
+  std::string vary = "--vary";
+  std::string set = "--set";
+  std::string duration = "--duration";
+  std::string variants = "--variants";
+  std::string networks = "--networks";
+  std::string seeds = "--seeds";
+  std::string scenarios = "--scenarios";
+};
+
 // Checks a grid: names are non-empty letters, digits or '_' (the '-' separates the parts of a
 // run's folder name), no list is empty, nothing is listed twice, axis keys are distinct. Problems
-// are InputErrors naming the option (--variants, --networks, --grid, --scenarios).
-void check_grid(const SweepGrid& grid);
+// are InputErrors naming the option as the caller spells it (`names`: the command line's
+// --variants, --networks, --grid, --vary, --scenarios by default; Python's variants=...).
+void check_grid(const SweepGrid& grid, const SweepOptionNames& names = {});
 // The grid's jobs under dir, in canonical order: variant, network, cell, seed.
 std::vector<SweepJob> make_sweep_jobs(const std::string& dir, const SweepGrid& grid);
 // The grid without axes.

@@ -108,13 +108,19 @@ class Module(unittest.TestCase):
              "overrides sensors.vision.range=3: sensors.vision.range is an axis of the sweep too"),
             (dict(grid={"sensors.vision.range": [3, 3.0]}), "the value 3.0 equals another as a number"),
             (dict(grid={"estimators.ball_pf.particles": [10**9]}), "1000000000 is out of range"),
+            (dict(grid={"sensors.vision.range": [3, 3]}), "grid sensors.vision.range: the value 3 is listed twice"),
         ]
+        with self.assertRaises(ValueError) as e:
+            wmsim.sweep(variants=["O", "O"], networks=["good"], seeds=1, duration=1)
+        self.assertIn("variants: 'O' listed twice", str(e.exception))
+        self.assertNotIn("--", str(e.exception))
         for kw, message in cases:
             with self.subTest(kw=kw):
                 with self.assertRaises(ValueError) as e:
                     wmsim.sweep(variants=["O"], networks=["good"], seeds=1, duration=1, **kw) if "duration" not in kw \
                         else wmsim.sweep(variants=["O"], networks=["good"], seeds=1, **kw)
                 self.assertIn(message, str(e.exception))
+                self.assertNotIn("--", str(e.exception))  # the command line's option names are not Python's
 
     def test_a_failing_plugin_raises_plugin_error_and_the_interpreter_lives_on(self):
         faults = os.path.join(SOURCE, "tests/sim/plugins/python_faults.py")
