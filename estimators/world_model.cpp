@@ -58,19 +58,8 @@ Components resolve_components(const EstimatorParams& p) {
   if (p.ball != "preset") c.ball = p.ball;
   if (p.teammates != "preset") c.teammates = p.teammates;
   c.opponents = p.opponents;
-  if (p.time_compensation == "on")
-    c.time_compensation = true;
-  else if (p.time_compensation == "off")
-    c.time_compensation = false;
-  else if (p.time_compensation != "preset")
-    throw InputError("estimators.time_compensation: '" + p.time_compensation +
-                     "' is not allowed; allowed: one of preset, on or off");
-  if (p.ball_walls == "on")
-    c.ball_walls = true;
-  else if (p.ball_walls == "off")
-    c.ball_walls = false;
-  else if (p.ball_walls != "preset")
-    throw InputError("estimators.ball_walls: '" + p.ball_walls + "' is not allowed; allowed: one of preset, on or off");
+  c.time_compensation = overridden(p.time_compensation, c.time_compensation);
+  c.ball_walls = overridden(p.ball_walls, c.ball_walls);
   check_component(localizers(), "estimators.localization", c.localization);
   check_component(ball_trackers(), "estimators.ball", c.ball);
   check_component(teammate_trackers(), "estimators.teammates", c.teammates);

@@ -32,65 +32,17 @@ const std::vector<std::string> kSummaryColumns = {"variant", "network", "target_
                                                   "q1",      "median",  "q3",          "max",      "mean"};
 
 bool parse_kind(std::string_view s, TargetKind& k) {
-  for (auto c : {TargetKind::self, TargetKind::teammate, TargetKind::ball, TargetKind::opponents}) {
-    if (target_kind_name(c) == s) {
-      k = c;
-      return true;
-    }
-  }
-  return false;
+  const auto c = enum_from_name<TargetKind>(s);
+  if (c) k = *c;
+  return c.has_value();
 }
 bool parse_quantity(std::string_view s, Quantity& q) {
-  for (const Statistic& st : kAllStatistics) {
-    if (quantity_name(st.quantity) == s) {
-      q = st.quantity;
-      return true;
-    }
-  }
-  return false;
+  const auto c = enum_from_name<Quantity>(s);
+  if (c) q = *c;
+  return c.has_value();
 }
 
 }  // namespace
-
-std::string_view target_kind_name(TargetKind k) {
-  switch (k) {
-    case TargetKind::self:
-      return "self";
-    case TargetKind::teammate:
-      return "teammate";
-    case TargetKind::ball:
-      return "ball";
-    case TargetKind::opponents:
-      return "opponents";
-  }
-  return "?";
-}
-
-std::string_view quantity_name(Quantity q) {
-  switch (q) {
-    case Quantity::pose:
-      return "pose";
-    case Quantity::twist:
-      return "twist";
-    case Quantity::position:
-      return "position";
-    case Quantity::velocity:
-      return "velocity";
-    case Quantity::gospa:
-      return "gospa";
-    case Quantity::gospa_localization:
-      return "gospa_localization";
-    case Quantity::gospa_missed:
-      return "gospa_missed";
-    case Quantity::gospa_false:
-      return "gospa_false";
-    case Quantity::cardinality_error:
-      return "cardinality_error";
-    case Quantity::ospa:
-      return "ospa";
-  }
-  return "?";
-}
 
 std::string_view quantity_unit(Quantity q) {
   switch (q) {

@@ -24,6 +24,7 @@
 #include <string_view>
 #include <vector>
 
+#include "base/reflect.hpp"
 #include "eval/statistics.hpp"
 
 namespace wmsim {
@@ -44,6 +45,9 @@ enum class Quantity : unsigned char {
   cardinality_error = 8,
   ospa = 9,
 };
+WMSIM_ENUM_NAMES(TargetKind, "self", "teammate", "ball", "opponents");
+WMSIM_ENUM_NAMES(Quantity, "pose", "twist", "position", "velocity", "gospa", "gospa_localization", "gospa_missed",
+                 "gospa_false", "cardinality_error", "ospa");
 
 struct Statistic {
   TargetKind kind;
@@ -76,8 +80,9 @@ inline constexpr std::array<Statistic, kNumStatistics> kStatistics = [] {
   return first;
 }();
 
-std::string_view target_kind_name(TargetKind k);  // self | teammate | ball | opponents
-std::string_view quantity_name(Quantity q);       // pose | twist | position | velocity | gospa | ...
+// Their names (the files' columns), as WMSIM_ENUM_NAMES gives them.
+inline std::string_view target_kind_name(TargetKind k) { return enum_name(k); }
+inline std::string_view quantity_name(Quantity q) { return enum_name(q); }
 // Index of a statistic in kAllStatistics (so in kStatistics for the first six).
 std::size_t statistic_index(TargetKind k, Quantity q);
 // Axis unit of a statistic's errors: "m", "m/s", "m-equiv." (pose), "m/s-equiv." (twist),

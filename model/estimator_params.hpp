@@ -433,21 +433,28 @@ struct OpponentTrackerParams {
   }
 };
 
-// A plugin's own parameters (the scenario's section plugins.NAME, NAME the variant or opponent
-// tracker a plugin registers): key -> value as YAML text (a number, a word, a flow list).
+// A switch a variant presets and a scenario may override: "preset" keeps the variant's choice.
+enum class Override { preset, on, off };
+WMSIM_ENUM_NAMES(Override, "preset", "on", "off");
+
+// `preset` if the override keeps it, else the override's.
+inline bool overridden(Override o, bool preset) { return o == Override::preset ? preset : o == Override::on; }
+
+// A plugin's own parameters (PluginParams, wmsim/types.hpp) are the scenario's section
+// plugins.NAME, NAME the variant or component a plugin registers.
 struct EstimatorParams {
   std::string variant = "T";  ///< the thesis variant whose components the world model uses (docs/thesis.md §5)
   // Overrides of single components of the variant; "preset" keeps the variant's choice.
   std::string localization = "preset";  ///< naive | pose_pf | pose_twist_pf | pose_twist_pf_kld | pose_twist_ekf
   std::string ball = "preset";          ///< raw | kf | pf | oosm_pf | oosm_pf_optional | oosm_kf | oosm_kf_combined |
                                 ///< oosm_kf_vision | oosm_kf_retrodiction | oosm_imm | oosm_pf_occlusion | ci_kf
-  std::string teammates = "preset";          ///< raw | vision_pf
-  std::string opponents = "gnn";             ///< a registered opponent tracker (estimators/components.hpp)
-  std::string time_compensation = "preset";  ///< on | off
+  std::string teammates = "preset";  ///< raw | vision_pf
+  std::string opponents = "gnn";     ///< a registered opponent tracker (estimators/components.hpp)
+  Override time_compensation = Override::preset;
   // Whether the ball estimate respects the walls: its predictions bounce off them (or stop, with
   // restitution 0) instead of leaving the walled field; "preset" keeps the variant's choice (off
   // in the thesis's variants, on in those beyond it).
-  std::string ball_walls = "preset";   ///< on | off
+  Override ball_walls = Override::preset;
   double ball_wall_restitution = 1.0;  ///< share of the speed across a wall a bounce keeps
   SensorModelParams sensor_model;
   PosePfParams pose_pf;
@@ -480,9 +487,8 @@ struct EstimatorParams {
     v("teammates", s.teammates, "teammate estimator, overriding the variant's");
     v("opponents", s.opponents, "opponent tracker (every built-in variant's: gnn; none tracks nothing)");
     v("time_compensation", s.time_compensation,
-      "prediction of every estimate to the report time, overriding the variant's", Choices{"preset", "on", "off"});
-    v("ball_walls", s.ball_walls, "ball predictions bounce off the walls, overriding the variant's",
-      Choices{"preset", "on", "off"});
+      "prediction of every estimate to the report time, overriding the variant's");
+    v("ball_walls", s.ball_walls, "ball predictions bounce off the walls, overriding the variant's");
     v("ball_wall_restitution", s.ball_wall_restitution,
       "share of the speed across a wall that a predicted bounce keeps (0: the ball stops there)", Range::probability());
     v("sensor_model", s.sensor_model, "the estimators' assumed sensor noise");

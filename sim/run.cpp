@@ -29,28 +29,8 @@
 namespace wmsim {
 
 RecordLevel parse_record_level(const std::string& s) {
-  if (s == "summary") return RecordLevel::summary;
-  if (s == "samples") return RecordLevel::samples;
-  if (s == "errors") return RecordLevel::errors;
-  if (s == "full") return RecordLevel::full;
-  if (s == "particles") return RecordLevel::particles;
+  if (const auto level = enum_from_name<RecordLevel>(s)) return *level;
   throw InputError("--record: '" + s + "' is not a record level; allowed: summary, samples, errors, full or particles");
-}
-
-const char* to_string(RecordLevel level) {
-  switch (level) {
-    case RecordLevel::summary:
-      return "summary";
-    case RecordLevel::samples:
-      return "samples";
-    case RecordLevel::errors:
-      return "errors";
-    case RecordLevel::full:
-      return "full";
-    case RecordLevel::particles:
-      return "particles";
-  }
-  return "?";
 }
 
 namespace fs = std::filesystem;

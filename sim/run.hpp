@@ -14,10 +14,11 @@ namespace wmsim {
 // errors.sketch), samples (and errors.bin, every error sample), errors (and errors.csv,
 // truth.csv, estimates.csv), full (and sensors.csv, messages.csv), particles (and particles.csv).
 enum class RecordLevel { summary, samples, errors, full, particles };
+WMSIM_ENUM_NAMES(RecordLevel, "summary", "samples", "errors", "full", "particles");
 
 // Parses summary|samples|errors|full|particles; throws InputError otherwise.
 RecordLevel parse_record_level(const std::string& s);
-const char* to_string(RecordLevel level);
+inline std::string_view to_string(RecordLevel level) { return enum_name(level); }
 
 struct RunConfig {
   // The run folder. The run is built in out_dir.partial/ (locked while the run lives) and renamed

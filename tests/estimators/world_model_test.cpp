@@ -44,7 +44,7 @@ TEST(WorldModelVariants, OverridesReplaceSingleComponents) {
   EstimatorParams p;
   p.variant = "P";
   p.ball = "oosm_pf_optional";
-  p.time_compensation = "off";
+  p.time_compensation = Override::off;
   EXPECT_EQ(resolve_components(p), (Components{"pose_pf", "oosm_pf_optional", "raw", false}));
   p.teammates = "vision_pf";
   p.localization = "naive";
