@@ -1,4 +1,4 @@
-add_library(wmsim_physics world.cpp)
+add_library(wmsim_physics planner.cpp world.cpp)
 target_link_libraries(wmsim_physics PUBLIC wmsim_model PRIVATE box2d::box2d)
 # world.cpp replaces Box2D's profiling timer; the executable must export it for the library's
 # calls to reach it.

@@ -53,6 +53,7 @@ struct World::Impl : public b2ContactListener {
 
 World::World(const Scenario& scenario)
     : scenario_(scenario),
+      field_(PlannerField::of(scenario_)),
       impl_(std::make_unique<Impl>()),
       n_team_(static_cast<int>(scenario.robots.team.size())),
       ball_rng_(scenario.seed, "ball"),
@@ -119,30 +120,17 @@ World::World(const Scenario& scenario)
       fix.restitutionThreshold = kRestitutionThreshold;
       fix.userData.pointer = kRobotTag + robots_.size();
       body->CreateFixture(&fix);
-      Robot r{};
-      r.params = rp;
-      r.target = spec.start;
-      r.wheel_pose = r.wheel_taken = spec.start;
       // Names are unique across the teams, so every body has a stream of its own.
-      r.rng = Rng(scenario.seed, "planner/" + spec.name);
-      r.body = body;
-      robots_.push_back(std::move(r));
+      robots_.push_back({Planner(*rp, field_, spec.start, Rng(scenario.seed, "planner/" + spec.name)), body, 0, 0,
+                         false, spec.start, spec.start});
     }
   }
-  for (Robot& r : robots_) new_leg(r);
+  for (Robot& r : robots_) r.planner.new_leg(ball_position());
 }
 
 World::~World() = default;
 
-Vec2 World::free_half_extent(double radius) const {
-  const double keep = radius + 2.0 * scenario_.ball.radius + 0.02;
-  return {scenario_.field.wall_half_x() - keep, scenario_.field.wall_half_y() - keep};
-}
-
-Vec2 World::clamp_to_free(Vec2 p, double radius) const {
-  const Vec2 h = free_half_extent(radius);
-  return {std::clamp(p.x, -h.x, h.x), std::clamp(p.y, -h.y, h.y)};
-}
+Vec2 World::ball_position() const { return vec(impl_->ball->GetPosition()); }
 
 BodyState World::state_of(const Robot& r) {
   const b2Body* body = r.body;
@@ -184,22 +172,19 @@ void World::teleport(Robot& r, const Pose2& pose) {
   body->SetTransform(b2(pose.p), static_cast<float>(pose.theta));
   body->SetLinearVelocity(b2Vec2(0.0f, 0.0f));
   body->SetAngularVelocity(0.0f);
-  r.velocity = {0, 0};
-  r.omega = 0.0;
-  r.hold = false;
-  new_leg(r);
+  r.planner.carried(ball_position());
 }
 
 Vec2 World::free_position(Vec2 want, int who) const {
   const double r_ball = scenario_.ball.radius;
-  const double rad = who >= 0 ? robots_[static_cast<std::size_t>(who)].params->radius : r_ball;
+  const double rad = who >= 0 ? robots_[static_cast<std::size_t>(who)].params().radius : r_ball;
   const double hx = scenario_.field.wall_half_x() - rad, hy = scenario_.field.wall_half_y() - rad;
   constexpr double kClearance = 0.01;  // m between the bodies
   const auto free = [&](Vec2 q) {
     if (std::abs(q.x) > hx || std::abs(q.y) > hy) return false;
     for (std::size_t j = 0; j < robots_.size(); ++j) {
       const Robot& o = robots_[j];
-      if (static_cast<int>(j) != who && norm(vec(o.body->GetPosition()) - q) < rad + o.params->radius + kClearance)
+      if (static_cast<int>(j) != who && norm(vec(o.body->GetPosition()) - q) < rad + o.params().radius + kClearance)
         return false;
     }
     return who < 0 || norm(ball().pose.p - q) >= rad + r_ball + kClearance;
@@ -219,122 +204,15 @@ Vec2 World::free_position(Vec2 want, int who) const {
 }
 
 void World::set_target(int i, const Pose2& target, bool hold) {
-  set_target_of(robots_[static_cast<std::size_t>(i)], target, hold);
+  robots_[static_cast<std::size_t>(i)].planner.set_target(target, hold);
 }
 
 void World::set_opponent_target(int k, const Pose2& target, bool hold) {
-  set_target_of(robots_[opponent_index(k)], target, hold);
-}
-
-void World::set_target_of(Robot& r, const Pose2& target, bool hold) {
-  r.target = target;
-  r.mode = Mode::roam;
-  r.leg_time = 0.0;
-  r.hold = hold;
-}
-
-void World::new_leg(Robot& r) {
-  r.leg_time = 0.0;
-  if (r.play() && r.rng.bernoulli(r.params->planner.chase_probability)) {
-    // Go for the ball and kick it towards a random point of the field.
-    r.mode = Mode::chase;
-    const double fx = 0.5 * scenario_.field.length, fy = 0.5 * scenario_.field.width;
-    r.kick_target = {r.rng.uniform(-fx, fx), r.rng.uniform(-fy, fy)};
-    chase(r);
-    return;
-  }
-  r.mode = Mode::roam;
-  const Vec2 h = free_half_extent(r.params->radius);
-  const double mx = std::max(0.0, h.x - r.params->planner.target_margin);
-  const double my = std::max(0.0, h.y - r.params->planner.target_margin);
-  r.target = {{r.rng.uniform(-mx, mx), r.rng.uniform(-my, my)}, r.rng.uniform(-kPi, kPi)};
-}
-
-void World::chase(Robot& r) {
-  // Line up just behind the ball, facing the kick target.
-  const Vec2 ball = vec(impl_->ball->GetPosition());
-  Vec2 dir = r.kick_target - ball;
-  const double n = norm(dir);
-  dir = n > 1e-9 ? dir / n : Vec2{1, 0};
-  const double behind = r.params->radius + scenario_.ball.radius + 0.02;
-  r.target = {clamp_to_free(ball - behind * dir, r.params->radius), std::atan2(dir.y, dir.x)};
+  robots_[opponent_index(k)].planner.set_target(target, hold);
 }
 
 void World::escape(Robot& r, Vec2 away, bool stop_dead) {
-  // Head off within +-60 degrees of the direction away from the obstacle.
-  if (stop_dead) {
-    r.velocity = {0, 0};
-    r.omega = 0.0;
-  }
-  r.hold = false;
-  r.mode = Mode::roam;
-  ++r.collision_stops;
-  const Vec2 p = vec(r.body->GetPosition());
-  const double dir = std::atan2(away.y, away.x) + r.rng.uniform(-kPi / 3, kPi / 3);
-  const Vec2 t =
-      clamp_to_free(p + r.params->planner.escape_distance * Vec2{std::cos(dir), std::sin(dir)}, r.params->radius);
-  r.target = {t, r.rng.uniform(-kPi, kPi)};
-  r.leg_time = 0.0;
-}
-
-void World::plan(Robot& r, double dt) {
-  const RobotsParams& rp = *r.params;
-  const PlannerParams& pp = rp.planner;
-  const b2Body* body = r.body;
-  const Vec2 p = vec(body->GetPosition());
-  const double theta = body->GetAngle();
-  // Plans from the commanded motion (what the wheels do): while a robot is pushed or blocked its
-  // wheels do not follow its body. Once free, the controller takes up the body's motion again.
-  if (r.dynamic() && !r.touching) {
-    r.velocity = vec(body->GetLinearVelocity());
-    r.omega = body->GetAngularVelocity();
-  }
-  const Vec2 v_now = r.velocity;
-  const double w_now = r.omega;
-
-  if (r.mode == Mode::chase) chase(r);
-  Vec2 to_target = r.target.p - p;
-  double dist = norm(to_target);
-  double heading_err = wrap_angle(r.target.theta - theta);
-  r.leg_time += dt;
-  if (r.hold) r.leg_time = 0.0;
-  if (r.mode == Mode::chase) {
-    // Kick when lined up behind the ball and touching it.
-    const Vec2 ball = vec(impl_->ball->GetPosition());
-    if (dist < 0.08 && std::abs(heading_err) < 0.15 && norm(ball - p) < rp.radius + scenario_.ball.radius + 0.1) {
-      const double speed = r.rng.uniform(pp.kick_speed_min, std::max(pp.kick_speed_min, pp.kick_speed_max));
-      impl_->ball->SetLinearVelocity(b2(speed * Vec2{std::cos(r.target.theta), std::sin(r.target.theta)}));
-      ++kicks_;
-      new_leg(r);
-    } else if (r.leg_time > pp.max_leg_time) {
-      new_leg(r);
-    }
-  } else {
-    const bool reached = dist < pp.position_tolerance && std::abs(heading_err) < pp.heading_tolerance;
-    if (!r.hold && (reached || r.leg_time > pp.max_leg_time)) new_leg(r);
-  }
-  to_target = r.target.p - p;
-  dist = norm(to_target);
-  heading_err = wrap_angle(r.target.theta - theta);
-
-  // Linear: head for the target at the speed from which it can still stop in time, changing
-  // velocity by at most max_acceleration * dt (a convex step, so the speed limit holds too).
-  Vec2 v_des{0, 0};
-  if (dist > 1e-9) {
-    const double s = std::min(rp.max_speed, std::sqrt(2.0 * rp.max_acceleration * dist));
-    v_des = (s / dist) * to_target;
-  }
-  Vec2 dv = v_des - v_now;
-  const double dv_max = rp.max_acceleration * dt;
-  if (norm(dv) > dv_max) dv = (dv_max / norm(dv)) * dv;
-  r.velocity = v_now + dv;
-
-  // Angular: the same profile on the heading error.
-  const double w_des = std::copysign(
-      std::min(rp.max_angular_speed, std::sqrt(2.0 * rp.max_angular_acceleration * std::abs(heading_err))),
-      heading_err);
-  const double dw_max = rp.max_angular_acceleration * dt;
-  r.omega = w_now + std::clamp(w_des - w_now, -dw_max, dw_max);
+  r.planner.escape(vec(r.body->GetPosition()), away, stop_dead);
 }
 
 void World::on_contact(int a, int b, Vec2 away_for_a) {
@@ -349,12 +227,19 @@ void World::on_contact(int a, int b, Vec2 away_for_a) {
 void World::step() {
   const double dt = step_s_;
   for (Robot& r : robots_) {
-    plan(r, dt);
+    const b2Body* body = r.body;
+    const std::optional<Vec2> kick =
+        r.planner.plan({vec(body->GetPosition()), body->GetAngle()}, vec(body->GetLinearVelocity()),
+                       body->GetAngularVelocity(), r.touching, ball_position(), dt);
+    if (kick) {
+      impl_->ball->SetLinearVelocity(b2(*kick));
+      ++kicks_;
+    }
     // Wheel odometry dead-reckons the commanded motion the way the body integrates its own. It is
     // taken before a kinematic robot's collision stop: its wheels were driven, the body was blocked.
-    const Vec2 v_body = rotate(r.velocity, -r.body->GetAngle());
+    const Vec2 v_body = rotate(r.planner.velocity(), -r.body->GetAngle());
     r.wheel_pose.p += dt * rotate(v_body, r.wheel_pose.theta);
-    r.wheel_pose.theta += dt * r.omega;
+    r.wheel_pose.theta += dt * r.planner.omega();
   }
 
   // Kinematic bodies: one whose next position would cross the walls' keep-out band or touch
@@ -362,22 +247,23 @@ void World::step() {
   for (std::size_t i = 0; i < robots_.size(); ++i) {
     Robot& r = robots_[i];
     if (r.dynamic()) continue;
-    const Vec2 h = free_half_extent(r.params->radius);
+    const Vec2 h = field_.free_half_extent(r.params().radius);
     const Vec2 p = vec(r.body->GetPosition());
-    const Vec2 next = p + dt * r.velocity;
+    const Vec2 v = r.planner.velocity();
+    const Vec2 next = p + dt * v;
     Vec2 away{0, 0};
     // Only motion outwards counts, so a robot that starts in the band can still leave it.
-    if (next.x > h.x && r.velocity.x > 0) away.x -= 1;
-    if (next.x < -h.x && r.velocity.x < 0) away.x += 1;
-    if (next.y > h.y && r.velocity.y > 0) away.y -= 1;
-    if (next.y < -h.y && r.velocity.y < 0) away.y += 1;
+    if (next.x > h.x && v.x > 0) away.x -= 1;
+    if (next.x < -h.x && v.x < 0) away.x += 1;
+    if (next.y > h.y && v.y > 0) away.y -= 1;
+    if (next.y < -h.y && v.y < 0) away.y += 1;
     for (std::size_t j = 0; j < robots_.size(); ++j) {
       if (j == i) continue;
       const Robot& o = robots_[j];
       const Vec2 q = vec(o.body->GetPosition());
-      const Vec2 q_next = q + dt * o.velocity;
+      const Vec2 q_next = q + dt * o.planner.velocity();
       // Approaching and touching at the next step.
-      if (norm(next - q_next) < r.params->radius + o.params->radius &&
+      if (norm(next - q_next) < r.params().radius + o.params().radius &&
           dot(next - q_next, p - q) < norm_sq(p - q) + 1e-12) {
         const Vec2 d = p - q;
         away += norm(d) > 1e-9 ? d / norm(d) : Vec2{1, 0};
@@ -392,17 +278,17 @@ void World::step() {
       // The drive: traction pulls the body's velocity towards the wheels' by at most the
       // acceleration limits per step. Driving freely the gap is one planner step, closed exactly;
       // after a push or a block it takes a while, and meanwhile the wheel odometry slips.
-      const RobotsParams& rp = *r.params;
-      Vec2 dv = r.velocity - vec(body->GetLinearVelocity());
+      const RobotsParams& rp = r.params();
+      Vec2 dv = r.planner.velocity() - vec(body->GetLinearVelocity());
       const double dv_max = rp.max_acceleration * dt;
       if (norm(dv) > dv_max) dv = (dv_max / norm(dv)) * dv;
       const double dw_max = rp.max_angular_acceleration * dt;
-      const double dw = std::clamp(r.omega - body->GetAngularVelocity(), -dw_max, dw_max);
+      const double dw = std::clamp(r.planner.omega() - body->GetAngularVelocity(), -dw_max, dw_max);
       body->ApplyLinearImpulseToCenter(b2(body->GetMass() * dv), true);
       body->ApplyAngularImpulse(static_cast<float>(body->GetInertia() * dw), true);
     } else {
-      body->SetLinearVelocity(b2(r.velocity));
-      body->SetAngularVelocity(static_cast<float>(r.omega));
+      body->SetLinearVelocity(b2(r.planner.velocity()));
+      body->SetAngularVelocity(static_cast<float>(r.planner.omega()));
     }
   }
 

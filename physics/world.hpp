@@ -1,6 +1,8 @@
 #pragma once
-// The Box2D world of docs/thesis.md §1: a walled field, robots driven by the random target-pose planner, and
-// the ball. It produces the ground truth every other component is scored against.
+// The Box2D world of docs/thesis.md §1: a walled field, robots driven by their planners
+// (physics/planner.hpp), and the ball. It produces the ground truth every other component is
+// scored against: it executes each planner's command, detects collisions and contacts, and tells
+// the planners of them.
 //
 // The thesis world (the defaults): robots are kinematic bodies following the planner exactly,
 // within their speed and acceleration limits; robot-robot and robot-wall collisions are detected
@@ -27,8 +29,9 @@
 #include <vector>
 
 #include "base/geometry.hpp"
-#include "model/params.hpp"
 #include "base/rng.hpp"
+#include "model/params.hpp"
+#include "physics/planner.hpp"
 #include "wmsim/types.hpp"
 
 class b2Body;
@@ -68,13 +71,13 @@ class World {
 
   // The planner's current target of robot i, and a way to set it (tests, scripted scenarios).
   // A held robot stays at its target once there instead of drawing a new one (until it collides).
-  Pose2 target(int i) const { return robots_[static_cast<std::size_t>(i)].target; }
+  Pose2 target(int i) const { return robots_[static_cast<std::size_t>(i)].planner.target(); }
   void set_target(int i, const Pose2& target, bool hold = false);
-  Pose2 opponent_target(int k) const { return robots_[opponent_index(k)].target; }
+  Pose2 opponent_target(int k) const { return robots_[opponent_index(k)].planner.target(); }
   void set_opponent_target(int k, const Pose2& target, bool hold = false);
   // How many times robot i (opponent k) has been re-planned for a collision so far.
-  int collision_stops(int i) const { return robots_[static_cast<std::size_t>(i)].collision_stops; }
-  int opponent_collision_stops(int k) const { return robots_[opponent_index(k)].collision_stops; }
+  int collision_stops(int i) const { return robots_[static_cast<std::size_t>(i)].planner.collision_stops(); }
+  int opponent_collision_stops(int k) const { return robots_[opponent_index(k)].planner.collision_stops(); }
   // Contacts begun by robot i (opponent k) with anything (walls, bodies of either team, the ball),
   // and by the ball.
   int robot_contacts(int i) const { return robots_[static_cast<std::size_t>(i)].contacts; }
@@ -99,45 +102,30 @@ class World {
   int opponent_body(int k) const { return n_team_ + k; }
 
  private:
-  enum class Mode { roam, chase };
-  // A body of either team.
+  // A body of either team and its planner.
   struct Robot {
-    const RobotsParams* params = nullptr;  // its team's: scenario_.robots or scenario_.opponents
-    bool dynamic() const { return params->dynamics == Dynamics::dynamic; }
-    bool play() const { return params->behaviour == Behaviour::play; }
-    Pose2 target;
-    Mode mode = Mode::roam;
-    Vec2 kick_target;
-    Vec2 velocity;       // commanded this step, field frame
-    double omega = 0.0;  // commanded this step
-    double leg_time = 0.0;
-    int collision_stops = 0;
+    Planner planner;  // with its team's parameters: scenario_.robots or scenario_.opponents
+    b2Body* body = nullptr;
     int contacts = 0;
     long long touching_steps = 0;
     bool touching = false;  // at the end of the last step
-    bool hold = false;
-    Pose2 wheel_pose;   // dead reckoning of the commanded motion
-    Pose2 wheel_taken;  // wheel_pose at the previous take_wheel_odometry
-    Rng rng{0};
-    b2Body* body = nullptr;
+    Pose2 wheel_pose;       // dead reckoning of the commanded motion
+    Pose2 wheel_taken;      // wheel_pose at the previous take_wheel_odometry
+    const RobotsParams& params() const { return planner.params(); }
+    bool dynamic() const { return planner.dynamic(); }
   };
   struct Impl;
   friend struct Impl;
 
   std::size_t opponent_index(int k) const { return static_cast<std::size_t>(n_team_ + k); }
   static BodyState state_of(const Robot& r);
-  static void set_target_of(Robot& r, const Pose2& target, bool hold);
   void teleport(Robot& r, const Pose2& pose);
-  void plan(Robot& r, double dt);
-  void new_leg(Robot& r);
-  void chase(Robot& r);
   void escape(Robot& r, Vec2 away, bool stop_dead);
   void on_contact(int body_a, int body_b_or_minus, Vec2 away_for_a);
-  // Where the centre of a body of this radius may be: the walls less the radius and a ball's width.
-  Vec2 free_half_extent(double radius) const;
-  Vec2 clamp_to_free(Vec2 p, double radius) const;
+  Vec2 ball_position() const;
 
   const Scenario scenario_;  // a copy: the object never depends on the caller keeping its scenario alive
+  PlannerField field_;
   std::unique_ptr<Impl> impl_;
   std::vector<Robot> robots_;  // the team, then the opponents; index = fixture tag - kRobotTag
   int n_team_;
