@@ -105,7 +105,7 @@ class CiBall final : public BallTracker {
 
 }  // namespace
 
-const BuiltinComponent<BallTracker> kCiBall{
+extern const BuiltinComponent<BallTracker> kCiBall{
     "ci_kf", "Kalman filter on the own sightings (vision noise) + covariance intersection of the teammates' estimates",
     [](const ComponentContext& c, Rng&) -> std::unique_ptr<BallTracker> { return std::make_unique<CiBall>(c); },
     [](const EstimatorParams&, int) { return 0.0; }, ""};

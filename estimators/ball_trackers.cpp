@@ -360,65 +360,67 @@ double no_bytes(const EstimatorParams&, int) { return 0.0; }
 
 }  // namespace
 
-const BuiltinComponent<BallTracker> kRawBall{
+extern const BuiltinComponent<BallTracker> kRawBall{
     "raw", "the newest sighting; velocity from the one before",
     [](const ComponentContext& c, Rng&) -> std::unique_ptr<BallTracker> { return std::make_unique<RawBall>(c); },
     no_bytes, ""};
-const BuiltinComponent<BallTracker> kKfBall{
+extern const BuiltinComponent<BallTracker> kKfBall{
     "kf", "Kalman filter, white-noise acceleration, data in order",
     [](const ComponentContext& c, Rng&) -> std::unique_ptr<BallTracker> { return std::make_unique<KfBall>(c); },
     no_bytes, ""};
-const BuiltinComponent<BallTracker> kPfBall{"pf", "particle filter, data in order",
-                                            [](const ComponentContext& c, Rng& rng) -> std::unique_ptr<BallTracker> {
-                                              return std::make_unique<PfBall>(c, rng);
-                                            },
-                                            pf_bytes, "estimators.ball_pf.particles"};
-const BuiltinComponent<BallTracker> kOosmPfBall{
+extern const BuiltinComponent<BallTracker> kPfBall{
+    "pf", "particle filter, data in order",
+    [](const ComponentContext& c, Rng& rng) -> std::unique_ptr<BallTracker> {
+      return std::make_unique<PfBall>(c, rng);
+    },
+    pf_bytes, "estimators.ball_pf.particles"};
+extern const BuiltinComponent<BallTracker> kOosmPfBall{
     "oosm_pf", "particle filter with out-of-sequence replay of late data",
     [](const ComponentContext& c, Rng& rng) -> std::unique_ptr<BallTracker> {
       return std::make_unique<OosmPfBall>(c, rng, false);
     },
     oosm_pf_bytes, "estimators.ball_pf.particles x estimators.history.max_count"};
-const BuiltinComponent<BallTracker> kOosmPfOptionalBall{
+extern const BuiltinComponent<BallTracker> kOosmPfOptionalBall{
     "oosm_pf_optional", "oosm_pf with negative information when the ball is not seen",
     [](const ComponentContext& c, Rng& rng) -> std::unique_ptr<BallTracker> {
       return std::make_unique<OosmPfBall>(c, rng, true);
     },
     oosm_pf_bytes, "estimators.ball_pf.particles x estimators.history.max_count"};
-const BuiltinComponent<BallTracker> kOosmPfOcclusionBall{
+extern const BuiltinComponent<BallTracker> kOosmPfOcclusionBall{
     "oosm_pf_occlusion",
     "oosm_pf_optional whose negative information spares the particles a robot hides from the observer",
     [](const ComponentContext& c, Rng& rng) -> std::unique_ptr<BallTracker> {
       return std::make_unique<OosmPfBall>(c, rng, true, true);
     },
     oosm_pf_bytes, "estimators.ball_pf.particles x estimators.history.max_count"};
-const BuiltinComponent<BallTracker> kOosmKfBall{"oosm_kf", "Kalman filter with out-of-sequence replay of late data",
-                                                [](const ComponentContext& c, Rng&) -> std::unique_ptr<BallTracker> {
-                                                  return std::make_unique<OosmKfBall>(c, false);
-                                                },
-                                                no_bytes, ""};
-const BuiltinComponent<BallTracker> kOosmKfCombinedBall{
+extern const BuiltinComponent<BallTracker> kOosmKfBall{
+    "oosm_kf", "Kalman filter with out-of-sequence replay of late data",
+    [](const ComponentContext& c, Rng&) -> std::unique_ptr<BallTracker> {
+      return std::make_unique<OosmKfBall>(c, false);
+    },
+    no_bytes, ""};
+extern const BuiltinComponent<BallTracker> kOosmKfCombinedBall{
     "oosm_kf_combined", "oosm_kf with sightings of the same time averaged",
     [](const ComponentContext& c, Rng&) -> std::unique_ptr<BallTracker> {
       return std::make_unique<OosmKfBall>(c, true);
     },
     no_bytes, ""};
 
-const BuiltinComponent<BallTracker> kOosmKfVisionBall{
+extern const BuiltinComponent<BallTracker> kOosmKfVisionBall{
     "oosm_kf_vision", "oosm_kf with each sighting's vision noise (along/across the line of sight, by distance) as R",
     [](const ComponentContext& c, Rng&) -> std::unique_ptr<BallTracker> {
       return std::make_unique<OosmKfVisionBall>(c);
     },
     no_bytes, ""};
 
-const BuiltinComponent<BallTracker> kOosmKfRetrodictionBall{
+extern const BuiltinComponent<BallTracker> kOosmKfRetrodictionBall{
     "oosm_kf_retrodiction", "oosm_kf_vision with late data applied in one step by retrodiction (Bar-Shalom A1)",
     [](const ComponentContext& c, Rng&) -> std::unique_ptr<BallTracker> {
       return std::make_unique<OosmKfRetrodictionBall>(c);
     },
     no_bytes, ""};
 
-const BuiltinComponent<BallTracker> kOosmImmBall{
+extern const BuiltinComponent<BallTracker> kOosmImmBall{
     "oosm_imm", "two-mode (rolling, kicked) IMM Kalman filter, vision noise, out-of-sequence replay",
     [](const ComponentContext& c, Rng&) -> std::unique_ptr<BallTracker> { return std::make_unique<OosmImmBall>(c); },
     no_bytes, ""};

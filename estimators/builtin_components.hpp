@@ -1,6 +1,7 @@
 #pragma once
-// The built-in components of the registry (estimators/registry.cpp), one entry per component,
-// each defined in the file of its kind.
+// What the built-in components share: the conversions of a Kalman state to an estimate, cloud
+// covariances, the vision noise of a sighting. Each component is defined, with its
+// BuiltinComponent, in the file of its kind and listed in estimators/registry.cpp.
 
 #include <Eigen/Core>
 #include <algorithm>
@@ -12,19 +13,6 @@
 #include "estimators/components.hpp"
 
 namespace wmsim::builtin {
-
-// estimators/localizers.cpp
-extern const BuiltinComponent<Localizer> kNaiveLocalizer, kPosePfLocalizer, kPoseTwistPfLocalizer,
-    kPoseTwistPfKldLocalizer, kPoseTwistEkfLocalizer;
-// estimators/ball_trackers.cpp
-extern const BuiltinComponent<BallTracker> kRawBall, kKfBall, kPfBall, kOosmPfBall, kOosmPfOptionalBall, kOosmKfBall,
-    kOosmKfCombinedBall, kOosmPfOcclusionBall, kOosmKfVisionBall, kOosmKfRetrodictionBall, kOosmImmBall;
-// estimators/ball_fusion.cpp
-extern const BuiltinComponent<BallTracker> kCiBall;
-// estimators/teammate_trackers.cpp
-extern const BuiltinComponent<TeammateTracker> kRawTeammates, kVisionPfTeammates;
-// estimators/opponent_tracker.cpp
-extern const BuiltinComponent<OpponentTracker> kGnnOpponents, kNoOpponents;
 
 // The Kalman filter's P, state order (x, vx, y, vy).
 inline ObjectEstimate from_kf(const BallKf::State& s, bool with_covariance) {

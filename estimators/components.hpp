@@ -3,8 +3,8 @@
 // (docs/thesis.md §4, §5). A variant (model/variants.hpp) names one localizer, one ball
 // tracker and one teammate tracker; `estimators.localization`, `.ball` and `.teammates` override
 // single choices by these names. Adding a ball filter is one new file with its class and its
-// BuiltinComponent, plus one line in ball_trackers() (estimators/registry.cpp); a plugin's is one
-// file with its registration (examples/cpp-plugin).
+// BuiltinComponent, plus its declaration and one line in ball_trackers() (estimators/registry.cpp);
+// a plugin's is one file with its registration (examples/cpp-plugin).
 
 #include <array>
 #include <cstdint>

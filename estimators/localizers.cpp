@@ -100,19 +100,19 @@ class EkfLocalizer final : public Localizer {
 
 }  // namespace
 
-const BuiltinComponent<Localizer> kNaiveLocalizer{
+extern const BuiltinComponent<Localizer> kNaiveLocalizer{
     "naive", "odometry composed onto the start pose",
     [](const ComponentContext& c, Rng&) -> std::unique_ptr<Localizer> { return std::make_unique<NaiveLocalizer>(c); },
     [](const EstimatorParams&, int) { return 0.0; }, ""};
 
-const BuiltinComponent<Localizer> kPosePfLocalizer{
+extern const BuiltinComponent<Localizer> kPosePfLocalizer{
     "pose_pf", "pose particle filter (AMCL) with recovery",
     [](const ComponentContext& c, Rng& rng) -> std::unique_ptr<Localizer> {
       return std::make_unique<ParticleLocalizer<PosePf, PosePfParams>>(c, c.params.pose_pf, rng);
     },
     [](const EstimatorParams& p, int) { return cloud_bytes(p.pose_pf.particles, 5); }, "estimators.pose_pf.particles"};
 
-const BuiltinComponent<Localizer> kPoseTwistPfLocalizer{
+extern const BuiltinComponent<Localizer> kPoseTwistPfLocalizer{
     "pose_twist_pf", "pose + twist particle filter, odometry as a measurement of the twist",
     [](const ComponentContext& c, Rng& rng) -> std::unique_ptr<Localizer> {
       return std::make_unique<ParticleLocalizer<PoseTwistPf, PoseTwistPfParams>>(c, c.params.pose_twist_pf, rng);
@@ -122,7 +122,7 @@ const BuiltinComponent<Localizer> kPoseTwistPfLocalizer{
 
 // Memory: the cloud at max_particles (every array is sized for it once) and the bin set, a
 // 64-bit key and a 32-bit stamp per slot, at least twice max_particles slots (a power of two).
-const BuiltinComponent<Localizer> kPoseTwistPfKldLocalizer{
+extern const BuiltinComponent<Localizer> kPoseTwistPfKldLocalizer{
     "pose_twist_pf_kld", "pose + twist particle filter with KLD-sampling: the particle count adapts to the spread",
     [](const ComponentContext& c, Rng& rng) -> std::unique_ptr<Localizer> {
       return std::make_unique<ParticleLocalizer<PoseTwistPfKld, PoseTwistPfParams>>(c, c.params.pose_twist_pf, rng);
@@ -135,7 +135,7 @@ const BuiltinComponent<Localizer> kPoseTwistPfKldLocalizer{
     "estimators.pose_twist_pf.kld.max_particles"};
 
 // Memory: the state and its covariance live in the localizer object itself.
-const BuiltinComponent<Localizer> kPoseTwistEkfLocalizer{
+extern const BuiltinComponent<Localizer> kPoseTwistEkfLocalizer{
     "pose_twist_ekf", "pose + twist extended Kalman filter, gated nearest-landmark association",
     [](const ComponentContext& c, Rng&) -> std::unique_ptr<Localizer> { return std::make_unique<EkfLocalizer>(c); },
     [](const EstimatorParams&, int) { return 0.0; }, ""};

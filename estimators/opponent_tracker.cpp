@@ -215,7 +215,7 @@ class NoOpponents final : public OpponentTracker {
 
 namespace builtin {
 
-const BuiltinComponent<OpponentTracker> kGnnOpponents{
+extern const BuiltinComponent<OpponentTracker> kGnnOpponents{
     "gnn",
     "constant-velocity Kalman tracks, global nearest-neighbour assignment, M-of-N confirmation, retrodicted late "
     "sightings",
@@ -224,7 +224,7 @@ const BuiltinComponent<OpponentTracker> kGnnOpponents{
                                                   c.setup.robot_radius);
     },
     nullptr, ""};
-const BuiltinComponent<OpponentTracker> kNoOpponents{
+extern const BuiltinComponent<OpponentTracker> kNoOpponents{
     "none", "tracks no opponents",
     [](const ComponentContext&, Rng&) -> std::unique_ptr<OpponentTracker> { return std::make_unique<NoOpponents>(); },
     nullptr, ""};

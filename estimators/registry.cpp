@@ -6,6 +6,22 @@
 
 namespace wmsim {
 
+// Each defined in the file of its kind.
+namespace builtin {
+// estimators/localizers.cpp
+extern const BuiltinComponent<Localizer> kNaiveLocalizer, kPosePfLocalizer, kPoseTwistPfLocalizer,
+    kPoseTwistPfKldLocalizer, kPoseTwistEkfLocalizer;
+// estimators/ball_trackers.cpp
+extern const BuiltinComponent<BallTracker> kRawBall, kKfBall, kPfBall, kOosmPfBall, kOosmPfOptionalBall, kOosmKfBall,
+    kOosmKfCombinedBall, kOosmPfOcclusionBall, kOosmKfVisionBall, kOosmKfRetrodictionBall, kOosmImmBall;
+// estimators/ball_fusion.cpp
+extern const BuiltinComponent<BallTracker> kCiBall;
+// estimators/teammate_trackers.cpp
+extern const BuiltinComponent<TeammateTracker> kRawTeammates, kVisionPfTeammates;
+// estimators/opponent_tracker.cpp
+extern const BuiltinComponent<OpponentTracker> kGnnOpponents, kNoOpponents;
+}  // namespace builtin
+
 namespace {
 
 std::vector<ComponentEntry<Localizer>>& localizer_registry() {

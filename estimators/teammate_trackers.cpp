@@ -183,14 +183,14 @@ class VisionPfTeammates final : public TeammateTracker {
 
 }  // namespace
 
-const BuiltinComponent<TeammateTracker> kRawTeammates{
+extern const BuiltinComponent<TeammateTracker> kRawTeammates{
     "raw", "each teammate as it last broadcast itself",
     [](const ComponentContext& c, Rng&) -> std::unique_ptr<TeammateTracker> {
       return std::make_unique<RawTeammates>(c);
     },
     [](const EstimatorParams&, int) { return 0.0; }, ""};
 
-const BuiltinComponent<TeammateTracker> kVisionPfTeammates{
+extern const BuiltinComponent<TeammateTracker> kVisionPfTeammates{
     "vision_pf", "a particle filter per teammate, corrected by the own unlabeled sightings",
     [](const ComponentContext& c, Rng& rng) -> std::unique_ptr<TeammateTracker> {
       return std::make_unique<VisionPfTeammates>(c, rng);

@@ -182,28 +182,5 @@ TEST(BallImm, IsConsistentOnItsOwnModel) {
   EXPECT_LT(mean, band.hi);
 }
 
-TEST(BallImm, TrackerIsRegisteredAndTakesLateData) {
-  EstimatorParams p;
-  test::RegisteredBallTracker made("oosm_imm", p);
-  ASSERT_NE(made.entry, nullptr);
-  EXPECT_FALSE(made.entry->description.empty());
-  BallTracker* tracker = made.tracker.get();
-  const Pose2 observer{{0.0, 0.0}, 0.0};
-  tracker->take(30 * kNsPerMs, observer, true, {2.0, 0.0});
-  tracker->take(90 * kNsPerMs, observer, true, {2.06, 0.0});
-  tracker->take(60 * kNsPerMs, observer, true, {2.03, 0.0});  // late
-  tracker->take(120 * kNsPerMs, observer, false, {});
-  const ObjectEstimate e = tracker->estimate(true);
-  EXPECT_TRUE(e.valid);
-  EXPECT_TRUE(e.has_covariance);
-  EXPECT_EQ(e.data_t, 90 * kNsPerMs);
-  EXPECT_GT(e.covariance.xx, e.covariance.yy);
-  EXPECT_GT(e.velocity_in_field.x, 0.0);
-  Counters c;
-  tracker->add_counters(c);
-  EXPECT_EQ(count_of(c, "ball_used"), 3u);
-  EXPECT_EQ(count_of(c, "ball_late_inserted"), 1u);
-}
-
 }  // namespace
 }  // namespace wmsim

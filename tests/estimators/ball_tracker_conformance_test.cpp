@@ -73,6 +73,35 @@ TEST_P(BallTrackerConformance, LateLooksAreCountedEitherTakenOrSetAside) {
   EXPECT_GE(accounted, 20u) << GetParam();
 }
 
+// A tracker with out-of-sequence handling (named oosm_*) takes a look older than its newest
+// (inserted, counted once) and keeps the newest data time; one of the vision noise's trackers
+// reports the larger variance along the line of sight (x here) than across it.
+TEST_P(BallTrackerConformance, AnOutOfSequenceTrackerInsertsALateLookOnce) {
+  const std::string& name = GetParam();
+  if (name.rfind("oosm_", 0) != 0) GTEST_SKIP() << name << " does not handle late data";
+  test::RegisteredBallTracker r(name, EstimatorParams{});
+  ASSERT_NE(r.tracker, nullptr);
+  EXPECT_FALSE(r.entry->description.empty());
+  const Pose2 observer{{0.0, 0.0}, 0.0};
+  r.tracker->take(30 * kNsPerMs, observer, true, {2.0, 0.0});
+  r.tracker->take(90 * kNsPerMs, observer, true, {2.06, 0.0});
+  r.tracker->take(60 * kNsPerMs, observer, true, {2.03, 0.0});  // late
+  const ObjectEstimate e = r.tracker->estimate(true);
+  EXPECT_TRUE(e.valid);
+  EXPECT_EQ(e.data_t, 90 * kNsPerMs) << name;
+  EXPECT_GT(e.velocity_in_field.x, 0.0) << name;
+  const Counters c = counters_of(*r.tracker);
+  EXPECT_EQ(count_of(c, "ball_used"), 3u) << name;
+  EXPECT_EQ(count_of(c, "ball_late_inserted"), 1u) << name;
+  EXPECT_EQ(count_of(c, "ball_late_dropped"), 0u) << name;
+  for (const char* vision : {"oosm_kf_vision", "oosm_kf_retrodiction", "oosm_imm"}) {
+    if (name == vision) {
+      ASSERT_TRUE(e.has_covariance);
+      EXPECT_GT(e.covariance.xx, e.covariance.yy) << name;
+    }
+  }
+}
+
 TEST_P(BallTrackerConformance, AllocatesNothingOnceWarmedUp) {
   test::RegisteredBallTracker r(GetParam(), EstimatorParams{});
   ASSERT_NE(r.tracker, nullptr);
