@@ -1,0 +1,40 @@
+#pragma once
+// Filter consistency over independent runs, as Bar-Shalom, Li and Kirubarajan (2001, section
+// 5.4.2) test it: at each report time k the average NEES over the N runs,
+// ANEES_k = (1/N) sum_r NEES_{r,k}, is chi-square(N d) / N for a consistent filter (d the
+// state's dimension), because the runs are independent. Samples within one run are
+// autocorrelated, so a band built from all of them pooled would be far too narrow.
+//
+// A NEES that is not a number (a covariance that is singular or not positive definite, from a
+// collapsed particle cloud) is degenerate: counted apart and never averaged in.
+
+#include <cstddef>
+#include <vector>
+
+#include "eval/statistics.hpp"
+
+namespace wmsim {
+
+// The two-sided band of ANEES over `runs` runs of a d-dimensional state: [chi2(N d) quantiles
+// (1 -+ confidence) / 2] / N.
+struct AneesBand {
+  double lo = 0, hi = 0;
+};
+AneesBand anees_band(std::size_t runs, int dof, double confidence = 0.95);
+
+struct AneesOverRuns {
+  std::size_t runs = 0;
+  std::size_t times = 0;             ///< report times at which every run has a finite NEES
+  AneesBand band;                    ///< of ANEES over `runs` runs
+  double share_inside = 0;           ///< of those times, the share whose ANEES lies in the band
+  double mean = 0;                   ///< the time average of ANEES over those times
+  Interval mean_over_runs;           ///< per-run time-averaged NEES: their mean with a t interval
+  double median_nees = 0;            ///< of every finite NEES, beside the mean
+  std::size_t degenerate = 0;        ///< NEES values that are not finite, over every run and time
+};
+
+// nees[r][k]: run r's NEES at report time k (the runs share their report times; a shorter run
+// ends early). `dof`: the state's dimension.
+AneesOverRuns anees_over_runs(const std::vector<std::vector<double>>& nees, int dof, double confidence = 0.95);
+
+}  // namespace wmsim

@@ -1,0 +1,150 @@
+#include "study/inference.hpp"
+
+#include <boost/math/distributions/binomial.hpp>
+#include <boost/math/distributions/normal.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+
+namespace wmsim {
+
+namespace {
+
+// The number of subsets of {1..n} with each sum s = 0..n(n+1)/2: the signed-rank statistic's
+// distribution times 2^n. Doubles hold the counts exactly up to 2^53, beyond n = 50 they are
+// rounded relative to each other only, which the probabilities do not feel.
+std::vector<double> signed_rank_counts(std::size_t n) {
+  const std::size_t top = n * (n + 1) / 2;
+  std::vector<double> c(top + 1, 0.0);
+  c[0] = 1.0;
+  for (std::size_t r = 1; r <= n; ++r)
+    for (std::size_t s = std::min(top, r * (r + 1) / 2); s >= r; --s) c[s] += c[s - r];
+  return c;
+}
+
+// P(T+ <= t) of the signed-rank statistic under the null, exactly.
+double signed_rank_cdf(const std::vector<double>& counts, std::size_t n, double t) {
+  if (t < 0) return 0.0;
+  double below = 0.0;
+  const auto top = static_cast<std::size_t>(std::min<double>(std::floor(t), static_cast<double>(counts.size() - 1)));
+  for (std::size_t s = 0; s <= top; ++s) below += counts[s];
+  return std::min(1.0, below / std::ldexp(1.0, static_cast<int>(n)));
+}
+
+}  // namespace
+
+PairedEffect paired_effect(std::span<const double> d, double confidence) {
+  PairedEffect e;
+  e.n = d.size();
+  if (d.empty()) return e;
+  e.median = median(d);
+  e.median_interval = sign_test_median_interval(d, confidence);
+  std::vector<double> walsh;
+  walsh.reserve(d.size() * (d.size() + 1) / 2);
+  for (std::size_t i = 0; i < d.size(); ++i)
+    for (std::size_t j = i; j < d.size(); ++j) walsh.push_back(0.5 * (d[i] + d[j]));
+  std::sort(walsh.begin(), walsh.end());
+  e.hodges_lehmann = median(walsh);
+  // The interval [W_(k), W_(M+1-k)] (1-based) with the largest k whose exact coverage
+  // 1 - 2 P(T+ <= k - 1) reaches the confidence.
+  const std::vector<double> counts = signed_rank_counts(d.size());
+  const std::size_t M = walsh.size();
+  Interval& iv = e.hl_interval;
+  iv.estimate = e.hodges_lehmann;
+  for (std::size_t k = 1; 2 * k <= M; ++k) {
+    const double coverage = 1.0 - 2.0 * signed_rank_cdf(counts, d.size(), static_cast<double>(k - 1));
+    if (coverage < confidence) break;
+    iv.lo = walsh[k - 1];
+    iv.hi = walsh[M - k];
+    iv.confidence = coverage;
+    iv.valid = true;
+  }
+  return e;
+}
+
+double sign_test_p(std::span<const double> d, double shift, bool less) {
+  std::size_t below = 0, above = 0;
+  for (double x : d) {
+    if (x < shift) ++below;
+    if (x > shift) ++above;
+  }
+  const std::size_t n = below + above;  // values at the shift itself carry no sign
+  if (n == 0) return 1.0;
+  const boost::math::binomial_distribution<double> bin(static_cast<double>(n), 0.5);
+  // P(count on the alternative's side >= observed).
+  const std::size_t k = less ? below : above;
+  return k == 0 ? 1.0 : boost::math::cdf(boost::math::complement(bin, static_cast<double>(k - 1)));
+}
+
+double signed_rank_p(std::span<const double> d, double shift, bool less) {
+  std::vector<std::pair<double, int>> z;  // |d - shift|, sign
+  z.reserve(d.size());
+  for (double x : d) {
+    const double y = x - shift;
+    if (y != 0.0) z.push_back({std::abs(y), y > 0 ? 1 : -1});
+  }
+  const std::size_t n = z.size();
+  if (n == 0) return 1.0;
+  std::sort(z.begin(), z.end());
+  // Midranks; T+ is the sum of the ranks of the positive values.
+  double t_plus = 0.0, tie_term = 0.0;
+  bool ties = false;
+  for (std::size_t i = 0; i < n;) {
+    std::size_t j = i;
+    while (j + 1 < n && z[j + 1].first == z[i].first) ++j;
+    const double rank = 0.5 * static_cast<double>(i + j + 2);
+    const double t = static_cast<double>(j - i + 1);
+    if (j > i) ties = true;
+    tie_term += t * t * t - t;
+    for (std::size_t k = i; k <= j; ++k)
+      if (z[k].second > 0) t_plus += rank;
+    i = j + 1;
+  }
+  const double total = static_cast<double>(n * (n + 1)) / 2.0;
+  // The alternative "below the shift" makes T+ small; "above" makes it large (T- small).
+  const double t = less ? t_plus : total - t_plus;
+  if (!ties) return signed_rank_cdf(signed_rank_counts(n), n, t);
+  const double nn = static_cast<double>(n);
+  const double mean = total / 2.0;
+  const double var = nn * (nn + 1.0) * (2.0 * nn + 1.0) / 24.0 - tie_term / 48.0;
+  if (!(var > 0.0)) return 1.0;
+  const boost::math::normal_distribution<double> normal;
+  return boost::math::cdf(normal, (t - mean + 0.5) / std::sqrt(var));  // continuity-corrected
+}
+
+std::vector<double> holm_adjust(std::span<const double> p) {
+  const std::size_t m = p.size();
+  std::vector<std::size_t> order(m);
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return p[a] < p[b]; });
+  std::vector<double> out(m);
+  double running = 0.0;
+  for (std::size_t r = 0; r < m; ++r) {
+    const double adjusted = std::min(1.0, static_cast<double>(m - r) * p[order[r]]);
+    running = std::max(running, adjusted);  // step-down: never below an earlier, smaller p's
+    out[order[r]] = running;
+  }
+  return out;
+}
+
+MarginTests margin_tests(std::span<const double> d, double margin) {
+  if (!(margin >= 0.0)) throw std::invalid_argument("margin_tests: the margin must be 0 or more");
+  MarginTests t;
+  t.lower = signed_rank_p(d, -margin, true);
+  t.higher = signed_rank_p(d, margin, false);
+  t.above_lower = signed_rank_p(d, -margin, false);
+  t.below_upper = signed_rank_p(d, margin, true);
+  return t;
+}
+
+Decision decide(double p_lower, double p_higher, double p_equivalence, double alpha) {
+  // A direction is a two-sided question (either variant may be the lower): alpha / 2 each side.
+  if (p_lower < 0.5 * alpha) return Decision::lower;
+  if (p_higher < 0.5 * alpha) return Decision::higher;
+  if (p_equivalence < alpha) return Decision::equivalent;
+  return Decision::inconclusive;
+}
+
+}  // namespace wmsim
