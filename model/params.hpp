@@ -170,10 +170,14 @@ struct OdometryParams {
   OdometrySource source = OdometrySource::truth;
   double variance_per_metre = 0.02;   ///< m^2 per m of true displacement, on each axis (docs/thesis.md §2)
   double variance_per_radian = 0.02;  ///< rad^2 per rad of true rotation (thesis silent: the same factor)
+  // The factor the translation reads: 1.03 reads every distance 3 % too long (a wheel radius off
+  // by 3 %), a bias no noise model of the estimators knows (scenarios/mismatch-odometry-scale.yaml).
+  double scale = 1.0;
 
   template <class S, class V>
   static void fields(S& s, V& v) {
     v("source", s.source, "truth: the true displacement (thesis); wheels: the commanded wheel motion, which slips");
+    v("scale", s.scale, "factor on the translation odometry reads (1: none; 1.03: 3 % too long)", Range{0.5, 2.0});
     v("variance_per_metre", s.variance_per_metre, "noise variance of dx and dy per metre of true displacement, m^2/m",
       Range::non_negative(10.0));
     v("variance_per_radian", s.variance_per_radian, "noise variance of dtheta per radian of true rotation, rad^2/rad",
@@ -183,10 +187,12 @@ struct OdometryParams {
 
 struct CompassParams {
   double sigma = 0.05;  ///< rad (thesis silent)
+  double bias = 0.0;    ///< rad added to every reading (a magnetometer mounted askew, a local field)
 
   template <class S, class V>
   static void fields(S& s, V& v) {
     v("sigma", s.sigma, "standard deviation of the heading reading, rad", Range::non_negative(kPi));
+    v("bias", s.bias, "constant error added to every heading reading, rad", Range{-kPi, kPi});
   }
 };
 
@@ -197,6 +203,10 @@ struct VisionParams {
   double variance_across = 0.0009;        ///< m^2 per m of distance, across it
   bool occlusion = true;                  ///< bodies hide what is behind them
   double team_misread_probability = 0.0;  ///< chance that a seen robot's team colour is read wrong
+  // Heavy tails: a detection is an outlier with this probability, its noise's standard deviation
+  // then outlier_scale times the usual (a contaminated Gaussian: glare, a wrong blob).
+  double outlier_probability = 0.0;
+  double outlier_scale = 10.0;
   std::vector<Vec2> landmarks = {
       // The four field corners, the ends of the halfway line, where the centre circle (r = 1 m)
       // meets the halfway line, and the corners of the two penalty areas (1 m deep, 4 m wide),
@@ -216,6 +226,9 @@ struct VisionParams {
     v("occlusion", s.occlusion, "robots and the ball hide what is behind them");
     v("team_misread_probability", s.team_misread_probability,
       "probability that vision reads a robot's team colour wrong", Range::probability());
+    v("outlier_probability", s.outlier_probability,
+      "probability that a detection is an outlier, its noise outlier_scale times wider", Range::probability());
+    v("outlier_scale", s.outlier_scale, "factor on an outlier's noise standard deviation", Range{1.0, 1000.0});
     v("landmarks", s.landmarks, "static landmark points [x, y] in the field, m", Range{-1000.0, 1000.0});
   }
 };

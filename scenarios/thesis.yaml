@@ -50,10 +50,12 @@ ball:                                     # the ball
 sensors:                                  # each robot's sensors
   odometry:                               # odometry: displacement since the previous period
     source: truth                         # truth: the true displacement (thesis); wheels: the commanded wheel motion, which slips
+    scale: 1                              # factor on the translation odometry reads (1: none; 1.03: 3 % too long)
     variance_per_metre: 0.02              # noise variance of dx and dy per metre of true displacement, m^2/m
     variance_per_radian: 0.02             # noise variance of dtheta per radian of true rotation, rad^2/rad
   compass:                                # compass: absolute heading
     sigma: 0.05                           # standard deviation of the heading reading, rad
+    bias: 0                               # constant error added to every heading reading, rad
   vision:                                 # vision of landmarks, ball and teammates
     range: 4                              # vision range, m
     miss_probability: 0.05                # probability that a visible object is missed
@@ -61,6 +63,8 @@ sensors:                                  # each robot's sensors
     variance_across: 0.0009               # noise variance across the line of sight per metre of distance, m^2/m
     occlusion: true                       # robots and the ball hide what is behind them
     team_misread_probability: 0           # probability that vision reads a robot's team colour wrong
+    outlier_probability: 0                # probability that a detection is an outlier, its noise outlier_scale times wider
+    outlier_scale: 10                     # factor on an outlier's noise standard deviation
     landmarks:                            # static landmark points [x, y] in the field, m
       - [-4.5, -3]
       - [-4.5, 3]

@@ -10,7 +10,9 @@ RobotSensors::RobotSensors(const Scenario& scenario, RobotId self)
       self_(self),
       odometry_rng_(scenario.seed, "odometry/" + scenario.robots.team[static_cast<std::size_t>(self)].name),
       compass_rng_(scenario.seed, "compass/" + scenario.robots.team[static_cast<std::size_t>(self)].name),
-      vision_rng_(scenario.seed, "vision/" + scenario.robots.team[static_cast<std::size_t>(self)].name) {
+      vision_rng_(scenario.seed, "vision/" + scenario.robots.team[static_cast<std::size_t>(self)].name),
+      // Drawn from only when outliers are on, so a world without them reads as before.
+      outlier_rng_(scenario.seed, "vision_outliers/" + scenario.robots.team[static_cast<std::size_t>(self)].name) {
   const std::size_t cap =
       scenario.sensors.vision.landmarks.size() + scenario.robots.team.size() + scenario.opponents.team.size();
   order_.reserve(cap);
@@ -41,8 +43,10 @@ Vec2 RobotSensors::noisy(Vec2 rel) {
   const double d = norm(rel);
   if (d <= 0.0) return rel;
   const Vec2 along = rel / d, across{-along.y, along.x};
-  const double n_along = vision_rng_.normal(0.0, std::sqrt(vp.variance_along * d));
-  const double n_across = vision_rng_.normal(0.0, std::sqrt(vp.variance_across * d));
+  const double k =
+      vp.outlier_probability > 0.0 && outlier_rng_.bernoulli(vp.outlier_probability) ? vp.outlier_scale : 1.0;
+  const double n_along = vision_rng_.normal(0.0, k * std::sqrt(vp.variance_along * d));
+  const double n_across = vision_rng_.normal(0.0, k * std::sqrt(vp.variance_across * d));
   return rel + n_along * along + n_across * across;
 }
 
@@ -77,11 +81,13 @@ void RobotSensors::read(TimeNs t, const std::vector<BodyState>& robots, const st
   const double sd_xy = std::sqrt(op.variance_per_metre * norm(delta.p));
   const double sd_theta = std::sqrt(op.variance_per_radian * std::abs(delta.theta));
   truth.odometry = true_delta;
-  frame.odometry = {{delta.p.x + odometry_rng_.normal(0.0, sd_xy), delta.p.y + odometry_rng_.normal(0.0, sd_xy)},
+  frame.odometry = {{op.scale * delta.p.x + odometry_rng_.normal(0.0, sd_xy),
+                     op.scale * delta.p.y + odometry_rng_.normal(0.0, sd_xy)},
                     delta.theta + odometry_rng_.normal(0.0, sd_theta)};
 
   truth.compass = pose.theta;
-  frame.compass = wrap_angle(pose.theta + compass_rng_.normal(0.0, scenario_.sensors.compass.sigma));
+  frame.compass = wrap_angle(pose.theta + scenario_.sensors.compass.bias +
+                             compass_rng_.normal(0.0, scenario_.sensors.compass.sigma));
 
   const double miss = scenario_.sensors.vision.miss_probability;
   const double misread = scenario_.sensors.vision.team_misread_probability;

@@ -84,7 +84,7 @@ class RobotSensors {
 
   const Scenario scenario_;  // a copy: the object never depends on the caller keeping its scenario alive
   RobotId self_;
-  Rng odometry_rng_, compass_rng_, vision_rng_;
+  Rng odometry_rng_, compass_rng_, vision_rng_, outlier_rng_;
   Pose2 previous_pose_;
   bool has_previous_ = false;
   std::vector<std::size_t> order_;  // scratch for shuffling

@@ -24,13 +24,13 @@ AneesBand anees_band(std::size_t runs, int dof, double confidence = 0.95);
 
 struct AneesOverRuns {
   std::size_t runs = 0;
-  std::size_t times = 0;             ///< report times at which every run has a finite NEES
-  AneesBand band;                    ///< of ANEES over `runs` runs
-  double share_inside = 0;           ///< of those times, the share whose ANEES lies in the band
-  double mean = 0;                   ///< the time average of ANEES over those times
-  Interval mean_over_runs;           ///< per-run time-averaged NEES: their mean with a t interval
-  double median_nees = 0;            ///< of every finite NEES, beside the mean
-  std::size_t degenerate = 0;        ///< NEES values that are not finite, over every run and time
+  std::size_t times = 0;       ///< report times at which every run has a finite NEES
+  AneesBand band;              ///< of ANEES over `runs` runs
+  double share_inside = 0;     ///< of those times, the share whose ANEES lies in the band
+  double mean = 0;             ///< the time average of ANEES over those times
+  Interval mean_over_runs;     ///< per-run time-averaged NEES: their mean with a t interval
+  double median_nees = 0;      ///< of every finite NEES, beside the mean
+  std::size_t degenerate = 0;  ///< NEES values that are not finite, over every run and time
 };
 
 // nees[r][k]: run r's NEES at report time k (the runs share their report times; a shorter run

@@ -50,7 +50,7 @@ WMSIM_ENUM_NAMES(Decision, "lower", "higher", "equivalent", "inconclusive");
 // The four one-sided p-values a decision needs for differences d and a margin m >= 0: B lower than
 // A by more than m, higher by more than m, and the two halves of equivalence (above -m, below m).
 struct MarginTests {
-  double lower = 1, higher = 1;        ///< H0 delta >= -m, H0 delta <= m
+  double lower = 1, higher = 1;             ///< H0 delta >= -m, H0 delta <= m
   double above_lower = 1, below_upper = 1;  ///< H0 delta <= -m, H0 delta >= m (equivalence)
   double equivalence() const { return above_lower > below_upper ? above_lower : below_upper; }
 };

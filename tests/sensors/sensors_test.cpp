@@ -206,6 +206,51 @@ TEST(Sensors, CompassNoiseMatchesItsSetting) {
   expect_variance(e, 0.05 * 0.05, "compass");
 }
 
+// The mismatches a world may have and the estimators do not know of (scenarios/mismatch-*.yaml).
+TEST(Sensors, AnOdometryScaleReadsEveryDistanceLongerAndABiasShiftsTheCompass) {
+  Bench b(0.0);
+  b.s.sensors.odometry.scale = 1.03;
+  b.s.sensors.compass.bias = 0.1;
+  RobotSensors sensors(b.s, 0);
+  const double step = 0.06;
+  const int n = 20000;
+  double ratio = 0.0, compass = 0.0;
+  int k = 0;
+  sensors.read(0, b.robots, b.ball, b.frame, b.truth);
+  for (int i = 1; i <= n; ++i) {
+    b.robots[0].pose.p.x = std::fmod(i * step, 4.0) - 2.0;
+    sensors.read(i, b.robots, b.ball, b.frame, b.truth);
+    compass += wrap_angle(b.frame.compass - b.truth.compass);
+    if (std::abs(norm(b.truth.odometry.p) - step) > 1e-9) continue;
+    ratio += b.frame.odometry.p.x / b.truth.odometry.p.x;
+    ++k;
+  }
+  // Each ratio has noise sd sqrt(0.02 x 0.06) / 0.06 = 0.58; the mean of k of them 5 sigma wide.
+  EXPECT_NEAR(ratio / k, 1.03, 5.0 * std::sqrt(0.02 * step) / step / std::sqrt(k));
+  EXPECT_NEAR(compass / n, 0.1, 5.0 * 0.05 / std::sqrt(n));
+}
+
+TEST(Sensors, OutliersComeAtTheirRateWithTheirWidth) {
+  for (double p : {0.0, 0.05}) {
+    Bench b;
+    b.s.sensors.vision.outlier_probability = p;
+    b.s.sensors.vision.outlier_scale = 10.0;
+    b.ball.pose.p = {2.0, 0.0};
+    RobotSensors sensors(b.s, 0);
+    const int n = 40000;
+    const double sd_across = std::sqrt(0.0009 * 2.0);
+    int wide = 0;
+    for (int i = 0; i < n; ++i) {
+      sensors.read(i, b.robots, b.ball, b.frame, b.truth);
+      const Vec2 u = b.truth.ball / norm(b.truth.ball);
+      // Beyond 4 of the usual sds across: an inlier almost never (6e-5), an outlier 69 % of times.
+      wide += std::abs(cross(u, b.frame.ball - b.truth.ball)) > 4.0 * sd_across;
+    }
+    const double expected = p * 0.69 + (1.0 - p) * 6.3e-5;
+    EXPECT_NEAR(static_cast<double>(wide) / n, expected, 5.0 * std::sqrt(expected / n) + 1e-4) << p;
+  }
+}
+
 TEST(Sensors, StreamsArePerRobotAndDeterministic) {
   Bench b;
   RobotSensors a0(b.s, 0), again(b.s, 0);
