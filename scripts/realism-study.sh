@@ -69,20 +69,7 @@ MD
     unit="$(quantity_unit "$2")"
     echo "## ${stat^} $1 $2 error ($unit)"
     echo
-    printf '| world |'; for v in "${variants[@]}"; do for n in good medium bad; do printf ' %s %s |' "$v" "$n"; done; done; echo
-    printf '|---|'; for v in "${variants[@]}"; do for n in good medium bad; do printf -- '--:|'; done; done; echo
-    for w in "${worlds[@]}"; do
-      printf '| %s |' "$w"
-      for v in "${variants[@]}"; do
-        for n in good medium bad; do
-          awk -F, -v v="$v" -v n="$n" -v w="$w" -v k="$1" -v q="$2" -v stat="$stat" \
-            'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
-             $c["variant"] == v && $c["network"] == n && $c["scenario"] == w && $c["target_kind"] == k &&
-             $c["quantity"] == q { printf " %.3f |", $c[stat] }' "$out/summary.csv"
-        done
-      done
-      echo
-    done
+    world_table "$out/summary.csv" "$stat" "$1" "$2" "${variants[*]}" "${worlds[*]}"
     echo
   done
   echo "## Figures"

@@ -29,3 +29,27 @@ quantity_unit() {
     *) echo "m" ;;
   esac
 }
+
+# world_table SUMMARY STAT KIND QUANTITY "VARIANTS" "WORLDS" [STRIP]: a markdown table of the STAT
+# (median or mean) of KIND QUANTITY errors in a sweep's pooled SUMMARY with a scenario axis: a
+# row per world (named less the prefix STRIP), a column per variant and network.
+world_table() {
+  local summary="$1" stat="$2" kind="$3" q="$4" strip="${7:-}" v n w
+  local -a vs ws
+  read -r -a vs <<< "$5"
+  read -r -a ws <<< "$6"
+  printf '| world |'; for v in "${vs[@]}"; do for n in good medium bad; do printf ' %s %s |' "$v" "$n"; done; done; echo
+  printf '|---|'; for v in "${vs[@]}"; do for n in good medium bad; do printf -- '--:|'; done; done; echo
+  for w in "${ws[@]}"; do
+    printf '| %s |' "${w#"$strip"}"
+    for v in "${vs[@]}"; do
+      for n in good medium bad; do
+        awk -F, -v v="$v" -v n="$n" -v w="$w" -v k="$kind" -v q="$q" -v stat="$stat" \
+          'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
+           $c["variant"] == v && $c["network"] == n && $c["scenario"] == w && $c["target_kind"] == k &&
+           $c["quantity"] == q { printf " %.3f |", $c[stat] }' "$summary"
+      done
+    done
+    echo
+  done
+}
