@@ -61,7 +61,7 @@ int main(int argc, char** argv) {
   for (const auto& v : variants) bytes = std::max(bytes, folder_bytes(dir / "templates" / v));
   std::printf("  largest run folder at record level summary: %ju bytes\n", bytes);
 
-  SweepGrid grid{variants, {"medium"}, {}, {}, {}};
+  SweepGrid grid{variants, {"medium"}, {}, {}, {}, {}};
   for (std::size_t k = 1; k <= seeds; ++k) grid.seeds.push_back(k);
   const std::string sweep_dir = (dir / "sweep").string();
   write_sweep_definition(sweep_dir, grid);

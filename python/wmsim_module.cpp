@@ -173,8 +173,8 @@ py::dict run(std::optional<std::string> scenario, std::optional<std::string> var
 
 py::dict sweep(std::optional<std::string> scenario, std::optional<std::vector<std::string>> variants,
                std::vector<std::string> networks, int seeds, std::optional<double> duration,
-               std::vector<std::string> plugins, py::dict overrides, py::dict grid, py::dict vary,
-               double plugin_budget) {
+               std::vector<std::string> plugins, py::dict overrides, py::dict grid, py::dict vary, double plugin_budget,
+               std::optional<std::string> design, py::dict ranges, std::uint64_t design_seed) {
   load_plugins(plugins);
   if (seeds < 1) throw InputError("seeds: " + std::to_string(seeds) + "; allowed: 1 or more");
   const std::vector<std::string> vs = variants.value_or(thesis_variant_names());
@@ -202,7 +202,19 @@ py::dict sweep(std::optional<std::string> scenario, std::optional<std::vector<st
   r.max_memory_bytes = default_memory_limit();
   r.concurrent = 1;
   r.max_time_s = kDefaultRunTimeLimitS;
-  r.names = {"grid", "vary", "overrides", "duration", "variants", "networks", "seeds", "scenario"};
+  r.names = {"grid", "vary", "overrides", "duration", "variants", "networks", "seeds", "scenario", "design", "ranges"};
+  if (design) {
+    // ranges={"KEY": (LO, HI)}, read as the command line reads --range KEY=LO:HI.
+    std::vector<std::string> texts;
+    for (auto [k, v] : ranges) {
+      const py::sequence lohi = py::reinterpret_borrow<py::sequence>(v);
+      if (lohi.size() != 2) throw InputError("ranges " + py::str(k).cast<std::string>() + ": expected (LO, HI)");
+      texts.push_back(py::str(k).cast<std::string>() + "=" + yaml_text(lohi[0]) + ":" + yaml_text(lohi[1]));
+    }
+    r.design = design_request(*design, texts, design_seed, r.names);
+  } else if (!ranges.empty()) {
+    throw InputError("sweep: ranges go with design=\"lhs:N\"");
+  }
   TempDir tmp;
   const SweepPlan plan = plan_sweep(r, tmp.path.string());
   const SweepGrid& g = plan.grid;
@@ -260,16 +272,19 @@ PYBIND11_MODULE(wmsim, m) {
       "plugin runs in a supervised child process: its crash or hang raises PluginError). Returns {'summary': columns, "
       "'samples': {'ball.position': float32 array, ...}, "
       "'scenario': the resolved YAML}.");
-  m.def("sweep", &sweep, py::arg("scenario") = py::none(), py::arg("variants") = py::none(),
-        py::arg("networks") = std::vector<std::string>{"good", "medium", "bad"}, py::arg("seeds") = 5,
-        py::arg("duration") = py::none(), py::arg("plugins") = std::vector<std::string>{},
-        py::arg("overrides") = py::dict(), py::arg("grid") = py::dict(), py::arg("vary") = py::dict(),
-        py::arg("plugin_budget") = 10.0,
-        "The grid variants x networks x grid values x seeds 1..K (grid: {key.path: [values]}, as --grid; or vary: the "
-        "same, one key at a time from the scenario's values, as --vary), run one after the other. Returns {'summary': "
-        "columns pooled over the seeds, as the sweep's summary.csv (a column per key), 'samples': {(variant, network, "
-        "*key values): {...}}, 'failures': {run: the plugin's failure}}: a run whose plugin fails is listed there and "
-        "the others are pooled (over the runs that finished).");
+  m.def(
+      "sweep", &sweep, py::arg("scenario") = py::none(), py::arg("variants") = py::none(),
+      py::arg("networks") = std::vector<std::string>{"good", "medium", "bad"}, py::arg("seeds") = 5,
+      py::arg("duration") = py::none(), py::arg("plugins") = std::vector<std::string>{},
+      py::arg("overrides") = py::dict(), py::arg("grid") = py::dict(), py::arg("vary") = py::dict(),
+      py::arg("plugin_budget") = 10.0, py::arg("design") = py::none(), py::arg("ranges") = py::dict(),
+      py::arg("design_seed") = 1,
+      "The grid variants x networks x grid values x seeds 1..K (grid: {key.path: [values]}, as --grid; or vary: the "
+      "same, one key at a time from the scenario's values, as --vary; or design='lhs:N' with ranges={key.path: (lo, "
+      "hi)} and design_seed, N points of a Latin hypercube, as --design), run one after the other. Returns {'summary': "
+      "columns pooled over the seeds, as the sweep's summary.csv (a column per key), 'samples': {(variant, network, "
+      "*key values): {...}}, 'failures': {run: the plugin's failure}}: a run whose plugin fails is listed there and "
+      "the others are pooled (over the runs that finished).");
   m.def(
       "variants", [] { return variant_names(); }, "Every variant name, built-in and from the plugins loaded.");
 }

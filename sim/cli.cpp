@@ -58,7 +58,8 @@ commands:
       renamed when complete; an earlier run in DIR is replaced; a run estimated to need more than
       SIZE (default half the physical memory) or more CPU than H hours (default 24) is refused
   sweep [SCENARIO | --scenarios A.yaml,B.yaml] [--variants O,P,...] [--networks good,medium,bad]
-      [--seeds K] [--grid KEY=V1,V2,...]... [--vary KEY=V1,V2,...]... [--duration S]
+      [--seeds K] [--grid KEY=V1,V2,...]... [--vary KEY=V1,V2,...]...
+      [--design lhs:N --range KEY=LO:HI... [--design-seed S]] [--duration S]
       [--set key.path=value]... [--jobs N] [--record LEVEL] [--max-memory SIZE] [--max-hours H]
       [--plugin PATH.so]... [--plugin-budget S] [--reuse-stale] --out DIR
       [--shard K/N | --collect | --slurm [--slurm-tasks N] [--slurm-option ARG]...]
@@ -68,6 +69,7 @@ commands:
       summary by default), DIR/sweep.yaml (the grid), DIR/summary.csv (a column per axis);
       --vary instead of --grid: one key at a time, the others at the scenario's values (a baseline
       cell and one cell per other value: DIR/runs/baseline/, DIR/runs/KEY=VALUE/);
+      --design lhs:N instead: N points of a Latin hypercube over the --range keys, one cell each;
       --shard K/N runs only the K-th of N slices, --collect pools the shards' runs (or says which
       are missing), --slurm submits the shards as a Slurm array job and a collect job
   sweep DIR --status
@@ -405,6 +407,15 @@ void print_stale(const SweepResult& r) {
   if (r.reused_stale) std::printf(", %zu kept though made by other code (--reuse-stale)", r.reused_stale);
 }
 
+// --design lhs:N with its --range KEY=LO:HI options and --design-seed S.
+SweepDesignRequest parse_design(const Args& a, const std::string& text) {
+  std::vector<std::string> ranges;
+  for (auto [b, e] = a.options.equal_range("--range"); b != e; ++b) ranges.push_back(b->second);
+  std::uint64_t seed = 1;
+  if (auto s = single(a, "--design-seed")) seed = static_cast<std::uint64_t>(parse_count("--design-seed", *s, 0, 1e18));
+  return design_request(text, ranges, seed, {});
+}
+
 // The sweep the command line asks for, planned (sim/sweep_plan.hpp). `concurrent`: how many of the
 // grid's runs run at once here (the memory check's multiple).
 SweepPlan make_plan(const Args& a, const std::string& out, double max_memory, unsigned concurrent, double max_time) {
@@ -449,6 +460,11 @@ SweepPlan make_plan(const Args& a, const std::string& out, double max_memory, un
     }
     r.axes.push_back({text.substr(0, eq), split_values(axis_option + " " + text, text.substr(eq + 1)), text});
   }
+  if (auto design = single(a, "--design"))
+    r.design = parse_design(a, *design);
+  else if (a.options.count("--range") || a.options.count("--design-seed")) {
+    throw InputError("sweep: --range and --design-seed go with --design lhs:N");
+  }
   for (auto [b, e] = a.options.equal_range("--set"); b != e; ++b) r.set_texts.push_back(b->second);
   r.duration = single(a, "--duration");
   if (auto v = single(a, "--variants")) r.variants = split_list("--variants", *v);
@@ -461,11 +477,12 @@ SweepPlan make_plan(const Args& a, const std::string& out, double max_memory, un
 }
 
 int cmd_sweep(const std::vector<std::string>& words) {
-  const Args a = parse_args(words, 1,
-                            {"--set", "--variants", "--networks", "--seeds", "--duration", "--jobs", "--record",
-                             "--out", "--max-memory", "--max-hours", "--plugin", "--plugin-budget", "--grid", "--vary",
-                             "--scenarios", "--shard", "--slurm-tasks", "--slurm-option"},
-                            {"--collect", "--status", "--slurm", "--reuse-stale"});
+  const Args a = parse_args(
+      words, 1,
+      {"--set",       "--variants",   "--networks",    "--seeds",        "--duration",      "--jobs",  "--record",
+       "--out",       "--max-memory", "--max-hours",   "--plugin",       "--plugin-budget", "--grid",  "--vary",
+       "--scenarios", "--shard",      "--slurm-tasks", "--slurm-option", "--design",        "--range", "--design-seed"},
+      {"--collect", "--status", "--slurm", "--reuse-stale"});
   if (a.options.count("--status")) return sweep_status_command(a);
   load_plugins(a);
   const auto out = single(a, "--out");

@@ -3,7 +3,9 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <charconv>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <stdexcept>
 
@@ -101,6 +103,44 @@ void check_baseline(const SweepGrid& grid, const Scenario& s, const std::string&
 
 }  // namespace
 
+SweepDesignRequest design_request(const std::string& text, const std::vector<std::string>& range_texts,
+                                  std::uint64_t seed, const SweepOptionNames& names) {
+  SweepDesignRequest d;
+  d.text = text;
+  d.seed = seed;
+  const std::string option = names.design + " " + text;
+  const auto whole = [](const std::string& s, long long& n) {
+    const auto res = std::from_chars(s.data(), s.data() + s.size(), n);
+    return !s.empty() && res.ec == std::errc() && res.ptr == s.data() + s.size();
+  };
+  long long n = 0;
+  if (text.rfind("lhs:", 0) != 0 || !whole(text.substr(4), n) || n < 2 || n > 100000) {
+    throw InputError(option + ": allowed: lhs:N (a Latin hypercube of N points, N from 2 to 100000)");
+  }
+  d.points = static_cast<std::size_t>(n);
+  for (const std::string& r : range_texts) {
+    const auto eq = r.find('='), colon = r.rfind(':');
+    const auto bad = [&](const std::string& why) {
+      return InputError(names.range + " " + r + ": " + why + "; expected KEY=LO:HI (two numbers, LO below HI)");
+    };
+    if (eq == std::string::npos || eq == 0 || colon == std::string::npos || colon < eq) throw bad("not KEY=LO:HI");
+    const std::string lo = r.substr(eq + 1, colon - eq - 1), hi = r.substr(colon + 1);
+    const auto number = [&](const std::string& s) {
+      double x = 0;
+      const auto res = std::from_chars(s.data(), s.data() + s.size(), x);
+      if (s.empty() || res.ec != std::errc() || res.ptr != s.data() + s.size() || !std::isfinite(x)) {
+        throw bad("'" + s + "' is not a number");
+      }
+      return x;
+    };
+    DesignRange range{r.substr(0, eq), number(lo), number(hi)};
+    if (!(range.lo < range.hi)) throw bad(lo + " is not below " + hi);
+    d.ranges.push_back(range);
+    d.range_texts.push_back(r);
+  }
+  return d;
+}
+
 SweepPlan plan_sweep(const SweepRequest& r, const std::string& out) {
   SweepPlan plan;
   const std::vector<Scenario>& worlds = r.worlds;
@@ -121,8 +161,44 @@ SweepPlan plan_sweep(const SweepRequest& r, const std::string& out) {
                      " (a one-at-a-time design varies each key from the one scenario's value; sweep another world "
                      "by giving its file as SCENARIO)");
   }
-  const std::string& axis_option = vary ? r.names.vary : r.names.grid;
-  for (const SweepAxisRequest& given : r.axes) {
+  std::vector<SweepAxisRequest> axes = r.axes;  // with a design: its ranges' values
+  if (r.design) {
+    const SweepDesignRequest& d = *r.design;
+    if (vary || !r.axes.empty()) {
+      throw InputError("sweep: " + r.names.design + " " + d.text + " cannot be combined with " + r.names.grid + " or " +
+                       r.names.vary + " (the design's points are its cells)");
+    }
+    if (world_axis) {
+      throw InputError("sweep: " + r.names.design + " " + d.text + " cannot be combined with " + r.names.scenarios +
+                       " (sweep the design once per world)");
+    }
+    if (d.ranges.empty())
+      throw InputError(r.names.design + " " + d.text + ": give each key's range with " + r.names.range);
+    // A key that takes whole numbers only (a particle count) gets whole numbers: the scenario's own
+    // parser tells, refusing a fractional value inside the range and taking its rounding.
+    std::vector<DesignRange> ranges = d.ranges;
+    for (std::size_t j = 0; j < ranges.size(); ++j) {
+      DesignRange& g = ranges[j];
+      const std::string option = r.names.range + " " + d.range_texts[j];
+      const auto text = [](double x) {
+        char buf[40];
+        return std::string(buf, std::to_chars(buf, buf + sizeof buf, x).ptr);
+      };
+      Scenario s = worlds[0];
+      apply_option(s, option, g.key, text(g.lo));  // the key and both ends, or the key's own error
+      apply_option(s, option, g.key, text(g.hi));
+      try {
+        apply_option(s, option, g.key, text(g.lo + 0.3713 * (g.hi - g.lo)));
+      } catch (const InputError&) {
+        g.integer = true;
+      }
+    }
+    const auto values = latin_hypercube_values(ranges, d.points, d.seed);
+    for (std::size_t j = 0; j < d.ranges.size(); ++j) axes.push_back({d.ranges[j].key, values[j], d.range_texts[j]});
+    plan.grid.points = d.text + ", design seed " + std::to_string(d.seed);
+  }
+  const std::string& axis_option = vary ? r.names.vary : r.design ? r.names.range : r.names.grid;
+  for (const SweepAxisRequest& given : axes) {
     const std::string& text = given.text;
     // The key in its canonical form (robots.team[0].x is robots.team.0.x), so no axis hides another.
     GridAxis axis{canonical_key_path(given.key), given.values};

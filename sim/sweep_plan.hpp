@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "scenarios/scenario_io.hpp"
+#include "study/design.hpp"
 #include "study/sweep.hpp"
 
 namespace wmsim {
@@ -24,16 +25,26 @@ struct SweepAxisRequest {
   std::string text;
 };
 
+// A space-filling design instead of axes (--design lhs:N --range KEY=LO:HI ...).
+struct SweepDesignRequest {
+  std::string text;        ///< the design as given, e.g. "lhs:30", for messages
+  std::size_t points = 0;  ///< N
+  std::uint64_t seed = 1;  ///< the design's own seed (--design-seed), apart from the runs' seeds
+  std::vector<DesignRange> ranges;
+  std::vector<std::string> range_texts;  ///< each range as given, for messages
+};
+
 struct SweepRequest {
   // The worlds: one, or one per value of the scenario axis (`world_labels`, non-empty then).
   std::vector<Scenario> worlds;
-  std::vector<std::string> sources;       ///< each world's file, for messages
-  std::vector<std::string> world_labels;  ///< the scenario axis' values; empty: no world axis
-  std::vector<SweepAxisRequest> axes;     ///< in the order given
-  bool one_at_a_time = false;             ///< the axes vary one at a time (--vary)
-  std::vector<std::string> set_texts;     ///< KEY=VALUE given fixed values (--set), as typed
-  std::optional<std::string> duration;    ///< a duration given apart from the axes, as typed
-  std::vector<std::string> variants;      ///< empty: the thesis's ten
+  std::vector<std::string> sources;          ///< each world's file, for messages
+  std::vector<std::string> world_labels;     ///< the scenario axis' values; empty: no world axis
+  std::vector<SweepAxisRequest> axes;        ///< in the order given
+  bool one_at_a_time = false;                ///< the axes vary one at a time (--vary)
+  std::optional<SweepDesignRequest> design;  ///< a design of points instead of axes
+  std::vector<std::string> set_texts;        ///< KEY=VALUE given fixed values (--set), as typed
+  std::optional<std::string> duration;       ///< a duration given apart from the axes, as typed
+  std::vector<std::string> variants;         ///< empty: the thesis's ten
   std::vector<std::string> networks = {"good", "medium", "bad"};
   std::uint64_t seeds = 5;      ///< seeds 1..seeds
   double max_memory_bytes = 0;  ///< the memory the runs that run at once may need
@@ -51,6 +62,11 @@ struct SweepPlan {
   // The scenario job `j` runs: its cell's, with its seed.
   Scenario scenario_of(const SweepJob& j) const;
 };
+
+// A design from its text ("lhs:N"), its ranges ("KEY=LO:HI" each) and its seed; InputError naming
+// the option as the caller spells it for a design or range it cannot read.
+SweepDesignRequest design_request(const std::string& text, const std::vector<std::string>& ranges, std::uint64_t seed,
+                                  const SweepOptionNames& names);
 
 // The most runs one plan holds (a grid past it is refused, its product named).
 inline constexpr std::size_t kMaxSweepRuns = 5000000;

@@ -98,6 +98,7 @@ std::string join(const std::vector<std::string>& v, const char* sep = ", ") {
 // ----- the grid ----------------------------------------------------------------------------
 
 std::size_t SweepGrid::cells() const {
+  if (design_points()) return axes.empty() ? 1 : axes[0].values.size();
   std::size_t c = 1;
   if (one_at_a_time()) {
     for (const auto& a : axes) c += a.values.size() - 1;  // check_grid: the baseline is one of them
@@ -110,6 +111,11 @@ std::size_t SweepGrid::cells() const {
 std::size_t SweepGrid::runs() const { return variants.size() * networks.size() * cells() * seeds.size(); }
 
 std::vector<std::string> SweepGrid::cell_values(std::size_t c) const {
+  if (design_points()) {
+    std::vector<std::string> out;
+    for (const auto& a : axes) out.push_back(a.values.at(c));
+    return out;
+  }
   if (one_at_a_time()) {
     std::vector<std::string> out = baseline;
     if (c == 0) return out;
@@ -211,7 +217,7 @@ void check_grid(const SweepGrid& grid, const SweepOptionNames& o) {
   }
   std::set<std::string> keys;
   for (const auto& a : grid.axes) {
-    const std::string axis_option = grid.one_at_a_time() ? o.vary : o.grid;
+    const std::string axis_option = grid.one_at_a_time() ? o.vary : grid.design_points() ? o.range : o.grid;
     const std::string option = a.key == kScenarioAxis ? o.scenarios : axis_option + " " + a.key;
     if (a.key.empty()) throw InputError(axis_option + ": an axis without a key");
     if (!keys.insert(a.key).second) throw InputError(option + ": the axis " + a.key + " is given twice");
@@ -220,10 +226,29 @@ void check_grid(const SweepGrid& grid, const SweepOptionNames& o) {
     std::set<double> numbers;
     for (const auto& v : a.values) {
       if (v.empty()) throw InputError(option + ": an empty value");
+      if (grid.design_points()) continue;  // a design's points may share a value of one key
       if (!values.insert(v).second) throw InputError(option + ": the value " + v + " is listed twice");
       // 1 and 1.0 would be two cells that no --where could tell apart.
       if (const auto x = axis_number(v); x && !numbers.insert(*x).second) {
         throw InputError(option + ": the value " + v + " equals another as a number");
+      }
+    }
+  }
+  if (grid.design_points()) {
+    if (grid.one_at_a_time()) throw InputError(o.design + ": a design of points cannot also be one at a time");
+    if (grid.axes.empty()) throw InputError(o.design + ": a design of points needs at least one " + o.range);
+    std::set<std::vector<std::string>> cells;
+    for (std::size_t c = 0; c < grid.axes[0].values.size(); ++c) {
+      for (const auto& a : grid.axes) {
+        if (a.values.size() != grid.axes[0].values.size()) {
+          throw InputError(o.design + ": every axis of a design of points has one value per point (" + a.key + " has " +
+                           std::to_string(a.values.size()) + ", " + grid.axes[0].key + " " +
+                           std::to_string(grid.axes[0].values.size()) + ")");
+        }
+      }
+      if (!cells.insert(grid.cell_values(c)).second) {
+        throw InputError(o.design + ": two points of the design are the same cell (" + grid.cell_name(c) +
+                         "); widen a " + o.range + " or take fewer points");
       }
     }
   }
@@ -314,7 +339,7 @@ std::vector<SweepJob> make_sweep_jobs(const std::string& dir, const SweepGrid& g
 std::vector<SweepJob> make_sweep_jobs(const std::string& dir, const std::vector<std::string>& variants,
                                       const std::vector<std::string>& networks,
                                       const std::vector<std::uint64_t>& seeds) {
-  return make_sweep_jobs(dir, SweepGrid{variants, networks, seeds, {}, {}});
+  return make_sweep_jobs(dir, SweepGrid{variants, networks, seeds, {}, {}, {}});
 }
 
 std::vector<SweepJob> shard_jobs(const std::vector<SweepJob>& jobs, std::size_t k, std::size_t n) {
@@ -345,6 +370,10 @@ std::string sweep_definition_yaml(const SweepGrid& grid) {
   }
   e << YAML::EndSeq;
   if (grid.one_at_a_time()) e << YAML::Key << "design" << YAML::Value << "one_at_a_time";
+  if (grid.design_points()) {
+    e << YAML::Key << "design" << YAML::Value << "points" << YAML::Key << "points" << YAML::Value << YAML::DoubleQuoted
+      << grid.points;
+  }
   e << YAML::EndMap;
   return "# The grid of a wmsim sweep: what `wmsim sweep DIR --status`, --collect, compare, report and plot read.\n" +
          std::string(e.c_str()) + "\n";
@@ -384,10 +413,16 @@ SweepGrid read_sweep_definition(const std::string& dir) {
     bool one_at_a_time = false;
     if (const YAML::Node d = root["design"]) {
       const std::string design = d.as<std::string>();
-      if (design != "one_at_a_time" && design != "product") {
-        throw InputError(where(d) + "design: '" + design + "' is not allowed; allowed: product or one_at_a_time");
+      if (design != "one_at_a_time" && design != "product" && design != "points") {
+        throw InputError(where(d) + "design: '" + design +
+                         "' is not allowed; allowed: product, one_at_a_time or points");
       }
       one_at_a_time = design == "one_at_a_time";
+      if (design == "points") {
+        const YAML::Node p = root["points"];
+        if (!p || p.as<std::string>().empty()) throw InputError(where(d) + "a design of points needs 'points'");
+        g.points = p.as<std::string>();
+      }
     }
     for (const auto& a : list("axes")) {
       if (!a.IsMap() || !a["key"] || !a["values"] || !a["values"].IsSequence()) {

@@ -63,9 +63,14 @@ struct SweepGrid {
   // One-at-a-time design: each axis's baseline value, one of its values (as text); empty for a
   // product grid.
   std::vector<std::string> baseline;
+  // A design of points (`--design lhs:N`): the axes are read together, cell i taking value i of
+  // every axis; this says how they were made ("lhs:30, design seed 1"). Empty for the others.
+  std::string points;
 
   bool one_at_a_time() const { return !baseline.empty(); }
-  // The product of the axes' sizes (1 without axes); one at a time: 1 + the axes' other values.
+  bool design_points() const { return !points.empty(); }
+  // The product of the axes' sizes (1 without axes); one at a time: 1 + the axes' other values;
+  // a design of points: its number of points.
   std::size_t cells() const;
   std::size_t runs() const;  ///< variants x networks x cells x seeds
   // The values of cell c, one per axis (first axis slowest; one at a time, as described above).
@@ -157,6 +162,8 @@ struct SweepOptionNames {
   std::string networks = "--networks";
   std::string seeds = "--seeds";
   std::string scenarios = "--scenarios";
+  std::string design = "--design";
+  std::string range = "--range";
 };
 
 // Checks a grid: names are non-empty letters, digits or '_' (the '-' separates the parts of a

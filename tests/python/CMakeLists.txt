@@ -7,6 +7,7 @@ foreach(case run_matches_the_command_line sweep_pools_seeds_as_the_command_line_
     a_match_gives_the_opponents_statistics_and_samples
     plugins_and_bad_input
     a_sweep_is_planned_as_the_command_line_plans_it
+    a_space_filling_design_is_planned_as_the_command_line_plans_it
     a_failing_plugin_raises_plugin_error_and_the_interpreter_lives_on)
   add_test(NAME python/Module.${case}
     COMMAND ${Python_EXECUTABLE} -m unittest -v wmsim_module_test.Module.test_${case}

@@ -98,6 +98,20 @@ class Module(unittest.TestCase):
             wmsim.run(variant="ZZ")
         self.assertIn("'ZZ' is not allowed", str(e.exception))
 
+    def test_a_space_filling_design_is_planned_as_the_command_line_plans_it(self):
+        s = wmsim.sweep(variants=["O"], networks=["good"], seeds=1, duration=1, design="lhs:3",
+                        ranges={"sensors.vision.range": (2, 6), "estimators.ball_pf.particles": (50, 400)})
+        ranges = [float(x) for x in s["summary"]["sensors.vision.range"]]
+        counts = [float(x) for x in s["summary"]["estimators.ball_pf.particles"]]
+        self.assertEqual(len(set(ranges)), 3)  # one point per stratum of [2, 6]
+        self.assertEqual(sorted(int((x - 2) / (4 / 3)) for x in set(ranges)), [0, 1, 2])
+        self.assertTrue(all(c == int(c) for c in counts))  # a particle count: whole numbers
+        with self.assertRaises(ValueError) as e:
+            wmsim.sweep(variants=["O"], networks=["good"], seeds=1, duration=1, design="lhs:3",
+                        ranges={"sensors.vision.range": (6, 2)})
+        self.assertIn("ranges sensors.vision.range=6:2: 6 is not below 2", str(e.exception))
+        self.assertNotIn("--", str(e.exception))
+
     def test_a_sweep_is_planned_as_the_command_line_plans_it(self):
         # The one planner (sim/sweep_plan.hpp): a reserved axis, an axis given a fixed value too, two
         # values equal as numbers and a bad value are refused before anything runs, named as here.

@@ -294,6 +294,46 @@ TEST(Cli, SweepIsByteIdenticalWithOneAndTwoJobsAndAfterAnInterruption) {
   EXPECT_NE(test::slurp(d / "two" / "runs" / "T-bad-1" / "scenario.yaml").find("particles: 20 "), std::string::npos);
 }
 
+TEST(Cli, ASweepOverASpaceFillingDesignRunsOneCellPerPoint) {
+  const auto d = fresh_dir("cli_design");
+  const std::string design =
+      "sweep --design lhs:4 --range sensors.vision.range=2:6 --range estimators.ball_pf.particles=50:400 "
+      "--variants O --networks good --seeds 1 --duration 1 --out ";
+  const auto r = test::wmsim(design + (d / "a").string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::vector<std::string> cells;
+  for (const auto& e : fs::directory_iterator(d / "a" / "runs")) cells.push_back(e.path().filename().string());
+  ASSERT_EQ(cells.size(), 4u);
+  for (const std::string& c : cells) {
+    EXPECT_NE(c.find("sensors.vision.range="), std::string::npos) << c;
+    EXPECT_NE(c.find(",estimators.ball_pf.particles="), std::string::npos) << c;
+    EXPECT_EQ(c.find('.', c.rfind('=')), std::string::npos) << c << ": a particle count is a whole number";
+  }
+  const std::string yaml = slurp(d / "a" / "sweep.yaml");
+  EXPECT_NE(yaml.find("design: points"), std::string::npos) << yaml;
+  EXPECT_NE(yaml.find("points: \"lhs:4, design seed 1\""), std::string::npos) << yaml;
+  // The same design again is the same cells; another design seed, other cells.
+  ASSERT_EQ(test::wmsim(design + (d / "b").string()).status, 0);
+  EXPECT_EQ(slurp(d / "b" / "sweep.yaml"), yaml);
+  ASSERT_EQ(test::wmsim(design + (d / "c").string() + " --design-seed 2").status, 0);
+  EXPECT_NE(slurp(d / "c" / "sweep.yaml"), yaml);
+  struct Bad {
+    std::string args, expect;
+  };
+  for (const Bad& b : {Bad{"--design lhs:4", "--design lhs:4: give each key's range with --range"},
+                       Bad{"--design box:4 --range sensors.vision.range=2:6", "allowed: lhs:N"},
+                       Bad{"--design lhs:4 --range sensors.vision.range=6:2", "6 is not below 2"},
+                       Bad{"--range sensors.vision.range=2:6", "--range and --design-seed go with --design lhs:N"},
+                       Bad{"--design lhs:4 --range sensors.vision.range=2:6 --grid sensors.compass.sigma=0.1,0.2",
+                           "cannot be combined with --grid or --vary"}}) {
+    const auto e = test::wmsim("sweep " + b.args + " --variants O --networks good --seeds 1 --duration 1 --out " +
+                               (d / "bad").string());
+    EXPECT_EQ(e.status, 2) << b.args;
+    EXPECT_NE(e.err.find(b.expect), std::string::npos) << e.err;
+    EXPECT_FALSE(fs::exists(d / "bad")) << b.args;
+  }
+}
+
 TEST(Cli, SweepCompareAndReportRejectBadInput) {
   const auto d = test::fresh_dir("sweep_bad");
   EXPECT_EQ(test::wmsim("sweep --variants P,Z --seeds 1 --duration 1 --out " + (d / "s").string()).status, 2);

@@ -99,7 +99,7 @@ TEST(Plot, UnknownVariantsOrNetworksAreInputErrors) {
 // A sweep with one numeric axis k: errors grow as k for R and as 2k for S.
 fs::path make_grid(const std::string& name) {
   const auto dir = fresh_dir(name);
-  const SweepGrid g{{"R", "S"}, {"good", "bad"}, {1, 2}, {{"k", {"0.05", "0.2", "1"}}, {"w", {"a", "b"}}}, {}};
+  const SweepGrid g{{"R", "S"}, {"good", "bad"}, {1, 2}, {{"k", {"0.05", "0.2", "1"}}, {"w", {"a", "b"}}}, {}, {}};
   write_sweep_definition(dir.string(), g);
   for (const auto& j : make_sweep_jobs(dir.string(), g)) {
     const double k = std::stod(j.axis_values()[0]);

@@ -21,7 +21,7 @@ using testing::slurp;
 // (fake_run), so finding 7 (SC higher than S in ball position and velocity) agrees at k = 0.5 and
 // 1 and differs at k = 2, by construction; finding 6 (S vs SB) is not run.
 SweepGrid design(const std::vector<std::string>& variants) {
-  return SweepGrid{variants, {"good"}, {1, 2, 3, 4, 5}, {{"k", {"0.5", "1", "2"}}, {"m", {"1", "3"}}}, {"1", "1"}};
+  return SweepGrid{variants, {"good"}, {1, 2, 3, 4, 5}, {{"k", {"0.5", "1", "2"}}, {"m", {"1", "3"}}}, {"1", "1"}, {}};
 }
 
 void run_design(const fs::path& dir, const std::vector<std::string>& variants) {
@@ -77,7 +77,7 @@ TEST(Robustness, VerdictsAlongEachAxisAndTheRangeWhereTheyHold) {
 
 TEST(Robustness, NumbersSortAndTheBaselineIsFoundWhereverItStands) {
   const auto dir = fresh_dir("robustness_order");
-  SweepGrid g{{"S", "SC"}, {"good"}, {1, 2, 3, 4, 5}, {{"k", {"2", "0.5", "1"}}}, {"1"}};
+  SweepGrid g{{"S", "SC"}, {"good"}, {1, 2, 3, 4, 5}, {{"k", {"2", "0.5", "1"}}}, {"1"}, {}};
   write_sweep_definition(dir.string(), g);
   for (const auto& j : make_sweep_jobs(dir.string(), g)) {
     const double k = std::stod(j.axis_values()[0]);
@@ -95,7 +95,7 @@ TEST(Robustness, ACheckThatChangesUnderAVerdictThatHoldsIsReported) {
   // Finding 7 differs at every value of m (S's ball position 2 against SC's 1.5); its velocity
   // check agrees at m = 1 (S 1) and differs at m = 3 (S 2).
   const auto dir = fresh_dir("robustness_checks");
-  const SweepGrid g{{"S", "SC"}, {"good"}, {1, 2, 3, 4, 5}, {{"m", {"1", "3"}}}, {"1"}};
+  const SweepGrid g{{"S", "SC"}, {"good"}, {1, 2, 3, 4, 5}, {{"m", {"1", "3"}}}, {"1"}, {}};
   write_sweep_definition(dir.string(), g);
   for (const auto& j : make_sweep_jobs(dir.string(), g)) {
     const double m = std::stod(j.axis_values()[0]);

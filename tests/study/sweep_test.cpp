@@ -112,11 +112,9 @@ namespace wmsim {
 namespace {
 
 SweepGrid two_axis_grid() {
-  return SweepGrid{{"S", "P"},
-                   {"good"},
-                   {2, 1},
-                   {{"scenario", {"thesis", "real/ball"}}, {"sensors.vision.range", {"4", "8", "[1, 2]"}}},
-                   {}};
+  return SweepGrid{{"S", "P"}, {"good"},
+                   {2, 1},     {{"scenario", {"thesis", "real/ball"}}, {"sensors.vision.range", {"4", "8", "[1, 2]"}}},
+                   {},         {}};
 }
 
 TEST(SweepGrid, CellsAreTheProductOfTheAxesFirstAxisSlowest) {
@@ -234,9 +232,37 @@ TEST(SweepGrid, TheDefinitionFileRoundTripsAndNamesTheLineOfAnError) {
   EXPECT_THROW(read_sweep_definition(dir.string()), InputError);
 }
 
+// A design of points: cell i is value i of every axis; its definition says so and reads back.
+TEST(SweepGrid, ADesignOfPointsReadsItsAxesTogether) {
+  SweepGrid g{
+      {"T"}, {"good"}, {1, 2}, {{"a", {"1.5", "2.5", "3.5"}}, {"b", {"10", "30", "10"}}}, {}, "lhs:3, design seed 1"};
+  ASSERT_TRUE(g.design_points());
+  EXPECT_EQ(g.cells(), 3u);
+  EXPECT_EQ(g.runs(), 6u);
+  EXPECT_EQ(g.cell_values(2), (std::vector<std::string>{"3.5", "10"}));
+  EXPECT_EQ(g.cell_name(1), "a=2.5,b=30");
+  EXPECT_NO_THROW(check_grid(g));  // b repeats a value: points may share one
+  const auto dir = fresh_dir("sweep_points");
+  write_sweep_definition(dir.string(), g);
+  EXPECT_EQ(read_sweep_definition(dir.string()), g);
+  SweepGrid unequal = g;
+  unequal.axes[1].values.pop_back();
+  EXPECT_THROW(check_grid(unequal), InputError);
+  SweepGrid twice = g;
+  twice.axes[0].values = {"1.5", "2.5", "1.5"};
+  twice.axes[1].values = {"10", "30", "10"};
+  try {
+    check_grid(twice);
+    ADD_FAILURE() << "two equal points accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("two points of the design are the same cell (a=1.5,b=10)"), std::string::npos)
+        << e.what();
+  }
+}
+
 // A grid of fake runs with one axis, its definition written: what compare, report and plot read.
 std::vector<SweepJob> fake_grid(const fs::path& dir, int ticks = 40) {
-  const SweepGrid g{{"R", "S"}, {"good"}, {1, 2, 3}, {{"k", {"0.5", "1", "2"}}}, {}};
+  const SweepGrid g{{"R", "S"}, {"good"}, {1, 2, 3}, {{"k", {"0.5", "1", "2"}}}, {}, {}};
   write_sweep_definition(dir.string(), g);
   auto jobs = make_sweep_jobs(dir.string(), g);
   for (const auto& j : jobs) {
@@ -335,7 +361,7 @@ TEST(SweepGrid, SlicesPickACellAndNameWhatTheSweepHas) {
 // ----- one at a time ------------------------------------------------------------------------
 
 SweepGrid one_at_a_time_grid() {
-  return SweepGrid{{"R", "S"}, {"good"}, {1, 2}, {{"a", {"1", "2", "4"}}, {"b", {"x", "y"}}}, {"2", "x"}};
+  return SweepGrid{{"R", "S"}, {"good"}, {1, 2}, {{"a", {"1", "2", "4"}}, {"b", {"x", "y"}}}, {"2", "x"}, {}};
 }
 
 using Values = std::vector<std::string>;
@@ -365,7 +391,7 @@ TEST(OneAtATime, CellsAreTheBaselineAndEachOtherValueAlone) {
 }
 
 TEST(OneAtATime, TheBaselineIsTheScenariosValueAddedWhereItBelongs) {
-  SweepGrid g{{"S"}, {"good"}, {1}, {{"n", {"50", "200"}}, {"q", {"0.10", "0.4"}}, {"m", {"a", "b"}}}, {}};
+  SweepGrid g{{"S"}, {"good"}, {1}, {{"n", {"50", "200"}}, {"q", {"0.10", "0.4"}}, {"m", {"a", "b"}}}, {}, {}};
   set_one_at_a_time_baselines(g, {"100", "0.1", "c"});
   EXPECT_EQ(g.axes[0].values, (Values{"50", "100", "200"}));  // in increasing order
   EXPECT_EQ(g.axes[1].values, (Values{"0.10", "0.4"}));       // listed already, as written there
