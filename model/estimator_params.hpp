@@ -194,7 +194,10 @@ struct PoseTwistPfParams {
 // to 3 x 180 s, means of the per-seed medians): linear_acceleration_sigma 1 m/s^2 instead of the
 // particle filter's 2 cuts the median own twist error from 0.28 to 0.18 m/s and the pose error
 // from 0.019 to 0.017 m; vision_weight 0.5 (twice the assumed vision variance) gains about 0.001
-// m of median pose error over 1 and brings the own pose NEES (3 dof) from 2.7 to 1.5; the
+// m of median pose error over 1 and moves the own pose NEES (3 dof) from 2.7 to 1.5, away from the
+// consistent 3: the filter is cautious by this choice (its position NEES averages 0.92 of the
+// consistent 2 over 20 runs, tests/estimators/pose_twist_ekf_test.cpp). Seeds 1 to 3 are also
+// evaluation seeds of docs/results.md: this default was not tuned apart from its evaluation. The
 // odometry weight (0.5 to 2) and the gate (5.99 to 25) change the medians by under 2 %.
 struct PoseTwistEkfParams {
   double linear_acceleration_sigma = 1.0;   ///< m/s^2: body velocity variance grows by sigma^2 dt

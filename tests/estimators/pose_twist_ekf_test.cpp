@@ -140,11 +140,15 @@ TEST(PoseTwistEkf, AtLeastAsAccurateAsTheParticleFilter) {
   EXPECT_LE(synthetic::median(ekf_twist), 1.1 * synthetic::median(pf_twist));
 }
 
-TEST(PoseTwistEkf, PositionErrorIsConsistentWithTheCovariance) {
-  // Time-averaged NEES of the position (2 degrees of freedom, expected 2) after the first 50
-  // periods. Measured 0.92, 0.98 and 0.97 for seeds 1 to 3 (with vision_weight 1: about 1.8).
-  // Bounds: 0.5 to 4.
-  for (std::uint64_t seed : {1, 2, 3}) {
+// The position NEES (2 degrees of freedom: 2 for a consistent filter), time-averaged per run after
+// the first 50 periods, over 20 independent runs. The EKF is not consistent, and this says how:
+// its vision weight (PoseTwistEkfParams::vision_weight, chosen for accuracy on synthetic worlds)
+// makes it cautious, its covariance about twice what its errors are. The interval of the mean over
+// runs is held to that, so a change in either direction (a consistent or an overconfident filter)
+// fails here and has to be stated.
+TEST(PoseTwistEkf, PositionCovarianceIsAboutTwiceCautious) {
+  std::vector<double> per_run;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
     EkfLocalization loc(seed, PoseTwistPfParams{}, "pose_twist_ekf");
     double sum = 0.0;
     int n = 0;
@@ -155,11 +159,18 @@ TEST(PoseTwistEkf, PositionErrorIsConsistentWithTheCovariance) {
       sum += e.dot(loc.s.P.block<2, 2>(0, 0).inverse() * e);
       ++n;
     }
-    const double nees = sum / n;
-    std::printf("seed %d: position NEES %.3f\n", static_cast<int>(seed), nees);
-    EXPECT_GT(nees, 0.5) << "seed " << seed;
-    EXPECT_LT(nees, 4.0) << "seed " << seed;
+    per_run.push_back(sum / n);
   }
+  double mean = 0.0, ss = 0.0;
+  for (double x : per_run) mean += x;
+  mean /= static_cast<double>(per_run.size());
+  for (double x : per_run) ss += (x - mean) * (x - mean);
+  // t(19) 97.5 % quantile 2.093: the 95 % interval of the mean over the 20 independent runs.
+  const double half = 2.093 * std::sqrt(ss / 19.0 / 20.0);
+  std::printf("position NEES over 20 runs: mean %.3f, 95 %% interval [%.3f, %.3f]\n", mean, mean - half, mean + half);
+  RecordProperty("nees_mean", std::to_string(mean));
+  EXPECT_LT(mean + half, 1.5) << "no longer cautious: say so in PoseTwistEkfParams and docs/results.md";
+  EXPECT_GT(mean - half, 0.6) << "more cautious than before";
 }
 
 TEST(PoseTwistEkf, UpdateAllocatesNothing) {
