@@ -157,12 +157,16 @@ void register_world_model(WorldModelRegistration registration) {
   entry.make = [make = std::move(registration.make), name = registration.name](const EstimatorParams& params,
                                                                                const WorldModelSetup& setup) {
     // The context owns nothing; make_variant keeps copies, so a model may call it at any time.
-    const WorldModelContext context{setup, params.sensor_model, params.plugin_params_of(name), name,
-                                    [params, setup](const std::string& variant) {
-                                      EstimatorParams p = params;
-                                      p.variant = variant;
-                                      return make_world_model(p, setup);
-                                    }};
+    const WorldModelContext context{
+        setup, params.sensor_model, params.plugin_params_of(name), name,
+        [params, setup, name](const std::string& variant) {
+          if (variant == name) {
+            throw InputError("world model " + name + ": make_variant cannot make its own variant");
+          }
+          EstimatorParams p = params;
+          p.variant = variant;
+          return make_world_model(p, setup);
+        }};
     return make(context);
   };
   world_models().push_back(std::move(entry));

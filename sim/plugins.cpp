@@ -13,6 +13,7 @@
 #include "base/errors.hpp"
 #include "estimators/components.hpp"
 #include "estimators/world_model.hpp"
+#include "model/variants.hpp"
 #include "sim/provenance.hpp"
 #include "sim/supervisor.hpp"
 
@@ -131,8 +132,7 @@ class GuardedLocalizer final : public Localizer {
 
 class GuardedBall final : public BallTracker {
  public:
-  GuardedBall(std::unique_ptr<BallTracker> c, Site s)
-      : c_(std::move(c)), s_(std::move(s)), occluders_(c_->wants_occluders()), fuses_(c_->fuses_beliefs()) {}
+  GuardedBall(std::unique_ptr<BallTracker> c, Site s) : c_(std::move(c)), s_(std::move(s)) {}
   void take(TimeNs t, const Pose2& observer, bool seen, Vec2 ball) override {
     s_.call(t, "take", [&] { c_->take(t, observer, seen, ball); });
     t_ = std::max(t_, t);
@@ -140,7 +140,11 @@ class GuardedBall final : public BallTracker {
   void message(const TeammateMessage& m) override {
     s_.call(m.stamp, "message", [&] { c_->message(m); });
   }
-  bool wants_occluders() const override { return occluders_; }
+  bool wants_occluders() const override {
+    bool wants = false;
+    s_.call(t_, "wants_occluders", [&] { wants = c_->wants_occluders(); });
+    return wants;
+  }
   void occluders(const std::vector<Vec2>& robots) override {
     s_.call(t_, "occluders", [&] { c_->occluders(robots); });
   }
@@ -158,7 +162,11 @@ class GuardedBall final : public BallTracker {
     s_.finite(t_, "process_noise", q);
     return q;
   }
-  bool fuses_beliefs() const override { return fuses_; }
+  bool fuses_beliefs() const override {
+    bool fuses = false;
+    s_.call(t_, "fuses_beliefs", [&] { fuses = c_->fuses_beliefs(); });
+    return fuses;
+  }
   ObjectEstimate estimate(bool with_covariance) const override {
     ObjectEstimate e;
     s_.call(t_, "estimate", [&] { e = c_->estimate(with_covariance); });
@@ -173,8 +181,7 @@ class GuardedBall final : public BallTracker {
  private:
   std::unique_ptr<BallTracker> c_;
   Site s_;
-  bool occluders_, fuses_;  ///< asked once: they do not change
-  TimeNs t_ = 0;            ///< newest data time given, for the messages
+  TimeNs t_ = 0;  ///< newest data time given, for the messages
 };
 
 class GuardedTeammates final : public TeammateTracker {
@@ -252,8 +259,15 @@ struct Guarded<OpponentTracker> {
   static constexpr const char* kind = "opponent tracker";
 };
 
-// Every name a plugin registers addresses its plugins.NAME section: one owner each.
+// Every name a plugin registers addresses its plugins.NAME section: one owner each, and no
+// built-in's name of any kind (so no name means two things), nor "preset".
 void claim(const std::string& path, const std::string& name, const char* role, const PluginParamCheck& check) {
+  if (name == "preset" || find_component(localizers(), name) || find_component(ball_trackers(), name) ||
+      find_component(teammate_trackers(), name) || find_component(opponent_trackers(), name) ||
+      (find_variant(name) && owned_names().find(name) == owned_names().end())) {
+    throw PluginError("plugin " + path + ": " + name + " is the name of a built-in" +
+                      (name == "preset" ? " choice" : " variant or component") + "; give it another");
+  }
   const auto it = owned_names().find(name);
   if (it != owned_names().end()) {
     throw PluginError("plugin " + path + ": " + name + " is registered already (a " + it->second.role + " of plugin " +
@@ -284,6 +298,7 @@ class Registry final : public PluginRegistry {
   template <class Interface>
   void add_component(Registration<Interface, ComponentSetup> r) {
     using G = Guarded<Interface>;
+    if (!r.make) throw PluginError("plugin " + path_ + ": " + G::kind + " " + r.name + ": no factory");
     claim(path_, r.name, G::role, r.check_params);
     ComponentEntry<Interface> entry(
         r.name, r.description,
@@ -295,9 +310,7 @@ class Registry final : public PluginRegistry {
           const std::string where = "plugin " + path + ": " + G::kind + " " + name + ", robot " + robot;
           Site site{where, watch_site(path, std::string(G::kind) + " " + name, robot)};
           std::unique_ptr<Interface> made;
-          site.call(0, "its factory", [&] {
-            if (make) made = make(c.for_plugin(name, rng));
-          });
+          site.call(0, "its factory", [&] { made = make(c.for_plugin(name, rng)); });
           if (!made) throw PluginError(where + ": its factory made nothing (a null pointer)");
           return std::make_unique<typename G::type>(std::move(made), std::move(site));
         },
@@ -331,9 +344,29 @@ void register_plugin_world_model(const std::string& path, WorldModelRegistration
   variant_plugins()[name] = path;
 }
 
+namespace {
+void load_plugin_once(const std::string& path);
+}  // namespace
+
 void load_plugin(const std::string& path) {
   static std::set<std::string> loaded;
+  // A plugin whose loading failed part-way may have registered some names: loading it again would
+  // fail on those instead of saying what went wrong, so the first failure is said again.
+  static std::map<std::string, std::string> failed;
   if (loaded.count(path)) return;
+  if (const auto f = failed.find(path); f != failed.end()) throw PluginError(f->second);
+  try {
+    load_plugin_once(path);
+  } catch (const PluginError& e) {
+    failed.emplace(path, e.what());
+    throw;
+  }
+  loaded.insert(path);
+}
+
+namespace {
+
+void load_plugin_once(const std::string& path) {
   if (path.size() > 3 && path.compare(path.size() - 3, 3, ".py") == 0) {
     if (!g_python_loader) {
       throw PluginError("plugin " + path +
@@ -343,7 +376,6 @@ void load_plugin(const std::string& path) {
     // Hashed before it is run: the module file its variants' runs record.
     record_identity(path, kWorldModelInterfaceVersion);
     g_python_loader(path);
-    loaded.insert(path);
     return;
   }
   // A path without a slash would be searched for in the system's library folders: name it as given.
@@ -376,8 +408,10 @@ void load_plugin(const std::string& path) {
   } catch (...) {
     throw PluginError("plugin " + path + ": its registration threw an unknown exception");
   }
-  loaded.insert(path);  // the library stays loaded for the process's life
+  // The library stays loaded for the process's life.
 }
+
+}  // namespace
 
 std::string plugin_of(const std::string& variant) {
   const auto it = variant_plugins().find(variant);
@@ -409,6 +443,21 @@ std::vector<PluginUse> plugins_used(const Scenario& s) {
 }
 
 void check_plugin_params(const Scenario& s) {
+  // A name the run uses without a section of its own is checked with an empty one: a plugin that
+  // needs a parameter says so as bad input, before the run.
+  for (const PluginUse& u : plugins_used(s)) {
+    if (s.plugins.count(u.name)) continue;
+    const auto owner = owned_names().find(u.name);
+    if (owner == owned_names().end() || !owner->second.check) continue;
+    try {
+      owner->second.check(PluginParams{});
+    } catch (const PluginParamError& e) {
+      throw InputError("plugins." + u.name + "." + e.key() + ": (not given) is refused by plugin " + u.plugin + ": " +
+                       e.what());
+    } catch (const std::exception& e) {
+      throw PluginError("plugin " + u.plugin + ": " + u.name + ", check_params: threw " + e.what());
+    }
+  }
   for (const auto& [name, params] : s.plugins) {
     const auto owner = owned_names().find(name);
     const std::string section = "plugins." + name;

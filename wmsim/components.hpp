@@ -42,7 +42,8 @@ class BallTracker {
   // teammates' estimates instead reads message.ball_belief.
   virtual void message(const TeammateMessage& m) { take(m.stamp, m.pose, m.ball_seen, m.ball); }
   // Whether take() wants the robots that may hide the ball from the next look's observer; if so,
-  // the world model calls occluders() before each take() with their estimated positions.
+  // the world model calls occluders() before each take() with their estimated positions. Asked
+  // before each look.
   virtual bool wants_occluders() const { return false; }
   virtual void occluders(const std::vector<Vec2>& /*robots_in_field*/) {}
   // The whole (x, vx, y, vy) covariance of the newest estimate, row-major, if the tracker keeps it
@@ -92,7 +93,8 @@ class OpponentTracker {
   virtual void add_counters(Counters&) const {}
 };
 
-// What a plugin's component is made from.
+// What a plugin's component is made from. The references are valid during the factory call only:
+// a component copies what it keeps.
 struct ComponentSetup {
   const WorldModelSetup& setup;
   const AssumedSensorModel& sensor_model;  ///< the scenario's estimators.sensor_model

@@ -66,7 +66,9 @@ class WorldModelInterface {
   virtual void add_counters(Counters&) const {}
 };
 
-// map, PluginParams of wmsim/types.hpp), called before any run starts: it throws
+// A plugin's check of its own parameters (the scenario's plugins.NAME section, a key -> YAML text
+// map, PluginParams of wmsim/types.hpp), called before any run starts, with an empty section when
+// the scenario has none for a name the run uses: it throws
 // PluginParamError for a value it refuses, which wmsim reports as bad input (exit 2) naming the
 // file, line and column where the value was given, the value and the plugin's reason.
 class PluginParamError : public std::runtime_error {
@@ -113,16 +115,16 @@ inline void param_keys(const PluginParams& params, std::initializer_list<const c
   }
 }
 
-// What an opponent tracker is made from: the robot's setup and the scenario's estimators.*; its
-
-// What a plugin's whole world model is made from.
+// What a plugin's whole world model is made from. The references are valid during the factory
+// call only: a model copies what it keeps.
 struct WorldModelContext {
   const WorldModelSetup& setup;
   const AssumedSensorModel& sensor_model;  ///< the scenario's estimators.sensor_model
   const PluginParams& params;              ///< its plugins.VARIANT section, accepted by its check_params
   const std::string& variant;              ///< the name it was asked for
   // The world model of another registered variant (built-in or a plugin's) for the same robot,
-  // with the scenario's estimators.* parameters: a plugin that refines a built-in wraps it.
+  // with the scenario's estimators.* parameters: a plugin that refines a built-in wraps it. It may
+  // be kept and called later; asked for the plugin's own variant, it refuses (InputError).
   std::function<std::unique_ptr<WorldModelInterface>(const std::string& variant)> make_variant;
 };
 

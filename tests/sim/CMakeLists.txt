@@ -12,15 +12,15 @@ wmsim_test(sim_slurm_scripts_test slurm_scripts_test.cpp LIBS wmsim_sim)
 
 # Plugins built for the tests: one with well- and ill-behaved world models, one for another
 # interface version, one that is no plugin at all. Only the public header: no wmsim library.
-foreach(p test_plugins wrong_version no_entry)
+foreach(p test_plugins wrong_version no_entry bad_name)
   add_library(wmsim_${p} MODULE plugins/${p}.cpp)
   target_link_libraries(wmsim_${p} PRIVATE wmsim_options)
 endforeach()
 wmsim_test(sim_plugin_test plugin_test.cpp LIBS wmsim_model)
-add_dependencies(sim_plugin_test wmsim wmsim_test_plugins wmsim_wrong_version wmsim_no_entry)
+add_dependencies(sim_plugin_test wmsim wmsim_test_plugins wmsim_wrong_version wmsim_no_entry wmsim_bad_name)
 target_compile_definitions(sim_plugin_test PRIVATE WMSIM_EXE="$<TARGET_FILE:wmsim>"
   TEST_PLUGIN="$<TARGET_FILE:wmsim_test_plugins>" WRONG_VERSION_PLUGIN="$<TARGET_FILE:wmsim_wrong_version>"
-  NO_ENTRY_PLUGIN="$<TARGET_FILE:wmsim_no_entry>")
+  NO_ENTRY_PLUGIN="$<TARGET_FILE:wmsim_no_entry>" BAD_NAME_PLUGIN="$<TARGET_FILE:wmsim_bad_name>")
 
 # The example plugin, built against the installed package as a user would build it.
 add_test(NAME sim/ExamplePlugin.BuildsAgainstTheInstalledPackageAndIsScoredBesideT

@@ -373,6 +373,27 @@ TEST(Plugins, AFailingComponentIsThePluginsFailure) {
   EXPECT_NE(nan.err.find("estimate: not a finite number"), std::string::npos) << nan.err;
 }
 
+TEST(Plugins, APluginNameIsNeverABuiltInsAndARequiredParameterIsCheckedBeforeTheRun) {
+  const auto bad = wmsim(std::string("components --plugin ") + BAD_NAME_PLUGIN);
+  EXPECT_EQ(bad.status, 1);
+  EXPECT_NE(bad.err.find(std::string("plugin ") + BAD_NAME_PLUGIN +
+                         ": kf is the name of a built-in variant or component; give it another"),
+            std::string::npos)
+      << bad.err;
+  const auto d = fresh_dir("plugin_required");
+  const auto none = wmsim("run --plugin " + kPlugin + " --variant TNeedsGain --duration 1 --out " + (d / "a").string());
+  EXPECT_EQ(none.status, 2) << none.err;
+  EXPECT_NE(
+      none.err.find("plugins.needs_gain.gain: (not given) is refused by plugin " + kPlugin + ": gain must be given"),
+      std::string::npos)
+      << none.err;
+  EXPECT_FALSE(fs::exists(d / "a"));
+  const auto given =
+      wmsim("run --plugin " + kPlugin + " --variant TNeedsGain --set plugins.needs_gain.gain=2 --duration 1 --out " +
+            (d / "b").string());
+  EXPECT_EQ(given.status, 0) << given.err;
+}
+
 TEST(Plugins, LibrariesThatAreNotPluginsOfThisVersionAreRefused) {
   struct Case {
     std::string path, expect;

@@ -203,6 +203,15 @@ void register_all(PluginRegistry& r) {
   r.add(VariantRegistration{"TThrows", "test plugin: T with a ball tracker that throws", "T", "", "throwing_ball"});
   r.add(VariantRegistration{"TNaN", "test plugin: T with a NaN ball", "T", "", "nan_ball"});
   r.add(VariantRegistration{"OdoT", "test plugin: T with the plugin's own odometry", "T", "dead_reckoning"});
+  // A component that needs a parameter: its check refuses an empty section.
+  r.add(BallTrackerRegistration{"needs_gain", "test plugin: the newest sighting; plugins.needs_gain.gain required",
+                                [](const ComponentSetup&) { return std::make_unique<LastBall>(BallFault::none); },
+                                [](const PluginParams& p) {
+                                  param_keys(p, {"gain"});
+                                  if (!p.count("gain")) throw PluginParamError("gain", "gain must be given");
+                                  param_number(p, "gain", 1.0, 0.0, 10.0);
+                                }});
+  r.add(VariantRegistration{"TNeedsGain", "test plugin: T with needs_gain", "T", "", "needs_gain"});
   const std::pair<const char*, Fault> faults[] = {{"DeadReckoning", Fault::none},
                                                   {"Throws", Fault::throws},
                                                   {"NaN", Fault::nan},
