@@ -509,11 +509,14 @@ namespace {
 class GuardedModel final : public WorldModelInterface {
  public:
   GuardedModel(std::unique_ptr<WorldModelInterface> m, PluginGuardOptions o)
-      : m_(std::move(m)), o_(std::move(o)), site_(watch_site(o_.plugin, "variant " + o_.variant, o_.robot)) {}
+      : m_(std::move(m)),
+        o_(std::move(o)),
+        site_{"plugin " + o_.plugin + ": variant " + o_.variant + ", robot " + o_.robot,
+              watch_site(o_.plugin, "variant " + o_.variant, o_.robot)} {}
 
   void on_sensor_frame(const SensorFrame& frame, TeammateMessage& broadcast) override {
     call(frame.t, "on_sensor_frame", [&] { m_->on_sensor_frame(frame, broadcast); });
-    check_finite(frame.t, "on_sensor_frame (the broadcast)", broadcast.pose.p.x, broadcast.pose.p.y,
+    site_.finite(frame.t, "on_sensor_frame (the broadcast)", broadcast.pose.p.x, broadcast.pose.p.y,
                  broadcast.pose.theta, broadcast.twist.v.x, broadcast.twist.v.y, broadcast.twist.omega);
   }
   void on_message(const TeammateMessage& message) override {
@@ -533,15 +536,12 @@ class GuardedModel final : public WorldModelInterface {
   void add_counters(Counters& out) const override { m_->add_counters(out); }
 
  private:
-  std::string where(TimeNs t, const std::string& call) const {
-    char time[32];
-    std::snprintf(time, sizeof time, "%.3f", to_seconds(t));
-    return "plugin " + o_.plugin + ": variant " + o_.variant + ", robot " + o_.robot + ", t = " + time + " s, " + call;
-  }
+  std::string where(TimeNs t, const std::string& call) const { return site_.at(t, call); }
 
+  // Site::call, with the wall-clock budget of one call and a Python answer's errors as they are.
   template <class F>
   void call(TimeNs t, const char* name, F&& f) const {
-    const WatchedCall watched(site_, name, t);
+    const WatchedCall watched(site_.site, name, t);
     const auto start = std::chrono::steady_clock::now();  // wall time: never enters a result
     try {
       f();
@@ -561,17 +561,10 @@ class GuardedModel final : public WorldModelInterface {
     }
   }
 
-  template <class... D>
-  void check_finite(TimeNs t, const std::string& what, D... values) const {
-    for (double x : {values...}) {
-      if (!std::isfinite(x)) throw PluginError(where(t, what) + ": not a finite number");
-    }
-  }
-
   void check(TimeNs t, const std::string& object, const ObjectEstimate& e) const {
     if (!e.valid) return;
     const std::string what = "report (" + object + ")";
-    check_finite(t, what, e.pose.p.x, e.pose.p.y, e.pose.theta, e.velocity_in_field.x, e.velocity_in_field.y, e.omega);
+    site_.finite(t, what, e.pose.p.x, e.pose.p.y, e.pose.theta, e.velocity_in_field.x, e.velocity_in_field.y, e.omega);
     if (std::abs(e.pose.p.x) > o_.field_half_extent_walls.x + 100.0 ||
         std::abs(e.pose.p.y) > o_.field_half_extent_walls.y + 100.0) {
       char b[96];
@@ -579,15 +572,12 @@ class GuardedModel final : public WorldModelInterface {
                     e.pose.p.y);
       throw PluginError(where(t, what) + b);
     }
-    if (e.has_covariance) {
-      const Covariance& c = e.covariance;
-      check_finite(t, what + " covariance", c.xx, c.xy, c.yy, c.theta, c.vxvx, c.vxvy, c.vyvy, c.omega);
-    }
+    if (e.has_covariance) site_.finite(t, what, e.covariance);
   }
 
   std::unique_ptr<WorldModelInterface> m_;
   PluginGuardOptions o_;
-  int site_;
+  Site site_;
 };
 
 }  // namespace

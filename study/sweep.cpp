@@ -237,15 +237,15 @@ void check_grid(const SweepGrid& grid, const SweepOptionNames& o) {
   if (grid.design_points()) {
     if (grid.one_at_a_time()) throw InputError(o.design + ": a design of points cannot also be one at a time");
     if (grid.axes.empty()) throw InputError(o.design + ": a design of points needs at least one " + o.range);
+    for (const auto& a : grid.axes) {
+      if (a.values.size() != grid.axes[0].values.size()) {
+        throw InputError(o.design + ": every axis of a design of points has one value per point (" + a.key + " has " +
+                         std::to_string(a.values.size()) + ", " + grid.axes[0].key + " " +
+                         std::to_string(grid.axes[0].values.size()) + ")");
+      }
+    }
     std::set<std::vector<std::string>> cells;
     for (std::size_t c = 0; c < grid.axes[0].values.size(); ++c) {
-      for (const auto& a : grid.axes) {
-        if (a.values.size() != grid.axes[0].values.size()) {
-          throw InputError(o.design + ": every axis of a design of points has one value per point (" + a.key + " has " +
-                           std::to_string(a.values.size()) + ", " + grid.axes[0].key + " " +
-                           std::to_string(grid.axes[0].values.size()) + ")");
-        }
-      }
       if (!cells.insert(grid.cell_values(c)).second) {
         throw InputError(o.design + ": two points of the design are the same cell (" + grid.cell_name(c) +
                          "); widen a " + o.range + " or take fewer points");
