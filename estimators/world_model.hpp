@@ -25,7 +25,7 @@ struct Components {
   std::string teammates;
   bool time_compensation = true;
   bool ball_walls = false;        ///< the ball's predictions respect the walls
-  std::string opponents = "gnn";  ///< a registered opponent tracker (estimators/opponent_tracker.hpp)
+  std::string opponents = "gnn";  ///< a registered opponent tracker (estimators/registry.cpp)
 
   friend bool operator==(const Components&, const Components&) = default;
 };

@@ -2,7 +2,7 @@
 // The world-model variants: each a named preset of components (docs/thesis.md §5), in the thesis's order.
 // This table is the one place a variant is defined; the scenario's allowed `estimators.variant`
 // values, the sweep's default list and order, and the command line's help all derive from it.
-// The component names are those of the estimators' registry (estimators/registry.hpp).
+// The component names are those of the estimators' registry (estimators/registry.cpp).
 
 #include <string>
 #include <string_view>
