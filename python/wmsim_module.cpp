@@ -274,7 +274,7 @@ PYBIND11_MODULE(wmsim, m) {
       "'scenario': the resolved YAML}.");
   m.def(
       "sweep", &sweep, py::arg("scenario") = py::none(), py::arg("variants") = py::none(),
-      py::arg("networks") = std::vector<std::string>{"good", "medium", "bad"}, py::arg("seeds") = 5,
+      py::arg("networks") = std::vector<std::string>{"good", "medium", "bad"}, py::arg("seeds") = 20,
       py::arg("duration") = py::none(), py::arg("plugins") = std::vector<std::string>{},
       py::arg("overrides") = py::dict(), py::arg("grid") = py::dict(), py::arg("vary") = py::dict(),
       py::arg("plugin_budget") = 10.0, py::arg("design") = py::none(), py::arg("ranges") = py::dict(),

@@ -4,10 +4,10 @@
 # costs. Writes OUT_DIR/beyond.md, the generated part of docs/results.md's "Beyond the thesis"
 # (scripts/results.sh runs this script and puts it there), and its figures under
 # docs/results/beyond/.
-# Usage: scripts/beyond-study.sh [SEEDS] [DURATION_S] [OUT_DIR]   (defaults 5, 180, out/beyond)
+# Usage: scripts/beyond-study.sh [SEEDS] [DURATION_S] [OUT_DIR]   (defaults 20, 180, out/beyond)
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-seeds="${1:-5}"
+seeds="${1:-20}"
 duration="${2:-180}"
 out="${3:-$root/out/beyond}"
 bash "$root/scripts/build.sh"

@@ -29,6 +29,6 @@ Where to look:
   $out/run.mp4        its replay (H.264, plays in a browser)
   $out/sweep/summary.csv                    P and T on the three networks, pooled over seeds
   $out/sweep/figures/compare-P-T-all.png    their box plots, like the thesis's figures
-The whole thesis experiment (10 variants x 3 networks x 5 seeds x 180 s) is
+The whole thesis experiment (10 variants x 3 networks x 20 seeds x 180 s) is
   $wmsim sweep --out out/thesis && $wmsim report out/thesis
 MSG

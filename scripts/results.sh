@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The thesis experiment (all ten variants, three networks, 5 seeds, 180 s) and its report, copied
+# The thesis experiment (all ten variants, three networks, 20 seeds, 180 s) and its report, copied
 # into docs/results.md with its figures under docs/results/, so a reader sees the results without
 # running anything, with the robustness of every verdict to the parameters the thesis does not
 # state (scripts/robustness-study.sh); then "Beyond the thesis" (scripts/beyond-study.sh) after it.
@@ -10,24 +10,24 @@ out="${1:-$root/out/thesis}"
 bash "$root/scripts/build.sh"
 wmsim="${WMSIM_BUILD_DIR:-$root/build}/sim/wmsim"
 start=$(date +%s)
-swept="$("$wmsim" sweep --record samples --out "$out")"  # every run keeps its samples: exact pooled quantiles
+swept="$("$wmsim" sweep --seeds 20 --record samples --out "$out")"  # every run keeps its samples: exact pooled quantiles
 took=$(( $(date +%s) - start ))
 echo "$swept"
 # The page quotes the wall time of the sweep that made every run; a resumed sweep keeps it.
 if grep -q "(0 done before" <<<"$swept"; then echo "$took" > "$out/wall-seconds"; fi
 took="$(cat "$out/wall-seconds" 2>/dev/null || echo "$took")"
 beyond="$(dirname "$out")/beyond"
-bash "$root/scripts/beyond-study.sh" 5 180 "$beyond"
+bash "$root/scripts/beyond-study.sh" 20 180 "$beyond"
 # The robustness of each verdict to the parameters the thesis leaves unstated.
 robustness="$(dirname "$out")/robustness"
-bash "$root/scripts/robustness-study.sh" 5 180 "$robustness"
+bash "$root/scripts/robustness-study.sh" 20 180 "$robustness"
 "$wmsim" report "$out" --robustness "$robustness/good" --robustness "$robustness/networks"
 mkdir -p "$root/docs/results"
 cp "$out"/figures/*.png "$root/docs/results/"
 {
   echo "# Results: the thesis experiment reproduced"
   echo
-  echo "The full default sweep (10 variants x 3 networks x 5 seeds x 180 s of the thesis scenario at record level samples, $(nproc) worker"
+  echo "The full default sweep (10 variants x 3 networks x 20 seeds x 180 s of the thesis scenario at record level samples, $(nproc) worker"
   echo "processes, ${took} s of wall time on the machine that made this page) and its report. Regenerate it with"
   echo
   echo "    bash scripts/results.sh"

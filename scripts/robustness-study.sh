@@ -10,13 +10,13 @@
 # holds the findings at the baseline and the section "Robustness of the verdicts", its figures in
 # OUT/good/figures/robustness-*.png.
 #
-# Usage: scripts/robustness-study.sh [SEEDS] [DURATION_S] [OUT_DIR]   (defaults 5, 180, out/robustness)
+# Usage: scripts/robustness-study.sh [SEEDS] [DURATION_S] [OUT_DIR]   (defaults 20, 180, out/robustness)
 # With WMSIM_SLURM=1 the two sweeps are submitted with --slurm (extra sbatch options in
 # WMSIM_SLURM_OPTIONS, e.g. "--slurm-option=--partition=short"); the script waits for their
 # collect jobs, then writes the report.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-seeds="${1:-5}"
+seeds="${1:-20}"
 duration="${2:-180}"
 out="${3:-$root/out/robustness}"
 bash "$root/scripts/build.sh"

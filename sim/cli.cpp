@@ -64,7 +64,7 @@ commands:
       [--plugin PATH.so]... [--plugin-budget S] [--reuse-stale] --out DIR
       [--shard K/N | --collect | --slurm [--slurm-tasks N] [--slurm-option ARG]...]
       the grid variants x networks x scenarios x grid values x seeds 1..K (default: every built-in
-      variant, the three networks, 5 seeds, the scenario's 180 s) in N worker processes (default:
+      variant, the three networks, 20 seeds, the scenario's 180 s) in N worker processes (default:
       the CPUs it may use); resumable; DIR/runs/[CELL/]VARIANT-NETWORK-SEED/ per run (record level
       summary by default), DIR/sweep.yaml (the grid), DIR/summary.csv (a column per axis);
       --vary instead of --grid: one key at a time, the others at the scenario's values (a baseline
@@ -78,11 +78,13 @@ commands:
       box plots of variant A against B from the sweep in DIR: DIR/figures/compare-A-B-NET.png;
       --where picks one cell of a sweep with axes; with --against, B comes from the sweep in DIR2
       (one variant in two worlds, say), with --against-where from another cell of DIR (or DIR2)
-  report DIR [--where KEY=VALUE]... [--robustness DIR2]... [--baseline V]
+  report DIR [--where KEY=VALUE]... [--robustness DIR2]... [--baseline V] [--margin F] [--alpha A]
       DIR/report.md (report-SLICE.md): the sweep's tables, the nine comparisons' figures, the
       thesis's findings checked; for a --vary sweep (or with --robustness and such sweeps,
       pooled), how each verdict holds as each varied key moves; --baseline V: every other variant
-      against V (paired by seed, the same rule) instead of the thesis's findings
+      against V (paired by seed, the same rule) instead of the thesis's findings; the rule's
+      practical margin F (a fraction of A's median, default 0.02) and family-wise error rate A
+      (Holm, default 0.05)
   plot DIR --x KEY [--variants A,B,...] [--target ball] [--quantity position] [--where KEY=VALUE]...
       each variant's median and quartile band against the axis KEY, one panel per network:
       DIR/figures/sensitivity-KEY-TARGET-QUANTITY[-WHERE].png and .csv
@@ -655,10 +657,23 @@ int cmd_compare(const std::vector<std::string>& words) {
 }
 
 int cmd_report(const std::vector<std::string>& words) {
-  const Args a = parse_args(words, 1, {"--where", "--robustness", "--baseline"}, {"--reuse-stale"});
+  const Args a =
+      parse_args(words, 1, {"--where", "--robustness", "--baseline", "--margin", "--alpha"}, {"--reuse-stale"});
   if (a.positional.size() != 1)
-    throw InputError("usage: wmsim report DIR [--where KEY=VALUE]... [--robustness DIR2]... [--baseline V]");
+    throw InputError(
+        "usage: wmsim report DIR [--where KEY=VALUE]... [--robustness DIR2]... [--baseline V] [--margin F] "
+        "[--alpha A]");
   ReportOptions options;
+  if (auto m = single(a, "--margin")) {
+    options.margin = parse_real("--margin", *m);
+    if (!(options.margin >= 0.0 && options.margin < 1.0))
+      throw InputError("--margin " + *m + ": expected a fraction of A's median from 0 to below 1 (e.g. 0.02)");
+  }
+  if (auto al = single(a, "--alpha")) {
+    options.alpha = parse_real("--alpha", *al);
+    if (!(options.alpha > 0.0 && options.alpha < 0.5))
+      throw InputError("--alpha " + *al + ": expected a family-wise error rate above 0 and below 0.5 (e.g. 0.05)");
+  }
   options.where = parse_where_options(a, "--where");
   for (auto [b, e] = a.options.equal_range("--robustness"); b != e; ++b) {
     if (b->second.empty()) throw InputError("--robustness: an empty folder name");

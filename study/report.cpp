@@ -10,6 +10,7 @@
 #include <map>
 #include <sstream>
 #include <stdexcept>
+#include <set>
 #include <tuple>
 
 #include "base/errors.hpp"
@@ -135,35 +136,85 @@ CheckResult judge(const FindingCheck& c, const SweepStats& st, const ReportOptio
       a_meds.push_back(a);
     }
   }
+  // A's median on the judged network is the base of the margin and of the relative effect.
+  if (a_meds.empty())
+    for (const auto& [seed, a] : ma) a_meds.push_back(a);
   r.verdict = Verdict::inconclusive;
   if (r.paired.empty()) return r;
-  r.interval = sign_test_median_interval(r.paired, opt.confidence);
-  if (!r.interval.valid) return r;
-  const double lo = r.interval.lo, hi = r.interval.hi;
-  switch (c.expect) {
-    case Expectation::lower:
-    case Expectation::gain_shrinks:
-      if (hi < 0) r.verdict = Verdict::agrees;
-      if (lo > 0) r.verdict = Verdict::differs;
-      break;
-    case Expectation::higher:
-      if (lo > 0) r.verdict = Verdict::agrees;
-      if (hi < 0) r.verdict = Verdict::differs;
-      break;
-    case Expectation::similar:
-      r.tolerance = opt.similar_tolerance * median(a_meds);
-      if (lo >= -r.tolerance && hi <= r.tolerance) r.verdict = Verdict::agrees;
-      if (lo > r.tolerance || hi < -r.tolerance) r.verdict = Verdict::differs;
-      break;
-  }
+  r.a_median = median(a_meds);
+  r.margin = opt.margin * std::abs(r.a_median);
+  r.effect = paired_effect(r.paired, 1.0 - opt.alpha);
+  r.tests = margin_tests(r.paired, r.margin);
+  r.p_direction = std::min(1.0, 2.0 * std::min(r.tests.lower, r.tests.higher));
+  r.p_equivalence = r.tests.equivalence();
   return r;
 }
 
-// The fewest seeds for which the widest sign-test interval [min, max] reaches the confidence.
-int min_seeds(double confidence) {
-  int n = 1;
-  while (n < 64 && 1.0 - std::ldexp(1.0, 1 - n) < confidence) ++n;
-  return n;
+// The verdict of a check's decision on its claim.
+Verdict verdict_of(Expectation expect, Decision d) {
+  if (d == Decision::inconclusive) return Verdict::inconclusive;
+  switch (expect) {
+    case Expectation::lower:
+    case Expectation::gain_shrinks:
+      return d == Decision::lower ? Verdict::agrees : Verdict::differs;
+    case Expectation::higher:
+      return d == Decision::higher ? Verdict::agrees : Verdict::differs;
+    case Expectation::similar:
+      return d == Decision::equivalent ? Verdict::agrees : Verdict::differs;
+  }
+  return Verdict::inconclusive;
+}
+
+bool same_check(const CheckResult& x, const CheckResult& y) {
+  const FindingCheck &a = x.check, &b = y.check;
+  return a.a == b.a && a.b == b.b && a.statistic.kind == b.statistic.kind &&
+         a.statistic.quantity == b.statistic.quantity && a.expect == b.expect &&
+         a.reference_network == b.reference_network && x.paired == y.paired;
+}
+
+// The family's adjustment and every check's decision: Holm over the direction and equivalence
+// hypotheses of the distinct checks, duplicates taking their first's values.
+void decide_family(std::vector<FindingResult>& results, const ReportOptions& opt) {
+  std::vector<CheckResult*> judged, distinct;
+  for (auto& fr : results)
+    for (auto& c : fr.checks)
+      if (c.verdict == Verdict::inconclusive && !c.paired.empty()) judged.push_back(&c);
+  std::vector<CheckResult*> first_of(judged.size(), nullptr);
+  for (std::size_t i = 0; i < judged.size(); ++i) {
+    for (CheckResult* d : distinct) {
+      if (same_check(*d, *judged[i])) {
+        first_of[i] = d;
+        break;
+      }
+    }
+    if (!first_of[i]) distinct.push_back(judged[i]);
+  }
+  std::vector<double> p;
+  for (const CheckResult* c : distinct) {
+    p.push_back(c->p_direction);
+    p.push_back(c->p_equivalence);
+  }
+  const std::vector<double> adjusted = holm_adjust(p);
+  for (std::size_t k = 0; k < distinct.size(); ++k) {
+    CheckResult& c = *distinct[k];
+    c.holm_direction = adjusted[2 * k];
+    c.holm_equivalence = adjusted[2 * k + 1];
+    // The direction observed takes the two-sided p (halved, as decide() tests each side at alpha / 2).
+    const bool down = c.tests.lower <= c.tests.higher;
+    c.decision =
+        decide(down ? 0.5 * c.holm_direction : 1.0, down ? 1.0 : 0.5 * c.holm_direction, c.holm_equivalence, opt.alpha);
+    c.verdict = verdict_of(c.check.expect, c.decision);
+  }
+  for (std::size_t i = 0; i < judged.size(); ++i) {
+    if (!first_of[i]) continue;
+    CheckResult& c = *judged[i];
+    const CheckResult& f = *first_of[i];
+    c.holm_direction = f.holm_direction;
+    c.holm_equivalence = f.holm_equivalence;
+    c.decision = f.decision;
+    c.verdict = f.verdict;
+    c.same_as = f.check.network;
+  }
 }
 
 Verdict combine(const std::vector<CheckResult>& checks) {
@@ -189,9 +240,10 @@ std::vector<FindingResult> evaluate(const SweepStats& st, const std::vector<Find
     FindingResult fr;
     fr.finding = f;
     for (const auto& c : f.checks) fr.checks.push_back(judge(c, st, opt));
-    fr.verdict = combine(fr.checks);
     out.push_back(std::move(fr));
   }
+  decide_family(out, opt);
+  for (auto& fr : out) fr.verdict = combine(fr.checks);
   return out;
 }
 
@@ -273,65 +325,73 @@ void write_opponent_tables(std::ostream& md, const SweepIndex& index, const Swee
   md << "\n";
 }
 
-void write_finding(std::ostream& md, const FindingResult& fr, const std::string& figure, double similar_tolerance,
+std::string fmt_p(double p) {
+  if (!std::isfinite(p)) return "–";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, p < 0.001 ? "%.1e" : "%.3f", p);
+  return buf;
+}
+
+void write_finding(std::ostream& md, const FindingResult& fr, const std::string& figure, const ReportOptions& opt,
                    const std::string& heading, const std::string& claim_source) {
   const Finding& f = fr.finding;
   md << "### " << heading << ": " << f.a << " vs " << f.b << " ("
      << (f.figure_network == "all" ? "every network" : f.figure_network + " network") << ")\n\n";
   md << "**" << claim_source << ":** " << f.claim << "\n\n";
   if (!figure.empty()) md << "![" << f.a << " vs " << f.b << "](figures/" << figure << ")\n\n";
-  md << "| check | network | median A | median B | B/A | mean A | mean B | seeds | median of paired Δ | interval | "
-        "verdict |\n"
-     << "|---|---|--:|--:|--:|--:|--:|--:|--:|---|---|\n";
+  md << "| check | network | median A | median B | B/A | seeds | effect Δ (HL) | "
+     << fmt(100.0 * (1.0 - opt.alpha), "%.0f")
+     << " % interval | relative | margin ± | p direction / equivalence | Holm | decision | verdict |\n"
+     << "|---|---|--:|--:|--:|--:|--:|---|--:|--:|---|---|---|---|\n";
   for (const auto& r : fr.checks) {
     const auto& c = r.check;
     md << "| " << describe_check(c) << " | " << c.network << " | ";
     if (r.verdict == Verdict::not_run && r.ran) {
       md << fmt(r.pooled_a.median) << " | " << fmt(r.pooled_b.median)
-         << " | – | – | – | – | – | – | no estimates to compare (n = " << r.pooled_a.n << " for A, " << r.pooled_b.n
-         << " for B) |\n";
+         << " | – | – | – | – | – | – | – | – | – | no estimates to compare (n = " << r.pooled_a.n << " for A, "
+         << r.pooled_b.n << " for B) |\n";
       continue;
     }
     if (r.verdict == Verdict::not_run) {
-      md << "– | – | – | – | – | – | – | – | not run (" << c.a << " or " << c.b << " on " << c.network
+      md << "– | – | – | – | – | – | – | – | – | – | – | not run (" << c.a << " or " << c.b << " on " << c.network
          << (c.expect == Expectation::gain_shrinks ? " or " + c.reference_network : std::string()) << ") |\n";
       continue;
     }
     const double ratio = r.pooled_a.median > 0 ? r.pooled_b.median / r.pooled_a.median : std::nan("");
     md << fmt(r.pooled_a.median) << " | " << fmt(r.pooled_b.median) << " | " << fmt(ratio, "%.2f") << " | "
-       << fmt(r.pooled_a.mean) << " | " << fmt(r.pooled_b.mean) << " | " << r.paired.size() << " | ";
+       << r.paired.size() << " | ";
     if (r.paired.empty()) {
-      md << "– | – | ";
+      md << "– | – | – | – | – | – | – | ";
     } else {
-      md << fmt(r.interval.valid ? r.interval.estimate : median(r.paired), "%+.4f") << " | ";
-      if (r.interval.valid) {
-        md << "[" << fmt(r.interval.lo, "%+.4f") << ", " << fmt(r.interval.hi, "%+.4f") << "] ("
-           << fmt(100.0 * r.interval.confidence, "%.1f") << " %)";
-        if (c.expect == Expectation::similar) md << ", band ±" << fmt(r.tolerance);
-        md << " | ";
+      const Interval& iv = r.effect.hl_interval;
+      md << fmt(r.effect.hodges_lehmann, "%+.4f") << " | ";
+      if (iv.valid) {
+        md << "[" << fmt(iv.lo, "%+.4f") << ", " << fmt(iv.hi, "%+.4f") << "]";
       } else {
-        md << "too few seeds | ";
+        md << "too few seeds";
       }
+      const double rel = r.a_median != 0 ? 100.0 * r.effect.hodges_lehmann / r.a_median : std::nan("");
+      md << " | " << fmt(rel, "%+.1f") << " % | " << fmt(r.margin) << " | " << fmt_p(r.p_direction) << " / "
+         << fmt_p(r.p_equivalence) << " | " << fmt_p(r.holm_direction) << " / " << fmt_p(r.holm_equivalence) << " | "
+         << enum_name(r.decision) << " | ";
     }
     md << verdict_name(r.verdict);
+    if (!r.same_as.empty()) md << " (the numbers of " << r.same_as << ": counted once)";
     if (r.coverage_differs()) md << " (" << coverage_note(r.coverage_a, r.coverage_b) << ")";
     md << " |\n";
   }
   md << "\nA = the first variant of each check, B = the second; Δ = B − A per seed";
-  bool gain = false, similar = false;
-  for (const auto& r : fr.checks) {
-    gain = gain || r.check.expect == Expectation::gain_shrinks;
-    similar = similar || r.check.expect == Expectation::similar;
-  }
+  bool gain = false;
+  for (const auto& r : fr.checks) gain = gain || r.check.expect == Expectation::gain_shrinks;
   if (gain) md << " (gain checks: Δ = gain of B over A on the network minus the gain on the reference network)";
-  if (similar) md << "; \"close to\" means within ±" << fmt(100.0 * similar_tolerance, "%.0f") << " % of A's median";
-  md << ".\n\n**Verdict: " << verdict_name(fr.verdict) << "**";
+  md << "; relative = HL / A's median; the margin is " << fmt(100.0 * opt.margin, "%.0f") << " % of A's median.";
+  md << "\n\n**Verdict: " << verdict_name(fr.verdict) << "**";
   switch (fr.verdict) {
     case Verdict::agrees:
       md << " (every check agrees)";
       break;
     case Verdict::differs:
-      md << " (at least one check points the other way)";
+      md << " (at least one check is decided against the claim)";
       break;
     case Verdict::inconclusive:
       md << " (not every check is decided)";
@@ -498,11 +558,18 @@ void write_beyond(std::ostream& md, const std::string& dir, const SweepIndex& in
   if (hypotheses.empty() && !has_best && !walls_axis) return;
   md << "## Beyond the thesis\n\n"
      << "Each hypothesis puts a new component's variant against the variant it changes one part of, judged by the "
-        "verdict rule above (paired per-seed medians, sign-test interval).\n\n";
+        "rule of the Protocol. The hypotheses are a family of their own, and so is the best variant's check: Holm's "
+        "adjustment runs within each.\n\n";
+  const auto family_note = [&md](const std::vector<FindingResult>& rs) {
+    const FamilySize f = family_size(rs);
+    md << "This family: " << f.hypotheses << " hypotheses, two for each of " << f.distinct << " distinct checks ("
+       << (f.checks - f.distinct) << " counted once).\n\n";
+  };
   if (!hypotheses.empty()) {
     std::vector<Finding> fs_;
     for (const Hypothesis* h : hypotheses) fs_.push_back(h->finding);
     const std::vector<FindingResult> results = evaluate(st, fs_, options);
+    family_note(results);
     md << "| hypothesis | comparison | verdict |\n|---|---|---|\n";
     for (std::size_t i = 0; i < results.size(); ++i) {
       md << "| " << hypotheses[i]->tag << " | " << results[i].finding.a << " vs " << results[i].finding.b << " | "
@@ -510,14 +577,15 @@ void write_beyond(std::ostream& md, const std::string& dir, const SweepIndex& in
     }
     md << "\n";
     for (std::size_t i = 0; i < results.size(); ++i) {
-      write_finding(md, results[i], finding_figure(dir, own, results[i].finding, options), options.similar_tolerance,
+      write_finding(md, results[i], finding_figure(dir, own, results[i].finding, options), options,
                     "Hypothesis " + hypotheses[i]->tag, "Hypothesis");
     }
   }
   if (has_best) {
-    const FindingResult r = evaluate(st, {best}, options).front();
-    write_finding(md, r, finding_figure(dir, own, best, options), options.similar_tolerance, "The best variant",
-                  "Goal");
+    const std::vector<FindingResult> rs = evaluate(st, {best}, options);
+    const FindingResult& r = rs.front();
+    write_finding(md, r, finding_figure(dir, own, best, options), options, "The best variant", "Goal");
+    family_note(rs);
     md << "Means and 95th percentiles, pooled over seeds (95th percentiles need runs recorded at level samples or "
           "above):\n\n"
        << "| target | network | mean T | mean U | U/T | p95 T | p95 U | U/T |\n|---|---|--:|--:|--:|--:|--:|--:|\n";
@@ -755,6 +823,96 @@ Finding best_variant_finding(const std::vector<std::string>& networks) {
   return f;
 }
 
+FamilySize family_size(const std::vector<FindingResult>& results) {
+  FamilySize f;
+  for (const auto& fr : results) {
+    for (const auto& c : fr.checks) {
+      if (c.paired.empty()) continue;
+      ++f.checks;
+      if (c.same_as.empty()) ++f.distinct;
+    }
+  }
+  f.hypotheses = 2 * f.distinct;
+  return f;
+}
+
+namespace {
+
+// "1–20" or "1–5, 7, 1001–1003".
+std::string seed_ranges(const std::vector<std::uint64_t>& sorted) {
+  std::string out;
+  for (std::size_t i = 0; i < sorted.size();) {
+    std::size_t j = i;
+    while (j + 1 < sorted.size() && sorted[j + 1] == sorted[j] + 1) ++j;
+    out += (out.empty() ? "" : ", ") + std::to_string(sorted[i]);
+    if (j > i) out += "–" + std::to_string(sorted[j]);
+    i = j + 1;
+  }
+  return out;
+}
+
+// The fewest seeds whose smallest two-sided signed-rank p, 2^(1 - n), survives Holm's first step
+// over h hypotheses at alpha.
+int fewest_seeds(std::size_t h, double alpha) {
+  int n = 1;
+  while (n < 64 && std::ldexp(1.0, 1 - n) * static_cast<double>(std::max<std::size_t>(h, 1)) >= alpha) ++n;
+  return n;
+}
+
+}  // namespace
+
+void write_protocol(std::ostream& md, const SweepIndex& index, const std::vector<FindingResult>& results,
+                    const ReportOptions& options) {
+  std::set<std::uint64_t> seeds;
+  std::size_t fewest = SIZE_MAX, most = 0;
+  for (const auto& r : index.runs) seeds.insert(r.seed);
+  for (const auto& v : index.variants())
+    for (const auto& n : index.networks())
+      if (index.has(v, n)) {
+        fewest = std::min(fewest, index.seeds(v, n).size());
+        most = std::max(most, index.seeds(v, n).size());
+      }
+  const std::vector<std::uint64_t> sorted(seeds.begin(), seeds.end());
+  std::vector<std::uint64_t> tuning;
+  for (std::uint64_t s : sorted)
+    if (s >= kTuningSeeds.first && s <= kTuningSeeds.last) tuning.push_back(s);
+  const FamilySize fam = family_size(results);
+  const std::string alpha = fmt(options.alpha, "%.2g");
+  md << "## Protocol\n\n"
+     << "- **Seeds:** " << seed_ranges(sorted) << " ("
+     << (fewest == most ? std::to_string(most) : std::to_string(fewest) + " to " + std::to_string(most))
+     << " per variant and network). The tuning split, seeds " << kTuningSeeds.first << "–" << kTuningSeeds.last
+     << " (docs/tuning.md), is disjoint from the evaluation: ";
+  if (tuning.empty()) {
+    md << "none of these seeds is in it.\n";
+  } else {
+    md << "**seeds " << seed_ranges(tuning) << " of this sweep are tuning seeds**: its verdicts judge on data that "
+       << "chose the defaults.\n";
+  }
+  md << "- **Unit:** a run. Samples within a run are autocorrelated, so each check pairs the two variants' per-run "
+        "medians by seed (a seed fixes the truth and the sensor noise): Δ_k = B_k − A_k; a \"gain shrinks\" check "
+        "takes Δ_k = (gain of B over A on the network) − (that gain on the reference network).\n"
+     << "- **Test:** the Wilcoxon signed-rank test, exact (the normal approximation with the tie correction where "
+        "|Δ| has ties), against the practical margin m = "
+     << fmt(100.0 * options.margin, "%.0f")
+     << " % of A's median on the judged network (`--margin`): a direction (B lower or higher than A by more than "
+        "m, two-sided) and equivalence (|δ| < m, two one-sided tests).\n"
+     << "- **Correction:** Holm's step-down over the family's " << fam.hypotheses << " hypotheses (two for each of "
+     << fam.distinct << " distinct checks; " << (fam.checks - fam.distinct)
+     << " checks with the numbers of an earlier one, as own localization on every network, are counted once), "
+        "family-wise error rate "
+     << alpha
+     << " (`--alpha`). With n seeds the smallest two-sided p is 2^(1-n): a family this size decides "
+        "nothing with fewer than "
+     << fewest_seeds(fam.hypotheses, options.alpha) << " seeds.\n"
+     << "- **Rule:** \"lower\" or \"higher\" where the adjusted direction p is below " << alpha
+     << ", else \"equivalent\" where the adjusted equivalence p is, else \"inconclusive\". A claim \"B lower than "
+        "A\" agrees when the decision is lower and differs when it is higher or equivalent (no practical gain); "
+        "\"higher\" is the mirror image; \"close to\" agrees when equivalent and differs when lower or higher; "
+        "\"gain shrinks\" agrees when lower. A finding agrees when all its checks agree and differs when any "
+        "differs. The rule is the project's (docs/thesis.md states none).\n\n";
+}
+
 std::string write_report(const std::string& dir, const ReportOptions& options) {
   const SweepIndex scanned = scan_sweep(dir, options.reuse_stale);
   // A one-at-a-time sweep is judged at its baseline, with the runs of the sweeps it is given.
@@ -832,6 +990,7 @@ std::string write_report(const std::string& dir, const ReportOptions& options) {
     }
     md << "\n\n";
   }
+  write_protocol(md, index, results, options);
   md << "## Method\n\n"
      << "- Errors (docs/thesis.md §6), sampled every reporting period from every robot's world model: position and "
         "velocity "
@@ -839,40 +998,38 @@ std::string write_report(const std::string& dir, const ReportOptions& options) {
         "sqrt(|dv|^2 + domega^2 I/M), with I/M = inertia_ratio r^2 (r the robot radius), i.e. RMS distances over "
         "the robot's body.\n"
      << "- Quartiles and medians: linear interpolation between order statistics (R's type 7).\n"
-     << "- Verdicts: runs are the independent units, since samples within a run are autocorrelated. Each check "
-        "pairs the per-run medians of the two variants by seed (a seed fixes the truth and the sensor noise), "
-        "takes the differences Δ = B − A, and the distribution-free sign-test interval of their median with "
-        "coverage at least "
-     << fmt(100.0 * options.confidence, "%.0f")
-     << " % (exact binomial: the interval from the smallest to the largest Δ covers 1 - 2^(1-n), so it needs "
-     << min_seeds(options.confidence)
-     << " seeds or more). A \"lower\" claim agrees when the interval lies "
-        "below zero and differs when it lies above; \"higher\" is the mirror image; \"close to\" agrees when the "
-        "interval lies within ±"
-     << fmt(100.0 * options.similar_tolerance, "%.0f")
-     << " % of A's median and differs when it lies wholly outside; a \"gain shrinks\" check takes Δ = (gain of "
-        "B over A on the network) − (that gain on the reference network) and agrees when its interval lies below "
-        "zero. Anything else is inconclusive. A finding agrees when all its checks agree and differs when any "
-        "differs. Words like \"enormously\" or \"3x\" are not judged: compare the B/A column.\n\n";
+     << "- Each check's row: the pooled medians of A and B and their ratio; the paired effect Δ = B − A over seeds "
+        "as the Hodges-Lehmann estimate (the median of the Walsh averages) with its exact signed-rank interval, "
+        "absolute and relative to A's median; the margin; the two p-values before and after Holm's adjustment; the "
+        "decision and the verdict. Words like \"enormously\" or \"3x\" are not judged: compare the B/A column.\n\n";
 
   if (against_baseline) {
     md << "## Against the baseline " << options.baseline << "\n\n"
        << "Each variant (B) against " << options.baseline << " (A), paired by seed, on every network both ran: "
-       << "\"agrees\" where B is lower, \"differs\" where B is higher, by the rule above.\n\n";
-    md << "| variant | verdict | checks lower | checks higher | inconclusive |\n|---|---|--:|--:|--:|\n";
+       << "\"agrees\" where B is lower by more than the margin, by the rule above; the checks are counted by decision, "
+          "a "
+          "check with the numbers of an earlier one (own localization on another network) once.\n\n";
+    md << "| variant | verdict | checks lower | checks higher | equivalent | inconclusive | counted once |\n"
+       << "|---|---|--:|--:|--:|--:|--:|\n";
     for (const FindingResult& fr : results) {
-      std::size_t lower = 0, higher = 0, open = 0;
+      std::size_t lower = 0, higher = 0, same = 0, open = 0, repeated = 0;
       for (const CheckResult& c : fr.checks) {
-        lower += c.verdict == Verdict::agrees;
-        higher += c.verdict == Verdict::differs;
-        open += c.verdict == Verdict::inconclusive;
+        if (!c.same_as.empty()) {
+          ++repeated;
+          continue;
+        }
+        if (c.verdict == Verdict::not_run) continue;
+        lower += c.decision == Decision::lower;
+        higher += c.decision == Decision::higher;
+        same += c.decision == Decision::equivalent;
+        open += c.decision == Decision::inconclusive;
       }
       md << "| " << fr.finding.b << " | " << bold_verdict(fr.verdict) << " | " << lower << " | " << higher << " | "
-         << open << " |\n";
+         << same << " | " << open << " | " << repeated << " |\n";
     }
     md << "\n";
     for (std::size_t i = 0; i < results.size(); ++i) {
-      write_finding(md, results[i], figures[i], options.similar_tolerance, results[i].finding.b, "Claim");
+      write_finding(md, results[i], figures[i], options, results[i].finding.b, "Claim");
     }
   } else {
     md << "## Findings of the thesis (docs/thesis.md §7)\n\n";
@@ -888,8 +1045,8 @@ std::string write_report(const std::string& dir, const ReportOptions& options) {
     }
     md << "\n";
     for (std::size_t i = 0; i < results.size(); ++i) {
-      write_finding(md, results[i], figures[i], options.similar_tolerance,
-                    "Finding " + std::to_string(results[i].finding.number), "Claim (docs/thesis.md §7)");
+      write_finding(md, results[i], figures[i], options, "Finding " + std::to_string(results[i].finding.number),
+                    "Claim (docs/thesis.md §7)");
     }
   }
   if (robust) write_robustness(md, dir, robustness, results, options);

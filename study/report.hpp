@@ -7,25 +7,35 @@
 // on every target, quantity and network (with means and 95th percentiles), and, for a sweep with
 // an estimators.ball_walls axis, what the walls do to every ball variant's mean and tail.
 //
-// Verdict rule. Runs are the independent units (samples within a run are autocorrelated), so a
-// check compares the per-run medians of variant B with those of variant A, paired by seed (one
-// seed gives the same truth and sensor noise to every variant). For the paired differences
-// d_k = median_k(B) - median_k(A) the distribution-free sign-test interval of their median is
-// taken (eval/statistics.hpp, coverage at least `confidence`, exact binomial):
-//   B lower than A:  agrees if the interval lies below 0, differs if above 0;
+// Verdict rule (docs/cli.md, "wmsim report"). Runs are the independent units (samples within a
+// run are autocorrelated), so a check pairs the per-run medians of variants B and A by seed (one
+// seed gives the same truth and sensor noise to every variant): d_k = median_k(B) - median_k(A)
+// (a "gain shrinks" check: d_k = the gain of B over A on the judged network minus that on the
+// reference network). With the margin m = margin x (median of A's per-run medians on the judged
+// network) and the Wilcoxon signed-rank test (study/inference.hpp), each check carries two
+// hypotheses: a direction (two-sided: B lower than A by more than m, or higher by more than m)
+// and equivalence (two one-sided tests of |delta| < m). Holm's step-down adjustment runs over all
+// hypotheses of the report's family (the findings judged together), a check whose paired
+// differences are identical to an earlier check's (own localization does not depend on the
+// network) counted once. The decision: "lower" or "higher" where the adjusted direction p is below
+// alpha, else "equivalent" where the adjusted equivalence p is, else "inconclusive". The verdict
+// maps the decision on the claim:
+//   B lower than A:  agrees if lower, differs if higher or equivalent;
 //   B higher than A: the mirror image;
-//   B close to A:    agrees if the interval lies within +-similar_tolerance x (median of A's
-//                    per-run medians), differs if it lies wholly outside that band;
-//   gain shrinks:    d_k is the gain of B over A on the judged network minus that on the
-//                    reference network; agrees if the interval lies below 0, differs if above;
-// otherwise (including too few seeds: 5 at least for 90 %) inconclusive. A finding agrees when
-// all its checks agree, differs when any differs, and is inconclusive otherwise; checks whose
-// variants or networks were not run are listed as not run.
+//   B close to A:    agrees if equivalent, differs if lower or higher;
+//   gain shrinks:    agrees if lower, differs if higher or equivalent;
+// otherwise inconclusive. A finding agrees when all its checks agree, differs when any differs,
+// and is inconclusive otherwise; checks whose variants or networks were not run are listed as not
+// run. The effect printed beside it is the Hodges-Lehmann estimate with its exact 1 - alpha
+// signed-rank interval (not adjusted), absolute and relative to A's median.
 
 #include <cmath>
+#include <cstdint>
+#include <ostream>
 #include <string>
 #include <vector>
 
+#include "study/inference.hpp"
 #include "study/plot.hpp"
 #include "eval/samples.hpp"
 #include "eval/statistics.hpp"
@@ -70,12 +80,19 @@ const std::vector<Hypothesis>& beyond_thesis_hypotheses();
 // `networks`.
 Finding best_variant_finding(const std::vector<std::string>& networks);
 
+// The seeds defaults are tuned on (docs/tuning.md, scripts/tuning-study.sh), disjoint from the
+// evaluation seeds 1..N every study uses; a report says whether its seeds are in this range.
+struct SeedRange {
+  std::uint64_t first, last;
+};
+inline constexpr SeedRange kTuningSeeds{1001, 1100};
+
 struct ReportOptions {
   PlotOptions plot;
-  bool figures = true;              ///< draw the nine comparisons' figures (needs gnuplot)
-  double confidence = 0.90;         ///< least coverage of the paired sign-test interval
-  double similar_tolerance = 0.10;  ///< "close to": the band, as a fraction of A's median
-  Where where;                      ///< the slice of a sweep with axes (`--where`): one cell
+  bool figures = true;   ///< draw the nine comparisons' figures (needs gnuplot)
+  double alpha = 0.05;   ///< the family-wise error rate; intervals have coverage 1 - alpha
+  double margin = 0.02;  ///< the practical margin, as a fraction of A's median
+  Where where;           ///< the slice of a sweep with axes (`--where`): one cell
   // One-at-a-time sweeps (`--robustness DIR`, study/robustness.hpp) whose runs judge how the
   // verdicts depend on their axes. A one-at-a-time DIR is one itself: the report pools these
   // with it, judges its findings at the baseline and adds "Robustness of the verdicts".
@@ -98,10 +115,18 @@ struct CheckResult {
   // than kCoverageTolerance are flagged: a model that reports only when it is sure looks better.
   double coverage_a = std::nan(""), coverage_b = std::nan("");
   bool coverage_differs() const;
-  bool ran = false;            ///< both variants ran on check.network (a not_run verdict then means n = 0)
-  std::vector<double> paired;  ///< per-seed differences (see the verdict rule)
-  Interval interval;
-  double tolerance = 0;  ///< kSimilar: the band's half-width
+  bool ran = false;                ///< both variants ran on check.network (a not_run verdict then means n = 0)
+  std::vector<double> paired;      ///< per-seed differences (see the verdict rule)
+  PairedEffect effect;             ///< of `paired`, at 1 - alpha
+  double a_median = std::nan("");  ///< median of A's per-run medians: the relative effect's base
+  double margin = 0;               ///< the margin's absolute value
+  MarginTests tests;               ///< one-sided p-values, not adjusted
+  double p_direction = 1, p_equivalence = 1;        ///< before the family's adjustment
+  double holm_direction = 1, holm_equivalence = 1;  ///< Holm-adjusted within the family
+  // The network of an earlier check of the family with the same variants, statistic and paired
+  // differences: this check is counted once, as that one (empty: it counts itself).
+  std::string same_as;
+  Decision decision = Decision::inconclusive;
   Verdict verdict = Verdict::not_run;
 };
 
@@ -110,6 +135,16 @@ struct FindingResult {
   std::vector<CheckResult> checks;
   Verdict verdict = Verdict::not_run;
 };
+
+// The distinct checks of a family (each counted once) and its hypotheses (two per distinct check).
+struct FamilySize {
+  std::size_t checks = 0, distinct = 0, hypotheses = 0;
+};
+FamilySize family_size(const std::vector<FindingResult>& results);
+// The "## Protocol" section at the top of a report: seeds and the tuning split, unit, test,
+// margin, correction (of `results`, the report's family) and rule.
+void write_protocol(std::ostream& md, const SweepIndex& index, const std::vector<FindingResult>& results,
+                    const ReportOptions& options);
 
 // Judges every finding on the finished runs of a sweep.
 std::vector<FindingResult> evaluate_findings(const SweepIndex& index, const ReportOptions& options = {});

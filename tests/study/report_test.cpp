@@ -22,6 +22,7 @@ using testing::slurp;
 //    velocity 2x worse (differs) -> differs;
 //  finding 5 (R vs S): S's ball position gains 2, 1 and 0.5 on good, medium, bad -> agrees;
 //  finding 9 (S vs T): T only on good with 3 seeds -> inconclusive there, not run elsewhere.
+// Twelve seeds: the family's smallest Holm-adjusted p must fall below alpha (2^(1-n) x 16).
 double scale(const std::string& variant, const std::string& network, Statistic s) {
   const bool self = s.kind == TargetKind::self, ball = s.kind == TargetKind::ball;
   if (variant == "O" && self && s.quantity == Quantity::pose) return 1.0;
@@ -39,8 +40,9 @@ fs::path make_sweep(const std::string& name) {
                        const std::vector<std::uint64_t>& seeds) {
     for (const auto& j : make_sweep_jobs(dir.string(), v, n, seeds)) fake_run(j, 60, scale);
   };
-  run({"O", "P"}, {"good"}, {1, 2, 3, 4, 5});
-  run({"R", "S"}, {"good", "medium", "bad"}, {1, 2, 3, 4, 5});
+  const std::vector<std::uint64_t> twelve = {1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12};
+  run({"O", "P"}, {"good"}, twelve);
+  run({"R", "S"}, {"good", "medium", "bad"}, twelve);
   run({"T"}, {"good"}, {1, 2, 3});
   return dir;
 }
@@ -71,11 +73,20 @@ TEST(Report, VerdictsFollowTheRule) {
   const auto& f1 = finding(results, 1);
   ASSERT_EQ(f1.checks.size(), 3u);
   EXPECT_EQ(f1.checks[0].verdict, Verdict::agrees);
-  EXPECT_EQ(f1.checks[0].paired.size(), 5u);
-  EXPECT_LT(f1.checks[0].interval.hi, 0.0);
+  EXPECT_EQ(f1.checks[0].decision, Decision::lower);
+  EXPECT_EQ(f1.checks[0].paired.size(), 12u);
+  EXPECT_LT(f1.checks[0].effect.hl_interval.hi, -f1.checks[0].margin);
+  EXPECT_LT(f1.checks[0].holm_direction, 0.05);
+  EXPECT_GE(f1.checks[0].holm_direction, f1.checks[0].p_direction);  // adjusted never below the raw p
   EXPECT_LT(f1.checks[0].pooled_b.median, 0.2 * f1.checks[0].pooled_a.median);
-  EXPECT_EQ(f1.checks[1].verdict, Verdict::agrees);  // identical errors: within the band
-  EXPECT_EQ(f1.checks[1].interval.lo, 0.0);
+  // P's pose is 10x better: the relative effect is about -90 % of A's median.
+  EXPECT_NEAR(f1.checks[0].effect.hodges_lehmann / f1.checks[0].a_median, -0.9, 0.02);
+  // Identical errors: equivalent within the 2 % margin, so "close to" agrees.
+  EXPECT_EQ(f1.checks[1].decision, Decision::equivalent);
+  EXPECT_EQ(f1.checks[1].verdict, Verdict::agrees);
+  EXPECT_EQ(f1.checks[1].effect.hodges_lehmann, 0.0);
+  EXPECT_NEAR(f1.checks[1].margin, 0.02 * f1.checks[1].a_median, 1e-12);
+  EXPECT_EQ(f1.checks[2].decision, Decision::higher);
   EXPECT_EQ(f1.checks[2].verdict, Verdict::differs);
   EXPECT_EQ(f1.verdict, Verdict::differs);
 
@@ -85,15 +96,62 @@ TEST(Report, VerdictsFollowTheRule) {
 
   EXPECT_EQ(finding(results, 2).verdict, Verdict::not_run);  // no Q
   const auto& f9 = finding(results, 9);
-  EXPECT_EQ(f9.checks[0].verdict, Verdict::inconclusive);  // 3 seeds: too few
-  EXPECT_FALSE(f9.checks[0].interval.valid);
+  EXPECT_EQ(f9.checks[0].verdict, Verdict::inconclusive);  // 3 seeds: too few for any decision
+  EXPECT_FALSE(f9.checks[0].effect.hl_interval.valid);
   EXPECT_EQ(f9.checks[2].verdict, Verdict::not_run);
   EXPECT_EQ(f9.verdict, Verdict::inconclusive);
 }
 
+TEST(Report, TooFewSeedsForTheFamilyDecideNothing) {
+  // Five seeds: the smallest two-sided p is 2^-4 = 0.0625 > 0.05, whatever the effect.
+  const auto dir = fresh_dir("report_five_seeds");
+  for (const auto& j : make_sweep_jobs(dir.string(), {"O", "P"}, {"good"}, {1, 2, 3, 4, 5})) fake_run(j, 60, scale);
+  const auto results = evaluate_findings(scan_sweep(dir.string()));
+  for (const auto& c : finding(results, 1).checks) {
+    EXPECT_EQ(c.decision, Decision::inconclusive);
+    EXPECT_EQ(c.verdict, Verdict::inconclusive);
+    EXPECT_GT(c.p_direction, 0.05);
+  }
+}
+
+TEST(Report, AMarginLargerThanTheEffectMakesItEquivalent) {
+  // S's ball position gain over R is 2/3 of R's on the good network: a margin of 0.9 of R's
+  // median holds it.
+  const auto dir = make_sweep("report_margin");
+  ReportOptions wide;
+  wide.margin = 0.9;
+  const auto results = evaluate_findings(scan_sweep(dir.string()), wide);
+  const auto& c = finding(results, 5).checks[0];
+  EXPECT_EQ(c.decision, Decision::equivalent);
+  EXPECT_EQ(c.verdict, Verdict::differs);  // "lower" claimed; no practical difference found
+}
+
+TEST(Report, AChecksRepeatedNumbersAreCountedOnce) {
+  // Against the baseline R, S on three networks: only the ball position differs between networks
+  // (fake_run's noise depends on the seed alone), so 18 checks are 8 distinct ones.
+  const auto dir = make_sweep("report_once");
+  const SweepIndex index = scan_sweep(dir.string());
+  const auto results =
+      evaluate_findings(index, baseline_findings("R", {"R", "S"}, {"good", "medium", "bad"}), ReportOptions{});
+  ASSERT_EQ(results.size(), 1u);
+  const FamilySize f = family_size(results);
+  EXPECT_EQ(f.checks, 18u);
+  EXPECT_EQ(f.distinct, 8u);
+  EXPECT_EQ(f.hypotheses, 16u);
+  for (const auto& c : results[0].checks) {
+    const bool ball_position =
+        c.check.statistic.kind == TargetKind::ball && c.check.statistic.quantity == Quantity::position;
+    if (c.check.network == "good" || ball_position) {
+      EXPECT_TRUE(c.same_as.empty()) << c.check.network;
+    } else {
+      EXPECT_EQ(c.same_as, "good");
+    }
+  }
+}
+
 TEST(Report, WritesMarkdownWithTablesAndFigures) {
   const auto dir = make_sweep("report_write");
-  fs::create_directories(dir / "runs" / "R-good-9");  // an unfinished run
+  fs::create_directories(dir / "runs" / "R-good-99");  // an unfinished run
   const std::string path = write_report(dir.string());
   EXPECT_EQ(path, (dir / "report.md").string());
   const std::string md = slurp(path);
@@ -107,9 +165,14 @@ TEST(Report, WritesMarkdownWithTablesAndFigures) {
   EXPECT_NE(md.find("| 5 | R vs S | **agrees** |"), std::string::npos);
   EXPECT_NE(md.find("| 2 | P vs Q | **not run** |"), std::string::npos);
   EXPECT_NE(md.find("### ball position (m)"), std::string::npos);
-  EXPECT_NE(md.find("| R | medium | 5 | 900 |"), std::string::npos);
-  EXPECT_NE(md.find("R-good-9"), std::string::npos);  // the unfinished run is named
-  EXPECT_NE(md.find("sign-test"), std::string::npos);
+  EXPECT_NE(md.find("| R | medium | 12 | 2160 |"), std::string::npos);
+  EXPECT_NE(md.find("R-good-99"), std::string::npos);  // the unfinished run is named
+  EXPECT_NE(md.find("## Protocol"), std::string::npos);
+  EXPECT_LT(md.find("## Protocol"), md.find("## Findings of the thesis"));  // the rule stands at the top
+  EXPECT_NE(md.find("- **Seeds:** 1–12 (3 to 12 per variant and network)"), std::string::npos);
+  EXPECT_NE(md.find("none of these seeds is in it"), std::string::npos);
+  EXPECT_NE(md.find("Holm's step-down over the family's 16 hypotheses"), std::string::npos);
+  EXPECT_NE(md.find("margin m = 2 % of A's median"), std::string::npos);
   for (const char* f : {"compare-O-P-good.png", "compare-R-S-all.png", "compare-S-T-all.png"}) {
     const auto info = testing::inspect_png((dir / "figures" / f).string());
     EXPECT_TRUE(info.signature_ok) << f;

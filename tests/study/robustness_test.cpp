@@ -19,9 +19,11 @@ using testing::slurp;
 // A one-at-a-time design over two axes: k scales S's ball errors (0.5, 1 at the baseline, 2),
 // m changes nothing. SC's ball errors are 1.5 everywhere, and every variant sees the same noise
 // (fake_run), so finding 7 (SC higher than S in ball position and velocity) agrees at k = 0.5 and
-// 1 and differs at k = 2, by construction; finding 6 (S vs SB) is not run.
+// 1 and differs at k = 2, by construction; finding 6 (S vs SB) is not run. Ten seeds: enough for
+// the rule to decide over the family of findings 7 and 8.
 SweepGrid design(const std::vector<std::string>& variants) {
-  return SweepGrid{variants, {"good"}, {1, 2, 3, 4, 5}, {{"k", {"0.5", "1", "2"}}, {"m", {"1", "3"}}}, {"1", "1"}, {}};
+  return SweepGrid{variants,   {"good"}, {1, 2, 3, 4, 5, 6, 7, 8, 9, 10}, {{"k", {"0.5", "1", "2"}}, {"m", {"1", "3"}}},
+                   {"1", "1"}, {}};
 }
 
 void run_design(const fs::path& dir, const std::vector<std::string>& variants) {
@@ -54,8 +56,8 @@ TEST(Robustness, VerdictsAlongEachAxisAndTheRangeWhereTheyHold) {
   run_design(dir, {"S", "SC"});
   const Robustness r = judge_robustness({dir.string()}, thesis_findings());
   ASSERT_EQ(r.axes.size(), 2u);
-  EXPECT_EQ(r.runs, 2u * 4u * 5u);
-  EXPECT_EQ(r.seeds, 5u);
+  EXPECT_EQ(r.runs, 2u * 4u * 10u);
+  EXPECT_EQ(r.seeds, 10u);
   const RobustnessAxis& k = axis_of(r, "k");
   EXPECT_EQ(k.values, (std::vector<std::string>{"0.5", "1", "2"}));
   EXPECT_EQ(k.baseline, 1u);
@@ -77,7 +79,7 @@ TEST(Robustness, VerdictsAlongEachAxisAndTheRangeWhereTheyHold) {
 
 TEST(Robustness, NumbersSortAndTheBaselineIsFoundWhereverItStands) {
   const auto dir = fresh_dir("robustness_order");
-  SweepGrid g{{"S", "SC"}, {"good"}, {1, 2, 3, 4, 5}, {{"k", {"2", "0.5", "1"}}}, {"1"}, {}};
+  SweepGrid g{{"S", "SC"}, {"good"}, {1, 2, 3, 4, 5, 6, 7, 8, 9, 10}, {{"k", {"2", "0.5", "1"}}}, {"1"}, {}};
   write_sweep_definition(dir.string(), g);
   for (const auto& j : make_sweep_jobs(dir.string(), g)) {
     const double k = std::stod(j.axis_values()[0]);
@@ -95,7 +97,7 @@ TEST(Robustness, ACheckThatChangesUnderAVerdictThatHoldsIsReported) {
   // Finding 7 differs at every value of m (S's ball position 2 against SC's 1.5); its velocity
   // check agrees at m = 1 (S 1) and differs at m = 3 (S 2).
   const auto dir = fresh_dir("robustness_checks");
-  const SweepGrid g{{"S", "SC"}, {"good"}, {1, 2, 3, 4, 5}, {{"m", {"1", "3"}}}, {"1"}, {}};
+  const SweepGrid g{{"S", "SC"}, {"good"}, {1, 2, 3, 4, 5, 6, 7, 8, 9, 10}, {{"m", {"1", "3"}}}, {"1"}, {}};
   write_sweep_definition(dir.string(), g);
   for (const auto& j : make_sweep_jobs(dir.string(), g)) {
     const double m = std::stod(j.axis_values()[0]);
@@ -138,7 +140,7 @@ TEST(Robustness, SweepsOfOneDesignPoolAndOthersAreRefused) {
     }
   }
   // A run both hold counts once.
-  EXPECT_EQ(pool_one_at_a_time({(root / "both").string(), (root / "s").string()}).runs.size(), 40u);
+  EXPECT_EQ(pool_one_at_a_time({(root / "both").string(), (root / "s").string()}).runs.size(), 80u);
   // Another design, a product grid, a folder without sweep.yaml.
   const auto other = root / "other";
   SweepGrid g = design({"S"});
@@ -191,7 +193,8 @@ TEST(Robustness, AProductSweepsReportTakesTheSectionFromTheDesignItIsGiven) {
   const auto root = fresh_dir("robustness_product");
   run_design(root / "design", {"S", "SC"});
   // A flat sweep at the baseline's scales: the same verdict, and the section beside it.
-  for (const auto& j : make_sweep_jobs((root / "flat").string(), {"S", "SC"}, {"good"}, {1, 2, 3, 4, 5})) {
+  for (const auto& j :
+       make_sweep_jobs((root / "flat").string(), {"S", "SC"}, {"good"}, {1, 2, 3, 4, 5, 6, 7, 8, 9, 10})) {
     fake_run(j, 30, [](const std::string& v, const std::string&, Statistic s) {
       return s.kind != TargetKind::ball ? 0.1 : v == "S" ? 1.0 : 1.5;
     });
