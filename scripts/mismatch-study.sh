@@ -3,10 +3,10 @@
 # where the world's sensors or network differ from what the estimators assume (the estimators'
 # sensor model and sizes stay the thesis's), on the three networks, as one sweep with the world as
 # an axis (--scenarios); each thesis finding rechecked in every world; the write-up docs/mismatch.md.
-# Usage: scripts/mismatch-study.sh [SEEDS] [DURATION_S] [OUT_DIR]   (defaults 5, 180, out/mismatch)
+# Usage: scripts/mismatch-study.sh [SEEDS] [DURATION_S] [OUT_DIR]   (defaults 20, 180, out/mismatch)
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-seeds="${1:-5}"
+seeds="${1:-20}"
 duration="${2:-180}"
 out="${3:-$root/out/mismatch}"
 bash "$root/scripts/build.sh"

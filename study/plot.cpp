@@ -839,4 +839,75 @@ void write_robustness_figure(const RobustnessFigure& fig, const std::string& png
   draw_with_gnuplot(tmp, gp.str(), png_path, options);
 }
 
+void write_narrowing_figure(const NarrowingFigure& fig, const std::string& png_path, const PlotOptions& options) {
+  if (fig.rows.empty() || fig.seed_counts.empty())
+    throw std::runtime_error("a seeds figure needs rows and seed counts: " + png_path);
+  TempDir tmp;
+  const std::size_t rows = fig.rows.size(), counts = fig.seed_counts.size();
+  double lo = -fig.margin_pct, hi = fig.margin_pct;
+  std::vector<bool> drawn(counts, false), alone(counts, false);
+  for (std::size_t c = 0; c < counts; ++c) {
+    std::ofstream out(tmp.path() / ("count-" + std::to_string(c) + ".dat"));
+    std::ofstream points(tmp.path() / ("points-" + std::to_string(c) + ".dat"));  // estimates without an interval
+    for (std::size_t r = 0; r < rows; ++r) {
+      const NarrowingRow& row = fig.rows[r];
+      const double e = row.estimate[c], l = row.lo[c], h = row.hi[c];
+      if (!std::isfinite(e)) continue;
+      // Row r from the top; the seed counts side by side within it, the fewest on top.
+      const double y = static_cast<double>(rows - 1 - r) + 0.25 -
+                       0.5 * static_cast<double>(c) / static_cast<double>(std::max<std::size_t>(counts - 1, 1));
+      if (!std::isfinite(l) || !std::isfinite(h)) {
+        points << num(e) << ' ' << num(y) << '\n';
+        lo = std::min(lo, e);
+        hi = std::max(hi, e);
+        alone[c] = true;
+        continue;
+      }
+      out << num(e) << ' ' << num(y) << ' ' << num(l) << ' ' << num(h) << '\n';
+      lo = std::min(lo, l);
+      hi = std::max(hi, h);
+      drawn[c] = true;
+    }
+    if (!out || !points) throw std::runtime_error("cannot write the figure's data in " + tmp.path().string());
+  }
+  const double pad = 0.05 * (hi - lo);
+  std::ostringstream gp;
+  gp << "set terminal pngcairo size " << options.width_px << "," << std::max(360, 120 + 34 * static_cast<int>(rows))
+     << " font \"DejaVu Sans,11\" noenhanced\n";
+  gp << "set output " << single_quoted(png_path + ".partial") << "\n";
+  gp << "set encoding utf8\nset grid xtics lc rgb \"#dddddd\" lw 1\nset border 1 lc rgb \"#555555\"\nset tics "
+        "nomirror\n";
+  gp << "set title " << double_quoted(fig.title) << " font \",12\"\n";
+  gp << "set xlabel \"paired effect B - A, % of A's median (Hodges-Lehmann, exact signed-rank interval)\"\n";
+  gp << "set xrange [" << num(lo - pad) << ":" << num(hi + pad) << "]\n";
+  gp << "set yrange [-0.6:" << num(static_cast<double>(rows) - 0.4) << "]\nset ytics (";
+  for (std::size_t r = 0; r < rows; ++r)
+    gp << (r ? ", " : "") << double_quoted(fig.rows[r].label) << " " << rows - 1 - r;
+  gp << ") font \",10\"\n";
+  gp << "set lmargin 46\n";
+  gp << "set object 1 rect from " << num(-fig.margin_pct) << ", graph 0 to " << num(fig.margin_pct)
+     << ", graph 1 behind fc rgb \"#eeeeee\" fs solid noborder\n";
+  gp << "set arrow from 0, graph 0 to 0, graph 1 nohead lc rgb \"#999999\" lw 1\n";
+  gp << "set key outside top center horizontal\n";
+  std::vector<std::string> clauses;
+  for (std::size_t c = 0; c < counts; ++c) {
+    const std::string colour = kPalette[c % std::size(kPalette)];
+    const std::string title = std::to_string(fig.seed_counts[c]) + " seeds";
+    if (drawn[c]) {
+      const std::string src = single_quoted((tmp.path() / ("count-" + std::to_string(c) + ".dat")).string());
+      clauses.push_back(src + " using 1:2:3:4 with xerrorbars pt 7 ps 0.8 lw 1.5 lc rgb \"" + colour + "\" title " +
+                        double_quoted(title));
+    }
+    if (alone[c]) {
+      const std::string src = single_quoted((tmp.path() / ("points-" + std::to_string(c) + ".dat")).string());
+      clauses.push_back(
+          src + " using 1:2 with points pt 6 ps 1 lc rgb \"" + colour + "\" title " +
+          double_quoted(title + (drawn[c] ? std::string(", no interval") : " (too few for an interval)")));
+    }
+  }
+  write_plot(gp, clauses);
+  gp << "set output\n";
+  draw_with_gnuplot(tmp, gp.str(), png_path, options);
+}
+
 }  // namespace wmsim

@@ -141,6 +141,22 @@ struct RobustnessFigure {
   std::vector<std::size_t> flips;  ///< k: the verdict at xs[k] is not that at xs[k - 1]
   std::vector<RobustnessPanel> panels;
 };
+// The seeds figure (report.md's "How the intervals narrow with the seeds"): one row per check,
+// its relative effect (Hodges-Lehmann estimate / A's median, in %) with its interval at each seed
+// count, the practical margin shaded. NaN estimates or bounds are not drawn.
+struct NarrowingRow {
+  std::string label;
+  std::vector<double> estimate, lo, hi;  ///< per seed count, in % of A's median
+};
+struct NarrowingFigure {
+  std::string title;
+  std::vector<std::size_t> seed_counts;
+  double margin_pct = 0;  ///< the band +-margin_pct
+  std::vector<NarrowingRow> rows;
+};
+// Draws fig into png_path; throws std::runtime_error when gnuplot cannot be run or fails.
+void write_narrowing_figure(const NarrowingFigure& fig, const std::string& png_path, const PlotOptions& options = {});
+
 // Draws fig into png_path; throws std::runtime_error when gnuplot cannot be run or fails.
 void write_robustness_figure(const RobustnessFigure& fig, const std::string& png_path, const PlotOptions& options = {});
 

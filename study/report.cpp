@@ -543,6 +543,94 @@ void write_walls(std::ostream& md, const SweepIndex& full, const ReportOptions& 
   md << "\n";
 }
 
+// The statistics of the first n seeds (in increasing order) of `seeds` alone, for the verdicts:
+// the per-run medians are cut, the pooled summaries (what the tables show) kept.
+SweepStats with_first_seeds(const SweepStats& st, const std::vector<std::uint64_t>& seeds, std::size_t n) {
+  SweepStats out = st;
+  const std::set<std::uint64_t> kept(seeds.begin(),
+                                     seeds.begin() + static_cast<std::ptrdiff_t>(std::min(n, seeds.size())));
+  for (auto it = out.run_medians.begin(); it != out.run_medians.end();)
+    it = kept.count(std::get<2>(it->first)) ? std::next(it) : out.run_medians.erase(it);
+  return out;
+}
+
+// How each distinct check's interval narrows as the seeds grow from 5 to 10 to 20 (and to every
+// seed, when more): the family judged again on the first n seeds alone, a table and a figure.
+void write_narrowing(std::ostream& md, const std::string& dir, const SweepIndex& index, const SweepStats& st,
+                     const std::vector<Finding>& findings, const std::vector<FindingResult>& results,
+                     const ReportOptions& options) {
+  std::set<std::uint64_t> all;
+  for (const auto& r : index.runs) all.insert(r.seed);
+  const std::vector<std::uint64_t> seeds(all.begin(), all.end());
+  std::vector<std::size_t> counts;
+  for (std::size_t n : {5, 10, 20})
+    if (n <= seeds.size()) counts.push_back(n);
+  if (seeds.size() > 20) counts.push_back(seeds.size());
+  if (counts.size() < 2) return;
+  std::vector<std::vector<FindingResult>> by_count;
+  for (std::size_t n : counts) by_count.push_back(evaluate(with_first_seeds(st, seeds, n), findings, options));
+  md << "## How the intervals narrow with the seeds\n\n"
+     << "Every distinct check of the family above judged again on the first 5, 10, ... seeds alone (Holm within each "
+        "count): its relative effect with its interval, and the decision. With 5 seeds there is no 95 % "
+        "signed-rank interval (the widest covers 1 - 2/32) and no decision (the smallest two-sided p is 2^-4).\n\n";
+  std::string figure;
+  NarrowingFigure fig;
+  fig.seed_counts = counts;
+  fig.margin_pct = 100.0 * options.margin;
+  fig.title = "Paired effects and their " + fmt(100.0 * (1.0 - options.alpha), "%.0f") +
+              " % intervals by the number of seeds; the margin shaded";
+  md << "| check | network |";
+  for (std::size_t n : counts) md << " " << n << " seeds |";
+  md << "\n|---|---|";
+  for (std::size_t k = 0; k < counts.size(); ++k) md << "---|";
+  md << "\n";
+  for (std::size_t f = 0; f < results.size(); ++f) {
+    for (std::size_t c = 0; c < results[f].checks.size(); ++c) {
+      const CheckResult& full = results[f].checks[c];
+      if (full.paired.empty() || !full.same_as.empty()) continue;
+      NarrowingRow row;
+      row.label = (results[f].finding.number ? std::to_string(results[f].finding.number) + ": " : std::string()) +
+                  describe_check(full.check) + " (" + full.check.network + ")";
+      md << "| " << (results[f].finding.number ? std::to_string(results[f].finding.number) + ": " : std::string())
+         << describe_check(full.check) << " | " << full.check.network << " |";
+      for (std::size_t k = 0; k < counts.size(); ++k) {
+        const CheckResult& r = by_count[k][f].checks[c];
+        const Interval& iv = r.effect.hl_interval;
+        const double base = r.a_median != 0 ? 100.0 / r.a_median : std::nan("");
+        const bool any = !r.paired.empty();
+        row.estimate.push_back(any ? r.effect.hodges_lehmann * base : std::nan(""));
+        row.lo.push_back(any && iv.valid ? iv.lo * base : std::nan(""));
+        row.hi.push_back(any && iv.valid ? iv.hi * base : std::nan(""));
+        md << " ";
+        if (!any) {
+          md << "–";
+        } else {
+          md << fmt(row.estimate.back(), "%+.1f") << " % ";
+          if (iv.valid)
+            md << "[" << fmt(row.lo.back(), "%+.1f") << ", " << fmt(row.hi.back(), "%+.1f") << "]";
+          else
+            md << "(too few seeds)";
+          md << ", " << enum_name(r.decision);
+        }
+        md << " |";
+      }
+      md << "\n";
+      fig.rows.push_back(std::move(row));
+    }
+  }
+  md << "\n";
+  if (options.figures && !fig.rows.empty()) {
+    const std::string png =
+        (fs::path(dir) / "figures" /
+         (options.where.empty() ? std::string("seeds.png") : "seeds-" + where_label(options.where) + ".png"))
+            .string();
+    fs::create_directories(fs::path(png).parent_path());
+    write_narrowing_figure(fig, png, options.plot);
+    figure = fs::path(png).filename().string();
+    md << "![seeds](figures/" << figure << ")\n\n";
+  }
+}
+
 // Whether the sweep ran both variants a finding compares.
 bool ran_both(const SweepIndex& index, const Finding& f) { return has_variant(index, f.a) && has_variant(index, f.b); }
 
@@ -1049,6 +1137,7 @@ std::string write_report(const std::string& dir, const ReportOptions& options) {
                     "Claim (docs/thesis.md §7)");
     }
   }
+  write_narrowing(md, dir, index, st, findings, results, options);
   if (robust) write_robustness(md, dir, robustness, results, options);
   write_consistency(md, dir, index, st, options);
   if (!against_baseline) write_beyond(md, dir, index, own, full, st, options);

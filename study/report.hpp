@@ -27,7 +27,9 @@
 // otherwise inconclusive. A finding agrees when all its checks agree, differs when any differs,
 // and is inconclusive otherwise; checks whose variants or networks were not run are listed as not
 // run. The effect printed beside it is the Hodges-Lehmann estimate with its exact 1 - alpha
-// signed-rank interval (not adjusted), absolute and relative to A's median.
+// signed-rank interval (not adjusted), absolute and relative to A's median. A sweep of 10 seeds
+// or more also gets the family judged again on its first 5, 10, 20 seeds, with a figure
+// (figures/seeds.png), to show how the intervals narrow.
 
 #include <cmath>
 #include <cstdint>

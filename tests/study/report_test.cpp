@@ -173,7 +173,16 @@ TEST(Report, WritesMarkdownWithTablesAndFigures) {
   EXPECT_NE(md.find("none of these seeds is in it"), std::string::npos);
   EXPECT_NE(md.find("Holm's step-down over the family's 16 hypotheses"), std::string::npos);
   EXPECT_NE(md.find("margin m = 2 % of A's median"), std::string::npos);
-  for (const char* f : {"compare-O-P-good.png", "compare-R-S-all.png", "compare-S-T-all.png"}) {
+  // Twelve seeds: every distinct check judged again on 5 and 10 of them, with its figure.
+  EXPECT_NE(md.find("## How the intervals narrow with the seeds"), std::string::npos);
+  EXPECT_NE(md.find("| check | network | 5 seeds | 10 seeds |"), std::string::npos);
+  const std::size_t row = md.find("| 1: self pose: P lower than O | good | -");
+  ASSERT_NE(row, std::string::npos);
+  const std::string line = md.substr(row, md.find('\n', row) - row);
+  EXPECT_NE(line.find("(too few seeds), inconclusive | -"), std::string::npos) << line;  // no interval at 5
+  EXPECT_NE(line.find(", lower |"), std::string::npos) << line;                            // decided at 10
+  EXPECT_NE(md.find("![seeds](figures/seeds.png)"), std::string::npos);
+  for (const char* f : {"compare-O-P-good.png", "compare-R-S-all.png", "compare-S-T-all.png", "seeds.png"}) {
     const auto info = testing::inspect_png((dir / "figures" / f).string());
     EXPECT_TRUE(info.signature_ok) << f;
     EXPECT_GT(info.distinct_colours, 100u) << f;
