@@ -33,6 +33,9 @@ rm -rf "$figs"
 mkdir -p "$figs/thesis" "$figs/realism-all"
 cp "$out"/thesis/figures/*estimators.ball_walls=on*.png "$figs/thesis/"
 cp "$out"/realism-all/figures/*.png "$figs/realism-all/"
+source "$root/scripts/study-doc.sh"
+per_run_csv "$out/thesis" > "$figs/thesis/per-run.csv"
+per_run_csv "$out/realism-all" > "$figs/realism-all/per-run.csv"
 
 # section REPORT WORLD: the report's consistency and Beyond sections, one heading level down, the
 # figure links pointing at docs/results/beyond/WORLD.
@@ -70,6 +73,10 @@ cost_rows() {
   echo "$(nproc) worker processes, ${took} s of wall time on the machine that made this page). Regenerate with"
   echo
   echo "    bash scripts/results.sh   # or, for this part alone: bash scripts/beyond-study.sh"
+  echo
+  echo "Every run's own numbers (cell, variant, network, seed, and the run's count, median and mean of each error) are in"
+  echo "[results/beyond/thesis/per-run.csv](results/beyond/thesis/per-run.csv) and"
+  echo "[results/beyond/realism-all/per-run.csv](results/beyond/realism-all/per-run.csv)."
   echo
   echo "### What each variant costs"
   echo

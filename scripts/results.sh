@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # The thesis experiment (all ten variants, three networks, 20 seeds, 180 s) and its report, copied
 # into docs/results.md with its figures under docs/results/, so a reader sees the results without
-# running anything, with the robustness of every verdict to the parameters the thesis does not
-# state (scripts/robustness-study.sh); then "Beyond the thesis" (scripts/beyond-study.sh) after it.
+# running anything; then "Beyond the thesis" (scripts/beyond-study.sh) after it. The robustness of
+# the verdicts to the parameters the thesis does not state is docs/robustness.md
+# (scripts/robustness-study.sh, apart: it takes hours).
 # Usage: scripts/results.sh [OUT_DIR]   (default out/thesis; an interrupted sweep resumes there)
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -18,12 +19,11 @@ if grep -q "(0 done before" <<<"$swept"; then echo "$took" > "$out/wall-seconds"
 took="$(cat "$out/wall-seconds" 2>/dev/null || echo "$took")"
 beyond="$(dirname "$out")/beyond"
 bash "$root/scripts/beyond-study.sh" 20 180 "$beyond"
-# The robustness of each verdict to the parameters the thesis leaves unstated.
-robustness="$(dirname "$out")/robustness"
-bash "$root/scripts/robustness-study.sh" 20 180 "$robustness"
-"$wmsim" report "$out" --robustness "$robustness/good" --robustness "$robustness/networks"
+"$wmsim" report "$out"
 mkdir -p "$root/docs/results"
 cp "$out"/figures/*.png "$root/docs/results/"
+source "$root/scripts/study-doc.sh"
+per_run_csv "$out" > "$root/docs/results/per-run.csv"
 {
   echo "# Results: the thesis experiment reproduced"
   echo
@@ -32,7 +32,9 @@ cp "$out"/figures/*.png "$root/docs/results/"
   echo
   echo "    bash scripts/results.sh"
   echo
-  echo "Every number below is measured; the verdict rule is stated in the report's Method section."
+  echo "Every number below is measured; the verdict rule is stated in the report's Protocol section, and every run's"
+  echo "own numbers (variant, network, seed, and the run's count, median and mean of each error) are in"
+  echo "[results/per-run.csv](results/per-run.csv), so each paired check can be recomputed."
   echo
   # The discussion is written by hand from the numbers below; check it after every regeneration.
   cat "$root/docs/results-discussion.md"

@@ -53,3 +53,20 @@ world_table() {
     echo
   done
 }
+
+# per_run_csv SWEEP_DIR: every finished run's summary.csv rows as one CSV on standard output, with
+# the run's cell (the grid values of its folder, "" without axes) and seed: the per-seed numbers
+# behind a study's tables and verdicts, sorted so that the file is the same for the same runs.
+per_run_csv() {
+  local sweep="$1" f rel cell name seed
+  echo "cell,variant,network,seed,target_kind,quantity,n,median,mean"
+  find "$sweep/runs" -name summary.csv | while read -r f; do
+    rel="${f#"$sweep/runs/"}"
+    rel="${rel%/summary.csv}"
+    name="${rel##*/}"
+    cell=""
+    [[ "$rel" == */* ]] && cell="${rel%/*}"
+    seed="${name##*-}"
+    awk -F, -v c="$cell" -v s="$seed" 'NR > 1 { print c "," $1 "," $2 "," s "," $3 "," $4 "," $5 "," $8 "," $11 }' "$f"
+  done | LC_ALL=C sort -t, -k1,1 -k2,2 -k3,3 -k4,4n -k5,5 -k6,6
+}

@@ -58,12 +58,12 @@ commands:
       renamed when complete; an earlier run in DIR is replaced; a run estimated to need more than
       SIZE (default half the physical memory) or more CPU than H hours (default 24) is refused
   sweep [SCENARIO | --scenarios A.yaml,B.yaml] [--variants O,P,...] [--networks good,medium,bad]
-      [--seeds K] [--grid KEY=V1,V2,...]... [--vary KEY=V1,V2,...]...
+      [--seeds K|FIRST-LAST] [--grid KEY=V1,V2,...]... [--vary KEY=V1,V2,...]...
       [--design lhs:N --range KEY=LO:HI... [--design-seed S]] [--duration S]
       [--set key.path=value]... [--jobs N] [--record LEVEL] [--max-memory SIZE] [--max-hours H]
       [--plugin PATH.so]... [--plugin-budget S] [--reuse-stale] --out DIR
       [--shard K/N | --collect | --slurm [--slurm-tasks N] [--slurm-option ARG]...]
-      the grid variants x networks x scenarios x grid values x seeds 1..K (default: every built-in
+      the grid variants x networks x scenarios x grid values x seeds 1..K (or FIRST..LAST; default: every built-in
       variant, the three networks, 20 seeds, the scenario's 180 s) in N worker processes (default:
       the CPUs it may use); resumable; DIR/runs/[CELL/]VARIANT-NETWORK-SEED/ per run (record level
       summary by default), DIR/sweep.yaml (the grid), DIR/summary.csv (a column per axis);
@@ -471,7 +471,18 @@ SweepPlan make_plan(const Args& a, const std::string& out, double max_memory, un
   r.duration = single(a, "--duration");
   if (auto v = single(a, "--variants")) r.variants = split_list("--variants", *v);
   r.networks = split_list("--networks", single(a, "--networks").value_or("good,medium,bad"));
-  r.seeds = static_cast<std::uint64_t>(parse_count("--seeds", single(a, "--seeds").value_or("5"), 1, 100000));
+  // --seeds K (seeds 1..K) or FIRST-LAST (the tuning split's 1001-1020, say).
+  if (auto sd = single(a, "--seeds")) {
+    const std::size_t dash = sd->find('-');
+    if (dash == std::string::npos) {
+      r.seeds = static_cast<std::uint64_t>(parse_count("--seeds", *sd, 1, 100000));
+    } else {
+      const auto first = parse_count("--seeds " + *sd + ": the first seed", sd->substr(0, dash), 1, 1000000000);
+      const auto last = parse_count("--seeds " + *sd + ": the last seed", sd->substr(dash + 1), first, first + 99999);
+      r.first_seed = static_cast<std::uint64_t>(first);
+      r.seeds = static_cast<std::uint64_t>(last - first + 1);
+    }
+  }
   r.max_memory_bytes = max_memory;
   r.concurrent = concurrent;
   r.max_time_s = max_time;

@@ -229,7 +229,8 @@ SweepPlan plan_sweep(const SweepRequest& r, const std::string& out) {
   plan.grid.variants = r.variants.empty() ? thesis_variant_names() : r.variants;
   plan.grid.networks = r.networks;
   if (r.seeds < 1) throw InputError(r.names.seeds + " " + std::to_string(r.seeds) + ": allowed: 1 or more");
-  for (std::uint64_t i = 1; i <= r.seeds; ++i) plan.grid.seeds.push_back(i);
+  if (r.first_seed < 1) throw InputError(r.names.seeds + ": the first seed is 1 or more");
+  for (std::uint64_t i = 0; i < r.seeds; ++i) plan.grid.seeds.push_back(r.first_seed + i);
   if (vary) set_baseline(plan.grid, worlds[0], r.names.vary);
   check_grid(plan.grid, r.names);
   // Counted before anything is built: a grid past the bound is refused, with its product.

@@ -121,7 +121,11 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"bad_variant_in_list", nullptr, "sweep --variants P,ZZ --seeds 1 --out %O",
                 "--variants ZZ: estimators.variant: 'ZZ' is not allowed"},
         BadCase{"bad_network_in_list", nullptr, "sweep --networks good,awful --seeds 1 --out %O", "--networks awful:"},
-        BadCase{"bad_memory_size", nullptr, "run --max-memory lots --out %O", "--max-memory lots: expected a size"}),
+        BadCase{"bad_memory_size", nullptr, "run --max-memory lots --out %O", "--max-memory lots: expected a size"},
+        BadCase{"seed_range_backwards", nullptr, "sweep --variants O --seeds 5-2 --out %O",
+                "--seeds 5-2: the last seed 2: expected a whole number from 5"},
+        BadCase{"report_bad_margin", nullptr, "report %O --margin 1.5", "--margin 1.5: expected a fraction"},
+        BadCase{"report_bad_alpha", nullptr, "report %O --alpha 0", "--alpha 0: expected a family-wise error rate"}),
     [](const ::testing::TestParamInfo<BadCase>& i) { return std::string(i.param.name); });
 
 TEST(Cli, NoArgumentsPrintsUsageAndExitsTwo) {
@@ -332,6 +336,22 @@ TEST(Cli, ASweepOverASpaceFillingDesignRunsOneCellPerPoint) {
     EXPECT_NE(e.err.find(b.expect), std::string::npos) << e.err;
     EXPECT_FALSE(fs::exists(d / "bad")) << b.args;
   }
+}
+
+TEST(Cli, ASweepOfASeedRangeRunsThoseSeedsAndItsReportNamesThem) {
+  // The tuning split's seeds (1001-1100): a sweep of some, and a report that says they are tuning seeds.
+  const auto d = fresh_dir("cli_seed_range");
+  const auto r = test::wmsim("sweep --variants O,P --networks good --seeds 1001-1003 --duration 1 --out " + d.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::vector<std::string> runs;
+  for (const auto& e : fs::directory_iterator(d / "runs")) runs.push_back(e.path().filename().string());
+  std::sort(runs.begin(), runs.end());
+  EXPECT_EQ(runs, (std::vector<std::string>{"O-good-1001", "O-good-1002", "O-good-1003", "P-good-1001", "P-good-1002",
+                                            "P-good-1003"}));
+  ASSERT_EQ(test::wmsim("report " + d.string()).status, 0);
+  const std::string md = slurp(d / "report.md");
+  EXPECT_NE(md.find("- **Seeds:** 1001–1003 (3 per variant and network)"), std::string::npos) << md.substr(0, 800);
+  EXPECT_NE(md.find("**seeds 1001–1003 of this sweep are tuning seeds**"), std::string::npos);
 }
 
 TEST(Cli, SweepCompareAndReportRejectBadInput) {
