@@ -27,6 +27,18 @@ TEST(PosePf, ConvergesAndStaysWithinBounds) {
   }
 }
 
+TEST(PosePf, PooledAccuracyHasNotRegressed) {
+  // The bounds above leave room for a 2x regression; this one does not. Seeds 1-3 x 30 s pooled:
+  // the median measured when the bound was set, 0.0267 m; a run is a pure function of its
+  // seed, so a change beyond a quarter is a change of the filter.
+  std::vector<double> pose;
+  for (std::uint64_t seed : {1, 2, 3}) {
+    const RunErrors r = run(seed, 30.0);
+    pose.insert(pose.end(), r.pose_error.begin(), r.pose_error.end());
+  }
+  EXPECT_LT(synthetic::median(pose), 1.25 * 0.0267);
+}
+
 TEST(PosePf, FarBetterThanOdometryAlone) {
   synthetic::expect_far_better_than_odometry<PosePf>(PosePfParams{}, "pose_pf");
 }

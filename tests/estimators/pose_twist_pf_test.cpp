@@ -38,6 +38,20 @@ TEST(PoseTwistPf, ConvergesAndStaysWithinBounds) {
   }
 }
 
+TEST(PoseTwistPf, PooledAccuracyHasNotRegressed) {
+  // The bounds above leave room for a 2x regression; this one does not. Seeds 1-3 x 30 s pooled:
+  // the medians measured when the bound was set, 0.0234 m and 0.229 m/s; a run is
+  // a pure function of its seed, so a change beyond a quarter is a change of the filter.
+  std::vector<double> pose, twist;
+  for (std::uint64_t seed : {1, 2, 3}) {
+    const RunErrors r = run(seed, 30.0);
+    pose.insert(pose.end(), r.pose_error.begin(), r.pose_error.end());
+    twist.insert(twist.end(), r.twist_error.begin(), r.twist_error.end());
+  }
+  EXPECT_LT(synthetic::median(pose), 1.25 * 0.0234);
+  EXPECT_LT(synthetic::median(twist), 1.25 * 0.229);
+}
+
 TEST(PoseTwistPf, FarBetterThanOdometryAlone) {
   synthetic::expect_far_better_than_odometry<PoseTwistPf>(PoseTwistPfParams{}, "pose_twist_pf");
 }

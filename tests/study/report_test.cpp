@@ -67,6 +67,25 @@ TEST(Report, NineFindingsWithChecks) {
   EXPECT_EQ(f[0].figure_network, "good");
 }
 
+TEST(Report, TheFindingsAreTheComparisonsOfDocsThesis) {
+  // docs/thesis.md §7 numbers the nine findings "N. **A against B**": the report judges those
+  // pairs, in that order, and not a list that only agrees with itself.
+  const std::string thesis = slurp(fs::path(WMSIM_SOURCE_DIR) / "docs" / "thesis.md");
+  const std::size_t section = thesis.find("## 7. The findings");
+  ASSERT_NE(section, std::string::npos);
+  const std::string text = thesis.substr(section, thesis.find("\n## ", section + 1) - section);
+  for (const Finding& f : thesis_findings()) {
+    const std::string item = "\n" + std::to_string(f.number) + ". **" + f.a + " against " + f.b + "**";
+    EXPECT_NE(text.find(item), std::string::npos) << item;
+    EXPECT_EQ(f.checks.front().a, f.a) << f.number;
+    for (const FindingCheck& c : f.checks) {
+      // Each check judges the finding's pair, or (finding 8: "close to SC") the variant named in the claim.
+      EXPECT_TRUE(c.b == f.b) << f.number;
+      EXPECT_TRUE(c.a == f.a || f.claim.find(c.a) != std::string::npos) << f.number << ": " << c.a;
+    }
+  }
+}
+
 TEST(Report, VerdictsFollowTheRule) {
   const auto dir = make_sweep("report_verdicts");
   const auto results = evaluate_findings(scan_sweep(dir.string()));
@@ -180,7 +199,7 @@ TEST(Report, WritesMarkdownWithTablesAndFigures) {
   ASSERT_NE(row, std::string::npos);
   const std::string line = md.substr(row, md.find('\n', row) - row);
   EXPECT_NE(line.find("(too few seeds), inconclusive | -"), std::string::npos) << line;  // no interval at 5
-  EXPECT_NE(line.find(", lower |"), std::string::npos) << line;                            // decided at 10
+  EXPECT_NE(line.find(", lower |"), std::string::npos) << line;                          // decided at 10
   EXPECT_NE(md.find("![seeds](figures/seeds.png)"), std::string::npos);
   for (const char* f : {"compare-O-P-good.png", "compare-R-S-all.png", "compare-S-T-all.png", "seeds.png"}) {
     const auto info = testing::inspect_png((dir / "figures" / f).string());
