@@ -74,7 +74,7 @@ All ten thesis variants and U (docs/thesis.md §5; U in docs/results.md), networ
 bad, ${seeds} seeds of ${duration} s per cell ($(nproc) worker processes, ${took} s of wall time on the
 machine that made this page). Every number is a median (or a mean, where the table says so) over
 all robots, seeds and 30 ms samples (the sweep's pooled summary.csv, exact: every run kept its
-samples); verdicts are the report's (its Method section states the rule), one report per world
+samples); verdicts are the report's (its Protocol section states the rule: paired signed-rank tests against a 2 % margin, Holm over each report's family), one report per world
 (\`wmsim report DIR --where scenario=WORLD\`). Every run's own numbers are in
 [mismatch/per-run.csv](mismatch/per-run.csv) (world, variant, network, seed, and the run's count,
 median and mean of each error), so each cell and each paired check can be recomputed.

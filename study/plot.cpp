@@ -884,11 +884,11 @@ void write_narrowing_figure(const NarrowingFigure& fig, const std::string& png_p
   for (std::size_t r = 0; r < rows; ++r)
     gp << (r ? ", " : "") << double_quoted(fig.rows[r].label) << " " << rows - 1 - r;
   gp << ") font \",10\"\n";
-  gp << "set lmargin 46\n";
+  gp << "set lmargin 54\n";
   gp << "set object 1 rect from " << num(-fig.margin_pct) << ", graph 0 to " << num(fig.margin_pct)
      << ", graph 1 behind fc rgb \"#eeeeee\" fs solid noborder\n";
   gp << "set arrow from 0, graph 0 to 0, graph 1 nohead lc rgb \"#999999\" lw 1\n";
-  gp << "set key outside top center horizontal\n";
+  gp << "set key outside top center horizontal maxrows 1 width 2\n";
   std::vector<std::string> clauses;
   for (std::size_t c = 0; c < counts; ++c) {
     const std::string colour = kPalette[c % std::size(kPalette)];
