@@ -39,7 +39,8 @@ using SeedKey = std::tuple<std::string, std::string, std::uint64_t>;
 struct SweepStats {
   std::map<Key, std::array<Summary, kNumStatistics>> pooled;
   std::map<SeedKey, std::array<double, kNumStatistics>> run_medians;
-  std::map<Key, NeesTable> nees;  ///< pooled consistency.csv sums of the runs that have one
+  std::map<Key, NeesTable> nees;                    ///< pooled consistency.csv sums of the runs that have one
+  std::map<Key, std::vector<NeesTable>> nees_runs;  ///< each run's own sums (the runs are independent)
   std::map<Key, std::array<double, kNumStatistics>> coverage;  ///< pooled share of report times scored (NaN: unknown)
   // The opponents' statistics (kAllStatistics after the first six), of the cells whose runs had
   // opponents.
@@ -81,6 +82,7 @@ SweepStats gather(const SweepIndex& index) {
         if (!fs::exists(path)) continue;  // a run of an earlier version
         const NeesTable t = read_consistency_csv(path.string());
         for (std::size_t k = 0; k < kNumNeesTargets; ++k) nees[k] += t[k];
+        st.nees_runs[{v, n}].push_back(t);
         any = true;
       }
       if (any) st.nees[{v, n}] = nees;
@@ -458,12 +460,18 @@ void write_consistency(std::ostream& md, const std::string& dir, const SweepInde
       if (st.nees.count({v, n})) canonical_keys.emplace_back(v, n);
   md << "## Consistency of the reported covariances\n\n"
      << "For every scored estimate that came with a covariance, the NEES e' P^-1 e (ball position and velocity: 2 "
-        "degrees of freedom; own and teammate pose: 3, the heading's variance beside the position's block). A "
-        "consistent filter's NEES is chi-square: its average is the degrees of freedom, and 95 % of the samples lie "
-        "inside the 95 % ellipse. The band is that of the average of n independent samples "
-        "[chi2_0.025(n dof) / n, chi2_0.975(n dof) / n]; samples of a run are autocorrelated, so the band is a strict "
-        "test and the share inside the ellipse the more telling figure. Above the band: overconfident (the "
-        "covariance is too small); below: too cautious. Singular covariances are not scored and are counted.\n\n";
+        "degrees of freedom; own and teammate pose: 3, the heading's variance beside the position's block, so even a "
+        "consistent filter's pose NEES is only close to chi-square(3)). A consistent filter's NEES averages its "
+        "degrees of freedom, and 95 % of its samples lie inside the 95 % ellipse. The samples of one run are "
+        "autocorrelated, so the runs are the independent units (Bar-Shalom, Li and Kirubarajan 2001, §5.4): each "
+        "run's time-averaged NEES, and over the runs their median with its exact sign-test interval ("
+     << fmt(100.0 * (1.0 - options.alpha), "%.0f")
+     << " % or more) and their mean. Over: the interval lies above the degrees of freedom (overconfident: the "
+        "covariance is too small); under: below (too cautious); else consistent within the interval. The median "
+        "over runs is not moved by one run's collapsed cloud, whose near-singular covariance can give averages of "
+        "1e16 and more: the mean is shown beside it, never judged. Covariances that are not positive definite are "
+        "not scored and are counted apart. (The band of ANEES at each report time over N runs needs each run's "
+        "NEES series, which the runs do not record.)\n\n";
   std::vector<ConsistencyBar> bars;
   std::string figure;
   for (std::size_t k = 0; k < kNumNeesTargets; ++k) {
@@ -475,22 +483,39 @@ void write_consistency(std::ostream& md, const std::string& dir, const SweepInde
   if (options.figures && !bars.empty())
     figure = fs::path(plot_consistency(dir, bars, options.where, options.plot)).filename().string();
   if (!figure.empty()) md << "![consistency](figures/" << figure << ")\n\n";
-  md << "| variant | network | target | dof | n | average NEES | 95 % band | in band | inside 95 % ellipse | singular "
-        "|\n"
-     << "|---|---|---|--:|--:|--:|---|---|--:|--:|\n";
+  md << "| variant | network | target | dof | runs | samples | per-run NEES: median | interval | mean | verdict | "
+        "inside 95 % ellipse | singular |\n"
+     << "|---|---|---|--:|--:|--:|--:|---|--:|---|--:|--:|\n";
   for (std::size_t k = 0; k < kNumNeesTargets; ++k) {
     for (const auto& [variant, network] : canonical_keys) {
       const NeesSums& s = st.nees.at({variant, network})[k];
       if (s.n == 0 && s.singular == 0) continue;
       const NeesTarget t = kNeesTargets[k];
-      const NeesVerdict v = judge_nees(s, nees_dof(t));
+      const int dof = nees_dof(t);
+      std::vector<double> per_run;
+      for (const NeesTable& run : st.nees_runs.at({variant, network}))
+        if (run[k].n) per_run.push_back(run[k].sum / static_cast<double>(run[k].n));
+      const Interval iv = per_run.empty() ? Interval{} : sign_test_median_interval(per_run, 1.0 - options.alpha);
+      double mean_over_runs = std::nan("");
+      if (!per_run.empty()) {
+        mean_over_runs = 0;
+        for (double x : per_run) mean_over_runs += x / static_cast<double>(per_run.size());
+      }
+      std::string verdict = "–";
+      if (iv.valid)
+        verdict = iv.lo > dof ? "over" : iv.hi < dof ? "under" : "consistent";
+      else if (!per_run.empty())
+        verdict = "too few runs";
       md << "| " << variant << " | " << network << " | " << target_kind_name(nees_kind(t)) << " "
-         << quantity_name(nees_quantity(t)) << " | " << nees_dof(t) << " | " << s.n << " | " << fmt(v.mean, "%.3g")
-         << " | [" << fmt(v.band_lo, "%.3f") << ", " << fmt(v.band_hi, "%.3f") << "] | "
-         << (s.n == 0    ? "–"
-             : v.in_band ? "yes"
-                         : (v.mean > v.band_hi ? "no (over)" : "no (under)"))
-         << " | " << fmt(s.n ? v.inside_share : std::nan(""), "%.3f") << " | " << s.singular << " |\n";
+         << quantity_name(nees_quantity(t)) << " | " << dof << " | " << per_run.size() << " | " << s.n << " | "
+         << fmt(per_run.empty() ? std::nan("") : median(per_run), "%.3g") << " | ";
+      if (iv.valid)
+        md << "[" << fmt(iv.lo, "%.3g") << ", " << fmt(iv.hi, "%.3g") << "]";
+      else
+        md << "–";
+      md << " | " << fmt(mean_over_runs, "%.3g") << " | " << verdict << " | "
+         << fmt(s.n ? static_cast<double>(s.inside) / static_cast<double>(s.n) : std::nan(""), "%.3f") << " | "
+         << s.singular << " |\n";
     }
   }
   md << "\n";

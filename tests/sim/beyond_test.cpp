@@ -17,7 +17,7 @@ namespace fs = std::filesystem;
 TEST(Beyond, TheReportJudgesAHypothesisTheCovariancesAndTheWalls) {
   const fs::path dir = fresh_dir("beyond");
   const auto sweep = wmsim(
-      "sweep --variants SB,SBO --networks good --seeds 5 --duration 3 --record samples "
+      "sweep --variants SB,SBO --networks good --seeds 6 --duration 3 --record samples "
       "--grid estimators.ball_walls=off,on --jobs 2 --out " +
       dir.string());
   ASSERT_EQ(sweep.status, 0) << sweep.err;
@@ -25,12 +25,19 @@ TEST(Beyond, TheReportJudgesAHypothesisTheCovariancesAndTheWalls) {
   const auto report = wmsim("report " + dir.string() + " --where estimators.ball_walls=on");
   ASSERT_EQ(report.status, 0) << report.err;
   const std::string md = slurp(dir / "report-estimators.ball_walls=on.md");
-  for (const char* words :
-       {"## Consistency of the reported covariances", "| SBO | good | ball position | 2 | ", "## Beyond the thesis",
-        "### Hypothesis b: SB vs SBO (good network)", "ball velocity: SBO lower than SB",
-        "### The walls in the ball's predictions", "| SBO | good | "}) {
+  for (const char* words : {"## Consistency of the reported covariances", "| SBO | good | ball position | 2 | 6 | ",
+                            "| per-run NEES: median | interval | mean | verdict |", "## Beyond the thesis",
+                            "### Hypothesis b: SB vs SBO (good network)", "ball velocity: SBO lower than SB",
+                            "### The walls in the ball's predictions", "| SBO | good | "}) {
     EXPECT_NE(md.find(words), std::string::npos) << words << "\n" << md;
   }
+  // Six independent runs (the fewest with a 95 % sign-test interval): each row judged over them, by the median of their
+  // time-averaged NEES.
+  const std::size_t row = md.find("| SBO | good | ball position | 2 | 6 | ");
+  const std::string line = md.substr(row, md.find('\n', row) - row);
+  EXPECT_TRUE(line.find("| over |") != std::string::npos || line.find("| under |") != std::string::npos ||
+              line.find("| consistent |") != std::string::npos)
+      << line;
   // Variants the sweep did not run are not judged: hypotheses a, c to f and U stay out.
   EXPECT_EQ(md.find("Hypothesis a"), std::string::npos);
   EXPECT_EQ(md.find("The best variant"), std::string::npos);
