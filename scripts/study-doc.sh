@@ -55,7 +55,7 @@ world_table() {
 }
 
 # per_run_csv SWEEP_DIR: every finished run's summary.csv rows as one CSV on standard output, with
-# the run's cell (the grid values of its folder, "" without axes) and seed: the per-seed numbers
+# the run's cell (the grid values of its folder, "k1=v1;k2=v2", "" without axes) and seed: the per-seed numbers
 # behind a study's tables and verdicts, sorted so that the file is the same for the same runs.
 per_run_csv() {
   local sweep="$1" f rel cell name seed
@@ -66,6 +66,7 @@ per_run_csv() {
     name="${rel##*/}"
     cell=""
     [[ "$rel" == */* ]] && cell="${rel%/*}"
+    cell="${cell//,/;}"  # a cell of several axes, "k1=v1;k2=v2": one CSV field
     seed="${name##*-}"
     awk -F, -v c="$cell" -v s="$seed" 'NR > 1 { print c "," $1 "," $2 "," s "," $3 "," $4 "," $5 "," $8 "," $11 }' "$f"
   done | LC_ALL=C sort -t, -k1,1 -k2,2 -k3,3 -k4,4n -k5,5 -k6,6
