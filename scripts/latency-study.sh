@@ -3,10 +3,10 @@
 # 0.05 to 1 s, for S, T and SC (the variant with the lowest ball position error on the bad network
 # in docs/results.md), on the three networks: one sweep over the axis network.bad.latency_mean,
 # its sensitivity figures, and the write-up docs/latency.md.
-# Usage: scripts/latency-study.sh [SEEDS] [DURATION_S] [OUT_DIR]   (defaults 5, 180, out/latency)
+# Usage: scripts/latency-study.sh [SEEDS] [DURATION_S] [OUT_DIR]   (defaults 20, 180, out/latency)
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-seeds="${1:-5}"
+seeds="${1:-20}"
 duration="${2:-180}"
 out="${3:-$root/out/latency}"
 bash "$root/scripts/build.sh"

@@ -7,10 +7,10 @@
 #   out/opponents/late: T x the three networks x estimators.opponent_tracker.late = retrodict,
 #     as_current (late sightings with and without out-of-sequence handling) x SEEDS seeds;
 #   out/opponents/tuning: T on the good and bad networks, one tracker setting at a time (--vary).
-# Usage: scripts/opponents-study.sh [SEEDS] [DURATION_S] [OUT_DIR]   (defaults 10, 180, out/opponents)
+# Usage: scripts/opponents-study.sh [SEEDS] [DURATION_S] [OUT_DIR]   (defaults 20, 180, out/opponents)
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-seeds="${1:-10}"
+seeds="${1:-20}"
 duration="${2:-180}"
 out="${3:-$root/out/opponents}"
 bash "$root/scripts/build.sh"
@@ -90,7 +90,8 @@ periods from the runs' samples (record level samples: exact).
 
 ## Shared sightings against the own only
 
-GOSPA and its parts (means, m; the squares of the parts add up to GOSPA's square), the cardinality
+GOSPA and its parts (means, m; per sample the squares of the parts add up to GOSPA's square, the means
+of the parts do not), the cardinality
 error (mean | tracks - opponents |) and OSPA, pooled; "gain" is the relative drop of the mean GOSPA
 from own to shared; "seeds better" counts the seeds whose mean GOSPA is lower with sharing, with the
 median of the per-seed differences (own - shared).

@@ -2,10 +2,10 @@
 # The physics-realism study: variants P, R, S and T on the thesis's idealized world and on the
 # realistic worlds (each realism feature alone, then all together), on the three networks, as one
 # sweep with the world as an axis (--scenarios), and the write-up docs/realism.md with its figures.
-# Usage: scripts/realism-study.sh [SEEDS] [DURATION_S] [OUT_DIR]   (defaults 3, 180, out/realism)
+# Usage: scripts/realism-study.sh [SEEDS] [DURATION_S] [OUT_DIR]   (defaults 20, 180, out/realism)
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-seeds="${1:-3}"
+seeds="${1:-20}"
 duration="${2:-180}"
 out="${3:-$root/out/realism}"
 bash "$root/scripts/build.sh"

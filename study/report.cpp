@@ -308,8 +308,9 @@ void write_opponent_tables(std::ostream& md, const SweepIndex& index, const Swee
   if (st.opponents.empty()) return;
   md << "## Opponents\n\n"
      << "Each robot's opponent tracks against the true opponents, every period, pooled over all seeds: GOSPA "
-        "(c = 1 m, p = 2, alpha = 2) with its localization, missed and false parts (in m; their squares add up to "
-        "GOSPA's square), the cardinality error (| tracks - opponents |) and OSPA (c = 1 m, p = 2). `wmsim compare` "
+        "(c = 1 m, p = 2, alpha = 2) with its localization, missed and false parts (in m; per sample their squares add "
+        "up to GOSPA's square, the means tabulated do not; the localization part is a sum over the assigned pairs, so "
+        "it grows with the number tracked), the cardinality error (| tracks - opponents |) and OSPA (c = 1 m, p = 2). `wmsim compare` "
         "draws them beside each comparison (`compare-A-B-NET-opponents.png`).\n\n"
      << "| variant | network | seeds | n | GOSPA median | GOSPA mean | localization mean | missed mean | false mean | "
         "cardinality error mean | OSPA mean |\n"
