@@ -20,11 +20,14 @@ realism_variants=S,SC,T,SV,SI,TE,U
 start=$(date +%s)
 # The walls as an axis: the hypotheses are judged with them on for every variant (one factor at a
 # time); off against on measures them.
-"$wmsim" sweep --variants "$thesis_variants" --networks good,medium,bad --seeds "$seeds" --duration "$duration" \
-  --grid estimators.ball_walls=off,on --record samples --out "$out/thesis"
-"$wmsim" sweep --scenarios "$root/scenarios/realism-all.yaml" --variants "$realism_variants" --networks good,medium,bad \
-  --seeds "$seeds" --duration "$duration" --grid estimators.ball_walls=on --record samples --out "$out/realism-all"
+swept="$("$wmsim" sweep --variants "$thesis_variants" --networks good,medium,bad --seeds "$seeds" --duration "$duration" \
+  --grid estimators.ball_walls=off,on --record samples --out "$out/thesis")"
+swept+=$'\n'"$("$wmsim" sweep --scenarios "$root/scenarios/realism-all.yaml" --variants "$realism_variants" --networks good,medium,bad \
+  --seeds "$seeds" --duration "$duration" --grid estimators.ball_walls=on --record samples --out "$out/realism-all")"
 took=$(( $(date +%s) - start ))
+# The page quotes the wall time of the sweeps that made every run; resumed ones keep it.
+if [[ "$(grep -c '(0 done before' <<<"$swept")" == 2 ]]; then echo "$took" > "$out/wall-seconds"; fi
+took="$(cat "$out/wall-seconds" 2>/dev/null || echo "$took")"
 "$wmsim" report "$out/thesis" --where estimators.ball_walls=on >/dev/null
 "$wmsim" report "$out/realism-all" >/dev/null  # one cell: realism-all, walls on
 
