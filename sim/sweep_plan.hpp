@@ -46,7 +46,7 @@ struct SweepRequest {
   std::optional<std::string> duration;       ///< a duration given apart from the axes, as typed
   std::vector<std::string> variants;         ///< empty: the thesis's ten
   std::vector<std::string> networks = {"good", "medium", "bad"};
-  std::uint64_t seeds = 20;     ///< how many seeds: first_seed, first_seed + 1, ...
+  std::uint64_t seeds = 20;  ///< how many seeds: first_seed, first_seed + 1, ...
   std::uint64_t first_seed = 1;
   double max_memory_bytes = 0;  ///< the memory the runs that run at once may need
   unsigned concurrent = 1;      ///< how many of the grid's runs run at once
