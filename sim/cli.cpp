@@ -63,9 +63,9 @@ commands:
       [--set key.path=value]... [--jobs N] [--record LEVEL] [--max-memory SIZE] [--max-hours H]
       [--plugin PATH.so]... [--plugin-budget S] [--reuse-stale] --out DIR
       [--shard K/N | --collect | --slurm [--slurm-tasks N] [--slurm-option ARG]...]
-      the grid variants x networks x scenarios x grid values x seeds 1..K (or FIRST..LAST; default: every built-in
-      variant, the three networks, 20 seeds, the scenario's 180 s) in N worker processes (default:
-      the CPUs it may use); resumable; DIR/runs/[CELL/]VARIANT-NETWORK-SEED/ per run (record level
+      the grid variants x networks x scenarios x grid values x seeds 1..K or FIRST..LAST (default:
+      every built-in variant, the three networks, 20 seeds, the scenario's 180 s) in N worker
+      processes (default: the CPUs it may use); resumable; DIR/runs/[CELL/]VARIANT-NETWORK-SEED/ per run (record level
       summary by default), DIR/sweep.yaml (the grid), DIR/summary.csv (a column per axis);
       --vary instead of --grid: one key at a time, the others at the scenario's values (a baseline
       cell and one cell per other value: DIR/runs/baseline/, DIR/runs/KEY=VALUE/);

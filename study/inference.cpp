@@ -33,6 +33,10 @@ double signed_rank_cdf(const std::vector<double>& counts, std::size_t n, double 
   return std::min(1.0, below / std::ldexp(1.0, static_cast<int>(n)));
 }
 
+// Up to this many nonzero differences the signed-rank test counts its distribution exactly
+// (2^n stays far inside a double); beyond, the normal approximation with the tie correction.
+constexpr std::size_t kExactSignedRankLimit = 200;
+
 }  // namespace
 
 PairedEffect paired_effect(std::span<const double> d, double confidence) {
@@ -49,10 +53,25 @@ PairedEffect paired_effect(std::span<const double> d, double confidence) {
   e.hodges_lehmann = median(walsh);
   // The interval [W_(k), W_(M+1-k)] (1-based) with the largest k whose exact coverage
   // 1 - 2 P(T+ <= k - 1) reaches the confidence.
-  const std::vector<double> counts = signed_rank_counts(d.size());
   const std::size_t M = walsh.size();
   Interval& iv = e.hl_interval;
   iv.estimate = e.hodges_lehmann;
+  if (d.size() > kExactSignedRankLimit) {
+    // k from the normal approximation of the signed-rank statistic.
+    const double nn = static_cast<double>(d.size());
+    const double mean = nn * (nn + 1.0) / 4.0, sd = std::sqrt(nn * (nn + 1.0) * (2.0 * nn + 1.0) / 24.0);
+    const boost::math::normal_distribution<double> normal;
+    const double z = boost::math::quantile(normal, 0.5 + 0.5 * confidence);
+    const auto k = static_cast<std::size_t>(std::max(1.0, std::floor(mean - z * sd)));
+    if (2 * k <= M) {
+      iv.lo = walsh[k - 1];
+      iv.hi = walsh[M - k];
+      iv.confidence = confidence;
+      iv.valid = true;
+    }
+    return e;
+  }
+  const std::vector<double> counts = signed_rank_counts(d.size());
   for (std::size_t k = 1; 2 * k <= M; ++k) {
     const double coverage = 1.0 - 2.0 * signed_rank_cdf(counts, d.size(), static_cast<double>(k - 1));
     if (coverage < confidence) break;
@@ -105,7 +124,32 @@ double signed_rank_p(std::span<const double> d, double shift, bool less) {
   const double total = static_cast<double>(n * (n + 1)) / 2.0;
   // The alternative "below the shift" makes T+ small; "above" makes it large (T- small).
   const double t = less ? t_plus : total - t_plus;
-  if (!ties) return signed_rank_cdf(signed_rank_counts(n), n, t);
+  if (n <= kExactSignedRankLimit) {
+    if (!ties) return signed_rank_cdf(signed_rank_counts(n), n, t);
+    // With ties, exact conditionally on the midranks: under the null each sign is a fair coin, so
+    // count the sign patterns by the sum of doubled midranks (whole numbers) they give.
+    std::vector<std::size_t> twice;  // 2 x midrank of each value
+    twice.reserve(n);
+    for (std::size_t i = 0; i < n;) {
+      std::size_t j = i;
+      while (j + 1 < n && z[j + 1].first == z[i].first) ++j;
+      for (std::size_t k = i; k <= j; ++k) twice.push_back(i + j + 2);
+      i = j + 1;
+    }
+    std::size_t top = 0;
+    for (std::size_t r : twice) top += r;
+    std::vector<double> c(top + 1, 0.0);
+    c[0] = 1.0;
+    std::size_t reach = 0;
+    for (std::size_t r : twice) {
+      reach += r;
+      for (std::size_t s = reach; s >= r; --s) c[s] += c[s - r];
+    }
+    double below = 0.0;
+    const auto limit = static_cast<std::size_t>(std::llround(2.0 * t));
+    for (std::size_t s = 0; s <= std::min(limit, top); ++s) below += c[s];
+    return std::min(1.0, below / std::ldexp(1.0, static_cast<int>(n)));
+  }
   const double nn = static_cast<double>(n);
   const double mean = total / 2.0;
   const double var = nn * (nn + 1.0) * (2.0 * nn + 1.0) / 24.0 - tie_term / 48.0;

@@ -8,8 +8,8 @@
 //   i <= j) with its distribution-free interval from the signed-rank distribution, and the median
 //   of the differences with the sign-test interval (eval/statistics.hpp), both exact.
 // - The tests: the sign test and the Wilcoxon signed-rank test, exact (the signed-rank
-//   distribution by counting; with tied |d| the normal approximation with the tie correction),
-//   each of the null "the differences are centred on `shift`" against one side.
+//   distribution by counting, with tied |d - shift| over their midranks; past 200 nonzero
+//   differences the normal approximation with the tie correction), each of the null "the differences are centred on `shift`" against one side.
 // - The family: Holm's step-down adjustment of a family's p-values.
 // - The decision against a margin m >= 0 at level alpha: "lower" when H0: delta >= -m is rejected
 //   at alpha / 2 (B is lower than A by more than m), "higher" when H0: delta <= m is, "equivalent"
@@ -54,7 +54,7 @@ struct MarginTests {
   double above_lower = 1, below_upper = 1;  ///< H0 delta <= -m, H0 delta >= m (equivalence)
   double equivalence() const { return above_lower > below_upper ? above_lower : below_upper; }
 };
-// With the signed-rank test (exact where the |d - shift| have no ties).
+// With the signed-rank test (exact up to 200 nonzero differences, ties included).
 MarginTests margin_tests(std::span<const double> d, double margin);
 // The decision from p-values already adjusted for the family: lower or higher where that p is
 // below alpha / 2 (which of the two is lower is itself the question, so the pair is a two-sided

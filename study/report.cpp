@@ -130,6 +130,7 @@ CheckResult judge(const FindingCheck& c, const SweepStats& st, const ReportOptio
       if (!mb.count(seed) || !ra.count(seed) || !rb.count(seed)) continue;
       const double gain = a - mb.at(seed), gain_ref = ra.at(seed) - rb.at(seed);
       r.paired.push_back(gain - gain_ref);
+      a_meds.push_back(a);
     }
   } else {
     for (const auto& [seed, a] : ma) {
@@ -138,9 +139,8 @@ CheckResult judge(const FindingCheck& c, const SweepStats& st, const ReportOptio
       a_meds.push_back(a);
     }
   }
-  // A's median on the judged network is the base of the margin and of the relative effect.
-  if (a_meds.empty())
-    for (const auto& [seed, a] : ma) a_meds.push_back(a);
+  // A's median on the judged network (over the paired seeds) is the base of the margin and of the
+  // relative effect.
   r.verdict = Verdict::inconclusive;
   if (r.paired.empty()) return r;
   r.a_median = median(a_meds);
@@ -171,7 +171,7 @@ bool same_check(const CheckResult& x, const CheckResult& y) {
   const FindingCheck &a = x.check, &b = y.check;
   return a.a == b.a && a.b == b.b && a.statistic.kind == b.statistic.kind &&
          a.statistic.quantity == b.statistic.quantity && a.expect == b.expect &&
-         a.reference_network == b.reference_network && x.paired == y.paired;
+         a.reference_network == b.reference_network && x.margin == y.margin && x.paired == y.paired;
 }
 
 // The family's adjustment and every check's decision: Holm over the direction and equivalence
@@ -344,7 +344,7 @@ void write_finding(std::ostream& md, const FindingResult& fr, const std::string&
   md << "**" << claim_source << ":** " << f.claim << "\n\n";
   if (!figure.empty()) md << "![" << f.a << " vs " << f.b << "](figures/" << figure << ")\n\n";
   md << "| check | network | median A | median B | B/A | seeds | effect Δ (HL) | "
-     << fmt(100.0 * (1.0 - opt.alpha), "%.0f")
+     << fmt(100.0 * (1.0 - opt.alpha), "%.3g")
      << " % interval | relative | margin ± | p direction / equivalence | Holm | decision | verdict |\n"
      << "|---|---|--:|--:|--:|--:|--:|---|--:|--:|---|---|---|---|\n";
   for (const auto& r : fr.checks) {
@@ -388,7 +388,8 @@ void write_finding(std::ostream& md, const FindingResult& fr, const std::string&
   bool gain = false;
   for (const auto& r : fr.checks) gain = gain || r.check.expect == Expectation::gain_shrinks;
   if (gain) md << " (gain checks: Δ = gain of B over A on the network minus the gain on the reference network)";
-  md << "; relative = HL / A's median; the margin is " << fmt(100.0 * opt.margin, "%.0f") << " % of A's median.";
+  md << "; relative = HL / the median of A's per-run medians (the margin's base); the margin is "
+     << fmt(100.0 * opt.margin, "%.3g") << " % of A's median.";
   md << "\n\n**Verdict: " << verdict_name(fr.verdict) << "**";
   switch (fr.verdict) {
     case Verdict::agrees:
@@ -467,7 +468,7 @@ void write_consistency(std::ostream& md, const std::string& dir, const SweepInde
         "degrees of freedom, and 95 % of its samples lie inside the 95 % ellipse. The samples of one run are "
         "autocorrelated, so the runs are the independent units (Bar-Shalom, Li and Kirubarajan 2001, §5.4): each "
         "run's time-averaged NEES, and over the runs their median with its exact sign-test interval ("
-     << fmt(100.0 * (1.0 - options.alpha), "%.0f")
+     << fmt(100.0 * (1.0 - options.alpha), "%.3g")
      << " % or more) and their mean. Over: the interval lies above the degrees of freedom (overconfident: the "
         "covariance is too small); under: below (too cautious); else consistent within the interval. The median "
         "over runs is not moved by one run's collapsed cloud, whose near-singular covariance can give averages of "
@@ -592,19 +593,20 @@ void write_narrowing(std::ostream& md, const std::string& dir, const SweepIndex&
   std::vector<std::size_t> counts;
   for (std::size_t n : {5, 10, 20})
     if (n <= seeds.size()) counts.push_back(n);
-  if (seeds.size() > 20) counts.push_back(seeds.size());
+  if (std::find(counts.begin(), counts.end(), seeds.size()) == counts.end()) counts.push_back(seeds.size());
   if (counts.size() < 2) return;
   std::vector<std::vector<FindingResult>> by_count;
   for (std::size_t n : counts) by_count.push_back(evaluate(with_first_seeds(st, seeds, n), findings, options));
   md << "## How the intervals narrow with the seeds\n\n"
      << "Every distinct check of the family above judged again on the first 5, 10, ... seeds alone (Holm within each "
-        "count): its relative effect with its interval, and the decision. With 5 seeds there is no 95 % "
-        "signed-rank interval (the widest covers 1 - 2/32) and no decision (the smallest two-sided p is 2^-4).\n\n";
+        "count): its relative effect with its interval, and the decision. With n seeds the widest exact signed-rank "
+        "interval covers 1 - 2^(1-n) (\"too few seeds\" where that is short of the interval's coverage), and the "
+        "Protocol says how many seeds the family needs before any decision survives the correction.\n\n";
   std::string figure;
   NarrowingFigure fig;
   fig.seed_counts = counts;
   fig.margin_pct = 100.0 * options.margin;
-  fig.title = "Paired effects and their " + fmt(100.0 * (1.0 - options.alpha), "%.0f") +
+  fig.title = "Paired effects and their " + fmt(100.0 * (1.0 - options.alpha), "%.3g") +
               " % intervals by the number of seeds; the margin shaded";
   md << "| check | network |";
   for (std::size_t n : counts) md << " " << n << " seeds |";
@@ -967,10 +969,11 @@ std::string seed_ranges(const std::vector<std::uint64_t>& sorted) {
 }
 
 // The fewest seeds whose smallest two-sided signed-rank p, 2^(1 - n), survives Holm's first step
-// over h hypotheses at alpha.
-int fewest_seeds(std::size_t h, double alpha) {
+// over h hypotheses at alpha; `one_sided`: the equivalence p, whose smallest is 2^-n.
+int fewest_seeds(std::size_t h, double alpha, bool one_sided = false) {
   int n = 1;
-  while (n < 64 && std::ldexp(1.0, 1 - n) * static_cast<double>(std::max<std::size_t>(h, 1)) >= alpha) ++n;
+  while (n < 64 && std::ldexp(1.0, (one_sided ? 0 : 1) - n) * static_cast<double>(std::max<std::size_t>(h, 1)) >= alpha)
+    ++n;
   return n;
 }
 
@@ -987,6 +990,7 @@ void write_protocol(std::ostream& md, const SweepIndex& index, const std::vector
         fewest = std::min(fewest, index.seeds(v, n).size());
         most = std::max(most, index.seeds(v, n).size());
       }
+  if (fewest > most) fewest = most = 0;  // no cell with runs
   const std::vector<std::uint64_t> sorted(seeds.begin(), seeds.end());
   std::vector<std::uint64_t> tuning;
   for (std::uint64_t s : sorted)
@@ -1007,9 +1011,9 @@ void write_protocol(std::ostream& md, const SweepIndex& index, const std::vector
   md << "- **Unit:** a run. Samples within a run are autocorrelated, so each check pairs the two variants' per-run "
         "medians by seed (a seed fixes the truth and the sensor noise): Δ_k = B_k − A_k; a \"gain shrinks\" check "
         "takes Δ_k = (gain of B over A on the network) − (that gain on the reference network).\n"
-     << "- **Test:** the Wilcoxon signed-rank test, exact (the normal approximation with the tie correction where "
-        "|Δ| has ties), against the practical margin m = "
-     << fmt(100.0 * options.margin, "%.0f")
+     << "- **Test:** the Wilcoxon signed-rank test, exact (tied |Δ ∓ m| over their midranks; a Δ equal to ±m carries "
+        "no sign), against the practical margin m = "
+     << fmt(100.0 * options.margin, "%.3g")
      << " % of A's median on the judged network (`--margin`): a direction (B lower or higher than A by more than "
         "m, two-sided) and equivalence (|δ| < m, two one-sided tests).\n"
      << "- **Correction:** Holm's step-down over the family's " << fam.hypotheses << " hypotheses (two for each of "
@@ -1017,14 +1021,16 @@ void write_protocol(std::ostream& md, const SweepIndex& index, const std::vector
      << " checks with the numbers of an earlier one, as own localization on every network, are counted once), "
         "family-wise error rate "
      << alpha
-     << " (`--alpha`). With n seeds the smallest two-sided p is 2^(1-n): a family this size decides "
-        "nothing with fewer than "
-     << fewest_seeds(fam.hypotheses, options.alpha) << " seeds.\n"
+     << " (`--alpha`). With n seeds the smallest two-sided p is 2^(1-n) and the smallest equivalence p 2^-n: a "
+        "family this size decides no direction with fewer than "
+     << fewest_seeds(fam.hypotheses, options.alpha) << " seeds and no equivalence with fewer than "
+     << fewest_seeds(fam.hypotheses, options.alpha, true) << ".\n"
      << "- **Rule:** \"lower\" or \"higher\" where the adjusted direction p is below " << alpha
      << ", else \"equivalent\" where the adjusted equivalence p is, else \"inconclusive\". A claim \"B lower than "
         "A\" agrees when the decision is lower and differs when it is higher or equivalent (no practical gain); "
         "\"higher\" is the mirror image; \"close to\" agrees when equivalent and differs when lower or higher; "
-        "\"gain shrinks\" agrees when lower. A finding agrees when all its checks agree and differs when any "
+        "\"gain shrinks\" agrees when lower and differs when higher or equivalent. A finding agrees when all its "
+        "checks agree and differs when any "
         "differs. The rule is the project's (docs/thesis.md states none).\n\n";
 }
 

@@ -46,12 +46,24 @@ TEST(Inference, SignedRankAndSignTestPValuesAreExact) {
   EXPECT_DOUBLE_EQ(signed_rank_p(d, 0.0, true), 25.0 / 1024.0);
   // A shift moves the null's centre: the same values are "above -2" with certainty's p.
   EXPECT_DOUBLE_EQ(signed_rank_p(d, -2.0, false), 1.0 / 1024.0);
-  // Tied magnitudes take the normal approximation: still a probability, and symmetric sides.
+  // Tied magnitudes are exact over their midranks: every sign pattern counted by brute force.
   const std::vector<double> tied = {1, 1, -1, 2, 2, 2, -3, 4};
-  const double pl = signed_rank_p(tied, 0.0, true), pu = signed_rank_p(tied, 0.0, false);
-  EXPECT_GT(pl, 0.0);
-  EXPECT_LE(pl, 1.0);
-  EXPECT_LT(pu, pl);
+  const std::vector<double> midrank = {2, 2, 2, 5, 5, 5, 7, 8};  // of |d| = 1, 1, 1, 2, 2, 2, 3, 4
+  double observed = 0;
+  for (std::size_t i = 0; i < tied.size(); ++i) observed += tied[i] > 0 ? midrank[i] : 0.0;
+  int at_most = 0, at_least = 0;
+  for (int mask = 0; mask < 256; ++mask) {
+    double t = 0;
+    for (int i = 0; i < 8; ++i) t += (mask >> i & 1) ? midrank[static_cast<std::size_t>(i)] : 0.0;
+    at_most += t <= observed;
+    at_least += t >= observed;
+  }
+  EXPECT_DOUBLE_EQ(signed_rank_p(tied, 0.0, true), at_most / 256.0);
+  EXPECT_DOUBLE_EQ(signed_rank_p(tied, 0.0, false), at_least / 256.0);
+  // Identical variants against a margin: every |d - m| ties, and the p is the sign pattern's 2^-n.
+  const std::vector<double> zero(6, 0.0);
+  EXPECT_DOUBLE_EQ(signed_rank_p(zero, -0.5, false), 1.0 / 64.0);
+  EXPECT_DOUBLE_EQ(signed_rank_p(zero, 0.5, true), 1.0 / 64.0);
 }
 
 TEST(Inference, HolmAdjustsStepDownInTheOrderGiven) {
