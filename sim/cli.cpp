@@ -65,8 +65,9 @@ commands:
       [--shard K/N | --collect | --slurm [--slurm-tasks N] [--slurm-option ARG]...]
       the grid variants x networks x scenarios x grid values x seeds 1..K or FIRST..LAST (default:
       every built-in variant, the three networks, 20 seeds, the scenario's 180 s) in N worker
-      processes (default: the CPUs it may use); resumable; DIR/runs/[CELL/]VARIANT-NETWORK-SEED/ per run (record level
-      summary by default), DIR/sweep.yaml (the grid), DIR/summary.csv (a column per axis);
+      processes (default: the CPUs it may use); resumable; DIR/runs/[CELL/]VARIANT-NETWORK-SEED/
+      per run (record level summary by default), DIR/sweep.yaml (the grid), DIR/summary.csv (a
+      column per axis);
       --vary instead of --grid: one key at a time, the others at the scenario's values (a baseline
       cell and one cell per other value: DIR/runs/baseline/, DIR/runs/KEY=VALUE/);
       --design lhs:N instead: N points of a Latin hypercube over the --range keys, one cell each;

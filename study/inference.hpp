@@ -9,7 +9,8 @@
 //   of the differences with the sign-test interval (eval/statistics.hpp), both exact.
 // - The tests: the sign test and the Wilcoxon signed-rank test, exact (the signed-rank
 //   distribution by counting, with tied |d - shift| over their midranks; past 200 nonzero
-//   differences the normal approximation with the tie correction), each of the null "the differences are centred on `shift`" against one side.
+//   differences the normal approximation with the tie correction), each of the null "the differences are centred on
+//   `shift`" against one side.
 // - The family: Holm's step-down adjustment of a family's p-values.
 // - The decision against a margin m >= 0 at level alpha: "lower" when H0: delta >= -m is rejected
 //   at alpha / 2 (B is lower than A by more than m), "higher" when H0: delta <= m is, "equivalent"
