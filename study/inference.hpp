@@ -7,10 +7,10 @@
 // - The effect: the Hodges-Lehmann estimate (the median of the Walsh averages (d_i + d_j) / 2,
 //   i <= j) with its distribution-free interval from the signed-rank distribution, and the median
 //   of the differences with the sign-test interval (eval/statistics.hpp), both exact.
-// - The tests: the sign test and the Wilcoxon signed-rank test, exact (the signed-rank
-//   distribution by counting, with tied |d - shift| over their midranks; past 200 nonzero
-//   differences the normal approximation with the tie correction), each of the null "the differences are centred on
-//   `shift`" against one side.
+// - The tests: the sign test and the Wilcoxon signed-rank test, each of the null "the
+//   differences are centred on `shift`" against one side; the signed-rank test is exact (its
+//   distribution counted, tied |d - shift| over their midranks) up to 200 nonzero differences,
+//   and the normal approximation with the tie correction beyond.
 // - The family: Holm's step-down adjustment of a family's p-values.
 // - The decision against a margin m >= 0 at level alpha: "lower" when H0: delta >= -m is rejected
 //   at alpha / 2 (B is lower than A by more than m), "higher" when H0: delta <= m is, "equivalent"
