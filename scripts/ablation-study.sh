@@ -22,16 +22,13 @@ wmsim="${WMSIM_BUILD_DIR:-$root/build}/sim/wmsim"
 counts=(100 200 400 800 1600)
 
 start=$(date +%s)
-fresh=1
 swept="$("$wmsim" sweep --variants T --networks good,medium,bad --seeds "$seeds" --duration "$duration" \
   --grid estimators.localization=pose_twist_pf,pose_twist_ekf --grid estimators.ball=oosm_pf,oosm_kf_vision \
   --grid estimators.ball_walls=off,on --record summary --out "$out/parts")"
-grep -q "(0 done before" <<<"$swept" || fresh=0
-swept="$("$wmsim" sweep --variants T --networks good,medium,bad --seeds "$seeds" --duration "$duration" \
+swept+=$'\n'"$("$wmsim" sweep --variants T --networks good,medium,bad --seeds "$seeds" --duration "$duration" \
   --grid "estimators.ball_pf.particles=$(IFS=,; echo "${counts[*]}")" --record summary --out "$out/particles")"
-grep -q "(0 done before" <<<"$swept" || fresh=0
-took=$(( $(date +%s) - start ))
-if (( fresh )); then echo "$took" > "$out/wall-seconds"; fi
+source "$root/scripts/study-doc.sh"
+kept="$(kept_wall_seconds "$out" "$(( $(date +%s) - start ))" "$swept")"
 
 # cost SET...: the fastest of two runs of T with these overrides (medium, seed 1), alone on core 0.
 cost() {
@@ -60,7 +57,6 @@ for n in "${counts[@]}"; do
   echo "particles,estimators.ball_pf.particles=$n,$(cost "estimators.ball_pf.particles=$n")" >> "$out/costs.csv"
 done
 
-source "$root/scripts/study-doc.sh"
 mkdir -p "$root/docs/ablation"
 {
   echo "study,$(per_run_csv "$out/parts" | head -1)"
@@ -68,7 +64,8 @@ mkdir -p "$root/docs/ablation"
   per_run_csv "$out/particles" | tail -n +2 | sed 's/^/particles,/'
 } > "$root/docs/ablation/per-run.csv"
 
-wall="$( [[ -f "$out/wall-seconds" ]] && echo "$(cat "$out/wall-seconds") s of wall time" || echo "the wall time not recorded (the runs were resumed)")"
+wall="${kept:+$kept s of wall time}"
+wall="${wall:-the wall time not recorded (the runs were resumed)}"
 {
   cat <<MD
 

@@ -26,8 +26,9 @@ swept+=$'\n'"$("$wmsim" sweep --scenarios "$root/scenarios/realism-all.yaml" --v
   --seeds "$seeds" --duration "$duration" --grid estimators.ball_walls=on --record samples --out "$out/realism-all")"
 took=$(( $(date +%s) - start ))
 # The page quotes the wall time of the sweeps that made every run; resumed ones keep it.
-if [[ "$(grep -c '(0 done before' <<<"$swept")" == 2 ]]; then echo "$took" > "$out/wall-seconds"; fi
-took="$(cat "$out/wall-seconds" 2>/dev/null || echo "$took")"
+source "$root/scripts/study-doc.sh"
+kept="$(kept_wall_seconds "$out" "$took" "$swept")"
+took="${kept:-$took}"
 "$wmsim" report "$out/thesis" --where estimators.ball_walls=on >/dev/null
 "$wmsim" report "$out/realism-all" >/dev/null  # one cell: realism-all, walls on
 
@@ -36,7 +37,6 @@ rm -rf "$figs"
 mkdir -p "$figs/thesis" "$figs/realism-all"
 cp "$out"/thesis/figures/*estimators.ball_walls=on*.png "$figs/thesis/"
 cp "$out"/realism-all/figures/*.png "$figs/realism-all/"
-source "$root/scripts/study-doc.sh"
 per_run_csv "$out/thesis" > "$figs/thesis/per-run.csv"
 per_run_csv "$out/realism-all" > "$figs/realism-all/per-run.csv"
 

@@ -23,8 +23,9 @@ swept="$("$wmsim" sweep --scenarios "$scenarios" --variants "$(IFS=,; echo "${va
   --networks good,medium,bad --seeds "$seeds" --duration "$duration" --record samples --out "$out")"
 took=$(( $(date +%s) - start ))
 echo "$swept"
-if grep -q "(0 done before" <<<"$swept"; then echo "$took" > "$out/wall-seconds"; fi
-took="$(cat "$out/wall-seconds" 2>/dev/null || echo "$took")"
+source "$root/scripts/study-doc.sh"
+kept="$(kept_wall_seconds "$out" "$took" "$swept")"
+took="${kept:-$took}"
 for w in "${worlds[@]}"; do "$wmsim" report "$out" --where "scenario=$w" >/dev/null; done
 
 figs="$root/docs/mismatch"
@@ -49,7 +50,6 @@ done
 } > "$figs/per-run.csv"
 
 doc="$root/docs/mismatch.md"
-source "$root/scripts/study-doc.sh"
 {
   cat <<MD
 

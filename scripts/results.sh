@@ -15,14 +15,14 @@ swept="$("$wmsim" sweep --seeds 20 --record samples --out "$out")"  # every run 
 took=$(( $(date +%s) - start ))
 echo "$swept"
 # The page quotes the wall time of the sweep that made every run; a resumed sweep keeps it.
-if grep -q "(0 done before" <<<"$swept"; then echo "$took" > "$out/wall-seconds"; fi
-took="$(cat "$out/wall-seconds" 2>/dev/null || echo "$took")"
+source "$root/scripts/study-doc.sh"
+kept="$(kept_wall_seconds "$out" "$took" "$swept")"
+took="${kept:-$took}"
 beyond="$(dirname "$out")/beyond"
 bash "$root/scripts/beyond-study.sh" 20 180 "$beyond"
 "$wmsim" report "$out"
 mkdir -p "$root/docs/results"
 cp "$out"/figures/*.png "$root/docs/results/"
-source "$root/scripts/study-doc.sh"
 per_run_csv "$out" > "$root/docs/results/per-run.csv"
 {
   echo "# Results: the thesis experiment reproduced"

@@ -71,3 +71,15 @@ per_run_csv() {
     awk -F, -v c="$cell" -v s="$seed" 'NR > 1 { print c "," $1 "," $2 "," s "," $3 "," $4 "," $5 "," $8 "," $11 }' "$f"
   done | LC_ALL=C sort -t, -k1,1 -k2,2 -k3,3 -k4,4n -k5,5 -k6,6
 }
+
+# kept_wall_seconds OUT TOOK SWEPT: the wall time, in s, of the sweeps that made every run of a
+# study. When each "N runs (...)" line of SWEPT (the sweeps' standard output) says "(0 done
+# before", TOOK (the seconds they took now) is kept as OUT/wall-seconds; prints what is kept there
+# (nothing when the runs were resumed before any was kept).
+kept_wall_seconds() {
+  local out="$1" took="$2" swept="$3"
+  if grep -q " runs (" <<<"$swept" && ! grep " runs (" <<<"$swept" | grep -qv "(0 done before"; then
+    echo "$took" > "$out/wall-seconds"
+  fi
+  cat "$out/wall-seconds" 2>/dev/null || true
+}

@@ -42,24 +42,18 @@ studies=(
 )
 
 start=$(date +%s)
-fresh=1  # every run made now: the wall time is that of the whole study
+swept=""
 for s in "${studies[@]}"; do
   IFS='|' read -r name variant world _ k1 k2 extra <<< "$s"
   args=(--variants "$variant" --networks medium --seeds "$first-$last" --duration "$duration" --grid "$k1" --grid "$k2"
     --record summary --out "$out/$name")
   [[ -n "$extra" ]] && args+=(--set "$extra")
-  swept="$("$wmsim" sweep "$root/scenarios/$world.yaml" "${args[@]}")"
-  grep -q "(0 done before" <<<"$swept" || fresh=0
+  swept+="$("$wmsim" sweep "$root/scenarios/$world.yaml" "${args[@]}")"$'\n'
 done
-took=$(( $(date +%s) - start ))
-if (( fresh )); then echo "$took" > "$out/wall-seconds"; fi
-if [[ -f "$out/wall-seconds" ]]; then
-  wall="$(cat "$out/wall-seconds") s of wall time for all of them"
-else
-  wall="the wall time not recorded (the runs were resumed)"
-fi
-
 source "$root/scripts/study-doc.sh"
+kept="$(kept_wall_seconds "$out" "$(( $(date +%s) - start ))" "$swept")"
+wall="${kept:+$kept s of wall time for all of them}"
+wall="${wall:-the wall time not recorded (the runs were resumed)}"
 mkdir -p "$root/docs/tuning"
 {
   echo "study,$(per_run_csv "$out/${studies[0]%%|*}" | head -1)"
@@ -83,14 +77,18 @@ default_of() {
     }'
 }
 
+# Awk functions shared by the tables: sort a[1..n] in increasing numeric order, and its median.
+awk_median='
+  function isort(a, n,   i, j, t) {
+    for (i = 2; i <= n; i++) { t = a[i]; j = i - 1; while (j > 0 && a[j] + 0 > t + 0) { a[j + 1] = a[j]; j-- } a[j + 1] = t }
+  }
+  function median(a, n) { isort(a, n); return n % 2 ? a[(n + 1) / 2] : (a[n / 2] + a[n / 2 + 1]) / 2 }'
+
 # cell_median NAME KIND QUANTITY CELL: the median over the seeds of the per-run medians in one cell.
 cell_median() {
-  awk -F, -v name="$1" -v kind="$2" -v q="$3" -v cell="$4" '
+  awk -F, -v name="$1" -v kind="$2" -v q="$3" -v cell="$4" "$awk_median"'
     NR > 1 && $1 == name && $2 == cell && $6 == kind && $7 == q { v[++n] = $9 }
-    END {
-      for (i = 2; i <= n; i++) { t = v[i]; j = i - 1; while (j > 0 && v[j] + 0 > t + 0) { v[j + 1] = v[j]; j-- } v[j + 1] = t }
-      if (n) printf "%.6f", n % 2 ? v[(n + 1) / 2] : (v[n / 2] + v[n / 2 + 1]) / 2
-    }' "$root/docs/tuning/per-run.csv"
+    END { if (n) printf "%.6f", median(v, n) }' "$root/docs/tuning/per-run.csv"
 }
 
 # The second quantity shown beside each objective, which a change must not trade away unseen.
@@ -103,44 +101,39 @@ second_of() {
   esac
 }
 
-# grid_table NAME KIND QUANTITY KEY1 KEY2 DEFAULT1 DEFAULT2: the objective at each grid point (the
-# median over seeds of the per-run medians; a row per KEY1 value, a column per KEY2 value), and a
-# last line "BEST1 BEST2 BEST DEFAULT" on file descriptor 3.
+# grid_table NAME KIND QUANTITY KEY1 KEY2 DEFAULT1 DEFAULT2 RESULT: the objective at each grid point
+# (the median over seeds of the per-run medians; a row per KEY1 value, a column per KEY2 value),
+# and "BEST1 BEST2 BEST DEFAULT" written to the file RESULT.
 grid_table() {
-  local name="$1" kind="$2" q="$3" k1="$4" k2="$5"
-  # The cell column is "k1=v1,k2=v2": the per-run medians of each cell, their median.
-  awk -F, -v name="$name" -v kind="$kind" -v q="$q" '
-    NR > 1 && $1 == name && $6 == kind && $7 == q { split($2, c, ";"); print c[1] "," c[2] "," $9 }' "$root/docs/tuning/per-run.csv" |
-    awk -F, -v k1="$k1" -v k2="$k2" -v d1="$6" -v d2="$7" '
-    {
-      v1 = $1; sub("^" k1 "=", "", v1); v2 = $2; sub("^" k2 "=", "", v2)
-      key = v1 SUBSEP v2; vals[key] = vals[key] " " $3; seen1[v1] = 1; seen2[v2] = 1
-    }
-    function med(s,   a, n, i, j, t) {
-      n = split(s, a, " ")
-      for (i = 2; i <= n; i++) { t = a[i]; j = i - 1; while (j > 0 && a[j] + 0 > t + 0) { a[j + 1] = a[j]; j-- } a[j + 1] = t }
-      return n % 2 ? a[(n + 1) / 2] : (a[n / 2] + a[n / 2 + 1]) / 2
+  # The cell column is "k1=v1;k2=v2".
+  awk -F, -v name="$1" -v kind="$2" -v q="$3" -v k1="$4" -v k2="$5" -v d1="$6" -v d2="$7" -v result="$8" \
+    "$awk_median"'
+    NR > 1 && $1 == name && $6 == kind && $7 == q {
+      split($2, c, ";"); v1 = c[1]; sub("^" k1 "=", "", v1); v2 = c[2]; sub("^" k2 "=", "", v2)
+      key = v1 SUBSEP v2; count[key]++; vals[key, count[key]] = $9; seen1[v1] = 1; seen2[v2] = 1
     }
     END {
       n1 = 0; for (v in seen1) l1[++n1] = v; n2 = 0; for (v in seen2) l2[++n2] = v
-      for (i = 2; i <= n1; i++) { t = l1[i]; j = i - 1; while (j > 0 && l1[j] + 0 > t + 0) { l1[j + 1] = l1[j]; j-- } l1[j + 1] = t }
-      for (i = 2; i <= n2; i++) { t = l2[i]; j = i - 1; while (j > 0 && l2[j] + 0 > t + 0) { l2[j + 1] = l2[j]; j-- } l2[j + 1] = t }
+      isort(l1, n1); isort(l2, n2)
       printf "| %s \\ %s |", k1, k2; for (j = 1; j <= n2; j++) printf " %s |", l2[j]; print ""
       printf "|---|"; for (j = 1; j <= n2; j++) printf "--:|"; print ""
       best = ""; bv = 0
       for (i = 1; i <= n1; i++) {
         printf "| %s |", l1[i]
         for (j = 1; j <= n2; j++) {
-          m = med(vals[l1[i] SUBSEP l2[j]])
-          mark = (l1[i] + 0 == d1 + 0 && l2[j] + 0 == d2 + 0) ? "**" : ""
+          key = l1[i] SUBSEP l2[j]; n = count[key]
+          delete a; for (k = 1; k <= n; k++) a[k] = vals[key, k]
+          m = median(a, n)
+          is_default = l1[i] + 0 == d1 + 0 && l2[j] + 0 == d2 + 0
+          mark = is_default ? "**" : ""
           printf " %s%.4f%s |", mark, m, mark
           if (best == "" || m < bv) { best = l1[i] " " l2[j]; bv = m }
-          if (l1[i] + 0 == d1 + 0 && l2[j] + 0 == d2 + 0) dv = m
+          if (is_default) dv = m
         }
         print ""
       }
-      printf "%s %.6f %.6f\n", best, bv, dv > "/dev/fd/3"
-    }'
+      printf "%s %.6f %.6f\n", best, bv, dv > result
+    }' "$root/docs/tuning/per-run.csv"
 }
 
 {
@@ -168,11 +161,9 @@ MD
     v2="$(default_of "$world" "$variant" "${k2%%=*}")"
     echo "### ${name} (variant ${variant}, ${world} world${extra:+, $extra}): ${kind} ${q}"
     echo
-    exec 4>&1
-    result="$( { grid_table "$name" "$kind" "$q" "${k1%%=*}" "${k2%%=*}" "$v1" "$v2" 3>&1 1>&4; } )"
-    exec 4>&-
+    grid_table "$name" "$kind" "$q" "${k1%%=*}" "${k2%%=*}" "$v1" "$v2" "$out/best"
     echo
-    read -r b1 b2 bv dv <<< "$result"
+    read -r b1 b2 bv dv < "$out/best"
     second="$(second_of "$target")"
     set -- $second
     s_best="$(cell_median "$name" "$1" "$2" "${k1%%=*}=$b1;${k2%%=*}=$b2")"

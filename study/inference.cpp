@@ -12,16 +12,28 @@ namespace wmsim {
 
 namespace {
 
-// The number of subsets of {1..n} with each sum s = 0..n(n+1)/2: the signed-rank statistic's
-// distribution times 2^n. Doubles hold the counts exactly up to 2^53, beyond n = 50 they are
-// rounded relative to each other only, which the probabilities do not feel.
-std::vector<double> signed_rank_counts(std::size_t n) {
-  const std::size_t top = n * (n + 1) / 2;
+// The number of sign patterns of values with these whole-number weights by the sum of the
+// positive values' weights: the signed-rank statistic's distribution times 2^n (the weights are
+// the ranks, or twice the midranks under ties). Doubles hold the counts exactly up to 2^53;
+// beyond n = 50 they are rounded relative to each other only, which the probabilities do not feel.
+std::vector<double> subset_sum_counts(std::span<const std::size_t> weights) {
+  std::size_t top = 0;
+  for (std::size_t w : weights) top += w;
   std::vector<double> c(top + 1, 0.0);
   c[0] = 1.0;
-  for (std::size_t r = 1; r <= n; ++r)
-    for (std::size_t s = std::min(top, r * (r + 1) / 2); s >= r; --s) c[s] += c[s - r];
+  std::size_t reach = 0;
+  for (std::size_t w : weights) {
+    reach += w;
+    for (std::size_t s = reach; s >= w; --s) c[s] += c[s - w];
+  }
   return c;
+}
+
+// The counts of the untied statistic: weights 1..n.
+std::vector<double> signed_rank_counts(std::size_t n) {
+  std::vector<std::size_t> ranks(n);
+  std::iota(ranks.begin(), ranks.end(), std::size_t{1});
+  return subset_sum_counts(ranks);
 }
 
 // P(T+ <= t) of the signed-rank statistic under the null, exactly.
@@ -107,49 +119,27 @@ double signed_rank_p(std::span<const double> d, double shift, bool less) {
   const std::size_t n = z.size();
   if (n == 0) return 1.0;
   std::sort(z.begin(), z.end());
-  // Midranks; T+ is the sum of the ranks of the positive values.
+  // Midranks, doubled to whole numbers; T+ is the sum of the ranks of the positive values.
+  std::vector<std::size_t> twice;
+  twice.reserve(n);
   double t_plus = 0.0, tie_term = 0.0;
-  bool ties = false;
   for (std::size_t i = 0; i < n;) {
     std::size_t j = i;
     while (j + 1 < n && z[j + 1].first == z[i].first) ++j;
-    const double rank = 0.5 * static_cast<double>(i + j + 2);
     const double t = static_cast<double>(j - i + 1);
-    if (j > i) ties = true;
     tie_term += t * t * t - t;
-    for (std::size_t k = i; k <= j; ++k)
-      if (z[k].second > 0) t_plus += rank;
+    for (std::size_t k = i; k <= j; ++k) {
+      twice.push_back(i + j + 2);
+      if (z[k].second > 0) t_plus += 0.5 * static_cast<double>(i + j + 2);
+    }
     i = j + 1;
   }
   const double total = static_cast<double>(n * (n + 1)) / 2.0;
   // The alternative "below the shift" makes T+ small; "above" makes it large (T- small).
   const double t = less ? t_plus : total - t_plus;
-  if (n <= kExactSignedRankLimit) {
-    if (!ties) return signed_rank_cdf(signed_rank_counts(n), n, t);
-    // With ties, exact conditionally on the midranks: under the null each sign is a fair coin, so
-    // count the sign patterns by the sum of doubled midranks (whole numbers) they give.
-    std::vector<std::size_t> twice;  // 2 x midrank of each value
-    twice.reserve(n);
-    for (std::size_t i = 0; i < n;) {
-      std::size_t j = i;
-      while (j + 1 < n && z[j + 1].first == z[i].first) ++j;
-      for (std::size_t k = i; k <= j; ++k) twice.push_back(i + j + 2);
-      i = j + 1;
-    }
-    std::size_t top = 0;
-    for (std::size_t r : twice) top += r;
-    std::vector<double> c(top + 1, 0.0);
-    c[0] = 1.0;
-    std::size_t reach = 0;
-    for (std::size_t r : twice) {
-      reach += r;
-      for (std::size_t s = reach; s >= r; --s) c[s] += c[s - r];
-    }
-    double below = 0.0;
-    const auto limit = static_cast<std::size_t>(std::llround(2.0 * t));
-    for (std::size_t s = 0; s <= std::min(limit, top); ++s) below += c[s];
-    return std::min(1.0, below / std::ldexp(1.0, static_cast<int>(n)));
-  }
+  // Exact, conditionally on the midranks under ties: under the null each sign is a fair coin, so
+  // the sign patterns are counted by the sum of the doubled midranks they give.
+  if (n <= kExactSignedRankLimit) return signed_rank_cdf(subset_sum_counts(twice), n, 2.0 * t);
   const double nn = static_cast<double>(n);
   const double mean = total / 2.0;
   const double var = nn * (nn + 1.0) * (2.0 * nn + 1.0) / 24.0 - tie_term / 48.0;

@@ -54,6 +54,11 @@ struct MarginTests {
   double lower = 1, higher = 1;             ///< H0 delta >= -m, H0 delta <= m
   double above_lower = 1, below_upper = 1;  ///< H0 delta <= -m, H0 delta >= m (equivalence)
   double equivalence() const { return above_lower > below_upper ? above_lower : below_upper; }
+  // The direction, two-sided: twice the smaller of lower and higher, at most 1.
+  double direction() const {
+    const double p = lower < higher ? lower : higher;
+    return 2 * p < 1 ? 2 * p : 1;
+  }
 };
 // With the signed-rank test (exact up to 200 nonzero differences, ties included).
 MarginTests margin_tests(std::span<const double> d, double margin);

@@ -147,8 +147,6 @@ CheckResult judge(const FindingCheck& c, const SweepStats& st, const ReportOptio
   r.margin = opt.margin * std::abs(r.a_median);
   r.effect = paired_effect(r.paired, 1.0 - opt.alpha);
   r.tests = margin_tests(r.paired, r.margin);
-  r.p_direction = std::min(1.0, 2.0 * std::min(r.tests.lower, r.tests.higher));
-  r.p_equivalence = r.tests.equivalence();
   return r;
 }
 
@@ -193,8 +191,8 @@ void decide_family(std::vector<FindingResult>& results, const ReportOptions& opt
   }
   std::vector<double> p;
   for (const CheckResult* c : distinct) {
-    p.push_back(c->p_direction);
-    p.push_back(c->p_equivalence);
+    p.push_back(c->tests.direction());
+    p.push_back(c->tests.equivalence());
   }
   const std::vector<double> adjusted = holm_adjust(p);
   for (std::size_t k = 0; k < distinct.size(); ++k) {
@@ -375,9 +373,9 @@ void write_finding(std::ostream& md, const FindingResult& fr, const std::string&
         md << "too few seeds";
       }
       const double rel = r.a_median != 0 ? 100.0 * r.effect.hodges_lehmann / r.a_median : std::nan("");
-      md << " | " << fmt(rel, "%+.1f") << " % | " << fmt(r.margin) << " | " << fmt_p(r.p_direction) << " / "
-         << fmt_p(r.p_equivalence) << " | " << fmt_p(r.holm_direction) << " / " << fmt_p(r.holm_equivalence) << " | "
-         << enum_name(r.decision) << " | ";
+      md << " | " << fmt(rel, "%+.1f") << " % | " << fmt(r.margin) << " | " << fmt_p(r.tests.direction()) << " / "
+         << fmt_p(r.tests.equivalence()) << " | " << fmt_p(r.holm_direction) << " / " << fmt_p(r.holm_equivalence)
+         << " | " << enum_name(r.decision) << " | ";
     }
     md << verdict_name(r.verdict);
     if (!r.same_as.empty()) md << " (the numbers of " << r.same_as << ": counted once)";
@@ -499,11 +497,7 @@ void write_consistency(std::ostream& md, const std::string& dir, const SweepInde
       for (const NeesTable& run : st.nees_runs.at({variant, network}))
         if (run[k].n) per_run.push_back(run[k].sum / static_cast<double>(run[k].n));
       const Interval iv = per_run.empty() ? Interval{} : sign_test_median_interval(per_run, 1.0 - options.alpha);
-      double mean_over_runs = std::nan("");
-      if (!per_run.empty()) {
-        mean_over_runs = 0;
-        for (double x : per_run) mean_over_runs += x / static_cast<double>(per_run.size());
-      }
+      const Summary over_runs = summarize(per_run);  // NaN median and mean without runs
       std::string verdict = "–";
       if (iv.valid)
         verdict = iv.lo > dof ? "over" : iv.hi < dof ? "under" : "consistent";
@@ -511,12 +505,12 @@ void write_consistency(std::ostream& md, const std::string& dir, const SweepInde
         verdict = "too few runs";
       md << "| " << variant << " | " << network << " | " << target_kind_name(nees_kind(t)) << " "
          << quantity_name(nees_quantity(t)) << " | " << dof << " | " << per_run.size() << " | " << s.n << " | "
-         << fmt(per_run.empty() ? std::nan("") : median(per_run), "%.3g") << " | ";
+         << fmt(over_runs.median, "%.3g") << " | ";
       if (iv.valid)
         md << "[" << fmt(iv.lo, "%.3g") << ", " << fmt(iv.hi, "%.3g") << "]";
       else
         md << "–";
-      md << " | " << fmt(mean_over_runs, "%.3g") << " | " << verdict << " | "
+      md << " | " << fmt(over_runs.mean, "%.3g") << " | " << verdict << " | "
          << fmt(s.n ? static_cast<double>(s.inside) / static_cast<double>(s.n) : std::nan(""), "%.3f") << " | "
          << s.singular << " |\n";
     }

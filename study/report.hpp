@@ -122,8 +122,7 @@ struct CheckResult {
   PairedEffect effect;             ///< of `paired`, at 1 - alpha
   double a_median = std::nan("");  ///< median of A's per-run medians: the relative effect's base
   double margin = 0;               ///< the margin's absolute value
-  MarginTests tests;               ///< one-sided p-values, not adjusted
-  double p_direction = 1, p_equivalence = 1;        ///< before the family's adjustment
+  MarginTests tests;               ///< p-values before the family's adjustment
   double holm_direction = 1, holm_equivalence = 1;  ///< Holm-adjusted within the family
   // The network of an earlier check of the family with the same variants, statistic and paired
   // differences: this check is counted once, as that one (empty: it counts itself).

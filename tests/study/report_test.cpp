@@ -96,7 +96,7 @@ TEST(Report, VerdictsFollowTheRule) {
   EXPECT_EQ(f1.checks[0].paired.size(), 12u);
   EXPECT_LT(f1.checks[0].effect.hl_interval.hi, -f1.checks[0].margin);
   EXPECT_LT(f1.checks[0].holm_direction, 0.05);
-  EXPECT_GE(f1.checks[0].holm_direction, f1.checks[0].p_direction);  // adjusted never below the raw p
+  EXPECT_GE(f1.checks[0].holm_direction, f1.checks[0].tests.direction());  // adjusted never below the raw p
   EXPECT_LT(f1.checks[0].pooled_b.median, 0.2 * f1.checks[0].pooled_a.median);
   // P's pose is 10x better: the relative effect is about -90 % of A's median.
   EXPECT_NEAR(f1.checks[0].effect.hodges_lehmann / f1.checks[0].a_median, -0.9, 0.02);
@@ -129,7 +129,7 @@ TEST(Report, TooFewSeedsForTheFamilyDecideNothing) {
   for (const auto& c : finding(results, 1).checks) {
     EXPECT_EQ(c.decision, Decision::inconclusive);
     EXPECT_EQ(c.verdict, Verdict::inconclusive);
-    EXPECT_GT(c.p_direction, 0.05);
+    EXPECT_GT(c.tests.direction(), 0.05);
   }
 }
 
