@@ -59,7 +59,7 @@ commands:
       SIZE (default half the physical memory) or more CPU than H hours (default 24) is refused
   sweep [SCENARIO | --scenarios A.yaml,B.yaml] [--variants O,P,...] [--networks good,medium,bad]
       [--seeds K|FIRST-LAST] [--grid KEY=V1,V2,...]... [--vary KEY=V1,V2,...]...
-      [--design lhs:N --range KEY=LO:HI... [--design-seed S]] [--duration S]
+      [--design lhs:N [--range KEY=LO:HI|A,B,...]... [--design-seed S]] [--duration S]
       [--set key.path=value]... [--jobs N] [--record LEVEL] [--max-memory SIZE] [--max-hours H]
       [--plugin PATH.so]... [--plugin-budget S] [--reuse-stale] --out DIR
       [--shard K/N | --collect | --slurm [--slurm-tasks N] [--slurm-option ARG]...]
@@ -70,7 +70,8 @@ commands:
       column per axis);
       --vary instead of --grid: one key at a time, the others at the scenario's values (a baseline
       cell and one cell per other value: DIR/runs/baseline/, DIR/runs/KEY=VALUE/);
-      --design lhs:N instead: N points of a Latin hypercube over the --range keys, one cell each;
+      --design lhs:N instead: N points of a Latin hypercube over the --range keys (a range of
+      numbers, or levels shared out evenly), one cell each;
       --shard K/N runs only the K-th of N slices, --collect pools the shards' runs (or says which
       are missing), --slurm submits the shards as a Slurm array job and a collect job
   sweep DIR --status
@@ -282,40 +283,6 @@ double parse_max_memory(const Args& a) {
   return default_memory_limit();
 }
 
-// The values of --grid KEY=V1,V2,...: split at the commas outside brackets, braces and quotes,
-// so a value may be a YAML list or a quoted text.
-std::vector<std::string> split_values(const std::string& option, const std::string& text) {
-  std::vector<std::string> out;
-  std::string cur;
-  int depth = 0;
-  char quote = 0;
-  const auto trimmed = [](const std::string& s) {
-    const auto b = s.find_first_not_of(" \t"), e = s.find_last_not_of(" \t");
-    return b == std::string::npos ? std::string() : s.substr(b, e - b + 1);
-  };
-  for (char c : text) {
-    if (quote) {
-      if (c == quote) quote = 0;
-    } else if ((c == '"' || c == '\'') && trimmed(cur).empty()) {
-      quote = c;  // a quoted YAML scalar (a quote inside a plain one, as in o'neil, is a letter)
-    } else if (c == '[' || c == '{') {
-      ++depth;
-    } else if ((c == ']' || c == '}') && depth > 0) {
-      --depth;
-    } else if (c == ',' && depth == 0) {
-      out.push_back(trimmed(cur));
-      cur.clear();
-      continue;
-    }
-    cur += c;
-  }
-  out.push_back(trimmed(cur));
-  for (const auto& v : out) {
-    if (v.empty()) throw InputError(option + ": an empty value in the list");
-  }
-  return out;
-}
-
 // The most runs one sweep plans (their jobs are held in memory, each a few hundred bytes).
 
 int sweep_status_command(const Args& a) {
@@ -461,7 +428,7 @@ SweepPlan make_plan(const Args& a, const std::string& out, double max_memory, un
     if (eq == std::string::npos || eq == 0 || eq + 1 == text.size()) {
       throw InputError(axis_option + " " + text + ": expected KEY=V1,V2,... (KEY a scenario key path as for --set)");
     }
-    r.axes.push_back({text.substr(0, eq), split_values(axis_option + " " + text, text.substr(eq + 1)), text});
+    r.axes.push_back({text.substr(0, eq), split_axis_values(axis_option + " " + text, text.substr(eq + 1)), text});
   }
   if (auto design = single(a, "--design"))
     r.design = parse_design(a, *design);

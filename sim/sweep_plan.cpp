@@ -103,6 +103,38 @@ void check_baseline(const SweepGrid& grid, const Scenario& s, const std::string&
 
 }  // namespace
 
+std::vector<std::string> split_axis_values(const std::string& option, const std::string& text) {
+  std::vector<std::string> out;
+  std::string cur;
+  int depth = 0;
+  char quote = 0;
+  const auto trimmed = [](const std::string& s) {
+    const auto b = s.find_first_not_of(" \t"), e = s.find_last_not_of(" \t");
+    return b == std::string::npos ? std::string() : s.substr(b, e - b + 1);
+  };
+  for (char c : text) {
+    if (quote) {
+      if (c == quote) quote = 0;
+    } else if ((c == '"' || c == '\'') && trimmed(cur).empty()) {
+      quote = c;  // a quoted YAML scalar (a quote inside a plain one, as in o'neil, is a letter)
+    } else if (c == '[' || c == '{') {
+      ++depth;
+    } else if ((c == ']' || c == '}') && depth > 0) {
+      --depth;
+    } else if (c == ',' && depth == 0) {
+      out.push_back(trimmed(cur));
+      cur.clear();
+      continue;
+    }
+    cur += c;
+  }
+  out.push_back(trimmed(cur));
+  for (const auto& v : out) {
+    if (v.empty()) throw InputError(option + ": an empty value in the list");
+  }
+  return out;
+}
+
 SweepDesignRequest design_request(const std::string& text, const std::vector<std::string>& range_texts,
                                   std::uint64_t seed, const SweepOptionNames& names) {
   SweepDesignRequest d;
@@ -121,8 +153,20 @@ SweepDesignRequest design_request(const std::string& text, const std::vector<std
   for (const std::string& r : range_texts) {
     const auto eq = r.find('='), colon = r.rfind(':');
     const auto bad = [&](const std::string& why) {
-      return InputError(names.range + " " + r + ": " + why + "; expected KEY=LO:HI (two numbers, LO below HI)");
+      return InputError(names.range + " " + r + ": " + why +
+                        "; expected KEY=LO:HI (two numbers, LO below HI) or KEY=A,B,... (two levels or more)");
     };
+    if (eq != std::string::npos && eq > 0 && r.find(',', eq) != std::string::npos) {
+      // Levels: split at the commas outside brackets, as an axis's values are.
+      DesignRange range{r.substr(0, eq), 0, 1, false, split_axis_values(names.range + " " + r, r.substr(eq + 1))};
+      std::set<std::string> seen;
+      for (const std::string& level : range.levels) {
+        if (!seen.insert(level).second) throw bad("the level '" + level + "' is given twice");
+      }
+      d.ranges.push_back(range);
+      d.range_texts.push_back(r);
+      continue;
+    }
     if (eq == std::string::npos || eq == 0 || colon == std::string::npos || colon < eq) throw bad("not KEY=LO:HI");
     const std::string lo = r.substr(eq + 1, colon - eq - 1), hi = r.substr(colon + 1);
     const auto number = [&](const std::string& s) {
@@ -133,7 +177,7 @@ SweepDesignRequest design_request(const std::string& text, const std::vector<std
       }
       return x;
     };
-    DesignRange range{r.substr(0, eq), number(lo), number(hi)};
+    DesignRange range{r.substr(0, eq), number(lo), number(hi), false, {}};
     if (!(range.lo < range.hi)) throw bad(lo + " is not below " + hi);
     d.ranges.push_back(range);
     d.range_texts.push_back(r);
@@ -185,6 +229,10 @@ SweepPlan plan_sweep(const SweepRequest& r, const std::string& out) {
         return std::string(buf, std::to_chars(buf, buf + sizeof buf, x).ptr);
       };
       Scenario s = worlds[0];
+      if (!g.levels.empty()) {
+        for (const std::string& level : g.levels) apply_option(s, option, g.key, level);  // each, or its error
+        continue;
+      }
       apply_option(s, option, g.key, text(g.lo));  // the key and both ends, or the key's own error
       apply_option(s, option, g.key, text(g.hi));
       try {

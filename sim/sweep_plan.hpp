@@ -64,8 +64,13 @@ struct SweepPlan {
   Scenario scenario_of(const SweepJob& j) const;
 };
 
-// A design from its text ("lhs:N"), its ranges ("KEY=LO:HI" each) and its seed; InputError naming
-// the option as the caller spells it for a design or range it cannot read.
+// The values of --grid KEY=V1,V2,... (and a design's levels): split at the commas outside
+// brackets, braces and quotes, so a value may be a YAML list or a quoted text; an empty value is an
+// InputError naming `option`.
+std::vector<std::string> split_axis_values(const std::string& option, const std::string& text);
+
+// A design from its text ("lhs:N"), its ranges ("KEY=LO:HI" or levels "KEY=A,B,..." each) and its seed; InputError
+// naming the option as the caller spells it for a design or range it cannot read.
 SweepDesignRequest design_request(const std::string& text, const std::vector<std::string>& ranges, std::uint64_t seed,
                                   const SweepOptionNames& names);
 

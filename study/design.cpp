@@ -1,5 +1,6 @@
 #include "study/design.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <numeric>
@@ -29,6 +30,15 @@ std::vector<std::vector<std::string>> latin_hypercube_values(const std::vector<D
   std::vector<std::vector<std::string>> values(ranges.size(), std::vector<std::string>(n));
   for (std::size_t j = 0; j < ranges.size(); ++j) {
     const DesignRange& r = ranges[j];
+    if (!r.levels.empty()) {
+      // Stratum k of n takes level floor(k L / n): the levels in order, as evenly as n allows.
+      const std::size_t L = r.levels.size();
+      for (std::size_t i = 0; i < n; ++i) {
+        const auto k = std::min(n - 1, static_cast<std::size_t>(unit[i][j] * static_cast<double>(n)));
+        values[j][i] = r.levels[k * L / n];
+      }
+      continue;
+    }
     std::vector<double> x(n);
     for (std::size_t i = 0; i < n; ++i) {
       x[i] = r.lo + unit[i][j] * (r.hi - r.lo);

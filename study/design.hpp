@@ -17,10 +17,14 @@ namespace wmsim {
 std::vector<std::vector<double>> latin_hypercube(std::size_t n, std::size_t dims, std::uint64_t seed);
 
 // One key's range of a design: lo to hi; with `integer`, the values are rounded to whole numbers.
+// With `levels` (a key that takes words, or a few chosen values: `--range KEY=A,B,C`), lo and hi
+// are unused and the n strata are shared out among the levels in order, each level taking
+// n / levels.size() of them, rounded down or up.
 struct DesignRange {
   std::string key;
   double lo = 0, hi = 1;
   bool integer = false;
+  std::vector<std::string> levels;
 };
 
 // The design's values of each range, as the text an axis holds: six significant digits, more

@@ -321,6 +321,18 @@ TEST(Cli, ASweepOverASpaceFillingDesignRunsOneCellPerPoint) {
   EXPECT_EQ(slurp(d / "b" / "sweep.yaml"), yaml);
   ASSERT_EQ(test::wmsim(design + (d / "c").string() + " --design-seed 2").status, 0);
   EXPECT_NE(slurp(d / "c" / "sweep.yaml"), yaml);
+  // A key of words takes levels, shared out evenly: two points each of four.
+  const auto levels = test::wmsim(
+      "sweep --design lhs:4 --range network.links=shared,per_link --range sensors.vision.range=2:6 --variants O "
+      "--networks good --seeds 1 --duration 1 --out " +
+      (d / "levels").string());
+  ASSERT_EQ(levels.status, 0) << levels.err;
+  std::map<std::string, int> links;
+  for (const auto& e : fs::directory_iterator(d / "levels" / "runs")) {
+    const std::string c = e.path().filename().string();
+    ++links[c.substr(0, c.find(','))];
+  }
+  EXPECT_EQ(links, (std::map<std::string, int>{{"network.links=per_link", 2}, {"network.links=shared", 2}}));
   struct Bad {
     std::string args, expect;
   };
@@ -329,7 +341,10 @@ TEST(Cli, ASweepOverASpaceFillingDesignRunsOneCellPerPoint) {
                        Bad{"--design lhs:4 --range sensors.vision.range=6:2", "6 is not below 2"},
                        Bad{"--range sensors.vision.range=2:6", "--range and --design-seed go with --design lhs:N"},
                        Bad{"--design lhs:4 --range sensors.vision.range=2:6 --grid sensors.compass.sigma=0.1,0.2",
-                           "cannot be combined with --grid or --vary"}}) {
+                           "cannot be combined with --grid or --vary"},
+                       Bad{"--design lhs:4 --range network.links=shared,shared", "the level 'shared' is given twice"},
+                       Bad{"--design lhs:4 --range network.links=shared,", "an empty value"},
+                       Bad{"--design lhs:4 --range network.links=shared,sometimes", "sometimes"}}) {
     const auto e = test::wmsim("sweep " + b.args + " --variants O --networks good --seeds 1 --duration 1 --out " +
                                (d / "bad").string());
     EXPECT_EQ(e.status, 2) << b.args;

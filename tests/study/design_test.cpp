@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <map>
+#include <string>
 #include <set>
 
 namespace wmsim {
@@ -35,7 +37,7 @@ TEST(Design, ADesignIsAPureFunctionOfItsSeed) {
 }
 
 TEST(Design, ValuesSpanTheirRangesAsShortTextWholeNumbersWhereAsked) {
-  const std::vector<DesignRange> ranges = {{"a.real", 2.0, 6.0, false}, {"b.count", 50.0, 400.0, true}};
+  const std::vector<DesignRange> ranges = {{"a.real", 2.0, 6.0, false, {}}, {"b.count", 50.0, 400.0, true, {}}};
   const auto v = latin_hypercube_values(ranges, 20, 3);
   ASSERT_EQ(v.size(), 2u);
   std::set<std::string> reals;
@@ -51,8 +53,37 @@ TEST(Design, ValuesSpanTheirRangesAsShortTextWholeNumbersWhereAsked) {
   }
   EXPECT_EQ(reals.size(), 20u);
   // A range so narrow that six digits would merge points gets the digits it needs.
-  const auto narrow = latin_hypercube_values({{"c", 1000000.0, 1000000.5, false}}, 10, 1);
+  const auto narrow = latin_hypercube_values({{"c", 1000000.0, 1000000.5, false, {}}}, 10, 1);
   EXPECT_EQ(std::set<std::string>(narrow[0].begin(), narrow[0].end()).size(), 10u);
+}
+
+TEST(Design, LevelsShareTheStrataOutEvenlyAndAreMatchedWithTheOtherKeys) {
+  const std::vector<DesignRange> ranges = {{"links", 0, 1, false, {"shared", "per_link"}},
+                                           {"mode", 0, 1, false, {"a", "b", "c"}},
+                                           {"x", 0.0, 1.0, false, {}}};
+  for (std::size_t n : {2u, 7u, 8u, 30u}) {
+    const auto v = latin_hypercube_values(ranges, n, 4);
+    for (std::size_t j = 0; j < 2; ++j) {
+      const std::size_t L = ranges[j].levels.size();
+      std::map<std::string, std::size_t> count;
+      for (const auto& level : v[j]) ++count[level];
+      std::size_t total = 0;
+      for (const auto& level : ranges[j].levels) {
+        // n / L points each, rounded down or up; every level present once n >= L.
+        EXPECT_GE(count[level], n / L) << "n " << n << ", level " << level;
+        EXPECT_LE(count[level], (n + L - 1) / L) << "n " << n << ", level " << level;
+        total += count[level];
+      }
+      EXPECT_EQ(total, n) << "a value that is not a level";
+    }
+  }
+  // The same levels with the lower half of x and with the upper half: matched by the permutation,
+  // not in order.
+  const auto v = latin_hypercube_values(ranges, 30, 4);
+  std::size_t shared_low = 0;
+  for (std::size_t i = 0; i < 30; ++i) shared_low += v[0][i] == "shared" && std::stod(v[2][i]) < 0.5;
+  EXPECT_GT(shared_low, 2u);
+  EXPECT_LT(shared_low, 13u);
 }
 
 }  // namespace
