@@ -204,7 +204,9 @@ void check_grid(const SweepGrid& grid, const SweepOptionNames& o) {
   // A grid's runs fit in memory and in a file system: at most kMaxRuns.
   constexpr double kMaxRuns = 1e8;
   double runs = static_cast<double>(grid.variants.size() * grid.networks.size() * grid.seeds.size());
-  if (grid.one_at_a_time()) {
+  if (grid.design_points()) {
+    runs *= static_cast<double>(grid.axes.empty() ? 1 : grid.axes[0].values.size());  // one cell per point
+  } else if (grid.one_at_a_time()) {
     double cells = 1;
     for (const auto& a : grid.axes) cells += static_cast<double>(a.values.size());
     runs *= cells;
@@ -212,7 +214,9 @@ void check_grid(const SweepGrid& grid, const SweepOptionNames& o) {
     for (const auto& a : grid.axes) runs *= static_cast<double>(std::max<std::size_t>(a.values.size(), 1));
   }
   if (runs > kMaxRuns) {
-    throw InputError("sweep: the grid has " + std::to_string(runs) +
+    char n[32];
+    std::snprintf(n, sizeof n, "%.4g", runs);
+    throw InputError("sweep: the grid has " + std::string(n) +
                      " runs; at most 100 000 000 are allowed (split the study)");
   }
   std::set<std::string> keys;

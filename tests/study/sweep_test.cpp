@@ -213,6 +213,19 @@ TEST(SweepGrid, BadGridsAreInputErrors) {
   EXPECT_THROW(check_grid(g), InputError);
 }
 
+TEST(SweepGrid, ADesignOfPointsCountsOneCellPerPointHoweverManyKeys) {
+  // Ten keys of 30 points: 30 cells, not 30^10.
+  SweepGrid g{{"S"}, {"good"}, {1, 2}, {}, {}, "lhs:30, design seed 1"};
+  for (int k = 0; k < 10; ++k) {
+    GridAxis a{"key" + std::to_string(k), {}};
+    for (int i = 0; i < 30; ++i) a.values.push_back(std::to_string(k == 0 ? i : (i * 7 + k) % 30));
+    g.axes.push_back(a);
+  }
+  EXPECT_NO_THROW(check_grid(g));
+  EXPECT_EQ(g.cells(), 30u);
+  EXPECT_EQ(g.runs(), 60u);
+}
+
 TEST(SweepGrid, TheDefinitionFileRoundTripsAndNamesTheLineOfAnError) {
   const auto dir = fresh_dir("sweep_yaml");
   const SweepGrid g = two_axis_grid();
