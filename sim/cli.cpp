@@ -83,10 +83,12 @@ commands:
   report DIR [--where KEY=VALUE]... [--robustness DIR2]... [--baseline V] [--margin F] [--alpha A]
       DIR/report.md (report-SLICE.md): the sweep's tables, the nine comparisons' figures, the
       thesis's findings checked; for a --vary sweep (or with --robustness and such sweeps,
-      pooled), how each verdict holds as each varied key moves; --baseline V: every other variant
-      against V (paired by seed, the same rule) instead of the thesis's findings; the rule's
-      practical margin F (a fraction of A's median, default 0.02) and family-wise error rate A
-      (Holm, default 0.05)
+      pooled), how each verdict holds as each varied key moves; for a --design sweep (and the
+      --robustness sweeps of its design, pooled), every finding at every point, the false
+      discovery rate held over all (Benjamini-Hochberg), and DIR/worlds.csv; --baseline V: every
+      other variant against V (paired by seed, the same rule) instead of the thesis's findings;
+      the rule's practical margin F (a fraction of A's median, default 0.02) and error rate A
+      (family-wise by Holm; over a design, the false discovery rate; default 0.05)
   plot DIR --x KEY [--variants A,B,...] [--target ball] [--quantity position] [--where KEY=VALUE]...
       each variant's median and quartile band against the axis KEY, one panel per network:
       DIR/figures/sensitivity-KEY-TARGET-QUANTITY[-WHERE].png and .csv

@@ -148,16 +148,39 @@ double signed_rank_p(std::span<const double> d, double shift, bool less) {
   return boost::math::cdf(normal, (t - mean + 0.5) / std::sqrt(var));  // continuity-corrected
 }
 
-std::vector<double> holm_adjust(std::span<const double> p) {
-  const std::size_t m = p.size();
-  std::vector<std::size_t> order(m);
+namespace {
+
+// The indices of p from its smallest value to its largest (ties in the order given).
+std::vector<std::size_t> ascending_order(std::span<const double> p) {
+  std::vector<std::size_t> order(p.size());
   std::iota(order.begin(), order.end(), std::size_t{0});
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return p[a] < p[b]; });
+  return order;
+}
+
+}  // namespace
+
+std::vector<double> holm_adjust(std::span<const double> p) {
+  const std::size_t m = p.size();
+  const std::vector<std::size_t> order = ascending_order(p);
   std::vector<double> out(m);
   double running = 0.0;
   for (std::size_t r = 0; r < m; ++r) {
     const double adjusted = std::min(1.0, static_cast<double>(m - r) * p[order[r]]);
     running = std::max(running, adjusted);  // step-down: never below an earlier, smaller p's
+    out[order[r]] = running;
+  }
+  return out;
+}
+
+std::vector<double> benjamini_hochberg_adjust(std::span<const double> p) {
+  const std::size_t m = p.size();
+  const std::vector<std::size_t> order = ascending_order(p);
+  std::vector<double> out(m);
+  double running = 1.0;
+  for (std::size_t r = m; r-- > 0;) {
+    const double adjusted = static_cast<double>(m) * p[order[r]] / static_cast<double>(r + 1);
+    running = std::min(running, adjusted);  // step-up: never above a later, larger p's
     out[order[r]] = running;
   }
   return out;

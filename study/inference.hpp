@@ -43,7 +43,14 @@ double sign_test_p(std::span<const double> d, double shift, bool less);
 double signed_rank_p(std::span<const double> d, double shift, bool less);
 
 // Holm's step-down adjustment: the adjusted p-values, in the order given, each at most 1.
+// Rejecting where the adjusted p is below alpha holds the family-wise error rate at alpha.
 std::vector<double> holm_adjust(std::span<const double> p);
+// Benjamini and Hochberg's (1995) step-up adjustment: the i-th smallest p of m becomes
+// min over j >= i of m p_(j) / j, at most 1, in the order given. Rejecting where it is below alpha
+// holds the false discovery rate (the expected share of false claims among the claims made) at
+// alpha for independent or positively dependent p-values; for the many evaluations of a design,
+// where the family-wise rate would leave almost no power.
+std::vector<double> benjamini_hochberg_adjust(std::span<const double> p);
 
 enum class Decision { lower, higher, equivalent, inconclusive };
 WMSIM_ENUM_NAMES(Decision, "lower", "higher", "equivalent", "inconclusive");

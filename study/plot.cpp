@@ -910,4 +910,73 @@ void write_narrowing_figure(const NarrowingFigure& fig, const std::string& png_p
   draw_with_gnuplot(tmp, gp.str(), png_path, options);
 }
 
+void write_worlds_figure(const WorldsFigure& fig, const std::string& png_path, const PlotOptions& options) {
+  const std::size_t points = fig.effect_pct.size();
+  if (fig.panels.empty() || points == 0 || fig.verdicts.size() != points)
+    throw std::runtime_error("a worlds figure needs panels and one verdict per point: " + png_path);
+  for (const WorldsPanel& p : fig.panels)
+    if (p.x.size() != points) throw std::runtime_error("a worlds panel needs one value per point: " + png_path);
+  // One data file per verdict; a row per point: the effect, then each panel's x.
+  constexpr const char* kVerdicts[] = {"agrees", "differs", "inconclusive", "not run"};
+  constexpr const char* kStyle[] = {"pt 7 ps 1.1 lc rgb \"#55A868\"", "pt 2 ps 1.3 lw 2 lc rgb \"#C44E52\"",
+                                    "pt 6 ps 1.1 lc rgb \"#888888\"", "pt 1 ps 1 lc rgb \"#BBBBBB\""};
+  TempDir tmp;
+  double lo = -fig.margin_pct, hi = fig.margin_pct;
+  std::vector<bool> any(std::size(kVerdicts), false);
+  for (std::size_t v = 0; v < std::size(kVerdicts); ++v) {
+    std::ofstream out(tmp.path() / ("verdict-" + std::to_string(v) + ".dat"));
+    for (std::size_t i = 0; i < points; ++i) {
+      if (fig.verdicts[i] != kVerdicts[v] || !std::isfinite(fig.effect_pct[i])) continue;
+      out << num(fig.effect_pct[i]);
+      for (const WorldsPanel& p : fig.panels) out << ' ' << num(p.x[i]);
+      out << '\n';
+      lo = std::min(lo, fig.effect_pct[i]);
+      hi = std::max(hi, fig.effect_pct[i]);
+      any[v] = true;
+    }
+    if (!out) throw std::runtime_error("cannot write the figure's data in " + tmp.path().string());
+  }
+  const double pad = 0.08 * (hi - lo) + 1e-9;
+  const std::size_t n = fig.panels.size(), cols = std::min<std::size_t>(n, 5), rows = (n + cols - 1) / cols;
+  std::ostringstream gp;
+  gp << "set terminal pngcairo size " << options.width_px << "," << 120 + 330 * rows
+     << " font \"DejaVu Sans,10\" noenhanced\n";
+  gp << "set output " << single_quoted(png_path + ".partial") << "\n";
+  gp << "set encoding utf8\nset grid ytics lc rgb \"#dddddd\" lw 1\nset border 3 lc rgb \"#555555\"\nset tics "
+        "nomirror\n";
+  gp << "set yrange [" << num(lo - pad) << ":" << num(hi + pad) << "]\n";
+  gp << "set multiplot layout " << rows << "," << cols << " title " << double_quoted(fig.title)
+     << " font \",12\" margins 0.05,0.99,0.1,0.84 spacing 0.04,0.16\n";
+  for (std::size_t k = 0; k < n; ++k) {
+    const WorldsPanel& p = fig.panels[k];
+    gp << "set title " << double_quoted(p.key) << " font \",10\"\n";
+    gp << (k % cols == 0 ? "set ylabel " + double_quoted(fig.y_label) + "\n" : std::string("unset ylabel\n"));
+    if (!p.levels.empty()) {
+      gp << "set xrange [-0.5:" << num(static_cast<double>(p.levels.size()) - 0.5) << "]\nset xtics (";
+      for (std::size_t l = 0; l < p.levels.size(); ++l) {
+        std::string label = p.levels[l];
+        if (label.size() > 12) label = "level " + std::to_string(l + 1);  // a YAML list: too long to print
+        gp << (l ? ", " : "") << double_quoted(label) << " " << l;
+      }
+      gp << ")\n";
+    } else {
+      gp << "set xrange [*:*]\nset xtics autofreq\n";
+    }
+    gp << "set object 1 rect from graph 0, first " << num(-fig.margin_pct) << " to graph 1, first "
+       << num(fig.margin_pct) << " behind fc rgb \"#eeeeee\" fs solid noborder\n";
+    gp << (k == 0 ? "set key at screen 0.5,0.905 center center horizontal maxrows 1 samplen 1.5 width 2\n"
+                  : "unset key\n");
+    std::vector<std::string> clauses;
+    for (std::size_t v = 0; v < std::size(kVerdicts); ++v) {
+      if (!any[v]) continue;
+      const std::string src = single_quoted((tmp.path() / ("verdict-" + std::to_string(v) + ".dat")).string());
+      clauses.push_back(src + " using " + std::to_string(k + 2) + ":1 with points " + kStyle[v] + " title " +
+                        double_quoted(std::string("finding ") + kVerdicts[v]));
+    }
+    write_plot(gp, clauses);
+  }
+  gp << "unset multiplot\nset output\n";
+  draw_with_gnuplot(tmp, gp.str(), png_path, options);
+}
+
 }  // namespace wmsim

@@ -157,6 +157,25 @@ struct NarrowingFigure {
 // Draws fig into png_path; throws std::runtime_error when gnuplot cannot be run or fails.
 void write_narrowing_figure(const NarrowingFigure& fig, const std::string& png_path, const PlotOptions& options = {});
 
+// A worlds figure (report.md's "The findings across worlds", study/worlds.hpp): one finding over
+// the points of a design, one panel per key of the design. Along x the key's value at each point
+// (numbers at their values; levels side by side, labelled), along y one check's relative effect
+// at that point, the practical margin shaded; each point is marked by the finding's verdict there.
+struct WorldsPanel {
+  std::string key;
+  std::vector<std::string> levels;  ///< a key of levels: their names (x is then the level's index)
+  std::vector<double> x;            ///< per point
+};
+struct WorldsFigure {
+  std::string title, y_label;
+  double margin_pct = 0;
+  std::vector<WorldsPanel> panels;
+  std::vector<double> effect_pct;     ///< per point; NaN: not drawn
+  std::vector<std::string> verdicts;  ///< per point: agrees, differs, inconclusive or not run
+};
+// Draws fig into png_path; throws std::runtime_error when gnuplot cannot be run or fails.
+void write_worlds_figure(const WorldsFigure& fig, const std::string& png_path, const PlotOptions& options = {});
+
 // Draws fig into png_path; throws std::runtime_error when gnuplot cannot be run or fails.
 void write_robustness_figure(const RobustnessFigure& fig, const std::string& png_path, const PlotOptions& options = {});
 

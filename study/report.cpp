@@ -18,6 +18,8 @@
 #include "base/files.hpp"
 #include "eval/consistency.hpp"
 #include "study/robustness.hpp"
+#include "study/text.hpp"
+#include "study/worlds.hpp"
 
 namespace wmsim {
 
@@ -172,51 +174,6 @@ bool same_check(const CheckResult& x, const CheckResult& y) {
          a.reference_network == b.reference_network && x.margin == y.margin && x.paired == y.paired;
 }
 
-// The family's adjustment and every check's decision: Holm over the direction and equivalence
-// hypotheses of the distinct checks, duplicates taking their first's values.
-void decide_family(std::vector<FindingResult>& results, const ReportOptions& opt) {
-  std::vector<CheckResult*> judged, distinct;
-  for (auto& fr : results)
-    for (auto& c : fr.checks)
-      if (c.verdict == Verdict::inconclusive && !c.paired.empty()) judged.push_back(&c);
-  std::vector<CheckResult*> first_of(judged.size(), nullptr);
-  for (std::size_t i = 0; i < judged.size(); ++i) {
-    for (CheckResult* d : distinct) {
-      if (same_check(*d, *judged[i])) {
-        first_of[i] = d;
-        break;
-      }
-    }
-    if (!first_of[i]) distinct.push_back(judged[i]);
-  }
-  std::vector<double> p;
-  for (const CheckResult* c : distinct) {
-    p.push_back(c->tests.direction());
-    p.push_back(c->tests.equivalence());
-  }
-  const std::vector<double> adjusted = holm_adjust(p);
-  for (std::size_t k = 0; k < distinct.size(); ++k) {
-    CheckResult& c = *distinct[k];
-    c.holm_direction = adjusted[2 * k];
-    c.holm_equivalence = adjusted[2 * k + 1];
-    // The direction observed takes the two-sided p (halved, as decide() tests each side at alpha / 2).
-    const bool down = c.tests.lower <= c.tests.higher;
-    c.decision =
-        decide(down ? 0.5 * c.holm_direction : 1.0, down ? 1.0 : 0.5 * c.holm_direction, c.holm_equivalence, opt.alpha);
-    c.verdict = verdict_of(c.check.expect, c.decision);
-  }
-  for (std::size_t i = 0; i < judged.size(); ++i) {
-    if (!first_of[i]) continue;
-    CheckResult& c = *judged[i];
-    const CheckResult& f = *first_of[i];
-    c.holm_direction = f.holm_direction;
-    c.holm_equivalence = f.holm_equivalence;
-    c.decision = f.decision;
-    c.verdict = f.verdict;
-    c.same_as = f.check.network;
-  }
-}
-
 Verdict combine(const std::vector<CheckResult>& checks) {
   bool any_run = false, all_agree = true, any_differs = false;
   for (const auto& c : checks) {
@@ -233,8 +190,61 @@ Verdict combine(const std::vector<CheckResult>& checks) {
   return all_agree ? Verdict::agrees : Verdict::inconclusive;
 }
 
-std::vector<FindingResult> evaluate(const SweepStats& st, const std::vector<Finding>& findings,
-                                    const ReportOptions& opt) {
+// The family's adjustment and every check's decision: `correction` over the direction and
+// equivalence hypotheses of the distinct checks of every group (a check is counted once within its
+// group: one report, or one cell of a design), duplicates taking their first's values; then each
+// finding's verdict.
+void decide_family(const std::vector<std::vector<FindingResult>*>& groups, const ReportOptions& opt,
+                   Correction correction) {
+  std::vector<CheckResult*> judged, distinct;
+  std::vector<CheckResult*> first_of;
+  for (std::vector<FindingResult>* results : groups) {
+    const std::size_t group_start = distinct.size();
+    for (auto& fr : *results) {
+      for (auto& c : fr.checks) {
+        if (c.verdict != Verdict::inconclusive || c.paired.empty()) continue;
+        judged.push_back(&c);
+        CheckResult* first = nullptr;
+        for (std::size_t d = group_start; d < distinct.size() && !first; ++d)
+          if (same_check(*distinct[d], c)) first = distinct[d];
+        first_of.push_back(first);
+        if (!first) distinct.push_back(&c);
+      }
+    }
+  }
+  std::vector<double> p;
+  for (const CheckResult* c : distinct) {
+    p.push_back(c->tests.direction());
+    p.push_back(c->tests.equivalence());
+  }
+  const std::vector<double> adjusted = correction == Correction::holm ? holm_adjust(p) : benjamini_hochberg_adjust(p);
+  for (std::size_t k = 0; k < distinct.size(); ++k) {
+    CheckResult& c = *distinct[k];
+    c.adjusted_direction = adjusted[2 * k];
+    c.adjusted_equivalence = adjusted[2 * k + 1];
+    // The direction observed takes the two-sided p (halved, as decide() tests each side at alpha / 2).
+    const bool down = c.tests.lower <= c.tests.higher;
+    c.decision = decide(down ? 0.5 * c.adjusted_direction : 1.0, down ? 1.0 : 0.5 * c.adjusted_direction,
+                        c.adjusted_equivalence, opt.alpha);
+    c.verdict = verdict_of(c.check.expect, c.decision);
+  }
+  for (std::size_t i = 0; i < judged.size(); ++i) {
+    if (!first_of[i]) continue;
+    CheckResult& c = *judged[i];
+    const CheckResult& f = *first_of[i];
+    c.adjusted_direction = f.adjusted_direction;
+    c.adjusted_equivalence = f.adjusted_equivalence;
+    c.decision = f.decision;
+    c.verdict = f.verdict;
+    c.same_as = f.check.network;
+  }
+  for (std::vector<FindingResult>* results : groups)
+    for (auto& fr : *results) fr.verdict = combine(fr.checks);
+}
+
+// Every check of `findings` judged on `st`, before the family's adjustment.
+std::vector<FindingResult> judge_checks(const SweepStats& st, const std::vector<Finding>& findings,
+                                        const ReportOptions& opt) {
   std::vector<FindingResult> out;
   for (const auto& f : findings) {
     FindingResult fr;
@@ -242,37 +252,20 @@ std::vector<FindingResult> evaluate(const SweepStats& st, const std::vector<Find
     for (const auto& c : f.checks) fr.checks.push_back(judge(c, st, opt));
     out.push_back(std::move(fr));
   }
-  decide_family(out, opt);
-  for (auto& fr : out) fr.verdict = combine(fr.checks);
+  return out;
+}
+
+std::vector<FindingResult> evaluate(const SweepStats& st, const std::vector<Finding>& findings,
+                                    const ReportOptions& opt) {
+  std::vector<FindingResult> out = judge_checks(st, findings, opt);
+  decide_family({&out}, opt, Correction::holm);
   return out;
 }
 
 // ----- markdown ----------------------------------------------------------------------------
 
-std::string fmt(double x, const char* f = "%.4f") {
-  if (!std::isfinite(x)) return "–";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, x);
-  return buf;
-}
-
 std::string stat_name(const Statistic& s) {
   return std::string(target_kind_name(s.kind)) + " " + std::string(quantity_name(s.quantity));
-}
-
-std::string describe_check(const FindingCheck& c) {
-  const std::string s = stat_name(c.statistic);
-  switch (c.expect) {
-    case Expectation::lower:
-      return s + ": " + c.b + " lower than " + c.a;
-    case Expectation::higher:
-      return s + ": " + c.b + " higher than " + c.a;
-    case Expectation::similar:
-      return s + ": " + c.b + " close to " + c.a;
-    case Expectation::gain_shrinks:
-      return s + ": gain of " + c.b + " over " + c.a + " smaller than on " + c.reference_network;
-  }
-  return s;
 }
 
 std::string bold_verdict(Verdict v) { return "**" + std::string(verdict_name(v)) + "**"; }
@@ -374,8 +367,8 @@ void write_finding(std::ostream& md, const FindingResult& fr, const std::string&
       }
       const double rel = r.a_median != 0 ? 100.0 * r.effect.hodges_lehmann / r.a_median : std::nan("");
       md << " | " << fmt(rel, "%+.1f") << " % | " << fmt(r.margin) << " | " << fmt_p(r.tests.direction()) << " / "
-         << fmt_p(r.tests.equivalence()) << " | " << fmt_p(r.holm_direction) << " / " << fmt_p(r.holm_equivalence)
-         << " | " << enum_name(r.decision) << " | ";
+         << fmt_p(r.tests.equivalence()) << " | " << fmt_p(r.adjusted_direction) << " / "
+         << fmt_p(r.adjusted_equivalence) << " | " << enum_name(r.decision) << " | ";
     }
     md << verdict_name(r.verdict);
     if (!r.same_as.empty()) md << " (the numbers of " << r.same_as << ": counted once)";
@@ -810,6 +803,18 @@ const std::vector<Finding>& thesis_findings() {
   return findings;
 }
 
+std::vector<std::vector<FindingResult>> evaluate_cells(const std::vector<SweepIndex>& cells,
+                                                       const std::vector<Finding>& findings,
+                                                       const ReportOptions& options, Correction correction) {
+  std::vector<std::vector<FindingResult>> out;
+  out.reserve(cells.size());
+  for (const SweepIndex& cell : cells) out.push_back(judge_checks(gather(cell), findings, options));
+  std::vector<std::vector<FindingResult>*> groups;
+  for (auto& results : out) groups.push_back(&results);
+  decide_family(groups, options, correction);
+  return out;
+}
+
 std::vector<FindingResult> evaluate_findings(const SweepIndex& index, const ReportOptions& options) {
   return evaluate(gather(index), thesis_findings(), options);
 }
@@ -974,7 +979,7 @@ int fewest_seeds(std::size_t h, double alpha, bool one_sided = false) {
 }  // namespace
 
 void write_protocol(std::ostream& md, const SweepIndex& index, const std::vector<FindingResult>& results,
-                    const ReportOptions& options) {
+                    const ReportOptions& options, Correction correction, std::size_t points) {
   std::set<std::uint64_t> seeds;
   std::size_t fewest = SIZE_MAX, most = 0;
   for (const auto& r : index.runs) seeds.insert(r.seed);
@@ -1010,16 +1015,31 @@ void write_protocol(std::ostream& md, const SweepIndex& index, const std::vector
      << fmt(100.0 * options.margin, "%.3g")
      << " % of A's median on the judged network (`--margin`): a direction (B lower or higher than A by more than "
         "m, two-sided) and equivalence (|δ| < m, two one-sided tests).\n"
-     << "- **Correction:** Holm's step-down over the family's " << fam.hypotheses << " hypotheses (two for each of "
-     << fam.distinct << " distinct checks; " << (fam.checks - fam.distinct)
-     << " checks with the numbers of an earlier one, as own localization on every network, are counted once), "
-        "family-wise error rate "
-     << alpha
-     << " (`--alpha`). With n seeds the smallest two-sided p is 2^(1-n) and the smallest equivalence p 2^-n: a "
-        "family this size decides no direction with fewer than "
-     << fewest_seeds(fam.hypotheses, options.alpha) << " seeds and no equivalence with fewer than "
-     << fewest_seeds(fam.hypotheses, options.alpha, true) << ".\n"
-     << "- **Rule:** \"lower\" or \"higher\" where the adjusted direction p is below " << alpha
+     << "- **Correction:** ";
+  if (correction == Correction::holm) {
+    md << "Holm's step-down over the family's " << fam.hypotheses << " hypotheses (two for each of " << fam.distinct
+       << " distinct checks; " << (fam.checks - fam.distinct)
+       << " checks with the numbers of an earlier one, as own localization on every network, are counted once), "
+          "family-wise error rate "
+       << alpha
+       << " (`--alpha`). With n seeds the smallest two-sided p is 2^(1-n) and the smallest equivalence p 2^-n: a "
+          "family this size decides no direction with fewer than "
+       << fewest_seeds(fam.hypotheses, options.alpha) << " seeds and no equivalence with fewer than "
+       << fewest_seeds(fam.hypotheses, options.alpha, true) << ".\n";
+  } else {
+    md << "Benjamini and Hochberg's step-up over the " << fam.hypotheses << " hypotheses of all " << points
+       << " points of the design (two for each of " << fam.distinct << " distinct checks; "
+       << (fam.checks - fam.distinct)
+       << " checks with the numbers of an earlier one of their point are counted once): false discovery rate " << alpha
+       << " (`--alpha`), the expected share of wrong decisions among those made, for independent or positively "
+          "dependent p-values. The k-th smallest p decides where it is at most k "
+       << alpha << " / " << fam.hypotheses
+       << ": with n seeds the smallest two-sided p is 2^(1-n), so no direction is decided with "
+          "fewer than "
+       << fewest_seeds(1, options.alpha) << " seeds, and a lone strong effect among many nulls needs "
+       << fewest_seeds(fam.hypotheses, options.alpha) << ".\n";
+  }
+  md << "- **Rule:** \"lower\" or \"higher\" where the adjusted direction p is below " << alpha
      << ", else \"equivalent\" where the adjusted equivalence p is, else \"inconclusive\". A claim \"B lower than "
         "A\" agrees when the decision is lower and differs when it is higher or equivalent (no practical gain); "
         "\"higher\" is the mirror image; \"close to\" agrees when equivalent and differs when lower or higher; "
@@ -1028,43 +1048,10 @@ void write_protocol(std::ostream& md, const SweepIndex& index, const std::vector
         "differs. The rule is the project's (docs/thesis.md states none).\n\n";
 }
 
-std::string write_report(const std::string& dir, const ReportOptions& options) {
-  const SweepIndex scanned = scan_sweep(dir, options.reuse_stale);
-  // A one-at-a-time sweep is judged at its baseline, with the runs of the sweeps it is given.
-  const bool one_at_a_time = scanned.grid && scanned.grid->one_at_a_time();
-  std::vector<std::string> study;
-  if (one_at_a_time) study.push_back(dir);
-  study.insert(study.end(), options.robustness.begin(), options.robustness.end());
-  const SweepIndex full = one_at_a_time ? pool_one_at_a_time(study, options.reuse_stale) : scanned;
-  const SweepIndex index = select_runs(full, at_baseline(full, options.where));
-  // The comparison figures draw from DIR's own runs only.
-  const SweepIndex own = one_at_a_time ? select_runs(scanned, at_baseline(scanned, options.where)) : index;
-  require_one_cell(index, "report");
-  if (index.runs.empty()) throw InputError((fs::path(dir) / "runs").string() + ": no finished runs");
-  const SweepStats st = gather(index);
-  // --baseline: the sweep's variants against one of them, instead of the thesis's findings.
-  const bool against_baseline = !options.baseline.empty();
-  if (against_baseline && !index.has_variant(options.baseline)) {
-    std::string list;
-    for (const auto& v : index.variants()) list += (list.empty() ? "" : ", ") + v;
-    throw InputError("--baseline " + options.baseline + ": not a variant of the sweep in " + dir + "; it has " + list);
-  }
-  const std::vector<Finding> findings =
-      against_baseline ? baseline_findings(options.baseline, index.variants(), index.networks()) : thesis_findings();
-  const std::vector<FindingResult> results = evaluate(st, findings, options);
-  // The robustness of the verdicts, for the whole design (not for one of its cells).
-  Robustness robustness;
-  if (!study.empty() && options.where.empty() && !against_baseline) {
-    robustness = judge_robustness(one_at_a_time ? full : pool_one_at_a_time(study, options.reuse_stale), study,
-                                  thesis_findings(), options);
-  }
-  const bool robust = !robustness.axes.empty();
+namespace {
 
-  // The figures of the nine comparisons, where the sweep holds both variants.
-  std::vector<std::string> figures(results.size());
-  for (std::size_t i = 0; i < results.size(); ++i) figures[i] = finding_figure(dir, own, results[i].finding, options);
-
-  std::ostringstream md;
+// The report's title, its runs and the code that made them.
+void write_header(std::ostream& md, const std::string& dir, const SweepIndex& index, const ReportOptions& options) {
   md << "# Sweep report\n\n";
   md << "Sweep folder `" << dir << "`: " << index.runs.size() << " finished runs of variants ";
   const auto variants = index.variants(), networks = index.networks();
@@ -1105,6 +1092,82 @@ std::string write_report(const std::string& dir, const ReportOptions& options) {
     }
     md << "\n\n";
   }
+}
+
+// The report of a design of points: the findings (or every variant against --baseline) at every
+// point, with the sweeps of the same design in options.robustness pooled (study/worlds.hpp).
+std::string write_worlds_report(const std::string& dir, const ReportOptions& options) {
+  std::vector<std::string> folders{dir};
+  folders.insert(folders.end(), options.robustness.begin(), options.robustness.end());
+  const SweepIndex pooled = pool_design(folders, options.reuse_stale);
+  if (pooled.runs.empty()) throw InputError((fs::path(dir) / "runs").string() + ": no finished runs");
+  if (!options.baseline.empty() && !pooled.has_variant(options.baseline)) {
+    std::string list;
+    for (const auto& v : pooled.variants()) list += (list.empty() ? "" : ", ") + v;
+    throw InputError("--baseline " + options.baseline + ": not a variant of the sweep in " + dir + "; it has " + list);
+  }
+  const std::vector<Finding> findings = options.baseline.empty()
+                                            ? thesis_findings()
+                                            : baseline_findings(options.baseline, pooled.variants(), pooled.networks());
+  const Worlds worlds = judge_worlds(pooled, folders, findings, options);
+  std::vector<FindingResult> all;
+  for (const auto& point : worlds.results) all.insert(all.end(), point.begin(), point.end());
+  std::ostringstream md;
+  write_header(md, dir, pooled, options);
+  write_protocol(md, pooled, all, options, Correction::false_discovery_rate, worlds.points());
+  write_worlds(md, dir, worlds, options);
+  write_worlds_csv((fs::path(dir) / "worlds.csv").string(), worlds);
+  const std::string path = (fs::path(dir) / "report.md").string();
+  write_file_atomically(path, md.str());
+  return path;
+}
+
+}  // namespace
+
+std::string write_report(const std::string& dir, const ReportOptions& options) {
+  // A design of points is judged at every point (a slice of one point, as any cell).
+  if (options.where.empty() && fs::exists(fs::path(dir) / kSweepFile) && read_sweep_definition(dir).design_points())
+    return write_worlds_report(dir, options);
+  const SweepIndex scanned = scan_sweep(dir, options.reuse_stale);
+  // A one-at-a-time sweep is judged at its baseline, with the runs of the sweeps it is given.
+  // A point of a design is judged with the runs of the sweeps of its design, as the design is.
+  const bool one_at_a_time = scanned.grid && scanned.grid->one_at_a_time();
+  const bool design_points = scanned.grid && scanned.grid->design_points();
+  std::vector<std::string> study;
+  if (one_at_a_time || design_points) study.push_back(dir);
+  study.insert(study.end(), options.robustness.begin(), options.robustness.end());
+  const SweepIndex full = one_at_a_time || design_points ? pool_design(study, options.reuse_stale) : scanned;
+  const SweepIndex index = select_runs(full, at_baseline(full, options.where));
+  // The comparison figures draw from DIR's own runs only.
+  const SweepIndex own =
+      one_at_a_time || design_points ? select_runs(scanned, at_baseline(scanned, options.where)) : index;
+  require_one_cell(index, "report");
+  if (index.runs.empty()) throw InputError((fs::path(dir) / "runs").string() + ": no finished runs");
+  const SweepStats st = gather(index);
+  // --baseline: the sweep's variants against one of them, instead of the thesis's findings.
+  const bool against_baseline = !options.baseline.empty();
+  if (against_baseline && !index.has_variant(options.baseline)) {
+    std::string list;
+    for (const auto& v : index.variants()) list += (list.empty() ? "" : ", ") + v;
+    throw InputError("--baseline " + options.baseline + ": not a variant of the sweep in " + dir + "; it has " + list);
+  }
+  const std::vector<Finding> findings =
+      against_baseline ? baseline_findings(options.baseline, index.variants(), index.networks()) : thesis_findings();
+  const std::vector<FindingResult> results = evaluate(st, findings, options);
+  // The robustness of the verdicts, for the whole design (not for one of its cells).
+  Robustness robustness;
+  if (!study.empty() && options.where.empty() && !against_baseline) {
+    robustness = judge_robustness(one_at_a_time ? full : pool_design(study, options.reuse_stale), study,
+                                  thesis_findings(), options);
+  }
+  const bool robust = !robustness.axes.empty();
+
+  // The figures of the nine comparisons, where the sweep holds both variants.
+  std::vector<std::string> figures(results.size());
+  for (std::size_t i = 0; i < results.size(); ++i) figures[i] = finding_figure(dir, own, results[i].finding, options);
+
+  std::ostringstream md;
+  write_header(md, dir, index, options);
   write_protocol(md, index, results, options);
   md << "## Method\n\n"
      << "- Errors (docs/thesis.md §6), sampled every reporting period from every robot's world model: position and "

@@ -123,7 +123,9 @@ struct CheckResult {
   double a_median = std::nan("");  ///< median of A's per-run medians: the relative effect's base
   double margin = 0;               ///< the margin's absolute value
   MarginTests tests;               ///< p-values before the family's adjustment
-  double holm_direction = 1, holm_equivalence = 1;  ///< Holm-adjusted within the family
+  // Adjusted within the family: by Holm in a report, by Benjamini-Hochberg over a design's points
+  // (study/worlds.hpp).
+  double adjusted_direction = 1, adjusted_equivalence = 1;
   // The network of an earlier check of the family with the same variants, statistic and paired
   // differences: this check is counted once, as that one (empty: it counts itself).
   std::string same_as;
@@ -137,15 +139,27 @@ struct FindingResult {
   Verdict verdict = Verdict::not_run;
 };
 
+// How a family's p-values are adjusted: Holm's family-wise error rate (a report's family), or
+// Benjamini and Hochberg's false discovery rate (the evaluations over a design's points).
+enum class Correction { holm, false_discovery_rate };
+
 // The distinct checks of a family (each counted once) and its hypotheses (two per distinct check).
 struct FamilySize {
   std::size_t checks = 0, distinct = 0, hypotheses = 0;
 };
 FamilySize family_size(const std::vector<FindingResult>& results);
 // The "## Protocol" section at the top of a report: seeds and the tuning split, unit, test,
-// margin, correction (of `results`, the report's family) and rule.
+// margin, correction (of `results`, the report's family: with Correction::false_discovery_rate,
+// the checks of `points` points of a design) and rule.
 void write_protocol(std::ostream& md, const SweepIndex& index, const std::vector<FindingResult>& results,
-                    const ReportOptions& options);
+                    const ReportOptions& options, Correction correction = Correction::holm, std::size_t points = 1);
+
+// Judges `findings` in each of `cells` (the runs of one cell each), all their checks one family
+// adjusted by `correction`: a check counted once within its cell as in a report. results[c] is
+// cell c's.
+std::vector<std::vector<FindingResult>> evaluate_cells(const std::vector<SweepIndex>& cells,
+                                                       const std::vector<Finding>& findings,
+                                                       const ReportOptions& options, Correction correction);
 
 // Judges every finding on the finished runs of a sweep.
 std::vector<FindingResult> evaluate_findings(const SweepIndex& index, const ReportOptions& options = {});

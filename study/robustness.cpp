@@ -12,6 +12,7 @@
 
 #include "base/errors.hpp"
 #include "study/plot.hpp"
+#include "study/text.hpp"
 
 namespace wmsim {
 
@@ -36,23 +37,6 @@ bool same_numbers(const FindingResult& x, const FindingResult& y) {
     }
   }
   return true;
-}
-
-std::string fmt(double x, const char* f) {
-  if (!std::isfinite(x)) return "–";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, x);
-  return buf;
-}
-
-// The key without its "estimators." prefix, for tables.
-std::string short_key(const std::string& key) {
-  const std::string prefix = "estimators.";
-  return key.rfind(prefix, 0) == 0 ? key.substr(prefix.size()) : key;
-}
-
-std::string finding_label(const Finding& f) {
-  return (f.number ? std::to_string(f.number) + " (" : std::string("(")) + f.a + " vs " + f.b + ")";
 }
 
 // The verdicts along an axis as runs of equal verdicts: "agrees at 25–200, differs at 400–1000".
@@ -130,20 +114,23 @@ std::pair<std::size_t, std::size_t> RobustnessAxis::holding_range(std::size_t f)
   return {lo, hi};
 }
 
-SweepIndex pool_one_at_a_time(const std::vector<std::string>& folders, bool allow_mixed_code) {
+SweepIndex pool_design(const std::vector<std::string>& folders, bool allow_mixed_code) {
   if (folders.empty()) throw InputError("--robustness: no sweep folder given");
   SweepIndex pooled;
   std::set<std::tuple<std::string, std::string, std::size_t, std::uint64_t>> seen;
   for (const std::string& dir : folders) {
     SweepIndex index = scan_sweep(dir, allow_mixed_code);
-    if (!index.grid || !index.grid->one_at_a_time()) {
-      throw InputError("--robustness " + dir + ": not a one-at-a-time sweep (sweep it with --vary KEY=V1,V2,...)");
+    if (!index.grid || !(index.grid->one_at_a_time() || index.grid->design_points())) {
+      throw InputError("--robustness " + dir +
+                       ": neither a one-at-a-time sweep nor a design of points (sweep it with --vary KEY=V1,V2,... or "
+                       "--design lhs:N)");
     }
     if (pooled.grid) {
       const SweepGrid &a = *pooled.grid, &b = *index.grid;
-      if (a.axes != b.axes || a.baseline != b.baseline) {
-        throw InputError("--robustness " + dir + ": its --vary axes, values or baselines differ from those of " +
-                         folders.front() + "; pooled sweeps must share one design");
+      if (a.axes != b.axes || a.baseline != b.baseline || a.points != b.points) {
+        throw InputError("--robustness " + dir + ": its " + (b.design_points() ? "design's points" : "--vary axes") +
+                         ", values or baselines differ from those of " + folders.front() +
+                         "; pooled sweeps must share one design");
       }
     } else {
       pooled.dir = dir;
@@ -161,11 +148,16 @@ SweepIndex pool_one_at_a_time(const std::vector<std::string>& folders, bool allo
 
 Robustness judge_robustness(const std::vector<std::string>& folders, const std::vector<Finding>& findings,
                             const ReportOptions& options) {
-  return judge_robustness(pool_one_at_a_time(folders, options.reuse_stale), folders, findings, options);
+  return judge_robustness(pool_design(folders, options.reuse_stale), folders, findings, options);
 }
 
 Robustness judge_robustness(const SweepIndex& index, const std::vector<std::string>& folders,
                             const std::vector<Finding>& findings, const ReportOptions& options) {
+  if (!index.grid || !index.grid->one_at_a_time()) {
+    throw InputError("--robustness " + (folders.empty() ? index.dir : folders.front()) +
+                     ": a design of points is judged by reporting on it: wmsim report DIR [--robustness DIR2] with "
+                     "DIR and DIR2 sweeps of that design");
+  }
   Robustness r;
   r.folders = folders;
   r.findings = findings;

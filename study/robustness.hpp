@@ -46,16 +46,17 @@ struct Robustness {
   std::size_t seeds = 0;             ///< most seeds of a (variant, network, cell)
 };
 
-// The runs of the one-at-a-time sweeps in `folders` as one index: they must share the design (the
-// same axes, values and baselines) and are pooled; a run both hold counts once (the first
-// folder's). Another design, a product grid or a folder without sweep.yaml is an InputError.
+// The runs of the sweeps in `folders` as one index: one-at-a-time sweeps, or designs of points
+// (study/worlds.hpp), all of one design (the same axes, values, baselines and points); a run two
+// hold counts once (the first folder's). Another design, a product grid or a folder without
+// sweep.yaml is an InputError.
 // Runs made by different code are refused (MixedProvenance) unless allow_mixed_code.
-SweepIndex pool_one_at_a_time(const std::vector<std::string>& folders, bool allow_mixed_code = false);
+SweepIndex pool_design(const std::vector<std::string>& folders, bool allow_mixed_code = false);
 
 // Judges `findings` along every axis of the pooled sweeps.
 Robustness judge_robustness(const std::vector<std::string>& folders, const std::vector<Finding>& findings,
                             const ReportOptions& options = {});
-// The same on sweeps already pooled (pool_one_at_a_time of `folders`).
+// The same on sweeps already pooled (pool_design of `folders`).
 Robustness judge_robustness(const SweepIndex& pooled, const std::vector<std::string>& folders,
                             const std::vector<Finding>& findings, const ReportOptions& options = {});
 

@@ -772,6 +772,8 @@ std::vector<std::string> SweepIndex::values_of(std::string_view key) const {
     if (axes[i].key != key) continue;
     std::vector<std::string> out;
     for (const auto& v : axes[i].values) {
+      // A design's points may share a value of one key: each value once.
+      if (std::find(out.begin(), out.end(), v) != out.end()) continue;
       if (std::any_of(runs.begin(), runs.end(), [&](const SweepJob& r) { return r.axis_values()[i] == v; }))
         out.push_back(v);
     }

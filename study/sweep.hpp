@@ -256,7 +256,7 @@ struct SweepIndex {
   bool has_variant(std::string_view variant) const;
   // The finished runs of (variant, network), in seed order.
   std::vector<const SweepJob*> runs_of(std::string_view variant, std::string_view network) const;
-  // The values of an axis that the finished runs hold, in the grid's order.
+  // The values of an axis that the finished runs hold, in the grid's order, each once.
   std::vector<std::string> values_of(std::string_view key) const;
 };
 

@@ -282,7 +282,7 @@ TEST(Study, VaryOneKeyAtATimeFromTheScenariosValue) {
   ASSERT_EQ(wmsim("sweep --variants S --networks good --seeds 1 --duration 1 --out " + flat.string()).status, 0);
   const CliResult bad = wmsim("report " + d.string() + " --robustness " + flat.string());
   EXPECT_EQ(bad.status, 2);
-  EXPECT_NE(bad.err.find("not a one-at-a-time sweep"), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("neither a one-at-a-time sweep nor a design of points"), std::string::npos) << bad.err;
   const CliResult good = wmsim("report " + flat.string() + " --robustness " + d.string());
   EXPECT_EQ(good.status, 0) << good.err;
   EXPECT_NE(slurp(flat / "report.md").find("## Robustness of the verdicts"), std::string::npos);

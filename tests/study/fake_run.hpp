@@ -9,10 +9,12 @@
 #include <fstream>
 #include <functional>
 #include <iterator>
+#include <stdexcept>
 #include <string>
 
 #include "base/rng.hpp"
 #include "eval/evaluator.hpp"
+#include "study/report.hpp"
 #include "study/sweep.hpp"
 #include "tests/support/files.hpp"
 
@@ -58,5 +60,13 @@ inline void fake_run(const SweepJob& job, int ticks = 100, const ScaleFn& scale 
 using test_support::slurp;
 
 inline std::filesystem::path fresh_dir(const std::string& name) { return test_support::fresh_test_dir("eval/" + name); }
+
+// The index of thesis finding `number` in thesis_findings().
+inline std::size_t finding_index(int number) {
+  const auto& f = thesis_findings();
+  for (std::size_t i = 0; i < f.size(); ++i)
+    if (f[i].number == number) return i;
+  throw std::logic_error("no finding " + std::to_string(number));
+}
 
 }  // namespace wmsim::testing

@@ -77,6 +77,54 @@ TEST(Inference, HolmAdjustsStepDownInTheOrderGiven) {
   EXPECT_DOUBLE_EQ(holm_adjust(std::vector<double>{0.6, 0.7})[0], 1.0);
 }
 
+TEST(Inference, BenjaminiHochbergAdjustsStepUpInTheOrderGiven) {
+  const std::vector<double> p = {0.01, 0.04, 0.03, 0.005};
+  const std::vector<double> a = benjamini_hochberg_adjust(p);
+  ASSERT_EQ(a.size(), 4u);
+  EXPECT_DOUBLE_EQ(a[3], 0.02);  // 4 x 0.005 / 1
+  EXPECT_DOUBLE_EQ(a[0], 0.02);  // 4 x 0.01 / 2
+  EXPECT_DOUBLE_EQ(a[2], 0.04);  // 4 x 0.03 / 3
+  EXPECT_DOUBLE_EQ(a[1], 0.04);  // 4 x 0.04 / 4
+  // Step-up: a small p late in the order is lowered to a larger one's adjusted value.
+  const std::vector<double> b = benjamini_hochberg_adjust(std::vector<double>{0.03, 0.031, 0.032});
+  EXPECT_DOUBLE_EQ(b[0], 0.032);
+  EXPECT_DOUBLE_EQ(b[1], 0.032);
+  EXPECT_DOUBLE_EQ(b[2], 0.032);
+  EXPECT_DOUBLE_EQ(benjamini_hochberg_adjust(std::vector<double>{0.9})[0], 0.9);
+  // Never above Holm's.
+  const std::vector<double> h = holm_adjust(p);
+  for (std::size_t i = 0; i < p.size(); ++i) EXPECT_LE(a[i], h[i]);
+}
+
+// 300 comparisons, 60 of them with an effect: the share of false claims among the claims stays
+// below alpha on average, and more effects are found than under Holm.
+TEST(Inference, BenjaminiHochbergHoldsTheFalseDiscoveryRate) {
+  Rng rng(14, "inference/fdr");
+  constexpr int kFamilies = 200, kTests = 300, kTrue = 60;
+  double fdp_sum = 0;
+  long found_bh = 0, found_holm = 0;
+  for (int f = 0; f < kFamilies; ++f) {
+    std::vector<double> p;
+    for (int c = 0; c < kTests; ++c) p.push_back(signed_rank_p(draw(rng, 20, c < kTrue ? -0.8 : 0.0, 1.0), 0.0, true));
+    const std::vector<double> a = benjamini_hochberg_adjust(p), h = holm_adjust(p);
+    int claims = 0, false_claims = 0;
+    for (int c = 0; c < kTests; ++c) {
+      if (a[c] < 0.05) {
+        ++claims;
+        false_claims += c >= kTrue;
+        found_bh += c < kTrue;
+      }
+      found_holm += c < kTrue && h[c] < 0.05;
+    }
+    fdp_sum += claims ? static_cast<double>(false_claims) / claims : 0.0;
+  }
+  const double fdr = fdp_sum / kFamilies;
+  RecordProperty("fdr", std::to_string(fdr));
+  // BH holds the rate at alpha m0 / m = 0.04 here; the bound is alpha with the sample's slack.
+  EXPECT_LE(fdr, 0.05 + slack(0.05, kFamilies));
+  EXPECT_GT(found_bh, found_holm);
+}
+
 // The same variant twice: the differences are centred on zero. "lower" or "higher" at alpha 0.05
 // may come at most at the nominal rate.
 TEST(Inference, ADecisionUnderTheNullDiffersAtMostAtTheNominalRate) {

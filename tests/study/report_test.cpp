@@ -95,8 +95,8 @@ TEST(Report, VerdictsFollowTheRule) {
   EXPECT_EQ(f1.checks[0].decision, Decision::lower);
   EXPECT_EQ(f1.checks[0].paired.size(), 12u);
   EXPECT_LT(f1.checks[0].effect.hl_interval.hi, -f1.checks[0].margin);
-  EXPECT_LT(f1.checks[0].holm_direction, 0.05);
-  EXPECT_GE(f1.checks[0].holm_direction, f1.checks[0].tests.direction());  // adjusted never below the raw p
+  EXPECT_LT(f1.checks[0].adjusted_direction, 0.05);
+  EXPECT_GE(f1.checks[0].adjusted_direction, f1.checks[0].tests.direction());  // adjusted never below the raw p
   EXPECT_LT(f1.checks[0].pooled_b.median, 0.2 * f1.checks[0].pooled_a.median);
   // P's pose is 10x better: the relative effect is about -90 % of A's median.
   EXPECT_NEAR(f1.checks[0].effect.hodges_lehmann / f1.checks[0].a_median, -0.9, 0.02);

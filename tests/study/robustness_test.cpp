@@ -13,6 +13,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using testing::fake_run;
+using testing::finding_index;
 using testing::fresh_dir;
 using testing::slurp;
 
@@ -42,13 +43,6 @@ const RobustnessAxis& axis_of(const Robustness& r, const std::string& key) {
   for (const auto& a : r.axes)
     if (a.key == key) return a;
   throw std::logic_error("no axis " + key);
-}
-
-std::size_t finding_index(int number) {
-  const auto& fs_ = thesis_findings();
-  for (std::size_t i = 0; i < fs_.size(); ++i)
-    if (fs_[i].number == number) return i;
-  throw std::logic_error("no finding");
 }
 
 TEST(Robustness, VerdictsAlongEachAxisAndTheRangeWhereTheyHold) {
@@ -140,26 +134,27 @@ TEST(Robustness, SweepsOfOneDesignPoolAndOthersAreRefused) {
     }
   }
   // A run both hold counts once.
-  EXPECT_EQ(pool_one_at_a_time({(root / "both").string(), (root / "s").string()}).runs.size(), 80u);
+  EXPECT_EQ(pool_design({(root / "both").string(), (root / "s").string()}).runs.size(), 80u);
   // Another design, a product grid, a folder without sweep.yaml.
   const auto other = root / "other";
   SweepGrid g = design({"S"});
   g.baseline = {"2", "1"};
   write_sweep_definition(other.string(), g);
   fs::create_directories(other / "runs");
-  EXPECT_THROW(pool_one_at_a_time({(root / "s").string(), other.string()}), InputError);
+  EXPECT_THROW(pool_design({(root / "s").string(), other.string()}), InputError);
   const auto product = root / "product";
   g.baseline.clear();
   write_sweep_definition(product.string(), g);
   fs::create_directories(product / "runs");
   try {
-    pool_one_at_a_time({product.string()});
+    pool_design({product.string()});
     ADD_FAILURE() << "a product grid was pooled";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("not a one-at-a-time sweep"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("neither a one-at-a-time sweep nor a design of points"), std::string::npos)
+        << e.what();
   }
   fs::create_directories(root / "flat" / "runs");
-  EXPECT_THROW(pool_one_at_a_time({(root / "flat").string()}), InputError);
+  EXPECT_THROW(pool_design({(root / "flat").string()}), InputError);
 }
 
 TEST(Robustness, TheReportOfADesignJudgesItsBaselineAndDrawsEachFlip) {
