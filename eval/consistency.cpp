@@ -1,11 +1,14 @@
 #include "eval/consistency.hpp"
 
 #include <boost/math/distributions/chi_squared.hpp>
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include "base/csv.hpp"
 #include "base/errors.hpp"
+#include "base/files.hpp"
 
 namespace wmsim {
 
@@ -58,6 +61,20 @@ Quantity nees_quantity(NeesTarget t) {
 
 int nees_dof(NeesTarget t) { return nees_quantity(t) == Quantity::pose ? 3 : 2; }
 
+std::string_view nees_target_name(NeesTarget t) {
+  switch (t) {
+    case NeesTarget::self_pose:
+      return "self_pose";
+    case NeesTarget::teammate_pose:
+      return "teammate_pose";
+    case NeesTarget::ball_position:
+      return "ball_position";
+    case NeesTarget::ball_velocity:
+      return "ball_velocity";
+  }
+  return "self_pose";
+}
+
 void NeesSums::add(double nees, double threshold) {
   if (!std::isfinite(nees)) {
     ++singular;
@@ -103,6 +120,95 @@ void write_consistency_csv(const std::string& path, std::string_view variant, st
     w.end_row();
   }
   w.commit();
+}
+
+double nees_series_period(double duration) { return std::max(1.0, std::ceil(duration / kNeesSeriesMaxTimes)); }
+
+std::string NeesTrack::column() const {
+  const std::string name(nees_target_name(target));
+  return target == NeesTarget::teammate_pose ? name + ":" + observer + ":" + object : name + ":" + observer;
+}
+
+std::size_t NeesSeries::track(NeesTarget target, const std::string& observer, const std::string& object) {
+  for (std::size_t i = 0; i < tracks.size(); ++i) {
+    const NeesTrack& t = tracks[i];
+    if (t.target == target && t.observer == observer && t.object == object) return i;
+  }
+  tracks.push_back({target, observer, object, std::vector<double>(times.size(), kNeesNotScored)});
+  return tracks.size() - 1;
+}
+
+void write_nees_series_csv(const std::string& path, const NeesSeries& series) {
+  std::string out = "t";
+  for (const NeesTrack& t : series.tracks) out += "," + t.column();
+  out += "\n";
+  char buf[40];
+  for (std::size_t k = 0; k < series.times.size(); ++k) {
+    std::snprintf(buf, sizeof buf, "%.6f", series.times[k]);
+    out += buf;
+    for (const NeesTrack& t : series.tracks) {
+      out += ',';
+      const double x = k < t.nees.size() ? t.nees[k] : kNeesNotScored;
+      if (x == kNeesNotScored) continue;
+      if (!std::isfinite(x)) {
+        out += "nan";
+        continue;
+      }
+      std::snprintf(buf, sizeof buf, "%.6g", x);
+      out += buf;
+    }
+    out += '\n';
+  }
+  write_file_atomically(path, out);
+}
+
+NeesSeries read_nees_series_csv(const std::string& path) {
+  const CsvTable t = CsvTable::read(path, {"t"});
+  NeesSeries s;
+  const std::size_t tcol = t.column("t");
+  std::vector<std::size_t> cols;
+  for (std::size_t c = 0; c < t.header().size(); ++c) {
+    if (c == tcol) continue;
+    const std::string& h = t.header()[c];
+    const auto a = h.find(':');
+    const std::string name = h.substr(0, a);
+    const NeesTarget* target = nullptr;
+    for (const NeesTarget& n : kNeesTargets)
+      if (nees_target_name(n) == name) target = &n;
+    const std::string rest = a == std::string::npos ? std::string() : h.substr(a + 1);
+    const auto b = rest.find(':');
+    const bool mate = target && *target == NeesTarget::teammate_pose;
+    if (!target || rest.empty() || (mate != (b != std::string::npos))) {
+      throw InputError(path + ":1: column '" + h +
+                       "': expected self_pose:OBSERVER, teammate_pose:OBSERVER:TEAMMATE, ball_position:OBSERVER or "
+                       "ball_velocity:OBSERVER");
+    }
+    s.tracks.push_back({*target, mate ? rest.substr(0, b) : rest, mate ? rest.substr(b + 1) : rest, {}});
+    cols.push_back(c);
+  }
+  for (std::size_t r = 0; r < t.rows(); ++r) {
+    const double time = t.number(r, tcol);
+    if (!std::isfinite(time) || (!s.times.empty() && !(time > s.times.back()))) {
+      throw InputError(path + ":" + std::to_string(r + 2) + ": t " + std::string(t.text(r, tcol)) +
+                       " is not finite or not after the row before");
+    }
+    s.times.push_back(time);
+    for (std::size_t i = 0; i < cols.size(); ++i) {
+      const std::string_view cell = t.text(r, cols[i]);
+      double x = kNeesNotScored;
+      if (cell == "nan") {
+        x = std::nan("");
+      } else if (!cell.empty()) {
+        x = t.number(r, cols[i]);
+        if (!(x >= 0) || !std::isfinite(x)) {
+          throw InputError(path + ":" + std::to_string(r + 2) + ": column '" + t.header()[cols[i]] + "': '" +
+                           std::string(cell) + "' is not a NEES (a finite number 0 or more, nan, or empty)");
+        }
+      }
+      s.tracks[i].nees.push_back(x);
+    }
+  }
+  return s;
 }
 
 NeesTable read_consistency_csv(const std::string& path) {

@@ -46,8 +46,9 @@ inline constexpr std::size_t kNumNeesTargets = 4;
 inline constexpr std::array<NeesTarget, kNumNeesTargets> kNeesTargets = {
     NeesTarget::self_pose, NeesTarget::teammate_pose, NeesTarget::ball_position, NeesTarget::ball_velocity};
 TargetKind nees_kind(NeesTarget t);
-Quantity nees_quantity(NeesTarget t);  // pose, pose, position, velocity
-int nees_dof(NeesTarget t);            // 3, 3, 2, 2
+Quantity nees_quantity(NeesTarget t);             // pose, pose, position, velocity
+int nees_dof(NeesTarget t);                       // 3, 3, 2, 2
+std::string_view nees_target_name(NeesTarget t);  // self_pose, teammate_pose, ball_position, ball_velocity
 
 // The sums of one target's NEES samples.
 struct NeesSums {
@@ -77,5 +78,40 @@ void write_consistency_csv(const std::string& path, std::string_view variant, st
                            const NeesTable& table);
 // InputError naming the file, line and column for anything malformed.
 NeesTable read_consistency_csv(const std::string& path);
+
+// The NEES over time of a run (nees.csv), for the consistency over independent runs
+// (study/consistency_over_runs.hpp, Bar-Shalom, Li and Kirubarajan 2001, §5.4.2): at the first
+// report time at or after each multiple of the series' period (nees_series_period: 1 s, longer for
+// runs past kNeesSeriesMaxTimes s, so a run keeps at most that many times), the NEES of every
+// track: an observer's own pose, its estimate of the next robot of the team (robot i of robot i + 1
+// mod n: n of the n (n - 1) pairs, so the file grows with the team, not with its square), its
+// ball's position and velocity. The runs of one sweep cell share their report times, so the NEES
+// of one track at one of them over N runs is N independent samples.
+inline constexpr double kNeesSeriesMaxTimes = 256;
+inline constexpr double kNeesNotScored = -1.0;  ///< a track with no estimate or covariance at that time
+// The period of the series of a run of `duration` s: 1 s, or the whole seconds that keep it at
+// most kNeesSeriesMaxTimes times.
+double nees_series_period(double duration);
+
+struct NeesTrack {
+  NeesTarget target = NeesTarget::self_pose;
+  std::string observer, object;  ///< object: the teammate's name (teammate_pose), else the observer's
+  std::vector<double> nees;      ///< per time; NaN: a covariance not positive definite; kNeesNotScored
+  // The column's name: TARGET:OBSERVER for self and ball, teammate_pose:OBSERVER:OBJECT.
+  std::string column() const;
+};
+struct NeesSeries {
+  std::vector<double> times;  ///< s
+  std::vector<NeesTrack> tracks;
+  // The track's index, added (not scored at the earlier times) if new.
+  std::size_t track(NeesTarget target, const std::string& observer, const std::string& object);
+};
+
+// nees.csv: column t, then one column per track (NeesTrack::column); a cell holds the NEES with
+// six significant digits, "nan" for a covariance not positive definite, and is empty where the
+// track was not scored. Atomic.
+void write_nees_series_csv(const std::string& path, const NeesSeries& series);
+// InputError naming the file, line and column for anything malformed.
+NeesSeries read_nees_series_csv(const std::string& path);
 
 }  // namespace wmsim

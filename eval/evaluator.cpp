@@ -18,6 +18,9 @@ Evaluator::Evaluator(EvaluatorOptions options)
       inside3_(chi_square_quantile(0.95, 3.0)),
       gospa_(options_.params.gospa.cutoff, options_.params.gospa.order, 2.0) {
   if (options_.robot_names.empty()) throw std::invalid_argument("Evaluator needs the robots' names");
+  if (!(options_.nees_series_period > 0.0) || !std::isfinite(options_.nees_series_period)) {
+    throw std::invalid_argument("Evaluator: nees_series_period must be positive");
+  }
   if (!(inertia_per_mass_m2_ >= 0.0) || !std::isfinite(inertia_per_mass_m2_)) {
     throw std::invalid_argument("Evaluator: inertia_ratio and robot_radius must be finite and non-negative");
   }
@@ -103,18 +106,39 @@ void Evaluator::score_opponents(TimeNs t, RobotId observer, std::span<const Vec2
   for (const auto& [q, x] : values) record(t, observer, "opponents", TargetKind::opponents, q, x);
 }
 
-void Evaluator::score_robot_consistency(RobotId observer, RobotId target, const Pose2& est, const Pose2& truth,
-                                        const Cov2& position, double theta_var) {
-  name_of(observer);
-  name_of(target);
-  const NeesTarget t = observer == target ? NeesTarget::self_pose : NeesTarget::teammate_pose;
-  nees_[static_cast<std::size_t>(t)].add(nees_pose(est, truth, position, theta_var), inside3_);
+bool Evaluator::series_sample(TimeNs t) {
+  if (t == series_t_) return true;
+  if (t < series_next_) return false;
+  series_t_ = t;
+  series_.times.push_back(to_seconds(t));
+  for (NeesTrack& track : series_.tracks) track.nees.push_back(kNeesNotScored);
+  const auto period = static_cast<TimeNs>(std::llround(options_.nees_series_period * 1e9));
+  series_next_ = (t / period + 1) * period;
+  return true;
 }
 
-void Evaluator::score_ball_consistency(Vec2 p_est, Vec2 v_est, Vec2 p_true, Vec2 v_true, const Cov2& position,
-                                       const Cov2& velocity) {
-  nees_[static_cast<std::size_t>(NeesTarget::ball_position)].add(nees2(p_est - p_true, position), inside2_);
-  nees_[static_cast<std::size_t>(NeesTarget::ball_velocity)].add(nees2(v_est - v_true, velocity), inside2_);
+void Evaluator::keep_nees(TimeNs t, NeesTarget target, RobotId observer, RobotId object, double nees) {
+  nees_[static_cast<std::size_t>(target)].add(nees, nees_dof(target) == 3 ? inside3_ : inside2_);
+  // Of the teammates, only the next robot's track (robot i of i + 1 mod n) is kept over time.
+  const auto n = static_cast<RobotId>(options_.robot_names.size());
+  if (target == NeesTarget::teammate_pose && object != (observer + 1) % n) return;
+  if (!series_sample(t)) return;
+  series_.tracks[series_.track(target, name_of(observer), name_of(object))].nees.back() = nees;
+}
+
+void Evaluator::score_robot_consistency(TimeNs t, RobotId observer, RobotId target, const Pose2& est,
+                                        const Pose2& truth, const Cov2& position, double theta_var) {
+  name_of(observer);
+  name_of(target);
+  keep_nees(t, observer == target ? NeesTarget::self_pose : NeesTarget::teammate_pose, observer, target,
+            nees_pose(est, truth, position, theta_var));
+}
+
+void Evaluator::score_ball_consistency(TimeNs t, RobotId observer, Vec2 p_est, Vec2 v_est, Vec2 p_true, Vec2 v_true,
+                                       const Cov2& position, const Cov2& velocity) {
+  name_of(observer);
+  keep_nees(t, NeesTarget::ball_position, observer, observer, nees2(p_est - p_true, position));
+  keep_nees(t, NeesTarget::ball_velocity, observer, observer, nees2(v_est - v_true, velocity));
 }
 
 std::vector<SummaryRow> Evaluator::finish(const std::string& run_dir, std::string_view variant,
@@ -127,6 +151,7 @@ std::vector<SummaryRow> Evaluator::finish(const std::string& run_dir, std::strin
   if (options_.keep_samples) write_error_samples((dir / run_layout::kErrorsBin).string(), samples_);
   write_error_sketches((dir / run_layout::kErrorsSketch).string(), ErrorSketches::of(samples_));
   write_consistency_csv((dir / run_layout::kConsistency).string(), variant, network, nees_);
+  write_nees_series_csv((dir / run_layout::kNeesSeries).string(), series_);
   // Last: the marker of a finished run.
   std::vector<SummaryRow> rows = summary_rows(variant, network, samples_);
   // Report slots: every observer at every scored period, for itself, each teammate, the ball and

@@ -17,7 +17,8 @@ inline constexpr std::string_view kSummary = "summary.csv";   ///< written last:
 inline constexpr std::string_view kErrorsBin = "errors.bin";  ///< every sample (record level errors and above)
 inline constexpr std::string_view kErrorsSketch = "errors.sketch";  ///< the samples' quantile sketches (every level)
 inline constexpr std::string_view kConsistency =
-    "consistency.csv";  ///< NEES sums of the reported covariances (every level)
+    "consistency.csv";                                       ///< NEES sums of the reported covariances (every level)
+inline constexpr std::string_view kNeesSeries = "nees.csv";  ///< NEES once a second, per track (every level)
 inline constexpr std::string_view kTruth = "truth.csv";
 inline constexpr std::string_view kEstimates = "estimates.csv";
 inline constexpr std::string_view kErrors = "errors.csv";
@@ -26,9 +27,9 @@ inline constexpr std::string_view kMessages = "messages.csv";
 inline constexpr std::string_view kParticles = "particles.csv";
 
 // Every file a run may write, in the order of the README's table.
-inline constexpr std::array<std::string_view, 12> kFiles = {kScenario,    kProvenance, kSummary,  kErrorsSketch,
-                                                            kConsistency, kErrorsBin,  kTruth,    kEstimates,
-                                                            kErrors,      kSensors,    kMessages, kParticles};
+inline constexpr std::array<std::string_view, 13> kFiles = {
+    kScenario, kProvenance, kSummary, kErrorsSketch, kConsistency, kNeesSeries, kErrorsBin,
+    kTruth,    kEstimates,  kErrors,  kSensors,      kMessages,    kParticles};
 
 // An opponent track's object name in estimates.csv: this prefix and the track's id.
 inline constexpr std::string_view kOpponentTrackPrefix = "opponent:";

@@ -136,6 +136,7 @@ RunResult run_in_process(const Scenario& scenario, const RunConfig& config) {
   eval_options.params = scenario.evaluation;
   if (config.record >= RecordLevel::errors) eval_options.errors_csv_path = (dir / run_layout::kErrors).string();
   eval_options.expected_ticks = static_cast<std::size_t>(periods);
+  eval_options.nees_series_period = nees_series_period(scenario.duration);
   // At record level summary the folder stays small whatever the duration: the sketches only.
   eval_options.keep_samples = config.record >= RecordLevel::samples;
   eval_options.opponents = n_opp > 0;
@@ -242,7 +243,7 @@ RunResult run_in_process(const Scenario& scenario, const RunConfig& config) {
           evaluator.score_robot(t_ns, i, j, e.pose, e.velocity_in_field, e.omega, robots[uj].pose,
                                 robots[uj].velocity_in_field, robots[uj].omega);
           if (e.has_covariance) {
-            evaluator.score_robot_consistency(i, j, e.pose, robots[uj].pose,
+            evaluator.score_robot_consistency(t_ns, i, j, e.pose, robots[uj].pose,
                                               {e.covariance.xx, e.covariance.xy, e.covariance.yy}, e.covariance.theta);
           }
         }
@@ -267,7 +268,7 @@ RunResult run_in_process(const Scenario& scenario, const RunConfig& config) {
                              ball.velocity_in_field);
         if (report.ball.has_covariance) {
           const Covariance& c = report.ball.covariance;
-          evaluator.score_ball_consistency(report.ball.pose.p, report.ball.velocity_in_field, ball.pose.p,
+          evaluator.score_ball_consistency(t_ns, i, report.ball.pose.p, report.ball.velocity_in_field, ball.pose.p,
                                            ball.velocity_in_field, {c.xx, c.xy, c.yy}, {c.vxvx, c.vxvy, c.vyvy});
         }
       }

@@ -16,6 +16,25 @@ AneesBand anees_band(std::size_t runs, int dof, double confidence) {
           boost::math::quantile(chi2, 1.0 - tail) / static_cast<double>(runs)};
 }
 
+namespace {
+
+// The mean of independent values with its Student t interval (invalid for fewer than two).
+Interval mean_interval(const std::vector<double>& x, double confidence) {
+  if (x.size() < 2) return {};
+  double m = 0.0;
+  for (double v : x) m += v;
+  const double n = static_cast<double>(x.size());
+  m /= n;
+  double ss = 0.0;
+  for (double v : x) ss += (v - m) * (v - m);
+  const double se = std::sqrt(ss / (n - 1.0) / n);
+  const boost::math::students_t_distribution<double> t(n - 1.0);
+  const double q = boost::math::quantile(t, 0.5 + 0.5 * confidence);
+  return {m, m - q * se, m + q * se, confidence, true};
+}
+
+}  // namespace
+
 AneesOverRuns anees_over_runs(const std::vector<std::vector<double>>& nees, int dof, double confidence) {
   AneesOverRuns out;
   out.runs = nees.size();
@@ -26,7 +45,6 @@ AneesOverRuns anees_over_runs(const std::vector<std::vector<double>>& nees, int 
   std::vector<double> finite;
   std::vector<double> run_sum(nees.size(), 0.0);
   std::vector<std::size_t> run_count(nees.size(), 0);
-  std::size_t inside = 0;
   double anees_sum = 0.0;
   for (std::size_t k = 0; k < longest; ++k) {
     double sum = 0.0;
@@ -37,6 +55,10 @@ AneesOverRuns anees_over_runs(const std::vector<std::vector<double>>& nees, int 
         continue;
       }
       const double x = nees[r][k];
+      if (x < 0) {  // not scored
+        all = false;
+        continue;
+      }
       if (!std::isfinite(x)) {
         ++out.degenerate;
         all = false;
@@ -51,10 +73,10 @@ AneesOverRuns anees_over_runs(const std::vector<std::vector<double>>& nees, int 
     const double anees = sum / static_cast<double>(nees.size());
     ++out.times;
     anees_sum += anees;
-    inside += anees >= out.band.lo && anees <= out.band.hi;
+    out.inside += anees >= out.band.lo && anees <= out.band.hi;
   }
   if (out.times > 0) {
-    out.share_inside = static_cast<double>(inside) / static_cast<double>(out.times);
+    out.share_inside = static_cast<double>(out.inside) / static_cast<double>(out.times);
     out.mean = anees_sum / static_cast<double>(out.times);
   }
   if (!finite.empty()) out.median_nees = median(finite);
@@ -62,18 +84,48 @@ AneesOverRuns anees_over_runs(const std::vector<std::vector<double>>& nees, int 
   std::vector<double> means;
   for (std::size_t r = 0; r < nees.size(); ++r)
     if (run_count[r] > 0) means.push_back(run_sum[r] / static_cast<double>(run_count[r]));
-  if (means.size() >= 2) {
-    double m = 0.0;
-    for (double x : means) m += x;
-    m /= static_cast<double>(means.size());
-    double ss = 0.0;
-    for (double x : means) ss += (x - m) * (x - m);
-    const double n = static_cast<double>(means.size());
-    const double se = std::sqrt(ss / (n - 1.0) / n);
-    const boost::math::students_t_distribution<double> t(n - 1.0);
-    const double q = boost::math::quantile(t, 0.5 + 0.5 * confidence);
-    out.mean_over_runs = {m, m - q * se, m + q * se, confidence, true};
+  out.mean_over_runs = mean_interval(means, confidence);
+  return out;
+}
+
+AneesOverRuns anees_over_runs_of_tracks(const std::vector<std::vector<std::vector<double>>>& tracks, int dof,
+                                        double confidence) {
+  AneesOverRuns out;
+  double anees_sum = 0.0;
+  std::vector<double> run_sum, finite;
+  std::vector<std::size_t> run_count;
+  for (const auto& track : tracks) {
+    const AneesOverRuns a = anees_over_runs(track, dof, confidence);
+    if (a.runs > out.runs) {
+      out.runs = a.runs;
+      out.band = a.band;
+    }
+    out.times += a.times;
+    out.degenerate += a.degenerate;
+    out.inside += a.inside;
+    anees_sum += a.mean * static_cast<double>(a.times);
+    if (run_sum.size() < track.size()) {
+      run_sum.resize(track.size(), 0.0);
+      run_count.resize(track.size(), 0);
+    }
+    for (std::size_t r = 0; r < track.size(); ++r) {
+      for (double x : track[r]) {
+        if (x < 0 || !std::isfinite(x)) continue;
+        run_sum[r] += x;
+        ++run_count[r];
+        finite.push_back(x);
+      }
+    }
   }
+  if (out.times > 0) {
+    out.share_inside = static_cast<double>(out.inside) / static_cast<double>(out.times);
+    out.mean = anees_sum / static_cast<double>(out.times);
+  }
+  if (!finite.empty()) out.median_nees = median(finite);
+  std::vector<double> means;
+  for (std::size_t r = 0; r < run_sum.size(); ++r)
+    if (run_count[r] > 0) means.push_back(run_sum[r] / static_cast<double>(run_count[r]));
+  out.mean_over_runs = mean_interval(means, confidence);
   return out;
 }
 

@@ -26,7 +26,8 @@ struct AneesOverRuns {
   std::size_t runs = 0;
   std::size_t times = 0;       ///< report times at which every run has a finite NEES
   AneesBand band;              ///< of ANEES over `runs` runs
-  double share_inside = 0;     ///< of those times, the share whose ANEES lies in the band
+  std::size_t inside = 0;      ///< of those times, how many have their ANEES in the band
+  double share_inside = 0;     ///< inside / times
   double mean = 0;             ///< the time average of ANEES over those times
   Interval mean_over_runs;     ///< per-run time-averaged NEES: their mean with a t interval
   double median_nees = 0;      ///< of every finite NEES, beside the mean
@@ -34,7 +35,16 @@ struct AneesOverRuns {
 };
 
 // nees[r][k]: run r's NEES at report time k (the runs share their report times; a shorter run
-// ends early). `dof`: the state's dimension.
+// ends early; a negative value: not scored at that time, neither a sample nor degenerate). `dof`:
+// the state's dimension.
 AneesOverRuns anees_over_runs(const std::vector<std::vector<double>>& nees, int dof, double confidence = 0.95);
+
+// The same over several tracks (a team's robots: each robot's own pose, say): tracks[i][r][k] is
+// track i's NEES in run r at report time k. Each track is tested over the runs on its own (the
+// runs are independent; the tracks of one run need not be): `times` and `share_inside` count the
+// (track, report time) pairs, `mean` averages their ANEES, `band` is that of the most runs of a
+// track; the per-run time averages take every track of the run, the median every finite NEES.
+AneesOverRuns anees_over_runs_of_tracks(const std::vector<std::vector<std::vector<double>>>& tracks, int dof,
+                                        double confidence = 0.95);
 
 }  // namespace wmsim

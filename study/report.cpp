@@ -17,6 +17,7 @@
 #include "model/run_layout.hpp"
 #include "base/files.hpp"
 #include "eval/consistency.hpp"
+#include "study/consistency_over_runs.hpp"
 #include "study/robustness.hpp"
 #include "study/text.hpp"
 #include "study/worlds.hpp"
@@ -445,6 +446,82 @@ MeansAndTails means_and_tails(const std::vector<const SweepJob*>& runs) {
   return out;
 }
 
+// ANEES at each second over the runs (nees.csv of each run; runs without one are left out): per
+// variant, network and target, each track (an observer's own pose, one of its teammates, its ball)
+// tested over the runs, the pairs of track and time pooled (study/consistency_over_runs.hpp).
+void write_anees(std::ostream& md, const SweepIndex& index, const std::vector<Key>& keys,
+                 const ReportOptions& options) {
+  struct Row {
+    Key key;
+    std::size_t target;
+    AneesOverRuns a;
+  };
+  std::vector<Row> rows;
+  for (const Key& key : keys) {
+    // tracks[target][column][run] = that run's NEES series of the track.
+    std::array<std::map<std::string, std::vector<std::vector<double>>>, kNumNeesTargets> tracks;
+    std::size_t runs = 0;
+    for (const SweepJob* r : index.runs_of(key.first, key.second)) {
+      const fs::path path = fs::path(r->run_dir()) / run_layout::kNeesSeries;
+      if (!fs::exists(path)) continue;  // a run of an earlier version
+      NeesSeries s = read_nees_series_csv(path.string());
+      for (NeesTrack& t : s.tracks) {
+        auto& by_run = tracks[static_cast<std::size_t>(t.target)][t.column()];
+        by_run.resize(runs);  // runs without the track: an empty series
+        by_run.push_back(std::move(t.nees));
+      }
+      ++runs;
+    }
+    for (std::size_t k = 0; k < kNumNeesTargets; ++k) {
+      if (tracks[k].empty()) continue;
+      std::vector<std::vector<std::vector<double>>> all;
+      for (auto& [column, by_run] : tracks[k]) {
+        by_run.resize(runs);
+        all.push_back(std::move(by_run));
+      }
+      rows.push_back({key, k, anees_over_runs_of_tracks(all, nees_dof(kNeesTargets[k]), 1.0 - options.alpha)});
+    }
+  }
+  if (rows.empty()) return;
+  const std::string conf = fmt(100.0 * (1.0 - options.alpha), "%.3g");
+  md << "### ANEES at each second over the runs\n\n"
+     << "Bar-Shalom, Li and Kirubarajan's test (2001, §5.4.2), from each run's `nees.csv` (every track's NEES at "
+        "the first report time of each second): at each such time the average NEES of one track (an observer's own "
+        "pose, its estimate of one teammate, its ball) over the N independent runs is chi-square(N d) / N for a "
+        "consistent filter, and lies in the band of its "
+     << conf
+     << " % quantiles at that share of the times. Each track is tested over the runs on its own (the tracks of one "
+        "run are not independent) and the pairs of track and time are pooled: times counts them, inside the band "
+        "is their share (ideal "
+     << conf
+     << " %), ANEES their average. Beside it the runs' own time-averaged NEES (every track of the run) with its "
+        "t interval over runs, the median of every NEES, and the NEES that are not numbers (a covariance not "
+        "positive definite), counted apart and never averaged in. A time at which some run has no estimate with "
+        "a covariance for the track is left out.\n\n"
+     << "| variant | network | target | dof | runs | band | times | inside band | ANEES | per-run mean | interval | "
+        "median NEES | degenerate |\n"
+     << "|---|---|---|--:|--:|---|--:|--:|--:|--:|---|--:|--:|\n";
+  for (std::size_t k = 0; k < kNumNeesTargets; ++k) {
+    for (const Row& r : rows) {
+      if (r.target != k) continue;
+      const NeesTarget t = kNeesTargets[k];
+      const AneesOverRuns& a = r.a;
+      md << "| " << r.key.first << " | " << r.key.second << " | " << target_kind_name(nees_kind(t)) << " "
+         << quantity_name(nees_quantity(t)) << " | " << nees_dof(t) << " | " << a.runs << " | ["
+         << fmt(a.band.lo, "%.3g") << ", " << fmt(a.band.hi, "%.3g") << "] | " << a.times << " | "
+         << (a.times ? fmt(100.0 * a.share_inside, "%.1f") + " %" : std::string("–")) << " | "
+         << (a.times ? fmt(a.mean, "%.3g") : std::string("–")) << " | "
+         << (a.mean_over_runs.valid ? fmt(a.mean_over_runs.estimate, "%.3g") : std::string("–")) << " | ";
+      if (a.mean_over_runs.valid)
+        md << "[" << fmt(a.mean_over_runs.lo, "%.3g") << ", " << fmt(a.mean_over_runs.hi, "%.3g") << "]";
+      else
+        md << "–";
+      md << " | " << fmt(a.median_nees, "%.3g") << " | " << a.degenerate << " |\n";
+    }
+  }
+  md << "\n";
+}
+
 void write_consistency(std::ostream& md, const std::string& dir, const SweepIndex& index, const SweepStats& st,
                        const ReportOptions& options) {
   if (st.nees.empty()) return;
@@ -464,8 +541,7 @@ void write_consistency(std::ostream& md, const std::string& dir, const SweepInde
         "covariance is too small); under: below (too cautious); else consistent within the interval. The median "
         "over runs is not moved by one run's collapsed cloud, whose near-singular covariance can give averages of "
         "1e16 and more: the mean is shown beside it, never judged. Covariances that are not positive definite are "
-        "not scored and are counted apart. (The band of ANEES at each report time over N runs needs each run's "
-        "NEES series, which the runs do not record.)\n\n";
+        "not scored and are counted apart.\n\n";
   std::vector<ConsistencyBar> bars;
   std::string figure;
   for (std::size_t k = 0; k < kNumNeesTargets; ++k) {
@@ -509,6 +585,7 @@ void write_consistency(std::ostream& md, const std::string& dir, const SweepInde
     }
   }
   md << "\n";
+  write_anees(md, index, canonical_keys, options);
 }
 
 bool has_variant(const SweepIndex& index, const std::string& v) {

@@ -131,6 +131,35 @@ TEST(Consistency, CsvRoundTripsAndRefusesBadRows) {
     }
   };
   refused("T,good,ball,twist,2,1,1,1,0", "is not one of");
+  // nees.csv: a teammate's column names both robots; a bad column or cell names itself.
+  NeesSeries s;
+  s.times = {0.03, 1.02};
+  s.tracks.push_back({NeesTarget::teammate_pose, "alpha", "beta", {2.5, kNeesNotScored}});
+  s.track(NeesTarget::ball_velocity, "beta", "beta");
+  s.tracks[1].nees.back() = 0.125;
+  s.times.push_back(2.01);
+  for (NeesTrack& track : s.tracks) track.nees.push_back(std::nan(""));
+  const std::string series = (dir / "nees.csv").string();
+  write_nees_series_csv(series, s);
+  EXPECT_EQ(test_support::slurp(dir / "nees.csv"),
+            "t,teammate_pose:alpha:beta,ball_velocity:beta\n0.030000,2.5,\n1.020000,,0.125\n"
+            "2.010000,nan,nan\n");
+  const NeesSeries read = read_nees_series_csv(series);
+  EXPECT_EQ(read.tracks[0].object, "beta");
+  EXPECT_EQ(read.tracks[1].nees[0], kNeesNotScored);
+  for (const auto& [text, words] : std::vector<std::pair<std::string, std::string>>{
+           {"t,ball_twist:alpha\n0.03,1\n", "column 'ball_twist:alpha'"},
+           {"t,teammate_pose:alpha\n0.03,1\n", "column 'teammate_pose:alpha'"},
+           {"t,self_pose:alpha\n0.03,-2\n", "'-2' is not a NEES"},
+           {"t,self_pose:alpha\n1.02,1\n0.03,1\n", "not after the row before"}}) {
+    std::ofstream(series) << text;
+    try {
+      read_nees_series_csv(series);
+      ADD_FAILURE() << "accepted " << text;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
+    }
+  }
   refused("T,good,ball,position,3,1,1,1,0", "dof 3 is not 2");
   refused("T,good,ball,position,2,1.5,1,1,0", "is not a count");
   refused("T,good,ball,position,2,1,1,2,0", "inside_95 at most n");

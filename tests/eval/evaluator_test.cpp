@@ -129,6 +129,41 @@ TEST(Evaluator, FinishWritesErrorsCsvErrorsBinAndSummary) {
   EXPECT_THROW(ev.score_ball(90 * kNsPerMs, 0, {}, {}, {}, {}), std::logic_error);
 }
 
+// The NEES series: the first report time at or after each whole second, every track's NEES
+// there, empty where a track was not scored and nan where its covariance was singular.
+TEST(Evaluator, KeepsEachTracksNeesAtTheFirstReportTimeOfEachSecond) {
+  const auto d = fresh_dir("evaluator_nees_series");
+  Evaluator ev(two_robots());
+  const Cov2 unit{1, 0, 1};
+  for (int k = 1; k <= 120; ++k) {  // 30 ms periods to 3.6 s
+    const TimeNs t = 30 * k * kNsPerMs;
+    // Own pose 1 m off in x, heading exact, unit variances: NEES 1 (beta's from 1.5 s on only).
+    ev.score_robot_consistency(t, 0, 0, {{1, 0}, 0.0}, {{0, 0}, 0.0}, unit, 1.0);
+    if (k >= 50) ev.score_robot_consistency(t, 1, 1, {{0, 2}, 0.0}, {{0, 0}, 0.0}, unit, 1.0);
+    // alpha's ball: a singular position covariance at 2.01 s, else NEES 4 and 0.
+    const Cov2 position = k == 67 ? Cov2{0, 0, 0} : unit;
+    ev.score_ball_consistency(t, 0, {2, 0}, {0, 0}, {0, 0}, {0, 0}, position, unit);
+  }
+  ev.finish(d.string(), "T", "good");
+  EXPECT_EQ(slurp(d / "nees.csv"),
+            "t,self_pose:alpha,ball_position:alpha,ball_velocity:alpha,self_pose:beta\n"
+            "0.030000,1,4,0,\n"
+            "1.020000,1,4,0,\n"
+            "2.010000,1,nan,0,4\n"
+            "3.000000,1,4,0,4\n");
+  const NeesSeries back = read_nees_series_csv((d / "nees.csv").string());
+  EXPECT_EQ(back.times, (std::vector<double>{0.03, 1.02, 2.01, 3.0}));
+  ASSERT_EQ(back.tracks.size(), 4u);
+  EXPECT_EQ(back.tracks[3].target, NeesTarget::self_pose);
+  EXPECT_EQ(back.tracks[3].observer, "beta");
+  EXPECT_EQ(back.tracks[3].nees, (std::vector<double>{kNeesNotScored, kNeesNotScored, 4, 4}));
+  EXPECT_TRUE(std::isnan(back.tracks[1].nees[2]));
+  // The sums count every sample, the singular one apart.
+  const NeesSums& ball = ev.consistency()[static_cast<std::size_t>(NeesTarget::ball_position)];
+  EXPECT_EQ(ball.n, 119u);
+  EXPECT_EQ(ball.singular, 1u);
+}
+
 TEST(Evaluator, SummaryIsWrittenOnlyAfterErrorsBin) {
   const auto d = fresh_dir("evaluator_order");
   // errors.bin.partial cannot be opened for writing: finish must fail before summary.csv.

@@ -38,6 +38,16 @@ TEST(Beyond, TheReportJudgesAHypothesisTheCovariancesAndTheWalls) {
   EXPECT_TRUE(line.find("| over |") != std::string::npos || line.find("| under |") != std::string::npos ||
               line.find("| consistent |") != std::string::npos)
       << line;
+  // The test over runs at each second (nees.csv): six runs of 3 s, three robots' balls, four
+  // times each (0.03, 1.02, 2.01 and 3 s): at most 12 pairs of track and time, the band chi2(12) / 6.
+  const std::size_t anees = md.find("### ANEES at each second over the runs");
+  ASSERT_NE(anees, std::string::npos) << md;
+  const std::size_t arow = md.find("| SBO | good | ball position | 2 | 6 | [0.734, 3.89] | ", anees);
+  ASSERT_NE(arow, std::string::npos) << md.substr(anees);
+  const std::size_t times = md.find("] | ", arow) + 4;
+  EXPECT_LE(std::stoi(md.substr(times, 3)), 12) << md.substr(arow, 200);
+  EXPECT_GE(std::stoi(md.substr(times, 3)), 1) << md.substr(arow, 200);
+  EXPECT_TRUE(fs::exists(dir / "runs" / "estimators.ball_walls=on" / "SBO-good-3" / "nees.csv"));
   // Variants the sweep did not run are not judged: hypotheses a, c to f and U stay out.
   EXPECT_EQ(md.find("Hypothesis a"), std::string::npos);
   EXPECT_EQ(md.find("The best variant"), std::string::npos);

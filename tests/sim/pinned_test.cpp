@@ -38,19 +38,19 @@ namespace fs = std::filesystem;
 // scenario.yaml, errors.sketch and provenance.yaml aside): the thesis scenario, network medium,
 // seed 7, 6 s, record level particles. Every built-in variant is here (checked below).
 const std::map<std::string, std::uint64_t> kPinned = {
-    {"O", 0x11631a3b5581f6b2ULL},  {"P", 0x1d62bdeffe4c058cULL},   {"Q", 0x0b02fc95c3b921a4ULL},
-    {"R", 0x1b56cf39de596210ULL},  {"RB", 0x2fb4d38846bf89fdULL},  {"S", 0xcf83600b8e25ac66ULL},
-    {"SB", 0x35a61b968cf43781ULL}, {"SBO", 0x127a145c24317607ULL}, {"SC", 0xa31fd3ab71a34df7ULL},
-    {"SD", 0xd917cde2ea10b071ULL}, {"SI", 0x3cdd19e430e5f594ULL},  {"SR", 0x4dac7ddf92c6d4c3ULL},
-    {"SV", 0x16fdf0afaeb001f9ULL}, {"SX", 0xacd96e5a4933b04dULL},  {"T", 0xa22a576faf2a1df7ULL},
-    {"TE", 0xc24cb4dff7ec973bULL}, {"TK", 0x959f4136a82051c5ULL},  {"U", 0xb3f3b6feb8185d02ULL},
+    {"O", 0x10ed935b7d7b6168ULL},  {"P", 0xcb9fe8ab846802ecULL},   {"Q", 0x2dd37e1fa024f387ULL},
+    {"R", 0x927e28bae283db49ULL},  {"RB", 0xfc029c26d55604b8ULL},  {"S", 0x9274bf6be429df15ULL},
+    {"SB", 0x2ce354e303267bedULL}, {"SBO", 0x36d16cb444189d24ULL}, {"SC", 0xa4b630c1dacbaad9ULL},
+    {"SD", 0x830e1457106a04f0ULL}, {"SI", 0xb62bf668c804c4a8ULL},  {"SR", 0x5d43b705be734963ULL},
+    {"SV", 0x2b95cde198624174ULL}, {"SX", 0xaf47100c1fc162dcULL},  {"T", 0xc5f8cd88939f7749ULL},
+    {"TE", 0x091e061557c1d376ULL}, {"TK", 0xeca15c1da343d945ULL},  {"U", 0x091d4da01f0554f2ULL},
 };
 
 // The same for scenarios/match.yaml (three opponents, tracked), network good.
 const std::map<std::string, std::uint64_t> kPinnedMatch = {
-    {"O", 0x0b41cd0439356804ULL},
-    {"T", 0xdaa4421a5fc21ba1ULL},
-    {"U", 0xffca99795318ada7ULL},
+    {"O", 0xaf0c9e9ad399b2f0ULL},
+    {"T", 0xf349cd9751094d39ULL},
+    {"U", 0x2fce71902d1fce6dULL},
 };
 
 std::uint64_t hash_run(const fs::path& dir) {

@@ -228,7 +228,7 @@ TEST(Study, ARunFolderAtRecordLevelSummaryStaysSmallWhateverItsDuration) {
       names.insert(e.path().filename().string());
     }
     EXPECT_EQ(names, (std::set<std::string>{"scenario.yaml", "provenance.yaml", "summary.csv", "errors.sketch",
-                                            "consistency.csv"}));
+                                            "consistency.csv", "nees.csv"}));
     EXPECT_LE(bytes, 64u * 1024u) << duration << " s";
     std::printf("a %s s run's folder at record level summary: %ju bytes\n", duration, bytes);
   }

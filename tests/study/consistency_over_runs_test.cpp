@@ -84,5 +84,38 @@ TEST(AneesOverRuns, DegenerateValuesAreCountedApartNeverAveraged) {
   EXPECT_TRUE(std::isfinite(a.median_nees));
 }
 
+TEST(AneesOverRuns, ATimeNotScoredIsNeitherASampleNorDegenerate) {
+  const std::vector<std::vector<double>> nees = {{1.0, -1.0, 2.0}, {3.0, 2.0, 2.0}};
+  const AneesOverRuns a = anees_over_runs(nees, 2);
+  EXPECT_EQ(a.degenerate, 0u);
+  EXPECT_EQ(a.times, 2u);  // the second time lacks run 0
+  EXPECT_DOUBLE_EQ(a.mean, 2.0);
+  ASSERT_TRUE(a.mean_over_runs.valid);
+  EXPECT_DOUBLE_EQ(a.mean_over_runs.estimate, 0.5 * (1.5 + 7.0 / 3.0));
+}
+
+// A team's tracks, each tested over the runs on its own: an exact filter on three tracks is inside
+// at about the nominal share of the (track, time) pairs; a told-wrong one on one of them pulls the
+// share down by a third.
+TEST(AneesOverRuns, TracksAreEachTestedOverTheRunsAndPooled) {
+  const std::vector<std::vector<std::vector<double>>> exact = {
+      kalman_runs(40, 300, 0.04, 2), kalman_runs(40, 300, 0.04, 3), kalman_runs(40, 300, 0.04, 4)};
+  const AneesOverRuns a = anees_over_runs_of_tracks(exact, 2);
+  EXPECT_EQ(a.runs, 40u);
+  EXPECT_EQ(a.times, 900u);
+  EXPECT_EQ(a.inside, anees_over_runs(exact[0], 2).inside + anees_over_runs(exact[1], 2).inside +
+                          anees_over_runs(exact[2], 2).inside);
+  EXPECT_GT(a.share_inside, 0.85);
+  EXPECT_NEAR(a.mean, 2.0, 0.2);
+  ASSERT_TRUE(a.mean_over_runs.valid);
+  EXPECT_LT(a.mean_over_runs.lo, 2.0);
+  EXPECT_GT(a.mean_over_runs.hi, 2.0);
+  std::vector<std::vector<std::vector<double>>> one_wrong = exact;
+  one_wrong[1] = kalman_runs(40, 300, 0.04 / 3.0, 3);
+  const AneesOverRuns b = anees_over_runs_of_tracks(one_wrong, 2);
+  EXPECT_LT(b.share_inside, 0.7);
+  EXPECT_GT(b.share_inside, 0.55);
+}
+
 }  // namespace
 }  // namespace wmsim
