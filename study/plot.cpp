@@ -960,7 +960,22 @@ void write_worlds_figure(const WorldsFigure& fig, const std::string& png_path, c
       }
       gp << ")\n";
     } else {
-      gp << "set xrange [*:*]\nset xtics autofreq\n";
+      // About four tics of a round step: a panel is narrow.
+      double lo = INFINITY, hi = -INFINITY;
+      for (double x : p.x) {
+        lo = std::min(lo, x);
+        hi = std::max(hi, x);
+      }
+      const double span = hi > lo ? hi - lo : std::max(std::abs(hi), 1.0);
+      const double raw = span / 4.0, decade = std::pow(10.0, std::floor(std::log10(raw)));
+      double step = decade;
+      for (double m : {1.0, 2.0, 5.0, 10.0}) {
+        step = m * decade;
+        if (step >= raw) break;
+      }
+      const double pad = 0.05 * span;
+      gp << "set xrange [" << num(lo - pad) << ":" << num(hi + pad) << "]\nset format x \"%g\"\nset xtics "
+         << num(std::ceil((lo - pad) / step) * step) << ", " << num(step) << "\n";
     }
     gp << "set object 1 rect from graph 0, first " << num(-fig.margin_pct) << " to graph 1, first "
        << num(fig.margin_pct) << " behind fc rgb \"#eeeeee\" fs solid noborder\n";

@@ -1060,12 +1060,13 @@ void write_protocol(std::ostream& md, const SweepIndex& index, const std::vector
   std::set<std::uint64_t> seeds;
   std::size_t fewest = SIZE_MAX, most = 0;
   for (const auto& r : index.runs) seeds.insert(r.seed);
-  for (const auto& v : index.variants())
-    for (const auto& n : index.networks())
-      if (index.has(v, n)) {
-        fewest = std::min(fewest, index.seeds(v, n).size());
-        most = std::max(most, index.seeds(v, n).size());
-      }
+  // Seeds per variant and network, within one cell (one point of a design).
+  std::map<std::tuple<std::string, std::string, std::uint32_t>, std::set<std::uint64_t>> per;
+  for (const auto& r : index.runs) per[{r.variant(), r.network(), r.cell}].insert(r.seed);
+  for (const auto& [key, s] : per) {
+    fewest = std::min(fewest, s.size());
+    most = std::max(most, s.size());
+  }
   if (fewest > most) fewest = most = 0;  // no cell with runs
   const std::vector<std::uint64_t> sorted(seeds.begin(), seeds.end());
   std::vector<std::uint64_t> tuning;
@@ -1076,8 +1077,8 @@ void write_protocol(std::ostream& md, const SweepIndex& index, const std::vector
   md << "## Protocol\n\n"
      << "- **Seeds:** " << seed_ranges(sorted) << " ("
      << (fewest == most ? std::to_string(most) : std::to_string(fewest) + " to " + std::to_string(most))
-     << " per variant and network). The tuning split, seeds " << kTuningSeeds.first << "–" << kTuningSeeds.last
-     << " (docs/tuning.md), is disjoint from the evaluation: ";
+     << " per variant and network" << (points > 1 ? " at each point" : "") << "). The tuning split, seeds "
+     << kTuningSeeds.first << "–" << kTuningSeeds.last << " (docs/tuning.md), is disjoint from the evaluation: ";
   if (tuning.empty()) {
     md << "none of these seeds is in it.\n";
   } else {

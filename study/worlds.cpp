@@ -34,20 +34,39 @@ std::string value_label(const std::string& v) {
   return "a list of " + std::to_string(items);
 }
 
+// "that agrees", "that differs", "inconclusive": what a share is of.
+std::string share_of(Verdict v) {
+  return v == Verdict::inconclusive ? std::string("inconclusive") : "that " + std::string(verdict_name(v));
+}
+
 std::string pct(std::size_t k, std::size_t n) {
   return n ? fmt(100.0 * static_cast<double>(k) / n, "%.0f") + " %" : "–";
 }
 
-// How many of `points` judge finding f to agree, and how many were judged at all.
-std::pair<std::size_t, std::size_t> agreeing(const Worlds& w, std::size_t f, const std::vector<std::size_t>& points) {
-  std::size_t agree = 0, judged = 0;
-  for (std::size_t p : points) {
-    const Verdict v = w.results[p][f].verdict;
-    if (v == Verdict::not_run) continue;
-    ++judged;
-    agree += v == Verdict::agrees;
+// Finding f's most common verdict over the points (ties: agrees, differs, inconclusive in turn).
+Verdict modal_verdict(const Worlds& w, std::size_t f) {
+  Verdict best = Verdict::agrees;
+  std::size_t most = 0;
+  for (Verdict v : {Verdict::agrees, Verdict::differs, Verdict::inconclusive}) {
+    if (w.count(f, v) > most) {
+      most = w.count(f, v);
+      best = v;
+    }
   }
-  return {agree, judged};
+  return best;
+}
+
+// How many of `points` judge finding f `v`, and how many were judged at all.
+std::pair<std::size_t, std::size_t> judging(const Worlds& w, std::size_t f, const std::vector<std::size_t>& points,
+                                            Verdict v) {
+  std::size_t hits = 0, judged = 0;
+  for (std::size_t p : points) {
+    const Verdict here = w.results[p][f].verdict;
+    if (here == Verdict::not_run) continue;
+    ++judged;
+    hits += here == v;
+  }
+  return {hits, judged};
 }
 
 bool varies(const Worlds& w, std::size_t f) {
@@ -57,25 +76,39 @@ bool varies(const Worlds& w, std::size_t f) {
   return seen.size() > 1;
 }
 
-// The spread of the share agreeing across a key's groups (largest minus smallest), 0..1.
-double spread(const Worlds& w, std::size_t f, const KeyGroups& g) {
+// The spread of the share judging `v` across a key's groups (largest minus smallest), 0..1.
+double spread(const Worlds& w, std::size_t f, const KeyGroups& g, Verdict v) {
   double lo = 1, hi = 0;
   for (const auto& points : g.groups) {
-    const auto [agree, judged] = agreeing(w, f, points);
+    const auto [hits, judged] = judging(w, f, points, v);
     if (!judged) continue;
-    const double s = static_cast<double>(agree) / static_cast<double>(judged);
+    const double s = static_cast<double>(hits) / static_cast<double>(judged);
     lo = std::min(lo, s);
     hi = std::max(hi, s);
   }
   return hi >= lo ? hi - lo : 0.0;
 }
 
-// The first check of finding f judged at some point: the one its figure draws.
+// The check of finding f whose verdict varies most over the points (the most points away from its
+// own most common verdict; the first of a tie): the one its figure draws.
 std::size_t figure_check(const Worlds& w, std::size_t f) {
-  for (std::size_t c = 0; c < w.findings[f].checks.size(); ++c)
-    for (const auto& point : w.results)
-      if (!point[f].checks[c].paired.empty()) return c;
-  return 0;
+  std::size_t best = 0, most = 0;
+  for (std::size_t c = 0; c < w.findings[f].checks.size(); ++c) {
+    std::map<Verdict, std::size_t> counts;
+    std::size_t judged = 0;
+    for (const auto& point : w.results) {
+      if (point[f].checks[c].verdict == Verdict::not_run) continue;
+      ++counts[point[f].checks[c].verdict];
+      ++judged;
+    }
+    std::size_t modal = 0;
+    for (const auto& kv : counts) modal = std::max(modal, kv.second);
+    if (judged - modal > most) {
+      most = judged - modal;
+      best = c;
+    }
+  }
+  return best;
 }
 
 double relative_pct(const CheckResult& c) {
@@ -235,19 +268,24 @@ void write_worlds(std::ostream& md, const std::string& dir, const Worlds& w, con
       md << "– (the same verdict at every point) |\n";
       continue;
     }
+    const Verdict modal = modal_verdict(w, f);
     std::size_t best = 0;
     double best_spread = -1;
     for (std::size_t k = 0; k < w.keys.size(); ++k) {
-      const double s = spread(w, f, groups[k]);
+      const double s = spread(w, f, groups[k], modal);
       if (s > best_spread) {
         best_spread = s;
         best = k;
       }
     }
-    md << short_key(w.keys[best].key) << " (share agreeing ";
+    if (best_spread <= 0) {
+      md << "none (the same share " << share_of(modal) << " on both sides of every key) |\n";
+      continue;
+    }
+    md << short_key(w.keys[best].key) << " (share " << share_of(modal) << ": ";
     for (std::size_t l = 0; l < groups[best].groups.size(); ++l) {
-      const auto [agree, judged] = agreeing(w, f, groups[best].groups[l]);
-      md << (l ? ", " : "") << pct(agree, judged) << " " << groups[best].labels[l];
+      const auto [hits, judged] = judging(w, f, groups[best].groups[l], modal);
+      md << (l ? ", " : "") << pct(hits, judged) << " " << groups[best].labels[l];
     }
     md << ") |\n";
   }
@@ -255,8 +293,9 @@ void write_worlds(std::ostream& md, const std::string& dir, const Worlds& w, con
 
   md << "### Where each finding flips\n\n"
      << "For each finding whose verdict is not the same at every point, and each key: the share of the points "
-        "that agree, among the points below the key's median value and among the others (for a key of levels, at "
-        "each level). A share that differs much between the halves marks a key the verdict depends on; with "
+        "with the finding's most common verdict (named under the finding), among the points below the key's median "
+        "value and among the others (for a key of levels, at each level). A share that differs much between the "
+        "halves marks a key the verdict depends on; with "
      << w.points() << " points a share is known to about ±"
      << fmt(100.0 * 1.96 * std::sqrt(0.25 / std::max<double>(1.0, 0.5 * static_cast<double>(w.points()))), "%.0f")
      << " points at worst (a binomial share of half the points). Every point's checks: `worlds.csv`.\n\n";
@@ -266,7 +305,8 @@ void write_worlds(std::ostream& md, const std::string& dir, const Worlds& w, con
     if (!any) {
       md << "| key |";
       for (std::size_t g = 0; g < w.findings.size(); ++g)
-        if (varies(w, g)) md << " " << finding_label(w.findings[g]) << " |";
+        if (varies(w, g))
+          md << " " << finding_label(w.findings[g]) << ": " << verdict_name(modal_verdict(w, g)) << " |";
       md << "\n|---|";
       for (std::size_t g = 0; g < w.findings.size(); ++g)
         if (varies(w, g)) md << "---|";
@@ -280,9 +320,10 @@ void write_worlds(std::ostream& md, const std::string& dir, const Worlds& w, con
       for (std::size_t f = 0; f < w.findings.size(); ++f) {
         if (!varies(w, f)) continue;
         md << " ";
+        const Verdict modal = modal_verdict(w, f);
         for (std::size_t l = 0; l < groups[k].groups.size(); ++l) {
-          const auto [agree, judged] = agreeing(w, f, groups[k].groups[l]);
-          md << (l ? " / " : "") << pct(agree, judged);
+          const auto [hits, judged] = judging(w, f, groups[k].groups[l], modal);
+          md << (l ? " / " : "") << pct(hits, judged);
         }
         md << " |";
       }

@@ -90,14 +90,16 @@ TEST(Worlds, TheReportOfADesignTablesTheSharesWhereItFlipsAndEveryCheck) {
   EXPECT_NE(md.find("## Protocol"), std::string::npos);
   EXPECT_NE(md.find("Benjamini and Hochberg's step-up"), std::string::npos) << md;
   EXPECT_NE(md.find("## The findings across worlds"), std::string::npos);
-  EXPECT_NE(md.find("| 7 (S vs SC) | 4 (50 %) | 4 (50 %) | 0 (0 %) | 0 | k (share agreeing 100 % below 1.5, 0 % 1.5 "
-                    "or more) |"),
+  EXPECT_NE(md.find("| 7 (S vs SC) | 4 (50 %) | 4 (50 %) | 0 (0 %) | 0 | k (share that agrees: 100 % below 1.5, 0 % "
+                    "1.5 or more) |"),
             std::string::npos)
       << md;
   EXPECT_NE(md.find("| 6 (S vs SB) | 0 (–) | 0 (–) | 0 (–) | 8 | – (the same verdict at every point) |"),
             std::string::npos)
       << md;
-  // Where it flips: k moves it, m (a key of levels, a and b alike) barely.
+  // Where it flips: k moves it, m (a key of levels, a and b alike) does not; the share is of the
+  // finding's most common verdict (a tie of agrees and differs: agrees).
+  EXPECT_NE(md.find("| key | 7 (S vs SC): agrees |"), std::string::npos) << md;
   EXPECT_NE(md.find("| k | 100 % / 0 % |"), std::string::npos) << md;
   EXPECT_NE(md.find("| m | 50 % / 50 % |"), std::string::npos) << md;
   const auto info = testing::inspect_png((root / "s" / "figures" / "worlds-7.png").string());
