@@ -55,7 +55,7 @@ fi
 start=$(date +%s)
 swept="$("$wmsim" sweep --variants O,P,Q,RB,SB,SC,SD --networks good "${args[@]}" "${slurm[@]}" --out "$out/good")"
 echo "$swept"
-swept+="$("$wmsim" sweep --variants R,S,T --networks good,medium,bad "${args[@]}" "${slurm[@]}" --out "$out/networks")"
+swept+=$'\n'"$("$wmsim" sweep --variants R,S,T --networks good,medium,bad "${args[@]}" "${slurm[@]}" --out "$out/networks")"
 echo "$swept" | tail -1
 if [[ ${#slurm[@]} -gt 0 ]]; then
   # The collect job writes summary.csv last; --status says when. A collect job that fails (a task

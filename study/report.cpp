@@ -1106,9 +1106,11 @@ void write_protocol(std::ostream& md, const SweepIndex& index, const std::vector
        << fewest_seeds(fam.hypotheses, options.alpha, true) << ".\n";
   } else {
     md << "Benjamini and Hochberg's step-up over the " << fam.hypotheses << " hypotheses of all " << points
-       << " points of the design (two for each of " << fam.distinct << " distinct checks; "
-       << (fam.checks - fam.distinct)
-       << " checks with the numbers of an earlier one of their point are counted once): false discovery rate " << alpha
+       << " points of the design (two for each of " << fam.distinct << " distinct checks";
+    if (fam.checks > fam.distinct)
+      md << "; " << (fam.checks - fam.distinct)
+         << " checks with the numbers of an earlier one of their point are counted once";
+    md << "): false discovery rate " << alpha
        << " (`--alpha`), the expected share of wrong decisions among those made, for independent or positively "
           "dependent p-values. The k-th smallest p decides where it is at most k "
        << alpha << " / " << fam.hypotheses
