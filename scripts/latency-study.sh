@@ -35,6 +35,8 @@ done
 
 doc="$root/docs/latency.md"
 source "$root/scripts/study-doc.sh"
+# The per-run numbers behind the tables, for a reader to check them.
+per_run_csv "$out" > "$figs/per-run.csv"
 {
   cat <<MD
 

@@ -46,6 +46,12 @@ done
 
 doc="$root/docs/opponents.md"
 source "$root/scripts/study-doc.sh"
+# The per-run numbers behind the tables, for a reader to check them.
+mkdir -p "$root/docs/opponents"
+{
+  echo "study,$(per_run_csv "$out/sharing" | head -1)"
+  for s in sharing late tuning; do per_run_csv "$out/$s" | tail -n +2 | sed "s/^/$s,/"; done
+} > "$root/docs/opponents/per-run.csv"
 python3 - "$out" "$seeds" "$duration" "$tuning_seeds" "$sharing_s" "$tuning_s" "$(nproc)" "$late_s" <<'PY' |
 import csv, math, os, sys
 out, seeds, duration, tuning_seeds, sharing_s, tuning_s, cores, late_s = sys.argv[1:]

@@ -33,6 +33,8 @@ done
 # anew from the measurements.
 doc="$root/docs/realism.md"
 source "$root/scripts/study-doc.sh"
+# The per-run numbers behind the tables, for a reader to check them.
+per_run_csv "$out" > "$figs/per-run.csv"
 {
   cat <<MD
 
