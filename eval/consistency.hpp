@@ -82,7 +82,8 @@ NeesTable read_consistency_csv(const std::string& path);
 // The NEES over time of a run (nees.csv), for the consistency over independent runs
 // (study/consistency_over_runs.hpp, Bar-Shalom, Li and Kirubarajan 2001, §5.4.2): at the first
 // report time at or after each multiple of the series' period (nees_series_period: 1 s, longer for
-// runs past kNeesSeriesMaxTimes s, so a run keeps at most that many times), the NEES of every
+// runs past kNeesSeriesMaxTimes s, so a run keeps at most that many times and one more: the first
+// report time, then one per period) at which some kept track is scored, the NEES of every
 // track: an observer's own pose, its estimate of the next robot of the team (robot i of robot i + 1
 // mod n: n of the n (n - 1) pairs, so the file grows with the team, not with its square), its
 // ball's position and velocity. The runs of one sweep cell share their report times, so the NEES

@@ -123,7 +123,8 @@ void Evaluator::keep_nees(TimeNs t, NeesTarget target, RobotId observer, RobotId
   const auto n = static_cast<RobotId>(options_.robot_names.size());
   if (target == NeesTarget::teammate_pose && object != (observer + 1) % n) return;
   if (!series_sample(t)) return;
-  series_.tracks[series_.track(target, name_of(observer), name_of(object))].nees.back() = nees;
+  // A quadratic form of a positive-definite matrix is 0 or more; rounding may leave -1e-17.
+  series_.tracks[series_.track(target, name_of(observer), name_of(object))].nees.back() = nees < 0.0 ? 0.0 : nees;
 }
 
 void Evaluator::score_robot_consistency(TimeNs t, RobotId observer, RobotId target, const Pose2& est,

@@ -62,7 +62,8 @@ if [[ ${#slurm[@]} -gt 0 ]]; then
   # failed or was cancelled) writes none: give up after WMSIM_SLURM_WAIT seconds (default 6 h).
   deadline=$(( $(date +%s) + ${WMSIM_SLURM_WAIT:-21600} ))
   for d in "$out/good" "$out/networks"; do
-    until "$wmsim" sweep "$d" --status | grep -q '^  summary.csv: written'; do
+    # The status is read whole before grep looks at it (grep -q on a pipe could close it early).
+    until status="$("$wmsim" sweep "$d" --status)" && grep -q '^  summary.csv: written' <<<"$status"; do
       if (( $(date +%s) > deadline )); then
         "$wmsim" sweep "$d" --status
         echo "robustness study: $d has no summary.csv yet; see $d/slurm/*.log, then run this script again" >&2

@@ -60,7 +60,8 @@ echo "$swept" | tail -1
 if [[ ${#slurm[@]} -gt 0 ]]; then
   deadline=$(( $(date +%s) + ${WMSIM_SLURM_WAIT:-21600} ))
   for d in "$out/good" "$out/networks"; do
-    until "$wmsim" sweep "$d" --status | grep -q '^  summary.csv: written'; do
+    # The status is read whole before grep looks at it (grep -q on a pipe could close it early).
+    until status="$("$wmsim" sweep "$d" --status)" && grep -q '^  summary.csv: written' <<<"$status"; do
       if (( $(date +%s) > deadline )); then
         "$wmsim" sweep "$d" --status
         echo "worlds study: $d has no summary.csv yet; see $d/slurm/*.log, then run this script again" >&2
@@ -71,6 +72,7 @@ if [[ ${#slurm[@]} -gt 0 ]]; then
   done
 fi
 took=$(( $(date +%s) - start ))
+rm -f "$out"/good/figures/worlds-*.png  # an earlier report's figures: only this report's are kept
 "$wmsim" report "$out/good" --robustness "$out/networks"
 # The wall time of sweeps that ran every run now (not of a resumed or Slurm one) is kept beside them.
 if [[ ${#slurm[@]} -eq 0 ]] && [[ "$(grep -c '(0 done before' <<<"$swept")" == 2 ]]; then
@@ -79,7 +81,7 @@ fi
 echo "worlds study: this call took ${took} s of wall time on $(nproc) cores" \
   "(the sweeps that made every run: $(cat "$out/wall-seconds" 2>/dev/null || echo unknown) s); report in $out/good/report.md"
 
-# docs/worlds.md: the section and its figures, one heading level up, and the per-run numbers.
+# docs/worlds.md: the report's Protocol and its section, with their figures and worlds.csv.
 figs="$root/docs/worlds"
 rm -rf "$figs"
 mkdir -p "$figs"

@@ -137,7 +137,8 @@ RunResult run_in_process(const Scenario& scenario, const RunConfig& config) {
   if (config.record >= RecordLevel::errors) eval_options.errors_csv_path = (dir / run_layout::kErrors).string();
   eval_options.expected_ticks = static_cast<std::size_t>(periods);
   eval_options.nees_series_period = nees_series_period(scenario.duration);
-  // At record level summary the folder stays small whatever the duration: the sketches only.
+  // At record level summary the folder stays small whatever the duration: the sketches, and the
+  // NEES series of at most 257 rows.
   eval_options.keep_samples = config.record >= RecordLevel::samples;
   eval_options.opponents = n_opp > 0;
   Evaluator evaluator(eval_options);

@@ -159,6 +159,7 @@ SweepDesignRequest design_request(const std::string& text, const std::vector<std
     if (eq != std::string::npos && eq > 0 && r.find(',', eq) != std::string::npos) {
       // Levels: split at the commas outside brackets, as an axis's values are.
       DesignRange range{r.substr(0, eq), 0, 1, false, split_axis_values(names.range + " " + r, r.substr(eq + 1))};
+      if (range.levels.size() < 2) throw bad("one level only");
       std::set<std::string> seen;
       for (const std::string& level : range.levels) {
         if (!seen.insert(level).second) throw bad("the level '" + level + "' is given twice");

@@ -9,6 +9,7 @@
 // collapsed particle cloud) is degenerate: counted apart and never averaged in.
 
 #include <cstddef>
+#include <limits>
 #include <vector>
 
 #include "eval/statistics.hpp"
@@ -24,13 +25,13 @@ AneesBand anees_band(std::size_t runs, int dof, double confidence = 0.95);
 
 struct AneesOverRuns {
   std::size_t runs = 0;
-  std::size_t times = 0;       ///< report times at which every run has a finite NEES
-  AneesBand band;              ///< of ANEES over `runs` runs
-  std::size_t inside = 0;      ///< of those times, how many have their ANEES in the band
-  double share_inside = 0;     ///< inside / times
-  double mean = 0;             ///< the time average of ANEES over those times
-  Interval mean_over_runs;     ///< per-run time-averaged NEES: their mean with a t interval
-  double median_nees = 0;      ///< of every finite NEES, beside the mean
+  std::size_t times = 0;    ///< report times at which every run has a finite NEES
+  AneesBand band;           ///< of ANEES over `runs` runs
+  std::size_t inside = 0;   ///< of those times, how many have their ANEES in the band
+  double share_inside = 0;  ///< inside / times
+  double mean = 0;          ///< the time average of ANEES over those times
+  Interval mean_over_runs;  ///< per-run time-averaged NEES: their mean with a t interval
+  double median_nees = std::numeric_limits<double>::quiet_NaN();  ///< of every finite NEES, beside the mean
   std::size_t degenerate = 0;  ///< NEES values that are not finite, over every run and time
 };
 

@@ -458,25 +458,34 @@ void write_anees(std::ostream& md, const SweepIndex& index, const std::vector<Ke
   };
   std::vector<Row> rows;
   for (const Key& key : keys) {
-    // tracks[target][column][run] = that run's NEES series of the track.
-    std::array<std::map<std::string, std::vector<std::vector<double>>>, kNumNeesTargets> tracks;
+    // tracks[target][column][time in µs][run]: the runs' rows lined up by their time (a run with
+    // nothing scored in some second has no row for it), a time or track a run lacks not scored.
+    std::array<std::map<std::string, std::map<long long, std::vector<double>>>, kNumNeesTargets> tracks;
     std::size_t runs = 0;
     for (const SweepJob* r : index.runs_of(key.first, key.second)) {
       const fs::path path = fs::path(r->run_dir()) / run_layout::kNeesSeries;
       if (!fs::exists(path)) continue;  // a run of an earlier version
-      NeesSeries s = read_nees_series_csv(path.string());
-      for (NeesTrack& t : s.tracks) {
-        auto& by_run = tracks[static_cast<std::size_t>(t.target)][t.column()];
-        by_run.resize(runs);  // runs without the track: an empty series
-        by_run.push_back(std::move(t.nees));
+      const NeesSeries s = read_nees_series_csv(path.string());
+      for (const NeesTrack& t : s.tracks) {
+        auto& by_time = tracks[static_cast<std::size_t>(t.target)][t.column()];
+        for (std::size_t i = 0; i < s.times.size(); ++i) {
+          auto& at = by_time[std::llround(s.times[i] * 1e6)];
+          at.resize(runs, kNeesNotScored);
+          at.push_back(t.nees[i]);
+        }
       }
       ++runs;
     }
     for (std::size_t k = 0; k < kNumNeesTargets; ++k) {
       if (tracks[k].empty()) continue;
       std::vector<std::vector<std::vector<double>>> all;
-      for (auto& [column, by_run] : tracks[k]) {
-        by_run.resize(runs);
+      for (auto& [column, by_time] : tracks[k]) {
+        std::vector<std::vector<double>> by_run(runs, std::vector<double>(by_time.size(), kNeesNotScored));
+        std::size_t i = 0;
+        for (auto& [time, values] : by_time) {
+          for (std::size_t r = 0; r < values.size(); ++r) by_run[r][i] = values[r];
+          ++i;
+        }
         all.push_back(std::move(by_run));
       }
       rows.push_back({key, k, anees_over_runs_of_tracks(all, nees_dof(kNeesTargets[k]), 1.0 - options.alpha)});
@@ -1112,11 +1121,12 @@ void write_protocol(std::ostream& md, const SweepIndex& index, const std::vector
          << " checks with the numbers of an earlier one of their point are counted once";
     md << "): false discovery rate " << alpha
        << " (`--alpha`), the expected share of wrong decisions among those made, for independent or positively "
-          "dependent p-values. The k-th smallest p decides where it is at most k "
+          "dependent p-values (a check's direction and equivalence hypotheses are dependent the other way: at most "
+          "one of the two is small). The k-th smallest p decides where it is at most k "
        << alpha << " / " << fam.hypotheses
-       << ": with n seeds the smallest two-sided p is 2^(1-n), so no direction is decided with "
-          "fewer than "
-       << fewest_seeds(1, options.alpha) << " seeds, and a lone strong effect among many nulls needs "
+       << ": with n seeds the smallest two-sided p is 2^(1-n), and at most half the hypotheses can be small, so "
+          "no direction is decided with fewer than "
+       << fewest_seeds(2, options.alpha) << " seeds, and a lone strong effect among many nulls needs "
        << fewest_seeds(fam.hypotheses, options.alpha) << ".\n";
   }
   md << "- **Rule:** \"lower\" or \"higher\" where the adjusted direction p is below " << alpha

@@ -196,6 +196,12 @@ KeyGroups key_groups(const GridAxis& key) {
     }
     g.groups[it->second].push_back(i);
   }
+  // Two values a table would print alike ("a list of 3" twice) get their order of appearance.
+  std::map<std::string, int> seen;
+  for (const std::string& l : g.labels) ++seen[l];
+  std::map<std::string, int> nth;
+  for (std::string& l : g.labels)
+    if (seen[l] > 1) l += " (" + std::to_string(++nth[l]) + ")";
   return g;
 }
 
@@ -210,7 +216,7 @@ void write_worlds_csv(const std::string& path, const Worlds& w) {
     for (std::size_t f = 0; f < w.findings.size(); ++f) {
       const FindingResult& fr = w.results[p][f];
       for (const CheckResult& c : fr.checks) {
-        out << p + 1;
+        out << w.cells[p] + 1;  // the design's point, counted from 1
         for (const GridAxis& k : w.keys) out << "," << csv_field(k.values[p]);
         const bool judged = !c.paired.empty();
         out << "," << csv_field(finding_label(fr.finding)) << "," << csv_field(describe_check(c.check)) << ","

@@ -7,10 +7,11 @@
 // leave almost no power, and a share of worlds is what is asked, not whether one world errs.
 //
 // For each finding: how many points agree, differ or are inconclusive, and where it flips: for
-// each key of the design, the share agreeing among the points in the lower and in the upper half
-// of the key's values (for a key of levels, at each level), and a figure of the finding's first
-// check's relative effect against every key, each point marked by the finding's verdict there.
-// worlds.csv beside report.md holds every point's checks: values, effect, p-values, decisions.
+// each key of the design, the share of the points with the finding's most common verdict among
+// those in the lower and in the upper half of the key's values (for a key of levels, at each
+// level), and a figure of the relative effect of the finding's check whose verdict varies most,
+// against every key, each point marked by the finding's verdict there. worlds.csv beside
+// report.md holds every point's checks: values, effect, p-values, decisions.
 
 #include <iosfwd>
 #include <string>
@@ -53,7 +54,7 @@ struct KeyGroups {
 };
 KeyGroups key_groups(const GridAxis& key);
 
-// DIR/worlds.csv: one row per point, finding and check: point, the keys' values, finding, check,
+// DIR/worlds.csv: one row per point, finding and check: point (the design's, from 1), the keys' values, finding, check,
 // network, n, effect (Hodges-Lehmann), lo, hi, relative, margin, p_direction, p_equivalence,
 // q_direction, q_equivalence (Benjamini-Hochberg), decision, verdict, finding_verdict. Atomic.
 void write_worlds_csv(const std::string& path, const Worlds& w);

@@ -344,6 +344,7 @@ TEST(Cli, ASweepOverASpaceFillingDesignRunsOneCellPerPoint) {
                            "cannot be combined with --grid or --vary"},
                        Bad{"--design lhs:4 --range network.links=shared,shared", "the level 'shared' is given twice"},
                        Bad{"--design lhs:4 --range network.links=shared,", "an empty value"},
+                       Bad{"--design lhs:4 --range 'robots.team=[{name: a, start: [0, 0, 0]}]'", "one level only"},
                        Bad{"--design lhs:4 --range network.links=shared,sometimes", "sometimes"}}) {
     const auto e = test::wmsim("sweep " + b.args + " --variants O --networks good --seeds 1 --duration 1 --out " +
                                (d / "bad").string());

@@ -35,40 +35,59 @@ namespace {
 namespace fs = std::filesystem;
 
 // Variant -> FNV-1a of its run's files (name, NUL, bytes, in the order of run_layout::kFiles;
-// scenario.yaml, errors.sketch and provenance.yaml aside): the thesis scenario, network medium,
+// scenario.yaml, errors.sketch, provenance.yaml and nees.csv aside: nees.csv has pins of its own
+// below, so a change of the NEES series leaves these standing): the thesis scenario, network medium,
 // seed 7, 6 s, record level particles. Every built-in variant is here (checked below).
 const std::map<std::string, std::uint64_t> kPinned = {
-    {"O", 0x10ed935b7d7b6168ULL},  {"P", 0xcb9fe8ab846802ecULL},   {"Q", 0x2dd37e1fa024f387ULL},
-    {"R", 0x927e28bae283db49ULL},  {"RB", 0xfc029c26d55604b8ULL},  {"S", 0x9274bf6be429df15ULL},
-    {"SB", 0x2ce354e303267bedULL}, {"SBO", 0x36d16cb444189d24ULL}, {"SC", 0xa4b630c1dacbaad9ULL},
-    {"SD", 0x830e1457106a04f0ULL}, {"SI", 0xb62bf668c804c4a8ULL},  {"SR", 0x5d43b705be734963ULL},
-    {"SV", 0x2b95cde198624174ULL}, {"SX", 0xaf47100c1fc162dcULL},  {"T", 0xc5f8cd88939f7749ULL},
-    {"TE", 0x091e061557c1d376ULL}, {"TK", 0xeca15c1da343d945ULL},  {"U", 0x091d4da01f0554f2ULL},
+    {"O", 0x11631a3b5581f6b2ULL},  {"P", 0x1d62bdeffe4c058cULL},   {"Q", 0x0b02fc95c3b921a4ULL},
+    {"R", 0x1b56cf39de596210ULL},  {"RB", 0x2fb4d38846bf89fdULL},  {"S", 0xcf83600b8e25ac66ULL},
+    {"SB", 0x35a61b968cf43781ULL}, {"SBO", 0x127a145c24317607ULL}, {"SC", 0xa31fd3ab71a34df7ULL},
+    {"SD", 0xd917cde2ea10b071ULL}, {"SI", 0x3cdd19e430e5f594ULL},  {"SR", 0x4dac7ddf92c6d4c3ULL},
+    {"SV", 0x16fdf0afaeb001f9ULL}, {"SX", 0xacd96e5a4933b04dULL},  {"T", 0xa22a576faf2a1df7ULL},
+    {"TE", 0xc24cb4dff7ec973bULL}, {"TK", 0x959f4136a82051c5ULL},  {"U", 0xb3f3b6feb8185d02ULL},
+};
+
+// Variant -> FNV-1a of its run's nees.csv, the same runs.
+const std::map<std::string, std::uint64_t> kPinnedNees = {
+    {"O", 0x0b148ff7792bdde7ULL},  {"P", 0xb65f724e3778e239ULL},   {"Q", 0xa07a77b43e3a92baULL},
+    {"R", 0xdc791f0087919892ULL},  {"RB", 0x4989b7afc01d5ed2ULL},  {"S", 0xccc65ec0a6c836a8ULL},
+    {"SB", 0x28af0fa2cabf40cdULL}, {"SBO", 0xfa4264178dda84daULL}, {"SC", 0x381e238490e1e057ULL},
+    {"SD", 0xfa9dd4006f65157cULL}, {"SI", 0x3193664a4a273de1ULL},  {"SR", 0xa7ab3996d802744dULL},
+    {"SV", 0x2f90ce76b6caaedcULL}, {"SX", 0xfbab20e931ec68e8ULL},  {"T", 0x818220d29dbf3b6bULL},
+    {"TE", 0x7abd4684a437fdcaULL}, {"TK", 0x2ae3424c6943e915ULL},  {"U", 0x271736fbf5893fd1ULL},
 };
 
 // The same for scenarios/match.yaml (three opponents, tracked), network good.
 const std::map<std::string, std::uint64_t> kPinnedMatch = {
-    {"O", 0xaf0c9e9ad399b2f0ULL},
-    {"T", 0xf349cd9751094d39ULL},
-    {"U", 0x2fce71902d1fce6dULL},
+    {"O", 0x0b41cd0439356804ULL},
+    {"T", 0xdaa4421a5fc21ba1ULL},
+    {"U", 0xffca99795318ada7ULL},
 };
 
-std::uint64_t hash_run(const fs::path& dir) {
-  std::string all;
+// Its nees.csv.
+const std::map<std::string, std::uint64_t> kPinnedMatchNees = {
+    {"O", 0xed5b587e5da9f211ULL},
+    {"T", 0x34b78b76bbe204ddULL},
+    {"U", 0x4d01a12246505277ULL},
+};
+
+// The hash of the run's files as kPinned takes them, and that of its nees.csv.
+std::pair<std::uint64_t, std::uint64_t> hash_run(const fs::path& dir) {
+  std::string all, nees;
   for (std::string_view name : run_layout::kFiles) {
     if (name == run_layout::kErrorsSketch || name == run_layout::kProvenance || name == run_layout::kScenario) continue;
     std::ifstream in(dir / name, std::ios::binary);
     if (!in) continue;
     std::ostringstream ss;
     ss << in.rdbuf();
-    all += std::string(name) + '\0' + ss.str();
+    (name == run_layout::kNeesSeries ? nees : all) += std::string(name) + '\0' + ss.str();
   }
-  return fnv1a64(all);
+  return {fnv1a64(all), fnv1a64(nees)};
 }
 
 // Runs `s` as `variant` and checks its files: the sketch is errors.bin's, scenario.yaml loads back
-// into the scenario run and is written the same. Returns the hash of the rest.
-std::uint64_t pinned_run(Scenario s, const std::string& variant, const std::string& folder) {
+// into the scenario run and is written the same. Returns the hashes of the rest (hash_run).
+std::pair<std::uint64_t, std::uint64_t> pinned_run(Scenario s, const std::string& variant, const std::string& folder) {
   apply_override(s, "estimators.variant=" + variant);
   s.seed = 7;
   s.duration = 6;
@@ -89,20 +108,35 @@ std::uint64_t pinned_run(Scenario s, const std::string& variant, const std::stri
   return hash_run(dir);
 }
 
-void check_pins(const std::map<std::string, std::uint64_t>& pins, const Scenario& base, const std::string& name,
-                const std::string& what) {
-  std::string report;
+// Runs every variant of `pins` and checks its files against `pins` and its nees.csv against
+// `nees_pins` (names `name` and `nees_name` in the message that says how to update them).
+void check_pins(const std::map<std::string, std::uint64_t>& pins, const std::map<std::string, std::uint64_t>& nees_pins,
+                const Scenario& base, const std::string& name, const std::string& nees_name, const std::string& what) {
+  std::string report, nees_report;
+  bool files_differ = false, nees_differ = false;
   for (const auto& [variant, pinned] : pins) {
-    const std::uint64_t h = pinned_run(base, variant, name + "-" + variant);
+    const auto [h, nees] = pinned_run(base, variant, name + "-" + variant);
     char line[96];
     std::snprintf(line, sizeof line, "    {\"%s\", 0x%016" PRIx64 "ULL},\n", variant.c_str(), h);
     report += line;
+    std::snprintf(line, sizeof line, "    {\"%s\", 0x%016" PRIx64 "ULL},\n", variant.c_str(), nees);
+    nees_report += line;
     EXPECT_EQ(h, pinned) << "variant " << variant << "'s outputs changed (" << what << ")";
+    const auto n = nees_pins.find(variant);
+    EXPECT_TRUE(n != nees_pins.end() && n->second == nees)
+        << "variant " << variant << "'s nees.csv changed (" << what << ")";
+    files_differ |= h != pinned;
+    nees_differ |= n == nees_pins.end() || n->second != nees;
   }
-  if (::testing::Test::HasFailure()) {
+  if (files_differ) {
     ADD_FAILURE() << "The results differ from the pinned ones. If that is the change's purpose, replace " << name
                   << " in tests/sim/pinned_test.cpp with:\n"
                   << report;
+  }
+  if (nees_differ) {
+    ADD_FAILURE() << "The NEES series differ from the pinned ones. If that is the change's purpose, replace "
+                  << nees_name << " in tests/sim/pinned_test.cpp with:\n"
+                  << nees_report;
   }
 }
 
@@ -111,13 +145,14 @@ TEST(Pinned, EveryBuiltInVariantsOutputsAreThePinnedOnes) {
   for (const std::string& v : variant_names()) EXPECT_EQ(kPinned.count(v), 1u) << "variant " << v << " is not pinned";
   Scenario s = load_default_scenario();
   apply_override(s, "network.condition=medium");
-  check_pins(kPinned, s, "kPinned", "the thesis scenario, network medium");
+  check_pins(kPinned, kPinnedNees, s, "kPinned", "kPinnedNees", "the thesis scenario, network medium");
 }
 
 TEST(Pinned, AMatchsOutputsAreThePinnedOnes) {
   Scenario s = load_scenario_file(WMSIM_SOURCE_DIR "/scenarios/match.yaml");
   apply_override(s, "network.condition=good");
-  check_pins(kPinnedMatch, s, "kPinnedMatch", "scenarios/match.yaml, network good");
+  check_pins(kPinnedMatch, kPinnedMatchNees, s, "kPinnedMatch", "kPinnedMatchNees",
+             "scenarios/match.yaml, network good");
 }
 
 }  // namespace

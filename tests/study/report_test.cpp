@@ -208,6 +208,33 @@ TEST(Report, WritesMarkdownWithTablesAndFigures) {
   }
 }
 
+// The ANEES over runs lines the runs' nees.csv rows up by their time: a run with nothing scored in
+// one second has no row for it, and its later rows still meet the others' of the same time.
+TEST(Report, TheAneesOverRunsLinesTheRunsUpByTime) {
+  const auto dir = fresh_dir("report_anees");
+  const auto jobs = make_sweep_jobs(dir.string(), {"S"}, {"good"}, {1, 2, 3});
+  const char* series[] = {"t,self_pose:alpha\n0.030000,1\n1.020000,2\n2.010000,3\n",
+                          "t,self_pose:alpha\n0.030000,1\n2.010000,3\n",  // no row at 1.02 s
+                          "t,self_pose:alpha\n0.030000,1\n1.020000,2\n2.010000,3\n"};
+  for (std::size_t i = 0; i < jobs.size(); ++i) {
+    fake_run(jobs[i], 10);
+    std::ofstream(jobs[i].run_dir() + "/nees.csv") << series[i];
+  }
+  ReportOptions o;
+  o.figures = false;
+  const std::string md = slurp(write_report(dir.string(), o));
+  // Times 0.03 and 2.01 s have all three runs (ANEES 1 and 3: their average 2); 1.02 s lacks one.
+  const std::size_t row = md.find("| S | good | self pose | 3 | 3 | [");
+  ASSERT_NE(row, std::string::npos) << md;
+  const std::string line = md.substr(row, md.find('\n', row) - row);
+  std::vector<std::string> cells;
+  for (std::size_t a = 1, b; (b = line.find(" |", a)) != std::string::npos; a = b + 2)
+    cells.push_back(line.substr(a + 1, b - a - 1));
+  ASSERT_GE(cells.size(), 9u) << line;
+  EXPECT_EQ(cells[6], "2") << line;  // times
+  EXPECT_EQ(cells[8], "2") << line;  // ANEES
+}
+
 TEST(Report, BadInputIsAnInputErrorNamingTheFile) {
   const auto dir = fresh_dir("report_bad");
   EXPECT_THROW(write_report((dir / "missing").string()), InputError);

@@ -78,6 +78,10 @@ TEST(Worlds, AKeyOfNumbersSplitsAtItsMedianAndAKeyOfLevelsByLevel) {
   // A YAML list is named by its length.
   const KeyGroups teams = key_groups(GridAxis{"robots.team", {"[{a: 1}, {b: [1, 2]}]", "[{a: 1}]"}});
   EXPECT_EQ(teams.labels, (std::vector<std::string>{"a list of 2", "a list of 1"}));
+  // Two lists of one length are told apart by their order of appearance.
+  const KeyGroups alike = key_groups(GridAxis{"robots.team", {"[{a: 1}]", "[{b: 2}]", "[{a: 1}]"}});
+  EXPECT_EQ(alike.labels, (std::vector<std::string>{"a list of 1 (1)", "a list of 1 (2)"}));
+  EXPECT_EQ(alike.groups, (std::vector<std::vector<std::size_t>>{{0, 2}, {1}}));
 }
 
 TEST(Worlds, TheReportOfADesignTablesTheSharesWhereItFlipsAndEveryCheck) {
