@@ -93,7 +93,7 @@ TEST(Reliability, ALowerRecordLevelKeepsNoFileOfTheEarlierRun) {
   std::set<std::string> names;
   for (const auto& e : fs::directory_iterator(d)) names.insert(e.path().filename().string());
   EXPECT_EQ(names, (std::set<std::string>{"scenario.yaml", "provenance.yaml", "summary.csv", "errors.sketch",
-                                          "consistency.csv"}));
+                                          "consistency.csv", "nees.csv"}));
   EXPECT_NE(slurp(d / "scenario.yaml").find("seed: 3"), std::string::npos);
 }
 
