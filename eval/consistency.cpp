@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <optional>
 
 #include "base/csv.hpp"
 #include "base/errors.hpp"
@@ -61,20 +62,6 @@ Quantity nees_quantity(NeesTarget t) {
 
 int nees_dof(NeesTarget t) { return nees_quantity(t) == Quantity::pose ? 3 : 2; }
 
-std::string_view nees_target_name(NeesTarget t) {
-  switch (t) {
-    case NeesTarget::self_pose:
-      return "self_pose";
-    case NeesTarget::teammate_pose:
-      return "teammate_pose";
-    case NeesTarget::ball_position:
-      return "ball_position";
-    case NeesTarget::ball_velocity:
-      return "ball_velocity";
-  }
-  return "self_pose";
-}
-
 void NeesSums::add(double nees, double threshold) {
   if (!std::isfinite(nees)) {
     ++singular;
@@ -125,7 +112,7 @@ void write_consistency_csv(const std::string& path, std::string_view variant, st
 double nees_series_period(double duration) { return std::max(1.0, std::ceil(duration / kNeesSeriesMaxTimes)); }
 
 std::string NeesTrack::column() const {
-  const std::string name(nees_target_name(target));
+  const std::string name(enum_name(target));
   return target == NeesTarget::teammate_pose ? name + ":" + observer + ":" + object : name + ":" + observer;
 }
 
@@ -172,9 +159,7 @@ NeesSeries read_nees_series_csv(const std::string& path) {
     const std::string& h = t.header()[c];
     const auto a = h.find(':');
     const std::string name = h.substr(0, a);
-    const NeesTarget* target = nullptr;
-    for (const NeesTarget& n : kNeesTargets)
-      if (nees_target_name(n) == name) target = &n;
+    const std::optional<NeesTarget> target = enum_from_name<NeesTarget>(name);
     const std::string rest = a == std::string::npos ? std::string() : h.substr(a + 1);
     const auto b = rest.find(':');
     const bool mate = target && *target == NeesTarget::teammate_pose;

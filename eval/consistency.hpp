@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "base/geometry.hpp"
+#include "base/reflect.hpp"
 #include "eval/samples.hpp"
 
 namespace wmsim {
@@ -42,13 +43,13 @@ double chi_square_quantile(double p, double dof);
 
 // The estimates the NEES is computed of.
 enum class NeesTarget : unsigned char { self_pose = 0, teammate_pose = 1, ball_position = 2, ball_velocity = 3 };
+WMSIM_ENUM_NAMES(NeesTarget, "self_pose", "teammate_pose", "ball_position", "ball_velocity");  // nees.csv's columns
 inline constexpr std::size_t kNumNeesTargets = 4;
 inline constexpr std::array<NeesTarget, kNumNeesTargets> kNeesTargets = {
     NeesTarget::self_pose, NeesTarget::teammate_pose, NeesTarget::ball_position, NeesTarget::ball_velocity};
 TargetKind nees_kind(NeesTarget t);
-Quantity nees_quantity(NeesTarget t);             // pose, pose, position, velocity
-int nees_dof(NeesTarget t);                       // 3, 3, 2, 2
-std::string_view nees_target_name(NeesTarget t);  // self_pose, teammate_pose, ball_position, ball_velocity
+Quantity nees_quantity(NeesTarget t);  // pose, pose, position, velocity
+int nees_dof(NeesTarget t);            // 3, 3, 2, 2
 
 // The sums of one target's NEES samples.
 struct NeesSums {

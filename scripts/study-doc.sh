@@ -72,6 +72,37 @@ per_run_csv() {
   done | LC_ALL=C sort -t, -k1,1 -k2,2 -k3,3 -k4,4n -k5,5 -k6,6
 }
 
+# study_slurm: sets the array `slurm` to --slurm and the words of WMSIM_SLURM_OPTIONS (extra sbatch
+# options, e.g. "--slurm-option=--partition=short") when WMSIM_SLURM=1, else to nothing.
+study_slurm() {
+  slurm=()
+  if [[ "${WMSIM_SLURM:-0}" == 1 ]]; then
+    slurm=(--slurm)
+    # shellcheck disable=SC2206
+    slurm+=(${WMSIM_SLURM_OPTIONS:-})
+  fi
+}
+
+# wait_for_collect WMSIM STUDY DIR...: waits until the collect job of each sweep DIR submitted to
+# Slurm has written summary.csv (`wmsim sweep DIR --status` says when, read whole before grep looks
+# at it). A collect job that fails (a task failed or was cancelled) writes none: after
+# WMSIM_SLURM_WAIT seconds (default 6 h) it prints the status, names the sweep and returns 1.
+wait_for_collect() {
+  local wmsim="$1" study="$2" d status deadline
+  shift 2
+  deadline=$(( $(date +%s) + ${WMSIM_SLURM_WAIT:-21600} ))
+  for d in "$@"; do
+    until status="$("$wmsim" sweep "$d" --status)" && grep -q '^  summary.csv: written' <<<"$status"; do
+      if (( $(date +%s) > deadline )); then
+        echo "$status"
+        echo "$study: $d has no summary.csv yet; see $d/slurm/*.log, then run this script again" >&2
+        return 1
+      fi
+      sleep 20
+    done
+  done
+}
+
 # kept_wall_seconds OUT TOOK SWEPT: the wall time, in s, of the sweeps that made every run of a
 # study. When each "N runs (...)" line of SWEPT (the sweeps' standard output) says "(0 done
 # before", TOOK (the seconds they took now) is kept as OUT/wall-seconds; prints what is kept there

@@ -45,39 +45,20 @@ ranges=(
 )
 args=(--design "lhs:$points" --design-seed 1 --seeds "$seeds" --duration "$duration")
 for r in "${ranges[@]}"; do args+=(--range "$r"); done
-slurm=()
-if [[ "${WMSIM_SLURM:-0}" == 1 ]]; then
-  slurm=(--slurm)
-  # shellcheck disable=SC2206
-  slurm+=(${WMSIM_SLURM_OPTIONS:-})
-fi
+source "$root/scripts/study-doc.sh"
+study_slurm
 
 start=$(date +%s)
 swept="$("$wmsim" sweep --variants O,P,Q,RB,SB,SC,SD --networks good "${args[@]}" "${slurm[@]}" --out "$out/good")"
 echo "$swept"
 swept+=$'\n'"$("$wmsim" sweep --variants R,S,T --networks good,medium,bad "${args[@]}" "${slurm[@]}" --out "$out/networks")"
 echo "$swept" | tail -1
-if [[ ${#slurm[@]} -gt 0 ]]; then
-  deadline=$(( $(date +%s) + ${WMSIM_SLURM_WAIT:-21600} ))
-  for d in "$out/good" "$out/networks"; do
-    # The status is read whole before grep looks at it (grep -q on a pipe could close it early).
-    until status="$("$wmsim" sweep "$d" --status)" && grep -q '^  summary.csv: written' <<<"$status"; do
-      if (( $(date +%s) > deadline )); then
-        "$wmsim" sweep "$d" --status
-        echo "worlds study: $d has no summary.csv yet; see $d/slurm/*.log, then run this script again" >&2
-        exit 1
-      fi
-      sleep 20
-    done
-  done
-fi
+if [[ ${#slurm[@]} -gt 0 ]]; then wait_for_collect "$wmsim" "worlds study" "$out/good" "$out/networks"; fi
 took=$(( $(date +%s) - start ))
 rm -f "$out"/good/figures/worlds-*.png  # an earlier report's figures: only this report's are kept
 "$wmsim" report "$out/good" --robustness "$out/networks"
 # The wall time of sweeps that ran every run now (not of a resumed or Slurm one) is kept beside them.
-if [[ ${#slurm[@]} -eq 0 ]] && [[ "$(grep -c '(0 done before' <<<"$swept")" == 2 ]]; then
-  echo "$took" > "$out/wall-seconds"
-fi
+if [[ ${#slurm[@]} -eq 0 ]]; then kept_wall_seconds "$out" "$took" "$swept" >/dev/null; fi
 echo "worlds study: this call took ${took} s of wall time on $(nproc) cores" \
   "(the sweeps that made every run: $(cat "$out/wall-seconds" 2>/dev/null || echo unknown) s); report in $out/good/report.md"
 
@@ -87,7 +68,6 @@ rm -rf "$figs"
 mkdir -p "$figs"
 cp "$out"/good/figures/worlds-*.png "$figs/" 2>/dev/null || true
 cp "$out/good/worlds.csv" "$figs/worlds.csv"
-source "$root/scripts/study-doc.sh"
 {
   echo
   echo "The two sweeps of \`bash scripts/worlds-study.sh ${points} ${seeds} ${duration}\` ($points points x $seeds seeds x ${duration} s;"

@@ -1067,16 +1067,9 @@ int fewest_seeds(std::size_t h, double alpha, bool one_sided = false) {
 void write_protocol(std::ostream& md, const SweepIndex& index, const std::vector<FindingResult>& results,
                     const ReportOptions& options, Correction correction, std::size_t points) {
   std::set<std::uint64_t> seeds;
-  std::size_t fewest = SIZE_MAX, most = 0;
   for (const auto& r : index.runs) seeds.insert(r.seed);
   // Seeds per variant and network, within one cell (one point of a design).
-  std::map<std::tuple<std::string, std::string, std::uint32_t>, std::set<std::uint64_t>> per;
-  for (const auto& r : index.runs) per[{r.variant(), r.network(), r.cell}].insert(r.seed);
-  for (const auto& [key, s] : per) {
-    fewest = std::min(fewest, s.size());
-    most = std::max(most, s.size());
-  }
-  if (fewest > most) fewest = most = 0;  // no cell with runs
+  const auto [fewest, most] = index.seeds_per_cell();
   const std::vector<std::uint64_t> sorted(seeds.begin(), seeds.end());
   std::vector<std::uint64_t> tuning;
   for (std::uint64_t s : sorted)
@@ -1184,6 +1177,18 @@ void write_header(std::ostream& md, const std::string& dir, const SweepIndex& in
   }
 }
 
+// The findings a report judges: the thesis's, or with --baseline V every other variant of `index`
+// against V (an InputError naming DIR when V is not one of its variants).
+std::vector<Finding> report_findings(const std::string& dir, const SweepIndex& index, const ReportOptions& options) {
+  if (options.baseline.empty()) return thesis_findings();
+  if (!index.has_variant(options.baseline)) {
+    std::string list;
+    for (const auto& v : index.variants()) list += (list.empty() ? "" : ", ") + v;
+    throw InputError("--baseline " + options.baseline + ": not a variant of the sweep in " + dir + "; it has " + list);
+  }
+  return baseline_findings(options.baseline, index.variants(), index.networks());
+}
+
 // The report of a design of points: the findings (or every variant against --baseline) at every
 // point, with the sweeps of the same design in options.robustness pooled (study/worlds.hpp).
 std::string write_worlds_report(const std::string& dir, const ReportOptions& options) {
@@ -1191,15 +1196,7 @@ std::string write_worlds_report(const std::string& dir, const ReportOptions& opt
   folders.insert(folders.end(), options.robustness.begin(), options.robustness.end());
   const SweepIndex pooled = pool_design(folders, options.reuse_stale);
   if (pooled.runs.empty()) throw InputError((fs::path(dir) / "runs").string() + ": no finished runs");
-  if (!options.baseline.empty() && !pooled.has_variant(options.baseline)) {
-    std::string list;
-    for (const auto& v : pooled.variants()) list += (list.empty() ? "" : ", ") + v;
-    throw InputError("--baseline " + options.baseline + ": not a variant of the sweep in " + dir + "; it has " + list);
-  }
-  const std::vector<Finding> findings = options.baseline.empty()
-                                            ? thesis_findings()
-                                            : baseline_findings(options.baseline, pooled.variants(), pooled.networks());
-  const Worlds worlds = judge_worlds(pooled, folders, findings, options);
+  const Worlds worlds = judge_worlds(pooled, folders, report_findings(dir, pooled, options), options);
   std::vector<FindingResult> all;
   for (const auto& point : worlds.results) all.insert(all.end(), point.begin(), point.end());
   std::ostringstream md;
@@ -1236,13 +1233,7 @@ std::string write_report(const std::string& dir, const ReportOptions& options) {
   const SweepStats st = gather(index);
   // --baseline: the sweep's variants against one of them, instead of the thesis's findings.
   const bool against_baseline = !options.baseline.empty();
-  if (against_baseline && !index.has_variant(options.baseline)) {
-    std::string list;
-    for (const auto& v : index.variants()) list += (list.empty() ? "" : ", ") + v;
-    throw InputError("--baseline " + options.baseline + ": not a variant of the sweep in " + dir + "; it has " + list);
-  }
-  const std::vector<Finding> findings =
-      against_baseline ? baseline_findings(options.baseline, index.variants(), index.networks()) : thesis_findings();
+  const std::vector<Finding> findings = report_findings(dir, index, options);
   const std::vector<FindingResult> results = evaluate(st, findings, options);
   // The robustness of the verdicts, for the whole design (not for one of its cells).
   Robustness robustness;

@@ -162,9 +162,7 @@ Robustness judge_robustness(const SweepIndex& index, const std::vector<std::stri
   r.folders = folders;
   r.findings = findings;
   r.runs = index.runs.size();
-  std::map<std::tuple<std::string, std::string, std::size_t>, std::set<std::uint64_t>> seeds;
-  for (const SweepJob& job : index.runs) seeds[{job.variant(), job.network(), job.cell}].insert(job.seed);
-  for (const auto& kv : seeds) r.seeds = std::max(r.seeds, kv.second.size());
+  r.seeds = index.seeds_per_cell().second;
   std::vector<FindingResult> judged, baseline_results;
   bool baseline_judged = false;
   for (std::size_t a = 0; a < index.axes.size(); ++a) {

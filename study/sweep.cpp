@@ -205,7 +205,7 @@ void check_grid(const SweepGrid& grid, const SweepOptionNames& o) {
   constexpr double kMaxRuns = 1e8;
   double runs = static_cast<double>(grid.variants.size() * grid.networks.size() * grid.seeds.size());
   if (grid.design_points()) {
-    runs *= static_cast<double>(grid.axes.empty() ? 1 : grid.axes[0].values.size());  // one cell per point
+    runs *= static_cast<double>(grid.cells());  // one cell per point
   } else if (grid.one_at_a_time()) {
     double cells = 1;
     for (const auto& a : grid.axes) cells += static_cast<double>(a.values.size());
@@ -765,6 +765,17 @@ std::vector<const SweepJob*> SweepIndex::runs_of(std::string_view variant, std::
   }
   std::stable_sort(out.begin(), out.end(), [](const SweepJob* a, const SweepJob* b) { return a->seed < b->seed; });
   return out;
+}
+
+std::pair<std::size_t, std::size_t> SweepIndex::seeds_per_cell() const {
+  std::map<std::tuple<std::string, std::string, std::uint32_t>, std::set<std::uint64_t>> seeds;
+  for (const SweepJob& r : runs) seeds[{r.variant(), r.network(), r.cell}].insert(r.seed);
+  std::size_t fewest = SIZE_MAX, most = 0;
+  for (const auto& kv : seeds) {
+    fewest = std::min(fewest, kv.second.size());
+    most = std::max(most, kv.second.size());
+  }
+  return seeds.empty() ? std::pair<std::size_t, std::size_t>{0, 0} : std::pair{fewest, most};
 }
 
 std::vector<std::string> SweepIndex::values_of(std::string_view key) const {

@@ -256,6 +256,9 @@ struct SweepIndex {
   bool has_variant(std::string_view variant) const;
   // The finished runs of (variant, network), in seed order.
   std::vector<const SweepJob*> runs_of(std::string_view variant, std::string_view network) const;
+  // The fewest and the most seeds of a (variant, network, cell) among the finished runs (0, 0
+  // without runs).
+  std::pair<std::size_t, std::size_t> seeds_per_cell() const;
   // The values of an axis that the finished runs hold, in the grid's order, each once.
   std::vector<std::string> values_of(std::string_view key) const;
 };

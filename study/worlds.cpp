@@ -8,6 +8,8 @@
 #include <set>
 #include <sstream>
 
+#include <yaml-cpp/yaml.h>
+
 #include "base/csv.hpp"
 #include "base/errors.hpp"
 #include "base/files.hpp"
@@ -22,16 +24,14 @@ namespace {
 
 // A value as a table prints it: a YAML list as "a list of N" (a team, say), else the text.
 std::string value_label(const std::string& v) {
-  if (v.size() < 2 || v.front() != '[') return v;
-  std::size_t items = 1;
-  int depth = 0;
-  for (std::size_t i = 1; i + 1 < v.size(); ++i) {
-    const char c = v[i];
-    if (c == '[' || c == '{') ++depth;
-    if (c == ']' || c == '}') --depth;
-    if (c == ',' && depth == 0) ++items;
+  if (v.empty() || v.front() != '[') return v;
+  try {
+    const YAML::Node node = YAML::Load(v);
+    if (node.IsSequence()) return "a list of " + std::to_string(node.size());
+  } catch (const YAML::Exception&) {
+    // not YAML after all: printed as it is
   }
-  return "a list of " + std::to_string(items);
+  return v;
 }
 
 // "that agrees", "that differs", "inconclusive": what a share is of.
@@ -132,13 +132,9 @@ Worlds judge_worlds(const SweepIndex& pooled, const std::vector<std::string>& fo
   w.design = pooled.grid->points;
   w.findings = findings;
   w.runs = pooled.runs.size();
+  w.seeds = pooled.seeds_per_cell().second;
   std::map<std::size_t, std::vector<SweepJob>> by_cell;
-  std::map<std::tuple<std::string, std::string, std::size_t>, std::set<std::uint64_t>> seeds;
-  for (const SweepJob& job : pooled.runs) {
-    by_cell[job.cell].push_back(job);
-    seeds[{job.variant(), job.network(), job.cell}].insert(job.seed);
-  }
-  for (const auto& kv : seeds) w.seeds = std::max(w.seeds, kv.second.size());
+  for (const SweepJob& job : pooled.runs) by_cell[job.cell].push_back(job);
   std::vector<SweepIndex> cells;
   for (auto& [cell, jobs] : by_cell) {
     SweepIndex sub;
