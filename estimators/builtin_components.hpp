@@ -65,6 +65,8 @@ inline Covariance cloud_covariance(std::size_t n, const double* x, const double*
     if (theta) {
       const double dt = wrap_angle(theta[i] - mean.theta);
       c.theta += dt * dt;
+      c.xtheta += dx * dt;
+      c.ytheta += dy * dt;
     }
     if (vx && vy) {
       double ux = vx[i], uy = vy[i];
@@ -83,7 +85,7 @@ inline Covariance cloud_covariance(std::size_t n, const double* x, const double*
       c.omega += dw * dw;
     }
   }
-  c.xx *= inv, c.xy *= inv, c.yy *= inv, c.theta *= inv;
+  c.xx *= inv, c.xy *= inv, c.yy *= inv, c.theta *= inv, c.xtheta *= inv, c.ytheta *= inv;
   c.vxvx *= inv, c.vxvy *= inv, c.vyvy *= inv, c.omega *= inv;
   return c;
 }

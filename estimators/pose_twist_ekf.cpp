@@ -172,6 +172,8 @@ Covariance PoseTwistEkf::covariance(const State& s) const {
   cv.xy = s.P(0, 1);
   cv.yy = s.P(1, 1);
   cv.theta = s.P(2, 2);
+  cv.xtheta = s.P(0, 2);
+  cv.ytheta = s.P(1, 2);
   // v_field = R(theta) v: Jacobian by (theta, vx, vy).
   const double th = s.x(2), vx = s.x(3), vy = s.x(4);
   const double c = std::cos(th), sn = std::sin(th);

@@ -28,10 +28,20 @@ double nees2(Vec2 e, const Cov2& P) {
   return (P.yy * e.x * e.x - 2.0 * P.xy * e.x * e.y + P.xx * e.y * e.y) / det;
 }
 
-double nees_pose(const Pose2& estimate, const Pose2& truth, const Cov2& position, double theta_var) {
-  if (!(theta_var > 0.0) || !std::isfinite(theta_var)) return nan();
-  const double dtheta = wrap_angle(estimate.theta - truth.theta);
-  return nees2(estimate.p - truth.p, position) + dtheta * dtheta / theta_var;
+double nees_pose(const Pose2& estimate, const Pose2& truth, const PoseCov& P) {
+  const Vec2 e = estimate.p - truth.p;
+  const double position = nees2(e, P.position);
+  if (std::isnan(position)) return nan();
+  // k = P_pp^-1 c with c the cross terms; the heading's variance given the position is
+  // theta - c'k, its error given the position's dtheta - k'e.
+  const Cov2& A = P.position;
+  const double det = A.xx * A.yy - A.xy * A.xy;
+  const double kx = (A.yy * P.xtheta - A.xy * P.ytheta) / det;
+  const double ky = (A.xx * P.ytheta - A.xy * P.xtheta) / det;
+  const double conditional = P.theta - (P.xtheta * kx + P.ytheta * ky);
+  if (!(conditional > 0.0) || !std::isfinite(conditional)) return nan();
+  const double r = wrap_angle(estimate.theta - truth.theta) - (kx * e.x + ky * e.y);
+  return position + r * r / conditional;
 }
 
 double chi_square_quantile(double p, double dof) {

@@ -32,11 +32,20 @@ struct Cov2 {
   double xx = 0, xy = 0, yy = 0;
 };
 
+// A pose's whole 3 x 3 covariance over (x, y, theta): the position block, the heading variance
+// and the position-heading cross terms (m^2, rad^2, m rad).
+struct PoseCov {
+  Cov2 position;
+  double theta = 0;
+  double xtheta = 0, ytheta = 0;
+};
+
 // e' P^-1 e; NaN when P is not positive definite.
 double nees2(Vec2 e, const Cov2& P);
-// The pose's: the position's with the heading's (wrapped dtheta^2 / theta_var) added; NaN when
-// either block is not positive definite.
-double nees_pose(const Pose2& estimate, const Pose2& truth, const Cov2& position, double theta_var);
+// The pose's e' P^-1 e over (x, y, theta), the heading's error wrapped, with the whole covariance:
+// the position's NEES plus the heading's given the position (the Schur complement), which is
+// dtheta^2 / theta when the cross terms are 0. NaN when P is not positive definite.
+double nees_pose(const Pose2& estimate, const Pose2& truth, const PoseCov& P);
 
 // The chi-square quantile of probability p with dof degrees of freedom (dof > 0).
 double chi_square_quantile(double p, double dof);

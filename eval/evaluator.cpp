@@ -128,11 +128,11 @@ void Evaluator::keep_nees(TimeNs t, NeesTarget target, RobotId observer, RobotId
 }
 
 void Evaluator::score_robot_consistency(TimeNs t, RobotId observer, RobotId target, const Pose2& est,
-                                        const Pose2& truth, const Cov2& position, double theta_var) {
+                                        const Pose2& truth, const PoseCov& covariance) {
   name_of(observer);
   name_of(target);
   keep_nees(t, observer == target ? NeesTarget::self_pose : NeesTarget::teammate_pose, observer, target,
-            nees_pose(est, truth, position, theta_var));
+            nees_pose(est, truth, covariance));
 }
 
 void Evaluator::score_ball_consistency(TimeNs t, RobotId observer, Vec2 p_est, Vec2 v_est, Vec2 p_true, Vec2 v_true,

@@ -57,11 +57,11 @@ class Evaluator {
   void score_opponents(TimeNs t, RobotId observer, std::span<const Vec2> tracks, std::span<const Vec2> truth);
 
   // The NEES of an estimate's reported covariance (eval/consistency.hpp): a robot's pose (own when
-  // target == observer) with its position block and heading variance; the observer's ball position
+  // target == observer) with its whole 3 x 3 covariance; the observer's ball position
   // and velocity with theirs. Summed for consistency.csv and, at the first report time of each
   // second, kept for nees.csv (NeesSeries).
   void score_robot_consistency(TimeNs t, RobotId observer, RobotId target, const Pose2& est, const Pose2& truth,
-                               const Cov2& position, double theta_var);
+                               const PoseCov& covariance);
   void score_ball_consistency(TimeNs t, RobotId observer, Vec2 p_est, Vec2 v_est, Vec2 p_true, Vec2 v_true,
                               const Cov2& position, const Cov2& velocity);
 

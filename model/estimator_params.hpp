@@ -237,8 +237,8 @@ struct BallKfParams {
   double initial_velocity_sigma = 1.0;  ///< m/s: velocity spread when the first sighting starts the filter
   // The trackers with the vision noise of each sighting (oosm_kf_vision, oosm_kf_retrodiction,
   // oosm_imm) use the sensor model's variances along and across the line of sight, rotated into
-  // the field, plus this isotropic variance for the observer's own pose error; its default is the
-  // ball particle filter's observer_variance, so those filters and the PF assume the same noise.
+  // the field, plus this isotropic variance for the observer's own pose error. 0.003 stands on the
+  // tuning split (docs/tuning.md); the ball particle filter's own observer_variance was tuned apart.
   double observer_variance = 0.003;  ///< m^2
 
   template <class S, class V>
@@ -259,15 +259,15 @@ struct BallKfParams {
 // (low white-noise acceleration) and kicked or bounced (high), with Markov switching at rates per
 // second (over dt: p = 1 - exp(-rate dt)), each with the vision noise of a sighting
 // (ball_kf.observer_variance) and the velocity spread ball_kf.initial_velocity_sigma at start.
-// q_roll is a third of ball_kf.process_noise, for a ball left to itself; q_kick 20 (m/s)^2/s lets
-// the velocity change by about 0.8 m/s within one 30 ms period (sqrt(20 * 0.03)), a kick or a
-// wall bounce. rate_to_kick 0.5/s: a kick or bounce every 2 s or so; rate_to_roll 5/s: the kicked
-// mode lasts about 0.2 s (some 7 periods), the time a kick's velocity change takes to settle.
-// Not tuned by measurement yet.
+// q_roll is a third of ball_kf.process_noise, for a ball left to itself; rate_to_roll 5/s: the
+// kicked mode lasts about 0.2 s (some 7 periods), the time a kick's velocity change takes to
+// settle. q_kick 80 (m/s)^2/s (a velocity change of about 1.5 m/s within one 30 ms period) and
+// rate_to_kick 0.1/s are the tuning split's best point of two 3 x 3 searches (docs/tuning.md,
+// scripts/tuning-study.sh); the first guesses from the physics were 20 and 0.5.
 struct BallImmParams {
   double q_roll = 0.05;                   ///< (m/s)^2 per s
-  double q_kick = 20.0;                   ///< (m/s)^2 per s
-  double rate_to_kick = 0.5;              ///< per s
+  double q_kick = 80.0;                   ///< (m/s)^2 per s
+  double rate_to_kick = 0.1;              ///< per s
   double rate_to_roll = 5.0;              ///< per s
   double initial_kick_probability = 0.1;  ///< the rolling mode starts with the rest
 
@@ -287,13 +287,15 @@ struct BallImmParams {
 // Ball particle filter of docs/thesis.md §4.2 and its optional (ball not seen) data of docs/thesis.md §4.3.
 // The particle count comes from the accuracy-versus-cost curve of docs/performance.md (variant T,
 // thesis scenario, 5 seeds x 180 s; scripts/particle-curve.sh): each filter takes the count past
-// which one more doubling improves its own median error by less than 10 %.
+// which one more doubling improves its own median error by less than 10 %. process_noise 0.64 and
+// observer_variance 0.01 are the tuning split's best point of two 3 x 3 searches (docs/tuning.md,
+// scripts/tuning-study.sh); they were 0.16 (the simulated ball's own q) and 0.003.
 struct BallPfParams {
   int particles = 100;
-  double process_noise = 0.16;          ///< (m/s)^2 per s: velocity variance grows by q dt
+  double process_noise = 0.64;          ///< (m/s)^2 per s: velocity variance grows by q dt
   double initial_velocity_sigma = 0.5;  ///< m/s, around zero at the first sighting
   // The observer's own pose is uncertain; this isotropic variance is added to the vision noise.
-  double observer_variance = 0.003;  ///< m^2
+  double observer_variance = 0.01;  ///< m^2
   // Relative weight of a particle inside the observer's view when the ball was not seen (those
   // outside keep 1): the chance of missing a visible ball, occlusion included.
   double unseen_inside_weight = 0.3;

@@ -42,9 +42,10 @@ inline const std::vector<std::string>& truth_columns() {
   return c;
 }
 inline const std::vector<std::string>& estimates_columns() {
-  static const std::vector<std::string> c{"t",         "observer", "object",   "x",        "y",        "theta",
-                                          "vx",        "vy",       "omega",    "cov_xx",   "cov_xy",   "cov_yy",
-                                          "cov_theta", "cov_vxvx", "cov_vxvy", "cov_vyvy", "cov_omega"};
+  static const std::vector<std::string> c{"t",        "observer",  "object",     "x",         "y",
+                                          "theta",    "vx",        "vy",         "omega",     "cov_xx",
+                                          "cov_xy",   "cov_yy",    "cov_theta",  "cov_vxvx",  "cov_vxvy",
+                                          "cov_vyvy", "cov_omega", "cov_xtheta", "cov_ytheta"};
   return c;
 }
 inline const std::vector<std::string>& errors_columns() {

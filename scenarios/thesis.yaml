@@ -172,9 +172,9 @@ estimators:                               # each robot's world model
     observer_variance: 0.003              # isotropic variance added to the vision noise of a sighting for the observer's pose error (vision-noise filters), m^2
   ball_pf:                                # ball particle filter
     particles: 100                        # number of particles
-    process_noise: 0.16                   # random-walk intensity of the velocity q, (m/s)^2/s
+    process_noise: 0.64                   # random-walk intensity of the velocity q, (m/s)^2/s
     initial_velocity_sigma: 0.5           # velocity spread at the first sighting, m/s
-    observer_variance: 0.003              # isotropic variance added to the vision noise for the observer's pose error, m^2
+    observer_variance: 0.01               # isotropic variance added to the vision noise for the observer's pose error, m^2
     unseen_inside_weight: 0.3             # weight of particles in view of an observer that did not see the ball (outside: 1)
     restart_log_likelihood: -50           # a sighting less likely than this for every particle restarts the filter
     recovery:                             # recovery by random particles around the mean
@@ -187,8 +187,8 @@ estimators:                               # each robot's world model
       max_probability: 0.3                # largest probability of replacing a particle in one update
   ball_imm:                               # interacting multiple model ball filter (oosm_imm)
     q_roll: 0.05                          # white-noise acceleration intensity of the rolling mode, (m/s)^2/s
-    q_kick: 20                            # white-noise acceleration intensity of the kicked or bounced mode, (m/s)^2/s
-    rate_to_kick: 0.5                     # rate of switching from rolling to kicked, 1/s
+    q_kick: 80                            # white-noise acceleration intensity of the kicked or bounced mode, (m/s)^2/s
+    rate_to_kick: 0.1                     # rate of switching from rolling to kicked, 1/s
     rate_to_roll: 5                       # rate of switching from kicked to rolling, 1/s
     initial_kick_probability: 0.1         # probability of the kicked mode at the first sighting
   teammate_pf:                            # vision-corrected teammate particle filter

@@ -31,9 +31,9 @@ margin=0.02
 studies=(
   "pose_twist_pf|T|thesis|self pose|estimators.pose_twist_pf.alpha=1,2,4|estimators.pose_twist_pf.linear_acceleration_sigma=1,2,4|"
   "pose_twist_ekf|TE|thesis|self pose|estimators.pose_twist_ekf.linear_acceleration_sigma=0.5,1,2|estimators.pose_twist_ekf.vision_weight=0.25,0.5,1|"
-  "oosm_pf|S|thesis|ball position|estimators.ball_pf.process_noise=0.04,0.16,0.64|estimators.ball_pf.observer_variance=0.001,0.003,0.01|"
+  "oosm_pf|S|thesis|ball position|estimators.ball_pf.process_noise=0.16,0.64,2.56|estimators.ball_pf.observer_variance=0.003,0.01,0.03|"
   "oosm_kf_vision|SV|thesis|ball position|estimators.ball_kf.process_noise=0.04,0.16,0.64|estimators.ball_kf.observer_variance=0.001,0.003,0.01|"
-  "oosm_imm|SI|thesis|ball position|estimators.ball_imm.q_kick=5,20,80|estimators.ball_imm.rate_to_kick=0.1,0.5,2|"
+  "oosm_imm|SI|thesis|ball position|estimators.ball_imm.q_kick=20,80,320|estimators.ball_imm.rate_to_kick=0.03,0.1,0.5|"
   "ci_kf|SX|thesis|ball position|estimators.ball_kf.process_noise=0.04,0.16,0.64|estimators.ball_kf.observer_variance=0.001,0.003,0.01|"
   "vision_pf|T|thesis|teammate pose|estimators.teammate_pf.linear_acceleration_sigma=0.5,1,2|estimators.teammate_pf.broadcast_sigma_xy=0.015,0.03,0.06|"
   "history|T|thesis|teammate pose|estimators.history.max_count=8,16,32|estimators.history.max_age=0.5,1,2|"

@@ -90,7 +90,7 @@ struct Site {
     }
   }
   void finite(TimeNs t, const std::string& what, const Covariance& c) const {
-    finite(t, what + " covariance", c.xx, c.xy, c.yy, c.theta, c.vxvx, c.vxvy, c.vyvy, c.omega);
+    finite(t, what + " covariance", c.xx, c.xy, c.yy, c.theta, c.xtheta, c.ytheta, c.vxvx, c.vxvy, c.vyvy, c.omega);
   }
   void finite(TimeNs t, const std::string& what, const ObjectEstimate& e) const {
     if (!e.valid) return;

@@ -190,7 +190,11 @@ ObjectEstimate estimate_from(py::handle h, bool robot, TimeNs t, const AnswerPat
     e.covariance.xx = c[0];
     e.covariance.xy = c[1];
     e.covariance.yy = c[k + 1];
-    if (robot) e.covariance.theta = c[8];
+    if (robot) {
+      e.covariance.xtheta = c[2];
+      e.covariance.ytheta = c[5];
+      e.covariance.theta = c[8];
+    }
   }
   if (d.contains("velocity_cov") && !d["velocity_cov"].is_none()) {
     const auto c = numbers(d["velocity_cov"], 4, AnswerPath{&what, "velocity_cov"}, "a 2 x 2 matrix over (vx, vy)");

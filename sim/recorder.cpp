@@ -68,6 +68,8 @@ void Recorder::estimate(double t, RobotId observer, const std::string& object, c
   maybe(has, c.vxvy);
   maybe(has, c.vyvy);
   maybe(has && robot, c.omega);
+  maybe(has && robot, c.xtheta);
+  maybe(has && robot, c.ytheta);
   w.end_row();
 }
 

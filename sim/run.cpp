@@ -244,8 +244,9 @@ RunResult run_in_process(const Scenario& scenario, const RunConfig& config) {
           evaluator.score_robot(t_ns, i, j, e.pose, e.velocity_in_field, e.omega, robots[uj].pose,
                                 robots[uj].velocity_in_field, robots[uj].omega);
           if (e.has_covariance) {
+            const Covariance& c = e.covariance;
             evaluator.score_robot_consistency(t_ns, i, j, e.pose, robots[uj].pose,
-                                              {e.covariance.xx, e.covariance.xy, e.covariance.yy}, e.covariance.theta);
+                                              {{c.xx, c.xy, c.yy}, c.theta, c.xtheta, c.ytheta});
           }
         }
       }

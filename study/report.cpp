@@ -540,8 +540,8 @@ void write_consistency(std::ostream& md, const std::string& dir, const SweepInde
       if (st.nees.count({v, n})) canonical_keys.emplace_back(v, n);
   md << "## Consistency of the reported covariances\n\n"
      << "For every scored estimate that came with a covariance, the NEES e' P^-1 e (ball position and velocity: 2 "
-        "degrees of freedom; own and teammate pose: 3, the heading's variance beside the position's block, so even a "
-        "consistent filter's pose NEES is only close to chi-square(3)). A consistent filter's NEES averages its "
+        "degrees of freedom; own and teammate pose: 3, with the whole covariance, the position-heading cross terms "
+        "included, so a consistent filter's pose NEES is chi-square(3)). A consistent filter's NEES averages its "
         "degrees of freedom, and 95 % of its samples lie inside the 95 % ellipse. The samples of one run are "
         "autocorrelated, so the runs are the independent units (Bar-Shalom, Li and Kirubarajan 2001, §5.4): each "
         "run's time-averaged NEES, and over the runs their median with its exact sign-test interval ("

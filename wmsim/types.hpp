@@ -234,11 +234,13 @@ using PluginParams = std::map<std::string, std::string>;
 
 // ---- What a world model answers -----------------------------------------------------------------
 
-// An estimate's covariance (field frame): position, heading, velocity, yaw rate. Only the blocks
-// the estimate has are meaningful (a ball has no heading).
+// An estimate's covariance (field frame): position, heading, velocity, yaw rate, with the
+// position-heading cross terms (the pose's whole 3 x 3 block). Only the blocks the estimate has are
+// meaningful (a ball has no heading).
 struct Covariance {
   double xx = 0, xy = 0, yy = 0;        ///< m^2
   double theta = 0;                     ///< rad^2
+  double xtheta = 0, ytheta = 0;        ///< m rad
   double vxvx = 0, vxvy = 0, vyvy = 0;  ///< (m/s)^2
   double omega = 0;                     ///< (rad/s)^2
 };

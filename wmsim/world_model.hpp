@@ -34,7 +34,7 @@ namespace wmsim {
 // Raised whenever a public header (wmsim/) changes: a plugin built against another version is
 // refused when it is loaded. tests/interface_test.py holds it to the headers' text
 // (wmsim/interface.sha256); its history is in docs/plugins.md.
-inline constexpr int kWorldModelInterfaceVersion = 5;
+inline constexpr int kWorldModelInterfaceVersion = 6;
 
 struct Report {
   ObjectEstimate self;

@@ -75,11 +75,15 @@ TEST_P(BallTrackerConformance, LateLooksAreCountedEitherTakenOrSetAside) {
 
 // A tracker with out-of-sequence handling (named oosm_*) takes a look older than its newest
 // (inserted, counted once) and keeps the newest data time; one of the vision noise's trackers
-// reports the larger variance along the line of sight (x here) than across it.
+// reports the larger variance along the line of sight (x here) than across it. The sightings move
+// 3 cm per look, so the particle filters assume a sharp observer here (0.001 m^2 instead of the
+// default 0.01): with a 10 cm spread the velocity's sign after three looks is the particles' draw.
 TEST_P(BallTrackerConformance, AnOutOfSequenceTrackerInsertsALateLookOnce) {
   const std::string& name = GetParam();
   if (name.rfind("oosm_", 0) != 0) GTEST_SKIP() << name << " does not handle late data";
-  test::RegisteredBallTracker r(name, EstimatorParams{});
+  EstimatorParams params;
+  params.ball_pf.observer_variance = 0.001;
+  test::RegisteredBallTracker r(name, params);
   ASSERT_NE(r.tracker, nullptr);
   EXPECT_FALSE(r.entry->description.empty());
   const Pose2 observer{{0.0, 0.0}, 0.0};

@@ -22,8 +22,54 @@ TEST(Consistency, NeesOfHandComputedCases) {
   EXPECT_TRUE(std::isnan(nees2({1.0, 1.0}, {1.0, 1.0, 1.0})));
   EXPECT_TRUE(std::isnan(nees2({1.0, 1.0}, {0.0, 0.0, 0.0})));
   // A pose: the heading wraps, 2 pi - 0.1 from 0 is 0.1 off.
-  EXPECT_NEAR(nees_pose({{1.0, 0.0}, 2.0 * kPi - 0.1}, {{0.0, 0.0}, 0.0}, {1.0, 0.0, 1.0}, 0.01), 1.0 + 1.0, 1e-9);
-  EXPECT_TRUE(std::isnan(nees_pose({}, {}, {1.0, 0.0, 1.0}, 0.0)));
+  EXPECT_NEAR(nees_pose({{1.0, 0.0}, 2.0 * kPi - 0.1}, {{0.0, 0.0}, 0.0}, {{1.0, 0.0, 1.0}, 0.01}), 1.0 + 1.0, 1e-9);
+  EXPECT_TRUE(std::isnan(nees_pose({}, {}, {{1.0, 0.0, 1.0}, 0.0})));
+}
+
+// The pose's NEES uses the whole 3 x 3 covariance. P = [[2, 0, 1], [0, 1, 0], [1, 0, 1]] has
+// P^-1 = [[1, 0, -1], [0, 1, 0], [-1, 0, 2]]; e = (1, 1, 1): 1 - 2 + 1 + 2 = 2, where the block
+// diagonal alone would give 1/2 + 1 + 1 = 2.5.
+TEST(Consistency, PoseNeesUsesThePositionHeadingCrossCovariance) {
+  const PoseCov P{{2.0, 0.0, 1.0}, 1.0, 1.0, 0.0};
+  EXPECT_NEAR(nees_pose({{1.0, 1.0}, 1.0}, {}, P), 2.0, 1e-12);
+  // The same with y and theta correlated: P = [[1, 0, 0], [0, 2, -1], [0, -1, 1]], e = (0, 1, -1):
+  // P^-1 = [[1, 0, 0], [0, 1, 1], [0, 1, 2]], 1 - 2 + 2 = 1.
+  EXPECT_NEAR(nees_pose({{0.0, 1.0}, -1.0}, {}, {{1.0, 0.0, 2.0}, 1.0, 0.0, -1.0}), 1.0, 1e-12);
+  // A cross term as large as the variances allow leaves P singular: not scored.
+  EXPECT_TRUE(std::isnan(nees_pose({{1.0, 0.0}, 0.0}, {}, {{1.0, 0.0, 1.0}, 1.0, 1.0, 0.0})));
+  // Cross terms 0: the position's NEES plus dtheta^2 / theta, to the last bit.
+  const PoseCov diagonal{{0.3, 0.1, 0.7}, 0.05};
+  const Pose2 est{{0.4, -0.2}, 0.3};
+  EXPECT_EQ(nees_pose(est, {}, diagonal), nees2(est.p, diagonal.position) + 0.3 * 0.3 / 0.05);
+}
+
+// Errors drawn from a pose covariance whose x and heading are 0.95 correlated. Dropping the cross
+// terms keeps the NEES's mean at 3 (trace(D^-1 P) = 3) but not its law: it is 1.95 z1^2 + z2^2 +
+// 0.05 z3^2, inside chi2(3)'s 95 % point 7.81 about 92.4 % of the time. Of n = 8000 draws, the
+// share inside with the whole covariance is within 0.95's 99.9 % binomial range (+- 3.29 sd,
+// +- 0.008); with the cross terms dropped it is below it.
+TEST(Consistency, PoseNeesOfCorrelatedErrorsIsChiSquareOnlyWithTheCrossTerms) {
+  const PoseCov P{{0.04, 0.0, 0.09}, 0.01, 0.95 * 0.2 * 0.1, 0.0};
+  const PoseCov dropped{P.position, P.theta};
+  const double threshold = chi_square_quantile(0.95, 3.0);
+  Rng rng(5, "pose_nees");
+  const int n = 8000;
+  int full = 0, block = 0;
+  double full_sum = 0.0;
+  for (int i = 0; i < n; ++i) {
+    // (x, y, theta) = L z with P = L L': x = 0.2 z1, y = 0.3 z2, theta = 0.1 (0.95 z1 + sqrt(1 - 0.95^2) z3).
+    const double z1 = rng.normal(), z2 = rng.normal(), z3 = rng.normal();
+    const Pose2 est{{0.2 * z1, 0.3 * z2}, 0.1 * (0.95 * z1 + std::sqrt(1.0 - 0.95 * 0.95) * z3)};
+    const double f = nees_pose(est, {}, P);
+    full_sum += f;
+    full += f <= threshold;
+    block += nees_pose(est, {}, dropped) <= threshold;
+  }
+  const double sd = std::sqrt(0.95 * 0.05 / n);
+  EXPECT_NEAR(static_cast<double>(full) / n, 0.95, 3.29 * sd);
+  EXPECT_LT(static_cast<double>(block) / n, 0.95 - 3.29 * sd);
+  // The mean of chi2(3) draws: 3 +- 3.29 sqrt(6 / n).
+  EXPECT_NEAR(full_sum / n, 3.0, 3.29 * std::sqrt(6.0 / n));
 }
 
 TEST(Consistency, ChiSquareQuantilesAndBand) {

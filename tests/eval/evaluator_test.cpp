@@ -135,11 +135,12 @@ TEST(Evaluator, KeepsEachTracksNeesAtTheFirstReportTimeOfEachSecond) {
   const auto d = fresh_dir("evaluator_nees_series");
   Evaluator ev(two_robots());
   const Cov2 unit{1, 0, 1};
+  const PoseCov unit_pose{unit, 1.0};
   for (int k = 1; k <= 120; ++k) {  // 30 ms periods to 3.6 s
     const TimeNs t = 30 * k * kNsPerMs;
     // Own pose 1 m off in x, heading exact, unit variances: NEES 1 (beta's from 1.5 s on only).
-    ev.score_robot_consistency(t, 0, 0, {{1, 0}, 0.0}, {{0, 0}, 0.0}, unit, 1.0);
-    if (k >= 50) ev.score_robot_consistency(t, 1, 1, {{0, 2}, 0.0}, {{0, 0}, 0.0}, unit, 1.0);
+    ev.score_robot_consistency(t, 0, 0, {{1, 0}, 0.0}, {{0, 0}, 0.0}, unit_pose);
+    if (k >= 50) ev.score_robot_consistency(t, 1, 1, {{0, 2}, 0.0}, {{0, 0}, 0.0}, unit_pose);
     // alpha's ball: a singular position covariance at 2.01 s, else NEES 4 and 0.
     const Cov2 position = k == 67 ? Cov2{0, 0, 0} : unit;
     ev.score_ball_consistency(t, 0, {2, 0}, {0, 0}, {0, 0}, {0, 0}, position, unit);

@@ -39,36 +39,36 @@ namespace fs = std::filesystem;
 // below, so a change of the NEES series leaves these standing): the thesis scenario, network medium,
 // seed 7, 6 s, record level particles. Every built-in variant is here (checked below).
 const std::map<std::string, std::uint64_t> kPinned = {
-    {"O", 0x11631a3b5581f6b2ULL},  {"P", 0x1d62bdeffe4c058cULL},   {"Q", 0x0b02fc95c3b921a4ULL},
-    {"R", 0x1b56cf39de596210ULL},  {"RB", 0x2fb4d38846bf89fdULL},  {"S", 0xcf83600b8e25ac66ULL},
-    {"SB", 0x35a61b968cf43781ULL}, {"SBO", 0x127a145c24317607ULL}, {"SC", 0xa31fd3ab71a34df7ULL},
-    {"SD", 0xd917cde2ea10b071ULL}, {"SI", 0x3cdd19e430e5f594ULL},  {"SR", 0x4dac7ddf92c6d4c3ULL},
-    {"SV", 0x16fdf0afaeb001f9ULL}, {"SX", 0xacd96e5a4933b04dULL},  {"T", 0xa22a576faf2a1df7ULL},
-    {"TE", 0xc24cb4dff7ec973bULL}, {"TK", 0x959f4136a82051c5ULL},  {"U", 0xb3f3b6feb8185d02ULL},
+    {"O", 0xb1735d1b7ac2ea47ULL},  {"P", 0xc29e7d605ec9d743ULL},   {"Q", 0x6cdf28eee8dbad8dULL},
+    {"R", 0x15bc085e1f35d7edULL},  {"RB", 0xce255dc1e64091eeULL},  {"S", 0x8fe10989f069cbb1ULL},
+    {"SB", 0xf0fdf9b60eab171dULL}, {"SBO", 0x5cfb8a0b747d59e0ULL}, {"SC", 0xa1050c6c52518106ULL},
+    {"SD", 0xc78bcee118ece3feULL}, {"SI", 0xc1a75627df52a142ULL},  {"SR", 0xf7ec0dfa9e5febecULL},
+    {"SV", 0x4dc0d19b86527408ULL}, {"SX", 0x8ec0675e0d204180ULL},  {"T", 0x633be752502bbaceULL},
+    {"TE", 0x775ac2756d500e46ULL}, {"TK", 0xab21230199807730ULL},  {"U", 0xa9df1bc48ef6dfc1ULL},
 };
 
 // Variant -> FNV-1a of its run's nees.csv, the same runs.
 const std::map<std::string, std::uint64_t> kPinnedNees = {
-    {"O", 0x0b148ff7792bdde7ULL},  {"P", 0xb65f724e3778e239ULL},   {"Q", 0xa07a77b43e3a92baULL},
-    {"R", 0xdc791f0087919892ULL},  {"RB", 0x4989b7afc01d5ed2ULL},  {"S", 0xccc65ec0a6c836a8ULL},
-    {"SB", 0x28af0fa2cabf40cdULL}, {"SBO", 0xfa4264178dda84daULL}, {"SC", 0x381e238490e1e057ULL},
-    {"SD", 0xfa9dd4006f65157cULL}, {"SI", 0x3193664a4a273de1ULL},  {"SR", 0xa7ab3996d802744dULL},
-    {"SV", 0x2f90ce76b6caaedcULL}, {"SX", 0xfbab20e931ec68e8ULL},  {"T", 0x818220d29dbf3b6bULL},
-    {"TE", 0x7abd4684a437fdcaULL}, {"TK", 0x2ae3424c6943e915ULL},  {"U", 0x271736fbf5893fd1ULL},
+    {"O", 0x0b148ff7792bdde7ULL},  {"P", 0xbc929f1a985c25d6ULL},   {"Q", 0x9cf8d0725431f2c9ULL},
+    {"R", 0x82db52118dfdff8cULL},  {"RB", 0x7e979629a082162fULL},  {"S", 0xd9f806424457e9aeULL},
+    {"SB", 0xe3ae24779a09c420ULL}, {"SBO", 0xe901768845685051ULL}, {"SC", 0x81cc23a8aa23c258ULL},
+    {"SD", 0x95268e2ee6d20bb5ULL}, {"SI", 0x403a1c20bc39f2dbULL},  {"SR", 0xdd6416ac51fe9c32ULL},
+    {"SV", 0x349d00ecf1b1b3afULL}, {"SX", 0x54e5cd6801c0ef25ULL},  {"T", 0xf56713f27039d4b4ULL},
+    {"TE", 0x55cd4d5ecc92b749ULL}, {"TK", 0x64c27acd2e7ec7d6ULL},  {"U", 0xb611e225b657fb99ULL},
 };
 
 // The same for scenarios/match.yaml (three opponents, tracked), network good.
 const std::map<std::string, std::uint64_t> kPinnedMatch = {
-    {"O", 0x0b41cd0439356804ULL},
-    {"T", 0xdaa4421a5fc21ba1ULL},
-    {"U", 0xffca99795318ada7ULL},
+    {"O", 0x6f74bf86fc241027ULL},
+    {"T", 0x9b503019818fd293ULL},
+    {"U", 0x6a4b7e43dca2dc74ULL},
 };
 
 // Its nees.csv.
 const std::map<std::string, std::uint64_t> kPinnedMatchNees = {
     {"O", 0xed5b587e5da9f211ULL},
-    {"T", 0x34b78b76bbe204ddULL},
-    {"U", 0x4d01a12246505277ULL},
+    {"T", 0x45e368048179343cULL},
+    {"U", 0xfd84775eb3ccacc6ULL},
 };
 
 // The hash of the run's files as kPinned takes them, and that of its nees.csv.

@@ -470,9 +470,17 @@ TEST(PythonPlugins, TheNumpyExampleIsSweptBesideTAndScored) {
   const auto run = wmsim("run --plugin " + kPythonExample + " --variant PyEKF --duration 1 --record errors --out " +
                          (d / "run").string());
   ASSERT_EQ(run.status, 0) << run.err;
-  const CsvTable e = CsvTable::read((d / "run" / "estimates.csv").string(), {"object", "cov_xx", "cov_theta"});
+  const CsvTable e =
+      CsvTable::read((d / "run" / "estimates.csv").string(), {"object", "cov_xx", "cov_theta", "cov_xtheta"});
   ASSERT_GT(e.rows(), 0u);
   EXPECT_FALSE(e.text(0, e.column("cov_xx")).empty());
+  // The whole 3 x 3 of the pose is read: the EKF's position-heading cross terms are not all 0.
+  bool cross = false;
+  for (std::size_t r = 0; r < e.rows(); ++r) {
+    const std::string x(e.text(r, e.column("cov_xtheta")));
+    cross = cross || (!x.empty() && std::stod(x) != 0.0);
+  }
+  EXPECT_TRUE(cross) << "no position-heading cross term in the Python EKF's reports";
   // The replay needs no plugin: the variant is shown as recorded.
   const auto v =
       wmsim("render " + (d / "run").string() + " --frames " + (d / "frames").string() + " --size 320x180 --to 0.2");
