@@ -104,6 +104,10 @@ void Evaluator::score_opponents(TimeNs t, RobotId observer, std::span<const Vec2
   };
   for (const auto& [q, x] : values) check(t, observer, "opponents", q, x);
   for (const auto& [q, x] : values) record(t, observer, "opponents", TargetKind::opponents, q, x);
+  if (g.assigned > 0) {
+    check(t, observer, "opponents", Quantity::assigned_error, g.assigned_error);
+    record(t, observer, "opponents", TargetKind::opponents, Quantity::assigned_error, g.assigned_error);
+  }
 }
 
 bool Evaluator::series_sample(TimeNs t) {

@@ -75,6 +75,8 @@ GospaParts GospaScorer::gospa(std::span<const Vec2> estimates, std::span<const V
   r.false_estimates = nx - m.assigned;
   r.cardinality_error = std::abs(nx - ny);
   r.localization = std::pow(m.localization_sum, inv_p);
+  r.assigned_error =
+      m.assigned > 0 ? std::pow(m.localization_sum / m.assigned, inv_p) : std::numeric_limits<double>::quiet_NaN();
   // The permutation form: far pairs at c^p, the unpaired points of the larger set at c^p / alpha.
   r.gospa = std::pow(m.localization_sum + cutoff_p_ * m.far_pairs + cutoff_p_ / alpha_ * r.cardinality_error, inv_p);
   if (alpha_ == 2.0) {

@@ -14,6 +14,9 @@
 //   localization L = (sum of assigned |x_i - y_j|^p)^(1/p),
 //   missed       M = (c^p / 2 * true points not assigned)^(1/p),
 //   false        F = (c^p / 2 * estimates not assigned)^(1/p).
+// L grows with the number of pairs assigned, so beside it the error per assigned target,
+// (L^p / assigned)^(1/p) (the p-mean distance of the assigned pairs), compares trackers that
+// track different numbers of opponents.
 // The minimizing pairing of d_c^p is the same for every alpha (alpha only scales a constant), so
 // L and the counts are reported for every alpha; M and F only for alpha = 2 (NaN otherwise).
 //
@@ -40,6 +43,7 @@ class AssignmentSolver;
 struct GospaParts {
   double gospa = 0;              ///< the metric
   double localization = 0;       ///< L, of the assigned pairs
+  double assigned_error = 0;     ///< (L^p / assigned)^(1/p); NaN when nothing is assigned
   double missed = 0;             ///< M (NaN unless alpha = 2)
   double false_tracks = 0;       ///< F (NaN unless alpha = 2)
   int assigned = 0;              ///< pairs closer than c in the optimal assignment

@@ -61,6 +61,7 @@ std::string_view quantity_unit(Quantity q) {
     case Quantity::gospa_missed:
     case Quantity::gospa_false:
     case Quantity::ospa:
+    case Quantity::assigned_error:
       return "m";
   }
   return "?";
@@ -123,8 +124,9 @@ ErrorSamples read_error_samples(const std::string& path) {
   const std::uint32_t version = get_u32(data.data() + 8);
   if (version != kVersion) throw bad("format version " + std::to_string(version) + ", expected 1");
   const std::uint32_t nseries = get_u32(data.data() + 12);
-  if (nseries != kNumStatistics && nseries != kNumAllStatistics) {
-    throw bad(std::to_string(nseries) + " series, expected 6 (12 with opponents)");
+  // 12: a run with opponents from before assigned_error, which is then empty.
+  if (nseries != kNumStatistics && nseries != kNumAllStatistics - 1 && nseries != kNumAllStatistics) {
+    throw bad(std::to_string(nseries) + " series, expected 6 (12 or 13 with opponents)");
   }
   if (data.size() < kHeaderBytes + nseries * kSeriesBytes) throw bad("truncated series table");
 
@@ -135,7 +137,7 @@ ErrorSamples read_error_samples(const std::string& path) {
   std::uint64_t total = 0;
   for (std::size_t i = 0; i < nseries; ++i) {
     const unsigned char* e = data.data() + kHeaderBytes + i * kSeriesBytes;
-    if (e[0] > 3 || e[1] > 9) throw bad("unknown statistic code in series " + std::to_string(i));
+    if (e[0] > 3 || e[1] > 10) throw bad("unknown statistic code in series " + std::to_string(i));
     std::size_t idx;
     try {
       idx = statistic_index(static_cast<TargetKind>(e[0]), static_cast<Quantity>(e[1]));
@@ -259,7 +261,7 @@ std::vector<SummaryRow> read_summary_csv(const std::string& path) {
     if (!parse_quantity(t.text(r, col[3]), row.quantity)) {
       throw InputError(where + "quantity '" + std::string(t.text(r, col[3])) +
                        "' is not pose, twist, position, velocity, gospa, gospa_localization, gospa_missed, "
-                       "gospa_false, cardinality_error or ospa");
+                       "gospa_false, cardinality_error, ospa or assigned_error");
     }
     if (std::none_of(kAllStatistics.begin(), kAllStatistics.end(),
                      [&](const Statistic& st) { return st.kind == row.kind && st.quantity == row.quantity; })) {

@@ -8,7 +8,7 @@
 // errors.bin: every sample, so that runs pool exactly across seeds. Little-endian:
 //   offset 0   8 bytes  magic "WMSERRS\0"
 //          8   u32      format version, 1
-//         12   u32      number of series S (6)
+//         12   u32      number of series S (6; with opponents 13, or 12 from before assigned_error)
 //         16   S x 16 bytes, one per series in file order:
 //                u8 target_kind (0 self, 1 teammate, 2 ball), u8 quantity (0 pose, 1 twist,
 //                2 position, 3 velocity), 6 zero bytes, u64 sample count
@@ -31,8 +31,10 @@ namespace wmsim {
 
 enum class TargetKind : unsigned char { self = 0, teammate = 1, ball = 2, opponents = 3 };
 // The opponents' quantities (eval/gospa.hpp): GOSPA (c = 1 m, p = 2, alpha = 2) and its parts in
-// metres, whose squares add up to its square (localization, missed, false), the cardinality error
-// | |tracks| - |opponents| | (a count), and OSPA (c = 1 m, p = 2).
+// metres, whose squares add up to its square at each report time (localization, missed, false),
+// the cardinality error | |tracks| - |opponents| | (a count), OSPA (c = 1 m, p = 2), and the error
+// per assigned target (the p-mean distance of the assigned pairs; no sample at a report time
+// with no pair assigned).
 enum class Quantity : unsigned char {
   pose = 0,
   twist = 1,
@@ -44,10 +46,11 @@ enum class Quantity : unsigned char {
   gospa_false = 7,
   cardinality_error = 8,
   ospa = 9,
+  assigned_error = 10,
 };
 WMSIM_ENUM_NAMES(TargetKind, "self", "teammate", "ball", "opponents");
 WMSIM_ENUM_NAMES(Quantity, "pose", "twist", "position", "velocity", "gospa", "gospa_localization", "gospa_missed",
-                 "gospa_false", "cardinality_error", "ospa");
+                 "gospa_false", "cardinality_error", "ospa", "assigned_error");
 
 struct Statistic {
   TargetKind kind;
@@ -58,7 +61,7 @@ struct Statistic {
 // run has (kStatistics), then those of a run with opponents. The files of a run without opponents
 // (the thesis world) hold the first six only, exactly as before opponents existed.
 inline constexpr std::size_t kNumStatistics = 6;
-inline constexpr std::size_t kNumAllStatistics = 12;
+inline constexpr std::size_t kNumAllStatistics = 13;
 inline constexpr std::array<Statistic, kNumAllStatistics> kAllStatistics = {{
     {TargetKind::self, Quantity::pose},
     {TargetKind::self, Quantity::twist},
@@ -72,6 +75,7 @@ inline constexpr std::array<Statistic, kNumAllStatistics> kAllStatistics = {{
     {TargetKind::opponents, Quantity::gospa_false},
     {TargetKind::opponents, Quantity::cardinality_error},
     {TargetKind::opponents, Quantity::ospa},
+    {TargetKind::opponents, Quantity::assigned_error},
 }};
 // The rows of every summary, in order (docs/thesis.md §6).
 inline constexpr std::array<Statistic, kNumStatistics> kStatistics = [] {
@@ -93,7 +97,7 @@ std::string_view quantity_unit(Quantity q);
 struct ErrorSamples {
   std::array<std::vector<float>, kNumAllStatistics> series;
 
-  // Whether any opponent statistic has samples: then the files list all twelve series.
+  // Whether any opponent statistic has samples: then the files list all thirteen series.
   bool has_opponents() const;
 
   std::vector<float>& of(TargetKind k, Quantity q) { return series[statistic_index(k, q)]; }

@@ -241,8 +241,9 @@ ErrorSketches read_error_sketches(const std::string& path) {
   const std::uint32_t version = get_u32(data + 8);
   if (version != kVersion) throw bad("format version " + std::to_string(version) + ", expected 1");
   const std::uint32_t nseries = get_u32(data + 12);
-  if (nseries != kNumStatistics && nseries != kNumAllStatistics) {
-    throw bad(std::to_string(nseries) + " series, expected 6 (12 with opponents)");
+  // 12: a run with opponents from before assigned_error, which is then empty.
+  if (nseries != kNumStatistics && nseries != kNumAllStatistics - 1 && nseries != kNumAllStatistics) {
+    throw bad(std::to_string(nseries) + " series, expected 6 (12 or 13 with opponents)");
   }
   const std::size_t body = size - kTrailerBytes;
   if (checksum(data, body) != get_u64(data + body)) throw bad("checksum mismatch (truncated or corrupt)");
@@ -260,7 +261,7 @@ ErrorSketches read_error_sketches(const std::string& path) {
     const unsigned char* e = data + p;
     std::size_t idx = 0;
     try {
-      if (e[0] > 3 || e[1] > 9) throw std::invalid_argument("code");
+      if (e[0] > 3 || e[1] > 10) throw std::invalid_argument("code");
       idx = statistic_index(static_cast<TargetKind>(e[0]), static_cast<Quantity>(e[1]));
     } catch (const std::invalid_argument&) {
       throw bad("unknown statistic in series " + std::to_string(i));

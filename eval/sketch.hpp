@@ -24,7 +24,7 @@
 // errors.sketch, the file of a run's six sketches (kStatistics order), little-endian:
 //   offset 0   8 bytes  magic "WMSSKTC\0"
 //          8   u32      format version, 1
-//         12   u32      number of series S (6, or 12 with opponents)
+//         12   u32      number of series S (6; with opponents 13, or 12 from before assigned_error)
 //         16   f64      relative accuracy a
 //         24   u32      kMaxBuckets
 //         28   S series, each:

@@ -57,7 +57,7 @@ import csv, math, os, sys
 out, seeds, duration, tuning_seeds, sharing_s, tuning_s, cores, late_s = sys.argv[1:]
 key = "estimators.opponent_tracker.use_teammates"
 nets = ["good", "medium", "bad"]
-parts = ["gospa", "gospa_localization", "gospa_missed", "gospa_false", "cardinality_error", "ospa"]
+parts = ["gospa", "gospa_localization", "gospa_missed", "gospa_false", "cardinality_error", "ospa", "assigned_error"]
 
 def pooled(path):
     rows = {}
@@ -97,22 +97,25 @@ periods from the runs' samples (record level samples: exact).
 ## Shared sightings against the own only
 
 GOSPA and its parts (means, m; per sample the squares of the parts add up to GOSPA's square, the means
-of the parts do not), the cardinality
+of the parts do not), the error per assigned opponent (the localization part grows with the number of
+opponents tracked; this is its root-mean-square per assigned pair, so trackers that track different
+numbers compare), the cardinality
 error (mean | tracks - opponents |) and OSPA, pooled; "gain" is the relative drop of the mean GOSPA
 from own to shared; "seeds better" counts the seeds whose mean GOSPA is lower with sharing, with the
 median of the per-seed differences (own - shared).
 """)
 for variant in ["T", "O"]:
     print(f"### {variant}\n")
-    print("| network | sightings | GOSPA median | GOSPA mean | localization | missed | false | cardinality error | OSPA mean | gain | seeds better | median paired Δ |")
-    print("|---|---|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|")
+    print("| network | sightings | GOSPA median | GOSPA mean | localization | per assigned | missed | false | cardinality error | OSPA mean | gain | seeds better | median paired Δ |")
+    print("|---|---|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|")
     for net in nets:
         means = {}
         for share, label in [("false", "own"), ("true", "shared")]:
             q = {p: sharing[(variant, net, share, p)] for p in parts}
             means[share] = float(q["gospa"]["mean"])
             row = f"| {net} | {label} | {float(q['gospa']['median']):.3f} | {float(q['gospa']['mean']):.3f} | "
-            row += " | ".join(f"{float(q[p]['mean']):.3f}" for p in parts[1:5]) + f" | {float(q['ospa']['mean']):.3f} |"
+            cols = ["gospa_localization", "assigned_error", "gospa_missed", "gospa_false", "cardinality_error"]
+            row += " | ".join(f"{float(q[p]['mean']):.3f}" for p in cols) + f" | {float(q['ospa']['mean']):.3f} |"
             if share == "true":
                 diffs = sorted(run_mean(variant, net, "false", s) - run_mean(variant, net, "true", s) for s in range(1, int(seeds) + 1))
                 better = sum(d > 0 for d in diffs)
@@ -138,14 +141,14 @@ one-step update at its time, the default) or taken as if made at the newest own 
 out-of-sequence handling). Means (m); "gain" is the drop of the mean GOSPA from as_current to
 retrodict.
 """)
-print("| network | late | GOSPA | localization | missed | false | OSPA | gain |")
-print("|---|---|--:|--:|--:|--:|--:|--:|")
+print("| network | late | GOSPA | localization | per assigned | missed | false | OSPA | gain |")
+print("|---|---|--:|--:|--:|--:|--:|--:|--:|")
 for net in nets:
     for mode in ["as_current", "retrodict"]:
         q = lambda p: late[(net, mode, p)]
         before = late[(net, "as_current", "gospa")]
         gain = 100.0 * (before - q("gospa")) / before if mode == "retrodict" else None
-        print(f"| {net} | {mode} | {q('gospa'):.3f} | {q('gospa_localization'):.3f} | {q('gospa_missed'):.3f} | "
+        print(f"| {net} | {mode} | {q('gospa'):.3f} | {q('gospa_localization'):.3f} | {q('assigned_error'):.3f} | {q('gospa_missed'):.3f} | "
               f"{q('gospa_false'):.3f} | {q('ospa'):.3f} | " + ("" if gain is None else f"{gain:.1f} %") + " |")
 print()
 

@@ -125,6 +125,8 @@ std::string panel_ylabel(const Statistic& s) {
       return "cardinality error (targets)";
     case Quantity::ospa:
       return "OSPA (m)";
+    case Quantity::assigned_error:
+      return "error per assigned opponent (m)";
   }
   return "error";
 }

@@ -79,6 +79,7 @@ TEST(Gospa, BothEmptyIsZero) {
   EXPECT_EQ(g.missed_targets, 0);
   EXPECT_EQ(g.false_estimates, 0);
   EXPECT_EQ(g.cardinality_error, 0.0);
+  EXPECT_TRUE(std::isnan(g.assigned_error));  // nothing assigned
 }
 
 TEST(Gospa, NoEstimatesMissesEveryTarget) {
@@ -118,12 +119,29 @@ TEST(Gospa, OneMissPlusMatchedOnes) {
   const GospaParts g = gospa(est, truth, kC, kP);
   EXPECT_NEAR(g.gospa, std::sqrt(0.05 + 0.5), kTol);
   EXPECT_NEAR(g.localization, std::sqrt(0.05), kTol);
+  // Per assigned target: sqrt((0.01 + 0.04) / 2).
+  EXPECT_NEAR(g.assigned_error, std::sqrt(0.025), kTol);
   EXPECT_NEAR(g.missed, std::sqrt(0.5), kTol);
   EXPECT_EQ(g.false_tracks, 0.0);
   EXPECT_EQ(g.assigned, 2);
   EXPECT_EQ(g.missed_targets, 1);
   EXPECT_EQ(g.false_estimates, 0);
   expect_parts_add_up(g, kP);
+}
+
+// The localization part grows with the number tracked; the error per assigned target does not:
+// n opponents each tracked 0.2 m off give L = 0.2 sqrt(n) and an error per target of 0.2.
+TEST(Gospa, TheErrorPerAssignedTargetDoesNotGrowWithTheNumberTracked) {
+  for (int n = 1; n <= 6; ++n) {
+    Points est, truth;
+    for (int k = 0; k < n; ++k) {
+      truth.push_back({2.0 * k, 0.0});
+      est.push_back({2.0 * k, 0.2});
+    }
+    const GospaParts g = gospa(est, truth, kC, kP);
+    EXPECT_NEAR(g.localization, 0.2 * std::sqrt(static_cast<double>(n)), kTol) << n;
+    EXPECT_NEAR(g.assigned_error, 0.2, kTol) << n;
+  }
 }
 
 TEST(Gospa, SwappedOrderIsTheOptimalAssignment) {
@@ -143,6 +161,7 @@ TEST(Gospa, APairFartherThanTheCutoffIsOneMissedAndOneFalse) {
     const GospaParts g = gospa(Points{{0.0, 0.0}}, Points{{d, 0.0}}, kC, kP);
     EXPECT_NEAR(g.gospa, 1.0, kTol);
     EXPECT_EQ(g.localization, 0.0);
+    EXPECT_TRUE(std::isnan(g.assigned_error));
     EXPECT_NEAR(g.missed, std::sqrt(0.5), kTol);
     EXPECT_NEAR(g.false_tracks, std::sqrt(0.5), kTol);
     EXPECT_EQ(g.assigned, 0);

@@ -74,7 +74,7 @@ TEST(Samples, ErrorsBinRoundTripsExactly) {
   EXPECT_EQ(static_cast<unsigned char>(bytes[16 + 4 * 16 + 8]), s.series[4].size());
 }
 
-TEST(Samples, AnOpponentsRunsErrorsBinHoldsTwelveSeriesAndRoundTrips) {
+TEST(Samples, AnOpponentsRunsErrorsBinHoldsThirteenSeriesAndRoundTrips) {
   const auto d = fresh_dir("bin_opponents");
   ErrorSamples s = some_samples();
   EXPECT_FALSE(s.has_opponents());
@@ -83,9 +83,19 @@ TEST(Samples, AnOpponentsRunsErrorsBinHoldsTwelveSeriesAndRoundTrips) {
   EXPECT_TRUE(s.has_opponents());
   const std::string p = (d / "errors.bin").string();
   write_error_samples(p, s);
-  EXPECT_EQ(static_cast<unsigned char>(slurp(p)[12]), 12);
+  EXPECT_EQ(static_cast<unsigned char>(slurp(p)[12]), 13);
   const ErrorSamples r = read_error_samples(p);
   for (std::size_t i = 0; i < kNumAllStatistics; ++i) EXPECT_EQ(r.series[i], s.series[i]) << i;
+  // A file from before assigned_error lists twelve series: it reads, the thirteenth empty.
+  std::string bytes = slurp(p);
+  bytes[12] = 12;
+  bytes.erase(16 + 12 * 16, 16);  // assigned_error's entry, the last; it has no samples
+  const std::uint64_t h = fnv1a64(std::string_view(bytes.data(), bytes.size() - 8));
+  for (int i = 0; i < 8; ++i) bytes[bytes.size() - 8 + i] = static_cast<char>(h >> (8 * i));
+  const std::string old = (d / "old.bin").string();
+  write_bytes(old, bytes);
+  const ErrorSamples o = read_error_samples(old);
+  for (std::size_t i = 0; i < kNumAllStatistics; ++i) EXPECT_EQ(o.series[i], s.series[i]) << i;
   const auto rows = summary_rows("T", "good", s);
   ASSERT_EQ(rows.size(), kNumAllStatistics);
   EXPECT_EQ(target_kind_name(rows[10].kind), "opponents");

@@ -41,7 +41,7 @@ class Module(unittest.TestCase):
         rows = cli_summary(["run", match, "--duration", "4", "--record", "summary"])
         self.assertEqual(list(r["summary"]["quantity"]), [row["quantity"] for row in rows])
         kinds = list(r["summary"]["target_kind"])
-        self.assertEqual(kinds.count("opponents"), 6)
+        self.assertEqual(kinds.count("opponents"), 7)
         gospa = r["samples"]["opponents.gospa"]
         self.assertEqual(len(gospa), 3 * 133)  # three robots, every period after the first
         i = [q for q in r["summary"]["quantity"]].index("gospa")

@@ -58,8 +58,16 @@ TEST(Opponents, AMatchRecordsTracksAndScoresTheOpponents) {
   ASSERT_EQ(rows.size(), kNumAllStatistics);
   for (std::size_t i = kNumStatistics; i < kNumAllStatistics; ++i) {
     EXPECT_EQ(rows[i].kind, TargetKind::opponents);
-    EXPECT_EQ(rows[i].summary.n, static_cast<std::size_t>(3 * periods)) << quantity_name(rows[i].quantity);
+    // Every period scores every quantity but the error per assigned opponent, which needs a pair.
+    if (rows[i].quantity == Quantity::assigned_error) {
+      EXPECT_GT(rows[i].summary.n, 0u);
+      EXPECT_LE(rows[i].summary.n, static_cast<std::size_t>(3 * periods));
+    } else {
+      EXPECT_EQ(rows[i].summary.n, static_cast<std::size_t>(3 * periods)) << quantity_name(rows[i].quantity);
+    }
   }
+  // Within the cut-off of 1 m, per assigned pair.
+  EXPECT_LT(row(rows, TargetKind::opponents, Quantity::assigned_error).summary.max, 1.0);
   // The robots see the opponents much of the time and track them to within the cut-off.
   EXPECT_LT(row(rows, TargetKind::opponents, Quantity::gospa).summary.median, 0.5);
   EXPECT_LE(row(rows, TargetKind::opponents, Quantity::cardinality_error).summary.max, 3.0);

@@ -59,9 +59,9 @@ const std::map<std::string, std::uint64_t> kPinnedNees = {
 
 // The same for scenarios/match.yaml (three opponents, tracked), network good.
 const std::map<std::string, std::uint64_t> kPinnedMatch = {
-    {"O", 0x6f74bf86fc241027ULL},
-    {"T", 0x9b503019818fd293ULL},
-    {"U", 0x6a4b7e43dca2dc74ULL},
+    {"O", 0x6bc20a6f24e45fbaULL},
+    {"T", 0xeaedd2d018802edcULL},
+    {"U", 0x3a7d6d8b201abfc6ULL},
 };
 
 // Its nees.csv.
