@@ -555,11 +555,13 @@ const std::string kPythonFaults = std::string(WMSIM_SOURCE_DIR) + "/tests/sim/pl
 
 class PythonFaults : public ::testing::TestWithParam<FatalCase> {};
 
+// The budget is 4 s, not 1: on a loaded machine an interpreter's first calls can take over a
+// second, which would end the run for the budget before the fault under test.
 TEST_P(PythonFaults, EndTheRunWithExitOneSayingWhatIsWrong) {
   const FatalCase& c = GetParam();
   const auto d = fresh_dir(std::string("python_fault_") + c.variant);
   const auto r = wmsim("run --plugin " + kPythonFaults + " --variant " + c.variant +
-                       " --duration 2 --plugin-budget 1 --out " + (d / "run").string());
+                       " --duration 2 --plugin-budget 4 --out " + (d / "run").string());
   EXPECT_EQ(r.status, c.expect.empty() ? 0 : 1) << r.err;
   if (!c.expect.empty()) {
     EXPECT_NE(r.err.find("wmsim: plugin " + kPythonFaults), std::string::npos) << r.err;
@@ -599,7 +601,7 @@ INSTANTIATE_TEST_SUITE_P(
                   ""},
         FatalCase{"NeverReturns",
                   ": variant NeverReturns, robot alpha, t = 1.020 s, on_sensor_frame: did not return within "
-                  "the budget of 1 s",
+                  "the budget of 4 s",
                   ""},
         FatalCase{"ExitsZero",
                   " ended the run's process (exit status 0) in report of variant ExitsZero, robot alpha, at t = "
