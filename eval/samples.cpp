@@ -124,8 +124,7 @@ ErrorSamples read_error_samples(const std::string& path) {
   const std::uint32_t version = get_u32(data.data() + 8);
   if (version != kVersion) throw bad("format version " + std::to_string(version) + ", expected 1");
   const std::uint32_t nseries = get_u32(data.data() + 12);
-  // 12: a run with opponents from before assigned_error, which is then empty.
-  if (nseries != kNumStatistics && nseries != kNumAllStatistics - 1 && nseries != kNumAllStatistics) {
+  if (!known_series_count(nseries)) {
     throw bad(std::to_string(nseries) + " series, expected 6 (12 or 13 with opponents)");
   }
   if (data.size() < kHeaderBytes + nseries * kSeriesBytes) throw bad("truncated series table");
@@ -137,7 +136,7 @@ ErrorSamples read_error_samples(const std::string& path) {
   std::uint64_t total = 0;
   for (std::size_t i = 0; i < nseries; ++i) {
     const unsigned char* e = data.data() + kHeaderBytes + i * kSeriesBytes;
-    if (e[0] > 3 || e[1] > 10) throw bad("unknown statistic code in series " + std::to_string(i));
+    if (!known_statistic_codes(e[0], e[1])) throw bad("unknown statistic code in series " + std::to_string(i));
     std::size_t idx;
     try {
       idx = statistic_index(static_cast<TargetKind>(e[0]), static_cast<Quantity>(e[1]));

@@ -20,6 +20,7 @@
 
 #include <array>
 #include <cstddef>
+#include <iterator>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -83,6 +84,17 @@ inline constexpr std::array<Statistic, kNumStatistics> kStatistics = [] {
   for (std::size_t i = 0; i < kNumStatistics; ++i) first[i] = kAllStatistics[i];
   return first;
 }();
+
+// Whether a binary file's series count is one a run writes (errors.bin, errors.sketch): the six,
+// all of them with opponents, or all but assigned_error, from a run with opponents made before it
+// (that series is then empty).
+constexpr bool known_series_count(std::size_t n) {
+  return n == kNumStatistics || n == kNumAllStatistics - 1 || n == kNumAllStatistics;
+}
+// Whether a series entry's codes name a target kind and a quantity.
+constexpr bool known_statistic_codes(unsigned kind, unsigned quantity) {
+  return kind < std::size(EnumNames<TargetKind>::names) && quantity < std::size(EnumNames<Quantity>::names);
+}
 
 // Their names (the files' columns), as WMSIM_ENUM_NAMES gives them.
 inline std::string_view target_kind_name(TargetKind k) { return enum_name(k); }

@@ -241,8 +241,7 @@ ErrorSketches read_error_sketches(const std::string& path) {
   const std::uint32_t version = get_u32(data + 8);
   if (version != kVersion) throw bad("format version " + std::to_string(version) + ", expected 1");
   const std::uint32_t nseries = get_u32(data + 12);
-  // 12: a run with opponents from before assigned_error, which is then empty.
-  if (nseries != kNumStatistics && nseries != kNumAllStatistics - 1 && nseries != kNumAllStatistics) {
+  if (!known_series_count(nseries)) {
     throw bad(std::to_string(nseries) + " series, expected 6 (12 or 13 with opponents)");
   }
   const std::size_t body = size - kTrailerBytes;
@@ -261,7 +260,7 @@ ErrorSketches read_error_sketches(const std::string& path) {
     const unsigned char* e = data + p;
     std::size_t idx = 0;
     try {
-      if (e[0] > 3 || e[1] > 10) throw std::invalid_argument("code");
+      if (!known_statistic_codes(e[0], e[1])) throw std::invalid_argument("code");
       idx = statistic_index(static_cast<TargetKind>(e[0]), static_cast<Quantity>(e[1]));
     } catch (const std::invalid_argument&) {
       throw bad("unknown statistic in series " + std::to_string(i));
