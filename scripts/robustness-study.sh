@@ -66,11 +66,19 @@ figs="$root/docs/robustness"
 rm -rf "$figs"
 mkdir -p "$figs"
 cp "$out"/good/figures/robustness-*.png "$figs/" 2>/dev/null || true
+# The per-seed numbers behind the tables: every run's summary rows, gzipped (no name or time in the
+# header, so the file is the same for the same runs).
+{
+  echo "sweep,$(per_run_csv "$out/good" | head -1)"
+  for s in good networks; do per_run_csv "$out/$s" | tail -n +2 | sed "s/^/$s,/"; done
+} | gzip -n -9 > "$figs/per-run.csv.gz"
 {
   echo
   echo "The one-at-a-time sweeps of \`bash scripts/robustness-study.sh ${seeds} ${duration}\` ($seeds seeds x ${duration} s of the thesis"
   echo "scenario per value; $(nproc) worker processes, $(cat "$out/wall-seconds" 2>/dev/null || echo "${took}") s of wall time on the machine that made this"
   echo "page), judged by the rule of docs/cli.md (\"wmsim report\"): each cell of the design is a family of its own."
+  echo "Every run's summary rows, the per-seed numbers behind the tables:"
+  echo "[robustness/per-run.csv.gz](robustness/per-run.csv.gz) (\`zcat\` reads it)."
   echo
   sed -n '/^## Robustness of the verdicts/,/^## Consistency of the reported covariances/p' "$out/good/report.md" | sed -e '1d' -e '$d' \
     -e 's/^### /## /' -e 's|](figures/|](robustness/|g' -e "s|$root/||g"
