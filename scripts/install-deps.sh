@@ -16,7 +16,7 @@ packages=(
   ffmpeg gnuplot-nox time
   libboost-math-dev
   zlib1g-dev libzstd-dev libssl-dev
-  pybind11-dev python3-dev python3-numpy
+  pybind11-dev python3-dev python3-numpy python3-jsonschema
   clang-14 libclang-rt-14-dev clang-format
   slurm-wlm munge
 )

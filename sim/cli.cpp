@@ -26,7 +26,10 @@
 #include "model/variants.hpp"
 #include "estimators/components.hpp"
 #include "estimators/world_model.hpp"
+#include "scenarios/shipped.hpp"
+#include "study/benchmark.hpp"
 #include "study/plot.hpp"
+#include "study/text.hpp"
 #include "study/report.hpp"
 #if WMSIM_WITH_MCAP
 #include "export/mcap_export.hpp"
@@ -61,13 +64,14 @@ commands:
       [--seeds K|FIRST-LAST] [--grid KEY=V1,V2,...]... [--vary KEY=V1,V2,...]...
       [--design lhs:N [--range KEY=LO:HI|A,B,...]... [--design-seed S]] [--duration S]
       [--set key.path=value]... [--jobs N] [--record LEVEL] [--max-memory SIZE] [--max-hours H]
-      [--plugin PATH.so]... [--plugin-budget S] [--reuse-stale] --out DIR
+      [--cpu-limit S] [--plugin PATH.so]... [--plugin-budget S] [--reuse-stale] --out DIR
       [--shard K/N | --collect | --slurm [--slurm-tasks N] [--slurm-option ARG]...]
       the grid variants x networks x scenarios x grid values x seeds 1..K or FIRST..LAST (default:
       every built-in variant, the three networks, 20 seeds, the scenario's 180 s) in N worker
       processes (default: the CPUs it may use); resumable; DIR/runs/[CELL/]VARIANT-NETWORK-SEED/
       per run (record level summary by default), DIR/sweep.yaml (the grid), DIR/summary.csv (a
-      column per axis);
+      column per axis), DIR/.costs/ (each run's CPU time and peak memory); a run past S CPU
+      seconds (--cpu-limit) is stopped and fails;
       --vary instead of --grid: one key at a time, the others at the scenario's values (a baseline
       cell and one cell per other value: DIR/runs/baseline/, DIR/runs/KEY=VALUE/);
       --design lhs:N instead: N points of a Latin hypercube over the --range keys (a range of
@@ -76,6 +80,12 @@ commands:
       are missing), --slurm submits the shards as a Slurm array job and a collect job
   sweep DIR --status
       how far the sweep in DIR has got (wherever its shards run)
+  benchmark [--suite FILE] --list
+  benchmark [--suite FILE] --variants A,B,... [--reference U] [--plugin PATH.so]... --out DIR
+      [--jobs N] [--plugin-budget S] [--shard K/N | --collect | --slurm [--slurm-tasks N]]
+      the suite (default: the shipped wmsim-bench; --list prints it) for the entries and the
+      reference, as a resumable sweep into DIR; then DIR/scorecard.md and DIR/scorecard.json
+      (docs/benchmark.md); an entry whose runs fail is listed as failed (exit 1), the others scored
   compare DIR A B [--network NET] [--where KEY=VALUE]... [--against DIR2] [--against-where KEY=VALUE]...
       box plots of variant A against B from the sweep in DIR: DIR/figures/compare-A-B-NET.png;
       --where picks one cell of a sweep with axes; with --against, B comes from the sweep in DIR2
@@ -461,10 +471,10 @@ SweepPlan make_plan(const Args& a, const std::string& out, double max_memory, un
 
 int cmd_sweep(const std::vector<std::string>& words) {
   const Args a = parse_args(
-      words, 1,
-      {"--set",       "--variants",   "--networks",    "--seeds",        "--duration",      "--jobs",  "--record",
-       "--out",       "--max-memory", "--max-hours",   "--plugin",       "--plugin-budget", "--grid",  "--vary",
-       "--scenarios", "--shard",      "--slurm-tasks", "--slurm-option", "--design",        "--range", "--design-seed"},
+      words, 1, {"--set",    "--variants", "--networks",    "--seeds",     "--duration",    "--jobs",
+                 "--record", "--out",      "--max-memory",  "--max-hours", "--plugin",      "--plugin-budget",
+                 "--grid",   "--vary",     "--scenarios",   "--shard",     "--slurm-tasks", "--slurm-option",
+                 "--design", "--range",    "--design-seed", "--cpu-limit"},
       {"--collect", "--status", "--slurm", "--reuse-stale"});
   if (a.options.count("--status")) return sweep_status_command(a);
   load_plugins(a);
@@ -497,6 +507,11 @@ int cmd_sweep(const std::vector<std::string>& words) {
   // A failed run (a plugin's, say) does not stop the others; the sweep lists the failures at the end.
   options.keep_going = true;
   if (auto j = single(a, "--jobs")) options.jobs = static_cast<unsigned>(parse_count("--jobs", *j, 1, 1024));
+  if (auto c = single(a, "--cpu-limit")) {
+    options.run_cpu_limit_s = parse_real("--cpu-limit", *c);
+    if (!(options.run_cpu_limit_s > 0) || options.run_cpu_limit_s > 1e7)
+      throw InputError("--cpu-limit " + *c + ": out of range; allowed: more than 0 and at most 1e7 CPU seconds");
+  }
   options.require_samples = config.record >= RecordLevel::samples;
   // Runs at once where this command runs them: none for --collect, a task's for --slurm (its
   // --jobs, else the one CPU a task has by default), else --jobs or every CPU.
@@ -615,6 +630,101 @@ bool reuse_stale(const Args& a) {
                "wmsim: warning: --reuse-stale: runs made by different code may be pooled; the numbers are then "
                "not one code's\n");
   return true;
+}
+
+// `wmsim benchmark`: the suite's sweep for the entries and the reference, then the scorecard.
+BenchmarkSuite read_suite(const Args& a) {
+  BenchmarkSuite suite;
+  std::string text;
+  if (auto file = single(a, "--suite")) {
+    text = read_file_bounded(*file, 1u << 20, "benchmark suite");
+    suite = parse_benchmark_suite(text, *file);
+  } else {
+    suite = shipped_benchmark_suite();
+    text = std::string(*shipped_text(shipped_suites(), "wmsim-bench"));
+  }
+  suite.sha256 = sha256_hex(text);
+  return suite;
+}
+
+int cmd_benchmark(const std::vector<std::string>& words) {
+  const Args a = parse_args(words, 1,
+                            {"--suite", "--variants", "--reference", "--out", "--jobs", "--plugin", "--plugin-budget",
+                             "--shard", "--slurm-tasks", "--slurm-option"},
+                            {"--list", "--collect", "--slurm"});
+  if (!a.positional.empty()) throw InputError("benchmark: unexpected argument '" + a.positional[0] + "'");
+  const BenchmarkSuite suite = read_suite(a);
+  if (a.options.count("--list")) {
+    if (a.options.size() > 1 + a.options.count("--suite")) throw InputError("benchmark --list takes only --suite");
+    std::cout << benchmark_suite_listing(suite);
+    return 0;
+  }
+  const auto variants = single(a, "--variants");
+  if (!variants) throw InputError("benchmark needs --variants A,B,... (the entries)");
+  const std::vector<std::string> entries = split_list("--variants", *variants);
+  const std::string reference = single(a, "--reference").value_or("U");
+  for (std::size_t i = 0; i < entries.size(); ++i) {
+    for (std::size_t j = 0; j < i; ++j)
+      if (entries[j] == entries[i]) throw InputError("--variants: '" + entries[i] + "' is entered twice");
+    if (entries[i] == reference)
+      throw InputError("--variants: '" + reference +
+                       "' is the reference (--reference); enter it once, as the reference");
+  }
+  const auto out = single(a, "--out");
+  if (!out || out->empty()) throw InputError("benchmark needs --out DIR");
+  // The suite's worlds, as the program carries them, under DIR/worlds/ (the scenario axis names a
+  // world by its file name).
+  const std::filesystem::path worlds = std::filesystem::path(*out) / "worlds";
+  std::filesystem::create_directories(worlds);
+  std::string files;
+  for (const BenchmarkWorld& w : suite.worlds) {
+    const std::string path = (worlds / (w.name + ".yaml")).string();
+    const std::string text(*shipped_text(shipped_scenarios(), w.name));
+    std::error_code ec;
+    if (!std::filesystem::exists(path, ec) || read_file_bounded(path, 1u << 20, "world") != text)
+      write_file_atomically(path, text);
+    files += (files.empty() ? "" : ",") + path;
+  }
+  std::vector<std::string> sweep = {"sweep", "--scenarios", files, "--variants", *variants + "," + reference};
+  std::string nets;
+  for (const std::string& n : suite.networks) nets += (nets.empty() ? "" : ",") + n;
+  sweep.insert(sweep.end(),
+               {"--networks", nets, "--seeds", std::to_string(suite.first_seed) + "-" + std::to_string(suite.last_seed),
+                "--duration", fmt(suite.duration, "%.17g"), "--cpu-limit", fmt(suite.max_cpu_s, "%.17g"), "--record",
+                "summary", "--out", *out});
+  for (const char* o : {"--jobs", "--plugin", "--plugin-budget", "--shard", "--slurm-tasks", "--slurm-option"})
+    for (auto [b, e] = a.options.equal_range(o); b != e; ++b) sweep.insert(sweep.end(), {o, b->second});
+  for (const char* o : {"--collect", "--slurm"})
+    if (a.options.count(o)) sweep.push_back(o);
+  ScorecardRequest request{entries, reference, {}};
+  try {
+    const int rc = cmd_sweep(sweep);
+    if (rc != 0) return rc;
+  } catch (const std::runtime_error& e) {
+    // Failed runs fail their entries, not the benchmark: the first failure line of each.
+    const std::string what = e.what();
+    if (what.find("run(s) of the sweep failed:") == std::string::npos) throw;
+    std::cerr << "wmsim: " << what << "\n";
+    std::istringstream lines(what);
+    std::string line;
+    while (std::getline(lines, line)) {
+      const auto at = line.find("  run ");
+      if (at != 0) continue;
+      const std::string rest = line.substr(6);
+      const std::string folder = rest.substr(0, rest.find(": "));
+      const std::string name = folder.substr(folder.rfind('/') == std::string::npos ? 0 : folder.rfind('/') + 1);
+      for (const std::string& v : request.entries)
+        if (name.rfind(v + "-", 0) == 0 && !request.failures.count(v)) request.failures[v] = rest;
+      if (name.rfind(reference + "-", 0) == 0) throw;  // without the reference nothing can be judged
+    }
+  }
+  if (a.options.count("--shard") || a.options.count("--slurm")) return 0;
+  const Scorecard card = write_scorecard(*out, suite, request);
+  write_cost(*out, suite, request, card);
+  const std::string path = (std::filesystem::path(*out) / "scorecard.md").string();
+  std::printf("wmsim benchmark: %s %lld, %zu entries against %s; scorecard in %s and scorecard.json, cost in cost.md\n",
+              suite.name.c_str(), suite.version, entries.size(), reference.c_str(), path.c_str());
+  return request.failures.empty() ? 0 : 1;
 }
 
 int cmd_compare(const std::vector<std::string>& words) {
@@ -951,6 +1061,7 @@ int run_cli(const std::vector<std::string>& args) {
     if (cmd == "run") return cmd_run(args);
     if (cmd == "validate") return cmd_validate(args);
     if (cmd == "sweep") return cmd_sweep(args);
+    if (cmd == "benchmark") return cmd_benchmark(args);
     if (cmd == "compare") return cmd_compare(args);
     if (cmd == "report") return cmd_report(args);
     if (cmd == "render") return cmd_render(args);
@@ -958,9 +1069,10 @@ int run_cli(const std::vector<std::string>& args) {
     if (cmd == "plot") return cmd_plot(args);
     if (cmd == "variants") return cmd_variants(args);
     if (cmd == "components") return cmd_components(args);
-    throw InputError("unknown command '" + cmd +
-                     "'; allowed: run, sweep, compare, report, plot, render, export, validate, variants, components, "
-                     "help, --version");
+    throw InputError(
+        "unknown command '" + cmd +
+        "'; allowed: run, sweep, benchmark, compare, report, plot, render, export, validate, variants, components, "
+        "help, --version");
   } catch (const SweepInterrupted& e) {
     std::cerr << "wmsim: " << e.what() << "\n";
     return 128 + e.signal_number();

@@ -4,6 +4,7 @@
 #include <sched.h>
 #include <signal.h>
 #include <sys/prctl.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -68,13 +69,19 @@ constexpr std::size_t kMaxMessage = 4000;  // below the pipe buffer, so a worker
 
 // The worker dies with the sweep, even when the sweep is killed outright (SIGKILL), so no worker
 // outlives it and keeps its lock or its run folder (fork_child).
-[[noreturn]] void run_child(const SweepJob& job, const SweepCallback& run_job, int msg_fd) {
-  // The worker stops on the default action of SIGINT and SIGTERM.
+[[noreturn]] void run_child(const SweepJob& job, const SweepCallback& run_job, int msg_fd, double cpu_limit_s) {
+  // The worker stops on the default action of SIGINT and SIGTERM, and of SIGXCPU past its limit.
   struct sigaction sa {};
   sa.sa_handler = SIG_DFL;
   sigemptyset(&sa.sa_mask);
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
+  sigaction(SIGXCPU, &sa, nullptr);
+  if (cpu_limit_s > 0) {
+    const auto soft = static_cast<rlim_t>(std::ceil(cpu_limit_s));
+    const struct rlimit limit { soft, soft + 5 };  // SIGXCPU at the soft limit; SIGKILL 5 s later
+    ::setrlimit(RLIMIT_CPU, &limit);
+  }
   int status = 1;
   std::string message;
   try {
@@ -107,6 +114,11 @@ std::string read_all(int fd) {
   std::string s;
   read_messages(fd, s);
   return s;
+}
+
+double cpu_seconds(const struct rusage& u) {
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
 }
 
 std::string describe_status(int status) {
@@ -389,7 +401,7 @@ SweepResult run_sweep(const std::vector<SweepJob>& jobs, const SweepOptions& opt
   {
     SignalGuard guard;
 
-    const auto reap = [&](Running& r, int status) {
+    const auto reap = [&](Running& r, int status, const struct rusage& usage) {
       const std::string message = read_all(r.msg_fd);
       ::close(r.msg_fd);
       const SweepJob& job = jobs[r.job];
@@ -399,7 +411,13 @@ SweepResult run_sweep(const std::vector<SweepJob>& jobs, const SweepOptions& opt
         return;
       }
       std::string why;
-      if (!(WIFEXITED(status) && WEXITSTATUS(status) == 0)) {
+      // SIGXCPU comes only from the limit; SIGKILL from it 5 s later, or from anything else.
+      if (WIFSIGNALED(status) && options.run_cpu_limit_s > 0 &&
+          (WTERMSIG(status) == SIGXCPU ||
+           (WTERMSIG(status) == SIGKILL && cpu_seconds(usage) >= std::ceil(options.run_cpu_limit_s)))) {
+        why = "stopped past its CPU limit of " + std::to_string(std::lround(std::ceil(options.run_cpu_limit_s))) +
+              " s (" + describe_status(status) + ")";
+      } else if (!(WIFEXITED(status) && WEXITSTATUS(status) == 0)) {
         why = describe_status(status) + (message.empty() ? "" : ": " + message);
         if (WIFEXITED(status) && WEXITSTATUS(status) == 2) bad_input = true;
       } else if (!is_finished_run(job.run_dir())) {
@@ -407,6 +425,7 @@ SweepResult run_sweep(const std::vector<SweepJob>& jobs, const SweepOptions& opt
       }
       if (why.empty()) {
         ++result.ran;
+        write_run_cost(job, {cpu_seconds(usage), 1024.0 * static_cast<double>(usage.ru_maxrss)});
         progress.finished(job.folder());
       } else {
         failures.emplace_back(job.folder(), why);
@@ -419,8 +438,9 @@ SweepResult run_sweep(const std::vector<SweepJob>& jobs, const SweepOptions& opt
       bool any = false;
       for (std::size_t i = 0; i < running.size();) {
         int status = 0;
-        if (::waitpid(running[i].pid, &status, WNOHANG) == running[i].pid) {
-          reap(running[i], status);
+        struct rusage usage {};
+        if (::wait4(running[i].pid, &status, WNOHANG, &usage) == running[i].pid) {
+          reap(running[i], status, usage);
           running.erase(running.begin() + static_cast<std::ptrdiff_t>(i));
           any = true;
         } else {
@@ -454,7 +474,8 @@ SweepResult run_sweep(const std::vector<SweepJob>& jobs, const SweepOptions& opt
             continue;
           }
           fs::create_directories(job.run_dir());
-          const ForkedChild child = fork_child([&](int msg_fd) { run_child(job, run_job, msg_fd); }, "sweep worker");
+          const ForkedChild child =
+              fork_child([&](int msg_fd) { run_child(job, run_job, msg_fd, options.run_cpu_limit_s); }, "sweep worker");
           running.push_back({ji, child.pid, child.msg_fd});
         }
         if (running.empty()) break;

@@ -41,6 +41,9 @@ struct SweepOptions {
   // Keep finished runs made by other code instead of running them again (`--reuse-stale`): the
   // sweep says how many it kept and why they are stale. Runs of another scenario are rerun still.
   bool reuse_stale = false;
+  // CPU seconds one run may take (`--cpu-limit`): past them the worker is stopped (RLIMIT_CPU,
+  // SIGXCPU) and the run fails. 0: no limit.
+  double run_cpu_limit_s = 0;
   // The grid, written to DIR/sweep.yaml once the folder's lock is held (a shard refuses a folder
   // whose sweep.yaml holds another grid); its axes are summary.csv's axis columns. No variants:
   // no sweep.yaml is written.
@@ -83,7 +86,8 @@ class SweepInterrupted : public std::runtime_error {
 // message goes back to the sweep.
 using SweepCallback = std::function<int(const SweepJob&)>;
 
-// Runs the jobs, at most options.jobs at a time, one forked process per job. Finished runs are
+// Runs the jobs, at most options.jobs at a time, one forked process per job. Each run that
+// succeeds gets its cost (write_run_cost: the worker's CPU time and peak memory). Finished runs are
 // skipped; a run folder without summary.csv is cleared and rerun. A failed run (non-zero exit
 // status, a signal, or no summary.csv) stops new starts (unless keep_going), lets the running
 // ones finish, and then the sweep throws: an InputError when a run failed on bad input (status

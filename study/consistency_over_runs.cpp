@@ -4,7 +4,14 @@
 #include <boost/math/distributions/students_t.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <filesystem>
+#include <map>
+#include <string>
+
+#include "eval/consistency.hpp"
+#include "model/run_layout.hpp"
 
 namespace wmsim {
 
@@ -16,9 +23,6 @@ AneesBand anees_band(std::size_t runs, int dof, double confidence) {
           boost::math::quantile(chi2, 1.0 - tail) / static_cast<double>(runs)};
 }
 
-namespace {
-
-// The mean of independent values with its Student t interval (invalid for fewer than two).
 Interval mean_interval(const std::vector<double>& x, double confidence) {
   if (x.size() < 2) return {};
   double m = 0.0;
@@ -32,8 +36,6 @@ Interval mean_interval(const std::vector<double>& x, double confidence) {
   const double q = boost::math::quantile(t, 0.5 + 0.5 * confidence);
   return {m, m - q * se, m + q * se, confidence, true};
 }
-
-}  // namespace
 
 AneesOverRuns anees_over_runs(const std::vector<std::vector<double>>& nees, int dof, double confidence) {
   AneesOverRuns out;
@@ -126,6 +128,44 @@ AneesOverRuns anees_over_runs_of_tracks(const std::vector<std::vector<std::vecto
   for (std::size_t r = 0; r < run_sum.size(); ++r)
     if (run_count[r] > 0) means.push_back(run_sum[r] / static_cast<double>(run_count[r]));
   out.mean_over_runs = mean_interval(means, confidence);
+  return out;
+}
+
+std::vector<std::pair<std::size_t, AneesOverRuns>> anees_of_runs(const std::vector<const SweepJob*>& runs,
+                                                                 double confidence) {
+  // tracks[target][column][time in µs][run]: the runs' rows lined up by their time (a run with
+  // nothing scored in some second has no row for it), a time or track a run lacks not scored.
+  std::array<std::map<std::string, std::map<long long, std::vector<double>>>, kNumNeesTargets> tracks;
+  std::size_t n = 0;
+  for (const SweepJob* r : runs) {
+    const std::filesystem::path path = std::filesystem::path(r->run_dir()) / run_layout::kNeesSeries;
+    if (!std::filesystem::exists(path)) continue;  // a run of an earlier version
+    const NeesSeries s = read_nees_series_csv(path.string());
+    for (const NeesTrack& t : s.tracks) {
+      auto& by_time = tracks[static_cast<std::size_t>(t.target)][t.column()];
+      for (std::size_t i = 0; i < s.times.size(); ++i) {
+        auto& at = by_time[std::llround(s.times[i] * 1e6)];
+        at.resize(n, kNeesNotScored);
+        at.push_back(t.nees[i]);
+      }
+    }
+    ++n;
+  }
+  std::vector<std::pair<std::size_t, AneesOverRuns>> out;
+  for (std::size_t k = 0; k < kNumNeesTargets; ++k) {
+    if (tracks[k].empty()) continue;
+    std::vector<std::vector<std::vector<double>>> all;
+    for (auto& [column, by_time] : tracks[k]) {
+      std::vector<std::vector<double>> by_run(n, std::vector<double>(by_time.size(), kNeesNotScored));
+      std::size_t i = 0;
+      for (auto& [time, values] : by_time) {
+        for (std::size_t r = 0; r < values.size(); ++r) by_run[r][i] = values[r];
+        ++i;
+      }
+      all.push_back(std::move(by_run));
+    }
+    out.emplace_back(k, anees_over_runs_of_tracks(all, nees_dof(kNeesTargets[k]), confidence));
+  }
   return out;
 }
 

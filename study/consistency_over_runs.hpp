@@ -10,11 +10,17 @@
 
 #include <cstddef>
 #include <limits>
+#include <utility>
 #include <vector>
 
 #include "eval/statistics.hpp"
+#include "study/sweep.hpp"
 
 namespace wmsim {
+
+// The mean of independent values (one per run) with its Student t interval; invalid for fewer
+// than two.
+Interval mean_interval(const std::vector<double>& x, double confidence = 0.95);
 
 // The two-sided band of ANEES over `runs` runs of a d-dimensional state: [chi2(N d) quantiles
 // (1 -+ confidence) / 2] / N.
@@ -47,5 +53,13 @@ AneesOverRuns anees_over_runs(const std::vector<std::vector<double>>& nees, int 
 // track; the per-run time averages take every track of the run, the median every finite NEES.
 AneesOverRuns anees_over_runs_of_tracks(const std::vector<std::vector<std::vector<double>>>& tracks, int dof,
                                         double confidence = 0.95);
+
+// The consistency over runs of the finished runs given (one variant, network and cell, in seed
+// order), from each run's nees.csv (a run without one, of an earlier version, is left out): per
+// NEES target (an index into kNeesTargets, eval/consistency.hpp) that any run scored, each track
+// (an observer's own pose, its estimate of one teammate, its ball) tested over the runs, their
+// rows lined up by time, the pairs of track and time pooled (anees_over_runs_of_tracks).
+std::vector<std::pair<std::size_t, AneesOverRuns>> anees_of_runs(const std::vector<const SweepJob*>& runs,
+                                                                 double confidence = 0.95);
 
 }  // namespace wmsim

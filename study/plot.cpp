@@ -996,4 +996,105 @@ void write_worlds_figure(const WorldsFigure& fig, const std::string& png_path, c
   draw_with_gnuplot(tmp, gp.str(), png_path, options);
 }
 
+void write_benchmark_ratio_figure(const BenchmarkRatioFigure& fig, const std::string& png_path,
+                                  const PlotOptions& options) {
+  if (fig.worlds.empty() || fig.entries.empty() || fig.points.empty())
+    throw std::runtime_error("a benchmark figure needs worlds, entries and points: " + png_path);
+  constexpr const char* kColours[] = {"#4C72B0", "#DD8452", "#55A868", "#C44E52", "#8172B3", "#937860"};
+  TempDir tmp;
+  double lo = 1.0, hi = 1.0;
+  for (const BenchmarkRatioPoint& p : fig.points) {
+    if (!(p.ratio > 0) || !std::isfinite(p.ratio)) continue;
+    lo = std::min(lo, p.ratio);
+    hi = std::max(hi, p.ratio);
+  }
+  // One file per world and target: rows "ratio entry-row", the first entry at the top.
+  for (std::size_t w = 0; w < fig.worlds.size(); ++w) {
+    for (std::size_t t = 0; t < fig.targets.size(); ++t) {
+      std::ofstream out(tmp.path() / ("w" + std::to_string(w) + "-t" + std::to_string(t) + ".dat"));
+      for (const BenchmarkRatioPoint& p : fig.points) {
+        if (p.world != w || p.target != t || !(p.ratio > 0) || !std::isfinite(p.ratio)) continue;
+        out << num(p.ratio) << ' ' << fig.entries.size() - 1 - p.entry << '\n';
+      }
+      if (!out) throw std::runtime_error("cannot write the figure's data in " + tmp.path().string());
+    }
+  }
+  const std::size_t n = fig.worlds.size(), cols = std::min<std::size_t>(n, 3), rows = (n + cols - 1) / cols;
+  const int panel_h = 110 + 24 * static_cast<int>(fig.entries.size());
+  const double height = 110.0 + panel_h * static_cast<double>(rows);
+  std::ostringstream gp;
+  gp << "set terminal pngcairo size " << options.width_px << "," << static_cast<int>(height)
+     << " font \"DejaVu Sans,10\" noenhanced\n";
+  gp << "set output " << single_quoted(png_path + ".partial") << "\n";
+  gp << "set encoding utf8\nset grid xtics lc rgb \"#dddddd\" lw 1\nset border 3 lc rgb \"#555555\"\nset tics "
+        "nomirror\n";
+  gp << "set logscale x\nset xrange [" << num(lo / 1.15) << ":" << num(hi * 1.15) << "]\nset xtics (";
+  bool first_tic = true;
+  for (double t : {0.1, 0.2, 0.3, 0.5, 0.7, 0.8, 0.9, 1.0, 1.1, 1.25, 1.5, 2.0, 3.0, 5.0, 10.0, 20.0, 50.0}) {
+    if (t < lo / 1.15 || t > hi * 1.15) continue;
+    gp << (first_tic ? "" : ", ") << double_quoted(num(t)) << " " << num(t);
+    first_tic = false;
+  }
+  gp << ")\n";
+  gp << "set yrange [-0.6:" << num(static_cast<double>(fig.entries.size()) - 0.4) << "]\nset ytics (";
+  for (std::size_t e = 0; e < fig.entries.size(); ++e)
+    gp << (e ? ", " : "") << double_quoted(fig.entries[e]) << " " << fig.entries.size() - 1 - e;
+  gp << ")\n";
+  gp << "set multiplot layout " << rows << "," << cols << " title " << double_quoted(fig.title)
+     << " font \",12\" margins 0.07,0.99," << num(50.0 / height) << "," << num(1.0 - 80.0 / height) << " spacing 0.05,"
+     << num(75.0 / height) << "\n";
+  for (std::size_t w = 0; w < n; ++w) {
+    gp << "set title " << double_quoted(fig.worlds[w]) << " font \",10\"\n";
+    gp << "set xlabel \"median / the reference's median\"\n";
+    gp << "set arrow 1 from 1, graph 0 to 1, graph 1 nohead lc rgb \"#555555\" dt 2\n";
+    gp << (w == 0 ? "set key at screen 0.5," + num(1.0 - 45.0 / height) +
+                        " center center horizontal maxrows 1 samplen 1 width 2\n"
+                  : std::string("unset key\n"));
+    std::vector<std::string> clauses;
+    for (std::size_t t = 0; t < fig.targets.size(); ++t) {
+      const std::string src =
+          single_quoted((tmp.path() / ("w" + std::to_string(w) + "-t" + std::to_string(t) + ".dat")).string());
+      clauses.push_back(src + " using 1:2 with points pt " + std::to_string(5 + 2 * static_cast<int>(t % 4)) +
+                        " ps 1.1 lc rgb \"" + kColours[t % std::size(kColours)] + "\" title " +
+                        double_quoted(fig.targets[t]));
+    }
+    write_plot(gp, clauses);
+  }
+  gp << "unset multiplot\nset output\n";
+  draw_with_gnuplot(tmp, gp.str(), png_path, options);
+}
+
+void write_benchmark_cost_figure(const BenchmarkCostFigure& fig, const std::string& png_path,
+                                 const PlotOptions& options) {
+  const std::size_t n = fig.entries.size();
+  if (n == 0 || fig.cost.size() != n || fig.score.size() != n || fig.lo.size() != n || fig.hi.size() != n)
+    throw std::runtime_error("a benchmark cost figure needs one cost and score per entry: " + png_path);
+  TempDir tmp;
+  {
+    std::ofstream out(tmp.path() / "cost.dat");
+    for (std::size_t e = 0; e < n; ++e) {
+      if (!(fig.cost[e] > 0) || !std::isfinite(fig.score[e])) continue;
+      out << num(fig.cost[e]) << ' ' << num(fig.score[e]) << ' ' << num(fig.lo[e]) << ' ' << num(fig.hi[e]) << ' '
+          << double_quoted(fig.entries[e]) << '\n';
+    }
+    if (!out) throw std::runtime_error("cannot write the figure's data in " + tmp.path().string());
+  }
+  const std::string src = single_quoted((tmp.path() / "cost.dat").string());
+  std::ostringstream gp;
+  gp << "set terminal pngcairo size " << std::min(options.width_px, 1100)
+     << ",700 font \"DejaVu Sans,10\" noenhanced\n";
+  gp << "set output " << single_quoted(png_path + ".partial") << "\n";
+  gp << "set encoding utf8\nset grid lc rgb \"#dddddd\" lw 1\nset border 3 lc rgb \"#555555\"\nset tics nomirror\n";
+  gp << "set title " << double_quoted(fig.title)
+     << " font \",12\"\nset logscale x\nset offsets graph 0.08, graph 0.08, "
+        "graph 0.05, graph 0.05\n";
+  gp << "set xlabel \"CPU seconds per simulated second (median of the entry's runs)\"\n";
+  gp << "set ylabel \"score (geometric mean of median / the reference's; 1: the reference)\"\n";
+  gp << "set arrow 1 from graph 0, first 1 to graph 1, first 1 nohead lc rgb \"#555555\" dt 2\nunset key\n";
+  write_plot(gp, {src + " using 1:2:3:4 with yerrorbars pt 7 ps 1 lc rgb \"#4C72B0\"",
+                  src + " using 1:2:5 with labels offset char 1,0.6 left font \",9\""});
+  gp << "set output\n";
+  draw_with_gnuplot(tmp, gp.str(), png_path, options);
+}
+
 }  // namespace wmsim

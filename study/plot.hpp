@@ -176,6 +176,31 @@ struct WorldsFigure {
 // Draws fig into png_path; throws std::runtime_error when gnuplot cannot be run or fails.
 void write_worlds_figure(const WorldsFigure& fig, const std::string& png_path, const PlotOptions& options = {});
 
+// The benchmark's figure of ratios (study/benchmark.hpp): one panel per world, a row per entry,
+// and in it one point per cell of that world (network x target): the entry's median over the
+// reference's, on a log axis with a line at 1; the point's shape is the target.
+struct BenchmarkRatioPoint {
+  std::size_t world = 0, entry = 0, target = 0;
+  double ratio = 0;
+};
+struct BenchmarkRatioFigure {
+  std::string title;
+  std::vector<std::string> worlds, entries, targets;
+  std::vector<BenchmarkRatioPoint> points;
+};
+// The benchmark's cost against its error: one point per entry, x its median CPU seconds per
+// simulated second (log), y its score with the score's interval.
+struct BenchmarkCostFigure {
+  std::string title;
+  std::vector<std::string> entries;
+  std::vector<double> cost, score, lo, hi;  ///< per entry
+};
+// Draw into png_path; throw std::runtime_error when gnuplot cannot be run or fails.
+void write_benchmark_ratio_figure(const BenchmarkRatioFigure& fig, const std::string& png_path,
+                                  const PlotOptions& options = {});
+void write_benchmark_cost_figure(const BenchmarkCostFigure& fig, const std::string& png_path,
+                                 const PlotOptions& options = {});
+
 // Draws fig into png_path; throws std::runtime_error when gnuplot cannot be run or fails.
 void write_robustness_figure(const RobustnessFigure& fig, const std::string& png_path, const PlotOptions& options = {});
 

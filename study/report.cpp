@@ -458,38 +458,8 @@ void write_anees(std::ostream& md, const SweepIndex& index, const std::vector<Ke
   };
   std::vector<Row> rows;
   for (const Key& key : keys) {
-    // tracks[target][column][time in µs][run]: the runs' rows lined up by their time (a run with
-    // nothing scored in some second has no row for it), a time or track a run lacks not scored.
-    std::array<std::map<std::string, std::map<long long, std::vector<double>>>, kNumNeesTargets> tracks;
-    std::size_t runs = 0;
-    for (const SweepJob* r : index.runs_of(key.first, key.second)) {
-      const fs::path path = fs::path(r->run_dir()) / run_layout::kNeesSeries;
-      if (!fs::exists(path)) continue;  // a run of an earlier version
-      const NeesSeries s = read_nees_series_csv(path.string());
-      for (const NeesTrack& t : s.tracks) {
-        auto& by_time = tracks[static_cast<std::size_t>(t.target)][t.column()];
-        for (std::size_t i = 0; i < s.times.size(); ++i) {
-          auto& at = by_time[std::llround(s.times[i] * 1e6)];
-          at.resize(runs, kNeesNotScored);
-          at.push_back(t.nees[i]);
-        }
-      }
-      ++runs;
-    }
-    for (std::size_t k = 0; k < kNumNeesTargets; ++k) {
-      if (tracks[k].empty()) continue;
-      std::vector<std::vector<std::vector<double>>> all;
-      for (auto& [column, by_time] : tracks[k]) {
-        std::vector<std::vector<double>> by_run(runs, std::vector<double>(by_time.size(), kNeesNotScored));
-        std::size_t i = 0;
-        for (auto& [time, values] : by_time) {
-          for (std::size_t r = 0; r < values.size(); ++r) by_run[r][i] = values[r];
-          ++i;
-        }
-        all.push_back(std::move(by_run));
-      }
-      rows.push_back({key, k, anees_over_runs_of_tracks(all, nees_dof(kNeesTargets[k]), 1.0 - options.alpha)});
-    }
+    for (auto& [k, a] : anees_of_runs(index.runs_of(key.first, key.second), 1.0 - options.alpha))
+      rows.push_back({key, k, std::move(a)});
   }
   if (rows.empty()) return;
   const std::string conf = fmt(100.0 * (1.0 - options.alpha), "%.3g");

@@ -455,6 +455,29 @@ SweepGrid read_sweep_definition(const std::string& dir) {
 
 // ----- finished runs -----------------------------------------------------------------------
 
+namespace {
+fs::path cost_path(const SweepJob& job) {
+  return fs::path(job.runs_dir()).parent_path() / kCostDir / (job.folder() + ".cost");
+}
+}  // namespace
+
+void write_run_cost(const SweepJob& job, const RunCost& cost) {
+  const fs::path p = cost_path(job);
+  fs::create_directories(p.parent_path());
+  char text[128];
+  std::snprintf(text, sizeof text, "cpu_seconds %.6f\npeak_rss_bytes %.0f\n", cost.cpu_s, cost.peak_rss_bytes);
+  write_file_atomically(p.string(), text);
+}
+
+std::optional<RunCost> read_run_cost(const SweepJob& job) {
+  std::ifstream in(cost_path(job));
+  std::string k1, k2;
+  RunCost c;
+  if (!(in >> k1 >> c.cpu_s >> k2 >> c.peak_rss_bytes) || k1 != "cpu_seconds" || k2 != "peak_rss_bytes")
+    return std::nullopt;
+  return c;
+}
+
 void write_sweep_plan(const std::string& dir, const std::vector<SweepJob>& jobs) {
   std::string text = "wmsim-sweep-plan 1 " + std::to_string(jobs.size()) + "\n";
   text.reserve(text.size() + 17 * jobs.size());

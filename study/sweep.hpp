@@ -195,6 +195,18 @@ inline constexpr std::string_view kPlanFile = ".sweep.plan";
 void write_sweep_plan(const std::string& dir, const std::vector<SweepJob>& jobs);
 std::vector<std::uint64_t> read_sweep_plan(const std::string& dir, std::size_t expected);
 
+// What a finished run of a sweep cost, measured by the sweep that ran it (the worker's CPU time,
+// user + system, and its peak resident memory), kept apart from the run's own files in
+// DIR/.costs/[CELL/]VARIANT-NETWORK-SEED.cost, because it is a measurement and differs from run to
+// run while the run's files do not. Written atomically; a missing or malformed file: nullopt.
+inline constexpr std::string_view kCostDir = ".costs";
+struct RunCost {
+  double cpu_s = 0;
+  double peak_rss_bytes = 0;
+};
+void write_run_cost(const SweepJob& job, const RunCost& cost);
+std::optional<RunCost> read_run_cost(const SweepJob& job);
+
 // Whether run_dir holds a finished run (its summary.csv, written last).
 bool is_finished_run(const std::string& run_dir);
 // The identity of a scenario.yaml text: FNV-1a 64 of the text with its top-level seed line left

@@ -40,6 +40,10 @@ FRAGMENTS = {
     "wmsim plot RUN_DIR --over-time": "runs below",
     # The C++ example plugin's sweep is built and run by sim/ExamplePlugin (example_plugin_test.sh).
     "wmsim sweep --plugin build/libball_ekf.so --variants T,EKF --out DIR": "sim/ExamplePlugin runs it",
+    "wmsim benchmark": "a verb in a sentence; benchmark --list runs below",
+    # A plugin's entry is run by sim/Benchmark (the test plugins); this one's library is built by
+    # sim/ExamplePlugin.
+    "wmsim benchmark --plugin build/libball_ekf.so --variants EKF --out DIR": "sim/Benchmark runs a plugin entry",
 }
 
 failures = []
@@ -123,7 +127,7 @@ for cmd, number in runnable:
 for c in ("wmsim help", "wmsim --version", "wmsim variants", "wmsim validate --duration 2",
           "wmsim report placeholder-dir", "wmsim sweep placeholder-dir --status",
           "wmsim plot placeholder-run --over-time", "wmsim export placeholder-run --mcap placeholder.mcap",
-          "wmsim run --duration 2 --out scratch-run"):
+          "wmsim run --duration 2 --out scratch-run", "wmsim benchmark --list"):
     run(c, work)
 
 # The Python one-liner.

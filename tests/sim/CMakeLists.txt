@@ -48,3 +48,7 @@ wmsim_test(sim_provenance_test provenance_test.cpp LIBS wmsim_model)
 add_dependencies(sim_provenance_test wmsim wmsim_test_plugins)
 target_compile_definitions(sim_provenance_test PRIVATE WMSIM_EXE="$<TARGET_FILE:wmsim>"
   TEST_PLUGIN="$<TARGET_FILE:wmsim_test_plugins>" WMSIM_VERSION="${PROJECT_VERSION}")
+wmsim_test(sim_benchmark_test benchmark_test.cpp LIBS wmsim_model)
+add_dependencies(sim_benchmark_test wmsim wmsim_test_plugins)
+target_compile_definitions(sim_benchmark_test PRIVATE WMSIM_EXE="$<TARGET_FILE:wmsim>"
+  TEST_PLUGIN="$<TARGET_FILE:wmsim_test_plugins>")

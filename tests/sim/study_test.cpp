@@ -395,3 +395,32 @@ TEST(Study, FocusOnAnOpponentSaysItIsOne) {
 
 }  // namespace
 }  // namespace wmsim::test
+
+namespace wmsim::test {
+namespace {
+
+TEST(Study, ARunPastItsCpuLimitIsStoppedAndEachFinishedRunHasItsCost) {
+  const fs::path dir = fresh_dir("cpu_limit");
+  // T for 10 s takes a few hundredths of a CPU second; for 1000 s, several seconds: past 1 s.
+  CliResult r = wmsim("sweep --variants T --networks good --seeds 1 --duration 10 --cpu-limit 1 --out " +
+                      (dir / "short").string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string cost = slurp(dir / "short" / ".costs" / "T-good-1.cost");
+  double cpu = -1, rss = -1;
+  ASSERT_EQ(std::sscanf(cost.c_str(), "cpu_seconds %lf\npeak_rss_bytes %lf", &cpu, &rss), 2) << cost;
+  EXPECT_GT(cpu, 0.0);
+  EXPECT_LT(cpu, 1.0);
+  EXPECT_GT(rss, 1e6);
+  r = wmsim("sweep --variants T --networks good --seeds 1 --duration 1000 --cpu-limit 1 --out " +
+            (dir / "long").string());
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("run T-good-1: stopped past its CPU limit of 1 s"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "long" / "runs" / "T-good-1" / "summary.csv"));
+  EXPECT_FALSE(fs::exists(dir / "long" / ".costs" / "T-good-1.cost"));
+  r = wmsim("sweep --variants T --cpu-limit 0 --out " + (dir / "bad").string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("--cpu-limit 0: out of range"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace wmsim::test
