@@ -674,13 +674,17 @@ int cmd_benchmark(const std::vector<std::string>& words) {
   if (!out || out->empty()) throw InputError("benchmark needs --out DIR");
   // The suite's worlds, as the program carries them, under DIR/worlds/ (the scenario axis names a
   // world by its file name).
+  std::error_code ec;
+  if (std::filesystem::exists(*out, ec) && !std::filesystem::is_directory(*out, ec))
+    throw InputError("--out " + *out + ": exists and is not a folder");
+  // A benchmark refused on bad input (an unknown variant, say) leaves no folder it made behind.
+  const bool existed = std::filesystem::exists(*out, ec);
   const std::filesystem::path worlds = std::filesystem::path(*out) / "worlds";
   std::filesystem::create_directories(worlds);
   std::string files;
   for (const BenchmarkWorld& w : suite.worlds) {
     const std::string path = (worlds / (w.name + ".yaml")).string();
     const std::string text(*shipped_text(shipped_scenarios(), w.name));
-    std::error_code ec;
     if (!std::filesystem::exists(path, ec) || read_file_bounded(path, 1u << 20, "world") != text)
       write_file_atomically(path, text);
     files += (files.empty() ? "" : ",") + path;
@@ -700,9 +704,32 @@ int cmd_benchmark(const std::vector<std::string>& words) {
   try {
     const int rc = cmd_sweep(sweep);
     if (rc != 0) return rc;
+  } catch (const InputError& e) {
+    if (!existed && std::string(e.what()).find("run(s) of the sweep failed:") == std::string::npos)
+      std::filesystem::remove_all(*out, ec);
+    throw;
   } catch (const std::runtime_error& e) {
-    // Failed runs fail their entries, not the benchmark: the first failure line of each.
+    // Failed runs fail their entries, not the benchmark: of each entry the failure of the first
+    // folder in name order (not in the order the workers ended), its paths as the user gave them
+    // or by file name, so the scorecard's bytes do not depend on timing or on where DIR is.
     const std::string what = e.what();
+    std::vector<std::pair<std::string, std::string>> replace;  // (text, by)
+    replace.emplace_back(std::filesystem::absolute(*out).lexically_normal().string(), "DIR");
+    replace.emplace_back(*out, "DIR");
+    for (auto [pb, pe] = a.options.equal_range("--plugin"); pb != pe; ++pb) {
+      const std::string name = std::filesystem::path(pb->second).filename().string();
+      replace.emplace_back(std::filesystem::absolute(pb->second).lexically_normal().string(), name);
+      replace.emplace_back(pb->second, name);
+    }
+    const auto portable = [&](std::string text) {
+      for (const auto& [from, by] : replace) {
+        if (from.empty() || from == by) continue;
+        for (std::size_t i = text.find(from); i != std::string::npos; i = text.find(from, i + by.size()))
+          text.replace(i, from.size(), by);
+      }
+      return text;
+    };
+    std::map<std::string, std::pair<std::string, std::string>> first;  // variant -> (folder, line)
     if (what.find("run(s) of the sweep failed:") == std::string::npos) throw;
     std::cerr << "wmsim: " << what << "\n";
     std::istringstream lines(what);
@@ -713,10 +740,14 @@ int cmd_benchmark(const std::vector<std::string>& words) {
       const std::string rest = line.substr(6);
       const std::string folder = rest.substr(0, rest.find(": "));
       const std::string name = folder.substr(folder.rfind('/') == std::string::npos ? 0 : folder.rfind('/') + 1);
-      for (const std::string& v : request.entries)
-        if (name.rfind(v + "-", 0) == 0 && !request.failures.count(v)) request.failures[v] = rest;
+      for (const std::string& v : request.entries) {
+        if (name.rfind(v + "-", 0) != 0) continue;
+        auto it = first.find(v);
+        if (it == first.end() || folder < it->second.first) first[v] = {folder, portable(rest)};
+      }
       if (name.rfind(reference + "-", 0) == 0) throw;  // without the reference nothing can be judged
     }
+    for (const auto& [v, fl] : first) request.failures[v] = fl.second;
   }
   if (a.options.count("--shard") || a.options.count("--slurm")) return 0;
   const Scorecard card = write_scorecard(*out, suite, request);

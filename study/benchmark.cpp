@@ -53,8 +53,14 @@ BenchmarkSuite parse_benchmark_suite(std::string_view text, const std::string& s
       if (!n) throw InputError(source + ": the suite needs '" + key + "'");
       return n;
     };
+    // A single value (not a list or mapping), as text.
+    const auto text_of = [&](const YAML::Node& n, const std::string& key) {
+      if (!n.IsScalar()) throw InputError(at(n) + key + ": must be a single value, not a list or mapping");
+      return n.as<std::string>();
+    };
     const auto number = [&](const char* key, double lo, double hi, bool lo_open) {
       const YAML::Node n = need(key);
+      text_of(n, key);
       double v = 0;
       try {
         v = n.as<double>();
@@ -67,7 +73,7 @@ BenchmarkSuite parse_benchmark_suite(std::string_view text, const std::string& s
       }
       return v;
     };
-    s.name = need("name").as<std::string>();
+    s.name = text_of(need("name"), "name");
     if (s.name.empty()) throw InputError(at(root["name"]) + "name: must not be empty");
     s.version = static_cast<long long>(number("version", 1, 1e9, false));
     if (static_cast<double>(s.version) != root["version"].as<double>())
@@ -77,7 +83,12 @@ BenchmarkSuite parse_benchmark_suite(std::string_view text, const std::string& s
     std::set<std::string> seen;
     for (const auto& w : worlds) {
       if (!w.IsMap() || !w["name"]) throw InputError(at(w) + "a world needs 'name' (a shipped scenario) and 'why'");
-      BenchmarkWorld bw{w["name"].as<std::string>(), w["why"] ? w["why"].as<std::string>() : ""};
+      for (const auto& kv : w) {
+        const std::string key = kv.first.as<std::string>();
+        if (key != "name" && key != "why")
+          throw InputError(at(kv.first) + "worlds: unknown key '" + key + "'; allowed: name, why");
+      }
+      BenchmarkWorld bw{text_of(w["name"], "worlds: name"), w["why"] ? text_of(w["why"], "worlds: why") : ""};
       if (!shipped_text(shipped_scenarios(), bw.name)) {
         std::string names;
         for (const ShippedFile& f : shipped_scenarios()) names += (names.empty() ? "" : ", ") + std::string(f.name);
@@ -90,7 +101,7 @@ BenchmarkSuite parse_benchmark_suite(std::string_view text, const std::string& s
     const YAML::Node nets = need("networks");
     if (!nets.IsSequence() || nets.size() == 0) throw InputError(at(nets) + "networks: must be a non-empty list");
     for (const auto& n : nets) {
-      const std::string v = n.as<std::string>();
+      const std::string v = text_of(n, "networks");
       if (v != "good" && v != "medium" && v != "bad")
         throw InputError(at(n) + "networks: '" + v + "' is not allowed; allowed: good, medium, bad");
       if (std::find(s.networks.begin(), s.networks.end(), v) != s.networks.end())
@@ -100,6 +111,8 @@ BenchmarkSuite parse_benchmark_suite(std::string_view text, const std::string& s
     const YAML::Node seeds = need("seeds");
     if (!seeds.IsSequence() || seeds.size() != 2)
       throw InputError(at(seeds) + "seeds: expected [FIRST, LAST], the evaluation seeds FIRST..LAST");
+    text_of(seeds[0], "seeds");
+    text_of(seeds[1], "seeds");
     try {
       s.first_seed = seeds[0].as<std::uint64_t>();
       s.last_seed = seeds[1].as<std::uint64_t>();
@@ -109,7 +122,8 @@ BenchmarkSuite parse_benchmark_suite(std::string_view text, const std::string& s
     if (s.first_seed < 1 || s.last_seed < s.first_seed || s.last_seed - s.first_seed >= 100000)
       throw InputError(at(seeds) + "seeds: need 1 <= FIRST <= LAST and at most 100000 seeds");
     if (s.last_seed - s.first_seed + 1 < 6) {
-      throw InputError(at(seeds) + "seeds: at least 6 are needed (with fewer no paired verdict can reach a 5 % level)");
+      throw InputError(
+          at(seeds) + "seeds: at least 6 are needed (with fewer the sign-test interval of a median cannot reach 95 %)");
     }
     if (s.first_seed <= kTuningSeeds.last && s.last_seed >= kTuningSeeds.first) {
       throw InputError(at(seeds) + "seeds: " + std::to_string(s.first_seed) + ".." + std::to_string(s.last_seed) +
@@ -193,10 +207,11 @@ RunStats read_run(const SweepJob& job) {
   if (has_sketch) sketches = read_error_sketches((dir / run_layout::kErrorsSketch).string());
   for (std::size_t t = 0; t < kNumTargets; ++t) {
     for (const SummaryRow& row : rows) {
-      if (row.kind != kTargets[t].kind || row.quantity != kTargets[t].quantity || row.summary.n == 0) continue;
+      if (row.kind != kTargets[t].kind || row.quantity != kTargets[t].quantity) continue;
+      r.coverage[t] = row.coverage();  // 0 for a target with report slots and no estimate in any
+      if (row.summary.n == 0) continue;
       r.median[t] = row.summary.median;
       r.mean[t] = row.summary.mean;
-      r.coverage[t] = row.coverage();
       if (has_sketch)
         r.p95[t] = sketches.series[statistic_index(kTargets[t].kind, kTargets[t].quantity)].quantile(0.95);
     }
@@ -247,6 +262,7 @@ struct EntryResult {
   bool has_score = false;
   Interval score;
   std::size_t score_cells = 0;
+  std::size_t no_estimate = 0;  ///< cells with report slots and never an estimate
 };
 
 std::string num(double x) {
@@ -339,24 +355,34 @@ Scorecard make_scorecard(const std::string& dir, const BenchmarkSuite& suite, co
           c.network = net;
           c.target = t;
           const std::vector<double> med = finite(mine, &RunStats::median, t);
-          if (med.empty()) continue;
+          const std::vector<double> cov = finite(mine, &RunStats::coverage, t);
+          if (med.empty() && cov.empty()) continue;  // a target the world has not (opponents, say)
+          if (!cov.empty()) {
+            double sum = 0;
+            for (double x : cov) sum += x;
+            c.coverage = sum / static_cast<double>(cov.size());
+            c.low_coverage = c.coverage < suite.min_coverage;
+          }
+          if (med.empty()) {
+            // Report slots and never an estimate: a cell of no error, marked, out of the score.
+            c.median.estimate = c.mean.estimate = c.p95.estimate = std::nan("");
+            c.low_coverage = true;
+            ++er.no_estimate;
+            er.cells.push_back(std::move(c));
+            continue;
+          }
           c.seeds = med.size();
           c.median = sign_test_median_interval(med, confidence);
           c.median.estimate = median(med);
-          c.mean = mean_interval(finite(mine, &RunStats::mean, t), confidence);
+          const std::vector<double> means = finite(mine, &RunStats::mean, t);
+          c.mean = mean_interval(means, confidence);
+          if (!c.mean.valid) c.mean.estimate = means.size() == 1 ? means[0] : std::nan("");
           const std::vector<double> p95 = finite(mine, &RunStats::p95, t);
           if (!p95.empty()) {
             c.p95 = sign_test_median_interval(p95, confidence);
             c.p95.estimate = median(p95);
           } else {
             c.p95.estimate = std::nan("");
-          }
-          const std::vector<double> cov = finite(mine, &RunStats::coverage, t);
-          if (!cov.empty()) {
-            double sum = 0;
-            for (double x : cov) sum += x;
-            c.coverage = sum / static_cast<double>(cov.size());
-            c.low_coverage = c.coverage < suite.min_coverage;
           }
           if (!is_reference) {
             // Pair by seed.
@@ -384,7 +410,9 @@ Scorecard make_scorecard(const std::string& dir, const BenchmarkSuite& suite, co
               std::size_t first = differences.size();
               for (std::size_t k = 0; k < differences.size(); ++k) {
                 const CellResult& o = er.cells[paired_cells[k]];
-                if (same_as[k] == k && o.world == c.world && o.target == c.target && differences[k] == d) first = k;
+                if (same_as[k] == k && o.world == c.world && o.target == c.target && o.margin == c.margin &&
+                    differences[k] == d)
+                  first = k;
               }
               if (first == differences.size()) {
                 family.push_back(c.tests.direction());
@@ -426,7 +454,7 @@ Scorecard make_scorecard(const std::string& dir, const BenchmarkSuite& suite, co
         per_seed.push_back(sn.first / static_cast<double>(sn.second));
         cells = std::max(cells, sn.second);
       }
-      if (per_seed.size() >= 2) {
+      if (per_seed.size() >= 2 && er.failure.empty()) {
         const PairedEffect pe = paired_effect(per_seed, confidence);
         er.has_score = true;
         er.score = {std::exp(pe.hodges_lehmann), std::exp(pe.hl_interval.lo), std::exp(pe.hl_interval.hi),
@@ -441,8 +469,8 @@ Scorecard make_scorecard(const std::string& dir, const BenchmarkSuite& suite, co
   std::ostringstream md;
   md << "# Scorecard: " << suite.name << " " << suite.version << "\n\n";
   md << "Made by `wmsim benchmark` (docs/benchmark.md) from the runs in this folder. Suite " << suite.name
-     << " version " << suite.version << " (" << suite.source << (suite.sha256.empty() ? "" : ", sha256 " + suite.sha256)
-     << "): " << suite.worlds.size() << " worlds x " << suite.networks.size() << " networks x evaluation seeds "
+     << " version " << suite.version << (suite.sha256.empty() ? "" : " (sha256 " + suite.sha256 + ")") << ": "
+     << suite.worlds.size() << " worlds x " << suite.networks.size() << " networks x evaluation seeds "
      << suite.first_seed << ".." << suite.last_seed << " (disjoint from the tuning split " << kTuningSeeds.first << ".."
      << kTuningSeeds.last << "), " << fmt(suite.duration, "%g") << " s per run.\n\n";
   md << "**The rule.** Runs are the independent units. A cell (world, network, target) pairs the entry's per-run "
@@ -478,6 +506,9 @@ Scorecard make_scorecard(const std::string& dir, const BenchmarkSuite& suite, co
     }
     std::string marks = er.failure.empty() ? "" : "FAILED: " + er.failure;
     if (low) marks += std::string(marks.empty() ? "" : "; ") + std::to_string(low) + " cells with low coverage";
+    if (er.no_estimate)
+      marks += std::string(marks.empty() ? "" : "; ") + std::to_string(er.no_estimate) +
+               " cells never estimated (left out of the score)";
     const bool ref = er.variant == request.reference && &er == &entries.back();
     md << "| " << er.variant << (ref ? " (reference)" : "") << " | "
        << (ref            ? "1"
@@ -511,7 +542,7 @@ Scorecard make_scorecard(const std::string& dir, const BenchmarkSuite& suite, co
                << percent(c.effect.hl_interval.hi / a) << "] | " << enum_name(c.decision) << " ("
                << fmt(c.decision == Decision::equivalent ? c.p_equivalence : c.p_direction, "%.2g") << ") |";
           } else {
-            md << " - | not paired |";
+            md << " - | " << (c.seeds == 0 ? "never estimated" : "not paired") << " |";
           }
         }
         md << "\n";

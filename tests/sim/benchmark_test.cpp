@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <string>
 #include <vector>
 
@@ -30,9 +31,9 @@ fs::path suite_file(const fs::path& dir) {
   return p;
 }
 
-// The median of the per-run medians of (variant, world, target) from the runs' summary.csv.
-double median_of_runs(const fs::path& out, const std::string& world, const std::string& variant,
-                      const std::string& kind, const std::string& quantity) {
+// The per-run medians of (variant, world, target) from the runs' summary.csv, in seed order.
+std::vector<double> run_medians(const fs::path& out, const std::string& world, const std::string& variant,
+                                const std::string& kind, const std::string& quantity) {
   std::vector<double> v;
   for (int seed = 1; seed <= 6; ++seed) {
     std::ifstream in(out / "runs" / ("scenario=" + world) / (variant + "-medium-" + std::to_string(seed)) /
@@ -47,8 +48,21 @@ double median_of_runs(const fs::path& out, const std::string& world, const std::
     }
   }
   EXPECT_EQ(v.size(), 6u);
+  return v;
+}
+
+double median_of(std::vector<double> v) {
   std::sort(v.begin(), v.end());
-  return 0.5 * (v[2] + v[3]);
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// The Hodges-Lehmann estimate: the median of the Walsh averages (d_i + d_j) / 2, i <= j.
+double hodges_lehmann(const std::vector<double>& d) {
+  std::vector<double> w;
+  for (std::size_t i = 0; i < d.size(); ++i)
+    for (std::size_t j = i; j < d.size(); ++j) w.push_back(0.5 * (d[i] + d[j]));
+  return median_of(w);
 }
 
 TEST(Benchmark, ListPrintsTheShippedSuite) {
@@ -68,17 +82,29 @@ TEST(Benchmark, TheScorecardHoldsTheRunsNumbersAndIsTheSameTwice) {
   ASSERT_EQ(r.status, 0) << r.err;
   const std::string md = slurp(dir / "a" / "scorecard.md"), json = slurp(dir / "a" / "scorecard.json");
   EXPECT_NE(json.find("\"schema\": \"wmsim-scorecard 1\""), std::string::npos);
-  // T's median own-pose error on the thesis world is the median of its six runs' medians.
-  const double m = median_of_runs(dir / "a", "thesis", "T", "self", "pose");
-  char want[64];
-  std::snprintf(want, sizeof want, "| medium | self pose (m-equiv.) | 6 | %.4f [", m);
-  EXPECT_NE(md.find(want), std::string::npos) << want << "\n" << md;
+  // T's median own-pose error on the thesis world is the median of its six runs' medians, and the
+  // effect against U the Hodges-Lehmann estimate of the per-seed differences, relative to U's median.
+  const std::vector<double> t = run_medians(dir / "a", "thesis", "T", "self", "pose");
+  const std::vector<double> u = run_medians(dir / "a", "thesis", "U", "self", "pose");
+  std::vector<double> d;
+  for (std::size_t k = 0; k < t.size(); ++k) d.push_back(t[k] - u[k]);
+  char want[96];
+  std::snprintf(want, sizeof want, "| medium | self pose (m-equiv.) | 6 | %.4f [", median_of(t));
+  const std::size_t row = md.find(want);
+  ASSERT_NE(row, std::string::npos) << want << "\n" << md;
+  std::snprintf(want, sizeof want, "%+.1f %% [", 100 * hodges_lehmann(d) / median_of(u));
+  const std::string line = md.substr(row, md.find('\n', row) - row);
+  EXPECT_NE(line.find(want), std::string::npos) << want << "\n" << line;
+  // Six seeds: the smallest two-sided signed-rank p is 2/64, and Holm over this entry's family
+  // (a direction and an equivalence hypothesis per distinct cell) lifts it above 0.05: no cell is
+  // decided, whatever the effect.
+  EXPECT_NE(line.find("| inconclusive ("), std::string::npos) << line;
   EXPECT_TRUE(fs::exists(dir / "a" / "figures" / "benchmark-ratios.png"));
   EXPECT_TRUE(fs::exists(dir / "a" / "figures" / "benchmark-cost.png"));
   EXPECT_NE(slurp(dir / "a" / "cost.md").find("| T | thesis | 6 | "), std::string::npos);
   // The match world scores the opponents; the thesis world has none to score.
   EXPECT_NE(md.find("opponents gospa"), std::string::npos);
-  EXPECT_NE(md.find("| T | "), std::string::npos);
+  EXPECT_TRUE(std::regex_search(md, std::regex("\\| T \\| [0-9.]+ \\[[0-9.]+, [0-9.]+\\] \\| 11 \\|"))) << md;
   // The JSON validates against its schema (docs/benchmark/scorecard.schema.json).
   const std::string check = std::string("python3 -c 'import json, sys, jsonschema; ") +
                             "s = json.load(open(sys.argv[1])); jsonschema.Draft202012Validator.check_schema(s); " +
@@ -86,8 +112,11 @@ TEST(Benchmark, TheScorecardHoldsTheRunsNumbersAndIsTheSameTwice) {
                             "cls=jsonschema.Draft202012Validator)' " + WMSIM_SOURCE_DIR +
                             "/docs/benchmark/scorecard.schema.json " + (dir / "a" / "scorecard.json").string();
   EXPECT_EQ(std::system(check.c_str()), 0) << check;
-  // A second benchmark into another folder: the same bytes.
-  const CliResult again = wmsim(args + (dir / "b").string());
+  // A second benchmark into another folder, the suite read from another path: the same bytes.
+  fs::create_directories(dir / "elsewhere");
+  fs::copy_file(suite, dir / "elsewhere" / "small.yaml");
+  const CliResult again = wmsim("benchmark --suite " + (dir / "elsewhere" / "small.yaml").string() +
+                                " --variants T --reference U --jobs 2 --out " + (dir / "b").string());
   ASSERT_EQ(again.status, 0) << again.err;
   EXPECT_EQ(slurp(dir / "b" / "scorecard.json"), json);
   // The folder names differ only in the worlds' paths, which the scorecard does not print.
@@ -111,7 +140,8 @@ TEST(Benchmark, AFailingPluginEntryIsListedAsFailedAndTheOthersAreScored) {
   ASSERT_NE(failed, std::string::npos) << md;
   EXPECT_NE(md.find("FAILED: ", failed), std::string::npos) << md;
   EXPECT_NE(md.find("## T\n"), std::string::npos);
-  EXPECT_NE(md.find("| T | 1."), std::string::npos) << md;  // T is scored
+  // T is scored; TThrows, failed, has no score.
+  EXPECT_TRUE(std::regex_search(md, std::regex("\\| T \\| [0-9.]+ \\["))) << md;
 }
 
 TEST(Benchmark, EntriesNamedTwiceAreRefused) {
@@ -123,6 +153,11 @@ TEST(Benchmark, EntriesNamedTwiceAreRefused) {
   r = wmsim("benchmark --suite " + suite.string() + " --variants U --out " + (dir / "o").string());
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("is the reference"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "o"));
+  // An unknown entry is refused by the sweep's planning: the folder the benchmark made goes too.
+  r = wmsim("benchmark --suite " + suite.string() + " --variants NoSuchVariant --out " + (dir / "o").string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("NoSuchVariant"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir / "o"));
 }
 
