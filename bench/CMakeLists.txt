@@ -28,3 +28,6 @@ target_link_libraries(world_bench PRIVATE wmsim_scenarios wmsim_physics wmsim_se
 
 add_executable(pool_bench pool_bench.cpp)
 target_link_libraries(pool_bench PRIVATE wmsim_sim)
+
+add_executable(team_bench team_bench.cpp)
+target_link_libraries(team_bench PRIVATE wmsim_sim)

@@ -12,6 +12,8 @@
 #include "base/errors.hpp"
 #include "base/rng.hpp"
 #include "model/variants.hpp"
+#include "base/phase_clock.hpp"
+#include "model/run_phases.hpp"
 #include "estimators/ball_kf.hpp"
 #include "estimators/ball_walls.hpp"
 #include "estimators/components.hpp"
@@ -351,11 +353,24 @@ void WorldModel::on_sensor_frame(const SensorFrame& frame, TeammateMessage& broa
     throw std::logic_error("WorldModel::on_sensor_frame: sensor stamps must increase");
   }
   ++m.frames;
-  m.localize(frame);
+  const ScopedPhase phase(run_phase::world_model);
+  {
+    const ScopedPhase p(run_phase::localization);
+    m.localize(frame);
+  }
   m.give_occluders(m.setup.self, false);
-  m.ball->take(frame.t, m.self.pose, frame.ball_seen, frame.ball);
-  m.mates->sightings(frame, m.self.pose);
-  m.opponents->look(frame.t, m.self.pose, frame.opponents, true);
+  {
+    const ScopedPhase p(run_phase::ball);
+    m.ball->take(frame.t, m.self.pose, frame.ball_seen, frame.ball);
+  }
+  {
+    const ScopedPhase p(run_phase::teammates);
+    m.mates->sightings(frame, m.self.pose);
+  }
+  {
+    const ScopedPhase p(run_phase::opponents);
+    m.opponents->look(frame.t, m.self.pose, frame.opponents, true);
+  }
   broadcast.sender = m.setup.self;
   broadcast.stamp = frame.t;
   broadcast.pose = m.self.pose;
@@ -365,6 +380,7 @@ void WorldModel::on_sensor_frame(const SensorFrame& frame, TeammateMessage& broa
   broadcast.ball_belief = BallBelief{};
   broadcast.opponents = frame.opponents;
   if (m.ball->fuses_beliefs()) {
+    const ScopedPhase p(run_phase::ball);
     const ObjectEstimate e = m.ball->estimate(true);
     BallBelief& b = broadcast.ball_belief;
     b.valid = e.valid;
@@ -381,16 +397,26 @@ void WorldModel::on_message(const TeammateMessage& message) {
     ++m.messages_ignored;
     return;
   }
-  m.mates->message(message);
+  const ScopedPhase phase(run_phase::world_model);
+  {
+    const ScopedPhase p(run_phase::teammates);
+    m.mates->message(message);
+  }
   m.give_occluders(message.sender, true);
-  m.ball->message(message);
+  {
+    const ScopedPhase p(run_phase::ball);
+    m.ball->message(message);
+  }
+  const ScopedPhase p(run_phase::opponents);
   m.opponents->look(message.stamp, message.pose, message.opponents, false);
 }
 
 void WorldModel::report(TimeNs now, bool with_covariance, Report& out) {
   const Impl& m = *impl_;
+  const ScopedPhase phase(run_phase::world_model);
   out.self = m.robot_estimate(m.self.pose, m.self.twist, m.self.t, m.has_frame, now);
   if (m.has_frame && with_covariance) {
+    const ScopedPhase p(run_phase::localization);
     out.self.has_covariance = true;
     out.self.covariance = m.localizer->covariance();
   }
@@ -405,7 +431,11 @@ void WorldModel::report(TimeNs now, bool with_covariance, Report& out) {
     Twist2 twist;
     TimeNs t = 0;
     Covariance cov;
-    const bool valid = m.mates->estimate(j, pose, twist, t, with_covariance ? &cov : nullptr);
+    bool valid = false;
+    {
+      const ScopedPhase p(run_phase::teammates);
+      valid = m.mates->estimate(j, pose, twist, t, with_covariance ? &cov : nullptr);
+    }
     e = m.robot_estimate(pose, twist, t, valid, now);
     e.has_covariance = valid && with_covariance;
     e.covariance = cov;
@@ -415,8 +445,14 @@ void WorldModel::report(TimeNs now, bool with_covariance, Report& out) {
                                tp.angular_acceleration_sigma);
     }
   }
-  m.opponents->report(now, m.comp.time_compensation, with_covariance, out.opponents);
-  out.ball = m.ball->estimate(with_covariance);
+  {
+    const ScopedPhase p(run_phase::opponents);
+    m.opponents->report(now, m.comp.time_compensation, with_covariance, out.opponents);
+  }
+  {
+    const ScopedPhase p(run_phase::ball);
+    out.ball = m.ball->estimate(with_covariance);
+  }
   // Constant velocity from the data time to now (docs/thesis.md §4), the covariance with it.
   if (out.ball.valid && m.comp.time_compensation && now > out.ball.data_t) {
     const double dt = to_seconds(now - out.ball.data_t);

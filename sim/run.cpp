@@ -7,12 +7,14 @@
 #include <stdexcept>
 #include <vector>
 
+#include "base/phase_clock.hpp"
 #include "comms/delivery_queue.hpp"
 #include "comms/network.hpp"
 #include "base/csv.hpp"
 #include "base/errors.hpp"
 #include "base/files.hpp"
 #include "model/run_layout.hpp"
+#include "model/run_phases.hpp"
 #include "wmsim/types.hpp"
 #include "estimators/world_model.hpp"
 #include "eval/evaluator.hpp"
@@ -175,7 +177,10 @@ RunResult run_in_process(const Scenario& scenario, const RunConfig& config) {
     // Period tick at t = k * period: the world has been stepped up to t.
     const TimeNs t_ns = k * period_ns;
     const double t = to_seconds(t_ns);
-    if (k > 0) world.tick_period(period_s);
+    if (k > 0) {
+      const ScopedPhase phase(run_phase::physics);
+      world.tick_period(period_s);
+    }
     // Scripted faults: teleports due since the previous tick happen now; hidden objects are
     // those whose hide window covers now.
     std::fill(hidden.robots.begin(), hidden.robots.end(), false);
@@ -209,26 +214,42 @@ RunResult run_in_process(const Scenario& scenario, const RunConfig& config) {
       true_opponents[static_cast<std::size_t>(k)] = opponents[static_cast<std::size_t>(k)].pose.p;
     }
     const BodyState ball = world.ball();
-    for (int i = 0; i < n; ++i)
-      rec.truth(t, scenario.robots.team[static_cast<std::size_t>(i)].name, robots[static_cast<std::size_t>(i)]);
-    rec.truth(t, ball_name, ball);
-    for (int k = 0; k < n_opp; ++k)
-      rec.truth(t, scenario.opponents.team[static_cast<std::size_t>(k)].name, opponents[static_cast<std::size_t>(k)]);
+    {
+      const ScopedPhase phase(run_phase::recording);
+      for (int i = 0; i < n; ++i)
+        rec.truth(t, scenario.robots.team[static_cast<std::size_t>(i)].name, robots[static_cast<std::size_t>(i)]);
+      rec.truth(t, ball_name, ball);
+      for (int k = 0; k < n_opp; ++k)
+        rec.truth(t, scenario.opponents.team[static_cast<std::size_t>(k)].name, opponents[static_cast<std::size_t>(k)]);
+    }
 
     // Messages that arrived since the previous tick, in arrival order.
-    while (in_flight.pop_due(t_ns, arrived))
-      models[static_cast<std::size_t>(arrived.receiver)]->on_message(arrived.payload);
+    {
+      const ScopedPhase phase(run_phase::messages);
+      while (in_flight.pop_due(t_ns, arrived))
+        models[static_cast<std::size_t>(arrived.receiver)]->on_message(arrived.payload);
+    }
 
     // Each robot senses, updates its world model and broadcasts, stamped with the sensor time.
     for (int i = 0; i < n; ++i) {
       const auto ui = static_cast<std::size_t>(i);
-      sensors[ui].read(t_ns, robots, opponents, ball, world.take_wheel_odometry(i), hidden, frame, truth);
-      rec.sensors(t, frame, truth);
+      {
+        const ScopedPhase phase(run_phase::sensors);
+        sensors[ui].read(t_ns, robots, opponents, ball, world.take_wheel_odometry(i), hidden, frame, truth);
+      }
+      {
+        const ScopedPhase phase(run_phase::recording);
+        rec.sensors(t, frame, truth);
+      }
       models[ui]->on_sensor_frame(frame, broadcast);
       broadcast.sender = i;
       broadcast.stamp = frame.t;
+      const ScopedPhase phase(run_phase::messages);
       network.send(i, t_ns, deliveries);
-      for (const Delivery& d : deliveries) rec.message(t_ns, i, d);
+      {
+        const ScopedPhase rp(run_phase::recording);
+        for (const Delivery& d : deliveries) rec.message(t_ns, i, d);
+      }
       in_flight.push(deliveries, broadcast);
     }
 
@@ -236,10 +257,14 @@ RunResult run_in_process(const Scenario& scenario, const RunConfig& config) {
     for (int i = 0; i < n; ++i) {
       const auto ui = static_cast<std::size_t>(i);
       models[ui]->report(t_ns, true, report);  // consistency.csv (and estimates.csv) score the covariances
+      const ScopedPhase phase(run_phase::evaluation);
       for (int j = 0; j < n; ++j) {
         const auto uj = static_cast<std::size_t>(j);
         const ObjectEstimate& e = j == i ? report.self : report.teammates[uj];
-        rec.estimate(t, i, scenario.robots.team[uj].name, e);
+        {
+          const ScopedPhase rp(run_phase::recording);
+          rec.estimate(t, i, scenario.robots.team[uj].name, e);
+        }
         if (k > 0 && e.valid) {
           evaluator.score_robot(t_ns, i, j, e.pose, e.velocity_in_field, e.omega, robots[uj].pose,
                                 robots[uj].velocity_in_field, robots[uj].omega);
@@ -250,18 +275,23 @@ RunResult run_in_process(const Scenario& scenario, const RunConfig& config) {
           }
         }
       }
-      rec.estimate(t, i, ball_name, report.ball);
+      {
+        const ScopedPhase rp(run_phase::recording);
+        rec.estimate(t, i, ball_name, report.ball);
+      }
       // The opponents as a set: every track as object opponent:<id>, scored against the true
       // opponents when the scenario has any.
       tracks.clear();
       for (const OpponentTrack& o : report.opponents) {
         track_name.assign(run_layout::kOpponentTrackPrefix);
         track_name += std::to_string(o.id);
+        const ScopedPhase rp(run_phase::recording);
         rec.estimate(t, i, track_name, o.estimate);
         if (o.estimate.valid) tracks.push_back(o.estimate.pose.p);
       }
       if (k > 0 && n_opp > 0) evaluator.score_opponents(t_ns, i, tracks, true_opponents);
       if (record_particles) {
+        const ScopedPhase rp(run_phase::recording);
         models[ui]->particles(cloud);
         rec.particles(t, i, cloud);
       }
@@ -283,7 +313,10 @@ RunResult run_in_process(const Scenario& scenario, const RunConfig& config) {
       throw RunInterrupted("interrupted at t = " + format_number(t) + " s; the unfinished run was removed, " +
                            folder.final_path() + " was not written");
     }
-    for (long long s = 0; s < steps_per_period; ++s) world.step();
+    {
+      const ScopedPhase phase(run_phase::physics);
+      for (long long s = 0; s < steps_per_period; ++s) world.step();
+    }
     result.physics_steps += steps_per_period;
   }
   rec.commit();
