@@ -8,6 +8,20 @@
 
 namespace wmsim {
 
+// Exactly norm(d) < r (the correctly rounded std::hypot), without the hypot wherever the squares
+// decide it: far from the boundary, |d|^2 against r^2 is certain despite their rounding (a relative
+// band of 1e-9 holds far more than it); within the band, and for values the squares cannot hold
+// (infinite, NaN, overflowing), it is hypot itself. For the loops over pairs that grow with the
+// team, where hypot was most of the time.
+inline bool shorter_than(Vec2 d, double r) {
+  const double d2 = d.x * d.x + d.y * d.y, r2 = r * r;
+  if (std::isfinite(d2) && std::isfinite(r2) && r > 0.0 && d2 < 1e300) {
+    if (d2 < r2 * (1.0 - 1e-9)) return true;
+    if (d2 > r2 * (1.0 + 1e-9)) return false;
+  }
+  return std::hypot(d.x, d.y) < r;
+}
+
 // True when the segment from a to b passes within `radius` of `centre`, strictly between them
 // (an object at b hidden from an eye at a by a disc at centre).
 inline bool segment_blocked(Vec2 a, Vec2 b, Vec2 centre, double radius) {

@@ -164,7 +164,7 @@ void GnnOpponentTracker::manage(TimeNs now) {
     if (!tracks_[a].confirmed) continue;
     for (std::size_t b = a + 1; b < tracks_.size();) {
       const Vec2 pa = BallKf::position(tracks_[a].filter.kf), pb = BallKf::position(tracks_[b].filter.kf);
-      if (tracks_[b].confirmed && norm(pa - pb) < robot_radius_) {
+      if (tracks_[b].confirmed && shorter_than(pa - pb, robot_radius_)) {
         tracks_.erase(tracks_.begin() + static_cast<std::ptrdiff_t>(b));
       } else {
         ++b;

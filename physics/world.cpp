@@ -263,7 +263,7 @@ void World::step() {
       const Vec2 q = vec(o.body->GetPosition());
       const Vec2 q_next = q + dt * o.planner.velocity();
       // Approaching and touching at the next step.
-      if (norm(next - q_next) < r.params().radius + o.params().radius &&
+      if (shorter_than(next - q_next, r.params().radius + o.params().radius) &&
           dot(next - q_next, p - q) < norm_sq(p - q) + 1e-12) {
         const Vec2 d = p - q;
         away += norm(d) > 1e-9 ? d / norm(d) : Vec2{1, 0};

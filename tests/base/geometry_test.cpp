@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 namespace wmsim {
 namespace {
@@ -84,6 +85,39 @@ TEST(Geometry, FullCircleReturnsToStart) {
   const Pose2 r = integrate_twist({{1, 1}, 0}, {{1.0, 0.0}, 1.0}, 2 * kPi);
   EXPECT_NEAR(r.p.x, 1.0, 1e-12);
   EXPECT_NEAR(r.p.y, 1.0, 1e-12);
+}
+
+}  // namespace
+}  // namespace wmsim
+
+namespace wmsim {
+namespace {
+
+// shorter_than is norm(d) < r to the bit: on random vectors, on vectors placed on the boundary
+// and one ulp either side of it, and on values the squares cannot hold.
+TEST(Geometry, ShorterThanIsExactlyTheHypotComparison) {
+  std::mt19937_64 gen(7);
+  std::uniform_real_distribution<double> u(-3.0, 3.0), ur(0.0, 3.0), angle(0.0, 6.283185307179586);
+  std::size_t near = 0;
+  for (int i = 0; i < 200000; ++i) {
+    const double r = ur(gen);
+    Vec2 d{u(gen), u(gen)};
+    if (i % 2) {
+      // On the circle of radius r, then nudged by a few ulps.
+      const double a = angle(gen);
+      d = {r * std::cos(a), r * std::sin(a)};
+      for (int k = 0, steps = static_cast<int>(gen() % 7) - 3; k < std::abs(steps); ++k)
+        d.x = std::nextafter(d.x, steps > 0 ? INFINITY : -INFINITY);
+      ++near;
+    }
+    ASSERT_EQ(shorter_than(d, r), std::hypot(d.x, d.y) < r) << d.x << " " << d.y << " " << r;
+  }
+  EXPECT_EQ(near, 100000u);
+  for (const Vec2 d : {Vec2{1e200, 1e200}, Vec2{INFINITY, 0}, Vec2{NAN, 0}, Vec2{0, 0}, Vec2{1e-200, 0}}) {
+    for (const double r : {1.0, 0.0, -1.0, 1e-300, double(INFINITY), double(NAN), 2e200}) {
+      EXPECT_EQ(shorter_than(d, r), std::hypot(d.x, d.y) < r) << d.x << " " << d.y << " " << r;
+    }
+  }
 }
 
 }  // namespace
