@@ -82,7 +82,8 @@ std::size_t frame_count(const RenderOptions& o, double t_end) {
 
 void render_run(const Scenario& scenario, const std::string& run_dir, const RenderOptions& options,
                 const std::string& out_mp4, const std::string& frames_dir,
-                const std::function<void(std::size_t frames, double video_seconds)>& on_start) {
+                const std::function<void(std::size_t frames, double video_seconds)>& on_start,
+                const std::function<void(std::size_t done)>& on_frame) {
   if (out_mp4.empty() == frames_dir.empty())
     throw InputError("render: give exactly one of --out FILE.mp4 and --frames DIR");
   const bool video = !out_mp4.empty();
@@ -151,6 +152,7 @@ void render_run(const Scenario& scenario, const std::string& run_dir, const Rend
       painter.draw_frame(frame_time(options, k));
       backend.read_pixels(encoder.next_frame(), settings.input);
       encoder.submit_frame();
+      if (on_frame) on_frame(k + 1);
     }
     encoder.finish();
     return;
@@ -170,6 +172,7 @@ void render_run(const Scenario& scenario, const std::string& run_dir, const Rend
     backend.read_rgb(rgb);
     std::snprintf(name, sizeof name, "frame_%06zu.png", k);
     render::write_png((staging.path / name).string(), options.width, options.height, rgb);
+    if (on_frame) on_frame(k + 1);
   }
   fs::rename(staging.path, dir, ec);
   if (ec)

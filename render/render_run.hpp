@@ -40,9 +40,11 @@ inline double frame_time(const RenderOptions& options, std::size_t k) {
 // renamed when complete; a frames folder that exists must be empty. Missing, corrupt or truncated
 // recordings and bad options are InputErrors naming the file and the problem; so is a recording
 // whose truth times are not the scenario's periods within its duration. `on_start`, if given,
-// is told the frame count and the video's length before the first frame is drawn.
+// is told the frame count and the video's length before the first frame is drawn; `on_frame`, if
+// given, the number of frames done after each one is written.
 void render_run(const Scenario& scenario, const std::string& run_dir, const RenderOptions& options,
                 const std::string& out_mp4, const std::string& frames_dir,
-                const std::function<void(std::size_t frames, double video_seconds)>& on_start = {});
+                const std::function<void(std::size_t frames, double video_seconds)>& on_start = {},
+                const std::function<void(std::size_t done)>& on_frame = {});
 
 }  // namespace wmsim

@@ -940,10 +940,34 @@ int cmd_render(const std::vector<std::string>& words) {
           "; allowed: a robot of the team, " + Choices(std::move(team)).describe());
     }
   }
-  render_run(s, run_dir, o, out.value_or(""), frames.value_or(""), [](std::size_t n, double seconds) {
-    std::printf("wmsim render: %zu frames (%.1f s of video)\n", n, seconds);
-    std::fflush(stdout);
-  });
+  // Progress on standard error: one line redrawn in place on a terminal (at most 4 times a second),
+  // else a plain line at each tenth of the frames.
+  const bool tty = ::isatty(STDERR_FILENO) == 1;
+  std::size_t total = 0, next_tenth = 1;
+  const auto t0 = std::chrono::steady_clock::now();
+  auto last = t0;
+  const auto on_frame = [&](std::size_t done) {
+    const auto now = std::chrono::steady_clock::now();
+    const bool end = done == total;
+    if (tty ? !end && now - last < std::chrono::milliseconds(250) : done * 10 < next_tenth * total && !end) return;
+    last = now;
+    while (next_tenth * total <= done * 10) ++next_tenth;
+    const double s = std::chrono::duration<double>(now - t0).count();
+    const double fps = s > 0 ? static_cast<double>(done) / s : 0.0;
+    const double left = fps > 0 ? static_cast<double>(total - done) / fps : 0.0;
+    std::fprintf(stderr, "%swmsim render: %zu/%zu frames (%.0f %%), %.0f frames/s, %.0f s left%s", tty ? "\r" : "",
+                 done, total, 100.0 * static_cast<double>(done) / static_cast<double>(total), fps, left,
+                 tty ? (end ? "\n" : "\x1b[K") : "\n");
+    std::fflush(stderr);
+  };
+  render_run(
+      s, run_dir, o, out.value_or(""), frames.value_or(""),
+      [&](std::size_t n, double seconds) {
+        total = n;
+        std::printf("wmsim render: %zu frames (%.1f s of video)\n", n, seconds);
+        std::fflush(stdout);
+      },
+      on_frame);
   std::printf("wmsim render: %s\n", out ? out->c_str() : frames->c_str());
   return 0;
 }

@@ -454,6 +454,10 @@ TEST(Cli, RenderMakesAVideoAndFramesOfARun) {
       test::wmsim("render " + (d / "run").string() + " --out " + (d / "run.mp4").string() + " --size 320x180");
   ASSERT_EQ(v.status, 0) << v.err;
   EXPECT_GT(fs::file_size(d / "run.mp4"), 1000u);
+  // Not a terminal: a plain progress line at each tenth of the 60 frames, the last at the end.
+  EXPECT_NE(v.err.find("wmsim render: 6/60 frames (10 %), "), std::string::npos) << v.err;
+  EXPECT_NE(v.err.find("wmsim render: 60/60 frames (100 %), "), std::string::npos) << v.err;
+  EXPECT_EQ(v.err.find('\r'), std::string::npos);
   const auto f = test::wmsim("render " + (d / "run").string() + " --frames " + (d / "frames").string() +
                              " --size 320x180 --fps 10 --from 0.5 --to 1.0 --focus beta");
   ASSERT_EQ(f.status, 0) << f.err;
