@@ -128,6 +128,23 @@ TEST(Benchmark, TheScorecardHoldsTheRunsNumbersAndIsTheSameTwice) {
   EXPECT_EQ(slurp(dir / "a" / "scorecard.json"), json);
 }
 
+TEST(Benchmark, ShardsThenCollectGiveTheScorecardOfOneBenchmark) {
+  const fs::path dir = fresh_dir("benchmark_shards");
+  const fs::path suite = suite_file(dir);
+  const std::string args = "benchmark --suite " + suite.string() + " --variants T --reference U --jobs 1 ";
+  for (const char* shard : {"--shard 1/2", "--shard 2/2"}) {
+    const CliResult r = wmsim(args + shard + " --out " + (dir / "sharded").string());
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_FALSE(fs::exists(dir / "sharded" / "scorecard.md"));  // a shard pools nothing
+  }
+  const CliResult c = wmsim(args + "--collect --out " + (dir / "sharded").string());
+  ASSERT_EQ(c.status, 0) << c.err;
+  const CliResult whole = wmsim(args + "--out " + (dir / "whole").string());
+  ASSERT_EQ(whole.status, 0) << whole.err;
+  EXPECT_EQ(slurp(dir / "sharded" / "scorecard.json"), slurp(dir / "whole" / "scorecard.json"));
+  EXPECT_EQ(slurp(dir / "sharded" / "scorecard.md"), slurp(dir / "whole" / "scorecard.md"));
+}
+
 TEST(Benchmark, AFailingPluginEntryIsListedAsFailedAndTheOthersAreScored) {
   const fs::path dir = fresh_dir("benchmark_failing");
   const fs::path suite = suite_file(dir);
