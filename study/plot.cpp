@@ -1002,38 +1002,63 @@ void write_benchmark_ratio_figure(const BenchmarkRatioFigure& fig, const std::st
     throw std::runtime_error("a benchmark figure needs worlds, entries and points: " + png_path);
   constexpr const char* kColours[] = {"#4C72B0", "#DD8452", "#55A868", "#C44E52", "#8172B3", "#937860"};
   TempDir tmp;
+  // The axis ends at kClip times the reference: an entry far worse (a filter that does not filter)
+  // would squeeze every other into a sliver; its points stand at the edge as open triangles.
+  constexpr double kClip = 4.0;
   double lo = 1.0, hi = 1.0;
+  bool clipped = false;
   for (const BenchmarkRatioPoint& p : fig.points) {
     if (!(p.ratio > 0) || !std::isfinite(p.ratio)) continue;
     lo = std::min(lo, p.ratio);
-    hi = std::max(hi, p.ratio);
+    hi = std::max(hi, std::min(p.ratio, kClip));
+    clipped = clipped || p.ratio > kClip;
   }
-  // One file per world and target: rows "ratio entry-row", the first entry at the top.
+  // One file per world and target: rows "ratio entry-row", the first entry at the top; and one
+  // per world of the clipped points.
   for (std::size_t w = 0; w < fig.worlds.size(); ++w) {
+    std::ofstream beyond(tmp.path() / ("w" + std::to_string(w) + "-beyond.dat"));
     for (std::size_t t = 0; t < fig.targets.size(); ++t) {
       std::ofstream out(tmp.path() / ("w" + std::to_string(w) + "-t" + std::to_string(t) + ".dat"));
       for (const BenchmarkRatioPoint& p : fig.points) {
         if (p.world != w || p.target != t || !(p.ratio > 0) || !std::isfinite(p.ratio)) continue;
-        out << num(p.ratio) << ' ' << fig.entries.size() - 1 - p.entry << '\n';
+        (p.ratio > kClip ? beyond : out) << num(std::min(p.ratio, kClip)) << ' ' << fig.entries.size() - 1 - p.entry
+                                         << '\n';
       }
       if (!out) throw std::runtime_error("cannot write the figure's data in " + tmp.path().string());
     }
+    if (!beyond) throw std::runtime_error("cannot write the figure's data in " + tmp.path().string());
   }
   const std::size_t n = fig.worlds.size(), cols = std::min<std::size_t>(n, 3), rows = (n + cols - 1) / cols;
-  const int panel_h = 110 + 24 * static_cast<int>(fig.entries.size());
-  const double height = 110.0 + panel_h * static_cast<double>(rows);
+  // The key goes with the first panel that has points of the most targets (an empty series has no
+  // key entry).
+  std::size_t key_world = 0, key_targets = 0;
+  for (std::size_t w = 0; w < n; ++w) {
+    std::vector<bool> has(fig.targets.size(), false);
+    for (const BenchmarkRatioPoint& p : fig.points)
+      if (p.world == w && p.target < has.size()) has[p.target] = true;
+    const auto k = static_cast<std::size_t>(std::count(has.begin(), has.end(), true));
+    if (k > key_targets) key_world = w, key_targets = k;
+  }
+  const int panel_h = 140 + 24 * static_cast<int>(fig.entries.size());
+  const double height = 130.0 + panel_h * static_cast<double>(rows);
   std::ostringstream gp;
   gp << "set terminal pngcairo size " << options.width_px << "," << static_cast<int>(height)
      << " font \"DejaVu Sans,10\" noenhanced\n";
   gp << "set output " << single_quoted(png_path + ".partial") << "\n";
   gp << "set encoding utf8\nset grid xtics lc rgb \"#dddddd\" lw 1\nset border 3 lc rgb \"#555555\"\nset tics "
         "nomirror\n";
-  gp << "set logscale x\nset xrange [" << num(lo / 1.15) << ":" << num(hi * 1.15) << "]\nset xtics (";
+  const double x0 = lo / 1.1, x1 = hi * 1.1;
+  gp << "set logscale x\nset xrange [" << num(x0) << ":" << num(x1) << "]\nset xtics (";
+  // Round tics, none closer to the one before than a twelfth of the axis (in log), 1 always.
+  const double min_gap = std::log(x1 / x0) / 12.0;
+  double last = -INFINITY;
   bool first_tic = true;
-  for (double t : {0.1, 0.2, 0.3, 0.5, 0.7, 0.8, 0.9, 1.0, 1.1, 1.25, 1.5, 2.0, 3.0, 5.0, 10.0, 20.0, 50.0}) {
-    if (t < lo / 1.15 || t > hi * 1.15) continue;
-    gp << (first_tic ? "" : ", ") << double_quoted(num(t)) << " " << num(t);
+  for (double t : {0.1, 0.2, 0.3, 0.5, 0.7, 0.8, 0.9, 1.0, 1.1, 1.25, 1.5, 2.0, 3.0, 4.0, 5.0, 10.0}) {
+    if (t < x0 || t > x1 || (t != 1.0 && std::log(t) - last < min_gap) || (t < 1.0 && std::log(1.0 / t) < min_gap))
+      continue;
+    gp << (first_tic ? "" : ", ") << double_quoted(t == kClip && clipped ? "4 or more" : num(t)) << " " << num(t);
     first_tic = false;
+    last = std::log(t);
   }
   gp << ")\n";
   gp << "set yrange [-0.6:" << num(static_cast<double>(fig.entries.size()) - 0.4) << "]\nset ytics (";
@@ -1041,15 +1066,15 @@ void write_benchmark_ratio_figure(const BenchmarkRatioFigure& fig, const std::st
     gp << (e ? ", " : "") << double_quoted(fig.entries[e]) << " " << fig.entries.size() - 1 - e;
   gp << ")\n";
   gp << "set multiplot layout " << rows << "," << cols << " title " << double_quoted(fig.title)
-     << " font \",12\" margins 0.07,0.99," << num(50.0 / height) << "," << num(1.0 - 80.0 / height) << " spacing 0.05,"
-     << num(75.0 / height) << "\n";
+     << " font \",12\" margins 0.07,0.99," << num(50.0 / height) << "," << num(1.0 - 110.0 / height) << " spacing 0.05,"
+     << num(110.0 / height) << "\n";
   for (std::size_t w = 0; w < n; ++w) {
     gp << "set title " << double_quoted(fig.worlds[w]) << " font \",10\"\n";
     gp << "set xlabel \"median / the reference's median\"\n";
     gp << "set arrow 1 from 1, graph 0 to 1, graph 1 nohead lc rgb \"#555555\" dt 2\n";
-    gp << (w == 0 ? "set key at screen 0.5," + num(1.0 - 45.0 / height) +
-                        " center center horizontal maxrows 1 samplen 1 width 2\n"
-                  : std::string("unset key\n"));
+    gp << (w == key_world ? "set key at screen 0.5," + num(1.0 - 50.0 / height) +
+                                " center center horizontal maxrows 1 samplen 0.5 width 0 font \",9\"\n"
+                          : std::string("unset key\n"));
     std::vector<std::string> clauses;
     for (std::size_t t = 0; t < fig.targets.size(); ++t) {
       const std::string src =
@@ -1057,6 +1082,10 @@ void write_benchmark_ratio_figure(const BenchmarkRatioFigure& fig, const std::st
       clauses.push_back(src + " using 1:2 with points pt " + std::to_string(5 + 2 * static_cast<int>(t % 4)) +
                         " ps 1.1 lc rgb \"" + kColours[t % std::size(kColours)] + "\" title " +
                         double_quoted(fig.targets[t]));
+    }
+    if (clipped) {
+      clauses.push_back(single_quoted((tmp.path() / ("w" + std::to_string(w) + "-beyond.dat")).string()) +
+                        " using 1:2 with points pt 8 ps 1.3 lc rgb \"#333333\" title \"4 or more times\"");
     }
     write_plot(gp, clauses);
   }
