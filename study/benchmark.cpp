@@ -690,6 +690,13 @@ std::string write_cost(const std::string& dir, const BenchmarkSuite& suite, cons
          << ", \"runs_without_cost\": " << missing << "}";
       first = false;
     }
+    if (v == request.reference && !all_runs.empty()) {
+      fig.entries.push_back(v + " (reference)");
+      fig.cost.push_back(median(all_runs));
+      fig.score.push_back(1.0);
+      fig.lo.push_back(1.0);
+      fig.hi.push_back(1.0);
+    }
     for (const auto& [name, score] : card.scores) {
       if (name != v || all_runs.empty()) continue;
       fig.entries.push_back(v);

@@ -1115,8 +1115,8 @@ void write_benchmark_cost_figure(const BenchmarkCostFigure& fig, const std::stri
   gp << "set output " << single_quoted(png_path + ".partial") << "\n";
   gp << "set encoding utf8\nset grid lc rgb \"#dddddd\" lw 1\nset border 3 lc rgb \"#555555\"\nset tics nomirror\n";
   gp << "set title " << double_quoted(fig.title)
-     << " font \",12\"\nset logscale x\nset offsets graph 0.08, graph 0.08, "
-        "graph 0.05, graph 0.05\n";
+     << " font \",12\"\nset logscale xy\nset format x \"%g\"\nset format y \"%g\"\n"
+        "set offsets graph 0.08, graph 0.08, graph 0.05, graph 0.05\n";
   gp << "set xlabel \"CPU seconds per simulated second (median of the entry's runs)\"\n";
   gp << "set ylabel \"score (geometric mean of median / the reference's; 1: the reference)\"\n";
   gp << "set arrow 1 from graph 0, first 1 to graph 1, first 1 nohead lc rgb \"#555555\" dt 2\nunset key\n";
