@@ -5,10 +5,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <string>
 #include <vector>
 
@@ -65,6 +65,18 @@ double hodges_lehmann(const std::vector<double>& d) {
   return median_of(w);
 }
 
+// Whether the scorecard's table has a row of `variant` with a score (a number, then its interval)
+// and `rest` further along the row.
+bool scored(const std::string& md, const std::string& variant, const std::string& rest) {
+  const std::string start = "\n| " + variant + " | ";
+  const std::size_t at = md.find(start);
+  if (at == std::string::npos) return false;
+  const std::size_t score = at + start.size();
+  const std::string row = md.substr(score, md.find('\n', score) - score);
+  return !row.empty() && std::isdigit(static_cast<unsigned char>(row[0])) && row.find(" [") != std::string::npos &&
+         row.find(rest) != std::string::npos;
+}
+
 TEST(Benchmark, ListPrintsTheShippedSuite) {
   const CliResult r = wmsim("benchmark --list");
   ASSERT_EQ(r.status, 0) << r.err;
@@ -104,7 +116,7 @@ TEST(Benchmark, TheScorecardHoldsTheRunsNumbersAndIsTheSameTwice) {
   EXPECT_NE(slurp(dir / "a" / "cost.md").find("| T | thesis | 6 | "), std::string::npos);
   // The match world scores the opponents; the thesis world has none to score.
   EXPECT_NE(md.find("opponents gospa"), std::string::npos);
-  EXPECT_TRUE(std::regex_search(md, std::regex("\\| T \\| [0-9.]+ \\[[0-9.]+, [0-9.]+\\] \\| 11 \\|"))) << md;
+  EXPECT_TRUE(scored(md, "T", "] | 11 |")) << md;
   // The JSON validates against its schema (docs/benchmark/scorecard.schema.json).
   const std::string check = std::string("python3 -c 'import json, sys, jsonschema; ") +
                             "s = json.load(open(sys.argv[1])); jsonschema.Draft202012Validator.check_schema(s); " +
@@ -158,7 +170,7 @@ TEST(Benchmark, AFailingPluginEntryIsListedAsFailedAndTheOthersAreScored) {
   EXPECT_NE(md.find("FAILED: ", failed), std::string::npos) << md;
   EXPECT_NE(md.find("## T\n"), std::string::npos);
   // T is scored; TThrows, failed, has no score.
-  EXPECT_TRUE(std::regex_search(md, std::regex("\\| T \\| [0-9.]+ \\["))) << md;
+  EXPECT_TRUE(scored(md, "T", "] |")) << md;
 }
 
 TEST(Benchmark, EntriesNamedTwiceAreRefused) {
