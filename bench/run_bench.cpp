@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/bench_args.hpp"
 #include "scenarios/scenario_io.hpp"
 #include "sim/cli.hpp"
 #include "sim/run.hpp"
@@ -49,16 +50,8 @@ int main(int argc, char** argv) {
   using namespace wmsim;
   if (argc > 1 && std::string(argv[1]) == "grid") return grid(argc > 2 ? argv[2] : "2");
   const double seconds = argc > 1 ? std::atof(argv[1]) : 180.0;
-  std::vector<std::string> variants = {"O", "P", "Q", "R", "RB", "S", "SB", "SC", "SD", "T"};
-  if (argc > 2) {
-    variants.clear();
-    std::string list = argv[2];
-    for (std::size_t a = 0, c; a <= list.size(); a = c + 1) {
-      c = list.find(',', a);
-      if (c == std::string::npos) c = list.size();
-      variants.push_back(list.substr(a, c - a));
-    }
-  }
+  const std::vector<std::string> variants =
+      wmsim::bench::comma_list(argc > 2 ? argv[2] : nullptr, {"O", "P", "Q", "R", "RB", "S", "SB", "SC", "SD", "T"});
   const auto dir = std::filesystem::temp_directory_path() / "wmsim_run_bench";
   double total = 0;
   std::printf("%-3s %9s %9s %10s %9s\n", "var", "sim s", "wall s", "real-time", "peak MB");

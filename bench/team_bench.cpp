@@ -19,6 +19,7 @@
 
 #include "base/phase_clock.hpp"
 #include "model/run_phases.hpp"
+#include "bench/bench_args.hpp"
 #include "scenarios/scenario_io.hpp"
 #include "sim/run.hpp"
 
@@ -70,19 +71,10 @@ struct Measured {
 
 int main(int argc, char** argv) {
   const double seconds = argc > 1 ? std::atof(argv[1]) : 30.0;
-  std::vector<std::string> variants = {"T", "U"};
-  if (argc > 2) {
-    variants.clear();
-    std::string list = argv[2];
-    for (std::size_t a = 0, c; a <= list.size(); a = c + 1) {
-      c = list.find(',', a);
-      if (c == std::string::npos) c = list.size();
-      variants.push_back(list.substr(a, c - a));
-    }
-  }
+  const std::vector<std::string> variants = wmsim::bench::comma_list(argc > 2 ? argv[2] : nullptr, {"T", "U"});
   std::vector<World> worlds;
   for (int n : {3, 5, 7, 11}) {
-    const double length = n == 3 ? 9 : n == 5 ? 12 : 12, width = n == 3 ? 6 : n == 5 ? 8 : 9;
+    const double length = n == 3 ? 9 : 12, width = n == 3 ? 6 : n == 5 ? 8 : 9;
     for (bool opp : {false, true}) worlds.push_back({n, opp, length, width});
   }
   worlds.push_back({64, false, 30, 20});

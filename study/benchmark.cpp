@@ -299,6 +299,15 @@ std::string percent(double x) { return std::isfinite(x) ? fmt(100 * x, "%+.1f") 
 
 }  // namespace
 
+namespace {
+// The runs of each of the suite's worlds (the scenario axis' slices), in the suite's order.
+std::vector<SweepIndex> runs_by_world(const SweepIndex& all, const BenchmarkSuite& suite) {
+  std::vector<SweepIndex> out;
+  for (const BenchmarkWorld& w : suite.worlds) out.push_back(select_runs(all, {{std::string(kScenarioAxis), w.name}}));
+  return out;
+}
+}  // namespace
+
 Scorecard make_scorecard(const std::string& dir, const BenchmarkSuite& suite, const ScorecardRequest& request) {
   const SweepIndex all = scan_sweep(dir, false);
   if (!all.grid || all.axes.empty() || all.axes[0].key != kScenarioAxis)
@@ -318,8 +327,10 @@ Scorecard make_scorecard(const std::string& dir, const BenchmarkSuite& suite, co
     for (const std::string& v : variants)
       if (name.rfind(v + "-", 0) == 0) ++unfinished[v];
   }
-  for (const BenchmarkWorld& w : suite.worlds) {
-    const SweepIndex world = select_runs(all, {{std::string(kScenarioAxis), w.name}});
+  const std::vector<SweepIndex> by_world = runs_by_world(all, suite);
+  for (std::size_t wi = 0; wi < suite.worlds.size(); ++wi) {
+    const BenchmarkWorld& w = suite.worlds[wi];
+    const SweepIndex& world = by_world[wi];
     for (const std::string& net : suite.networks)
       for (const std::string& v : variants) {
         auto& runs = stats[{w.name, net, v}];
@@ -344,8 +355,9 @@ Scorecard make_scorecard(const std::string& dir, const BenchmarkSuite& suite, co
     // localization does not depend on the network) is counted once in the family.
     std::vector<std::vector<double>> differences;
     std::vector<std::size_t> same_as, paired_cells;  // per paired cell: the earlier cell it repeats, or itself
-    for (const BenchmarkWorld& w : suite.worlds) {
-      const SweepIndex world = select_runs(all, {{std::string(kScenarioAxis), w.name}});
+    for (std::size_t wi = 0; wi < suite.worlds.size(); ++wi) {
+      const BenchmarkWorld& w = suite.worlds[wi];
+      const SweepIndex& world = by_world[wi];
       for (const std::string& net : suite.networks) {
         const auto& mine = stats[{w.name, net, er.variant}];
         const auto& ref = stats[{w.name, net, request.reference}];
@@ -658,10 +670,12 @@ std::string write_cost(const std::string& dir, const BenchmarkSuite& suite, cons
   js << "{\n  \"schema\": \"wmsim-cost 1\",\n  \"suite\": " << json_string(suite.name)
      << ", \"version\": " << suite.version << ",\n  \"rows\": [\n";
   bool first = true;
+  const std::vector<SweepIndex> by_world = runs_by_world(all, suite);
   for (const std::string& v : variants) {
     std::vector<double> all_runs;
-    for (const BenchmarkWorld& w : suite.worlds) {
-      const SweepIndex world = select_runs(all, {{std::string(kScenarioAxis), w.name}});
+    for (std::size_t wi = 0; wi < suite.worlds.size(); ++wi) {
+      const BenchmarkWorld& w = suite.worlds[wi];
+      const SweepIndex& world = by_world[wi];
       std::vector<double> per_s;
       double rss = 0;
       std::size_t missing = 0;
