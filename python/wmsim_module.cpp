@@ -139,13 +139,17 @@ void load_plugins(const std::vector<std::string>& plugins) {
 }
 
 // One run into `dir` at record level samples.
-RunResult run_into(const Scenario& s, const std::string& dir, double plugin_budget) {
+RunResult run_into(const Scenario& s, const std::string& dir, double plugin_budget, int threads = 1) {
   if (!(plugin_budget > 0) || !std::isfinite(plugin_budget)) {
     throw InputError("plugin_budget: " + format_number(plugin_budget) + "; allowed: a number of seconds above 0");
+  }
+  if (threads < 1 || threads > 256) {
+    throw InputError("threads: " + std::to_string(threads) + "; allowed: 1 to 256");
   }
   RunConfig c;
   c.out_dir = dir;
   c.plugin_call_budget_s = plugin_budget;
+  c.threads = threads;
   c.record = RecordLevel::samples;  // errors.bin: the samples returned
   py::gil_scoped_release release;   // a Python plugin takes the lock back for its calls
   return run_scenario(s, c);
@@ -153,7 +157,7 @@ RunResult run_into(const Scenario& s, const std::string& dir, double plugin_budg
 
 py::dict run(std::optional<std::string> scenario, std::optional<std::string> variant,
              std::optional<std::string> network, std::optional<std::uint64_t> seed, std::optional<double> duration,
-             std::vector<std::string> plugins, py::dict overrides, double plugin_budget) {
+             std::vector<std::string> plugins, py::dict overrides, double plugin_budget, int threads) {
   load_plugins(plugins);
   Scenario s = make_scenario(scenario, overrides);
   if (variant) set(s, "estimators.variant", *variant);
@@ -163,7 +167,7 @@ py::dict run(std::optional<std::string> scenario, std::optional<std::string> var
   finish(s, scenario.value_or("scenarios/thesis.yaml"));
   TempDir tmp;
   const fs::path dir = tmp.path / "run";
-  const RunResult r = run_into(s, dir.string(), plugin_budget);
+  const RunResult r = run_into(s, dir.string(), plugin_budget, threads);
   py::dict out;
   out["summary"] = summary_columns(r.summary);
   out["samples"] = sample_arrays(read_error_samples((dir / run_layout::kErrorsBin).string()));
@@ -266,10 +270,11 @@ PYBIND11_MODULE(wmsim, m) {
   m.def(
       "run", &run, py::arg("scenario") = py::none(), py::arg("variant") = py::none(), py::arg("network") = py::none(),
       py::arg("seed") = py::none(), py::arg("duration") = py::none(), py::arg("plugins") = std::vector<std::string>{},
-      py::arg("overrides") = py::dict(), py::arg("plugin_budget") = 10.0,
+      py::arg("overrides") = py::dict(), py::arg("plugin_budget") = 10.0, py::arg("threads") = 1,
       "One run of the scenario (a YAML file; None: the shipped thesis scenario) with the given variant, network, seed, "
       "duration and key.path overrides; a plugin's call that takes more than plugin_budget seconds ends the run (a "
-      "plugin runs in a supervised child process: its crash or hang raises PluginError). Returns {'summary': columns, "
+      "plugin runs in a supervised child process: its crash or hang raises PluginError); the robots' world models "
+      "share `threads` threads (as --threads: the same numbers for every count). Returns {'summary': columns, "
       "'samples': {'ball.position': float32 array, ...}, "
       "'scenario': the resolved YAML}.");
   m.def(

@@ -55,11 +55,12 @@ constexpr const char* kUsage = R"(usage: wmsim COMMAND [ARGS]
 commands:
   run [SCENARIO] [--variant V] [--network good|medium|bad] [--seed N] [--duration S]
       [--set key.path=value]... [--record summary|samples|errors|full|particles] [--out DIR]
-      [--max-memory SIZE] [--max-hours H] [--plugin PATH.so]... [--plugin-budget S]
+      [--max-memory SIZE] [--max-hours H] [--plugin PATH.so]... [--plugin-budget S] [--threads N]
       one run (SCENARIO defaults to the shipped scenarios/thesis.yaml, - reads standard input);
       writes its files into DIR (default runs/VARIANT-NETWORK-SEED), built in DIR.partial and
       renamed when complete; an earlier run in DIR is replaced; a run estimated to need more than
-      SIZE (default half the physical memory) or more CPU than H hours (default 24) is refused
+      SIZE (default half the physical memory) or more CPU than H hours (default 24) is refused;
+      the robots' world models share N threads (default the CPUs it may run on), same outputs
   sweep [SCENARIO | --scenarios A.yaml,B.yaml] [--variants O,P,...] [--networks good,medium,bad]
       [--seeds K|FIRST-LAST] [--grid KEY=V1,V2,...]... [--vary KEY=V1,V2,...]...
       [--design lhs:N [--range KEY=LO:HI|A,B,...]... [--design-seed S]] [--duration S]
@@ -1050,11 +1051,13 @@ bool stop_requested() { return g_stop_signal != 0; }
 int cmd_run(const std::vector<std::string>& words) {
   const Args a = parse_args(words, 1,
                             {"--set", "--variant", "--network", "--seed", "--duration", "--record", "--out",
-                             "--max-memory", "--max-hours", "--plugin", "--plugin-budget"},
+                             "--max-memory", "--max-hours", "--plugin", "--plugin-budget", "--threads"},
                             {});
   load_plugins(a);
   const Scenario s = resolve_scenario(a);
   RunConfig config;
+  config.threads = static_cast<int>(available_cpus());
+  if (auto n = single(a, "--threads")) config.threads = static_cast<int>(parse_count("--threads", *n, 1, 256));
   config.max_memory_bytes = parse_max_memory(a);
   config.max_time_s = parse_max_time(a);
   config.plugin_call_budget_s = parse_plugin_budget(a);

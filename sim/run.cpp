@@ -1,5 +1,6 @@
 #include "sim/run.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -8,6 +9,7 @@
 #include <vector>
 
 #include "base/phase_clock.hpp"
+#include "base/thread_team.hpp"
 #include "comms/delivery_queue.hpp"
 #include "comms/network.hpp"
 #include "base/csv.hpp"
@@ -149,15 +151,29 @@ RunResult run_in_process(const Scenario& scenario, const RunConfig& config) {
   std::vector<BodyState> opponents(static_cast<std::size_t>(n_opp));
   std::vector<Vec2> true_opponents(static_cast<std::size_t>(n_opp)), tracks;
   std::string track_name;
-  SensorFrame frame;
-  SensorTruth truth;
-  TeammateMessage broadcast;
+  // Each robot's data of the current period: what it read, what it broadcasts, what it reports.
+  // The robots' world models and sensors are independent within a period (each has its own
+  // random streams), so their work is shared out over a team of threads; everything that orders
+  // the run's outputs or draws from a shared stream (the network, the recorder, the evaluator)
+  // stays on this thread, in robot order. Outputs are therefore the same for every team size.
+  struct RobotPeriod {
+    Pose2 wheel_odometry;
+    SensorFrame frame;
+    SensorTruth truth;
+    TeammateMessage broadcast;
+    Report report;
+    std::vector<ParticleSample> cloud;
+    std::vector<int> inbox;  // indices into `arrived`, in arrival order
+  };
+  std::vector<RobotPeriod> per_robot(static_cast<std::size_t>(n));
+  // A plugin's model runs alone: nothing says its code may run beside itself.
+  ThreadTeam team(run_uses_plugin(scenario) ? 1 : std::min(std::max(config.threads, 1), n));
   std::vector<Delivery> deliveries;
   deliveries.reserve(static_cast<std::size_t>(n));
   DeliveryQueue<TeammateMessage> in_flight;
-  DeliveryQueue<TeammateMessage>::Item arrived;
-  Report report;
-  std::vector<ParticleSample> cloud;
+  // The messages due this period, kept so that their storage is reused.
+  std::vector<DeliveryQueue<TeammateMessage>::Item> arrived;
+  std::size_t n_arrived = 0;
   const bool record_particles = config.record >= RecordLevel::particles;
   const std::string ball_name = "ball";
   Hidden hidden;
@@ -223,40 +239,69 @@ RunResult run_in_process(const Scenario& scenario, const RunConfig& config) {
         rec.truth(t, scenario.opponents.team[static_cast<std::size_t>(k)].name, opponents[static_cast<std::size_t>(k)]);
     }
 
-    // Messages that arrived since the previous tick, in arrival order.
+    // Messages that arrived since the previous tick, each robot's in arrival order.
     {
       const ScopedPhase phase(run_phase::messages);
-      while (in_flight.pop_due(t_ns, arrived))
-        models[static_cast<std::size_t>(arrived.receiver)]->on_message(arrived.payload);
+      for (RobotPeriod& r : per_robot) r.inbox.clear();
+      n_arrived = 0;
+      for (;;) {
+        if (n_arrived == arrived.size()) arrived.emplace_back();
+        if (!in_flight.pop_due(t_ns, arrived[n_arrived])) break;
+        per_robot[static_cast<std::size_t>(arrived[n_arrived].receiver)].inbox.push_back(static_cast<int>(n_arrived));
+        ++n_arrived;
+      }
     }
+    for (int i = 0; i < n; ++i) per_robot[static_cast<std::size_t>(i)].wheel_odometry = world.take_wheel_odometry(i);
 
-    // Each robot senses, updates its world model and broadcasts, stamped with the sensor time.
-    for (int i = 0; i < n; ++i) {
+    // Each robot takes its messages, senses and updates its world model.
+    auto update = [&](int i) {
       const auto ui = static_cast<std::size_t>(i);
+      RobotPeriod& r = per_robot[ui];
+      {
+        const ScopedPhase phase(run_phase::messages);
+        for (const int m : r.inbox) models[ui]->on_message(arrived[static_cast<std::size_t>(m)].payload);
+      }
       {
         const ScopedPhase phase(run_phase::sensors);
-        sensors[ui].read(t_ns, robots, opponents, ball, world.take_wheel_odometry(i), hidden, frame, truth);
+        sensors[ui].read(t_ns, robots, opponents, ball, r.wheel_odometry, hidden, r.frame, r.truth);
       }
+      models[ui]->on_sensor_frame(r.frame, r.broadcast);
+    };
+    team.for_each(n, update);
+
+    // Each robot broadcasts, stamped with the sensor time, in robot order (the network's draws).
+    for (int i = 0; i < n; ++i) {
+      RobotPeriod& r = per_robot[static_cast<std::size_t>(i)];
       {
         const ScopedPhase phase(run_phase::recording);
-        rec.sensors(t, frame, truth);
+        rec.sensors(t, r.frame, r.truth);
       }
-      models[ui]->on_sensor_frame(frame, broadcast);
-      broadcast.sender = i;
-      broadcast.stamp = frame.t;
+      r.broadcast.sender = i;
+      r.broadcast.stamp = r.frame.t;
       const ScopedPhase phase(run_phase::messages);
       network.send(i, t_ns, deliveries);
       {
         const ScopedPhase rp(run_phase::recording);
         for (const Delivery& d : deliveries) rec.message(t_ns, i, d);
       }
-      in_flight.push(deliveries, broadcast);
+      in_flight.push(deliveries, r.broadcast);
     }
+
+    // Every robot's report (consistency.csv and estimates.csv score the covariances).
+    auto report_of = [&](int i) {
+      const auto ui = static_cast<std::size_t>(i);
+      models[ui]->report(t_ns, true, per_robot[ui].report);
+      if (record_particles) {
+        const ScopedPhase rp(run_phase::recording);
+        models[ui]->particles(per_robot[ui].cloud);
+      }
+    };
+    team.for_each(n, report_of);
 
     // Reports, scored against the truth of now. An object without any data yet is not scored.
     for (int i = 0; i < n; ++i) {
       const auto ui = static_cast<std::size_t>(i);
-      models[ui]->report(t_ns, true, report);  // consistency.csv (and estimates.csv) score the covariances
+      const Report& report = per_robot[ui].report;
       const ScopedPhase phase(run_phase::evaluation);
       for (int j = 0; j < n; ++j) {
         const auto uj = static_cast<std::size_t>(j);
@@ -292,8 +337,7 @@ RunResult run_in_process(const Scenario& scenario, const RunConfig& config) {
       if (k > 0 && n_opp > 0) evaluator.score_opponents(t_ns, i, tracks, true_opponents);
       if (record_particles) {
         const ScopedPhase rp(run_phase::recording);
-        models[ui]->particles(cloud);
-        rec.particles(t, i, cloud);
+        rec.particles(t, i, per_robot[ui].cloud);
       }
       if (k > 0 && report.ball.valid) {
         evaluator.score_ball(t_ns, i, report.ball.pose.p, report.ball.velocity_in_field, ball.pose.p,

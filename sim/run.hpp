@@ -42,6 +42,10 @@ struct RunConfig {
   // plugin can neither hang nor crash the caller. false: in this process (the budget is then only
   // checked when a call returns).
   bool supervise_plugins = true;
+  // Threads that share out the robots' sensors and world models within each period (this one
+  // included); at most the team's size, and 1 when a plugin's model runs. Every output is the same
+  // for every count.
+  int threads = 1;
 };
 
 class RunInterrupted : public std::runtime_error {

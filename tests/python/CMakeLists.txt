@@ -5,6 +5,7 @@ set(preload "${WMSIM_PYTHON_PRELOAD}")
 foreach(case run_matches_the_command_line sweep_pools_seeds_as_the_command_line_does a_grid_sweep_matches_the_command_lines
     a_one_at_a_time_sweep_matches_the_command_lines
     a_match_gives_the_opponents_statistics_and_samples
+    threads_change_no_number
     plugins_and_bad_input
     a_sweep_is_planned_as_the_command_line_plans_it
     a_space_filling_design_is_planned_as_the_command_line_plans_it

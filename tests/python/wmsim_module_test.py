@@ -35,6 +35,16 @@ class Module(unittest.TestCase):
         self.assertEqual(len(ball), int(r["summary"]["n"][4]))
         self.assertIn("max_speed: 1.5", r["scenario"])
 
+    def test_threads_change_no_number(self):
+        match = os.path.join(SOURCE, "scenarios", "match.yaml")
+        one = wmsim.run(scenario=match, network="bad", duration=3)
+        two = wmsim.run(scenario=match, network="bad", duration=3, threads=2)
+        self.assertEqual(list(one["summary"]["median"]), list(two["summary"]["median"]))
+        for key, samples in one["samples"].items():
+            self.assertTrue(np.array_equal(samples, two["samples"][key]), key)
+        with self.assertRaises(ValueError):
+            wmsim.run(duration=1, threads=0)
+
     def test_a_match_gives_the_opponents_statistics_and_samples(self):
         match = os.path.join(SOURCE, "scenarios", "match.yaml")
         r = wmsim.run(scenario=match, duration=4)

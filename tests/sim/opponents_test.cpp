@@ -1,7 +1,7 @@
 // End to end on scenarios/match.yaml (three against three): the opponents are recorded, sensed,
 // tracked by every robot's world model, reported with stable ids and scored by GOSPA; the
 // teammates' shared sightings feed the trackers; and a world without opponents has no opponents'
-// rows at all.
+// rows at all; and a match is the same at any number of threads.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -110,6 +110,35 @@ TEST(Opponents, AMatchIsAPureFunctionOfItsScenario) {
   for (std::string_view f : run_layout::kFiles) {
     if (!fs::exists(a / f)) continue;
     EXPECT_EQ(slurp(a / f), slurp(b / f)) << f;
+  }
+}
+
+// The robots' world models share a team of threads (RunConfig::threads): every file is the same
+// whatever its size, for the thesis's best variant and the best one, late messages and all.
+TEST(Opponents, AMatchIsTheSameAtOneTwoAndFourThreads) {
+  for (const std::string variant : {"T", "U"}) {
+    const Scenario s = match(6.0, {"network.condition=bad", "estimators.variant=" + variant});
+    std::vector<fs::path> dirs;
+    for (const int threads : {1, 2, 4}) {
+      const fs::path dir = test_support::fresh_test_dir("opponents/threads-" + variant + std::to_string(threads));
+      RunConfig c;
+      c.out_dir = dir.string();
+      c.record = RecordLevel::particles;
+      c.threads = threads;
+      run_scenario(s, c);
+      dirs.push_back(dir);
+    }
+    int compared = 0;
+    for (std::string_view f : run_layout::kFiles) {
+      ASSERT_EQ(fs::exists(dirs[0] / f), fs::exists(dirs[1] / f)) << f;
+      ASSERT_EQ(fs::exists(dirs[0] / f), fs::exists(dirs[2] / f)) << f;
+      if (!fs::exists(dirs[0] / f) || f == run_layout::kProvenance) continue;
+      const std::string one = slurp(dirs[0] / f);
+      EXPECT_EQ(one, slurp(dirs[1] / f)) << variant << ": " << f << " differs at 2 threads";
+      EXPECT_EQ(one, slurp(dirs[2] / f)) << variant << ": " << f << " differs at 4 threads";
+      ++compared;
+    }
+    EXPECT_GE(compared, 8) << "the files of a run at record level particles";
   }
 }
 

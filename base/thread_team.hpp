@@ -1,0 +1,62 @@
+#pragma once
+// A fixed team of threads that share out the indices 0..count-1 of a loop whose iterations are
+// independent: the calling thread and size() - 1 workers started once and kept for the team's
+// life, so that a loop run once per period allocates nothing and starts no thread. Which thread
+// runs an index is not fixed; a loop whose iterations touch disjoint state therefore computes the
+// same whatever the team's size. A team of one runs the loop in the calling thread, in order.
+
+#include <atomic>
+#include <condition_variable>
+#include <cstddef>
+#include <exception>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+namespace wmsim {
+
+class ThreadTeam {
+ public:
+  // threads >= 1 (fewer is taken as 1).
+  explicit ThreadTeam(int threads);
+  ~ThreadTeam();
+  ThreadTeam(const ThreadTeam&) = delete;
+  ThreadTeam& operator=(const ThreadTeam&) = delete;
+
+  int size() const { return static_cast<int>(workers_.size()) + 1; }
+
+  // Calls fn(i) for every i in [0, count) and returns when every call has returned. When calls
+  // throw, the exception of the lowest such i is rethrown here: a team of one stops there, as a
+  // plain loop does; a larger team lets every other call run first.
+  template <class F>
+  void for_each(int count, F& fn) {
+    if (workers_.empty() || count <= 1) {
+      for (int i = 0; i < count; ++i) fn(i);
+      return;
+    }
+    run(
+        count, [](void* f, int i) { (*static_cast<F*>(f))(i); }, &fn);
+  }
+
+ private:
+  using Call = void (*)(void*, int);
+  void run(int count, Call call, void* context);
+  void work();
+  void worker_loop();
+
+  std::vector<std::thread> workers_;
+  std::mutex mutex_;
+  std::condition_variable start_;
+  std::condition_variable done_;
+  unsigned long long generation_ = 0;  // one per loop, under mutex_
+  int busy_ = 0;                       // workers still in the current loop, under mutex_
+  bool stopping_ = false;
+  Call call_ = nullptr;
+  void* context_ = nullptr;
+  int count_ = 0;
+  std::atomic<int> next_{0};
+  int error_index_ = 0;  // under mutex_: the lowest index that threw, count_ if none
+  std::exception_ptr error_;
+};
+
+}  // namespace wmsim
