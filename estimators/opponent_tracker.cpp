@@ -33,6 +33,10 @@ GnnOpponentTracker::GnnOpponentTracker(const OpponentTrackerParams& p, const Sen
   tracks_.reserve(16);
   measurements_.reserve(16);
   positions_.reserve(16);
+  current_.reserve(16);
+  merge_positions_.reserve(16);
+  merge_index_.reserve(16);
+  merged_.reserve(16);
   cost_.reserve(256);
   track_to_sighting_.reserve(16);
   taken_.reserve(16);
@@ -56,10 +60,17 @@ void GnnOpponentTracker::predicted_at(const Track& k, TimeNs t, Vec2& p, Eigen::
 
 bool GnnOpponentTracker::in_view(const Pose2& observer, Vec2 p, std::size_t skip) const {
   if (!sensor_model_.in_view(to_frame(observer, p))) return false;
-  // Hidden behind another track (the tracks' positions as they are: a look's time is close).
-  for (std::size_t j = 0; j < tracks_.size(); ++j) {
-    if (j == skip) continue;
-    if (segment_blocked(observer.p, p, BallKf::position(tracks_[j].filter.kf), robot_radius_)) return false;
+  // Hidden behind another track (the tracks' positions as they are: a look's time is close). A
+  // track outside the line of sight's bounding box grown by the radius (and a margin far above
+  // rounding) cannot block it, so segment_blocked is asked only about the others.
+  const Vec2 a = observer.p;
+  const double reach = robot_radius_ + 1e-6;
+  const double lo_x = std::min(a.x, p.x) - reach, hi_x = std::max(a.x, p.x) + reach;
+  const double lo_y = std::min(a.y, p.y) - reach, hi_y = std::max(a.y, p.y) + reach;
+  for (std::size_t j = 0; j < current_.size(); ++j) {
+    const Vec2 c = current_[j];
+    if (c.x < lo_x || c.x > hi_x || c.y < lo_y || c.y > hi_y || j == skip) continue;
+    if (segment_blocked(a, p, c, robot_radius_)) return false;
   }
   return true;
 }
@@ -101,6 +112,8 @@ void GnnOpponentTracker::look(TimeNs t, const Pose2& observer, const std::vector
       if (d2 < p_.gate) cost_[static_cast<std::size_t>(i * n_sightings + j)] = d2;
     }
   }
+  current_.resize(tracks_.size());
+  for (std::size_t i = 0; i < tracks_.size(); ++i) current_[i] = BallKf::position(tracks_[i].filter.kf);
   track_to_sighting_.assign(tracks_.size(), -1);
   if (n_tracks > 0 && n_sightings > 0) solver_.solve(cost_.data(), n_tracks, n_sightings, track_to_sighting_.data());
   taken_.assign(measurements_.size(), 0);
@@ -113,6 +126,7 @@ void GnnOpponentTracker::look(TimeNs t, const Pose2& observer, const std::vector
     if (j >= 0) {
       taken_[static_cast<std::size_t>(j)] = 1;
       const BallRetrodiction::Outcome o = filter_.take(k.filter, measurements_[static_cast<std::size_t>(j)], t);
+      current_[static_cast<std::size_t>(i)] = BallKf::position(k.filter.kf);
       if (o == BallRetrodiction::Outcome::dropped) {
         ++counters_.opponent_late_dropped;
         continue;
@@ -159,18 +173,32 @@ void GnnOpponentTracker::manage(TimeNs now) {
   };
   tracks_.erase(std::remove_if(tracks_.begin(), tracks_.end(), dead), tracks_.end());
   // Two confirmed tracks closer than a robot radius follow one opponent: the younger goes (the ids
-  // count up, so it is the later one of the two in the list).
-  for (std::size_t a = 0; a < tracks_.size(); ++a) {
-    if (!tracks_[a].confirmed) continue;
-    for (std::size_t b = a + 1; b < tracks_.size();) {
-      const Vec2 pa = BallKf::position(tracks_[a].filter.kf), pb = BallKf::position(tracks_[b].filter.kf);
-      if (tracks_[b].confirmed && shorter_than(pa - pb, robot_radius_)) {
-        tracks_.erase(tracks_.begin() + static_cast<std::ptrdiff_t>(b));
-      } else {
-        ++b;
-      }
+  // count up, so it is the later one of the two in the list). The confirmed tracks' positions,
+  // gathered once, are what the pairs compare.
+  merge_positions_.clear();
+  merge_index_.clear();
+  merged_.clear();
+  for (std::size_t i = 0; i < tracks_.size(); ++i) {
+    if (!tracks_[i].confirmed) continue;
+    merge_positions_.push_back(BallKf::position(tracks_[i].filter.kf));
+    merge_index_.push_back(i);
+    merged_.push_back(0);
+  }
+  const std::size_t n = merge_positions_.size();
+  for (std::size_t a = 0; a < n; ++a) {
+    if (merged_[a]) continue;
+    for (std::size_t b = a + 1; b < n; ++b) {
+      if (!merged_[b] && shorter_than(merge_positions_[a] - merge_positions_[b], robot_radius_)) merged_[b] = 1;
     }
   }
+  // The merged tracks leave the list, the others keep their order.
+  std::size_t next = 0, write = 0;
+  for (std::size_t i = 0; i < tracks_.size(); ++i) {
+    if (next < n && merge_index_[next] == i && merged_[next++]) continue;
+    if (write != i) tracks_[write] = std::move(tracks_[i]);
+    ++write;
+  }
+  tracks_.resize(write);
 }
 
 void GnnOpponentTracker::report(TimeNs now, bool predict, bool with_covariance, std::vector<OpponentTrack>& out) const {

@@ -78,6 +78,13 @@ class GnnOpponentTracker final : public OpponentTracker {
   // Scratch, kept between looks.
   std::vector<BallKf::VisionMeasurement> measurements_;
   std::vector<Vec2> positions_;
+  // Every track's filtered position as it is now, kept beside the tracks (in_view, manage): a
+  // contiguous list the occlusion and merge loops read instead of the tracks' filter states.
+  std::vector<Vec2> current_;
+  // manage's scratch: the confirmed tracks' positions, their indices, whether each is merged.
+  std::vector<Vec2> merge_positions_;
+  std::vector<std::size_t> merge_index_;
+  std::vector<char> merged_;
   std::vector<char> sure_;
   std::vector<double> cost_;
   std::vector<int> track_to_sighting_;
