@@ -2,6 +2,23 @@
 
 namespace wmsim {
 
+namespace {
+
+// Spins until done() or kSpin has passed; true if done.
+template <class Done>
+bool spin_until(Done&& done, std::chrono::microseconds limit) {
+  const auto until = std::chrono::steady_clock::now() + limit;
+  for (int i = 1;; ++i) {
+    if (done()) return true;
+    if (i % 64 == 0) {
+      if (std::chrono::steady_clock::now() > until) return false;
+      std::this_thread::yield();
+    }
+  }
+}
+
+}  // namespace
+
 ThreadTeam::ThreadTeam(int threads) {
   if (threads < 1) threads = 1;
   workers_.reserve(static_cast<std::size_t>(threads - 1));
@@ -12,6 +29,7 @@ ThreadTeam::~ThreadTeam() {
   {
     const std::lock_guard<std::mutex> lock(mutex_);
     stopping_ = true;
+    generation_.fetch_add(1, std::memory_order_release);
   }
   start_.notify_all();
   for (std::thread& t : workers_) t.join();
@@ -26,13 +44,16 @@ void ThreadTeam::run(int count, Call call, void* context) {
     error_index_ = count;
     error_ = nullptr;
     next_.store(0, std::memory_order_relaxed);
-    busy_ = static_cast<int>(workers_.size());
-    ++generation_;
+    busy_.store(static_cast<int>(workers_.size()), std::memory_order_relaxed);
+    generation_.fetch_add(1, std::memory_order_release);
   }
   start_.notify_all();
   work();
+  if (!spin_until([this] { return busy_.load(std::memory_order_acquire) == 0; }, kSpin)) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    done_.wait(lock, [this] { return busy_.load(std::memory_order_acquire) == 0; });
+  }
   std::unique_lock<std::mutex> lock(mutex_);
-  done_.wait(lock, [this] { return busy_ == 0; });
   if (error_) {
     std::exception_ptr e = std::move(error_);
     error_ = nullptr;
@@ -58,15 +79,23 @@ void ThreadTeam::work() {
 
 void ThreadTeam::worker_loop() {
   unsigned long long seen = 0;
-  std::unique_lock<std::mutex> lock(mutex_);
   for (;;) {
-    start_.wait(lock, [&] { return stopping_ || generation_ != seen; });
-    if (stopping_) return;
-    seen = generation_;
-    lock.unlock();
+    const auto started = [&] { return generation_.load(std::memory_order_acquire) != seen; };
+    if (!spin_until(started, kSpin)) {
+      std::unique_lock<std::mutex> lock(mutex_);
+      start_.wait(lock, started);
+    }
+    {
+      // The loop's fields were written under the mutex before the generation changed.
+      const std::lock_guard<std::mutex> lock(mutex_);
+      if (stopping_) return;
+      seen = generation_.load(std::memory_order_relaxed);
+    }
     work();
-    lock.lock();
-    if (--busy_ == 0) done_.notify_one();
+    if (busy_.fetch_sub(1, std::memory_order_acq_rel) == 1) {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      done_.notify_one();
+    }
   }
 }
 

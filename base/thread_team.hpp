@@ -4,8 +4,12 @@
 // life, so that a loop run once per period allocates nothing and starts no thread. Which thread
 // runs an index is not fixed; a loop whose iterations touch disjoint state therefore computes the
 // same whatever the team's size. A team of one runs the loop in the calling thread, in order.
+// Between loops a worker spins for a short while (kSpin) before it sleeps, and so does the caller
+// waiting for the workers: loops run once or twice per period of a run start far more often than
+// a sleeping thread wakes.
 
 #include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <cstddef>
 #include <exception>
@@ -40,6 +44,7 @@ class ThreadTeam {
 
  private:
   using Call = void (*)(void*, int);
+  static constexpr std::chrono::microseconds kSpin{200};
   void run(int count, Call call, void* context);
   void work();
   void worker_loop();
@@ -48,9 +53,9 @@ class ThreadTeam {
   std::mutex mutex_;
   std::condition_variable start_;
   std::condition_variable done_;
-  unsigned long long generation_ = 0;  // one per loop, under mutex_
-  int busy_ = 0;                       // workers still in the current loop, under mutex_
-  bool stopping_ = false;
+  std::atomic<unsigned long long> generation_{0};  // one per loop, changed under mutex_
+  std::atomic<int> busy_{0};                       // workers still in the current loop
+  bool stopping_ = false;                          // under mutex_
   Call call_ = nullptr;
   void* context_ = nullptr;
   int count_ = 0;
