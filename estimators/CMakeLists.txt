@@ -12,6 +12,7 @@ add_library(wmsim_estimators
   ball_imm.cpp
   ball_pf.cpp
   teammate_pf.cpp
+  teammate_kf.cpp
   localizers.cpp
   ball_trackers.cpp
   ball_fusion.cpp

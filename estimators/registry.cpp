@@ -17,7 +17,7 @@ extern const BuiltinComponent<BallTracker> kRawBall, kKfBall, kPfBall, kOosmPfBa
 // estimators/ball_fusion.cpp
 extern const BuiltinComponent<BallTracker> kCiBall;
 // estimators/teammate_trackers.cpp
-extern const BuiltinComponent<TeammateTracker> kRawTeammates, kVisionPfTeammates;
+extern const BuiltinComponent<TeammateTracker> kRawTeammates, kVisionPfTeammates, kVisionKfTeammates;
 // estimators/opponent_tracker.cpp
 extern const BuiltinComponent<OpponentTracker> kGnnOpponents, kNoOpponents;
 }  // namespace builtin
@@ -55,6 +55,7 @@ std::vector<ComponentEntry<TeammateTracker>>& teammate_registry() {
   static std::vector<ComponentEntry<TeammateTracker>> r = {
       builtin::kRawTeammates,
       builtin::kVisionPfTeammates,
+      builtin::kVisionKfTeammates,
   };
   return r;
 }

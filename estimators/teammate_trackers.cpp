@@ -1,11 +1,13 @@
 // The built-in teammate trackers (docs/thesis.md §4.4): the teammates as they broadcast themselves (raw), and
-// the vision-corrected particle filter per teammate, fed by the broadcasts and by the own unlabeled
-// sightings assigned to identities, over the out-of-sequence lag buffer.
+// the vision-corrected filters per teammate, a particle filter (vision_pf) or a Kalman filter
+// (vision_kf), fed by the broadcasts and by the own unlabeled sightings assigned to identities,
+// over the out-of-sequence lag buffer.
 #include <algorithm>
 
 #include "base/assignment.hpp"
 #include "estimators/builtin_components.hpp"
 #include "estimators/lag_buffer.hpp"
+#include "estimators/teammate_kf.hpp"
 #include "estimators/teammate_pf.hpp"
 
 namespace wmsim::builtin {
@@ -54,51 +56,31 @@ class RawTeammates final : public TeammateTracker {
   std::uint64_t stale_ = 0;
 };
 
-class VisionPfTeammates final : public TeammateTracker {
+// Own sightings assigned to identities by minimum total squared distance to their positions
+// predicted to the frame's time (docs/thesis.md §4.4), a sighting farther than the gate from its
+// identity left unused: what both vision-corrected trackers share.
+class SightingAssignment {
  public:
-  VisionPfTeammates(const ComponentContext& c, Rng& rng)
-      : pf_(c.params.teammate_pf, c.sensor_model, c.robot_bounds),
-        rng_(rng),
-        self_(c.setup.self),
-        n_(c.setup.n_robots),
-        gate_sq_(c.params.teammate_pf.assignment_gate * c.params.teammate_pf.assignment_gate) {
-    // Slots with particle arrays of full size, so the history never allocates while running.
-    TeammatePf::State blank;
-    for (auto* v :
-         {&blank.x, &blank.y, &blank.theta, &blank.cos_theta, &blank.sin_theta, &blank.vx, &blank.vy, &blank.omega}) {
-      v->resize(static_cast<std::size_t>(c.params.teammate_pf.particles));
-    }
-    buffers_.reserve(static_cast<std::size_t>(n_));
-    for (int i = 0; i < n_; ++i) {
-      buffers_.emplace_back(c.params.history, blank);
-      buffers_.back().reset(TeammatePf::State{});
-    }
+  SightingAssignment(RobotId self, int n_robots, double gate) : self_(self), n_(n_robots), gate_sq_(gate * gate) {
     cost_.reserve(static_cast<std::size_t>(n_) * 16);
     sighting_to_mate_.reserve(16);
     identities_.reserve(static_cast<std::size_t>(n_));
     predicted_.reserve(static_cast<std::size_t>(n_));
   }
 
-  void message(const TeammateMessage& m) override {
-    TeammatePf::Measurement meas;
-    meas.kind = TeammatePf::Measurement::Kind::broadcast;
-    meas.pose = m.pose;
-    meas.twist = m.twist;
-    buffers_[static_cast<std::size_t>(m.sender)].insert(m.stamp, meas, apply_);
-  }
-
-  // Own sightings are assigned to identities by minimum total squared distance to their
-  // time-compensated estimates (docs/thesis.md §4.4), then fed to the identities' filters.
-  void sightings(const SensorFrame& f, const Pose2& self) override {
+  // predicted(j, t, position) gives teammate j's position at t, false while it has none;
+  // take(j, sighting index) feeds a kept pair to j's filter.
+  template <class Predicted, class Take>
+  void assign(const SensorFrame& f, const Pose2& self, Predicted&& predicted, Take&& take) {
     if (f.teammates.empty()) return;
     identities_.clear();
     predicted_.clear();
     for (int j = 0; j < n_; ++j) {
       if (j == self_) continue;
-      const TeammatePf::State& s = buffers_[static_cast<std::size_t>(j)].latest();
-      if (!s.initialized) continue;
+      Vec2 p;
+      if (!predicted(j, f.t, p)) continue;
       identities_.push_back(j);
-      predicted_.push_back(integrate_twist(s.pose, s.twist, std::max(0.0, to_seconds(f.t - s.t))).p);
+      predicted_.push_back(p);
     }
     const int rows = static_cast<int>(f.teammates.size()), cols = static_cast<int>(identities_.size());
     if (cols == 0) {
@@ -121,12 +103,73 @@ class VisionPfTeammates final : public TeammateTracker {
         continue;
       }
       ++assigned_;
-      TeammatePf::Measurement meas;
-      meas.kind = TeammatePf::Measurement::Kind::sighting;
-      meas.pose = self;
-      meas.in_observer = f.teammates[static_cast<std::size_t>(r)];
-      buffers_[static_cast<std::size_t>(identities_[static_cast<std::size_t>(c)])].insert(f.t, meas, apply_);
+      take(identities_[static_cast<std::size_t>(c)], r);
     }
+  }
+
+  void add_counters(Counters& c) const {
+    add_count(c, "sightings_assigned", assigned_);
+    add_count(c, "sightings_unassigned", unassigned_);
+  }
+
+ private:
+  RobotId self_;
+  int n_;
+  double gate_sq_;
+  AssignmentSolver solver_;
+  std::vector<double> cost_;
+  std::vector<int> sighting_to_mate_, identities_;
+  std::vector<Vec2> predicted_;
+  std::uint64_t assigned_ = 0, unassigned_ = 0;
+};
+
+class VisionPfTeammates final : public TeammateTracker {
+ public:
+  VisionPfTeammates(const ComponentContext& c, Rng& rng)
+      : pf_(c.params.teammate_pf, c.sensor_model, c.robot_bounds),
+        rng_(rng),
+        self_(c.setup.self),
+        n_(c.setup.n_robots),
+        assignment_(c.setup.self, c.setup.n_robots, c.params.teammate_pf.assignment_gate) {
+    // Slots with particle arrays of full size, so the history never allocates while running.
+    TeammatePf::State blank;
+    for (auto* v :
+         {&blank.x, &blank.y, &blank.theta, &blank.cos_theta, &blank.sin_theta, &blank.vx, &blank.vy, &blank.omega}) {
+      v->resize(static_cast<std::size_t>(c.params.teammate_pf.particles));
+    }
+    buffers_.reserve(static_cast<std::size_t>(n_));
+    for (int i = 0; i < n_; ++i) {
+      buffers_.emplace_back(c.params.history, blank);
+      buffers_.back().reset(TeammatePf::State{});
+    }
+  }
+
+  void message(const TeammateMessage& m) override {
+    TeammatePf::Measurement meas;
+    meas.kind = TeammatePf::Measurement::Kind::broadcast;
+    meas.pose = m.pose;
+    meas.twist = m.twist;
+    buffers_[static_cast<std::size_t>(m.sender)].insert(m.stamp, meas, apply_);
+  }
+
+  // Own sightings are assigned to identities by minimum total squared distance to their
+  // time-compensated estimates (docs/thesis.md §4.4), then fed to the identities' filters.
+  void sightings(const SensorFrame& f, const Pose2& self) override {
+    assignment_.assign(
+        f, self,
+        [&](int j, TimeNs t, Vec2& p) {
+          const TeammatePf::State& s = buffers_[static_cast<std::size_t>(j)].latest();
+          if (!s.initialized) return false;
+          p = integrate_twist(s.pose, s.twist, std::max(0.0, to_seconds(t - s.t))).p;
+          return true;
+        },
+        [&](int j, int r) {
+          TeammatePf::Measurement meas;
+          meas.kind = TeammatePf::Measurement::Kind::sighting;
+          meas.pose = self;
+          meas.in_observer = f.teammates[static_cast<std::size_t>(r)];
+          buffers_[static_cast<std::size_t>(j)].insert(f.t, meas, apply_);
+        });
   }
 
   bool estimate(RobotId j, Pose2& pose, Twist2& twist, TimeNs& t, Covariance* cov) const override {
@@ -155,8 +198,7 @@ class VisionPfTeammates final : public TeammateTracker {
       add_count(c, "teammate_late_dropped", b.stats().dropped);
       add_count(c, "teammate_replayed", b.stats().replayed);
     }
-    add_count(c, "sightings_assigned", assigned_);
-    add_count(c, "sightings_unassigned", unassigned_);
+    assignment_.add_counters(c);
   }
 
  private:
@@ -171,14 +213,76 @@ class VisionPfTeammates final : public TeammateTracker {
   Rng& rng_;
   RobotId self_;
   int n_;
-  double gate_sq_;
   std::vector<LagBuffer<TeammatePf::State, TeammatePf::Measurement>> buffers_;
   Apply apply_{this};
-  AssignmentSolver solver_;
-  std::vector<double> cost_;
-  std::vector<int> sighting_to_mate_, identities_;
-  std::vector<Vec2> predicted_;
-  std::uint64_t assigned_ = 0, unassigned_ = 0;
+  SightingAssignment assignment_;
+};
+
+// The same tracker with a Kalman filter per teammate (estimators/teammate_kf.hpp): the particle
+// filter's assumptions, its cost a small fraction of it (docs/performance.md).
+class VisionKfTeammates final : public TeammateTracker {
+ public:
+  explicit VisionKfTeammates(const ComponentContext& c)
+      : kf_(c.params.teammate_pf, c.sensor_model, c.robot_bounds),
+        assignment_(c.setup.self, c.setup.n_robots, c.params.teammate_pf.assignment_gate) {
+    buffers_.reserve(static_cast<std::size_t>(c.setup.n_robots));
+    for (int i = 0; i < c.setup.n_robots; ++i) buffers_.emplace_back(c.params.history, TeammateKf::State{});
+  }
+
+  void message(const TeammateMessage& m) override {
+    TeammateKf::Measurement meas;
+    meas.kind = TeammateKf::Measurement::Kind::broadcast;
+    meas.pose = m.pose;
+    meas.twist = m.twist;
+    buffers_[static_cast<std::size_t>(m.sender)].insert(m.stamp, meas, apply_);
+  }
+
+  void sightings(const SensorFrame& f, const Pose2& self) override {
+    assignment_.assign(
+        f, self,
+        [&](int j, TimeNs t, Vec2& p) {
+          const TeammateKf::State& s = buffers_[static_cast<std::size_t>(j)].latest();
+          if (!s.initialized()) return false;
+          p = BallKf::position(s.motion) + std::max(0.0, to_seconds(t - s.t())) * BallKf::velocity(s.motion);
+          return true;
+        },
+        [&](int j, int r) {
+          TeammateKf::Measurement meas;
+          meas.kind = TeammateKf::Measurement::Kind::sighting;
+          meas.pose = self;
+          meas.in_observer = f.teammates[static_cast<std::size_t>(r)];
+          buffers_[static_cast<std::size_t>(j)].insert(f.t, meas, apply_);
+        });
+  }
+
+  bool estimate(RobotId j, Pose2& pose, Twist2& twist, TimeNs& t, Covariance* cov) const override {
+    const TeammateKf::State& s = buffers_[static_cast<std::size_t>(j)].latest();
+    pose = s.pose();
+    twist = s.twist();
+    t = s.t();
+    if (cov && s.initialized()) *cov = TeammateKf::covariance(s);
+    return s.initialized();
+  }
+
+  void add_counters(Counters& c) const override {
+    for (const auto& b : buffers_) {
+      add_count(c, "teammate_late_inserted", b.stats().late);
+      add_count(c, "teammate_late_dropped", b.stats().dropped);
+      add_count(c, "teammate_replayed", b.stats().replayed);
+    }
+    assignment_.add_counters(c);
+  }
+
+ private:
+  struct Apply {
+    const TeammateKf* kf;
+    void operator()(TeammateKf::State& s, const TeammateKf::Measurement& m, TimeNs t) const { kf->apply(s, m, t); }
+  };
+
+  TeammateKf kf_;
+  std::vector<LagBuffer<TeammateKf::State, TeammateKf::Measurement>> buffers_;
+  Apply apply_{&kf_};
+  SightingAssignment assignment_;
 };
 
 }  // namespace
@@ -201,5 +305,17 @@ extern const BuiltinComponent<TeammateTracker> kVisionPfTeammates{
       return n_robots * (cloud_bytes(p.teammate_pf.particles, 8) + slots * p.teammate_pf.particles * 8.0 * 8.0);
     },
     "estimators.teammate_pf.particles x estimators.history.max_count x robots.team"};
+
+extern const BuiltinComponent<TeammateTracker> kVisionKfTeammates{
+    "vision_kf", "a Kalman filter per teammate, corrected by the own unlabeled sightings (vision_pf's assumptions)",
+    [](const ComponentContext& c, Rng&) -> std::unique_ptr<TeammateTracker> {
+      return std::make_unique<VisionKfTeammates>(c);
+    },
+    [](const EstimatorParams& p, int n_robots) {
+      // One history of small states per robot of the team.
+      const double slots = static_cast<double>(p.history.max_count) + 1.0;
+      return n_robots * slots * static_cast<double>(sizeof(TeammateKf::State) + sizeof(TeammateKf::Measurement));
+    },
+    "estimators.history.max_count x robots.team"};
 
 }  // namespace wmsim::builtin

@@ -40,6 +40,8 @@ std::vector<VariantPreset>& table() {
              "T with the pose + twist extended Kalman filter localizer"),
       beyond("U", "pose_twist_ekf", "oosm_kf_vision", "vision_pf",
              "the best variant: EKF localization, the vision-noise OOSM Kalman ball filter, the walls"),
+      beyond("UK", "pose_twist_ekf", "oosm_kf_vision", "vision_kf",
+             "U with a Kalman filter per teammate instead of a particle filter: U for large teams"),
   };
   return t;
 }

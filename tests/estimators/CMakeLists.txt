@@ -9,6 +9,7 @@ wmsim_test(estimators_pose_twist_pf_test pose_twist_pf_test.cpp LIBS wmsim_estim
 wmsim_test(estimators_normal_sampler_test normal_sampler_test.cpp LIBS wmsim_estimators)
 wmsim_test(estimators_ball_pf_test ball_pf_test.cpp LIBS wmsim_estimators)
 wmsim_test(estimators_teammate_pf_test teammate_pf_test.cpp LIBS wmsim_estimators)
+wmsim_test(estimators_teammate_kf_test teammate_kf_test.cpp LIBS wmsim_estimators)
 wmsim_test(estimators_world_model_test world_model_test.cpp LIBS wmsim_estimators)
 wmsim_test(estimators_ball_walls_test ball_walls_test.cpp LIBS wmsim_estimators)
 wmsim_test(estimators_ball_fusion_test ball_fusion_test.cpp LIBS wmsim_estimators)

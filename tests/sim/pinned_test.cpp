@@ -45,6 +45,7 @@ const std::map<std::string, std::uint64_t> kPinned = {
     {"SD", 0xc78bcee118ece3feULL}, {"SI", 0xc1a75627df52a142ULL},  {"SR", 0xf7ec0dfa9e5febecULL},
     {"SV", 0x4dc0d19b86527408ULL}, {"SX", 0x8ec0675e0d204180ULL},  {"T", 0x633be752502bbaceULL},
     {"TE", 0x775ac2756d500e46ULL}, {"TK", 0xab21230199807730ULL},  {"U", 0xa9df1bc48ef6dfc1ULL},
+    {"UK", 0x10f7f2abea482187ULL},
 };
 
 // Variant -> FNV-1a of its run's nees.csv, the same runs.
@@ -55,6 +56,7 @@ const std::map<std::string, std::uint64_t> kPinnedNees = {
     {"SD", 0x95268e2ee6d20bb5ULL}, {"SI", 0x403a1c20bc39f2dbULL},  {"SR", 0xdd6416ac51fe9c32ULL},
     {"SV", 0x349d00ecf1b1b3afULL}, {"SX", 0x54e5cd6801c0ef25ULL},  {"T", 0xf56713f27039d4b4ULL},
     {"TE", 0x55cd4d5ecc92b749ULL}, {"TK", 0x64c27acd2e7ec7d6ULL},  {"U", 0xb611e225b657fb99ULL},
+    {"UK", 0xcf9eb6fbfccb2e53ULL},
 };
 
 // The same for scenarios/match.yaml (three opponents, tracked), network good.
@@ -62,6 +64,7 @@ const std::map<std::string, std::uint64_t> kPinnedMatch = {
     {"O", 0x6bc20a6f24e45fbaULL},
     {"T", 0xeaedd2d018802edcULL},
     {"U", 0x3a7d6d8b201abfc6ULL},
+    {"UK", 0x706c6736a27b942eULL},
 };
 
 // Its nees.csv.
@@ -69,6 +72,7 @@ const std::map<std::string, std::uint64_t> kPinnedMatchNees = {
     {"O", 0xed5b587e5da9f211ULL},
     {"T", 0x45e368048179343cULL},
     {"U", 0xfd84775eb3ccacc6ULL},
+    {"UK", 0xcfebb54e8274313aULL},
 };
 
 // The hash of the run's files as kPinned takes them, and that of its nees.csv.
