@@ -75,6 +75,10 @@ Writer::Writer(Output& out, Options options) : out_(out), options_(std::move(opt
                                 "' is not written; allowed: zstd or none");
   }
   chunk_records_.reserve(options_.chunk_bytes + options_.chunk_bytes / 8 + 4096);
+  if (options_.compression == "zstd") {
+    zstd_ = ZSTD_createCCtx();
+    if (!zstd_) throw std::bad_alloc();
+  }
   out_.write(kMagic);
   scratch_.clear();
   const std::size_t at = begin_record(scratch_, Op::header);
@@ -82,6 +86,7 @@ Writer::Writer(Output& out, Options options) : out_(out), options_(std::move(opt
   put_string(scratch_, options_.library);
   patch_length(scratch_, at);
   out_.write(scratch_);
+  chunk_thread_ = std::thread([this] { chunk_thread_loop(); });
 }
 
 std::uint16_t Writer::add_schema(std::string_view name, std::string_view encoding, std::string_view data) {
@@ -155,66 +160,128 @@ void Writer::write_message(std::uint16_t channel_id, std::uint64_t log_time, std
 
 void Writer::flush_chunk() {
   if (chunk_records_.empty()) return;
+  wait_for_chunk_thread();
+  // The chunk thread is idle: the open chunk becomes its, and its emptied buffers the next open
+  // chunk's.
+  std::swap(handed_.records, chunk_records_);
+  std::swap(handed_.index, chunk_index_);
+  handed_.start = chunk_start_;
+  handed_.end = chunk_end_;
+  handed_.has_messages = chunk_has_messages_;
+  chunk_records_.clear();
+  chunk_records_.reserve(options_.chunk_bytes + options_.chunk_bytes / 8 + 4096);
+  chunk_index_.resize(channels_.size());
+  chunk_has_messages_ = false;
+  {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    pending_ = true;
+  }
+  changed_.notify_all();
+}
+
+void Writer::wait_for_chunk_thread() {
+  std::unique_lock<std::mutex> lock(mutex_);
+  changed_.wait(lock, [this] { return !pending_; });
+  if (chunk_error_) std::rethrow_exception(chunk_error_);
+}
+
+void Writer::chunk_thread_loop() {
+  std::unique_lock<std::mutex> lock(mutex_);
+  for (;;) {
+    changed_.wait(lock, [this] { return pending_ || stopping_; });
+    if (pending_) {
+      lock.unlock();
+      try {
+        if (!chunk_error_) write_chunk(handed_);
+      } catch (...) {
+        chunk_error_ = std::current_exception();
+      }
+      lock.lock();
+      pending_ = false;
+      changed_.notify_all();
+      continue;
+    }
+    return;  // stopping, and nothing handed over
+  }
+}
+
+void Writer::stop_chunk_thread() {
+  if (!chunk_thread_.joinable()) return;
+  {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    stopping_ = true;
+  }
+  changed_.notify_all();
+  chunk_thread_.join();
+}
+
+Writer::~Writer() {
+  stop_chunk_thread();
+  if (zstd_) ZSTD_freeCCtx(zstd_);
+}
+
+void Writer::write_chunk(Chunk& chunk) {
   const bool zstd = options_.compression == "zstd";
-  const std::string& stored = zstd ? compressed_ : chunk_records_;
+  const std::string& stored = zstd ? compressed_ : chunk.records;
   if (zstd) {
-    compressed_.resize(ZSTD_compressBound(chunk_records_.size()));
-    const std::size_t n = ZSTD_compress(compressed_.data(), compressed_.size(), chunk_records_.data(),
-                                        chunk_records_.size(), options_.zstd_level);
+    compressed_.resize(ZSTD_compressBound(chunk.records.size()));
+    const std::size_t n = ZSTD_compressCCtx(zstd_, compressed_.data(), compressed_.size(), chunk.records.data(),
+                                            chunk.records.size(), options_.zstd_level);
     if (ZSTD_isError(n)) throw std::runtime_error(std::string("mcap: zstd: ") + ZSTD_getErrorName(n));
     compressed_.resize(n);
   }
-  ChunkIndex ci{chunk_has_messages_ ? chunk_start_ : 0,
-                chunk_has_messages_ ? chunk_end_ : 0,
+  ChunkIndex ci{chunk.has_messages ? chunk.start : 0,
+                chunk.has_messages ? chunk.end : 0,
                 out_.offset(),
                 0,
                 0,
-                chunk_records_.size(),
+                chunk.records.size(),
                 stored.size(),
                 {}};
-  scratch_.clear();
-  const std::size_t at = begin_record(scratch_, Op::chunk);
-  put_u64(scratch_, ci.start_time);
-  put_u64(scratch_, ci.end_time);
-  put_u64(scratch_, chunk_records_.size());        // uncompressed size
-  put_u32(scratch_, mcap::crc32(chunk_records_));  // of the uncompressed records
-  put_string(scratch_, zstd ? "zstd" : "");
-  put_u64(scratch_, stored.size());
+  chunk_scratch_.clear();
+  const std::size_t at = begin_record(chunk_scratch_, Op::chunk);
+  put_u64(chunk_scratch_, ci.start_time);
+  put_u64(chunk_scratch_, ci.end_time);
+  put_u64(chunk_scratch_, chunk.records.size());        // uncompressed size
+  put_u32(chunk_scratch_, mcap::crc32(chunk.records));  // of the uncompressed records
+  put_string(chunk_scratch_, zstd ? "zstd" : "");
+  put_u64(chunk_scratch_, stored.size());
   // The length field counts the records too, which are written straight from their buffer.
-  patch_length(scratch_, at, stored.size());
-  out_.write(scratch_);
+  patch_length(chunk_scratch_, at, stored.size());
+  out_.write(chunk_scratch_);
   out_.write(stored);
   ci.chunk_length = out_.offset() - ci.chunk_offset;
 
   // One Message Index record per channel with messages here, in channel order, entries by log time.
   const std::uint64_t index_start = out_.offset();
-  for (std::size_t c = 0; c < chunk_index_.size(); ++c) {
-    auto& entries = chunk_index_[c];
+  for (std::size_t c = 0; c < chunk.index.size(); ++c) {
+    auto& entries = chunk.index[c];
     if (entries.empty()) continue;
     if (!std::is_sorted(entries.begin(), entries.end(), [](const auto& a, const auto& b) { return a.first < b.first; }))
       std::stable_sort(entries.begin(), entries.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
     ci.index_offsets.emplace_back(static_cast<std::uint16_t>(c + 1), out_.offset());
-    scratch_.clear();
-    const std::size_t r = begin_record(scratch_, Op::message_index);
-    put_u16(scratch_, static_cast<std::uint16_t>(c + 1));
-    put_u32(scratch_, static_cast<std::uint32_t>(entries.size() * 16));
+    chunk_scratch_.clear();
+    const std::size_t r = begin_record(chunk_scratch_, Op::message_index);
+    put_u16(chunk_scratch_, static_cast<std::uint16_t>(c + 1));
+    put_u32(chunk_scratch_, static_cast<std::uint32_t>(entries.size() * 16));
     for (const auto& [t, off] : entries) {
-      put_u64(scratch_, t);
-      put_u64(scratch_, off);
+      put_u64(chunk_scratch_, t);
+      put_u64(chunk_scratch_, off);
     }
-    patch_length(scratch_, r);
-    out_.write(scratch_);
+    patch_length(chunk_scratch_, r);
+    out_.write(chunk_scratch_);
     entries.clear();
   }
   ci.index_length = out_.offset() - index_start;
   chunk_indexes_.push_back(std::move(ci));
-  chunk_records_.clear();
-  chunk_has_messages_ = false;
+  chunk.records.clear();
 }
 
 void Writer::finish() {
   if (finished_) throw std::logic_error("mcap: finish called twice");
   flush_chunk();
+  wait_for_chunk_thread();
+  stop_chunk_thread();
   finished_ = true;
 
   scratch_.clear();

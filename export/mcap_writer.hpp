@@ -7,15 +7,24 @@
 // the summary and the Footer (with the summary's CRC-32), so a reader seeks to any time at once.
 //
 // The output is a pure function of the calls: no clocks, no addresses, no hash order. Buffers
-// (the chunk, its message indexes) are kept and reused from one chunk to the next.
+// (the chunk, its message indexes) are kept and reused from one chunk to the next. A closed chunk
+// is compressed and written by a thread of the writer's own while the next one fills, in the
+// order the chunks were closed, so the bytes are those of writing it at once.
 
+#include <condition_variable>
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
+#include <exception>
+#include <mutex>
 #include <string>
+#include <thread>
 #include <string_view>
 #include <utility>
 #include <vector>
+
+struct ZSTD_CCtx_s;
+typedef struct ZSTD_CCtx_s ZSTD_CCtx;
 
 namespace wmsim::mcap {
 
@@ -91,6 +100,7 @@ class Writer {
 
   // Writes the magic and the Header.
   Writer(Output& out, Options options);
+  ~Writer();
   Writer(const Writer&) = delete;
   Writer& operator=(const Writer&) = delete;
 
@@ -121,7 +131,21 @@ class Writer {
     std::uint64_t start_time, end_time, chunk_offset, chunk_length, index_length, records_size, stored_size;
     std::vector<std::pair<std::uint16_t, std::uint64_t>> index_offsets;
   };
+  // A closed chunk: its records, its message index per channel (log time, offset) and times.
+  struct Chunk {
+    std::string records;
+    std::vector<std::vector<std::pair<std::uint64_t, std::uint64_t>>> index;
+    std::uint64_t start = 0, end = 0;
+    bool has_messages = false;
+  };
+  // Hands the open chunk to the chunk thread, which compresses and writes it (with its message
+  // indexes) while the next one fills: the file's bytes are those of writing it here.
   void flush_chunk();
+  void write_chunk(Chunk& chunk);  // on the chunk thread
+  // Waits until the chunk thread has written what it was given; rethrows its failure.
+  void wait_for_chunk_thread();
+  void chunk_thread_loop();
+  void stop_chunk_thread();
 
   Output& out_;
   Options options_;
@@ -133,11 +157,22 @@ class Writer {
 
   // The open chunk.
   std::string chunk_records_;
-  std::string compressed_;  ///< the current chunk's records, compressed
   std::uint64_t chunk_start_ = 0, chunk_end_ = 0;
   bool chunk_has_messages_ = false;
   std::vector<std::vector<std::pair<std::uint64_t, std::uint64_t>>> chunk_index_;  ///< per channel: (log time, offset)
   std::string scratch_;                                                            ///< one record being built
+
+  // The chunk thread: the one chunk handed to it (pending_), its own buffers, its failure. Until
+  // finish it alone writes to out_ and chunk_indexes_.
+  std::thread chunk_thread_;
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  bool pending_ = false, stopping_ = false;
+  Chunk handed_;
+  std::exception_ptr chunk_error_;
+  std::string compressed_;     ///< the chunk's records, compressed
+  std::string chunk_scratch_;  ///< a record being built there
+  ZSTD_CCtx* zstd_ = nullptr;
 };
 
 }  // namespace wmsim::mcap

@@ -295,6 +295,7 @@ void read_messages(Recording& rec, const Names& names, const std::string& path) 
   std::stable_sort(rec.messages.begin(), rec.messages.end(),
                    [](const MessageRow& a, const MessageRow& b) { return a.sent_t < b.sent_t; });
   rec.has_messages = true;
+  index_messages(rec);
 }
 
 void read_particles(Recording& rec, const Names& names, const std::string& path) {
@@ -436,6 +437,14 @@ const ParticleCloud* latest_cloud(const Recording& rec, int observer, int object
   const auto later = std::upper_bound(c.begin(), c.end(), t, [](double x, const ParticleCloud& p) { return x < p.t; });
   if (later == c.begin() || (later - 1)->t < t - max_age_s) return nullptr;
   return &*(later - 1);
+}
+
+void index_messages(Recording& rec) {
+  std::size_t robots = rec.robots.size();
+  for (const MessageRow& m : rec.messages) robots = std::max(robots, static_cast<std::size_t>(m.receiver) + 1);
+  rec.messages_to.assign(robots, {});
+  for (std::size_t i = 0; i < rec.messages.size(); ++i)
+    rec.messages_to[static_cast<std::size_t>(rec.messages[i].receiver)].push_back(static_cast<std::uint32_t>(i));
 }
 
 }  // namespace wmsim::replay

@@ -9,6 +9,7 @@
 // everything indexed by object reads as it does for a run without opponents.
 
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -139,6 +140,9 @@ struct Recording {
   bool has_messages = false;
   std::vector<MessageRow> messages;  ///< sorted by sent time
   double max_latency_s = 0.0;
+  // Per receiver: the indices into messages of those sent to it, in the same order
+  // (index_messages; what inbox_at reads).
+  std::vector<std::vector<std::uint32_t>> messages_to;
 
   bool has_particles = false;
   std::vector<Particle> particles;
@@ -147,6 +151,9 @@ struct Recording {
     return clouds[observer * objects() + object];
   }
 };
+
+// Fills recording.messages_to from recording.messages (sorted by sent time) for its robots.
+void index_messages(Recording& recording);
 
 // Reads the recordings in run_dir for the scenario's team.
 // Every file a run's record level writes is there: truth.csv (level errors) with estimates.csv

@@ -182,6 +182,7 @@ Recording inbox_recording() {
   msg(0.20, 2, 0, lost);  // 6
   msg(0.30, 2, 0, 0.12);  // 7: arrives 0.42
   msg(0.34, 1, 2, 0.25);  // 8: beta to gamma
+  index_messages(rec);
   return rec;
 }
 
@@ -240,6 +241,7 @@ TEST(SceneInbox, MatchesTheDefinitionOnARandomTraffic) {
     rec.messages.push_back({0.01 * k, from, to, false, delivered, latency});
     if (delivered) rec.max_latency_s = std::max(rec.max_latency_s, latency);
   }
+  index_messages(rec);
   std::vector<std::size_t> waiting, want_waiting;
   std::vector<InboxEvent> done, want_done;
   for (int q = 0; q < 400; ++q) {
