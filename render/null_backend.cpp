@@ -21,6 +21,7 @@ void NullBackend::end_static() { in_static_ = false; }
 void NullBackend::begin_frame() {
   frame_ = static_;
   frame_texts_.clear();
+  frame_text_boxes_.clear();
   in_static_ = false;
   clipped_ = false;
 }
@@ -37,9 +38,15 @@ void NullBackend::line(Px, Px, float, Rgba) { ++current().lines; }
 void NullBackend::fill_polygon(std::span<const Px>, Rgba) { ++current().polygons; }
 void NullBackend::stroke_polyline(std::span<const Px>, bool, float, Rgba) { ++current().polygons; }
 void NullBackend::fill_dots(std::span<const Px> centres, float, Rgba) { current().dots += centres.size(); }
-void NullBackend::text(Px, std::string_view utf8, float, Rgba, TextAlign) {
+void NullBackend::text(Px baseline, std::string_view utf8, float size_px, Rgba, TextAlign align) {
   ++current().texts;
-  if (!in_static_) frame_texts_.emplace_back(utf8);
+  if (in_static_) return;
+  frame_texts_.emplace_back(utf8);
+  const float w = text_width(utf8, size_px);
+  const float x0 = align == TextAlign::left    ? baseline.x
+                   : align == TextAlign::right ? baseline.x - w
+                                               : baseline.x - w / 2;
+  frame_text_boxes_.push_back({x0, baseline.y - size_px, x0 + w, baseline.y});
 }
 
 float NullBackend::text_width(std::string_view utf8, float size_px) {

@@ -46,6 +46,12 @@ class NullBackend final : public RenderBackend {
   const Counts& counts() const { return frame_; }
   // The text drawn since the last begin_frame() (not the static layer's), in drawing order.
   const std::vector<std::string>& frame_texts() const { return frame_texts_; }
+  // Where each of those was drawn: the box from its baseline up by its size, text_width wide,
+  // placed by its alignment.
+  struct TextBox {
+    float x0, y0, x1, y1;
+  };
+  const std::vector<TextBox>& frame_text_boxes() const { return frame_text_boxes_; }
   bool clipped() const { return clipped_; }
   std::size_t frames() const { return frames_; }
 
@@ -58,6 +64,7 @@ class NullBackend final : public RenderBackend {
   Counts static_;
   Counts frame_;
   std::vector<std::string> frame_texts_;
+  std::vector<TextBox> frame_text_boxes_;
   Rgba background_;
   std::size_t frames_ = 0;
 };

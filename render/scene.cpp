@@ -145,9 +145,13 @@ void ScenePainter::draw_legend(float x, float y_top, float y_bottom) {
   };
   // Robots and the ball first, then what each mark means.
   std::vector<Item> items;
+  // A team of more than four is one row: each robot's colour is beside its name in the table.
   const int n = static_cast<int>(rec_.robots.size());
-  const int shown = std::min(n, 8);
-  for (int i = 0; i < shown; ++i) items.push_back({0, i, rec_.robots[i].c_str()});
+  if (n <= 4) {
+    for (int i = 0; i < n; ++i) items.push_back({0, i, rec_.robots[i].c_str()});
+  } else {
+    items.push_back({14, 0, "robots, each in its colour in the table"});
+  }
   items.push_back({1, 0, "ball"});
   if (!rec_.opponents.empty()) items.push_back({11, 0, "opponents"});
   items.push_back({2, 0, "landmark"});
@@ -245,6 +249,13 @@ void ScenePainter::draw_legend(float x, float y_top, float y_bottom) {
       case 13:
         out_.fill_circle(c, icon * 0.6f, kOpponentColour);
         dashed_circle(c, icon * 0.95f, 8, 0.0f, 1.7f, kLostColour);
+        break;
+      case 14:
+        for (int k = 0; k < 3; ++k) {
+          const Px d{c.x + icon * (0.75f * static_cast<float>(k) - 0.75f), c.y};
+          out_.fill_circle(d, icon * 0.45f, robot_colour(k));
+          out_.stroke_circle(d, icon * 0.45f, 1.0f, kInk);
+        }
         break;
     }
     label({tx, y + row * 0.5f + fs * 0.36f}, it.text, fs, kText, TextAlign::left);
@@ -495,17 +506,20 @@ void ScenePainter::draw_tracks(double t, int observer, double alpha) {
     std::snprintf(buf, sizeof buf, "#%d", track.id);
     const float stack =
         options_.focus >= 0 ? 0.0f : static_cast<float>(rank) - 0.5f * static_cast<float>(std::min(n, 4) - 1);
+    // With many observers a crowd of tracks has no room for every id: a label still not clear
+    // after eight moves is left out rather than drawn over the others.
     Px at{c.x + d + u(3.0f), c.y + 0.36f * fs + step * stack};
     const float w = out_.text_width(buf, fs) + u(3.0f), y0 = at.y;
-    for (int k = 1; k <= 8; ++k) {
-      bool clear = true;
+    bool clear = false;
+    for (int k = 1; k <= 9 && !clear; ++k) {
+      clear = n_track_labels_ < track_labels_.size();
       for (std::size_t j = 0; j < n_track_labels_ && clear; ++j)
         clear = !(std::fabs(track_labels_[j].p.y - at.y) < step && at.x < track_labels_[j].p.x + track_labels_[j].w &&
                   track_labels_[j].p.x < at.x + w);
-      if (clear) break;
-      at.y = y0 + step * static_cast<float>(k % 2 == 1 ? (k + 1) / 2 : -(k / 2));
+      if (!clear) at.y = y0 + step * static_cast<float>(k % 2 == 1 ? (k + 1) / 2 : -(k / 2));
     }
-    if (n_track_labels_ < track_labels_.size()) track_labels_[n_track_labels_++] = {at, w};
+    if (!clear) continue;
+    track_labels_[n_track_labels_++] = {at, w};
     label({at.x + 1.0f, at.y + 1.0f}, buf, fs, kInk.faded(0.85 * alpha), TextAlign::left);
     label(at, buf, fs, col.faded(alpha), TextAlign::left);
   }
@@ -582,6 +596,16 @@ void ScenePainter::covariance_ellipse(Vec2 centre, const CovarianceTrack::Sample
   out_.stroke_polyline(pts, true, 1.3f, col.faded(0.7 * alpha));
 }
 
+int ScenePainter::error_row_robot(int row) const {
+  const int n = static_cast<int>(rec_.robots.size());
+  if (n <= kMaxErrorRows) return row;
+  if (row == kMaxErrorRows - 1) return -1;
+  // The focus robot takes the last robot row when it would not be listed.
+  const int focus = options_.focus;
+  if (focus >= kMaxErrorRows - 1 && row == kMaxErrorRows - 2) return focus;
+  return row;
+}
+
 void ScenePainter::draw_panel(double t) {
   const float x = panel_x_ + ts(20.0f), right = static_cast<float>(out_.width()) - ts(20.0f);
   float y = panel_y_ + ts(36.0f);
@@ -633,8 +657,15 @@ void ScenePainter::draw_panel(double t) {
     if (shows_tracks()) label({c_tracks, y}, "tracks", ts(12.0f), kMuted, TextAlign::right);
     const float row = ts(20.0f);
     const double hold = 2.0 * scenario_.period;
-    for (int i = 0; i < error_rows(); ++i) {
+    for (int r = 0; r < error_rows(); ++r) {
       y += row;
+      const int i = error_row_robot(r);
+      if (i < 0) {
+        const int n = static_cast<int>(rec_.robots.size());
+        std::snprintf(buf, sizeof buf, "+ %d more robots", n - (kMaxErrorRows - 1));
+        label({x + ts(20.0f), y}, buf, ts(13.0f), kMuted, TextAlign::left);
+        continue;
+      }
       out_.fill_circle({x + ts(6.0f), y - ts(4.5f)}, ts(5.5f), robot_colour(i));
       label({x + ts(20.0f), y}, rec_.robots[i].c_str(), ts(14.0f), kText, TextAlign::left);
       for (const int k : {i, rec_.ball()}) {

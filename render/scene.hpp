@@ -52,7 +52,14 @@ class ScenePainter {
  private:
   float u(float base_px) const { return base_px * ui_; }        // sizes scale with the frame height
   float ts(float base_px) const { return base_px * text_ui_; }  // text too, but stays legible
-  int error_rows() const { return rec_.has_estimates ? std::min(static_cast<int>(rec_.robots.size()), 8) : 0; }
+  // The panel's error table: a row per robot while they fit (kMaxErrorRows), else the first ones,
+  // the focus robot among them, and a last row saying how many more there are.
+  static constexpr int kMaxErrorRows = 8;
+  int error_rows() const {
+    return rec_.has_estimates ? std::min(static_cast<int>(rec_.robots.size()), kMaxErrorRows) : 0;
+  }
+  // Robot i of the table's row r (row < error_rows()); -1: the "more" row.
+  int error_row_robot(int row) const;
   bool shows_tracks() const {
     return rec_.has_estimates && !rec_.opponents.empty();
   }  // the panel's tracks column, the untracked marks

@@ -461,6 +461,84 @@ TEST(SceneOpponents, TracksAreLabelledByIdAndTheFocusShowsOnlyItsOwn) {
   EXPECT_EQ(count(b.frame_texts(), "opp3"), 1);
 }
 
+// Eleven a side, every robot tracking every opponent: the track ids that have no room are left
+// out instead of drawn over each other, and the panel lists the robots that fit, the focus robot
+// among them, and how many more there are.
+TEST(SceneTeams, ElevenASideKeepsItsLabelsApartAndItsPanelInItsRoom) {
+  const auto d = fresh_dir("scene_eleven");
+  Scenario sc;
+  sc.robots.team.clear();
+  sc.opponents.team.clear();
+  std::string truth = "t,object,x,y,theta,vx,vy,omega\n";
+  std::string est =
+      "t,observer,object,x,y,theta,vx,vy,omega,cov_xx,cov_xy,cov_yy,cov_theta,cov_vxvx,cov_vxvy,cov_vyvy,cov_omega\n";
+  char row[256];
+  for (int i = 0; i < 11; ++i) {
+    const Vec2 r{-4.0 + 1.2 * (i % 3), -2.5 + 0.5 * i}, o{0.5 + 1.5 * (i % 3), -2.5 + 0.5 * i};
+    sc.robots.team.push_back({"r" + std::to_string(i + 1), {r, 0.0}});
+    sc.opponents.team.push_back({"o" + std::to_string(i + 1), {o, kPi}});
+  }
+  for (const char* t : {"0.000000", "0.990000"}) {
+    for (const RobotSpec& r : sc.robots.team) {
+      std::snprintf(row, sizeof row, "%s,%s,%.2f,%.2f,0,0,0,0\n", t, r.name.c_str(), r.start.p.x, r.start.p.y);
+      truth += row;
+    }
+    for (const RobotSpec& o : sc.opponents.team) {
+      std::snprintf(row, sizeof row, "%s,%s,%.2f,%.2f,3.141593,0,0,0\n", t, o.name.c_str(), o.start.p.x, o.start.p.y);
+      truth += row;
+    }
+    truth += std::string(t) + ",ball,0,0,0,0,0,0\n";
+  }
+  for (const char* t : {"0.480000", "0.510000"}) {
+    for (int i = 0; i < 11; ++i) {
+      const RobotSpec& r = sc.robots.team[static_cast<std::size_t>(i)];
+      std::snprintf(row, sizeof row, "%s,%s,self,%.2f,%.2f,0,0,0,0,0.01,0,0.01,0.001,0,0,0,0\n", t, r.name.c_str(),
+                    r.start.p.x, r.start.p.y);
+      est += row;
+      for (int k = 0; k < 11; ++k) {
+        const Vec2 o = sc.opponents.team[static_cast<std::size_t>(k)].start.p;
+        std::snprintf(row, sizeof row, "%s,%s,opponent:%d,%.3f,%.3f,0,0,0,0,0.01,0,0.01,,1,0,1,\n", t, r.name.c_str(),
+                      100 * i + k, o.x + 0.01 * i, o.y);
+        est += row;
+      }
+    }
+  }
+  write_text(d / "truth.csv", truth);
+  write_text(d / "estimates.csv", est);
+  const Recording rec = read_recording(d.string(), sc);
+  auto frame = [&](int focus, NullBackend& b) {
+    ScenePainter painter(sc, rec, b, {focus, 1.0, "eleven"});
+    painter.draw_static();
+    painter.draw_frame(0.5);
+  };
+  NullBackend all(1280, 720);
+  frame(-1, all);
+  // Track ids are drawn twice, a shadow and then the label: the labels are every second.
+  std::vector<NullBackend::TextBox> ids;
+  for (std::size_t i = 0, seen = 0; i < all.frame_texts().size(); ++i) {
+    if (all.frame_texts()[i].rfind('#', 0) != 0) continue;
+    if (seen++ % 2 == 1) ids.push_back(all.frame_text_boxes()[i]);
+  }
+  EXPECT_GE(ids.size(), 11u) << "at least one id beside each opponent";
+  EXPECT_LT(ids.size(), 121u) << "121 tracks cannot all be labelled beside 11 opponents";
+  for (std::size_t a = 0; a < ids.size(); ++a)
+    for (std::size_t b = a + 1; b < ids.size(); ++b) {
+      const bool overlap =
+          ids[a].x0 < ids[b].x1 && ids[b].x0 < ids[a].x1 && ids[a].y0 < ids[b].y1 && ids[b].y0 < ids[a].y1;
+      EXPECT_FALSE(overlap) << "labels " << a << " and " << b << " overlap";
+    }
+  auto count = [](const std::vector<std::string>& texts, const char* s) {
+    return std::count(texts.begin(), texts.end(), std::string(s));
+  };
+  EXPECT_EQ(count(all.frame_texts(), "+ 4 more robots"), 1);
+  // With the focus on r10 its row replaces r7's.
+  NullBackend focus(1280, 720);
+  frame(9, focus);
+  EXPECT_EQ(count(focus.frame_texts(), "+ 4 more robots"), 1);
+  EXPECT_EQ(count(focus.frame_texts(), "r10"), count(all.frame_texts(), "r10") + 1);
+  EXPECT_EQ(count(focus.frame_texts(), "r7"), count(all.frame_texts(), "r7") - 1);
+}
+
 TEST(SceneOpponents, EachTrackIsADiamondAndAnEllipse) {
   // Per track: its diamond twice (underlay and colour) and its 2-sigma ellipse.
   const auto d = match_run("scene_track_shapes");
