@@ -171,9 +171,9 @@ RunResult run_in_process(const Scenario& scenario, const RunConfig& config) {
   std::vector<Delivery> deliveries;
   deliveries.reserve(static_cast<std::size_t>(n));
   DeliveryQueue<TeammateMessage> in_flight;
-  // The messages due this period, kept so that their storage is reused.
-  std::vector<DeliveryQueue<TeammateMessage>::Item> arrived;
-  std::size_t n_arrived = 0;
+  // The messages due this period (their payloads stay in the queue until the period's updates
+  // have read them).
+  std::vector<DeliveryQueue<TeammateMessage>::Arrival> arrived;
   const bool record_particles = config.record >= RecordLevel::particles;
   const std::string ball_name = "ball";
   Hidden hidden;
@@ -243,12 +243,11 @@ RunResult run_in_process(const Scenario& scenario, const RunConfig& config) {
     {
       const ScopedPhase phase(run_phase::messages);
       for (RobotPeriod& r : per_robot) r.inbox.clear();
-      n_arrived = 0;
-      for (;;) {
-        if (n_arrived == arrived.size()) arrived.emplace_back();
-        if (!in_flight.pop_due(t_ns, arrived[n_arrived])) break;
-        per_robot[static_cast<std::size_t>(arrived[n_arrived].receiver)].inbox.push_back(static_cast<int>(n_arrived));
-        ++n_arrived;
+      arrived.clear();
+      DeliveryQueue<TeammateMessage>::Arrival a;
+      while (in_flight.pop_due_shared(t_ns, a)) {
+        per_robot[static_cast<std::size_t>(a.receiver)].inbox.push_back(static_cast<int>(arrived.size()));
+        arrived.push_back(a);
       }
     }
     for (int i = 0; i < n; ++i) per_robot[static_cast<std::size_t>(i)].wheel_odometry = world.take_wheel_odometry(i);
@@ -259,7 +258,7 @@ RunResult run_in_process(const Scenario& scenario, const RunConfig& config) {
       RobotPeriod& r = per_robot[ui];
       {
         const ScopedPhase phase(run_phase::messages);
-        for (const int m : r.inbox) models[ui]->on_message(arrived[static_cast<std::size_t>(m)].payload);
+        for (const int m : r.inbox) models[ui]->on_message(in_flight.payload(arrived[static_cast<std::size_t>(m)]));
       }
       {
         const ScopedPhase phase(run_phase::sensors);
@@ -268,6 +267,7 @@ RunResult run_in_process(const Scenario& scenario, const RunConfig& config) {
       models[ui]->on_sensor_frame(r.frame, r.broadcast);
     };
     team.for_each(n, update);
+    for (const auto& a : arrived) in_flight.release(a);
 
     // Each robot broadcasts, stamped with the sensor time, in robot order (the network's draws).
     for (int i = 0; i < n; ++i) {
