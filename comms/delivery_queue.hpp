@@ -104,6 +104,8 @@ class DeliveryQueue {
   // Arrival time of the earliest item, kNeverNs when empty.
   TimeNs next_arrival() const { return heap_.empty() ? kNeverNs : heap_.front().arrival_ns; }
   std::size_t size() const { return heap_.size(); }
+  // Payloads held for deliveries not yet released (a broadcast's counts once).
+  std::size_t stored_payloads() const { return stored_.size() - free_.size(); }
   bool empty() const { return heap_.empty(); }
   // Keeps the storage: pushes after it allocate only beyond the largest size reached so far.
   void clear() {

@@ -68,6 +68,42 @@ TEST(DeliveryQueue, ManyTiesComeOutTheSameWayEveryTime) {
   }
 }
 
+TEST(DeliveryQueue, ABroadcastIsStoredOnceAndItsStorageReusedOnceEveryReceiverReleasedIt) {
+  DeliveryQueue<std::string> q;
+  const std::vector<Delivery> to_three = {{1, LinkState::good, true, 10},
+                                          {2, LinkState::good, true, 12},
+                                          {3, LinkState::bad, false, kNeverNs},
+                                          {4, LinkState::good, true, 11}};
+  q.push(to_three, std::string("hello"));
+  EXPECT_EQ(q.size(), 3u);
+  EXPECT_EQ(q.stored_payloads(), 1u);
+  std::vector<DeliveryQueue<std::string>::Arrival> got;
+  DeliveryQueue<std::string>::Arrival a;
+  while (q.pop_due_shared(20, a)) got.push_back(a);
+  ASSERT_EQ(got.size(), 3u);
+  EXPECT_EQ(got[0].receiver, 1);
+  EXPECT_EQ(got[1].receiver, 4);
+  EXPECT_EQ(got[2].receiver, 2);
+  for (const auto& g : got) {
+    EXPECT_EQ(g.slot, got[0].slot);
+    EXPECT_EQ(q.payload(g), "hello");
+  }
+  q.release(got[0]);
+  q.release(got[1]);
+  EXPECT_EQ(q.stored_payloads(), 1u);  // the third still reads it
+  EXPECT_EQ(q.payload(got[2]), "hello");
+  q.release(got[2]);
+  EXPECT_EQ(q.stored_payloads(), 0u);
+  // The next broadcast takes the freed slot; pop_due hands out its own copy.
+  q.push(to_three, std::string("again"));
+  DeliveryQueue<std::string>::Item item;
+  ASSERT_TRUE(q.pop_due(20, item));
+  EXPECT_EQ(item.payload, "again");
+  EXPECT_EQ(q.stored_payloads(), 1u);
+  while (q.pop_due(20, item)) EXPECT_EQ(item.payload, "again");
+  EXPECT_EQ(q.stored_payloads(), 0u);
+}
+
 TEST(DeliveryQueue, MoveOnlyPayloads) {
   DeliveryQueue<std::unique_ptr<int>> q;
   q.push(5, 0, std::make_unique<int>(7));
