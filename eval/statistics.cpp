@@ -3,6 +3,7 @@
 #include <boost/math/distributions/binomial.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -47,11 +48,33 @@ double neumaier_mean(std::span<const T> xs) {
   return (sum + c) / static_cast<double>(xs.size());
 }
 
+// The summary reads only some order statistics (summarize_sorted and quantile_sorted): the
+// first and the last, and the two around each quartile. They are selected in ascending order, each
+// nth_element working on what lies above the one before, so each of those positions holds exactly
+// what a full sort would put there; the rest is left unsorted.
 template <class T>
 Summary summarize_any(std::span<const T> samples) {
-  std::vector<double> sorted(samples.begin(), samples.end());
-  std::sort(sorted.begin(), sorted.end());
-  return summarize_sorted(sorted, samples.empty() ? kNaN : neumaier_mean(samples));
+  std::vector<double> v(samples.begin(), samples.end());
+  const std::size_t n = v.size();
+  if (n == 0) return summarize_sorted(v, kNaN);
+  std::array<std::size_t, 8> at{};
+  std::size_t k = 0;
+  at[k++] = 0;
+  at[k++] = n - 1;
+  for (const double p : {0.25, 0.5, 0.75}) {
+    const auto lo = static_cast<std::size_t>(std::floor(static_cast<double>(n - 1) * p));
+    at[k++] = lo;
+    if (lo + 1 < n) at[k++] = lo + 1;
+  }
+  std::sort(at.begin(), at.begin() + static_cast<std::ptrdiff_t>(k));
+  auto first = v.begin();
+  for (std::size_t i = 0; i < k; ++i) {
+    if (i > 0 && at[i] == at[i - 1]) continue;
+    const auto nth = v.begin() + static_cast<std::ptrdiff_t>(at[i]);
+    std::nth_element(first, nth, v.end());
+    first = nth + 1;
+  }
+  return summarize_sorted(v, neumaier_mean(samples));
 }
 
 // The percentile interval of bootstrap replicates.
