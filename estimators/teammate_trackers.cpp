@@ -3,6 +3,7 @@
 // (vision_kf), fed by the broadcasts and by the own unlabeled sightings assigned to identities,
 // over the out-of-sequence lag buffer.
 #include <algorithm>
+#include <utility>
 
 #include "base/assignment.hpp"
 #include "estimators/builtin_components.hpp"
@@ -123,30 +124,22 @@ class SightingAssignment {
   std::uint64_t assigned_ = 0, unassigned_ = 0;
 };
 
-class VisionPfTeammates final : public TeammateTracker {
+// What both vision-corrected trackers are: a filter per teammate inside an out-of-sequence lag
+// buffer, fed with the teammate's broadcasts and the own sightings assigned to it, and their
+// counters. Filter supplies the State, apply(State&, const Measurement&, TimeNs) and
+// position_at(const State&, TimeNs t, Vec2&) (the teammate's position at t, false while it has
+// none).
+template <class Filter>
+class LaggedTeammates : public TeammateTracker {
  public:
-  VisionPfTeammates(const ComponentContext& c, Rng& rng)
-      : pf_(c.params.teammate_pf, c.sensor_model, c.robot_bounds),
-        rng_(rng),
-        self_(c.setup.self),
-        n_(c.setup.n_robots),
-        assignment_(c.setup.self, c.setup.n_robots, c.params.teammate_pf.assignment_gate) {
-    // Slots with particle arrays of full size, so the history never allocates while running.
-    TeammatePf::State blank;
-    for (auto* v :
-         {&blank.x, &blank.y, &blank.theta, &blank.cos_theta, &blank.sin_theta, &blank.vx, &blank.vy, &blank.omega}) {
-      v->resize(static_cast<std::size_t>(c.params.teammate_pf.particles));
-    }
-    buffers_.reserve(static_cast<std::size_t>(n_));
-    for (int i = 0; i < n_; ++i) {
-      buffers_.emplace_back(c.params.history, blank);
-      buffers_.back().reset(TeammatePf::State{});
-    }
-  }
+  using State = typename Filter::State;
+  using Measurement = TeammatePf::Measurement;
+  LaggedTeammates(const LaggedTeammates&) = delete;  // apply_ points into the object
+  LaggedTeammates& operator=(const LaggedTeammates&) = delete;
 
   void message(const TeammateMessage& m) override {
-    TeammatePf::Measurement meas;
-    meas.kind = TeammatePf::Measurement::Kind::broadcast;
+    Measurement meas;
+    meas.kind = Measurement::Kind::broadcast;
     meas.pose = m.pose;
     meas.twist = m.twist;
     buffers_[static_cast<std::size_t>(m.sender)].insert(m.stamp, meas, apply_);
@@ -158,22 +151,97 @@ class VisionPfTeammates final : public TeammateTracker {
     assignment_.assign(
         f, self,
         [&](int j, TimeNs t, Vec2& p) {
-          const TeammatePf::State& s = buffers_[static_cast<std::size_t>(j)].latest();
-          if (!s.initialized) return false;
-          p = integrate_twist(s.pose, s.twist, std::max(0.0, to_seconds(t - s.t))).p;
-          return true;
+          return filter_.position_at(buffers_[static_cast<std::size_t>(j)].latest(), t, p);
         },
         [&](int j, int r) {
-          TeammatePf::Measurement meas;
-          meas.kind = TeammatePf::Measurement::Kind::sighting;
+          Measurement meas;
+          meas.kind = Measurement::Kind::sighting;
           meas.pose = self;
           meas.in_observer = f.teammates[static_cast<std::size_t>(r)];
           buffers_[static_cast<std::size_t>(j)].insert(f.t, meas, apply_);
         });
   }
 
+  void add_counters(Counters& c) const override {
+    for (const auto& b : buffers_) {
+      add_count(c, "teammate_late_inserted", b.stats().late);
+      add_count(c, "teammate_late_dropped", b.stats().dropped);
+      add_count(c, "teammate_replayed", b.stats().replayed);
+    }
+    assignment_.add_counters(c);
+  }
+
+ protected:
+  // `slot`: the state every history slot starts as (a particle filter's at full size, so the
+  // history never allocates while running); each history starts from a default State.
+  LaggedTeammates(const ComponentContext& c, Filter filter, const State& slot)
+      : filter_(std::move(filter)),
+        self_(c.setup.self),
+        assignment_(c.setup.self, c.setup.n_robots, c.params.teammate_pf.assignment_gate) {
+    buffers_.reserve(static_cast<std::size_t>(c.setup.n_robots));
+    for (int i = 0; i < c.setup.n_robots; ++i) {
+      buffers_.emplace_back(c.params.history, slot);
+      buffers_.back().reset(State{});
+    }
+  }
+
+  const State& latest(RobotId j) const { return buffers_[static_cast<std::size_t>(j)].latest(); }
+
+  Filter filter_;
+  RobotId self_;
+  std::vector<LagBuffer<State, Measurement>> buffers_;
+
+ private:
+  struct Apply {
+    Filter* filter;
+    void operator()(State& s, const Measurement& m, TimeNs t) const { filter->apply(s, m, t); }
+  };
+  Apply apply_{&filter_};
+  SightingAssignment assignment_;
+};
+
+// TeammatePf with the tracker's random stream, as LaggedTeammates takes a filter.
+class TeammatePfFilter {
+ public:
+  using State = TeammatePf::State;
+  TeammatePfFilter(TeammatePf pf, Rng& rng) : pf_(std::move(pf)), rng_(&rng) {}
+  void apply(State& s, const TeammatePf::Measurement& m, TimeNs t) { pf_.apply(s, m, t, *rng_); }
+  bool position_at(const State& s, TimeNs t, Vec2& p) const {
+    if (!s.initialized) return false;
+    p = integrate_twist(s.pose, s.twist, std::max(0.0, to_seconds(t - s.t))).p;
+    return true;
+  }
+
+ private:
+  TeammatePf pf_;
+  Rng* rng_;
+};
+
+// TeammateKf, as LaggedTeammates takes a filter: constant velocity to the sighting's time.
+class TeammateKfFilter {
+ public:
+  using State = TeammateKf::State;
+  explicit TeammateKfFilter(TeammateKf kf) : kf_(std::move(kf)) {}
+  void apply(State& s, const TeammateKf::Measurement& m, TimeNs t) const { kf_.apply(s, m, t); }
+  bool position_at(const State& s, TimeNs t, Vec2& p) const {
+    if (!s.initialized()) return false;
+    p = BallKf::position(s.motion) + std::max(0.0, to_seconds(t - s.t())) * BallKf::velocity(s.motion);
+    return true;
+  }
+
+ private:
+  TeammateKf kf_;
+};
+
+// A particle filter per teammate (estimators/teammate_pf.hpp).
+class VisionPfTeammates final : public LaggedTeammates<TeammatePfFilter> {
+ public:
+  VisionPfTeammates(const ComponentContext& c, Rng& rng)
+      : LaggedTeammates(c, TeammatePfFilter(TeammatePf(c.params.teammate_pf, c.sensor_model, c.robot_bounds), rng),
+                        full_size(c.params.teammate_pf.particles)) {}
+
   bool estimate(RobotId j, Pose2& pose, Twist2& twist, TimeNs& t, Covariance* cov) const override {
-    const TeammatePf::State& s = buffers_[static_cast<std::size_t>(j)].latest();
+    const TeammatePf::State& s = latest(j);
     pose = s.pose;
     twist = s.twist;
     t = s.t;
@@ -192,97 +260,33 @@ class VisionPfTeammates final : public TeammateTracker {
     }
   }
 
-  void add_counters(Counters& c) const override {
-    for (const auto& b : buffers_) {
-      add_count(c, "teammate_late_inserted", b.stats().late);
-      add_count(c, "teammate_late_dropped", b.stats().dropped);
-      add_count(c, "teammate_replayed", b.stats().replayed);
-    }
-    assignment_.add_counters(c);
-  }
-
  private:
-  struct Apply {
-    VisionPfTeammates* self;
-    void operator()(TeammatePf::State& s, const TeammatePf::Measurement& m, TimeNs t) const {
-      self->pf_.apply(s, m, t, self->rng_);
+  static TeammatePf::State full_size(int particles) {
+    TeammatePf::State blank;
+    for (auto* v :
+         {&blank.x, &blank.y, &blank.theta, &blank.cos_theta, &blank.sin_theta, &blank.vx, &blank.vy, &blank.omega}) {
+      v->resize(static_cast<std::size_t>(particles));
     }
-  };
-
-  TeammatePf pf_;
-  Rng& rng_;
-  RobotId self_;
-  int n_;
-  std::vector<LagBuffer<TeammatePf::State, TeammatePf::Measurement>> buffers_;
-  Apply apply_{this};
-  SightingAssignment assignment_;
+    return blank;
+  }
 };
 
 // The same tracker with a Kalman filter per teammate (estimators/teammate_kf.hpp): the particle
 // filter's assumptions, its cost a small fraction of it (docs/performance.md).
-class VisionKfTeammates final : public TeammateTracker {
+class VisionKfTeammates final : public LaggedTeammates<TeammateKfFilter> {
  public:
   explicit VisionKfTeammates(const ComponentContext& c)
-      : kf_(c.params.teammate_pf, c.sensor_model, c.robot_bounds),
-        assignment_(c.setup.self, c.setup.n_robots, c.params.teammate_pf.assignment_gate) {
-    buffers_.reserve(static_cast<std::size_t>(c.setup.n_robots));
-    for (int i = 0; i < c.setup.n_robots; ++i) buffers_.emplace_back(c.params.history, TeammateKf::State{});
-  }
-
-  void message(const TeammateMessage& m) override {
-    TeammateKf::Measurement meas;
-    meas.kind = TeammateKf::Measurement::Kind::broadcast;
-    meas.pose = m.pose;
-    meas.twist = m.twist;
-    buffers_[static_cast<std::size_t>(m.sender)].insert(m.stamp, meas, apply_);
-  }
-
-  void sightings(const SensorFrame& f, const Pose2& self) override {
-    assignment_.assign(
-        f, self,
-        [&](int j, TimeNs t, Vec2& p) {
-          const TeammateKf::State& s = buffers_[static_cast<std::size_t>(j)].latest();
-          if (!s.initialized()) return false;
-          p = BallKf::position(s.motion) + std::max(0.0, to_seconds(t - s.t())) * BallKf::velocity(s.motion);
-          return true;
-        },
-        [&](int j, int r) {
-          TeammateKf::Measurement meas;
-          meas.kind = TeammateKf::Measurement::Kind::sighting;
-          meas.pose = self;
-          meas.in_observer = f.teammates[static_cast<std::size_t>(r)];
-          buffers_[static_cast<std::size_t>(j)].insert(f.t, meas, apply_);
-        });
-  }
+      : LaggedTeammates(c, TeammateKfFilter(TeammateKf(c.params.teammate_pf, c.sensor_model, c.robot_bounds)),
+                        TeammateKf::State{}) {}
 
   bool estimate(RobotId j, Pose2& pose, Twist2& twist, TimeNs& t, Covariance* cov) const override {
-    const TeammateKf::State& s = buffers_[static_cast<std::size_t>(j)].latest();
+    const TeammateKf::State& s = latest(j);
     pose = s.pose();
     twist = s.twist();
     t = s.t();
     if (cov && s.initialized()) *cov = TeammateKf::covariance(s);
     return s.initialized();
   }
-
-  void add_counters(Counters& c) const override {
-    for (const auto& b : buffers_) {
-      add_count(c, "teammate_late_inserted", b.stats().late);
-      add_count(c, "teammate_late_dropped", b.stats().dropped);
-      add_count(c, "teammate_replayed", b.stats().replayed);
-    }
-    assignment_.add_counters(c);
-  }
-
- private:
-  struct Apply {
-    const TeammateKf* kf;
-    void operator()(TeammateKf::State& s, const TeammateKf::Measurement& m, TimeNs t) const { kf->apply(s, m, t); }
-  };
-
-  TeammateKf kf_;
-  std::vector<LagBuffer<TeammateKf::State, TeammateKf::Measurement>> buffers_;
-  Apply apply_{&kf_};
-  SightingAssignment assignment_;
 };
 
 }  // namespace
