@@ -22,10 +22,18 @@ bool spin_until(Done&& done, std::chrono::microseconds limit) {
 ThreadTeam::ThreadTeam(int threads) {
   if (threads < 1) threads = 1;
   workers_.reserve(static_cast<std::size_t>(threads - 1));
-  for (int w = 1; w < threads; ++w) workers_.emplace_back([this] { worker_loop(); });
+  try {
+    for (int w = 1; w < threads; ++w) workers_.emplace_back([this] { worker_loop(); });
+  } catch (...) {
+    // A thread the system would not start: the ones started are stopped before the error goes on.
+    stop();
+    throw;
+  }
 }
 
-ThreadTeam::~ThreadTeam() {
+ThreadTeam::~ThreadTeam() { stop(); }
+
+void ThreadTeam::stop() {
   {
     const std::lock_guard<std::mutex> lock(mutex_);
     stopping_ = true;
@@ -33,6 +41,7 @@ ThreadTeam::~ThreadTeam() {
   }
   start_.notify_all();
   for (std::thread& t : workers_) t.join();
+  workers_.clear();
 }
 
 void ThreadTeam::run(int count, Call call, void* context) {

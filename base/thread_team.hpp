@@ -48,6 +48,7 @@ class ThreadTeam {
   void run(int count, Call call, void* context);
   void work();
   void worker_loop();
+  void stop();  // ends and joins the workers
 
   std::vector<std::thread> workers_;
   std::mutex mutex_;

@@ -24,7 +24,7 @@ class TeammateKf {
  public:
   struct State {
     BallKf::State motion;                               ///< (x, vx, y, vy) and its covariance; t, initialized
-    Eigen::Vector2d heading = Eigen::Vector2d::Zero();  ///< (theta, omega), theta in (-pi, pi]
+    Eigen::Vector2d heading = Eigen::Vector2d::Zero();  ///< (theta, omega), theta in [-pi, pi)
     Eigen::Matrix2d P_heading = Eigen::Matrix2d::Identity();
     TimeNs t() const { return motion.t; }
     bool initialized() const { return motion.initialized; }

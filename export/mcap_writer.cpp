@@ -75,10 +75,8 @@ Writer::Writer(Output& out, Options options) : out_(out), options_(std::move(opt
                                 "' is not written; allowed: zstd or none");
   }
   chunk_records_.reserve(options_.chunk_bytes + options_.chunk_bytes / 8 + 4096);
-  if (options_.compression == "zstd") {
-    zstd_ = ZSTD_createCCtx();
-    if (!zstd_) throw std::bad_alloc();
-  }
+  // The magic and the Header first: a write that fails ends the constructor with nothing
+  // started. Then the compression context and the chunk thread, the last thing that can throw.
   out_.write(kMagic);
   scratch_.clear();
   const std::size_t at = begin_record(scratch_, Op::header);
@@ -86,7 +84,17 @@ Writer::Writer(Output& out, Options options) : out_(out), options_(std::move(opt
   put_string(scratch_, options_.library);
   patch_length(scratch_, at);
   out_.write(scratch_);
-  chunk_thread_ = std::thread([this] { chunk_thread_loop(); });
+  if (options_.compression == "zstd") {
+    zstd_ = ZSTD_createCCtx();
+    if (!zstd_) throw std::bad_alloc();
+  }
+  try {
+    chunk_thread_ = std::thread([this] { chunk_thread_loop(); });
+  } catch (...) {
+    if (zstd_) ZSTD_freeCCtx(zstd_);
+    zstd_ = nullptr;
+    throw;
+  }
 }
 
 std::uint16_t Writer::add_schema(std::string_view name, std::string_view encoding, std::string_view data) {

@@ -120,6 +120,7 @@ class Writer {
 
   std::uint64_t message_count() const { return message_count_; }
   std::uint32_t channel_count() const { return static_cast<std::uint32_t>(channels_.size()); }
+  // After finish() (until then the chunk thread may be adding to it).
   std::uint32_t chunk_count() const { return static_cast<std::uint32_t>(chunk_indexes_.size()); }
 
  private:

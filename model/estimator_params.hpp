@@ -453,7 +453,7 @@ struct EstimatorParams {
   std::string localization = "preset";  ///< naive | pose_pf | pose_twist_pf | pose_twist_pf_kld | pose_twist_ekf
   std::string ball = "preset";          ///< raw | kf | pf | oosm_pf | oosm_pf_optional | oosm_kf | oosm_kf_combined |
                                 ///< oosm_kf_vision | oosm_kf_retrodiction | oosm_imm | oosm_pf_occlusion | ci_kf
-  std::string teammates = "preset";  ///< raw | vision_pf
+  std::string teammates = "preset";  ///< raw | vision_pf | vision_kf
   std::string opponents = "gnn";     ///< a registered opponent tracker (estimators/components.hpp)
   Override time_compensation = Override::preset;
   // Whether the ball estimate respects the walls: its predictions bounce off them (or stop, with

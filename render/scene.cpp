@@ -150,7 +150,7 @@ void ScenePainter::draw_legend(float x, float y_top, float y_bottom) {
   if (n <= 4) {
     for (int i = 0; i < n; ++i) items.push_back({0, i, rec_.robots[i].c_str()});
   } else {
-    items.push_back({14, 0, "robots, each in its colour in the table"});
+    items.push_back({14, 0, "robots, each in its own colour, named beside it"});
   }
   items.push_back({1, 0, "ball"});
   if (!rec_.opponents.empty()) items.push_back({11, 0, "opponents"});
@@ -512,14 +512,14 @@ void ScenePainter::draw_tracks(double t, int observer, double alpha) {
     const float w = out_.text_width(buf, fs) + u(3.0f), y0 = at.y;
     bool clear = false;
     for (int k = 1; k <= 9 && !clear; ++k) {
-      clear = n_track_labels_ < track_labels_.size();
-      for (std::size_t j = 0; j < n_track_labels_ && clear; ++j)
+      clear = true;
+      for (std::size_t j = 0; j < track_labels_.size() && clear; ++j)
         clear = !(std::fabs(track_labels_[j].p.y - at.y) < step && at.x < track_labels_[j].p.x + track_labels_[j].w &&
                   track_labels_[j].p.x < at.x + w);
       if (!clear) at.y = y0 + step * static_cast<float>(k % 2 == 1 ? (k + 1) / 2 : -(k / 2));
     }
     if (!clear) continue;
-    track_labels_[n_track_labels_++] = {at, w};
+    track_labels_.push_back({at, w});
     label({at.x + 1.0f, at.y + 1.0f}, buf, fs, kInk.faded(0.85 * alpha), TextAlign::left);
     label(at, buf, fs, col.faded(alpha), TextAlign::left);
   }
@@ -757,7 +757,7 @@ void ScenePainter::draw_frame(double t) {
   for (int i = 0; i < n; ++i)
     if (i != focus) draw_estimates(t, i, focus < 0 ? 1.0 : 0.3);
   if (focus >= 0) draw_estimates(t, focus, 1.0);
-  n_track_labels_ = 0;
+  track_labels_.clear();
   if (rec_.has_opponent_tracks)
     for (int i = 0; i < n; ++i)
       if (focus < 0 || i == focus) draw_tracks(t, i, 1.0);

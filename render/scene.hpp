@@ -108,8 +108,7 @@ class ScenePainter {
     Px p;     ///< left end of the baseline
     float w;  ///< px
   };
-  std::array<PlacedLabel, 64> track_labels_{};
-  std::size_t n_track_labels_ = 0;
+  std::vector<PlacedLabel> track_labels_;  // this frame's, cleared per frame (its capacity kept)
 };
 
 }  // namespace wmsim::render

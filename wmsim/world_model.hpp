@@ -9,9 +9,11 @@
 //
 // A world model is called, for its robot, in this order within each period of setup.period_s:
 // the messages that arrived since the previous period (on_message, in arrival order), then the
-// own sensor frame (on_sensor_frame, which fills the broadcast), then report(). Calls come from one
-// thread. The world model must be deterministic given setup.seed: draw only from random streams
-// seeded from it.
+// own sensor frame (on_sensor_frame, which fills the broadcast), then report(). A world model is
+// never called from two threads at once; a built-in one's calls may come from different threads
+// one after the other (`run --threads`), a plugin's all come from one. The world model must be
+// deterministic given setup.seed: draw only from random streams seeded from it, and share no
+// mutable state with the other robots' models.
 
 #include <charconv>
 #include <cstddef>

@@ -539,6 +539,51 @@ TEST(SceneTeams, ElevenASideKeepsItsLabelsApartAndItsPanelInItsRoom) {
   EXPECT_EQ(count(focus.frame_texts(), "r7"), count(all.frame_texts(), "r7") - 1);
 }
 
+// Where there is room every id is drawn, however many tracks there are: 80 opponents on a grid,
+// each tracked by one robot.
+TEST(SceneTeams, EveryTrackIdWithRoomIsDrawnEvenPastSixtyFour) {
+  const auto d = fresh_dir("scene_many_tracks");
+  Scenario sc;
+  sc.opponents.team.clear();
+  sc.sensors.vision.range = 0.3;
+  std::string truth = "t,object,x,y,theta,vx,vy,omega\n";
+  std::string est =
+      "t,observer,object,x,y,theta,vx,vy,omega,cov_xx,cov_xy,cov_yy,cov_theta,cov_vxvx,cov_vxvy,cov_vyvy,cov_omega\n";
+  char row[256];
+  for (int k = 0; k < 80; ++k)
+    sc.opponents.team.push_back({"o" + std::to_string(k + 1), {{-4.0 + 0.8 * (k % 10), -2.8 + 0.8 * (k / 10)}, 0.0}});
+  for (const char* t : {"0.000000", "0.990000"}) {
+    for (const RobotSpec& r : sc.robots.team) {
+      std::snprintf(row, sizeof row, "%s,%s,%.2f,%.2f,0,0,0,0\n", t, r.name.c_str(), r.start.p.x, r.start.p.y);
+      truth += row;
+    }
+    for (const RobotSpec& o : sc.opponents.team) {
+      std::snprintf(row, sizeof row, "%s,%s,%.2f,%.2f,0,0,0,0\n", t, o.name.c_str(), o.start.p.x, o.start.p.y);
+      truth += row;
+    }
+    truth += std::string(t) + ",ball,4.4,2.9,0,0,0,0\n";
+  }
+  for (const char* t : {"0.480000", "0.510000"}) {
+    for (int k = 0; k < 80; ++k) {
+      const RobotSpec& r = sc.robots.team[static_cast<std::size_t>(k % 3)];
+      const Vec2 o = sc.opponents.team[static_cast<std::size_t>(k)].start.p;
+      std::snprintf(row, sizeof row, "%s,%s,opponent:%d,%.3f,%.3f,0,0,0,0,0.01,0,0.01,,1,0,1,\n", t, r.name.c_str(), k,
+                    o.x, o.y);
+      est += row;
+    }
+  }
+  write_text(d / "truth.csv", truth);
+  write_text(d / "estimates.csv", est);
+  const Recording rec = read_recording(d.string(), sc);
+  NullBackend b(1280, 720);
+  ScenePainter painter(sc, rec, b, {-1, 1.0, "many"});
+  painter.draw_static();
+  painter.draw_frame(0.5);
+  const auto& texts = b.frame_texts();
+  const auto ids = std::count_if(texts.begin(), texts.end(), [](const std::string& x) { return x.rfind('#', 0) == 0; });
+  EXPECT_EQ(ids, 2 * 80) << "every id and its shadow";
+}
+
 TEST(SceneOpponents, EachTrackIsADiamondAndAnEllipse) {
   // Per track: its diamond twice (underlay and colour) and its 2-sigma ellipse.
   const auto d = match_run("scene_track_shapes");
