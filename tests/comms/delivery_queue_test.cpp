@@ -94,13 +94,17 @@ TEST(DeliveryQueue, ABroadcastIsStoredOnceAndItsStorageReusedOnceEveryReceiverRe
   EXPECT_EQ(q.payload(got[2]), "hello");
   q.release(got[2]);
   EXPECT_EQ(q.stored_payloads(), 0u);
-  // The next broadcast takes the freed slot; pop_due hands out its own copy.
-  q.push(to_three, std::string("again"));
+  // The next broadcast (arriving later, as a run's do) takes the freed slot; pop_due hands out
+  // its own copy.
+  std::vector<Delivery> later = to_three;
+  for (Delivery& d : later)
+    if (d.delivered) d.arrival_ns += 100;
+  q.push(later, std::string("again"));
   DeliveryQueue<std::string>::Item item;
-  ASSERT_TRUE(q.pop_due(20, item));
+  ASSERT_TRUE(q.pop_due(120, item));
   EXPECT_EQ(item.payload, "again");
   EXPECT_EQ(q.stored_payloads(), 1u);
-  while (q.pop_due(20, item)) EXPECT_EQ(item.payload, "again");
+  while (q.pop_due(120, item)) EXPECT_EQ(item.payload, "again");
   EXPECT_EQ(q.stored_payloads(), 0u);
 }
 
