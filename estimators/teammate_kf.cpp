@@ -28,19 +28,28 @@ Twist2 TeammateKf::State::twist() const {
 }
 
 TeammateKf::TeammateKf(const TeammatePfParams& p, const SensorModel& sensor_model, Vec2 bounds)
-    : p_(p), sensor_model_(sensor_model), bounds_(bounds), motion_(motion_params(p)) {}
+    : p_(p), sensor_model_(sensor_model), bounds_(bounds), motion_(motion_params(p)) {
+  const double vxy = p.broadcast_sigma_xy * p.broadcast_sigma_xy, vv = p.broadcast_sigma_v * p.broadcast_sigma_v;
+  broadcast_R_ = BallKf::Vector4(vxy, vv, vxy, vv).asDiagonal();
+  broadcast_R_heading_ = Eigen::Vector2d(p.broadcast_sigma_theta * p.broadcast_sigma_theta,
+                                         p.broadcast_sigma_omega * p.broadcast_sigma_omega)
+                             .asDiagonal();
+}
 
 void TeammateKf::initialize(State& s, const Pose2& pose, const Twist2& twist, TimeNs t) const {
   const Vec2 v = velocity_in_field(twist, pose.theta);
-  const double vxy = p_.broadcast_sigma_xy * p_.broadcast_sigma_xy, vv = p_.broadcast_sigma_v * p_.broadcast_sigma_v;
   s.motion.x << pose.p.x, v.x, pose.p.y, v.y;
-  s.motion.P = BallKf::Vector4(vxy, vv, vxy, vv).asDiagonal();
+  s.motion.P = broadcast_R_;
   s.motion.t = t;
   s.motion.initialized = true;
   s.heading << wrap_angle(pose.theta), twist.omega;
-  s.P_heading = Eigen::Vector2d(p_.broadcast_sigma_theta * p_.broadcast_sigma_theta,
-                                p_.broadcast_sigma_omega * p_.broadcast_sigma_omega)
-                    .asDiagonal();
+  s.P_heading = broadcast_R_heading_;
+}
+
+bool TeammateKf::position_at(const State& s, TimeNs t, Vec2& p) const {
+  if (!s.initialized()) return false;
+  p = BallKf::position(s.motion) + std::max(0.0, to_seconds(t - s.t())) * BallKf::velocity(s.motion);
+  return true;
 }
 
 void TeammateKf::predict(State& s, TimeNs t) const {
@@ -49,11 +58,10 @@ void TeammateKf::predict(State& s, TimeNs t) const {
   if (dt <= 0.0) return;
   s.motion.x(0) = std::clamp(s.motion.x(0), -bounds_.x, bounds_.x);
   s.motion.x(2) = std::clamp(s.motion.x(2), -bounds_.y, bounds_.y);
-  Eigen::Matrix2d F;
-  F << 1.0, dt, 0.0, 1.0;
+  // The heading block moves as one axis of the motion block does (BallKf's matrices).
+  const Eigen::Matrix2d F = BallKf::transition(dt).topLeftCorner<2, 2>();
   const double q = p_.angular_acceleration_sigma * p_.angular_acceleration_sigma;
-  Eigen::Matrix2d Q;
-  Q << q * dt * dt * dt / 3.0, q * dt * dt / 2.0, q * dt * dt / 2.0, q * dt;
+  const Eigen::Matrix2d Q = BallKf::process_noise(q, dt).topLeftCorner<2, 2>();
   s.heading = F * s.heading;
   s.heading(0) = wrap_angle(s.heading(0));
   s.P_heading = F * s.P_heading * F.transpose() + Q;
@@ -81,14 +89,11 @@ void TeammateKf::apply(State& s, const Measurement& m, TimeNs t) const {
   }
   // A broadcast measures every component: H = I in both blocks.
   const Vec2 v = velocity_in_field(m.twist, m.pose.theta);
-  const double vxy = p_.broadcast_sigma_xy * p_.broadcast_sigma_xy, vv = p_.broadcast_sigma_v * p_.broadcast_sigma_v;
-  const BallKf::Matrix4 R = BallKf::Vector4(vxy, vv, vxy, vv).asDiagonal();
+  const BallKf::Matrix4& R = broadcast_R_;
   const BallKf::Vector4 nu = BallKf::Vector4(m.pose.p.x, v.x, m.pose.p.y, v.y) - s.motion.x;
   const BallKf::Matrix4 S = s.motion.P + R;
   const BallKf::Matrix4 S_inv = S.inverse();
-  const Eigen::Matrix2d R_h = Eigen::Vector2d(p_.broadcast_sigma_theta * p_.broadcast_sigma_theta,
-                                              p_.broadcast_sigma_omega * p_.broadcast_sigma_omega)
-                                  .asDiagonal();
+  const Eigen::Matrix2d& R_h = broadcast_R_heading_;
   const Eigen::Vector2d nu_h(wrap_angle(m.pose.theta - s.heading(0)), m.twist.omega - s.heading(1));
   const Eigen::Matrix2d S_h = s.P_heading + R_h;
   const Eigen::Matrix2d S_h_inv = S_h.inverse();

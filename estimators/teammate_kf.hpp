@@ -8,7 +8,8 @@
 // acceleration of intensity angular_acceleration_sigma^2. A broadcast measures the whole state
 // (its body twist turned into the field by its own heading; R diagonal from the broadcast sigmas),
 // a sighting the position with the vision noise of its line of sight plus observer_variance.
-// Meant to run inside a LagBuffer, as TeammatePf: late broadcasts are replayed exactly.
+// Meant to run inside a LagBuffer, as TeammatePf: late broadcasts are replayed exactly. Its
+// parameters are the particle filter's, chosen for it (docs/tuning.md), not tuned for this filter.
 
 #include <Eigen/Core>
 
@@ -47,6 +48,10 @@ class TeammateKf {
   // the first broadcast are ignored.
   void apply(State& s, const Measurement& m, TimeNs t) const;
 
+  // The position at t, moved at the state's velocity from its time (never backwards); false
+  // before the first broadcast.
+  bool position_at(const State& s, TimeNs t, Vec2& p) const;
+
   // The covariance as an estimate reports it (field frame; no position-heading terms: the blocks
   // are independent).
   static Covariance covariance(const State& s);
@@ -56,6 +61,8 @@ class TeammateKf {
   SensorModel sensor_model_;
   Vec2 bounds_;
   BallKf motion_;
+  BallKf::Matrix4 broadcast_R_;          ///< a broadcast's noise, (x, vx, y, vy)
+  Eigen::Matrix2d broadcast_R_heading_;  ///< and (theta, omega)
 };
 
 }  // namespace wmsim

@@ -217,22 +217,6 @@ class TeammatePfFilter {
   Rng* rng_;
 };
 
-// TeammateKf, as LaggedTeammates takes a filter: constant velocity to the sighting's time.
-class TeammateKfFilter {
- public:
-  using State = TeammateKf::State;
-  explicit TeammateKfFilter(TeammateKf kf) : kf_(std::move(kf)) {}
-  void apply(State& s, const TeammateKf::Measurement& m, TimeNs t) const { kf_.apply(s, m, t); }
-  bool position_at(const State& s, TimeNs t, Vec2& p) const {
-    if (!s.initialized()) return false;
-    p = BallKf::position(s.motion) + std::max(0.0, to_seconds(t - s.t())) * BallKf::velocity(s.motion);
-    return true;
-  }
-
- private:
-  TeammateKf kf_;
-};
-
 // A particle filter per teammate (estimators/teammate_pf.hpp).
 class VisionPfTeammates final : public LaggedTeammates<TeammatePfFilter> {
  public:
@@ -273,11 +257,10 @@ class VisionPfTeammates final : public LaggedTeammates<TeammatePfFilter> {
 
 // The same tracker with a Kalman filter per teammate (estimators/teammate_kf.hpp): the particle
 // filter's assumptions, its cost a small fraction of it (docs/performance.md).
-class VisionKfTeammates final : public LaggedTeammates<TeammateKfFilter> {
+class VisionKfTeammates final : public LaggedTeammates<TeammateKf> {
  public:
   explicit VisionKfTeammates(const ComponentContext& c)
-      : LaggedTeammates(c, TeammateKfFilter(TeammateKf(c.params.teammate_pf, c.sensor_model, c.robot_bounds)),
-                        TeammateKf::State{}) {}
+      : LaggedTeammates(c, TeammateKf(c.params.teammate_pf, c.sensor_model, c.robot_bounds), TeammateKf::State{}) {}
 
   bool estimate(RobotId j, Pose2& pose, Twist2& twist, TimeNs& t, Covariance* cov) const override {
     const TeammateKf::State& s = latest(j);

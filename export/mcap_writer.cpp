@@ -74,7 +74,7 @@ Writer::Writer(Output& out, Options options) : out_(out), options_(std::move(opt
     throw std::invalid_argument("mcap: compression '" + options_.compression +
                                 "' is not written; allowed: zstd or none");
   }
-  chunk_records_.reserve(options_.chunk_bytes + options_.chunk_bytes / 8 + 4096);
+  reserve_chunk();
   // The magic and the Header first: a write that fails ends the constructor with nothing
   // started. Then the compression context and the chunk thread, the last thing that can throw.
   out_.write(kMagic);
@@ -166,6 +166,11 @@ void Writer::write_message(std::uint16_t channel_id, std::uint64_t log_time, std
   if (chunk_records_.size() >= options_.chunk_bytes) flush_chunk();
 }
 
+void Writer::reserve_chunk() {
+  // A chunk closes once past chunk_bytes: room for the message that crosses it, mostly.
+  chunk_records_.reserve(options_.chunk_bytes + options_.chunk_bytes / 8 + 4096);
+}
+
 void Writer::flush_chunk() {
   if (chunk_records_.empty()) return;
   wait_for_chunk_thread();
@@ -177,7 +182,7 @@ void Writer::flush_chunk() {
   handed_.end = chunk_end_;
   handed_.has_messages = chunk_has_messages_;
   chunk_records_.clear();
-  chunk_records_.reserve(options_.chunk_bytes + options_.chunk_bytes / 8 + 4096);
+  reserve_chunk();
   chunk_index_.resize(channels_.size());
   chunk_has_messages_ = false;
   {

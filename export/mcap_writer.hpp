@@ -142,6 +142,7 @@ class Writer {
   // Hands the open chunk to the chunk thread, which compresses and writes it (with its message
   // indexes) while the next one fills: the file's bytes are those of writing it here.
   void flush_chunk();
+  void reserve_chunk();            // room in the open chunk (a no-op once the buffer has it)
   void write_chunk(Chunk& chunk);  // on the chunk thread
   // Waits until the chunk thread has written what it was given; rethrows its failure.
   void wait_for_chunk_thread();

@@ -7,7 +7,7 @@
 #include <cmath>
 #include <vector>
 
-#include "synthetic_world.hpp"
+#include "tests/estimators/teammate_scenes.hpp"
 
 namespace wmsim {
 namespace {
@@ -26,16 +26,9 @@ TEST(TeammateKf, FollowsNoisyBroadcasts) {
   std::vector<double> err;
   for (int k = 0; k < 1000; ++k) {
     w.step();
-    TeammateKf::Measurement m;
-    m.kind = TeammateKf::Measurement::Kind::broadcast;
-    const Pose2 truth = w.pose(1);
-    m.pose = {{truth.p.x + 0.03 * noise.normal(), truth.p.y + 0.03 * noise.normal()},
-              truth.theta + 0.05 * noise.normal()};
-    const Twist2 tw = w.twist(1);
-    m.twist = {{tw.v.x + 0.3 * noise.normal(), tw.v.y + 0.3 * noise.normal()}, tw.omega + 0.3 * noise.normal()};
-    kf.apply(s, m, w.t());
+    kf.apply(s, synthetic::noisy_broadcast(w, 1, noise), w.t());
     ASSERT_TRUE(s.initialized());
-    if (k >= 30) err.push_back(synthetic::pose_error(s.pose(), truth));
+    if (k >= 30) err.push_back(synthetic::pose_error(s.pose(), w.pose(1)));
   }
   EXPECT_LT(synthetic::median(err), 0.05);
 }
@@ -44,42 +37,13 @@ TEST(TeammateKf, SightingsAloneKeepTrackWhenBroadcastsStop) {
   // TeammatePf's scene: 3 s of broadcasts, then 3 s of sightings only from robot 0. Holding the
   // last broadcast's twist drifts metres off; the filter follows the sightings, and leaves out
   // the outlier sightings the scene has (one would pull it 1.3 m off).
-  synthetic::WorldParams wp;
-  wp.vision_range = 100.0;
-  synthetic::World w(wp, 5);
   const TeammatePfParams tp;
   const SensorModel sm(SensorModelParams{});
   const TeammateKf kf(tp, sm, kBounds);
   TeammateKf::State s;
-  Pose2 last_pose;
-  Twist2 last_twist;
-  TimeNs last_t = 0;
-  double worst_filter = 0.0, worst_raw = 0.0;
-  for (int k = 0; k < 200; ++k) {
-    w.step();
-    TeammateKf::Measurement m;
-    if (k < 100) {
-      m.kind = TeammateKf::Measurement::Kind::broadcast;
-      m.pose = last_pose = w.pose(1);
-      m.twist = last_twist = w.twist(1);
-      last_t = w.t();
-      kf.apply(s, m, w.t());
-      continue;
-    }
-    const SensorFrame f = w.sense(0);
-    if (f.teammates.empty()) continue;
-    Vec2 best = f.teammates[0];
-    for (const Vec2& t : f.teammates) {
-      if (norm(to_parent(w.pose(0), t) - w.pose(1).p) < norm(to_parent(w.pose(0), best) - w.pose(1).p)) best = t;
-    }
-    m.kind = TeammateKf::Measurement::Kind::sighting;
-    m.pose = w.pose(0);
-    m.in_observer = best;
-    kf.apply(s, m, w.t());
-    worst_filter = std::max(worst_filter, norm(s.pose().p - w.pose(1).p));
-    const Pose2 raw = integrate_twist(last_pose, last_twist, to_seconds(w.t() - last_t));
-    worst_raw = std::max(worst_raw, norm(raw.p - w.pose(1).p));
-  }
+  const synthetic::Worst worst = synthetic::sightings_after_broadcasts(
+      [&](const TeammateKf::Measurement& m, TimeNs t) { kf.apply(s, m, t); }, [&] { return s.pose().p; });
+  const double worst_filter = worst.filter, worst_raw = worst.raw;
   EXPECT_LT(worst_filter, 0.35);
   EXPECT_GT(worst_raw, 5.0 * worst_filter);
 }

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <vector>
 
-#include "synthetic_world.hpp"
+#include "tests/estimators/teammate_scenes.hpp"
 
 namespace wmsim {
 namespace {
@@ -24,16 +24,9 @@ TEST(TeammatePf, FollowsNoisyBroadcasts) {
   std::vector<double> err;
   for (int k = 0; k < 1000; ++k) {
     w.step();
-    TeammatePf::Measurement m;
-    m.kind = TeammatePf::Measurement::Kind::broadcast;
-    const Pose2 truth = w.pose(1);
-    m.pose = {{truth.p.x + 0.03 * noise.normal(), truth.p.y + 0.03 * noise.normal()},
-              truth.theta + 0.05 * noise.normal()};
-    const Twist2 tw = w.twist(1);
-    m.twist = {{tw.v.x + 0.3 * noise.normal(), tw.v.y + 0.3 * noise.normal()}, tw.omega + 0.3 * noise.normal()};
-    pf.apply(s, m, w.t(), rng);
+    pf.apply(s, synthetic::noisy_broadcast(w, 1, noise), w.t(), rng);
     ASSERT_TRUE(s.initialized);
-    if (k >= 30) err.push_back(synthetic::pose_error(s.pose, truth));
+    if (k >= 30) err.push_back(synthetic::pose_error(s.pose, w.pose(1)));
   }
   EXPECT_LT(synthetic::median(err), 0.05);
 }
@@ -43,47 +36,15 @@ TEST(TeammatePf, SightingsAloneKeepTrackWhenBroadcastsStop) {
   // in view here). Measured with 100 particles: the filter's largest error 0.21 m (with the
   // default 50: 0.45 m), while holding the last broadcast's twist (what a raw estimate does)
   // drifts 5.7 m off.
-  synthetic::WorldParams wp;
-  wp.vision_range = 100.0;
-  synthetic::World w(wp, 5);
   TeammatePfParams tp;
   tp.particles = 100;
   const SensorModel sm(SensorModelParams{});
   TeammatePf pf(tp, sm, kBounds);
   Rng rng(5, "teammate_pf");
   TeammatePf::State s;
-  Pose2 last_pose;
-  Twist2 last_twist;
-  TimeNs last_t = 0;
-  double worst_filter = 0.0, worst_raw = 0.0;
-  for (int k = 0; k < 200; ++k) {
-    w.step();
-    TeammatePf::Measurement m;
-    if (k < 100) {
-      m.kind = TeammatePf::Measurement::Kind::broadcast;
-      m.pose = w.pose(1);
-      m.twist = w.twist(1);
-      last_pose = m.pose;
-      last_twist = m.twist;
-      last_t = w.t();
-      pf.apply(s, m, w.t(), rng);
-      continue;
-    }
-    const SensorFrame f = w.sense(0);
-    if (f.teammates.empty()) continue;  // missed this period
-    // Two teammates in view: the one nearer robot 1's truth (the world model assigns properly).
-    Vec2 best = f.teammates[0];
-    for (const Vec2& t : f.teammates) {
-      if (norm(to_parent(w.pose(0), t) - w.pose(1).p) < norm(to_parent(w.pose(0), best) - w.pose(1).p)) best = t;
-    }
-    m.kind = TeammatePf::Measurement::Kind::sighting;
-    m.pose = w.pose(0);
-    m.in_observer = best;
-    pf.apply(s, m, w.t(), rng);
-    worst_filter = std::max(worst_filter, norm(s.pose.p - w.pose(1).p));
-    const Pose2 raw = integrate_twist(last_pose, last_twist, to_seconds(w.t() - last_t));
-    worst_raw = std::max(worst_raw, norm(raw.p - w.pose(1).p));
-  }
+  const synthetic::Worst worst = synthetic::sightings_after_broadcasts(
+      [&](const TeammatePf::Measurement& m, TimeNs t) { pf.apply(s, m, t, rng); }, [&] { return s.pose.p; });
+  const double worst_filter = worst.filter, worst_raw = worst.raw;
   EXPECT_LT(worst_filter, 0.35);
   EXPECT_GT(worst_raw, 5.0 * worst_filter);
 }

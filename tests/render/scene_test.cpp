@@ -36,6 +36,37 @@ std::filesystem::path still_run(const std::string& name) {
   return d;
 }
 
+// estimates.csv's header, up to the covariances these tests give.
+const char* const kEstimatesHeader =
+    "t,observer,object,x,y,theta,vx,vy,omega,cov_xx,cov_xy,cov_yy,cov_theta,cov_vxvx,cov_vxvy,cov_vyvy,cov_omega\n";
+
+// truth.csv of a scene that stands still: every robot and opponent at its start, the ball at
+// `ball`, at 0 and 0.99 s.
+std::string standing_truth(const Scenario& sc, Vec2 ball) {
+  std::string truth = "t,object,x,y,theta,vx,vy,omega\n";
+  char row[256];
+  for (const char* t : {"0.000000", "0.990000"}) {
+    for (const auto* team : {&sc.robots.team, &sc.opponents.team}) {
+      for (const RobotSpec& r : *team) {
+        std::snprintf(row, sizeof row, "%s,%s,%.2f,%.2f,%.6f,0,0,0\n", t, r.name.c_str(), r.start.p.x, r.start.p.y,
+                      r.start.theta);
+        truth += row;
+      }
+    }
+    std::snprintf(row, sizeof row, "%s,ball,%.2f,%.2f,0,0,0,0\n", t, ball.x, ball.y);
+    truth += row;
+  }
+  return truth;
+}
+
+// An estimates.csv row of opponent track `id` at p reported by `observer` at t.
+std::string track_row(const char* t, const std::string& observer, int id, Vec2 p) {
+  char row[256];
+  std::snprintf(row, sizeof row, "%s,%s,opponent:%d,%.3f,%.3f,0,0,0,0,0.01,0,0.01,,1,0,1,\n", t, observer.c_str(), id,
+                p.x, p.y);
+  return row;
+}
+
 int distance(Rgba a, const std::uint8_t* p) {
   return std::abs(a.r - p[0]) + std::abs(a.g - p[1]) + std::abs(a.b - p[2]);
 }
@@ -358,8 +389,7 @@ std::filesystem::path match_run(const std::string& name, bool estimates = true) 
   }
   write_text(d / "truth.csv", truth);
   if (!estimates) return d;
-  std::string e =
-      "t,observer,object,x,y,theta,vx,vy,omega,cov_xx,cov_xy,cov_yy,cov_theta,cov_vxvx,cov_vxvy,cov_vyvy,cov_omega\n";
+  std::string e = kEstimatesHeader;
   for (const char* t : {"0.480000", "0.510000"}) {
     const std::string row = std::string(t) + ",";
     e += row + "alpha,self,-2.0,0.0,0.0,0,0,0,0.01,0,0.01,0.001,0,0,0,0\n";
@@ -469,26 +499,14 @@ TEST(SceneTeams, ElevenASideKeepsItsLabelsApartAndItsPanelInItsRoom) {
   Scenario sc;
   sc.robots.team.clear();
   sc.opponents.team.clear();
-  std::string truth = "t,object,x,y,theta,vx,vy,omega\n";
-  std::string est =
-      "t,observer,object,x,y,theta,vx,vy,omega,cov_xx,cov_xy,cov_yy,cov_theta,cov_vxvx,cov_vxvy,cov_vyvy,cov_omega\n";
+  std::string est = kEstimatesHeader;
   char row[256];
   for (int i = 0; i < 11; ++i) {
     const Vec2 r{-4.0 + 1.2 * (i % 3), -2.5 + 0.5 * i}, o{0.5 + 1.5 * (i % 3), -2.5 + 0.5 * i};
     sc.robots.team.push_back({"r" + std::to_string(i + 1), {r, 0.0}});
     sc.opponents.team.push_back({"o" + std::to_string(i + 1), {o, kPi}});
   }
-  for (const char* t : {"0.000000", "0.990000"}) {
-    for (const RobotSpec& r : sc.robots.team) {
-      std::snprintf(row, sizeof row, "%s,%s,%.2f,%.2f,0,0,0,0\n", t, r.name.c_str(), r.start.p.x, r.start.p.y);
-      truth += row;
-    }
-    for (const RobotSpec& o : sc.opponents.team) {
-      std::snprintf(row, sizeof row, "%s,%s,%.2f,%.2f,3.141593,0,0,0\n", t, o.name.c_str(), o.start.p.x, o.start.p.y);
-      truth += row;
-    }
-    truth += std::string(t) + ",ball,0,0,0,0,0,0\n";
-  }
+  const std::string truth = standing_truth(sc, {0.0, 0.0});
   for (const char* t : {"0.480000", "0.510000"}) {
     for (int i = 0; i < 11; ++i) {
       const RobotSpec& r = sc.robots.team[static_cast<std::size_t>(i)];
@@ -497,9 +515,7 @@ TEST(SceneTeams, ElevenASideKeepsItsLabelsApartAndItsPanelInItsRoom) {
       est += row;
       for (int k = 0; k < 11; ++k) {
         const Vec2 o = sc.opponents.team[static_cast<std::size_t>(k)].start.p;
-        std::snprintf(row, sizeof row, "%s,%s,opponent:%d,%.3f,%.3f,0,0,0,0,0.01,0,0.01,,1,0,1,\n", t, r.name.c_str(),
-                      100 * i + k, o.x + 0.01 * i, o.y);
-        est += row;
+        est += track_row(t, r.name, 100 * i + k, {o.x + 0.01 * i, o.y});
       }
     }
   }
@@ -546,31 +562,14 @@ TEST(SceneTeams, EveryTrackIdWithRoomIsDrawnEvenPastSixtyFour) {
   Scenario sc;
   sc.opponents.team.clear();
   sc.sensors.vision.range = 0.3;
-  std::string truth = "t,object,x,y,theta,vx,vy,omega\n";
-  std::string est =
-      "t,observer,object,x,y,theta,vx,vy,omega,cov_xx,cov_xy,cov_yy,cov_theta,cov_vxvx,cov_vxvy,cov_vyvy,cov_omega\n";
-  char row[256];
   for (int k = 0; k < 80; ++k)
     sc.opponents.team.push_back({"o" + std::to_string(k + 1), {{-4.0 + 0.8 * (k % 10), -2.8 + 0.8 * (k / 10)}, 0.0}});
-  for (const char* t : {"0.000000", "0.990000"}) {
-    for (const RobotSpec& r : sc.robots.team) {
-      std::snprintf(row, sizeof row, "%s,%s,%.2f,%.2f,0,0,0,0\n", t, r.name.c_str(), r.start.p.x, r.start.p.y);
-      truth += row;
-    }
-    for (const RobotSpec& o : sc.opponents.team) {
-      std::snprintf(row, sizeof row, "%s,%s,%.2f,%.2f,0,0,0,0\n", t, o.name.c_str(), o.start.p.x, o.start.p.y);
-      truth += row;
-    }
-    truth += std::string(t) + ",ball,4.4,2.9,0,0,0,0\n";
-  }
+  const std::string truth = standing_truth(sc, {4.4, 2.9});
+  std::string est = kEstimatesHeader;
   for (const char* t : {"0.480000", "0.510000"}) {
-    for (int k = 0; k < 80; ++k) {
-      const RobotSpec& r = sc.robots.team[static_cast<std::size_t>(k % 3)];
-      const Vec2 o = sc.opponents.team[static_cast<std::size_t>(k)].start.p;
-      std::snprintf(row, sizeof row, "%s,%s,opponent:%d,%.3f,%.3f,0,0,0,0,0.01,0,0.01,,1,0,1,\n", t, r.name.c_str(), k,
-                    o.x, o.y);
-      est += row;
-    }
+    for (int k = 0; k < 80; ++k)
+      est += track_row(t, sc.robots.team[static_cast<std::size_t>(k % 3)].name, k,
+                       sc.opponents.team[static_cast<std::size_t>(k)].start.p);
   }
   write_text(d / "truth.csv", truth);
   write_text(d / "estimates.csv", est);
