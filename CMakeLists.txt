@@ -24,6 +24,7 @@ option(WMSIM_FUZZ "Build the libFuzzer harnesses (needs clang)" OFF)
 option(WMSIM_PYTHON "Python: world-model plugins in Python (embedded CPython) and import wmsim" ON)
 option(WMSIM_RENDER "The OSMesa renderer behind wmsim render (the no-op backend always builds)" ON)
 option(WMSIM_MCAP "The MCAP export behind wmsim export (zstd, zlib)" ON)
+option(WMSIM_NS3 "network.model ns3: the WiFi co-simulated by ns-3 (libns3-dev 3.37)" ON)
 
 # One interface target carries the project-wide compile options. The warnings are the project's
 # own (BUILD_INTERFACE): a plugin built against the installed package keeps its own; what it gets
@@ -55,6 +56,10 @@ find_package(yaml-cpp REQUIRED)
 find_package(box2d REQUIRED)
 find_package(Threads REQUIRED)
 find_package(Boost 1.74 REQUIRED CONFIG)
+if(WMSIM_NS3)
+  list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+  find_package(ns3 3.37 MODULE REQUIRED)  # cmake/Findns3.cmake
+endif()
 # Python plugins run in an embedded CPython: Debian's, whose numpy the scripts install (not a
 # pyenv or virtualenv interpreter that comes first on PATH).
 if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)

@@ -7,7 +7,19 @@
 
 namespace wmsim {
 
-const char* to_string(LinkState s) { return s == LinkState::good ? "good" : "bad"; }
+const char* to_string(LinkState s) {
+  switch (s) {
+    case LinkState::good:
+      return "good";
+    case LinkState::bad:
+      return "bad";
+    case LinkState::trace:
+      return "trace";
+    case LinkState::ns3:
+      break;
+  }
+  return "ns3";
+}
 
 namespace {
 // Dwells are capped at about 31 years of simulated time: long enough to mean "never switches"

@@ -9,7 +9,9 @@
 
 namespace wmsim {
 
-enum class LinkState : unsigned char { good, bad };
+// trace: no hidden state; the message replayed a measured trace (network.model trace). ns3: the
+// WiFi ns-3 simulated decided (network.model ns3).
+enum class LinkState : unsigned char { good, bad, trace, ns3 };
 
 const char* to_string(LinkState s);
 

@@ -28,6 +28,8 @@ std::string RunIdentity::code_label() const {
     s += p.role == "opponent_tracker" ? "; opponent tracker " + p.name + " of plugin " + file : "; plugin " + file;
     s += " sha256 " + short_hash(p.sha256);
   }
+  for (const InputIdentity& in : inputs)
+    s += "; " + in.role + " " + fs::path(in.path).filename().string() + " sha256 " + short_hash(in.sha256);
   return s;
 }
 
@@ -50,6 +52,17 @@ std::string provenance_yaml(const RunIdentity& id) {
       out << YAML::Key << "path" << YAML::Value << p.path;
       out << YAML::Key << "sha256" << YAML::Value << p.sha256;
       out << YAML::Key << "interface_version" << YAML::Value << p.interface_version;
+      out << YAML::EndMap;
+    }
+    out << YAML::EndSeq;
+  }
+  if (!id.inputs.empty()) {
+    out << YAML::Key << "inputs" << YAML::Value << YAML::BeginSeq;
+    for (const InputIdentity& in : id.inputs) {
+      out << YAML::BeginMap;
+      out << YAML::Key << "role" << YAML::Value << in.role;
+      out << YAML::Key << "path" << YAML::Value << in.path;
+      out << YAML::Key << "sha256" << YAML::Value << in.sha256;
       out << YAML::EndMap;
     }
     out << YAML::EndSeq;
@@ -102,6 +115,16 @@ std::optional<RunIdentity> read_provenance(const std::string& run_dir) {
         id.plugins.push_back(std::move(pi));
       }
     }
+    const YAML::Node inputs = root["inputs"];
+    if (inputs && !inputs.IsSequence()) throw InputError(where(inputs, "inputs") + ": not a list");
+    if (inputs) {
+      for (std::size_t i = 0; i < inputs.size(); ++i) {
+        const YAML::Node n = inputs[i];
+        const std::string at = "inputs." + std::to_string(i) + ".";
+        if (!n.IsMap()) throw InputError(where(n, at.substr(0, at.size() - 1)) + ": not a mapping");
+        id.inputs.push_back({text_of(n, "role", at), text_of(n, "path", at), text_of(n, "sha256", at)});
+      }
+    }
     id.scenario_sha256 = text_of(root, "scenario_sha256", "");
     return id;
   } catch (const YAML::Exception& e) {
@@ -134,6 +157,21 @@ std::string code_difference(const std::optional<RunIdentity>& stored, const RunI
     bool kept = false;
     for (const PluginIdentity& p : now.plugins) kept |= q.role == p.role && q.name == p.name;
     if (!kept) return "made with plugin " + plugin_label(q) + ", which it does not use now";
+  }
+  for (const InputIdentity& in : now.inputs) {
+    const InputIdentity* was = nullptr;
+    for (const InputIdentity& q : stored->inputs)
+      if (q.role == in.role && q.path == in.path) was = &q;
+    if (!was) return "made without " + in.role + " " + in.path;
+    if (was->sha256 != in.sha256) {
+      return "made with another " + in.role + " " + in.path + " (sha256 " + short_hash(was->sha256) + ", now " +
+             short_hash(in.sha256) + ")";
+    }
+  }
+  for (const InputIdentity& q : stored->inputs) {
+    bool kept = false;
+    for (const InputIdentity& in : now.inputs) kept |= q.role == in.role && q.path == in.path;
+    if (!kept) return "made with " + q.role + " " + q.path + ", which it does not read now";
   }
   return "";
 }

@@ -13,6 +13,10 @@
 //       path: /abs/libball_ekf.so    # as loaded, made absolute
 //       sha256: <64 hex digits>      # of the library file, or of a Python plugin's module file
 //       interface_version: 3
+//   inputs:                          # only when the run read data files besides its scenario
+//     - role: network_trace          # network.model trace's file
+//       path: /abs/venue.csv
+//       sha256: <64 hex digits>
 //   scenario_sha256: <64 hex digits> # of the run's scenario.yaml
 //
 // The file names no time, host or commit: a run stays a pure function of its scenario and its code.
@@ -33,15 +37,25 @@ struct PluginIdentity {
   bool operator==(const PluginIdentity&) const = default;
 };
 
+// A data file a run read besides its scenario (a network trace): its content is part of what the
+// run is, so a changed file makes the run stale like a changed plugin.
+struct InputIdentity {
+  std::string role;  ///< "network_trace"
+  std::string path;  ///< absolute, as the scenario names it
+  std::string sha256;
+  bool operator==(const InputIdentity&) const = default;
+};
+
 struct RunIdentity {
   std::string version;
   std::string build_id;
   std::vector<PluginIdentity> plugins;
+  std::vector<InputIdentity> inputs;  ///< written only when there are any
   std::string scenario_sha256;
 
   // The code part, on one line without commas (a CSV cell): "wmsim 0.1.0 build 3fa2c1d9e0b1"
   // and, per plugin, "; plugin libx.so sha256 ab12cd34ef56" (for an opponent tracker "; opponent
-  // tracker NAME of plugin libx.so sha256 ...").
+  // tracker NAME of plugin libx.so sha256 ..."), and per input "; network_trace venue.csv sha256 ...".
   std::string code_label() const;
   bool operator==(const RunIdentity&) const = default;
 };

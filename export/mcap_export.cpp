@@ -50,7 +50,7 @@ constexpr std::string_view kOpponentTracksSchema =
     R"json({"title":"wmsim.OpponentTracks","description":"An observer's opponent tracks at one of its estimate times (the estimates.csv rows opponent:<id>); no tracks: it tracked no opponent then","type":"object","properties":{"timestamp":{"type":"object","properties":{"sec":{"type":"integer","minimum":0},"nsec":{"type":"integer","minimum":0,"maximum":999999999}},"required":["sec","nsec"]},"observer":{"type":"string"},"tracks":{"type":"array","description":"in id order","items":{"type":"object","properties":{"id":{"type":"integer","minimum":0,"description":"the track's id, stable while it lives; a new track gets a new one"},"x":{"type":"number","description":"m"},"y":{"type":"number","description":"m"},"vx":{"type":["number","null"],"description":"m/s; null when not reported"},"vy":{"type":["number","null"],"description":"m/s; null when not reported"},"cov_xx":{"type":["number","null"],"description":"position covariance, m^2; null when not reported"},"cov_xy":{"type":["number","null"],"description":"m^2"},"cov_yy":{"type":["number","null"],"description":"m^2"}},"required":["id","x","y","vx","vy","cov_xx","cov_xy","cov_yy"]}}},"required":["timestamp","observer","tracks"]})json";
 
 constexpr std::string_view kMessageSchema =
-    R"({"title":"wmsim.RadioMessage","description":"One row of messages.csv: a world-model message between teammates, at the time it was sent","type":"object","properties":{"sender":{"type":"string"},"receiver":{"type":"string"},"network_state":{"type":"string","enum":["good","bad"],"description":"the link's state when sent"},"delivered":{"type":"boolean"},"latency_s":{"type":["number","null"],"description":"s from sending to delivery; null when lost"},"delivered_t":{"type":["number","null"],"description":"simulated time of delivery, s; null when lost"}},"required":["sender","receiver","network_state","delivered","latency_s","delivered_t"]})";
+    R"({"title":"wmsim.RadioMessage","description":"One row of messages.csv: a world-model message between teammates, at the time it was sent","type":"object","properties":{"sender":{"type":"string"},"receiver":{"type":"string"},"network_state":{"type":"string","enum":["good","bad","trace","ns3"],"description":"the link's state when sent; trace: a measured trace replayed; ns3: ns-3's WiFi"},"delivered":{"type":"boolean"},"latency_s":{"type":["number","null"],"description":"s from sending to delivery; null when lost"},"delivered_t":{"type":["number","null"],"description":"simulated time of delivery, s; null when lost"}},"required":["sender","receiver","network_state","delivered","latency_s","delivered_t"]})";
 
 // Appends JSON text to a buffer that is kept from one message to the next.
 class Json {
@@ -682,7 +682,7 @@ class Exporter {
            const std::uint64_t t = to_ns(m.sent_t);
            buf_.clear();
            j_.raw("{\"sender\":").str(rec_.robots[m.sender]).raw(",\"receiver\":").str(rec_.robots[m.receiver]);
-           j_.raw(",\"network_state\":").raw(m.sent_in_bad_state ? "\"bad\"" : "\"good\"");
+           j_.raw(",\"network_state\":").str(replay::sent_state_name(m.state));
            j_.raw(",\"delivered\":").raw(m.delivered ? "true" : "false");
            const double nan = std::nan("");
            j_.raw(",\"latency_s\":").num(m.delivered ? m.latency_s : nan);

@@ -27,6 +27,14 @@ enum class NetworkCondition { good, medium, bad, custom };
 WMSIM_ENUM_NAMES(NetworkCondition, "good", "medium", "bad", "custom");
 enum class LinkSharing { shared, per_link };
 WMSIM_ENUM_NAMES(LinkSharing, "shared", "per_link");
+enum class NetworkModel { hidden_markov, trace, ns3 };
+WMSIM_ENUM_NAMES(NetworkModel, "hidden_markov", "trace", "ns3");
+enum class WifiMode { adhoc, access_point };
+WMSIM_ENUM_NAMES(WifiMode, "adhoc", "access_point");
+enum class Fading { none, rayleigh };
+WMSIM_ENUM_NAMES(Fading, "none", "rayleigh");
+enum class TraceUnit { s, ms };
+WMSIM_ENUM_NAMES(TraceUnit, "s", "ms");
 enum class EventKind { teleport, hide };
 WMSIM_ENUM_NAMES(EventKind, "teleport", "hide");
 
@@ -272,13 +280,78 @@ struct LinkStateParams {
   }
 };
 
+// A measured trace replayed as the network (network.model: trace; comms/trace.hpp, docs/network.md):
+// one row per measured message, its latency or its loss.
+struct TraceParams {
+  // The CSV file: a path relative to the scenario file's folder (to the working folder for --set),
+  // written made absolute.
+  std::string file;
+  TraceUnit unit = TraceUnit::s;  ///< of the file's latency and send_time columns
+
+  template <class S, class V>
+  static void fields(S& s, V& v) {
+    v("file", s.file, "CSV of measured messages: latency (empty or lost: lost), optional send_time and link");
+    v("unit", s.unit, "unit of the file's latency and send_time columns: s or ms");
+  }
+};
+
+// Stations that load the WiFi channel under network.model ns3: a crowded venue.
+struct BackgroundParams {
+  int stations = 0;       ///< how many; on a circle around the field, `distance` outside its walls' corners
+  double rate = 100.0;    ///< broadcasts per second of each, Poisson
+  int bytes = 1000;       ///< UDP payload of each broadcast
+  double distance = 2.0;  ///< m
+
+  template <class S, class V>
+  static void fields(S& s, V& v) {
+    v("stations", s.stations, "background stations loading the channel", Range{0.0, 500.0});
+    v("rate", s.rate, "broadcasts per second of each background station (Poisson)", Range::positive(1e5));
+    v("bytes", s.bytes, "UDP payload of each background broadcast, bytes", Range{8.0, 65000.0});
+    v("distance", s.distance, "how far outside the walls' corners the stations stand, m", Range::non_negative(1e4));
+  }
+};
+
+// The 802.11n WiFi of network.model ns3 (comms/ns3_network.hpp, docs/network.md).
+struct Ns3Params {
+  WifiMode mode = WifiMode::adhoc;
+  Vec2 access_point{0.0, -4.0};     ///< m, field frame: mode access_point (default: the thesis world's side wall)
+  double tx_power = 16.0206;        ///< dBm (ns-3's default)
+  double path_loss_exponent = 3.0;  ///< log-distance path loss
+  double reference_loss = 40.046;   ///< dB at 1 m: free space at 2.412 GHz, the channel the stations use
+  Fading fading = Fading::none;     ///< rayleigh: Nakagami m = 1 on top of the path loss
+  double antenna_height = 0.5;      ///< m, of every station
+  double jitter = 0.001;            ///< s: a message leaves within this long after its period tick
+  double timeout = 1.0;             ///< s: a message not delivered by then is lost
+  BackgroundParams background;
+
+  template <class S, class V>
+  static void fields(S& s, V& v) {
+    v("mode", s.mode, "adhoc: stations talk directly; access_point: through one access point");
+    v("access_point", s.access_point, "mode access_point: its position [x, y] in the field frame, m", Range{-1e4, 1e4});
+    v("tx_power", s.tx_power, "transmit power of every station, dBm", Range{-50.0, 50.0});
+    v("path_loss_exponent", s.path_loss_exponent, "log-distance path loss exponent", Range{1.0, 8.0});
+    v("reference_loss", s.reference_loss, "path loss at 1 m, dB", Range{0.0, 200.0});
+    v("fading", s.fading, "none, or rayleigh: Nakagami m = 1 fading on top of the path loss");
+    v("antenna_height", s.antenna_height, "height of every antenna, m", Range{0.0, 100.0});
+    v("jitter", s.jitter, "a message leaves within this long after its period tick, s", Range{0.0, 1.0});
+    v("timeout", s.timeout, "a message not delivered this long after it was sent is lost, s", Range{0.01, 100.0});
+    v("background", s.background, "stations loading the channel");
+  }
+};
+
 struct NetworkParams {
+  // hidden_markov: the thesis's two-state chain below; trace: replay the measured messages of
+  // `trace`; ns3: an 802.11n WiFi simulated by ns-3 (`ns3`). The chain's keys are unused by the
+  // other two.
+  NetworkModel model = NetworkModel::hidden_markov;
   NetworkCondition condition = NetworkCondition::good;  ///< stationary good fraction 0.8 / 0.5 / 0.2, or good_fraction
   double good_fraction = 0.8;                           ///< used when condition is custom
   double mean_bad_dwell = 1.0;                          ///< s: mean time in the bad state (thesis silent)
   LinkSharing links = LinkSharing::shared;  ///< shared: one state for all links; per_link: one per ordered pair
   LinkStateParams good;
   LinkStateParams bad{0.150, 0.300, 0.100, 0.65};
+  TraceParams trace;  ///< model trace only; written only then
+  Ns3Params ns3;      ///< model ns3 only; written only then
 
   // The stationary fraction of time in the good state that `condition` stands for.
   double stationary_good_fraction() const {
@@ -297,6 +370,8 @@ struct NetworkParams {
 
   template <class S, class V>
   static void fields(S& s, V& v) {
+    v("model", s.model,
+      "hidden_markov: the two-state chain (thesis); trace: measured messages (network.trace); ns3: WiFi in ns-3");
     v("condition", s.condition,
       "network condition: good 80 %, medium 50 %, bad 20 % of time in the good state, or custom (good_fraction)");
     v("good_fraction", s.good_fraction, "stationary fraction of time in the good state when condition is custom",
@@ -305,6 +380,8 @@ struct NetworkParams {
     v("links", s.links, "one hidden state shared by all links, or one per link");
     v("good", s.good, "the good state");
     v("bad", s.bad, "the bad state");
+    v("trace", s.trace, "model trace: the measured messages to replay");
+    v("ns3", s.ns3, "model ns3: the 802.11n WiFi simulated by ns-3");
   }
 };
 

@@ -629,9 +629,13 @@ void ScenePainter::draw_panel(double t) {
     label({x, y}, "no message sent yet", ts(15.0f), kMuted, TextAlign::left);
   } else {
     const MessageRow& last = *(later - 1);
-    const Rgba sc = last.sent_in_bad_state ? kLostColour : kGood;
+    const Rgba sc = last.state == SentState::bad ? kLostColour : last.state == SentState::good ? kGood : kMuted;
     out_.fill_circle({x + ts(6.0f), y - ts(5.0f)}, ts(6.0f), sc);
-    std::snprintf(buf, sizeof buf, "%s state", last.sent_in_bad_state ? "bad" : "good");
+    std::snprintf(buf, sizeof buf, "%s",
+                  last.state == SentState::bad     ? "bad state"
+                  : last.state == SentState::good  ? "good state"
+                  : last.state == SentState::trace ? "measured trace"
+                                                   : "ns-3 WiFi");
     label({x + ts(20.0f), y}, buf, ts(16.0f), sc, TextAlign::left);
     int flying = 0, lost = 0;
     for (auto it = std::lower_bound(m.begin(), later, t - std::max(rec_.max_latency_s, kLostWindowS),

@@ -86,11 +86,17 @@ struct OpponentReport {
   std::size_t end;
 };
 
+// The network's state when a message was sent (messages.csv network_state): trace when the run
+// replayed a measured trace, ns3 when ns-3 simulated the WiFi; neither has a hidden state.
+enum class SentState : unsigned char { good, bad, trace, ns3 };
+// Its name in messages.csv: good, bad, trace or ns3.
+const char* sent_state_name(SentState s);
+
 struct MessageRow {
   double sent_t;
   int sender;
   int receiver;
-  bool sent_in_bad_state;
+  SentState state;
   bool delivered;
   double latency_s;  ///< NaN when lost
 };

@@ -14,6 +14,7 @@
 #include <map>
 #include <sstream>
 #include <type_traits>
+#include <typeinfo>
 #include <utility>
 #include <vector>
 
@@ -384,18 +385,28 @@ std::string pretty(double x) {
 class Writer {
  public:
   std::string out;
-  std::vector<const void*> omit;  // sections left out of the text altogether
+  // Keys left out of the text altogether. A member is named by its address and its type: a
+  // struct's first member has the struct's address.
+  template <class T>
+  void leave_out(const T& member) {
+    omit_.emplace_back(static_cast<const void*>(&member), &typeid(T));
+  }
 
   template <class T>
   void write_struct(const T& obj, int indent) {
     auto v = [&](const char* key, auto& member, const char* doc, auto&&...) {
-      if (std::find(omit.begin(), omit.end(), static_cast<const void*>(&member)) == omit.end())
-        write_key(key, member, doc, indent);
+      const std::pair<const void*, const std::type_info*> id{static_cast<const void*>(&member),
+                                                             &typeid(std::remove_cvref_t<decltype(member)>)};
+      const bool left_out = std::any_of(omit_.begin(), omit_.end(),
+                                        [&](const auto& o) { return o.first == id.first && *o.second == *id.second; });
+      if (!left_out) write_key(key, member, doc, indent);
     };
     visit(obj, v);
   }
 
  private:
+  std::vector<std::pair<const void*, const std::type_info*>> omit_;
+
   void line(int indent, const std::string& key, const std::string& value, const char* doc) {
     std::string l(static_cast<std::size_t>(indent), ' ');
     l += key + ":";
@@ -589,6 +600,16 @@ Scenario load_scenario_text(const std::string& text, const std::string& source) 
                                                             std::to_string(m->second.column + 1);
     }
   }
+  // A trace file is found beside the scenario file that names it (else in the working folder)
+  // and written made absolute, so the run's scenario.yaml names it wherever it is read.
+  if (std::string& file = s.network.trace.file; !file.empty() && std::filesystem::path(file).is_relative()) {
+    std::error_code ec;
+    const std::filesystem::path src(source);
+    const bool beside = std::filesystem::is_regular_file(src, ec);
+    file = (beside ? std::filesystem::absolute(src, ec).parent_path() / file : std::filesystem::absolute(file, ec))
+               .lexically_normal()
+               .string();
+  }
   validate_impl(s, source, &marks);
   return s;
 }
@@ -622,6 +643,11 @@ void apply_override(Scenario& s, std::string_view assignment, std::string_view o
     throw InputError(source + ": the value is not valid YAML: " + e.msg);
   }
   Setter(parts, value, source).descend(s, 0, "");
+  // A trace file given here is found from the working folder.
+  if (std::string& file = s.network.trace.file; !file.empty() && std::filesystem::path(file).is_relative()) {
+    std::error_code ec;
+    file = std::filesystem::absolute(file, ec).lexically_normal().string();
+  }
   // A plugin parameter set here is reported as this option's.
   if (parts.size() >= 2 && parts[0] == "plugins") {
     for (const auto& [key, v] : s.plugins[parts[1]]) {
@@ -745,6 +771,9 @@ void validate_impl(const Scenario& s, const std::string& source, const Marks* ma
                                                                      "] is outside the walls (x = +-" + shortest(hx) +
                                                                      ", y = +-" + shortest(hy) + ")");
   }
+  if (s.network.model == NetworkModel::trace && s.network.trace.file.empty())
+    bad("network.trace.file",
+        "is empty; network.model trace replays the measured messages of a CSV file (docs/network.md)");
   for (const char* state : {"good", "bad"}) {
     const LinkStateParams& ls = std::string(state) == "good" ? s.network.good : s.network.bad;
     if (!ls.latency_mean_exceeds_min())
@@ -762,9 +791,13 @@ std::string scenario_to_yaml(const Scenario& s) {
   w.out = "# wmsim scenario (fully resolved: every key, with the defaults filled in)\n";
   // A scenario without opponents is written without the section: an empty team's parameters move
   // nothing, and the text stays the thesis world's.
-  if (s.opponents.team.empty()) w.omit.push_back(&s.opponents);
+  if (s.opponents.team.empty()) w.leave_out(s.opponents);
   // Likewise without plugins' parameters.
-  if (s.plugins.empty()) w.omit.push_back(&s.plugins);
+  if (s.plugins.empty()) w.leave_out(s.plugins);
+  // The thesis's network is written without the keys of the other models.
+  if (s.network.model == NetworkModel::hidden_markov) w.leave_out(s.network.model);
+  if (s.network.model != NetworkModel::trace) w.leave_out(s.network.trace);
+  if (s.network.model != NetworkModel::ns3) w.leave_out(s.network.ns3);
   w.write_struct(s, 0);
   return w.out;
 }

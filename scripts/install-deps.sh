@@ -19,6 +19,7 @@ packages=(
   pybind11-dev python3-dev python3-numpy python3-jsonschema
   clang-14 libclang-rt-14-dev clang-format
   slurm-wlm munge
+  libns3-dev
 )
 
 missing=()

@@ -22,12 +22,14 @@
 #include "base/errors.hpp"
 #include "base/files.hpp"
 #include "base/rng.hpp"
+#include "comms/network.hpp"
 #include "model/run_layout.hpp"
 #include "model/variants.hpp"
 #include "estimators/components.hpp"
 #include "estimators/world_model.hpp"
 #include "scenarios/shipped.hpp"
 #include "study/benchmark.hpp"
+#include "study/network_fit.hpp"
 #include "study/plot.hpp"
 #include "study/text.hpp"
 #include "study/report.hpp"
@@ -120,6 +122,12 @@ commands:
   validate [SCENARIO] [--variant V] [--network NET] [--seed N] [--duration S] [--set key.path=value]...
       [--max-memory SIZE] [--max-hours H] [--plugin PATH.so]...
       check a scenario with run's options applied; print it fully resolved, or say what is wrong
+  network fit TRACE [--states K] [--unit s|ms] [--interval S] [--link SENDER->RECEIVER] [--seed N]
+      [--out DIR]
+      the network's hidden-Markov model fitted to a measured trace (docs/network.md): K states
+      (default 2; 1, 2 and 3 compared by BIC), each a loss and a shifted-gamma latency, by
+      Baum-Welch; prints the scenario block run accepts and writes it with the goodness of fit to
+      DIR (default out/fit-TRACE): network.yaml, fit.yaml, cdf, qq, acf and loss-run CSVs, fit.png
   variants [--plugin PATH.so]...
       every variant name with its components and a one-line description
   components [--plugin PATH.so]...
@@ -213,6 +221,18 @@ Scenario resolve_scenario(const Args& a) {
   // The world model's components are the estimators' registry's to check (the message names the key).
   validate(s.estimators);
   check_plugin_params(s);
+  // A trace is read and matched to the team now, before anything is written.
+  if (s.network.model == NetworkModel::trace) {
+    std::vector<std::string> names;
+    for (const RobotSpec& r : s.robots.team) names.push_back(r.name);
+    try {
+      const Network check(s.network, names, s.seed);
+    } catch (const InputError& e) {
+      // A key the trace cannot serve is the scenario's to answer for.
+      if (std::string_view(e.what()).starts_with("network.")) throw InputError(source + ": " + e.what());
+      throw;
+    }
+  }
   return s;
 }
 
@@ -994,6 +1014,36 @@ int cmd_export(const std::vector<std::string>& words) {
 #endif
 }
 
+int cmd_network(const std::vector<std::string>& words) {
+  if (words.size() < 2 || words[1] != "fit")
+    throw InputError(std::string("network: expected a subcommand; allowed: fit (wmsim network fit TRACE)") +
+                     (words.size() >= 2 ? ", got '" + words[1] + "'" : std::string()));
+  const Args a = parse_args(words, 2, {"--states", "--unit", "--interval", "--link", "--seed", "--out"}, {});
+  if (a.positional.size() != 1) throw InputError("usage: wmsim network fit TRACE [--states K] [--out DIR] ...");
+  NetworkFitRequest q;
+  q.trace_path = a.positional[0];
+  if (auto v = single(a, "--states")) q.states = static_cast<int>(parse_count("--states", *v, 1, 4));
+  if (auto v = single(a, "--unit")) {
+    const auto unit = enum_from_name<TraceUnit>(*v);
+    if (!unit) throw InputError("--unit: '" + *v + "' is not allowed; allowed: s or ms");
+    q.unit = *unit;
+  }
+  if (auto v = single(a, "--interval")) {
+    q.interval_s = parse_real("--interval", *v);
+    if (!(*q.interval_s > 0.0)) throw InputError("--interval: " + *v + " is out of range; allowed: > 0 s");
+  }
+  if (auto v = single(a, "--link")) q.link = *v;
+  if (auto v = single(a, "--seed"))
+    q.seed = static_cast<std::uint64_t>(parse_count("--seed", *v, 0, std::numeric_limits<long long>::max()));
+  q.out_dir = single(a, "--out").value_or("out/fit-" + std::filesystem::path(q.trace_path).stem().string());
+  if (q.out_dir.empty()) throw InputError("--out: empty folder name");
+  // The trace is read (and refused) before its hash is taken.
+  const NetworkTrace check = read_network_trace(q.trace_path, q.unit);
+  q.trace_sha256 = sha256_file(q.trace_path);
+  std::cout << network_fit_text(fit_network_trace(q));
+  return 0;
+}
+
 int cmd_variants(const std::vector<std::string>& words) {
   const Args a = parse_args(words, 1, {"--plugin"}, {});
   if (!a.positional.empty()) throw InputError("usage: wmsim variants [--plugin PATH]...");
@@ -1078,7 +1128,10 @@ int cmd_run(const std::vector<std::string>& words) {
   std::signal(SIGTERM, on_run_signal);
   // Said before the run, and flushed: an interrupted run's output (a pipe, a file) still says
   // what it was.
-  std::cout << "wmsim run: variant " << s.estimators.variant << ", network " << enum_name(s.network.condition)
+  std::cout << "wmsim run: variant " << s.estimators.variant << ", network "
+            << (s.network.model == NetworkModel::trace
+                    ? "trace " + std::filesystem::path(s.network.trace.file).filename().string()
+                    : std::string(enum_name(s.network.condition)))
             << ", seed " << s.seed << ", " << s.duration << " s to simulate into " << config.out_dir
             << "/ (record level " << to_string(config.record) << ")" << std::endl;
   const RunResult r = run_scenario(s, config);
@@ -1126,11 +1179,12 @@ int run_cli(const std::vector<std::string>& args) {
     if (cmd == "export") return cmd_export(args);
     if (cmd == "plot") return cmd_plot(args);
     if (cmd == "variants") return cmd_variants(args);
+    if (cmd == "network") return cmd_network(args);
     if (cmd == "components") return cmd_components(args);
     throw InputError(
         "unknown command '" + cmd +
-        "'; allowed: run, sweep, benchmark, compare, report, plot, render, export, validate, variants, components, "
-        "help, --version");
+        "'; allowed: run, sweep, benchmark, compare, report, plot, render, export, validate, network, variants, "
+        "components, help, --version");
   } catch (const SweepInterrupted& e) {
     std::cerr << "wmsim: " << e.what() << "\n";
     return 128 + e.signal_number();

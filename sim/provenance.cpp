@@ -61,6 +61,17 @@ std::string sha256_file(const std::string& path) {
   return h.hex();
 }
 
+namespace {
+// A file's SHA-256 now, "" when it is gone or unreadable.
+std::string hash_now(const std::string& path) {
+  try {
+    return sha256_file(path);
+  } catch (const std::exception&) {
+    return "";
+  }
+}
+}  // namespace
+
 RunIdentity code_identity(const Scenario& scenario) {
   RunIdentity id;
   id.version = std::string(build_info().version);
@@ -72,6 +83,10 @@ RunIdentity code_identity(const Scenario& scenario) {
       q.name = u.name;
       id.plugins.push_back(std::move(q));
     }
+  }
+  if (scenario.network.model == NetworkModel::trace) {
+    // An unreadable trace hashes as nothing here: the run that reads it says what is wrong.
+    id.inputs.push_back({"network_trace", scenario.network.trace.file, hash_now(scenario.network.trace.file)});
   }
   return id;
 }
@@ -87,21 +102,24 @@ std::string stale_code(const std::optional<RunIdentity>& stored, std::map<std::s
   now.version = std::string(build_info().version);
   now.build_id = std::string(build_info().build_id);
   if (!stored) return code_difference(stored, now);
+  const auto cached = [&](const std::string& path) -> const std::string& {
+    auto it = hashes.find(path);
+    if (it == hashes.end()) it = hashes.emplace(path, hash_now(path)).first;
+    return it->second;
+  };
   for (const PluginIdentity& p : stored->plugins) {
-    auto it = hashes.find(p.path);
-    if (it == hashes.end()) {
-      std::string h;
-      try {
-        h = sha256_file(p.path);
-      } catch (const std::exception&) {
-        h.clear();  // gone or unreadable
-      }
-      it = hashes.emplace(p.path, h).first;
-    }
-    if (it->second.empty()) return "made with plugin " + p.path + " (" + p.name + "), which is gone";
+    const std::string& h = cached(p.path);
+    if (h.empty()) return "made with plugin " + p.path + " (" + p.name + "), which is gone";
     PluginIdentity q = p;
-    q.sha256 = it->second;
+    q.sha256 = h;
     now.plugins.push_back(std::move(q));
+  }
+  for (const InputIdentity& in : stored->inputs) {
+    const std::string& h = cached(in.path);
+    if (h.empty()) return "made with " + in.role + " " + in.path + ", which is gone";
+    InputIdentity q = in;
+    q.sha256 = h;
+    now.inputs.push_back(std::move(q));
   }
   return code_difference(stored, now);
 }

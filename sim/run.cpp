@@ -12,6 +12,7 @@
 #include "base/thread_team.hpp"
 #include "comms/delivery_queue.hpp"
 #include "comms/network.hpp"
+#include "comms/ns3_network.hpp"
 #include "base/csv.hpp"
 #include "base/errors.hpp"
 #include "base/files.hpp"
@@ -90,7 +91,13 @@ RunResult run_in_process(const Scenario& scenario, const RunConfig& config) {
   World world(scenario);
   const int n = world.robot_count();
   const int n_opp = world.opponent_count();
-  Network network(scenario.network, n, scenario.seed);
+  std::vector<std::string> robot_names;
+  for (const RobotSpec& r : scenario.robots.team) robot_names.push_back(r.name);
+  Network network(scenario.network, robot_names, scenario.seed);
+  // network.model ns3: the WiFi co-simulated, each message's fate known when ns-3 gets there.
+  std::unique_ptr<Ns3Network> wifi;
+  if (scenario.network.model == NetworkModel::ns3)
+    wifi = std::make_unique<Ns3Network>(scenario.network, scenario.field, n, scenario.seed);
   std::vector<RobotSensors> sensors;
   std::vector<std::unique_ptr<WorldModelInterface>> models;
   sensors.reserve(static_cast<std::size_t>(n));
@@ -174,6 +181,17 @@ RunResult run_in_process(const Scenario& scenario, const RunConfig& config) {
   // The messages due this period (their payloads stay in the queue until the period's updates
   // have read them).
   std::vector<DeliveryQueue<TeammateMessage>::Arrival> arrived;
+  // Under ns-3: the arrivals of a period, the positions it moves the stations to.
+  std::vector<Ns3Arrival> wifi_arrivals;
+  std::vector<Vec2> positions(static_cast<std::size_t>(n));
+  SettledMessage settled;
+  // Records every message settled by now_ns (all of them at the end), in the order sent.
+  auto record_settled = [&](TimeNs now_ns) {
+    while (wifi->pop_settled(now_ns, settled)) {
+      const ScopedPhase rp(run_phase::recording);
+      for (const Delivery& d : settled.deliveries) rec.message(settled.sent_ns, settled.sender, d);
+    }
+  };
   const bool record_particles = config.record >= RecordLevel::particles;
   const std::string ball_name = "ball";
   Hidden hidden;
@@ -244,6 +262,14 @@ RunResult run_in_process(const Scenario& scenario, const RunConfig& config) {
       const ScopedPhase phase(run_phase::messages);
       for (RobotPeriod& r : per_robot) r.inbox.clear();
       arrived.clear();
+      if (wifi) {
+        for (int i = 0; i < n; ++i) positions[static_cast<std::size_t>(i)] = robots[static_cast<std::size_t>(i)].pose.p;
+        wifi_arrivals.clear();
+        wifi->advance(t_ns, positions, wifi_arrivals);
+        // The payloads are copied out before record_settled lets their messages go.
+        for (const Ns3Arrival& a : wifi_arrivals) in_flight.push(a.arrival_ns, a.receiver, *a.payload);
+        record_settled(t_ns);
+      }
       DeliveryQueue<TeammateMessage>::Arrival a;
       while (in_flight.pop_due_shared(t_ns, a)) {
         per_robot[static_cast<std::size_t>(a.receiver)].inbox.push_back(static_cast<int>(arrived.size()));
@@ -279,6 +305,10 @@ RunResult run_in_process(const Scenario& scenario, const RunConfig& config) {
       r.broadcast.sender = i;
       r.broadcast.stamp = r.frame.t;
       const ScopedPhase phase(run_phase::messages);
+      if (wifi) {
+        wifi->send(r.broadcast, t_ns, wire_bytes(r.broadcast));
+        continue;
+      }
       network.send(i, t_ns, deliveries);
       {
         const ScopedPhase rp(run_phase::recording);
@@ -362,6 +392,11 @@ RunResult run_in_process(const Scenario& scenario, const RunConfig& config) {
       for (long long s = 0; s < steps_per_period; ++s) world.step();
     }
     result.physics_steps += steps_per_period;
+  }
+  // Under ns-3 the messages still in the air are settled (the world stands still meanwhile).
+  if (wifi) {
+    wifi->finish();
+    record_settled(kNeverNs);
   }
   rec.commit();
   // summary.csv comes last: its presence marks the run as finished.

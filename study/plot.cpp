@@ -1126,4 +1126,48 @@ void write_benchmark_cost_figure(const BenchmarkCostFigure& fig, const std::stri
   draw_with_gnuplot(tmp, gp.str(), png_path, options);
 }
 
+void write_network_fit_figure(const NetworkFitFigure& fig, const std::string& png_path, const PlotOptions& options) {
+  TempDir tmp;
+  auto write_columns = [&](const char* name, const std::vector<double>& x, const std::vector<double>& a,
+                           const std::vector<double>& b) {
+    std::ofstream out(tmp.path() / name);
+    for (std::size_t i = 0; i < a.size() && i < b.size(); ++i) {
+      if (!std::isfinite(a[i]) || !std::isfinite(b[i])) continue;
+      out << num(x.empty() ? static_cast<double>(i + 1) : x[i]) << ' ' << num(a[i]) << ' ' << num(b[i]) << '\n';
+    }
+    if (!out) throw std::runtime_error("cannot write the figure's data in " + tmp.path().string());
+    return single_quoted((tmp.path() / name).string());
+  };
+  const std::string cdf = write_columns("cdf.dat", fig.cdf_x, fig.cdf_trace, fig.cdf_model);
+  const std::string qq = write_columns("qq.dat", fig.qq_trace, fig.qq_trace, fig.qq_model);
+  const std::string acf = write_columns("acf.dat", {}, fig.acf_trace, fig.acf_model);
+  const std::string runs = write_columns("runs.dat", {}, fig.runs_trace, fig.runs_model);
+  std::ostringstream gp;
+  gp << "set terminal pngcairo size " << std::min(options.width_px, 1400) << "," << std::min(options.height_px, 950)
+     << " font \"DejaVu Sans,10\" noenhanced\n";
+  gp << "set output " << single_quoted(png_path + ".partial") << "\n";
+  gp << "set encoding utf8\nset grid lc rgb \"#dddddd\" lw 1\nset border 3 lc rgb \"#555555\"\nset tics nomirror\n";
+  gp << "set multiplot layout 2,2 title " << double_quoted(fig.title) << " font \",12\"\n";
+  gp << "set key bottom right\n";
+  const std::string trace_style = "lw 2 lc rgb \"#4C72B0\"", model_style = "lw 2 lc rgb \"#DD8452\" dt 2";
+  gp << "set title \"latency distribution\"\nset xlabel \"latency, s\"\nset ylabel \"CDF\"\n";
+  write_plot(gp, {cdf + " using 1:2 with steps " + trace_style + " title \"trace\"",
+                  cdf + " using 1:3 with lines " + model_style + " title \"fitted model\""});
+  gp << "set title \"QQ: latency quantiles 1-99 %\"\nset xlabel \"trace, s\"\nset ylabel \"fitted model, s\"\n"
+        "set key top left\n";
+  write_plot(gp, {qq + " using 2:3 with points pt 7 ps 0.6 lc rgb \"#4C72B0\" title \"quantiles\"",
+                  qq + " using 2:2 with lines lc rgb \"#555555\" dt 2 title \"x = y\""});
+  gp << "set title \"autocorrelation of latency\"\nset xlabel \"lag, messages\"\nset ylabel \"autocorrelation\"\n"
+        "set key top right\n";
+  write_plot(gp, {acf + " using 1:2 with linespoints pt 7 ps 0.5 " + trace_style + " title \"trace\"",
+                  acf + " using 1:3 with linespoints pt 6 ps 0.5 " + model_style + " title \"fitted model\""});
+  gp << "set title \"loss runs\"\nset xlabel \"run length, messages (the last: that many or more)\"\n"
+        "set ylabel \"share of loss runs\"\nset style fill solid 0.6 border -1\nset boxwidth 0.4\n"
+        "set xtics 1\n";
+  write_plot(gp, {runs + " using ($1-0.2):2 with boxes lc rgb \"#4C72B0\" title \"trace\"",
+                  runs + " using ($1+0.2):3 with boxes lc rgb \"#DD8452\" title \"fitted model\""});
+  gp << "unset multiplot\nset output\n";
+  draw_with_gnuplot(tmp, gp.str(), png_path, options);
+}
+
 }  // namespace wmsim

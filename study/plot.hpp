@@ -108,6 +108,19 @@ std::string plot_sensitivity(const std::string& dir, const SensitivityOptions& o
 // the target kind, is an InputError.
 std::string plot_over_time(const std::string& run_dir, TargetKind target, const PlotOptions& options = {});
 
+// The goodness of fit of `wmsim network fit` (study/network_fit.hpp), four panels: the latency CDF
+// of the trace against the fitted model's, their QQ plot, the autocorrelation of latency at lags
+// 1-50 of each, and the shares of loss runs by length (the last bin: that long or longer).
+struct NetworkFitFigure {
+  std::string title;
+  std::vector<double> cdf_x, cdf_trace, cdf_model;  ///< s and probabilities
+  std::vector<double> qq_trace, qq_model;           ///< s
+  std::vector<double> acf_trace, acf_model;         ///< lags 1, 2, ...
+  std::vector<double> runs_trace, runs_model;       ///< lengths 1, 2, ...
+};
+void write_network_fit_figure(const NetworkFitFigure& fig, const std::string& png_path,
+                              const PlotOptions& options = {});
+
 // One bar of the consistency figure: the share of a variant's samples of one NEES target inside
 // the 95 % ellipse, on one network.
 struct ConsistencyBar {

@@ -44,6 +44,8 @@ FRAGMENTS = {
     # A plugin's entry is run by sim/Benchmark (the test plugins); this one's library is built by
     # sim/ExamplePlugin.
     "wmsim benchmark --plugin build/libball_ekf.so --variants EKF --out DIR": "sim/Benchmark runs a plugin entry",
+    "wmsim network fit": "a verb in a sentence; network fit runs below on venue.csv",
+    "wmsim run DIR/network.yaml": "runs below as out/fit-venue/network.yaml",
 }
 
 failures = []
@@ -108,6 +110,16 @@ os.symlink(wmsim, os.path.join(work, "build", "sim", "wmsim"))
 os.symlink(os.path.join(build, "python"), os.path.join(work, "build", "python"))
 env_path = os.path.join(work, "build", "sim")
 os.environ["PATH"] = env_path + os.pathsep + os.environ["PATH"]
+
+# The venue's measured trace the README replays and fits: milliseconds, one per line, as
+# ping-like tools write them, slow and lossy stretches among fast ones.
+with open(os.path.join(work, "venue.csv"), "w", encoding="utf-8") as f:
+    for i in range(1200):
+        slow = (i // 150) % 3 == 2
+        if (i * 7919) % 100 < (40 if slow else 3):
+            f.write("lost\n")
+        else:
+            f.write(f"{(120 if slow else 15) + (i * 104729) % 37 * (4 if slow else 0.5):.1f}\n")
 
 # What the placeholders stand for.
 run(f"wmsim sweep --variants P,T --networks good --seeds 2 --duration 2 --record errors --out placeholder-dir", work)

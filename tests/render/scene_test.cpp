@@ -200,7 +200,7 @@ Recording inbox_recording() {
   rec.has_messages = true;
   auto msg = [&](double sent, int from, int to, double latency) {
     const bool delivered = !std::isnan(latency);
-    rec.messages.push_back({sent, from, to, false, delivered, latency});
+    rec.messages.push_back({sent, from, to, replay::SentState::good, delivered, latency});
     if (delivered) rec.max_latency_s = std::max(rec.max_latency_s, latency);
   };
   const double lost = NAN;
@@ -269,7 +269,7 @@ TEST(SceneInbox, MatchesTheDefinitionOnARandomTraffic) {
     const int from = static_cast<int>(g() % 4), to = (from + 1 + static_cast<int>(g() % 3)) % 4;
     const bool delivered = unit() > 0.2;
     const double latency = delivered ? 0.8 * unit() * unit() : NAN;
-    rec.messages.push_back({0.01 * k, from, to, false, delivered, latency});
+    rec.messages.push_back({0.01 * k, from, to, replay::SentState::good, delivered, latency});
     if (delivered) rec.max_latency_s = std::max(rec.max_latency_s, latency);
   }
   index_messages(rec);

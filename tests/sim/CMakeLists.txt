@@ -52,3 +52,14 @@ wmsim_test(sim_benchmark_test benchmark_test.cpp LIBS wmsim_model)
 add_dependencies(sim_benchmark_test wmsim wmsim_test_plugins)
 target_compile_definitions(sim_benchmark_test PRIVATE WMSIM_EXE="$<TARGET_FILE:wmsim>"
   TEST_PLUGIN="$<TARGET_FILE:wmsim_test_plugins>")
+# network.model trace end to end: every variant under a trace, refusals, provenance of the trace.
+wmsim_test(sim_network_trace_test network_trace_test.cpp LIBS wmsim_model)
+add_dependencies(sim_network_trace_test wmsim)
+target_compile_definitions(sim_network_trace_test PRIVATE WMSIM_EXE="$<TARGET_FILE:wmsim>")
+# network.model ns3 end to end: only where ns-3 was found (scripts/build-minimal.sh checks the
+# build without it says what is missing).
+if(WMSIM_NS3)
+  wmsim_test(sim_network_ns3_test network_ns3_test.cpp LIBS wmsim_model)
+  add_dependencies(sim_network_ns3_test wmsim)
+  target_compile_definitions(sim_network_ns3_test PRIVATE WMSIM_EXE="$<TARGET_FILE:wmsim>")
+endif()

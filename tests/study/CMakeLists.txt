@@ -8,3 +8,4 @@ wmsim_test(study_consistency_over_runs_test consistency_over_runs_test.cpp LIBS 
 wmsim_test(study_design_test design_test.cpp LIBS wmsim_study)
 wmsim_test(study_worlds_test worlds_test.cpp LIBS wmsim_study PNG::PNG)
 wmsim_test(study_benchmark_test benchmark_test.cpp LIBS wmsim_study wmsim_scenarios)
+wmsim_test(study_network_fit_test network_fit_test.cpp LIBS wmsim_study PNG::PNG)
