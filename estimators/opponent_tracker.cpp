@@ -51,11 +51,24 @@ bool GnnOpponentTracker::certain(const Eigen::Matrix2d& P) const {
 void GnnOpponentTracker::predicted_at(const Track& k, TimeNs t, Vec2& p, Eigen::Matrix2d& P) const {
   const BallKf::State& s = k.filter.kf;
   const double dt = to_seconds(t - s.t);  // negative: retrodicted
-  const BallKf::Matrix4 F = BallKf::transition(dt);
-  const BallKf::Vector4 x = F * s.x;
-  const BallKf::Matrix4 C = F * s.P * F.transpose() + BallKf::process_noise(p_.process_noise, std::abs(dt));
-  p = {x(0), x(2)};
-  P << C(0, 0), C(0, 2), C(2, 0), C(2, 2);
+  // The position block of F x and of F P F' + Q (BallKf::transition and BallKf::process_noise),
+  // term by term in the order of the whole products: the same doubles for a quarter of the work.
+  // F's rows 0 and 2 are (1, dt, 0, 0) and (0, 0, 1, dt); the zero terms stay, as in the
+  // products, so a signed zero comes out as it would.
+  const BallKf::Vector4& x = s.x;
+  const BallKf::Matrix4& C = s.P;
+  p = {x(0) + dt * x(1) + 0.0 * x(2) + 0.0 * x(3), 0.0 * x(0) + 0.0 * x(1) + x(2) + dt * x(3)};
+  double a0[4], a2[4];  // rows 0 and 2 of F P
+  for (int j = 0; j < 4; ++j) {
+    a0[j] = C(0, j) + dt * C(1, j) + 0.0 * C(2, j) + 0.0 * C(3, j);
+    a2[j] = 0.0 * C(0, j) + 0.0 * C(1, j) + C(2, j) + dt * C(3, j);
+  }
+  const auto row_times_ft = [dt](const double* a, int col) {  // (F P F')(row, col) for col 0 or 2
+    return col == 0 ? a[0] + a[1] * dt + a[2] * 0.0 + a[3] * 0.0 : a[0] * 0.0 + a[1] * 0.0 + a[2] + a[3] * dt;
+  };
+  const double d = std::abs(dt);
+  const double qpp = p_.process_noise * d * d * d / 3.0;  // Q(0, 0) = Q(2, 2); Q(0, 2) = Q(2, 0) = 0
+  P << row_times_ft(a0, 0) + qpp, row_times_ft(a0, 2) + 0.0, row_times_ft(a2, 0) + 0.0, row_times_ft(a2, 2) + qpp;
 }
 
 bool GnnOpponentTracker::in_view(const Pose2& observer, Vec2 p, std::size_t skip) const {

@@ -92,8 +92,9 @@ void Evaluator::score_ball(TimeNs t, RobotId observer, Vec2 p_est, Vec2 v_est, V
 void Evaluator::score_opponents(TimeNs t, RobotId observer, std::span<const Vec2> tracks, std::span<const Vec2> truth) {
   name_of(observer);  // validates the id
   for (const Vec2& p : tracks) check(t, observer, "opponents", Quantity::gospa, norm(p));
-  const GospaParts g = gospa_.gospa(tracks, truth);
-  const double ospa = gospa_.ospa(tracks, truth);
+  const GospaScorer::Scores scores = gospa_.score(tracks, truth);
+  const GospaParts& g = scores.gospa;
+  const double ospa = scores.ospa;
   const std::pair<Quantity, double> values[] = {
       {Quantity::gospa, g.gospa},
       {Quantity::gospa_localization, g.localization},

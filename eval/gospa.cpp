@@ -46,8 +46,9 @@ GospaScorer::Matching GospaScorer::match(std::span<const Vec2> estimates, std::s
   row_to_col_.resize(estimates.size());
   for (int i = 0; i < rows; ++i) {
     for (int j = 0; j < cols; ++j) {
-      cost_[static_cast<std::size_t>(i) * cols + j] =
-          std::pow(std::min(norm(estimates[i] - truth[j]), cutoff_), order_);
+      const double d = std::min(norm(estimates[i] - truth[j]), cutoff_);
+      // p = 2 (the default) squares: the same double as pow(d, 2), which rounds d * d correctly.
+      cost_[static_cast<std::size_t>(i) * cols + j] = order_ == 2.0 ? d * d : std::pow(d, order_);
     }
   }
   solver_->solve(cost_.data(), rows, cols, row_to_col_.data());
@@ -66,8 +67,24 @@ GospaScorer::Matching GospaScorer::match(std::span<const Vec2> estimates, std::s
 }
 
 GospaParts GospaScorer::gospa(std::span<const Vec2> estimates, std::span<const Vec2> truth) {
+  return parts_of(match(estimates, truth), estimates.size(), truth.size());
+}
+
+double GospaScorer::ospa(std::span<const Vec2> estimates, std::span<const Vec2> truth) {
+  if (estimates.empty() && truth.empty()) return 0.0;
+  return ospa_of(match(estimates, truth), estimates.size(), truth.size());
+}
+
+GospaScorer::Scores GospaScorer::score(std::span<const Vec2> estimates, std::span<const Vec2> truth) {
   const Matching m = match(estimates, truth);
-  const int nx = static_cast<int>(estimates.size()), ny = static_cast<int>(truth.size());
+  Scores s;
+  s.gospa = parts_of(m, estimates.size(), truth.size());
+  s.ospa = estimates.empty() && truth.empty() ? 0.0 : ospa_of(m, estimates.size(), truth.size());
+  return s;
+}
+
+GospaParts GospaScorer::parts_of(const Matching& m, std::size_t n_estimates, std::size_t n_truth) const {
+  const int nx = static_cast<int>(n_estimates), ny = static_cast<int>(n_truth);
   const double inv_p = 1.0 / order_;
   GospaParts r;
   r.assigned = m.assigned;
@@ -88,10 +105,8 @@ GospaParts GospaScorer::gospa(std::span<const Vec2> estimates, std::span<const V
   return r;
 }
 
-double GospaScorer::ospa(std::span<const Vec2> estimates, std::span<const Vec2> truth) {
-  const std::size_t n = std::max(estimates.size(), truth.size()), m = std::min(estimates.size(), truth.size());
-  if (n == 0) return 0.0;
-  const Matching mt = match(estimates, truth);
+double GospaScorer::ospa_of(const Matching& mt, std::size_t n_estimates, std::size_t n_truth) const {
+  const std::size_t n = std::max(n_estimates, n_truth), m = std::min(n_estimates, n_truth);
   const double sum =
       mt.localization_sum + cutoff_p_ * static_cast<double>(static_cast<std::size_t>(mt.far_pairs) + (n - m));
   return std::pow(sum / static_cast<double>(n), 1.0 / order_);

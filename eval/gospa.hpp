@@ -65,6 +65,13 @@ class GospaScorer {
   // std::invalid_argument when a point is not finite.
   GospaParts gospa(std::span<const Vec2> estimates, std::span<const Vec2> truth);
   double ospa(std::span<const Vec2> estimates, std::span<const Vec2> truth);
+  // Both of one pair of sets, from one optimal assignment: what gospa() and ospa() return, for
+  // half their work.
+  struct Scores {
+    GospaParts gospa;
+    double ospa = 0;
+  };
+  Scores score(std::span<const Vec2> estimates, std::span<const Vec2> truth);
 
   double cutoff() const { return cutoff_; }
   double order() const { return order_; }
@@ -79,6 +86,8 @@ class GospaScorer {
     double localization_sum = 0;
   };
   Matching match(std::span<const Vec2> estimates, std::span<const Vec2> truth);
+  GospaParts parts_of(const Matching& m, std::size_t n_estimates, std::size_t n_truth) const;
+  double ospa_of(const Matching& m, std::size_t n_estimates, std::size_t n_truth) const;
 
   double cutoff_, order_, alpha_;
   double cutoff_p_;  ///< c^p

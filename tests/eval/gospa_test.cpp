@@ -262,6 +262,45 @@ TEST(Gospa, AgreesWithBruteForce) {
   }
 }
 
+// Bit for bit what the two calls give, NaN included (assigned_error when nothing is assigned;
+// missed and false_tracks unless alpha = 2).
+void expect_same_bits(double a, double b) {
+  if (std::isnan(a)) {
+    EXPECT_TRUE(std::isnan(b));
+  } else {
+    EXPECT_EQ(a, b);
+  }
+}
+
+TEST(Gospa, ScoreIsGospaAndOspaFromOneAssignment) {
+  Rng rng(17, "gospa/score");
+  for (const double alpha : {2.0, 1.0}) {
+    for (const double p : {1.0, 2.0, 3.0}) {
+      GospaScorer one(kC, p, alpha), apart(kC, p, alpha);
+      for (int trial = 0; trial < 300; ++trial) {
+        // Empty sets on either side or both come up often with sizes 0-5.
+        const Points x = random_set(rng, 5), y = random_set(rng, 5);
+        const GospaScorer::Scores s = one.score(x, y);
+        const GospaParts g = apart.gospa(x, y);
+        expect_same_bits(s.gospa.gospa, g.gospa);
+        expect_same_bits(s.gospa.localization, g.localization);
+        expect_same_bits(s.gospa.assigned_error, g.assigned_error);
+        expect_same_bits(s.gospa.missed, g.missed);
+        expect_same_bits(s.gospa.false_tracks, g.false_tracks);
+        EXPECT_EQ(s.gospa.assigned, g.assigned);
+        EXPECT_EQ(s.gospa.missed_targets, g.missed_targets);
+        EXPECT_EQ(s.gospa.false_estimates, g.false_estimates);
+        EXPECT_EQ(s.gospa.cardinality_error, g.cardinality_error);
+        EXPECT_EQ(s.ospa, apart.ospa(x, y));
+      }
+      const GospaScorer::Scores none = one.score({}, {});
+      EXPECT_EQ(none.gospa.gospa, 0.0);
+      EXPECT_EQ(none.ospa, 0.0);
+      EXPECT_EQ(one.score(Points{{0.5, 0.5}}, {}).ospa, kC);
+    }
+  }
+}
+
 TEST(Ospa, HandComputedCases) {
   EXPECT_EQ(ospa({}, {}, kC, kP), 0.0);
   EXPECT_NEAR(ospa(Points{{1.0, 2.0}}, {}, kC, kP), kC, kTol);
