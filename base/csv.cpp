@@ -1,11 +1,17 @@
 #include "base/csv.hpp"
 
+#include <sys/mman.h>
+
+#include <algorithm>
 #include <charconv>
+#include <cstdlib>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
+#include <memory>
+#include <utility>
 #include <fstream>
 #include <limits>
-#include <sstream>
 #include <stdexcept>
 
 #include "base/assert.hpp"
@@ -23,6 +29,62 @@ void append_number(std::string& out, double x) {
   std::string_view s(tmp, static_cast<std::size_t>(r.ptr - tmp));
   if (s == "-0.000000") s = "0.000000";
   out += s;
+}
+
+char* shortest_chars(char* first, char* last, double x) {
+  // x is the double nearest a decimal m / 10^6 (the check is exact: below 2^31 both m and 10^6 are
+  // exact doubles and the quotient is rounded once, and doubles there are less than 1e-6 apart,
+  // so m is the only one). Every other decimal with at most 6 decimals is at least 1e-6 from
+  // m / 10^6, and one with more decimals has more digits; a double's rounding interval there is
+  // narrower than 2.4e-7, so the shortest text that reads back as x has the digits of m without
+  // its trailing zeros: d, k of them, times 10^p.
+  const double a = std::fabs(x);
+  if (!(a >= 1e-6 && a < 2147483648.0)) return std::to_chars(first, last, x).ptr;
+  auto m = static_cast<std::uint64_t>(std::llround(a * 1e6));
+  if (static_cast<double>(m) / 1e6 != a) return std::to_chars(first, last, x).ptr;
+  int p = -6;
+  while (m % 10 == 0) {
+    m /= 10;
+    ++p;
+  }
+  char d[16];
+  int k = 0;
+  for (std::uint64_t v = m; v > 0; v /= 10) d[k++] = static_cast<char>('0' + v % 10);
+  std::reverse(d, d + k);
+  const int e = k - 1 + p;  // the scientific exponent, -6 to 9
+  // std::to_chars's choice: fixed unless scientific (d.ddde+XX, two exponent digits here) is
+  // shorter.
+  const int scientific = k + (k > 1 ? 1 : 0) + 4;
+  const int fixed = p >= 0 ? k + p : (e >= 0 ? k + 1 : 1 - e + k);
+  char* out = first;
+  if (x < 0) *out++ = '-';
+  if (fixed <= scientific) {
+    if (p >= 0) {
+      out = std::copy(d, d + k, out);
+      out = std::fill_n(out, p, '0');
+    } else if (e >= 0) {
+      out = std::copy(d, d + e + 1, out);
+      *out++ = '.';
+      out = std::copy(d + e + 1, d + k, out);
+    } else {
+      *out++ = '0';
+      *out++ = '.';
+      out = std::fill_n(out, -e - 1, '0');
+      out = std::copy(d, d + k, out);
+    }
+  } else {
+    *out++ = d[0];
+    if (k > 1) {
+      *out++ = '.';
+      out = std::copy(d + 1, d + k, out);
+    }
+    *out++ = 'e';
+    *out++ = e < 0 ? '-' : '+';
+    const int ae = e < 0 ? -e : e;
+    *out++ = static_cast<char>('0' + ae / 10);
+    *out++ = static_cast<char>('0' + ae % 10);
+  }
+  return out;
 }
 
 std::string format_number(double x) {
@@ -113,56 +175,151 @@ void CsvWriter::commit() {
   committed_ = true;
 }
 
+namespace {
+
+// An array of trivial values, not initialized, for the large ones a recording is read into (its
+// text, where its rows and cells start): above 4 MiB it is aligned to 2 MiB and asks the kernel for
+// transparent huge pages, so that touching it takes one page fault a 2 MiB page instead of one
+// each 4 KiB (advice only: nothing changes where the kernel does not give them).
+template <class T>
+class LargeArray {
+ public:
+  LargeArray() = default;
+  explicit LargeArray(std::size_t n) : size_(n) {
+    constexpr std::size_t kHuge = std::size_t{2} << 20;
+    std::size_t bytes = std::max<std::size_t>(n, 1) * sizeof(T);
+    void* p = nullptr;
+    if (bytes >= 2 * kHuge) {
+      bytes = (bytes + kHuge - 1) / kHuge * kHuge;
+      p = std::aligned_alloc(kHuge, bytes);
+      if (p) ::madvise(p, bytes, MADV_HUGEPAGE);
+    } else {
+      p = std::malloc(bytes);
+    }
+    if (!p) throw std::bad_alloc();
+    data_.reset(static_cast<T*>(p));
+  }
+  T* data() const { return data_.get(); }
+  std::size_t size() const { return size_; }
+
+ private:
+  struct Free {
+    void operator()(T* p) const { std::free(p); }
+  };
+  std::unique_ptr<T, Free> data_;
+  std::size_t size_ = 0;
+};
+
+}  // namespace
+
+// The table's text and where its rows and cells start, shared by copies of the table.
+struct CsvTable::Storage {
+  LargeArray<char> text;
+  std::size_t text_size = 0;
+  LargeArray<std::uint64_t> row_start;   // offset of each row's line in text
+  LargeArray<std::uint32_t> cell_start;  // columns + 1 a row: each cell's offset in its line, then
+                                         // the line's length + 1
+};
+
 CsvTable CsvTable::read(const std::string& path, const std::vector<std::string>& required_columns) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open the file (missing or unreadable)");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return parse(ss.str(), path, required_columns);
+  // Read straight into the table's text (a recording can be hundreds of MB): sized by the file
+  // and grown if it reads on (a file that grows, or one that is not regular).
+  auto st = std::make_shared<Storage>();
+  std::size_t capacity = std::size_t{1} << 16;
+  if (const auto size = in.seekg(0, std::ios::end).tellg(); size > 0) capacity = static_cast<std::size_t>(size) + 1;
+  in.clear();
+  in.seekg(0, std::ios::beg);
+  st->text = LargeArray<char>(capacity);
+  for (;;) {
+    in.read(st->text.data() + st->text_size, static_cast<std::streamsize>(st->text.size() - st->text_size));
+    st->text_size += static_cast<std::size_t>(in.gcount());
+    if (!in) break;
+    LargeArray<char> more(2 * st->text.size());
+    std::memcpy(more.data(), st->text.data(), st->text_size);
+    st->text = std::move(more);
+  }
+  if (in.bad()) throw InputError(path + ": cannot read the file");
+  return from_storage(std::move(st), path, required_columns);
 }
 
 CsvTable CsvTable::parse(std::string text, const std::string& source,
                          const std::vector<std::string>& required_columns) {
-  CsvTable t;
-  const std::string& path = source;
-  t.path_ = source;
-  t.data_ = std::move(text);
-  if (t.data_.find('\0') != std::string::npos) throw InputError(path + ": not a CSV file (binary data)");
+  auto st = std::make_shared<Storage>();
+  st->text = LargeArray<char>(text.size());
+  st->text_size = text.size();
+  std::memcpy(st->text.data(), text.data(), text.size());
+  return from_storage(std::move(st), source, required_columns);
+}
 
-  std::string_view all(t.data_);
-  std::size_t pos = 0, line = 0;
-  bool header_done = false;
-  while (pos < all.size()) {
-    std::size_t eol = all.find('\n', pos);
-    if (eol == std::string_view::npos) {
-      // A last line without its newline is a truncated write.
-      throw InputError(path + ":" + std::to_string(line + 1) + ": truncated file (last line has no end)");
-    }
-    std::string_view ln = all.substr(pos, eol - pos);
+CsvTable CsvTable::from_storage(std::shared_ptr<Storage> st, const std::string& path,
+                                const std::vector<std::string>& required_columns) {
+  CsvTable t;
+  t.path_ = path;
+  const std::string_view all(st->text.data(), st->text_size);
+  if (all.find('\0') != std::string_view::npos) throw InputError(path + ": not a CSV file (binary data)");
+  // A last line without its newline is a truncated write.
+  const auto truncated = [&](std::size_t line) {
+    return InputError(path + ":" + std::to_string(line) + ": truncated file (last line has no end)");
+  };
+  const auto line_at = [&](std::size_t pos) {
+    const std::size_t eol = all.find('\n', pos);
+    std::string_view ln = all.substr(pos, eol == std::string_view::npos ? std::string_view::npos : eol - pos);
     if (!ln.empty() && ln.back() == '\r') ln.remove_suffix(1);
-    ++line;
-    pos = eol + 1;
-    std::vector<std::string_view> cells;
-    std::size_t a = 0;
-    for (;;) {
-      std::size_t c = ln.find(',', a);
-      cells.push_back(ln.substr(a, c == std::string_view::npos ? std::string_view::npos : c - a));
+    return std::pair{ln, eol};
+  };
+  if (all.empty()) throw InputError(path + ": empty file (no header row)");
+  const auto [head, head_end] = line_at(0);
+  if (head_end == std::string_view::npos) throw truncated(1);
+  for (std::size_t a = 0;;) {
+    const std::size_t c = head.find(',', a);
+    t.header_.emplace_back(head.substr(a, c == std::string_view::npos ? std::string_view::npos : c - a));
+    if (c == std::string_view::npos) break;
+    a = c + 1;
+  }
+  const std::size_t columns = t.header_.size(), stride = columns + 1;
+  // One line a row. A well-formed row takes at least `columns` separators, so the rows before a
+  // malformed one never need more cells than the rest of the text has characters, whatever the
+  // header claims: the cells are allocated once, and never beyond that.
+  std::size_t pos = head_end + 1;
+  const auto rows =
+      static_cast<std::size_t>(std::count(all.begin() + static_cast<std::ptrdiff_t>(pos), all.end(), '\n'));
+  const std::size_t cells = std::min(rows * stride, all.size() - pos + rows);
+  st->row_start = LargeArray<std::uint64_t>(rows);
+  st->cell_start = LargeArray<std::uint32_t>(cells);
+  std::uint32_t* cell = st->cell_start.data();
+  for (std::size_t r = 0; pos < all.size(); ++r) {
+    const auto [ln, eol] = line_at(pos);
+    const std::size_t line = r + 2;
+    if (eol == std::string_view::npos) throw truncated(line);
+    if (ln.size() >= std::numeric_limits<std::uint32_t>::max()) {
+      throw InputError(path + ":" + std::to_string(line) + ": line longer than 4 GiB");
+    }
+    const bool room = (r + 1) * stride <= cells;
+    std::uint32_t* row = cell + r * stride;
+    std::size_t count = 0;
+    for (std::size_t a = 0;;) {
+      const std::size_t c = ln.find(',', a);
+      if (room && count < columns) row[count] = static_cast<std::uint32_t>(a);
+      ++count;
       if (c == std::string_view::npos) break;
       a = c + 1;
     }
-    if (!header_done) {
-      for (auto c : cells) t.header_.emplace_back(c);
-      header_done = true;
-      continue;
+    if (count != columns) {
+      throw InputError(path + ":" + std::to_string(line) + ": row has " + std::to_string(count) +
+                       " cells, the header has " + std::to_string(columns));
     }
-    if (cells.size() != t.header_.size()) {
-      throw InputError(path + ":" + std::to_string(line) + ": row has " + std::to_string(cells.size()) +
-                       " cells, the header has " + std::to_string(t.header_.size()));
-    }
-    t.rows_.push_back(std::move(cells));
-    t.line_of_row_.push_back(line);
+    if (!room) throw std::logic_error("csv: a well-formed row beyond the cells allocated");
+    row[columns] = static_cast<std::uint32_t>(ln.size() + 1);
+    st->row_start.data()[r] = pos;
+    pos = eol + 1;
   }
-  if (!header_done) throw InputError(path + ": empty file (no header row)");
+  t.rows_ = rows;
+  t.text_ = st->text.data();
+  t.row_start_ = st->row_start.data();
+  t.cell_start_ = st->cell_start.data();
+  t.storage_ = std::move(st);
   for (const auto& c : required_columns) t.column(c);
   return t;
 }
@@ -179,17 +336,55 @@ bool CsvTable::has_column(std::string_view name) const {
   return false;
 }
 
+namespace {
+
+// The value of s when it is a plain decimal, an optional '-', digits and optionally a '.' and
+// digits, of at most 15 digits in all (what the recordings write): then the digits as an integer
+// and the power of ten below them are both exact doubles, and their quotient is rounded once, to
+// the double nearest the decimal, which is what std::from_chars gives. False for anything else,
+// which from_chars reads or refuses.
+bool plain_decimal(std::string_view s, double* x) {
+  static constexpr double kPow10[] = {1e0, 1e1, 1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
+                                      1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15};
+  std::size_t i = 0;
+  const bool negative = !s.empty() && s[0] == '-';
+  if (negative) ++i;
+  std::uint64_t digits = 0;
+  int count = 0, decimals = 0;
+  const auto digit_run = [&](int* run) {
+    const std::size_t start = i;
+    for (; i < s.size() && s[i] >= '0' && s[i] <= '9'; ++i) {
+      digits = digits * 10 + static_cast<std::uint64_t>(s[i] - '0');  // wraps past 19 digits: refused below
+      ++count;
+      if (run) ++*run;
+    }
+    return i > start;
+  };
+  if (!digit_run(nullptr)) return false;
+  if (i < s.size() && s[i] == '.') {
+    ++i;
+    if (!digit_run(&decimals)) return false;
+  }
+  if (i != s.size() || count > 15) return false;
+  const double v = static_cast<double>(digits) / kPow10[decimals];
+  *x = negative ? -v : v;
+  return true;
+}
+
+}  // namespace
+
 double CsvTable::number(std::size_t row, std::size_t col, bool allow_empty) const {
-  std::string_view s = rows_[row][col];
+  std::string_view s = text(row, col);
   if (s.empty()) {
     if (allow_empty) return std::numeric_limits<double>::quiet_NaN();
   } else {
     double x = 0;
+    if (plain_decimal(s, &x)) return x;
     auto r = std::from_chars(s.data(), s.data() + s.size(), x);
     if (r.ec == std::errc() && r.ptr == s.data() + s.size()) return x;
   }
-  throw InputError(path_ + ":" + std::to_string(line_of_row_[row]) + ": column '" + header_[col] + "': '" +
-                   std::string(s) + "' is not a number");
+  throw InputError(path_ + ":" + std::to_string(row + 2) + ": column '" + header_[col] + "': '" + std::string(s) +
+                   "' is not a number");
 }
 
 }  // namespace wmsim

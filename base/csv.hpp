@@ -3,7 +3,9 @@
 // notation with 6 decimals; written under a temporary name and renamed when complete, so a file
 // that exists under its real name is whole.
 
+#include <cstdint>
 #include <cstdio>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -50,6 +52,11 @@ class CsvWriter {
 std::string format_number(double x);
 // Appends it to out.
 void append_number(std::string& out, double x);
+// What std::to_chars(first, last, x) writes (the shortest text that reads back as x, fixed or
+// scientific, whichever is shorter), found without its general search when x is a number as the
+// recordings write them read back (a decimal of at most 6 decimals, below 2^31 in magnitude).
+// `last - first` must be at least 32. Returns the end of the text.
+char* shortest_chars(char* first, char* last, double x);
 
 // A whole CSV file in memory. Reading checks the header and that every row has as many cells;
 // problems are InputErrors naming the file, line and column.
@@ -59,22 +66,31 @@ class CsvTable {
   // The same from text in memory; `source` names it in messages.
   static CsvTable parse(std::string text, const std::string& source, const std::vector<std::string>& required_columns);
 
-  std::size_t rows() const { return rows_.size(); }
+  std::size_t rows() const { return rows_; }
   // Column index of a header name; throws InputError if absent.
   std::size_t column(std::string_view name) const;
   bool has_column(std::string_view name) const;
-  std::string_view text(std::size_t row, std::size_t col) const { return rows_[row][col]; }
+  std::string_view text(std::size_t row, std::size_t col) const {
+    const std::uint32_t* c = cell_start_ + row * (header_.size() + 1) + col;
+    return {text_ + row_start_[row] + c[0], static_cast<std::size_t>(c[1] - c[0] - 1)};
+  }
   // The cell as a number; an empty cell gives NaN only when allow_empty, else an InputError.
   double number(std::size_t row, std::size_t col, bool allow_empty = false) const;
   const std::string& path() const { return path_; }
   const std::vector<std::string>& header() const { return header_; }
 
  private:
+  struct Storage;
+  static CsvTable from_storage(std::shared_ptr<Storage> storage, const std::string& path,
+                               const std::vector<std::string>& required_columns);
   std::string path_;
-  std::string data_;
   std::vector<std::string> header_;
-  std::vector<std::vector<std::string_view>> rows_;
-  std::vector<std::size_t> line_of_row_;
+  // The text and where the cells start (kept by every copy); row r is line r + 2 of the file.
+  std::shared_ptr<const Storage> storage_;
+  const char* text_ = nullptr;
+  const std::uint64_t* row_start_ = nullptr;
+  const std::uint32_t* cell_start_ = nullptr;
+  std::size_t rows_ = 0;
 };
 
 }  // namespace wmsim

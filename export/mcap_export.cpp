@@ -52,6 +52,38 @@ constexpr std::string_view kOpponentTracksSchema =
 constexpr std::string_view kMessageSchema =
     R"({"title":"wmsim.RadioMessage","description":"One row of messages.csv: a world-model message between teammates, at the time it was sent","type":"object","properties":{"sender":{"type":"string"},"receiver":{"type":"string"},"network_state":{"type":"string","enum":["good","bad","trace","ns3"],"description":"the link's state when sent; trace: a measured trace replayed; ns3: ns-3's WiFi"},"delivered":{"type":"boolean"},"latency_s":{"type":["number","null"],"description":"s from sending to delivery; null when lost"},"delivered_t":{"type":["number","null"],"description":"simulated time of delivery, s; null when lost"}},"required":["sender","receiver","network_state","delivered","latency_s","delivered_t"]})";
 
+// The text std::to_chars gives a double, shortest (digits 0) or to a number of significant digits,
+// remembered: a scene repeats its heights, sizes and colours in every message. Direct-mapped by
+// the value's bits, one table per format; a value that collides replaces the one there.
+class NumberMemo {
+ public:
+  // The text of x, valid until the next call.
+  std::string_view text(double x, int digits) {
+    std::uint64_t bits;
+    std::memcpy(&bits, &x, sizeof bits);
+    Entry& e = (digits == 0 ? shortest_ : nine_)[(bits * 0x9E3779B97F4A7C15ull) >> (64 - kLog2Size)];
+    if (!e.used || e.bits != bits) {
+      const char* end = digits == 0
+                            ? shortest_chars(e.text, e.text + sizeof e.text, x)
+                            : std::to_chars(e.text, e.text + sizeof e.text, x, std::chars_format::general, digits).ptr;
+      e.size = static_cast<std::uint8_t>(end - e.text);
+      e.bits = bits;
+      e.used = true;
+    }
+    return {e.text, e.size};
+  }
+
+ private:
+  static constexpr int kLog2Size = 10;
+  struct Entry {
+    std::uint64_t bits = 0;
+    bool used = false;
+    std::uint8_t size = 0;
+    char text[32];
+  };
+  std::array<Entry, std::size_t{1} << kLog2Size> shortest_, nine_;
+};
+
 // Appends JSON text to a buffer that is kept from one message to the next.
 class Json {
  public:
@@ -62,11 +94,11 @@ class Json {
     return *this;
   }
   // Shortest text that reads back as the same double; null for NaN and infinities.
-  Json& num(double x) { return std::isfinite(x) ? chars(x) : raw("null"); }
+  Json& num(double x) { return std::isfinite(x) ? raw(memo().text(x, 0)) : raw("null"); }
   // A float's own shortest text (particles are recorded as floats).
   Json& num(float x) { return std::isfinite(x) ? chars(x) : raw("null"); }
   // A computed value (a quaternion, an ellipse) to 9 significant digits: the files stay small.
-  Json& num9(double x) { return std::isfinite(x) ? chars(x, std::chars_format::general, 9) : raw("null"); }
+  Json& num9(double x) { return std::isfinite(x) ? raw(memo().text(x, 9)) : raw("null"); }
   Json& integer(std::uint64_t x) { return chars(x); }
   Json& str(std::string_view v) {
     s.push_back('"');
@@ -107,6 +139,11 @@ class Json {
   }
 
  private:
+  // One per thread: a Json lives for one primitive, the memo for the export.
+  static NumberMemo& memo() {
+    thread_local NumberMemo m;
+    return m;
+  }
   // std::to_chars of x (with the format arguments given), appended.
   template <class T, class... Format>
   Json& chars(T x, Format... format) {

@@ -5,9 +5,17 @@
 
 #include "base/assert.hpp"
 
+#include <charconv>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "base/rng.hpp"
 
 #include "base/errors.hpp"
 #include "tests/support/files.hpp"
@@ -123,6 +131,135 @@ TEST(Csv, ReaderRejectsMissingTruncatedRaggedAndMissingColumn) {
   const std::string empty = (d / "empty.csv").string();
   { std::ofstream o(empty); }
   EXPECT_THROW(CsvTable::read(empty, {}), InputError);
+}
+
+// Every number reads as std::from_chars reads it, to the bit: the recordings' own fixed decimals,
+// and the forms around them (signs, no decimals, 15 to 17 digits, exponents, halfway cases,
+// leading zeros, nan and inf); what from_chars refuses is refused.
+TEST(Csv, NumbersReadExactlyAsFromChars) {
+  std::vector<std::string> cells = {"0",
+                                    "-0",
+                                    "0.000000",
+                                    "-0.000000",
+                                    "1.",
+                                    ".5",
+                                    "-.5",
+                                    "+1",
+                                    "1e5",
+                                    "1.5E-3",
+                                    "nan",
+                                    "inf",
+                                    "-inf",
+                                    "0.1",
+                                    "0.3",
+                                    "123456789012345",
+                                    "1234567890123456",
+                                    "0.000000000000001",
+                                    "9007199254740993",
+                                    "2.2250738585072014e-308",
+                                    "00012.500",
+                                    "1-2",
+                                    "--1",
+                                    "1..2",
+                                    " 1",
+                                    "0x10",
+                                    "999999999999999",
+                                    "-999999999.999999",
+                                    "0.1000000000000000055511151231257827"};
+  Rng rng(29, "csv/numbers");
+  for (int i = 0; i < 20000; ++i) {
+    // The recordings' form (fixed, 6 decimals) of values of every scale, and random digit strings.
+    cells.push_back(format_number(rng.uniform(-1.0, 1.0) * std::pow(10.0, rng.uniform(-7.0, 12.0))));
+    std::string d = rng.uniform(0.0, 1.0) < 0.5 ? "-" : "";
+    const int whole = static_cast<int>(rng.below(12)) + 1, frac = static_cast<int>(rng.below(12));
+    for (int k = 0; k < whole; ++k) d.push_back(static_cast<char>('0' + rng.below(10)));
+    if (frac > 0) d.push_back('.');
+    for (int k = 0; k < frac; ++k) d.push_back(static_cast<char>('0' + rng.below(10)));
+    cells.push_back(d);
+  }
+  std::string text = "x\n";
+  for (const std::string& c : cells) text += c + "\n";
+  const CsvTable t = CsvTable::parse(text, "numbers.csv", {"x"});
+  ASSERT_EQ(t.rows(), cells.size());
+  for (std::size_t r = 0; r < cells.size(); ++r) {
+    const std::string& c = cells[r];
+    double expected = 0;
+    const auto res = std::from_chars(c.data(), c.data() + c.size(), expected);
+    if (res.ec != std::errc() || res.ptr != c.data() + c.size()) {
+      EXPECT_THROW(t.number(r, 0), InputError) << c;
+      continue;
+    }
+    double got = 0;
+    ASSERT_NO_THROW(got = t.number(r, 0)) << c;
+    std::uint64_t a, b;
+    std::memcpy(&a, &expected, sizeof a);
+    std::memcpy(&b, &got, sizeof b);
+    EXPECT_EQ(a, b) << c;
+  }
+}
+
+// shortest_chars writes what std::to_chars writes, byte for byte: for the recordings' numbers
+// read back (every magnitude from 1e-6 to 2^31, with trailing zeros, both signs, at the choice
+// between fixed and scientific) and for any other double.
+TEST(Csv, ShortestCharsIsToChars) {
+  Rng rng(31, "csv/shortest");
+  std::vector<double> xs = {0.0,
+                            -0.0,
+                            1e-6,
+                            -1e-6,
+                            1e-5,
+                            1e-4,
+                            1e-3,
+                            0.00012,
+                            0.000012,
+                            100000.0,
+                            1e9,
+                            2147483647.0,
+                            2147483648.0,
+                            123456.0,
+                            1200000.0,
+                            0.1,
+                            0.5,
+                            1.0,
+                            9.999999,
+                            1e-7,
+                            5e-324,
+                            1e300,
+                            std::numeric_limits<double>::infinity(),
+                            std::numeric_limits<double>::quiet_NaN()};
+  for (int i = 0; i < 400000; ++i) {
+    const double scale = std::pow(10.0, static_cast<double>(rng.below(16)));  // 1 to 1e15 millionths
+    const double m = std::floor(rng.uniform(0.0, 1.0) * scale) * std::pow(10.0, static_cast<double>(rng.below(4)));
+    const double v = (rng.uniform(0.0, 1.0) < 0.5 ? -1.0 : 1.0) * m;
+    xs.push_back(v / 1e6);  // a recording's number
+    xs.push_back(CsvTable::parse("x\n" + format_number(v / 1e6) + "\n", "n", {}).number(0, 0));
+    xs.push_back(rng.uniform(-1.0, 1.0) * std::pow(2.0, rng.uniform(-30.0, 40.0)));  // any double
+  }
+  for (const double x : xs) {
+    char a[32], b[32];
+    const char* ea = std::to_chars(a, a + sizeof a, x).ptr;
+    const char* eb = shortest_chars(b, b + sizeof b, x);
+    ASSERT_EQ(std::string_view(a, static_cast<std::size_t>(ea - a)),
+              std::string_view(b, static_cast<std::size_t>(eb - b)))
+        << x;
+  }
+}
+
+// A file larger than the reader's blocks reads whole, every row where it was written.
+TEST(Csv, ALargeFileReadsWhole) {
+  const std::string p = (temp_dir("large") / "large.csv").string();
+  constexpr int kRows = 150000;  // about 2.6 MB: more than two blocks
+  {
+    std::ofstream o(p);
+    o << "row,x\n";
+    for (int i = 0; i < kRows; ++i) o << i << "," << format_number(i * 0.001) << "\n";
+  }
+  const CsvTable t = CsvTable::read(p, {"row", "x"});
+  ASSERT_EQ(t.rows(), static_cast<std::size_t>(kRows));
+  for (int i : {0, 1, 65535, 65536, kRows - 1}) {
+    EXPECT_EQ(t.number(static_cast<std::size_t>(i), 0), i);
+    EXPECT_EQ(t.text(static_cast<std::size_t>(i), 1), format_number(i * 0.001));
+  }
 }
 
 }  // namespace
