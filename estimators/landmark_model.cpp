@@ -2,7 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
+#include <memory>
+#include <mutex>
+#include <vector>
 
 #include "estimators/particles.hpp"
 
@@ -24,11 +28,52 @@ double max_dist_sq(double x0, double x1, double y0, double y1, Vec2 l) {
   return dx * dx + dy * dy;
 }
 
+// The values of a sensor model's parameters, in their fields() order.
+std::vector<double> parameter_values(const SensorModelParams& p) {
+  std::vector<double> v;
+  auto add = [&](const char*, const double& x, auto&&...) { v.push_back(x); };
+  SensorModelParams::fields(p, add);
+  return v;
+}
+
+bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
 }  // namespace
+
+std::shared_ptr<const LandmarkModel> shared_landmark_model(const SensorModel& sensor_model,
+                                                           const std::vector<Vec2>& landmarks_in_field,
+                                                           Vec2 half_extent_walls) {
+  static std::mutex mutex;
+  static std::vector<std::weak_ptr<const LandmarkModel>> built;
+  const std::vector<double> params = parameter_values(sensor_model.params());
+  const auto same = [&](const LandmarkModel& m) {
+    const std::vector<double> q = parameter_values(m.sensor_model().params());
+    if (!std::equal(params.begin(), params.end(), q.begin(), q.end(), same_bits)) return false;
+    if (!same_bits(m.half_extent_walls().x, half_extent_walls.x) ||
+        !same_bits(m.half_extent_walls().y, half_extent_walls.y) || m.landmarks().size() != landmarks_in_field.size()) {
+      return false;
+    }
+    for (std::size_t i = 0; i < landmarks_in_field.size(); ++i) {
+      if (!same_bits(m.landmarks()[i].x, landmarks_in_field[i].x) ||
+          !same_bits(m.landmarks()[i].y, landmarks_in_field[i].y)) {
+        return false;
+      }
+    }
+    return true;
+  };
+  const std::lock_guard<std::mutex> lock(mutex);
+  std::erase_if(built, [](const std::weak_ptr<const LandmarkModel>& w) { return w.expired(); });
+  for (const auto& w : built) {
+    if (auto m = w.lock(); m && same(*m)) return m;
+  }
+  auto m = std::make_shared<const LandmarkModel>(sensor_model, landmarks_in_field, half_extent_walls);
+  built.push_back(m);
+  return m;
+}
 
 LandmarkModel::LandmarkModel(const SensorModel& sensor_model, std::vector<Vec2> landmarks_in_field,
                              Vec2 half_extent_walls, double cell_size)
-    : sensor_model_(sensor_model), landmarks_(std::move(landmarks_in_field)) {
+    : sensor_model_(sensor_model), landmarks_(std::move(landmarks_in_field)), half_extent_walls_(half_extent_walls) {
   for (const Vec2& l : landmarks_) {
     lx_.push_back(l.x);
     ly_.push_back(l.y);

@@ -16,6 +16,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <vector>
 
 #include "base/geometry.hpp"
@@ -38,6 +39,7 @@ class LandmarkModel {
   std::size_t landmark_count() const { return landmarks_.size(); }
   const std::vector<Vec2>& landmarks() const { return landmarks_; }  ///< in the field
   const SensorModel& sensor_model() const { return sensor_model_; }
+  Vec2 half_extent_walls() const { return half_extent_walls_; }
 
   // One observation of a frame, with its variances at its observed distance.
   struct Observation {
@@ -58,6 +60,7 @@ class LandmarkModel {
  private:
   SensorModel sensor_model_;
   std::vector<Vec2> landmarks_;
+  Vec2 half_extent_walls_;
   std::vector<double> lx_, ly_;
   // Grid: cell (i, k) at x0 + i h, y0 + k h; candidates of cell c are
   // candidates_[cell_start_[c] .. cell_start_[c + 1]).
@@ -66,6 +69,13 @@ class LandmarkModel {
   std::vector<std::uint32_t> cell_start_;
   std::vector<std::uint32_t> candidates_;
 };
+
+// The map of these inputs, one for every world model that asks while any holds it: the robots of
+// a run share their field, so it is built once a run (with 11 robots it was a tenth of a 10 s
+// run's work). Safe to call from several threads.
+std::shared_ptr<const LandmarkModel> shared_landmark_model(const SensorModel& sensor_model,
+                                                           const std::vector<Vec2>& landmarks_in_field,
+                                                           Vec2 half_extent_walls);
 
 // One frame's observations against the map, and the scratch of weighing particles with them:
 // owned by one filter, allocation-free once sized.

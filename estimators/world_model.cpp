@@ -267,12 +267,12 @@ struct WorldModel::Impl {
         setup(s),
         comp(resolve_components(p)),
         sensor_model(p.sensor_model),
-        landmarks(sensor_model, s.landmarks, s.field_half_extent_walls),
+        landmarks(shared_landmark_model(sensor_model, s.landmarks, s.field_half_extent_walls)),
         loc_rng(s.seed, stream_name(s.self, "localization")),
         ball_rng(s.seed, stream_name(s.self, "ball")),
         mates_rng(s.seed, stream_name(s.self, "teammates")),
         opponents_rng(s.seed, stream_name(s.self, "opponents")) {
-    const ComponentContext context = ComponentContext::of(params, setup, sensor_model, landmarks, comp.ball_walls);
+    const ComponentContext context = ComponentContext::of(params, setup, sensor_model, *landmarks, comp.ball_walls);
     ball_walls = context.walls();
     localizer = find_component(localizers(), comp.localization)->make(context, loc_rng);
     ball = find_component(ball_trackers(), comp.ball)->make(context, ball_rng);
@@ -322,7 +322,7 @@ struct WorldModel::Impl {
   BallWalls ball_walls;  ///< as the ball tracker has them, for the report-time prediction
   std::vector<Vec2> occluders;
   SensorModel sensor_model;
-  LandmarkModel landmarks;
+  std::shared_ptr<const LandmarkModel> landmarks;  ///< the run's map, shared by its robots
   Rng loc_rng, ball_rng, mates_rng, opponents_rng;
   std::unique_ptr<Localizer> localizer;
   std::unique_ptr<BallTracker> ball;

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <vector>
 
 #include "model/params.hpp"
@@ -135,6 +136,33 @@ TEST(LandmarkModel, WithoutAnisotropyBoundItTriesEveryLandmark) {
   EXPECT_FALSE(lm.has_grid());
   f.observe(lm, {{1.0, 0.0}});
   EXPECT_EQ(f.log_likelihood(-3.5, 2.0, 1.0, 0.0), f.log_likelihood_exhaustive(-3.5, 2.0, 1.0, 0.0));
+}
+
+// World models that ask for the map of the same field and sensor model get one map; any other
+// input gets its own; a map no one holds any more is let go.
+TEST(LandmarkModel, OneMapIsSharedForTheSameInputs) {
+  const SensorModel sm(SensorModelParams{});
+  const std::vector<Vec2> map = VisionParams{}.landmarks;
+  auto a = shared_landmark_model(sm, map, {5.5, 4.0});
+  auto b = shared_landmark_model(SensorModel(SensorModelParams{}), map, {5.5, 4.0});
+  EXPECT_EQ(a.get(), b.get());
+  EXPECT_EQ(a->landmarks(), map);
+  SensorModelParams wider;
+  wider.vision_range = 5.0;
+  EXPECT_NE(shared_landmark_model(SensorModel(wider), map, {5.5, 4.0}).get(), a.get());
+  EXPECT_NE(shared_landmark_model(sm, map, {6.5, 4.0}).get(), a.get());
+  std::vector<Vec2> moved = map;
+  moved[3].x += 1e-12;
+  EXPECT_NE(shared_landmark_model(sm, moved, {5.5, 4.0}).get(), a.get());
+  // The shared map is the one built directly: the same candidates in every cell.
+  const LandmarkModel direct(sm, map, {5.5, 4.0});
+  EXPECT_EQ(a->mean_candidates(), direct.mean_candidates());
+  const std::weak_ptr<const LandmarkModel> held = a;
+  a.reset();
+  EXPECT_FALSE(held.expired());  // b still holds it
+  b.reset();
+  EXPECT_TRUE(held.expired());
+  EXPECT_EQ(shared_landmark_model(sm, map, {5.5, 4.0})->landmarks(), map);
 }
 
 }  // namespace
