@@ -1,7 +1,12 @@
-// libFuzzer harness: the recording reader must refuse any input with an InputError, never crash.
+// libFuzzer harness: the recording reader must refuse any input with an InputError, never crash,
+// and read every number as std::from_chars does.
+#include <charconv>
 #include <cstddef>
+#include <cstdlib>
+#include <cstring>
 #include <cstdint>
 #include <string>
+#include <string_view>
 
 #include "base/csv.hpp"
 #include "base/errors.hpp"
@@ -13,9 +18,16 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const std::size_t col = t.column("t");
     for (std::size_t r = 0; r < t.rows(); ++r) {
       for (std::size_t c = 0; c < t.header().size(); ++c) (void)t.text(r, c);
+      // A number reads as std::from_chars reads it, to the bit, and is refused when it refuses.
+      const std::string_view cell = t.text(r, col);
+      double expected = 0;
+      const auto parsed = std::from_chars(cell.data(), cell.data() + cell.size(), expected);
+      const bool valid = parsed.ec == std::errc() && parsed.ptr == cell.data() + cell.size();
       try {
-        (void)t.number(r, col, true);
+        const double got = t.number(r, col, true);
+        if (!cell.empty() && (!valid || std::memcmp(&got, &expected, sizeof got) != 0)) std::abort();
       } catch (const wmsim::InputError&) {
+        if (valid) std::abort();
       }
     }
   } catch (const wmsim::InputError&) {
