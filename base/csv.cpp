@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <filesystem>
 #include <memory>
 #include <utility>
 #include <fstream>
@@ -224,13 +225,17 @@ struct CsvTable::Storage {
 CsvTable CsvTable::read(const std::string& path, const std::vector<std::string>& required_columns) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open the file (missing or unreadable)");
-  // Read straight into the table's text (a recording can be hundreds of MB): sized by the file
-  // and grown if it reads on (a file that grows, or one that is not regular).
+  // Read straight into the table's text (a recording can be hundreds of MB): sized by a regular
+  // file's size and grown if it reads on (a file that grows; a pipe, which has no size and no
+  // seeking, starts small).
   auto st = std::make_shared<Storage>();
   std::size_t capacity = std::size_t{1} << 16;
-  if (const auto size = in.seekg(0, std::ios::end).tellg(); size > 0) capacity = static_cast<std::size_t>(size) + 1;
-  in.clear();
-  in.seekg(0, std::ios::beg);
+  std::error_code ec;
+  if (std::filesystem::is_regular_file(path, ec)) {
+    if (const std::uintmax_t size = std::filesystem::file_size(path, ec); !ec) {
+      capacity = std::max<std::size_t>(capacity, static_cast<std::size_t>(size) + 1);
+    }
+  }
   st->text = LargeArray<char>(capacity);
   for (;;) {
     in.read(st->text.data() + st->text_size, static_cast<std::streamsize>(st->text.size() - st->text_size));
@@ -285,7 +290,8 @@ CsvTable CsvTable::from_storage(std::shared_ptr<Storage> st, const std::string& 
   std::size_t pos = head_end + 1;
   const auto rows =
       static_cast<std::size_t>(std::count(all.begin() + static_cast<std::ptrdiff_t>(pos), all.end(), '\n'));
-  const std::size_t cells = std::min(rows * stride, all.size() - pos + rows);
+  const std::size_t by_text = all.size() - pos + rows;
+  const std::size_t cells = rows > by_text / stride ? by_text : rows * stride;  // (and no overflow)
   st->row_start = LargeArray<std::uint64_t>(rows);
   st->cell_start = LargeArray<std::uint32_t>(cells);
   std::uint32_t* cell = st->cell_start.data();

@@ -13,6 +13,7 @@
 #include <fstream>
 #include <limits>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "base/rng.hpp"
@@ -245,10 +246,34 @@ TEST(Csv, ShortestCharsIsToChars) {
   }
 }
 
-// A file larger than the reader's blocks reads whole, every row where it was written.
+// A pipe (no size, no seeking) reads whole, as a file does, however much more it holds than the
+// reader first makes room for; a folder is refused as bad input.
+TEST(Csv, APipeReadsWholeAndAFolderIsRefused) {
+  int fds[2];
+  ASSERT_EQ(::pipe(fds), 0);
+  constexpr int kRows = 40000;  // about 0.5 MB: more than a pipe holds, and than the first room
+  std::string text = "row,x\n";
+  for (int i = 0; i < kRows; ++i) text += std::to_string(i) + "," + format_number(i * 0.5) + "\n";
+  std::thread writer([&] {
+    for (std::size_t at = 0; at < text.size();) {
+      const ssize_t n = ::write(fds[1], text.data() + at, text.size() - at);
+      if (n <= 0) break;
+      at += static_cast<std::size_t>(n);
+    }
+    ::close(fds[1]);
+  });
+  const CsvTable t = CsvTable::read("/proc/self/fd/" + std::to_string(fds[0]), {"row", "x"});
+  writer.join();
+  ::close(fds[0]);
+  ASSERT_EQ(t.rows(), static_cast<std::size_t>(kRows));
+  EXPECT_EQ(t.number(kRows - 1, 1), (kRows - 1) * 0.5);
+  EXPECT_THROW(CsvTable::read(temp_dir("folder").string(), {}), InputError);
+}
+
+// A file of megabytes reads whole, every row where it was written.
 TEST(Csv, ALargeFileReadsWhole) {
   const std::string p = (temp_dir("large") / "large.csv").string();
-  constexpr int kRows = 150000;  // about 2.6 MB: more than two blocks
+  constexpr int kRows = 150000;  // about 2.6 MB
   {
     std::ofstream o(p);
     o << "row,x\n";
