@@ -1,12 +1,21 @@
 # The application layer: the only place that wires every component together.
 
 # The build's identity (sim/build_info.hpp), written at every build: the build id hashes the
-# sources of every layer a run executes, so a run made by other code is told apart (provenance).
+# sources of every layer a run executes, and the versions of the libraries that compute a run's
+# numbers (the physics, the linear algebra, the WiFi), so a run made by other code is told apart
+# (provenance).
+if(WMSIM_NS3)
+  set(_ns3 "ns-3 ${ns3_VERSION}")
+else()
+  set(_ns3 "ns-3 off")
+endif()
+set(WMSIM_RESULT_LIBRARIES "Box2D ${box2d_VERSION}, Eigen ${Eigen3_VERSION}, ${_ns3}")
 set(WMSIM_BUILD_INFO_CPP ${CMAKE_CURRENT_BINARY_DIR}/build_info.cpp)
 add_custom_target(wmsim_build_info_gen
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUTPUT=${WMSIM_BUILD_INFO_CPP}
           -DVERSION=${PROJECT_VERSION} -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
           "-DCOMPILER=${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"
+          "-DLIBRARIES=${WMSIM_RESULT_LIBRARIES}"
           "-DHASHED_DIRS=base;model;scenarios;physics;sensors;comms;estimators;wmsim"
           "-DHASHED_FILES=CMakeLists.txt;eval/CMakeLists.txt;eval/evaluator.cpp;eval/evaluator.hpp;eval/metrics.cpp;eval/metrics.hpp;eval/gospa.cpp;eval/gospa.hpp;eval/consistency.cpp;eval/consistency.hpp;eval/samples.cpp;eval/samples.hpp;eval/sketch.cpp;eval/sketch.hpp;eval/binary_io.hpp;eval/statistics.cpp;eval/statistics.hpp;sim/CMakeLists.txt;sim/run.cpp;sim/run.hpp;sim/recorder.cpp;sim/recorder.hpp;sim/memory.cpp;sim/memory.hpp;sim/plugins.cpp;sim/plugins.hpp;sim/python_plugins.cpp;sim/python_plugins.hpp;sim/supervisor.cpp;sim/supervisor.hpp"
           -P ${PROJECT_SOURCE_DIR}/cmake/build_info.cmake

@@ -13,6 +13,7 @@ struct BuildInfo {
       git_commit;  ///< short commit of the checkout it was built from ("-dirty" when modified); empty outside git
   std::string_view build_type;  ///< CMAKE_BUILD_TYPE
   std::string_view compiler;    ///< compiler id and version (part of the build id)
+  std::string_view libraries;   ///< versions of Box2D, Eigen and ns-3 ("off" when not built in; part of the build id)
   int hashed_files = 0;         ///< how many files the build id covers
 };
 

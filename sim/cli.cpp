@@ -1166,6 +1166,7 @@ int run_cli(const std::vector<std::string>& args) {
                 << "\n"
                 << "build type " << (b.build_type.empty() ? std::string_view("none") : b.build_type) << ", compiler "
                 << b.compiler << "\n"
+                << "libraries " << b.libraries << "\n"
                 << "plugin interface version " << kWorldModelInterfaceVersion << "\n";
       return 0;
     }

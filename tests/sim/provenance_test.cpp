@@ -65,6 +65,9 @@ TEST(Provenance, VersionNamesTheVersionBuildIdCommitAndBuildType) {
   EXPECT_FALSE(build_id().empty()) << r.out;
   EXPECT_NE(r.out.find("\ncommit "), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("\nbuild type "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\nlibraries Box2D 2.4"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(", Eigen 3.4"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(", ns-3 "), std::string::npos) << r.out;
   const auto help = wmsim("help");
   ASSERT_EQ(help.status, 0);
   EXPECT_EQ(help.out.rfind(std::string("wmsim ") + WMSIM_VERSION + " (build " + build_id().substr(0, 12), 0), 0u)
