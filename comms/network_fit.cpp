@@ -24,9 +24,11 @@ constexpr double kMaxShape = 1e4;
 // the support its shift must stay below).
 constexpr double kMinWeight = 1e-6;
 
-double log_gamma_pdf(double y, double shape, double scale) {
+// The log density of a gamma of this shape and scale at y, with its constant terms
+// lgamma(shape) and shape * log(scale) computed once by the caller (per state, not per message).
+double log_gamma_pdf(double y, double shape, double scale, double lgamma_shape, double shape_log_scale) {
   if (!(y > 0.0)) return -kInf;
-  return (shape - 1.0) * std::log(y) - y / scale - std::lgamma(shape) - shape * std::log(scale);
+  return (shape - 1.0) * std::log(y) - y / scale - lgamma_shape - shape_log_scale;
 }
 
 // The weighted maximum-likelihood gamma of y = x - shift: shape k solves ln k - psi(k) = s with
@@ -112,6 +114,13 @@ class Em {
  private:
   double e_step() {
     const std::size_t K = static_cast<std::size_t>(k_);
+    // Each state's terms that no message changes.
+    state_terms_.resize(K);
+    for (std::size_t j = 0; j < K; ++j) {
+      const FittedState& s = fit.state[j];
+      state_terms_[j] = {s.loss > 0.0 ? std::log(s.loss) : -kInf, s.loss < 1.0 ? std::log1p(-s.loss) : -kInf,
+                         std::lgamma(s.shape), s.shape * std::log(s.scale)};
+    }
     // Emissions, each row scaled by its largest (its log added back to the likelihood).
     double log_offset = 0.0;
     for (std::size_t t = 0; t < n_; ++t) {
@@ -119,11 +128,12 @@ class Em {
       double best = -kInf;
       for (std::size_t j = 0; j < K; ++j) {
         const FittedState& s = fit.state[j];
+        const StateTerms& c = state_terms_[j];
         double le;
         if (o_.lost[t])
-          le = s.loss > 0.0 ? std::log(s.loss) : -kInf;
+          le = c.log_loss;
         else
-          le = (s.loss < 1.0 ? std::log1p(-s.loss) : -kInf) + log_gamma_pdf(o_.x[t] - s.latency_min, s.shape, s.scale);
+          le = c.log_keep + log_gamma_pdf(o_.x[t] - s.latency_min, s.shape, s.scale, c.lgamma_shape, c.shape_log_scale);
         e[j] = le;
         best = std::max(best, le);
       }
@@ -285,6 +295,10 @@ class Em {
   int k_;
   std::size_t n_;
   std::vector<double> alpha_, beta_, gamma_, emit_, scale_, xi_;
+  struct StateTerms {
+    double log_loss, log_keep, lgamma_shape, shape_log_scale;
+  };
+  std::vector<StateTerms> state_terms_;
 };
 
 std::vector<double> stationary_of(const std::vector<double>& a, int k) {

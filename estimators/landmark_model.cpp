@@ -37,6 +37,7 @@ std::vector<double> parameter_values(const SensorModelParams& p) {
 }
 
 bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+bool same_bits(Vec2 a, Vec2 b) { return same_bits(a.x, b.x) && same_bits(a.y, b.y); }
 
 }  // namespace
 
@@ -48,18 +49,12 @@ std::shared_ptr<const LandmarkModel> shared_landmark_model(const SensorModel& se
   const std::vector<double> params = parameter_values(sensor_model.params());
   const auto same = [&](const LandmarkModel& m) {
     const std::vector<double> q = parameter_values(m.sensor_model().params());
-    if (!std::equal(params.begin(), params.end(), q.begin(), q.end(), same_bits)) return false;
-    if (!same_bits(m.half_extent_walls().x, half_extent_walls.x) ||
-        !same_bits(m.half_extent_walls().y, half_extent_walls.y) || m.landmarks().size() != landmarks_in_field.size()) {
-      return false;
-    }
-    for (std::size_t i = 0; i < landmarks_in_field.size(); ++i) {
-      if (!same_bits(m.landmarks()[i].x, landmarks_in_field[i].x) ||
-          !same_bits(m.landmarks()[i].y, landmarks_in_field[i].y)) {
-        return false;
-      }
-    }
-    return true;
+    const auto& l = m.landmarks();
+    return std::equal(params.begin(), params.end(), q.begin(), q.end(),
+                      [](double a, double b) { return same_bits(a, b); }) &&
+           same_bits(m.half_extent_walls(), half_extent_walls) &&
+           std::equal(l.begin(), l.end(), landmarks_in_field.begin(), landmarks_in_field.end(),
+                      [](Vec2 a, Vec2 b) { return same_bits(a, b); });
   };
   const std::lock_guard<std::mutex> lock(mutex);
   std::erase_if(built, [](const std::weak_ptr<const LandmarkModel>& w) { return w.expired(); });

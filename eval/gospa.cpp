@@ -71,7 +71,6 @@ GospaParts GospaScorer::gospa(std::span<const Vec2> estimates, std::span<const V
 }
 
 double GospaScorer::ospa(std::span<const Vec2> estimates, std::span<const Vec2> truth) {
-  if (estimates.empty() && truth.empty()) return 0.0;
   return ospa_of(match(estimates, truth), estimates.size(), truth.size());
 }
 
@@ -79,7 +78,7 @@ GospaScorer::Scores GospaScorer::score(std::span<const Vec2> estimates, std::spa
   const Matching m = match(estimates, truth);
   Scores s;
   s.gospa = parts_of(m, estimates.size(), truth.size());
-  s.ospa = estimates.empty() && truth.empty() ? 0.0 : ospa_of(m, estimates.size(), truth.size());
+  s.ospa = ospa_of(m, estimates.size(), truth.size());
   return s;
 }
 
@@ -107,6 +106,7 @@ GospaParts GospaScorer::parts_of(const Matching& m, std::size_t n_estimates, std
 
 double GospaScorer::ospa_of(const Matching& mt, std::size_t n_estimates, std::size_t n_truth) const {
   const std::size_t n = std::max(n_estimates, n_truth), m = std::min(n_estimates, n_truth);
+  if (n == 0) return 0.0;
   const double sum =
       mt.localization_sum + cutoff_p_ * static_cast<double>(static_cast<std::size_t>(mt.far_pairs) + (n - m));
   return std::pow(sum / static_cast<double>(n), 1.0 / order_);

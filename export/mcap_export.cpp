@@ -144,11 +144,11 @@ class Json {
     thread_local NumberMemo m;
     return m;
   }
-  // std::to_chars of x (with the format arguments given), appended.
-  template <class T, class... Format>
-  Json& chars(T x, Format... format) {
+  // std::to_chars of x, appended.
+  template <class T>
+  Json& chars(T x) {
     char b[32];
-    const auto r = std::to_chars(b, b + sizeof b, x, format...);
+    const auto r = std::to_chars(b, b + sizeof b, x);
     s.append(b, r.ptr);
     return *this;
   }
@@ -719,7 +719,7 @@ class Exporter {
            const std::uint64_t t = to_ns(m.sent_t);
            buf_.clear();
            j_.raw("{\"sender\":").str(rec_.robots[m.sender]).raw(",\"receiver\":").str(rec_.robots[m.receiver]);
-           j_.raw(",\"network_state\":").str(replay::sent_state_name(m.state));
+           j_.raw(",\"network_state\":").str(enum_name(m.state));
            j_.raw(",\"delivered\":").raw(m.delivered ? "true" : "false");
            const double nan = std::nan("");
            j_.raw(",\"latency_s\":").num(m.delivered ? m.latency_s : nan);

@@ -268,24 +268,6 @@ void read_sensors(Recording& rec, const Names& names, const std::string& path) {
   rec.has_sensors = true;
 }
 
-}  // namespace
-
-const char* sent_state_name(SentState s) {
-  switch (s) {
-    case SentState::good:
-      return "good";
-    case SentState::bad:
-      return "bad";
-    case SentState::trace:
-      return "trace";
-    case SentState::ns3:
-      break;
-  }
-  return "ns3";
-}
-
-namespace {
-
 void read_messages(Recording& rec, const Names& names, const std::string& path) {
   const CsvTable t = CsvTable::read(path, run_layout::messages_columns());
   const std::size_t ct = t.column("sent_t"), cs = t.column("sender"), cr = t.column("receiver"),
@@ -297,16 +279,11 @@ void read_messages(Recording& rec, const Names& names, const std::string& path) 
     m.sender = names.robot(t, r, cs);
     m.receiver = names.robot(t, r, cr);
     const std::string_view state = t.text(r, cn);
-    bool known = false;
-    for (const SentState s : {SentState::good, SentState::bad, SentState::trace, SentState::ns3}) {
-      if (state == sent_state_name(s)) {
-        m.state = s;
-        known = true;
-      }
-    }
+    const std::optional<SentState> known = enum_from_name<SentState>(state);
     if (!known)
       throw InputError(where(t, r) + "column 'network_state': '" + std::string(state) +
                        "' is not good, bad, trace or ns3");
+    m.state = *known;
     const double d = finite(t, r, cd);
     if (d != 0.0 && d != 1.0)
       throw InputError(where(t, r) + "column 'delivered': '" + std::string(t.text(r, cd)) + "' is not 0 or 1");

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "base/geometry.hpp"
+#include "base/reflect.hpp"
 #include "model/params.hpp"
 
 namespace wmsim::replay {
@@ -88,9 +89,16 @@ struct OpponentReport {
 
 // The network's state when a message was sent (messages.csv network_state): trace when the run
 // replayed a measured trace, ns3 when ns-3 simulated the WiFi; neither has a hidden state.
+// Its names in messages.csv (enum_name, enum_from_name): good, bad, trace, ns3.
 enum class SentState : unsigned char { good, bad, trace, ns3 };
-// Its name in messages.csv: good, bad, trace or ns3.
-const char* sent_state_name(SentState s);
+
+}  // namespace wmsim::replay
+
+namespace wmsim {
+WMSIM_ENUM_NAMES(replay::SentState, "good", "bad", "trace", "ns3");
+}  // namespace wmsim
+
+namespace wmsim::replay {
 
 struct MessageRow {
   double sent_t;

@@ -1037,10 +1037,11 @@ int cmd_network(const std::vector<std::string>& words) {
     q.seed = static_cast<std::uint64_t>(parse_count("--seed", *v, 0, std::numeric_limits<long long>::max()));
   q.out_dir = single(a, "--out").value_or("out/fit-" + std::filesystem::path(q.trace_path).stem().string());
   if (q.out_dir.empty()) throw InputError("--out: empty folder name");
-  // The trace is read (and refused) before its hash is taken.
-  const NetworkTrace check = read_network_trace(q.trace_path, q.unit);
-  q.trace_sha256 = sha256_file(q.trace_path);
-  std::cout << network_fit_text(fit_network_trace(q));
+  // The trace is read once: refused before its hash is taken, then fitted.
+  const std::string text = read_file_bounded(q.trace_path, kMaxTraceBytes, "network trace");
+  const NetworkTrace trace = parse_network_trace(text, q.trace_path, q.unit);
+  q.trace_sha256 = sha256_hex(text);
+  std::cout << network_fit_text(fit_network_trace(q, trace));
   return 0;
 }
 

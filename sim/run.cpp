@@ -142,7 +142,7 @@ RunResult run_in_process(const Scenario& scenario, const RunConfig& config) {
                         provenance_yaml(run_identity(scenario, scenario_yaml)));
   Recorder rec(dir.string(), config.record, scenario);
   EvaluatorOptions eval_options;
-  for (const RobotSpec& r : scenario.robots.team) eval_options.robot_names.push_back(r.name);
+  eval_options.robot_names = robot_names;
   eval_options.robot_radius = scenario.robots.radius;
   eval_options.params = scenario.evaluation;
   if (config.record >= RecordLevel::errors) eval_options.errors_csv_path = (dir / run_layout::kErrors).string();

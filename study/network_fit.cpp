@@ -152,8 +152,12 @@ std::string fit_yaml(const NetworkFitResult& r, const std::string& sha256) {
 }  // namespace
 
 NetworkFitResult fit_network_trace(const NetworkFitRequest& q) {
+  return fit_network_trace(q, read_network_trace(q.trace_path, q.unit));
+}
+
+NetworkFitResult fit_network_trace(const NetworkFitRequest& q, const NetworkTrace& trace) {
   NetworkFitResult r;
-  r.trace = select_link(read_network_trace(q.trace_path, q.unit), q.link);
+  r.trace = select_link(trace, q.link);
   if (q.interval_s) {
     if (!(*q.interval_s > 0.0) || !std::isfinite(*q.interval_s))
       throw InputError("--interval: " + fixed(*q.interval_s, 6) + " is out of range; allowed: > 0 s");

@@ -49,8 +49,10 @@ struct NetworkFitResult {
 };
 
 // Fits, checks and writes the folder. InputError for a bad trace, --link naming no rows, or a
-// trace that cannot be fitted.
+// trace that cannot be fitted. The first reads request.trace_path; the second fits `trace`,
+// already read from it (the command reads the file once, for its hash and its rows).
 NetworkFitResult fit_network_trace(const NetworkFitRequest& request);
+NetworkFitResult fit_network_trace(const NetworkFitRequest& request, const NetworkTrace& trace);
 
 // What the command prints: the table of fits, the chosen states, the scenario block, the files.
 std::string network_fit_text(const NetworkFitResult& result);
