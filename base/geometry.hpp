@@ -33,6 +33,19 @@ inline bool segment_blocked(Vec2 a, Vec2 b, Vec2 centre, double radius) {
   return norm_sq(a + s * ab - centre) < radius * radius;
 }
 
+// The segment from a to b's bounding box grown by `radius` and a margin far above rounding:
+// segment_blocked(a, b, c, r) is false for every r <= radius and every centre c outside it, so
+// the loops over bodies ask the exact test only about those inside.
+struct SegmentBox {
+  SegmentBox(Vec2 a, Vec2 b, double radius)
+      : lo_x(std::min(a.x, b.x) - (radius + 1e-6)),
+        hi_x(std::max(a.x, b.x) + (radius + 1e-6)),
+        lo_y(std::min(a.y, b.y) - (radius + 1e-6)),
+        hi_y(std::max(a.y, b.y) + (radius + 1e-6)) {}
+  bool outside(Vec2 c) const { return c.x < lo_x || c.x > hi_x || c.y < lo_y || c.y > hi_y; }
+  double lo_x, hi_x, lo_y, hi_y;
+};
+
 // The 2-sigma ellipse of a 2x2 covariance [xx xy; xy yy]: semi-axes twice the square roots of its
 // eigenvalues (a along the major axis, at angle phi from x). `valid` is false when it is not a
 // covariance one can draw: a non-finite or non-positive major eigenvalue, or a minor one below

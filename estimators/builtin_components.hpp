@@ -107,14 +107,21 @@ inline void sighting_covariance(const SensorModel& m, Vec2 in_observer, double o
 // A sighting as the vision-noise Kalman filters take it: the ball's position in the field and
 // the sighting's noise there (sighting_covariance) as a 2x2 R, with `extra` added isotropically
 // for the observer's pose error.
-inline BallKf::VisionMeasurement vision_sighting(const SensorModel& sm, const Pose2& observer, Vec2 ball_in_observer,
-                                                 double extra) {
+// (cos_theta, sin_theta): the cosine and sine of observer.theta, for a caller that maps several
+// sightings of one observer.
+inline BallKf::VisionMeasurement vision_sighting(const SensorModel& sm, const Pose2& observer, double cos_theta,
+                                                 double sin_theta, Vec2 ball_in_observer, double extra) {
   double xx = 0.0, xy = 0.0, yy = 0.0;
   sighting_covariance(sm, ball_in_observer, observer.theta, extra, xx, xy, yy);
   BallKf::VisionMeasurement m;
-  m.position_in_field = to_parent(observer, ball_in_observer);
+  const Vec2 b = ball_in_observer;  // to_parent(observer, b), its rotation's cosine and sine given
+  m.position_in_field = observer.p + Vec2{cos_theta * b.x - sin_theta * b.y, sin_theta * b.x + cos_theta * b.y};
   m.R << xx, xy, xy, yy;
   return m;
+}
+inline BallKf::VisionMeasurement vision_sighting(const SensorModel& sm, const Pose2& observer, Vec2 ball_in_observer,
+                                                 double extra) {
+  return vision_sighting(sm, observer, std::cos(observer.theta), std::sin(observer.theta), ball_in_observer, extra);
 }
 
 // Bytes of a cloud of `particles` with k arrays of doubles, its resampling spares, three weight

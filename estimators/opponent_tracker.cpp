@@ -34,9 +34,9 @@ GnnOpponentTracker::GnnOpponentTracker(const OpponentTrackerParams& p, const Sen
   measurements_.reserve(16);
   positions_.reserve(16);
   current_.reserve(16);
-  merge_positions_.reserve(16);
-  merge_index_.reserve(16);
   merged_.reserve(16);
+  merge_moved_.reserve(16);
+  gated_per_sighting_.reserve(16);
   cost_.reserve(256);
   track_to_sighting_.reserve(16);
   taken_.reserve(16);
@@ -71,18 +71,16 @@ void GnnOpponentTracker::predicted_at(const Track& k, TimeNs t, Vec2& p, Eigen::
   P << row_times_ft(a0, 0) + qpp, row_times_ft(a0, 2) + 0.0, row_times_ft(a2, 0) + 0.0, row_times_ft(a2, 2) + qpp;
 }
 
-bool GnnOpponentTracker::in_view(const Pose2& observer, Vec2 p, std::size_t skip) const {
-  if (!sensor_model_.in_view(to_frame(observer, p))) return false;
-  // Hidden behind another track (the tracks' positions as they are: a look's time is close). A
-  // track outside the line of sight's bounding box grown by the radius (and a margin far above
-  // rounding) cannot block it, so segment_blocked is asked only about the others.
+bool GnnOpponentTracker::in_view(const Pose2& observer, double c, double s, Vec2 p, std::size_t skip) const {
+  const Vec2 v = p - observer.p;  // to_frame(observer, p), its rotation's cosine and sine given
+  if (!sensor_model_.in_view({c * v.x - s * v.y, s * v.x + c * v.y})) return false;
+  // Hidden behind another track (the tracks' positions as they are: a look's time is close); only
+  // the tracks near the line of sight are asked.
   const Vec2 a = observer.p;
-  const double reach = robot_radius_ + 1e-6;
-  const double lo_x = std::min(a.x, p.x) - reach, hi_x = std::max(a.x, p.x) + reach;
-  const double lo_y = std::min(a.y, p.y) - reach, hi_y = std::max(a.y, p.y) + reach;
+  const SegmentBox near(a, p, robot_radius_);
   for (std::size_t j = 0; j < current_.size(); ++j) {
     const Vec2 c = current_[j];
-    if (c.x < lo_x || c.x > hi_x || c.y < lo_y || c.y > hi_y || j == skip) continue;
+    if (near.outside(c) || j == skip) continue;
     if (segment_blocked(a, p, c, robot_radius_)) return false;
   }
   return true;
@@ -104,8 +102,9 @@ void GnnOpponentTracker::look(TimeNs t, const Pose2& observer, const std::vector
   if (p_.late == LateSightings::as_current && has_own_ && t < newest_) t = newest_;
   const SensorModel& sm = sensor_model_;
   measurements_.clear();
+  const double cos_theta = std::cos(observer.theta), sin_theta = std::sin(observer.theta);
   for (const Vec2& s : sightings)
-    measurements_.push_back(builtin::vision_sighting(sm, observer, s, p_.observer_variance));
+    measurements_.push_back(builtin::vision_sighting(sm, observer, cos_theta, sin_theta, s, p_.observer_variance));
   const int n_tracks = static_cast<int>(tracks_.size()), n_sightings = static_cast<int>(measurements_.size());
   counters_.opponent_sightings += measurements_.size();
 
@@ -127,9 +126,11 @@ void GnnOpponentTracker::look(TimeNs t, const Pose2& observer, const std::vector
   }
   current_.resize(tracks_.size());
   for (std::size_t i = 0; i < tracks_.size(); ++i) current_[i] = BallKf::position(tracks_[i].filter.kf);
-  track_to_sighting_.assign(tracks_.size(), -1);
-  if (n_tracks > 0 && n_sightings > 0) solver_.solve(cost_.data(), n_tracks, n_sightings, track_to_sighting_.data());
+  assign(n_tracks, n_sightings);
   taken_.assign(measurements_.size(), 0);
+  // to_frame's rotation for the view test, taken at the first miss that asks it.
+  bool have_view_rotation = false;
+  double view_c = 0.0, view_s = 0.0;
 
   for (int i = 0; i < n_tracks; ++i) {
     Track& k = tracks_[static_cast<std::size_t>(i)];
@@ -138,6 +139,7 @@ void GnnOpponentTracker::look(TimeNs t, const Pose2& observer, const std::vector
     const bool late = t < k.filter.kf.t;
     if (j >= 0) {
       taken_[static_cast<std::size_t>(j)] = 1;
+      k.moved = true;
       const BallRetrodiction::Outcome o = filter_.take(k.filter, measurements_[static_cast<std::size_t>(j)], t);
       current_[static_cast<std::size_t>(i)] = BallKf::position(k.filter.kf);
       if (o == BallRetrodiction::Outcome::dropped) {
@@ -151,10 +153,16 @@ void GnnOpponentTracker::look(TimeNs t, const Pose2& observer, const std::vector
         ++k.looks;
         ++k.hits;
       }
-    } else if (t >= k.born && sure_[static_cast<std::size_t>(i)] &&
-               in_view(observer, positions_[static_cast<std::size_t>(i)], static_cast<std::size_t>(i))) {
-      ++k.misses;
-      if (!k.confirmed) ++k.looks;
+    } else if (t >= k.born && sure_[static_cast<std::size_t>(i)]) {
+      if (!have_view_rotation) {
+        view_c = std::cos(-observer.theta);
+        view_s = std::sin(-observer.theta);
+        have_view_rotation = true;
+      }
+      if (in_view(observer, view_c, view_s, positions_[static_cast<std::size_t>(i)], static_cast<std::size_t>(i))) {
+        ++k.misses;
+        if (!k.confirmed) ++k.looks;
+      }
     }
     if (!k.confirmed && k.hits >= p_.confirm_hits) {
       k.confirmed = true;
@@ -178,6 +186,29 @@ void GnnOpponentTracker::look(TimeNs t, const Pose2& observer, const std::vector
   manage(has_own_ ? newest_ : t);
 }
 
+void GnnOpponentTracker::assign(int n_tracks, int n_sightings) {
+  track_to_sighting_.assign(static_cast<std::size_t>(n_tracks), -1);
+  if (n_tracks == 0 || n_sightings == 0) return;
+  // When no track gates more than one sighting and no sighting more than one track, the gated
+  // pairs are disjoint and the solver's optimum takes every one of them: leaving one out costs
+  // kNoPair, twelve orders of magnitude above any gated cost and its rounding. They are taken
+  // here, and the solver is asked only when two pairs compete.
+  gated_per_sighting_.assign(static_cast<std::size_t>(n_sightings), 0);
+  for (int i = 0; i < n_tracks; ++i) {
+    const double* row = &cost_[static_cast<std::size_t>(i * n_sightings)];
+    int gated = -1;
+    for (int j = 0; j < n_sightings; ++j) {
+      if (row[j] >= kNoPair) continue;
+      if (gated >= 0 || gated_per_sighting_[static_cast<std::size_t>(j)]++ > 0) {
+        solver_.solve(cost_.data(), n_tracks, n_sightings, track_to_sighting_.data());
+        return;
+      }
+      gated = j;
+    }
+    track_to_sighting_[static_cast<std::size_t>(i)] = gated;
+  }
+}
+
 void GnnOpponentTracker::manage(TimeNs now) {
   const TimeNs coast = seconds_to_ns(p_.max_coast), tentative_coast = seconds_to_ns(p_.tentative_coast);
   const auto dead = [&](const Track& k) {
@@ -186,28 +217,44 @@ void GnnOpponentTracker::manage(TimeNs now) {
   };
   tracks_.erase(std::remove_if(tracks_.begin(), tracks_.end(), dead), tracks_.end());
   // Two confirmed tracks closer than a robot radius follow one opponent: the younger goes (the ids
-  // count up, so it is the later one of the two in the list). The confirmed tracks' positions,
-  // gathered once, are what the pairs compare.
-  merge_positions_.clear();
-  merge_index_.clear();
-  merged_.clear();
-  for (std::size_t i = 0; i < tracks_.size(); ++i) {
-    if (!tracks_[i].confirmed) continue;
-    merge_positions_.push_back(BallKf::position(tracks_[i].filter.kf));
-    merge_index_.push_back(i);
-    merged_.push_back(0);
+  // count up, so it is the later one of the two in the list), pairs taken in the list's order.
+  //
+  // After this check no two confirmed tracks are that close, and a track that has not moved since
+  // (taken no sighting, not been born) is where it was: only pairs with a moved track can be
+  // close now, so the others are not compared, and nothing is when no confirmed track moved.
+  merge_moved_.clear();
+  for (std::size_t i = 0; i < tracks_.size(); ++i)
+    if (tracks_[i].confirmed && tracks_[i].moved) merge_moved_.push_back(i);
+  if (merge_moved_.empty()) {
+    for (Track& k : tracks_) k.moved = false;
+    return;
   }
-  const std::size_t n = merge_positions_.size();
+  const std::size_t n = tracks_.size();
+  merged_.assign(n, 0);
+  const auto position = [this](std::size_t i) { return BallKf::position(tracks_[i].filter.kf); };
+  std::size_t first_moved_after = 0;  // into merge_moved_: the first moved track after a
   for (std::size_t a = 0; a < n; ++a) {
+    if (!tracks_[a].confirmed) continue;
+    const bool a_moved = first_moved_after < merge_moved_.size() && merge_moved_[first_moved_after] == a;
+    if (a_moved) ++first_moved_after;
     if (merged_[a]) continue;
-    for (std::size_t b = a + 1; b < n; ++b) {
-      if (!merged_[b] && shorter_than(merge_positions_[a] - merge_positions_[b], robot_radius_)) merged_[b] = 1;
+    const Vec2 p = position(a);
+    if (a_moved) {
+      for (std::size_t b = a + 1; b < n; ++b) {
+        if (tracks_[b].confirmed && !merged_[b] && shorter_than(p - position(b), robot_radius_)) merged_[b] = 1;
+      }
+    } else {
+      for (std::size_t m = first_moved_after; m < merge_moved_.size(); ++m) {
+        const std::size_t b = merge_moved_[m];
+        if (!merged_[b] && shorter_than(p - position(b), robot_radius_)) merged_[b] = 1;
+      }
     }
   }
   // The merged tracks leave the list, the others keep their order.
-  std::size_t next = 0, write = 0;
-  for (std::size_t i = 0; i < tracks_.size(); ++i) {
-    if (next < n && merge_index_[next] == i && merged_[next++]) continue;
+  std::size_t write = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (merged_[i]) continue;
+    tracks_[i].moved = false;
     if (write != i) tracks_[write] = std::move(tracks_[i]);
     ++write;
   }

@@ -56,13 +56,18 @@ class GnnOpponentTracker final : public OpponentTracker {
     int hits = 0;            ///< of those, hits
     int misses = 0;          ///< consecutive looks in view without a hit
     bool confirmed = false;
+    bool moved = true;  ///< took a sighting or was born since the last merge check (manage)
   };
   const std::vector<Track>& tracks() const { return tracks_; }
 
  private:
   // A track's position and its covariance predicted (or retrodicted) to t, for gating.
   void predicted_at(const Track& k, TimeNs t, Vec2& p, Eigen::Matrix2d& P) const;
-  bool in_view(const Pose2& observer, Vec2 p, std::size_t skip) const;
+  // Whether p is in the observer's view and not hidden behind another track; (c, s) are the cosine
+  // and sine of -observer.theta, taken once per look.
+  bool in_view(const Pose2& observer, double c, double s, Vec2 p, std::size_t skip) const;
+  // The assignment of the gated cost_ (tracks x sightings) into track_to_sighting_.
+  void assign(int n_tracks, int n_sightings);
   // Whether a position covariance is tight enough for a miss to count (miss_sigma).
   bool certain(const Eigen::Matrix2d& P) const;
   void manage(TimeNs t);
@@ -81,13 +86,13 @@ class GnnOpponentTracker final : public OpponentTracker {
   // Every track's filtered position as it is now, kept beside the tracks (in_view, manage): a
   // contiguous list the occlusion and merge loops read instead of the tracks' filter states.
   std::vector<Vec2> current_;
-  // manage's scratch: the confirmed tracks' positions, their indices, whether each is merged.
-  std::vector<Vec2> merge_positions_;
-  std::vector<std::size_t> merge_index_;
+  // manage's scratch: the confirmed tracks that moved, in list order, and whether each track is merged.
+  std::vector<std::size_t> merge_moved_;
   std::vector<char> merged_;
   std::vector<char> sure_;
   std::vector<double> cost_;
   std::vector<int> track_to_sighting_;
+  std::vector<int> gated_per_sighting_;
   std::vector<char> taken_;
   AssignmentSolver solver_;
   struct {

@@ -1,5 +1,6 @@
 #include "sensors/sensors.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -26,12 +27,15 @@ bool RobotSensors::visible(Vec2 target, int skip_robot, int skip_opponent, bool 
   const double range = scenario_.sensors.vision.range;
   if (norm_sq(target - eye) > range * range) return false;
   if (!scenario_.sensors.vision.occlusion) return true;
+  // Only the bodies near the line of sight are asked.
+  const SegmentBox near(eye, target,
+                        std::max({scenario_.robots.radius, scenario_.opponents.radius, scenario_.ball.radius}));
   for (std::size_t j = 0; j < robots.size(); ++j) {
-    if (static_cast<int>(j) == self_ || static_cast<int>(j) == skip_robot) continue;
+    if (static_cast<int>(j) == self_ || static_cast<int>(j) == skip_robot || near.outside(robots[j].pose.p)) continue;
     if (segment_blocked(eye, target, robots[j].pose.p, scenario_.robots.radius)) return false;
   }
   for (std::size_t k = 0; k < opponents.size(); ++k) {
-    if (static_cast<int>(k) == skip_opponent) continue;
+    if (static_cast<int>(k) == skip_opponent || near.outside(opponents[k].pose.p)) continue;
     if (segment_blocked(eye, target, opponents[k].pose.p, scenario_.opponents.radius)) return false;
   }
   return skip_ball || !segment_blocked(eye, target, ball.pose.p, scenario_.ball.radius);

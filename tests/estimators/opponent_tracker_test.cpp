@@ -226,6 +226,48 @@ TEST(OpponentTracker, ASpuriousSightingIsNeverConfirmedAndIdsAreNotReused) {
   EXPECT_EQ(count_of(c, "opponent_tracks_confirmed"), 1u);
 }
 
+// Two tracks of one opponent: a teammate that believes itself 0.6 m behind where it is sees the
+// opponent 0.6 m short of where the own robot sees it, and starts a second track (the own track
+// hidden behind it from where the teammate believes it stands). As the teammate's error shrinks,
+// its track moves onto the other, and when they are closer than a robot radius the younger goes,
+// whether it is the one that moved or the one that stood still.
+TEST(OpponentTracker, TwoTracksOfOneOpponentMergeIntoTheOlderWhicheverMoves) {
+  const Vec2 opponent{2.0, 0.0};
+  const Pose2 own{{0.0, 0.0}, 0.0};
+  for (const bool teammate_first : {false, true}) {
+    SCOPED_TRACE(teammate_first ? "the teammate's track is the older" : "the own track is the older");
+    Scene s;
+    const std::vector<Vec2> seen{to_frame(own, opponent)};  // noise-free: both robots stand at own
+    const auto teammate_look = [&](TimeNs t, double error) { s.tracker.look(t, {{-error, 0.0}, 0.0}, seen, false); };
+    for (int k = 0; k < 4; ++k) {
+      const TimeNs t = k * kPeriod;
+      if (teammate_first) teammate_look(t, 0.6);
+      s.tracker.look(t, own, seen, true);
+      if (!teammate_first) teammate_look(t, 0.6);
+    }
+    const std::vector<OpponentTrack> two = s.report(3 * kPeriod);
+    ASSERT_EQ(two.size(), 2u);
+    // Only the teammate looks now, its error shrinking to nothing: the other track stands still.
+    // After every look, no two confirmed tracks are closer than a robot radius.
+    for (int k = 4; k < 40; ++k) {
+      teammate_look(k * kPeriod, std::max(0.0, 0.6 * (34 - k) / 30.0));
+      const auto& tracks = s.tracker.tracks();
+      for (std::size_t a = 0; a < tracks.size(); ++a) {
+        for (std::size_t b = a + 1; b < tracks.size(); ++b) {
+          if (tracks[a].confirmed && tracks[b].confirmed) {
+            EXPECT_GE(norm(BallKf::position(tracks[a].filter.kf) - BallKf::position(tracks[b].filter.kf)), 0.25)
+                << "look " << k;
+          }
+        }
+      }
+    }
+    const std::vector<OpponentTrack> one = s.report(39 * kPeriod);
+    ASSERT_EQ(one.size(), 1u);
+    EXPECT_EQ(one[0].id, 1u);
+    EXPECT_LT(norm(one[0].estimate.pose.p - opponent), 0.05);
+  }
+}
+
 TEST(OpponentTracker, RegistryHasTheBuiltInsAndRefusesBadNames) {
   EXPECT_NE(find_component(opponent_trackers(), "gnn"), nullptr);
   EXPECT_NE(find_component(opponent_trackers(), "none"), nullptr);
