@@ -69,6 +69,8 @@ if(WMSIM_PYTHON)
   set(PYBIND11_FINDPYTHON ON)
   find_package(Python 3.11 REQUIRED COMPONENTS Interpreter Development)
   find_package(pybind11 2.10 REQUIRED CONFIG)
+  # Where `cmake --install` puts the module (below); comms/ looks for ns-3's module from there.
+  set(WMSIM_PYTHON_DIR lib/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/dist-packages)
 endif()
 if(BUILD_TESTING AND CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR AND NOT (WMSIM_PYTHON AND WMSIM_RENDER AND WMSIM_MCAP))
   message(FATAL_ERROR "the tests need every part (WMSIM_PYTHON, WMSIM_RENDER, WMSIM_MCAP ON); "
@@ -111,6 +113,11 @@ target_include_directories(wmsim_interface INTERFACE $<BUILD_INTERFACE:${PROJECT
 target_compile_features(wmsim_interface INTERFACE cxx_std_20)
 set_target_properties(wmsim_interface PROPERTIES EXPORT_NAME interface)
 install(TARGETS wmsim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# network.model ns3: ns-3's module, which the program loads from BINDIR/../LIBDIR/wmsim
+# (comms/ns3_module.hpp).
+if(WMSIM_NS3)
+  install(TARGETS wmsim_ns3 LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/wmsim)
+endif()
 install(TARGETS wmsim_interface EXPORT wmsimTargets)
 install(DIRECTORY wmsim DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.hpp")
 install(EXPORT wmsimTargets NAMESPACE wmsim:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/wmsim)
@@ -118,7 +125,6 @@ install(EXPORT wmsimTargets NAMESPACE wmsim:: DESTINATION ${CMAKE_INSTALL_LIBDIR
 # for the prefix /usr/local; for another prefix, PYTHONPATH=PREFIX/lib/python3.11/dist-packages),
 # the shipped scenarios and the examples (PREFIX/share/wmsim).
 if(WMSIM_PYTHON)
-  set(WMSIM_PYTHON_DIR lib/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/dist-packages)
   install(TARGETS wmsim_python LIBRARY DESTINATION ${WMSIM_PYTHON_DIR})
 endif()
 install(DIRECTORY scenarios/ DESTINATION ${CMAKE_INSTALL_DATADIR}/wmsim/scenarios FILES_MATCHING PATTERN "*.yaml")

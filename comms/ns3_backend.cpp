@@ -1,8 +1,8 @@
-// C++17: ns-3 3.37's headers do not compile as C++20 (comms/CMakeLists.txt builds this file so).
+// C++17: ns-3 3.37's headers do not compile as C++20 (comms/CMakeLists.txt builds this file so),
+// into the module libwmsim_ns3.so (comms/ns3_backend.hpp).
 #include "comms/ns3_backend.hpp"
 
 #include <cstring>
-#include <stdexcept>
 
 #include <ns3/core-module.h>
 #include <ns3/internet-module.h>
@@ -20,7 +20,12 @@ constexpr std::uint16_t kBackgroundSender = 0xffff;
 constexpr std::uint32_t kHeaderBytes = 8;  // sender (2), padding (2), seq (4)
 }  // namespace
 
-struct Backend::Impl {
+struct Backend {
+  explicit Backend(const Config& config);
+  ~Backend();
+  Backend(const Backend&) = delete;
+  Backend& operator=(const Backend&) = delete;
+
   Config config;
   ns3::NodeContainer robots, background, ap;
   std::vector<ns3::Ptr<ns3::Socket>> sockets;  // robots first, then the background stations
@@ -55,16 +60,14 @@ struct Backend::Impl {
 
   void background_send(int k) {
     transmit(config.robots + k, kBackgroundSender, 0, config.background_bytes);
-    ns3::Simulator::Schedule(ns3::Seconds(gaps[static_cast<std::size_t>(k)]->GetValue()), &Impl::background_send, this,
-                             k);
+    ns3::Simulator::Schedule(ns3::Seconds(gaps[static_cast<std::size_t>(k)]->GetValue()), &Backend::background_send,
+                             this, k);
   }
 };
 
-Backend::Backend(const Config& c) : impl_(std::make_unique<Impl>()) {
-  if (g_alive) throw std::runtime_error("ns-3: one simulation at a time per process");
+Backend::Backend(const Config& c) : config(c) {
   g_alive = true;
-  Impl& m = *impl_;
-  m.config = c;
+  Backend& m = *this;
   using namespace ns3;
   // Every random stream of the simulation comes from the run's seed.
   RngSeedManager::SetSeed(static_cast<std::uint32_t>(c.seed % 4294967291ULL) + 1u);
@@ -134,7 +137,7 @@ Backend::Backend(const Config& c) : impl_(std::make_unique<Impl>()) {
     Ptr<Socket> s = Socket::CreateSocket(stations.Get(i), UdpSocketFactory::GetTypeId());
     s->SetAllowBroadcast(true);
     s->Bind(InetSocketAddress(Ipv4Address::GetAny(), kPort));
-    s->SetRecvCallback(MakeCallback(&Impl::receive, &m).Bind(static_cast<int>(i)));
+    s->SetRecvCallback(MakeCallback(&Backend::receive, &m).Bind(static_cast<int>(i)));
     m.sockets.push_back(s);
   }
   for (int i = 0; i < c.robots; ++i) {
@@ -149,37 +152,55 @@ Backend::Backend(const Config& c) : impl_(std::make_unique<Impl>()) {
     e->SetAttribute("Mean", DoubleValue(c.background_rate_hz > 0.0 ? 1.0 / c.background_rate_hz : 1e9));
     e->SetStream(stream++);
     m.gaps.push_back(e);
-    if (c.background_rate_hz > 0.0) Simulator::Schedule(Seconds(e->GetValue()), &Impl::background_send, &m, k);
+    if (c.background_rate_hz > 0.0) Simulator::Schedule(Seconds(e->GetValue()), &Backend::background_send, &m, k);
   }
 }
 
 Backend::~Backend() {
-  impl_->sockets.clear();
+  sockets.clear();
   ns3::Simulator::Destroy();
   g_alive = false;
 }
 
-void Backend::set_position(int robot, double x, double y) {
-  impl_->robots.Get(static_cast<std::uint32_t>(robot))
-      ->GetObject<ns3::MobilityModel>()
-      ->SetPosition(ns3::Vector(x, y, impl_->config.antenna_height));
+namespace {
+
+Backend* create(const Config& c, std::string* error) {
+  if (g_alive) {
+    *error = "ns-3: one simulation at a time per process";
+    return nullptr;
+  }
+  return new Backend(c);
 }
 
-void Backend::advance_to(std::int64_t t_ns, std::vector<Reception>& out) {
+void destroy(Backend* b) { delete b; }
+
+void set_position(Backend* b, int robot, double x, double y) {
+  b->robots.Get(static_cast<std::uint32_t>(robot))
+      ->GetObject<ns3::MobilityModel>()
+      ->SetPosition(ns3::Vector(x, y, b->config.antenna_height));
+}
+
+void advance_to(Backend* b, std::int64_t t_ns, std::vector<Reception>& out) {
   const ns3::Time until = ns3::NanoSeconds(t_ns);
   if (until > ns3::Simulator::Now()) {
     ns3::Simulator::Stop(until - ns3::Simulator::Now());
     ns3::Simulator::Run();
   }
-  out.insert(out.end(), impl_->received.begin(), impl_->received.end());
-  impl_->received.clear();
+  out.insert(out.end(), b->received.begin(), b->received.end());
+  b->received.clear();
 }
 
-void Backend::send(int sender, std::uint32_t seq, std::int64_t t_ns, std::uint32_t bytes) {
-  Impl& m = *impl_;
+void send(Backend* b, int sender, std::uint32_t seq, std::int64_t t_ns, std::uint32_t bytes) {
+  Backend& m = *b;
   const ns3::Time at = ns3::NanoSeconds(t_ns) + ns3::Seconds(m.jitter[static_cast<std::size_t>(sender)]->GetValue());
-  ns3::Simulator::Schedule(at - ns3::Simulator::Now(), &Impl::transmit, &m, sender, static_cast<std::uint16_t>(sender),
-                           seq, bytes);
+  ns3::Simulator::Schedule(at - ns3::Simulator::Now(), &Backend::transmit, &m, sender,
+                           static_cast<std::uint16_t>(sender), seq, bytes);
 }
+
+constexpr Api kApi{kApiVersion, &create, &destroy, &set_position, &advance_to, &send};
+
+}  // namespace
 
 }  // namespace wmsim::ns3b
+
+extern "C" const wmsim::ns3b::Api* wmsim_ns3_api() { return &wmsim::ns3b::kApi; }

@@ -4,11 +4,17 @@
 // source are C++17 with nothing of wmsim's own (ns-3 3.37's headers do not compile as C++20);
 // comms/ns3_network.cpp turns the scenario into a Config.
 //
-// ns-3 keeps one simulator per process: one Backend may exist at a time (a second throws).
+// The source is built as its own shared module, libwmsim_ns3.so, the only object that links
+// ns-3: comms/ns3_module.cpp loads it (dlopen) when the first Ns3Network is made, so a process
+// that does not run ns-3 never maps it. Its one entry point, wmsim_ns3_api(), gives the table of
+// functions below. Both sides are built by the same compiler against the same standard library,
+// so the table passes Config and Reception as they are.
+//
+// ns-3 keeps one simulator per process: one backend may exist at a time (a second is refused).
 
 #include <cstdint>
-#include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace wmsim::ns3b {
@@ -40,24 +46,27 @@ struct Reception {
   std::int64_t t_ns;
 };
 
-class Backend {
- public:
-  explicit Backend(const Config& config);  // std::runtime_error when another Backend exists
-  ~Backend();
-  Backend(const Backend&) = delete;
-  Backend& operator=(const Backend&) = delete;
+// The module's interface version: raised whenever this table, Config or Reception change, so that
+// a module built from other sources is refused rather than called.
+inline constexpr std::uint32_t kApiVersion = 1;
 
-  void set_position(int robot, double x, double y);
+struct Backend;  // the module's simulation, opaque to the caller
+
+struct Api {
+  std::uint32_t version;  ///< kApiVersion of the sources the module was built from; read first
+  // A new simulation, or nullptr with the reason in *error (another backend exists).
+  Backend* (*create)(const Config& config, std::string* error);
+  void (*destroy)(Backend* backend);
+  void (*set_position)(Backend* backend, int robot, double x, double y);
   // Runs the simulation up to and including t_ns; the robots' receptions in that time, in order,
   // are appended to out.
-  void advance_to(std::int64_t t_ns, std::vector<Reception>& out);
+  void (*advance_to)(Backend* backend, std::int64_t t_ns, std::vector<Reception>& out);
   // A broadcast of `bytes` from `sender`, leaving at t_ns plus its jitter; t_ns >= the time
   // advanced to.
-  void send(int sender, std::uint32_t seq, std::int64_t t_ns, std::uint32_t bytes);
-
- private:
-  struct Impl;
-  std::unique_ptr<Impl> impl_;
+  void (*send)(Backend* backend, int sender, std::uint32_t seq, std::int64_t t_ns, std::uint32_t bytes);
 };
 
 }  // namespace wmsim::ns3b
+
+// The module's entry point, by this name in every version (its table's version tells them apart).
+extern "C" const wmsim::ns3b::Api* wmsim_ns3_api();

@@ -4,8 +4,9 @@
 #include <stdexcept>
 
 #include "base/errors.hpp"
-#if WMSIM_WITH_NS3
 #include "comms/ns3_backend.hpp"
+#if WMSIM_WITH_NS3
+#include "comms/ns3_module.hpp"
 #endif
 
 namespace wmsim {
@@ -29,6 +30,7 @@ std::vector<Vec2> background_positions(const BackgroundParams& b, const FieldPar
 
 Ns3Network::Ns3Network(const NetworkParams& p, const FieldParams& field, int n_robots, std::uint64_t seed)
     : n_(n_robots), timeout_ns_(seconds_to_ns(p.ns3.timeout)) {
+  ns3_ = &ns3b::module();  // like a build without ns-3, refused before the keys are looked at
   validate(p);
   if (n_robots < 1) throw std::invalid_argument("Ns3Network: n_robots must be at least 1");
   ns3b::Config c;
@@ -46,14 +48,16 @@ Ns3Network::Ns3Network(const NetworkParams& p, const FieldParams& field, int n_r
   for (const Vec2& q : background_positions(p.ns3.background, field)) c.background.emplace_back(q.x, q.y);
   c.background_rate_hz = p.ns3.background.rate;
   c.background_bytes = static_cast<std::uint32_t>(p.ns3.background.bytes);
-  backend_ = std::make_unique<ns3b::Backend>(c);
+  std::string error;
+  backend_ = ns3_->create(c, &error);
+  if (backend_ == nullptr) throw std::runtime_error(error);
 }
 
-Ns3Network::~Ns3Network() = default;
+Ns3Network::~Ns3Network() { ns3_->destroy(backend_); }
 
 void Ns3Network::advance(TimeNs t_ns, const std::vector<Vec2>& positions, std::vector<Ns3Arrival>& out) {
   received_.clear();
-  backend_->advance_to(t_ns, received_);
+  ns3_->advance_to(backend_, t_ns, received_);
   now_ns_ = t_ns;
   for (const ns3b::Reception& r : received_) {
     if (r.seq < first_ || r.seq >= first_ + pending_.size()) continue;  // settled already: too late
@@ -67,7 +71,7 @@ void Ns3Network::advance(TimeNs t_ns, const std::vector<Vec2>& positions, std::v
     out.push_back({r.seq, m.payload.sender, r.receiver, r.t_ns, &m.payload});
   }
   for (int i = 0; i < n_ && i < static_cast<int>(positions.size()); ++i)
-    backend_->set_position(i, positions[static_cast<std::size_t>(i)].x, positions[static_cast<std::size_t>(i)].y);
+    ns3_->set_position(backend_, i, positions[static_cast<std::size_t>(i)].x, positions[static_cast<std::size_t>(i)].y);
 }
 
 std::uint64_t Ns3Network::send(const TeammateMessage& payload, TimeNs t_ns, std::size_t bytes) {
@@ -80,7 +84,7 @@ std::uint64_t Ns3Network::send(const TeammateMessage& payload, TimeNs t_ns, std:
   const std::uint64_t id = first_ + pending_.size();
   pending_.push_back(std::move(m));
   last_send_ns_ = t_ns;
-  backend_->send(sender, static_cast<std::uint32_t>(id), t_ns, static_cast<std::uint32_t>(bytes));
+  ns3_->send(backend_, sender, static_cast<std::uint32_t>(id), t_ns, static_cast<std::uint32_t>(bytes));
   return id;
 }
 
@@ -104,11 +108,6 @@ void Ns3Network::finish() {
 }
 
 #else
-
-namespace ns3b {
-class Backend {};
-struct Reception {};
-}  // namespace ns3b
 
 Ns3Network::Ns3Network(const NetworkParams&, const FieldParams&, int, std::uint64_t) : n_(0), timeout_ns_(0) {
   throw std::runtime_error(

@@ -11,11 +11,11 @@
 // is settled for every receiver, in the order sent.
 //
 // Built when ns-3 was found (WMSIM_NS3, comms/CMakeLists.txt); otherwise the constructor says
-// what is missing.
+// what is missing. ns-3 itself is in a module of its own, libwmsim_ns3.so, that the first
+// Ns3Network loads (comms/ns3_module.hpp): a process that makes none never maps ns-3.
 
 #include <cstdint>
 #include <deque>
-#include <memory>
 #include <string>
 #include <vector>
 
@@ -26,7 +26,8 @@
 namespace wmsim {
 
 namespace ns3b {
-class Backend;
+struct Api;
+struct Backend;
 struct Reception;
 }  // namespace ns3b
 
@@ -58,8 +59,9 @@ struct SettledMessage {
 
 class Ns3Network {
  public:
-  // std::runtime_error when this wmsim was built without ns-3, naming what to install; InputError
-  // for keys ns-3 cannot run with.
+  // std::runtime_error when this wmsim was built without ns-3, naming what to install, or when its
+  // ns-3 module cannot be loaded, naming where it looked and why; InputError for keys ns-3 cannot
+  // run with.
   Ns3Network(const NetworkParams& params, const FieldParams& field, int n_robots, std::uint64_t seed);
   ~Ns3Network();
   Ns3Network(const Ns3Network&) = delete;
@@ -90,7 +92,8 @@ class Ns3Network {
   TimeNs now_ns_ = 0;
   std::uint64_t first_ = 0;  ///< id of pending_.front()
   std::deque<Pending> pending_;
-  std::unique_ptr<ns3b::Backend> backend_;
+  const ns3b::Api* ns3_ = nullptr;    ///< the loaded module's functions
+  ns3b::Backend* backend_ = nullptr;  ///< made by ns3_->create, destroyed with this
   std::vector<ns3b::Reception> received_;
 };
 

@@ -14,12 +14,20 @@ test "$headers" = "./wmsim/components.hpp ./wmsim/types.hpp ./wmsim/world_model.
   echo "installed headers: $headers"
   exit 1
 }
-test -z "$(find "$work/prefix" -name '*.a' -o -name '*.so*' | grep -v dist-packages || true)"
+# Of shared objects only the Python module and ns-3's module (network.model ns3), which the
+# installed program loads from PREFIX/lib/wmsim (checked below), not from the build tree.
+ns3_module="$work/prefix/lib/wmsim/libwmsim_ns3.so"
+test -z "$(find "$work/prefix" -name '*.a' -o -name '*.so*' | grep -v -e dist-packages -e "^$ns3_module\$" || true)"
 cp -r "$source/examples/cpp-plugin" "$work/plugin"
 cmake -S "$work/plugin" -B "$work/plugin/build" -DCMAKE_PREFIX_PATH="$work/prefix" >/dev/null
 cmake --build "$work/plugin/build" >/dev/null
 so="$work/plugin/build/libball_ekf.so"
 wmsim="$work/prefix/bin/wmsim"
+if [ -e "$ns3_module" ]; then
+  LD_DEBUG=files "$wmsim" run --set network.model=ns3 --duration 1 --record summary --out "$work/ns3" \
+    2>"$work/ns3.log" >/dev/null
+  grep -qF "file=$ns3_module [" "$work/ns3.log"
+fi
 "$wmsim" variants --plugin "$so" | grep -q "^EKF  *pose_twist_pf  *ekf_ball .*(plugin $so)"
 "$wmsim" components --plugin "$so" | grep -q "^ball *ekf_ball .*(plugin $so)"
 "$wmsim" sweep --plugin "$so" --variants O,T,EKF --networks good --seeds 2 --duration 20 --jobs 2 --out "$work/sweep" 2>/dev/null
