@@ -7,6 +7,13 @@ target_link_libraries(wmsim_comms PUBLIC wmsim_model PRIVATE Boost::headers)
 # where this build makes it.
 if(WMSIM_NS3)
   add_library(wmsim_ns3 MODULE ns3_backend.cpp)
+  # The module's sources, hashed on both sides of the table (ns3_backend.hpp's Api::sources); a
+  # change to either file configures again, so the hash follows them.
+  file(SHA256 ${CMAKE_CURRENT_SOURCE_DIR}/ns3_backend.hpp _ns3_hpp)
+  file(SHA256 ${CMAKE_CURRENT_SOURCE_DIR}/ns3_backend.cpp _ns3_cpp)
+  string(SHA256 _ns3_sources "${_ns3_hpp} ${_ns3_cpp}")
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ns3_backend.hpp ns3_backend.cpp)
+  target_compile_definitions(wmsim_ns3 PRIVATE WMSIM_NS3_SOURCES="${_ns3_sources}")
   set_target_properties(wmsim_ns3 PROPERTIES CXX_STANDARD 17)
   target_include_directories(wmsim_ns3 PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(wmsim_ns3 PRIVATE ns3::libwifi ns3::libinternet ns3::libmobility ns3::libpropagation
@@ -18,6 +25,7 @@ if(WMSIM_NS3)
   target_sources(wmsim_comms PRIVATE ns3_module.cpp)
   target_link_libraries(wmsim_comms PRIVATE ${CMAKE_DL_LIBS})
   target_compile_definitions(wmsim_comms PRIVATE WMSIM_WITH_NS3=1 WMSIM_NS3_MODULE="$<TARGET_FILE:wmsim_ns3>"
+    WMSIM_NS3_SOURCES="${_ns3_sources}"
     WMSIM_LIBDIR="${CMAKE_INSTALL_LIBDIR}" WMSIM_PYTHON_DIR="${WMSIM_PYTHON_DIR}")
 else()
   target_compile_definitions(wmsim_comms PRIVATE WMSIM_WITH_NS3=0)

@@ -197,7 +197,7 @@ void send(Backend* b, int sender, std::uint32_t seq, std::int64_t t_ns, std::uin
                            static_cast<std::uint16_t>(sender), seq, bytes);
 }
 
-constexpr Api kApi{kApiVersion, &create, &destroy, &set_position, &advance_to, &send};
+constexpr Api kApi{kApiVersion, WMSIM_NS3_SOURCES, &create, &destroy, &set_position, &advance_to, &send};
 
 }  // namespace
 

@@ -54,6 +54,10 @@ struct Backend;  // the module's simulation, opaque to the caller
 
 struct Api {
   std::uint32_t version;  ///< kApiVersion of the sources the module was built from; read first
+  // SHA-256 of ns3_backend.hpp and ns3_backend.cpp as the module was built (WMSIM_NS3_SOURCES):
+  // a module of other sources would give other receptions, so it is refused like another
+  // version, and a run never takes a stale module's numbers.
+  const char* sources;
   // A new simulation, or nullptr with the reason in *error (another backend exists).
   Backend* (*create)(const Config& config, std::string* error);
   void (*destroy)(Backend* backend);

@@ -4,6 +4,7 @@
 #include <link.h>
 
 #include <algorithm>
+#include <cstring>
 #include <filesystem>
 #include <stdexcept>
 #include <variant>
@@ -69,6 +70,9 @@ const Api& load_module(const std::vector<std::string>& paths) {
     } else if (api->version != kApiVersion) {
       tried += "interface version " + std::to_string(api->version) + ", this wmsim needs " +
                std::to_string(kApiVersion) + " (a module of other sources: rebuild or reinstall it)";
+    } else if (api->sources == nullptr || std::strcmp(api->sources, WMSIM_NS3_SOURCES) != 0) {
+      tried += std::string("built from other sources (") + (api->sources != nullptr ? api->sources : "none") +
+               ", this wmsim's " + WMSIM_NS3_SOURCES + "): rebuild or reinstall it";
     } else {
       return *api;
     }

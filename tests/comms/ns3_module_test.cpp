@@ -50,7 +50,7 @@ TEST(Ns3Module, AnUnloadablePathIsRefusedNamingItAndWhy) {
   const fs::path d = test_support::fresh_test_dir("comms/ns3_module");
   const std::string missing = (d / "missing/libwmsim_ns3.so").string(), text = (d / "text.so").string();
   std::ofstream(text) << "not a shared object\n";
-  const std::string what = refusal({missing, text, STALE_MODULE});
+  const std::string what = refusal({missing, text, STALE_MODULE, OTHER_SOURCES_MODULE});
   EXPECT_NE(what.find("network.model ns3: this wmsim's ns-3 module (libwmsim_ns3.so) could not be loaded"),
             std::string::npos)
       << what;
@@ -59,6 +59,9 @@ TEST(Ns3Module, AnUnloadablePathIsRefusedNamingItAndWhy) {
   EXPECT_NE(what.find(text + ": "), std::string::npos) << what;  // and dlerror's reason
   EXPECT_NE(what.find(std::string(STALE_MODULE) + ": interface version " + std::to_string(kApiVersion + 1) +
                       ", this wmsim needs " + std::to_string(kApiVersion)),
+            std::string::npos)
+      << what;
+  EXPECT_NE(what.find(std::string(OTHER_SOURCES_MODULE) + ": built from other sources (0000, this wmsim's "),
             std::string::npos)
       << what;
   EXPECT_NE(what.find("cmake --build BUILD --target wmsim_ns3"), std::string::npos) << what;
