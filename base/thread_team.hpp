@@ -42,10 +42,56 @@ class ThreadTeam {
         count, [](void* f, int i) { (*static_cast<F*>(f))(i); }, &fn);
   }
 
+  // A loop's own measure of whether sharing it pays: waking the workers and waiting for the last
+  // costs some microseconds, more than a short loop gains. for_each(count, fn, gauge) runs every
+  // kMeasureEvery-th loop on the calling thread alone and times it; the loops until the next are
+  // shared only if it took longer than kWorthSharing. Either way every call runs and the lowest
+  // index's exception is rethrown, as for a shared loop, so only the time differs.
+  struct Gauge {
+    int until_measured = 0;  ///< loops left before the next timed one
+    bool share = false;
+  };
+  static constexpr int kMeasureEvery = 64;
+  static constexpr std::chrono::microseconds kWorthSharing{40};
+
+  template <class F>
+  void for_each(int count, F& fn, Gauge& gauge) {
+    if (workers_.empty() || count <= 1) {
+      for (int i = 0; i < count; ++i) fn(i);
+      return;
+    }
+    if (gauge.until_measured > 0) {
+      --gauge.until_measured;
+      if (gauge.share) {
+        for_each(count, fn);
+      } else {
+        run_here(count, fn);
+      }
+      return;
+    }
+    const auto start = std::chrono::steady_clock::now();
+    run_here(count, fn);
+    gauge.share = std::chrono::steady_clock::now() - start > kWorthSharing;
+    gauge.until_measured = kMeasureEvery - 1;
+  }
+
  private:
   using Call = void (*)(void*, int);
   static constexpr std::chrono::microseconds kSpin{200};
   void run(int count, Call call, void* context);
+  // Every call on this thread, in order; then the lowest index's exception, if any.
+  template <class F>
+  static void run_here(int count, F& fn) {
+    std::exception_ptr first;
+    for (int i = 0; i < count; ++i) {
+      try {
+        fn(i);
+      } catch (...) {
+        if (!first) first = std::current_exception();
+      }
+    }
+    if (first) std::rethrow_exception(first);
+  }
   void work();
   void worker_loop();
   void stop();  // ends and joins the workers

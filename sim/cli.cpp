@@ -62,7 +62,8 @@ commands:
       writes its files into DIR (default runs/VARIANT-NETWORK-SEED), built in DIR.partial and
       renamed when complete; an earlier run in DIR is replaced; a run estimated to need more than
       SIZE (default half the physical memory) or more CPU than H hours (default 24) is refused;
-      the robots' world models share N threads (default the CPUs it may run on), same outputs
+      the robots' world models share N threads (default the CPUs it may run on, each period's
+      work shared only when long enough to gain), same outputs
   sweep [SCENARIO | --scenarios A.yaml,B.yaml] [--variants O,P,...] [--networks good,medium,bad]
       [--seeds K|FIRST-LAST] [--grid KEY=V1,V2,...]... [--vary KEY=V1,V2,...]...
       [--design lhs:N [--range KEY=LO:HI|A,B,...]... [--design-seed S]] [--duration S]
@@ -1108,7 +1109,11 @@ int cmd_run(const std::vector<std::string>& words) {
   const Scenario s = resolve_scenario(a);
   RunConfig config;
   config.threads = static_cast<int>(available_cpus());
-  if (auto n = single(a, "--threads")) config.threads = static_cast<int>(parse_count("--threads", *n, 1, 256));
+  config.always_share = false;
+  if (auto n = single(a, "--threads")) {
+    config.threads = static_cast<int>(parse_count("--threads", *n, 1, 256));
+    config.always_share = true;
+  }
   config.max_memory_bytes = parse_max_memory(a);
   config.max_time_s = parse_max_time(a);
   config.plugin_call_budget_s = parse_plugin_budget(a);

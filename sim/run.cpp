@@ -175,6 +175,7 @@ RunResult run_in_process(const Scenario& scenario, const RunConfig& config) {
   std::vector<RobotPeriod> per_robot(static_cast<std::size_t>(n));
   // A plugin's model runs alone: nothing says its code may run beside itself.
   ThreadTeam team(run_uses_plugin(scenario) ? 1 : std::min(std::max(config.threads, 1), n));
+  ThreadTeam::Gauge update_gauge, report_gauge;
   std::vector<Delivery> deliveries;
   deliveries.reserve(static_cast<std::size_t>(n));
   DeliveryQueue<TeammateMessage> in_flight;
@@ -292,7 +293,11 @@ RunResult run_in_process(const Scenario& scenario, const RunConfig& config) {
       }
       models[ui]->on_sensor_frame(r.frame, r.broadcast);
     };
-    team.for_each(n, update);
+    if (config.always_share) {
+      team.for_each(n, update);
+    } else {
+      team.for_each(n, update, update_gauge);
+    }
     for (const auto& a : arrived) in_flight.release(a);
 
     // Each robot broadcasts, stamped with the sensor time, in robot order (the network's draws).
@@ -326,7 +331,11 @@ RunResult run_in_process(const Scenario& scenario, const RunConfig& config) {
         models[ui]->particles(per_robot[ui].cloud);
       }
     };
-    team.for_each(n, report_of);
+    if (config.always_share) {
+      team.for_each(n, report_of);
+    } else {
+      team.for_each(n, report_of, report_gauge);
+    }
 
     // Reports, scored against the truth of now. An object without any data yet is not scored.
     for (int i = 0; i < n; ++i) {

@@ -46,6 +46,10 @@ struct RunConfig {
   // included); at most the team's size, and 1 when a plugin's model runs. Every output is the same
   // for every count.
   int threads = 1;
+  // true: every period's loops are shared among the threads; false (`run` without --threads):
+  // a loop is shared only while its own timing says it gains (ThreadTeam::Gauge), so a small world
+  // is not slowed by handing out work shorter than the handing.
+  bool always_share = true;
 };
 
 class RunInterrupted : public std::runtime_error {

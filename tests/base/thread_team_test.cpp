@@ -1,6 +1,7 @@
 // ThreadTeam: every index of a loop runs exactly once whatever the team's size, the team is
-// reused loop after loop, a team of one runs in order on the calling thread, and a throwing call
-// neither stops the others nor hides which index failed first.
+// reused loop after loop, a team of one runs in order on the calling thread, a gauged loop is timed
+// on the calling thread and shared when long, and a throwing call neither stops the others nor
+// hides which index failed first.
 #include "base/thread_team.hpp"
 
 #include <gtest/gtest.h>
@@ -74,6 +75,40 @@ TEST(ThreadTeam, SeveralThreadsTakePartWhenEachCallWaits) {
   EXPECT_NE(by[0], by[2]);
 }
 
+TEST(ThreadTeam, AGaugedLoopIsTimedOnTheCallingThreadAndSharedWhenItIsLong) {
+  ThreadTeam team(2);
+  ThreadTeam::Gauge gauge;
+  const std::thread::id self = std::this_thread::get_id();
+  std::vector<std::thread::id> by(2);
+  // The first loop is timed on this thread: 2 ms, far above what sharing costs.
+  auto slow = [&](int i) {
+    by[static_cast<std::size_t>(i)] = std::this_thread::get_id();
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  };
+  team.for_each(2, slow, gauge);
+  EXPECT_EQ(by[0], self);
+  EXPECT_EQ(by[1], self);
+  EXPECT_TRUE(gauge.share);
+  // The loops until the next timed one are shared: a loop only two threads can finish, finishes.
+  std::atomic<int> arrived{0};
+  auto meet = [&](int i) {
+    by[static_cast<std::size_t>(i)] = std::this_thread::get_id();
+    arrived.fetch_add(1);
+    for (int spin = 0; spin < 2000 && arrived.load() < 2; ++spin)
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  };
+  team.for_each(2, meet, gauge);
+  EXPECT_NE(by[0], by[1]);
+  auto none = [](int) {};
+  for (int k = 2; k < ThreadTeam::kMeasureEvery; ++k) team.for_each(2, none, gauge);
+  // The kMeasureEvery-th loop after the timed one is timed again, on this thread.
+  auto mark = [&](int i) { by[static_cast<std::size_t>(i)] = std::this_thread::get_id(); };
+  by.assign(2, std::thread::id());
+  team.for_each(2, mark, gauge);
+  EXPECT_EQ(by[0], self);
+  EXPECT_EQ(by[1], self);
+}
+
 TEST(ThreadTeam, TheLowestThrowingIndexIsRethrownAfterEveryCallRan) {
   for (const int threads : {1, 2, 4}) {
     ThreadTeam team(threads);
@@ -91,6 +126,20 @@ TEST(ThreadTeam, TheLowestThrowingIndexIsRethrownAfterEveryCallRan) {
     // A team of one stops at the first throw, as a plain loop would; a larger one runs them all.
     if (threads > 1) {
       EXPECT_EQ(ran.load(), 50);
+    }
+    // So does a gauged loop, timed on the calling thread or shared.
+    ThreadTeam::Gauge gauge;
+    for (int round = 0; round < 2; ++round) {
+      ran.store(0);
+      try {
+        team.for_each(50, f, gauge);
+        ADD_FAILURE() << "no exception at " << threads << " threads, gauged";
+      } catch (const std::runtime_error& e) {
+        EXPECT_EQ(std::string(e.what()), "index 5") << threads << " threads, gauged";
+      }
+      if (threads > 1) {
+        EXPECT_EQ(ran.load(), 50);
+      }
     }
     // And it is usable afterwards.
     std::atomic<int> again{0};
