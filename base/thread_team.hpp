@@ -52,7 +52,10 @@ class ThreadTeam {
     bool share = false;
   };
   static constexpr int kMeasureEvery = 64;
-  static constexpr std::chrono::microseconds kWorthSharing{40};
+  // On the 2-core machine of docs/performance.md a 2-thread team gains from loops of about 15 us
+  // up (the world-model updates of 3 robots under U, about 30 us, gain; under UK, 10-16 us, break
+  // even).
+  static constexpr std::chrono::microseconds kWorthSharing{15};
 
   template <class F>
   void for_each(int count, F& fn, Gauge& gauge) {
