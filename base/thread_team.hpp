@@ -45,8 +45,9 @@ class ThreadTeam {
   // A loop's own measure of whether sharing it pays: waking the workers and waiting for the last
   // costs some microseconds, more than a short loop gains. for_each(count, fn, gauge) runs every
   // kMeasureEvery-th loop on the calling thread alone and times it; the loops until the next are
-  // shared only if it took longer than kWorthSharing. Either way every call runs and the lowest
-  // index's exception is rethrown, as for a shared loop, so only the time differs.
+  // shared only if it took longer than kWorthSharing. In a team of more than one, either way every
+  // call runs and the lowest index's exception is rethrown, as for a shared loop, so only the time
+  // differs.
   struct Gauge {
     int until_measured = 0;  ///< loops left before the next timed one
     bool share = false;

@@ -76,6 +76,7 @@ const Api& load_module(const std::vector<std::string>& paths) {
     } else {
       return *api;
     }
+    dlclose(handle);  // refused: it (and ns-3 with it, if it is a real module) is not kept mapped
   }
   throw std::runtime_error(
       "network.model ns3: this wmsim's ns-3 module (libwmsim_ns3.so) could not be loaded; tried " +

@@ -71,9 +71,9 @@ void GnnOpponentTracker::predicted_at(const Track& k, TimeNs t, Vec2& p, Eigen::
   P << row_times_ft(a0, 0) + qpp, row_times_ft(a0, 2) + 0.0, row_times_ft(a2, 0) + 0.0, row_times_ft(a2, 2) + qpp;
 }
 
-bool GnnOpponentTracker::in_view(const Pose2& observer, double c, double s, Vec2 p, std::size_t skip) const {
+bool GnnOpponentTracker::in_view(const Pose2& observer, double cos_t, double sin_t, Vec2 p, std::size_t skip) const {
   const Vec2 v = p - observer.p;  // to_frame(observer, p), its rotation's cosine and sine given
-  if (!sensor_model_.in_view({c * v.x - s * v.y, s * v.x + c * v.y})) return false;
+  if (!sensor_model_.in_view({cos_t * v.x - sin_t * v.y, sin_t * v.x + cos_t * v.y})) return false;
   // Hidden behind another track (the tracks' positions as they are: a look's time is close); only
   // the tracks near the line of sight are asked.
   const Vec2 a = observer.p;
@@ -191,8 +191,8 @@ void GnnOpponentTracker::assign(int n_tracks, int n_sightings) {
   if (n_tracks == 0 || n_sightings == 0) return;
   // When no track gates more than one sighting and no sighting more than one track, the gated
   // pairs are disjoint and the solver's optimum takes every one of them: leaving one out costs
-  // kNoPair, twelve orders of magnitude above any gated cost and its rounding. They are taken
-  // here, and the solver is asked only when two pairs compete.
+  // kNoPair, six orders of magnitude above any gated cost (the gate is at most 1e6) and far more above its rounding.
+  // They are taken here, and the solver is asked only when two pairs compete.
   gated_per_sighting_.assign(static_cast<std::size_t>(n_sightings), 0);
   for (int i = 0; i < n_tracks; ++i) {
     const double* row = &cost_[static_cast<std::size_t>(i * n_sightings)];

@@ -63,9 +63,9 @@ class GnnOpponentTracker final : public OpponentTracker {
  private:
   // A track's position and its covariance predicted (or retrodicted) to t, for gating.
   void predicted_at(const Track& k, TimeNs t, Vec2& p, Eigen::Matrix2d& P) const;
-  // Whether p is in the observer's view and not hidden behind another track; (c, s) are the cosine
-  // and sine of -observer.theta, taken once per look.
-  bool in_view(const Pose2& observer, double c, double s, Vec2 p, std::size_t skip) const;
+  // Whether p is in the observer's view and not hidden behind another track; (cos_t, sin_t) are
+  // the cosine and sine of -observer.theta, taken once per look.
+  bool in_view(const Pose2& observer, double cos_t, double sin_t, Vec2 p, std::size_t skip) const;
   // The assignment of the gated cost_ (tracks x sightings) into track_to_sighting_.
   void assign(int n_tracks, int n_sightings);
   // Whether a position covariance is tight enough for a miss to count (miss_sigma).

@@ -127,9 +127,17 @@ TEST(ThreadTeam, TheLowestThrowingIndexIsRethrownAfterEveryCallRan) {
     if (threads > 1) {
       EXPECT_EQ(ran.load(), 50);
     }
-    // So does a gauged loop, timed on the calling thread or shared.
+    // So does a gauged loop, timed on the calling thread (round 0) or shared (round 1: a long loop
+    // was timed just before).
     ThreadTeam::Gauge gauge;
     for (int round = 0; round < 2; ++round) {
+      if (round == 1) {
+        auto slow = [](int) { std::this_thread::sleep_for(std::chrono::milliseconds(1)); };
+        team.for_each(2, slow, gauge);
+        if (threads > 1) {
+          EXPECT_TRUE(gauge.share);
+        }
+      }
       ran.store(0);
       try {
         team.for_each(50, f, gauge);
