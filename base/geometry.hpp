@@ -12,8 +12,10 @@ namespace wmsim {
 // decide it: far from the boundary, |d|^2 against r^2 is certain despite their rounding (a relative
 // band of 1e-9 holds far more than it); within the band, and for values the squares cannot hold
 // (infinite, NaN, overflowing), it is hypot itself. For the loops over pairs that grow with the
-// team, where hypot was most of the time.
+// team, where hypot was most of the time. Most pairs of those loops are farther apart than r
+// along x or y, and are answered by that alone (|d| >= |d.x|, and hypot rounds faithfully).
 inline bool shorter_than(Vec2 d, double r) {
+  if (std::abs(d.x) > r || std::abs(d.y) > r) return false;
   const double d2 = d.x * d.x + d.y * d.y, r2 = r * r;
   if (std::isfinite(d2) && std::isfinite(r2) && r > 0.0 && d2 < 1e300) {
     if (d2 < r2 * (1.0 - 1e-9)) return true;

@@ -47,8 +47,9 @@ class ThreadTeam {
   // kMeasureEvery-th loop on the calling thread alone and times it; the loops until the next are
   // shared only if it took longer than kWorthSharing. In a team of more than one, either way every
   // call runs and the lowest index's exception is rethrown, as for a shared loop, so only the time
-  // differs.
+  // differs. A gauge made with `always` true shares every loop, as for_each(count, fn) does.
   struct Gauge {
+    bool always = false;     ///< share every loop, untimed
     int until_measured = 0;  ///< loops left before the next timed one
     bool share = false;
   };
@@ -60,8 +61,8 @@ class ThreadTeam {
 
   template <class F>
   void for_each(int count, F& fn, Gauge& gauge) {
-    if (workers_.empty() || count <= 1) {
-      for (int i = 0; i < count; ++i) fn(i);
+    if (workers_.empty() || count <= 1 || gauge.always) {
+      for_each(count, fn);
       return;
     }
     if (gauge.until_measured > 0) {

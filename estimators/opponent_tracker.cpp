@@ -102,7 +102,10 @@ void GnnOpponentTracker::look(TimeNs t, const Pose2& observer, const std::vector
   if (p_.late == LateSightings::as_current && has_own_ && t < newest_) t = newest_;
   const SensorModel& sm = sensor_model_;
   measurements_.clear();
+  // The observer's rotation, taken once: into the field for the sightings, and back (to_frame's,
+  // of -theta) for the view test.
   const double cos_theta = std::cos(observer.theta), sin_theta = std::sin(observer.theta);
+  const double view_c = std::cos(-observer.theta), view_s = std::sin(-observer.theta);
   for (const Vec2& s : sightings)
     measurements_.push_back(builtin::vision_sighting(sm, observer, cos_theta, sin_theta, s, p_.observer_variance));
   const int n_tracks = static_cast<int>(tracks_.size()), n_sightings = static_cast<int>(measurements_.size());
@@ -128,9 +131,6 @@ void GnnOpponentTracker::look(TimeNs t, const Pose2& observer, const std::vector
   for (std::size_t i = 0; i < tracks_.size(); ++i) current_[i] = BallKf::position(tracks_[i].filter.kf);
   assign(n_tracks, n_sightings);
   taken_.assign(measurements_.size(), 0);
-  // to_frame's rotation for the view test, taken at the first miss that asks it.
-  bool have_view_rotation = false;
-  double view_c = 0.0, view_s = 0.0;
 
   for (int i = 0; i < n_tracks; ++i) {
     Track& k = tracks_[static_cast<std::size_t>(i)];
@@ -153,16 +153,11 @@ void GnnOpponentTracker::look(TimeNs t, const Pose2& observer, const std::vector
         ++k.looks;
         ++k.hits;
       }
-    } else if (t >= k.born && sure_[static_cast<std::size_t>(i)]) {
-      if (!have_view_rotation) {
-        view_c = std::cos(-observer.theta);
-        view_s = std::sin(-observer.theta);
-        have_view_rotation = true;
-      }
-      if (in_view(observer, view_c, view_s, positions_[static_cast<std::size_t>(i)], static_cast<std::size_t>(i))) {
-        ++k.misses;
-        if (!k.confirmed) ++k.looks;
-      }
+    } else if (t >= k.born && sure_[static_cast<std::size_t>(i)] &&
+               in_view(observer, view_c, view_s, positions_[static_cast<std::size_t>(i)],
+                       static_cast<std::size_t>(i))) {
+      ++k.misses;
+      if (!k.confirmed) ++k.looks;
     }
     if (!k.confirmed && k.hits >= p_.confirm_hits) {
       k.confirmed = true;

@@ -83,8 +83,8 @@ class GnnOpponentTracker final : public OpponentTracker {
   // Scratch, kept between looks.
   std::vector<BallKf::VisionMeasurement> measurements_;
   std::vector<Vec2> positions_;
-  // Every track's filtered position as it is now, kept beside the tracks (in_view, manage): a
-  // contiguous list the occlusion and merge loops read instead of the tracks' filter states.
+  // Every track's filtered position as it is now, kept beside the tracks: a contiguous list the
+  // occlusion loop (in_view) reads instead of the tracks' filter states.
   std::vector<Vec2> current_;
   // manage's scratch: the confirmed tracks that moved, in list order, and whether each track is merged.
   std::vector<std::size_t> merge_moved_;

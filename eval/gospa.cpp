@@ -44,14 +44,11 @@ GospaScorer::Matching GospaScorer::match(std::span<const Vec2> estimates, std::s
   // largest sizes have been seen.
   cost_.resize(estimates.size() * truth.size());
   row_to_col_.resize(estimates.size());
-  const double far_sq = cutoff_ * cutoff_ * (1.0 + 1e-9);
   for (int i = 0; i < rows; ++i) {
     for (int j = 0; j < cols; ++j) {
-      // min(|g|, c), without the hypot where the squares decide it: beyond c by a relative band far
-      // above their rounding, |g| > c for certain (shorter_than's argument, base/geometry.hpp).
+      // min(|g|, c), without the hypot where shorter_than's squares already put g beyond c.
       const Vec2 g = estimates[i] - truth[j];
-      const double g_sq = g.x * g.x + g.y * g.y;
-      const double d = std::isfinite(g_sq) && g_sq > far_sq ? cutoff_ : std::min(norm(g), cutoff_);
+      const double d = shorter_than(g, cutoff_) ? norm(g) : cutoff_;
       // p = 2 (the default) squares: the same double as pow(d, 2), which rounds d * d correctly.
       cost_[static_cast<std::size_t>(i) * cols + j] = order_ == 2.0 ? d * d : std::pow(d, order_);
     }

@@ -262,12 +262,9 @@ void World::step() {
       const Robot& o = robots_[j];
       const Vec2 q = vec(o.body->GetPosition());
       const Vec2 q_next = q + dt * o.planner.velocity();
-      // Approaching and touching at the next step. Farther apart than the radii along x or y, they
-      // cannot touch (|d| >= |d.x|): shorter_than is asked only about the others.
+      // Approaching and touching at the next step.
       const Vec2 gap = next - q_next;
-      const double reach = r.params().radius + o.params().radius;
-      if (std::abs(gap.x) > reach || std::abs(gap.y) > reach) continue;
-      if (shorter_than(gap, reach) && dot(gap, p - q) < norm_sq(p - q) + 1e-12) {
+      if (shorter_than(gap, r.params().radius + o.params().radius) && dot(gap, p - q) < norm_sq(p - q) + 1e-12) {
         const Vec2 d = p - q;
         away += norm(d) > 1e-9 ? d / norm(d) : Vec2{1, 0};
       }

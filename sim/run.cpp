@@ -175,7 +175,7 @@ RunResult run_in_process(const Scenario& scenario, const RunConfig& config) {
   std::vector<RobotPeriod> per_robot(static_cast<std::size_t>(n));
   // A plugin's model runs alone: nothing says its code may run beside itself.
   ThreadTeam team(run_uses_plugin(scenario) ? 1 : std::min(std::max(config.threads, 1), n));
-  ThreadTeam::Gauge update_gauge, report_gauge;
+  ThreadTeam::Gauge update_gauge{.always = config.always_share}, report_gauge{.always = config.always_share};
   std::vector<Delivery> deliveries;
   deliveries.reserve(static_cast<std::size_t>(n));
   DeliveryQueue<TeammateMessage> in_flight;
@@ -293,11 +293,7 @@ RunResult run_in_process(const Scenario& scenario, const RunConfig& config) {
       }
       models[ui]->on_sensor_frame(r.frame, r.broadcast);
     };
-    if (config.always_share) {
-      team.for_each(n, update);
-    } else {
-      team.for_each(n, update, update_gauge);
-    }
+    team.for_each(n, update, update_gauge);
     for (const auto& a : arrived) in_flight.release(a);
 
     // Each robot broadcasts, stamped with the sensor time, in robot order (the network's draws).
@@ -331,11 +327,7 @@ RunResult run_in_process(const Scenario& scenario, const RunConfig& config) {
         models[ui]->particles(per_robot[ui].cloud);
       }
     };
-    if (config.always_share) {
-      team.for_each(n, report_of);
-    } else {
-      team.for_each(n, report_of, report_gauge);
-    }
+    team.for_each(n, report_of, report_gauge);
 
     // Reports, scored against the truth of now. An object without any data yet is not scored.
     for (int i = 0; i < n; ++i) {

@@ -16,6 +16,17 @@
 namespace wmsim {
 namespace {
 
+// A call of a loop that only `threads` threads together can finish: it notes which thread runs
+// it, then waits (at most 2 s) until that many calls have started.
+auto meeting(std::vector<std::thread::id>& by, std::atomic<int>& arrived, int threads) {
+  return [&by, &arrived, threads](int i) {
+    by[static_cast<std::size_t>(i)] = std::this_thread::get_id();
+    arrived.fetch_add(1);
+    for (int spin = 0; spin < 2000 && arrived.load() < threads; ++spin)
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  };
+}
+
 TEST(ThreadTeam, EveryIndexRunsExactlyOnceAtEverySize) {
   for (const int threads : {1, 2, 3, 4, 8}) {
     ThreadTeam team(threads);
@@ -62,12 +73,7 @@ TEST(ThreadTeam, SeveralThreadsTakePartWhenEachCallWaits) {
   std::vector<std::thread::id> by(3);
   std::atomic<int> arrived{0};
   // Every call waits (bounded) until all three have started: only three threads can finish it.
-  auto f = [&](int i) {
-    by[static_cast<std::size_t>(i)] = std::this_thread::get_id();
-    arrived.fetch_add(1);
-    for (int spin = 0; spin < 2000 && arrived.load() < 3; ++spin)
-      std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  };
+  auto f = meeting(by, arrived, 3);
   team.for_each(3, f);
   EXPECT_EQ(arrived.load(), 3);
   EXPECT_NE(by[0], by[1]);
@@ -91,12 +97,7 @@ TEST(ThreadTeam, AGaugedLoopIsTimedOnTheCallingThreadAndSharedWhenItIsLong) {
   EXPECT_TRUE(gauge.share);
   // The loops until the next timed one are shared: a loop only two threads can finish, finishes.
   std::atomic<int> arrived{0};
-  auto meet = [&](int i) {
-    by[static_cast<std::size_t>(i)] = std::this_thread::get_id();
-    arrived.fetch_add(1);
-    for (int spin = 0; spin < 2000 && arrived.load() < 2; ++spin)
-      std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  };
+  auto meet = meeting(by, arrived, 2);
   team.for_each(2, meet, gauge);
   EXPECT_NE(by[0], by[1]);
   auto none = [](int) {};
