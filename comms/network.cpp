@@ -5,6 +5,8 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <string_view>
+#include <unordered_map>
 
 #include "base/assert.hpp"
 #include "base/errors.hpp"
@@ -84,40 +86,42 @@ void Network::init_trace(const NetworkParams& params, const std::vector<std::str
     throw InputError("network.links: shared replays one channel for every link, but the trace " + file +
                      " has a link column; set network.links: per_link to replay each link's own rows");
   }
-  // The rows each stream reads.
+  // The rows each stream reads: every row (nothing stored), or its link's.
   const std::size_t n = static_cast<std::size_t>(n_robots_);
   const std::size_t n_streams = shared_ ? 1 : n * (n - 1);
   streams_.resize(n_streams);
   if (!tr.has_links()) {
-    for (TraceStream& st : streams_) {
-      st.rows.resize(tr.rows());
-      for (std::size_t i = 0; i < tr.rows(); ++i) st.rows[i] = static_cast<std::uint32_t>(i);
-    }
+    for (TraceStream& st : streams_) st.n_rows = tr.rows();
   } else {
+    std::unordered_map<std::string_view, int> index;
+    for (int k = 0; k < n_robots_; ++k) index.emplace(names[static_cast<std::size_t>(k)], k);
+    const auto robot = [&index](std::string_view name) {
+      const auto it = index.find(name);
+      return it == index.end() ? -1 : it->second;
+    };
     for (std::size_t i = 0; i < tr.rows(); ++i) {
-      const std::string& l = tr.link[i];
+      const std::string_view l = tr.link[i];
       const std::size_t arrow = l.find("->");
-      const std::string s_name = l.substr(0, arrow), r_name = l.substr(arrow + 2);
-      int s = -1, r = -1;
-      for (int k = 0; k < n_robots_; ++k) {
-        if (names[static_cast<std::size_t>(k)] == s_name) s = k;
-        if (names[static_cast<std::size_t>(k)] == r_name) r = k;
-      }
+      const int s = robot(l.substr(0, arrow)), r = robot(l.substr(arrow + 2));
       if (s < 0 || r < 0 || s == r) {
         std::string team;
         for (const std::string& nm : names) team += (team.empty() ? "" : ", ") + nm;
-        throw InputError(file + ":" + std::to_string(tr.line[i]) + ": link '" + l + "' is not a link of the team (" +
-                         (s == r && s >= 0 ? "a robot to itself" : "robots " + team) + ")");
+        throw InputError(file + ":" + std::to_string(tr.line[i]) + ": link '" + std::string(l) +
+                         "' is not a link of the team (" + (s == r && s >= 0 ? "a robot to itself" : "robots " + team) +
+                         ")");
       }
       streams_[link_index(s, r)].rows.push_back(static_cast<std::uint32_t>(i));
     }
     for (int s = 0; s < n_robots_; ++s) {
       for (int r = 0; r < n_robots_; ++r) {
-        if (r != s && streams_[link_index(s, r)].rows.empty()) {
+        if (r == s) continue;
+        TraceStream& st = streams_[link_index(s, r)];
+        if (st.rows.empty()) {
           throw InputError(file + ": no rows for link " + names[static_cast<std::size_t>(s)] + "->" +
                            names[static_cast<std::size_t>(r)] +
                            "; a trace with a link column needs rows for every link of the team");
         }
+        st.n_rows = st.rows.size();
       }
     }
   }
@@ -132,17 +136,19 @@ void Network::init_trace(const NetworkParams& params, const std::vector<std::str
     }
     Rng rng(seed, name);
     if (!tr.timed()) {
-      st.cursor = static_cast<std::size_t>(rng.below(st.rows.size()));
+      st.cursor = static_cast<std::size_t>(rng.below(st.n_rows));
       continue;
     }
-    st.times_s.reserve(st.rows.size());
-    for (std::uint32_t row : st.rows) st.times_s.push_back(tr.send_s[row]);
-    const double first = st.times_s.front(), last = st.times_s.back();
+    if (!st.rows.empty()) {
+      st.times_s.reserve(st.rows.size());
+      for (std::uint32_t row : st.rows) st.times_s.push_back(tr.send_s[row]);
+    }
+    const std::vector<double>& times = send_times(st);
+    const double first = times.front(), last = times.back();
     // The rows repeat after their time span plus one mean gap between sends.
-    st.span_s = st.rows.size() > 1
-                    ? (last - first) * static_cast<double>(st.rows.size()) / static_cast<double>(st.rows.size() - 1)
-                    : 0.0;
-    if (st.rows.size() > 1 && !(st.span_s > 0.0)) {
+    st.span_s =
+        st.n_rows > 1 ? (last - first) * static_cast<double>(st.n_rows) / static_cast<double>(st.n_rows - 1) : 0.0;
+    if (st.n_rows > 1 && !(st.span_s > 0.0)) {
       throw InputError(file + ": the send times of " + label +
                        " span no time; give distinct send times, or leave out the send_time column");
     }
@@ -151,17 +157,18 @@ void Network::init_trace(const NetworkParams& params, const std::vector<std::str
 }
 
 std::uint32_t Network::trace_row(TraceStream& st, TimeNs t_ns) {
-  if (st.times_s.empty()) {
-    const std::uint32_t row = st.rows[st.cursor];
-    if (++st.cursor == st.rows.size()) st.cursor = 0;
+  if (!trace_->timed()) {
+    const std::uint32_t row = st.row(st.cursor);
+    if (++st.cursor == st.n_rows) st.cursor = 0;
     return row;
   }
-  if (st.span_s <= 0.0) return st.rows.front();
+  if (st.span_s <= 0.0) return st.row(0);
   // Where the send time falls in the looped trace: the last row sent at or before it.
-  const double tau = st.times_s.front() + std::fmod(to_seconds(t_ns) + st.offset_s, st.span_s);
-  const auto it = std::upper_bound(st.times_s.begin(), st.times_s.end(), tau);
-  const std::size_t i = it == st.times_s.begin() ? 0 : static_cast<std::size_t>(it - st.times_s.begin()) - 1;
-  return st.rows[i];
+  const std::vector<double>& times = send_times(st);
+  const double tau = times.front() + std::fmod(to_seconds(t_ns) + st.offset_s, st.span_s);
+  const auto it = std::upper_bound(times.begin(), times.end(), tau);
+  const std::size_t i = it == times.begin() ? 0 : static_cast<std::size_t>(it - times.begin()) - 1;
+  return st.row(i);
 }
 
 std::size_t Network::link_index(RobotId sender, RobotId receiver) const {

@@ -67,14 +67,22 @@ class Network {
 
  private:
   // One reader of the trace: a link's (per_link) or the shared channel's.
+  // Without a link column every stream reads every row, and keeps no list of them: a team of 64
+  // has 4032 links, and a copy of a long trace's rows per link would not fit in memory.
   struct TraceStream {
-    std::vector<std::uint32_t> rows;  ///< the trace's rows it reads, in order
-    std::vector<double> times_s;      ///< their send times (timed traces)
+    std::vector<std::uint32_t> rows;  ///< link column: the link's rows, in order; else empty (every row)
+    std::vector<double> times_s;      ///< link column, timed: those rows' send times; else empty
+    std::size_t n_rows = 0;           ///< how many rows it reads
     double span_s = 0.0;              ///< timed: the time after which the rows repeat
     double offset_s = 0.0;            ///< timed: where in the trace the run's time 0 falls
     std::size_t cursor = 0;           ///< untimed: the next row
+    std::uint32_t row(std::size_t i) const { return rows.empty() ? static_cast<std::uint32_t>(i) : rows[i]; }
   };
   void init_trace(const NetworkParams& params, const std::vector<std::string>& robot_names, std::uint64_t seed);
+  // The send times of the rows a timed stream reads: its own, or the whole trace's.
+  const std::vector<double>& send_times(const TraceStream& stream) const {
+    return stream.rows.empty() ? trace_->send_s : stream.times_s;
+  }
   // The trace row a message sent at t_ns reads from `stream` (advancing an untimed one).
   std::uint32_t trace_row(TraceStream& stream, TimeNs t_ns);
 

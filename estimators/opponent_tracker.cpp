@@ -92,6 +92,9 @@ void GnnOpponentTracker::look(TimeNs t, const Pose2& observer, const std::vector
     newest_ = has_own_ ? std::max(newest_, t) : t;
     has_own_ = true;
   }
+  // Nothing to take and nothing to miss (a world without opponents, mostly): the look changes
+  // nothing more.
+  if (sightings.empty() && tracks_.empty()) return;
   // A look older than the lag limit behind the newest own look is no longer useful.
   if (has_own_ && newest_ - t > seconds_to_ns(p_.max_lag)) {
     counters_.opponent_late_dropped += sightings.size();
