@@ -12,6 +12,7 @@ NullBackend::NullBackend(int width, int height) : width_(width), height_(height)
 void NullBackend::begin_static(Rgba background) {
   background_ = background;
   static_ = {};
+  static_texts_.clear();
   in_static_ = true;
   clipped_ = false;
 }
@@ -40,7 +41,10 @@ void NullBackend::stroke_polyline(std::span<const Px>, bool, float, Rgba) { ++cu
 void NullBackend::fill_dots(std::span<const Px> centres, float, Rgba) { current().dots += centres.size(); }
 void NullBackend::text(Px baseline, std::string_view utf8, float size_px, Rgba, TextAlign align) {
   ++current().texts;
-  if (in_static_) return;
+  if (in_static_) {
+    static_texts_.emplace_back(utf8);
+    return;
+  }
   frame_texts_.emplace_back(utf8);
   const float w = text_width(utf8, size_px);
   const float x0 = align == TextAlign::left    ? baseline.x

@@ -46,6 +46,8 @@ class NullBackend final : public RenderBackend {
   const Counts& counts() const { return frame_; }
   // The text drawn since the last begin_frame() (not the static layer's), in drawing order.
   const std::vector<std::string>& frame_texts() const { return frame_texts_; }
+  // The static layer's text (since the last begin_static()), in drawing order.
+  const std::vector<std::string>& static_texts() const { return static_texts_; }
   // Where each of those was drawn: the box from its baseline up by its size, text_width wide,
   // placed by its alignment.
   struct TextBox {
@@ -64,6 +66,7 @@ class NullBackend final : public RenderBackend {
   Counts static_;
   Counts frame_;
   std::vector<std::string> frame_texts_;
+  std::vector<std::string> static_texts_;
   std::vector<TextBox> frame_text_boxes_;
   Rgba background_;
   std::size_t frames_ = 0;

@@ -61,6 +61,15 @@ bool ScenePainter::true_pose(double t, int object, Pose2* pose) const {
 }
 
 void ScenePainter::label(Px baseline, const char* s, float size_px, Rgba colour, TextAlign align) {
+  if (align == TextAlign::left && baseline.x >= panel_x_) {
+    // The faces come in whole sizes, so the width is measured again after each step down.
+    const float room = static_cast<float>(out_.width()) - ts(12.0f) - baseline.x;
+    float w = out_.text_width(s, size_px);
+    for (int k = 0; k < 8 && w > room && room > 0.0f; ++k) {
+      size_px = std::min(size_px * room / w, size_px - 0.5f);
+      w = out_.text_width(s, size_px);
+    }
+  }
   out_.text(baseline, s, size_px, colour, align);
 }
 
@@ -150,23 +159,27 @@ void ScenePainter::draw_legend(float x, float y_top, float y_bottom) {
   if (n <= 4) {
     for (int i = 0; i < n; ++i) items.push_back({0, i, rec_.robots[i].c_str()});
   } else {
-    items.push_back({14, 0, "robots, each in its own colour, named beside it"});
+    items.push_back({14, 0, "robots, each in its own colour"});
   }
   items.push_back({1, 0, "ball"});
   if (!rec_.opponents.empty()) items.push_back({11, 0, "opponents"});
   items.push_back({2, 0, "landmark"});
+  // A crowd without a focus shows the robots' own estimates only (crowded()).
+  const bool whole = !crowded() || options_.focus >= 0;
   items.push_back({3, 0, "own pose estimate"});
-  items.push_back({4, 0, "estimate of a teammate / ball"});
+  if (whole) items.push_back({4, 0, "estimate of a teammate / ball"});
   items.push_back({5, 0, "estimate error (to truth)"});
-  if (rec_.has_opponent_tracks) items.push_back({12, 0, "opponent track #id, velocity"});
+  if (rec_.has_opponent_tracks && whole) items.push_back({12, 0, "opponent track #id, velocity"});
   // "1 m" for the default cut-off (evaluation.gospa.cutoff).
   char untracked[64];
   std::snprintf(untracked, sizeof untracked, "opponent with no track within %g m", scenario_.evaluation.gospa.cutoff);
   if (shows_tracks()) items.push_back({13, 0, untracked});
   if (rec_.has_particles) items.push_back({6, 0, "particles"});
-  items.push_back({7, 0, "vision range, detections"});
-  items.push_back({8, 0, "message in flight"});
-  items.push_back({9, 0, "message lost"});
+  if (whole) {
+    items.push_back({7, 0, "vision range, detections"});
+    items.push_back({8, 0, "message in flight"});
+    items.push_back({9, 0, "message lost"});
+  }
   if (options_.focus >= 0 && rec_.has_messages) items.push_back({10, 0, "message to the focus, age so far"});
   // Rows close up to 17 px (at 720 rows) to fit; then what still does not fit below the panel's
   // live part is left out, explanations first.
@@ -285,6 +298,12 @@ void ScenePainter::draw_static() {
   else
     std::snprintf(buf, sizeof buf, "focus: all robots");
   label({x, y}, buf, ts(13.0f), kMuted, TextAlign::left);
+  if (crowded()) {
+    y += ts(17.0f);
+    std::snprintf(buf, sizeof buf, "%zu robots: %s", rec_.robots.size(),
+                  options_.focus >= 0 ? "the others' own estimates only" : "own estimates (--focus: one in full)");
+    label({x, y}, buf, ts(12.0f), kMuted, TextAlign::left);
+  }
   panel_y_ = y + ts(14.0f);
   // The live part below: time, network and one row of errors per robot (see draw_panel).
   const float live_bottom = panel_y_ + ts(172.0f) + ts(20.0f) * static_cast<float>(error_rows()) + inbox_height();
@@ -346,7 +365,13 @@ void ScenePainter::draw_messages(double t) {
   Pose2 ps, pr;
   // Lanes: each direction of a pair drawn a little to its own right, so both stay visible.
   const float lane = u(3.0f);
+  // A crowd shows the focus robot's own messages only, and none without a focus (crowded()).
+  if (crowded() && focus < 0) return;
+  const auto shown = [this, focus](int sender, int receiver) {
+    return !crowded() || sender == focus || receiver == focus;
+  };
   for (auto it = first; it != m.end() && it->sent_t <= t; ++it) {
+    if (!shown(it->sender, it->receiver)) continue;
     const int pair = it->sender * n + it->receiver;
     if (it->delivered) {
       if (t < it->sent_t + it->latency_s) ++in_flight_[pair];
@@ -373,7 +398,7 @@ void ScenePainter::draw_messages(double t) {
     }
   // A dot per delivered message, at the fraction of its latency already spent.
   for (auto it = first; it != m.end() && it->sent_t <= t; ++it) {
-    if (!it->delivered || t >= it->sent_t + it->latency_s) continue;
+    if (!it->delivered || t >= it->sent_t + it->latency_s || !shown(it->sender, it->receiver)) continue;
     Px p;
     if (!message_dot(t, *it, &p)) continue;
     const double alpha = alpha_to(it->receiver);
@@ -529,6 +554,7 @@ void ScenePainter::draw_particles(double t, int observer, double alpha) {
   if (!rec_.has_particles) return;
   const Rgba col = robot_colour(observer);
   for (int k = 0; k < rec_.objects(); ++k) {
+    if (k != observer && !shows_whole_model(observer)) continue;
     const ParticleCloud* cloud = latest_cloud(rec_, observer, k, t, 2.0 * scenario_.period);
     if (!cloud) continue;
     dots_.clear();
@@ -545,6 +571,7 @@ void ScenePainter::draw_estimates(double t, int observer, double alpha) {
   const float ball_r = static_cast<float>(scenario_.ball.radius * scale_);
   for (int k = 0; k < rec_.objects(); ++k) {
     if (!rec_.has_estimates) continue;
+    if (k != observer && !shows_whole_model(observer)) continue;
     Pose2 est, truth;
     if (!rec_.estimate(observer, k).at(t, hold, &est)) continue;
     const Px c = to_px(est.p);
@@ -748,7 +775,7 @@ void ScenePainter::draw_frame(double t) {
   const int focus = options_.focus;
   if (focus >= 0) inbox_at(rec_, focus, t, kInboxRows, kInboxLookbackS, &waiting_, &done_);
   for (int i = 0; i < n; ++i)
-    if (focus < 0 || focus == i) draw_vision(t, i, focus < 0 ? 0.45 : 1.0);
+    if (focus == i || (focus < 0 && !crowded())) draw_vision(t, i, focus < 0 ? 0.45 : 1.0);
   draw_messages(t);
   // Particles under the bodies, the estimates' outlines over them.
   for (int i = 0; i < n; ++i)
@@ -764,7 +791,7 @@ void ScenePainter::draw_frame(double t) {
   track_labels_.clear();
   if (rec_.has_opponent_tracks)
     for (int i = 0; i < n; ++i)
-      if (focus < 0 || i == focus) draw_tracks(t, i, 1.0);
+      if ((focus < 0 && !crowded()) || i == focus) draw_tracks(t, i, 1.0);
   // The ages of the messages the focus robot waits for, over everything on the field.
   if (focus >= 0) draw_waiting_ages(t);
   out_.reset_clip();

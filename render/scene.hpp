@@ -36,6 +36,12 @@ struct SceneOptions {
 
 class ScenePainter {
  public:
+  // A team of more than kCrowdedTeam robots is a crowd: every world model at once would be n^2
+  // ghosts and n (n - 1) message lanes, a blur of millions of vertices a frame at 64 robots. The
+  // view of all robots then shows each robot's own pose estimate (and its particles) only; with a
+  // focus, that robot's world model in full and its own messages, the others' own estimates
+  // faded. (11 a side, 110 lanes, is still drawn in full.)
+  static constexpr std::size_t kCrowdedTeam = 12;
   ScenePainter(const Scenario& scenario, const Recording& recording, RenderBackend& backend, SceneOptions options);
 
   // Lays down the static layer (field, walls, landmarks, panel frame, legend); once per video.
@@ -60,11 +66,16 @@ class ScenePainter {
   }
   // Robot i of the table's row r (row < error_rows()); -1: the "more" row.
   int error_row_robot(int row) const;
+  bool crowded() const { return rec_.robots.size() > kCrowdedTeam; }
+  // Whether observer's estimates of others than itself are drawn (its own always are).
+  bool shows_whole_model(int observer) const { return !crowded() || observer == options_.focus; }
   bool shows_tracks() const {
     return rec_.has_estimates && !rec_.opponents.empty();
   }  // the panel's tracks column, the untracked marks
   void dashed_line(Px a, Px b, float dash_px, float gap_px, float width_px, Rgba colour);
   void dashed_circle(Px c, float radius_px, int dashes, float phase, float width_px, Rgba colour);
+  // Text; left-aligned text in the panel is made smaller where it would run past the frame's
+  // right margin (a long run name, five-digit counts).
   void label(Px baseline, const char* s, float size_px, Rgba colour, TextAlign align);
   void draw_field();
   void draw_walls();

@@ -547,12 +547,69 @@ TEST(SceneTeams, ElevenASideKeepsItsLabelsApartAndItsPanelInItsRoom) {
     return std::count(texts.begin(), texts.end(), std::string(s));
   };
   EXPECT_EQ(count(all.frame_texts(), "+ 4 more robots"), 1);
+  // Every text of the panel ends inside the frame (long counts and lines are set smaller).
+  for (std::size_t i = 0; i < all.frame_text_boxes().size(); ++i) {
+    const NullBackend::TextBox& box = all.frame_text_boxes()[i];
+    if (box.x0 >= 0.7f * 1280.0f) {
+      EXPECT_LE(box.x1, 1280.0f) << "'" << all.frame_texts()[i] << "' runs out";
+    }
+  }
   // With the focus on r10 its row replaces r7's.
   NullBackend focus(1280, 720);
   frame(9, focus);
   EXPECT_EQ(count(focus.frame_texts(), "+ 4 more robots"), 1);
   EXPECT_EQ(count(focus.frame_texts(), "r10"), count(all.frame_texts(), "r10") + 1);
   EXPECT_EQ(count(focus.frame_texts(), "r7"), count(all.frame_texts(), "r7") - 1);
+}
+
+// Past kCrowdedTeam robots the view of all of them draws each robot's own estimate, not n^2 ghosts
+// and n (n - 1) message lanes; a focus adds that robot's world model and its own messages only.
+TEST(SceneTeams, ACrowdShowsItsOwnEstimatesAndAFocusOneWorldModel) {
+  struct Drawn {
+    std::size_t shapes = 0;          ///< circles and lines of the frame
+    std::vector<std::string> texts;  ///< of the static layer and the frame
+  };
+  auto frame = [](int team, int focus) {
+    Scenario sc;
+    sc.robots.team.clear();
+    for (int i = 0; i < team; ++i) sc.robots.team.push_back({"r" + std::to_string(i + 1), {}});  // write_run moves them
+    const auto d = fresh_dir("scene_crowd_" + std::to_string(team));
+    testing::write_run(d, sc, {});
+    const Recording rec = read_recording(d.string(), sc);
+    NullBackend b(1280, 720);
+    ScenePainter painter(sc, rec, b, {focus, 1.0, "crowd"});
+    painter.draw_static();
+    Drawn out;
+    out.texts = b.static_texts();
+    b.begin_frame();
+    painter.draw_frame(1.0);  // messages in flight and lost
+    out.shapes = b.counts().circles + b.counts().lines;
+    out.texts.insert(out.texts.end(), b.frame_texts().begin(), b.frame_texts().end());
+    return out;
+  };
+  const int n = 2 * static_cast<int>(ScenePainter::kCrowdedTeam);
+  const Drawn whole = frame(static_cast<int>(ScenePainter::kCrowdedTeam), -1);
+  const Drawn crowd = frame(n, -1), crowd2 = frame(2 * n, -1);
+  const Drawn focus = frame(n, 3);
+  // The view of all robots draws a few shapes per robot however large the crowd; a team in full
+  // draws every robot's estimates of the others and the lanes between them.
+  const std::size_t k = ScenePainter::kCrowdedTeam;
+  EXPECT_LT(crowd.shapes, 12u * static_cast<std::size_t>(n)) << "a body, its shadow, its own estimate and its error";
+  EXPECT_LT(crowd2.shapes, 12u * static_cast<std::size_t>(2 * n));
+  EXPECT_GT(whole.shapes / k, 10u * (crowd.shapes / static_cast<std::size_t>(n)));
+  // A focus adds one world model and its messages: less than a team half the size draws in full.
+  EXPECT_GT(focus.shapes, crowd.shapes);
+  EXPECT_LT(focus.shapes, whole.shapes);
+  auto has = [](const Drawn& d, const std::string& s) {
+    return std::find(d.texts.begin(), d.texts.end(), s) != d.texts.end();
+  };
+  EXPECT_TRUE(has(crowd, std::to_string(n) + " robots: own estimates (--focus: one in full)"));
+  EXPECT_TRUE(has(focus, std::to_string(n) + " robots: the others' own estimates only"));
+  EXPECT_FALSE(has(whole, std::to_string(k) + " robots: own estimates (--focus: one in full)"));
+  // The legend leaves out what is not drawn.
+  EXPECT_FALSE(has(crowd, "estimate of a teammate / ball"));
+  EXPECT_TRUE(has(focus, "estimate of a teammate / ball"));
+  EXPECT_TRUE(has(whole, "estimate of a teammate / ball"));
 }
 
 // Where there is room every id is drawn, however many tracks there are: 80 opponents on a grid,
