@@ -94,7 +94,7 @@ void Network::init_trace(const NetworkParams& params, const std::vector<std::str
     for (TraceStream& st : streams_) st.n_rows = tr.rows();
   } else {
     std::unordered_map<std::string_view, int> index;
-    for (int k = 0; k < n_robots_; ++k) index.emplace(names[static_cast<std::size_t>(k)], k);
+    for (int k = 0; k < n_robots_; ++k) index[names[static_cast<std::size_t>(k)]] = k;
     const auto robot = [&index](std::string_view name) {
       const auto it = index.find(name);
       return it == index.end() ? -1 : it->second;

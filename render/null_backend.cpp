@@ -13,6 +13,7 @@ void NullBackend::begin_static(Rgba background) {
   background_ = background;
   static_ = {};
   static_texts_.clear();
+  static_text_boxes_.clear();
   in_static_ = true;
   clipped_ = false;
 }
@@ -41,16 +42,13 @@ void NullBackend::stroke_polyline(std::span<const Px>, bool, float, Rgba) { ++cu
 void NullBackend::fill_dots(std::span<const Px> centres, float, Rgba) { current().dots += centres.size(); }
 void NullBackend::text(Px baseline, std::string_view utf8, float size_px, Rgba, TextAlign align) {
   ++current().texts;
-  if (in_static_) {
-    static_texts_.emplace_back(utf8);
-    return;
-  }
-  frame_texts_.emplace_back(utf8);
   const float w = text_width(utf8, size_px);
   const float x0 = align == TextAlign::left    ? baseline.x
                    : align == TextAlign::right ? baseline.x - w
                                                : baseline.x - w / 2;
-  frame_text_boxes_.push_back({x0, baseline.y - size_px, x0 + w, baseline.y});
+  const TextBox box{x0, baseline.y - size_px, x0 + w, baseline.y};
+  (in_static_ ? static_texts_ : frame_texts_).emplace_back(utf8);
+  (in_static_ ? static_text_boxes_ : frame_text_boxes_).push_back(box);
 }
 
 float NullBackend::text_width(std::string_view utf8, float size_px) {

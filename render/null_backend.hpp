@@ -46,7 +46,7 @@ class NullBackend final : public RenderBackend {
   const Counts& counts() const { return frame_; }
   // The text drawn since the last begin_frame() (not the static layer's), in drawing order.
   const std::vector<std::string>& frame_texts() const { return frame_texts_; }
-  // The static layer's text (since the last begin_static()), in drawing order.
+  // The static layer's text (since the last begin_static()), in drawing order, and its boxes.
   const std::vector<std::string>& static_texts() const { return static_texts_; }
   // Where each of those was drawn: the box from its baseline up by its size, text_width wide,
   // placed by its alignment.
@@ -54,6 +54,7 @@ class NullBackend final : public RenderBackend {
     float x0, y0, x1, y1;
   };
   const std::vector<TextBox>& frame_text_boxes() const { return frame_text_boxes_; }
+  const std::vector<TextBox>& static_text_boxes() const { return static_text_boxes_; }
   bool clipped() const { return clipped_; }
   std::size_t frames() const { return frames_; }
 
@@ -68,6 +69,7 @@ class NullBackend final : public RenderBackend {
   std::vector<std::string> frame_texts_;
   std::vector<std::string> static_texts_;
   std::vector<TextBox> frame_text_boxes_;
+  std::vector<TextBox> static_text_boxes_;
   Rgba background_;
   std::size_t frames_ = 0;
 };

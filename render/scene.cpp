@@ -61,16 +61,35 @@ bool ScenePainter::true_pose(double t, int object, Pose2* pose) const {
 }
 
 void ScenePainter::label(Px baseline, const char* s, float size_px, Rgba colour, TextAlign align) {
-  if (align == TextAlign::left && baseline.x >= panel_x_) {
-    // The faces come in whole sizes, so the width is measured again after each step down.
-    const float room = static_cast<float>(out_.width()) - ts(12.0f) - baseline.x;
-    float w = out_.text_width(s, size_px);
-    for (int k = 0; k < 8 && w > room && room > 0.0f; ++k) {
-      size_px = std::min(size_px * room / w, size_px - 0.5f);
-      w = out_.text_width(s, size_px);
-    }
+  if (align != TextAlign::left || baseline.x < panel_x_) {
+    out_.text(baseline, s, size_px, colour, align);
+    return;
   }
-  out_.text(baseline, s, size_px, colour, align);
+  // Down to 70 % of its size (the faces come in whole sizes, so the width is measured again after
+  // each step), then cut at a character with an ellipsis.
+  const float room = static_cast<float>(out_.width()) - ts(12.0f) - baseline.x, floor = 0.7f * size_px;
+  std::string_view text(s);
+  float w = out_.text_width(text, size_px);
+  for (int k = 0; k < 8 && w > room && size_px > floor; ++k) {
+    size_px = std::max(floor, std::min(size_px * room / w, size_px - 0.5f));
+    w = out_.text_width(text, size_px);
+  }
+  if (w <= room) {
+    out_.text(baseline, text, size_px, colour, align);
+    return;
+  }
+  static constexpr std::string_view kEllipsis = "\xE2\x80\xA6";
+  const float ellipsis = out_.text_width(kEllipsis, size_px);
+  std::size_t keep = 0;
+  for (std::size_t i = 0; i < text.size();) {
+    std::size_t next = i + 1;  // past the whole UTF-8 sequence of the character at i
+    while (next < text.size() && (static_cast<unsigned char>(text[next]) & 0xC0) == 0x80) ++next;
+    if (out_.text_width(text.substr(0, next), size_px) + ellipsis > room) break;
+    keep = i = next;
+  }
+  cut_.assign(text.substr(0, keep));
+  cut_ += kEllipsis;
+  out_.text(baseline, cut_, size_px, colour, align);
 }
 
 void ScenePainter::dashed_line(Px a, Px b, float dash_px, float gap_px, float width_px, Rgba colour) {
@@ -354,6 +373,8 @@ void ScenePainter::draw_messages(double t) {
   if (!rec_.has_messages || rec_.messages.empty()) return;
   const int n = static_cast<int>(rec_.robots.size());
   const int focus = options_.focus;
+  // A crowd shows the focus robot's own messages only, and none without a focus (crowded()).
+  if (crowded() && focus < 0) return;
   // With a focus robot, what is sent to it stands out; the rest fades.
   auto alpha_to = [focus](int receiver) { return focus < 0 || receiver == focus ? 1.0 : kOthersAlpha; };
   std::fill(in_flight_.begin(), in_flight_.end(), 0);
@@ -365,8 +386,6 @@ void ScenePainter::draw_messages(double t) {
   Pose2 ps, pr;
   // Lanes: each direction of a pair drawn a little to its own right, so both stay visible.
   const float lane = u(3.0f);
-  // A crowd shows the focus robot's own messages only, and none without a focus (crowded()).
-  if (crowded() && focus < 0) return;
   const auto shown = [this, focus](int sender, int receiver) {
     return !crowded() || sender == focus || receiver == focus;
   };

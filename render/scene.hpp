@@ -74,8 +74,8 @@ class ScenePainter {
   }  // the panel's tracks column, the untracked marks
   void dashed_line(Px a, Px b, float dash_px, float gap_px, float width_px, Rgba colour);
   void dashed_circle(Px c, float radius_px, int dashes, float phase, float width_px, Rgba colour);
-  // Text; left-aligned text in the panel is made smaller where it would run past the frame's
-  // right margin (a long run name, five-digit counts).
+  // Text; left-aligned text in the panel that would run past the frame's right margin (a long run
+  // name, five-digit counts) is made smaller, down to 70 % of its size, then cut with an ellipsis.
   void label(Px baseline, const char* s, float size_px, Rgba colour, TextAlign align);
   void draw_field();
   void draw_walls();
@@ -120,6 +120,7 @@ class ScenePainter {
     float w;  ///< px
   };
   std::vector<PlacedLabel> track_labels_;  // this frame's, cleared per frame (its capacity kept)
+  std::string cut_;                        // label's text cut to fit
 };
 
 }  // namespace wmsim::render

@@ -562,6 +562,47 @@ TEST(SceneTeams, ElevenASideKeepsItsLabelsApartAndItsPanelInItsRoom) {
   EXPECT_EQ(count(focus.frame_texts(), "r7"), count(all.frame_texts(), "r7") - 1);
 }
 
+// A long run name and five-digit counts stay inside the frame: set smaller, then cut.
+TEST(SceneTeams, PanelTextThatWouldRunPastTheEdgeIsSetSmallerOrCut) {
+  Scenario sc;
+  const auto d = fresh_dir("scene_long_text");
+  testing::RunContent content;
+  content.messages = false;
+  testing::write_run(d, sc, content);
+  std::string messages = "sent_t,sender,receiver,network_state,delivered,latency\n";
+  char row[128];
+  for (int i = 0; i < 12000; ++i) {
+    std::snprintf(row, sizeof row, "%.6f,%s,%s,bad,0,\n", 0.3 + 0.6 * i / 12000.0,
+                  sc.robots.team[static_cast<std::size_t>(i % 3)].name.c_str(),
+                  sc.robots.team[static_cast<std::size_t>((i + 1) % 3)].name.c_str());
+    messages += row;
+  }
+  write_text(d / "messages.csv", messages);
+  const Recording rec = read_recording(d.string(), sc);
+  const std::string title(150, 'x');
+  NullBackend b(1280, 720);
+  ScenePainter painter(sc, rec, b, {-1, 1.0, title});
+  painter.draw_static();
+  const std::vector<std::string> static_texts = b.static_texts();
+  const std::vector<NullBackend::TextBox> static_boxes = b.static_text_boxes();
+  painter.draw_frame(1.0);
+  std::vector<std::string> texts = static_texts;
+  std::vector<NullBackend::TextBox> boxes = static_boxes;
+  texts.insert(texts.end(), b.frame_texts().begin(), b.frame_texts().end());
+  boxes.insert(boxes.end(), b.frame_text_boxes().begin(), b.frame_text_boxes().end());
+  bool cut_title = false, counts = false;
+  for (std::size_t i = 0; i < texts.size(); ++i) {
+    if (boxes[i].x0 >= 0.7f * 1280.0f) {
+      EXPECT_LE(boxes[i].x1, 1280.0f) << "'" << texts[i] << "' runs out";
+    }
+    cut_title = cut_title || (texts[i].size() > 10 && texts[i].rfind("xxxxxxxxxx", 0) == 0 &&
+                              texts[i].size() < title.size() && texts[i].substr(texts[i].size() - 3) == "\xE2\x80\xA6");
+    counts = counts || texts[i] == "0 in flight  \xC2\xB7  12000 lost in the last second";
+  }
+  EXPECT_TRUE(cut_title) << "the title is cut with an ellipsis";
+  EXPECT_TRUE(counts) << "the counts are drawn whole";
+}
+
 // Past kCrowdedTeam robots the view of all of them draws each robot's own estimate, not n^2 ghosts
 // and n (n - 1) message lanes; a focus adds that robot's world model and its own messages only.
 TEST(SceneTeams, ACrowdShowsItsOwnEstimatesAndAFocusOneWorldModel) {
