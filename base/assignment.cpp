@@ -27,7 +27,22 @@ double AssignmentSolver::solve(const double* cost, int rows, int cols, int* row_
   way_.assign(m + 1, 0);
   minv_.resize(m + 1);
   used_.resize(m + 1);
-  for (int i = 1; i <= n; ++i) {
+  // When every row's first cheapest column is a column no earlier row has, the search below takes
+  // exactly those: row i starts with all column potentials still 0, so its first step finds its
+  // own cheapest column (the first of equals, as `<` scanning upwards keeps), free, and ends
+  // there. Those pairs are taken directly, O(n m) instead of O(n^2 m) (sightings of teammates
+  // that are apart, most of the time).
+  bool direct = direct_;
+  for (int i = 1; i <= n && direct; ++i) {
+    const double* row = a + static_cast<std::size_t>(i - 1) * m;
+    int best = 1;
+    for (int j = 2; j <= m; ++j)
+      if (row[j - 1] < row[best - 1]) best = j;
+    if (p_[best] != 0) direct = false;
+    p_[best] = i;
+  }
+  if (!direct) p_.assign(m + 1, 0);
+  for (int i = 1; i <= n && !direct; ++i) {
     p_[0] = i;
     int j0 = 0;
     minv_.assign(m + 1, inf);

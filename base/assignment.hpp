@@ -10,11 +10,17 @@ namespace wmsim {
 
 class AssignmentSolver {
  public:
+  // With `direct` (the default), when the rows (of the smaller side) all have different cheapest
+  // columns, those pairs are taken without the search, which would take exactly them (the same
+  // pairs and the same total, to the bit). Without it the search always runs (tests compare).
+  explicit AssignmentSolver(bool direct = true) : direct_(direct) {}
+
   // cost: rows x cols, row-major, finite. Fills row_to_col[0..rows) with the column of each row or
   // -1, and returns the total cost. Allocation-free once it has seen the largest size.
   double solve(const double* cost, int rows, int cols, int* row_to_col);
 
  private:
+  bool direct_;
   std::vector<double> u_, v_, minv_, transposed_;
   std::vector<int> p_, way_;
   std::vector<char> used_;

@@ -67,10 +67,7 @@ std::string_view quantity_unit(Quantity q) {
   return "?";
 }
 
-std::size_t statistic_index(TargetKind k, Quantity q) {
-  for (std::size_t i = 0; i < kNumAllStatistics; ++i) {
-    if (kAllStatistics[i].kind == k && kAllStatistics[i].quantity == q) return i;
-  }
+void detail::no_statistic(TargetKind k, Quantity q) {
   throw std::invalid_argument("no statistic " + std::string(target_kind_name(k)) + " " + std::string(quantity_name(q)));
 }
 

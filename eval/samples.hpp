@@ -99,8 +99,28 @@ constexpr bool known_statistic_codes(unsigned kind, unsigned quantity) {
 // Their names (the files' columns), as WMSIM_ENUM_NAMES gives them.
 inline std::string_view target_kind_name(TargetKind k) { return enum_name(k); }
 inline std::string_view quantity_name(Quantity q) { return enum_name(q); }
-// Index of a statistic in kAllStatistics (so in kStatistics for the first six).
-std::size_t statistic_index(TargetKind k, Quantity q);
+// Index of a statistic in kAllStatistics (so in kStatistics for the first six); every sample
+// recorded asks, so it is a table's look-up. std::invalid_argument for a pair that is none.
+namespace detail {
+inline constexpr std::size_t kTargetKinds = std::size(EnumNames<TargetKind>::names);
+inline constexpr std::size_t kQuantities = std::size(EnumNames<Quantity>::names);
+inline constexpr auto kStatisticIndex = [] {
+  std::array<std::array<signed char, kQuantities>, kTargetKinds> index{};
+  for (auto& row : index) row.fill(-1);
+  for (std::size_t i = 0; i < kNumAllStatistics; ++i)
+    index[static_cast<std::size_t>(kAllStatistics[i].kind)][static_cast<std::size_t>(kAllStatistics[i].quantity)] =
+        static_cast<signed char>(i);
+  return index;
+}();
+[[noreturn]] void no_statistic(TargetKind k, Quantity q);
+}  // namespace detail
+inline std::size_t statistic_index(TargetKind k, Quantity q) {
+  const auto kind = static_cast<std::size_t>(k), quantity = static_cast<std::size_t>(q);
+  if (kind < detail::kTargetKinds && quantity < detail::kQuantities) {
+    if (const signed char i = detail::kStatisticIndex[kind][quantity]; i >= 0) return static_cast<std::size_t>(i);
+  }
+  detail::no_statistic(k, q);
+}
 // Axis unit of a statistic's errors: "m", "m/s", "m-equiv." (pose), "m/s-equiv." (twist),
 // "targets" (cardinality error).
 std::string_view quantity_unit(Quantity q);

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstring>
 #include <vector>
 
 #include "base/rng.hpp"
@@ -46,6 +47,54 @@ TEST(Assignment, HungarianEqualsBruteForceOnRandomMatrices) {
     ties += a != b;
   }
   EXPECT_GT(ties, 0);  // different optimal pairings of equal cost occurred, and both were right
+}
+
+// The direct pairs are what the search finds, to the bit: on random matrices (squared distances,
+// apart or crowded, and integer costs full of ties), both ways give the same pairs and total.
+TEST(Assignment, DirectPairsAreTheSearchsOwn) {
+  Rng rng(3, "assignment");
+  AssignmentSolver direct, search(false);
+  int taken_directly = 0;
+  for (int trial = 0; trial < 4000; ++trial) {
+    const int rows = 1 + static_cast<int>(rng.below(9)), cols = 1 + static_cast<int>(rng.below(20));
+    std::vector<double> cost(static_cast<std::size_t>(rows) * cols);
+    const int kind = trial % 4;
+    for (int r = 0; r < rows; ++r) {
+      for (int c = 0; c < cols; ++c) {
+        double& x = cost[static_cast<std::size_t>(r) * cols + c];
+        if (kind == 0)
+          x = static_cast<double>(rng.below(3));  // ties
+        else if (kind == 1)
+          x = rng.uniform(0.0, 9.0);  // crowded
+        else
+          x = (r % cols == c ? 0.0 : 4.0) + rng.uniform(0.0, kind == 2 ? 0.5 : 3.0);  // apart, mostly
+      }
+    }
+    std::vector<int> a(static_cast<std::size_t>(rows)), b(static_cast<std::size_t>(rows));
+    const double ta = direct.solve(cost.data(), rows, cols, a.data());
+    const double tb = search.solve(cost.data(), rows, cols, b.data());
+    ASSERT_EQ(a, b) << "trial " << trial << " " << rows << "x" << cols;
+    ASSERT_EQ(std::memcmp(&ta, &tb, sizeof ta), 0) << "trial " << trial;
+    // Whether this one was taken directly: every row of the smaller side at its own first cheapest.
+    const bool t = rows > cols;
+    const int n = t ? cols : rows, m = t ? rows : cols;
+    std::vector<char> seen(static_cast<std::size_t>(m), 0);
+    bool distinct = true;
+    for (int i = 0; i < n && distinct; ++i) {
+      int best = 0;
+      for (int j = 1; j < m; ++j) {
+        const auto at = [&](int k) {
+          return t ? cost[static_cast<std::size_t>(k) * cols + i] : cost[static_cast<std::size_t>(i) * cols + k];
+        };
+        if (at(j) < at(best)) best = j;
+      }
+      distinct = !seen[static_cast<std::size_t>(best)];
+      seen[static_cast<std::size_t>(best)] = 1;
+    }
+    taken_directly += distinct;
+  }
+  EXPECT_GT(taken_directly, 1000);  // the shortcut was taken often, and not always
+  EXPECT_LT(taken_directly, 3900);
 }
 
 TEST(Assignment, LargerThanBruteForceCanReach) {

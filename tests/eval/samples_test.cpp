@@ -51,6 +51,20 @@ TEST(Samples, NamesAndOrder) {
   EXPECT_EQ(quantity_name(kStatistics[5].quantity), "velocity");
   EXPECT_EQ(statistic_index(TargetKind::ball, Quantity::position), 4u);
   EXPECT_THROW(statistic_index(TargetKind::ball, Quantity::pose), std::invalid_argument);
+  // Every statistic finds its own place, and no other pair of codes finds one.
+  for (std::size_t i = 0; i < kNumAllStatistics; ++i)
+    EXPECT_EQ(statistic_index(kAllStatistics[i].kind, kAllStatistics[i].quantity), i);
+  int pairs = 0;
+  for (unsigned k = 0; k < 4; ++k)
+    for (unsigned q = 0; q < 11; ++q) {
+      try {
+        statistic_index(static_cast<TargetKind>(k), static_cast<Quantity>(q));
+        ++pairs;
+      } catch (const std::invalid_argument&) {
+      }
+    }
+  EXPECT_EQ(pairs, static_cast<int>(kNumAllStatistics));
+  EXPECT_THROW(statistic_index(static_cast<TargetKind>(9), Quantity::pose), std::invalid_argument);
 }
 
 TEST(Samples, ErrorsBinRoundTripsExactly) {
