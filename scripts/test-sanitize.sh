@@ -12,4 +12,18 @@ export LSAN_OPTIONS="suppressions=$root/tests/lsan.supp:print_suppressions=0"
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 # The Slurm test sends the same program through a real scheduler; the shard and collect code it
 # runs is under the sanitizers in sim/Study.* already.
-ctest --test-dir "$build" --output-on-failure -j"$(nproc)" -LE slurm
+log="$build/ctest-output.txt"
+if ! ctest --test-dir "$build" --output-on-failure -j"$(nproc)" -LE slurm 2>&1 | tee "$log"; then
+  # LeakSanitizer's own tracer (the thread that stops the others to scan their memory at exit) now
+  # and then crashes while Mesa's llvmpipe threads wind down ("Tracer caught signal 11",
+  # "LeakSanitizer has encountered a fatal error"): no report about the program, which passed.
+  # Then, and only when the run holds no report (a leak, an AddressSanitizer or UBSan error), the
+  # failed tests run once more; a real failure fails again.
+  if grep -q "LeakSanitizer has encountered a fatal error" "$log" &&
+    ! grep -qE "ERROR: AddressSanitizer|ERROR: LeakSanitizer: detected|runtime error:" "$log"; then
+    echo "test-sanitize: LeakSanitizer's tracer failed at a test's exit; running the failed tests once more"
+    ctest --test-dir "$build" --output-on-failure --rerun-failed
+  else
+    exit 1
+  fi
+fi
