@@ -4,45 +4,35 @@
 
 namespace wmsim {
 
-double AssignmentSolver::solve(const double* cost, int rows, int cols, int* row_to_col) {
-  for (int r = 0; r < rows; ++r) row_to_col[r] = -1;
-  if (rows == 0 || cols == 0) return 0.0;
-  // The algorithm wants n <= m: more rows than columns are solved transposed.
-  const bool transpose = rows > cols;
-  const int n = transpose ? cols : rows, m = transpose ? rows : cols;
-  const double* a = cost;
-  if (transpose) {
-    transposed_.resize(static_cast<std::size_t>(n) * m);
-    for (int r = 0; r < rows; ++r) {
-      for (int c = 0; c < cols; ++c)
-        transposed_[static_cast<std::size_t>(c) * m + r] = cost[static_cast<std::size_t>(r) * cols + c];
-    }
-    a = transposed_.data();
-  }
-  const double inf = std::numeric_limits<double>::infinity();
-  // 1-based potentials u (rows), v (columns); p[j]: row matched to column j (0 = none).
-  u_.assign(n + 1, 0.0);
-  v_.assign(m + 1, 0.0);
-  p_.assign(m + 1, 0);
-  way_.assign(m + 1, 0);
-  minv_.resize(m + 1);
-  used_.resize(m + 1);
-  // When every row's first cheapest column is a column no earlier row has, the search below takes
-  // exactly those: row i starts with all column potentials still 0, so its first step finds its
-  // own cheapest column (the first of equals, as `<` scanning upwards keeps), free, and ends
-  // there. Those pairs are taken directly, O(n m) instead of O(n^2 m) (sightings of teammates
-  // that are apart, most of the time).
-  bool direct = direct_;
-  for (int i = 1; i <= n && direct; ++i) {
+bool AssignmentSolver::take_cheapest(const double* a, int n, int m) {
+  // When every row's first cheapest column is a column no earlier row has, search() takes exactly
+  // those: row i starts with all column potentials still 0, so its first step finds its own
+  // cheapest column (the first of equals, as `<` scanning upwards keeps), free, and ends there.
+  // Those pairs are taken here, O(n m) instead of O(n^2 m) (sightings of teammates that are
+  // apart, most of the time).
+  for (int i = 1; i <= n; ++i) {
     const double* row = a + static_cast<std::size_t>(i - 1) * m;
     int best = 1;
     for (int j = 2; j <= m; ++j)
       if (row[j - 1] < row[best - 1]) best = j;
-    if (p_[best] != 0) direct = false;
+    if (p_[best] != 0) {
+      p_.assign(m + 1, 0);
+      return false;
+    }
     p_[best] = i;
   }
-  if (!direct) p_.assign(m + 1, 0);
-  for (int i = 1; i <= n && !direct; ++i) {
+  return true;
+}
+
+void AssignmentSolver::search(const double* a, int n, int m) {
+  const double inf = std::numeric_limits<double>::infinity();
+  // 1-based potentials u (rows), v (columns).
+  u_.assign(n + 1, 0.0);
+  v_.assign(m + 1, 0.0);
+  way_.assign(m + 1, 0);
+  minv_.resize(m + 1);
+  used_.resize(m + 1);
+  for (int i = 1; i <= n; ++i) {
     p_[0] = i;
     int j0 = 0;
     minv_.assign(m + 1, inf);
@@ -80,6 +70,26 @@ double AssignmentSolver::solve(const double* cost, int rows, int cols, int* row_
       j0 = j1;
     } while (j0 != 0);
   }
+}
+
+double AssignmentSolver::solve(const double* cost, int rows, int cols, int* row_to_col) {
+  for (int r = 0; r < rows; ++r) row_to_col[r] = -1;
+  if (rows == 0 || cols == 0) return 0.0;
+  // The algorithm wants n <= m: more rows than columns are solved transposed.
+  const bool transpose = rows > cols;
+  const int n = transpose ? cols : rows, m = transpose ? rows : cols;
+  const double* a = cost;
+  if (transpose) {
+    transposed_.resize(static_cast<std::size_t>(n) * m);
+    for (int r = 0; r < rows; ++r) {
+      for (int c = 0; c < cols; ++c)
+        transposed_[static_cast<std::size_t>(c) * m + r] = cost[static_cast<std::size_t>(r) * cols + c];
+    }
+    a = transposed_.data();
+  }
+  // p[j]: the row (1-based) matched to column j (1-based; 0 = none).
+  p_.assign(m + 1, 0);
+  if (!direct_ || !take_cheapest(a, n, m)) search(a, n, m);
   double total = 0.0;
   for (int j = 1; j <= m; ++j) {
     if (p_[j] == 0) continue;

@@ -20,6 +20,11 @@ class AssignmentSolver {
   double solve(const double* cost, int rows, int cols, int* row_to_col);
 
  private:
+  // The direct pairs into p_ when the rows' first cheapest columns all differ (else p_ is left
+  // empty and false returned); the shortest-augmenting-path search into p_.
+  bool take_cheapest(const double* a, int n, int m);
+  void search(const double* a, int n, int m);
+
   bool direct_;
   std::vector<double> u_, v_, minv_, transposed_;
   std::vector<int> p_, way_;

@@ -90,9 +90,7 @@ void Network::init_trace(const NetworkParams& params, const std::vector<std::str
   const std::size_t n = static_cast<std::size_t>(n_robots_);
   const std::size_t n_streams = shared_ ? 1 : n * (n - 1);
   streams_.resize(n_streams);
-  if (!tr.has_links()) {
-    for (TraceStream& st : streams_) st.n_rows = tr.rows();
-  } else {
+  if (tr.has_links()) {
     std::unordered_map<std::string_view, int> index;
     for (int k = 0; k < n_robots_; ++k) index[names[static_cast<std::size_t>(k)]] = k;
     const auto robot = [&index](std::string_view name) {
@@ -115,13 +113,11 @@ void Network::init_trace(const NetworkParams& params, const std::vector<std::str
     for (int s = 0; s < n_robots_; ++s) {
       for (int r = 0; r < n_robots_; ++r) {
         if (r == s) continue;
-        TraceStream& st = streams_[link_index(s, r)];
-        if (st.rows.empty()) {
+        if (streams_[link_index(s, r)].rows.empty()) {
           throw InputError(file + ": no rows for link " + names[static_cast<std::size_t>(s)] + "->" +
                            names[static_cast<std::size_t>(r)] +
                            "; a trace with a link column needs rows for every link of the team");
         }
-        st.n_rows = st.rows.size();
       }
     }
   }
@@ -136,7 +132,7 @@ void Network::init_trace(const NetworkParams& params, const std::vector<std::str
     }
     Rng rng(seed, name);
     if (!tr.timed()) {
-      st.cursor = static_cast<std::size_t>(rng.below(st.n_rows));
+      st.cursor = static_cast<std::size_t>(rng.below(stream_rows(st)));
       continue;
     }
     if (!st.rows.empty()) {
@@ -144,11 +140,11 @@ void Network::init_trace(const NetworkParams& params, const std::vector<std::str
       for (std::uint32_t row : st.rows) st.times_s.push_back(tr.send_s[row]);
     }
     const std::vector<double>& times = send_times(st);
-    const double first = times.front(), last = times.back();
+    const std::size_t rows = times.size();
     // The rows repeat after their time span plus one mean gap between sends.
     st.span_s =
-        st.n_rows > 1 ? (last - first) * static_cast<double>(st.n_rows) / static_cast<double>(st.n_rows - 1) : 0.0;
-    if (st.n_rows > 1 && !(st.span_s > 0.0)) {
+        rows > 1 ? (times.back() - times.front()) * static_cast<double>(rows) / static_cast<double>(rows - 1) : 0.0;
+    if (rows > 1 && !(st.span_s > 0.0)) {
       throw InputError(file + ": the send times of " + label +
                        " span no time; give distinct send times, or leave out the send_time column");
     }
@@ -159,7 +155,7 @@ void Network::init_trace(const NetworkParams& params, const std::vector<std::str
 std::uint32_t Network::trace_row(TraceStream& st, TimeNs t_ns) {
   if (!trace_->timed()) {
     const std::uint32_t row = st.row(st.cursor);
-    if (++st.cursor == st.n_rows) st.cursor = 0;
+    if (++st.cursor == stream_rows(st)) st.cursor = 0;
     return row;
   }
   if (st.span_s <= 0.0) return st.row(0);

@@ -72,14 +72,16 @@ class Network {
   struct TraceStream {
     std::vector<std::uint32_t> rows;  ///< link column: the link's rows, in order; else empty (every row)
     std::vector<double> times_s;      ///< link column, timed: those rows' send times; else empty
-    std::size_t n_rows = 0;           ///< how many rows it reads
     double span_s = 0.0;              ///< timed: the time after which the rows repeat
     double offset_s = 0.0;            ///< timed: where in the trace the run's time 0 falls
     std::size_t cursor = 0;           ///< untimed: the next row
     std::uint32_t row(std::size_t i) const { return rows.empty() ? static_cast<std::uint32_t>(i) : rows[i]; }
   };
   void init_trace(const NetworkParams& params, const std::vector<std::string>& robot_names, std::uint64_t seed);
-  // The send times of the rows a timed stream reads: its own, or the whole trace's.
+  // How many rows a stream reads, and (timed) their send times: its own, or the whole trace's.
+  std::size_t stream_rows(const TraceStream& stream) const {
+    return stream.rows.empty() ? trace_->rows() : stream.rows.size();
+  }
   const std::vector<double>& send_times(const TraceStream& stream) const {
     return stream.rows.empty() ? trace_->send_s : stream.times_s;
   }

@@ -794,7 +794,7 @@ void ScenePainter::draw_frame(double t) {
   const int focus = options_.focus;
   if (focus >= 0) inbox_at(rec_, focus, t, kInboxRows, kInboxLookbackS, &waiting_, &done_);
   for (int i = 0; i < n; ++i)
-    if (focus == i || (focus < 0 && !crowded())) draw_vision(t, i, focus < 0 ? 0.45 : 1.0);
+    if (shows_sensing(i)) draw_vision(t, i, focus < 0 ? 0.45 : 1.0);
   draw_messages(t);
   // Particles under the bodies, the estimates' outlines over them.
   for (int i = 0; i < n; ++i)
@@ -810,7 +810,7 @@ void ScenePainter::draw_frame(double t) {
   track_labels_.clear();
   if (rec_.has_opponent_tracks)
     for (int i = 0; i < n; ++i)
-      if ((focus < 0 && !crowded()) || i == focus) draw_tracks(t, i, 1.0);
+      if (shows_sensing(i)) draw_tracks(t, i, 1.0);
   // The ages of the messages the focus robot waits for, over everything on the field.
   if (focus >= 0) draw_waiting_ages(t);
   out_.reset_clip();

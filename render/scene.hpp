@@ -69,6 +69,9 @@ class ScenePainter {
   bool crowded() const { return rec_.robots.size() > kCrowdedTeam; }
   // Whether observer's estimates of others than itself are drawn (its own always are).
   bool shows_whole_model(int observer) const { return !crowded() || observer == options_.focus; }
+  // Whether robot i's vision and opponent tracks are drawn: the focus robot's, else every robot's
+  // but a crowd's.
+  bool shows_sensing(int i) const { return options_.focus < 0 ? !crowded() : i == options_.focus; }
   bool shows_tracks() const {
     return rec_.has_estimates && !rec_.opponents.empty();
   }  // the panel's tracks column, the untracked marks
