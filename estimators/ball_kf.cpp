@@ -20,9 +20,32 @@ void BallKf::predict(State& s, TimeNs t) const {
   const double dt = to_seconds(t - s.t);
   s.t = t;
   if (dt <= 0.0) return;
-  const Matrix4 A = transition(dt);
-  s.x = A * s.x;
-  s.P = A * s.P * A.transpose() + process_noise(p_.process_noise, dt);
+  // x = F x and P = F P F' + Q (transition and process_noise), term by term in the order of the
+  // whole products, the zero terms kept so that a signed zero comes out as it would: the same
+  // doubles without building F and Q. F's rows are (1, dt, 0, 0), (0, 1, 0, 0), (0, 0, 1, dt),
+  // (0, 0, 0, 1).
+  const Vector4 x = s.x;
+  s.x << x(0) + dt * x(1) + 0.0 * x(2) + 0.0 * x(3), 0.0 * x(0) + x(1) + 0.0 * x(2) + 0.0 * x(3),
+      0.0 * x(0) + 0.0 * x(1) + x(2) + dt * x(3), 0.0 * x(0) + 0.0 * x(1) + 0.0 * x(2) + x(3);
+  const Matrix4& C = s.P;
+  double a[4][4];  // F P
+  for (int j = 0; j < 4; ++j) {
+    a[0][j] = C(0, j) + dt * C(1, j) + 0.0 * C(2, j) + 0.0 * C(3, j);
+    a[1][j] = 0.0 * C(0, j) + C(1, j) + 0.0 * C(2, j) + 0.0 * C(3, j);
+    a[2][j] = 0.0 * C(0, j) + 0.0 * C(1, j) + C(2, j) + dt * C(3, j);
+    a[3][j] = 0.0 * C(0, j) + 0.0 * C(1, j) + 0.0 * C(2, j) + C(3, j);
+  }
+  const double d = dt;  // > 0 here: process_noise's |dt|
+  const double qpp = p_.process_noise * d * d * d / 3.0, qpv = p_.process_noise * d * d / 2.0,
+               qvv = p_.process_noise * d;
+  const double q[4][4] = {{qpp, qpv, 0.0, 0.0}, {qpv, qvv, 0.0, 0.0}, {0.0, 0.0, qpp, qpv}, {0.0, 0.0, qpv, qvv}};
+  for (int i = 0; i < 4; ++i) {
+    const double* r = a[i];
+    s.P(i, 0) = r[0] + r[1] * dt + r[2] * 0.0 + r[3] * 0.0 + q[i][0];
+    s.P(i, 1) = r[0] * 0.0 + r[1] + r[2] * 0.0 + r[3] * 0.0 + q[i][1];
+    s.P(i, 2) = r[0] * 0.0 + r[1] * 0.0 + r[2] + r[3] * dt + q[i][2];
+    s.P(i, 3) = r[0] * 0.0 + r[1] * 0.0 + r[2] * 0.0 + r[3] + q[i][3];
+  }
   WMSIM_ASSERT(is_covariance(s.P), "BallKf::predict: the covariance is no longer one");
   if (walls_.on) bounce_state(s.x, s.P, walls_.bounds, walls_.restitution);
 }

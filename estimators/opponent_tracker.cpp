@@ -29,7 +29,13 @@ constexpr double kNoPair = 1e12;
 
 GnnOpponentTracker::GnnOpponentTracker(const OpponentTrackerParams& p, const SensorModelParams& sensor_model,
                                        double robot_radius)
-    : p_(p), sensor_model_(sensor_model), robot_radius_(robot_radius), filter_(track_filter_params(p), p.max_lag) {
+    : p_(p),
+      sensor_model_(sensor_model),
+      robot_radius_(robot_radius),
+      max_coast_ns_(seconds_to_ns(p.max_coast)),
+      tentative_coast_ns_(seconds_to_ns(p.tentative_coast)),
+      max_lag_ns_(seconds_to_ns(p.max_lag)),
+      filter_(track_filter_params(p), p.max_lag) {
   tracks_.reserve(16);
   measurements_.reserve(16);
   positions_.reserve(16);
@@ -96,7 +102,7 @@ void GnnOpponentTracker::look(TimeNs t, const Pose2& observer, const std::vector
   // nothing more.
   if (sightings.empty() && tracks_.empty()) return;
   // A look older than the lag limit behind the newest own look is no longer useful.
-  if (has_own_ && newest_ - t > seconds_to_ns(p_.max_lag)) {
+  if (has_own_ && newest_ - t > max_lag_ns_) {
     counters_.opponent_late_dropped += sightings.size();
     return;
   }
@@ -119,13 +125,26 @@ void GnnOpponentTracker::look(TimeNs t, const Pose2& observer, const std::vector
   sure_.resize(tracks_.size());
   cost_.assign(static_cast<std::size_t>(n_tracks) * static_cast<std::size_t>(n_sightings), kNoPair);
   for (int i = 0; i < n_tracks; ++i) {
-    Eigen::Matrix2d P;
-    predicted_at(tracks_[static_cast<std::size_t>(i)], t, positions_[static_cast<std::size_t>(i)], P);
-    sure_[static_cast<std::size_t>(i)] = certain(P);
+    Track& k = tracks_[static_cast<std::size_t>(i)];
+    if (!k.gated_valid || k.gated_t != t) {
+      predicted_at(k, t, k.gated_p, k.gated_P);
+      k.gated_sure = certain(k.gated_P);
+      k.gated_t = t;
+      k.gated_valid = true;
+    }
+    const Eigen::Matrix2d& P = k.gated_P;
+    positions_[static_cast<std::size_t>(i)] = k.gated_p;
+    sure_[static_cast<std::size_t>(i)] = k.gated_sure;
+    // A pair is outside the gate when |nu|^2 >= 2 gate tr(P + R): the squared Mahalanobis distance
+    // is at least |nu|^2 / tr(P + R) (the trace bounds the larger eigenvalue of the positive
+    // definite P + R), so the computed one is at least twice the gate, far more than
+    // its rounding. Those pairs skip the inverse; the others are computed as before.
+    const double trace_P = P(0, 0) + P(1, 1);
     for (int j = 0; j < n_sightings; ++j) {
       const BallKf::VisionMeasurement& m = measurements_[static_cast<std::size_t>(j)];
       const Eigen::Vector2d nu(m.position_in_field.x - positions_[static_cast<std::size_t>(i)].x,
                                m.position_in_field.y - positions_[static_cast<std::size_t>(i)].y);
+      if (nu.x() * nu.x() + nu.y() * nu.y() >= 2.0 * p_.gate * (trace_P + m.R(0, 0) + m.R(1, 1))) continue;
       const double d2 = nu.dot((P + m.R).inverse() * nu);
       if (d2 < p_.gate) cost_[static_cast<std::size_t>(i * n_sightings + j)] = d2;
     }
@@ -143,6 +162,7 @@ void GnnOpponentTracker::look(TimeNs t, const Pose2& observer, const std::vector
     if (j >= 0) {
       taken_[static_cast<std::size_t>(j)] = 1;
       k.moved = true;
+      k.gated_valid = false;
       const BallRetrodiction::Outcome o = filter_.take(k.filter, measurements_[static_cast<std::size_t>(j)], t);
       current_[static_cast<std::size_t>(i)] = BallKf::position(k.filter.kf);
       if (o == BallRetrodiction::Outcome::dropped) {
@@ -208,7 +228,7 @@ void GnnOpponentTracker::assign(int n_tracks, int n_sightings) {
 }
 
 void GnnOpponentTracker::manage(TimeNs now) {
-  const TimeNs coast = seconds_to_ns(p_.max_coast), tentative_coast = seconds_to_ns(p_.tentative_coast);
+  const TimeNs coast = max_coast_ns_, tentative_coast = tentative_coast_ns_;
   const auto dead = [&](const Track& k) {
     if (k.confirmed) return k.misses >= p_.delete_misses || now - k.last_update > coast;
     return k.looks >= p_.confirm_looks || now - k.last_update > tentative_coast;

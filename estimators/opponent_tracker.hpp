@@ -57,6 +57,13 @@ class GnnOpponentTracker final : public OpponentTracker {
     int misses = 0;          ///< consecutive looks in view without a hit
     bool confirmed = false;
     bool moved = true;  ///< took a sighting or was born since the last merge check (manage)
+    // The last gating prediction (predicted_at and certain at gated_t), kept while the filter is
+    // unchanged: the looks of one period by several teammates mostly share their time.
+    bool gated_valid = false;
+    bool gated_sure = false;
+    TimeNs gated_t = 0;
+    Vec2 gated_p;
+    Eigen::Matrix2d gated_P = Eigen::Matrix2d::Zero();
   };
   const std::vector<Track>& tracks() const { return tracks_; }
 
@@ -75,6 +82,7 @@ class GnnOpponentTracker final : public OpponentTracker {
   OpponentTrackerParams p_;
   SensorModel sensor_model_;
   double robot_radius_;
+  TimeNs max_coast_ns_, tentative_coast_ns_, max_lag_ns_;  ///< p_'s durations, in ns
   BallRetrodiction filter_;
   std::vector<Track> tracks_;
   std::uint64_t next_id_ = 1;

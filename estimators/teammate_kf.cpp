@@ -58,13 +58,18 @@ void TeammateKf::predict(State& s, TimeNs t) const {
   if (dt <= 0.0) return;
   s.motion.x(0) = std::clamp(s.motion.x(0), -bounds_.x, bounds_.x);
   s.motion.x(2) = std::clamp(s.motion.x(2), -bounds_.y, bounds_.y);
-  // The heading block moves as one axis of the motion block does (BallKf's matrices).
-  const Eigen::Matrix2d F = BallKf::transition(dt).topLeftCorner<2, 2>();
+  // The heading block moves as one axis of the motion block does (the top left corners of
+  // BallKf::transition and BallKf::process_noise): F = (1, dt; 0, 1), term by term in the order
+  // of the whole products, the zero terms kept, so the doubles are those of the products.
   const double q = p_.angular_acceleration_sigma * p_.angular_acceleration_sigma;
-  const Eigen::Matrix2d Q = BallKf::process_noise(q, dt).topLeftCorner<2, 2>();
-  s.heading = F * s.heading;
+  const double qpp = q * dt * dt * dt / 3.0, qpv = q * dt * dt / 2.0, qvv = q * dt;
+  const Eigen::Vector2d h = s.heading;
+  s.heading << h(0) + dt * h(1), 0.0 * h(0) + h(1);
   s.heading(0) = wrap_angle(s.heading(0));
-  s.P_heading = F * s.P_heading * F.transpose() + Q;
+  const Eigen::Matrix2d& C = s.P_heading;
+  const double a00 = C(0, 0) + dt * C(1, 0), a01 = C(0, 1) + dt * C(1, 1);  // F P
+  const double a10 = 0.0 * C(0, 0) + C(1, 0), a11 = 0.0 * C(0, 1) + C(1, 1);
+  s.P_heading << a00 + a01 * dt + qpp, a00 * 0.0 + a01 + qpv, a10 + a11 * dt + qpv, a10 * 0.0 + a11 + qvv;
 }
 
 void TeammateKf::apply(State& s, const Measurement& m, TimeNs t) const {

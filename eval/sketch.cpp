@@ -65,18 +65,9 @@ void QuantileSketch::fold_below(std::int32_t floor) {
 
 void QuantileSketch::add(double x) {
   if (!std::isfinite(x) || x < 0.0) throw std::invalid_argument("QuantileSketch: a sample is negative or not finite");
-  if (n_ == 0) {
-    min_ = max_ = x;
-  } else {
-    min_ = std::min(min_, x);
-    max_ = std::max(max_, x);
-  }
-  ++n_;
-  add_compensated(sum_, comp_, x);
-  if (x == 0.0) {
-    ++zeros_;
-    return;
-  }
+  if (!add_stats(x)) return;
+  // One sample's bucket; add(span) counts a block's at once (add_buckets), and a test holds the
+  // two to the same result.
   std::int32_t i = bucket_of(x);
   if (counts_.empty()) {
     first_ = i;
@@ -96,8 +87,56 @@ void QuantileSketch::add(double x) {
   ++counts_[static_cast<std::size_t>(i - first_)];
 }
 
+bool QuantileSketch::add_stats(double x) {
+  if (n_ == 0) {
+    min_ = max_ = x;
+  } else {
+    min_ = std::min(min_, x);
+    max_ = std::max(max_, x);
+  }
+  ++n_;
+  add_compensated(sum_, comp_, x);
+  if (x == 0.0) ++zeros_;
+  return x != 0.0;
+}
+
 void QuantileSketch::add(std::span<const float> xs) {
-  for (float x : xs) add(static_cast<double>(x));
+  // As add(x) for each sample in order, a block at a time: the extremes, the count and the
+  // compensated sum sample by sample, then the block's histogram at once. Its counts are those of
+  // the adds one by one (they depend only on the multiset): every bucket below the span's floor
+  // counts in the floor's.
+  for (float x : xs)
+    if (!std::isfinite(x) || x < 0.0f)
+      throw std::invalid_argument("QuantileSketch: a sample is negative or not finite");
+  constexpr std::size_t kBlock = 1024;
+  std::array<std::int32_t, kBlock> index;
+  for (std::size_t begin = 0; begin < xs.size(); begin += kBlock) {
+    const std::size_t end = std::min(xs.size(), begin + kBlock);
+    std::size_t buckets = 0;
+    for (std::size_t k = begin; k < end; ++k)
+      if (add_stats(xs[k])) index[buckets++] = bucket_of(xs[k]);
+    if (buckets > 0) add_buckets(std::span<const std::int32_t>(index.data(), buckets));
+  }
+}
+
+void QuantileSketch::add_buckets(std::span<const std::int32_t> index) {
+  const auto [lo, hi] = std::minmax_element(index.begin(), index.end());
+  const std::int32_t top =
+      counts_.empty() ? *hi : std::max(first_ + static_cast<std::int32_t>(counts_.size()) - 1, *hi);
+  const std::int32_t floor = top - static_cast<std::int32_t>(kMaxBuckets) + 1;
+  if (counts_.empty()) {
+    first_ = std::max(*lo, floor);
+    counts_.assign(static_cast<std::size_t>(top - first_ + 1), 0);
+  } else {
+    fold_below(floor);
+    const std::int32_t first = std::max(std::min(first_, *lo), floor);
+    if (first < first_) {
+      counts_.insert(counts_.begin(), static_cast<std::size_t>(first_ - first), 0);
+      first_ = first;
+    }
+    counts_.resize(static_cast<std::size_t>(top - first_ + 1), 0);
+  }
+  for (std::int32_t i : index) ++counts_[static_cast<std::size_t>(std::max(i, floor) - first_)];
 }
 
 void QuantileSketch::merge(const QuantileSketch& o) {

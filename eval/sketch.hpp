@@ -54,6 +54,8 @@ class QuantileSketch {
   static constexpr std::uint32_t kMaxBuckets = 2048;
 
   void add(double x);  ///< x finite and >= 0 (std::invalid_argument otherwise)
+  // Every sample of xs, as add(x) one by one would take them; a bad sample anywhere throws before
+  // any is taken.
   void add(std::span<const float> xs);
   // Merges other's samples into this one's; the same multiset gives the same counts.
   void merge(const QuantileSketch& other);
@@ -79,6 +81,10 @@ class QuantileSketch {
   friend ErrorSketches read_error_sketches(const std::string&);
 
   void fold_below(std::int32_t floor);
+  // The count, extremes, compensated sum and zeros with x; true when x needs a bucket (x > 0).
+  bool add_stats(double x);
+  // Counts samples of the given buckets (x > 0), as one add each would.
+  void add_buckets(std::span<const std::int32_t> index);
   // The k-th smallest sample's estimate, 0 <= k < n.
   double order_statistic(std::uint64_t k) const;
 

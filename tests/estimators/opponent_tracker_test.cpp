@@ -2,9 +2,11 @@
 // observers with the sensor model's noise, every 30 ms. Bounds are loose multiples of the vision
 // noise (a few cm at 2 m), so the tests check what the tracker does, not its tuning.
 #include "base/errors.hpp"
+#include "estimators/builtin_components.hpp"
 #include "estimators/components.hpp"
 #include "estimators/opponent_tracker.hpp"
 
+#include <Eigen/LU>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -191,6 +193,46 @@ TEST(OpponentTracker, LateSightingsRefineTheOwnTrackByRetrodiction) {
   EXPECT_LT(norm(tracks[0].estimate.pose.p - truth), 0.1);
   EXPECT_GT(count_of(c, "opponent_late"), 80u);  // the teammate's sightings were older than the track they updated
   EXPECT_EQ(count_of(c, "opponent_tracks_born"), 1u);
+}
+
+TEST(OpponentTracker, ASightingIsTakenExactlyWhenItsMahalanobisDistanceIsWithinTheGate) {
+  // A track made sure by eight sightings 2 m ahead, then, at the same time, a look without
+  // sightings (its gating prediction is kept) and a look with one sighting farther along the line
+  // of sight, the long axis of a strongly anisotropic vision noise: taken when its squared
+  // Mahalanobis distance to the track is just below the gate, a new track when just above. Along
+  // that axis the distance is within 5 % of |nu|^2 / tr(P + R), so a shortcut that skipped far
+  // pairs with a smaller bound, or left R out of the trace, would skip the pair inside the gate.
+  for (const double target : {0.999, 1.001}) {
+    OpponentTrackerParams params;
+    params.observer_variance = 0.0;
+    SensorModelParams sensor;
+    sensor.vision_variance_across = 0.0001;  // along 0.0036: 36 to 1
+    const SensorModel model(sensor);
+    GnnOpponentTracker tracker(params, sensor, 0.25);
+    const Pose2 observer{{0.0, 0.0}, 0.0};
+    for (int k = 0; k < 8; ++k) tracker.look(0, observer, {{2.0, 0.0}}, true);
+    tracker.look(0, observer, {}, true);
+    ASSERT_EQ(tracker.tracks().size(), 1u);
+    const BallKf::State& k = tracker.tracks()[0].filter.kf;
+    Eigen::Matrix2d P;
+    P << k.P(0, 0), k.P(0, 2), k.P(2, 0), k.P(2, 2);
+    // The offset d along x whose squared distance is target x gate (R depends on the distance).
+    double d = 0.1;
+    double d2 = 0.0;
+    Eigen::Matrix2d R;
+    for (int it = 0; it < 60; ++it) {
+      R = builtin::vision_sighting(model, observer, {2.0 + d, 0.0}, 0.0).R;
+      d2 = d * d * (P + R).inverse()(0, 0);
+      d *= std::sqrt(target * params.gate / d2);
+    }
+    R = builtin::vision_sighting(model, observer, {2.0 + d, 0.0}, 0.0).R;
+    d2 = d * d * (P + R).inverse()(0, 0);
+    ASSERT_NEAR(d2 / params.gate, target, 1e-6);
+    EXPECT_GT(d * d / (P + R).trace(), 0.95 * d2);
+    EXPECT_LT(P.trace(), 0.2 * R.trace());
+    tracker.look(0, observer, {{2.0 + d, 0.0}}, true);
+    EXPECT_EQ(tracker.tracks().size(), target < 1.0 ? 1u : 2u) << "squared distance " << d2;
+  }
 }
 
 TEST(OpponentTracker, TeammatesSightingsAreIgnoredWhenSwitchedOff) {

@@ -116,6 +116,43 @@ TEST(Sketch, SamplesSpreadWiderThanTheBucketsFoldTheLowestOnly) {
   EXPECT_DOUBLE_EQ(s.quantile(1.0), 1e3);
 }
 
+TEST(Sketch, ABatchOfSamplesIsTheirAddsOneByOne) {
+  // add(span) takes the histogram at once: the same counts, extremes and sums as one add per
+  // sample, bit for bit, into an empty sketch or one that has samples, with zeros, and with
+  // batches spread wider than the buckets (folding) above or below what the sketch holds.
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> exponent(-14.0, 4.0);
+  std::vector<std::vector<float>> batches;
+  for (int shape = 0; shape < 5; ++shape) batches.push_back(data(shape, 4000, 40u + static_cast<unsigned>(shape)));
+  for (double lo : {-14.0, 1.0, -3.0}) {  // wide, high and low spreads
+    std::vector<float> b(3000);
+    for (float& x : b)
+      x = static_cast<float>(std::pow(10.0, lo + (exponent(rng) + 14.0) / 18.0 * (lo < 0 ? 13.0 : 2.0)));
+    batches.push_back(b);
+  }
+  // Small samples, then large ones: the large batch's span leaves every bucket held below it.
+  batches.push_back({1e-4f, 3e-4f, 1e-3f, 1e-2f});
+  batches.push_back({1e7f, 3e7f, 1e8f});
+  batches.push_back({});
+  batches.push_back({0.0f, 0.0f});
+  for (std::size_t start = 0; start < batches.size(); ++start) {
+    QuantileSketch batched, one_by_one;
+    for (std::size_t k = 0; k < batches.size(); ++k) {
+      const std::vector<float>& b = batches[(start + k) % batches.size()];
+      batched.add(std::span<const float>(b));
+      for (float x : b) one_by_one.add(static_cast<double>(x));
+      ASSERT_TRUE(batched == one_by_one) << "start " << start << ", after batch " << k;
+    }
+  }
+  // A bad sample anywhere in a batch changes nothing.
+  QuantileSketch s, before;
+  s.add(std::span<const float>(batches[0]));
+  before = s;
+  const std::vector<float> bad = {0.5f, -1.0f, 0.25f};
+  EXPECT_THROW(s.add(std::span<const float>(bad)), std::invalid_argument);
+  EXPECT_TRUE(s == before);
+}
+
 TEST(Sketch, BoxStatsFollowTheQuartilesAndCountEverySample) {
   const std::vector<float> xs = data(3, 50000, 9);
   QuantileSketch s;
