@@ -72,16 +72,26 @@ void TeammateKf::predict(State& s, TimeNs t) const {
   s.P_heading << a00 + a01 * dt + qpp, a00 * 0.0 + a01 + qpv, a10 + a11 * dt + qpv, a10 * 0.0 + a11 + qvv;
 }
 
-void TeammateKf::apply(State& s, const Measurement& m, TimeNs t) const {
+TeammateKf::Prepared TeammateKf::prepare(const Measurement& m) const {
+  Prepared p;
+  p.m = m;
+  if (m.kind == Measurement::Kind::broadcast)
+    p.velocity_in_field = velocity_in_field(m.twist, m.pose.theta);
+  else
+    p.in_field = builtin::vision_sighting(sensor_model_, m.pose, m.in_observer, p_.observer_variance);
+  return p;
+}
+
+void TeammateKf::apply(State& s, const Prepared& prepared, TimeNs t) const {
   using Kind = Measurement::Kind;
+  const Measurement& m = prepared.m;
   if (!s.initialized()) {
     if (m.kind == Kind::broadcast) initialize(s, m.pose, m.twist, t);
     return;
   }
   predict(s, t);
   if (m.kind == Kind::sighting) {
-    const BallKf::VisionMeasurement z =
-        builtin::vision_sighting(sensor_model_, m.pose, m.in_observer, p_.observer_variance);
+    const BallKf::VisionMeasurement& z = prepared.in_field;
     // A sighting as unlikely as a restarting broadcast is an outlier (a misread or misassigned
     // robot): a Kalman update would follow it all the way, so it is left out.
     const Eigen::Vector2d nu(z.position_in_field.x - s.motion.x(0), z.position_in_field.y - s.motion.x(2));
@@ -93,7 +103,7 @@ void TeammateKf::apply(State& s, const Measurement& m, TimeNs t) const {
     return;
   }
   // A broadcast measures every component: H = I in both blocks.
-  const Vec2 v = velocity_in_field(m.twist, m.pose.theta);
+  const Vec2 v = prepared.velocity_in_field;
   const BallKf::Matrix4& R = broadcast_R_;
   const BallKf::Vector4 nu = BallKf::Vector4(m.pose.p.x, v.x, m.pose.p.y, v.y) - s.motion.x;
   const BallKf::Matrix4 S = s.motion.P + R;

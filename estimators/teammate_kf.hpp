@@ -34,6 +34,14 @@ class TeammateKf {
     Twist2 twist() const;
   };
   using Measurement = TeammatePf::Measurement;
+  // A measurement with what apply derives from it alone, computed once (a history replays it):
+  // a broadcast's velocity in the field, a sighting's position in the field and its noise.
+  struct Prepared {
+    Measurement m;
+    Vec2 velocity_in_field;              ///< broadcast
+    BallKf::VisionMeasurement in_field;  ///< sighting
+  };
+  Prepared prepare(const Measurement& m) const;
 
   // `bounds`: half extents the robot's centre stays within (the mean is kept inside).
   TeammateKf(const TeammatePfParams& p, const SensorModel& sensor_model, Vec2 bounds);
@@ -46,7 +54,8 @@ class TeammateKf {
   // its log-likelihood under the prediction (-0.5 x its squared Mahalanobis distance) is below
   // restart_log_likelihood; a sighting that unlikely is left out (an outlier). Sightings before
   // the first broadcast are ignored.
-  void apply(State& s, const Measurement& m, TimeNs t) const;
+  void apply(State& s, const Measurement& m, TimeNs t) const { apply(s, prepare(m), t); }
+  void apply(State& s, const Prepared& p, TimeNs t) const;
 
   // The position at t, moved at the state's velocity from its time (never backwards); false
   // before the first broadcast.

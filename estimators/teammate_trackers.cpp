@@ -126,7 +126,8 @@ class SightingAssignment {
 
 // What both vision-corrected trackers are: a filter per teammate inside an out-of-sequence lag
 // buffer, fed with the teammate's broadcasts and the own sightings assigned to it, and their
-// counters. Filter supplies the State, apply(State&, const Measurement&, TimeNs) and
+// counters. Filter supplies the State; Prepared, what a history keeps of a measurement, made by
+// prepare(const Measurement&) once; apply(State&, const Prepared&, TimeNs); and
 // position_at(const State&, TimeNs t, Vec2&) (the teammate's position at t, false while it has
 // none).
 template <class Filter>
@@ -134,6 +135,7 @@ class LaggedTeammates : public TeammateTracker {
  public:
   using State = typename Filter::State;
   using Measurement = TeammatePf::Measurement;
+  using Stored = typename Filter::Prepared;          ///< what a history keeps of a measurement
   LaggedTeammates(const LaggedTeammates&) = delete;  // apply_ points into the object
   LaggedTeammates& operator=(const LaggedTeammates&) = delete;
 
@@ -142,7 +144,7 @@ class LaggedTeammates : public TeammateTracker {
     meas.kind = Measurement::Kind::broadcast;
     meas.pose = m.pose;
     meas.twist = m.twist;
-    buffers_[static_cast<std::size_t>(m.sender)].insert(m.stamp, meas, apply_);
+    buffers_[static_cast<std::size_t>(m.sender)].insert(m.stamp, filter_.prepare(meas), apply_);
   }
 
   // Own sightings are assigned to identities by minimum total squared distance to their
@@ -158,7 +160,7 @@ class LaggedTeammates : public TeammateTracker {
           meas.kind = Measurement::Kind::sighting;
           meas.pose = self;
           meas.in_observer = f.teammates[static_cast<std::size_t>(r)];
-          buffers_[static_cast<std::size_t>(j)].insert(f.t, meas, apply_);
+          buffers_[static_cast<std::size_t>(j)].insert(f.t, filter_.prepare(meas), apply_);
         });
   }
 
@@ -189,12 +191,12 @@ class LaggedTeammates : public TeammateTracker {
 
   Filter filter_;
   RobotId self_;
-  std::vector<LagBuffer<State, Measurement>> buffers_;
+  std::vector<LagBuffer<State, Stored>> buffers_;
 
  private:
   struct Apply {
     Filter* filter;
-    void operator()(State& s, const Measurement& m, TimeNs t) const { filter->apply(s, m, t); }
+    void operator()(State& s, const Stored& m, TimeNs t) const { filter->apply(s, m, t); }
   };
   Apply apply_{&filter_};
   SightingAssignment assignment_;
@@ -204,7 +206,9 @@ class LaggedTeammates : public TeammateTracker {
 class TeammatePfFilter {
  public:
   using State = TeammatePf::State;
+  using Prepared = TeammatePf::Measurement;  // nothing to derive ahead: kept as it came
   TeammatePfFilter(TeammatePf pf, Rng& rng) : pf_(std::move(pf)), rng_(&rng) {}
+  const Prepared& prepare(const Prepared& m) const { return m; }
   void apply(State& s, const TeammatePf::Measurement& m, TimeNs t) { pf_.apply(s, m, t, *rng_); }
   bool position_at(const State& s, TimeNs t, Vec2& p) const {
     if (!s.initialized) return false;
@@ -301,7 +305,7 @@ extern const BuiltinComponent<TeammateTracker> kVisionKfTeammates{
     [](const EstimatorParams& p, int n_robots) {
       // One history of small states per robot of the team.
       const double slots = static_cast<double>(p.history.max_count) + 1.0;
-      return n_robots * slots * static_cast<double>(sizeof(TeammateKf::State) + sizeof(TeammateKf::Measurement));
+      return n_robots * slots * static_cast<double>(sizeof(TeammateKf::State) + sizeof(TeammateKf::Prepared));
     },
     "estimators.history.max_count x robots.team"};
 

@@ -18,25 +18,43 @@ RobotSensors::RobotSensors(const Scenario& scenario, RobotId self)
       scenario.sensors.vision.landmarks.size() + scenario.robots.team.size() + scenario.opponents.team.size();
   order_.reserve(cap);
   for (auto* v : {&scratch_measured_, &scratch_true_, &scratch_other_measured_, &scratch_other_true_}) v->reserve(cap);
+  near_.reserve(scenario.robots.team.size() + scenario.opponents.team.size());
+}
+
+void RobotSensors::find_near_bodies(Vec2 eye, const std::vector<BodyState>& robots,
+                                    const std::vector<BodyState>& opponents) {
+  eye_ = eye;
+  near_.clear();
+  if (!scenario_.sensors.vision.occlusion) return;
+  // A body that blocks a line of sight to a target in range is within its radius of a point of
+  // it, so within range + radius of the eye; the margin is far above rounding.
+  const double range = scenario_.sensors.vision.range;
+  const auto reach_sq = [range](double radius) {
+    const double r = range + radius + 1e-6;
+    return r * r * (1.0 + 1e-9);
+  };
+  const double robot_reach = reach_sq(scenario_.robots.radius), opponent_reach = reach_sq(scenario_.opponents.radius);
+  for (std::size_t j = 0; j < robots.size(); ++j)
+    if (static_cast<int>(j) != self_ && norm_sq(robots[j].pose.p - eye) <= robot_reach)
+      near_.push_back({robots[j].pose.p, static_cast<int>(j), false});
+  for (std::size_t k = 0; k < opponents.size(); ++k)
+    if (norm_sq(opponents[k].pose.p - eye) <= opponent_reach)
+      near_.push_back({opponents[k].pose.p, static_cast<int>(k), true});
 }
 
 bool RobotSensors::visible(Vec2 target, int skip_robot, int skip_opponent, bool skip_ball,
-                           const std::vector<BodyState>& robots, const std::vector<BodyState>& opponents,
                            const BodyState& ball) const {
-  const Vec2 eye = robots[static_cast<std::size_t>(self_)].pose.p;
+  const Vec2 eye = eye_;
   const double range = scenario_.sensors.vision.range;
   if (norm_sq(target - eye) > range * range) return false;
   if (!scenario_.sensors.vision.occlusion) return true;
   // Only the bodies near the line of sight are asked.
   const SegmentBox near(eye, target,
                         std::max({scenario_.robots.radius, scenario_.opponents.radius, scenario_.ball.radius}));
-  for (std::size_t j = 0; j < robots.size(); ++j) {
-    if (static_cast<int>(j) == self_ || static_cast<int>(j) == skip_robot || near.outside(robots[j].pose.p)) continue;
-    if (segment_blocked(eye, target, robots[j].pose.p, scenario_.robots.radius)) return false;
-  }
-  for (std::size_t k = 0; k < opponents.size(); ++k) {
-    if (static_cast<int>(k) == skip_opponent || near.outside(opponents[k].pose.p)) continue;
-    if (segment_blocked(eye, target, opponents[k].pose.p, scenario_.opponents.radius)) return false;
+  for (const NearBody& b : near_) {
+    if (b.index == (b.opponent ? skip_opponent : skip_robot) || near.outside(b.p)) continue;
+    if (segment_blocked(eye, target, b.p, b.opponent ? scenario_.opponents.radius : scenario_.robots.radius))
+      return false;
   }
   return skip_ball || !segment_blocked(eye, target, ball.pose.p, scenario_.ball.radius);
 }
@@ -74,6 +92,7 @@ void RobotSensors::read(TimeNs t, const std::vector<BodyState>& robots, const st
   const Pose2 pose = robots[static_cast<std::size_t>(self_)].pose;
   frame.t = t;
   frame.robot = self_;
+  find_near_bodies(pose.p, robots, opponents);
 
   // Odometry: the displacement since the previous period in the previous robot frame, with
   // variance 0.02 x the true distance on each axis (and per radian on the heading).
@@ -100,7 +119,7 @@ void RobotSensors::read(TimeNs t, const std::vector<BodyState>& robots, const st
   scratch_measured_.clear();
   scratch_true_.clear();
   for (const Vec2& l : scenario_.sensors.vision.landmarks) {
-    if (!visible(l, -1, -1, false, robots, opponents, ball)) continue;
+    if (!visible(l, -1, -1, false, ball)) continue;
     if (vision_rng_.bernoulli(miss)) continue;
     const Vec2 rel = relative_position(pose, l);
     scratch_true_.push_back(rel);
@@ -124,13 +143,13 @@ void RobotSensors::read(TimeNs t, const std::vector<BodyState>& robots, const st
   };
   for (std::size_t j = 0; j < robots.size(); ++j) {
     if (static_cast<int>(j) == self_ || hidden.robot(j)) continue;
-    if (!visible(robots[j].pose.p, static_cast<int>(j), -1, false, robots, opponents, ball)) continue;
+    if (!visible(robots[j].pose.p, static_cast<int>(j), -1, false, ball)) continue;
     if (vision_rng_.bernoulli(miss)) continue;
     sight(robots[j].pose.p, true);
   }
   for (std::size_t k = 0; k < opponents.size(); ++k) {
     if (hidden.opponent(k)) continue;
-    if (!visible(opponents[k].pose.p, -1, static_cast<int>(k), false, robots, opponents, ball)) continue;
+    if (!visible(opponents[k].pose.p, -1, static_cast<int>(k), false, ball)) continue;
     if (vision_rng_.bernoulli(miss)) continue;
     sight(opponents[k].pose.p, false);
   }
@@ -139,7 +158,7 @@ void RobotSensors::read(TimeNs t, const std::vector<BodyState>& robots, const st
 
   // Ball.
   frame.ball_seen = false;
-  if (!hidden.ball && visible(ball.pose.p, -1, -1, true, robots, opponents, ball) && !vision_rng_.bernoulli(miss)) {
+  if (!hidden.ball && visible(ball.pose.p, -1, -1, true, ball) && !vision_rng_.bernoulli(miss)) {
     truth.ball = relative_position(pose, ball.pose.p);
     frame.ball = noisy(truth.ball);
     frame.ball_seen = true;

@@ -75,8 +75,12 @@ class RobotSensors {
   void carried_to(const Pose2& pose) { previous_pose_ = pose; }
 
  private:
-  bool visible(Vec2 target, int skip_robot, int skip_opponent, bool skip_ball, const std::vector<BodyState>& robots,
-               const std::vector<BodyState>& opponents, const BodyState& ball) const;
+  // Whether target is in range of eye_ and, with occlusion, not hidden behind a body of `near_`
+  // (find_near_bodies sets both for the period).
+  bool visible(Vec2 target, int skip_robot, int skip_opponent, bool skip_ball, const BodyState& ball) const;
+  // The bodies that can hide anything in range from the eye (within range plus their radius of
+  // it), robots first, each team in index order: a period's occlusion tests ask only these.
+  void find_near_bodies(Vec2 eye, const std::vector<BodyState>& robots, const std::vector<BodyState>& opponents);
   Vec2 noisy(Vec2 rel);
   // Unlabeled detections in a random order: the scratch lists, shuffled alike, into the outputs.
   void emit_shuffled(const std::vector<Vec2>& measured, const std::vector<Vec2>& true_rel,
@@ -89,6 +93,13 @@ class RobotSensors {
   bool has_previous_ = false;
   std::vector<std::size_t> order_;  // scratch for shuffling
   std::vector<Vec2> scratch_measured_, scratch_true_, scratch_other_measured_, scratch_other_true_;
+  struct NearBody {
+    Vec2 p;
+    int index;      ///< into its team
+    bool opponent;  ///< of the other team
+  };
+  Vec2 eye_;  ///< this period's own position
+  std::vector<NearBody> near_;
 };
 
 }  // namespace wmsim

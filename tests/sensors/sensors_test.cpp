@@ -120,6 +120,24 @@ TEST(Sensors, PartialOcclusionRuleIsTheCentreLine) {
   EXPECT_TRUE(b.frame.ball_seen);
 }
 
+TEST(Sensors, ABodyAtTheEdgeOfTheRangeStillHidesWhatIsBehindIt) {
+  // The ball just inside the range, a teammate just before it and off the line by most of its
+  // radius: the teammate's centre is farther from the eye than the range (by 6.5 mm of the at most
+  // sqrt(range^2 + r^2) - range, 7.8 mm, a blocker can be), yet it hides the ball. Off the line
+  // by more than its radius, it hides nothing.
+  Bench b(0.0);
+  const double range = b.s.sensors.vision.range, r = b.s.robots.radius;
+  b.ball.pose.p = {range - 0.001, 0.0};
+  b.robots[1].pose.p = {range - 0.0011, 0.99 * r};
+  ASSERT_GT(norm(b.robots[1].pose.p), range);
+  RobotSensors sensors(b.s, 0);
+  sensors.read(0, b.robots, b.ball, b.frame, b.truth);
+  EXPECT_FALSE(b.frame.ball_seen);
+  b.robots[1].pose.p = {range - 0.0011, 1.01 * r};
+  sensors.read(1, b.robots, b.ball, b.frame, b.truth);
+  EXPECT_TRUE(b.frame.ball_seen);
+}
+
 TEST(Sensors, RobotHidesLandmarkAndBallHidesLandmark) {
   Bench b(0.0);
   b.s.sensors.vision.landmarks = {{2.0, 0.0}, {0.0, 2.0}};
