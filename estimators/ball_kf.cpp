@@ -35,9 +35,7 @@ void BallKf::predict(State& s, TimeNs t) const {
     a[2][j] = 0.0 * C(0, j) + 0.0 * C(1, j) + C(2, j) + dt * C(3, j);
     a[3][j] = 0.0 * C(0, j) + 0.0 * C(1, j) + 0.0 * C(2, j) + C(3, j);
   }
-  const double d = dt;  // > 0 here: process_noise's |dt|
-  const double qpp = p_.process_noise * d * d * d / 3.0, qpv = p_.process_noise * d * d / 2.0,
-               qvv = p_.process_noise * d;
+  const auto [qpp, qpv, qvv] = noise_terms(p_.process_noise, dt);
   const double q[4][4] = {{qpp, qpv, 0.0, 0.0}, {qpv, qvv, 0.0, 0.0}, {0.0, 0.0, qpp, qpv}, {0.0, 0.0, qpv, qvv}};
   for (int i = 0; i < 4; ++i) {
     const double* r = a[i];
@@ -120,8 +118,7 @@ BallKf::Matrix4 BallKf::transition(double dt) {
 }
 
 BallKf::Matrix4 BallKf::process_noise(double q, double dt) {
-  const double d = dt < 0.0 ? -dt : dt;
-  const double qpp = q * d * d * d / 3.0, qpv = q * d * d / 2.0, qvv = q * d;
+  const auto [qpp, qpv, qvv] = noise_terms(q, dt);
   Matrix4 Q = Matrix4::Zero();
   Q(0, 0) = qpp;
   Q(0, 1) = qpv;

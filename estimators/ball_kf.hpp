@@ -64,6 +64,15 @@ class BallKf {
   // acceleration covariance of intensity q accumulated over |dt|, the matrices predict uses.
   static Matrix4 transition(double dt);
   static Matrix4 process_noise(double q, double dt);
+  // process_noise's distinct terms, for the predictions that write F P F' + Q out: position q |dt|^3 / 3,
+  // position-velocity q dt^2 / 2, velocity q |dt|.
+  struct NoiseTerms {
+    double pp, pv, vv;
+  };
+  static NoiseTerms noise_terms(double q, double dt) {
+    const double d = dt < 0.0 ? -dt : dt;
+    return {q * d * d * d / 3.0, q * d * d / 2.0, q * d};
+  }
   // The measurement matrix: the position rows of (x, vx, y, vy).
   static Eigen::Matrix<double, 2, 4> measurement_matrix();
 

@@ -38,7 +38,6 @@ GnnOpponentTracker::GnnOpponentTracker(const OpponentTrackerParams& p, const Sen
       filter_(track_filter_params(p), p.max_lag) {
   tracks_.reserve(16);
   measurements_.reserve(16);
-  positions_.reserve(16);
   current_.reserve(16);
   merged_.reserve(16);
   merge_moved_.reserve(16);
@@ -72,8 +71,7 @@ void GnnOpponentTracker::predicted_at(const Track& k, TimeNs t, Vec2& p, Eigen::
   const auto row_times_ft = [dt](const double* a, int col) {  // (F P F')(row, col) for col 0 or 2
     return col == 0 ? a[0] + a[1] * dt + a[2] * 0.0 + a[3] * 0.0 : a[0] * 0.0 + a[1] * 0.0 + a[2] + a[3] * dt;
   };
-  const double d = std::abs(dt);
-  const double qpp = p_.process_noise * d * d * d / 3.0;  // Q(0, 0) = Q(2, 2); Q(0, 2) = Q(2, 0) = 0
+  const double qpp = BallKf::noise_terms(p_.process_noise, dt).pp;  // Q(0, 0) = Q(2, 2); Q(0, 2) = Q(2, 0) = 0
   P << row_times_ft(a0, 0) + qpp, row_times_ft(a0, 2) + 0.0, row_times_ft(a2, 0) + 0.0, row_times_ft(a2, 2) + qpp;
 }
 
@@ -121,8 +119,6 @@ void GnnOpponentTracker::look(TimeNs t, const Pose2& observer, const std::vector
   counters_.opponent_sightings += measurements_.size();
 
   // Gated squared Mahalanobis distances, tracks x sightings.
-  positions_.resize(tracks_.size());
-  sure_.resize(tracks_.size());
   cost_.assign(static_cast<std::size_t>(n_tracks) * static_cast<std::size_t>(n_sightings), kNoPair);
   for (int i = 0; i < n_tracks; ++i) {
     Track& k = tracks_[static_cast<std::size_t>(i)];
@@ -133,8 +129,6 @@ void GnnOpponentTracker::look(TimeNs t, const Pose2& observer, const std::vector
       k.gated_valid = true;
     }
     const Eigen::Matrix2d& P = k.gated_P;
-    positions_[static_cast<std::size_t>(i)] = k.gated_p;
-    sure_[static_cast<std::size_t>(i)] = k.gated_sure;
     // A pair is outside the gate when |nu|^2 >= 2 gate tr(P + R): the squared Mahalanobis distance
     // is at least |nu|^2 / tr(P + R) (the trace bounds the larger eigenvalue of the positive
     // definite P + R), so the computed one is at least twice the gate, far more than
@@ -142,8 +136,7 @@ void GnnOpponentTracker::look(TimeNs t, const Pose2& observer, const std::vector
     const double trace_P = P(0, 0) + P(1, 1);
     for (int j = 0; j < n_sightings; ++j) {
       const BallKf::VisionMeasurement& m = measurements_[static_cast<std::size_t>(j)];
-      const Eigen::Vector2d nu(m.position_in_field.x - positions_[static_cast<std::size_t>(i)].x,
-                               m.position_in_field.y - positions_[static_cast<std::size_t>(i)].y);
+      const Eigen::Vector2d nu(m.position_in_field.x - k.gated_p.x, m.position_in_field.y - k.gated_p.y);
       if (nu.x() * nu.x() + nu.y() * nu.y() >= 2.0 * p_.gate * (trace_P + m.R(0, 0) + m.R(1, 1))) continue;
       const double d2 = nu.dot((P + m.R).inverse() * nu);
       if (d2 < p_.gate) cost_[static_cast<std::size_t>(i * n_sightings + j)] = d2;
@@ -176,9 +169,8 @@ void GnnOpponentTracker::look(TimeNs t, const Pose2& observer, const std::vector
         ++k.looks;
         ++k.hits;
       }
-    } else if (t >= k.born && sure_[static_cast<std::size_t>(i)] &&
-               in_view(observer, view_c, view_s, positions_[static_cast<std::size_t>(i)],
-                       static_cast<std::size_t>(i))) {
+    } else if (t >= k.born && k.gated_sure &&
+               in_view(observer, view_c, view_s, k.gated_p, static_cast<std::size_t>(i))) {
       ++k.misses;
       if (!k.confirmed) ++k.looks;
     }

@@ -58,7 +58,8 @@ class GnnOpponentTracker final : public OpponentTracker {
     bool confirmed = false;
     bool moved = true;  ///< took a sighting or was born since the last merge check (manage)
     // The last gating prediction (predicted_at and certain at gated_t), kept while the filter is
-    // unchanged: the looks of one period by several teammates mostly share their time.
+    // unchanged: the looks of one period by several teammates mostly share their time. A look
+    // gates with it, and a track it leaves without a sighting is judged missed with it.
     bool gated_valid = false;
     bool gated_sure = false;
     TimeNs gated_t = 0;
@@ -90,14 +91,12 @@ class GnnOpponentTracker final : public OpponentTracker {
   bool has_own_ = false;
   // Scratch, kept between looks.
   std::vector<BallKf::VisionMeasurement> measurements_;
-  std::vector<Vec2> positions_;
   // Every track's filtered position as it is now, kept beside the tracks: a contiguous list the
   // occlusion loop (in_view) reads instead of the tracks' filter states.
   std::vector<Vec2> current_;
   // manage's scratch: the confirmed tracks that moved, in list order, and whether each track is merged.
   std::vector<std::size_t> merge_moved_;
   std::vector<char> merged_;
-  std::vector<char> sure_;
   std::vector<double> cost_;
   std::vector<int> track_to_sighting_;
   std::vector<int> gated_per_sighting_;

@@ -62,7 +62,7 @@ void TeammateKf::predict(State& s, TimeNs t) const {
   // BallKf::transition and BallKf::process_noise): F = (1, dt; 0, 1), term by term in the order
   // of the whole products, the zero terms kept, so the doubles are those of the products.
   const double q = p_.angular_acceleration_sigma * p_.angular_acceleration_sigma;
-  const double qpp = q * dt * dt * dt / 3.0, qpv = q * dt * dt / 2.0, qvv = q * dt;
+  const auto [qpp, qpv, qvv] = BallKf::noise_terms(q, dt);
   const Eigen::Vector2d h = s.heading;
   s.heading << h(0) + dt * h(1), 0.0 * h(0) + h(1);
   s.heading(0) = wrap_angle(s.heading(0));

@@ -63,8 +63,14 @@ void QuantileSketch::fold_below(std::int32_t floor) {
   counts_.front() += folded;
 }
 
-void QuantileSketch::add(double x) {
+namespace {
+void require_sample(double x) {
   if (!std::isfinite(x) || x < 0.0) throw std::invalid_argument("QuantileSketch: a sample is negative or not finite");
+}
+}  // namespace
+
+void QuantileSketch::add(double x) {
+  require_sample(x);
   if (!add_stats(x)) return;
   // One sample's bucket; add(span) counts a block's at once (add_buckets), and a test holds the
   // two to the same result.
@@ -105,9 +111,7 @@ void QuantileSketch::add(std::span<const float> xs) {
   // compensated sum sample by sample, then the block's histogram at once. Its counts are those of
   // the adds one by one (they depend only on the multiset): every bucket below the span's floor
   // counts in the floor's.
-  for (float x : xs)
-    if (!std::isfinite(x) || x < 0.0f)
-      throw std::invalid_argument("QuantileSketch: a sample is negative or not finite");
+  for (float x : xs) require_sample(x);
   constexpr std::size_t kBlock = 1024;
   std::array<std::int32_t, kBlock> index;
   for (std::size_t begin = 0; begin < xs.size(); begin += kBlock) {
